@@ -1,0 +1,35 @@
+# pcdgen: the two quick-start commands (`make demo`, `make test`) and their helpers.
+# Every target installs what it needs first (scripts/install-deps.sh is a no-op when done).
+BUILD   ?= build
+JOBS    ?= 2
+CONFIG  ?= Release
+DEMO    ?= systems/vertical_coin.yaml
+OUT     ?= out
+
+.PHONY: all deps configure build test demo bench clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(CONFIG) > /dev/null
+
+build: configure
+	@cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+demo: build
+	@mkdir -p $(OUT)
+	@name=$$(basename $(DEMO) .yaml); \
+	  $(BUILD)/pcdgen analyze $(DEMO) --json $(OUT)/$$name.json --markdown $(OUT)/$$name.md && \
+	  echo "demo: wrote $(OUT)/$$name.md and $(OUT)/$$name.json"
+
+bench: build
+	@$(BUILD)/bench/pcdgen_bench --benchmark_counters_tabular=true
+
+clean:
+	@rm -rf $(BUILD) $(OUT)

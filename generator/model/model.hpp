@@ -1,0 +1,79 @@
+#pragma once
+// The symbolic model of a spec: coordinates q = (s, r), velocities, parameters, inertia M(r),
+// the constraint on s, generalized forces, and the control goal, all as GiNaC expressions.
+// Built once (model/build_model.hpp) and consumed read-only by analysis, reports and emission.
+#include <ginac/ginac.h>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spec/diagnostic.hpp"
+
+namespace pcdgen {
+
+struct NamedSymbol {
+  std::string name;
+  GiNaC::realsymbol symbol;
+  SourceLocation where;
+};
+
+struct ParameterSymbol {
+  NamedSymbol name;
+  double value = 0;  // default (SI units)
+  std::string unit, description;
+  int agent = 0;     // 1-based agent index for per-agent parameters, 0 if shared
+};
+
+struct ControlGoal {
+  bool present = false;
+  std::vector<GiNaC::ex> target;      // q_d, one per coordinate (s then r); empty if not given
+  std::vector<bool> target_given;     // which coordinates the spec fixed (formations float s)
+  GiNaC::ex phi_s = 0;                // navigation potential ϕs(s)
+  std::string phi_s_origin;           // "expression" | "formation (eq. 36)" | "quadratic default"
+  std::vector<ParameterSymbol> gains; // scalar gains and profile parameters (ks, w, ...)
+  std::map<std::string, std::vector<double>> gain_lists;  // per-coordinate gains (bs, kp, kd)
+  std::vector<GiNaC::ex> pbvc_target, pbsc_target;  // q_d per controller (default: target)
+  std::vector<GiNaC::ex> pbvc_profile;             // r_o(t), one per shape coordinate
+  std::vector<std::vector<GiNaC::ex>> pbsc_switching;  // switching set {r_σ}
+  std::optional<double> pbvc_stop_kappa, pbvc_stop_phi, pbsc_stop_kappa, pbsc_stop_phi;
+  SourceLocation where;
+};
+
+struct Model {
+  std::string system, file, description;
+  int agent_count = 0;  // 0: a single system; N: N stacked agents (paper Sec. V-C ordering)
+
+  std::vector<NamedSymbol> s, r;    // coordinates
+  std::vector<NamedSymbol> ds, dr;  // their velocities, named by the rule d<coordinate>
+  std::vector<ParameterSymbol> parameters;
+  std::vector<NamedSymbol> inputs;
+  GiNaC::realsymbol time{"t"};
+
+  GiNaC::matrix M;            // n x n inertia, eq. (8)
+  GiNaC::ex V = 0;            // potential energy V(q)
+  GiNaC::matrix constraint_s; // p x (n-m): the constraint's action on s, eq. (3) ("As")
+  std::vector<SourceLocation> constraint_where;  // per row
+  SourceLocation inertia_where;
+  GiNaC::matrix tau;          // n x 1 generalized forces τ(q, u)
+  std::vector<std::pair<double, double>> r_bounds;  // per shape coordinate (defaults if absent)
+  std::vector<bool> r_bounded;
+  ControlGoal control;
+
+  unsigned n() const { return static_cast<unsigned>(s.size() + r.size()); }
+  unsigned ns() const { return static_cast<unsigned>(s.size()); }
+  unsigned nr() const { return static_cast<unsigned>(r.size()); }
+  unsigned p() const { return constraint_s.rows(); }
+
+  // Coordinates and velocities in the order q = [s; r].
+  std::vector<GiNaC::ex> q() const;
+  std::vector<GiNaC::ex> dq() const;
+  std::vector<GiNaC::ex> r_symbols() const;
+  std::vector<GiNaC::ex> dr_symbols() const;
+  std::string coordinate_name(unsigned i) const;
+  // Default parameter and gain values, for numeric evaluation.
+  GiNaC::exmap parameter_values() const;
+};
+
+}  // namespace pcdgen

@@ -1,0 +1,123 @@
+#pragma once
+// The spec file as read: names, numbers and expression *texts* with their source locations.
+// Nothing here is symbolic; generator/model turns a Spec into GiNaC expressions.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spec/diagnostic.hpp"
+
+namespace pcdgen {
+
+struct Name {
+  std::string text;
+  SourceLocation where;
+};
+
+struct ExprText {
+  std::string text;
+  SourceLocation where;  // location of the first character of the expression
+};
+
+struct Parameter {
+  Name name;
+  double value = 0.0;
+  std::string unit;
+  std::string description;
+};
+
+// A value given once for the whole system, or (in a multi-agent spec) once per agent.
+struct AgentValues {
+  std::vector<ExprText> values;  // size 1 (shared) or the agent count
+  SourceLocation where;
+};
+
+struct Agents {
+  int count = 0;  // 0: a single system, no stacking
+  SourceLocation where;
+  std::map<std::string, std::vector<double>> parameters;  // per-agent parameter values
+  std::map<std::string, SourceLocation> parameter_where;
+};
+
+struct Actuation {
+  std::vector<Name> inputs;
+  std::vector<ExprText> tau;                   // list form: one entry per coordinate (s then r)
+  std::map<std::string, ExprText> tau_by_name; // map form: coordinate -> generalized force
+  SourceLocation where;
+};
+
+struct Bound {
+  ExprText lower, upper;
+};
+
+struct Formation {
+  std::string graph;                         // ring | complete | path | edges
+  std::vector<std::pair<int, int>> edges;    // 1-based agent indices (graph: edges)
+  ExprText gain;
+  std::vector<Name> position;                // the model's planar coordinates, e.g. [x, y]
+  std::vector<std::vector<ExprText>> offsets;  // one offset vector per agent
+  SourceLocation where;
+};
+
+struct StopCriterion {
+  std::optional<double> kappa;  // ε1: κs threshold
+  std::optional<double> phi;    // ε2: ϕs threshold
+  SourceLocation where;
+};
+
+struct PbvcSpec {
+  bool present = false;
+  std::map<std::string, ExprText> profile;  // r coordinate -> r_o(t)
+  std::map<std::string, AgentValues> target;  // overrides of control.target for PBVC
+  StopCriterion stop;
+  SourceLocation where;
+};
+
+struct PbscSpec {
+  bool present = false;
+  std::vector<std::map<std::string, ExprText>> switching;  // the set {r_1 … r_ps}
+  std::map<std::string, AgentValues> target;
+  std::optional<double> delta_m, eps_v, delta_o, separation;
+  StopCriterion stop;
+  SourceLocation where;
+};
+
+struct Control {
+  bool present = false;
+  std::map<std::string, AgentValues> target;   // coordinate -> desired value
+  std::optional<ExprText> potential;           // ϕs(s) as an expression
+  std::optional<Formation> formation;          // ϕs of eq. (36)
+  std::vector<Parameter> gains;                // named scalars usable in expressions
+  std::map<std::string, std::vector<double>> gain_lists;  // bs/kp/kd given per coordinate
+  PbvcSpec pbvc;
+  PbscSpec pbsc;
+  SourceLocation where;
+};
+
+struct Simulation {
+  bool present = false;
+  std::map<std::string, AgentValues> q0, dq0;
+  std::optional<double> t_final, dt, control_rate;
+  SourceLocation where;
+};
+
+struct Spec {
+  std::string file;
+  Name system;
+  std::string description;
+  std::vector<Parameter> parameters;
+  std::vector<Name> s, r;  // the model's coordinates (per agent, when agents.count > 0)
+  std::optional<ExprText> kinetic_energy;
+  std::optional<std::vector<std::vector<ExprText>>> inertia_matrix;
+  SourceLocation inertia_where;
+  std::optional<ExprText> potential_energy;
+  std::vector<ExprText> constraints;
+  Actuation actuation;
+  std::map<std::string, Bound> bounds;
+  Agents agents;
+  Control control;
+  Simulation simulation;
+};
+
+}  // namespace pcdgen

@@ -1,0 +1,467 @@
+#include "spec/spec_reader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace pcdgen {
+namespace {
+
+// Levenshtein distance, for "did you mean" hints on unknown keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+const char* kind_name(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Scalar: return "a scalar";
+    case YAML::NodeType::Null: return "empty";
+    default: return "undefined";
+  }
+}
+
+// Walks one YAML document with locations; every accessor names the key path it reads.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  SourceLocation at(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    if (m.line < 0) return {file_, 0, 0};
+    return {file_, m.line + 1, m.column + 1};
+  }
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const {
+    throw SpecError(at(n), message);
+  }
+
+  void expect_map(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsMap()) fail(n, "'" + what + "' must be a mapping, not " + kind_name(n));
+  }
+  void expect_list(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsSequence()) fail(n, "'" + what + "' must be a list, not " + kind_name(n));
+  }
+
+  // Rejects keys outside `allowed`, with the closest allowed key as a hint.
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
+                  const std::string& what) const {
+    std::set<std::string> seen;
+    for (const auto& item : map) {
+      const std::string key = scalar_text(item.first, what + " key");
+      if (!seen.insert(key).second) fail(item.first, "key '" + key + "' appears twice in " + what);
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string hint, best;
+      std::size_t best_d = 3;
+      for (const auto& a : allowed) {
+        std::size_t d = edit_distance(key, a);
+        if (d < best_d) best_d = d, best = a;
+      }
+      if (!best.empty()) hint = " (did you mean '" + best + "'?)";
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(item.first, "unknown key '" + key + "' in " + what + hint + "; allowed: " + list);
+    }
+  }
+
+  std::string scalar_text(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, "'" + what + "' must be a scalar, not " + kind_name(n));
+    return n.Scalar();
+  }
+
+  double number(const YAML::Node& n, const std::string& what) const {
+    const std::string text = scalar_text(n, what);
+    std::istringstream in(text);
+    double v = 0;
+    in >> v;
+    if (in.fail() || !in.eof() || !std::isfinite(v))
+      fail(n, "'" + what + "' must be a finite number, not '" + text + "'");
+    return v;
+  }
+
+  int integer(const YAML::Node& n, const std::string& what) const {
+    const double v = number(n, what);
+    if (v != std::floor(v) || std::abs(v) > 1e6) fail(n, "'" + what + "' must be an integer");
+    return static_cast<int>(v);
+  }
+
+  Name name(const YAML::Node& n, const std::string& what) const {
+    Name out{scalar_text(n, what), at(n)};
+    const std::string problem = name_problem(out.text);
+    if (!problem.empty()) fail(n, "bad name '" + out.text + "' for " + what + ": " + problem);
+    return out;
+  }
+
+  // An expression text; the location points at its first character (inside quotes).
+  ExprText expr(const YAML::Node& n, const std::string& what) const {
+    ExprText out{scalar_text(n, what), at(n)};
+    if (n.Tag() == "!") out.where = out.where.shifted(1);  // quoted scalar: skip the quote
+    if (out.text.empty()) fail(n, "'" + what + "' is an empty expression");
+    return out;
+  }
+
+  std::vector<Name> names(const YAML::Node& n, const std::string& what) const {
+    expect_list(n, what);
+    std::vector<Name> out;
+    for (const auto& item : n) out.push_back(name(item, what));
+    return out;
+  }
+
+  std::vector<ExprText> exprs(const YAML::Node& n, const std::string& what) const {
+    expect_list(n, what);
+    std::vector<ExprText> out;
+    for (const auto& item : n) out.push_back(expr(item, what));
+    return out;
+  }
+
+  // name -> scalar expression, or (multi-agent) name -> list of per-agent expressions.
+  std::map<std::string, AgentValues> values_by_name(const YAML::Node& n,
+                                                    const std::string& what) const {
+    expect_map(n, what);
+    std::map<std::string, AgentValues> out;
+    for (const auto& item : n) {
+      const Name key = name(item.first, what + " key");
+      AgentValues v{{}, at(item.first)};
+      if (item.second.IsSequence()) {
+        v.values = exprs(item.second, what + "." + key.text);
+        if (v.values.empty()) fail(item.second, "'" + what + "." + key.text + "' is empty");
+      } else {
+        v.values.push_back(expr(item.second, what + "." + key.text));
+      }
+      out.emplace(key.text, std::move(v));
+    }
+    return out;
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Parameter>& out,
+                     const std::string& what) {
+  rd.expect_map(n, what);
+  std::set<std::string> seen;
+  for (const auto& item : n) {
+    Parameter p;
+    p.name = rd.name(item.first, what + " name");
+    if (!seen.insert(p.name.text).second)
+      rd.fail(item.first, "parameter '" + p.name.text + "' is declared twice");
+    const std::string key = what + "." + p.name.text;
+    if (item.second.IsMap()) {
+      rd.check_keys(item.second, {"value", "unit", "description"}, "'" + key + "'");
+      if (!item.second["value"]) rd.fail(item.second, "'" + key + "' needs a 'value'");
+      p.value = rd.number(item.second["value"], key + ".value");
+      if (item.second["unit"]) p.unit = rd.scalar_text(item.second["unit"], key + ".unit");
+      if (item.second["description"])
+        p.description = rd.scalar_text(item.second["description"], key + ".description");
+    } else {
+      p.value = rd.number(item.second, key);
+    }
+    out.push_back(std::move(p));
+  }
+}
+
+StopCriterion read_stop(const Reader& rd, const YAML::Node& n, const std::string& what) {
+  rd.expect_map(n, what);
+  rd.check_keys(n, {"kappa", "phi"}, "'" + what + "'");
+  StopCriterion s;
+  s.where = rd.at(n);
+  if (n["kappa"]) s.kappa = rd.number(n["kappa"], what + ".kappa");
+  if (n["phi"]) s.phi = rd.number(n["phi"], what + ".phi");
+  return s;
+}
+
+std::map<std::string, ExprText> read_r_values(const Reader& rd, const YAML::Node& n,
+                                              const std::string& what) {
+  rd.expect_map(n, what);
+  std::map<std::string, ExprText> out;
+  for (const auto& item : n) {
+    const Name key = rd.name(item.first, what + " key");
+    out.emplace(key.text, rd.expr(item.second, what + "." + key.text));
+  }
+  return out;
+}
+
+Formation read_formation(const Reader& rd, const YAML::Node& n) {
+  const std::string what = "control.potential.formation";
+  rd.expect_map(n, what);
+  rd.check_keys(n, {"graph", "gain", "position", "offsets"}, "'" + what + "'");
+  Formation f;
+  f.where = rd.at(n);
+  for (const char* key : {"graph", "gain", "position", "offsets"})
+    if (!n[key]) rd.fail(n, "'" + what + "' needs '" + key + "'");
+  const YAML::Node graph = n["graph"];
+  if (graph.IsSequence()) {
+    f.graph = "edges";
+    for (const auto& e : graph) {
+      rd.expect_list(e, what + ".graph edge");
+      if (e.size() != 2) rd.fail(e, "a graph edge is a pair [i, j] of agent numbers");
+      f.edges.emplace_back(rd.integer(e[0], what + ".graph"), rd.integer(e[1], what + ".graph"));
+    }
+  } else {
+    f.graph = rd.scalar_text(graph, what + ".graph");
+    if (f.graph != "ring" && f.graph != "complete" && f.graph != "path")
+      rd.fail(graph, "unknown graph '" + f.graph +
+                         "': use ring, complete, path, or a list of edges [[i, j], ...]");
+  }
+  f.gain = rd.expr(n["gain"], what + ".gain");
+  f.position = rd.names(n["position"], what + ".position");
+  rd.expect_list(n["offsets"], what + ".offsets");
+  for (const auto& row : n["offsets"]) {
+    f.offsets.push_back(rd.exprs(row, what + ".offsets"));
+    if (f.offsets.back().size() != f.position.size())
+      rd.fail(row, "each offset has one entry per position coordinate (" +
+                       std::to_string(f.position.size()) + ")");
+  }
+  return f;
+}
+
+Control read_control(const Reader& rd, const YAML::Node& n) {
+  rd.expect_map(n, "control");
+  rd.check_keys(n, {"target", "potential", "gains", "pbvc", "pbsc"}, "'control'");
+  Control c;
+  c.present = true;
+  c.where = rd.at(n);
+  if (n["target"]) c.target = rd.values_by_name(n["target"], "control.target");
+  if (const auto pot = n["potential"]) {
+    if (pot.IsMap()) {
+      rd.check_keys(pot, {"formation"}, "'control.potential'");
+      if (!pot["formation"]) rd.fail(pot, "'control.potential' mapping needs 'formation'");
+      c.formation = read_formation(rd, pot["formation"]);
+    } else {
+      c.potential = rd.expr(pot, "control.potential");
+    }
+  }
+  if (const auto gains = n["gains"]) {
+    rd.expect_map(gains, "control.gains");
+    for (const auto& item : gains) {
+      const Name key = rd.name(item.first, "control.gains name");
+      if (item.second.IsSequence()) {
+        std::vector<double> values;
+        for (const auto& v : item.second) values.push_back(rd.number(v, "control.gains." + key.text));
+        c.gain_lists[key.text] = values;
+      } else {
+        c.gains.push_back({key, rd.number(item.second, "control.gains." + key.text), "", ""});
+      }
+    }
+  }
+  if (const auto v = n["pbvc"]) {
+    rd.expect_map(v, "control.pbvc");
+    rd.check_keys(v, {"profile", "target", "stop"}, "'control.pbvc'");
+    c.pbvc.present = true;
+    c.pbvc.where = rd.at(v);
+    if (v["profile"]) c.pbvc.profile = read_r_values(rd, v["profile"], "control.pbvc.profile");
+    if (v["target"]) c.pbvc.target = rd.values_by_name(v["target"], "control.pbvc.target");
+    if (v["stop"]) c.pbvc.stop = read_stop(rd, v["stop"], "control.pbvc.stop");
+  }
+  if (const auto w = n["pbsc"]) {
+    rd.expect_map(w, "control.pbsc");
+    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "delta_o", "separation"},
+                  "'control.pbsc'");
+    c.pbsc.present = true;
+    c.pbsc.where = rd.at(w);
+    if (w["switching"]) {
+      rd.expect_list(w["switching"], "control.pbsc.switching");
+      for (const auto& item : w["switching"])
+        c.pbsc.switching.push_back(read_r_values(rd, item, "control.pbsc.switching"));
+    }
+    if (w["target"]) c.pbsc.target = rd.values_by_name(w["target"], "control.pbsc.target");
+    if (w["stop"]) c.pbsc.stop = read_stop(rd, w["stop"], "control.pbsc.stop");
+    if (w["delta_m"]) c.pbsc.delta_m = rd.number(w["delta_m"], "control.pbsc.delta_m");
+    if (w["eps_v"]) c.pbsc.eps_v = rd.number(w["eps_v"], "control.pbsc.eps_v");
+    if (w["delta_o"]) c.pbsc.delta_o = rd.number(w["delta_o"], "control.pbsc.delta_o");
+    if (w["separation"]) c.pbsc.separation = rd.number(w["separation"], "control.pbsc.separation");
+  }
+  return c;
+}
+
+Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
+  rd.expect_map(n, "simulation");
+  rd.check_keys(n, {"q0", "dq0", "t_final", "dt", "control_rate"}, "'simulation'");
+  Simulation s;
+  s.present = true;
+  s.where = rd.at(n);
+  if (n["q0"]) s.q0 = rd.values_by_name(n["q0"], "simulation.q0");
+  if (const auto dq0 = n["dq0"]) {
+    if (!(dq0.IsScalar() && dq0.Scalar() == "zero"))
+      s.dq0 = rd.values_by_name(dq0, "simulation.dq0");
+  }
+  if (n["t_final"]) s.t_final = rd.number(n["t_final"], "simulation.t_final");
+  if (n["dt"]) s.dt = rd.number(n["dt"], "simulation.dt");
+  if (n["control_rate"]) s.control_rate = rd.number(n["control_rate"], "simulation.control_rate");
+  return s;
+}
+
+Spec read_document(const Reader& rd, const YAML::Node& root) {
+  if (!root.IsMap()) rd.fail(root, "a spec file is a YAML mapping (system:, coordinates:, ...)");
+  rd.check_keys(root,
+                {"system", "description", "parameters", "coordinates", "kinetic_energy",
+                 "inertia_matrix", "potential_energy", "constraints", "actuation", "bounds",
+                 "agents", "control", "simulation"},
+                "the spec");
+  Spec spec;
+  spec.file = rd.file();
+  if (!root["system"]) rd.fail(root, "missing required key 'system' (the system's name)");
+  spec.system = rd.name(root["system"], "system");
+  if (root["description"]) spec.description = rd.scalar_text(root["description"], "description");
+  if (root["parameters"]) read_parameters(rd, root["parameters"], spec.parameters, "parameters");
+
+  if (!root["coordinates"]) rd.fail(root, "missing required key 'coordinates' ({s: [...], r: [...]})");
+  const YAML::Node coords = root["coordinates"];
+  rd.expect_map(coords, "coordinates");
+  rd.check_keys(coords, {"s", "r"}, "'coordinates'");
+  if (!coords["s"] || !coords["r"])
+    rd.fail(coords, "'coordinates' needs both 's' (constrained) and 'r' (shape) lists");
+  spec.s = rd.names(coords["s"], "coordinates.s");
+  spec.r = rd.names(coords["r"], "coordinates.r");
+  if (spec.s.empty()) rd.fail(coords["s"], "'coordinates.s' is empty: the constraint acts on s");
+
+  const bool has_ke = static_cast<bool>(root["kinetic_energy"]);
+  const bool has_m = static_cast<bool>(root["inertia_matrix"]);
+  if (has_ke == has_m)
+    rd.fail(root, "give exactly one of 'kinetic_energy' and 'inertia_matrix'");
+  if (has_ke) spec.kinetic_energy = rd.expr(root["kinetic_energy"], "kinetic_energy");
+  if (has_m) {
+    const YAML::Node m = root["inertia_matrix"];
+    rd.expect_list(m, "inertia_matrix");
+    spec.inertia_where = rd.at(m);
+    std::vector<std::vector<ExprText>> rows;
+    for (const auto& row : m) rows.push_back(rd.exprs(row, "inertia_matrix row"));
+    spec.inertia_matrix = rows;
+  }
+  if (root["potential_energy"]) spec.potential_energy = rd.expr(root["potential_energy"], "potential_energy");
+
+  if (!root["constraints"]) rd.fail(root, "missing required key 'constraints' (Pfaffian rows, each = 0)");
+  spec.constraints = rd.exprs(root["constraints"], "constraints");
+
+  if (const auto act = root["actuation"]) {
+    rd.expect_map(act, "actuation");
+    rd.check_keys(act, {"inputs", "tau"}, "'actuation'");
+    spec.actuation.where = rd.at(act);
+    if (act["inputs"]) spec.actuation.inputs = rd.names(act["inputs"], "actuation.inputs");
+    if (const auto tau = act["tau"]) {
+      if (tau.IsMap()) {
+        for (const auto& item : tau) {
+          const Name key = rd.name(item.first, "actuation.tau key");
+          spec.actuation.tau_by_name.emplace(key.text, rd.expr(item.second, "actuation.tau." + key.text));
+        }
+      } else {
+        spec.actuation.tau = rd.exprs(tau, "actuation.tau");
+      }
+    }
+  }
+
+  if (const auto b = root["bounds"]) {
+    rd.expect_map(b, "bounds");
+    for (const auto& item : b) {
+      const Name key = rd.name(item.first, "bounds key");
+      rd.expect_list(item.second, "bounds." + key.text);
+      if (item.second.size() != 2) rd.fail(item.second, "a bound is a pair [lower, upper]");
+      spec.bounds[key.text] = {rd.expr(item.second[0], "bounds." + key.text),
+                               rd.expr(item.second[1], "bounds." + key.text)};
+    }
+  }
+
+  if (const auto a = root["agents"]) {
+    rd.expect_map(a, "agents");
+    rd.check_keys(a, {"count", "parameters"}, "'agents'");
+    spec.agents.where = rd.at(a);
+    if (!a["count"]) rd.fail(a, "'agents' needs 'count'");
+    spec.agents.count = rd.integer(a["count"], "agents.count");
+    if (spec.agents.count < 1) rd.fail(a["count"], "'agents.count' must be at least 1");
+    if (const auto p = a["parameters"]) {
+      rd.expect_map(p, "agents.parameters");
+      for (const auto& item : p) {
+        const Name key = rd.name(item.first, "agents.parameters key");
+        rd.expect_list(item.second, "agents.parameters." + key.text);
+        std::vector<double> values;
+        for (const auto& v : item.second) values.push_back(rd.number(v, "agents.parameters." + key.text));
+        if (static_cast<int>(values.size()) != spec.agents.count)
+          rd.fail(item.second, "'agents.parameters." + key.text + "' has " +
+                                   std::to_string(values.size()) + " values for " +
+                                   std::to_string(spec.agents.count) + " agents");
+        spec.agents.parameters[key.text] = values;
+        spec.agents.parameter_where[key.text] = rd.at(item.first);
+      }
+    }
+  }
+
+  if (root["control"]) spec.control = read_control(rd, root["control"]);
+  if (root["simulation"]) spec.simulation = read_simulation(rd, root["simulation"]);
+  return spec;
+}
+
+}  // namespace
+
+std::string name_problem(const std::string& name) {
+  if (name.empty()) return "it is empty";
+  if (!std::isalpha(static_cast<unsigned char>(name[0])))
+    return "a name starts with a letter";
+  for (char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
+      return "a name has only letters, digits and '_'";
+  if (name.size() > 64) return "a name has at most 64 characters";
+  // Words with a meaning in expressions, C++ (generated code), or Python (sympy-parsable reports).
+  static const std::set<std::string> reserved = {
+      "sin", "cos", "tan", "exp", "log", "sqrt", "pi", "t",
+      "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break",
+      "case", "catch", "char", "class", "compl", "concept", "const", "consteval", "constexpr",
+      "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype",
+      "default", "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit", "export",
+      "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long",
+      "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
+      "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "requires",
+      "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct",
+      "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid",
+      "typename", "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while",
+      "xor", "xor_eq", "lambda", "def", "None", "True", "False", "in", "is", "pass", "yield",
+      "import", "from", "with", "as", "assert", "del", "elif", "except", "finally", "global",
+      "nonlocal", "raise", "await", "async"};
+  if (reserved.count(name)) return "'" + name + "' is a reserved word";
+  if (name.find("__") != std::string::npos || name.back() == '_')
+    return "names with '__' or a trailing '_' are reserved for generated code";
+  return "";
+}
+
+Spec read_spec_text(const std::string& text, const std::string& file) {
+  const Reader rd(file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw SpecError({file, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
+  }
+  try {
+    return read_document(rd, root);
+  } catch (const YAML::Exception& e) {  // e.g. duplicate or malformed nodes
+    throw SpecError({file, e.mark.line + 1, e.mark.column + 1}, e.msg);
+  }
+}
+
+Spec read_spec_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SpecError({path, 0, 0}, "cannot open the spec file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return read_spec_text(text.str(), path);
+}
+
+}  // namespace pcdgen

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs pcdgen's build and test dependencies from Debian 12 packages. Idempotent: when every
+# package is already installed it does nothing (so `make test` stays fast on a warm machine).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libginac-dev libcln-dev          # symbolics
+  libeigen3-dev                    # fixed-size numerics
+  coinor-libipopt-dev              # optimisation (controllability design)
+  libfmt-dev                       # formatting
+  libyaml-cpp-dev                  # spec files
+  libcli11-dev                     # command line
+  nlohmann-json3-dev               # JSON reports
+  libkainjow-mustache-dev          # code templates
+  libgtest-dev libgmock-dev        # tests
+  libbenchmark-dev                 # benchmarks
+  gnuplot-nox                      # plots
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
