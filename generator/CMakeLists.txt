@@ -7,7 +7,20 @@ add_library(pcdgen_core STATIC
   symbolic/linear_algebra.cpp
   model/model.cpp
   model/build_model.cpp
+  analysis/blocks.cpp
+  analysis/numeric.cpp
+  analysis/decomposition.cpp
+  report/expression_format.cpp
+  report/json_report.cpp
+  report/markdown_report.cpp
+  io/atomic_file.cpp
+  io/content_hash.cpp
 )
 target_include_directories(pcdgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcdgen_core PUBLIC PkgConfig::GINAC yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(pcdgen_core PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}")
+
+add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp)
+target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
+# The binary sits at the top of the build tree, where the Makefile and tests expect it.
+set_target_properties(pcdgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -70,12 +70,12 @@ matrix null_space(const matrix& a) {
     std::vector<ex> v(cols, 0);
     v[f] = 1;
     for (unsigned i = 0; i < rr.pivot_columns.size(); ++i) v[rr.pivot_columns[i]] = -rr.reduced(i, f);
-    // Clear denominators, then common factors, so the basis is as simple as the paper's.
+    // Clear denominators, then common factors, so the basis is as simple as the paper's. GiNaC's
+    // gcd/lcm need polynomials, so functions (sin θ, sqrt ...) become temporary symbols here.
+    GiNaC::exmap atoms;
+    for (auto& e : v) e = GiNaC::normal(e.to_rational(atoms));
     ex denominators = 1;
-    for (auto& e : v) {
-      e = GiNaC::normal(e);
-      denominators = GiNaC::lcm(denominators, e.denom());
-    }
+    for (const auto& e : v) denominators = GiNaC::lcm(denominators, e.denom());
     ex common = 0;
     for (auto& e : v) {
       e = GiNaC::normal(e * denominators);
@@ -83,6 +83,7 @@ matrix null_space(const matrix& a) {
     }
     if (!common.is_zero() && !GiNaC::is_a<GiNaC::numeric>(common))
       for (auto& e : v) e = GiNaC::normal(e / common);
+    for (auto& e : v) e = e.subs(atoms);
     ex sign = 1;
     for (const auto& e : v)
       if (!e.is_zero()) {

@@ -1,0 +1,12 @@
+#pragma once
+// The subcommands of `pcdgen`. Each registers its options on the CLI11 app and returns the
+// function that runs it (exit code: 0 ok, 1 bad input, 2 usage, 3 internal error).
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace pcdgen::cli {
+
+std::function<int()> add_analyze(CLI::App& app);
+
+}  // namespace pcdgen::cli

@@ -1,0 +1,38 @@
+#include "report/expression_format.hpp"
+
+#include <sstream>
+
+namespace pcdgen {
+namespace {
+
+// sympy spells π `pi`; user names can never be `pi` (reserved), so a symbol of that name is safe.
+const GiNaC::realsymbol& pi_symbol() {
+  static const GiNaC::realsymbol pi("pi");
+  return pi;
+}
+
+}  // namespace
+
+std::string sympy_text(const GiNaC::ex& e) {
+  std::ostringstream os;
+  e.subs(GiNaC::Pi == pi_symbol()).print(GiNaC::print_python(os));
+  return os.str();
+}
+
+std::string math_text(const GiNaC::ex& e) {
+  std::ostringstream os;
+  os << GiNaC::dflt << e.subs(GiNaC::Pi == pi_symbol());
+  return os.str();
+}
+
+nlohmann::json matrix_json(const GiNaC::matrix& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (unsigned i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (unsigned j = 0; j < m.cols(); ++j) row.push_back(sympy_text(m(i, j)));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace pcdgen

@@ -1,0 +1,135 @@
+#include "report/json_report.hpp"
+
+#include "report/expression_format.hpp"
+
+namespace pcdgen {
+namespace {
+
+using nlohmann::json;
+
+json names(const std::vector<NamedSymbol>& symbols) {
+  json out = json::array();
+  for (const auto& s : symbols) out.push_back(s.name);
+  return out;
+}
+
+json expressions(const std::vector<GiNaC::ex>& v) {
+  json out = json::array();
+  for (const auto& e : v) out.push_back(sympy_text(e));
+  return out;
+}
+
+json control_json(const Model& model) {
+  const ControlGoal& c = model.control;
+  json out;
+  out["present"] = c.present;
+  if (!c.present) return out;
+  json target = json::object();
+  for (unsigned i = 0; i < model.n(); ++i)
+    if (c.target_given[i]) target[model.coordinate_name(i)] = sympy_text(c.target[i]);
+  out["target"] = target;
+  out["phi_s"] = sympy_text(c.phi_s);
+  out["phi_s_origin"] = c.phi_s_origin;
+  json gains = json::object();
+  for (const auto& g : c.gains) gains[g.name.name] = g.value;
+  for (const auto& [name, values] : c.gain_lists) gains[name] = values;
+  out["gains"] = gains;
+  auto stop = [](const std::optional<double>& kappa, const std::optional<double>& phi) {
+    json s = json::object();
+    if (kappa) s["kappa"] = *kappa;
+    if (phi) s["phi"] = *phi;
+    return s;
+  };
+  if (!c.pbvc_profile.empty()) {
+    json profile = json::object();
+    for (unsigned i = 0; i < model.nr(); ++i) profile[model.r[i].name] = sympy_text(c.pbvc_profile[i]);
+    out["pbvc"] = {{"profile", profile}, {"target", expressions(c.pbvc_target)},
+                   {"stop", stop(c.pbvc_stop_kappa, c.pbvc_stop_phi)}};
+  }
+  if (!c.pbsc_switching.empty()) {
+    json set = json::array();
+    for (const auto& element : c.pbsc_switching) set.push_back(expressions(element));
+    out["pbsc"] = {{"switching", set}, {"target", expressions(c.pbsc_target)},
+                   {"stop", stop(c.pbsc_stop_kappa, c.pbsc_stop_phi)}};
+  }
+  return out;
+}
+
+}  // namespace
+
+json claim_json(const Claim& c) {
+  return {{"id", c.id},           {"statement", c.statement}, {"holds", c.holds()},
+          {"symbolic", c.symbolic}, {"method", c.method},     {"numeric", c.numeric},
+          {"samples", c.samples}, {"numeric_residual", c.residual}, {"failures", c.failures}};
+}
+
+json analysis_json(const Model& model, const Decomposition& d, const std::string& spec_hash) {
+  json out;
+  out["pcdgen_version"] = PCDGEN_VERSION;
+  out["spec"] = {{"file", model.file}, {"hash", spec_hash}};
+  out["system"] = model.system;
+  out["description"] = model.description;
+  out["agents"] = model.agent_count;
+  json velocities = names(model.ds);
+  for (const auto& v : model.dr) velocities.push_back(v.name);
+  out["coordinates"] = {{"s", names(model.s)}, {"r", names(model.r)}, {"velocities", velocities},
+                        {"velocity_rule", "d<coordinate>"}};
+  out["dimensions"] = {{"n", model.n()}, {"s", model.ns()}, {"r", model.nr()}, {"constraints", model.p()},
+                       {"nu_s", d.Ds.cols()}};
+  json parameters = json::object(), details = json::object();
+  for (const auto& p : model.parameters) {
+    parameters[p.name.name] = p.value;
+    details[p.name.name] = {{"unit", p.unit}, {"description", p.description}, {"agent", p.agent}};
+  }
+  out["parameters"] = parameters;
+  out["parameter_details"] = details;
+  json tau = json::array();
+  for (unsigned i = 0; i < model.n(); ++i) tau.push_back(sympy_text(model.tau(i, 0)));
+  out["actuation"] = {{"inputs", names(model.inputs)}, {"tau", tau}};
+  out["potential_energy"] = sympy_text(model.V);
+  out["matrices"] = {{"M", matrix_json(model.M)},   {"C", matrix_json(d.C)},     {"As", matrix_json(model.constraint_s)},
+                     {"Ds", matrix_json(d.Ds)},     {"beta", matrix_json(d.beta)}, {"S", matrix_json(d.S)},
+                     {"Hs", matrix_json(d.Hs)},     {"Hr", matrix_json(d.Hr)},   {"Qs", matrix_json(d.Qs)},
+                     {"Qsr", matrix_json(d.Qsr)},   {"Qrs", matrix_json(d.Qrs)}, {"Qr", matrix_json(d.Qr)},
+                     {"M2tDs", matrix_json(d.M2tDs)}};
+  out["basis"] = {{"normalized", d.normalized},
+                  {"note", d.normalized ? "Ds orthonormalised (DsᵀDs = I) by Gram-Schmidt"
+                                        : "Ds is the exact null-space basis of As with denominators and common factors "
+                                          "cleared; not normalised. β, Hr, Qr and κs do not depend on the basis; "
+                                          "Hs, Qs, Qsr, Qrs and νs do."}};
+  json blocks = json::array();
+  for (std::size_t i = 0; i < d.blocks.size(); ++i) {
+    json s = json::array(), r = json::array();
+    for (unsigned k : d.blocks[i].s) s.push_back(model.s[k].name);
+    for (unsigned k : d.blocks[i].r) r.push_back(model.r[k].name);
+    json rows = json::array();
+    for (unsigned k : d.blocks[i].rows) rows.push_back(k + 1);
+    blocks.push_back({{"s", s}, {"r", r}, {"constraint_rows", rows}, {"det_M", sympy_text(d.det_M[i])}});
+  }
+  out["blocks"] = blocks;
+
+  json structure_claims = json::array(), violations = json::array();
+  for (const auto& c : d.structure) {
+    structure_claims.push_back(claim_json(c));
+    for (const auto& f : c.failures) violations.push_back(c.statement + ": " + f);
+  }
+  json prop1_claims = json::array();
+  for (const auto& c : d.prop1) prop1_claims.push_back(claim_json(c));
+  json lemma1 = claim_json(d.lemma1);
+  lemma1["holds"] = d.beta_zero;  // Lemma 1's condition M2ᵀDs = 0, hence β = 0
+  lemma1["beta_zero"] = d.beta_zero;
+  lemma1["equivalence_verified"] = d.lemma1.holds();
+  lemma1["nonzero_entries"] = d.beta_nonzero;
+  lemma1["verdict"] = d.beta_zero
+                          ? "β = 0: passive configuration decomposition (Th. 1); Theorems 2 and 3 apply"
+                          : "β ≠ 0: geometric phase present; no passive configuration decomposition, so Theorems 2 "
+                            "and 3 do not apply";
+  out["checks"] = {{"structure", {{"ok", d.structure_ok()}, {"violations", violations}, {"claims", structure_claims}}},
+                   {"lemma1", lemma1},
+                   {"prop1", {{"holds", d.prop1_holds()}, {"claims", prop1_claims}}},
+                   {"theorems_2_3_apply", d.beta_zero && d.prop1_holds()}};
+  out["control"] = control_json(model);
+  return out;
+}
+
+}  // namespace pcdgen

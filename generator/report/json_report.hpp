@@ -1,0 +1,13 @@
+#pragma once
+// The machine-readable analysis report (docs/report-format.md documents every key).
+#include <nlohmann/json.hpp>
+
+#include "analysis/decomposition.hpp"
+#include "model/model.hpp"
+
+namespace pcdgen {
+
+nlohmann::json claim_json(const Claim& c);
+nlohmann::json analysis_json(const Model& model, const Decomposition& d, const std::string& spec_hash);
+
+}  // namespace pcdgen

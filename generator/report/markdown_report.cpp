@@ -1,0 +1,177 @@
+#include "report/markdown_report.hpp"
+
+#include <fmt/format.h>
+
+#include "report/expression_format.hpp"
+
+namespace pcdgen {
+namespace {
+
+const char* mark(bool ok) { return ok ? "yes" : "**no**"; }
+
+std::string code(const GiNaC::ex& e) { return "`" + math_text(e) + "`"; }
+
+// Small matrices as tables; large ones as their nonzero entries (the JSON report has all).
+std::string matrix_md(const std::string& name, const GiNaC::matrix& m, const std::vector<std::string>& row_names,
+                      const std::vector<std::string>& col_names) {
+  std::string out = fmt::format("**{}** ({} × {})\n\n", name, m.rows(), m.cols());
+  if (m.rows() == 0 || m.cols() == 0) return out + "(empty)\n\n";
+  if (m.rows() <= 8 && m.cols() <= 6) {
+    out += "| |";
+    for (unsigned j = 0; j < m.cols(); ++j) out += " " + (j < col_names.size() ? col_names[j] : std::to_string(j + 1)) + " |";
+    out += "\n|---|";
+    for (unsigned j = 0; j < m.cols(); ++j) out += "---|";
+    out += "\n";
+    for (unsigned i = 0; i < m.rows(); ++i) {
+      out += "| " + (i < row_names.size() ? row_names[i] : std::to_string(i + 1)) + " |";
+      for (unsigned j = 0; j < m.cols(); ++j) out += " " + code(m(i, j)) + " |";
+      out += "\n";
+    }
+    return out + "\n";
+  }
+  unsigned nonzero = 0, shown = 0;
+  std::string list;
+  for (unsigned i = 0; i < m.rows(); ++i)
+    for (unsigned j = 0; j < m.cols(); ++j) {
+      if (m(i, j).is_zero()) continue;
+      ++nonzero;
+      if (shown < 48) {
+        ++shown;
+        list += fmt::format("- [{}, {}] = {}\n", i < row_names.size() ? row_names[i] : std::to_string(i + 1),
+                            j < col_names.size() ? col_names[j] : std::to_string(j + 1), code(m(i, j)));
+      }
+    }
+  out += fmt::format("{} nonzero entries of {}", nonzero, m.rows() * m.cols());
+  if (shown < nonzero) out += fmt::format(" (first {} shown; the JSON report lists all)", shown);
+  return out + ":\n\n" + list + "\n";
+}
+
+std::vector<std::string> labels(const std::vector<NamedSymbol>& a, const std::vector<NamedSymbol>& b = {}) {
+  std::vector<std::string> out;
+  for (const auto& s : a) out.push_back(s.name);
+  for (const auto& s : b) out.push_back(s.name);
+  return out;
+}
+
+std::vector<std::string> numbered(const std::string& prefix, unsigned count, unsigned from = 1) {
+  std::vector<std::string> out;
+  for (unsigned i = 0; i < count; ++i) out.push_back(prefix + std::to_string(from + i));
+  return out;
+}
+
+std::string claims_table(const std::vector<Claim>& claims) {
+  std::string out = "| claim | holds | symbolic | numeric | method |\n|---|---|---|---|---|\n";
+  for (const auto& c : claims) {
+    out += fmt::format("| {} | {} | {} | {} at {} points (residual {:.1e}) | {} |\n", c.statement, mark(c.holds()),
+                       c.symbolic, c.numeric ? "holds" : "**fails**", c.samples, c.residual, c.method);
+  }
+  for (const auto& c : claims)
+    for (const auto& f : c.failures) out += fmt::format("\n- {}: {}", c.id, f);
+  return out + "\n\n";
+}
+
+}  // namespace
+
+std::string analysis_markdown(const Model& model, const Decomposition& d, const std::string& spec_hash) {
+  std::string md = fmt::format("# pcdgen analysis: {}\n\n", model.system);
+  if (!model.description.empty()) md += model.description + "\n\n";
+  md += fmt::format("Spec `{}` (hash `{}`), pcdgen {}.\n\n", model.file, spec_hash, PCDGEN_VERSION);
+
+  const bool applies = d.beta_zero && d.prop1_holds();
+  md += "## Verdict\n\n| check | result |\n|---|---|\n";
+  md += fmt::format("| Structure of Sec. II (M(r), As(r) acting on s, full rank) | {} |\n", mark(d.structure_ok()));
+  md += fmt::format("| Lemma 1: M2ᵀDs = 0, so β = 0 (no geometric phase) | {} |\n", mark(d.beta_zero));
+  md += fmt::format("| Prop. 1 (Hs, Hr SPD; Ḣ − 2Q skew; Qsr = −Qrsᵀ) | {} |\n", mark(d.prop1_holds()));
+  md += fmt::format("| Passive configuration decomposition; Theorems 2 and 3 apply | {} |\n\n", mark(applies));
+  if (!d.beta_zero) {
+    md += "β ≠ 0: the system has a geometric phase from r to s (eq. 13). It still decomposes as in (9)-(10) "
+          "with Prop. 1, but not into S and R, so the PBVC and PBSC results (Theorems 2 and 3) do not apply. "
+          "Nonzero entries of M2ᵀDs:\n\n";
+    for (const auto& e : d.beta_nonzero) md += "- `" + e + "`\n";
+    md += "\n";
+  }
+
+  md += "## System\n\n";
+  md += fmt::format("n = {} coordinates: s ∈ ℝ^{} (constrained), r ∈ ℝ^{} (shape); p = {} constraint rows; νs ∈ ℝ^{}.",
+                    model.n(), model.ns(), model.nr(), model.p(), d.Ds.cols());
+  if (model.agent_count > 0) md += fmt::format(" {} stacked agents (s = [s1; …; sN], r = [r1; …; rN]).", model.agent_count);
+  md += "\n\n| coordinate | kind | velocity | bounds |\n|---|---|---|---|\n";
+  for (unsigned i = 0; i < model.ns(); ++i) md += fmt::format("| {} | s | {} | |\n", model.s[i].name, model.ds[i].name);
+  for (unsigned i = 0; i < model.nr(); ++i)
+    md += fmt::format("| {} | r | {} | {} |\n", model.r[i].name, model.dr[i].name,
+                      model.r_bounded[i] ? fmt::format("[{:.4g}, {:.4g}]", model.r_bounds[i].first, model.r_bounds[i].second)
+                                         : std::string("(none; samples in [-π, π])"));
+  md += "\n| parameter | value | unit | description |\n|---|---|---|---|\n";
+  for (const auto& p : model.parameters)
+    md += fmt::format("| {} | {} | {} | {} |\n", p.name.name, p.value, p.unit, p.description);
+  md += "\n";
+  if (!model.inputs.empty()) {
+    md += "Inputs: ";
+    for (std::size_t i = 0; i < model.inputs.size(); ++i) md += (i ? ", " : "") + ("`" + model.inputs[i].name + "`");
+    md += "\n\n";
+  }
+  const auto q_names = labels(model.s, model.r);
+  md += matrix_md("τ(q, u)", model.tau, q_names, {"τ"});
+  if (!model.V.is_zero()) md += "Potential energy V(q) = " + code(model.V) + "\n\n";
+
+  md += "## Inertia and Coriolis (eqs. 2, 8)\n\n";
+  md += matrix_md("M(r)", model.M, q_names, q_names);
+  md += matrix_md("C(r, q̇) (Christoffel symbols)", d.C, q_names, q_names);
+  md += "det M per independent block (M degenerates where it vanishes):\n\n";
+  for (std::size_t i = 0; i < d.blocks.size() && i < 8; ++i) md += "- " + code(d.det_M[i]) + "\n";
+  if (d.blocks.size() > 8) md += fmt::format("- … ({} blocks in all)\n", d.blocks.size());
+  md += "\n";
+
+  md += "## Constraint and null space (eqs. 3-5)\n\n";
+  md += matrix_md("As(r)", model.constraint_s, numbered("row ", model.p()), labels(model.s));
+  md += matrix_md("Ds(r)", d.Ds, labels(model.s), numbered("νs", d.Ds.cols()));
+  md += d.normalized ? "Basis: orthonormalised, DsᵀDs = I.\n\n"
+                     : "Basis: the exact null space of As with denominators and common factors cleared (not "
+                       "normalised). β, Hr, Qr and κs do not depend on this choice; Hs, Qs, Qsr, Qrs and νs do. "
+                       "`--normalize` gives DsᵀDs = I.\n\n";
+
+  md += "## Geometric phase (eq. 7, Lemma 1)\n\n";
+  md += matrix_md("M2ᵀDs", d.M2tDs, labels(model.r), numbered("νs", d.Ds.cols()));
+  md += matrix_md("β(r)", d.beta, labels(model.s), labels(model.r));
+
+  md += "## Decomposed dynamics (eqs. 6, 9-11)\n\n";
+  std::vector<std::string> S_cols = numbered("νs", d.Ds.cols());
+  for (const auto& r : model.dr) S_cols.push_back(r.name);
+  md += matrix_md("S(r)", d.S, q_names, S_cols);
+  const auto nu = numbered("νs", d.Hs.rows());
+  md += matrix_md("Hs(r)", d.Hs, nu, nu);
+  md += matrix_md("Hr(r)", d.Hr, labels(model.r), labels(model.r));
+  md += matrix_md("Qs(r, q̇)", d.Qs, nu, nu);
+  md += matrix_md("Qsr(r, q̇)", d.Qsr, nu, labels(model.r));
+  md += matrix_md("Qrs(r, q̇)", d.Qrs, labels(model.r), nu);
+  md += matrix_md("Qr(r, q̇)", d.Qr, labels(model.r), labels(model.r));
+
+  md += "## Checks\n\nEvery symbolic claim is an exact zero test (trigonometric identities included); each is "
+        "checked again numerically at sample points (parameters at their defaults, r within its bounds).\n\n";
+  md += "### Structure (Sec. II)\n\n" + claims_table(d.structure);
+  md += "### Lemma 1\n\n" + claims_table({d.lemma1});
+  md += "### Proposition 1\n\n" + claims_table(d.prop1);
+
+  const ControlGoal& c = model.control;
+  if (c.present) {
+    md += "## Control goal\n\n";
+    std::string target;
+    for (unsigned i = 0; i < model.n(); ++i)
+      if (c.target_given[i]) target += (target.empty() ? "" : ", ") + model.coordinate_name(i) + " = " + math_text(c.target[i]);
+    md += "- target q_d: " + (target.empty() ? std::string("(none: s floats, as in a formation)") : target) + "\n";
+    md += "- navigation potential ϕs(s) (" + c.phi_s_origin + "): " + code(c.phi_s) + "\n";
+    std::string gains;
+    for (const auto& g : c.gains) gains += (gains.empty() ? "" : ", ") + fmt::format("{} = {}", g.name.name, g.value);
+    if (!gains.empty()) md += "- gains: " + gains + "\n";
+    if (!c.pbvc_profile.empty()) {
+      md += "- PBVC profile r_o(t):";
+      for (unsigned i = 0; i < model.nr() && i < 8; ++i) md += " " + model.r[i].name + " = " + code(c.pbvc_profile[i]);
+      md += "\n";
+    }
+    if (!c.pbsc_switching.empty()) md += fmt::format("- PBSC switching set: {} configurations\n", c.pbsc_switching.size());
+    md += "\n";
+  }
+  return md;
+}
+
+}  // namespace pcdgen

@@ -1,0 +1,12 @@
+#pragma once
+// The human-readable analysis report (Markdown), printed by `pcdgen analyze`.
+#include <string>
+
+#include "analysis/decomposition.hpp"
+#include "model/model.hpp"
+
+namespace pcdgen {
+
+std::string analysis_markdown(const Model& model, const Decomposition& d, const std::string& spec_hash);
+
+}  // namespace pcdgen

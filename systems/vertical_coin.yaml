@@ -1,0 +1,32 @@
+# Vertical coin (rolling disk), paper Sec. V-B, Fig. 6-7.
+system: vertical_coin
+description: Vertical coin rolling without slipping on a plane (Lee & Lui 2017, Sec. V-B).
+parameters:
+  m:   {value: 2.0, unit: kg, description: mass}
+  J:   {value: 1.5, unit: kg m^2, description: rolling moment of inertia}
+  Ih:  {value: 0.2, unit: kg m^2, description: heading moment of inertia (the paper's I)}
+  rho: {value: 1.0, unit: m, description: rolling radius (the paper's r)}
+coordinates:
+  s: [x, y, phi]
+  r: [theta]
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2
+constraints:
+  - dx - rho*cos(theta)*dphi
+  - dy - rho*sin(theta)*dphi
+actuation:
+  inputs: [u_roll, u_steer]
+  tau: {phi: u_roll, theta: u_steer}
+bounds:
+  theta: [-pi, pi]
+control:
+  target: {x: 0, y: 0, phi: 0, theta: pi/3}
+  potential: ks/2*(x^2 + y^2 + phi^2)
+  gains: {ks: 50, bs: 10, kp: 20, kd: 10, w: 2}
+  pbvc:
+    target: {theta: pi/4}
+    profile: {theta: w*t}
+    stop: {kappa: 1e-3, phi: 0.1}
+  pbsc:
+    switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]
+    stop: {kappa: 1e-3, phi: 0.1}
+simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 20, dt: 1e-3}
