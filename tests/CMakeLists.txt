@@ -1,1 +1,19 @@
+# Unit and system tests, all under ctest. PCDGEN_BINARY and PCDGEN_SOURCE_DIR let tests run the
+# real command line on the real spec files.
+include(GoogleTest)
 
+function(pcdgen_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pcdgen_core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PCDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PCDGEN_BINARY="$<TARGET_FILE:pcdgen>")
+  add_dependencies(${name} pcdgen)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp
+                          symbolic/linear_algebra_test.cpp)
+pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp)
+
+add_subdirectory(bad_input)

@@ -1,0 +1,31 @@
+# Hopping robot in flight (paper Sec. V-A, Fig. 4-5): body angle θb, leg angle θl, leg length l.
+# The "constraint" is zero angular momentum about the hip, Ib dθb + ml l² dθl = 0.
+system: hopping_robot
+description: Hopping robot in its flight phase, rotational motion only (Lee & Lui 2017, Sec. V-A).
+parameters:
+  Ib:    {value: 0.5, unit: kg m^2, description: body moment of inertia}
+  ml:    {value: 1.0, unit: kg, description: "leg mass, concentrated at distance l"}
+  d:     {value: 1.0, unit: m, description: shortest leg length used by the controllers}
+  alpha: {value: 0.5, unit: "1", description: "leg extension ratio: l lies in [d, (1+alpha) d]"}
+coordinates:
+  s: [theta_b, theta_l]
+  r: [l]
+kinetic_energy: Ib/2*dtheta_b^2 + ml*l^2/2*dtheta_l^2 + ml/2*dl^2
+constraints:
+  - Ib*dtheta_b + ml*l^2*dtheta_l
+actuation:
+  inputs: [tau_w, f_l]          # hip torque acting on θb − θl, leg force
+  tau: {theta_b: tau_w, theta_l: -tau_w, l: f_l}
+bounds:
+  l: [d, (1 + alpha)*d]
+control:
+  target: {theta_b: pi/4, theta_l: 3*pi/4, l: 1}
+  potential: 47/2*(0.15*(theta_b - pi/4)^2 + (theta_l - 3*pi/4)^2)   # K = 47 diag(0.15, 1)
+  gains: {bs: 5, kp: 40, kd: 12, w: 2}
+  pbvc:
+    profile: {l: d*(1 + alpha/2) + d*alpha/2*sin(w*t)}
+    stop: {kappa: 1e-3, phi: 0.03}
+  pbsc:
+    switching: [{l: d}, {l: (1 + alpha)*d}]
+    stop: {kappa: 1e-3, phi: 0.03}
+simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 30, dt: 1e-3}

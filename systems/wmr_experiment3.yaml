@@ -1,0 +1,50 @@
+# The 3-robot experiment of Sec. V-D (Fig. 11-13) with the identified parameters: agent 1 is the
+# large robot, agents 2 and 3 the small ones; an upside-down isosceles triangle over a ring graph.
+system: wmr_experiment3
+description: One large and two small WMRs (identified parameters) forming an upside-down isosceles triangle (Lee & Lui 2017, Sec. V-D).
+parameters:
+  m:  {value: 3.48, unit: kg, description: mass}
+  Ic: {value: 0.0332, unit: kg m^2, description: moment of inertia about the centre of mass}
+  d:  {value: 0.055, unit: m, description: distance from the wheel-axle centre to the centre of mass}
+  c:  {value: 0.100, unit: m, description: half the distance between the wheels}
+  rw: {value: 0.0325, unit: m, description: wheel radius}
+agents:
+  count: 3
+  parameters:
+    m:  [4.74, 3.48, 3.48]
+    Ic: [0.114, 0.0332, 0.0332]
+    c:  [0.135, 0.100, 0.100]
+    d:  [0.100, 0.055, 0.055]
+coordinates:
+  s: [x, y]
+  r: [theta]
+kinetic_energy: m/2*(dx^2 + dy^2) + m*d*dtheta*(cos(theta)*dy - sin(theta)*dx) + (Ic + m*d^2)/2*dtheta^2
+constraints:
+  - sin(theta)*dx - cos(theta)*dy
+actuation:
+  inputs: [u_right, u_left]
+  tau:
+    x: cos(theta)*(u_right + u_left)/rw
+    y: sin(theta)*(u_right + u_left)/rw
+    theta: c*(u_right - u_left)/rw
+control:
+  target: {theta: 0}
+  potential:
+    formation:
+      graph: ring
+      gain: ks
+      position: [x, y]
+      offsets: [[0, -0.4], [-0.3, 0.2], [0.3, 0.2]]   # apex (agent 1) below the other two
+  gains: {ks: 65, bs: 15, kp: 30, kd: 8, w: 1}
+  pbvc:
+    profile: {theta: w*t}
+    stop: {kappa: 1e-4, phi: 0.01}
+  pbsc:
+    switching: [{theta: pi/4}, {theta: 3*pi/4}]
+    stop: {kappa: 1e-4, phi: 0.01}
+simulation:
+  q0: {x: [0.0, -0.8, 0.7], y: [0.6, -0.3, -0.5], theta: [0, 0, 0]}
+  dq0: zero
+  t_final: 40
+  dt: 1e-3
+  control_rate: 240

@@ -1,0 +1,48 @@
+# Formation stabilization of four non-uniform differential-drive robots (paper Sec. V-C, Fig. 9-10).
+# Each agent is the robot of wmr.yaml; stacked as s = [x1; y1; ...; x4; y4], r = [theta1 ... theta4].
+system: wmr_formation4
+description: Four non-uniform WMRs stabilised to a square formation over a ring graph (Lee & Lui 2017, Sec. V-C).
+parameters:
+  m:  {value: 1.0, unit: kg, description: mass}
+  Ic: {value: 0.1, unit: kg m^2, description: moment of inertia about the centre of mass}
+  d:  {value: 0.1, unit: m, description: distance from the wheel-axle centre to the centre of mass}
+  c:  {value: 0.1, unit: m, description: half the distance between the wheels}
+  rw: {value: 0.0325, unit: m, description: wheel radius}
+agents:
+  count: 4
+  parameters:                    # the paper's (m_i, I_i, d_i) triples
+    m:  [1, 2, 0.5, 1.1]
+    Ic: [0.1, 0.4, 0.075, 0.2]
+    d:  [0.1, 0.25, 0.12, 0.075]
+coordinates:
+  s: [x, y]
+  r: [theta]
+kinetic_energy: m/2*(dx^2 + dy^2) + m*d*dtheta*(cos(theta)*dy - sin(theta)*dx) + (Ic + m*d^2)/2*dtheta^2
+constraints:
+  - sin(theta)*dx - cos(theta)*dy
+actuation:
+  inputs: [u_right, u_left]
+  tau:
+    x: cos(theta)*(u_right + u_left)/rw
+    y: sin(theta)*(u_right + u_left)/rw
+    theta: c*(u_right - u_left)/rw
+control:
+  target: {theta: 0}             # positions float: only the formation shape is specified
+  potential:
+    formation:
+      graph: ring
+      gain: ks
+      position: [x, y]
+      offsets: [[0, 0], [1, 0], [1, 1], [0, 1]]   # a unit square
+  gains: {ks: 200, bs: 20, kp: 40, kd: 12, w: 1}
+  pbvc:
+    profile: {theta: w*t}        # θ_o(t) = ω t, the same for every agent
+    stop: {kappa: 1e-3, phi: 0.02}
+  pbsc:
+    switching: [{theta: pi/4}, {theta: 3*pi/4}]
+    stop: {kappa: 1e-3, phi: 0.02}
+simulation:
+  q0: {x: [0.3, 1.8, 1.5, -0.6], y: [-0.5, 0.2, 1.9, 1.2], theta: [0, 0.5, -0.4, 1.0]}
+  dq0: zero
+  t_final: 30
+  dt: 1e-3

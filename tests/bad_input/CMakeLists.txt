@@ -1,0 +1,1 @@
+# bad-input tests: see bad_input_test.cpp
