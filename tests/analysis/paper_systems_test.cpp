@@ -1,0 +1,155 @@
+// exam_: the paper's closed forms (Sec. V) for the spec files in systems/, and the verdicts
+// for every system. Expected values are typed in from the paper, not taken from pcdgen.
+#include <gtest/gtest.h>
+
+#include "analysis/decomposition.hpp"
+#include "model/build_model.hpp"
+#include "spec/spec_reader.hpp"
+#include "symbolic/simplify.hpp"
+
+namespace pcdgen {
+namespace {
+
+using GiNaC::cos;
+using GiNaC::ex;
+using GiNaC::pow;
+using GiNaC::sin;
+
+struct Analysed {
+  Model model;
+  Decomposition d;
+};
+
+Analysed analyse_file(const std::string& name) {
+  Model model = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name));
+  Decomposition d = decompose(model);
+  return {std::move(model), std::move(d)};
+}
+
+Analysed analyse_text(const std::string& text) {
+  Model model = build_model(read_spec_text(text, "inline.yaml"));
+  Decomposition d = decompose(model);
+  return {std::move(model), std::move(d)};
+}
+
+ex param(const Model& m, const std::string& name) {
+  for (const auto& p : m.parameters)
+    if (p.name.name == name) return p.name.symbol;
+  ADD_FAILURE() << "no parameter " << name;
+  return 0;
+}
+
+// Column `col` of D is a nonzero multiple of `expected` (all 2x2 minors vanish).
+void expect_proportional(const GiNaC::matrix& D, unsigned col, const std::vector<ex>& expected) {
+  ASSERT_EQ(D.rows(), expected.size());
+  bool nonzero = false;
+  for (unsigned i = 0; i < D.rows(); ++i) {
+    nonzero |= !is_zero_exactly(D(i, col));
+    for (unsigned j = i + 1; j < D.rows(); ++j)
+      EXPECT_TRUE(is_zero_exactly(D(i, col) * expected[j] - D(j, col) * expected[i]))
+          << "rows " << i << "," << j << ": " << D(i, col) << " vs " << expected[i];
+  }
+  EXPECT_TRUE(nonzero);
+}
+
+const char* kPaperSystems[] = {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml",
+                               "wmr_experiment3.yaml"};
+
+TEST(PaperSystems, EveryPaperSystemHasNoGeometricPhaseAndSatisfiesProp1) {
+  for (const char* name : kPaperSystems) {
+    SCOPED_TRACE(name);
+    const Analysed a = analyse_file(name);
+    EXPECT_TRUE(a.d.structure_ok());
+    EXPECT_TRUE(a.d.beta_zero);
+    for (unsigned i = 0; i < a.d.beta.rows(); ++i)
+      for (unsigned j = 0; j < a.d.beta.cols(); ++j) EXPECT_TRUE(is_zero_exactly(a.d.beta(i, j)));
+    EXPECT_TRUE(a.d.lemma1.holds());
+    for (const Claim& c : a.d.prop1) EXPECT_TRUE(c.holds()) << c.statement;
+  }
+}
+
+TEST(PaperSystems, HoppingRobotNullSpaceAndInertias) {
+  const Analysed a = analyse_file("hopping_robot.yaml");
+  const ex Ib = param(a.model, "Ib"), ml = param(a.model, "ml"), l = a.model.r[0].symbol;
+  expect_proportional(a.d.Ds, 0, {ml * pow(l, 2), -Ib});  // Sec. V-A: Ds = [ml l²; −Ib]/It
+  // With Ds = [ml l²; −Ib] exactly: Hs = DsᵀM1Ds = Ib ml l² (Ib + ml l²); Hr = M3 = ml.
+  EXPECT_TRUE(is_zero_exactly(a.d.Hs(0, 0) - Ib * ml * pow(l, 2) * (Ib + ml * pow(l, 2))));
+  EXPECT_TRUE(is_zero_exactly(a.d.Hr(0, 0) - ml));
+  // The paper's Coriolis matrix (Sec. V-A).
+  const ex dl = a.model.dr[0].symbol, dthl = a.model.ds[1].symbol;
+  GiNaC::matrix C = {{0, 0, 0}, {0, ml * l * dl, ml * l * dthl}, {0, -ml * l * dthl, 0}};
+  for (unsigned i = 0; i < 3; ++i)
+    for (unsigned j = 0; j < 3; ++j) EXPECT_TRUE(is_zero_exactly(a.d.C(i, j) - C(i, j))) << i << j;
+}
+
+TEST(PaperSystems, VerticalCoinNullSpace) {
+  const Analysed a = analyse_file("vertical_coin.yaml");
+  const ex rho = param(a.model, "rho"), th = a.model.r[0].symbol;
+  expect_proportional(a.d.Ds, 0, {rho * cos(th), rho * sin(th), 1});  // Sec. V-B
+  EXPECT_TRUE(is_zero_exactly(a.d.Hs(0, 0) - (param(a.model, "m") * pow(rho, 2) + param(a.model, "J"))));
+  for (unsigned i = 0; i < 4; ++i)
+    for (unsigned j = 0; j < 4; ++j) EXPECT_TRUE(a.d.C(i, j).is_zero());  // constant M: C = 0
+}
+
+TEST(PaperSystems, WmrInertiaIsEquation34AndM2tDsVanishes) {
+  const Analysed a = analyse_file("wmr.yaml");
+  const ex m = param(a.model, "m"), d = param(a.model, "d"), I = param(a.model, "Ic"), th = a.model.r[0].symbol;
+  const GiNaC::matrix M34 = {{m, 0, -m * d * sin(th)}, {0, m, m * d * cos(th)},
+                             {-m * d * sin(th), m * d * cos(th), I + m * pow(d, 2)}};
+  for (unsigned i = 0; i < 3; ++i)
+    for (unsigned j = 0; j < 3; ++j) EXPECT_TRUE(is_zero_exactly(a.model.M(i, j) - M34(i, j)));
+  expect_proportional(a.d.Ds, 0, {cos(th), sin(th)});  // eq. (35)
+  // Independent: M12ᵀ [cos θ; sin θ] from eq. (34) vanishes, and so does pcdgen's M2ᵀDs.
+  EXPECT_TRUE(is_zero_exactly(M34(0, 2) * cos(th) + M34(1, 2) * sin(th)));
+  EXPECT_TRUE(is_zero_exactly(a.d.M2tDs(0, 0)));
+}
+
+TEST(PaperSystems, FormationIsBlockDiagonalWithOneBlockPerRobot) {
+  const Analysed a = analyse_file("wmr_formation4.yaml");
+  ASSERT_EQ(a.d.blocks.size(), 4u);
+  ASSERT_EQ(a.d.Ds.rows(), 8u);
+  ASSERT_EQ(a.d.Ds.cols(), 4u);
+  for (unsigned k = 0; k < 4; ++k) {
+    const ex th = a.model.r[k].symbol;
+    for (unsigned i = 0; i < 8; ++i) {
+      const ex expected = i == 2 * k ? cos(th) : i == 2 * k + 1 ? sin(th) : ex(0);
+      EXPECT_TRUE(is_zero_exactly(a.d.Ds(i, k) - expected)) << i << "," << k << ": " << a.d.Ds(i, k);
+    }
+    EXPECT_EQ(a.model.s[2 * k].name, "x" + std::to_string(k + 1));
+    EXPECT_EQ(a.model.r[k].name, "theta" + std::to_string(k + 1));
+  }
+  // Per-agent parameters: agent 2 is (m, I, d) = (2, 0.4, 0.25).
+  for (const auto& p : a.model.parameters)
+    if (p.name.name == "m2") EXPECT_DOUBLE_EQ(p.value, 2.0);
+}
+
+// A WMR variant with a constant coupling M13 = a: M2ᵀDs = a cos θ ≠ 0, so β ≠ 0 and, from eq. (7),
+// β = −Ds (DsᵀM1Ds)⁻¹ DsᵀM2 = −(a cos θ / m) [cos θ; sin θ].
+TEST(PaperSystems, GeometricPhaseIsDetectedForAConstantCoupling) {
+  const Analysed a = analyse_text(R"(
+system: wmr_coupled
+parameters: {m: 1.0, Ic: 0.1, a: 0.3}
+coordinates: {s: [x, y], r: [theta]}
+kinetic_energy: m/2*(dx^2 + dy^2) + a*dx*dtheta + Ic/2*dtheta^2
+constraints: [sin(theta)*dx - cos(theta)*dy]
+)");
+  const ex m = param(a.model, "m"), c = param(a.model, "a"), th = a.model.r[0].symbol;
+  EXPECT_FALSE(a.d.beta_zero);
+  ASSERT_EQ(a.d.beta_nonzero.size(), 1u);
+  EXPECT_TRUE(is_zero_exactly(a.d.beta(0, 0) + c * pow(cos(th), 2) / m));
+  EXPECT_TRUE(is_zero_exactly(a.d.beta(1, 0) + c * cos(th) * sin(th) / m));
+  EXPECT_TRUE(a.d.lemma1.holds());  // the equivalence itself is confirmed
+  EXPECT_TRUE(a.d.prop1_holds());   // Prop. 1 holds with or without geometric phase
+}
+
+TEST(PaperSystems, NormalisedBasisIsOrthonormal) {
+  Model model = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml"));
+  const Decomposition d = decompose(model, {true, 4});
+  const GiNaC::matrix DtD = d.Ds.transpose().mul(d.Ds);
+  EXPECT_TRUE(is_zero_exactly(DtD(0, 0) - 1));
+  EXPECT_TRUE(d.prop1_holds());
+  EXPECT_TRUE(d.beta_zero);
+}
+
+}  // namespace
+}  // namespace pcdgen
