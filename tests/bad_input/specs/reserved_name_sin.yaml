@@ -1,0 +1,14 @@
+# Bad input: a parameter named sin (a function of the expression language)
+system: coin
+parameters:
+  m: 2.0
+  J: 1.5
+  Ih: 0.2
+  sin: 1.0
+coordinates:
+  s: [x, y, phi]
+  r: [theta]
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2
+constraints:
+  - dx - cos(theta)*dphi
+  - dy - sin(theta)*dphi

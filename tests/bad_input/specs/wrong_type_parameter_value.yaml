@@ -1,0 +1,14 @@
+# Bad input: a parameter value that is not a number
+system: coin
+parameters:
+  m: 2.0
+  J: 1.5
+  Ih: heavy
+  rho: 1.0
+coordinates:
+  s: [x, y, phi]
+  r: [theta]
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2
+constraints:
+  - dx - rho*cos(theta)*dphi
+  - dy - rho*sin(theta)*dphi
