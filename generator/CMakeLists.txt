@@ -15,12 +15,26 @@ add_library(pcdgen_core STATIC
   report/markdown_report.cpp
   io/atomic_file.cpp
   io/content_hash.cpp
+  io/install_paths.cpp
+  analysis/control_terms.cpp
+  emit/cse.cpp
+  emit/cpp_printer.cpp
+  emit/function_body.cpp
+  emit/output.cpp
+  emit/template_renderer.cpp
+  emit/system_emitter.cpp
+  sim/simulator_build.cpp
+  sim/plot.cpp
 )
 target_include_directories(pcdgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcdgen_core PUBLIC PkgConfig::GINAC yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
-target_compile_definitions(pcdgen_core PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(pcdgen_core PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
+  PCDGEN_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
+  PCDGEN_SOURCE_RUNTIME="${PROJECT_SOURCE_DIR}/runtime"
+  PCDGEN_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
 
-add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp)
+add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
+  cli/pipeline.cpp)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.
 set_target_properties(pcdgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -333,6 +333,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   // Per-block numeric evaluation keeps the cost linear in the number of agents.
   for (int k = 0; k < options.samples; ++k) {
     const SamplePoint at = sampler.next();
+    try {
     for (std::size_t i = 0; i < results.size(); ++i) {
       const BlockResult& b = results[i];
       const BlockDecomposer& bd = decomposers[i];
@@ -355,6 +356,12 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
       const Eigen::MatrixXd Xr = evaluate(time_derivative(b.Hr, bd.r(), bd.dr()), at.values) - 2 * evaluate(b.Qr, at.values);
       numeric_zero(Hr_skew.claim, Xr + Xr.transpose(), std::max(1.0, Hr.norm()));
       numeric_zero(Q_anti.claim, evaluate(b.Qsr, at.values) + evaluate(b.Qrs, at.values).transpose(), std::max(1.0, Hs.norm()));
+    }
+      } catch (const std::runtime_error& e) {
+      // Complex or infinite values (sqrt of a negative, a huge literal): the spec is at fault.
+      throw SpecErrors({SpecError(model.inertia_where, fmt::format("the model does not evaluate to finite real numbers "
+                                                                   "at the sample point {}: {}", at.describe_r(model),
+                                                                   e.what()))});
     }
   }
   // An indefinite M is fatal (the paper's setting needs a Riemannian inertia metric).

@@ -8,5 +8,7 @@
 namespace pcdgen::cli {
 
 std::function<int()> add_analyze(CLI::App& app);
+std::function<int()> add_generate(CLI::App& app);
+std::function<int()> add_simulate(CLI::App& app);
 
 }  // namespace pcdgen::cli

@@ -41,6 +41,7 @@ class Builder {
     make_template_symbols();
     const SymbolTable table = template_table(false);
     template_M_ = inertia_matrix(table);
+    check_inertia_depends_only_on_r();
     template_V_ = potential_energy(table);
     template_A_ = constraint_rows(table);
     template_tau_ = generalized_forces(template_table(true));
@@ -48,6 +49,7 @@ class Builder {
     stack_agents();
     read_bounds();
     read_control();
+    read_simulation();
     if (!errors_.empty()) throw SpecErrors(errors_);
     return std::move(model_);
   }
@@ -245,6 +247,21 @@ class Builder {
     for (unsigned i = 0; i < n; ++i)
       for (unsigned j = 0; j < n; ++j) M(i, j) = simplify(M(i, j));
     return M;
+  }
+
+  // Sec. II: M = M(r). Each entry that involves a constrained coordinate is named.
+  void check_inertia_depends_only_on_r() {
+    const unsigned n = template_M_.rows();
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = i; j < n; ++j)
+        for (const auto& c : t_.s)
+          if (template_M_(i, j).has(c.symbol)) {
+            const std::string qi = i < t_.s.size() ? t_.s[i].name : t_.r[i - t_.s.size()].name;
+            const std::string qj = j < t_.s.size() ? t_.s[j].name : t_.r[j - t_.s.size()].name;
+            error(inertia_where_, fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = {}; the "
+                                              "inertia must depend only on r (Sec. II)", c.name, qi, qj,
+                                              to_text(template_M_(i, j))));
+          }
   }
 
   ex potential_energy(const SymbolTable& table) {
@@ -596,6 +613,25 @@ class Builder {
       goal.pbsc_stop_kappa = c.pbsc.stop.kappa;
       goal.pbsc_stop_phi = c.pbsc.stop.phi;
     }
+  }
+
+  void read_simulation() {
+    const Simulation& sim = spec_.simulation;
+    const unsigned n = model_.n();
+    SimulationSetup& out = model_.simulation;
+    out.q0 = coordinate_values(sim.q0, "simulation.q0", std::vector<ex>(n, 0), nullptr, false);
+    // dq0 is keyed by coordinate name too (the velocity of that coordinate).
+    out.dq0 = coordinate_values(sim.dq0, "simulation.dq0", std::vector<ex>(n, 0), nullptr, false);
+    auto positive = [&](const std::optional<double>& v, double fallback, const char* key) {
+      if (!v) return fallback;
+      if (!(*v > 0)) error(sim.where, fmt::format("simulation.{} must be positive", key));
+      return *v;
+    };
+    out.t_final = positive(sim.t_final, 20.0, "t_final");
+    out.dt = positive(sim.dt, 1e-3, "dt");
+    out.control_rate = sim.control_rate ? positive(sim.control_rate, 0.0, "control_rate") : 0.0;
+    if (out.control_rate > 0 && out.dt > 1.0 / out.control_rate + 1e-15)
+      error(sim.where, "simulation.dt must not exceed the control period 1/control_rate");
   }
 
   // ϕs = k/2 (s - o)ᵀ (L ⊗ I)(s - o), eq. (36), written as k/2 Σ_edges |(p_i - o_i) - (p_j - o_j)|².

@@ -41,6 +41,12 @@ struct ControlGoal {
   SourceLocation where;
 };
 
+struct SimulationSetup {
+  std::vector<GiNaC::ex> q0, dq0;  // one per coordinate (default 0)
+  double t_final = 20, dt = 1e-3;
+  double control_rate = 0;  // Hz; 0 = control at every integration step
+};
+
 struct Model {
   std::string system, file, description;
   int agent_count = 0;  // 0: a single system; N: N stacked agents (paper Sec. V-C ordering)
@@ -60,6 +66,7 @@ struct Model {
   std::vector<std::pair<double, double>> r_bounds;  // per shape coordinate (defaults if absent)
   std::vector<bool> r_bounded;
   ControlGoal control;
+  SimulationSetup simulation;
 
   unsigned n() const { return static_cast<unsigned>(s.size() + r.size()); }
   unsigned ns() const { return static_cast<unsigned>(s.size()); }

@@ -18,7 +18,13 @@ struct Name {
 struct ExprText {
   std::string text;
   SourceLocation where;  // location of the first character of the expression
+  // Source line/column of each character of `text` where the reader could align them (YAML folds
+  // multi-line and block scalars, so offsets in `text` are not columns). May be empty.
+  std::vector<std::pair<int, int>> positions;
 };
+
+// The source location of character `offset` of an expression text.
+SourceLocation location_of(const ExprText& text, std::size_t offset);
 
 struct Parameter {
   Name name;

@@ -40,7 +40,7 @@ const char* kind_name(const YAML::Node& n) {
 // Walks one YAML document with locations; every accessor names the key path it reads.
 class Reader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
+  Reader(std::string file, const std::string& source) : file_(std::move(file)), source_(source) {}
 
   SourceLocation at(const YAML::Node& n) const {
     const YAML::Mark m = n.Mark();
@@ -110,10 +110,45 @@ class Reader {
 
   // An expression text; the location points at its first character (inside quotes).
   ExprText expr(const YAML::Node& n, const std::string& what) const {
-    ExprText out{scalar_text(n, what), at(n)};
-    if (n.Tag() == "!") out.where = out.where.shifted(1);  // quoted scalar: skip the quote
+    ExprText out{scalar_text(n, what), at(n), {}};
+    while (!out.text.empty() && std::isspace(static_cast<unsigned char>(out.text.back()))) out.text.pop_back();
     if (out.text.empty()) fail(n, "'" + what + "' is an empty expression");
+    align(n, out);
+    if (!out.positions.empty() && out.positions[0].first > 0)
+      out.where = {file_, out.positions[0].first, out.positions[0].second};
     return out;
+  }
+
+  // Maps each character of a (possibly folded) scalar back to its source line and column by
+  // walking the source from the node's start: a character matches itself, and folding only
+  // removes line breaks and indentation. Stops at the first character it cannot align.
+  void align(const YAML::Node& n, ExprText& e) const {
+    const YAML::Mark m = n.Mark();
+    if (m.pos < 0 || static_cast<std::size_t>(m.pos) >= source_.size()) return;
+    std::size_t p = static_cast<std::size_t>(m.pos);
+    int line = m.line + 1, column = m.column + 1;
+    auto advance = [&] {
+      if (source_[p] == '\n') ++line, column = 1;
+      else ++column;
+      ++p;
+    };
+    const char first = source_[p];
+    if (first == '|' || first == '>') {  // block scalar: its text starts on the next line
+      while (p < source_.size() && source_[p] != '\n') advance();
+    } else if (first == '"' || first == '\'') {
+      advance();
+    }
+    e.positions.assign(e.text.size(), {0, 0});
+    for (std::size_t i = 0; i < e.text.size(); ++i) {
+      const char c = e.text[i];
+      while (p < source_.size() && source_[p] != c && std::isspace(static_cast<unsigned char>(source_[p]))) advance();
+      if (p >= source_.size() || source_[p] != c) {
+        if (!std::isspace(static_cast<unsigned char>(c))) break;  // escapes etc.: keep what aligned
+        continue;  // a folded line break became a space
+      }
+      e.positions[i] = {line, column};
+      advance();
+    }
   }
 
   std::vector<Name> names(const YAML::Node& n, const std::string& what) const {
@@ -153,6 +188,7 @@ class Reader {
 
  private:
   std::string file_;
+  const std::string& source_;
 };
 
 void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Parameter>& out,
@@ -311,7 +347,9 @@ Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
 }
 
 Spec read_document(const Reader& rd, const YAML::Node& root) {
-  if (!root.IsMap()) rd.fail(root, "a spec file is a YAML mapping (system:, coordinates:, ...)");
+  if (!root.IsMap())
+    throw SpecError({rd.file(), 1, 1}, "a spec file is a YAML mapping (system:, coordinates:, ...), not " +
+                                           std::string(kind_name(root)));
   rd.check_keys(root,
                 {"system", "description", "parameters", "coordinates", "kinetic_energy",
                  "inertia_matrix", "potential_energy", "constraints", "actuation", "bounds",
@@ -442,7 +480,7 @@ std::string name_problem(const std::string& name) {
 }
 
 Spec read_spec_text(const std::string& text, const std::string& file) {
-  const Reader rd(file);
+  const Reader rd(file, text);
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -18,8 +18,11 @@ class Parser {
 
  private:
   [[noreturn]] void fail(std::size_t at, const std::string& message) const {
-    // Columns advance within the first line; the YAML reader folds multi-line scalars.
-    throw SpecError(text_.where.shifted(static_cast<int>(at)), message + " in '" + s_ + "'");
+    std::string shown = s_;
+    for (char& c : shown)
+      if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    while (!shown.empty() && shown.back() == ' ') shown.pop_back();
+    throw SpecError(location_of(text_, at), message + " in '" + shown + "'");
   }
 
   void skip_space() {
@@ -59,25 +62,47 @@ class Parser {
         const std::size_t at = pos_;
         GiNaC::ex d = unary();
         if (d.is_zero()) fail(at, "division by zero");
-        e /= d;
+        e = evaluated(at, [&] { return e / d; });
       } else {
         return e;
       }
     }
   }
 
+  // Nesting is bounded so that a hostile or broken spec cannot exhaust the stack.
+  struct Depth {
+    Parser& p;
+    explicit Depth(Parser& parser, std::size_t at) : p(parser) {
+      if (++p.depth_ > kMaxDepth) p.fail(at, "expression nested too deeply (more than 256 levels)");
+    }
+    ~Depth() { --p.depth_; }
+  };
+  static constexpr int kMaxDepth = 256;
+
   GiNaC::ex unary() {
+    const Depth guard(*this, pos_);
     if (accept("-")) return -unary();
     if (accept("+")) return unary();
     return power();
   }
 
+  // GiNaC evaluates as it builds (log(0), tan(pi/2), 0^-1 throw): report those at the token.
+  template <class F>
+  GiNaC::ex evaluated(std::size_t at, F&& build) {
+    try {
+      return build();
+    } catch (const std::exception& e) {
+      fail(at, std::string("the expression is undefined here (") + e.what() + ")");
+    }
+  }
+
   GiNaC::ex power() {
+    const std::size_t start = pos_;
     GiNaC::ex base = primary();
     if (peek_power()) {
       if (!accept("**")) accept("^");
       GiNaC::ex exponent = unary();  // right-associative: a^b^c = a^(b^c)
-      return GiNaC::pow(base, exponent);
+      return evaluated(start, [&] { return GiNaC::pow(base, exponent); });
     }
     return base;
   }
@@ -94,6 +119,7 @@ class Parser {
     }
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') return name_or_call();
+    if (static_cast<unsigned char>(c) >= 0x80) fail(pos_, "names and operators are ASCII only");
     fail(pos_, "unexpected '" + std::string(1, c) + "' where a value was expected");
   }
 
@@ -119,7 +145,7 @@ class Parser {
       std::string ed;
       while (p < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p]))) ed += s_[p++];
       if (ed.empty()) fail(pos_, "malformed exponent in number");
-      if (ed.size() > 4) fail(pos_, "number exponent out of range");
+      if (ed.size() > 3 || std::stol(ed) > 300) fail(start, "number out of range: it must be a finite double (decimal exponent at most 300)");
       exponent = sign * std::stol(ed);
       pos_ = p;
     }
@@ -145,12 +171,14 @@ class Parser {
       GiNaC::ex arg = sum();
       if (accept(",")) fail(pos_ - 1, "'" + name + "' takes one argument");
       if (!accept(")")) fail(start, "missing ')' after the argument of '" + name + "'");
-      if (name == "sin") return GiNaC::sin(arg);
-      if (name == "cos") return GiNaC::cos(arg);
-      if (name == "tan") return GiNaC::tan(arg);
-      if (name == "exp") return GiNaC::exp(arg);
-      if (name == "log") return GiNaC::log(arg);
-      return GiNaC::sqrt(arg);
+      return evaluated(start, [&]() -> GiNaC::ex {
+        if (name == "sin") return GiNaC::sin(arg);
+        if (name == "cos") return GiNaC::cos(arg);
+        if (name == "tan") return GiNaC::tan(arg);
+        if (name == "exp") return GiNaC::exp(arg);
+        if (name == "log") return GiNaC::log(arg);
+        return GiNaC::sqrt(arg);
+      });
     }
     if (is_function) fail(start, "function '" + name + "' needs an argument in parentheses");
     if (name == "pi") return GiNaC::Pi;
@@ -164,6 +192,7 @@ class Parser {
   const std::string& s_;
   const SymbolTable& table_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace

@@ -167,8 +167,11 @@ ex simplify(const ex& e) {
   }
   ex out = (num / den).subs(trig.back());
   // Prefer a factored numerator/denominator when that is smaller (e.g. m*(l^2+1) over m*l^2+m).
-  const ex factored = GiNaC::factor(GiNaC::normal(rational)).subs(trig.back());
-  if (expression_size(factored) < expression_size(out)) out = factored;
+  // (factor() is costly on large inputs; small entries are where it helps readability.)
+  if (expression_size(out) <= 200) {
+    const ex factored = GiNaC::factor(GiNaC::normal(rational)).subs(trig.back());
+    if (expression_size(factored) < expression_size(out)) out = factored;
+  }
   return out;
 }
 

@@ -1,0 +1,137 @@
+#include "analysis/control_terms.hpp"
+
+#include <fmt/format.h>
+
+#include "model/build_model.hpp"
+#include "symbolic/linear_algebra.hpp"
+#include "symbolic/simplify.hpp"
+
+namespace pcdgen {
+namespace {
+
+using GiNaC::ex;
+using GiNaC::matrix;
+
+const GiNaC::symbol& sym(const ex& e) { return GiNaC::ex_to<GiNaC::symbol>(e); }
+
+// A shape coordinate is an angle when it enters M, As and τ only through sin and cos: the
+// dynamics are then 2π-periodic in it, and targets are compared modulo 2π.
+bool enters_only_through_trig(const ex& e, const ex& x) {
+  if (e.is_equal(x)) return false;
+  if (!e.has(x)) return true;
+  if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) {
+    // sin(k x + c) with integer k is 2π-periodic in x.
+    const ex arg = e.op(0).expand();
+    if (!arg.is_polynomial(x) || arg.degree(x) != 1) return false;
+    const ex k = arg.coeff(x, 1);
+    return GiNaC::is_a<GiNaC::numeric>(k) && GiNaC::ex_to<GiNaC::numeric>(k).is_integer() && !arg.coeff(x, 0).has(x);
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (!enters_only_through_trig(e.op(i), x)) return false;
+  return true;
+}
+
+std::vector<double> diagonal_gain(const Model& model, const std::string& name, unsigned size,
+                                  std::vector<SpecError>& errors) {
+  const ControlGoal& c = model.control;
+  const auto list = c.gain_lists.find(name);
+  if (list != c.gain_lists.end()) {
+    if (list->second.size() != size)
+      errors.emplace_back(c.where, fmt::format("control.gains.{} has {} values; it needs {} (or one scalar)", name,
+                                               list->second.size(), size));
+    return list->second;
+  }
+  for (const auto& g : c.gains)
+    if (g.name.name == name) return std::vector<double>(size, g.value);
+  errors.emplace_back(c.where, fmt::format("control.gains needs '{}' (the {} gain of eq. {})", name,
+                                           name == "bs" ? "damping" : name == "kp" ? "proportional" : "derivative",
+                                           name == "bs" ? "19" : "24-25"));
+  return std::vector<double>(size, 0.0);
+}
+
+}  // namespace
+
+ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bool allow_geometric_phase) {
+  std::vector<SpecError> errors;
+  const unsigned n = model.n(), ns = model.ns(), nr = model.nr(), ni = static_cast<unsigned>(model.inputs.size());
+  const SourceLocation spec_start{model.file, 1, 1};
+  if (!d.beta_zero && !allow_geometric_phase)
+    errors.emplace_back(model.inertia_where, "β ≠ 0 (Lemma 1 fails): the controllers of Theorems 2 and 3 need a passive "
+                                             "configuration decomposition; see the analysis report");
+  if (!model.control.present)
+    errors.emplace_back(spec_start, "the spec has no 'control' block: the controllers need gains, a target and ϕs");
+  if (ni == 0) errors.emplace_back(spec_start, "actuation.inputs is empty: there is nothing to control with");
+  if (!errors.empty()) throw SpecErrors(errors);
+
+  ControlTerms t;
+  t.B = matrix(n, ni);
+  t.tau0 = matrix(n, 1);
+  GiNaC::exmap zero_inputs;
+  for (const auto& u : model.inputs) zero_inputs[u.symbol] = 0;
+  for (unsigned i = 0; i < n; ++i) {
+    for (unsigned j = 0; j < ni; ++j) t.B(i, j) = simplify(model.tau(i, 0).diff(sym(model.inputs[j].symbol)));
+    t.tau0(i, 0) = simplify(model.tau(i, 0).subs(zero_inputs));
+  }
+  t.StB = simplify_matrix(d.S.transpose().mul(t.B));
+  const RowReduction rr = row_reduce(t.StB);
+  t.fully_actuated = rr.pivot_columns.size() == t.StB.rows();
+  if (!t.fully_actuated)
+    errors.emplace_back(model.control.where.line ? model.control.where : spec_start,
+                        fmt::format("the inputs do not actuate D fully: rank SᵀB = {} < n - p = {} (Sec. IV assumes "
+                                    "(us, ur) arbitrarily assignable)", rr.pivot_columns.size(), t.StB.rows()));
+  const auto q = model.q();
+  t.grad_V = matrix(n, 1);
+  for (unsigned i = 0; i < n; ++i) t.grad_V(i, 0) = simplify(model.V.diff(sym(q[i])));
+
+  const ControlGoal& c = model.control;
+  t.phi_s = c.phi_s;
+  t.grad_phi = matrix(ns, 1);
+  t.hess_phi = matrix(ns, ns);
+  for (unsigned i = 0; i < ns; ++i) {
+    t.grad_phi(i, 0) = simplify(c.phi_s.diff(sym(q[i])));
+    for (unsigned j = 0; j < ns; ++j) t.hess_phi(i, j) = simplify(t.grad_phi(i, 0).diff(sym(q[j])));
+  }
+  t.ro = matrix(nr, 1), t.dro = matrix(nr, 1), t.ddro = matrix(nr, 1);
+  for (unsigned i = 0; i < nr; ++i) {
+    const ex ro = c.pbvc_profile.empty() ? c.pbvc_target.at(ns + i) : c.pbvc_profile[i];
+    t.ro(i, 0) = ro;
+    t.dro(i, 0) = simplify(ro.diff(model.time));
+    t.ddro(i, 0) = simplify(ro.diff(model.time, 2));
+  }
+  for (const auto& element : c.pbsc_switching) {
+    matrix r(nr, 1);
+    for (unsigned i = 0; i < nr; ++i) r(i, 0) = element[i];
+    t.switching.push_back(r);
+  }
+  t.target_pbvc = matrix(n, 1), t.target_pbsc = matrix(n, 1);
+  for (unsigned i = 0; i < n; ++i) {
+    t.target_pbvc(i, 0) = c.pbvc_target.at(i);
+    t.target_pbsc(i, 0) = c.pbsc_target.at(i);
+  }
+  t.bs = diagonal_gain(model, "bs", d.Ds.cols(), errors);
+  t.kp = diagonal_gain(model, "kp", nr, errors);
+  t.kd = diagonal_gain(model, "kd", nr, errors);
+  for (unsigned i = 0; i < nr; ++i) {
+    const ex x = model.r[i].symbol;
+    bool angle = true;
+    for (unsigned a = 0; a < n && angle; ++a) {
+      for (unsigned b = 0; b < n; ++b) angle &= enters_only_through_trig(model.M(a, b), x);
+      angle &= enters_only_through_trig(model.tau(a, 0), x);
+    }
+    for (unsigned a = 0; a < model.p() && angle; ++a)
+      for (unsigned b = 0; b < ns; ++b) angle &= enters_only_through_trig(model.constraint_s(a, b), x);
+    // A shape coordinate that nothing depends on (e.g. a free rotor) is not called an angle.
+    bool appears = false;
+    for (unsigned a = 0; a < n; ++a)
+      for (unsigned b = 0; b < n; ++b) appears |= model.M(a, b).has(x);
+    for (unsigned a = 0; a < model.p(); ++a)
+      for (unsigned b = 0; b < ns; ++b) appears |= model.constraint_s(a, b).has(x);
+    t.r_is_angle.push_back(angle && appears);
+  }
+  t.stop_kappa_pbvc = c.pbvc_stop_kappa, t.stop_phi_pbvc = c.pbvc_stop_phi;
+  t.stop_kappa_pbsc = c.pbsc_stop_kappa, t.stop_phi_pbsc = c.pbsc_stop_phi;
+  if (!errors.empty()) throw SpecErrors(errors);
+  return t;
+}
+
+}  // namespace pcdgen

@@ -1,0 +1,23 @@
+#pragma once
+// spec file -> model -> decomposition -> control terms -> emitted sources: the shared front half
+// of `generate` and `simulate`.
+#include <string>
+
+#include "analysis/control_terms.hpp"
+#include "analysis/decomposition.hpp"
+#include "emit/output.hpp"
+#include "model/model.hpp"
+
+namespace pcdgen::cli {
+
+struct Generated {
+  Model model;
+  Decomposition decomposition;
+  ControlTerms control;
+  EmittedFiles files;
+  std::string spec_hash;
+};
+
+Generated generate_system(const std::string& spec_path, bool allow_geometric_phase = false);
+
+}  // namespace pcdgen::cli

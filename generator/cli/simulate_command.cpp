@@ -1,0 +1,116 @@
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "cli/commands.hpp"
+#include "cli/pipeline.hpp"
+#include "emit/template_renderer.hpp"
+#include "sim/plot.hpp"
+#include "sim/simulator_build.hpp"
+
+namespace pcdgen::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+struct SimulateOptions {
+  std::string spec, controller = "pbvc", out = "out";
+  double t_final = 0, dt = 0, rate = 0;
+  double delta_m = -1, eps_v = -1, eps_r = -1, separation = -1;
+  bool no_plot = false, quiet = false;
+};
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
+  std::vector<std::string> out;
+  for (const auto& s : v) out.push_back(s.name);
+  return out;
+}
+}  // namespace
+
+std::function<int()> add_simulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Generate, compile and run a closed-loop PBVC or PBSC simulation");
+  cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
+  cmd->add_option("--controller", o->controller, "pbvc (time-varying, Th. 2) or pbsc (switching, Th. 3)")
+      ->check(CLI::IsMember({"pbvc", "pbsc"}));
+  cmd->add_option("--t-final", o->t_final, "simulated time [s] (default: the spec's simulation.t_final)");
+  cmd->add_option("--dt", o->dt, "integration step [s] (default: the spec's simulation.dt)");
+  cmd->add_option("--rate", o->rate, "control rate [Hz], zero-order hold (default: the spec's, else every step)");
+  cmd->add_option("--delta-m", o->delta_m, "PBSC: strip half-width δm around the switching manifold");
+  cmd->add_option("--eps-v", o->eps_v, "PBSC: switch only when ‖νs‖ ≤ εv");
+  cmd->add_option("--eps-r", o->eps_r, "PBSC: switch only when |r − rσ| ≤ εr");
+  cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)");
+  cmd->add_option("--out", o->out, "output directory (default: out)");
+  cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
+  return [cmd, o]() -> int {
+    if (!cmd->parsed()) return -1;
+    const Generated g = generate_system(o->spec);
+    kainjow::mustache::data data;
+    data.set("version", PCDGEN_VERSION);
+    data.set("system", g.model.system);
+    data.set("spec_hash", g.spec_hash);
+    const std::string main_source = render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
+    const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source);
+    if (!o->quiet) std::cerr << (build.cached ? "pcdgen: simulator from cache: " : "pcdgen: compiled simulator: ") << build.binary << "\n";
+
+    fs::create_directories(o->out);
+    const std::string stem = (fs::path(o->out) / (g.model.system + "-" + o->controller)).string();
+    const std::string csv = stem + ".csv", json = stem + ".json", png = stem + ".png";
+    const std::string tmp = "." + std::to_string(::getpid()) + ".tmp";
+    std::string command = quote(build.binary) + " --controller " + o->controller + " --csv " + quote(csv + tmp) +
+                          " --json " + quote(json + tmp);
+    auto option = [&](const char* flag, double v, bool given) {
+      if (given) command += fmt::format(" {} {:.17g}", flag, v);
+    };
+    option("--t-final", o->t_final, o->t_final > 0);
+    option("--dt", o->dt, o->dt > 0);
+    option("--rate", o->rate, o->rate > 0);
+    option("--delta-m", o->delta_m, o->delta_m >= 0);
+    option("--eps-v", o->eps_v, o->eps_v >= 0);
+    option("--eps-r", o->eps_r, o->eps_r >= 0);
+    option("--separation", o->separation, o->separation >= 0);
+    if (o->quiet) command += " --quiet";
+    const int code = std::system(command.c_str());
+    const int status = WIFEXITED(code) ? WEXITSTATUS(code) : 128;
+    if (status != 0 && status != 4) {
+      fs::remove(csv + tmp);
+      fs::remove(json + tmp);
+      throw std::runtime_error(fmt::format("the simulator failed (exit {}): {}", status, command));
+    }
+    fs::rename(csv + tmp, csv);
+    fs::rename(json + tmp, json);
+    std::ifstream in(json);
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    if (!o->no_plot) {
+      PlotRequest plot{csv, png, fmt::format("{} — {}", g.model.system, o->controller == "pbvc" ? "PBVC" : "PBSC"),
+                       names(g.model.s), names(g.model.r),
+                       summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>()};
+      std::string error;
+      if (!run_gnuplot(gnuplot_script(plot), error)) std::cerr << "pcdgen: warning: no plot: " << error << "\n";
+    }
+    std::cout << fmt::format("{} {}: converged = {}, t_stop = {}, phi_s = {:.4g}, error = {:.4g}\n", g.model.system,
+                             o->controller, summary["converged"].get<bool>() ? "yes" : "no",
+                             summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
+                             summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
+    std::cout << "wrote " << csv << ", " << json << (o->no_plot ? "" : ", " + png) << "\n";
+    if (summary["status"] != "ok") {
+      std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";
+      return 4;
+    }
+    return 0;
+  };
+}
+
+}  // namespace pcdgen::cli

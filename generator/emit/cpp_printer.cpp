@@ -1,0 +1,136 @@
+#include "emit/cpp_printer.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pcdgen {
+namespace {
+
+using GiNaC::ex;
+
+// Precedence levels: 0 sum, 1 product, 2 unary minus / power operand, 3 atom.
+struct Printed {
+  std::string text;
+  int level;
+};
+
+std::string wrap(const Printed& p, int needed) { return p.level < needed ? "(" + p.text + ")" : p.text; }
+
+Printed print(const ex& e, const CppNames& names);
+
+Printed print_numeric(const GiNaC::numeric& v) {
+  if (v.is_integer() && GiNaC::abs(v) < GiNaC::numeric(1L << 52)) {
+    const long i = v.to_long();
+    return {cpp_double(static_cast<double>(i)), i < 0 ? 2 : 3};
+  }
+  // A quotient of exactly representable integers: the compiler rounds it once, correctly.
+  const GiNaC::numeric limit(9007199254740992L);  // 2^53
+  if (v.is_rational() && GiNaC::abs(v.numer()) < limit && v.denom() < limit) {
+    const long num = v.numer().to_long(), den = v.denom().to_long();
+    return {fmt::format("({}/{})", cpp_double(static_cast<double>(num)), cpp_double(static_cast<double>(den))), 3};
+  }
+  const double d = v.to_double();
+  return {cpp_double(d), d < 0 ? 2 : 3};
+}
+
+Printed print_power(const ex& base, const ex& exponent, const CppNames& names) {
+  if (GiNaC::is_a<GiNaC::numeric>(exponent)) {
+    const auto p = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    if (p.is_integer() && GiNaC::abs(p) <= 16) {
+      const long k = std::labs(p.to_long());
+      const std::string b = wrap(print(base, names), 3);
+      std::string product = b;
+      for (long i = 1; i < k; ++i) product += "*" + b;
+      if (p.to_long() > 0) return {product, k == 1 ? 3 : 1};
+      return {"1.0/" + (k == 1 ? product : "(" + product + ")"), 1};
+    }
+    if (p == GiNaC::numeric(1, 2)) return {"std::sqrt(" + print(base, names).text + ")", 3};
+    if (p == GiNaC::numeric(-1, 2)) return {"1.0/std::sqrt(" + print(base, names).text + ")", 1};
+  }
+  return {"std::pow(" + print(base, names).text + ", " + print(exponent, names).text + ")", 3};
+}
+
+Printed print(const ex& e, const CppNames& names) {
+  if (GiNaC::is_a<GiNaC::numeric>(e)) return print_numeric(GiNaC::ex_to<GiNaC::numeric>(e));
+  if (GiNaC::is_a<GiNaC::symbol>(e)) {
+    const auto it = names.find(e);
+    if (it == names.end()) {
+      std::ostringstream os;
+      os << e;
+      throw std::runtime_error("internal error: no C++ name for symbol " + os.str());
+    }
+    return {it->second, 3};
+  }
+  if (GiNaC::is_a<GiNaC::constant>(e)) {
+    if (e.is_equal(GiNaC::Pi)) return {"3.14159265358979323846", 3};
+    throw std::runtime_error("internal error: unsupported constant in emitted code");
+  }
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    std::string out;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      Printed term = print(e.op(i), names);
+      if (i > 0) {
+        if (!term.text.empty() && term.text[0] == '-') out += " - " + term.text.substr(1);
+        else out += " + " + term.text;
+      } else {
+        out = term.text;
+      }
+    }
+    return {out, 0};
+  }
+  if (GiNaC::is_a<GiNaC::mul>(e)) {
+    // Numerator factors, then denominator factors (negative integer powers) after one '/'.
+    std::string numerator, denominator;
+    bool negative = false;
+    int den_count = 0;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      const ex f = e.op(i);
+      if (GiNaC::is_a<GiNaC::numeric>(f) && f.is_equal(-1)) {
+        negative = !negative;
+        continue;
+      }
+      if (GiNaC::is_a<GiNaC::numeric>(f) && GiNaC::ex_to<GiNaC::numeric>(f).is_negative()) {
+        negative = !negative;
+        numerator += (numerator.empty() ? "" : "*") + wrap(print(-f, names), 2);
+        continue;
+      }
+      if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
+          GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_integer() && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
+        denominator += (denominator.empty() ? "" : "*") + wrap(print(GiNaC::pow(f.op(0), -f.op(1)), names), 2);
+        ++den_count;
+        continue;
+      }
+      numerator += (numerator.empty() ? "" : "*") + wrap(print(f, names), 2);
+    }
+    if (numerator.empty()) numerator = "1.0";
+    std::string out = numerator;
+    if (!denominator.empty()) out += "/" + (den_count > 1 ? "(" + denominator + ")" : denominator);
+    if (negative) return {"-" + (out.find_first_of("+-") != std::string::npos ? "(" + out + ")" : out), 2};
+    return {out, 1};
+  }
+  if (GiNaC::is_a<GiNaC::power>(e)) return print_power(e.op(0), e.op(1), names);
+  if (GiNaC::is_a<GiNaC::function>(e)) {
+    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
+    static const char* allowed[] = {"sin", "cos", "tan", "exp", "log", "abs"};
+    for (const char* a : allowed)
+      if (name == a) return {std::string("std::") + (name == "abs" ? "fabs" : name) + "(" + print(e.op(0), names).text + ")", 3};
+    throw std::runtime_error("internal error: cannot emit function " + name);
+  }
+  std::ostringstream os;
+  os << e;
+  throw std::runtime_error("internal error: cannot emit expression " + os.str());
+}
+
+}  // namespace
+
+std::string cpp_expression(const ex& e, const CppNames& names) { return print(e, names).text; }
+
+std::string cpp_double(double v) {
+  std::string s = fmt::format("{}", v);  // shortest representation that round-trips
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace pcdgen

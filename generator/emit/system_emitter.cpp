@@ -1,0 +1,235 @@
+#include "emit/system_emitter.hpp"
+
+#include <fmt/format.h>
+
+#include "emit/function_body.hpp"
+#include "emit/template_renderer.hpp"
+
+namespace pcdgen {
+namespace {
+
+using GiNaC::ex;
+using GiNaC::matrix;
+namespace mstch = kainjow::mustache;
+
+// The C++ names of every spec symbol, each a validated identifier plus a suffix that spec names
+// cannot have (name_problem forbids a trailing '_'), so no spec name can shadow generated code.
+struct Names {
+  std::vector<InputBinding> q_inputs, dq_inputs;
+  CppNames fixed;
+
+  explicit Names(const Model& model) {
+    for (unsigned i = 0; i < model.n(); ++i) {
+      const NamedSymbol& c = i < model.ns() ? model.s[i] : model.r[i - model.ns()];
+      const NamedSymbol& v = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
+      q_inputs.push_back({c.symbol, c.name + "_", fmt::format("q({})", i)});
+      dq_inputs.push_back({v.symbol, v.name + "_", fmt::format("dq({})", i)});
+    }
+    for (const auto& p : model.parameters) fixed[p.name.symbol] = "P." + p.name.name;
+    for (const auto& g : model.control.gains) {
+      const bool diagonal = g.name.name == "bs" || g.name.name == "kp" || g.name.name == "kd";
+      fixed[g.name.symbol] = diagonal ? "G." + g.name.name + "[0]" : "G." + g.name.name;
+    }
+    fixed[model.time] = "t";
+  }
+};
+
+void assign_matrix(FunctionBody& body, const std::string& target, const matrix& m) {
+  body.zero_first.push_back(target);
+  for (unsigned i = 0; i < m.rows(); ++i)
+    for (unsigned j = 0; j < m.cols(); ++j)
+      if (!m(i, j).is_zero()) {
+        const std::string index = m.cols() == 1 ? fmt::format("({})", i) : fmt::format("({}, {})", i, j);
+        body.outputs.push_back({target + index, m(i, j)});
+      }
+}
+
+FunctionBody body_with(const Names& names, bool velocities) {
+  FunctionBody body;
+  body.inputs = names.q_inputs;
+  if (velocities) body.inputs.insert(body.inputs.end(), names.dq_inputs.begin(), names.dq_inputs.end());
+  body.fixed_names = names.fixed;
+  return body;
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
+std::string doubles(const std::vector<double>& v) {
+  std::vector<std::string> items;
+  for (double x : v) items.push_back(cpp_double(x));
+  return joined(items);
+}
+
+std::string quoted(const std::vector<NamedSymbol>& a, const std::vector<NamedSymbol>& b = {}) {
+  std::vector<std::string> items;
+  for (const auto& s : a) items.push_back("\"" + s.name + "\"");
+  for (const auto& s : b) items.push_back("\"" + s.name + "\"");
+  return joined(items);
+}
+
+}  // namespace
+
+std::string comment_safe(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) out += (c >= 32 && c < 127 && c != '\\') ? static_cast<char>(c) : '?';
+  return out;
+}
+
+EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitOptions& options) {
+  const Names names(model);
+  mstch::data data;
+  std::set<std::string> keys;
+  auto set = [&](const std::string& key, const std::string& value) {
+    data.set(key, value);
+    keys.insert(key);
+  };
+  const unsigned n = model.n(), ns = model.ns(), nr = model.nr(), nu = d.Ds.cols();
+  set("version", PCDGEN_VERSION);
+  set("spec_file", comment_safe(options.spec_file));
+  set("spec_hash", options.spec_hash);
+  set("system", model.system);
+  set("runtime_version", std::to_string(kRuntimeVersion));
+  set("n", std::to_string(n));
+  set("ns", std::to_string(ns));
+  set("nr", std::to_string(nr));
+  set("p", std::to_string(model.p()));
+  set("nu", std::to_string(nu));
+  set("nv", std::to_string(nu + nr));
+  set("ni", std::to_string(model.inputs.size()));
+  set("switching_count", std::to_string(c.switching.size()));
+  set("beta_zero", d.beta_zero ? "true" : "false");
+  set("coordinate_names", quoted(model.s, model.r));
+  set("velocity_names", quoted(model.ds, model.dr));
+  set("input_names", quoted(model.inputs));
+  std::vector<std::string> angles;
+  for (bool a : c.r_is_angle) angles.push_back(a ? "true" : "false");
+  set("r_is_angle", joined(angles));
+
+  mstch::data parameters{mstch::data::type::list};
+  for (const auto& p : model.parameters) {
+    mstch::data item;
+    item.set("name", p.name.name);
+    item.set("value", cpp_double(p.value));
+    std::string comment = p.unit.empty() ? "" : "[" + p.unit + "] ";
+    comment += p.description;
+    item.set("comment", comment_safe(comment.empty() ? "parameter" : comment));
+    parameters.push_back(item);
+  }
+  data.set("parameters", parameters);
+  mstch::data gains{mstch::data::type::list};
+  for (const auto& g : model.control.gains) {
+    if (g.name.name == "bs" || g.name.name == "kp" || g.name.name == "kd") continue;
+    mstch::data item;
+    item.set("name", g.name.name);
+    item.set("value", cpp_double(g.value));
+    gains.push_back(item);
+  }
+  data.set("gains", gains);
+  keys.insert({"parameters", "gains", "name", "value", "comment"});
+  set("bs", doubles(c.bs));
+  set("kp", doubles(c.kp));
+  set("kd", doubles(c.kd));
+  set("pbvc_stop_kappa", cpp_double(c.stop_kappa_pbvc.value_or(1e-3)));
+  set("pbvc_stop_phi", cpp_double(c.stop_phi_pbvc.value_or(1e-2)));
+  set("pbsc_stop_kappa", cpp_double(c.stop_kappa_pbsc.value_or(1e-3)));
+  set("pbsc_stop_phi", cpp_double(c.stop_phi_pbsc.value_or(1e-2)));
+
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "M", model.M);
+    set("inertia_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, true);
+    assign_matrix(b, "C", d.C);
+    set("coriolis_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "A_s", model.constraint_s);
+    set("constraint_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "k.Ds", d.Ds);
+    assign_matrix(b, "k.beta", d.beta);
+    assign_matrix(b, "k.S", d.S);
+    set("kinematics_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, true);
+    assign_matrix(b, "d.Hs", d.Hs);
+    assign_matrix(b, "d.Qs", d.Qs);
+    assign_matrix(b, "d.Hr", d.Hr);
+    assign_matrix(b, "d.Qr", d.Qr);
+    assign_matrix(b, "d.Qsr", d.Qsr);
+    assign_matrix(b, "d.Qrs", d.Qrs);
+    set("dynamic_terms_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "B", c.B);
+    assign_matrix(b, "tau0", c.tau0);
+    set("actuation_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "dV", c.grad_V);
+    set("potential_gradient_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    b.outputs.push_back({"return", c.phi_s});
+    set("phi_s_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "grad", c.grad_phi);
+    assign_matrix(b, "hess", c.hess_phi);
+    set("phi_s_derivatives_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "ro", c.ro);
+    assign_matrix(b, "dro", c.dro);
+    assign_matrix(b, "ddro", c.ddro);
+    set("profile_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "pbvc", c.target_pbvc);
+    assign_matrix(b, "pbsc", c.target_pbsc);
+    set("targets_body", b.render());
+  }
+  {
+    FunctionBody b = body_with(names, false);
+    matrix q0(n, 1), dq0(n, 1);
+    for (unsigned i = 0; i < n; ++i) q0(i, 0) = model.simulation.q0[i], dq0(i, 0) = model.simulation.dq0[i];
+    assign_matrix(b, "q0", q0);
+    assign_matrix(b, "dq0", dq0);
+    set("initial_state_body", b.render());
+  }
+  set("t_final", cpp_double(model.simulation.t_final));
+  set("dt", cpp_double(model.simulation.dt));
+  set("control_rate", cpp_double(model.simulation.control_rate));
+  {
+    std::string cases;
+    for (std::size_t k = 0; k < c.switching.size(); ++k) {
+      FunctionBody b = body_with(names, false);
+      b.indent = "        ";
+      for (unsigned i = 0; i < nr; ++i)
+        if (!c.switching[k](i, 0).is_zero()) b.outputs.push_back({fmt::format("r({})", i), c.switching[k](i, 0)});
+      cases += fmt::format("      case {}: {{\n{}        break;\n      }}\n", k, b.render());
+    }
+    set("switching_body", cases);
+  }
+  EmittedFiles files;
+  files[model.system + "/" + model.system + ".hpp"] = render_template("system.hpp.mustache", data, keys);
+  return files;
+}
+
+}  // namespace pcdgen

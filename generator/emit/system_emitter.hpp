@@ -1,0 +1,27 @@
+#pragma once
+// Model + decomposition + control terms -> the generated sources of one system. All decisions
+// are made here in C++; the templates receive flat data (names, numbers, rendered bodies).
+#include <string>
+
+#include "analysis/control_terms.hpp"
+#include "analysis/decomposition.hpp"
+#include "emit/output.hpp"
+#include "model/model.hpp"
+
+namespace pcdgen {
+
+inline constexpr int kRuntimeVersion = 1;
+
+struct EmitOptions {
+  std::string spec_file;  // as it should appear in the stamp (relative, for reproducibility)
+  std::string spec_hash;
+};
+
+// Files: "<system>/<system>.hpp".
+EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitOptions& options);
+
+// Comment text from a spec (units, descriptions) reduced to characters that are inert in a
+// C++ line comment: no backslash (line splice), no newline, printable ASCII only.
+std::string comment_safe(const std::string& text);
+
+}  // namespace pcdgen

@@ -1,0 +1,79 @@
+#pragma once
+// The passivity-based control laws of Sec. IV and the actuator allocation, generic over a
+// generated Model. All allocation-free.
+#include <Eigen/SVD>
+
+#include "pcdgen/dynamics.hpp"
+
+namespace pcdgen {
+
+template <class Model>
+struct ControlOutput {
+  Vec<Model::nu> us;
+  Vec<Model::nr> ur;
+  Vec<Model::ni> u;  // actuator inputs
+};
+
+// eq. (19): us = Qsr ṙ − bs νs − Dsᵀ (∂ϕs/∂s)ᵀ.
+template <class Model>
+void control_us(const typename Model::Gains& G, const Vec<Model::nv>& v, const Workspace<Model>& w,
+                const Vec<Model::ns>& grad_phi, Vec<Model::nu>& us) noexcept {
+  const auto nus = v.template head<Model::nu>();
+  const auto rdot = v.template tail<Model::nr>();
+  us.noalias() = w.terms.Qsr * rdot;
+  for (int i = 0; i < Model::nu; ++i) us(i) -= G.bs[i] * nus(i);
+  us.noalias() -= w.kin.Ds.transpose() * grad_phi;
+}
+
+// eq. (24): ur = Qrs νs + Hr r̈o + Qr ṙo − kd(ṙ − ṙo) − kp(r − ro). Angles: r − ro wrapped.
+template <class Model>
+void control_ur_pbvc(const typename Model::Gains& G, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                     const Workspace<Model>& w, const Vec<Model::nr>& ro, const Vec<Model::nr>& dro,
+                     const Vec<Model::nr>& ddro, Vec<Model::nr>& ur) noexcept {
+  const auto nus = v.template head<Model::nu>();
+  const auto rdot = v.template tail<Model::nr>();
+  ur.noalias() = w.terms.Qrs * nus;
+  ur.noalias() += w.terms.Hr * ddro;
+  ur.noalias() += w.terms.Qr * dro;
+  for (int i = 0; i < Model::nr; ++i) {
+    const double r = q(Model::ns + i);
+    const double e = Model::r_is_angle[i] ? wrapped_difference(r, ro(i)) : r - ro(i);
+    ur(i) -= G.kd[i] * (rdot(i) - dro(i)) + G.kp[i] * e;
+  }
+}
+
+// eq. (25): ur = Qrs νs − kd ṙ − kp(r − rσ). rσ is used as given (the supervisor picks the
+// 2π-equivalent), so a switch really drives r to it.
+template <class Model>
+void control_ur_pbsc(const typename Model::Gains& G, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                     const Workspace<Model>& w, const Vec<Model::nr>& r_sigma, Vec<Model::nr>& ur) noexcept {
+  const auto nus = v.template head<Model::nu>();
+  const auto rdot = v.template tail<Model::nr>();
+  ur.noalias() = w.terms.Qrs * nus;
+  for (int i = 0; i < Model::nr; ++i) ur(i) -= G.kd[i] * rdot(i) + G.kp[i] * (q(Model::ns + i) - r_sigma(i));
+}
+
+// u solving Sᵀ(B u + τ0 − ∂V/∂q) = [us; ur] (eq. 12): exact when SᵀB is square, least squares
+// otherwise. Known forces (τ0, the potential) are compensated, the δ terms of eqs. (19), (24).
+template <class Model>
+unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, Workspace<Model>& w,
+                  ControlOutput<Model>& out) noexcept {
+  Model::actuation(P, q, w.B, w.tau0);
+  Model::potential_gradient(P, q, w.dV);
+  const Mat<Model::nv, Model::ni> StB = w.kin.S.transpose() * w.B;
+  Vec<Model::nv> rhs;
+  rhs.template head<Model::nu>() = out.us;
+  rhs.template tail<Model::nr>() = out.ur;
+  rhs.noalias() -= w.kin.S.transpose() * (w.tau0 - w.dV);
+  const Eigen::JacobiSVD<Mat<Model::nv, Model::ni>> svd(StB, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto sv = svd.singularValues();
+  const int rank_needed = Model::nv < Model::ni ? Model::nv : Model::ni;
+  if (sv.size() == 0 || !(sv(rank_needed - 1) > 1e-12 * std::max(1.0, sv(0)))) {
+    out.u.setZero();
+    return status_singular_allocation;
+  }
+  out.u = svd.solve(rhs);
+  return out.u.allFinite() ? status_ok : status_non_finite;
+}
+
+}  // namespace pcdgen

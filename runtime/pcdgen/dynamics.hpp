@@ -1,0 +1,75 @@
+#pragma once
+// The decomposed dynamics (9)-(10) as an ODE in x = (q, v), v = [νs; ṙ]:
+//   q̇ = S(r) v (eq. 6),   diag(Hs, Hr) v̇ = Sᵀτ − Q v (eqs. 9-11, Q evaluated at q̇ = S v).
+// The constraint As ṡ = As Ds νs = 0 holds by construction at every instant.
+#include <Eigen/Cholesky>
+
+#include "pcdgen/runtime.hpp"
+
+namespace pcdgen {
+
+template <class Model>
+struct Workspace {
+  typename Model::Kinematics kin;
+  typename Model::DynamicTerms terms;
+  Mat<Model::n, Model::ni> B;
+  Vec<Model::n> tau0, dV, dq, tau;
+};
+
+// Relative pivot threshold below which Hs or Hr count as singular.
+inline constexpr double singular_tolerance = 1e-10;
+
+template <int N>
+unsigned solve_spd(const Mat<N, N>& H, const Vec<N>& f, Vec<N>& x) noexcept {
+  if constexpr (N == 0) {
+    return status_ok;
+  } else {
+    const Eigen::LDLT<Mat<N, N>> ldlt(H);
+    const auto D = ldlt.vectorD();
+    const double scale = std::max(1.0, H.cwiseAbs().maxCoeff());
+    if (ldlt.info() != Eigen::Success || !(D.minCoeff() > singular_tolerance * scale)) {
+      x.setZero();
+      return status_singular_inertia;
+    }
+    x = ldlt.solve(f);
+    return x.allFinite() ? status_ok : status_non_finite;
+  }
+}
+
+// Evaluates the kinematics and dynamic terms at (q, v) into w (q̇ in w.dq).
+template <class Model>
+void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                    Workspace<Model>& w) noexcept {
+  Model::kinematics(P, q, w.kin);
+  w.dq.noalias() = w.kin.S * v;
+  Model::dynamic_terms(P, q, w.dq, w.terms);
+}
+
+// q̇ and v̇ for generalized forces τ = B(q)u + τ0(q) − ∂V/∂q.
+template <class Model>
+unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                          const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
+  constexpr int nu = Model::nu, nr = Model::nr;
+  evaluate_terms<Model>(P, q, v, w);
+  Model::actuation(P, q, w.B, w.tau0);
+  Model::potential_gradient(P, q, w.dV);
+  w.tau.noalias() = w.B * u;
+  w.tau += w.tau0 - w.dV;
+  Vec<Model::nv> f;
+  f.noalias() = w.kin.S.transpose() * w.tau;
+  const auto nus = v.template head<nu>();
+  const auto rdot = v.template tail<nr>();
+  Vec<nu> fs = f.template head<nu>() - w.terms.Qs * nus - w.terms.Qsr * rdot;
+  Vec<nr> fr = f.template tail<nr>() - w.terms.Qrs * nus - w.terms.Qr * rdot;
+  Vec<nu> as;
+  Vec<nr> ar;
+  unsigned status = solve_spd<nu>(w.terms.Hs, fs, as);
+  status |= solve_spd<nr>(w.terms.Hr, fr, ar);
+  dq = w.dq;
+  dv.template head<nu>() = as;
+  dv.template tail<nr>() = ar;
+  if (!dq.allFinite() || !dv.allFinite()) status |= status_non_finite;
+  return status;
+}
+
+}  // namespace pcdgen

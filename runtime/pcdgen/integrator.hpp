@@ -1,0 +1,34 @@
+#pragma once
+// Fixed-step classical Runge-Kutta (RK4) for the decomposed dynamics, inputs held constant
+// over the step (zero-order hold when the control is sampled).
+#include "pcdgen/dynamics.hpp"
+
+namespace pcdgen {
+
+template <class Model>
+struct State {
+  Vec<Model::n> q;
+  Vec<Model::nv> v;  // [νs; ṙ]
+};
+
+template <class Model>
+unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Model::ni>& u, double h,
+                  Workspace<Model>& w) noexcept {
+  Vec<Model::n> k1q, k2q, k3q, k4q;
+  Vec<Model::nv> k1v, k2v, k3v, k4v;
+  unsigned status = reduced_dynamics<Model>(P, x.q, x.v, u, k1q, k1v, w);
+  const Vec<Model::n> q2 = x.q + 0.5 * h * k1q;
+  const Vec<Model::nv> v2 = x.v + 0.5 * h * k1v;
+  status |= reduced_dynamics<Model>(P, q2, v2, u, k2q, k2v, w);
+  const Vec<Model::n> q3 = x.q + 0.5 * h * k2q;
+  const Vec<Model::nv> v3 = x.v + 0.5 * h * k2v;
+  status |= reduced_dynamics<Model>(P, q3, v3, u, k3q, k3v, w);
+  const Vec<Model::n> q4 = x.q + h * k3q;
+  const Vec<Model::nv> v4 = x.v + h * k3v;
+  status |= reduced_dynamics<Model>(P, q4, v4, u, k4q, k4v, w);
+  x.q += (h / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+  x.v += (h / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+  return status;
+}
+
+}  // namespace pcdgen

@@ -1,0 +1,171 @@
+#pragma once
+// Supervisors that choose the shape reference: PBVC (Sec. IV-A: the excitation profile r_o(t)
+// until the stopping criterion κs ≤ ε1, ϕs ≤ ε2, then r_d) and PBSC (Th. 3: switch between
+// configurations r_σ when s is near the current switching manifold G_σ with small νs, then a last
+// switch to r_d once ϕs ≤ δo and κs ≤ ε1). Fixed capacity, allocation-free.
+#include <Eigen/SVD>
+
+#include "pcdgen/dynamics.hpp"
+
+namespace pcdgen {
+
+struct Measures {
+  double phi_s = 0, kappa_s = 0, V_s = 0, nu_norm = 0;
+};
+
+template <class Model>
+Measures measure(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
+                 const Vec<Model::nv>& v, const Workspace<Model>& w) noexcept {
+  Measures m;
+  const auto nus = v.template head<Model::nu>();
+  m.phi_s = Model::phi_s(P, G, q);
+  m.kappa_s = 0.5 * nus.dot(w.terms.Hs * nus);
+  m.V_s = m.kappa_s + m.phi_s;
+  m.nu_norm = nus.norm();
+  return m;
+}
+
+// Minimum-norm correction J⁺g: the distance to {x : g(x) = 0} for g affine with Jacobian J
+// (exact for quadratic ϕs, a first-order estimate otherwise).
+template <int R, int C>
+double least_squares_norm(const Mat<R, C>& J, const Vec<R>& g) noexcept {
+  const Eigen::JacobiSVD<Mat<R, C>> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const auto sv = svd.singularValues();
+  const double cutoff = 1e-9 * std::max(1e-300, sv.size() ? sv(0) : 0.0);
+  Vec<C> x = Vec<C>::Zero();
+  const auto U = svd.matrixU();
+  const auto V = svd.matrixV();
+  for (int i = 0; i < sv.size(); ++i)
+    if (sv(i) > cutoff) x += V.col(i) * (U.col(i).dot(g) / sv(i));
+  return x.norm();
+}
+
+// dist(s, G_σ) for G_σ = {s : Ds(r_σ)ᵀ ∇ϕs(s) = 0} (eq. 26).
+template <class Model>
+double manifold_distance(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
+                         const Vec<Model::nr>& r_sigma) noexcept {
+  Vec<Model::n> q_sigma = q;
+  q_sigma.template tail<Model::nr>() = r_sigma;
+  typename Model::Kinematics k;
+  Model::kinematics(P, q_sigma, k);
+  Vec<Model::ns> grad;
+  Mat<Model::ns, Model::ns> hess;
+  Model::phi_s_derivatives(P, G, q, grad, hess);
+  const Vec<Model::nu> g = k.Ds.transpose() * grad;
+  const Mat<Model::nu, Model::ns> J = k.Ds.transpose() * hess;
+  return least_squares_norm<Model::nu, Model::ns>(J, g);
+}
+
+// Distance of s from the minimisers of ϕs, ‖(∇²ϕs)⁺ ∇ϕs‖: for a quadratic ϕs this is exactly
+// ‖s − s_d‖, and for the formation potential (36) the formation error.
+template <class Model>
+double potential_error(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q) noexcept {
+  Vec<Model::ns> grad;
+  Mat<Model::ns, Model::ns> hess;
+  Model::phi_s_derivatives(P, G, q, grad, hess);
+  return least_squares_norm<Model::ns, Model::ns>(hess, grad);
+}
+
+template <class Model>
+Vec<Model::nr> nearest_shape(const Vec<Model::nr>& target, const Vec<Model::n>& q) noexcept {
+  Vec<Model::nr> r = target;
+  for (int i = 0; i < Model::nr; ++i)
+    if (Model::r_is_angle[i]) r(i) = nearest_equivalent(target(i), q(Model::ns + i));
+  return r;
+}
+
+inline constexpr int max_events = 512;
+
+struct EventLog {
+  int count = 0;
+  std::array<double, max_events> time{}, phi_s{};
+  std::array<int, max_events> sigma{};
+  void record(double t, double phi, int s) noexcept {
+    if (count < max_events) time[count] = t, phi_s[count] = phi, sigma[count] = s, ++count;
+  }
+};
+
+template <class Model>
+struct PbvcSupervisor {
+  bool stopped = false;
+  double t_stop = -1;
+  Vec<Model::nr> r_final;
+
+  // Reference (ro, ṙo, r̈o) at time t; fires the stopping criterion of Sec. IV-A.
+  void reference(const typename Model::Params& P, const typename Model::Gains& G, double t, const Vec<Model::n>& q,
+                 const Measures& m, const Vec<Model::nr>& r_target, Vec<Model::nr>& ro, Vec<Model::nr>& dro,
+                 Vec<Model::nr>& ddro) noexcept {
+    if (!stopped && m.kappa_s <= G.pbvc_stop_kappa && m.phi_s <= G.pbvc_stop_phi) {
+      stopped = true;
+      t_stop = t;
+      r_final = nearest_shape<Model>(r_target, q);
+    }
+    if (stopped) {
+      ro = r_final;
+      dro.setZero();
+      ddro.setZero();
+    } else {
+      Model::profile(P, G, t, ro, dro, ddro);
+    }
+  }
+  int sigma() const noexcept { return stopped ? 0 : 1; }
+};
+
+struct PbscSettings {
+  double delta_m = 0.05;     // strip half-width δm around G_σ
+  double eps_v = 0.05;       // ‖νs‖ ≤ εv to switch (Lem. 2)
+  double eps_r = 0.05;       // and r settled at r_σ (|r − r_σ| ≤ εr), so ṙ-energy has left
+  double separation = 0.0;   // D: only switch to G_σ' at distance ≥ D (condition 28)
+};
+
+template <class Model>
+struct PbscSupervisor {
+  PbscSettings settings;
+  int sigma = 0;  // index into the switching set; -1 once the final switch to r_d has fired
+  bool stopped = false;
+  double t_stop = -1;
+  Vec<Model::nr> r_ref;
+  EventLog switches;
+
+  void start(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q) noexcept {
+    sigma = 0;
+    Vec<Model::nr> r;
+    Model::switching_configuration(P, G, 0, r);
+    r_ref = nearest_shape<Model>(r, q);
+  }
+
+  void update(const typename Model::Params& P, const typename Model::Gains& G, double t, const Vec<Model::n>& q,
+              const Measures& m, const Vec<Model::nr>& r_target) noexcept {
+    if (stopped) return;
+    if (m.phi_s <= G.pbsc_stop_phi && m.kappa_s <= G.pbsc_stop_kappa) {  // stopping criterion
+      stopped = true;
+      t_stop = t;
+      sigma = -1;
+      r_ref = nearest_shape<Model>(r_target, q);
+      switches.record(t, m.phi_s, -1);
+      return;
+    }
+    if (Model::switching_count < 2) return;
+    const double r_error = (q.template tail<Model::nr>() - r_ref).cwiseAbs().maxCoeff();
+    if (m.nu_norm > settings.eps_v || r_error > settings.eps_r) return;
+    if (manifold_distance<Model>(P, G, q, r_ref) > settings.delta_m) return;
+    // Switch to the farthest manifold among those at least D away (W(s, σ) of Th. 3).
+    int best = -1;
+    double best_distance = -1;
+    for (int k = 0; k < Model::switching_count; ++k) {
+      if (k == sigma) continue;
+      Vec<Model::nr> r;
+      Model::switching_configuration(P, G, k, r);
+      const double d = manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q));
+      if (d >= settings.separation && d > best_distance) best = k, best_distance = d;
+    }
+    if (best < 0) return;
+    sigma = best;
+    Vec<Model::nr> r;
+    Model::switching_configuration(P, G, best, r);
+    r_ref = nearest_shape<Model>(r, q);
+    switches.record(t, m.phi_s, best);
+  }
+};
+
+}  // namespace pcdgen

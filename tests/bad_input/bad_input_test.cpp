@@ -1,0 +1,262 @@
+// Bad-input tests: the real pcdgen binary on a corpus of small broken spec files
+// (tests/bad_input/specs/*.yaml, each a minimal variant of the vertical coin).
+//
+// For every case the binary must
+//   - exit with status 1 (not 0, not a crash, not the generic status 3),
+//   - print as the first line of stderr  SPEC:LINE:COL: error: ...  where LINE:COL is the exact
+//     1-based position of the offending token, read off the spec file by hand and written below,
+//   - mention the expected key phrase(s) in stderr,
+//   - leave neither the --json nor the --markdown output file behind.
+// The expected values are constants; nothing is derived from the program's output.
+// Test suite names all contain "bad_input" so that `ctest -R bad_input` selects them.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSourceDir = PCDGEN_SOURCE_DIR;
+const std::string kBinary = PCDGEN_BINARY;
+const std::string kSpecDir = kSourceDir + "/tests/bad_input/specs/";
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A fresh temporary directory, removed with everything in it at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "pcdgen_bad_input_XXXXXX").string();
+    std::vector<char> buf(pattern.begin(), pattern.end());
+    buf.push_back('\0');
+    if (!mkdtemp(buf.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = buf.data();
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+struct RunResult {
+  bool exited = false;   // terminated normally (not by a signal)
+  int exit_code = -1;    // valid if exited
+  int signal = 0;        // valid if !exited
+  std::string err;       // all of stderr
+  std::string first_line;
+  bool json_exists = false, markdown_exists = false;
+  std::uintmax_t json_size = 0, markdown_size = 0;
+};
+
+// Runs `pcdgen analyze SPEC --json DIR/out.json --markdown DIR/out.md` with stdout and stderr
+// captured to files in DIR.
+RunResult analyze(const std::string& spec, const TempDir& dir) {
+  const fs::path json = dir.path() / "out.json", markdown = dir.path() / "out.md";
+  const fs::path out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
+  const std::string command = quote(kBinary) + " analyze " + quote(spec) + " --json " + quote(json.string()) +
+                              " --markdown " + quote(markdown.string()) + " >" + quote(out.string()) + " 2>" +
+                              quote(err.string());
+  const int status = std::system(command.c_str());
+  RunResult r;
+  if (status == -1) {
+    ADD_FAILURE() << "could not run: " << command;
+    return r;
+  }
+  if (WIFEXITED(status)) {
+    r.exited = true;
+    r.exit_code = WEXITSTATUS(status);
+    // A shell reports a child killed by signal N as exit status 128 + N.
+    if (r.exit_code > 128) r.exited = false, r.signal = r.exit_code - 128;
+  } else if (WIFSIGNALED(status)) {
+    r.signal = WTERMSIG(status);
+  }
+  r.err = read_text(err);
+  r.first_line = r.err.substr(0, r.err.find('\n'));
+  r.json_exists = fs::exists(json);
+  r.markdown_exists = fs::exists(markdown);
+  if (r.json_exists) r.json_size = fs::file_size(json);
+  if (r.markdown_exists) r.markdown_size = fs::file_size(markdown);
+  return r;
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+void expect_rejected(const RunResult& r, const std::string& spec, const std::string& prefix,
+                     const std::vector<std::string>& phrases) {
+  EXPECT_TRUE(r.exited) << "pcdgen was killed by signal " << r.signal << " on " << spec
+                        << "\nstderr:\n" << r.err;
+  if (r.exited) {
+    EXPECT_EQ(r.exit_code, 1) << "wrong exit status on " << spec << "\nstderr:\n" << r.err;
+  }
+  EXPECT_TRUE(starts_with(r.first_line, prefix))
+      << "first line of stderr does not start with the expected location\n  expected prefix: " << prefix
+      << "\n  first line:      " << r.first_line;
+  // One diagnostic per line: every line of stderr is a located error about this spec.
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_TRUE(starts_with(line, spec + ":")) << "stderr line is not a diagnostic for " << spec << ": \""
+                                               << line << "\"\nstderr:\n" << r.err;
+  for (const auto& phrase : phrases)
+    EXPECT_NE(r.err.find(phrase), std::string::npos)
+        << "stderr does not mention \"" << phrase << "\"\nstderr:\n" << r.err;
+  EXPECT_FALSE(r.json_exists) << "a JSON report was written for the bad spec " << spec;
+  EXPECT_FALSE(r.markdown_exists) << "a Markdown report was written for the bad spec " << spec;
+}
+
+struct BadSpec {
+  const char* name;  // specs/<name>.yaml
+  int line, column;  // exact 1-based position of the offending token
+  std::vector<std::string> phrases;
+};
+
+void PrintTo(const BadSpec& c, std::ostream* os) { *os << c.name; }
+
+class bad_input : public ::testing::TestWithParam<BadSpec> {};
+
+TEST_P(bad_input, RejectedAtTheOffendingToken) {
+  const BadSpec& c = GetParam();
+  const std::string spec = kSpecDir + c.name + ".yaml";
+  ASSERT_TRUE(fs::exists(spec)) << spec;
+  TempDir dir;
+  const RunResult r = analyze(spec, dir);
+  expect_rejected(r, spec, spec + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ": error:",
+                  c.phrases);
+}
+
+// clang-format off
+const BadSpec kCases[] = {
+    // YAML itself: '}' closes the flow list '[x, y, phi' (line 5, column 16).
+    {"yaml_syntax_error", 5, 16, {"YAML syntax error"}},
+    // Unknown keys, at the key.
+    {"unknown_top_level_key", 3, 1, {"unknown key 'desciption'", "did you mean 'description'"}},
+    {"unknown_nested_key", 7, 3, {"unknown key 'q' in 'coordinates'"}},
+    // Wrong types, at the value.
+    {"wrong_type_coordinates_scalar", 5, 6, {"'coordinates.s' must be a list"}},
+    {"wrong_type_parameter_value", 6, 7, {"'parameters.Ih' must be a finite number", "heavy"}},
+    {"wrong_type_parameter_map_value", 6, 15, {"'parameters.Ih.value' must be a finite number"}},
+    // Undefined symbols, at the symbol's first character.
+    {"undefined_symbol", 7, 50, {"undefined symbol 'Ix'"}},
+    {"undefined_symbol_in_constraint", 10, 10, {"undefined symbol 'R'"}},
+    {"undefined_symbol_quoted", 7, 51, {"undefined symbol 'Ix'"}},
+    {"undefined_symbol_multiline", 8, 5, {"undefined symbol 'Ix'"}},      // 2nd line of a plain scalar
+    {"undefined_symbol_block_scalar", 8, 36, {"undefined symbol 'Ix'"}},  // inside a '|' block scalar
+    // Expression syntax, at the offending character.
+    {"unbalanced_parenthesis", 7, 21, {"unbalanced '('"}},
+    {"stray_operator", 9, 10, {"unexpected '*'"}},
+    {"stray_closing_parenthesis", 9, 24, {"unexpected ')'"}},
+    {"unknown_function", 9, 14, {"unknown function 'cosine'"}},
+    // Names declared twice, at the second declaration.
+    {"parameter_declared_twice", 7, 3, {"parameter 'm' is declared twice"}},
+    {"coordinate_in_s_and_r", 6, 14, {"'phi' is listed in both coordinates.s and coordinates.r"}},
+    {"parameter_named_like_coordinate", 5, 7, {"'x' is declared twice"}},
+    // A velocity d<name> with no coordinate <name>, at the velocity.
+    {"velocity_of_no_coordinate", 10, 25, {"undefined symbol 'dz'", "a velocity that matches no coordinate"}},
+    // Structural errors of a whole expression, at the start of that expression.
+    {"constraint_not_linear", 9, 5, {"constraint 1 is not linear in the velocities"}},
+    {"kinetic_energy_linear_term", 7, 17, {"kinetic energy is not quadratic in the velocities", "degree 1"}},
+    {"kinetic_energy_no_velocity_term", 7, 17, {"kinetic energy is not quadratic in the velocities",
+                                                "does not involve the velocities"}},
+    {"singular_inertia", 7, 17, {"M is singular"}},
+    {"indefinite_inertia", 7, 17, {"M is not positive definite"}},
+    {"inertia_depends_on_s", 7, 17, {"depends on"}},
+    {"constraint_depends_on_s", 10, 5, {"constraint 2 depends on the constrained coordinate x"}},
+    {"constraint_involves_dr", 10, 5, {"involves the velocity dtheta of shape coordinate theta"}},
+    {"dependent_rows_repeated", 10, 5, {"constraint rows are dependent", "row 2"}},
+    {"dependent_rows_multiple", 11, 5, {"constraint rows are dependent", "row 3"}},
+    {"empty_null_space", 9, 5, {"null space of the constraint is empty"}},
+    // Reserved or unsafe names, at the name.
+    {"reserved_name_int", 3, 30, {"bad name 'int'", "reserved word"}},
+    {"reserved_name_sin", 7, 3, {"bad name 'sin'", "reserved word"}},
+    {"unsafe_name_double_underscore", 6, 7, {"bad name 'theta__r'", "reserved for generated code"}},
+    // Missing required keys, at the mapping that lacks them.
+    {"missing_required_key", 2, 1, {"missing required key 'constraints'"}},
+    {"missing_coordinate_list", 5, 3, {"'coordinates' needs both 's'"}},
+    // Expressions without a finite real value.
+    {"log_of_zero", 7, 17, {"log"}},
+    {"complex_inertia", 7, 17, {"real"}},
+    {"number_out_of_range", 7, 17, {"finite"}},
+};
+// clang-format on
+
+INSTANTIATE_TEST_SUITE_P(specs, bad_input, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<BadSpec>& info) { return std::string(info.param.name); });
+
+TEST(bad_input_corpus, EverySpecFileHasACase) {
+  std::vector<std::string> missing;
+  for (const auto& entry : fs::directory_iterator(kSpecDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    bool found = false;
+    for (const auto& c : kCases) found |= entry.path().stem() == c.name;
+    if (!found) missing.push_back(entry.path().filename().string());
+  }
+  EXPECT_TRUE(missing.empty()) << "spec files without a test case: " << ::testing::PrintToString(missing);
+}
+
+TEST(bad_input_file, MissingSpecFileIsNamed) {
+  TempDir dir;
+  const std::string spec = (dir.path() / "no_such_spec.yaml").string();
+  const RunResult r = analyze(spec, dir);
+  expect_rejected(r, spec, spec + ":", {"error:", "cannot open"});
+}
+
+// 100000 nested parentheses in the kinetic energy (generated; too big for the corpus). The spec is
+// otherwise the vertical coin, so the only acceptable outcome is a located error on line 7 (the
+// column depends on where the nesting limit is put), never a stack overflow.
+TEST(bad_input_generated, DeeplyNestedExpression) {
+  TempDir dir;
+  const std::string spec = (dir.path() / "deeply_nested.yaml").string();
+  {
+    std::ofstream out(spec);
+    out << "# Bad input: 100000 nested parentheses\n"
+           "system: coin\n"
+           "parameters: {m: 2.0, J: 1.5, Ih: 0.2, rho: 1.0}\n"
+           "coordinates:\n"
+           "  s: [x, y, phi]\n"
+           "  r: [theta]\n"
+           "kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*"
+        << std::string(100000, '(') << "dtheta" << std::string(100000, ')')
+        << "^2\n"
+           "constraints:\n"
+           "  - dx - rho*cos(theta)*dphi\n"
+           "  - dy - rho*sin(theta)*dphi\n";
+  }
+  const RunResult r = analyze(spec, dir);
+  expect_rejected(r, spec, spec + ":7:", {"error:"});
+}
+
+TEST(bad_input_positive_control, VerticalCoinWritesBothReports) {
+  TempDir dir;
+  const std::string spec = kSourceDir + "/systems/vertical_coin.yaml";
+  const RunResult r = analyze(spec, dir);
+  ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "\nstderr:\n" << r.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.json_exists);
+  EXPECT_TRUE(r.markdown_exists);
+  EXPECT_GT(r.json_size, 0u);
+  EXPECT_GT(r.markdown_size, 0u);
+}
+
+}  // namespace

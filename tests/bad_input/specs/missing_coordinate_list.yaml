@@ -1,0 +1,8 @@
+# Bad input: coordinates without the r list
+system: coin
+parameters: {m: 2.0, J: 1.5, Ih: 0.2, rho: 1.0}
+coordinates:
+  s: [x, y, phi]
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2
+constraints:
+  - dx - rho*cos(phi)*dphi
