@@ -24,6 +24,40 @@ endif()
 
 add_subdirectory(generator)
 
+# The runtime that generated code compiles against (header only).
+add_library(pcdgen_runtime INTERFACE)
+add_library(pcdgen::runtime ALIAS pcdgen_runtime)
+target_include_directories(pcdgen_runtime INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime> $<INSTALL_INTERFACE:include>)
+target_link_libraries(pcdgen_runtime INTERFACE Eigen3::Eigen)
+
+# In-tree use of pcdgen_add_system() (the installed package sets these from its own tree).
+set(PCDGEN_EXECUTABLE $<TARGET_FILE:pcdgen>)
+set(PCDGEN_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/templates)
+include(cmake/pcdgen_add_system.cmake)
+
+# generated/: the committed sources for systems/. `make regenerate` rewrites them.
+file(GLOB PCDGEN_SYSTEM_SPECS ${PROJECT_SOURCE_DIR}/systems/*.yaml)
+add_custom_target(regenerate
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_SOURCE_DIR}/generated
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/regenerate.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
+  DEPENDS pcdgen
+  COMMENT "pcdgen: regenerating generated/ from systems/")
+
+# make install: generator, runtime headers, templates, CMake package.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(PCDGEN_INSTALL_TEMPLATEDIR ${CMAKE_INSTALL_DATADIR}/pcdgen/templates)
+install(TARGETS pcdgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY runtime/pcdgen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY templates/ DESTINATION ${PCDGEN_INSTALL_TEMPLATEDIR})
+configure_package_config_file(cmake/pcdgenConfig.cmake.in ${PROJECT_BINARY_DIR}/pcdgenConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcdgen
+  PATH_VARS CMAKE_INSTALL_BINDIR CMAKE_INSTALL_INCLUDEDIR PCDGEN_INSTALL_TEMPLATEDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pcdgenConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pcdgenConfig.cmake ${PROJECT_BINARY_DIR}/pcdgenConfigVersion.cmake
+  cmake/pcdgen_add_system.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcdgen)
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

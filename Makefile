@@ -6,7 +6,7 @@ CONFIG  ?= Release
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
-.PHONY: all deps configure build test demo bench clean
+.PHONY: all deps configure build test demo bench clean regenerate
 
 all: build
 
@@ -33,3 +33,6 @@ bench: build
 
 clean:
 	@rm -rf $(BUILD) $(OUT)
+
+regenerate: build
+	@cmake --build $(BUILD) --target regenerate

@@ -2,12 +2,13 @@
 
 #include "cli/commands.hpp"
 #include "cli/pipeline.hpp"
+#include "spec/diagnostic.hpp"
 
 namespace pcdgen::cli {
 
 namespace {
 struct GenerateOptions {
-  std::string spec, out;
+  std::string spec, out, expect_system;
   bool allow_geometric_phase = false, quiet = false;
 };
 }  // namespace
@@ -19,10 +20,14 @@ std::function<int()> add_generate(CLI::App& app) {
   cmd->add_option("-o,--out", o->out, "output directory (files go to DIR/<system>/)")->required();
   cmd->add_flag("--allow-geometric-phase", o->allow_geometric_phase,
                 "generate even when β ≠ 0 (Theorems 2 and 3 then do not apply)");
+  cmd->add_option("--expect-system", o->expect_system, "fail unless the spec's system name is this (build integration)");
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const Generated g = generate_system(o->spec, o->allow_geometric_phase);
+    if (!o->expect_system.empty() && g.model.system != o->expect_system)
+      throw SpecError({o->spec, 0, 0}, "the spec's system is '" + g.model.system + "', but the build expects '" +
+                                           o->expect_system + "' (pcdgen_add_system(... SYSTEM name))");
     write_emitted_files(g.files, o->out);
     if (!o->quiet)
       for (const auto& [path, content] : g.files) std::cout << o->out << "/" << path << "\n";

@@ -168,8 +168,11 @@ ex simplify(const ex& e) {
   ex out = (num / den).subs(trig.back());
   // Prefer a factored numerator/denominator when that is smaller (e.g. m*(l^2+1) over m*l^2+m).
   // (factor() is costly on large inputs; small entries are where it helps readability.)
+  // factor() needs polynomials over the rationals: other functions (sqrt, exp, ...) become symbols.
   if (expression_size(out) <= 200) {
-    const ex factored = GiNaC::factor(GiNaC::normal(rational)).subs(trig.back());
+    GiNaC::exmap atoms;
+    const ex polynomial = GiNaC::normal(rational).to_rational(atoms);
+    const ex factored = GiNaC::factor(polynomial).subs(atoms).subs(trig.back());
     if (expression_size(factored) < expression_size(out)) out = factored;
   }
   return out;
