@@ -17,3 +17,4 @@ pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_
 pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp)
 
 add_subdirectory(bad_input)
+add_subdirectory(generated_code)

@@ -35,7 +35,7 @@ struct SimulationSummary {
 
 template <class Model>
 struct SampleRow {
-  double t;
+  double t = 0;
   Vec<Model::n> q, dq, tau;
   Vec<Model::nv> v;
   Measures m;

@@ -1,0 +1,20 @@
+# Tests of the committed generated/ sources: up to date, correct, allocation-free, warning-free.
+add_test(NAME generated_up_to_date
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_up_to_date.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+
+set(PCDGEN_STRICT_FLAGS -Wall -Wextra -Wpedantic -Werror)
+foreach(system hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3)
+  add_executable(generated_${system}_test system_dynamics_test.cpp)
+  target_include_directories(generated_${system}_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+  target_link_libraries(generated_${system}_test PRIVATE pcdgen::runtime GTest::gtest_main)
+  target_compile_definitions(generated_${system}_test PRIVATE
+    PCDGEN_SYSTEM_HEADER="${system}/${system}.hpp" PCDGEN_SYSTEM_NAMESPACE=pcdgen_systems::${system})
+  target_compile_options(generated_${system}_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+  gtest_discover_tests(generated_${system}_test TEST_PREFIX "${system}." DISCOVERY_TIMEOUT 60)
+endforeach()
+
+add_executable(generated_allocation_test allocation_test.cpp)
+target_include_directories(generated_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(generated_allocation_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(generated_allocation_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+gtest_discover_tests(generated_allocation_test DISCOVERY_TIMEOUT 60)

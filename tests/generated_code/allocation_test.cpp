@@ -1,0 +1,73 @@
+// check_: the step functions (control + dynamics + integration) allocate nothing. Global
+// operator new and malloc are counted; 10^5 steps must leave the counters where they were.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <pcdgen/simulation.hpp>
+
+#include "vertical_coin/vertical_coin.hpp"
+#include "wmr_formation4/wmr_formation4.hpp"
+
+namespace {
+std::atomic<long> allocations{0};
+}
+
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* malloc(std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* operator new(std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = __libc_malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+template <class Model>
+long allocations_over_steps(pcdgen::Controller controller, int steps) {
+  const typename Model::Params P;
+  const typename Model::Gains G;
+  pcdgen::State<Model> x;
+  pcdgen::Vec<Model::n> dq0;
+  Model::initial_state(P, G, x.q, dq0);
+  x.v.setZero();
+  pcdgen::Workspace<Model> w;
+  pcdgen::ControllerState<Model> cs;
+  Model::targets(P, G, cs.target_pbvc, cs.target_pbsc);
+  cs.pbsc.start(P, G, x.q);
+  pcdgen::SampleRow<Model> row;
+  const long before = allocations.load();
+  for (int k = 0; k < steps; ++k) {
+    pcdgen::control_step<Model>(P, G, controller, k * 1e-3, x, w, cs, row);
+    pcdgen::rk4_step<Model>(P, x, row.c.u, 1e-3, w);
+  }
+  return allocations.load() - before;
+}
+
+TEST(Allocation, CounterSeesAnAllocation) {
+  const long before = allocations.load();
+  void* volatile p = std::malloc(16);
+  std::free(p);
+  EXPECT_EQ(allocations.load() - before, 1);
+}
+
+TEST(Allocation, NoneInCoinPbvcSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_systems::vertical_coin::Model>(pcdgen::Controller::pbvc, 100000), 0);
+}
+TEST(Allocation, NoneInCoinPbscSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_systems::vertical_coin::Model>(pcdgen::Controller::pbsc, 100000), 0);
+}
+TEST(Allocation, NoneInFormationPbscSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_systems::wmr_formation4::Model>(pcdgen::Controller::pbsc, 100000), 0);
+}
+
+}  // namespace

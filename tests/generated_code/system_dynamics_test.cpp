@@ -1,0 +1,169 @@
+// check_: the generated code of one system (PCDGEN_SYSTEM_HEADER / PCDGEN_SYSTEM_NAMESPACE),
+// against an independent numeric solution of the constrained Lagrange–d'Alembert equations (2),
+// and the closed-loop properties of Sec. IV. Compiled with -Wall -Wextra -Wpedantic -Werror.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <pcdgen/simulation.hpp>
+#include <random>
+
+#include PCDGEN_SYSTEM_HEADER
+
+namespace {
+
+using Model = PCDGEN_SYSTEM_NAMESPACE::Model;
+constexpr int n = Model::n, ns = Model::ns, nr = Model::nr, nv = Model::nv, ni = Model::ni, p = Model::p;
+using pcdgen::Mat;
+using pcdgen::Vec;
+
+// Fourth-order central difference of a matrix function f(q) along direction d: (d/dt) f(q + t d).
+template <int R, int C, class F>
+Mat<R, C> directional_derivative(F f, const Vec<n>& q, const Vec<n>& d) {
+  const double h = 1e-3;
+  auto at = [&](double t) {
+    Mat<R, C> m;
+    f(Vec<n>(q + t * d), m);
+    return m;
+  };
+  return (at(-2 * h) - 8 * at(-h) + 8 * at(h) - at(2 * h)) / (12 * h);
+}
+
+struct RandomState {
+  std::mt19937 rng{12345};
+  std::uniform_real_distribution<double> unit{-1.0, 1.0};
+  Model::Params P;
+  Vec<n> q() {
+    Vec<n> x;
+    for (int i = 0; i < n; ++i) x(i) = i < ns ? unit(rng) : 1.0 + 0.5 * unit(rng);  // r in [0.5, 1.5]
+    return x;
+  }
+  Vec<nv> v() {
+    Vec<nv> x;
+    for (int i = 0; i < nv; ++i) x(i) = unit(rng);
+    return x;
+  }
+  Vec<ni> u() {
+    Vec<ni> x;
+    for (int i = 0; i < ni; ++i) x(i) = unit(rng);
+    return x;
+  }
+};
+
+// [M Aᵀ; A 0][q̈; λ] = [τ − C q̇; −Ȧ q̇], with C q̇ = Ṁ q̇ − ½ ∂(q̇ᵀ M q̇)/∂q from M alone (not the
+// generated Christoffel C), and Ȧ by differentiating the generated constraint numerically.
+Vec<n> kkt_acceleration(const Model::Params& P, const Vec<n>& q, const Vec<n>& dq, const Vec<n>& tau) {
+  auto inertia = [&](const Vec<n>& x, Mat<n, n>& M) { Model::inertia(P, x, M); };
+  Mat<n, n> M;
+  Model::inertia(P, q, M);
+  const Mat<n, n> Mdot = directional_derivative<n, n>(inertia, q, dq);
+  Vec<n> grad;
+  for (int k = 0; k < n; ++k) {
+    Vec<n> e = Vec<n>::Zero();
+    e(k) = 1;
+    grad(k) = dq.dot(directional_derivative<n, n>(inertia, q, e) * dq);
+  }
+  const Vec<n> Cdq = Mdot * dq - 0.5 * grad;
+  auto constraint = [&](const Vec<n>& x, Mat<p, n>& A) {
+    Mat<p, ns> As;
+    Model::constraint(P, x, As);
+    A.setZero();
+    A.template leftCols<ns>() = As;
+  };
+  Mat<p, n> A;
+  constraint(q, A);
+  const Mat<p, n> Adot = directional_derivative<p, n>(constraint, q, dq);
+  Mat<n + p, n + p> K = Mat<n + p, n + p>::Zero();
+  K.template topLeftCorner<n, n>() = M;
+  K.template topRightCorner<n, p>() = A.transpose();
+  K.template bottomLeftCorner<p, n>() = A;
+  Vec<n + p> rhs;
+  rhs.template head<n>() = tau - Cdq;
+  rhs.template tail<p>() = -(Adot * dq);
+  return Vec<n>(K.fullPivLu().solve(rhs).template head<n>());
+}
+
+TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
+  RandomState rs;
+  pcdgen::Workspace<Model> w;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vec<n> q = rs.q();
+    const Vec<nv> v = rs.v();
+    const Vec<ni> u = rs.u();
+    Vec<n> dq;
+    Vec<nv> dv;
+    ASSERT_EQ(pcdgen::reduced_dynamics<Model>(rs.P, q, v, u, dq, dv, w), pcdgen::status_ok);
+    const Vec<n> tau = w.tau;  // B u + τ0 − ∂V/∂q, as applied
+    auto kinematics = [&](const Vec<n>& x, Mat<n, nv>& S) {
+      Model::Kinematics k;
+      Model::kinematics(rs.P, x, k);
+      S = k.S;
+    };
+    Mat<n, nv> S;
+    kinematics(q, S);
+    const Vec<n> ddq_reduced = S * dv + directional_derivative<n, nv>(kinematics, q, dq) * v;
+    const Vec<n> ddq_kkt = kkt_acceleration(rs.P, q, dq, tau);
+    EXPECT_LT((ddq_reduced - ddq_kkt).norm(), 1e-9 * (1.0 + ddq_kkt.norm())) << "trial " << trial;
+    // The velocity satisfies the constraint exactly: As ṡ = 0 (eq. 3).
+    Mat<p, ns> As;
+    Model::constraint(rs.P, q, As);
+    EXPECT_LT((As * dq.head<ns>()).norm(), 1e-12 * (1.0 + dq.norm()));
+  }
+}
+
+pcdgen::State<Model> initial_state(const Model::Params& P, const Model::Gains& G) {
+  pcdgen::State<Model> x;
+  Vec<n> dq0;
+  Model::initial_state(P, G, x.q, dq0);
+  Model::Kinematics k;
+  Model::kinematics(P, x.q, k);
+  x.v = k.S.colPivHouseholderQr().solve(dq0);
+  return x;
+}
+
+TEST(GeneratedDynamics, ConstraintHoldsOverA20SecondClosedLoopRun) {
+  const Model::Params P;
+  const Model::Gains G;
+  pcdgen::SimulationSettings settings;
+  settings.t_final = 20;
+  settings.dt = 1e-3;
+  const pcdgen::CsvLogger<Model> no_log(nullptr);
+  const auto summary = pcdgen::simulate<Model>(P, G, initial_state(P, G), settings, no_log);
+  EXPECT_EQ(summary.status, pcdgen::status_ok);
+  EXPECT_LT(summary.max_constraint_residual, 1e-8);
+}
+
+// eq. (21): with us of eq. (19) and β = 0, Vs = κs + ϕs never increases, whatever r does.
+void expect_passive(bool hold_r) {
+  const Model::Params P;
+  const Model::Gains G;
+  pcdgen::State<Model> x = initial_state(P, G);
+  x.v.tail<nr>().setZero();
+  pcdgen::Workspace<Model> w;
+  pcdgen::ControllerState<Model> cs;
+  Model::targets(P, G, cs.target_pbvc, cs.target_pbsc);
+  cs.pbsc.r_ref = x.q.tail<nr>();  // PD (25) to the current r: r stays where it is
+  cs.pbsc.stopped = true;          // no switching
+  pcdgen::SampleRow<Model> row;
+  const double h = 1e-3;
+  double previous = -1, first = -1, worst_increase = 0;
+  for (int k = 0; k < 5000; ++k) {
+    pcdgen::control_step<Model>(P, G, hold_r ? pcdgen::Controller::pbsc : pcdgen::Controller::pbvc, k * h, x, w, cs,
+                                row);
+    if (hold_r) {  // r stays put up to the zero-order-hold error of the 1 ms sampling (Qrs νs varies in a step)
+      EXPECT_LT((x.q.tail<nr>() - cs.pbsc.r_ref).norm(), 1e-5);
+    }
+    const double Vs = row.m.V_s;
+    if (first < 0) first = Vs;
+    if (previous >= 0) worst_increase = std::max(worst_increase, Vs - previous);
+    previous = Vs;
+    pcdgen::rk4_step<Model>(P, x, row.c.u, h, w);
+  }
+  // Beyond integration error (RK4 with inputs held over each 1 ms step) Vs does not increase.
+  EXPECT_LT(worst_increase, 1e-6 * std::max(1.0, first));
+  EXPECT_LT(previous, first);
+}
+
+TEST(GeneratedDynamics, StorageFunctionNeverIncreasesWithRHeld) { expect_passive(true); }
+TEST(GeneratedDynamics, StorageFunctionNeverIncreasesUnderPbvcExcitation) { expect_passive(false); }
+
+}  // namespace
