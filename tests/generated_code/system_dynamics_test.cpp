@@ -144,12 +144,12 @@ void expect_passive(bool hold_r) {
   cs.pbsc.r_ref = x.q.tail<nr>();  // PD (25) to the current r: r stays where it is
   cs.pbsc.stopped = true;          // no switching
   pcdgen::SampleRow<Model> row;
-  const double h = 1e-3;
+  const double h = 2.5e-4;  // control at every step: the sampled loop approximates eq. (21) closely
   double previous = -1, first = -1, worst_increase = 0;
-  for (int k = 0; k < 5000; ++k) {
+  for (int k = 0; k < 20000; ++k) {
     pcdgen::control_step<Model>(P, G, hold_r ? pcdgen::Controller::pbsc : pcdgen::Controller::pbvc, k * h, x, w, cs,
                                 row);
-    if (hold_r) {  // r stays put up to the zero-order-hold error of the 1 ms sampling (Qrs νs varies in a step)
+    if (hold_r) {  // r stays put up to the zero-order-hold error (Qrs νs varies within a step)
       EXPECT_LT((x.q.tail<nr>() - cs.pbsc.r_ref).norm(), 1e-5);
     }
     const double Vs = row.m.V_s;
@@ -158,7 +158,7 @@ void expect_passive(bool hold_r) {
     previous = Vs;
     pcdgen::rk4_step<Model>(P, x, row.c.u, h, w);
   }
-  // Beyond integration error (RK4 with inputs held over each 1 ms step) Vs does not increase.
+  // Beyond integration error (RK4, inputs held over each step) Vs does not increase.
   EXPECT_LT(worst_increase, 1e-6 * std::max(1.0, first));
   EXPECT_LT(previous, first);
 }
