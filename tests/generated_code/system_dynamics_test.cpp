@@ -149,8 +149,10 @@ void expect_passive(bool hold_r) {
   for (int k = 0; k < 20000; ++k) {
     pcdgen::control_step<Model>(P, G, hold_r ? pcdgen::Controller::pbsc : pcdgen::Controller::pbvc, k * h, x, w, cs,
                                 row);
-    if (hold_r) {  // r stays put up to the zero-order-hold error (Qrs νs varies within a step)
-      EXPECT_LT((x.q.tail<nr>() - cs.pbsc.r_ref).norm(), 1e-5);
+    // r stays put up to the zero-order-hold error, first order in h (Qrs νs varies within a step;
+    // without the decoupling term of eq. 25 r would move by O(1)).
+    if (hold_r) {
+      EXPECT_LT((x.q.tail<nr>() - cs.pbsc.r_ref).norm(), 0.5 * h);
     }
     const double Vs = row.m.V_s;
     if (first < 0) first = Vs;
