@@ -32,6 +32,9 @@ struct Gains {
   std::array<double, 1> kd = { 12.0 };
   double pbvc_stop_kappa = 0.001, pbvc_stop_phi = 0.03;  // Sec. IV-A: ε1, ε2
   double pbsc_stop_kappa = 0.001, pbsc_stop_phi = 0.03;  // Sec. IV-B: ε1, δo
+  // Th. 3 switching: strip half-width δm, ‖νs‖ ≤ εv, |r − rσ| ≤ εr, separation D of (28).
+  double pbsc_delta_m = 0.05, pbsc_eps_v = 0.05, pbsc_eps_r = 0.05;
+  double pbsc_separation = 0.0;
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
@@ -122,8 +125,8 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = ((l_*l_)*P.ml + P.Ib)*(l_*l_)*P.Ib*P.ml;
-    d.Qs(0) = l_*P.Ib*dl_*P.ml*((l_*l_)*P.ml*2.0 + P.Ib);
+    d.Hs(0) = (l_*l_)*((l_*l_)*P.ml + P.Ib)*P.Ib*P.ml;
+    d.Qs(0) = l_*((l_*l_)*P.ml*2.0 + P.Ib)*P.Ib*dl_*P.ml;
     d.Hr(0) = P.ml;
     d.Qsr(0) = -dtheta_l_*l_*P.Ib*P.ml;
     d.Qrs(0) = dtheta_l_*l_*P.Ib*P.ml;
@@ -175,9 +178,9 @@ struct Model {
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = P.d*t1_*P.alpha*(1.0/2.0) + P.d*(P.alpha + 2.0)*(1.0/2.0);
-    dro(0) = P.d*P.alpha*t2_*G.w*(1.0/2.0);
-    ddro(0) = -P.d*t1_*P.alpha*(G.w*G.w)*(1.0/2.0);
+    ro(0) = P.d*(P.alpha + 2.0)*(1.0/2.0) + P.d*P.alpha*t1_*(1.0/2.0);
+    dro(0) = t2_*P.d*P.alpha*G.w*(1.0/2.0);
+    ddro(0) = -P.d*P.alpha*(G.w*G.w)*t1_*(1.0/2.0);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
@@ -213,7 +216,7 @@ struct Model {
         break;
       }
       case 1: {
-        r(0) = P.d*(P.alpha + 1.0);
+        r(0) = (P.alpha + 1.0)*P.d;
         break;
       }
       default: break;

@@ -33,6 +33,9 @@ struct Gains {
   std::array<double, 1> kd = { 10.0 };
   double pbvc_stop_kappa = 0.001, pbvc_stop_phi = 0.1;  // Sec. IV-A: ε1, ε2
   double pbsc_stop_kappa = 0.001, pbsc_stop_phi = 0.1;  // Sec. IV-B: ε1, δo
+  // Th. 3 switching: strip half-width δm, ‖νs‖ ≤ εv, |r − rσ| ≤ εr, separation D of (28).
+  double pbsc_delta_m = 0.05, pbsc_eps_v = 0.05, pbsc_eps_r = 0.05;
+  double pbsc_separation = 0.0;
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
@@ -98,7 +101,7 @@ struct Model {
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double theta_ = q(3);
     const double t0_ = std::cos(theta_);
-    const double t1_ = t0_*P.rho;
+    const double t1_ = P.rho*t0_;
     const double t2_ = std::sin(theta_);
     const double t3_ = P.rho*t2_;
     k.Ds.setZero();
@@ -122,7 +125,7 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = (P.rho*P.rho)*P.m + P.J;
+    d.Hs(0) = P.J + (P.rho*P.rho)*P.m;
     d.Hr(0) = P.Ih;
   }
 
@@ -147,7 +150,7 @@ struct Model {
     const double x_ = q(0);
     const double y_ = q(1);
     const double phi_ = q(2);
-    return G.ks*(x_*x_ + y_*y_ + phi_*phi_)*(1.0/2.0);
+    return (x_*x_ + y_*y_ + phi_*phi_)*G.ks*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².

@@ -34,6 +34,9 @@ struct Gains {
   std::array<double, 1> kd = { 8.0 };
   double pbvc_stop_kappa = 0.001, pbvc_stop_phi = 0.01;  // Sec. IV-A: ε1, ε2
   double pbsc_stop_kappa = 0.001, pbsc_stop_phi = 0.01;  // Sec. IV-B: ε1, δo
+  // Th. 3 switching: strip half-width δm, ‖νs‖ ≤ εv, |r − rσ| ≤ εr, separation D of (28).
+  double pbsc_delta_m = 0.05, pbsc_eps_v = 0.05, pbsc_eps_r = 0.05;
+  double pbsc_separation = 0.0;
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
@@ -71,7 +74,7 @@ struct Model {
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     const double theta_ = q(2);
     const double t0_ = std::sin(theta_);
-    const double t1_ = -P.d*P.m*t0_;
+    const double t1_ = -P.d*t0_*P.m;
     const double t2_ = std::cos(theta_);
     const double t3_ = P.d*P.m*t2_;
     M.setZero();
@@ -92,8 +95,8 @@ struct Model {
     const double t0_ = std::cos(theta_);
     const double t1_ = std::sin(theta_);
     C.setZero();
-    C(0, 2) = -P.d*t0_*P.m*dtheta_;
-    C(1, 2) = -P.d*P.m*t1_*dtheta_;
+    C(0, 2) = -P.d*P.m*t0_*dtheta_;
+    C(1, 2) = -P.d*P.m*dtheta_*t1_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.

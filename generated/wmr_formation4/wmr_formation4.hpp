@@ -43,6 +43,9 @@ struct Gains {
   std::array<double, 4> kd = { 12.0, 12.0, 12.0, 12.0 };
   double pbvc_stop_kappa = 0.001, pbvc_stop_phi = 0.02;  // Sec. IV-A: ε1, ε2
   double pbsc_stop_kappa = 0.001, pbsc_stop_phi = 0.02;  // Sec. IV-B: ε1, δo
+  // Th. 3 switching: strip half-width δm, ‖νs‖ ≤ εv, |r − rσ| ≤ εr, separation D of (28).
+  double pbsc_delta_m = 0.05, pbsc_eps_v = 0.05, pbsc_eps_r = 0.05;
+  double pbsc_separation = 0.0;
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
@@ -83,19 +86,19 @@ struct Model {
     const double theta3_ = q(10);
     const double theta4_ = q(11);
     const double t0_ = std::sin(theta1_);
-    const double t1_ = -P.d1*P.m1*t0_;
+    const double t1_ = -t0_*P.m1*P.d1;
     const double t2_ = std::cos(theta1_);
-    const double t3_ = P.d1*t2_*P.m1;
+    const double t3_ = P.m1*t2_*P.d1;
     const double t4_ = std::sin(theta2_);
-    const double t5_ = -t4_*P.d2*P.m2;
+    const double t5_ = -P.d2*t4_*P.m2;
     const double t6_ = std::cos(theta2_);
-    const double t7_ = P.d2*t6_*P.m2;
+    const double t7_ = P.d2*P.m2*t6_;
     const double t8_ = std::sin(theta3_);
     const double t9_ = -P.m3*t8_*P.d3;
     const double t10_ = std::cos(theta3_);
-    const double t11_ = P.m3*P.d3*t10_;
+    const double t11_ = P.m3*t10_*P.d3;
     const double t12_ = std::sin(theta4_);
-    const double t13_ = -P.d4*P.m4*t12_;
+    const double t13_ = -P.d4*t12_*P.m4;
     const double t14_ = std::cos(theta4_);
     const double t15_ = P.d4*t14_*P.m4;
     M.setZero();
@@ -117,7 +120,7 @@ struct Model {
     M(7, 11) = t15_;
     M(8, 0) = t1_;
     M(8, 1) = t3_;
-    M(8, 8) = (P.d1*P.d1)*P.m1 + P.Ic1;
+    M(8, 8) = P.Ic1 + P.m1*(P.d1*P.d1);
     M(9, 2) = t5_;
     M(9, 3) = t7_;
     M(9, 9) = (P.d2*P.d2)*P.m2 + P.Ic2;
@@ -149,13 +152,13 @@ struct Model {
     const double t6_ = std::cos(theta4_);
     const double t7_ = std::sin(theta4_);
     C.setZero();
-    C(0, 8) = -P.d1*P.m1*dtheta1_*t0_;
-    C(1, 8) = -t1_*P.d1*P.m1*dtheta1_;
-    C(2, 9) = -dtheta2_*t2_*P.d2*P.m2;
-    C(3, 9) = -dtheta2_*P.d2*t3_*P.m2;
-    C(4, 10) = -t4_*P.m3*dtheta3_*P.d3;
-    C(5, 10) = -P.m3*dtheta3_*t5_*P.d3;
-    C(6, 11) = -P.d4*P.m4*dtheta4_*t6_;
+    C(0, 8) = -t0_*P.m1*dtheta1_*P.d1;
+    C(1, 8) = -P.m1*dtheta1_*t1_*P.d1;
+    C(2, 9) = -P.d2*P.m2*dtheta2_*t2_;
+    C(3, 9) = -t3_*P.d2*P.m2*dtheta2_;
+    C(4, 10) = -P.m3*dtheta3_*t4_*P.d3;
+    C(5, 10) = -P.m3*dtheta3_*P.d3*t5_;
+    C(6, 11) = -t6_*P.d4*P.m4*dtheta4_;
     C(7, 11) = -t7_*P.d4*P.m4*dtheta4_;
   }
 
@@ -241,16 +244,16 @@ struct Model {
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
     d.Hs(3, 3) = P.m4;
-    d.Hr(0, 0) = (P.d1*P.d1)*P.m1 + P.Ic1;
+    d.Hr(0, 0) = P.Ic1 + P.m1*(P.d1*P.d1);
     d.Hr(1, 1) = (P.d2*P.d2)*P.m2 + P.Ic2;
     d.Hr(2, 2) = P.Ic3 + P.m3*(P.d3*P.d3);
     d.Hr(3, 3) = (P.d4*P.d4)*P.m4 + P.Ic4;
-    d.Qsr(0, 0) = -P.d1*P.m1*dtheta1_;
-    d.Qsr(1, 1) = -dtheta2_*P.d2*P.m2;
+    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
+    d.Qsr(1, 1) = -P.d2*P.m2*dtheta2_;
     d.Qsr(2, 2) = -P.m3*dtheta3_*P.d3;
     d.Qsr(3, 3) = -P.d4*P.m4*dtheta4_;
-    d.Qrs(0, 0) = P.d1*P.m1*dtheta1_;
-    d.Qrs(1, 1) = dtheta2_*P.d2*P.m2;
+    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
+    d.Qrs(1, 1) = P.d2*P.m2*dtheta2_;
     d.Qrs(2, 2) = P.m3*dtheta3_*P.d3;
     d.Qrs(3, 3) = P.d4*P.m4*dtheta4_;
   }
@@ -325,11 +328,9 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t0_ = -y4_;
-    const double t1_ = -y2_;
-    const double t2_ = -x1_;
-    const double t3_ = -x3_;
-    return G.ks*((t0_ + y1_ + 1.0)*(t0_ + y1_ + 1.0) + (t3_ + x2_)*(t3_ + x2_) + (t0_ + y3_)*(t0_ + y3_) + (y1_ + t1_)*(y1_ + t1_) + (x4_ + t2_)*(x4_ + t2_) + (x2_ + t2_ - 1.0)*(x2_ + t2_ - 1.0) + (y3_ + t1_ - 1.0)*(y3_ + t1_ - 1.0) + (t3_ + x4_ + 1.0)*(t3_ + x4_ + 1.0))*(1.0/2.0);
+    const double t0_ = -y3_;
+    const double t1_ = -x4_;
+    return ((x2_ - x1_ - 1.0)*(x2_ - x1_ - 1.0) + (x3_ + t1_ - 1.0)*(x3_ + t1_ - 1.0) + (t0_ + y2_ + 1.0)*(t0_ + y2_ + 1.0) + (y4_ + t0_)*(y4_ + t0_) + (t1_ + x1_)*(t1_ + x1_) + (x2_ - x3_)*(x2_ - x3_) + (y1_ - y4_ + 1.0)*(y1_ - y4_ + 1.0) + (y1_ - y2_)*(y1_ - y2_))*G.ks*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -343,46 +344,42 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t0_ = -y4_;
-    const double t1_ = -y2_;
-    const double t2_ = -x1_;
-    const double t3_ = -x3_;
-    const double t4_ = G.ks*2.0;
-    const double t5_ = -G.ks;
+    const double t0_ = G.ks*2.0;
+    const double t1_ = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = -((x4_ + x2_ - x1_*2.0 - 1.0)*G.ks);
-    grad(1) = (y1_*2.0 + t0_ + t1_ + 1.0)*G.ks;
-    grad(2) = G.ks*(t3_ + x2_*2.0 + t2_ - 1.0);
-    grad(3) = -((y1_ + y3_ - y2_*2.0 - 1.0)*G.ks);
-    grad(4) = -(G.ks*(x4_ + x2_ - x3_*2.0 + 1.0));
-    grad(5) = G.ks*(y3_*2.0 + t0_ + t1_ - 1.0);
-    grad(6) = G.ks*(x4_*2.0 + t3_ + t2_ + 1.0);
-    grad(7) = -((y1_ + y3_ - y4_*2.0 + 1.0)*G.ks);
-    hess(0, 0) = t4_;
-    hess(0, 2) = t5_;
-    hess(0, 6) = t5_;
-    hess(1, 1) = t4_;
-    hess(1, 3) = t5_;
-    hess(1, 7) = t5_;
-    hess(2, 0) = t5_;
-    hess(2, 2) = t4_;
-    hess(2, 4) = t5_;
-    hess(3, 1) = t5_;
-    hess(3, 3) = t4_;
-    hess(3, 5) = t5_;
-    hess(4, 2) = t5_;
-    hess(4, 4) = t4_;
-    hess(4, 6) = t5_;
-    hess(5, 3) = t5_;
-    hess(5, 5) = t4_;
-    hess(5, 7) = t5_;
-    hess(6, 0) = t5_;
-    hess(6, 4) = t5_;
-    hess(6, 6) = t4_;
-    hess(7, 1) = t5_;
-    hess(7, 5) = t5_;
-    hess(7, 7) = t4_;
+    grad(0) = -((x2_ - x1_*2.0 + x4_ - 1.0)*G.ks);
+    grad(1) = (y1_*2.0 - y4_ - y2_ + 1.0)*G.ks;
+    grad(2) = (x2_*2.0 - x3_ - x1_ - 1.0)*G.ks;
+    grad(3) = -((y1_ - y2_*2.0 + y3_ - 1.0)*G.ks);
+    grad(4) = -(G.ks*(x2_ - x3_*2.0 + x4_ + 1.0));
+    grad(5) = -((y4_ + y2_ - y3_*2.0 + 1.0)*G.ks);
+    grad(6) = -((x3_ + x1_ - x4_*2.0 - 1.0)*G.ks);
+    grad(7) = -(G.ks*(y1_ - y4_*2.0 + y3_ + 1.0));
+    hess(0, 0) = t0_;
+    hess(0, 2) = t1_;
+    hess(0, 6) = t1_;
+    hess(1, 1) = t0_;
+    hess(1, 3) = t1_;
+    hess(1, 7) = t1_;
+    hess(2, 0) = t1_;
+    hess(2, 2) = t0_;
+    hess(2, 4) = t1_;
+    hess(3, 1) = t1_;
+    hess(3, 3) = t0_;
+    hess(3, 5) = t1_;
+    hess(4, 2) = t1_;
+    hess(4, 4) = t0_;
+    hess(4, 6) = t1_;
+    hess(5, 3) = t1_;
+    hess(5, 5) = t0_;
+    hess(5, 7) = t1_;
+    hess(6, 0) = t1_;
+    hess(6, 4) = t1_;
+    hess(6, 6) = t0_;
+    hess(7, 1) = t1_;
+    hess(7, 5) = t1_;
+    hess(7, 7) = t0_;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).

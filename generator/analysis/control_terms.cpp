@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/numeric.hpp"
 #include "model/build_model.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
@@ -128,6 +129,25 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
       for (unsigned b = 0; b < ns; ++b) appears |= model.constraint_s(a, b).has(x);
     t.r_is_angle.push_back(angle && appears);
   }
+  // The initial velocity must be admissible: q̇0 ∈ D(q0) = span S(q0) (eq. 6), at default parameters.
+  {
+    GiNaC::exmap at = model.parameter_values();
+    for (unsigned i = 0; i < n; ++i) at[q[i]] = model.simulation.q0[i];
+    try {
+      const Eigen::MatrixXd S = evaluate(d.S, at);
+      Eigen::VectorXd dq0(n);
+      for (unsigned i = 0; i < n; ++i) dq0(i) = evaluate(model.simulation.dq0[i], at);
+      const Eigen::VectorXd v = S.colPivHouseholderQr().solve(dq0);
+      if ((S * v - dq0).norm() > 1e-9 * (1.0 + dq0.norm()))
+        errors.emplace_back(model.simulation.where.line ? model.simulation.where : spec_start,
+                            "simulation.dq0 violates the constraint: the initial velocity is not in D(q0) = span S(q0)");
+    } catch (const std::runtime_error& e) {
+      errors.emplace_back(model.simulation.where.line ? model.simulation.where : spec_start,
+                          std::string("simulation: the initial state does not evaluate: ") + e.what());
+    }
+  }
+  t.pbsc_delta_m = c.pbsc_delta_m, t.pbsc_eps_v = c.pbsc_eps_v, t.pbsc_eps_r = c.pbsc_eps_r;
+  t.pbsc_separation = c.pbsc_separation;
   t.stop_kappa_pbvc = c.pbvc_stop_kappa, t.stop_phi_pbvc = c.pbvc_stop_phi;
   t.stop_kappa_pbsc = c.pbsc_stop_kappa, t.stop_phi_pbsc = c.pbsc_stop_phi;
   if (!errors.empty()) throw SpecErrors(errors);

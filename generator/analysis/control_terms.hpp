@@ -5,6 +5,7 @@
 // time derivatives (eq. 24), the PBSC switching set (eq. 25), gains, targets and angle flags.
 #include <ginac/ginac.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct ControlTerms {
   std::vector<double> bs, kp, kd;          // diagonal gains (νs, r, r)
   std::vector<bool> r_is_angle;            // compared modulo 2π with its targets
   std::optional<double> stop_kappa_pbvc, stop_phi_pbvc, stop_kappa_pbsc, stop_phi_pbsc;
+  std::optional<double> pbsc_delta_m, pbsc_eps_v, pbsc_eps_r, pbsc_separation;
 };
 
 // Throws SpecErrors for what makes controllers impossible: missing gains, inputs that do not

@@ -72,13 +72,9 @@ class BlockDecomposer {
     const matrix M1 = block(b.M, 0, 0, ns, ns), M2 = block(b.M, 0, ns, ns, nr);
     b.M2tDs = simplify_matrix(mul(M2.transpose(), b.Ds));
     const matrix Hs0 = simplify_matrix(mul(mul(b.Ds.transpose(), M1), b.Ds));
-    if (k == 0) {
-      b.beta = matrix(ns, nr);
-    } else if (is_zero_matrix(b.M2tDs)) {
-      b.beta = matrix(ns, nr);  // Lemma 1: β = 0 exactly
-    } else {
-      b.beta = simplify_matrix(mul(mul(b.Ds, Hs0.inverse()), mul(b.Ds.transpose(), M2)).mul_scalar(-1));  // eq. (7)
-    }
+    // β from eq. (7) in every case, so that Lemma 1 is checked rather than assumed.
+    b.beta = k == 0 ? matrix(ns, nr)
+                    : simplify_matrix(mul(mul(b.Ds, Hs0.inverse()), mul(b.Ds.transpose(), M2)).mul_scalar(-1));
     b.S = matrix(n, k + nr);  // eq. (6)
     for (unsigned i = 0; i < ns; ++i) {
       for (unsigned j = 0; j < k; ++j) b.S(i, j) = b.Ds(i, j);
@@ -308,6 +304,12 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
 
   // ---- Numeric second check at sample points (whole system, global matrices). ----
   ZeroClaim M_pd = claim("M_positive_definite", "M is positive definite", "smallest eigenvalue at sample points");
+  Claim lemma1_numeric;
+  lemma1_numeric.id = "lemma1";
+  lemma1_numeric.statement = "β(r) = 0 iff M2ᵀ(r)Ds(r) = 0 (Lemma 1)";
+  lemma1_numeric.method = "exact zero tests of M2ᵀDs and of β from eq. (7); β recomputed numerically from M, Ds";
+  lemma1_numeric.numeric = true;
+  lemma1_numeric.samples = options.samples;
   M_pd.claim.symbolic = "not attempted";
   Sampler sampler(model);
   const auto q = model.q(), dq = model.dq();
@@ -356,6 +358,21 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
       const Eigen::MatrixXd Xr = evaluate(time_derivative(b.Hr, bd.r(), bd.dr()), at.values) - 2 * evaluate(b.Qr, at.values);
       numeric_zero(Hr_skew.claim, Xr + Xr.transpose(), std::max(1.0, Hr.norm()));
       numeric_zero(Q_anti.claim, evaluate(b.Qsr, at.values) + evaluate(b.Qrs, at.values).transpose(), std::max(1.0, Hs.norm()));
+      // As·Ds and β of eq. (7), from the numbers of M, As and Ds alone.
+      const unsigned ns_b = static_cast<unsigned>(d.blocks[i].s.size());
+      const Eigen::MatrixXd Ds = evaluate(b.Ds, at.values);
+      if (!d.blocks[i].rows.empty()) {
+        Eigen::MatrixXd A(d.blocks[i].rows.size(), ns_b);
+        for (unsigned r = 0; r < A.rows(); ++r)
+          for (unsigned c = 0; c < ns_b; ++c)
+            A(r, c) = evaluate(model.constraint_s(d.blocks[i].rows[r], d.blocks[i].s[c]), at.values);
+        numeric_zero(ADs.claim, A * Ds, std::max(1.0, A.norm() * Ds.norm()));
+      }
+      if (kk > 0) {
+        const Eigen::MatrixXd M1 = M.topLeftCorner(ns_b, ns_b), M2 = M.topRightCorner(ns_b, M.cols() - ns_b);
+        const Eigen::MatrixXd beta = -Ds * (Ds.transpose() * M1 * Ds).ldlt().solve(Ds.transpose() * M2);
+        numeric_zero(lemma1_numeric, beta - evaluate(b.beta, at.values), std::max(1.0, beta.norm()));
+      }
     }
       } catch (const std::runtime_error& e) {
       // Complex or infinite values (sqrt of a negative, a huge literal): the spec is at fault.
@@ -381,7 +398,8 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   }
   d.prop1 = {H_diag.claim, Hs_sym.claim, Hr_sym.claim, Hs_skew.claim, Hr_skew.claim, Q_anti.claim};
 
-  // ---- Lemma 1: β = 0 iff M2ᵀDs = 0. Both sides are evaluated independently. ----
+  // ---- Lemma 1: β = 0 iff M2ᵀDs = 0. Both sides are decided independently by exact zero tests;
+  // numerically, β of eq. (7) is recomputed from M and Ds at the sample points (lemma1_numeric).
   bool m2_zero = true;
   for (unsigned i = 0; i < d.M2tDs.rows(); ++i)
     for (unsigned j = 0; j < d.M2tDs.cols(); ++j)
@@ -390,18 +408,13 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
         d.beta_nonzero.push_back(fmt::format("(M2ᵀDs)[{},{}] = {}  (row {}, column νs{})", i + 1, j + 1,
                                              text(d.M2tDs(i, j)), model.r[i].name, j + 1));
       }
-  bool beta_zero = true;
-  if (!m2_zero) {
-    for (std::size_t i = 0; i < results.size(); ++i) beta_zero &= is_zero_matrix(results[i].beta);
-  }
-  d.beta_zero = m2_zero && beta_zero;
-  d.lemma1.id = "lemma1";
-  d.lemma1.statement = "β(r) = 0 iff M2ᵀ(r)Ds(r) = 0 (Lemma 1)";
-  d.lemma1.method = m2_zero ? "exact zero test of M2ᵀDs; β = 0 by eq. (7)"
-                            : "exact zero tests of M2ᵀDs and of β from eq. (7)";
-  d.lemma1.symbolic = (m2_zero == d.beta_zero) ? "proved" : "refuted";
-  d.lemma1.numeric = true;
-  d.lemma1.samples = options.samples;
+  const bool beta_zero = is_zero_matrix(d.beta);
+  d.beta_zero = beta_zero;
+  d.lemma1 = lemma1_numeric;
+  d.lemma1.symbolic = (m2_zero == beta_zero) ? "proved" : "refuted";
+  if (m2_zero != beta_zero)
+    d.lemma1.failures.push_back(fmt::format("M2ᵀDs {} zero but β {} zero", m2_zero ? "is" : "is not",
+                                            beta_zero ? "is" : "is not"));
   return d;
 }
 

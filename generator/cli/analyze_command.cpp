@@ -39,9 +39,11 @@ std::function<int()> add_analyze(CLI::App& app) {
     // Render everything before writing anything, so a failure leaves no partial output.
     const std::string markdown = analysis_markdown(model, d, hash);
     const std::string json = options->json.empty() ? "" : analysis_json(model, d, hash).dump(2) + "\n";
-    if (!options->json.empty()) write_file_atomically(options->json, json);
-    if (!options->markdown.empty()) write_file_atomically(options->markdown, markdown);
-    else if (!options->quiet) std::cout << markdown;
+    std::vector<std::pair<std::string, std::string>> files;
+    if (!options->json.empty()) files.emplace_back(options->json, json);
+    if (!options->markdown.empty()) files.emplace_back(options->markdown, markdown);
+    write_files_atomically(files);
+    if (options->markdown.empty() && !options->quiet) std::cout << markdown;
     return 0;
   };
 }

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "io/atomic_file.hpp"
 #include "model/build_model.hpp"
 #include "spec/diagnostic.hpp"
 
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
     for (const auto& error : e.errors()) std::cerr << error.what() << "\n";
     return 1;
   } catch (const pcdgen::SpecError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  } catch (const pcdgen::OutputError& e) {
     std::cerr << e.what() << "\n";
     return 1;
   } catch (const std::exception& e) {

@@ -44,13 +44,20 @@ std::function<int()> add_simulate(CLI::App& app) {
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
   cmd->add_option("--controller", o->controller, "pbvc (time-varying, Th. 2) or pbsc (switching, Th. 3)")
       ->check(CLI::IsMember({"pbvc", "pbsc"}));
-  cmd->add_option("--t-final", o->t_final, "simulated time [s] (default: the spec's simulation.t_final)");
-  cmd->add_option("--dt", o->dt, "integration step [s] (default: the spec's simulation.dt)");
-  cmd->add_option("--rate", o->rate, "control rate [Hz], zero-order hold (default: the spec's, else every step)");
-  cmd->add_option("--delta-m", o->delta_m, "PBSC: strip half-width δm around the switching manifold");
-  cmd->add_option("--eps-v", o->eps_v, "PBSC: switch only when ‖νs‖ ≤ εv");
-  cmd->add_option("--eps-r", o->eps_r, "PBSC: switch only when |r − rσ| ≤ εr");
-  cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)");
+  cmd->add_option("--t-final", o->t_final, "simulated time [s] (default: the spec's simulation.t_final)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--dt", o->dt, "integration step [s] (default: the spec's simulation.dt)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rate", o->rate, "control rate [Hz], zero-order hold (default: the spec's, else every step)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--delta-m", o->delta_m, "PBSC: strip half-width δm around the switching manifold")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--eps-v", o->eps_v, "PBSC: switch only when ‖νs‖ ≤ εv")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--eps-r", o->eps_r, "PBSC: switch only when |r − rσ| ≤ εr")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", o->out, "output directory (default: out)");
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");

@@ -137,6 +137,10 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("pbvc_stop_phi", cpp_double(c.stop_phi_pbvc.value_or(1e-2)));
   set("pbsc_stop_kappa", cpp_double(c.stop_kappa_pbsc.value_or(1e-3)));
   set("pbsc_stop_phi", cpp_double(c.stop_phi_pbsc.value_or(1e-2)));
+  set("pbsc_delta_m", cpp_double(c.pbsc_delta_m.value_or(0.05)));
+  set("pbsc_eps_v", cpp_double(c.pbsc_eps_v.value_or(0.05)));
+  set("pbsc_eps_r", cpp_double(c.pbsc_eps_r.value_or(0.05)));
+  set("pbsc_separation", cpp_double(c.pbsc_separation.value_or(0.0)));
 
   {
     FunctionBody b = body_with(names, false);

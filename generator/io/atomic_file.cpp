@@ -1,35 +1,55 @@
 #include "io/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 
 namespace pcdgen {
 
-void write_file_atomically(const std::string& path, const std::string& content) {
+namespace {
+
+std::string temporary_for(const std::string& path) { return path + ".tmp." + std::to_string(::getpid()); }
+
+void write_temporary(const std::string& path, const std::string& content) {
   const std::filesystem::path target(path);
-  if (target.has_parent_path() && !std::filesystem::exists(target.parent_path()))
-    throw std::runtime_error(path + ": error: directory " + target.parent_path().string() + " does not exist");
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": error: cannot write " + temporary);
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw std::runtime_error(path + ": error: writing failed");
+  if (target.has_parent_path() && !std::filesystem::is_directory(target.parent_path()))
+    throw OutputError(path + ": error: directory " + target.parent_path().string() + " does not exist");
+  const std::string temporary = temporary_for(path);
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  if (!out) throw OutputError(path + ": error: cannot write here");
+  out << content;
+  out.flush();
+  if (!out) {
+    std::remove(temporary.c_str());
+    throw OutputError(path + ": error: writing failed");
+  }
+}
+
+}  // namespace
+
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::size_t written = 0;
+  try {
+    for (; written < files.size(); ++written) write_temporary(files[written].first, files[written].second);
+  } catch (...) {
+    for (std::size_t i = 0; i < written; ++i) std::remove(temporary_for(files[i].first).c_str());
+    throw;
+  }
+  for (const auto& [path, content] : files) {
+    std::error_code ec;
+    std::filesystem::rename(temporary_for(path), path, ec);
+    if (ec) {
+      for (const auto& f : files) std::remove(temporary_for(f.first).c_str());
+      throw OutputError(path + ": error: cannot rename into place: " + ec.message());
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(temporary, target, ec);
-  if (ec) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": error: cannot rename into place: " + ec.message());
-  }
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  write_files_atomically({{path, content}});
 }
 
 }  // namespace pcdgen

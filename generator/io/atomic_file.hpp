@@ -1,11 +1,22 @@
 #pragma once
-// Output files appear whole or not at all: written to a temporary beside the target, then
-// renamed. A failed run leaves no partial report behind.
+// Output files appear whole or not at all: written to temporaries beside the targets, then
+// renamed. A failed run leaves no partial output behind.
+#include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace pcdgen {
 
-// Throws std::runtime_error naming the path on failure.
+// An output file could not be written; what() is "path: error: reason".
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 void write_file_atomically(const std::string& path, const std::string& content);
+
+// All or nothing for a set of files: every temporary is written before any is renamed.
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace pcdgen

@@ -47,6 +47,8 @@ class Builder {
     template_tau_ = generalized_forces(template_table(true));
     if (!errors_.empty()) throw SpecErrors(errors_);
     stack_agents();
+    read_gains();
+    check_global_names();
     read_bounds();
     read_control();
     read_simulation();
@@ -362,7 +364,7 @@ class Builder {
         continue;
       }
       for (const auto& u : t_.inputs)
-        if (tau(i, 0).has(u.symbol) && !tau(i, 0).is_polynomial(u.symbol))
+        if (tau(i, 0).has(u.symbol) && (!tau(i, 0).is_polynomial(u.symbol) || tau(i, 0).expand().degree(u.symbol) > 1))
           error(text->where, fmt::format("actuation.tau is not linear in the input {}", u.name));
     }
     return tau;
@@ -471,6 +473,27 @@ class Builder {
     return out;
   }
 
+  void read_gains() {
+    for (const auto& g : spec_.control.gains)
+      model_.control.gains.push_back(
+          {NamedSymbol{g.name.text, GiNaC::realsymbol(g.name.text), g.name.where}, g.value, "", "", 0});
+  }
+
+  // After stacking, every symbol name (x3, dx3, m3, u_left3, gains) is distinct.
+  void check_global_names() {
+    std::map<std::string, SourceLocation> seen;
+    auto check = [&](const NamedSymbol& n) {
+      auto [it, fresh] = seen.emplace(n.name, n.where);
+      if (!fresh)
+        error(n.where, fmt::format("the name '{}' arises twice once agents are indexed (also from {})", n.name,
+                                   it->second.str()));
+    };
+    for (const auto* group : {&model_.s, &model_.r, &model_.ds, &model_.dr, &model_.inputs})
+      for (const auto& c : *group) check(c);
+    for (const auto& p : model_.parameters) check(p.name);
+    for (const auto& g : model_.control.gains) check(g.name);
+  }
+
   void read_bounds() {
     const unsigned nr = model_.nr();
     model_.r_bounds.assign(nr, {-3.141592653589793, 3.141592653589793});
@@ -550,14 +573,15 @@ class Builder {
     goal.present = c.present;
     goal.where = c.where;
     if (!c.present) return;
-    for (const auto& g : c.gains)
-      goal.gains.push_back({NamedSymbol{g.name.text, GiNaC::realsymbol(g.name.text), g.name.where}, g.value, "", "", 0});
     goal.gain_lists = c.gain_lists;
+    goal.pbsc_delta_m = c.pbsc.delta_m, goal.pbsc_eps_v = c.pbsc.eps_v, goal.pbsc_eps_r = c.pbsc.eps_r;
+    goal.pbsc_separation = c.pbsc.separation;
     const unsigned n = model_.n(), ns = model_.ns();
     goal.target_given.assign(n, false);
     goal.target = coordinate_values(c.target, "control.target", std::vector<ex>(n, 0), &goal.target_given, false);
-    goal.pbvc_target = coordinate_values(c.pbvc.target, "control.pbvc.target", goal.target, nullptr, false);
-    goal.pbsc_target = coordinate_values(c.pbsc.target, "control.pbsc.target", goal.target, nullptr, false);
+    goal.pbvc_given = goal.pbsc_given = goal.target_given;
+    goal.pbvc_target = coordinate_values(c.pbvc.target, "control.pbvc.target", goal.target, &goal.pbvc_given, false);
+    goal.pbsc_target = coordinate_values(c.pbsc.target, "control.pbsc.target", goal.target, &goal.pbsc_given, false);
 
     const SymbolTable table = global_table(true, false);
     if (c.potential) {
@@ -619,6 +643,7 @@ class Builder {
     const Simulation& sim = spec_.simulation;
     const unsigned n = model_.n();
     SimulationSetup& out = model_.simulation;
+    out.where = sim.where;
     out.q0 = coordinate_values(sim.q0, "simulation.q0", std::vector<ex>(n, 0), nullptr, false);
     // dq0 is keyed by coordinate name too (the velocity of that coordinate).
     out.dq0 = coordinate_values(sim.dq0, "simulation.dq0", std::vector<ex>(n, 0), nullptr, false);

@@ -19,6 +19,16 @@ json expressions(const std::vector<GiNaC::ex>& v) {
   return out;
 }
 
+// name -> value for the coordinates a target fixes; null where s floats (e.g. a formation).
+json target_json(const Model& model, const std::vector<GiNaC::ex>& values, const std::vector<bool>& given) {
+  json out = json::object();
+  for (unsigned i = 0; i < model.n(); ++i)
+    out[model.coordinate_name(i)] = given[i] ? json(sympy_text(values[i])) : json(nullptr);
+  return out;
+}
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
 json control_json(const Model& model) {
   const ControlGoal& c = model.control;
   json out;
@@ -43,14 +53,16 @@ json control_json(const Model& model) {
   if (!c.pbvc_profile.empty()) {
     json profile = json::object();
     for (unsigned i = 0; i < model.nr(); ++i) profile[model.r[i].name] = sympy_text(c.pbvc_profile[i]);
-    out["pbvc"] = {{"profile", profile}, {"target", expressions(c.pbvc_target)},
+    out["pbvc"] = {{"profile", profile}, {"target", target_json(model, c.pbvc_target, c.pbvc_given)},
                    {"stop", stop(c.pbvc_stop_kappa, c.pbvc_stop_phi)}};
   }
   if (!c.pbsc_switching.empty()) {
     json set = json::array();
     for (const auto& element : c.pbsc_switching) set.push_back(expressions(element));
-    out["pbsc"] = {{"switching", set}, {"target", expressions(c.pbsc_target)},
-                   {"stop", stop(c.pbsc_stop_kappa, c.pbsc_stop_phi)}};
+    out["pbsc"] = {{"switching", set}, {"target", target_json(model, c.pbsc_target, c.pbsc_given)},
+                   {"stop", stop(c.pbsc_stop_kappa, c.pbsc_stop_phi)},
+                   {"delta_m", optional_number(c.pbsc_delta_m)}, {"eps_v", optional_number(c.pbsc_eps_v)},
+                   {"eps_r", optional_number(c.pbsc_eps_r)}, {"separation", optional_number(c.pbsc_separation)}};
   }
   return out;
 }
@@ -129,6 +141,13 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
                    {"prop1", {{"holds", d.prop1_holds()}, {"claims", prop1_claims}}},
                    {"theorems_2_3_apply", d.beta_zero && d.prop1_holds()}};
   out["control"] = control_json(model);
+  json bounds = json::object();
+  for (unsigned i = 0; i < model.nr(); ++i)
+    if (model.r_bounded[i]) bounds[model.r[i].name] = {model.r_bounds[i].first, model.r_bounds[i].second};
+  out["bounds"] = bounds;
+  const SimulationSetup& sim = model.simulation;
+  out["simulation"] = {{"q0", expressions(sim.q0)}, {"dq0", expressions(sim.dq0)}, {"t_final", sim.t_final},
+                       {"dt", sim.dt}, {"control_rate", sim.control_rate}};
   return out;
 }
 

@@ -84,7 +84,7 @@ struct PbscSpec {
   bool present = false;
   std::vector<std::map<std::string, ExprText>> switching;  // the set {r_1 … r_ps}
   std::map<std::string, AgentValues> target;
-  std::optional<double> delta_m, eps_v, delta_o, separation;
+  std::optional<double> delta_m, eps_v, eps_r, separation;  // Th. 3 switching thresholds
   StopCriterion stop;
   SourceLocation where;
 };

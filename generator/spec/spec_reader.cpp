@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -166,12 +167,20 @@ class Reader {
   }
 
   // name -> scalar expression, or (multi-agent) name -> list of per-agent expressions.
+  // A mapping's key as a name, rejecting a key given twice (YAML would keep one silently).
+  Name unique_key(const YAML::Node& key, std::set<std::string>& seen, const std::string& what) const {
+    Name out = name(key, what + " key");
+    if (!seen.insert(out.text).second) fail(key, "'" + out.text + "' is given twice in " + what);
+    return out;
+  }
+
   std::map<std::string, AgentValues> values_by_name(const YAML::Node& n,
                                                     const std::string& what) const {
     expect_map(n, what);
     std::map<std::string, AgentValues> out;
+    std::set<std::string> seen;
     for (const auto& item : n) {
-      const Name key = name(item.first, what + " key");
+      const Name key = unique_key(item.first, seen, what);
       AgentValues v{{}, at(item.first)};
       if (item.second.IsSequence()) {
         v.values = exprs(item.second, what + "." + key.text);
@@ -229,8 +238,9 @@ std::map<std::string, ExprText> read_r_values(const Reader& rd, const YAML::Node
                                               const std::string& what) {
   rd.expect_map(n, what);
   std::map<std::string, ExprText> out;
+  std::set<std::string> seen;
   for (const auto& item : n) {
-    const Name key = rd.name(item.first, what + " key");
+    const Name key = rd.unique_key(item.first, seen, what);
     out.emplace(key.text, rd.expr(item.second, what + "." + key.text));
   }
   return out;
@@ -288,8 +298,9 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
   }
   if (const auto gains = n["gains"]) {
     rd.expect_map(gains, "control.gains");
+    std::set<std::string> seen;
     for (const auto& item : gains) {
-      const Name key = rd.name(item.first, "control.gains name");
+      const Name key = rd.unique_key(item.first, seen, "control.gains");
       if (item.second.IsSequence()) {
         std::vector<double> values;
         for (const auto& v : item.second) values.push_back(rd.number(v, "control.gains." + key.text));
@@ -310,7 +321,7 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
   }
   if (const auto w = n["pbsc"]) {
     rd.expect_map(w, "control.pbsc");
-    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "delta_o", "separation"},
+    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "separation"},
                   "'control.pbsc'");
     c.pbsc.present = true;
     c.pbsc.where = rd.at(w);
@@ -323,7 +334,7 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
     if (w["stop"]) c.pbsc.stop = read_stop(rd, w["stop"], "control.pbsc.stop");
     if (w["delta_m"]) c.pbsc.delta_m = rd.number(w["delta_m"], "control.pbsc.delta_m");
     if (w["eps_v"]) c.pbsc.eps_v = rd.number(w["eps_v"], "control.pbsc.eps_v");
-    if (w["delta_o"]) c.pbsc.delta_o = rd.number(w["delta_o"], "control.pbsc.delta_o");
+    if (w["eps_r"]) c.pbsc.eps_r = rd.number(w["eps_r"], "control.pbsc.eps_r");
     if (w["separation"]) c.pbsc.separation = rd.number(w["separation"], "control.pbsc.separation");
   }
   return c;
@@ -397,8 +408,9 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
     if (act["inputs"]) spec.actuation.inputs = rd.names(act["inputs"], "actuation.inputs");
     if (const auto tau = act["tau"]) {
       if (tau.IsMap()) {
+        std::set<std::string> seen;
         for (const auto& item : tau) {
-          const Name key = rd.name(item.first, "actuation.tau key");
+          const Name key = rd.unique_key(item.first, seen, "actuation.tau");
           spec.actuation.tau_by_name.emplace(key.text, rd.expr(item.second, "actuation.tau." + key.text));
         }
       } else {
@@ -409,8 +421,9 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
 
   if (const auto b = root["bounds"]) {
     rd.expect_map(b, "bounds");
+    std::set<std::string> seen;
     for (const auto& item : b) {
-      const Name key = rd.name(item.first, "bounds key");
+      const Name key = rd.unique_key(item.first, seen, "bounds");
       rd.expect_list(item.second, "bounds." + key.text);
       if (item.second.size() != 2) rd.fail(item.second, "a bound is a pair [lower, upper]");
       spec.bounds[key.text] = {rd.expr(item.second[0], "bounds." + key.text),
@@ -427,8 +440,9 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
     if (spec.agents.count < 1) rd.fail(a["count"], "'agents.count' must be at least 1");
     if (const auto p = a["parameters"]) {
       rd.expect_map(p, "agents.parameters");
+      std::set<std::string> seen;
       for (const auto& item : p) {
-        const Name key = rd.name(item.first, "agents.parameters key");
+        const Name key = rd.unique_key(item.first, seen, "agents.parameters");
         rd.expect_list(item.second, "agents.parameters." + key.text);
         std::vector<double> values;
         for (const auto& v : item.second) values.push_back(rd.number(v, "agents.parameters." + key.text));
@@ -495,6 +509,7 @@ Spec read_spec_text(const std::string& text, const std::string& file) {
 }
 
 Spec read_spec_file(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw SpecError({path, 0, 0}, "this is a directory, not a spec file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SpecError({path, 0, 0}, "cannot open the spec file");
   std::ostringstream text;

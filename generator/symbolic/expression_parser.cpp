@@ -160,6 +160,8 @@ class Parser {
     std::string name;
     while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_'))
       name += s_[pos_++];
+    if (pos_ < s_.size() && static_cast<unsigned char>(s_[pos_]) >= 0x80)
+      fail(start, "names are ASCII letters, digits and '_' only");
     skip_space();
     const bool call = pos_ < s_.size() && s_[pos_] == '(';
     static const char* functions[] = {"sin", "cos", "tan", "exp", "log", "sqrt"};
