@@ -22,11 +22,15 @@ build: configure
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# The main job on the default system: the analysis report, then both controllers simulated
+# (generated, compiled, run) with their CSV, summary JSON and plot.
 demo: build
 	@mkdir -p $(OUT)
 	@name=$$(basename $(DEMO) .yaml); \
 	  $(BUILD)/pcdgen analyze $(DEMO) --json $(OUT)/$$name.json --markdown $(OUT)/$$name.md && \
-	  echo "demo: wrote $(OUT)/$$name.md and $(OUT)/$$name.json"
+	  echo "demo: wrote $(OUT)/$$name.md and $(OUT)/$$name.json" && \
+	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbvc --out $(OUT) && \
+	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbsc --out $(OUT)
 
 bench: build
 	@$(BUILD)/bench/pcdgen_bench --benchmark_counters_tabular=true

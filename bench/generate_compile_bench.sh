@@ -130,18 +130,30 @@ for n in "${sizes[@]}"; do
     continue
   fi
   t1=$(now)
+  gen=$(elapsed "$t0" "$t1")
   header=$dir/out/$name/$name.hpp
   kib=$(awk -v b="$(wc -c < "$header")" 'BEGIN { printf "%.0f", b / 1024 }')
-  if ! "$cxx" -std=c++20 "${cxxflags[@]}" -I"$top/runtime" -I"$dir/out" "${eigen[@]}" "$dir/main.cpp" -o "$dir/main" \
-      > "$dir/compile.log" 2>&1; then
+  compile() { "$cxx" -std=c++20 "${cxxflags[@]}" "$@" -I"$top/runtime" -I"$dir/out" "${eigen[@]}" "$dir/main.cpp" \
+      -o "$dir/main" > "$dir/compile.log" 2>&1; }
+  note=""
+  if ! compile; then
     t2=$(now)
-    printf '%6s %6s %12s %12s %12s %12s %10s\n' "$n" "$((3 * n))" "$(elapsed "$t0" "$t1")" \
-      "FAILED($(elapsed "$t1" "$t2"))" "-" "$kib" "-"
-    grep -m5 -E 'error|static assertion' "$dir/compile.log" | cut -c1-300 | sed 's/^/    /'
-    continue
+    printf '%6s %6s %12s %12s %12s %12s %10s\n' "$n" "$((3 * n))" "$gen" "FAILED" "($(elapsed "$t1" "$t2"))" "$kib" "-"
+    grep -m3 -E 'error|static assertion' "$dir/compile.log" | cut -c1-200 | sed 's/^/    /'
+    # Fixed-size Eigen objects over 128 KiB (Mat<n, n> for n > 128) trip Eigen's stack-size guard;
+    # time the compilation once more with the guard off, to see the cost anyway.
+    grep -q OBJECT_ALLOCATED_ON_STACK_IS_TOO_BIG "$dir/compile.log" || continue
+    note=" (-DEIGEN_STACK_ALLOCATION_LIMIT=0)"
+    t1=$(now)
+    if ! compile -DEIGEN_STACK_ALLOCATION_LIMIT=0; then
+      printf '%6s %6s %12s %12s\n' "$n" "$((3 * n))" "" "FAILED again with EIGEN_STACK_ALLOCATION_LIMIT=0"
+      grep -m3 -E 'error' "$dir/compile.log" | cut -c1-200 | sed 's/^/    /'
+      continue
+    fi
   fi
   t2=$(now)
-  if (ulimit -s unlimited 2>/dev/null || true; "$dir/main") > "$dir/run.log" 2>&1; then run=ok; else run="rc=$?"; fi
-  printf '%6s %6s %12s %12s %12s %12s %10s\n' "$n" "$((3 * n))" "$(elapsed "$t0" "$t1")" "$(elapsed "$t1" "$t2")" \
-    "$(elapsed "$t0" "$t2")" "$kib" "$run"
+  if "$dir/main" > "$dir/run.log" 2>&1; then run=ok; else run="rc=$?"; fi
+  comp=$(elapsed "$t1" "$t2")
+  printf '%6s %6s %12s %12s %12s %12s %10s%s\n' "$n" "$((3 * n))" "$gen" "$comp" \
+    "$(awk -v a="$gen" -v b="$comp" 'BEGIN { printf "%.2f", a + b }')" "$kib" "$run" "$note"
 done

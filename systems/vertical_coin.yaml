@@ -21,12 +21,15 @@ bounds:
 control:
   target: {x: 0, y: 0, phi: 0, theta: pi/3}
   potential: ks/2*(x^2 + y^2 + phi^2)
-  gains: {ks: 50, bs: 10, kp: 20, kd: 10, w: 2}
+  gains: {ks: 50, bs: 10, kp: 80, kd: 24, w: 4}   # ks from the paper; the rest chosen (docs/results.md)
   pbvc:
     target: {theta: pi/4}
     profile: {theta: w*t}
     stop: {kappa: 1e-3, phi: 0.1}
   pbsc:
     switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]
+    delta_m: 0.5      # switch within 0.5 of the current manifold G_sigma ...
+    eps_v: 0.3        # ... with |nu_s| <= 0.3 ...
+    eps_r: 0.1        # ... and theta within 0.1 rad of theta_sigma
     stop: {kappa: 1e-3, phi: 0.1}
 simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 20, dt: 1e-3}

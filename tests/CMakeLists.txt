@@ -18,3 +18,8 @@ pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp)
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
+
+# make install + a user project built from the installed package (examples/my_robot).
+add_test(NAME install_and_build_example
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_build_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_build_example PROPERTIES TIMEOUT 600)

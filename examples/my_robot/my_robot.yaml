@@ -1,0 +1,34 @@
+# One differential-drive wheeled mobile robot (paper Fig. 8, eq. 34-35): (x, y) is the geometric
+# centre between the wheels, the centre of mass lies a distance d ahead of it along the heading.
+system: my_robot
+description: A user's own differential-drive robot, built with find_package(pcdgen) and pcdgen_add_system().
+parameters:
+  m:  {value: 1.0, unit: kg, description: mass}
+  Ic: {value: 0.1, unit: kg m^2, description: moment of inertia about the centre of mass}
+  d:  {value: 0.1, unit: m, description: distance from the wheel-axle centre to the centre of mass}
+  c:  {value: 0.1, unit: m, description: half the distance between the wheels}
+  rw: {value: 0.0325, unit: m, description: wheel radius}
+coordinates:
+  s: [x, y]
+  r: [theta]
+# eq. (34): M = [[m, 0, -m d sinθ], [0, m, m d cosθ], [-m d sinθ, m d cosθ, Ic + m d²]]
+kinetic_energy: m/2*(dx^2 + dy^2) + m*d*dtheta*(cos(theta)*dy - sin(theta)*dx) + (Ic + m*d^2)/2*dtheta^2
+constraints:
+  - sin(theta)*dx - cos(theta)*dy      # no side slip
+actuation:
+  inputs: [u_right, u_left]           # wheel torques
+  tau:
+    x: cos(theta)*(u_right + u_left)/rw
+    y: sin(theta)*(u_right + u_left)/rw
+    theta: c*(u_right - u_left)/rw
+control:
+  target: {x: 0, y: 0, theta: 0}
+  potential: ks/2*(x^2 + y^2)
+  gains: {ks: 10, bs: 4, kp: 20, kd: 8, w: 1.5}
+  pbvc:
+    profile: {theta: w*t}
+    stop: {kappa: 1e-3, phi: 0.01}
+  pbsc:
+    switching: [{theta: pi/4}, {theta: 3*pi/4}]
+    stop: {kappa: 1e-3, phi: 0.01}
+simulation: {q0: {x: 1, y: 1, theta: 0}, dq0: zero, t_final: 20, dt: 1e-3}
