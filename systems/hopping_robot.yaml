@@ -5,8 +5,8 @@ description: Hopping robot in its flight phase, rotational motion only (Lee & Lu
 parameters:
   Ib:    {value: 0.5, unit: kg m^2, description: body moment of inertia}
   ml:    {value: 1.0, unit: kg, description: "leg mass, concentrated at distance l"}
-  d:     {value: 1.0, unit: m, description: shortest leg length used by the controllers}
-  alpha: {value: 0.5, unit: "1", description: "leg extension ratio: l lies in [d, (1+alpha) d]"}
+  d:     {value: 0.5, unit: m, description: shortest leg length used by the controllers}
+  alpha: {value: 2.0, unit: "1", description: "leg extension ratio: l lies in [d, (1+alpha) d]"}
 coordinates:
   s: [theta_b, theta_l]
   r: [l]
@@ -21,11 +21,14 @@ bounds:
 control:
   target: {theta_b: pi/4, theta_l: 3*pi/4, l: 1}
   potential: 47/2*(0.15*(theta_b - pi/4)^2 + (theta_l - 3*pi/4)^2)   # K = 47 diag(0.15, 1)
-  gains: {bs: 5, kp: 40, kd: 12, w: 2}
+  gains: {bs: 2, kp: 100, kd: 20, w: 4}   # chosen, see docs/results.md (the paper gives only K)
   pbvc:
     profile: {l: d*(1 + alpha/2) + d*alpha/2*sin(w*t)}
     stop: {kappa: 1e-3, phi: 0.03}
   pbsc:
     switching: [{l: d}, {l: (1 + alpha)*d}]
+    delta_m: 0.3
+    eps_v: 0.3
+    eps_r: 0.05
     stop: {kappa: 1e-3, phi: 0.03}
 simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 30, dt: 1e-3}

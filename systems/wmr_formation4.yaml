@@ -34,12 +34,15 @@ control:
       gain: ks
       position: [x, y]
       offsets: [[0, 0], [1, 0], [1, 1], [0, 1]]   # a unit square
-  gains: {ks: 200, bs: 20, kp: 40, kd: 12, w: 1}
+  gains: {ks: 200, bs: 60, kp: 200, kd: 15.5, w: 4}   # ks from the paper; the rest chosen (docs/results.md)
   pbvc:
     profile: {theta: w*t}        # θ_o(t) = ω t, the same for every agent
     stop: {kappa: 1e-3, phi: 0.02}
   pbsc:
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
+    delta_m: 0.3
+    eps_v: 0.3
+    eps_r: 0.1
     stop: {kappa: 1e-3, phi: 0.02}
 simulation:
   q0: {x: [0.3, 1.8, 1.5, -0.6], y: [-0.5, 0.2, 1.9, 1.2], theta: [0, 0.5, -0.4, 1.0]}
