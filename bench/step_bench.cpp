@@ -30,15 +30,16 @@ using pcdgen::Mat;
 using pcdgen::Vec;
 namespace bl = pcdgen::bench::baseline;
 
-// A fixed, generic state near the spec's initial state: q0 + 0.1 sin(1 + i), v_i = 0.5 cos(1 + 2i)
-// (‖νs‖ > εv, so the PBSC supervisor takes its no-switch path; the stopping criterion is far).
+// A fixed, generic state near the spec's initial state: q0 + 0.1 sin(1 + i), v_i = cos(1 + 2i).
+// ‖νs‖ > εv and r is away from rσ, so the PBSC supervisor takes its no-switch path (no manifold
+// distance, no switch; checked after the run), and the stopping criterion does not fire.
 template <class Model>
 pcdgen::State<Model> bench_state(const typename Model::Params& P, const typename Model::Gains& G) {
   Vec<Model::n> q0, dq0;
   Model::initial_state(P, G, q0, dq0);
   pcdgen::State<Model> x;
   for (int i = 0; i < Model::n; ++i) x.q(i) = q0(i) + 0.1 * std::sin(1.0 + i);
-  for (int i = 0; i < Model::nv; ++i) x.v(i) = 0.5 * std::cos(1.0 + 2.0 * i);
+  for (int i = 0; i < Model::nv; ++i) x.v(i) = std::cos(1.0 + 2.0 * i);
   return x;
 }
 

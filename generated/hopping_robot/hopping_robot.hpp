@@ -65,15 +65,39 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dtheta_b", "dtheta_l", "dl" };
   static constexpr std::array<const char*, ni> input_names = { "tau_w", "f_l" };
   static constexpr std::array<bool, nr> r_is_angle = { false };
+  static constexpr int parameter_count = 4;
+  // The i-th physical parameter (declaration order), for perturbation studies.
+  static double& parameter(Params& P, int i) noexcept {
+    switch (i) {
+      case 0: return P.Ib;
+      case 1: return P.ml;
+      case 2: return P.d;
+      case 3: return P.alpha;
+      default: {
+        static double none = 0;  // out of range: a harmless dummy
+        return none;
+      }
+    }
+  }
+  // Gains the spec sets for one controller only (control.pbvc.gains, control.pbsc.gains);
+  // controller: 0 = PBVC, 1 = PBSC.
+  static void controller_gains([[maybe_unused]] Gains& G, [[maybe_unused]] int controller) noexcept {
+  }
   // The spec's simulation block.
   static constexpr double default_t_final = 30.0, default_dt = 0.001, default_control_rate = 0.0;
+  // The spec's simulation.realism block (Sec. V-D effects); enabled = false when absent.
+  static constexpr bool realism_enabled = false;
+  static constexpr double realism_parameter_spread = 0.0, realism_noise_s = 0.0,
+                          realism_noise_r = 0.0, realism_quantum_s = 0.0,
+                          realism_quantum_r = 0.0, realism_velocity_filter_hz = 0.0,
+                          realism_u_max = std::numeric_limits<double>::infinity(), realism_coulomb = 0.0;
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     const double l_ = q(2);
     M.setZero();
     M(0, 0) = P.Ib;
-    M(1, 1) = (l_*l_)*P.ml;
+    M(1, 1) = P.ml*(l_*l_);
     M(2, 2) = P.ml;
   }
 
@@ -84,9 +108,9 @@ struct Model {
     const double dtheta_l_ = dq(1);
     const double dl_ = dq(2);
     C.setZero();
-    C(1, 1) = l_*dl_*P.ml;
-    C(1, 2) = dtheta_l_*l_*P.ml;
-    C(2, 1) = -dtheta_l_*l_*P.ml;
+    C(1, 1) = dl_*P.ml*l_;
+    C(1, 2) = P.ml*dtheta_l_*l_;
+    C(2, 1) = -P.ml*dtheta_l_*l_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -95,13 +119,13 @@ struct Model {
     const double l_ = q(2);
     A_s.setZero();
     A_s(0, 0) = P.Ib;
-    A_s(0, 1) = (l_*l_)*P.ml;
+    A_s(0, 1) = P.ml*(l_*l_);
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double l_ = q(2);
-    const double t0_ = (l_*l_)*P.ml;
+    const double t0_ = P.ml*(l_*l_);
     const double t1_ = -P.Ib;
     k.Ds.setZero();
     k.beta.setZero();
@@ -125,11 +149,11 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = (l_*l_)*((l_*l_)*P.ml + P.Ib)*P.Ib*P.ml;
-    d.Qs(0) = l_*((l_*l_)*P.ml*2.0 + P.Ib)*P.Ib*dl_*P.ml;
+    d.Hs(0) = P.Ib*P.ml*(l_*l_)*(P.Ib + P.ml*(l_*l_));
+    d.Qs(0) = P.Ib*dl_*P.ml*(P.Ib + P.ml*(l_*l_)*2.0)*l_;
     d.Hr(0) = P.ml;
-    d.Qsr(0) = -dtheta_l_*l_*P.Ib*P.ml;
-    d.Qrs(0) = dtheta_l_*l_*P.Ib*P.ml;
+    d.Qsr(0) = -P.Ib*P.ml*dtheta_l_*l_;
+    d.Qrs(0) = P.Ib*P.ml*dtheta_l_*l_;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -178,9 +202,9 @@ struct Model {
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = P.d*(P.alpha + 2.0)*(1.0/2.0) + P.d*P.alpha*t1_*(1.0/2.0);
-    dro(0) = t2_*P.d*P.alpha*G.w*(1.0/2.0);
-    ddro(0) = -P.d*P.alpha*(G.w*G.w)*t1_*(1.0/2.0);
+    ro(0) = (P.alpha + 2.0)*P.d*(1.0/2.0) + P.d*t1_*P.alpha*(1.0/2.0);
+    dro(0) = t2_*G.w*P.d*P.alpha*(1.0/2.0);
+    ddro(0) = -(G.w*G.w)*P.d*t1_*P.alpha*(1.0/2.0);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.

@@ -66,8 +66,32 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dphi", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_roll", "u_steer" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
+  static constexpr int parameter_count = 4;
+  // The i-th physical parameter (declaration order), for perturbation studies.
+  static double& parameter(Params& P, int i) noexcept {
+    switch (i) {
+      case 0: return P.m;
+      case 1: return P.J;
+      case 2: return P.Ih;
+      case 3: return P.rho;
+      default: {
+        static double none = 0;  // out of range: a harmless dummy
+        return none;
+      }
+    }
+  }
+  // Gains the spec sets for one controller only (control.pbvc.gains, control.pbsc.gains);
+  // controller: 0 = PBVC, 1 = PBSC.
+  static void controller_gains([[maybe_unused]] Gains& G, [[maybe_unused]] int controller) noexcept {
+  }
   // The spec's simulation block.
   static constexpr double default_t_final = 20.0, default_dt = 0.001, default_control_rate = 0.0;
+  // The spec's simulation.realism block (Sec. V-D effects); enabled = false when absent.
+  static constexpr bool realism_enabled = false;
+  static constexpr double realism_parameter_spread = 0.0, realism_noise_s = 0.0,
+                          realism_noise_r = 0.0, realism_quantum_s = 0.0,
+                          realism_quantum_r = 0.0, realism_velocity_filter_hz = 0.0,
+                          realism_u_max = std::numeric_limits<double>::infinity(), realism_coulomb = 0.0;
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
@@ -94,16 +118,16 @@ struct Model {
     A_s(0, 0) = 1.0;
     A_s(0, 2) = -P.rho*t0_;
     A_s(1, 1) = 1.0;
-    A_s(1, 2) = -P.rho*t1_;
+    A_s(1, 2) = -t1_*P.rho;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double theta_ = q(3);
     const double t0_ = std::cos(theta_);
-    const double t1_ = P.rho*t0_;
+    const double t1_ = t0_*P.rho;
     const double t2_ = std::sin(theta_);
-    const double t3_ = P.rho*t2_;
+    const double t3_ = t2_*P.rho;
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
@@ -125,7 +149,7 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = P.J + (P.rho*P.rho)*P.m;
+    d.Hs(0) = (P.rho*P.rho)*P.m + P.J;
     d.Hr(0) = P.Ih;
   }
 
@@ -150,7 +174,7 @@ struct Model {
     const double x_ = q(0);
     const double y_ = q(1);
     const double phi_ = q(2);
-    return (x_*x_ + y_*y_ + phi_*phi_)*G.ks*(1.0/2.0);
+    return G.ks*(x_*x_ + y_*y_ + phi_*phi_)*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -161,9 +185,9 @@ struct Model {
     const double phi_ = q(2);
     grad.setZero();
     hess.setZero();
-    grad(0) = x_*G.ks;
+    grad(0) = G.ks*x_;
     grad(1) = G.ks*y_;
-    grad(2) = phi_*G.ks;
+    grad(2) = G.ks*phi_;
     hess(0, 0) = G.ks;
     hess(1, 1) = G.ks;
     hess(2, 2) = G.ks;

@@ -67,16 +67,41 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_right", "u_left" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
+  static constexpr int parameter_count = 5;
+  // The i-th physical parameter (declaration order), for perturbation studies.
+  static double& parameter(Params& P, int i) noexcept {
+    switch (i) {
+      case 0: return P.m;
+      case 1: return P.Ic;
+      case 2: return P.d;
+      case 3: return P.c;
+      case 4: return P.rw;
+      default: {
+        static double none = 0;  // out of range: a harmless dummy
+        return none;
+      }
+    }
+  }
+  // Gains the spec sets for one controller only (control.pbvc.gains, control.pbsc.gains);
+  // controller: 0 = PBVC, 1 = PBSC.
+  static void controller_gains([[maybe_unused]] Gains& G, [[maybe_unused]] int controller) noexcept {
+  }
   // The spec's simulation block.
   static constexpr double default_t_final = 20.0, default_dt = 0.001, default_control_rate = 0.0;
+  // The spec's simulation.realism block (Sec. V-D effects); enabled = false when absent.
+  static constexpr bool realism_enabled = false;
+  static constexpr double realism_parameter_spread = 0.0, realism_noise_s = 0.0,
+                          realism_noise_r = 0.0, realism_quantum_s = 0.0,
+                          realism_quantum_r = 0.0, realism_velocity_filter_hz = 0.0,
+                          realism_u_max = std::numeric_limits<double>::infinity(), realism_coulomb = 0.0;
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     const double theta_ = q(2);
     const double t0_ = std::sin(theta_);
-    const double t1_ = -P.d*t0_*P.m;
+    const double t1_ = -P.m*t0_*P.d;
     const double t2_ = std::cos(theta_);
-    const double t3_ = P.d*P.m*t2_;
+    const double t3_ = P.m*P.d*t2_;
     M.setZero();
     M(0, 0) = P.m;
     M(0, 2) = t1_;
@@ -84,7 +109,7 @@ struct Model {
     M(1, 2) = t3_;
     M(2, 0) = t1_;
     M(2, 1) = t3_;
-    M(2, 2) = (P.d*P.d)*P.m + P.Ic;
+    M(2, 2) = P.m*(P.d*P.d) + P.Ic;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -95,8 +120,8 @@ struct Model {
     const double t0_ = std::cos(theta_);
     const double t1_ = std::sin(theta_);
     C.setZero();
-    C(0, 2) = -P.d*P.m*t0_*dtheta_;
-    C(1, 2) = -P.d*P.m*dtheta_*t1_;
+    C(0, 2) = -P.m*dtheta_*t0_*P.d;
+    C(1, 2) = -P.m*dtheta_*P.d*t1_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -136,9 +161,9 @@ struct Model {
     d.Qsr.setZero();
     d.Qrs.setZero();
     d.Hs(0) = P.m;
-    d.Hr(0) = (P.d*P.d)*P.m + P.Ic;
-    d.Qsr(0) = -P.d*P.m*dtheta_;
-    d.Qrs(0) = P.d*P.m*dtheta_;
+    d.Hr(0) = P.m*(P.d*P.d) + P.Ic;
+    d.Qsr(0) = -P.m*dtheta_*P.d;
+    d.Qrs(0) = P.m*dtheta_*P.d;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -180,7 +205,7 @@ struct Model {
     const double y_ = q(1);
     grad.setZero();
     hess.setZero();
-    grad(0) = x_*G.ks;
+    grad(0) = G.ks*x_;
     grad(1) = y_*G.ks;
     hess(0, 0) = G.ks;
     hess(1, 1) = G.ks;
@@ -192,7 +217,7 @@ struct Model {
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = G.w*t;
+    ro(0) = t*G.w;
     dro(0) = G.w;
   }
 

@@ -75,8 +75,41 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dtheta1", "dtheta2", "dtheta3" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3" };
   static constexpr std::array<bool, nr> r_is_angle = { true, true, true };
+  static constexpr int parameter_count = 13;
+  // The i-th physical parameter (declaration order), for perturbation studies.
+  static double& parameter(Params& P, int i) noexcept {
+    switch (i) {
+      case 0: return P.rw;
+      case 1: return P.m1;
+      case 2: return P.Ic1;
+      case 3: return P.d1;
+      case 4: return P.c1;
+      case 5: return P.m2;
+      case 6: return P.Ic2;
+      case 7: return P.d2;
+      case 8: return P.c2;
+      case 9: return P.m3;
+      case 10: return P.Ic3;
+      case 11: return P.d3;
+      case 12: return P.c3;
+      default: {
+        static double none = 0;  // out of range: a harmless dummy
+        return none;
+      }
+    }
+  }
+  // Gains the spec sets for one controller only (control.pbvc.gains, control.pbsc.gains);
+  // controller: 0 = PBVC, 1 = PBSC.
+  static void controller_gains([[maybe_unused]] Gains& G, [[maybe_unused]] int controller) noexcept {
+  }
   // The spec's simulation block.
   static constexpr double default_t_final = 40.0, default_dt = 0.001, default_control_rate = 240.0;
+  // The spec's simulation.realism block (Sec. V-D effects); enabled = false when absent.
+  static constexpr bool realism_enabled = false;
+  static constexpr double realism_parameter_spread = 0.0, realism_noise_s = 0.0,
+                          realism_noise_r = 0.0, realism_quantum_s = 0.0,
+                          realism_quantum_r = 0.0, realism_velocity_filter_hz = 0.0,
+                          realism_u_max = std::numeric_limits<double>::infinity(), realism_coulomb = 0.0;
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
@@ -84,17 +117,17 @@ struct Model {
     const double theta2_ = q(7);
     const double theta3_ = q(8);
     const double t0_ = std::sin(theta1_);
-    const double t1_ = -t0_*P.m1*P.d1;
+    const double t1_ = -t0_*P.d1*P.m1;
     const double t2_ = std::cos(theta1_);
-    const double t3_ = P.m1*t2_*P.d1;
+    const double t3_ = P.d1*P.m1*t2_;
     const double t4_ = std::sin(theta2_);
-    const double t5_ = -t4_*P.d2*P.m2;
+    const double t5_ = -P.d2*P.m2*t4_;
     const double t6_ = std::cos(theta2_);
-    const double t7_ = t6_*P.d2*P.m2;
+    const double t7_ = P.d2*t6_*P.m2;
     const double t8_ = std::sin(theta3_);
-    const double t9_ = -P.d3*P.m3*t8_;
+    const double t9_ = -P.m3*t8_*P.d3;
     const double t10_ = std::cos(theta3_);
-    const double t11_ = P.d3*t10_*P.m3;
+    const double t11_ = P.m3*t10_*P.d3;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 6) = t1_;
@@ -110,13 +143,13 @@ struct Model {
     M(5, 8) = t11_;
     M(6, 0) = t1_;
     M(6, 1) = t3_;
-    M(6, 6) = P.Ic1 + P.m1*(P.d1*P.d1);
+    M(6, 6) = P.Ic1 + (P.d1*P.d1)*P.m1;
     M(7, 2) = t5_;
     M(7, 3) = t7_;
     M(7, 7) = (P.d2*P.d2)*P.m2 + P.Ic2;
     M(8, 4) = t9_;
     M(8, 5) = t11_;
-    M(8, 8) = (P.d3*P.d3)*P.m3 + P.Ic3;
+    M(8, 8) = P.m3*(P.d3*P.d3) + P.Ic3;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -135,12 +168,12 @@ struct Model {
     const double t4_ = std::cos(theta3_);
     const double t5_ = std::sin(theta3_);
     C.setZero();
-    C(0, 6) = -t0_*P.m1*dtheta1_*P.d1;
-    C(1, 6) = -P.m1*t1_*dtheta1_*P.d1;
-    C(2, 7) = -dtheta2_*P.d2*t2_*P.m2;
-    C(3, 7) = -dtheta2_*P.d2*t3_*P.m2;
-    C(4, 8) = -t4_*P.d3*P.m3*dtheta3_;
-    C(5, 8) = -P.d3*t5_*P.m3*dtheta3_;
+    C(0, 6) = -t0_*P.d1*P.m1*dtheta1_;
+    C(1, 6) = -t1_*P.d1*P.m1*dtheta1_;
+    C(2, 7) = -P.d2*P.m2*dtheta2_*t2_;
+    C(3, 7) = -P.d2*P.m2*dtheta2_*t3_;
+    C(4, 8) = -P.m3*dtheta3_*t4_*P.d3;
+    C(5, 8) = -P.m3*dtheta3_*t5_*P.d3;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -210,15 +243,15 @@ struct Model {
     d.Hs(0, 0) = P.m1;
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
-    d.Hr(0, 0) = P.Ic1 + P.m1*(P.d1*P.d1);
+    d.Hr(0, 0) = P.Ic1 + (P.d1*P.d1)*P.m1;
     d.Hr(1, 1) = (P.d2*P.d2)*P.m2 + P.Ic2;
-    d.Hr(2, 2) = (P.d3*P.d3)*P.m3 + P.Ic3;
-    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
-    d.Qsr(1, 1) = -dtheta2_*P.d2*P.m2;
-    d.Qsr(2, 2) = -P.d3*P.m3*dtheta3_;
-    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
-    d.Qrs(1, 1) = dtheta2_*P.d2*P.m2;
-    d.Qrs(2, 2) = P.d3*P.m3*dtheta3_;
+    d.Hr(2, 2) = P.m3*(P.d3*P.d3) + P.Ic3;
+    d.Qsr(0, 0) = -P.d1*P.m1*dtheta1_;
+    d.Qsr(1, 1) = -P.d2*P.m2*dtheta2_;
+    d.Qsr(2, 2) = -P.m3*dtheta3_*P.d3;
+    d.Qrs(0, 0) = P.d1*P.m1*dtheta1_;
+    d.Qrs(1, 1) = P.d2*P.m2*dtheta2_;
+    d.Qrs(2, 2) = P.m3*dtheta3_*P.d3;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -276,9 +309,8 @@ struct Model {
     const double y2_ = q(3);
     const double x3_ = q(4);
     const double y3_ = q(5);
-    const double t0_ = y1_*5.0;
-    const double t1_ = -x1_*10.0;
-    return G.ks*(((t0_ - y3_*5.0 + 3.0)*(t0_ - y3_*5.0 + 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + ((t0_ - y2_*5.0 + 3.0)*(t0_ - y2_*5.0 + 3.0))*4.0 + ((y3_ - y2_)*(y3_ - y2_))*100.0 + (x3_*10.0 + t1_ - 3.0)*(x3_*10.0 + t1_ - 3.0) + (x2_*10.0 + t1_ + 3.0)*(x2_*10.0 + t1_ + 3.0))*(1.0/200.0);
+    const double t0_ = x1_*10.0;
+    return ((t0_ - x3_*10.0 + 3.0)*(t0_ - x3_*10.0 + 3.0) + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + ((y1_*5.0 - y3_*5.0 + 3.0)*(y1_*5.0 - y3_*5.0 + 3.0))*4.0 + ((y2_ - y3_)*(y2_ - y3_))*100.0 + ((y2_*5.0 - y1_*5.0 - 3.0)*(y2_*5.0 - y1_*5.0 - 3.0))*4.0 + (t0_ - x2_*10.0 - 3.0)*(t0_ - x2_*10.0 - 3.0))*G.ks*(1.0/200.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -290,35 +322,36 @@ struct Model {
     const double y2_ = q(3);
     const double x3_ = q(4);
     const double y3_ = q(5);
-    const double t0_ = y1_*5.0;
-    const double t1_ = G.ks*2.0;
-    const double t2_ = -G.ks;
+    const double t0_ = y2_*5.0;
+    const double t1_ = x1_*10.0;
+    const double t2_ = G.ks*2.0;
+    const double t3_ = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = -(G.ks*(x3_ + x2_ - x1_*2.0));
-    grad(1) = (y1_*10.0 - y3_*5.0 - y2_*5.0 + 6.0)*G.ks*(1.0/5.0);
-    grad(2) = -(G.ks*(x3_*10.0 - x2_*20.0 + x1_*10.0 - 9.0)*(1.0/10.0));
-    grad(3) = -((t0_ + y3_*5.0 - y2_*10.0 + 3.0)*G.ks*(1.0/5.0));
-    grad(4) = (x3_*20.0 - x2_*10.0 - x1_*10.0 - 9.0)*G.ks*(1.0/10.0);
-    grad(5) = -(G.ks*(t0_ - y3_*10.0 + y2_*5.0 + 3.0)*(1.0/5.0));
-    hess(0, 0) = t1_;
-    hess(0, 2) = t2_;
-    hess(0, 4) = t2_;
-    hess(1, 1) = t1_;
-    hess(1, 3) = t2_;
-    hess(1, 5) = t2_;
-    hess(2, 0) = t2_;
-    hess(2, 2) = t1_;
-    hess(2, 4) = t2_;
-    hess(3, 1) = t2_;
-    hess(3, 3) = t1_;
-    hess(3, 5) = t2_;
-    hess(4, 0) = t2_;
-    hess(4, 2) = t2_;
-    hess(4, 4) = t1_;
-    hess(5, 1) = t2_;
-    hess(5, 3) = t2_;
-    hess(5, 5) = t1_;
+    grad(0) = (x1_*2.0 - x3_ - x2_)*G.ks;
+    grad(1) = (y1_*10.0 - t0_ - y3_*5.0 + 6.0)*G.ks*(1.0/5.0);
+    grad(2) = -((t1_ + x3_*10.0 - x2_*20.0 - 9.0)*G.ks*(1.0/10.0));
+    grad(3) = (y2_*10.0 - y1_*5.0 - y3_*5.0 - 3.0)*G.ks*(1.0/5.0);
+    grad(4) = -((t1_ - x3_*20.0 + x2_*10.0 + 9.0)*G.ks*(1.0/10.0));
+    grad(5) = -(G.ks*(y1_*5.0 + t0_ - y3_*10.0 + 3.0)*(1.0/5.0));
+    hess(0, 0) = t2_;
+    hess(0, 2) = t3_;
+    hess(0, 4) = t3_;
+    hess(1, 1) = t2_;
+    hess(1, 3) = t3_;
+    hess(1, 5) = t3_;
+    hess(2, 0) = t3_;
+    hess(2, 2) = t2_;
+    hess(2, 4) = t3_;
+    hess(3, 1) = t3_;
+    hess(3, 3) = t2_;
+    hess(3, 5) = t3_;
+    hess(4, 0) = t3_;
+    hess(4, 2) = t3_;
+    hess(4, 4) = t2_;
+    hess(5, 1) = t3_;
+    hess(5, 3) = t3_;
+    hess(5, 5) = t2_;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).

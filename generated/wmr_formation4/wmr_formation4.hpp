@@ -76,8 +76,42 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dx4", "dy4", "dtheta1", "dtheta2", "dtheta3", "dtheta4" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3", "u_right4", "u_left4" };
   static constexpr std::array<bool, nr> r_is_angle = { true, true, true, true };
+  static constexpr int parameter_count = 14;
+  // The i-th physical parameter (declaration order), for perturbation studies.
+  static double& parameter(Params& P, int i) noexcept {
+    switch (i) {
+      case 0: return P.c;
+      case 1: return P.rw;
+      case 2: return P.m1;
+      case 3: return P.Ic1;
+      case 4: return P.d1;
+      case 5: return P.m2;
+      case 6: return P.Ic2;
+      case 7: return P.d2;
+      case 8: return P.m3;
+      case 9: return P.Ic3;
+      case 10: return P.d3;
+      case 11: return P.m4;
+      case 12: return P.Ic4;
+      case 13: return P.d4;
+      default: {
+        static double none = 0;  // out of range: a harmless dummy
+        return none;
+      }
+    }
+  }
+  // Gains the spec sets for one controller only (control.pbvc.gains, control.pbsc.gains);
+  // controller: 0 = PBVC, 1 = PBSC.
+  static void controller_gains([[maybe_unused]] Gains& G, [[maybe_unused]] int controller) noexcept {
+  }
   // The spec's simulation block.
   static constexpr double default_t_final = 30.0, default_dt = 0.001, default_control_rate = 0.0;
+  // The spec's simulation.realism block (Sec. V-D effects); enabled = false when absent.
+  static constexpr bool realism_enabled = false;
+  static constexpr double realism_parameter_spread = 0.0, realism_noise_s = 0.0,
+                          realism_noise_r = 0.0, realism_quantum_s = 0.0,
+                          realism_quantum_r = 0.0, realism_velocity_filter_hz = 0.0,
+                          realism_u_max = std::numeric_limits<double>::infinity(), realism_coulomb = 0.0;
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
@@ -86,21 +120,21 @@ struct Model {
     const double theta3_ = q(10);
     const double theta4_ = q(11);
     const double t0_ = std::sin(theta1_);
-    const double t1_ = -t0_*P.m1*P.d1;
+    const double t1_ = -t0_*P.d1*P.m1;
     const double t2_ = std::cos(theta1_);
-    const double t3_ = P.m1*t2_*P.d1;
+    const double t3_ = P.d1*t2_*P.m1;
     const double t4_ = std::sin(theta2_);
-    const double t5_ = -P.d2*t4_*P.m2;
+    const double t5_ = -P.m2*t4_*P.d2;
     const double t6_ = std::cos(theta2_);
-    const double t7_ = P.d2*P.m2*t6_;
+    const double t7_ = P.m2*P.d2*t6_;
     const double t8_ = std::sin(theta3_);
-    const double t9_ = -P.m3*t8_*P.d3;
+    const double t9_ = -P.d3*P.m3*t8_;
     const double t10_ = std::cos(theta3_);
-    const double t11_ = P.m3*t10_*P.d3;
+    const double t11_ = P.d3*t10_*P.m3;
     const double t12_ = std::sin(theta4_);
-    const double t13_ = -P.d4*t12_*P.m4;
+    const double t13_ = -P.m4*t12_*P.d4;
     const double t14_ = std::cos(theta4_);
-    const double t15_ = P.d4*t14_*P.m4;
+    const double t15_ = P.m4*t14_*P.d4;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 8) = t1_;
@@ -120,16 +154,16 @@ struct Model {
     M(7, 11) = t15_;
     M(8, 0) = t1_;
     M(8, 1) = t3_;
-    M(8, 8) = P.Ic1 + P.m1*(P.d1*P.d1);
+    M(8, 8) = P.Ic1 + (P.d1*P.d1)*P.m1;
     M(9, 2) = t5_;
     M(9, 3) = t7_;
-    M(9, 9) = (P.d2*P.d2)*P.m2 + P.Ic2;
+    M(9, 9) = P.m2*(P.d2*P.d2) + P.Ic2;
     M(10, 4) = t9_;
     M(10, 5) = t11_;
-    M(10, 10) = P.Ic3 + P.m3*(P.d3*P.d3);
+    M(10, 10) = (P.d3*P.d3)*P.m3 + P.Ic3;
     M(11, 6) = t13_;
     M(11, 7) = t15_;
-    M(11, 11) = (P.d4*P.d4)*P.m4 + P.Ic4;
+    M(11, 11) = P.m4*(P.d4*P.d4) + P.Ic4;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -152,14 +186,14 @@ struct Model {
     const double t6_ = std::cos(theta4_);
     const double t7_ = std::sin(theta4_);
     C.setZero();
-    C(0, 8) = -t0_*P.m1*dtheta1_*P.d1;
-    C(1, 8) = -P.m1*dtheta1_*t1_*P.d1;
-    C(2, 9) = -P.d2*P.m2*dtheta2_*t2_;
-    C(3, 9) = -t3_*P.d2*P.m2*dtheta2_;
-    C(4, 10) = -P.m3*dtheta3_*t4_*P.d3;
-    C(5, 10) = -P.m3*dtheta3_*P.d3*t5_;
-    C(6, 11) = -t6_*P.d4*P.m4*dtheta4_;
-    C(7, 11) = -t7_*P.d4*P.m4*dtheta4_;
+    C(0, 8) = -t0_*P.d1*P.m1*dtheta1_;
+    C(1, 8) = -P.d1*t1_*P.m1*dtheta1_;
+    C(2, 9) = -P.m2*dtheta2_*P.d2*t2_;
+    C(3, 9) = -t3_*P.m2*dtheta2_*P.d2;
+    C(4, 10) = -P.d3*t4_*P.m3*dtheta3_;
+    C(5, 10) = -P.d3*P.m3*dtheta3_*t5_;
+    C(6, 11) = -t6_*P.m4*dtheta4_*P.d4;
+    C(7, 11) = -t7_*P.m4*dtheta4_*P.d4;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -244,18 +278,18 @@ struct Model {
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
     d.Hs(3, 3) = P.m4;
-    d.Hr(0, 0) = P.Ic1 + P.m1*(P.d1*P.d1);
-    d.Hr(1, 1) = (P.d2*P.d2)*P.m2 + P.Ic2;
-    d.Hr(2, 2) = P.Ic3 + P.m3*(P.d3*P.d3);
-    d.Hr(3, 3) = (P.d4*P.d4)*P.m4 + P.Ic4;
-    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
-    d.Qsr(1, 1) = -P.d2*P.m2*dtheta2_;
-    d.Qsr(2, 2) = -P.m3*dtheta3_*P.d3;
-    d.Qsr(3, 3) = -P.d4*P.m4*dtheta4_;
-    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
-    d.Qrs(1, 1) = P.d2*P.m2*dtheta2_;
-    d.Qrs(2, 2) = P.m3*dtheta3_*P.d3;
-    d.Qrs(3, 3) = P.d4*P.m4*dtheta4_;
+    d.Hr(0, 0) = P.Ic1 + (P.d1*P.d1)*P.m1;
+    d.Hr(1, 1) = P.m2*(P.d2*P.d2) + P.Ic2;
+    d.Hr(2, 2) = (P.d3*P.d3)*P.m3 + P.Ic3;
+    d.Hr(3, 3) = P.m4*(P.d4*P.d4) + P.Ic4;
+    d.Qsr(0, 0) = -P.d1*P.m1*dtheta1_;
+    d.Qsr(1, 1) = -P.m2*dtheta2_*P.d2;
+    d.Qsr(2, 2) = -P.d3*P.m3*dtheta3_;
+    d.Qsr(3, 3) = -P.m4*dtheta4_*P.d4;
+    d.Qrs(0, 0) = P.d1*P.m1*dtheta1_;
+    d.Qrs(1, 1) = P.m2*dtheta2_*P.d2;
+    d.Qrs(2, 2) = P.d3*P.m3*dtheta3_;
+    d.Qrs(3, 3) = P.m4*dtheta4_*P.d4;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -328,9 +362,11 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t0_ = -y3_;
-    const double t1_ = -x4_;
-    return ((x2_ - x1_ - 1.0)*(x2_ - x1_ - 1.0) + (x3_ + t1_ - 1.0)*(x3_ + t1_ - 1.0) + (t0_ + y2_ + 1.0)*(t0_ + y2_ + 1.0) + (y4_ + t0_)*(y4_ + t0_) + (t1_ + x1_)*(t1_ + x1_) + (x2_ - x3_)*(x2_ - x3_) + (y1_ - y4_ + 1.0)*(y1_ - y4_ + 1.0) + (y1_ - y2_)*(y1_ - y2_))*G.ks*(1.0/2.0);
+    const double t0_ = -x4_;
+    const double t1_ = -y2_;
+    const double t2_ = -x2_;
+    const double t3_ = -y4_;
+    return ((x3_ + t2_)*(x3_ + t2_) + (x3_ + t0_ - 1.0)*(x3_ + t0_ - 1.0) + (x1_ + t2_ + 1.0)*(x1_ + t2_ + 1.0) + (y3_ + t1_ - 1.0)*(y3_ + t1_ - 1.0) + (t3_ + y3_)*(t3_ + y3_) + (t3_ + y1_ + 1.0)*(t3_ + y1_ + 1.0) + (y1_ + t1_)*(y1_ + t1_) + (x1_ + t0_)*(x1_ + t0_))*G.ks*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -344,48 +380,52 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t0_ = G.ks*2.0;
-    const double t1_ = -G.ks;
+    const double t0_ = -x4_;
+    const double t1_ = -x2_;
+    const double t2_ = -y4_;
+    const double t3_ = -y2_;
+    const double t4_ = G.ks*2.0;
+    const double t5_ = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = -((x2_ - x1_*2.0 + x4_ - 1.0)*G.ks);
-    grad(1) = (y1_*2.0 - y4_ - y2_ + 1.0)*G.ks;
-    grad(2) = (x2_*2.0 - x3_ - x1_ - 1.0)*G.ks;
-    grad(3) = -((y1_ - y2_*2.0 + y3_ - 1.0)*G.ks);
-    grad(4) = -(G.ks*(x2_ - x3_*2.0 + x4_ + 1.0));
-    grad(5) = -((y4_ + y2_ - y3_*2.0 + 1.0)*G.ks);
-    grad(6) = -((x3_ + x1_ - x4_*2.0 - 1.0)*G.ks);
-    grad(7) = -(G.ks*(y1_ - y4_*2.0 + y3_ + 1.0));
-    hess(0, 0) = t0_;
-    hess(0, 2) = t1_;
-    hess(0, 6) = t1_;
-    hess(1, 1) = t0_;
-    hess(1, 3) = t1_;
-    hess(1, 7) = t1_;
-    hess(2, 0) = t1_;
-    hess(2, 2) = t0_;
-    hess(2, 4) = t1_;
-    hess(3, 1) = t1_;
-    hess(3, 3) = t0_;
-    hess(3, 5) = t1_;
-    hess(4, 2) = t1_;
-    hess(4, 4) = t0_;
-    hess(4, 6) = t1_;
-    hess(5, 3) = t1_;
-    hess(5, 5) = t0_;
-    hess(5, 7) = t1_;
-    hess(6, 0) = t1_;
-    hess(6, 4) = t1_;
-    hess(6, 6) = t0_;
-    hess(7, 1) = t1_;
-    hess(7, 5) = t1_;
-    hess(7, 7) = t0_;
+    grad(0) = (t1_ + x1_*2.0 + t0_ + 1.0)*G.ks;
+    grad(1) = G.ks*(t2_ + y1_*2.0 + t3_ + 1.0);
+    grad(2) = -(G.ks*(x3_ + x1_ - x2_*2.0 + 1.0));
+    grad(3) = -((y3_ + y1_ - y2_*2.0 - 1.0)*G.ks);
+    grad(4) = G.ks*(t1_ + x3_*2.0 + t0_ - 1.0);
+    grad(5) = (t2_ + y3_*2.0 + t3_ - 1.0)*G.ks;
+    grad(6) = -(G.ks*(x3_ + x1_ - x4_*2.0 - 1.0));
+    grad(7) = -(G.ks*(y3_ + y1_ - y4_*2.0 + 1.0));
+    hess(0, 0) = t4_;
+    hess(0, 2) = t5_;
+    hess(0, 6) = t5_;
+    hess(1, 1) = t4_;
+    hess(1, 3) = t5_;
+    hess(1, 7) = t5_;
+    hess(2, 0) = t5_;
+    hess(2, 2) = t4_;
+    hess(2, 4) = t5_;
+    hess(3, 1) = t5_;
+    hess(3, 3) = t4_;
+    hess(3, 5) = t5_;
+    hess(4, 2) = t5_;
+    hess(4, 4) = t4_;
+    hess(4, 6) = t5_;
+    hess(5, 3) = t5_;
+    hess(5, 5) = t4_;
+    hess(5, 7) = t5_;
+    hess(6, 0) = t5_;
+    hess(6, 4) = t5_;
+    hess(6, 6) = t4_;
+    hess(7, 1) = t5_;
+    hess(7, 5) = t5_;
+    hess(7, 7) = t4_;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t0_ = G.w*t;
+    const double t0_ = t*G.w;
     ro.setZero();
     dro.setZero();
     ddro.setZero();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -22,7 +23,9 @@ struct SimulateOptions {
   std::string spec, controller = "pbvc", out = "out";
   double t_final = 0, dt = 0, rate = 0;
   double delta_m = -1, eps_v = -1, eps_r = -1, separation = -1;
-  bool no_plot = false, quiet = false;
+  bool no_plot = false, quiet = false, realism = false, no_realism = false;
+  std::map<std::string, double> realism_values;
+  int seed = 0, monte_carlo = 0;
 };
 
 std::string quote(const std::string& s) {
@@ -58,6 +61,22 @@ std::function<int()> add_simulate(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--realism", o->realism, "emulate a real robot (Sec. V-D) with the spec's simulation.realism values");
+  cmd->add_flag("--no-realism", o->no_realism, "ideal plant and sensing even if the spec has simulation.realism");
+  for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
+           {"param-spread", "plant parameters scaled by 1 + U(-x, x) (controller keeps nominal values)"},
+           {"noise-s", "Gaussian noise σ on the measured s"},
+           {"noise-r", "Gaussian noise σ on the measured r"},
+           {"quantum-s", "quantisation step of the measured s"},
+           {"quantum-r", "quantisation step of the measured r"},
+           {"velocity-filter", "low-pass cut-off [Hz] on differentiated poses"},
+           {"u-max", "input saturation |u| ≤ x"},
+           {"coulomb", "Coulomb friction on each actuator, in input units"}})
+    cmd->add_option_function<double>("--" + flag, [o, flag](double v) { o->realism_values[flag] = v; }, help)
+        ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", o->seed, "seed of the noise and parameter draws (realism)")->check(CLI::PositiveNumber);
+  cmd->add_option("--monte-carlo", o->monte_carlo, "run N seeds with realism; writes <system>-<controller>-montecarlo.json")
+      ->check(CLI::Range(1, 10000));
   cmd->add_option("--out", o->out, "output directory (default: out)");
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
@@ -76,8 +95,32 @@ std::function<int()> add_simulate(CLI::App& app) {
     const std::string stem = (fs::path(o->out) / (g.model.system + "-" + o->controller)).string();
     const std::string csv = stem + ".csv", json = stem + ".json", png = stem + ".png";
     const std::string tmp = "." + std::to_string(::getpid()) + ".tmp";
-    std::string command = quote(build.binary) + " --controller " + o->controller + " --csv " + quote(csv + tmp) +
-                          " --json " + quote(json + tmp);
+    std::string realism_args;
+    if (o->realism) realism_args += " --realism";
+    if (o->no_realism) realism_args += " --no-realism";
+    for (const auto& [flag, value] : o->realism_values) realism_args += fmt::format(" --{} {:.17g}", flag, value);
+    if (o->seed > 0) realism_args += fmt::format(" --seed {}", o->seed);
+    if (o->monte_carlo > 0) {
+      const std::string mc = stem + "-montecarlo.json";
+      std::string command = quote(build.binary) + " --controller " + o->controller + realism_args +
+                            fmt::format(" --monte-carlo {} --json ", o->monte_carlo) + quote(mc + tmp);
+      if (o->t_final > 0) command += fmt::format(" --t-final {:.17g}", o->t_final);
+      if (o->quiet) command += " --quiet";
+      const int code = std::system(command.c_str());
+      if (!(WIFEXITED(code) && WEXITSTATUS(code) == 0)) {
+        fs::remove(mc + tmp);
+        throw std::runtime_error("the Monte Carlo run failed: " + command);
+      }
+      fs::rename(mc + tmp, mc);
+      std::ifstream in(mc);
+      const nlohmann::json r = nlohmann::json::parse(in);
+      std::cout << fmt::format("{} {} Monte Carlo over {} seeds: success {:.0f}%, median error {:.4g}, worst {:.4g}\nwrote {}\n",
+                               g.model.system, o->controller, r["count"].get<int>(), 100 * r["success_rate"].get<double>(),
+                               r["median_error_final"].get<double>(), r["worst_error_final"].get<double>(), mc);
+      return 0;
+    }
+    std::string command = quote(build.binary) + " --controller " + o->controller + realism_args + " --csv " +
+                          quote(csv + tmp) + " --json " + quote(json + tmp);
     auto option = [&](const char* flag, double v, bool given) {
       if (given) command += fmt::format(" {} {:.17g}", flag, v);
     };

@@ -221,6 +221,34 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("dt", cpp_double(model.simulation.dt));
   set("control_rate", cpp_double(model.simulation.control_rate));
   {
+    const auto& rv = model.simulation.realism_values;
+    auto value = [&](const char* key, double fallback) {
+      const auto it = rv.find(key);
+      return it == rv.end() ? fallback : it->second;
+    };
+    set("realism_enabled", model.simulation.realism ? "true" : "false");
+    set("realism_parameter_spread", cpp_double(value("parameter_spread", 0)));
+    set("realism_noise_s", cpp_double(value("noise_s", 0)));
+    set("realism_noise_r", cpp_double(value("noise_r", 0)));
+    set("realism_quantum_s", cpp_double(value("quantum_s", 0)));
+    set("realism_quantum_r", cpp_double(value("quantum_r", 0)));
+    set("realism_velocity_filter_hz", cpp_double(value("velocity_filter_hz", 0)));
+    const double u_max = value("u_max", 0);
+    set("realism_u_max", u_max > 0 ? cpp_double(u_max) : "std::numeric_limits<double>::infinity()");
+    set("realism_coulomb", cpp_double(value("coulomb", 0)));
+    std::string cases;
+    for (std::size_t i = 0; i < model.parameters.size(); ++i)
+      cases += fmt::format("      case {}: return P.{};\n", i, model.parameters[i].name.name);
+    set("parameter_cases", cases);
+    std::string overrides;
+    for (const auto& [name, value] : model.control.pbvc_gains)
+      overrides += fmt::format("    if (controller == 0) G.{} = {};\n", name, cpp_double(value));
+    for (const auto& [name, value] : model.control.pbsc_gains)
+      overrides += fmt::format("    if (controller == 1) G.{} = {};\n", name, cpp_double(value));
+    set("controller_gain_overrides", overrides);
+    set("parameter_count", std::to_string(model.parameters.size()));
+  }
+  {
     std::string cases;
     for (std::size_t k = 0; k < c.switching.size(); ++k) {
       FunctionBody b = body_with(names, false);

@@ -579,6 +579,20 @@ class Builder {
     const unsigned n = model_.n(), ns = model_.ns();
     goal.target_given.assign(n, false);
     goal.target = coordinate_values(c.target, "control.target", std::vector<ex>(n, 0), &goal.target_given, false);
+    auto overrides = [&](const std::vector<Parameter>& given, const char* what) {
+      std::vector<std::pair<std::string, double>> out;
+      for (const auto& g : given) {
+        bool known = false;
+        for (const auto& existing : goal.gains) known |= existing.name.name == g.name.text;
+        if (!known || g.name.text == "bs" || g.name.text == "kp" || g.name.text == "kd")
+          error(g.name.where, fmt::format("{}: '{}' must be a scalar gain of control.gains (not bs, kp or kd)", what,
+                                          g.name.text));
+        out.emplace_back(g.name.text, g.value);
+      }
+      return out;
+    };
+    goal.pbvc_gains = overrides(c.pbvc.gains, "control.pbvc.gains");
+    goal.pbsc_gains = overrides(c.pbsc.gains, "control.pbsc.gains");
     goal.pbvc_given = goal.pbsc_given = goal.target_given;
     goal.pbvc_target = coordinate_values(c.pbvc.target, "control.pbvc.target", goal.target, &goal.pbvc_given, false);
     goal.pbsc_target = coordinate_values(c.pbsc.target, "control.pbsc.target", goal.target, &goal.pbsc_given, false);
@@ -655,6 +669,8 @@ class Builder {
     out.t_final = positive(sim.t_final, 20.0, "t_final");
     out.dt = positive(sim.dt, 1e-3, "dt");
     out.control_rate = sim.control_rate ? positive(sim.control_rate, 0.0, "control_rate") : 0.0;
+    out.realism = sim.realism.present;
+    out.realism_values = sim.realism.values;
     if (out.control_rate > 0 && out.dt > 1.0 / out.control_rate + 1e-15)
       error(sim.where, "simulation.dt must not exceed the control period 1/control_rate");
   }

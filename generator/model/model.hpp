@@ -36,6 +36,7 @@ struct ControlGoal {
   std::map<std::string, std::vector<double>> gain_lists;  // per-coordinate gains (bs, kp, kd)
   std::vector<GiNaC::ex> pbvc_target, pbsc_target;  // q_d per controller (default: target)
   std::vector<bool> pbvc_given, pbsc_given;
+  std::vector<std::pair<std::string, double>> pbvc_gains, pbsc_gains;  // per-controller overrides
   std::vector<GiNaC::ex> pbvc_profile;             // r_o(t), one per shape coordinate
   std::vector<std::vector<GiNaC::ex>> pbsc_switching;  // switching set {r_σ}
   std::optional<double> pbvc_stop_kappa, pbvc_stop_phi, pbsc_stop_kappa, pbsc_stop_phi;
@@ -47,6 +48,8 @@ struct SimulationSetup {
   std::vector<GiNaC::ex> q0, dq0;  // one per coordinate (default 0)
   double t_final = 20, dt = 1e-3;
   double control_rate = 0;  // Hz; 0 = control at every integration step
+  bool realism = false;     // Sec. V-D effects (runtime/pcdgen/realism.hpp)
+  std::map<std::string, double> realism_values;
   SourceLocation where;
 };
 

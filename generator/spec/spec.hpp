@@ -74,6 +74,7 @@ struct StopCriterion {
 
 struct PbvcSpec {
   bool present = false;
+  std::vector<Parameter> gains;  // overrides of control.gains for this controller
   std::map<std::string, ExprText> profile;  // r coordinate -> r_o(t)
   std::map<std::string, AgentValues> target;  // overrides of control.target for PBVC
   StopCriterion stop;
@@ -82,6 +83,7 @@ struct PbvcSpec {
 
 struct PbscSpec {
   bool present = false;
+  std::vector<Parameter> gains;
   std::vector<std::map<std::string, ExprText>> switching;  // the set {r_1 … r_ps}
   std::map<std::string, AgentValues> target;
   std::optional<double> delta_m, eps_v, eps_r, separation;  // Th. 3 switching thresholds
@@ -101,8 +103,15 @@ struct Control {
   SourceLocation where;
 };
 
+struct Realism {
+  bool present = false;
+  std::map<std::string, double> values;  // parameter_spread, noise_s, ... (docs/spec-format.md)
+  SourceLocation where;
+};
+
 struct Simulation {
   bool present = false;
+  Realism realism;
   std::map<std::string, AgentValues> q0, dq0;
   std::optional<double> t_final, dt, control_rate;
   SourceLocation where;

@@ -312,7 +312,8 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
   }
   if (const auto v = n["pbvc"]) {
     rd.expect_map(v, "control.pbvc");
-    rd.check_keys(v, {"profile", "target", "stop"}, "'control.pbvc'");
+    rd.check_keys(v, {"profile", "target", "stop", "gains"}, "'control.pbvc'");
+    if (v["gains"]) read_parameters(rd, v["gains"], c.pbvc.gains, "control.pbvc.gains");
     c.pbvc.present = true;
     c.pbvc.where = rd.at(v);
     if (v["profile"]) c.pbvc.profile = read_r_values(rd, v["profile"], "control.pbvc.profile");
@@ -321,8 +322,9 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
   }
   if (const auto w = n["pbsc"]) {
     rd.expect_map(w, "control.pbsc");
-    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "separation"},
+    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "separation", "gains"},
                   "'control.pbsc'");
+    if (w["gains"]) read_parameters(rd, w["gains"], c.pbsc.gains, "control.pbsc.gains");
     c.pbsc.present = true;
     c.pbsc.where = rd.at(w);
     if (w["switching"]) {
@@ -342,7 +344,7 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
 
 Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
   rd.expect_map(n, "simulation");
-  rd.check_keys(n, {"q0", "dq0", "t_final", "dt", "control_rate"}, "'simulation'");
+  rd.check_keys(n, {"q0", "dq0", "t_final", "dt", "control_rate", "realism"}, "'simulation'");
   Simulation s;
   s.present = true;
   s.where = rd.at(n);
@@ -354,6 +356,20 @@ Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
   if (n["t_final"]) s.t_final = rd.number(n["t_final"], "simulation.t_final");
   if (n["dt"]) s.dt = rd.number(n["dt"], "simulation.dt");
   if (n["control_rate"]) s.control_rate = rd.number(n["control_rate"], "simulation.control_rate");
+  if (const auto r = n["realism"]) {
+    rd.expect_map(r, "simulation.realism");
+    rd.check_keys(r, {"parameter_spread", "noise_s", "noise_r", "quantum_s", "quantum_r", "velocity_filter_hz", "u_max",
+                      "coulomb"},
+                  "'simulation.realism'");
+    s.realism.present = true;
+    s.realism.where = rd.at(r);
+    for (const auto& item : r) {
+      const std::string key = item.first.Scalar();
+      const double v = rd.number(item.second, "simulation.realism." + key);
+      if (v < 0) rd.fail(item.second, "'simulation.realism." + key + "' must not be negative");
+      s.realism.values[key] = v;
+    }
+  }
   return s;
 }
 

@@ -4,9 +4,16 @@
 // step functions (dynamics, control, integration, supervision).
 #define PCDGEN_RUNTIME_VERSION 1
 
+// Large stacked systems (e.g. 64 robots, n = 192) use fixed-size matrices above Eigen's default
+// 128 KiB stack-object limit; they are still allocation-free, so lift the compile-time check.
+#ifndef EIGEN_STACK_ALLOCATION_LIMIT
+#define EIGEN_STACK_ALLOCATION_LIMIT 0
+#endif
+
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace pcdgen {
 

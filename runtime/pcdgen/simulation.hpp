@@ -1,11 +1,13 @@
 #pragma once
 // Closed-loop simulation: sampled control with zero-order hold, RK4 between samples, PBVC or
 // PBSC supervision, a CSV row per sample, and a summary of how the run ended.
+#include <algorithm>
 #include <cstdio>
 
 #include "pcdgen/control.hpp"
 #include "pcdgen/csv_logger.hpp"
 #include "pcdgen/integrator.hpp"
+#include "pcdgen/realism.hpp"
 #include "pcdgen/supervisors.hpp"
 
 namespace pcdgen {
@@ -18,6 +20,7 @@ struct SimulationSettings {
   double dt = 1e-3;              // integration step
   double control_period = 0;     // 0: control at every integration step
   PbscSettings pbsc;
+  RealismSettings realism;       // Sec. V-D effects; off by default
   bool progress = false;         // print progress to stderr
 };
 
@@ -80,11 +83,26 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
   return status;
 }
 
+// v = [νs; ṙ] from a velocity estimate q̇: the least-squares solution of S(q) v = q̇ (normal
+// equations with a fixed-size LDLT: allocation-free).
+template <class Model>
+Vec<Model::nv> shape_velocity(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::n>& qdot) noexcept {
+  typename Model::Kinematics k;
+  Model::kinematics(P, q, k);
+  const Mat<Model::nv, Model::nv> StS = k.S.transpose() * k.S;
+  return StS.ldlt().solve(k.S.transpose() * qdot);
+}
+
 template <class Model>
 SimulationSummary simulate(const typename Model::Params& P, const typename Model::Gains& G, State<Model> x,
                            const SimulationSettings& settings, const CsvLogger<Model>& log) {
   SimulationSummary summary;
-  Workspace<Model> w;
+  Workspace<Model> w, plant_w;
+  const RealismSettings& real = settings.realism;
+  // The plant may differ from the nominal model the controller uses.
+  const typename Model::Params plant =
+      real.enabled ? perturbed_parameters<Model>(P, real.parameter_spread, real.seed) : P;
+  Sensor<Model> sensor(real);
   ControllerState<Model> cs;
   cs.pbsc.settings = settings.pbsc;
   Model::targets(P, G, cs.target_pbvc, cs.target_pbsc);
@@ -99,14 +117,33 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   int last_percent = -1;
   for (long k = 0; k <= samples; ++k) {
     const double t = k * period;
-    unsigned status = control_step<Model>(P, G, settings.controller, t, x, w, cs, row);
+    unsigned status = status_ok;
+    if (real.enabled) {
+      // The controller sees measured poses and differentiated velocities; the log shows the truth.
+      State<Model> seen;
+      seen.q = sensor.measure(x.q);
+      seen.v = shape_velocity<Model>(P, seen.q, sensor.differentiate(seen.q, period));
+      status |= control_step<Model>(P, G, settings.controller, t, seen, w, cs, row);
+      for (int i = 0; i < Model::ni; ++i) row.c.u(i) = std::clamp(row.c.u(i), -real.u_max, real.u_max);
+      evaluate_terms<Model>(plant, x.q, x.v, plant_w);
+      row.q = x.q;
+      row.v = x.v;
+      row.dq = plant_w.dq;
+      row.m = measure<Model>(plant, G, x.q, x.v, plant_w);
+      row.tau.noalias() = w.B * row.c.u;
+      row.tau += w.tau0;
+    } else {
+      status |= control_step<Model>(P, G, settings.controller, t, x, w, cs, row);
+    }
     log.row(row);
     ++summary.samples;
-    Model::constraint(P, x.q, A_s);
-    const double residual = (A_s * w.dq.template head<Model::ns>()).norm();
+    Model::constraint(plant, x.q, A_s);
+    const double residual = (A_s * row.dq.template head<Model::ns>()).norm();
     summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
     if (k < samples)
-      for (int j = 0; j < substeps; ++j) status |= rk4_step<Model>(P, x, row.c.u, h, w);
+      for (int j = 0; j < substeps; ++j)
+        status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, row.c.u, h, plant_w)
+                               : rk4_step<Model>(P, x, row.c.u, h, w);
     if (status != status_ok && summary.status == status_ok) summary.status_time = t;
     summary.status |= status;
     if (status & (status_non_finite | status_singular_inertia)) break;

@@ -120,7 +120,9 @@ TEST(PaperSystems, FormationIsBlockDiagonalWithOneBlockPerRobot) {
   }
   // Per-agent parameters: agent 2 is (m, I, d) = (2, 0.4, 0.25).
   for (const auto& p : a.model.parameters)
-    if (p.name.name == "m2") EXPECT_DOUBLE_EQ(p.value, 2.0);
+    if (p.name.name == "m2") {
+      EXPECT_DOUBLE_EQ(p.value, 2.0);
+    }
 }
 
 // A WMR variant with a constant coupling M13 = a: M2ᵀDs = a cos θ ≠ 0, so β ≠ 0 and, from eq. (7),

@@ -11,7 +11,7 @@ struct ParserTest : ::testing::Test {
   GiNaC::realsymbol x{"x"}, th{"theta"};
   SymbolTable table{{{"x", x}, {"theta", th}}, {}};
   GiNaC::ex parse(const std::string& text, int column = 10) {
-    return parse_expression({text, {"spec.yaml", 3, column}}, table);
+    return parse_expression({text, {"spec.yaml", 3, column}, {}}, table);
   }
   SpecError error_of(const std::string& text) {
     try {

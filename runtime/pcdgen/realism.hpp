@@ -1,0 +1,110 @@
+#pragma once
+// The effects of a real robot (Sec. V-D) for emulated experiments: the plant's parameters differ
+// from the controller's nominal ones, poses are measured with noise and quantisation at the
+// control rate, velocities come from numerically differentiated (and low-pass filtered) poses,
+// inputs saturate, and actuators have Coulomb friction. Allocation-free.
+#include <limits>
+#include <random>
+
+#include "pcdgen/dynamics.hpp"
+
+namespace pcdgen {
+
+struct RealismSettings {
+  bool enabled = false;
+  double parameter_spread = 0;  // plant parameter p·(1 + U(−spread, spread)), nominal p for the controller
+  double noise_s = 0, noise_r = 0;      // Gaussian σ of the measured s and r
+  double quantum_s = 0, quantum_r = 0;  // measurement quantisation steps (0: none)
+  double velocity_filter_hz = 0;        // first-order low-pass cut-off on differentiated poses (0: none)
+  double u_max = std::numeric_limits<double>::infinity();  // |u_i| ≤ u_max
+  double coulomb = 0;                   // Coulomb friction on each actuator, in input units
+  unsigned seed = 1;
+};
+
+inline double quantize(double x, double step) { return step > 0 ? step * std::round(x / step) : x; }
+
+// Friction opposes the actuator's own velocity Bᵀq̇ (its power conjugate: uᵀBᵀq̇ = τᵀq̇); a tanh
+// with a 1e-3 rad/s knee keeps the right-hand side smooth for RK4.
+template <class Model>
+unsigned plant_dynamics(const typename Model::Params& plant, const RealismSettings& r, const Vec<Model::n>& q,
+                        const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
+                        Workspace<Model>& w) noexcept {
+  if (r.coulomb <= 0) return reduced_dynamics<Model>(plant, q, v, u, dq, dv, w);
+  Model::kinematics(plant, q, w.kin);
+  const Vec<Model::n> qdot = w.kin.S * v;
+  Model::actuation(plant, q, w.B, w.tau0);
+  const Vec<Model::ni> omega = w.B.transpose() * qdot;
+  Vec<Model::ni> u_eff = u;
+  for (int i = 0; i < Model::ni; ++i) u_eff(i) -= r.coulomb * std::tanh(omega(i) / 1e-3);
+  return reduced_dynamics<Model>(plant, q, v, u_eff, dq, dv, w);
+}
+
+template <class Model>
+unsigned plant_rk4_step(const typename Model::Params& plant, const RealismSettings& r, Vec<Model::n>& q,
+                        Vec<Model::nv>& v, const Vec<Model::ni>& u, double h, Workspace<Model>& w) noexcept {
+  Vec<Model::n> k1q, k2q, k3q, k4q;
+  Vec<Model::nv> k1v, k2v, k3v, k4v;
+  unsigned status = plant_dynamics<Model>(plant, r, q, v, u, k1q, k1v, w);
+  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k1q), Vec<Model::nv>(v + 0.5 * h * k1v), u, k2q, k2v, w);
+  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k2q), Vec<Model::nv>(v + 0.5 * h * k2v), u, k3q, k3v, w);
+  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + h * k3q), Vec<Model::nv>(v + h * k3v), u, k4q, k4v, w);
+  q += (h / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+  v += (h / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+  return status;
+}
+
+// Pose measurement and velocity estimation at the control rate.
+template <class Model>
+struct Sensor {
+  RealismSettings settings;
+  std::mt19937 rng;
+  std::normal_distribution<double> gauss{0.0, 1.0};
+  Vec<Model::n> previous, velocity;
+  bool primed = false;
+
+  explicit Sensor(const RealismSettings& s) : settings(s), rng(s.seed * 7919u + 17u) {}
+
+  Vec<Model::n> measure(const Vec<Model::n>& q) noexcept {
+    Vec<Model::n> m;
+    for (int i = 0; i < Model::n; ++i) {
+      const bool shape = i >= Model::ns;
+      const double sigma = shape ? settings.noise_r : settings.noise_s;
+      m(i) = quantize(q(i) + sigma * gauss(rng), shape ? settings.quantum_r : settings.quantum_s);
+    }
+    return m;
+  }
+
+  // Backward difference of measured poses (angles unwrapped), then a first-order low-pass.
+  const Vec<Model::n>& differentiate(const Vec<Model::n>& measured, double period) noexcept {
+    if (!primed) {
+      previous = measured;
+      velocity.setZero();
+      primed = true;
+      return velocity;
+    }
+    Vec<Model::n> raw;
+    for (int i = 0; i < Model::n; ++i) {
+      const bool angle = i >= Model::ns && Model::r_is_angle[i - Model::ns];
+      const double delta = angle ? wrapped_difference(measured(i), previous(i)) : measured(i) - previous(i);
+      raw(i) = delta / period;
+    }
+    previous = measured;
+    const double a = settings.velocity_filter_hz > 0
+                         ? 1.0 - std::exp(-two_pi * settings.velocity_filter_hz * period)
+                         : 1.0;
+    velocity += a * (raw - velocity);
+    return velocity;
+  }
+};
+
+// The plant's parameters: each nominal value scaled by 1 + U(−spread, spread).
+template <class Model>
+typename Model::Params perturbed_parameters(const typename Model::Params& nominal, double spread, unsigned seed) {
+  typename Model::Params plant = nominal;
+  std::mt19937 rng(seed * 104729u + 3u);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  for (int i = 0; i < Model::parameter_count; ++i) Model::parameter(plant, i) *= 1.0 + u(rng);
+  return plant;
+}
+
+}  // namespace pcdgen
