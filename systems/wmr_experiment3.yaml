@@ -35,16 +35,30 @@ control:
       gain: ks
       position: [x, y]
       offsets: [[0, -0.4], [-0.3, 0.2], [0.3, 0.2]]   # apex (agent 1) below the other two
-  gains: {ks: 65, bs: 15, kp: 30, kd: 8, w: 1}
+  gains: {ks: 65, bs: 60, kp: 8, kd: 2.2, w: 3}     # ks per controller below, from the paper; the rest chosen
   pbvc:
+    gains: {ks: 65}
     profile: {theta: w*t}
-    stop: {kappa: 1e-4, phi: 0.01}
+    stop: {kappa: 1e-3, phi: 0.01}
   pbsc:
+    gains: {ks: 75}
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
-    stop: {kappa: 1e-4, phi: 0.01}
+    delta_m: 0.1
+    eps_v: 0.1
+    eps_r: 0.1
+    stop: {kappa: 1e-3, phi: 0.01}
 simulation:
   q0: {x: [0.0, -0.8, 0.7], y: [0.6, -0.3, -0.5], theta: [0, 0, 0]}
   dq0: zero
   t_final: 40
-  dt: 1e-3
-  control_rate: 240
+  dt: 2.5e-4               # 15 integration steps per 240 Hz control sample
+  control_rate: 240        # the experiment's control loop, zero-order hold
+  realism:                 # the effects of Sec. V-D (docs/results.md explains the choices)
+    parameter_spread: 0.1  # plant parameters within ±10% of the nominal ones the controller uses
+    noise_s: 1.0e-4        # motion capture: 0.1 mm position noise (1 σ) ...
+    noise_r: 1.745e-3      # ... and 0.1° heading noise
+    quantum_s: 1.0e-4      # poses reported in 0.1 mm ...
+    quantum_r: 1.745e-4    # ... and 0.01° steps
+    velocity_filter_hz: 20 # velocities: differentiated poses through a 20 Hz first-order low-pass
+    u_max: 1.5             # wheel-torque saturation [N m]
+    coulomb: 0.02          # Coulomb friction at each wheel [N m]

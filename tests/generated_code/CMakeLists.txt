@@ -18,3 +18,9 @@ target_include_directories(generated_allocation_test PRIVATE ${PROJECT_SOURCE_DI
 target_link_libraries(generated_allocation_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(generated_allocation_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(generated_allocation_test DISCOVERY_TIMEOUT 60)
+
+add_executable(paper_scenarios_test paper_scenarios_test.cpp)
+target_include_directories(paper_scenarios_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(paper_scenarios_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(paper_scenarios_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(paper_scenarios_test DISCOVERY_TIMEOUT 60)

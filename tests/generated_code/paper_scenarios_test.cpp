@@ -1,0 +1,106 @@
+// exam_: the paper's Sec. V scenarios with the spec files' settings: each controller reaches its
+// stopping criterion within twice the paper's time; the emulated 240 Hz experiment (perturbed
+// plant, noisy quantised poses, differentiated velocities, saturation, friction) ends with a
+// formation error below 2 cm; and ϕs strictly decreases between PBSC switching instants (Th. 3).
+#include <gtest/gtest.h>
+
+#include <pcdgen/simulation.hpp>
+
+#include "hopping_robot/hopping_robot.hpp"
+#include "vertical_coin/vertical_coin.hpp"
+#include "wmr_experiment3/wmr_experiment3.hpp"
+#include "wmr_formation4/wmr_formation4.hpp"
+
+namespace {
+
+using pcdgen::Controller;
+
+// The settings `pcdgen simulate` uses: everything from the generated spec constants.
+template <class Model>
+pcdgen::SimulationSummary run(Controller controller, bool realism = true, unsigned seed = 1) {
+  const typename Model::Params P;
+  typename Model::Gains G;
+  Model::controller_gains(G, controller == Controller::pbvc ? 0 : 1);
+  pcdgen::SimulationSettings s;
+  s.controller = controller;
+  s.t_final = Model::default_t_final;
+  s.dt = Model::default_dt;
+  s.control_period = Model::default_control_rate > 0 ? 1.0 / Model::default_control_rate : 0.0;
+  s.pbsc = {G.pbsc_delta_m, G.pbsc_eps_v, G.pbsc_eps_r, G.pbsc_separation};
+  s.realism.enabled = realism && Model::realism_enabled;
+  s.realism.parameter_spread = Model::realism_parameter_spread;
+  s.realism.noise_s = Model::realism_noise_s;
+  s.realism.noise_r = Model::realism_noise_r;
+  s.realism.quantum_s = Model::realism_quantum_s;
+  s.realism.quantum_r = Model::realism_quantum_r;
+  s.realism.velocity_filter_hz = Model::realism_velocity_filter_hz;
+  s.realism.u_max = Model::realism_u_max;
+  s.realism.coulomb = Model::realism_coulomb;
+  s.realism.seed = seed;
+  pcdgen::State<Model> x;
+  pcdgen::Vec<Model::n> dq0;
+  Model::initial_state(P, G, x.q, dq0);
+  x.v.setZero();
+  const pcdgen::CsvLogger<Model> no_log(nullptr);
+  return pcdgen::simulate<Model>(P, G, x, s, no_log);
+}
+
+void expect_within(const pcdgen::SimulationSummary& s, double paper_seconds) {
+  EXPECT_TRUE(s.converged);
+  EXPECT_GE(s.t_stop, 0.0);
+  EXPECT_LE(s.t_stop, 2 * paper_seconds) << "paper: " << paper_seconds << " s";
+}
+
+// Theorem 3: ϕs(t_{i+1}) < ϕs(t_i) over the regular switches (the last entry is the stop).
+void expect_decreasing_at_switches(const pcdgen::SimulationSummary& s) {
+  int regular = 0;
+  for (int i = 0; i < s.switches.count; ++i) regular += s.switches.sigma[i] >= 0;
+  ASSERT_GE(regular, 2);
+  for (int i = 1; i < s.switches.count; ++i) {
+    if (s.switches.sigma[i] < 0) break;
+    EXPECT_LT(s.switches.phi_s[i], s.switches.phi_s[i - 1]) << "switch " << i << " at t = " << s.switches.time[i];
+  }
+}
+
+using Hopping = pcdgen_systems::hopping_robot::Model;
+using Coin = pcdgen_systems::vertical_coin::Model;
+using Formation = pcdgen_systems::wmr_formation4::Model;
+using Experiment = pcdgen_systems::wmr_experiment3::Model;
+
+TEST(PaperScenarios, HoppingRobotPbvcWithinTwiceNineSeconds) { expect_within(run<Hopping>(Controller::pbvc), 9); }
+TEST(PaperScenarios, HoppingRobotPbscWithinTwiceTwelveSeconds) {
+  const auto s = run<Hopping>(Controller::pbsc);
+  expect_within(s, 12);
+  expect_decreasing_at_switches(s);
+}
+TEST(PaperScenarios, VerticalCoinPbvcWithinTwiceFiveSeconds) { expect_within(run<Coin>(Controller::pbvc), 5); }
+TEST(PaperScenarios, VerticalCoinPbscWithinTwiceSevenSeconds) {
+  const auto s = run<Coin>(Controller::pbsc);
+  expect_within(s, 7);
+  expect_decreasing_at_switches(s);
+}
+TEST(PaperScenarios, FormationPbvcWithinTwiceTenSeconds) { expect_within(run<Formation>(Controller::pbvc), 10); }
+TEST(PaperScenarios, FormationPbscWithinTwiceFifteenSeconds) {
+  const auto s = run<Formation>(Controller::pbsc);
+  expect_within(s, 15);
+  expect_decreasing_at_switches(s);
+}
+
+TEST(EmulatedExperiment, PbvcFormationErrorBelowTwoCentimetres) {
+  const auto s = run<Experiment>(Controller::pbvc);
+  expect_within(s, 12);
+  EXPECT_LT(s.error_s_final, 0.02);
+}
+TEST(EmulatedExperiment, PbscFormationErrorBelowTwoCentimetres) {
+  const auto s = run<Experiment>(Controller::pbsc);
+  expect_within(s, 18);
+  EXPECT_LT(s.error_s_final, 0.02);
+}
+TEST(EmulatedExperiment, RealismActuallyPerturbsTheRun) {
+  // The same scenario without the Sec. V-D effects ends differently: the effects are applied.
+  const auto real = run<Experiment>(Controller::pbvc, true), ideal = run<Experiment>(Controller::pbvc, false);
+  EXPECT_NE(real.error_s_final, ideal.error_s_final);
+  EXPECT_NE(run<Experiment>(Controller::pbvc, true, 2).error_s_final, real.error_s_final);
+}
+
+}  // namespace
