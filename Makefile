@@ -6,7 +6,7 @@ CONFIG  ?= Release
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
-.PHONY: all deps configure build test demo bench clean regenerate
+.PHONY: all deps configure build test demo bench clean regenerate results
 
 all: build
 
@@ -40,3 +40,7 @@ clean:
 
 regenerate: build
 	@cmake --build $(BUILD) --target regenerate
+
+# Sec. V reproduced: simulations, Monte Carlo, plots and the table of docs/results.md.
+results: build
+	@bash scripts/results.sh $(BUILD)/pcdgen

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# `make results`: every paper scenario with both controllers, the emulated experiment's Monte
+# Carlo study, the plots (docs/results/*.png) and the table in docs/results.md, from the spec
+# files alone. Usage: scripts/results.sh PCDGEN_BINARY
+set -euo pipefail
+pcdgen=$1
+top=$(cd "$(dirname "$0")/.." && pwd)
+out="$top/out/results"
+mkdir -p "$out" "$top/docs/results"
+for system in hopping_robot vertical_coin wmr_formation4 wmr_experiment3; do
+  for controller in pbvc pbsc; do
+    "$pcdgen" simulate "$top/systems/$system.yaml" --controller "$controller" --out "$out" --quiet
+    cp "$out/$system-$controller.png" "$top/docs/results/"
+  done
+done
+runs=${MONTE_CARLO_RUNS:-100}
+for controller in pbvc pbsc; do
+  "$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --controller "$controller" --monte-carlo "$runs" --out "$out" --quiet
+done
+python3 "$top/scripts/results_table.py" "$out" "$top/docs/results.md"
+echo "results: wrote docs/results.md and docs/results/*.png (CSV and JSON in out/results/)"
