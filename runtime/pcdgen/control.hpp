@@ -1,6 +1,7 @@
 #pragma once
 // The passivity-based control laws of Sec. IV and the actuator allocation, generic over a
 // generated Model. All allocation-free.
+#include <Eigen/LU>
 #include <Eigen/SVD>
 
 #include "pcdgen/dynamics.hpp"
@@ -65,14 +66,26 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, Works
   rhs.template head<Model::nu>() = out.us;
   rhs.template tail<Model::nr>() = out.ur;
   rhs.noalias() -= w.kin.S.transpose() * (w.tau0 - w.dV);
-  const Eigen::JacobiSVD<Mat<Model::nv, Model::ni>> svd(StB, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto sv = svd.singularValues();
-  const int rank_needed = Model::nv < Model::ni ? Model::nv : Model::ni;
-  if (sv.size() == 0 || !(sv(rank_needed - 1) > 1e-12 * std::max(1.0, sv(0)))) {
-    out.u.setZero();
-    return status_singular_allocation;
+  if constexpr (Model::nv == Model::ni) {
+    // Square (the usual case: as many inputs as admissible velocities): LU with partial
+    // pivoting; a pivot tiny against the largest one means SᵀB is (nearly) singular.
+    const Eigen::PartialPivLU<Mat<Model::nv, Model::ni>> lu(StB);
+    const auto pivots = lu.matrixLU().diagonal().cwiseAbs();
+    if (!(pivots.minCoeff() > 1e-12 * std::max(1.0, pivots.maxCoeff()))) {
+      out.u.setZero();
+      return status_singular_allocation;
+    }
+    out.u = lu.solve(rhs);
+  } else {
+    const Eigen::JacobiSVD<Mat<Model::nv, Model::ni>> svd(StB, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const auto sv = svd.singularValues();
+    const int rank_needed = Model::nv < Model::ni ? Model::nv : Model::ni;
+    if (sv.size() == 0 || !(sv(rank_needed - 1) > 1e-12 * std::max(1.0, sv(0)))) {
+      out.u.setZero();
+      return status_singular_allocation;
+    }
+    out.u = svd.solve(rhs);
   }
-  out.u = svd.solve(rhs);
   return out.u.allFinite() ? status_ok : status_non_finite;
 }
 
