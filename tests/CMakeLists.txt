@@ -23,3 +23,8 @@ add_subdirectory(generated_code)
 add_test(NAME install_and_build_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_build_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_build_example PROPERTIES TIMEOUT 600)
+
+# pcdgen simulate / generate end to end (compiles one simulator into a private cache).
+add_test(NAME simulate_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# `pcdgen simulate` and `pcdgen generate` through the real command line: output files and their
+# columns, the build cache, refusal of β ≠ 0 and of bad input without partial output.
+set -euo pipefail
+pcdgen=$1
+top=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+export PCDGEN_CACHE_DIR="$work/cache"
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller pbvc --t-final 10 --out "$work/out" -q > "$work/first.txt" 2> "$work/first.err"
+grep -q "converged = yes" "$work/first.txt" || fail "coin PBVC did not converge in 10 s: $(cat "$work/first.txt")"
+header=$(head -1 "$work/out/vertical_coin-pbvc.csv")
+expected="t,x,y,phi,theta,dx,dy,dphi,dtheta,nu_s1,phi_s,kappa_s,V_s,sigma,us1,ur1,tau_x,tau_y,tau_phi,tau_theta,u_roll,u_steer"
+[ "$header" = "$expected" ] || fail "CSV header is '$header'"
+rows=$(($(wc -l < "$work/out/vertical_coin-pbvc.csv") - 1))
+[ "$rows" -eq 10001 ] || fail "expected 10001 rows (one per 1 ms sample over 10 s), got $rows"
+for key in '"converged": true' '"t_stop":' '"phi_s_final":' '"error_final":' '"switching_times":' '"zero_order_hold": true'; do
+  grep -q "$key" "$work/out/vertical_coin-pbvc.json" || fail "summary lacks $key"
+done
+if command -v gnuplot > /dev/null; then
+  [ -s "$work/out/vertical_coin-pbvc.png" ] || fail "no plot"
+fi
+ls "$work/out" | grep -q tmp && fail "temporary files left behind"
+
+# A second run reuses the compiled simulator.
+"$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller pbsc --t-final 2 --out "$work/out" --no-plot > /dev/null 2> "$work/second.err"
+grep -q "simulator from cache" "$work/second.err" || fail "second run recompiled: $(cat "$work/second.err")"
+grep -q '"controller": "pbsc"' "$work/out/vertical_coin-pbsc.json" || fail "PBSC summary missing"
+
+# Sampled control at 240 Hz: one row per control sample.
+"$pcdgen" simulate "$top/systems/vertical_coin.yaml" --rate 240 --dt 1e-3 --t-final 1 --out "$work/rate" --no-plot -q > /dev/null
+# 1/240 s is not a multiple of 1 ms: the step is shortened so a whole number of steps fits a sample.
+[ $(($(wc -l < "$work/rate/vertical_coin-pbvc.csv") - 1)) -eq 241 ] || fail "expected 241 rows at 240 Hz over 1 s"
+
+# β ≠ 0: no controller is generated unless asked for explicitly.
+cat > "$work/coupled.yaml" <<'SPEC'
+system: wmr_coupled
+parameters: {m: 1.0, Ic: 0.1, a: 0.3}
+coordinates: {s: [x, y], r: [theta]}
+kinetic_energy: m/2*(dx^2 + dy^2) + a*dx*dtheta + Ic/2*dtheta^2
+constraints: [sin(theta)*dx - cos(theta)*dy]
+actuation: {inputs: [f, tq], tau: {x: cos(theta)*f, y: sin(theta)*f, theta: tq}}
+control: {target: {x: 0, y: 0, theta: 0}, gains: {ks: 1, bs: 1, kp: 1, kd: 1}}
+SPEC
+if "$pcdgen" generate "$work/coupled.yaml" -o "$work/gen" 2> "$work/coupled.err"; then fail "generated a controller with β ≠ 0"; fi
+grep -q "β ≠ 0" "$work/coupled.err" || fail "β ≠ 0 refusal message: $(cat "$work/coupled.err")"
+[ ! -e "$work/gen" ] || [ -z "$(ls -A "$work/gen")" ] || fail "partial output after a refused generation"
+"$pcdgen" generate "$work/coupled.yaml" -o "$work/gen" --allow-geometric-phase -q
+grep -q "geometric_phase_free = false" "$work/gen/wmr_coupled/wmr_coupled.hpp" || fail "flag not stamped"
+
+# Bad input: exit 1, a located error, nothing written.
+printf 'system: broken\ncoordinates: {s: [x], r: [th]}\nkinetic_energy: m*dx^2\nconstraints: []\n' > "$work/bad.yaml"
+set +e
+"$pcdgen" simulate "$work/bad.yaml" --out "$work/bad_out" 2> "$work/bad.err"
+code=$?
+set -e
+[ "$code" -eq 1 ] || fail "bad spec exit code $code"
+grep -q "bad.yaml:3:17: error: undefined symbol 'm'" "$work/bad.err" || fail "bad spec message: $(cat "$work/bad.err")"
+[ ! -e "$work/bad_out" ] || fail "output directory created for a bad spec"
+echo "simulate/generate CLI: all checks passed"
