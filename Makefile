@@ -32,8 +32,12 @@ demo: build
 	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbvc --out $(OUT) && \
 	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbsc --out $(OUT)
 
+# Timings (Google Benchmark): analysis scaling, and one control+dynamics step against a generic
+# dynamic-size baseline in the same run; then generate+compile times. See docs/performance.md.
 bench: build
 	@$(BUILD)/bench/pcdgen_bench --benchmark_counters_tabular=true
+	@$(BUILD)/bench/pcdgen_step_bench --benchmark_counters_tabular=true
+	@bash bench/generate_compile_bench.sh $(BUILD)/pcdgen
 
 clean:
 	@rm -rf $(BUILD) $(OUT)

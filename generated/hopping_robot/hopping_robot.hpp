@@ -57,6 +57,8 @@ struct Model {
   static constexpr int n = 3, ns = 2, nr = 1, p = 1, nu = 1, nv = 2, ni = 2;
   static constexpr int switching_count = 2;
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
+  // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
+  static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
   using Params = hopping_robot::Params;
   using Gains = hopping_robot::Gains;
   using Kinematics = hopping_robot::Kinematics;
@@ -149,8 +151,8 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = P.Ib*P.ml*(l_*l_)*(P.Ib + P.ml*(l_*l_));
-    d.Qs(0) = P.Ib*dl_*P.ml*(P.Ib + P.ml*(l_*l_)*2.0)*l_;
+    d.Hs(0) = P.Ib*(P.Ib + P.ml*(l_*l_))*P.ml*(l_*l_);
+    d.Qs(0) = (P.Ib + P.ml*(l_*l_)*2.0)*P.Ib*dl_*P.ml*l_;
     d.Hr(0) = P.ml;
     d.Qsr(0) = -P.Ib*P.ml*dtheta_l_*l_;
     d.Qrs(0) = P.Ib*P.ml*dtheta_l_*l_;
@@ -177,7 +179,7 @@ struct Model {
                       [[maybe_unused]] const Vec<n>& q) noexcept {
     const double theta_b_ = q(0);
     const double theta_l_ = q(1);
-    return ((3.14159265358979323846 - theta_b_*4.0)*(3.14159265358979323846 - theta_b_*4.0))*(141.0/640.0) + ((3.14159265358979323846*3.0 - theta_l_*4.0)*(3.14159265358979323846*3.0 - theta_l_*4.0))*(47.0/32.0);
+    return ((3.14159265358979323846*3.0 - theta_l_*4.0)*(3.14159265358979323846*3.0 - theta_l_*4.0))*(47.0/32.0) + ((3.14159265358979323846 - theta_b_*4.0)*(3.14159265358979323846 - theta_b_*4.0))*(141.0/640.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -202,9 +204,9 @@ struct Model {
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = (P.alpha + 2.0)*P.d*(1.0/2.0) + P.d*t1_*P.alpha*(1.0/2.0);
-    dro(0) = t2_*G.w*P.d*P.alpha*(1.0/2.0);
-    ddro(0) = -(G.w*G.w)*P.d*t1_*P.alpha*(1.0/2.0);
+    ro(0) = P.alpha*t1_*P.d*(1.0/2.0) + (P.alpha + 2.0)*P.d*(1.0/2.0);
+    dro(0) = t2_*P.alpha*G.w*P.d*(1.0/2.0);
+    ddro(0) = -P.alpha*(G.w*G.w)*t1_*P.d*(1.0/2.0);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.

@@ -58,6 +58,8 @@ struct Model {
   static constexpr int n = 4, ns = 3, nr = 1, p = 2, nu = 1, nv = 2, ni = 2;
   static constexpr int switching_count = 3;
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
+  // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
+  static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
   using Params = vertical_coin::Params;
   using Gains = vertical_coin::Gains;
   using Kinematics = vertical_coin::Kinematics;
@@ -149,7 +151,7 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = (P.rho*P.rho)*P.m + P.J;
+    d.Hs(0) = P.J + (P.rho*P.rho)*P.m;
     d.Hr(0) = P.Ih;
   }
 

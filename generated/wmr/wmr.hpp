@@ -59,6 +59,8 @@ struct Model {
   static constexpr int n = 3, ns = 2, nr = 1, p = 1, nu = 1, nv = 2, ni = 2;
   static constexpr int switching_count = 2;
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
+  // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
+  static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
   using Params = wmr::Params;
   using Gains = wmr::Gains;
   using Kinematics = wmr::Kinematics;

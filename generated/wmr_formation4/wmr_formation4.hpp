@@ -68,6 +68,8 @@ struct Model {
   static constexpr int n = 12, ns = 8, nr = 4, p = 4, nu = 4, nv = 8, ni = 8;
   static constexpr int switching_count = 2;
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
+  // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
+  static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
   using Params = wmr_formation4::Params;
   using Gains = wmr_formation4::Gains;
   using Kinematics = wmr_formation4::Kinematics;
@@ -128,13 +130,13 @@ struct Model {
     const double t6_ = std::cos(theta2_);
     const double t7_ = P.m2*P.d2*t6_;
     const double t8_ = std::sin(theta3_);
-    const double t9_ = -P.d3*P.m3*t8_;
+    const double t9_ = -P.d3*t8_*P.m3;
     const double t10_ = std::cos(theta3_);
-    const double t11_ = P.d3*t10_*P.m3;
+    const double t11_ = t10_*P.d3*P.m3;
     const double t12_ = std::sin(theta4_);
-    const double t13_ = -P.m4*t12_*P.d4;
+    const double t13_ = -P.d4*P.m4*t12_;
     const double t14_ = std::cos(theta4_);
-    const double t15_ = P.m4*t14_*P.d4;
+    const double t15_ = P.d4*t14_*P.m4;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 8) = t1_;
@@ -154,16 +156,16 @@ struct Model {
     M(7, 11) = t15_;
     M(8, 0) = t1_;
     M(8, 1) = t3_;
-    M(8, 8) = P.Ic1 + (P.d1*P.d1)*P.m1;
+    M(8, 8) = (P.d1*P.d1)*P.m1 + P.Ic1;
     M(9, 2) = t5_;
     M(9, 3) = t7_;
-    M(9, 9) = P.m2*(P.d2*P.d2) + P.Ic2;
+    M(9, 9) = P.Ic2 + P.m2*(P.d2*P.d2);
     M(10, 4) = t9_;
     M(10, 5) = t11_;
-    M(10, 10) = (P.d3*P.d3)*P.m3 + P.Ic3;
+    M(10, 10) = P.Ic3 + (P.d3*P.d3)*P.m3;
     M(11, 6) = t13_;
     M(11, 7) = t15_;
-    M(11, 11) = P.m4*(P.d4*P.d4) + P.Ic4;
+    M(11, 11) = (P.d4*P.d4)*P.m4 + P.Ic4;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -186,14 +188,14 @@ struct Model {
     const double t6_ = std::cos(theta4_);
     const double t7_ = std::sin(theta4_);
     C.setZero();
-    C(0, 8) = -t0_*P.d1*P.m1*dtheta1_;
-    C(1, 8) = -P.d1*t1_*P.m1*dtheta1_;
-    C(2, 9) = -P.m2*dtheta2_*P.d2*t2_;
+    C(0, 8) = -dtheta1_*t0_*P.d1*P.m1;
+    C(1, 8) = -dtheta1_*t1_*P.d1*P.m1;
+    C(2, 9) = -P.m2*dtheta2_*t2_*P.d2;
     C(3, 9) = -t3_*P.m2*dtheta2_*P.d2;
     C(4, 10) = -P.d3*t4_*P.m3*dtheta3_;
-    C(5, 10) = -P.d3*P.m3*dtheta3_*t5_;
-    C(6, 11) = -t6_*P.m4*dtheta4_*P.d4;
-    C(7, 11) = -t7_*P.m4*dtheta4_*P.d4;
+    C(5, 10) = -P.d3*t5_*P.m3*dtheta3_;
+    C(6, 11) = -t6_*P.d4*P.m4*dtheta4_;
+    C(7, 11) = -P.d4*t7_*P.m4*dtheta4_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -278,18 +280,18 @@ struct Model {
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
     d.Hs(3, 3) = P.m4;
-    d.Hr(0, 0) = P.Ic1 + (P.d1*P.d1)*P.m1;
-    d.Hr(1, 1) = P.m2*(P.d2*P.d2) + P.Ic2;
-    d.Hr(2, 2) = (P.d3*P.d3)*P.m3 + P.Ic3;
-    d.Hr(3, 3) = P.m4*(P.d4*P.d4) + P.Ic4;
-    d.Qsr(0, 0) = -P.d1*P.m1*dtheta1_;
+    d.Hr(0, 0) = (P.d1*P.d1)*P.m1 + P.Ic1;
+    d.Hr(1, 1) = P.Ic2 + P.m2*(P.d2*P.d2);
+    d.Hr(2, 2) = P.Ic3 + (P.d3*P.d3)*P.m3;
+    d.Hr(3, 3) = (P.d4*P.d4)*P.m4 + P.Ic4;
+    d.Qsr(0, 0) = -dtheta1_*P.d1*P.m1;
     d.Qsr(1, 1) = -P.m2*dtheta2_*P.d2;
     d.Qsr(2, 2) = -P.d3*P.m3*dtheta3_;
-    d.Qsr(3, 3) = -P.m4*dtheta4_*P.d4;
-    d.Qrs(0, 0) = P.d1*P.m1*dtheta1_;
+    d.Qsr(3, 3) = -P.d4*P.m4*dtheta4_;
+    d.Qrs(0, 0) = dtheta1_*P.d1*P.m1;
     d.Qrs(1, 1) = P.m2*dtheta2_*P.d2;
     d.Qrs(2, 2) = P.d3*P.m3*dtheta3_;
-    d.Qrs(3, 3) = P.m4*dtheta4_*P.d4;
+    d.Qrs(3, 3) = P.d4*P.m4*dtheta4_;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -363,10 +365,9 @@ struct Model {
     const double x4_ = q(6);
     const double y4_ = q(7);
     const double t0_ = -x4_;
-    const double t1_ = -y2_;
-    const double t2_ = -x2_;
-    const double t3_ = -y4_;
-    return ((x3_ + t2_)*(x3_ + t2_) + (x3_ + t0_ - 1.0)*(x3_ + t0_ - 1.0) + (x1_ + t2_ + 1.0)*(x1_ + t2_ + 1.0) + (y3_ + t1_ - 1.0)*(y3_ + t1_ - 1.0) + (t3_ + y3_)*(t3_ + y3_) + (t3_ + y1_ + 1.0)*(t3_ + y1_ + 1.0) + (y1_ + t1_)*(y1_ + t1_) + (x1_ + t0_)*(x1_ + t0_))*G.ks*(1.0/2.0);
+    const double t1_ = -x2_;
+    const double t2_ = -y4_;
+    return ((x3_ + t1_)*(x3_ + t1_) + (y2_ - y3_ + 1.0)*(y2_ - y3_ + 1.0) + (x3_ + t0_ - 1.0)*(x3_ + t0_ - 1.0) + (y2_ - y1_)*(y2_ - y1_) + (y1_ + t2_ + 1.0)*(y1_ + t2_ + 1.0) + (t0_ + x1_)*(t0_ + x1_) + (x1_ + t1_ + 1.0)*(x1_ + t1_ + 1.0) + (y3_ + t2_)*(y3_ + t2_))*G.ks*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -382,44 +383,42 @@ struct Model {
     const double y4_ = q(7);
     const double t0_ = -x4_;
     const double t1_ = -x2_;
-    const double t2_ = -y4_;
-    const double t3_ = -y2_;
-    const double t4_ = G.ks*2.0;
-    const double t5_ = -G.ks;
+    const double t2_ = G.ks*2.0;
+    const double t3_ = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = (t1_ + x1_*2.0 + t0_ + 1.0)*G.ks;
-    grad(1) = G.ks*(t2_ + y1_*2.0 + t3_ + 1.0);
+    grad(0) = G.ks*(t0_ + x1_*2.0 + t1_ + 1.0);
+    grad(1) = -(G.ks*(y2_ - y1_*2.0 + y4_ - 1.0));
     grad(2) = -(G.ks*(x3_ + x1_ - x2_*2.0 + 1.0));
-    grad(3) = -((y3_ + y1_ - y2_*2.0 - 1.0)*G.ks);
-    grad(4) = G.ks*(t1_ + x3_*2.0 + t0_ - 1.0);
-    grad(5) = (t2_ + y3_*2.0 + t3_ - 1.0)*G.ks;
+    grad(3) = G.ks*(y2_*2.0 - y3_ - y1_ + 1.0);
+    grad(4) = G.ks*(x3_*2.0 + t0_ + t1_ - 1.0);
+    grad(5) = -((y2_ - y3_*2.0 + y4_ + 1.0)*G.ks);
     grad(6) = -(G.ks*(x3_ + x1_ - x4_*2.0 - 1.0));
     grad(7) = -(G.ks*(y3_ + y1_ - y4_*2.0 + 1.0));
-    hess(0, 0) = t4_;
-    hess(0, 2) = t5_;
-    hess(0, 6) = t5_;
-    hess(1, 1) = t4_;
-    hess(1, 3) = t5_;
-    hess(1, 7) = t5_;
-    hess(2, 0) = t5_;
-    hess(2, 2) = t4_;
-    hess(2, 4) = t5_;
-    hess(3, 1) = t5_;
-    hess(3, 3) = t4_;
-    hess(3, 5) = t5_;
-    hess(4, 2) = t5_;
-    hess(4, 4) = t4_;
-    hess(4, 6) = t5_;
-    hess(5, 3) = t5_;
-    hess(5, 5) = t4_;
-    hess(5, 7) = t5_;
-    hess(6, 0) = t5_;
-    hess(6, 4) = t5_;
-    hess(6, 6) = t4_;
-    hess(7, 1) = t5_;
-    hess(7, 5) = t5_;
-    hess(7, 7) = t4_;
+    hess(0, 0) = t2_;
+    hess(0, 2) = t3_;
+    hess(0, 6) = t3_;
+    hess(1, 1) = t2_;
+    hess(1, 3) = t3_;
+    hess(1, 7) = t3_;
+    hess(2, 0) = t3_;
+    hess(2, 2) = t2_;
+    hess(2, 4) = t3_;
+    hess(3, 1) = t3_;
+    hess(3, 3) = t2_;
+    hess(3, 5) = t3_;
+    hess(4, 2) = t3_;
+    hess(4, 4) = t2_;
+    hess(4, 6) = t3_;
+    hess(5, 3) = t3_;
+    hess(5, 5) = t2_;
+    hess(5, 7) = t3_;
+    hess(6, 0) = t3_;
+    hess(6, 4) = t3_;
+    hess(6, 6) = t2_;
+    hess(7, 1) = t3_;
+    hess(7, 5) = t3_;
+    hess(7, 7) = t2_;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).

@@ -4,6 +4,7 @@
 
 #include "emit/function_body.hpp"
 #include "emit/template_renderer.hpp"
+#include "symbolic/simplify.hpp"
 
 namespace pcdgen {
 namespace {
@@ -102,6 +103,14 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("ni", std::to_string(model.inputs.size()));
   set("switching_count", std::to_string(c.switching.size()));
   set("beta_zero", d.beta_zero ? "true" : "false");
+  auto diagonal = [](const matrix& m) {
+    for (unsigned i = 0; i < m.rows(); ++i)
+      for (unsigned j = 0; j < m.cols(); ++j)
+        if (i != j && !is_zero_exactly(m(i, j))) return false;
+    return true;
+  };
+  set("Hs_diagonal", diagonal(d.Hs) ? "true" : "false");
+  set("Hr_diagonal", diagonal(d.Hr) ? "true" : "false");
   set("coordinate_names", quoted(model.s, model.r));
   set("velocity_names", quoted(model.ds, model.dr));
   set("input_names", quoted(model.inputs));

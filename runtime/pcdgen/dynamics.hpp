@@ -19,10 +19,18 @@ struct Workspace {
 // Relative pivot threshold below which Hs or Hr count as singular.
 inline constexpr double singular_tolerance = 1e-10;
 
-template <int N>
+template <int N, bool Diagonal = false>
 unsigned solve_spd(const Mat<N, N>& H, const Vec<N>& f, Vec<N>& x) noexcept {
   if constexpr (N == 0) {
     return status_ok;
+  } else if constexpr (Diagonal) {  // known diagonal at generation: no factorisation needed
+    const auto D = H.diagonal();
+    if (!(D.minCoeff() > singular_tolerance * std::max(1.0, D.cwiseAbs().maxCoeff()))) {
+      x.setZero();
+      return status_singular_inertia;
+    }
+    x = f.cwiseQuotient(D);
+    return x.allFinite() ? status_ok : status_non_finite;
   } else {
     const Eigen::LDLT<Mat<N, N>> ldlt(H);
     const auto D = ldlt.vectorD();
@@ -63,8 +71,8 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
   Vec<nr> fr = f.template tail<nr>() - w.terms.Qrs * nus - w.terms.Qr * rdot;
   Vec<nu> as;
   Vec<nr> ar;
-  unsigned status = solve_spd<nu>(w.terms.Hs, fs, as);
-  status |= solve_spd<nr>(w.terms.Hr, fr, ar);
+  unsigned status = solve_spd<nu, Model::Hs_diagonal>(w.terms.Hs, fs, as);
+  status |= solve_spd<nr, Model::Hr_diagonal>(w.terms.Hr, fr, ar);
   dq = w.dq;
   dv.template head<nu>() = as;
   dv.template tail<nr>() = ar;
