@@ -35,15 +35,23 @@ bool enters_only_through_trig(const ex& e, const ex& x) {
 std::vector<double> diagonal_gain(const Model& model, const std::string& name, unsigned size,
                                   std::vector<SpecError>& errors) {
   const ControlGoal& c = model.control;
+  auto positive = [&](std::vector<double> v) {
+    for (double x : v)
+      if (!(x > 0)) {
+        errors.emplace_back(c.where, fmt::format("control.gains.{} must be positive (got {})", name, x));
+        break;
+      }
+    return v;
+  };
   const auto list = c.gain_lists.find(name);
   if (list != c.gain_lists.end()) {
     if (list->second.size() != size)
       errors.emplace_back(c.where, fmt::format("control.gains.{} has {} values; it needs {} (or one scalar)", name,
                                                list->second.size(), size));
-    return list->second;
+    return positive(list->second);
   }
   for (const auto& g : c.gains)
-    if (g.name.name == name) return std::vector<double>(size, g.value);
+    if (g.name.name == name) return positive(std::vector<double>(size, g.value));
   errors.emplace_back(c.where, fmt::format("control.gains needs '{}' (the {} gain of eq. {})", name,
                                            name == "bs" ? "damping" : name == "kp" ? "proportional" : "derivative",
                                            name == "bs" ? "19" : "24-25"));

@@ -128,7 +128,7 @@ class Builder {
       for (const auto& u : spec_.actuation.inputs)
         if (u.text == name && !inputs_allowed) return "inputs may appear only in actuation.tau";
       for (const auto& g : spec_.control.gains)
-        if (g.name.text == name) return "control gains may appear only in the control block";
+        if (g.name.text == name) return "control gains may appear in the control block and bounds, not in the model";
       if (name.size() > 1 && name[0] == 'd') {
         std::string coords;
         for (const auto& c : spec_.s) coords += (coords.empty() ? "" : ", ") + c.text;
@@ -363,9 +363,17 @@ class Builder {
         errors_.push_back(e);
         continue;
       }
-      for (const auto& u : t_.inputs)
-        if (tau(i, 0).has(u.symbol) && (!tau(i, 0).is_polynomial(u.symbol) || tau(i, 0).expand().degree(u.symbol) > 1))
-          error(text->where, fmt::format("actuation.tau is not linear in the input {}", u.name));
+      // τ = B(q)u + τ0(q): affine in the inputs jointly (u1*u2 is not).
+      for (const auto& u : t_.inputs) {
+        if (!tau(i, 0).has(u.symbol)) continue;
+        const ex column = tau(i, 0).is_polynomial(u.symbol) ? tau(i, 0).diff(GiNaC::ex_to<GiNaC::symbol>(u.symbol)) : ex(u.symbol);
+        for (const auto& v : t_.inputs)
+          if (column.has(v.symbol)) {
+            error(text->where, fmt::format("actuation.tau is not linear in the inputs ({} multiplies {}); it must be "
+                                           "B(q)u + τ0(q)", u.name, v.name));
+            break;
+          }
+      }
     }
     return tau;
   }
@@ -684,6 +692,11 @@ class Builder {
     }
     std::vector<unsigned> position;
     for (const auto& name : f.position) {
+      for (const auto& other : f.position)
+        if (&other != &name && other.text == name.text) {
+          error(name.where, fmt::format("formation position '{}' is listed twice", name.text));
+          return;
+        }
       unsigned j = 0;
       while (j < t_.s.size() && t_.s[j].name != name.text) ++j;
       if (j == t_.s.size()) {

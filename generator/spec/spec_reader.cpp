@@ -96,6 +96,17 @@ class Reader {
     return v;
   }
 
+  double positive(const YAML::Node& n, const std::string& what) const {
+    const double v = number(n, what);
+    if (!(v > 0)) fail(n, "'" + what + "' must be positive");
+    return v;
+  }
+  double non_negative(const YAML::Node& n, const std::string& what) const {
+    const double v = number(n, what);
+    if (v < 0) fail(n, "'" + what + "' must not be negative");
+    return v;
+  }
+
   int integer(const YAML::Node& n, const std::string& what) const {
     const double v = number(n, what);
     if (v != std::floor(v) || std::abs(v) > 1e6) fail(n, "'" + what + "' must be an integer");
@@ -229,8 +240,8 @@ StopCriterion read_stop(const Reader& rd, const YAML::Node& n, const std::string
   rd.check_keys(n, {"kappa", "phi"}, "'" + what + "'");
   StopCriterion s;
   s.where = rd.at(n);
-  if (n["kappa"]) s.kappa = rd.number(n["kappa"], what + ".kappa");
-  if (n["phi"]) s.phi = rd.number(n["phi"], what + ".phi");
+  if (n["kappa"]) s.kappa = rd.positive(n["kappa"], what + ".kappa");
+  if (n["phi"]) s.phi = rd.positive(n["phi"], what + ".phi");
   return s;
 }
 
@@ -334,10 +345,10 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
     }
     if (w["target"]) c.pbsc.target = rd.values_by_name(w["target"], "control.pbsc.target");
     if (w["stop"]) c.pbsc.stop = read_stop(rd, w["stop"], "control.pbsc.stop");
-    if (w["delta_m"]) c.pbsc.delta_m = rd.number(w["delta_m"], "control.pbsc.delta_m");
-    if (w["eps_v"]) c.pbsc.eps_v = rd.number(w["eps_v"], "control.pbsc.eps_v");
-    if (w["eps_r"]) c.pbsc.eps_r = rd.number(w["eps_r"], "control.pbsc.eps_r");
-    if (w["separation"]) c.pbsc.separation = rd.number(w["separation"], "control.pbsc.separation");
+    if (w["delta_m"]) c.pbsc.delta_m = rd.non_negative(w["delta_m"], "control.pbsc.delta_m");
+    if (w["eps_v"]) c.pbsc.eps_v = rd.non_negative(w["eps_v"], "control.pbsc.eps_v");
+    if (w["eps_r"]) c.pbsc.eps_r = rd.non_negative(w["eps_r"], "control.pbsc.eps_r");
+    if (w["separation"]) c.pbsc.separation = rd.non_negative(w["separation"], "control.pbsc.separation");
   }
   return c;
 }
