@@ -151,80 +151,33 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("pbsc_eps_r", cpp_double(c.pbsc_eps_r.value_or(0.05)));
   set("pbsc_separation", cpp_double(c.pbsc_separation.value_or(0.0)));
 
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "M", model.M);
-    set("inertia_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, true);
-    assign_matrix(b, "C", d.C);
-    set("coriolis_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "A_s", model.constraint_s);
-    set("constraint_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "k.Ds", d.Ds);
-    assign_matrix(b, "k.beta", d.beta);
-    assign_matrix(b, "k.S", d.S);
-    set("kinematics_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, true);
-    assign_matrix(b, "d.Hs", d.Hs);
-    assign_matrix(b, "d.Qs", d.Qs);
-    assign_matrix(b, "d.Hr", d.Hr);
-    assign_matrix(b, "d.Qr", d.Qr);
-    assign_matrix(b, "d.Qsr", d.Qsr);
-    assign_matrix(b, "d.Qrs", d.Qrs);
-    set("dynamic_terms_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "B", c.B);
-    assign_matrix(b, "tau0", c.tau0);
-    set("actuation_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "dV", c.grad_V);
-    set("potential_gradient_body", b.render());
-  }
+  // One function body per emitted function: its outputs (target, matrix), CSE'd together.
+  using Outputs = std::vector<std::pair<std::string, const matrix*>>;
+  auto emit_body = [&](const std::string& key, bool velocities, const Outputs& outputs) {
+    FunctionBody b = body_with(names, velocities);
+    for (const auto& [target, m] : outputs) assign_matrix(b, target, *m);
+    set(key, b.render());
+  };
+  emit_body("inertia_body", false, {{"M", &model.M}});
+  emit_body("coriolis_body", true, {{"C", &d.C}});
+  emit_body("constraint_body", false, {{"A_s", &model.constraint_s}});
+  emit_body("kinematics_body", false, {{"k.Ds", &d.Ds}, {"k.beta", &d.beta}, {"k.S", &d.S}});
+  emit_body("dynamic_terms_body", true,
+            {{"d.Hs", &d.Hs}, {"d.Qs", &d.Qs}, {"d.Hr", &d.Hr}, {"d.Qr", &d.Qr}, {"d.Qsr", &d.Qsr}, {"d.Qrs", &d.Qrs}});
+  emit_body("actuation_body", false, {{"B", &c.B}, {"tau0", &c.tau0}});
+  emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {
     FunctionBody b = body_with(names, false);
     b.outputs.push_back({"return", c.phi_s});
     set("phi_s_body", b.render());
   }
+  emit_body("phi_s_derivatives_body", false, {{"grad", &c.grad_phi}, {"hess", &c.hess_phi}});
+  emit_body("profile_body", false, {{"ro", &c.ro}, {"dro", &c.dro}, {"ddro", &c.ddro}});
+  emit_body("targets_body", false, {{"pbvc", &c.target_pbvc}, {"pbsc", &c.target_pbsc}});
   {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "grad", c.grad_phi);
-    assign_matrix(b, "hess", c.hess_phi);
-    set("phi_s_derivatives_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "ro", c.ro);
-    assign_matrix(b, "dro", c.dro);
-    assign_matrix(b, "ddro", c.ddro);
-    set("profile_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "pbvc", c.target_pbvc);
-    assign_matrix(b, "pbsc", c.target_pbsc);
-    set("targets_body", b.render());
-  }
-  {
-    FunctionBody b = body_with(names, false);
     matrix q0(n, 1), dq0(n, 1);
     for (unsigned i = 0; i < n; ++i) q0(i, 0) = model.simulation.q0[i], dq0(i, 0) = model.simulation.dq0[i];
-    assign_matrix(b, "q0", q0);
-    assign_matrix(b, "dq0", dq0);
-    set("initial_state_body", b.render());
+    emit_body("initial_state_body", false, {{"q0", &q0}, {"dq0", &dq0}});
   }
   set("t_final", cpp_double(model.simulation.t_final));
   set("dt", cpp_double(model.simulation.dt));

@@ -2,9 +2,9 @@
 // One CSV row per control sample. Columns: t; coordinates and velocities under the report's
 // names; nu_s<i>; phi_s, kappa_s, V_s; sigma; us<i>, ur<i>; tau_<coordinate>; the inputs under
 // their spec names. Inputs are held (zero-order hold) over the sample that starts at the row.
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
 #include <cstdio>
 
-#include "pcdgen/runtime.hpp"
 
 namespace pcdgen {
 

@@ -2,9 +2,9 @@
 // The decomposed dynamics (9)-(10) as an ODE in x = (q, v), v = [νs; ṙ]:
 //   q̇ = S(r) v (eq. 6),   diag(Hs, Hr) v̇ = Sᵀτ − Q v (eqs. 9-11, Q evaluated at q̇ = S v).
 // The constraint As ṡ = As Ds νs = 0 holds by construction at every instant.
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
 #include <Eigen/Cholesky>
 
-#include "pcdgen/runtime.hpp"
 
 namespace pcdgen {
 

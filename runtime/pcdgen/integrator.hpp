@@ -1,6 +1,7 @@
 #pragma once
 // Fixed-step classical Runge-Kutta (RK4) for the decomposed dynamics, inputs held constant
 // over the step (zero-order hold when the control is sampled).
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
 #include "pcdgen/dynamics.hpp"
 
 namespace pcdgen {

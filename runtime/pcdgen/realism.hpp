@@ -3,6 +3,7 @@
 // from the controller's nominal ones, poses are measured with noise and quantisation at the
 // control rate, velocities come from numerically differentiated (and low-pass filtered) poses,
 // inputs saturate, and actuators have Coulomb friction. Allocation-free.
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
 #include <limits>
 #include <random>
 

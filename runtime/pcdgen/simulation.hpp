@@ -1,6 +1,7 @@
 #pragma once
 // Closed-loop simulation: sampled control with zero-order hold, RK4 between samples, PBVC or
 // PBSC supervision, a CSV row per sample, and a summary of how the run ended.
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
 #include <algorithm>
 #include <cstdio>
 

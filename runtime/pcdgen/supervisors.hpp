@@ -3,6 +3,7 @@
 // until the stopping criterion κs ≤ ε1, ϕs ≤ ε2, then r_d) and PBSC (Th. 3: switch between
 // configurations r_σ when s is near the current switching manifold G_σ with small νs, then a last
 // switch to r_d once ϕs ≤ δo and κs ≤ ε1). Fixed capacity, allocation-free.
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
 #include <Eigen/SVD>
 
 #include "pcdgen/dynamics.hpp"
