@@ -6,7 +6,7 @@ CONFIG  ?= Release
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
-.PHONY: all deps configure build test demo bench clean regenerate results
+.PHONY: all deps configure build test demo bench clean regenerate results install
 
 all: build
 
@@ -39,6 +39,11 @@ bench: build
 	@$(BUILD)/bench/pcdgen_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_step_bench --benchmark_counters_tabular=true
 	@bash bench/generate_compile_bench.sh $(BUILD)/pcdgen
+
+# Installs the generator, runtime headers, templates and the CMake package (find_package(pcdgen)).
+PREFIX ?= /usr/local
+install: build
+	@cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
 	@rm -rf $(BUILD) $(OUT)

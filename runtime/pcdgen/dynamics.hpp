@@ -80,4 +80,26 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
   return status;
 }
 
+// q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly.
+template <class Model>
+unsigned reduced_dynamics_projected(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                                    const Vec<Model::nu>& us, const Vec<Model::nr>& ur, Vec<Model::n>& dq,
+                                    Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
+  constexpr int nu = Model::nu, nr = Model::nr;
+  evaluate_terms<Model>(P, q, v, w);
+  const auto nus = v.template head<nu>();
+  const auto rdot = v.template tail<nr>();
+  Vec<nu> fs = us - w.terms.Qs * nus - w.terms.Qsr * rdot;
+  Vec<nr> fr = ur - w.terms.Qrs * nus - w.terms.Qr * rdot;
+  Vec<nu> as;
+  Vec<nr> ar;
+  unsigned status = solve_spd<nu, Model::Hs_diagonal>(w.terms.Hs, fs, as);
+  status |= solve_spd<nr, Model::Hr_diagonal>(w.terms.Hr, fr, ar);
+  dq = w.dq;
+  dv.template head<nu>() = as;
+  dv.template tail<nr>() = ar;
+  if (!dq.allFinite() || !dv.allFinite()) status |= status_non_finite;
+  return status;
+}
+
 }  // namespace pcdgen

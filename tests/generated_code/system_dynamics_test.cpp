@@ -103,6 +103,14 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
     const Vec<n> ddq_reduced = S * dv + directional_derivative<n, nv>(kinematics, q, dq) * v;
     const Vec<n> ddq_kkt = kkt_acceleration(rs.P, q, dq, tau);
     EXPECT_LT((ddq_reduced - ddq_kkt).norm(), 1e-9 * (1.0 + ddq_kkt.norm())) << "trial " << trial;
+    // Driving (9)-(10) with the projected controls Sᵀτ (eq. 12) gives the same motion.
+    Vec<n> dq2;
+    Vec<nv> dv2;
+    const Vec<nv> projected = S.transpose() * tau;
+    ASSERT_EQ(pcdgen::reduced_dynamics_projected<Model>(rs.P, q, v, projected.head<Model::nu>(),
+                                                         projected.tail<nr>(), dq2, dv2, w),
+              pcdgen::status_ok);
+    EXPECT_LT((dv2 - dv).norm(), 1e-12 * (1.0 + dv.norm()));
     // The velocity satisfies the constraint exactly: As ṡ = 0 (eq. 3).
     Mat<p, ns> As;
     Model::constraint(rs.P, q, As);
