@@ -42,12 +42,12 @@ using Eigen::VectorXd;
 struct System {
   std::string name;
   int n = 0, ns = 0, nr = 0, p = 0, ni = 0;
-  std::function<void(const VectorXd& q, MatrixXd& M)> inertia;                  // n × n
-  std::function<void(const VectorXd& q, MatrixXd& As)> constraint;              // p × ns
+  std::function<void(const VectorXd& q, MatrixXd& M)> inertia;                    // n × n
+  std::function<void(const VectorXd& q, MatrixXd& As)> constraint;                // p × ns
   std::function<void(const VectorXd& q, MatrixXd& B, VectorXd& tau0)> actuation;  // n × ni, n
-  std::function<void(const VectorXd& q, VectorXd& dV)> potential_gradient;      // n
-  std::function<void(const VectorXd& q, VectorXd& grad)> phi_s_gradient;        // ns
-  VectorXd bs, kp, kd;  // diagonal gains of eqs. (19), (25)
+  std::function<void(const VectorXd& q, VectorXd& dV)> potential_gradient;        // n
+  std::function<void(const VectorXd& q, VectorXd& grad)> phi_s_gradient;          // ns
+  VectorXd bs, kp, kd;                                                            // diagonal gains of eqs. (19), (25)
   int nu() const { return ns - p; }
   int nv() const { return ns - p + nr; }
 };
@@ -113,12 +113,37 @@ struct Workspace {
   Eigen::LDLT<MatrixXd> ldlt_beta, ldlt_AAt, ldlt_s, ldlt_r;
   Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod;
   explicit Workspace(const System& s)
-      : As(s.p, s.ns), Qfull(s.ns, s.ns), Ds0(s.ns, s.nu()), Mx(s.n, s.n), Asx(s.p, s.ns), Dsx(s.ns, s.nu()),
-        betax(s.ns, s.nr), Sp(s.n, s.nv()), Sm(s.n, s.nv()), AAt(s.p, s.p), AD(s.p, s.nu()), M1D(s.ns, s.nu()),
-        MS(s.n, s.nv()), DtM1D(s.nu(), s.nu()),
-        DtM2(s.nu(), s.nr), StB(s.nv(), s.ni), B(s.n, s.ni), dM(s.n, MatrixXd(s.n, s.n)), qx(s.n), tau0(s.n),
-        dV(s.n), tau(s.n), f(s.nv()), grad(s.ns), rhs(s.nv()), qr(s.ns, s.p), ldlt_beta(s.nu()), ldlt_AAt(s.p),
-        ldlt_s(s.nu()), ldlt_r(s.nr), cod(s.nv(), s.ni) {
+      : As(s.p, s.ns),
+        Qfull(s.ns, s.ns),
+        Ds0(s.ns, s.nu()),
+        Mx(s.n, s.n),
+        Asx(s.p, s.ns),
+        Dsx(s.ns, s.nu()),
+        betax(s.ns, s.nr),
+        Sp(s.n, s.nv()),
+        Sm(s.n, s.nv()),
+        AAt(s.p, s.p),
+        AD(s.p, s.nu()),
+        M1D(s.ns, s.nu()),
+        MS(s.n, s.nv()),
+        DtM1D(s.nu(), s.nu()),
+        DtM2(s.nu(), s.nr),
+        StB(s.nv(), s.ni),
+        B(s.n, s.ni),
+        dM(s.n, MatrixXd(s.n, s.n)),
+        qx(s.n),
+        tau0(s.n),
+        dV(s.n),
+        tau(s.n),
+        f(s.nv()),
+        grad(s.ns),
+        rhs(s.nv()),
+        qr(s.ns, s.p),
+        ldlt_beta(s.nu()),
+        ldlt_AAt(s.p),
+        ldlt_s(s.nu()),
+        ldlt_r(s.nr),
+        cod(s.nv(), s.ni) {
     t.Ds.resize(s.ns, s.nu()), t.beta.resize(s.ns, s.nr), t.S.resize(s.n, s.nv()), t.Sdot.resize(s.n, s.nv());
     t.M.resize(s.n, s.n), t.C.resize(s.n, s.n), t.H.resize(s.nv(), s.nv()), t.Q.resize(s.nv(), s.nv());
     t.dq.resize(s.n);
@@ -266,8 +291,8 @@ inline unsigned reduced_dynamics_with_terms(const System& s, const VectorXd& q, 
 }
 
 // q̇ and v̇ (eqs. 6, 9-10) for τ = B u + τ0 − ∂V/∂q.
-inline unsigned reduced_dynamics(const System& s, const VectorXd& q, const VectorXd& v, const VectorXd& u,
-                                 VectorXd& dq, VectorXd& dv, Workspace& ws) {
+inline unsigned reduced_dynamics(const System& s, const VectorXd& q, const VectorXd& v, const VectorXd& u, VectorXd& dq,
+                                 VectorXd& dv, Workspace& ws) {
   if (!evaluate_terms(s, q, v, ws)) return status_singular_inertia;
   return reduced_dynamics_with_terms(s, q, v, u, dq, dv, ws);
 }
@@ -355,8 +380,10 @@ CheckResult check_against_generated(const typename Model::Params& P, const typen
   r.ok = r.dq_error <= tolerance * (1.0 + dq_g.norm()) && r.ddq_error <= tolerance * r.ddq_scale &&
          r.ur_error <= tolerance * r.ur_scale;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%s: |ddq_baseline - ddq_generated| = %.3g (scale %.3g), |ur error| = %.3g (scale %.3g), |dq error| = %.3g",
-                Model::name, r.ddq_error, r.ddq_scale, r.ur_error, r.ur_scale, r.dq_error);
+  std::snprintf(
+      buf, sizeof buf,
+      "%s: |ddq_baseline - ddq_generated| = %.3g (scale %.3g), |ur error| = %.3g (scale %.3g), |dq error| = %.3g",
+      Model::name, r.ddq_error, r.ddq_scale, r.ur_error, r.ur_scale, r.dq_error);
   r.message = buf;
   return r;
 }

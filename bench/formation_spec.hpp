@@ -15,7 +15,8 @@ inline std::string formation_spec(int agents) {
   }
   return "system: formation" + std::to_string(agents) +
          "\nparameters: {m: 1, Ic: 0.1, d: 0.1, c: 0.1, rw: 0.0325}\n"
-         "agents: {count: " + std::to_string(agents) + ", parameters: {m: [" + m + "], Ic: [" + I + "], d: [" + d +
+         "agents: {count: " +
+         std::to_string(agents) + ", parameters: {m: [" + m + "], Ic: [" + I + "], d: [" + d +
          "]}}\n"
          "coordinates: {s: [x, y], r: [theta]}\n"
          "kinetic_energy: m/2*(dx^2 + dy^2) + m*d*dtheta*(cos(theta)*dy - sin(theta)*dx) + (Ic + m*d^2)/2*dtheta^2\n"
@@ -23,7 +24,8 @@ inline std::string formation_spec(int agents) {
          "actuation:\n  inputs: [u_right, u_left]\n  tau: {x: cos(theta)*(u_right + u_left)/rw, "
          "y: sin(theta)*(u_right + u_left)/rw, theta: c*(u_right - u_left)/rw}\n"
          "control:\n  target: {theta: 0}\n  gains: {ks: 200}\n"
-         "  potential: {formation: {graph: ring, gain: ks, position: [x, y], offsets: [" + offsets + "]}}\n";
+         "  potential: {formation: {graph: ring, gain: ks, position: [x, y], offsets: [" +
+         offsets + "]}}\n";
 }
 
 }  // namespace pcdgen::bench

@@ -50,8 +50,10 @@ std::vector<Block> find_blocks(const Model& model) {
   std::map<unsigned, Block> by_root;  // ordered by smallest member: blocks in coordinate order
   for (unsigned i = 0; i < n; ++i) {
     Block& b = by_root[uf.find(i)];
-    if (i < ns) b.s.push_back(i);
-    else b.r.push_back(i - ns);
+    if (i < ns)
+      b.s.push_back(i);
+    else
+      b.r.push_back(i - ns);
   }
   for (unsigned row = 0; row < model.p(); ++row) {
     const unsigned anchor = row_anchor[row] < 0 ? 0 : static_cast<unsigned>(row_anchor[row]);

@@ -53,7 +53,9 @@ std::vector<double> diagonal_gain(const Model& model, const std::string& name, u
   for (const auto& g : c.gains)
     if (g.name.name == name) return positive(std::vector<double>(size, g.value));
   errors.emplace_back(c.where, fmt::format("control.gains needs '{}' (the {} gain of eq. {})", name,
-                                           name == "bs" ? "damping" : name == "kp" ? "proportional" : "derivative",
+                                           name == "bs"   ? "damping"
+                                           : name == "kp" ? "proportional"
+                                                          : "derivative",
                                            name == "bs" ? "19" : "24-25"));
   return std::vector<double>(size, 0.0);
 }
@@ -65,8 +67,9 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   const unsigned n = model.n(), ns = model.ns(), nr = model.nr(), ni = static_cast<unsigned>(model.inputs.size());
   const SourceLocation spec_start{model.file, 1, 1};
   if (!d.beta_zero && !allow_geometric_phase)
-    errors.emplace_back(model.inertia_where, "β ≠ 0 (Lemma 1 fails): the controllers of Theorems 2 and 3 need a passive "
-                                             "configuration decomposition; see the analysis report");
+    errors.emplace_back(model.inertia_where,
+                        "β ≠ 0 (Lemma 1 fails): the controllers of Theorems 2 and 3 need a passive "
+                        "configuration decomposition; see the analysis report");
   if (!model.control.present)
     errors.emplace_back(spec_start, "the spec has no 'control' block: the controllers need gains, a target and ϕs");
   if (ni == 0) errors.emplace_back(spec_start, "actuation.inputs is empty: there is nothing to control with");
@@ -87,7 +90,8 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   if (!t.fully_actuated)
     errors.emplace_back(model.control.where.line ? model.control.where : spec_start,
                         fmt::format("the inputs do not actuate D fully: rank SᵀB = {} < n - p = {} (Sec. IV assumes "
-                                    "(us, ur) arbitrarily assignable)", rr.pivot_columns.size(), t.StB.rows()));
+                                    "(us, ur) arbitrarily assignable)",
+                                    rr.pivot_columns.size(), t.StB.rows()));
   const auto q = model.q();
   t.grad_V = matrix(n, 1);
   for (unsigned i = 0; i < n; ++i) t.grad_V(i, 0) = simplify(model.V.diff(sym(q[i])));
@@ -147,8 +151,9 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
       for (unsigned i = 0; i < n; ++i) dq0(i) = evaluate(model.simulation.dq0[i], at);
       const Eigen::VectorXd v = S.colPivHouseholderQr().solve(dq0);
       if ((S * v - dq0).norm() > 1e-9 * (1.0 + dq0.norm()))
-        errors.emplace_back(model.simulation.where.line ? model.simulation.where : spec_start,
-                            "simulation.dq0 violates the constraint: the initial velocity is not in D(q0) = span S(q0)");
+        errors.emplace_back(
+            model.simulation.where.line ? model.simulation.where : spec_start,
+            "simulation.dq0 violates the constraint: the initial velocity is not in D(q0) = span S(q0)");
     } catch (const std::runtime_error& e) {
       errors.emplace_back(model.simulation.where.line ? model.simulation.where : spec_start,
                           std::string("simulation: the initial state does not evaluate: ") + e.what());

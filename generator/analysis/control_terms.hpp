@@ -20,9 +20,9 @@ struct ControlTerms {
   bool fully_actuated = false;  // rank SᵀB = n - p (generically, by exact row reduction)
   GiNaC::matrix grad_V;         // n x 1
   GiNaC::ex phi_s;
-  GiNaC::matrix grad_phi, hess_phi;      // ns x 1, ns x ns
-  GiNaC::matrix ro, dro, ddro;           // nr x 1 each, functions of t
-  std::vector<GiNaC::matrix> switching;  // nr x 1 each
+  GiNaC::matrix grad_phi, hess_phi;        // ns x 1, ns x ns
+  GiNaC::matrix ro, dro, ddro;             // nr x 1 each, functions of t
+  std::vector<GiNaC::matrix> switching;    // nr x 1 each
   GiNaC::matrix target_pbvc, target_pbsc;  // n x 1
   std::vector<double> bs, kp, kd;          // diagonal gains (νs, r, r)
   std::vector<bool> r_is_angle;            // compared modulo 2π with its targets

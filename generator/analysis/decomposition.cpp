@@ -62,7 +62,8 @@ class BlockDecomposer {
       const unsigned row = block_.rows[dependent];
       errors.emplace_back(model_.constraint_where[row],
                           fmt::format("constraint rows are dependent: row {} is a combination of the others "
-                                      "(the constraint must have full row rank, eq. 3)", row + 1));
+                                      "(the constraint must have full row rank, eq. 3)",
+                                      row + 1));
     }
     if (!rr.dependent_rows.empty()) return b;
     b.Ds = A.rows() == 0 ? identity(ns) : null_space(A);
@@ -166,8 +167,7 @@ class BlockDecomposer {
 };
 
 // Copies a block's local matrix into the global one at the given row/column index lists.
-void place(matrix& global, const matrix& local, const std::vector<unsigned>& rows,
-           const std::vector<unsigned>& cols) {
+void place(matrix& global, const matrix& local, const std::vector<unsigned>& rows, const std::vector<unsigned>& cols) {
   for (unsigned i = 0; i < local.rows(); ++i)
     for (unsigned j = 0; j < local.cols(); ++j) global(rows[i], cols[j]) = local(i, j);
 }
@@ -178,11 +178,6 @@ std::vector<unsigned> range(unsigned from, unsigned count) {
   return out;
 }
 
-std::vector<unsigned> offset(const std::vector<unsigned>& v, unsigned by) {
-  std::vector<unsigned> out = v;
-  for (auto& x : out) x += by;
-  return out;
-}
 
 // Collects, over all blocks, the symbolic verdict for "every entry of f(block) is zero".
 struct ZeroClaim {
@@ -233,9 +228,11 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
     K += b.Ds.cols();
   }
   if (K == 0)
-    throw SpecErrors({SpecError(model.constraint_where.empty() ? SourceLocation{model.file, 0, 0} : model.constraint_where[0],
-                                fmt::format("the null space of the constraint is empty: {} independent rows on {} "
-                                            "constrained coordinates leave no admissible motion of s", model.p(), ns))});
+    throw SpecErrors(
+        {SpecError(model.constraint_where.empty() ? SourceLocation{model.file, 0, 0} : model.constraint_where[0],
+                   fmt::format("the null space of the constraint is empty: {} independent rows on {} "
+                               "constrained coordinates leave no admissible motion of s",
+                               model.p(), ns))});
 
   d.C = matrix(n, n), d.Ds = matrix(ns, K), d.beta = matrix(ns, nr), d.S = matrix(n, K + nr);
   d.Hs = matrix(K, K), d.Hr = matrix(nr, nr), d.Qs = matrix(K, K), d.Qsr = matrix(K, nr);
@@ -336,55 +333,60 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   for (int k = 0; k < options.samples; ++k) {
     const SamplePoint at = sampler.next();
     try {
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const BlockResult& b = results[i];
-      const BlockDecomposer& bd = decomposers[i];
-      const Eigen::MatrixXd M = evaluate(b.M, at.values);
-      numeric_pd(M_pd.claim, M, at, "M");
-      numeric_zero(M_sym.claim, M - M.transpose(), M.norm());
-      const Eigen::MatrixXd Mdot = evaluate(time_derivative(b.M, bd.q(), bd.dq()), at.values);
-      const Eigen::MatrixXd X = Mdot - 2 * evaluate(b.C, at.values);
-      numeric_zero(M_skew.claim, X + X.transpose(), Mdot.norm());
-      const Eigen::MatrixXd S = evaluate(b.S, at.values), H = S.transpose() * M * S;
-      const unsigned kk = b.Ds.cols();
-      numeric_zero(H_diag.claim, H.block(0, kk, kk, H.cols() - kk), H.norm());
-      const Eigen::MatrixXd Hs = evaluate(b.Hs, at.values), Hr = evaluate(b.Hr, at.values);
-      numeric_zero(Hs_sym.claim, Hs - H.block(0, 0, kk, kk), H.norm());  // independent: SᵀMS from numbers
-      numeric_zero(Hr_sym.claim, Hr - H.block(kk, kk, H.rows() - kk, H.cols() - kk), H.norm());
-      numeric_pd(Hs_sym.claim, Hs, at, "Hs");
-      numeric_pd(Hr_sym.claim, Hr, at, "Hr");
-      const Eigen::MatrixXd Xs = evaluate(time_derivative(b.Hs, bd.r(), bd.dr()), at.values) - 2 * evaluate(b.Qs, at.values);
-      numeric_zero(Hs_skew.claim, Xs + Xs.transpose(), std::max(1.0, Hs.norm()));
-      const Eigen::MatrixXd Xr = evaluate(time_derivative(b.Hr, bd.r(), bd.dr()), at.values) - 2 * evaluate(b.Qr, at.values);
-      numeric_zero(Hr_skew.claim, Xr + Xr.transpose(), std::max(1.0, Hr.norm()));
-      numeric_zero(Q_anti.claim, evaluate(b.Qsr, at.values) + evaluate(b.Qrs, at.values).transpose(), std::max(1.0, Hs.norm()));
-      // As·Ds and β of eq. (7), from the numbers of M, As and Ds alone.
-      const unsigned ns_b = static_cast<unsigned>(d.blocks[i].s.size());
-      const Eigen::MatrixXd Ds = evaluate(b.Ds, at.values);
-      if (!d.blocks[i].rows.empty()) {
-        Eigen::MatrixXd A(d.blocks[i].rows.size(), ns_b);
-        for (unsigned r = 0; r < A.rows(); ++r)
-          for (unsigned c = 0; c < ns_b; ++c)
-            A(r, c) = evaluate(model.constraint_s(d.blocks[i].rows[r], d.blocks[i].s[c]), at.values);
-        numeric_zero(ADs.claim, A * Ds, std::max(1.0, A.norm() * Ds.norm()));
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        const BlockResult& b = results[i];
+        const BlockDecomposer& bd = decomposers[i];
+        const Eigen::MatrixXd M = evaluate(b.M, at.values);
+        numeric_pd(M_pd.claim, M, at, "M");
+        numeric_zero(M_sym.claim, M - M.transpose(), M.norm());
+        const Eigen::MatrixXd Mdot = evaluate(time_derivative(b.M, bd.q(), bd.dq()), at.values);
+        const Eigen::MatrixXd X = Mdot - 2 * evaluate(b.C, at.values);
+        numeric_zero(M_skew.claim, X + X.transpose(), Mdot.norm());
+        const Eigen::MatrixXd S = evaluate(b.S, at.values), H = S.transpose() * M * S;
+        const unsigned kk = b.Ds.cols();
+        numeric_zero(H_diag.claim, H.block(0, kk, kk, H.cols() - kk), H.norm());
+        const Eigen::MatrixXd Hs = evaluate(b.Hs, at.values), Hr = evaluate(b.Hr, at.values);
+        numeric_zero(Hs_sym.claim, Hs - H.block(0, 0, kk, kk), H.norm());  // independent: SᵀMS from numbers
+        numeric_zero(Hr_sym.claim, Hr - H.block(kk, kk, H.rows() - kk, H.cols() - kk), H.norm());
+        numeric_pd(Hs_sym.claim, Hs, at, "Hs");
+        numeric_pd(Hr_sym.claim, Hr, at, "Hr");
+        const Eigen::MatrixXd Xs =
+            evaluate(time_derivative(b.Hs, bd.r(), bd.dr()), at.values) - 2 * evaluate(b.Qs, at.values);
+        numeric_zero(Hs_skew.claim, Xs + Xs.transpose(), std::max(1.0, Hs.norm()));
+        const Eigen::MatrixXd Xr =
+            evaluate(time_derivative(b.Hr, bd.r(), bd.dr()), at.values) - 2 * evaluate(b.Qr, at.values);
+        numeric_zero(Hr_skew.claim, Xr + Xr.transpose(), std::max(1.0, Hr.norm()));
+        numeric_zero(Q_anti.claim, evaluate(b.Qsr, at.values) + evaluate(b.Qrs, at.values).transpose(),
+                     std::max(1.0, Hs.norm()));
+        // As·Ds and β of eq. (7), from the numbers of M, As and Ds alone.
+        const unsigned ns_b = static_cast<unsigned>(d.blocks[i].s.size());
+        const Eigen::MatrixXd Ds = evaluate(b.Ds, at.values);
+        if (!d.blocks[i].rows.empty()) {
+          Eigen::MatrixXd A(d.blocks[i].rows.size(), ns_b);
+          for (unsigned r = 0; r < A.rows(); ++r)
+            for (unsigned c = 0; c < ns_b; ++c)
+              A(r, c) = evaluate(model.constraint_s(d.blocks[i].rows[r], d.blocks[i].s[c]), at.values);
+          numeric_zero(ADs.claim, A * Ds, std::max(1.0, A.norm() * Ds.norm()));
+        }
+        if (kk > 0) {
+          const Eigen::MatrixXd M1 = M.topLeftCorner(ns_b, ns_b), M2 = M.topRightCorner(ns_b, M.cols() - ns_b);
+          const Eigen::MatrixXd beta = -Ds * (Ds.transpose() * M1 * Ds).ldlt().solve(Ds.transpose() * M2);
+          numeric_zero(lemma1_numeric, beta - evaluate(b.beta, at.values), std::max(1.0, beta.norm()));
+        }
       }
-      if (kk > 0) {
-        const Eigen::MatrixXd M1 = M.topLeftCorner(ns_b, ns_b), M2 = M.topRightCorner(ns_b, M.cols() - ns_b);
-        const Eigen::MatrixXd beta = -Ds * (Ds.transpose() * M1 * Ds).ldlt().solve(Ds.transpose() * M2);
-        numeric_zero(lemma1_numeric, beta - evaluate(b.beta, at.values), std::max(1.0, beta.norm()));
-      }
-    }
-      } catch (const std::runtime_error& e) {
+    } catch (const std::runtime_error& e) {
       // Complex or infinite values (sqrt of a negative, a huge literal): the spec is at fault.
       throw SpecErrors({SpecError(model.inertia_where, fmt::format("the model does not evaluate to finite real numbers "
-                                                                   "at the sample point {}: {}", at.describe_r(model),
-                                                                   e.what()))});
+                                                                   "at the sample point {}: {}",
+                                                                   at.describe_r(model), e.what()))});
     }
   }
   // An indefinite M is fatal (the paper's setting needs a Riemannian inertia metric).
   if (!M_pd.claim.numeric)
-    throw SpecErrors({SpecError(model.inertia_where, "M is not positive definite: " +
-                                (M_pd.claim.failures.empty() ? std::string("singular at sample points") : M_pd.claim.failures[0]))});
+    throw SpecErrors(
+        {SpecError(model.inertia_where, "M is not positive definite: " + (M_pd.claim.failures.empty()
+                                                                              ? std::string("singular at sample points")
+                                                                              : M_pd.claim.failures[0]))});
 
   d.structure = {M_sym.claim, M_pd.claim, M_skew.claim, ADs.claim};
   {
@@ -413,8 +415,8 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   d.lemma1 = lemma1_numeric;
   d.lemma1.symbolic = (m2_zero == beta_zero) ? "proved" : "refuted";
   if (m2_zero != beta_zero)
-    d.lemma1.failures.push_back(fmt::format("M2ᵀDs {} zero but β {} zero", m2_zero ? "is" : "is not",
-                                            beta_zero ? "is" : "is not"));
+    d.lemma1.failures.push_back(
+        fmt::format("M2ᵀDs {} zero but β {} zero", m2_zero ? "is" : "is not", beta_zero ? "is" : "is not"));
   return d;
 }
 

@@ -15,13 +15,13 @@ namespace pcdgen {
 
 // One claim, proved symbolically and/or checked at sample points.
 struct Claim {
-  std::string id;          // machine name, e.g. "Hs_spd"
-  std::string statement;   // e.g. "Hs is symmetric positive definite"
-  std::string symbolic;    // "proved" | "refuted" | "not attempted"
-  std::string method;      // how: "exact zero test of Hs - Hsᵀ", ...
-  bool numeric = false;    // held at every sample point
+  std::string id;         // machine name, e.g. "Hs_spd"
+  std::string statement;  // e.g. "Hs is symmetric positive definite"
+  std::string symbolic;   // "proved" | "refuted" | "not attempted"
+  std::string method;     // how: "exact zero test of Hs - Hsᵀ", ...
+  bool numeric = false;   // held at every sample point
   int samples = 0;
-  double residual = 0;     // worst numeric residual (or -min eigenvalue for definiteness)
+  double residual = 0;                // worst numeric residual (or -min eigenvalue for definiteness)
   std::vector<std::string> failures;  // the entries or points where it fails
   bool holds() const { return symbolic != "refuted" && numeric && failures.empty(); }
 };
@@ -35,12 +35,12 @@ struct Decomposition {
   std::vector<Block> blocks;
   bool normalized = false;
   GiNaC::matrix C, Ds, beta, S, Hs, Hr, Qs, Qsr, Qrs, Qr;
-  GiNaC::matrix M2tDs;                 // Lemma 1's test matrix M2ᵀDs (r x νs)
-  std::vector<GiNaC::ex> det_M;        // det of each block of M (degenerate where it vanishes)
-  std::vector<Claim> structure;        // Sec. II
-  bool beta_zero = false;              // Lemma 1 verdict
+  GiNaC::matrix M2tDs;                    // Lemma 1's test matrix M2ᵀDs (r x νs)
+  std::vector<GiNaC::ex> det_M;           // det of each block of M (degenerate where it vanishes)
+  std::vector<Claim> structure;           // Sec. II
+  bool beta_zero = false;                 // Lemma 1 verdict
   std::vector<std::string> beta_nonzero;  // nonzero entries of M2ᵀDs when β ≠ 0
-  Claim lemma1;                        // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
+  Claim lemma1;                           // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
   std::vector<Claim> prop1;
   bool structure_ok() const;
   bool prop1_holds() const;

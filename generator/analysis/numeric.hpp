@@ -1,9 +1,9 @@
 #pragma once
 // Numeric evaluation of symbolic matrices at sample points: the second, independent check of
 // every symbolic claim, and the positive-definiteness test of M, Hs and Hr.
-#include <Eigen/Dense>
 #include <ginac/ginac.h>
 
+#include <Eigen/Dense>
 #include <random>
 #include <string>
 #include <vector>

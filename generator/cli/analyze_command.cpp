@@ -23,7 +23,8 @@ struct AnalyzeOptions {
 
 std::function<int()> add_analyze(CLI::App& app) {
   auto options = std::make_shared<AnalyzeOptions>();
-  CLI::App* cmd = app.add_subcommand("analyze", "Derive the passive configuration decomposition and prove its conditions");
+  CLI::App* cmd =
+      app.add_subcommand("analyze", "Derive the passive configuration decomposition and prove its conditions");
   cmd->add_option("spec", options->spec, "spec file (YAML)")->required();
   cmd->add_option("--json", options->json, "write the JSON report to FILE");
   cmd->add_option("--markdown", options->markdown, "write the Markdown report to FILE (default: standard output)");

@@ -2,7 +2,6 @@
 // The subcommands of `pcdgen`. Each registers its options on the CLI11 app and returns the
 // function that runs it (exit code: 0 ok, 1 bad input, 2 usage, 3 internal error).
 #include <CLI/CLI.hpp>
-
 #include <functional>
 
 namespace pcdgen::cli {

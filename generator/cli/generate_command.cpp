@@ -20,7 +20,8 @@ std::function<int()> add_generate(CLI::App& app) {
   cmd->add_option("-o,--out", o->out, "output directory (files go to DIR/<system>/)")->required();
   cmd->add_flag("--allow-geometric-phase", o->allow_geometric_phase,
                 "generate even when β ≠ 0 (Theorems 2 and 3 then do not apply)");
-  cmd->add_option("--expect-system", o->expect_system, "fail unless the spec's system name is this (build integration)");
+  cmd->add_option("--expect-system", o->expect_system,
+                  "fail unless the spec's system name is this (build integration)");
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;

@@ -1,9 +1,8 @@
 // pcdgen: spec files in; decomposition, proofs, code and controllers out.
-#include <CLI/CLI.hpp>
-
 #include <sys/personality.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <iostream>
 
@@ -29,8 +28,9 @@ void run_without_address_randomisation(char** argv) {
 
 int main(int argc, char** argv) {
   run_without_address_randomisation(argv);
-  CLI::App app{"pcdgen: passive configuration decomposition and passivity-based control of nonholonomic systems "
-               "(Lee & Lui, IEEE T-RO 2017)"};
+  CLI::App app{
+      "pcdgen: passive configuration decomposition and passivity-based control of nonholonomic systems "
+      "(Lee & Lui, IEEE T-RO 2017)"};
   app.set_version_flag("--version", std::string("pcdgen ") + PCDGEN_VERSION);
   app.require_subcommand(1);
   std::vector<std::function<int()>> commands = {pcdgen::cli::add_analyze(app), pcdgen::cli::add_generate(app),

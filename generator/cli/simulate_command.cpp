@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -6,7 +7,6 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "cli/commands.hpp"
 #include "cli/pipeline.hpp"
@@ -55,12 +55,9 @@ std::function<int()> add_simulate(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--delta-m", o->delta_m, "PBSC: strip half-width δm around the switching manifold")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--eps-v", o->eps_v, "PBSC: switch only when ‖νs‖ ≤ εv")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--eps-r", o->eps_r, "PBSC: switch only when |r − rσ| ≤ εr")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--eps-v", o->eps_v, "PBSC: switch only when ‖νs‖ ≤ εv")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--eps-r", o->eps_r, "PBSC: switch only when |r − rσ| ≤ εr")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--realism", o->realism, "emulate a real robot (Sec. V-D) with the spec's simulation.realism values");
   cmd->add_flag("--no-realism", o->no_realism, "ideal plant and sensing even if the spec has simulation.realism");
   for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
@@ -72,10 +69,12 @@ std::function<int()> add_simulate(CLI::App& app) {
            {"velocity-filter", "low-pass cut-off [Hz] on differentiated poses"},
            {"u-max", "input saturation |u| ≤ x"},
            {"coulomb", "Coulomb friction on each actuator, in input units"}})
-    cmd->add_option_function<double>("--" + flag, [o, flag](double v) { o->realism_values[flag] = v; }, help)
+    cmd->add_option_function<double>(
+           "--" + flag, [o, flag](double v) { o->realism_values[flag] = v; }, help)
         ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o->seed, "seed of the noise and parameter draws (realism)")->check(CLI::PositiveNumber);
-  cmd->add_option("--monte-carlo", o->monte_carlo, "run N seeds with realism; writes <system>-<controller>-montecarlo.json")
+  cmd->add_option("--monte-carlo", o->monte_carlo,
+                  "run N seeds with realism; writes <system>-<controller>-montecarlo.json")
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--out", o->out, "output directory (default: out)");
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
@@ -87,9 +86,12 @@ std::function<int()> add_simulate(CLI::App& app) {
     data.set("version", PCDGEN_VERSION);
     data.set("system", g.model.system);
     data.set("spec_hash", g.spec_hash);
-    const std::string main_source = render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
+    const std::string main_source =
+        render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
     const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source);
-    if (!o->quiet) std::cerr << (build.cached ? "pcdgen: simulator from cache: " : "pcdgen: compiled simulator: ") << build.binary << "\n";
+    if (!o->quiet)
+      std::cerr << (build.cached ? "pcdgen: simulator from cache: " : "pcdgen: compiled simulator: ") << build.binary
+                << "\n";
 
     fs::create_directories(o->out);
     const std::string stem = (fs::path(o->out) / (g.model.system + "-" + o->controller)).string();
@@ -114,9 +116,10 @@ std::function<int()> add_simulate(CLI::App& app) {
       fs::rename(mc + tmp, mc);
       std::ifstream in(mc);
       const nlohmann::json r = nlohmann::json::parse(in);
-      std::cout << fmt::format("{} {} Monte Carlo over {} seeds: success {:.0f}%, median error {:.4g}, worst {:.4g}\nwrote {}\n",
-                               g.model.system, o->controller, r["count"].get<int>(), 100 * r["success_rate"].get<double>(),
-                               r["median_error_final"].get<double>(), r["worst_error_final"].get<double>(), mc);
+      std::cout << fmt::format(
+          "{} {} Monte Carlo over {} seeds: success {:.0f}%, median error {:.4g}, worst {:.4g}\nwrote {}\n",
+          g.model.system, o->controller, r["count"].get<int>(), 100 * r["success_rate"].get<double>(),
+          r["median_error_final"].get<double>(), r["worst_error_final"].get<double>(), mc);
       return 0;
     }
     std::string command = quote(build.binary) + " --controller " + o->controller + realism_args + " --csv " +
@@ -144,16 +147,20 @@ std::function<int()> add_simulate(CLI::App& app) {
     std::ifstream in(json);
     const nlohmann::json summary = nlohmann::json::parse(in);
     if (!o->no_plot) {
-      PlotRequest plot{csv, png, fmt::format("{} — {}", g.model.system, o->controller == "pbvc" ? "PBVC" : "PBSC"),
-                       names(g.model.s), names(g.model.r),
+      PlotRequest plot{csv,
+                       png,
+                       fmt::format("{} — {}", g.model.system, o->controller == "pbvc" ? "PBVC" : "PBSC"),
+                       names(g.model.s),
+                       names(g.model.r),
                        summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>()};
       std::string error;
       if (!run_gnuplot(gnuplot_script(plot), error)) std::cerr << "pcdgen: warning: no plot: " << error << "\n";
     }
-    std::cout << fmt::format("{} {}: converged = {}, t_stop = {}, phi_s = {:.4g}, error = {:.4g}\n", g.model.system,
-                             o->controller, summary["converged"].get<bool>() ? "yes" : "no",
-                             summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
-                             summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
+    std::cout << fmt::format(
+        "{} {}: converged = {}, t_stop = {}, phi_s = {:.4g}, error = {:.4g}\n", g.model.system, o->controller,
+        summary["converged"].get<bool>() ? "yes" : "no",
+        summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
+        summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
     std::cout << "wrote " << csv << ", " << json << (o->no_plot ? "" : ", " + png) << "\n";
     if (summary["status"] != "ok") {
       std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";

@@ -72,8 +72,10 @@ Printed print(const ex& e, const CppNames& names) {
     for (std::size_t i = 0; i < e.nops(); ++i) {
       Printed term = print(e.op(i), names);
       if (i > 0) {
-        if (!term.text.empty() && term.text[0] == '-') out += " - " + term.text.substr(1);
-        else out += " + " + term.text;
+        if (!term.text.empty() && term.text[0] == '-')
+          out += " - " + term.text.substr(1);
+        else
+          out += " + " + term.text;
       } else {
         out = term.text;
       }
@@ -115,7 +117,8 @@ Printed print(const ex& e, const CppNames& names) {
     const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
     static const char* allowed[] = {"sin", "cos", "tan", "exp", "log", "abs"};
     for (const char* a : allowed)
-      if (name == a) return {std::string("std::") + (name == "abs" ? "fabs" : name) + "(" + print(e.op(0), names).text + ")", 3};
+      if (name == a)
+        return {std::string("std::") + (name == "abs" ? "fabs" : name) + "(" + print(e.op(0), names).text + ")", 3};
     throw std::runtime_error("internal error: cannot emit function " + name);
   }
   std::ostringstream os;

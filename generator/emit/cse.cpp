@@ -7,13 +7,15 @@ namespace {
 
 using GiNaC::ex;
 
-bool is_atom(const ex& e) { return GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e); }
+bool is_atom(const ex& e) {
+  return GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::constant>(e);
+}
 
 // x^2 and x^-1 are cheap to print inline; they are not worth a temporary on their own.
 bool is_trivial(const ex& e) {
   if (!GiNaC::is_a<GiNaC::power>(e)) return false;
-  return is_atom(e.op(0)) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) && GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer() &&
-         GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(e.op(1))) <= 2;
+  return is_atom(e.op(0)) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+         GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer() && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(e.op(1))) <= 2;
 }
 
 class Eliminator {

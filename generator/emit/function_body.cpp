@@ -31,8 +31,10 @@ std::string FunctionBody::render() const {
   for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const std::string value = cpp_expression(cse.outputs[i], names);
-    if (outputs[i].target == "return") code += indent + "return " + value + ";\n";
-    else code += indent + outputs[i].target + " = " + value + ";\n";
+    if (outputs[i].target == "return")
+      code += indent + "return " + value + ";\n";
+    else
+      code += indent + outputs[i].target + " = " + value + ";\n";
   }
   return code;
 }

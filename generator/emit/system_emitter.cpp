@@ -80,7 +80,8 @@ std::string comment_safe(const std::string& text) {
   return out;
 }
 
-EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitOptions& options) {
+EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c,
+                         const EmitOptions& options) {
   const Names names(model);
   mstch::data data;
   std::set<std::string> keys;

@@ -1,6 +1,6 @@
 #include "emit/template_renderer.hpp"
 
-#include "io/install_paths.hpp"
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,7 +9,8 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
+
+#include "io/install_paths.hpp"
 
 namespace pcdgen {
 std::string render_template(const std::string& template_name, const kainjow::mustache::data& data,

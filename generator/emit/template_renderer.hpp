@@ -2,7 +2,6 @@
 // Mustache rendering (kainjow) that fails hard: every tag in a template must be provided by the
 // data, and a template that does not parse is an error, never an empty or partial file.
 #include <kainjow/mustache.hpp>
-
 #include <set>
 #include <string>
 

@@ -57,9 +57,7 @@ class Builder {
   }
 
  private:
-  void error(const SourceLocation& where, const std::string& message) {
-    errors_.emplace_back(where, message);
-  }
+  void error(const SourceLocation& where, const std::string& message) { errors_.emplace_back(where, message); }
 
   // Every declared name is unique across parameters, coordinates, inputs and gains, and no
   // velocity name d<coordinate> collides with a declared name.
@@ -72,8 +70,7 @@ class Builder {
         for (const auto& a : spec_.s)
           for (const auto& b : spec_.r) both |= a.text == n.text && b.text == n.text;
         error(n.where, both ? fmt::format("'{}' is listed in both coordinates.s and coordinates.r", n.text)
-                            : fmt::format("{} '{}' is declared twice (first at {})", kind, n.text,
-                                          it->second.str()));
+                            : fmt::format("{} '{}' is declared twice (first at {})", kind, n.text, it->second.str()));
       }
     };
     for (const auto& p : spec_.parameters) declare(p.name, "parameter");
@@ -81,13 +78,13 @@ class Builder {
     for (const auto& c : spec_.r) declare(c, "coordinate");
     for (const auto& u : spec_.actuation.inputs) declare(u, "input");
     for (const auto& g : spec_.control.gains) declare(g.name, "gain");
-    for (const auto& [name, _] : spec_.control.gain_lists)
-      declare({name, spec_.control.where}, "gain");
+    for (const auto& [name, _] : spec_.control.gain_lists) declare({name, spec_.control.where}, "gain");
     auto velocity_clash = [&](const Name& c) {
       const std::string v = "d" + c.text;
       if (seen.count(v))
         error(seen[v], fmt::format("'{}' is the velocity name of coordinate '{}' (velocities are "
-                                   "named d<coordinate>); rename one of them", v, c.text));
+                                   "named d<coordinate>); rename one of them",
+                                   v, c.text));
     };
     for (const auto& c : spec_.s) velocity_clash(c);
     for (const auto& c : spec_.r) velocity_clash(c);
@@ -119,8 +116,7 @@ class Builder {
       t_.dr.push_back(make({"d" + c.text, c.where}));
     }
     for (const auto& u : spec_.actuation.inputs) t_.inputs.push_back(make(u));
-    for (const auto& p : spec_.parameters)
-      t_.parameters.push_back({make(p.name), p.value, p.unit, p.description, 0});
+    for (const auto& p : spec_.parameters) t_.parameters.push_back({make(p.name), p.value, p.unit, p.description, 0});
   }
 
   std::function<std::string(const std::string&)> explainer(bool inputs_allowed) const {
@@ -133,8 +129,10 @@ class Builder {
         std::string coords;
         for (const auto& c : spec_.s) coords += (coords.empty() ? "" : ", ") + c.text;
         for (const auto& c : spec_.r) coords += ", " + c.text;
-        return fmt::format("a velocity that matches no coordinate: there is no coordinate '{}'; "
-                           "velocities are named d<coordinate>, here d of: {}", name.substr(1), coords);
+        return fmt::format(
+            "a velocity that matches no coordinate: there is no coordinate '{}'; "
+            "velocities are named d<coordinate>, here d of: {}",
+            name.substr(1), coords);
       }
       return "";
     };
@@ -191,16 +189,16 @@ class Builder {
             continue;
           }
           if (!velocity_list(M(i, j)).empty())
-            error(rows[i][j].where, fmt::format("inertia_matrix entry ({}, {}) depends on the velocities {}",
-                                                i + 1, j + 1, velocity_list(M(i, j))));
+            error(rows[i][j].where, fmt::format("inertia_matrix entry ({}, {}) depends on the velocities {}", i + 1,
+                                                j + 1, velocity_list(M(i, j))));
         }
       }
       for (unsigned i = 0; i < n; ++i)
         for (unsigned j = i + 1; j < n && errors_.empty(); ++j)
           if (!is_zero_exactly(M(i, j) - M(j, i)))
             error(rows[i][j].where, fmt::format("inertia_matrix is not symmetric: entry ({}, {}) = {} but "
-                                                "({}, {}) = {}", i + 1, j + 1, to_text(M(i, j)), j + 1, i + 1,
-                                                to_text(M(j, i))));
+                                                "({}, {}) = {}",
+                                                i + 1, j + 1, to_text(M(i, j)), j + 1, i + 1, to_text(M(j, i))));
       inertia_where_ = spec_.inertia_where;
       return M;
     }
@@ -231,17 +229,18 @@ class Builder {
       }
       if (!polynomial || degree != 2) {
         const std::string why = !polynomial ? "is not polynomial in the velocities"
-                                : degree == 0 ? "does not involve the velocities (a potential belongs in potential_energy)"
-                                : fmt::format("has degree {} in the velocities", degree);
-        error(text.where, fmt::format("kinetic energy is not quadratic in the velocities: the term {} {}",
-                                      to_text(term), why));
+                                : degree == 0
+                                    ? "does not involve the velocities (a potential belongs in potential_energy)"
+                                    : fmt::format("has degree {} in the velocities", degree);
+        error(text.where,
+              fmt::format("kinetic energy is not quadratic in the velocities: the term {} {}", to_text(term), why));
         continue;
       }
       if (in.size() == 1) {
         M(in[0], in[0]) += term.diff(GiNaC::ex_to<GiNaC::symbol>(vel[in[0]]), 2);
       } else {
-        const ex mixed = term.diff(GiNaC::ex_to<GiNaC::symbol>(vel[in[0]]))
-                             .diff(GiNaC::ex_to<GiNaC::symbol>(vel[in[1]]));
+        const ex mixed =
+            term.diff(GiNaC::ex_to<GiNaC::symbol>(vel[in[0]])).diff(GiNaC::ex_to<GiNaC::symbol>(vel[in[1]]));
         M(in[0], in[1]) += mixed;
         M(in[1], in[0]) += mixed;
       }
@@ -261,8 +260,8 @@ class Builder {
             const std::string qi = i < t_.s.size() ? t_.s[i].name : t_.r[i - t_.s.size()].name;
             const std::string qj = j < t_.s.size() ? t_.s[j].name : t_.r[j - t_.s.size()].name;
             error(inertia_where_, fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = {}; the "
-                                              "inertia must depend only on r (Sec. II)", c.name, qi, qj,
-                                              to_text(template_M_(i, j))));
+                                              "inertia must depend only on r (Sec. II)",
+                                              c.name, qi, qj, to_text(template_M_(i, j))));
           }
   }
 
@@ -307,7 +306,8 @@ class Builder {
       }
       if (!ok || !is_zero_exactly(row - linear)) {
         error(text.where, fmt::format("constraint {} is not linear in the velocities: {} (a Pfaffian row "
-                                      "is a(q)·q̇ = 0)", i + 1, to_text(row)));
+                                      "is a(q)·q̇ = 0)",
+                                      i + 1, to_text(row)));
         continue;
       }
       bool any = false;
@@ -340,8 +340,8 @@ class Builder {
     std::vector<std::pair<unsigned, const ExprText*>> given;
     if (!act.tau.empty()) {
       if (act.tau.size() != n) {
-        error(act.tau.front().where, fmt::format("actuation.tau has {} entries for {} coordinates (s then r)",
-                                                 act.tau.size(), n));
+        error(act.tau.front().where,
+              fmt::format("actuation.tau has {} entries for {} coordinates (s then r)", act.tau.size(), n));
         return tau;
       }
       for (unsigned i = 0; i < n; ++i) given.emplace_back(i, &act.tau[i]);
@@ -366,11 +366,13 @@ class Builder {
       // τ = B(q)u + τ0(q): affine in the inputs jointly (u1*u2 is not).
       for (const auto& u : t_.inputs) {
         if (!tau(i, 0).has(u.symbol)) continue;
-        const ex column = tau(i, 0).is_polynomial(u.symbol) ? tau(i, 0).diff(GiNaC::ex_to<GiNaC::symbol>(u.symbol)) : ex(u.symbol);
+        const ex column =
+            tau(i, 0).is_polynomial(u.symbol) ? tau(i, 0).diff(GiNaC::ex_to<GiNaC::symbol>(u.symbol)) : ex(u.symbol);
         for (const auto& v : t_.inputs)
           if (column.has(v.symbol)) {
             error(text->where, fmt::format("actuation.tau is not linear in the inputs ({} multiplies {}); it must be "
-                                           "B(q)u + τ0(q)", u.name, v.name));
+                                           "B(q)u + τ0(q)",
+                                           u.name, v.name));
             break;
           }
       }
@@ -547,8 +549,7 @@ class Builder {
 
   // name -> value(s) for coordinates, expanded to one expression per coordinate.
   std::vector<ex> coordinate_values(const std::map<std::string, AgentValues>& given, const std::string& what,
-                                    const std::vector<ex>& defaults, std::vector<bool>* given_mask,
-                                    bool shape_only) {
+                                    const std::vector<ex>& defaults, std::vector<bool>* given_mask, bool shape_only) {
     std::vector<ex> out = defaults;
     const SymbolTable table = constants_table();
     for (const auto& [key, values] : given) {
@@ -558,8 +559,8 @@ class Builder {
         continue;
       }
       if (values.values.size() != 1 && values.values.size() != idx.size()) {
-        error(values.where, fmt::format("{}.{}: give one value or one per agent ({}), not {}", what, key,
-                                        idx.size(), values.values.size()));
+        error(values.where, fmt::format("{}.{}: give one value or one per agent ({}), not {}", what, key, idx.size(),
+                                        values.values.size()));
         continue;
       }
       for (std::size_t j = 0; j < idx.size(); ++j) {
@@ -593,8 +594,8 @@ class Builder {
         bool known = false;
         for (const auto& existing : goal.gains) known |= existing.name.name == g.name.text;
         if (!known || g.name.text == "bs" || g.name.text == "kp" || g.name.text == "kd")
-          error(g.name.where, fmt::format("{}: '{}' must be a scalar gain of control.gains (not bs, kp or kd)", what,
-                                          g.name.text));
+          error(g.name.where,
+                fmt::format("{}: '{}' must be a scalar gain of control.gains (not bs, kp or kd)", what, g.name.text));
         out.emplace_back(g.name.text, g.value);
       }
       return out;
@@ -613,7 +614,8 @@ class Builder {
         for (const auto* group : {&model_.r, &model_.ds, &model_.dr})
           for (const auto& sym : *group)
             if (goal.phi_s.has(sym.symbol))
-              error(c.potential->where, fmt::format("control.potential depends on {}; ϕs is a function of s only", sym.name));
+              error(c.potential->where,
+                    fmt::format("control.potential depends on {}; ϕs is a function of s only", sym.name));
       } catch (const SpecError& e) {
         errors_.push_back(e);
       }
@@ -700,7 +702,8 @@ class Builder {
       unsigned j = 0;
       while (j < t_.s.size() && t_.s[j].name != name.text) ++j;
       if (j == t_.s.size()) {
-        error(name.where, fmt::format("formation position '{}' is not a constrained coordinate of the agent model", name.text));
+        error(name.where,
+              fmt::format("formation position '{}' is not a constrained coordinate of the agent model", name.text));
         return;
       }
       position.push_back(j);

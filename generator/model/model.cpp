@@ -28,9 +28,7 @@ std::vector<GiNaC::ex> Model::dr_symbols() const {
   return out;
 }
 
-std::string Model::coordinate_name(unsigned i) const {
-  return i < s.size() ? s[i].name : r[i - s.size()].name;
-}
+std::string Model::coordinate_name(unsigned i) const { return i < s.size() ? s[i].name : r[i - s.size()].name; }
 
 GiNaC::exmap Model::parameter_values() const {
   GiNaC::exmap values;

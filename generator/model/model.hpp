@@ -23,22 +23,22 @@ struct ParameterSymbol {
   NamedSymbol name;
   double value = 0;  // default (SI units)
   std::string unit, description;
-  int agent = 0;     // 1-based agent index for per-agent parameters, 0 if shared
+  int agent = 0;  // 1-based agent index for per-agent parameters, 0 if shared
 };
 
 struct ControlGoal {
   bool present = false;
-  std::vector<GiNaC::ex> target;      // q_d, one per coordinate (s then r); empty if not given
-  std::vector<bool> target_given;     // which coordinates the spec fixed (formations float s)
-  GiNaC::ex phi_s = 0;                // navigation potential ϕs(s)
-  std::string phi_s_origin;           // "expression" | "formation (eq. 36)" | "quadratic default"
-  std::vector<ParameterSymbol> gains; // scalar gains and profile parameters (ks, w, ...)
+  std::vector<GiNaC::ex> target;                          // q_d, one per coordinate (s then r); empty if not given
+  std::vector<bool> target_given;                         // which coordinates the spec fixed (formations float s)
+  GiNaC::ex phi_s = 0;                                    // navigation potential ϕs(s)
+  std::string phi_s_origin;                               // "expression" | "formation (eq. 36)" | "quadratic default"
+  std::vector<ParameterSymbol> gains;                     // scalar gains and profile parameters (ks, w, ...)
   std::map<std::string, std::vector<double>> gain_lists;  // per-coordinate gains (bs, kp, kd)
-  std::vector<GiNaC::ex> pbvc_target, pbsc_target;  // q_d per controller (default: target)
+  std::vector<GiNaC::ex> pbvc_target, pbsc_target;        // q_d per controller (default: target)
   std::vector<bool> pbvc_given, pbsc_given;
   std::vector<std::pair<std::string, double>> pbvc_gains, pbsc_gains;  // per-controller overrides
-  std::vector<GiNaC::ex> pbvc_profile;             // r_o(t), one per shape coordinate
-  std::vector<std::vector<GiNaC::ex>> pbsc_switching;  // switching set {r_σ}
+  std::vector<GiNaC::ex> pbvc_profile;                                 // r_o(t), one per shape coordinate
+  std::vector<std::vector<GiNaC::ex>> pbsc_switching;                  // switching set {r_σ}
   std::optional<double> pbvc_stop_kappa, pbvc_stop_phi, pbsc_stop_kappa, pbsc_stop_phi;
   std::optional<double> pbsc_delta_m, pbsc_eps_v, pbsc_eps_r, pbsc_separation;  // Th. 3 thresholds
   SourceLocation where;
@@ -63,12 +63,12 @@ struct Model {
   std::vector<NamedSymbol> inputs;
   GiNaC::realsymbol time{"t"};
 
-  GiNaC::matrix M;            // n x n inertia, eq. (8)
-  GiNaC::ex V = 0;            // potential energy V(q)
-  GiNaC::matrix constraint_s; // p x (n-m): the constraint's action on s, eq. (3) ("As")
+  GiNaC::matrix M;                               // n x n inertia, eq. (8)
+  GiNaC::ex V = 0;                               // potential energy V(q)
+  GiNaC::matrix constraint_s;                    // p x (n-m): the constraint's action on s, eq. (3) ("As")
   std::vector<SourceLocation> constraint_where;  // per row
   SourceLocation inertia_where;
-  GiNaC::matrix tau;          // n x 1 generalized forces τ(q, u)
+  GiNaC::matrix tau;                                // n x 1 generalized forces τ(q, u)
   std::vector<std::pair<double, double>> r_bounds;  // per shape coordinate (defaults if absent)
   std::vector<bool> r_bounded;
   ControlGoal control;

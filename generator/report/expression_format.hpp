@@ -2,8 +2,8 @@
 // How expressions appear in reports. JSON uses sympy-parsable syntax (`**`, sin/cos/tan/exp/
 // log/sqrt, `pi`); Markdown uses GiNaC's compact math syntax (`^`).
 #include <ginac/ginac.h>
-#include <nlohmann/json.hpp>
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace pcdgen {

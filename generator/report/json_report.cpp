@@ -53,16 +53,20 @@ json control_json(const Model& model) {
   if (!c.pbvc_profile.empty()) {
     json profile = json::object();
     for (unsigned i = 0; i < model.nr(); ++i) profile[model.r[i].name] = sympy_text(c.pbvc_profile[i]);
-    out["pbvc"] = {{"profile", profile}, {"target", target_json(model, c.pbvc_target, c.pbvc_given)},
+    out["pbvc"] = {{"profile", profile},
+                   {"target", target_json(model, c.pbvc_target, c.pbvc_given)},
                    {"stop", stop(c.pbvc_stop_kappa, c.pbvc_stop_phi)}};
   }
   if (!c.pbsc_switching.empty()) {
     json set = json::array();
     for (const auto& element : c.pbsc_switching) set.push_back(expressions(element));
-    out["pbsc"] = {{"switching", set}, {"target", target_json(model, c.pbsc_target, c.pbsc_given)},
+    out["pbsc"] = {{"switching", set},
+                   {"target", target_json(model, c.pbsc_target, c.pbsc_given)},
                    {"stop", stop(c.pbsc_stop_kappa, c.pbsc_stop_phi)},
-                   {"delta_m", optional_number(c.pbsc_delta_m)}, {"eps_v", optional_number(c.pbsc_eps_v)},
-                   {"eps_r", optional_number(c.pbsc_eps_r)}, {"separation", optional_number(c.pbsc_separation)}};
+                   {"delta_m", optional_number(c.pbsc_delta_m)},
+                   {"eps_v", optional_number(c.pbsc_eps_v)},
+                   {"eps_r", optional_number(c.pbsc_eps_r)},
+                   {"separation", optional_number(c.pbsc_separation)}};
   }
   return out;
 }
@@ -70,9 +74,15 @@ json control_json(const Model& model) {
 }  // namespace
 
 json claim_json(const Claim& c) {
-  return {{"id", c.id},           {"statement", c.statement}, {"holds", c.holds()},
-          {"symbolic", c.symbolic}, {"method", c.method},     {"numeric", c.numeric},
-          {"samples", c.samples}, {"numeric_residual", c.residual}, {"failures", c.failures}};
+  return {{"id", c.id},
+          {"statement", c.statement},
+          {"holds", c.holds()},
+          {"symbolic", c.symbolic},
+          {"method", c.method},
+          {"numeric", c.numeric},
+          {"samples", c.samples},
+          {"numeric_residual", c.residual},
+          {"failures", c.failures}};
 }
 
 json analysis_json(const Model& model, const Decomposition& d, const std::string& spec_hash) {
@@ -84,10 +94,10 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
   out["agents"] = model.agent_count;
   json velocities = names(model.ds);
   for (const auto& v : model.dr) velocities.push_back(v.name);
-  out["coordinates"] = {{"s", names(model.s)}, {"r", names(model.r)}, {"velocities", velocities},
-                        {"velocity_rule", "d<coordinate>"}};
-  out["dimensions"] = {{"n", model.n()}, {"s", model.ns()}, {"r", model.nr()}, {"constraints", model.p()},
-                       {"nu_s", d.Ds.cols()}};
+  out["coordinates"] = {
+      {"s", names(model.s)}, {"r", names(model.r)}, {"velocities", velocities}, {"velocity_rule", "d<coordinate>"}};
+  out["dimensions"] = {
+      {"n", model.n()}, {"s", model.ns()}, {"r", model.nr()}, {"constraints", model.p()}, {"nu_s", d.Ds.cols()}};
   json parameters = json::object(), details = json::object();
   for (const auto& p : model.parameters) {
     parameters[p.name.name] = p.value;
@@ -99,11 +109,12 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
   for (unsigned i = 0; i < model.n(); ++i) tau.push_back(sympy_text(model.tau(i, 0)));
   out["actuation"] = {{"inputs", names(model.inputs)}, {"tau", tau}};
   out["potential_energy"] = sympy_text(model.V);
-  out["matrices"] = {{"M", matrix_json(model.M)},   {"C", matrix_json(d.C)},     {"As", matrix_json(model.constraint_s)},
-                     {"Ds", matrix_json(d.Ds)},     {"beta", matrix_json(d.beta)}, {"S", matrix_json(d.S)},
-                     {"Hs", matrix_json(d.Hs)},     {"Hr", matrix_json(d.Hr)},   {"Qs", matrix_json(d.Qs)},
-                     {"Qsr", matrix_json(d.Qsr)},   {"Qrs", matrix_json(d.Qrs)}, {"Qr", matrix_json(d.Qr)},
-                     {"M2tDs", matrix_json(d.M2tDs)}};
+  out["matrices"] = {
+      {"M", matrix_json(model.M)},    {"C", matrix_json(d.C)},       {"As", matrix_json(model.constraint_s)},
+      {"Ds", matrix_json(d.Ds)},      {"beta", matrix_json(d.beta)}, {"S", matrix_json(d.S)},
+      {"Hs", matrix_json(d.Hs)},      {"Hr", matrix_json(d.Hr)},     {"Qs", matrix_json(d.Qs)},
+      {"Qsr", matrix_json(d.Qsr)},    {"Qrs", matrix_json(d.Qrs)},   {"Qr", matrix_json(d.Qr)},
+      {"M2tDs", matrix_json(d.M2tDs)}};
   out["basis"] = {{"normalized", d.normalized},
                   {"note", d.normalized ? "Ds orthonormalised (DsᵀDs = I) by Gram-Schmidt"
                                         : "Ds is the exact null-space basis of As with denominators and common factors "
@@ -146,8 +157,11 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
     if (model.r_bounded[i]) bounds[model.r[i].name] = {model.r_bounds[i].first, model.r_bounds[i].second};
   out["bounds"] = bounds;
   const SimulationSetup& sim = model.simulation;
-  out["simulation"] = {{"q0", expressions(sim.q0)}, {"dq0", expressions(sim.dq0)}, {"t_final", sim.t_final},
-                       {"dt", sim.dt}, {"control_rate", sim.control_rate}};
+  out["simulation"] = {{"q0", expressions(sim.q0)},
+                       {"dq0", expressions(sim.dq0)},
+                       {"t_final", sim.t_final},
+                       {"dt", sim.dt},
+                       {"control_rate", sim.control_rate}};
   return out;
 }
 

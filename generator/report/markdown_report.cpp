@@ -18,7 +18,8 @@ std::string matrix_md(const std::string& name, const GiNaC::matrix& m, const std
   if (m.rows() == 0 || m.cols() == 0) return out + "(empty)\n\n";
   if (m.rows() <= 8 && m.cols() <= 6) {
     out += "| |";
-    for (unsigned j = 0; j < m.cols(); ++j) out += " " + (j < col_names.size() ? col_names[j] : std::to_string(j + 1)) + " |";
+    for (unsigned j = 0; j < m.cols(); ++j)
+      out += " " + (j < col_names.size() ? col_names[j] : std::to_string(j + 1)) + " |";
     out += "\n|---|";
     for (unsigned j = 0; j < m.cols(); ++j) out += "---|";
     out += "\n";
@@ -84,9 +85,10 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   md += fmt::format("| Prop. 1 (Hs, Hr SPD; Ḣ − 2Q skew; Qsr = −Qrsᵀ) | {} |\n", mark(d.prop1_holds()));
   md += fmt::format("| Passive configuration decomposition; Theorems 2 and 3 apply | {} |\n\n", mark(applies));
   if (!d.beta_zero) {
-    md += "β ≠ 0: the system has a geometric phase from r to s (eq. 13). It still decomposes as in (9)-(10) "
-          "with Prop. 1, but not into S and R, so the PBVC and PBSC results (Theorems 2 and 3) do not apply. "
-          "Nonzero entries of M2ᵀDs:\n\n";
+    md +=
+        "β ≠ 0: the system has a geometric phase from r to s (eq. 13). It still decomposes as in (9)-(10) "
+        "with Prop. 1, but not into S and R, so the PBVC and PBSC results (Theorems 2 and 3) do not apply. "
+        "Nonzero entries of M2ᵀDs:\n\n";
     for (const auto& e : d.beta_nonzero) md += "- `" + e + "`\n";
     md += "\n";
   }
@@ -94,13 +96,15 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   md += "## System\n\n";
   md += fmt::format("n = {} coordinates: s ∈ ℝ^{} (constrained), r ∈ ℝ^{} (shape); p = {} constraint rows; νs ∈ ℝ^{}.",
                     model.n(), model.ns(), model.nr(), model.p(), d.Ds.cols());
-  if (model.agent_count > 0) md += fmt::format(" {} stacked agents (s = [s1; …; sN], r = [r1; …; rN]).", model.agent_count);
+  if (model.agent_count > 0)
+    md += fmt::format(" {} stacked agents (s = [s1; …; sN], r = [r1; …; rN]).", model.agent_count);
   md += "\n\n| coordinate | kind | velocity | bounds |\n|---|---|---|---|\n";
   for (unsigned i = 0; i < model.ns(); ++i) md += fmt::format("| {} | s | {} | |\n", model.s[i].name, model.ds[i].name);
   for (unsigned i = 0; i < model.nr(); ++i)
     md += fmt::format("| {} | r | {} | {} |\n", model.r[i].name, model.dr[i].name,
-                      model.r_bounded[i] ? fmt::format("[{:.4g}, {:.4g}]", model.r_bounds[i].first, model.r_bounds[i].second)
-                                         : std::string("(none; samples in [-π, π])"));
+                      model.r_bounded[i]
+                          ? fmt::format("[{:.4g}, {:.4g}]", model.r_bounds[i].first, model.r_bounds[i].second)
+                          : std::string("(none; samples in [-π, π])"));
   md += "\n| parameter | value | unit | description |\n|---|---|---|---|\n";
   for (const auto& p : model.parameters)
     md += fmt::format("| {} | {} | {} | {} |\n", p.name.name, p.value, p.unit, p.description);
@@ -146,8 +150,9 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   md += matrix_md("Qrs(r, q̇)", d.Qrs, labels(model.r), nu);
   md += matrix_md("Qr(r, q̇)", d.Qr, labels(model.r), labels(model.r));
 
-  md += "## Checks\n\nEvery symbolic claim is an exact zero test (trigonometric identities included); each is "
-        "checked again numerically at sample points (parameters at their defaults, r within its bounds).\n\n";
+  md +=
+      "## Checks\n\nEvery symbolic claim is an exact zero test (trigonometric identities included); each is "
+      "checked again numerically at sample points (parameters at their defaults, r within its bounds).\n\n";
   md += "### Structure (Sec. II)\n\n" + claims_table(d.structure);
   md += "### Lemma 1\n\n" + claims_table({d.lemma1});
   md += "### Proposition 1\n\n" + claims_table(d.prop1);
@@ -157,7 +162,8 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
     md += "## Control goal\n\n";
     std::string target;
     for (unsigned i = 0; i < model.n(); ++i)
-      if (c.target_given[i]) target += (target.empty() ? "" : ", ") + model.coordinate_name(i) + " = " + math_text(c.target[i]);
+      if (c.target_given[i])
+        target += (target.empty() ? "" : ", ") + model.coordinate_name(i) + " = " + math_text(c.target[i]);
     md += "- target q_d: " + (target.empty() ? std::string("(none: s floats, as in a formation)") : target) + "\n";
     md += "- navigation potential ϕs(s) (" + c.phi_s_origin + "): " + code(c.phi_s) + "\n";
     std::string gains;
@@ -168,7 +174,8 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
       for (unsigned i = 0; i < model.nr() && i < 8; ++i) md += " " + model.r[i].name + " = " + code(c.pbvc_profile[i]);
       md += "\n";
     }
-    if (!c.pbsc_switching.empty()) md += fmt::format("- PBSC switching set: {} configurations\n", c.pbsc_switching.size());
+    if (!c.pbsc_switching.empty())
+      md += fmt::format("- PBSC switching set: {} configurations\n", c.pbsc_switching.size());
     md += "\n";
   }
   return md;

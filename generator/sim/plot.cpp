@@ -16,8 +16,7 @@ namespace {
 std::string series(const std::vector<std::string>& names, unsigned first_column, const std::string& csv) {
   std::string out;
   for (unsigned i = 0; i < names.size(); ++i)
-    out += fmt::format("{}'{}' using 1:{} with lines lw 2 title '{}'", i ? ", " : "", csv, first_column + i,
-                       names[i]);
+    out += fmt::format("{}'{}' using 1:{} with lines lw 2 title '{}'", i ? ", " : "", csv, first_column + i, names[i]);
   return out;
 }
 
@@ -43,8 +42,9 @@ std::string gnuplot_script(const PlotRequest& r) {
   script += fmt::format("set output '{}'\n", r.png);
   script += "set termoption noenhanced\nset datafile separator ','\nset key autotitle columnhead\nset grid\n";
   script += fmt::format("set multiplot layout 2,2 title '{}'\n", r.title);
-  const std::string stop = r.t_stop >= 0 ? fmt::format("set arrow 1 from {0},graph 0 to {0},graph 1 nohead dt 2 lc 'gray'\n", r.t_stop)
-                                         : std::string("unset arrow 1\n");
+  const std::string stop =
+      r.t_stop >= 0 ? fmt::format("set arrow 1 from {0},graph 0 to {0},graph 1 nohead dt 2 lc 'gray'\n", r.t_stop)
+                    : std::string("unset arrow 1\n");
   script += stop + "set xlabel 't [s]'\nset ylabel 's'\nset title 'constrained coordinates s'\n";
   script += "plot " + series(r.s_names, s0, r.csv) + "\n";
   script += "set ylabel 'r'\nset title 'shape coordinates r'\n";

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
 #include <vector>
 
 #include "io/atomic_file.hpp"

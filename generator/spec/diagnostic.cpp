@@ -20,9 +20,7 @@ SourceLocation SourceLocation::shifted(int columns) const {
 }
 
 SpecError::SpecError(SourceLocation where, const std::string& message)
-    : std::runtime_error(where.str() + ": error: " + message),
-      where_(std::move(where)),
-      message_(message) {}
+    : std::runtime_error(where.str() + ": error: " + message), where_(std::move(where)), message_(message) {}
 
 SourceLocation location_of(const ExprText& text, std::size_t offset) {
   if (offset < text.positions.size() && text.positions[offset].first > 0)

@@ -48,8 +48,8 @@ struct Agents {
 
 struct Actuation {
   std::vector<Name> inputs;
-  std::vector<ExprText> tau;                   // list form: one entry per coordinate (s then r)
-  std::map<std::string, ExprText> tau_by_name; // map form: coordinate -> generalized force
+  std::vector<ExprText> tau;                    // list form: one entry per coordinate (s then r)
+  std::map<std::string, ExprText> tau_by_name;  // map form: coordinate -> generalized force
   SourceLocation where;
 };
 
@@ -58,10 +58,10 @@ struct Bound {
 };
 
 struct Formation {
-  std::string graph;                         // ring | complete | path | edges
-  std::vector<std::pair<int, int>> edges;    // 1-based agent indices (graph: edges)
+  std::string graph;                       // ring | complete | path | edges
+  std::vector<std::pair<int, int>> edges;  // 1-based agent indices (graph: edges)
   ExprText gain;
-  std::vector<Name> position;                // the model's planar coordinates, e.g. [x, y]
+  std::vector<Name> position;                  // the model's planar coordinates, e.g. [x, y]
   std::vector<std::vector<ExprText>> offsets;  // one offset vector per agent
   SourceLocation where;
 };
@@ -74,8 +74,8 @@ struct StopCriterion {
 
 struct PbvcSpec {
   bool present = false;
-  std::vector<Parameter> gains;  // overrides of control.gains for this controller
-  std::map<std::string, ExprText> profile;  // r coordinate -> r_o(t)
+  std::vector<Parameter> gains;               // overrides of control.gains for this controller
+  std::map<std::string, ExprText> profile;    // r coordinate -> r_o(t)
   std::map<std::string, AgentValues> target;  // overrides of control.target for PBVC
   StopCriterion stop;
   SourceLocation where;
@@ -93,10 +93,10 @@ struct PbscSpec {
 
 struct Control {
   bool present = false;
-  std::map<std::string, AgentValues> target;   // coordinate -> desired value
-  std::optional<ExprText> potential;           // ϕs(s) as an expression
-  std::optional<Formation> formation;          // ϕs of eq. (36)
-  std::vector<Parameter> gains;                // named scalars usable in expressions
+  std::map<std::string, AgentValues> target;              // coordinate -> desired value
+  std::optional<ExprText> potential;                      // ϕs(s) as an expression
+  std::optional<Formation> formation;                     // ϕs of eq. (36)
+  std::vector<Parameter> gains;                           // named scalars usable in expressions
   std::map<std::string, std::vector<double>> gain_lists;  // bs/kp/kd given per coordinate
   PbvcSpec pbvc;
   PbscSpec pbsc;

@@ -30,11 +30,16 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 const char* kind_name(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Scalar: return "a scalar";
-    case YAML::NodeType::Null: return "empty";
-    default: return "undefined";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "a scalar";
+    case YAML::NodeType::Null:
+      return "empty";
+    default:
+      return "undefined";
   }
 }
 
@@ -49,9 +54,7 @@ class Reader {
     return {file_, m.line + 1, m.column + 1};
   }
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const {
-    throw SpecError(at(n), message);
-  }
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const { throw SpecError(at(n), message); }
 
   void expect_map(const YAML::Node& n, const std::string& what) const {
     if (!n.IsMap()) fail(n, "'" + what + "' must be a mapping, not " + kind_name(n));
@@ -61,8 +64,7 @@ class Reader {
   }
 
   // Rejects keys outside `allowed`, with the closest allowed key as a hint.
-  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
-                  const std::string& what) const {
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& what) const {
     std::set<std::string> seen;
     for (const auto& item : map) {
       const std::string key = scalar_text(item.first, what + " key");
@@ -140,8 +142,10 @@ class Reader {
     std::size_t p = static_cast<std::size_t>(m.pos);
     int line = m.line + 1, column = m.column + 1;
     auto advance = [&] {
-      if (source_[p] == '\n') ++line, column = 1;
-      else ++column;
+      if (source_[p] == '\n')
+        ++line, column = 1;
+      else
+        ++column;
       ++p;
     };
     const char first = source_[p];
@@ -156,7 +160,7 @@ class Reader {
       while (p < source_.size() && source_[p] != c && std::isspace(static_cast<unsigned char>(source_[p]))) advance();
       if (p >= source_.size() || source_[p] != c) {
         if (!std::isspace(static_cast<unsigned char>(c))) break;  // escapes etc.: keep what aligned
-        continue;  // a folded line break became a space
+        continue;                                                 // a folded line break became a space
       }
       e.positions[i] = {line, column};
       advance();
@@ -185,8 +189,7 @@ class Reader {
     return out;
   }
 
-  std::map<std::string, AgentValues> values_by_name(const YAML::Node& n,
-                                                    const std::string& what) const {
+  std::map<std::string, AgentValues> values_by_name(const YAML::Node& n, const std::string& what) const {
     expect_map(n, what);
     std::map<std::string, AgentValues> out;
     std::set<std::string> seen;
@@ -211,23 +214,20 @@ class Reader {
   const std::string& source_;
 };
 
-void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Parameter>& out,
-                     const std::string& what) {
+void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Parameter>& out, const std::string& what) {
   rd.expect_map(n, what);
   std::set<std::string> seen;
   for (const auto& item : n) {
     Parameter p;
     p.name = rd.name(item.first, what + " name");
-    if (!seen.insert(p.name.text).second)
-      rd.fail(item.first, "parameter '" + p.name.text + "' is declared twice");
+    if (!seen.insert(p.name.text).second) rd.fail(item.first, "parameter '" + p.name.text + "' is declared twice");
     const std::string key = what + "." + p.name.text;
     if (item.second.IsMap()) {
       rd.check_keys(item.second, {"value", "unit", "description"}, "'" + key + "'");
       if (!item.second["value"]) rd.fail(item.second, "'" + key + "' needs a 'value'");
       p.value = rd.number(item.second["value"], key + ".value");
       if (item.second["unit"]) p.unit = rd.scalar_text(item.second["unit"], key + ".unit");
-      if (item.second["description"])
-        p.description = rd.scalar_text(item.second["description"], key + ".description");
+      if (item.second["description"]) p.description = rd.scalar_text(item.second["description"], key + ".description");
     } else {
       p.value = rd.number(item.second, key);
     }
@@ -245,8 +245,7 @@ StopCriterion read_stop(const Reader& rd, const YAML::Node& n, const std::string
   return s;
 }
 
-std::map<std::string, ExprText> read_r_values(const Reader& rd, const YAML::Node& n,
-                                              const std::string& what) {
+std::map<std::string, ExprText> read_r_values(const Reader& rd, const YAML::Node& n, const std::string& what) {
   rd.expect_map(n, what);
   std::map<std::string, ExprText> out;
   std::set<std::string> seen;
@@ -276,8 +275,7 @@ Formation read_formation(const Reader& rd, const YAML::Node& n) {
   } else {
     f.graph = rd.scalar_text(graph, what + ".graph");
     if (f.graph != "ring" && f.graph != "complete" && f.graph != "path")
-      rd.fail(graph, "unknown graph '" + f.graph +
-                         "': use ring, complete, path, or a list of edges [[i, j], ...]");
+      rd.fail(graph, "unknown graph '" + f.graph + "': use ring, complete, path, or a list of edges [[i, j], ...]");
   }
   f.gain = rd.expr(n["gain"], what + ".gain");
   f.position = rd.names(n["position"], what + ".position");
@@ -285,8 +283,7 @@ Formation read_formation(const Reader& rd, const YAML::Node& n) {
   for (const auto& row : n["offsets"]) {
     f.offsets.push_back(rd.exprs(row, what + ".offsets"));
     if (f.offsets.back().size() != f.position.size())
-      rd.fail(row, "each offset has one entry per position coordinate (" +
-                       std::to_string(f.position.size()) + ")");
+      rd.fail(row, "each offset has one entry per position coordinate (" + std::to_string(f.position.size()) + ")");
   }
   return f;
 }
@@ -361,17 +358,17 @@ Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
   s.where = rd.at(n);
   if (n["q0"]) s.q0 = rd.values_by_name(n["q0"], "simulation.q0");
   if (const auto dq0 = n["dq0"]) {
-    if (!(dq0.IsScalar() && dq0.Scalar() == "zero"))
-      s.dq0 = rd.values_by_name(dq0, "simulation.dq0");
+    if (!(dq0.IsScalar() && dq0.Scalar() == "zero")) s.dq0 = rd.values_by_name(dq0, "simulation.dq0");
   }
   if (n["t_final"]) s.t_final = rd.number(n["t_final"], "simulation.t_final");
   if (n["dt"]) s.dt = rd.number(n["dt"], "simulation.dt");
   if (n["control_rate"]) s.control_rate = rd.number(n["control_rate"], "simulation.control_rate");
   if (const auto r = n["realism"]) {
     rd.expect_map(r, "simulation.realism");
-    rd.check_keys(r, {"parameter_spread", "noise_s", "noise_r", "quantum_s", "quantum_r", "velocity_filter_hz", "u_max",
-                      "coulomb"},
-                  "'simulation.realism'");
+    rd.check_keys(
+        r,
+        {"parameter_spread", "noise_s", "noise_r", "quantum_s", "quantum_r", "velocity_filter_hz", "u_max", "coulomb"},
+        "'simulation.realism'");
     s.realism.present = true;
     s.realism.where = rd.at(r);
     for (const auto& item : r) {
@@ -386,12 +383,11 @@ Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
 
 Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (!root.IsMap())
-    throw SpecError({rd.file(), 1, 1}, "a spec file is a YAML mapping (system:, coordinates:, ...), not " +
-                                           std::string(kind_name(root)));
+    throw SpecError({rd.file(), 1, 1},
+                    "a spec file is a YAML mapping (system:, coordinates:, ...), not " + std::string(kind_name(root)));
   rd.check_keys(root,
-                {"system", "description", "parameters", "coordinates", "kinetic_energy",
-                 "inertia_matrix", "potential_energy", "constraints", "actuation", "bounds",
-                 "agents", "control", "simulation"},
+                {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix",
+                 "potential_energy", "constraints", "actuation", "bounds", "agents", "control", "simulation"},
                 "the spec");
   Spec spec;
   spec.file = rd.file();
@@ -404,16 +400,14 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   const YAML::Node coords = root["coordinates"];
   rd.expect_map(coords, "coordinates");
   rd.check_keys(coords, {"s", "r"}, "'coordinates'");
-  if (!coords["s"] || !coords["r"])
-    rd.fail(coords, "'coordinates' needs both 's' (constrained) and 'r' (shape) lists");
+  if (!coords["s"] || !coords["r"]) rd.fail(coords, "'coordinates' needs both 's' (constrained) and 'r' (shape) lists");
   spec.s = rd.names(coords["s"], "coordinates.s");
   spec.r = rd.names(coords["r"], "coordinates.r");
   if (spec.s.empty()) rd.fail(coords["s"], "'coordinates.s' is empty: the constraint acts on s");
 
   const bool has_ke = static_cast<bool>(root["kinetic_energy"]);
   const bool has_m = static_cast<bool>(root["inertia_matrix"]);
-  if (has_ke == has_m)
-    rd.fail(root, "give exactly one of 'kinetic_energy' and 'inertia_matrix'");
+  if (has_ke == has_m) rd.fail(root, "give exactly one of 'kinetic_energy' and 'inertia_matrix'");
   if (has_ke) spec.kinetic_energy = rd.expr(root["kinetic_energy"], "kinetic_energy");
   if (has_m) {
     const YAML::Node m = root["inertia_matrix"];
@@ -474,9 +468,8 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
         std::vector<double> values;
         for (const auto& v : item.second) values.push_back(rd.number(v, "agents.parameters." + key.text));
         if (static_cast<int>(values.size()) != spec.agents.count)
-          rd.fail(item.second, "'agents.parameters." + key.text + "' has " +
-                                   std::to_string(values.size()) + " values for " +
-                                   std::to_string(spec.agents.count) + " agents");
+          rd.fail(item.second, "'agents.parameters." + key.text + "' has " + std::to_string(values.size()) +
+                                   " values for " + std::to_string(spec.agents.count) + " agents");
         spec.agents.parameters[key.text] = values;
         spec.agents.parameter_where[key.text] = rd.at(item.first);
       }
@@ -492,28 +485,131 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
 
 std::string name_problem(const std::string& name) {
   if (name.empty()) return "it is empty";
-  if (!std::isalpha(static_cast<unsigned char>(name[0])))
-    return "a name starts with a letter";
+  if (!std::isalpha(static_cast<unsigned char>(name[0]))) return "a name starts with a letter";
   for (char c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
-      return "a name has only letters, digits and '_'";
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return "a name has only letters, digits and '_'";
   if (name.size() > 64) return "a name has at most 64 characters";
   // Words with a meaning in expressions, C++ (generated code), or Python (sympy-parsable reports).
-  static const std::set<std::string> reserved = {
-      "sin", "cos", "tan", "exp", "log", "sqrt", "pi", "t",
-      "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break",
-      "case", "catch", "char", "class", "compl", "concept", "const", "consteval", "constexpr",
-      "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype",
-      "default", "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit", "export",
-      "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long",
-      "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
-      "or_eq", "private", "protected", "public", "register", "reinterpret_cast", "requires",
-      "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast", "struct",
-      "switch", "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid",
-      "typename", "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t", "while",
-      "xor", "xor_eq", "lambda", "def", "None", "True", "False", "in", "is", "pass", "yield",
-      "import", "from", "with", "as", "assert", "del", "elif", "except", "finally", "global",
-      "nonlocal", "raise", "await", "async"};
+  static const std::set<std::string> reserved = {"sin",
+                                                 "cos",
+                                                 "tan",
+                                                 "exp",
+                                                 "log",
+                                                 "sqrt",
+                                                 "pi",
+                                                 "t",
+                                                 "alignas",
+                                                 "alignof",
+                                                 "and",
+                                                 "and_eq",
+                                                 "asm",
+                                                 "auto",
+                                                 "bitand",
+                                                 "bitor",
+                                                 "bool",
+                                                 "break",
+                                                 "case",
+                                                 "catch",
+                                                 "char",
+                                                 "class",
+                                                 "compl",
+                                                 "concept",
+                                                 "const",
+                                                 "consteval",
+                                                 "constexpr",
+                                                 "constinit",
+                                                 "const_cast",
+                                                 "continue",
+                                                 "co_await",
+                                                 "co_return",
+                                                 "co_yield",
+                                                 "decltype",
+                                                 "default",
+                                                 "delete",
+                                                 "do",
+                                                 "double",
+                                                 "dynamic_cast",
+                                                 "else",
+                                                 "enum",
+                                                 "explicit",
+                                                 "export",
+                                                 "extern",
+                                                 "false",
+                                                 "float",
+                                                 "for",
+                                                 "friend",
+                                                 "goto",
+                                                 "if",
+                                                 "inline",
+                                                 "int",
+                                                 "long",
+                                                 "mutable",
+                                                 "namespace",
+                                                 "new",
+                                                 "noexcept",
+                                                 "not",
+                                                 "not_eq",
+                                                 "nullptr",
+                                                 "operator",
+                                                 "or",
+                                                 "or_eq",
+                                                 "private",
+                                                 "protected",
+                                                 "public",
+                                                 "register",
+                                                 "reinterpret_cast",
+                                                 "requires",
+                                                 "return",
+                                                 "short",
+                                                 "signed",
+                                                 "sizeof",
+                                                 "static",
+                                                 "static_assert",
+                                                 "static_cast",
+                                                 "struct",
+                                                 "switch",
+                                                 "template",
+                                                 "this",
+                                                 "thread_local",
+                                                 "throw",
+                                                 "true",
+                                                 "try",
+                                                 "typedef",
+                                                 "typeid",
+                                                 "typename",
+                                                 "union",
+                                                 "unsigned",
+                                                 "using",
+                                                 "virtual",
+                                                 "void",
+                                                 "volatile",
+                                                 "wchar_t",
+                                                 "while",
+                                                 "xor",
+                                                 "xor_eq",
+                                                 "lambda",
+                                                 "def",
+                                                 "None",
+                                                 "True",
+                                                 "False",
+                                                 "in",
+                                                 "is",
+                                                 "pass",
+                                                 "yield",
+                                                 "import",
+                                                 "from",
+                                                 "with",
+                                                 "as",
+                                                 "assert",
+                                                 "del",
+                                                 "elif",
+                                                 "except",
+                                                 "finally",
+                                                 "global",
+                                                 "nonlocal",
+                                                 "raise",
+                                                 "await",
+                                                 "async"};
   if (reserved.count(name)) return "'" + name + "' is a reserved word";
   if (name.find("__") != std::string::npos || name.back() == '_')
     return "names with '__' or a trailing '_' are reserved for generated code";

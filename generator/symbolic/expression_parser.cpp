@@ -45,9 +45,12 @@ class Parser {
   GiNaC::ex sum() {
     GiNaC::ex e = product();
     for (;;) {
-      if (accept("+")) e += product();
-      else if (accept("-")) e -= product();
-      else return e;
+      if (accept("+"))
+        e += product();
+      else if (accept("-"))
+        e -= product();
+      else
+        return e;
     }
   }
 
@@ -145,7 +148,8 @@ class Parser {
       std::string ed;
       while (p < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p]))) ed += s_[p++];
       if (ed.empty()) fail(pos_, "malformed exponent in number");
-      if (ed.size() > 3 || std::stol(ed) > 300) fail(start, "number out of range: it must be a finite double (decimal exponent at most 300)");
+      if (ed.size() > 3 || std::stol(ed) > 300)
+        fail(start, "number out of range: it must be a finite double (decimal exponent at most 300)");
       exponent = sign * std::stol(ed);
       pos_ = p;
     }
@@ -199,8 +203,6 @@ class Parser {
 
 }  // namespace
 
-GiNaC::ex parse_expression(const ExprText& text, const SymbolTable& table) {
-  return Parser(text, table).parse();
-}
+GiNaC::ex parse_expression(const ExprText& text, const SymbolTable& table) { return Parser(text, table).parse(); }
 
 }  // namespace pcdgen

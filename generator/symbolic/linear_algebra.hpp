@@ -8,9 +8,9 @@
 namespace pcdgen {
 
 struct RowReduction {
-  GiNaC::matrix reduced;               // reduced row echelon form (pivot rows first)
-  std::vector<unsigned> pivot_columns;  // one per independent row
-  std::vector<unsigned> dependent_rows; // original indices of rows that reduce to zero
+  GiNaC::matrix reduced;                 // reduced row echelon form (pivot rows first)
+  std::vector<unsigned> pivot_columns;   // one per independent row
+  std::vector<unsigned> dependent_rows;  // original indices of rows that reduce to zero
 };
 
 // Gauss-Jordan elimination choosing, in each column, the smallest provably nonzero pivot.
@@ -29,7 +29,6 @@ GiNaC::matrix time_derivative(const GiNaC::matrix& m, const std::vector<GiNaC::e
                               const std::vector<GiNaC::ex>& rates);
 
 GiNaC::matrix transpose(const GiNaC::matrix& m);
-GiNaC::matrix block(const GiNaC::matrix& m, unsigned row0, unsigned col0, unsigned rows,
-                    unsigned cols);
+GiNaC::matrix block(const GiNaC::matrix& m, unsigned row0, unsigned col0, unsigned rows, unsigned cols);
 
 }  // namespace pcdgen

@@ -110,8 +110,10 @@ ex reduce_square(const ex& poly, const ex& x, const ex& rest) {
 ex reduce_trig(const ex& numerator, const TrigToSymbols& trig, bool by_cos) {
   ex out = numerator;
   for (const auto& p : trig.pairs) {
-    if (by_cos) out = reduce_square(out, p.C, 1 - GiNaC::pow(p.S, 2));
-    else out = reduce_square(out, p.S, 1 - GiNaC::pow(p.C, 2));
+    if (by_cos)
+      out = reduce_square(out, p.C, 1 - GiNaC::pow(p.S, 2));
+    else
+      out = reduce_square(out, p.S, 1 - GiNaC::pow(p.C, 2));
   }
   return out;
 }

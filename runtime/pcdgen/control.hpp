@@ -2,6 +2,7 @@
 // The passivity-based control laws of Sec. IV and the actuator allocation, generic over a
 // generated Model. All allocation-free.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 

@@ -3,8 +3,8 @@
 // names; nu_s<i>; phi_s, kappa_s, V_s; sigma; us<i>, ur<i>; tau_<coordinate>; the inputs under
 // their spec names. Inputs are held (zero-order hold) over the sample that starts at the row.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
-#include <cstdio>
 
+#include <cstdio>
 
 namespace pcdgen {
 

@@ -3,8 +3,8 @@
 //   q̇ = S(r) v (eq. 6),   diag(Hs, Hr) v̇ = Sᵀτ − Q v (eqs. 9-11, Q evaluated at q̇ = S v).
 // The constraint As ṡ = As Ds νs = 0 holds by construction at every instant.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
-#include <Eigen/Cholesky>
 
+#include <Eigen/Cholesky>
 
 namespace pcdgen {
 
@@ -56,7 +56,8 @@ void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, con
 // q̇ and v̇ for generalized forces τ = B(q)u + τ0(q) − ∂V/∂q.
 template <class Model>
 unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
-                          const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
+                          const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
+                          Workspace<Model>& w) noexcept {
   constexpr int nu = Model::nu, nr = Model::nr;
   evaluate_terms<Model>(P, q, v, w);
   Model::actuation(P, q, w.B, w.tau0);

@@ -2,6 +2,7 @@
 // Fixed-step classical Runge-Kutta (RK4) for the decomposed dynamics, inputs held constant
 // over the step (zero-order hold when the control is sampled).
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
 #include "pcdgen/dynamics.hpp"
 
 namespace pcdgen {

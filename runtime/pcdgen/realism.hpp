@@ -4,6 +4,7 @@
 // control rate, velocities come from numerically differentiated (and low-pass filtered) poses,
 // inputs saturate, and actuators have Coulomb friction. Allocation-free.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
 #include <limits>
 #include <random>
 
@@ -13,12 +14,12 @@ namespace pcdgen {
 
 struct RealismSettings {
   bool enabled = false;
-  double parameter_spread = 0;  // plant parameter p·(1 + U(−spread, spread)), nominal p for the controller
+  double parameter_spread = 0;          // plant parameter p·(1 + U(−spread, spread)), nominal p for the controller
   double noise_s = 0, noise_r = 0;      // Gaussian σ of the measured s and r
   double quantum_s = 0, quantum_r = 0;  // measurement quantisation steps (0: none)
   double velocity_filter_hz = 0;        // first-order low-pass cut-off on differentiated poses (0: none)
   double u_max = std::numeric_limits<double>::infinity();  // |u_i| ≤ u_max
-  double coulomb = 0;                   // Coulomb friction on each actuator, in input units
+  double coulomb = 0;                                      // Coulomb friction on each actuator, in input units
   unsigned seed = 1;
 };
 
@@ -46,8 +47,10 @@ unsigned plant_rk4_step(const typename Model::Params& plant, const RealismSettin
   Vec<Model::n> k1q, k2q, k3q, k4q;
   Vec<Model::nv> k1v, k2v, k3v, k4v;
   unsigned status = plant_dynamics<Model>(plant, r, q, v, u, k1q, k1v, w);
-  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k1q), Vec<Model::nv>(v + 0.5 * h * k1v), u, k2q, k2v, w);
-  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k2q), Vec<Model::nv>(v + 0.5 * h * k2v), u, k3q, k3v, w);
+  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k1q), Vec<Model::nv>(v + 0.5 * h * k1v), u, k2q,
+                                  k2v, w);
+  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k2q), Vec<Model::nv>(v + 0.5 * h * k2v), u, k3q,
+                                  k3v, w);
   status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + h * k3q), Vec<Model::nv>(v + h * k3v), u, k4q, k4v, w);
   q += (h / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
   v += (h / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
@@ -90,9 +93,8 @@ struct Sensor {
       raw(i) = delta / period;
     }
     previous = measured;
-    const double a = settings.velocity_filter_hz > 0
-                         ? 1.0 - std::exp(-two_pi * settings.velocity_filter_hz * period)
-                         : 1.0;
+    const double a =
+        settings.velocity_filter_hz > 0 ? 1.0 - std::exp(-two_pi * settings.velocity_filter_hz * period) : 1.0;
     velocity += a * (raw - velocity);
     return velocity;
   }

@@ -25,9 +25,9 @@ using Mat = Eigen::Matrix<double, R, C>;
 // Step-function status flags (bitwise): never a silent NaN.
 enum Status : unsigned {
   status_ok = 0u,
-  status_singular_inertia = 1u,    // Hs or Hr (nearly) singular: near a degenerate set of M
-  status_singular_allocation = 2u, // SᵀB (nearly) rank deficient: inputs cannot realise (us, ur)
-  status_non_finite = 4u,          // a NaN or infinity appeared
+  status_singular_inertia = 1u,     // Hs or Hr (nearly) singular: near a degenerate set of M
+  status_singular_allocation = 2u,  // SᵀB (nearly) rank deficient: inputs cannot realise (us, ur)
+  status_non_finite = 4u,           // a NaN or infinity appeared
 };
 
 inline const char* status_text(unsigned s) {

@@ -2,6 +2,7 @@
 // Closed-loop simulation: sampled control with zero-order hold, RK4 between samples, PBVC or
 // PBSC supervision, a CSV row per sample, and a summary of how the run ended.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
 #include <algorithm>
 #include <cstdio>
 
@@ -18,22 +19,22 @@ enum class Controller { pbvc, pbsc };
 struct SimulationSettings {
   Controller controller = Controller::pbvc;
   double t_final = 20;
-  double dt = 1e-3;              // integration step
-  double control_period = 0;     // 0: control at every integration step
+  double dt = 1e-3;           // integration step
+  double control_period = 0;  // 0: control at every integration step
   PbscSettings pbsc;
-  RealismSettings realism;       // Sec. V-D effects; off by default
-  bool progress = false;         // print progress to stderr
+  RealismSettings realism;  // Sec. V-D effects; off by default
+  bool progress = false;    // print progress to stderr
 };
 
 struct SimulationSummary {
-  bool converged = false;        // the stopping criterion fired and no status flag was raised
+  bool converged = false;  // the stopping criterion fired and no status flag was raised
   double t_stop = -1;
   double t_end = 0;
   double phi_s_final = 0, kappa_s_final = 0, error_final = 0, error_s_final = 0, error_r_final = 0;
   double max_constraint_residual = 0;  // max ‖As ṡ‖ over the samples
   unsigned status = status_ok;
-  double status_time = -1;       // first time a status flag was raised
-  EventLog switches;             // PBSC switching instants with ϕs there (Th. 3)
+  double status_time = -1;  // first time a status flag was raised
+  EventLog switches;        // PBSC switching instants with ϕs there (Th. 3)
   int samples = 0;
 };
 
@@ -57,7 +58,8 @@ struct ControllerState {
 
 template <class Model>
 unsigned control_step(const typename Model::Params& P, const typename Model::Gains& G, Controller which, double t,
-                      const State<Model>& x, Workspace<Model>& w, ControllerState<Model>& cs, SampleRow<Model>& row) noexcept {
+                      const State<Model>& x, Workspace<Model>& w, ControllerState<Model>& cs,
+                      SampleRow<Model>& row) noexcept {
   evaluate_terms<Model>(P, x.q, x.v, w);
   row.t = t;
   row.q = x.q;
@@ -87,7 +89,8 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
 // v = [νs; ṙ] from a velocity estimate q̇: the least-squares solution of S(q) v = q̇ (normal
 // equations with a fixed-size LDLT: allocation-free).
 template <class Model>
-Vec<Model::nv> shape_velocity(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::n>& qdot) noexcept {
+Vec<Model::nv> shape_velocity(const typename Model::Params& P, const Vec<Model::n>& q,
+                              const Vec<Model::n>& qdot) noexcept {
   typename Model::Kinematics k;
   Model::kinematics(P, q, k);
   const Mat<Model::nv, Model::nv> StS = k.S.transpose() * k.S;
@@ -150,7 +153,8 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     if (status & (status_non_finite | status_singular_inertia)) break;
     if (settings.progress) {
       const int percent = static_cast<int>(100.0 * k / std::max(1L, samples));
-      if (percent != last_percent) std::fprintf(stderr, "\r  %s: t = %.2f / %.2f s (%d%%)", Model::name, t, settings.t_final, percent);
+      if (percent != last_percent)
+        std::fprintf(stderr, "\r  %s: t = %.2f / %.2f s (%d%%)", Model::name, t, settings.t_final, percent);
       last_percent = percent;
     }
   }

@@ -4,6 +4,7 @@
 // configurations r_σ when s is near the current switching manifold G_σ with small νs, then a last
 // switch to r_d once ϕs ≤ δo and κs ≤ ε1). Fixed capacity, allocation-free.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
 #include <Eigen/SVD>
 
 #include "pcdgen/dynamics.hpp"
@@ -60,7 +61,8 @@ double manifold_distance(const typename Model::Params& P, const typename Model::
 // Distance of s from the minimisers of ϕs, ‖(∇²ϕs)⁺ ∇ϕs‖: for a quadratic ϕs this is exactly
 // ‖s − s_d‖, and for the formation potential (36) the formation error.
 template <class Model>
-double potential_error(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q) noexcept {
+double potential_error(const typename Model::Params& P, const typename Model::Gains& G,
+                       const Vec<Model::n>& q) noexcept {
   Vec<Model::ns> grad;
   Mat<Model::ns, Model::ns> hess;
   Model::phi_s_derivatives(P, G, q, grad, hess);
@@ -113,10 +115,10 @@ struct PbvcSupervisor {
 };
 
 struct PbscSettings {
-  double delta_m = 0.05;     // strip half-width δm around G_σ
-  double eps_v = 0.05;       // ‖νs‖ ≤ εv to switch (Lem. 2)
-  double eps_r = 0.05;       // and r settled at r_σ (|r − r_σ| ≤ εr), so ṙ-energy has left
-  double separation = 0.0;   // D: only switch to G_σ' at distance ≥ D (condition 28)
+  double delta_m = 0.05;    // strip half-width δm around G_σ
+  double eps_v = 0.05;      // ‖νs‖ ≤ εv to switch (Lem. 2)
+  double eps_r = 0.05;      // and r settled at r_σ (|r − r_σ| ≤ εr), so ṙ-energy has left
+  double separation = 0.0;  // D: only switch to G_σ' at distance ≥ D (condition 28)
 };
 
 template <class Model>

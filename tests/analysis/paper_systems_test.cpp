@@ -94,8 +94,8 @@ TEST(PaperSystems, VerticalCoinNullSpace) {
 TEST(PaperSystems, WmrInertiaIsEquation34AndM2tDsVanishes) {
   const Analysed a = analyse_file("wmr.yaml");
   const ex m = param(a.model, "m"), d = param(a.model, "d"), I = param(a.model, "Ic"), th = a.model.r[0].symbol;
-  const GiNaC::matrix M34 = {{m, 0, -m * d * sin(th)}, {0, m, m * d * cos(th)},
-                             {-m * d * sin(th), m * d * cos(th), I + m * pow(d, 2)}};
+  const GiNaC::matrix M34 = {
+      {m, 0, -m * d * sin(th)}, {0, m, m * d * cos(th)}, {-m * d * sin(th), m * d * cos(th), I + m * pow(d, 2)}};
   for (unsigned i = 0; i < 3; ++i)
     for (unsigned j = 0; j < 3; ++j) EXPECT_TRUE(is_zero_exactly(a.model.M(i, j) - M34(i, j)));
   expect_proportional(a.d.Ds, 0, {cos(th), sin(th)});  // eq. (35)

@@ -62,10 +62,10 @@ class TempDir {
 };
 
 struct RunResult {
-  bool exited = false;   // terminated normally (not by a signal)
-  int exit_code = -1;    // valid if exited
-  int signal = 0;        // valid if !exited
-  std::string err;       // all of stderr
+  bool exited = false;  // terminated normally (not by a signal)
+  int exit_code = -1;   // valid if exited
+  int signal = 0;       // valid if !exited
+  std::string err;      // all of stderr
   std::string first_line;
   bool json_exists = false, markdown_exists = false;
   std::uintmax_t json_size = 0, markdown_size = 0;
@@ -106,8 +106,7 @@ bool starts_with(const std::string& s, const std::string& prefix) { return s.rfi
 
 void expect_rejected(const RunResult& r, const std::string& spec, const std::string& prefix,
                      const std::vector<std::string>& phrases) {
-  EXPECT_TRUE(r.exited) << "pcdgen was killed by signal " << r.signal << " on " << spec
-                        << "\nstderr:\n" << r.err;
+  EXPECT_TRUE(r.exited) << "pcdgen was killed by signal " << r.signal << " on " << spec << "\nstderr:\n" << r.err;
   if (r.exited) {
     EXPECT_EQ(r.exit_code, 1) << "wrong exit status on " << spec << "\nstderr:\n" << r.err;
   }
@@ -117,11 +116,12 @@ void expect_rejected(const RunResult& r, const std::string& spec, const std::str
   // One diagnostic per line: every line of stderr is a located error about this spec.
   std::istringstream lines(r.err);
   for (std::string line; std::getline(lines, line);)
-    EXPECT_TRUE(starts_with(line, spec + ":")) << "stderr line is not a diagnostic for " << spec << ": \""
-                                               << line << "\"\nstderr:\n" << r.err;
+    EXPECT_TRUE(starts_with(line, spec + ":"))
+        << "stderr line is not a diagnostic for " << spec << ": \"" << line << "\"\nstderr:\n"
+        << r.err;
   for (const auto& phrase : phrases)
-    EXPECT_NE(r.err.find(phrase), std::string::npos)
-        << "stderr does not mention \"" << phrase << "\"\nstderr:\n" << r.err;
+    EXPECT_NE(r.err.find(phrase), std::string::npos) << "stderr does not mention \"" << phrase << "\"\nstderr:\n"
+                                                     << r.err;
   EXPECT_FALSE(r.json_exists) << "a JSON report was written for the bad spec " << spec;
   EXPECT_FALSE(r.markdown_exists) << "a Markdown report was written for the bad spec " << spec;
 }
@@ -142,8 +142,8 @@ TEST_P(bad_input, RejectedAtTheOffendingToken) {
   ASSERT_TRUE(fs::exists(spec)) << spec;
   TempDir dir;
   const RunResult r = analyze(spec, dir);
-  expect_rejected(r, spec, spec + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ": error:",
-                  c.phrases);
+  expect_rejected(r, spec,
+                  spec + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ": error:", c.phrases);
 }
 
 // clang-format off

@@ -107,8 +107,8 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
     Vec<n> dq2;
     Vec<nv> dv2;
     const Vec<nv> projected = S.transpose() * tau;
-    ASSERT_EQ(pcdgen::reduced_dynamics_projected<Model>(rs.P, q, v, projected.head<Model::nu>(),
-                                                         projected.tail<nr>(), dq2, dv2, w),
+    ASSERT_EQ(pcdgen::reduced_dynamics_projected<Model>(rs.P, q, v, projected.head<Model::nu>(), projected.tail<nr>(),
+                                                        dq2, dv2, w),
               pcdgen::status_ok);
     EXPECT_LT((dv2 - dv).norm(), 1e-12 * (1.0 + dv.norm()));
     // The velocity satisfies the constraint exactly: As ṡ = 0 (eq. 3).

@@ -1,7 +1,8 @@
 // exam_: the spec expression parser: syntax, exact numbers, and error columns.
+#include "symbolic/expression_parser.hpp"
+
 #include <gtest/gtest.h>
 
-#include "symbolic/expression_parser.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {

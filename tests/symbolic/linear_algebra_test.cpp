@@ -1,7 +1,8 @@
 // exam_/check_: exact rank, dependent rows and null spaces.
+#include "symbolic/linear_algebra.hpp"
+
 #include <gtest/gtest.h>
 
-#include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {

@@ -1,7 +1,7 @@
 // exam_: known answers for the exact zero test and the simplifier.
-#include <gtest/gtest.h>
-
 #include "symbolic/simplify.hpp"
+
+#include <gtest/gtest.h>
 
 namespace pcdgen {
 namespace {
