@@ -17,6 +17,7 @@ add_library(pcdgen_core STATIC
   io/content_hash.cpp
   io/install_paths.cpp
   analysis/control_terms.cpp
+  analysis/controllability.cpp
   emit/cse.cpp
   emit/cpp_printer.cpp
   emit/function_body.cpp

@@ -179,7 +179,7 @@ struct Model {
                       [[maybe_unused]] const Vec<n>& q) noexcept {
     const double theta_b_ = q(0);
     const double theta_l_ = q(1);
-    return ((3.14159265358979323846*3.0 - theta_l_*4.0)*(3.14159265358979323846*3.0 - theta_l_*4.0))*(47.0/32.0) + ((3.14159265358979323846 - theta_b_*4.0)*(3.14159265358979323846 - theta_b_*4.0))*(141.0/640.0);
+    return ((3.14159265358979323846 - theta_b_*4.0)*(3.14159265358979323846 - theta_b_*4.0))*(141.0/640.0) + ((3.14159265358979323846*3.0 - theta_l_*4.0)*(3.14159265358979323846*3.0 - theta_l_*4.0))*(47.0/32.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -198,15 +198,15 @@ struct Model {
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t0_ = G.w*t;
+    const double t0_ = t*G.w;
     const double t1_ = std::sin(t0_);
     const double t2_ = std::cos(t0_);
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = P.alpha*t1_*P.d*(1.0/2.0) + (P.alpha + 2.0)*P.d*(1.0/2.0);
-    dro(0) = t2_*P.alpha*G.w*P.d*(1.0/2.0);
-    ddro(0) = -P.alpha*(G.w*G.w)*t1_*P.d*(1.0/2.0);
+    ro(0) = (P.alpha + 2.0)*P.d*(1.0/2.0) + P.alpha*P.d*t1_*(1.0/2.0);
+    dro(0) = P.alpha*t2_*G.w*P.d*(1.0/2.0);
+    ddro(0) = -P.alpha*(G.w*G.w)*P.d*t1_*(1.0/2.0);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
@@ -242,7 +242,7 @@ struct Model {
         break;
       }
       case 1: {
-        r(0) = (P.alpha + 1.0)*P.d;
+        r(0) = P.d*(P.alpha + 1.0);
         break;
       }
       default: break;

@@ -151,7 +151,7 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = P.J + (P.rho*P.rho)*P.m;
+    d.Hs(0) = P.J + P.m*(P.rho*P.rho);
     d.Hr(0) = P.Ih;
   }
 
@@ -188,7 +188,7 @@ struct Model {
     grad.setZero();
     hess.setZero();
     grad(0) = G.ks*x_;
-    grad(1) = G.ks*y_;
+    grad(1) = y_*G.ks;
     grad(2) = G.ks*phi_;
     hess(0, 0) = G.ks;
     hess(1, 1) = G.ks;

@@ -197,7 +197,7 @@ struct Model {
                       [[maybe_unused]] const Vec<n>& q) noexcept {
     const double x_ = q(0);
     const double y_ = q(1);
-    return (x_*x_ + y_*y_)*G.ks*(1.0/2.0);
+    return G.ks*(x_*x_ + y_*y_)*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².

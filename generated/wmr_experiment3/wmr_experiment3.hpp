@@ -121,17 +121,17 @@ struct Model {
     const double theta2_ = q(7);
     const double theta3_ = q(8);
     const double t0_ = std::sin(theta1_);
-    const double t1_ = -t0_*P.d1*P.m1;
+    const double t1_ = -P.m1*t0_*P.d1;
     const double t2_ = std::cos(theta1_);
-    const double t3_ = P.d1*t2_*P.m1;
+    const double t3_ = P.m1*P.d1*t2_;
     const double t4_ = std::sin(theta2_);
     const double t5_ = -P.d2*t4_*P.m2;
     const double t6_ = std::cos(theta2_);
     const double t7_ = t6_*P.d2*P.m2;
     const double t8_ = std::sin(theta3_);
-    const double t9_ = -P.m3*t8_*P.d3;
+    const double t9_ = -P.d3*P.m3*t8_;
     const double t10_ = std::cos(theta3_);
-    const double t11_ = P.m3*t10_*P.d3;
+    const double t11_ = P.d3*t10_*P.m3;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 6) = t1_;
@@ -147,13 +147,13 @@ struct Model {
     M(5, 8) = t11_;
     M(6, 0) = t1_;
     M(6, 1) = t3_;
-    M(6, 6) = (P.d1*P.d1)*P.m1 + P.Ic1;
+    M(6, 6) = P.m1*(P.d1*P.d1) + P.Ic1;
     M(7, 2) = t5_;
     M(7, 3) = t7_;
-    M(7, 7) = (P.d2*P.d2)*P.m2 + P.Ic2;
+    M(7, 7) = P.Ic2 + (P.d2*P.d2)*P.m2;
     M(8, 4) = t9_;
     M(8, 5) = t11_;
-    M(8, 8) = P.Ic3 + P.m3*(P.d3*P.d3);
+    M(8, 8) = (P.d3*P.d3)*P.m3 + P.Ic3;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -172,12 +172,12 @@ struct Model {
     const double t4_ = std::cos(theta3_);
     const double t5_ = std::sin(theta3_);
     C.setZero();
-    C(0, 6) = -t0_*dtheta1_*P.d1*P.m1;
-    C(1, 6) = -dtheta1_*t1_*P.d1*P.m1;
-    C(2, 7) = -P.d2*t2_*P.m2*dtheta2_;
-    C(3, 7) = -P.d2*P.m2*dtheta2_*t3_;
-    C(4, 8) = -t4_*P.m3*dtheta3_*P.d3;
-    C(5, 8) = -P.m3*dtheta3_*t5_*P.d3;
+    C(0, 6) = -t0_*P.m1*dtheta1_*P.d1;
+    C(1, 6) = -P.m1*dtheta1_*t1_*P.d1;
+    C(2, 7) = -P.d2*t2_*dtheta2_*P.m2;
+    C(3, 7) = -P.d2*dtheta2_*P.m2*t3_;
+    C(4, 8) = -P.d3*t4_*P.m3*dtheta3_;
+    C(5, 8) = -P.d3*t5_*P.m3*dtheta3_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -247,15 +247,15 @@ struct Model {
     d.Hs(0, 0) = P.m1;
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
-    d.Hr(0, 0) = (P.d1*P.d1)*P.m1 + P.Ic1;
-    d.Hr(1, 1) = (P.d2*P.d2)*P.m2 + P.Ic2;
-    d.Hr(2, 2) = P.Ic3 + P.m3*(P.d3*P.d3);
-    d.Qsr(0, 0) = -dtheta1_*P.d1*P.m1;
-    d.Qsr(1, 1) = -P.d2*P.m2*dtheta2_;
-    d.Qsr(2, 2) = -P.m3*dtheta3_*P.d3;
-    d.Qrs(0, 0) = dtheta1_*P.d1*P.m1;
-    d.Qrs(1, 1) = P.d2*P.m2*dtheta2_;
-    d.Qrs(2, 2) = P.m3*dtheta3_*P.d3;
+    d.Hr(0, 0) = P.m1*(P.d1*P.d1) + P.Ic1;
+    d.Hr(1, 1) = P.Ic2 + (P.d2*P.d2)*P.m2;
+    d.Hr(2, 2) = (P.d3*P.d3)*P.m3 + P.Ic3;
+    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
+    d.Qsr(1, 1) = -P.d2*dtheta2_*P.m2;
+    d.Qsr(2, 2) = -P.d3*P.m3*dtheta3_;
+    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
+    d.Qrs(1, 1) = P.d2*dtheta2_*P.m2;
+    d.Qrs(2, 2) = P.d3*P.m3*dtheta3_;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -314,7 +314,8 @@ struct Model {
     const double x3_ = q(4);
     const double y3_ = q(5);
     const double t0_ = -y1_*5.0;
-    return G.ks*(((y3_*5.0 + t0_ - 3.0)*(y3_*5.0 + t0_ - 3.0))*4.0 + (x2_*10.0 - x1_*10.0 + 3.0)*(x2_*10.0 - x1_*10.0 + 3.0) + ((y2_*5.0 + t0_ - 3.0)*(y2_*5.0 + t0_ - 3.0))*4.0 + ((y3_ - y2_)*(y3_ - y2_))*100.0 + (x1_*10.0 - x3_*10.0 + 3.0)*(x1_*10.0 - x3_*10.0 + 3.0) + ((x2_*5.0 - x3_*5.0 + 3.0)*(x2_*5.0 - x3_*5.0 + 3.0))*4.0)*(1.0/200.0);
+    const double t1_ = -x1_*10.0;
+    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + ((t0_ + y2_*5.0 - 3.0)*(t0_ + y2_*5.0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + (x2_*10.0 + t1_ + 3.0)*(x2_*10.0 + t1_ + 3.0) + ((y3_*5.0 + t0_ - 3.0)*(y3_*5.0 + t0_ - 3.0))*4.0 + (x3_*10.0 + t1_ - 3.0)*(x3_*10.0 + t1_ - 3.0))*G.ks*(1.0/200.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -331,12 +332,12 @@ struct Model {
     const double t2_ = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = -(G.ks*(x2_ - x1_*2.0 + x3_));
-    grad(1) = -(G.ks*(y2_*5.0 - y1_*10.0 + t0_ - 6.0)*(1.0/5.0));
-    grad(2) = (x2_*20.0 - x1_*10.0 - x3_*10.0 + 9.0)*G.ks*(1.0/10.0);
-    grad(3) = G.ks*(y2_*10.0 - y1_*5.0 - t0_ - 3.0)*(1.0/5.0);
-    grad(4) = -(G.ks*(x2_*10.0 + x1_*10.0 - x3_*20.0 + 9.0)*(1.0/10.0));
-    grad(5) = G.ks*(y3_*10.0 - y2_*5.0 - y1_*5.0 - 3.0)*(1.0/5.0);
+    grad(0) = -((x3_ + x2_ - x1_*2.0)*G.ks);
+    grad(1) = -((t0_ + y2_*5.0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
+    grad(2) = -((x3_*10.0 - x2_*20.0 + x1_*10.0 - 9.0)*G.ks*(1.0/10.0));
+    grad(3) = -((t0_ - y2_*10.0 + y1_*5.0 + 3.0)*G.ks*(1.0/5.0));
+    grad(4) = (x3_*20.0 - x2_*10.0 - x1_*10.0 - 9.0)*G.ks*(1.0/10.0);
+    grad(5) = (y3_*10.0 - y2_*5.0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
     hess(0, 0) = t1_;
     hess(0, 2) = t2_;
     hess(0, 4) = t2_;

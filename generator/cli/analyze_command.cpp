@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "analysis/controllability.hpp"
 #include "analysis/decomposition.hpp"
 #include "cli/commands.hpp"
 #include "io/atomic_file.hpp"
@@ -38,8 +39,14 @@ std::function<int()> add_analyze(CLI::App& app) {
     const Decomposition d = decompose(model, {options->normalize, options->samples});
     const std::string hash = file_hash(options->spec);
     // Render everything before writing anything, so a failure leaves no partial output.
-    const std::string markdown = analysis_markdown(model, d, hash);
-    const std::string json = options->json.empty() ? "" : analysis_json(model, d, hash).dump(2) + "\n";
+    const Controllability controllability = analyse_controllability(model, d);
+    const std::string markdown = analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability);
+    std::string json;
+    if (!options->json.empty()) {
+      nlohmann::json report = analysis_json(model, d, hash);
+      report["controllability"] = controllability_json(controllability, d.beta_zero);
+      json = report.dump(2) + "\n";
+    }
     std::vector<std::pair<std::string, std::string>> files;
     if (!options->json.empty()) files.emplace_back(options->json, json);
     if (!options->markdown.empty()) files.emplace_back(options->markdown, markdown);

@@ -106,7 +106,7 @@ class Builder {
   }
 
   void make_template_symbols() {
-    auto make = [](const Name& n) { return NamedSymbol{n.text, GiNaC::realsymbol(n.text), n.where}; };
+    auto make = [](const Name& n) { return NamedSymbol{n.text, GiNaC::symbol(n.text), n.where}; };
     for (const auto& c : spec_.s) {
       t_.s.push_back(make(c));
       t_.ds.push_back(make({"d" + c.text, c.where}));
@@ -400,7 +400,7 @@ class Builder {
     const unsigned nt = ns + nr, p = template_A_.rows();
     auto indexed = [](const NamedSymbol& c, int k) {
       const std::string name = c.name + std::to_string(k);
-      return NamedSymbol{name, GiNaC::realsymbol(name), c.where};
+      return NamedSymbol{name, GiNaC::symbol(name), c.where};
     };
     std::vector<GiNaC::exmap> maps(N);
     for (const auto& par : t_.parameters)
@@ -486,7 +486,7 @@ class Builder {
   void read_gains() {
     for (const auto& g : spec_.control.gains)
       model_.control.gains.push_back(
-          {NamedSymbol{g.name.text, GiNaC::realsymbol(g.name.text), g.name.where}, g.value, "", "", 0});
+          {NamedSymbol{g.name.text, GiNaC::symbol(g.name.text), g.name.where}, g.value, "", "", 0});
   }
 
   // After stacking, every symbol name (x3, dx3, m3, u_left3, gains) is distinct.

@@ -15,7 +15,10 @@ namespace pcdgen {
 
 struct NamedSymbol {
   std::string name;
-  GiNaC::realsymbol symbol;
+  // GiNaC::symbol, not realsymbol: realsymbol's type_info is emitted into our own binary, and GiNaC
+  // hashes its address, so the order of terms (and the generated text) would move whenever the
+  // binary's layout does. symbol's lives in libginac, at a fixed address (with ASLR off).
+  GiNaC::symbol symbol;
   SourceLocation where;
 };
 
@@ -61,7 +64,7 @@ struct Model {
   std::vector<NamedSymbol> ds, dr;  // their velocities, named by the rule d<coordinate>
   std::vector<ParameterSymbol> parameters;
   std::vector<NamedSymbol> inputs;
-  GiNaC::realsymbol time{"t"};
+  GiNaC::symbol time{"t"};
 
   GiNaC::matrix M;                               // n x n inertia, eq. (8)
   GiNaC::ex V = 0;                               // potential energy V(q)

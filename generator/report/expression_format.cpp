@@ -6,8 +6,8 @@ namespace pcdgen {
 namespace {
 
 // sympy spells π `pi`; user names can never be `pi` (reserved), so a symbol of that name is safe.
-const GiNaC::realsymbol& pi_symbol() {
-  static const GiNaC::realsymbol pi("pi");
+const GiNaC::symbol& pi_symbol() {
+  static const GiNaC::symbol pi("pi");
   return pi;
 }
 

@@ -73,6 +73,22 @@ json control_json(const Model& model) {
 
 }  // namespace
 
+json controllability_json(const Controllability& c, bool beta_zero) {
+  auto rank = [](const RankCondition& r) {
+    return json{{"rank", r.rank},
+                {"dimension", r.dimension},
+                {"depth", r.depth},
+                {"growth", r.growth},
+                {"brackets", r.vectors},
+                {"singular_set", r.singular_set},
+                {"invariant_directions", r.invariant_directions},
+                {"controllable", r.controllable}};
+  };
+  json lemma3 = rank(c.lemma3);
+  lemma3["applies"] = beta_zero;  // Lemma 3 assumes a passive configuration decomposition
+  return {{"lemma3", lemma3}, {"chow", rank(c.chow)}, {"agree", c.agree}};
+}
+
 json claim_json(const Claim& c) {
   return {{"id", c.id},
           {"statement", c.statement},

@@ -181,4 +181,33 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   return md;
 }
 
+std::string controllability_markdown(const Model& model, const Decomposition& d, const Controllability& c) {
+  std::string md = "## Controllability (Sec. IV-C)\n\n";
+  md += "Generic ranks proved by exact row reduction; the rank-drop sets are the r-dependent factors of "
+        "the gcd of the maximal minors.\n\n| test | rank | controllable | depth | growth | singular set |\n"
+        "|---|---|---|---|---|---|\n";
+  auto row = [&](const char* name, const RankCondition& r) {
+    std::string growth, singular;
+    for (std::size_t k = 0; k < r.growth.size(); ++k) {
+      growth += (k ? ", " : "") + std::to_string(r.growth[k]);
+      std::string conditions;
+      for (std::size_t j = 0; j < r.singular_set[k].size() && j < 6; ++j)
+        conditions += (j ? "; " : "") + r.singular_set[k][j];
+      if (!conditions.empty()) singular += fmt::format("order {}: {}. ", k, conditions);
+    }
+    if (singular.empty()) singular = "none";
+    md += fmt::format("| {} | {} / {} | {} | {} | {} | {} |\n", name, r.rank, r.dimension, mark(r.controllable),
+                      r.depth, growth, singular);
+  };
+  row(d.beta_zero ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)" : "Lemma 3 (does not apply: β ≠ 0)", c.lemma3);
+  row("Chow: rank of the Lie closure of span S(r) = n (eq. 29)", c.chow);
+  md += fmt::format("\nLemma 3 and Chow {}.\n", c.agree ? "agree" : "**disagree**");
+  for (const auto& w : c.lemma3.invariant_directions) md += "\n- " + w;
+  std::string degenerate;
+  for (std::size_t i = 0; i < d.det_M.size() && i < 8; ++i) degenerate += (i ? ", " : "") + code(d.det_M[i]);
+  md += "\n\nBeside the rank verdict: M degenerates where det M vanishes (" + degenerate + ").\n\n";
+  (void)model;
+  return md;
+}
+
 }  // namespace pcdgen

@@ -9,7 +9,7 @@ namespace pcdgen {
 namespace {
 
 struct ParserTest : ::testing::Test {
-  GiNaC::realsymbol x{"x"}, th{"theta"};
+  GiNaC::symbol x{"x"}, th{"theta"};
   SymbolTable table{{{"x", x}, {"theta", th}}, {}};
   GiNaC::ex parse(const std::string& text, int column = 10) {
     return parse_expression({text, {"spec.yaml", 3, column}, {}}, table);

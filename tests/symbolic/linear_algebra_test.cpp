@@ -11,7 +11,7 @@ namespace {
 using GiNaC::matrix;
 
 TEST(NullSpace, VerticalCoinGivesThePapersBasis) {
-  GiNaC::realsymbol th("theta"), rho("rho");
+  GiNaC::symbol th("theta"), rho("rho");
   matrix A = {{1, 0, -rho * GiNaC::cos(th)}, {0, 1, -rho * GiNaC::sin(th)}};
   const matrix D = null_space(A);
   ASSERT_EQ(D.cols(), 1u);
@@ -21,7 +21,7 @@ TEST(NullSpace, VerticalCoinGivesThePapersBasis) {
 }
 
 TEST(NullSpace, AnnihilatesAndHasFullRankForARandomishMatrix) {
-  GiNaC::realsymbol a("a"), b("b"), t("t");
+  GiNaC::symbol a("a"), b("b"), t("t");
   matrix A = {{a, 1, GiNaC::sin(t), 0}, {0, b, 1, GiNaC::cos(t)}};
   const matrix D = null_space(A);
   ASSERT_EQ(D.cols(), 2u);
@@ -30,7 +30,7 @@ TEST(NullSpace, AnnihilatesAndHasFullRankForARandomishMatrix) {
 }
 
 TEST(RowReduce, FindsTheDependentRow) {
-  GiNaC::realsymbol t("t");
+  GiNaC::symbol t("t");
   matrix A = {{GiNaC::cos(t), GiNaC::sin(t), 0}, {0, 0, 1}, {2 * GiNaC::cos(t), 2 * GiNaC::sin(t), 3}};
   const RowReduction rr = row_reduce(A);
   EXPECT_EQ(rr.pivot_columns.size(), 2u);
@@ -38,7 +38,7 @@ TEST(RowReduce, FindsTheDependentRow) {
 }
 
 TEST(RowReduce, TrigIdentityMakesRowsDependent) {
-  GiNaC::realsymbol t("t");
+  GiNaC::symbol t("t");
   // Row 2 = (sin²+cos²)·row 1: dependent only by the Pythagorean identity.
   matrix A = {{1, GiNaC::sin(t)}, {GiNaC::pow(GiNaC::sin(t), 2) + GiNaC::pow(GiNaC::cos(t), 2), GiNaC::sin(t)}};
   EXPECT_EQ(row_reduce(A).dependent_rows.size(), 1u);

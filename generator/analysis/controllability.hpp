@@ -1,0 +1,36 @@
+#pragma once
+// Kinematic controllability (Sec. IV-C): Lemma 3's rank of D̄s(r) (eq. 31: the columns of Ds and
+// their r-derivatives of every order until the rank saturates) and, beside it, Chow's Lie algebra
+// rank condition on D = span S(r) over the whole configuration space (eq. 29). Ranks are generic
+// ranks proved by exact row reduction (each pivot is a provably nonzero expression); the sets
+// where the rank drops are the common zeros of the maximal minors, reported as the factors of
+// their gcd. Computed per independent block.
+#include <ginac/ginac.h>
+
+#include <string>
+#include <vector>
+
+#include "analysis/decomposition.hpp"
+#include "model/model.hpp"
+
+namespace pcdgen {
+
+struct RankCondition {
+  unsigned rank = 0, dimension = 0;  // generic rank reached, and the dimension it must reach
+  unsigned depth = 0;                // derivative order (Lemma 3) or bracket depth (Chow) at saturation
+  std::vector<unsigned> growth;      // rank after each order / depth, starting at order 0
+  unsigned vectors = 0;              // derivative vectors or brackets generated
+  // Per order: conditions on r under which the rank of that order's span drops ("l = 0").
+  std::vector<std::vector<std::string>> singular_set;
+  std::vector<std::string> invariant_directions;  // Ωs when not controllable (directions of s)
+  bool controllable = false;
+};
+
+struct Controllability {
+  RankCondition lemma3, chow;
+  bool agree = false;  // for β = 0 they must (the content of Lemma 3's proof)
+};
+
+Controllability analyse_controllability(const Model& model, const Decomposition& d);
+
+}  // namespace pcdgen

@@ -1,0 +1,84 @@
+// exam_: Lemma 3 and Chow (Sec. IV-C) on the paper's systems and on an integrable constraint.
+#include <gtest/gtest.h>
+
+#include "analysis/controllability.hpp"
+#include "model/build_model.hpp"
+#include "spec/spec_reader.hpp"
+
+namespace pcdgen {
+namespace {
+
+struct Result {
+  Model model;
+  Decomposition d;
+  Controllability c;
+};
+
+Result analyse(const Model& m) {
+  Decomposition d = decompose(m);
+  Controllability c = analyse_controllability(m, d);
+  return {m, d, c};
+}
+
+Result from_file(const std::string& name) {
+  return analyse(build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name)));
+}
+
+TEST(Controllability, HoppingRobotOrderOneDegeneratesAtZeroLegLengthAndOrderTwoRestoresIt) {
+  const Result r = from_file("hopping_robot.yaml");
+  EXPECT_TRUE(r.c.lemma3.controllable);
+  EXPECT_EQ(r.c.lemma3.rank, 2u);
+  ASSERT_GE(r.c.lemma3.growth.size(), 3u);
+  EXPECT_EQ(r.c.lemma3.growth[0], 1u);  // Ds alone spans a line
+  EXPECT_EQ(r.c.lemma3.growth[1], 2u);  // with ∂Ds/∂l: the plane, for l ≠ 0
+  EXPECT_EQ(r.c.lemma3.singular_set[1], std::vector<std::string>{"l = 0"});
+  EXPECT_TRUE(r.c.lemma3.singular_set[2].empty());  // ∂²Ds/∂l² = [2 ml; 0] restores rank at l = 0
+  // ... while M itself is singular there: det M = Ib ml² l².
+  EXPECT_TRUE(r.d.det_M[0].has(r.model.r[0].symbol));
+}
+
+TEST(Controllability, VerticalCoinHasRankThreeEverywhere) {
+  const Result r = from_file("vertical_coin.yaml");
+  EXPECT_TRUE(r.c.lemma3.controllable);
+  EXPECT_EQ(r.c.lemma3.rank, 3u);
+  for (const auto& order : r.c.lemma3.singular_set) EXPECT_TRUE(order.empty());
+}
+
+TEST(Controllability, OneWmrHasRankTwoAndTheFormationTwoN) {
+  EXPECT_EQ(from_file("wmr.yaml").c.lemma3.rank, 2u);
+  const Result f = from_file("wmr_formation4.yaml");
+  EXPECT_EQ(f.c.lemma3.rank, 8u);
+  EXPECT_EQ(f.c.lemma3.dimension, 8u);
+  EXPECT_TRUE(f.c.lemma3.controllable);
+}
+
+TEST(Controllability, AnIntegrableConstraintIsNotControllableAndNamesTheInvariantDirection) {
+  const Result r = analyse(build_model(read_spec_text(R"(
+system: integrable
+parameters: {m: 1.0, I: 0.1}
+coordinates: {s: [x1, x2], r: [th]}
+kinetic_energy: m/2*(dx1^2 + dx2^2) + I/2*dth^2
+constraints: [dx1 - dx2]
+)",
+                                                            "integrable.yaml")));
+  EXPECT_FALSE(r.c.lemma3.controllable);
+  EXPECT_FALSE(r.c.chow.controllable);
+  EXPECT_EQ(r.c.lemma3.rank, 1u);
+  ASSERT_EQ(r.c.lemma3.invariant_directions.size(), 1u);
+  EXPECT_NE(r.c.lemma3.invariant_directions[0].find("x1"), std::string::npos);
+  EXPECT_NE(r.c.lemma3.invariant_directions[0].find("(-1)*x2"), std::string::npos);
+}
+
+TEST(Controllability, Lemma3AndChowAgreeOnEverySystem) {
+  for (const char* name : {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml",
+                           "wmr_experiment3.yaml"}) {
+    SCOPED_TRACE(name);
+    const Result r = from_file(name);
+    EXPECT_TRUE(r.c.agree);
+    EXPECT_TRUE(r.c.chow.controllable);
+    EXPECT_EQ(r.c.chow.dimension, r.model.n());
+  }
+}
+
+}  // namespace
+}  // namespace pcdgen
