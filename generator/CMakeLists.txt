@@ -18,6 +18,7 @@ add_library(pcdgen_core STATIC
   io/install_paths.cpp
   analysis/control_terms.cpp
   analysis/controllability.cpp
+  analysis/excitation.cpp
   emit/cse.cpp
   emit/cpp_printer.cpp
   emit/function_body.cpp

@@ -4,6 +4,7 @@
 
 #include "analysis/controllability.hpp"
 #include "analysis/decomposition.hpp"
+#include "analysis/excitation.hpp"
 #include "cli/commands.hpp"
 #include "io/atomic_file.hpp"
 #include "io/content_hash.hpp"
@@ -40,11 +41,13 @@ std::function<int()> add_analyze(CLI::App& app) {
     const std::string hash = file_hash(options->spec);
     // Render everything before writing anything, so a failure leaves no partial output.
     const Controllability controllability = analyse_controllability(model, d);
-    const std::string markdown = analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability);
+    const Excitation excitation = analyse_excitation(model, d);
+    const std::string markdown =
+        analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability, excitation);
     std::string json;
     if (!options->json.empty()) {
       nlohmann::json report = analysis_json(model, d, hash);
-      report["controllability"] = controllability_json(controllability, d.beta_zero);
+      report["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
       json = report.dump(2) + "\n";
     }
     std::vector<std::pair<std::string, std::string>> files;

@@ -73,7 +73,13 @@ json control_json(const Model& model) {
 
 }  // namespace
 
-json controllability_json(const Controllability& c, bool beta_zero) {
+json controllability_json(const Controllability& c, const Excitation& e, bool beta_zero) {
+  auto margin = [](const ExcitationMargin& m) {
+    if (!m.evaluated) return json{{"evaluated", false}, {"reason", m.reason}};
+    return json{{"evaluated", true}, {"margin", m.margin}, {"dimension", m.dimension}, {"full_rank", m.full_rank}};
+  };
+  json excitation = {{"switching_set", margin(e.switching_set)}, {"profile", margin(e.profile)}};
+  if (e.profile.evaluated) excitation["profile"]["window"] = e.profile_window;
   auto rank = [](const RankCondition& r) {
     return json{{"rank", r.rank},
                 {"dimension", r.dimension},
@@ -86,7 +92,7 @@ json controllability_json(const Controllability& c, bool beta_zero) {
   };
   json lemma3 = rank(c.lemma3);
   lemma3["applies"] = beta_zero;  // Lemma 3 assumes a passive configuration decomposition
-  return {{"lemma3", lemma3}, {"chow", rank(c.chow)}, {"agree", c.agree}};
+  return {{"lemma3", lemma3}, {"chow", rank(c.chow)}, {"agree", c.agree}, {"excitation", excitation}};
 }
 
 json claim_json(const Claim& c) {

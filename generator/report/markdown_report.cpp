@@ -181,7 +181,8 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   return md;
 }
 
-std::string controllability_markdown(const Model& model, const Decomposition& d, const Controllability& c) {
+std::string controllability_markdown(const Model& model, const Decomposition& d, const Controllability& c,
+                                    const Excitation& e) {
   std::string md = "## Controllability (Sec. IV-C)\n\n";
   md += "Generic ranks proved by exact row reduction; the rank-drop sets are the r-dependent factors of "
         "the gcd of the maximal minors.\n\n| test | rank | controllable | depth | growth | singular set |\n"
@@ -206,6 +207,15 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
   std::string degenerate;
   for (std::size_t i = 0; i < d.det_M.size() && i < 8; ++i) degenerate += (i ? ", " : "") + code(d.det_M[i]);
   md += "\n\nBeside the rank verdict: M degenerates where det M vanishes (" + degenerate + ").\n\n";
+  md += "Excitation (Theorem 4 with the spec's quadratic ϕs: λ_min of Σ K Ds Dsᵀ K on range K):\n\n";
+  auto line = [&](const char* what, const ExcitationMargin& m) {
+    if (!m.evaluated) return fmt::format("- {}: not evaluated ({})\n", what, m.reason);
+    return fmt::format("- {}: margin {:.4g} on {} directions; condition {} {}\n", what, m.margin, m.dimension,
+                       std::string(what).find("switching") != std::string::npos ? "(28)" : "(23)",
+                       m.full_rank ? "holds" : "**fails**");
+  };
+  md += line("PBSC switching set", e.switching_set);
+  md += line(fmt::format("PBVC profile, averaged over {} s", e.profile_window).c_str(), e.profile) + "\n";
   (void)model;
   return md;
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/controllability.hpp"
+#include "analysis/excitation.hpp"
 #include "model/build_model.hpp"
 #include "spec/spec_reader.hpp"
 
@@ -78,6 +79,35 @@ TEST(Controllability, Lemma3AndChowAgreeOnEverySystem) {
     EXPECT_TRUE(r.c.chow.controllable);
     EXPECT_EQ(r.c.chow.dimension, r.model.n());
   }
+}
+
+// Theorem 4: the coin's three headings separate the switching manifolds; one heading alone cannot
+// (Ds(θ)ᵀK has rank 1 < 3), and neither can a constant "profile".
+TEST(Excitation, CoinSwitchingSetSeparatesAndASingleHeadingDoesNot) {
+  const Result r = from_file("vertical_coin.yaml");
+  const Excitation e = analyse_excitation(r.model, r.d);
+  ASSERT_TRUE(e.switching_set.evaluated);
+  EXPECT_TRUE(e.switching_set.full_rank);
+  EXPECT_GT(e.switching_set.margin, 0.0);
+  EXPECT_TRUE(e.profile.full_rank);
+  const std::string single = R"(
+system: coin_one_heading
+parameters: {m: 2.0, J: 1.5, Ih: 0.2, rho: 1.0}
+coordinates: {s: [x, y, phi], r: [theta]}
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2
+constraints: [dx - rho*cos(theta)*dphi, dy - rho*sin(theta)*dphi]
+control:
+  target: {x: 0, y: 0, phi: 0, theta: 0}
+  potential: ks/2*(x^2 + y^2 + phi^2)
+  gains: {ks: 50}
+  pbvc: {profile: {theta: 0.3}}
+  pbsc: {switching: [{theta: 0}]}
+)";
+  const Result one = analyse(build_model(read_spec_text(single, "one.yaml")));
+  const Excitation e1 = analyse_excitation(one.model, one.d);
+  EXPECT_FALSE(e1.switching_set.full_rank);
+  EXPECT_FALSE(e1.profile.full_rank);
+  EXPECT_NEAR(e1.switching_set.margin, 0.0, 1e-9);
 }
 
 }  // namespace
