@@ -7,18 +7,13 @@
 
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
+#include "symbolic/text.hpp"
 
 namespace pcdgen {
 namespace {
 
 using GiNaC::ex;
 using GiNaC::matrix;
-
-std::string text(const ex& e) {
-  std::ostringstream os;
-  os << e;
-  return os.str();
-}
 
 matrix columns_to_matrix(const std::vector<std::vector<ex>>& cols, unsigned rows) {
   matrix m(rows, static_cast<unsigned>(cols.size()));
@@ -72,7 +67,7 @@ std::vector<std::string> rank_drop_conditions(const std::vector<std::vector<ex>>
     // parameters (positive physical constants) are not singular configurations.
     if (GiNaC::is_a<GiNaC::numeric>(f)) continue;
     if (std::none_of(r.begin(), r.end(), [&](const ex& x) { return f.has(x); })) continue;
-    const std::string condition = text(f) + " = 0";
+    const std::string condition = to_text(f) + " = 0";
     if (std::find(out.begin(), out.end(), condition) == out.end()) out.push_back(condition);
   }
   return out;
@@ -135,7 +130,7 @@ RankCondition lemma3_block(const Model& model, const Decomposition& d, const Blo
       std::string w;
       for (unsigned i = 0; i < ns; ++i)
         if (!omega(i, j).is_zero())
-          w += fmt::format("{}({})*{}", w.empty() ? "" : " + ", text(omega(i, j)), model.s[b.s[i]].name);
+          w += fmt::format("{}({})*{}", w.empty() ? "" : " + ", to_text(omega(i, j)), model.s[b.s[i]].name);
       rc.invariant_directions.push_back(w + " cannot be steered (Ωs)");
     }
   }

@@ -9,18 +9,13 @@
 #include "model/build_model.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
+#include "symbolic/text.hpp"
 
 namespace pcdgen {
 namespace {
 
 using GiNaC::ex;
 using GiNaC::matrix;
-
-std::string text(const ex& e) {
-  std::ostringstream os;
-  os << e;
-  return os.str();
-}
 
 matrix mul(const matrix& a, const matrix& b) { return a.mul(b); }
 
@@ -109,7 +104,7 @@ class BlockDecomposer {
  private:
   std::string names() const {
     std::string out;
-    for (unsigned i = 0; i < q_.size(); ++i) out += (out.empty() ? "" : ", ") + text(q_[i]);
+    for (unsigned i = 0; i < q_.size(); ++i) out += (out.empty() ? "" : ", ") + to_text(q_[i]);
     return out;
   }
 
@@ -178,7 +173,6 @@ std::vector<unsigned> range(unsigned from, unsigned count) {
   return out;
 }
 
-
 // Collects, over all blocks, the symbolic verdict for "every entry of f(block) is zero".
 struct ZeroClaim {
   Claim claim;
@@ -188,7 +182,8 @@ struct ZeroClaim {
         if (!is_zero_exactly(m(i, j))) {
           claim.symbolic = "refuted";
           if (claim.failures.size() < 12)
-            claim.failures.push_back(fmt::format("{}[{},{}] = {}", matrix_name, i + 1, j + 1, text(simplify(m(i, j)))));
+            claim.failures.push_back(
+                fmt::format("{}[{},{}] = {}", matrix_name, i + 1, j + 1, to_text(simplify(m(i, j)))));
         }
   }
 };
@@ -408,7 +403,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
       if (!is_zero_exactly(d.M2tDs(i, j))) {
         m2_zero = false;
         d.beta_nonzero.push_back(fmt::format("(M2ᵀDs)[{},{}] = {}  (row {}, column νs{})", i + 1, j + 1,
-                                             text(d.M2tDs(i, j)), model.r[i].name, j + 1));
+                                             to_text(d.M2tDs(i, j)), model.r[i].name, j + 1));
       }
   const bool beta_zero = is_zero_matrix(d.beta);
   d.beta_zero = beta_zero;

@@ -7,6 +7,7 @@
 
 #include "symbolic/expression_parser.hpp"
 #include "symbolic/simplify.hpp"
+#include "symbolic/text.hpp"
 
 namespace pcdgen {
 namespace {
@@ -17,12 +18,6 @@ std::string join_messages(const std::vector<SpecError>& errors) {
   std::string out;
   for (const auto& e : errors) out += (out.empty() ? "" : "\n") + std::string(e.what());
   return out;
-}
-
-std::string to_text(const ex& e) {
-  std::ostringstream os;
-  os << GiNaC::dflt << e;
-  return os.str();
 }
 
 // Symbols of one agent (or of the single system): coordinates, velocities, parameters, inputs.

@@ -53,23 +53,15 @@ void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, con
   Model::dynamic_terms(P, q, w.dq, w.terms);
 }
 
-// q̇ and v̇ for generalized forces τ = B(q)u + τ0(q) − ∂V/∂q.
+// v̇ from diag(Hs, Hr) v̇ = [us; ur] − Q v, eqs. (9)-(10), with the terms already in w; q̇ = S v.
 template <class Model>
-unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
-                          const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
-                          Workspace<Model>& w) noexcept {
+unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const Vec<Model::nr>& ur,
+                       const Workspace<Model>& w, Vec<Model::n>& dq, Vec<Model::nv>& dv) noexcept {
   constexpr int nu = Model::nu, nr = Model::nr;
-  evaluate_terms<Model>(P, q, v, w);
-  Model::actuation(P, q, w.B, w.tau0);
-  Model::potential_gradient(P, q, w.dV);
-  w.tau.noalias() = w.B * u;
-  w.tau += w.tau0 - w.dV;
-  Vec<Model::nv> f;
-  f.noalias() = w.kin.S.transpose() * w.tau;
   const auto nus = v.template head<nu>();
   const auto rdot = v.template tail<nr>();
-  Vec<nu> fs = f.template head<nu>() - w.terms.Qs * nus - w.terms.Qsr * rdot;
-  Vec<nr> fr = f.template tail<nr>() - w.terms.Qrs * nus - w.terms.Qr * rdot;
+  const Vec<nu> fs = us - w.terms.Qs * nus - w.terms.Qsr * rdot;
+  const Vec<nr> fr = ur - w.terms.Qrs * nus - w.terms.Qr * rdot;
   Vec<nu> as;
   Vec<nr> ar;
   unsigned status = solve_spd<nu, Model::Hs_diagonal>(w.terms.Hs, fs, as);
@@ -81,26 +73,28 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
   return status;
 }
 
+// q̇ and v̇ for generalized forces τ = B(q)u + τ0(q) − ∂V/∂q: the projected controls are Sᵀτ (eq. 12).
+template <class Model>
+unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                          const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
+                          Workspace<Model>& w) noexcept {
+  evaluate_terms<Model>(P, q, v, w);
+  Model::actuation(P, q, w.B, w.tau0);
+  Model::potential_gradient(P, q, w.dV);
+  w.tau.noalias() = w.B * u;
+  w.tau += w.tau0 - w.dV;
+  Vec<Model::nv> f;
+  f.noalias() = w.kin.S.transpose() * w.tau;
+  return accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w, dq, dv);
+}
+
 // q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly.
 template <class Model>
 unsigned reduced_dynamics_projected(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                                     const Vec<Model::nu>& us, const Vec<Model::nr>& ur, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
-  constexpr int nu = Model::nu, nr = Model::nr;
   evaluate_terms<Model>(P, q, v, w);
-  const auto nus = v.template head<nu>();
-  const auto rdot = v.template tail<nr>();
-  Vec<nu> fs = us - w.terms.Qs * nus - w.terms.Qsr * rdot;
-  Vec<nr> fr = ur - w.terms.Qrs * nus - w.terms.Qr * rdot;
-  Vec<nu> as;
-  Vec<nr> ar;
-  unsigned status = solve_spd<nu, Model::Hs_diagonal>(w.terms.Hs, fs, as);
-  status |= solve_spd<nr, Model::Hr_diagonal>(w.terms.Hr, fr, ar);
-  dq = w.dq;
-  dv.template head<nu>() = as;
-  dv.template tail<nr>() = ar;
-  if (!dq.allFinite() || !dv.allFinite()) status |= status_non_finite;
-  return status;
+  return accelerations<Model>(v, us, ur, w, dq, dv);
 }
 
 }  // namespace pcdgen
