@@ -19,6 +19,15 @@ add_library(pcdgen_core STATIC
   analysis/control_terms.cpp
   analysis/controllability.cpp
   analysis/excitation.cpp
+  analysis/gramian.cpp
+  analysis/compiled_expression.cpp
+  design/nlp.cpp
+  design/d_optimal.cpp
+  design/switching_design.cpp
+  design/profile_design.cpp
+  design/separation.cpp
+  design/design.cpp
+  report/design_report.cpp
   emit/cse.cpp
   emit/cpp_printer.cpp
   emit/function_body.cpp
@@ -29,14 +38,14 @@ add_library(pcdgen_core STATIC
   sim/plot.cpp
 )
 target_include_directories(pcdgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pcdgen_core PUBLIC PkgConfig::GINAC yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(pcdgen_core PUBLIC PkgConfig::GINAC PkgConfig::IPOPT yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(pcdgen_core PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
   PCDGEN_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
   PCDGEN_SOURCE_RUNTIME="${PROJECT_SOURCE_DIR}/runtime"
   PCDGEN_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
-  cli/pipeline.cpp)
+  cli/design_command.cpp cli/pipeline.cpp)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.
 set_target_properties(pcdgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -5,7 +5,9 @@
 // whose K = ks L⊗I is singular along rigid translations, are judged on what ϕs constrains), i.e.
 // iff the excitation Gramian G = Σ_σ K Ds(r_σ) Ds(r_σ)ᵀ K is positive definite there; for a
 // profile, G = (1/T)∫₀ᵀ K Ds(r_o(t)) Ds(r_o(t))ᵀ K dt (condition 23). The margin is λ_min(G),
-// evaluated at the default parameters, in the report's Ds basis.
+// evaluated at the default parameters, in the report's Ds basis. Where ϕs is not quadratic the
+// Gramian is unweighted (K = I): it still says whether the set excites every direction of S, and
+// the separation distance of Theorem 3 (design/separation.hpp) says the rest.
 #include <optional>
 #include <string>
 
@@ -20,6 +22,7 @@ struct ExcitationMargin {
   double margin = 0;       // λ_min of the Gramian on range(K)
   unsigned dimension = 0;  // dim range(K)
   bool full_rank = false;  // condition (28) / (23) holds (margin > 1e-9 relative to λ_max)
+  bool weighted = true;    // by K (quadratic ϕs); unweighted otherwise
 };
 
 struct Excitation {

@@ -1,6 +1,6 @@
 #pragma once
 // The subcommands of `pcdgen`. Each registers its options on the CLI11 app and returns the
-// function that runs it (exit code: 0 ok, 1 bad input, 2 usage, 3 internal error).
+// function that runs it (exit code: 0 ok, 1 bad input, 2 usage, 3 internal error, 4 no design: Ipopt did not converge).
 #include <CLI/CLI.hpp>
 #include <functional>
 
@@ -9,5 +9,6 @@ namespace pcdgen::cli {
 std::function<int()> add_analyze(CLI::App& app);
 std::function<int()> add_generate(CLI::App& app);
 std::function<int()> add_simulate(CLI::App& app);
+std::function<int()> add_design(CLI::App& app);
 
 }  // namespace pcdgen::cli

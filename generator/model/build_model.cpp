@@ -47,6 +47,7 @@ class Builder {
     read_bounds();
     read_control();
     read_simulation();
+    read_design();
     if (!errors_.empty()) throw SpecErrors(errors_);
     return std::move(model_);
   }
@@ -655,6 +656,40 @@ class Builder {
       }
       goal.pbsc_stop_kappa = c.pbsc.stop.kappa;
       goal.pbsc_stop_phi = c.pbsc.stop.phi;
+    }
+  }
+
+  // design.vary names scalar gains that the PBVC profile uses; their spec value is the
+  // hand-chosen design the result is compared with (the PBVC override if there is one).
+  void read_design() {
+    const DesignSpec& d = spec_.design;
+    DesignSetup& out = model_.design;
+    out.where = d.where;
+    out.points = d.points.value_or(0);
+    out.window = d.window.value_or(0.0);
+    const ControlGoal& goal = model_.control;
+    for (const auto& range : d.vary) {
+      const ParameterSymbol* gain = nullptr;
+      for (const auto& g : goal.gains)
+        if (g.name.name == range.name.text) gain = &g;
+      bool in_profile = false;
+      for (const auto& e : goal.pbvc_profile) in_profile |= gain && e.has(gain->name.symbol);
+      if (!in_profile) {
+        std::string used;
+        for (const auto& g : goal.gains) {
+          bool uses = false;
+          for (const auto& e : goal.pbvc_profile) uses |= e.has(g.name.symbol);
+          if (uses) used += (used.empty() ? "" : ", ") + g.name.name;
+        }
+        error(range.name.where, fmt::format("design.vary: '{}' is not a gain of the PBVC profile ({})",
+                                            range.name.text,
+                                            used.empty() ? "the profile uses no gains" : "gains in the profile: " + used));
+        continue;
+      }
+      double value = gain->value;
+      for (const auto& [name, v] : goal.pbvc_gains)
+        if (name == range.name.text) value = v;
+      out.vary.push_back({range.name.text, gain->name.symbol, range.lower, range.upper, value, range.name.where});
     }
   }
 

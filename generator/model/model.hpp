@@ -56,6 +56,23 @@ struct SimulationSetup {
   SourceLocation where;
 };
 
+// The freedom `pcdgen design` has (spec key `design`): how many switching configurations to
+// place (0: as many as the spec's switching set) and which PBVC profile gains to vary.
+struct DesignVariable {
+  std::string name;
+  GiNaC::symbol symbol;  // the gain's symbol in the profile
+  double lower = 0, upper = 0;
+  double value = 0;  // the spec's own (hand-chosen) value
+  SourceLocation where;
+};
+
+struct DesignSetup {
+  int points = 0;
+  double window = 0;  // [s]; 0: simulation.t_final
+  std::vector<DesignVariable> vary;
+  SourceLocation where;
+};
+
 struct Model {
   std::string system, file, description;
   int agent_count = 0;  // 0: a single system; N: N stacked agents (paper Sec. V-C ordering)
@@ -76,6 +93,7 @@ struct Model {
   std::vector<bool> r_bounded;
   ControlGoal control;
   SimulationSetup simulation;
+  DesignSetup design;
 
   unsigned n() const { return static_cast<unsigned>(s.size() + r.size()); }
   unsigned ns() const { return static_cast<unsigned>(s.size()); }

@@ -117,6 +117,21 @@ struct Simulation {
   SourceLocation where;
 };
 
+// What `pcdgen design` may choose (Theorem 4 made constructive): the number of switching
+// configurations and the profile gains to vary, each within a range.
+struct DesignRange {
+  Name name;
+  double lower = 0, upper = 0;
+};
+
+struct DesignSpec {
+  bool present = false;
+  std::optional<int> points;     // switching configurations to place
+  std::optional<double> window;  // [s] horizon of the profile's excitation Gramian
+  std::vector<DesignRange> vary;  // PBVC profile gains
+  SourceLocation where;
+};
+
 struct Spec {
   std::string file;
   Name system;
@@ -133,6 +148,7 @@ struct Spec {
   Agents agents;
   Control control;
   Simulation simulation;
+  DesignSpec design;
 };
 
 }  // namespace pcdgen

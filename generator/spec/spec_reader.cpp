@@ -381,13 +381,42 @@ Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
   return s;
 }
 
+DesignSpec read_design(const Reader& rd, const YAML::Node& n) {
+  rd.expect_map(n, "design");
+  rd.check_keys(n, {"points", "window", "vary"}, "'design'");
+  DesignSpec d;
+  d.present = true;
+  d.where = rd.at(n);
+  if (const auto p = n["points"]) {
+    d.points = rd.integer(p, "design.points");
+    if (*d.points < 1 || *d.points > 64) rd.fail(p, "'design.points' must be between 1 and 64");
+  }
+  if (n["window"]) d.window = rd.positive(n["window"], "design.window");
+  if (const auto v = n["vary"]) {
+    rd.expect_map(v, "design.vary");
+    std::set<std::string> seen;
+    for (const auto& item : v) {
+      DesignRange range{rd.unique_key(item.first, seen, "design.vary"), 0, 0};
+      const std::string what = "design.vary." + range.name.text;
+      if (!item.second.IsSequence() || item.second.size() != 2)
+        rd.fail(item.second, "'" + what + "' must be a range [lower, upper]");
+      range.lower = rd.number(item.second[0], what + " lower end");
+      range.upper = rd.number(item.second[1], what + " upper end");
+      if (!(range.lower < range.upper)) rd.fail(item.second, "'" + what + "' must have lower < upper");
+      d.vary.push_back(range);
+    }
+  }
+  return d;
+}
+
 Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (!root.IsMap())
     throw SpecError({rd.file(), 1, 1},
                     "a spec file is a YAML mapping (system:, coordinates:, ...), not " + std::string(kind_name(root)));
   rd.check_keys(root,
                 {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix",
-                 "potential_energy", "constraints", "actuation", "bounds", "agents", "control", "simulation"},
+                 "potential_energy", "constraints", "actuation", "bounds", "agents", "control", "simulation",
+                 "design"},
                 "the spec");
   Spec spec;
   spec.file = rd.file();
@@ -478,6 +507,7 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
 
   if (root["control"]) spec.control = read_control(rd, root["control"]);
   if (root["simulation"]) spec.simulation = read_simulation(rd, root["simulation"]);
+  if (root["design"]) spec.design = read_design(rd, root["design"]);
   return spec;
 }
 

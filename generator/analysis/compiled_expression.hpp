@@ -1,0 +1,48 @@
+#pragma once
+// A GiNaC expression flattened into a small instruction list over a fixed list of variables, for
+// the thousands of evaluations an Ipopt design makes (GiNaC's subs + evalf costs microseconds per
+// call; this costs nanoseconds). Shared subexpressions are evaluated once. Only what the spec
+// language produces is supported: numbers, π, +, ×, powers, sin cos tan exp log sqrt.
+#include <ginac/ginac.h>
+
+#include <vector>
+
+namespace pcdgen {
+
+class CompiledExpression {
+ public:
+  CompiledExpression() = default;
+  // Throws std::invalid_argument if `e` has a symbol outside `variables` or an unsupported node.
+  CompiledExpression(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables);
+  double operator()(const double* values) const;
+  bool is_zero() const { return code_.size() == 1 && code_[0].op == Op::constant && code_[0].value == 0; }
+
+ private:
+  enum class Op { constant, variable, add, mul, power_integer, power, sin, cos, tan, exp, log, sqrt };
+  struct Instruction {
+    Op op;
+    double value = 0;           // constant
+    int index = 0;              // variable index, or integer exponent
+    int first = 0, count = 0;   // operand slots in operands_
+  };
+  int compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables, GiNaC::exmap& seen);
+  std::vector<Instruction> code_;
+  std::vector<int> operands_;
+  mutable std::vector<double> slots_;
+};
+
+// A matrix of compiled entries.
+class CompiledMatrix {
+ public:
+  CompiledMatrix() = default;
+  CompiledMatrix(const GiNaC::matrix& m, const std::vector<GiNaC::symbol>& variables);
+  void evaluate(const double* values, double* out_column_major) const;
+  unsigned rows() const { return rows_; }
+  unsigned cols() const { return cols_; }
+
+ private:
+  unsigned rows_ = 0, cols_ = 0;
+  std::vector<CompiledExpression> entries_;  // column-major
+};
+
+}  // namespace pcdgen

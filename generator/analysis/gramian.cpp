@@ -1,0 +1,86 @@
+#include "analysis/gramian.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include "analysis/numeric.hpp"
+#include "symbolic/simplify.hpp"
+
+namespace pcdgen {
+
+using GiNaC::ex;
+
+ExcitationWeight excitation_weight(const Model& model, const GiNaC::exmap& at) {
+  const ControlGoal& c = model.control;
+  const unsigned ns = model.ns();
+  const auto q = model.q();
+  ExcitationWeight w;
+  w.K = Eigen::MatrixXd::Zero(ns, ns);
+  w.quadratic = c.present && !c.phi_s.is_zero();
+  for (unsigned i = 0; i < ns && w.quadratic; ++i) {
+    if (!c.phi_s.has(q[i])) continue;
+    const ex g = c.phi_s.diff(GiNaC::ex_to<GiNaC::symbol>(q[i])).expand();
+    for (unsigned j = 0; j < ns && w.quadratic; ++j) {
+      if (!g.has(q[j])) continue;
+      const ex h = simplify(g.diff(GiNaC::ex_to<GiNaC::symbol>(q[j])));
+      for (unsigned k = 0; k < model.n(); ++k) w.quadratic &= !h.has(q[k]);
+      if (w.quadratic) w.K(i, j) = evaluate(h, at);
+    }
+  }
+  if (!w.quadratic) {
+    w.K = Eigen::MatrixXd::Identity(ns, ns);
+    w.U = w.K;
+    return w;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> k(w.K);
+  const double scale = std::max(1e-300, k.eigenvalues().cwiseAbs().maxCoeff());
+  std::vector<int> range;
+  for (int i = 0; i < w.K.rows(); ++i)
+    if (std::abs(k.eigenvalues()(i)) > 1e-9 * scale) range.push_back(i);
+  w.U.resize(ns, static_cast<Eigen::Index>(range.size()));
+  for (std::size_t j = 0; j < range.size(); ++j) w.U.col(static_cast<Eigen::Index>(j)) = k.eigenvectors().col(range[j]);
+  return w;
+}
+
+namespace {
+GiNaC::exmap with_overrides(const Model& model, const std::vector<std::pair<std::string, double>>& overrides) {
+  GiNaC::exmap at = model.parameter_values();
+  for (const auto& [name, value] : overrides)
+    for (const auto& g : model.control.gains)
+      if (g.name.name == name) at[g.name.symbol] = value;
+  return at;
+}
+}  // namespace
+
+GiNaC::exmap pbvc_values(const Model& model) { return with_overrides(model, model.control.pbvc_gains); }
+GiNaC::exmap pbsc_values(const Model& model) { return with_overrides(model, model.control.pbsc_gains); }
+
+DsField::DsField(const Model& model, const Decomposition& d) {
+  const GiNaC::exmap at = model.parameter_values();
+  for (const auto& r : model.r) r_.push_back(r.symbol);
+  const GiNaC::matrix Ds = GiNaC::ex_to<GiNaC::matrix>(d.Ds.subs(at).evalm());
+  Ds_ = CompiledMatrix(Ds, r_);
+  for (const auto& r : r_) dDs_.emplace_back(GiNaC::ex_to<GiNaC::matrix>(Ds.diff(r)), r_);
+}
+
+Eigen::MatrixXd DsField::value(const Eigen::VectorXd& r) const {
+  Eigen::MatrixXd out(Ds_.rows(), Ds_.cols());
+  Ds_.evaluate(r.data(), out.data());
+  return out;
+}
+
+Eigen::MatrixXd DsField::derivative(const Eigen::VectorXd& r, unsigned j) const {
+  Eigen::MatrixXd out(Ds_.rows(), Ds_.cols());
+  dDs_[j].evaluate(r.data(), out.data());
+  return out;
+}
+
+GramianMargin margin_on_range(const Eigen::MatrixXd& U, const Eigen::MatrixXd& G) {
+  GramianMargin m;
+  if (U.cols() == 0) return m;
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(U.transpose() * G * U).eigenvalues();
+  m.margin = std::max(0.0, ev.minCoeff());
+  m.full_rank = ev.minCoeff() > 1e-9 * std::max(1e-300, ev.cwiseAbs().maxCoeff());
+  return m;
+}
+
+}  // namespace pcdgen

@@ -1,0 +1,26 @@
+#include "design/design.hpp"
+
+namespace pcdgen {
+
+Design design_system(const Model& model, const Decomposition& d, const ControlTerms& terms,
+                     const DesignOptions& options) {
+  Design out;
+  out.switching = design_switching_set(model, d, terms, options);
+  if (options.profile) out.profile = design_profile(model, d, terms, options);
+  else out.profile.reason = "not requested";
+  if (options.separation) {
+    out.separation_spec = separation_distance(model, d, terms, spec_switching_points(model), options);
+    out.separation_spec.of = "spec";
+    if (out.switching.evaluated) {
+      out.separation_design = separation_distance(model, d, terms, out.switching.points, options);
+    } else {
+      out.separation_design.reason = "no designed switching set";
+    }
+    out.separation_design.of = "design";
+  } else {
+    out.separation_spec.reason = out.separation_design.reason = "not requested";
+  }
+  return out;
+}
+
+}  // namespace pcdgen

@@ -1,0 +1,140 @@
+#include "design/nlp.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pcdgen {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+double finite_or_infinite(double v) {
+  // Ipopt reads |bound| >= 1e19 as "no bound".
+  if (std::isinf(v)) return v > 0 ? 1e19 : -1e19;
+  return v;
+}
+
+class Adapter : public Ipopt::TNLP {
+ public:
+  Adapter(const NonlinearProgram& p, const std::vector<double>& start) : p_(p), start_(start) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = static_cast<Index>(p_.x_lower.size());
+    m = static_cast<Index>(p_.g_lower.size());
+    nnz_jac_g = n * m;
+    nnz_h_lag = 0;  // limited-memory Hessian approximation
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    for (Index i = 0; i < n; ++i) xl[i] = finite_or_infinite(p_.x_lower[i]), xu[i] = finite_or_infinite(p_.x_upper[i]);
+    for (Index i = 0; i < m; ++i) gl[i] = finite_or_infinite(p_.g_lower[i]), gu[i] = finite_or_infinite(p_.g_upper[i]);
+    return true;
+  }
+  bool get_starting_point(Index n, bool, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    for (Index i = 0; i < n; ++i) x[i] = start_[i];
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& f) override { return guarded([&] { return p_.objective(x, f); }); }
+  bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
+    return guarded([&] { return p_.gradient(x, g); });
+  }
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    return m == 0 || guarded([&] { return p_.constraints(x, g); });
+  }
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* row, Index* col, Number* values) override {
+    if (values == nullptr) {
+      for (Index i = 0; i < m; ++i)
+        for (Index j = 0; j < n; ++j) row[i * n + j] = i, col[i * n + j] = j;
+      return true;
+    }
+    return m == 0 || guarded([&] { return p_.constraint_jacobian(x, values); });
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number,
+                             Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations = iter;
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number f, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    solution.assign(x, x + n);
+    objective = f;
+  }
+
+  std::vector<double> solution;
+  double objective = 0;
+  int iterations = 0;
+
+ private:
+  // An exception must not unwind through Ipopt's Fortran-backed solver: report "cannot evaluate".
+  template <class F>
+  static bool guarded(F&& f) {
+    try {
+      return f();
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  const NonlinearProgram& p_;
+  const std::vector<double>& start_;
+};
+
+std::string describe(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return "converged";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "converged to an acceptable level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "the constraints are infeasible";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "did not converge within the iteration limit";
+    case Ipopt::Restoration_Failed:
+      return "restoration phase failed (no feasible point nearby)";
+    case Ipopt::Error_In_Step_Computation:
+      return "error in step computation";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "search direction became too small";
+    case Ipopt::Diverging_Iterates:
+      return "iterates diverged";
+    case Ipopt::Invalid_Number_Detected:
+      return "the problem could not be evaluated at the starting point";
+    default:
+      return "Ipopt stopped with status " + std::to_string(static_cast<int>(s));
+  }
+}
+
+}  // namespace
+
+NlpResult solve_nlp(const NonlinearProgram& program, const std::vector<double>& start, const NlpOptions& options) {
+  if (start.size() != program.x_lower.size() || program.x_upper.size() != program.x_lower.size() ||
+      program.g_upper.size() != program.g_lower.size())
+    throw std::logic_error("solve_nlp: inconsistent problem dimensions");
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", options.verbose ? 5 : 0);
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app->Options()->SetNumericValue("tol", options.tolerance);
+  NlpResult result;
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+    result.status = "Ipopt could not be initialised";
+    return result;
+  }
+  Ipopt::SmartPtr<Adapter> adapter = new Adapter(program, start);
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(adapter);
+  result.status = describe(status);
+  result.converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  result.x = adapter->solution.empty() ? start : adapter->solution;
+  result.objective = adapter->objective;
+  result.iterations = adapter->iterations;
+  return result;
+}
+
+}  // namespace pcdgen

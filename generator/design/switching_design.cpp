@@ -1,0 +1,177 @@
+// D-optimal PBSC switching set: maximise log det Uᵀ(Σ_σ K Ds(r_σ) Ds(r_σ)ᵀ K)U over r_σ in the
+// shape bounds. The gradient is exact: ∂/∂r_σⱼ log det A = 2 tr(W_σᵀ A⁻¹ V_σⱼ) with
+// W_σ = UᵀK Ds(r_σ) and V_σⱼ = UᵀK ∂Ds/∂rⱼ(r_σ), ∂Ds/∂rⱼ differentiated by GiNaC.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/gramian.hpp"
+#include "analysis/numeric.hpp"
+#include "design/d_optimal.hpp"
+#include "design/design.hpp"
+
+namespace pcdgen {
+
+std::vector<Eigen::VectorXd> spec_switching_points(const Model& model) {
+  const GiNaC::exmap at = model.parameter_values();
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& point : model.control.pbsc_switching) {
+    Eigen::VectorXd r(model.nr());
+    for (unsigned i = 0; i < model.nr(); ++i) r(i) = evaluate(point[i], at);
+    out.push_back(r);
+  }
+  return out;
+}
+
+namespace {
+
+struct SwitchingObjective {
+  const ExcitationWeight& weight;
+  const DsField& Ds;
+  unsigned nr, points;
+
+  Eigen::MatrixXd gramian(const double* x) const {
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(weight.U.cols(), weight.U.cols());
+    for (unsigned s = 0; s < points; ++s) {
+      const Eigen::MatrixXd W = weight.U.transpose() * weight.K * Ds.value(Eigen::Map<const Eigen::VectorXd>(x + s * nr, nr));
+      A += W * W.transpose();
+    }
+    return A;
+  }
+  bool value(const double* x, double& f) const {
+    const LogDet l = log_det(gramian(x));
+    f = -l.value;
+    return l.defined;
+  }
+  bool gradient(const double* x, double* g) const {
+    const LogDet l = log_det(gramian(x));
+    if (!l.defined) return false;
+    const Eigen::MatrixXd UK = weight.U.transpose() * weight.K;
+    for (unsigned s = 0; s < points; ++s) {
+      const Eigen::Map<const Eigen::VectorXd> r(x + s * nr, nr);
+      const Eigen::MatrixXd W = UK * Ds.value(r);
+      for (unsigned j = 0; j < nr; ++j) {
+        const Eigen::MatrixXd V = UK * Ds.derivative(r, j);
+        g[s * nr + j] = -2 * (W.transpose() * l.A_inverse * V).trace();
+      }
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+SwitchingDesign design_switching_set(const Model& model, const Decomposition& d, const ControlTerms& terms,
+                                     const DesignOptions& options) {
+  SwitchingDesign out;
+  const unsigned nr = model.nr();
+  const std::vector<Eigen::VectorXd> hand = spec_switching_points(model);
+  out.hand_given = !hand.empty();
+  int points = options.points > 0 ? options.points : model.design.points > 0 ? model.design.points
+                                                                             : static_cast<int>(hand.size());
+  if (!model.control.present || model.control.phi_s.is_zero()) {
+    out.reason = "the spec has no navigation potential ϕs";
+    return out;
+  }
+  if (nr == 0) {
+    out.reason = "the system has no shape coordinates to switch";
+    return out;
+  }
+  const ExcitationWeight weight = excitation_weight(model, pbsc_values(model));
+  out.dimension = static_cast<unsigned>(weight.U.cols());
+  const unsigned columns = d.Ds.cols();
+  const int needed = static_cast<int>((out.dimension + columns - 1) / std::max(1u, columns));
+  if (points == 0) points = std::max(2, needed);
+  if (points < needed) {
+    out.reason = fmt::format("{} switching configurations cannot excite {} directions with {} column(s) of Ds each; "
+                             "at least {} are needed",
+                             points, out.dimension, columns, needed);
+    return out;
+  }
+  std::vector<double> lower, upper;
+  for (unsigned i = 0; i < nr; ++i) {
+    if (!model.r_bounded[i] && !terms.r_is_angle[i]) {
+      out.reason = fmt::format("shape coordinate '{}' has no bounds to design within: add bounds: {{{}: [lower, upper]}}",
+                               model.r[i].name, model.r[i].name);
+      return out;
+    }
+    lower.push_back(model.r_bounds[i].first);
+    upper.push_back(model.r_bounds[i].second);
+  }
+  const DsField Ds(model, d);
+  const SwitchingObjective objective{weight, Ds, nr, static_cast<unsigned>(points)};
+
+  NonlinearProgram program;
+  for (int s = 0; s < points; ++s) program.x_lower.insert(program.x_lower.end(), lower.begin(), lower.end());
+  for (int s = 0; s < points; ++s) program.x_upper.insert(program.x_upper.end(), upper.begin(), upper.end());
+  program.objective = [&](const double* x, double& f) { return objective.value(x, f); };
+  program.gradient = [&](const double* x, double* g) { return objective.gradient(x, g); };
+
+  std::vector<std::vector<double>> given;
+  if (static_cast<int>(hand.size()) == points) {
+    std::vector<double> x;
+    for (const auto& r : hand) x.insert(x.end(), r.data(), r.data() + nr);
+    given.push_back(x);
+  }
+  {  // spread evenly along every coordinate's range
+    std::vector<double> x;
+    for (int s = 0; s < points; ++s)
+      for (unsigned i = 0; i < nr; ++i) x.push_back(lower[i] + (upper[i] - lower[i]) * (s + 0.5) / points);
+    given.push_back(x);
+  }
+  const auto starts = starting_points(program.x_lower, program.x_upper, given, options.starts);
+
+  std::vector<double> best;
+  double best_f = 0;
+  for (const auto& start : starts) {
+    double f0 = 0;
+    if (!objective.value(start.data(), f0)) continue;  // a singular start: no direction to follow
+    ++out.solver.starts;
+    NlpResult r = solve_nlp(program, start, options.nlp);
+    out.solver.iterations += r.iterations;
+    if (!r.converged) {
+      if (out.solver.status.empty()) out.solver.status = r.status;
+      continue;
+    }
+    ++out.solver.converged;
+    std::vector<double> snapped = r.x;
+    snap_to_bounds(snapped, program.x_lower, program.x_upper);
+    double fs = 0, fx = 0;
+    if (objective.value(snapped.data(), fs) && objective.value(r.x.data(), fx) && fs <= fx + 1e-12 * std::abs(fx))
+      r.x = snapped;
+    double f = 0;
+    objective.value(r.x.data(), f);
+    if (best.empty() || f < best_f) best = r.x, best_f = f;
+  }
+  if (best.empty()) {
+    out.reason = out.solver.starts == 0
+                     ? "every starting point gives a singular Gramian"
+                     : fmt::format("Ipopt did not converge from any of {} starts ({})", out.solver.starts,
+                                   out.solver.status);
+    return out;
+  }
+  out.solver.status = "converged";
+  out.evaluated = true;
+  for (int s = 0; s < points; ++s) out.points.push_back(Eigen::Map<const Eigen::VectorXd>(best.data() + s * nr, nr));
+  std::sort(out.points.begin(), out.points.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+  });
+  auto assess = [&](const std::vector<Eigen::VectorXd>& set, double& log_det_out, double& margin_out) {
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(model.ns(), model.ns());
+    for (const auto& r : set) {
+      const Eigen::MatrixXd KD = weight.K * Ds.value(r);
+      G += KD * KD.transpose();
+    }
+    const LogDet l = log_det(weight.U.transpose() * G * weight.U);
+    log_det_out = l.defined ? l.value : -1e300;
+    const GramianMargin m = margin_on_range(weight.U, G);
+    margin_out = m.margin;
+    return m.full_rank;
+  };
+  out.separated = assess(out.points, out.log_det, out.margin);
+  if (out.hand_given) assess(hand, out.hand_log_det, out.hand_margin);
+  return out;
+}
+
+}  // namespace pcdgen
