@@ -122,6 +122,13 @@ NlpResult solve_nlp(const NonlinearProgram& program, const std::vector<double>& 
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("tol", options.tolerance);
+  // Ipopt's default accepts constraint violations of 1e-4, larger than the distances some
+  // designs measure; hold the constraints as tightly as the optimality tolerance.
+  app->Options()->SetNumericValue("constr_viol_tol", options.tolerance);
+  app->Options()->SetNumericValue("acceptable_constr_viol_tol", 10 * options.tolerance);
+  app->Options()->SetNumericValue("acceptable_tol", 10 * options.tolerance);
+  // Ipopt relaxes every bound by 1e-8 absolute by default: too much for distances of 1e-2.
+  app->Options()->SetNumericValue("bound_relax_factor", 1e-12);
   NlpResult result;
   if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     result.status = "Ipopt could not be initialised";

@@ -178,8 +178,14 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
         continue;
       }
       ++out.solver.converged;
-      if (r.x[ns] < out.D) {
-        out.D = r.x[ns];
+      // The value is the distance to the farthest y_σ' itself, not Ipopt's t (which may sit a
+      // constraint tolerance below it).
+      const Eigen::Map<const Eigen::VectorXd> s_opt(r.x.data(), ns);
+      double value = 0;
+      for (std::size_t a = 0; a < others.size(); ++a)
+        value = std::max(value, (s_opt - Eigen::Map<const Eigen::VectorXd>(r.x.data() + y_at(a), ns)).norm());
+      if (value < out.D) {
+        out.D = value;
         out.sigma = static_cast<unsigned>(sigma + 1);
         out.witness = Eigen::Map<const Eigen::VectorXd>(r.x.data(), ns);
       }
