@@ -26,7 +26,7 @@ class Adapter : public Ipopt::TNLP {
     n = static_cast<Index>(p_.x_lower.size());
     m = static_cast<Index>(p_.g_lower.size());
     nnz_jac_g = n * m;
-    nnz_h_lag = 0;  // limited-memory Hessian approximation
+    nnz_h_lag = p_.lagrangian_hessian ? n * (n + 1) / 2 : 0;  // else limited-memory approximation
     style = C_STYLE;
     return true;
   }
@@ -53,6 +53,21 @@ class Adapter : public Ipopt::TNLP {
       return true;
     }
     return m == 0 || guarded([&] { return p_.constraint_jacobian(x, values); });
+  }
+  bool eval_h(Index n, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index,
+              Index* row, Index* col, Number* values) override {
+    if (!p_.lagrangian_hessian) return false;
+    Index k = 0;
+    if (values == nullptr) {
+      for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j <= i; ++j) row[k] = i, col[k] = j, ++k;
+      return true;
+    }
+    std::vector<double> dense(static_cast<std::size_t>(n) * n);
+    if (!guarded([&] { return p_.lagrangian_hessian(x, sigma, lambda, dense.data()); })) return false;
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j <= i; ++j) values[k++] = dense[static_cast<std::size_t>(j) * n + i];
+    return true;
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number,
                              Number, Number, Index, const Ipopt::IpoptData*,
@@ -119,7 +134,7 @@ NlpResult solve_nlp(const NonlinearProgram& program, const std::vector<double>& 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", options.verbose ? 5 : 0);
   app->Options()->SetStringValue("sb", "yes");  // no banner
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation", program.lagrangian_hessian ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("tol", options.tolerance);
   // Ipopt's default accepts constraint violations of 1e-4, larger than the distances some

@@ -17,6 +17,9 @@ struct NonlinearProgram {
   std::function<bool(const double* x, double* grad)> gradient;
   std::function<bool(const double* x, double* g)> constraints;                 // may be empty if none
   std::function<bool(const double* x, double* jacobian)> constraint_jacobian;  // dense, row-major m x n
+  // Optional exact Hessian of the Lagrangian σ∇²f + Σ λᵢ∇²gᵢ, dense n x n (column-major, only the
+  // lower triangle is read). Without it Ipopt uses a limited-memory approximation.
+  std::function<bool(const double* x, double sigma, const double* lambda, double* hessian)> lagrangian_hessian;
 };
 
 struct NlpOptions {

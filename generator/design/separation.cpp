@@ -22,11 +22,22 @@
 namespace pcdgen {
 namespace {
 
-// ϕs, ∇ϕs and ∇²ϕs as compiled functions of s.
+// ϕs, ∇ϕs, ∇²ϕs and the third derivatives ∇²(∂ⱼϕs) as compiled functions of s.
 struct Potential {
   unsigned ns;
   CompiledExpression phi;
   CompiledMatrix grad, hess;
+  std::vector<CompiledMatrix> third;  // ∂/∂sⱼ ∇²ϕs, one per j
+  // Σⱼ wⱼ ∇²(∂ⱼϕs)(s): the curvature of the manifold constraint wᵀ∇ϕs.
+  Eigen::MatrixXd contracted_third(const double* s, const Eigen::VectorXd& w) const {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(ns, ns), T(ns, ns);
+    for (unsigned j = 0; j < ns; ++j) {
+      if (w(j) == 0) continue;
+      third[j].evaluate(s, T.data());
+      out += w(j) * T;
+    }
+    return out;
+  }
   double value(const double* s) const { return phi(s); }
   Eigen::VectorXd gradient(const double* s) const {
     Eigen::VectorXd g(ns);
@@ -67,9 +78,11 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
   const GiNaC::exmap at = pbsc_values(model);
   std::vector<GiNaC::symbol> s_symbols;
   for (const auto& c : model.s) s_symbols.push_back(c.symbol);
-  const Potential phi{ns, CompiledExpression(model.control.phi_s.subs(at), s_symbols),
-                      CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.grad_phi.subs(at).evalm()), s_symbols),
-                      CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.hess_phi.subs(at).evalm()), s_symbols)};
+  const GiNaC::matrix hess = GiNaC::ex_to<GiNaC::matrix>(terms.hess_phi.subs(at).evalm());
+  Potential phi{ns, CompiledExpression(model.control.phi_s.subs(at), s_symbols),
+                CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.grad_phi.subs(at).evalm()), s_symbols),
+                CompiledMatrix(hess, s_symbols), {}};
+  for (const auto& sj : s_symbols) phi.third.emplace_back(GiNaC::ex_to<GiNaC::matrix>(hess.diff(sj)), s_symbols);
 
   // A minimiser of ϕs to linearise the manifolds at (s_d; for formations, the formation nearest s0).
   Eigen::VectorXd s0(ns), s_ref(ns);
@@ -84,6 +97,21 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
   }
   out.phi_max = std::max(phi.value(s0.data()), out.delta_o);
   const Eigen::MatrixXd K_ref = phi.hessian(s_ref.data());
+  // Where ϕs is quadratic with a singular K (a formation's free translations), ϕs and every G_σ
+  // are invariant along null(K): pin s there, and the nearest points y_σ' to s, or Newton wanders
+  // along a flat valley.
+  Eigen::MatrixXd N0(ns, 0);
+  if (excitation_weight(model, at).quadratic) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K_ref);
+    const double scale = std::max(1e-300, eig.eigenvalues().cwiseAbs().maxCoeff());
+    for (Eigen::Index i = 0; i < K_ref.rows(); ++i)
+      if (std::abs(eig.eigenvalues()(i)) <= 1e-9 * scale) {
+        N0.conservativeResize(ns, N0.cols() + 1);
+        N0.col(N0.cols() - 1) = eig.eigenvectors().col(i);
+      }
+  }
+  const Eigen::Index z = N0.cols();
+  const Eigen::VectorXd pinned = N0.transpose() * s_ref;
 
   const DsField Ds(model, d);
   std::vector<Eigen::MatrixXd> D;
@@ -109,6 +137,9 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
     add_rows(c, 0, 0);
     add_rows(1, out.delta_o, out.phi_max);
     for (std::size_t a = 0; a < others.size(); ++a) add_rows(c, 0, 0), add_rows(1, -INFINITY, 0);
+    const Eigen::Index pin_row = static_cast<Eigen::Index>(program.g_lower.size());
+    for (Eigen::Index i = 0; i < z; ++i) program.g_lower.push_back(pinned(i)), program.g_upper.push_back(pinned(i));
+    for (std::size_t a = 0; a < others.size(); ++a) add_rows(z, 0, 0);
     const Eigen::Index m = static_cast<Eigen::Index>(program.g_lower.size());
     program.objective = [&](const double* x, double& f) { return f = x[ns], true; };
     program.gradient = [&](const double*, double* g) {
@@ -126,6 +157,12 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
         Eigen::Map<Eigen::VectorXd>(g + row, c) = D[others[a]].transpose() * phi.gradient(y);
         g[row + c] = (s - Eigen::Map<const Eigen::VectorXd>(y, ns)).squaredNorm() - x[ns] * x[ns];
         row += c + 1;
+      }
+      if (z > 0) {
+        Eigen::Map<Eigen::VectorXd>(g + pin_row, z) = N0.transpose() * s;
+        for (std::size_t a = 0; a < others.size(); ++a)
+          Eigen::Map<Eigen::VectorXd>(g + pin_row + z * static_cast<Eigen::Index>(a + 1), z) =
+              N0.transpose() * (Eigen::Map<const Eigen::VectorXd>(x + y_at(a), ns) - s);
       }
       return std::all_of(g, g + m, [](double v) { return std::isfinite(v); });
     };
@@ -146,6 +183,34 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
         J(row + c, ns) = -2 * x[ns];
         row += c + 1;
       }
+      if (z > 0) {
+        J.block(pin_row, 0, z, ns) = N0.transpose();
+        for (std::size_t a = 0; a < others.size(); ++a) {
+          const Eigen::Index r0 = pin_row + z * static_cast<Eigen::Index>(a + 1);
+          J.block(r0, 0, z, ns) = -N0.transpose();
+          J.block(r0, static_cast<Eigen::Index>(y_at(a)), z, ns) = N0.transpose();
+        }
+      }
+      return true;
+    };
+
+    program.lagrangian_hessian = [&](const double* x, double, const double* lambda, double* h) {
+      Eigen::Map<Eigen::MatrixXd> H(h, n, n);
+      H.setZero();
+      const Eigen::Map<const Eigen::VectorXd> l(lambda, m);
+      H.topLeftCorner(ns, ns) = phi.contracted_third(x, D[sigma] * l.head(c)) + l(c) * phi.hessian(x);
+      Eigen::Index row = c + 1;
+      for (std::size_t a = 0; a < others.size(); ++a) {
+        const Eigen::Index col = static_cast<Eigen::Index>(y_at(a));
+        const double mu = l(row + c);  // multiplier of |s − y|² − t²
+        H.block(col, col, ns, ns) = phi.contracted_third(x + col, D[others[a]] * l.segment(row, c));
+        H.block(col, col, ns, ns).diagonal().array() += 2 * mu;
+        H.topLeftCorner(ns, ns).diagonal().array() += 2 * mu;
+        H.block(col, 0, ns, ns).diagonal().array() -= 2 * mu;
+        H.block(0, col, ns, ns).diagonal().array() -= 2 * mu;
+        H(ns, ns) -= 2 * mu;
+        row += c + 1;
+      }
       return true;
     };
 
@@ -154,9 +219,10 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(N);
     const Eigen::MatrixXd tangent = lu.kernel();
     for (int k = 0; k < options.starts; ++k) {
-      Eigen::VectorXd z(tangent.cols());
-      for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = normal(rng);
-      const Eigen::VectorXd v = tangent * z;
+      Eigen::VectorXd w(tangent.cols());
+      for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = normal(rng);
+      Eigen::VectorXd v = tangent * w;
+      v -= N0 * (N0.transpose() * v);  // s starts on the pinned slice
       const double curvature = v.dot(K_ref * v);
       if (!(curvature > 1e-12 * v.squaredNorm())) continue;
       std::vector<double> x(n);
@@ -171,8 +237,14 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
       }
       x[ns] = 1.01 * t + 1e-9;
       ++out.solver.starts;
-      const NlpResult r = solve_nlp(program, x, options.nlp);
+      NlpResult r = solve_nlp(program, x, options.nlp);
       out.solver.iterations += r.iterations;
+      if (!r.converged) {  // Newton on a degenerate problem (a formation's free translation) can stall
+        NonlinearProgram quasi_newton = program;
+        quasi_newton.lagrangian_hessian = nullptr;
+        r = solve_nlp(quasi_newton, x, options.nlp);
+        out.solver.iterations += r.iterations;
+      }
       if (!r.converged) {
         if (out.solver.status.empty()) out.solver.status = r.status;
         continue;
