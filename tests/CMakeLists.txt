@@ -29,3 +29,8 @@ set_tests_properties(install_and_build_example PROPERTIES TIMEOUT 600)
 add_test(NAME simulate_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)
+
+# pcdgen design end to end: report, JSON, fragment round trip, quiet Ipopt, refusals.
+add_test(NAME design_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(design_cli PROPERTIES TIMEOUT 300)

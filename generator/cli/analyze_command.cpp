@@ -1,14 +1,18 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <optional>
 
+#include "analysis/control_terms.hpp"
 #include "analysis/controllability.hpp"
 #include "analysis/decomposition.hpp"
 #include "analysis/excitation.hpp"
 #include "cli/commands.hpp"
+#include "design/design.hpp"
 #include "io/atomic_file.hpp"
 #include "io/content_hash.hpp"
 #include "model/build_model.hpp"
+#include "report/design_report.hpp"
 #include "report/json_report.hpp"
 #include "report/markdown_report.hpp"
 #include "spec/spec_reader.hpp"
@@ -18,7 +22,7 @@ namespace pcdgen::cli {
 namespace {
 struct AnalyzeOptions {
   std::string spec, json, markdown;
-  bool normalize = false, quiet = false;
+  bool normalize = false, quiet = false, no_design = false;
   int samples = 8;
 };
 }  // namespace
@@ -33,6 +37,9 @@ std::function<int()> add_analyze(CLI::App& app) {
   cmd->add_flag("--normalize", options->normalize, "orthonormalise Ds (DsᵀDs = I, as the paper assumes)");
   cmd->add_option("--samples", options->samples, "numeric sample points per check")->check(CLI::Range(1, 1000));
   cmd->add_flag("-q,--quiet", options->quiet, "do not print the report");
+  cmd->add_flag("--no-design", options->no_design,
+                "leave out the suggested design (run by default when the spec has a PBSC switching set or a "
+                "design block)");
   return [cmd, options]() -> int {
     if (!cmd->parsed()) return -1;
     const Spec spec = read_spec_file(options->spec);
@@ -42,12 +49,28 @@ std::function<int()> add_analyze(CLI::App& app) {
     // Render everything before writing anything, so a failure leaves no partial output.
     const Controllability controllability = analyse_controllability(model, d);
     const Excitation excitation = analyse_excitation(model, d);
-    const std::string markdown =
+    std::optional<Design> design;
+    std::string design_skipped;
+    if (!options->no_design && (!model.control.pbsc_switching.empty() || spec.design.present)) {
+      try {
+        // Controllers need full actuation and β = 0; where they cannot exist there is nothing to design.
+        const ControlTerms terms = derive_control_terms(model, d);
+        design = design_system(model, d, terms, DesignOptions{});
+      } catch (const SpecErrors& e) {
+        design_skipped = e.errors().front().what();
+      }
+    }
+    std::string markdown =
         analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability, excitation);
+    if (design) markdown += design_markdown(model, *design);
+    if (!design_skipped.empty()) markdown += "## Suggested design\n\nNot designed: " + design_skipped + "\n";
     std::string json;
     if (!options->json.empty()) {
       nlohmann::json report = analysis_json(model, d, hash);
       report["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
+      if (design) report["controllability"]["design"] = design_json(model, *design);
+      if (!design_skipped.empty())
+        report["controllability"]["design"] = {{"evaluated", false}, {"reason", design_skipped}};
       json = report.dump(2) + "\n";
     }
     std::vector<std::pair<std::string, std::string>> files;

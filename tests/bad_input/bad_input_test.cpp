@@ -198,6 +198,12 @@ const BadSpec kCases[] = {
     {"log_of_zero", 7, 17, {"log"}},
     {"complex_inertia", 7, 17, {"real"}},
     {"number_out_of_range", 7, 17, {"finite"}},
+    // The design block (pcdgen design), at the offending key or value.
+    {"design_vary_not_in_profile", 21, 10, {"design.vary: 'ks' is not a gain of the PBVC profile",
+                                            "gains in the profile: w"}},
+    {"design_vary_empty_range", 21, 13, {"'design.vary.w' must have lower < upper"}},
+    {"design_points_zero", 21, 11, {"'design.points' must be between 1 and 64"}},
+    {"design_unknown_key", 21, 3, {"unknown key 'pionts' in 'design'", "did you mean 'points'?"}},
 };
 // clang-format on
 

@@ -1,0 +1,21 @@
+# Bad input: a misspelt key in the design block
+system: coin
+parameters: {m: 2.0, J: 1.5, Ih: 0.2, rho: 1.0}
+coordinates:
+  s: [x, y, phi]
+  r: [theta]
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2
+constraints:
+  - dx - rho*cos(theta)*dphi
+  - dy - rho*sin(theta)*dphi
+actuation:
+  inputs: [u_roll, u_steer]
+  tau: {phi: u_roll, theta: u_steer}
+control:
+  target: {x: 0, y: 0, phi: 0, theta: 1}
+  potential: ks/2*(x^2 + y^2 + phi^2)
+  gains: {ks: 50, bs: 10, kp: 80, kd: 24, w: 4}
+  pbvc:
+    profile: {theta: w*t}
+design:
+  pionts: 3

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# `pcdgen design` through the real command line: the report, JSON and spec fragment, a quiet
+# Ipopt, a fragment that reads back as a valid spec, and refusals without partial output.
+set -euo pipefail
+pcdgen=$1
+top=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$pcdgen" design "$top/systems/vertical_coin.yaml" --fragment "$work/frag.yaml" --json "$work/d.json" \
+  > "$work/out.md" 2> "$work/err.txt" || fail "design failed: $(cat "$work/err.txt")"
+grep -q "## Suggested design" "$work/out.md" || fail "no report on stdout"
+grep -qi "ipopt version\|EXIT:" "$work/out.md" "$work/err.txt" && fail "Ipopt printed although not asked to"
+for key in '"switching_set"' '"separation"' '"margin"' '"D"' '"eps_v_bound"'; do
+  grep -q "$key" "$work/d.json" || fail "JSON lacks $key"
+done
+grep -q "^    switching:" "$work/frag.yaml" || fail "fragment lacks control.pbsc.switching: $(cat "$work/frag.yaml")"
+[ "$(grep -c '^      - {theta: ' "$work/frag.yaml")" -eq 3 ] || fail "fragment should hold three switching headings"
+
+# The fragment's switching set, put back into the coin's spec, is accepted and analysed.
+sed -n 's/^      - \(.*\)$/\1/p' "$work/frag.yaml" | paste -sd, > "$work/set.txt"
+sed "s|switching: \[.*\]|switching: [$(cat "$work/set.txt")]|" "$top/systems/vertical_coin.yaml" > "$work/designed.yaml"
+grep -q "switching: \[{theta: " "$work/designed.yaml" || fail "could not merge the fragment"
+"$pcdgen" analyze "$work/designed.yaml" --no-design -q --json "$work/a.json" || fail "merged spec rejected"
+# (the equilateral design's λ_min is ks² · 3/2 = 3750; the fragment keeps 10 digits)
+grep -A5 '"switching_set"' "$work/a.json" | grep -Eq '"margin": (3750|3749\.99)' ||
+  fail "merged spec's margin is not the design's 3750: $(grep -A5 '"switching_set"' "$work/a.json")"
+
+# --verbose-ipopt shows the solver's log.
+"$pcdgen" design "$top/systems/hopping_robot.yaml" --no-separation --starts 1 --verbose-ipopt > "$work/v.txt" 2>&1
+grep -q "EXIT:" "$work/v.txt" || fail "--verbose-ipopt printed no Ipopt log"
+
+# No control block: a located error, exit 1, no output files.
+sed '/^control:/,$d' "$top/systems/vertical_coin.yaml" > "$work/no_control.yaml"
+set +e
+"$pcdgen" design "$work/no_control.yaml" --json "$work/x.json" --fragment "$work/x.yaml" 2> "$work/err2.txt"
+code=$?
+set -e
+[ "$code" -eq 1 ] || fail "no control block: exit $code, expected 1"
+grep -q "no_control.yaml:1:1: error: the spec has no 'control' block" "$work/err2.txt" || fail "message: $(cat "$work/err2.txt")"
+[ -e "$work/x.json" ] || [ -e "$work/x.yaml" ] && fail "partial output left behind"
+
+# A shape coordinate without bounds that is not an angle: nothing to design within.
+sed -e '/^bounds:/,/^  l:/d' "$top/systems/hopping_robot.yaml" | sed 's/switching: .*/switching: [{l: 0.5}, {l: 1.5}]/' > "$work/unbounded.yaml"
+set +e
+"$pcdgen" design "$work/unbounded.yaml" --no-separation 2> "$work/err3.txt" > /dev/null
+code=$?
+set -e
+[ "$code" -eq 1 ] || fail "unbounded shape: exit $code, expected 1 ($(cat "$work/err3.txt"))"
+grep -q "'l' has no bounds to design within" "$work/err3.txt" || fail "message: $(cat "$work/err3.txt")"
+echo "design CLI: all checks passed"
