@@ -18,6 +18,7 @@ add_library(pcdgen_core STATIC
   io/install_paths.cpp
   analysis/control_terms.cpp
   analysis/controllability.cpp
+  analysis/rank_certificate.cpp
   analysis/excitation.cpp
   analysis/gramian.cpp
   analysis/compiled_expression.cpp

@@ -123,6 +123,9 @@ RankCondition lemma3_block(const Model& model, const Decomposition& d, const Blo
   rc.rank = rc.growth.back();
   rc.depth = static_cast<unsigned>(std::find(rc.growth.begin(), rc.growth.end(), rc.rank) - rc.growth.begin());
   rc.controllable = rc.rank == ns;
+  rc.certificates.push_back(certify_rank(model, all, ns, rc.rank));
+  rc.certificate_rows.emplace_back();
+  for (unsigned i : rc.certificates.back().rows) rc.certificate_rows.back().push_back(model.s[b.s[i]].name);
   if (!rc.controllable) {
     // Ωs: directions w with D̄sᵀ w = 0 for all r (the proof of Theorem 4).
     const matrix omega = null_space(columns_to_matrix(all, ns).transpose());
@@ -194,6 +197,9 @@ RankCondition chow_block(const Model& model, const Decomposition& d, const Block
   rc.rank = rc.growth.back();
   rc.depth = static_cast<unsigned>(std::find(rc.growth.begin(), rc.growth.end(), rc.rank) - rc.growth.begin());
   rc.controllable = rc.rank == n;
+  rc.certificates.push_back(certify_rank(model, all, n, rc.rank));
+  rc.certificate_rows.emplace_back();
+  for (unsigned i : rc.certificates.back().rows) rc.certificate_rows.back().push_back(model.coordinate_name(q_idx[i]));
   return rc;
 }
 
@@ -213,9 +219,16 @@ void accumulate(RankCondition& total, const RankCondition& b, const std::string&
   }
   total.invariant_directions.insert(total.invariant_directions.end(), b.invariant_directions.begin(),
                                     b.invariant_directions.end());
+  total.certificates.insert(total.certificates.end(), b.certificates.begin(), b.certificates.end());
+  total.certificate_rows.insert(total.certificate_rows.end(), b.certificate_rows.begin(), b.certificate_rows.end());
 }
 
 }  // namespace
+
+bool RankCondition::certified() const {
+  return !certificates.empty() &&
+         std::all_of(certificates.begin(), certificates.end(), [](const RankCertificate& c) { return c.certifies(); });
+}
 
 Controllability analyse_controllability(const Model& model, const Decomposition& d) {
   Controllability c;

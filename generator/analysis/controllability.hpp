@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/decomposition.hpp"
+#include "analysis/rank_certificate.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
@@ -24,6 +25,10 @@ struct RankCondition {
   std::vector<std::vector<std::string>> singular_set;
   std::vector<std::string> invariant_directions;  // Ωs when not controllable (directions of s)
   bool controllable = false;
+  // Per block: the exact-rational-point certificate of the rank, and the coordinates of its rows.
+  std::vector<RankCertificate> certificates;
+  std::vector<std::vector<std::string>> certificate_rows;
+  bool certified() const;  // every block certified at its claimed rank
 };
 
 struct Controllability {

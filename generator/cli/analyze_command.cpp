@@ -22,7 +22,7 @@ namespace pcdgen::cli {
 namespace {
 struct AnalyzeOptions {
   std::string spec, json, markdown;
-  bool normalize = false, quiet = false, no_design = false;
+  bool normalize = false, quiet = false, no_design = false, force_design = false;
   int samples = 8;
 };
 }  // namespace
@@ -39,7 +39,8 @@ std::function<int()> add_analyze(CLI::App& app) {
   cmd->add_flag("-q,--quiet", options->quiet, "do not print the report");
   cmd->add_flag("--no-design", options->no_design,
                 "leave out the suggested design (run by default when the spec has a PBSC switching set or a "
-                "design block)");
+                "design block and at most 24 coordinates)");
+  cmd->add_flag("--design", options->force_design, "include the suggested design whatever the system's size");
   return [cmd, options]() -> int {
     if (!cmd->parsed()) return -1;
     const Spec spec = read_spec_file(options->spec);
@@ -51,7 +52,10 @@ std::function<int()> add_analyze(CLI::App& app) {
     const Excitation excitation = analyse_excitation(model, d);
     std::optional<Design> design;
     std::string design_skipped;
-    if (!options->no_design && (!model.control.pbsc_switching.empty() || spec.design.present)) {
+    // Ipopt's dense problems grow with the square of the coordinates: a 64-robot formation takes
+    // over a minute, so large systems get their design from `pcdgen design` (or --design).
+    const bool wanted = !model.control.pbsc_switching.empty() || spec.design.present;
+    if (!options->no_design && (options->force_design || (wanted && model.n() <= 24))) {
       try {
         // Controllers need full actuation and β = 0; where they cannot exist there is nothing to design.
         const ControlTerms terms = derive_control_terms(model, d);

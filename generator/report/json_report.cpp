@@ -71,6 +71,26 @@ json control_json(const Model& model) {
   return out;
 }
 
+// Per block: the exact rational-point certificate of the rank (analysis/rank_certificate.hpp).
+json certificates_json(const RankCondition& r) {
+  json out = json::array();
+  for (std::size_t k = 0; k < r.certificates.size(); ++k) {
+    const RankCertificate& c = r.certificates[k];
+    if (!c.found) {
+      out.push_back({{"found", false}, {"reason", c.reason}});
+      continue;
+    }
+    out.push_back({{"found", true},
+                   {"claimed", c.claimed},
+                   {"rank", c.rank},
+                   {"rows", r.certificate_rows[k]},
+                   {"vectors", c.vectors},
+                   {"minor", c.minor},
+                   {"point", c.point}});
+  }
+  return out;
+}
+
 }  // namespace
 
 json controllability_json(const Controllability& c, const Excitation& e, bool beta_zero) {
@@ -88,7 +108,9 @@ json controllability_json(const Controllability& c, const Excitation& e, bool be
                 {"brackets", r.vectors},
                 {"singular_set", r.singular_set},
                 {"invariant_directions", r.invariant_directions},
-                {"controllable", r.controllable}};
+                {"controllable", r.controllable},
+                {"certified", r.certified()},
+                {"certificates", certificates_json(r)}};
   };
   json lemma3 = rank(c.lemma3);
   lemma3["applies"] = beta_zero;  // Lemma 3 assumes a passive configuration decomposition

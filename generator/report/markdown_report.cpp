@@ -203,6 +203,30 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
   row(d.beta_zero ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)" : "Lemma 3 (does not apply: β ≠ 0)", c.lemma3);
   row("Chow: rank of the Lie closure of span S(r) = n (eq. 29)", c.chow);
   md += fmt::format("\nLemma 3 and Chow {}.\n", c.agree ? "agree" : "**disagree**");
+  // The second proof: a nonzero maximal minor in exact rational arithmetic.
+  auto certificates = [&](const char* name, const RankCondition& r) {
+    for (std::size_t k = 0; k < r.certificates.size(); ++k) {
+      const RankCertificate& cert = r.certificates[k];
+      const std::string block = r.certificates.size() > 1 ? fmt::format(" (block {})", k + 1) : "";
+      if (!cert.found) {
+        md += fmt::format("\n- {}{}: no rational-point certificate ({}).", name, block, cert.reason);
+        continue;
+      }
+      std::string rows, vectors;
+      for (std::size_t i = 0; i < cert.rows.size() && i < 8; ++i) {
+        rows += (i ? ", " : "") + r.certificate_rows[k][i];
+        vectors += (i ? ", " : "") + std::to_string(cert.vectors[i] + 1);
+      }
+      if (cert.rows.size() > 8) rows += ", ...", vectors += ", ...";
+      md += fmt::format("\n- {}{}: {}the {}×{} minor on ({}) of vectors ({}) is {} at {}.", name, block,
+                        cert.certifies() ? "" : "**does not certify the rank:** ", cert.claimed, cert.claimed, rows,
+                        vectors, cert.minor, cert.point);
+    }
+  };
+  md += "\nExact rational-point certificates (a nonzero maximal minor, evaluated in rational arithmetic):\n";
+  certificates("Lemma 3", c.lemma3);
+  certificates("Chow", c.chow);
+  md += "\n";
   for (const auto& w : c.lemma3.invariant_directions) md += "\n- " + w;
   std::string degenerate;
   for (std::size_t i = 0; i < d.det_M.size() && i < 8; ++i) degenerate += (i ? ", " : "") + code(d.det_M[i]);

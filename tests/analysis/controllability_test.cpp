@@ -3,6 +3,7 @@
 
 #include "analysis/controllability.hpp"
 #include "analysis/excitation.hpp"
+#include "analysis/rank_certificate.hpp"
 #include "model/build_model.hpp"
 #include "spec/spec_reader.hpp"
 
@@ -108,6 +109,43 @@ control:
   EXPECT_FALSE(e1.switching_set.full_rank);
   EXPECT_FALSE(e1.profile.full_rank);
   EXPECT_NEAR(e1.switching_set.margin, 0.0, 1e-9);
+}
+
+
+// The second proof of every rank: exact rational arithmetic at a rational point.
+TEST(RankCertificate, EverySystemsRankIsCertifiedAtARationalPoint) {
+  for (const char* name : {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml",
+                           "wmr_experiment3.yaml"}) {
+    const Result r = from_file(name);
+    EXPECT_TRUE(r.c.lemma3.certified()) << name;
+    EXPECT_TRUE(r.c.chow.certified()) << name;
+  }
+}
+
+TEST(RankCertificate, HoppingRobotMinorIsTwoMlIbL) {
+  // det [Ds, ∂Ds/∂l] = det [[ml l², 2 ml l], [−Ib, 0]] = 2 ml Ib l; ml = 1, Ib = 1/2, at l = 5/8.
+  const Result r = from_file("hopping_robot.yaml");
+  ASSERT_EQ(r.c.lemma3.certificates.size(), 1u);
+  const RankCertificate& c = r.c.lemma3.certificates[0];
+  ASSERT_TRUE(c.certifies()) << c.reason;
+  EXPECT_EQ(c.point, "l = 5/8");
+  EXPECT_EQ(c.minor, "5/8");
+}
+
+TEST(RankCertificate, AClaimBelowTheTrueRankIsRefuted) {
+  // The coin's Ds and its first two θ-derivatives have rank 3; a claim of 2 must not certify.
+  const Result r = from_file("vertical_coin.yaml");
+  const GiNaC::ex th = r.model.r[0].symbol;
+  std::vector<std::vector<GiNaC::ex>> cols(3);
+  for (unsigned i = 0; i < 3; ++i) {
+    cols[0].push_back(r.d.Ds(i, 0));
+    cols[1].push_back(r.d.Ds(i, 0).diff(GiNaC::ex_to<GiNaC::symbol>(th)));
+    cols[2].push_back(r.d.Ds(i, 0).diff(GiNaC::ex_to<GiNaC::symbol>(th), 2));
+  }
+  const RankCertificate c = certify_rank(r.model, cols, 3, 2);
+  EXPECT_TRUE(c.found);
+  EXPECT_EQ(c.rank, 3u);
+  EXPECT_FALSE(c.certifies());
 }
 
 }  // namespace
