@@ -17,5 +17,14 @@ runs=${MONTE_CARLO_RUNS:-100}
 for controller in pbvc pbsc; do
   "$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --controller "$controller" --monte-carlo "$runs" --out "$out" --quiet
 done
+# Theorem 4 by design: the Ipopt design of every system, and the coin's PBSC with its designed set.
+for system in hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3; do
+  "$pcdgen" design "$top/systems/$system.yaml" --json "$out/$system-design.json" --fragment "$out/$system-design.yaml" -q
+done
+designed_set=$(sed -n 's/^      - \(.*\)$/\1/p' "$out/vertical_coin-design.yaml" | paste -sd, -)
+sed "s|switching: \[.*\]|switching: [$designed_set]|" "$top/systems/vertical_coin.yaml" > "$out/vertical_coin_designed.yaml"
+mkdir -p "$out/designed"
+"$pcdgen" simulate "$out/vertical_coin_designed.yaml" --controller pbsc --out "$out/designed" --quiet
+cp "$out/designed/vertical_coin-pbsc.png" "$top/docs/results/vertical_coin-pbsc-designed.png"
 python3 "$top/scripts/results_table.py" "$out" "$top/docs/results.md"
 echo "results: wrote docs/results.md and docs/results/*.png (CSV and JSON in out/results/)"
