@@ -29,6 +29,8 @@ demo: build
 	@name=$$(basename $(DEMO) .yaml); \
 	  $(BUILD)/pcdgen analyze $(DEMO) --json $(OUT)/$$name.json --markdown $(OUT)/$$name.md && \
 	  echo "demo: wrote $(OUT)/$$name.md and $(OUT)/$$name.json" && \
+	  $(BUILD)/pcdgen design $(DEMO) --fragment $(OUT)/$$name-design.yaml -q && \
+	  echo "demo: wrote $(OUT)/$$name-design.yaml (Ipopt design of the switching set)" && \
 	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbvc --out $(OUT) && \
 	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbsc --out $(OUT)
 
