@@ -246,6 +246,12 @@ Controllability analyse_controllability(const Model& model, const Decomposition&
   }
   c.lemma3.controllable = l3;
   c.chow.controllable = ch;
+  if (model.p() > 0) {
+    std::vector<std::vector<ex>> columns(model.ns());
+    for (unsigned j = 0; j < model.ns(); ++j)
+      for (unsigned i = 0; i < model.p(); ++i) columns[j].push_back(model.constraint_s(i, j));
+    c.constraint_singular_set = rank_drop_conditions(columns, model.p(), model.r_symbols());
+  }
   c.agree = l3 == ch;
   return c;
 }

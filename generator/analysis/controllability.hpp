@@ -33,6 +33,9 @@ struct RankCondition {
 
 struct Controllability {
   RankCondition lemma3, chow;
+  // Where the constraint itself degenerates (its rows lose rank): factors of the gcd of its
+  // maximal minors, as conditions on r. Beside the verdict, as det M is (Decomposition::det_M).
+  std::vector<std::string> constraint_singular_set;
   bool agree = false;  // for β = 0 they must (the content of Lemma 3's proof)
 };
 

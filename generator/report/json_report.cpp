@@ -114,7 +114,11 @@ json controllability_json(const Controllability& c, const Excitation& e, bool be
   };
   json lemma3 = rank(c.lemma3);
   lemma3["applies"] = beta_zero;  // Lemma 3 assumes a passive configuration decomposition
-  return {{"lemma3", lemma3}, {"chow", rank(c.chow)}, {"agree", c.agree}, {"excitation", excitation}};
+  return {{"lemma3", lemma3},
+          {"chow", rank(c.chow)},
+          {"agree", c.agree},
+          {"constraint_singular_set", c.constraint_singular_set},
+          {"excitation", excitation}};
 }
 
 json claim_json(const Claim& c) {

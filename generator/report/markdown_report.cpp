@@ -230,7 +230,15 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
   for (const auto& w : c.lemma3.invariant_directions) md += "\n- " + w;
   std::string degenerate;
   for (std::size_t i = 0; i < d.det_M.size() && i < 8; ++i) degenerate += (i ? ", " : "") + code(d.det_M[i]);
-  md += "\n\nBeside the rank verdict: M degenerates where det M vanishes (" + degenerate + ").\n\n";
+  md += "\n\nBeside the rank verdict: M degenerates where det M vanishes (" + degenerate + "); the constraint ";
+  if (c.constraint_singular_set.empty()) {
+    md += "keeps full row rank for every r.\n\n";
+  } else {
+    std::string where;
+    for (std::size_t i = 0; i < c.constraint_singular_set.size() && i < 6; ++i)
+      where += (i ? "; " : "") + c.constraint_singular_set[i];
+    md += "loses row rank where " + where + ".\n\n";
+  }
   md += "Excitation (Theorem 4 with the spec's quadratic ϕs: λ_min of Σ K Ds Dsᵀ K on range K):\n\n";
   auto line = [&](const char* what, const ExcitationMargin& m) {
     if (!m.evaluated) return fmt::format("- {}: not evaluated ({})\n", what, m.reason);

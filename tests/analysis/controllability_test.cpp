@@ -54,6 +54,21 @@ TEST(Controllability, OneWmrHasRankTwoAndTheFormationTwoN) {
   EXPECT_TRUE(f.c.lemma3.controllable);
 }
 
+TEST(Controllability, AConstraintThatVanishesAtZeroLegLengthIsReportedBesideTheVerdict) {
+  // l dx1 + l² dx2 = 0: both coefficients vanish at l = 0 (gcd of the 1x1 minors l and l² is l).
+  const Result r = analyse(build_model(read_spec_text(R"(
+system: degenerate_constraint
+parameters: {m: 1.0}
+coordinates: {s: [x1, x2], r: [l]}
+kinetic_energy: m/2*(dx1^2 + dx2^2 + dl^2)
+constraints: [l*dx1 + l^2*dx2]
+bounds: {l: [0.5, 2]}
+)",
+                                                            "degenerate.yaml")));
+  EXPECT_EQ(r.c.constraint_singular_set, std::vector<std::string>{"l = 0"});
+  EXPECT_TRUE(from_file("vertical_coin.yaml").c.constraint_singular_set.empty());
+}
+
 TEST(Controllability, AnIntegrableConstraintIsNotControllableAndNamesTheInvariantDirection) {
   const Result r = analyse(build_model(read_spec_text(R"(
 system: integrable
