@@ -22,6 +22,7 @@ struct DesignOptions {
   double delta_o = -1;   // Theorem 3's level δo; < 0: the PBSC stop threshold on ϕs
   bool profile = true;   // design the profile gains listed in design.vary
   bool separation = true;
+  bool exact_hessian = true;  // separation problems: Newton with GiNaC's third derivatives of ϕs
   NlpOptions nlp;
 };
 

@@ -194,7 +194,7 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
       return true;
     };
 
-    program.lagrangian_hessian = [&](const double* x, double, const double* lambda, double* h) {
+    if (options.exact_hessian) program.lagrangian_hessian = [&](const double* x, double, const double* lambda, double* h) {
       Eigen::Map<Eigen::MatrixXd> H(h, n, n);
       H.setZero();
       const Eigen::Map<const Eigen::VectorXd> l(lambda, m);
