@@ -49,12 +49,18 @@ int CompiledExpression::compile(const ex& e, const std::vector<GiNaC::symbol>& v
     }
   } else if (GiNaC::is_a<GiNaC::function>(e)) {
     const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-    if (name == "sin") in.op = Op::sin;
-    else if (name == "cos") in.op = Op::cos;
-    else if (name == "tan") in.op = Op::tan;
-    else if (name == "exp") in.op = Op::exp;
-    else if (name == "log") in.op = Op::log;
-    else throw std::invalid_argument("unsupported function '" + name + "' in a compiled expression");
+    if (name == "sin")
+      in.op = Op::sin;
+    else if (name == "cos")
+      in.op = Op::cos;
+    else if (name == "tan")
+      in.op = Op::tan;
+    else if (name == "exp")
+      in.op = Op::exp;
+    else if (name == "log")
+      in.op = Op::log;
+    else
+      throw std::invalid_argument("unsupported function '" + name + "' in a compiled expression");
     args.push_back(compile(e.op(0), variables, seen));
   } else {
     throw std::invalid_argument("unsupported expression node in a compiled expression");
@@ -75,10 +81,19 @@ double CompiledExpression::operator()(const double* values) const {
     const int* a = operands_.data() + in.first;
     double v = 0;
     switch (in.op) {
-      case Op::constant: v = in.value; break;
-      case Op::variable: v = values[in.index]; break;
-      case Op::add: for (int i = 0; i < in.count; ++i) v += slots_[a[i]]; break;
-      case Op::mul: v = 1; for (int i = 0; i < in.count; ++i) v *= slots_[a[i]]; break;
+      case Op::constant:
+        v = in.value;
+        break;
+      case Op::variable:
+        v = values[in.index];
+        break;
+      case Op::add:
+        for (int i = 0; i < in.count; ++i) v += slots_[a[i]];
+        break;
+      case Op::mul:
+        v = 1;
+        for (int i = 0; i < in.count; ++i) v *= slots_[a[i]];
+        break;
       case Op::power_integer: {
         const double b = slots_[a[0]];
         double p = 1;
@@ -86,13 +101,27 @@ double CompiledExpression::operator()(const double* values) const {
         v = in.index < 0 ? 1 / p : p;
         break;
       }
-      case Op::power: v = std::pow(slots_[a[0]], slots_[a[1]]); break;
-      case Op::sin: v = std::sin(slots_[a[0]]); break;
-      case Op::cos: v = std::cos(slots_[a[0]]); break;
-      case Op::tan: v = std::tan(slots_[a[0]]); break;
-      case Op::exp: v = std::exp(slots_[a[0]]); break;
-      case Op::log: v = std::log(slots_[a[0]]); break;
-      case Op::sqrt: v = std::sqrt(slots_[a[0]]); break;
+      case Op::power:
+        v = std::pow(slots_[a[0]], slots_[a[1]]);
+        break;
+      case Op::sin:
+        v = std::sin(slots_[a[0]]);
+        break;
+      case Op::cos:
+        v = std::cos(slots_[a[0]]);
+        break;
+      case Op::tan:
+        v = std::tan(slots_[a[0]]);
+        break;
+      case Op::exp:
+        v = std::exp(slots_[a[0]]);
+        break;
+      case Op::log:
+        v = std::log(slots_[a[0]]);
+        break;
+      case Op::sqrt:
+        v = std::sqrt(slots_[a[0]]);
+        break;
     }
     slots_[k] = v;
   }

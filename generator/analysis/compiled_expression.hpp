@@ -21,9 +21,9 @@ class CompiledExpression {
   enum class Op { constant, variable, add, mul, power_integer, power, sin, cos, tan, exp, log, sqrt };
   struct Instruction {
     Op op;
-    double value = 0;           // constant
-    int index = 0;              // variable index, or integer exponent
-    int first = 0, count = 0;   // operand slots in operands_
+    double value = 0;          // constant
+    int index = 0;             // variable index, or integer exponent
+    int first = 0, count = 0;  // operand slots in operands_
   };
   int compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables, GiNaC::exmap& seen);
   std::vector<Instruction> code_;

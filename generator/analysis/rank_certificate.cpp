@@ -106,7 +106,8 @@ RankCertificate certify_rank(const Model& model, const std::vector<std::vector<e
     }
   GiNaC::exmap parameters;
   for (const auto& [symbol, value] : model.parameter_values())
-    if (GiNaC::is_a<GiNaC::numeric>(value)) parameters[symbol] = rational_near(GiNaC::ex_to<numeric>(value).to_double());
+    if (GiNaC::is_a<GiNaC::numeric>(value))
+      parameters[symbol] = rational_near(GiNaC::ex_to<numeric>(value).to_double());
   static const int u_num[] = {1, 2, 3, 5, 7, 4}, u_den[] = {2, 3, 4, 7, 9, 11};
   for (int attempt = 0; attempt < 6; ++attempt) {
     GiNaC::exmap point;
@@ -117,7 +118,9 @@ RankCertificate certify_rank(const Model& model, const std::vector<std::vector<e
       const numeric c = (1 - u * u) / (1 + u * u), s = 2 * u / (1 + u * u);
       point[GiNaC::cos(a)] = c;
       point[GiNaC::sin(a)] = s;
-      if (described.size() < 200) described += fmt::format("{}{}: (cos, sin) = ({}, {})", described.empty() ? "" : "; ", text(a), text(c), text(s));
+      if (described.size() < 200)
+        described +=
+            fmt::format("{}{}: (cos, sin) = ({}, {})", described.empty() ? "" : "; ", text(a), text(c), text(s));
       ++k;
     }
     for (const auto& x : plain) {
@@ -129,7 +132,8 @@ RankCertificate certify_rank(const Model& model, const std::vector<std::vector<e
           v = rational_near(lo + (hi - lo) * (attempt + 1) / 8.0);
         }
       point[x] = v;
-      if (described.size() < 200) described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", text(x), text(v));
+      if (described.size() < 200)
+        described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", text(x), text(v));
       ++k;
     }
     std::vector<std::vector<numeric>> a(dimension, std::vector<numeric>(cols.size()));

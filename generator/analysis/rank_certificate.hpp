@@ -16,9 +16,9 @@ namespace pcdgen {
 
 struct RankCertificate {
   bool found = false;
-  std::string reason;  // why not, when not found
-  unsigned claimed = 0;  // the generic rank it was asked to certify
-  unsigned rank = 0;     // exact rank at the point (more than claimed would refute the claim)
+  std::string reason;                   // why not, when not found
+  unsigned claimed = 0;                 // the generic rank it was asked to certify
+  unsigned rank = 0;                    // exact rank at the point (more than claimed would refute the claim)
   std::vector<unsigned> rows, vectors;  // the minor's coordinates and spanning vectors (0-based)
   std::string minor;                    // its exact value, e.g. "-24/25"
   std::string point;                    // e.g. "theta: (cos, sin) = (3/5, 4/5)"
@@ -26,7 +26,7 @@ struct RankCertificate {
 };
 
 // `cols`: the spanning vectors (each of length `dimension`); `claimed`: the generic rank to certify.
-RankCertificate certify_rank(const Model& model, const std::vector<std::vector<GiNaC::ex>>& cols,
-                             unsigned dimension, unsigned claimed);
+RankCertificate certify_rank(const Model& model, const std::vector<std::vector<GiNaC::ex>>& cols, unsigned dimension,
+                             unsigned claimed);
 
 }  // namespace pcdgen

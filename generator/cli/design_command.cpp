@@ -26,8 +26,9 @@ std::function<int()> add_design(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "design", "Choose PBSC switching configurations and PBVC profile gains by D-optimal design (Theorem 4, Ipopt)");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
-  cmd->add_option("--points", o->design.points, "switching configurations to place (default: design.points, or as "
-                                                "many as the spec's switching set)")
+  cmd->add_option("--points", o->design.points,
+                  "switching configurations to place (default: design.points, or as "
+                  "many as the spec's switching set)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--starts", o->design.starts, "Ipopt starting points per problem")->check(CLI::Range(1, 200));
   cmd->add_option("--window", o->design.window, "profile Gramian window [s] (default: design.window or t_final)")
@@ -50,7 +51,8 @@ std::function<int()> add_design(CLI::App& app) {
     const Decomposition d = decompose(model);
     const ControlTerms terms = derive_control_terms(model, d);
     if (!model.control.present || model.control.phi_s.is_zero())
-      throw SpecError(model.control.present ? model.control.where : SourceLocation{model.file, 1, 1}, "design needs a control block with a navigation potential (control.potential)");
+      throw SpecError(model.control.present ? model.control.where : SourceLocation{model.file, 1, 1},
+                      "design needs a control block with a navigation potential (control.potential)");
     const Design design = design_system(model, d, terms, o->design);
     // A design problem that could not be posed is a spec problem; one Ipopt could not solve is not.
     auto unsolved = [](const SolverSummary& s) { return s.starts > 0 && s.converged == 0; };

@@ -6,8 +6,10 @@ Design design_system(const Model& model, const Decomposition& d, const ControlTe
                      const DesignOptions& options) {
   Design out;
   out.switching = design_switching_set(model, d, terms, options);
-  if (options.profile) out.profile = design_profile(model, d, terms, options);
-  else out.profile.reason = "not requested";
+  if (options.profile)
+    out.profile = design_profile(model, d, terms, options);
+  else
+    out.profile.reason = "not requested";
   if (options.separation) {
     out.separation_spec = separation_distance(model, d, terms, spec_switching_points(model), options);
     out.separation_spec.of = "spec";

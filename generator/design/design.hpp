@@ -16,11 +16,11 @@
 namespace pcdgen {
 
 struct DesignOptions {
-  int points = 0;        // switching configurations; 0: design.points, else the spec's count
-  int starts = 8;        // Ipopt runs from deterministic starting points; the best is kept
-  double window = 0;     // profile Gramian horizon [s]; 0: design.window, else simulation.t_final
-  double delta_o = -1;   // Theorem 3's level δo; < 0: the PBSC stop threshold on ϕs
-  bool profile = true;   // design the profile gains listed in design.vary
+  int points = 0;       // switching configurations; 0: design.points, else the spec's count
+  int starts = 8;       // Ipopt runs from deterministic starting points; the best is kept
+  double window = 0;    // profile Gramian horizon [s]; 0: design.window, else simulation.t_final
+  double delta_o = -1;  // Theorem 3's level δo; < 0: the PBSC stop threshold on ϕs
+  bool profile = true;  // design the profile gains listed in design.vary
   bool separation = true;
   bool exact_hessian = true;  // separation problems: Newton with GiNaC's third derivatives of ϕs
   NlpOptions nlp;
@@ -34,13 +34,13 @@ struct SolverSummary {
 
 struct SwitchingDesign {
   bool evaluated = false;
-  std::string reason;                       // why not, when not evaluated
-  std::vector<Eigen::VectorXd> points;      // designed r_σ, sorted
-  double log_det = 0, margin = 0;           // of the design, on range K
-  bool separated = false;                   // stacked Ds(r_σ)ᵀK full column rank: G_σ meet only at s_d
-  bool hand_given = false;                  // the spec has its own switching set
+  std::string reason;                        // why not, when not evaluated
+  std::vector<Eigen::VectorXd> points;       // designed r_σ, sorted
+  double log_det = 0, margin = 0;            // of the design, on range K
+  bool separated = false;                    // stacked Ds(r_σ)ᵀK full column rank: G_σ meet only at s_d
+  bool hand_given = false;                   // the spec has its own switching set
   double hand_log_det = 0, hand_margin = 0;  // log det = -inf (as -1e300) when singular
-  unsigned dimension = 0;                   // dim range K
+  unsigned dimension = 0;                    // dim range K
   SolverSummary solver;
 };
 
@@ -62,9 +62,9 @@ struct SeparationDistance {
   std::string reason;
   std::string of;  // "design" or "spec": which switching set
   double D = 0, delta_o = 0, phi_max = 0;
-  unsigned sigma = 0;    // the manifold where the minimum is attained (1-based)
-  Eigen::VectorXd witness;  // the s attaining it
-  double delta_m = -1;      // the spec's strip half-width δm, if any
+  unsigned sigma = 0;           // the manifold where the minimum is attained (1-based)
+  Eigen::VectorXd witness;      // the s attaining it
+  double delta_m = -1;          // the spec's strip half-width δm, if any
   double strip_separation = 0;  // D − 2δm: the strips' separation with the spec's δm
   double hs_max = 0, bs_min = 0;
   double eps_v_bound = 0;  // Lemma 2: εv < 2 σ(bs) (D − 2δm) / σ̄(Hs) (with δm = D/4 if the spec's is too wide)

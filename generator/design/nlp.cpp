@@ -39,7 +39,9 @@ class Adapter : public Ipopt::TNLP {
     for (Index i = 0; i < n; ++i) x[i] = start_[i];
     return true;
   }
-  bool eval_f(Index, const Number* x, bool, Number& f) override { return guarded([&] { return p_.objective(x, f); }); }
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    return guarded([&] { return p_.objective(x, f); });
+  }
   bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
     return guarded([&] { return p_.gradient(x, g); });
   }
@@ -54,8 +56,8 @@ class Adapter : public Ipopt::TNLP {
     }
     return m == 0 || guarded([&] { return p_.constraint_jacobian(x, values); });
   }
-  bool eval_h(Index n, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index,
-              Index* row, Index* col, Number* values) override {
+  bool eval_h(Index n, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index, Index* row,
+              Index* col, Number* values) override {
     if (!p_.lagrangian_hessian) return false;
     Index k = 0;
     if (values == nullptr) {
@@ -69,9 +71,8 @@ class Adapter : public Ipopt::TNLP {
       for (Index j = 0; j <= i; ++j) values[k++] = dense[static_cast<std::size_t>(j) * n + i];
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number,
-                             Number, Number, Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
     return true;
   }

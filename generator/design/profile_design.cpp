@@ -17,8 +17,8 @@ struct ProfileObjective {
   const DsField& Ds;
   unsigned nr, nv;
   std::vector<double> times;
-  std::vector<CompiledExpression> ro;                 // r_o,i(t, g)
-  std::vector<std::vector<CompiledExpression>> dro;   // ∂r_o,i/∂g_j (t, g)
+  std::vector<CompiledExpression> ro;                // r_o,i(t, g)
+  std::vector<std::vector<CompiledExpression>> dro;  // ∂r_o,i/∂g_j (t, g)
 
   // r_o(tₖ) and ∂r_o/∂g (nr x nv) at node k.
   void shape(const double* g, std::size_t k, Eigen::VectorXd& r, Eigen::MatrixXd* J) const {
@@ -83,8 +83,9 @@ ProfileDesign design_profile(const Model& model, const Decomposition& d, const C
     out.reason = "the spec has no PBVC profile or no navigation potential ϕs";
     return out;
   }
-  out.window = options.window > 0 ? options.window : model.design.window > 0 ? model.design.window
-                                                                            : model.simulation.t_final;
+  out.window = options.window > 0        ? options.window
+               : model.design.window > 0 ? model.design.window
+                                         : model.simulation.t_final;
   const unsigned nv = static_cast<unsigned>(vary.size());
   const ExcitationWeight weight = excitation_weight(model, pbvc_values(model));
   const DsField Ds(model, d);

@@ -22,37 +22,240 @@
 namespace pcdgen {
 namespace {
 
-// ϕs, ∇ϕs, ∇²ϕs and the third derivatives ∇²(∂ⱼϕs) as compiled functions of s.
-struct Potential {
-  unsigned ns;
-  CompiledExpression phi;
-  CompiledMatrix grad, hess;
-  std::vector<CompiledMatrix> third;  // ∂/∂sⱼ ∇²ϕs, one per j
-  // Σⱼ wⱼ ∇²(∂ⱼϕs)(s): the curvature of the manifold constraint wᵀ∇ϕs.
-  Eigen::MatrixXd contracted_third(const double* s, const Eigen::VectorXd& w) const {
-    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(ns, ns), T(ns, ns);
-    for (unsigned j = 0; j < ns; ++j) {
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using ConstMap = Eigen::Map<const Vector>;
+
+// ϕs, ∇ϕs, ∇²ϕs and the third derivatives ∂ⱼ∇²ϕs as compiled functions of s.
+class Potential {
+ public:
+  Potential(const Model& model, const ControlTerms& terms, const GiNaC::exmap& at) : ns_(model.ns()) {
+    std::vector<GiNaC::symbol> s;
+    for (const auto& c : model.s) s.push_back(c.symbol);
+    const GiNaC::matrix hess = GiNaC::ex_to<GiNaC::matrix>(terms.hess_phi.subs(at).evalm());
+    phi_ = CompiledExpression(model.control.phi_s.subs(at), s);
+    grad_ = CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.grad_phi.subs(at).evalm()), s);
+    hess_ = CompiledMatrix(hess, s);
+    for (const auto& sj : s) third_.emplace_back(GiNaC::ex_to<GiNaC::matrix>(hess.diff(sj)), s);
+  }
+  double value(const double* s) const { return phi_(s); }
+  Vector gradient(const double* s) const {
+    Vector g(ns_);
+    grad_.evaluate(s, g.data());
+    return g;
+  }
+  Matrix hessian(const double* s) const {
+    Matrix H(ns_, ns_);
+    hess_.evaluate(s, H.data());
+    return H;
+  }
+  // Σⱼ wⱼ ∂ⱼ∇²ϕs(s): the curvature of the manifold constraint wᵀ∇ϕs.
+  Matrix contracted_third(const double* s, const Vector& w) const {
+    Matrix out = Matrix::Zero(ns_, ns_), T(ns_, ns_);
+    for (unsigned j = 0; j < ns_; ++j) {
       if (w(j) == 0) continue;
-      third[j].evaluate(s, T.data());
+      third_[j].evaluate(s, T.data());
       out += w(j) * T;
     }
     return out;
   }
-  double value(const double* s) const { return phi(s); }
-  Eigen::VectorXd gradient(const double* s) const {
-    Eigen::VectorXd g(ns);
-    grad.evaluate(s, g.data());
-    return g;
-  }
-  Eigen::MatrixXd hessian(const double* s) const {
-    Eigen::MatrixXd H(ns, ns);
-    hess.evaluate(s, H.data());
-    return H;
-  }
+
+ private:
+  unsigned ns_;
+  CompiledExpression phi_;
+  CompiledMatrix grad_, hess_;
+  std::vector<CompiledMatrix> third_;
 };
 
-Eigen::MatrixXd pseudo_inverse(const Eigen::MatrixXd& A) {
-  return A.completeOrthogonalDecomposition().pseudoInverse();
+Matrix pseudo_inverse(const Matrix& A) { return A.completeOrthogonalDecomposition().pseudoInverse(); }
+
+// A minimiser of ϕs to linearise the manifolds at: s_d, or for a formation (s_d not given) the
+// formation nearest s0, by Newton steps.
+Vector reference_point(const Model& model, const Potential& phi, const GiNaC::exmap& at, const Vector& s0) {
+  bool target = true;
+  for (unsigned i = 0; i < model.ns(); ++i) target &= model.control.target_given[i];
+  Vector s = s0;
+  if (target)
+    for (unsigned i = 0; i < model.ns(); ++i) s(i) = evaluate(model.control.target[i], at);
+  for (int k = 0; k < 50; ++k) {
+    const Vector g = phi.gradient(s.data());
+    if (g.norm() < 1e-13) break;
+    s -= pseudo_inverse(phi.hessian(s.data())) * g;
+  }
+  return s;
+}
+
+// Where ϕs is quadratic with a singular K (a formation's free translations), ϕs and every G_σ
+// are invariant along null(K): the returned basis lets the problem pin s there, and the nearest
+// points y_σ' to s, or Newton wanders along a flat valley.
+Matrix invariant_directions(const Model& model, const GiNaC::exmap& at, const Matrix& K) {
+  Matrix N0(K.rows(), 0);
+  if (!excitation_weight(model, at).quadratic) return N0;
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(K);
+  const double scale = std::max(1e-300, eig.eigenvalues().cwiseAbs().maxCoeff());
+  for (Eigen::Index i = 0; i < K.rows(); ++i)
+    if (std::abs(eig.eigenvalues()(i)) <= 1e-9 * scale) {
+      N0.conservativeResize(Eigen::NoChange, N0.cols() + 1);
+      N0.col(N0.cols() - 1) = eig.eigenvectors().col(i);
+    }
+  return N0;
+}
+
+// The epigraph NLP for one σ. Variables x = [s; t; y_σ'...]; rows: G_σ (c), the level band (1),
+// per σ': G_σ' (c) and the distance (1); then the pins (z, and z per σ').
+class SeparationProblem {
+ public:
+  SeparationProblem(const Potential& phi, const std::vector<Matrix>& D, std::size_t sigma, double delta_o,
+                    double phi_max, const Matrix& N0, const Vector& pinned, bool exact_hessian)
+      : phi_(phi), D_(D), sigma_(sigma), N0_(N0), ns_(N0.rows()), c_(D[0].cols()), z_(N0.cols()) {
+    for (std::size_t o = 0; o < D.size(); ++o)
+      if (o != sigma) others_.push_back(o);
+    n_ = ns_ + 1 + ns_ * static_cast<Eigen::Index>(others_.size());
+    p_.x_lower.assign(n_, -INFINITY);
+    p_.x_upper.assign(n_, INFINITY);
+    p_.x_lower[ns_] = 0;  // t
+    rows(c_, 0, 0);
+    rows(1, delta_o, phi_max);
+    for (std::size_t a = 0; a < others_.size(); ++a) rows(c_, 0, 0), rows(1, -INFINITY, 0);
+    pin_row_ = static_cast<Eigen::Index>(p_.g_lower.size());
+    for (Eigen::Index i = 0; i < z_; ++i) p_.g_lower.push_back(pinned(i)), p_.g_upper.push_back(pinned(i));
+    for (std::size_t a = 0; a < others_.size(); ++a) rows(z_, 0, 0);
+    m_ = static_cast<Eigen::Index>(p_.g_lower.size());
+    p_.objective = [this](const double* x, double& f) { return f = x[ns_], true; };
+    p_.gradient = [this](const double*, double* g) {
+      std::fill(g, g + n_, 0.0);
+      g[ns_] = 1;
+      return true;
+    };
+    p_.constraints = [this](const double* x, double* g) { return constraints(x, g); };
+    p_.constraint_jacobian = [this](const double* x, double* J) { return jacobian(x, J); };
+    if (exact_hessian)
+      p_.lagrangian_hessian = [this](const double* x, double, const double* l, double* H) { return hessian(x, l, H); };
+  }
+  SeparationProblem(const SeparationProblem&) = delete;  // the callbacks hold `this`
+  SeparationProblem& operator=(const SeparationProblem&) = delete;
+
+  const NonlinearProgram& program() const { return p_; }
+
+  // A start: s on the linearised G_σ at the level δo, each y_σ' the projection of s onto the
+  // linearised G_σ', t just above the largest distance.
+  std::vector<double> start(const Vector& s, const Vector& s_ref, const Matrix& K) const {
+    std::vector<double> x(n_);
+    std::copy(s.data(), s.data() + ns_, x.begin());
+    double t = 0;
+    for (std::size_t a = 0; a < others_.size(); ++a) {
+      const Matrix Na = D_[others_[a]].transpose() * K;
+      const Vector y = s - Na.transpose() * pseudo_inverse(Na * Na.transpose()) * (Na * (s - s_ref));
+      std::copy(y.data(), y.data() + ns_, x.begin() + y_at(a));
+      t = std::max(t, (s - y).norm());
+    }
+    x[ns_] = 1.01 * t + 1e-9;
+    return x;
+  }
+
+  // The distance to the farthest y_σ' itself, not the epigraph t (which may sit a constraint
+  // tolerance below it).
+  double value(const std::vector<double>& x) const {
+    double v = 0;
+    for (std::size_t a = 0; a < others_.size(); ++a)
+      v = std::max(v, (ConstMap(x.data(), ns_) - ConstMap(x.data() + y_at(a), ns_)).norm());
+    return v;
+  }
+
+ private:
+  Eigen::Index y_at(std::size_t a) const { return ns_ + 1 + ns_ * static_cast<Eigen::Index>(a); }
+  Eigen::Index pin_y_at(std::size_t a) const { return pin_row_ + z_ * static_cast<Eigen::Index>(a + 1); }
+  void rows(Eigen::Index count, double lo, double hi) {
+    for (Eigen::Index i = 0; i < count; ++i) p_.g_lower.push_back(lo), p_.g_upper.push_back(hi);
+  }
+
+  bool constraints(const double* x, double* g) const {
+    const ConstMap s(x, ns_);
+    Eigen::Map<Vector>(g, c_) = D_[sigma_].transpose() * phi_.gradient(x);
+    g[c_] = phi_.value(x);
+    Eigen::Index row = c_ + 1;
+    for (std::size_t a = 0; a < others_.size(); ++a, row += c_ + 1) {
+      const double* y = x + y_at(a);
+      Eigen::Map<Vector>(g + row, c_) = D_[others_[a]].transpose() * phi_.gradient(y);
+      g[row + c_] = (s - ConstMap(y, ns_)).squaredNorm() - x[ns_] * x[ns_];
+    }
+    if (z_ > 0) {
+      Eigen::Map<Vector>(g + pin_row_, z_) = N0_.transpose() * s;
+      for (std::size_t a = 0; a < others_.size(); ++a)
+        Eigen::Map<Vector>(g + pin_y_at(a), z_) = N0_.transpose() * (ConstMap(x + y_at(a), ns_) - s);
+    }
+    return std::all_of(g, g + m_, [](double v) { return std::isfinite(v); });
+  }
+
+  bool jacobian(const double* x, double* values) const {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(values, m_, n_);
+    J.setZero();
+    const ConstMap s(x, ns_);
+    J.block(0, 0, c_, ns_) = D_[sigma_].transpose() * phi_.hessian(x);
+    J.block(c_, 0, 1, ns_) = phi_.gradient(x).transpose();
+    Eigen::Index row = c_ + 1;
+    for (std::size_t a = 0; a < others_.size(); ++a, row += c_ + 1) {
+      const double* y = x + y_at(a);
+      J.block(row, y_at(a), c_, ns_) = D_[others_[a]].transpose() * phi_.hessian(y);
+      const Vector diff = s - ConstMap(y, ns_);
+      J.block(row + c_, 0, 1, ns_) = 2 * diff.transpose();
+      J.block(row + c_, y_at(a), 1, ns_) = -2 * diff.transpose();
+      J(row + c_, ns_) = -2 * x[ns_];
+    }
+    if (z_ > 0) {
+      J.block(pin_row_, 0, z_, ns_) = N0_.transpose();
+      for (std::size_t a = 0; a < others_.size(); ++a) {
+        J.block(pin_y_at(a), 0, z_, ns_) = -N0_.transpose();
+        J.block(pin_y_at(a), y_at(a), z_, ns_) = N0_.transpose();
+      }
+    }
+    return true;
+  }
+
+  // Σ λᵢ ∇²gᵢ (the objective t is linear); the pins are linear too.
+  bool hessian(const double* x, const double* lambda, double* values) const {
+    Eigen::Map<Matrix> H(values, n_, n_);
+    H.setZero();
+    const ConstMap l(lambda, m_);
+    H.topLeftCorner(ns_, ns_) = phi_.contracted_third(x, D_[sigma_] * l.head(c_)) + l(c_) * phi_.hessian(x);
+    Eigen::Index row = c_ + 1;
+    for (std::size_t a = 0; a < others_.size(); ++a, row += c_ + 1) {
+      const Eigen::Index col = y_at(a);
+      const double mu = l(row + c_);  // multiplier of |s − y|² − t²
+      H.block(col, col, ns_, ns_) = phi_.contracted_third(x + col, D_[others_[a]] * l.segment(row, c_));
+      H.block(col, col, ns_, ns_).diagonal().array() += 2 * mu;
+      H.topLeftCorner(ns_, ns_).diagonal().array() += 2 * mu;
+      H.block(col, 0, ns_, ns_).diagonal().array() -= 2 * mu;
+      H.block(0, col, ns_, ns_).diagonal().array() -= 2 * mu;
+      H(ns_, ns_) -= 2 * mu;
+    }
+    return true;
+  }
+
+  const Potential& phi_;
+  const std::vector<Matrix>& D_;
+  std::size_t sigma_;
+  std::vector<std::size_t> others_;
+  const Matrix& N0_;
+  Eigen::Index ns_, c_, z_, n_ = 0, m_ = 0, pin_row_ = 0;
+  NonlinearProgram p_;
+};
+
+// Lemma 2's sufficient εv(D) < 2 σ(bs) D' / σ̄(Hs), with D' the strips' separation D − 2δm (the
+// spec's δm if the strips are then apart, else δm = D/4), σ̄(Hs) sampled over the shapes.
+void lemma2_bound(const Model& model, const Decomposition& d, const ControlTerms& terms, SeparationDistance& out) {
+  out.delta_m = terms.pbsc_delta_m.value_or(-1);
+  out.eps_v = terms.pbsc_eps_v.value_or(-1);
+  const double dm = std::max(0.0, out.delta_m);
+  out.strip_separation = out.D - 2 * dm;
+  out.eps_v_delta_m = out.strip_separation > 0 ? dm : out.D / 4;
+  out.bs_min = terms.bs.empty() ? 0 : *std::min_element(terms.bs.begin(), terms.bs.end());
+  Sampler sampler(model);
+  for (int k = 0; k < 32; ++k) {
+    const Matrix Hs = evaluate(d.Hs, sampler.next().values);
+    out.hs_max = std::max(out.hs_max, Eigen::SelfAdjointEigenSolver<Matrix>(Hs).eigenvalues().maxCoeff());
+  }
+  if (out.hs_max > 0) out.eps_v_bound = 2 * out.bs_min * (out.D - 2 * out.eps_v_delta_m) / out.hs_max;
 }
 
 }  // namespace
@@ -61,12 +264,11 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
                                        const std::vector<Eigen::VectorXd>& points, const DesignOptions& options) {
   SeparationDistance out;
   const unsigned ns = model.ns();
-  const std::size_t P = points.size();
   if (!model.control.present || model.control.phi_s.is_zero()) {
     out.reason = "the spec has no navigation potential ϕs";
     return out;
   }
-  if (P < 2) {
+  if (points.size() < 2) {
     out.reason = "a switching set needs at least two configurations to be separated";
     return out;
   }
@@ -76,173 +278,40 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
     return out;
   }
   const GiNaC::exmap at = pbsc_values(model);
-  std::vector<GiNaC::symbol> s_symbols;
-  for (const auto& c : model.s) s_symbols.push_back(c.symbol);
-  const GiNaC::matrix hess = GiNaC::ex_to<GiNaC::matrix>(terms.hess_phi.subs(at).evalm());
-  Potential phi{ns, CompiledExpression(model.control.phi_s.subs(at), s_symbols),
-                CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.grad_phi.subs(at).evalm()), s_symbols),
-                CompiledMatrix(hess, s_symbols), {}};
-  for (const auto& sj : s_symbols) phi.third.emplace_back(GiNaC::ex_to<GiNaC::matrix>(hess.diff(sj)), s_symbols);
-
-  // A minimiser of ϕs to linearise the manifolds at (s_d; for formations, the formation nearest s0).
-  Eigen::VectorXd s0(ns), s_ref(ns);
+  const Potential phi(model, terms, at);
+  Vector s0(ns);
   for (unsigned i = 0; i < ns; ++i) s0(i) = evaluate(model.simulation.q0[i], at);
-  bool target = true;
-  for (unsigned i = 0; i < ns; ++i) target &= model.control.target_given[i];
-  for (unsigned i = 0; i < ns; ++i) s_ref(i) = target ? evaluate(model.control.target[i], at) : s0(i);
-  for (int k = 0; k < 50; ++k) {
-    const Eigen::VectorXd g = phi.gradient(s_ref.data());
-    if (g.norm() < 1e-13) break;
-    s_ref -= pseudo_inverse(phi.hessian(s_ref.data())) * g;
-  }
+  const Vector s_ref = reference_point(model, phi, at, s0);
   out.phi_max = std::max(phi.value(s0.data()), out.delta_o);
-  const Eigen::MatrixXd K_ref = phi.hessian(s_ref.data());
-  // Where ϕs is quadratic with a singular K (a formation's free translations), ϕs and every G_σ
-  // are invariant along null(K): pin s there, and the nearest points y_σ' to s, or Newton wanders
-  // along a flat valley.
-  Eigen::MatrixXd N0(ns, 0);
-  if (excitation_weight(model, at).quadratic) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(K_ref);
-    const double scale = std::max(1e-300, eig.eigenvalues().cwiseAbs().maxCoeff());
-    for (Eigen::Index i = 0; i < K_ref.rows(); ++i)
-      if (std::abs(eig.eigenvalues()(i)) <= 1e-9 * scale) {
-        N0.conservativeResize(ns, N0.cols() + 1);
-        N0.col(N0.cols() - 1) = eig.eigenvectors().col(i);
-      }
-  }
-  const Eigen::Index z = N0.cols();
-  const Eigen::VectorXd pinned = N0.transpose() * s_ref;
-
+  const Matrix K = phi.hessian(s_ref.data());
+  const Matrix N0 = invariant_directions(model, at, K);
+  const Vector pinned = N0.transpose() * s_ref;
   const DsField Ds(model, d);
-  std::vector<Eigen::MatrixXd> D;
+  std::vector<Matrix> D;
   for (const auto& r : points) D.push_back(Ds.value(r));
-  const Eigen::Index c = D[0].cols();
 
   std::mt19937 rng(20170101u);
   std::normal_distribution<double> normal(0.0, 1.0);
   out.D = std::numeric_limits<double>::infinity();
-  for (std::size_t sigma = 0; sigma < P; ++sigma) {
-    std::vector<std::size_t> others;
-    for (std::size_t o = 0; o < P; ++o)
-      if (o != sigma) others.push_back(o);
-    const Eigen::Index n = ns + 1 + static_cast<Eigen::Index>(ns * others.size());
-    auto y_at = [&](std::size_t a) { return ns + 1 + ns * a; };
-    NonlinearProgram program;
-    program.x_lower.assign(n, -INFINITY);
-    program.x_upper.assign(n, INFINITY);
-    program.x_lower[ns] = 0;  // t
-    auto add_rows = [&](Eigen::Index rows, double lo, double hi) {
-      for (Eigen::Index i = 0; i < rows; ++i) program.g_lower.push_back(lo), program.g_upper.push_back(hi);
-    };
-    add_rows(c, 0, 0);
-    add_rows(1, out.delta_o, out.phi_max);
-    for (std::size_t a = 0; a < others.size(); ++a) add_rows(c, 0, 0), add_rows(1, -INFINITY, 0);
-    const Eigen::Index pin_row = static_cast<Eigen::Index>(program.g_lower.size());
-    for (Eigen::Index i = 0; i < z; ++i) program.g_lower.push_back(pinned(i)), program.g_upper.push_back(pinned(i));
-    for (std::size_t a = 0; a < others.size(); ++a) add_rows(z, 0, 0);
-    const Eigen::Index m = static_cast<Eigen::Index>(program.g_lower.size());
-    program.objective = [&](const double* x, double& f) { return f = x[ns], true; };
-    program.gradient = [&](const double*, double* g) {
-      std::fill(g, g + n, 0.0);
-      g[ns] = 1;
-      return true;
-    };
-    program.constraints = [&](const double* x, double* g) {
-      const Eigen::Map<const Eigen::VectorXd> s(x, ns);
-      Eigen::Map<Eigen::VectorXd>(g, c) = D[sigma].transpose() * phi.gradient(x);
-      g[c] = phi.value(x);
-      Eigen::Index row = c + 1;
-      for (std::size_t a = 0; a < others.size(); ++a) {
-        const double* y = x + y_at(a);
-        Eigen::Map<Eigen::VectorXd>(g + row, c) = D[others[a]].transpose() * phi.gradient(y);
-        g[row + c] = (s - Eigen::Map<const Eigen::VectorXd>(y, ns)).squaredNorm() - x[ns] * x[ns];
-        row += c + 1;
-      }
-      if (z > 0) {
-        Eigen::Map<Eigen::VectorXd>(g + pin_row, z) = N0.transpose() * s;
-        for (std::size_t a = 0; a < others.size(); ++a)
-          Eigen::Map<Eigen::VectorXd>(g + pin_row + z * static_cast<Eigen::Index>(a + 1), z) =
-              N0.transpose() * (Eigen::Map<const Eigen::VectorXd>(x + y_at(a), ns) - s);
-      }
-      return std::all_of(g, g + m, [](double v) { return std::isfinite(v); });
-    };
-    program.constraint_jacobian = [&](const double* x, double* jac) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jac, m, n);
-      J.setZero();
-      const Eigen::Map<const Eigen::VectorXd> s(x, ns);
-      J.block(0, 0, c, ns) = D[sigma].transpose() * phi.hessian(x);
-      J.block(c, 0, 1, ns) = phi.gradient(x).transpose();
-      Eigen::Index row = c + 1;
-      for (std::size_t a = 0; a < others.size(); ++a) {
-        const double* y = x + y_at(a);
-        const Eigen::Index col = static_cast<Eigen::Index>(y_at(a));
-        J.block(row, col, c, ns) = D[others[a]].transpose() * phi.hessian(y);
-        const Eigen::VectorXd diff = s - Eigen::Map<const Eigen::VectorXd>(y, ns);
-        J.block(row + c, 0, 1, ns) = 2 * diff.transpose();
-        J.block(row + c, col, 1, ns) = -2 * diff.transpose();
-        J(row + c, ns) = -2 * x[ns];
-        row += c + 1;
-      }
-      if (z > 0) {
-        J.block(pin_row, 0, z, ns) = N0.transpose();
-        for (std::size_t a = 0; a < others.size(); ++a) {
-          const Eigen::Index r0 = pin_row + z * static_cast<Eigen::Index>(a + 1);
-          J.block(r0, 0, z, ns) = -N0.transpose();
-          J.block(r0, static_cast<Eigen::Index>(y_at(a)), z, ns) = N0.transpose();
-        }
-      }
-      return true;
-    };
-
-    if (options.exact_hessian) program.lagrangian_hessian = [&](const double* x, double, const double* lambda, double* h) {
-      Eigen::Map<Eigen::MatrixXd> H(h, n, n);
-      H.setZero();
-      const Eigen::Map<const Eigen::VectorXd> l(lambda, m);
-      H.topLeftCorner(ns, ns) = phi.contracted_third(x, D[sigma] * l.head(c)) + l(c) * phi.hessian(x);
-      Eigen::Index row = c + 1;
-      for (std::size_t a = 0; a < others.size(); ++a) {
-        const Eigen::Index col = static_cast<Eigen::Index>(y_at(a));
-        const double mu = l(row + c);  // multiplier of |s − y|² − t²
-        H.block(col, col, ns, ns) = phi.contracted_third(x + col, D[others[a]] * l.segment(row, c));
-        H.block(col, col, ns, ns).diagonal().array() += 2 * mu;
-        H.topLeftCorner(ns, ns).diagonal().array() += 2 * mu;
-        H.block(col, 0, ns, ns).diagonal().array() -= 2 * mu;
-        H.block(0, col, ns, ns).diagonal().array() -= 2 * mu;
-        H(ns, ns) -= 2 * mu;
-        row += c + 1;
-      }
-      return true;
-    };
-
-    // Starts: directions in the linearised G_σ (and in range K, where ϕs changes), scaled to δo.
-    const Eigen::MatrixXd N = D[sigma].transpose() * K_ref;
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(N);
-    const Eigen::MatrixXd tangent = lu.kernel();
+  for (std::size_t sigma = 0; sigma < points.size(); ++sigma) {
+    const SeparationProblem problem(phi, D, sigma, out.delta_o, out.phi_max, N0, pinned, options.exact_hessian);
+    // Starting directions in the linearised G_σ and in range K (where ϕs changes).
+    const Matrix tangent = Eigen::FullPivLU<Matrix>(D[sigma].transpose() * K).kernel();
     for (int k = 0; k < options.starts; ++k) {
-      Eigen::VectorXd w(tangent.cols());
+      Vector w(tangent.cols());
       for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = normal(rng);
-      Eigen::VectorXd v = tangent * w;
+      Vector v = tangent * w;
       v -= N0 * (N0.transpose() * v);  // s starts on the pinned slice
-      const double curvature = v.dot(K_ref * v);
+      const double curvature = v.dot(K * v);
       if (!(curvature > 1e-12 * v.squaredNorm())) continue;
-      std::vector<double> x(n);
-      const Eigen::VectorXd s = s_ref + std::sqrt(2 * out.delta_o / curvature) * v;
-      std::copy(s.data(), s.data() + ns, x.begin());
-      double t = 0;
-      for (std::size_t a = 0; a < others.size(); ++a) {
-        const Eigen::MatrixXd Na = D[others[a]].transpose() * K_ref;
-        const Eigen::VectorXd y = s - Na.transpose() * pseudo_inverse(Na * Na.transpose()) * (Na * (s - s_ref));
-        std::copy(y.data(), y.data() + ns, x.begin() + static_cast<long>(y_at(a)));
-        t = std::max(t, (s - y).norm());
-      }
-      x[ns] = 1.01 * t + 1e-9;
+      const std::vector<double> x0 = problem.start(s_ref + std::sqrt(2 * out.delta_o / curvature) * v, s_ref, K);
       ++out.solver.starts;
-      NlpResult r = solve_nlp(program, x, options.nlp);
+      NlpResult r = solve_nlp(problem.program(), x0, options.nlp);
       out.solver.iterations += r.iterations;
-      if (!r.converged) {  // Newton on a degenerate problem (a formation's free translation) can stall
-        NonlinearProgram quasi_newton = program;
+      if (!r.converged && problem.program().lagrangian_hessian) {  // Newton can stall where quasi-Newton does not
+        NonlinearProgram quasi_newton = problem.program();
         quasi_newton.lagrangian_hessian = nullptr;
-        r = solve_nlp(quasi_newton, x, options.nlp);
+        r = solve_nlp(quasi_newton, x0, options.nlp);
         out.solver.iterations += r.iterations;
       }
       if (!r.converged) {
@@ -250,16 +319,11 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
         continue;
       }
       ++out.solver.converged;
-      // The value is the distance to the farthest y_σ' itself, not Ipopt's t (which may sit a
-      // constraint tolerance below it).
-      const Eigen::Map<const Eigen::VectorXd> s_opt(r.x.data(), ns);
-      double value = 0;
-      for (std::size_t a = 0; a < others.size(); ++a)
-        value = std::max(value, (s_opt - Eigen::Map<const Eigen::VectorXd>(r.x.data() + y_at(a), ns)).norm());
+      const double value = problem.value(r.x);
       if (value < out.D) {
         out.D = value;
         out.sigma = static_cast<unsigned>(sigma + 1);
-        out.witness = Eigen::Map<const Eigen::VectorXd>(r.x.data(), ns);
+        out.witness = ConstMap(r.x.data(), ns);
       }
     }
   }
@@ -272,20 +336,7 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
   }
   out.evaluated = true;
   out.solver.status = "converged";
-
-  // Lemma 2's sufficient εv(D) < 2 σ(bs) D' / σ̄(Hs), with D' the strips' separation.
-  out.delta_m = terms.pbsc_delta_m.value_or(-1);
-  out.eps_v = terms.pbsc_eps_v.value_or(-1);
-  const double dm = std::max(0.0, out.delta_m);
-  out.strip_separation = out.D - 2 * dm;
-  out.eps_v_delta_m = out.strip_separation > 0 ? dm : out.D / 4;
-  out.bs_min = terms.bs.empty() ? 0 : *std::min_element(terms.bs.begin(), terms.bs.end());
-  Sampler sampler(model);
-  for (int k = 0; k < 32; ++k) {
-    const Eigen::MatrixXd Hs = evaluate(d.Hs, sampler.next().values);
-    out.hs_max = std::max(out.hs_max, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Hs).eigenvalues().maxCoeff());
-  }
-  if (out.hs_max > 0) out.eps_v_bound = 2 * out.bs_min * (out.D - 2 * out.eps_v_delta_m) / out.hs_max;
+  lemma2_bound(model, d, terms, out);
   return out;
 }
 

@@ -34,7 +34,8 @@ struct SwitchingObjective {
   Eigen::MatrixXd gramian(const double* x) const {
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(weight.U.cols(), weight.U.cols());
     for (unsigned s = 0; s < points; ++s) {
-      const Eigen::MatrixXd W = weight.U.transpose() * weight.K * Ds.value(Eigen::Map<const Eigen::VectorXd>(x + s * nr, nr));
+      const Eigen::MatrixXd W =
+          weight.U.transpose() * weight.K * Ds.value(Eigen::Map<const Eigen::VectorXd>(x + s * nr, nr));
       A += W * W.transpose();
     }
     return A;
@@ -68,8 +69,9 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
   const unsigned nr = model.nr();
   const std::vector<Eigen::VectorXd> hand = spec_switching_points(model);
   out.hand_given = !hand.empty();
-  int points = options.points > 0 ? options.points : model.design.points > 0 ? model.design.points
-                                                                             : static_cast<int>(hand.size());
+  int points = options.points > 0        ? options.points
+               : model.design.points > 0 ? model.design.points
+                                         : static_cast<int>(hand.size());
   if (!model.control.present || model.control.phi_s.is_zero()) {
     out.reason = "the spec has no navigation potential ϕs";
     return out;
@@ -84,16 +86,18 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
   const int needed = static_cast<int>((out.dimension + columns - 1) / std::max(1u, columns));
   if (points == 0) points = std::max(2, needed);
   if (points < needed) {
-    out.reason = fmt::format("{} switching configurations cannot excite {} directions with {} column(s) of Ds each; "
-                             "at least {} are needed",
-                             points, out.dimension, columns, needed);
+    out.reason = fmt::format(
+        "{} switching configurations cannot excite {} directions with {} column(s) of Ds each; "
+        "at least {} are needed",
+        points, out.dimension, columns, needed);
     return out;
   }
   std::vector<double> lower, upper;
   for (unsigned i = 0; i < nr; ++i) {
     if (!model.r_bounded[i] && !terms.r_is_angle[i]) {
-      out.reason = fmt::format("shape coordinate '{}' has no bounds to design within: add bounds: {{{}: [lower, upper]}}",
-                               model.r[i].name, model.r[i].name);
+      out.reason =
+          fmt::format("shape coordinate '{}' has no bounds to design within: add bounds: {{{}: [lower, upper]}}",
+                      model.r[i].name, model.r[i].name);
       return out;
     }
     lower.push_back(model.r_bounds[i].first);
@@ -145,10 +149,9 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
     if (best.empty() || f < best_f) best = r.x, best_f = f;
   }
   if (best.empty()) {
-    out.reason = out.solver.starts == 0
-                     ? "every starting point gives a singular Gramian"
-                     : fmt::format("Ipopt did not converge from any of {} starts ({})", out.solver.starts,
-                                   out.solver.status);
+    out.reason = out.solver.starts == 0 ? "every starting point gives a singular Gramian"
+                                        : fmt::format("Ipopt did not converge from any of {} starts ({})",
+                                                      out.solver.starts, out.solver.status);
     return out;
   }
   out.solver.status = "converged";

@@ -87,11 +87,13 @@ std::string design_markdown(const Model& model, const Design& design) {
   if (!w.evaluated) {
     md += "Not designed: " + w.reason + ".\n\n";
   } else {
-    md += "| set | configurations r_σ | log det G | margin λ_min(G) | G_σ meet only at s_d (28) |\n"
-          "|---|---|---|---|---|\n";
+    md +=
+        "| set | configurations r_σ | log det G | margin λ_min(G) | G_σ meet only at s_d (28) |\n"
+        "|---|---|---|---|---|\n";
     if (w.hand_given)
-      md += fmt::format("| spec (hand-chosen) | {} | {} | {:.6g} | {} |\n", set_text(model, spec_switching_points(model)),
-                        log_det_text(w.hand_log_det), w.hand_margin, mark(w.hand_margin > 0));
+      md +=
+          fmt::format("| spec (hand-chosen) | {} | {} | {:.6g} | {} |\n", set_text(model, spec_switching_points(model)),
+                      log_det_text(w.hand_log_det), w.hand_margin, mark(w.hand_margin > 0));
     md += fmt::format("| design | {} | {} | {:.6g} | {} |\n\n", set_text(model, w.points), log_det_text(w.log_det),
                       w.margin, mark(w.separated));
     md += fmt::format("On {} directions of S. {}", w.dimension, solver_text(w.solver));
@@ -102,10 +104,11 @@ std::string design_markdown(const Model& model, const Design& design) {
   md += "### Separation of the switching manifolds (Theorem 3, eq. 28; Lemma 2)\n\n";
   const SeparationDistance& a = design.separation_spec.evaluated ? design.separation_spec : design.separation_design;
   if (a.evaluated)
-    md += fmt::format("D = min over s on G_σ with δo = {:.4g} ≤ ϕs(s) ≤ ϕs(s0) = {:.4g} of max over σ' ≠ σ of "
-                      "dist(s, G_σ'): the distance the robot must travel after a switch. Ipopt's smallest local "
-                      "minimum over its starts (an estimate from above, not a certificate).\n\n",
-                      a.delta_o, a.phi_max);
+    md += fmt::format(
+        "D = min over s on G_σ with δo = {:.4g} ≤ ϕs(s) ≤ ϕs(s0) = {:.4g} of max over σ' ≠ σ of "
+        "dist(s, G_σ'): the distance the robot must travel after a switch. Ipopt's smallest local "
+        "minimum over its starts (an estimate from above, not a certificate).\n\n",
+        a.delta_o, a.phi_max);
   md += "| set | D | attained | strips: D − 2δm | Lemma 2: εv < 2σ(bs)(D − 2δm)/σ̄(Hs) |\n|---|---|---|---|---|\n";
   md += separation_row(model, design.separation_spec);
   md += separation_row(model, design.separation_design) + "\n";
@@ -124,8 +127,9 @@ std::string design_markdown(const Model& model, const Design& design) {
     md += head + " log det Ḡ | margin λ_min(Ḡ) |\n" + rule + "---|---|\n";
     md += spec_row + fmt::format(" {} | {:.6g} |\n", log_det_text(p.hand_log_det), p.hand_margin);
     md += design_row + fmt::format(" {} | {:.6g} |\n\n", log_det_text(p.log_det), p.margin);
-    md += fmt::format("Averaged over a {:.4g} s window; the profile stays inside the shape bounds. Condition (23) {}. {}\n\n",
-                      p.window, p.excited ? "holds" : "**fails**", solver_text(p.solver));
+    md += fmt::format(
+        "Averaged over a {:.4g} s window; the profile stays inside the shape bounds. Condition (23) {}. {}\n\n",
+        p.window, p.excited ? "holds" : "**fails**", solver_text(p.solver));
   }
   return md;
 }
@@ -189,7 +193,8 @@ std::string design_fragment(const Model& model, const Design& design) {
     out += "  pbsc:\n    switching:\n";
     for (const auto& r : w.points) {
       std::string items;
-      for (unsigned i = 0; i < model.nr(); ++i) items += fmt::format("{}{}: {:.10g}", i ? ", " : "", model.r[i].name, r(i));
+      for (unsigned i = 0; i < model.nr(); ++i)
+        items += fmt::format("{}{}: {:.10g}", i ? ", " : "", model.r[i].name, r(i));
       out += "      - {" + items + "}\n";
     }
   }

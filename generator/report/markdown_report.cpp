@@ -182,11 +182,12 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
 }
 
 std::string controllability_markdown(const Model& model, const Decomposition& d, const Controllability& c,
-                                    const Excitation& e) {
+                                     const Excitation& e) {
   std::string md = "## Controllability (Sec. IV-C)\n\n";
-  md += "Generic ranks proved by exact row reduction; the rank-drop sets are the r-dependent factors of "
-        "the gcd of the maximal minors.\n\n| test | rank | controllable | depth | growth | singular set |\n"
-        "|---|---|---|---|---|---|\n";
+  md +=
+      "Generic ranks proved by exact row reduction; the rank-drop sets are the r-dependent factors of "
+      "the gcd of the maximal minors.\n\n| test | rank | controllable | depth | growth | singular set |\n"
+      "|---|---|---|---|---|---|\n";
   auto row = [&](const char* name, const RankCondition& r) {
     std::string growth, singular;
     for (std::size_t k = 0; k < r.growth.size(); ++k) {
