@@ -1,5 +1,6 @@
 #include "design/d_optimal.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 
@@ -35,12 +36,47 @@ std::vector<std::vector<double>> starting_points(const std::vector<double>& lowe
   return out;
 }
 
+namespace {
 void snap_to_bounds(std::vector<double>& x, const std::vector<double>& lower, const std::vector<double>& upper) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double tol = 1e-6 * std::max(1.0, upper[i] - lower[i]);
     if (std::abs(x[i] - lower[i]) < tol) x[i] = lower[i];
     if (std::abs(x[i] - upper[i]) < tol) x[i] = upper[i];
   }
+}
+}  // namespace
+
+std::vector<double> best_local_optimum(const NonlinearProgram& program, const std::vector<std::vector<double>>& starts,
+                                       const NlpOptions& options, SolverSummary& summary) {
+  std::vector<double> best;
+  double best_f = 0;
+  for (const auto& start : starts) {
+    double f = 0;
+    if (!program.objective(start.data(), f)) continue;  // e.g. a singular Gramian: no direction to follow
+    ++summary.starts;
+    NlpResult r = solve_nlp(program, start, options);
+    summary.iterations += r.iterations;
+    if (!r.converged) {
+      if (summary.status.empty()) summary.status = r.status;
+      continue;
+    }
+    ++summary.converged;
+    if (program.g_lower.empty()) {
+      std::vector<double> snapped = r.x;
+      snap_to_bounds(snapped, program.x_lower, program.x_upper);
+      double fs = 0, fx = 0;
+      if (program.objective(snapped.data(), fs) && program.objective(r.x.data(), fx) && fs <= fx + 1e-12 * std::abs(fx))
+        r.x = snapped;
+    }
+    if (program.objective(r.x.data(), f) && (best.empty() || f < best_f)) best = r.x, best_f = f;
+  }
+  if (!best.empty()) summary.status = "converged";
+  return best;
+}
+
+std::string no_optimum_reason(const SolverSummary& summary, const std::string& undefined_at_every_start) {
+  if (summary.starts == 0) return undefined_at_every_start;
+  return fmt::format("Ipopt did not converge from any of {} starts ({})", summary.starts, summary.status);
 }
 
 }  // namespace pcdgen

@@ -3,7 +3,11 @@
 // A = Uᵀ G U, and its exact derivative df = −tr(A⁻¹ dA).
 #include <Eigen/Dense>
 #include <random>
+#include <string>
 #include <vector>
+
+#include "design/design.hpp"
+#include "design/nlp.hpp"
 
 namespace pcdgen {
 
@@ -20,8 +24,14 @@ LogDet log_det(const Eigen::MatrixXd& A);
 std::vector<std::vector<double>> starting_points(const std::vector<double>& lower, const std::vector<double>& upper,
                                                  const std::vector<std::vector<double>>& given, int count);
 
-// Ipopt stops a hair inside active bounds; put such variables on the bound so a design at a
-// vertex is reported exactly there.
-void snap_to_bounds(std::vector<double>& x, const std::vector<double>& lower, const std::vector<double>& upper);
+// Ipopt from every start where the objective is defined; the best converged point (empty if
+// none), with the runs summarised. Without general constraints, variables Ipopt left a hair
+// inside an active bound are put on it when that is no worse, so a design at a vertex is
+// reported exactly there.
+std::vector<double> best_local_optimum(const NonlinearProgram& program, const std::vector<std::vector<double>>& starts,
+                                       const NlpOptions& options, SolverSummary& summary);
+
+// Why best_local_optimum found nothing, in words.
+std::string no_optimum_reason(const SolverSummary& summary, const std::string& undefined_at_every_start);
 
 }  // namespace pcdgen

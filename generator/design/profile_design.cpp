@@ -155,30 +155,13 @@ ProfileDesign design_profile(const Model& model, const Decomposition& d, const C
   };
   assess(out.hand_values, out.hand_log_det, out.hand_margin);
 
-  std::vector<double> best;
-  double best_f = 0;
-  for (const auto& start : starting_points(out.lower, out.upper, {out.hand_values}, options.starts)) {
-    double f0 = 0;
-    if (!objective.value(start.data(), f0)) continue;
-    ++out.solver.starts;
-    NlpResult r = solve_nlp(program, start, options.nlp);
-    out.solver.iterations += r.iterations;
-    if (!r.converged) {
-      if (out.solver.status.empty()) out.solver.status = r.status;
-      continue;
-    }
-    ++out.solver.converged;
-    double f = 0;
-    if (objective.value(r.x.data(), f) && (best.empty() || f < best_f)) best = r.x, best_f = f;
-  }
+  const std::vector<double> best = best_local_optimum(
+      program, starting_points(out.lower, out.upper, {out.hand_values}, options.starts), options.nlp, out.solver);
   if (best.empty()) {
-    out.reason = out.solver.starts == 0 ? "every starting point leaves a direction of S unexcited"
-                                        : fmt::format("Ipopt did not converge from any of {} starts ({})",
-                                                      out.solver.starts, out.solver.status);
+    out.reason = no_optimum_reason(out.solver, "every starting point leaves a direction of S unexcited");
     return out;
   }
   out.evaluated = true;
-  out.solver.status = "converged";
   out.values = best;
   out.excited = assess(best, out.log_det, out.margin);
   return out;

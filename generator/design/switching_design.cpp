@@ -124,37 +124,12 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
       for (unsigned i = 0; i < nr; ++i) x.push_back(lower[i] + (upper[i] - lower[i]) * (s + 0.5) / points);
     given.push_back(x);
   }
-  const auto starts = starting_points(program.x_lower, program.x_upper, given, options.starts);
-
-  std::vector<double> best;
-  double best_f = 0;
-  for (const auto& start : starts) {
-    double f0 = 0;
-    if (!objective.value(start.data(), f0)) continue;  // a singular start: no direction to follow
-    ++out.solver.starts;
-    NlpResult r = solve_nlp(program, start, options.nlp);
-    out.solver.iterations += r.iterations;
-    if (!r.converged) {
-      if (out.solver.status.empty()) out.solver.status = r.status;
-      continue;
-    }
-    ++out.solver.converged;
-    std::vector<double> snapped = r.x;
-    snap_to_bounds(snapped, program.x_lower, program.x_upper);
-    double fs = 0, fx = 0;
-    if (objective.value(snapped.data(), fs) && objective.value(r.x.data(), fx) && fs <= fx + 1e-12 * std::abs(fx))
-      r.x = snapped;
-    double f = 0;
-    objective.value(r.x.data(), f);
-    if (best.empty() || f < best_f) best = r.x, best_f = f;
-  }
+  const std::vector<double> best = best_local_optimum(
+      program, starting_points(program.x_lower, program.x_upper, given, options.starts), options.nlp, out.solver);
   if (best.empty()) {
-    out.reason = out.solver.starts == 0 ? "every starting point gives a singular Gramian"
-                                        : fmt::format("Ipopt did not converge from any of {} starts ({})",
-                                                      out.solver.starts, out.solver.status);
+    out.reason = no_optimum_reason(out.solver, "every starting point gives a singular Gramian");
     return out;
   }
-  out.solver.status = "converged";
   out.evaluated = true;
   for (int s = 0; s < points; ++s) out.points.push_back(Eigen::Map<const Eigen::VectorXd>(best.data() + s * nr, nr));
   std::sort(out.points.begin(), out.points.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
