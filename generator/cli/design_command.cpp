@@ -41,6 +41,8 @@ std::function<int()> add_design(CLI::App& app) {
   cmd->add_option("--json", o->json, "write the design report as JSON to FILE");
   cmd->add_option("--markdown", o->markdown, "write the design report as Markdown to FILE (default: standard output)");
   cmd->add_flag("--verbose-ipopt", o->design.nlp.verbose, "show Ipopt's iteration log");
+  cmd->add_option("--max-iterations", o->design.nlp.max_iterations, "Ipopt's iteration limit per run (default 500)")
+      ->check(CLI::Range(1, 100000));
   cmd->add_flag("-q,--quiet", o->quiet, "do not print the report");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;

@@ -31,6 +31,16 @@ grep -A5 '"switching_set"' "$work/a.json" | grep -Eq '"margin": (3750|3749\.99)'
 "$pcdgen" design "$top/systems/hopping_robot.yaml" --no-separation --starts 1 --verbose-ipopt > "$work/v.txt" 2>&1
 grep -q "EXIT:" "$work/v.txt" || fail "--verbose-ipopt printed no Ipopt log"
 
+# Ipopt stopped before converging anywhere: exit 4, a clear message, no output files.
+set +e
+"$pcdgen" design "$top/systems/vertical_coin.yaml" --max-iterations 1 --json "$work/y.json" 2> "$work/err4.txt" > /dev/null
+code=$?
+set -e
+[ "$code" -eq 4 ] || fail "unconverged design: exit $code, expected 4 ($(cat "$work/err4.txt"))"
+grep -q "vertical_coin.yaml: error: no design: Ipopt did not converge from any of 8 starts (did not converge within the iteration limit)" \
+  "$work/err4.txt" || fail "message: $(cat "$work/err4.txt")"
+[ -e "$work/y.json" ] && fail "output written although no design was found"
+
 # No control block: a located error, exit 1, no output files.
 sed '/^control:/,$d' "$top/systems/vertical_coin.yaml" > "$work/no_control.yaml"
 set +e
