@@ -11,7 +11,11 @@ Design design_system(const Model& model, const Decomposition& d, const ControlTe
   else
     out.profile.reason = "not requested";
   if (options.separation) {
-    out.separation_spec = separation_distance(model, d, terms, spec_switching_points(model), options);
+    const auto spec_points = spec_switching_points(model);
+    if (spec_points.empty())
+      out.separation_spec.reason = "the spec has no PBSC switching set";
+    else
+      out.separation_spec = separation_distance(model, d, terms, spec_points, options);
     out.separation_spec.of = "spec";
     if (out.switching.evaluated) {
       out.separation_design = separation_distance(model, d, terms, out.switching.points, options);
