@@ -32,6 +32,7 @@ add_library(pcdgen_core STATIC
   emit/cse.cpp
   emit/cpp_printer.cpp
   emit/function_body.cpp
+  emit/allocation.cpp
   emit/output.cpp
   emit/template_renderer.cpp
   emit/system_emitter.cpp

@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 1
-#error "this file was generated for pcdgen runtime version 1; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 2
+#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::hopping_robot {
@@ -127,15 +127,15 @@ struct Model {
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double l_ = q(2);
-    const double t0_ = P.ml*(l_*l_);
-    const double t1_ = -P.Ib;
+    const double t__0 = P.ml*(l_*l_);
+    const double t__1 = -P.Ib;
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0) = t0_;
-    k.Ds(1) = t1_;
-    k.S(0, 0) = t0_;
-    k.S(1, 0) = t1_;
+    k.Ds(0) = t__0;
+    k.Ds(1) = t__1;
+    k.S(0, 0) = t__0;
+    k.S(1, 0) = t__1;
     k.S(2, 1) = 1.0;
   }
 
@@ -168,6 +168,28 @@ struct Model {
     B(2, 1) = 1.0;
   }
 
+  // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
+  // u = (SᵀB)⁻¹ rhs, with each block's determinant and Hadamard bound for the singularity test.
+  // When SᵀB does not split into square blocks of at most 3×3, allocation_by_blocks is false and
+  // the runtime factorises SᵀB instead.
+  static constexpr bool allocation_by_blocks = true;
+  static constexpr int allocation_blocks = 2;
+  static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                               [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
+                               Vec<allocation_blocks>& bound) noexcept {
+    const double l_ = q(2);
+    const double rhs__0 = rhs(0);
+    const double rhs__1 = rhs(1);
+    const double t__0 = P.Ib + P.ml*(l_*l_);
+    u.setZero();
+    det(0) = t__0;
+    bound(0) = std::sqrt(t__0*t__0);
+    u(0) = rhs__0/t__0;
+    det(1) = 1.0;
+    bound(1) = 1.0;
+    u(1) = rhs__1;
+  }
+
   // ∂V/∂q of the potential energy.
   static void potential_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                  Vec<n>& dV) noexcept {
@@ -198,29 +220,29 @@ struct Model {
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t0_ = t*G.w;
-    const double t1_ = std::sin(t0_);
-    const double t2_ = std::cos(t0_);
+    const double t__0 = t*G.w;
+    const double t__1 = std::sin(t__0);
+    const double t__2 = std::cos(t__0);
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = (P.alpha + 2.0)*P.d*(1.0/2.0) + P.alpha*P.d*t1_*(1.0/2.0);
-    dro(0) = P.alpha*t2_*G.w*P.d*(1.0/2.0);
-    ddro(0) = -P.alpha*(G.w*G.w)*P.d*t1_*(1.0/2.0);
+    ro(0) = (P.alpha + 2.0)*P.d*(1.0/2.0) + P.alpha*t__1*P.d*(1.0/2.0);
+    dro(0) = P.alpha*G.w*P.d*t__2*(1.0/2.0);
+    ddro(0) = -P.alpha*(G.w*G.w)*t__1*P.d*(1.0/2.0);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
   static void targets([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, Vec<n>& pbvc,
                       Vec<n>& pbsc) noexcept {
-    const double t0_ = 3.14159265358979323846*(1.0/4.0);
-    const double t1_ = 3.14159265358979323846*(3.0/4.0);
+    const double t__0 = 3.14159265358979323846*(1.0/4.0);
+    const double t__1 = 3.14159265358979323846*(3.0/4.0);
     pbvc.setZero();
     pbsc.setZero();
-    pbvc(0) = t0_;
-    pbvc(1) = t1_;
+    pbvc(0) = t__0;
+    pbvc(1) = t__1;
     pbvc(2) = 1.0;
-    pbsc(0) = t0_;
-    pbsc(1) = t1_;
+    pbsc(0) = t__0;
+    pbsc(1) = t__1;
     pbsc(2) = 1.0;
   }
 

@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 1
-#error "this file was generated for pcdgen runtime version 1; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 2
+#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::vertical_coin {
@@ -114,30 +114,30 @@ struct Model {
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
     const double theta_ = q(3);
-    const double t0_ = std::cos(theta_);
-    const double t1_ = std::sin(theta_);
+    const double t__0 = std::cos(theta_);
+    const double t__1 = std::sin(theta_);
     A_s.setZero();
     A_s(0, 0) = 1.0;
-    A_s(0, 2) = -P.rho*t0_;
+    A_s(0, 2) = -P.rho*t__0;
     A_s(1, 1) = 1.0;
-    A_s(1, 2) = -t1_*P.rho;
+    A_s(1, 2) = -t__1*P.rho;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double theta_ = q(3);
-    const double t0_ = std::cos(theta_);
-    const double t1_ = t0_*P.rho;
-    const double t2_ = std::sin(theta_);
-    const double t3_ = t2_*P.rho;
+    const double t__0 = std::cos(theta_);
+    const double t__1 = t__0*P.rho;
+    const double t__2 = std::sin(theta_);
+    const double t__3 = t__2*P.rho;
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0) = t1_;
-    k.Ds(1) = t3_;
+    k.Ds(0) = t__1;
+    k.Ds(1) = t__3;
     k.Ds(2) = 1.0;
-    k.S(0, 0) = t1_;
-    k.S(1, 0) = t3_;
+    k.S(0, 0) = t__1;
+    k.S(1, 0) = t__3;
     k.S(2, 0) = 1.0;
     k.S(3, 1) = 1.0;
   }
@@ -162,6 +162,26 @@ struct Model {
     tau0.setZero();
     B(2, 0) = 1.0;
     B(3, 1) = 1.0;
+  }
+
+  // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
+  // u = (SᵀB)⁻¹ rhs, with each block's determinant and Hadamard bound for the singularity test.
+  // When SᵀB does not split into square blocks of at most 3×3, allocation_by_blocks is false and
+  // the runtime factorises SᵀB instead.
+  static constexpr bool allocation_by_blocks = true;
+  static constexpr int allocation_blocks = 2;
+  static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                               [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
+                               Vec<allocation_blocks>& bound) noexcept {
+    const double rhs__0 = rhs(0);
+    const double rhs__1 = rhs(1);
+    u.setZero();
+    det(0) = 1.0;
+    bound(0) = 1.0;
+    u(0) = rhs__0;
+    det(1) = 1.0;
+    bound(1) = 1.0;
+    u(1) = rhs__1;
   }
 
   // ∂V/∂q of the potential energy.

@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 1
-#error "this file was generated for pcdgen runtime version 1; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 2
+#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::wmr {
@@ -100,17 +100,17 @@ struct Model {
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     const double theta_ = q(2);
-    const double t0_ = std::sin(theta_);
-    const double t1_ = -P.m*t0_*P.d;
-    const double t2_ = std::cos(theta_);
-    const double t3_ = P.m*P.d*t2_;
+    const double t__0 = std::sin(theta_);
+    const double t__1 = -P.m*t__0*P.d;
+    const double t__2 = std::cos(theta_);
+    const double t__3 = P.m*P.d*t__2;
     M.setZero();
     M(0, 0) = P.m;
-    M(0, 2) = t1_;
+    M(0, 2) = t__1;
     M(1, 1) = P.m;
-    M(1, 2) = t3_;
-    M(2, 0) = t1_;
-    M(2, 1) = t3_;
+    M(1, 2) = t__3;
+    M(2, 0) = t__1;
+    M(2, 1) = t__3;
     M(2, 2) = P.m*(P.d*P.d) + P.Ic;
   }
 
@@ -119,36 +119,36 @@ struct Model {
                        [[maybe_unused]] const Vec<n>& dq, Mat<n, n>& C) noexcept {
     const double theta_ = q(2);
     const double dtheta_ = dq(2);
-    const double t0_ = std::cos(theta_);
-    const double t1_ = std::sin(theta_);
+    const double t__0 = std::cos(theta_);
+    const double t__1 = std::sin(theta_);
     C.setZero();
-    C(0, 2) = -P.m*dtheta_*t0_*P.d;
-    C(1, 2) = -P.m*dtheta_*P.d*t1_;
+    C(0, 2) = -P.m*dtheta_*t__0*P.d;
+    C(1, 2) = -P.m*dtheta_*P.d*t__1;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
     const double theta_ = q(2);
-    const double t0_ = std::sin(theta_);
-    const double t1_ = std::cos(theta_);
+    const double t__0 = std::sin(theta_);
+    const double t__1 = std::cos(theta_);
     A_s.setZero();
-    A_s(0, 0) = t0_;
-    A_s(0, 1) = -t1_;
+    A_s(0, 0) = t__0;
+    A_s(0, 1) = -t__1;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double theta_ = q(2);
-    const double t0_ = std::cos(theta_);
-    const double t1_ = std::sin(theta_);
+    const double t__0 = std::cos(theta_);
+    const double t__1 = std::sin(theta_);
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0) = t0_;
-    k.Ds(1) = t1_;
-    k.S(0, 0) = t0_;
-    k.S(1, 0) = t1_;
+    k.Ds(0) = t__0;
+    k.Ds(1) = t__1;
+    k.S(0, 0) = t__0;
+    k.S(1, 0) = t__1;
     k.S(2, 1) = 1.0;
   }
 
@@ -172,18 +172,37 @@ struct Model {
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
     const double theta_ = q(2);
-    const double t0_ = std::cos(theta_);
-    const double t1_ = t0_/P.rw;
-    const double t2_ = std::sin(theta_);
-    const double t3_ = t2_/P.rw;
+    const double t__0 = std::cos(theta_);
+    const double t__1 = t__0/P.rw;
+    const double t__2 = std::sin(theta_);
+    const double t__3 = t__2/P.rw;
     B.setZero();
     tau0.setZero();
-    B(0, 0) = t1_;
-    B(0, 1) = t1_;
-    B(1, 0) = t3_;
-    B(1, 1) = t3_;
+    B(0, 0) = t__1;
+    B(0, 1) = t__1;
+    B(1, 0) = t__3;
+    B(1, 1) = t__3;
     B(2, 0) = P.c/P.rw;
     B(2, 1) = -P.c/P.rw;
+  }
+
+  // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
+  // u = (SᵀB)⁻¹ rhs, with each block's determinant and Hadamard bound for the singularity test.
+  // When SᵀB does not split into square blocks of at most 3×3, allocation_by_blocks is false and
+  // the runtime factorises SᵀB instead.
+  static constexpr bool allocation_by_blocks = true;
+  static constexpr int allocation_blocks = 1;
+  static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                               [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
+                               Vec<allocation_blocks>& bound) noexcept {
+    const double rhs__0 = rhs(0);
+    const double rhs__1 = rhs(1);
+    const double t__0 = P.c*rhs__0;
+    u.setZero();
+    det(0) = -P.c*2.0/(P.rw*P.rw);
+    bound(0) = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
+    u(0) = (t__0 + rhs__1)*P.rw*(1.0/2.0)/P.c;
+    u(1) = P.rw*(t__0 - rhs__1)*(1.0/2.0)/P.c;
   }
 
   // ∂V/∂q of the potential energy.

@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 1
-#error "this file was generated for pcdgen runtime version 1; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 2
+#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::wmr_experiment3 {
@@ -120,39 +120,39 @@ struct Model {
     const double theta1_ = q(6);
     const double theta2_ = q(7);
     const double theta3_ = q(8);
-    const double t0_ = std::sin(theta1_);
-    const double t1_ = -P.m1*t0_*P.d1;
-    const double t2_ = std::cos(theta1_);
-    const double t3_ = P.m1*P.d1*t2_;
-    const double t4_ = std::sin(theta2_);
-    const double t5_ = -P.d2*t4_*P.m2;
-    const double t6_ = std::cos(theta2_);
-    const double t7_ = t6_*P.d2*P.m2;
-    const double t8_ = std::sin(theta3_);
-    const double t9_ = -P.d3*P.m3*t8_;
-    const double t10_ = std::cos(theta3_);
-    const double t11_ = P.d3*t10_*P.m3;
+    const double t__0 = std::sin(theta1_);
+    const double t__1 = -P.m1*t__0*P.d1;
+    const double t__2 = std::cos(theta1_);
+    const double t__3 = P.m1*P.d1*t__2;
+    const double t__4 = std::sin(theta2_);
+    const double t__5 = -P.d2*t__4*P.m2;
+    const double t__6 = std::cos(theta2_);
+    const double t__7 = t__6*P.d2*P.m2;
+    const double t__8 = std::sin(theta3_);
+    const double t__9 = -P.d3*P.m3*t__8;
+    const double t__10 = std::cos(theta3_);
+    const double t__11 = P.d3*t__10*P.m3;
     M.setZero();
     M(0, 0) = P.m1;
-    M(0, 6) = t1_;
+    M(0, 6) = t__1;
     M(1, 1) = P.m1;
-    M(1, 6) = t3_;
+    M(1, 6) = t__3;
     M(2, 2) = P.m2;
-    M(2, 7) = t5_;
+    M(2, 7) = t__5;
     M(3, 3) = P.m2;
-    M(3, 7) = t7_;
+    M(3, 7) = t__7;
     M(4, 4) = P.m3;
-    M(4, 8) = t9_;
+    M(4, 8) = t__9;
     M(5, 5) = P.m3;
-    M(5, 8) = t11_;
-    M(6, 0) = t1_;
-    M(6, 1) = t3_;
+    M(5, 8) = t__11;
+    M(6, 0) = t__1;
+    M(6, 1) = t__3;
     M(6, 6) = P.m1*(P.d1*P.d1) + P.Ic1;
-    M(7, 2) = t5_;
-    M(7, 3) = t7_;
+    M(7, 2) = t__5;
+    M(7, 3) = t__7;
     M(7, 7) = P.Ic2 + (P.d2*P.d2)*P.m2;
-    M(8, 4) = t9_;
-    M(8, 5) = t11_;
+    M(8, 4) = t__9;
+    M(8, 5) = t__11;
     M(8, 8) = (P.d3*P.d3)*P.m3 + P.Ic3;
   }
 
@@ -165,19 +165,19 @@ struct Model {
     const double dtheta1_ = dq(6);
     const double dtheta2_ = dq(7);
     const double dtheta3_ = dq(8);
-    const double t0_ = std::cos(theta1_);
-    const double t1_ = std::sin(theta1_);
-    const double t2_ = std::cos(theta2_);
-    const double t3_ = std::sin(theta2_);
-    const double t4_ = std::cos(theta3_);
-    const double t5_ = std::sin(theta3_);
+    const double t__0 = std::cos(theta1_);
+    const double t__1 = std::sin(theta1_);
+    const double t__2 = std::cos(theta2_);
+    const double t__3 = std::sin(theta2_);
+    const double t__4 = std::cos(theta3_);
+    const double t__5 = std::sin(theta3_);
     C.setZero();
-    C(0, 6) = -t0_*P.m1*dtheta1_*P.d1;
-    C(1, 6) = -P.m1*dtheta1_*t1_*P.d1;
-    C(2, 7) = -P.d2*t2_*dtheta2_*P.m2;
-    C(3, 7) = -P.d2*dtheta2_*P.m2*t3_;
-    C(4, 8) = -P.d3*t4_*P.m3*dtheta3_;
-    C(5, 8) = -P.d3*t5_*P.m3*dtheta3_;
+    C(0, 6) = -t__0*P.m1*dtheta1_*P.d1;
+    C(1, 6) = -P.m1*dtheta1_*t__1*P.d1;
+    C(2, 7) = -P.d2*t__2*dtheta2_*P.m2;
+    C(3, 7) = -P.d2*dtheta2_*P.m2*t__3;
+    C(4, 8) = -P.d3*t__4*P.m3*dtheta3_;
+    C(5, 8) = -P.d3*t__5*P.m3*dtheta3_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -186,19 +186,19 @@ struct Model {
     const double theta1_ = q(6);
     const double theta2_ = q(7);
     const double theta3_ = q(8);
-    const double t0_ = std::sin(theta1_);
-    const double t1_ = std::cos(theta1_);
-    const double t2_ = std::sin(theta2_);
-    const double t3_ = std::cos(theta2_);
-    const double t4_ = std::sin(theta3_);
-    const double t5_ = std::cos(theta3_);
+    const double t__0 = std::sin(theta1_);
+    const double t__1 = std::cos(theta1_);
+    const double t__2 = std::sin(theta2_);
+    const double t__3 = std::cos(theta2_);
+    const double t__4 = std::sin(theta3_);
+    const double t__5 = std::cos(theta3_);
     A_s.setZero();
-    A_s(0, 0) = t0_;
-    A_s(0, 1) = -t1_;
-    A_s(1, 2) = t2_;
-    A_s(1, 3) = -t3_;
-    A_s(2, 4) = t4_;
-    A_s(2, 5) = -t5_;
+    A_s(0, 0) = t__0;
+    A_s(0, 1) = -t__1;
+    A_s(1, 2) = t__2;
+    A_s(1, 3) = -t__3;
+    A_s(2, 4) = t__4;
+    A_s(2, 5) = -t__5;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -206,27 +206,27 @@ struct Model {
     const double theta1_ = q(6);
     const double theta2_ = q(7);
     const double theta3_ = q(8);
-    const double t0_ = std::cos(theta1_);
-    const double t1_ = std::sin(theta1_);
-    const double t2_ = std::cos(theta2_);
-    const double t3_ = std::sin(theta2_);
-    const double t4_ = std::cos(theta3_);
-    const double t5_ = std::sin(theta3_);
+    const double t__0 = std::cos(theta1_);
+    const double t__1 = std::sin(theta1_);
+    const double t__2 = std::cos(theta2_);
+    const double t__3 = std::sin(theta2_);
+    const double t__4 = std::cos(theta3_);
+    const double t__5 = std::sin(theta3_);
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0, 0) = t0_;
-    k.Ds(1, 0) = t1_;
-    k.Ds(2, 1) = t2_;
-    k.Ds(3, 1) = t3_;
-    k.Ds(4, 2) = t4_;
-    k.Ds(5, 2) = t5_;
-    k.S(0, 0) = t0_;
-    k.S(1, 0) = t1_;
-    k.S(2, 1) = t2_;
-    k.S(3, 1) = t3_;
-    k.S(4, 2) = t4_;
-    k.S(5, 2) = t5_;
+    k.Ds(0, 0) = t__0;
+    k.Ds(1, 0) = t__1;
+    k.Ds(2, 1) = t__2;
+    k.Ds(3, 1) = t__3;
+    k.Ds(4, 2) = t__4;
+    k.Ds(5, 2) = t__5;
+    k.S(0, 0) = t__0;
+    k.S(1, 0) = t__1;
+    k.S(2, 1) = t__2;
+    k.S(3, 1) = t__3;
+    k.S(4, 2) = t__4;
+    k.S(5, 2) = t__5;
     k.S(6, 3) = 1.0;
     k.S(7, 4) = 1.0;
     k.S(8, 5) = 1.0;
@@ -264,38 +264,71 @@ struct Model {
     const double theta1_ = q(6);
     const double theta2_ = q(7);
     const double theta3_ = q(8);
-    const double t0_ = std::cos(theta1_);
-    const double t1_ = t0_/P.rw;
-    const double t2_ = std::sin(theta1_);
-    const double t3_ = t2_/P.rw;
-    const double t4_ = std::cos(theta2_);
-    const double t5_ = t4_/P.rw;
-    const double t6_ = std::sin(theta2_);
-    const double t7_ = t6_/P.rw;
-    const double t8_ = std::cos(theta3_);
-    const double t9_ = t8_/P.rw;
-    const double t10_ = std::sin(theta3_);
-    const double t11_ = t10_/P.rw;
+    const double t__0 = std::cos(theta1_);
+    const double t__1 = t__0/P.rw;
+    const double t__2 = std::sin(theta1_);
+    const double t__3 = t__2/P.rw;
+    const double t__4 = std::cos(theta2_);
+    const double t__5 = t__4/P.rw;
+    const double t__6 = std::sin(theta2_);
+    const double t__7 = t__6/P.rw;
+    const double t__8 = std::cos(theta3_);
+    const double t__9 = t__8/P.rw;
+    const double t__10 = std::sin(theta3_);
+    const double t__11 = t__10/P.rw;
     B.setZero();
     tau0.setZero();
-    B(0, 0) = t1_;
-    B(0, 1) = t1_;
-    B(1, 0) = t3_;
-    B(1, 1) = t3_;
-    B(2, 2) = t5_;
-    B(2, 3) = t5_;
-    B(3, 2) = t7_;
-    B(3, 3) = t7_;
-    B(4, 4) = t9_;
-    B(4, 5) = t9_;
-    B(5, 4) = t11_;
-    B(5, 5) = t11_;
+    B(0, 0) = t__1;
+    B(0, 1) = t__1;
+    B(1, 0) = t__3;
+    B(1, 1) = t__3;
+    B(2, 2) = t__5;
+    B(2, 3) = t__5;
+    B(3, 2) = t__7;
+    B(3, 3) = t__7;
+    B(4, 4) = t__9;
+    B(4, 5) = t__9;
+    B(5, 4) = t__11;
+    B(5, 5) = t__11;
     B(6, 0) = P.c1/P.rw;
     B(6, 1) = -P.c1/P.rw;
     B(7, 2) = P.c2/P.rw;
     B(7, 3) = -P.c2/P.rw;
     B(8, 4) = P.c3/P.rw;
     B(8, 5) = -P.c3/P.rw;
+  }
+
+  // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
+  // u = (SᵀB)⁻¹ rhs, with each block's determinant and Hadamard bound for the singularity test.
+  // When SᵀB does not split into square blocks of at most 3×3, allocation_by_blocks is false and
+  // the runtime factorises SᵀB instead.
+  static constexpr bool allocation_by_blocks = true;
+  static constexpr int allocation_blocks = 3;
+  static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                               [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
+                               Vec<allocation_blocks>& bound) noexcept {
+    const double rhs__0 = rhs(0);
+    const double rhs__1 = rhs(1);
+    const double rhs__2 = rhs(2);
+    const double rhs__3 = rhs(3);
+    const double rhs__4 = rhs(4);
+    const double rhs__5 = rhs(5);
+    const double t__0 = std::sqrt(1.0/(P.rw*P.rw));
+    const double t__1 = rhs__0*P.c1;
+    const double t__2 = P.c2*rhs__1;
+    u.setZero();
+    det(0) = -P.c1*2.0/(P.rw*P.rw);
+    bound(0) = std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*t__0*2.0;
+    u(0) = (rhs__3 + t__1)*P.rw*(1.0/2.0)/P.c1;
+    u(1) = -(P.rw*(rhs__3 - t__1)*(1.0/2.0)/P.c1);
+    det(1) = -P.c2*2.0/(P.rw*P.rw);
+    bound(1) = t__0*std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*2.0;
+    u(2) = P.rw*(rhs__4 + t__2)*(1.0/2.0)/P.c2;
+    u(3) = -((rhs__4 - t__2)*P.rw*(1.0/2.0)/P.c2);
+    det(2) = -P.c3*2.0/(P.rw*P.rw);
+    bound(2) = t__0*std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*2.0;
+    u(4) = (rhs__5 + rhs__2*P.c3)*P.rw*(1.0/2.0)/P.c3;
+    u(5) = -(P.rw*(rhs__5 - rhs__2*P.c3)*(1.0/2.0)/P.c3);
   }
 
   // ∂V/∂q of the potential energy.
@@ -313,9 +346,9 @@ struct Model {
     const double y2_ = q(3);
     const double x3_ = q(4);
     const double y3_ = q(5);
-    const double t0_ = -y1_*5.0;
-    const double t1_ = -x1_*10.0;
-    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + ((t0_ + y2_*5.0 - 3.0)*(t0_ + y2_*5.0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + (x2_*10.0 + t1_ + 3.0)*(x2_*10.0 + t1_ + 3.0) + ((y3_*5.0 + t0_ - 3.0)*(y3_*5.0 + t0_ - 3.0))*4.0 + (x3_*10.0 + t1_ - 3.0)*(x3_*10.0 + t1_ - 3.0))*G.ks*(1.0/200.0);
+    const double t__0 = -y1_*5.0;
+    const double t__1 = -x1_*10.0;
+    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + ((t__0 + y2_*5.0 - 3.0)*(t__0 + y2_*5.0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + (x2_*10.0 + t__1 + 3.0)*(x2_*10.0 + t__1 + 3.0) + ((y3_*5.0 + t__0 - 3.0)*(y3_*5.0 + t__0 - 3.0))*4.0 + (x3_*10.0 + t__1 - 3.0)*(x3_*10.0 + t__1 - 3.0))*G.ks*(1.0/200.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -327,47 +360,47 @@ struct Model {
     const double y2_ = q(3);
     const double x3_ = q(4);
     const double y3_ = q(5);
-    const double t0_ = y3_*5.0;
-    const double t1_ = G.ks*2.0;
-    const double t2_ = -G.ks;
+    const double t__0 = y3_*5.0;
+    const double t__1 = G.ks*2.0;
+    const double t__2 = -G.ks;
     grad.setZero();
     hess.setZero();
     grad(0) = -((x3_ + x2_ - x1_*2.0)*G.ks);
-    grad(1) = -((t0_ + y2_*5.0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
+    grad(1) = -((t__0 + y2_*5.0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
     grad(2) = -((x3_*10.0 - x2_*20.0 + x1_*10.0 - 9.0)*G.ks*(1.0/10.0));
-    grad(3) = -((t0_ - y2_*10.0 + y1_*5.0 + 3.0)*G.ks*(1.0/5.0));
+    grad(3) = -((t__0 - y2_*10.0 + y1_*5.0 + 3.0)*G.ks*(1.0/5.0));
     grad(4) = (x3_*20.0 - x2_*10.0 - x1_*10.0 - 9.0)*G.ks*(1.0/10.0);
     grad(5) = (y3_*10.0 - y2_*5.0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
-    hess(0, 0) = t1_;
-    hess(0, 2) = t2_;
-    hess(0, 4) = t2_;
-    hess(1, 1) = t1_;
-    hess(1, 3) = t2_;
-    hess(1, 5) = t2_;
-    hess(2, 0) = t2_;
-    hess(2, 2) = t1_;
-    hess(2, 4) = t2_;
-    hess(3, 1) = t2_;
-    hess(3, 3) = t1_;
-    hess(3, 5) = t2_;
-    hess(4, 0) = t2_;
-    hess(4, 2) = t2_;
-    hess(4, 4) = t1_;
-    hess(5, 1) = t2_;
-    hess(5, 3) = t2_;
-    hess(5, 5) = t1_;
+    hess(0, 0) = t__1;
+    hess(0, 2) = t__2;
+    hess(0, 4) = t__2;
+    hess(1, 1) = t__1;
+    hess(1, 3) = t__2;
+    hess(1, 5) = t__2;
+    hess(2, 0) = t__2;
+    hess(2, 2) = t__1;
+    hess(2, 4) = t__2;
+    hess(3, 1) = t__2;
+    hess(3, 3) = t__1;
+    hess(3, 5) = t__2;
+    hess(4, 0) = t__2;
+    hess(4, 2) = t__2;
+    hess(4, 4) = t__1;
+    hess(5, 1) = t__2;
+    hess(5, 3) = t__2;
+    hess(5, 5) = t__1;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t0_ = G.w*t;
+    const double t__0 = G.w*t;
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = t0_;
-    ro(1) = t0_;
-    ro(2) = t0_;
+    ro(0) = t__0;
+    ro(1) = t__0;
+    ro(2) = t__0;
     dro(0) = G.w;
     dro(1) = G.w;
     dro(2) = G.w;
@@ -398,17 +431,17 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        const double t0_ = 3.14159265358979323846*(1.0/4.0);
-        r(0) = t0_;
-        r(1) = t0_;
-        r(2) = t0_;
+        const double t__0 = 3.14159265358979323846*(1.0/4.0);
+        r(0) = t__0;
+        r(1) = t__0;
+        r(2) = t__0;
         break;
       }
       case 1: {
-        const double t0_ = 3.14159265358979323846*(3.0/4.0);
-        r(0) = t0_;
-        r(1) = t0_;
-        r(2) = t0_;
+        const double t__0 = 3.14159265358979323846*(3.0/4.0);
+        r(0) = t__0;
+        r(1) = t__0;
+        r(2) = t__0;
         break;
       }
       default: break;

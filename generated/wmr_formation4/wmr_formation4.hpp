@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 1
-#error "this file was generated for pcdgen runtime version 1; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 2
+#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::wmr_formation4 {
@@ -121,50 +121,50 @@ struct Model {
     const double theta2_ = q(9);
     const double theta3_ = q(10);
     const double theta4_ = q(11);
-    const double t0_ = std::sin(theta1_);
-    const double t1_ = -P.m1*t0_*P.d1;
-    const double t2_ = std::cos(theta1_);
-    const double t3_ = P.m1*P.d1*t2_;
-    const double t4_ = std::sin(theta2_);
-    const double t5_ = -P.d2*t4_*P.m2;
-    const double t6_ = std::cos(theta2_);
-    const double t7_ = P.d2*P.m2*t6_;
-    const double t8_ = std::sin(theta3_);
-    const double t9_ = -P.d3*t8_*P.m3;
-    const double t10_ = std::cos(theta3_);
-    const double t11_ = t10_*P.d3*P.m3;
-    const double t12_ = std::sin(theta4_);
-    const double t13_ = -P.d4*P.m4*t12_;
-    const double t14_ = std::cos(theta4_);
-    const double t15_ = P.d4*P.m4*t14_;
+    const double t__0 = std::sin(theta1_);
+    const double t__1 = -P.m1*t__0*P.d1;
+    const double t__2 = std::cos(theta1_);
+    const double t__3 = P.m1*P.d1*t__2;
+    const double t__4 = std::sin(theta2_);
+    const double t__5 = -P.d2*t__4*P.m2;
+    const double t__6 = std::cos(theta2_);
+    const double t__7 = P.d2*P.m2*t__6;
+    const double t__8 = std::sin(theta3_);
+    const double t__9 = -P.d3*t__8*P.m3;
+    const double t__10 = std::cos(theta3_);
+    const double t__11 = t__10*P.d3*P.m3;
+    const double t__12 = std::sin(theta4_);
+    const double t__13 = -P.d4*P.m4*t__12;
+    const double t__14 = std::cos(theta4_);
+    const double t__15 = P.d4*P.m4*t__14;
     M.setZero();
     M(0, 0) = P.m1;
-    M(0, 8) = t1_;
+    M(0, 8) = t__1;
     M(1, 1) = P.m1;
-    M(1, 8) = t3_;
+    M(1, 8) = t__3;
     M(2, 2) = P.m2;
-    M(2, 9) = t5_;
+    M(2, 9) = t__5;
     M(3, 3) = P.m2;
-    M(3, 9) = t7_;
+    M(3, 9) = t__7;
     M(4, 4) = P.m3;
-    M(4, 10) = t9_;
+    M(4, 10) = t__9;
     M(5, 5) = P.m3;
-    M(5, 10) = t11_;
+    M(5, 10) = t__11;
     M(6, 6) = P.m4;
-    M(6, 11) = t13_;
+    M(6, 11) = t__13;
     M(7, 7) = P.m4;
-    M(7, 11) = t15_;
-    M(8, 0) = t1_;
-    M(8, 1) = t3_;
+    M(7, 11) = t__15;
+    M(8, 0) = t__1;
+    M(8, 1) = t__3;
     M(8, 8) = P.m1*(P.d1*P.d1) + P.Ic1;
-    M(9, 2) = t5_;
-    M(9, 3) = t7_;
+    M(9, 2) = t__5;
+    M(9, 3) = t__7;
     M(9, 9) = (P.d2*P.d2)*P.m2 + P.Ic2;
-    M(10, 4) = t9_;
-    M(10, 5) = t11_;
+    M(10, 4) = t__9;
+    M(10, 5) = t__11;
     M(10, 10) = P.Ic3 + (P.d3*P.d3)*P.m3;
-    M(11, 6) = t13_;
-    M(11, 7) = t15_;
+    M(11, 6) = t__13;
+    M(11, 7) = t__15;
     M(11, 11) = (P.d4*P.d4)*P.m4 + P.Ic4;
   }
 
@@ -179,23 +179,23 @@ struct Model {
     const double dtheta2_ = dq(9);
     const double dtheta3_ = dq(10);
     const double dtheta4_ = dq(11);
-    const double t0_ = std::cos(theta1_);
-    const double t1_ = std::sin(theta1_);
-    const double t2_ = std::cos(theta2_);
-    const double t3_ = std::sin(theta2_);
-    const double t4_ = std::cos(theta3_);
-    const double t5_ = std::sin(theta3_);
-    const double t6_ = std::cos(theta4_);
-    const double t7_ = std::sin(theta4_);
+    const double t__0 = std::cos(theta1_);
+    const double t__1 = std::sin(theta1_);
+    const double t__2 = std::cos(theta2_);
+    const double t__3 = std::sin(theta2_);
+    const double t__4 = std::cos(theta3_);
+    const double t__5 = std::sin(theta3_);
+    const double t__6 = std::cos(theta4_);
+    const double t__7 = std::sin(theta4_);
     C.setZero();
-    C(0, 8) = -P.m1*dtheta1_*t0_*P.d1;
-    C(1, 8) = -P.m1*dtheta1_*t1_*P.d1;
-    C(2, 9) = -P.d2*dtheta2_*P.m2*t2_;
-    C(3, 9) = -t3_*P.d2*dtheta2_*P.m2;
-    C(4, 10) = -dtheta3_*t4_*P.d3*P.m3;
-    C(5, 10) = -dtheta3_*P.d3*t5_*P.m3;
-    C(6, 11) = -t6_*P.d4*P.m4*dtheta4_;
-    C(7, 11) = -P.d4*t7_*P.m4*dtheta4_;
+    C(0, 8) = -P.m1*dtheta1_*t__0*P.d1;
+    C(1, 8) = -P.m1*dtheta1_*t__1*P.d1;
+    C(2, 9) = -P.d2*dtheta2_*P.m2*t__2;
+    C(3, 9) = -t__3*P.d2*dtheta2_*P.m2;
+    C(4, 10) = -dtheta3_*t__4*P.d3*P.m3;
+    C(5, 10) = -dtheta3_*P.d3*t__5*P.m3;
+    C(6, 11) = -t__6*P.d4*P.m4*dtheta4_;
+    C(7, 11) = -P.d4*t__7*P.m4*dtheta4_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -205,23 +205,23 @@ struct Model {
     const double theta2_ = q(9);
     const double theta3_ = q(10);
     const double theta4_ = q(11);
-    const double t0_ = std::sin(theta1_);
-    const double t1_ = std::cos(theta1_);
-    const double t2_ = std::sin(theta2_);
-    const double t3_ = std::cos(theta2_);
-    const double t4_ = std::sin(theta3_);
-    const double t5_ = std::cos(theta3_);
-    const double t6_ = std::sin(theta4_);
-    const double t7_ = std::cos(theta4_);
+    const double t__0 = std::sin(theta1_);
+    const double t__1 = std::cos(theta1_);
+    const double t__2 = std::sin(theta2_);
+    const double t__3 = std::cos(theta2_);
+    const double t__4 = std::sin(theta3_);
+    const double t__5 = std::cos(theta3_);
+    const double t__6 = std::sin(theta4_);
+    const double t__7 = std::cos(theta4_);
     A_s.setZero();
-    A_s(0, 0) = t0_;
-    A_s(0, 1) = -t1_;
-    A_s(1, 2) = t2_;
-    A_s(1, 3) = -t3_;
-    A_s(2, 4) = t4_;
-    A_s(2, 5) = -t5_;
-    A_s(3, 6) = t6_;
-    A_s(3, 7) = -t7_;
+    A_s(0, 0) = t__0;
+    A_s(0, 1) = -t__1;
+    A_s(1, 2) = t__2;
+    A_s(1, 3) = -t__3;
+    A_s(2, 4) = t__4;
+    A_s(2, 5) = -t__5;
+    A_s(3, 6) = t__6;
+    A_s(3, 7) = -t__7;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -230,33 +230,33 @@ struct Model {
     const double theta2_ = q(9);
     const double theta3_ = q(10);
     const double theta4_ = q(11);
-    const double t0_ = std::cos(theta1_);
-    const double t1_ = std::sin(theta1_);
-    const double t2_ = std::cos(theta2_);
-    const double t3_ = std::sin(theta2_);
-    const double t4_ = std::cos(theta3_);
-    const double t5_ = std::sin(theta3_);
-    const double t6_ = std::cos(theta4_);
-    const double t7_ = std::sin(theta4_);
+    const double t__0 = std::cos(theta1_);
+    const double t__1 = std::sin(theta1_);
+    const double t__2 = std::cos(theta2_);
+    const double t__3 = std::sin(theta2_);
+    const double t__4 = std::cos(theta3_);
+    const double t__5 = std::sin(theta3_);
+    const double t__6 = std::cos(theta4_);
+    const double t__7 = std::sin(theta4_);
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0, 0) = t0_;
-    k.Ds(1, 0) = t1_;
-    k.Ds(2, 1) = t2_;
-    k.Ds(3, 1) = t3_;
-    k.Ds(4, 2) = t4_;
-    k.Ds(5, 2) = t5_;
-    k.Ds(6, 3) = t6_;
-    k.Ds(7, 3) = t7_;
-    k.S(0, 0) = t0_;
-    k.S(1, 0) = t1_;
-    k.S(2, 1) = t2_;
-    k.S(3, 1) = t3_;
-    k.S(4, 2) = t4_;
-    k.S(5, 2) = t5_;
-    k.S(6, 3) = t6_;
-    k.S(7, 3) = t7_;
+    k.Ds(0, 0) = t__0;
+    k.Ds(1, 0) = t__1;
+    k.Ds(2, 1) = t__2;
+    k.Ds(3, 1) = t__3;
+    k.Ds(4, 2) = t__4;
+    k.Ds(5, 2) = t__5;
+    k.Ds(6, 3) = t__6;
+    k.Ds(7, 3) = t__7;
+    k.S(0, 0) = t__0;
+    k.S(1, 0) = t__1;
+    k.S(2, 1) = t__2;
+    k.S(3, 1) = t__3;
+    k.S(4, 2) = t__4;
+    k.S(5, 2) = t__5;
+    k.S(6, 3) = t__6;
+    k.S(7, 3) = t__7;
     k.S(8, 4) = 1.0;
     k.S(9, 5) = 1.0;
     k.S(10, 6) = 1.0;
@@ -301,50 +301,89 @@ struct Model {
     const double theta2_ = q(9);
     const double theta3_ = q(10);
     const double theta4_ = q(11);
-    const double t0_ = std::cos(theta1_);
-    const double t1_ = t0_/P.rw;
-    const double t2_ = std::sin(theta1_);
-    const double t3_ = t2_/P.rw;
-    const double t4_ = std::cos(theta2_);
-    const double t5_ = t4_/P.rw;
-    const double t6_ = std::sin(theta2_);
-    const double t7_ = t6_/P.rw;
-    const double t8_ = std::cos(theta3_);
-    const double t9_ = t8_/P.rw;
-    const double t10_ = std::sin(theta3_);
-    const double t11_ = t10_/P.rw;
-    const double t12_ = std::cos(theta4_);
-    const double t13_ = t12_/P.rw;
-    const double t14_ = std::sin(theta4_);
-    const double t15_ = t14_/P.rw;
-    const double t16_ = P.c/P.rw;
-    const double t17_ = -P.c/P.rw;
+    const double t__0 = std::cos(theta1_);
+    const double t__1 = t__0/P.rw;
+    const double t__2 = std::sin(theta1_);
+    const double t__3 = t__2/P.rw;
+    const double t__4 = std::cos(theta2_);
+    const double t__5 = t__4/P.rw;
+    const double t__6 = std::sin(theta2_);
+    const double t__7 = t__6/P.rw;
+    const double t__8 = std::cos(theta3_);
+    const double t__9 = t__8/P.rw;
+    const double t__10 = std::sin(theta3_);
+    const double t__11 = t__10/P.rw;
+    const double t__12 = std::cos(theta4_);
+    const double t__13 = t__12/P.rw;
+    const double t__14 = std::sin(theta4_);
+    const double t__15 = t__14/P.rw;
+    const double t__16 = P.c/P.rw;
+    const double t__17 = -P.c/P.rw;
     B.setZero();
     tau0.setZero();
-    B(0, 0) = t1_;
-    B(0, 1) = t1_;
-    B(1, 0) = t3_;
-    B(1, 1) = t3_;
-    B(2, 2) = t5_;
-    B(2, 3) = t5_;
-    B(3, 2) = t7_;
-    B(3, 3) = t7_;
-    B(4, 4) = t9_;
-    B(4, 5) = t9_;
-    B(5, 4) = t11_;
-    B(5, 5) = t11_;
-    B(6, 6) = t13_;
-    B(6, 7) = t13_;
-    B(7, 6) = t15_;
-    B(7, 7) = t15_;
-    B(8, 0) = t16_;
-    B(8, 1) = t17_;
-    B(9, 2) = t16_;
-    B(9, 3) = t17_;
-    B(10, 4) = t16_;
-    B(10, 5) = t17_;
-    B(11, 6) = t16_;
-    B(11, 7) = t17_;
+    B(0, 0) = t__1;
+    B(0, 1) = t__1;
+    B(1, 0) = t__3;
+    B(1, 1) = t__3;
+    B(2, 2) = t__5;
+    B(2, 3) = t__5;
+    B(3, 2) = t__7;
+    B(3, 3) = t__7;
+    B(4, 4) = t__9;
+    B(4, 5) = t__9;
+    B(5, 4) = t__11;
+    B(5, 5) = t__11;
+    B(6, 6) = t__13;
+    B(6, 7) = t__13;
+    B(7, 6) = t__15;
+    B(7, 7) = t__15;
+    B(8, 0) = t__16;
+    B(8, 1) = t__17;
+    B(9, 2) = t__16;
+    B(9, 3) = t__17;
+    B(10, 4) = t__16;
+    B(10, 5) = t__17;
+    B(11, 6) = t__16;
+    B(11, 7) = t__17;
+  }
+
+  // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
+  // u = (SᵀB)⁻¹ rhs, with each block's determinant and Hadamard bound for the singularity test.
+  // When SᵀB does not split into square blocks of at most 3×3, allocation_by_blocks is false and
+  // the runtime factorises SᵀB instead.
+  static constexpr bool allocation_by_blocks = true;
+  static constexpr int allocation_blocks = 4;
+  static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                               [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
+                               Vec<allocation_blocks>& bound) noexcept {
+    const double rhs__0 = rhs(0);
+    const double rhs__1 = rhs(1);
+    const double rhs__2 = rhs(2);
+    const double rhs__3 = rhs(3);
+    const double rhs__4 = rhs(4);
+    const double rhs__5 = rhs(5);
+    const double rhs__6 = rhs(6);
+    const double rhs__7 = rhs(7);
+    const double t__0 = -P.c*2.0/(P.rw*P.rw);
+    const double t__1 = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
+    const double t__2 = P.c*rhs__0;
+    u.setZero();
+    det(0) = t__0;
+    bound(0) = t__1;
+    u(0) = P.rw*(t__2 + rhs__4)*(1.0/2.0)/P.c;
+    u(1) = (t__2 - rhs__4)*P.rw*(1.0/2.0)/P.c;
+    det(1) = t__0;
+    bound(1) = t__1;
+    u(2) = (rhs__5 + P.c*rhs__1)*P.rw*(1.0/2.0)/P.c;
+    u(3) = -(P.rw*(rhs__5 - P.c*rhs__1)*(1.0/2.0)/P.c);
+    det(2) = t__0;
+    bound(2) = t__1;
+    u(4) = (rhs__6 + P.c*rhs__2)*P.rw*(1.0/2.0)/P.c;
+    u(5) = -(P.rw*(rhs__6 - P.c*rhs__2)*(1.0/2.0)/P.c);
+    det(3) = t__0;
+    bound(3) = t__1;
+    u(6) = (rhs__7 + P.c*rhs__3)*P.rw*(1.0/2.0)/P.c;
+    u(7) = -(P.rw*(rhs__7 - P.c*rhs__3)*(1.0/2.0)/P.c);
   }
 
   // ∂V/∂q of the potential energy.
@@ -364,11 +403,11 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t0_ = -y3_;
-    const double t1_ = -x2_;
-    const double t2_ = -y1_;
-    const double t3_ = -x4_;
-    return G.ks*((t3_ + x1_)*(t3_ + x1_) + (y4_ + t2_ - 1.0)*(y4_ + t2_ - 1.0) + (y2_ + t2_)*(y2_ + t2_) + (y4_ + t0_)*(y4_ + t0_) + (x1_ + t1_ + 1.0)*(x1_ + t1_ + 1.0) + (t3_ + x3_ - 1.0)*(t3_ + x3_ - 1.0) + (y2_ + t0_ + 1.0)*(y2_ + t0_ + 1.0) + (x3_ + t1_)*(x3_ + t1_))*(1.0/2.0);
+    const double t__0 = -y3_;
+    const double t__1 = -x2_;
+    const double t__2 = -y1_;
+    const double t__3 = -x4_;
+    return G.ks*((x1_ + t__3)*(x1_ + t__3) + (y2_ + t__0 + 1.0)*(y2_ + t__0 + 1.0) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0) + (y2_ + t__2)*(y2_ + t__2) + (y4_ + t__0)*(y4_ + t__0) + (x3_ + t__3 - 1.0)*(x3_ + t__3 - 1.0) + (t__1 + x1_ + 1.0)*(t__1 + x1_ + 1.0) + (t__1 + x3_)*(t__1 + x3_))*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -382,59 +421,59 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t0_ = -x4_;
-    const double t1_ = -x2_;
-    const double t2_ = -y1_;
-    const double t3_ = -y3_;
-    const double t4_ = G.ks*2.0;
-    const double t5_ = -G.ks;
+    const double t__0 = -x4_;
+    const double t__1 = -x2_;
+    const double t__2 = -y1_;
+    const double t__3 = -y3_;
+    const double t__4 = G.ks*2.0;
+    const double t__5 = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = G.ks*(t1_ + x1_*2.0 + t0_ + 1.0);
+    grad(0) = (t__0 + t__1 + x1_*2.0 + 1.0)*G.ks;
     grad(1) = -(G.ks*(y4_ + y2_ - y1_*2.0 - 1.0));
     grad(2) = -((x1_ + x3_ - x2_*2.0 + 1.0)*G.ks);
-    grad(3) = G.ks*(y2_*2.0 + t2_ + t3_ + 1.0);
-    grad(4) = (t1_ + x3_*2.0 + t0_ - 1.0)*G.ks;
+    grad(3) = (t__3 + y2_*2.0 + t__2 + 1.0)*G.ks;
+    grad(4) = G.ks*(t__0 + t__1 + x3_*2.0 - 1.0);
     grad(5) = -(G.ks*(y4_ + y2_ - y3_*2.0 + 1.0));
     grad(6) = -(G.ks*(x1_ + x3_ - x4_*2.0 - 1.0));
-    grad(7) = (y4_*2.0 + t2_ + t3_ - 1.0)*G.ks;
-    hess(0, 0) = t4_;
-    hess(0, 2) = t5_;
-    hess(0, 6) = t5_;
-    hess(1, 1) = t4_;
-    hess(1, 3) = t5_;
-    hess(1, 7) = t5_;
-    hess(2, 0) = t5_;
-    hess(2, 2) = t4_;
-    hess(2, 4) = t5_;
-    hess(3, 1) = t5_;
-    hess(3, 3) = t4_;
-    hess(3, 5) = t5_;
-    hess(4, 2) = t5_;
-    hess(4, 4) = t4_;
-    hess(4, 6) = t5_;
-    hess(5, 3) = t5_;
-    hess(5, 5) = t4_;
-    hess(5, 7) = t5_;
-    hess(6, 0) = t5_;
-    hess(6, 4) = t5_;
-    hess(6, 6) = t4_;
-    hess(7, 1) = t5_;
-    hess(7, 5) = t5_;
-    hess(7, 7) = t4_;
+    grad(7) = (t__3 + y4_*2.0 + t__2 - 1.0)*G.ks;
+    hess(0, 0) = t__4;
+    hess(0, 2) = t__5;
+    hess(0, 6) = t__5;
+    hess(1, 1) = t__4;
+    hess(1, 3) = t__5;
+    hess(1, 7) = t__5;
+    hess(2, 0) = t__5;
+    hess(2, 2) = t__4;
+    hess(2, 4) = t__5;
+    hess(3, 1) = t__5;
+    hess(3, 3) = t__4;
+    hess(3, 5) = t__5;
+    hess(4, 2) = t__5;
+    hess(4, 4) = t__4;
+    hess(4, 6) = t__5;
+    hess(5, 3) = t__5;
+    hess(5, 5) = t__4;
+    hess(5, 7) = t__5;
+    hess(6, 0) = t__5;
+    hess(6, 4) = t__5;
+    hess(6, 6) = t__4;
+    hess(7, 1) = t__5;
+    hess(7, 5) = t__5;
+    hess(7, 7) = t__4;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t0_ = t*G.w;
+    const double t__0 = t*G.w;
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = t0_;
-    ro(1) = t0_;
-    ro(2) = t0_;
-    ro(3) = t0_;
+    ro(0) = t__0;
+    ro(1) = t__0;
+    ro(2) = t__0;
+    ro(3) = t__0;
     dro(0) = G.w;
     dro(1) = G.w;
     dro(2) = G.w;
@@ -472,19 +511,19 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        const double t0_ = 3.14159265358979323846*(1.0/4.0);
-        r(0) = t0_;
-        r(1) = t0_;
-        r(2) = t0_;
-        r(3) = t0_;
+        const double t__0 = 3.14159265358979323846*(1.0/4.0);
+        r(0) = t__0;
+        r(1) = t__0;
+        r(2) = t__0;
+        r(3) = t__0;
         break;
       }
       case 1: {
-        const double t0_ = 3.14159265358979323846*(3.0/4.0);
-        r(0) = t0_;
-        r(1) = t0_;
-        r(2) = t0_;
-        r(3) = t0_;
+        const double t__0 = 3.14159265358979323846*(3.0/4.0);
+        r(0) = t__0;
+        r(1) = t__0;
+        r(2) = t__0;
+        r(3) = t__0;
         break;
       }
       default: break;

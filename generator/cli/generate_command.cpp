@@ -9,7 +9,7 @@ namespace pcdgen::cli {
 namespace {
 struct GenerateOptions {
   std::string spec, out, expect_system;
-  bool allow_geometric_phase = false, quiet = false;
+  bool allow_geometric_phase = false, quiet = false, factorised_allocation = false;
 };
 }  // namespace
 
@@ -22,10 +22,13 @@ std::function<int()> add_generate(CLI::App& app) {
                 "generate even when β ≠ 0 (Theorems 2 and 3 then do not apply)");
   cmd->add_option("--expect-system", o->expect_system,
                   "fail unless the spec's system name is this (build integration)");
+  cmd->add_flag("--factorised-allocation", o->factorised_allocation,
+                "solve the allocation SᵀB u = rhs by LU/SVD at run time even where SᵀB splits into small "
+                "blocks that are inverted at generation");
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
-    const Generated g = generate_system(o->spec, o->allow_geometric_phase);
+    const Generated g = generate_system(o->spec, o->allow_geometric_phase, o->factorised_allocation);
     if (!o->expect_system.empty() && g.model.system != o->expect_system)
       throw SpecError({o->spec, 0, 0}, "the spec's system is '" + g.model.system + "', but the build expects '" +
                                            o->expect_system + "' (pcdgen_add_system(... SYSTEM name))");

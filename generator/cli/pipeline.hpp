@@ -18,6 +18,7 @@ struct Generated {
   std::string spec_hash;
 };
 
-Generated generate_system(const std::string& spec_path, bool allow_geometric_phase = false);
+Generated generate_system(const std::string& spec_path, bool allow_geometric_phase = false,
+                          bool factorised_allocation = false);
 
 }  // namespace pcdgen::cli

@@ -22,7 +22,8 @@ std::string FunctionBody::render() const {
     if (used(in.symbol)) code += indent + "const double " + in.local + " = " + in.source + ";\n";
   }
   for (std::size_t i = 0; i < cse.temporaries.size(); ++i) {
-    const std::string name = "t" + std::to_string(i) + "_";
+    // "__" never occurs in a spec name's local (name_problem), so no coordinate can clash.
+    const std::string name = "t__" + std::to_string(i);
     names[cse.temporaries[i].name] = name;
   }
   for (std::size_t i = 0; i < cse.temporaries.size(); ++i)

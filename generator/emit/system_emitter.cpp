@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "emit/allocation.hpp"
 #include "emit/function_body.hpp"
 #include "emit/template_renderer.hpp"
 #include "symbolic/simplify.hpp"
@@ -167,6 +168,20 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
             {{"d.Hs", &d.Hs}, {"d.Qs", &d.Qs}, {"d.Hr", &d.Hr}, {"d.Qr", &d.Qr}, {"d.Qsr", &d.Qsr}, {"d.Qrs", &d.Qrs}});
   emit_body("actuation_body", false, {{"B", &c.B}, {"tau0", &c.tau0}});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
+  {
+    AllocationBlocks blocks = allocation_blocks(c.StB);
+    if (options.factorised_allocation) blocks.solvable = false;
+    FunctionBody b = body_with(names, false);
+    if (blocks.solvable) {
+      add_allocation_outputs(b, c.StB, blocks);
+      b.zero_first.push_back("u");
+    } else {
+      b.zero_first = {"u", "det", "bound"};  // the runtime factorises SᵀB instead
+    }
+    set("allocation_by_blocks", blocks.solvable ? "true" : "false");
+    set("allocation_block_count", std::to_string(blocks.solvable ? blocks.rows.size() : 1));
+    set("allocation_body", b.render());
+  }
   {
     FunctionBody b = body_with(names, false);
     b.outputs.push_back({"return", c.phi_s});

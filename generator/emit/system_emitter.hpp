@@ -10,11 +10,14 @@
 
 namespace pcdgen {
 
-inline constexpr int kRuntimeVersion = 1;
+inline constexpr int kRuntimeVersion = 2;
 
 struct EmitOptions {
   std::string spec_file;  // as it should appear in the stamp (relative, for reproducibility)
   std::string spec_hash;
+  // Solve the allocation (eq. 12) with the runtime's LU/SVD even where SᵀB splits into small
+  // square blocks that could be inverted at generation.
+  bool factorised_allocation = false;
 };
 
 // Files: "<system>/<system>.hpp".

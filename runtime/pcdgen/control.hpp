@@ -23,9 +23,9 @@ void control_us(const typename Model::Gains& G, const Vec<Model::nv>& v, const W
                 const Vec<Model::ns>& grad_phi, Vec<Model::nu>& us) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  us.noalias() = w.terms.Qsr * rdot;
+  us.noalias() = w.terms.Qsr.lazyProduct(rdot);
   for (int i = 0; i < Model::nu; ++i) us(i) -= G.bs[i] * nus(i);
-  us.noalias() -= w.kin.Ds.transpose() * grad_phi;
+  us.noalias() -= w.kin.Ds.transpose().lazyProduct(grad_phi);
 }
 
 // eq. (24): ur = Qrs νs + Hr r̈o + Qr ṙo − kd(ṙ − ṙo) − kp(r − ro). Angles: r − ro wrapped.
@@ -35,9 +35,9 @@ void control_ur_pbvc(const typename Model::Gains& G, const Vec<Model::n>& q, con
                      const Vec<Model::nr>& ddro, Vec<Model::nr>& ur) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  ur.noalias() = w.terms.Qrs * nus;
-  ur.noalias() += w.terms.Hr * ddro;
-  ur.noalias() += w.terms.Qr * dro;
+  ur.noalias() = w.terms.Qrs.lazyProduct(nus);
+  ur.noalias() += w.terms.Hr.lazyProduct(ddro);
+  ur.noalias() += w.terms.Qr.lazyProduct(dro);
   for (int i = 0; i < Model::nr; ++i) {
     const double r = q(Model::ns + i);
     const double e = Model::r_is_angle[i] ? wrapped_difference(r, ro(i)) : r - ro(i);
@@ -52,7 +52,7 @@ void control_ur_pbsc(const typename Model::Gains& G, const Vec<Model::n>& q, con
                      const Workspace<Model>& w, const Vec<Model::nr>& r_sigma, Vec<Model::nr>& ur) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  ur.noalias() = w.terms.Qrs * nus;
+  ur.noalias() = w.terms.Qrs.lazyProduct(nus);
   for (int i = 0; i < Model::nr; ++i) ur(i) -= G.kd[i] * rdot(i) + G.kp[i] * (q(Model::ns + i) - r_sigma(i));
 }
 
@@ -63,11 +63,22 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, Works
                   ControlOutput<Model>& out) noexcept {
   Model::actuation(P, q, w.B, w.tau0);
   Model::potential_gradient(P, q, w.dV);
-  const Mat<Model::nv, Model::ni> StB = w.kin.S.transpose() * w.B;
   Vec<Model::nv> rhs;
   rhs.template head<Model::nu>() = out.us;
   rhs.template tail<Model::nr>() = out.ur;
-  rhs.noalias() -= w.kin.S.transpose() * (w.tau0 - w.dV);
+  rhs.noalias() -= w.kin.S.transpose().lazyProduct(w.tau0 - w.dV);
+  if constexpr (Model::allocation_by_blocks) {
+    // Generated block inverses: the singularity test is |det| against the Hadamard bound.
+    Vec<Model::allocation_blocks> det, bound;
+    Model::allocation_solve(P, q, rhs, out.u, det, bound);
+    for (int k = 0; k < Model::allocation_blocks; ++k)
+      if (!(std::abs(det(k)) > 1e-12 * bound(k))) {
+        out.u.setZero();
+        return status_singular_allocation;
+      }
+    return out.u.allFinite() ? status_ok : status_non_finite;
+  }
+  const Mat<Model::nv, Model::ni> StB = w.kin.S.transpose().lazyProduct(w.B);
   if constexpr (Model::nv == Model::ni) {
     // Square (the usual case: as many inputs as admissible velocities): LU with partial
     // pivoting; a pivot tiny against the largest one means SᵀB is (nearly) singular.

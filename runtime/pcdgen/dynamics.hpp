@@ -49,7 +49,7 @@ template <class Model>
 void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                     Workspace<Model>& w) noexcept {
   Model::kinematics(P, q, w.kin);
-  w.dq.noalias() = w.kin.S * v;
+  w.dq.noalias() = w.kin.S.lazyProduct(v);  // coefficient-based: fixed sizes, no GEMV dispatch
   Model::dynamic_terms(P, q, w.dq, w.terms);
 }
 
@@ -60,8 +60,8 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
   constexpr int nu = Model::nu, nr = Model::nr;
   const auto nus = v.template head<nu>();
   const auto rdot = v.template tail<nr>();
-  const Vec<nu> fs = us - w.terms.Qs * nus - w.terms.Qsr * rdot;
-  const Vec<nr> fr = ur - w.terms.Qrs * nus - w.terms.Qr * rdot;
+  const Vec<nu> fs = us - w.terms.Qs.lazyProduct(nus) - w.terms.Qsr.lazyProduct(rdot);
+  const Vec<nr> fr = ur - w.terms.Qrs.lazyProduct(nus) - w.terms.Qr.lazyProduct(rdot);
   Vec<nu> as;
   Vec<nr> ar;
   unsigned status = solve_spd<nu, Model::Hs_diagonal>(w.terms.Hs, fs, as);
@@ -73,7 +73,20 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
   return status;
 }
 
-// q̇ and v̇ for generalized forces τ = B(q)u + τ0(q) − ∂V/∂q: the projected controls are Sᵀτ (eq. 12).
+// q̇ and v̇ for inputs u with every term (kinematics, dynamic terms, B, τ0, ∂V/∂q) already in w at
+// (q, v): generalized forces τ = B u + τ0 − ∂V/∂q, projected controls Sᵀτ (eq. 12). The
+// simulator's first RK4 stage is at the state the control step has just evaluated.
+template <class Model>
+unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq,
+                                    Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
+  w.tau.noalias() = w.B.lazyProduct(u);
+  w.tau += w.tau0 - w.dV;
+  Vec<Model::nv> f;
+  f.noalias() = w.kin.S.transpose().lazyProduct(w.tau);
+  return accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w, dq, dv);
+}
+
+// q̇ and v̇ for inputs u at (q, v).
 template <class Model>
 unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                           const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
@@ -81,11 +94,7 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
   evaluate_terms<Model>(P, q, v, w);
   Model::actuation(P, q, w.B, w.tau0);
   Model::potential_gradient(P, q, w.dV);
-  w.tau.noalias() = w.B * u;
-  w.tau += w.tau0 - w.dV;
-  Vec<Model::nv> f;
-  f.noalias() = w.kin.S.transpose() * w.tau;
-  return accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w, dq, dv);
+  return reduced_dynamics_evaluated<Model>(v, u, dq, dv, w);
 }
 
 // q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly.

@@ -13,12 +13,15 @@ struct State {
   Vec<Model::nv> v;  // [νs; ṙ]
 };
 
+// `evaluated`: w already holds every term at x (the control step has just computed them), so
+// the first stage reuses them instead of evaluating again.
 template <class Model>
 unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Model::ni>& u, double h,
-                  Workspace<Model>& w) noexcept {
+                  Workspace<Model>& w, bool evaluated = false) noexcept {
   Vec<Model::n> k1q, k2q, k3q, k4q;
   Vec<Model::nv> k1v, k2v, k3v, k4v;
-  unsigned status = reduced_dynamics<Model>(P, x.q, x.v, u, k1q, k1v, w);
+  unsigned status = evaluated ? reduced_dynamics_evaluated<Model>(x.v, u, k1q, k1v, w)
+                              : reduced_dynamics<Model>(P, x.q, x.v, u, k1q, k1v, w);
   const Vec<Model::n> q2 = x.q + 0.5 * h * k1q;
   const Vec<Model::nv> v2 = x.v + 0.5 * h * k1v;
   status |= reduced_dynamics<Model>(P, q2, v2, u, k2q, k2v, w);

@@ -81,7 +81,7 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
     row.sigma = cs.pbsc.sigma + 1;
   }
   const unsigned status = allocate<Model>(P, x.q, w, row.c);
-  row.tau.noalias() = w.B * row.c.u;
+  row.tau.noalias() = w.B.lazyProduct(row.c.u);
   row.tau += w.tau0;
   return status;
 }
@@ -147,7 +147,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     if (k < samples)
       for (int j = 0; j < substeps; ++j)
         status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, row.c.u, h, plant_w)
-                               : rk4_step<Model>(P, x, row.c.u, h, w);
+                               : rk4_step<Model>(P, x, row.c.u, h, w, /*evaluated=*/j == 0);
     if (status != status_ok && summary.status == status_ok) summary.status_time = t;
     summary.status |= status;
     if (status & (status_non_finite | status_singular_inertia)) break;

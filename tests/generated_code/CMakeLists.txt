@@ -13,6 +13,23 @@ foreach(system hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3)
   gtest_discover_tests(generated_${system}_test TEST_PREFIX "${system}." DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The same tests with the allocation factorised at run time (LU for a square SᵀB), the path
+# systems take whose SᵀB does not split into small blocks.
+foreach(system vertical_coin wmr_formation4)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/factorised)
+  add_custom_command(OUTPUT ${dir}/${system}/${system}.hpp
+    COMMAND $<TARGET_FILE:pcdgen> generate ${PROJECT_SOURCE_DIR}/systems/${system}.yaml -o ${dir}
+            --factorised-allocation --quiet
+    DEPENDS pcdgen ${PROJECT_SOURCE_DIR}/systems/${system}.yaml ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
+  add_executable(generated_${system}_factorised_test system_dynamics_test.cpp ${dir}/${system}/${system}.hpp)
+  target_include_directories(generated_${system}_factorised_test PRIVATE ${dir})
+  target_link_libraries(generated_${system}_factorised_test PRIVATE pcdgen::runtime GTest::gtest_main)
+  target_compile_definitions(generated_${system}_factorised_test PRIVATE
+    PCDGEN_SYSTEM_HEADER="${system}/${system}.hpp" PCDGEN_SYSTEM_NAMESPACE=pcdgen_systems::${system})
+  target_compile_options(generated_${system}_factorised_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+  gtest_discover_tests(generated_${system}_factorised_test TEST_PREFIX "${system}_factorised." DISCOVERY_TIMEOUT 60)
+endforeach()
+
 add_executable(generated_allocation_test allocation_test.cpp)
 target_include_directories(generated_allocation_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(generated_allocation_test PRIVATE pcdgen::runtime GTest::gtest_main)

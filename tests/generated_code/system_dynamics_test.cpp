@@ -128,6 +128,29 @@ pcdgen::State<Model> initial_state(const Model::Params& P, const Model::Gains& G
   return x;
 }
 
+// eq. (12): the inputs the runtime allocates reproduce the requested projected controls,
+// Sᵀ(B u + τ0 − ∂V/∂q) = [us; ur], with SᵀB formed here from the generated S and B (not from the
+// generated block inverses, nor the runtime's factorisation).
+TEST(GeneratedDynamics, AllocationReproducesTheProjectedControls) {
+  RandomState rs;
+  for (int k = 0; k < 20; ++k) {
+    const Vec<n> q = rs.q();
+    pcdgen::Workspace<Model> w;
+    pcdgen::evaluate_terms<Model>(rs.P, q, rs.v(), w);
+    pcdgen::ControlOutput<Model> out;
+    const Vec<nv> wanted = rs.v();
+    out.us = wanted.template head<Model::nu>();
+    out.ur = wanted.template tail<nr>();
+    ASSERT_EQ(pcdgen::allocate<Model>(rs.P, q, w, out), pcdgen::status_ok) << "state " << k;
+    Mat<n, ni> B;
+    Vec<n> tau0, dV;
+    Model::actuation(rs.P, q, B, tau0);
+    Model::potential_gradient(rs.P, q, dV);
+    const Vec<nv> got = w.kin.S.transpose() * (B * out.u + tau0 - dV);
+    EXPECT_LT((got - wanted).norm(), 1e-9 * (1 + wanted.norm())) << "state " << k;
+  }
+}
+
 TEST(GeneratedDynamics, ConstraintHoldsOverA20SecondClosedLoopRun) {
   const Model::Params P;
   const Model::Gains G;
