@@ -62,6 +62,8 @@ std::function<int()> add_analyze(CLI::App& app) {
         design = design_system(model, d, terms, DesignOptions{});
       } catch (const SpecErrors& e) {
         design_skipped = e.errors().front().what();
+      } catch (const std::exception& e) {  // the design must not take the analysis down with it
+        design_skipped = std::string("internal error in the design: ") + e.what();
       }
     }
     std::string markdown =
