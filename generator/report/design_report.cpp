@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace pcdgen {
 namespace {
 
@@ -34,7 +37,9 @@ std::string separation_row(const Model& model, const SeparationDistance& s) {
   std::string strips = s.delta_m >= 0 ? fmt::format("{:.4g} with δm = {:.4g} ({})", s.strip_separation, s.delta_m,
                                                     s.strip_separation > 0 ? "separated" : "**overlap**")
                                       : "no δm in the spec";
-  std::string eps = fmt::format("εv < {:.4g} (δm = {:.4g})", s.eps_v_bound, s.eps_v_delta_m);
+  std::string eps = s.eps_v_delta_m == std::max(0.0, s.delta_m)
+                        ? fmt::format("εv < {:.4g}", s.eps_v_bound)
+                        : fmt::format("εv < {:.4g} with δm = D/4 = {:.4g}", s.eps_v_bound, s.eps_v_delta_m);
   if (s.eps_v >= 0) eps += fmt::format("; spec εv = {:.4g}{}", s.eps_v, s.eps_v <= s.eps_v_bound ? "" : " (above)");
   std::string witness;
   for (Eigen::Index i = 0; i < s.witness.size() && i < 6; ++i)
@@ -97,6 +102,8 @@ std::string design_markdown(const Model& model, const Design& design) {
     md += fmt::format("| design | {} | {} | {:.6g} | {} |\n\n", set_text(model, w.points), log_det_text(w.log_det),
                       w.margin, mark(w.separated));
     md += fmt::format("On {} directions of S. {}", w.dimension, solver_text(w.solver));
+    if (w.hand_given && std::abs(w.log_det - w.hand_log_det) <= 1e-9 * std::max(1.0, std::abs(w.log_det)))
+      md += " The spec's set is already D-optimal.";
     if (w.hand_given && w.margin < w.hand_margin * (1 - 1e-9))
       md += " D-optimality maximises the volume, not λ_min: here the hand-chosen set has the larger margin.";
     md += "\n\n";

@@ -231,7 +231,7 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
   for (const auto& w : c.lemma3.invariant_directions) md += "\n- " + w;
   std::string degenerate;
   for (std::size_t i = 0; i < d.det_M.size() && i < 8; ++i) degenerate += (i ? ", " : "") + code(d.det_M[i]);
-  md += "\n\nBeside the rank verdict: M degenerates where det M vanishes (" + degenerate + "); the constraint ";
+  md += "\nBeside the rank verdict: M degenerates where det M vanishes (" + degenerate + "); the constraint ";
   if (c.constraint_singular_set.empty()) {
     md += "keeps full row rank for every r.\n\n";
   } else {
@@ -240,7 +240,11 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
       where += (i ? "; " : "") + c.constraint_singular_set[i];
     md += "loses row rank where " + where + ".\n\n";
   }
-  md += "Excitation (Theorem 4 with the spec's quadratic ϕs: λ_min of Σ K Ds Dsᵀ K on range K):\n\n";
+  const bool weighted =
+      (e.switching_set.evaluated && e.switching_set.weighted) || (e.profile.evaluated && e.profile.weighted);
+  md += weighted ? "Excitation (Theorem 4 with the spec's quadratic ϕs: λ_min of Σ K Ds Dsᵀ K on range K):\n\n"
+                 : "Excitation (Theorem 4; ϕs is not quadratic, so the Gramian Σ Ds Dsᵀ is unweighted and the "
+                   "separation distance of the suggested design says the rest):\n\n";
   auto line = [&](const char* what, const ExcitationMargin& m) {
     if (!m.evaluated) return fmt::format("- {}: not evaluated ({})\n", what, m.reason);
     return fmt::format("- {}: margin {:.4g} on {} directions; condition {} {}\n", what, m.margin, m.dimension,
