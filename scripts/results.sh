@@ -21,8 +21,7 @@ done
 for system in hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3; do
   "$pcdgen" design "$top/systems/$system.yaml" --json "$out/$system-design.json" --fragment "$out/$system-design.yaml" -q
 done
-designed_set=$(sed -n 's/^      - \(.*\)$/\1/p' "$out/vertical_coin-design.yaml" | paste -sd, -)
-sed "s|switching: \[.*\]|switching: [$designed_set]|" "$top/systems/vertical_coin.yaml" > "$out/vertical_coin_designed.yaml"
+"$pcdgen" design "$top/systems/vertical_coin.yaml" --no-separation --write-spec "$out/vertical_coin_designed.yaml" -q
 mkdir -p "$out/designed"
 "$pcdgen" simulate "$out/vertical_coin_designed.yaml" --controller pbsc --out "$out/designed" --quiet
 cp "$out/designed/vertical_coin-pbsc.png" "$top/docs/results/vertical_coin-pbsc-designed.png"

@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
@@ -15,7 +17,7 @@ namespace pcdgen::cli {
 
 namespace {
 struct DesignCommandOptions {
-  std::string spec, json, markdown, fragment;
+  std::string spec, json, markdown, fragment, write_spec;
   DesignOptions design;
   bool quiet = false, no_profile = false, no_separation = false;
 };
@@ -38,6 +40,8 @@ std::function<int()> add_design(CLI::App& app) {
   cmd->add_flag("--no-profile", o->no_profile, "do not design the profile gains");
   cmd->add_flag("--no-separation", o->no_separation, "do not compute the separation distance D");
   cmd->add_option("--fragment", o->fragment, "write the design as a YAML spec fragment to FILE");
+  cmd->add_option("--write-spec", o->write_spec,
+                  "write a copy of the spec with the design put in (comments are not kept) to FILE");
   cmd->add_option("--json", o->json, "write the design report as JSON to FILE");
   cmd->add_option("--markdown", o->markdown, "write the design report as Markdown to FILE (default: standard output)");
   cmd->add_flag("--verbose-ipopt", o->design.nlp.verbose, "show Ipopt's iteration log");
@@ -69,6 +73,12 @@ std::function<int()> add_design(CLI::App& app) {
     if (!o->json.empty()) files.emplace_back(o->json, design_json(model, design).dump(2) + "\n");
     if (!o->markdown.empty()) files.emplace_back(o->markdown, markdown);
     if (!o->fragment.empty()) files.emplace_back(o->fragment, design_fragment(model, design));
+    if (!o->write_spec.empty()) {
+      std::ifstream in(o->spec, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      files.emplace_back(o->write_spec, designed_spec(text.str(), model, design));
+    }
     write_files_atomically(files);
     if (o->markdown.empty() && !o->quiet) std::cout << markdown;
     return 0;

@@ -1,6 +1,7 @@
 #include "report/design_report.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -206,6 +207,36 @@ std::string design_fragment(const Model& model, const Design& design) {
     }
   }
   return out;
+}
+
+std::string designed_spec(const std::string& spec_text, const Model& model, const Design& design) {
+  YAML::Node root = YAML::Load(spec_text);
+  auto number = [](double v) { return fmt::format("{:.10g}", v); };
+  if (design.switching.evaluated) {
+    YAML::Node set(YAML::NodeType::Sequence);
+    for (const auto& r : design.switching.points) {
+      YAML::Node point(YAML::NodeType::Map);
+      point.SetStyle(YAML::EmitterStyle::Flow);
+      for (unsigned i = 0; i < model.nr(); ++i) point[model.r[i].name] = number(r(i));
+      set.push_back(point);
+    }
+    root["control"]["pbsc"]["switching"] = set;
+  }
+  if (design.profile.evaluated)
+    for (std::size_t j = 0; j < design.profile.names.size(); ++j)
+      root["control"]["gains"][design.profile.names[j]] = number(design.profile.values[j]);
+  YAML::Emitter out;
+  out << root;
+  std::string what;
+  if (design.switching.evaluated)
+    what += fmt::format("\n# - control.pbsc.switching: D-optimal, margin {:.6g} (the original's {:.6g})",
+                        design.switching.margin, design.switching.hand_margin);
+  if (design.profile.evaluated)
+    what += fmt::format("\n# - control.gains of the profile: margin {:.6g} over {:.4g} s (the original's {:.6g})",
+                        design.profile.margin, design.profile.window, design.profile.hand_margin);
+  return fmt::format("# {} with the design of `pcdgen design` put in:{}\n# Re-emitted by pcdgen: the original's comments "
+                     "are not kept.\n{}\n",
+                     model.file, what, out.c_str());
 }
 
 }  // namespace pcdgen
