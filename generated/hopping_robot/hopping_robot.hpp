@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 2
-#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 3
+#error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::hopping_robot {
@@ -59,6 +59,16 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
+  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
+  // generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 3> S_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
+  static constexpr std::array<pcdgen::Entry, 2> Ds_pattern = { { {0, 0}, {1, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Qs_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Qsr_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Qrs_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 3> B_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
   using Params = hopping_robot::Params;
   using Gains = hopping_robot::Gains;
   using Kinematics = hopping_robot::Kinematics;

@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 2
-#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 3
+#error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::vertical_coin {
@@ -60,6 +60,16 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
+  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
+  // generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 4> S_pattern = { { {0, 0}, {1, 0}, {2, 0}, {3, 1} } };
+  static constexpr std::array<pcdgen::Entry, 3> Ds_pattern = { { {0, 0}, {1, 0}, {2, 0} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 0> Qsr_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 0> Qrs_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 2> B_pattern = { { {2, 0}, {3, 1} } };
   using Params = vertical_coin::Params;
   using Gains = vertical_coin::Gains;
   using Kinematics = vertical_coin::Kinematics;
@@ -118,7 +128,7 @@ struct Model {
     const double t__1 = std::sin(theta_);
     A_s.setZero();
     A_s(0, 0) = 1.0;
-    A_s(0, 2) = -P.rho*t__0;
+    A_s(0, 2) = -t__0*P.rho;
     A_s(1, 1) = 1.0;
     A_s(1, 2) = -t__1*P.rho;
   }

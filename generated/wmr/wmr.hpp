@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 2
-#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 3
+#error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::wmr {
@@ -61,6 +61,16 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
+  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
+  // generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 3> S_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
+  static constexpr std::array<pcdgen::Entry, 2> Ds_pattern = { { {0, 0}, {1, 0} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 1> Qsr_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Qrs_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 6> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1} } };
   using Params = wmr::Params;
   using Gains = wmr::Gains;
   using Kinematics = wmr::Kinematics;
@@ -103,7 +113,7 @@ struct Model {
     const double t__0 = std::sin(theta_);
     const double t__1 = -P.m*t__0*P.d;
     const double t__2 = std::cos(theta_);
-    const double t__3 = P.m*P.d*t__2;
+    const double t__3 = t__2*P.m*P.d;
     M.setZero();
     M(0, 0) = P.m;
     M(0, 2) = t__1;
@@ -197,12 +207,11 @@ struct Model {
                                Vec<allocation_blocks>& bound) noexcept {
     const double rhs__0 = rhs(0);
     const double rhs__1 = rhs(1);
-    const double t__0 = P.c*rhs__0;
     u.setZero();
     det(0) = -P.c*2.0/(P.rw*P.rw);
     bound(0) = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
-    u(0) = (t__0 + rhs__1)*P.rw*(1.0/2.0)/P.c;
-    u(1) = P.rw*(t__0 - rhs__1)*(1.0/2.0)/P.c;
+    u(0) = (rhs__1 + P.c*rhs__0)*P.rw*(1.0/2.0)/P.c;
+    u(1) = -(P.rw*(rhs__1 - P.c*rhs__0)*(1.0/2.0)/P.c);
   }
 
   // ∂V/∂q of the potential energy.

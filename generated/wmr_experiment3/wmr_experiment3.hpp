@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 2
-#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 3
+#error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::wmr_experiment3 {
@@ -69,6 +69,16 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
+  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
+  // generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 9> S_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 4}, {8, 5} } };
+  static constexpr std::array<pcdgen::Entry, 6> Ds_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 3> Qsr_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
+  static constexpr std::array<pcdgen::Entry, 3> Qrs_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 3> Hr_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
+  static constexpr std::array<pcdgen::Entry, 18> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 0}, {6, 1}, {7, 2}, {7, 3}, {8, 4}, {8, 5} } };
   using Params = wmr_experiment3::Params;
   using Gains = wmr_experiment3::Gains;
   using Kinematics = wmr_experiment3::Kinematics;
@@ -129,9 +139,9 @@ struct Model {
     const double t__6 = std::cos(theta2_);
     const double t__7 = t__6*P.d2*P.m2;
     const double t__8 = std::sin(theta3_);
-    const double t__9 = -P.d3*P.m3*t__8;
+    const double t__9 = -t__8*P.d3*P.m3;
     const double t__10 = std::cos(theta3_);
-    const double t__11 = P.d3*t__10*P.m3;
+    const double t__11 = P.d3*P.m3*t__10;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 6) = t__1;
@@ -172,12 +182,12 @@ struct Model {
     const double t__4 = std::cos(theta3_);
     const double t__5 = std::sin(theta3_);
     C.setZero();
-    C(0, 6) = -t__0*P.m1*dtheta1_*P.d1;
+    C(0, 6) = -P.m1*dtheta1_*t__0*P.d1;
     C(1, 6) = -P.m1*dtheta1_*t__1*P.d1;
-    C(2, 7) = -P.d2*t__2*dtheta2_*P.m2;
-    C(3, 7) = -P.d2*dtheta2_*P.m2*t__3;
+    C(2, 7) = -P.d2*dtheta2_*P.m2*t__2;
+    C(3, 7) = -t__3*P.d2*dtheta2_*P.m2;
     C(4, 8) = -P.d3*t__4*P.m3*dtheta3_;
-    C(5, 8) = -P.d3*t__5*P.m3*dtheta3_;
+    C(5, 8) = -P.d3*P.m3*dtheta3_*t__5;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -314,21 +324,19 @@ struct Model {
     const double rhs__4 = rhs(4);
     const double rhs__5 = rhs(5);
     const double t__0 = std::sqrt(1.0/(P.rw*P.rw));
-    const double t__1 = rhs__0*P.c1;
-    const double t__2 = P.c2*rhs__1;
     u.setZero();
     det(0) = -P.c1*2.0/(P.rw*P.rw);
     bound(0) = std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*t__0*2.0;
-    u(0) = (rhs__3 + t__1)*P.rw*(1.0/2.0)/P.c1;
-    u(1) = -(P.rw*(rhs__3 - t__1)*(1.0/2.0)/P.c1);
+    u(0) = P.rw*(rhs__3 + rhs__0*P.c1)*(1.0/2.0)/P.c1;
+    u(1) = -((rhs__3 - rhs__0*P.c1)*P.rw*(1.0/2.0)/P.c1);
     det(1) = -P.c2*2.0/(P.rw*P.rw);
-    bound(1) = t__0*std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*2.0;
-    u(2) = P.rw*(rhs__4 + t__2)*(1.0/2.0)/P.c2;
-    u(3) = -((rhs__4 - t__2)*P.rw*(1.0/2.0)/P.c2);
+    bound(1) = std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*t__0*2.0;
+    u(2) = (rhs__4 + rhs__1*P.c2)*P.rw*(1.0/2.0)/P.c2;
+    u(3) = -(P.rw*(rhs__4 - rhs__1*P.c2)*(1.0/2.0)/P.c2);
     det(2) = -P.c3*2.0/(P.rw*P.rw);
     bound(2) = t__0*std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*2.0;
-    u(4) = (rhs__5 + rhs__2*P.c3)*P.rw*(1.0/2.0)/P.c3;
-    u(5) = -(P.rw*(rhs__5 - rhs__2*P.c3)*(1.0/2.0)/P.c3);
+    u(4) = P.rw*(rhs__5 + rhs__2*P.c3)*(1.0/2.0)/P.c3;
+    u(5) = -((rhs__5 - rhs__2*P.c3)*P.rw*(1.0/2.0)/P.c3);
   }
 
   // ∂V/∂q of the potential energy.
@@ -348,7 +356,7 @@ struct Model {
     const double y3_ = q(5);
     const double t__0 = -y1_*5.0;
     const double t__1 = -x1_*10.0;
-    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + ((t__0 + y2_*5.0 - 3.0)*(t__0 + y2_*5.0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + (x2_*10.0 + t__1 + 3.0)*(x2_*10.0 + t__1 + 3.0) + ((y3_*5.0 + t__0 - 3.0)*(y3_*5.0 + t__0 - 3.0))*4.0 + (x3_*10.0 + t__1 - 3.0)*(x3_*10.0 + t__1 - 3.0))*G.ks*(1.0/200.0);
+    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + (x3_*10.0 + t__1 - 3.0)*(x3_*10.0 + t__1 - 3.0) + (t__1 + x2_*10.0 + 3.0)*(t__1 + x2_*10.0 + 3.0) + ((y2_*5.0 + t__0 - 3.0)*(y2_*5.0 + t__0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + ((y3_*5.0 + t__0 - 3.0)*(y3_*5.0 + t__0 - 3.0))*4.0)*G.ks*(1.0/200.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -366,9 +374,9 @@ struct Model {
     grad.setZero();
     hess.setZero();
     grad(0) = -((x3_ + x2_ - x1_*2.0)*G.ks);
-    grad(1) = -((t__0 + y2_*5.0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
+    grad(1) = -((y2_*5.0 + t__0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
     grad(2) = -((x3_*10.0 - x2_*20.0 + x1_*10.0 - 9.0)*G.ks*(1.0/10.0));
-    grad(3) = -((t__0 - y2_*10.0 + y1_*5.0 + 3.0)*G.ks*(1.0/5.0));
+    grad(3) = (y2_*10.0 - t__0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
     grad(4) = (x3_*20.0 - x2_*10.0 - x1_*10.0 - 9.0)*G.ks*(1.0/10.0);
     grad(5) = (y3_*10.0 - y2_*5.0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
     hess(0, 0) = t__1;

@@ -7,8 +7,8 @@
 
 #include <pcdgen/runtime.hpp>
 
-#if PCDGEN_RUNTIME_VERSION != 2
-#error "this file was generated for pcdgen runtime version 2; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 3
+#error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
 namespace pcdgen_systems::wmr_formation4 {
@@ -70,6 +70,16 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
+  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
+  // generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 12> S_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 3}, {8, 4}, {9, 5}, {10, 6}, {11, 7} } };
+  static constexpr std::array<pcdgen::Entry, 8> Ds_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 3} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 4> Qsr_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
+  static constexpr std::array<pcdgen::Entry, 4> Qrs_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
+  static constexpr std::array<pcdgen::Entry, 4> Hr_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
+  static constexpr std::array<pcdgen::Entry, 24> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 6}, {6, 7}, {7, 6}, {7, 7}, {8, 0}, {8, 1}, {9, 2}, {9, 3}, {10, 4}, {10, 5}, {11, 6}, {11, 7} } };
   using Params = wmr_formation4::Params;
   using Gains = wmr_formation4::Gains;
   using Kinematics = wmr_formation4::Kinematics;
@@ -126,15 +136,15 @@ struct Model {
     const double t__2 = std::cos(theta1_);
     const double t__3 = P.m1*P.d1*t__2;
     const double t__4 = std::sin(theta2_);
-    const double t__5 = -P.d2*t__4*P.m2;
+    const double t__5 = -P.d2*P.m2*t__4;
     const double t__6 = std::cos(theta2_);
-    const double t__7 = P.d2*P.m2*t__6;
+    const double t__7 = P.d2*t__6*P.m2;
     const double t__8 = std::sin(theta3_);
     const double t__9 = -P.d3*t__8*P.m3;
     const double t__10 = std::cos(theta3_);
     const double t__11 = t__10*P.d3*P.m3;
     const double t__12 = std::sin(theta4_);
-    const double t__13 = -P.d4*P.m4*t__12;
+    const double t__13 = -t__12*P.d4*P.m4;
     const double t__14 = std::cos(theta4_);
     const double t__15 = P.d4*P.m4*t__14;
     M.setZero();
@@ -189,13 +199,13 @@ struct Model {
     const double t__7 = std::sin(theta4_);
     C.setZero();
     C(0, 8) = -P.m1*dtheta1_*t__0*P.d1;
-    C(1, 8) = -P.m1*dtheta1_*t__1*P.d1;
-    C(2, 9) = -P.d2*dtheta2_*P.m2*t__2;
-    C(3, 9) = -t__3*P.d2*dtheta2_*P.m2;
-    C(4, 10) = -dtheta3_*t__4*P.d3*P.m3;
+    C(1, 8) = -P.m1*dtheta1_*P.d1*t__1;
+    C(2, 9) = -t__2*P.d2*dtheta2_*P.m2;
+    C(3, 9) = -P.d2*t__3*dtheta2_*P.m2;
+    C(4, 10) = -dtheta3_*P.d3*t__4*P.m3;
     C(5, 10) = -dtheta3_*P.d3*t__5*P.m3;
-    C(6, 11) = -t__6*P.d4*P.m4*dtheta4_;
-    C(7, 11) = -P.d4*t__7*P.m4*dtheta4_;
+    C(6, 11) = -P.d4*t__6*P.m4*dtheta4_;
+    C(7, 11) = -P.d4*P.m4*dtheta4_*t__7;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -367,23 +377,25 @@ struct Model {
     const double t__0 = -P.c*2.0/(P.rw*P.rw);
     const double t__1 = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
     const double t__2 = P.c*rhs__0;
+    const double t__3 = P.c*rhs__2;
+    const double t__4 = P.c*rhs__3;
     u.setZero();
     det(0) = t__0;
     bound(0) = t__1;
-    u(0) = P.rw*(t__2 + rhs__4)*(1.0/2.0)/P.c;
-    u(1) = (t__2 - rhs__4)*P.rw*(1.0/2.0)/P.c;
+    u(0) = (rhs__4 + t__2)*P.rw*(1.0/2.0)/P.c;
+    u(1) = -(P.rw*(rhs__4 - t__2)*(1.0/2.0)/P.c);
     det(1) = t__0;
     bound(1) = t__1;
     u(2) = (rhs__5 + P.c*rhs__1)*P.rw*(1.0/2.0)/P.c;
     u(3) = -(P.rw*(rhs__5 - P.c*rhs__1)*(1.0/2.0)/P.c);
     det(2) = t__0;
     bound(2) = t__1;
-    u(4) = (rhs__6 + P.c*rhs__2)*P.rw*(1.0/2.0)/P.c;
-    u(5) = -(P.rw*(rhs__6 - P.c*rhs__2)*(1.0/2.0)/P.c);
+    u(4) = (t__3 + rhs__6)*P.rw*(1.0/2.0)/P.c;
+    u(5) = P.rw*(t__3 - rhs__6)*(1.0/2.0)/P.c;
     det(3) = t__0;
     bound(3) = t__1;
-    u(6) = (rhs__7 + P.c*rhs__3)*P.rw*(1.0/2.0)/P.c;
-    u(7) = -(P.rw*(rhs__7 - P.c*rhs__3)*(1.0/2.0)/P.c);
+    u(6) = (t__4 + rhs__7)*P.rw*(1.0/2.0)/P.c;
+    u(7) = P.rw*(t__4 - rhs__7)*(1.0/2.0)/P.c;
   }
 
   // ∂V/∂q of the potential energy.
@@ -407,7 +419,7 @@ struct Model {
     const double t__1 = -x2_;
     const double t__2 = -y1_;
     const double t__3 = -x4_;
-    return G.ks*((x1_ + t__3)*(x1_ + t__3) + (y2_ + t__0 + 1.0)*(y2_ + t__0 + 1.0) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0) + (y2_ + t__2)*(y2_ + t__2) + (y4_ + t__0)*(y4_ + t__0) + (x3_ + t__3 - 1.0)*(x3_ + t__3 - 1.0) + (t__1 + x1_ + 1.0)*(t__1 + x1_ + 1.0) + (t__1 + x3_)*(t__1 + x3_))*(1.0/2.0);
+    return G.ks*((x1_ + t__3)*(x1_ + t__3) + (y4_ + t__0)*(y4_ + t__0) + (t__1 + x3_)*(t__1 + x3_) + (y2_ + t__2)*(y2_ + t__2) + (t__1 + x1_ + 1.0)*(t__1 + x1_ + 1.0) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0) + (y2_ + t__0 + 1.0)*(y2_ + t__0 + 1.0) + (x3_ + t__3 - 1.0)*(x3_ + t__3 - 1.0))*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -432,11 +444,11 @@ struct Model {
     grad(0) = (t__0 + t__1 + x1_*2.0 + 1.0)*G.ks;
     grad(1) = -(G.ks*(y4_ + y2_ - y1_*2.0 - 1.0));
     grad(2) = -((x1_ + x3_ - x2_*2.0 + 1.0)*G.ks);
-    grad(3) = (t__3 + y2_*2.0 + t__2 + 1.0)*G.ks;
+    grad(3) = G.ks*(t__3 + y2_*2.0 + t__2 + 1.0);
     grad(4) = G.ks*(t__0 + t__1 + x3_*2.0 - 1.0);
     grad(5) = -(G.ks*(y4_ + y2_ - y3_*2.0 + 1.0));
     grad(6) = -(G.ks*(x1_ + x3_ - x4_*2.0 - 1.0));
-    grad(7) = (t__3 + y4_*2.0 + t__2 - 1.0)*G.ks;
+    grad(7) = G.ks*(t__3 + y4_*2.0 + t__2 - 1.0);
     hess(0, 0) = t__4;
     hess(0, 2) = t__5;
     hess(0, 6) = t__5;

@@ -111,6 +111,23 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
         if (i != j && !is_zero_exactly(m(i, j))) return false;
     return true;
   };
+  // Sparsity patterns (exact zero tests), row-major, for the runtime's pattern products.
+  auto pattern = [&](const std::string& key, const matrix& m) {
+    std::vector<std::string> entries;
+    for (unsigned i = 0; i < m.rows(); ++i)
+      for (unsigned j = 0; j < m.cols(); ++j)
+        if (!is_zero_exactly(m(i, j))) entries.push_back(fmt::format("{{{}, {}}}", i, j));
+    set(key + "_nnz", std::to_string(entries.size()));
+    set(key + "_pattern", joined(entries));
+  };
+  pattern("S", d.S);
+  pattern("Ds", d.Ds);
+  pattern("Qs", d.Qs);
+  pattern("Qsr", d.Qsr);
+  pattern("Qrs", d.Qrs);
+  pattern("Qr", d.Qr);
+  pattern("Hr", d.Hr);
+  pattern("B", c.B);
   set("Hs_diagonal", diagonal(d.Hs) ? "true" : "false");
   set("Hr_diagonal", diagonal(d.Hr) ? "true" : "false");
   set("coordinate_names", quoted(model.s, model.r));

@@ -10,7 +10,7 @@
 
 namespace pcdgen {
 
-inline constexpr int kRuntimeVersion = 2;
+inline constexpr int kRuntimeVersion = 3;
 
 struct EmitOptions {
   std::string spec_file;  // as it should appear in the stamp (relative, for reproducibility)

@@ -23,9 +23,11 @@ void control_us(const typename Model::Gains& G, const Vec<Model::nv>& v, const W
                 const Vec<Model::ns>& grad_phi, Vec<Model::nu>& us) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  us.noalias() = w.terms.Qsr.lazyProduct(rdot);
+  pattern_times<Model::Qsr_pattern>(w.terms.Qsr, rdot, us);
   for (int i = 0; i < Model::nu; ++i) us(i) -= G.bs[i] * nus(i);
-  us.noalias() -= w.kin.Ds.transpose().lazyProduct(grad_phi);
+  Vec<Model::nu> Dst_grad;
+  pattern_transpose_times<Model::Ds_pattern>(w.kin.Ds, grad_phi, Dst_grad);
+  us -= Dst_grad;
 }
 
 // eq. (24): ur = Qrs νs + Hr r̈o + Qr ṙo − kd(ṙ − ṙo) − kp(r − ro). Angles: r − ro wrapped.
@@ -35,9 +37,11 @@ void control_ur_pbvc(const typename Model::Gains& G, const Vec<Model::n>& q, con
                      const Vec<Model::nr>& ddro, Vec<Model::nr>& ur) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  ur.noalias() = w.terms.Qrs.lazyProduct(nus);
-  ur.noalias() += w.terms.Hr.lazyProduct(ddro);
-  ur.noalias() += w.terms.Qr.lazyProduct(dro);
+  Vec<Model::nr> Hr_ddro, Qr_dro;
+  pattern_times<Model::Qrs_pattern>(w.terms.Qrs, nus, ur);
+  pattern_times<Model::Hr_pattern>(w.terms.Hr, ddro, Hr_ddro);
+  pattern_times<Model::Qr_pattern>(w.terms.Qr, dro, Qr_dro);
+  ur += Hr_ddro + Qr_dro;
   for (int i = 0; i < Model::nr; ++i) {
     const double r = q(Model::ns + i);
     const double e = Model::r_is_angle[i] ? wrapped_difference(r, ro(i)) : r - ro(i);
@@ -52,7 +56,7 @@ void control_ur_pbsc(const typename Model::Gains& G, const Vec<Model::n>& q, con
                      const Workspace<Model>& w, const Vec<Model::nr>& r_sigma, Vec<Model::nr>& ur) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  ur.noalias() = w.terms.Qrs.lazyProduct(nus);
+  pattern_times<Model::Qrs_pattern>(w.terms.Qrs, nus, ur);
   for (int i = 0; i < Model::nr; ++i) ur(i) -= G.kd[i] * rdot(i) + G.kp[i] * (q(Model::ns + i) - r_sigma(i));
 }
 
@@ -66,7 +70,9 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, Works
   Vec<Model::nv> rhs;
   rhs.template head<Model::nu>() = out.us;
   rhs.template tail<Model::nr>() = out.ur;
-  rhs.noalias() -= w.kin.S.transpose().lazyProduct(w.tau0 - w.dV);
+  Vec<Model::nv> known;
+  pattern_transpose_times<Model::S_pattern>(w.kin.S, Vec<Model::n>(w.tau0 - w.dV), known);
+  rhs -= known;
   if constexpr (Model::allocation_by_blocks) {
     // Generated block inverses: the singularity test is |det| against the Hadamard bound.
     Vec<Model::allocation_blocks> det, bound;

@@ -49,7 +49,7 @@ template <class Model>
 void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                     Workspace<Model>& w) noexcept {
   Model::kinematics(P, q, w.kin);
-  w.dq.noalias() = w.kin.S.lazyProduct(v);  // coefficient-based: fixed sizes, no GEMV dispatch
+  pattern_times<Model::S_pattern>(w.kin.S, v, w.dq);
   Model::dynamic_terms(P, q, w.dq, w.terms);
 }
 
@@ -60,8 +60,14 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
   constexpr int nu = Model::nu, nr = Model::nr;
   const auto nus = v.template head<nu>();
   const auto rdot = v.template tail<nr>();
-  const Vec<nu> fs = us - w.terms.Qs.lazyProduct(nus) - w.terms.Qsr.lazyProduct(rdot);
-  const Vec<nr> fr = ur - w.terms.Qrs.lazyProduct(nus) - w.terms.Qr.lazyProduct(rdot);
+  Vec<nu> Qs_nu, Qsr_rdot;
+  Vec<nr> Qrs_nu, Qr_rdot;
+  pattern_times<Model::Qs_pattern>(w.terms.Qs, nus, Qs_nu);
+  pattern_times<Model::Qsr_pattern>(w.terms.Qsr, rdot, Qsr_rdot);
+  pattern_times<Model::Qrs_pattern>(w.terms.Qrs, nus, Qrs_nu);
+  pattern_times<Model::Qr_pattern>(w.terms.Qr, rdot, Qr_rdot);
+  const Vec<nu> fs = us - Qs_nu - Qsr_rdot;
+  const Vec<nr> fr = ur - Qrs_nu - Qr_rdot;
   Vec<nu> as;
   Vec<nr> ar;
   unsigned status = solve_spd<nu, Model::Hs_diagonal>(w.terms.Hs, fs, as);
@@ -79,10 +85,10 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
 template <class Model>
 unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
-  w.tau.noalias() = w.B.lazyProduct(u);
+  pattern_times<Model::B_pattern>(w.B, u, w.tau);
   w.tau += w.tau0 - w.dV;
   Vec<Model::nv> f;
-  f.noalias() = w.kin.S.transpose().lazyProduct(w.tau);
+  pattern_transpose_times<Model::S_pattern>(w.kin.S, w.tau, f);
   return accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w, dq, dv);
 }
 

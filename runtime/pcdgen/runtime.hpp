@@ -2,7 +2,7 @@
 // The pcdgen runtime: a small header library that generated systems compile against. It never
 // includes GiNaC; everything here works on fixed-size Eigen types and allocates nothing in the
 // step functions (dynamics, control, integration, supervision).
-#define PCDGEN_RUNTIME_VERSION 2
+#define PCDGEN_RUNTIME_VERSION 3
 
 // Large stacked systems (e.g. 64 robots, n = 192) use fixed-size matrices above Eigen's default
 // 128 KiB stack-object limit; they are still allocation-free, so lift the compile-time check.
@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace pcdgen {
 
@@ -45,5 +46,41 @@ inline double nearest_equivalent(double target, double current) {
 }
 
 inline double wrapped_difference(double a, double b) { return a - nearest_equivalent(b, a); }
+
+// The nonzero entries (row, column) of a generated matrix, known exactly at generation. Products
+// through a pattern skip the structural zeros (a formation's S is 12×8 with 16 nonzeros); the
+// sums keep the dense order, so results are those of the dense product.
+struct Entry {
+  int row, col;
+};
+
+// The pattern is a template argument, so the products unroll into straight-line code with
+// constant indices. Matrices more than half full keep Eigen's vectorised dense product.
+template <class A, std::size_t K>
+constexpr bool use_pattern = 2 * K <= static_cast<std::size_t>(A::SizeAtCompileTime);
+
+template <const auto& Pattern, class A, class X, class Y>
+void pattern_times(const A& a, const X& x, Y&& y) noexcept {
+  if constexpr (use_pattern<A, Pattern.size()>) {
+    y.setZero();
+    [&]<std::size_t... k>(std::index_sequence<k...>) {
+      ((y(Pattern[k].row) += a(Pattern[k].row, Pattern[k].col) * x(Pattern[k].col)), ...);
+    }(std::make_index_sequence<Pattern.size()>{});
+  } else {
+    y.noalias() = a.lazyProduct(x);
+  }
+}
+
+template <const auto& Pattern, class A, class X, class Y>
+void pattern_transpose_times(const A& a, const X& x, Y&& y) noexcept {
+  if constexpr (use_pattern<A, Pattern.size()>) {
+    y.setZero();
+    [&]<std::size_t... k>(std::index_sequence<k...>) {
+      ((y(Pattern[k].col) += a(Pattern[k].row, Pattern[k].col) * x(Pattern[k].row)), ...);
+    }(std::make_index_sequence<Pattern.size()>{});
+  } else {
+    y.noalias() = a.transpose().lazyProduct(x);
+  }
+}
 
 }  // namespace pcdgen

@@ -81,7 +81,7 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
     row.sigma = cs.pbsc.sigma + 1;
   }
   const unsigned status = allocate<Model>(P, x.q, w, row.c);
-  row.tau.noalias() = w.B.lazyProduct(row.c.u);
+  pattern_times<Model::B_pattern>(w.B, row.c.u, row.tau);
   row.tau += w.tau0;
   return status;
 }
