@@ -12,7 +12,7 @@ function(pcdgen_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp
+pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp symbolic/compiled_expression_test.cpp
                           symbolic/linear_algebra_test.cpp)
 pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controllability_test.cpp)
 pcdgen_test(design_test design/design_test.cpp)
