@@ -20,11 +20,6 @@ Excitation analyse_excitation(const Model& model, const Decomposition& d) {
     return e;
   }
   const DsField Ds(model, d);
-  const GiNaC::exmap at = model.parameter_values();
-  auto term = [&](const ExcitationWeight& weight, const Eigen::VectorXd& r) {
-    const Eigen::MatrixXd KD = weight.K * Ds.value(r);
-    return Eigen::MatrixXd(KD * KD.transpose());
-  };
   auto margin = [&](const ExcitationWeight& weight, const Eigen::MatrixXd& G) {
     ExcitationMargin m;
     const GramianMargin g = margin_on_range(weight.U, G);
@@ -39,28 +34,23 @@ Excitation analyse_excitation(const Model& model, const Decomposition& d) {
     e.switching_set.reason = "the spec has no PBSC switching set";
   } else {
     const ExcitationWeight weight = excitation_weight(model, pbsc_values(model));
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(model.ns(), model.ns());
-    for (const auto& point : c.pbsc_switching) {
-      Eigen::VectorXd r(nr);  // switching values may name parameters (l = d): evaluate them first
-      for (unsigned i = 0; i < nr; ++i) r(i) = evaluate(point[i], at);
-      G += term(weight, r);
-    }
-    e.switching_set = margin(weight, G);
+    e.switching_set = margin(weight, excitation_gramian(weight, Ds, spec_switching_points(model)));
   }
   if (c.pbvc_profile.empty()) {
     e.profile.reason = "the spec has no PBVC profile";
   } else {
     e.profile_window = model.simulation.t_final;
-    const ExcitationWeight weight = excitation_weight(model, pbvc_values(model));
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(model.ns(), model.ns());
+    const GiNaC::exmap pbvc = pbvc_values(model);
+    const ExcitationWeight weight = excitation_weight(model, pbvc);
+    std::vector<Eigen::VectorXd> samples;  // r_o(t) at the averaging instants
     for (int k = 0; k < kProfileSamples; ++k) {
-      GiNaC::exmap time = pbvc_values(model);
+      GiNaC::exmap time = pbvc;
       time[model.time] = GiNaC::numeric(k * e.profile_window / kProfileSamples);
       Eigen::VectorXd r(nr);
       for (unsigned i = 0; i < nr; ++i) r(i) = evaluate(c.pbvc_profile[i], time);
-      G += term(weight, r) / kProfileSamples;
+      samples.push_back(r);
     }
-    e.profile = margin(weight, G);
+    e.profile = margin(weight, excitation_gramian(weight, Ds, samples) / kProfileSamples);
   }
   return e;
 }

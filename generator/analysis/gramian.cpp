@@ -74,6 +74,27 @@ Eigen::MatrixXd DsField::derivative(const Eigen::VectorXd& r, unsigned j) const 
   return out;
 }
 
+std::vector<Eigen::VectorXd> spec_switching_points(const Model& model) {
+  const GiNaC::exmap at = model.parameter_values();
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& point : model.control.pbsc_switching) {
+    Eigen::VectorXd r(model.nr());
+    for (unsigned i = 0; i < model.nr(); ++i) r(i) = evaluate(point[i], at);
+    out.push_back(r);
+  }
+  return out;
+}
+
+Eigen::MatrixXd excitation_gramian(const ExcitationWeight& weight, const DsField& Ds,
+                                   const std::vector<Eigen::VectorXd>& points) {
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(weight.K.rows(), weight.K.cols());
+  for (const auto& r : points) {
+    const Eigen::MatrixXd KD = weight.K * Ds.value(r);
+    G += KD * KD.transpose();
+  }
+  return G;
+}
+
 GramianMargin margin_on_range(const Eigen::MatrixXd& U, const Eigen::MatrixXd& G) {
   GramianMargin m;
   if (U.cols() == 0) return m;

@@ -37,6 +37,14 @@ class DsField {
   std::vector<CompiledMatrix> dDs_;  // one per shape coordinate
 };
 
+// The spec's PBSC switching set {r_σ}, evaluated (switching values may name parameters, l = d).
+std::vector<Eigen::VectorXd> spec_switching_points(const Model& model);
+
+// G = Σₖ K Ds(rₖ) Ds(rₖ)ᵀ K (ns x ns) over the given shapes: Theorem 4's Gramian of a switching
+// set, or (divided by their number) of a profile's samples.
+Eigen::MatrixXd excitation_gramian(const ExcitationWeight& weight, const DsField& Ds,
+                                   const std::vector<Eigen::VectorXd>& points);
+
 // λ_min of UᵀGU, with the rank verdict (> 1e-9 relative to λ_max).
 struct GramianMargin {
   double margin = 0;

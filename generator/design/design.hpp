@@ -10,6 +10,7 @@
 
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
+#include "analysis/gramian.hpp"  // spec_switching_points
 #include "design/nlp.hpp"
 #include "model/model.hpp"
 
@@ -78,9 +79,6 @@ struct Design {
   ProfileDesign profile;
   SeparationDistance separation_design, separation_spec;
 };
-
-// The switching points of the spec, evaluated (parameters at defaults).
-std::vector<Eigen::VectorXd> spec_switching_points(const Model& model);
 
 SwitchingDesign design_switching_set(const Model& model, const Decomposition& d, const ControlTerms& terms,
                                      const DesignOptions& options);

@@ -18,6 +18,7 @@
 #include "analysis/gramian.hpp"
 #include "analysis/numeric.hpp"
 #include "design/design.hpp"
+#include "symbolic/simplify.hpp"
 
 namespace pcdgen {
 namespace {
@@ -36,8 +37,14 @@ class Potential {
     phi_ = CompiledExpression(model.control.phi_s.subs(at), s);
     grad_ = CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.grad_phi.subs(at).evalm()), s);
     hess_ = CompiledMatrix(hess, s);
-    for (const auto& sj : s) third_.emplace_back(GiNaC::ex_to<GiNaC::matrix>(hess.diff(sj)), s);
+    for (const auto& sj : s) {
+      const GiNaC::matrix third = GiNaC::ex_to<GiNaC::matrix>(hess.diff(sj));
+      for (unsigned i = 0; i < third.nops(); ++i) quadratic_ &= is_zero_exactly(third.op(i));
+      third_.emplace_back(third, s);
+    }
   }
+  // ϕs is quadratic: its Hessian K is constant (all third derivatives vanish).
+  bool quadratic() const { return quadratic_; }
   double value(const double* s) const { return phi_(s); }
   Vector gradient(const double* s) const {
     Vector g(ns_);
@@ -62,6 +69,7 @@ class Potential {
 
  private:
   unsigned ns_;
+  bool quadratic_ = true;
   CompiledExpression phi_;
   CompiledMatrix grad_, hess_;
   std::vector<CompiledMatrix> third_;
@@ -88,9 +96,9 @@ Vector reference_point(const Model& model, const Potential& phi, const GiNaC::ex
 // Where ϕs is quadratic with a singular K (a formation's free translations), ϕs and every G_σ
 // are invariant along null(K): the returned basis lets the problem pin s there, and the nearest
 // points y_σ' to s, or Newton wanders along a flat valley.
-Matrix invariant_directions(const Model& model, const GiNaC::exmap& at, const Matrix& K) {
+Matrix invariant_directions(const Potential& phi, const Matrix& K) {
   Matrix N0(K.rows(), 0);
-  if (!excitation_weight(model, at).quadratic) return N0;
+  if (!phi.quadratic()) return N0;
   const Eigen::SelfAdjointEigenSolver<Matrix> eig(K);
   const double scale = std::max(1e-300, eig.eigenvalues().cwiseAbs().maxCoeff());
   for (Eigen::Index i = 0; i < K.rows(); ++i)
@@ -284,7 +292,7 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
   const Vector s_ref = reference_point(model, phi, at, s0);
   out.phi_max = std::max(phi.value(s0.data()), out.delta_o);
   const Matrix K = phi.hessian(s_ref.data());
-  const Matrix N0 = invariant_directions(model, at, K);
+  const Matrix N0 = invariant_directions(phi, K);
   const Vector pinned = N0.transpose() * s_ref;
   const DsField Ds(model, d);
   std::vector<Matrix> D;

@@ -13,17 +13,6 @@
 
 namespace pcdgen {
 
-std::vector<Eigen::VectorXd> spec_switching_points(const Model& model) {
-  const GiNaC::exmap at = model.parameter_values();
-  std::vector<Eigen::VectorXd> out;
-  for (const auto& point : model.control.pbsc_switching) {
-    Eigen::VectorXd r(model.nr());
-    for (unsigned i = 0; i < model.nr(); ++i) r(i) = evaluate(point[i], at);
-    out.push_back(r);
-  }
-  return out;
-}
-
 namespace {
 
 struct SwitchingObjective {
@@ -136,11 +125,7 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
     return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
   });
   auto assess = [&](const std::vector<Eigen::VectorXd>& set, double& log_det_out, double& margin_out) {
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(model.ns(), model.ns());
-    for (const auto& r : set) {
-      const Eigen::MatrixXd KD = weight.K * Ds.value(r);
-      G += KD * KD.transpose();
-    }
+    const Eigen::MatrixXd G = excitation_gramian(weight, Ds, set);
     const LogDet l = log_det(weight.U.transpose() * G * weight.U);
     log_det_out = l.defined ? l.value : -1e300;
     const GramianMargin m = margin_on_range(weight.U, G);

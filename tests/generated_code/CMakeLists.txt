@@ -3,14 +3,19 @@ add_test(NAME generated_up_to_date
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_up_to_date.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 
 set(PCDGEN_STRICT_FLAGS -Wall -Wextra -Wpedantic -Werror)
-foreach(system hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3)
-  add_executable(generated_${system}_test system_dynamics_test.cpp)
-  target_include_directories(generated_${system}_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
-  target_link_libraries(generated_${system}_test PRIVATE pcdgen::runtime GTest::gtest_main)
-  target_compile_definitions(generated_${system}_test PRIVATE
+# system_dynamics_test.cpp compiled against one generated header, found under `include_dir`.
+function(generated_system_test target system include_dir prefix)
+  add_executable(${target} system_dynamics_test.cpp ${ARGN})
+  target_include_directories(${target} PRIVATE ${include_dir})
+  target_link_libraries(${target} PRIVATE pcdgen::runtime GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
     PCDGEN_SYSTEM_HEADER="${system}/${system}.hpp" PCDGEN_SYSTEM_NAMESPACE=pcdgen_systems::${system})
-  target_compile_options(generated_${system}_test PRIVATE ${PCDGEN_STRICT_FLAGS})
-  gtest_discover_tests(generated_${system}_test TEST_PREFIX "${system}." DISCOVERY_TIMEOUT 60)
+  target_compile_options(${target} PRIVATE ${PCDGEN_STRICT_FLAGS})
+  gtest_discover_tests(${target} TEST_PREFIX "${prefix}." DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(system hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3)
+  generated_system_test(generated_${system}_test ${system} ${PROJECT_SOURCE_DIR}/generated ${system})
 endforeach()
 
 # The same tests with the allocation factorised at run time (LU for a square SᵀB), the path
@@ -21,13 +26,8 @@ foreach(system vertical_coin wmr_formation4)
     COMMAND $<TARGET_FILE:pcdgen> generate ${PROJECT_SOURCE_DIR}/systems/${system}.yaml -o ${dir}
             --factorised-allocation --quiet
     DEPENDS pcdgen ${PROJECT_SOURCE_DIR}/systems/${system}.yaml ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
-  add_executable(generated_${system}_factorised_test system_dynamics_test.cpp ${dir}/${system}/${system}.hpp)
-  target_include_directories(generated_${system}_factorised_test PRIVATE ${dir})
-  target_link_libraries(generated_${system}_factorised_test PRIVATE pcdgen::runtime GTest::gtest_main)
-  target_compile_definitions(generated_${system}_factorised_test PRIVATE
-    PCDGEN_SYSTEM_HEADER="${system}/${system}.hpp" PCDGEN_SYSTEM_NAMESPACE=pcdgen_systems::${system})
-  target_compile_options(generated_${system}_factorised_test PRIVATE ${PCDGEN_STRICT_FLAGS})
-  gtest_discover_tests(generated_${system}_factorised_test TEST_PREFIX "${system}_factorised." DISCOVERY_TIMEOUT 60)
+  generated_system_test(generated_${system}_factorised_test ${system} ${dir} ${system}_factorised
+                        ${dir}/${system}/${system}.hpp)
 endforeach()
 
 add_executable(generated_allocation_test allocation_test.cpp)
