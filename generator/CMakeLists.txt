@@ -5,6 +5,10 @@ add_library(pcdgen_core STATIC
   symbolic/expression_parser.cpp
   symbolic/simplify.cpp
   symbolic/linear_algebra.cpp
+  symbolic/trig_polynomial.cpp
+  symbolic/real_algebra.cpp
+  io/subprocess.cpp
+  analysis/zero_set.cpp
   model/model.cpp
   model/build_model.cpp
   analysis/blocks.cpp
@@ -13,6 +17,7 @@ add_library(pcdgen_core STATIC
   report/expression_format.cpp
   report/json_report.cpp
   report/markdown_report.cpp
+  report/zero_set_format.cpp
   io/atomic_file.cpp
   io/content_hash.cpp
   io/install_paths.cpp

@@ -8,6 +8,7 @@ packages=(
   libginac-dev libcln-dev          # symbolics
   libeigen3-dev                    # fixed-size numerics
   coinor-libipopt-dev              # optimisation (controllability design)
+  singular libsingular4-dev        # Gröbner bases: exact singular sets (analysis/zero_set.cpp)
   libfmt-dev                       # formatting
   libyaml-cpp-dev                  # spec files
   libcli11-dev                     # command line

@@ -27,57 +27,35 @@ unsigned generic_rank(const std::vector<std::vector<ex>>& cols, unsigned rows) {
   return static_cast<unsigned>(row_reduce(columns_to_matrix(cols, rows).transpose()).pivot_columns.size());
 }
 
-// Conditions under which a spanning set of `dimension`-vectors loses full rank: the factors of the
-// gcd of its maximal minors (skipped when there are too many minors to enumerate).
-std::vector<std::string> rank_drop_conditions(const std::vector<std::vector<ex>>& cols, unsigned dimension,
-                                              const std::vector<ex>& r) {
-  std::vector<std::string> out;
-  if (cols.size() < dimension || dimension == 0) return out;
-  std::vector<unsigned> pick(dimension);
-  for (unsigned i = 0; i < dimension; ++i) pick[i] = i;
-  const unsigned n = static_cast<unsigned>(cols.size());
-  GiNaC::exmap atoms;
-  ex g = 0;
-  int count = 0;
-  for (;;) {
-    if (++count > 400) return {"(not enumerated: too many minors)"};
-    matrix m(dimension, dimension);
-    for (unsigned j = 0; j < dimension; ++j)
-      for (unsigned i = 0; i < dimension; ++i) m(i, j) = cols[pick[j]][i];
-    const ex minor = GiNaC::normal(simplify(m.determinant()).to_rational(atoms)).numer();
-    if (!minor.is_zero()) g = g.is_zero() ? minor : GiNaC::gcd(g, minor);
-    if (!g.is_zero() && GiNaC::is_a<GiNaC::numeric>(g)) return out;  // a nonzero constant minor: never drops
-    int k = static_cast<int>(dimension) - 1;
-    while (k >= 0 && pick[k] == n - dimension + static_cast<unsigned>(k)) --k;
-    if (k < 0) break;
-    ++pick[k];
-    for (unsigned i = static_cast<unsigned>(k) + 1; i < dimension; ++i) pick[i] = pick[i - 1] + 1;
-  }
-  if (g.is_zero()) return {};  // not of full rank generically: no singular set to speak of
-  const ex factored = GiNaC::factor(g);
-  std::vector<ex> factors;
-  if (GiNaC::is_a<GiNaC::mul>(factored))
-    for (std::size_t i = 0; i < factored.nops(); ++i) factors.push_back(factored.op(i));
-  else
-    factors.push_back(factored);
-  for (ex f : factors) {
-    if (GiNaC::is_a<GiNaC::power>(f)) f = f.op(0);
-    f = simplify(f.subs(atoms));
-    // Only conditions on r: factors that are constants (sin² + cos² included) or only involve
-    // parameters (positive physical constants) are not singular configurations.
-    if (GiNaC::is_a<GiNaC::numeric>(f)) continue;
-    if (std::none_of(r.begin(), r.end(), [&](const ex& x) { return f.has(x); })) continue;
-    const std::string condition = to_text(f) + " = 0";
-    if (std::find(out.begin(), out.end(), condition) == out.end()) out.push_back(condition);
-  }
-  return out;
-}
-
 const GiNaC::symbol& sym(const ex& e) { return GiNaC::ex_to<GiNaC::symbol>(e); }
 
 // Lemma 3 on one block: the columns of Ds and their r-derivatives of increasing order.
-RankCondition lemma3_block(const Model& model, const Decomposition& d, const Block& b, unsigned first_col) {
+// A block's rank condition with its singular sets still to be computed: one problem per order at
+// which the span has full rank (-1 elsewhere), solved for all blocks in one batch.
+struct PendingRank {
   RankCondition rc;
+  std::vector<int> problem;
+};
+
+// Queues the rank-drop problem of a full-rank span; true when it is decided already (it never drops),
+// so that the caller can stop adding orders.
+bool queue_span(const Model& model, const std::vector<std::vector<ex>>& span, unsigned dimension, unsigned rank,
+                const Block& b, const std::string& label, PendingRank& pending, std::vector<RankDropProblem>& batch) {
+  if (rank < dimension) {
+    pending.problem.push_back(-1);
+    return false;
+  }
+  RankDropProblem problem{span, dimension, b.r, label};
+  const bool never = rank_never_drops(model, problem);
+  pending.problem.push_back(static_cast<int>(batch.size()));
+  batch.push_back(std::move(problem));
+  return never;
+}
+
+PendingRank lemma3_block(const Model& model, const Decomposition& d, const Block& b, const std::string& label,
+                         std::vector<RankDropProblem>& batch) {
+  PendingRank pending;
+  RankCondition& rc = pending.rc;
   const unsigned ns = static_cast<unsigned>(b.s.size());
   rc.dimension = ns;
   std::vector<std::vector<ex>> order_vectors;
@@ -89,18 +67,13 @@ RankCondition lemma3_block(const Model& model, const Decomposition& d, const Blo
     for (unsigned i : b.s) v.push_back(d.Ds(i, j));
     order_vectors.push_back(v);
   }
-  (void)first_col;
-  std::vector<ex> r_symbols;
-  for (unsigned r : b.r) r_symbols.push_back(model.r[r].symbol);
-  auto conditions = [&](const std::vector<std::vector<ex>>& span, unsigned rank) {
-    return rank == ns ? rank_drop_conditions(span, ns, r_symbols) : std::vector<std::string>{};
-  };
   std::vector<std::vector<ex>> all = order_vectors;
   rc.growth.push_back(generic_rank(all, ns));
-  rc.singular_set.push_back(conditions(all, rc.growth.back()));
-  // Go on past saturation while the span still drops rank somewhere: a higher order may restore it
-  // (the hopping robot's order-1 span degenerates at l = 0, its order-2 span does not).
-  for (unsigned order = 1; order <= ns + 2 && (rc.growth.back() < ns || !rc.singular_set.back().empty()); ++order) {
+  bool settled = queue_span(model, all, ns, rc.growth.back(), b, label, pending, batch);
+  // Go on past saturation while the span may still drop rank somewhere: a higher order may restore
+  // it (the hopping robot's order-1 span degenerates at l = 0, its order-2 span does not). Which
+  // orders were needed is decided once the batch is solved (finish_pending).
+  for (unsigned order = 1; order <= ns + 2 && !settled; ++order) {
     std::vector<std::vector<ex>> next;
     for (const auto& v : order_vectors)
       for (unsigned r : b.r) {
@@ -117,7 +90,7 @@ RankCondition lemma3_block(const Model& model, const Decomposition& d, const Blo
     order_vectors = next;
     rc.vectors += static_cast<unsigned>(next.size());
     rc.growth.push_back(generic_rank(all, ns));
-    rc.singular_set.push_back(conditions(all, rc.growth.back()));
+    settled = queue_span(model, all, ns, rc.growth.back(), b, label, pending, batch);
     if (rc.growth.back() < ns && rc.growth.back() == rc.growth[rc.growth.size() - 2]) break;  // saturated below full
   }
   rc.rank = rc.growth.back();
@@ -137,12 +110,14 @@ RankCondition lemma3_block(const Model& model, const Decomposition& d, const Blo
       rc.invariant_directions.push_back(w + " cannot be steered (Ωs)");
     }
   }
-  return rc;
+  return pending;
 }
 
 // Chow on one block: brackets of the columns of S in q = (s_b, r_b).
-RankCondition chow_block(const Model& model, const Decomposition& d, const Block& b) {
-  RankCondition rc;
+PendingRank chow_block(const Model& model, const Decomposition& d, const Block& b, const std::string& label,
+                       std::vector<RankDropProblem>& batch) {
+  PendingRank pending;
+  RankCondition& rc = pending.rc;
   std::vector<unsigned> q_idx = b.s;
   for (unsigned r : b.r) q_idx.push_back(model.ns() + r);
   const unsigned n = static_cast<unsigned>(q_idx.size());
@@ -171,15 +146,10 @@ RankCondition chow_block(const Model& model, const Decomposition& d, const Block
     }
     return out;
   };
-  std::vector<ex> r_symbols;
-  for (unsigned r : b.r) r_symbols.push_back(model.r[r].symbol);
-  auto conditions = [&](const std::vector<std::vector<ex>>& span, unsigned rank) {
-    return rank == n ? rank_drop_conditions(span, n, r_symbols) : std::vector<std::string>{};
-  };
   std::vector<std::vector<ex>> all = fields, level = fields;
   rc.growth.push_back(generic_rank(all, n));
-  rc.singular_set.push_back(conditions(all, rc.growth.back()));
-  for (unsigned depth = 1; depth <= n + 1 && (rc.growth.back() < n || !rc.singular_set.back().empty()); ++depth) {
+  bool settled = queue_span(model, all, n, rc.growth.back(), b, label, pending, batch);
+  for (unsigned depth = 1; depth <= n + 1 && !settled; ++depth) {
     std::vector<std::vector<ex>> next;
     for (const auto& X : level)
       for (const auto& Y : fields) {
@@ -191,7 +161,7 @@ RankCondition chow_block(const Model& model, const Decomposition& d, const Block
     all.insert(all.end(), next.begin(), next.end());
     level = next;
     rc.growth.push_back(generic_rank(all, n));
-    rc.singular_set.push_back(conditions(all, rc.growth.back()));
+    settled = queue_span(model, all, n, rc.growth.back(), b, label, pending, batch);
     if (rc.growth.back() < n && rc.growth.back() == rc.growth[rc.growth.size() - 2]) break;
   }
   rc.rank = rc.growth.back();
@@ -200,6 +170,24 @@ RankCondition chow_block(const Model& model, const Decomposition& d, const Block
   rc.certificates.push_back(certify_rank(model, all, n, rc.rank));
   rc.certificate_rows.emplace_back();
   for (unsigned i : rc.certificates.back().rows) rc.certificate_rows.back().push_back(model.coordinate_name(q_idx[i]));
+  return pending;
+}
+
+// The solved sets go in per order; orders computed past the first full-rank order whose set is
+// known to be empty were not needed, and are dropped again (with their growth entries).
+RankCondition finish_pending(PendingRank pending, const std::vector<ZeroSet>& solved) {
+  RankCondition& rc = pending.rc;
+  std::size_t keep = rc.growth.size();
+  for (std::size_t k = 0; k < rc.growth.size(); ++k) {
+    ZeroSet set;
+    set.status = ZeroSetStatus::not_applicable;
+    set.reason = "the span does not have full rank at this order";
+    if (pending.problem[k] >= 0) set = solved[static_cast<std::size_t>(pending.problem[k])];
+    rc.singular_set.push_back({set});
+    if (keep == rc.growth.size() && set.status == ZeroSetStatus::computed && set.empty()) keep = k + 1;
+  }
+  rc.growth.resize(keep);
+  rc.singular_set.resize(keep);
   return rc;
 }
 
@@ -215,7 +203,10 @@ void accumulate(RankCondition& total, const RankCondition& b, const std::string&
   for (std::size_t k = 0; k < orders; ++k) {
     total.growth[k] += k < b.growth.size() ? b.growth[k] : b.growth.back();
     if (k < b.singular_set.size())
-      for (const auto& c : b.singular_set[k]) total.singular_set[k].push_back(label + c);
+      for (auto set : b.singular_set[k]) {
+        set.label = label;
+        total.singular_set[k].push_back(std::move(set));
+      }
   }
   total.invariant_directions.insert(total.invariant_directions.end(), b.invariant_directions.begin(),
                                     b.invariant_directions.end());
@@ -230,28 +221,42 @@ bool RankCondition::certified() const {
          std::all_of(certificates.begin(), certificates.end(), [](const RankCertificate& c) { return c.certifies(); });
 }
 
-Controllability analyse_controllability(const Model& model, const Decomposition& d) {
+bool no_components(const std::vector<ZeroSet>& sets) {
+  return std::all_of(sets.begin(), sets.end(), [](const ZeroSet& z) { return z.empty(); });
+}
+
+Controllability analyse_controllability(const Model& model, const Decomposition& d, const ZeroSetOptions& zero_sets) {
   Controllability c;
-  c.lemma3.controllable = c.chow.controllable = true;
-  bool l3 = true, ch = true;
+  std::vector<RankDropProblem> batch;
+  std::vector<PendingRank> lemma3, chow;
+  std::vector<std::string> labels;
+  std::vector<int> constraint_problem;
   for (std::size_t i = 0; i < d.blocks.size(); ++i) {
     const Block& b = d.blocks[i];
-    const std::string label = d.blocks.size() > 1 ? fmt::format("block {}: ", i + 1) : "";
-    const RankCondition lb = lemma3_block(model, d, b, 0);
-    const RankCondition cb = chow_block(model, d, b);
+    labels.push_back(d.blocks.size() > 1 ? fmt::format("block {}", i + 1) : "");
+    lemma3.push_back(lemma3_block(model, d, b, labels.back(), batch));
+    chow.push_back(chow_block(model, d, b, labels.back(), batch));
+    // The constraint's rows lose rank where all p×p minors of the block's As vanish.
+    if (b.rows.empty()) continue;
+    std::vector<std::vector<ex>> columns(b.s.size());
+    for (std::size_t j = 0; j < b.s.size(); ++j)
+      for (unsigned row : b.rows) columns[j].push_back(model.constraint_s(row, b.s[j]));
+    constraint_problem.push_back(static_cast<int>(batch.size()));
+    batch.push_back({columns, static_cast<unsigned>(b.rows.size()), b.r, labels.back()});
+  }
+  const std::vector<ZeroSet> solved = rank_drop_sets(model, batch, zero_sets);
+  bool l3 = true, ch = true;
+  for (std::size_t i = 0; i < d.blocks.size(); ++i) {
+    const RankCondition lb = finish_pending(std::move(lemma3[i]), solved);
+    const RankCondition cb = finish_pending(std::move(chow[i]), solved);
     l3 &= lb.controllable;
     ch &= cb.controllable;
-    accumulate(c.lemma3, lb, label);
-    accumulate(c.chow, cb, label);
+    accumulate(c.lemma3, lb, labels[i]);
+    accumulate(c.chow, cb, labels[i]);
   }
+  for (int k : constraint_problem) c.constraint_singular_set.push_back(solved[static_cast<std::size_t>(k)]);
   c.lemma3.controllable = l3;
   c.chow.controllable = ch;
-  if (model.p() > 0) {
-    std::vector<std::vector<ex>> columns(model.ns());
-    for (unsigned j = 0; j < model.ns(); ++j)
-      for (unsigned i = 0; i < model.p(); ++i) columns[j].push_back(model.constraint_s(i, j));
-    c.constraint_singular_set = rank_drop_conditions(columns, model.p(), model.r_symbols());
-  }
   c.agree = l3 == ch;
   return c;
 }

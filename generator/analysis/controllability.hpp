@@ -3,8 +3,8 @@
 // their r-derivatives of every order until the rank saturates) and, beside it, Chow's Lie algebra
 // rank condition on D = span S(r) over the whole configuration space (eq. 29). Ranks are generic
 // ranks proved by exact row reduction (each pivot is a provably nonzero expression); the sets
-// where the rank drops are the common zeros of the maximal minors, reported as the factors of
-// their gcd. Computed per independent block.
+// where the rank drops are the common zeros of all maximal minors (analysis/zero_set.hpp).
+// Computed per independent block.
 #include <ginac/ginac.h>
 
 #include <string>
@@ -12,6 +12,7 @@
 
 #include "analysis/decomposition.hpp"
 #include "analysis/rank_certificate.hpp"
+#include "analysis/zero_set.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
@@ -21,8 +22,8 @@ struct RankCondition {
   unsigned depth = 0;                // derivative order (Lemma 3) or bracket depth (Chow) at saturation
   std::vector<unsigned> growth;      // rank after each order / depth, starting at order 0
   unsigned vectors = 0;              // derivative vectors or brackets generated
-  // Per order: conditions on r under which the rank of that order's span drops ("l = 0").
-  std::vector<std::vector<std::string>> singular_set;
+  // Per order, one per block: where that order's span loses full rank (components "l = 0").
+  std::vector<std::vector<ZeroSet>> singular_set;
   std::vector<std::string> invariant_directions;  // Ωs when not controllable (directions of s)
   bool controllable = false;
   // Per block: the exact-rational-point certificate of the rank, and the coordinates of its rows.
@@ -33,12 +34,16 @@ struct RankCondition {
 
 struct Controllability {
   RankCondition lemma3, chow;
-  // Where the constraint itself degenerates (its rows lose rank): factors of the gcd of its
-  // maximal minors, as conditions on r. Beside the verdict, as det M is (Decomposition::det_M).
-  std::vector<std::string> constraint_singular_set;
+  // Where the constraint itself degenerates (its rows lose rank), one set per block with rows.
+  // Beside the verdict, as det M is (Decomposition::det_M).
+  std::vector<ZeroSet> constraint_singular_set;
   bool agree = false;  // for β = 0 they must (the content of Lemma 3's proof)
 };
 
-Controllability analyse_controllability(const Model& model, const Decomposition& d);
+Controllability analyse_controllability(const Model& model, const Decomposition& d,
+                                        const ZeroSetOptions& zero_sets = {});
+
+// True when no component of any of the sets is known (empty, or nothing computed).
+bool no_components(const std::vector<ZeroSet>& sets);
 
 }  // namespace pcdgen

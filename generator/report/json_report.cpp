@@ -1,6 +1,7 @@
 #include "report/json_report.hpp"
 
 #include "report/expression_format.hpp"
+#include "report/zero_set_format.hpp"
 
 namespace pcdgen {
 namespace {
@@ -93,6 +94,13 @@ json certificates_json(const RankCondition& r) {
 
 }  // namespace
 
+// Per order, the list of per-block sets.
+json singular_sets_json(const RankCondition& r) {
+  json out = json::array();
+  for (const auto& order : r.singular_set) out.push_back(zero_sets_json(order));
+  return out;
+}
+
 json controllability_json(const Controllability& c, const Excitation& e, bool beta_zero) {
   auto margin = [](const ExcitationMargin& m) {
     if (!m.evaluated) return json{{"evaluated", false}, {"reason", m.reason}};
@@ -106,7 +114,7 @@ json controllability_json(const Controllability& c, const Excitation& e, bool be
                 {"depth", r.depth},
                 {"growth", r.growth},
                 {"brackets", r.vectors},
-                {"singular_set", r.singular_set},
+                {"singular_set", singular_sets_json(r)},
                 {"invariant_directions", r.invariant_directions},
                 {"controllable", r.controllable},
                 {"certified", r.certified()},
@@ -117,7 +125,7 @@ json controllability_json(const Controllability& c, const Excitation& e, bool be
   return {{"lemma3", lemma3},
           {"chow", rank(c.chow)},
           {"agree", c.agree},
-          {"constraint_singular_set", c.constraint_singular_set},
+          {"constraint_singular_set", zero_sets_json(c.constraint_singular_set)},
           {"excitation", excitation}};
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "report/expression_format.hpp"
+#include "report/zero_set_format.hpp"
 
 namespace pcdgen {
 namespace {
@@ -185,24 +186,28 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
                                      const Excitation& e) {
   std::string md = "## Controllability (Sec. IV-C)\n\n";
   md +=
-      "Generic ranks proved by exact row reduction; the rank-drop sets are the r-dependent factors of "
-      "the gcd of the maximal minors.\n\n| test | rank | controllable | depth | growth | singular set |\n"
-      "|---|---|---|---|---|---|\n";
-  auto row = [&](const char* name, const RankCondition& r) {
+      "Generic ranks proved by exact row reduction. A singular set is where a span loses full rank: the "
+      "common zeros of all its maximal minors, decomposed exactly into components (Singular, with "
+      "sin² + cos² = 1 per angle, at the spec's parameter values) and each checked numerically below. "
+      "Orders past the first whose span never drops rank are not listed.\n\n"
+      "| test | rank | controllable | depth | growth | singular set |\n|---|---|---|---|---|---|\n";
+  std::string details;
+  auto row = [&](const char* name, const char* short_name, const RankCondition& r) {
     std::string growth, singular;
     for (std::size_t k = 0; k < r.growth.size(); ++k) {
       growth += (k ? ", " : "") + std::to_string(r.growth[k]);
-      std::string conditions;
-      for (std::size_t j = 0; j < r.singular_set[k].size() && j < 6; ++j)
-        conditions += (j ? "; " : "") + r.singular_set[k][j];
-      if (!conditions.empty()) singular += fmt::format("order {}: {}. ", k, conditions);
+      const std::string cell = zero_sets_cell(r.singular_set[k]);
+      if (cell != "none") singular += fmt::format("order {}: {}. ", k, cell);
+      details += zero_sets_details(fmt::format("{}, order {}", short_name, k), r.singular_set[k]);
     }
     if (singular.empty()) singular = "none";
     md += fmt::format("| {} | {} / {} | {} | {} | {} | {} |\n", name, r.rank, r.dimension, mark(r.controllable),
                       r.depth, growth, singular);
   };
-  row(d.beta_zero ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)" : "Lemma 3 (does not apply: β ≠ 0)", c.lemma3);
-  row("Chow: rank of the Lie closure of span S(r) = n (eq. 29)", c.chow);
+  row(d.beta_zero ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)" : "Lemma 3 (does not apply: β ≠ 0)", "Lemma 3", c.lemma3);
+  row("Chow: rank of the Lie closure of span S(r) = n (eq. 29)", "Chow", c.chow);
+  details += zero_sets_details("constraint rank drop", c.constraint_singular_set);
+  if (!details.empty()) md += "\nSingular sets, component by component:\n\n" + details;
   md += fmt::format("\nLemma 3 and Chow {}.\n", c.agree ? "agree" : "**disagree**");
   // The second proof: a nonzero maximal minor in exact rational arithmetic.
   auto certificates = [&](const char* name, const RankCondition& r) {
@@ -232,14 +237,8 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
   std::string degenerate;
   for (std::size_t i = 0; i < d.det_M.size() && i < 8; ++i) degenerate += (i ? ", " : "") + code(d.det_M[i]);
   md += "\nBeside the rank verdict: M degenerates where det M vanishes (" + degenerate + "); the constraint ";
-  if (c.constraint_singular_set.empty()) {
-    md += "keeps full row rank for every r.\n\n";
-  } else {
-    std::string where;
-    for (std::size_t i = 0; i < c.constraint_singular_set.size() && i < 6; ++i)
-      where += (i ? "; " : "") + c.constraint_singular_set[i];
-    md += "loses row rank where " + where + ".\n\n";
-  }
+  const std::string constraint = zero_sets_cell(c.constraint_singular_set);
+  md += constraint == "none" ? "keeps full row rank for every r.\n\n" : "loses row rank where " + constraint + ".\n\n";
   const bool weighted =
       (e.switching_set.evaluated && e.switching_set.weighted) || (e.profile.evaluated && e.profile.weighted);
   md += weighted ? "Excitation (Theorem 4 with the spec's quadratic ϕs: λ_min of Σ K Ds Dsᵀ K on range K):\n\n"

@@ -22,6 +22,20 @@ Result analyse(const Model& m) {
   return {m, d, c};
 }
 
+// Each component of the sets as its equations, "a = 0, b = 1".
+std::vector<std::string> components(const std::vector<ZeroSet>& sets) {
+  std::vector<std::string> out;
+  for (const auto& z : sets) {
+    EXPECT_NE(z.status, ZeroSetStatus::not_computed) << z.reason;
+    for (const auto& c : z.components) {
+      std::string text;
+      for (const auto& e : c.equations) text += (text.empty() ? "" : ", ") + e;
+      out.push_back(text);
+    }
+  }
+  return out;
+}
+
 Result from_file(const std::string& name) {
   return analyse(build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name)));
 }
@@ -33,8 +47,13 @@ TEST(Controllability, HoppingRobotOrderOneDegeneratesAtZeroLegLengthAndOrderTwoR
   ASSERT_GE(r.c.lemma3.growth.size(), 3u);
   EXPECT_EQ(r.c.lemma3.growth[0], 1u);  // Ds alone spans a line
   EXPECT_EQ(r.c.lemma3.growth[1], 2u);  // with ∂Ds/∂l: the plane, for l ≠ 0
-  EXPECT_EQ(r.c.lemma3.singular_set[1], std::vector<std::string>{"l = 0"});
-  EXPECT_TRUE(r.c.lemma3.singular_set[2].empty());  // ∂²Ds/∂l² = [2 ml; 0] restores rank at l = 0
+  EXPECT_EQ(components(r.c.lemma3.singular_set[1]), std::vector<std::string>{"l = 0"});
+  EXPECT_TRUE(components(r.c.lemma3.singular_set[2]).empty());  // ∂²Ds/∂l² = [2 ml; 0] restores rank at l = 0
+  ASSERT_EQ(r.c.lemma3.singular_set[1].size(), 1u);
+  const ZeroSetComponent& c = r.c.lemma3.singular_set[1][0].components.at(0);
+  EXPECT_EQ(c.dimension, 0);
+  EXPECT_TRUE(c.confirmed) << c.check;
+  EXPECT_EQ(c.in_bounds, "no");  // the spec bounds l to [0.5, 1.5]
   // ... while M itself is singular there: det M = Ib ml² l².
   EXPECT_TRUE(r.d.det_M[0].has(r.model.r[0].symbol));
 }
@@ -43,7 +62,7 @@ TEST(Controllability, VerticalCoinHasRankThreeEverywhere) {
   const Result r = from_file("vertical_coin.yaml");
   EXPECT_TRUE(r.c.lemma3.controllable);
   EXPECT_EQ(r.c.lemma3.rank, 3u);
-  for (const auto& order : r.c.lemma3.singular_set) EXPECT_TRUE(order.empty());
+  for (const auto& order : r.c.lemma3.singular_set) EXPECT_TRUE(components(order).empty());
 }
 
 TEST(Controllability, OneWmrHasRankTwoAndTheFormationTwoN) {
@@ -65,8 +84,8 @@ constraints: [l*dx1 + l^2*dx2]
 bounds: {l: [0.5, 2]}
 )",
                                                             "degenerate.yaml")));
-  EXPECT_EQ(r.c.constraint_singular_set, std::vector<std::string>{"l = 0"});
-  EXPECT_TRUE(from_file("vertical_coin.yaml").c.constraint_singular_set.empty());
+  EXPECT_EQ(components(r.c.constraint_singular_set), std::vector<std::string>{"l = 0"});
+  EXPECT_TRUE(components(from_file("vertical_coin.yaml").c.constraint_singular_set).empty());
 }
 
 TEST(Controllability, AnIntegrableConstraintIsNotControllableAndNamesTheInvariantDirection) {
