@@ -14,6 +14,7 @@ add_library(pcdgen_core STATIC
   analysis/blocks.cpp
   analysis/numeric.cpp
   analysis/decomposition.cpp
+  analysis/null_space_basis.cpp
   report/expression_format.cpp
   report/json_report.cpp
   report/markdown_report.cpp

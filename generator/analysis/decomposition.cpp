@@ -23,6 +23,7 @@ matrix mul(const matrix& a, const matrix& b) { return a.mul(b); }
 struct BlockResult {
   matrix M, C, Ds, beta, S, Hs, Hr, Qs, Qsr, Qrs, Qr, M2tDs;
   ex det_M;
+  BasisChoice basis;
 };
 
 class BlockDecomposer {
@@ -61,7 +62,14 @@ class BlockDecomposer {
                                       row + 1));
     }
     if (!rr.dependent_rows.empty()) return b;
-    b.Ds = A.rows() == 0 ? identity(ns) : null_space(A);
+    if (A.rows() == 0) {
+      b.Ds = identity(ns);
+      b.basis.validity = BasisValidity::everywhere;
+      b.basis.reason = "no constraint rows: Ds = I";
+    } else {
+      b.basis = choose_null_space(A, model_, block_);
+      b.Ds = b.basis.Ds;
+    }
     if (normalize_) b.Ds = orthonormalize(b.Ds);
     const unsigned k = b.Ds.cols();
 
@@ -190,7 +198,53 @@ struct ZeroClaim {
 
 matrix skew_residual(const matrix& X) { return X.add(X.transpose()); }
 
+// For the blocks whose Ds is not proved a basis: where it loses column rank while As does not.
+std::vector<ZeroSet> basis_degeneracy_sets(const Model& model, const std::vector<Block>& blocks,
+                                           const std::vector<BlockResult>& results) {
+  std::vector<RankDropProblem> problems;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (results[i].basis.validity != BasisValidity::not_proved) continue;
+    RankDropProblem p;
+    p.label = blocks.size() > 1 ? fmt::format("block {}", i + 1) : "";
+    p.shape = blocks[i].r;
+    const matrix& Ds = results[i].Ds;
+    for (unsigned j = 0; j < Ds.rows(); ++j) {  // rows of Ds as vectors: rank k ⇔ some k×k minor ≠ 0
+      std::vector<ex> v;
+      for (unsigned c = 0; c < Ds.cols(); ++c) v.push_back(Ds(j, c));
+      p.columns.push_back(v);
+    }
+    p.dimension = Ds.cols();
+    for (unsigned c : blocks[i].s) {
+      std::vector<ex> v;
+      for (unsigned row : blocks[i].rows) v.push_back(model.constraint_s(row, c));
+      p.exclude_columns.push_back(v);
+    }
+    p.exclude_dimension = static_cast<unsigned>(blocks[i].rows.size());
+    problems.push_back(std::move(p));
+  }
+  return problems.empty() ? std::vector<ZeroSet>{} : rank_drop_sets(model, problems);
+}
+
 }  // namespace
+
+std::string Decomposition::basis_valid() const {
+  std::string verdict = "yes";
+  for (std::size_t i = 0; i < basis_validity.size(); ++i) {
+    if (basis_validity[i] != BasisValidity::not_proved) continue;
+    const ZeroSet* z = nullptr;
+    for (const auto& set : basis_degeneracy)
+      if (set.label == (blocks.size() > 1 ? fmt::format("block {}", i + 1) : "")) z = &set;
+    if (!z || z->status != ZeroSetStatus::computed) {
+      verdict = "not decided";
+      continue;
+    }
+    for (const auto& c : z->components) {
+      if (c.in_bounds == "yes") return "no";
+      if (c.in_bounds != "no") verdict = "not decided";
+    }
+  }
+  return verdict;
+}
 
 bool Decomposition::structure_ok() const {
   return std::all_of(structure.begin(), structure.end(), [](const Claim& c) { return c.holds(); });
@@ -251,7 +305,10 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
     place(d.Qr, b.Qr, blk.r, blk.r);
     place(d.M2tDs, b.M2tDs, blk.r, nu_cols[i]);
     d.det_M.push_back(b.det_M);
+    d.basis_validity.push_back(b.basis.validity);
+    d.basis_reason.push_back(b.basis.reason);
   }
+  d.basis_degeneracy = basis_degeneracy_sets(model, d.blocks, results);
 
   // ---- Symbolic claims, per block (the global matrices are block-diagonal assemblies). ----
   auto claim = [](std::string id, std::string statement, std::string method) {

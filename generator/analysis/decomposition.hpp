@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "analysis/blocks.hpp"
+#include "analysis/null_space_basis.hpp"
+#include "analysis/zero_set.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
@@ -42,6 +44,15 @@ struct Decomposition {
   std::vector<std::string> beta_nonzero;  // nonzero entries of M2ᵀDs when β ≠ 0
   Claim lemma1;                           // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
   std::vector<Claim> prop1;
+  // Per block: where its Ds is proved a basis (analysis/null_space_basis.hpp), and for blocks where
+  // that is not proved, the basis-degeneracy set: where Ds loses column rank although As keeps full
+  // row rank (the constraint's own rank-drop set saturated away).
+  std::vector<BasisValidity> basis_validity;
+  std::vector<std::string> basis_reason;
+  std::vector<ZeroSet> basis_degeneracy;
+  // "yes" when every block's Ds is proved a basis on the bounds (or its degeneracy set has no real
+  // point there), "no" when a degeneracy component reaches into the bounds, else "not decided".
+  std::string basis_valid() const;
   bool structure_ok() const;
   bool prop1_holds() const;
 };

@@ -38,8 +38,9 @@ double binomial(unsigned n, unsigned k) {
 struct Prepared {
   std::unique_ptr<TrigRing> ring;
   std::vector<std::vector<ex>> columns;  // polynomial, denominators cleared column by column
+  std::vector<std::vector<ex>> exclude;  // polynomial, like columns
   std::vector<RingVariable> variables;
-  unsigned dimension = 0;
+  unsigned dimension = 0, exclude_dimension = 0;
   int batch_index = -1;  // position in the Singular script, -1 when decided without it
   ZeroSet result;
 };
@@ -70,7 +71,7 @@ void prepare(const Model& model, const RankDropProblem& problem, Prepared& p) {
   p.ring = std::make_unique<TrigRing>(model, problem.shape);
   p.dimension = problem.dimension;
   p.result.label = problem.label;
-  for (const auto& column : problem.columns) {
+  auto convert = [&](const std::vector<ex>& column, std::vector<ex>& scaled) {
     std::vector<TrigRing::Fraction> entries;
     ex denominator = 1;
     for (const auto& e : column) {
@@ -79,25 +80,32 @@ void prepare(const Model& model, const RankDropProblem& problem, Prepared& p) {
       if (!f) {
         p.result.status = ZeroSetStatus::not_computed;
         p.result.reason = "an entry is not polynomial in the coordinates, sin and cos: " + why;
-        return;
+        return false;
       }
       denominator = GiNaC::lcm(denominator, f->denominator);
       entries.push_back(*f);
     }
     // Scaling a vector by its denominators' lcm keeps the span wherever the vector is defined.
-    std::vector<ex> scaled;
-    bool zero = true;
-    for (const auto& f : entries) {
+    for (const auto& f : entries)
       scaled.push_back(GiNaC::expand(f.numerator * GiNaC::quo(denominator, f.denominator, GiNaC::symbol()).expand()));
-      zero &= scaled.back().is_zero();
-    }
-    if (zero) continue;
+    return true;
+  };
+  for (const auto& column : problem.columns) {
+    std::vector<ex> scaled;
+    if (!convert(column, scaled)) return;
+    if (std::all_of(scaled.begin(), scaled.end(), [](const ex& e) { return e.is_zero(); })) continue;
     const bool duplicate = std::any_of(p.columns.begin(), p.columns.end(), [&](const std::vector<ex>& c) {
       for (std::size_t i = 0; i < c.size(); ++i)
         if (!c[i].is_equal(scaled[i])) return false;
       return true;
     });
     if (!duplicate) p.columns.push_back(scaled);
+  }
+  p.exclude_dimension = problem.exclude_dimension;
+  for (const auto& column : problem.exclude_columns) {
+    std::vector<ex> scaled;
+    if (!convert(column, scaled)) return;
+    p.exclude.push_back(scaled);
   }
   p.variables = p.ring->variables();
   p.result.status = ZeroSetStatus::computed;
@@ -125,27 +133,24 @@ void prepare(const Model& model, const RankDropProblem& problem, Prepared& p) {
     return;
   }
   const double minors = binomial(static_cast<unsigned>(p.columns.size()), p.dimension);
-  if (minors > 5000) {  // options.max_minors is applied by the caller
+  if (minors > 1e6) {  // options.max_minors is applied by the caller
     p.result.status = ZeroSetStatus::not_computed;
     p.result.reason = fmt::format("{:.0f} maximal minors ({} vectors of length {}) exceed the limit", minors,
                                   p.columns.size(), p.dimension);
   }
 }
 
-// The Singular commands for one problem; its output lines are tagged with @@.
-std::string script_for(const Prepared& p, int k) {
+std::string ring_for(const Prepared& p, int k) {
   std::string vars;
   for (const auto& v : p.variables) vars += (vars.empty() ? "" : ", ") + v.symbol.get_name();
-  std::string entries;
-  for (unsigned i = 0; i < p.dimension; ++i)
-    for (const auto& c : p.columns) entries += (entries.empty() ? "" : ", ") + poly_text(c[i]);
-  std::string relations;
-  for (const auto& r : p.ring->circle_relations()) relations += ", " + poly_text(r);
-  std::string s;
-  s += fmt::format("ring R{0} = 0, ({1}), dp;\nshort = 0;\n", k, vars);
-  s += fmt::format("matrix A{0}[{1}][{2}] = {3};\n", k, p.dimension, p.columns.size(), entries);
-  s += fmt::format("ideal I{0} = minor(A{0}, {1}){2};\nideal G{0} = std(I{0});\nprint(\"@@P {0}\");\n", k,
-                   p.dimension, relations);
+  return fmt::format("ring R{0} = 0, ({1}), dp;\nshort = 0;\n", k, vars);
+}
+
+// Prints the minimal associated primes of I<k>, each with its dimension, reduced Gröbner basis,
+// the normal form of every variable (constant when the component fixes it) and, for points, the
+// univariate eliminant of every variable. Output lines are tagged with @@.
+std::string components_of(const Prepared& p, int k) {
+  std::string s = fmt::format("ideal G{0} = std(I{0});\nprint(\"@@P {0}\");\n", k);
   s += fmt::format("if (dim(G{0}) >= 0) {{\n  list L{0} = minAssGTZ(I{0});\n  ideal P{0}; int i{0}; poly e{0};\n", k);
   s += fmt::format("  for (i{0} = 1; i{0} <= size(L{0}); i{0}++) {{\n    P{0} = std(L{0}[i{0}]);\n", k);
   s += fmt::format("    print(\"@@C \" + string(dim(P{0})));\n", k);
@@ -161,6 +166,34 @@ std::string script_for(const Prepared& p, int k) {
   }
   s += fmt::format("    kill j{0};\n  }}\n}}\nprint(\"@@D {0}\");\n", k);
   return s;
+}
+
+// The Singular commands for one problem: the ideal of all maximal minors and S² + C² − 1.
+std::string script_for(const Prepared& p, int k) {
+  std::string entries;
+  for (unsigned i = 0; i < p.dimension; ++i)
+    for (const auto& c : p.columns) entries += (entries.empty() ? "" : ", ") + poly_text(c[i]);
+  std::string relations;
+  for (const auto& r : p.ring->circle_relations()) relations += ", " + poly_text(r);
+  std::string s = ring_for(p, k);
+  s += fmt::format("matrix A{0}[{1}][{2}] = {3};\n", k, p.dimension, p.columns.size(), entries);
+  s += fmt::format("ideal I{0} = minor(A{0}, {1}){2};\n", k, p.dimension, relations);
+  if (!p.exclude.empty()) {
+    std::string excluded;
+    for (unsigned i = 0; i < p.exclude_dimension; ++i)
+      for (const auto& c : p.exclude) excluded += (excluded.empty() ? "" : ", ") + poly_text(c[i]);
+    s += fmt::format("matrix B{0}[{1}][{2}] = {3};\nI{0} = sat(I{0}, minor(B{0}, {1}))[1];\n", k, p.exclude_dimension,
+                     p.exclude.size(), excluded);
+  }
+  return s + components_of(p, k);
+}
+
+// A component whose real points are fewer than its complex dimension says (r1² + r2² = 0 is a
+// complex curve pair with one real point): its real radical, decomposed again (realrad.lib).
+std::string real_radical_script(const Prepared& p, int k, const std::vector<std::string>& generators) {
+  std::string gens;
+  for (const auto& g : generators) gens += (gens.empty() ? "" : ", ") + g;
+  return ring_for(p, k) + fmt::format("ideal I{0} = realrad(ideal({1}));\n", k, gens) + components_of(p, k);
 }
 
 struct RawComponent {
@@ -215,14 +248,29 @@ double evaluate_at(const ex& e, const Prepared& p, const Point& z) {
   return GiNaC::is_a<GiNaC::numeric>(v) ? GiNaC::ex_to<GiNaC::numeric>(v).to_double() : NAN;
 }
 
-// σ_min / σ_max of the spanning vectors at z.
-double rank_ratio(const Prepared& p, const Point& z) {
+// The d-th and the largest singular value of the spanning vectors at z.
+std::pair<double, double> singular_values(const Prepared& p, const Point& z) {
   Eigen::MatrixXd a(p.dimension, p.columns.size());
   for (std::size_t j = 0; j < p.columns.size(); ++j)
     for (unsigned i = 0; i < p.dimension; ++i) a(i, j) = evaluate_at(p.columns[j][i], p, z);
   const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues();
-  if (sv.size() == 0 || sv(0) == 0) return 0;
-  return sv(sv.size() - 1) / sv(0);
+  if (sv.size() == 0) return {0, 0};
+  return {sv(sv.size() - 1), sv(0)};
+}
+
+// Rank below d at z: the d-th singular value vanishes, relative to the entries' size or absolutely
+// (on a component where every entry vanishes, all singular values are rounding noise).
+bool drops_at(const Prepared& p, const Point& z, double& ratio) {
+  const auto [low, high] = singular_values(p, z);
+  ratio = high > 0 ? low / high : 0;
+  return low <= 1e-9 * std::max(1.0, high);
+}
+
+// Full rank at w: the d-th singular value clearly above rounding, relative to the largest.
+bool full_at(const Prepared& p, const Point& w, double& ratio) {
+  const auto [low, high] = singular_values(p, w);
+  ratio = high > 0 ? low / high : 0;
+  return high > 0 && ratio > 1e-7;
 }
 
 // The equations of a component plus S² + C² = 1: Gauss–Newton with minimal-norm steps from a
@@ -321,13 +369,13 @@ std::vector<Point> starts(const Prepared& p, int count) {
   return out;
 }
 
-// Off the component but close to z: each coordinate (each angle) moved by about 1e-2.
-Point nearby(const Prepared& p, const Point& z, int variant) {
+// Off the component but close to z: each coordinate (each angle) moved by about `scale`.
+Point nearby(const Prepared& p, const Point& z, int variant, double scale) {
   Point w = z;
   const double pattern[] = {0.7, -0.4, 0.55, -0.85, 0.3, 0.95, -0.6, 0.45};
   for (std::size_t j = 0; j < p.variables.size(); ++j) {
     const auto& v = p.variables[j];
-    const double d = 1e-2 * pattern[(j + static_cast<std::size_t>(variant)) % 8];
+    const double d = scale * pattern[(j + static_cast<std::size_t>(variant)) % 8];
     if (v.kind == RingVariable::Kind::plain) {
       w[j] = z[j] + d * (1 + std::abs(z[j]));
     } else if (v.kind == RingVariable::Kind::sine) {
@@ -341,24 +389,22 @@ Point nearby(const Prepared& p, const Point& z, int variant) {
 }
 
 std::string confirm(const Prepared& p, const std::vector<ex>& generators, const Point& z, bool& confirmed) {
-  const double on = rank_ratio(p, z);
-  if (!(on <= 1e-9)) {
-    confirmed = false;
+  double on = 0, off = 0;
+  confirmed = false;
+  if (!drops_at(p, z, on))
     return fmt::format("not confirmed: at {} the smallest/largest singular value is {:.2e}", point_text(p, z), on);
-  }
-  for (int variant = 0; variant < 4; ++variant) {
-    const Point w = nearby(p, z, variant);
+  // Flat minors (r⁶ near the origin) need a larger step before the rank shows.
+  for (int variant = 0; variant < 8; ++variant) {
+    const Point w = nearby(p, z, variant % 4, variant < 4 ? 1e-2 : 1e-1);
     double residual = 0;
     for (const auto& g : generators) residual = std::max(residual, std::abs(evaluate_at(g, p, w)));
     if (residual < 1e-8) continue;  // still on the component
-    const double off = rank_ratio(p, w);
-    if (off > 1e-7) {
+    if (full_at(p, w, off)) {
       confirmed = true;
       return fmt::format("rank drops at {} (σmin/σmax = {:.1e}); full at {} (σmin/σmax = {:.1e})", point_text(p, z), on,
                          point_text(p, w), off);
     }
   }
-  confirmed = false;
   return fmt::format("not confirmed: rank drops at {} but no nearby point of full rank was found", point_text(p, z));
 }
 
@@ -395,7 +441,23 @@ ex parse(const std::string& text, const GiNaC::symtab& table) {
 }
 
 // Everything about one component, from Singular's raw lines.
-std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawComponent& raw, std::string& note) {
+// Smooth point of a component of dimension d: the generators' Jacobian has rank n − d there, so
+// (implicit functions) the real points near it form a d-dimensional piece.
+bool smooth_point(const Prepared& p, const std::vector<ex>& generators, const Point& z, int dimension) {
+  const std::size_t n = p.variables.size();
+  Eigen::MatrixXd J(generators.size(), n);
+  for (std::size_t i = 0; i < generators.size(); ++i)
+    for (std::size_t j = 0; j < n; ++j) J(i, j) = evaluate_at(generators[i].diff(p.variables[j].symbol), p, z);
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues();
+  long rank = 0;
+  for (long i = 0; i < sv.size(); ++i) rank += sv(i) > 1e-5 * std::max(1.0, sv(0));  // Newton stops near a singular point with a Jacobian of ~√residual
+  return rank == static_cast<long>(n) - dimension;
+}
+
+// `real_radical`: set when the component's real dimension may be below its complex one (no real
+// point found, or only singular ones); the caller then decomposes its real radical instead.
+std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawComponent& raw, std::string& note,
+                                                 bool* real_radical = nullptr) {
   const GiNaC::symtab table = p.ring->symbol_table();
   std::vector<ex> generators;
   for (const auto& g : raw.generators) generators.push_back(parse(g, table));
@@ -460,12 +522,17 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
                         raw.dimension);
     return std::nullopt;
   }
-  if (raw.dimension > 0)
+  if (raw.dimension > 0) {
     for (const auto& z0 : starts(p, 24))
       if (auto z = newton_onto(p, system, z0)) {
         points.push_back(*z);
         if (inside_bounds(p, *z)) break;
       }
+    if (real_radical)
+      *real_radical = std::none_of(points.begin(), points.end(), [&](const Point& z) {
+        return smooth_point(p, generators, z, raw.dimension);
+      });
+  }
 
   // Equations in the spec's names: fixed coordinates as values, the rest as generators.
   std::vector<bool> fixed(n, false);
@@ -524,7 +591,7 @@ const char* status_text(ZeroSetStatus s) {
 std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDropProblem>& problems,
                                     const ZeroSetOptions& options) {
   std::vector<Prepared> prepared(problems.size());
-  std::string script = "option(redSB);\nLIB \"primdec.lib\";\n";
+  std::string script = "option(redSB);\nLIB \"primdec.lib\";\nLIB \"elim.lib\";\n";
   std::map<std::string, int> seen;  // identical problems (stacked agents) are computed once
   int count = 0;
   for (std::size_t i = 0; i < problems.size(); ++i) {
@@ -560,7 +627,15 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
       failure = "Singular failed (" + (run.error.empty() ? "exit " + std::to_string(run.exit_code) : run.error) + ")";
     raw = parse_output(run.output);
   }
-  for (auto& p : prepared) {
+  struct Doubtful {
+    std::size_t problem, position;  // component at `position` of prepared[problem].result
+    int batch;                      // index of its real-radical computation
+  };
+  std::vector<Doubtful> doubtful;
+  std::map<std::string, int> radical_seen;
+  std::string radical_script = "option(redSB);\nLIB \"primdec.lib\";\nLIB \"realrad.lib\";\n";
+  for (std::size_t i = 0; i < prepared.size(); ++i) {
+    Prepared& p = prepared[i];
     if (p.batch_index < 0) continue;
     const auto it = raw.find(p.batch_index);
     if (it == raw.end() || !it->second.done) {
@@ -569,9 +644,42 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
       continue;
     }
     std::string note;
-    for (const auto& component : it->second.components)
-      if (auto c = finish_component(p, component, note)) p.result.components.push_back(*c);
+    for (const auto& component : it->second.components) {
+      bool real_radical = false;
+      auto c = finish_component(p, component, note, &real_radical);
+      if (!c) continue;
+      if (real_radical) {
+        const std::string body = real_radical_script(p, 0, component.generators);
+        auto [at, fresh] = radical_seen.try_emplace(body, static_cast<int>(radical_seen.size()));
+        if (fresh) radical_script += real_radical_script(p, 100000 + at->second, component.generators);
+        doubtful.push_back({i, p.result.components.size(), at->second});
+      }
+      p.result.components.push_back(*c);
+    }
     p.result.reason = note;
+  }
+  if (!doubtful.empty()) {
+    const SubprocessResult run = run_subprocess({"Singular", "-q", "--no-rc", "--no-warn", "-t"},
+                                                radical_script + "quit;\n", {options.seconds, 4096});
+    const std::map<int, RawResult> radical = parse_output(run.output);
+    // Replace from the back, so that earlier positions stay valid.
+    for (auto d = doubtful.rbegin(); d != doubtful.rend(); ++d) {
+      Prepared& p = prepared[d->problem];
+      auto& components = p.result.components;
+      const auto it = radical.find(100000 + d->batch);
+      if (it == radical.end() || !it->second.done) {
+        components[d->position].check += "; its real dimension may be lower (the real radical did not finish)";
+        continue;
+      }
+      std::vector<ZeroSetComponent> real;
+      std::string note;
+      for (const auto& component : it->second.components)
+        if (auto c = finish_component(p, component, note)) real.push_back(*c);
+      if (real.empty()) note = "a component without real points (its real radical is 1) was left out";
+      if (!note.empty()) p.result.reason += (p.result.reason.empty() ? "" : "; ") + note;
+      components.erase(components.begin() + static_cast<long>(d->position));
+      components.insert(components.begin() + static_cast<long>(d->position), real.begin(), real.end());
+    }
   }
   std::vector<ZeroSet> out;
   for (auto& p : prepared) out.push_back(std::move(p.result));

@@ -44,11 +44,15 @@ struct RankDropProblem {
   unsigned dimension = 0;                        // full rank means rank == dimension
   std::vector<unsigned> shape;                   // the shape coordinates (indices into model.r) in play
   std::string label;
+  // Optional: leave out where these vectors lose rank too (their minors' zero set is saturated
+  // away), e.g. a basis's degeneracy set without the constraint's own rank-drop set.
+  std::vector<std::vector<GiNaC::ex>> exclude_columns;
+  unsigned exclude_dimension = 0;
 };
 
 struct ZeroSetOptions {
   double seconds = 120;        // wall clock for one batch (one Singular run)
-  unsigned max_minors = 5000;  // more maximal minors than this: not computed
+  unsigned max_minors = 100000;  // more maximal minors than this: not computed
 };
 
 // Decided without Singular: a nonzero constant maximal minor (after the trig identities).

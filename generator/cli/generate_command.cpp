@@ -9,7 +9,7 @@ namespace pcdgen::cli {
 namespace {
 struct GenerateOptions {
   std::string spec, out, expect_system;
-  bool allow_geometric_phase = false, quiet = false, factorised_allocation = false;
+  bool allow_geometric_phase = false, quiet = false, factorised_allocation = false, allow_degenerate_basis = false;
 };
 }  // namespace
 
@@ -20,6 +20,8 @@ std::function<int()> add_generate(CLI::App& app) {
   cmd->add_option("-o,--out", o->out, "output directory (files go to DIR/<system>/)")->required();
   cmd->add_flag("--allow-geometric-phase", o->allow_geometric_phase,
                 "generate even when β ≠ 0 (Theorems 2 and 3 then do not apply)");
+  cmd->add_flag("--allow-degenerate-basis", o->allow_degenerate_basis,
+                "generate even when Ds is not proved a basis wherever As has full row rank on the bounds");
   cmd->add_option("--expect-system", o->expect_system,
                   "fail unless the spec's system name is this (build integration)");
   cmd->add_flag("--factorised-allocation", o->factorised_allocation,
@@ -28,7 +30,7 @@ std::function<int()> add_generate(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
-    const Generated g = generate_system(o->spec, o->allow_geometric_phase, o->factorised_allocation);
+    const Generated g = generate_system(o->spec, o->allow_geometric_phase, o->factorised_allocation, o->allow_degenerate_basis);
     if (!o->expect_system.empty() && g.model.system != o->expect_system)
       throw SpecError({o->spec, 0, 0}, "the spec's system is '" + g.model.system + "', but the build expects '" +
                                            o->expect_system + "' (pcdgen_add_system(... SYSTEM name))");

@@ -19,6 +19,6 @@ struct Generated {
 };
 
 Generated generate_system(const std::string& spec_path, bool allow_geometric_phase = false,
-                          bool factorised_allocation = false);
+                          bool factorised_allocation = false, bool allow_degenerate_basis = false);
 
 }  // namespace pcdgen::cli

@@ -176,6 +176,13 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
                                         : "Ds is the exact null-space basis of As with denominators and common factors "
                                           "cleared; not normalised. β, Hr, Qr and κs do not depend on the basis; "
                                           "Hs, Qs, Qsr, Qrs and νs do."}};
+  {
+    json validity = json::array();
+    for (std::size_t i = 0; i < d.basis_validity.size(); ++i)
+      validity.push_back({{"valid", validity_text(d.basis_validity[i])}, {"reason", d.basis_reason[i]}});
+    out["basis"]["validity"] = validity;
+    out["basis"]["degeneracy_set"] = zero_sets_json(d.basis_degeneracy);
+  }
   json blocks = json::array();
   for (std::size_t i = 0; i < d.blocks.size(); ++i) {
     json s = json::array(), r = json::array();
@@ -206,6 +213,7 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
   out["checks"] = {{"structure", {{"ok", d.structure_ok()}, {"violations", violations}, {"claims", structure_claims}}},
                    {"lemma1", lemma1},
                    {"prop1", {{"holds", d.prop1_holds()}, {"claims", prop1_claims}}},
+                   {"basis", {{"valid", d.basis_valid()}, {"degeneracy_set", zero_sets_json(d.basis_degeneracy)}}},
                    {"theorems_2_3_apply", d.beta_zero && d.prop1_holds()}};
   out["control"] = control_json(model);
   json bounds = json::object();

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "report/expression_format.hpp"
 #include "report/zero_set_format.hpp"
 
@@ -72,6 +74,30 @@ std::string claims_table(const std::vector<Claim>& claims) {
   return out + "\n\n";
 }
 
+// Where the chosen Ds is proved a basis, block by block, and its degeneracy set where it is not.
+std::string basis_validity_markdown(const Decomposition& d) {
+  std::string md = "Ds is a basis (full column rank) ";
+  std::vector<std::string> parts;
+  const bool alike = std::all_of(d.basis_reason.begin(), d.basis_reason.end(),
+                                 [&](const std::string& r) { return r == d.basis_reason[0]; });
+  for (std::size_t i = 0; i < d.basis_validity.size(); ++i) {
+    const std::string block = alike && d.blocks.size() > 1 ? fmt::format("in each of the {} blocks: ", d.blocks.size())
+                              : d.blocks.size() > 1        ? fmt::format("block {}: ", i + 1)
+                                                           : "";
+    parts.push_back(block + validity_text(d.basis_validity[i]) + " (" + d.basis_reason[i] + ")");
+    if (alike) break;
+  }
+  for (std::size_t i = 0; i < parts.size(); ++i) md += (i ? "; " : "") + parts[i];
+  md += ".\n\n";
+  if (!d.basis_degeneracy.empty()) {
+    const std::string cell = zero_sets_cell(d.basis_degeneracy);
+    md += cell == "none" ? "Basis-degeneracy set (Ds loses rank although As does not): none.\n\n"
+                         : "**Basis-degeneracy set** (Ds loses rank although As does not): " + cell + ".\n\n" +
+                               zero_sets_details("basis degeneracy", d.basis_degeneracy) + "\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 std::string analysis_markdown(const Model& model, const Decomposition& d, const std::string& spec_hash) {
@@ -84,6 +110,11 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   md += fmt::format("| Structure of Sec. II (M(r), As(r) acting on s, full rank) | {} |\n", mark(d.structure_ok()));
   md += fmt::format("| Lemma 1: M2ᵀDs = 0, so β = 0 (no geometric phase) | {} |\n", mark(d.beta_zero));
   md += fmt::format("| Prop. 1 (Hs, Hr SPD; Ḣ − 2Q skew; Qsr = −Qrsᵀ) | {} |\n", mark(d.prop1_holds()));
+  {
+    const std::string valid = d.basis_valid();
+    md += fmt::format("| Ds is a basis wherever As has full row rank (in the bounds) | {} |\n",
+                      valid == "yes" ? "yes" : valid == "no" ? "**no**" : "not decided");
+  }
   md += fmt::format("| Passive configuration decomposition; Theorems 2 and 3 apply | {} |\n\n", mark(applies));
   if (!d.beta_zero) {
     md +=
@@ -134,6 +165,7 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
                      : "Basis: the exact null space of As with denominators and common factors cleared (not "
                        "normalised). β, Hr, Qr and κs do not depend on this choice; Hs, Qs, Qsr, Qrs and νs do. "
                        "`--normalize` gives DsᵀDs = I.\n\n";
+  md += basis_validity_markdown(d);
 
   md += "## Geometric phase (eq. 7, Lemma 1)\n\n";
   md += matrix_md("M2ᵀDs", d.M2tDs, labels(model.r), numbered("νs", d.Ds.cols()));

@@ -2,18 +2,24 @@
 
 #include "symbolic/simplify.hpp"
 
+#include <algorithm>
+
 namespace pcdgen {
 using GiNaC::ex;
 using GiNaC::matrix;
 
-RowReduction row_reduce(const matrix& a) {
+RowReduction row_reduce(const matrix& a, const std::vector<unsigned>& column_order) {
   const unsigned rows = a.rows(), cols = a.cols();
+  std::vector<unsigned> order = column_order;
+  for (unsigned c = 0; c < cols; ++c)
+    if (std::find(order.begin(), order.end(), c) == order.end()) order.push_back(c);
   matrix m = a;
   std::vector<unsigned> origin(rows);
   for (unsigned i = 0; i < rows; ++i) origin[i] = i;
   RowReduction out;
   unsigned rank = 0;
-  for (unsigned c = 0; c < cols && rank < rows; ++c) {
+  for (unsigned c : order) {
+    if (rank >= rows) break;
     int best = -1;
     std::size_t best_size = 0;
     for (unsigned i = rank; i < rows; ++i) {
@@ -57,8 +63,25 @@ GiNaC::numeric leading_coefficient(const ex& e) {
 
 }  // namespace
 
-matrix null_space(const matrix& a) {
-  const RowReduction rr = row_reduce(a);
+namespace {
+
+matrix basis_from(const matrix& a, const RowReduction& rr);
+
+}  // namespace
+
+matrix null_space(const matrix& a) { return basis_from(a, row_reduce(a)); }
+
+matrix null_space_with_pivots(const matrix& a, const std::vector<unsigned>& pivots) {
+  const RowReduction rr = row_reduce(a, pivots);
+  if (rr.pivot_columns.size() != pivots.size() ||
+      !std::equal(pivots.begin(), pivots.end(), rr.pivot_columns.begin()))
+    return matrix(0, 0);
+  return basis_from(a, rr);
+}
+
+namespace {
+
+matrix basis_from(const matrix& a, const RowReduction& rr) {
   const unsigned cols = a.cols();
   std::vector<bool> is_pivot(cols, false);
   for (unsigned c : rr.pivot_columns) is_pivot[c] = true;
@@ -95,6 +118,8 @@ matrix null_space(const matrix& a) {
   }
   return basis;
 }
+
+}  // namespace
 
 matrix simplify_matrix(const matrix& m) {
   matrix out(m.rows(), m.cols());

@@ -13,12 +13,17 @@ struct RowReduction {
   std::vector<unsigned> dependent_rows;  // original indices of rows that reduce to zero
 };
 
-// Gauss-Jordan elimination choosing, in each column, the smallest provably nonzero pivot.
-RowReduction row_reduce(const GiNaC::matrix& a);
+// Gauss-Jordan elimination choosing, in each column, the smallest provably nonzero pivot. With
+// `column_order`, columns are eliminated in that order (the pivot columns then come from it first).
+RowReduction row_reduce(const GiNaC::matrix& a, const std::vector<unsigned>& column_order = {});
 
 // A basis of {v : a v = 0} as the columns of the result (cols = a.cols() - rank), each column
 // cleared of denominators and common factors, with a positive leading coefficient.
 GiNaC::matrix null_space(const GiNaC::matrix& a);
+
+// The same with the given pivot columns (one per row of a full-row-rank `a`, their minor nonzero):
+// the free columns are the others, in order. Empty matrix if the pivots are not independent.
+GiNaC::matrix null_space_with_pivots(const GiNaC::matrix& a, const std::vector<unsigned>& pivots);
 
 // Entry-wise simplify() of a matrix.
 GiNaC::matrix simplify_matrix(const GiNaC::matrix& m);

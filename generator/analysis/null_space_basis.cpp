@@ -1,0 +1,145 @@
+#include "analysis/null_space_basis.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "symbolic/linear_algebra.hpp"
+#include "symbolic/real_algebra.hpp"
+#include "symbolic/simplify.hpp"
+#include "symbolic/text.hpp"
+#include "symbolic/trig_polynomial.hpp"
+
+namespace pcdgen {
+namespace {
+
+using GiNaC::ex;
+using GiNaC::matrix;
+
+// Calls f(subset) for each k-subset of {0..n-1} in lexicographic order, at most `limit` times.
+template <class F>
+void for_each_subset(unsigned n, unsigned k, unsigned limit, F f) {
+  if (k > n) return;
+  std::vector<unsigned> pick(k);
+  for (unsigned i = 0; i < k; ++i) pick[i] = i;
+  for (unsigned count = 0; count < limit; ++count) {
+    if (!f(pick)) return;
+    int j = static_cast<int>(k) - 1;
+    while (j >= 0 && pick[j] == n - k + static_cast<unsigned>(j)) --j;
+    if (j < 0) return;
+    ++pick[j];
+    for (unsigned i = static_cast<unsigned>(j) + 1; i < k; ++i) pick[i] = pick[i - 1] + 1;
+  }
+}
+
+bool depends_on_shape(const ex& e, const Model& model, const Block& block) {
+  return std::any_of(block.r.begin(), block.r.end(), [&](unsigned i) { return e.has(model.r[i].symbol); });
+}
+
+// Free of r and nonzero at the spec's parameter values.
+bool nonzero_constant(const ex& e, const Model& model, const Block& block) {
+  if (depends_on_shape(e, model, block)) return false;
+  const ex value = GiNaC::evalf(e.subs(model.parameter_values()));
+  return GiNaC::is_a<GiNaC::numeric>(value) && !value.is_zero();
+}
+
+// Interval arithmetic over the bounds (angles: sin, cos in [-1, 1]) keeps e off zero.
+bool nonzero_on_bounds(const ex& e, const Model& model, const Block& block) {
+  TrigRing ring(model, block.r);
+  std::string why;
+  const auto f = ring.to_ring(e, why);
+  if (!f) return false;
+  std::map<ex, Interval, GiNaC::ex_is_less> box;
+  for (const auto& v : ring.variables()) {
+    const double inf = std::numeric_limits<double>::infinity();
+    if (v.kind != RingVariable::Kind::plain)
+      box[v.symbol] = {-1, 1};
+    else
+      box[v.symbol] = v.bounded ? Interval{v.lower, v.upper} : Interval{-inf, inf};
+  }
+  try {
+    // A denominator that could vanish makes the value unbounded: only accept a sign-definite one.
+    return !interval_of(f->numerator, box).contains_zero() && !interval_of(f->denominator, box).contains_zero();
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+struct Verdict {
+  BasisValidity validity = BasisValidity::not_proved;
+  std::string reason;
+};
+
+Verdict judge(const matrix& Ds, const Model& model, const Block& block) {
+  const unsigned rows = Ds.rows(), k = Ds.cols();
+  std::vector<std::string> names;
+  for (unsigned i : block.s) names.push_back(model.s[i].name);
+  std::vector<std::pair<std::vector<unsigned>, ex>> minors;
+  for_each_subset(rows, k, 200, [&](const std::vector<unsigned>& pick) {
+    matrix m(k, k);
+    for (unsigned i = 0; i < k; ++i)
+      for (unsigned j = 0; j < k; ++j) m(i, j) = Ds(pick[i], j);
+    minors.emplace_back(pick, simplify(m.determinant()));
+    return true;
+  });
+  auto rows_text = [&](const std::vector<unsigned>& pick) {
+    std::string out;
+    for (unsigned i : pick) out += (out.empty() ? "" : ", ") + names[i];
+    return out;
+  };
+  for (const auto& [pick, minor] : minors)
+    if (nonzero_constant(minor, model, block))
+      return {BasisValidity::everywhere, fmt::format("the minor on rows ({}) is {}", rows_text(pick), to_text(minor))};
+  ex squares = 0;
+  for (const auto& [pick, minor] : minors) squares += GiNaC::pow(minor, 2);
+  squares = simplify(squares);
+  if (nonzero_constant(squares, model, block))
+    return {BasisValidity::everywhere, fmt::format("the squares of its maximal minors add up to {}", to_text(squares))};
+  for (const auto& [pick, minor] : minors)
+    if (nonzero_on_bounds(minor, model, block))
+      return {BasisValidity::on_bounds,
+              fmt::format("the minor on rows ({}) keeps its sign on the bounds (interval arithmetic)", rows_text(pick))};
+  if (nonzero_on_bounds(squares, model, block))
+    return {BasisValidity::on_bounds, "the sum of squares of its maximal minors stays positive on the bounds"};
+  return {};
+}
+
+}  // namespace
+
+const char* validity_text(BasisValidity v) {
+  switch (v) {
+    case BasisValidity::everywhere: return "everywhere";
+    case BasisValidity::on_bounds: return "on the bounds";
+    case BasisValidity::not_proved: return "not proved";
+  }
+  return "";
+}
+
+BasisChoice choose_null_space(const matrix& A, const Model& model, const Block& block) {
+  const RowReduction rr = row_reduce(A);
+  BasisChoice best;
+  best.Ds = null_space(A);
+  best.pivots = rr.pivot_columns;
+  Verdict v = judge(best.Ds, model, block);
+  best.validity = v.validity, best.reason = v.reason;
+  if (best.validity == BasisValidity::everywhere) return best;
+  // Other pivot sets, in order; the default's own set is skipped.
+  for_each_subset(A.cols(), A.rows(), 64, [&](const std::vector<unsigned>& pivots) {
+    std::vector<unsigned> sorted = rr.pivot_columns;
+    std::sort(sorted.begin(), sorted.end());
+    if (pivots == sorted) return true;
+    const matrix Ds = null_space_with_pivots(A, pivots);
+    if (Ds.rows() == 0) return true;
+    const Verdict w = judge(Ds, model, block);
+    if (w.validity == BasisValidity::not_proved) return true;
+    if (best.validity == BasisValidity::not_proved || w.validity == BasisValidity::everywhere) {
+      best.Ds = Ds, best.pivots = pivots, best.validity = w.validity, best.reason = w.reason;
+    }
+    return best.validity != BasisValidity::everywhere;
+  });
+  if (best.validity == BasisValidity::not_proved)
+    best.reason = "no pivot choice gave a maximal minor (or sum of their squares) provably nonzero";
+  return best;
+}
+
+}  // namespace pcdgen
