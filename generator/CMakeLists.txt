@@ -19,6 +19,7 @@ add_library(pcdgen_core STATIC
   analysis/control_terms.cpp
   analysis/controllability.cpp
   analysis/rank_certificate.cpp
+  analysis/witness.cpp
   analysis/excitation.cpp
   analysis/gramian.cpp
   analysis/compiled_expression.cpp

@@ -2,10 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-#include <set>
 #include <sstream>
 
+#include "analysis/witness.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
@@ -18,38 +17,6 @@ std::string text(const ex& e) {
   std::ostringstream os;
   os << e;
   return os.str();
-}
-
-numeric rational_near(double v) {
-  return numeric(static_cast<long>(std::llround(v * 1024))) / 1024;  // exact, within 5e-4 of v
-}
-
-// Symbols that appear as the argument of sin or cos, and whether any appears elsewhere too.
-void trig_arguments(const ex& e, std::set<ex, GiNaC::ex_is_less>& angles, bool& compound) {
-  if (GiNaC::is_a<GiNaC::function>(e)) {
-    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-    if (name == "sin" || name == "cos") {
-      if (GiNaC::is_a<GiNaC::symbol>(e.op(0)))
-        angles.insert(e.op(0));
-      else
-        compound = true;
-      return;
-    }
-  }
-  for (std::size_t i = 0; i < e.nops(); ++i) trig_arguments(e.op(i), angles, compound);
-}
-
-// The symbols of e outside sin/cos arguments.
-void plain_symbols(const ex& e, std::set<ex, GiNaC::ex_is_less>& out) {
-  if (GiNaC::is_a<GiNaC::symbol>(e)) {
-    out.insert(e);
-    return;
-  }
-  if (GiNaC::is_a<GiNaC::function>(e)) {
-    const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
-    if (name == "sin" || name == "cos") return;
-  }
-  for (std::size_t i = 0; i < e.nops(); ++i) plain_symbols(e.op(i), out);
 }
 
 // Exact Gauss elimination: the pivot (row, column) pairs of a rational matrix.
@@ -87,55 +54,27 @@ RankCertificate certify_rank(const Model& model, const std::vector<std::vector<e
     return out;
   }
   std::vector<std::vector<ex>> expanded(cols.size());
-  std::set<ex, GiNaC::ex_is_less> angles, plain;
-  bool compound = false;
+  PointSymbols symbols;  // the point construction is shared with the claims' witnesses (analysis/witness)
   for (std::size_t j = 0; j < cols.size(); ++j)
     for (const auto& e : cols[j]) {
       expanded[j].push_back(expand_trig(e));
-      trig_arguments(expanded[j].back(), angles, compound);
-      plain_symbols(expanded[j].back(), plain);
+      symbols.collect(expanded[j].back());
     }
-  if (compound) {
+  if (symbols.compound) {
     out.reason = "a sine or cosine of a compound argument remains after expansion";
     return out;
   }
-  for (const auto& a : angles)
-    if (plain.count(a)) {
+  for (const auto& a : symbols.angles)
+    if (symbols.plain.count(a)) {
       out.reason = fmt::format("'{}' appears both inside and outside sin/cos", text(a));
       return out;
     }
-  GiNaC::exmap parameters;
-  for (const auto& [symbol, value] : model.parameter_values())
-    if (GiNaC::is_a<GiNaC::numeric>(value))
-      parameters[symbol] = rational_near(GiNaC::ex_to<numeric>(value).to_double());
-  static const int u_num[] = {1, 2, 3, 5, 7, 4}, u_den[] = {2, 3, 4, 7, 9, 11};
-  for (int attempt = 0; attempt < 6; ++attempt) {
-    GiNaC::exmap point;
-    std::string described;
-    int k = attempt;
-    for (const auto& a : angles) {  // a rational point on the unit circle, different per angle
-      const numeric u = numeric(u_num[k % 6], u_den[(k + 1) % 6]);
-      const numeric c = (1 - u * u) / (1 + u * u), s = 2 * u / (1 + u * u);
-      point[GiNaC::cos(a)] = c;
-      point[GiNaC::sin(a)] = s;
-      if (described.size() < 200)
-        described +=
-            fmt::format("{}{}: (cos, sin) = ({}, {})", described.empty() ? "" : "; ", text(a), text(c), text(s));
-      ++k;
-    }
-    for (const auto& x : plain) {
-      if (parameters.count(x)) continue;
-      numeric v = numeric(u_num[k % 6] + 1, u_den[k % 6]);  // a shape coordinate: inside its bounds if it has them
-      for (unsigned i = 0; i < model.nr(); ++i)
-        if (x.is_equal(model.r[i].symbol) && model.r_bounded[i]) {
-          const auto [lo, hi] = model.r_bounds[i];
-          v = rational_near(lo + (hi - lo) * (attempt + 1) / 8.0);
-        }
-      point[x] = v;
-      if (described.size() < 200)
-        described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", text(x), text(v));
-      ++k;
-    }
+  const GiNaC::exmap parameters = rational_parameters(model);
+  for (int attempt = 0; attempt < kRationalPointAttempts; ++attempt) {
+    const RationalPoint rp = rational_point(model, symbols, parameters, attempt, false);
+    GiNaC::exmap point = rp.trig;  // no angle is plain (checked above), so one substitution does
+    point.insert(rp.plain.begin(), rp.plain.end());
+    const std::string& described = rp.described;
     std::vector<std::vector<numeric>> a(dimension, std::vector<numeric>(cols.size()));
     bool rational = true;
     for (std::size_t j = 0; j < cols.size() && rational; ++j)

@@ -1,6 +1,7 @@
 #include "symbolic/simplify.hpp"
 
 #include <map>
+#include <sstream>
 #include <vector>
 
 namespace pcdgen {
@@ -124,6 +125,109 @@ bool is_polynomial_in_trig(const ex& e, const TrigToSymbols& trig) {
   return true;
 }
 
+// The numerator of e's normal form reduced modulo every S^2 + C^2 - 1 (e polynomial in S, C after
+// normal), or e's numerator unreduced when it is not polynomial in them.
+ex reduced_numerator(const ex& e, const TrigToSymbols& trig) {
+  const ex numerator = GiNaC::normal(e).numer_denom().op(0).expand();
+  if (numerator.is_zero() || trig.pairs.empty() || !is_polynomial_in_trig(numerator, trig)) return numerator;
+  return reduce_trig(numerator, trig, false);
+}
+
+// Replaces every power g^(n/2), n odd, by R^n with R a symbol standing for sqrt(g), so that
+// R^2 = g can be used in the reduction. Bases are mapped first: the g of an outer root may hold
+// inner roots (created earlier, so reducing from the last root back to the first terminates).
+// Equal bases (equal up to trigonometric identities) share one R.
+struct RootsToSymbols : GiNaC::map_function {
+  struct Root {
+    ex base;
+    GiNaC::symbol R;
+  };
+  explicit RootsToSymbols(const TrigToSymbols& t) : trig(t) {}
+  const TrigToSymbols& trig;
+  std::vector<Root> roots;
+
+  ex operator()(const ex& e) override {
+    if (GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1))) {
+      const auto x = GiNaC::ex_to<GiNaC::numeric>(e.op(1));
+      if (x.is_rational() && !x.is_integer() && x.denom() == 2) return GiNaC::pow(root_for((*this)(e.op(0))), x.numer());
+    }
+    return e.map(*this);
+  }
+  const GiNaC::symbol& root_for(const ex& base) {
+    for (const auto& r : roots)
+      if (r.base.is_equal(base) || reduced_numerator(r.base - base, trig).is_zero()) return r.R;
+    roots.push_back({base, GiNaC::symbol("R_")});
+    return roots.back().R;
+  }
+};
+
+// The first subexpression outside the class where a nonzero remainder proves nonzero: a function
+// (sin and cos are symbols by now), a non-integer or symbolic power, or a floating-point number.
+bool foreign_atom(const ex& e, ex& atom) {
+  if (GiNaC::is_a<GiNaC::function>(e) ||
+      (GiNaC::is_a<GiNaC::power>(e) &&
+       !(GiNaC::is_a<GiNaC::numeric>(e.op(1)) && GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer())) ||
+      (GiNaC::is_a<GiNaC::numeric>(e) && !GiNaC::ex_to<GiNaC::numeric>(e).is_rational())) {
+    atom = e;
+    return true;
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i)
+    if (foreign_atom(e.op(i), atom)) return true;
+  return false;
+}
+
+std::string text_of(const ex& e) {
+  std::ostringstream os;
+  os << e;
+  return os.str();
+}
+
+// `classify`: on a nonzero remainder, decide between nonzero and undecided (and say why); without
+// it the answer is only "zero" or "not proved zero" (is_zero_exactly, called in pivot searches).
+ZeroTest zero_test_impl(const ex& e, bool classify) {
+  if (e.is_zero()) return {ZeroVerdict::zero, ""};
+  TrigToSymbols trig;
+  const ex trig_free = trig(expand_trig(e));
+  RootsToSymbols roots(trig);
+  const ex rational = roots(trig_free);
+  const ex nd = GiNaC::normal(rational).numer_denom();
+  ex numerator = nd.op(0).expand();
+  if (numerator.is_zero()) return {ZeroVerdict::zero, ""};
+  // R^2 = g, from the last root back to the first (a later root's g may hold earlier roots).
+  for (auto it = roots.roots.rbegin(); it != roots.roots.rend(); ++it) {
+    numerator = GiNaC::normal(reduce_square(numerator, it->R, it->base)).numer_denom().op(0).expand();
+    if (numerator.is_zero()) return {ZeroVerdict::zero, ""};
+  }
+  const bool polynomial = trig.pairs.empty() || is_polynomial_in_trig(numerator, trig);
+  if (polynomial && !trig.pairs.empty()) {
+    numerator = reduce_trig(numerator, trig, false);
+    if (numerator.is_zero()) return {ZeroVerdict::zero, ""};
+  }
+  if (!classify) return {ZeroVerdict::undecided, ""};
+  const GiNaC::exmap back = trig.back();
+  if (!roots.roots.empty())
+    return {ZeroVerdict::undecided,
+            "numerator not polynomial in sin/cos and the symbols: contains sqrt(" +
+                text_of(roots.roots.front().base.subs(back)) +
+                "); reduced modulo sqrt(g)^2 = g it is still nonzero, which does not prove it nonzero (the square "
+                "roots may satisfy further relations)"};
+  ex atom;
+  if (foreign_atom(numerator, atom))
+    return {ZeroVerdict::undecided, "numerator not polynomial in sin/cos and the symbols: contains " +
+                                        text_of(atom.subs(back)) + ", whose algebraic relations are not known"};
+  if (!polynomial) return {ZeroVerdict::undecided, "numerator not polynomial in the sines and cosines"};
+  for (const auto& p : trig.pairs)
+    if (!GiNaC::is_a<GiNaC::symbol>(p.angle))
+      return {ZeroVerdict::undecided, "sin/cos of the compound angle " + text_of(p.angle) +
+                                          " (angles that are not independent symbols may be related)"};
+  // The remainder a + b*S is a nonzero polynomial in independent quantities; the expression is a
+  // nonzero function unless its denominator vanishes identically too (then it is nowhere defined).
+  ex denominator = nd.op(1).expand();
+  if (!trig.pairs.empty() && is_polynomial_in_trig(denominator, trig)) denominator = reduce_trig(denominator, trig, false);
+  if (denominator.is_zero()) return {ZeroVerdict::undecided, "the denominator vanishes identically"};
+  return {ZeroVerdict::nonzero, ""};
+}
+
 }  // namespace
 
 ex expand_trig(const ex& e) {
@@ -137,16 +241,9 @@ std::size_t expression_size(const ex& e) {
   return n;
 }
 
-bool is_zero_exactly(const ex& e) {
-  if (e.is_zero()) return true;
-  TrigToSymbols trig;
-  const ex rational = trig(expand_trig(e));
-  const ex nd = GiNaC::normal(rational).numer_denom();
-  const ex numerator = nd.op(0).expand();
-  if (numerator.is_zero()) return true;
-  if (trig.pairs.empty() || !is_polynomial_in_trig(numerator, trig)) return false;
-  return reduce_trig(numerator, trig, false).is_zero();
-}
+ZeroTest zero_test(const ex& e) { return zero_test_impl(e, true); }
+
+bool is_zero_exactly(const ex& e) { return zero_test_impl(e, false).verdict == ZeroVerdict::zero; }
 
 ex simplify(const ex& e) {
   if (e.is_zero() || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::symbol>(e)) return e;

@@ -6,10 +6,31 @@
 // of atomic angles, each pair (sin a, cos a) becomes (S, C), the rational function is brought to
 // normal form, and its numerator is reduced modulo S^2 + C^2 - 1 to a + b*S with a, b free of S;
 // the numerator vanishes identically iff a and b expand to zero. Nothing is decided by "looks zero".
+//
+// Square roots (from an orthonormalised basis) are algebraic atoms: each sqrt(g) becomes a symbol
+// R with R^2 = g adjoined, and the numerator is reduced modulo R^2 - g as well. A numerator that
+// reduces to zero is zero whatever the roots are, so "zero" stays a proof; a nonzero remainder is
+// not a proof of nonzero (the roots may satisfy further relations, sqrt(x)sqrt(y) = sqrt(xy)).
 #include <ginac/ginac.h>
+
+#include <string>
 
 namespace pcdgen {
 
+// The three outcomes of the exact zero test. `nonzero` means the normal form's numerator is a
+// nonzero polynomial in a class where that decides it (rational in symbols and in sin/cos of
+// symbols, no other atoms): the expression is not identically zero as a function.
+enum class ZeroVerdict { zero, nonzero, undecided };
+
+struct ZeroTest {
+  ZeroVerdict verdict = ZeroVerdict::undecided;
+  std::string reason;  // for `undecided`: the step that could not decide, naming the atom
+};
+
+ZeroTest zero_test(const GiNaC::ex& e);
+
+// True only when e is provably zero (zero_test(e).verdict == zero): "nonzero" and "could not
+// decide" are both false, so callers that need a proof of nonzero must use zero_test.
 bool is_zero_exactly(const GiNaC::ex& e);
 
 // A canonical, compact form for display and further work: normal form with trig identities
