@@ -66,10 +66,17 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   std::vector<SpecError> errors;
   const unsigned n = model.n(), ns = model.ns(), nr = model.nr(), ni = static_cast<unsigned>(model.inputs.size());
   const SourceLocation spec_start{model.file, 1, 1};
-  if (!d.beta_zero && !allow_geometric_phase)
+  // "β ≠ 0" only when refuted with a witness; when β = 0 is not decided the controllers are still
+  // not justified, so generation stops too, but says so (--allow-geometric-phase overrides both).
+  if (d.beta_verdict == Truth::no && !allow_geometric_phase)
     errors.emplace_back(model.inertia_where,
                         "β ≠ 0 (Lemma 1 fails): the controllers of Theorems 2 and 3 need a passive "
                         "configuration decomposition; see the analysis report");
+  if (d.beta_verdict == Truth::not_decided && !allow_geometric_phase)
+    errors.emplace_back(model.inertia_where,
+                        "β = 0 (Lemma 1) is not decided: the exact zero test could not decide an entry of β and no "
+                        "witness of β ≠ 0 was found; the controllers of Theorems 2 and 3 need β = 0 (see the analysis "
+                        "report; --allow-geometric-phase generates anyway)");
   if (!model.control.present)
     errors.emplace_back(spec_start, "the spec has no 'control' block: the controllers need gains, a target and ϕs");
   if (ni == 0) errors.emplace_back(spec_start, "actuation.inputs is empty: there is nothing to control with");

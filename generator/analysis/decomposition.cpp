@@ -4,8 +4,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <functional>
 
 #include "analysis/numeric.hpp"
+#include "analysis/witness.hpp"
 #include "model/build_model.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
@@ -173,18 +175,11 @@ std::vector<unsigned> range(unsigned from, unsigned count) {
   return out;
 }
 
-// Collects, over all blocks, the symbolic verdict for "every entry of f(block) is zero".
 struct ZeroClaim {
   Claim claim;
-  void check(const matrix& m, const std::string& matrix_name) {
-    for (unsigned i = 0; i < m.rows(); ++i)
-      for (unsigned j = 0; j < m.cols(); ++j)
-        if (!is_zero_exactly(m(i, j))) {
-          claim.symbolic = "refuted";
-          if (claim.failures.size() < 12)
-            claim.failures.push_back(
-                fmt::format("{}[{},{}] = {}", matrix_name, i + 1, j + 1, to_text(simplify(m(i, j)))));
-        }
+  std::vector<ex> undecided;  // residual entries neither proved zero nor refuted
+  void check(const Model& model, const matrix& m, const std::string& name) {
+    check_zero_entries(model, m, name, claim, undecided);
   }
 };
 
@@ -192,12 +187,109 @@ matrix skew_residual(const matrix& X) { return X.add(X.transpose()); }
 
 }  // namespace
 
-bool Decomposition::structure_ok() const {
-  return std::all_of(structure.begin(), structure.end(), [](const Claim& c) { return c.holds(); });
+// Collects, over all blocks, the symbolic verdict for "every entry of f(block) is zero": proved if
+// every entry is proved zero; refuted as soon as one entry has a witness (a point where it is
+// provably nonzero); otherwise not decided, keeping the undecided entries for the 50-digit evidence.
+void check_zero_entries(const Model& model, const matrix& m, const std::string& matrix_name, Claim& claim,
+                        std::vector<ex>& undecided) {
+  {
+    for (unsigned i = 0; i < m.rows(); ++i)
+      for (unsigned j = 0; j < m.cols(); ++j) {
+        const ZeroTest test = zero_test(m(i, j));
+        if (test.verdict == ZeroVerdict::zero) continue;
+        const std::string entry = fmt::format("{}[{},{}]", matrix_name, i + 1, j + 1);
+        const bool listed = claim.failures.size() < 12;
+        // One witness refutes the claim; after that, further entries are only listed.
+        std::optional<Witness> witness;
+        if (claim.symbolic != Verdict::refuted || listed) witness = find_witness(model, m(i, j), entry);
+        if (witness && claim.symbolic != Verdict::refuted) {
+          claim.symbolic = Verdict::refuted;
+          claim.witness = witness;
+        }
+        std::string why = witness ? fmt::format("nonzero at {}: {}", witness->point, witness->value)
+                                  : "not decided: " + (test.verdict == ZeroVerdict::nonzero
+                                                           ? std::string("the numerator is a nonzero polynomial, but "
+                                                                         "no rational point tried gives a value")
+                                                           : test.reason);
+        if (!witness) {
+          if (claim.symbolic != Verdict::refuted) claim.symbolic = Verdict::not_decided;
+          if (claim.undecided.empty()) claim.undecided = entry + ": " + why.substr(std::string("not decided: ").size());
+          undecided.push_back(m(i, j));
+        }
+        if (listed) claim.failures.push_back(fmt::format("{} = {}  ({})", entry, to_text(simplify(m(i, j))), why));
+      }
+  }
 }
 
-bool Decomposition::prop1_holds() const {
-  return std::all_of(prop1.begin(), prop1.end(), [](const Claim& c) { return c.holds(); });
+// The 50-digit evidence of a claim that is not decided: the largest |residual| of its undecided
+// entries at the sample points (the double-precision check's points, evaluated exactly).
+void add_evidence(Claim& c, const std::vector<ex>& residuals, const std::vector<GiNaC::exmap>& points) {
+  if (c.symbolic != Verdict::not_decided || residuals.empty()) return;
+  std::optional<GiNaC::numeric> largest = GiNaC::numeric(0);
+  for (std::size_t k = 0; k < residuals.size() && k < 12 && largest; ++k) {
+    const auto v = largest_residual(residuals[k], points);
+    largest = v ? std::optional<GiNaC::numeric>(std::max(*largest, *v, [](const GiNaC::numeric& a,
+                                                                            const GiNaC::numeric& b) { return a < b; }))
+                : std::nullopt;
+  }
+  c.evidence = largest ? fmt::format("largest |residual| at {} sample points: {} (CLN, 60 digits)", points.size(),
+                                     decimal_text(*largest))
+                       : "the residual does not evaluate to a real number at a sample point";
+}
+
+const char* verdict_text(Verdict v) {
+  switch (v) {
+    case Verdict::proved: return "proved";
+    case Verdict::refuted: return "refuted";
+    case Verdict::not_decided: return "not decided";
+    case Verdict::not_attempted: return "not attempted";
+  }
+  return "not attempted";
+}
+
+const char* truth_text(Truth t) {
+  switch (t) {
+    case Truth::yes: return "yes";
+    case Truth::no: return "no";
+    case Truth::not_decided: return "not decided";
+  }
+  return "not decided";
+}
+
+Truth Claim::holds() const {
+  if (symbolic == Verdict::refuted) return Truth::no;
+  // A numeric failure is in double precision: evidence, not a witness, so it cannot refute.
+  if (symbolic == Verdict::not_decided || !numeric || !failures.empty()) return Truth::not_decided;
+  return Truth::yes;
+}
+
+Truth all_hold(const std::vector<Claim>& claims) {
+  Truth out = Truth::yes;
+  for (const auto& c : claims) {
+    const Truth t = c.holds();
+    if (t == Truth::no) return Truth::no;
+    if (t == Truth::not_decided) out = Truth::not_decided;
+  }
+  return out;
+}
+
+Truth Decomposition::structure_ok() const { return all_hold(structure); }
+
+Truth Decomposition::prop1_holds() const { return all_hold(prop1); }
+
+Truth Decomposition::theorems_2_3_apply(std::string* why) const {
+  std::string refuted, undecided;
+  auto add = [](std::string& list, const std::string& item) { list += (list.empty() ? "" : "; ") + item; };
+  if (beta_verdict == Truth::no)
+    add(refuted, "β ≠ 0 (Lemma 1)" + (beta_nonzero.empty() ? std::string() : ": " + beta_nonzero.front()));
+  if (beta_verdict == Truth::not_decided) add(undecided, "β = 0 (Lemma 1)");
+  for (const auto& c : prop1) {
+    if (c.holds() == Truth::no) add(refuted, c.id + " (" + c.statement + ")");
+    if (c.holds() == Truth::not_decided) add(undecided, c.id + " (" + c.statement + ")");
+  }
+  const Truth out = !refuted.empty() ? Truth::no : !undecided.empty() ? Truth::not_decided : Truth::yes;
+  if (why) *why = out == Truth::no ? "refuted: " + refuted : out == Truth::not_decided ? "not decided: " + undecided : "";
+  return out;
 }
 
 Decomposition decompose(const Model& model, const DecompositionOptions& options) {
@@ -257,7 +349,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   auto claim = [](std::string id, std::string statement, std::string method) {
     ZeroClaim z;
     z.claim.id = std::move(id), z.claim.statement = std::move(statement), z.claim.method = std::move(method);
-    z.claim.symbolic = "proved";
+    z.claim.symbolic = Verdict::proved;
     return z;
   };
   ZeroClaim M_sym = claim("M_symmetric", "M is symmetric", "exact zero test of M - Mᵀ");
@@ -276,22 +368,70 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   ZeroClaim Hr_skew = claim("Hrdot_minus_2Qr_skew", "Ḣr - 2Qr is skew-symmetric (Prop. 1, 2)",
                             "exact zero test of (Ḣr - 2Qr) + (Ḣr - 2Qr)ᵀ");
   ZeroClaim Q_anti = claim("Qsr_eq_minus_Qrs_T", "Qsr = -Qrsᵀ (Prop. 1, 3)", "exact zero test of Qsr + Qrsᵀ");
+  using BlockCheck = std::function<void(ZeroClaim&, std::size_t, const BlockResult&, const BlockDecomposer&)>;
+  const std::vector<std::pair<ZeroClaim*, BlockCheck>> basis_checks = {
+      {&ADs,
+       [&](ZeroClaim& z, std::size_t i, const BlockResult& b, const BlockDecomposer&) {
+         matrix A(static_cast<unsigned>(d.blocks[i].rows.size()), static_cast<unsigned>(d.blocks[i].s.size()));
+         for (unsigned r = 0; r < A.rows(); ++r)
+           for (unsigned c = 0; c < A.cols(); ++c) A(r, c) = model.constraint_s(d.blocks[i].rows[r], d.blocks[i].s[c]);
+         if (A.rows() > 0) z.check(model, A.mul(b.Ds), "As·Ds");
+       }},
+      {&H_diag, [&](ZeroClaim& z, std::size_t, const BlockResult&,
+                    const BlockDecomposer& bd) { z.check(model, bd.H_offdiag(), "(SᵀMS)[s,r]"); }},
+      {&Hs_sym, [&](ZeroClaim& z, std::size_t, const BlockResult& b,
+                    const BlockDecomposer&) { z.check(model, b.Hs.sub(b.Hs.transpose()), "Hs - Hsᵀ"); }},
+      {&Hr_sym, [&](ZeroClaim& z, std::size_t, const BlockResult& b,
+                    const BlockDecomposer&) { z.check(model, b.Hr.sub(b.Hr.transpose()), "Hr - Hrᵀ"); }},
+      {&Hs_skew,
+       [&](ZeroClaim& z, std::size_t, const BlockResult& b, const BlockDecomposer& bd) {
+         z.check(model, skew_residual(time_derivative(b.Hs, bd.r(), bd.dr()).sub(b.Qs.mul_scalar(2))),
+                 "(Ḣs-2Qs)+(Ḣs-2Qs)ᵀ");
+       }},
+      {&Hr_skew,
+       [&](ZeroClaim& z, std::size_t, const BlockResult& b, const BlockDecomposer& bd) {
+         z.check(model, skew_residual(time_derivative(b.Hr, bd.r(), bd.dr()).sub(b.Qr.mul_scalar(2))),
+                 "(Ḣr-2Qr)+(Ḣr-2Qr)ᵀ");
+       }},
+      {&Q_anti, [&](ZeroClaim& z, std::size_t, const BlockResult& b,
+                    const BlockDecomposer&) { z.check(model, b.Qsr.add(b.Qrs.transpose()), "Qsr + Qrsᵀ"); }},
+  };
   for (std::size_t i = 0; i < results.size(); ++i) {
     const BlockResult& b = results[i];
     const BlockDecomposer& bd = decomposers[i];
-    M_sym.check(b.M.sub(b.M.transpose()), "M - Mᵀ");
+    M_sym.check(model, b.M.sub(b.M.transpose()), "M - Mᵀ");
     const matrix Mdot = time_derivative(b.M, bd.q(), bd.dq());
-    M_skew.check(skew_residual(Mdot.sub(b.C.mul_scalar(2))), "(Ṁ-2C)+(Ṁ-2C)ᵀ");
-    matrix A(static_cast<unsigned>(d.blocks[i].rows.size()), static_cast<unsigned>(d.blocks[i].s.size()));
-    for (unsigned r = 0; r < A.rows(); ++r)
-      for (unsigned c = 0; c < A.cols(); ++c) A(r, c) = model.constraint_s(d.blocks[i].rows[r], d.blocks[i].s[c]);
-    if (A.rows() > 0) ADs.check(A.mul(b.Ds), "As·Ds");
-    H_diag.check(bd.H_offdiag(), "(SᵀMS)[s,r]");
-    Hs_sym.check(b.Hs.sub(b.Hs.transpose()), "Hs - Hsᵀ");
-    Hr_sym.check(b.Hr.sub(b.Hr.transpose()), "Hr - Hrᵀ");
-    Hs_skew.check(skew_residual(time_derivative(b.Hs, bd.r(), bd.dr()).sub(b.Qs.mul_scalar(2))), "(Ḣs-2Qs)+(Ḣs-2Qs)ᵀ");
-    Hr_skew.check(skew_residual(time_derivative(b.Hr, bd.r(), bd.dr()).sub(b.Qr.mul_scalar(2))), "(Ḣr-2Qr)+(Ḣr-2Qr)ᵀ");
-    Q_anti.check(b.Qsr.add(b.Qrs.transpose()), "Qsr + Qrsᵀ");
+    M_skew.check(model, skew_residual(Mdot.sub(b.C.mul_scalar(2))), "(Ṁ-2C)+(Ṁ-2C)ᵀ");
+  }
+  // With --normalize, the claims that involve Ds are first decided on the exact basis Ds (rational
+  // in sin/cos, no square roots). Gram-Schmidt gives Ds_n = Ds·R⁻¹, R the exact Cholesky factor of
+  // DsᵀDs (invertible where Ds has full column rank), so S_n = S·T with T = diag(R⁻¹, I), and by
+  // eqs. (6), (11): As·Ds_n = (As·Ds)R⁻¹; (S_nᵀMS_n)[s,r] = R⁻ᵀ(SᵀMS)[s,r]; Hs_n = R⁻ᵀHsR⁻¹; Hr_n = Hr;
+  // Q_n = TᵀQT + TᵀHṪ, hence (Ḣ_n − 2Q_n) + (Ḣ_n − 2Q_n)ᵀ = Tᵀ[(Ḣ − 2Q) + (Ḣ − 2Q)ᵀ]T (the terms
+  // ṪᵀHT − TᵀHṪ are skew) and, H being block-diagonal, Qsr_n + Qrs_nᵀ = R⁻ᵀ(Qsr + Qrsᵀ). Each residual
+  // of the normalised basis is the exact one multiplied by invertible factors, so an exact-basis
+  // proof is a proof for the normalised matrices. A claim not proved that way is decided on the
+  // normalised matrices themselves (square roots as algebraic atoms, witnesses at their points).
+  std::vector<BlockResult> exact_results;
+  std::vector<BlockDecomposer> exact_decomposers;
+  exact_decomposers.reserve(d.blocks.size());
+  if (options.normalize) {
+    std::vector<SpecError> exact_errors;  // the same as for the normalised basis (already empty)
+    for (const auto& block : d.blocks) {
+      exact_decomposers.emplace_back(model, block, false);
+      exact_results.push_back(exact_decomposers.back().run(exact_errors));
+    }
+  }
+  for (const auto& [z, check] : basis_checks) {
+    if (options.normalize) {
+      ZeroClaim exact = *z;
+      for (std::size_t i = 0; i < exact_results.size(); ++i) check(exact, i, exact_results[i], exact_decomposers[i]);
+      if (exact.claim.symbolic == Verdict::proved) {
+        z->claim.method += " (on the exact basis Ds; carried over to Ds·R⁻¹, see docs/design.md)";
+        continue;
+      }
+    }
+    for (std::size_t i = 0; i < results.size(); ++i) check(*z, i, results[i], decomposers[i]);
   }
 
   // ---- Numeric second check at sample points (whole system, global matrices). ----
@@ -302,7 +442,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   lemma1_numeric.method = "exact zero tests of M2ᵀDs and of β from eq. (7); β recomputed numerically from M, Ds";
   lemma1_numeric.numeric = true;
   lemma1_numeric.samples = options.samples;
-  M_pd.claim.symbolic = "not attempted";
+  M_pd.claim.symbolic = Verdict::not_attempted;
   Sampler sampler(model);
   const auto q = model.q(), dq = model.dq();
   std::vector<ex> r_sym = model.r_symbols(), dr_sym = model.dr_symbols();
@@ -325,8 +465,10 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   for (ZeroClaim* z : {&M_sym, &M_skew, &ADs, &H_diag, &Hs_sym, &Hr_sym, &Hs_skew, &Hr_skew, &Q_anti, &M_pd})
     z->claim.numeric = true, z->claim.samples = options.samples;
   // Per-block numeric evaluation keeps the cost linear in the number of agents.
+  std::vector<GiNaC::exmap> points;  // kept for the 50-digit evidence of undecided claims
   for (int k = 0; k < options.samples; ++k) {
     const SamplePoint at = sampler.next();
+    points.push_back(at.values);
     try {
       for (std::size_t i = 0; i < results.size(); ++i) {
         const BlockResult& b = results[i];
@@ -383,12 +525,14 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
                                                                               ? std::string("singular at sample points")
                                                                               : M_pd.claim.failures[0]))});
 
+  for (ZeroClaim* z : {&M_sym, &M_skew, &ADs, &H_diag, &Hs_sym, &Hr_sym, &Hs_skew, &Hr_skew, &Q_anti})
+    add_evidence(z->claim, z->undecided, points);
   d.structure = {M_sym.claim, M_pd.claim, M_skew.claim, ADs.claim};
   {
     Claim c;
     c.id = "sec2_structure";
     c.statement = "M depends only on r; the constraint depends only on r and acts only on s (eq. 3)";
-    c.symbolic = "proved";
+    c.symbolic = Verdict::proved;
     c.method = "dependency check of every entry of M and As (violations are input errors)";
     c.numeric = true;
     d.structure.insert(d.structure.begin(), c);
@@ -397,21 +541,82 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
 
   // ---- Lemma 1: β = 0 iff M2ᵀDs = 0. Both sides are decided independently by exact zero tests;
   // numerically, β of eq. (7) is recomputed from M and Ds at the sample points (lemma1_numeric).
-  bool m2_zero = true;
-  for (unsigned i = 0; i < d.M2tDs.rows(); ++i)
-    for (unsigned j = 0; j < d.M2tDs.cols(); ++j)
-      if (!is_zero_exactly(d.M2tDs(i, j))) {
-        m2_zero = false;
-        d.beta_nonzero.push_back(fmt::format("(M2ᵀDs)[{},{}] = {}  (row {}, column νs{})", i + 1, j + 1,
-                                             to_text(d.M2tDs(i, j)), model.r[i].name, j + 1));
+  // Each side is three-valued: proved zero, refuted by a witness (an entry provably nonzero at a
+  // rational point), or not decided.
+  struct Side {
+    Truth zero = Truth::yes;
+    std::optional<Witness> witness;
+    std::string undecided;
+    std::vector<ex> residuals;
+  };
+  auto decide = [&](const matrix& m, const std::string& name, std::vector<std::string>* nonzero,
+                    std::vector<std::string>* not_decided) {
+    Side side;
+    for (unsigned i = 0; i < m.rows(); ++i)
+      for (unsigned j = 0; j < m.cols(); ++j) {
+        const ZeroTest test = zero_test(m(i, j));
+        if (test.verdict == ZeroVerdict::zero) continue;
+        const bool listed = nonzero && nonzero->size() + not_decided->size() < 12;
+        if (!listed && side.zero == Truth::no) continue;  // refuted already; nothing more to show
+        const std::string entry = fmt::format("{}[{},{}]", name, i + 1, j + 1);
+        const auto w = find_witness(model, m(i, j), entry);
+        const std::string where =
+            name == "M2ᵀDs" ? fmt::format("  (row {}, column νs{})", model.r[i].name, j + 1) : std::string();
+        if (w) {
+          if (side.zero != Truth::no) side.witness = w;
+          side.zero = Truth::no;
+          if (listed)
+            nonzero->push_back(fmt::format("({})[{},{}] = {}{}; nonzero at {}: {}", name, i + 1, j + 1,
+                                           to_text(m(i, j)), where, w->point, w->value));
+        } else {
+          const std::string why = test.verdict == ZeroVerdict::nonzero
+                                      ? "the numerator is a nonzero polynomial, but no rational point tried gives a value"
+                                      : test.reason;
+          if (side.zero == Truth::yes) side.zero = Truth::not_decided;
+          if (side.undecided.empty()) side.undecided = entry + ": " + why;
+          side.residuals.push_back(m(i, j));
+          if (listed)
+            not_decided->push_back(
+                fmt::format("({})[{},{}] = {}{}; not decided: {}", name, i + 1, j + 1, to_text(m(i, j)), where, why));
+        }
       }
-  const bool beta_zero = is_zero_matrix(d.beta);
-  d.beta_zero = beta_zero;
+    return side;
+  };
+  // Under --normalize, M2ᵀDs_n = (M2ᵀDs)R⁻¹ and β does not depend on the basis (eq. 7), so a side
+  // proved zero on the exact basis is zero for the normalised one (see the symbolic claims above).
+  auto exact_zero = [&](auto entry) {
+    if (!options.normalize) return false;
+    for (std::size_t i = 0; i < exact_results.size(); ++i) {
+      const matrix& m = entry(exact_results[i]);
+      for (unsigned r = 0; r < m.rows(); ++r)
+        for (unsigned c = 0; c < m.cols(); ++c)
+          if (!is_zero_exactly(m(r, c))) return false;
+    }
+    return true;
+  };
+  const Side m2 = exact_zero([](const BlockResult& b) -> const matrix& { return b.M2tDs; })
+                      ? Side{}
+                      : decide(d.M2tDs, "M2ᵀDs", &d.beta_nonzero, &d.beta_undecided);
+  const Side beta = exact_zero([](const BlockResult& b) -> const matrix& { return b.beta; })
+                        ? Side{}
+                        : decide(d.beta, "β", nullptr, nullptr);
+  d.beta_verdict = beta.zero;
+  d.beta_zero = beta.zero == Truth::yes;
   d.lemma1 = lemma1_numeric;
-  d.lemma1.symbolic = (m2_zero == beta_zero) ? "proved" : "refuted";
-  if (m2_zero != beta_zero)
-    d.lemma1.failures.push_back(
-        fmt::format("M2ᵀDs {} zero but β {} zero", m2_zero ? "is" : "is not", beta_zero ? "is" : "is not"));
+  if (m2.zero == Truth::not_decided || beta.zero == Truth::not_decided) {
+    d.lemma1.symbolic = Verdict::not_decided;
+    d.lemma1.undecided = m2.zero == Truth::not_decided ? m2.undecided : beta.undecided;
+    std::vector<ex> residuals = m2.residuals;
+    residuals.insert(residuals.end(), beta.residuals.begin(), beta.residuals.end());
+    add_evidence(d.lemma1, residuals, points);
+  } else if (m2.zero == beta.zero) {
+    d.lemma1.symbolic = Verdict::proved;
+  } else {  // one side proved zero, the other provably nonzero at a point: the equivalence fails
+    d.lemma1.symbolic = Verdict::refuted;
+    d.lemma1.witness = m2.zero == Truth::no ? m2.witness : beta.witness;
+    d.lemma1.failures.push_back(fmt::format("M2ᵀDs {} zero but β {} zero", m2.zero == Truth::yes ? "is" : "is not",
+                                            beta.zero == Truth::yes ? "is" : "is not"));
+  }
   return d;
 }
 

@@ -5,26 +5,46 @@
 // tests and re-checked numerically at sample points. Computed block by block (analysis/blocks).
 #include <ginac/ginac.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/blocks.hpp"
+#include "analysis/witness.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
+
+// The exact part of a claim. `refuted` only with a witness (a point where the residual is provably
+// nonzero); a zero test that cannot decide and finds no witness gives `not_decided`, never `refuted`.
+enum class Verdict { proved, refuted, not_decided, not_attempted };
+const char* verdict_text(Verdict v);  // "proved", "refuted", "not decided", "not attempted"
+
+// Whether a claim (or a conjunction of claims) holds: three-valued, "no" only with a witness.
+enum class Truth { yes, no, not_decided };
+const char* truth_text(Truth t);  // "yes", "no", "not decided"
 
 // One claim, proved symbolically and/or checked at sample points.
 struct Claim {
   std::string id;         // machine name, e.g. "Hs_spd"
   std::string statement;  // e.g. "Hs is symmetric positive definite"
-  std::string symbolic;   // "proved" | "refuted" | "not attempted"
+  Verdict symbolic = Verdict::not_attempted;
   std::string method;     // how: "exact zero test of Hs - Hsᵀ", ...
   bool numeric = false;   // held at every sample point
   int samples = 0;
   double residual = 0;                // worst numeric residual (or -min eigenvalue for definiteness)
-  std::vector<std::string> failures;  // the entries or points where it fails
-  bool holds() const { return symbolic != "refuted" && numeric && failures.empty(); }
+  std::vector<std::string> failures;  // the entries or points where it fails (or is not decided)
+  std::optional<Witness> witness;     // when refuted: the entry, the point and the nonzero value
+  std::string undecided;              // when not decided: the step that could not decide
+  std::string evidence;               // when not decided: largest |residual| at the sample points, 50 digits
+  // no: refuted (with a witness). not decided: the exact test could not decide, or a numeric check
+  // failed in double precision (no exact witness). yes: proved, or (not attempted) the numeric
+  // check its method names passed at every sample point.
+  Truth holds() const;
 };
+
+// Conjunction: no if any is no, else not decided if any is not decided, else yes.
+Truth all_hold(const std::vector<Claim>& claims);
 
 struct DecompositionOptions {
   bool normalize = false;  // orthonormal Ds (DsᵀDs = I), as the paper assumes after eq. (7)
@@ -38,13 +58,26 @@ struct Decomposition {
   GiNaC::matrix M2tDs;                    // Lemma 1's test matrix M2ᵀDs (r x νs)
   std::vector<GiNaC::ex> det_M;           // det of each block of M (degenerate where it vanishes)
   std::vector<Claim> structure;           // Sec. II
-  bool beta_zero = false;                 // Lemma 1 verdict
-  std::vector<std::string> beta_nonzero;  // nonzero entries of M2ᵀDs when β ≠ 0
+  bool beta_zero = false;                 // Lemma 1 verdict: β = 0 proved (false when refuted or not decided)
+  Truth beta_verdict = Truth::not_decided;  // β = 0: yes (proved), no (an entry of M2ᵀDs with a witness), not decided
+  std::vector<std::string> beta_nonzero;  // entries of M2ᵀDs proved nonzero, each with its witness
+  std::vector<std::string> beta_undecided;  // entries of M2ᵀDs neither proved zero nor refuted, with the reason
   Claim lemma1;                           // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
   std::vector<Claim> prop1;
-  bool structure_ok() const;
-  bool prop1_holds() const;
+  Truth structure_ok() const;
+  Truth prop1_holds() const;
+  // Theorems 2 and 3 apply: β = 0 and Prop. 1. `why` names the refuted or undecided part.
+  Truth theorems_2_3_apply(std::string* why = nullptr) const;
 };
+
+// The exact part of the claim "every entry of m is zero", added to `claim` (which starts as proved):
+// refuted at the first entry with a witness (find_witness), otherwise not decided where an entry is
+// neither proved zero nor refuted; such entries are appended to `undecided`. Every zero claim of
+// decompose() is decided this way.
+void check_zero_entries(const Model& model, const GiNaC::matrix& m, const std::string& matrix_name, Claim& claim,
+                        std::vector<GiNaC::ex>& undecided);
+// For a claim not decided: the largest |residual| of `residuals` at `points`, 50 digits, as its evidence.
+void add_evidence(Claim& claim, const std::vector<GiNaC::ex>& residuals, const std::vector<GiNaC::exmap>& points);
 
 // Throws SpecErrors (file:line:col) for the fatal cases of the paper's setting: dependent
 // constraint rows, an empty null space, a singular or indefinite M.

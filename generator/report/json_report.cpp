@@ -122,15 +122,24 @@ json controllability_json(const Controllability& c, const Excitation& e, bool be
 }
 
 json claim_json(const Claim& c) {
+  json witness = nullptr, undecided = nullptr;
+  if (c.witness)
+    witness = {{"entry", c.witness->entry},
+               {"point", c.witness->point},
+               {"value", c.witness->value},
+               {"exact", c.witness->exact}};
+  if (c.symbolic == Verdict::not_decided) undecided = {{"step", c.undecided}, {"evidence", c.evidence}};
   return {{"id", c.id},
           {"statement", c.statement},
-          {"holds", c.holds()},
-          {"symbolic", c.symbolic},
+          {"holds", truth_text(c.holds())},
+          {"symbolic", verdict_text(c.symbolic)},
           {"method", c.method},
           {"numeric", c.numeric},
           {"samples", c.samples},
           {"numeric_residual", c.residual},
-          {"failures", c.failures}};
+          {"failures", c.failures},
+          {"witness", witness},
+          {"undecided", undecided}};
 }
 
 json analysis_json(const Model& model, const Decomposition& d, const std::string& spec_hash) {
@@ -187,18 +196,26 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
   json prop1_claims = json::array();
   for (const auto& c : d.prop1) prop1_claims.push_back(claim_json(c));
   json lemma1 = claim_json(d.lemma1);
-  lemma1["holds"] = d.beta_zero;  // Lemma 1's condition M2ᵀDs = 0, hence β = 0
-  lemma1["beta_zero"] = d.beta_zero;
-  lemma1["equivalence_verified"] = d.lemma1.holds();
+  lemma1["holds"] = truth_text(d.beta_verdict);  // Lemma 1's condition M2ᵀDs = 0, hence β = 0
+  lemma1["beta_zero"] = truth_text(d.beta_verdict);
+  lemma1["equivalence_verified"] = truth_text(d.lemma1.holds());
   lemma1["nonzero_entries"] = d.beta_nonzero;
-  lemma1["verdict"] = d.beta_zero
+  lemma1["undecided_entries"] = d.beta_undecided;
+  lemma1["verdict"] = d.beta_verdict == Truth::yes
                           ? "β = 0: passive configuration decomposition (Th. 1); Theorems 2 and 3 apply"
-                          : "β ≠ 0: geometric phase present; no passive configuration decomposition, so Theorems 2 "
-                            "and 3 do not apply";
-  out["checks"] = {{"structure", {{"ok", d.structure_ok()}, {"violations", violations}, {"claims", structure_claims}}},
-                   {"lemma1", lemma1},
-                   {"prop1", {{"holds", d.prop1_holds()}, {"claims", prop1_claims}}},
-                   {"theorems_2_3_apply", d.beta_zero && d.prop1_holds()}};
+                      : d.beta_verdict == Truth::no
+                          ? "β ≠ 0: geometric phase present; no passive configuration decomposition, so Theorems 2 "
+                            "and 3 do not apply"
+                          : "β = 0 not decided: an entry is neither proved zero nor refuted at a rational point; "
+                            "Theorems 2 and 3 are not established";
+  std::string why;
+  const Truth applies = d.theorems_2_3_apply(&why);
+  out["checks"] = {
+      {"structure", {{"ok", truth_text(d.structure_ok())}, {"violations", violations}, {"claims", structure_claims}}},
+      {"lemma1", lemma1},
+      {"prop1", {{"holds", truth_text(d.prop1_holds())}, {"claims", prop1_claims}}},
+      {"theorems_2_3_apply", truth_text(applies)},
+      {"theorems_2_3_reason", why}};
   out["control"] = control_json(model);
   json bounds = json::object();
   for (unsigned i = 0; i < model.nr(); ++i)

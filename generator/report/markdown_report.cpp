@@ -60,11 +60,22 @@ std::vector<std::string> numbered(const std::string& prefix, unsigned count, uns
   return out;
 }
 
+const char* mark(Truth t) { return t == Truth::yes ? "yes" : t == Truth::no ? "**no**" : "**not decided**"; }
+
+// One row per claim; below the table, the witness of each refuted claim, the undecided step and the
+// 50-digit evidence of each claim not decided, then every listed failure.
 std::string claims_table(const std::vector<Claim>& claims) {
   std::string out = "| claim | holds | symbolic | numeric | method |\n|---|---|---|---|---|\n";
   for (const auto& c : claims) {
     out += fmt::format("| {} | {} | {} | {} at {} points (residual {:.1e}) | {} |\n", c.statement, mark(c.holds()),
-                       c.symbolic, c.numeric ? "holds" : "**fails**", c.samples, c.residual, c.method);
+                       verdict_text(c.symbolic), c.numeric ? "holds" : "**fails**", c.samples, c.residual, c.method);
+  }
+  for (const auto& c : claims) {
+    if (c.witness)
+      out += fmt::format("\n- {}: refuted by the witness `{}` = {} at {} ({})", c.id, c.witness->entry, c.witness->value,
+                         c.witness->point, c.witness->exact ? "exact rational arithmetic" : "CLN at 50 and 100 digits");
+    if (c.symbolic == Verdict::not_decided)
+      out += fmt::format("\n- {}: not decided: {}; {}", c.id, c.undecided, c.evidence);
   }
   for (const auto& c : claims)
     for (const auto& f : c.failures) out += fmt::format("\n- {}: {}", c.id, f);
@@ -78,18 +89,25 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   if (!model.description.empty()) md += model.description + "\n\n";
   md += fmt::format("Spec `{}` (hash `{}`), pcdgen {}.\n\n", model.file, spec_hash, PCDGEN_VERSION);
 
-  const bool applies = d.beta_zero && d.prop1_holds();
+  std::string why;
+  const Truth applies = d.theorems_2_3_apply(&why);
   md += "## Verdict\n\n| check | result |\n|---|---|\n";
   md += fmt::format("| Structure of Sec. II (M(r), As(r) acting on s, full rank) | {} |\n", mark(d.structure_ok()));
-  md += fmt::format("| Lemma 1: M2ᵀDs = 0, so β = 0 (no geometric phase) | {} |\n", mark(d.beta_zero));
+  md += fmt::format("| Lemma 1: M2ᵀDs = 0, so β = 0 (no geometric phase) | {} |\n", mark(d.beta_verdict));
   md += fmt::format("| Prop. 1 (Hs, Hr SPD; Ḣ − 2Q skew; Qsr = −Qrsᵀ) | {} |\n", mark(d.prop1_holds()));
   md += fmt::format("| Passive configuration decomposition; Theorems 2 and 3 apply | {} |\n\n", mark(applies));
-  if (!d.beta_zero) {
+  if (applies != Truth::yes) md += "Theorems 2 and 3: " + why + ".\n\n";
+  if (d.beta_verdict == Truth::no) {
     md +=
         "β ≠ 0: the system has a geometric phase from r to s (eq. 13). It still decomposes as in (9)-(10) "
         "with Prop. 1, but not into S and R, so the PBVC and PBSC results (Theorems 2 and 3) do not apply. "
-        "Nonzero entries of M2ᵀDs:\n\n";
+        "Entries of M2ᵀDs proved nonzero (each with its witness point):\n\n";
     for (const auto& e : d.beta_nonzero) md += "- `" + e + "`\n";
+    md += "\n";
+  }
+  if (!d.beta_undecided.empty()) {
+    md += "Entries of M2ᵀDs neither proved zero nor refuted at a rational point:\n\n";
+    for (const auto& e : d.beta_undecided) md += "- `" + e + "`\n";
     md += "\n";
   }
 
@@ -201,7 +219,10 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
     md += fmt::format("| {} | {} / {} | {} | {} | {} | {} |\n", name, r.rank, r.dimension, mark(r.controllable),
                       r.depth, growth, singular);
   };
-  row(d.beta_zero ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)" : "Lemma 3 (does not apply: β ≠ 0)", c.lemma3);
+  row(d.beta_zero                     ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)"
+      : d.beta_verdict == Truth::no ? "Lemma 3 (does not apply: β ≠ 0)"
+                                    : "Lemma 3 (not established: β = 0 not decided)",
+      c.lemma3);
   row("Chow: rank of the Lie closure of span S(r) = n (eq. 29)", c.chow);
   md += fmt::format("\nLemma 3 and Chow {}.\n", c.agree ? "agree" : "**disagree**");
   // The second proof: a nonzero maximal minor in exact rational arithmetic.

@@ -55,16 +55,39 @@ void expect_proportional(const GiNaC::matrix& D, unsigned col, const std::vector
 const char* kPaperSystems[] = {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml",
                                "wmr_experiment3.yaml"};
 
+// Every claim is proved (not merely "not refuted"), with the exact null-space basis and with the
+// orthonormalised one of --normalize, whose entries carry square roots (hopping robot, coin).
+void expect_all_proved(const Decomposition& d) {
+  EXPECT_EQ(d.structure_ok(), Truth::yes);
+  for (const Claim& c : d.structure)
+    if (c.id != "M_positive_definite") EXPECT_EQ(c.symbolic, Verdict::proved) << c.id << ": " << c.undecided;
+  EXPECT_TRUE(d.beta_zero);
+  EXPECT_EQ(d.beta_verdict, Truth::yes);
+  for (unsigned i = 0; i < d.beta.rows(); ++i)
+    for (unsigned j = 0; j < d.beta.cols(); ++j) EXPECT_TRUE(is_zero_exactly(d.beta(i, j)));
+  EXPECT_EQ(d.lemma1.symbolic, Verdict::proved) << d.lemma1.undecided;
+  EXPECT_EQ(d.lemma1.holds(), Truth::yes);
+  for (const Claim& c : d.prop1) {
+    EXPECT_EQ(c.symbolic, Verdict::proved) << c.statement << ": " << c.undecided;
+    EXPECT_EQ(c.holds(), Truth::yes) << c.statement;
+  }
+  EXPECT_EQ(d.theorems_2_3_apply(), Truth::yes);
+}
+
 TEST(PaperSystems, EveryPaperSystemHasNoGeometricPhaseAndSatisfiesProp1) {
   for (const char* name : kPaperSystems) {
     SCOPED_TRACE(name);
-    const Analysed a = analyse_file(name);
-    EXPECT_TRUE(a.d.structure_ok());
-    EXPECT_TRUE(a.d.beta_zero);
-    for (unsigned i = 0; i < a.d.beta.rows(); ++i)
-      for (unsigned j = 0; j < a.d.beta.cols(); ++j) EXPECT_TRUE(is_zero_exactly(a.d.beta(i, j)));
-    EXPECT_TRUE(a.d.lemma1.holds());
-    for (const Claim& c : a.d.prop1) EXPECT_TRUE(c.holds()) << c.statement;
+    expect_all_proved(analyse_file(name).d);
+  }
+}
+
+TEST(PaperSystems, EveryPaperSystemIsProvedWithTheNormalisedBasis) {
+  for (const char* name : kPaperSystems) {
+    SCOPED_TRACE(name);
+    const Model model = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name));
+    const Decomposition d = decompose(model, {true, 4});
+    ASSERT_TRUE(d.normalized);
+    expect_all_proved(d);
   }
 }
 
@@ -137,11 +160,13 @@ constraints: [sin(theta)*dx - cos(theta)*dy]
 )");
   const ex m = param(a.model, "m"), c = param(a.model, "a"), th = a.model.r[0].symbol;
   EXPECT_FALSE(a.d.beta_zero);
+  EXPECT_EQ(a.d.beta_verdict, Truth::no);  // refuted with a witness, not merely undecided
   ASSERT_EQ(a.d.beta_nonzero.size(), 1u);
   EXPECT_TRUE(is_zero_exactly(a.d.beta(0, 0) + c * pow(cos(th), 2) / m));
   EXPECT_TRUE(is_zero_exactly(a.d.beta(1, 0) + c * cos(th) * sin(th) / m));
-  EXPECT_TRUE(a.d.lemma1.holds());  // the equivalence itself is confirmed
-  EXPECT_TRUE(a.d.prop1_holds());   // Prop. 1 holds with or without geometric phase
+  EXPECT_EQ(a.d.lemma1.holds(), Truth::yes);  // the equivalence itself is confirmed
+  EXPECT_EQ(a.d.prop1_holds(), Truth::yes);   // Prop. 1 holds with or without geometric phase
+  EXPECT_EQ(a.d.theorems_2_3_apply(), Truth::no);
 }
 
 TEST(PaperSystems, NormalisedBasisIsOrthonormal) {
@@ -149,7 +174,7 @@ TEST(PaperSystems, NormalisedBasisIsOrthonormal) {
   const Decomposition d = decompose(model, {true, 4});
   const GiNaC::matrix DtD = d.Ds.transpose().mul(d.Ds);
   EXPECT_TRUE(is_zero_exactly(DtD(0, 0) - 1));
-  EXPECT_TRUE(d.prop1_holds());
+  EXPECT_EQ(d.prop1_holds(), Truth::yes);
   EXPECT_TRUE(d.beta_zero);
 }
 
