@@ -17,9 +17,9 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
   g.decomposition = decompose(g.model);
   // Generated controllers divide by Hs = DsᵀM1Ds: a basis that degenerates inside the bounds
   // would make them blow up there, although the robot itself is regular.
-  if (const std::string valid = g.decomposition.basis_valid(); valid != "yes" && !allow_degenerate_basis)
+  if (const Truth valid = g.decomposition.basis_valid(); valid != Truth::yes && !allow_degenerate_basis)
     throw SpecError(g.model.constraint_where.empty() ? SourceLocation{g.model.file, 1, 1} : g.model.constraint_where[0],
-                    valid == "no" ? "the null-space basis Ds loses rank inside the bounds where As does not (see the "
+                    valid == Truth::no ? "the null-space basis Ds loses rank inside the bounds where As does not (see the "
                                     "basis-degeneracy set in the analysis report); --allow-degenerate-basis generates anyway"
                                   : "Ds is not proved to be a basis on the bounds (see the analysis report); "
                                     "--allow-degenerate-basis generates anyway");

@@ -122,7 +122,7 @@ TEST_P(NewSystem, MatchesTheHandDerivedVerdicts) {
   EXPECT_EQ(model.nr(), want["nr"].get<unsigned>());
   EXPECT_EQ(model.p(), want["p"].get<unsigned>());
   EXPECT_EQ(d.Ds.cols(), want["Ds_columns"].get<unsigned>());
-  EXPECT_EQ(d.beta_zero, want["beta_zero"].get<bool>());
+  EXPECT_EQ(d.beta_verdict, want["beta_zero"].get<bool>() ? Truth::yes : Truth::no);
   expect_sets(model, file + " constraint", c.constraint_singular_set, want["constraint_rank_drop"]);
   for (const char* test : {"lemma3", "chow"}) {
     const RankCondition& r = std::string(test) == "lemma3" ? c.lemma3 : c.chow;
@@ -134,10 +134,10 @@ TEST_P(NewSystem, MatchesTheHandDerivedVerdicts) {
     if (r.controllable) expect_sets(model, file + " " + test + " (last order)", r.singular_set.back(), w["singular"]);
   }
   if (want["basis_valid_everywhere"].get<bool>()) {
-    EXPECT_EQ(d.basis_valid(), "yes") << file;
+    EXPECT_EQ(d.basis_valid(), Truth::yes) << file;
     expect_full_column_rank(model, d);
   } else {
-    EXPECT_EQ(d.basis_valid(), "no") << file;
+    EXPECT_EQ(d.basis_valid(), Truth::no) << file;
     bool any = false;
     for (const auto& z : d.basis_degeneracy) any |= !z.components.empty();
     EXPECT_TRUE(any) << file << ": the basis-degeneracy set must be reported";
