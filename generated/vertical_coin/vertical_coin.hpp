@@ -130,7 +130,7 @@ struct Model {
     A_s(0, 0) = 1.0;
     A_s(0, 2) = -t__0*P.rho;
     A_s(1, 1) = 1.0;
-    A_s(1, 2) = -t__1*P.rho;
+    A_s(1, 2) = -P.rho*t__1;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -139,7 +139,7 @@ struct Model {
     const double t__0 = std::cos(theta_);
     const double t__1 = t__0*P.rho;
     const double t__2 = std::sin(theta_);
-    const double t__3 = t__2*P.rho;
+    const double t__3 = P.rho*t__2;
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();

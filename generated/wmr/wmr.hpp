@@ -113,7 +113,7 @@ struct Model {
     const double t__0 = std::sin(theta_);
     const double t__1 = -P.m*t__0*P.d;
     const double t__2 = std::cos(theta_);
-    const double t__3 = t__2*P.m*P.d;
+    const double t__3 = P.m*P.d*t__2;
     M.setZero();
     M(0, 0) = P.m;
     M(0, 2) = t__1;
@@ -207,11 +207,12 @@ struct Model {
                                Vec<allocation_blocks>& bound) noexcept {
     const double rhs__0 = rhs(0);
     const double rhs__1 = rhs(1);
+    const double t__0 = P.c*rhs__0;
     u.setZero();
     det(0) = -P.c*2.0/(P.rw*P.rw);
     bound(0) = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
-    u(0) = (rhs__1 + P.c*rhs__0)*P.rw*(1.0/2.0)/P.c;
-    u(1) = -(P.rw*(rhs__1 - P.c*rhs__0)*(1.0/2.0)/P.c);
+    u(0) = P.rw*(t__0 + rhs__1)*(1.0/2.0)/P.c;
+    u(1) = (t__0 - rhs__1)*P.rw*(1.0/2.0)/P.c;
   }
 
   // ∂V/∂q of the potential energy.

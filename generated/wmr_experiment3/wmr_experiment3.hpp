@@ -131,17 +131,17 @@ struct Model {
     const double theta2_ = q(7);
     const double theta3_ = q(8);
     const double t__0 = std::sin(theta1_);
-    const double t__1 = -P.m1*t__0*P.d1;
+    const double t__1 = -P.m1*P.d1*t__0;
     const double t__2 = std::cos(theta1_);
-    const double t__3 = P.m1*P.d1*t__2;
+    const double t__3 = P.m1*t__2*P.d1;
     const double t__4 = std::sin(theta2_);
-    const double t__5 = -P.d2*t__4*P.m2;
+    const double t__5 = -t__4*P.d2*P.m2;
     const double t__6 = std::cos(theta2_);
-    const double t__7 = t__6*P.d2*P.m2;
+    const double t__7 = P.d2*t__6*P.m2;
     const double t__8 = std::sin(theta3_);
-    const double t__9 = -t__8*P.d3*P.m3;
+    const double t__9 = -P.d3*t__8*P.m3;
     const double t__10 = std::cos(theta3_);
-    const double t__11 = P.d3*P.m3*t__10;
+    const double t__11 = t__10*P.d3*P.m3;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 6) = t__1;
@@ -183,11 +183,11 @@ struct Model {
     const double t__5 = std::sin(theta3_);
     C.setZero();
     C(0, 6) = -P.m1*dtheta1_*t__0*P.d1;
-    C(1, 6) = -P.m1*dtheta1_*t__1*P.d1;
-    C(2, 7) = -P.d2*dtheta2_*P.m2*t__2;
-    C(3, 7) = -t__3*P.d2*dtheta2_*P.m2;
-    C(4, 8) = -P.d3*t__4*P.m3*dtheta3_;
-    C(5, 8) = -P.d3*P.m3*dtheta3_*t__5;
+    C(1, 6) = -P.m1*dtheta1_*P.d1*t__1;
+    C(2, 7) = -t__2*P.d2*dtheta2_*P.m2;
+    C(3, 7) = -P.d2*t__3*dtheta2_*P.m2;
+    C(4, 8) = -P.d3*P.m3*dtheta3_*t__4;
+    C(5, 8) = -P.d3*t__5*P.m3*dtheta3_;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -324,19 +324,21 @@ struct Model {
     const double rhs__4 = rhs(4);
     const double rhs__5 = rhs(5);
     const double t__0 = std::sqrt(1.0/(P.rw*P.rw));
+    const double t__1 = rhs__1*P.c2;
+    const double t__2 = P.c3*rhs__2;
     u.setZero();
     det(0) = -P.c1*2.0/(P.rw*P.rw);
-    bound(0) = std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*t__0*2.0;
+    bound(0) = t__0*std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*2.0;
     u(0) = P.rw*(rhs__3 + rhs__0*P.c1)*(1.0/2.0)/P.c1;
     u(1) = -((rhs__3 - rhs__0*P.c1)*P.rw*(1.0/2.0)/P.c1);
     det(1) = -P.c2*2.0/(P.rw*P.rw);
-    bound(1) = std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*t__0*2.0;
-    u(2) = (rhs__4 + rhs__1*P.c2)*P.rw*(1.0/2.0)/P.c2;
-    u(3) = -(P.rw*(rhs__4 - rhs__1*P.c2)*(1.0/2.0)/P.c2);
+    bound(1) = t__0*std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*2.0;
+    u(2) = (rhs__4 + t__1)*P.rw*(1.0/2.0)/P.c2;
+    u(3) = -(P.rw*(rhs__4 - t__1)*(1.0/2.0)/P.c2);
     det(2) = -P.c3*2.0/(P.rw*P.rw);
     bound(2) = t__0*std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*2.0;
-    u(4) = P.rw*(rhs__5 + rhs__2*P.c3)*(1.0/2.0)/P.c3;
-    u(5) = -((rhs__5 - rhs__2*P.c3)*P.rw*(1.0/2.0)/P.c3);
+    u(4) = P.rw*(t__2 + rhs__5)*(1.0/2.0)/P.c3;
+    u(5) = (t__2 - rhs__5)*P.rw*(1.0/2.0)/P.c3;
   }
 
   // ∂V/∂q of the potential energy.
@@ -356,7 +358,7 @@ struct Model {
     const double y3_ = q(5);
     const double t__0 = -y1_*5.0;
     const double t__1 = -x1_*10.0;
-    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + (x3_*10.0 + t__1 - 3.0)*(x3_*10.0 + t__1 - 3.0) + (t__1 + x2_*10.0 + 3.0)*(t__1 + x2_*10.0 + 3.0) + ((y2_*5.0 + t__0 - 3.0)*(y2_*5.0 + t__0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + ((y3_*5.0 + t__0 - 3.0)*(y3_*5.0 + t__0 - 3.0))*4.0)*G.ks*(1.0/200.0);
+    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + ((t__0 + y3_*5.0 - 3.0)*(t__0 + y3_*5.0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + (x3_*10.0 + t__1 - 3.0)*(x3_*10.0 + t__1 - 3.0) + ((t__0 + y2_*5.0 - 3.0)*(t__0 + y2_*5.0 - 3.0))*4.0 + (x2_*10.0 + t__1 + 3.0)*(x2_*10.0 + t__1 + 3.0))*G.ks*(1.0/200.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².

@@ -134,19 +134,19 @@ struct Model {
     const double t__0 = std::sin(theta1_);
     const double t__1 = -P.m1*t__0*P.d1;
     const double t__2 = std::cos(theta1_);
-    const double t__3 = P.m1*P.d1*t__2;
+    const double t__3 = P.m1*t__2*P.d1;
     const double t__4 = std::sin(theta2_);
     const double t__5 = -P.d2*P.m2*t__4;
     const double t__6 = std::cos(theta2_);
     const double t__7 = P.d2*t__6*P.m2;
     const double t__8 = std::sin(theta3_);
-    const double t__9 = -P.d3*t__8*P.m3;
+    const double t__9 = -P.d3*P.m3*t__8;
     const double t__10 = std::cos(theta3_);
-    const double t__11 = t__10*P.d3*P.m3;
+    const double t__11 = P.d3*t__10*P.m3;
     const double t__12 = std::sin(theta4_);
-    const double t__13 = -t__12*P.d4*P.m4;
+    const double t__13 = -P.d4*t__12*P.m4;
     const double t__14 = std::cos(theta4_);
-    const double t__15 = P.d4*P.m4*t__14;
+    const double t__15 = t__14*P.d4*P.m4;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 8) = t__1;
@@ -198,13 +198,13 @@ struct Model {
     const double t__6 = std::cos(theta4_);
     const double t__7 = std::sin(theta4_);
     C.setZero();
-    C(0, 8) = -P.m1*dtheta1_*t__0*P.d1;
+    C(0, 8) = -P.m1*dtheta1_*P.d1*t__0;
     C(1, 8) = -P.m1*dtheta1_*P.d1*t__1;
-    C(2, 9) = -t__2*P.d2*dtheta2_*P.m2;
-    C(3, 9) = -P.d2*t__3*dtheta2_*P.m2;
+    C(2, 9) = -P.d2*t__2*dtheta2_*P.m2;
+    C(3, 9) = -P.d2*dtheta2_*P.m2*t__3;
     C(4, 10) = -dtheta3_*P.d3*t__4*P.m3;
-    C(5, 10) = -dtheta3_*P.d3*t__5*P.m3;
-    C(6, 11) = -P.d4*t__6*P.m4*dtheta4_;
+    C(5, 10) = -dtheta3_*t__5*P.d3*P.m3;
+    C(6, 11) = -P.d4*P.m4*t__6*dtheta4_;
     C(7, 11) = -P.d4*P.m4*dtheta4_*t__7;
   }
 
@@ -376,26 +376,25 @@ struct Model {
     const double rhs__7 = rhs(7);
     const double t__0 = -P.c*2.0/(P.rw*P.rw);
     const double t__1 = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
-    const double t__2 = P.c*rhs__0;
+    const double t__2 = P.c*rhs__1;
     const double t__3 = P.c*rhs__2;
-    const double t__4 = P.c*rhs__3;
     u.setZero();
     det(0) = t__0;
     bound(0) = t__1;
-    u(0) = (rhs__4 + t__2)*P.rw*(1.0/2.0)/P.c;
-    u(1) = -(P.rw*(rhs__4 - t__2)*(1.0/2.0)/P.c);
+    u(0) = (rhs__4 + P.c*rhs__0)*P.rw*(1.0/2.0)/P.c;
+    u(1) = -(P.rw*(rhs__4 - P.c*rhs__0)*(1.0/2.0)/P.c);
     det(1) = t__0;
     bound(1) = t__1;
-    u(2) = (rhs__5 + P.c*rhs__1)*P.rw*(1.0/2.0)/P.c;
-    u(3) = -(P.rw*(rhs__5 - P.c*rhs__1)*(1.0/2.0)/P.c);
+    u(2) = P.rw*(t__2 + rhs__5)*(1.0/2.0)/P.c;
+    u(3) = (t__2 - rhs__5)*P.rw*(1.0/2.0)/P.c;
     det(2) = t__0;
     bound(2) = t__1;
-    u(4) = (t__3 + rhs__6)*P.rw*(1.0/2.0)/P.c;
-    u(5) = P.rw*(t__3 - rhs__6)*(1.0/2.0)/P.c;
+    u(4) = P.rw*(t__3 + rhs__6)*(1.0/2.0)/P.c;
+    u(5) = (t__3 - rhs__6)*P.rw*(1.0/2.0)/P.c;
     det(3) = t__0;
     bound(3) = t__1;
-    u(6) = (t__4 + rhs__7)*P.rw*(1.0/2.0)/P.c;
-    u(7) = P.rw*(t__4 - rhs__7)*(1.0/2.0)/P.c;
+    u(6) = (rhs__7 + P.c*rhs__3)*P.rw*(1.0/2.0)/P.c;
+    u(7) = -(P.rw*(rhs__7 - P.c*rhs__3)*(1.0/2.0)/P.c);
   }
 
   // ∂V/∂q of the potential energy.
@@ -419,7 +418,7 @@ struct Model {
     const double t__1 = -x2_;
     const double t__2 = -y1_;
     const double t__3 = -x4_;
-    return G.ks*((x1_ + t__3)*(x1_ + t__3) + (y4_ + t__0)*(y4_ + t__0) + (t__1 + x3_)*(t__1 + x3_) + (y2_ + t__2)*(y2_ + t__2) + (t__1 + x1_ + 1.0)*(t__1 + x1_ + 1.0) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0) + (y2_ + t__0 + 1.0)*(y2_ + t__0 + 1.0) + (x3_ + t__3 - 1.0)*(x3_ + t__3 - 1.0))*(1.0/2.0);
+    return G.ks*((x1_ + t__3)*(x1_ + t__3) + (y2_ + t__0 + 1.0)*(y2_ + t__0 + 1.0) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0) + (x3_ + t__3 - 1.0)*(x3_ + t__3 - 1.0) + (y2_ + t__2)*(y2_ + t__2) + (x3_ + t__1)*(x3_ + t__1) + (y4_ + t__0)*(y4_ + t__0) + (x1_ + t__1 + 1.0)*(x1_ + t__1 + 1.0))*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -441,14 +440,14 @@ struct Model {
     const double t__5 = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = (t__0 + t__1 + x1_*2.0 + 1.0)*G.ks;
+    grad(0) = G.ks*(t__1 + x1_*2.0 + t__0 + 1.0);
     grad(1) = -(G.ks*(y4_ + y2_ - y1_*2.0 - 1.0));
     grad(2) = -((x1_ + x3_ - x2_*2.0 + 1.0)*G.ks);
-    grad(3) = G.ks*(t__3 + y2_*2.0 + t__2 + 1.0);
-    grad(4) = G.ks*(t__0 + t__1 + x3_*2.0 - 1.0);
+    grad(3) = G.ks*(y2_*2.0 + t__2 + t__3 + 1.0);
+    grad(4) = (t__1 + x3_*2.0 + t__0 - 1.0)*G.ks;
     grad(5) = -(G.ks*(y4_ + y2_ - y3_*2.0 + 1.0));
     grad(6) = -(G.ks*(x1_ + x3_ - x4_*2.0 - 1.0));
-    grad(7) = G.ks*(t__3 + y4_*2.0 + t__2 - 1.0);
+    grad(7) = G.ks*(y4_*2.0 + t__2 + t__3 - 1.0);
     hess(0, 0) = t__4;
     hess(0, 2) = t__5;
     hess(0, 6) = t__5;
