@@ -195,7 +195,7 @@ matrix skew_residual(const matrix& X) { return X.add(X.transpose()); }
 
 // For the blocks whose Ds is not proved a basis: where it loses column rank while As does not.
 std::vector<ZeroSet> basis_degeneracy_sets(const Model& model, const std::vector<Block>& blocks,
-                                           const std::vector<BlockResult>& results) {
+                                           const std::vector<BlockResult>& results, const ZeroSetOptions& options) {
   std::vector<RankDropProblem> problems;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     if (results[i].basis.validity != BasisValidity::not_proved) continue;
@@ -217,7 +217,7 @@ std::vector<ZeroSet> basis_degeneracy_sets(const Model& model, const std::vector
     p.exclude_dimension = static_cast<unsigned>(blocks[i].rows.size());
     problems.push_back(std::move(p));
   }
-  return problems.empty() ? std::vector<ZeroSet>{} : rank_drop_sets(model, problems);
+  return problems.empty() ? std::vector<ZeroSet>{} : rank_drop_sets(model, problems, options);
 }
 
 }  // namespace
@@ -400,7 +400,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
     d.basis_validity.push_back(b.basis.validity);
     d.basis_reason.push_back(b.basis.reason);
   }
-  d.basis_degeneracy = basis_degeneracy_sets(model, d.blocks, results);
+  d.basis_degeneracy = basis_degeneracy_sets(model, d.blocks, results, options.zero_sets);
 
   // ---- Symbolic claims, per block (the global matrices are block-diagonal assemblies). ----
   auto claim = [](std::string id, std::string statement, std::string method) {

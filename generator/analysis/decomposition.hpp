@@ -51,6 +51,7 @@ Truth all_hold(const std::vector<Claim>& claims);
 struct DecompositionOptions {
   bool normalize = false;  // orthonormal Ds (DsᵀDs = I), as the paper assumes after eq. (7)
   int samples = 8;         // numeric sample points per check
+  ZeroSetOptions zero_sets;  // for the basis-degeneracy set
 };
 
 struct Decomposition {

@@ -558,7 +558,7 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
     c.equations.push_back(to_text(p.ring->to_spec(g)) + " = 0");
   }
   if (raw.dimension == 0)
-    for (const auto& z : points) c.real_points.push_back(point_text(p, z));
+    for (const auto& z : points) c.real_points.push_back(point_text(p, z) + (inside_bounds(p, z) ? "" : " (outside the bounds)"));
   const bool some_inside = std::any_of(points.begin(), points.end(), [&](const Point& z) { return inside_bounds(p, z); });
   c.in_bounds = some_inside ? "yes" : (none_in_bounds || (raw.dimension == 0 && !points.empty()) ? "no" : "not decided");
   if (points.empty()) {

@@ -24,6 +24,7 @@ struct AnalyzeOptions {
   std::string spec, json, markdown;
   bool normalize = false, quiet = false, no_design = false, force_design = false;
   int samples = 8;
+  double singular_timeout = 120;
 };
 }  // namespace
 
@@ -36,6 +37,10 @@ std::function<int()> add_analyze(CLI::App& app) {
   cmd->add_option("--markdown", options->markdown, "write the Markdown report to FILE (default: standard output)");
   cmd->add_flag("--normalize", options->normalize, "orthonormalise Ds (DsᵀDs = I, as the paper assumes)");
   cmd->add_option("--samples", options->samples, "numeric sample points per check")->check(CLI::Range(1, 1000));
+  cmd->add_option("--singular-timeout", options->singular_timeout,
+                  "seconds Singular may take for the singular sets (each of its at most two runs); sets not "
+                  "finished are reported 'not computed'")
+      ->check(CLI::Range(1.0, 86400.0));
   cmd->add_flag("-q,--quiet", options->quiet, "do not print the report");
   cmd->add_flag("--no-design", options->no_design,
                 "leave out the suggested design (run by default when the spec has a PBSC switching set or a "
@@ -45,10 +50,11 @@ std::function<int()> add_analyze(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     const Spec spec = read_spec_file(options->spec);
     const Model model = build_model(spec);
-    const Decomposition d = decompose(model, {options->normalize, options->samples});
+    const ZeroSetOptions zero_sets{options->singular_timeout};
+    const Decomposition d = decompose(model, {options->normalize, options->samples, zero_sets});
     const std::string hash = file_hash(options->spec);
     // Render everything before writing anything, so a failure leaves no partial output.
-    const Controllability controllability = analyse_controllability(model, d);
+    const Controllability controllability = analyse_controllability(model, d, zero_sets);
     const Excitation excitation = analyse_excitation(model, d);
     std::optional<Design> design;
     std::string design_skipped;
