@@ -9,6 +9,9 @@ add_library(pcdgen_core STATIC
   symbolic/real_algebra.cpp
   io/subprocess.cpp
   analysis/zero_set.cpp
+  analysis/zero_set_problem.cpp
+  analysis/zero_set_points.cpp
+  analysis/singular_script.cpp
   model/model.cpp
   model/build_model.cpp
   analysis/blocks.cpp

@@ -1,0 +1,117 @@
+#include "analysis/zero_set_problem.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "symbolic/simplify.hpp"
+
+namespace pcdgen::zero_set_detail {
+namespace {
+
+using GiNaC::ex;
+
+// A few maximal minors, each reduced with the trigonometric identities: one that is a nonzero
+// number (the coin's ρ² = ρ²(sin²θ + cos²θ)) settles the question without a Gröbner basis.
+bool some_minor_is_constant(const Prepared& p) {
+  const unsigned n = static_cast<unsigned>(p.columns.size()), d = p.dimension;
+  if (n < d || d == 0) return false;
+  std::vector<unsigned> pick(d);
+  for (unsigned i = 0; i < d; ++i) pick[i] = i;
+  for (int tried = 0; tried < 24; ++tried) {
+    GiNaC::matrix m(d, d);
+    for (unsigned j = 0; j < d; ++j)
+      for (unsigned i = 0; i < d; ++i) m(i, j) = p.columns[pick[j]][i];
+    const ex minor = simplify(p.ring->to_spec(m.determinant()));
+    if (GiNaC::is_a<GiNaC::numeric>(minor) && !minor.is_zero()) return true;
+    int k = static_cast<int>(d) - 1;
+    while (k >= 0 && pick[k] == n - d + static_cast<unsigned>(k)) --k;
+    if (k < 0) break;
+    ++pick[k];
+    for (unsigned i = static_cast<unsigned>(k) + 1; i < d; ++i) pick[i] = pick[i - 1] + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
+double binomial(unsigned n, unsigned k) {
+  double b = 1;
+  for (unsigned i = 1; i <= k; ++i) b = b * (n - k + i) / i;
+  return b;
+}
+
+void prepare(const Model& model, const RankDropProblem& problem, Prepared& p) {
+  p.ring = std::make_unique<TrigRing>(model, problem.shape);
+  p.dimension = problem.dimension;
+  p.result.label = problem.label;
+  auto convert = [&](const std::vector<ex>& column, std::vector<ex>& scaled) {
+    std::vector<TrigRing::Fraction> entries;
+    ex denominator = 1;
+    for (const auto& e : column) {
+      std::string why;
+      auto f = p.ring->to_ring(e, why);
+      if (!f) {
+        p.result.status = ZeroSetStatus::not_computed;
+        p.result.reason = "an entry is not polynomial in the coordinates, sin and cos: " + why;
+        return false;
+      }
+      denominator = GiNaC::lcm(denominator, f->denominator);
+      entries.push_back(*f);
+    }
+    // Scaling a vector by its denominators' lcm keeps the span wherever the vector is defined.
+    for (const auto& f : entries)
+      scaled.push_back(GiNaC::expand(f.numerator * GiNaC::quo(denominator, f.denominator, GiNaC::symbol()).expand()));
+    return true;
+  };
+  for (const auto& column : problem.columns) {
+    std::vector<ex> scaled;
+    if (!convert(column, scaled)) return;
+    if (std::all_of(scaled.begin(), scaled.end(), [](const ex& e) { return e.is_zero(); })) continue;
+    const bool duplicate = std::any_of(p.columns.begin(), p.columns.end(), [&](const std::vector<ex>& c) {
+      for (std::size_t i = 0; i < c.size(); ++i)
+        if (!c[i].is_equal(scaled[i])) return false;
+      return true;
+    });
+    if (!duplicate) p.columns.push_back(scaled);
+  }
+  p.exclude_dimension = problem.exclude_dimension;
+  for (const auto& column : problem.exclude_columns) {
+    std::vector<ex> scaled;
+    if (!convert(column, scaled)) return;
+    p.exclude.push_back(scaled);
+  }
+  p.variables = p.ring->variables();
+  p.result.status = ZeroSetStatus::computed;
+  // Constant vectors spanning everything: some maximal minor is a nonzero number.
+  GiNaC::matrix constant(p.dimension, 0);
+  std::vector<std::vector<ex>> constants;
+  for (const auto& c : p.columns)
+    if (std::all_of(c.begin(), c.end(), [](const ex& e) { return GiNaC::is_a<GiNaC::numeric>(e); })) constants.push_back(c);
+  if (constants.size() >= p.dimension) {
+    GiNaC::matrix m(static_cast<unsigned>(constants.size()), p.dimension);
+    for (unsigned j = 0; j < constants.size(); ++j)
+      for (unsigned i = 0; i < p.dimension; ++i) m(j, i) = constants[j][i];
+    if (m.rank() == p.dimension) {
+      p.result.reason = "a maximal minor is a nonzero constant: the rank never drops";
+      return;
+    }
+  }
+  if (some_minor_is_constant(p)) {
+    p.result.reason = "a maximal minor is a nonzero constant: the rank never drops";
+    return;
+  }
+  if (p.columns.size() < p.dimension) {
+    p.result.status = ZeroSetStatus::not_applicable;
+    p.result.reason = "fewer independent vectors than the dimension: no full rank to lose";
+    return;
+  }
+  const double minors = binomial(static_cast<unsigned>(p.columns.size()), p.dimension);
+  if (minors > 1e6) {  // options.max_minors is applied by the caller
+    p.result.status = ZeroSetStatus::not_computed;
+    p.result.reason = fmt::format("{:.0f} maximal minors ({} vectors of length {}) exceed the limit", minors,
+                                  p.columns.size(), p.dimension);
+  }
+}
+
+}  // namespace pcdgen::zero_set_detail
