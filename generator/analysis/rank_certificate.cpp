@@ -6,6 +6,7 @@
 
 #include "analysis/witness.hpp"
 #include "symbolic/simplify.hpp"
+#include "symbolic/text.hpp"
 
 namespace pcdgen {
 namespace {
@@ -13,11 +14,6 @@ namespace {
 using GiNaC::ex;
 using GiNaC::numeric;
 
-std::string text(const ex& e) {
-  std::ostringstream os;
-  os << e;
-  return os.str();
-}
 
 // Exact Gauss elimination: the pivot (row, column) pairs of a rational matrix.
 std::vector<std::pair<unsigned, unsigned>> pivots(std::vector<std::vector<numeric>> a) {
@@ -66,7 +62,7 @@ RankCertificate certify_rank(const Model& model, const std::vector<std::vector<e
   }
   for (const auto& a : symbols.angles)
     if (symbols.plain.count(a)) {
-      out.reason = fmt::format("'{}' appears both inside and outside sin/cos", text(a));
+      out.reason = fmt::format("'{}' appears both inside and outside sin/cos", to_text(a));
       return out;
     }
   const GiNaC::exmap parameters = rational_parameters(model);
@@ -98,7 +94,7 @@ RankCertificate certify_rank(const Model& model, const std::vector<std::vector<e
     }
     for (unsigned i = 0; i < claimed; ++i)
       for (unsigned j = 0; j < claimed; ++j) minor(i, j) = a[out.rows[i]][out.vectors[j]];
-    out.minor = text(minor.determinant());
+    out.minor = to_text(minor.determinant());
     out.point = described.empty() ? "any (the vectors are constant)" : described;
     return out;
   }

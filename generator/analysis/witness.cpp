@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "symbolic/simplify.hpp"
+#include "symbolic/text.hpp"
 
 namespace pcdgen {
 namespace {
@@ -16,11 +17,6 @@ namespace {
 using GiNaC::ex;
 using GiNaC::numeric;
 
-std::string text(const ex& e) {
-  std::ostringstream os;
-  os << e;
-  return os.str();
-}
 
 numeric rational_near(double v) {
   return numeric(static_cast<long>(std::llround(v * 1024))) / 1024;  // exact, within 5e-4 of v
@@ -87,10 +83,10 @@ RationalPoint rational_point(const Model& model, const PointSymbols& symbols, co
     out.trig[GiNaC::cos(a)] = c;
     out.trig[GiNaC::sin(a)] = s;
     if (described.size() < limit)
-      described += fmt::format("{}{}: (cos, sin) = ({}, {})", described.empty() ? "" : "; ", text(a), text(c), text(s));
+      described += fmt::format("{}{}: (cos, sin) = ({}, {})", described.empty() ? "" : "; ", to_text(a), to_text(c), to_text(s));
     if (symbols.plain.count(a)) {  // the angle itself, where it appears outside sin/cos: exactly 2 atan(u)
       out.plain[a] = 2 * GiNaC::atan(u);
-      if (described.size() < limit) described += fmt::format(", {} = 2 atan({})", text(a), text(u));
+      if (described.size() < limit) described += fmt::format(", {} = 2 atan({})", to_text(a), to_text(u));
     }
     ++k;
   }
@@ -98,7 +94,7 @@ RationalPoint rational_point(const Model& model, const PointSymbols& symbols, co
     if (symbols.angles.count(x)) continue;
     if (parameters.count(x)) {
       if (full_description)
-        described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", text(x), text(parameters.at(x)));
+        described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", to_text(x), to_text(parameters.at(x)));
       continue;
     }
     numeric v = numeric(u_num[k % 6] + 1, u_den[k % 6]);  // a shape coordinate: inside its bounds if it has them
@@ -108,14 +104,14 @@ RationalPoint rational_point(const Model& model, const PointSymbols& symbols, co
         v = rational_near(lo + (hi - lo) * (attempt + 1) / 8.0);
       }
     out.plain[x] = v;
-    if (described.size() < limit) described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", text(x), text(v));
+    if (described.size() < limit) described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", to_text(x), to_text(v));
     ++k;
   }
   return out;
 }
 
 std::string decimal_text(const numeric& x, int digits) {
-  if (!x.is_real()) return text(x);
+  if (!x.is_real()) return to_text(x);
   cln::cl_RA q = exact_rational(x);
   if (cln::zerop(q)) return "0";
   const bool negative = cln::minusp(q);
@@ -156,7 +152,7 @@ std::optional<Witness> find_witness(const Model& model, const ex& residual, cons
               {p.trig, p.plain, parameters}};
     if (GiNaC::is_a<numeric>(v) && GiNaC::ex_to<numeric>(v).is_rational()) {
       if (v.is_zero()) continue;  // this point lies on the residual's zero set
-      w.value = text(v);
+      w.value = to_text(v);
       w.exact = true;
       return w;
     }
