@@ -3,6 +3,7 @@
 // loop, C_ij = Σ_k ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k over all n³ index triples.
 #include <benchmark/benchmark.h>
 
+#include "analysis/controllability.hpp"
 #include "analysis/decomposition.hpp"
 #include "formation_spec.hpp"
 #include "model/build_model.hpp"
@@ -25,6 +26,19 @@ void BM_Analyze(benchmark::State& state) {
   state.counters["coordinates"] = 3.0 * static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_Analyze)->Arg(4)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+
+// The controllability analysis on top: Lemma 3 and Chow per block with their exact singular sets
+// (one Singular run for all blocks; identical blocks computed once) and the constraint's own.
+void BM_AnalyzeWithControllability(benchmark::State& state) {
+  const std::string text = bench::formation_spec(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const Model model = build_model(read_spec_text(text, "formation.yaml"));
+    const Decomposition d = decompose(model);
+    benchmark::DoNotOptimize(analyse_controllability(model, d));
+  }
+  state.counters["coordinates"] = 3.0 * static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_AnalyzeWithControllability)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
 
 void BM_NaiveChristoffelBaseline(benchmark::State& state) {
   const Model model = build_model(read_spec_text(bench::formation_spec(static_cast<int>(state.range(0))), "f.yaml"));
