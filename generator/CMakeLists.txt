@@ -26,6 +26,7 @@ add_library(pcdgen_core STATIC
   io/content_hash.cpp
   io/install_paths.cpp
   analysis/control_terms.cpp
+  analysis/switching_thresholds.cpp
   analysis/controllability.cpp
   analysis/rank_certificate.cpp
   analysis/witness.cpp

@@ -27,8 +27,7 @@ control:
     stop: {kappa: 1e-3, phi: 0.03}
   pbsc:
     switching: [{l: d}, {l: (1 + alpha)*d}]
-    delta_m: 0.3
-    eps_v: 0.3
+    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.05
     stop: {kappa: 1e-3, phi: 0.03}
-simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 30, dt: 1e-3}
+simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 90, dt: 1e-3}   # PBSC under Th. 3 needs ~75 s

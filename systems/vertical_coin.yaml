@@ -28,8 +28,7 @@ control:
     stop: {kappa: 1e-3, phi: 0.1}
   pbsc:
     switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]
-    delta_m: 0.5      # switch within 0.5 of the current manifold G_sigma ...
-    eps_v: 0.3        # ... with |nu_s| <= 0.3 ...
-    eps_r: 0.1        # ... and theta within 0.1 rad of theta_sigma
+    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
+    eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
     stop: {kappa: 1e-3, phi: 0.1}
-simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 20, dt: 1e-3}
+simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 45, dt: 1e-3}   # PBSC under Th. 3 needs ~35 s

@@ -43,8 +43,7 @@ control:
   pbsc:
     gains: {ks: 75}
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
-    delta_m: 0.1
-    eps_v: 0.1
+    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1
     stop: {kappa: 1e-3, phi: 0.01}
 simulation:

@@ -40,8 +40,7 @@ control:
     stop: {kappa: 1e-3, phi: 0.02}
   pbsc:
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
-    delta_m: 0.3
-    eps_v: 0.3
+    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1
     stop: {kappa: 1e-3, phi: 0.02}
 simulation:

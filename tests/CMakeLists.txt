@@ -14,7 +14,8 @@ endfunction()
 
 pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp symbolic/compiled_expression_test.cpp
                           symbolic/linear_algebra_test.cpp)
-pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controllability_test.cpp analysis/claims_test.cpp)
+pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controllability_test.cpp analysis/claims_test.cpp
+                                analysis/switching_thresholds_test.cpp)
 pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp)
 pcdgen_test(design_test design/design_test.cpp)
 

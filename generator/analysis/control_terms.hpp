@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/decomposition.hpp"
+#include "analysis/switching_thresholds.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
@@ -28,6 +29,10 @@ struct ControlTerms {
   std::vector<bool> r_is_angle;            // compared modulo 2π with its targets
   std::optional<double> stop_kappa_pbvc, stop_phi_pbvc, stop_kappa_pbsc, stop_phi_pbsc;
   std::optional<double> pbsc_delta_m, pbsc_eps_v, pbsc_eps_r, pbsc_separation;
+  std::optional<double> pbsc_eps_dr;
+  std::optional<bool> pbsc_settle;
+  // Theorem 3's thresholds as emitted (analysis/switching_thresholds.hpp), set by the pipeline.
+  std::optional<SwitchingThresholds> thresholds;
 };
 
 // Throws SpecErrors for what makes controllers impossible: missing gains, inputs that do not

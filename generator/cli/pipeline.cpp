@@ -1,6 +1,12 @@
 #include "cli/pipeline.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
+#include <optional>
+
+#include "analysis/gramian.hpp"
+#include "design/design.hpp"
 
 #include "emit/system_emitter.hpp"
 #include "spec/diagnostic.hpp"
@@ -9,6 +15,31 @@
 #include "spec/spec_reader.hpp"
 
 namespace pcdgen::cli {
+namespace {
+
+// Theorem 3's thresholds need the separation D of the spec's switching manifolds: the spec's
+// pbsc.separation, or Ipopt's (as `pcdgen design` computes it), rounded to 6 significant digits
+// so that the generated text does not depend on the last bits of an optimiser's answer.
+std::optional<SwitchingThresholds> pbsc_thresholds(const Model& model, const Decomposition& d, const ControlTerms& c) {
+  if (c.switching.size() < 2 || model.control.phi_s.is_zero()) return std::nullopt;
+  if (c.pbsc_separation && *c.pbsc_separation > 0)
+    return switching_thresholds(model, d, c, *c.pbsc_separation, "spec (control.pbsc.separation)");
+  DesignOptions options;
+  options.profile = false;
+  const SeparationDistance sep = separation_distance(model, d, c, spec_switching_points(model), options);
+  if (!sep.evaluated) {
+    SwitchingThresholds t;
+    t.reason = "the separation D could not be computed: " + sep.reason;
+    return t;
+  }
+  const double D = std::stod(fmt::format("{:.6g}", sep.D));
+  return switching_thresholds(model, d, c, D,
+                              fmt::format("computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), {} of {} "
+                                          "starts converged)",
+                                          sep.solver.converged, sep.solver.starts));
+}
+
+}  // namespace
 
 Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, bool factorised_allocation,
                           bool allow_degenerate_basis) {
@@ -24,6 +55,7 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
                                   : "Ds is not proved to be a basis on the bounds (see the analysis report); "
                                     "--allow-degenerate-basis generates anyway");
   g.control = derive_control_terms(g.model, g.decomposition, allow_geometric_phase);
+  g.control.thresholds = pbsc_thresholds(g.model, g.decomposition, g.control);
   g.spec_hash = file_hash(spec_path);
   // The stamp names the spec by file name only, so output does not depend on the working directory.
   const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, factorised_allocation};

@@ -165,10 +165,21 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("pbvc_stop_phi", cpp_double(c.stop_phi_pbvc.value_or(1e-2)));
   set("pbsc_stop_kappa", cpp_double(c.stop_kappa_pbsc.value_or(1e-3)));
   set("pbsc_stop_phi", cpp_double(c.stop_phi_pbsc.value_or(1e-2)));
-  set("pbsc_delta_m", cpp_double(c.pbsc_delta_m.value_or(0.05)));
-  set("pbsc_eps_v", cpp_double(c.pbsc_eps_v.value_or(0.05)));
+  // Theorem 3's thresholds where they could be computed (analysis/switching_thresholds.hpp), else
+  // the spec's values with no separation and no Lemma 2 bound (0: unknown), which the summary flags.
+  const bool th = c.thresholds && c.thresholds->available;
+  set("pbsc_delta_m", cpp_double(th ? c.thresholds->delta_m : c.pbsc_delta_m.value_or(0.05)));
+  set("pbsc_eps_v", cpp_double(th ? c.thresholds->eps_v : c.pbsc_eps_v.value_or(0.05)));
+  set("pbsc_separation", cpp_double(th ? c.thresholds->separation : 0.0));
+  set("pbsc_manifold_separation", cpp_double(th ? c.thresholds->D : 0.0));
+  set("pbsc_eps_v_bound", cpp_double(th ? c.thresholds->eps_v_bound : 0.0));
   set("pbsc_eps_r", cpp_double(c.pbsc_eps_r.value_or(0.05)));
-  set("pbsc_separation", cpp_double(c.pbsc_separation.value_or(0.0)));
+  set("pbsc_eps_dr", cpp_double(c.pbsc_eps_dr.value_or(0.1)));
+  set("pbsc_settle", c.pbsc_settle.value_or(true) ? std::string("true") : std::string("false"));
+  set("pbsc_thresholds_note", !c.thresholds ? std::string("no switching set of two or more configurations")
+                              : th          ? fmt::format("D from {}; δm from {}; εv from {}", c.thresholds->D_source,
+                                                          c.thresholds->delta_m_source, c.thresholds->eps_v_source)
+                                            : c.thresholds->reason);
 
   // One function body per emitted function: its outputs (target, matrix), CSE'd together.
   using Outputs = std::vector<std::pair<std::string, const matrix*>>;

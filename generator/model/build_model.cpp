@@ -581,6 +581,7 @@ class Builder {
     goal.gain_lists = c.gain_lists;
     goal.pbsc_delta_m = c.pbsc.delta_m, goal.pbsc_eps_v = c.pbsc.eps_v, goal.pbsc_eps_r = c.pbsc.eps_r;
     goal.pbsc_separation = c.pbsc.separation;
+    goal.pbsc_eps_dr = c.pbsc.eps_dr, goal.pbsc_settle = c.pbsc.settle;
     const unsigned n = model_.n(), ns = model_.ns();
     goal.target_given.assign(n, false);
     goal.target = coordinate_values(c.target, "control.target", std::vector<ex>(n, 0), &goal.target_given, false);

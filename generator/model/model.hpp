@@ -44,6 +44,8 @@ struct ControlGoal {
   std::vector<std::vector<GiNaC::ex>> pbsc_switching;                  // switching set {r_σ}
   std::optional<double> pbvc_stop_kappa, pbvc_stop_phi, pbsc_stop_kappa, pbsc_stop_phi;
   std::optional<double> pbsc_delta_m, pbsc_eps_v, pbsc_eps_r, pbsc_separation;  // Th. 3 thresholds
+  std::optional<double> pbsc_eps_dr;                                            // practice additions
+  std::optional<bool> pbsc_settle;
   SourceLocation where;
 };
 

@@ -87,6 +87,8 @@ struct PbscSpec {
   std::vector<std::map<std::string, ExprText>> switching;  // the set {r_1 … r_ps}
   std::map<std::string, AgentValues> target;
   std::optional<double> delta_m, eps_v, eps_r, separation;  // Th. 3 switching thresholds
+  std::optional<double> eps_dr;                             // practice: |ṙ| ≤ εṙ before a switch
+  std::optional<bool> settle;                               // practice: require r settled (default on)
   StopCriterion stop;
   SourceLocation where;
 };

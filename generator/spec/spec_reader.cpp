@@ -330,7 +330,7 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
   }
   if (const auto w = n["pbsc"]) {
     rd.expect_map(w, "control.pbsc");
-    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "separation", "gains"},
+    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "eps_dr", "settle", "separation", "gains"},
                   "'control.pbsc'");
     if (w["gains"]) read_parameters(rd, w["gains"], c.pbsc.gains, "control.pbsc.gains");
     c.pbsc.present = true;
@@ -346,6 +346,13 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
     if (w["eps_v"]) c.pbsc.eps_v = rd.non_negative(w["eps_v"], "control.pbsc.eps_v");
     if (w["eps_r"]) c.pbsc.eps_r = rd.non_negative(w["eps_r"], "control.pbsc.eps_r");
     if (w["separation"]) c.pbsc.separation = rd.non_negative(w["separation"], "control.pbsc.separation");
+    if (w["eps_dr"]) c.pbsc.eps_dr = rd.non_negative(w["eps_dr"], "control.pbsc.eps_dr");
+    if (const auto settle = w["settle"]) {
+      const std::string text = rd.scalar_text(settle, "control.pbsc.settle");
+      if (text != "true" && text != "false")
+        rd.fail(settle, "'control.pbsc.settle' must be true or false, not '" + text + "'");
+      c.pbsc.settle = text == "true";
+    }
   }
   return c;
 }

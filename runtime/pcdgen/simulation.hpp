@@ -34,7 +34,8 @@ struct SimulationSummary {
   double max_constraint_residual = 0;  // max ‖As ṡ‖ over the samples
   unsigned status = status_ok;
   double status_time = -1;  // first time a status flag was raised
-  EventLog switches;        // PBSC switching instants with ϕs there (Th. 3)
+  EventLog switches;        // PBSC switching instants with ϕs there and the conditions of Th. 3
+  long switch_blocked = 0;  // samples where 1)-3) held but no manifold satisfied (28)
   int samples = 0;
 };
 
@@ -76,7 +77,7 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
     control_ur_pbvc<Model>(G, x.q, x.v, w, ro, dro, ddro, row.c.ur);
     row.sigma = cs.pbvc.sigma();
   } else {
-    cs.pbsc.update(P, G, t, x.q, row.m, cs.target_pbsc.template tail<Model::nr>());
+    cs.pbsc.update(P, G, t, x.q, x.v, row.m, cs.target_pbsc.template tail<Model::nr>());
     control_ur_pbsc<Model>(G, x.q, x.v, w, cs.pbsc.r_ref, row.c.ur);
     row.sigma = cs.pbsc.sigma + 1;
   }
@@ -174,6 +175,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   summary.error_final = std::sqrt(summary.error_s_final * summary.error_s_final + er2);
   summary.t_stop = settings.controller == Controller::pbvc ? cs.pbvc.t_stop : cs.pbsc.t_stop;
   summary.switches = cs.pbsc.switches;
+  summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
   return summary;
 }

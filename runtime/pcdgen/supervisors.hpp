@@ -13,6 +13,7 @@ namespace pcdgen {
 
 struct Measures {
   double phi_s = 0, kappa_s = 0, V_s = 0, nu_norm = 0;
+  double s_speed = 0;  // ‖ṡ‖ = ‖Ds νs‖: Lemma 2's speed, whatever the basis
 };
 
 template <class Model>
@@ -24,6 +25,7 @@ Measures measure(const typename Model::Params& P, const typename Model::Gains& G
   m.kappa_s = 0.5 * nus.dot(w.terms.Hs * nus);
   m.V_s = m.kappa_s + m.phi_s;
   m.nu_norm = nus.norm();
+  m.s_speed = w.dq.template head<Model::ns>().norm();
   return m;
 }
 
@@ -79,12 +81,31 @@ Vec<Model::nr> nearest_shape(const Vec<Model::nr>& target, const Vec<Model::n>& 
 
 inline constexpr int max_events = 512;
 
+// One switch of the PBSC, with what Theorem 3 asks checked at that instant: the values of ϕs
+// (condition 1: above δo), dist(s, G_σ(i)) (2: within δm), ‖ṡ‖ (3: within εv), the distance of the
+// chosen manifold's strip (28), and the practice additions (r settled). sigma = -1: final switch.
+struct SwitchEvent {
+  double t = 0, phi_s = 0, kappa_s = 0;
+  double distance = 0;         // dist(s, G_σ(i)) before the switch
+  double speed = 0;            // ‖ṡ‖
+  double target_distance = 0;  // dist(s, Ḡσ(i+1)): at least D − 2δm for a Theorem 3 switch
+  double r_error = 0, r_rate = 0;
+  int from = 0, sigma = 0;
+  bool outside_level_set = false, in_strip = false, slow = false, separated = false, settled = false;
+};
+
 struct EventLog {
   int count = 0;
   std::array<double, max_events> time{}, phi_s{};
   std::array<int, max_events> sigma{};
+  std::array<SwitchEvent, max_events> events{};
+  void record(const SwitchEvent& e) noexcept {
+    if (count < max_events) time[count] = e.t, phi_s[count] = e.phi_s, sigma[count] = e.sigma, events[count] = e, ++count;
+  }
   void record(double t, double phi, int s) noexcept {
-    if (count < max_events) time[count] = t, phi_s[count] = phi, sigma[count] = s, ++count;
+    SwitchEvent e;
+    e.t = t, e.phi_s = phi, e.sigma = s;
+    record(e);
   }
 };
 
@@ -114,12 +135,28 @@ struct PbvcSupervisor {
   int sigma() const noexcept { return stopped ? 0 : 1; }
 };
 
+// Theorem 3's switching rule. delta_m, eps_v, separation come from the generated Gains (computed
+// at generation from the separation D of the manifolds and Lemma 2, see the header's comment).
 struct PbscSettings {
-  double delta_m = 0.05;    // strip half-width δm around G_σ
-  double eps_v = 0.05;      // ‖νs‖ ≤ εv to switch (Lem. 2)
-  double eps_r = 0.05;      // and r settled at r_σ (|r − r_σ| ≤ εr), so ṙ-energy has left
-  double separation = 0.0;  // D: only switch to G_σ' at distance ≥ D (condition 28)
+  double delta_m = 0.05;      // 2) dist(s, G_σ(i)) ≤ δm
+  double eps_v = 0.05;        // 3) ‖ṡ‖ ≤ εv
+  double eps_v_bound = 0;     // Lemma 2's εv* (0: unknown); εv ≥ εv* is allowed but flagged
+  double separation = 0;      // (28): only σ' with dist(s, Ḡσ') ≥ D − 2δm
+  // Practice, not Theorem 3: also wait until r has settled at r_σ in position and rate, so the
+  // r-loop's transient has died out. Off with settle = false.
+  bool settle = true;
+  double eps_r = 0.05, eps_dr = 0.1;
 };
+
+// The settings as generated for a system: its Gains carry them (one place for the defaults).
+template <class Gains>
+PbscSettings pbsc_settings(const Gains& G) noexcept {
+  PbscSettings s;
+  s.delta_m = G.pbsc_delta_m, s.eps_v = G.pbsc_eps_v, s.eps_v_bound = G.pbsc_eps_v_bound;
+  s.separation = G.pbsc_separation;
+  s.settle = G.pbsc_settle, s.eps_r = G.pbsc_eps_r, s.eps_dr = G.pbsc_eps_dr;
+  return s;
+}
 
 template <class Model>
 struct PbscSupervisor {
@@ -129,6 +166,7 @@ struct PbscSupervisor {
   double t_stop = -1;
   Vec<Model::nr> r_ref;
   EventLog switches;
+  long blocked = 0;  // samples where 1)-3) held but W(s, σ) was empty
 
   void start(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q) noexcept {
     sigma = 0;
@@ -138,36 +176,53 @@ struct PbscSupervisor {
   }
 
   void update(const typename Model::Params& P, const typename Model::Gains& G, double t, const Vec<Model::n>& q,
-              const Measures& m, const Vec<Model::nr>& r_target) noexcept {
+              const Vec<Model::nv>& v, const Measures& m, const Vec<Model::nr>& r_target) noexcept {
     if (stopped) return;
-    if (m.phi_s <= G.pbsc_stop_phi && m.kappa_s <= G.pbsc_stop_kappa) {  // stopping criterion
+    SwitchEvent e;
+    e.t = t, e.phi_s = m.phi_s, e.kappa_s = m.kappa_s, e.speed = m.s_speed, e.from = sigma;
+    e.r_error = (q.template tail<Model::nr>() - r_ref).cwiseAbs().maxCoeff();
+    e.r_rate = v.template tail<Model::nr>().cwiseAbs().maxCoeff();
+    e.settled = e.r_error <= settings.eps_r && e.r_rate <= settings.eps_dr;
+    e.outside_level_set = m.phi_s > G.pbsc_stop_phi;
+    if (!e.outside_level_set) {
+      // s ∈ L_δo: no more switching among the σ; the final switch to r_d once κs ≤ ε1.
+      if (m.kappa_s > G.pbsc_stop_kappa) return;
       stopped = true;
       t_stop = t;
       sigma = -1;
       r_ref = nearest_shape<Model>(r_target, q);
-      switches.record(t, m.phi_s, -1);
+      e.sigma = -1;
+      switches.record(e);
       return;
     }
     if (Model::switching_count < 2) return;
-    const double r_error = (q.template tail<Model::nr>() - r_ref).cwiseAbs().maxCoeff();
-    if (m.nu_norm > settings.eps_v || r_error > settings.eps_r) return;
-    if (manifold_distance<Model>(P, G, q, r_ref) > settings.delta_m) return;
-    // Switch to the farthest manifold among those at least D away (W(s, σ) of Th. 3).
+    e.slow = m.s_speed <= settings.eps_v;
+    if (!e.slow || (settings.settle && !e.settled)) return;
+    e.distance = manifold_distance<Model>(P, G, q, r_ref);
+    e.in_strip = e.distance <= settings.delta_m;
+    if (!e.in_strip) return;
+    // W(s, σ): the manifolds whose strips are at least D − 2δm away; the farthest is taken.
     int best = -1;
     double best_distance = -1;
     for (int k = 0; k < Model::switching_count; ++k) {
       if (k == sigma) continue;
       Vec<Model::nr> r;
       Model::switching_configuration(P, G, k, r);
-      const double d = manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q));
-      if (d >= settings.separation && d > best_distance) best = k, best_distance = d;
+      const double strip = std::max(0.0, manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q)) - settings.delta_m);
+      if (strip >= settings.separation && strip > best_distance) best = k, best_distance = strip;
     }
-    if (best < 0) return;
+    if (best < 0) {
+      ++blocked;
+      return;
+    }
+    e.separated = true;
+    e.target_distance = best_distance;
+    e.sigma = best;
     sigma = best;
     Vec<Model::nr> r;
     Model::switching_configuration(P, G, best, r);
     r_ref = nearest_shape<Model>(r, q);
-    switches.record(t, m.phi_s, best);
+    switches.record(e);
   }
 };
 
