@@ -6,6 +6,7 @@
 #pragma once
 
 #include <pcdgen/runtime.hpp>
+#include <pcdgen/actuators.hpp>
 
 #if PCDGEN_RUNTIME_VERSION != 3
 #error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
@@ -116,6 +117,9 @@ struct Model {
   // controller: 0 = PBVC, 1 = PBSC.
   static void controller_gains([[maybe_unused]] Gains& G, [[maybe_unused]] int controller) noexcept {
   }
+  // The spec's actuation.actuators per input, in input order (runtime/pcdgen/actuators.hpp);
+  // fields left out are unlimited (an input without an entry is an ideal actuator).
+  static constexpr std::array<pcdgen::Actuator, ni> actuators = { { {}, {}, {}, {}, {}, {}, {}, {} } };
   // The spec's simulation block.
   static constexpr double default_t_final = 30.0, default_dt = 0.001, default_control_rate = 0.0;
   // The spec's simulation.realism block (Sec. V-D effects); enabled = false when absent.

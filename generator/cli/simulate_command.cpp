@@ -152,7 +152,8 @@ std::function<int()> add_simulate(CLI::App& app) {
                        fmt::format("{} — {}", g.model.system, o->controller == "pbvc" ? "PBVC" : "PBSC"),
                        names(g.model.s),
                        names(g.model.r),
-                       summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>()};
+                       summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>(),
+                       names(g.model.inputs)};
       std::string error;
       if (!run_gnuplot(gnuplot_script(plot), error)) std::cerr << "pcdgen: warning: no plot: " << error << "\n";
     }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "emit/allocation.hpp"
 #include "emit/function_body.hpp"
 #include "emit/template_renderer.hpp"
@@ -211,6 +213,25 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
     matrix q0(n, 1), dq0(n, 1);
     for (unsigned i = 0; i < n; ++i) q0(i, 0) = model.simulation.q0[i], dq0(i, 0) = model.simulation.dq0[i];
     emit_body("initial_state_body", false, {{"q0", &q0}, {"dq0", &dq0}});
+  }
+  {
+    // Only what differs from an ideal actuator is written; the runtime struct's defaults are
+    // the unlimited values.
+    std::vector<std::string> items;
+    for (const ActuatorSetup& a : model.actuators) {
+      std::vector<std::string> fields;
+      auto field = [&](const char* key, double v, bool differs) {
+        if (differs) fields.push_back(fmt::format(".{} = {}", key, cpp_double(v)));
+      };
+      field("torque_limit", a.torque_limit, std::isfinite(a.torque_limit));
+      field("gear_ratio", a.gear_ratio, a.gear_ratio != 1);
+      field("stall_torque", a.stall_torque, std::isfinite(a.stall_torque));
+      field("no_load_speed", a.no_load_speed, std::isfinite(a.no_load_speed));
+      field("lag", a.lag, a.lag != 0);
+      if (a.delay != 0) fields.push_back(fmt::format(".delay = {}", a.delay));
+      items.push_back(fields.empty() ? "{}" : "{" + joined(fields) + "}");
+    }
+    set("actuators", joined(items));
   }
   set("t_final", cpp_double(model.simulation.t_final));
   set("dt", cpp_double(model.simulation.dt));

@@ -44,6 +44,7 @@ class Builder {
     stack_agents();
     read_gains();
     check_global_names();
+    read_actuators();
     read_bounds();
     read_control();
     read_simulation();
@@ -498,6 +499,44 @@ class Builder {
       for (const auto& c : *group) check(c);
     for (const auto& p : model_.parameters) check(p.name);
     for (const auto& g : model_.control.gains) check(g.name);
+  }
+
+  // actuation.actuators: a declared input name applies to that input of every agent, an indexed
+  // one (u_right2) to one agent and replaces the declared entry there.
+  void read_actuators() {
+    const std::vector<ActuatorSpec>& given = spec_.actuation.actuators;
+    model_.actuators.assign(model_.inputs.size(), ActuatorSetup{});
+    auto setup = [](const ActuatorSpec& a) {
+      ActuatorSetup out;
+      out.torque_limit = a.torque_limit.value_or(ActuatorSetup::none);
+      out.gear_ratio = a.gear_ratio.value_or(1.0);
+      out.stall_torque = a.stall_torque.value_or(ActuatorSetup::none);
+      out.no_load_speed = a.no_load_speed.value_or(ActuatorSetup::none);
+      out.lag = a.lag.value_or(0.0);
+      out.delay = a.delay.value_or(0);
+      out.given = true;
+      out.where = a.input.where;
+      return out;
+    };
+    const std::size_t per_agent = t_.inputs.size();
+    std::vector<bool> known(given.size(), false);
+    // Declared names first (every agent), then model names (one input), so the latter win.
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t g = 0; g < given.size(); ++g) {
+        const std::string& key = given[g].input.text;
+        for (std::size_t i = 0; i < model_.inputs.size(); ++i) {
+          const bool match = pass == 0 ? model_.agent_count > 0 && t_.inputs[i % per_agent].name == key
+                                       : model_.inputs[i].name == key;
+          if (match) model_.actuators[i] = setup(given[g]), known[g] = true;
+        }
+      }
+    for (std::size_t g = 0; g < given.size(); ++g) {
+      if (known[g]) continue;
+      std::string list;
+      for (const auto& u : t_.inputs) list += (list.empty() ? "" : ", ") + u.name;
+      error(given[g].input.where, fmt::format("actuation.actuators: '{}' is not an input (inputs: {})",
+                                              given[g].input.text, list.empty() ? "none" : list));
+    }
   }
 
   void read_bounds() {

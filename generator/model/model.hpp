@@ -4,6 +4,7 @@
 // Built once (model/build_model.hpp) and consumed read-only by analysis, reports and emission.
 #include <ginac/ginac.h>
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,6 +48,16 @@ struct ControlGoal {
   SourceLocation where;
 };
 
+// One input's actuator (spec actuation.actuators; runtime/pcdgen/actuators.hpp has the semantics).
+// Infinite values are no limit, so an input the spec leaves out is an ideal actuator.
+struct ActuatorSetup {
+  static constexpr double none = std::numeric_limits<double>::infinity();
+  double torque_limit = none, gear_ratio = 1, stall_torque = none, no_load_speed = none, lag = 0;
+  int delay = 0;  // control samples
+  bool given = false;
+  SourceLocation where;
+};
+
 struct SimulationSetup {
   std::vector<GiNaC::ex> q0, dq0;  // one per coordinate (default 0)
   double t_final = 20, dt = 1e-3;
@@ -81,6 +92,7 @@ struct Model {
   std::vector<NamedSymbol> ds, dr;  // their velocities, named by the rule d<coordinate>
   std::vector<ParameterSymbol> parameters;
   std::vector<NamedSymbol> inputs;
+  std::vector<ActuatorSetup> actuators;  // one per input, in input order
   GiNaC::symbol time{"t"};
 
   GiNaC::matrix M;                               // n x n inertia, eq. (8)

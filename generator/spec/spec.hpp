@@ -46,7 +46,15 @@ struct Agents {
   std::map<std::string, SourceLocation> parameter_where;
 };
 
+// One input's actuator (actuation.actuators.<input>), values as given; absent keys are unlimited.
+struct ActuatorSpec {
+  Name input;  // a declared input, or (multi-agent) an indexed one such as u_right2
+  std::optional<double> torque_limit, gear_ratio, stall_torque, no_load_speed, lag;
+  std::optional<int> delay;
+};
+
 struct Actuation {
+  std::vector<ActuatorSpec> actuators;
   std::vector<Name> inputs;
   std::vector<ExprText> tau;                    // list form: one entry per coordinate (s then r)
   std::map<std::string, ExprText> tau_by_name;  // map form: coordinate -> generalized force

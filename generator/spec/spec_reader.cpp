@@ -350,6 +350,40 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
   return c;
 }
 
+// actuation.actuators: input -> {torque_limit, gear_ratio, stall_torque, no_load_speed, lag, delay}.
+// Whether each key names an input is checked by build_model, once agents are indexed.
+std::vector<ActuatorSpec> read_actuators(const Reader& rd, const YAML::Node& n) {
+  rd.expect_map(n, "actuation.actuators");
+  std::vector<ActuatorSpec> out;
+  std::set<std::string> seen;
+  for (const auto& item : n) {
+    ActuatorSpec a;
+    a.input = rd.unique_key(item.first, seen, "actuation.actuators");
+    const std::string what = "actuation.actuators." + a.input.text;
+    const YAML::Node& v = item.second;
+    rd.expect_map(v, what);
+    rd.check_keys(v, {"torque_limit", "gear_ratio", "stall_torque", "no_load_speed", "lag", "delay"}, "'" + what + "'");
+    if (v["torque_limit"]) a.torque_limit = rd.positive(v["torque_limit"], what + ".torque_limit");
+    if (v["gear_ratio"]) a.gear_ratio = rd.positive(v["gear_ratio"], what + ".gear_ratio");
+    if (v["stall_torque"]) a.stall_torque = rd.positive(v["stall_torque"], what + ".stall_torque");
+    if (v["no_load_speed"]) {
+      a.no_load_speed = rd.positive(v["no_load_speed"], what + ".no_load_speed");
+      // ω0 only scales the torque–speed line G·τs·(1 − G|ω|/ω0); without τs it means nothing.
+      if (!a.stall_torque)
+        rd.fail(v["no_load_speed"], "'" + what + ".no_load_speed' needs a stall_torque (the motor's torque-speed line)");
+    }
+    if (v["lag"]) a.lag = rd.non_negative(v["lag"], what + ".lag");
+    if (const auto d = v["delay"]) {
+      const double x = rd.number(d, what + ".delay");
+      if (x != std::floor(x) || x < 0 || x > 64)
+        rd.fail(d, "'" + what + ".delay' must be a whole number of control samples between 0 and 64");
+      a.delay = static_cast<int>(x);
+    }
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
 Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
   rd.expect_map(n, "simulation");
   rd.check_keys(n, {"q0", "dq0", "t_final", "dt", "control_rate", "realism"}, "'simulation'");
@@ -453,7 +487,7 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
 
   if (const auto act = root["actuation"]) {
     rd.expect_map(act, "actuation");
-    rd.check_keys(act, {"inputs", "tau"}, "'actuation'");
+    rd.check_keys(act, {"inputs", "tau", "actuators"}, "'actuation'");
     spec.actuation.where = rd.at(act);
     if (act["inputs"]) spec.actuation.inputs = rd.names(act["inputs"], "actuation.inputs");
     if (const auto tau = act["tau"]) {
@@ -467,6 +501,7 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
         spec.actuation.tau = rd.exprs(tau, "actuation.tau");
       }
     }
+    if (act["actuators"]) spec.actuation.actuators = read_actuators(rd, act["actuators"]);
   }
 
   if (const auto b = root["bounds"]) {

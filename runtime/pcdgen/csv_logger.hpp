@@ -1,7 +1,10 @@
 #pragma once
 // One CSV row per control sample. Columns: t; coordinates and velocities under the report's
-// names; nu_s<i>; phi_s, kappa_s, V_s; sigma; us<i>, ur<i>; tau_<coordinate>; the inputs under
-// their spec names. Inputs are held (zero-order hold) over the sample that starts at the row.
+// names; nu_s<i>; phi_s, kappa_s, V_s; sigma; us<i>, ur<i>; tau_<coordinate>; the applied inputs
+// under their spec names; the commanded inputs u_cmd_<input>; each input's joint velocity
+// omega_<input> (the entry of Bᵀq̇). Commands are held (zero-order hold) over the sample that starts
+// at the row; the applied input is the one at the row's time (with a lag or a speed-dependent
+// limit it changes within the sample). New columns go at the end, so existing readers keep working.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <cstdio>
@@ -24,6 +27,8 @@ class CsvLogger {
     for (int i = 1; i <= Model::nr; ++i) std::fprintf(out_, ",ur%d", i);
     for (const char* c : Model::coordinate_names) std::fprintf(out_, ",tau_%s", c);
     for (const char* c : Model::input_names) std::fprintf(out_, ",%s", c);
+    for (const char* c : Model::input_names) std::fprintf(out_, ",u_cmd_%s", c);
+    for (const char* c : Model::input_names) std::fprintf(out_, ",omega_%s", c);
     std::fputc('\n', out_);
   }
 
@@ -39,6 +44,8 @@ class CsvLogger {
     for (int i = 0; i < Model::nr; ++i) std::fprintf(out_, ",%.10g", r.c.ur(i));
     for (int i = 0; i < Model::n; ++i) std::fprintf(out_, ",%.10g", r.tau(i));
     for (int i = 0; i < Model::ni; ++i) std::fprintf(out_, ",%.10g", r.c.u(i));
+    for (int i = 0; i < Model::ni; ++i) std::fprintf(out_, ",%.10g", r.u_cmd(i));
+    for (int i = 0; i < Model::ni; ++i) std::fprintf(out_, ",%.10g", r.omega(i));
     std::fputc('\n', out_);
   }
 

@@ -1,11 +1,14 @@
 #pragma once
 // Closed-loop simulation: sampled control with zero-order hold, RK4 between samples, PBVC or
-// PBSC supervision, a CSV row per sample, and a summary of how the run ended.
+// PBSC supervision, actuators between controller and plant, a CSV row per sample, and a summary
+// of how the run ended.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <algorithm>
 #include <cstdio>
+#include <vector>
 
+#include "pcdgen/actuators.hpp"
 #include "pcdgen/control.hpp"
 #include "pcdgen/csv_logger.hpp"
 #include "pcdgen/integrator.hpp"
@@ -24,6 +27,15 @@ struct SimulationSettings {
   PbscSettings pbsc;
   RealismSettings realism;  // Sec. V-D effects; off by default
   bool progress = false;    // print progress to stderr
+  bool actuators = true;    // apply the model's actuation.actuators (false: ideal actuators)
+};
+
+// One input over the logged samples: peak |u| commanded and applied, peak motor speed |G·ω|, and
+// the fraction of samples at which the actuator clipped the (delayed, lagged) command.
+struct InputSummary {
+  double peak_u_cmd = 0, peak_u = 0, peak_speed = 0;
+  int limited_samples = 0;
+  double limited_fraction = 0;
 };
 
 struct SimulationSummary {
@@ -36,6 +48,7 @@ struct SimulationSummary {
   double status_time = -1;  // first time a status flag was raised
   EventLog switches;        // PBSC switching instants with ϕs there (Th. 3)
   int samples = 0;
+  std::vector<InputSummary> inputs;  // per input (sized once, before the loop)
 };
 
 template <class Model>
@@ -45,8 +58,29 @@ struct SampleRow {
   Vec<Model::nv> v;
   Measures m;
   int sigma;
-  ControlOutput<Model> c;
+  ControlOutput<Model> c;  // c.u: the applied input (after the actuators)
+  Vec<Model::ni> u_cmd;    // the controller's input
+  Vec<Model::ni> omega;    // each input's joint velocity Bᵀq̇
 };
+
+// The generated model's actuators; ideal ones for headers generated before actuation.actuators.
+template <class Model>
+std::array<Actuator, Model::ni> model_actuators() noexcept {
+  if constexpr (requires { Model::actuators; })
+    return Model::actuators;
+  else
+    return {};
+}
+
+// Each input's joint velocity ω = Bᵀq̇ at (q, v), with w's kinematics and B evaluated there.
+template <class Model>
+void joint_velocities(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                      Workspace<Model>& w, Vec<Model::ni>& omega) noexcept {
+  Model::kinematics(P, q, w.kin);
+  pattern_times<Model::S_pattern>(w.kin.S, v, w.dq);
+  Model::actuation(P, q, w.B, w.tau0);
+  pattern_transpose_times<Model::B_pattern>(w.B, w.dq, omega);
+}
 
 // One control sample: supervisor, control laws (19) and (24)/(25), allocation. Allocation-free.
 template <class Model>
@@ -118,6 +152,12 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   log.header();
   SampleRow<Model> row;
   Mat<Model::p, Model::ns> A_s;
+  // The actuators between controller and plant; the realism u_max is one more torque limit.
+  ActuatorBank<Model::ni> actuators(settings.actuators ? model_actuators<Model>() : std::array<Actuator, Model::ni>{},
+                                    real.enabled ? real.u_max : unlimited);
+  const bool reapply = actuators.varies_within_sample(), need_omega = actuators.needs_velocity();
+  std::array<bool, Model::ni> limited{};
+  summary.inputs.assign(Model::ni, InputSummary{});
   int last_percent = -1;
   for (long k = 0; k <= samples; ++k) {
     const double t = k * period;
@@ -128,26 +168,49 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
       seen.q = sensor.measure(x.q);
       seen.v = shape_velocity<Model>(P, seen.q, sensor.differentiate(seen.q, period));
       status |= control_step<Model>(P, G, settings.controller, t, seen, w, cs, row);
-      for (int i = 0; i < Model::ni; ++i) row.c.u(i) = std::clamp(row.c.u(i), -real.u_max, real.u_max);
       evaluate_terms<Model>(plant, x.q, x.v, plant_w);
+      Model::actuation(plant, x.q, plant_w.B, plant_w.tau0);
       row.q = x.q;
       row.v = x.v;
       row.dq = plant_w.dq;
       row.m = measure<Model>(plant, G, x.q, x.v, plant_w);
-      row.tau.noalias() = w.B * row.c.u;
-      row.tau += w.tau0;
     } else {
       status |= control_step<Model>(P, G, settings.controller, t, x, w, cs, row);
     }
+    // Commanded → delay → lag → torque range at the plant's joint velocities → applied.
+    Workspace<Model>& pw = real.enabled ? plant_w : w;  // holds B and τ0 of the plant at x
+    row.u_cmd = row.c.u;
+    pattern_transpose_times<Model::B_pattern>(pw.B, row.dq, row.omega);
+    actuators.command(row.u_cmd);
+    actuators.apply(row.omega, row.c.u, limited);
+    pattern_times<Model::B_pattern>(pw.B, row.c.u, row.tau);
+    row.tau += pw.tau0;
     log.row(row);
     ++summary.samples;
+    for (int i = 0; i < Model::ni; ++i) {
+      InputSummary& in = summary.inputs[i];
+      in.peak_u_cmd = std::max(in.peak_u_cmd, std::abs(row.u_cmd(i)));
+      in.peak_u = std::max(in.peak_u, std::abs(row.c.u(i)));
+      in.peak_speed = std::max(in.peak_speed, motor_speed(actuators.actuator(i), row.omega(i)));
+      in.limited_samples += limited[i] ? 1 : 0;
+    }
     Model::constraint(plant, x.q, A_s);
     const double residual = (A_s * row.dq.template head<Model::ns>()).norm();
     summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
-    if (k < samples)
-      for (int j = 0; j < substeps; ++j)
-        status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, row.c.u, h, plant_w)
-                               : rk4_step<Model>(P, x, row.c.u, h, w, /*evaluated=*/j == 0);
+    if (k < samples) {
+      Vec<Model::ni> u = row.c.u, omega = row.omega;
+      for (int j = 0; j < substeps; ++j) {
+        // A lag or a speed-dependent limit changes the applied input within the sample: it is
+        // re-applied at each integration step and held over it.
+        if (j > 0 && reapply) {
+          if (need_omega) joint_velocities<Model>(real.enabled ? plant : P, x.q, x.v, pw, omega);
+          actuators.apply(omega, u, limited);
+        }
+        status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, u, h, plant_w)
+                               : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
+        actuators.advance(h);
+      }
+    }
     if (status != status_ok && summary.status == status_ok) summary.status_time = t;
     summary.status |= status;
     if (status & (status_non_finite | status_singular_inertia)) break;
@@ -175,6 +238,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   summary.t_stop = settings.controller == Controller::pbvc ? cs.pbvc.t_stop : cs.pbsc.t_stop;
   summary.switches = cs.pbsc.switches;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
+  for (auto& in : summary.inputs) in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
   return summary;
 }
 

@@ -1,0 +1,132 @@
+#pragma once
+// Actuators between the controller and the plant (spec key actuation.actuators): per input a
+// transport delay in control samples, a first-order lag, and a torque limit that for a geared DC
+// motor depends on the joint velocity (the linear torque–speed curve). The commanded input u_cmd
+// goes through them in that order; the plant gets the applied input. Allocation-free.
+//
+// Units: u in the input's own units (N m or N at the joint), ω the input's joint velocity, i.e.
+// the entry of Bᵀq̇ (the power conjugate of u: uᵀBᵀq̇ = τᵀq̇), motor speed G·ω [rad/s].
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace pcdgen {
+
+inline constexpr double unlimited = std::numeric_limits<double>::infinity();
+
+// The longest transport delay, in control samples: the ring buffer has a fixed capacity so the
+// plant never allocates.
+inline constexpr int max_actuator_delay = 64;
+
+// One input's actuator; the defaults are an ideal actuator (no limit, no lag, no delay).
+struct Actuator {
+  double torque_limit = unlimited;   // |u| ≤ torque_limit at the joint
+  double gear_ratio = 1;             // G: motor speed = G·ω, joint torque = G·motor torque
+  double stall_torque = unlimited;   // τs [N m] at the motor
+  double no_load_speed = unlimited;  // ω0 [rad/s] at the motor
+  double lag = 0;                    // time constant [s] of the applied torque (0: none)
+  int delay = 0;                     // transport delay [control samples], 0 … max_actuator_delay
+};
+
+struct TorqueRange {
+  double lo = -unlimited, hi = unlimited;
+};
+
+// The joint torques the actuator can apply at joint velocity ω, also clipped by `extra_limit`
+// (the emulated experiment's u_max). In the direction of motion the motor's linear torque–speed
+// curve gives G·τs·(1 − G|ω|/ω0), never below 0 (beyond the no-load speed the back-EMF exceeds
+// the supply). Against the motion (braking) a DC motor's curve would exceed the stall torque, but
+// drivers limit the current to the stall current, so braking is capped at G·τs. At ω = 0 both
+// directions give G·τs, so the range is continuous in ω.
+inline TorqueRange torque_range(const Actuator& a, double omega, double extra_limit = unlimited) noexcept {
+  const double peak = a.gear_ratio * a.stall_torque;
+  double forward = peak;  // in the direction of motion
+  if (std::isfinite(a.no_load_speed))
+    forward = std::max(0.0, peak * (1.0 - a.gear_ratio * std::abs(omega) / a.no_load_speed));
+  TorqueRange r;
+  r.hi = omega > 0 ? forward : peak;
+  r.lo = omega < 0 ? -forward : -peak;
+  const double limit = std::min(a.torque_limit, extra_limit);
+  r.hi = std::min(r.hi, limit);
+  r.lo = std::max(r.lo, -limit);
+  return r;
+}
+
+// Motor speed |G·ω| (the joint speed for an actuator without a gearbox).
+inline double motor_speed(const Actuator& a, double omega) noexcept { return std::abs(a.gear_ratio * omega); }
+
+// The actuators of all NI inputs with their state: the delay lines and the lagged torques.
+template <int NI>
+class ActuatorBank {
+ public:
+  ActuatorBank(const std::array<Actuator, NI>& actuators, double extra_limit) noexcept
+      : actuators_(actuators), extra_limit_(extra_limit) {
+    for (auto& slot : history_) slot.setZero();
+    delayed_.setZero();
+    lagged_.setZero();  // the actuators are at rest before the first command
+  }
+
+  // A new control sample: u_cmd enters the delay lines; the delayed command drives the lag (which
+  // follows it at once when there is no lag).
+  void command(const Vec<NI>& u_cmd) noexcept {
+    history_[head_] = u_cmd;
+    for (int i = 0; i < NI; ++i) {
+      const int d = std::clamp(actuators_[i].delay, 0, max_actuator_delay);
+      delayed_(i) = history_[(head_ + capacity - d) % capacity](i);
+      if (!(actuators_[i].lag > 0)) lagged_(i) = delayed_(i);
+    }
+    head_ = (head_ + 1) % capacity;
+  }
+
+  // The applied inputs at joint velocities ω: the lagged torques clipped to the torque range.
+  // `limited(i)` is set when input i was clipped.
+  void apply(const Vec<NI>& omega, Vec<NI>& u, std::array<bool, NI>& limited) const noexcept {
+    for (int i = 0; i < NI; ++i) {
+      const TorqueRange r = torque_range(actuators_[i], omega(i), extra_limit_);
+      u(i) = std::clamp(lagged_(i), r.lo, r.hi);
+      limited[i] = lagged_(i) > r.hi || lagged_(i) < r.lo;
+    }
+  }
+
+  // The lag over h seconds with the delayed command held (zero-order hold), solved exactly:
+  // y ← c + (y − c)·exp(−h/T).
+  void advance(double h) noexcept {
+    for (int i = 0; i < NI; ++i)
+      if (actuators_[i].lag > 0) lagged_(i) = delayed_(i) + (lagged_(i) - delayed_(i)) * std::exp(-h / actuators_[i].lag);
+  }
+
+  // Whether the applied input can change within a control sample (so the plant must re-apply
+  // it at every integration step): a lag, or a limit that depends on the joint velocity.
+  bool varies_within_sample() const noexcept {
+    for (const auto& a : actuators_)
+      if (a.lag > 0 || speed_dependent(a)) return true;
+    return false;
+  }
+  bool needs_velocity() const noexcept {
+    for (const auto& a : actuators_)
+      if (speed_dependent(a)) return true;
+    return false;
+  }
+
+  const Vec<NI>& delayed() const noexcept { return delayed_; }
+  const Vec<NI>& lagged() const noexcept { return lagged_; }
+  const Actuator& actuator(int i) const noexcept { return actuators_[i]; }
+  double extra_limit() const noexcept { return extra_limit_; }
+
+ private:
+  static constexpr int capacity = max_actuator_delay + 1;
+  static bool speed_dependent(const Actuator& a) noexcept {
+    return std::isfinite(a.no_load_speed) && std::isfinite(a.stall_torque);
+  }
+
+  std::array<Actuator, NI> actuators_;
+  double extra_limit_;
+  std::array<Vec<NI>, capacity> history_;
+  int head_ = 0;
+  Vec<NI> delayed_, lagged_;
+};
+
+}  // namespace pcdgen
