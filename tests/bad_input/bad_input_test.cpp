@@ -204,6 +204,17 @@ const BadSpec kCases[] = {
     {"design_vary_empty_range", 21, 13, {"'design.vary.w' must have lower < upper"}},
     {"design_points_zero", 21, 11, {"'design.points' must be between 1 and 64"}},
     {"design_unknown_key", 21, 3, {"unknown key 'pionts' in 'design'", "did you mean 'points'?"}},
+    // actuation.actuators, at the offending key or value (the input name for one that is not an input).
+    {"actuator_unknown_key", 15, 14, {"unknown key 'torque_limt' in 'actuation.actuators.u_roll'",
+                                      "did you mean 'torque_limit'?"}},
+    {"actuator_negative_torque_limit", 15, 28, {"'actuation.actuators.u_roll.torque_limit' must be positive"}},
+    {"actuator_not_a_number", 15, 20, {"'actuation.actuators.u_steer.lag' must be a finite number, not 'fast'"}},
+    {"actuator_negative_lag", 15, 20, {"'actuation.actuators.u_steer.lag' must not be negative"}},
+    {"actuator_not_an_input", 16, 5, {"actuation.actuators: 'u_turn' is not an input (inputs: u_roll, u_steer)"}},
+    {"actuator_delay_not_integer", 15, 21, {"'actuation.actuators.u_roll.delay' must be a whole number of control samples"}},
+    {"actuator_delay_too_long", 15, 21, {"between 0 and 64"}},
+    {"actuator_no_load_speed_alone", 15, 45, {"'actuation.actuators.u_roll.no_load_speed' needs a stall_torque"}},
+    {"actuator_not_a_mapping", 15, 13, {"'actuation.actuators.u_roll' must be a mapping, not a scalar"}},
 };
 // clang-format on
 

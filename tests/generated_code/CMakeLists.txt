@@ -41,3 +41,23 @@ target_include_directories(paper_scenarios_test PRIVATE ${PROJECT_SOURCE_DIR}/ge
 target_link_libraries(paper_scenarios_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(paper_scenarios_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(paper_scenarios_test DISCOVERY_TIMEOUT 60)
+
+# The runtime's actuator model on its own (runtime/pcdgen/actuators.hpp).
+add_executable(actuators_test actuators_test.cpp)
+target_link_libraries(actuators_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(actuators_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+gtest_discover_tests(actuators_test DISCOVERY_TIMEOUT 60)
+
+# A closed loop through tight actuators: the spec is generated at build time, like the factorised
+# headers above.
+set(actuated_dir ${CMAKE_CURRENT_BINARY_DIR}/actuated)
+set(actuated_spec ${CMAKE_CURRENT_SOURCE_DIR}/specs/vertical_coin_actuated.yaml)
+add_custom_command(OUTPUT ${actuated_dir}/vertical_coin_actuated/vertical_coin_actuated.hpp
+  COMMAND $<TARGET_FILE:pcdgen> generate ${actuated_spec} -o ${actuated_dir} --quiet
+  DEPENDS pcdgen ${actuated_spec} ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
+add_executable(actuated_closed_loop_test actuated_closed_loop_test.cpp
+               ${actuated_dir}/vertical_coin_actuated/vertical_coin_actuated.hpp)
+target_include_directories(actuated_closed_loop_test PRIVATE ${actuated_dir})
+target_link_libraries(actuated_closed_loop_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(actuated_closed_loop_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(actuated_closed_loop_test DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,124 @@
+// The runtime's actuator model (runtime/pcdgen/actuators.hpp) on its own: the torque–speed
+// envelope, the first-order lag, the transport delay, and the realism u_max as an extra limit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <pcdgen/actuators.hpp>
+
+namespace {
+
+using pcdgen::Actuator;
+using pcdgen::ActuatorBank;
+using pcdgen::torque_range;
+
+// A geared motor: G = 51, τs = 0.05 N m (G·τs = 2.55 N m at the joint), ω0 = 700 rad/s (joint
+// no-load speed ω0/G ≈ 13.7 rad/s), torque limit 1.5 N m.
+Actuator geared() {
+  Actuator a;
+  a.torque_limit = 1.5;
+  a.gear_ratio = 51;
+  a.stall_torque = 0.05;
+  a.no_load_speed = 700;
+  return a;
+}
+
+TEST(actuators, IdealActuatorIsUnlimited) {
+  const pcdgen::TorqueRange r = torque_range(Actuator{}, 123.0);
+  EXPECT_EQ(r.hi, pcdgen::unlimited);
+  EXPECT_EQ(r.lo, -pcdgen::unlimited);
+}
+
+TEST(actuators, AtRestTheLimitIsTheSmallerOfTorqueLimitAndGearedStallTorque) {
+  Actuator a = geared();
+  pcdgen::TorqueRange r = torque_range(a, 0.0);
+  EXPECT_DOUBLE_EQ(r.hi, 1.5);  // min(1.5, 51·0.05 = 2.55)
+  EXPECT_DOUBLE_EQ(r.lo, -1.5);
+  a.torque_limit = 10;
+  r = torque_range(a, 0.0);
+  EXPECT_DOUBLE_EQ(r.hi, 51 * 0.05);
+  EXPECT_DOUBLE_EQ(r.lo, -51 * 0.05);
+}
+
+TEST(actuators, AtMotorNoLoadSpeedTheDrivingTorqueIsZero) {
+  const Actuator a = geared();
+  const double omega0_joint = 700.0 / 51.0;
+  pcdgen::TorqueRange r = torque_range(a, omega0_joint);
+  EXPECT_NEAR(r.hi, 0.0, 1e-12);  // no torque in the direction of motion
+  EXPECT_DOUBLE_EQ(r.lo, -1.5);   // braking: up to G·τs, clipped by the torque limit
+  r = torque_range(a, -omega0_joint);
+  EXPECT_NEAR(r.lo, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(r.hi, 1.5);
+  // Beyond the no-load speed the driving torque stays 0 (never negative).
+  r = torque_range(a, 2 * omega0_joint);
+  EXPECT_EQ(r.hi, 0.0);
+}
+
+TEST(actuators, TheDrivingTorqueFallsLinearlyWithMotorSpeed) {
+  Actuator a = geared();
+  a.torque_limit = pcdgen::unlimited;
+  const double omega = 0.25 * 700.0 / 51.0;  // a quarter of the no-load speed
+  EXPECT_NEAR(torque_range(a, omega).hi, 0.75 * 51 * 0.05, 1e-12);
+  EXPECT_NEAR(pcdgen::motor_speed(a, -omega), 175.0, 1e-12);
+}
+
+TEST(actuators, ExtraLimitIsOneMoreTorqueLimit) {
+  const pcdgen::TorqueRange r = torque_range(geared(), 0.0, 0.4);
+  EXPECT_DOUBLE_EQ(r.hi, 0.4);
+  EXPECT_DOUBLE_EQ(r.lo, -0.4);
+}
+
+TEST(actuators, LagReaches63PercentAfterOneTimeConstant) {
+  Actuator a;
+  a.lag = 0.05;
+  ActuatorBank<1> bank({a}, pcdgen::unlimited);
+  pcdgen::Vec<1> u_cmd, u, omega = pcdgen::Vec<1>::Zero();
+  std::array<bool, 1> limited{};
+  u_cmd << 2.0;
+  // One control sample of 5 ms in 20 integration steps, ten samples: 50 ms = one time constant.
+  for (int k = 0; k < 10; ++k) {
+    bank.command(u_cmd);
+    for (int j = 0; j < 20; ++j) bank.advance(0.005 / 20);
+  }
+  bank.apply(omega, u, limited);
+  EXPECT_NEAR(u(0), 2.0 * (1 - std::exp(-1.0)), 1e-12);
+  EXPECT_NEAR(u(0) / 2.0, 0.632, 1e-3);
+  EXPECT_FALSE(limited[0]);
+}
+
+TEST(actuators, DelayOfKSamplesShiftsTheAppliedInputByExactlyKSamples) {
+  for (int delay : {0, 1, 3, pcdgen::max_actuator_delay}) {
+    Actuator a;
+    a.delay = delay;
+    ActuatorBank<2> bank({a, Actuator{}}, pcdgen::unlimited);
+    pcdgen::Vec<2> u_cmd, u, omega = pcdgen::Vec<2>::Zero();
+    std::array<bool, 2> limited{};
+    for (int k = 0; k < 200; ++k) {
+      const double c = std::sin(0.1 * k) + 0.01 * k;
+      u_cmd << c, -c;
+      bank.command(u_cmd);
+      bank.apply(omega, u, limited);
+      const double expected = k >= delay ? std::sin(0.1 * (k - delay)) + 0.01 * (k - delay) : 0.0;
+      ASSERT_EQ(u(0), expected) << "delay " << delay << ", sample " << k;
+      ASSERT_EQ(u(1), -c) << "the other input has no delay";
+    }
+  }
+}
+
+TEST(actuators, AppliedInputIsClippedAndReportedAsLimited) {
+  ActuatorBank<1> bank({geared()}, pcdgen::unlimited);
+  pcdgen::Vec<1> u_cmd, u, omega;
+  std::array<bool, 1> limited{};
+  u_cmd << 5.0;
+  omega << 0.5 * 700.0 / 51.0;  // half the no-load speed: 1.275 N m forward
+  bank.command(u_cmd);
+  bank.apply(omega, u, limited);
+  EXPECT_NEAR(u(0), 0.5 * 51 * 0.05, 1e-12);
+  EXPECT_TRUE(limited[0]);
+  u_cmd << -0.2;  // braking, well inside
+  bank.command(u_cmd);
+  bank.apply(omega, u, limited);
+  EXPECT_EQ(u(0), -0.2);
+  EXPECT_FALSE(limited[0]);
+}
+
+}  // namespace
