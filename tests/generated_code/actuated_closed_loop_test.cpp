@@ -25,12 +25,12 @@ struct Csv {
   double at(std::size_t row, const std::string& name) const { return rows[row][column.at(name)]; }
 };
 
-struct Run {
+struct RunResult {
   pcdgen::SimulationSummary summary;
   Csv csv;
 };
 
-Run run(pcdgen::Controller controller, bool actuators = true) {
+RunResult run(pcdgen::Controller controller, bool actuators = true) {
   const Model::Params P;
   Model::Gains G;
   Model::controller_gains(G, controller == pcdgen::Controller::pbvc ? 0 : 1);
@@ -46,7 +46,7 @@ Run run(pcdgen::Controller controller, bool actuators = true) {
   Model::initial_state(P, G, x.q, dq0);
   x.v.setZero();
   std::FILE* f = std::tmpfile();
-  Run r;
+  RunResult r;
   {
     const pcdgen::CsvLogger<Model> log(f);
     r.summary = pcdgen::simulate<Model>(P, G, x, s, log);
@@ -86,7 +86,7 @@ TEST(actuated_closed_loop, GeneratedConstantsAreTheSpecs) {
   EXPECT_EQ(steer.delay, 1);
 }
 
-void expect_within_envelope_and_summary(const Run& r) {
+void expect_within_envelope_and_summary(const RunResult& r) {
   ASSERT_EQ(r.summary.status, pcdgen::status_ok);
   ASSERT_EQ(static_cast<int>(r.csv.rows.size()), r.summary.samples);
   ASSERT_EQ(r.summary.inputs.size(), 2u);
@@ -139,7 +139,7 @@ TEST(actuated_closed_loop, PbscAppliedInputStaysInTheEnvelope) {
 // u_steer has delay 1 and a 10 ms lag at 100 Hz: its first applied sample is 0 (nothing has
 // arrived yet), and at the next one the lag has moved exp(-1) of the way from 0 … clipped to 3.
 TEST(actuated_closed_loop, DelayAndLagActOnTheCommand) {
-  const Run r = run(pcdgen::Controller::pbvc);
+  const RunResult r = run(pcdgen::Controller::pbvc);
   EXPECT_EQ(r.csv.at(0, "u_steer"), 0.0);
   EXPECT_EQ(r.csv.at(1, "u_steer"), 0.0);  // the lag starts from 0 once the first command arrives
   const double first = r.csv.at(0, "u_cmd_u_steer");
@@ -149,7 +149,7 @@ TEST(actuated_closed_loop, DelayAndLagActOnTheCommand) {
 
 // Without the actuators (settings.actuators = false) the applied input is the commanded one.
 TEST(actuated_closed_loop, IdealActuatorsApplyTheCommand) {
-  const Run r = run(pcdgen::Controller::pbvc, false);
+  const RunResult r = run(pcdgen::Controller::pbvc, false);
   ASSERT_EQ(r.summary.status, pcdgen::status_ok);
   for (std::size_t k = 0; k < r.csv.rows.size(); ++k)
     for (const char* name : Model::input_names)
