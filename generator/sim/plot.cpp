@@ -17,8 +17,10 @@ namespace {
 std::string quoted(const std::string& text) {
   std::string out = "'";
   for (unsigned char c : text) {
-    if (c == '\'') out += "''";
-    else out += c < 32 || c == 127 ? '?' : static_cast<char>(c);
+    if (c == '\'')
+      out += "''";
+    else
+      out += c < 32 || c == 127 ? '?' : static_cast<char>(c);
   }
   return out + "'";
 }
@@ -63,13 +65,15 @@ std::string gnuplot_script(const PlotRequest& r) {
   script += "set ylabel 'r'\nset title 'shape coordinates r'\n";
   script += "plot " + series(r.r_names, r0, r.csv) + "\n";
   script += "set ylabel 'log10 phi_s'\nset title 'navigation potential (log scale)'\n";
-  script += fmt::format("plot {} using 1:(log10(column('phi_s'))) with lines lw 2 title 'log10 phi_s'\n", quoted(r.csv));
+  script +=
+      fmt::format("plot {} using 1:(log10(column('phi_s'))) with lines lw 2 title 'log10 phi_s'\n", quoted(r.csv));
   script += "unset arrow 1\n";
   if (!pairs.empty()) {
     script += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset title 'planar path'\nset size ratio -1\nplot ";
     for (std::size_t k = 0; k < pairs.size(); ++k)
-      script += fmt::format("{}{} using {}:{} with lines lw 2 title {}", k ? ", " : "", quoted(r.csv), s0 + pairs[k].first,
-                            s0 + pairs[k].second, quoted(r.s_names[pairs[k].first] + "," + r.s_names[pairs[k].second]));
+      script +=
+          fmt::format("{}{} using {}:{} with lines lw 2 title {}", k ? ", " : "", quoted(r.csv), s0 + pairs[k].first,
+                      s0 + pairs[k].second, quoted(r.s_names[pairs[k].first] + "," + r.s_names[pairs[k].second]));
     script += "\nset size noratio\n";
   } else {
     script += "set xlabel 't [s]'\nset ylabel 'V_s'\nset title 'V_s = kappa_s + phi_s (eq. 21)'\n";
@@ -81,10 +85,11 @@ std::string gnuplot_script(const PlotRequest& r) {
     script += "set xlabel 't [s]'\nset ylabel 'u'\nset title 'inputs: commanded (dashed), applied (solid)'\nplot ";
     for (std::size_t i = 0; i < r.input_names.size(); ++i) {
       const std::string& u = r.input_names[i];
-      script += fmt::format("{0}{1} using 1:(column({2})) with lines lw 1 dt 2 lc {4} title {3}, "
-                            "{1} using 1:(column({5})) with lines lw 2 lc {4} title {6}",
-                            i ? ", " : "", quoted(r.csv), quoted("u_cmd_" + u), quoted(u + " commanded"), i + 1,
-                            quoted(u), quoted(u + " applied"));
+      script += fmt::format(
+          "{0}{1} using 1:(column({2})) with lines lw 1 dt 2 lc {4} title {3}, "
+          "{1} using 1:(column({5})) with lines lw 2 lc {4} title {6}",
+          i ? ", " : "", quoted(r.csv), quoted("u_cmd_" + u), quoted(u + " commanded"), i + 1, quoted(u),
+          quoted(u + " applied"));
     }
     script += "\nset ylabel 'omega'\nset title 'joint velocity of each input (B^T dq)'\nplot ";
     for (std::size_t i = 0; i < r.input_names.size(); ++i)

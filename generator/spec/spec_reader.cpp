@@ -370,7 +370,8 @@ std::vector<ActuatorSpec> read_actuators(const Reader& rd, const YAML::Node& n) 
       a.no_load_speed = rd.positive(v["no_load_speed"], what + ".no_load_speed");
       // ω0 only scales the torque–speed line G·τs·(1 − G|ω|/ω0); without τs it means nothing.
       if (!a.stall_torque)
-        rd.fail(v["no_load_speed"], "'" + what + ".no_load_speed' needs a stall_torque (the motor's torque-speed line)");
+        rd.fail(v["no_load_speed"],
+                "'" + what + ".no_load_speed' needs a stall_torque (the motor's torque-speed line)");
     }
     if (v["lag"]) a.lag = rd.non_negative(v["lag"], what + ".lag");
     if (const auto d = v["delay"]) {

@@ -95,7 +95,8 @@ class ActuatorBank {
   // y ← c + (y − c)·exp(−h/T).
   void advance(double h) noexcept {
     for (int i = 0; i < NI; ++i)
-      if (actuators_[i].lag > 0) lagged_(i) = delayed_(i) + (lagged_(i) - delayed_(i)) * std::exp(-h / actuators_[i].lag);
+      if (actuators_[i].lag > 0)
+        lagged_(i) = delayed_(i) + (lagged_(i) - delayed_(i)) * std::exp(-h / actuators_[i].lag);
   }
 
   // Whether the applied input can change within a control sample (so the plant must re-apply

@@ -203,7 +203,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
         // A lag or a speed-dependent limit changes the applied input within the sample: it is
         // re-applied at each integration step and held over it.
         if (j > 0 && reapply) {
-          if (need_omega) joint_velocities<Model>(real.enabled ? plant : P, x.q, x.v, pw, omega);
+          if (need_omega) joint_velocities<Model>(plant, x.q, x.v, pw, omega);
           actuators.apply(omega, u, limited);
         }
         status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, u, h, plant_w)
@@ -238,7 +238,8 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   summary.t_stop = settings.controller == Controller::pbvc ? cs.pbvc.t_stop : cs.pbsc.t_stop;
   summary.switches = cs.pbsc.switches;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
-  for (auto& in : summary.inputs) in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
+  for (auto& in : summary.inputs)
+    in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
   return summary;
 }
 

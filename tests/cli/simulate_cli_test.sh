@@ -12,11 +12,11 @@ fail() { echo "FAIL: $*"; exit 1; }
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller pbvc --t-final 10 --out "$work/out" -q > "$work/first.txt" 2> "$work/first.err"
 grep -q "converged = yes" "$work/first.txt" || fail "coin PBVC did not converge in 10 s: $(cat "$work/first.txt")"
 header=$(head -1 "$work/out/vertical_coin-pbvc.csv")
-expected="t,x,y,phi,theta,dx,dy,dphi,dtheta,nu_s1,phi_s,kappa_s,V_s,sigma,us1,ur1,tau_x,tau_y,tau_phi,tau_theta,u_roll,u_steer"
+expected="t,x,y,phi,theta,dx,dy,dphi,dtheta,nu_s1,phi_s,kappa_s,V_s,sigma,us1,ur1,tau_x,tau_y,tau_phi,tau_theta,u_roll,u_steer,u_cmd_u_roll,u_cmd_u_steer,omega_u_roll,omega_u_steer"
 [ "$header" = "$expected" ] || fail "CSV header is '$header'"
 rows=$(($(wc -l < "$work/out/vertical_coin-pbvc.csv") - 1))
 [ "$rows" -eq 10001 ] || fail "expected 10001 rows (one per 1 ms sample over 10 s), got $rows"
-for key in '"converged": true' '"t_stop":' '"phi_s_final":' '"error_final":' '"switching_times":' '"zero_order_hold": true'; do
+for key in '"converged": true' '"t_stop":' '"phi_s_final":' '"error_final":' '"switching_times":' '"zero_order_hold": true' '"name": "u_roll"' '"peak_u_cmd":' '"limited_fraction": 0}'; do
   grep -q "$key" "$work/out/vertical_coin-pbvc.json" || fail "summary lacks $key"
 done
 if command -v gnuplot > /dev/null; then

@@ -97,7 +97,8 @@ void expect_within_envelope_and_summary(const RunResult& r) {
     for (std::size_t k = 0; k < r.csv.rows.size(); ++k) {
       const double u = r.csv.at(k, name), omega = r.csv.at(k, "omega_" + name);
       // CSV values carry 10 significant digits.
-      const double slope = std::isfinite(a.no_load_speed) ? a.gear_ratio * a.gear_ratio * a.stall_torque / a.no_load_speed : 0;
+      const double slope =
+          std::isfinite(a.no_load_speed) ? a.gear_ratio * a.gear_ratio * a.stall_torque / a.no_load_speed : 0;
       const double tol = 1e-8 * (1 + std::abs(u)) + 1e-8 * slope * (1 + std::abs(omega));
       ASSERT_LE(std::abs(u), a.torque_limit + tol) << name << " at t = " << r.csv.at(k, "t");
       if (std::isfinite(a.stall_torque)) {
@@ -152,8 +153,7 @@ TEST(actuated_closed_loop, IdealActuatorsApplyTheCommand) {
   const RunResult r = run(pcdgen::Controller::pbvc, false);
   ASSERT_EQ(r.summary.status, pcdgen::status_ok);
   for (std::size_t k = 0; k < r.csv.rows.size(); ++k)
-    for (const char* name : Model::input_names)
-      ASSERT_EQ(r.csv.at(k, name), r.csv.at(k, std::string("u_cmd_") + name));
+    for (const char* name : Model::input_names) ASSERT_EQ(r.csv.at(k, name), r.csv.at(k, std::string("u_cmd_") + name));
   for (const auto& in : r.summary.inputs) EXPECT_EQ(in.limited_fraction, 0.0);
 }
 
