@@ -16,12 +16,16 @@ constraints:
 actuation:
   inputs: [tau_w, f_l]          # hip torque acting on θb − θl, leg force
   tau: {theta_b: tau_w, theta_l: -tau_w, l: f_l}
+  # Limits assumed for a robot of this size (docs/results.md): 20 N m at the hip, 50 N on the leg.
+  actuators:
+    tau_w: {torque_limit: 20}
+    f_l: {torque_limit: 50}
 bounds:
   l: [d, (1 + alpha)*d]
 control:
   target: {theta_b: pi/4, theta_l: 3*pi/4, l: 1}
   potential: 47/2*(0.15*(theta_b - pi/4)^2 + (theta_l - 3*pi/4)^2)   # K = 47 diag(0.15, 1)
-  gains: {bs: 2, kp: 100, kd: 20, w: 4}   # chosen, see docs/results.md (the paper gives only K)
+  gains: {bs: 4, kp: 40, kd: 12.65, w: 4}   # chosen within the 20 N m / 50 N limits (docs/results.md); the paper gives only K
   pbvc:
     profile: {l: d*(1 + alpha/2) + d*alpha/2*sin(w*t)}
     stop: {kappa: 1e-3, phi: 0.03}
@@ -30,4 +34,4 @@ control:
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.05
     stop: {kappa: 1e-3, phi: 0.03}
-simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 90, dt: 1e-3}   # PBSC under Th. 3 needs ~75 s
+simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 70, dt: 1e-3}   # PBSC under Th. 3 needs ~50 s

@@ -16,12 +16,16 @@ constraints:
 actuation:
   inputs: [u_roll, u_steer]
   tau: {phi: u_roll, theta: u_steer}
+  # Limits assumed for a 2 kg coin of 1 m radius (docs/results.md): 20 N m rolling and steering.
+  actuators:
+    u_roll: {torque_limit: 20}
+    u_steer: {torque_limit: 20}
 bounds:
   theta: [-pi, pi]
 control:
   target: {x: 0, y: 0, phi: 0, theta: pi/3}
   potential: ks/2*(x^2 + y^2 + phi^2)
-  gains: {ks: 50, bs: 10, kp: 80, kd: 24, w: 4}   # ks from the paper; the rest chosen (docs/results.md)
+  gains: {ks: 10, bs: 10, kp: 5, kd: 2.4, w: 2}   # tuned within the 20 N m limits (docs/results.md); the paper has ks = 50
   pbvc:
     target: {theta: pi/4}
     profile: {theta: w*t}
@@ -31,4 +35,4 @@ control:
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
     stop: {kappa: 1e-3, phi: 0.1}
-simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 45, dt: 1e-3}   # PBSC under Th. 3 needs ~35 s
+simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 40, dt: 1e-3}   # PBSC under Th. 3 needs ~22 s

@@ -27,6 +27,14 @@ actuation:
     x: cos(theta)*(u_right + u_left)/rw
     y: sin(theta)*(u_right + u_left)/rw
     theta: c*(u_right - u_left)/rw
+  # Wheels: Pololu 37D 12 V brushed motors (item 4750: 10 000 rpm no-load, 0.5 kg cm stall) behind
+  # the paper's gearboxes, 51:1 on the large robot (2.5 N m stall, 20.5 rad/s no-load at the
+  # wheel) and 18:1 on the small ones (0.88 N m, 58 rad/s).
+  actuators:
+    u_right: {gear_ratio: 18, stall_torque: 0.049, no_load_speed: 1047}
+    u_left: {gear_ratio: 18, stall_torque: 0.049, no_load_speed: 1047}
+    u_right1: {gear_ratio: 51, stall_torque: 0.049, no_load_speed: 1047}
+    u_left1: {gear_ratio: 51, stall_torque: 0.049, no_load_speed: 1047}
 control:
   target: {theta: 0}
   potential:

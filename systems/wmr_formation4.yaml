@@ -26,6 +26,12 @@ actuation:
     x: cos(theta)*(u_right + u_left)/rw
     y: sin(theta)*(u_right + u_left)/rw
     theta: c*(u_right - u_left)/rw
+  # Each wheel: a Pololu 37D 12 V brushed motor (item 4750: 10 000 rpm no-load, 0.5 kg cm stall)
+  # behind an 18.75:1 gearbox, as the paper's small robots: at most 0.92 N m at the wheel, 0 N m at
+  # 56 rad/s (1.8 m/s on the 3.25 cm wheels).
+  actuators:
+    u_right: {gear_ratio: 18.75, stall_torque: 0.049, no_load_speed: 1047}
+    u_left: {gear_ratio: 18.75, stall_torque: 0.049, no_load_speed: 1047}
 control:
   target: {theta: 0}             # positions float: only the formation shape is specified
   potential:
@@ -34,7 +40,7 @@ control:
       gain: ks
       position: [x, y]
       offsets: [[0, 0], [1, 0], [1, 1], [0, 1]]   # a unit square
-  gains: {ks: 200, bs: 60, kp: 200, kd: 15.5, w: 4}   # ks from the paper; the rest chosen (docs/results.md)
+  gains: {ks: 5, bs: 5, kp: 5, kd: 2.45, w: 3}   # tuned within the wheel motors' limits (docs/results.md); the paper has ks = 200
   pbvc:
     profile: {theta: w*t}        # θ_o(t) = ω t, the same for every agent
     stop: {kappa: 1e-3, phi: 0.02}

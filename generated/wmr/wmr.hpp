@@ -37,7 +37,7 @@ struct Gains {
   double pbsc_stop_kappa = 0.001, pbsc_stop_phi = 0.01;  // Sec. IV-B: ε1, δo
   // Th. 3 switching: dist(s, G_σ) ≤ δm, ‖ṡ‖ ≤ εv (Lemma 2's bound εv* beside it; 0: unknown),
   // to σ' with dist(s, strip σ') ≥ D − 2δm (28), D the manifolds' separation.
-  // D from computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), 16 of 16 starts converged); δm from D/4 (not given in the spec); εv from 0.9 × Lemma 2's bound
+  // D: computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), 16 of 16 starts converged); δm: D/4 (not given in the spec); εv: 0.9 × Lemma 2's bound
   double pbsc_delta_m = 0.01118035, pbsc_eps_v = 0.1609970399999999, pbsc_eps_v_bound = 0.1788855999999999;
   double pbsc_separation = 0.0223607, pbsc_manifold_separation = 0.0447214;
   // Practice, not Theorem 3 (control.pbsc.settle): also wait for |r − rσ| ≤ εr and |ṙ| ≤ εṙ.

@@ -179,7 +179,7 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("pbsc_eps_dr", cpp_double(c.pbsc_eps_dr.value_or(0.1)));
   set("pbsc_settle", c.pbsc_settle.value_or(true) ? std::string("true") : std::string("false"));
   set("pbsc_thresholds_note", !c.thresholds ? std::string("no switching set of two or more configurations")
-                              : th          ? fmt::format("D from {}; δm from {}; εv from {}", c.thresholds->D_source,
+                              : th          ? fmt::format("D: {}; δm: {}; εv: {}", c.thresholds->D_source,
                                                           c.thresholds->delta_m_source, c.thresholds->eps_v_source)
                                             : c.thresholds->reason);
 

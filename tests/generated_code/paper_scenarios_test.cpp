@@ -7,8 +7,11 @@
 // Times: "within twice the paper's time" is kept as a regression check where our runs meet it.
 // The PBSC of the hopping robot and the coin, with Theorem 3's δm and Lemma 2's εv (computed at
 // generation from the manifolds' separation D), is slower than the paper's figure (~35 s and
-// ~75 s against 7 s and 12 s, docs/results.md); for those the bound is our own time plus 20 %.
+// ~50 s against 7 s and 12 s, docs/results.md); for those the bound is our own time plus 20 %.
+// Every scenario runs with the spec's actuator limits, and no applied input leaves them.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include <pcdgen/simulation.hpp>
 
@@ -48,7 +51,16 @@ pcdgen::SimulationSummary run(Controller controller, bool realism = true, unsign
   Model::initial_state(P, G, x.q, dq0);
   x.v.setZero();
   const pcdgen::CsvLogger<Model> no_log(nullptr);
-  return pcdgen::simulate<Model>(P, G, x, s, no_log);
+  const pcdgen::SimulationSummary summary = pcdgen::simulate<Model>(P, G, x, s, no_log);
+  // The stated limits: every input has one, and the applied input never exceeds it.
+  for (int i = 0; i < Model::ni; ++i) {
+    const pcdgen::Actuator& a = Model::actuators[static_cast<std::size_t>(i)];
+    double bound = std::min(a.torque_limit, a.gear_ratio * a.stall_torque);
+    if (s.realism.enabled) bound = std::min(bound, s.realism.u_max);
+    EXPECT_TRUE(std::isfinite(bound)) << Model::input_names[i] << " has no actuator limit in the spec";
+    EXPECT_LE(summary.inputs[static_cast<std::size_t>(i)].peak_u, bound * (1 + 1e-12)) << Model::input_names[i];
+  }
+  return summary;
 }
 
 void expect_within(const pcdgen::SimulationSummary& s, double paper_seconds) {
@@ -105,14 +117,14 @@ using Experiment = pcdgen_systems::wmr_experiment3::Model;
 TEST(PaperScenarios, HoppingRobotPbvcWithinTwiceNineSeconds) { expect_within(run<Hopping>(Controller::pbvc), 9); }
 TEST(PaperScenarios, HoppingRobotPbscFollowsTheoremThree) {
   const auto s = run<Hopping>(Controller::pbsc);
-  expect_regression(s, 75.3);
+  expect_regression(s, 49.6);
   expect_decreasing_at_switches(s);
   expect_theorem3<Hopping>(s);
 }
 TEST(PaperScenarios, VerticalCoinPbvcWithinTwiceFiveSeconds) { expect_within(run<Coin>(Controller::pbvc), 5); }
 TEST(PaperScenarios, VerticalCoinPbscFollowsTheoremThree) {
   const auto s = run<Coin>(Controller::pbsc);
-  expect_regression(s, 34.8);
+  expect_regression(s, 21.8);
   expect_decreasing_at_switches(s);
   expect_theorem3<Coin>(s);
 }
