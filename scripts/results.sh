@@ -14,8 +14,12 @@ for system in hopping_robot vertical_coin wmr_formation4 wmr_experiment3; do
   done
 done
 runs=${MONTE_CARLO_RUNS:-100}
-for controller in pbvc pbsc; do
-  "$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --controller "$controller" --monte-carlo "$runs" --out "$out" --quiet
+# Monte Carlo over initial states, plant parameter error (0 to 30 %) and noise seeds.
+for spread in 0 10 20 30; do
+  for controller in pbvc pbsc; do
+    "$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --controller "$controller" --monte-carlo "$runs" \
+      --param-spread "$(awk -v p="$spread" 'BEGIN { printf "%.2f", p / 100 }')" --out "$out/mc-$spread" --quiet
+  done
 done
 # Theorem 4 by design: the Ipopt design of every system, and the coin's PBSC with its designed set.
 for system in hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3; do

@@ -26,6 +26,7 @@ struct SimulateOptions {
   bool no_plot = false, quiet = false, realism = false, no_realism = false;
   std::map<std::string, double> realism_values;
   int seed = 0, monte_carlo = 0;
+  std::map<std::string, double> monte_carlo_values;  // --mc-box-s, --mc-box-r, --mc-position-tol, --mc-heading-tol
 };
 
 std::string quote(const std::string& s) {
@@ -76,6 +77,14 @@ std::function<int()> add_simulate(CLI::App& app) {
   cmd->add_option("--monte-carlo", o->monte_carlo,
                   "run N seeds with realism; writes <system>-<controller>-montecarlo.json")
       ->check(CLI::Range(1, 10000));
+  for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
+           {"mc-box-s", "Monte Carlo: s(0) uniform in s0 ± x per coordinate (default 0.1)"},
+           {"mc-box-r", "Monte Carlo: r(0) uniform in r0 ± x per coordinate (default 0.2)"},
+           {"mc-position-tol", "Monte Carlo success: final position error ≤ x (default 0.02, units of s)"},
+           {"mc-heading-tol", "Monte Carlo success: every final shape error ≤ x rad (default 0.0873, 5°)"}})
+    cmd->add_option_function<double>(
+           "--" + flag, [o, flag](double v) { o->monte_carlo_values[flag] = v; }, help)
+        ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", o->out, "output directory (default: out)");
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
@@ -107,6 +116,7 @@ std::function<int()> add_simulate(CLI::App& app) {
       std::string command = quote(build.binary) + " --controller " + o->controller + realism_args +
                             fmt::format(" --monte-carlo {} --json ", o->monte_carlo) + quote(mc + tmp);
       if (o->t_final > 0) command += fmt::format(" --t-final {:.17g}", o->t_final);
+      for (const auto& [flag, value] : o->monte_carlo_values) command += fmt::format(" --{} {:.17g}", flag, value);
       if (o->quiet) command += " --quiet";
       const int code = std::system(command.c_str());
       if (!(WIFEXITED(code) && WEXITSTATUS(code) == 0)) {
@@ -117,9 +127,12 @@ std::function<int()> add_simulate(CLI::App& app) {
       std::ifstream in(mc);
       const nlohmann::json r = nlohmann::json::parse(in);
       std::cout << fmt::format(
-          "{} {} Monte Carlo over {} seeds: success {:.0f}%, median error {:.4g}, worst {:.4g}\nwrote {}\n",
-          g.model.system, o->controller, r["count"].get<int>(), 100 * r["success_rate"].get<double>(),
-          r["median_error_final"].get<double>(), r["worst_error_final"].get<double>(), mc);
+          "{} {} Monte Carlo over {} runs: stopped {:.0f}%, success {:.0f}% (position ≤ {:.4g}, shape ≤ {:.4g} rad); "
+          "position error median {:.4g}, p90 {:.4g}, worst {:.4g}\nwrote {}\n",
+          g.model.system, o->controller, r["count"].get<int>(), 100 * r["stop_rate"].get<double>(),
+          100 * r["success_rate"].get<double>(), r["success_rule"]["position_tolerance"].get<double>(),
+          r["success_rule"]["heading_tolerance_rad"].get<double>(), r["error_s_final"]["median"].get<double>(),
+          r["error_s_final"]["p90"].get<double>(), r["error_s_final"]["worst"].get<double>(), mc);
       return 0;
     }
     std::string command = quote(build.binary) + " --controller " + o->controller + realism_args + " --csv " +

@@ -43,6 +43,7 @@ struct SimulationSummary {
   double t_stop = -1;
   double t_end = 0;
   double phi_s_final = 0, kappa_s_final = 0, error_final = 0, error_s_final = 0, error_r_final = 0;
+  double error_r_max = 0;  // the largest |r_i − r_d,i| (wrapped for angles): a heading error, in radians
   double max_constraint_residual = 0;  // max ‖As ṡ‖ over the samples
   unsigned status = status_ok;
   double status_time = -1;  // first time a status flag was raised
@@ -233,6 +234,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     const double r = x.q(Model::ns + i), rd = target(Model::ns + i);
     const double e = Model::r_is_angle[i] ? wrapped_difference(r, rd) : r - rd;
     er2 += e * e;
+    summary.error_r_max = std::max(summary.error_r_max, std::abs(e));
   }
   summary.error_r_final = std::sqrt(er2);
   summary.error_final = std::sqrt(summary.error_s_final * summary.error_s_final + er2);
