@@ -61,3 +61,10 @@ target_include_directories(actuated_closed_loop_test PRIVATE ${actuated_dir})
 target_link_libraries(actuated_closed_loop_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(actuated_closed_loop_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(actuated_closed_loop_test DISCOVERY_TIMEOUT 60)
+
+# The Monte Carlo study's statistics, initial-state draws and success rule.
+add_executable(monte_carlo_test monte_carlo_test.cpp)
+target_include_directories(monte_carlo_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(monte_carlo_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(monte_carlo_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(monte_carlo_test DISCOVERY_TIMEOUT 60)
