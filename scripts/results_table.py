@@ -22,15 +22,18 @@ SPREADS = (0.0, 0.1, 0.2, 0.3)  # plant parameter error of the success-rate stud
 
 
 def inputs_text(s: dict) -> tuple:
-    """Peak commanded / applied |u| (largest over the inputs), peak motor speed, largest fraction at a limit."""
+    """Peak commanded / applied |u| per input (for more than two inputs the largest of each over all of
+    them), peak motor speed, and the largest fraction of samples at a limit."""
     ins = s.get("inputs", [])
     if not ins:
         return "-", "-", "-"
-    cmd = max(i["peak_u_cmd"] for i in ins)
-    applied = max(i["peak_u"] for i in ins)
+    if len(ins) <= 2:
+        u = "; ".join(f"{i['name']} {i['peak_u_cmd']:.3g} / {i['peak_u']:.3g}" for i in ins)
+    else:
+        u = f"{max(i['peak_u_cmd'] for i in ins):.3g} / {max(i['peak_u'] for i in ins):.3g} (largest of {len(ins)})"
     speed = max(i["peak_speed"] for i in ins)
     limited = max(i["limited_fraction"] for i in ins)
-    return f"{cmd:.3g} / {applied:.3g}", f"{speed:.0f}", f"{100 * limited:.1f}%"
+    return u, f"{speed:.0f}", f"{100 * limited:.1f}%"
 
 
 def switches_text(s: dict) -> str:
