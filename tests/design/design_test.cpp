@@ -34,7 +34,7 @@ DesignOptions options() {
   return o;
 }
 
-// Paper Sec. V-B: Ds = [ρ cos θ; ρ sin θ; 1] (ρ = 1 in the spec), K = ks I with ks = 50.
+// Paper Sec. V-B: Ds = [ρ cos θ; ρ sin θ; 1] (ρ = 1 in the spec), K = ks I with the spec's ks.
 Eigen::Vector3d coin_Ds(double theta) { return {std::cos(theta), std::sin(theta), 1.0}; }
 
 // Full column rank of the stacked Ds(r_σ)ᵀK, i.e. the manifolds G_σ meet only at s_d.
@@ -46,26 +46,35 @@ bool meet_only_at_target(const std::vector<Eigen::VectorXd>& normals) {
   return sv.size() == N.cols() && sv.minCoeff() > 1e-6 * sv.maxCoeff();
 }
 
+// The coin's ks, from the spec (K = ks I in the closed forms below).
+double coin_ks(const Model& model) {
+  for (const auto& g : model.control.gains)
+    if (g.name.name == "ks") return g.value;
+  ADD_FAILURE() << "the coin spec has no ks";
+  return 0;
+}
+
 TEST(SwitchingDesign, CoinDesignIsTheEquilateralTriangleAndBeatsTheHandChosenSet) {
   const System s = load("systems/vertical_coin.yaml");
+  const double ks = coin_ks(s.model);
   const SwitchingDesign w = design_switching_set(s.model, s.d, s.terms, options());
   ASSERT_TRUE(w.evaluated) << w.reason;
   ASSERT_EQ(w.points.size(), 3u);
   EXPECT_GE(w.margin, w.hand_margin * (1 - 1e-9));
   // det Σ vᵢvᵢᵀ = det[vᵢ]² = (2 · area of the triangle on the unit circle)², largest for the
-  // equilateral triangle: (3√3/2)² = 27/4. With K = 50 I: log det G = 6 log 50 + log 27/4.
-  EXPECT_NEAR(w.log_det, 6 * std::log(50.0) + std::log(27.0 / 4.0), 1e-6);
+  // equilateral triangle: (3√3/2)² = 27/4. With K = ks I: log det G = 6 log ks + log 27/4.
+  EXPECT_NEAR(w.log_det, 6 * std::log(ks) + std::log(27.0 / 4.0), 1e-6);
   for (std::size_t i = 0; i < 3; ++i) {
     const double gap = std::remainder(w.points[(i + 1) % 3](0) - w.points[i](0), 2 * pi);
     EXPECT_NEAR(std::abs(gap), 2 * pi / 3, 1e-4);
     EXPECT_GE(w.points[i](0), -pi);
     EXPECT_LE(w.points[i](0), pi);
   }
-  // λ_min of the equilateral design: G = 2500 diag(3/2, 3/2, 3); the hand set's is 2500 (2 − √2).
-  EXPECT_NEAR(w.margin, 2500 * 1.5, 1e-3);
-  EXPECT_NEAR(w.hand_margin, 2500 * (2 - std::sqrt(2.0)), 1e-6);
+  // λ_min of the equilateral design: G = ks² diag(3/2, 3/2, 3); the hand set's is ks² (2 − √2).
+  EXPECT_NEAR(w.margin, ks * ks * 1.5, 1e-3);
+  EXPECT_NEAR(w.hand_margin, ks * ks * (2 - std::sqrt(2.0)), 1e-6);
   std::vector<Eigen::VectorXd> normals;
-  for (const auto& r : w.points) normals.push_back(50 * coin_Ds(r(0)));
+  for (const auto& r : w.points) normals.push_back(ks * coin_Ds(r(0)));
   EXPECT_TRUE(meet_only_at_target(normals));
   EXPECT_TRUE(w.separated);
 }
@@ -123,7 +132,7 @@ TEST(Separation, CoinMatchesBruteForceOverTheLevelCircle) {
   const auto points = spec_switching_points(s.model);
   const SeparationDistance D = separation_distance(s.model, s.d, s.terms, points, options());
   ASSERT_TRUE(D.evaluated) << D.reason;
-  const double radius = std::sqrt(2 * 0.1 / 50);
+  const double radius = std::sqrt(2 * 0.1 / coin_ks(s.model));
   double expected = INFINITY;
   for (std::size_t sigma = 0; sigma < points.size(); ++sigma) {
     const Eigen::Vector3d n = coin_Ds(points[sigma](0)).normalized();
