@@ -17,6 +17,7 @@
 #include "analysis/compiled_expression.hpp"
 #include "analysis/gramian.hpp"
 #include "analysis/numeric.hpp"
+#include "analysis/switching_thresholds.hpp"
 #include "design/design.hpp"
 #include "symbolic/simplify.hpp"
 
@@ -249,21 +250,18 @@ class SeparationProblem {
   NonlinearProgram p_;
 };
 
-// Lemma 2's sufficient εv(D) < 2 σ(bs) D' / σ̄(Hs), with D' the strips' separation D − 2δm (the
-// spec's δm if the strips are then apart, else δm = D/4), σ̄(Hs) sampled over the shapes.
+// Lemma 2's sufficient εv(D), as the generated PBSC uses it (analysis/switching_thresholds.hpp):
+// εv < 2 σ(bs) (D − 2δm) / (c̄ λ̄), with the spec's δm if the strips are then apart, else D/4.
+// hs_max is c̄ λ̄, which is σ̄(Hs) for an orthonormal Ds.
 void lemma2_bound(const Model& model, const Decomposition& d, const ControlTerms& terms, SeparationDistance& out) {
   out.delta_m = terms.pbsc_delta_m.value_or(-1);
   out.eps_v = terms.pbsc_eps_v.value_or(-1);
-  const double dm = std::max(0.0, out.delta_m);
-  out.strip_separation = out.D - 2 * dm;
-  out.eps_v_delta_m = out.strip_separation > 0 ? dm : out.D / 4;
-  out.bs_min = terms.bs.empty() ? 0 : *std::min_element(terms.bs.begin(), terms.bs.end());
-  Sampler sampler(model);
-  for (int k = 0; k < 32; ++k) {
-    const Matrix Hs = evaluate(d.Hs, sampler.next().values);
-    out.hs_max = std::max(out.hs_max, Eigen::SelfAdjointEigenSolver<Matrix>(Hs).eigenvalues().maxCoeff());
-  }
-  if (out.hs_max > 0) out.eps_v_bound = 2 * out.bs_min * (out.D - 2 * out.eps_v_delta_m) / out.hs_max;
+  out.strip_separation = out.D - 2 * std::max(0.0, out.delta_m);
+  const SwitchingThresholds t = switching_thresholds(model, d, terms, out.D, "separation");
+  out.eps_v_delta_m = t.available ? t.delta_m : out.D / 4;
+  out.bs_min = t.bs_min;
+  out.hs_max = t.hs_gain * t.basis_stretch;
+  out.eps_v_bound = t.available ? t.eps_v_bound : 0;
 }
 
 }  // namespace

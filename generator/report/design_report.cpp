@@ -41,7 +41,7 @@ std::string separation_row(const Model& model, const SeparationDistance& s) {
   std::string eps = s.eps_v_delta_m == std::max(0.0, s.delta_m)
                         ? fmt::format("εv < {:.4g}", s.eps_v_bound)
                         : fmt::format("εv < {:.4g} with δm = D/4 = {:.4g}", s.eps_v_bound, s.eps_v_delta_m);
-  if (s.eps_v >= 0) eps += fmt::format("; spec εv = {:.4g}{}", s.eps_v, s.eps_v <= s.eps_v_bound ? "" : " (above)");
+  if (s.eps_v >= 0) eps += fmt::format("; spec εv = {:.4g}{}", s.eps_v, s.eps_v < s.eps_v_bound ? "" : " (**above Lemma 2's bound**: allowed, but the strict decrease of ϕs at switches is then not guaranteed)");
   std::string witness;
   for (Eigen::Index i = 0; i < s.witness.size() && i < 6; ++i)
     witness += fmt::format("{}{} = {:.4g}", i ? ", " : "", model.s[i].name, s.witness(i));
