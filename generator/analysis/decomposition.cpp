@@ -282,8 +282,8 @@ void add_evidence(Claim& c, const std::vector<ex>& residuals, const std::vector<
   std::optional<GiNaC::numeric> largest = GiNaC::numeric(0);
   for (std::size_t k = 0; k < residuals.size() && k < 12 && largest; ++k) {
     const auto v = largest_residual(residuals[k], points);
-    largest = v ? std::optional<GiNaC::numeric>(std::max(*largest, *v, [](const GiNaC::numeric& a,
-                                                                            const GiNaC::numeric& b) { return a < b; }))
+    largest = v ? std::optional<GiNaC::numeric>(
+                      std::max(*largest, *v, [](const GiNaC::numeric& a, const GiNaC::numeric& b) { return a < b; }))
                 : std::nullopt;
   }
   c.evidence = largest ? fmt::format("largest |residual| at {} sample points: {} (CLN, 60 digits)", points.size(),
@@ -293,19 +293,26 @@ void add_evidence(Claim& c, const std::vector<ex>& residuals, const std::vector<
 
 const char* verdict_text(Verdict v) {
   switch (v) {
-    case Verdict::proved: return "proved";
-    case Verdict::refuted: return "refuted";
-    case Verdict::not_decided: return "not decided";
-    case Verdict::not_attempted: return "not attempted";
+    case Verdict::proved:
+      return "proved";
+    case Verdict::refuted:
+      return "refuted";
+    case Verdict::not_decided:
+      return "not decided";
+    case Verdict::not_attempted:
+      return "not attempted";
   }
   return "not attempted";
 }
 
 const char* truth_text(Truth t) {
   switch (t) {
-    case Truth::yes: return "yes";
-    case Truth::no: return "no";
-    case Truth::not_decided: return "not decided";
+    case Truth::yes:
+      return "yes";
+    case Truth::no:
+      return "no";
+    case Truth::not_decided:
+      return "not decided";
   }
   return "not decided";
 }
@@ -342,7 +349,8 @@ Truth Decomposition::theorems_2_3_apply(std::string* why) const {
     if (c.holds() == Truth::not_decided) add(undecided, c.id + " (" + c.statement + ")");
   }
   const Truth out = !refuted.empty() ? Truth::no : !undecided.empty() ? Truth::not_decided : Truth::yes;
-  if (why) *why = out == Truth::no ? "refuted: " + refuted : out == Truth::not_decided ? "not decided: " + undecided : "";
+  if (why)
+    *why = out == Truth::no ? "refuted: " + refuted : out == Truth::not_decided ? "not decided: " + undecided : "";
   return out;
 }
 
@@ -626,9 +634,10 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
             nonzero->push_back(fmt::format("({})[{},{}] = {}{}; nonzero at {}: {}", name, i + 1, j + 1,
                                            to_text(m(i, j)), where, w->point, w->value));
         } else {
-          const std::string why = test.verdict == ZeroVerdict::nonzero
-                                      ? "the numerator is a nonzero polynomial, but no rational point tried gives a value"
-                                      : test.reason;
+          const std::string why =
+              test.verdict == ZeroVerdict::nonzero
+                  ? "the numerator is a nonzero polynomial, but no rational point tried gives a value"
+                  : test.reason;
           if (side.zero == Truth::yes) side.zero = Truth::not_decided;
           if (side.undecided.empty()) side.undecided = entry + ": " + why;
           side.residuals.push_back(m(i, j));

@@ -11,8 +11,8 @@
 
 #include "analysis/blocks.hpp"
 #include "analysis/null_space_basis.hpp"
-#include "analysis/zero_set.hpp"
 #include "analysis/witness.hpp"
+#include "analysis/zero_set.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
@@ -31,8 +31,8 @@ struct Claim {
   std::string id;         // machine name, e.g. "Hs_spd"
   std::string statement;  // e.g. "Hs is symmetric positive definite"
   Verdict symbolic = Verdict::not_attempted;
-  std::string method;     // how: "exact zero test of Hs - Hsᵀ", ...
-  bool numeric = false;   // held at every sample point
+  std::string method;    // how: "exact zero test of Hs - Hsᵀ", ...
+  bool numeric = false;  // held at every sample point
   int samples = 0;
   double residual = 0;                // worst numeric residual (or -min eigenvalue for definiteness)
   std::vector<std::string> failures;  // the entries or points where it fails (or is not decided)
@@ -49,8 +49,8 @@ struct Claim {
 Truth all_hold(const std::vector<Claim>& claims);
 
 struct DecompositionOptions {
-  bool normalize = false;  // orthonormal Ds (DsᵀDs = I), as the paper assumes after eq. (7)
-  int samples = 8;         // numeric sample points per check
+  bool normalize = false;    // orthonormal Ds (DsᵀDs = I), as the paper assumes after eq. (7)
+  int samples = 8;           // numeric sample points per check
   ZeroSetOptions zero_sets;  // for the basis-degeneracy set
 };
 
@@ -58,14 +58,14 @@ struct Decomposition {
   std::vector<Block> blocks;
   bool normalized = false;
   GiNaC::matrix C, Ds, beta, S, Hs, Hr, Qs, Qsr, Qrs, Qr;
-  GiNaC::matrix M2tDs;                    // Lemma 1's test matrix M2ᵀDs (r x νs)
-  std::vector<GiNaC::ex> det_M;           // det of each block of M (degenerate where it vanishes)
-  std::vector<Claim> structure;           // Sec. II
-  bool beta_zero = false;                 // Lemma 1 verdict: β = 0 proved (false when refuted or not decided)
+  GiNaC::matrix M2tDs;                      // Lemma 1's test matrix M2ᵀDs (r x νs)
+  std::vector<GiNaC::ex> det_M;             // det of each block of M (degenerate where it vanishes)
+  std::vector<Claim> structure;             // Sec. II
+  bool beta_zero = false;                   // Lemma 1 verdict: β = 0 proved (false when refuted or not decided)
   Truth beta_verdict = Truth::not_decided;  // β = 0: yes (proved), no (an entry of M2ᵀDs with a witness), not decided
-  std::vector<std::string> beta_nonzero;  // entries of M2ᵀDs proved nonzero, each with its witness
+  std::vector<std::string> beta_nonzero;    // entries of M2ᵀDs proved nonzero, each with its witness
   std::vector<std::string> beta_undecided;  // entries of M2ᵀDs neither proved zero nor refuted, with the reason
-  Claim lemma1;                           // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
+  Claim lemma1;                             // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
   std::vector<Claim> prop1;
   // Per block: where its Ds is proved a basis (analysis/null_space_basis.hpp), and for blocks where
   // that is not proved, the basis-degeneracy set: where Ds loses column rank although As keeps full

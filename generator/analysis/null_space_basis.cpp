@@ -97,8 +97,9 @@ Verdict judge(const matrix& Ds, const Model& model, const Block& block) {
     return {BasisValidity::everywhere, fmt::format("the squares of its maximal minors add up to {}", to_text(squares))};
   for (const auto& [pick, minor] : minors)
     if (nonzero_on_bounds(minor, model, block))
-      return {BasisValidity::on_bounds,
-              fmt::format("the minor on rows ({}) keeps its sign on the bounds (interval arithmetic)", rows_text(pick))};
+      return {
+          BasisValidity::on_bounds,
+          fmt::format("the minor on rows ({}) keeps its sign on the bounds (interval arithmetic)", rows_text(pick))};
   if (nonzero_on_bounds(squares, model, block))
     return {BasisValidity::on_bounds, "the sum of squares of its maximal minors stays positive on the bounds"};
   return {};
@@ -108,9 +109,12 @@ Verdict judge(const matrix& Ds, const Model& model, const Block& block) {
 
 const char* validity_text(BasisValidity v) {
   switch (v) {
-    case BasisValidity::everywhere: return "everywhere";
-    case BasisValidity::on_bounds: return "on the bounds";
-    case BasisValidity::not_proved: return "not proved";
+    case BasisValidity::everywhere:
+      return "everywhere";
+    case BasisValidity::on_bounds:
+      return "on the bounds";
+    case BasisValidity::not_proved:
+      return "not proved";
   }
   return "";
 }

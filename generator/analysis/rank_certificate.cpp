@@ -14,7 +14,6 @@ namespace {
 using GiNaC::ex;
 using GiNaC::numeric;
 
-
 // Exact Gauss elimination: the pivot (row, column) pairs of a rational matrix.
 std::vector<std::pair<unsigned, unsigned>> pivots(std::vector<std::vector<numeric>> a) {
   std::vector<std::pair<unsigned, unsigned>> out;

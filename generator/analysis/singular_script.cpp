@@ -29,15 +29,17 @@ static std::string components_of(const Prepared& p, int k) {
   s += fmt::format("if (dim(G{0}) >= 0) {{\n  list L{0} = minAssGTZ(I{0});\n  ideal P{0}; int i{0}; poly e{0};\n", k);
   s += fmt::format("  for (i{0} = 1; i{0} <= size(L{0}); i{0}++) {{\n    P{0} = std(L{0}[i{0}]);\n", k);
   s += fmt::format("    print(\"@@C \" + string(dim(P{0})));\n", k);
-  s += fmt::format("    int j{0}; for (j{0} = 1; j{0} <= size(P{0}); j{0}++) {{ print(\"@@G \" + string(P{0}[j{0}])); }}\n", k);
+  s += fmt::format(
+      "    int j{0}; for (j{0} = 1; j{0} <= size(P{0}); j{0}++) {{ print(\"@@G \" + string(P{0}[j{0}])); }}\n", k);
   for (std::size_t t = 0; t < p.variables.size(); ++t) {
     const std::string v = p.variables[t].symbol.get_name();
     std::string others = "1";
     for (std::size_t u = 0; u < p.variables.size(); ++u)
       if (u != t) others += "*" + p.variables[u].symbol.get_name();
     s += fmt::format("    print(\"@@V {1} \" + string(reduce({2}, P{0})));\n", k, t, v);
-    s += fmt::format("    if (dim(P{0}) == 0) {{ e{0} = std(eliminate(P{0}, {2}))[1]; print(\"@@E {1} \" + string(e{0})); }}\n",
-                     k, t, others);
+    s += fmt::format(
+        "    if (dim(P{0}) == 0) {{ e{0} = std(eliminate(P{0}, {2}))[1]; print(\"@@E {1} \" + string(e{0})); }}\n", k,
+        t, others);
   }
   s += fmt::format("    kill j{0};\n  }}\n}}\nprint(\"@@D {0}\");\n", k);
   return s;
@@ -70,8 +72,6 @@ std::string real_radical_script(const Prepared& p, int k, const std::vector<std:
   for (const auto& g : generators) gens += (gens.empty() ? "" : ", ") + g;
   return ring_for(p, k) + fmt::format("ideal I{0} = realrad(ideal({1}));\n", k, gens) + components_of(p, k);
 }
-
-
 
 std::map<int, RawResult> parse_output(const std::string& out) {
   std::map<int, RawResult> results;

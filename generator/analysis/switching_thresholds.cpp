@@ -25,9 +25,10 @@ SwitchingThresholds switching_thresholds(const Model& model, const Decomposition
     t.delta_m = spec_dm, t.delta_m_source = "spec";
   } else {
     t.delta_m = D / 4;
-    t.delta_m_source = spec_dm > 0 ? fmt::format("D/4 (the spec's δm = {:.4g} leaves no gap between strips: "
-                                                 "D − 2δm = {:.4g} ≤ 0)",
-                                                 spec_dm, D - 2 * spec_dm)
+    t.delta_m_source = spec_dm > 0 ? fmt::format(
+                                         "D/4 (the spec's δm = {:.4g} leaves no gap between strips: "
+                                         "D − 2δm = {:.4g} ≤ 0)",
+                                         spec_dm, D - 2 * spec_dm)
                                    : "D/4 (not given in the spec)";
   }
   t.separation = D - 2 * t.delta_m;
@@ -39,7 +40,8 @@ SwitchingThresholds switching_thresholds(const Model& model, const Decomposition
     const Eigen::MatrixXd G = Ds.transpose() * Ds;
     const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> pencil(Hs, G);
     t.hs_gain = std::max(t.hs_gain, pencil.eigenvalues().maxCoeff());
-    t.basis_stretch = std::max(t.basis_stretch, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues().maxCoeff());
+    t.basis_stretch =
+        std::max(t.basis_stretch, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues().maxCoeff());
   }
   if (!(t.hs_gain > 0) || !(t.basis_stretch > 0) || !(t.bs_min > 0)) {
     t.reason = "Hs, DsᵀDs or bs is not positive at the sample points";

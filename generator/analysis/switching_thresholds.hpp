@@ -25,9 +25,9 @@ struct SwitchingThresholds {
   std::string D_source;
   double delta_m = 0;  // strip half-width δm
   std::string delta_m_source;
-  double separation = 0;  // D − 2δm: the distance (28) asks of every σ' in W
+  double separation = 0;                              // D − 2δm: the distance (28) asks of every σ' in W
   double bs_min = 0, hs_gain = 0, basis_stretch = 0;  // σ(bs), λ̄, c̄
-  double eps_v_bound = 0;  // εv* on ‖ṡ‖ (Lemma 2, strict: εv < εv*)
+  double eps_v_bound = 0;                             // εv* on ‖ṡ‖ (Lemma 2, strict: εv < εv*)
   double eps_v = 0;
   std::string eps_v_source;
   bool eps_v_above_bound = false;  // the spec's εv exceeds εv*: allowed, flagged

@@ -17,7 +17,6 @@ namespace {
 using GiNaC::ex;
 using GiNaC::numeric;
 
-
 numeric rational_near(double v) {
   return numeric(static_cast<long>(std::llround(v * 1024))) / 1024;  // exact, within 5e-4 of v
 }
@@ -83,7 +82,8 @@ RationalPoint rational_point(const Model& model, const PointSymbols& symbols, co
     out.trig[GiNaC::cos(a)] = c;
     out.trig[GiNaC::sin(a)] = s;
     if (described.size() < limit)
-      described += fmt::format("{}{}: (cos, sin) = ({}, {})", described.empty() ? "" : "; ", to_text(a), to_text(c), to_text(s));
+      described +=
+          fmt::format("{}{}: (cos, sin) = ({}, {})", described.empty() ? "" : "; ", to_text(a), to_text(c), to_text(s));
     if (symbols.plain.count(a)) {  // the angle itself, where it appears outside sin/cos: exactly 2 atan(u)
       out.plain[a] = 2 * GiNaC::atan(u);
       if (described.size() < limit) described += fmt::format(", {} = 2 atan({})", to_text(a), to_text(u));
@@ -104,7 +104,8 @@ RationalPoint rational_point(const Model& model, const PointSymbols& symbols, co
         v = rational_near(lo + (hi - lo) * (attempt + 1) / 8.0);
       }
     out.plain[x] = v;
-    if (described.size() < limit) described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", to_text(x), to_text(v));
+    if (described.size() < limit)
+      described += fmt::format("{}{} = {}", described.empty() ? "" : "; ", to_text(x), to_text(v));
     ++k;
   }
   return out;
@@ -148,7 +149,10 @@ std::optional<Witness> find_witness(const Model& model, const ex& residual, cons
     } catch (const std::exception&) {  // a pole of the residual at this point: try another
       continue;
     }
-    Witness w{entry, p.described.empty() ? std::string("any (the residual is constant)") : p.described, "", false,
+    Witness w{entry,
+              p.described.empty() ? std::string("any (the residual is constant)") : p.described,
+              "",
+              false,
               {p.trig, p.plain, parameters}};
     if (GiNaC::is_a<numeric>(v) && GiNaC::ex_to<numeric>(v).is_rational()) {
       if (v.is_zero()) continue;  // this point lies on the residual's zero set
@@ -173,8 +177,7 @@ std::optional<numeric> largest_residual(const ex& residual, const std::vector<Gi
   for (const auto& point : points) {
     GiNaC::exmap exact;
     for (const auto& [symbol, value] : point)
-      exact[symbol] = GiNaC::is_a<numeric>(value) ? ex(numeric(exact_rational(GiNaC::ex_to<numeric>(value))))
-                                                  : value;
+      exact[symbol] = GiNaC::is_a<numeric>(value) ? ex(numeric(exact_rational(GiNaC::ex_to<numeric>(value)))) : value;
     const auto v = evaluate_at(residual.subs(exact, GiNaC::subs_options::no_pattern), 60);
     if (!v) return std::nullopt;
     largest = std::max(largest, GiNaC::abs(*v), [](const numeric& x, const numeric& y) { return x < y; });

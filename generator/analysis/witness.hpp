@@ -46,9 +46,9 @@ std::string decimal_text(const GiNaC::numeric& x, int digits = 50);
 
 // A point where a residual is provably nonzero: the evidence that refutes a claim.
 struct Witness {
-  std::string entry;  // e.g. "Hs - Hsᵀ[1,2]"
-  std::string point;  // e.g. "theta: (cos, sin) = (3/5, 4/5); m = 1"
-  std::string value;  // the exact rational, or 50 significant digits
+  std::string entry;   // e.g. "Hs - Hsᵀ[1,2]"
+  std::string point;   // e.g. "theta: (cos, sin) = (3/5, 4/5); m = 1"
+  std::string value;   // the exact rational, or 50 significant digits
   bool exact = false;  // exact rational arithmetic; otherwise CLN at 50 and 100 digits agreeing far below |value|
   std::vector<GiNaC::exmap> substitution;  // the point, to apply in order (sin/cos, symbols, parameters)
 };

@@ -103,9 +103,8 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
         if (inside_bounds(p, *z)) break;
       }
     if (real_radical)
-      *real_radical = std::none_of(points.begin(), points.end(), [&](const Point& z) {
-        return smooth_point(p, generators, z, raw.dimension);
-      });
+      *real_radical = std::none_of(points.begin(), points.end(),
+                                   [&](const Point& z) { return smooth_point(p, generators, z, raw.dimension); });
   }
 
   // Equations in the spec's names: fixed coordinates as values, the rest as generators.
@@ -132,14 +131,18 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
     c.equations.push_back(to_text(p.ring->to_spec(g)) + " = 0");
   }
   if (raw.dimension == 0)
-    for (const auto& z : points) c.real_points.push_back(point_text(p, z) + (inside_bounds(p, z) ? "" : " (outside the bounds)"));
-  const bool some_inside = std::any_of(points.begin(), points.end(), [&](const Point& z) { return inside_bounds(p, z); });
-  c.in_bounds = some_inside ? "yes" : (none_in_bounds || (raw.dimension == 0 && !points.empty()) ? "no" : "not decided");
+    for (const auto& z : points)
+      c.real_points.push_back(point_text(p, z) + (inside_bounds(p, z) ? "" : " (outside the bounds)"));
+  const bool some_inside =
+      std::any_of(points.begin(), points.end(), [&](const Point& z) { return inside_bounds(p, z); });
+  c.in_bounds =
+      some_inside ? "yes" : (none_in_bounds || (raw.dimension == 0 && !points.empty()) ? "no" : "not decided");
   if (points.empty()) {
     c.check = "not confirmed: no real point on it was located numerically (its absence is not proved, so it is kept)";
   } else {
-    const Point& z = some_inside ? *std::find_if(points.begin(), points.end(), [&](const Point& q) { return inside_bounds(p, q); })
-                                 : points.front();
+    const Point& z =
+        some_inside ? *std::find_if(points.begin(), points.end(), [&](const Point& q) { return inside_bounds(p, q); })
+                    : points.front();
     c.check = confirm(p, generators, z, c.confirmed);
   }
   return c;
@@ -155,9 +158,12 @@ bool rank_never_drops(const Model& model, const RankDropProblem& problem) {
 
 const char* status_text(ZeroSetStatus s) {
   switch (s) {
-    case ZeroSetStatus::computed: return "computed";
-    case ZeroSetStatus::not_computed: return "not computed";
-    case ZeroSetStatus::not_applicable: return "not applicable";
+    case ZeroSetStatus::computed:
+      return "computed";
+    case ZeroSetStatus::not_computed:
+      return "not computed";
+    case ZeroSetStatus::not_applicable:
+      return "not applicable";
   }
   return "";
 }

@@ -19,13 +19,13 @@
 namespace pcdgen {
 
 struct ZeroSetComponent {
-  std::vector<std::string> equations;    // in the spec's names: "theta = 0", "l1 - l2 = 0"
-  std::vector<GiNaC::ex> ideal;          // its prime's generators in the spec's symbols
-  int dimension = 0;                     // of the component in the shape space (an angle counts once)
-  std::vector<std::string> real_points;  // zero-dimensional components: every real point
+  std::vector<std::string> equations;     // in the spec's names: "theta = 0", "l1 - l2 = 0"
+  std::vector<GiNaC::ex> ideal;           // its prime's generators in the spec's symbols
+  int dimension = 0;                      // of the component in the shape space (an angle counts once)
+  std::vector<std::string> real_points;   // zero-dimensional components: every real point
   std::string in_bounds = "not decided";  // "yes" | "no" | "not decided": a real point inside the bounds
-  bool confirmed = false;                // rank drop on it and full rank beside it, numerically
-  std::string check;                     // that evidence, or why there is none
+  bool confirmed = false;                 // rank drop on it and full rank beside it, numerically
+  std::string check;                      // that evidence, or why there is none
 };
 
 enum class ZeroSetStatus { computed, not_computed, not_applicable };
@@ -41,8 +41,8 @@ struct ZeroSet {
 
 struct RankDropProblem {
   std::vector<std::vector<GiNaC::ex>> columns;  // spanning vectors, each of length `dimension`
-  unsigned dimension = 0;                        // full rank means rank == dimension
-  std::vector<unsigned> shape;                   // the shape coordinates (indices into model.r) in play
+  unsigned dimension = 0;                       // full rank means rank == dimension
+  std::vector<unsigned> shape;                  // the shape coordinates (indices into model.r) in play
   std::string label;
   // Optional: leave out where these vectors lose rank too (their minors' zero set is saturated
   // away), e.g. a basis's degeneracy set without the constraint's own rank-drop set.
@@ -51,7 +51,7 @@ struct RankDropProblem {
 };
 
 struct ZeroSetOptions {
-  double seconds = 120;        // wall clock for one batch (one Singular run)
+  double seconds = 120;          // wall clock for one batch (one Singular run)
   unsigned max_minors = 100000;  // more maximal minors than this: not computed
 };
 

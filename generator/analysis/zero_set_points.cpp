@@ -11,7 +11,6 @@ namespace pcdgen::zero_set_detail {
 using GiNaC::ex;
 constexpr double pi = 3.141592653589793;
 
-
 double evaluate_at(const ex& e, const Prepared& p, const Point& z) {
   GiNaC::exmap at;
   for (std::size_t i = 0; i < p.variables.size(); ++i) at[p.variables[i].symbol] = z[i];
@@ -93,7 +92,8 @@ std::string number_text(double v) {
   if (std::abs(v) < 1e-12) return "0";
   for (int k : {1, 2, 3, 4, 6})
     for (int sgn : {1, -1})
-      if (std::abs(v - sgn * pi / k) < 1e-12) return fmt::format("{}pi{}", sgn < 0 ? "-" : "", k > 1 ? "/" + std::to_string(k) : "");
+      if (std::abs(v - sgn * pi / k) < 1e-12)
+        return fmt::format("{}pi{}", sgn < 0 ? "-" : "", k > 1 ? "/" + std::to_string(k) : "");
   if (std::abs(std::abs(v) - 2 * pi / 3) < 1e-12) return v < 0 ? "-2*pi/3" : "2*pi/3";
   if (std::abs(std::abs(v) - 3 * pi / 4) < 1e-12) return v < 0 ? "-3*pi/4" : "3*pi/4";
   if (std::abs(std::abs(v) - 5 * pi / 6) < 1e-12) return v < 0 ? "-5*pi/6" : "5*pi/6";
@@ -153,7 +153,8 @@ static Point nearby(const Prepared& p, const Point& z, int variant, double scale
       const double theta = angle_of(p, z, j) + d;
       w[j] = std::sin(theta);
       for (std::size_t i = 0; i < p.variables.size(); ++i)
-        if (p.variables[i].kind == RingVariable::Kind::cosine && p.variables[i].angle == v.angle) w[i] = std::cos(theta);
+        if (p.variables[i].kind == RingVariable::Kind::cosine && p.variables[i].angle == v.angle)
+          w[i] = std::cos(theta);
     }
   }
   return w;
@@ -188,7 +189,8 @@ std::vector<double> real_roots(const ex& poly, const GiNaC::symbol& x) {
   std::vector<double> c(static_cast<std::size_t>(d) + 1);
   for (int k = 0; k <= d; ++k) c[static_cast<std::size_t>(k)] = GiNaC::ex_to<GiNaC::numeric>(f.coeff(x, k)).to_double();
   Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(d, d);
-  for (int k = 0; k < d; ++k) companion(0, k) = -c[static_cast<std::size_t>(d - 1 - k)] / c[static_cast<std::size_t>(d)];
+  for (int k = 0; k < d; ++k)
+    companion(0, k) = -c[static_cast<std::size_t>(d - 1 - k)] / c[static_cast<std::size_t>(d)];
   for (int k = 1; k < d; ++k) companion(k, k - 1) = 1;
   const Eigen::VectorXcd roots = companion.eigenvalues();
   for (int k = 0; k < d; ++k) {
@@ -215,7 +217,8 @@ bool smooth_point(const Prepared& p, const std::vector<ex>& generators, const Po
     for (std::size_t j = 0; j < n; ++j) J(i, j) = evaluate_at(generators[i].diff(p.variables[j].symbol), p, z);
   const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues();
   long rank = 0;
-  for (long i = 0; i < sv.size(); ++i) rank += sv(i) > 1e-5 * std::max(1.0, sv(0));  // Newton stops near a singular point with a Jacobian of ~√residual
+  for (long i = 0; i < sv.size(); ++i)
+    rank += sv(i) > 1e-5 * std::max(1.0, sv(0));  // Newton stops near a singular point with a Jacobian of ~√residual
   return rank == static_cast<long>(n) - dimension;
 }
 

@@ -87,7 +87,8 @@ void prepare(const Model& model, const RankDropProblem& problem, Prepared& p) {
   GiNaC::matrix constant(p.dimension, 0);
   std::vector<std::vector<ex>> constants;
   for (const auto& c : p.columns)
-    if (std::all_of(c.begin(), c.end(), [](const ex& e) { return GiNaC::is_a<GiNaC::numeric>(e); })) constants.push_back(c);
+    if (std::all_of(c.begin(), c.end(), [](const ex& e) { return GiNaC::is_a<GiNaC::numeric>(e); }))
+      constants.push_back(c);
   if (constants.size() >= p.dimension) {
     GiNaC::matrix m(static_cast<unsigned>(constants.size()), p.dimension);
     for (unsigned j = 0; j < constants.size(); ++j)

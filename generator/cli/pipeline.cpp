@@ -9,9 +9,9 @@
 #include "design/design.hpp"
 
 #include "emit/system_emitter.hpp"
-#include "spec/diagnostic.hpp"
 #include "io/content_hash.hpp"
 #include "model/build_model.hpp"
+#include "spec/diagnostic.hpp"
 #include "spec/spec_reader.hpp"
 
 namespace pcdgen::cli {
@@ -50,10 +50,11 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
   // would make them blow up there, although the robot itself is regular.
   if (const Truth valid = g.decomposition.basis_valid(); valid != Truth::yes && !allow_degenerate_basis)
     throw SpecError(g.model.constraint_where.empty() ? SourceLocation{g.model.file, 1, 1} : g.model.constraint_where[0],
-                    valid == Truth::no ? "the null-space basis Ds loses rank inside the bounds where As does not (see the "
-                                    "basis-degeneracy set in the analysis report); --allow-degenerate-basis generates anyway"
-                                  : "Ds is not proved to be a basis on the bounds (see the analysis report); "
-                                    "--allow-degenerate-basis generates anyway");
+                    valid == Truth::no
+                        ? "the null-space basis Ds loses rank inside the bounds where As does not (see the "
+                          "basis-degeneracy set in the analysis report); --allow-degenerate-basis generates anyway"
+                        : "Ds is not proved to be a basis on the bounds (see the analysis report); "
+                          "--allow-degenerate-basis generates anyway");
   g.control = derive_control_terms(g.model, g.decomposition, allow_geometric_phase);
   g.control.thresholds = pbsc_thresholds(g.model, g.decomposition, g.control);
   g.spec_hash = file_hash(spec_path);

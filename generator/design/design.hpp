@@ -63,10 +63,10 @@ struct SeparationDistance {
   std::string reason;
   std::string of;  // "design" or "spec": which switching set
   double D = 0, delta_o = 0, phi_max = 0;
-  unsigned sigma = 0;           // the manifold where the minimum is attained (1-based)
-  Eigen::VectorXd witness;      // the s attaining it
-  double delta_m = -1;          // the spec's strip half-width δm, if any
-  double strip_separation = 0;  // D − 2δm: the strips' separation with the spec's δm
+  unsigned sigma = 0;             // the manifold where the minimum is attained (1-based)
+  Eigen::VectorXd witness;        // the s attaining it
+  double delta_m = -1;            // the spec's strip half-width δm, if any
+  double strip_separation = 0;    // D − 2δm: the strips' separation with the spec's δm
   double hs_max = 0, bs_min = 0;  // hs_max: c̄ λ̄ of analysis/switching_thresholds.hpp (σ̄(Hs) when DsᵀDs = I)
   double eps_v_bound = 0;  // Lemma 2: εv < 2 σ(bs) (D − 2δm) / (c̄ λ̄) (with δm = D/4 if the spec's is too wide)
   double eps_v_delta_m = 0;  // the δm used for that bound

@@ -525,8 +525,8 @@ class Builder {
       for (std::size_t g = 0; g < given.size(); ++g) {
         const std::string& key = given[g].input.text;
         for (std::size_t i = 0; i < model_.inputs.size(); ++i) {
-          const bool match = pass == 0 ? model_.agent_count > 0 && t_.inputs[i % per_agent].name == key
-                                       : model_.inputs[i].name == key;
+          const bool match =
+              pass == 0 ? model_.agent_count > 0 && t_.inputs[i % per_agent].name == key : model_.inputs[i].name == key;
           if (match) model_.actuators[i] = setup(given[g]), known[g] = true;
         }
       }
@@ -721,9 +721,9 @@ class Builder {
           for (const auto& e : goal.pbvc_profile) uses |= e.has(g.name.symbol);
           if (uses) used += (used.empty() ? "" : ", ") + g.name.name;
         }
-        error(range.name.where, fmt::format("design.vary: '{}' is not a gain of the PBVC profile ({})",
-                                            range.name.text,
-                                            used.empty() ? "the profile uses no gains" : "gains in the profile: " + used));
+        error(range.name.where,
+              fmt::format("design.vary: '{}' is not a gain of the PBVC profile ({})", range.name.text,
+                          used.empty() ? "the profile uses no gains" : "gains in the profile: " + used));
         continue;
       }
       double value = gain->value;

@@ -41,7 +41,11 @@ std::string separation_row(const Model& model, const SeparationDistance& s) {
   std::string eps = s.eps_v_delta_m == std::max(0.0, s.delta_m)
                         ? fmt::format("εv < {:.4g}", s.eps_v_bound)
                         : fmt::format("εv < {:.4g} with δm = D/4 = {:.4g}", s.eps_v_bound, s.eps_v_delta_m);
-  if (s.eps_v >= 0) eps += fmt::format("; spec εv = {:.4g}{}", s.eps_v, s.eps_v < s.eps_v_bound ? "" : " (**above Lemma 2's bound**: allowed, but the strict decrease of ϕs at switches is then not guaranteed)");
+  if (s.eps_v >= 0)
+    eps += fmt::format("; spec εv = {:.4g}{}", s.eps_v,
+                       s.eps_v < s.eps_v_bound ? ""
+                                               : " (**above Lemma 2's bound**: allowed, but the strict decrease of ϕs "
+                                                 "at switches is then not guaranteed)");
   std::string witness;
   for (Eigen::Index i = 0; i < s.witness.size() && i < 6; ++i)
     witness += fmt::format("{}{} = {:.4g}", i ? ", " : "", model.s[i].name, s.witness(i));
@@ -234,9 +238,10 @@ std::string designed_spec(const std::string& spec_text, const Model& model, cons
   if (design.profile.evaluated)
     what += fmt::format("\n# - control.gains of the profile: margin {:.6g} over {:.4g} s (the original's {:.6g})",
                         design.profile.margin, design.profile.window, design.profile.hand_margin);
-  return fmt::format("# {} with the design of `pcdgen design` put in:{}\n# Re-emitted by pcdgen: the original's comments "
-                     "are not kept.\n{}\n",
-                     model.file, what, out.c_str());
+  return fmt::format(
+      "# {} with the design of `pcdgen design` put in:{}\n# Re-emitted by pcdgen: the original's comments "
+      "are not kept.\n{}\n",
+      model.file, what, out.c_str());
 }
 
 }  // namespace pcdgen

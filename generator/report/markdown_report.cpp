@@ -75,8 +75,9 @@ std::string claims_table(const std::vector<Claim>& claims) {
   }
   for (const auto& c : claims) {
     if (c.witness)
-      out += fmt::format("\n- {}: refuted by the witness `{}` = {} at {} ({})", c.id, c.witness->entry, c.witness->value,
-                         c.witness->point, c.witness->exact ? "exact rational arithmetic" : "CLN at 50 and 100 digits");
+      out +=
+          fmt::format("\n- {}: refuted by the witness `{}` = {} at {} ({})", c.id, c.witness->entry, c.witness->value,
+                      c.witness->point, c.witness->exact ? "exact rational arithmetic" : "CLN at 50 and 100 digits");
     if (c.symbolic == Verdict::not_decided)
       out += fmt::format("\n- {}: not decided: {}; {}", c.id, c.undecided, c.evidence);
   }
@@ -250,7 +251,7 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
     md += fmt::format("| {} | {} / {} | {} | {} | {} | {} |\n", name, r.rank, r.dimension, mark(r.controllable),
                       r.depth, growth, singular);
   };
-  row(d.beta_zero                     ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)"
+  row(d.beta_zero                   ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)"
       : d.beta_verdict == Truth::no ? "Lemma 3 (does not apply: β ≠ 0)"
                                     : "Lemma 3 (not established: β = 0 not decided)",
       "Lemma 3", c.lemma3);

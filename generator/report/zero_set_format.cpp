@@ -69,10 +69,8 @@ nlohmann::json zero_sets_json(const std::vector<ZeroSet>& sets) {
                             {"confirmed", c.confirmed},
                             {"check", c.check}});
     }
-    out.push_back({{"block", z.label},
-                   {"status", status_text(z.status)},
-                   {"reason", z.reason},
-                   {"components", components}});
+    out.push_back(
+        {{"block", z.label}, {"status", status_text(z.status)}, {"reason", z.reason}, {"components", components}});
   }
   return out;
 }

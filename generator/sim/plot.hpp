@@ -9,7 +9,7 @@ namespace pcdgen {
 struct PlotRequest {
   std::string csv, png, title;
   std::vector<std::string> s_names, r_names;
-  double t_stop = -1;  // a vertical marker where the stopping criterion fired
+  double t_stop = -1;                    // a vertical marker where the stopping criterion fired
   std::vector<std::string> input_names;  // commanded and applied inputs panel (empty: none)
 };
 

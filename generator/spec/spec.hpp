@@ -136,8 +136,8 @@ struct DesignRange {
 
 struct DesignSpec {
   bool present = false;
-  std::optional<int> points;     // switching configurations to place
-  std::optional<double> window;  // [s] horizon of the profile's excitation Gramian
+  std::optional<int> points;      // switching configurations to place
+  std::optional<double> window;   // [s] horizon of the profile's excitation Gramian
   std::vector<DesignRange> vary;  // PBVC profile gains
   SourceLocation where;
 };

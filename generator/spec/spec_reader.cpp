@@ -330,8 +330,9 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
   }
   if (const auto w = n["pbsc"]) {
     rd.expect_map(w, "control.pbsc");
-    rd.check_keys(w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "eps_dr", "settle", "separation", "gains"},
-                  "'control.pbsc'");
+    rd.check_keys(
+        w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "eps_dr", "settle", "separation", "gains"},
+        "'control.pbsc'");
     if (w["gains"]) read_parameters(rd, w["gains"], c.pbsc.gains, "control.pbsc.gains");
     c.pbsc.present = true;
     c.pbsc.where = rd.at(w);
@@ -457,8 +458,7 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
                     "a spec file is a YAML mapping (system:, coordinates:, ...), not " + std::string(kind_name(root)));
   rd.check_keys(root,
                 {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix",
-                 "potential_energy", "constraints", "actuation", "bounds", "agents", "control", "simulation",
-                 "design"},
+                 "potential_energy", "constraints", "actuation", "bounds", "agents", "control", "simulation", "design"},
                 "the spec");
   Spec spec;
   spec.file = rd.file();

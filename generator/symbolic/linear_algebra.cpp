@@ -73,8 +73,7 @@ matrix null_space(const matrix& a) { return basis_from(a, row_reduce(a)); }
 
 matrix null_space_with_pivots(const matrix& a, const std::vector<unsigned>& pivots) {
   const RowReduction rr = row_reduce(a, pivots);
-  if (rr.pivot_columns.size() != pivots.size() ||
-      !std::equal(pivots.begin(), pivots.end(), rr.pivot_columns.begin()))
+  if (rr.pivot_columns.size() != pivots.size() || !std::equal(pivots.begin(), pivots.end(), rr.pivot_columns.begin()))
     return matrix(0, 0);
   return basis_from(a, rr);
 }

@@ -149,7 +149,8 @@ struct RootsToSymbols : GiNaC::map_function {
   ex operator()(const ex& e) override {
     if (GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1))) {
       const auto x = GiNaC::ex_to<GiNaC::numeric>(e.op(1));
-      if (x.is_rational() && !x.is_integer() && x.denom() == 2) return GiNaC::pow(root_for((*this)(e.op(0))), x.numer());
+      if (x.is_rational() && !x.is_integer() && x.denom() == 2)
+        return GiNaC::pow(root_for((*this)(e.op(0))), x.numer());
     }
     return e.map(*this);
   }
@@ -223,7 +224,8 @@ ZeroTest zero_test_impl(const ex& e, bool classify) {
   // The remainder a + b*S is a nonzero polynomial in independent quantities; the expression is a
   // nonzero function unless its denominator vanishes identically too (then it is nowhere defined).
   ex denominator = nd.op(1).expand();
-  if (!trig.pairs.empty() && is_polynomial_in_trig(denominator, trig)) denominator = reduce_trig(denominator, trig, false);
+  if (!trig.pairs.empty() && is_polynomial_in_trig(denominator, trig))
+    denominator = reduce_trig(denominator, trig, false);
   if (denominator.is_zero()) return {ZeroVerdict::undecided, "the denominator vanishes identically"};
   return {ZeroVerdict::nonzero, ""};
 }

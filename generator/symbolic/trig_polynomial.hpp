@@ -17,11 +17,11 @@
 namespace pcdgen {
 
 struct RingVariable {
-  GiNaC::symbol symbol;      // the ring's own variable (x1, S1, C1)
-  GiNaC::ex coordinate;      // the spec's coordinate it stands for
-  std::string name;          // the spec's name, for reports
+  GiNaC::symbol symbol;  // the ring's own variable (x1, S1, C1)
+  GiNaC::ex coordinate;  // the spec's coordinate it stands for
+  std::string name;      // the spec's name, for reports
   enum class Kind { plain, sine, cosine } kind = Kind::plain;
-  unsigned angle = 0;        // for sine/cosine: index into TrigRing::angles
+  unsigned angle = 0;           // for sine/cosine: index into TrigRing::angles
   double lower = 0, upper = 0;  // bounds of the coordinate (angles: of θ itself)
   bool bounded = false;
 };
@@ -45,7 +45,7 @@ class TrigRing {
   // The variables actually used so far, in a fixed order: plain, then (S, C) per angle.
   std::vector<RingVariable> variables() const;
   std::vector<GiNaC::ex> circle_relations() const;  // S² + C² − 1 per angle in use
-  GiNaC::symtab symbol_table() const;  // name -> ring symbol, for reading Singular's output
+  GiNaC::symtab symbol_table() const;               // name -> ring symbol, for reading Singular's output
 
  private:
   GiNaC::ex to_polynomial(const GiNaC::ex& e, std::string& why);

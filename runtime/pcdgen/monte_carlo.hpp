@@ -57,9 +57,8 @@ Vec<Model::n> draw_initial_configuration(const Vec<Model::n>& q0, const MonteCar
 }
 
 template <class Model>
-MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Model::Gains& G,
-                              const Vec<Model::n>& q0, SimulationSettings settings, const MonteCarloSettings& mc,
-                              unsigned seed) {
+MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q0,
+                              SimulationSettings settings, const MonteCarloSettings& mc, unsigned seed) {
   settings.realism.seed = seed;
   settings.progress = false;
   State<Model> x;
@@ -74,7 +73,8 @@ MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Mo
   r.error_s = s.error_s_final;
   r.error_r = s.error_r_max;
   for (const auto& in : s.inputs)
-    r.peak_u_cmd = std::max(r.peak_u_cmd, in.peak_u_cmd), r.limited_fraction = std::max(r.limited_fraction, in.limited_fraction);
+    r.peak_u_cmd = std::max(r.peak_u_cmd, in.peak_u_cmd),
+    r.limited_fraction = std::max(r.limited_fraction, in.limited_fraction);
   r.success = r.stopped && r.error_s <= mc.position_tolerance && r.error_r <= mc.heading_tolerance;
   return r;
 }

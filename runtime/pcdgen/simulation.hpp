@@ -43,7 +43,7 @@ struct SimulationSummary {
   double t_stop = -1;
   double t_end = 0;
   double phi_s_final = 0, kappa_s_final = 0, error_final = 0, error_s_final = 0, error_r_final = 0;
-  double error_r_max = 0;  // the largest |r_i − r_d,i| (wrapped for angles): a heading error, in radians
+  double error_r_max = 0;              // the largest |r_i − r_d,i| (wrapped for angles): a heading error, in radians
   double max_constraint_residual = 0;  // max ‖As ṡ‖ over the samples
   unsigned status = status_ok;
   double status_time = -1;  // first time a status flag was raised

@@ -100,7 +100,8 @@ struct EventLog {
   std::array<int, max_events> sigma{};
   std::array<SwitchEvent, max_events> events{};
   void record(const SwitchEvent& e) noexcept {
-    if (count < max_events) time[count] = e.t, phi_s[count] = e.phi_s, sigma[count] = e.sigma, events[count] = e, ++count;
+    if (count < max_events)
+      time[count] = e.t, phi_s[count] = e.phi_s, sigma[count] = e.sigma, events[count] = e, ++count;
   }
   void record(double t, double phi, int s) noexcept {
     SwitchEvent e;
@@ -138,10 +139,10 @@ struct PbvcSupervisor {
 // Theorem 3's switching rule. delta_m, eps_v, separation come from the generated Gains (computed
 // at generation from the separation D of the manifolds and Lemma 2, see the header's comment).
 struct PbscSettings {
-  double delta_m = 0.05;      // 2) dist(s, G_σ(i)) ≤ δm
-  double eps_v = 0.05;        // 3) ‖ṡ‖ ≤ εv
-  double eps_v_bound = 0;     // Lemma 2's εv* (0: unknown); εv ≥ εv* is allowed but flagged
-  double separation = 0;      // (28): only σ' with dist(s, Ḡσ') ≥ D − 2δm
+  double delta_m = 0.05;   // 2) dist(s, G_σ(i)) ≤ δm
+  double eps_v = 0.05;     // 3) ‖ṡ‖ ≤ εv
+  double eps_v_bound = 0;  // Lemma 2's εv* (0: unknown); εv ≥ εv* is allowed but flagged
+  double separation = 0;   // (28): only σ' with dist(s, Ḡσ') ≥ D − 2δm
   // Practice, not Theorem 3: also wait until r has settled at r_σ in position and rate, so the
   // r-loop's transient has died out. Off with settle = false.
   bool settle = true;
@@ -208,7 +209,8 @@ struct PbscSupervisor {
       if (k == sigma) continue;
       Vec<Model::nr> r;
       Model::switching_configuration(P, G, k, r);
-      const double strip = std::max(0.0, manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q)) - settings.delta_m);
+      const double strip =
+          std::max(0.0, manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q)) - settings.delta_m);
       if (strip >= settings.separation && strip > best_distance) best = k, best_distance = strip;
     }
     if (best < 0) {

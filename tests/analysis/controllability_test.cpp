@@ -83,7 +83,7 @@ kinetic_energy: m/2*(dx1^2 + dx2^2 + dl^2)
 constraints: [l*dx1 + l^2*dx2]
 bounds: {l: [0.5, 2]}
 )",
-                                                            "degenerate.yaml")));
+                                                      "degenerate.yaml")));
   EXPECT_EQ(components(r.c.constraint_singular_set), std::vector<std::string>{"l = 0"});
   EXPECT_TRUE(components(from_file("vertical_coin.yaml").c.constraint_singular_set).empty());
 }
@@ -96,7 +96,7 @@ coordinates: {s: [x1, x2], r: [th]}
 kinetic_energy: m/2*(dx1^2 + dx2^2) + I/2*dth^2
 constraints: [dx1 - dx2]
 )",
-                                                            "integrable.yaml")));
+                                                      "integrable.yaml")));
   EXPECT_FALSE(r.c.lemma3.controllable);
   EXPECT_FALSE(r.c.chow.controllable);
   EXPECT_EQ(r.c.lemma3.rank, 1u);
@@ -106,8 +106,8 @@ constraints: [dx1 - dx2]
 }
 
 TEST(Controllability, Lemma3AndChowAgreeOnEverySystem) {
-  for (const char* name : {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml",
-                           "wmr_experiment3.yaml"}) {
+  for (const char* name :
+       {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml", "wmr_experiment3.yaml"}) {
     SCOPED_TRACE(name);
     const Result r = from_file(name);
     EXPECT_TRUE(r.c.agree);
@@ -145,11 +145,10 @@ control:
   EXPECT_NEAR(e1.switching_set.margin, 0.0, 1e-9);
 }
 
-
 // The second proof of every rank: exact rational arithmetic at a rational point.
 TEST(RankCertificate, EverySystemsRankIsCertifiedAtARationalPoint) {
-  for (const char* name : {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml",
-                           "wmr_experiment3.yaml"}) {
+  for (const char* name :
+       {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.yaml", "wmr_formation4.yaml", "wmr_experiment3.yaml"}) {
     const Result r = from_file(name);
     EXPECT_TRUE(r.c.lemma3.certified()) << name;
     EXPECT_TRUE(r.c.chow.certified()) << name;

@@ -111,7 +111,8 @@ TEST_P(NewSystem, MatchesTheHandDerivedVerdicts) {
     } catch (const SpecErrors& e) {
       ASSERT_FALSE(e.errors().empty());
       EXPECT_EQ(e.errors()[0].where().line, want["error"]["line"].get<int>());
-      EXPECT_NE(std::string(e.what()).find(want["error"]["contains"].get<std::string>()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(want["error"]["contains"].get<std::string>()), std::string::npos)
+          << e.what();
     }
     return;
   }

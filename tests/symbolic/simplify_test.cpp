@@ -61,9 +61,9 @@ TEST(ZeroVerdict, SquareRootsOfAnOrthonormalisedBasisReduceToZero) {
   EXPECT_EQ(zero_test(x.diff(l) * dl - dl / pow(g, GiNaC::numeric(3, 2))).verdict, ZeroVerdict::zero);
   // sqrt(g)³/g = sqrt(g) with g depending on an angle: R² = g and sin² + cos² = 1 together.
   const ex h = 2 + sin(t);
-  EXPECT_EQ(zero_test(pow(h, GiNaC::numeric(3, 2)) / h - GiNaC::sqrt(2 + sin(t) * (pow(sin(t), 2) + pow(cos(t), 2))))
-                .verdict,
-            ZeroVerdict::zero);
+  EXPECT_EQ(
+      zero_test(pow(h, GiNaC::numeric(3, 2)) / h - GiNaC::sqrt(2 + sin(t) * (pow(sin(t), 2) + pow(cos(t), 2)))).verdict,
+      ZeroVerdict::zero);
 }
 
 TEST(ZeroVerdict, NonzeroIsDecidedOnlyInTheRationalTrigonometricClass) {
