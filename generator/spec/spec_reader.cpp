@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -689,7 +690,43 @@ std::string name_problem(const std::string& name) {
   return "";
 }
 
+namespace {
+
+// A spec is UTF-8 text: a stray byte would otherwise reach the JSON writer (which rejects it) or
+// the generated code. The first invalid byte is located (1-based line, column in bytes).
+void check_utf8(const std::string& text, const std::string& file) {
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    std::size_t length = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size() && !(b == 0xC0 || b == 0xC1 || b > 0xF4);
+    for (std::size_t k = 1; valid && k < length; ++k) valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (valid && length == 3) {  // no overlong forms, no surrogates
+      const auto c = static_cast<unsigned char>(text[i + 1]);
+      valid = !(b == 0xE0 && c < 0xA0) && !(b == 0xED && c >= 0xA0);
+    }
+    if (valid && length == 4) {
+      const auto c = static_cast<unsigned char>(text[i + 1]);
+      valid = !(b == 0xF0 && c < 0x90) && !(b == 0xF4 && c >= 0x90);
+    }
+    if (!valid) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", b);
+      throw SpecError({file, line, column},
+                      std::string("invalid UTF-8 byte ") + hex + ": a spec file must be UTF-8 text");
+    }
+    if (b == '\n')
+      ++line, column = 1;
+    else
+      ++column;
+    i += length;
+  }
+}
+
+}  // namespace
+
 Spec read_spec_text(const std::string& text, const std::string& file) {
+  check_utf8(text, file);
   const Reader rd(file, text);
   YAML::Node root;
   try {

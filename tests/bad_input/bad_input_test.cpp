@@ -215,6 +215,7 @@ const BadSpec kCases[] = {
     {"actuator_delay_too_long", 15, 21, {"between 0 and 64"}},
     {"actuator_no_load_speed_alone", 15, 45, {"'actuation.actuators.u_roll.no_load_speed' needs a stall_torque"}},
     {"actuator_not_a_mapping", 15, 13, {"'actuation.actuators.u_roll' must be a mapping, not a scalar"}},
+    {"invalid_utf8", 3, 18, {"invalid UTF-8 byte 0xFF"}},
 };
 // clang-format on
 
