@@ -96,6 +96,9 @@ class Reader {
     in >> v;
     if (in.fail() || !in.eof() || !std::isfinite(v))
       fail(n, "'" + what + "' must be a finite number, not '" + text + "'");
+    // Subnormal numbers underflow in CLN's floating point (and are no physical value anyway).
+    if (v != 0 && !std::isnormal(v))
+      fail(n, "'" + what + "' = " + text + " is too close to zero to compute with (|x| < 2.2e-308)");
     return v;
   }
 

@@ -216,6 +216,7 @@ const BadSpec kCases[] = {
     {"actuator_no_load_speed_alone", 15, 45, {"'actuation.actuators.u_roll.no_load_speed' needs a stall_torque"}},
     {"actuator_not_a_mapping", 15, 13, {"'actuation.actuators.u_roll' must be a mapping, not a scalar"}},
     {"invalid_utf8", 3, 18, {"invalid UTF-8 byte 0xFF"}},
+    {"parameter_subnormal", 3, 34, {"too close to zero to compute with"}},
 };
 // clang-format on
 

@@ -1,0 +1,8 @@
+# Bad input: a parameter value too small for floating point (subnormal; CLN would underflow)
+system: coin
+parameters: {m: 2.0, J: 1.5, Ih: 1e-310, rho: 1.0}
+coordinates: {s: [x, y, phi], r: [theta]}
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2
+constraints:
+  - dx - rho*cos(theta)*dphi
+  - dy - rho*sin(theta)*dphi
