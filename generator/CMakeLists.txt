@@ -8,6 +8,8 @@ add_library(pcdgen_core STATIC
   symbolic/trig_polynomial.cpp
   symbolic/real_algebra.cpp
   io/subprocess.cpp
+  io/interrupt_guard.cpp
+  io/temporary_directory.cpp
   analysis/zero_set.cpp
   analysis/zero_set_problem.cpp
   analysis/zero_set_points.cpp
@@ -47,6 +49,7 @@ add_library(pcdgen_core STATIC
   emit/output.cpp
   emit/template_renderer.cpp
   emit/system_emitter.cpp
+  sim/simulator_cache.cpp
   sim/simulator_build.cpp
   sim/plot.cpp
 )

@@ -37,3 +37,19 @@ set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)
 add_test(NAME design_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(design_cli PROPERTIES TIMEOUT 300)
+
+# Simulator cache and process handling (issue 11, items 1 and 7). The fixture compiles the coin's
+# simulator once; the tests then build cache entries by copying it (tests/cli/copying_cxx.sh).
+set(PCDGEN_TEST_PREBUILT ${PROJECT_BINARY_DIR}/test-simulators)
+add_test(NAME simulator_prebuilt
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulator_prebuilt.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
+          ${PCDGEN_TEST_PREBUILT})
+set_tests_properties(simulator_prebuilt PROPERTIES FIXTURES_SETUP coin_simulator TIMEOUT 600)
+add_test(NAME simulator_cache
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulator_cache_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
+          ${PCDGEN_TEST_PREBUILT})
+set_tests_properties(simulator_cache PROPERTIES FIXTURES_REQUIRED coin_simulator TIMEOUT 300)
+add_test(NAME simulate_hostile_paths
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_hostile_paths_test.sh $<TARGET_FILE:pcdgen>
+          ${PROJECT_SOURCE_DIR} ${PCDGEN_TEST_PREBUILT})
+set_tests_properties(simulate_hostile_paths PROPERTIES FIXTURES_REQUIRED coin_simulator TIMEOUT 300)

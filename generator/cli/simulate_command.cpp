@@ -1,16 +1,19 @@
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/pipeline.hpp"
 #include "emit/template_renderer.hpp"
+#include "io/atomic_file.hpp"
+#include "io/interrupt_guard.hpp"
+#include "io/subprocess.hpp"
+#include "io/temporary_directory.hpp"
 #include "sim/plot.hpp"
 #include "sim/simulator_build.hpp"
 
@@ -22,23 +25,160 @@ namespace {
 struct SimulateOptions {
   std::string spec, controller = "pbvc", out = "out";
   double t_final = 0, dt = 0, rate = 0;
-  double delta_m = -1, eps_v = -1, eps_r = -1, separation = -1;
-  bool no_plot = false, quiet = false, realism = false, no_realism = false;
+  double delta_m = -1, eps_v = -1, eps_r = -1, eps_dr = -1, separation = -1;
+  bool no_settle = false, no_plot = false, quiet = false, realism = false, no_realism = false;
   std::map<std::string, double> realism_values;
   int seed = 0, monte_carlo = 0;
   std::map<std::string, double> monte_carlo_values;  // --mc-box-s, --mc-box-r, --mc-position-tol, --mc-heading-tol
 };
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
   std::vector<std::string> out;
   for (const auto& s : v) out.push_back(s.name);
   return out;
+}
+
+std::string read_output(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("the simulator did not write " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json parse_summary(const std::string& text, const std::string& what) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("the simulator wrote an unreadable " + what + ": " + e.what());
+  }
+}
+
+void make_output_directory(const std::string& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw OutputError(out + ": error: cannot make the output directory: " +
+                      (ec ? ec.message() : std::string("it exists and is not a directory")));
+}
+
+// The simulator's options, in its own syntax (templates/simulate_main.cpp.mustache).
+std::vector<std::string> simulator_arguments(const SimulateOptions& o) {
+  std::vector<std::string> a = {"--controller", o.controller};
+  auto number = [&](const std::string& flag, double v) { a.insert(a.end(), {flag, fmt::format("{:.17g}", v)}); };
+  if (o.realism) a.push_back("--realism");
+  if (o.no_realism) a.push_back("--no-realism");
+  for (const auto& [flag, value] : o.realism_values) number("--" + flag, value);
+  if (o.seed > 0) a.insert(a.end(), {"--seed", std::to_string(o.seed)});
+  if (o.t_final > 0) number("--t-final", o.t_final);
+  if (o.quiet) a.push_back("--quiet");
+  if (o.monte_carlo > 0) {
+    a.insert(a.end(), {"--monte-carlo", std::to_string(o.monte_carlo)});
+    for (const auto& [flag, value] : o.monte_carlo_values) number("--" + flag, value);
+    return a;
+  }
+  if (o.dt > 0) number("--dt", o.dt);
+  if (o.rate > 0) number("--rate", o.rate);
+  if (o.delta_m >= 0) number("--delta-m", o.delta_m);
+  if (o.eps_v >= 0) number("--eps-v", o.eps_v);
+  if (o.eps_r >= 0) number("--eps-r", o.eps_r);
+  if (o.eps_dr >= 0) number("--eps-dr", o.eps_dr);
+  if (o.no_settle) a.push_back("--no-settle");
+  if (o.separation >= 0) number("--separation", o.separation);
+  return a;
+}
+
+// Runs the checked simulator binary (by its open descriptor) without a shell; its progress and
+// messages go to pcdgen's standard error. Returns its exit code.
+int run_simulator(const SimulatorBuild& build, const std::vector<std::string>& arguments) {
+  std::vector<std::string> argv = {build.binary};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  SubprocessOptions options;
+  options.limits = {0, 0};  // as long as the run asks for; Ctrl-C stops it
+  options.out = {ChildStream::inherit};
+  options.err = {ChildStream::inherit};
+  options.executable_fd = build.executable.get();
+  const SubprocessResult r = run_process(argv, "", options);
+  if (!r.started) throw std::runtime_error("cannot run the simulator " + build.binary + ": " + r.error);
+  if (r.exit_code < 0) throw std::runtime_error("the simulator " + build.binary + " " + r.error);
+  return r.exit_code;
+}
+
+// Compiles (or takes from the cache) and runs the simulator. It writes into a private temporary
+// directory; the results are then installed all together (write_files_atomically), so a failed
+// or interrupted run changes nothing in --out, and no user path reaches the simulator, gnuplot
+// or a shell.
+int run_simulation(const SimulateOptions& o, const Generated& g, const std::string& main_source) {
+  const InterruptGuard guard;  // declared first: it re-raises a signal after the cleanup below
+  const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet);
+  if (!o.quiet)
+    std::cerr << (build.cached ? "pcdgen: simulator from cache: "
+                  : build.kept ? "pcdgen: compiled simulator: "
+                               : "pcdgen: compiled simulator (not kept): ")
+              << build.binary << "\n";
+  const TemporaryDirectory work("simulate");
+  const std::string stem = (fs::path(o.out) / (g.model.system + "-" + o.controller)).string();
+  std::vector<std::string> arguments = simulator_arguments(o);
+
+  if (o.monte_carlo > 0) {
+    const std::string mc = stem + "-montecarlo.json", produced = work.file("montecarlo.json");
+    arguments.insert(arguments.end(), {"--json", produced});
+    if (const int code = run_simulator(build, arguments); code != 0)
+      throw std::runtime_error(fmt::format("the Monte Carlo run failed (exit {})", code));
+    const std::string text = read_output(produced);
+    const nlohmann::json r = parse_summary(text, "Monte Carlo summary");
+    check_interrupt();
+    make_output_directory(o.out);
+    write_files_atomically({{mc, text}});
+    std::cout << fmt::format(
+        "{} {} Monte Carlo over {} runs: stopped {:.0f}%, success {:.0f}% (position ≤ {:.4g}, shape ≤ {:.4g} rad); "
+        "position error median {:.4g}, p90 {:.4g}, worst {:.4g}\nwrote {}\n",
+        g.model.system, o.controller, r["count"].get<int>(), 100 * r["stop_rate"].get<double>(),
+        100 * r["success_rate"].get<double>(), r["success_rule"]["position_tolerance"].get<double>(),
+        r["success_rule"]["heading_tolerance_rad"].get<double>(), r["error_s_final"]["median"].get<double>(),
+        r["error_s_final"]["p90"].get<double>(), r["error_s_final"]["worst"].get<double>(), mc);
+    return 0;
+  }
+
+  const std::string csv = stem + ".csv", json = stem + ".json", png = stem + ".png";
+  const std::string produced_csv = work.file("run.csv"), produced_json = work.file("run.json");
+  arguments.insert(arguments.end(), {"--csv", produced_csv, "--json", produced_json});
+  const int status = run_simulator(build, arguments);
+  if (status != 0 && status != 4) throw std::runtime_error(fmt::format("the simulator failed (exit {})", status));
+  std::vector<std::pair<std::string, std::string>> outputs = {{csv, read_output(produced_csv)},
+                                                              {json, read_output(produced_json)}};
+  const nlohmann::json summary = parse_summary(outputs[1].second, "summary");
+  bool plotted = false;
+  if (!o.no_plot) {
+    PlotRequest plot{produced_csv,
+                     work.file("plot.png"),
+                     fmt::format("{} — {}", g.model.system, o.controller == "pbvc" ? "PBVC" : "PBSC"),
+                     names(g.model.s),
+                     names(g.model.r),
+                     summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>(),
+                     names(g.model.inputs)};
+    std::string error;
+    plotted = run_gnuplot(plot, work.path(), error);
+    if (plotted)
+      outputs.emplace_back(png, read_output(plot.png));
+    else
+      std::cerr << "pcdgen: warning: no plot: " << error
+                << (fs::exists(png) ? "; the existing " + png + " is from an earlier run" : std::string()) << "\n";
+  }
+  check_interrupt();
+  make_output_directory(o.out);
+  write_files_atomically(outputs);
+  std::cout << fmt::format(
+      "{} {}: converged = {}, t_stop = {}, phi_s = {:.4g}, error = {:.4g}\n", g.model.system, o.controller,
+      summary["converged"].get<bool>() ? "yes" : "no",
+      summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
+      summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
+  std::cout << "wrote " << csv << ", " << json << (plotted ? ", " + png : "") << "\n";
+  if (summary["status"] != "ok") {
+    std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";
+    return 4;
+  }
+  return 0;
 }
 }  // namespace
 
@@ -58,6 +198,8 @@ std::function<int()> add_simulate(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--eps-v", o->eps_v, "PBSC: switch only when ‖νs‖ ≤ εv")->check(CLI::NonNegativeNumber);
   cmd->add_option("--eps-r", o->eps_r, "PBSC: switch only when |r − rσ| ≤ εr")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--eps-dr", o->eps_dr, "PBSC, practice: also wait for max|dr| ≤ x")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-settle", o->no_settle, "PBSC: no practice check (Theorem 3's conditions only)");
   cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--realism", o->realism, "emulate a real robot (Sec. V-D) with the spec's simulation.realism values");
   cmd->add_flag("--no-realism", o->no_realism, "ideal plant and sensing even if the spec has simulation.realism");
@@ -97,90 +239,11 @@ std::function<int()> add_simulate(CLI::App& app) {
     data.set("spec_hash", g.spec_hash);
     const std::string main_source =
         render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
-    const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source);
-    if (!o->quiet)
-      std::cerr << (build.cached ? "pcdgen: simulator from cache: " : "pcdgen: compiled simulator: ") << build.binary
-                << "\n";
-
-    fs::create_directories(o->out);
-    const std::string stem = (fs::path(o->out) / (g.model.system + "-" + o->controller)).string();
-    const std::string csv = stem + ".csv", json = stem + ".json", png = stem + ".png";
-    const std::string tmp = "." + std::to_string(::getpid()) + ".tmp";
-    std::string realism_args;
-    if (o->realism) realism_args += " --realism";
-    if (o->no_realism) realism_args += " --no-realism";
-    for (const auto& [flag, value] : o->realism_values) realism_args += fmt::format(" --{} {:.17g}", flag, value);
-    if (o->seed > 0) realism_args += fmt::format(" --seed {}", o->seed);
-    if (o->monte_carlo > 0) {
-      const std::string mc = stem + "-montecarlo.json";
-      std::string command = quote(build.binary) + " --controller " + o->controller + realism_args +
-                            fmt::format(" --monte-carlo {} --json ", o->monte_carlo) + quote(mc + tmp);
-      if (o->t_final > 0) command += fmt::format(" --t-final {:.17g}", o->t_final);
-      for (const auto& [flag, value] : o->monte_carlo_values) command += fmt::format(" --{} {:.17g}", flag, value);
-      if (o->quiet) command += " --quiet";
-      const int code = std::system(command.c_str());
-      if (!(WIFEXITED(code) && WEXITSTATUS(code) == 0)) {
-        fs::remove(mc + tmp);
-        throw std::runtime_error("the Monte Carlo run failed: " + command);
-      }
-      fs::rename(mc + tmp, mc);
-      std::ifstream in(mc);
-      const nlohmann::json r = nlohmann::json::parse(in);
-      std::cout << fmt::format(
-          "{} {} Monte Carlo over {} runs: stopped {:.0f}%, success {:.0f}% (position ≤ {:.4g}, shape ≤ {:.4g} rad); "
-          "position error median {:.4g}, p90 {:.4g}, worst {:.4g}\nwrote {}\n",
-          g.model.system, o->controller, r["count"].get<int>(), 100 * r["stop_rate"].get<double>(),
-          100 * r["success_rate"].get<double>(), r["success_rule"]["position_tolerance"].get<double>(),
-          r["success_rule"]["heading_tolerance_rad"].get<double>(), r["error_s_final"]["median"].get<double>(),
-          r["error_s_final"]["p90"].get<double>(), r["error_s_final"]["worst"].get<double>(), mc);
-      return 0;
+    try {
+      return run_simulation(*o, g, main_source);
+    } catch (const Interrupted& e) {
+      return 128 + e.signal();  // only if the re-raised signal did not end pcdgen (a caller's handler)
     }
-    std::string command = quote(build.binary) + " --controller " + o->controller + realism_args + " --csv " +
-                          quote(csv + tmp) + " --json " + quote(json + tmp);
-    auto option = [&](const char* flag, double v, bool given) {
-      if (given) command += fmt::format(" {} {:.17g}", flag, v);
-    };
-    option("--t-final", o->t_final, o->t_final > 0);
-    option("--dt", o->dt, o->dt > 0);
-    option("--rate", o->rate, o->rate > 0);
-    option("--delta-m", o->delta_m, o->delta_m >= 0);
-    option("--eps-v", o->eps_v, o->eps_v >= 0);
-    option("--eps-r", o->eps_r, o->eps_r >= 0);
-    option("--separation", o->separation, o->separation >= 0);
-    if (o->quiet) command += " --quiet";
-    const int code = std::system(command.c_str());
-    const int status = WIFEXITED(code) ? WEXITSTATUS(code) : 128;
-    if (status != 0 && status != 4) {
-      fs::remove(csv + tmp);
-      fs::remove(json + tmp);
-      throw std::runtime_error(fmt::format("the simulator failed (exit {}): {}", status, command));
-    }
-    fs::rename(csv + tmp, csv);
-    fs::rename(json + tmp, json);
-    std::ifstream in(json);
-    const nlohmann::json summary = nlohmann::json::parse(in);
-    if (!o->no_plot) {
-      PlotRequest plot{csv,
-                       png,
-                       fmt::format("{} — {}", g.model.system, o->controller == "pbvc" ? "PBVC" : "PBSC"),
-                       names(g.model.s),
-                       names(g.model.r),
-                       summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>(),
-                       names(g.model.inputs)};
-      std::string error;
-      if (!run_gnuplot(gnuplot_script(plot), error)) std::cerr << "pcdgen: warning: no plot: " << error << "\n";
-    }
-    std::cout << fmt::format(
-        "{} {}: converged = {}, t_stop = {}, phi_s = {:.4g}, error = {:.4g}\n", g.model.system, o->controller,
-        summary["converged"].get<bool>() ? "yes" : "no",
-        summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
-        summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
-    std::cout << "wrote " << csv << ", " << json << (o->no_plot ? "" : ", " + png) << "\n";
-    if (summary["status"] != "ok") {
-      std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";
-      return 4;
-    }
-    return 0;
   };
 }
 

@@ -1,13 +1,12 @@
 #include "sim/plot.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <string>
 
 #include "io/atomic_file.hpp"
+#include "io/subprocess.hpp"
 
 namespace pcdgen {
 namespace {
@@ -25,11 +24,14 @@ std::string quoted(const std::string& text) {
   return out + "'";
 }
 
+// The data file is ARG1 in the script (see plot.hpp).
+constexpr const char* kData = "ARG1";
+
 // gnuplot column numbers are 1-based; the CSV is t, q..., so coordinate i is column i + 2.
-std::string series(const std::vector<std::string>& names, unsigned first_column, const std::string& csv) {
+std::string series(const std::vector<std::string>& names, unsigned first_column) {
   std::string out;
   for (unsigned i = 0; i < names.size(); ++i)
-    out += fmt::format("{}{} using 1:{} with lines lw 2 title {}", i ? ", " : "", quoted(csv), first_column + i,
+    out += fmt::format("{}{} using 1:{} with lines lw 2 title {}", i ? ", " : "", kData, first_column + i,
                        quoted(names[i]));
   return out;
 }
@@ -46,6 +48,19 @@ std::vector<std::pair<unsigned, unsigned>> planar_pairs(const std::vector<std::s
   return out;
 }
 
+// A file name gnuplot cannot mistake for a command, a pipe, standard input or a datablock.
+std::string plain_file_name(const std::string& path) { return !path.empty() && path[0] == '/' ? path : "./" + path; }
+
+// The end of gnuplot's output, on one line, for a warning.
+std::string last_lines(const std::string& output) {
+  std::string text = output;
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  if (text.size() > 300) text = "…" + text.substr(text.size() - 300);
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 32) c = c == '\n' ? '|' : ' ';
+  return text;
+}
+
 }  // namespace
 
 std::string gnuplot_script(const PlotRequest& r) {
@@ -54,30 +69,28 @@ std::string gnuplot_script(const PlotRequest& r) {
   std::string script;
   const bool inputs = !r.input_names.empty();
   script += fmt::format("set terminal pngcairo size 1400,{} font ',11'\n", inputs ? 1450 : 1000);
-  script += fmt::format("set output {}\n", quoted(r.png));
+  script += "set output ARG2\n";
   script += "set termoption noenhanced\nset datafile separator ','\nset key autotitle columnhead\nset grid\n";
-  script += fmt::format("set multiplot layout {},2 title {}\n", inputs ? 3 : 2, quoted(r.title));
+  script += fmt::format("set multiplot layout {},2 title ARG3\n", inputs ? 3 : 2);
   const std::string stop =
       r.t_stop >= 0 ? fmt::format("set arrow 1 from {0},graph 0 to {0},graph 1 nohead dt 2 lc 'gray'\n", r.t_stop)
                     : std::string("unset arrow 1\n");
   script += stop + "set xlabel 't [s]'\nset ylabel 's'\nset title 'constrained coordinates s'\n";
-  script += "plot " + series(r.s_names, s0, r.csv) + "\n";
+  script += "plot " + series(r.s_names, s0) + "\n";
   script += "set ylabel 'r'\nset title 'shape coordinates r'\n";
-  script += "plot " + series(r.r_names, r0, r.csv) + "\n";
+  script += "plot " + series(r.r_names, r0) + "\n";
   script += "set ylabel 'log10 phi_s'\nset title 'navigation potential (log scale)'\n";
-  script +=
-      fmt::format("plot {} using 1:(log10(column('phi_s'))) with lines lw 2 title 'log10 phi_s'\n", quoted(r.csv));
+  script += fmt::format("plot {} using 1:(log10(column('phi_s'))) with lines lw 2 title 'log10 phi_s'\n", kData);
   script += "unset arrow 1\n";
   if (!pairs.empty()) {
     script += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset title 'planar path'\nset size ratio -1\nplot ";
     for (std::size_t k = 0; k < pairs.size(); ++k)
-      script +=
-          fmt::format("{}{} using {}:{} with lines lw 2 title {}", k ? ", " : "", quoted(r.csv), s0 + pairs[k].first,
-                      s0 + pairs[k].second, quoted(r.s_names[pairs[k].first] + "," + r.s_names[pairs[k].second]));
+      script += fmt::format("{}{} using {}:{} with lines lw 2 title {}", k ? ", " : "", kData, s0 + pairs[k].first,
+                            s0 + pairs[k].second, quoted(r.s_names[pairs[k].first] + "," + r.s_names[pairs[k].second]));
     script += "\nset size noratio\n";
   } else {
     script += "set xlabel 't [s]'\nset ylabel 'V_s'\nset title 'V_s = kappa_s + phi_s (eq. 21)'\n";
-    script += fmt::format("plot {} using 1:(column('V_s')) with lines lw 2 title 'V_s'\n", quoted(r.csv));
+    script += fmt::format("plot {} using 1:(column('V_s')) with lines lw 2 title 'V_s'\n", kData);
   }
   if (inputs) {
     // Commanded (dashed) and applied (solid) inputs in one colour per input, then the joint
@@ -88,12 +101,12 @@ std::string gnuplot_script(const PlotRequest& r) {
       script += fmt::format(
           "{0}{1} using 1:(column({2})) with lines lw 1 dt 2 lc {4} title {3}, "
           "{1} using 1:(column({5})) with lines lw 2 lc {4} title {6}",
-          i ? ", " : "", quoted(r.csv), quoted("u_cmd_" + u), quoted(u + " commanded"), i + 1, quoted(u),
+          i ? ", " : "", kData, quoted("u_cmd_" + u), quoted(u + " commanded"), i + 1, quoted(u),
           quoted(u + " applied"));
     }
     script += "\nset ylabel 'omega'\nset title 'joint velocity of each input (B^T dq)'\nplot ";
     for (std::size_t i = 0; i < r.input_names.size(); ++i)
-      script += fmt::format("{}{} using 1:(column({})) with lines lw 2 lc {} title {}", i ? ", " : "", quoted(r.csv),
+      script += fmt::format("{}{} using 1:(column({})) with lines lw 2 lc {} title {}", i ? ", " : "", kData,
                             quoted("omega_" + r.input_names[i]), i + 1, quoted(r.input_names[i]));
     script += "\n";
   }
@@ -101,17 +114,30 @@ std::string gnuplot_script(const PlotRequest& r) {
   return script;
 }
 
-bool run_gnuplot(const std::string& script, std::string& error) {
-  const std::string path = std::filesystem::temp_directory_path().string() + "/pcdgen-plot-" +
-                           std::to_string(std::hash<std::string>{}(script)) + ".gp";
-  write_file_atomically(path, script);
-  const int code = std::system(("gnuplot '" + path + "' 2>/dev/null").c_str());
-  std::filesystem::remove(path);
-  if (code != 0) {
-    error = std::system("command -v gnuplot >/dev/null 2>&1") == 0 ? "gnuplot failed" : "gnuplot is not installed";
-    return false;
-  }
-  return true;
+std::vector<std::string> gnuplot_arguments(const PlotRequest& r, const std::string& script_path) {
+  return {"-c", plain_file_name(script_path), plain_file_name(r.csv), plain_file_name(r.png), r.title};
+}
+
+bool run_gnuplot(const PlotRequest& request, const std::string& work_directory, std::string& error) {
+  const std::string script = work_directory + "/plot.gp";
+  write_file_atomically(script, gnuplot_script(request));
+  std::vector<std::string> argv = {"gnuplot"};
+  for (auto& a : gnuplot_arguments(request, script)) argv.push_back(a);
+  SubprocessOptions options;
+  options.limits = {600, 0};  // a long run's CSV takes a while; a hung gnuplot does not hang pcdgen
+  options.err = {ChildStream::capture};
+  const SubprocessResult r = run_process(argv, "", options);
+  struct stat st {};
+  if (!r.started)
+    error = r.error.find("No such file") != std::string::npos ? "gnuplot is not installed" : r.error;
+  else if (r.exit_code != 0)
+    error = "gnuplot failed (" + (r.exit_code >= 0 ? "exit " + std::to_string(r.exit_code) : r.error) +
+            "): " + last_lines(r.output);
+  else if (::stat(request.png.c_str(), &st) != 0 || st.st_size == 0)
+    error = "gnuplot wrote no image: " + last_lines(r.output);
+  else
+    return true;
+  return false;
 }
 
 }  // namespace pcdgen

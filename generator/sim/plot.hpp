@@ -1,6 +1,14 @@
 #pragma once
-// A gnuplot script for a simulation CSV, in the style of the paper's Figs. 5, 7, 9, 10: s and r
+// A gnuplot figure for a simulation CSV, in the style of the paper's Figs. 5, 7, 9, 10: s and r
 // against time, log10 ϕs, the planar path of wheeled robots, and the commanded and applied inputs.
+//
+// No path or title is part of the script's text: gnuplot gets them as arguments
+// (`gnuplot -c script ARG1 ARG2 ARG3` = data file, PNG, figure title), string variables that
+// nothing re-parses, so quotes, newlines, backquotes, `system "…"` or `@` in them are just
+// characters. A relative path gets "./" in front, because gnuplot reads a data file named
+// "<cmd" as the output of a command, "-" as standard input, and an output named "|cmd" as a pipe
+// into one. The names of series (spec identifiers) are quoted by gnuplot's single-quote rules,
+// and the terminal is noenhanced, so no text is read as markup.
 #include <string>
 #include <vector>
 
@@ -15,7 +23,12 @@ struct PlotRequest {
 
 std::string gnuplot_script(const PlotRequest& request);
 
-// Runs gnuplot on the script; returns false (and says why in `error`) if gnuplot is missing or fails.
-bool run_gnuplot(const std::string& script, std::string& error);
+// gnuplot's command line after the program name: -c SCRIPT DATA PNG TITLE.
+std::vector<std::string> gnuplot_arguments(const PlotRequest& request, const std::string& script_path);
+
+// Writes the script into `work_directory` (a private directory) and runs gnuplot on it without a
+// shell. Returns true only if gnuplot succeeded and the PNG exists and is not empty; otherwise
+// false, with the reason in `error` (not installed, its own error message, timed out, no PNG).
+bool run_gnuplot(const PlotRequest& request, const std::string& work_directory, std::string& error);
 
 }  // namespace pcdgen

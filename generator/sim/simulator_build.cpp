@@ -1,34 +1,35 @@
 #include "sim/simulator_build.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
-#include <vector>
 
 #include "io/atomic_file.hpp"
 #include "io/content_hash.hpp"
 #include "io/install_paths.hpp"
+#include "io/subprocess.hpp"
+#include "sim/simulator_cache.hpp"
 
 namespace pcdgen {
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string compiler() {
-  const char* cxx = std::getenv("CXX");
-  return cxx && *cxx ? cxx : "c++";
-}
+const std::vector<std::string> kFlags = {"-std=c++20", "-O2", "-DNDEBUG", "-Wall", "-Wextra", "-Wpedantic"};
 
-// Shell quoting for paths we pass to the compiler (our own paths; still quoted, never trusted).
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
+  return out;
 }
 
 std::string runtime_fingerprint() {
@@ -46,41 +47,119 @@ std::string runtime_fingerprint() {
   return content_hash(all);
 }
 
-}  // namespace
-
-std::string cache_directory() {
-  if (const char* d = std::getenv("PCDGEN_CACHE_DIR")) return d;
-  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/pcdgen";
-  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/pcdgen";
-  return "/tmp/pcdgen-cache";
+// What identifies the compiler beyond its name: `--version` changes with an upgrade.
+std::string compiler_identity(const std::vector<std::string>& cxx) {
+  std::vector<std::string> argv = cxx;
+  argv.push_back("--version");
+  SubprocessOptions options;
+  options.limits = {60, 0};
+  const SubprocessResult r = run_process(argv, "", options);
+  if (!r.started)
+    throw std::runtime_error("cannot run the compiler '" + joined(cxx) + "' (set CXX to choose another): " + r.error);
+  return r.output;
 }
 
-SimulatorBuild build_simulator(const std::string& system, const EmittedFiles& files, const std::string& main_source) {
-  const std::string flags = "-std=c++20 -O2 -DNDEBUG -Wall -Wextra -Wpedantic";
-  std::string key_material = compiler() + "\n" + flags + "\n" + runtime_fingerprint() + "\n" + main_source;
-  for (const auto& [path, content] : files) key_material += path + "\n" + content;
-  const fs::path dir = fs::path(cache_directory()) / (system + "-" + content_hash(key_material));
-  const fs::path binary = dir / "simulate";
-  if (fs::exists(binary)) return {binary.string(), true};
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
-  fs::create_directories(dir);
-  write_emitted_files(files, (dir / "include").string());
-  write_file_atomically((dir / "main.cpp").string(), main_source);
-  const fs::path temporary = dir / ("simulate.tmp." + std::to_string(::getpid()));
-  const fs::path log = dir / "compile.log";
-  const std::string command = compiler() + " " + flags + " -I" + quote(runtime_directory()) + " -I" +
-                              quote((dir / "include").string()) + " -isystem " + quote(eigen_include_directory()) +
-                              " " + quote((dir / "main.cpp").string()) + " -o " + quote(temporary.string()) + " > " +
-                              quote(log.string()) + " 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    std::ifstream in(log);
-    std::ostringstream text;
-    text << in.rdbuf();
-    fs::remove(temporary);
-    throw std::runtime_error("compiling the simulator failed (" + command + "):\n" + text.str());
+// Writes the sources into the (locked) entry and compiles them there; the compiler's standard
+// output and error go to <entry>/compile.log through a descriptor.
+void compile(const std::string& entry, const std::vector<std::string>& cxx, const EmittedFiles& files,
+             const std::string& main_source) {
+  write_emitted_files(files, entry + "/include");
+  write_file_atomically(entry + "/main.cpp", main_source);
+  const std::string built = entry + "/simulate.tmp." + std::to_string(::getpid());
+  const std::string log = entry + "/compile.log";
+  UniqueFd log_fd(::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0600));
+  if (!log_fd) throw OutputError(log + ": error: cannot write the compiler log: " + std::strerror(errno));
+  // Absolute paths: no argument can begin with '-' and be taken for an option.
+  std::vector<std::string> argv = cxx;
+  argv.insert(argv.end(), kFlags.begin(), kFlags.end());
+  argv.insert(argv.end(), {"-I" + fs::absolute(runtime_directory()).string(), "-I" + entry + "/include", "-isystem",
+                           fs::absolute(eigen_include_directory()).string(), entry + "/main.cpp", "-o", built});
+  SubprocessOptions options;
+  options.limits = {0, 0};  // a large system may compile for minutes; Ctrl-C still stops it
+  options.out = {ChildStream::file, log_fd.get()};
+  options.err = {ChildStream::file, log_fd.get()};
+  SubprocessResult r;
+  try {
+    r = run_process(argv, "", options);
+  } catch (...) {
+    fs::remove(built);
+    throw;
   }
-  fs::rename(temporary, binary);
-  return {binary.string(), false};
+  log_fd.reset();
+  if (!r.started || r.exit_code != 0) {
+    std::error_code ec;
+    fs::remove(built, ec);
+    const std::string how = !r.started ? r.error : r.exit_code >= 0 ? "exit " + std::to_string(r.exit_code) : r.error;
+    throw std::runtime_error("compiling the simulator failed (" + how + "): " + joined(argv) + "\n" + read_text(log));
+  }
+  install_binary(entry, built);
+}
+
+}  // namespace
+
+std::vector<std::string> compiler_command() {
+  std::vector<std::string> words;
+  const char* cxx = std::getenv("CXX");
+  std::istringstream in(cxx ? cxx : "");
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty()) words.push_back("c++");
+  return words;
+}
+
+SimulatorBuild build_simulator(const std::string& system, const EmittedFiles& files, const std::string& main_source,
+                               bool quiet) {
+  const std::vector<std::string> cxx = compiler_command();
+  std::string key_material = joined(cxx) + "\n" + compiler_identity(cxx) + "\n" + joined(kFlags) + "\n" +
+                             runtime_fingerprint() + "\n" + main_source;
+  for (const auto& [path, content] : files) key_material += path + "\n" + content;
+
+  SimulatorBuild result;
+  std::string root;
+  const std::optional<CacheLocation> location = cache_location();
+  if (location && ensure_private_directory(location->path, !location->explicit_choice)) {
+    root = location->path;
+  } else {
+    // No per-user place to keep it: a private directory for this run only, never a shared
+    // fallback with a predictable name that another user could fill first.
+    result.scratch = std::make_unique<TemporaryDirectory>("build");
+    result.kept = false;
+    root = result.scratch->path();
+    if (!quiet)
+      std::cerr << "pcdgen: note: no usable simulator cache ("
+                << (location ? "cannot make " + location->path
+                             : std::string("PCDGEN_CACHE_DIR, XDG_CACHE_HOME and "
+                                           "HOME are unset"))
+                << "): compiling in a private temporary directory, not kept; set PCDGEN_CACHE_DIR to keep it\n";
+  }
+  const std::string entry = root + "/" + system + "-" + content_hash(key_material);
+  ensure_private_entry(entry);
+  const EntryLock lock(entry, [&] {
+    if (!quiet) std::cerr << "pcdgen: waiting for another pcdgen that is compiling " << entry << "\n";
+  });
+  result.binary = entry_binary(entry);
+  CheckedBinary checked = open_checked_binary(entry);
+  if (checked.fd) {
+    result.executable = std::move(checked.fd);
+    result.cached = true;
+    return result;
+  }
+  if (!checked.problem.empty())
+    std::cerr << "pcdgen: warning: the cached simulator " << result.binary << " is not used: " << checked.problem
+              << "; rebuilding it\n";
+  compile(entry, cxx, files, main_source);
+  checked = open_checked_binary(entry);
+  if (!checked.fd)
+    throw std::runtime_error("the simulator just compiled into " + result.binary + " fails its check: " +
+                             (checked.problem.empty() ? std::string("it is missing") : checked.problem));
+  result.executable = std::move(checked.fd);
+  return result;
 }
 
 }  // namespace pcdgen
