@@ -150,4 +150,12 @@ for signal in TERM INT; do
   ! ps -eo args | grep -F "$work/cache" | grep -vq grep || fail "SIG$signal: the simulator is still running"
 done
 set +m
+
+# 9. CXX is split into words, never given to a shell: metacharacters are part of a word.
+set +e
+CXX="c++;touch $work/PWNED" run --out "$work/c" -q > /dev/null 2> "$work/c.err"
+code=$?
+set -e
+[ ! -e "$work/PWNED" ] || fail "CXX went through a shell"
+[ "$code" -eq 3 ] && grep -q "cannot run the compiler 'c++;touch" "$work/c.err" || fail "CXX: $code $(cat "$work/c.err")"
 echo "simulator cache: all checks passed"
