@@ -19,6 +19,7 @@ pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controll
 pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp)
 pcdgen_test(design_test design/design_test.cpp)
 pcdgen_test(plot_test cli/plot_test.cpp analysis/actuators_model_test.cpp)
+pcdgen_test(subprocess_test cli/subprocess_test.cpp)
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)

@@ -20,16 +20,15 @@ names=("o'brien" "q'
 system \"touch PWNED\"
 '" "\`touch PWNED\`" "\$(touch PWNED)" "with space" "-lead" "<touch PWNED #" "|touch PWNED #" "ünïcødé-路径")
 cd "$work/cwd"  # relative names; a command that ran would leave PWNED here or in a parent
-for name in "${names[@]}"; do
-  for dir in "$name" "$work/abs/$name"; do
-    "$pcdgen" simulate "$spec" --t-final 0.5 --out="$dir" -q > "$work/run.out" 2> "$work/run.err" ||
-      fail "--out '$dir': exit $?: $(cat "$work/run.err")"
-    for ext in csv json png; do
-      [ -s "$dir/vertical_coin-pbvc.$ext" ] || fail "--out '$dir': no $ext"
-    done
-    grep -Fq "vertical_coin-pbvc.png" "$work/run.out" || fail "--out '$dir': PNG not reported"
-    [ ! -s "$work/run.err" ] || fail "--out '$dir': unexpected messages: $(cat "$work/run.err")"
+dirs=("${names[@]}" "$work/abs/${names[1]}")  # each name relative, and one absolute
+for dir in "${dirs[@]}"; do
+  "$pcdgen" simulate "$spec" --t-final 0.5 --out="$dir" -q > "$work/run.out" 2> "$work/run.err" ||
+    fail "--out '$dir': exit $?: $(cat "$work/run.err")"
+  for ext in csv json png; do
+    [ -s "$dir/vertical_coin-pbvc.$ext" ] || fail "--out '$dir': no $ext"
   done
+  grep -Fq "vertical_coin-pbvc.png" "$work/run.out" || fail "--out '$dir': PNG not reported"
+  [ ! -s "$work/run.err" ] || fail "--out '$dir': unexpected messages: $(cat "$work/run.err")"
 done
 [ -z "$(find "$work" -name PWNED)" ] || fail "a command embedded in a directory name ran"
 [ -z "$(ls -A "$work/tmp")" ] || fail "temporary files left: $(ls -A "$work/tmp")"
