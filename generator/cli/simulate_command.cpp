@@ -109,6 +109,9 @@ int run_simulator(const SimulatorBuild& build, const std::vector<std::string>& a
 // or interrupted run changes nothing in --out, and no user path reaches the simulator, gnuplot
 // or a shell.
 int run_simulation(const SimulateOptions& o, const Generated& g, const std::string& main_source) {
+  // Refused before anything is compiled or run; the directory itself is made only at the end.
+  if (std::error_code ec; fs::exists(o.out, ec) && !fs::is_directory(o.out, ec))
+    throw OutputError(o.out + ": error: the output directory exists and is not a directory");
   const InterruptGuard guard;  // declared first: it re-raises a signal after the cleanup below
   const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet);
   if (!o.quiet)
@@ -227,7 +230,9 @@ std::function<int()> add_simulate(CLI::App& app) {
     cmd->add_option_function<double>(
            "--" + flag, [o, flag](double v) { o->monte_carlo_values[flag] = v; }, help)
         ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--out", o->out, "output directory (default: out)");
+  cmd->add_option("--out", o->out, "output directory (default: out)")
+      ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the directory name is empty") : ""; },
+                             "DIR"));
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   return [cmd, o]() -> int {

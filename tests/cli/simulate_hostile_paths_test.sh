@@ -51,4 +51,15 @@ grep -q "warning: no plot: gnuplot wrote no image" "$work/n.err" || fail "missin
 grep -q "png" "$work/n.out" && fail "stdout claims a PNG gnuplot did not write: $(cat "$work/n.out")"
 [ ! -e "$work/n/vertical_coin-pbvc.png" ] || fail "a PNG appeared"
 [ -s "$work/n/vertical_coin-pbvc.csv" ] || fail "no CSV without a plot"
+# --out naming a file, or nothing: refused, the file untouched.
+echo keep > "$work/file"
+set +e
+"$pcdgen" simulate "$spec" --t-final 0.5 --out "$work/file" -q > /dev/null 2> "$work/file.err"
+code=$?
+"$pcdgen" simulate "$spec" --out '' -q > /dev/null 2> "$work/empty.err"
+empty=$?
+set -e
+[ "$code" -eq 1 ] && grep -q "exists and is not a directory" "$work/file.err" || fail "--out FILE: $code $(cat "$work/file.err")"
+[ "$(cat "$work/file")" = keep ] || fail "--out FILE changed the file"
+[ "$empty" -eq 2 ] || fail "--out '': exit $empty"
 echo "simulate with hostile output paths: all checks passed"
