@@ -158,4 +158,16 @@ code=$?
 set -e
 [ ! -e "$work/PWNED" ] || fail "CXX went through a shell"
 [ "$code" -eq 3 ] && grep -q "cannot run the compiler 'c++;touch" "$work/c.err" || fail "CXX: $code $(cat "$work/c.err")"
+# 10. A simulator that fails (a "compiler" that installs /bin/false): exit 3, no output, no
+#     temporary files.
+printf '#!/bin/sh\nfor a; do [ "$p" = -o ] && out=$a; p=$a; done\n[ -n "${out:-}" ] || exec c++ "$@"\ncp /bin/false "$out"\n' \
+  > "$work/false_cxx"
+chmod +x "$work/false_cxx"
+set +e
+CXX="$work/false_cxx" PCDGEN_CACHE_DIR="$work/false-cache" run --out "$work/f" -q > /dev/null 2> "$work/f.err"
+code=$?
+set -e
+[ "$code" -eq 3 ] && grep -q "the simulator failed (exit 1)" "$work/f.err" || fail "failing simulator: $code $(cat "$work/f.err")"
+[ ! -e "$work/f" ] || fail "output directory made for a failed run"
+tmp_is_empty
 echo "simulator cache: all checks passed"
