@@ -6,10 +6,11 @@
 // can explode) from hanging or exhausting the machine; on either, what was printed so far is kept,
 // so finished parts of a batch survive.
 //
-// The child gets the user's environment without PCDGEN_ASLR_REEXEC, default signal dispositions,
-// no descriptors but 0, 1 and 2, and its own process group, which is stopped (SIGTERM, then
-// SIGKILL) at the time limit, when pcdgen exits, and on SIGINT/SIGTERM/SIGHUP to pcdgen (see
-// io/interrupt_guard.hpp: the run then throws Interrupted).
+// The child gets the user's environment without PCDGEN_ASLR_REEXEC, SIGPIPE at its default and
+// an empty signal mask, no descriptors but 0, 1 and 2, and its own process group. The group is
+// killed at the time limit; on SIGINT/SIGTERM/SIGHUP to pcdgen it gets that signal, then SIGKILL
+// after 2 s, and the run throws Interrupted (see io/interrupt_guard.hpp); if pcdgen dies, even
+// by SIGKILL, the child is killed too (PR_SET_PDEATHSIG).
 #include <string>
 #include <vector>
 
