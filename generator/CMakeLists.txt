@@ -23,6 +23,8 @@ add_library(pcdgen_core STATIC
   report/markdown_report.cpp
   report/zero_set_format.cpp
   io/atomic_file.cpp
+  io/output_target.cpp
+  io/temporary_files.cpp
   io/content_hash.cpp
   io/install_paths.cpp
   analysis/control_terms.cpp

@@ -37,3 +37,10 @@ set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)
 add_test(NAME design_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(design_cli PROPERTIES TIMEOUT 300)
+
+# Output targets: devices, FIFOs, symbolic and hard links, directories, the same file twice, empty
+# names, unwritable places, all-or-nothing pairs, no temporaries left (docs/cli.md, "Output files").
+add_test(NAME output_targets
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_targets_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(output_targets PROPERTIES TIMEOUT 300)
+

@@ -8,6 +8,7 @@
 #include "analysis/decomposition.hpp"
 #include "analysis/excitation.hpp"
 #include "cli/commands.hpp"
+#include "cli/output_options.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
 #include "io/content_hash.hpp"
@@ -33,8 +34,9 @@ std::function<int()> add_analyze(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("analyze", "Derive the passive configuration decomposition and prove its conditions");
   cmd->add_option("spec", options->spec, "spec file (YAML)")->required();
-  cmd->add_option("--json", options->json, "write the JSON report to FILE");
-  cmd->add_option("--markdown", options->markdown, "write the Markdown report to FILE (default: standard output)");
+  cmd->add_option("--json", options->json, "write the JSON report to FILE")->check(output_file());
+  cmd->add_option("--markdown", options->markdown, "write the Markdown report to FILE (default: standard output)")
+      ->check(output_file());
   cmd->add_flag("--normalize", options->normalize, "orthonormalise Ds (DsᵀDs = I, as the paper assumes)");
   cmd->add_option("--samples", options->samples, "numeric sample points per check")->check(CLI::Range(1, 1000));
   cmd->add_option("--singular-timeout", options->singular_timeout,
@@ -48,6 +50,10 @@ std::function<int()> add_analyze(CLI::App& app) {
   cmd->add_flag("--design", options->force_design, "include the suggested design whatever the system's size");
   return [cmd, options]() -> int {
     if (!cmd->parsed()) return -1;
+    std::vector<std::string> outputs;
+    if (!options->json.empty()) outputs.push_back(options->json);
+    if (!options->markdown.empty()) outputs.push_back(options->markdown);
+    check_output_files(outputs);  // refuse them before the analysis, not after it
     const Spec spec = read_spec_file(options->spec);
     const Model model = build_model(spec);
     const ZeroSetOptions zero_sets{options->singular_timeout};
@@ -89,7 +95,7 @@ std::function<int()> add_analyze(CLI::App& app) {
     if (!options->json.empty()) files.emplace_back(options->json, json);
     if (!options->markdown.empty()) files.emplace_back(options->markdown, markdown);
     write_files_atomically(files);
-    if (options->markdown.empty() && !options->quiet) std::cout << markdown;
+    if (options->markdown.empty() && !options->quiet) print_to_stdout(markdown);
     return 0;
   };
 }

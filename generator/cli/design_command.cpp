@@ -7,6 +7,7 @@
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
 #include "cli/commands.hpp"
+#include "cli/output_options.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
 #include "model/build_model.hpp"
@@ -39,11 +40,13 @@ std::function<int()> add_design(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-profile", o->no_profile, "do not design the profile gains");
   cmd->add_flag("--no-separation", o->no_separation, "do not compute the separation distance D");
-  cmd->add_option("--fragment", o->fragment, "write the design as a YAML spec fragment to FILE");
+  cmd->add_option("--fragment", o->fragment, "write the design as a YAML spec fragment to FILE")->check(output_file());
   cmd->add_option("--write-spec", o->write_spec,
-                  "write a copy of the spec with the design put in (comments are not kept) to FILE");
-  cmd->add_option("--json", o->json, "write the design report as JSON to FILE");
-  cmd->add_option("--markdown", o->markdown, "write the design report as Markdown to FILE (default: standard output)");
+                  "write a copy of the spec with the design put in (comments are not kept) to FILE")
+      ->check(output_file());
+  cmd->add_option("--json", o->json, "write the design report as JSON to FILE")->check(output_file());
+  cmd->add_option("--markdown", o->markdown, "write the design report as Markdown to FILE (default: standard output)")
+      ->check(output_file());
   cmd->add_flag("--verbose-ipopt", o->design.nlp.verbose, "show Ipopt's iteration log");
   cmd->add_option("--max-iterations", o->design.nlp.max_iterations, "Ipopt's iteration limit per run (default 500)")
       ->check(CLI::Range(1, 100000));
@@ -52,6 +55,10 @@ std::function<int()> add_design(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     o->design.profile = !o->no_profile;
     o->design.separation = !o->no_separation;
+    std::vector<std::string> outputs;
+    for (const std::string* path : {&o->json, &o->markdown, &o->fragment, &o->write_spec})
+      if (!path->empty()) outputs.push_back(*path);
+    check_output_files(outputs);  // refuse them before the design, not after it
     const Spec spec = read_spec_file(o->spec);
     const Model model = build_model(spec);
     const Decomposition d = decompose(model);
@@ -80,7 +87,7 @@ std::function<int()> add_design(CLI::App& app) {
       files.emplace_back(o->write_spec, designed_spec(text.str(), model, design));
     }
     write_files_atomically(files);
-    if (o->markdown.empty() && !o->quiet) std::cout << markdown;
+    if (o->markdown.empty() && !o->quiet) print_to_stdout(markdown);
     return 0;
   };
 }

@@ -1,6 +1,10 @@
 #pragma once
-// Output files appear whole or not at all: written to temporaries beside the targets, then
-// renamed. A failed run leaves no partial output behind.
+// Output files appear whole or not at all (docs/cli.md, "Output files"). Every target is
+// resolved and checked first (io/output_target.hpp): nothing is touched when any is refused.
+// Regular files are written to anonymous temporaries (O_TMPFILE; unguessable named ones where
+// the file system lacks it) in the final file's directory, synced, and renamed over it only when
+// every temporary is complete; a symbolic link is followed and kept; character devices and FIFOs
+// are written in place and never replaced. On every failure the temporaries are removed.
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -16,7 +20,11 @@ class OutputError : public std::runtime_error {
 
 void write_file_atomically(const std::string& path, const std::string& content);
 
-// All or nothing for a set of files: every temporary is written before any is renamed.
+// All or nothing for a set of files (path, content): all are checked, then every temporary is
+// written, then devices and FIFOs are written, then the temporaries are renamed into place.
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
+
+// The checks alone, for a command to refuse its outputs before long work (throws OutputError).
+void check_output_files(const std::vector<std::string>& paths);
 
 }  // namespace pcdgen

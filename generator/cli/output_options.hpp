@@ -1,0 +1,27 @@
+#pragma once
+// What every command does with its output options: an empty file name is a usage error (it used
+// to be taken as "not given"), and the report printed to standard output must really arrive.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <string>
+
+#include "io/atomic_file.hpp"
+
+namespace pcdgen::cli {
+
+inline CLI::Validator output_file() {
+  return CLI::Validator(
+      [](std::string& path) {
+        return path.empty() ? std::string("an output file name must not be empty") : std::string();
+      },
+      "FILE", "output file");
+}
+
+// Standard output that cannot be written (a full disk, /dev/full) is an output error (exit 1).
+inline void print_to_stdout(const std::string& text) {
+  std::cout << text;
+  std::cout.flush();
+  if (!std::cout) throw OutputError("standard output: error: writing failed");
+}
+
+}  // namespace pcdgen::cli
