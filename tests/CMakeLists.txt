@@ -19,6 +19,7 @@ pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controll
 pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp)
 pcdgen_test(design_test design/design_test.cpp)
 pcdgen_test(plot_test cli/plot_test.cpp analysis/actuators_model_test.cpp)
+pcdgen_test(temporary_files_test cli/temporary_files_test.cpp)
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
@@ -44,3 +45,7 @@ add_test(NAME output_targets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_targets_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(output_targets PROPERTIES TIMEOUT 300)
 
+# Simulation faults end to end (compiles one simulator into a private cache).
+add_test(NAME simulation_faults_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulation_faults_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(simulation_faults_cli PROPERTIES TIMEOUT 600)
