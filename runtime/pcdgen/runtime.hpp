@@ -29,12 +29,16 @@ enum Status : unsigned {
   status_singular_inertia = 1u,     // Hs or Hr (nearly) singular: near a degenerate set of M
   status_singular_allocation = 2u,  // SᵀB (nearly) rank deficient: inputs cannot realise (us, ur)
   status_non_finite = 4u,           // a NaN or infinity appeared
+  status_diverged = 8u,             // the state left the simulation's divergence bound
+  status_constraint_drift = 16u,    // ‖As ṡ‖ beyond the simulation's tolerance
 };
 
 inline const char* status_text(unsigned s) {
   if (s == status_ok) return "ok";
   if (s & status_non_finite) return "non-finite value";
   if (s & status_singular_inertia) return "singular inertia (near a degenerate configuration)";
+  if (s & status_diverged) return "divergence (the state left the bound)";
+  if (s & status_constraint_drift) return "constraint drift (‖As ṡ‖ beyond the tolerance)";
   return "singular actuator allocation";
 }
 

@@ -28,6 +28,9 @@ struct SimulationSettings {
   RealismSettings realism;  // Sec. V-D effects; off by default
   bool progress = false;    // print progress to stderr
   bool actuators = true;    // apply the model's actuation.actuators (false: ideal actuators)
+  // Faults that stop the run, reported with their time and state instead of a log of garbage:
+  double divergence_bound = 1e6;  // the largest |q_i| or |v_i| that is not divergence
+  double constraint_tolerance = 1e-6;  // ‖As ṡ‖ ≤ tol · max(1, ‖As‖‖ṡ‖); the reduced dynamics keep it ~1e-16
 };
 
 // One input over the logged samples: peak |u| commanded and applied, peak motor speed |G·ω|, and
@@ -36,6 +39,18 @@ struct InputSummary {
   double peak_u_cmd = 0, peak_u = 0, peak_speed = 0;
   int limited_samples = 0;
   double limited_fraction = 0;
+};
+
+template <class Model>
+struct SampleRow {
+  double t = 0;
+  Vec<Model::n> q, dq, tau;
+  Vec<Model::nv> v;
+  Measures m;
+  int sigma;
+  ControlOutput<Model> c;  // c.u: the applied input (after the actuators)
+  Vec<Model::ni> u_cmd;    // the controller's input
+  Vec<Model::ni> omega;    // each input's joint velocity Bᵀq̇
 };
 
 struct SimulationSummary {
@@ -51,19 +66,39 @@ struct SimulationSummary {
   long switch_blocked = 0;  // samples where 1)-3) held but no manifold satisfied (28)
   int samples = 0;
   std::vector<InputSummary> inputs;  // per input (sized once, before the loop)
+  // The fault that stopped the run (status_non_finite, status_singular_inertia, status_diverged or
+  // status_constraint_drift; status_ok if none): the sample time, the state (q, v) there, which is
+  // the last state known finite, and the measured value against its limit (divergence: max |q_i|,
+  // |v_i|; drift: ‖As ṡ‖; 0 for the others). The CSV ends at the last sample whose row is finite.
+  unsigned fault = status_ok;
+  double fault_time = -1, fault_value = 0, fault_limit = 0;
+  std::vector<double> fault_q, fault_v;
 };
 
+// max(‖q‖∞, ‖v‖∞): what the divergence bound limits.
 template <class Model>
-struct SampleRow {
-  double t = 0;
-  Vec<Model::n> q, dq, tau;
-  Vec<Model::nv> v;
-  Measures m;
-  int sigma;
-  ControlOutput<Model> c;  // c.u: the applied input (after the actuators)
-  Vec<Model::ni> u_cmd;    // the controller's input
-  Vec<Model::ni> omega;    // each input's joint velocity Bᵀq̇
-};
+double state_size(const State<Model>& x) noexcept {
+  return std::max(x.q.template lpNorm<Eigen::Infinity>(), x.v.template lpNorm<Eigen::Infinity>());
+}
+
+template <class Model>
+bool row_is_finite(const SampleRow<Model>& r) noexcept {
+  return r.q.allFinite() && r.dq.allFinite() && r.v.allFinite() && r.tau.allFinite() && r.c.us.allFinite() &&
+         r.c.ur.allFinite() && r.c.u.allFinite() && r.u_cmd.allFinite() && r.omega.allFinite() &&
+         std::isfinite(r.m.phi_s) && std::isfinite(r.m.kappa_s) && std::isfinite(r.m.V_s);
+}
+
+// Records the fault that stops the run, at sample time t with the state x.
+template <class Model>
+void record_fault(SimulationSummary& summary, unsigned fault, double t, const State<Model>& x, double value = 0,
+                  double limit = 0) {
+  summary.fault = fault;
+  summary.fault_time = t;
+  summary.fault_value = value;
+  summary.fault_limit = limit;
+  summary.fault_q.assign(x.q.data(), x.q.data() + Model::n);
+  summary.fault_v.assign(x.v.data(), x.v.data() + Model::nv);
+}
 
 // The generated model's actuators; ideal ones for headers generated before actuation.actuators.
 template <class Model>
@@ -187,19 +222,43 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     actuators.apply(row.omega, row.c.u, limited);
     pattern_times<Model::B_pattern>(pw.B, row.c.u, row.tau);
     row.tau += pw.tau0;
-    log.row(row);
-    ++summary.samples;
-    for (int i = 0; i < Model::ni; ++i) {
-      InputSummary& in = summary.inputs[i];
-      in.peak_u_cmd = std::max(in.peak_u_cmd, std::abs(row.u_cmd(i)));
-      in.peak_u = std::max(in.peak_u, std::abs(row.c.u(i)));
-      in.peak_speed = std::max(in.peak_speed, motor_speed(actuators.actuator(i), row.omega(i)));
-      in.limited_samples += limited[i] ? 1 : 0;
-    }
+    // Faults at the sample: the state itself, the logged values, the constraint.
     Model::constraint(plant, x.q, A_s);
-    const double residual = (A_s * row.dq.template head<Model::ns>()).norm();
-    summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
-    if (k < samples) {
+    const auto s_dot = row.dq.template head<Model::ns>();
+    const double residual = (A_s * s_dot).norm();
+    const double drift_limit = settings.constraint_tolerance * std::max(1.0, A_s.norm() * s_dot.norm());
+    const double size = state_size<Model>(x);
+    const bool row_finite = row_is_finite(row);
+    unsigned fault = status_ok;
+    if (!x.q.allFinite() || !x.v.allFinite() || !row_finite) {
+      fault = status_non_finite;  // e.g. an input that overflowed
+      record_fault<Model>(summary, fault, t, x);
+    } else if (size > settings.divergence_bound) {
+      fault = status_diverged;
+      record_fault<Model>(summary, fault, t, x, size, settings.divergence_bound);
+    } else if (residual > drift_limit) {
+      fault = status_constraint_drift;
+      record_fault<Model>(summary, fault, t, x, residual, drift_limit);
+    }
+    status |= fault;
+    if (row_finite) {  // the CSV holds finite rows only
+      log.row(row);
+      ++summary.samples;
+      for (int i = 0; i < Model::ni; ++i) {
+        InputSummary& in = summary.inputs[i];
+        in.peak_u_cmd = std::max(in.peak_u_cmd, std::abs(row.u_cmd(i)));
+        in.peak_u = std::max(in.peak_u, std::abs(row.c.u(i)));
+        in.peak_speed = std::max(in.peak_speed, motor_speed(actuators.actuator(i), row.omega(i)));
+        in.limited_samples += limited[i] ? 1 : 0;
+      }
+      summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
+    }
+    // Faults in the step from t (non-finite, singular inertia, divergence) are reported at t with
+    // the state the step started from: the last one finite and within the bound, the CSV's last row.
+    const State<Model> before = x;
+    unsigned step_status = status_ok;
+    double step_size = 0;
+    if (k < samples && fault == status_ok) {
       Vec<Model::ni> u = row.c.u, omega = row.omega;
       for (int j = 0; j < substeps; ++j) {
         // A lag or a speed-dependent limit changes the applied input within the sample: it is
@@ -208,14 +267,29 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
           if (need_omega) joint_velocities<Model>(plant, x.q, x.v, pw, omega);
           actuators.apply(omega, u, limited);
         }
-        status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, u, h, plant_w)
-                               : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
+        step_status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, u, h, plant_w)
+                                    : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
         actuators.advance(h);
+        step_size = state_size<Model>(x);
+        if (!(step_status & (status_non_finite | status_singular_inertia)) && step_size > settings.divergence_bound)
+          step_status |= status_diverged;
+        if (step_status & (status_non_finite | status_singular_inertia | status_diverged)) break;
       }
     }
+    status |= step_status;
     if (status != status_ok && summary.status == status_ok) summary.status_time = t;
     summary.status |= status;
-    if (status & (status_non_finite | status_singular_inertia)) break;
+    if (fault != status_ok) break;
+    if (step_status & (status_non_finite | status_singular_inertia | status_diverged)) {
+      if (step_status & status_non_finite)
+        record_fault<Model>(summary, status_non_finite, t, before);
+      else if (step_status & status_singular_inertia)
+        record_fault<Model>(summary, status_singular_inertia, t, before);
+      else
+        record_fault<Model>(summary, status_diverged, t, before, step_size, settings.divergence_bound);
+      x = before;  // the final measures are those of the last good state
+      break;
+    }
     if (settings.progress) {
       const int percent = static_cast<int>(100.0 * k / std::max(1L, samples));
       if (percent != last_percent)
@@ -225,6 +299,12 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   }
   if (settings.progress) std::fputc('\n', stderr);
   summary.t_end = row.t;
+  if (!row_is_finite(row) || summary.fault != status_ok) {  // the final measures are those of x
+    Workspace<Model>& fw = real.enabled ? plant_w : w;
+    const typename Model::Params& fp = real.enabled ? plant : P;
+    evaluate_terms<Model>(fp, x.q, x.v, fw);
+    row.m = measure<Model>(fp, G, x.q, x.v, fw);
+  }
   summary.phi_s_final = row.m.phi_s;
   summary.kappa_s_final = row.m.kappa_s;
   summary.error_s_final = potential_error<Model>(P, G, x.q);

@@ -68,3 +68,11 @@ target_include_directories(monte_carlo_test PRIVATE ${PROJECT_SOURCE_DIR}/genera
 target_link_libraries(monte_carlo_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(monte_carlo_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(monte_carlo_test DISCOVERY_TIMEOUT 60)
+
+# Simulation faults (divergence, NaN in state or input, constraint drift) reported with time and
+# state, and a CSV of finite rows only.
+add_executable(simulation_faults_test simulation_faults_test.cpp)
+target_include_directories(simulation_faults_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(simulation_faults_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(simulation_faults_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(simulation_faults_test DISCOVERY_TIMEOUT 60)
