@@ -157,6 +157,32 @@ if [ "$(id -u)" = 0 ] && command -v setpriv > /dev/null; then
   [ "$(fingerprint "$work/real/target.json")" = "$before" ] || fail "a foreign link in a sticky directory was followed"
 fi
 
+# kill -9 while a temporary exists (pcdgen holds the JSON's and waits for the FIFO's reader):
+# nothing named is left behind, the JSON is not written. Then SIGTERM at the same point.
+for sig in KILL TERM; do
+  mkfifo "$work/stuck"
+  "$pcdgen" analyze "$spec" --no-design --json "$work/killed.json" --markdown "$work/stuck" &
+  victim=$!
+  for _ in $(seq 300); do  # until the temporary exists: an open, unnamed file in $work
+    ls -l "/proc/$victim/fd" 2> /dev/null | grep -q "$work/#" && break
+    sleep 0.1
+  done
+  anonymous=yes
+  ls -l "/proc/$victim/fd" 2> /dev/null | grep -q "$work/#" || anonymous=no
+  kill -s "$sig" "$victim"
+  wait "$victim" 2> /dev/null
+  [ ! -e "$work/killed.json" ] || fail "kill -$sig: the JSON was written"
+  [ -p "$work/stuck" ] || fail "kill -$sig: the FIFO was replaced"
+  if [ $anonymous = yes ]; then
+    no_temporaries "$work"
+  else  # a file system without O_TMPFILE: only SIGTERM's cleanup can be checked
+    echo "note: no anonymous temporary seen in $work (no O_TMPFILE?)"
+    [ $sig = KILL ] || no_temporaries "$work"
+    find "$work" -maxdepth 1 -name '.pcdgen-*' -delete
+  fi
+  rm "$work/stuck"
+done
+
 # A stale temporary of a process that is gone is removed; a live process's is kept.
 touch "$work/.pcdgen-999999999-0123456789abcdef.tmp" "$work/.pcdgen-$$-0123456789abcdef.tmp"
 analyze --json "$work/ref2.json" -q || fail "run with stale temporaries failed"
