@@ -20,6 +20,7 @@ pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_tes
 pcdgen_test(design_test design/design_test.cpp)
 pcdgen_test(plot_test cli/plot_test.cpp analysis/actuators_model_test.cpp)
 pcdgen_test(subprocess_test cli/subprocess_test.cpp)
+pcdgen_test(temporary_files_test cli/temporary_files_test.cpp)
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
@@ -54,3 +55,14 @@ add_test(NAME simulate_hostile_paths
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_hostile_paths_test.sh $<TARGET_FILE:pcdgen>
           ${PROJECT_SOURCE_DIR} ${PCDGEN_TEST_PREBUILT})
 set_tests_properties(simulate_hostile_paths PROPERTIES FIXTURES_REQUIRED coin_simulator TIMEOUT 300)
+
+# Output targets: devices, FIFOs, symbolic and hard links, directories, the same file twice, empty
+# names, unwritable places, all-or-nothing pairs, no temporaries left (docs/cli.md, "Output files").
+add_test(NAME output_targets
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_targets_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(output_targets PROPERTIES TIMEOUT 300)
+
+# Simulation faults end to end (compiles one simulator into a private cache).
+add_test(NAME simulation_faults_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulation_faults_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(simulation_faults_cli PROPERTIES TIMEOUT 600)
