@@ -23,6 +23,19 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
+# Sanitized build (docs/testing.md): everything, the tests and the code they compile included,
+# under ASan + UBSan, any UB fatal. Use a build directory of its own (build-asan).
+option(PCDGEN_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PCDGEN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer targets (tests/fuzz): clang only; pcdgen_core is built with coverage instrumentation.
+option(PCDGEN_FUZZ "build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+if(PCDGEN_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PCDGEN_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
 add_subdirectory(generator)
 
 # The runtime that generated code compiles against (header only).

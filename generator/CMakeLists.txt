@@ -51,6 +51,10 @@ add_library(pcdgen_core STATIC
   sim/plot.cpp
 )
 target_include_directories(pcdgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(PCDGEN_FUZZ)  # coverage feedback for libFuzzer (tests/fuzz); the runtime links with any main()
+  target_compile_options(pcdgen_core PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_options(pcdgen_core INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 target_link_libraries(pcdgen_core PUBLIC PkgConfig::GINAC PkgConfig::IPOPT yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_compile_definitions(pcdgen_core PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
   PCDGEN_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"

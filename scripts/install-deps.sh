@@ -17,6 +17,8 @@ packages=(
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # benchmarks
   gnuplot-nox                      # plots
+  python3                          # mutation corpus (tests/fuzz)
+  clang libclang-rt-14-dev         # sanitized build and libFuzzer (.ci/run, docs/testing.md)
 )
 
 missing=()

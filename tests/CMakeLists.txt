@@ -22,6 +22,7 @@ pcdgen_test(plot_test cli/plot_test.cpp analysis/actuators_model_test.cpp)
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
+add_subdirectory(fuzz)
 
 # make install + a user project built from the installed package (examples/my_robot).
 add_test(NAME install_and_build_example
