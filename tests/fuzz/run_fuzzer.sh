@@ -14,6 +14,7 @@ findings=$build/fuzz-findings
 work=$(mktemp -d "${TMPDIR:-/tmp}/pcdgen_fuzz_XXXXXX")
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$findings"
+export LSAN_OPTIONS="suppressions=$source/tests/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 
 run() {  # name seeds...
   local name=$1
