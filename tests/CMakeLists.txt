@@ -24,6 +24,7 @@ pcdgen_test(temporary_files_test cli/temporary_files_test.cpp)
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
+add_subdirectory(fuzz)
 
 # make install + a user project built from the installed package (examples/my_robot).
 add_test(NAME install_and_build_example
