@@ -570,7 +570,8 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
               A(r, c) = evaluate(model.constraint_s(d.blocks[i].rows[r], d.blocks[i].s[c]), at.values);
           numeric_zero(ADs.claim, A * Ds, std::max(1.0, A.norm() * Ds.norm()));
         }
-        if (kk > 0) {
+        // With no shape coordinates β has no columns and is zero; Eigen's solve must not see an empty system.
+        if (kk > 0 && M.cols() > ns_b) {
           const Eigen::MatrixXd M1 = M.topLeftCorner(ns_b, ns_b), M2 = M.topRightCorner(ns_b, M.cols() - ns_b);
           const Eigen::MatrixXd beta = -Ds * (Ds.transpose() * M1 * Ds).ldlt().solve(Ds.transpose() * M2);
           numeric_zero(lemma1_numeric, beta - evaluate(b.beta, at.values), std::max(1.0, beta.norm()));

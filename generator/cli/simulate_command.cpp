@@ -216,7 +216,7 @@ std::function<int()> add_simulate(CLI::App& app) {
            {"u-max", "input saturation |u| ≤ x"},
            {"coulomb", "Coulomb friction on each actuator, in input units"}})
     cmd->add_option_function<double>(
-           "--" + flag, [o, flag](double v) { o->realism_values[flag] = v; }, help)
+           "--" + flag, [o, flag = flag](double v) { o->realism_values[flag] = v; }, help)
         ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", o->seed, "seed of the noise and parameter draws (realism)")->check(CLI::PositiveNumber);
   cmd->add_option("--monte-carlo", o->monte_carlo,
@@ -228,7 +228,7 @@ std::function<int()> add_simulate(CLI::App& app) {
            {"mc-position-tol", "Monte Carlo success: final position error ≤ x (default 0.02, units of s)"},
            {"mc-heading-tol", "Monte Carlo success: every final shape error ≤ x rad (default 0.0873, 5°)"}})
     cmd->add_option_function<double>(
-           "--" + flag, [o, flag](double v) { o->monte_carlo_values[flag] = v; }, help)
+           "--" + flag, [o, flag = flag](double v) { o->monte_carlo_values[flag] = v; }, help)
         ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", o->out, "output directory (default: out)")
       ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the directory name is empty") : ""; },
