@@ -94,7 +94,7 @@ tiny_main() {
 
 #include "$name/$name.hpp"
 
-using Model = pcdgen_systems::$name::Model;
+using Model = pcdgen_sys_$name::Model;
 
 int main() {
   const Model::Params P;

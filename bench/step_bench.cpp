@@ -172,9 +172,9 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   static const char* const systems[] = {"vertical_coin", "hopping_robot", "wmr_formation4"};
-  register_system<pcdgen_systems::vertical_coin::Model>(systems[0]);
-  register_system<pcdgen_systems::hopping_robot::Model>(systems[1]);
-  register_system<pcdgen_systems::wmr_formation4::Model>(systems[2]);
+  register_system<pcdgen_sys_vertical_coin::Model>(systems[0]);
+  register_system<pcdgen_sys_hopping_robot::Model>(systems[1]);
+  register_system<pcdgen_sys_wmr_formation4::Model>(systems[2]);
   if (console) {
     int opts = isatty(fileno(stdout)) ? benchmark::ConsoleReporter::OO_Color : benchmark::ConsoleReporter::OO_None;
     if (tabular) opts |= benchmark::ConsoleReporter::OO_Tabular;

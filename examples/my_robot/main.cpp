@@ -5,7 +5,7 @@
 
 #include "my_robot/my_robot.hpp"
 
-using Model = pcdgen_systems::my_robot::Model;
+using Model = pcdgen_sys_my_robot::Model;
 
 int main() {
   const Model::Params P;

@@ -59,8 +59,8 @@ AllocationBlocks allocation_blocks(const GiNaC::matrix& StB, unsigned max_size) 
 void add_allocation_outputs(FunctionBody& body, const GiNaC::matrix& StB, const AllocationBlocks& blocks) {
   std::vector<GiNaC::symbol> rhs;
   for (unsigned i = 0; i < StB.rows(); ++i) {
-    rhs.emplace_back(fmt::format("rhs__{}", i));
-    body.inputs.push_back({rhs.back(), fmt::format("rhs__{}", i), fmt::format("rhs({})", i)});
+    rhs.emplace_back(fmt::format("rhs{}", i));  // a generated local: no spec name lacks a prefix
+    body.inputs.push_back({rhs.back(), fmt::format("rhs{}", i), fmt::format("rhs({})", i)});
   }
   for (std::size_t k = 0; k < blocks.rows.size(); ++k) {
     const auto& R = blocks.rows[k];

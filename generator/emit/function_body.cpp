@@ -22,8 +22,8 @@ std::string FunctionBody::render() const {
     if (used(in.symbol)) code += indent + "const double " + in.local + " = " + in.source + ";\n";
   }
   for (std::size_t i = 0; i < cse.temporaries.size(); ++i) {
-    // "__" never occurs in a spec name's local (name_problem), so no coordinate can clash.
-    const std::string name = "t__" + std::to_string(i);
+    // Spec names reach C++ only with a prefix ending in '_' (emit/mangle.hpp): t0, t1, ... cannot clash.
+    const std::string name = "t" + std::to_string(i);
     names[cse.temporaries[i].name] = name;
   }
   for (std::size_t i = 0; i < cse.temporaries.size(); ++i)

@@ -10,7 +10,7 @@ namespace pcdgen {
 
 struct InputBinding {
   GiNaC::ex symbol;
-  std::string local;   // C++ local name, e.g. "theta_"
+  std::string local;   // C++ local name, e.g. "q_theta" (emit/mangle.hpp)
   std::string source;  // C++ expression it reads, e.g. "q(3)"
 };
 
@@ -21,7 +21,7 @@ struct OutputAssignment {
 
 struct FunctionBody {
   std::vector<InputBinding> inputs;
-  CppNames fixed_names;                 // symbols printed as given (e.g. "P.m"); need no binding
+  CppNames fixed_names;                 // symbols printed as given (e.g. "P.p_m"); need no binding
   std::vector<std::string> zero_first;  // targets set to zero before the assignments
   std::vector<OutputAssignment> outputs;
   std::string indent = "    ";

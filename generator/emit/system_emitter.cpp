@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numeric>
 
 #include "emit/allocation.hpp"
 #include "emit/function_body.hpp"
+#include "emit/mangle.hpp"
 #include "emit/template_renderer.hpp"
 #include "symbolic/simplify.hpp"
 
@@ -16,8 +18,10 @@ using GiNaC::ex;
 using GiNaC::matrix;
 namespace mstch = kainjow::mustache;
 
-// The C++ names of every spec symbol, each a validated identifier plus a suffix that spec names
-// cannot have (name_problem forbids a trailing '_'), so no spec name can shadow generated code.
+bool is_list_gain(const std::string& name) { return name == "bs" || name == "kp" || name == "kd"; }
+
+// The C++ names of every spec symbol, mangled per kind (emit/mangle.hpp), so no spec name can
+// collide with a macro, a keyword or generated code.
 struct Names {
   std::vector<InputBinding> q_inputs, dq_inputs;
   CppNames fixed;
@@ -26,14 +30,13 @@ struct Names {
     for (unsigned i = 0; i < model.n(); ++i) {
       const NamedSymbol& c = i < model.ns() ? model.s[i] : model.r[i - model.ns()];
       const NamedSymbol& v = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
-      q_inputs.push_back({c.symbol, c.name + "_", fmt::format("q({})", i)});
-      dq_inputs.push_back({v.symbol, v.name + "_", fmt::format("dq({})", i)});
+      q_inputs.push_back({c.symbol, coordinate_local(c.name), fmt::format("q({})", i)});
+      dq_inputs.push_back({v.symbol, velocity_local(v.name), fmt::format("dq({})", i)});
     }
-    for (const auto& p : model.parameters) fixed[p.name.symbol] = "P." + p.name.name;
-    for (const auto& g : model.control.gains) {
-      const bool diagonal = g.name.name == "bs" || g.name.name == "kp" || g.name.name == "kd";
-      fixed[g.name.symbol] = diagonal ? "G." + g.name.name + "[0]" : "G." + g.name.name;
-    }
+    for (const auto& p : model.parameters) fixed[p.name.symbol] = "P." + parameter_field(p.name.name);
+    // bs, kp and kd are the runtime's diagonal gains (Gains::bs, ...), given as one scalar.
+    for (const auto& g : model.control.gains)
+      fixed[g.name.symbol] = is_list_gain(g.name.name) ? "G." + g.name.name + "[0]" : "G." + gain_field(g.name.name);
     fixed[model.time] = "t";
   }
 };
@@ -96,7 +99,8 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("version", PCDGEN_VERSION);
   set("spec_file", comment_safe(options.spec_file));
   set("spec_hash", options.spec_hash);
-  set("system", model.system);
+  set("system", model.system);  // the spec's name, for comments and Model::name
+  set("namespace", system_namespace(model.system));
   set("runtime_version", std::to_string(kRuntimeVersion));
   set("n", std::to_string(n));
   set("ns", std::to_string(ns));
@@ -140,26 +144,41 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   set("r_is_angle", joined(angles));
 
   mstch::data parameters{mstch::data::type::list};
+  std::vector<std::string> parameter_names, parameter_cases;
   for (const auto& p : model.parameters) {
     mstch::data item;
-    item.set("name", p.name.name);
+    item.set("field", parameter_field(p.name.name));
     item.set("value", cpp_double(p.value));
-    std::string comment = p.unit.empty() ? "" : "[" + p.unit + "] ";
-    comment += p.description;
-    item.set("comment", comment_safe(comment.empty() ? "parameter" : comment));
+    std::string comment = p.name.name;
+    if (!p.unit.empty()) comment += " [" + p.unit + "]";
+    if (!p.description.empty()) comment += " " + p.description;
+    item.set("comment", comment_safe(comment));
     parameters.push_back(item);
+    parameter_cases.push_back(
+        fmt::format("      case {}: return P.{};\n", parameter_names.size(), parameter_field(p.name.name)));
+    parameter_names.push_back("\"" + p.name.name + "\"");
   }
   data.set("parameters", parameters);
   mstch::data gains{mstch::data::type::list};
+  std::vector<std::string> gain_names, gain_cases;
   for (const auto& g : model.control.gains) {
-    if (g.name.name == "bs" || g.name.name == "kp" || g.name.name == "kd") continue;
+    if (is_list_gain(g.name.name)) continue;
     mstch::data item;
+    item.set("field", gain_field(g.name.name));
     item.set("name", g.name.name);
     item.set("value", cpp_double(g.value));
     gains.push_back(item);
+    gain_cases.push_back(fmt::format("      case {}: return G.{};\n", gain_names.size(), gain_field(g.name.name)));
+    gain_names.push_back("\"" + g.name.name + "\"");
   }
   data.set("gains", gains);
-  keys.insert({"parameters", "gains", "name", "value", "comment"});
+  set("parameter_count", std::to_string(parameter_names.size()));
+  set("parameter_names", joined(parameter_names));
+  set("parameter_cases", std::accumulate(parameter_cases.begin(), parameter_cases.end(), std::string()));
+  set("gain_count", std::to_string(gain_names.size()));
+  set("gain_names", joined(gain_names));
+  set("gain_cases", std::accumulate(gain_cases.begin(), gain_cases.end(), std::string()));
+  keys.insert({"parameters", "gains", "field", "name", "value", "comment"});
   set("bs", doubles(c.bs));
   set("kp", doubles(c.kp));
   set("kd", doubles(c.kd));
@@ -263,17 +282,12 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
     const double u_max = value("u_max", 0);
     set("realism_u_max", u_max > 0 ? cpp_double(u_max) : "std::numeric_limits<double>::infinity()");
     set("realism_coulomb", cpp_double(value("coulomb", 0)));
-    std::string cases;
-    for (std::size_t i = 0; i < model.parameters.size(); ++i)
-      cases += fmt::format("      case {}: return P.{};\n", i, model.parameters[i].name.name);
-    set("parameter_cases", cases);
     std::string overrides;
     for (const auto& [name, value] : model.control.pbvc_gains)
-      overrides += fmt::format("    if (controller == 0) G.{} = {};\n", name, cpp_double(value));
+      overrides += fmt::format("    if (controller == 0) G.{} = {};\n", gain_field(name), cpp_double(value));
     for (const auto& [name, value] : model.control.pbsc_gains)
-      overrides += fmt::format("    if (controller == 1) G.{} = {};\n", name, cpp_double(value));
+      overrides += fmt::format("    if (controller == 1) G.{} = {};\n", gain_field(name), cpp_double(value));
     set("controller_gain_overrides", overrides);
-    set("parameter_count", std::to_string(model.parameters.size()));
   }
   {
     std::string cases;

@@ -17,7 +17,7 @@
 
 namespace {
 
-using Model = pcdgen_systems::vertical_coin_actuated::Model;
+using Model = pcdgen_sys_vertical_coin_actuated::Model;
 
 struct Csv {
   std::map<std::string, std::size_t> column;

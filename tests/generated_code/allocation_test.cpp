@@ -61,13 +61,13 @@ TEST(Allocation, CounterSeesAnAllocation) {
 }
 
 TEST(Allocation, NoneInCoinPbvcSteps) {
-  EXPECT_EQ(allocations_over_steps<pcdgen_systems::vertical_coin::Model>(pcdgen::Controller::pbvc, 100000), 0);
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::pbvc, 100000), 0);
 }
 TEST(Allocation, NoneInCoinPbscSteps) {
-  EXPECT_EQ(allocations_over_steps<pcdgen_systems::vertical_coin::Model>(pcdgen::Controller::pbsc, 100000), 0);
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::pbsc, 100000), 0);
 }
 TEST(Allocation, NoneInFormationPbscSteps) {
-  EXPECT_EQ(allocations_over_steps<pcdgen_systems::wmr_formation4::Model>(pcdgen::Controller::pbsc, 100000), 0);
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_wmr_formation4::Model>(pcdgen::Controller::pbsc, 100000), 0);
 }
 
 }  // namespace

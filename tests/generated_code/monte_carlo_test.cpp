@@ -10,7 +10,7 @@
 
 namespace {
 
-using Formation = pcdgen_systems::wmr_formation4::Model;
+using Formation = pcdgen_sys_wmr_formation4::Model;
 
 TEST(MonteCarlo, DistributionIsMedianNinetiethPercentileAndWorst) {
   std::vector<double> v;

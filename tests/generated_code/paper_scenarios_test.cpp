@@ -109,10 +109,10 @@ void expect_decreasing_at_switches(const pcdgen::SimulationSummary& s) {
   }
 }
 
-using Hopping = pcdgen_systems::hopping_robot::Model;
-using Coin = pcdgen_systems::vertical_coin::Model;
-using Formation = pcdgen_systems::wmr_formation4::Model;
-using Experiment = pcdgen_systems::wmr_experiment3::Model;
+using Hopping = pcdgen_sys_hopping_robot::Model;
+using Coin = pcdgen_sys_vertical_coin::Model;
+using Formation = pcdgen_sys_wmr_formation4::Model;
+using Experiment = pcdgen_sys_wmr_experiment3::Model;
 
 TEST(PaperScenarios, HoppingRobotPbvcWithinTwiceNineSeconds) { expect_within(run<Hopping>(Controller::pbvc), 9); }
 TEST(PaperScenarios, HoppingRobotPbscFollowsTheoremThree) {
