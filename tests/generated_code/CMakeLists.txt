@@ -2,6 +2,13 @@
 add_test(NAME generated_up_to_date
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_up_to_date.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 
+# Spec names that are macros, keywords or generated names compile (-Werror, c++20 and gnu++20),
+# keep their spelling in the name arrays and simulate (issue 11, item 6).
+add_test(NAME hostile_names
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CXX_COMPILER} ${EIGEN3_INCLUDE_DIR})
+set_tests_properties(hostile_names PROPERTIES TIMEOUT 600)
+
 set(PCDGEN_STRICT_FLAGS -Wall -Wextra -Wpedantic -Werror)
 # system_dynamics_test.cpp compiled against one generated header, found under `include_dir`.
 function(generated_system_test target system include_dir prefix)
@@ -9,7 +16,7 @@ function(generated_system_test target system include_dir prefix)
   target_include_directories(${target} PRIVATE ${include_dir})
   target_link_libraries(${target} PRIVATE pcdgen::runtime GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
-    PCDGEN_SYSTEM_HEADER="${system}/${system}.hpp" PCDGEN_SYSTEM_NAMESPACE=pcdgen_systems::${system})
+    PCDGEN_SYSTEM_HEADER="${system}/${system}.hpp" PCDGEN_SYSTEM_NAMESPACE=pcdgen_sys_${system})
   target_compile_options(${target} PRIVATE ${PCDGEN_STRICT_FLAGS})
   gtest_discover_tests(${target} TEST_PREFIX "${prefix}." DISCOVERY_TIMEOUT 60)
 endfunction()
