@@ -7,6 +7,7 @@ add_library(pcdgen_core STATIC
   symbolic/linear_algebra.cpp
   symbolic/trig_polynomial.cpp
   symbolic/real_algebra.cpp
+  symbolic/canonical_order.cpp
   io/subprocess.cpp
   analysis/zero_set.cpp
   analysis/zero_set_problem.cpp

@@ -13,11 +13,12 @@ function(pcdgen_test name)
 endfunction()
 
 pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp symbolic/compiled_expression_test.cpp
-                          symbolic/linear_algebra_test.cpp)
+                          symbolic/linear_algebra_test.cpp symbolic/canonical_order_test.cpp)
 pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controllability_test.cpp analysis/claims_test.cpp
                                 analysis/switching_thresholds_test.cpp)
 pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp)
 pcdgen_test(design_test design/design_test.cpp)
+pcdgen_test(determinism_test symbolic/determinism_test.cpp)
 pcdgen_test(plot_test cli/plot_test.cpp analysis/actuators_model_test.cpp)
 
 add_subdirectory(bad_input)
@@ -37,3 +38,8 @@ set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)
 add_test(NAME design_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(design_cli PROPERTIES TIMEOUT 300)
+
+# Determinism across processes: ASLR on (three runs) and off (setarch -R), byte-compared.
+add_test(NAME determinism_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/determinism_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(determinism_cli PROPERTIES TIMEOUT 900)

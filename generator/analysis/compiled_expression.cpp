@@ -4,17 +4,21 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "symbolic/canonical_order.hpp"
+
 namespace pcdgen {
 
 using GiNaC::ex;
 
 CompiledExpression::CompiledExpression(const ex& e, const std::vector<GiNaC::symbol>& variables) {
   GiNaC::exmap seen;  // subexpression -> instruction index (GiNaC shares equal subtrees)
-  compile(e, variables, seen);
+  CanonicalOrder order;
+  compile(e, variables, seen, order);
   slots_.resize(code_.size());
 }
 
-int CompiledExpression::compile(const ex& e, const std::vector<GiNaC::symbol>& variables, GiNaC::exmap& seen) {
+int CompiledExpression::compile(const ex& e, const std::vector<GiNaC::symbol>& variables, GiNaC::exmap& seen,
+                                CanonicalOrder& order) {
   if (const auto it = seen.find(e); it != seen.end())
     return static_cast<int>(GiNaC::ex_to<GiNaC::numeric>(it->second).to_int());
   Instruction in{Op::constant};
@@ -33,10 +37,11 @@ int CompiledExpression::compile(const ex& e, const std::vector<GiNaC::symbol>& v
     if (in.index < 0) throw std::invalid_argument("symbol outside the variable list in a compiled expression");
   } else if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
     in.op = GiNaC::is_a<GiNaC::add>(e) ? Op::add : Op::mul;
-    for (std::size_t i = 0; i < e.nops(); ++i) args.push_back(compile(e.op(i), variables, seen));
+    // Canonical operand order: floating-point sums and products round the same in every run.
+    for (const ex& op : order.operands(e)) args.push_back(compile(op, variables, seen, order));
   } else if (GiNaC::is_a<GiNaC::power>(e)) {
     const ex p = e.op(1);
-    args.push_back(compile(e.op(0), variables, seen));
+    args.push_back(compile(e.op(0), variables, seen, order));
     if (GiNaC::is_a<GiNaC::numeric>(p) && GiNaC::ex_to<GiNaC::numeric>(p).is_integer() &&
         GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(p)) <= 64) {
       in.op = Op::power_integer;
@@ -45,7 +50,7 @@ int CompiledExpression::compile(const ex& e, const std::vector<GiNaC::symbol>& v
       in.op = Op::sqrt;
     } else {
       in.op = Op::power;
-      args.push_back(compile(p, variables, seen));
+      args.push_back(compile(p, variables, seen, order));
     }
   } else if (GiNaC::is_a<GiNaC::function>(e)) {
     const std::string name = GiNaC::ex_to<GiNaC::function>(e).get_name();
@@ -61,7 +66,7 @@ int CompiledExpression::compile(const ex& e, const std::vector<GiNaC::symbol>& v
       in.op = Op::log;
     else
       throw std::invalid_argument("unsupported function '" + name + "' in a compiled expression");
-    args.push_back(compile(e.op(0), variables, seen));
+    args.push_back(compile(e.op(0), variables, seen, order));
   } else {
     throw std::invalid_argument("unsupported expression node in a compiled expression");
   }

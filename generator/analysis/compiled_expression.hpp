@@ -9,6 +9,8 @@
 
 namespace pcdgen {
 
+class CanonicalOrder;
+
 class CompiledExpression {
  public:
   CompiledExpression() = default;
@@ -25,7 +27,8 @@ class CompiledExpression {
     int index = 0;             // variable index, or integer exponent
     int first = 0, count = 0;  // operand slots in operands_
   };
-  int compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables, GiNaC::exmap& seen);
+  int compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& variables, GiNaC::exmap& seen,
+              CanonicalOrder& order);
   std::vector<Instruction> code_;
   std::vector<int> operands_;
   mutable std::vector<double> slots_;

@@ -39,7 +39,7 @@ bool depends_on_shape(const ex& e, const Model& model, const Block& block) {
 // Free of r and nonzero at the spec's parameter values.
 bool nonzero_constant(const ex& e, const Model& model, const Block& block) {
   if (depends_on_shape(e, model, block)) return false;
-  const ex value = GiNaC::evalf(e.subs(model.parameter_values()));
+  const ex value = canonical_evalf(e, model.parameter_values());
   return GiNaC::is_a<GiNaC::numeric>(value) && !value.is_zero();
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "symbolic/canonical_order.hpp"
+
 namespace pcdgen {
 
 Sampler::Sampler(const Model& model, unsigned seed)
@@ -38,13 +40,9 @@ std::string SamplePoint::describe_r(const Model& model) const {
 }
 
 double evaluate(const GiNaC::ex& e, const GiNaC::exmap& at) {
-  const GiNaC::ex v = e.subs(at).evalf();
+  const GiNaC::ex v = canonical_evalf(e, at);  // canonical order: the same last bits in every run
   if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
-    throw std::runtime_error(fmt::format("expression does not evaluate to a real number: {}", [&] {
-      std::ostringstream os;
-      os << e;
-      return os.str();
-    }()));
+    throw std::runtime_error(fmt::format("expression does not evaluate to a real number: {}", canonical_text(e)));
   const double d = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
   if (!std::isfinite(d)) throw std::runtime_error("expression is not finite at the sample point");
   return d;

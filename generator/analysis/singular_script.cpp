@@ -4,14 +4,14 @@
 
 #include <sstream>
 
+#include "symbolic/canonical_order.hpp"
+
 namespace pcdgen::zero_set_detail {
 namespace {
 
-std::string poly_text(const GiNaC::ex& e) {
-  std::ostringstream os;
-  os << GiNaC::dflt << e;
-  return os.str();
-}
+// Singular reorders a polynomial's terms itself; the canonical text keeps the script (and so
+// Singular's run) the same from one pcdgen run to the next.
+std::string poly_text(const GiNaC::ex& e) { return canonical_text(e, TextStyle::math); }
 
 }  // namespace
 

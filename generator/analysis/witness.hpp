@@ -13,12 +13,15 @@
 
 #include "model/model.hpp"
 
+#include "symbolic/canonical_order.hpp"
+
 namespace pcdgen {
 
 // The symbols of an expression (after expand_trig), as the point construction needs them.
 struct PointSymbols {
-  std::set<GiNaC::ex, GiNaC::ex_is_less> angles;  // symbols that are the argument of sin or cos
-  std::set<GiNaC::ex, GiNaC::ex_is_less> plain;   // symbols elsewhere (inside compound sin/cos arguments too)
+  // In canonical (name) order: the point's values are handed out in this order, and described.
+  std::set<GiNaC::ex, CanonicalLess> angles;  // symbols that are the argument of sin or cos
+  std::set<GiNaC::ex, CanonicalLess> plain;   // symbols elsewhere (inside compound sin/cos arguments too)
   bool compound = false;                          // some sin or cos has a compound argument
   void collect(const GiNaC::ex& expanded);
 };

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "symbolic/canonical_order.hpp"
+
 namespace pcdgen::zero_set_detail {
 
 using GiNaC::ex;
@@ -14,7 +16,7 @@ constexpr double pi = 3.141592653589793;
 double evaluate_at(const ex& e, const Prepared& p, const Point& z) {
   GiNaC::exmap at;
   for (std::size_t i = 0; i < p.variables.size(); ++i) at[p.variables[i].symbol] = z[i];
-  const ex v = GiNaC::evalf(e.subs(at));
+  const ex v = canonical_evalf(e, at);
   return GiNaC::is_a<GiNaC::numeric>(v) ? GiNaC::ex_to<GiNaC::numeric>(v).to_double() : NAN;
 }
 

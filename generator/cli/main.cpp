@@ -1,9 +1,5 @@
 // pcdgen: spec files in; decomposition, proofs, code and controllers out.
-#include <sys/personality.h>
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
-#include <cstdlib>
 #include <iostream>
 
 #include "cli/commands.hpp"
@@ -11,23 +7,7 @@
 #include "model/build_model.hpp"
 #include "spec/diagnostic.hpp"
 
-namespace {
-
-// GiNaC orders the terms of sums and products by hashes that mix in type-information addresses,
-// and those move with address-space randomisation. pcdgen re-executes itself once without it, so
-// the same spec always yields byte-identical reports and generated code.
-void run_without_address_randomisation(char** argv) {
-  const int persona = personality(0xffffffff);
-  if (persona == -1 || (persona & ADDR_NO_RANDOMIZE) || std::getenv("PCDGEN_ASLR_REEXEC")) return;
-  if (personality(static_cast<unsigned long>(persona) | ADDR_NO_RANDOMIZE) == -1) return;
-  setenv("PCDGEN_ASLR_REEXEC", "1", 1);
-  execv("/proc/self/exe", argv);  // returns only on failure: then carry on as we are
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  run_without_address_randomisation(argv);
   CLI::App app{
       "pcdgen: passive configuration decomposition and passivity-based control of nonholonomic systems "
       "(Lee & Lui, IEEE T-RO 2017)"};

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "symbolic/canonical_order.hpp"
+
 namespace pcdgen {
 namespace {
 
@@ -19,6 +21,11 @@ struct Printed {
 std::string wrap(const Printed& p, int needed) { return p.level < needed ? "(" + p.text + ")" : p.text; }
 
 Printed print(const ex& e, const CppNames& names);
+
+bool is_integer_power_of_sum(const ex& e) {
+  return GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::add>(e.op(0)) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+         GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer();
+}
 
 Printed print_numeric(const GiNaC::numeric& v) {
   if (v.is_integer() && GiNaC::abs(v) < GiNaC::numeric(1L << 52)) {
@@ -68,9 +75,12 @@ Printed print(const ex& e, const CppNames& names) {
     throw std::runtime_error("internal error: unsupported constant in emitted code");
   }
   if (GiNaC::is_a<GiNaC::add>(e)) {
+    // Terms (and below, factors) in canonical order, not GiNaC's hash order: the same model always
+    // prints the same code.
+    const std::vector<ex> terms = canonical_operands(e);
     std::string out;
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      Printed term = print(e.op(i), names);
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      Printed term = print(terms[i], names);
       if (i > 0) {
         if (!term.text.empty() && term.text[0] == '-')
           out += " - " + term.text.substr(1);
@@ -82,29 +92,28 @@ Printed print(const ex& e, const CppNames& names) {
     }
     return {out, 0};
   }
-  if (GiNaC::is_a<GiNaC::mul>(e)) {
-    // Numerator factors, then denominator factors (negative integer powers) after one '/'.
-    std::string numerator, denominator;
-    bool negative = false;
+  if (GiNaC::is_a<GiNaC::mul>(e) || is_integer_power_of_sum(e)) {
+    // Numerator factors, then denominator factors (negative integer powers) after one '/'. The
+    // canonical Product also fixes the sign of sum factors: GiNaC stores (m-d)^2 or (d-m)^2 by
+    // its hash order, and both print alike.
+    CanonicalOrder order;
+    const Product product = order.product(e);
+    GiNaC::numeric coefficient = product.coefficient;
+    const bool negative = coefficient.csgn() == -1;
+    if (negative) coefficient = -coefficient;
+    std::string numerator = coefficient.is_equal(1) ? "" : wrap(print_numeric(coefficient), 2), denominator;
     int den_count = 0;
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      const ex f = e.op(i);
-      if (GiNaC::is_a<GiNaC::numeric>(f) && f.is_equal(-1)) {
-        negative = !negative;
-        continue;
-      }
-      if (GiNaC::is_a<GiNaC::numeric>(f) && GiNaC::ex_to<GiNaC::numeric>(f).is_negative()) {
-        negative = !negative;
-        numerator += (numerator.empty() ? "" : "*") + wrap(print(-f, names), 2);
-        continue;
-      }
-      if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
-          GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_integer() && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative()) {
-        denominator += (denominator.empty() ? "" : "*") + wrap(print(GiNaC::pow(f.op(0), -f.op(1)), names), 2);
+    for (const Factor& factor : product.factors) {
+      ex base = factor.base, exponent = factor.exponent;
+      if (exponent.is_equal(1) && GiNaC::is_a<GiNaC::power>(base)) exponent = base.op(1), base = base.op(0);
+      if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer() &&
+          GiNaC::ex_to<GiNaC::numeric>(exponent).is_negative()) {
+        denominator += (denominator.empty() ? "" : "*") + wrap(print_power(base, -exponent, names), 2);
         ++den_count;
         continue;
       }
-      numerator += (numerator.empty() ? "" : "*") + wrap(print(f, names), 2);
+      const Printed f = exponent.is_equal(1) ? print(base, names) : print_power(base, exponent, names);
+      numerator += (numerator.empty() ? "" : "*") + wrap(f, 2);
     }
     if (numerator.empty()) numerator = "1.0";
     std::string out = numerator;

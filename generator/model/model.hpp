@@ -16,9 +16,8 @@ namespace pcdgen {
 
 struct NamedSymbol {
   std::string name;
-  // GiNaC::symbol, not realsymbol: realsymbol's type_info is emitted into our own binary, and GiNaC
-  // hashes its address, so the order of terms (and the generated text) would move whenever the
-  // binary's layout does. symbol's lives in libginac, at a fixed address (with ASLR off).
+  // GiNaC::symbol, not realsymbol: GiNaC's term order follows type-information addresses either
+  // way; pcdgen never prints in that order (symbolic/canonical_order.hpp).
   GiNaC::symbol symbol;
   SourceLocation where;
 };

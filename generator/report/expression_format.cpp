@@ -1,6 +1,6 @@
 #include "report/expression_format.hpp"
 
-#include <sstream>
+#include "symbolic/canonical_order.hpp"
 
 namespace pcdgen {
 namespace {
@@ -14,16 +14,10 @@ const GiNaC::symbol& pi_symbol() {
 }  // namespace
 
 std::string sympy_text(const GiNaC::ex& e) {
-  std::ostringstream os;
-  e.subs(GiNaC::Pi == pi_symbol()).print(GiNaC::print_python(os));
-  return os.str();
+  return canonical_text(e.subs(GiNaC::Pi == pi_symbol()), TextStyle::python);
 }
 
-std::string math_text(const GiNaC::ex& e) {
-  std::ostringstream os;
-  os << GiNaC::dflt << e.subs(GiNaC::Pi == pi_symbol());
-  return os.str();
-}
+std::string math_text(const GiNaC::ex& e) { return canonical_text(e.subs(GiNaC::Pi == pi_symbol()), TextStyle::math); }
 
 nlohmann::json matrix_json(const GiNaC::matrix& m) {
   nlohmann::json rows = nlohmann::json::array();

@@ -1,5 +1,6 @@
 #include "symbolic/linear_algebra.hpp"
 
+#include "symbolic/canonical_order.hpp"
 #include "symbolic/simplify.hpp"
 
 #include <algorithm>
@@ -49,10 +50,11 @@ RowReduction row_reduce(const matrix& a, const std::vector<unsigned>& column_ord
 
 namespace {
 
-// The numeric coefficient of the first term of an expanded expression (for a sign convention).
+// The numeric coefficient of the first term, in canonical order, of an expanded expression (for a
+// sign convention that does not depend on GiNaC's hash order).
 GiNaC::numeric leading_coefficient(const ex& e) {
   ex term = e.expand();
-  if (GiNaC::is_a<GiNaC::add>(term)) term = term.op(0);
+  if (GiNaC::is_a<GiNaC::add>(term)) term = canonical_operands(term).front();
   if (GiNaC::is_a<GiNaC::numeric>(term)) return GiNaC::ex_to<GiNaC::numeric>(term);
   if (GiNaC::is_a<GiNaC::mul>(term)) {
     const ex last = term.op(term.nops() - 1);

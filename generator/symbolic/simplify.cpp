@@ -4,6 +4,8 @@
 #include <sstream>
 #include <vector>
 
+#include "symbolic/canonical_order.hpp"
+
 namespace pcdgen {
 namespace {
 
@@ -26,7 +28,7 @@ bool integer_multiple(const ex& a, GiNaC::numeric& n, ex& atom) {
 
 ex sin_of(const ex& a) {
   if (GiNaC::is_a<GiNaC::add>(a)) {
-    const ex first = a.op(0), rest = a - a.op(0);
+    const ex first = canonical_operands(a).front(), rest = a - first;
     return sin_of(first) * cos_of(rest) + cos_of(first) * sin_of(rest);
   }
   GiNaC::numeric n;
@@ -40,7 +42,7 @@ ex sin_of(const ex& a) {
 
 ex cos_of(const ex& a) {
   if (GiNaC::is_a<GiNaC::add>(a)) {
-    const ex first = a.op(0), rest = a - a.op(0);
+    const ex first = canonical_operands(a).front(), rest = a - first;
     return cos_of(first) * cos_of(rest) - sin_of(first) * sin_of(rest);
   }
   GiNaC::numeric n;
@@ -177,11 +179,7 @@ bool foreign_atom(const ex& e, ex& atom) {
   return false;
 }
 
-std::string text_of(const ex& e) {
-  std::ostringstream os;
-  os << e;
-  return os.str();
-}
+std::string text_of(const ex& e) { return canonical_text(e); }
 
 // `classify`: on a nonzero remainder, decide between nonzero and undecided (and say why); without
 // it the answer is only "zero" or "not proved zero" (is_zero_exactly, called in pivot searches).
@@ -237,11 +235,7 @@ ex expand_trig(const ex& e) {
   return f(e);
 }
 
-std::size_t expression_size(const ex& e) {
-  std::size_t n = 1;
-  for (std::size_t i = 0; i < e.nops(); ++i) n += expression_size(e.op(i));
-  return n;
-}
+std::size_t expression_size(const ex& e) { return canonical_text(e).size(); }
 
 ZeroTest zero_test(const ex& e) { return zero_test_impl(e, true); }
 
@@ -252,7 +246,9 @@ ex simplify(const ex& e) {
   TrigToSymbols trig;
   const ex rational = trig(e);
   const ex nd = GiNaC::normal(rational).numer_denom();
-  ex num = nd.op(0), den = nd.op(1);
+  // Expanded: normal() leaves partly factored forms that depend on GiNaC's hash order (its gcd's
+  // choice of main variable); an expanded polynomial is unique, whatever the run.
+  ex num = nd.op(0).expand(), den = nd.op(1).expand();
   if (!trig.pairs.empty()) {
     auto shortest = [&](const ex& p) {
       ex best = p;
@@ -268,9 +264,10 @@ ex simplify(const ex& e) {
   }
   ex out = (num / den).subs(trig.back());
   // Prefer a factored numerator/denominator when that is smaller (e.g. m*(l^2+1) over m*l^2+m).
-  // (factor() is costly on large inputs; small entries are where it helps readability.)
+  // (factor() is costly on large inputs; small entries, up to 600 characters, are where it helps
+  // readability.)
   // factor() needs polynomials over the rationals: other functions (sqrt, exp, ...) become symbols.
-  if (expression_size(out) <= 200) {
+  if (expression_size(out) <= 600) {
     GiNaC::exmap atoms;
     const ex polynomial = GiNaC::normal(rational).to_rational(atoms);
     const ex factored = GiNaC::factor(polynomial).subs(atoms).subs(trig.back());

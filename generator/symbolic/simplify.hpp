@@ -40,7 +40,9 @@ GiNaC::ex simplify(const GiNaC::ex& e);
 // sin/cos/tan of sums and integer multiples rewritten in terms of sin/cos of atomic angles.
 GiNaC::ex expand_trig(const GiNaC::ex& e);
 
-// Number of nodes in the expression tree (a size measure for choosing between forms).
+// The length of the canonical text (a size measure for choosing between forms and pivots). Not
+// GiNaC's node count: that differs between (m-d)^2 and -(d-m)^2-style variants, which GiNaC
+// picks by hash order, so choices made by it would change from run to run.
 std::size_t expression_size(const GiNaC::ex& e);
 
 }  // namespace pcdgen

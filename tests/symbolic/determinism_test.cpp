@@ -1,0 +1,71 @@
+// Determinism by construction: the whole pipeline run twice in one process gives the same bytes.
+// The second run creates its symbols afresh (new serial numbers, so GiNaC hashes, and orders
+// terms, differently from the first): every report, message and emitted file must not notice.
+// (Separate processes with address-space randomisation: tests/cli/determinism_cli_test.sh.)
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+#include "analysis/control_terms.hpp"
+#include "analysis/controllability.hpp"
+#include "analysis/decomposition.hpp"
+#include "analysis/excitation.hpp"
+#include "design/design.hpp"
+#include "emit/system_emitter.hpp"
+#include "model/build_model.hpp"
+#include "report/design_report.hpp"
+#include "report/json_report.hpp"
+#include "report/markdown_report.hpp"
+#include "spec/spec_reader.hpp"
+
+namespace pcdgen {
+namespace {
+
+// Every output of analyze (Markdown and JSON, with the design) and generate, by name.
+std::map<std::string, std::string> run_pipeline(const std::string& spec_path, bool with_control) {
+  std::map<std::string, std::string> out;
+  const Model model = build_model(read_spec_file(spec_path));
+  const Decomposition d = decompose(model);
+  const Controllability controllability = analyse_controllability(model, d, ZeroSetOptions{});
+  const Excitation excitation = analyse_excitation(model, d);
+  out["analysis.md"] = analysis_markdown(model, d, "hash") + controllability_markdown(model, d, controllability, excitation);
+  nlohmann::json json = analysis_json(model, d, "hash");
+  json["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
+  if (with_control) {
+    const ControlTerms terms = derive_control_terms(model, d);
+    DesignOptions options;
+    options.starts = 2;
+    const Design design = design_system(model, d, terms, options);
+    out["design.md"] = design_markdown(model, design);
+    json["design"] = design_json(model, design);
+    for (const auto& [path, text] : emit_system(model, d, terms, EmitOptions{"spec.yaml", "hash", false}))
+      out["generated/" + path] = text;
+  }
+  out["analysis.json"] = json.dump(2);
+  return out;
+}
+
+void expect_same_twice(const std::string& spec, bool with_control) {
+  const std::string path = std::string(PCDGEN_SOURCE_DIR) + "/" + spec;
+  const auto first = run_pipeline(path, with_control);
+  const auto second = run_pipeline(path, with_control);
+  ASSERT_EQ(first.size(), second.size());
+  for (const auto& [name, text] : first) {
+    ASSERT_TRUE(second.count(name)) << name;
+    EXPECT_FALSE(text.empty()) << name;
+    EXPECT_TRUE(text == second.at(name)) << spec << ": " << name << " differs between two runs in one process";
+  }
+}
+
+TEST(Determinism, HoppingRobotTwiceInOneProcess) { expect_same_twice("systems/hopping_robot.yaml", true); }
+
+TEST(Determinism, VerticalCoinTwiceInOneProcess) { expect_same_twice("systems/vertical_coin.yaml", true); }
+
+TEST(Determinism, SingularSetsTwiceInOneProcess) {
+  expect_same_twice("tests/analysis/specs/new_systems/radial_row_2d.yaml", false);
+  expect_same_twice("tests/analysis/specs/new_systems/curve_and_point_drop.yaml", false);
+}
+
+}  // namespace
+}  // namespace pcdgen
