@@ -22,7 +22,7 @@ struct PointSymbols {
   // In canonical (name) order: the point's values are handed out in this order, and described.
   std::set<GiNaC::ex, CanonicalLess> angles;  // symbols that are the argument of sin or cos
   std::set<GiNaC::ex, CanonicalLess> plain;   // symbols elsewhere (inside compound sin/cos arguments too)
-  bool compound = false;                          // some sin or cos has a compound argument
+  bool compound = false;                      // some sin or cos has a compound argument
   void collect(const GiNaC::ex& expanded);
 };
 

@@ -76,7 +76,7 @@ class Eliminator {
  private:
   std::string prefix_;
   CanonicalOrder order_;
-  std::map<std::string, int> counts_;     // by the canonical text of |node|
+  std::map<std::string, int> counts_;    // by the canonical text of |node|
   std::map<std::string, ex> rewritten_;  // |node| over the temporaries
   std::vector<Temporary> temporaries_;
 };

@@ -153,7 +153,7 @@ Product CanonicalOrder::product(const ex& e) {
   for (const ex& f : raw) {
     if (GiNaC::is_a<GiNaC::add>(f) && negative_sum(f)) {
       p.coefficient = -p.coefficient;
-      p.factors.push_back({-f, 1});  // -f is a sum again (GiNaC distributes a number over one sum)
+      p.factors.push_back({-f, 1});           // -f is a sum again (GiNaC distributes a number over one sum)
     } else if (is_integer_power_of_sum(f)) {  // kept as parts (text() of the power comes here)
       const bool flip = negative_sum(f.op(0));
       if (flip && GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_odd()) p.coefficient = -p.coefficient;
@@ -199,9 +199,9 @@ std::vector<ex> CanonicalOrder::operands(const ex& e) {
     for (std::size_t i = 0; i < ops.size(); ++i) ops[i] = terms[i].term;
   } else if (GiNaC::is_a<GiNaC::mul>(e)) {
     std::vector<std::pair<std::string, ex>> keyed;
-    for (const ex& f : ops)
-      keyed.emplace_back(GiNaC::is_a<GiNaC::numeric>(f) ? std::string() : key_of(product(f)), f);
-    std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return key_less(a.first, b.first); });
+    for (const ex& f : ops) keyed.emplace_back(GiNaC::is_a<GiNaC::numeric>(f) ? std::string() : key_of(product(f)), f);
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& a, const auto& b) { return key_less(a.first, b.first); });
     for (std::size_t i = 0; i < ops.size(); ++i) ops[i] = keyed[i].second;  // the coefficient ("") first
   }
   return ops;

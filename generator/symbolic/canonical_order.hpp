@@ -105,5 +105,4 @@ GiNaC::ex canonical_evalf(const GiNaC::ex& e, const GiNaC::exmap& at);
 std::string canonical_text(const GiNaC::ex& e, TextStyle style = TextStyle::math);
 std::vector<GiNaC::ex> canonical_operands(const GiNaC::ex& e);
 
-
 }  // namespace pcdgen

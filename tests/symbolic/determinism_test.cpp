@@ -29,7 +29,8 @@ std::map<std::string, std::string> run_pipeline(const std::string& spec_path, bo
   const Decomposition d = decompose(model);
   const Controllability controllability = analyse_controllability(model, d, ZeroSetOptions{});
   const Excitation excitation = analyse_excitation(model, d);
-  out["analysis.md"] = analysis_markdown(model, d, "hash") + controllability_markdown(model, d, controllability, excitation);
+  out["analysis.md"] =
+      analysis_markdown(model, d, "hash") + controllability_markdown(model, d, controllability, excitation);
   nlohmann::json json = analysis_json(model, d, "hash");
   json["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
   if (with_control) {
