@@ -118,7 +118,7 @@ struct Model {
     const double l_ = q(2);
     M.setZero();
     M(0, 0) = P.Ib;
-    M(1, 1) = P.ml*(l_*l_);
+    M(1, 1) = (l_*l_)*P.ml;
     M(2, 2) = P.ml;
   }
 
@@ -128,10 +128,11 @@ struct Model {
     const double l_ = q(2);
     const double dtheta_l_ = dq(1);
     const double dl_ = dq(2);
+    const double t__0 = dtheta_l_*l_*P.ml;
     C.setZero();
-    C(1, 1) = dl_*P.ml*l_;
-    C(1, 2) = P.ml*dtheta_l_*l_;
-    C(2, 1) = -P.ml*dtheta_l_*l_;
+    C(1, 1) = dl_*l_*P.ml;
+    C(1, 2) = t__0;
+    C(2, 1) = -t__0;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -140,21 +141,20 @@ struct Model {
     const double l_ = q(2);
     A_s.setZero();
     A_s(0, 0) = P.Ib;
-    A_s(0, 1) = P.ml*(l_*l_);
+    A_s(0, 1) = (l_*l_)*P.ml;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double l_ = q(2);
-    const double t__0 = P.ml*(l_*l_);
-    const double t__1 = -P.Ib;
+    const double t__0 = (l_*l_)*P.ml;
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
     k.Ds(0) = t__0;
-    k.Ds(1) = t__1;
+    k.Ds(1) = -P.Ib;
     k.S(0, 0) = t__0;
-    k.S(1, 0) = t__1;
+    k.S(1, 0) = -P.Ib;
     k.S(2, 1) = 1.0;
   }
 
@@ -164,17 +164,18 @@ struct Model {
     const double l_ = q(2);
     const double dtheta_l_ = dq(1);
     const double dl_ = dq(2);
+    const double t__0 = P.Ib*dtheta_l_*l_*P.ml;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = P.Ib*(P.Ib + P.ml*(l_*l_))*P.ml*(l_*l_);
-    d.Qs(0) = (P.Ib + P.ml*(l_*l_)*2.0)*P.Ib*dl_*P.ml*l_;
+    d.Hs(0) = P.Ib*(P.Ib + (l_*l_)*P.ml)*(l_*l_)*P.ml;
+    d.Qs(0) = P.Ib*(P.Ib + 2.0*(l_*l_)*P.ml)*dl_*l_*P.ml;
     d.Hr(0) = P.ml;
-    d.Qsr(0) = -P.Ib*P.ml*dtheta_l_*l_;
-    d.Qrs(0) = P.Ib*P.ml*dtheta_l_*l_;
+    d.Qsr(0) = -t__0;
+    d.Qrs(0) = t__0;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -199,7 +200,7 @@ struct Model {
     const double l_ = q(2);
     const double rhs__0 = rhs(0);
     const double rhs__1 = rhs(1);
-    const double t__0 = P.Ib + P.ml*(l_*l_);
+    const double t__0 = P.Ib + (l_*l_)*P.ml;
     u.setZero();
     det(0) = t__0;
     bound(0) = std::sqrt(t__0*t__0);
@@ -220,7 +221,7 @@ struct Model {
                       [[maybe_unused]] const Vec<n>& q) noexcept {
     const double theta_b_ = q(0);
     const double theta_l_ = q(1);
-    return ((3.14159265358979323846 - theta_b_*4.0)*(3.14159265358979323846 - theta_b_*4.0))*(141.0/640.0) + ((3.14159265358979323846*3.0 - theta_l_*4.0)*(3.14159265358979323846*3.0 - theta_l_*4.0))*(47.0/32.0);
+    return (47.0/32.0)*((3.0*3.14159265358979323846 - 4.0*theta_l_)*(3.0*3.14159265358979323846 - 4.0*theta_l_)) + (141.0/640.0)*((3.14159265358979323846 - 4.0*theta_b_)*(3.14159265358979323846 - 4.0*theta_b_));
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -230,8 +231,8 @@ struct Model {
     const double theta_l_ = q(1);
     grad.setZero();
     hess.setZero();
-    grad(0) = -3.14159265358979323846*(141.0/80.0) + theta_b_*(141.0/20.0);
-    grad(1) = -3.14159265358979323846*(141.0/4.0) + theta_l_*47.0;
+    grad(0) = -(141.0/80.0)*3.14159265358979323846 + (141.0/20.0)*theta_b_;
+    grad(1) = -(141.0/4.0)*3.14159265358979323846 + 47.0*theta_l_;
     hess(0, 0) = (141.0/20.0);
     hess(1, 1) = 47.0;
   }
@@ -245,16 +246,16 @@ struct Model {
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = (P.alpha + 2.0)*P.d*(1.0/2.0) + P.alpha*t__1*P.d*(1.0/2.0);
-    dro(0) = P.alpha*G.w*P.d*t__2*(1.0/2.0);
-    ddro(0) = -P.alpha*(G.w*G.w)*t__1*P.d*(1.0/2.0);
+    ro(0) = (1.0/2.0)*P.alpha*P.d*t__1 + (1.0/2.0)*(P.alpha + 2.0)*P.d;
+    dro(0) = (1.0/2.0)*P.alpha*P.d*t__2*G.w;
+    ddro(0) = -(1.0/2.0)*P.alpha*P.d*t__1*(G.w*G.w);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
   static void targets([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, Vec<n>& pbvc,
                       Vec<n>& pbsc) noexcept {
-    const double t__0 = 3.14159265358979323846*(1.0/4.0);
-    const double t__1 = 3.14159265358979323846*(3.0/4.0);
+    const double t__0 = (1.0/4.0)*3.14159265358979323846;
+    const double t__1 = (3.0/4.0)*3.14159265358979323846;
     pbvc.setZero();
     pbsc.setZero();
     pbvc(0) = t__0;
@@ -283,7 +284,7 @@ struct Model {
         break;
       }
       case 1: {
-        r(0) = P.d*(P.alpha + 1.0);
+        r(0) = (P.alpha + 1.0)*P.d;
         break;
       }
       default: break;

@@ -137,7 +137,7 @@ struct Model {
     const double t__1 = std::sin(theta_);
     A_s.setZero();
     A_s(0, 0) = 1.0;
-    A_s(0, 2) = -t__0*P.rho;
+    A_s(0, 2) = -P.rho*t__0;
     A_s(1, 1) = 1.0;
     A_s(1, 2) = -P.rho*t__1;
   }
@@ -146,7 +146,7 @@ struct Model {
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double theta_ = q(3);
     const double t__0 = std::cos(theta_);
-    const double t__1 = t__0*P.rho;
+    const double t__1 = P.rho*t__0;
     const double t__2 = std::sin(theta_);
     const double t__3 = P.rho*t__2;
     k.Ds.setZero();
@@ -215,7 +215,7 @@ struct Model {
     const double x_ = q(0);
     const double y_ = q(1);
     const double phi_ = q(2);
-    return G.ks*(x_*x_ + y_*y_ + phi_*phi_)*(1.0/2.0);
+    return (1.0/2.0)*G.ks*(phi_*phi_ + x_*x_ + y_*y_);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -227,7 +227,7 @@ struct Model {
     grad.setZero();
     hess.setZero();
     grad(0) = G.ks*x_;
-    grad(1) = y_*G.ks;
+    grad(1) = G.ks*y_;
     grad(2) = G.ks*phi_;
     hess(0, 0) = G.ks;
     hess(1, 1) = G.ks;
@@ -249,8 +249,8 @@ struct Model {
                       Vec<n>& pbsc) noexcept {
     pbvc.setZero();
     pbsc.setZero();
-    pbvc(3) = 3.14159265358979323846*(1.0/4.0);
-    pbsc(3) = 3.14159265358979323846*(1.0/3.0);
+    pbvc(3) = (1.0/4.0)*3.14159265358979323846;
+    pbsc(3) = (1.0/3.0)*3.14159265358979323846;
   }
 
   // Initial configuration and velocity of the spec's simulation block.
@@ -272,7 +272,7 @@ struct Model {
         break;
       }
       case 1: {
-        r(0) = 3.14159265358979323846*(1.0/2.0);
+        r(0) = (1.0/2.0)*3.14159265358979323846;
         break;
       }
       case 2: {

@@ -120,17 +120,17 @@ struct Model {
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     const double theta_ = q(2);
     const double t__0 = std::sin(theta_);
-    const double t__1 = -P.m*t__0*P.d;
+    const double t__1 = P.d*P.m*t__0;
     const double t__2 = std::cos(theta_);
-    const double t__3 = P.m*P.d*t__2;
+    const double t__3 = P.d*P.m*t__2;
     M.setZero();
     M(0, 0) = P.m;
-    M(0, 2) = t__1;
+    M(0, 2) = -t__1;
     M(1, 1) = P.m;
     M(1, 2) = t__3;
-    M(2, 0) = t__1;
+    M(2, 0) = -t__1;
     M(2, 1) = t__3;
-    M(2, 2) = P.m*(P.d*P.d) + P.Ic;
+    M(2, 2) = P.Ic + (P.d*P.d)*P.m;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -141,8 +141,8 @@ struct Model {
     const double t__0 = std::cos(theta_);
     const double t__1 = std::sin(theta_);
     C.setZero();
-    C(0, 2) = -P.m*dtheta_*t__0*P.d;
-    C(1, 2) = -P.m*dtheta_*P.d*t__1;
+    C(0, 2) = -P.d*dtheta_*P.m*t__0;
+    C(1, 2) = -P.d*dtheta_*P.m*t__1;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -151,9 +151,10 @@ struct Model {
     const double theta_ = q(2);
     const double t__0 = std::sin(theta_);
     const double t__1 = std::cos(theta_);
+    const double t__2 = t__1;
     A_s.setZero();
     A_s(0, 0) = t__0;
-    A_s(0, 1) = -t__1;
+    A_s(0, 1) = -t__2;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -175,6 +176,7 @@ struct Model {
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
     const double dtheta_ = dq(2);
+    const double t__0 = P.d*dtheta_*P.m;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
@@ -182,9 +184,9 @@ struct Model {
     d.Qsr.setZero();
     d.Qrs.setZero();
     d.Hs(0) = P.m;
-    d.Hr(0) = P.m*(P.d*P.d) + P.Ic;
-    d.Qsr(0) = -P.m*dtheta_*P.d;
-    d.Qrs(0) = P.m*dtheta_*P.d;
+    d.Hr(0) = P.Ic + (P.d*P.d)*P.m;
+    d.Qsr(0) = -t__0;
+    d.Qrs(0) = t__0;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -195,14 +197,15 @@ struct Model {
     const double t__1 = t__0/P.rw;
     const double t__2 = std::sin(theta_);
     const double t__3 = t__2/P.rw;
+    const double t__4 = P.c/P.rw;
     B.setZero();
     tau0.setZero();
     B(0, 0) = t__1;
     B(0, 1) = t__1;
     B(1, 0) = t__3;
     B(1, 1) = t__3;
-    B(2, 0) = P.c/P.rw;
-    B(2, 1) = -P.c/P.rw;
+    B(2, 0) = t__4;
+    B(2, 1) = -t__4;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -218,10 +221,10 @@ struct Model {
     const double rhs__1 = rhs(1);
     const double t__0 = P.c*rhs__0;
     u.setZero();
-    det(0) = -P.c*2.0/(P.rw*P.rw);
-    bound(0) = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
-    u(0) = P.rw*(t__0 + rhs__1)*(1.0/2.0)/P.c;
-    u(1) = (t__0 - rhs__1)*P.rw*(1.0/2.0)/P.c;
+    det(0) = -2.0*P.c/(P.rw*P.rw);
+    bound(0) = 2.0*std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw));
+    u(0) = (1.0/2.0)*(rhs__1 + t__0)*P.rw/P.c;
+    u(1) = -((1.0/2.0)*(rhs__1 - t__0)*P.rw/P.c);
   }
 
   // ∂V/∂q of the potential energy.
@@ -235,7 +238,7 @@ struct Model {
                       [[maybe_unused]] const Vec<n>& q) noexcept {
     const double x_ = q(0);
     const double y_ = q(1);
-    return G.ks*(x_*x_ + y_*y_)*(1.0/2.0);
+    return (1.0/2.0)*G.ks*(x_*x_ + y_*y_);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -246,7 +249,7 @@ struct Model {
     grad.setZero();
     hess.setZero();
     grad(0) = G.ks*x_;
-    grad(1) = y_*G.ks;
+    grad(1) = G.ks*y_;
     hess(0, 0) = G.ks;
     hess(1, 1) = G.ks;
   }
@@ -283,11 +286,11 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        r(0) = 3.14159265358979323846*(1.0/4.0);
+        r(0) = (1.0/4.0)*3.14159265358979323846;
         break;
       }
       case 1: {
-        r(0) = 3.14159265358979323846*(3.0/4.0);
+        r(0) = (3.0/4.0)*3.14159265358979323846;
         break;
       }
       default: break;

@@ -140,39 +140,39 @@ struct Model {
     const double theta2_ = q(7);
     const double theta3_ = q(8);
     const double t__0 = std::sin(theta1_);
-    const double t__1 = -P.m1*P.d1*t__0;
+    const double t__1 = P.d1*P.m1*t__0;
     const double t__2 = std::cos(theta1_);
-    const double t__3 = P.m1*t__2*P.d1;
+    const double t__3 = P.d1*P.m1*t__2;
     const double t__4 = std::sin(theta2_);
-    const double t__5 = -t__4*P.d2*P.m2;
+    const double t__5 = P.d2*P.m2*t__4;
     const double t__6 = std::cos(theta2_);
-    const double t__7 = P.d2*t__6*P.m2;
+    const double t__7 = P.d2*P.m2*t__6;
     const double t__8 = std::sin(theta3_);
-    const double t__9 = -P.d3*t__8*P.m3;
+    const double t__9 = P.d3*P.m3*t__8;
     const double t__10 = std::cos(theta3_);
-    const double t__11 = t__10*P.d3*P.m3;
+    const double t__11 = P.d3*P.m3*t__10;
     M.setZero();
     M(0, 0) = P.m1;
-    M(0, 6) = t__1;
+    M(0, 6) = -t__1;
     M(1, 1) = P.m1;
     M(1, 6) = t__3;
     M(2, 2) = P.m2;
-    M(2, 7) = t__5;
+    M(2, 7) = -t__5;
     M(3, 3) = P.m2;
     M(3, 7) = t__7;
     M(4, 4) = P.m3;
-    M(4, 8) = t__9;
+    M(4, 8) = -t__9;
     M(5, 5) = P.m3;
     M(5, 8) = t__11;
-    M(6, 0) = t__1;
+    M(6, 0) = -t__1;
     M(6, 1) = t__3;
-    M(6, 6) = P.m1*(P.d1*P.d1) + P.Ic1;
-    M(7, 2) = t__5;
+    M(6, 6) = P.Ic1 + (P.d1*P.d1)*P.m1;
+    M(7, 2) = -t__5;
     M(7, 3) = t__7;
     M(7, 7) = P.Ic2 + (P.d2*P.d2)*P.m2;
-    M(8, 4) = t__9;
+    M(8, 4) = -t__9;
     M(8, 5) = t__11;
-    M(8, 8) = (P.d3*P.d3)*P.m3 + P.Ic3;
+    M(8, 8) = P.Ic3 + (P.d3*P.d3)*P.m3;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -191,12 +191,12 @@ struct Model {
     const double t__4 = std::cos(theta3_);
     const double t__5 = std::sin(theta3_);
     C.setZero();
-    C(0, 6) = -P.m1*dtheta1_*t__0*P.d1;
-    C(1, 6) = -P.m1*dtheta1_*P.d1*t__1;
-    C(2, 7) = -t__2*P.d2*dtheta2_*P.m2;
-    C(3, 7) = -P.d2*t__3*dtheta2_*P.m2;
-    C(4, 8) = -P.d3*P.m3*dtheta3_*t__4;
-    C(5, 8) = -P.d3*t__5*P.m3*dtheta3_;
+    C(0, 6) = -P.d1*dtheta1_*P.m1*t__0;
+    C(1, 6) = -P.d1*dtheta1_*P.m1*t__1;
+    C(2, 7) = -P.d2*dtheta2_*P.m2*t__2;
+    C(3, 7) = -P.d2*dtheta2_*P.m2*t__3;
+    C(4, 8) = -P.d3*dtheta3_*P.m3*t__4;
+    C(5, 8) = -P.d3*dtheta3_*P.m3*t__5;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -207,17 +207,20 @@ struct Model {
     const double theta3_ = q(8);
     const double t__0 = std::sin(theta1_);
     const double t__1 = std::cos(theta1_);
-    const double t__2 = std::sin(theta2_);
-    const double t__3 = std::cos(theta2_);
-    const double t__4 = std::sin(theta3_);
-    const double t__5 = std::cos(theta3_);
+    const double t__2 = t__1;
+    const double t__3 = std::sin(theta2_);
+    const double t__4 = std::cos(theta2_);
+    const double t__5 = t__4;
+    const double t__6 = std::sin(theta3_);
+    const double t__7 = std::cos(theta3_);
+    const double t__8 = t__7;
     A_s.setZero();
     A_s(0, 0) = t__0;
-    A_s(0, 1) = -t__1;
-    A_s(1, 2) = t__2;
-    A_s(1, 3) = -t__3;
-    A_s(2, 4) = t__4;
-    A_s(2, 5) = -t__5;
+    A_s(0, 1) = -t__2;
+    A_s(1, 2) = t__3;
+    A_s(1, 3) = -t__5;
+    A_s(2, 4) = t__6;
+    A_s(2, 5) = -t__8;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -257,6 +260,9 @@ struct Model {
     const double dtheta1_ = dq(6);
     const double dtheta2_ = dq(7);
     const double dtheta3_ = dq(8);
+    const double t__0 = P.d1*dtheta1_*P.m1;
+    const double t__1 = P.d2*dtheta2_*P.m2;
+    const double t__2 = P.d3*dtheta3_*P.m3;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
@@ -266,15 +272,15 @@ struct Model {
     d.Hs(0, 0) = P.m1;
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
-    d.Hr(0, 0) = P.m1*(P.d1*P.d1) + P.Ic1;
+    d.Hr(0, 0) = P.Ic1 + (P.d1*P.d1)*P.m1;
     d.Hr(1, 1) = P.Ic2 + (P.d2*P.d2)*P.m2;
-    d.Hr(2, 2) = (P.d3*P.d3)*P.m3 + P.Ic3;
-    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
-    d.Qsr(1, 1) = -P.d2*dtheta2_*P.m2;
-    d.Qsr(2, 2) = -P.d3*P.m3*dtheta3_;
-    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
-    d.Qrs(1, 1) = P.d2*dtheta2_*P.m2;
-    d.Qrs(2, 2) = P.d3*P.m3*dtheta3_;
+    d.Hr(2, 2) = P.Ic3 + (P.d3*P.d3)*P.m3;
+    d.Qsr(0, 0) = -t__0;
+    d.Qsr(1, 1) = -t__1;
+    d.Qsr(2, 2) = -t__2;
+    d.Qrs(0, 0) = t__0;
+    d.Qrs(1, 1) = t__1;
+    d.Qrs(2, 2) = t__2;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -295,6 +301,9 @@ struct Model {
     const double t__9 = t__8/P.rw;
     const double t__10 = std::sin(theta3_);
     const double t__11 = t__10/P.rw;
+    const double t__12 = P.c1/P.rw;
+    const double t__13 = P.c2/P.rw;
+    const double t__14 = P.c3/P.rw;
     B.setZero();
     tau0.setZero();
     B(0, 0) = t__1;
@@ -309,12 +318,12 @@ struct Model {
     B(4, 5) = t__9;
     B(5, 4) = t__11;
     B(5, 5) = t__11;
-    B(6, 0) = P.c1/P.rw;
-    B(6, 1) = -P.c1/P.rw;
-    B(7, 2) = P.c2/P.rw;
-    B(7, 3) = -P.c2/P.rw;
-    B(8, 4) = P.c3/P.rw;
-    B(8, 5) = -P.c3/P.rw;
+    B(6, 0) = t__12;
+    B(6, 1) = -t__12;
+    B(7, 2) = t__13;
+    B(7, 3) = -t__13;
+    B(8, 4) = t__14;
+    B(8, 5) = -t__14;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -333,21 +342,22 @@ struct Model {
     const double rhs__4 = rhs(4);
     const double rhs__5 = rhs(5);
     const double t__0 = std::sqrt(1.0/(P.rw*P.rw));
-    const double t__1 = rhs__1*P.c2;
-    const double t__2 = P.c3*rhs__2;
+    const double t__1 = P.c1*rhs__0;
+    const double t__2 = P.c2*rhs__1;
+    const double t__3 = P.c3*rhs__2;
     u.setZero();
-    det(0) = -P.c1*2.0/(P.rw*P.rw);
-    bound(0) = t__0*std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*2.0;
-    u(0) = P.rw*(rhs__3 + rhs__0*P.c1)*(1.0/2.0)/P.c1;
-    u(1) = -((rhs__3 - rhs__0*P.c1)*P.rw*(1.0/2.0)/P.c1);
-    det(1) = -P.c2*2.0/(P.rw*P.rw);
-    bound(1) = t__0*std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*2.0;
-    u(2) = (rhs__4 + t__1)*P.rw*(1.0/2.0)/P.c2;
-    u(3) = -(P.rw*(rhs__4 - t__1)*(1.0/2.0)/P.c2);
-    det(2) = -P.c3*2.0/(P.rw*P.rw);
-    bound(2) = t__0*std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*2.0;
-    u(4) = P.rw*(t__2 + rhs__5)*(1.0/2.0)/P.c3;
-    u(5) = (t__2 - rhs__5)*P.rw*(1.0/2.0)/P.c3;
+    det(0) = -2.0*P.c1/(P.rw*P.rw);
+    bound(0) = 2.0*std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*t__0;
+    u(0) = (1.0/2.0)*(rhs__3 + t__1)*P.rw/P.c1;
+    u(1) = -((1.0/2.0)*(rhs__3 - t__1)*P.rw/P.c1);
+    det(1) = -2.0*P.c2/(P.rw*P.rw);
+    bound(1) = 2.0*std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*t__0;
+    u(2) = (1.0/2.0)*(rhs__4 + t__2)*P.rw/P.c2;
+    u(3) = -((1.0/2.0)*(rhs__4 - t__2)*P.rw/P.c2);
+    det(2) = -2.0*P.c3/(P.rw*P.rw);
+    bound(2) = 2.0*std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*t__0;
+    u(4) = (1.0/2.0)*(rhs__5 + t__3)*P.rw/P.c3;
+    u(5) = -((1.0/2.0)*(rhs__5 - t__3)*P.rw/P.c3);
   }
 
   // ∂V/∂q of the potential energy.
@@ -365,9 +375,9 @@ struct Model {
     const double y2_ = q(3);
     const double x3_ = q(4);
     const double y3_ = q(5);
-    const double t__0 = -y1_*5.0;
-    const double t__1 = -x1_*10.0;
-    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + ((t__0 + y3_*5.0 - 3.0)*(t__0 + y3_*5.0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + (x3_*10.0 + t__1 - 3.0)*(x3_*10.0 + t__1 - 3.0) + ((t__0 + y2_*5.0 - 3.0)*(t__0 + y2_*5.0 - 3.0))*4.0 + (x2_*10.0 + t__1 + 3.0)*(x2_*10.0 + t__1 + 3.0))*G.ks*(1.0/200.0);
+    const double t__0 = 10.0*x1_;
+    const double t__1 = 5.0*y1_;
+    return (1.0/200.0)*(((-t__0 + 10.0*x2_ + 3.0)*(-t__0 + 10.0*x2_ + 3.0)) + 4.0*((5.0*x2_ - 5.0*x3_ + 3.0)*(5.0*x2_ - 5.0*x3_ + 3.0)) + ((t__0 - 10.0*x3_ + 3.0)*(t__0 - 10.0*x3_ + 3.0)) + 4.0*((t__1 - 5.0*y2_ + 3.0)*(t__1 - 5.0*y2_ + 3.0)) + 4.0*((t__1 - 5.0*y3_ + 3.0)*(t__1 - 5.0*y3_ + 3.0)) + 100.0*((y2_ - y3_)*(y2_ - y3_)))*G.ks;
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -379,41 +389,45 @@ struct Model {
     const double y2_ = q(3);
     const double x3_ = q(4);
     const double y3_ = q(5);
-    const double t__0 = y3_*5.0;
-    const double t__1 = G.ks*2.0;
-    const double t__2 = -G.ks;
+    const double t__0 = G.ks*y2_;
+    const double t__1 = G.ks*y3_;
+    const double t__2 = (9.0/10.0)*G.ks;
+    const double t__3 = G.ks*x1_;
+    const double t__4 = (3.0/5.0)*G.ks;
+    const double t__5 = G.ks*y1_;
+    const double t__6 = 2.0*G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = -((x3_ + x2_ - x1_*2.0)*G.ks);
-    grad(1) = -((y2_*5.0 + t__0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
-    grad(2) = -((x3_*10.0 - x2_*20.0 + x1_*10.0 - 9.0)*G.ks*(1.0/10.0));
-    grad(3) = (y2_*10.0 - t__0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
-    grad(4) = (x3_*20.0 - x2_*10.0 - x1_*10.0 - 9.0)*G.ks*(1.0/10.0);
-    grad(5) = (y3_*10.0 - y2_*5.0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
-    hess(0, 0) = t__1;
-    hess(0, 2) = t__2;
-    hess(0, 4) = t__2;
-    hess(1, 1) = t__1;
-    hess(1, 3) = t__2;
-    hess(1, 5) = t__2;
-    hess(2, 0) = t__2;
-    hess(2, 2) = t__1;
-    hess(2, 4) = t__2;
-    hess(3, 1) = t__2;
-    hess(3, 3) = t__1;
-    hess(3, 5) = t__2;
-    hess(4, 0) = t__2;
-    hess(4, 2) = t__2;
-    hess(4, 4) = t__1;
-    hess(5, 1) = t__2;
-    hess(5, 3) = t__2;
-    hess(5, 5) = t__1;
+    grad(0) = -((-2.0*x1_ + x2_ + x3_)*G.ks);
+    grad(1) = (6.0/5.0)*G.ks + 2.0*G.ks*y1_ - t__0 - t__1;
+    grad(2) = 2.0*G.ks*x2_ - G.ks*x3_ + t__2 - t__3;
+    grad(3) = 2.0*G.ks*y2_ - t__1 - t__4 - t__5;
+    grad(4) = -G.ks*x2_ + 2.0*G.ks*x3_ - t__2 - t__3;
+    grad(5) = 2.0*G.ks*y3_ - t__0 - t__4 - t__5;
+    hess(0, 0) = t__6;
+    hess(0, 2) = -G.ks;
+    hess(0, 4) = -G.ks;
+    hess(1, 1) = t__6;
+    hess(1, 3) = -G.ks;
+    hess(1, 5) = -G.ks;
+    hess(2, 0) = -G.ks;
+    hess(2, 2) = t__6;
+    hess(2, 4) = -G.ks;
+    hess(3, 1) = -G.ks;
+    hess(3, 3) = t__6;
+    hess(3, 5) = -G.ks;
+    hess(4, 0) = -G.ks;
+    hess(4, 2) = -G.ks;
+    hess(4, 4) = t__6;
+    hess(5, 1) = -G.ks;
+    hess(5, 3) = -G.ks;
+    hess(5, 5) = t__6;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t__0 = G.w*t;
+    const double t__0 = t*G.w;
     ro.setZero();
     dro.setZero();
     ddro.setZero();
@@ -450,14 +464,14 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        const double t__0 = 3.14159265358979323846*(1.0/4.0);
+        const double t__0 = (1.0/4.0)*3.14159265358979323846;
         r(0) = t__0;
         r(1) = t__0;
         r(2) = t__0;
         break;
       }
       case 1: {
-        const double t__0 = 3.14159265358979323846*(3.0/4.0);
+        const double t__0 = (3.0/4.0)*3.14159265358979323846;
         r(0) = t__0;
         r(1) = t__0;
         r(2) = t__0;

@@ -141,50 +141,50 @@ struct Model {
     const double theta3_ = q(10);
     const double theta4_ = q(11);
     const double t__0 = std::sin(theta1_);
-    const double t__1 = -P.m1*t__0*P.d1;
+    const double t__1 = P.d1*P.m1*t__0;
     const double t__2 = std::cos(theta1_);
-    const double t__3 = P.m1*t__2*P.d1;
+    const double t__3 = P.d1*P.m1*t__2;
     const double t__4 = std::sin(theta2_);
-    const double t__5 = -P.d2*P.m2*t__4;
+    const double t__5 = P.d2*P.m2*t__4;
     const double t__6 = std::cos(theta2_);
-    const double t__7 = P.d2*t__6*P.m2;
+    const double t__7 = P.d2*P.m2*t__6;
     const double t__8 = std::sin(theta3_);
-    const double t__9 = -P.d3*P.m3*t__8;
+    const double t__9 = P.d3*P.m3*t__8;
     const double t__10 = std::cos(theta3_);
-    const double t__11 = P.d3*t__10*P.m3;
+    const double t__11 = P.d3*P.m3*t__10;
     const double t__12 = std::sin(theta4_);
-    const double t__13 = -P.d4*t__12*P.m4;
+    const double t__13 = P.d4*P.m4*t__12;
     const double t__14 = std::cos(theta4_);
-    const double t__15 = t__14*P.d4*P.m4;
+    const double t__15 = P.d4*P.m4*t__14;
     M.setZero();
     M(0, 0) = P.m1;
-    M(0, 8) = t__1;
+    M(0, 8) = -t__1;
     M(1, 1) = P.m1;
     M(1, 8) = t__3;
     M(2, 2) = P.m2;
-    M(2, 9) = t__5;
+    M(2, 9) = -t__5;
     M(3, 3) = P.m2;
     M(3, 9) = t__7;
     M(4, 4) = P.m3;
-    M(4, 10) = t__9;
+    M(4, 10) = -t__9;
     M(5, 5) = P.m3;
     M(5, 10) = t__11;
     M(6, 6) = P.m4;
-    M(6, 11) = t__13;
+    M(6, 11) = -t__13;
     M(7, 7) = P.m4;
     M(7, 11) = t__15;
-    M(8, 0) = t__1;
+    M(8, 0) = -t__1;
     M(8, 1) = t__3;
-    M(8, 8) = P.m1*(P.d1*P.d1) + P.Ic1;
-    M(9, 2) = t__5;
+    M(8, 8) = P.Ic1 + (P.d1*P.d1)*P.m1;
+    M(9, 2) = -t__5;
     M(9, 3) = t__7;
-    M(9, 9) = (P.d2*P.d2)*P.m2 + P.Ic2;
-    M(10, 4) = t__9;
+    M(9, 9) = P.Ic2 + (P.d2*P.d2)*P.m2;
+    M(10, 4) = -t__9;
     M(10, 5) = t__11;
     M(10, 10) = P.Ic3 + (P.d3*P.d3)*P.m3;
-    M(11, 6) = t__13;
+    M(11, 6) = -t__13;
     M(11, 7) = t__15;
-    M(11, 11) = (P.d4*P.d4)*P.m4 + P.Ic4;
+    M(11, 11) = P.Ic4 + (P.d4*P.d4)*P.m4;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -207,14 +207,14 @@ struct Model {
     const double t__6 = std::cos(theta4_);
     const double t__7 = std::sin(theta4_);
     C.setZero();
-    C(0, 8) = -P.m1*dtheta1_*P.d1*t__0;
-    C(1, 8) = -P.m1*dtheta1_*P.d1*t__1;
-    C(2, 9) = -P.d2*t__2*dtheta2_*P.m2;
+    C(0, 8) = -P.d1*dtheta1_*P.m1*t__0;
+    C(1, 8) = -P.d1*dtheta1_*P.m1*t__1;
+    C(2, 9) = -P.d2*dtheta2_*P.m2*t__2;
     C(3, 9) = -P.d2*dtheta2_*P.m2*t__3;
-    C(4, 10) = -dtheta3_*P.d3*t__4*P.m3;
-    C(5, 10) = -dtheta3_*t__5*P.d3*P.m3;
-    C(6, 11) = -P.d4*P.m4*t__6*dtheta4_;
-    C(7, 11) = -P.d4*P.m4*dtheta4_*t__7;
+    C(4, 10) = -P.d3*dtheta3_*P.m3*t__4;
+    C(5, 10) = -P.d3*dtheta3_*P.m3*t__5;
+    C(6, 11) = -P.d4*dtheta4_*P.m4*t__6;
+    C(7, 11) = -P.d4*dtheta4_*P.m4*t__7;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -226,21 +226,25 @@ struct Model {
     const double theta4_ = q(11);
     const double t__0 = std::sin(theta1_);
     const double t__1 = std::cos(theta1_);
-    const double t__2 = std::sin(theta2_);
-    const double t__3 = std::cos(theta2_);
-    const double t__4 = std::sin(theta3_);
-    const double t__5 = std::cos(theta3_);
-    const double t__6 = std::sin(theta4_);
-    const double t__7 = std::cos(theta4_);
+    const double t__2 = t__1;
+    const double t__3 = std::sin(theta2_);
+    const double t__4 = std::cos(theta2_);
+    const double t__5 = t__4;
+    const double t__6 = std::sin(theta3_);
+    const double t__7 = std::cos(theta3_);
+    const double t__8 = t__7;
+    const double t__9 = std::sin(theta4_);
+    const double t__10 = std::cos(theta4_);
+    const double t__11 = t__10;
     A_s.setZero();
     A_s(0, 0) = t__0;
-    A_s(0, 1) = -t__1;
-    A_s(1, 2) = t__2;
-    A_s(1, 3) = -t__3;
-    A_s(2, 4) = t__4;
-    A_s(2, 5) = -t__5;
-    A_s(3, 6) = t__6;
-    A_s(3, 7) = -t__7;
+    A_s(0, 1) = -t__2;
+    A_s(1, 2) = t__3;
+    A_s(1, 3) = -t__5;
+    A_s(2, 4) = t__6;
+    A_s(2, 5) = -t__8;
+    A_s(3, 6) = t__9;
+    A_s(3, 7) = -t__11;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -289,6 +293,10 @@ struct Model {
     const double dtheta2_ = dq(9);
     const double dtheta3_ = dq(10);
     const double dtheta4_ = dq(11);
+    const double t__0 = P.d1*dtheta1_*P.m1;
+    const double t__1 = P.d2*dtheta2_*P.m2;
+    const double t__2 = P.d3*dtheta3_*P.m3;
+    const double t__3 = P.d4*dtheta4_*P.m4;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
@@ -299,18 +307,18 @@ struct Model {
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
     d.Hs(3, 3) = P.m4;
-    d.Hr(0, 0) = P.m1*(P.d1*P.d1) + P.Ic1;
-    d.Hr(1, 1) = (P.d2*P.d2)*P.m2 + P.Ic2;
+    d.Hr(0, 0) = P.Ic1 + (P.d1*P.d1)*P.m1;
+    d.Hr(1, 1) = P.Ic2 + (P.d2*P.d2)*P.m2;
     d.Hr(2, 2) = P.Ic3 + (P.d3*P.d3)*P.m3;
-    d.Hr(3, 3) = (P.d4*P.d4)*P.m4 + P.Ic4;
-    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
-    d.Qsr(1, 1) = -P.d2*dtheta2_*P.m2;
-    d.Qsr(2, 2) = -dtheta3_*P.d3*P.m3;
-    d.Qsr(3, 3) = -P.d4*P.m4*dtheta4_;
-    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
-    d.Qrs(1, 1) = P.d2*dtheta2_*P.m2;
-    d.Qrs(2, 2) = dtheta3_*P.d3*P.m3;
-    d.Qrs(3, 3) = P.d4*P.m4*dtheta4_;
+    d.Hr(3, 3) = P.Ic4 + (P.d4*P.d4)*P.m4;
+    d.Qsr(0, 0) = -t__0;
+    d.Qsr(1, 1) = -t__1;
+    d.Qsr(2, 2) = -t__2;
+    d.Qsr(3, 3) = -t__3;
+    d.Qrs(0, 0) = t__0;
+    d.Qrs(1, 1) = t__1;
+    d.Qrs(2, 2) = t__2;
+    d.Qrs(3, 3) = t__3;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -337,7 +345,6 @@ struct Model {
     const double t__14 = std::sin(theta4_);
     const double t__15 = t__14/P.rw;
     const double t__16 = P.c/P.rw;
-    const double t__17 = -P.c/P.rw;
     B.setZero();
     tau0.setZero();
     B(0, 0) = t__1;
@@ -357,13 +364,13 @@ struct Model {
     B(7, 6) = t__15;
     B(7, 7) = t__15;
     B(8, 0) = t__16;
-    B(8, 1) = t__17;
+    B(8, 1) = -t__16;
     B(9, 2) = t__16;
-    B(9, 3) = t__17;
+    B(9, 3) = -t__16;
     B(10, 4) = t__16;
-    B(10, 5) = t__17;
+    B(10, 5) = -t__16;
     B(11, 6) = t__16;
-    B(11, 7) = t__17;
+    B(11, 7) = -t__16;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -383,27 +390,29 @@ struct Model {
     const double rhs__5 = rhs(5);
     const double rhs__6 = rhs(6);
     const double rhs__7 = rhs(7);
-    const double t__0 = -P.c*2.0/(P.rw*P.rw);
-    const double t__1 = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
-    const double t__2 = P.c*rhs__1;
-    const double t__3 = P.c*rhs__2;
+    const double t__0 = 2.0*P.c/(P.rw*P.rw);
+    const double t__1 = 2.0*std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw));
+    const double t__2 = P.c*rhs__0;
+    const double t__3 = P.c*rhs__1;
+    const double t__4 = P.c*rhs__2;
+    const double t__5 = P.c*rhs__3;
     u.setZero();
-    det(0) = t__0;
+    det(0) = -t__0;
     bound(0) = t__1;
-    u(0) = (rhs__4 + P.c*rhs__0)*P.rw*(1.0/2.0)/P.c;
-    u(1) = -(P.rw*(rhs__4 - P.c*rhs__0)*(1.0/2.0)/P.c);
-    det(1) = t__0;
+    u(0) = (1.0/2.0)*(rhs__4 + t__2)*P.rw/P.c;
+    u(1) = -((1.0/2.0)*(rhs__4 - t__2)*P.rw/P.c);
+    det(1) = -t__0;
     bound(1) = t__1;
-    u(2) = P.rw*(t__2 + rhs__5)*(1.0/2.0)/P.c;
-    u(3) = (t__2 - rhs__5)*P.rw*(1.0/2.0)/P.c;
-    det(2) = t__0;
+    u(2) = (1.0/2.0)*(rhs__5 + t__3)*P.rw/P.c;
+    u(3) = -((1.0/2.0)*(rhs__5 - t__3)*P.rw/P.c);
+    det(2) = -t__0;
     bound(2) = t__1;
-    u(4) = P.rw*(t__3 + rhs__6)*(1.0/2.0)/P.c;
-    u(5) = (t__3 - rhs__6)*P.rw*(1.0/2.0)/P.c;
-    det(3) = t__0;
+    u(4) = (1.0/2.0)*(rhs__6 + t__4)*P.rw/P.c;
+    u(5) = -((1.0/2.0)*(rhs__6 - t__4)*P.rw/P.c);
+    det(3) = -t__0;
     bound(3) = t__1;
-    u(6) = (rhs__7 + P.c*rhs__3)*P.rw*(1.0/2.0)/P.c;
-    u(7) = -(P.rw*(rhs__7 - P.c*rhs__3)*(1.0/2.0)/P.c);
+    u(6) = (1.0/2.0)*(rhs__7 + t__5)*P.rw/P.c;
+    u(7) = -((1.0/2.0)*(rhs__7 - t__5)*P.rw/P.c);
   }
 
   // ∂V/∂q of the potential energy.
@@ -423,11 +432,7 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t__0 = -y3_;
-    const double t__1 = -x2_;
-    const double t__2 = -y1_;
-    const double t__3 = -x4_;
-    return G.ks*((x1_ + t__3)*(x1_ + t__3) + (y2_ + t__0 + 1.0)*(y2_ + t__0 + 1.0) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0) + (x3_ + t__3 - 1.0)*(x3_ + t__3 - 1.0) + (y2_ + t__2)*(y2_ + t__2) + (x3_ + t__1)*(x3_ + t__1) + (y4_ + t__0)*(y4_ + t__0) + (x1_ + t__1 + 1.0)*(x1_ + t__1 + 1.0))*(1.0/2.0);
+    return (1.0/2.0)*(((-x3_ + x4_ + 1.0)*(-x3_ + x4_ + 1.0)) + ((x1_ - x2_ + 1.0)*(x1_ - x2_ + 1.0)) + ((x1_ - x4_)*(x1_ - x4_)) + ((x2_ - x3_)*(x2_ - x3_)) + ((y1_ - y2_)*(y1_ - y2_)) + ((y1_ - y4_ + 1.0)*(y1_ - y4_ + 1.0)) + ((y2_ - y3_ + 1.0)*(y2_ - y3_ + 1.0)) + ((y3_ - y4_)*(y3_ - y4_)))*G.ks;
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -441,46 +446,41 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t__0 = -x4_;
-    const double t__1 = -x2_;
-    const double t__2 = -y1_;
-    const double t__3 = -y3_;
-    const double t__4 = G.ks*2.0;
-    const double t__5 = -G.ks;
+    const double t__0 = 2.0*G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = G.ks*(t__1 + x1_*2.0 + t__0 + 1.0);
-    grad(1) = -(G.ks*(y4_ + y2_ - y1_*2.0 - 1.0));
-    grad(2) = -((x1_ + x3_ - x2_*2.0 + 1.0)*G.ks);
-    grad(3) = G.ks*(y2_*2.0 + t__2 + t__3 + 1.0);
-    grad(4) = (t__1 + x3_*2.0 + t__0 - 1.0)*G.ks;
-    grad(5) = -(G.ks*(y4_ + y2_ - y3_*2.0 + 1.0));
-    grad(6) = -(G.ks*(x1_ + x3_ - x4_*2.0 - 1.0));
-    grad(7) = G.ks*(y4_*2.0 + t__2 + t__3 - 1.0);
-    hess(0, 0) = t__4;
-    hess(0, 2) = t__5;
-    hess(0, 6) = t__5;
-    hess(1, 1) = t__4;
-    hess(1, 3) = t__5;
-    hess(1, 7) = t__5;
-    hess(2, 0) = t__5;
-    hess(2, 2) = t__4;
-    hess(2, 4) = t__5;
-    hess(3, 1) = t__5;
-    hess(3, 3) = t__4;
-    hess(3, 5) = t__5;
-    hess(4, 2) = t__5;
-    hess(4, 4) = t__4;
-    hess(4, 6) = t__5;
-    hess(5, 3) = t__5;
-    hess(5, 5) = t__4;
-    hess(5, 7) = t__5;
-    hess(6, 0) = t__5;
-    hess(6, 4) = t__5;
-    hess(6, 6) = t__4;
-    hess(7, 1) = t__5;
-    hess(7, 5) = t__5;
-    hess(7, 7) = t__4;
+    grad(0) = (2.0*x1_ - x2_ - x4_ + 1.0)*G.ks;
+    grad(1) = (2.0*y1_ - y2_ - y4_ + 1.0)*G.ks;
+    grad(2) = -(G.ks*(x1_ - 2.0*x2_ + x3_ + 1.0));
+    grad(3) = -(G.ks*(y1_ - 2.0*y2_ + y3_ - 1.0));
+    grad(4) = -(G.ks*(x2_ - 2.0*x3_ + x4_ + 1.0));
+    grad(5) = -(G.ks*(y2_ - 2.0*y3_ + y4_ + 1.0));
+    grad(6) = -(G.ks*(x1_ + x3_ - 2.0*x4_ - 1.0));
+    grad(7) = -(G.ks*(y1_ + y3_ - 2.0*y4_ + 1.0));
+    hess(0, 0) = t__0;
+    hess(0, 2) = -G.ks;
+    hess(0, 6) = -G.ks;
+    hess(1, 1) = t__0;
+    hess(1, 3) = -G.ks;
+    hess(1, 7) = -G.ks;
+    hess(2, 0) = -G.ks;
+    hess(2, 2) = t__0;
+    hess(2, 4) = -G.ks;
+    hess(3, 1) = -G.ks;
+    hess(3, 3) = t__0;
+    hess(3, 5) = -G.ks;
+    hess(4, 2) = -G.ks;
+    hess(4, 4) = t__0;
+    hess(4, 6) = -G.ks;
+    hess(5, 3) = -G.ks;
+    hess(5, 5) = t__0;
+    hess(5, 7) = -G.ks;
+    hess(6, 0) = -G.ks;
+    hess(6, 4) = -G.ks;
+    hess(6, 6) = t__0;
+    hess(7, 1) = -G.ks;
+    hess(7, 5) = -G.ks;
+    hess(7, 7) = t__0;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
@@ -531,7 +531,7 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        const double t__0 = 3.14159265358979323846*(1.0/4.0);
+        const double t__0 = (1.0/4.0)*3.14159265358979323846;
         r(0) = t__0;
         r(1) = t__0;
         r(2) = t__0;
@@ -539,7 +539,7 @@ struct Model {
         break;
       }
       case 1: {
-        const double t__0 = 3.14159265358979323846*(3.0/4.0);
+        const double t__0 = (3.0/4.0)*3.14159265358979323846;
         r(0) = t__0;
         r(1) = t__0;
         r(2) = t__0;
