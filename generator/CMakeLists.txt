@@ -7,6 +7,7 @@ add_library(pcdgen_core STATIC
   symbolic/linear_algebra.cpp
   symbolic/trig_polynomial.cpp
   symbolic/real_algebra.cpp
+  symbolic/canonical_order.cpp
   io/subprocess.cpp
   io/interrupt_guard.cpp
   io/temporary_directory.cpp
