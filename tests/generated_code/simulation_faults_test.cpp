@@ -18,7 +18,7 @@
 
 namespace {
 
-using Coin = pcdgen_systems::vertical_coin::Model;
+using Coin = pcdgen_sys_vertical_coin::Model;
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
