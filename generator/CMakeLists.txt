@@ -2,7 +2,10 @@
 add_library(pcdgen_core STATIC
   spec/diagnostic.cpp
   spec/spec_reader.cpp
+  spec/limits.cpp
+  io/budget.cpp
   symbolic/expression_parser.cpp
+  symbolic/expansion_estimate.cpp
   symbolic/simplify.cpp
   symbolic/linear_algebra.cpp
   symbolic/trig_polynomial.cpp
@@ -58,7 +61,7 @@ target_compile_definitions(pcdgen_core PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}
   PCDGEN_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
-  cli/design_command.cpp cli/pipeline.cpp)
+  cli/design_command.cpp cli/pipeline.cpp cli/budget_options.cpp)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.
 set_target_properties(pcdgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -5,6 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <functional>
+#include <limits>
+#include <new>
+#include <optional>
 
 #include "analysis/numeric.hpp"
 #include "analysis/witness.hpp"
@@ -15,6 +18,53 @@
 
 namespace pcdgen {
 namespace {
+
+// Symmetric A (entries in the model's symbols) positive definite at the point, by LDLᵀ with CLN
+// at 60 digits: every pivot above 1e-40 times the largest diagonal entry. For the matrices whose
+// double eigenvalues are too close to zero, relative to the largest, to tell the sign.
+bool positive_definite_precisely(const GiNaC::matrix& A, const GiNaC::exmap& at) {
+  const long saved = GiNaC::Digits;
+  GiNaC::Digits = 60;
+  bool definite = true;
+  try {
+    const unsigned n = A.rows();
+    std::vector<std::vector<GiNaC::numeric>> a(n, std::vector<GiNaC::numeric>(n));
+    GiNaC::numeric scale = 0;
+    for (unsigned i = 0; i < n && definite; ++i)
+      for (unsigned j = 0; j < n && definite; ++j) {
+        const GiNaC::ex v = A(i, j).subs(at).evalf();
+        if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
+          definite = false;
+        else
+          a[i][j] = GiNaC::ex_to<GiNaC::numeric>(v);
+        if (definite && i == j && abs(a[i][i]) > scale) scale = abs(a[i][i]);
+      }
+    const GiNaC::numeric floor = scale * GiNaC::numeric(1, 10).power(40);
+    std::vector<GiNaC::numeric> d(n);
+    std::vector<std::vector<GiNaC::numeric>> L(n, std::vector<GiNaC::numeric>(n));
+    for (unsigned k = 0; k < n && definite; ++k) {
+      GiNaC::numeric pivot = a[k][k];
+      for (unsigned j = 0; j < k; ++j) pivot -= L[k][j] * L[k][j] * d[j];
+      if (!(pivot > floor) || scale.is_zero()) {
+        definite = false;
+        break;
+      }
+      d[k] = pivot;
+      for (unsigned i = k + 1; i < n; ++i) {
+        GiNaC::numeric v = a[i][k];
+        for (unsigned j = 0; j < k; ++j) v -= L[i][j] * L[k][j] * d[j];
+        L[i][k] = v / pivot;
+      }
+    }
+  } catch (const std::bad_alloc&) {
+    GiNaC::Digits = saved;
+    throw;
+  } catch (const std::exception&) {
+    definite = false;  // no value at this point: not shown definite
+  }
+  GiNaC::Digits = saved;
+  return definite;
+}
 
 using GiNaC::ex;
 using GiNaC::matrix;
@@ -516,12 +566,19 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
     c.residual = std::max(c.residual, res);
     if (res > 1e-9 * std::max(1.0, scale)) c.numeric = false;
   };
-  auto numeric_pd = [&](Claim& c, const Eigen::MatrixXd& m, const SamplePoint& at, const std::string& what) {
+  // Definiteness is scale-free: M with Ih = 2e12 and eigenvalue 1.5 is positive definite. The
+  // double-precision eigenvalues are trusted where rounding (about n·ε·|λ|max) cannot change the
+  // sign of the smallest; within that band an LDLᵀ at 60 digits decides.
+  auto numeric_pd = [&](Claim& c, const Eigen::MatrixXd& m, const matrix& symbolic, const SamplePoint& at,
+                        const std::string& what) {
     if (m.rows() == 0) return;
     const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues();
-    const double lo = ev.minCoeff(), hi = std::max(1.0, ev.cwiseAbs().maxCoeff());
+    const double lo = ev.minCoeff(), hi = ev.cwiseAbs().maxCoeff();
+    const double rounding = 64.0 * static_cast<double>(m.rows()) * std::numeric_limits<double>::epsilon() * hi;
     c.residual = std::max(c.residual, -lo);
-    if (lo <= 1e-12 * hi) {
+    const bool definite =
+        hi > 0 && (lo > rounding || (lo >= -rounding && positive_definite_precisely(symbolic, at.values)));
+    if (!definite) {
       c.numeric = false;
       if (c.failures.size() < 4)
         c.failures.push_back(fmt::format("{} has eigenvalue {:.3g} at {}", what, lo, at.describe_r(model)));
@@ -539,7 +596,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
         const BlockResult& b = results[i];
         const BlockDecomposer& bd = decomposers[i];
         const Eigen::MatrixXd M = evaluate(b.M, at.values);
-        numeric_pd(M_pd.claim, M, at, "M");
+        numeric_pd(M_pd.claim, M, b.M, at, "M");
         numeric_zero(M_sym.claim, M - M.transpose(), M.norm());
         const Eigen::MatrixXd Mdot = evaluate(time_derivative(b.M, bd.q(), bd.dq()), at.values);
         const Eigen::MatrixXd X = Mdot - 2 * evaluate(b.C, at.values);
@@ -550,8 +607,8 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
         const Eigen::MatrixXd Hs = evaluate(b.Hs, at.values), Hr = evaluate(b.Hr, at.values);
         numeric_zero(Hs_sym.claim, Hs - H.block(0, 0, kk, kk), H.norm());  // independent: SᵀMS from numbers
         numeric_zero(Hr_sym.claim, Hr - H.block(kk, kk, H.rows() - kk, H.cols() - kk), H.norm());
-        numeric_pd(Hs_sym.claim, Hs, at, "Hs");
-        numeric_pd(Hr_sym.claim, Hr, at, "Hr");
+        numeric_pd(Hs_sym.claim, Hs, b.Hs, at, "Hs");
+        numeric_pd(Hr_sym.claim, Hr, b.Hr, at, "Hr");
         const Eigen::MatrixXd Xs =
             evaluate(time_derivative(b.Hs, bd.r(), bd.dr()), at.values) - 2 * evaluate(b.Qs, at.values);
         numeric_zero(Hs_skew.claim, Xs + Xs.transpose(), std::max(1.0, Hs.norm()));
@@ -576,8 +633,11 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
           numeric_zero(lemma1_numeric, beta - evaluate(b.beta, at.values), std::max(1.0, beta.norm()));
         }
       }
-    } catch (const std::runtime_error& e) {
-      // Complex or infinite values (sqrt of a negative, a huge literal): the spec is at fault.
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Complex or infinite values (sqrt of a negative, a huge literal), a pole (GiNaC's pole_error
+      // is a domain_error, not a runtime_error): the spec is at fault.
       throw SpecErrors({SpecError(model.inertia_where, fmt::format("the model does not evaluate to finite real numbers "
                                                                    "at the sample point {}: {}",
                                                                    at.describe_r(model), e.what()))});

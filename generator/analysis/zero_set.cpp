@@ -11,6 +11,7 @@
 #include "analysis/singular_script.hpp"
 #include "analysis/zero_set_points.hpp"
 #include "analysis/zero_set_problem.hpp"
+#include "io/budget.hpp"
 #include "io/subprocess.hpp"
 #include "symbolic/real_algebra.hpp"
 #include "symbolic/text.hpp"
@@ -170,6 +171,7 @@ const char* status_text(ZeroSetStatus s) {
 
 std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDropProblem>& problems,
                                     const ZeroSetOptions& options) {
+  const budget::Phase phase("singular sets");  // named if the time budget runs out here
   std::vector<Prepared> prepared(problems.size());
   std::string script = "option(redSB);\nLIB \"primdec.lib\";\nLIB \"elim.lib\";\n";
   std::map<std::string, int> seen;  // identical problems (stacked agents) are computed once

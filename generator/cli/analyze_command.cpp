@@ -7,10 +7,11 @@
 #include "analysis/controllability.hpp"
 #include "analysis/decomposition.hpp"
 #include "analysis/excitation.hpp"
+#include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
-#include "io/content_hash.hpp"
+#include "io/budget.hpp"
 #include "model/build_model.hpp"
 #include "report/design_report.hpp"
 #include "report/json_report.hpp"
@@ -33,6 +34,7 @@ std::function<int()> add_analyze(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("analyze", "Derive the passive configuration decomposition and prove its conditions");
   cmd->add_option("spec", options->spec, "spec file (YAML)")->required();
+  add_budget_options(cmd, &options->spec, "analysis");
   cmd->add_option("--json", options->json, "write the JSON report to FILE");
   cmd->add_option("--markdown", options->markdown, "write the Markdown report to FILE (default: standard output)");
   cmd->add_flag("--normalize", options->normalize, "orthonormalise Ds (DsᵀDs = I, as the paper assumes)");
@@ -48,14 +50,19 @@ std::function<int()> add_analyze(CLI::App& app) {
   cmd->add_flag("--design", options->force_design, "include the suggested design whatever the system's size");
   return [cmd, options]() -> int {
     if (!cmd->parsed()) return -1;
+    std::optional<budget::Phase> phase(std::in_place, "reading");
     const Spec spec = read_spec_file(options->spec);
+    phase.emplace("model");
     const Model model = build_model(spec);
     const ZeroSetOptions zero_sets{options->singular_timeout};
+    phase.emplace("decomposition");
     const Decomposition d = decompose(model, {options->normalize, options->samples, zero_sets});
-    const std::string hash = file_hash(options->spec);
+    const std::string hash = spec.content_hash;  // of the bytes that were parsed (the spec is read once)
     // Render everything before writing anything, so a failure leaves no partial output.
+    phase.emplace("controllability");
     const Controllability controllability = analyse_controllability(model, d, zero_sets);
     const Excitation excitation = analyse_excitation(model, d);
+    phase.emplace("design");
     std::optional<Design> design;
     std::string design_skipped;
     // Ipopt's dense problems grow with the square of the coordinates: a 64-robot formation takes
@@ -68,10 +75,13 @@ std::function<int()> add_analyze(CLI::App& app) {
         design = design_system(model, d, terms, DesignOptions{});
       } catch (const SpecErrors& e) {
         design_skipped = e.errors().front().what();
+      } catch (const std::bad_alloc&) {  // the memory limit ends the run (exit 1), see main.cpp
+        throw;
       } catch (const std::exception& e) {  // the design must not take the analysis down with it
         design_skipped = std::string("internal error in the design: ") + e.what();
       }
     }
+    phase.emplace("reports");
     std::string markdown =
         analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability, excitation);
     if (design) markdown += design_markdown(model, *design);

@@ -6,6 +6,7 @@
 
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
+#include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
@@ -28,6 +29,7 @@ std::function<int()> add_design(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "design", "Choose PBSC switching configurations and PBVC profile gains by D-optimal design (Theorem 4, Ipopt)");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
+  add_budget_options(cmd, &o->spec, "design");
   cmd->add_option("--points", o->design.points,
                   "switching configurations to place (default: design.points, or as "
                   "many as the spec's switching set)")
@@ -74,10 +76,7 @@ std::function<int()> add_design(CLI::App& app) {
     if (!o->markdown.empty()) files.emplace_back(o->markdown, markdown);
     if (!o->fragment.empty()) files.emplace_back(o->fragment, design_fragment(model, design));
     if (!o->write_spec.empty()) {
-      std::ifstream in(o->spec, std::ios::binary);
-      std::ostringstream text;
-      text << in.rdbuf();
-      files.emplace_back(o->write_spec, designed_spec(text.str(), model, design));
+      files.emplace_back(o->write_spec, designed_spec(spec.source, model, design));  // the bytes that were read
     }
     write_files_atomically(files);
     if (o->markdown.empty() && !o->quiet) std::cout << markdown;

@@ -1,5 +1,6 @@
 #include <iostream>
 
+#include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/pipeline.hpp"
 #include "spec/diagnostic.hpp"
@@ -17,6 +18,7 @@ std::function<int()> add_generate(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
   CLI::App* cmd = app.add_subcommand("generate", "Emit the allocation-free C++ dynamics and controllers of a system");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
+  add_budget_options(cmd, &o->spec, "generation");
   cmd->add_option("-o,--out", o->out, "output directory (files go to DIR/<system>/)")->required();
   cmd->add_flag("--allow-geometric-phase", o->allow_geometric_phase,
                 "generate even when β ≠ 0 (Theorems 2 and 3 then do not apply)");

@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "io/atomic_file.hpp"
+#include "io/budget.hpp"
 #include "model/build_model.hpp"
 #include "spec/diagnostic.hpp"
 
@@ -34,8 +35,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pcdgen ") + PCDGEN_VERSION);
   app.require_subcommand(1);
   std::vector<std::function<int()>> commands = {pcdgen::cli::add_analyze(app), pcdgen::cli::add_generate(app),
-                                                pcdgen::cli::add_simulate(app),
-                                                pcdgen::cli::add_design(app)};
+                                                pcdgen::cli::add_simulate(app), pcdgen::cli::add_design(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -56,8 +56,11 @@ int main(int argc, char** argv) {
   } catch (const pcdgen::OutputError& e) {
     std::cerr << e.what() << "\n";
     return 1;
+  } catch (const std::bad_alloc&) {  // beyond --memory-limit (RLIMIT_AS): the input asked too much
+    std::cerr << pcdgen::budget::memory_exceeded_message() << "\n";
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "pcdgen: error: " << e.what() << "\n";
+    std::cerr << "pcdgen: error: internal error during " << pcdgen::budget::current_phase() << ": " << e.what() << "\n";
     return 3;
   }
 }

@@ -9,7 +9,7 @@
 #include "design/design.hpp"
 
 #include "emit/system_emitter.hpp"
-#include "io/content_hash.hpp"
+#include "io/budget.hpp"
 #include "model/build_model.hpp"
 #include "spec/diagnostic.hpp"
 #include "spec/spec_reader.hpp"
@@ -44,8 +44,19 @@ std::optional<SwitchingThresholds> pbsc_thresholds(const Model& model, const Dec
 Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, bool factorised_allocation,
                           bool allow_degenerate_basis) {
   Generated g;
-  g.model = build_model(read_spec_file(spec_path));
-  g.decomposition = decompose(g.model);
+  Spec spec;
+  {
+    const budget::Phase phase("reading");
+    spec = read_spec_file(spec_path);
+  }
+  {
+    const budget::Phase phase("model");
+    g.model = build_model(spec);
+  }
+  {
+    const budget::Phase phase("decomposition");
+    g.decomposition = decompose(g.model);
+  }
   // Generated controllers divide by Hs = DsᵀM1Ds: a basis that degenerates inside the bounds
   // would make them blow up there, although the robot itself is regular.
   if (const Truth valid = g.decomposition.basis_valid(); valid != Truth::yes && !allow_degenerate_basis)
@@ -55,9 +66,16 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
                           "basis-degeneracy set in the analysis report); --allow-degenerate-basis generates anyway"
                         : "Ds is not proved to be a basis on the bounds (see the analysis report); "
                           "--allow-degenerate-basis generates anyway");
-  g.control = derive_control_terms(g.model, g.decomposition, allow_geometric_phase);
-  g.control.thresholds = pbsc_thresholds(g.model, g.decomposition, g.control);
-  g.spec_hash = file_hash(spec_path);
+  {
+    const budget::Phase phase("control terms");
+    g.control = derive_control_terms(g.model, g.decomposition, allow_geometric_phase);
+  }
+  {
+    const budget::Phase phase("design (separation distance)");
+    g.control.thresholds = pbsc_thresholds(g.model, g.decomposition, g.control);
+  }
+  g.spec_hash = spec.content_hash;  // of the bytes that were parsed (the spec is read once)
+  const budget::Phase phase("emission");
   // The stamp names the spec by file name only, so output does not depend on the working directory.
   const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, factorised_allocation};
   g.files = emit_system(g.model, g.decomposition, g.control, options);

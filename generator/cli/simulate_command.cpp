@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/pipeline.hpp"
 #include "emit/template_renderer.hpp"
@@ -46,6 +47,7 @@ std::function<int()> add_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Generate, compile and run a closed-loop PBVC or PBSC simulation");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
+  add_budget_options(cmd, &o->spec, "simulation");
   cmd->add_option("--controller", o->controller, "pbvc (time-varying, Th. 2) or pbsc (switching, Th. 3)")
       ->check(CLI::IsMember({"pbvc", "pbsc"}));
   cmd->add_option("--t-final", o->t_final, "simulated time [s] (default: the spec's simulation.t_final)")

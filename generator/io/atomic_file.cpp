@@ -7,6 +7,8 @@
 #include <fstream>
 #include <system_error>
 
+#include "io/budget.hpp"
+
 namespace pcdgen {
 
 namespace {
@@ -31,6 +33,7 @@ void write_temporary(const std::string& path, const std::string& content) {
 }  // namespace
 
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  const budget::WriteGuard guard;  // the time-budget watchdog never stops the process mid-set
   std::size_t written = 0;
   try {
     for (; written < files.size(); ++written) write_temporary(files[written].first, files[written].second);

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <map>
+#include <new>
 #include <set>
+
+#include "spec/limits.hpp"
 
 #include "symbolic/expression_parser.hpp"
 #include "symbolic/simplify.hpp"
@@ -31,7 +34,76 @@ class Builder {
   explicit Builder(const Spec& spec) : spec_(spec) {}
 
   Model build() {
+    try {
+      return build_checked();
+    } catch (const SpecErrors&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Not expected (each expression's own failures are located below), but never exit 3 for a spec.
+      throw SpecErrors({SpecError({spec_.file, 1, 1}, "the model cannot be built: " + undefined_reason(e))});
+    }
+  }
+
+ private:
+  // GiNaC's and CLN's messages ("power::eval(): division by zero") in the spec's terms.
+  static std::string undefined_reason(const std::exception& e) {
+    const std::string what = e.what();
+    if (what.find("division by zero") != std::string::npos) return "division by zero";
+    return what;
+  }
+
+  // Runs the work on one spec expression: a GiNaC/CLN exception that only arises once it is
+  // expanded, simplified or evaluated (1/(sin(x)^2 + cos(x)^2 - 1), 1/(m - 2) at m = 2) becomes a
+  // located error at that expression instead of an internal one.
+  template <class F>
+  bool guarded(const SourceLocation& where, F&& work) {
+    try {
+      work();
+      return true;
+    } catch (const SpecError& e) {
+      errors_.push_back(e);
+    } catch (const SpecErrors&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      error(where, "the expression is undefined (" + undefined_reason(e) + " after simplification)");
+    }
+    return false;
+  }
+
+  // The expression has a value: its exact normal form exists and so does its value at the
+  // parameters' spec values.
+  void check_defined(const ex& e, const SourceLocation& where) {
+    guarded(where, [&] { (void)simplify(e); });
+    try {
+      (void)e.subs(template_parameter_values()).evalf();
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& x) {
+      error(where, "the expression is undefined at the parameters' values (" + undefined_reason(x) + ")");
+    }
+  }
+
+  GiNaC::exmap template_parameter_values() const {
+    GiNaC::exmap values;
+    for (const auto& p : t_.parameters) values[p.name.symbol] = GiNaC::numeric(p.value);
+    return values;
+  }
+
+  void check_size() {
+    const long per_agent = static_cast<long>(spec_.s.size() + spec_.r.size());
+    const long total = per_agent * std::max(1, spec_.agents.count);
+    if (total > spec_limits().coordinates)
+      error(spec_.agents.count > 0 ? spec_.agents.where : spec_.s.front().where,
+            fmt::format("the system has {} coordinates, beyond the limit {}", total, limit_hint("coordinates")));
+  }
+
+  Model build_checked() {
     check_names();
+    check_size();
     if (!errors_.empty()) throw SpecErrors(errors_);
     make_template_symbols();
     const SymbolTable table = template_table(false);
@@ -53,7 +125,6 @@ class Builder {
     return std::move(model_);
   }
 
- private:
   void error(const SourceLocation& where, const std::string& message) { errors_.emplace_back(where, message); }
 
   // Every declared name is unique across parameters, coordinates, inputs and gains, and no
@@ -165,7 +236,6 @@ class Builder {
   GiNaC::matrix inertia_matrix(const SymbolTable& table) {
     const unsigned n = static_cast<unsigned>(t_.s.size() + t_.r.size());
     GiNaC::matrix M(n, n);
-    const auto vel = template_velocities();
     if (spec_.inertia_matrix) {
       const auto& rows = *spec_.inertia_matrix;
       if (rows.size() != n) {
@@ -190,12 +260,16 @@ class Builder {
                                                 j + 1, velocity_list(M(i, j))));
         }
       }
+      for (unsigned i = 0; i < n && errors_.empty(); ++i)
+        for (unsigned j = 0; j < n && errors_.empty(); ++j) check_defined(M(i, j), rows[i][j].where);
       for (unsigned i = 0; i < n; ++i)
         for (unsigned j = i + 1; j < n && errors_.empty(); ++j)
-          if (!is_zero_exactly(M(i, j) - M(j, i)))
-            error(rows[i][j].where, fmt::format("inertia_matrix is not symmetric: entry ({}, {}) = {} but "
-                                                "({}, {}) = {}",
-                                                i + 1, j + 1, to_text(M(i, j)), j + 1, i + 1, to_text(M(j, i))));
+          guarded(rows[i][j].where, [&] {
+            if (!is_zero_exactly(M(i, j) - M(j, i)))
+              error(rows[i][j].where, fmt::format("inertia_matrix is not symmetric: entry ({}, {}) = '{}' but "
+                                                  "({}, {}) = '{}'",
+                                                  i + 1, j + 1, to_text(M(i, j)), j + 1, i + 1, to_text(M(j, i))));
+          });
       inertia_where_ = spec_.inertia_where;
       return M;
     }
@@ -208,6 +282,15 @@ class Builder {
       errors_.push_back(e);
       return M;
     }
+    if (!guarded(text.where, [&] { kinetic_energy_terms(T, M, text); })) return GiNaC::matrix(n, n);
+    check_defined(T, text.where);
+    return M;
+  }
+
+  // The body of inertia_matrix() for a kinetic energy T (guarded: GiNaC may throw).
+  void kinetic_energy_terms(const ex& T, GiNaC::matrix& M, const ExprText& text) {
+    const unsigned n = M.rows();
+    const auto vel = template_velocities();
     const ex expanded = T.expand();
     std::vector<ex> terms;
     if (GiNaC::is_a<GiNaC::add>(expanded))
@@ -230,7 +313,7 @@ class Builder {
                                     ? "does not involve the velocities (a potential belongs in potential_energy)"
                                     : fmt::format("has degree {} in the velocities", degree);
         error(text.where,
-              fmt::format("kinetic energy is not quadratic in the velocities: the term {} {}", to_text(term), why));
+              fmt::format("kinetic energy is not quadratic in the velocities: the term '{}' {}", to_text(term), why));
         continue;
       }
       if (in.size() == 1) {
@@ -244,7 +327,6 @@ class Builder {
     }
     for (unsigned i = 0; i < n; ++i)
       for (unsigned j = 0; j < n; ++j) M(i, j) = simplify(M(i, j));
-    return M;
   }
 
   // Sec. II: M = M(r). Each entry that involves a constrained coordinate is named.
@@ -256,7 +338,7 @@ class Builder {
           if (template_M_(i, j).has(c.symbol)) {
             const std::string qi = i < t_.s.size() ? t_.s[i].name : t_.r[i - t_.s.size()].name;
             const std::string qj = j < t_.s.size() ? t_.s[j].name : t_.r[j - t_.s.size()].name;
-            error(inertia_where_, fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = {}; the "
+            error(inertia_where_, fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = '{}'; the "
                                               "inertia must depend only on r (Sec. II)",
                                               c.name, qi, qj, to_text(template_M_(i, j))));
           }
@@ -266,6 +348,7 @@ class Builder {
     if (!spec_.potential_energy) return 0;
     try {
       const ex V = parse_expression(*spec_.potential_energy, table);
+      check_defined(V, spec_.potential_energy->where);
       if (!velocity_list(V).empty())
         error(spec_.potential_energy->where,
               "potential_energy depends on the velocities " + velocity_list(V) + " (it is V(q))");
@@ -279,55 +362,61 @@ class Builder {
   // Each Pfaffian row a(q)·q̇ = 0: linear in q̇, and (Sec. II, eq. 3) acting only on ṡ with
   // coefficients that depend only on r.
   GiNaC::matrix constraint_rows(const SymbolTable& table) {
-    const unsigned ns = static_cast<unsigned>(t_.s.size()), n = ns + static_cast<unsigned>(t_.r.size());
-    const auto vel = template_velocities();
+    const unsigned ns = static_cast<unsigned>(t_.s.size());
     GiNaC::matrix A(static_cast<unsigned>(spec_.constraints.size()), ns);
     for (unsigned i = 0; i < spec_.constraints.size(); ++i) {
       const ExprText& text = spec_.constraints[i];
       constraint_where_.push_back(text.where);
-      ex row;
-      try {
-        row = parse_expression(text, table);
-      } catch (const SpecError& e) {
-        errors_.push_back(e);
-        continue;
-      }
-      ex linear = 0;
-      bool ok = true;
-      std::vector<ex> coeff(n, 0);
-      for (unsigned k = 0; k < n; ++k) {
-        if (!row.has(vel[k])) continue;
-        coeff[k] = row.diff(GiNaC::ex_to<GiNaC::symbol>(vel[k]));
-        linear += coeff[k] * vel[k];
-        if (!velocity_list(coeff[k]).empty()) ok = false;
-      }
-      if (!ok || !is_zero_exactly(row - linear)) {
-        error(text.where, fmt::format("constraint {} is not linear in the velocities: {} (a Pfaffian row "
-                                      "is a(q)·q̇ = 0)",
-                                      i + 1, to_text(row)));
-        continue;
-      }
-      bool any = false;
-      for (unsigned k = 0; k < n; ++k) any |= !coeff[k].is_zero();
-      if (!any) {
-        error(text.where, fmt::format("constraint {} involves no velocity", i + 1));
-        continue;
-      }
-      for (unsigned k = ns; k < n; ++k)
-        if (!is_zero_exactly(coeff[k]))
-          error(text.where, fmt::format("constraint {} involves the velocity {} of shape coordinate {}; "
-                                        "the constraint must act only on s (eq. 3)",
-                                        i + 1, t_.dr[k - ns].name, t_.r[k - ns].name));
-      for (unsigned k = 0; k < ns; ++k) {
-        for (const auto& c : t_.s)
-          if (coeff[k].has(c.symbol))
-            error(text.where, fmt::format("constraint {} depends on the constrained coordinate {} (its "
-                                          "coefficient of {} is {}); it must depend only on r (eq. 3)",
-                                          i + 1, c.name, t_.ds[k].name, to_text(coeff[k])));
-        A(i, k) = simplify(coeff[k]);
-      }
+      guarded(text.where, [&] { constraint_row(i, text, table, A); });
     }
     return A;
+  }
+
+  // Row i of As from constraint i (guarded by the caller: GiNaC may throw).
+  void constraint_row(unsigned i, const ExprText& text, const SymbolTable& table, GiNaC::matrix& A) {
+    const unsigned ns = static_cast<unsigned>(t_.s.size()), n = ns + static_cast<unsigned>(t_.r.size());
+    const auto vel = template_velocities();
+    ex row;
+    try {
+      row = parse_expression(text, table);
+    } catch (const SpecError& e) {
+      errors_.push_back(e);
+      return;
+    }
+    ex linear = 0;
+    bool ok = true;
+    std::vector<ex> coeff(n, 0);
+    for (unsigned k = 0; k < n; ++k) {
+      if (!row.has(vel[k])) continue;
+      coeff[k] = row.diff(GiNaC::ex_to<GiNaC::symbol>(vel[k]));
+      linear += coeff[k] * vel[k];
+      if (!velocity_list(coeff[k]).empty()) ok = false;
+    }
+    if (!ok || !is_zero_exactly(row - linear)) {
+      error(text.where, fmt::format("constraint {} is not linear in the velocities: '{}' (a Pfaffian row "
+                                    "is a(q)·q̇ = 0)",
+                                    i + 1, to_text(row)));
+      return;
+    }
+    bool any = false;
+    for (unsigned k = 0; k < n; ++k) any |= !coeff[k].is_zero();
+    if (!any) {
+      error(text.where, fmt::format("constraint {} involves no velocity", i + 1));
+      return;
+    }
+    for (unsigned k = ns; k < n; ++k)
+      if (!is_zero_exactly(coeff[k]))
+        error(text.where, fmt::format("constraint {} involves the velocity {} of shape coordinate {}; "
+                                      "the constraint must act only on s (eq. 3)",
+                                      i + 1, t_.dr[k - ns].name, t_.r[k - ns].name));
+    for (unsigned k = 0; k < ns; ++k) {
+      for (const auto& c : t_.s)
+        if (coeff[k].has(c.symbol))
+          error(text.where, fmt::format("constraint {} depends on the constrained coordinate {} (its "
+                                        "coefficient of {} is '{}'); it must depend only on r (eq. 3)",
+                                        i + 1, c.name, t_.ds[k].name, to_text(coeff[k])));
+      A(i, k) = simplify(coeff[k]);
+    }
   }
 
   GiNaC::matrix generalized_forces(const SymbolTable& table) {
@@ -360,6 +449,7 @@ class Builder {
         errors_.push_back(e);
         continue;
       }
+      check_defined(tau(i, 0), text->where);
       // τ = B(q)u + τ0(q): affine in the inputs jointly (u1*u2 is not).
       for (const auto& u : t_.inputs) {
         if (!tau(i, 0).has(u.symbol)) continue;
@@ -456,6 +546,11 @@ class Builder {
       return GiNaC::ex_to<GiNaC::numeric>(e).to_double();
     } catch (const SpecError& e) {
       errors_.push_back(e);
+      return std::nullopt;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      error(text.where, "'" + text.text + "' is undefined at the parameters' values (" + undefined_reason(e) + ")");
       return std::nullopt;
     }
   }
@@ -646,6 +741,7 @@ class Builder {
     if (c.potential) {
       try {
         goal.phi_s = parse_expression(*c.potential, table);
+        check_defined(goal.phi_s, c.potential->where);
         goal.phi_s_origin = "expression";
         for (const auto* group : {&model_.r, &model_.ds, &model_.dr})
           for (const auto& sym : *group)
@@ -680,6 +776,7 @@ class Builder {
         }
         try {
           const ex e = parse_expression(text, timed);
+          check_defined(e, text.where);
           for (unsigned i : idx) goal.pbvc_profile[i - ns] = e;
         } catch (const SpecError& e) {
           errors_.push_back(e);

@@ -1,6 +1,9 @@
 #pragma once
 // Errors that point into a spec file. Every user-facing failure carries the file, the 1-based
 // line and column it refers to (0 where unknown), and a message that names the problem.
+// A diagnostic is exactly one line however hostile the spec: control characters in names, keys
+// and paths are escaped (\n, \t, \x1b), and quoted expressions are shortened to about 200
+// characters (the middle elided with "…"), so a 200 KB expression is not repeated in full.
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +18,12 @@ struct SourceLocation {
   std::string str() const;
   SourceLocation shifted(int columns) const;
 };
+
+// Text for a one-line message: control characters (and DEL) as C escapes, nothing else changed.
+std::string escape_control(const std::string& text);
+// At most `limit` bytes (plus the ellipsis): the beginning and the end, the middle replaced by "…".
+// Cuts only between UTF-8 characters.
+std::string elide_middle(const std::string& text, std::size_t limit = 200);
 
 class SpecError : public std::runtime_error {
  public:

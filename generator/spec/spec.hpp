@@ -144,6 +144,10 @@ struct DesignSpec {
 
 struct Spec {
   std::string file;
+  // The bytes that were parsed and their content hash (io/content_hash.hpp): a spec is read once,
+  // so the stamp in reports and generated code is the hash of exactly what was analysed, also
+  // when the spec comes from a pipe.
+  std::string source, content_hash;
   Name system;
   std::string description;
   std::vector<Parameter> parameters;

@@ -10,6 +10,9 @@
 #include <set>
 #include <sstream>
 
+#include "io/content_hash.hpp"
+#include "spec/limits.hpp"
+
 namespace pcdgen {
 namespace {
 
@@ -115,7 +118,8 @@ class Reader {
 
   int integer(const YAML::Node& n, const std::string& what) const {
     const double v = number(n, what);
-    if (v != std::floor(v) || std::abs(v) > 1e6) fail(n, "'" + what + "' must be an integer");
+    if (v != std::floor(v)) fail(n, "'" + what + "' must be an integer");
+    if (std::abs(v) > 1e9) fail(n, "'" + what + "' = " + scalar_text(n, what) + " is too large");
     return static_cast<int>(v);
   }
 
@@ -535,6 +539,9 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
     if (!a["count"]) rd.fail(a, "'agents' needs 'count'");
     spec.agents.count = rd.integer(a["count"], "agents.count");
     if (spec.agents.count < 1) rd.fail(a["count"], "'agents.count' must be at least 1");
+    if (spec.agents.count > spec_limits().agents)
+      rd.fail(a["count"],
+              "'agents.count' = " + std::to_string(spec.agents.count) + " is beyond the limit " + limit_hint("agents"));
     if (const auto p = a["parameters"]) {
       rd.expect_map(p, "agents.parameters");
       std::set<std::string> seen;
@@ -738,7 +745,10 @@ Spec read_spec_text(const std::string& text, const std::string& file) {
     throw SpecError({file, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
   }
   try {
-    return read_document(rd, root);
+    Spec spec = read_document(rd, root);
+    spec.source = text;
+    spec.content_hash = content_hash(text);
+    return spec;
   } catch (const YAML::Exception& e) {  // e.g. duplicate or malformed nodes
     throw SpecError({file, e.mark.line + 1, e.mark.column + 1}, e.msg);
   }
@@ -748,9 +758,19 @@ Spec read_spec_file(const std::string& path) {
   if (std::filesystem::is_directory(path)) throw SpecError({path, 0, 0}, "this is a directory, not a spec file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SpecError({path, 0, 0}, "cannot open the spec file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return read_spec_text(text.str(), path);
+  // Read once, in bounded pieces: this is also the text that is hashed, and a pipe can be read
+  // only once; /dev/zero would never end.
+  const std::size_t limit = static_cast<std::size_t>(spec_limits().spec_size) << 20;
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > limit)
+      throw SpecError({path, 0, 0}, "the spec file is larger than " + std::to_string(spec_limits().spec_size) +
+                                        " MiB " + limit_hint("spec-size"));
+  }
+  if (in.bad()) throw SpecError({path, 0, 0}, "cannot read the spec file");
+  return read_spec_text(text, path);
 }
 
 }  // namespace pcdgen

@@ -1,6 +1,13 @@
 #include "symbolic/expression_parser.hpp"
 
+#include <cln/integer.h>
+
 #include <cctype>
+#include <cmath>
+#include <sstream>
+
+#include "spec/limits.hpp"
+#include "symbolic/expansion_estimate.hpp"
 
 namespace pcdgen {
 namespace {
@@ -60,12 +67,15 @@ class Parser {
       skip_space();
       if (s_.compare(pos_, 2, "**") == 0) return e;  // handled by power()
       if (accept("*")) {
+        const std::size_t at = pos_;
         e *= unary();
+        check_magnitude(at, e);
       } else if (accept("/")) {
         const std::size_t at = pos_;
         GiNaC::ex d = unary();
         if (d.is_zero()) fail(at, "division by zero");
         e = evaluated(at, [&] { return e / d; });
+        check_magnitude(at, e);
       } else {
         return e;
       }
@@ -76,11 +86,12 @@ class Parser {
   struct Depth {
     Parser& p;
     explicit Depth(Parser& parser, std::size_t at) : p(parser) {
-      if (++p.depth_ > kMaxDepth) p.fail(at, "expression nested too deeply (more than 256 levels)");
+      if (++p.depth_ > spec_limits().nesting)
+        p.fail(at, "expression nested too deeply (more than " + std::to_string(spec_limits().nesting) + " levels) " +
+                       limit_hint("nesting"));
     }
     ~Depth() { --p.depth_; }
   };
-  static constexpr int kMaxDepth = 256;
 
   GiNaC::ex unary() {
     const Depth guard(*this, pos_);
@@ -99,12 +110,92 @@ class Parser {
     }
   }
 
+  // Decimal digits of the larger of numerator and denominator of a rational, from its bit length
+  // (no conversion of a possibly huge number).
+  static double decimal_digits(const GiNaC::numeric& x) {
+    if (!x.is_rational() || x.is_zero()) return 0;
+    auto log10_of = [](const GiNaC::numeric& n) {  // n a nonzero integer
+      const auto bits = cln::integer_length(cln::the<cln::cl_I>(abs(n).to_cl_N()));
+      if (bits < 1000) return std::log10(abs(n).to_double());
+      return static_cast<double>(bits - 1) * std::log10(2.0);
+    };
+    return std::max(log10_of(x.numer()), log10_of(x.denom()));
+  }
+
+  // A number computed from the spec's numbers stays within the same range as a written one.
+  void check_magnitude(std::size_t at, const GiNaC::ex& e) const {
+    if (!GiNaC::is_a<GiNaC::numeric>(e)) return;
+    const double digits = decimal_digits(GiNaC::ex_to<GiNaC::numeric>(e));
+    if (digits > static_cast<double>(spec_limits().number_exponent) + 1)
+      fail(at, fmt_digits(digits) + " " + limit_hint("number-exponent"));
+  }
+  static std::string fmt_digits(double digits) {
+    return "this number has about " + std::to_string(static_cast<long long>(digits)) + " decimal digits";
+  }
+
+  // Checked before GiNaC evaluates the power: 9^(9^9) or Ih^1000000 would run for minutes or
+  // exhaust memory (GiNaC computes numeric powers exactly, and expanding or factoring a
+  // polynomial of degree 10^6 never ends). The sizes are estimated, nothing huge is computed.
+  void check_power(std::size_t at, const GiNaC::ex& base, const GiNaC::ex& exponent) const {
+    const SpecLimits& lim = spec_limits();
+    // The numeric part of the exponent: all of it, or the constant term of a sum (x^(y+10^6)).
+    GiNaC::numeric n = 0;
+    if (GiNaC::is_a<GiNaC::numeric>(exponent)) {
+      n = GiNaC::ex_to<GiNaC::numeric>(exponent);
+    } else if (GiNaC::is_a<GiNaC::add>(exponent)) {
+      for (std::size_t i = 0; i < exponent.nops(); ++i)
+        if (GiNaC::is_a<GiNaC::numeric>(exponent.op(i))) n = GiNaC::ex_to<GiNaC::numeric>(exponent.op(i));
+    }
+    if (!n.is_rational()) return;
+    if (GiNaC::is_a<GiNaC::numeric>(base) && GiNaC::is_a<GiNaC::numeric>(exponent)) {
+      const GiNaC::numeric b = GiNaC::ex_to<GiNaC::numeric>(base);
+      if (!b.is_rational()) return;
+      const double magnitude = std::abs(n.to_double()) * decimal_digits(b);
+      if (magnitude > static_cast<double>(lim.number_exponent) + 1)
+        fail(at,
+             "this power is a number of about " +
+                 (magnitude < 1e18 ? std::to_string(static_cast<long long>(magnitude)) : std::string("10^18 or more")) +
+                 " decimal digits " + limit_hint("number-exponent"));
+      if (n.denom() > lim.exponent)
+        fail(at,
+             "the exponent's denominator " + to_string(n.denom()) + " is beyond the limit " + limit_hint("exponent"));
+      return;
+    }
+    if (GiNaC::is_a<GiNaC::numeric>(base)) return;  // 2^x: no numeric part to expand
+    if (abs(n.numer()) > lim.exponent || n.denom() > lim.exponent)
+      fail(at, "exponent " + to_string(n) + " is beyond the limit " + limit_hint("exponent"));
+  }
+  static std::string to_string(const GiNaC::numeric& x) {
+    std::ostringstream os;
+    os << x;
+    return elide_middle(os.str(), 40);
+  }
+
+  // sin(k*x) is expanded into a polynomial of degree k in sin x, cos x by the exact zero tests.
+  void check_angle(std::size_t at, const std::string& name, const GiNaC::ex& arg) const {
+    const long lim = spec_limits().angle_multiple;
+    auto check_term = [&](const GiNaC::ex& term) {
+      GiNaC::numeric k = 1;
+      if (GiNaC::is_a<GiNaC::numeric>(term)) return;  // a constant phase
+      if (GiNaC::is_a<GiNaC::mul>(term) && GiNaC::is_a<GiNaC::numeric>(term.op(term.nops() - 1)))
+        k = GiNaC::ex_to<GiNaC::numeric>(term.op(term.nops() - 1));
+      if (k.is_rational() && (abs(k.numer()) > lim || k.denom() > lim))
+        fail(at, "'" + name + "' of the multiple " + to_string(k) + " of an angle is beyond the limit " +
+                     limit_hint("angle-multiple"));
+    };
+    if (GiNaC::is_a<GiNaC::add>(arg))
+      for (std::size_t i = 0; i < arg.nops(); ++i) check_term(arg.op(i));
+    else
+      check_term(arg);
+  }
+
   GiNaC::ex power() {
     const std::size_t start = pos_;
     GiNaC::ex base = primary();
     if (peek_power()) {
       if (!accept("**")) accept("^");
       GiNaC::ex exponent = unary();  // right-associative: a^b^c = a^(b^c)
+      check_power(start, base, exponent);
       return evaluated(start, [&] { return GiNaC::pow(base, exponent); });
     }
     return base;
@@ -148,12 +239,15 @@ class Parser {
       std::string ed;
       while (p < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p]))) ed += s_[p++];
       if (ed.empty()) fail(pos_, "malformed exponent in number");
-      if (ed.size() > 3 || std::stol(ed) > 300)
-        fail(start, "number out of range: it must be a finite double (decimal exponent at most 300)");
+      const long max_exponent = spec_limits().number_exponent;
+      if (ed.size() > 18 || std::stol(ed) > max_exponent)
+        fail(start, "number out of range: its decimal exponent is beyond " + std::to_string(max_exponent) +
+                        " (spec numbers are finite doubles) " + limit_hint("number-exponent"));
       exponent = sign * std::stol(ed);
       pos_ = p;
     }
-    if (digits.size() > 40) fail(start, "number has too many digits");
+    if (static_cast<long>(digits.size()) > spec_limits().number_digits)
+      fail(start, "number has too many digits (" + std::to_string(digits.size()) + ") " + limit_hint("number-digits"));
     GiNaC::numeric value(digits.c_str());
     const long scale = exponent - frac_digits;
     return value.mul(GiNaC::numeric(10).power(GiNaC::numeric(scale)));
@@ -177,6 +271,7 @@ class Parser {
       GiNaC::ex arg = sum();
       if (accept(",")) fail(pos_ - 1, "'" + name + "' takes one argument");
       if (!accept(")")) fail(start, "missing ')' after the argument of '" + name + "'");
+      if (name == "sin" || name == "cos" || name == "tan") check_angle(start, name, arg);
       return evaluated(start, [&]() -> GiNaC::ex {
         if (name == "sin") return GiNaC::sin(arg);
         if (name == "cos") return GiNaC::cos(arg);
@@ -203,6 +298,16 @@ class Parser {
 
 }  // namespace
 
-GiNaC::ex parse_expression(const ExprText& text, const SymbolTable& table) { return Parser(text, table).parse(); }
+GiNaC::ex parse_expression(const ExprText& text, const SymbolTable& table) {
+  GiNaC::ex e = Parser(text, table).parse();
+  // Estimated, not computed: expanding (a+b+c+d+e)^30 (46 376 terms) is what takes minutes.
+  const double terms = estimated_expanded_terms(e);
+  if (terms > static_cast<double>(spec_limits().expanded_terms))
+    throw SpecError(text.where,
+                    "this expression would have about " +
+                        (terms < 1e15 ? std::to_string(static_cast<long long>(terms)) : std::string("10^15 or more")) +
+                        " terms once multiplied out " + limit_hint("expanded-terms"));
+  return e;
+}
 
 }  // namespace pcdgen

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "../../bench/formation_spec.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -73,12 +75,13 @@ struct RunResult {
 
 // Runs `pcdgen analyze SPEC --json DIR/out.json --markdown DIR/out.md` with stdout and stderr
 // captured to files in DIR.
-RunResult analyze(const std::string& spec, const TempDir& dir) {
+// `extra` is appended to the command line as it is (options, or a redirection of standard input).
+RunResult analyze(const std::string& spec, const TempDir& dir, const std::string& extra = "") {
   const fs::path json = dir.path() / "out.json", markdown = dir.path() / "out.md";
   const fs::path out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
   const std::string command = quote(kBinary) + " analyze " + quote(spec) + " --json " + quote(json.string()) +
-                              " --markdown " + quote(markdown.string()) + " >" + quote(out.string()) + " 2>" +
-                              quote(err.string());
+                              " --markdown " + quote(markdown.string()) + " " + extra + " >" + quote(out.string()) +
+                              " 2>" + quote(err.string());
   const int status = std::system(command.c_str());
   RunResult r;
   if (status == -1) {
@@ -217,6 +220,20 @@ const BadSpec kCases[] = {
     {"actuator_not_a_mapping", 15, 13, {"'actuation.actuators.u_roll' must be a mapping, not a scalar"}},
     {"invalid_utf8", 3, 18, {"invalid UTF-8 byte 0xFF"}},
     {"parameter_subnormal", 3, 34, {"too close to zero to compute with"}},
+    // Limits (docs/spec-format.md, "Limits"): each at the offending token, naming the limit and its override.
+    {"exponent_too_large", 7, 50, {"exponent 1000000 is beyond the limit", "--limit exponent=N"}},
+    {"exponent_computed_too_large", 7, 55, {"exponent 10000000 is beyond the limit", "--limit exponent=N"}},
+    {"number_power_too_large", 7, 50, {"about 301029995 decimal digits", "--limit number-exponent=N"}},
+    {"number_power_tower", 7, 50, {"about 369693099 decimal digits", "--limit number-exponent=N"}},
+    {"expansion_too_large", 7, 17, {"terms once multiplied out", "--limit expanded-terms=N"}},
+    {"angle_multiple_too_large", 7, 60, {"'sin' of the multiple 10000", "--limit angle-multiple=N"}},
+    {"agents_too_many", 11, 17, {"'agents.count' = 1000000 is beyond the limit", "--limit agents=N"}},
+    {"coordinates_too_many", 11, 9, {"the system has 4500 coordinates", "--limit coordinates=N"}},
+    // GiNaC's exceptions, located at the expression (they were exit 3 without a position).
+    {"undefined_after_simplification", 7, 17, {"the expression is undefined (division by zero after simplification)"}},
+    {"undefined_at_parameter_values", 7, 17, {"undefined at the parameters' values (division by zero)"}},
+    // A control character in a name is escaped: the diagnostic stays one line.
+    {"name_with_newline", 3, 30, {"bad name 'I\\nh'"}},
 };
 // clang-format on
 
@@ -264,6 +281,115 @@ TEST(bad_input_generated, DeeplyNestedExpression) {
   }
   const RunResult r = analyze(spec, dir);
   expect_rejected(r, spec, spec + ":7:", {"error:"});
+}
+
+const char* kCoinHead =
+    "system: coin\n"
+    "parameters: {m: 2.0, J: 1.5, Ih: 0.2, rho: 1.0}\n"
+    "coordinates:\n"
+    "  s: [x, y, phi]\n"
+    "  r: [theta]\n";
+const char* kCoinConstraints =
+    "constraints:\n"
+    "  - dx - rho*cos(theta)*dphi\n"
+    "  - dy - rho*sin(theta)*dphi\n";
+
+std::string write_spec(const TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string spec = (dir.path() / name).string();
+  std::ofstream(spec) << text;
+  return spec;
+}
+
+// 10 000 terms sin(k*theta)*dtheta^2, k = 1 … 10000 (over 120 s before the limits): refused at
+// the first multiple beyond the angle-multiple limit (k = 65).
+TEST(bad_input_generated, TenThousandTrigTerms) {
+  TempDir dir;
+  std::string ke = "kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2";
+  for (int k = 1; k <= 10000; ++k) ke += " + sin(" + std::to_string(k) + "*theta)*dtheta^2/100000";
+  const std::string spec = write_spec(dir, "trig_terms.yaml", std::string(kCoinHead) + ke + "\n" + kCoinConstraints);
+  const RunResult r = analyze(spec, dir);
+  expect_rejected(r, spec, spec + ":6:", {"'sin' of the multiple 65 of an angle", "--limit angle-multiple=N"});
+}
+
+// A 200 KB expression with an error at its end: the diagnostic quotes at most about 200
+// characters of it (the middle elided), and still points at the offending column.
+TEST(bad_input_generated, LongExpressionIsQuotedShortly) {
+  TempDir dir;
+  std::string ke = "kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2";
+  for (int k = 0; k < 10000; ++k) ke += " + m*dx^2/10000";
+  const std::size_t column = ke.size() + 4;  // after " + ": the undefined symbol
+  ke += " + Ix*dtheta^2";
+  const std::string spec = write_spec(dir, "long.yaml", std::string(kCoinHead) + ke + "\n" + kCoinConstraints);
+  const RunResult r = analyze(spec, dir);
+  expect_rejected(r, spec, spec + ":6:" + std::to_string(column) + ": error:", {"undefined symbol 'Ix'", "…"});
+  EXPECT_LT(r.first_line.size(), 400u) << r.first_line;
+}
+
+// The spec is read once: from a pipe it is analysed and its hash is that of its content (it was
+// the empty string's when the file was read a second time for the hash).
+TEST(bad_input_file, SpecFromAPipeHasTheFilesHash) {
+  TempDir dir;
+  const std::string coin = kSourceDir + "/systems/vertical_coin.yaml";
+  const RunResult from_file = analyze(coin, dir);
+  ASSERT_EQ(from_file.exit_code, 0) << from_file.err;
+  const std::string file_json = read_text(dir.path() / "out.json");
+  const RunResult from_pipe = analyze("/dev/stdin", dir, "< " + quote(coin));
+  ASSERT_EQ(from_pipe.exit_code, 0) << from_pipe.err;
+  const std::string pipe_json = read_text(dir.path() / "out.json");
+  auto hash_of = [](const std::string& json) {
+    const std::size_t at = json.find("\"hash\": \"");
+    return at == std::string::npos ? std::string() : json.substr(at + 9, 16);
+  };
+  EXPECT_EQ(hash_of(pipe_json).size(), 16u) << pipe_json.substr(0, 400);
+  EXPECT_EQ(hash_of(pipe_json), hash_of(file_json));
+  EXPECT_NE(hash_of(pipe_json), "cbf29ce484222325") << "the empty string's FNV-1a hash";
+}
+
+// A device that never ends is not read forever.
+TEST(bad_input_file, EndlessDeviceIsRefused) {
+  TempDir dir;
+  const RunResult r = analyze("/dev/zero", dir);
+  expect_rejected(r, "/dev/zero", "/dev/zero: error:", {"larger than 16 MiB", "--limit spec-size=N"});
+}
+
+// Definiteness is scale-free: Ih = 2e12 next to m = 2 is positive definite (it was reported "not
+// positive definite: eigenvalue 1.5").
+TEST(bad_input_positive_control, LargeScaleInertiaIsPositiveDefinite) {
+  TempDir dir;
+  const std::string spec = write_spec(dir, "scaled.yaml",
+                                      "system: coin\nparameters: {m: 2.0, J: 1.5, Ih: 2e12, rho: 1.0}\n"
+                                      "coordinates: {s: [x, y, phi], r: [theta]}\n"
+                                      "kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2\n" +
+                                          std::string(kCoinConstraints));
+  const RunResult r = analyze(spec, dir);
+  ASSERT_TRUE(r.exited) << r.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("positive definite"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.json_exists);
+}
+
+// A limit is raised on the command line: Ih^100 is refused by default and analysed with
+// --limit exponent=100.
+TEST(bad_input_positive_control, LimitCanBeRaised) {
+  TempDir dir;
+  const std::string spec = write_spec(dir, "power.yaml",
+                                      "system: coin\nparameters: {m: 2.0, J: 1.5, Ih: 1.0, rho: 1.0}\n"
+                                      "coordinates: {s: [x, y, phi], r: [theta]}\n"
+                                      "kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih^100/2*dtheta^2\n" +
+                                          std::string(kCoinConstraints));
+  const RunResult refused = analyze(spec, dir);
+  expect_rejected(refused, spec, spec + ":4:50: error:", {"exponent 100 is beyond the limit"});
+  const RunResult raised = analyze(spec, dir, "--limit exponent=100");
+  EXPECT_EQ(raised.exit_code, 0) << raised.err;
+}
+
+// The time budget: a 64-robot formation takes well over a second; with --time-budget 0.5 the
+// watchdog stops pcdgen with exit 1, a located message naming the phase, and no output file.
+TEST(bad_input_budget, TimeBudgetStopsTheRun) {
+  TempDir dir;
+  const std::string spec = write_spec(dir, "formation64.yaml", pcdgen::bench::formation_spec(64));
+  const RunResult r = analyze(spec, dir, "--time-budget 0.5");
+  expect_rejected(r, spec, spec + ": error: time budget of 0.5 s exceeded during ", {"(override with --time-budget)"});
 }
 
 TEST(bad_input_positive_control, VerticalCoinWritesBothReports) {
