@@ -246,8 +246,8 @@ struct Model {
     dro.setZero();
     ddro.setZero();
     ro(0) = (P.alpha + 2.0)*P.d*(1.0/2.0) + P.alpha*t__1*P.d*(1.0/2.0);
-    dro(0) = P.alpha*G.w*P.d*t__2*(1.0/2.0);
-    ddro(0) = -P.alpha*(G.w*G.w)*t__1*P.d*(1.0/2.0);
+    dro(0) = P.alpha*G.w*t__2*P.d*(1.0/2.0);
+    ddro(0) = -P.alpha*t__1*(G.w*G.w)*P.d*(1.0/2.0);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.

@@ -122,7 +122,7 @@ struct Model {
     const double t__0 = std::sin(theta_);
     const double t__1 = -P.m*t__0*P.d;
     const double t__2 = std::cos(theta_);
-    const double t__3 = P.m*P.d*t__2;
+    const double t__3 = P.m*t__2*P.d;
     M.setZero();
     M(0, 0) = P.m;
     M(0, 2) = t__1;
@@ -141,8 +141,8 @@ struct Model {
     const double t__0 = std::cos(theta_);
     const double t__1 = std::sin(theta_);
     C.setZero();
-    C(0, 2) = -P.m*dtheta_*t__0*P.d;
-    C(1, 2) = -P.m*dtheta_*P.d*t__1;
+    C(0, 2) = -P.m*dtheta_*P.d*t__0;
+    C(1, 2) = -P.m*t__1*dtheta_*P.d;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -220,8 +220,8 @@ struct Model {
     u.setZero();
     det(0) = -P.c*2.0/(P.rw*P.rw);
     bound(0) = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
-    u(0) = P.rw*(t__0 + rhs__1)*(1.0/2.0)/P.c;
-    u(1) = (t__0 - rhs__1)*P.rw*(1.0/2.0)/P.c;
+    u(0) = (rhs__1 + t__0)*P.rw*(1.0/2.0)/P.c;
+    u(1) = -(P.rw*(rhs__1 - t__0)*(1.0/2.0)/P.c);
   }
 
   // ∂V/∂q of the potential energy.

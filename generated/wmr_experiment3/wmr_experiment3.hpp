@@ -140,17 +140,17 @@ struct Model {
     const double theta2_ = q(7);
     const double theta3_ = q(8);
     const double t__0 = std::sin(theta1_);
-    const double t__1 = -P.m1*P.d1*t__0;
+    const double t__1 = -t__0*P.d1*P.m1;
     const double t__2 = std::cos(theta1_);
-    const double t__3 = P.m1*t__2*P.d1;
+    const double t__3 = P.d1*P.m1*t__2;
     const double t__4 = std::sin(theta2_);
-    const double t__5 = -t__4*P.d2*P.m2;
+    const double t__5 = -P.d2*t__4*P.m2;
     const double t__6 = std::cos(theta2_);
-    const double t__7 = P.d2*t__6*P.m2;
+    const double t__7 = t__6*P.d2*P.m2;
     const double t__8 = std::sin(theta3_);
-    const double t__9 = -P.d3*t__8*P.m3;
+    const double t__9 = -P.d3*P.m3*t__8;
     const double t__10 = std::cos(theta3_);
-    const double t__11 = t__10*P.d3*P.m3;
+    const double t__11 = P.d3*t__10*P.m3;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 6) = t__1;
@@ -166,7 +166,7 @@ struct Model {
     M(5, 8) = t__11;
     M(6, 0) = t__1;
     M(6, 1) = t__3;
-    M(6, 6) = P.m1*(P.d1*P.d1) + P.Ic1;
+    M(6, 6) = (P.d1*P.d1)*P.m1 + P.Ic1;
     M(7, 2) = t__5;
     M(7, 3) = t__7;
     M(7, 7) = P.Ic2 + (P.d2*P.d2)*P.m2;
@@ -191,12 +191,12 @@ struct Model {
     const double t__4 = std::cos(theta3_);
     const double t__5 = std::sin(theta3_);
     C.setZero();
-    C(0, 6) = -P.m1*dtheta1_*t__0*P.d1;
-    C(1, 6) = -P.m1*dtheta1_*P.d1*t__1;
-    C(2, 7) = -t__2*P.d2*dtheta2_*P.m2;
-    C(3, 7) = -P.d2*t__3*dtheta2_*P.m2;
-    C(4, 8) = -P.d3*P.m3*dtheta3_*t__4;
-    C(5, 8) = -P.d3*t__5*P.m3*dtheta3_;
+    C(0, 6) = -t__0*P.d1*P.m1*dtheta1_;
+    C(1, 6) = -t__1*P.d1*P.m1*dtheta1_;
+    C(2, 7) = -P.d2*t__2*P.m2*dtheta2_;
+    C(3, 7) = -P.d2*P.m2*dtheta2_*t__3;
+    C(4, 8) = -P.d3*t__4*P.m3*dtheta3_;
+    C(5, 8) = -P.d3*P.m3*dtheta3_*t__5;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -266,14 +266,14 @@ struct Model {
     d.Hs(0, 0) = P.m1;
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
-    d.Hr(0, 0) = P.m1*(P.d1*P.d1) + P.Ic1;
+    d.Hr(0, 0) = (P.d1*P.d1)*P.m1 + P.Ic1;
     d.Hr(1, 1) = P.Ic2 + (P.d2*P.d2)*P.m2;
     d.Hr(2, 2) = (P.d3*P.d3)*P.m3 + P.Ic3;
-    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
-    d.Qsr(1, 1) = -P.d2*dtheta2_*P.m2;
+    d.Qsr(0, 0) = -P.d1*P.m1*dtheta1_;
+    d.Qsr(1, 1) = -P.d2*P.m2*dtheta2_;
     d.Qsr(2, 2) = -P.d3*P.m3*dtheta3_;
-    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
-    d.Qrs(1, 1) = P.d2*dtheta2_*P.m2;
+    d.Qrs(0, 0) = P.d1*P.m1*dtheta1_;
+    d.Qrs(1, 1) = P.d2*P.m2*dtheta2_;
     d.Qrs(2, 2) = P.d3*P.m3*dtheta3_;
   }
 
@@ -333,21 +333,20 @@ struct Model {
     const double rhs__4 = rhs(4);
     const double rhs__5 = rhs(5);
     const double t__0 = std::sqrt(1.0/(P.rw*P.rw));
-    const double t__1 = rhs__1*P.c2;
-    const double t__2 = P.c3*rhs__2;
+    const double t__1 = P.c2*rhs__1;
     u.setZero();
     det(0) = -P.c1*2.0/(P.rw*P.rw);
-    bound(0) = t__0*std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*2.0;
-    u(0) = P.rw*(rhs__3 + rhs__0*P.c1)*(1.0/2.0)/P.c1;
-    u(1) = -((rhs__3 - rhs__0*P.c1)*P.rw*(1.0/2.0)/P.c1);
+    bound(0) = std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*t__0*2.0;
+    u(0) = (rhs__3 + rhs__0*P.c1)*P.rw*(1.0/2.0)/P.c1;
+    u(1) = -(P.rw*(rhs__3 - rhs__0*P.c1)*(1.0/2.0)/P.c1);
     det(1) = -P.c2*2.0/(P.rw*P.rw);
     bound(1) = t__0*std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*2.0;
     u(2) = (rhs__4 + t__1)*P.rw*(1.0/2.0)/P.c2;
     u(3) = -(P.rw*(rhs__4 - t__1)*(1.0/2.0)/P.c2);
     det(2) = -P.c3*2.0/(P.rw*P.rw);
-    bound(2) = t__0*std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*2.0;
-    u(4) = P.rw*(t__2 + rhs__5)*(1.0/2.0)/P.c3;
-    u(5) = (t__2 - rhs__5)*P.rw*(1.0/2.0)/P.c3;
+    bound(2) = std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*t__0*2.0;
+    u(4) = (rhs__5 + rhs__2*P.c3)*P.rw*(1.0/2.0)/P.c3;
+    u(5) = -(P.rw*(rhs__5 - rhs__2*P.c3)*(1.0/2.0)/P.c3);
   }
 
   // ∂V/∂q of the potential energy.
@@ -366,8 +365,7 @@ struct Model {
     const double x3_ = q(4);
     const double y3_ = q(5);
     const double t__0 = -y1_*5.0;
-    const double t__1 = -x1_*10.0;
-    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + ((t__0 + y3_*5.0 - 3.0)*(t__0 + y3_*5.0 - 3.0))*4.0 + ((x3_*5.0 - x2_*5.0 - 3.0)*(x3_*5.0 - x2_*5.0 - 3.0))*4.0 + (x3_*10.0 + t__1 - 3.0)*(x3_*10.0 + t__1 - 3.0) + ((t__0 + y2_*5.0 - 3.0)*(t__0 + y2_*5.0 - 3.0))*4.0 + (x2_*10.0 + t__1 + 3.0)*(x2_*10.0 + t__1 + 3.0))*G.ks*(1.0/200.0);
+    return (((y3_ - y2_)*(y3_ - y2_))*100.0 + (x2_*10.0 - x1_*10.0 + 3.0)*(x2_*10.0 - x1_*10.0 + 3.0) + (x1_*10.0 - x3_*10.0 + 3.0)*(x1_*10.0 - x3_*10.0 + 3.0) + ((t__0 + y2_*5.0 - 3.0)*(t__0 + y2_*5.0 - 3.0))*4.0 + ((x2_*5.0 - x3_*5.0 + 3.0)*(x2_*5.0 - x3_*5.0 + 3.0))*4.0 + ((t__0 + y3_*5.0 - 3.0)*(t__0 + y3_*5.0 - 3.0))*4.0)*G.ks*(1.0/200.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -384,12 +382,12 @@ struct Model {
     const double t__2 = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = -((x3_ + x2_ - x1_*2.0)*G.ks);
-    grad(1) = -((y2_*5.0 + t__0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
-    grad(2) = -((x3_*10.0 - x2_*20.0 + x1_*10.0 - 9.0)*G.ks*(1.0/10.0));
-    grad(3) = (y2_*10.0 - t__0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
-    grad(4) = (x3_*20.0 - x2_*10.0 - x1_*10.0 - 9.0)*G.ks*(1.0/10.0);
-    grad(5) = (y3_*10.0 - y2_*5.0 - y1_*5.0 - 3.0)*G.ks*(1.0/5.0);
+    grad(0) = -((x2_ - x1_*2.0 + x3_)*G.ks);
+    grad(1) = -((t__0 + y2_*5.0 - y1_*10.0 - 6.0)*G.ks*(1.0/5.0));
+    grad(2) = (x2_*20.0 - x1_*10.0 - x3_*10.0 + 9.0)*G.ks*(1.0/10.0);
+    grad(3) = -(G.ks*(t__0 - y2_*10.0 + y1_*5.0 + 3.0)*(1.0/5.0));
+    grad(4) = -(G.ks*(x2_*10.0 + x1_*10.0 - x3_*20.0 + 9.0)*(1.0/10.0));
+    grad(5) = G.ks*(y3_*10.0 - y2_*5.0 - y1_*5.0 - 3.0)*(1.0/5.0);
     hess(0, 0) = t__1;
     hess(0, 2) = t__2;
     hess(0, 4) = t__2;

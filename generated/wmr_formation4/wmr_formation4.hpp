@@ -46,7 +46,7 @@ struct Gains {
   double pbsc_stop_kappa = 0.001, pbsc_stop_phi = 0.02;  // Sec. IV-B: ε1, δo
   // Th. 3 switching: dist(s, G_σ) ≤ δm, ‖ṡ‖ ≤ εv (Lemma 2's bound εv* beside it; 0: unknown),
   // to σ' with dist(s, strip σ') ≥ D − 2δm (28), D the manifolds' separation.
-  // D: computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), 16 of 16 starts converged); δm: D/4 (not given in the spec); εv: 0.9 × Lemma 2's bound
+  // D: computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), 15 of 16 starts converged); δm: D/4 (not given in the spec); εv: 0.9 × Lemma 2's bound
   double pbsc_delta_m = 0.01118035, pbsc_eps_v = 0.10062314999999994, pbsc_eps_v_bound = 0.11180349999999993;
   double pbsc_separation = 0.0223607, pbsc_manifold_separation = 0.0447214;
   // Practice, not Theorem 3 (control.pbsc.settle): also wait for |r − rσ| ≤ εr and |ṙ| ≤ εṙ.
@@ -141,21 +141,21 @@ struct Model {
     const double theta3_ = q(10);
     const double theta4_ = q(11);
     const double t__0 = std::sin(theta1_);
-    const double t__1 = -P.m1*t__0*P.d1;
+    const double t__1 = -t__0*P.d1*P.m1;
     const double t__2 = std::cos(theta1_);
-    const double t__3 = P.m1*t__2*P.d1;
+    const double t__3 = P.d1*t__2*P.m1;
     const double t__4 = std::sin(theta2_);
-    const double t__5 = -P.d2*P.m2*t__4;
+    const double t__5 = -P.d2*t__4*P.m2;
     const double t__6 = std::cos(theta2_);
-    const double t__7 = P.d2*t__6*P.m2;
+    const double t__7 = P.d2*P.m2*t__6;
     const double t__8 = std::sin(theta3_);
-    const double t__9 = -P.d3*P.m3*t__8;
+    const double t__9 = -t__8*P.d3*P.m3;
     const double t__10 = std::cos(theta3_);
-    const double t__11 = P.d3*t__10*P.m3;
+    const double t__11 = t__10*P.d3*P.m3;
     const double t__12 = std::sin(theta4_);
-    const double t__13 = -P.d4*t__12*P.m4;
+    const double t__13 = -P.m4*t__12*P.d4;
     const double t__14 = std::cos(theta4_);
-    const double t__15 = t__14*P.d4*P.m4;
+    const double t__15 = P.m4*t__14*P.d4;
     M.setZero();
     M(0, 0) = P.m1;
     M(0, 8) = t__1;
@@ -175,16 +175,16 @@ struct Model {
     M(7, 11) = t__15;
     M(8, 0) = t__1;
     M(8, 1) = t__3;
-    M(8, 8) = P.m1*(P.d1*P.d1) + P.Ic1;
+    M(8, 8) = (P.d1*P.d1)*P.m1 + P.Ic1;
     M(9, 2) = t__5;
     M(9, 3) = t__7;
     M(9, 9) = (P.d2*P.d2)*P.m2 + P.Ic2;
     M(10, 4) = t__9;
     M(10, 5) = t__11;
-    M(10, 10) = P.Ic3 + (P.d3*P.d3)*P.m3;
+    M(10, 10) = (P.d3*P.d3)*P.m3 + P.Ic3;
     M(11, 6) = t__13;
     M(11, 7) = t__15;
-    M(11, 11) = (P.d4*P.d4)*P.m4 + P.Ic4;
+    M(11, 11) = P.Ic4 + P.m4*(P.d4*P.d4);
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -207,14 +207,14 @@ struct Model {
     const double t__6 = std::cos(theta4_);
     const double t__7 = std::sin(theta4_);
     C.setZero();
-    C(0, 8) = -P.m1*dtheta1_*P.d1*t__0;
-    C(1, 8) = -P.m1*dtheta1_*P.d1*t__1;
-    C(2, 9) = -P.d2*t__2*dtheta2_*P.m2;
-    C(3, 9) = -P.d2*dtheta2_*P.m2*t__3;
-    C(4, 10) = -dtheta3_*P.d3*t__4*P.m3;
-    C(5, 10) = -dtheta3_*t__5*P.d3*P.m3;
-    C(6, 11) = -P.d4*P.m4*t__6*dtheta4_;
-    C(7, 11) = -P.d4*P.m4*dtheta4_*t__7;
+    C(0, 8) = -t__0*P.d1*P.m1*dtheta1_;
+    C(1, 8) = -t__1*P.d1*P.m1*dtheta1_;
+    C(2, 9) = -P.d2*P.m2*dtheta2_*t__2;
+    C(3, 9) = -P.d2*t__3*P.m2*dtheta2_;
+    C(4, 10) = -t__4*P.d3*dtheta3_*P.m3;
+    C(5, 10) = -P.d3*t__5*dtheta3_*P.m3;
+    C(6, 11) = -P.m4*dtheta4_*P.d4*t__6;
+    C(7, 11) = -t__7*P.m4*dtheta4_*P.d4;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -299,18 +299,18 @@ struct Model {
     d.Hs(1, 1) = P.m2;
     d.Hs(2, 2) = P.m3;
     d.Hs(3, 3) = P.m4;
-    d.Hr(0, 0) = P.m1*(P.d1*P.d1) + P.Ic1;
+    d.Hr(0, 0) = (P.d1*P.d1)*P.m1 + P.Ic1;
     d.Hr(1, 1) = (P.d2*P.d2)*P.m2 + P.Ic2;
-    d.Hr(2, 2) = P.Ic3 + (P.d3*P.d3)*P.m3;
-    d.Hr(3, 3) = (P.d4*P.d4)*P.m4 + P.Ic4;
-    d.Qsr(0, 0) = -P.m1*dtheta1_*P.d1;
-    d.Qsr(1, 1) = -P.d2*dtheta2_*P.m2;
-    d.Qsr(2, 2) = -dtheta3_*P.d3*P.m3;
-    d.Qsr(3, 3) = -P.d4*P.m4*dtheta4_;
-    d.Qrs(0, 0) = P.m1*dtheta1_*P.d1;
-    d.Qrs(1, 1) = P.d2*dtheta2_*P.m2;
-    d.Qrs(2, 2) = dtheta3_*P.d3*P.m3;
-    d.Qrs(3, 3) = P.d4*P.m4*dtheta4_;
+    d.Hr(2, 2) = (P.d3*P.d3)*P.m3 + P.Ic3;
+    d.Hr(3, 3) = P.Ic4 + P.m4*(P.d4*P.d4);
+    d.Qsr(0, 0) = -P.d1*P.m1*dtheta1_;
+    d.Qsr(1, 1) = -P.d2*P.m2*dtheta2_;
+    d.Qsr(2, 2) = -P.d3*dtheta3_*P.m3;
+    d.Qsr(3, 3) = -P.m4*dtheta4_*P.d4;
+    d.Qrs(0, 0) = P.d1*P.m1*dtheta1_;
+    d.Qrs(1, 1) = P.d2*P.m2*dtheta2_;
+    d.Qrs(2, 2) = P.d3*dtheta3_*P.m3;
+    d.Qrs(3, 3) = P.m4*dtheta4_*P.d4;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -386,24 +386,24 @@ struct Model {
     const double t__0 = -P.c*2.0/(P.rw*P.rw);
     const double t__1 = std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw))*2.0;
     const double t__2 = P.c*rhs__1;
-    const double t__3 = P.c*rhs__2;
+    const double t__3 = P.c*rhs__3;
     u.setZero();
     det(0) = t__0;
     bound(0) = t__1;
-    u(0) = (rhs__4 + P.c*rhs__0)*P.rw*(1.0/2.0)/P.c;
-    u(1) = -(P.rw*(rhs__4 - P.c*rhs__0)*(1.0/2.0)/P.c);
+    u(0) = P.rw*(rhs__4 + P.c*rhs__0)*(1.0/2.0)/P.c;
+    u(1) = -((rhs__4 - P.c*rhs__0)*P.rw*(1.0/2.0)/P.c);
     det(1) = t__0;
     bound(1) = t__1;
     u(2) = P.rw*(t__2 + rhs__5)*(1.0/2.0)/P.c;
-    u(3) = (t__2 - rhs__5)*P.rw*(1.0/2.0)/P.c;
+    u(3) = P.rw*(t__2 - rhs__5)*(1.0/2.0)/P.c;
     det(2) = t__0;
     bound(2) = t__1;
-    u(4) = P.rw*(t__3 + rhs__6)*(1.0/2.0)/P.c;
-    u(5) = (t__3 - rhs__6)*P.rw*(1.0/2.0)/P.c;
+    u(4) = (rhs__6 + P.c*rhs__2)*P.rw*(1.0/2.0)/P.c;
+    u(5) = -(P.rw*(rhs__6 - P.c*rhs__2)*(1.0/2.0)/P.c);
     det(3) = t__0;
     bound(3) = t__1;
-    u(6) = (rhs__7 + P.c*rhs__3)*P.rw*(1.0/2.0)/P.c;
-    u(7) = -(P.rw*(rhs__7 - P.c*rhs__3)*(1.0/2.0)/P.c);
+    u(6) = (rhs__7 + t__3)*P.rw*(1.0/2.0)/P.c;
+    u(7) = -(P.rw*(rhs__7 - t__3)*(1.0/2.0)/P.c);
   }
 
   // ∂V/∂q of the potential energy.
@@ -423,11 +423,11 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t__0 = -y3_;
-    const double t__1 = -x2_;
+    const double t__0 = -x2_;
+    const double t__1 = -x4_;
     const double t__2 = -y1_;
-    const double t__3 = -x4_;
-    return G.ks*((x1_ + t__3)*(x1_ + t__3) + (y2_ + t__0 + 1.0)*(y2_ + t__0 + 1.0) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0) + (x3_ + t__3 - 1.0)*(x3_ + t__3 - 1.0) + (y2_ + t__2)*(y2_ + t__2) + (x3_ + t__1)*(x3_ + t__1) + (y4_ + t__0)*(y4_ + t__0) + (x1_ + t__1 + 1.0)*(x1_ + t__1 + 1.0))*(1.0/2.0);
+    const double t__3 = -y3_;
+    return G.ks*((t__0 + x1_ + 1.0)*(t__0 + x1_ + 1.0) + (x3_ + t__1 - 1.0)*(x3_ + t__1 - 1.0) + (x1_ + t__1)*(x1_ + t__1) + (t__3 + y2_ + 1.0)*(t__3 + y2_ + 1.0) + (t__3 + y4_)*(t__3 + y4_) + (y2_ + t__2)*(y2_ + t__2) + (t__0 + x3_)*(t__0 + x3_) + (y4_ + t__2 - 1.0)*(y4_ + t__2 - 1.0))*(1.0/2.0);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
@@ -441,22 +441,22 @@ struct Model {
     const double y3_ = q(5);
     const double x4_ = q(6);
     const double y4_ = q(7);
-    const double t__0 = -x4_;
-    const double t__1 = -x2_;
-    const double t__2 = -y1_;
-    const double t__3 = -y3_;
+    const double t__0 = -x2_;
+    const double t__1 = -x4_;
+    const double t__2 = -y3_;
+    const double t__3 = -y1_;
     const double t__4 = G.ks*2.0;
     const double t__5 = -G.ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = G.ks*(t__1 + x1_*2.0 + t__0 + 1.0);
-    grad(1) = -(G.ks*(y4_ + y2_ - y1_*2.0 - 1.0));
-    grad(2) = -((x1_ + x3_ - x2_*2.0 + 1.0)*G.ks);
-    grad(3) = G.ks*(y2_*2.0 + t__2 + t__3 + 1.0);
-    grad(4) = (t__1 + x3_*2.0 + t__0 - 1.0)*G.ks;
-    grad(5) = -(G.ks*(y4_ + y2_ - y3_*2.0 + 1.0));
-    grad(6) = -(G.ks*(x1_ + x3_ - x4_*2.0 - 1.0));
-    grad(7) = G.ks*(y4_*2.0 + t__2 + t__3 - 1.0);
+    grad(0) = G.ks*(t__0 + x1_*2.0 + t__1 + 1.0);
+    grad(1) = -(G.ks*(y2_ + y4_ - y1_*2.0 - 1.0));
+    grad(2) = -((x3_ + x1_ - x2_*2.0 + 1.0)*G.ks);
+    grad(3) = G.ks*(y2_*2.0 + t__3 + t__2 + 1.0);
+    grad(4) = (x3_*2.0 + t__0 + t__1 - 1.0)*G.ks;
+    grad(5) = -(G.ks*(y2_ + y4_ - y3_*2.0 + 1.0));
+    grad(6) = -(G.ks*(x3_ + x1_ - x4_*2.0 - 1.0));
+    grad(7) = G.ks*(y4_*2.0 + t__3 + t__2 - 1.0);
     hess(0, 0) = t__4;
     hess(0, 2) = t__5;
     hess(0, 6) = t__5;

@@ -41,25 +41,31 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  using pcdgen::budget::settle;  // first in every exit path: the time-budget watchdog ends the race
   try {
     for (const auto& run : commands) {
       const int code = run();
-      if (code >= 0) return code;
+      if (code >= 0) return settle(), code;
     }
-    return 2;
+    return settle(), 2;
   } catch (const pcdgen::SpecErrors& e) {
+    settle();
     for (const auto& error : e.errors()) std::cerr << error.what() << "\n";
     return 1;
   } catch (const pcdgen::SpecError& e) {
+    settle();
     std::cerr << e.what() << "\n";
     return 1;
   } catch (const pcdgen::OutputError& e) {
+    settle();
     std::cerr << e.what() << "\n";
     return 1;
   } catch (const std::bad_alloc&) {  // beyond --memory-limit (RLIMIT_AS): the input asked too much
+    settle();
     std::cerr << pcdgen::budget::memory_exceeded_message() << "\n";
     return 1;
   } catch (const std::exception& e) {
+    settle();
     std::cerr << "pcdgen: error: internal error during " << pcdgen::budget::current_phase() << ": " << e.what() << "\n";
     return 3;
   }

@@ -11,10 +11,12 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <new>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -31,6 +33,7 @@ std::mutex g_mutex;
 std::condition_variable g_wake;
 int g_writers = 0;  // WriteGuards alive
 bool g_expired = false;
+bool g_settled = false;  // main() is ending: the watchdog stands down
 
 std::string seconds_text(double s) {
   char buf[32];
@@ -80,9 +83,16 @@ std::vector<pid_t> descendants() {
                               seconds_text(g_seconds) + " s exceeded during " + current_phase() +
                               " (override with --time-budget)\n";
   [[maybe_unused]] const auto n = ::write(2, message.data(), message.size());
-  // Twice: a child may have forked while we looked.
-  for (int round = 0; round < 2; ++round)
-    for (pid_t pid : descendants()) ::kill(pid, SIGKILL);
+  // Freeze the whole tree first (a stopped process neither forks nor exits, so no grandchild is
+  // orphaned out of reach while we look), rescanning until nothing new appears; then kill it.
+  std::set<pid_t> seen;
+  for (int round = 0; round < 16; ++round) {
+    bool fresh = false;
+    for (pid_t pid : descendants())
+      if (seen.insert(pid).second) ::kill(pid, SIGSTOP), fresh = true;
+    if (!fresh) break;
+  }
+  for (pid_t pid : seen) ::kill(pid, SIGKILL);
   ::_exit(1);
 }
 
@@ -90,7 +100,8 @@ void watchdog() {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(g_seconds);
   std::this_thread::sleep_until(deadline);
   std::unique_lock lock(g_mutex);
-  g_expired = true;  // no write starts from now on
+  if (g_settled) return;  // main() is already reporting its result
+  g_expired = true;       // no write starts from now on
   g_wake.wait(lock, [] { return g_writers == 0; });
   expire();
 }
@@ -155,8 +166,16 @@ WriteGuard::~WriteGuard() {
   g_wake.notify_all();
 }
 
-Phase::Phase(const char* name) : previous_(g_phase.exchange(name)) {}
-Phase::~Phase() { g_phase.store(previous_); }
+void settle() {
+  // Blocks for good if the watchdog is already ending the process (it holds the mutex until _exit).
+  const std::lock_guard lock(g_mutex);
+  g_settled = true;
+}
+
+Phase::Phase(const char* name) : previous_(g_phase.exchange(name)), exceptions_(std::uncaught_exceptions()) {}
+Phase::~Phase() {
+  if (std::uncaught_exceptions() <= exceptions_) g_phase.store(previous_);
+}
 const char* current_phase() { return g_phase.load(); }
 
 std::string memory_exceeded_message() {

@@ -25,7 +25,14 @@ class WriteGuard {
   WriteGuard& operator=(const WriteGuard&) = delete;
 };
 
+// main() is about to report its result (success or an error): from now on the watchdog does not
+// fire. If it already has, this never returns: the watchdog's exit 1 and message win over an
+// error that its killing of a child process caused in the main thread.
+void settle();
+
 // The phase the run is in, for the messages ("reading", "model", "decomposition", ...).
+// While an exception unwinds the stack, a Phase leaves its name in place, so that the handler in
+// main() can still say where the run failed.
 class Phase {
  public:
   explicit Phase(const char* name);
@@ -35,6 +42,7 @@ class Phase {
 
  private:
   const char* previous_;
+  int exceptions_;
 };
 const char* current_phase();
 

@@ -76,10 +76,11 @@ class Builder {
 
   // The expression has a value: its exact normal form exists and so does its value at the
   // parameters' spec values.
-  void check_defined(const ex& e, const SourceLocation& where) {
+  // (Parameters of the agent template before stacking, the model's parameters and gains after.)
+  void check_defined(const ex& e, const SourceLocation& where, bool stacked = false) {
     guarded(where, [&] { (void)simplify(e); });
     try {
-      (void)e.subs(template_parameter_values()).evalf();
+      (void)e.subs(stacked ? model_.parameter_values() : template_parameter_values()).evalf();
     } catch (const std::bad_alloc&) {
       throw;
     } catch (const std::exception& x) {
@@ -697,6 +698,8 @@ class Builder {
         const ExprText& text = values.values[values.values.size() == 1 ? 0 : j];
         try {
           out[idx[j] - (shape_only ? model_.ns() : 0)] = parse_expression(text, table);
+          if (j == 0 || values.values.size() > 1)
+            check_defined(out[idx[j] - (shape_only ? model_.ns() : 0)], text.where, true);
           if (given_mask) (*given_mask)[idx[j]] = true;
         } catch (const SpecError& e) {
           errors_.push_back(e);
@@ -741,7 +744,7 @@ class Builder {
     if (c.potential) {
       try {
         goal.phi_s = parse_expression(*c.potential, table);
-        check_defined(goal.phi_s, c.potential->where);
+        check_defined(goal.phi_s, c.potential->where, true);
         goal.phi_s_origin = "expression";
         for (const auto* group : {&model_.r, &model_.ds, &model_.dr})
           for (const auto& sym : *group)
@@ -776,7 +779,7 @@ class Builder {
         }
         try {
           const ex e = parse_expression(text, timed);
-          check_defined(e, text.where);
+          check_defined(e, text.where, true);
           for (unsigned i : idx) goal.pbvc_profile[i - ns] = e;
         } catch (const SpecError& e) {
           errors_.push_back(e);

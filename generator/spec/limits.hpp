@@ -9,15 +9,15 @@
 namespace pcdgen {
 
 struct SpecLimits {
-  long exponent = 64;           // |n| of an integer exponent (and p, q of a rational one)
-  long number_exponent = 300;   // decimal exponent of any number: literal or computed
-  long number_digits = 40;      // significant digits of a numeric literal
-  long angle_multiple = 64;     // |k| in sin(k*x), cos(k*x), tan(k*x)
-  long expanded_terms = 20000;  // terms of an expression once expanded (estimated first)
-  long nesting = 256;           // nesting depth of an expression
-  long agents = 1024;           // agents.count
-  long coordinates = 4096;      // coordinates after stacking the agents
-  long spec_size = 16;          // MiB of a spec file
+  long exponent = 64;          // |n| of an integer exponent (and p, q of a rational one)
+  long number_exponent = 300;  // decimal exponent of any number: literal or computed
+  long number_digits = 40;     // significant digits of a numeric literal
+  long angle_multiple = 64;    // |k| in sin(k*x), cos(k*x), tan(k*x)
+  long expanded_terms = 2000;  // terms of an expression once expanded (estimated first)
+  long nesting = 256;          // nesting depth of an expression
+  long agents = 1024;          // agents.count
+  long coordinates = 4096;     // coordinates after stacking the agents
+  long spec_size = 16;         // MiB of a spec file
 };
 
 // The limits in force (defaults until set_limit is called).

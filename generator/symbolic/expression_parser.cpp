@@ -126,7 +126,7 @@ class Parser {
   void check_magnitude(std::size_t at, const GiNaC::ex& e) const {
     if (!GiNaC::is_a<GiNaC::numeric>(e)) return;
     const double digits = decimal_digits(GiNaC::ex_to<GiNaC::numeric>(e));
-    if (digits > static_cast<double>(spec_limits().number_exponent) + 1)
+    if (std::floor(digits + 1e-9) > static_cast<double>(spec_limits().number_exponent))
       fail(at, fmt_digits(digits) + " " + limit_hint("number-exponent"));
   }
   static std::string fmt_digits(double digits) {
@@ -151,7 +151,7 @@ class Parser {
       const GiNaC::numeric b = GiNaC::ex_to<GiNaC::numeric>(base);
       if (!b.is_rational()) return;
       const double magnitude = std::abs(n.to_double()) * decimal_digits(b);
-      if (magnitude > static_cast<double>(lim.number_exponent) + 1)
+      if (std::floor(magnitude + 1e-9) > static_cast<double>(lim.number_exponent))
         fail(at,
              "this power is a number of about " +
                  (magnitude < 1e18 ? std::to_string(static_cast<long long>(magnitude)) : std::string("10^18 or more")) +
@@ -305,7 +305,7 @@ GiNaC::ex parse_expression(const ExprText& text, const SymbolTable& table) {
   if (terms > static_cast<double>(spec_limits().expanded_terms))
     throw SpecError(text.where,
                     "this expression would have about " +
-                        (terms < 1e15 ? std::to_string(static_cast<long long>(terms)) : std::string("10^15 or more")) +
+                        (terms < 1e15 ? std::to_string(std::llround(terms)) : std::string("10^15 or more")) +
                         " terms once multiplied out " + limit_hint("expanded-terms"));
   return e;
 }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "../../bench/formation_spec.hpp"
+#include "io/budget.hpp"
 
 namespace {
 
@@ -311,6 +312,18 @@ TEST(bad_input_generated, TenThousandTrigTerms) {
   expect_rejected(r, spec, spec + ":6:", {"'sin' of the multiple 65 of an angle", "--limit angle-multiple=N"});
 }
 
+// 10 000 distinct terms sin(theta + k/10000)*dtheta^2: no multiple is too large, but the
+// expression is beyond the expanded-terms limit.
+TEST(bad_input_generated, TenThousandDistinctTerms) {
+  TempDir dir;
+  std::string ke = "kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2";
+  for (int k = 1; k <= 10000; ++k) ke += " + sin(theta + " + std::to_string(k) + "/10000)*dtheta^2/100000";
+  const std::string spec =
+      write_spec(dir, "distinct_terms.yaml", std::string(kCoinHead) + ke + "\n" + kCoinConstraints);
+  const RunResult r = analyze(spec, dir);
+  expect_rejected(r, spec, spec + ":6:17: error:", {"terms once multiplied out", "--limit expanded-terms=N"});
+}
+
 // A 200 KB expression with an error at its end: the diagnostic quotes at most about 200
 // characters of it (the middle elided), and still points at the offending column.
 TEST(bad_input_generated, LongExpressionIsQuotedShortly) {
@@ -390,6 +403,17 @@ TEST(bad_input_budget, TimeBudgetStopsTheRun) {
   const std::string spec = write_spec(dir, "formation64.yaml", pcdgen::bench::formation_spec(64));
   const RunResult r = analyze(spec, dir, "--time-budget 0.5");
   expect_rejected(r, spec, spec + ": error: time budget of 0.5 s exceeded during ", {"(override with --time-budget)"});
+}
+
+// The memory bound: far too little address space for the coin is a located error, exit 1, no
+// output (std::bad_alloc from anywhere, CLN's allocator included, is reported so).
+TEST(bad_input_budget, MemoryLimitStopsTheRun) {
+  if (!pcdgen::budget::memory_limit_supported()) GTEST_SKIP() << "no RLIMIT_AS under sanitizers";
+  TempDir dir;
+  const std::string spec = kSourceDir + "/systems/vertical_coin.yaml";
+  const RunResult r = analyze(spec, dir, "--memory-limit 16M");
+  expect_rejected(r, spec, spec + ": error: memory limit of 16 MiB exceeded during ",
+                  {"(override with --memory-limit)"});
 }
 
 TEST(bad_input_positive_control, VerticalCoinWritesBothReports) {

@@ -57,5 +57,45 @@ TEST_F(ParserTest, ErrorsNameTheColumn) {
   EXPECT_EQ(error_of("x 2").where().column, 12);
 }
 
+// The limits of docs/spec-format.md: at the limit accepted, beyond it a located error naming it;
+// nothing huge is computed on the way (9^9^9 would take minutes).
+TEST_F(ParserTest, LimitsAreEnforcedAtTheirBounds) {
+  EXPECT_NO_THROW(parse("x^64"));
+  EXPECT_NO_THROW(parse("x^(-64)"));
+  EXPECT_NO_THROW(parse("x^(63/64)"));
+  EXPECT_NE(error_of("x^65").message().find("--limit exponent=N"), std::string::npos);
+  EXPECT_NE(error_of("x^(1/65)").message().find("--limit exponent=N"), std::string::npos);
+  EXPECT_EQ(error_of("1 + x^(10^7)").where().column, 14);  // at the power's base
+  EXPECT_NE(error_of("x^(theta + 100)").message().find("--limit exponent=N"), std::string::npos);
+  EXPECT_NO_THROW(parse("10^300"));
+}
+
+TEST_F(ParserTest, NumbersStayInRange) {
+  EXPECT_NE(error_of("2^(10^9)").message().find("301029995 decimal digits"), std::string::npos);
+  EXPECT_NE(error_of("9^9^9").message().find("369693099 decimal digits"), std::string::npos);
+  EXPECT_NE(error_of("10^301").message().find("--limit number-exponent=N"), std::string::npos);
+  EXPECT_NE(error_of("1e200*1e200").message().find("--limit number-exponent=N"), std::string::npos);
+  EXPECT_NO_THROW(parse("1^(10^9) + (-1)^(10^9)"));  // no digits at all
+}
+
+TEST_F(ParserTest, AngleMultiplesAndExpansionAreBounded) {
+  EXPECT_NO_THROW(parse("sin(64*theta) + cos(theta/64 + 1)"));
+  EXPECT_NE(error_of("sin(65*theta)").message().find("--limit angle-multiple=N"), std::string::npos);
+  EXPECT_NE(error_of("cos(theta + 100*x)").message().find("multiple 100"), std::string::npos);
+  EXPECT_NO_THROW(parse("(x + theta + 1)^61"));          // C(63, 2) = 1953 terms
+  const SpecError big = error_of("(x + theta + 1)^62");  // 2016
+  EXPECT_NE(big.message().find("about 2016 terms"), std::string::npos) << big.message();
+  EXPECT_EQ(big.where().column, 10);
+}
+
+TEST(Diagnostic, OneLineAndShort) {
+  const SpecError e({"a\nb.yaml", 2, 3}, "bad name 'x\ny\t\x01' in '" + std::string(5000, 'z') + "'");
+  const std::string text = e.what();
+  EXPECT_EQ(text.find('\n'), std::string::npos) << text;
+  EXPECT_EQ(text.rfind("a\\nb.yaml:2:3: error: bad name 'x\\ny\\t\\x01' in 'zzz", 0), 0u) << text;
+  EXPECT_NE(text.find("…"), std::string::npos);
+  EXPECT_LT(text.size(), 300u);
+}
+
 }  // namespace
 }  // namespace pcdgen
