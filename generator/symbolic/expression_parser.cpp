@@ -49,15 +49,17 @@ class Parser {
     return s_.compare(pos_, 1, "^") == 0 || s_.compare(pos_, 2, "**") == 0;
   }
 
+  // The terms are collected and summed once: adding them one by one copies the growing sum each
+  // time (10 000 terms took 3 s, 100 000 would take minutes).
   GiNaC::ex sum() {
-    GiNaC::ex e = product();
+    GiNaC::exvector terms{product()};
     for (;;) {
       if (accept("+"))
-        e += product();
+        terms.push_back(product());
       else if (accept("-"))
-        e -= product();
+        terms.push_back(-product());
       else
-        return e;
+        return terms.size() == 1 ? terms[0] : GiNaC::ex(GiNaC::add(terms));
     }
   }
 
@@ -298,8 +300,27 @@ class Parser {
 
 }  // namespace
 
+namespace {
+
+// The largest |exponent| of a non-numeric power in e: x*x*…*x is x^n without any '^' written.
+double largest_exponent(const GiNaC::ex& e) {
+  double out = 0;
+  if (GiNaC::is_a<GiNaC::power>(e) && !GiNaC::is_a<GiNaC::numeric>(e.op(0)) && GiNaC::is_a<GiNaC::numeric>(e.op(1))) {
+    const GiNaC::numeric n = GiNaC::ex_to<GiNaC::numeric>(e.op(1));
+    if (n.is_rational()) out = std::max(abs(n.numer()).to_double(), n.denom().to_double());
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i) out = std::max(out, largest_exponent(e.op(i)));
+  return out;
+}
+
+}  // namespace
+
 GiNaC::ex parse_expression(const ExprText& text, const SymbolTable& table) {
   GiNaC::ex e = Parser(text, table).parse();
+  if (const double n = largest_exponent(e); n > static_cast<double>(spec_limits().exponent))
+    throw SpecError(text.where, "this expression has a power with exponent " +
+                                    (n < 1e15 ? std::to_string(std::llround(n)) : std::string("10^15 or more")) +
+                                    " once its products are collected " + limit_hint("exponent"));
   // Estimated, not computed: expanding (a+b+c+d+e)^30 (46 376 terms) is what takes minutes.
   const double terms = estimated_expanded_terms(e);
   if (terms > static_cast<double>(spec_limits().expanded_terms))

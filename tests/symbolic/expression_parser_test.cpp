@@ -68,6 +68,9 @@ TEST_F(ParserTest, LimitsAreEnforcedAtTheirBounds) {
   EXPECT_EQ(error_of("1 + x^(10^7)").where().column, 14);  // at the power's base
   EXPECT_NE(error_of("x^(theta + 100)").message().find("--limit exponent=N"), std::string::npos);
   EXPECT_NO_THROW(parse("10^300"));
+  std::string product = "x";
+  for (int k = 1; k < 65; ++k) product += "*x";  // x^65 without a '^'
+  EXPECT_NE(error_of(product).message().find("exponent 65 once its products are collected"), std::string::npos);
 }
 
 TEST_F(ParserTest, NumbersStayInRange) {
