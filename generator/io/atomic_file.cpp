@@ -13,6 +13,8 @@
 #include "io/output_target.hpp"
 #include "io/temporary_files.hpp"
 
+#include "io/budget.hpp"
+
 namespace pcdgen {
 
 namespace {
@@ -164,6 +166,7 @@ void write_in_place(const OutputTarget& target, const std::string& content) {
 void check_output_files(const std::vector<std::string>& paths) { resolve_output_targets(paths); }
 
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  const budget::WriteGuard guard;  // the time-budget watchdog never stops the process mid-set
   std::vector<std::string> paths;
   for (const auto& f : files) paths.push_back(f.first);
   const std::vector<OutputTarget> targets = resolve_output_targets(paths);
