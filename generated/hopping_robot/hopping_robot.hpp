@@ -8,26 +8,31 @@
 #include <pcdgen/runtime.hpp>
 #include <pcdgen/actuators.hpp>
 
+#include <string_view>
+
 #if PCDGEN_RUNTIME_VERSION != 3
 #error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
-namespace pcdgen_systems::hopping_robot {
+// Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
+// a generated name: the namespace pcdgen_sys_<system>, parameters p_<name>, gains g_<name>,
+// coordinates q_<name> and velocities dq_<name>. The *_names arrays keep the spec's spelling.
+namespace pcdgen_sys_hopping_robot {
 
 using pcdgen::Mat;
 using pcdgen::Vec;
 
 // Physical parameters; defaults from the spec (SI units).
 struct Params {
-  double Ib = 0.5;  // [kg m^2] body moment of inertia
-  double ml = 1.0;  // [kg] leg mass, concentrated at distance l
-  double d = 0.5;  // [m] shortest leg length used by the controllers
-  double alpha = 2.0;  // [1] leg extension ratio: l lies in [d, (1+alpha) d]
+  double p_Ib = 0.5;  // Ib [kg m^2] body moment of inertia
+  double p_ml = 1.0;  // ml [kg] leg mass, concentrated at distance l
+  double p_d = 0.5;  // d [m] shortest leg length used by the controllers
+  double p_alpha = 2.0;  // alpha [1] leg extension ratio: l lies in [d, (1+alpha) d]
 };
 
 // Controller gains and thresholds; defaults from the spec's control block.
 struct Gains {
-  double w = 4.0;
+  double g_w = 4.0;  // w
   std::array<double, 1> bs = { 4.0 };  // damping of eq. (19), diagonal
   std::array<double, 1> kp = { 40.0 };  // eqs. (24), (25), diagonal
   std::array<double, 1> kd = { 12.65 };
@@ -75,24 +80,47 @@ struct Model {
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 3> B_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
-  using Params = hopping_robot::Params;
-  using Gains = hopping_robot::Gains;
-  using Kinematics = hopping_robot::Kinematics;
-  using DynamicTerms = hopping_robot::DynamicTerms;
+  using Params = pcdgen_sys_hopping_robot::Params;
+  using Gains = pcdgen_sys_hopping_robot::Gains;
+  using Kinematics = pcdgen_sys_hopping_robot::Kinematics;
+  using DynamicTerms = pcdgen_sys_hopping_robot::DynamicTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "theta_b", "theta_l", "l" };
   static constexpr std::array<const char*, n> velocity_names = { "dtheta_b", "dtheta_l", "dl" };
   static constexpr std::array<const char*, ni> input_names = { "tau_w", "f_l" };
   static constexpr std::array<bool, nr> r_is_angle = { false };
-  static constexpr int parameter_count = 4;
-  // The i-th physical parameter (declaration order), for perturbation studies.
-  static double& parameter(Params& P, int i) noexcept {
+  // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
+  // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
+  static constexpr int parameter_count = 4, gain_count = 1;
+  static constexpr std::array<const char*, parameter_count> parameter_names = { "Ib", "ml", "d", "alpha" };
+  static constexpr std::array<const char*, gain_count> gain_names = { "w" };
+  static constexpr int parameter_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < parameter_count; ++i)
+      if (spec_name == parameter_names[i]) return i;
+    return -1;
+  }
+  static constexpr int gain_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < gain_count; ++i)
+      if (spec_name == gain_names[i]) return i;
+    return -1;
+  }
+  // The i-th physical parameter, for perturbation studies; out of range: a harmless dummy.
+  static double& parameter([[maybe_unused]] Params& P, int i) noexcept {
     switch (i) {
-      case 0: return P.Ib;
-      case 1: return P.ml;
-      case 2: return P.d;
-      case 3: return P.alpha;
+      case 0: return P.p_Ib;
+      case 1: return P.p_ml;
+      case 2: return P.p_d;
+      case 3: return P.p_alpha;
       default: {
-        static double none = 0;  // out of range: a harmless dummy
+        static double none = 0;
+        return none;
+      }
+    }
+  }
+  static double& gain([[maybe_unused]] Gains& G, int i) noexcept {
+    switch (i) {
+      case 0: return G.g_w;
+      default: {
+        static double none = 0;
         return none;
       }
     }
@@ -115,67 +143,67 @@ struct Model {
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
-    const double l_ = q(2);
+    const double q_l = q(2);
     M.setZero();
-    M(0, 0) = P.Ib;
-    M(1, 1) = (l_*l_)*P.ml;
-    M(2, 2) = P.ml;
+    M(0, 0) = P.p_Ib;
+    M(1, 1) = (q_l*q_l)*P.p_ml;
+    M(2, 2) = P.p_ml;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
   static void coriolis([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                        [[maybe_unused]] const Vec<n>& dq, Mat<n, n>& C) noexcept {
-    const double l_ = q(2);
-    const double dtheta_l_ = dq(1);
-    const double dl_ = dq(2);
-    const double t__0 = dtheta_l_*l_*P.ml;
+    const double q_l = q(2);
+    const double dq_dtheta_l = dq(1);
+    const double dq_dl = dq(2);
+    const double t0 = dq_dtheta_l*q_l*P.p_ml;
     C.setZero();
-    C(1, 1) = dl_*l_*P.ml;
-    C(1, 2) = t__0;
-    C(2, 1) = -t__0;
+    C(1, 1) = dq_dl*q_l*P.p_ml;
+    C(1, 2) = t0;
+    C(2, 1) = -t0;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
-    const double l_ = q(2);
+    const double q_l = q(2);
     A_s.setZero();
-    A_s(0, 0) = P.Ib;
-    A_s(0, 1) = (l_*l_)*P.ml;
+    A_s(0, 0) = P.p_Ib;
+    A_s(0, 1) = (q_l*q_l)*P.p_ml;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
-    const double l_ = q(2);
-    const double t__0 = (l_*l_)*P.ml;
+    const double q_l = q(2);
+    const double t0 = (q_l*q_l)*P.p_ml;
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0) = t__0;
-    k.Ds(1) = -P.Ib;
-    k.S(0, 0) = t__0;
-    k.S(1, 0) = -P.Ib;
+    k.Ds(0) = t0;
+    k.Ds(1) = -P.p_Ib;
+    k.S(0, 0) = t0;
+    k.S(1, 0) = -P.p_Ib;
     k.S(2, 1) = 1.0;
   }
 
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
-    const double l_ = q(2);
-    const double dtheta_l_ = dq(1);
-    const double dl_ = dq(2);
-    const double t__0 = P.Ib*dtheta_l_*l_*P.ml;
+    const double q_l = q(2);
+    const double dq_dtheta_l = dq(1);
+    const double dq_dl = dq(2);
+    const double t0 = P.p_Ib*dq_dtheta_l*q_l*P.p_ml;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = P.Ib*(P.Ib + (l_*l_)*P.ml)*(l_*l_)*P.ml;
-    d.Qs(0) = P.Ib*(P.Ib + 2.0*(l_*l_)*P.ml)*dl_*l_*P.ml;
-    d.Hr(0) = P.ml;
-    d.Qsr(0) = -t__0;
-    d.Qrs(0) = t__0;
+    d.Hs(0) = P.p_Ib*(P.p_Ib + (q_l*q_l)*P.p_ml)*(q_l*q_l)*P.p_ml;
+    d.Qs(0) = P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*dq_dl*q_l*P.p_ml;
+    d.Hr(0) = P.p_ml;
+    d.Qsr(0) = -t0;
+    d.Qrs(0) = t0;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -197,17 +225,17 @@ struct Model {
   static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
                                Vec<allocation_blocks>& bound) noexcept {
-    const double l_ = q(2);
-    const double rhs__0 = rhs(0);
-    const double rhs__1 = rhs(1);
-    const double t__0 = P.Ib + (l_*l_)*P.ml;
+    const double q_l = q(2);
+    const double rhs0 = rhs(0);
+    const double rhs1 = rhs(1);
+    const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
     u.setZero();
-    det(0) = t__0;
-    bound(0) = std::sqrt(t__0*t__0);
-    u(0) = rhs__0/t__0;
+    det(0) = t0;
+    bound(0) = std::sqrt(t0*t0);
+    u(0) = rhs0/t0;
     det(1) = 1.0;
     bound(1) = 1.0;
-    u(1) = rhs__1;
+    u(1) = rhs1;
   }
 
   // ∂V/∂q of the potential energy.
@@ -219,20 +247,20 @@ struct Model {
   // ϕs(s), the navigation potential of Sec. IV.
   static double phi_s([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                       [[maybe_unused]] const Vec<n>& q) noexcept {
-    const double theta_b_ = q(0);
-    const double theta_l_ = q(1);
-    return (47.0/32.0)*((3.0*3.14159265358979323846 - 4.0*theta_l_)*(3.0*3.14159265358979323846 - 4.0*theta_l_)) + (141.0/640.0)*((3.14159265358979323846 - 4.0*theta_b_)*(3.14159265358979323846 - 4.0*theta_b_));
+    const double q_theta_b = q(0);
+    const double q_theta_l = q(1);
+    return (47.0/32.0)*((3.0*3.14159265358979323846 - 4.0*q_theta_l)*(3.0*3.14159265358979323846 - 4.0*q_theta_l)) + (141.0/640.0)*((3.14159265358979323846 - 4.0*q_theta_b)*(3.14159265358979323846 - 4.0*q_theta_b));
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
-    const double theta_b_ = q(0);
-    const double theta_l_ = q(1);
+    const double q_theta_b = q(0);
+    const double q_theta_l = q(1);
     grad.setZero();
     hess.setZero();
-    grad(0) = -(141.0/80.0)*3.14159265358979323846 + (141.0/20.0)*theta_b_;
-    grad(1) = -(141.0/4.0)*3.14159265358979323846 + 47.0*theta_l_;
+    grad(0) = -(141.0/80.0)*3.14159265358979323846 + (141.0/20.0)*q_theta_b;
+    grad(1) = -(141.0/4.0)*3.14159265358979323846 + 47.0*q_theta_l;
     hess(0, 0) = (141.0/20.0);
     hess(1, 1) = 47.0;
   }
@@ -240,29 +268,29 @@ struct Model {
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t__0 = t*G.w;
-    const double t__1 = std::sin(t__0);
-    const double t__2 = std::cos(t__0);
+    const double t0 = t*G.g_w;
+    const double t1 = std::sin(t0);
+    const double t2 = std::cos(t0);
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = (1.0/2.0)*P.alpha*P.d*t__1 + (1.0/2.0)*(P.alpha + 2.0)*P.d;
-    dro(0) = (1.0/2.0)*P.alpha*P.d*t__2*G.w;
-    ddro(0) = -(1.0/2.0)*P.alpha*P.d*t__1*(G.w*G.w);
+    ro(0) = (1.0/2.0)*P.p_alpha*P.p_d*t1 + (1.0/2.0)*(P.p_alpha + 2.0)*P.p_d;
+    dro(0) = (1.0/2.0)*P.p_alpha*P.p_d*t2*G.g_w;
+    ddro(0) = -(1.0/2.0)*P.p_alpha*P.p_d*t1*(G.g_w*G.g_w);
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
   static void targets([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, Vec<n>& pbvc,
                       Vec<n>& pbsc) noexcept {
-    const double t__0 = (1.0/4.0)*3.14159265358979323846;
-    const double t__1 = (3.0/4.0)*3.14159265358979323846;
+    const double t0 = (1.0/4.0)*3.14159265358979323846;
+    const double t1 = (3.0/4.0)*3.14159265358979323846;
     pbvc.setZero();
     pbsc.setZero();
-    pbvc(0) = t__0;
-    pbvc(1) = t__1;
+    pbvc(0) = t0;
+    pbvc(1) = t1;
     pbvc(2) = 1.0;
-    pbsc(0) = t__0;
-    pbsc(1) = t__1;
+    pbsc(0) = t0;
+    pbsc(1) = t1;
     pbsc(2) = 1.0;
   }
 
@@ -280,11 +308,11 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        r(0) = P.d;
+        r(0) = P.p_d;
         break;
       }
       case 1: {
-        r(0) = (P.alpha + 1.0)*P.d;
+        r(0) = (P.p_alpha + 1.0)*P.p_d;
         break;
       }
       default: break;
@@ -292,4 +320,4 @@ struct Model {
   }
 };
 
-}  // namespace pcdgen_systems::hopping_robot
+}  // namespace pcdgen_sys_hopping_robot

@@ -8,27 +8,32 @@
 #include <pcdgen/runtime.hpp>
 #include <pcdgen/actuators.hpp>
 
+#include <string_view>
+
 #if PCDGEN_RUNTIME_VERSION != 3
 #error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
-namespace pcdgen_systems::vertical_coin {
+// Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
+// a generated name: the namespace pcdgen_sys_<system>, parameters p_<name>, gains g_<name>,
+// coordinates q_<name> and velocities dq_<name>. The *_names arrays keep the spec's spelling.
+namespace pcdgen_sys_vertical_coin {
 
 using pcdgen::Mat;
 using pcdgen::Vec;
 
 // Physical parameters; defaults from the spec (SI units).
 struct Params {
-  double m = 2.0;  // [kg] mass
-  double J = 1.5;  // [kg m^2] rolling moment of inertia
-  double Ih = 0.2;  // [kg m^2] heading moment of inertia (the paper's I)
-  double rho = 1.0;  // [m] rolling radius (the paper's r)
+  double p_m = 2.0;  // m [kg] mass
+  double p_J = 1.5;  // J [kg m^2] rolling moment of inertia
+  double p_Ih = 0.2;  // Ih [kg m^2] heading moment of inertia (the paper's I)
+  double p_rho = 1.0;  // rho [m] rolling radius (the paper's r)
 };
 
 // Controller gains and thresholds; defaults from the spec's control block.
 struct Gains {
-  double ks = 10.0;
-  double w = 2.0;
+  double g_ks = 10.0;  // ks
+  double g_w = 2.0;  // w
   std::array<double, 1> bs = { 10.0 };  // damping of eq. (19), diagonal
   std::array<double, 1> kp = { 5.0 };  // eqs. (24), (25), diagonal
   std::array<double, 1> kd = { 2.4 };
@@ -76,24 +81,48 @@ struct Model {
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 2> B_pattern = { { {2, 0}, {3, 1} } };
-  using Params = vertical_coin::Params;
-  using Gains = vertical_coin::Gains;
-  using Kinematics = vertical_coin::Kinematics;
-  using DynamicTerms = vertical_coin::DynamicTerms;
+  using Params = pcdgen_sys_vertical_coin::Params;
+  using Gains = pcdgen_sys_vertical_coin::Gains;
+  using Kinematics = pcdgen_sys_vertical_coin::Kinematics;
+  using DynamicTerms = pcdgen_sys_vertical_coin::DynamicTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "x", "y", "phi", "theta" };
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dphi", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_roll", "u_steer" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
-  static constexpr int parameter_count = 4;
-  // The i-th physical parameter (declaration order), for perturbation studies.
-  static double& parameter(Params& P, int i) noexcept {
+  // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
+  // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
+  static constexpr int parameter_count = 4, gain_count = 2;
+  static constexpr std::array<const char*, parameter_count> parameter_names = { "m", "J", "Ih", "rho" };
+  static constexpr std::array<const char*, gain_count> gain_names = { "ks", "w" };
+  static constexpr int parameter_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < parameter_count; ++i)
+      if (spec_name == parameter_names[i]) return i;
+    return -1;
+  }
+  static constexpr int gain_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < gain_count; ++i)
+      if (spec_name == gain_names[i]) return i;
+    return -1;
+  }
+  // The i-th physical parameter, for perturbation studies; out of range: a harmless dummy.
+  static double& parameter([[maybe_unused]] Params& P, int i) noexcept {
     switch (i) {
-      case 0: return P.m;
-      case 1: return P.J;
-      case 2: return P.Ih;
-      case 3: return P.rho;
+      case 0: return P.p_m;
+      case 1: return P.p_J;
+      case 2: return P.p_Ih;
+      case 3: return P.p_rho;
       default: {
-        static double none = 0;  // out of range: a harmless dummy
+        static double none = 0;
+        return none;
+      }
+    }
+  }
+  static double& gain([[maybe_unused]] Gains& G, int i) noexcept {
+    switch (i) {
+      case 0: return G.g_ks;
+      case 1: return G.g_w;
+      default: {
+        static double none = 0;
         return none;
       }
     }
@@ -117,10 +146,10 @@ struct Model {
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     M.setZero();
-    M(0, 0) = P.m;
-    M(1, 1) = P.m;
-    M(2, 2) = P.J;
-    M(3, 3) = P.Ih;
+    M(0, 0) = P.p_m;
+    M(1, 1) = P.p_m;
+    M(2, 2) = P.p_J;
+    M(3, 3) = P.p_Ih;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -132,31 +161,31 @@ struct Model {
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
-    const double theta_ = q(3);
-    const double t__0 = std::cos(theta_);
-    const double t__1 = std::sin(theta_);
+    const double q_theta = q(3);
+    const double t0 = std::cos(q_theta);
+    const double t1 = std::sin(q_theta);
     A_s.setZero();
     A_s(0, 0) = 1.0;
-    A_s(0, 2) = -P.rho*t__0;
+    A_s(0, 2) = -P.p_rho*t0;
     A_s(1, 1) = 1.0;
-    A_s(1, 2) = -P.rho*t__1;
+    A_s(1, 2) = -P.p_rho*t1;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
-    const double theta_ = q(3);
-    const double t__0 = std::cos(theta_);
-    const double t__1 = P.rho*t__0;
-    const double t__2 = std::sin(theta_);
-    const double t__3 = P.rho*t__2;
+    const double q_theta = q(3);
+    const double t0 = std::cos(q_theta);
+    const double t1 = P.p_rho*t0;
+    const double t2 = std::sin(q_theta);
+    const double t3 = P.p_rho*t2;
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0) = t__1;
-    k.Ds(1) = t__3;
+    k.Ds(0) = t1;
+    k.Ds(1) = t3;
     k.Ds(2) = 1.0;
-    k.S(0, 0) = t__1;
-    k.S(1, 0) = t__3;
+    k.S(0, 0) = t1;
+    k.S(1, 0) = t3;
     k.S(2, 0) = 1.0;
     k.S(3, 1) = 1.0;
   }
@@ -170,8 +199,8 @@ struct Model {
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = P.J + P.m*(P.rho*P.rho);
-    d.Hr(0) = P.Ih;
+    d.Hs(0) = P.p_J + P.p_m*(P.p_rho*P.p_rho);
+    d.Hr(0) = P.p_Ih;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -192,15 +221,15 @@ struct Model {
   static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
                                Vec<allocation_blocks>& bound) noexcept {
-    const double rhs__0 = rhs(0);
-    const double rhs__1 = rhs(1);
+    const double rhs0 = rhs(0);
+    const double rhs1 = rhs(1);
     u.setZero();
     det(0) = 1.0;
     bound(0) = 1.0;
-    u(0) = rhs__0;
+    u(0) = rhs0;
     det(1) = 1.0;
     bound(1) = 1.0;
-    u(1) = rhs__1;
+    u(1) = rhs1;
   }
 
   // ∂V/∂q of the potential energy.
@@ -212,26 +241,26 @@ struct Model {
   // ϕs(s), the navigation potential of Sec. IV.
   static double phi_s([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                       [[maybe_unused]] const Vec<n>& q) noexcept {
-    const double x_ = q(0);
-    const double y_ = q(1);
-    const double phi_ = q(2);
-    return (1.0/2.0)*G.ks*(phi_*phi_ + x_*x_ + y_*y_);
+    const double q_x = q(0);
+    const double q_y = q(1);
+    const double q_phi = q(2);
+    return (1.0/2.0)*G.g_ks*(q_phi*q_phi + q_x*q_x + q_y*q_y);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
-    const double x_ = q(0);
-    const double y_ = q(1);
-    const double phi_ = q(2);
+    const double q_x = q(0);
+    const double q_y = q(1);
+    const double q_phi = q(2);
     grad.setZero();
     hess.setZero();
-    grad(0) = G.ks*x_;
-    grad(1) = G.ks*y_;
-    grad(2) = G.ks*phi_;
-    hess(0, 0) = G.ks;
-    hess(1, 1) = G.ks;
-    hess(2, 2) = G.ks;
+    grad(0) = G.g_ks*q_x;
+    grad(1) = G.g_ks*q_y;
+    grad(2) = G.g_ks*q_phi;
+    hess(0, 0) = G.g_ks;
+    hess(1, 1) = G.g_ks;
+    hess(2, 2) = G.g_ks;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
@@ -240,8 +269,8 @@ struct Model {
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = t*G.w;
-    dro(0) = G.w;
+    ro(0) = t*G.g_w;
+    dro(0) = G.g_w;
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
@@ -284,4 +313,4 @@ struct Model {
   }
 };
 
-}  // namespace pcdgen_systems::vertical_coin
+}  // namespace pcdgen_sys_vertical_coin

@@ -8,28 +8,33 @@
 #include <pcdgen/runtime.hpp>
 #include <pcdgen/actuators.hpp>
 
+#include <string_view>
+
 #if PCDGEN_RUNTIME_VERSION != 3
 #error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
-namespace pcdgen_systems::wmr {
+// Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
+// a generated name: the namespace pcdgen_sys_<system>, parameters p_<name>, gains g_<name>,
+// coordinates q_<name> and velocities dq_<name>. The *_names arrays keep the spec's spelling.
+namespace pcdgen_sys_wmr {
 
 using pcdgen::Mat;
 using pcdgen::Vec;
 
 // Physical parameters; defaults from the spec (SI units).
 struct Params {
-  double m = 1.0;  // [kg] mass
-  double Ic = 0.1;  // [kg m^2] moment of inertia about the centre of mass
-  double d = 0.1;  // [m] distance from the wheel-axle centre to the centre of mass
-  double c = 0.1;  // [m] half the distance between the wheels
-  double rw = 0.0325;  // [m] wheel radius
+  double p_m = 1.0;  // m [kg] mass
+  double p_Ic = 0.1;  // Ic [kg m^2] moment of inertia about the centre of mass
+  double p_d = 0.1;  // d [m] distance from the wheel-axle centre to the centre of mass
+  double p_c = 0.1;  // c [m] half the distance between the wheels
+  double p_rw = 0.0325;  // rw [m] wheel radius
 };
 
 // Controller gains and thresholds; defaults from the spec's control block.
 struct Gains {
-  double ks = 10.0;
-  double w = 1.5;
+  double g_ks = 10.0;  // ks
+  double g_w = 1.5;  // w
   std::array<double, 1> bs = { 4.0 };  // damping of eq. (19), diagonal
   std::array<double, 1> kp = { 20.0 };  // eqs. (24), (25), diagonal
   std::array<double, 1> kd = { 8.0 };
@@ -77,25 +82,49 @@ struct Model {
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 6> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1} } };
-  using Params = wmr::Params;
-  using Gains = wmr::Gains;
-  using Kinematics = wmr::Kinematics;
-  using DynamicTerms = wmr::DynamicTerms;
+  using Params = pcdgen_sys_wmr::Params;
+  using Gains = pcdgen_sys_wmr::Gains;
+  using Kinematics = pcdgen_sys_wmr::Kinematics;
+  using DynamicTerms = pcdgen_sys_wmr::DynamicTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "x", "y", "theta" };
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_right", "u_left" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
-  static constexpr int parameter_count = 5;
-  // The i-th physical parameter (declaration order), for perturbation studies.
-  static double& parameter(Params& P, int i) noexcept {
+  // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
+  // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
+  static constexpr int parameter_count = 5, gain_count = 2;
+  static constexpr std::array<const char*, parameter_count> parameter_names = { "m", "Ic", "d", "c", "rw" };
+  static constexpr std::array<const char*, gain_count> gain_names = { "ks", "w" };
+  static constexpr int parameter_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < parameter_count; ++i)
+      if (spec_name == parameter_names[i]) return i;
+    return -1;
+  }
+  static constexpr int gain_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < gain_count; ++i)
+      if (spec_name == gain_names[i]) return i;
+    return -1;
+  }
+  // The i-th physical parameter, for perturbation studies; out of range: a harmless dummy.
+  static double& parameter([[maybe_unused]] Params& P, int i) noexcept {
     switch (i) {
-      case 0: return P.m;
-      case 1: return P.Ic;
-      case 2: return P.d;
-      case 3: return P.c;
-      case 4: return P.rw;
+      case 0: return P.p_m;
+      case 1: return P.p_Ic;
+      case 2: return P.p_d;
+      case 3: return P.p_c;
+      case 4: return P.p_rw;
       default: {
-        static double none = 0;  // out of range: a harmless dummy
+        static double none = 0;
+        return none;
+      }
+    }
+  }
+  static double& gain([[maybe_unused]] Gains& G, int i) noexcept {
+    switch (i) {
+      case 0: return G.g_ks;
+      case 1: return G.g_w;
+      default: {
+        static double none = 0;
         return none;
       }
     }
@@ -118,94 +147,94 @@ struct Model {
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
-    const double theta_ = q(2);
-    const double t__0 = std::sin(theta_);
-    const double t__1 = P.d*P.m*t__0;
-    const double t__2 = std::cos(theta_);
-    const double t__3 = P.d*P.m*t__2;
+    const double q_theta = q(2);
+    const double t0 = std::sin(q_theta);
+    const double t1 = P.p_d*P.p_m*t0;
+    const double t2 = std::cos(q_theta);
+    const double t3 = P.p_d*P.p_m*t2;
     M.setZero();
-    M(0, 0) = P.m;
-    M(0, 2) = -t__1;
-    M(1, 1) = P.m;
-    M(1, 2) = t__3;
-    M(2, 0) = -t__1;
-    M(2, 1) = t__3;
-    M(2, 2) = P.Ic + (P.d*P.d)*P.m;
+    M(0, 0) = P.p_m;
+    M(0, 2) = -t1;
+    M(1, 1) = P.p_m;
+    M(1, 2) = t3;
+    M(2, 0) = -t1;
+    M(2, 1) = t3;
+    M(2, 2) = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
   static void coriolis([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                        [[maybe_unused]] const Vec<n>& dq, Mat<n, n>& C) noexcept {
-    const double theta_ = q(2);
-    const double dtheta_ = dq(2);
-    const double t__0 = std::cos(theta_);
-    const double t__1 = std::sin(theta_);
+    const double q_theta = q(2);
+    const double dq_dtheta = dq(2);
+    const double t0 = std::cos(q_theta);
+    const double t1 = std::sin(q_theta);
     C.setZero();
-    C(0, 2) = -P.d*dtheta_*P.m*t__0;
-    C(1, 2) = -P.d*dtheta_*P.m*t__1;
+    C(0, 2) = -P.p_d*dq_dtheta*P.p_m*t0;
+    C(1, 2) = -P.p_d*dq_dtheta*P.p_m*t1;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
-    const double theta_ = q(2);
-    const double t__0 = std::sin(theta_);
-    const double t__1 = std::cos(theta_);
-    const double t__2 = t__1;
+    const double q_theta = q(2);
+    const double t0 = std::sin(q_theta);
+    const double t1 = std::cos(q_theta);
+    const double t2 = t1;
     A_s.setZero();
-    A_s(0, 0) = t__0;
-    A_s(0, 1) = -t__2;
+    A_s(0, 0) = t0;
+    A_s(0, 1) = -t2;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
-    const double theta_ = q(2);
-    const double t__0 = std::cos(theta_);
-    const double t__1 = std::sin(theta_);
+    const double q_theta = q(2);
+    const double t0 = std::cos(q_theta);
+    const double t1 = std::sin(q_theta);
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0) = t__0;
-    k.Ds(1) = t__1;
-    k.S(0, 0) = t__0;
-    k.S(1, 0) = t__1;
+    k.Ds(0) = t0;
+    k.Ds(1) = t1;
+    k.S(0, 0) = t0;
+    k.S(1, 0) = t1;
     k.S(2, 1) = 1.0;
   }
 
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
-    const double dtheta_ = dq(2);
-    const double t__0 = P.d*dtheta_*P.m;
+    const double dq_dtheta = dq(2);
+    const double t0 = P.p_d*dq_dtheta*P.p_m;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0) = P.m;
-    d.Hr(0) = P.Ic + (P.d*P.d)*P.m;
-    d.Qsr(0) = -t__0;
-    d.Qrs(0) = t__0;
+    d.Hs(0) = P.p_m;
+    d.Hr(0) = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
+    d.Qsr(0) = -t0;
+    d.Qrs(0) = t0;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
-    const double theta_ = q(2);
-    const double t__0 = std::cos(theta_);
-    const double t__1 = t__0/P.rw;
-    const double t__2 = std::sin(theta_);
-    const double t__3 = t__2/P.rw;
-    const double t__4 = P.c/P.rw;
+    const double q_theta = q(2);
+    const double t0 = std::cos(q_theta);
+    const double t1 = t0/P.p_rw;
+    const double t2 = std::sin(q_theta);
+    const double t3 = t2/P.p_rw;
+    const double t4 = P.p_c/P.p_rw;
     B.setZero();
     tau0.setZero();
-    B(0, 0) = t__1;
-    B(0, 1) = t__1;
-    B(1, 0) = t__3;
-    B(1, 1) = t__3;
-    B(2, 0) = t__4;
-    B(2, 1) = -t__4;
+    B(0, 0) = t1;
+    B(0, 1) = t1;
+    B(1, 0) = t3;
+    B(1, 1) = t3;
+    B(2, 0) = t4;
+    B(2, 1) = -t4;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -217,14 +246,14 @@ struct Model {
   static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
                                Vec<allocation_blocks>& bound) noexcept {
-    const double rhs__0 = rhs(0);
-    const double rhs__1 = rhs(1);
-    const double t__0 = P.c*rhs__0;
+    const double rhs0 = rhs(0);
+    const double rhs1 = rhs(1);
+    const double t0 = P.p_c*rhs0;
     u.setZero();
-    det(0) = -2.0*P.c/(P.rw*P.rw);
-    bound(0) = 2.0*std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw));
-    u(0) = (1.0/2.0)*(rhs__1 + t__0)*P.rw/P.c;
-    u(1) = -((1.0/2.0)*(rhs__1 - t__0)*P.rw/P.c);
+    det(0) = -2.0*P.p_c/(P.p_rw*P.p_rw);
+    bound(0) = 2.0*std::sqrt((P.p_c*P.p_c)/(P.p_rw*P.p_rw))*std::sqrt(1.0/(P.p_rw*P.p_rw));
+    u(0) = (1.0/2.0)*(rhs1 + t0)*P.p_rw/P.p_c;
+    u(1) = -((1.0/2.0)*(rhs1 - t0)*P.p_rw/P.p_c);
   }
 
   // ∂V/∂q of the potential energy.
@@ -236,22 +265,22 @@ struct Model {
   // ϕs(s), the navigation potential of Sec. IV.
   static double phi_s([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                       [[maybe_unused]] const Vec<n>& q) noexcept {
-    const double x_ = q(0);
-    const double y_ = q(1);
-    return (1.0/2.0)*G.ks*(x_*x_ + y_*y_);
+    const double q_x = q(0);
+    const double q_y = q(1);
+    return (1.0/2.0)*G.g_ks*(q_x*q_x + q_y*q_y);
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
-    const double x_ = q(0);
-    const double y_ = q(1);
+    const double q_x = q(0);
+    const double q_y = q(1);
     grad.setZero();
     hess.setZero();
-    grad(0) = G.ks*x_;
-    grad(1) = G.ks*y_;
-    hess(0, 0) = G.ks;
-    hess(1, 1) = G.ks;
+    grad(0) = G.g_ks*q_x;
+    grad(1) = G.g_ks*q_y;
+    hess(0, 0) = G.g_ks;
+    hess(1, 1) = G.g_ks;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
@@ -260,8 +289,8 @@ struct Model {
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = t*G.w;
-    dro(0) = G.w;
+    ro(0) = t*G.g_w;
+    dro(0) = G.g_w;
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
@@ -298,4 +327,4 @@ struct Model {
   }
 };
 
-}  // namespace pcdgen_systems::wmr
+}  // namespace pcdgen_sys_wmr

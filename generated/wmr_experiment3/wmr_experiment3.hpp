@@ -8,36 +8,41 @@
 #include <pcdgen/runtime.hpp>
 #include <pcdgen/actuators.hpp>
 
+#include <string_view>
+
 #if PCDGEN_RUNTIME_VERSION != 3
 #error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
-namespace pcdgen_systems::wmr_experiment3 {
+// Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
+// a generated name: the namespace pcdgen_sys_<system>, parameters p_<name>, gains g_<name>,
+// coordinates q_<name> and velocities dq_<name>. The *_names arrays keep the spec's spelling.
+namespace pcdgen_sys_wmr_experiment3 {
 
 using pcdgen::Mat;
 using pcdgen::Vec;
 
 // Physical parameters; defaults from the spec (SI units).
 struct Params {
-  double rw = 0.0325;  // [m] wheel radius
-  double m1 = 4.74;  // [kg] mass
-  double Ic1 = 0.114;  // [kg m^2] moment of inertia about the centre of mass
-  double d1 = 0.1;  // [m] distance from the wheel-axle centre to the centre of mass
-  double c1 = 0.135;  // [m] half the distance between the wheels
-  double m2 = 3.48;  // [kg] mass
-  double Ic2 = 0.0332;  // [kg m^2] moment of inertia about the centre of mass
-  double d2 = 0.055;  // [m] distance from the wheel-axle centre to the centre of mass
-  double c2 = 0.1;  // [m] half the distance between the wheels
-  double m3 = 3.48;  // [kg] mass
-  double Ic3 = 0.0332;  // [kg m^2] moment of inertia about the centre of mass
-  double d3 = 0.055;  // [m] distance from the wheel-axle centre to the centre of mass
-  double c3 = 0.1;  // [m] half the distance between the wheels
+  double p_rw = 0.0325;  // rw [m] wheel radius
+  double p_m1 = 4.74;  // m1 [kg] mass
+  double p_Ic1 = 0.114;  // Ic1 [kg m^2] moment of inertia about the centre of mass
+  double p_d1 = 0.1;  // d1 [m] distance from the wheel-axle centre to the centre of mass
+  double p_c1 = 0.135;  // c1 [m] half the distance between the wheels
+  double p_m2 = 3.48;  // m2 [kg] mass
+  double p_Ic2 = 0.0332;  // Ic2 [kg m^2] moment of inertia about the centre of mass
+  double p_d2 = 0.055;  // d2 [m] distance from the wheel-axle centre to the centre of mass
+  double p_c2 = 0.1;  // c2 [m] half the distance between the wheels
+  double p_m3 = 3.48;  // m3 [kg] mass
+  double p_Ic3 = 0.0332;  // Ic3 [kg m^2] moment of inertia about the centre of mass
+  double p_d3 = 0.055;  // d3 [m] distance from the wheel-axle centre to the centre of mass
+  double p_c3 = 0.1;  // c3 [m] half the distance between the wheels
 };
 
 // Controller gains and thresholds; defaults from the spec's control block.
 struct Gains {
-  double ks = 65.0;
-  double w = 3.0;
+  double g_ks = 65.0;  // ks
+  double g_w = 3.0;  // w
   std::array<double, 3> bs = { 60.0, 60.0, 60.0 };  // damping of eq. (19), diagonal
   std::array<double, 3> kp = { 8.0, 8.0, 8.0 };  // eqs. (24), (25), diagonal
   std::array<double, 3> kd = { 2.2, 2.2, 2.2 };
@@ -85,33 +90,57 @@ struct Model {
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 3> Hr_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
   static constexpr std::array<pcdgen::Entry, 18> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 0}, {6, 1}, {7, 2}, {7, 3}, {8, 4}, {8, 5} } };
-  using Params = wmr_experiment3::Params;
-  using Gains = wmr_experiment3::Gains;
-  using Kinematics = wmr_experiment3::Kinematics;
-  using DynamicTerms = wmr_experiment3::DynamicTerms;
+  using Params = pcdgen_sys_wmr_experiment3::Params;
+  using Gains = pcdgen_sys_wmr_experiment3::Gains;
+  using Kinematics = pcdgen_sys_wmr_experiment3::Kinematics;
+  using DynamicTerms = pcdgen_sys_wmr_experiment3::DynamicTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "x1", "y1", "x2", "y2", "x3", "y3", "theta1", "theta2", "theta3" };
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dtheta1", "dtheta2", "dtheta3" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3" };
   static constexpr std::array<bool, nr> r_is_angle = { true, true, true };
-  static constexpr int parameter_count = 13;
-  // The i-th physical parameter (declaration order), for perturbation studies.
-  static double& parameter(Params& P, int i) noexcept {
+  // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
+  // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
+  static constexpr int parameter_count = 13, gain_count = 2;
+  static constexpr std::array<const char*, parameter_count> parameter_names = { "rw", "m1", "Ic1", "d1", "c1", "m2", "Ic2", "d2", "c2", "m3", "Ic3", "d3", "c3" };
+  static constexpr std::array<const char*, gain_count> gain_names = { "ks", "w" };
+  static constexpr int parameter_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < parameter_count; ++i)
+      if (spec_name == parameter_names[i]) return i;
+    return -1;
+  }
+  static constexpr int gain_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < gain_count; ++i)
+      if (spec_name == gain_names[i]) return i;
+    return -1;
+  }
+  // The i-th physical parameter, for perturbation studies; out of range: a harmless dummy.
+  static double& parameter([[maybe_unused]] Params& P, int i) noexcept {
     switch (i) {
-      case 0: return P.rw;
-      case 1: return P.m1;
-      case 2: return P.Ic1;
-      case 3: return P.d1;
-      case 4: return P.c1;
-      case 5: return P.m2;
-      case 6: return P.Ic2;
-      case 7: return P.d2;
-      case 8: return P.c2;
-      case 9: return P.m3;
-      case 10: return P.Ic3;
-      case 11: return P.d3;
-      case 12: return P.c3;
+      case 0: return P.p_rw;
+      case 1: return P.p_m1;
+      case 2: return P.p_Ic1;
+      case 3: return P.p_d1;
+      case 4: return P.p_c1;
+      case 5: return P.p_m2;
+      case 6: return P.p_Ic2;
+      case 7: return P.p_d2;
+      case 8: return P.p_c2;
+      case 9: return P.p_m3;
+      case 10: return P.p_Ic3;
+      case 11: return P.p_d3;
+      case 12: return P.p_c3;
       default: {
-        static double none = 0;  // out of range: a harmless dummy
+        static double none = 0;
+        return none;
+      }
+    }
+  }
+  static double& gain([[maybe_unused]] Gains& G, int i) noexcept {
+    switch (i) {
+      case 0: return G.g_ks;
+      case 1: return G.g_w;
+      default: {
+        static double none = 0;
         return none;
       }
     }
@@ -119,8 +148,8 @@ struct Model {
   // Gains the spec sets for one controller only (control.pbvc.gains, control.pbsc.gains);
   // controller: 0 = PBVC, 1 = PBSC.
   static void controller_gains([[maybe_unused]] Gains& G, [[maybe_unused]] int controller) noexcept {
-    if (controller == 0) G.ks = 65.0;
-    if (controller == 1) G.ks = 75.0;
+    if (controller == 0) G.g_ks = 65.0;
+    if (controller == 1) G.g_ks = 75.0;
   }
   // The spec's actuation.actuators per input, in input order (runtime/pcdgen/actuators.hpp);
   // fields left out are unlimited (an input without an entry is an ideal actuator).
@@ -136,119 +165,119 @@ struct Model {
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
-    const double theta1_ = q(6);
-    const double theta2_ = q(7);
-    const double theta3_ = q(8);
-    const double t__0 = std::sin(theta1_);
-    const double t__1 = P.d1*P.m1*t__0;
-    const double t__2 = std::cos(theta1_);
-    const double t__3 = P.d1*P.m1*t__2;
-    const double t__4 = std::sin(theta2_);
-    const double t__5 = P.d2*P.m2*t__4;
-    const double t__6 = std::cos(theta2_);
-    const double t__7 = P.d2*P.m2*t__6;
-    const double t__8 = std::sin(theta3_);
-    const double t__9 = P.d3*P.m3*t__8;
-    const double t__10 = std::cos(theta3_);
-    const double t__11 = P.d3*P.m3*t__10;
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double t0 = std::sin(q_theta1);
+    const double t1 = P.p_d1*P.p_m1*t0;
+    const double t2 = std::cos(q_theta1);
+    const double t3 = P.p_d1*P.p_m1*t2;
+    const double t4 = std::sin(q_theta2);
+    const double t5 = P.p_d2*P.p_m2*t4;
+    const double t6 = std::cos(q_theta2);
+    const double t7 = P.p_d2*P.p_m2*t6;
+    const double t8 = std::sin(q_theta3);
+    const double t9 = P.p_d3*P.p_m3*t8;
+    const double t10 = std::cos(q_theta3);
+    const double t11 = P.p_d3*P.p_m3*t10;
     M.setZero();
-    M(0, 0) = P.m1;
-    M(0, 6) = -t__1;
-    M(1, 1) = P.m1;
-    M(1, 6) = t__3;
-    M(2, 2) = P.m2;
-    M(2, 7) = -t__5;
-    M(3, 3) = P.m2;
-    M(3, 7) = t__7;
-    M(4, 4) = P.m3;
-    M(4, 8) = -t__9;
-    M(5, 5) = P.m3;
-    M(5, 8) = t__11;
-    M(6, 0) = -t__1;
-    M(6, 1) = t__3;
-    M(6, 6) = P.Ic1 + (P.d1*P.d1)*P.m1;
-    M(7, 2) = -t__5;
-    M(7, 3) = t__7;
-    M(7, 7) = P.Ic2 + (P.d2*P.d2)*P.m2;
-    M(8, 4) = -t__9;
-    M(8, 5) = t__11;
-    M(8, 8) = P.Ic3 + (P.d3*P.d3)*P.m3;
+    M(0, 0) = P.p_m1;
+    M(0, 6) = -t1;
+    M(1, 1) = P.p_m1;
+    M(1, 6) = t3;
+    M(2, 2) = P.p_m2;
+    M(2, 7) = -t5;
+    M(3, 3) = P.p_m2;
+    M(3, 7) = t7;
+    M(4, 4) = P.p_m3;
+    M(4, 8) = -t9;
+    M(5, 5) = P.p_m3;
+    M(5, 8) = t11;
+    M(6, 0) = -t1;
+    M(6, 1) = t3;
+    M(6, 6) = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    M(7, 2) = -t5;
+    M(7, 3) = t7;
+    M(7, 7) = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    M(8, 4) = -t9;
+    M(8, 5) = t11;
+    M(8, 8) = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
   static void coriolis([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                        [[maybe_unused]] const Vec<n>& dq, Mat<n, n>& C) noexcept {
-    const double theta1_ = q(6);
-    const double theta2_ = q(7);
-    const double theta3_ = q(8);
-    const double dtheta1_ = dq(6);
-    const double dtheta2_ = dq(7);
-    const double dtheta3_ = dq(8);
-    const double t__0 = std::cos(theta1_);
-    const double t__1 = std::sin(theta1_);
-    const double t__2 = std::cos(theta2_);
-    const double t__3 = std::sin(theta2_);
-    const double t__4 = std::cos(theta3_);
-    const double t__5 = std::sin(theta3_);
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double dq_dtheta1 = dq(6);
+    const double dq_dtheta2 = dq(7);
+    const double dq_dtheta3 = dq(8);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = std::sin(q_theta1);
+    const double t2 = std::cos(q_theta2);
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta3);
+    const double t5 = std::sin(q_theta3);
     C.setZero();
-    C(0, 6) = -P.d1*dtheta1_*P.m1*t__0;
-    C(1, 6) = -P.d1*dtheta1_*P.m1*t__1;
-    C(2, 7) = -P.d2*dtheta2_*P.m2*t__2;
-    C(3, 7) = -P.d2*dtheta2_*P.m2*t__3;
-    C(4, 8) = -P.d3*dtheta3_*P.m3*t__4;
-    C(5, 8) = -P.d3*dtheta3_*P.m3*t__5;
+    C(0, 6) = -P.p_d1*dq_dtheta1*P.p_m1*t0;
+    C(1, 6) = -P.p_d1*dq_dtheta1*P.p_m1*t1;
+    C(2, 7) = -P.p_d2*dq_dtheta2*P.p_m2*t2;
+    C(3, 7) = -P.p_d2*dq_dtheta2*P.p_m2*t3;
+    C(4, 8) = -P.p_d3*dq_dtheta3*P.p_m3*t4;
+    C(5, 8) = -P.p_d3*dq_dtheta3*P.p_m3*t5;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
-    const double theta1_ = q(6);
-    const double theta2_ = q(7);
-    const double theta3_ = q(8);
-    const double t__0 = std::sin(theta1_);
-    const double t__1 = std::cos(theta1_);
-    const double t__2 = t__1;
-    const double t__3 = std::sin(theta2_);
-    const double t__4 = std::cos(theta2_);
-    const double t__5 = t__4;
-    const double t__6 = std::sin(theta3_);
-    const double t__7 = std::cos(theta3_);
-    const double t__8 = t__7;
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double t0 = std::sin(q_theta1);
+    const double t1 = std::cos(q_theta1);
+    const double t2 = t1;
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta2);
+    const double t5 = t4;
+    const double t6 = std::sin(q_theta3);
+    const double t7 = std::cos(q_theta3);
+    const double t8 = t7;
     A_s.setZero();
-    A_s(0, 0) = t__0;
-    A_s(0, 1) = -t__2;
-    A_s(1, 2) = t__3;
-    A_s(1, 3) = -t__5;
-    A_s(2, 4) = t__6;
-    A_s(2, 5) = -t__8;
+    A_s(0, 0) = t0;
+    A_s(0, 1) = -t2;
+    A_s(1, 2) = t3;
+    A_s(1, 3) = -t5;
+    A_s(2, 4) = t6;
+    A_s(2, 5) = -t8;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
-    const double theta1_ = q(6);
-    const double theta2_ = q(7);
-    const double theta3_ = q(8);
-    const double t__0 = std::cos(theta1_);
-    const double t__1 = std::sin(theta1_);
-    const double t__2 = std::cos(theta2_);
-    const double t__3 = std::sin(theta2_);
-    const double t__4 = std::cos(theta3_);
-    const double t__5 = std::sin(theta3_);
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = std::sin(q_theta1);
+    const double t2 = std::cos(q_theta2);
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta3);
+    const double t5 = std::sin(q_theta3);
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0, 0) = t__0;
-    k.Ds(1, 0) = t__1;
-    k.Ds(2, 1) = t__2;
-    k.Ds(3, 1) = t__3;
-    k.Ds(4, 2) = t__4;
-    k.Ds(5, 2) = t__5;
-    k.S(0, 0) = t__0;
-    k.S(1, 0) = t__1;
-    k.S(2, 1) = t__2;
-    k.S(3, 1) = t__3;
-    k.S(4, 2) = t__4;
-    k.S(5, 2) = t__5;
+    k.Ds(0, 0) = t0;
+    k.Ds(1, 0) = t1;
+    k.Ds(2, 1) = t2;
+    k.Ds(3, 1) = t3;
+    k.Ds(4, 2) = t4;
+    k.Ds(5, 2) = t5;
+    k.S(0, 0) = t0;
+    k.S(1, 0) = t1;
+    k.S(2, 1) = t2;
+    k.S(3, 1) = t3;
+    k.S(4, 2) = t4;
+    k.S(5, 2) = t5;
     k.S(6, 3) = 1.0;
     k.S(7, 4) = 1.0;
     k.S(8, 5) = 1.0;
@@ -257,73 +286,73 @@ struct Model {
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
-    const double dtheta1_ = dq(6);
-    const double dtheta2_ = dq(7);
-    const double dtheta3_ = dq(8);
-    const double t__0 = P.d1*dtheta1_*P.m1;
-    const double t__1 = P.d2*dtheta2_*P.m2;
-    const double t__2 = P.d3*dtheta3_*P.m3;
+    const double dq_dtheta1 = dq(6);
+    const double dq_dtheta2 = dq(7);
+    const double dq_dtheta3 = dq(8);
+    const double t0 = P.p_d1*dq_dtheta1*P.p_m1;
+    const double t1 = P.p_d2*dq_dtheta2*P.p_m2;
+    const double t2 = P.p_d3*dq_dtheta3*P.p_m3;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0, 0) = P.m1;
-    d.Hs(1, 1) = P.m2;
-    d.Hs(2, 2) = P.m3;
-    d.Hr(0, 0) = P.Ic1 + (P.d1*P.d1)*P.m1;
-    d.Hr(1, 1) = P.Ic2 + (P.d2*P.d2)*P.m2;
-    d.Hr(2, 2) = P.Ic3 + (P.d3*P.d3)*P.m3;
-    d.Qsr(0, 0) = -t__0;
-    d.Qsr(1, 1) = -t__1;
-    d.Qsr(2, 2) = -t__2;
-    d.Qrs(0, 0) = t__0;
-    d.Qrs(1, 1) = t__1;
-    d.Qrs(2, 2) = t__2;
+    d.Hs(0, 0) = P.p_m1;
+    d.Hs(1, 1) = P.p_m2;
+    d.Hs(2, 2) = P.p_m3;
+    d.Hr(0, 0) = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    d.Hr(1, 1) = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    d.Hr(2, 2) = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    d.Qsr(0, 0) = -t0;
+    d.Qsr(1, 1) = -t1;
+    d.Qsr(2, 2) = -t2;
+    d.Qrs(0, 0) = t0;
+    d.Qrs(1, 1) = t1;
+    d.Qrs(2, 2) = t2;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
-    const double theta1_ = q(6);
-    const double theta2_ = q(7);
-    const double theta3_ = q(8);
-    const double t__0 = std::cos(theta1_);
-    const double t__1 = t__0/P.rw;
-    const double t__2 = std::sin(theta1_);
-    const double t__3 = t__2/P.rw;
-    const double t__4 = std::cos(theta2_);
-    const double t__5 = t__4/P.rw;
-    const double t__6 = std::sin(theta2_);
-    const double t__7 = t__6/P.rw;
-    const double t__8 = std::cos(theta3_);
-    const double t__9 = t__8/P.rw;
-    const double t__10 = std::sin(theta3_);
-    const double t__11 = t__10/P.rw;
-    const double t__12 = P.c1/P.rw;
-    const double t__13 = P.c2/P.rw;
-    const double t__14 = P.c3/P.rw;
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = t0/P.p_rw;
+    const double t2 = std::sin(q_theta1);
+    const double t3 = t2/P.p_rw;
+    const double t4 = std::cos(q_theta2);
+    const double t5 = t4/P.p_rw;
+    const double t6 = std::sin(q_theta2);
+    const double t7 = t6/P.p_rw;
+    const double t8 = std::cos(q_theta3);
+    const double t9 = t8/P.p_rw;
+    const double t10 = std::sin(q_theta3);
+    const double t11 = t10/P.p_rw;
+    const double t12 = P.p_c1/P.p_rw;
+    const double t13 = P.p_c2/P.p_rw;
+    const double t14 = P.p_c3/P.p_rw;
     B.setZero();
     tau0.setZero();
-    B(0, 0) = t__1;
-    B(0, 1) = t__1;
-    B(1, 0) = t__3;
-    B(1, 1) = t__3;
-    B(2, 2) = t__5;
-    B(2, 3) = t__5;
-    B(3, 2) = t__7;
-    B(3, 3) = t__7;
-    B(4, 4) = t__9;
-    B(4, 5) = t__9;
-    B(5, 4) = t__11;
-    B(5, 5) = t__11;
-    B(6, 0) = t__12;
-    B(6, 1) = -t__12;
-    B(7, 2) = t__13;
-    B(7, 3) = -t__13;
-    B(8, 4) = t__14;
-    B(8, 5) = -t__14;
+    B(0, 0) = t1;
+    B(0, 1) = t1;
+    B(1, 0) = t3;
+    B(1, 1) = t3;
+    B(2, 2) = t5;
+    B(2, 3) = t5;
+    B(3, 2) = t7;
+    B(3, 3) = t7;
+    B(4, 4) = t9;
+    B(4, 5) = t9;
+    B(5, 4) = t11;
+    B(5, 5) = t11;
+    B(6, 0) = t12;
+    B(6, 1) = -t12;
+    B(7, 2) = t13;
+    B(7, 3) = -t13;
+    B(8, 4) = t14;
+    B(8, 5) = -t14;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -335,29 +364,29 @@ struct Model {
   static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
                                Vec<allocation_blocks>& bound) noexcept {
-    const double rhs__0 = rhs(0);
-    const double rhs__1 = rhs(1);
-    const double rhs__2 = rhs(2);
-    const double rhs__3 = rhs(3);
-    const double rhs__4 = rhs(4);
-    const double rhs__5 = rhs(5);
-    const double t__0 = std::sqrt(1.0/(P.rw*P.rw));
-    const double t__1 = P.c1*rhs__0;
-    const double t__2 = P.c2*rhs__1;
-    const double t__3 = P.c3*rhs__2;
+    const double rhs0 = rhs(0);
+    const double rhs1 = rhs(1);
+    const double rhs2 = rhs(2);
+    const double rhs3 = rhs(3);
+    const double rhs4 = rhs(4);
+    const double rhs5 = rhs(5);
+    const double t0 = std::sqrt(1.0/(P.p_rw*P.p_rw));
+    const double t1 = P.p_c1*rhs0;
+    const double t2 = P.p_c2*rhs1;
+    const double t3 = P.p_c3*rhs2;
     u.setZero();
-    det(0) = -2.0*P.c1/(P.rw*P.rw);
-    bound(0) = 2.0*std::sqrt((P.c1*P.c1)/(P.rw*P.rw))*t__0;
-    u(0) = (1.0/2.0)*(rhs__3 + t__1)*P.rw/P.c1;
-    u(1) = -((1.0/2.0)*(rhs__3 - t__1)*P.rw/P.c1);
-    det(1) = -2.0*P.c2/(P.rw*P.rw);
-    bound(1) = 2.0*std::sqrt((P.c2*P.c2)/(P.rw*P.rw))*t__0;
-    u(2) = (1.0/2.0)*(rhs__4 + t__2)*P.rw/P.c2;
-    u(3) = -((1.0/2.0)*(rhs__4 - t__2)*P.rw/P.c2);
-    det(2) = -2.0*P.c3/(P.rw*P.rw);
-    bound(2) = 2.0*std::sqrt((P.c3*P.c3)/(P.rw*P.rw))*t__0;
-    u(4) = (1.0/2.0)*(rhs__5 + t__3)*P.rw/P.c3;
-    u(5) = -((1.0/2.0)*(rhs__5 - t__3)*P.rw/P.c3);
+    det(0) = -2.0*P.p_c1/(P.p_rw*P.p_rw);
+    bound(0) = 2.0*std::sqrt((P.p_c1*P.p_c1)/(P.p_rw*P.p_rw))*t0;
+    u(0) = (1.0/2.0)*(rhs3 + t1)*P.p_rw/P.p_c1;
+    u(1) = -((1.0/2.0)*(rhs3 - t1)*P.p_rw/P.p_c1);
+    det(1) = -2.0*P.p_c2/(P.p_rw*P.p_rw);
+    bound(1) = 2.0*std::sqrt((P.p_c2*P.p_c2)/(P.p_rw*P.p_rw))*t0;
+    u(2) = (1.0/2.0)*(rhs4 + t2)*P.p_rw/P.p_c2;
+    u(3) = -((1.0/2.0)*(rhs4 - t2)*P.p_rw/P.p_c2);
+    det(2) = -2.0*P.p_c3/(P.p_rw*P.p_rw);
+    bound(2) = 2.0*std::sqrt((P.p_c3*P.p_c3)/(P.p_rw*P.p_rw))*t0;
+    u(4) = (1.0/2.0)*(rhs5 + t3)*P.p_rw/P.p_c3;
+    u(5) = -((1.0/2.0)*(rhs5 - t3)*P.p_rw/P.p_c3);
   }
 
   // ∂V/∂q of the potential energy.
@@ -369,74 +398,74 @@ struct Model {
   // ϕs(s), the navigation potential of Sec. IV.
   static double phi_s([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                       [[maybe_unused]] const Vec<n>& q) noexcept {
-    const double x1_ = q(0);
-    const double y1_ = q(1);
-    const double x2_ = q(2);
-    const double y2_ = q(3);
-    const double x3_ = q(4);
-    const double y3_ = q(5);
-    const double t__0 = 10.0*x1_;
-    const double t__1 = 5.0*y1_;
-    return (1.0/200.0)*(((-t__0 + 10.0*x2_ + 3.0)*(-t__0 + 10.0*x2_ + 3.0)) + 4.0*((5.0*x2_ - 5.0*x3_ + 3.0)*(5.0*x2_ - 5.0*x3_ + 3.0)) + ((t__0 - 10.0*x3_ + 3.0)*(t__0 - 10.0*x3_ + 3.0)) + 4.0*((t__1 - 5.0*y2_ + 3.0)*(t__1 - 5.0*y2_ + 3.0)) + 4.0*((t__1 - 5.0*y3_ + 3.0)*(t__1 - 5.0*y3_ + 3.0)) + 100.0*((y2_ - y3_)*(y2_ - y3_)))*G.ks;
+    const double q_x1 = q(0);
+    const double q_y1 = q(1);
+    const double q_x2 = q(2);
+    const double q_y2 = q(3);
+    const double q_x3 = q(4);
+    const double q_y3 = q(5);
+    const double t0 = 10.0*q_x1;
+    const double t1 = 5.0*q_y1;
+    return (1.0/200.0)*(((-t0 + 10.0*q_x2 + 3.0)*(-t0 + 10.0*q_x2 + 3.0)) + 4.0*((5.0*q_x2 - 5.0*q_x3 + 3.0)*(5.0*q_x2 - 5.0*q_x3 + 3.0)) + ((t0 - 10.0*q_x3 + 3.0)*(t0 - 10.0*q_x3 + 3.0)) + 4.0*((t1 - 5.0*q_y2 + 3.0)*(t1 - 5.0*q_y2 + 3.0)) + 4.0*((t1 - 5.0*q_y3 + 3.0)*(t1 - 5.0*q_y3 + 3.0)) + 100.0*((q_y2 - q_y3)*(q_y2 - q_y3)))*G.g_ks;
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
-    const double x1_ = q(0);
-    const double y1_ = q(1);
-    const double x2_ = q(2);
-    const double y2_ = q(3);
-    const double x3_ = q(4);
-    const double y3_ = q(5);
-    const double t__0 = G.ks*y2_;
-    const double t__1 = G.ks*y3_;
-    const double t__2 = (9.0/10.0)*G.ks;
-    const double t__3 = G.ks*x1_;
-    const double t__4 = (3.0/5.0)*G.ks;
-    const double t__5 = G.ks*y1_;
-    const double t__6 = 2.0*G.ks;
+    const double q_x1 = q(0);
+    const double q_y1 = q(1);
+    const double q_x2 = q(2);
+    const double q_y2 = q(3);
+    const double q_x3 = q(4);
+    const double q_y3 = q(5);
+    const double t0 = G.g_ks*q_y2;
+    const double t1 = G.g_ks*q_y3;
+    const double t2 = (9.0/10.0)*G.g_ks;
+    const double t3 = G.g_ks*q_x1;
+    const double t4 = (3.0/5.0)*G.g_ks;
+    const double t5 = G.g_ks*q_y1;
+    const double t6 = 2.0*G.g_ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = -((-2.0*x1_ + x2_ + x3_)*G.ks);
-    grad(1) = (6.0/5.0)*G.ks + 2.0*G.ks*y1_ - t__0 - t__1;
-    grad(2) = 2.0*G.ks*x2_ - G.ks*x3_ + t__2 - t__3;
-    grad(3) = 2.0*G.ks*y2_ - t__1 - t__4 - t__5;
-    grad(4) = -G.ks*x2_ + 2.0*G.ks*x3_ - t__2 - t__3;
-    grad(5) = 2.0*G.ks*y3_ - t__0 - t__4 - t__5;
-    hess(0, 0) = t__6;
-    hess(0, 2) = -G.ks;
-    hess(0, 4) = -G.ks;
-    hess(1, 1) = t__6;
-    hess(1, 3) = -G.ks;
-    hess(1, 5) = -G.ks;
-    hess(2, 0) = -G.ks;
-    hess(2, 2) = t__6;
-    hess(2, 4) = -G.ks;
-    hess(3, 1) = -G.ks;
-    hess(3, 3) = t__6;
-    hess(3, 5) = -G.ks;
-    hess(4, 0) = -G.ks;
-    hess(4, 2) = -G.ks;
-    hess(4, 4) = t__6;
-    hess(5, 1) = -G.ks;
-    hess(5, 3) = -G.ks;
-    hess(5, 5) = t__6;
+    grad(0) = -((-2.0*q_x1 + q_x2 + q_x3)*G.g_ks);
+    grad(1) = (6.0/5.0)*G.g_ks + 2.0*G.g_ks*q_y1 - t0 - t1;
+    grad(2) = 2.0*G.g_ks*q_x2 - G.g_ks*q_x3 + t2 - t3;
+    grad(3) = 2.0*G.g_ks*q_y2 - t1 - t4 - t5;
+    grad(4) = -G.g_ks*q_x2 + 2.0*G.g_ks*q_x3 - t2 - t3;
+    grad(5) = 2.0*G.g_ks*q_y3 - t0 - t4 - t5;
+    hess(0, 0) = t6;
+    hess(0, 2) = -G.g_ks;
+    hess(0, 4) = -G.g_ks;
+    hess(1, 1) = t6;
+    hess(1, 3) = -G.g_ks;
+    hess(1, 5) = -G.g_ks;
+    hess(2, 0) = -G.g_ks;
+    hess(2, 2) = t6;
+    hess(2, 4) = -G.g_ks;
+    hess(3, 1) = -G.g_ks;
+    hess(3, 3) = t6;
+    hess(3, 5) = -G.g_ks;
+    hess(4, 0) = -G.g_ks;
+    hess(4, 2) = -G.g_ks;
+    hess(4, 4) = t6;
+    hess(5, 1) = -G.g_ks;
+    hess(5, 3) = -G.g_ks;
+    hess(5, 5) = t6;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t__0 = t*G.w;
+    const double t0 = t*G.g_w;
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = t__0;
-    ro(1) = t__0;
-    ro(2) = t__0;
-    dro(0) = G.w;
-    dro(1) = G.w;
-    dro(2) = G.w;
+    ro(0) = t0;
+    ro(1) = t0;
+    ro(2) = t0;
+    dro(0) = G.g_w;
+    dro(1) = G.g_w;
+    dro(2) = G.g_w;
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
@@ -464,17 +493,17 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        const double t__0 = (1.0/4.0)*3.14159265358979323846;
-        r(0) = t__0;
-        r(1) = t__0;
-        r(2) = t__0;
+        const double t0 = (1.0/4.0)*3.14159265358979323846;
+        r(0) = t0;
+        r(1) = t0;
+        r(2) = t0;
         break;
       }
       case 1: {
-        const double t__0 = (3.0/4.0)*3.14159265358979323846;
-        r(0) = t__0;
-        r(1) = t__0;
-        r(2) = t__0;
+        const double t0 = (3.0/4.0)*3.14159265358979323846;
+        r(0) = t0;
+        r(1) = t0;
+        r(2) = t0;
         break;
       }
       default: break;
@@ -482,4 +511,4 @@ struct Model {
   }
 };
 
-}  // namespace pcdgen_systems::wmr_experiment3
+}  // namespace pcdgen_sys_wmr_experiment3

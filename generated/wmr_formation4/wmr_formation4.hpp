@@ -8,37 +8,42 @@
 #include <pcdgen/runtime.hpp>
 #include <pcdgen/actuators.hpp>
 
+#include <string_view>
+
 #if PCDGEN_RUNTIME_VERSION != 3
 #error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
 #endif
 
-namespace pcdgen_systems::wmr_formation4 {
+// Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
+// a generated name: the namespace pcdgen_sys_<system>, parameters p_<name>, gains g_<name>,
+// coordinates q_<name> and velocities dq_<name>. The *_names arrays keep the spec's spelling.
+namespace pcdgen_sys_wmr_formation4 {
 
 using pcdgen::Mat;
 using pcdgen::Vec;
 
 // Physical parameters; defaults from the spec (SI units).
 struct Params {
-  double c = 0.1;  // [m] half the distance between the wheels
-  double rw = 0.0325;  // [m] wheel radius
-  double m1 = 1.0;  // [kg] mass
-  double Ic1 = 0.1;  // [kg m^2] moment of inertia about the centre of mass
-  double d1 = 0.1;  // [m] distance from the wheel-axle centre to the centre of mass
-  double m2 = 2.0;  // [kg] mass
-  double Ic2 = 0.4;  // [kg m^2] moment of inertia about the centre of mass
-  double d2 = 0.25;  // [m] distance from the wheel-axle centre to the centre of mass
-  double m3 = 0.5;  // [kg] mass
-  double Ic3 = 0.075;  // [kg m^2] moment of inertia about the centre of mass
-  double d3 = 0.12;  // [m] distance from the wheel-axle centre to the centre of mass
-  double m4 = 1.1;  // [kg] mass
-  double Ic4 = 0.2;  // [kg m^2] moment of inertia about the centre of mass
-  double d4 = 0.075;  // [m] distance from the wheel-axle centre to the centre of mass
+  double p_c = 0.1;  // c [m] half the distance between the wheels
+  double p_rw = 0.0325;  // rw [m] wheel radius
+  double p_m1 = 1.0;  // m1 [kg] mass
+  double p_Ic1 = 0.1;  // Ic1 [kg m^2] moment of inertia about the centre of mass
+  double p_d1 = 0.1;  // d1 [m] distance from the wheel-axle centre to the centre of mass
+  double p_m2 = 2.0;  // m2 [kg] mass
+  double p_Ic2 = 0.4;  // Ic2 [kg m^2] moment of inertia about the centre of mass
+  double p_d2 = 0.25;  // d2 [m] distance from the wheel-axle centre to the centre of mass
+  double p_m3 = 0.5;  // m3 [kg] mass
+  double p_Ic3 = 0.075;  // Ic3 [kg m^2] moment of inertia about the centre of mass
+  double p_d3 = 0.12;  // d3 [m] distance from the wheel-axle centre to the centre of mass
+  double p_m4 = 1.1;  // m4 [kg] mass
+  double p_Ic4 = 0.2;  // Ic4 [kg m^2] moment of inertia about the centre of mass
+  double p_d4 = 0.075;  // d4 [m] distance from the wheel-axle centre to the centre of mass
 };
 
 // Controller gains and thresholds; defaults from the spec's control block.
 struct Gains {
-  double ks = 5.0;
-  double w = 3.0;
+  double g_ks = 5.0;  // ks
+  double g_w = 3.0;  // w
   std::array<double, 4> bs = { 5.0, 5.0, 5.0, 5.0 };  // damping of eq. (19), diagonal
   std::array<double, 4> kp = { 5.0, 5.0, 5.0, 5.0 };  // eqs. (24), (25), diagonal
   std::array<double, 4> kd = { 2.45, 2.45, 2.45, 2.45 };
@@ -86,34 +91,58 @@ struct Model {
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 4> Hr_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
   static constexpr std::array<pcdgen::Entry, 24> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 6}, {6, 7}, {7, 6}, {7, 7}, {8, 0}, {8, 1}, {9, 2}, {9, 3}, {10, 4}, {10, 5}, {11, 6}, {11, 7} } };
-  using Params = wmr_formation4::Params;
-  using Gains = wmr_formation4::Gains;
-  using Kinematics = wmr_formation4::Kinematics;
-  using DynamicTerms = wmr_formation4::DynamicTerms;
+  using Params = pcdgen_sys_wmr_formation4::Params;
+  using Gains = pcdgen_sys_wmr_formation4::Gains;
+  using Kinematics = pcdgen_sys_wmr_formation4::Kinematics;
+  using DynamicTerms = pcdgen_sys_wmr_formation4::DynamicTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "x1", "y1", "x2", "y2", "x3", "y3", "x4", "y4", "theta1", "theta2", "theta3", "theta4" };
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dx4", "dy4", "dtheta1", "dtheta2", "dtheta3", "dtheta4" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3", "u_right4", "u_left4" };
   static constexpr std::array<bool, nr> r_is_angle = { true, true, true, true };
-  static constexpr int parameter_count = 14;
-  // The i-th physical parameter (declaration order), for perturbation studies.
-  static double& parameter(Params& P, int i) noexcept {
+  // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
+  // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
+  static constexpr int parameter_count = 14, gain_count = 2;
+  static constexpr std::array<const char*, parameter_count> parameter_names = { "c", "rw", "m1", "Ic1", "d1", "m2", "Ic2", "d2", "m3", "Ic3", "d3", "m4", "Ic4", "d4" };
+  static constexpr std::array<const char*, gain_count> gain_names = { "ks", "w" };
+  static constexpr int parameter_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < parameter_count; ++i)
+      if (spec_name == parameter_names[i]) return i;
+    return -1;
+  }
+  static constexpr int gain_index(std::string_view spec_name) noexcept {
+    for (int i = 0; i < gain_count; ++i)
+      if (spec_name == gain_names[i]) return i;
+    return -1;
+  }
+  // The i-th physical parameter, for perturbation studies; out of range: a harmless dummy.
+  static double& parameter([[maybe_unused]] Params& P, int i) noexcept {
     switch (i) {
-      case 0: return P.c;
-      case 1: return P.rw;
-      case 2: return P.m1;
-      case 3: return P.Ic1;
-      case 4: return P.d1;
-      case 5: return P.m2;
-      case 6: return P.Ic2;
-      case 7: return P.d2;
-      case 8: return P.m3;
-      case 9: return P.Ic3;
-      case 10: return P.d3;
-      case 11: return P.m4;
-      case 12: return P.Ic4;
-      case 13: return P.d4;
+      case 0: return P.p_c;
+      case 1: return P.p_rw;
+      case 2: return P.p_m1;
+      case 3: return P.p_Ic1;
+      case 4: return P.p_d1;
+      case 5: return P.p_m2;
+      case 6: return P.p_Ic2;
+      case 7: return P.p_d2;
+      case 8: return P.p_m3;
+      case 9: return P.p_Ic3;
+      case 10: return P.p_d3;
+      case 11: return P.p_m4;
+      case 12: return P.p_Ic4;
+      case 13: return P.p_d4;
       default: {
-        static double none = 0;  // out of range: a harmless dummy
+        static double none = 0;
+        return none;
+      }
+    }
+  }
+  static double& gain([[maybe_unused]] Gains& G, int i) noexcept {
+    switch (i) {
+      case 0: return G.g_ks;
+      case 1: return G.g_w;
+      default: {
+        static double none = 0;
         return none;
       }
     }
@@ -136,150 +165,150 @@ struct Model {
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
-    const double theta1_ = q(8);
-    const double theta2_ = q(9);
-    const double theta3_ = q(10);
-    const double theta4_ = q(11);
-    const double t__0 = std::sin(theta1_);
-    const double t__1 = P.d1*P.m1*t__0;
-    const double t__2 = std::cos(theta1_);
-    const double t__3 = P.d1*P.m1*t__2;
-    const double t__4 = std::sin(theta2_);
-    const double t__5 = P.d2*P.m2*t__4;
-    const double t__6 = std::cos(theta2_);
-    const double t__7 = P.d2*P.m2*t__6;
-    const double t__8 = std::sin(theta3_);
-    const double t__9 = P.d3*P.m3*t__8;
-    const double t__10 = std::cos(theta3_);
-    const double t__11 = P.d3*P.m3*t__10;
-    const double t__12 = std::sin(theta4_);
-    const double t__13 = P.d4*P.m4*t__12;
-    const double t__14 = std::cos(theta4_);
-    const double t__15 = P.d4*P.m4*t__14;
+    const double q_theta1 = q(8);
+    const double q_theta2 = q(9);
+    const double q_theta3 = q(10);
+    const double q_theta4 = q(11);
+    const double t0 = std::sin(q_theta1);
+    const double t1 = P.p_d1*P.p_m1*t0;
+    const double t2 = std::cos(q_theta1);
+    const double t3 = P.p_d1*P.p_m1*t2;
+    const double t4 = std::sin(q_theta2);
+    const double t5 = P.p_d2*P.p_m2*t4;
+    const double t6 = std::cos(q_theta2);
+    const double t7 = P.p_d2*P.p_m2*t6;
+    const double t8 = std::sin(q_theta3);
+    const double t9 = P.p_d3*P.p_m3*t8;
+    const double t10 = std::cos(q_theta3);
+    const double t11 = P.p_d3*P.p_m3*t10;
+    const double t12 = std::sin(q_theta4);
+    const double t13 = P.p_d4*P.p_m4*t12;
+    const double t14 = std::cos(q_theta4);
+    const double t15 = P.p_d4*P.p_m4*t14;
     M.setZero();
-    M(0, 0) = P.m1;
-    M(0, 8) = -t__1;
-    M(1, 1) = P.m1;
-    M(1, 8) = t__3;
-    M(2, 2) = P.m2;
-    M(2, 9) = -t__5;
-    M(3, 3) = P.m2;
-    M(3, 9) = t__7;
-    M(4, 4) = P.m3;
-    M(4, 10) = -t__9;
-    M(5, 5) = P.m3;
-    M(5, 10) = t__11;
-    M(6, 6) = P.m4;
-    M(6, 11) = -t__13;
-    M(7, 7) = P.m4;
-    M(7, 11) = t__15;
-    M(8, 0) = -t__1;
-    M(8, 1) = t__3;
-    M(8, 8) = P.Ic1 + (P.d1*P.d1)*P.m1;
-    M(9, 2) = -t__5;
-    M(9, 3) = t__7;
-    M(9, 9) = P.Ic2 + (P.d2*P.d2)*P.m2;
-    M(10, 4) = -t__9;
-    M(10, 5) = t__11;
-    M(10, 10) = P.Ic3 + (P.d3*P.d3)*P.m3;
-    M(11, 6) = -t__13;
-    M(11, 7) = t__15;
-    M(11, 11) = P.Ic4 + (P.d4*P.d4)*P.m4;
+    M(0, 0) = P.p_m1;
+    M(0, 8) = -t1;
+    M(1, 1) = P.p_m1;
+    M(1, 8) = t3;
+    M(2, 2) = P.p_m2;
+    M(2, 9) = -t5;
+    M(3, 3) = P.p_m2;
+    M(3, 9) = t7;
+    M(4, 4) = P.p_m3;
+    M(4, 10) = -t9;
+    M(5, 5) = P.p_m3;
+    M(5, 10) = t11;
+    M(6, 6) = P.p_m4;
+    M(6, 11) = -t13;
+    M(7, 7) = P.p_m4;
+    M(7, 11) = t15;
+    M(8, 0) = -t1;
+    M(8, 1) = t3;
+    M(8, 8) = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    M(9, 2) = -t5;
+    M(9, 3) = t7;
+    M(9, 9) = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    M(10, 4) = -t9;
+    M(10, 5) = t11;
+    M(10, 10) = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    M(11, 6) = -t13;
+    M(11, 7) = t15;
+    M(11, 11) = P.p_Ic4 + (P.p_d4*P.p_d4)*P.p_m4;
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
   static void coriolis([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                        [[maybe_unused]] const Vec<n>& dq, Mat<n, n>& C) noexcept {
-    const double theta1_ = q(8);
-    const double theta2_ = q(9);
-    const double theta3_ = q(10);
-    const double theta4_ = q(11);
-    const double dtheta1_ = dq(8);
-    const double dtheta2_ = dq(9);
-    const double dtheta3_ = dq(10);
-    const double dtheta4_ = dq(11);
-    const double t__0 = std::cos(theta1_);
-    const double t__1 = std::sin(theta1_);
-    const double t__2 = std::cos(theta2_);
-    const double t__3 = std::sin(theta2_);
-    const double t__4 = std::cos(theta3_);
-    const double t__5 = std::sin(theta3_);
-    const double t__6 = std::cos(theta4_);
-    const double t__7 = std::sin(theta4_);
+    const double q_theta1 = q(8);
+    const double q_theta2 = q(9);
+    const double q_theta3 = q(10);
+    const double q_theta4 = q(11);
+    const double dq_dtheta1 = dq(8);
+    const double dq_dtheta2 = dq(9);
+    const double dq_dtheta3 = dq(10);
+    const double dq_dtheta4 = dq(11);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = std::sin(q_theta1);
+    const double t2 = std::cos(q_theta2);
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta3);
+    const double t5 = std::sin(q_theta3);
+    const double t6 = std::cos(q_theta4);
+    const double t7 = std::sin(q_theta4);
     C.setZero();
-    C(0, 8) = -P.d1*dtheta1_*P.m1*t__0;
-    C(1, 8) = -P.d1*dtheta1_*P.m1*t__1;
-    C(2, 9) = -P.d2*dtheta2_*P.m2*t__2;
-    C(3, 9) = -P.d2*dtheta2_*P.m2*t__3;
-    C(4, 10) = -P.d3*dtheta3_*P.m3*t__4;
-    C(5, 10) = -P.d3*dtheta3_*P.m3*t__5;
-    C(6, 11) = -P.d4*dtheta4_*P.m4*t__6;
-    C(7, 11) = -P.d4*dtheta4_*P.m4*t__7;
+    C(0, 8) = -P.p_d1*dq_dtheta1*P.p_m1*t0;
+    C(1, 8) = -P.p_d1*dq_dtheta1*P.p_m1*t1;
+    C(2, 9) = -P.p_d2*dq_dtheta2*P.p_m2*t2;
+    C(3, 9) = -P.p_d2*dq_dtheta2*P.p_m2*t3;
+    C(4, 10) = -P.p_d3*dq_dtheta3*P.p_m3*t4;
+    C(5, 10) = -P.p_d3*dq_dtheta3*P.p_m3*t5;
+    C(6, 11) = -P.p_d4*dq_dtheta4*P.p_m4*t6;
+    C(7, 11) = -P.p_d4*dq_dtheta4*P.p_m4*t7;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
-    const double theta1_ = q(8);
-    const double theta2_ = q(9);
-    const double theta3_ = q(10);
-    const double theta4_ = q(11);
-    const double t__0 = std::sin(theta1_);
-    const double t__1 = std::cos(theta1_);
-    const double t__2 = t__1;
-    const double t__3 = std::sin(theta2_);
-    const double t__4 = std::cos(theta2_);
-    const double t__5 = t__4;
-    const double t__6 = std::sin(theta3_);
-    const double t__7 = std::cos(theta3_);
-    const double t__8 = t__7;
-    const double t__9 = std::sin(theta4_);
-    const double t__10 = std::cos(theta4_);
-    const double t__11 = t__10;
+    const double q_theta1 = q(8);
+    const double q_theta2 = q(9);
+    const double q_theta3 = q(10);
+    const double q_theta4 = q(11);
+    const double t0 = std::sin(q_theta1);
+    const double t1 = std::cos(q_theta1);
+    const double t2 = t1;
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta2);
+    const double t5 = t4;
+    const double t6 = std::sin(q_theta3);
+    const double t7 = std::cos(q_theta3);
+    const double t8 = t7;
+    const double t9 = std::sin(q_theta4);
+    const double t10 = std::cos(q_theta4);
+    const double t11 = t10;
     A_s.setZero();
-    A_s(0, 0) = t__0;
-    A_s(0, 1) = -t__2;
-    A_s(1, 2) = t__3;
-    A_s(1, 3) = -t__5;
-    A_s(2, 4) = t__6;
-    A_s(2, 5) = -t__8;
-    A_s(3, 6) = t__9;
-    A_s(3, 7) = -t__11;
+    A_s(0, 0) = t0;
+    A_s(0, 1) = -t2;
+    A_s(1, 2) = t3;
+    A_s(1, 3) = -t5;
+    A_s(2, 4) = t6;
+    A_s(2, 5) = -t8;
+    A_s(3, 6) = t9;
+    A_s(3, 7) = -t11;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
-    const double theta1_ = q(8);
-    const double theta2_ = q(9);
-    const double theta3_ = q(10);
-    const double theta4_ = q(11);
-    const double t__0 = std::cos(theta1_);
-    const double t__1 = std::sin(theta1_);
-    const double t__2 = std::cos(theta2_);
-    const double t__3 = std::sin(theta2_);
-    const double t__4 = std::cos(theta3_);
-    const double t__5 = std::sin(theta3_);
-    const double t__6 = std::cos(theta4_);
-    const double t__7 = std::sin(theta4_);
+    const double q_theta1 = q(8);
+    const double q_theta2 = q(9);
+    const double q_theta3 = q(10);
+    const double q_theta4 = q(11);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = std::sin(q_theta1);
+    const double t2 = std::cos(q_theta2);
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta3);
+    const double t5 = std::sin(q_theta3);
+    const double t6 = std::cos(q_theta4);
+    const double t7 = std::sin(q_theta4);
     k.Ds.setZero();
     k.beta.setZero();
     k.S.setZero();
-    k.Ds(0, 0) = t__0;
-    k.Ds(1, 0) = t__1;
-    k.Ds(2, 1) = t__2;
-    k.Ds(3, 1) = t__3;
-    k.Ds(4, 2) = t__4;
-    k.Ds(5, 2) = t__5;
-    k.Ds(6, 3) = t__6;
-    k.Ds(7, 3) = t__7;
-    k.S(0, 0) = t__0;
-    k.S(1, 0) = t__1;
-    k.S(2, 1) = t__2;
-    k.S(3, 1) = t__3;
-    k.S(4, 2) = t__4;
-    k.S(5, 2) = t__5;
-    k.S(6, 3) = t__6;
-    k.S(7, 3) = t__7;
+    k.Ds(0, 0) = t0;
+    k.Ds(1, 0) = t1;
+    k.Ds(2, 1) = t2;
+    k.Ds(3, 1) = t3;
+    k.Ds(4, 2) = t4;
+    k.Ds(5, 2) = t5;
+    k.Ds(6, 3) = t6;
+    k.Ds(7, 3) = t7;
+    k.S(0, 0) = t0;
+    k.S(1, 0) = t1;
+    k.S(2, 1) = t2;
+    k.S(3, 1) = t3;
+    k.S(4, 2) = t4;
+    k.S(5, 2) = t5;
+    k.S(6, 3) = t6;
+    k.S(7, 3) = t7;
     k.S(8, 4) = 1.0;
     k.S(9, 5) = 1.0;
     k.S(10, 6) = 1.0;
@@ -289,88 +318,88 @@ struct Model {
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
-    const double dtheta1_ = dq(8);
-    const double dtheta2_ = dq(9);
-    const double dtheta3_ = dq(10);
-    const double dtheta4_ = dq(11);
-    const double t__0 = P.d1*dtheta1_*P.m1;
-    const double t__1 = P.d2*dtheta2_*P.m2;
-    const double t__2 = P.d3*dtheta3_*P.m3;
-    const double t__3 = P.d4*dtheta4_*P.m4;
+    const double dq_dtheta1 = dq(8);
+    const double dq_dtheta2 = dq(9);
+    const double dq_dtheta3 = dq(10);
+    const double dq_dtheta4 = dq(11);
+    const double t0 = P.p_d1*dq_dtheta1*P.p_m1;
+    const double t1 = P.p_d2*dq_dtheta2*P.p_m2;
+    const double t2 = P.p_d3*dq_dtheta3*P.p_m3;
+    const double t3 = P.p_d4*dq_dtheta4*P.p_m4;
     d.Hs.setZero();
     d.Qs.setZero();
     d.Hr.setZero();
     d.Qr.setZero();
     d.Qsr.setZero();
     d.Qrs.setZero();
-    d.Hs(0, 0) = P.m1;
-    d.Hs(1, 1) = P.m2;
-    d.Hs(2, 2) = P.m3;
-    d.Hs(3, 3) = P.m4;
-    d.Hr(0, 0) = P.Ic1 + (P.d1*P.d1)*P.m1;
-    d.Hr(1, 1) = P.Ic2 + (P.d2*P.d2)*P.m2;
-    d.Hr(2, 2) = P.Ic3 + (P.d3*P.d3)*P.m3;
-    d.Hr(3, 3) = P.Ic4 + (P.d4*P.d4)*P.m4;
-    d.Qsr(0, 0) = -t__0;
-    d.Qsr(1, 1) = -t__1;
-    d.Qsr(2, 2) = -t__2;
-    d.Qsr(3, 3) = -t__3;
-    d.Qrs(0, 0) = t__0;
-    d.Qrs(1, 1) = t__1;
-    d.Qrs(2, 2) = t__2;
-    d.Qrs(3, 3) = t__3;
+    d.Hs(0, 0) = P.p_m1;
+    d.Hs(1, 1) = P.p_m2;
+    d.Hs(2, 2) = P.p_m3;
+    d.Hs(3, 3) = P.p_m4;
+    d.Hr(0, 0) = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    d.Hr(1, 1) = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    d.Hr(2, 2) = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    d.Hr(3, 3) = P.p_Ic4 + (P.p_d4*P.p_d4)*P.p_m4;
+    d.Qsr(0, 0) = -t0;
+    d.Qsr(1, 1) = -t1;
+    d.Qsr(2, 2) = -t2;
+    d.Qsr(3, 3) = -t3;
+    d.Qrs(0, 0) = t0;
+    d.Qrs(1, 1) = t1;
+    d.Qrs(2, 2) = t2;
+    d.Qrs(3, 3) = t3;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
-    const double theta1_ = q(8);
-    const double theta2_ = q(9);
-    const double theta3_ = q(10);
-    const double theta4_ = q(11);
-    const double t__0 = std::cos(theta1_);
-    const double t__1 = t__0/P.rw;
-    const double t__2 = std::sin(theta1_);
-    const double t__3 = t__2/P.rw;
-    const double t__4 = std::cos(theta2_);
-    const double t__5 = t__4/P.rw;
-    const double t__6 = std::sin(theta2_);
-    const double t__7 = t__6/P.rw;
-    const double t__8 = std::cos(theta3_);
-    const double t__9 = t__8/P.rw;
-    const double t__10 = std::sin(theta3_);
-    const double t__11 = t__10/P.rw;
-    const double t__12 = std::cos(theta4_);
-    const double t__13 = t__12/P.rw;
-    const double t__14 = std::sin(theta4_);
-    const double t__15 = t__14/P.rw;
-    const double t__16 = P.c/P.rw;
+    const double q_theta1 = q(8);
+    const double q_theta2 = q(9);
+    const double q_theta3 = q(10);
+    const double q_theta4 = q(11);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = t0/P.p_rw;
+    const double t2 = std::sin(q_theta1);
+    const double t3 = t2/P.p_rw;
+    const double t4 = std::cos(q_theta2);
+    const double t5 = t4/P.p_rw;
+    const double t6 = std::sin(q_theta2);
+    const double t7 = t6/P.p_rw;
+    const double t8 = std::cos(q_theta3);
+    const double t9 = t8/P.p_rw;
+    const double t10 = std::sin(q_theta3);
+    const double t11 = t10/P.p_rw;
+    const double t12 = std::cos(q_theta4);
+    const double t13 = t12/P.p_rw;
+    const double t14 = std::sin(q_theta4);
+    const double t15 = t14/P.p_rw;
+    const double t16 = P.p_c/P.p_rw;
     B.setZero();
     tau0.setZero();
-    B(0, 0) = t__1;
-    B(0, 1) = t__1;
-    B(1, 0) = t__3;
-    B(1, 1) = t__3;
-    B(2, 2) = t__5;
-    B(2, 3) = t__5;
-    B(3, 2) = t__7;
-    B(3, 3) = t__7;
-    B(4, 4) = t__9;
-    B(4, 5) = t__9;
-    B(5, 4) = t__11;
-    B(5, 5) = t__11;
-    B(6, 6) = t__13;
-    B(6, 7) = t__13;
-    B(7, 6) = t__15;
-    B(7, 7) = t__15;
-    B(8, 0) = t__16;
-    B(8, 1) = -t__16;
-    B(9, 2) = t__16;
-    B(9, 3) = -t__16;
-    B(10, 4) = t__16;
-    B(10, 5) = -t__16;
-    B(11, 6) = t__16;
-    B(11, 7) = -t__16;
+    B(0, 0) = t1;
+    B(0, 1) = t1;
+    B(1, 0) = t3;
+    B(1, 1) = t3;
+    B(2, 2) = t5;
+    B(2, 3) = t5;
+    B(3, 2) = t7;
+    B(3, 3) = t7;
+    B(4, 4) = t9;
+    B(4, 5) = t9;
+    B(5, 4) = t11;
+    B(5, 5) = t11;
+    B(6, 6) = t13;
+    B(6, 7) = t13;
+    B(7, 6) = t15;
+    B(7, 7) = t15;
+    B(8, 0) = t16;
+    B(8, 1) = -t16;
+    B(9, 2) = t16;
+    B(9, 3) = -t16;
+    B(10, 4) = t16;
+    B(10, 5) = -t16;
+    B(11, 6) = t16;
+    B(11, 7) = -t16;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -382,37 +411,37 @@ struct Model {
   static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
                                Vec<allocation_blocks>& bound) noexcept {
-    const double rhs__0 = rhs(0);
-    const double rhs__1 = rhs(1);
-    const double rhs__2 = rhs(2);
-    const double rhs__3 = rhs(3);
-    const double rhs__4 = rhs(4);
-    const double rhs__5 = rhs(5);
-    const double rhs__6 = rhs(6);
-    const double rhs__7 = rhs(7);
-    const double t__0 = 2.0*P.c/(P.rw*P.rw);
-    const double t__1 = 2.0*std::sqrt((P.c*P.c)/(P.rw*P.rw))*std::sqrt(1.0/(P.rw*P.rw));
-    const double t__2 = P.c*rhs__0;
-    const double t__3 = P.c*rhs__1;
-    const double t__4 = P.c*rhs__2;
-    const double t__5 = P.c*rhs__3;
+    const double rhs0 = rhs(0);
+    const double rhs1 = rhs(1);
+    const double rhs2 = rhs(2);
+    const double rhs3 = rhs(3);
+    const double rhs4 = rhs(4);
+    const double rhs5 = rhs(5);
+    const double rhs6 = rhs(6);
+    const double rhs7 = rhs(7);
+    const double t0 = 2.0*P.p_c/(P.p_rw*P.p_rw);
+    const double t1 = 2.0*std::sqrt((P.p_c*P.p_c)/(P.p_rw*P.p_rw))*std::sqrt(1.0/(P.p_rw*P.p_rw));
+    const double t2 = P.p_c*rhs0;
+    const double t3 = P.p_c*rhs1;
+    const double t4 = P.p_c*rhs2;
+    const double t5 = P.p_c*rhs3;
     u.setZero();
-    det(0) = -t__0;
-    bound(0) = t__1;
-    u(0) = (1.0/2.0)*(rhs__4 + t__2)*P.rw/P.c;
-    u(1) = -((1.0/2.0)*(rhs__4 - t__2)*P.rw/P.c);
-    det(1) = -t__0;
-    bound(1) = t__1;
-    u(2) = (1.0/2.0)*(rhs__5 + t__3)*P.rw/P.c;
-    u(3) = -((1.0/2.0)*(rhs__5 - t__3)*P.rw/P.c);
-    det(2) = -t__0;
-    bound(2) = t__1;
-    u(4) = (1.0/2.0)*(rhs__6 + t__4)*P.rw/P.c;
-    u(5) = -((1.0/2.0)*(rhs__6 - t__4)*P.rw/P.c);
-    det(3) = -t__0;
-    bound(3) = t__1;
-    u(6) = (1.0/2.0)*(rhs__7 + t__5)*P.rw/P.c;
-    u(7) = -((1.0/2.0)*(rhs__7 - t__5)*P.rw/P.c);
+    det(0) = -t0;
+    bound(0) = t1;
+    u(0) = (1.0/2.0)*(rhs4 + t2)*P.p_rw/P.p_c;
+    u(1) = -((1.0/2.0)*(rhs4 - t2)*P.p_rw/P.p_c);
+    det(1) = -t0;
+    bound(1) = t1;
+    u(2) = (1.0/2.0)*(rhs5 + t3)*P.p_rw/P.p_c;
+    u(3) = -((1.0/2.0)*(rhs5 - t3)*P.p_rw/P.p_c);
+    det(2) = -t0;
+    bound(2) = t1;
+    u(4) = (1.0/2.0)*(rhs6 + t4)*P.p_rw/P.p_c;
+    u(5) = -((1.0/2.0)*(rhs6 - t4)*P.p_rw/P.p_c);
+    det(3) = -t0;
+    bound(3) = t1;
+    u(6) = (1.0/2.0)*(rhs7 + t5)*P.p_rw/P.p_c;
+    u(7) = -((1.0/2.0)*(rhs7 - t5)*P.p_rw/P.p_c);
   }
 
   // ∂V/∂q of the potential energy.
@@ -424,80 +453,80 @@ struct Model {
   // ϕs(s), the navigation potential of Sec. IV.
   static double phi_s([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                       [[maybe_unused]] const Vec<n>& q) noexcept {
-    const double x1_ = q(0);
-    const double y1_ = q(1);
-    const double x2_ = q(2);
-    const double y2_ = q(3);
-    const double x3_ = q(4);
-    const double y3_ = q(5);
-    const double x4_ = q(6);
-    const double y4_ = q(7);
-    return (1.0/2.0)*(((-x3_ + x4_ + 1.0)*(-x3_ + x4_ + 1.0)) + ((x1_ - x2_ + 1.0)*(x1_ - x2_ + 1.0)) + ((x1_ - x4_)*(x1_ - x4_)) + ((x2_ - x3_)*(x2_ - x3_)) + ((y1_ - y2_)*(y1_ - y2_)) + ((y1_ - y4_ + 1.0)*(y1_ - y4_ + 1.0)) + ((y2_ - y3_ + 1.0)*(y2_ - y3_ + 1.0)) + ((y3_ - y4_)*(y3_ - y4_)))*G.ks;
+    const double q_x1 = q(0);
+    const double q_y1 = q(1);
+    const double q_x2 = q(2);
+    const double q_y2 = q(3);
+    const double q_x3 = q(4);
+    const double q_y3 = q(5);
+    const double q_x4 = q(6);
+    const double q_y4 = q(7);
+    return (1.0/2.0)*(((-q_x3 + q_x4 + 1.0)*(-q_x3 + q_x4 + 1.0)) + ((q_x1 - q_x2 + 1.0)*(q_x1 - q_x2 + 1.0)) + ((q_x1 - q_x4)*(q_x1 - q_x4)) + ((q_x2 - q_x3)*(q_x2 - q_x3)) + ((q_y1 - q_y2)*(q_y1 - q_y2)) + ((q_y1 - q_y4 + 1.0)*(q_y1 - q_y4 + 1.0)) + ((q_y2 - q_y3 + 1.0)*(q_y2 - q_y3 + 1.0)) + ((q_y3 - q_y4)*(q_y3 - q_y4)))*G.g_ks;
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
-    const double x1_ = q(0);
-    const double y1_ = q(1);
-    const double x2_ = q(2);
-    const double y2_ = q(3);
-    const double x3_ = q(4);
-    const double y3_ = q(5);
-    const double x4_ = q(6);
-    const double y4_ = q(7);
-    const double t__0 = 2.0*G.ks;
+    const double q_x1 = q(0);
+    const double q_y1 = q(1);
+    const double q_x2 = q(2);
+    const double q_y2 = q(3);
+    const double q_x3 = q(4);
+    const double q_y3 = q(5);
+    const double q_x4 = q(6);
+    const double q_y4 = q(7);
+    const double t0 = 2.0*G.g_ks;
     grad.setZero();
     hess.setZero();
-    grad(0) = (2.0*x1_ - x2_ - x4_ + 1.0)*G.ks;
-    grad(1) = (2.0*y1_ - y2_ - y4_ + 1.0)*G.ks;
-    grad(2) = -(G.ks*(x1_ - 2.0*x2_ + x3_ + 1.0));
-    grad(3) = -(G.ks*(y1_ - 2.0*y2_ + y3_ - 1.0));
-    grad(4) = -(G.ks*(x2_ - 2.0*x3_ + x4_ + 1.0));
-    grad(5) = -(G.ks*(y2_ - 2.0*y3_ + y4_ + 1.0));
-    grad(6) = -(G.ks*(x1_ + x3_ - 2.0*x4_ - 1.0));
-    grad(7) = -(G.ks*(y1_ + y3_ - 2.0*y4_ + 1.0));
-    hess(0, 0) = t__0;
-    hess(0, 2) = -G.ks;
-    hess(0, 6) = -G.ks;
-    hess(1, 1) = t__0;
-    hess(1, 3) = -G.ks;
-    hess(1, 7) = -G.ks;
-    hess(2, 0) = -G.ks;
-    hess(2, 2) = t__0;
-    hess(2, 4) = -G.ks;
-    hess(3, 1) = -G.ks;
-    hess(3, 3) = t__0;
-    hess(3, 5) = -G.ks;
-    hess(4, 2) = -G.ks;
-    hess(4, 4) = t__0;
-    hess(4, 6) = -G.ks;
-    hess(5, 3) = -G.ks;
-    hess(5, 5) = t__0;
-    hess(5, 7) = -G.ks;
-    hess(6, 0) = -G.ks;
-    hess(6, 4) = -G.ks;
-    hess(6, 6) = t__0;
-    hess(7, 1) = -G.ks;
-    hess(7, 5) = -G.ks;
-    hess(7, 7) = t__0;
+    grad(0) = (2.0*q_x1 - q_x2 - q_x4 + 1.0)*G.g_ks;
+    grad(1) = (2.0*q_y1 - q_y2 - q_y4 + 1.0)*G.g_ks;
+    grad(2) = -(G.g_ks*(q_x1 - 2.0*q_x2 + q_x3 + 1.0));
+    grad(3) = -(G.g_ks*(q_y1 - 2.0*q_y2 + q_y3 - 1.0));
+    grad(4) = -(G.g_ks*(q_x2 - 2.0*q_x3 + q_x4 + 1.0));
+    grad(5) = -(G.g_ks*(q_y2 - 2.0*q_y3 + q_y4 + 1.0));
+    grad(6) = -(G.g_ks*(q_x1 + q_x3 - 2.0*q_x4 - 1.0));
+    grad(7) = -(G.g_ks*(q_y1 + q_y3 - 2.0*q_y4 + 1.0));
+    hess(0, 0) = t0;
+    hess(0, 2) = -G.g_ks;
+    hess(0, 6) = -G.g_ks;
+    hess(1, 1) = t0;
+    hess(1, 3) = -G.g_ks;
+    hess(1, 7) = -G.g_ks;
+    hess(2, 0) = -G.g_ks;
+    hess(2, 2) = t0;
+    hess(2, 4) = -G.g_ks;
+    hess(3, 1) = -G.g_ks;
+    hess(3, 3) = t0;
+    hess(3, 5) = -G.g_ks;
+    hess(4, 2) = -G.g_ks;
+    hess(4, 4) = t0;
+    hess(4, 6) = -G.g_ks;
+    hess(5, 3) = -G.g_ks;
+    hess(5, 5) = t0;
+    hess(5, 7) = -G.g_ks;
+    hess(6, 0) = -G.g_ks;
+    hess(6, 4) = -G.g_ks;
+    hess(6, 6) = t0;
+    hess(7, 1) = -G.g_ks;
+    hess(7, 5) = -G.g_ks;
+    hess(7, 7) = t0;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    const double t__0 = t*G.w;
+    const double t0 = t*G.g_w;
     ro.setZero();
     dro.setZero();
     ddro.setZero();
-    ro(0) = t__0;
-    ro(1) = t__0;
-    ro(2) = t__0;
-    ro(3) = t__0;
-    dro(0) = G.w;
-    dro(1) = G.w;
-    dro(2) = G.w;
-    dro(3) = G.w;
+    ro(0) = t0;
+    ro(1) = t0;
+    ro(2) = t0;
+    ro(3) = t0;
+    dro(0) = G.g_w;
+    dro(1) = G.g_w;
+    dro(2) = G.g_w;
+    dro(3) = G.g_w;
   }
 
   // Desired configurations q_d of the PBVC and PBSC runs.
@@ -531,19 +560,19 @@ struct Model {
     r.setZero();
     switch (sigma) {
       case 0: {
-        const double t__0 = (1.0/4.0)*3.14159265358979323846;
-        r(0) = t__0;
-        r(1) = t__0;
-        r(2) = t__0;
-        r(3) = t__0;
+        const double t0 = (1.0/4.0)*3.14159265358979323846;
+        r(0) = t0;
+        r(1) = t0;
+        r(2) = t0;
+        r(3) = t0;
         break;
       }
       case 1: {
-        const double t__0 = (3.0/4.0)*3.14159265358979323846;
-        r(0) = t__0;
-        r(1) = t__0;
-        r(2) = t__0;
-        r(3) = t__0;
+        const double t0 = (3.0/4.0)*3.14159265358979323846;
+        r(0) = t0;
+        r(1) = t0;
+        r(2) = t0;
+        r(3) = t0;
         break;
       }
       default: break;
@@ -551,4 +580,4 @@ struct Model {
   }
 };
 
-}  // namespace pcdgen_systems::wmr_formation4
+}  // namespace pcdgen_sys_wmr_formation4
