@@ -239,6 +239,9 @@ namespace {
 ex evaluate(const ex& e, const GiNaC::exmap& at, CanonicalOrder& order) {
   if (const auto found = at.find(e); found != at.end()) return found->second.evalf();  // symbols, sin(a), ...
   if (GiNaC::is_a<GiNaC::symbol>(e)) return e;
+  // Exact numbers stay exact: an integer exponent made 2.0 would send (-0.3)^2 through the complex
+  // logarithm and leave an imaginary part of 1e-20.
+  if (GiNaC::is_a<GiNaC::numeric>(e)) return e;
   if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
     const bool sum = GiNaC::is_a<GiNaC::add>(e);
     ex value = sum ? 0 : 1;

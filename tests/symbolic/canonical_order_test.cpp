@@ -149,5 +149,16 @@ TEST(CanonicalOrder, EmittedCppAndTemporariesDoNotDependOnSymbolCreationOrder) {
   }
 }
 
+// Squares of negative sample values are real: exact exponents must not be turned into floats
+// (a float exponent goes through the complex logarithm and leaves an imaginary part ~1e-20).
+TEST(CanonicalOrder, EvaluationOfEvenPowersOfNegativeValuesIsReal) {
+  const symbol m("m"), r1("r1"), r2("r2");
+  const GiNaC::exmap at{{m, GiNaC::numeric(2)}, {r1, GiNaC::numeric(67, 100)}, {r2, GiNaC::numeric(-3, 10)}};
+  const ex v = canonical_evalf(m * pow(r1, 2) + m * pow(r2, 2), at);
+  ASSERT_TRUE(GiNaC::is_a<GiNaC::numeric>(v));
+  EXPECT_TRUE(GiNaC::ex_to<GiNaC::numeric>(v).is_real());
+  EXPECT_NEAR(GiNaC::ex_to<GiNaC::numeric>(v).to_double(), 2 * (0.67 * 0.67 + 0.09), 1e-15);
+}
+
 }  // namespace
 }  // namespace pcdgen
