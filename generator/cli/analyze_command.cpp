@@ -55,7 +55,7 @@ std::function<int()> add_analyze(CLI::App& app) {
     std::vector<std::string> outputs;
     if (!options->json.empty()) outputs.push_back(options->json);
     if (!options->markdown.empty()) outputs.push_back(options->markdown);
-    check_output_files(outputs);  // refuse them before the analysis, not after it
+    check_output_files(outputs, {options->spec});  // refuse them before the analysis, not after it
     std::optional<budget::Phase> phase(std::in_place, "reading");
     const Spec spec = read_spec_file(options->spec);
     phase.emplace("model");

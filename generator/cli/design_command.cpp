@@ -60,7 +60,7 @@ std::function<int()> add_design(CLI::App& app) {
     std::vector<std::string> outputs;
     for (const std::string* path : {&o->json, &o->markdown, &o->fragment, &o->write_spec})
       if (!path->empty()) outputs.push_back(*path);
-    check_output_files(outputs);  // refuse them before the design, not after it
+    check_output_files(outputs, {o->spec});  // refuse them before the design, not after it
     const Spec spec = read_spec_file(o->spec);
     const Model model = build_model(spec);
     const Decomposition d = decompose(model);

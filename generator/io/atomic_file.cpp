@@ -163,7 +163,16 @@ void write_in_place(const OutputTarget& target, const std::string& content) {
 
 }  // namespace
 
-void check_output_files(const std::vector<std::string>& paths) { resolve_output_targets(paths); }
+void check_output_files(const std::vector<std::string>& paths, const std::vector<std::string>& inputs) {
+  const std::vector<OutputTarget> targets = resolve_output_targets(paths);
+  for (const std::string& input : inputs) {
+    struct stat in {};
+    if (::stat(input.c_str(), &in) != 0 || !S_ISREG(in.st_mode)) continue;  // a pipe or /dev/stdin: nothing to protect
+    for (const OutputTarget& t : targets)
+      if (t.exists && !t.identity_is_directory && t.dev == in.st_dev && t.ino == in.st_ino)
+        throw OutputError(t.path + ": error: is the input spec " + input + ": pcdgen never writes over its input");
+  }
+}
 
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
   const budget::WriteGuard guard;  // the time-budget watchdog never stops the process mid-set

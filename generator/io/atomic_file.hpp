@@ -25,6 +25,8 @@ void write_file_atomically(const std::string& path, const std::string& content);
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 // The checks alone, for a command to refuse its outputs before long work (throws OutputError).
-void check_output_files(const std::vector<std::string>& paths);
+// An output that is one of the `inputs` (the spec, under any spelling or link) is refused too:
+// a report written over its own spec would destroy it.
+void check_output_files(const std::vector<std::string>& paths, const std::vector<std::string>& inputs = {});
 
 }  // namespace pcdgen

@@ -205,5 +205,13 @@ expect_output_error "/dev/null/gen/vertical_coin" "is not a directory" "$pcdgen"
 expect_output_error "$work/d.yaml" "same file" "$pcdgen" design "$spec" --json "$work/d.yaml" --fragment "$work/d.yaml" -q
 expect_output_error "$work/adir" "is a directory" "$pcdgen" design "$spec" --json "$work/d.json" --fragment "$work/adir" -q
 [ ! -e "$work/d.json" ] && [ ! -e "$work/d.yaml" ] || fail "design wrote a file although an output was refused"
+# An output naming the input spec (any spelling, a symbolic link) is refused and the spec kept.
+cp "$spec" "$work/own.yaml"
+ln -s own.yaml "$work/own-link.yaml"
+before=$(fingerprint "$work/own.yaml")
+expect_output_error "$work/./own.yaml" "is the input spec" "$pcdgen" analyze "$work/own.yaml" --no-design --json "$work/./own.yaml"
+expect_output_error "$work/own-link.yaml" "is the input spec" "$pcdgen" analyze "$work/own.yaml" --no-design --markdown "$work/own-link.yaml"
+expect_output_error "$work/own.yaml" "is the input spec" "$pcdgen" design "$work/own.yaml" --write-spec "$work/own.yaml" -q
+[ "$(fingerprint "$work/own.yaml")" = "$before" ] || fail "the input spec was changed"
 no_temporaries "$work"
 echo "output targets: all checks passed"
