@@ -10,10 +10,9 @@
 #include <cstring>
 #include <iostream>
 
+#include "io/budget.hpp"
 #include "io/output_target.hpp"
 #include "io/temporary_files.hpp"
-
-#include "io/budget.hpp"
 
 namespace pcdgen {
 
