@@ -151,6 +151,12 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
 
 }  // namespace
 
+// Singular seeds its random generator from the clock, and minAssGTZ's random changes of
+// coordinates then pick different (equivalent) components and bases from one second to the next,
+// so that two runs of the same spec could print different reports. A fixed seed makes every run
+// take the same path (determinism_test caught this at a second boundary).
+const std::vector<std::string> singular_command{"Singular", "-q", "--no-rc", "--no-warn", "-t", "--random=20170101"};
+
 bool rank_never_drops(const Model& model, const RankDropProblem& problem) {
   Prepared p;
   prepare(model, problem, p);
@@ -200,7 +206,7 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
   std::string failure;
   if (count > 0) {
     const SubprocessResult run =
-        run_subprocess({"Singular", "-q", "--no-rc", "--no-warn", "-t"}, script, {options.seconds, 4096});
+        run_subprocess(singular_command, script, {options.seconds, 4096});
     if (!run.started)
       failure = "Singular could not be run (" + run.error + "; scripts/install-deps.sh installs it)";
     else if (run.timed_out)
@@ -241,8 +247,7 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
     p.result.reason = note;
   }
   if (!doubtful.empty()) {
-    const SubprocessResult run = run_subprocess({"Singular", "-q", "--no-rc", "--no-warn", "-t"},
-                                                radical_script + "quit;\n", {options.seconds, 4096});
+    const SubprocessResult run = run_subprocess(singular_command, radical_script + "quit;\n", {options.seconds, 4096});
     const std::map<int, RawResult> radical = parse_output(run.output);
     // Replace from the back, so that earlier positions stay valid.
     for (auto d = doubtful.rbegin(); d != doubtful.rend(); ++d) {

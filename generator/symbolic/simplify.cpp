@@ -228,6 +228,21 @@ ZeroTest zero_test_impl(const ex& e, bool classify) {
   return {ZeroVerdict::nonzero, ""};
 }
 
+// factor() with every irreducible factor expanded: factor() may return a factor collected in one
+// variable, and which one depends on GiNaC's hash order, so that one run printed
+// m*(dr1*r1 + dr2*(r2 - 1)) and the next m*(dr1*r1 - dr2 + dr2*r2). Expanded factors are unique.
+ex factor_expanded(const ex& polynomial) {
+  const ex f = GiNaC::factor(polynomial);
+  auto expand_factor = [](const ex& g) {
+    if (GiNaC::is_a<GiNaC::power>(g)) return GiNaC::pow(g.op(0).expand(), g.op(1));
+    return g.expand();
+  };
+  if (!GiNaC::is_a<GiNaC::mul>(f)) return expand_factor(f);
+  ex out = 1;
+  for (std::size_t i = 0; i < f.nops(); ++i) out *= expand_factor(f.op(i));
+  return out;
+}
+
 }  // namespace
 
 ex expand_trig(const ex& e) {
@@ -267,10 +282,12 @@ ex simplify(const ex& e) {
   // (factor() is costly on large inputs; small entries, up to 600 characters, are where it helps
   // readability.)
   // factor() needs polynomials over the rationals: other functions (sqrt, exp, ...) become symbols.
+  // It is given the expanded numerator and denominator (normal()'s partly factored form would be
+  // factored factor by factor).
   if (expression_size(out) <= 600) {
     GiNaC::exmap atoms;
-    const ex polynomial = GiNaC::normal(rational).to_rational(atoms);
-    const ex factored = GiNaC::factor(polynomial).subs(atoms).subs(trig.back());
+    const ex n = num.to_rational(atoms).expand(), d = den.to_rational(atoms).expand();
+    const ex factored = (factor_expanded(n) / factor_expanded(d)).subs(atoms).subs(trig.back());
     if (expression_size(factored) < expression_size(out)) out = factored;
   }
   return out;

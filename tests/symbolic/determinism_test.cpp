@@ -4,6 +4,7 @@
 // (Separate processes with address-space randomisation: tests/cli/determinism_cli_test.sh.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <string>
 
@@ -47,6 +48,19 @@ std::map<std::string, std::string> run_pipeline(const std::string& spec_path, bo
   return out;
 }
 
+// The first line where two texts part, to say in a failure what differs.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::size_t line = 1, start = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i] != b[i]) {
+      const auto end_of = [&](const std::string& t) { return t.substr(start, t.find('\n', start) - start); };
+      return "line " + std::to_string(line) + ": \"" + end_of(a) + "\" then \"" + end_of(b) + "\"";
+    }
+    if (a[i] == '\n') ++line, start = i + 1;
+  }
+  return "one text is a prefix of the other";
+}
+
 void expect_same_twice(const std::string& spec, bool with_control) {
   const std::string path = std::string(PCDGEN_SOURCE_DIR) + "/" + spec;
   const auto first = run_pipeline(path, with_control);
@@ -55,7 +69,8 @@ void expect_same_twice(const std::string& spec, bool with_control) {
   for (const auto& [name, text] : first) {
     ASSERT_TRUE(second.count(name)) << name;
     EXPECT_FALSE(text.empty()) << name;
-    EXPECT_TRUE(text == second.at(name)) << spec << ": " << name << " differs between two runs in one process";
+    EXPECT_TRUE(text == second.at(name)) << spec << ": " << name << " differs between two runs in one process, at "
+                                     << first_difference(text, second.at(name));
   }
 }
 
