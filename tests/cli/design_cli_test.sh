@@ -2,11 +2,7 @@
 # `pcdgen design` through the real command line: the report, JSON and spec fragment, a quiet
 # Ipopt, a fragment that reads back as a valid spec, and refusals without partial output.
 set -euo pipefail
-pcdgen=$1
-top=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/common.sh"
 
 "$pcdgen" design "$top/systems/vertical_coin.yaml" --fragment "$work/frag.yaml" --json "$work/d.json" \
   > "$work/out.md" 2> "$work/err.txt" || fail "design failed: $(cat "$work/err.txt")"

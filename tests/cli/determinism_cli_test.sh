@@ -3,11 +3,7 @@
 # on (as any program runs; pcdgen no longer turns it off), and once with it off (setarch -R), must
 # write the same bytes every time: reports, design and generated code.
 set -euo pipefail
-pcdgen=$1
-top=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$(dirname "$0")/common.sh"
 
 [ "$(cat /proc/sys/kernel/randomize_va_space 2>/dev/null || echo 0)" != 0 ] ||
   echo "note: the kernel has ASLR off; the runs differ only in what setarch changes"

@@ -4,15 +4,8 @@
 # pair of outputs checked whole before either is touched, empty names refused, located errors
 # with exit 1, and no temporary left behind on success or failure.
 set -uo pipefail
-pcdgen=$1
-top=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/common.sh"
 chmod 755 "$work"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
 spec="$top/systems/vertical_coin.yaml"
 # As root a broken pcdgen could replace the system's /dev/null: use private nodes of the same
 # devices (null: 1,3; full: 1,7) then, and /dev/fd/1 (in /proc, which cannot be replaced) for

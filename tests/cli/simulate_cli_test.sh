@@ -2,12 +2,8 @@
 # `pcdgen simulate` and `pcdgen generate` through the real command line: output files and their
 # columns, the build cache, refusal of β ≠ 0 and of bad input without partial output.
 set -euo pipefail
-pcdgen=$1
-top=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/common.sh"
 export PCDGEN_CACHE_DIR="$work/cache"
-fail() { echo "FAIL: $*"; exit 1; }
 
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller pbvc --t-final 10 --out "$work/out" -q > "$work/first.txt" 2> "$work/first.err"
 grep -q "converged = yes" "$work/first.txt" || fail "coin PBVC did not converge in 10 s: $(cat "$work/first.txt")"

@@ -5,15 +5,11 @@
 # no embedded command may run (no PWNED file anywhere). When gnuplot fails, standard output must
 # not claim a PNG.
 set -euo pipefail
-pcdgen=$1
-top=$2
+source "$(dirname "$0")/common.sh"
 export PCDGEN_TEST_PREBUILT=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
 mkdir "$work/tmp" "$work/cwd"
 export TMPDIR="$work/tmp" CXX="$top/tests/cli/copying_cxx.sh" PCDGEN_CACHE_DIR="$work/cache"
 spec="$top/systems/vertical_coin.yaml"
-fail() { echo "FAIL: $*"; exit 1; }
 command -v gnuplot > /dev/null || { echo "gnuplot is not installed: skipped"; exit 0; }
 
 names=("o'brien" "q'

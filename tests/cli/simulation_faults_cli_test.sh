@@ -5,15 +5,8 @@
 # state overflows (a non-finite fault), and with a bound below the initial state the fault is at
 # t = 0 with the spec's q0.
 set -uo pipefail
-pcdgen=$1
-top=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/common.sh"
 export PCDGEN_CACHE_DIR="$work/cache"
-fail() {
-  echo "FAIL: $*"
-  exit 1
-}
 sed -e '/^  actuators:/,+2d' -e 's/bs: 10,/bs: 1e200,/' -e 's/^system: vertical_coin/system: coin_absurd/' \
   "$top/systems/vertical_coin.yaml" > "$work/coin_absurd.yaml"
 grep -q "bs: 1e200" "$work/coin_absurd.yaml" && ! grep -q "torque_limit" "$work/coin_absurd.yaml" ||

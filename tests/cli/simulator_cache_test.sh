@@ -6,16 +6,12 @@
 # simulator and remove the temporary files. Builds go through tests/cli/copying_cxx.sh (each
 # entry compiled for real once, then copied) and are counted in $work/compiles.
 set -euo pipefail
-pcdgen=$1
-top=$2
+source "$(dirname "$0")/common.sh"
 export PCDGEN_TEST_PREBUILT=$3
-work=$(mktemp -d)
-trap 'chmod -R u+rwx "$work" 2> /dev/null; rm -rf "$work"' EXIT
 mkdir "$work/tmp"
 export TMPDIR="$work/tmp" CXX="$top/tests/cli/copying_cxx.sh" PCDGEN_TEST_COMPILES="$work/compiles"
 export PCDGEN_CACHE_DIR="$work/cache"
 spec="$top/systems/vertical_coin.yaml"
-fail() { echo "FAIL: $*"; exit 1; }
 compiles() { [ -f "$work/compiles" ] && wc -l < "$work/compiles" || echo 0; }
 run() { "$pcdgen" simulate "$spec" --t-final 0.5 --no-plot "$@"; }
 tmp_is_empty() { [ -z "$(ls -A "$work/tmp")" ] || fail "temporary files left in TMPDIR: $(ls -A "$work/tmp")"; }
