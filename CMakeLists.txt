@@ -23,6 +23,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
+# Unity builds: each target's sources are compiled in batches of 8, which halves the build (4m56
+# -> 2m48 for pcdgen_core on 2 cores): most of its time is the same Eigen, GiNaC and fmt templates
+# instantiated again in every file. PCDGEN_UNITY=OFF compiles file by file, which is how a missing
+# include or a name two files both define is found (docs/testing.md).
+option(PCDGEN_UNITY "compile each target's sources in batches (faster builds)" ON)
+if(PCDGEN_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 # Sanitized build (docs/testing.md): everything, the tests and the code they compile included,
 # under ASan + UBSan, any UB fatal. Use a build directory of its own (build-asan).
 option(PCDGEN_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -5,6 +5,7 @@ include(GoogleTest)
 function(pcdgen_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE pcdgen_core GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/
   target_compile_definitions(${name} PRIVATE
     PCDGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PCDGEN_BINARY="$<TARGET_FILE:pcdgen>")

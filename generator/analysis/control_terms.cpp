@@ -13,8 +13,6 @@ namespace {
 using GiNaC::ex;
 using GiNaC::matrix;
 
-const GiNaC::symbol& sym(const ex& e) { return GiNaC::ex_to<GiNaC::symbol>(e); }
-
 // A shape coordinate is an angle when it enters M, As and τ only through sin and cos: the
 // dynamics are then 2π-periodic in it, and targets are compared modulo 2π.
 bool enters_only_through_trig(const ex& e, const ex& x) {
@@ -88,7 +86,7 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   GiNaC::exmap zero_inputs;
   for (const auto& u : model.inputs) zero_inputs[u.symbol] = 0;
   for (unsigned i = 0; i < n; ++i) {
-    for (unsigned j = 0; j < ni; ++j) t.B(i, j) = simplify(model.tau(i, 0).diff(sym(model.inputs[j].symbol)));
+    for (unsigned j = 0; j < ni; ++j) t.B(i, j) = simplify(model.tau(i, 0).diff(as_symbol(model.inputs[j].symbol)));
     t.tau0(i, 0) = simplify(model.tau(i, 0).subs(zero_inputs));
   }
   t.StB = simplify_matrix(d.S.transpose().mul(t.B));
@@ -101,15 +99,15 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
                                     rr.pivot_columns.size(), t.StB.rows()));
   const auto q = model.q();
   t.grad_V = matrix(n, 1);
-  for (unsigned i = 0; i < n; ++i) t.grad_V(i, 0) = simplify(model.V.diff(sym(q[i])));
+  for (unsigned i = 0; i < n; ++i) t.grad_V(i, 0) = simplify(model.V.diff(as_symbol(q[i])));
 
   const ControlGoal& c = model.control;
   t.phi_s = c.phi_s;
   t.grad_phi = matrix(ns, 1);
   t.hess_phi = matrix(ns, ns);
   for (unsigned i = 0; i < ns; ++i) {
-    t.grad_phi(i, 0) = simplify(c.phi_s.diff(sym(q[i])));
-    for (unsigned j = 0; j < ns; ++j) t.hess_phi(i, j) = simplify(t.grad_phi(i, 0).diff(sym(q[j])));
+    t.grad_phi(i, 0) = simplify(c.phi_s.diff(as_symbol(q[i])));
+    for (unsigned j = 0; j < ns; ++j) t.hess_phi(i, j) = simplify(t.grad_phi(i, 0).diff(as_symbol(q[j])));
   }
   t.ro = matrix(nr, 1), t.dro = matrix(nr, 1), t.ddro = matrix(nr, 1);
   for (unsigned i = 0; i < nr; ++i) {

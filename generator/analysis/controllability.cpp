@@ -27,8 +27,6 @@ unsigned generic_rank(const std::vector<std::vector<ex>>& cols, unsigned rows) {
   return static_cast<unsigned>(row_reduce(columns_to_matrix(cols, rows).transpose()).pivot_columns.size());
 }
 
-const GiNaC::symbol& sym(const ex& e) { return GiNaC::ex_to<GiNaC::symbol>(e); }
-
 // Lemma 3 on one block: the columns of Ds and their r-derivatives of increasing order.
 // A block's rank condition with its singular sets still to be computed: one problem per order at
 // which the span has full rank (-1 elsewhere), solved for all blocks in one batch.
@@ -80,7 +78,7 @@ PendingRank lemma3_block(const Model& model, const Decomposition& d, const Block
         std::vector<ex> dv;
         bool nonzero = false;
         for (const auto& e : v) {
-          dv.push_back(simplify(e.diff(sym(model.r[r].symbol))));
+          dv.push_back(simplify(e.diff(as_symbol(model.r[r].symbol))));
           nonzero |= !dv.back().is_zero();
         }
         if (nonzero) next.push_back(dv);
@@ -138,7 +136,7 @@ PendingRank chow_block(const Model& model, const Decomposition& d, const Block& 
     for (unsigned i = 0; i < n; ++i) {
       ex e = 0;
       for (unsigned k = 0; k < n; ++k) {
-        const auto& qk = sym(q[q_idx[k]]);
+        const auto& qk = as_symbol(q[q_idx[k]]);
         if (!X[k].is_zero() && Y[i].has(qk)) e += Y[i].diff(qk) * X[k];
         if (!Y[k].is_zero() && X[i].has(qk)) e -= X[i].diff(qk) * Y[k];
       }

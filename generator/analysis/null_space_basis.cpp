@@ -65,12 +65,12 @@ bool nonzero_on_bounds(const ex& e, const Model& model, const Block& block) {
   }
 }
 
-struct Verdict {
+struct BasisJudgement {
   BasisValidity validity = BasisValidity::not_proved;
   std::string reason;
 };
 
-Verdict judge(const matrix& Ds, const Model& model, const Block& block) {
+BasisJudgement judge(const matrix& Ds, const Model& model, const Block& block) {
   const unsigned rows = Ds.rows(), k = Ds.cols();
   std::vector<std::string> names;
   for (unsigned i : block.s) names.push_back(model.s[i].name);
@@ -124,7 +124,7 @@ BasisChoice choose_null_space(const matrix& A, const Model& model, const Block& 
   BasisChoice best;
   best.Ds = null_space(A);
   best.pivots = rr.pivot_columns;
-  Verdict v = judge(best.Ds, model, block);
+  BasisJudgement v = judge(best.Ds, model, block);
   best.validity = v.validity, best.reason = v.reason;
   if (best.validity == BasisValidity::everywhere) return best;
   // Other pivot sets, in order; the default's own set is skipped.
@@ -134,7 +134,7 @@ BasisChoice choose_null_space(const matrix& A, const Model& model, const Block& 
     if (pivots == sorted) return true;
     const matrix Ds = null_space_with_pivots(A, pivots);
     if (Ds.rows() == 0) return true;
-    const Verdict w = judge(Ds, model, block);
+    const BasisJudgement w = judge(Ds, model, block);
     if (w.validity == BasisValidity::not_proved) return true;
     if (best.validity == BasisValidity::not_proved || w.validity == BasisValidity::everywhere) {
       best.Ds = Ds, best.pivots = pivots, best.validity = w.validity, best.reason = w.reason;

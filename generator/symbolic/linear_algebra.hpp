@@ -7,6 +7,9 @@
 
 namespace pcdgen {
 
+// A coordinate held as an ex, as the symbol GiNaC's diff() takes.
+inline const GiNaC::symbol& as_symbol(const GiNaC::ex& e) { return GiNaC::ex_to<GiNaC::symbol>(e); }
+
 struct RowReduction {
   GiNaC::matrix reduced;                 // reduced row echelon form (pivot rows first)
   std::vector<unsigned> pivot_columns;   // one per independent row

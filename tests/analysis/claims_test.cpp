@@ -8,6 +8,7 @@
 #include "model/build_model.hpp"
 #include "spec/spec_reader.hpp"
 #include "symbolic/simplify.hpp"
+#include "support/model_lookup.hpp"
 
 namespace pcdgen {
 namespace {
@@ -20,12 +21,7 @@ Model load(const std::string& relative) {
   return build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/" + relative));
 }
 
-ex param(const Model& m, const std::string& name) {
-  for (const auto& p : m.parameters)
-    if (p.name.name == name) return p.name.symbol;
-  ADD_FAILURE() << "no parameter " << name;
-  return 0;
-}
+using test::parameter_symbol;
 
 Claim fresh_claim() {
   Claim c;
@@ -59,7 +55,7 @@ GiNaC::numeric parse_number(const std::string& text) {
 
 TEST(Claims, AFalseClaimIsRefutedWithAnExactWitness) {
   const Model model = load("systems/wmr.yaml");
-  const ex th = model.r[0].symbol, m = param(model, "m"), d = param(model, "d");
+  const ex th = model.r[0].symbol, m = parameter_symbol(model, "m"), d = parameter_symbol(model, "d");
   // A false "symmetry": the residual m d cos θ − m d sin θ is not identically zero.
   GiNaC::matrix residual(1, 1);
   residual(0, 0) = m * d * cos(th) - m * d * sin(th);

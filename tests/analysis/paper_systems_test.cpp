@@ -6,6 +6,7 @@
 #include "model/build_model.hpp"
 #include "spec/spec_reader.hpp"
 #include "symbolic/simplify.hpp"
+#include "support/model_lookup.hpp"
 
 namespace pcdgen {
 namespace {
@@ -32,12 +33,7 @@ Analysed analyse_text(const std::string& text) {
   return {std::move(model), std::move(d)};
 }
 
-ex param(const Model& m, const std::string& name) {
-  for (const auto& p : m.parameters)
-    if (p.name.name == name) return p.name.symbol;
-  ADD_FAILURE() << "no parameter " << name;
-  return 0;
-}
+using test::parameter_symbol;
 
 // Column `col` of D is a nonzero multiple of `expected` (all 2x2 minors vanish).
 void expect_proportional(const GiNaC::matrix& D, unsigned col, const std::vector<ex>& expected) {
@@ -93,7 +89,7 @@ TEST(PaperSystems, EveryPaperSystemIsProvedWithTheNormalisedBasis) {
 
 TEST(PaperSystems, HoppingRobotNullSpaceAndInertias) {
   const Analysed a = analyse_file("hopping_robot.yaml");
-  const ex Ib = param(a.model, "Ib"), ml = param(a.model, "ml"), l = a.model.r[0].symbol;
+  const ex Ib = parameter_symbol(a.model, "Ib"), ml = parameter_symbol(a.model, "ml"), l = a.model.r[0].symbol;
   expect_proportional(a.d.Ds, 0, {ml * pow(l, 2), -Ib});  // Sec. V-A: Ds = [ml l²; −Ib]/It
   // With Ds = [ml l²; −Ib] exactly: Hs = DsᵀM1Ds = Ib ml l² (Ib + ml l²); Hr = M3 = ml.
   EXPECT_TRUE(is_zero_exactly(a.d.Hs(0, 0) - Ib * ml * pow(l, 2) * (Ib + ml * pow(l, 2))));
@@ -107,16 +103,16 @@ TEST(PaperSystems, HoppingRobotNullSpaceAndInertias) {
 
 TEST(PaperSystems, VerticalCoinNullSpace) {
   const Analysed a = analyse_file("vertical_coin.yaml");
-  const ex rho = param(a.model, "rho"), th = a.model.r[0].symbol;
+  const ex rho = parameter_symbol(a.model, "rho"), th = a.model.r[0].symbol;
   expect_proportional(a.d.Ds, 0, {rho * cos(th), rho * sin(th), 1});  // Sec. V-B
-  EXPECT_TRUE(is_zero_exactly(a.d.Hs(0, 0) - (param(a.model, "m") * pow(rho, 2) + param(a.model, "J"))));
+  EXPECT_TRUE(is_zero_exactly(a.d.Hs(0, 0) - (parameter_symbol(a.model, "m") * pow(rho, 2) + parameter_symbol(a.model, "J"))));
   for (unsigned i = 0; i < 4; ++i)
     for (unsigned j = 0; j < 4; ++j) EXPECT_TRUE(a.d.C(i, j).is_zero());  // constant M: C = 0
 }
 
 TEST(PaperSystems, WmrInertiaIsEquation34AndM2tDsVanishes) {
   const Analysed a = analyse_file("wmr.yaml");
-  const ex m = param(a.model, "m"), d = param(a.model, "d"), I = param(a.model, "Ic"), th = a.model.r[0].symbol;
+  const ex m = parameter_symbol(a.model, "m"), d = parameter_symbol(a.model, "d"), I = parameter_symbol(a.model, "Ic"), th = a.model.r[0].symbol;
   const GiNaC::matrix M34 = {
       {m, 0, -m * d * sin(th)}, {0, m, m * d * cos(th)}, {-m * d * sin(th), m * d * cos(th), I + m * pow(d, 2)}};
   for (unsigned i = 0; i < 3; ++i)
@@ -158,7 +154,7 @@ coordinates: {s: [x, y], r: [theta]}
 kinetic_energy: m/2*(dx^2 + dy^2) + a*dx*dtheta + Ic/2*dtheta^2
 constraints: [sin(theta)*dx - cos(theta)*dy]
 )");
-  const ex m = param(a.model, "m"), c = param(a.model, "a"), th = a.model.r[0].symbol;
+  const ex m = parameter_symbol(a.model, "m"), c = parameter_symbol(a.model, "a"), th = a.model.r[0].symbol;
   EXPECT_FALSE(a.d.beta_zero);
   EXPECT_EQ(a.d.beta_verdict, Truth::no);  // refuted with a witness, not merely undecided
   ASSERT_EQ(a.d.beta_nonzero.size(), 1u);
