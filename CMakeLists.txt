@@ -36,6 +36,7 @@ endif()
 # Sanitized build (docs/testing.md): everything, the tests and the code they compile included,
 # under ASan + UBSan, any UB fatal. Use a build directory of its own (build-asan).
 option(PCDGEN_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCDGEN_ALL_GENERATED_CODE_TESTS "build every test that compiles generated code (tests/generated_code)" ON)
 if(PCDGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -43,7 +43,7 @@ bool queue_span(const Model& model, const std::vector<std::vector<ex>>& span, un
     pending.problem.push_back(-1);
     return false;
   }
-  RankDropProblem problem{span, dimension, b.r, label};
+  RankDropProblem problem{span, dimension, b.r, label, {}, 0};
   const bool never = rank_never_drops(model, problem);
   pending.problem.push_back(static_cast<int>(batch.size()));
   batch.push_back(std::move(problem));
@@ -240,7 +240,7 @@ Controllability analyse_controllability(const Model& model, const Decomposition&
     for (std::size_t j = 0; j < b.s.size(); ++j)
       for (unsigned row : b.rows) columns[j].push_back(model.constraint_s(row, b.s[j]));
     constraint_problem.push_back(static_cast<int>(batch.size()));
-    batch.push_back({columns, static_cast<unsigned>(b.rows.size()), b.r, labels.back()});
+    batch.push_back({columns, static_cast<unsigned>(b.rows.size()), b.r, labels.back(), {}, 0});
   }
   const std::vector<ZeroSet> solved = rank_drop_sets(model, batch, zero_sets);
   bool l3 = true, ch = true;

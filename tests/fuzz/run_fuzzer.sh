@@ -7,7 +7,7 @@
 # tests/fuzz/findings/ (docs/testing.md).
 #
 #   tests/fuzz/run_fuzzer.sh BUILD SOURCE_DIR [SECONDS]
-# BUILD must be configured with -DPCDGEN_FUZZ=ON (clang), e.g. build-fuzz of .ci/run.
+# BUILD must be configured with -DPCDGEN_FUZZ=ON (clang), e.g. build-san of .ci/run.
 set -euo pipefail
 build=$1 source=$2 seconds=${3:-60}
 findings=$build/fuzz-findings

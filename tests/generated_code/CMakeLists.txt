@@ -21,10 +21,19 @@ function(generated_system_test target system include_dir prefix)
   gtest_discover_tests(${target} TEST_PREFIX "${prefix}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(system hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3)
+# PCDGEN_ALL_GENERATED_CODE_TESTS=OFF (the sanitized CI build): the vertical coin, the runtime's
+# actuator model and its fault reports only. The tests below compile Eigen-heavy generated code
+# and take most of a full build; the generated code is the user's program, and its other tests run
+# in the Release build.
+set(generated_systems hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3)
+if(NOT PCDGEN_ALL_GENERATED_CODE_TESTS)
+  set(generated_systems vertical_coin)
+endif()
+foreach(system ${generated_systems})
   generated_system_test(generated_${system}_test ${system} ${PROJECT_SOURCE_DIR}/generated ${system})
 endforeach()
 
+if(PCDGEN_ALL_GENERATED_CODE_TESTS)
 # The same tests with the allocation factorised at run time (LU for a square SᵀB), the path
 # systems take whose SᵀB does not split into small blocks.
 foreach(system vertical_coin wmr_formation4)
@@ -49,12 +58,15 @@ target_link_libraries(paper_scenarios_test PRIVATE pcdgen::runtime GTest::gtest_
 target_compile_options(paper_scenarios_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(paper_scenarios_test DISCOVERY_TIMEOUT 60)
 
+endif()
+
 # The runtime's actuator model on its own (runtime/pcdgen/actuators.hpp).
 add_executable(actuators_test actuators_test.cpp)
 target_link_libraries(actuators_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(actuators_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(actuators_test DISCOVERY_TIMEOUT 60)
 
+if(PCDGEN_ALL_GENERATED_CODE_TESTS)
 # A closed loop through tight actuators: the spec is generated at build time, like the factorised
 # headers above.
 set(actuated_dir ${CMAKE_CURRENT_BINARY_DIR}/actuated)
@@ -75,6 +87,8 @@ target_include_directories(monte_carlo_test PRIVATE ${PROJECT_SOURCE_DIR}/genera
 target_link_libraries(monte_carlo_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(monte_carlo_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(monte_carlo_test DISCOVERY_TIMEOUT 60)
+
+endif()
 
 # Simulation faults (divergence, NaN in state or input, constraint drift) reported with time and
 # state, and a CSV of finite rows only.
