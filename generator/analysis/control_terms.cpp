@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "analysis/numeric.hpp"
-#include "model/build_model.hpp"
+#include "spec/diagnostic.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
 

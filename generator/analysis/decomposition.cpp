@@ -11,7 +11,7 @@
 
 #include "analysis/numeric.hpp"
 #include "analysis/witness.hpp"
-#include "model/build_model.hpp"
+#include "spec/diagnostic.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
 #include "symbolic/text.hpp"

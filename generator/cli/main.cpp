@@ -5,7 +5,6 @@
 #include "cli/commands.hpp"
 #include "io/atomic_file.hpp"
 #include "io/budget.hpp"
-#include "model/build_model.hpp"
 #include "spec/diagnostic.hpp"
 
 int main(int argc, char** argv) {

@@ -17,12 +17,6 @@ namespace {
 
 using GiNaC::ex;
 
-std::string join_messages(const std::vector<SpecError>& errors) {
-  std::string out;
-  for (const auto& e : errors) out += (out.empty() ? "" : "\n") + std::string(e.what());
-  return out;
-}
-
 // Symbols of one agent (or of the single system): coordinates, velocities, parameters, inputs.
 struct AgentSymbols {
   std::vector<NamedSymbol> s, r, ds, dr, inputs;
@@ -936,9 +930,6 @@ class Builder {
 };
 
 }  // namespace
-
-SpecErrors::SpecErrors(std::vector<SpecError> errors)
-    : std::runtime_error(join_messages(errors)), errors_(std::move(errors)) {}
 
 Model build_model(const Spec& spec) { return Builder(spec).build(); }
 

@@ -2,22 +2,13 @@
 // Spec -> Model: parses every expression, derives M from the kinetic energy (or takes it as
 // given), splits the Pfaffian rows into their action on s, stacks agents, and enforces the
 // structure of the paper's Sec. II. Each violation is a SpecError at the spec location it is
-// about; all of them are collected and thrown together so a user fixes a file in one pass.
-#include <vector>
-
+// about; all of them are collected and thrown together (SpecErrors, spec/diagnostic.hpp) so a
+// user fixes a file in one pass.
 #include "model/model.hpp"
+#include "spec/diagnostic.hpp"
 #include "spec/spec.hpp"
 
 namespace pcdgen {
-
-class SpecErrors : public std::runtime_error {
- public:
-  explicit SpecErrors(std::vector<SpecError> errors);
-  const std::vector<SpecError>& errors() const { return errors_; }
-
- private:
-  std::vector<SpecError> errors_;
-};
 
 Model build_model(const Spec& spec);
 

@@ -29,6 +29,12 @@ std::string shorten(const std::string& message) {
   return elide_middle(out, 1000);
 }
 
+std::string join_messages(const std::vector<SpecError>& errors) {
+  std::string out;
+  for (const auto& e : errors) out += (out.empty() ? "" : "\n") + std::string(e.what());
+  return out;
+}
+
 }  // namespace
 
 std::string escape_control(const std::string& text) {
@@ -80,6 +86,9 @@ SpecError::SpecError(SourceLocation where, const std::string& message)
     : std::runtime_error(where.str() + ": error: " + shorten(escape_control(message))),
       where_(std::move(where)),
       message_(shorten(escape_control(message))) {}
+
+SpecErrors::SpecErrors(std::vector<SpecError> errors)
+    : std::runtime_error(join_messages(errors)), errors_(std::move(errors)) {}
 
 SourceLocation location_of(const ExprText& text, std::size_t offset) {
   if (offset < text.positions.size() && text.positions[offset].first > 0)

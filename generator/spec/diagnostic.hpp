@@ -6,6 +6,7 @@
 // characters (the middle elided with "…"), so a 200 KB expression is not repeated in full.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pcdgen {
 
@@ -34,6 +35,17 @@ class SpecError : public std::runtime_error {
  private:
   SourceLocation where_;
   std::string message_;
+};
+
+// All the errors found in one pass over a spec (model building, decomposition, control terms),
+// thrown together so a user fixes a file at once; what() is one diagnostic per line.
+class SpecErrors : public std::runtime_error {
+ public:
+  explicit SpecErrors(std::vector<SpecError> errors);
+  const std::vector<SpecError>& errors() const { return errors_; }
+
+ private:
+  std::vector<SpecError> errors_;
 };
 
 }  // namespace pcdgen
