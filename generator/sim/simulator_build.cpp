@@ -26,7 +26,7 @@ namespace {
 
 const std::vector<std::string> kFlags = {"-std=c++20", "-O2", "-DNDEBUG", "-Wall", "-Wextra", "-Wpedantic"};
 
-std::string joined(const std::vector<std::string>& words) {
+std::string command_line(const std::vector<std::string>& words) {
   std::string out;
   for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
   return out;
@@ -55,7 +55,7 @@ std::string compiler_identity(const std::vector<std::string>& cxx) {
   options.limits = {60, 0};
   const SubprocessResult r = run_process(argv, "", options);
   if (!r.started)
-    throw std::runtime_error("cannot run the compiler '" + joined(cxx) + "' (set CXX to choose another): " + r.error);
+    throw std::runtime_error("cannot run the compiler '" + command_line(cxx) + "' (set CXX to choose another): " + r.error);
   return r.output;
 }
 
@@ -97,7 +97,7 @@ void compile(const std::string& entry, const std::vector<std::string>& cxx, cons
     std::error_code ec;
     fs::remove(built, ec);
     const std::string how = !r.started ? r.error : r.exit_code >= 0 ? "exit " + std::to_string(r.exit_code) : r.error;
-    throw std::runtime_error("compiling the simulator failed (" + how + "): " + joined(argv) + "\n" + read_text(log));
+    throw std::runtime_error("compiling the simulator failed (" + how + "): " + command_line(argv) + "\n" + read_text(log));
   }
   install_binary(entry, built);
 }
@@ -116,7 +116,7 @@ std::vector<std::string> compiler_command() {
 SimulatorBuild build_simulator(const std::string& system, const EmittedFiles& files, const std::string& main_source,
                                bool quiet) {
   const std::vector<std::string> cxx = compiler_command();
-  std::string key_material = joined(cxx) + "\n" + compiler_identity(cxx) + "\n" + joined(kFlags) + "\n" +
+  std::string key_material = command_line(cxx) + "\n" + compiler_identity(cxx) + "\n" + command_line(kFlags) + "\n" +
                              runtime_fingerprint() + "\n" + main_source;
   for (const auto& [path, content] : files) key_material += path + "\n" + content;
 
