@@ -20,6 +20,11 @@ add_library(pcdgen_core STATIC
   analysis/singular_script.cpp
   model/model.cpp
   model/build_model.cpp
+  model/build_names.cpp
+  model/build_mechanics.cpp
+  model/build_agents.cpp
+  model/build_control.cpp
+  model/build_setup.cpp
   analysis/blocks.cpp
   analysis/numeric.cpp
   analysis/decomposition.cpp

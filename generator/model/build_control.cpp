@@ -1,0 +1,176 @@
+// The control goal: gains, targets, the potential phi_s (given, formation eq. 36, or quadratic),
+// and the PBVC and PBSC settings.
+#include "model/builder.hpp"
+
+#include <fmt/format.h>
+
+namespace pcdgen {
+namespace model_building {
+
+void Builder::read_gains() {
+  for (const auto& g : spec_.control.gains)
+    model_.control.gains.push_back(
+        {NamedSymbol{g.name.text, GiNaC::symbol(g.name.text), g.name.where}, g.value, "", "", 0});
+}
+
+void Builder::read_control() {
+  const Control& c = spec_.control;
+  ControlGoal& goal = model_.control;
+  goal.present = c.present;
+  goal.where = c.where;
+  if (!c.present) return;
+  goal.gain_lists = c.gain_lists;
+  goal.pbsc_delta_m = c.pbsc.delta_m, goal.pbsc_eps_v = c.pbsc.eps_v, goal.pbsc_eps_r = c.pbsc.eps_r;
+  goal.pbsc_separation = c.pbsc.separation;
+  goal.pbsc_eps_dr = c.pbsc.eps_dr, goal.pbsc_settle = c.pbsc.settle;
+  const unsigned n = model_.n(), ns = model_.ns();
+  goal.target_given.assign(n, false);
+  goal.target = coordinate_values(c.target, "control.target", std::vector<ex>(n, 0), &goal.target_given, false);
+  auto overrides = [&](const std::vector<Parameter>& given, const char* what) {
+    std::vector<std::pair<std::string, double>> out;
+    for (const auto& g : given) {
+      bool known = false;
+      for (const auto& existing : goal.gains) known |= existing.name.name == g.name.text;
+      if (!known || g.name.text == "bs" || g.name.text == "kp" || g.name.text == "kd")
+        error(g.name.where,
+              fmt::format("{}: '{}' must be a scalar gain of control.gains (not bs, kp or kd)", what, g.name.text));
+      out.emplace_back(g.name.text, g.value);
+    }
+    return out;
+  };
+  goal.pbvc_gains = overrides(c.pbvc.gains, "control.pbvc.gains");
+  goal.pbsc_gains = overrides(c.pbsc.gains, "control.pbsc.gains");
+  goal.pbvc_given = goal.pbsc_given = goal.target_given;
+  goal.pbvc_target = coordinate_values(c.pbvc.target, "control.pbvc.target", goal.target, &goal.pbvc_given, false);
+  goal.pbsc_target = coordinate_values(c.pbsc.target, "control.pbsc.target", goal.target, &goal.pbsc_given, false);
+
+  const SymbolTable table = global_table(true, false);
+  if (c.potential) {
+    try {
+      goal.phi_s = parse_expression(*c.potential, table);
+      check_defined(goal.phi_s, c.potential->where, true);
+      goal.phi_s_origin = "expression";
+      for (const auto* group : {&model_.r, &model_.ds, &model_.dr})
+        for (const auto& sym : *group)
+          if (goal.phi_s.has(sym.symbol))
+            error(c.potential->where,
+                  fmt::format("control.potential depends on {}; ϕs is a function of s only", sym.name));
+    } catch (const SpecError& e) {
+      errors_.push_back(e);
+    }
+  } else if (c.formation) {
+    formation_potential(*c.formation);
+  } else if (!c.target.empty()) {
+    // The quadratic potential of Theorem 4's proof, with gain ks when the spec has one.
+    ex gain = 1;
+    for (const auto& g : goal.gains)
+      if (g.name.name == "ks") gain = g.name.symbol;
+    for (unsigned i = 0; i < ns; ++i) goal.phi_s += gain / 2 * GiNaC::pow(model_.s[i].symbol - goal.target[i], 2);
+    goal.phi_s_origin = "quadratic default: ks/2 |s - s_d|^2";
+  }
+
+  std::vector<ex> r_target(goal.target.begin() + ns, goal.target.end());
+  if (c.pbvc.present) {
+    std::map<std::string, AgentValues> profile;
+    for (const auto& [key, text] : c.pbvc.profile) profile[key] = AgentValues{{text}, text.where};
+    goal.pbvc_profile = r_target;
+    const SymbolTable timed = global_table(false, true);
+    for (const auto& [key, text] : c.pbvc.profile) {
+      const auto idx = coordinates_named(key, true);
+      if (idx.empty()) {
+        error(text.where, fmt::format("control.pbvc.profile: '{}' is not a shape coordinate", key));
+        continue;
+      }
+      try {
+        const ex e = parse_expression(text, timed);
+        check_defined(e, text.where, true);
+        for (unsigned i : idx) goal.pbvc_profile[i - ns] = e;
+      } catch (const SpecError& e) {
+        errors_.push_back(e);
+      }
+    }
+    goal.pbvc_stop_kappa = c.pbvc.stop.kappa;
+    goal.pbvc_stop_phi = c.pbvc.stop.phi;
+  }
+  if (c.pbsc.present) {
+    for (const auto& element : c.pbsc.switching) {
+      std::map<std::string, AgentValues> values;
+      for (const auto& [key, text] : element) values[key] = AgentValues{{text}, text.where};
+      goal.pbsc_switching.push_back(coordinate_values(values, "control.pbsc.switching", r_target, nullptr, true));
+    }
+    goal.pbsc_stop_kappa = c.pbsc.stop.kappa;
+    goal.pbsc_stop_phi = c.pbsc.stop.phi;
+  }
+}
+
+// ϕs = k/2 (s - o)ᵀ (L ⊗ I)(s - o), eq. (36), written as k/2 Σ_edges |(p_i - o_i) - (p_j - o_j)|².
+void Builder::formation_potential(const Formation& f) {
+  const int N = model_.agent_count;
+  if (N < 2) {
+    error(f.where, "a formation potential needs agents.count of at least 2");
+    return;
+  }
+  std::vector<unsigned> position;
+  for (const auto& name : f.position) {
+    for (const auto& other : f.position)
+      if (&other != &name && other.text == name.text) {
+        error(name.where, fmt::format("formation position '{}' is listed twice", name.text));
+        return;
+      }
+    unsigned j = 0;
+    while (j < t_.s.size() && t_.s[j].name != name.text) ++j;
+    if (j == t_.s.size()) {
+      error(name.where,
+            fmt::format("formation position '{}' is not a constrained coordinate of the agent model", name.text));
+      return;
+    }
+    position.push_back(j);
+  }
+  if (static_cast<int>(f.offsets.size()) != N) {
+    error(f.where, fmt::format("formation offsets: {} given for {} agents", f.offsets.size(), N));
+    return;
+  }
+  std::vector<std::pair<int, int>> edges;
+  if (f.graph == "ring") {
+    for (int k = 0; k < N; ++k)
+      if (N > 2 || k == 0) edges.emplace_back(k, (k + 1) % N);
+  } else if (f.graph == "path") {
+    for (int k = 0; k + 1 < N; ++k) edges.emplace_back(k, k + 1);
+  } else if (f.graph == "complete") {
+    for (int i = 0; i < N; ++i)
+      for (int j = i + 1; j < N; ++j) edges.emplace_back(i, j);
+  } else {
+    for (const auto& [i, j] : f.edges) {
+      if (i < 1 || j < 1 || i > N || j > N || i == j) {
+        error(f.where, fmt::format("formation edge [{}, {}] must join two different agents among 1..{}", i, j, N));
+        return;
+      }
+      edges.emplace_back(i - 1, j - 1);
+    }
+  }
+  const SymbolTable table = constants_table();
+  ex gain;
+  std::vector<std::vector<ex>> offset(N);
+  try {
+    gain = parse_expression(f.gain, table);
+    for (int k = 0; k < N; ++k)
+      for (const auto& o : f.offsets[k]) offset[k].push_back(parse_expression(o, table));
+  } catch (const SpecError& e) {
+    errors_.push_back(e);
+    return;
+  }
+  const unsigned ns = static_cast<unsigned>(t_.s.size());
+  ex sum = 0;
+  for (const auto& [i, j] : edges)
+    for (std::size_t c = 0; c < position.size(); ++c) {
+      const ex zi = model_.s[i * ns + position[c]].symbol - offset[i][c];
+      const ex zj = model_.s[j * ns + position[c]].symbol - offset[j][c];
+      sum += GiNaC::pow(zi - zj, 2);
+    }
+  model_.control.phi_s = gain / 2 * sum;
+  model_.control.phi_s_origin = fmt::format("formation (eq. 36), {} graph, {} edges", f.graph, edges.size());
+}
+
+}  // namespace model_building
+
+}  // namespace pcdgen
