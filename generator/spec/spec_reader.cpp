@@ -3,12 +3,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "io/content_hash.hpp"
 #include "spec/limits.hpp"
@@ -460,6 +462,101 @@ DesignSpec read_design(const Reader& rd, const YAML::Node& n) {
   return d;
 }
 
+// coordinates: {s: [...], r: [...]}; s may not be empty (the constraint acts on s).
+void read_coordinates(const Reader& rd, const YAML::Node& root, Spec& spec) {
+  if (!root["coordinates"]) rd.fail(root, "missing required key 'coordinates' ({s: [...], r: [...]})");
+  const YAML::Node coords = root["coordinates"];
+  rd.expect_map(coords, "coordinates");
+  rd.check_keys(coords, {"s", "r"}, "'coordinates'");
+  if (!coords["s"] || !coords["r"]) rd.fail(coords, "'coordinates' needs both 's' (constrained) and 'r' (shape) lists");
+  spec.s = rd.names(coords["s"], "coordinates.s");
+  spec.r = rd.names(coords["r"], "coordinates.r");
+  if (spec.s.empty()) rd.fail(coords["s"], "'coordinates.s' is empty: the constraint acts on s");
+}
+
+// The inertia: exactly one of kinetic_energy (M is derived from it) and inertia_matrix (rows).
+void read_inertia(const Reader& rd, const YAML::Node& root, Spec& spec) {
+  const bool has_ke = static_cast<bool>(root["kinetic_energy"]);
+  const bool has_m = static_cast<bool>(root["inertia_matrix"]);
+  if (has_ke == has_m) rd.fail(root, "give exactly one of 'kinetic_energy' and 'inertia_matrix'");
+  if (has_ke) spec.kinetic_energy = rd.expr(root["kinetic_energy"], "kinetic_energy");
+  if (has_m) {
+    const YAML::Node m = root["inertia_matrix"];
+    rd.expect_list(m, "inertia_matrix");
+    spec.inertia_where = rd.at(m);
+    std::vector<std::vector<ExprText>> rows;
+    for (const auto& row : m) rows.push_back(rd.exprs(row, "inertia_matrix row"));
+    spec.inertia_matrix = rows;
+  }
+}
+
+// actuation: inputs, tau (a list, s then r, or coordinate -> expression) and actuators.
+Actuation read_actuation(const Reader& rd, const YAML::Node& act) {
+  rd.expect_map(act, "actuation");
+  rd.check_keys(act, {"inputs", "tau", "actuators"}, "'actuation'");
+  Actuation out;
+  out.where = rd.at(act);
+  if (act["inputs"]) out.inputs = rd.names(act["inputs"], "actuation.inputs");
+  if (const auto tau = act["tau"]) {
+    if (tau.IsMap()) {
+      std::set<std::string> seen;
+      for (const auto& item : tau) {
+        const Name key = rd.unique_key(item.first, seen, "actuation.tau");
+        out.tau_by_name.emplace(key.text, rd.expr(item.second, "actuation.tau." + key.text));
+      }
+    } else {
+      out.tau = rd.exprs(tau, "actuation.tau");
+    }
+  }
+  if (act["actuators"]) out.actuators = read_actuators(rd, act["actuators"]);
+  return out;
+}
+
+// bounds: coordinate -> [lower, upper].
+std::map<std::string, Bound> read_bounds(const Reader& rd, const YAML::Node& b) {
+  rd.expect_map(b, "bounds");
+  std::map<std::string, Bound> out;
+  std::set<std::string> seen;
+  for (const auto& item : b) {
+    const Name key = rd.unique_key(item.first, seen, "bounds");
+    rd.expect_list(item.second, "bounds." + key.text);
+    if (item.second.size() != 2) rd.fail(item.second, "a bound is a pair [lower, upper]");
+    out[key.text] = {rd.expr(item.second[0], "bounds." + key.text), rd.expr(item.second[1], "bounds." + key.text)};
+  }
+  return out;
+}
+
+// agents: count (within the limit) and parameters that differ per agent, one value per agent.
+Agents read_agents(const Reader& rd, const YAML::Node& a) {
+  rd.expect_map(a, "agents");
+  rd.check_keys(a, {"count", "parameters"}, "'agents'");
+  Agents out;
+  out.where = rd.at(a);
+  if (!a["count"]) rd.fail(a, "'agents' needs 'count'");
+  out.count = rd.integer(a["count"], "agents.count");
+  if (out.count < 1) rd.fail(a["count"], "'agents.count' must be at least 1");
+  if (out.count > spec_limits().agents)
+    rd.fail(a["count"],
+            "'agents.count' = " + std::to_string(out.count) + " is beyond the limit " + limit_hint("agents"));
+  if (const auto p = a["parameters"]) {
+    rd.expect_map(p, "agents.parameters");
+    std::set<std::string> seen;
+    for (const auto& item : p) {
+      const Name key = rd.unique_key(item.first, seen, "agents.parameters");
+      rd.expect_list(item.second, "agents.parameters." + key.text);
+      std::vector<double> values;
+      for (const auto& v : item.second) values.push_back(rd.number(v, "agents.parameters." + key.text));
+      if (static_cast<int>(values.size()) != out.count)
+        rd.fail(item.second, "'agents.parameters." + key.text + "' has " + std::to_string(values.size()) +
+                                 " values for " + std::to_string(out.count) + " agents");
+      out.parameters[key.text] = values;
+      out.parameter_where[key.text] = rd.at(item.first);
+    }
+  }
+  return out;
+}
+
+// The top-level sections in the order their errors are reported.
 Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (!root.IsMap())
     throw SpecError({rd.file(), 1, 1},
@@ -474,96 +571,40 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   spec.system = rd.name(root["system"], "system");
   if (root["description"]) spec.description = rd.scalar_text(root["description"], "description");
   if (root["parameters"]) read_parameters(rd, root["parameters"], spec.parameters, "parameters");
-
-  if (!root["coordinates"]) rd.fail(root, "missing required key 'coordinates' ({s: [...], r: [...]})");
-  const YAML::Node coords = root["coordinates"];
-  rd.expect_map(coords, "coordinates");
-  rd.check_keys(coords, {"s", "r"}, "'coordinates'");
-  if (!coords["s"] || !coords["r"]) rd.fail(coords, "'coordinates' needs both 's' (constrained) and 'r' (shape) lists");
-  spec.s = rd.names(coords["s"], "coordinates.s");
-  spec.r = rd.names(coords["r"], "coordinates.r");
-  if (spec.s.empty()) rd.fail(coords["s"], "'coordinates.s' is empty: the constraint acts on s");
-
-  const bool has_ke = static_cast<bool>(root["kinetic_energy"]);
-  const bool has_m = static_cast<bool>(root["inertia_matrix"]);
-  if (has_ke == has_m) rd.fail(root, "give exactly one of 'kinetic_energy' and 'inertia_matrix'");
-  if (has_ke) spec.kinetic_energy = rd.expr(root["kinetic_energy"], "kinetic_energy");
-  if (has_m) {
-    const YAML::Node m = root["inertia_matrix"];
-    rd.expect_list(m, "inertia_matrix");
-    spec.inertia_where = rd.at(m);
-    std::vector<std::vector<ExprText>> rows;
-    for (const auto& row : m) rows.push_back(rd.exprs(row, "inertia_matrix row"));
-    spec.inertia_matrix = rows;
-  }
+  read_coordinates(rd, root, spec);
+  read_inertia(rd, root, spec);
   if (root["potential_energy"]) spec.potential_energy = rd.expr(root["potential_energy"], "potential_energy");
-
   if (!root["constraints"]) rd.fail(root, "missing required key 'constraints' (Pfaffian rows, each = 0)");
   spec.constraints = rd.exprs(root["constraints"], "constraints");
-
-  if (const auto act = root["actuation"]) {
-    rd.expect_map(act, "actuation");
-    rd.check_keys(act, {"inputs", "tau", "actuators"}, "'actuation'");
-    spec.actuation.where = rd.at(act);
-    if (act["inputs"]) spec.actuation.inputs = rd.names(act["inputs"], "actuation.inputs");
-    if (const auto tau = act["tau"]) {
-      if (tau.IsMap()) {
-        std::set<std::string> seen;
-        for (const auto& item : tau) {
-          const Name key = rd.unique_key(item.first, seen, "actuation.tau");
-          spec.actuation.tau_by_name.emplace(key.text, rd.expr(item.second, "actuation.tau." + key.text));
-        }
-      } else {
-        spec.actuation.tau = rd.exprs(tau, "actuation.tau");
-      }
-    }
-    if (act["actuators"]) spec.actuation.actuators = read_actuators(rd, act["actuators"]);
-  }
-
-  if (const auto b = root["bounds"]) {
-    rd.expect_map(b, "bounds");
-    std::set<std::string> seen;
-    for (const auto& item : b) {
-      const Name key = rd.unique_key(item.first, seen, "bounds");
-      rd.expect_list(item.second, "bounds." + key.text);
-      if (item.second.size() != 2) rd.fail(item.second, "a bound is a pair [lower, upper]");
-      spec.bounds[key.text] = {rd.expr(item.second[0], "bounds." + key.text),
-                               rd.expr(item.second[1], "bounds." + key.text)};
-    }
-  }
-
-  if (const auto a = root["agents"]) {
-    rd.expect_map(a, "agents");
-    rd.check_keys(a, {"count", "parameters"}, "'agents'");
-    spec.agents.where = rd.at(a);
-    if (!a["count"]) rd.fail(a, "'agents' needs 'count'");
-    spec.agents.count = rd.integer(a["count"], "agents.count");
-    if (spec.agents.count < 1) rd.fail(a["count"], "'agents.count' must be at least 1");
-    if (spec.agents.count > spec_limits().agents)
-      rd.fail(a["count"],
-              "'agents.count' = " + std::to_string(spec.agents.count) + " is beyond the limit " + limit_hint("agents"));
-    if (const auto p = a["parameters"]) {
-      rd.expect_map(p, "agents.parameters");
-      std::set<std::string> seen;
-      for (const auto& item : p) {
-        const Name key = rd.unique_key(item.first, seen, "agents.parameters");
-        rd.expect_list(item.second, "agents.parameters." + key.text);
-        std::vector<double> values;
-        for (const auto& v : item.second) values.push_back(rd.number(v, "agents.parameters." + key.text));
-        if (static_cast<int>(values.size()) != spec.agents.count)
-          rd.fail(item.second, "'agents.parameters." + key.text + "' has " + std::to_string(values.size()) +
-                                   " values for " + std::to_string(spec.agents.count) + " agents");
-        spec.agents.parameters[key.text] = values;
-        spec.agents.parameter_where[key.text] = rd.at(item.first);
-      }
-    }
-  }
-
+  if (root["actuation"]) spec.actuation = read_actuation(rd, root["actuation"]);
+  if (root["bounds"]) spec.bounds = read_bounds(rd, root["bounds"]);
+  if (root["agents"]) spec.agents = read_agents(rd, root["agents"]);
   if (root["control"]) spec.control = read_control(rd, root["control"]);
   if (root["simulation"]) spec.simulation = read_simulation(rd, root["simulation"]);
   if (root["design"]) spec.design = read_design(rd, root["design"]);
   return spec;
 }
+
+// Names a spec may not declare, each group with the reason.
+// clang-format off
+constexpr std::array reserved_words = std::to_array<std::string_view>({
+    // The expression language: its functions and the time t.
+    "sin", "cos", "tan", "exp", "log", "sqrt", "pi", "t",
+    // C++ keywords and alternative tokens: names become identifiers of the generated code.
+    "alignas", "alignof", "and", "and_eq", "asm", "auto", "bitand", "bitor", "bool", "break", "case", "catch",
+    "char", "class", "compl", "concept", "const", "consteval", "constexpr", "constinit", "const_cast", "continue",
+    "co_await", "co_return", "co_yield", "decltype", "default", "delete", "do", "double", "dynamic_cast", "else",
+    "enum", "explicit", "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long",
+    "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or", "or_eq", "private",
+    "protected", "public", "register", "reinterpret_cast", "requires", "return", "short", "signed", "sizeof",
+    "static", "static_assert", "static_cast", "struct", "switch", "template", "this", "thread_local", "throw",
+    "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using", "virtual", "void", "volatile",
+    "wchar_t", "while", "xor", "xor_eq",
+    // Python keywords and constants: reports print expressions that sympy parses.
+    "lambda", "def", "None", "True", "False", "in", "is", "pass", "yield", "import", "from", "with", "as", "assert",
+    "del", "elif", "except", "finally", "global", "nonlocal", "raise", "await", "async",
+});
+// clang-format on
 
 }  // namespace
 
@@ -573,128 +614,8 @@ std::string name_problem(const std::string& name) {
   for (char c : name)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return "a name has only letters, digits and '_'";
   if (name.size() > 64) return "a name has at most 64 characters";
-  // Words with a meaning in expressions, C++ (generated code), or Python (sympy-parsable reports).
-  static const std::set<std::string> reserved = {"sin",
-                                                 "cos",
-                                                 "tan",
-                                                 "exp",
-                                                 "log",
-                                                 "sqrt",
-                                                 "pi",
-                                                 "t",
-                                                 "alignas",
-                                                 "alignof",
-                                                 "and",
-                                                 "and_eq",
-                                                 "asm",
-                                                 "auto",
-                                                 "bitand",
-                                                 "bitor",
-                                                 "bool",
-                                                 "break",
-                                                 "case",
-                                                 "catch",
-                                                 "char",
-                                                 "class",
-                                                 "compl",
-                                                 "concept",
-                                                 "const",
-                                                 "consteval",
-                                                 "constexpr",
-                                                 "constinit",
-                                                 "const_cast",
-                                                 "continue",
-                                                 "co_await",
-                                                 "co_return",
-                                                 "co_yield",
-                                                 "decltype",
-                                                 "default",
-                                                 "delete",
-                                                 "do",
-                                                 "double",
-                                                 "dynamic_cast",
-                                                 "else",
-                                                 "enum",
-                                                 "explicit",
-                                                 "export",
-                                                 "extern",
-                                                 "false",
-                                                 "float",
-                                                 "for",
-                                                 "friend",
-                                                 "goto",
-                                                 "if",
-                                                 "inline",
-                                                 "int",
-                                                 "long",
-                                                 "mutable",
-                                                 "namespace",
-                                                 "new",
-                                                 "noexcept",
-                                                 "not",
-                                                 "not_eq",
-                                                 "nullptr",
-                                                 "operator",
-                                                 "or",
-                                                 "or_eq",
-                                                 "private",
-                                                 "protected",
-                                                 "public",
-                                                 "register",
-                                                 "reinterpret_cast",
-                                                 "requires",
-                                                 "return",
-                                                 "short",
-                                                 "signed",
-                                                 "sizeof",
-                                                 "static",
-                                                 "static_assert",
-                                                 "static_cast",
-                                                 "struct",
-                                                 "switch",
-                                                 "template",
-                                                 "this",
-                                                 "thread_local",
-                                                 "throw",
-                                                 "true",
-                                                 "try",
-                                                 "typedef",
-                                                 "typeid",
-                                                 "typename",
-                                                 "union",
-                                                 "unsigned",
-                                                 "using",
-                                                 "virtual",
-                                                 "void",
-                                                 "volatile",
-                                                 "wchar_t",
-                                                 "while",
-                                                 "xor",
-                                                 "xor_eq",
-                                                 "lambda",
-                                                 "def",
-                                                 "None",
-                                                 "True",
-                                                 "False",
-                                                 "in",
-                                                 "is",
-                                                 "pass",
-                                                 "yield",
-                                                 "import",
-                                                 "from",
-                                                 "with",
-                                                 "as",
-                                                 "assert",
-                                                 "del",
-                                                 "elif",
-                                                 "except",
-                                                 "finally",
-                                                 "global",
-                                                 "nonlocal",
-                                                 "raise",
-                                                 "await",
-                                                 "async"};
-  if (reserved.count(name)) return "'" + name + "' is a reserved word";
+  if (std::find(reserved_words.begin(), reserved_words.end(), name) != reserved_words.end())
+    return "'" + name + "' is a reserved word";
   if (name.find("__") != std::string::npos || name.back() == '_')
     return "names with '__' or a trailing '_' are reserved for generated code";
   return "";
