@@ -64,7 +64,8 @@ add_library(pcdgen_core STATIC
   sim/simulator_build.cpp
   sim/plot.cpp
 )
-target_include_directories(pcdgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The runtime's settings structs (runtime/pcdgen/settings.hpp) are the generator's too.
+target_include_directories(pcdgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime)
 if(PCDGEN_FUZZ)  # coverage feedback for libFuzzer (tests/fuzz); the runtime links with any main()
   target_compile_options(pcdgen_core PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(pcdgen_core INTERFACE -fsanitize=fuzzer-no-link)

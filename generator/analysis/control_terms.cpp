@@ -164,11 +164,8 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
                           std::string("simulation: the initial state does not evaluate: ") + e.what());
     }
   }
-  t.pbsc_delta_m = c.pbsc_delta_m, t.pbsc_eps_v = c.pbsc_eps_v, t.pbsc_eps_r = c.pbsc_eps_r;
-  t.pbsc_separation = c.pbsc_separation;
-  t.pbsc_eps_dr = c.pbsc_eps_dr, t.pbsc_settle = c.pbsc_settle;
-  t.stop_kappa_pbvc = c.pbvc_stop_kappa, t.stop_phi_pbvc = c.pbvc_stop_phi;
-  t.stop_kappa_pbsc = c.pbsc_stop_kappa, t.stop_phi_pbsc = c.pbsc_stop_phi;
+  t.pbvc_stop = c.pbvc_stop, t.pbsc_stop = c.pbsc_stop;
+  t.pbsc_thresholds = c.pbsc_thresholds;
   if (!errors.empty()) throw SpecErrors(errors);
   return t;
 }

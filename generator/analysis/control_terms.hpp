@@ -27,12 +27,11 @@ struct ControlTerms {
   GiNaC::matrix target_pbvc, target_pbsc;  // n x 1
   std::vector<double> bs, kp, kd;          // diagonal gains (νs, r, r)
   std::vector<bool> r_is_angle;            // compared modulo 2π with its targets
-  std::optional<double> stop_kappa_pbvc, stop_phi_pbvc, stop_kappa_pbsc, stop_phi_pbsc;
-  std::optional<double> pbsc_delta_m, pbsc_eps_v, pbsc_eps_r, pbsc_separation;
-  std::optional<double> pbsc_eps_dr;
-  std::optional<bool> pbsc_settle;
-  // Theorem 3's thresholds as emitted (analysis/switching_thresholds.hpp), set by the pipeline.
-  std::optional<SwitchingThresholds> thresholds;
+  Given<StopCriterion> pbvc_stop, pbsc_stop;   // as the spec gives them
+  Given<SwitchingThresholds> pbsc_thresholds;  // as the spec gives them (manifold_separation: D)
+  // Theorem 3's thresholds derived from the spec's (analysis/switching_thresholds.hpp), set by
+  // the pipeline; what the generated PBSC uses is generated_thresholds(*this).
+  std::optional<ThresholdDerivation> thresholds;
 };
 
 // Throws SpecErrors for what makes controllers impossible: missing gains, inputs that do not

@@ -10,28 +10,30 @@
 
 namespace pcdgen {
 
-SwitchingThresholds switching_thresholds(const Model& model, const Decomposition& d, const ControlTerms& terms,
+ThresholdDerivation switching_thresholds(const Model& model, const Decomposition& d, const ControlTerms& terms,
                                          double D, const std::string& D_source) {
-  SwitchingThresholds t;
-  t.D = D;
+  ThresholdDerivation t;
+  SwitchingThresholds& v = t.value;
+  v = terms.pbsc_thresholds.value;  // the practice settings as given
+  v.manifold_separation = D;
   t.D_source = D_source;
   if (!(D > 0)) {
     t.reason = "the switching manifolds are not separated (D = 0): condition (28) cannot hold";
     return t;
   }
   // δm: the spec's when the strips are then apart, else D/4 (strips D/2 apart).
-  const double spec_dm = terms.pbsc_delta_m.value_or(-1);
+  const double spec_dm = terms.pbsc_thresholds.has("delta_m") ? terms.pbsc_thresholds.value.delta_m : -1;
   if (spec_dm > 0 && D - 2 * spec_dm > 0) {
-    t.delta_m = spec_dm, t.delta_m_source = "spec";
+    v.delta_m = spec_dm, t.delta_m_source = "spec";
   } else {
-    t.delta_m = D / 4;
+    v.delta_m = D / 4;
     t.delta_m_source = spec_dm > 0 ? fmt::format(
                                          "D/4 (the spec's δm = {:.4g} leaves no gap between strips: "
                                          "D − 2δm = {:.4g} ≤ 0)",
                                          spec_dm, D - 2 * spec_dm)
                                    : "D/4 (not given in the spec)";
   }
-  t.separation = D - 2 * t.delta_m;
+  v.separation = D - 2 * v.delta_m;
   t.bs_min = terms.bs.empty() ? 0 : *std::min_element(terms.bs.begin(), terms.bs.end());
   Sampler sampler(model, 20170316u);
   for (int k = 0; k < 64; ++k) {
@@ -47,16 +49,23 @@ SwitchingThresholds switching_thresholds(const Model& model, const Decomposition
     t.reason = "Hs, DsᵀDs or bs is not positive at the sample points";
     return t;
   }
-  t.eps_v_bound = 2 * t.bs_min * t.separation / (t.basis_stretch * t.hs_gain);
-  if (terms.pbsc_eps_v) {
-    t.eps_v = *terms.pbsc_eps_v, t.eps_v_source = "spec";
-    t.eps_v_above_bound = t.eps_v >= t.eps_v_bound;
+  v.eps_v_bound = 2 * t.bs_min * v.separation / (t.basis_stretch * t.hs_gain);
+  if (terms.pbsc_thresholds.has("eps_v")) {
+    v.eps_v = terms.pbsc_thresholds.value.eps_v, t.eps_v_source = "spec";
+    t.eps_v_above_bound = v.eps_v >= v.eps_v_bound;
   } else {
-    t.eps_v = 0.9 * t.eps_v_bound;  // Lemma 2 needs a strict inequality
+    v.eps_v = 0.9 * v.eps_v_bound;  // Lemma 2 needs a strict inequality
     t.eps_v_source = "0.9 × Lemma 2's bound";
   }
   t.available = true;
   return t;
+}
+
+SwitchingThresholds generated_thresholds(const ControlTerms& terms) {
+  if (terms.thresholds && terms.thresholds->available) return terms.thresholds->value;
+  SwitchingThresholds v = terms.pbsc_thresholds.value;
+  v.separation = v.manifold_separation = v.eps_v_bound = 0;
+  return v;
 }
 
 }  // namespace pcdgen

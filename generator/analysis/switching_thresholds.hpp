@@ -18,23 +18,26 @@ namespace pcdgen {
 
 struct ControlTerms;
 
-struct SwitchingThresholds {
+// How the thresholds were found. `value` is the runtime's struct as the generated PBSC gets it:
+// manifold_separation = D, delta_m (δm), separation = D − 2δm (the distance (28) asks of every
+// σ' in W), eps_v_bound (εv* on ‖ṡ‖, Lemma 2, strict: εv < εv*), eps_v, and the spec's practice
+// settings (eps_r, eps_dr, settle).
+struct ThresholdDerivation {
   bool available = false;
   std::string reason;  // why not, when not available
-  double D = 0;        // manifold separation
-  std::string D_source;
-  double delta_m = 0;  // strip half-width δm
-  std::string delta_m_source;
-  double separation = 0;                              // D − 2δm: the distance (28) asks of every σ' in W
+  SwitchingThresholds value;
+  std::string D_source, delta_m_source, eps_v_source;
   double bs_min = 0, hs_gain = 0, basis_stretch = 0;  // σ(bs), λ̄, c̄
-  double eps_v_bound = 0;                             // εv* on ‖ṡ‖ (Lemma 2, strict: εv < εv*)
-  double eps_v = 0;
-  std::string eps_v_source;
-  bool eps_v_above_bound = false;  // the spec's εv exceeds εv*: allowed, flagged
+  bool eps_v_above_bound = false;                     // the spec's εv exceeds εv*: allowed, flagged
 };
 
 // `D`: the separation of the spec's switching manifolds, from `D_source`.
-SwitchingThresholds switching_thresholds(const Model& model, const Decomposition& d, const ControlTerms& terms,
+ThresholdDerivation switching_thresholds(const Model& model, const Decomposition& d, const ControlTerms& terms,
                                          double D, const std::string& D_source);
+
+// What the generated PBSC uses: the derived thresholds where they are available, else the spec's
+// values (or the defaults) with no separation, no D and no Lemma 2 bound (0: unknown), which the
+// simulation summary flags.
+SwitchingThresholds generated_thresholds(const ControlTerms& terms);
 
 }  // namespace pcdgen

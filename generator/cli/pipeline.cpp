@@ -20,15 +20,16 @@ namespace {
 // Theorem 3's thresholds need the separation D of the spec's switching manifolds: the spec's
 // pbsc.separation, or Ipopt's (as `pcdgen design` computes it), rounded to 6 significant digits
 // so that the generated text does not depend on the last bits of an optimiser's answer.
-std::optional<SwitchingThresholds> pbsc_thresholds(const Model& model, const Decomposition& d, const ControlTerms& c) {
+std::optional<ThresholdDerivation> pbsc_thresholds(const Model& model, const Decomposition& d, const ControlTerms& c) {
   if (c.switching.size() < 2 || model.control.phi_s.is_zero()) return std::nullopt;
-  if (c.pbsc_separation && *c.pbsc_separation > 0)
-    return switching_thresholds(model, d, c, *c.pbsc_separation, "spec (control.pbsc.separation)");
+  const double spec_D = c.pbsc_thresholds.value.manifold_separation;
+  if (c.pbsc_thresholds.has("separation") && spec_D > 0)
+    return switching_thresholds(model, d, c, spec_D, "spec (control.pbsc.separation)");
   DesignOptions options;
   options.profile = false;
   const SeparationDistance sep = separation_distance(model, d, c, spec_switching_points(model), options);
   if (!sep.evaluated) {
-    SwitchingThresholds t;
+    ThresholdDerivation t;
     t.reason = "the separation D could not be computed: " + sep.reason;
     return t;
   }

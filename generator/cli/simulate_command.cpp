@@ -10,6 +10,7 @@
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/pipeline.hpp"
+#include "pcdgen/settings.hpp"
 #include "emit/template_renderer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/interrupt_guard.hpp"
@@ -208,18 +209,12 @@ std::function<int()> add_simulate(CLI::App& app) {
   cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--realism", o->realism, "emulate a real robot (Sec. V-D) with the spec's simulation.realism values");
   cmd->add_flag("--no-realism", o->no_realism, "ideal plant and sensing even if the spec has simulation.realism");
-  for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
-           {"param-spread", "plant parameters scaled by 1 + U(-x, x) (controller keeps nominal values)"},
-           {"noise-s", "Gaussian noise σ on the measured s"},
-           {"noise-r", "Gaussian noise σ on the measured r"},
-           {"quantum-s", "quantisation step of the measured s"},
-           {"quantum-r", "quantisation step of the measured r"},
-           {"velocity-filter", "low-pass cut-off [Hz] on differentiated poses"},
-           {"u-max", "input saturation |u| ≤ x"},
-           {"coulomb", "Coulomb friction on each actuator, in input units"}})
+  for (const auto& field : realism_fields) {
+    const std::string flag(field.flag);
     cmd->add_option_function<double>(
-           "--" + flag, [o, flag = flag](double v) { o->realism_values[flag] = v; }, help)
+           "--" + flag, [o, flag](double v) { o->realism_values[flag] = v; }, std::string(field.help))
         ->check(CLI::NonNegativeNumber);
+  }
   cmd->add_option("--seed", o->seed, "seed of the noise and parameter draws (realism)")->check(CLI::PositiveNumber);
   cmd->add_option("--monte-carlo", o->monte_carlo,
                   "run N seeds with realism; writes <system>-<controller>-montecarlo.json")

@@ -254,14 +254,15 @@ class SeparationProblem {
 // εv < 2 σ(bs) (D − 2δm) / (c̄ λ̄), with the spec's δm if the strips are then apart, else D/4.
 // hs_max is c̄ λ̄, which is σ̄(Hs) for an orthonormal Ds.
 void lemma2_bound(const Model& model, const Decomposition& d, const ControlTerms& terms, SeparationDistance& out) {
-  out.delta_m = terms.pbsc_delta_m.value_or(-1);
-  out.eps_v = terms.pbsc_eps_v.value_or(-1);
+  const Given<SwitchingThresholds>& spec = terms.pbsc_thresholds;
+  out.delta_m = spec.has("delta_m") ? spec.value.delta_m : -1;
+  out.eps_v = spec.has("eps_v") ? spec.value.eps_v : -1;
   out.strip_separation = out.D - 2 * std::max(0.0, out.delta_m);
-  const SwitchingThresholds t = switching_thresholds(model, d, terms, out.D, "separation");
-  out.eps_v_delta_m = t.available ? t.delta_m : out.D / 4;
+  const ThresholdDerivation t = switching_thresholds(model, d, terms, out.D, "separation");
+  out.eps_v_delta_m = t.available ? t.value.delta_m : out.D / 4;
   out.bs_min = t.bs_min;
   out.hs_max = t.hs_gain * t.basis_stretch;
-  out.eps_v_bound = t.available ? t.eps_v_bound : 0;
+  out.eps_v_bound = t.available ? t.value.eps_v_bound : 0;
 }
 
 }  // namespace
@@ -278,7 +279,7 @@ SeparationDistance separation_distance(const Model& model, const Decomposition& 
     out.reason = "a switching set needs at least two configurations to be separated";
     return out;
   }
-  out.delta_o = options.delta_o >= 0 ? options.delta_o : terms.stop_phi_pbsc.value_or(-1);
+  out.delta_o = options.delta_o >= 0 ? options.delta_o : (terms.pbsc_stop.has("phi") ? terms.pbsc_stop.value.phi : -1);
   if (out.delta_o <= 0) {
     out.reason = "no level δo: give control.pbsc.stop.phi in the spec or --delta-o";
     return out;

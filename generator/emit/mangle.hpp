@@ -1,7 +1,7 @@
 #pragma once
 // The C++ identifier of every spec name in generated code. Each kind of name gets its own prefix,
 // so a spec name can never be a macro (NAN, EOF, errno, linux under gnu++20, ...), a keyword, a
-// standard-library name (std) or a name the generator emits itself (Model, Params, pbsc_eps_v, the
+// standard-library name (std) or a name the generator emits itself (Model, Params, pbsc_thresholds, the
 // arguments q and dq, the temporaries t0, t1, ...):
 //   - the prefixes end in '_', and no generated name starts with one of them;
 //   - generated locals and temporaries (t0, rhs0) have no '_' after their first letter;

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numeric>
 
 #include "emit/allocation.hpp"
 #include "emit/function_body.hpp"
@@ -71,6 +70,59 @@ std::string doubles(const std::vector<double>& v) {
   return joined(items);
 }
 
+// A setting's value as C++; settings may be unlimited (runtime/pcdgen/settings.hpp).
+std::string setting_value(double v) {
+  if (std::isinf(v)) return v > 0 ? "pcdgen::unlimited" : "-pcdgen::unlimited";
+  return cpp_double(v);
+}
+
+// The fields of a runtime settings struct as designated initializers (`.name = value`), in the
+// table's order, which is the struct's declaration order; `changed_only` leaves out the defaults.
+template <class Settings, std::size_t N>
+std::vector<std::string> initializers(const Settings& value, const std::array<NumberField<Settings>, N>& fields,
+                                      bool changed_only) {
+  const Settings defaults{};
+  std::vector<std::string> out;
+  for (const auto& f : fields)
+    if (!changed_only || value.*f.member != defaults.*f.member)
+      out.push_back(fmt::format(".{} = {}", f.name, setting_value(value.*f.member)));
+  return out;
+}
+
+std::string braced(const std::vector<std::string>& items) { return items.empty() ? "{}" : "{" + joined(items) + "}"; }
+
+// Gains::pbsc_thresholds, one field per line (a mustache list).
+mstch::data threshold_fields(const SwitchingThresholds& t) {
+  std::vector<std::pair<std::string, std::string>> fields;
+  for (const std::string& item : initializers(t, switching_fields, false)) {
+    const auto eq = item.find(" = ");
+    fields.emplace_back(item.substr(1, eq - 1), item.substr(eq + 3));
+  }
+  fields.emplace_back("eps_v_bound", setting_value(t.eps_v_bound));
+  fields.emplace_back("separation", setting_value(t.separation));
+  fields.emplace_back("settle", t.settle ? "true" : "false");
+  mstch::data list{mstch::data::type::list};
+  for (const auto& [field, value] : fields) {
+    mstch::data item;
+    item.set("field", field);
+    item.set("value", value);
+    list.push_back(item);
+  }
+  return list;
+}
+
+std::string actuator_value(const Actuator& a) {
+  std::vector<std::string> fields = initializers(a, actuator_fields, true);
+  if (a.delay != Actuator{}.delay) fields.push_back(fmt::format(".delay = {}", a.delay));
+  return braced(fields);
+}
+
+std::string realism_value(const RealismSettings& r) {
+  std::vector<std::string> fields = initializers(r, realism_fields, true);
+  if (r.enabled) fields.emplace_back(".enabled = true");
+  return braced(fields);
+}
+
 std::string quoted(const std::vector<NamedSymbol>& a, const std::vector<NamedSymbol>& b = {}) {
   std::vector<std::string> items;
   for (const auto& s : a) items.push_back("\"" + s.name + "\"");
@@ -86,45 +138,61 @@ std::string comment_safe(const std::string& text) {
   return out;
 }
 
-EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c,
-                         const EmitOptions& options) {
-  const Names names(model);
+namespace {
+
+// The template's data and the keys it provides (render_template checks every tag against them).
+struct HeaderData {
   mstch::data data;
   std::set<std::string> keys;
-  auto set = [&](const std::string& key, const std::string& value) {
+  void set(const std::string& key, const std::string& value) {
     data.set(key, value);
     keys.insert(key);
-  };
-  const unsigned n = model.n(), ns = model.ns(), nr = model.nr(), nu = d.Ds.cols();
-  set("version", PCDGEN_VERSION);
-  set("spec_file", comment_safe(options.spec_file));
-  set("spec_hash", options.spec_hash);
-  set("system", model.system);  // the spec's name, for comments and Model::name
-  set("namespace", system_namespace(model.system));
-  set("runtime_version", std::to_string(kRuntimeVersion));
-  set("n", std::to_string(n));
-  set("ns", std::to_string(ns));
-  set("nr", std::to_string(nr));
-  set("p", std::to_string(model.p()));
-  set("nu", std::to_string(nu));
-  set("nv", std::to_string(nu + nr));
-  set("ni", std::to_string(model.inputs.size()));
-  set("switching_count", std::to_string(c.switching.size()));
-  set("beta_zero", d.beta_zero ? "true" : "false");
-  auto diagonal = [](const matrix& m) {
-    for (unsigned i = 0; i < m.rows(); ++i)
-      for (unsigned j = 0; j < m.cols(); ++j)
-        if (i != j && !is_zero_exactly(m(i, j))) return false;
-    return true;
-  };
-  // Sparsity patterns (exact zero tests), row-major, for the runtime's pattern products.
+  }
+  void set_list(const std::string& key, const mstch::data& list, std::initializer_list<std::string> item_keys) {
+    data.set(key, list);
+    keys.insert(key);
+    keys.insert(item_keys);
+  }
+};
+
+// The stamp and the sizes of the system.
+void add_dimensions(HeaderData& h, const Model& model, const Decomposition& d, const ControlTerms& c,
+                    const EmitOptions& options) {
+  const unsigned nu = d.Ds.cols();
+  h.set("version", PCDGEN_VERSION);
+  h.set("spec_file", comment_safe(options.spec_file));
+  h.set("spec_hash", options.spec_hash);
+  h.set("system", model.system);  // the spec's name, for comments and Model::name
+  h.set("namespace", system_namespace(model.system));
+  h.set("runtime_version", std::to_string(kRuntimeVersion));
+  h.set("n", std::to_string(model.n()));
+  h.set("ns", std::to_string(model.ns()));
+  h.set("nr", std::to_string(model.nr()));
+  h.set("p", std::to_string(model.p()));
+  h.set("nu", std::to_string(nu));
+  h.set("nv", std::to_string(nu + model.nr()));
+  h.set("ni", std::to_string(model.inputs.size()));
+  h.set("switching_count", std::to_string(c.switching.size()));
+  h.set("beta_zero", d.beta_zero ? "true" : "false");
+}
+
+bool diagonal(const matrix& m) {
+  for (unsigned i = 0; i < m.rows(); ++i)
+    for (unsigned j = 0; j < m.cols(); ++j)
+      if (i != j && !is_zero_exactly(m(i, j))) return false;
+  return true;
+}
+
+// What the generator proved about the matrices' structure (exact zero tests): the sparsity
+// patterns, row-major, for the runtime's pattern products, and diagonal Hs, Hr.
+void add_structure(HeaderData& h, const Decomposition& d, const ControlTerms& c) {
   auto pattern = [&](const std::string& key, const matrix& m) {
     std::vector<std::string> entries;
     for (unsigned i = 0; i < m.rows(); ++i)
       for (unsigned j = 0; j < m.cols(); ++j)
         if (!is_zero_exactly(m(i, j))) entries.push_back(fmt::format("{{{}, {}}}", i, j));
-    set(key + "_nnz", std::to_string(entries.size()));
-    set(key + "_pattern", joined(entries));
+    h.set(key + "_nnz", std::to_string(entries.size()));
+    h.set(key + "_pattern", joined(entries));
   };
   pattern("S", d.S);
   pattern("Ds", d.Ds);
@@ -134,80 +202,102 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   pattern("Qr", d.Qr);
   pattern("Hr", d.Hr);
   pattern("B", c.B);
-  set("Hs_diagonal", diagonal(d.Hs) ? "true" : "false");
-  set("Hr_diagonal", diagonal(d.Hr) ? "true" : "false");
-  set("coordinate_names", quoted(model.s, model.r));
-  set("velocity_names", quoted(model.ds, model.dr));
-  set("input_names", quoted(model.inputs));
+  h.set("Hs_diagonal", diagonal(d.Hs) ? "true" : "false");
+  h.set("Hr_diagonal", diagonal(d.Hr) ? "true" : "false");
+}
+
+// The spec's names as strings (for logs and lookups by name) and the angle flags of r.
+void add_names(HeaderData& h, const Model& model, const ControlTerms& c) {
+  h.set("coordinate_names", quoted(model.s, model.r));
+  h.set("velocity_names", quoted(model.ds, model.dr));
+  h.set("input_names", quoted(model.inputs));
   std::vector<std::string> angles;
   for (bool a : c.r_is_angle) angles.push_back(a ? "true" : "false");
-  set("r_is_angle", joined(angles));
+  h.set("r_is_angle", joined(angles));
+}
 
+// Params and Gains: their fields, names and the by-index accessors' cases (mustache lists), the
+// diagonal gains, and the gains one controller sets for itself (controller 0: PBVC, 1: PBSC).
+void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTerms& c) {
   mstch::data parameters{mstch::data::type::list};
-  std::vector<std::string> parameter_names, parameter_cases;
+  std::vector<std::string> parameter_names;
   for (const auto& p : model.parameters) {
     mstch::data item;
     item.set("field", parameter_field(p.name.name));
     item.set("value", cpp_double(p.value));
+    item.set("index", std::to_string(parameter_names.size()));
     std::string comment = p.name.name;
     if (!p.unit.empty()) comment += " [" + p.unit + "]";
     if (!p.description.empty()) comment += " " + p.description;
     item.set("comment", comment_safe(comment));
     parameters.push_back(item);
-    parameter_cases.push_back(
-        fmt::format("      case {}: return P.{};\n", parameter_names.size(), parameter_field(p.name.name)));
     parameter_names.push_back("\"" + p.name.name + "\"");
   }
-  data.set("parameters", parameters);
+  h.set_list("parameters", parameters, {"field", "value", "index", "comment"});
   mstch::data gains{mstch::data::type::list};
-  std::vector<std::string> gain_names, gain_cases;
+  std::vector<std::string> gain_names;
   for (const auto& g : model.control.gains) {
     if (is_list_gain(g.name.name)) continue;
     mstch::data item;
     item.set("field", gain_field(g.name.name));
     item.set("name", g.name.name);
     item.set("value", cpp_double(g.value));
+    item.set("index", std::to_string(gain_names.size()));
     gains.push_back(item);
-    gain_cases.push_back(fmt::format("      case {}: return G.{};\n", gain_names.size(), gain_field(g.name.name)));
     gain_names.push_back("\"" + g.name.name + "\"");
   }
-  data.set("gains", gains);
-  set("parameter_count", std::to_string(parameter_names.size()));
-  set("parameter_names", joined(parameter_names));
-  set("parameter_cases", std::accumulate(parameter_cases.begin(), parameter_cases.end(), std::string()));
-  set("gain_count", std::to_string(gain_names.size()));
-  set("gain_names", joined(gain_names));
-  set("gain_cases", std::accumulate(gain_cases.begin(), gain_cases.end(), std::string()));
-  keys.insert({"parameters", "gains", "field", "name", "value", "comment"});
-  set("bs", doubles(c.bs));
-  set("kp", doubles(c.kp));
-  set("kd", doubles(c.kd));
-  set("pbvc_stop_kappa", cpp_double(c.stop_kappa_pbvc.value_or(1e-3)));
-  set("pbvc_stop_phi", cpp_double(c.stop_phi_pbvc.value_or(1e-2)));
-  set("pbsc_stop_kappa", cpp_double(c.stop_kappa_pbsc.value_or(1e-3)));
-  set("pbsc_stop_phi", cpp_double(c.stop_phi_pbsc.value_or(1e-2)));
-  // Theorem 3's thresholds where they could be computed (analysis/switching_thresholds.hpp), else
-  // the spec's values with no separation and no Lemma 2 bound (0: unknown), which the summary flags.
-  const bool th = c.thresholds && c.thresholds->available;
-  set("pbsc_delta_m", cpp_double(th ? c.thresholds->delta_m : c.pbsc_delta_m.value_or(0.05)));
-  set("pbsc_eps_v", cpp_double(th ? c.thresholds->eps_v : c.pbsc_eps_v.value_or(0.05)));
-  set("pbsc_separation", cpp_double(th ? c.thresholds->separation : 0.0));
-  set("pbsc_manifold_separation", cpp_double(th ? c.thresholds->D : 0.0));
-  set("pbsc_eps_v_bound", cpp_double(th ? c.thresholds->eps_v_bound : 0.0));
-  set("pbsc_eps_r", cpp_double(c.pbsc_eps_r.value_or(0.05)));
-  set("pbsc_eps_dr", cpp_double(c.pbsc_eps_dr.value_or(0.1)));
-  set("pbsc_settle", c.pbsc_settle.value_or(true) ? std::string("true") : std::string("false"));
-  set("pbsc_thresholds_note", !c.thresholds ? std::string("no switching set of two or more configurations")
-                              : th          ? fmt::format("D: {}; δm: {}; εv: {}", c.thresholds->D_source,
-                                                          c.thresholds->delta_m_source, c.thresholds->eps_v_source)
-                                            : c.thresholds->reason);
+  h.set_list("gains", gains, {"field", "name", "value", "index"});
+  h.set("parameter_count", std::to_string(parameter_names.size()));
+  h.set("parameter_names", joined(parameter_names));
+  h.set("gain_count", std::to_string(gain_names.size()));
+  h.set("gain_names", joined(gain_names));
+  h.set("bs", doubles(c.bs));
+  h.set("kp", doubles(c.kp));
+  h.set("kd", doubles(c.kd));
+  mstch::data overrides{mstch::data::type::list};
+  auto add_overrides = [&](const std::vector<std::pair<std::string, double>>& given, const char* controller) {
+    for (const auto& [name, value] : given) {
+      mstch::data item;
+      item.set("controller", controller);
+      item.set("field", gain_field(name));
+      item.set("value", cpp_double(value));
+      overrides.push_back(item);
+    }
+  };
+  add_overrides(model.control.pbvc_gains, "0");
+  add_overrides(model.control.pbsc_gains, "1");
+  h.set_list("controller_gain_overrides", overrides, {"controller", "field", "value"});
+}
 
-  // One function body per emitted function: its outputs (target, matrix), CSE'd together.
+// The runtime's settings structs as values (runtime/pcdgen/settings.hpp): the stop criteria,
+// Theorem 3's thresholds with where they came from, the actuators (only what differs from an
+// ideal one), the simulation block and realism.
+void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
+  h.set("pbvc_stop", braced(initializers(c.pbvc_stop.value, stop_fields, false)));
+  h.set("pbsc_stop", braced(initializers(c.pbsc_stop.value, stop_fields, false)));
+  h.set_list("pbsc_thresholds", threshold_fields(generated_thresholds(c)), {"field", "value"});
+  h.set("pbsc_thresholds_note", !c.thresholds ? std::string("no switching set of two or more configurations")
+                                : c.thresholds->available
+                                    ? fmt::format("D: {}; δm: {}; εv: {}", c.thresholds->D_source,
+                                                  c.thresholds->delta_m_source, c.thresholds->eps_v_source)
+                                    : c.thresholds->reason);
+  std::vector<std::string> actuators;
+  for (const ActuatorSetup& a : model.actuators) actuators.push_back(actuator_value(a.actuator));
+  h.set("actuators", joined(actuators));
+  h.set("t_final", cpp_double(model.simulation.t_final));
+  h.set("dt", cpp_double(model.simulation.dt));
+  h.set("control_rate", cpp_double(model.simulation.control_rate));
+  h.set("realism", realism_value(model.simulation.realism));
+}
+
+// One function body per emitted function: its outputs (target, matrix), CSE'd together.
+void add_function_bodies(HeaderData& h, const Names& names, const Model& model, const Decomposition& d,
+                         const ControlTerms& c, const EmitOptions& options) {
   using Outputs = std::vector<std::pair<std::string, const matrix*>>;
   auto emit_body = [&](const std::string& key, bool velocities, const Outputs& outputs) {
     FunctionBody b = body_with(names, velocities);
     for (const auto& [target, m] : outputs) assign_matrix(b, target, *m);
-    set(key, b.render());
+    h.set(key, b.render());
   };
   emit_body("inertia_body", false, {{"M", &model.M}});
   emit_body("coriolis_body", true, {{"C", &d.C}});
@@ -227,81 +317,50 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
     } else {
       b.zero_first = {"u", "det", "bound"};  // the runtime factorises SᵀB instead
     }
-    set("allocation_by_blocks", blocks.solvable ? "true" : "false");
-    set("allocation_block_count", std::to_string(blocks.solvable ? blocks.rows.size() : 1));
-    set("allocation_body", b.render());
+    h.set("allocation_by_blocks", blocks.solvable ? "true" : "false");
+    h.set("allocation_block_count", std::to_string(blocks.solvable ? blocks.rows.size() : 1));
+    h.set("allocation_body", b.render());
   }
   {
     FunctionBody b = body_with(names, false);
     b.outputs.push_back({"return", c.phi_s});
-    set("phi_s_body", b.render());
+    h.set("phi_s_body", b.render());
   }
   emit_body("phi_s_derivatives_body", false, {{"grad", &c.grad_phi}, {"hess", &c.hess_phi}});
   emit_body("profile_body", false, {{"ro", &c.ro}, {"dro", &c.dro}, {"ddro", &c.ddro}});
   emit_body("targets_body", false, {{"pbvc", &c.target_pbvc}, {"pbsc", &c.target_pbsc}});
-  {
-    matrix q0(n, 1), dq0(n, 1);
-    for (unsigned i = 0; i < n; ++i) q0(i, 0) = model.simulation.q0[i], dq0(i, 0) = model.simulation.dq0[i];
-    emit_body("initial_state_body", false, {{"q0", &q0}, {"dq0", &dq0}});
+  const unsigned n = model.n();
+  matrix q0(n, 1), dq0(n, 1);
+  for (unsigned i = 0; i < n; ++i) q0(i, 0) = model.simulation.q0[i], dq0(i, 0) = model.simulation.dq0[i];
+  emit_body("initial_state_body", false, {{"q0", &q0}, {"dq0", &dq0}});
+  // One case per switching configuration r_σ.
+  mstch::data cases{mstch::data::type::list};
+  for (std::size_t k = 0; k < c.switching.size(); ++k) {
+    FunctionBody b = body_with(names, false);
+    b.indent = "        ";
+    for (unsigned i = 0; i < model.nr(); ++i)
+      if (!c.switching[k](i, 0).is_zero()) b.outputs.push_back({fmt::format("r({})", i), c.switching[k](i, 0)});
+    mstch::data item;
+    item.set("index", std::to_string(k));
+    item.set("body", b.render());
+    cases.push_back(item);
   }
-  {
-    // Only what differs from an ideal actuator is written; the runtime struct's defaults are
-    // the unlimited values.
-    std::vector<std::string> items;
-    for (const ActuatorSetup& a : model.actuators) {
-      std::vector<std::string> fields;
-      auto field = [&](const char* key, double v, bool differs) {
-        if (differs) fields.push_back(fmt::format(".{} = {}", key, cpp_double(v)));
-      };
-      field("torque_limit", a.torque_limit, std::isfinite(a.torque_limit));
-      field("gear_ratio", a.gear_ratio, a.gear_ratio != 1);
-      field("stall_torque", a.stall_torque, std::isfinite(a.stall_torque));
-      field("no_load_speed", a.no_load_speed, std::isfinite(a.no_load_speed));
-      field("lag", a.lag, a.lag != 0);
-      if (a.delay != 0) fields.push_back(fmt::format(".delay = {}", a.delay));
-      items.push_back(fields.empty() ? "{}" : "{" + joined(fields) + "}");
-    }
-    set("actuators", joined(items));
-  }
-  set("t_final", cpp_double(model.simulation.t_final));
-  set("dt", cpp_double(model.simulation.dt));
-  set("control_rate", cpp_double(model.simulation.control_rate));
-  {
-    const auto& rv = model.simulation.realism_values;
-    auto value = [&](const char* key, double fallback) {
-      const auto it = rv.find(key);
-      return it == rv.end() ? fallback : it->second;
-    };
-    set("realism_enabled", model.simulation.realism ? "true" : "false");
-    set("realism_parameter_spread", cpp_double(value("parameter_spread", 0)));
-    set("realism_noise_s", cpp_double(value("noise_s", 0)));
-    set("realism_noise_r", cpp_double(value("noise_r", 0)));
-    set("realism_quantum_s", cpp_double(value("quantum_s", 0)));
-    set("realism_quantum_r", cpp_double(value("quantum_r", 0)));
-    set("realism_velocity_filter_hz", cpp_double(value("velocity_filter_hz", 0)));
-    const double u_max = value("u_max", 0);
-    set("realism_u_max", u_max > 0 ? cpp_double(u_max) : "std::numeric_limits<double>::infinity()");
-    set("realism_coulomb", cpp_double(value("coulomb", 0)));
-    std::string overrides;
-    for (const auto& [name, value] : model.control.pbvc_gains)
-      overrides += fmt::format("    if (controller == 0) G.{} = {};\n", gain_field(name), cpp_double(value));
-    for (const auto& [name, value] : model.control.pbsc_gains)
-      overrides += fmt::format("    if (controller == 1) G.{} = {};\n", gain_field(name), cpp_double(value));
-    set("controller_gain_overrides", overrides);
-  }
-  {
-    std::string cases;
-    for (std::size_t k = 0; k < c.switching.size(); ++k) {
-      FunctionBody b = body_with(names, false);
-      b.indent = "        ";
-      for (unsigned i = 0; i < nr; ++i)
-        if (!c.switching[k](i, 0).is_zero()) b.outputs.push_back({fmt::format("r({})", i), c.switching[k](i, 0)});
-      cases += fmt::format("      case {}: {{\n{}        break;\n      }}\n", k, b.render());
-    }
-    set("switching_body", cases);
-  }
+  h.set_list("switching_cases", cases, {"index", "body"});
+}
+
+}  // namespace
+
+EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c,
+                         const EmitOptions& options) {
+  HeaderData h;
+  add_dimensions(h, model, d, c, options);
+  add_structure(h, d, c);
+  add_names(h, model, c);
+  add_parameters_and_gains(h, model, c);
+  add_settings(h, model, c);
+  add_function_bodies(h, Names(model), model, d, c, options);
   EmittedFiles files;
-  files[model.system + "/" + model.system + ".hpp"] = render_template("system.hpp.mustache", data, keys);
+  files[model.system + "/" + model.system + ".hpp"] = render_template("system.hpp.mustache", h.data, h.keys);
   return files;
 }
 

@@ -7,10 +7,11 @@
 #include "analysis/decomposition.hpp"
 #include "emit/output.hpp"
 #include "model/model.hpp"
+#include "pcdgen/version.hpp"
 
 namespace pcdgen {
 
-inline constexpr int kRuntimeVersion = 3;
+inline constexpr int kRuntimeVersion = PCDGEN_RUNTIME_VERSION;
 
 struct EmitOptions {
   std::string spec_file;  // as it should appear in the stamp (relative, for reproducibility)

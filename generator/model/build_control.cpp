@@ -20,9 +20,7 @@ void Builder::read_control() {
   goal.where = c.where;
   if (!c.present) return;
   goal.gain_lists = c.gain_lists;
-  goal.pbsc_delta_m = c.pbsc.delta_m, goal.pbsc_eps_v = c.pbsc.eps_v, goal.pbsc_eps_r = c.pbsc.eps_r;
-  goal.pbsc_separation = c.pbsc.separation;
-  goal.pbsc_eps_dr = c.pbsc.eps_dr, goal.pbsc_settle = c.pbsc.settle;
+  goal.pbsc_thresholds = c.pbsc.thresholds;
   const unsigned n = model_.n(), ns = model_.ns();
   goal.target_given.assign(n, false);
   goal.target = coordinate_values(c.target, "control.target", std::vector<ex>(n, 0), &goal.target_given, false);
@@ -89,8 +87,7 @@ void Builder::read_control() {
         errors_.push_back(e);
       }
     }
-    goal.pbvc_stop_kappa = c.pbvc.stop.kappa;
-    goal.pbvc_stop_phi = c.pbvc.stop.phi;
+    goal.pbvc_stop = c.pbvc.stop;
   }
   if (c.pbsc.present) {
     for (const auto& element : c.pbsc.switching) {
@@ -98,8 +95,7 @@ void Builder::read_control() {
       for (const auto& [key, text] : element) values[key] = AgentValues{{text}, text.where};
       goal.pbsc_switching.push_back(coordinate_values(values, "control.pbsc.switching", r_target, nullptr, true));
     }
-    goal.pbsc_stop_kappa = c.pbsc.stop.kappa;
-    goal.pbsc_stop_phi = c.pbsc.stop.phi;
+    goal.pbsc_stop = c.pbsc.stop;
   }
 }
 

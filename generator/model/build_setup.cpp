@@ -22,8 +22,7 @@ void Builder::read_simulation() {
   out.t_final = positive(sim.t_final, 20.0, "t_final");
   out.dt = positive(sim.dt, 1e-3, "dt");
   out.control_rate = sim.control_rate ? positive(sim.control_rate, 0.0, "control_rate") : 0.0;
-  out.realism = sim.realism.present;
-  out.realism_values = sim.realism.values;
+  out.realism = sim.realism.value;
   if (out.control_rate > 0 && out.dt > 1.0 / out.control_rate + 1e-15)
     error(sim.where, "simulation.dt must not exceed the control period 1/control_rate");
 }
@@ -68,16 +67,7 @@ void Builder::read_actuators() {
   const std::vector<ActuatorSpec>& given = spec_.actuation.actuators;
   model_.actuators.assign(model_.inputs.size(), ActuatorSetup{});
   auto setup = [](const ActuatorSpec& a) {
-    ActuatorSetup out;
-    out.torque_limit = a.torque_limit.value_or(ActuatorSetup::none);
-    out.gear_ratio = a.gear_ratio.value_or(1.0);
-    out.stall_torque = a.stall_torque.value_or(ActuatorSetup::none);
-    out.no_load_speed = a.no_load_speed.value_or(ActuatorSetup::none);
-    out.lag = a.lag.value_or(0.0);
-    out.delay = a.delay.value_or(0);
-    out.given = true;
-    out.where = a.input.where;
-    return out;
+    return ActuatorSetup{a.actuator.value, true, a.input.where};
   };
   const std::size_t per_agent = t_.inputs.size();
   std::vector<bool> known(given.size(), false);

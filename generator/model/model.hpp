@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "spec/diagnostic.hpp"
+#include "spec/given.hpp"
 
 namespace pcdgen {
 
@@ -42,19 +43,15 @@ struct ControlGoal {
   std::vector<std::pair<std::string, double>> pbvc_gains, pbsc_gains;  // per-controller overrides
   std::vector<GiNaC::ex> pbvc_profile;                                 // r_o(t), one per shape coordinate
   std::vector<std::vector<GiNaC::ex>> pbsc_switching;                  // switching set {r_σ}
-  std::optional<double> pbvc_stop_kappa, pbvc_stop_phi, pbsc_stop_kappa, pbsc_stop_phi;
-  std::optional<double> pbsc_delta_m, pbsc_eps_v, pbsc_eps_r, pbsc_separation;  // Th. 3 thresholds
-  std::optional<double> pbsc_eps_dr;                                            // practice additions
-  std::optional<bool> pbsc_settle;
+  Given<StopCriterion> pbvc_stop, pbsc_stop;     // Sec. IV-A, IV-B
+  Given<SwitchingThresholds> pbsc_thresholds;    // Th. 3, as the spec gives them (separation: D)
   SourceLocation where;
 };
 
 // One input's actuator (spec actuation.actuators; runtime/pcdgen/actuators.hpp has the semantics).
-// Infinite values are no limit, so an input the spec leaves out is an ideal actuator.
+// An input the spec leaves out is an ideal actuator (given = false).
 struct ActuatorSetup {
-  static constexpr double none = std::numeric_limits<double>::infinity();
-  double torque_limit = none, gear_ratio = 1, stall_torque = none, no_load_speed = none, lag = 0;
-  int delay = 0;  // control samples
+  Actuator actuator;
   bool given = false;
   SourceLocation where;
 };
@@ -63,8 +60,7 @@ struct SimulationSetup {
   std::vector<GiNaC::ex> q0, dq0;  // one per coordinate (default 0)
   double t_final = 20, dt = 1e-3;
   double control_rate = 0;  // Hz; 0 = control at every integration step
-  bool realism = false;     // Sec. V-D effects (runtime/pcdgen/realism.hpp)
-  std::map<std::string, double> realism_values;
+  RealismSettings realism;  // Sec. V-D effects (runtime/pcdgen/realism.hpp); enabled: the spec has them
   SourceLocation where;
 };
 

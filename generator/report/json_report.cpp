@@ -28,7 +28,11 @@ json target_json(const Model& model, const std::vector<GiNaC::ex>& values, const
   return out;
 }
 
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+// A setting the spec gave, or null (the report shows the spec, not the runtime's defaults).
+template <class Settings>
+json given_number(const Given<Settings>& g, const char* key, double Settings::*member) {
+  return g.has(key) ? json(g.value.*member) : json(nullptr);
+}
 
 json control_json(const Model& model) {
   const ControlGoal& c = model.control;
@@ -45,10 +49,10 @@ json control_json(const Model& model) {
   for (const auto& g : c.gains) gains[g.name.name] = g.value;
   for (const auto& [name, values] : c.gain_lists) gains[name] = values;
   out["gains"] = gains;
-  auto stop = [](const std::optional<double>& kappa, const std::optional<double>& phi) {
+  auto stop = [](const Given<StopCriterion>& g) {
     json s = json::object();
-    if (kappa) s["kappa"] = *kappa;
-    if (phi) s["phi"] = *phi;
+    if (g.has("kappa")) s["kappa"] = g.value.kappa;
+    if (g.has("phi")) s["phi"] = g.value.phi;
     return s;
   };
   if (!c.pbvc_profile.empty()) {
@@ -56,18 +60,19 @@ json control_json(const Model& model) {
     for (unsigned i = 0; i < model.nr(); ++i) profile[model.r[i].name] = sympy_text(c.pbvc_profile[i]);
     out["pbvc"] = {{"profile", profile},
                    {"target", target_json(model, c.pbvc_target, c.pbvc_given)},
-                   {"stop", stop(c.pbvc_stop_kappa, c.pbvc_stop_phi)}};
+                   {"stop", stop(c.pbvc_stop)}};
   }
   if (!c.pbsc_switching.empty()) {
     json set = json::array();
     for (const auto& element : c.pbsc_switching) set.push_back(expressions(element));
     out["pbsc"] = {{"switching", set},
                    {"target", target_json(model, c.pbsc_target, c.pbsc_given)},
-                   {"stop", stop(c.pbsc_stop_kappa, c.pbsc_stop_phi)},
-                   {"delta_m", optional_number(c.pbsc_delta_m)},
-                   {"eps_v", optional_number(c.pbsc_eps_v)},
-                   {"eps_r", optional_number(c.pbsc_eps_r)},
-                   {"separation", optional_number(c.pbsc_separation)}};
+                   {"stop", stop(c.pbsc_stop)},
+                   {"delta_m", given_number(c.pbsc_thresholds, "delta_m", &SwitchingThresholds::delta_m)},
+                   {"eps_v", given_number(c.pbsc_thresholds, "eps_v", &SwitchingThresholds::eps_v)},
+                   {"eps_r", given_number(c.pbsc_thresholds, "eps_r", &SwitchingThresholds::eps_r)},
+                   {"separation",
+                    given_number(c.pbsc_thresholds, "separation", &SwitchingThresholds::manifold_separation)}};
   }
   return out;
 }

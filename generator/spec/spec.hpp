@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "spec/diagnostic.hpp"
+#include "spec/given.hpp"
 
 namespace pcdgen {
+
 
 struct Name {
   std::string text;
@@ -46,11 +48,10 @@ struct Agents {
   std::map<std::string, SourceLocation> parameter_where;
 };
 
-// One input's actuator (actuation.actuators.<input>), values as given; absent keys are unlimited.
+// One input's actuator (actuation.actuators.<input>); absent keys are an ideal actuator's.
 struct ActuatorSpec {
   Name input;  // a declared input, or (multi-agent) an indexed one such as u_right2
-  std::optional<double> torque_limit, gear_ratio, stall_torque, no_load_speed, lag;
-  std::optional<int> delay;
+  Given<Actuator> actuator;
 };
 
 struct Actuation {
@@ -74,18 +75,12 @@ struct Formation {
   SourceLocation where;
 };
 
-struct StopCriterion {
-  std::optional<double> kappa;  // ε1: κs threshold
-  std::optional<double> phi;    // ε2: ϕs threshold
-  SourceLocation where;
-};
-
 struct PbvcSpec {
   bool present = false;
   std::vector<Parameter> gains;               // overrides of control.gains for this controller
   std::map<std::string, ExprText> profile;    // r coordinate -> r_o(t)
   std::map<std::string, AgentValues> target;  // overrides of control.target for PBVC
-  StopCriterion stop;
+  Given<StopCriterion> stop;
   SourceLocation where;
 };
 
@@ -94,10 +89,10 @@ struct PbscSpec {
   std::vector<Parameter> gains;
   std::vector<std::map<std::string, ExprText>> switching;  // the set {r_1 … r_ps}
   std::map<std::string, AgentValues> target;
-  std::optional<double> delta_m, eps_v, eps_r, separation;  // Th. 3 switching thresholds
-  std::optional<double> eps_dr;                             // practice: |ṙ| ≤ εṙ before a switch
-  std::optional<bool> settle;                               // practice: require r settled (default on)
-  StopCriterion stop;
+  // Th. 3 thresholds (δm, εv, the manifolds' separation D) and the practice additions (εr, εṙ,
+  // settle); the spec's `separation` is D, kept in manifold_separation.
+  Given<SwitchingThresholds> thresholds;
+  Given<StopCriterion> stop;
   SourceLocation where;
 };
 
@@ -113,15 +108,9 @@ struct Control {
   SourceLocation where;
 };
 
-struct Realism {
-  bool present = false;
-  std::map<std::string, double> values;  // parameter_spread, noise_s, ... (docs/spec-format.md)
-  SourceLocation where;
-};
-
 struct Simulation {
   bool present = false;
-  Realism realism;
+  Given<RealismSettings> realism;  // value.enabled: the spec has a simulation.realism block
   std::map<std::string, AgentValues> q0, dq0;
   std::optional<double> t_final, dt, control_rate;
   SourceLocation where;

@@ -245,14 +245,26 @@ void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Paramete
   }
 }
 
-StopCriterion read_stop(const Reader& rd, const YAML::Node& n, const std::string& what) {
+// The number fields of one settings struct (runtime/pcdgen/settings.hpp has the keys, the signs
+// and the defaults), allowed beside `other` keys the caller reads itself.
+template <class Settings, std::size_t N>
+void read_number_fields(const Reader& rd, const YAML::Node& n, const std::string& what,
+                        const std::array<NumberField<Settings>, N>& fields, Given<Settings>& out,
+                        const std::vector<std::string>& before = {}, const std::vector<std::string>& after = {}) {
   rd.expect_map(n, what);
-  rd.check_keys(n, {"kappa", "phi"}, "'" + what + "'");
-  StopCriterion s;
-  s.where = rd.at(n);
-  if (n["kappa"]) s.kappa = rd.positive(n["kappa"], what + ".kappa");
-  if (n["phi"]) s.phi = rd.positive(n["phi"], what + ".phi");
-  return s;
+  std::vector<std::string> allowed = before;
+  for (const auto& f : fields) allowed.emplace_back(f.key);
+  allowed.insert(allowed.end(), after.begin(), after.end());
+  rd.check_keys(n, allowed, "'" + what + "'");
+  out.where = rd.at(n);
+  for (const auto& f : fields) {
+    const std::string key(f.key);
+    const YAML::Node v = n[key];
+    if (!v) continue;
+    const std::string path = what + "." + key;
+    out.value.*f.member = f.sign == Sign::positive ? rd.positive(v, path) : rd.non_negative(v, path);
+    out.given.insert(key);
+  }
 }
 
 std::map<std::string, ExprText> read_r_values(const Reader& rd, const YAML::Node& n, const std::string& what) {
@@ -336,13 +348,11 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
     c.pbvc.where = rd.at(v);
     if (v["profile"]) c.pbvc.profile = read_r_values(rd, v["profile"], "control.pbvc.profile");
     if (v["target"]) c.pbvc.target = rd.values_by_name(v["target"], "control.pbvc.target");
-    if (v["stop"]) c.pbvc.stop = read_stop(rd, v["stop"], "control.pbvc.stop");
+    if (v["stop"]) read_number_fields(rd, v["stop"], "control.pbvc.stop", stop_fields, c.pbvc.stop);
   }
   if (const auto w = n["pbsc"]) {
-    rd.expect_map(w, "control.pbsc");
-    rd.check_keys(
-        w, {"switching", "target", "stop", "delta_m", "eps_v", "eps_r", "eps_dr", "settle", "separation", "gains"},
-        "'control.pbsc'");
+    read_number_fields(rd, w, "control.pbsc", switching_fields, c.pbsc.thresholds, {"switching", "target", "stop"},
+                       {"settle", "gains"});
     if (w["gains"]) read_parameters(rd, w["gains"], c.pbsc.gains, "control.pbsc.gains");
     c.pbsc.present = true;
     c.pbsc.where = rd.at(w);
@@ -352,17 +362,13 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
         c.pbsc.switching.push_back(read_r_values(rd, item, "control.pbsc.switching"));
     }
     if (w["target"]) c.pbsc.target = rd.values_by_name(w["target"], "control.pbsc.target");
-    if (w["stop"]) c.pbsc.stop = read_stop(rd, w["stop"], "control.pbsc.stop");
-    if (w["delta_m"]) c.pbsc.delta_m = rd.non_negative(w["delta_m"], "control.pbsc.delta_m");
-    if (w["eps_v"]) c.pbsc.eps_v = rd.non_negative(w["eps_v"], "control.pbsc.eps_v");
-    if (w["eps_r"]) c.pbsc.eps_r = rd.non_negative(w["eps_r"], "control.pbsc.eps_r");
-    if (w["separation"]) c.pbsc.separation = rd.non_negative(w["separation"], "control.pbsc.separation");
-    if (w["eps_dr"]) c.pbsc.eps_dr = rd.non_negative(w["eps_dr"], "control.pbsc.eps_dr");
+    if (w["stop"]) read_number_fields(rd, w["stop"], "control.pbsc.stop", stop_fields, c.pbsc.stop);
     if (const auto settle = w["settle"]) {
       const std::string text = rd.scalar_text(settle, "control.pbsc.settle");
       if (text != "true" && text != "false")
         rd.fail(settle, "'control.pbsc.settle' must be true or false, not '" + text + "'");
-      c.pbsc.settle = text == "true";
+      c.pbsc.thresholds.value.settle = text == "true";
+      c.pbsc.thresholds.given.insert("settle");
     }
   }
   return c;
@@ -379,24 +385,17 @@ std::vector<ActuatorSpec> read_actuators(const Reader& rd, const YAML::Node& n) 
     a.input = rd.unique_key(item.first, seen, "actuation.actuators");
     const std::string what = "actuation.actuators." + a.input.text;
     const YAML::Node& v = item.second;
-    rd.expect_map(v, what);
-    rd.check_keys(v, {"torque_limit", "gear_ratio", "stall_torque", "no_load_speed", "lag", "delay"}, "'" + what + "'");
-    if (v["torque_limit"]) a.torque_limit = rd.positive(v["torque_limit"], what + ".torque_limit");
-    if (v["gear_ratio"]) a.gear_ratio = rd.positive(v["gear_ratio"], what + ".gear_ratio");
-    if (v["stall_torque"]) a.stall_torque = rd.positive(v["stall_torque"], what + ".stall_torque");
-    if (v["no_load_speed"]) {
-      a.no_load_speed = rd.positive(v["no_load_speed"], what + ".no_load_speed");
-      // ω0 only scales the torque–speed line G·τs·(1 − G|ω|/ω0); without τs it means nothing.
-      if (!a.stall_torque)
-        rd.fail(v["no_load_speed"],
-                "'" + what + ".no_load_speed' needs a stall_torque (the motor's torque-speed line)");
-    }
-    if (v["lag"]) a.lag = rd.non_negative(v["lag"], what + ".lag");
+    read_number_fields(rd, v, what, actuator_fields, a.actuator, {}, {"delay"});
+    // ω0 only scales the torque–speed line G·τs·(1 − G|ω|/ω0); without τs it means nothing.
+    if (a.actuator.has("no_load_speed") && !a.actuator.has("stall_torque"))
+      rd.fail(v["no_load_speed"], "'" + what + ".no_load_speed' needs a stall_torque (the motor's torque-speed line)");
     if (const auto d = v["delay"]) {
       const double x = rd.number(d, what + ".delay");
-      if (x != std::floor(x) || x < 0 || x > 64)
-        rd.fail(d, "'" + what + ".delay' must be a whole number of control samples between 0 and 64");
-      a.delay = static_cast<int>(x);
+      if (x != std::floor(x) || x < 0 || x > max_actuator_delay)
+        rd.fail(d, "'" + what + ".delay' must be a whole number of control samples between 0 and " +
+                       std::to_string(max_actuator_delay));
+      a.actuator.value.delay = static_cast<int>(x);
+      a.actuator.given.insert("delay");
     }
     out.push_back(std::move(a));
   }
@@ -417,19 +416,10 @@ Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
   if (n["dt"]) s.dt = rd.number(n["dt"], "simulation.dt");
   if (n["control_rate"]) s.control_rate = rd.number(n["control_rate"], "simulation.control_rate");
   if (const auto r = n["realism"]) {
-    rd.expect_map(r, "simulation.realism");
-    rd.check_keys(
-        r,
-        {"parameter_spread", "noise_s", "noise_r", "quantum_s", "quantum_r", "velocity_filter_hz", "u_max", "coulomb"},
-        "'simulation.realism'");
-    s.realism.present = true;
-    s.realism.where = rd.at(r);
-    for (const auto& item : r) {
-      const std::string key = item.first.Scalar();
-      const double v = rd.number(item.second, "simulation.realism." + key);
-      if (v < 0) rd.fail(item.second, "'simulation.realism." + key + "' must not be negative");
-      s.realism.values[key] = v;
-    }
+    read_number_fields(rd, r, "simulation.realism", realism_fields, s.realism);
+    s.realism.value.enabled = true;
+    // u_max: 0 is no saturation, as on the simulator's command line.
+    if (s.realism.has("u_max")) set_realism_field(s.realism.value, &RealismSettings::u_max, s.realism.value.u_max);
   }
   return s;
 }

@@ -13,23 +13,9 @@
 #include <cmath>
 #include <limits>
 
+#include "pcdgen/settings.hpp"  // Actuator, unlimited, max_actuator_delay
+
 namespace pcdgen {
-
-inline constexpr double unlimited = std::numeric_limits<double>::infinity();
-
-// The longest transport delay, in control samples: the ring buffer has a fixed capacity so the
-// plant never allocates.
-inline constexpr int max_actuator_delay = 64;
-
-// One input's actuator; the defaults are an ideal actuator (no limit, no lag, no delay).
-struct Actuator {
-  double torque_limit = unlimited;   // |u| ≤ torque_limit at the joint
-  double gear_ratio = 1;             // G: motor speed = G·ω, joint torque = G·motor torque
-  double stall_torque = unlimited;   // τs [N m] at the motor
-  double no_load_speed = unlimited;  // ω0 [rad/s] at the motor
-  double lag = 0;                    // time constant [s] of the applied torque (0: none)
-  int delay = 0;                     // transport delay [control samples], 0 … max_actuator_delay
-};
 
 struct TorqueRange {
   double lo = -unlimited, hi = unlimited;

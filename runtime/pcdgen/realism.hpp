@@ -9,19 +9,9 @@
 #include <random>
 
 #include "pcdgen/dynamics.hpp"
+#include "pcdgen/settings.hpp"  // RealismSettings
 
 namespace pcdgen {
-
-struct RealismSettings {
-  bool enabled = false;
-  double parameter_spread = 0;          // plant parameter p·(1 + U(−spread, spread)), nominal p for the controller
-  double noise_s = 0, noise_r = 0;      // Gaussian σ of the measured s and r
-  double quantum_s = 0, quantum_r = 0;  // measurement quantisation steps (0: none)
-  double velocity_filter_hz = 0;        // first-order low-pass cut-off on differentiated poses (0: none)
-  double u_max = std::numeric_limits<double>::infinity();  // |u_i| ≤ u_max, an actuator torque limit
-  double coulomb = 0;                                      // Coulomb friction on each actuator, in input units
-  unsigned seed = 1;
-};
 
 inline double quantize(double x, double step) { return step > 0 ? step * std::round(x / step) : x; }
 

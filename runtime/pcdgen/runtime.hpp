@@ -2,7 +2,7 @@
 // The pcdgen runtime: a small header library that generated systems compile against. It never
 // includes GiNaC; everything here works on fixed-size Eigen types and allocates nothing in the
 // step functions (dynamics, control, integration, supervision).
-#define PCDGEN_RUNTIME_VERSION 3
+#include "pcdgen/version.hpp"
 
 // Large stacked systems (e.g. 64 robots, n = 192) use fixed-size matrices above Eigen's default
 // 128 KiB stack-object limit; they are still allocation-free, so lift the compile-time check.

@@ -24,7 +24,7 @@ struct SimulationSettings {
   double t_final = 20;
   double dt = 1e-3;           // integration step
   double control_period = 0;  // 0: control at every integration step
-  PbscSettings pbsc;
+  SwitchingThresholds pbsc;  // Theorem 3: set it from the generated Gains::pbsc_thresholds
   RealismSettings realism;  // Sec. V-D effects; off by default
   bool progress = false;    // print progress to stderr
   bool actuators = true;    // apply the model's actuation.actuators (false: ideal actuators)

@@ -8,6 +8,7 @@
 #include <Eigen/SVD>
 
 #include "pcdgen/dynamics.hpp"
+#include "pcdgen/settings.hpp"
 
 namespace pcdgen {
 
@@ -120,7 +121,7 @@ struct PbvcSupervisor {
   void reference(const typename Model::Params& P, const typename Model::Gains& G, double t, const Vec<Model::n>& q,
                  const Measures& m, const Vec<Model::nr>& r_target, Vec<Model::nr>& ro, Vec<Model::nr>& dro,
                  Vec<Model::nr>& ddro) noexcept {
-    if (!stopped && m.kappa_s <= G.pbvc_stop_kappa && m.phi_s <= G.pbvc_stop_phi) {
+    if (!stopped && m.kappa_s <= G.pbvc_stop.kappa && m.phi_s <= G.pbvc_stop.phi) {
       stopped = true;
       t_stop = t;
       r_final = nearest_shape<Model>(r_target, q);
@@ -136,32 +137,9 @@ struct PbvcSupervisor {
   int sigma() const noexcept { return stopped ? 0 : 1; }
 };
 
-// Theorem 3's switching rule. delta_m, eps_v, separation come from the generated Gains (computed
-// at generation from the separation D of the manifolds and Lemma 2, see the header's comment).
-struct PbscSettings {
-  double delta_m = 0.05;   // 2) dist(s, G_σ(i)) ≤ δm
-  double eps_v = 0.05;     // 3) ‖ṡ‖ ≤ εv
-  double eps_v_bound = 0;  // Lemma 2's εv* (0: unknown); εv ≥ εv* is allowed but flagged
-  double separation = 0;   // (28): only σ' with dist(s, Ḡσ') ≥ D − 2δm
-  // Practice, not Theorem 3: also wait until r has settled at r_σ in position and rate, so the
-  // r-loop's transient has died out. Off with settle = false.
-  bool settle = true;
-  double eps_r = 0.05, eps_dr = 0.1;
-};
-
-// The settings as generated for a system: its Gains carry them (one place for the defaults).
-template <class Gains>
-PbscSettings pbsc_settings(const Gains& G) noexcept {
-  PbscSettings s;
-  s.delta_m = G.pbsc_delta_m, s.eps_v = G.pbsc_eps_v, s.eps_v_bound = G.pbsc_eps_v_bound;
-  s.separation = G.pbsc_separation;
-  s.settle = G.pbsc_settle, s.eps_r = G.pbsc_eps_r, s.eps_dr = G.pbsc_eps_dr;
-  return s;
-}
-
 template <class Model>
 struct PbscSupervisor {
-  PbscSettings settings;
+  SwitchingThresholds settings;  // the generated Gains::pbsc_thresholds unless a caller overrides them
   int sigma = 0;  // index into the switching set; -1 once the final switch to r_d has fired
   bool stopped = false;
   double t_stop = -1;
@@ -184,10 +162,10 @@ struct PbscSupervisor {
     e.r_error = (q.template tail<Model::nr>() - r_ref).cwiseAbs().maxCoeff();
     e.r_rate = v.template tail<Model::nr>().cwiseAbs().maxCoeff();
     e.settled = e.r_error <= settings.eps_r && e.r_rate <= settings.eps_dr;
-    e.outside_level_set = m.phi_s > G.pbsc_stop_phi;
+    e.outside_level_set = m.phi_s > G.pbsc_stop.phi;
     if (!e.outside_level_set) {
       // s ∈ L_δo: no more switching among the σ; the final switch to r_d once κs ≤ ε1.
-      if (m.kappa_s > G.pbsc_stop_kappa) return;
+      if (m.kappa_s > G.pbsc_stop.kappa) return;
       stopped = true;
       t_stop = t;
       sigma = -1;

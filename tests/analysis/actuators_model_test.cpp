@@ -32,18 +32,18 @@ TEST(actuators_model, DeclaredNamesApplyToEveryAgentIndexedNamesToOne) {
     const pcdgen::ActuatorSetup& a = model.actuators[k];
     EXPECT_EQ(model.inputs[k].name.substr(0, 7), "u_right");
     EXPECT_TRUE(a.given);
-    EXPECT_EQ(a.torque_limit, 1.5);
-    EXPECT_EQ(a.gear_ratio, 51);
-    EXPECT_EQ(a.stall_torque, 0.05);
-    EXPECT_EQ(a.no_load_speed, 700);
-    EXPECT_EQ(a.lag, 0.005);
-    EXPECT_EQ(a.delay, 1);
+    EXPECT_EQ(a.actuator.torque_limit, 1.5);
+    EXPECT_EQ(a.actuator.gear_ratio, 51);
+    EXPECT_EQ(a.actuator.stall_torque, 0.05);
+    EXPECT_EQ(a.actuator.no_load_speed, 700);
+    EXPECT_EQ(a.actuator.lag, 0.005);
+    EXPECT_EQ(a.actuator.delay, 1);
   }
   EXPECT_FALSE(model.actuators[1].given);  // u_left1: ideal
-  EXPECT_TRUE(std::isinf(model.actuators[1].torque_limit));
-  EXPECT_EQ(model.actuators[1].gear_ratio, 1);
-  EXPECT_EQ(model.actuators[3].torque_limit, 0.5);  // u_left2
-  EXPECT_TRUE(std::isinf(model.actuators[3].stall_torque));
+  EXPECT_TRUE(std::isinf(model.actuators[1].actuator.torque_limit));
+  EXPECT_EQ(model.actuators[1].actuator.gear_ratio, 1);
+  EXPECT_EQ(model.actuators[3].actuator.torque_limit, 0.5);  // u_left2
+  EXPECT_TRUE(std::isinf(model.actuators[3].actuator.stall_torque));
 }
 
 TEST(actuators_model, AbsentBlockGivesIdealActuators) {
@@ -53,9 +53,9 @@ TEST(actuators_model, AbsentBlockGivesIdealActuators) {
   ASSERT_EQ(model.actuators.size(), 4u);
   for (const auto& a : model.actuators) {
     EXPECT_FALSE(a.given);
-    EXPECT_TRUE(std::isinf(a.torque_limit) && std::isinf(a.stall_torque) && std::isinf(a.no_load_speed));
-    EXPECT_EQ(a.lag, 0);
-    EXPECT_EQ(a.delay, 0);
+    EXPECT_TRUE(std::isinf(a.actuator.torque_limit) && std::isinf(a.actuator.stall_torque) && std::isinf(a.actuator.no_load_speed));
+    EXPECT_EQ(a.actuator.lag, 0);
+    EXPECT_EQ(a.actuator.delay, 0);
   }
 }
 

@@ -20,34 +20,34 @@ struct Coin {
 TEST(SwitchingThresholds, CoinMatchesLemmaTwoInClosedForm) {
   Coin c;
   const double D = 0.026968, m = 2.0, J = 1.5, rho = 1.0, bs = 10.0;  // the spec's values
-  c.terms.pbsc_delta_m.reset(), c.terms.pbsc_eps_v.reset();
-  const SwitchingThresholds t = switching_thresholds(c.model, c.d, c.terms, D, "test");
+  c.terms.pbsc_thresholds.given.clear();
+  const ThresholdDerivation t = switching_thresholds(c.model, c.d, c.terms, D, "test");
   ASSERT_TRUE(t.available) << t.reason;
-  EXPECT_DOUBLE_EQ(t.delta_m, D / 4);
-  EXPECT_DOUBLE_EQ(t.separation, D / 2);
+  EXPECT_DOUBLE_EQ(t.value.delta_m, D / 4);
+  EXPECT_DOUBLE_EQ(t.value.separation, D / 2);
   EXPECT_NEAR(t.basis_stretch, rho * rho + 1, 1e-12);
   EXPECT_NEAR(t.hs_gain, (m * rho * rho + J) / (rho * rho + 1), 1e-12);
-  EXPECT_NEAR(t.eps_v_bound, 2 * bs * (D / 2) / (m * rho * rho + J), 1e-12);
-  EXPECT_DOUBLE_EQ(t.eps_v, 0.9 * t.eps_v_bound);
+  EXPECT_NEAR(t.value.eps_v_bound, 2 * bs * (D / 2) / (m * rho * rho + J), 1e-12);
+  EXPECT_DOUBLE_EQ(t.value.eps_v, 0.9 * t.value.eps_v_bound);
   EXPECT_FALSE(t.eps_v_above_bound);
 }
 
 TEST(SwitchingThresholds, ASpecEpsVAboveTheBoundIsKeptButFlagged) {
   Coin c;
-  c.terms.pbsc_eps_v = 0.3;
-  const SwitchingThresholds t = switching_thresholds(c.model, c.d, c.terms, 0.026968, "test");
-  EXPECT_DOUBLE_EQ(t.eps_v, 0.3);
+  c.terms.pbsc_thresholds.value.eps_v = 0.3, c.terms.pbsc_thresholds.given.insert("eps_v");
+  const ThresholdDerivation t = switching_thresholds(c.model, c.d, c.terms, 0.026968, "test");
+  EXPECT_DOUBLE_EQ(t.value.eps_v, 0.3);
   EXPECT_TRUE(t.eps_v_above_bound);
 }
 
 TEST(SwitchingThresholds, ASpecDeltaMTooWideForTheStripsFallsBackToAQuarterOfD) {
   Coin c;
-  c.terms.pbsc_delta_m = 0.5;  // strips 2δm = 1 wide would overlap: D − 2δm < 0
-  const SwitchingThresholds t = switching_thresholds(c.model, c.d, c.terms, 0.026968, "test");
-  EXPECT_DOUBLE_EQ(t.delta_m, 0.026968 / 4);
+  c.terms.pbsc_thresholds.value.delta_m = 0.5, c.terms.pbsc_thresholds.given.insert("delta_m");  // strips 2δm = 1 wide would overlap: D − 2δm < 0
+  const ThresholdDerivation t = switching_thresholds(c.model, c.d, c.terms, 0.026968, "test");
+  EXPECT_DOUBLE_EQ(t.value.delta_m, 0.026968 / 4);
   EXPECT_NE(t.delta_m_source.find("no gap"), std::string::npos) << t.delta_m_source;
-  c.terms.pbsc_delta_m = 0.005;  // narrow enough: the spec's value stands
-  EXPECT_DOUBLE_EQ(switching_thresholds(c.model, c.d, c.terms, 0.026968, "test").delta_m, 0.005);
+  c.terms.pbsc_thresholds.value.delta_m = 0.005;  // narrow enough: the spec's value stands
+  EXPECT_DOUBLE_EQ(switching_thresholds(c.model, c.d, c.terms, 0.026968, "test").value.delta_m, 0.005);
 }
 
 TEST(SwitchingThresholds, UnseparatedManifoldsGiveNoThresholds) {

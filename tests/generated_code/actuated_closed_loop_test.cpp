@@ -39,7 +39,7 @@ RunResult run(pcdgen::Controller controller, bool actuators = true) {
   s.t_final = Model::default_t_final;
   s.dt = Model::default_dt;
   s.control_period = 1.0 / Model::default_control_rate;
-  s.pbsc = {G.pbsc_delta_m, G.pbsc_eps_v, G.pbsc_eps_r, G.pbsc_separation};
+  s.pbsc = G.pbsc_thresholds;
   s.actuators = actuators;
   pcdgen::State<Model> x;
   pcdgen::Vec<Model::n> dq0;

@@ -46,7 +46,7 @@ TEST(MonteCarlo, SuccessNeedsTheStopAndBothTolerancesSeparately) {
   pcdgen::SimulationSettings s;
   s.t_final = Formation::default_t_final;
   s.dt = Formation::default_dt;
-  s.pbsc = pcdgen::pbsc_settings(G);
+  s.pbsc = G.pbsc_thresholds;
   pcdgen::MonteCarloSettings mc;
   mc.position_tolerance = 1.0, mc.heading_tolerance = 1.0;  // loose: the run succeeds
   const pcdgen::MonteCarloRun loose = pcdgen::monte_carlo_run<Formation>(P, G, q0, s, mc, 3);

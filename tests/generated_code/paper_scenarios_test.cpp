@@ -35,16 +35,9 @@ pcdgen::SimulationSummary run(Controller controller, bool realism = true, unsign
   s.t_final = Model::default_t_final;
   s.dt = Model::default_dt;
   s.control_period = Model::default_control_rate > 0 ? 1.0 / Model::default_control_rate : 0.0;
-  s.pbsc = pcdgen::pbsc_settings(G);
-  s.realism.enabled = realism && Model::realism_enabled;
-  s.realism.parameter_spread = Model::realism_parameter_spread;
-  s.realism.noise_s = Model::realism_noise_s;
-  s.realism.noise_r = Model::realism_noise_r;
-  s.realism.quantum_s = Model::realism_quantum_s;
-  s.realism.quantum_r = Model::realism_quantum_r;
-  s.realism.velocity_filter_hz = Model::realism_velocity_filter_hz;
-  s.realism.u_max = Model::realism_u_max;
-  s.realism.coulomb = Model::realism_coulomb;
+  s.pbsc = G.pbsc_thresholds;
+  s.realism = Model::realism;
+  s.realism.enabled = realism && Model::realism.enabled;
   s.realism.seed = seed;
   pcdgen::State<Model> x;
   pcdgen::Vec<Model::n> dq0;
@@ -81,17 +74,17 @@ template <class Model>
 void expect_theorem3(const pcdgen::SimulationSummary& s) {
   typename Model::Gains G;
   Model::controller_gains(G, 1);
-  const pcdgen::PbscSettings b = pcdgen::pbsc_settings(G);
+  const pcdgen::SwitchingThresholds b = G.pbsc_thresholds;
   ASSERT_GT(b.eps_v_bound, 0.0) << "Lemma 2's bound was not computed at generation";
   EXPECT_LT(b.eps_v, b.eps_v_bound);
   EXPECT_GT(b.separation, 0.0);
   for (int i = 0; i < s.switches.count; ++i) {
     const pcdgen::SwitchEvent& e = s.switches.events[i];
     if (e.sigma < 0) {
-      EXPECT_LE(e.phi_s, G.pbsc_stop_phi) << "final switch outside L_δo at t = " << e.t;
+      EXPECT_LE(e.phi_s, G.pbsc_stop.phi) << "final switch outside L_δo at t = " << e.t;
       continue;
     }
-    EXPECT_GT(e.phi_s, G.pbsc_stop_phi) << "switch inside L_δo at t = " << e.t;
+    EXPECT_GT(e.phi_s, G.pbsc_stop.phi) << "switch inside L_δo at t = " << e.t;
     EXPECT_LE(e.distance, b.delta_m) << "t = " << e.t;
     EXPECT_LE(e.speed, b.eps_v) << "t = " << e.t;
     EXPECT_GE(e.target_distance, b.separation) << "t = " << e.t;

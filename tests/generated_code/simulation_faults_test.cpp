@@ -97,7 +97,7 @@ pcdgen::SimulationSettings settings(double t_final) {
   s.dt = Coin::default_dt;
   s.control_period = 0.01;
   Coin::Gains G;
-  s.pbsc = pcdgen::pbsc_settings(G);
+  s.pbsc = G.pbsc_thresholds;
   s.actuators = false;  // ideal actuators: the spec's 20 N m limits would tame the absurd gains
   return s;
 }

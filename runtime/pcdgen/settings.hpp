@@ -1,0 +1,130 @@
+#pragma once
+// The settings of a controller and of an emulated robot, one struct per concept, with its
+// defaults written once. The generator reads them from a spec into these very structs (it
+// includes this header, which needs neither Eigen nor anything else of the runtime), and the
+// generated header writes them back as values of these structs, which the runtime then uses:
+//   StopCriterion        control.pbvc.stop, control.pbsc.stop        Sec. IV-A, IV-B
+//   SwitchingThresholds  control.pbsc.{delta_m, eps_v, ...}           Theorem 3, eq. (28)
+//   RealismSettings      simulation.realism                          Sec. V-D
+//   Actuator             actuation.actuators.<input>                 (the real-robot actuators)
+// The key tables below name each field once for the spec reader, the command line, the
+// generated code and the summary JSON.
+#include <array>
+#include <limits>
+#include <string_view>
+
+#include "pcdgen/version.hpp"
+
+namespace pcdgen {
+
+inline constexpr double unlimited = std::numeric_limits<double>::infinity();
+
+// The stopping criterion: stop (PBVC: hold r at r_d; PBSC: switch to r_d) once κs ≤ ε1 = kappa
+// and ϕs ≤ ε2 = phi (PBSC: the level δo of Theorem 3).
+struct StopCriterion {
+  double kappa = 1e-3;
+  double phi = 1e-2;
+};
+
+// Theorem 3's switching rule, and one addition from practice. delta_m and eps_v are the spec's
+// or computed at generation from the manifolds' separation D and Lemma 2 (the generated header's
+// comment says which); separation = D − 2δm of condition (28).
+struct SwitchingThresholds {
+  double delta_m = 0.05;  // 2) dist(s, G_σ(i)) ≤ δm
+  double eps_v = 0.05;    // 3) ‖ṡ‖ ≤ εv
+  // Practice, not Theorem 3: also wait until r has settled at r_σ in position and rate, so the
+  // r-loop's transient has died out. Off with settle = false.
+  double eps_r = 0.05, eps_dr = 0.1;
+  double manifold_separation = 0;  // D, the separation of the switching manifolds (0: unknown)
+  double eps_v_bound = 0;          // Lemma 2's εv* (0: unknown); εv ≥ εv* is allowed but flagged
+  double separation = 0;           // (28): only σ' with dist(s, Ḡσ') ≥ D − 2δm
+  bool settle = true;
+};
+
+// The effects of a real robot for emulated experiments (runtime/pcdgen/realism.hpp).
+struct RealismSettings {
+  double parameter_spread = 0;          // plant parameter p·(1 + U(−spread, spread)), nominal p for the controller
+  double noise_s = 0, noise_r = 0;      // Gaussian σ of the measured s and r
+  double quantum_s = 0, quantum_r = 0;  // measurement quantisation steps (0: none)
+  double velocity_filter_hz = 0;        // first-order low-pass cut-off on differentiated poses (0: none)
+  double u_max = unlimited;             // |u_i| ≤ u_max, an actuator torque limit
+  double coulomb = 0;                   // Coulomb friction on each actuator, in input units
+  bool enabled = false;
+  unsigned seed = 1;
+};
+
+// The longest transport delay, in control samples: the actuators' ring buffer has a fixed
+// capacity so the plant never allocates.
+inline constexpr int max_actuator_delay = 64;
+
+// One input's actuator (runtime/pcdgen/actuators.hpp); the defaults are an ideal actuator (no
+// limit, no lag, no delay).
+struct Actuator {
+  double torque_limit = unlimited;   // |u| ≤ torque_limit at the joint
+  double gear_ratio = 1;             // G: motor speed = G·ω, joint torque = G·motor torque
+  double stall_torque = unlimited;   // τs [N m] at the motor
+  double no_load_speed = unlimited;  // ω0 [rad/s] at the motor
+  double lag = 0;                    // time constant [s] of the applied torque (0: none)
+  int delay = 0;                     // transport delay [control samples], 0 … max_actuator_delay
+};
+
+// A number field of a settings struct that a spec may set: its C++ name, its spec key, its
+// command-line flag (empty: none), and what must hold of a value given for it. Each table lists
+// its fields in declaration order, so the generator can write them as designated initializers.
+enum class Sign { positive, non_negative };
+template <class Settings>
+struct NumberField {
+  std::string_view name;
+  std::string_view key;
+  std::string_view flag;
+  double Settings::*member;
+  Sign sign;
+  std::string_view help;
+};
+
+inline constexpr std::array<NumberField<StopCriterion>, 2> stop_fields = {{
+    {"kappa", "kappa", "", &StopCriterion::kappa, Sign::positive, "ε1: stop once κs ≤ kappa"},
+    {"phi", "phi", "", &StopCriterion::phi, Sign::positive, "ε2 (PBSC: δo): stop once ϕs ≤ phi"},
+}};
+
+// The spec's `separation` is the manifolds' D; the generator derives separation = D − 2δm from it.
+inline constexpr std::array<NumberField<SwitchingThresholds>, 5> switching_fields = {{
+    {"delta_m", "delta_m", "delta-m", &SwitchingThresholds::delta_m, Sign::non_negative,
+     "PBSC: strip half-width δm around the switching manifold"},
+    {"eps_v", "eps_v", "eps-v", &SwitchingThresholds::eps_v, Sign::non_negative, "PBSC: switch only when ‖νs‖ ≤ εv"},
+    {"eps_r", "eps_r", "eps-r", &SwitchingThresholds::eps_r, Sign::non_negative, "PBSC: switch only when |r − rσ| ≤ εr"},
+    {"eps_dr", "eps_dr", "eps-dr", &SwitchingThresholds::eps_dr, Sign::non_negative,
+     "PBSC, practice: also wait for max|dr| ≤ x"},
+    {"manifold_separation", "separation", "", &SwitchingThresholds::manifold_separation, Sign::non_negative,
+     "PBSC: separation D of the switching manifolds"},
+}};
+
+inline constexpr std::array<NumberField<RealismSettings>, 8> realism_fields = {{
+    {"parameter_spread", "parameter_spread", "param-spread", &RealismSettings::parameter_spread, Sign::non_negative,
+     "plant parameters scaled by 1 + U(-x, x) (controller keeps nominal values)"},
+    {"noise_s", "noise_s", "noise-s", &RealismSettings::noise_s, Sign::non_negative, "Gaussian noise σ on the measured s"},
+    {"noise_r", "noise_r", "noise-r", &RealismSettings::noise_r, Sign::non_negative, "Gaussian noise σ on the measured r"},
+    {"quantum_s", "quantum_s", "quantum-s", &RealismSettings::quantum_s, Sign::non_negative, "quantisation step of the measured s"},
+    {"quantum_r", "quantum_r", "quantum-r", &RealismSettings::quantum_r, Sign::non_negative, "quantisation step of the measured r"},
+    {"velocity_filter_hz", "velocity_filter_hz", "velocity-filter", &RealismSettings::velocity_filter_hz, Sign::non_negative,
+     "low-pass cut-off [Hz] on differentiated poses"},
+    {"u_max", "u_max", "u-max", &RealismSettings::u_max, Sign::non_negative, "input saturation |u| ≤ x (0: none)"},
+    {"coulomb", "coulomb", "coulomb", &RealismSettings::coulomb, Sign::non_negative,
+     "Coulomb friction on each actuator, in input units"},
+}};
+
+// delay is a whole number of samples and read on its own.
+inline constexpr std::array<NumberField<Actuator>, 5> actuator_fields = {{
+    {"torque_limit", "torque_limit", "", &Actuator::torque_limit, Sign::positive, "|u| ≤ torque_limit at the joint"},
+    {"gear_ratio", "gear_ratio", "", &Actuator::gear_ratio, Sign::positive, "motor speed = G·ω"},
+    {"stall_torque", "stall_torque", "", &Actuator::stall_torque, Sign::positive, "τs [N m] at the motor"},
+    {"no_load_speed", "no_load_speed", "", &Actuator::no_load_speed, Sign::positive, "ω0 [rad/s] at the motor"},
+    {"lag", "lag", "", &Actuator::lag, Sign::non_negative, "time constant [s] of the applied torque"},
+}};
+
+// u_max = 0 in a spec or on the command line means no saturation.
+inline void set_realism_field(RealismSettings& r, double RealismSettings::*member, double value) noexcept {
+  r.*member = (member == &RealismSettings::u_max && !(value > 0)) ? unlimited : value;
+}
+
+}  // namespace pcdgen
