@@ -54,7 +54,7 @@ add_library(pcdgen_runtime INTERFACE)
 add_library(pcdgen::runtime ALIAS pcdgen_runtime)
 target_include_directories(pcdgen_runtime INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime> $<INSTALL_INTERFACE:include>)
-target_link_libraries(pcdgen_runtime INTERFACE Eigen3::Eigen)
+target_link_libraries(pcdgen_runtime INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)  # JSON: simulator_main.hpp
 
 # In-tree use of pcdgen_add_system() (the installed package sets these from its own tree).
 set(PCDGEN_EXECUTABLE $<TARGET_FILE:pcdgen>)

@@ -12,9 +12,17 @@ expected="t,x,y,phi,theta,dx,dy,dphi,dtheta,nu_s1,phi_s,kappa_s,V_s,sigma,us1,ur
 [ "$header" = "$expected" ] || fail "CSV header is '$header'"
 rows=$(($(wc -l < "$work/out/vertical_coin-pbvc.csv") - 1))
 [ "$rows" -eq 10001 ] || fail "expected 10001 rows (one per 1 ms sample over 10 s), got $rows"
-for key in '"converged": true' '"t_stop":' '"phi_s_final":' '"error_final":' '"switching_times":' '"zero_order_hold": true' '"name": "u_roll"' '"peak_u_cmd":' '"limited_fraction": 0}'; do
-  grep -q "$key" "$work/out/vertical_coin-pbvc.json" || fail "summary lacks $key"
-done
+# The summary as JSON (runtime/pcdgen/simulation_json.hpp), not as text: its keys and values.
+python3 - "$work/out/vertical_coin-pbvc.json" <<'PY' || fail "summary: $(cat "$work/out/vertical_coin-pbvc.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["converged"] is True and s["t_stop"] is not None, "not converged"
+for key in ("phi_s_final", "error_final", "switching_times", "pbsc_thresholds", "samples"):
+    assert key in s, key
+assert s["zero_order_hold"] is True
+assert [i["name"] for i in s["inputs"]] == ["u_roll", "u_steer"]
+assert all(i["limited_fraction"] == 0 and i["peak_u_cmd"] > 0 for i in s["inputs"])
+PY
 if command -v gnuplot > /dev/null; then
   [ -s "$work/out/vertical_coin-pbvc.png" ] || fail "no plot"
 fi
@@ -23,7 +31,8 @@ ls "$work/out" | grep -q tmp && fail "temporary files left behind"
 # A second run reuses the compiled simulator.
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller pbsc --t-final 2 --out "$work/out" --no-plot > /dev/null 2> "$work/second.err"
 grep -q "simulator from cache" "$work/second.err" || fail "second run recompiled: $(cat "$work/second.err")"
-grep -q '"controller": "pbsc"' "$work/out/vertical_coin-pbsc.json" || fail "PBSC summary missing"
+python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["controller"] != "pbsc")' \
+  "$work/out/vertical_coin-pbsc.json" || fail "PBSC summary missing"
 
 # Sampled control at 240 Hz: one row per control sample.
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --rate 240 --dt 1e-3 --t-final 1 --out "$work/rate" --no-plot -q > /dev/null

@@ -66,6 +66,13 @@ target_link_libraries(actuators_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(actuators_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(actuators_test DISCOVERY_TIMEOUT 60)
 
+# The simulator program (runtime/pcdgen/simulator_main.hpp): options, JSON, exit status.
+add_executable(simulator_main_test simulator_main_test.cpp)
+target_include_directories(simulator_main_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(simulator_main_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(simulator_main_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+gtest_discover_tests(simulator_main_test DISCOVERY_TIMEOUT 60)
+
 if(PCDGEN_ALL_GENERATED_CODE_TESTS)
 # A closed loop through tight actuators: the spec is generated at build time, like the factorised
 # headers above.

@@ -1,0 +1,176 @@
+#pragma once
+// The simulator's JSON: the summary of one run and the result of a Monte Carlo study (keys in
+// docs/cli.md). Written with nlohmann::ordered_json, so strings are escaped, keys keep their
+// order, and a non-finite number (JSON has none) is written as null.
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "pcdgen/monte_carlo.hpp"
+#include "pcdgen/simulation.hpp"
+
+namespace pcdgen {
+
+using Json = nlohmann::ordered_json;
+
+inline const char* fault_kind(unsigned fault) noexcept {
+  switch (fault) {
+    case status_non_finite: return "non-finite value";
+    case status_singular_inertia: return "singular inertia";
+    case status_diverged: return "divergence";
+    case status_constraint_drift: return "constraint drift";
+    default: return "none";
+  }
+}
+
+inline bool fault_has_value(unsigned fault) noexcept {
+  return fault == status_diverged || fault == status_constraint_drift;
+}
+
+inline Json time_or_null(double t) { return t >= 0 ? Json(t) : Json(nullptr); }
+
+// Theorem 3, switch by switch: the values behind conditions 1)-3) and (28), and the practice check.
+inline Json switch_json(const SwitchEvent& e) {
+  return {{"t", e.t},
+          {"from", e.from + 1},
+          {"to", e.sigma + 1},
+          {"phi_s", e.phi_s},
+          {"kappa_s", e.kappa_s},
+          {"outside_level_set", e.outside_level_set},
+          {"distance", e.distance},
+          {"in_strip", e.in_strip},
+          {"speed", e.speed},
+          {"slow", e.slow},
+          {"target_strip_distance", e.target_distance},
+          {"separated", e.separated},
+          {"r_error", e.r_error},
+          {"r_rate", e.r_rate},
+          {"settled", e.settled}};
+}
+
+inline Json thresholds_json(const SwitchingThresholds& b) {
+  return {{"delta_m", b.delta_m},
+          {"eps_v", b.eps_v},
+          {"eps_v_bound", b.eps_v_bound},
+          {"eps_v_above_bound", b.eps_v_bound <= 0 ? Json(nullptr) : Json(b.eps_v >= b.eps_v_bound)},
+          {"separation", b.separation},
+          {"settle", b.settle},
+          {"eps_r", b.eps_r},
+          {"eps_dr", b.eps_dr}};
+}
+
+template <class Model>
+Json summary_json(const SimulationSummary& s, const SimulationSettings& settings, const std::string& controller) {
+  Json out;
+  out["system"] = Model::name;
+  out["controller"] = controller;
+  out["spec_hash"] = Model::spec_hash;
+  out["converged"] = s.converged;
+  out["t_stop"] = time_or_null(s.t_stop);
+  out["t_end"] = s.t_end;
+  out["phi_s_final"] = s.phi_s_final;
+  out["kappa_s_final"] = s.kappa_s_final;
+  out["error_final"] = s.error_final;
+  out["error_s_final"] = s.error_s_final;
+  out["error_r_final"] = s.error_r_final;
+  out["max_constraint_residual"] = s.max_constraint_residual;
+  out["status"] = status_text(s.status);
+  out["status_time"] = time_or_null(s.status_time);
+  if (s.fault == status_ok) {
+    out["fault"] = nullptr;
+  } else {
+    Json f = {{"kind", fault_kind(s.fault)}, {"t", s.fault_time}, {"q", s.fault_q}, {"v", s.fault_v}};
+    if (fault_has_value(s.fault)) f["value"] = s.fault_value, f["limit"] = s.fault_limit;
+    out["fault"] = f;
+  }
+  Json times = Json::array(), phis = Json::array(), sigmas = Json::array(), switches = Json::array();
+  for (int i = 0; i < s.switches.count; ++i) {
+    times.push_back(s.switches.time[i]);
+    phis.push_back(s.switches.phi_s[i]);
+    sigmas.push_back(s.switches.sigma[i] + 1);
+    switches.push_back(switch_json(s.switches.events[i]));
+  }
+  out["switching_times"] = times;
+  out["switching_phi_s"] = phis;
+  out["switching_sigma"] = sigmas;
+  out["switches"] = switches;
+  out["switch_blocked_samples"] = s.switch_blocked;
+  out["pbsc_thresholds"] = thresholds_json(settings.pbsc);
+  out["realism"] = settings.realism.enabled;
+  out["seed"] = settings.realism.seed;
+  out["samples"] = s.samples;
+  out["dt"] = settings.dt;
+  out["control_period"] = settings.control_period > 0 ? settings.control_period : settings.dt;
+  // Per input, over the logged samples (the CSV rows): peak |u| commanded and applied, peak motor
+  // speed |G·ω|, and the fraction of samples at which the actuator limited the command.
+  Json inputs = Json::array();
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) {
+    const InputSummary& in = s.inputs[i];
+    inputs.push_back({{"name", Model::input_names[i]},
+                      {"peak_u_cmd", in.peak_u_cmd},
+                      {"peak_u", in.peak_u},
+                      {"peak_speed", in.peak_speed},
+                      {"limited_fraction", in.limited_fraction}});
+  }
+  out["inputs"] = inputs;
+  out["zero_order_hold"] = true;
+  out["csv_rows"] =
+      "one per control sample; commanded inputs held constant over the sample that starts at the row, applied "
+      "inputs as at the row's time";
+  return out;
+}
+
+inline Json distribution_json(const std::vector<double>& values) {
+  const Distribution d = distribution(values);
+  return {{"median", d.median}, {"p90", d.p90}, {"worst", d.worst}};
+}
+
+inline Json monte_carlo_run_json(const MonteCarloRun& r) {
+  return {{"seed", r.seed},
+          {"stopped", r.stopped},
+          {"success", r.success},
+          {"t_stop", r.t_stop},
+          {"error_s_final", r.error_s},
+          {"error_r_max", r.error_r},
+          {"peak_u_cmd", r.peak_u_cmd},
+          {"limited_fraction", r.limited_fraction}};
+}
+
+// The study's result from its runs (in seed order).
+template <class Model>
+Json monte_carlo_json(const std::vector<MonteCarloRun>& runs, const SimulationSettings& settings,
+                      const MonteCarloSettings& mc, const std::string& controller) {
+  Json list = Json::array();
+  std::vector<double> errors_s, errors_r, stops, peaks;
+  int stopped = 0, successes = 0;
+  for (const MonteCarloRun& r : runs) {
+    list.push_back(monte_carlo_run_json(r));
+    stopped += r.stopped ? 1 : 0;
+    successes += r.success ? 1 : 0;
+    errors_s.push_back(r.error_s);
+    errors_r.push_back(r.error_r);
+    peaks.push_back(r.peak_u_cmd);
+    if (r.stopped) stops.push_back(r.t_stop);
+  }
+  const double count = runs.empty() ? 1.0 : static_cast<double>(runs.size());
+  Json out;
+  out["system"] = Model::name;
+  out["controller"] = controller;
+  out["runs"] = list;
+  out["count"] = runs.size();
+  out["stop_rate"] = stopped / count;
+  out["success_rate"] = successes / count;
+  out["success_rule"] = {
+      {"stopped", true}, {"position_tolerance", mc.position_tolerance}, {"heading_tolerance_rad", mc.heading_tolerance}};
+  out["initial_box"] = {{"s", mc.box_s}, {"r", mc.box_r}};
+  out["parameter_spread"] = settings.realism.enabled ? settings.realism.parameter_spread : 0.0;
+  out["realism"] = settings.realism.enabled;
+  out["error_s_final"] = distribution_json(errors_s);
+  out["error_r_max"] = distribution_json(errors_r);
+  out["t_stop"] = distribution_json(stops);
+  out["peak_u_cmd"] = distribution_json(peaks);
+  return out;
+}
+
+}  // namespace pcdgen

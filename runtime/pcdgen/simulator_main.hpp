@@ -1,0 +1,97 @@
+#pragma once
+// The closed-loop simulator of a generated system as a program: the generated simulate_main.cpp
+// is `return pcdgen::simulator_main<Model>(argc, argv);`. One run writes the CSV (one row per
+// control sample) and the summary JSON; --monte-carlo N writes the study's JSON instead.
+// Exit status: 0 done, 1 an output cannot be written or the initial state is inadmissible,
+// 2 usage, 4 the run stopped on a fault (docs/cli.md).
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "pcdgen/monte_carlo.hpp"
+#include "pcdgen/simulation.hpp"
+#include "pcdgen/simulation_json.hpp"
+#include "pcdgen/simulator_options.hpp"
+
+namespace pcdgen {
+
+// The fault that stopped the run, on standard error: what, when, and the state.
+inline void report_fault(const SimulationSummary& s) {
+  std::fprintf(stderr, "simulate: stopped at t = %.6f s: %s", s.fault_time, status_text(s.fault));
+  if (fault_has_value(s.fault)) std::fprintf(stderr, " (%.6g > %.6g)", s.fault_value, s.fault_limit);
+  std::fprintf(stderr, "\n  q = %s\n  v = %s\n", Json(s.fault_q).dump().c_str(), Json(s.fault_v).dump().c_str());
+}
+
+// The JSON to `path`, or to standard output when path is empty; false when it cannot be written.
+inline bool write_json(const Json& j, const std::string& path) {
+  const std::string text = j.dump(2) + "\n";
+  if (path.empty()) return std::fputs(text.c_str(), stdout) >= 0;
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) std::fprintf(stderr, "simulate: error: cannot write %s\n", path.c_str());
+  return static_cast<bool>(out);
+}
+
+// v = [νs; ṙ] with S(q0) v = q̇0; false for a q̇0 outside D(q0), which violates the constraint.
+template <class Model>
+bool initial_state(const typename Model::Params& P, const typename Model::Gains& G, State<Model>& x) {
+  Vec<Model::n> dq0;
+  Model::initial_state(P, G, x.q, dq0);
+  typename Model::Kinematics k;
+  Model::kinematics(P, x.q, k);
+  x.v = k.S.colPivHouseholderQr().solve(dq0);
+  return (k.S * x.v - dq0).norm() <= 1e-9 * (1.0 + dq0.norm());
+}
+
+template <class Model>
+int simulator_main(int argc, char** argv) {
+  SimulatorCommand c = default_simulator_command<Model>();
+  const std::string error = parse_simulator_command(argc, argv, c);
+  if (!error.empty()) {
+    std::fprintf(stderr, "simulate: error: %s\n", error.c_str());
+    return 2;
+  }
+  SimulationSettings& settings = c.settings;
+  const bool tty = !c.quiet && isatty(STDERR_FILENO);
+  settings.progress = tty;
+
+  const typename Model::Params P;
+  typename Model::Gains G;
+  Model::controller_gains(G, settings.controller == Controller::pbvc ? 0 : 1);
+  State<Model> x;
+  if (!initial_state<Model>(P, G, x)) {
+    std::fprintf(stderr, "simulate: error: the initial velocity violates the constraint (it is not in D(q0))\n");
+    return 1;
+  }
+  if (c.monte_carlo.runs > 0) {
+    // Runs 1..N: each draws its initial configuration around q0 and, with realism on, the plant's
+    // parameters and the measurement noise (runtime/pcdgen/monte_carlo.hpp).
+    std::vector<MonteCarloRun> runs;
+    for (int seed = 1; seed <= c.monte_carlo.runs; ++seed) {
+      runs.push_back(monte_carlo_run<Model>(P, G, x.q, settings, c.monte_carlo, static_cast<unsigned>(seed)));
+      if (tty) std::fprintf(stderr, "\r  monte carlo: %d / %d", seed, c.monte_carlo.runs);
+    }
+    if (tty) std::fputc('\n', stderr);
+    return write_json(monte_carlo_json<Model>(runs, settings, c.monte_carlo, c.controller), c.json_path) ? 0 : 1;
+  }
+  std::FILE* csv = c.csv_path.empty() ? nullptr : std::fopen(c.csv_path.c_str(), "w");
+  if (!c.csv_path.empty() && !csv) {
+    std::fprintf(stderr, "simulate: error: cannot write %s\n", c.csv_path.c_str());
+    return 1;
+  }
+  const CsvLogger<Model> log(csv);
+  const SimulationSummary summary = simulate<Model>(P, G, x, settings, log);
+  if (csv && std::fclose(csv) != 0) {
+    std::fprintf(stderr, "simulate: error: cannot write %s\n", c.csv_path.c_str());
+    return 1;
+  }
+  if (!write_json(summary_json<Model>(summary, settings, c.controller), c.json_path)) return 1;
+  if (summary.fault != status_ok) report_fault(summary);
+  return summary.status == status_ok ? 0 : 4;
+}
+
+}  // namespace pcdgen

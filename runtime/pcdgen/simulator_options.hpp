@@ -1,0 +1,111 @@
+#pragma once
+// The generated simulator's command line (what `pcdgen simulate` passes it, docs/cli.md):
+//   --controller pbvc|pbsc [--t-final T] [--dt H] [--rate HZ] [switching and realism options]
+//   [--divergence-bound X] [--constraint-tol X] [--monte-carlo N ...] [--csv FILE] [--json FILE]
+// Defaults are the generated model's (its simulation block, Gains::pbsc_thresholds, realism).
+// Parsing reports an error instead of exiting, so it can be tested.
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pcdgen/monte_carlo.hpp"
+#include "pcdgen/settings.hpp"
+#include "pcdgen/simulation.hpp"
+
+namespace pcdgen {
+
+struct SimulatorCommand {
+  SimulationSettings settings;
+  MonteCarloSettings monte_carlo;  // runs = 0: one run with CSV and summary
+  std::string controller = "pbvc";
+  std::string csv_path, json_path;  // empty: no CSV; the summary on standard output
+  bool quiet = false;
+};
+
+template <class Model>
+SimulatorCommand default_simulator_command() {
+  SimulatorCommand c;
+  SimulationSettings& s = c.settings;
+  s.t_final = Model::default_t_final;
+  s.dt = Model::default_dt;
+  s.control_period = Model::default_control_rate > 0 ? 1.0 / Model::default_control_rate : 0.0;
+  s.pbsc = typename Model::Gains{}.pbsc_thresholds;
+  s.realism = Model::realism;
+  return c;
+}
+
+// A number as strtod reads it (so "inf" is a valid divergence bound), or false.
+inline bool parse_number(const char* text, double& out) noexcept {
+  char* end = nullptr;
+  out = std::strtod(text, &end);
+  return end != text && *end == '\0';
+}
+
+// Parses argv into `c` (which holds the defaults); returns an error message, empty when fine.
+inline std::string parse_simulator_command(int argc, const char* const* argv, SimulatorCommand& c) {
+  SimulationSettings& s = c.settings;
+  RealismSettings& real = s.realism;
+  MonteCarloSettings& mc = c.monte_carlo;
+  using Setter = std::function<void(double)>;
+  struct NumberOption {
+    std::string flag;
+    Setter set;
+  };
+  std::vector<NumberOption> numbers = {
+      {"t-final", [&](double v) { s.t_final = v; }},
+      {"dt", [&](double v) { s.dt = v; }},
+      {"rate", [&](double v) { s.control_period = 1.0 / v; }},
+      {"separation", [&](double v) { s.pbsc.separation = v; }},  // D − 2δm of (28), as the runtime uses it
+      {"seed", [&](double v) { real.seed = static_cast<unsigned>(v); }},
+      {"monte-carlo", [&](double v) { mc.runs = static_cast<int>(v); }},
+      {"mc-box-s", [&](double v) { mc.box_s = v; }},
+      {"mc-box-r", [&](double v) { mc.box_r = v; }},
+      {"mc-position-tol", [&](double v) { mc.position_tolerance = v; }},
+      {"mc-heading-tol", [&](double v) { mc.heading_tolerance = v; }},
+      {"divergence-bound", [&](double v) { s.divergence_bound = v; }},
+      {"constraint-tol", [&](double v) { s.constraint_tolerance = v; }},
+  };
+  for (const auto& f : switching_fields)
+    if (!f.flag.empty()) numbers.push_back({std::string(f.flag), [&s, m = f.member](double v) { s.pbsc.*m = v; }});
+  // Any realism value turns realism on.
+  for (const auto& f : realism_fields)
+    numbers.push_back({std::string(f.flag), [&real, m = f.member](double v) {
+                         set_realism_field(real, m, v);
+                         real.enabled = true;
+                       }});
+
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    const char* next = i + 1 < argc ? argv[i + 1] : nullptr;
+    if (a == "--no-settle") s.pbsc.settle = false;
+    else if (a == "--realism") real.enabled = true;
+    else if (a == "--no-realism") real.enabled = false;
+    else if (a == "--quiet") c.quiet = true;
+    else if (a == "--controller" || a == "--csv" || a == "--json") {
+      if (!next) return std::string(a) + " needs a value";
+      (a == "--controller" ? c.controller : a == "--csv" ? c.csv_path : c.json_path) = next;
+      ++i;
+    } else {
+      const NumberOption* option = nullptr;
+      for (const auto& o : numbers)
+        if (a.substr(0, 2) == "--" && a.substr(2) == o.flag) option = &o;
+      if (!option) return "unknown option '" + std::string(a) + "'";
+      if (!next) return std::string(a) + " needs a value";
+      double v = 0;
+      if (!parse_number(next, v)) return std::string(a) + " needs a number, got '" + next + "'";
+      option->set(v);
+      ++i;
+    }
+  }
+  if (c.controller == "pbvc") s.controller = Controller::pbvc;
+  else if (c.controller == "pbsc") s.controller = Controller::pbsc;
+  else return "--controller is pbvc or pbsc, not '" + c.controller + "'";
+  if (!(s.t_final > 0) || !(s.dt > 0)) return "--t-final and --dt must be positive";
+  if (!(s.divergence_bound > 0) || !(s.constraint_tolerance >= 0))
+    return "--divergence-bound must be positive and --constraint-tol not negative";
+  return {};
+}
+
+}  // namespace pcdgen

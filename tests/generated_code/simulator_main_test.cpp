@@ -1,0 +1,174 @@
+// The simulator program of the runtime (runtime/pcdgen/simulator_main.hpp) on the committed
+// vertical coin: its command line (defaults from the generated model, every option, the usage
+// errors), its JSON (escaped, non-finite numbers as null, keys in order, consistent with the CSV
+// it writes beside it) and its exit status.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <pcdgen/simulator_main.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vertical_coin/vertical_coin.hpp"
+
+namespace {
+
+using Coin = pcdgen_sys_vertical_coin::Model;
+
+std::string parse(std::vector<const char*> args, pcdgen::SimulatorCommand& c) {
+  args.insert(args.begin(), "simulate");
+  return pcdgen::parse_simulator_command(static_cast<int>(args.size()), args.data(), c);
+}
+
+// A private scratch directory for the files one test writes.
+struct Scratch {
+  std::string dir;
+  Scratch() {
+    char name[] = "/tmp/pcdgen-simulator-main-XXXXXX";
+    dir = ::mkdtemp(name) ? name : "";
+  }
+  ~Scratch() {
+    std::error_code ec;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+  }
+  std::string path(const std::string& name) const { return dir + "/" + name; }
+};
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(std::vector<const char*> args) {
+  args.insert(args.begin(), "simulate");
+  std::vector<char*> argv;
+  for (const char* a : args) argv.push_back(const_cast<char*>(a));
+  return pcdgen::simulator_main<Coin>(static_cast<int>(argv.size()), argv.data());
+}
+
+TEST(SimulatorOptions, DefaultsAreTheGeneratedModels) {
+  const pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+  EXPECT_EQ(c.settings.t_final, Coin::default_t_final);
+  EXPECT_EQ(c.settings.dt, Coin::default_dt);
+  const Coin::Gains G;
+  EXPECT_EQ(c.settings.pbsc.delta_m, G.pbsc_thresholds.delta_m);
+  EXPECT_EQ(c.settings.pbsc.eps_v, G.pbsc_thresholds.eps_v);
+  EXPECT_EQ(c.settings.pbsc.separation, G.pbsc_thresholds.separation);
+  EXPECT_EQ(c.settings.realism.enabled, Coin::realism.enabled);
+  EXPECT_TRUE(c.monte_carlo.runs == 0 && c.csv_path.empty() && c.json_path.empty());
+}
+
+TEST(SimulatorOptions, EveryKindOfOptionIsRead) {
+  pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+  ASSERT_EQ(parse({"--controller", "pbsc", "--t-final", "3", "--rate", "50", "--delta-m", "0.2", "--eps-dr", "0.3",
+                   "--separation", "0.7", "--no-settle", "--u-max", "0", "--noise-s", "0.01", "--seed", "7",
+                   "--divergence-bound", "inf", "--csv", "a.csv", "--json", "a.json", "--quiet"},
+                  c),
+            "");
+  EXPECT_EQ(c.settings.controller, pcdgen::Controller::pbsc);
+  EXPECT_EQ(c.settings.t_final, 3);
+  EXPECT_DOUBLE_EQ(c.settings.control_period, 1.0 / 50);
+  EXPECT_EQ(c.settings.pbsc.delta_m, 0.2);
+  EXPECT_EQ(c.settings.pbsc.eps_dr, 0.3);
+  EXPECT_EQ(c.settings.pbsc.separation, 0.7);
+  EXPECT_FALSE(c.settings.pbsc.settle);
+  EXPECT_TRUE(std::isinf(c.settings.realism.u_max));  // 0: no saturation, as in a spec
+  EXPECT_EQ(c.settings.realism.noise_s, 0.01);
+  EXPECT_TRUE(c.settings.realism.enabled);  // any realism value turns realism on
+  EXPECT_EQ(c.settings.realism.seed, 7u);
+  EXPECT_TRUE(std::isinf(c.settings.divergence_bound));
+  EXPECT_EQ(c.csv_path, "a.csv");
+  EXPECT_EQ(c.json_path, "a.json");
+  EXPECT_TRUE(c.quiet);
+}
+
+TEST(SimulatorOptions, UsageErrorsSayWhat) {
+  const std::vector<std::pair<std::vector<const char*>, std::string>> cases = {
+      {{"--frobnicate"}, "unknown option '--frobnicate'"},
+      {{"--t-final"}, "--t-final needs a value"},
+      {{"--t-final", "soon"}, "--t-final needs a number, got 'soon'"},
+      {{"--controller", "pid"}, "--controller is pbvc or pbsc, not 'pid'"},
+      {{"--t-final", "-1"}, "--t-final and --dt must be positive"},
+      {{"--divergence-bound", "0"}, "--divergence-bound must be positive"},
+      {{"--json"}, "--json needs a value"},
+      {{"t-final", "3"}, "unknown option 't-final'"},
+  };
+  for (const auto& [args, message] : cases) {
+    pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+    EXPECT_NE(parse(args, c).find(message), std::string::npos) << args[0] << ": " << parse(args, c);
+  }
+  EXPECT_EQ(run({"--frobnicate"}), 2);
+}
+
+TEST(SimulatorMain, OneRunWritesACsvAndASummaryThatAgree) {
+  Scratch tmp;
+  ASSERT_FALSE(tmp.dir.empty());
+  const std::string csv = tmp.path("coin.csv"), json = tmp.path("coin.json");
+  ASSERT_EQ(run({"--controller", "pbsc", "--t-final", "0.5", "--csv", csv.c_str(), "--json", json.c_str(), "--quiet"}),
+            0);
+  const pcdgen::Json s = pcdgen::Json::parse(read(json));
+  EXPECT_EQ(s.begin().key(), "system");  // keys in the documented order
+  EXPECT_EQ(s["system"], Coin::name);
+  EXPECT_EQ(s["spec_hash"], Coin::spec_hash);
+  EXPECT_EQ(s["controller"], "pbsc");
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_TRUE(s["fault"].is_null());
+  EXPECT_NEAR(s["t_end"].get<double>(), 0.5, Coin::default_dt);
+  // One CSV row per control sample (the control runs at every step here), after the header.
+  std::istringstream rows(read(csv));
+  int lines = 0;
+  for (std::string line; std::getline(rows, line);) ++lines;
+  EXPECT_EQ(lines - 1, s["samples"].get<int>());
+  EXPECT_EQ(s["pbsc_thresholds"]["delta_m"].get<double>(), Coin::Gains{}.pbsc_thresholds.delta_m);
+  ASSERT_EQ(s["inputs"].size(), static_cast<std::size_t>(Coin::ni));
+  EXPECT_EQ(s["inputs"][0]["name"], Coin::input_names[0]);
+  EXPECT_GT(s["inputs"][0]["peak_u_cmd"].get<double>(), 0);
+}
+
+TEST(SimulatorMain, AnOutputThatCannotBeWrittenExitsOne) {
+  EXPECT_EQ(run({"--t-final", "0.01", "--json", "/nonexistent-dir/x.json", "--quiet"}), 1);
+  EXPECT_EQ(run({"--t-final", "0.01", "--csv", "/nonexistent-dir/x.csv", "--quiet"}), 1);
+}
+
+TEST(SimulationJson, StringsAreEscapedAndNonFiniteNumbersAreNull) {
+  pcdgen::SimulationSummary s;
+  s.phi_s_final = std::numeric_limits<double>::quiet_NaN();
+  s.kappa_s_final = std::numeric_limits<double>::infinity();
+  pcdgen::SimulationSettings settings;
+  const std::string hostile = "pb\"vc\\\n\x01";
+  const std::string text = pcdgen::summary_json<Coin>(s, settings, hostile).dump(2);
+  const pcdgen::Json back = pcdgen::Json::parse(text);
+  EXPECT_EQ(back["controller"], hostile);
+  EXPECT_TRUE(back["phi_s_final"].is_null());
+  EXPECT_TRUE(back["kappa_s_final"].is_null());
+  EXPECT_TRUE(back["t_stop"].is_null());  // never stopped
+}
+
+TEST(SimulationJson, MonteCarloRatesCountTheRuns) {
+  std::vector<pcdgen::MonteCarloRun> runs(4);
+  for (unsigned k = 0; k < runs.size(); ++k) {
+    runs[k].seed = k + 1;
+    runs[k].stopped = k != 3;
+    runs[k].success = k < 2;
+    runs[k].t_stop = runs[k].stopped ? 1.0 + k : -1;
+    runs[k].error_s = 0.01 * (k + 1);
+  }
+  const pcdgen::Json j = pcdgen::monte_carlo_json<Coin>(runs, pcdgen::SimulationSettings{}, {}, "pbvc");
+  EXPECT_EQ(j["count"], 4);
+  EXPECT_DOUBLE_EQ(j["stop_rate"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 0.5);
+  ASSERT_EQ(j["runs"].size(), 4u);
+  EXPECT_EQ(j["runs"][2]["seed"], 3);
+  EXPECT_DOUBLE_EQ(j["t_stop"]["median"].get<double>(), 2.0);  // of the three stopped runs: 1, 2, 3
+  EXPECT_DOUBLE_EQ(j["error_s_final"]["worst"].get<double>(), 0.04);
+}
+
+}  // namespace
