@@ -404,22 +404,28 @@ Truth Decomposition::theorems_2_3_apply(std::string* why) const {
   return out;
 }
 
-Decomposition decompose(const Model& model, const DecompositionOptions& options) {
-  Decomposition d;
-  d.normalized = options.normalize;
-  d.blocks = find_blocks(model);
-  const unsigned n = model.n(), ns = model.ns(), nr = model.nr();
+namespace {
 
-  std::vector<SpecError> errors;
+// Each block decomposed on its own; the global matrices are block-diagonal assemblies of these.
+struct BlockWork {
   std::vector<BlockResult> results;
-  std::vector<BlockDecomposer> decomposers;
-  decomposers.reserve(d.blocks.size());
-  for (const auto& block : d.blocks) {
-    decomposers.emplace_back(model, block, options.normalize);
-    results.push_back(decomposers.back().run(errors));
-  }
-  if (!errors.empty()) throw SpecErrors(errors);
+  std::vector<BlockDecomposer> decomposers;  // they refer to the blocks, which must outlive them
+};
 
+BlockWork decompose_blocks(const Model& model, const std::vector<Block>& blocks, bool normalize,
+                           std::vector<SpecError>& errors) {
+  BlockWork w;
+  w.decomposers.reserve(blocks.size());
+  for (const auto& block : blocks) {
+    w.decomposers.emplace_back(model, block, normalize);
+    w.results.push_back(w.decomposers.back().run(errors));
+  }
+  return w;
+}
+
+// The blocks' matrices placed into the global Ds, β, S (eqs. 6-7), H and Q (eq. 11).
+void assemble(const Model& model, const std::vector<BlockResult>& results, Decomposition& d) {
+  const unsigned n = model.n(), ns = model.ns(), nr = model.nr();
   unsigned K = 0;
   std::vector<std::vector<unsigned>> nu_cols;  // global νs columns of each block
   for (const auto& b : results) {
@@ -458,31 +464,53 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
     d.basis_validity.push_back(b.basis.validity);
     d.basis_reason.push_back(b.basis.reason);
   }
-  d.basis_degeneracy = basis_degeneracy_sets(model, d.blocks, results, options.zero_sets);
+}
 
-  // ---- Symbolic claims, per block (the global matrices are block-diagonal assemblies). ----
-  auto claim = [](std::string id, std::string statement, std::string method) {
-    ZeroClaim z;
-    z.claim.id = std::move(id), z.claim.statement = std::move(statement), z.claim.method = std::move(method);
-    z.claim.symbolic = Verdict::proved;
+ZeroClaim zero_claim(std::string id, std::string statement, std::string method) {
+  ZeroClaim z;
+  z.claim.id = std::move(id), z.claim.statement = std::move(statement), z.claim.method = std::move(method);
+  z.claim.symbolic = Verdict::proved;
+  return z;
+}
+
+// The claims of Sec. II and Prop. 1, each an exact zero test per block (M_pd is numeric only).
+struct StructureClaims {
+  ZeroClaim M_sym = zero_claim("M_symmetric", "M is symmetric", "exact zero test of M - Mᵀ");
+  ZeroClaim M_skew = zero_claim("Mdot_minus_2C_skew", "Ṁ - 2C is skew-symmetric (C from Christoffel symbols)",
+                                "exact zero test of (Ṁ - 2C) + (Ṁ - 2C)ᵀ");
+  ZeroClaim ADs = zero_claim("constraint_annihilates_Ds", "As(r) Ds(r) = 0 and Ds has full column rank",
+                             "exact zero test of As·Ds; rank by exact row reduction");
+  ZeroClaim H_diag =
+      zero_claim("kinetic_energy_decomposes", "SᵀMS = diag(Hs, Hr): κ = ½νsᵀHsνs + ½ṙᵀHrṙ (Prop. 1, 4)",
+                 "exact zero test of the off-diagonal block of SᵀMS");
+  ZeroClaim Hs_sym = zero_claim("Hs_spd", "Hs is symmetric positive definite (Prop. 1, 1)",
+                                "exact zero test of Hs - Hsᵀ; definiteness at sample points");
+  ZeroClaim Hr_sym = zero_claim("Hr_spd", "Hr is symmetric positive definite (Prop. 1, 1)",
+                                "exact zero test of Hr - Hrᵀ; definiteness at sample points");
+  ZeroClaim Hs_skew = zero_claim("Hsdot_minus_2Qs_skew", "Ḣs - 2Qs is skew-symmetric (Prop. 1, 2)",
+                                 "exact zero test of (Ḣs - 2Qs) + (Ḣs - 2Qs)ᵀ");
+  ZeroClaim Hr_skew = zero_claim("Hrdot_minus_2Qr_skew", "Ḣr - 2Qr is skew-symmetric (Prop. 1, 2)",
+                                 "exact zero test of (Ḣr - 2Qr) + (Ḣr - 2Qr)ᵀ");
+  ZeroClaim Q_anti = zero_claim("Qsr_eq_minus_Qrs_T", "Qsr = -Qrsᵀ (Prop. 1, 3)", "exact zero test of Qsr + Qrsᵀ");
+  ZeroClaim M_pd = numeric_only("M_positive_definite", "M is positive definite", "smallest eigenvalue at sample points");
+
+  std::vector<ZeroClaim*> zero_tests() {
+    return {&M_sym, &M_skew, &ADs, &H_diag, &Hs_sym, &Hr_sym, &Hs_skew, &Hr_skew, &Q_anti};
+  }
+
+ private:
+  static ZeroClaim numeric_only(std::string id, std::string statement, std::string method) {
+    ZeroClaim z = zero_claim(std::move(id), std::move(statement), std::move(method));
+    z.claim.symbolic = Verdict::not_attempted;
     return z;
-  };
-  ZeroClaim M_sym = claim("M_symmetric", "M is symmetric", "exact zero test of M - Mᵀ");
-  ZeroClaim M_skew = claim("Mdot_minus_2C_skew", "Ṁ - 2C is skew-symmetric (C from Christoffel symbols)",
-                           "exact zero test of (Ṁ - 2C) + (Ṁ - 2C)ᵀ");
-  ZeroClaim ADs = claim("constraint_annihilates_Ds", "As(r) Ds(r) = 0 and Ds has full column rank",
-                        "exact zero test of As·Ds; rank by exact row reduction");
-  ZeroClaim H_diag = claim("kinetic_energy_decomposes", "SᵀMS = diag(Hs, Hr): κ = ½νsᵀHsνs + ½ṙᵀHrṙ (Prop. 1, 4)",
-                           "exact zero test of the off-diagonal block of SᵀMS");
-  ZeroClaim Hs_sym = claim("Hs_spd", "Hs is symmetric positive definite (Prop. 1, 1)",
-                           "exact zero test of Hs - Hsᵀ; definiteness at sample points");
-  ZeroClaim Hr_sym = claim("Hr_spd", "Hr is symmetric positive definite (Prop. 1, 1)",
-                           "exact zero test of Hr - Hrᵀ; definiteness at sample points");
-  ZeroClaim Hs_skew = claim("Hsdot_minus_2Qs_skew", "Ḣs - 2Qs is skew-symmetric (Prop. 1, 2)",
-                            "exact zero test of (Ḣs - 2Qs) + (Ḣs - 2Qs)ᵀ");
-  ZeroClaim Hr_skew = claim("Hrdot_minus_2Qr_skew", "Ḣr - 2Qr is skew-symmetric (Prop. 1, 2)",
-                            "exact zero test of (Ḣr - 2Qr) + (Ḣr - 2Qr)ᵀ");
-  ZeroClaim Q_anti = claim("Qsr_eq_minus_Qrs_T", "Qsr = -Qrsᵀ (Prop. 1, 3)", "exact zero test of Qsr + Qrsᵀ");
+  }
+};
+
+// The symbolic half of every claim. `exact` (under --normalize): the blocks on the exact basis.
+void prove_symbolically(const Model& model, const Decomposition& d, const BlockWork& work, const BlockWork* exact,
+                        StructureClaims& claims) {
+  auto& [M_sym, M_skew, ADs, H_diag, Hs_sym, Hr_sym, Hs_skew, Hr_skew, Q_anti, M_pd] = claims;
+  (void)M_pd;
   using BlockCheck = std::function<void(ZeroClaim&, std::size_t, const BlockResult&, const BlockDecomposer&)>;
   const std::vector<std::pair<ZeroClaim*, BlockCheck>> basis_checks = {
       {&ADs,
@@ -511,9 +539,9 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
       {&Q_anti, [&](ZeroClaim& z, std::size_t, const BlockResult& b,
                     const BlockDecomposer&) { z.check(model, b.Qsr.add(b.Qrs.transpose()), "Qsr + Qrsᵀ"); }},
   };
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const BlockResult& b = results[i];
-    const BlockDecomposer& bd = decomposers[i];
+  for (std::size_t i = 0; i < work.results.size(); ++i) {
+    const BlockResult& b = work.results[i];
+    const BlockDecomposer& bd = work.decomposers[i];
     M_sym.check(model, b.M.sub(b.M.transpose()), "M - Mᵀ");
     const matrix Mdot = time_derivative(b.M, bd.q(), bd.dq());
     M_skew.check(model, skew_residual(Mdot.sub(b.C.mul_scalar(2))), "(Ṁ-2C)+(Ṁ-2C)ᵀ");
@@ -527,37 +555,28 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   // of the normalised basis is the exact one multiplied by invertible factors, so an exact-basis
   // proof is a proof for the normalised matrices. A claim not proved that way is decided on the
   // normalised matrices themselves (square roots as algebraic atoms, witnesses at their points).
-  std::vector<BlockResult> exact_results;
-  std::vector<BlockDecomposer> exact_decomposers;
-  exact_decomposers.reserve(d.blocks.size());
-  if (options.normalize) {
-    std::vector<SpecError> exact_errors;  // the same as for the normalised basis (already empty)
-    for (const auto& block : d.blocks) {
-      exact_decomposers.emplace_back(model, block, false);
-      exact_results.push_back(exact_decomposers.back().run(exact_errors));
-    }
-  }
   for (const auto& [z, check] : basis_checks) {
-    if (options.normalize) {
-      ZeroClaim exact = *z;
-      for (std::size_t i = 0; i < exact_results.size(); ++i) check(exact, i, exact_results[i], exact_decomposers[i]);
-      if (exact.claim.symbolic == Verdict::proved) {
+    if (exact) {
+      ZeroClaim on_exact = *z;
+      for (std::size_t i = 0; i < exact->results.size(); ++i)
+        check(on_exact, i, exact->results[i], exact->decomposers[i]);
+      if (on_exact.claim.symbolic == Verdict::proved) {
         z->claim.method += " (on the exact basis Ds; carried over to Ds·R⁻¹, see docs/design.md)";
         continue;
       }
     }
-    for (std::size_t i = 0; i < results.size(); ++i) check(*z, i, results[i], decomposers[i]);
+    for (std::size_t i = 0; i < work.results.size(); ++i) check(*z, i, work.results[i], work.decomposers[i]);
   }
+}
 
-  // ---- Numeric second check at sample points (whole system, global matrices). ----
-  ZeroClaim M_pd = claim("M_positive_definite", "M is positive definite", "smallest eigenvalue at sample points");
-  Claim lemma1_numeric;
-  lemma1_numeric.id = "lemma1";
-  lemma1_numeric.statement = "β(r) = 0 iff M2ᵀ(r)Ds(r) = 0 (Lemma 1)";
-  lemma1_numeric.method = "exact zero tests of M2ᵀDs and of β from eq. (7); β recomputed numerically from M, Ds";
-  lemma1_numeric.numeric = true;
-  lemma1_numeric.samples = options.samples;
-  M_pd.claim.symbolic = Verdict::not_attempted;
+// The numeric half: every claim evaluated again at sample points, block by block (linear in the
+// number of agents), and β of eq. (7) recomputed from the numbers of M and Ds for Lemma 1.
+// Returns the points, kept for the 50-digit evidence of undecided claims.
+std::vector<GiNaC::exmap> check_numerically(const Model& model, const Decomposition& d, const BlockWork& work,
+                                            int samples, StructureClaims& claims, Claim& lemma1_numeric) {
+  auto& [M_sym, M_skew, ADs, H_diag, Hs_sym, Hr_sym, Hs_skew, Hr_skew, Q_anti, M_pd] = claims;
+  const std::vector<BlockResult>& results = work.results;
+  const std::vector<BlockDecomposer>& decomposers = work.decomposers;
   Sampler sampler(model);
   const auto q = model.q(), dq = model.dq();
   std::vector<ex> r_sym = model.r_symbols(), dr_sym = model.dr_symbols();
@@ -584,11 +603,11 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
         c.failures.push_back(fmt::format("{} has eigenvalue {:.3g} at {}", what, lo, at.describe_r(model)));
     }
   };
-  for (ZeroClaim* z : {&M_sym, &M_skew, &ADs, &H_diag, &Hs_sym, &Hr_sym, &Hs_skew, &Hr_skew, &Q_anti, &M_pd})
-    z->claim.numeric = true, z->claim.samples = options.samples;
+  for (ZeroClaim* z : claims.zero_tests()) z->claim.numeric = true, z->claim.samples = samples;
+  M_pd.claim.numeric = true, M_pd.claim.samples = samples;
   // Per-block numeric evaluation keeps the cost linear in the number of agents.
   std::vector<GiNaC::exmap> points;  // kept for the 50-digit evidence of undecided claims
-  for (int k = 0; k < options.samples; ++k) {
+  for (int k = 0; k < samples; ++k) {
     const SamplePoint at = sampler.next();
     points.push_back(at.values);
     try {
@@ -644,15 +663,21 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
                                                                    at.describe_r(model), e.what()))});
     }
   }
-  // An indefinite M is fatal (the paper's setting needs a Riemannian inertia metric).
+  return points;
+}
+
+// An indefinite M is fatal (the paper's setting needs a Riemannian inertia metric); the rest are
+// recorded with their evidence.
+void record_claims(const Model& model, Decomposition& d, StructureClaims& claims,
+                   const std::vector<GiNaC::exmap>& points) {
+  auto& [M_sym, M_skew, ADs, H_diag, Hs_sym, Hr_sym, Hs_skew, Hr_skew, Q_anti, M_pd] = claims;
   if (!M_pd.claim.numeric)
     throw SpecErrors(
         {SpecError(model.inertia_where, "M is not positive definite: " + (M_pd.claim.failures.empty()
                                                                               ? std::string("singular at sample points")
                                                                               : M_pd.claim.failures[0]))});
 
-  for (ZeroClaim* z : {&M_sym, &M_skew, &ADs, &H_diag, &Hs_sym, &Hr_sym, &Hs_skew, &Hr_skew, &Q_anti})
-    add_evidence(z->claim, z->undecided, points);
+  for (ZeroClaim* z : claims.zero_tests()) add_evidence(z->claim, z->undecided, points);
   d.structure = {M_sym.claim, M_pd.claim, M_skew.claim, ADs.claim};
   {
     Claim c;
@@ -664,7 +689,11 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
     d.structure.insert(d.structure.begin(), c);
   }
   d.prop1 = {H_diag.claim, Hs_sym.claim, Hr_sym.claim, Hs_skew.claim, Hr_skew.claim, Q_anti.claim};
+}
 
+// Lemma 1: β = 0 iff M2ᵀDs = 0, both sides decided on their own.
+void decide_lemma1(const Model& model, Decomposition& d, const BlockWork* exact, const Claim& lemma1_numeric,
+                   const std::vector<GiNaC::exmap>& points) {
   // ---- Lemma 1: β = 0 iff M2ᵀDs = 0. Both sides are decided independently by exact zero tests;
   // numerically, β of eq. (7) is recomputed from M and Ds at the sample points (lemma1_numeric).
   // Each side is three-valued: proved zero, refuted by a witness (an entry provably nonzero at a
@@ -712,9 +741,9 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   // Under --normalize, M2ᵀDs_n = (M2ᵀDs)R⁻¹ and β does not depend on the basis (eq. 7), so a side
   // proved zero on the exact basis is zero for the normalised one (see the symbolic claims above).
   auto exact_zero = [&](auto entry) {
-    if (!options.normalize) return false;
-    for (std::size_t i = 0; i < exact_results.size(); ++i) {
-      const matrix& m = entry(exact_results[i]);
+    if (!exact) return false;
+    for (const BlockResult& b : exact->results) {
+      const matrix& m = entry(b);
       for (unsigned r = 0; r < m.rows(); ++r)
         for (unsigned c = 0; c < m.cols(); ++c)
           if (!is_zero_exactly(m(r, c))) return false;
@@ -744,6 +773,37 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
     d.lemma1.failures.push_back(fmt::format("M2ᵀDs {} zero but β {} zero", m2.zero == Truth::yes ? "is" : "is not",
                                             beta.zero == Truth::yes ? "is" : "is not"));
   }
+}
+
+}  // namespace
+
+Decomposition decompose(const Model& model, const DecompositionOptions& options) {
+  Decomposition d;
+  d.normalized = options.normalize;
+  d.blocks = find_blocks(model);
+  std::vector<SpecError> errors;
+  const BlockWork work = decompose_blocks(model, d.blocks, options.normalize, errors);
+  if (!errors.empty()) throw SpecErrors(errors);
+  assemble(model, work.results, d);
+  d.basis_degeneracy = basis_degeneracy_sets(model, d.blocks, work.results, options.zero_sets);
+  // Under --normalize the claims about Ds are decided on the exact basis first (prove_symbolically).
+  std::optional<BlockWork> exact;
+  if (options.normalize) {
+    std::vector<SpecError> none;  // the same errors as for the normalised basis: none by now
+    exact = decompose_blocks(model, d.blocks, false, none);
+  }
+  StructureClaims claims;
+  prove_symbolically(model, d, work, exact ? &*exact : nullptr, claims);
+  Claim lemma1_numeric;
+  lemma1_numeric.id = "lemma1";
+  lemma1_numeric.statement = "β(r) = 0 iff M2ᵀ(r)Ds(r) = 0 (Lemma 1)";
+  lemma1_numeric.method = "exact zero tests of M2ᵀDs and of β from eq. (7); β recomputed numerically from M, Ds";
+  lemma1_numeric.numeric = true;
+  lemma1_numeric.samples = options.samples;
+  const std::vector<GiNaC::exmap> points =
+      check_numerically(model, d, work, options.samples, claims, lemma1_numeric);
+  record_claims(model, d, claims, points);
+  decide_lemma1(model, d, exact ? &*exact : nullptr, lemma1_numeric, points);
   return d;
 }
 
