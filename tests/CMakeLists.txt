@@ -13,16 +13,21 @@ function(pcdgen_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp symbolic/compiled_expression_test.cpp
+# The folders mirror generator/'s stages (symbolic, model, analysis, design, sim,
+# io); cli/ runs the real command line, generated_code/ compiles and runs what pcdgen emits.
+pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp
                           symbolic/linear_algebra_test.cpp symbolic/canonical_order_test.cpp)
+# The whole pipeline twice in one process: the canonical order (symbolic/) makes every output
+# independent of GiNaC's symbol serial numbers.
+pcdgen_test(determinism_test symbolic/determinism_test.cpp)
+pcdgen_test(model_test model/actuators_model_test.cpp)
 pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controllability_test.cpp analysis/claims_test.cpp
-                                analysis/switching_thresholds_test.cpp)
+                                analysis/switching_thresholds_test.cpp analysis/compiled_expression_test.cpp)
 pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp)
 pcdgen_test(design_test design/design_test.cpp)
-pcdgen_test(determinism_test symbolic/determinism_test.cpp)
-pcdgen_test(plot_test cli/plot_test.cpp analysis/actuators_model_test.cpp)
-pcdgen_test(subprocess_test cli/subprocess_test.cpp)
-pcdgen_test(temporary_files_test cli/temporary_files_test.cpp)
+pcdgen_test(plot_test sim/plot_test.cpp)
+pcdgen_test(subprocess_test io/subprocess_test.cpp)
+pcdgen_test(temporary_files_test io/temporary_files_test.cpp)
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
