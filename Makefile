@@ -6,7 +6,7 @@ CONFIG  ?= Release
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
-.PHONY: all deps configure build test demo bench clean regenerate results install
+.PHONY: all deps configure build test demo bench clean regenerate update-golden results install
 
 all: build
 
@@ -53,6 +53,11 @@ clean:
 
 regenerate: build
 	@cmake --build $(BUILD) --target regenerate
+
+# tests/emit/golden and tests/report/golden rewritten from the current generator, after an
+# intended change of the emitted code or the reports (docs/testing.md, "Golden files").
+update-golden: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target update_golden
 
 # Sec. V reproduced: simulations, Monte Carlo, plots and the table of docs/results.md.
 results: build

@@ -13,7 +13,7 @@ function(pcdgen_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# The folders mirror generator/'s stages (symbolic, model, analysis, design, sim,
+# The folders mirror generator/'s stages (symbolic, model, analysis, design, emit, sim,
 # io); cli/ runs the real command line, generated_code/ compiles and runs what pcdgen emits.
 pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp
                           symbolic/linear_algebra_test.cpp symbolic/canonical_order_test.cpp)
@@ -25,6 +25,13 @@ pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controll
                                 analysis/switching_thresholds_test.cpp analysis/compiled_expression_test.cpp)
 pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp)
 pcdgen_test(design_test design/design_test.cpp)
+# Golden files (tests/support/golden.hpp): `make update-golden` rewrites them after an intended
+# change of the output (docs/testing.md). The emit test runs generate's front half, cli/pipeline.cpp.
+pcdgen_test(emit_test emit/emitted_files_golden_test.cpp ${PROJECT_SOURCE_DIR}/generator/cli/pipeline.cpp)
+add_custom_target(update_golden
+  COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:emit_test> --gtest_filter=*Golden*
+  DEPENDS emit_test
+  COMMENT "pcdgen: rewriting tests/emit/golden (review the diff)")
 pcdgen_test(plot_test sim/plot_test.cpp)
 pcdgen_test(subprocess_test io/subprocess_test.cpp)
 pcdgen_test(temporary_files_test io/temporary_files_test.cpp)
