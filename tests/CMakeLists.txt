@@ -13,8 +13,8 @@ function(pcdgen_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# The folders mirror generator/'s stages (symbolic, model, analysis, design, emit, sim,
-# io); cli/ runs the real command line, generated_code/ compiles and runs what pcdgen emits.
+# The folders mirror generator/'s stages (spec, symbolic, model, analysis, design, emit, report,
+# sim, io); cli/ runs the real command line, generated_code/ compiles and runs what pcdgen emits.
 pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp
                           symbolic/linear_algebra_test.cpp symbolic/canonical_order_test.cpp)
 # The whole pipeline twice in one process: the canonical order (symbolic/) makes every output
@@ -28,10 +28,12 @@ pcdgen_test(design_test design/design_test.cpp)
 # Golden files (tests/support/golden.hpp): `make update-golden` rewrites them after an intended
 # change of the output (docs/testing.md). The emit test runs generate's front half, cli/pipeline.cpp.
 pcdgen_test(emit_test emit/emitted_files_golden_test.cpp ${PROJECT_SOURCE_DIR}/generator/cli/pipeline.cpp)
+pcdgen_test(report_test report/report_golden_test.cpp report/report_format_keys_test.cpp)
 add_custom_target(update_golden
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:emit_test> --gtest_filter=*Golden*
-  DEPENDS emit_test
-  COMMENT "pcdgen: rewriting tests/emit/golden (review the diff)")
+  COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:report_test> --gtest_filter=*Golden*
+  DEPENDS emit_test report_test
+  COMMENT "pcdgen: rewriting tests/emit/golden and tests/report/golden (review the diff)")
 pcdgen_test(plot_test sim/plot_test.cpp)
 pcdgen_test(subprocess_test io/subprocess_test.cpp)
 pcdgen_test(temporary_files_test io/temporary_files_test.cpp)
