@@ -8,9 +8,14 @@ source "$(dirname "$0")/common.sh"
   > "$work/out.md" 2> "$work/err.txt" || fail "design failed: $(cat "$work/err.txt")"
 grep -q "## Suggested design" "$work/out.md" || fail "no report on stdout"
 grep -qi "ipopt version\|EXIT:" "$work/out.md" "$work/err.txt" && fail "Ipopt printed although not asked to"
-for key in '"switching_set"' '"separation"' '"margin"' '"D"' '"eps_v_bound"'; do
-  grep -q "$key" "$work/d.json" || fail "JSON lacks $key"
-done
+# The JSON is the object `analyze --json` embeds as controllability.design, whose keys
+# tests/report/report_format_keys_test.cpp checks against docs/report-format.md.
+"$pcdgen" analyze "$top/systems/vertical_coin.yaml" -q --json "$work/analysis.json" || fail "analyze failed"
+python3 - "$work/d.json" "$work/analysis.json" <<'EOF' || fail "design --json is not analyze's controllability.design"
+import json, sys
+design, analysis = (json.load(open(f)) for f in sys.argv[1:])
+sys.exit(design != analysis["controllability"]["design"])
+EOF
 grep -q "^    switching:" "$work/frag.yaml" || fail "fragment lacks control.pbsc.switching: $(cat "$work/frag.yaml")"
 [ "$(grep -c '^      - {theta: ' "$work/frag.yaml")" -eq 3 ] || fail "fragment should hold three switching headings"
 
