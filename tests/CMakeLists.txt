@@ -15,6 +15,7 @@ endfunction()
 
 # The folders mirror generator/'s stages (spec, symbolic, model, analysis, design, emit, report,
 # sim, io); cli/ runs the real command line, generated_code/ compiles and runs what pcdgen emits.
+pcdgen_test(spec_test spec/spec_reader_test.cpp)
 pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp
                           symbolic/linear_algebra_test.cpp symbolic/canonical_order_test.cpp)
 # The whole pipeline twice in one process: the canonical order (symbolic/) makes every output

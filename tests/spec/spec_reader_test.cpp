@@ -1,0 +1,55 @@
+// The spec stage on a valid file: what the reader keeps of systems/vertical_coin.yaml (names,
+// numbers and expression texts with their source locations, nothing symbolic), and that a file
+// and the same bytes from memory read alike. Malformed specs: tests/bad_input.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "io/content_hash.hpp"
+#include "spec/spec_reader.hpp"
+#include "support/golden.hpp"
+
+namespace pcdgen {
+namespace {
+
+const std::string kCoin = std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml";
+
+TEST(SpecReader, KeepsNamesNumbersAndExpressionTextsOfTheCoin) {
+  const Spec spec = read_spec_file(kCoin);
+  EXPECT_EQ(spec.file, kCoin);
+  EXPECT_EQ(spec.system.text, "vertical_coin");
+  ASSERT_EQ(spec.parameters.size(), 4u);
+  EXPECT_EQ(spec.parameters[0].name.text, "m");
+  EXPECT_EQ(spec.parameters[0].value, 2.0);
+  EXPECT_EQ(spec.parameters[0].unit, "kg");
+  EXPECT_EQ(spec.parameters[0].description, "mass");
+  EXPECT_EQ(spec.parameters[3].name.text, "rho");
+  ASSERT_EQ(spec.s.size(), 3u);
+  ASSERT_EQ(spec.r.size(), 1u);
+  EXPECT_EQ(spec.s[2].text, "phi");
+  EXPECT_EQ(spec.r[0].text, "theta");
+  ASSERT_EQ(spec.constraints.size(), 2u);
+  EXPECT_EQ(spec.constraints[1].text, "dy - rho*sin(theta)*dphi");
+  EXPECT_EQ(spec.constraints[1].where.line, 15);
+  ASSERT_EQ(spec.actuation.inputs.size(), 2u);
+  EXPECT_EQ(spec.actuation.inputs[1].text, "u_steer");
+  ASSERT_EQ(spec.actuation.actuators.size(), 2u);
+  for (const ActuatorSpec& a : spec.actuation.actuators) {
+    EXPECT_EQ(a.torque_limit, 20.0) << a.input.text;
+    EXPECT_FALSE(a.gear_ratio.has_value()) << a.input.text;  // absent keys stay absent
+  }
+}
+
+TEST(SpecReader, AFileAndItsBytesReadAlike) {
+  const std::string bytes = test::read_whole_file(kCoin);
+  const Spec from_file = read_spec_file(kCoin);
+  const Spec from_text = read_spec_text(bytes, "coin.yaml");
+  EXPECT_EQ(from_file.source, bytes);
+  EXPECT_EQ(from_file.content_hash, content_hash(bytes));
+  EXPECT_EQ(from_text.content_hash, from_file.content_hash);
+  EXPECT_EQ(from_text.file, "coin.yaml");
+  EXPECT_EQ(from_text.constraints[0].where.str(), "coin.yaml:14:5");
+}
+
+}  // namespace
+}  // namespace pcdgen
