@@ -35,8 +35,10 @@ TEST(SpecReader, KeepsNamesNumbersAndExpressionTextsOfTheCoin) {
   EXPECT_EQ(spec.actuation.inputs[1].text, "u_steer");
   ASSERT_EQ(spec.actuation.actuators.size(), 2u);
   for (const ActuatorSpec& a : spec.actuation.actuators) {
-    EXPECT_EQ(a.torque_limit, 20.0) << a.input.text;
-    EXPECT_FALSE(a.gear_ratio.has_value()) << a.input.text;  // absent keys stay absent
+    EXPECT_EQ(a.actuator.value.torque_limit, 20.0) << a.input.text;
+    EXPECT_TRUE(a.actuator.has("torque_limit")) << a.input.text;
+    EXPECT_FALSE(a.actuator.has("gear_ratio")) << a.input.text;  // absent keys are not given
+    EXPECT_EQ(a.actuator.value.gear_ratio, Actuator{}.gear_ratio) << a.input.text;  // and keep the default
   }
 }
 

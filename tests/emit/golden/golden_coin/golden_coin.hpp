@@ -7,11 +7,12 @@
 
 #include <pcdgen/runtime.hpp>
 #include <pcdgen/actuators.hpp>
+#include <pcdgen/settings.hpp>
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 3
-#error "this file was generated for pcdgen runtime version 3; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 4
+#error "this file was generated for pcdgen runtime version 4; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -37,16 +38,23 @@ struct Gains {
   std::array<double, 1> bs = { 10.0 };  // damping of eq. (19), diagonal
   std::array<double, 1> kp = { 5.0 };  // eqs. (24), (25), diagonal
   std::array<double, 1> kd = { 2.4 };
-  double pbvc_stop_kappa = 0.001, pbvc_stop_phi = 0.1;  // Sec. IV-A: ε1, ε2
-  double pbsc_stop_kappa = 0.001, pbsc_stop_phi = 0.1;  // Sec. IV-B: ε1, δo
+  // Sec. IV-A, IV-B: stop once κs ≤ kappa (ε1) and ϕs ≤ phi (PBVC: ε2; PBSC: δo).
+  pcdgen::StopCriterion pbvc_stop = {.kappa = 0.001, .phi = 0.1};
+  pcdgen::StopCriterion pbsc_stop = {.kappa = 0.001, .phi = 0.1};
   // Th. 3 switching: dist(s, G_σ) ≤ δm, ‖ṡ‖ ≤ εv (Lemma 2's bound εv* beside it; 0: unknown),
-  // to σ' with dist(s, strip σ') ≥ D − 2δm (28), D the manifolds' separation.
+  // to σ' with dist(s, strip σ') ≥ D − 2δm (28), D the manifolds' separation. Practice, not
+  // Theorem 3 (control.pbsc.settle): also wait for |r − rσ| ≤ εr and |ṙ| ≤ εṙ.
   // D: spec (control.pbsc.separation); δm: D/4 (not given in the spec); εv: 0.9 × Lemma 2's bound
-  double pbsc_delta_m = 0.125, pbsc_eps_v = 1.285714285714286, pbsc_eps_v_bound = 1.4285714285714288;
-  double pbsc_separation = 0.25, pbsc_manifold_separation = 0.5;
-  // Practice, not Theorem 3 (control.pbsc.settle): also wait for |r − rσ| ≤ εr and |ṙ| ≤ εṙ.
-  bool pbsc_settle = true;
-  double pbsc_eps_r = 0.1, pbsc_eps_dr = 0.1;
+  pcdgen::SwitchingThresholds pbsc_thresholds = {
+      .delta_m = 0.125,
+      .eps_v = 1.285714285714286,
+      .eps_r = 0.1,
+      .eps_dr = 0.1,
+      .manifold_separation = 0.5,
+      .eps_v_bound = 1.4285714285714288,
+      .separation = 0.25,
+      .settle = true,
+  };
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
@@ -136,12 +144,9 @@ struct Model {
   static constexpr std::array<pcdgen::Actuator, ni> actuators = { { {.torque_limit = 8.0, .gear_ratio = 10.0, .stall_torque = 1.2, .no_load_speed = 20.0, .lag = 0.02, .delay = 2}, {.torque_limit = 3.0} } };
   // The spec's simulation block.
   static constexpr double default_t_final = 10.0, default_dt = 0.001, default_control_rate = 100.0;
-  // The spec's simulation.realism block (Sec. V-D effects); enabled = false when absent.
-  static constexpr bool realism_enabled = false;
-  static constexpr double realism_parameter_spread = 0.0, realism_noise_s = 0.0,
-                          realism_noise_r = 0.0, realism_quantum_s = 0.0,
-                          realism_quantum_r = 0.0, realism_velocity_filter_hz = 0.0,
-                          realism_u_max = std::numeric_limits<double>::infinity(), realism_coulomb = 0.0;
+  // The spec's simulation.realism block (Sec. V-D effects; runtime/pcdgen/settings.hpp), only
+  // what differs from the defaults; enabled = false when the block is absent.
+  static constexpr pcdgen::RealismSettings realism = {};
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
