@@ -38,6 +38,7 @@ add_library(pcdgen_core STATIC
   io/temporary_files.cpp
   io/content_hash.cpp
   io/install_paths.cpp
+  io/text.cpp
   analysis/control_terms.cpp
   analysis/switching_thresholds.cpp
   analysis/controllability.cpp

@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "io/text.hpp"
 #include "symbolic/canonical_order.hpp"
 
 namespace pcdgen::zero_set_detail {
@@ -68,9 +69,8 @@ std::string script_for(const Prepared& p, int k) {
 // A component whose real points are fewer than its complex dimension says (r1² + r2² = 0 is a
 // complex curve pair with one real point): its real radical, decomposed again (realrad.lib).
 std::string real_radical_script(const Prepared& p, int k, const std::vector<std::string>& generators) {
-  std::string gens;
-  for (const auto& g : generators) gens += (gens.empty() ? "" : ", ") + g;
-  return ring_for(p, k) + fmt::format("ideal I{0} = realrad(ideal({1}));\n", k, gens) + components_of(p, k);
+  return ring_for(p, k) + fmt::format("ideal I{0} = realrad(ideal({1}));\n", k, joined(generators)) +
+         components_of(p, k);
 }
 
 std::map<int, RawResult> parse_output(const std::string& out) {

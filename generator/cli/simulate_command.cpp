@@ -1,11 +1,9 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
@@ -15,6 +13,7 @@
 #include "io/interrupt_guard.hpp"
 #include "io/subprocess.hpp"
 #include "io/temporary_directory.hpp"
+#include "io/text.hpp"
 #include "sim/plot.hpp"
 #include "sim/simulator_build.hpp"
 
@@ -40,11 +39,9 @@ std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
 }
 
 std::string read_output(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("the simulator did not write " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::optional<std::string> text = read_file(path);
+  if (!text) throw std::runtime_error("the simulator did not write " + path);
+  return std::move(*text);
 }
 
 nlohmann::json parse_summary(const std::string& text, const std::string& what) {

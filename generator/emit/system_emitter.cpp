@@ -9,6 +9,7 @@
 #include "emit/function_body.hpp"
 #include "emit/mangle.hpp"
 #include "emit/template_renderer.hpp"
+#include "io/text.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
@@ -57,12 +58,6 @@ FunctionBody body_with(const Names& names, bool velocities) {
   if (velocities) body.inputs.insert(body.inputs.end(), names.dq_inputs.begin(), names.dq_inputs.end());
   body.fixed_names = names.fixed;
   return body;
-}
-
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
-  return out;
 }
 
 std::string doubles(const std::vector<double>& v) {

@@ -4,23 +4,20 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "io/install_paths.hpp"
+#include "io/text.hpp"
 
 namespace pcdgen {
 std::string render_template(const std::string& template_name, const kainjow::mustache::data& data,
                             const std::set<std::string>& keys) {
   const std::string path = template_directory() + "/" + template_name;
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read template " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string source = text.str();
+  const std::optional<std::string> text = read_file(path);
+  if (!text) throw std::runtime_error("cannot read template " + path);
+  const std::string& source = *text;
   static const std::regex tag(R"(\{\{\{?\s*([#^]?)\s*([A-Za-z_][A-Za-z0-9_]*)\s*\}?\}\})");
   for (auto it = std::sregex_iterator(source.begin(), source.end(), tag); it != std::sregex_iterator(); ++it) {
     const std::string name = (*it)[2];

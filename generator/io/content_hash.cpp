@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <cstdint>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
+
+#include "io/text.hpp"
 
 namespace pcdgen {
 
@@ -19,11 +19,9 @@ std::string content_hash(const std::string& bytes) {
 }
 
 std::string file_hash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": error: cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return content_hash(text.str());
+  const std::optional<std::string> text = read_file(path);
+  if (!text) throw std::runtime_error(path + ": error: cannot open");
+  return content_hash(*text);
 }
 
 }  // namespace pcdgen

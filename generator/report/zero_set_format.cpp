@@ -2,16 +2,11 @@
 
 #include <fmt/format.h>
 
+#include "io/text.hpp"
 #include "report/expression_format.hpp"
 
 namespace pcdgen {
 namespace {
-
-std::string joined(const std::vector<std::string>& parts, const char* sep) {
-  std::string out;
-  for (const auto& p : parts) out += (out.empty() ? "" : sep) + p;
-  return out;
-}
 
 std::string prefix(const ZeroSet& z) { return z.label.empty() ? "" : z.label + ": "; }
 

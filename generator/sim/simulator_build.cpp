@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +16,7 @@
 #include "io/content_hash.hpp"
 #include "io/install_paths.hpp"
 #include "io/subprocess.hpp"
+#include "io/text.hpp"
 #include "sim/simulator_cache.hpp"
 
 namespace pcdgen {
@@ -26,11 +26,7 @@ namespace {
 
 const std::vector<std::string> kFlags = {"-std=c++20", "-O2", "-DNDEBUG", "-Wall", "-Wextra", "-Wpedantic"};
 
-std::string command_line(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
-  return out;
-}
+std::string command_line(const std::vector<std::string>& words) { return joined(words, " "); }
 
 std::string runtime_fingerprint() {
   std::string all;
@@ -39,10 +35,7 @@ std::string runtime_fingerprint() {
   for (const auto& e : fs::directory_iterator(dir)) headers.push_back(e.path());
   std::sort(headers.begin(), headers.end());
   for (const auto& h : headers) {
-    std::ifstream in(h, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    all += h.filename().string() + "\n" + text.str();
+    all += h.filename().string() + "\n" + read_file(h.string()).value_or("");
   }
   return content_hash(all);
 }
@@ -57,13 +50,6 @@ std::string compiler_identity(const std::vector<std::string>& cxx) {
   if (!r.started)
     throw std::runtime_error("cannot run the compiler '" + command_line(cxx) + "' (set CXX to choose another): " + r.error);
   return r.output;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 // Writes the sources into the (locked) entry and compiles them there; the compiler's standard
@@ -97,7 +83,7 @@ void compile(const std::string& entry, const std::vector<std::string>& cxx, cons
     std::error_code ec;
     fs::remove(built, ec);
     const std::string how = !r.started ? r.error : r.exit_code >= 0 ? "exit " + std::to_string(r.exit_code) : r.error;
-    throw std::runtime_error("compiling the simulator failed (" + how + "): " + command_line(argv) + "\n" + read_text(log));
+    throw std::runtime_error("compiling the simulator failed (" + how + "): " + command_line(argv) + "\n" + read_file(log).value_or(""));
   }
   install_binary(entry, built);
 }

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "io/content_hash.hpp"
+#include "io/text.hpp"
 #include "spec/limits.hpp"
 
 namespace pcdgen {
@@ -83,9 +84,7 @@ class Reader {
         if (d < best_d) best_d = d, best = a;
       }
       if (!best.empty()) hint = " (did you mean '" + best + "'?)";
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(item.first, "unknown key '" + key + "' in " + what + hint + "; allowed: " + list);
+      fail(item.first, "unknown key '" + key + "' in " + what + hint + "; allowed: " + joined(allowed));
     }
   }
 

@@ -4,6 +4,7 @@
 #include "analysis/controllability.hpp"
 #include "analysis/excitation.hpp"
 #include "analysis/rank_certificate.hpp"
+#include "io/text.hpp"
 #include "model/build_model.hpp"
 #include "spec/spec_reader.hpp"
 
@@ -27,11 +28,7 @@ std::vector<std::string> components(const std::vector<ZeroSet>& sets) {
   std::vector<std::string> out;
   for (const auto& z : sets) {
     EXPECT_NE(z.status, ZeroSetStatus::not_computed) << z.reason;
-    for (const auto& c : z.components) {
-      std::string text;
-      for (const auto& e : c.equations) text += (text.empty() ? "" : ", ") + e;
-      out.push_back(text);
-    }
+    for (const auto& c : z.components) out.push_back(joined(c.equations));
   }
   return out;
 }

@@ -22,6 +22,7 @@
 
 #include "../../bench/formation_spec.hpp"
 #include "io/budget.hpp"
+#include "io/text.hpp"
 
 namespace {
 
@@ -31,18 +32,9 @@ const std::string kSourceDir = PCDGEN_SOURCE_DIR;
 const std::string kBinary = PCDGEN_BINARY;
 const std::string kSpecDir = kSourceDir + "/tests/bad_input/specs/";
 
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+using pcdgen::shell_quote;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const fs::path& p) { return pcdgen::read_file(p.string()).value_or(""); }  // "" if absent
 
 // A fresh temporary directory, removed with everything in it at the end of the test.
 class TempDir {
@@ -80,9 +72,9 @@ struct RunResult {
 RunResult analyze(const std::string& spec, const TempDir& dir, const std::string& extra = "") {
   const fs::path json = dir.path() / "out.json", markdown = dir.path() / "out.md";
   const fs::path out = dir.path() / "stdout.txt", err = dir.path() / "stderr.txt";
-  const std::string command = quote(kBinary) + " analyze " + quote(spec) + " --json " + quote(json.string()) +
-                              " --markdown " + quote(markdown.string()) + " " + extra + " >" + quote(out.string()) +
-                              " 2>" + quote(err.string());
+  const std::string command = shell_quote(kBinary) + " analyze " + shell_quote(spec) + " --json " +
+                              shell_quote(json.string()) + " --markdown " + shell_quote(markdown.string()) + " " +
+                              extra + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string());
   const int status = std::system(command.c_str());
   RunResult r;
   if (status == -1) {
@@ -346,7 +338,7 @@ TEST(bad_input_file, SpecFromAPipeHasTheFilesHash) {
   const RunResult from_file = analyze(coin, dir);
   ASSERT_EQ(from_file.exit_code, 0) << from_file.err;
   const std::string file_json = read_text(dir.path() / "out.json");
-  const RunResult from_pipe = analyze("/dev/stdin", dir, "< " + quote(coin));
+  const RunResult from_pipe = analyze("/dev/stdin", dir, "< " + shell_quote(coin));
   ASSERT_EQ(from_pipe.exit_code, 0) << from_pipe.err;
   const std::string pipe_json = read_text(dir.path() / "out.json");
   auto hash_of = [](const std::string& json) {

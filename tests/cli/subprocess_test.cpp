@@ -11,9 +11,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 
 #include "io/temporary_directory.hpp"
+#include "io/text.hpp"
 
 namespace {
 
@@ -69,10 +69,7 @@ TEST(subprocess, StandardErrorCapturedDiscardedOrToAFile) {
   const auto r = run_process({"sh", "-c", "echo out; echo err >&2"}, "", to_file);
   ::close(fd);
   EXPECT_EQ(r.output, "");
-  std::ifstream in(log);
-  std::ostringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(text.str(), "out\nerr\n");
+  EXPECT_EQ(pcdgen::read_file(log), "out\nerr\n");
 }
 
 TEST(subprocess, InputReachesTheChild) { EXPECT_EQ(run_process({"cat"}, "a\nb\n", {}).output, "a\nb\n"); }
