@@ -8,7 +8,7 @@ add_library(pcdgen_core STATIC
   symbolic/expansion_estimate.cpp
   symbolic/simplify.cpp
   symbolic/linear_algebra.cpp
-  symbolic/trig_polynomial.cpp
+  analysis/trig_polynomial.cpp
   symbolic/real_algebra.cpp
   symbolic/canonical_order.cpp
   io/subprocess.cpp

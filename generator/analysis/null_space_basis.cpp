@@ -4,11 +4,11 @@
 
 #include <algorithm>
 
+#include "analysis/trig_polynomial.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/real_algebra.hpp"
 #include "symbolic/simplify.hpp"
 #include "symbolic/text.hpp"
-#include "symbolic/trig_polynomial.hpp"
 
 namespace pcdgen {
 namespace {

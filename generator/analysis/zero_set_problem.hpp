@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
+#include "analysis/trig_polynomial.hpp"
 #include "analysis/zero_set.hpp"
-#include "symbolic/trig_polynomial.hpp"
 
 namespace pcdgen::zero_set_detail {
 

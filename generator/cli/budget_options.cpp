@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "io/budget.hpp"
+#include "spec/diagnostic.hpp"
 #include "spec/limits.hpp"
 
 namespace pcdgen::cli {
@@ -61,7 +62,8 @@ void add_budget_options(CLI::App* cmd, const std::string* spec, const char* phas
     for (const auto& l : options->limits) set_limit(l);
     static std::unique_ptr<budget::Phase> command_phase;
     command_phase = std::make_unique<budget::Phase>(phase);
-    budget::start(*spec, options->seconds, static_cast<unsigned long>(parse_memory_size(options->memory)));
+    budget::start(SourceLocation{*spec, 0, 0}.str(), options->seconds,
+                  static_cast<unsigned long>(parse_memory_size(options->memory)));
   });
 }
 

@@ -20,13 +20,11 @@
 #include <thread>
 #include <vector>
 
-#include "spec/diagnostic.hpp"
-
 namespace pcdgen::budget {
 namespace {
 
 std::atomic<const char*> g_phase{"startup"};
-std::string g_spec;
+std::string g_where;  // the spec as the messages name it
 double g_seconds = 0;
 unsigned long g_memory_mib = 0;
 std::mutex g_mutex;
@@ -79,7 +77,7 @@ std::vector<pid_t> descendants() {
 }
 
 [[noreturn]] void expire() {
-  const std::string message = SourceLocation{g_spec, 0, 0}.str() + ": error: time budget of " +
+  const std::string message = g_where + ": error: time budget of " +
                               seconds_text(g_seconds) + " s exceeded during " + current_phase() +
                               " (override with --time-budget)\n";
   [[maybe_unused]] const auto n = ::write(2, message.data(), message.size());
@@ -128,8 +126,8 @@ bool memory_limit_supported() {
 #endif
 }
 
-void start(const std::string& spec, double seconds, unsigned long memory_mib) {
-  g_spec = spec;
+void start(const std::string& where, double seconds, unsigned long memory_mib) {
+  g_where = where;
   g_seconds = seconds;
   cln::malloc_hook = cln_allocate;
   if (seconds > 0) std::thread(watchdog).detach();  // before the limit: a thread needs its stack
@@ -179,7 +177,7 @@ Phase::~Phase() {
 const char* current_phase() { return g_phase.load(); }
 
 std::string memory_exceeded_message() {
-  const std::string where = SourceLocation{g_spec, 0, 0}.str() + ": error: ";
+  const std::string where = g_where + ": error: ";
   if (g_memory_mib == 0) return where + "out of memory during " + current_phase();
   return where + "memory limit of " + mib_text(g_memory_mib) + " exceeded during " + current_phase() +
          " (override with --memory-limit)";

@@ -13,8 +13,9 @@
 namespace pcdgen::budget {
 
 // Starts the watchdog (seconds <= 0: none) and sets the address-space limit (mib == 0: none).
-// `spec` names the input in the messages. Call once per process.
-void start(const std::string& spec, double seconds, unsigned long memory_mib);
+// `where` names the input in the messages, as diagnostics do (SourceLocation::str() of the spec
+// file: io/ sits below spec/, so the caller formats it). Call once per process.
+void start(const std::string& where, double seconds, unsigned long memory_mib);
 // Held while output files are written (all files of one all-or-nothing set): the watchdog does
 // not end the process while one is alive, and once the budget is spent no new write starts.
 class WriteGuard {

@@ -1,4 +1,4 @@
-#include "symbolic/trig_polynomial.hpp"
+#include "analysis/trig_polynomial.hpp"
 
 #include <fmt/format.h>
 
