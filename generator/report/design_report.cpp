@@ -6,12 +6,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "report/expression_format.hpp"
+
 namespace pcdgen {
 namespace {
 
 using nlohmann::json;
 
-const char* mark(bool ok) { return ok ? "yes" : "**no**"; }
 
 std::string point_text(const Model& model, const Eigen::VectorXd& r) {
   std::string out;
@@ -103,9 +104,9 @@ std::string design_markdown(const Model& model, const Design& design) {
     if (w.hand_given)
       md +=
           fmt::format("| spec (hand-chosen) | {} | {} | {:.6g} | {} |\n", set_text(model, spec_switching_points(model)),
-                      log_det_text(w.hand_log_det), w.hand_margin, mark(w.hand_margin > 0));
+                      log_det_text(w.hand_log_det), w.hand_margin, verdict_mark(w.hand_margin > 0));
     md += fmt::format("| design | {} | {} | {:.6g} | {} |\n\n", set_text(model, w.points), log_det_text(w.log_det),
-                      w.margin, mark(w.separated));
+                      w.margin, verdict_mark(w.separated));
     md += fmt::format("On {} directions of S. {}", w.dimension, solver_text(w.solver));
     if (w.hand_given && std::abs(w.log_det - w.hand_log_det) <= 1e-9 * std::max(1.0, std::abs(w.log_det)))
       md += " The spec's set is already D-optimal.";

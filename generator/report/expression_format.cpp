@@ -29,4 +29,7 @@ nlohmann::json matrix_json(const GiNaC::matrix& m) {
   return rows;
 }
 
+const char* verdict_mark(bool ok) { return ok ? "yes" : "**no**"; }
+const char* verdict_mark(Truth t) { return t == Truth::yes ? "yes" : t == Truth::no ? "**no**" : "**not decided**"; }
+
 }  // namespace pcdgen

@@ -10,8 +10,6 @@
 namespace pcdgen {
 namespace {
 
-const char* mark(bool ok) { return ok ? "yes" : "**no**"; }
-
 std::string code(const GiNaC::ex& e) { return "`" + math_text(e) + "`"; }
 
 // Small matrices as tables; large ones as their nonzero entries (the JSON report has all).
@@ -63,14 +61,12 @@ std::vector<std::string> numbered(const std::string& prefix, unsigned count, uns
   return out;
 }
 
-const char* mark(Truth t) { return t == Truth::yes ? "yes" : t == Truth::no ? "**no**" : "**not decided**"; }
-
 // One row per claim; below the table, the witness of each refuted claim, the undecided step and the
 // 50-digit evidence of each claim not decided, then every listed failure.
 std::string claims_table(const std::vector<Claim>& claims) {
   std::string out = "| claim | holds | symbolic | numeric | method |\n|---|---|---|---|---|\n";
   for (const auto& c : claims) {
-    out += fmt::format("| {} | {} | {} | {} at {} points (residual {:.1e}) | {} |\n", c.statement, mark(c.holds()),
+    out += fmt::format("| {} | {} | {} | {} at {} points (residual {:.1e}) | {} |\n", c.statement, verdict_mark(c.holds()),
                        verdict_text(c.symbolic), c.numeric ? "holds" : "**fails**", c.samples, c.residual, c.method);
   }
   for (const auto& c : claims) {
@@ -120,11 +116,11 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   std::string why;
   const Truth applies = d.theorems_2_3_apply(&why);
   md += "## Verdict\n\n| check | result |\n|---|---|\n";
-  md += fmt::format("| Structure of Sec. II (M(r), As(r) acting on s, full rank) | {} |\n", mark(d.structure_ok()));
-  md += fmt::format("| Lemma 1: M2ᵀDs = 0, so β = 0 (no geometric phase) | {} |\n", mark(d.beta_verdict));
-  md += fmt::format("| Prop. 1 (Hs, Hr SPD; Ḣ − 2Q skew; Qsr = −Qrsᵀ) | {} |\n", mark(d.prop1_holds()));
-  md += fmt::format("| Ds is a basis wherever As has full row rank (in the bounds) | {} |\n", mark(d.basis_valid()));
-  md += fmt::format("| Passive configuration decomposition; Theorems 2 and 3 apply | {} |\n\n", mark(applies));
+  md += fmt::format("| Structure of Sec. II (M(r), As(r) acting on s, full rank) | {} |\n", verdict_mark(d.structure_ok()));
+  md += fmt::format("| Lemma 1: M2ᵀDs = 0, so β = 0 (no geometric phase) | {} |\n", verdict_mark(d.beta_verdict));
+  md += fmt::format("| Prop. 1 (Hs, Hr SPD; Ḣ − 2Q skew; Qsr = −Qrsᵀ) | {} |\n", verdict_mark(d.prop1_holds()));
+  md += fmt::format("| Ds is a basis wherever As has full row rank (in the bounds) | {} |\n", verdict_mark(d.basis_valid()));
+  md += fmt::format("| Passive configuration decomposition; Theorems 2 and 3 apply | {} |\n\n", verdict_mark(applies));
   if (applies != Truth::yes) md += "Theorems 2 and 3: " + why + ".\n\n";
   if (d.beta_verdict == Truth::no) {
     md +=
@@ -248,7 +244,7 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
       details += zero_sets_details(fmt::format("{}, order {}", short_name, k), r.singular_set[k]);
     }
     if (singular.empty()) singular = "none";
-    md += fmt::format("| {} | {} / {} | {} | {} | {} | {} |\n", name, r.rank, r.dimension, mark(r.controllable),
+    md += fmt::format("| {} | {} / {} | {} | {} | {} | {} |\n", name, r.rank, r.dimension, verdict_mark(r.controllable),
                       r.depth, growth, singular);
   };
   row(d.beta_zero                   ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)"
