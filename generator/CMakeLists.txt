@@ -1,83 +1,155 @@
-# pcdgen_core: spec reading, symbolic model, analysis and reports (everything but the CLI).
-add_library(pcdgen_core STATIC
-  spec/diagnostic.cpp
-  spec/spec_reader.cpp
-  spec/limits.cpp
-  io/budget.cpp
-  symbolic/expression_parser.cpp
-  symbolic/expansion_estimate.cpp
-  symbolic/simplify.cpp
-  symbolic/linear_algebra.cpp
-  analysis/trig_polynomial.cpp
-  symbolic/real_algebra.cpp
-  symbolic/canonical_order.cpp
-  io/subprocess.cpp
-  io/interrupt_guard.cpp
-  io/temporary_directory.cpp
-  analysis/zero_set.cpp
-  analysis/zero_set_problem.cpp
-  analysis/zero_set_points.cpp
-  analysis/singular_script.cpp
-  model/model.cpp
-  model/build_model.cpp
-  model/build_names.cpp
-  model/build_mechanics.cpp
-  model/build_agents.cpp
-  model/build_control.cpp
-  model/build_setup.cpp
-  analysis/blocks.cpp
-  analysis/numeric.cpp
-  analysis/decomposition.cpp
-  analysis/null_space_basis.cpp
-  report/expression_format.cpp
-  report/json_report.cpp
-  report/markdown_report.cpp
-  report/zero_set_format.cpp
+# One static library per stage of the pipeline (docs/design.md), each linking only the stages
+# before it that it uses:
+#
+#   io ◀── spec ◀── symbolic ◀── model ◀── analysis ◀──┬── design (Ipopt, privately)
+#                                                       ├── emit ◀── sim (and io)
+#                                                       └── report (reads design's result types)
+#
+# io is the base every stage may use. spec has no GiNaC; design is the only stage that links
+# Ipopt, and its headers do not include Ipopt's, so emit and report compile and link without it.
+# A call against the flow fails at link time; an include against the flow fails the build through
+# scripts/check_stage_includes.sh, which runs before any stage library is compiled.
+
+# The include check: reruns when a source of generator/ or the script changes.
+file(GLOB_RECURSE PCDGEN_GENERATOR_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(PCDGEN_INCLUDE_CHECK ${PROJECT_SOURCE_DIR}/scripts/check_stage_includes.sh)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/stage_includes.ok
+  COMMAND bash ${PCDGEN_INCLUDE_CHECK} ${CMAKE_CURRENT_SOURCE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/stage_includes.ok
+  DEPENDS ${PCDGEN_INCLUDE_CHECK} ${PCDGEN_GENERATOR_FILES}
+  COMMENT "pcdgen: checking that generator/ includes follow the stage order"
+  VERBATIM)
+add_custom_target(pcdgen_stage_includes ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/stage_includes.ok)
+
+# pcdgen_stage(NAME sources... ) : a stage library, compiled only after the include check passed.
+function(pcdgen_stage name)
+  add_library(pcdgen_${name} STATIC ${ARGN})
+  add_dependencies(pcdgen_${name} pcdgen_stage_includes)
+  if(PCDGEN_FUZZ)  # coverage feedback for libFuzzer (tests/fuzz); the runtime links with any main()
+    target_compile_options(pcdgen_${name} PRIVATE -fsanitize=fuzzer-no-link)
+    target_link_options(pcdgen_${name} INTERFACE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
+
+# io: files, processes, budgets, hashes, install paths, text helpers. Uses no stage.
+pcdgen_stage(io
   io/atomic_file.cpp
-  io/output_target.cpp
-  io/temporary_files.cpp
+  io/budget.cpp
   io/content_hash.cpp
   io/install_paths.cpp
+  io/interrupt_guard.cpp
+  io/output_target.cpp
+  io/subprocess.cpp
+  io/temporary_directory.cpp
+  io/temporary_files.cpp
   io/text.cpp
-  analysis/control_terms.cpp
-  analysis/switching_thresholds.cpp
-  analysis/controllability.cpp
-  analysis/rank_certificate.cpp
-  analysis/witness.cpp
-  analysis/excitation.cpp
-  analysis/gramian.cpp
-  analysis/compiled_expression.cpp
-  design/nlp.cpp
-  design/d_optimal.cpp
-  design/switching_design.cpp
-  design/profile_design.cpp
-  design/separation.cpp
-  design/design.cpp
-  report/design_report.cpp
-  emit/cse.cpp
-  emit/cpp_printer.cpp
-  emit/function_body.cpp
-  emit/allocation.cpp
-  emit/output.cpp
-  emit/template_renderer.cpp
-  emit/system_emitter.cpp
-  sim/simulator_cache.cpp
-  sim/simulator_build.cpp
-  sim/plot.cpp
 )
-target_include_directories(pcdgen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-if(PCDGEN_FUZZ)  # coverage feedback for libFuzzer (tests/fuzz); the runtime links with any main()
-  target_compile_options(pcdgen_core PRIVATE -fsanitize=fuzzer-no-link)
-  target_link_options(pcdgen_core INTERFACE -fsanitize=fuzzer-no-link)
-endif()
-target_link_libraries(pcdgen_core PUBLIC PkgConfig::GINAC PkgConfig::IPOPT yaml-cpp fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
-target_compile_definitions(pcdgen_core PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
+target_include_directories(pcdgen_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# budget.cpp hooks CLN's allocator (the memory limit); nothing of io's interface is CLN's.
+target_link_libraries(pcdgen_io PUBLIC fmt::fmt PRIVATE PkgConfig::CLN)
+target_compile_definitions(pcdgen_io PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
   PCDGEN_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
   PCDGEN_SOURCE_RUNTIME="${PROJECT_SOURCE_DIR}/runtime"
   PCDGEN_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
 
+# spec: YAML → Spec with locations and limits. No GiNaC.
+pcdgen_stage(spec
+  spec/diagnostic.cpp
+  spec/limits.cpp
+  spec/spec_reader.cpp
+)
+target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)
+
+pcdgen_stage(symbolic
+  symbolic/canonical_order.cpp
+  symbolic/expansion_estimate.cpp
+  symbolic/expression_parser.cpp
+  symbolic/linear_algebra.cpp
+  symbolic/real_algebra.cpp
+  symbolic/simplify.cpp
+)
+target_link_libraries(pcdgen_symbolic PUBLIC pcdgen_spec PkgConfig::GINAC)
+
+pcdgen_stage(model
+  model/build_agents.cpp
+  model/build_control.cpp
+  model/build_mechanics.cpp
+  model/build_model.cpp
+  model/build_names.cpp
+  model/build_setup.cpp
+  model/model.cpp
+)
+target_link_libraries(pcdgen_model PUBLIC pcdgen_symbolic)
+
+pcdgen_stage(analysis
+  analysis/blocks.cpp
+  analysis/compiled_expression.cpp
+  analysis/control_terms.cpp
+  analysis/controllability.cpp
+  analysis/decomposition.cpp
+  analysis/excitation.cpp
+  analysis/gramian.cpp
+  analysis/null_space_basis.cpp
+  analysis/numeric.cpp
+  analysis/rank_certificate.cpp
+  analysis/singular_script.cpp
+  analysis/switching_thresholds.cpp
+  analysis/trig_polynomial.cpp
+  analysis/witness.cpp
+  analysis/zero_set.cpp
+  analysis/zero_set_points.cpp
+  analysis/zero_set_problem.cpp
+)
+target_link_libraries(pcdgen_analysis PUBLIC pcdgen_model Eigen3::Eigen)
+
+# design: the only stage with Ipopt (design/nlp.cpp), linked privately.
+pcdgen_stage(design
+  design/d_optimal.cpp
+  design/design.cpp
+  design/nlp.cpp
+  design/profile_design.cpp
+  design/separation.cpp
+  design/switching_design.cpp
+)
+target_link_libraries(pcdgen_design PUBLIC pcdgen_analysis PRIVATE PkgConfig::IPOPT)
+
+pcdgen_stage(emit
+  emit/allocation.cpp
+  emit/cpp_printer.cpp
+  emit/cse.cpp
+  emit/function_body.cpp
+  emit/output.cpp
+  emit/system_emitter.cpp
+  emit/template_renderer.cpp
+)
+target_link_libraries(pcdgen_emit PUBLIC pcdgen_analysis)
+
+# report: reads design's result types (design/design.hpp, plain structs) but calls no design
+# code, so it links neither pcdgen_design nor Ipopt.
+pcdgen_stage(report
+  report/design_report.cpp
+  report/expression_format.cpp
+  report/json_report.cpp
+  report/markdown_report.cpp
+  report/zero_set_format.cpp
+)
+target_link_libraries(pcdgen_report PUBLIC pcdgen_analysis nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+
+pcdgen_stage(sim
+  sim/plot.cpp
+  sim/simulator_build.cpp
+  sim/simulator_cache.cpp
+)
+target_link_libraries(pcdgen_sim PUBLIC pcdgen_emit pcdgen_io)
+
+# Everything but the command line, for tests/, tests/fuzz/ and bench/.
+add_library(pcdgen_core INTERFACE)
+target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symbolic pcdgen_model pcdgen_analysis
+  pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim)
+
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
   cli/design_command.cpp cli/pipeline.cpp cli/budget_options.cpp)
+add_dependencies(pcdgen pcdgen_stage_includes)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.
 set_target_properties(pcdgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

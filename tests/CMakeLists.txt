@@ -24,6 +24,11 @@ pcdgen_test(plot_test cli/plot_test.cpp analysis/actuators_model_test.cpp)
 pcdgen_test(subprocess_test cli/subprocess_test.cpp)
 pcdgen_test(temporary_files_test cli/temporary_files_test.cpp)
 
+# The stage order of generator/ (scripts/check_stage_includes.sh, run by the build): includes
+# against the flow, GiNaC in spec/, Ipopt outside design/ are rejected with file:line.
+add_test(NAME stage_includes
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build/stage_includes_test.sh ${PROJECT_SOURCE_DIR})
+
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
 add_subdirectory(fuzz)
