@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "analysis/controllability.hpp"
-#include "analysis/decomposition.hpp"
+#include "analysis/front_half.hpp"
 #include "formation_spec.hpp"
 #include "model/build_model.hpp"
 #include "report/json_report.hpp"
@@ -18,10 +18,9 @@ using namespace pcdgen;
 void BM_Analyze(benchmark::State& state) {
   const std::string text = bench::formation_spec(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    const Model model = build_model(read_spec_text(text, "formation.yaml"));
-    const Decomposition d = decompose(model);
-    benchmark::DoNotOptimize(analysis_json(model, d, "h").dump());
-    benchmark::DoNotOptimize(analysis_markdown(model, d, "h"));
+    const FrontHalf f = front_half_of_text(text, "formation.yaml", FrontHalfOptions::analysis());
+    benchmark::DoNotOptimize(analysis_json(f.model, f.decomposition, "h").dump());
+    benchmark::DoNotOptimize(analysis_markdown(f.model, f.decomposition, "h"));
   }
   state.counters["coordinates"] = 3.0 * static_cast<double>(state.range(0));
 }
@@ -32,9 +31,8 @@ BENCHMARK(BM_Analyze)->Arg(4)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMilli
 void BM_AnalyzeWithControllability(benchmark::State& state) {
   const std::string text = bench::formation_spec(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    const Model model = build_model(read_spec_text(text, "formation.yaml"));
-    const Decomposition d = decompose(model);
-    benchmark::DoNotOptimize(analyse_controllability(model, d));
+    const FrontHalf f = front_half_of_text(text, "formation.yaml", FrontHalfOptions::analysis());
+    benchmark::DoNotOptimize(analyse_controllability(f.model, f.decomposition));
   }
   state.counters["coordinates"] = 3.0 * static_cast<double>(state.range(0));
 }

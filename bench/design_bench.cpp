@@ -5,11 +5,10 @@
 //  - the D-optimal switching set of the coin and the 4-robot formation.
 #include <benchmark/benchmark.h>
 
+#include "analysis/front_half.hpp"
 #include "analysis/gramian.hpp"
 #include "analysis/numeric.hpp"
 #include "design/design.hpp"
-#include "model/build_model.hpp"
-#include "spec/spec_reader.hpp"
 
 namespace {
 
@@ -25,10 +24,8 @@ const Loaded& system(const std::string& name) {
   static std::map<std::string, Loaded> cache;
   auto it = cache.find(name);
   if (it == cache.end()) {
-    Model m = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name + ".yaml"));
-    Decomposition d = decompose(m);
-    ControlTerms t = derive_control_terms(m, d);
-    it = cache.emplace(name, Loaded{std::move(m), std::move(d), std::move(t)}).first;
+    FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name + ".yaml");
+    it = cache.emplace(name, Loaded{std::move(f.model), std::move(f.decomposition), std::move(f.control)}).first;
   }
   return it->second;
 }

@@ -88,6 +88,7 @@ pcdgen_stage(analysis
   analysis/controllability.cpp
   analysis/decomposition.cpp
   analysis/excitation.cpp
+  analysis/front_half.cpp
   analysis/gramian.cpp
   analysis/null_space_basis.cpp
   analysis/numeric.cpp

@@ -5,19 +5,18 @@
 
 #include "analysis/control_terms.hpp"
 #include "analysis/controllability.hpp"
-#include "analysis/decomposition.hpp"
 #include "analysis/excitation.hpp"
+#include "analysis/front_half.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/output_options.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
 #include "io/budget.hpp"
-#include "model/build_model.hpp"
 #include "report/design_report.hpp"
 #include "report/json_report.hpp"
 #include "report/markdown_report.hpp"
-#include "spec/spec_reader.hpp"
+#include "spec/diagnostic.hpp"
 
 namespace pcdgen::cli {
 
@@ -56,16 +55,19 @@ std::function<int()> add_analyze(CLI::App& app) {
     if (!options->json.empty()) outputs.push_back(options->json);
     if (!options->markdown.empty()) outputs.push_back(options->markdown);
     check_output_files(outputs, {options->spec});  // refuse them before the analysis, not after it
-    std::optional<budget::Phase> phase(std::in_place, "reading");
-    const Spec spec = read_spec_file(options->spec);
-    phase.emplace("model");
-    const Model model = build_model(spec);
     const ZeroSetOptions zero_sets{options->singular_timeout};
-    phase.emplace("decomposition");
-    const Decomposition d = decompose(model, {options->normalize, options->samples, zero_sets});
+    DecompositionOptions decomposition;
+    decomposition.normalize = options->normalize;
+    decomposition.samples = options->samples;
+    decomposition.zero_sets = zero_sets;
+    // The control terms only for the design (below): the analysis reports systems without controllers.
+    const FrontHalf front = front_half(options->spec, FrontHalfOptions::analysis(decomposition));
+    const Spec& spec = front.spec;
+    const Model& model = front.model;
+    const Decomposition& d = front.decomposition;
     const std::string hash = spec.content_hash;  // of the bytes that were parsed (the spec is read once)
     // Render everything before writing anything, so a failure leaves no partial output.
-    phase.emplace("controllability");
+    std::optional<budget::Phase> phase(std::in_place, "controllability");
     const Controllability controllability = analyse_controllability(model, d, zero_sets);
     const Excitation excitation = analyse_excitation(model, d);
     phase.emplace("design");

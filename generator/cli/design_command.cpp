@@ -4,16 +4,14 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis/control_terms.hpp"
-#include "analysis/decomposition.hpp"
+#include "analysis/front_half.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/output_options.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
-#include "model/build_model.hpp"
 #include "report/design_report.hpp"
-#include "spec/spec_reader.hpp"
+#include "spec/diagnostic.hpp"
 
 namespace pcdgen::cli {
 
@@ -61,10 +59,10 @@ std::function<int()> add_design(CLI::App& app) {
     for (const std::string* path : {&o->json, &o->markdown, &o->fragment, &o->write_spec})
       if (!path->empty()) outputs.push_back(*path);
     check_output_files(outputs, {o->spec});  // refuse them before the design, not after it
-    const Spec spec = read_spec_file(o->spec);
-    const Model model = build_model(spec);
-    const Decomposition d = decompose(model);
-    const ControlTerms terms = derive_control_terms(model, d);
+    const FrontHalf front = front_half(o->spec);
+    const Model& model = front.model;
+    const Decomposition& d = front.decomposition;
+    const ControlTerms& terms = front.control;
     if (!model.control.present || model.control.phi_s.is_zero())
       throw SpecError(model.control.present ? model.control.where : SourceLocation{model.file, 1, 1},
                       "design needs a control block with a navigation potential (control.potential)");
@@ -83,7 +81,7 @@ std::function<int()> add_design(CLI::App& app) {
     if (!o->markdown.empty()) files.emplace_back(o->markdown, markdown);
     if (!o->fragment.empty()) files.emplace_back(o->fragment, design_fragment(model, design));
     if (!o->write_spec.empty()) {
-      files.emplace_back(o->write_spec, designed_spec(spec.source, model, design));  // the bytes that were read
+      files.emplace_back(o->write_spec, designed_spec(front.spec.source, model, design));  // the bytes that were read
     }
     write_files_atomically(files);
     if (o->markdown.empty() && !o->quiet) print_to_stdout(markdown);

@@ -4,15 +4,13 @@
 
 #include <filesystem>
 #include <optional>
+#include <utility>
 
+#include "analysis/front_half.hpp"
 #include "analysis/gramian.hpp"
 #include "design/design.hpp"
-
 #include "emit/system_emitter.hpp"
 #include "io/budget.hpp"
-#include "model/build_model.hpp"
-#include "spec/diagnostic.hpp"
-#include "spec/spec_reader.hpp"
 
 namespace pcdgen::cli {
 namespace {
@@ -43,38 +41,21 @@ std::optional<SwitchingThresholds> pbsc_thresholds(const Model& model, const Dec
 
 Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, bool factorised_allocation,
                           bool allow_degenerate_basis) {
-  Generated g;
-  Spec spec;
-  {
-    const budget::Phase phase("reading");
-    spec = read_spec_file(spec_path);
-  }
-  {
-    const budget::Phase phase("model");
-    g.model = build_model(spec);
-  }
-  {
-    const budget::Phase phase("decomposition");
-    g.decomposition = decompose(g.model);
-  }
+  FrontHalfOptions front_options;
+  front_options.allow_geometric_phase = allow_geometric_phase;
   // Generated controllers divide by Hs = DsᵀM1Ds: a basis that degenerates inside the bounds
   // would make them blow up there, although the robot itself is regular.
-  if (const Truth valid = g.decomposition.basis_valid(); valid != Truth::yes && !allow_degenerate_basis)
-    throw SpecError(g.model.constraint_where.empty() ? SourceLocation{g.model.file, 1, 1} : g.model.constraint_where[0],
-                    valid == Truth::no
-                        ? "the null-space basis Ds loses rank inside the bounds where As does not (see the "
-                          "basis-degeneracy set in the analysis report); --allow-degenerate-basis generates anyway"
-                        : "Ds is not proved to be a basis on the bounds (see the analysis report); "
-                          "--allow-degenerate-basis generates anyway");
-  {
-    const budget::Phase phase("control terms");
-    g.control = derive_control_terms(g.model, g.decomposition, allow_geometric_phase);
-  }
+  front_options.require_basis = !allow_degenerate_basis;
+  FrontHalf front = front_half(spec_path, front_options);
+  Generated g;
+  g.model = std::move(front.model);
+  g.decomposition = std::move(front.decomposition);
+  g.control = std::move(front.control);
   {
     const budget::Phase phase("design (separation distance)");
     g.control.thresholds = pbsc_thresholds(g.model, g.decomposition, g.control);
   }
-  g.spec_hash = spec.content_hash;  // of the bytes that were parsed (the spec is read once)
+  g.spec_hash = front.spec.content_hash;  // of the bytes that were parsed (the spec is read once)
   const budget::Phase phase("emission");
   // The stamp names the spec by file name only, so output does not depend on the working directory.
   const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, factorised_allocation};

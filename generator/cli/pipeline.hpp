@@ -1,6 +1,6 @@
 #pragma once
-// spec file -> model -> decomposition -> control terms -> emitted sources: the shared front half
-// of `generate` and `simulate`.
+// spec file -> model -> decomposition -> control terms (analysis/front_half.hpp) -> Theorem 3's
+// thresholds -> emitted sources: what `generate` and `simulate` share.
 #include <string>
 
 #include "analysis/control_terms.hpp"

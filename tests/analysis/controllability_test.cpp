@@ -3,10 +3,9 @@
 
 #include "analysis/controllability.hpp"
 #include "analysis/excitation.hpp"
+#include "analysis/front_half.hpp"
 #include "analysis/rank_certificate.hpp"
 #include "io/text.hpp"
-#include "model/build_model.hpp"
-#include "spec/spec_reader.hpp"
 
 namespace pcdgen {
 namespace {
@@ -17,10 +16,13 @@ struct Result {
   Controllability c;
 };
 
-Result analyse(const Model& m) {
-  Decomposition d = decompose(m);
-  Controllability c = analyse_controllability(m, d);
-  return {m, d, c};
+Result analyse(FrontHalf f) {
+  Controllability c = analyse_controllability(f.model, f.decomposition);
+  return {std::move(f.model), std::move(f.decomposition), std::move(c)};
+}
+
+Result from_text(const std::string& text, const std::string& file) {
+  return analyse(front_half_of_text(text, file, FrontHalfOptions::analysis()));
 }
 
 // Each component of the sets as its equations, "a = 0, b = 1".
@@ -34,7 +36,7 @@ std::vector<std::string> components(const std::vector<ZeroSet>& sets) {
 }
 
 Result from_file(const std::string& name) {
-  return analyse(build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name)));
+  return analyse(front_half(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name, FrontHalfOptions::analysis()));
 }
 
 TEST(Controllability, HoppingRobotOrderOneDegeneratesAtZeroLegLengthAndOrderTwoRestoresIt) {
@@ -72,7 +74,7 @@ TEST(Controllability, OneWmrHasRankTwoAndTheFormationTwoN) {
 
 TEST(Controllability, AConstraintThatVanishesAtZeroLegLengthIsReportedBesideTheVerdict) {
   // l dx1 + l² dx2 = 0: both coefficients vanish at l = 0 (gcd of the 1x1 minors l and l² is l).
-  const Result r = analyse(build_model(read_spec_text(R"(
+  const Result r = from_text(R"(
 system: degenerate_constraint
 parameters: {m: 1.0}
 coordinates: {s: [x1, x2], r: [l]}
@@ -80,20 +82,20 @@ kinetic_energy: m/2*(dx1^2 + dx2^2 + dl^2)
 constraints: [l*dx1 + l^2*dx2]
 bounds: {l: [0.5, 2]}
 )",
-                                                      "degenerate.yaml")));
+                                "degenerate.yaml");
   EXPECT_EQ(components(r.c.constraint_singular_set), std::vector<std::string>{"l = 0"});
   EXPECT_TRUE(components(from_file("vertical_coin.yaml").c.constraint_singular_set).empty());
 }
 
 TEST(Controllability, AnIntegrableConstraintIsNotControllableAndNamesTheInvariantDirection) {
-  const Result r = analyse(build_model(read_spec_text(R"(
+  const Result r = from_text(R"(
 system: integrable
 parameters: {m: 1.0, I: 0.1}
 coordinates: {s: [x1, x2], r: [th]}
 kinetic_energy: m/2*(dx1^2 + dx2^2) + I/2*dth^2
 constraints: [dx1 - dx2]
 )",
-                                                      "integrable.yaml")));
+                                "integrable.yaml");
   EXPECT_FALSE(r.c.lemma3.controllable);
   EXPECT_FALSE(r.c.chow.controllable);
   EXPECT_EQ(r.c.lemma3.rank, 1u);
@@ -135,7 +137,7 @@ control:
   pbvc: {profile: {theta: 0.3}}
   pbsc: {switching: [{theta: 0}]}
 )";
-  const Result one = analyse(build_model(read_spec_text(single, "one.yaml")));
+  const Result one = from_text(single, "one.yaml");
   const Excitation e1 = analyse_excitation(one.model, one.d);
   EXPECT_FALSE(e1.switching_set.full_rank);
   EXPECT_FALSE(e1.profile.full_rank);

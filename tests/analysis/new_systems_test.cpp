@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/controllability.hpp"
+#include "analysis/front_half.hpp"
 #include "analysis/numeric.hpp"
-#include "model/build_model.hpp"
-#include "spec/spec_reader.hpp"
+#include "spec/diagnostic.hpp"
 
 namespace pcdgen {
 namespace {
@@ -83,7 +83,9 @@ void expect_sets(const Model& model, const std::string& what, const std::vector<
   for (const auto& w : want) {
     const auto it = std::find_if(got.begin(), got.end(), [&](const Component& g) { return same_component(g, w); });
     ASSERT_NE(it, got.end()) << what << ": " << w.text << " missing; got " << show(got);
-    if (w.dimension == 0) EXPECT_EQ(it->real_points, w.real_points) << what << ": real points of " << w.text;
+    if (w.dimension == 0) {
+      EXPECT_EQ(it->real_points, w.real_points) << what << ": real points of " << w.text;
+    }
   }
 }
 
@@ -105,8 +107,7 @@ TEST_P(NewSystem, MatchesTheHandDerivedVerdicts) {
   const nlohmann::json want = expected().at(file);
   if (!want["error"].is_null()) {
     try {
-      const Model model = build_model(read_spec_file(corpus + file));
-      decompose(model);
+      front_half(corpus + file, FrontHalfOptions::analysis());
       FAIL() << file << ": expected an error";
     } catch (const SpecErrors& e) {
       ASSERT_FALSE(e.errors().empty());
@@ -116,8 +117,9 @@ TEST_P(NewSystem, MatchesTheHandDerivedVerdicts) {
     }
     return;
   }
-  const Model model = build_model(read_spec_file(corpus + file));
-  const Decomposition d = decompose(model);
+  const FrontHalf f = front_half(corpus + file, FrontHalfOptions::analysis());
+  const Model& model = f.model;
+  const Decomposition& d = f.decomposition;
   const Controllability c = analyse_controllability(model, d);
   EXPECT_EQ(model.ns(), want["ns"].get<unsigned>());
   EXPECT_EQ(model.nr(), want["nr"].get<unsigned>());
@@ -164,8 +166,9 @@ TEST(NewSystems, CorpusHasTheCasesTheIssueAsksFor) { EXPECT_GE(corpus_files().si
 // The naive pivot (on u) degenerates at u = 0; the chosen basis must not, although it is the very
 // point where the default choice fails.
 TEST(NullSpaceBasis, NaivePivotIsAvoidedAndDsHasFullRankWhereTheNaiveBasisDegenerates) {
-  const Model model = build_model(read_spec_file(corpus + "naive_pivot.yaml"));
-  const Decomposition d = decompose(model);
+  const FrontHalf f = front_half(corpus + "naive_pivot.yaml", FrontHalfOptions::analysis());
+  const Model& model = f.model;
+  const Decomposition& d = f.decomposition;
   ASSERT_EQ(d.Ds.cols(), 2u);
   GiNaC::exmap at = model.parameter_values();
   at[model.r[0].symbol] = 0;

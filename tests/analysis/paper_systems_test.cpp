@@ -2,9 +2,7 @@
 // for every system. Expected values are typed in from the paper, not taken from pcdgen.
 #include <gtest/gtest.h>
 
-#include "analysis/decomposition.hpp"
-#include "model/build_model.hpp"
-#include "spec/spec_reader.hpp"
+#include "analysis/front_half.hpp"
 #include "symbolic/simplify.hpp"
 #include "support/model_lookup.hpp"
 
@@ -21,16 +19,21 @@ struct Analysed {
   Decomposition d;
 };
 
-Analysed analyse_file(const std::string& name) {
-  Model model = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name));
-  Decomposition d = decompose(model);
-  return {std::move(model), std::move(d)};
+// `normalize`: the orthonormal basis of --normalize, with 4 sample points per check (enough here,
+// and quicker).
+Analysed analyse_file(const std::string& name, bool normalize = false) {
+  DecompositionOptions options;
+  if (normalize) {
+    options.normalize = true;
+    options.samples = 4;
+  }
+  FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name, FrontHalfOptions::analysis(options));
+  return {std::move(f.model), std::move(f.decomposition)};
 }
 
 Analysed analyse_text(const std::string& text) {
-  Model model = build_model(read_spec_text(text, "inline.yaml"));
-  Decomposition d = decompose(model);
-  return {std::move(model), std::move(d)};
+  FrontHalf f = front_half_of_text(text, "inline.yaml", FrontHalfOptions::analysis());
+  return {std::move(f.model), std::move(f.decomposition)};
 }
 
 using test::parameter_symbol;
@@ -56,7 +59,9 @@ const char* kPaperSystems[] = {"hopping_robot.yaml", "vertical_coin.yaml", "wmr.
 void expect_all_proved(const Decomposition& d) {
   EXPECT_EQ(d.structure_ok(), Truth::yes);
   for (const Claim& c : d.structure)
-    if (c.id != "M_positive_definite") EXPECT_EQ(c.symbolic, Verdict::proved) << c.id << ": " << c.undecided;
+    if (c.id != "M_positive_definite") {
+      EXPECT_EQ(c.symbolic, Verdict::proved) << c.id << ": " << c.undecided;
+    }
   EXPECT_TRUE(d.beta_zero);
   EXPECT_EQ(d.beta_verdict, Truth::yes);
   for (unsigned i = 0; i < d.beta.rows(); ++i)
@@ -80,8 +85,7 @@ TEST(PaperSystems, EveryPaperSystemHasNoGeometricPhaseAndSatisfiesProp1) {
 TEST(PaperSystems, EveryPaperSystemIsProvedWithTheNormalisedBasis) {
   for (const char* name : kPaperSystems) {
     SCOPED_TRACE(name);
-    const Model model = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/" + name));
-    const Decomposition d = decompose(model, {true, 4});
+    const Decomposition d = analyse_file(name, true).d;
     ASSERT_TRUE(d.normalized);
     expect_all_proved(d);
   }
@@ -166,8 +170,8 @@ constraints: [sin(theta)*dx - cos(theta)*dy]
 }
 
 TEST(PaperSystems, NormalisedBasisIsOrthonormal) {
-  Model model = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml"));
-  const Decomposition d = decompose(model, {true, 4});
+  const Analysed a = analyse_file("vertical_coin.yaml", true);
+  const Decomposition& d = a.d;
   const GiNaC::matrix DtD = d.Ds.transpose().mul(d.Ds);
   EXPECT_TRUE(is_zero_exactly(DtD(0, 0) - 1));
   EXPECT_EQ(d.prop1_holds(), Truth::yes);

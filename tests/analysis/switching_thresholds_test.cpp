@@ -3,18 +3,17 @@
 // c̄ = ρ² + 1 and εv* = 2 σ(bs)(D − 2δm)/(c̄ λ̄) = 2 bs (D − 2δm)/(mρ² + J).
 #include <gtest/gtest.h>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/front_half.hpp"
 #include "analysis/switching_thresholds.hpp"
-#include "model/build_model.hpp"
-#include "spec/spec_reader.hpp"
 
 namespace pcdgen {
 namespace {
 
 struct Coin {
-  Model model = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml"));
-  Decomposition d = decompose(model);
-  ControlTerms terms = derive_control_terms(model, d);
+  FrontHalf front = front_half(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml");
+  const Model& model = front.model;
+  const Decomposition& d = front.decomposition;
+  ControlTerms& terms = front.control;
 };
 
 TEST(SwitchingThresholds, CoinMatchesLemmaTwoInClosedForm) {

@@ -6,9 +6,8 @@
 #include <numbers>
 
 #include "analysis/excitation.hpp"
+#include "analysis/front_half.hpp"
 #include "design/design.hpp"
-#include "model/build_model.hpp"
-#include "spec/spec_reader.hpp"
 
 namespace pcdgen {
 namespace {
@@ -22,10 +21,8 @@ struct System {
 };
 
 System load(const std::string& path) {
-  Model m = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/" + path));
-  Decomposition d = decompose(m);
-  ControlTerms t = derive_control_terms(m, d);
-  return {std::move(m), std::move(d), std::move(t)};
+  FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/" + path);
+  return {std::move(f.model), std::move(f.decomposition), std::move(f.control)};
 }
 
 DesignOptions options() {

@@ -12,13 +12,12 @@
 #include "analysis/controllability.hpp"
 #include "analysis/decomposition.hpp"
 #include "analysis/excitation.hpp"
+#include "analysis/front_half.hpp"
 #include "design/design.hpp"
 #include "emit/system_emitter.hpp"
-#include "model/build_model.hpp"
 #include "report/design_report.hpp"
 #include "report/json_report.hpp"
 #include "report/markdown_report.hpp"
-#include "spec/spec_reader.hpp"
 
 namespace pcdgen {
 namespace {
@@ -26,8 +25,10 @@ namespace {
 // Every output of analyze (Markdown and JSON, with the design) and generate, by name.
 std::map<std::string, std::string> run_pipeline(const std::string& spec_path, bool with_control) {
   std::map<std::string, std::string> out;
-  const Model model = build_model(read_spec_file(spec_path));
-  const Decomposition d = decompose(model);
+  // As analyze does: the control terms derived for the design only.
+  const FrontHalf front = front_half(spec_path, FrontHalfOptions::analysis());
+  const Model& model = front.model;
+  const Decomposition& d = front.decomposition;
   const Controllability controllability = analyse_controllability(model, d, ZeroSetOptions{});
   const Excitation excitation = analyse_excitation(model, d);
   out["analysis.md"] =
