@@ -19,6 +19,12 @@ find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Warnings as errors for the generator, its tests and the benchmarks, as the generated code's tests
+# always have (tests/generated_code); on in CI (.ci/run: make test WERROR=ON).
+option(PCDGEN_WERROR "treat compiler warnings as errors" OFF)
+if(PCDGEN_WERROR)
+  add_compile_options(-Werror)
+endif()
 # GCC 12 reports -Wrestrict false positives inside libstdc++ string concatenation (GCC PR 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)

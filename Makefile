@@ -3,6 +3,7 @@
 BUILD   ?= build
 JOBS    ?= 2
 CONFIG  ?= Release
+WERROR  ?= OFF
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
@@ -14,7 +15,7 @@ deps:
 	@bash scripts/install-deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(CONFIG) > /dev/null
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(CONFIG) -DPCDGEN_WERROR=$(WERROR) > /dev/null
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)

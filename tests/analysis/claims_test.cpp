@@ -147,10 +147,15 @@ TEST(Claims, TwoColumnBasisIsProvedUnderNormalize) {
   const Model model = load("tests/analysis/specs/claims/two_columns.yaml");
   for (bool normalize : {false, true}) {
     SCOPED_TRACE(normalize);
-    const Decomposition d = decompose(model, {normalize, 4});
+    DecompositionOptions options;
+    options.normalize = normalize;
+    options.samples = 4;
+    const Decomposition d = decompose(model, options);
     ASSERT_EQ(d.Ds.cols(), 2u);
     for (const Claim& c : d.structure)
-      if (c.id != "M_positive_definite") EXPECT_EQ(c.symbolic, Verdict::proved) << c.id;
+      if (c.id != "M_positive_definite") {
+        EXPECT_EQ(c.symbolic, Verdict::proved) << c.id;
+      }
     for (const Claim& c : d.prop1) EXPECT_EQ(c.symbolic, Verdict::proved) << c.id << ": " << c.undecided;
     EXPECT_EQ(d.lemma1.symbolic, Verdict::proved);
     EXPECT_EQ(d.beta_verdict, Truth::yes);
