@@ -7,7 +7,7 @@ WERROR  ?= OFF
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
-.PHONY: all deps configure build test demo bench clean regenerate update-golden results install
+.PHONY: all deps configure build test demo bench clean regenerate update-golden results install format
 
 all: build
 
@@ -63,3 +63,7 @@ update-golden: configure
 # Sec. V reproduced: simulations, Monte Carlo, plots and the table of docs/results.md.
 results: build
 	@bash scripts/results.sh $(BUILD)/pcdgen
+
+# Formats the C++ sources we write (not emitted code) with .clang-format; .ci/run checks it.
+format: deps
+	@bash scripts/check_format.sh --fix

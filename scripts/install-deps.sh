@@ -19,6 +19,7 @@ packages=(
   gnuplot-nox                      # plots
   python3                          # mutation corpus (tests/fuzz)
   clang libclang-rt-14-dev         # sanitized build and libFuzzer (.ci/run, docs/testing.md)
+  clang-format                     # the format check (scripts/check_format.sh, .ci/run)
 )
 
 missing=()
