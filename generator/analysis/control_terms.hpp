@@ -21,12 +21,12 @@ struct ControlTerms {
   bool fully_actuated = false;  // rank SᵀB = n - p (generically, by exact row reduction)
   GiNaC::matrix grad_V;         // n x 1
   GiNaC::ex phi_s;
-  GiNaC::matrix grad_phi, hess_phi;        // ns x 1, ns x ns
-  GiNaC::matrix ro, dro, ddro;             // nr x 1 each, functions of t
-  std::vector<GiNaC::matrix> switching;    // nr x 1 each
-  GiNaC::matrix target_pbvc, target_pbsc;  // n x 1
-  std::vector<double> bs, kp, kd;          // diagonal gains (νs, r, r)
-  std::vector<bool> r_is_angle;            // compared modulo 2π with its targets
+  GiNaC::matrix grad_phi, hess_phi;            // ns x 1, ns x ns
+  GiNaC::matrix ro, dro, ddro;                 // nr x 1 each, functions of t
+  std::vector<GiNaC::matrix> switching;        // nr x 1 each
+  GiNaC::matrix target_pbvc, target_pbsc;      // n x 1
+  std::vector<double> bs, kp, kd;              // diagonal gains (νs, r, r)
+  std::vector<bool> r_is_angle;                // compared modulo 2π with its targets
   Given<StopCriterion> pbvc_stop, pbsc_stop;   // as the spec gives them
   Given<SwitchingThresholds> pbsc_thresholds;  // as the spec gives them (manifold_separation: D)
   // Theorem 3's thresholds derived from the spec's (analysis/switching_thresholds.hpp), set by

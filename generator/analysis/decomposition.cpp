@@ -480,9 +480,8 @@ struct StructureClaims {
                                 "exact zero test of (Ṁ - 2C) + (Ṁ - 2C)ᵀ");
   ZeroClaim ADs = zero_claim("constraint_annihilates_Ds", "As(r) Ds(r) = 0 and Ds has full column rank",
                              "exact zero test of As·Ds; rank by exact row reduction");
-  ZeroClaim H_diag =
-      zero_claim("kinetic_energy_decomposes", "SᵀMS = diag(Hs, Hr): κ = ½νsᵀHsνs + ½ṙᵀHrṙ (Prop. 1, 4)",
-                 "exact zero test of the off-diagonal block of SᵀMS");
+  ZeroClaim H_diag = zero_claim("kinetic_energy_decomposes", "SᵀMS = diag(Hs, Hr): κ = ½νsᵀHsνs + ½ṙᵀHrṙ (Prop. 1, 4)",
+                                "exact zero test of the off-diagonal block of SᵀMS");
   ZeroClaim Hs_sym = zero_claim("Hs_spd", "Hs is symmetric positive definite (Prop. 1, 1)",
                                 "exact zero test of Hs - Hsᵀ; definiteness at sample points");
   ZeroClaim Hr_sym = zero_claim("Hr_spd", "Hr is symmetric positive definite (Prop. 1, 1)",
@@ -492,7 +491,8 @@ struct StructureClaims {
   ZeroClaim Hr_skew = zero_claim("Hrdot_minus_2Qr_skew", "Ḣr - 2Qr is skew-symmetric (Prop. 1, 2)",
                                  "exact zero test of (Ḣr - 2Qr) + (Ḣr - 2Qr)ᵀ");
   ZeroClaim Q_anti = zero_claim("Qsr_eq_minus_Qrs_T", "Qsr = -Qrsᵀ (Prop. 1, 3)", "exact zero test of Qsr + Qrsᵀ");
-  ZeroClaim M_pd = numeric_only("M_positive_definite", "M is positive definite", "smallest eigenvalue at sample points");
+  ZeroClaim M_pd =
+      numeric_only("M_positive_definite", "M is positive definite", "smallest eigenvalue at sample points");
 
   std::vector<ZeroClaim*> zero_tests() {
     return {&M_sym, &M_skew, &ADs, &H_diag, &Hs_sym, &Hr_sym, &Hs_skew, &Hr_skew, &Q_anti};
@@ -800,8 +800,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   lemma1_numeric.method = "exact zero tests of M2ᵀDs and of β from eq. (7); β recomputed numerically from M, Ds";
   lemma1_numeric.numeric = true;
   lemma1_numeric.samples = options.samples;
-  const std::vector<GiNaC::exmap> points =
-      check_numerically(model, d, work, options.samples, claims, lemma1_numeric);
+  const std::vector<GiNaC::exmap> points = check_numerically(model, d, work, options.samples, claims, lemma1_numeric);
   record_claims(model, d, claims, points);
   decide_lemma1(model, d, exact ? &*exact : nullptr, lemma1_numeric, points);
   return d;

@@ -24,12 +24,12 @@ FrontHalf from_spec(Spec spec, const FrontHalfOptions& options) {
   }
   if (options.require_basis) {
     if (const Truth valid = f.decomposition.basis_valid(); valid != Truth::yes)
-      throw SpecError(f.model.constraint_where.empty() ? SourceLocation{f.model.file, 1, 1} : f.model.constraint_where[0],
-                      valid == Truth::no
-                          ? "the null-space basis Ds loses rank inside the bounds where As does not (see the "
-                            "basis-degeneracy set in the analysis report); --allow-degenerate-basis generates anyway"
-                          : "Ds is not proved to be a basis on the bounds (see the analysis report); "
-                            "--allow-degenerate-basis generates anyway");
+      throw SpecError(
+          f.model.constraint_where.empty() ? SourceLocation{f.model.file, 1, 1} : f.model.constraint_where[0],
+          valid == Truth::no ? "the null-space basis Ds loses rank inside the bounds where As does not (see the "
+                               "basis-degeneracy set in the analysis report); --allow-degenerate-basis generates anyway"
+                             : "Ds is not proved to be a basis on the bounds (see the analysis report); "
+                               "--allow-degenerate-basis generates anyway");
   }
   if (options.control_terms) {
     const budget::Phase phase("control terms");

@@ -205,8 +205,7 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
   std::map<int, RawResult> raw;
   std::string failure;
   if (count > 0) {
-    const SubprocessResult run =
-        run_subprocess(singular_command, script, {options.seconds, 4096});
+    const SubprocessResult run = run_subprocess(singular_command, script, {options.seconds, 4096});
     if (!run.started)
       failure = "Singular could not be run (" + run.error + "; scripts/install-deps.sh installs it)";
     else if (run.timed_out)

@@ -77,9 +77,8 @@ std::vector<pid_t> descendants() {
 }
 
 [[noreturn]] void expire() {
-  const std::string message = g_where + ": error: time budget of " +
-                              seconds_text(g_seconds) + " s exceeded during " + current_phase() +
-                              " (override with --time-budget)\n";
+  const std::string message = g_where + ": error: time budget of " + seconds_text(g_seconds) + " s exceeded during " +
+                              current_phase() + " (override with --time-budget)\n";
   [[maybe_unused]] const auto n = ::write(2, message.data(), message.size());
   // Freeze the whole tree first (a stopped process neither forks nor exits, so no grandchild is
   // orphaned out of reach while we look), rescanning until nothing new appears; then kill it.

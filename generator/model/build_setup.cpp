@@ -66,9 +66,7 @@ void Builder::read_design() {
 void Builder::read_actuators() {
   const std::vector<ActuatorSpec>& given = spec_.actuation.actuators;
   model_.actuators.assign(model_.inputs.size(), ActuatorSetup{});
-  auto setup = [](const ActuatorSpec& a) {
-    return ActuatorSetup{a.actuator.value, true, a.input.where};
-  };
+  auto setup = [](const ActuatorSpec& a) { return ActuatorSetup{a.actuator.value, true, a.input.where}; };
   const std::size_t per_agent = t_.inputs.size();
   std::vector<bool> known(given.size(), false);
   // Declared names first (every agent), then model names (one input), so the latter win.

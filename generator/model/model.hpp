@@ -43,8 +43,8 @@ struct ControlGoal {
   std::vector<std::pair<std::string, double>> pbvc_gains, pbsc_gains;  // per-controller overrides
   std::vector<GiNaC::ex> pbvc_profile;                                 // r_o(t), one per shape coordinate
   std::vector<std::vector<GiNaC::ex>> pbsc_switching;                  // switching set {r_σ}
-  Given<StopCriterion> pbvc_stop, pbsc_stop;     // Sec. IV-A, IV-B
-  Given<SwitchingThresholds> pbsc_thresholds;    // Th. 3, as the spec gives them (separation: D)
+  Given<StopCriterion> pbvc_stop, pbsc_stop;                           // Sec. IV-A, IV-B
+  Given<SwitchingThresholds> pbsc_thresholds;                          // Th. 3, as the spec gives them (separation: D)
   SourceLocation where;
 };
 

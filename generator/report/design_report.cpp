@@ -13,7 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-
 std::string point_text(const Model& model, const Eigen::VectorXd& r) {
   std::string out;
   for (unsigned i = 0; i < model.nr() && i < 8; ++i)

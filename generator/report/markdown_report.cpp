@@ -66,8 +66,9 @@ std::vector<std::string> numbered(const std::string& prefix, unsigned count, uns
 std::string claims_table(const std::vector<Claim>& claims) {
   std::string out = "| claim | holds | symbolic | numeric | method |\n|---|---|---|---|---|\n";
   for (const auto& c : claims) {
-    out += fmt::format("| {} | {} | {} | {} at {} points (residual {:.1e}) | {} |\n", c.statement, verdict_mark(c.holds()),
-                       verdict_text(c.symbolic), c.numeric ? "holds" : "**fails**", c.samples, c.residual, c.method);
+    out +=
+        fmt::format("| {} | {} | {} | {} at {} points (residual {:.1e}) | {} |\n", c.statement, verdict_mark(c.holds()),
+                    verdict_text(c.symbolic), c.numeric ? "holds" : "**fails**", c.samples, c.residual, c.method);
   }
   for (const auto& c : claims) {
     if (c.witness)
@@ -116,10 +117,12 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
   std::string why;
   const Truth applies = d.theorems_2_3_apply(&why);
   md += "## Verdict\n\n| check | result |\n|---|---|\n";
-  md += fmt::format("| Structure of Sec. II (M(r), As(r) acting on s, full rank) | {} |\n", verdict_mark(d.structure_ok()));
+  md += fmt::format("| Structure of Sec. II (M(r), As(r) acting on s, full rank) | {} |\n",
+                    verdict_mark(d.structure_ok()));
   md += fmt::format("| Lemma 1: M2ᵀDs = 0, so β = 0 (no geometric phase) | {} |\n", verdict_mark(d.beta_verdict));
   md += fmt::format("| Prop. 1 (Hs, Hr SPD; Ḣ − 2Q skew; Qsr = −Qrsᵀ) | {} |\n", verdict_mark(d.prop1_holds()));
-  md += fmt::format("| Ds is a basis wherever As has full row rank (in the bounds) | {} |\n", verdict_mark(d.basis_valid()));
+  md += fmt::format("| Ds is a basis wherever As has full row rank (in the bounds) | {} |\n",
+                    verdict_mark(d.basis_valid()));
   md += fmt::format("| Passive configuration decomposition; Theorems 2 and 3 apply | {} |\n\n", verdict_mark(applies));
   if (applies != Truth::yes) md += "Theorems 2 and 3: " + why + ".\n\n";
   if (d.beta_verdict == Truth::no) {

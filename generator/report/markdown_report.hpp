@@ -11,6 +11,6 @@ namespace pcdgen {
 
 std::string analysis_markdown(const Model& model, const Decomposition& d, const std::string& spec_hash);
 std::string controllability_markdown(const Model& model, const Decomposition& d, const Controllability& c,
-                                    const Excitation& e);
+                                     const Excitation& e);
 
 }  // namespace pcdgen

@@ -48,7 +48,8 @@ std::string compiler_identity(const std::vector<std::string>& cxx) {
   options.limits = {60, 0};
   const SubprocessResult r = run_process(argv, "", options);
   if (!r.started)
-    throw std::runtime_error("cannot run the compiler '" + command_line(cxx) + "' (set CXX to choose another): " + r.error);
+    throw std::runtime_error("cannot run the compiler '" + command_line(cxx) +
+                             "' (set CXX to choose another): " + r.error);
   return r.output;
 }
 
@@ -83,7 +84,8 @@ void compile(const std::string& entry, const std::vector<std::string>& cxx, cons
     std::error_code ec;
     fs::remove(built, ec);
     const std::string how = !r.started ? r.error : r.exit_code >= 0 ? "exit " + std::to_string(r.exit_code) : r.error;
-    throw std::runtime_error("compiling the simulator failed (" + how + "): " + command_line(argv) + "\n" + read_file(log).value_or(""));
+    throw std::runtime_error("compiling the simulator failed (" + how + "): " + command_line(argv) + "\n" +
+                             read_file(log).value_or(""));
   }
   install_binary(entry, built);
 }

@@ -11,7 +11,6 @@
 
 namespace pcdgen {
 
-
 struct Name {
   std::string text;
   SourceLocation where;

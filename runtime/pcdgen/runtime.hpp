@@ -67,9 +67,10 @@ template <const auto& Pattern, class A, class X, class Y>
 void pattern_times(const A& a, const X& x, Y&& y) noexcept {
   if constexpr (use_pattern<A, Pattern.size()>) {
     y.setZero();
-    [&]<std::size_t... k>(std::index_sequence<k...>) {
+    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
       ((y(Pattern[k].row) += a(Pattern[k].row, Pattern[k].col) * x(Pattern[k].col)), ...);
-    }(std::make_index_sequence<Pattern.size()>{});
+    };
+    accumulate(std::make_index_sequence<Pattern.size()>{});
   } else {
     y.noalias() = a.lazyProduct(x);
   }
@@ -79,9 +80,10 @@ template <const auto& Pattern, class A, class X, class Y>
 void pattern_transpose_times(const A& a, const X& x, Y&& y) noexcept {
   if constexpr (use_pattern<A, Pattern.size()>) {
     y.setZero();
-    [&]<std::size_t... k>(std::index_sequence<k...>) {
+    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
       ((y(Pattern[k].col) += a(Pattern[k].row, Pattern[k].col) * x(Pattern[k].row)), ...);
-    }(std::make_index_sequence<Pattern.size()>{});
+    };
+    accumulate(std::make_index_sequence<Pattern.size()>{});
   } else {
     y.noalias() = a.transpose().lazyProduct(x);
   }

@@ -24,10 +24,10 @@ struct SimulationSettings {
   double t_final = 20;
   double dt = 1e-3;           // integration step
   double control_period = 0;  // 0: control at every integration step
-  SwitchingThresholds pbsc;  // Theorem 3: set it from the generated Gains::pbsc_thresholds
-  RealismSettings realism;  // Sec. V-D effects; off by default
-  bool progress = false;    // print progress to stderr
-  bool actuators = true;    // apply the model's actuation.actuators (false: ideal actuators)
+  SwitchingThresholds pbsc;   // Theorem 3: set it from the generated Gains::pbsc_thresholds
+  RealismSettings realism;    // Sec. V-D effects; off by default
+  bool progress = false;      // print progress to stderr
+  bool actuators = true;      // apply the model's actuation.actuators (false: ideal actuators)
   // Faults that stop the run, reported with their time and state instead of a log of garbage:
   double divergence_bound = 1e6;  // the largest |q_i| or |v_i| that is not divergence
   double constraint_tolerance = 1e-6;  // ‖As ṡ‖ ≤ tol · max(1, ‖As‖‖ṡ‖); the reduced dynamics keep it ~1e-16

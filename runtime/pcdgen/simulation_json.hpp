@@ -16,11 +16,16 @@ using Json = nlohmann::ordered_json;
 
 inline const char* fault_kind(unsigned fault) noexcept {
   switch (fault) {
-    case status_non_finite: return "non-finite value";
-    case status_singular_inertia: return "singular inertia";
-    case status_diverged: return "divergence";
-    case status_constraint_drift: return "constraint drift";
-    default: return "none";
+    case status_non_finite:
+      return "non-finite value";
+    case status_singular_inertia:
+      return "singular inertia";
+    case status_diverged:
+      return "divergence";
+    case status_constraint_drift:
+      return "constraint drift";
+    default:
+      return "none";
   }
 }
 
@@ -161,8 +166,9 @@ Json monte_carlo_json(const std::vector<MonteCarloRun>& runs, const SimulationSe
   out["count"] = runs.size();
   out["stop_rate"] = stopped / count;
   out["success_rate"] = successes / count;
-  out["success_rule"] = {
-      {"stopped", true}, {"position_tolerance", mc.position_tolerance}, {"heading_tolerance_rad", mc.heading_tolerance}};
+  out["success_rule"] = {{"stopped", true},
+                         {"position_tolerance", mc.position_tolerance},
+                         {"heading_tolerance_rad", mc.heading_tolerance}};
   out["initial_box"] = {{"s", mc.box_s}, {"r", mc.box_r}};
   out["parameter_spread"] = settings.realism.enabled ? settings.realism.parameter_spread : 0.0;
   out["realism"] = settings.realism.enabled;

@@ -79,10 +79,14 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     const char* next = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (a == "--no-settle") s.pbsc.settle = false;
-    else if (a == "--realism") real.enabled = true;
-    else if (a == "--no-realism") real.enabled = false;
-    else if (a == "--quiet") c.quiet = true;
+    if (a == "--no-settle")
+      s.pbsc.settle = false;
+    else if (a == "--realism")
+      real.enabled = true;
+    else if (a == "--no-realism")
+      real.enabled = false;
+    else if (a == "--quiet")
+      c.quiet = true;
     else if (a == "--controller" || a == "--csv" || a == "--json") {
       if (!next) return std::string(a) + " needs a value";
       (a == "--controller" ? c.controller : a == "--csv" ? c.csv_path : c.json_path) = next;
@@ -99,9 +103,12 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
       ++i;
     }
   }
-  if (c.controller == "pbvc") s.controller = Controller::pbvc;
-  else if (c.controller == "pbsc") s.controller = Controller::pbsc;
-  else return "--controller is pbvc or pbsc, not '" + c.controller + "'";
+  if (c.controller == "pbvc")
+    s.controller = Controller::pbvc;
+  else if (c.controller == "pbsc")
+    s.controller = Controller::pbsc;
+  else
+    return "--controller is pbvc or pbsc, not '" + c.controller + "'";
   if (!(s.t_final > 0) || !(s.dt > 0)) return "--t-final and --dt must be positive";
   if (!(s.divergence_bound > 0) || !(s.constraint_tolerance >= 0))
     return "--divergence-bound must be positive and --constraint-tol not negative";

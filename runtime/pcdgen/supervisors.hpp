@@ -140,7 +140,7 @@ struct PbvcSupervisor {
 template <class Model>
 struct PbscSupervisor {
   SwitchingThresholds settings;  // the generated Gains::pbsc_thresholds unless a caller overrides them
-  int sigma = 0;  // index into the switching set; -1 once the final switch to r_d has fired
+  int sigma = 0;                 // index into the switching set; -1 once the final switch to r_d has fired
   bool stopped = false;
   double t_stop = -1;
   Vec<Model::nr> r_ref;

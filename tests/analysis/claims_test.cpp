@@ -7,8 +7,8 @@
 #include "analysis/numeric.hpp"
 #include "model/build_model.hpp"
 #include "spec/spec_reader.hpp"
-#include "symbolic/simplify.hpp"
 #include "support/model_lookup.hpp"
+#include "symbolic/simplify.hpp"
 
 namespace pcdgen {
 namespace {

@@ -82,7 +82,7 @@ kinetic_energy: m/2*(dx1^2 + dx2^2 + dl^2)
 constraints: [l*dx1 + l^2*dx2]
 bounds: {l: [0.5, 2]}
 )",
-                                "degenerate.yaml");
+                             "degenerate.yaml");
   EXPECT_EQ(components(r.c.constraint_singular_set), std::vector<std::string>{"l = 0"});
   EXPECT_TRUE(components(from_file("vertical_coin.yaml").c.constraint_singular_set).empty());
 }
@@ -95,7 +95,7 @@ coordinates: {s: [x1, x2], r: [th]}
 kinetic_energy: m/2*(dx1^2 + dx2^2) + I/2*dth^2
 constraints: [dx1 - dx2]
 )",
-                                "integrable.yaml");
+                             "integrable.yaml");
   EXPECT_FALSE(r.c.lemma3.controllable);
   EXPECT_FALSE(r.c.chow.controllable);
   EXPECT_EQ(r.c.lemma3.rank, 1u);

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "analysis/front_half.hpp"
-#include "symbolic/simplify.hpp"
 #include "support/model_lookup.hpp"
+#include "symbolic/simplify.hpp"
 
 namespace pcdgen {
 namespace {
@@ -109,14 +109,16 @@ TEST(PaperSystems, VerticalCoinNullSpace) {
   const Analysed a = analyse_file("vertical_coin.yaml");
   const ex rho = parameter_symbol(a.model, "rho"), th = a.model.r[0].symbol;
   expect_proportional(a.d.Ds, 0, {rho * cos(th), rho * sin(th), 1});  // Sec. V-B
-  EXPECT_TRUE(is_zero_exactly(a.d.Hs(0, 0) - (parameter_symbol(a.model, "m") * pow(rho, 2) + parameter_symbol(a.model, "J"))));
+  EXPECT_TRUE(
+      is_zero_exactly(a.d.Hs(0, 0) - (parameter_symbol(a.model, "m") * pow(rho, 2) + parameter_symbol(a.model, "J"))));
   for (unsigned i = 0; i < 4; ++i)
     for (unsigned j = 0; j < 4; ++j) EXPECT_TRUE(a.d.C(i, j).is_zero());  // constant M: C = 0
 }
 
 TEST(PaperSystems, WmrInertiaIsEquation34AndM2tDsVanishes) {
   const Analysed a = analyse_file("wmr.yaml");
-  const ex m = parameter_symbol(a.model, "m"), d = parameter_symbol(a.model, "d"), I = parameter_symbol(a.model, "Ic"), th = a.model.r[0].symbol;
+  const ex m = parameter_symbol(a.model, "m"), d = parameter_symbol(a.model, "d"), I = parameter_symbol(a.model, "Ic"),
+           th = a.model.r[0].symbol;
   const GiNaC::matrix M34 = {
       {m, 0, -m * d * sin(th)}, {0, m, m * d * cos(th)}, {-m * d * sin(th), m * d * cos(th), I + m * pow(d, 2)}};
   for (unsigned i = 0; i < 3; ++i)

@@ -41,7 +41,8 @@ TEST(SwitchingThresholds, ASpecEpsVAboveTheBoundIsKeptButFlagged) {
 
 TEST(SwitchingThresholds, ASpecDeltaMTooWideForTheStripsFallsBackToAQuarterOfD) {
   Coin c;
-  c.terms.pbsc_thresholds.value.delta_m = 0.5, c.terms.pbsc_thresholds.given.insert("delta_m");  // strips 2δm = 1 wide would overlap: D − 2δm < 0
+  c.terms.pbsc_thresholds.value.delta_m = 0.5,
+  c.terms.pbsc_thresholds.given.insert("delta_m");  // strips 2δm = 1 wide would overlap: D − 2δm < 0
   const ThresholdDerivation t = switching_thresholds(c.model, c.d, c.terms, 0.026968, "test");
   EXPECT_DOUBLE_EQ(t.value.delta_m, 0.026968 / 4);
   EXPECT_NE(t.delta_m_source.find("no gap"), std::string::npos) << t.delta_m_source;

@@ -68,9 +68,12 @@ TEST(SimulatorOptions, DefaultsAreTheGeneratedModels) {
 
 TEST(SimulatorOptions, EveryKindOfOptionIsRead) {
   pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
-  ASSERT_EQ(parse({"--controller", "pbsc", "--t-final", "3", "--rate", "50", "--delta-m", "0.2", "--eps-dr", "0.3",
-                   "--separation", "0.7", "--no-settle", "--u-max", "0", "--noise-s", "0.01", "--seed", "7",
-                   "--divergence-bound", "inf", "--csv", "a.csv", "--json", "a.json", "--quiet"},
+  ASSERT_EQ(parse({"--controller", "pbsc",      "--t-final",   "3",        "--rate",
+                   "50",           "--delta-m", "0.2",         "--eps-dr", "0.3",
+                   "--separation", "0.7",       "--no-settle", "--u-max",  "0",
+                   "--noise-s",    "0.01",      "--seed",      "7",        "--divergence-bound",
+                   "inf",          "--csv",     "a.csv",       "--json",   "a.json",
+                   "--quiet"},
                   c),
             "");
   EXPECT_EQ(c.settings.controller, pcdgen::Controller::pbsc);

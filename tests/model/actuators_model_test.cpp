@@ -53,7 +53,8 @@ TEST(actuators_model, AbsentBlockGivesIdealActuators) {
   ASSERT_EQ(model.actuators.size(), 4u);
   for (const auto& a : model.actuators) {
     EXPECT_FALSE(a.given);
-    EXPECT_TRUE(std::isinf(a.actuator.torque_limit) && std::isinf(a.actuator.stall_torque) && std::isinf(a.actuator.no_load_speed));
+    EXPECT_TRUE(std::isinf(a.actuator.torque_limit) && std::isinf(a.actuator.stall_torque) &&
+                std::isinf(a.actuator.no_load_speed));
     EXPECT_EQ(a.actuator.lag, 0);
     EXPECT_EQ(a.actuator.delay, 0);
   }

@@ -46,7 +46,8 @@ inline Reports analyze_in_process(const std::string& spec) {
     }
   }
   Reports r;
-  r.markdown = analysis_markdown(model, d, s.content_hash) + controllability_markdown(model, d, controllability, excitation);
+  r.markdown =
+      analysis_markdown(model, d, s.content_hash) + controllability_markdown(model, d, controllability, excitation);
   if (design) r.markdown += design_markdown(model, *design);
   if (!design_skipped.empty()) r.markdown += "## Suggested design\n\nNot designed: " + design_skipped + "\n";
   r.json = analysis_json(model, d, s.content_hash);

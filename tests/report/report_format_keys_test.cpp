@@ -81,7 +81,8 @@ DocumentedKeys read_documented_keys(const std::string& document) {
       in_table = true;
       prefixes.clear();
       if (cells.empty()) continue;
-      if (cells[0] == "key") prefixes.push_back("");
+      if (cells[0] == "key")
+        prefixes.push_back("");
       else if (cells[0].rfind("key in ", 0) == 0)
         for (const std::string& p : backticked(cells[0])) prefixes.push_back(p + ".");
       continue;
@@ -108,7 +109,8 @@ std::string normalised(const std::string& path, const std::set<std::string>& map
   std::istringstream parts(path);
   std::string part;
   while (std::getline(parts, part, '.')) {
-    if (!out.empty() && maps.count(without_list_marks(out))) part = "*" + part.substr(std::min(part.find('['), part.size()));
+    if (!out.empty() && maps.count(without_list_marks(out)))
+      part = "*" + part.substr(std::min(part.find('['), part.size()));
     out += (out.empty() ? "" : ".") + part;
   }
   return out;
@@ -169,7 +171,8 @@ void collect_claim_paths(const std::set<std::string>& maps, std::set<std::string
 }
 
 TEST(ReportFormat, JsonKeysAreTheDocumentedOnes) {
-  const DocumentedKeys doc = read_documented_keys(test::read_whole_file(std::string(PCDGEN_SOURCE_DIR) + "/docs/report-format.md"));
+  const DocumentedKeys doc =
+      read_documented_keys(test::read_whole_file(std::string(PCDGEN_SOURCE_DIR) + "/docs/report-format.md"));
   ASSERT_GT(doc.rows.size(), 100u) << "docs/report-format.md: the key tables were not found";
   std::set<std::string> documented, rows;
   for (const std::string& row : doc.rows) {

@@ -37,7 +37,7 @@ TEST(SpecReader, KeepsNamesNumbersAndExpressionTextsOfTheCoin) {
   for (const ActuatorSpec& a : spec.actuation.actuators) {
     EXPECT_EQ(a.actuator.value.torque_limit, 20.0) << a.input.text;
     EXPECT_TRUE(a.actuator.has("torque_limit")) << a.input.text;
-    EXPECT_FALSE(a.actuator.has("gear_ratio")) << a.input.text;  // absent keys are not given
+    EXPECT_FALSE(a.actuator.has("gear_ratio")) << a.input.text;                     // absent keys are not given
     EXPECT_EQ(a.actuator.value.gear_ratio, Actuator{}.gear_ratio) << a.input.text;  // and keep the default
   }
 }

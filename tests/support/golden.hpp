@@ -71,8 +71,9 @@ inline void expect_matches_golden(const RenderedFiles& files, const std::filesys
               << " files); review the diff before committing it\n";
     return;
   }
-  const std::string hint = "\n(if the change of output is intended: PCDGEN_UPDATE_GOLDEN=1, or `make update-golden`, "
-                           "then review and commit the diff; docs/testing.md)";
+  const std::string hint =
+      "\n(if the change of output is intended: PCDGEN_UPDATE_GOLDEN=1, or `make update-golden`, "
+      "then review and commit the diff; docs/testing.md)";
   const std::set<std::string> committed = files_under(dir);
   for (const auto& [name, text] : files) {
     if (!committed.count(name)) {

@@ -71,7 +71,7 @@ void expect_same_twice(const std::string& spec, bool with_control) {
     ASSERT_TRUE(second.count(name)) << name;
     EXPECT_FALSE(text.empty()) << name;
     EXPECT_TRUE(text == second.at(name)) << spec << ": " << name << " differs between two runs in one process, at "
-                                     << first_difference(text, second.at(name));
+                                         << first_difference(text, second.at(name));
   }
 }
 
