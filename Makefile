@@ -38,10 +38,11 @@ demo: build
 # Timings (Google Benchmark): analysis scaling, and one control+dynamics step against a generic
 # dynamic-size baseline in the same run; then generate+compile times. See docs/performance.md.
 bench: build
-	@cmake --build $(BUILD) -j $(JOBS) --target pcdgen_bench pcdgen_step_bench pcdgen_design_bench
+	@cmake --build $(BUILD) -j $(JOBS) --target pcdgen_bench pcdgen_step_bench pcdgen_design_bench pcdgen_formation_bench
 	@$(BUILD)/bench/pcdgen_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_design_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_step_bench --benchmark_counters_tabular=true
+	@$(BUILD)/bench/pcdgen_formation_bench --benchmark_counters_tabular=true
 	@bash bench/generate_compile_bench.sh $(BUILD)/pcdgen
 
 # Installs the generator, runtime headers, templates and the CMake package (find_package(pcdgen)).
