@@ -57,17 +57,20 @@ struct Gains {
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
+// Both are zero from construction: kinematics() and dynamic_terms() write only the entries that
+// can be nonzero (the rest are zero for every state), so their cost grows with those entries,
+// not with the size of the matrices. Do not write into the other entries.
 struct Kinematics {
-  Mat<2, 1> Ds;
-  Mat<2, 1> beta;
-  Mat<3, 2> S;
+  Mat<2, 1> Ds = Mat<2, 1>::Zero();
+  Mat<2, 1> beta = Mat<2, 1>::Zero();
+  Mat<3, 2> S = Mat<3, 2>::Zero();
 };
 
 struct DynamicTerms {
-  Mat<1, 1> Hs, Qs;
-  Mat<1, 1> Hr, Qr;
-  Mat<1, 1> Qsr;
-  Mat<1, 1> Qrs;
+  Mat<1, 1> Hs = Mat<1, 1>::Zero(), Qs = Mat<1, 1>::Zero();
+  Mat<1, 1> Hr = Mat<1, 1>::Zero(), Qr = Mat<1, 1>::Zero();
+  Mat<1, 1> Qsr = Mat<1, 1>::Zero();
+  Mat<1, 1> Qrs = Mat<1, 1>::Zero();
 };
 
 struct Model {
@@ -181,9 +184,6 @@ struct Model {
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
     const double q_l = q(2);
     const double t0 = (q_l*q_l)*P.p_ml;
-    k.Ds.setZero();
-    k.beta.setZero();
-    k.S.setZero();
     k.Ds(0) = t0;
     k.Ds(1) = -P.p_Ib;
     k.S(0, 0) = t0;
@@ -198,12 +198,6 @@ struct Model {
     const double dq_dtheta_l = dq(1);
     const double dq_dl = dq(2);
     const double t0 = P.p_Ib*dq_dtheta_l*q_l*P.p_ml;
-    d.Hs.setZero();
-    d.Qs.setZero();
-    d.Hr.setZero();
-    d.Qr.setZero();
-    d.Qsr.setZero();
-    d.Qrs.setZero();
     d.Hs(0) = P.p_Ib*(P.p_Ib + (q_l*q_l)*P.p_ml)*(q_l*q_l)*P.p_ml;
     d.Qs(0) = P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*dq_dl*q_l*P.p_ml;
     d.Hr(0) = P.p_ml;

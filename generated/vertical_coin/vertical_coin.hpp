@@ -58,17 +58,20 @@ struct Gains {
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
+// Both are zero from construction: kinematics() and dynamic_terms() write only the entries that
+// can be nonzero (the rest are zero for every state), so their cost grows with those entries,
+// not with the size of the matrices. Do not write into the other entries.
 struct Kinematics {
-  Mat<3, 1> Ds;
-  Mat<3, 1> beta;
-  Mat<4, 2> S;
+  Mat<3, 1> Ds = Mat<3, 1>::Zero();
+  Mat<3, 1> beta = Mat<3, 1>::Zero();
+  Mat<4, 2> S = Mat<4, 2>::Zero();
 };
 
 struct DynamicTerms {
-  Mat<1, 1> Hs, Qs;
-  Mat<1, 1> Hr, Qr;
-  Mat<1, 1> Qsr;
-  Mat<1, 1> Qrs;
+  Mat<1, 1> Hs = Mat<1, 1>::Zero(), Qs = Mat<1, 1>::Zero();
+  Mat<1, 1> Hr = Mat<1, 1>::Zero(), Qr = Mat<1, 1>::Zero();
+  Mat<1, 1> Qsr = Mat<1, 1>::Zero();
+  Mat<1, 1> Qrs = Mat<1, 1>::Zero();
 };
 
 struct Model {
@@ -183,9 +186,6 @@ struct Model {
     const double t1 = P.p_rho*t0;
     const double t2 = std::sin(q_theta);
     const double t3 = P.p_rho*t2;
-    k.Ds.setZero();
-    k.beta.setZero();
-    k.S.setZero();
     k.Ds(0) = t1;
     k.Ds(1) = t3;
     k.Ds(2) = 1.0;
@@ -198,12 +198,6 @@ struct Model {
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
-    d.Hs.setZero();
-    d.Qs.setZero();
-    d.Hr.setZero();
-    d.Qr.setZero();
-    d.Qsr.setZero();
-    d.Qrs.setZero();
     d.Hs(0) = P.p_J + P.p_m*(P.p_rho*P.p_rho);
     d.Hr(0) = P.p_Ih;
   }

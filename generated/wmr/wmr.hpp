@@ -59,17 +59,20 @@ struct Gains {
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
+// Both are zero from construction: kinematics() and dynamic_terms() write only the entries that
+// can be nonzero (the rest are zero for every state), so their cost grows with those entries,
+// not with the size of the matrices. Do not write into the other entries.
 struct Kinematics {
-  Mat<2, 1> Ds;
-  Mat<2, 1> beta;
-  Mat<3, 2> S;
+  Mat<2, 1> Ds = Mat<2, 1>::Zero();
+  Mat<2, 1> beta = Mat<2, 1>::Zero();
+  Mat<3, 2> S = Mat<3, 2>::Zero();
 };
 
 struct DynamicTerms {
-  Mat<1, 1> Hs, Qs;
-  Mat<1, 1> Hr, Qr;
-  Mat<1, 1> Qsr;
-  Mat<1, 1> Qrs;
+  Mat<1, 1> Hs = Mat<1, 1>::Zero(), Qs = Mat<1, 1>::Zero();
+  Mat<1, 1> Hr = Mat<1, 1>::Zero(), Qr = Mat<1, 1>::Zero();
+  Mat<1, 1> Qsr = Mat<1, 1>::Zero();
+  Mat<1, 1> Qrs = Mat<1, 1>::Zero();
 };
 
 struct Model {
@@ -196,9 +199,6 @@ struct Model {
     const double q_theta = q(2);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    k.Ds.setZero();
-    k.beta.setZero();
-    k.S.setZero();
     k.Ds(0) = t0;
     k.Ds(1) = t1;
     k.S(0, 0) = t0;
@@ -211,12 +211,6 @@ struct Model {
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
     const double dq_dtheta = dq(2);
     const double t0 = P.p_d*dq_dtheta*P.p_m;
-    d.Hs.setZero();
-    d.Qs.setZero();
-    d.Hr.setZero();
-    d.Qr.setZero();
-    d.Qsr.setZero();
-    d.Qrs.setZero();
     d.Hs(0) = P.p_m;
     d.Hr(0) = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
     d.Qsr(0) = -t0;

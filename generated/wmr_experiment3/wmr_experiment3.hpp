@@ -67,17 +67,20 @@ struct Gains {
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
+// Both are zero from construction: kinematics() and dynamic_terms() write only the entries that
+// can be nonzero (the rest are zero for every state), so their cost grows with those entries,
+// not with the size of the matrices. Do not write into the other entries.
 struct Kinematics {
-  Mat<6, 3> Ds;
-  Mat<6, 3> beta;
-  Mat<9, 6> S;
+  Mat<6, 3> Ds = Mat<6, 3>::Zero();
+  Mat<6, 3> beta = Mat<6, 3>::Zero();
+  Mat<9, 6> S = Mat<9, 6>::Zero();
 };
 
 struct DynamicTerms {
-  Mat<3, 3> Hs, Qs;
-  Mat<3, 3> Hr, Qr;
-  Mat<3, 3> Qsr;
-  Mat<3, 3> Qrs;
+  Mat<3, 3> Hs = Mat<3, 3>::Zero(), Qs = Mat<3, 3>::Zero();
+  Mat<3, 3> Hr = Mat<3, 3>::Zero(), Qr = Mat<3, 3>::Zero();
+  Mat<3, 3> Qsr = Mat<3, 3>::Zero();
+  Mat<3, 3> Qrs = Mat<3, 3>::Zero();
 };
 
 struct Model {
@@ -268,9 +271,6 @@ struct Model {
     const double t3 = std::sin(q_theta2);
     const double t4 = std::cos(q_theta3);
     const double t5 = std::sin(q_theta3);
-    k.Ds.setZero();
-    k.beta.setZero();
-    k.S.setZero();
     k.Ds(0, 0) = t0;
     k.Ds(1, 0) = t1;
     k.Ds(2, 1) = t2;
@@ -297,12 +297,6 @@ struct Model {
     const double t0 = P.p_d1*dq_dtheta1*P.p_m1;
     const double t1 = P.p_d2*dq_dtheta2*P.p_m2;
     const double t2 = P.p_d3*dq_dtheta3*P.p_m3;
-    d.Hs.setZero();
-    d.Qs.setZero();
-    d.Hr.setZero();
-    d.Qr.setZero();
-    d.Qsr.setZero();
-    d.Qrs.setZero();
     d.Hs(0, 0) = P.p_m1;
     d.Hs(1, 1) = P.p_m2;
     d.Hs(2, 2) = P.p_m3;

@@ -68,17 +68,20 @@ struct Gains {
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
+// Both are zero from construction: kinematics() and dynamic_terms() write only the entries that
+// can be nonzero (the rest are zero for every state), so their cost grows with those entries,
+// not with the size of the matrices. Do not write into the other entries.
 struct Kinematics {
-  Mat<8, 4> Ds;
-  Mat<8, 4> beta;
-  Mat<12, 8> S;
+  Mat<8, 4> Ds = Mat<8, 4>::Zero();
+  Mat<8, 4> beta = Mat<8, 4>::Zero();
+  Mat<12, 8> S = Mat<12, 8>::Zero();
 };
 
 struct DynamicTerms {
-  Mat<4, 4> Hs, Qs;
-  Mat<4, 4> Hr, Qr;
-  Mat<4, 4> Qsr;
-  Mat<4, 4> Qrs;
+  Mat<4, 4> Hs = Mat<4, 4>::Zero(), Qs = Mat<4, 4>::Zero();
+  Mat<4, 4> Hr = Mat<4, 4>::Zero(), Qr = Mat<4, 4>::Zero();
+  Mat<4, 4> Qsr = Mat<4, 4>::Zero();
+  Mat<4, 4> Qrs = Mat<4, 4>::Zero();
 };
 
 struct Model {
@@ -295,9 +298,6 @@ struct Model {
     const double t5 = std::sin(q_theta3);
     const double t6 = std::cos(q_theta4);
     const double t7 = std::sin(q_theta4);
-    k.Ds.setZero();
-    k.beta.setZero();
-    k.S.setZero();
     k.Ds(0, 0) = t0;
     k.Ds(1, 0) = t1;
     k.Ds(2, 1) = t2;
@@ -331,12 +331,6 @@ struct Model {
     const double t1 = P.p_d2*dq_dtheta2*P.p_m2;
     const double t2 = P.p_d3*dq_dtheta3*P.p_m3;
     const double t3 = P.p_d4*dq_dtheta4*P.p_m4;
-    d.Hs.setZero();
-    d.Qs.setZero();
-    d.Hr.setZero();
-    d.Qr.setZero();
-    d.Qsr.setZero();
-    d.Qrs.setZero();
     d.Hs(0, 0) = P.p_m1;
     d.Hs(1, 1) = P.p_m2;
     d.Hs(2, 2) = P.p_m3;

@@ -41,8 +41,11 @@ struct Names {
   }
 };
 
-void assign_matrix(FunctionBody& body, const std::string& target, const matrix& m) {
-  body.zero_first.push_back(target);
+// `zero_first`: set the target to zero before writing its nonzero entries. Not for the members of
+// Kinematics and DynamicTerms: they are zero from construction and their other entries are zero
+// for every state, so writing the nonzeros alone keeps the cost linear in them (issue 13).
+void assign_matrix(FunctionBody& body, const std::string& target, const matrix& m, bool zero_first = true) {
+  if (zero_first) body.zero_first.push_back(target);
   for (unsigned i = 0; i < m.rows(); ++i)
     for (unsigned j = 0; j < m.cols(); ++j)
       if (!m(i, j).is_zero()) {
@@ -289,17 +292,18 @@ void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
 void add_function_bodies(HeaderData& h, const Names& names, const Model& model, const Decomposition& d,
                          const ControlTerms& c, const EmitOptions& options) {
   using Outputs = std::vector<std::pair<std::string, const matrix*>>;
-  auto emit_body = [&](const std::string& key, bool velocities, const Outputs& outputs) {
+  auto emit_body = [&](const std::string& key, bool velocities, const Outputs& outputs, bool zero_first = true) {
     FunctionBody b = body_with(names, velocities);
-    for (const auto& [target, m] : outputs) assign_matrix(b, target, *m);
+    for (const auto& [target, m] : outputs) assign_matrix(b, target, *m, zero_first);
     h.set(key, b.render());
   };
   emit_body("inertia_body", false, {{"M", &model.M}});
   emit_body("coriolis_body", true, {{"C", &d.C}});
   emit_body("constraint_body", false, {{"A_s", &model.constraint_s}});
-  emit_body("kinematics_body", false, {{"k.Ds", &d.Ds}, {"k.beta", &d.beta}, {"k.S", &d.S}});
+  emit_body("kinematics_body", false, {{"k.Ds", &d.Ds}, {"k.beta", &d.beta}, {"k.S", &d.S}}, /*zero_first=*/false);
   emit_body("dynamic_terms_body", true,
-            {{"d.Hs", &d.Hs}, {"d.Qs", &d.Qs}, {"d.Hr", &d.Hr}, {"d.Qr", &d.Qr}, {"d.Qsr", &d.Qsr}, {"d.Qrs", &d.Qrs}});
+            {{"d.Hs", &d.Hs}, {"d.Qs", &d.Qs}, {"d.Hr", &d.Hr}, {"d.Qr", &d.Qr}, {"d.Qsr", &d.Qsr}, {"d.Qrs", &d.Qrs}},
+            /*zero_first=*/false);
   emit_body("actuation_body", false, {{"B", &c.B}, {"tau0", &c.tau0}});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {
