@@ -4,6 +4,7 @@
 //   [--divergence-bound X] [--constraint-tol X] [--monte-carlo N ...] [--csv FILE] [--json FILE]
 // Defaults are the generated model's (its simulation block, Gains::pbsc_thresholds, realism).
 // Parsing reports an error instead of exiting, so it can be tested.
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <string>
@@ -52,14 +53,15 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
   struct NumberOption {
     std::string flag;
     Setter set;
+    double whole_up_to = 0;  // > 0: a whole number in [0, whole_up_to] (cast to an integer type)
   };
   std::vector<NumberOption> numbers = {
       {"t-final", [&](double v) { s.t_final = v; }},
       {"dt", [&](double v) { s.dt = v; }},
       {"rate", [&](double v) { s.control_period = 1.0 / v; }},
       {"separation", [&](double v) { s.pbsc.separation = v; }},  // D − 2δm of (28), as the runtime uses it
-      {"seed", [&](double v) { real.seed = static_cast<unsigned>(v); }},
-      {"monte-carlo", [&](double v) { mc.runs = static_cast<int>(v); }},
+      {"seed", [&](double v) { real.seed = static_cast<unsigned>(v); }, 4294967295.0},
+      {"monte-carlo", [&](double v) { mc.runs = static_cast<int>(v); }, 1e6},
       {"mc-box-s", [&](double v) { mc.box_s = v; }},
       {"mc-box-r", [&](double v) { mc.box_r = v; }},
       {"mc-position-tol", [&](double v) { mc.position_tolerance = v; }},
@@ -99,6 +101,9 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
       if (!next) return std::string(a) + " needs a value";
       double v = 0;
       if (!parse_number(next, v)) return std::string(a) + " needs a number, got '" + next + "'";
+      if (option->whole_up_to > 0 && !(v >= 0 && v <= option->whole_up_to && v == std::floor(v)))
+        return std::string(a) + " needs a whole number from 0 to " +
+               std::to_string(static_cast<long>(option->whole_up_to)) + ", got '" + next + "'";
       option->set(v);
       ++i;
     }

@@ -103,6 +103,9 @@ TEST(SimulatorOptions, UsageErrorsSayWhat) {
       {{"--divergence-bound", "0"}, "--divergence-bound must be positive"},
       {{"--json"}, "--json needs a value"},
       {{"t-final", "3"}, "unknown option 't-final'"},
+      {{"--monte-carlo", "1e20"}, "--monte-carlo needs a whole number from 0 to 1000000, got '1e20'"},
+      {{"--seed", "-1"}, "--seed needs a whole number from 0 to 4294967295"},
+      {{"--seed", "nan"}, "--seed needs a whole number"},
   };
   for (const auto& [args, message] : cases) {
     pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
