@@ -74,28 +74,30 @@ std::string setting_value(double v) {
   return cpp_double(v);
 }
 
-// The fields of a runtime settings struct as designated initializers (`.name = value`), in the
-// table's order, which is the struct's declaration order; `changed_only` leaves out the defaults.
+// The fields of a runtime settings struct as (C++ name, value), in the table's order, which is
+// the struct's declaration order; `changed_only` leaves out the defaults.
+using FieldValues = std::vector<std::pair<std::string, std::string>>;
 template <class Settings, std::size_t N>
-std::vector<std::string> initializers(const Settings& value, const std::array<NumberField<Settings>, N>& fields,
-                                      bool changed_only) {
+FieldValues field_values(const Settings& value, const std::array<NumberField<Settings>, N>& fields, bool changed_only) {
   const Settings defaults{};
-  std::vector<std::string> out;
+  FieldValues out;
   for (const auto& f : fields)
     if (!changed_only || value.*f.member != defaults.*f.member)
-      out.push_back(fmt::format(".{} = {}", f.name, setting_value(value.*f.member)));
+      out.emplace_back(std::string(f.name), setting_value(value.*f.member));
   return out;
 }
 
-std::string braced(const std::vector<std::string>& items) { return items.empty() ? "{}" : "{" + joined(items) + "}"; }
+// As designated initializers: `{.name = value, ...}`, or `{}`.
+std::string braced(const FieldValues& fields) {
+  std::vector<std::string> items;
+  for (const auto& [name, value] : fields) items.push_back("." + name + " = " + value);
+  return items.empty() ? "{}" : "{" + joined(items) + "}";
+}
 
-// Gains::pbsc_thresholds, one field per line (a mustache list).
+// Gains::pbsc_thresholds, one field per line (a mustache list): the spec's fields, then the
+// derived ones.
 mstch::data threshold_fields(const SwitchingThresholds& t) {
-  std::vector<std::pair<std::string, std::string>> fields;
-  for (const std::string& item : initializers(t, switching_fields, false)) {
-    const auto eq = item.find(" = ");
-    fields.emplace_back(item.substr(1, eq - 1), item.substr(eq + 3));
-  }
+  FieldValues fields = field_values(t, switching_fields, false);
   fields.emplace_back("eps_v_bound", setting_value(t.eps_v_bound));
   fields.emplace_back("separation", setting_value(t.separation));
   fields.emplace_back("settle", t.settle ? "true" : "false");
@@ -110,14 +112,14 @@ mstch::data threshold_fields(const SwitchingThresholds& t) {
 }
 
 std::string actuator_value(const Actuator& a) {
-  std::vector<std::string> fields = initializers(a, actuator_fields, true);
-  if (a.delay != Actuator{}.delay) fields.push_back(fmt::format(".delay = {}", a.delay));
+  FieldValues fields = field_values(a, actuator_fields, true);
+  if (a.delay != Actuator{}.delay) fields.emplace_back("delay", std::to_string(a.delay));
   return braced(fields);
 }
 
 std::string realism_value(const RealismSettings& r) {
-  std::vector<std::string> fields = initializers(r, realism_fields, true);
-  if (r.enabled) fields.emplace_back(".enabled = true");
+  FieldValues fields = field_values(r, realism_fields, true);
+  if (r.enabled) fields.emplace_back("enabled", "true");
   return braced(fields);
 }
 
@@ -271,8 +273,8 @@ void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTe
 // Theorem 3's thresholds with where they came from, the actuators (only what differs from an
 // ideal one), the simulation block and realism.
 void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
-  h.set("pbvc_stop", braced(initializers(c.pbvc_stop.value, stop_fields, false)));
-  h.set("pbsc_stop", braced(initializers(c.pbsc_stop.value, stop_fields, false)));
+  h.set("pbvc_stop", braced(field_values(c.pbvc_stop.value, stop_fields, false)));
+  h.set("pbsc_stop", braced(field_values(c.pbsc_stop.value, stop_fields, false)));
   h.set_list("pbsc_thresholds", threshold_fields(generated_thresholds(c)), {"field", "value"});
   h.set("pbsc_thresholds_note", !c.thresholds ? std::string("no switching set of two or more configurations")
                                 : c.thresholds->available
