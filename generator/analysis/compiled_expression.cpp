@@ -1,5 +1,6 @@
 #include "analysis/compiled_expression.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -136,11 +137,32 @@ double CompiledExpression::operator()(const double* values) const {
 CompiledMatrix::CompiledMatrix(const GiNaC::matrix& m, const std::vector<GiNaC::symbol>& variables)
     : rows_(m.rows()), cols_(m.cols()) {
   for (unsigned j = 0; j < cols_; ++j)
-    for (unsigned i = 0; i < rows_; ++i) entries_.emplace_back(m(i, j), variables);
+    for (unsigned i = 0; i < rows_; ++i)
+      if (!m(i, j).is_zero()) entries_.push_back({i, j, CompiledExpression(m(i, j), variables)});
+}
+
+CompiledMatrix::CompiledMatrix(unsigned rows, unsigned cols, const std::vector<Entry>& nonzeros,
+                               const std::vector<GiNaC::symbol>& variables)
+    : rows_(rows), cols_(cols) {
+  std::vector<const Entry*> order;
+  for (const Entry& e : nonzeros) {
+    if (e.row >= rows || e.col >= cols) throw std::invalid_argument("compiled matrix entry out of range");
+    if (!e.value.is_zero()) order.push_back(&e);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Entry* a, const Entry* b) { return a->col != b->col ? a->col < b->col : a->row < b->row; });
+  for (const Entry* e : order) entries_.push_back({e->row, e->col, CompiledExpression(e->value, variables)});
 }
 
 void CompiledMatrix::evaluate(const double* values, double* out) const {
-  for (std::size_t k = 0; k < entries_.size(); ++k) out[k] = entries_[k](values);
+  std::fill(out, out + static_cast<std::size_t>(rows_) * cols_, 0.0);
+  for (const Compiled& e : entries_) out[static_cast<std::size_t>(e.col) * rows_ + e.row] += e.value(values);
+}
+
+void CompiledMatrix::evaluate_nonzeros(const double* values, std::vector<Eigen::Triplet<double>>& out) const {
+  out.clear();
+  for (const Compiled& e : entries_)
+    out.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value(values));
 }
 
 }  // namespace pcdgen

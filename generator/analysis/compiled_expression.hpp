@@ -5,6 +5,8 @@
 // language produces is supported: numbers, π, +, ×, powers, sin cos tan exp log sqrt.
 #include <ginac/ginac.h>
 
+#include <Eigen/SparseCore>
+
 #include <vector>
 
 namespace pcdgen {
@@ -34,18 +36,34 @@ class CompiledExpression {
   mutable std::vector<double> slots_;
 };
 
-// A matrix of compiled entries.
+// A matrix of compiled entries, stored by its nonzero entries only (exact zero test at
+// construction): a formation's Ds or ∂Ds/∂rⱼ has a handful of nonzeros per robot, so both the
+// memory and the cost of an evaluation grow with those, not with rows × cols (issue 13).
 class CompiledMatrix {
  public:
+  struct Entry {
+    unsigned row = 0, col = 0;
+    GiNaC::ex value;
+  };
   CompiledMatrix() = default;
   CompiledMatrix(const GiNaC::matrix& m, const std::vector<GiNaC::symbol>& variables);
+  CompiledMatrix(unsigned rows, unsigned cols, const std::vector<Entry>& nonzeros,
+                 const std::vector<GiNaC::symbol>& variables);
+  // The whole matrix, column-major (zeros included).
   void evaluate(const double* values, double* out_column_major) const;
+  // The nonzero entries only, as (row, col, value), in a fixed order.
+  void evaluate_nonzeros(const double* values, std::vector<Eigen::Triplet<double>>& out) const;
   unsigned rows() const { return rows_; }
   unsigned cols() const { return cols_; }
+  std::size_t nonzeros() const { return entries_.size(); }
 
  private:
+  struct Compiled {
+    unsigned row, col;
+    CompiledExpression value;
+  };
   unsigned rows_ = 0, cols_ = 0;
-  std::vector<CompiledExpression> entries_;  // column-major
+  std::vector<Compiled> entries_;  // column-major order
 };
 
 }  // namespace pcdgen

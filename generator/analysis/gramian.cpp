@@ -57,14 +57,33 @@ GiNaC::exmap pbsc_values(const Model& model) { return with_overrides(model, mode
 DsField::DsField(const Model& model, const Decomposition& d) {
   const GiNaC::exmap at = model.parameter_values();
   for (const auto& r : model.r) r_.push_back(r.symbol);
-  const GiNaC::matrix Ds = GiNaC::ex_to<GiNaC::matrix>(d.Ds.subs(at).evalm());
-  Ds_ = CompiledMatrix(Ds, r_);
-  for (const auto& r : r_) dDs_.emplace_back(GiNaC::ex_to<GiNaC::matrix>(Ds.diff(r)), r_);
+  // Only the nonzero entries of Ds are kept, and each is differentiated only by the shape
+  // coordinates it contains: ∂Ds/∂rⱼ of a formation has the nonzeros of robot j alone.
+  std::vector<CompiledMatrix::Entry> nonzeros;
+  std::vector<std::vector<CompiledMatrix::Entry>> derivatives(r_.size());
+  for (unsigned i = 0; i < d.Ds.rows(); ++i)
+    for (unsigned j = 0; j < d.Ds.cols(); ++j) {
+      if (d.Ds(i, j).is_zero()) continue;
+      const ex e = d.Ds(i, j).subs(at);
+      nonzeros.push_back({i, j, e});
+      for (std::size_t k = 0; k < r_.size(); ++k)
+        if (e.has(r_[k])) derivatives[k].push_back({i, j, e.diff(r_[k])});
+    }
+  Ds_ = CompiledMatrix(d.Ds.rows(), d.Ds.cols(), nonzeros, r_);
+  for (const auto& entries : derivatives) dDs_.emplace_back(d.Ds.rows(), d.Ds.cols(), entries, r_);
 }
 
 Eigen::MatrixXd DsField::value(const Eigen::VectorXd& r) const {
   Eigen::MatrixXd out(Ds_.rows(), Ds_.cols());
   Ds_.evaluate(r.data(), out.data());
+  return out;
+}
+
+Eigen::SparseMatrix<double> DsField::sparse_value(const Eigen::VectorXd& r) const {
+  std::vector<Eigen::Triplet<double>> entries;
+  Ds_.evaluate_nonzeros(r.data(), entries);
+  Eigen::SparseMatrix<double> out(Ds_.rows(), Ds_.cols());
+  out.setFromTriplets(entries.begin(), entries.end());
   return out;
 }
 
@@ -87,12 +106,15 @@ std::vector<Eigen::VectorXd> spec_switching_points(const Model& model) {
 
 Eigen::MatrixXd excitation_gramian(const ExcitationWeight& weight, const DsField& Ds,
                                    const std::vector<Eigen::VectorXd>& points) {
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(weight.K.rows(), weight.K.cols());
+  // Σₖ K Ds Dsᵀ K = K (Σₖ Ds Dsᵀ) K: the inner sum is as sparse as Ds Dsᵀ (block diagonal for
+  // independent robots), so the dense work is two products with K, once, not one per point.
+  Eigen::SparseMatrix<double> P(weight.K.rows(), weight.K.cols());
   for (const auto& r : points) {
-    const Eigen::MatrixXd KD = weight.K * Ds.value(r);
-    G += KD * KD.transpose();
+    const Eigen::SparseMatrix<double> D = Ds.sparse_value(r);
+    P += D * D.transpose();
   }
-  return G;
+  const Eigen::MatrixXd PK = P * weight.K;
+  return weight.K * PK;
 }
 
 GramianMargin margin_on_range(const Eigen::MatrixXd& U, const Eigen::MatrixXd& G) {

@@ -6,6 +6,7 @@
 #include <ginac/ginac.h>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <vector>
 
 #include "analysis/compiled_expression.hpp"
@@ -28,8 +29,9 @@ class DsField {
  public:
   DsField(const Model& model, const Decomposition& d);
   unsigned nr() const { return static_cast<unsigned>(r_.size()); }
-  Eigen::MatrixXd value(const Eigen::VectorXd& r) const;                   // Ds(r)
-  Eigen::MatrixXd derivative(const Eigen::VectorXd& r, unsigned j) const;  // ∂Ds/∂rⱼ (r)
+  Eigen::MatrixXd value(const Eigen::VectorXd& r) const;                     // Ds(r)
+  Eigen::SparseMatrix<double> sparse_value(const Eigen::VectorXd& r) const;  // Ds(r), its nonzeros
+  Eigen::MatrixXd derivative(const Eigen::VectorXd& r, unsigned j) const;    // ∂Ds/∂rⱼ (r)
 
  private:
   std::vector<GiNaC::symbol> r_;

@@ -59,5 +59,44 @@ TEST(CompiledMatrix, FillsColumnMajor) {
   EXPECT_DOUBLE_EQ(out[3], 1.0);  // (1, 1)
 }
 
+// Zeros are not stored: the output is zero-filled, and the nonzeros come out column-major.
+TEST(CompiledMatrix, StoresOnlyTheNonzeroEntries) {
+  GiNaC::symbol x("x");
+  GiNaC::matrix m(3, 2);
+  m(2, 0) = GiNaC::sin(x);
+  m(0, 1) = 5 * x;
+  const CompiledMatrix c(m, {x});
+  EXPECT_EQ(c.nonzeros(), 2u);
+  double out[6] = {7, 7, 7, 7, 7, 7};
+  const double at[1] = {0.5};
+  c.evaluate(at, out);
+  const double expected[6] = {0, 0, std::sin(0.5), 2.5, 0, 0};
+  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(out[k], expected[k]) << k;
+  std::vector<Eigen::Triplet<double>> entries;
+  c.evaluate_nonzeros(at, entries);
+  ASSERT_EQ(entries.size(), 2u);
+  EXPECT_EQ(entries[0].row(), 2);
+  EXPECT_EQ(entries[0].col(), 0);
+  EXPECT_DOUBLE_EQ(entries[0].value(), std::sin(0.5));
+  EXPECT_EQ(entries[1].row(), 0);
+  EXPECT_EQ(entries[1].col(), 1);
+}
+
+// From (row, col, value) entries: order does not matter, a repeated entry adds (as Eigen's
+// triplets do), an entry outside the matrix is rejected.
+TEST(CompiledMatrix, BuildsFromEntries) {
+  GiNaC::symbol x("x"), y("y");
+  const CompiledMatrix c(2, 2, {{1, 1, x * y}, {0, 0, x}, {1, 1, 1}, {0, 1, 0}}, {x, y});
+  EXPECT_EQ(c.nonzeros(), 3u);
+  double out[4];
+  const double at[2] = {2.0, 3.0};
+  c.evaluate(at, out);
+  EXPECT_DOUBLE_EQ(out[0], 2.0);
+  EXPECT_DOUBLE_EQ(out[1], 0.0);
+  EXPECT_DOUBLE_EQ(out[2], 0.0);
+  EXPECT_DOUBLE_EQ(out[3], 7.0);
+  EXPECT_THROW(CompiledMatrix(2, 2, {{2, 0, x}}, {x}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace pcdgen
