@@ -67,13 +67,13 @@ System make_system(const typename Model::Params& P, const typename Model::Gains&
   };
   sys.constraint = [P](const VectorXd& q, MatrixXd& As) {
     const Vec<n> qf = q;
-    Mat<p, ns> Af;
+    Mat<p, ns> Af = Mat<p, ns>::Zero();  // constraint() writes only As_pattern
     Model::constraint(P, qf, Af);
     As = Af;
   };
   sys.actuation = [P](const VectorXd& q, MatrixXd& B, VectorXd& tau0) {
     const Vec<n> qf = q;
-    Mat<n, ni> Bf;
+    Mat<n, ni> Bf = Mat<n, ni>::Zero();  // actuation() writes only B_pattern
     Vec<n> t0;
     Model::actuation(P, qf, Bf, t0);
     B = Bf;
@@ -88,8 +88,7 @@ System make_system(const typename Model::Params& P, const typename Model::Gains&
   sys.phi_s_gradient = [P, G](const VectorXd& q, VectorXd& grad) {
     const Vec<n> qf = q;
     Vec<ns> g;
-    Mat<ns, ns> h;
-    Model::phi_s_derivatives(P, G, qf, g, h);
+    Model::phi_s_gradient(P, G, qf, g);
     grad = g;
   };
   sys.bs.resize(nu), sys.kp.resize(nr), sys.kd.resize(nr);

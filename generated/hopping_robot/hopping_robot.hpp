@@ -81,16 +81,19 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
-  // generation), for the runtime's pattern products.
+  // Nonzero entries of As, S, Ds, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state (exact zero
+  // tests at generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 2> As_pattern = { { {0, 0}, {0, 1} } };
   static constexpr std::array<pcdgen::Entry, 3> S_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
   static constexpr std::array<pcdgen::Entry, 2> Ds_pattern = { { {0, 0}, {1, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Hs_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 1> Qs_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 1> Qsr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 1> Qrs_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 3> B_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
+  static constexpr std::array<pcdgen::Entry, 2> hess_phi_pattern = { { {0, 0}, {1, 1} } };
   using Params = pcdgen_sys_hopping_robot::Params;
   using Gains = pcdgen_sys_hopping_robot::Gains;
   using Kinematics = pcdgen_sys_hopping_robot::Kinematics;
@@ -171,11 +174,11 @@ struct Model {
     C(2, 1) = -t0;
   }
 
-  // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
+  // As(r) of eq. (3): the constraint is As(r) ṡ = 0. Writes only the entries of As_pattern: A_s's
+  // other entries must be zero on entry.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
     const double q_l = q(2);
-    A_s.setZero();
     A_s(0, 0) = P.p_Ib;
     A_s(0, 1) = (q_l*q_l)*P.p_ml;
   }
@@ -205,10 +208,10 @@ struct Model {
     d.Qrs(0) = t0;
   }
 
-  // τ(q, u) = B(q) u + τ0(q).
+  // τ(q, u) = B(q) u + τ0(q). Writes only the entries of B_pattern: B's other entries must be zero
+  // (as a pcdgen::Workspace's B is from construction), so the cost follows B's nonzeros.
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
-    B.setZero();
     tau0.setZero();
     B(0, 0) = 1.0;
     B(1, 0) = -1.0;
@@ -251,13 +254,23 @@ struct Model {
     return (47.0/32.0)*((3.0*3.14159265358979323846 - 4.0*q_theta_l)*(3.0*3.14159265358979323846 - 4.0*q_theta_l)) + (141.0/640.0)*((3.14159265358979323846 - 4.0*q_theta_b)*(3.14159265358979323846 - 4.0*q_theta_b));
   }
 
-  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
+  // (∂ϕs/∂s)ᵀ, the term of eq. (19).
+  static void phi_s_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
+                             [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
+    const double q_theta_b = q(0);
+    const double q_theta_l = q(1);
+    grad.setZero();
+    grad(0) = -(141.0/80.0)*3.14159265358979323846 + (141.0/20.0)*q_theta_b;
+    grad(1) = -(141.0/4.0)*3.14159265358979323846 + 47.0*q_theta_l;
+  }
+
+  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s². Writes only the entries of hess_phi_pattern: hess's other entries must
+  // be zero on entry.
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
     const double q_theta_b = q(0);
     const double q_theta_l = q(1);
     grad.setZero();
-    hess.setZero();
     grad(0) = -(141.0/80.0)*3.14159265358979323846 + (141.0/20.0)*q_theta_b;
     grad(1) = -(141.0/4.0)*3.14159265358979323846 + 47.0*q_theta_l;
     hess(0, 0) = (141.0/20.0);

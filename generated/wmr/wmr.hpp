@@ -83,16 +83,19 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
-  // generation), for the runtime's pattern products.
+  // Nonzero entries of As, S, Ds, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state (exact zero
+  // tests at generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 2> As_pattern = { { {0, 0}, {0, 1} } };
   static constexpr std::array<pcdgen::Entry, 3> S_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
   static constexpr std::array<pcdgen::Entry, 2> Ds_pattern = { { {0, 0}, {1, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Hs_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 1> Qsr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 1> Qrs_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 6> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1} } };
+  static constexpr std::array<pcdgen::Entry, 2> hess_phi_pattern = { { {0, 0}, {1, 1} } };
   using Params = pcdgen_sys_wmr::Params;
   using Gains = pcdgen_sys_wmr::Gains;
   using Kinematics = pcdgen_sys_wmr::Kinematics;
@@ -182,14 +185,14 @@ struct Model {
     C(1, 2) = -P.p_d*dq_dtheta*P.p_m*t1;
   }
 
-  // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
+  // As(r) of eq. (3): the constraint is As(r) ṡ = 0. Writes only the entries of As_pattern: A_s's
+  // other entries must be zero on entry.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
     const double q_theta = q(2);
     const double t0 = std::sin(q_theta);
     const double t1 = std::cos(q_theta);
     const double t2 = t1;
-    A_s.setZero();
     A_s(0, 0) = t0;
     A_s(0, 1) = -t2;
   }
@@ -217,7 +220,8 @@ struct Model {
     d.Qrs(0) = t0;
   }
 
-  // τ(q, u) = B(q) u + τ0(q).
+  // τ(q, u) = B(q) u + τ0(q). Writes only the entries of B_pattern: B's other entries must be zero
+  // (as a pcdgen::Workspace's B is from construction), so the cost follows B's nonzeros.
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
     const double q_theta = q(2);
@@ -226,7 +230,6 @@ struct Model {
     const double t2 = std::sin(q_theta);
     const double t3 = t2/P.p_rw;
     const double t4 = P.p_c/P.p_rw;
-    B.setZero();
     tau0.setZero();
     B(0, 0) = t1;
     B(0, 1) = t1;
@@ -269,13 +272,23 @@ struct Model {
     return (1.0/2.0)*G.g_ks*(q_x*q_x + q_y*q_y);
   }
 
-  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
+  // (∂ϕs/∂s)ᵀ, the term of eq. (19).
+  static void phi_s_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
+                             [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
+    const double q_x = q(0);
+    const double q_y = q(1);
+    grad.setZero();
+    grad(0) = G.g_ks*q_x;
+    grad(1) = G.g_ks*q_y;
+  }
+
+  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s². Writes only the entries of hess_phi_pattern: hess's other entries must
+  // be zero on entry.
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
     const double q_x = q(0);
     const double q_y = q(1);
     grad.setZero();
-    hess.setZero();
     grad(0) = G.g_ks*q_x;
     grad(1) = G.g_ks*q_y;
     hess(0, 0) = G.g_ks;

@@ -91,16 +91,19 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
-  // generation), for the runtime's pattern products.
+  // Nonzero entries of As, S, Ds, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state (exact zero
+  // tests at generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 6> As_pattern = { { {0, 0}, {0, 1}, {1, 2}, {1, 3}, {2, 4}, {2, 5} } };
   static constexpr std::array<pcdgen::Entry, 9> S_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 4}, {8, 5} } };
   static constexpr std::array<pcdgen::Entry, 6> Ds_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2} } };
+  static constexpr std::array<pcdgen::Entry, 3> Hs_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
   static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 3> Qsr_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
   static constexpr std::array<pcdgen::Entry, 3> Qrs_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 3> Hr_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
   static constexpr std::array<pcdgen::Entry, 18> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 0}, {6, 1}, {7, 2}, {7, 3}, {8, 4}, {8, 5} } };
+  static constexpr std::array<pcdgen::Entry, 18> hess_phi_pattern = { { {0, 0}, {0, 2}, {0, 4}, {1, 1}, {1, 3}, {1, 5}, {2, 0}, {2, 2}, {2, 4}, {3, 1}, {3, 3}, {3, 5}, {4, 0}, {4, 2}, {4, 4}, {5, 1}, {5, 3}, {5, 5} } };
   using Params = pcdgen_sys_wmr_experiment3::Params;
   using Gains = pcdgen_sys_wmr_experiment3::Gains;
   using Kinematics = pcdgen_sys_wmr_experiment3::Kinematics;
@@ -236,7 +239,8 @@ struct Model {
     C(5, 8) = -P.p_d3*dq_dtheta3*P.p_m3*t5;
   }
 
-  // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
+  // As(r) of eq. (3): the constraint is As(r) ṡ = 0. Writes only the entries of As_pattern: A_s's
+  // other entries must be zero on entry.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
     const double q_theta1 = q(6);
@@ -251,7 +255,6 @@ struct Model {
     const double t6 = std::sin(q_theta3);
     const double t7 = std::cos(q_theta3);
     const double t8 = t7;
-    A_s.setZero();
     A_s(0, 0) = t0;
     A_s(0, 1) = -t2;
     A_s(1, 2) = t3;
@@ -311,7 +314,8 @@ struct Model {
     d.Qrs(2, 2) = t2;
   }
 
-  // τ(q, u) = B(q) u + τ0(q).
+  // τ(q, u) = B(q) u + τ0(q). Writes only the entries of B_pattern: B's other entries must be zero
+  // (as a pcdgen::Workspace's B is from construction), so the cost follows B's nonzeros.
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
     const double q_theta1 = q(6);
@@ -332,7 +336,6 @@ struct Model {
     const double t12 = P.p_c1/P.p_rw;
     const double t13 = P.p_c2/P.p_rw;
     const double t14 = P.p_c3/P.p_rw;
-    B.setZero();
     tau0.setZero();
     B(0, 0) = t1;
     B(0, 1) = t1;
@@ -408,7 +411,32 @@ struct Model {
     return (1.0/200.0)*(((-t0 + 10.0*q_x2 + 3.0)*(-t0 + 10.0*q_x2 + 3.0)) + 4.0*((5.0*q_x2 - 5.0*q_x3 + 3.0)*(5.0*q_x2 - 5.0*q_x3 + 3.0)) + ((t0 - 10.0*q_x3 + 3.0)*(t0 - 10.0*q_x3 + 3.0)) + 4.0*((t1 - 5.0*q_y2 + 3.0)*(t1 - 5.0*q_y2 + 3.0)) + 4.0*((t1 - 5.0*q_y3 + 3.0)*(t1 - 5.0*q_y3 + 3.0)) + 100.0*((q_y2 - q_y3)*(q_y2 - q_y3)))*G.g_ks;
   }
 
-  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
+  // (∂ϕs/∂s)ᵀ, the term of eq. (19).
+  static void phi_s_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
+                             [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
+    const double q_x1 = q(0);
+    const double q_y1 = q(1);
+    const double q_x2 = q(2);
+    const double q_y2 = q(3);
+    const double q_x3 = q(4);
+    const double q_y3 = q(5);
+    const double t0 = G.g_ks*q_y2;
+    const double t1 = G.g_ks*q_y3;
+    const double t2 = (9.0/10.0)*G.g_ks;
+    const double t3 = G.g_ks*q_x1;
+    const double t4 = (3.0/5.0)*G.g_ks;
+    const double t5 = G.g_ks*q_y1;
+    grad.setZero();
+    grad(0) = -((-2.0*q_x1 + q_x2 + q_x3)*G.g_ks);
+    grad(1) = (6.0/5.0)*G.g_ks + 2.0*G.g_ks*q_y1 - t0 - t1;
+    grad(2) = 2.0*G.g_ks*q_x2 - G.g_ks*q_x3 + t2 - t3;
+    grad(3) = 2.0*G.g_ks*q_y2 - t1 - t4 - t5;
+    grad(4) = -G.g_ks*q_x2 + 2.0*G.g_ks*q_x3 - t2 - t3;
+    grad(5) = 2.0*G.g_ks*q_y3 - t0 - t4 - t5;
+  }
+
+  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s². Writes only the entries of hess_phi_pattern: hess's other entries must
+  // be zero on entry.
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
     const double q_x1 = q(0);
@@ -425,7 +453,6 @@ struct Model {
     const double t5 = G.g_ks*q_y1;
     const double t6 = 2.0*G.g_ks;
     grad.setZero();
-    hess.setZero();
     grad(0) = -((-2.0*q_x1 + q_x2 + q_x3)*G.g_ks);
     grad(1) = (6.0/5.0)*G.g_ks + 2.0*G.g_ks*q_y1 - t0 - t1;
     grad(2) = 2.0*G.g_ks*q_x2 - G.g_ks*q_x3 + t2 - t3;

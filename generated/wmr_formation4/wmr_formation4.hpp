@@ -92,16 +92,19 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
-  // generation), for the runtime's pattern products.
+  // Nonzero entries of As, S, Ds, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state (exact zero
+  // tests at generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 8> As_pattern = { { {0, 0}, {0, 1}, {1, 2}, {1, 3}, {2, 4}, {2, 5}, {3, 6}, {3, 7} } };
   static constexpr std::array<pcdgen::Entry, 12> S_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 3}, {8, 4}, {9, 5}, {10, 6}, {11, 7} } };
   static constexpr std::array<pcdgen::Entry, 8> Ds_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 3} } };
+  static constexpr std::array<pcdgen::Entry, 4> Hs_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
   static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 4> Qsr_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
   static constexpr std::array<pcdgen::Entry, 4> Qrs_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 4> Hr_pattern = { { {0, 0}, {1, 1}, {2, 2}, {3, 3} } };
   static constexpr std::array<pcdgen::Entry, 24> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 6}, {6, 7}, {7, 6}, {7, 7}, {8, 0}, {8, 1}, {9, 2}, {9, 3}, {10, 4}, {10, 5}, {11, 6}, {11, 7} } };
+  static constexpr std::array<pcdgen::Entry, 24> hess_phi_pattern = { { {0, 0}, {0, 2}, {0, 6}, {1, 1}, {1, 3}, {1, 7}, {2, 0}, {2, 2}, {2, 4}, {3, 1}, {3, 3}, {3, 5}, {4, 2}, {4, 4}, {4, 6}, {5, 3}, {5, 5}, {5, 7}, {6, 0}, {6, 4}, {6, 6}, {7, 1}, {7, 5}, {7, 7} } };
   using Params = pcdgen_sys_wmr_formation4::Params;
   using Gains = pcdgen_sys_wmr_formation4::Gains;
   using Kinematics = pcdgen_sys_wmr_formation4::Kinematics;
@@ -254,7 +257,8 @@ struct Model {
     C(7, 11) = -P.p_d4*dq_dtheta4*P.p_m4*t7;
   }
 
-  // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
+  // As(r) of eq. (3): the constraint is As(r) ṡ = 0. Writes only the entries of As_pattern: A_s's
+  // other entries must be zero on entry.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
     const double q_theta1 = q(8);
@@ -273,7 +277,6 @@ struct Model {
     const double t9 = std::sin(q_theta4);
     const double t10 = std::cos(q_theta4);
     const double t11 = t10;
-    A_s.setZero();
     A_s(0, 0) = t0;
     A_s(0, 1) = -t2;
     A_s(1, 2) = t3;
@@ -349,7 +352,8 @@ struct Model {
     d.Qrs(3, 3) = t3;
   }
 
-  // τ(q, u) = B(q) u + τ0(q).
+  // τ(q, u) = B(q) u + τ0(q). Writes only the entries of B_pattern: B's other entries must be zero
+  // (as a pcdgen::Workspace's B is from construction), so the cost follows B's nonzeros.
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
     const double q_theta1 = q(8);
@@ -373,7 +377,6 @@ struct Model {
     const double t14 = std::sin(q_theta4);
     const double t15 = t14/P.p_rw;
     const double t16 = P.p_c/P.p_rw;
-    B.setZero();
     tau0.setZero();
     B(0, 0) = t1;
     B(0, 1) = t1;
@@ -463,7 +466,30 @@ struct Model {
     return (1.0/2.0)*(((-q_x3 + q_x4 + 1.0)*(-q_x3 + q_x4 + 1.0)) + ((q_x1 - q_x2 + 1.0)*(q_x1 - q_x2 + 1.0)) + ((q_x1 - q_x4)*(q_x1 - q_x4)) + ((q_x2 - q_x3)*(q_x2 - q_x3)) + ((q_y1 - q_y2)*(q_y1 - q_y2)) + ((q_y1 - q_y4 + 1.0)*(q_y1 - q_y4 + 1.0)) + ((q_y2 - q_y3 + 1.0)*(q_y2 - q_y3 + 1.0)) + ((q_y3 - q_y4)*(q_y3 - q_y4)))*G.g_ks;
   }
 
-  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
+  // (∂ϕs/∂s)ᵀ, the term of eq. (19).
+  static void phi_s_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
+                             [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
+    const double q_x1 = q(0);
+    const double q_y1 = q(1);
+    const double q_x2 = q(2);
+    const double q_y2 = q(3);
+    const double q_x3 = q(4);
+    const double q_y3 = q(5);
+    const double q_x4 = q(6);
+    const double q_y4 = q(7);
+    grad.setZero();
+    grad(0) = (2.0*q_x1 - q_x2 - q_x4 + 1.0)*G.g_ks;
+    grad(1) = (2.0*q_y1 - q_y2 - q_y4 + 1.0)*G.g_ks;
+    grad(2) = -(G.g_ks*(q_x1 - 2.0*q_x2 + q_x3 + 1.0));
+    grad(3) = -(G.g_ks*(q_y1 - 2.0*q_y2 + q_y3 - 1.0));
+    grad(4) = -(G.g_ks*(q_x2 - 2.0*q_x3 + q_x4 + 1.0));
+    grad(5) = -(G.g_ks*(q_y2 - 2.0*q_y3 + q_y4 + 1.0));
+    grad(6) = -(G.g_ks*(q_x1 + q_x3 - 2.0*q_x4 - 1.0));
+    grad(7) = -(G.g_ks*(q_y1 + q_y3 - 2.0*q_y4 + 1.0));
+  }
+
+  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s². Writes only the entries of hess_phi_pattern: hess's other entries must
+  // be zero on entry.
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
     const double q_x1 = q(0);
@@ -476,7 +502,6 @@ struct Model {
     const double q_y4 = q(7);
     const double t0 = 2.0*G.g_ks;
     grad.setZero();
-    hess.setZero();
     grad(0) = (2.0*q_x1 - q_x2 - q_x4 + 1.0)*G.g_ks;
     grad(1) = (2.0*q_y1 - q_y2 - q_y4 + 1.0)*G.g_ks;
     grad(2) = -(G.g_ks*(q_x1 - 2.0*q_x2 + q_x3 + 1.0));

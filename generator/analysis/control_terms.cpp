@@ -105,9 +105,12 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   t.phi_s = c.phi_s;
   t.grad_phi = matrix(ns, 1);
   t.hess_phi = matrix(ns, ns);
+  // Only the coordinates an entry contains can give a nonzero derivative: a formation's ϕs
+  // couples each robot to its graph neighbours, so this is linear in the robots, not quadratic.
   for (unsigned i = 0; i < ns; ++i) {
-    t.grad_phi(i, 0) = simplify(c.phi_s.diff(as_symbol(q[i])));
-    for (unsigned j = 0; j < ns; ++j) t.hess_phi(i, j) = simplify(t.grad_phi(i, 0).diff(as_symbol(q[j])));
+    if (c.phi_s.has(q[i])) t.grad_phi(i, 0) = simplify(c.phi_s.diff(as_symbol(q[i])));
+    for (unsigned j = 0; j < ns; ++j)
+      if (t.grad_phi(i, 0).has(q[j])) t.hess_phi(i, j) = simplify(t.grad_phi(i, 0).diff(as_symbol(q[j])));
   }
   t.ro = matrix(nr, 1), t.dro = matrix(nr, 1), t.ddro = matrix(nr, 1);
   for (unsigned i = 0; i < nr; ++i) {

@@ -185,7 +185,7 @@ bool diagonal(const matrix& m) {
 
 // What the generator proved about the matrices' structure (exact zero tests): the sparsity
 // patterns, row-major, for the runtime's pattern products, and diagonal Hs, Hr.
-void add_structure(HeaderData& h, const Decomposition& d, const ControlTerms& c) {
+void add_structure(HeaderData& h, const Model& model, const Decomposition& d, const ControlTerms& c) {
   auto pattern = [&](const std::string& key, const matrix& m) {
     std::vector<std::string> entries;
     for (unsigned i = 0; i < m.rows(); ++i)
@@ -194,14 +194,17 @@ void add_structure(HeaderData& h, const Decomposition& d, const ControlTerms& c)
     h.set(key + "_nnz", std::to_string(entries.size()));
     h.set(key + "_pattern", joined(entries));
   };
+  pattern("As", model.constraint_s);
   pattern("S", d.S);
   pattern("Ds", d.Ds);
+  pattern("Hs", d.Hs);
   pattern("Qs", d.Qs);
   pattern("Qsr", d.Qsr);
   pattern("Qrs", d.Qrs);
   pattern("Qr", d.Qr);
   pattern("Hr", d.Hr);
   pattern("B", c.B);
+  pattern("hess_phi", c.hess_phi);
   h.set("Hs_diagonal", diagonal(d.Hs) ? "true" : "false");
   h.set("Hr_diagonal", diagonal(d.Hr) ? "true" : "false");
 }
@@ -301,12 +304,18 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
   };
   emit_body("inertia_body", false, {{"M", &model.M}});
   emit_body("coriolis_body", true, {{"C", &d.C}});
-  emit_body("constraint_body", false, {{"A_s", &model.constraint_s}});
+  emit_body("constraint_body", false, {{"A_s", &model.constraint_s}}, /*zero_first=*/false);
   emit_body("kinematics_body", false, {{"k.Ds", &d.Ds}, {"k.beta", &d.beta}, {"k.S", &d.S}}, /*zero_first=*/false);
   emit_body("dynamic_terms_body", true,
             {{"d.Hs", &d.Hs}, {"d.Qs", &d.Qs}, {"d.Hr", &d.Hr}, {"d.Qr", &d.Qr}, {"d.Qsr", &d.Qsr}, {"d.Qrs", &d.Qrs}},
             /*zero_first=*/false);
-  emit_body("actuation_body", false, {{"B", &c.B}, {"tau0", &c.tau0}});
+  // B and hess are written at their patterns only, as A_s is (the template states the contract).
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "B", c.B, /*zero_first=*/false);
+    assign_matrix(b, "tau0", c.tau0);
+    h.set("actuation_body", b.render());
+  }
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {
     AllocationBlocks blocks = allocation_blocks(c.StB);
@@ -327,7 +336,13 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
     b.outputs.push_back({"return", c.phi_s});
     h.set("phi_s_body", b.render());
   }
-  emit_body("phi_s_derivatives_body", false, {{"grad", &c.grad_phi}, {"hess", &c.hess_phi}});
+  emit_body("phi_s_gradient_body", false, {{"grad", &c.grad_phi}});
+  {
+    FunctionBody b = body_with(names, false);
+    assign_matrix(b, "grad", c.grad_phi);
+    assign_matrix(b, "hess", c.hess_phi, /*zero_first=*/false);
+    h.set("phi_s_derivatives_body", b.render());
+  }
   emit_body("profile_body", false, {{"ro", &c.ro}, {"dro", &c.dro}, {"ddro", &c.ddro}});
   emit_body("targets_body", false, {{"pbvc", &c.target_pbvc}, {"pbsc", &c.target_pbsc}});
   const unsigned n = model.n();
@@ -355,7 +370,7 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
                          const EmitOptions& options) {
   HeaderData h;
   add_dimensions(h, model, d, c, options);
-  add_structure(h, d, c);
+  add_structure(h, model, d, c);
   add_names(h, model, c);
   add_parameters_and_gains(h, model, c);
   add_settings(h, model, c);

@@ -8,11 +8,13 @@
 
 namespace pcdgen {
 
+// The terms one evaluation of the dynamics writes. B is zero from construction, like Kinematics
+// and DynamicTerms: actuation() writes only B's pattern.
 template <class Model>
 struct Workspace {
   typename Model::Kinematics kin;
   typename Model::DynamicTerms terms;
-  Mat<Model::n, Model::ni> B;
+  Mat<Model::n, Model::ni> B = Mat<Model::n, Model::ni>::Zero();
   Vec<Model::n> tau0, dV, dq, tau;
 };
 

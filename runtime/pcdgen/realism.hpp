@@ -23,9 +23,11 @@ unsigned plant_dynamics(const typename Model::Params& plant, const RealismSettin
                         Workspace<Model>& w) noexcept {
   if (r.coulomb <= 0) return reduced_dynamics<Model>(plant, q, v, u, dq, dv, w);
   Model::kinematics(plant, q, w.kin);
-  const Vec<Model::n> qdot = w.kin.S * v;
+  Vec<Model::n> qdot;
+  pattern_times<Model::S_pattern>(w.kin.S, v, qdot);
   Model::actuation(plant, q, w.B, w.tau0);
-  const Vec<Model::ni> omega = w.B.transpose() * qdot;
+  Vec<Model::ni> omega;
+  pattern_transpose_times<Model::B_pattern>(w.B, qdot, omega);
   Vec<Model::ni> u_eff = u;
   for (int i = 0; i < Model::ni; ++i) u_eff(i) -= r.coulomb * std::tanh(omega(i) / 1e-3);
   return reduced_dynamics<Model>(plant, q, v, u_eff, dq, dv, w);

@@ -89,4 +89,16 @@ void pattern_transpose_times(const A& a, const X& x, Y&& y) noexcept {
   }
 }
 
+// The Frobenius norm of a matrix that is zero outside its pattern.
+template <const auto& Pattern, class A>
+double pattern_norm(const A& a) noexcept {
+  if constexpr (use_pattern<A, Pattern.size()>) {
+    double sum = 0;
+    for (const Entry& e : Pattern) sum += a(e.row, e.col) * a(e.row, e.col);
+    return std::sqrt(sum);
+  } else {
+    return a.norm();
+  }
+}
+
 }  // namespace pcdgen

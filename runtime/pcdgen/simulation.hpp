@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "pcdgen/actuators.hpp"
 #include "pcdgen/control.hpp"
 #include "pcdgen/csv_logger.hpp"
 #include "pcdgen/integrator.hpp"
+#include "pcdgen/least_squares.hpp"
 #include "pcdgen/realism.hpp"
 #include "pcdgen/supervisors.hpp"
 
@@ -138,8 +140,7 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
   row.dq = w.dq;
   row.m = measure<Model>(P, G, x.q, x.v, w);
   Vec<Model::ns> grad;
-  Mat<Model::ns, Model::ns> hess;
-  Model::phi_s_derivatives(P, G, x.q, grad, hess);
+  Model::phi_s_gradient(P, G, x.q, grad);
   control_us<Model>(G, x.v, w, grad, row.c.us);
   if (which == Controller::pbvc) {
     Vec<Model::nr> ro, dro, ddro;
@@ -157,28 +158,57 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
   return status;
 }
 
-// v = [νs; ṙ] from a velocity estimate q̇: the least-squares solution of S(q) v = q̇ (normal
-// equations with a fixed-size LDLT: allocation-free).
+// v = [νs; ṙ] from a velocity estimate q̇: the least-squares solution of S(q) v = q̇, through S's
+// pattern (least_squares.hpp); k is scratch, zero outside the patterns (kinematics() writes only
+// there). Allocation-free.
 template <class Model>
-Vec<Model::nv> shape_velocity(const typename Model::Params& P, const Vec<Model::n>& q,
-                              const Vec<Model::n>& qdot) noexcept {
-  typename Model::Kinematics k;
+Vec<Model::nv> shape_velocity(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::n>& qdot,
+                              typename Model::Kinematics& k) noexcept {
   Model::kinematics(P, q, k);
-  const Mat<Model::nv, Model::nv> StS = k.S.transpose() * k.S;
-  return StS.ldlt().solve(k.S.transpose() * qdot);
+  const auto S = [&](const Vec<Model::nv>& v, Vec<Model::n>& out) { pattern_times<Model::S_pattern>(k.S, v, out); };
+  const auto S_transpose = [&](const Vec<Model::n>& y, Vec<Model::nv>& out) {
+    pattern_transpose_times<Model::S_pattern>(k.S, y, out);
+  };
+  Vec<Model::nv> v;
+  min_norm_least_squares<Model::n, Model::nv>(S, S_transpose, qdot, v);
+  return v;
 }
+
+// ‖As ṡ‖ and the scale it is judged against, max(1, ‖As‖‖ṡ‖) (Frobenius norm of As), through the
+// constraint's pattern: As is zero outside it (constraint() writes only there).
+template <class Model>
+double constraint_residual(const Mat<Model::p, Model::ns>& A_s, const Vec<Model::n>& dq, double& scale) noexcept {
+  const auto s_dot = dq.template head<Model::ns>();
+  Vec<Model::p> As_sdot;
+  pattern_times<Model::As_pattern>(A_s, s_dot, As_sdot);
+  scale = std::max(1.0, pattern_norm<Model::As_pattern>(A_s) * s_dot.norm());
+  return As_sdot.norm();
+}
+
+// What one run works in, allocated once before the loop: for a large system (256 robots) the
+// fixed-size matrices take tens of megabytes, too much for the stack. Zero from construction,
+// which the generated functions that write only their patterns rely on.
+template <class Model>
+struct SimulationBuffers {
+  Workspace<Model> w, plant_w;
+  ControllerState<Model> cs;
+  DistanceScratch<Model> distance;
+  typename Model::Kinematics sensed;
+  Mat<Model::p, Model::ns> A_s = Mat<Model::p, Model::ns>::Zero();
+};
 
 template <class Model>
 SimulationSummary simulate(const typename Model::Params& P, const typename Model::Gains& G, State<Model> x,
                            const SimulationSettings& settings, const CsvLogger<Model>& log) {
   SimulationSummary summary;
-  Workspace<Model> w, plant_w;
+  const auto buffers = std::make_unique<SimulationBuffers<Model>>();
+  Workspace<Model>&w = buffers->w, &plant_w = buffers->plant_w;
+  ControllerState<Model>& cs = buffers->cs;
   const RealismSettings& real = settings.realism;
   // The plant may differ from the nominal model the controller uses.
   const typename Model::Params plant =
       real.enabled ? perturbed_parameters<Model>(P, real.parameter_spread, real.seed) : P;
   Sensor<Model> sensor(real);
-  ControllerState<Model> cs;
   cs.pbsc.settings = settings.pbsc;
   Model::targets(P, G, cs.target_pbvc, cs.target_pbsc);
   cs.pbsc.start(P, G, x.q);
@@ -188,7 +218,6 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   const long samples = static_cast<long>(std::floor(settings.t_final / period + 1e-9));
   log.header();
   SampleRow<Model> row;
-  Mat<Model::p, Model::ns> A_s;
   // The actuators between controller and plant; the realism u_max is one more torque limit.
   ActuatorBank<Model::ni> actuators(settings.actuators ? model_actuators<Model>() : std::array<Actuator, Model::ni>{},
                                     real.enabled ? real.u_max : unlimited);
@@ -203,7 +232,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
       // The controller sees measured poses and differentiated velocities; the log shows the truth.
       State<Model> seen;
       seen.q = sensor.measure(x.q);
-      seen.v = shape_velocity<Model>(P, seen.q, sensor.differentiate(seen.q, period));
+      seen.v = shape_velocity<Model>(P, seen.q, sensor.differentiate(seen.q, period), buffers->sensed);
       status |= control_step<Model>(P, G, settings.controller, t, seen, w, cs, row);
       evaluate_terms<Model>(plant, x.q, x.v, plant_w);
       Model::actuation(plant, x.q, plant_w.B, plant_w.tau0);
@@ -223,10 +252,10 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     pattern_times<Model::B_pattern>(pw.B, row.c.u, row.tau);
     row.tau += pw.tau0;
     // Faults at the sample: the state itself, the logged values, the constraint.
-    Model::constraint(plant, x.q, A_s);
-    const auto s_dot = row.dq.template head<Model::ns>();
-    const double residual = (A_s * s_dot).norm();
-    const double drift_limit = settings.constraint_tolerance * std::max(1.0, A_s.norm() * s_dot.norm());
+    Model::constraint(plant, x.q, buffers->A_s);
+    double drift_scale = 1;
+    const double residual = constraint_residual<Model>(buffers->A_s, row.dq, drift_scale);
+    const double drift_limit = settings.constraint_tolerance * drift_scale;
     const double size = state_size<Model>(x);
     const bool row_finite = row_is_finite(row);
     unsigned fault = status_ok;
@@ -307,7 +336,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   }
   summary.phi_s_final = row.m.phi_s;
   summary.kappa_s_final = row.m.kappa_s;
-  summary.error_s_final = potential_error<Model>(P, G, x.q);
+  summary.error_s_final = potential_error<Model>(P, G, x.q, buffers->distance);
   const Vec<Model::n>& target = settings.controller == Controller::pbvc ? cs.target_pbvc : cs.target_pbsc;
   double er2 = 0;
   for (int i = 0; i < Model::nr; ++i) {

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,10 +42,11 @@ template <class Model>
 bool initial_state(const typename Model::Params& P, const typename Model::Gains& G, State<Model>& x) {
   Vec<Model::n> dq0;
   Model::initial_state(P, G, x.q, dq0);
-  typename Model::Kinematics k;
-  Model::kinematics(P, x.q, k);
-  x.v = k.S.colPivHouseholderQr().solve(dq0);
-  return (k.S * x.v - dq0).norm() <= 1e-9 * (1.0 + dq0.norm());
+  const auto k = std::make_unique<typename Model::Kinematics>();  // large systems: not on the stack
+  x.v = shape_velocity<Model>(P, x.q, dq0, *k);
+  Vec<Model::n> dq;
+  pattern_times<Model::S_pattern>(k->S, x.v, dq);
+  return (dq - dq0).norm() <= 1e-9 * (1.0 + dq0.norm());
 }
 
 template <class Model>

@@ -5,9 +5,8 @@
 // switch to r_d once ϕs ≤ δo and κs ≤ ε1). Fixed capacity, allocation-free.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
-#include <Eigen/SVD>
-
 #include "pcdgen/dynamics.hpp"
+#include "pcdgen/least_squares.hpp"
 #include "pcdgen/settings.hpp"
 
 namespace pcdgen {
@@ -22,54 +21,68 @@ Measures measure(const typename Model::Params& P, const typename Model::Gains& G
                  const Vec<Model::nv>& v, const Workspace<Model>& w) noexcept {
   Measures m;
   const auto nus = v.template head<Model::nu>();
+  Vec<Model::nu> Hs_nus;
+  pattern_times<Model::Hs_pattern>(w.terms.Hs, nus, Hs_nus);
   m.phi_s = Model::phi_s(P, G, q);
-  m.kappa_s = 0.5 * nus.dot(w.terms.Hs * nus);
+  m.kappa_s = 0.5 * nus.dot(Hs_nus);
   m.V_s = m.kappa_s + m.phi_s;
   m.nu_norm = nus.norm();
   m.s_speed = w.dq.template head<Model::ns>().norm();
   return m;
 }
 
-// Minimum-norm correction J⁺g: the distance to {x : g(x) = 0} for g affine with Jacobian J
-// (exact for quadratic ϕs, a first-order estimate otherwise).
-template <int R, int C>
-double least_squares_norm(const Mat<R, C>& J, const Vec<R>& g) noexcept {
-  const Eigen::JacobiSVD<Mat<R, C>> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto sv = svd.singularValues();
-  const double cutoff = 1e-9 * std::max(1e-300, sv.size() ? sv(0) : 0.0);
-  Vec<C> x = Vec<C>::Zero();
-  const auto U = svd.matrixU();
-  const auto V = svd.matrixV();
-  for (int i = 0; i < sv.size(); ++i)
-    if (sv(i) > cutoff) x += V.col(i) * (U.col(i).dot(g) / sv(i));
-  return x.norm();
-}
+// What the distances below evaluate into. Zero from construction: kinematics() and
+// phi_s_derivatives() write only the entries that can be nonzero (their patterns).
+template <class Model>
+struct DistanceScratch {
+  typename Model::Kinematics k;
+  Vec<Model::ns> grad = Vec<Model::ns>::Zero();
+  Mat<Model::ns, Model::ns> hess = Mat<Model::ns, Model::ns>::Zero();
+};
 
-// dist(s, G_σ) for G_σ = {s : Ds(r_σ)ᵀ ∇ϕs(s) = 0} (eq. 26).
+// dist(s, G_σ) for G_σ = {s : Ds(r_σ)ᵀ ∇ϕs(s) = 0} (eq. 26): the minimum-norm correction J⁺g,
+// g = Ds(r_σ)ᵀ∇ϕs(s), J = Ds(r_σ)ᵀ∇²ϕs(s), the distance to {x : g + J(x − s) = 0} (exact for a
+// quadratic ϕs, a first-order estimate otherwise). J is applied through the patterns of Ds and
+// ∇²ϕs, never formed (least_squares.hpp).
 template <class Model>
 double manifold_distance(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
-                         const Vec<Model::nr>& r_sigma) noexcept {
+                         const Vec<Model::nr>& r_sigma, DistanceScratch<Model>& z) noexcept {
+  constexpr int ns = Model::ns, nu = Model::nu;
   Vec<Model::n> q_sigma = q;
   q_sigma.template tail<Model::nr>() = r_sigma;
-  typename Model::Kinematics k;
-  Model::kinematics(P, q_sigma, k);
-  Vec<Model::ns> grad;
-  Mat<Model::ns, Model::ns> hess;
-  Model::phi_s_derivatives(P, G, q, grad, hess);
-  const Vec<Model::nu> g = k.Ds.transpose() * grad;
-  const Mat<Model::nu, Model::ns> J = k.Ds.transpose() * hess;
-  return least_squares_norm<Model::nu, Model::ns>(J, g);
+  Model::kinematics(P, q_sigma, z.k);
+  Model::phi_s_derivatives(P, G, q, z.grad, z.hess);
+  Vec<nu> g;
+  pattern_transpose_times<Model::Ds_pattern>(z.k.Ds, z.grad, g);
+  const auto J = [&](const Vec<ns>& x, Vec<nu>& y) {
+    Vec<ns> Hx;
+    pattern_times<Model::hess_phi_pattern>(z.hess, x, Hx);
+    pattern_transpose_times<Model::Ds_pattern>(z.k.Ds, Hx, y);
+  };
+  const auto J_transpose = [&](const Vec<nu>& y, Vec<ns>& x) {
+    Vec<ns> Dy;
+    pattern_times<Model::Ds_pattern>(z.k.Ds, y, Dy);
+    pattern_transpose_times<Model::hess_phi_pattern>(z.hess, Dy, x);
+  };
+  Vec<ns> x;
+  min_norm_least_squares<nu, ns>(J, J_transpose, g, x);
+  return x.norm();
 }
 
 // Distance of s from the minimisers of ϕs, ‖(∇²ϕs)⁺ ∇ϕs‖: for a quadratic ϕs this is exactly
 // ‖s − s_d‖, and for the formation potential (36) the formation error.
 template <class Model>
-double potential_error(const typename Model::Params& P, const typename Model::Gains& G,
-                       const Vec<Model::n>& q) noexcept {
-  Vec<Model::ns> grad;
-  Mat<Model::ns, Model::ns> hess;
-  Model::phi_s_derivatives(P, G, q, grad, hess);
-  return least_squares_norm<Model::ns, Model::ns>(hess, grad);
+double potential_error(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
+                       DistanceScratch<Model>& z) noexcept {
+  constexpr int ns = Model::ns;
+  Model::phi_s_derivatives(P, G, q, z.grad, z.hess);
+  const auto H = [&](const Vec<ns>& x, Vec<ns>& y) { pattern_times<Model::hess_phi_pattern>(z.hess, x, y); };
+  const auto H_transpose = [&](const Vec<ns>& y, Vec<ns>& x) {
+    pattern_transpose_times<Model::hess_phi_pattern>(z.hess, y, x);
+  };
+  Vec<ns> x;
+  min_norm_least_squares<ns, ns>(H, H_transpose, z.grad, x);
+  return x.norm();
 }
 
 template <class Model>
@@ -146,6 +159,7 @@ struct PbscSupervisor {
   Vec<Model::nr> r_ref;
   EventLog switches;
   long blocked = 0;  // samples where 1)-3) held but W(s, σ) was empty
+  DistanceScratch<Model> scratch;
 
   void start(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q) noexcept {
     sigma = 0;
@@ -177,7 +191,7 @@ struct PbscSupervisor {
     if (Model::switching_count < 2) return;
     e.slow = m.s_speed <= settings.eps_v;
     if (!e.slow || (settings.settle && !e.settled)) return;
-    e.distance = manifold_distance<Model>(P, G, q, r_ref);
+    e.distance = manifold_distance<Model>(P, G, q, r_ref, scratch);
     e.in_strip = e.distance <= settings.delta_m;
     if (!e.in_strip) return;
     // W(s, σ): the manifolds whose strips are at least D − 2δm away; the farthest is taken.
@@ -188,7 +202,7 @@ struct PbscSupervisor {
       Vec<Model::nr> r;
       Model::switching_configuration(P, G, k, r);
       const double strip =
-          std::max(0.0, manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q)) - settings.delta_m);
+          std::max(0.0, manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q), scratch) - settings.delta_m);
       if (strip >= settings.separation && strip > best_distance) best = k, best_distance = strip;
     }
     if (best < 0) {

@@ -66,6 +66,13 @@ target_link_libraries(actuators_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(actuators_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(actuators_test DISCOVERY_TIMEOUT 60)
 
+# The runtime's minimum-norm least squares and the supervisor's distances built on it.
+add_executable(least_squares_test least_squares_test.cpp)
+target_include_directories(least_squares_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(least_squares_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(least_squares_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+gtest_discover_tests(least_squares_test DISCOVERY_TIMEOUT 60)
+
 # The simulator program (runtime/pcdgen/simulator_main.hpp): options, JSON, exit status.
 add_executable(simulator_main_test simulator_main_test.cpp)
 target_include_directories(simulator_main_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)

@@ -24,9 +24,8 @@ constexpr double infinity = std::numeric_limits<double>::infinity();
 
 // The coin with a NaN in ∇ϕs (so in the input, not the state) once x < 0.5.
 struct PoisonedInput : Coin {
-  static void phi_s_derivatives(const Params& P, const Gains& G, const pcdgen::Vec<n>& q, pcdgen::Vec<ns>& grad,
-                                pcdgen::Mat<ns, ns>& hess) noexcept {
-    Coin::phi_s_derivatives(P, G, q, grad, hess);
+  static void phi_s_gradient(const Params& P, const Gains& G, const pcdgen::Vec<n>& q, pcdgen::Vec<ns>& grad) noexcept {
+    Coin::phi_s_gradient(P, G, q, grad);
     if (q(0) < 0.5) grad(0) = nan;
   }
 };
@@ -216,7 +215,7 @@ TEST(SimulationFaults, ConstraintDriftBeyondTheToleranceStopsTheRun) {
   Coin::Kinematics k;
   Coin::kinematics(P, q, k);
   const pcdgen::Vec<Coin::n> dq = k.S * v;
-  pcdgen::Mat<Coin::p, Coin::ns> A;
+  pcdgen::Mat<Coin::p, Coin::ns> A = pcdgen::Mat<Coin::p, Coin::ns>::Zero();
   DriftingConstraint::constraint(P, q, A);
   const double residual = (A * dq.head<Coin::ns>()).norm();
   EXPECT_NEAR(r.summary.fault_value, residual, 1e-12 + 1e-9 * residual);

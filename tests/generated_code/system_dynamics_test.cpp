@@ -64,7 +64,7 @@ Vec<n> kkt_acceleration(const Model::Params& P, const Vec<n>& q, const Vec<n>& d
   }
   const Vec<n> Cdq = Mdot * dq - 0.5 * grad;
   auto constraint = [&](const Vec<n>& x, Mat<p, n>& A) {
-    Mat<p, ns> As;
+    Mat<p, ns> As = Mat<p, ns>::Zero();  // constraint() writes only As_pattern
     Model::constraint(P, x, As);
     A.setZero();
     A.template leftCols<ns>() = As;
@@ -112,7 +112,7 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
               pcdgen::status_ok);
     EXPECT_LT((dv2 - dv).norm(), 1e-12 * (1.0 + dv.norm()));
     // The velocity satisfies the constraint exactly: As ṡ = 0 (eq. 3).
-    Mat<p, ns> As;
+    Mat<p, ns> As = Mat<p, ns>::Zero();
     Model::constraint(rs.P, q, As);
     EXPECT_LT((As * dq.head<ns>()).norm(), 1e-12 * (1.0 + dq.norm()));
   }
@@ -142,7 +142,7 @@ TEST(GeneratedDynamics, AllocationReproducesTheProjectedControls) {
     out.us = wanted.template head<Model::nu>();
     out.ur = wanted.template tail<nr>();
     ASSERT_EQ(pcdgen::allocate<Model>(rs.P, q, w, out), pcdgen::status_ok) << "state " << k;
-    Mat<n, ni> B;
+    Mat<n, ni> B = Mat<n, ni>::Zero();  // actuation() writes only B_pattern
     Vec<n> tau0, dV;
     Model::actuation(rs.P, q, B, tau0);
     Model::potential_gradient(rs.P, q, dV);

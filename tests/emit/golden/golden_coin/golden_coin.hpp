@@ -82,16 +82,19 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // Nonzero entries of S, Ds, Qs, Qsr, Qrs, Qr, Hr and B for every state (exact zero tests at
-  // generation), for the runtime's pattern products.
+  // Nonzero entries of As, S, Ds, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state (exact zero
+  // tests at generation), for the runtime's pattern products.
+  static constexpr std::array<pcdgen::Entry, 4> As_pattern = { { {0, 0}, {0, 2}, {1, 1}, {1, 2} } };
   static constexpr std::array<pcdgen::Entry, 4> S_pattern = { { {0, 0}, {1, 0}, {2, 0}, {3, 1} } };
   static constexpr std::array<pcdgen::Entry, 3> Ds_pattern = { { {0, 0}, {1, 0}, {2, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Hs_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 0> Qsr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 0> Qrs_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
   static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 2> B_pattern = { { {2, 0}, {3, 1} } };
+  static constexpr std::array<pcdgen::Entry, 3> hess_phi_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
   using Params = pcdgen_sys_golden_coin::Params;
   using Gains = pcdgen_sys_golden_coin::Gains;
   using Kinematics = pcdgen_sys_golden_coin::Kinematics;
@@ -166,13 +169,13 @@ struct Model {
     C.setZero();
   }
 
-  // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
+  // As(r) of eq. (3): the constraint is As(r) ṡ = 0. Writes only the entries of As_pattern: A_s's
+  // other entries must be zero on entry.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          Mat<p, ns>& A_s) noexcept {
     const double q_theta = q(3);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    A_s.setZero();
     A_s(0, 0) = 1.0;
     A_s(0, 2) = -P.p_rho*t0;
     A_s(1, 1) = 1.0;
@@ -202,10 +205,10 @@ struct Model {
     d.Hr(0) = P.p_Ih;
   }
 
-  // τ(q, u) = B(q) u + τ0(q).
+  // τ(q, u) = B(q) u + τ0(q). Writes only the entries of B_pattern: B's other entries must be zero
+  // (as a pcdgen::Workspace's B is from construction), so the cost follows B's nonzeros.
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
                         Vec<n>& tau0) noexcept {
-    B.setZero();
     tau0.setZero();
     B(2, 0) = 1.0;
     B(3, 1) = 1.0;
@@ -246,14 +249,26 @@ struct Model {
     return (1.0/2.0)*G.g_ks*(q_phi*q_phi + q_x*q_x + q_y*q_y);
   }
 
-  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
+  // (∂ϕs/∂s)ᵀ, the term of eq. (19).
+  static void phi_s_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
+                             [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
+    const double q_x = q(0);
+    const double q_y = q(1);
+    const double q_phi = q(2);
+    grad.setZero();
+    grad(0) = G.g_ks*q_x;
+    grad(1) = G.g_ks*q_y;
+    grad(2) = G.g_ks*q_phi;
+  }
+
+  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s². Writes only the entries of hess_phi_pattern: hess's other entries must
+  // be zero on entry.
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
     const double q_x = q(0);
     const double q_y = q(1);
     const double q_phi = q(2);
     grad.setZero();
-    hess.setZero();
     grad(0) = G.g_ks*q_x;
     grad(1) = G.g_ks*q_y;
     grad(2) = G.g_ks*q_phi;
