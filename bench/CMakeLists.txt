@@ -19,7 +19,7 @@ target_compile_definitions(pcdgen_step_bench PRIVATE NDEBUG)
 add_executable(pcdgen_write_formation_spec EXCLUDE_FROM_ALL write_formation_spec.cpp)
 set(formation_dir ${CMAKE_CURRENT_BINARY_DIR}/formations)
 set(formation_headers)
-foreach(N 4 16 64)
+foreach(N 4 16 64 256)
   set(spec ${formation_dir}/formation${N}.yaml)
   set(header ${formation_dir}/formation${N}/formation${N}.hpp)
   add_custom_command(OUTPUT ${header}

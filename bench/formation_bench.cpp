@@ -1,5 +1,5 @@
 // time_: the generated code of a ring formation of N differential-drive robots (the spec of
-// bench/formation_spec.hpp, generated at build time for N = 4, 16, 64) against the hand-written
+// bench/formation_spec.hpp, generated at build time for N = 4, 16, 64, 256) against the hand-written
 // closed form of the same robots (issue 13's reference), in the same run:
 //   BM_HandWritten<N>          ν̇ = (F + m d ω²)/m, ω̇ = (T − m d ν ω)/(I + m d²),
 //                              q̇ = (ν cos θ, ν sin θ, ω): one sin and one cos per robot
@@ -7,15 +7,19 @@
 //   BM_ClosedLoopSample<N>     one PBSC control step and one RK4 step, as `simulate` runs them
 // Each case first checks that the generated q̇, v̇ agree with the closed form at the benchmark
 // state (SkipWithError otherwise), so the two compute the same thing. Counters: ns per robot.
+// The runtime's buffers are on the heap (at N = 256 they take tens of megabytes), as simulate()
+// keeps them.
 #include <benchmark/benchmark.h>
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "pcdgen/simulation.hpp"
 
 #include "formation16/formation16.hpp"
+#include "formation256/formation256.hpp"
 #include "formation4/formation4.hpp"
 #include "formation64/formation64.hpp"
 
@@ -75,10 +79,10 @@ template <class Model, int N>
 bool agrees(benchmark::State& st) {
   static_assert(Model::n == 3 * N && Model::nu == N && Model::nr == N, "one ν and one θ per robot");
   Bench<Model> b;
-  pcdgen::Workspace<Model> w;
+  const auto w = std::make_unique<pcdgen::Workspace<Model>>();
   Vec<Model::n> dq, dq_hand;
   Vec<Model::nv> dv, dv_hand;
-  pcdgen::reduced_dynamics_projected<Model>(b.P, b.x.q, b.x.v, b.us, b.ur, dq, dv, w);
+  pcdgen::reduced_dynamics_projected<Model>(b.P, b.x.q, b.x.v, b.us, b.ur, dq, dv, *w);
   hand_written<Model, N>(b.P).dynamics(b.x.q, b.x.v, b.us, b.ur, dq_hand, dv_hand);
   const double error = std::max((dq - dq_hand).cwiseAbs().maxCoeff(), (dv - dv_hand).cwiseAbs().maxCoeff());
   st.counters["check_err"] = error;
@@ -115,13 +119,13 @@ template <class Model, int N>
 void BM_GeneratedReduced(benchmark::State& st) {
   if (!agrees<Model, N>(st)) return;
   Bench<Model> b;
-  pcdgen::Workspace<Model> w;
+  const auto w = std::make_unique<pcdgen::Workspace<Model>>();
   Vec<Model::n> dq;
   Vec<Model::nv> dv;
   unsigned status = pcdgen::status_ok;
   for (auto _ : st) {
     benchmark::DoNotOptimize(b.x);
-    status |= pcdgen::reduced_dynamics_projected<Model>(b.P, b.x.q, b.x.v, b.us, b.ur, dq, dv, w);
+    status |= pcdgen::reduced_dynamics_projected<Model>(b.P, b.x.q, b.x.v, b.us, b.ur, dq, dv, *w);
     benchmark::DoNotOptimize(dq);
     benchmark::DoNotOptimize(dv);
   }
@@ -132,8 +136,10 @@ void BM_GeneratedReduced(benchmark::State& st) {
 template <class Model, int N>
 void BM_ClosedLoopSample(benchmark::State& st) {
   Bench<Model> b;
-  pcdgen::Workspace<Model> w;
-  pcdgen::ControllerState<Model> cs;
+  const auto w_buffer = std::make_unique<pcdgen::Workspace<Model>>();
+  const auto cs_buffer = std::make_unique<pcdgen::ControllerState<Model>>();
+  pcdgen::Workspace<Model>& w = *w_buffer;
+  pcdgen::ControllerState<Model>& cs = *cs_buffer;
   pcdgen::SampleRow<Model> row;
   Model::targets(b.P, b.G, cs.target_pbvc, cs.target_pbsc);
   cs.pbsc.start(b.P, b.G, b.x.q);
@@ -165,6 +171,7 @@ int main(int argc, char** argv) {
   register_formation<pcdgen_sys_formation4::Model, 4>();
   register_formation<pcdgen_sys_formation16::Model, 16>();
   register_formation<pcdgen_sys_formation64::Model, 64>();
+  register_formation<pcdgen_sys_formation256::Model, 256>();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
