@@ -67,16 +67,16 @@ System make_system(const typename Model::Params& P, const typename Model::Gains&
   };
   sys.constraint = [P](const VectorXd& q, MatrixXd& As) {
     const Vec<n> qf = q;
-    Mat<p, ns> Af = Mat<p, ns>::Zero();  // constraint() writes only As_pattern
+    typename Model::ConstraintMatrix Af;
     Model::constraint(P, qf, Af);
-    As = Af;
+    As = Af.dense();
   };
   sys.actuation = [P](const VectorXd& q, MatrixXd& B, VectorXd& tau0) {
     const Vec<n> qf = q;
-    Mat<n, ni> Bf = Mat<n, ni>::Zero();  // actuation() writes only B_pattern
+    typename Model::ActuationMatrix Bf;
     Vec<n> t0;
     Model::actuation(P, qf, Bf, t0);
-    B = Bf;
+    B = Bf.dense();
     tau0 = t0;
   };
   sys.potential_gradient = [P](const VectorXd& q, VectorXd& dV) {
@@ -350,7 +350,7 @@ CheckResult check_against_generated(const typename Model::Params& P, const typen
   auto S_at = [&](double tt) {
     typename Model::Kinematics k;
     Model::kinematics(P, Vec<n>(q + tt * dq_g), k);
-    return Mat<n, nv>(k.S);
+    return k.S.dense();
   };
   const double h = 1e-3;
   const Mat<n, nv> Sdot_g = (S_at(-2 * h) - 8 * S_at(-h) + 8 * S_at(h) - S_at(2 * h)) / (12 * h);

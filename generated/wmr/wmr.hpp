@@ -58,21 +58,39 @@ struct Gains {
   };
 };
 
-// Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
-// Both are zero from construction: kinematics() and dynamic_terms() write only the entries that
-// can be nonzero (the rest are zero for every state), so their cost grows with those entries,
-// not with the size of the matrices. Do not write into the other entries.
+// The nonzero entries of As, Ds, β, S, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state
+// (exact zero tests at generation), row-major. The matrices below store these entries alone
+// (pcdgen::PatternMatrix), and the runtime's products run over them.
+struct Patterns {
+  static constexpr std::array<pcdgen::Entry, 2> As = { { {0, 0}, {0, 1} } };
+  static constexpr std::array<pcdgen::Entry, 2> Ds = { { {0, 0}, {1, 0} } };
+  static constexpr std::array<pcdgen::Entry, 0> beta = { {  } };
+  static constexpr std::array<pcdgen::Entry, 3> S = { { {0, 0}, {1, 0}, {2, 1} } };
+  static constexpr std::array<pcdgen::Entry, 1> Hs = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qs = { {  } };
+  static constexpr std::array<pcdgen::Entry, 1> Qsr = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 1> Qrs = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qr = { {  } };
+  static constexpr std::array<pcdgen::Entry, 1> Hr = { { {0, 0} } };
+  static constexpr std::array<pcdgen::Entry, 6> B = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1} } };
+  static constexpr std::array<pcdgen::Entry, 2> hess_phi = { { {0, 0}, {1, 1} } };
+};
+
+// Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no
+// allocation, each matrix by its nonzeros (kinematics() and dynamic_terms() write every one).
 struct Kinematics {
-  Mat<2, 1> Ds = Mat<2, 1>::Zero();
-  Mat<2, 1> beta = Mat<2, 1>::Zero();
-  Mat<3, 2> S = Mat<3, 2>::Zero();
+  pcdgen::PatternMatrix<2, 1, Patterns::Ds> Ds;
+  pcdgen::PatternMatrix<2, 1, Patterns::beta> beta;
+  pcdgen::PatternMatrix<3, 2, Patterns::S> S;
 };
 
 struct DynamicTerms {
-  Mat<1, 1> Hs = Mat<1, 1>::Zero(), Qs = Mat<1, 1>::Zero();
-  Mat<1, 1> Hr = Mat<1, 1>::Zero(), Qr = Mat<1, 1>::Zero();
-  Mat<1, 1> Qsr = Mat<1, 1>::Zero();
-  Mat<1, 1> Qrs = Mat<1, 1>::Zero();
+  pcdgen::PatternMatrix<1, 1, Patterns::Hs> Hs;
+  pcdgen::PatternMatrix<1, 1, Patterns::Qs> Qs;
+  pcdgen::PatternMatrix<1, 1, Patterns::Hr> Hr;
+  pcdgen::PatternMatrix<1, 1, Patterns::Qr> Qr;
+  pcdgen::PatternMatrix<1, 1, Patterns::Qsr> Qsr;
+  pcdgen::PatternMatrix<1, 1, Patterns::Qrs> Qrs;
 };
 
 struct Model {
@@ -83,19 +101,23 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // Nonzero entries of As, S, Ds, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state (exact zero
-  // tests at generation), for the runtime's pattern products.
-  static constexpr std::array<pcdgen::Entry, 2> As_pattern = { { {0, 0}, {0, 1} } };
-  static constexpr std::array<pcdgen::Entry, 3> S_pattern = { { {0, 0}, {1, 0}, {2, 1} } };
-  static constexpr std::array<pcdgen::Entry, 2> Ds_pattern = { { {0, 0}, {1, 0} } };
-  static constexpr std::array<pcdgen::Entry, 1> Hs_pattern = { { {0, 0} } };
-  static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
-  static constexpr std::array<pcdgen::Entry, 1> Qsr_pattern = { { {0, 0} } };
-  static constexpr std::array<pcdgen::Entry, 1> Qrs_pattern = { { {0, 0} } };
-  static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
-  static constexpr std::array<pcdgen::Entry, 1> Hr_pattern = { { {0, 0} } };
-  static constexpr std::array<pcdgen::Entry, 6> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 0}, {2, 1} } };
-  static constexpr std::array<pcdgen::Entry, 2> hess_phi_pattern = { { {0, 0}, {1, 1} } };
+  // The patterns by name, for the runtime's products (Patterns above).
+  static constexpr const auto& As_pattern = Patterns::As;
+  static constexpr const auto& Ds_pattern = Patterns::Ds;
+  static constexpr const auto& beta_pattern = Patterns::beta;
+  static constexpr const auto& S_pattern = Patterns::S;
+  static constexpr const auto& Hs_pattern = Patterns::Hs;
+  static constexpr const auto& Qs_pattern = Patterns::Qs;
+  static constexpr const auto& Qsr_pattern = Patterns::Qsr;
+  static constexpr const auto& Qrs_pattern = Patterns::Qrs;
+  static constexpr const auto& Qr_pattern = Patterns::Qr;
+  static constexpr const auto& Hr_pattern = Patterns::Hr;
+  static constexpr const auto& B_pattern = Patterns::B;
+  static constexpr const auto& hess_phi_pattern = Patterns::hess_phi;
+  // As, B and ∂²ϕs/∂s², stored by their nonzeros as Kinematics and DynamicTerms are.
+  using ConstraintMatrix = pcdgen::PatternMatrix<p, ns, Patterns::As>;
+  using ActuationMatrix = pcdgen::PatternMatrix<n, ni, Patterns::B>;
+  using PotentialHessian = pcdgen::PatternMatrix<ns, ns, Patterns::hess_phi>;
   using Params = pcdgen_sys_wmr::Params;
   using Gains = pcdgen_sys_wmr::Gains;
   using Kinematics = pcdgen_sys_wmr::Kinematics;
@@ -185,16 +207,15 @@ struct Model {
     C(1, 2) = -P.p_d*dq_dtheta*P.p_m*t1;
   }
 
-  // As(r) of eq. (3): the constraint is As(r) ṡ = 0. Writes only the entries of As_pattern: A_s's
-  // other entries must be zero on entry.
+  // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                         Mat<p, ns>& A_s) noexcept {
+                         ConstraintMatrix& A_s) noexcept {
     const double q_theta = q(2);
     const double t0 = std::sin(q_theta);
     const double t1 = std::cos(q_theta);
     const double t2 = t1;
-    A_s(0, 0) = t0;
-    A_s(0, 1) = -t2;
+    A_s.values[0] = t0;
+    A_s.values[1] = -t2;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -202,11 +223,11 @@ struct Model {
     const double q_theta = q(2);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    k.Ds(0) = t0;
-    k.Ds(1) = t1;
-    k.S(0, 0) = t0;
-    k.S(1, 0) = t1;
-    k.S(2, 1) = 1.0;
+    k.Ds.values[0] = t0;
+    k.Ds.values[1] = t1;
+    k.S.values[0] = t0;
+    k.S.values[1] = t1;
+    k.S.values[2] = 1.0;
   }
 
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
@@ -214,15 +235,14 @@ struct Model {
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
     const double dq_dtheta = dq(2);
     const double t0 = P.p_d*dq_dtheta*P.p_m;
-    d.Hs(0) = P.p_m;
-    d.Hr(0) = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
-    d.Qsr(0) = -t0;
-    d.Qrs(0) = t0;
+    d.Hs.values[0] = P.p_m;
+    d.Hr.values[0] = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
+    d.Qsr.values[0] = -t0;
+    d.Qrs.values[0] = t0;
   }
 
-  // τ(q, u) = B(q) u + τ0(q). Writes only the entries of B_pattern: B's other entries must be zero
-  // (as a pcdgen::Workspace's B is from construction), so the cost follows B's nonzeros.
-  static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
+  // τ(q, u) = B(q) u + τ0(q).
+  static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {
     const double q_theta = q(2);
     const double t0 = std::cos(q_theta);
@@ -231,12 +251,12 @@ struct Model {
     const double t3 = t2/P.p_rw;
     const double t4 = P.p_c/P.p_rw;
     tau0.setZero();
-    B(0, 0) = t1;
-    B(0, 1) = t1;
-    B(1, 0) = t3;
-    B(1, 1) = t3;
-    B(2, 0) = t4;
-    B(2, 1) = -t4;
+    B.values[0] = t1;
+    B.values[1] = t1;
+    B.values[2] = t3;
+    B.values[3] = t3;
+    B.values[4] = t4;
+    B.values[5] = -t4;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -282,17 +302,16 @@ struct Model {
     grad(1) = G.g_ks*q_y;
   }
 
-  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s². Writes only the entries of hess_phi_pattern: hess's other entries must
-  // be zero on entry.
+  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
-                                [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
+                                [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, PotentialHessian& hess) noexcept {
     const double q_x = q(0);
     const double q_y = q(1);
     grad.setZero();
+    hess.values[0] = G.g_ks;
+    hess.values[1] = G.g_ks;
     grad(0) = G.g_ks*q_x;
     grad(1) = G.g_ks*q_y;
-    hess(0, 0) = G.g_ks;
-    hess(1, 1) = G.g_ks;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).

@@ -66,21 +66,39 @@ struct Gains {
   };
 };
 
-// Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no allocation.
-// Both are zero from construction: kinematics() and dynamic_terms() write only the entries that
-// can be nonzero (the rest are zero for every state), so their cost grows with those entries,
-// not with the size of the matrices. Do not write into the other entries.
+// The nonzero entries of As, Ds, β, S, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state
+// (exact zero tests at generation), row-major. The matrices below store these entries alone
+// (pcdgen::PatternMatrix), and the runtime's products run over them.
+struct Patterns {
+  static constexpr std::array<pcdgen::Entry, 6> As = { { {0, 0}, {0, 1}, {1, 2}, {1, 3}, {2, 4}, {2, 5} } };
+  static constexpr std::array<pcdgen::Entry, 6> Ds = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2} } };
+  static constexpr std::array<pcdgen::Entry, 0> beta = { {  } };
+  static constexpr std::array<pcdgen::Entry, 9> S = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 4}, {8, 5} } };
+  static constexpr std::array<pcdgen::Entry, 3> Hs = { { {0, 0}, {1, 1}, {2, 2} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qs = { {  } };
+  static constexpr std::array<pcdgen::Entry, 3> Qsr = { { {0, 0}, {1, 1}, {2, 2} } };
+  static constexpr std::array<pcdgen::Entry, 3> Qrs = { { {0, 0}, {1, 1}, {2, 2} } };
+  static constexpr std::array<pcdgen::Entry, 0> Qr = { {  } };
+  static constexpr std::array<pcdgen::Entry, 3> Hr = { { {0, 0}, {1, 1}, {2, 2} } };
+  static constexpr std::array<pcdgen::Entry, 18> B = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 0}, {6, 1}, {7, 2}, {7, 3}, {8, 4}, {8, 5} } };
+  static constexpr std::array<pcdgen::Entry, 18> hess_phi = { { {0, 0}, {0, 2}, {0, 4}, {1, 1}, {1, 3}, {1, 5}, {2, 0}, {2, 2}, {2, 4}, {3, 1}, {3, 3}, {3, 5}, {4, 0}, {4, 2}, {4, 4}, {5, 1}, {5, 3}, {5, 5} } };
+};
+
+// Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no
+// allocation, each matrix by its nonzeros (kinematics() and dynamic_terms() write every one).
 struct Kinematics {
-  Mat<6, 3> Ds = Mat<6, 3>::Zero();
-  Mat<6, 3> beta = Mat<6, 3>::Zero();
-  Mat<9, 6> S = Mat<9, 6>::Zero();
+  pcdgen::PatternMatrix<6, 3, Patterns::Ds> Ds;
+  pcdgen::PatternMatrix<6, 3, Patterns::beta> beta;
+  pcdgen::PatternMatrix<9, 6, Patterns::S> S;
 };
 
 struct DynamicTerms {
-  Mat<3, 3> Hs = Mat<3, 3>::Zero(), Qs = Mat<3, 3>::Zero();
-  Mat<3, 3> Hr = Mat<3, 3>::Zero(), Qr = Mat<3, 3>::Zero();
-  Mat<3, 3> Qsr = Mat<3, 3>::Zero();
-  Mat<3, 3> Qrs = Mat<3, 3>::Zero();
+  pcdgen::PatternMatrix<3, 3, Patterns::Hs> Hs;
+  pcdgen::PatternMatrix<3, 3, Patterns::Qs> Qs;
+  pcdgen::PatternMatrix<3, 3, Patterns::Hr> Hr;
+  pcdgen::PatternMatrix<3, 3, Patterns::Qr> Qr;
+  pcdgen::PatternMatrix<3, 3, Patterns::Qsr> Qsr;
+  pcdgen::PatternMatrix<3, 3, Patterns::Qrs> Qrs;
 };
 
 struct Model {
@@ -91,19 +109,23 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // Nonzero entries of As, S, Ds, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state (exact zero
-  // tests at generation), for the runtime's pattern products.
-  static constexpr std::array<pcdgen::Entry, 6> As_pattern = { { {0, 0}, {0, 1}, {1, 2}, {1, 3}, {2, 4}, {2, 5} } };
-  static constexpr std::array<pcdgen::Entry, 9> S_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2}, {6, 3}, {7, 4}, {8, 5} } };
-  static constexpr std::array<pcdgen::Entry, 6> Ds_pattern = { { {0, 0}, {1, 0}, {2, 1}, {3, 1}, {4, 2}, {5, 2} } };
-  static constexpr std::array<pcdgen::Entry, 3> Hs_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
-  static constexpr std::array<pcdgen::Entry, 0> Qs_pattern = { {  } };
-  static constexpr std::array<pcdgen::Entry, 3> Qsr_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
-  static constexpr std::array<pcdgen::Entry, 3> Qrs_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
-  static constexpr std::array<pcdgen::Entry, 0> Qr_pattern = { {  } };
-  static constexpr std::array<pcdgen::Entry, 3> Hr_pattern = { { {0, 0}, {1, 1}, {2, 2} } };
-  static constexpr std::array<pcdgen::Entry, 18> B_pattern = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 0}, {6, 1}, {7, 2}, {7, 3}, {8, 4}, {8, 5} } };
-  static constexpr std::array<pcdgen::Entry, 18> hess_phi_pattern = { { {0, 0}, {0, 2}, {0, 4}, {1, 1}, {1, 3}, {1, 5}, {2, 0}, {2, 2}, {2, 4}, {3, 1}, {3, 3}, {3, 5}, {4, 0}, {4, 2}, {4, 4}, {5, 1}, {5, 3}, {5, 5} } };
+  // The patterns by name, for the runtime's products (Patterns above).
+  static constexpr const auto& As_pattern = Patterns::As;
+  static constexpr const auto& Ds_pattern = Patterns::Ds;
+  static constexpr const auto& beta_pattern = Patterns::beta;
+  static constexpr const auto& S_pattern = Patterns::S;
+  static constexpr const auto& Hs_pattern = Patterns::Hs;
+  static constexpr const auto& Qs_pattern = Patterns::Qs;
+  static constexpr const auto& Qsr_pattern = Patterns::Qsr;
+  static constexpr const auto& Qrs_pattern = Patterns::Qrs;
+  static constexpr const auto& Qr_pattern = Patterns::Qr;
+  static constexpr const auto& Hr_pattern = Patterns::Hr;
+  static constexpr const auto& B_pattern = Patterns::B;
+  static constexpr const auto& hess_phi_pattern = Patterns::hess_phi;
+  // As, B and ∂²ϕs/∂s², stored by their nonzeros as Kinematics and DynamicTerms are.
+  using ConstraintMatrix = pcdgen::PatternMatrix<p, ns, Patterns::As>;
+  using ActuationMatrix = pcdgen::PatternMatrix<n, ni, Patterns::B>;
+  using PotentialHessian = pcdgen::PatternMatrix<ns, ns, Patterns::hess_phi>;
   using Params = pcdgen_sys_wmr_experiment3::Params;
   using Gains = pcdgen_sys_wmr_experiment3::Gains;
   using Kinematics = pcdgen_sys_wmr_experiment3::Kinematics;
@@ -239,10 +261,9 @@ struct Model {
     C(5, 8) = -P.p_d3*dq_dtheta3*P.p_m3*t5;
   }
 
-  // As(r) of eq. (3): the constraint is As(r) ṡ = 0. Writes only the entries of As_pattern: A_s's
-  // other entries must be zero on entry.
+  // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                         Mat<p, ns>& A_s) noexcept {
+                         ConstraintMatrix& A_s) noexcept {
     const double q_theta1 = q(6);
     const double q_theta2 = q(7);
     const double q_theta3 = q(8);
@@ -255,12 +276,12 @@ struct Model {
     const double t6 = std::sin(q_theta3);
     const double t7 = std::cos(q_theta3);
     const double t8 = t7;
-    A_s(0, 0) = t0;
-    A_s(0, 1) = -t2;
-    A_s(1, 2) = t3;
-    A_s(1, 3) = -t5;
-    A_s(2, 4) = t6;
-    A_s(2, 5) = -t8;
+    A_s.values[0] = t0;
+    A_s.values[1] = -t2;
+    A_s.values[2] = t3;
+    A_s.values[3] = -t5;
+    A_s.values[4] = t6;
+    A_s.values[5] = -t8;
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
@@ -274,21 +295,21 @@ struct Model {
     const double t3 = std::sin(q_theta2);
     const double t4 = std::cos(q_theta3);
     const double t5 = std::sin(q_theta3);
-    k.Ds(0, 0) = t0;
-    k.Ds(1, 0) = t1;
-    k.Ds(2, 1) = t2;
-    k.Ds(3, 1) = t3;
-    k.Ds(4, 2) = t4;
-    k.Ds(5, 2) = t5;
-    k.S(0, 0) = t0;
-    k.S(1, 0) = t1;
-    k.S(2, 1) = t2;
-    k.S(3, 1) = t3;
-    k.S(4, 2) = t4;
-    k.S(5, 2) = t5;
-    k.S(6, 3) = 1.0;
-    k.S(7, 4) = 1.0;
-    k.S(8, 5) = 1.0;
+    k.Ds.values[0] = t0;
+    k.Ds.values[1] = t1;
+    k.Ds.values[2] = t2;
+    k.Ds.values[3] = t3;
+    k.Ds.values[4] = t4;
+    k.Ds.values[5] = t5;
+    k.S.values[0] = t0;
+    k.S.values[1] = t1;
+    k.S.values[2] = t2;
+    k.S.values[3] = t3;
+    k.S.values[4] = t4;
+    k.S.values[5] = t5;
+    k.S.values[6] = 1.0;
+    k.S.values[7] = 1.0;
+    k.S.values[8] = 1.0;
   }
 
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
@@ -300,23 +321,22 @@ struct Model {
     const double t0 = P.p_d1*dq_dtheta1*P.p_m1;
     const double t1 = P.p_d2*dq_dtheta2*P.p_m2;
     const double t2 = P.p_d3*dq_dtheta3*P.p_m3;
-    d.Hs(0, 0) = P.p_m1;
-    d.Hs(1, 1) = P.p_m2;
-    d.Hs(2, 2) = P.p_m3;
-    d.Hr(0, 0) = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    d.Hr(1, 1) = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    d.Hr(2, 2) = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    d.Qsr(0, 0) = -t0;
-    d.Qsr(1, 1) = -t1;
-    d.Qsr(2, 2) = -t2;
-    d.Qrs(0, 0) = t0;
-    d.Qrs(1, 1) = t1;
-    d.Qrs(2, 2) = t2;
+    d.Hs.values[0] = P.p_m1;
+    d.Hs.values[1] = P.p_m2;
+    d.Hs.values[2] = P.p_m3;
+    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    d.Qsr.values[0] = -t0;
+    d.Qsr.values[1] = -t1;
+    d.Qsr.values[2] = -t2;
+    d.Qrs.values[0] = t0;
+    d.Qrs.values[1] = t1;
+    d.Qrs.values[2] = t2;
   }
 
-  // τ(q, u) = B(q) u + τ0(q). Writes only the entries of B_pattern: B's other entries must be zero
-  // (as a pcdgen::Workspace's B is from construction), so the cost follows B's nonzeros.
-  static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, ni>& B,
+  // τ(q, u) = B(q) u + τ0(q).
+  static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {
     const double q_theta1 = q(6);
     const double q_theta2 = q(7);
@@ -337,24 +357,24 @@ struct Model {
     const double t13 = P.p_c2/P.p_rw;
     const double t14 = P.p_c3/P.p_rw;
     tau0.setZero();
-    B(0, 0) = t1;
-    B(0, 1) = t1;
-    B(1, 0) = t3;
-    B(1, 1) = t3;
-    B(2, 2) = t5;
-    B(2, 3) = t5;
-    B(3, 2) = t7;
-    B(3, 3) = t7;
-    B(4, 4) = t9;
-    B(4, 5) = t9;
-    B(5, 4) = t11;
-    B(5, 5) = t11;
-    B(6, 0) = t12;
-    B(6, 1) = -t12;
-    B(7, 2) = t13;
-    B(7, 3) = -t13;
-    B(8, 4) = t14;
-    B(8, 5) = -t14;
+    B.values[0] = t1;
+    B.values[1] = t1;
+    B.values[2] = t3;
+    B.values[3] = t3;
+    B.values[4] = t5;
+    B.values[5] = t5;
+    B.values[6] = t7;
+    B.values[7] = t7;
+    B.values[8] = t9;
+    B.values[9] = t9;
+    B.values[10] = t11;
+    B.values[11] = t11;
+    B.values[12] = t12;
+    B.values[13] = -t12;
+    B.values[14] = t13;
+    B.values[15] = -t13;
+    B.values[16] = t14;
+    B.values[17] = -t14;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -435,48 +455,47 @@ struct Model {
     grad(5) = 2.0*G.g_ks*q_y3 - t0 - t4 - t5;
   }
 
-  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s². Writes only the entries of hess_phi_pattern: hess's other entries must
-  // be zero on entry.
+  // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
-                                [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, Mat<ns, ns>& hess) noexcept {
+                                [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, PotentialHessian& hess) noexcept {
     const double q_x1 = q(0);
     const double q_y1 = q(1);
     const double q_x2 = q(2);
     const double q_y2 = q(3);
     const double q_x3 = q(4);
     const double q_y3 = q(5);
-    const double t0 = G.g_ks*q_y2;
-    const double t1 = G.g_ks*q_y3;
-    const double t2 = (9.0/10.0)*G.g_ks;
-    const double t3 = G.g_ks*q_x1;
-    const double t4 = (3.0/5.0)*G.g_ks;
-    const double t5 = G.g_ks*q_y1;
-    const double t6 = 2.0*G.g_ks;
+    const double t0 = 2.0*G.g_ks;
+    const double t1 = G.g_ks*q_y2;
+    const double t2 = G.g_ks*q_y3;
+    const double t3 = (9.0/10.0)*G.g_ks;
+    const double t4 = G.g_ks*q_x1;
+    const double t5 = (3.0/5.0)*G.g_ks;
+    const double t6 = G.g_ks*q_y1;
     grad.setZero();
+    hess.values[0] = t0;
+    hess.values[1] = -G.g_ks;
+    hess.values[2] = -G.g_ks;
+    hess.values[3] = t0;
+    hess.values[4] = -G.g_ks;
+    hess.values[5] = -G.g_ks;
+    hess.values[6] = -G.g_ks;
+    hess.values[7] = t0;
+    hess.values[8] = -G.g_ks;
+    hess.values[9] = -G.g_ks;
+    hess.values[10] = t0;
+    hess.values[11] = -G.g_ks;
+    hess.values[12] = -G.g_ks;
+    hess.values[13] = -G.g_ks;
+    hess.values[14] = t0;
+    hess.values[15] = -G.g_ks;
+    hess.values[16] = -G.g_ks;
+    hess.values[17] = t0;
     grad(0) = -((-2.0*q_x1 + q_x2 + q_x3)*G.g_ks);
-    grad(1) = (6.0/5.0)*G.g_ks + 2.0*G.g_ks*q_y1 - t0 - t1;
-    grad(2) = 2.0*G.g_ks*q_x2 - G.g_ks*q_x3 + t2 - t3;
-    grad(3) = 2.0*G.g_ks*q_y2 - t1 - t4 - t5;
-    grad(4) = -G.g_ks*q_x2 + 2.0*G.g_ks*q_x3 - t2 - t3;
-    grad(5) = 2.0*G.g_ks*q_y3 - t0 - t4 - t5;
-    hess(0, 0) = t6;
-    hess(0, 2) = -G.g_ks;
-    hess(0, 4) = -G.g_ks;
-    hess(1, 1) = t6;
-    hess(1, 3) = -G.g_ks;
-    hess(1, 5) = -G.g_ks;
-    hess(2, 0) = -G.g_ks;
-    hess(2, 2) = t6;
-    hess(2, 4) = -G.g_ks;
-    hess(3, 1) = -G.g_ks;
-    hess(3, 3) = t6;
-    hess(3, 5) = -G.g_ks;
-    hess(4, 0) = -G.g_ks;
-    hess(4, 2) = -G.g_ks;
-    hess(4, 4) = t6;
-    hess(5, 1) = -G.g_ks;
-    hess(5, 3) = -G.g_ks;
-    hess(5, 5) = t6;
+    grad(1) = (6.0/5.0)*G.g_ks + 2.0*G.g_ks*q_y1 - t1 - t2;
+    grad(2) = 2.0*G.g_ks*q_x2 - G.g_ks*q_x3 + t3 - t4;
+    grad(3) = 2.0*G.g_ks*q_y2 - t2 - t5 - t6;
+    grad(4) = -G.g_ks*q_x2 + 2.0*G.g_ks*q_x3 - t3 - t4;
+    grad(5) = 2.0*G.g_ks*q_y3 - t1 - t5 - t6;
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).

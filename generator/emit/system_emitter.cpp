@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "emit/allocation.hpp"
 #include "emit/function_body.hpp"
@@ -41,9 +43,8 @@ struct Names {
   }
 };
 
-// `zero_first`: set the target to zero before writing its nonzero entries. Not for the members of
-// Kinematics and DynamicTerms: they are zero from construction and their other entries are zero
-// for every state, so writing the nonzeros alone keeps the cost linear in them (issue 13).
+// `zero_first`: set the target to zero before writing its nonzero entries (a dense matrix or
+// vector output).
 void assign_matrix(FunctionBody& body, const std::string& target, const matrix& m, bool zero_first = true) {
   if (zero_first) body.zero_first.push_back(target);
   for (unsigned i = 0; i < m.rows(); ++i)
@@ -53,6 +54,46 @@ void assign_matrix(FunctionBody& body, const std::string& target, const matrix& 
         body.outputs.push_back({target + index, m(i, j)});
       }
 }
+
+// The entries of m that are not identically zero (exact zero test), row-major: what a
+// pcdgen::PatternMatrix stores.
+using Pattern = std::vector<std::pair<unsigned, unsigned>>;
+Pattern pattern_of(const matrix& m) {
+  Pattern out;
+  for (unsigned i = 0; i < m.rows(); ++i)
+    for (unsigned j = 0; j < m.cols(); ++j)
+      if (!is_zero_exactly(m(i, j))) out.emplace_back(i, j);
+  return out;
+}
+
+// A PatternMatrix output: target.values[k] = m(pattern[k]). Every value is written, so the
+// target needs no zeroing.
+void assign_pattern(FunctionBody& body, const std::string& target, const matrix& m, const Pattern& pattern) {
+  for (std::size_t k = 0; k < pattern.size(); ++k)
+    body.outputs.push_back({fmt::format("{}.values[{}]", target, k), m(pattern[k].first, pattern[k].second)});
+}
+
+// The matrices the generated header stores by their patterns, by the name the header gives them.
+struct StoredPatterns {
+  std::vector<std::pair<std::string, const matrix*>> matrices;
+  std::map<std::string, Pattern> of;
+  StoredPatterns(const Model& model, const Decomposition& d, const ControlTerms& c)
+      : matrices{{"As", &model.constraint_s},
+                 {"Ds", &d.Ds},
+                 {"beta", &d.beta},
+                 {"S", &d.S},
+                 {"Hs", &d.Hs},
+                 {"Qs", &d.Qs},
+                 {"Qsr", &d.Qsr},
+                 {"Qrs", &d.Qrs},
+                 {"Qr", &d.Qr},
+                 {"Hr", &d.Hr},
+                 {"B", &c.B},
+                 {"hess_phi", &c.hess_phi}} {
+    for (const auto& [name, m] : matrices) of[name] = pattern_of(*m);
+  }
+  const Pattern& operator[](const std::string& name) const { return of.at(name); }
+};
 
 FunctionBody body_with(const Names& names, bool velocities) {
   FunctionBody body;
@@ -183,28 +224,20 @@ bool diagonal(const matrix& m) {
   return true;
 }
 
-// What the generator proved about the matrices' structure (exact zero tests): the sparsity
-// patterns, row-major, for the runtime's pattern products, and diagonal Hs, Hr.
-void add_structure(HeaderData& h, const Model& model, const Decomposition& d, const ControlTerms& c) {
-  auto pattern = [&](const std::string& key, const matrix& m) {
+// What the generator proved about the matrices' structure (exact zero tests): the patterns the
+// header stores its matrices by, and diagonal Hs, Hr.
+void add_structure(HeaderData& h, const Decomposition& d, const StoredPatterns& patterns) {
+  mstch::data list{mstch::data::type::list};
+  for (const auto& [name, m] : patterns.matrices) {
     std::vector<std::string> entries;
-    for (unsigned i = 0; i < m.rows(); ++i)
-      for (unsigned j = 0; j < m.cols(); ++j)
-        if (!is_zero_exactly(m(i, j))) entries.push_back(fmt::format("{{{}, {}}}", i, j));
-    h.set(key + "_nnz", std::to_string(entries.size()));
-    h.set(key + "_pattern", joined(entries));
-  };
-  pattern("As", model.constraint_s);
-  pattern("S", d.S);
-  pattern("Ds", d.Ds);
-  pattern("Hs", d.Hs);
-  pattern("Qs", d.Qs);
-  pattern("Qsr", d.Qsr);
-  pattern("Qrs", d.Qrs);
-  pattern("Qr", d.Qr);
-  pattern("Hr", d.Hr);
-  pattern("B", c.B);
-  pattern("hess_phi", c.hess_phi);
+    for (const auto& [i, j] : patterns[name]) entries.push_back(fmt::format("{{{}, {}}}", i, j));
+    mstch::data item;
+    item.set("name", name);
+    item.set("nnz", std::to_string(entries.size()));
+    item.set("entries", joined(entries));
+    list.push_back(item);
+  }
+  h.set_list("patterns", list, {"name", "nnz", "entries"});
   h.set("Hs_diagonal", diagonal(d.Hs) ? "true" : "false");
   h.set("Hr_diagonal", diagonal(d.Hr) ? "true" : "false");
 }
@@ -295,27 +328,34 @@ void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
 
 // One function body per emitted function: its outputs (target, matrix), CSE'd together.
 void add_function_bodies(HeaderData& h, const Names& names, const Model& model, const Decomposition& d,
-                         const ControlTerms& c, const EmitOptions& options) {
+                         const ControlTerms& c, const StoredPatterns& patterns, const EmitOptions& options) {
   using Outputs = std::vector<std::pair<std::string, const matrix*>>;
-  auto emit_body = [&](const std::string& key, bool velocities, const Outputs& outputs, bool zero_first = true) {
+  auto emit_body = [&](const std::string& key, bool velocities, const Outputs& outputs) {
     FunctionBody b = body_with(names, velocities);
-    for (const auto& [target, m] : outputs) assign_matrix(b, target, *m, zero_first);
+    for (const auto& [target, m] : outputs) assign_matrix(b, target, *m);
+    h.set(key, b.render());
+  };
+  // Outputs (target, stored matrix name) written by their patterns, then dense outputs.
+  using PatternOutputs = std::vector<std::pair<std::string, std::string>>;
+  auto emit_pattern_body = [&](const std::string& key, bool velocities, const PatternOutputs& stored,
+                               const Outputs& dense = {}) {
+    FunctionBody b = body_with(names, velocities);
+    for (const auto& [target, name] : stored) {
+      const auto it = std::find_if(patterns.matrices.begin(), patterns.matrices.end(),
+                                   [&](const auto& entry) { return entry.first == name; });
+      assign_pattern(b, target, *it->second, patterns[name]);
+    }
+    for (const auto& [target, m] : dense) assign_matrix(b, target, *m);
     h.set(key, b.render());
   };
   emit_body("inertia_body", false, {{"M", &model.M}});
   emit_body("coriolis_body", true, {{"C", &d.C}});
-  emit_body("constraint_body", false, {{"A_s", &model.constraint_s}}, /*zero_first=*/false);
-  emit_body("kinematics_body", false, {{"k.Ds", &d.Ds}, {"k.beta", &d.beta}, {"k.S", &d.S}}, /*zero_first=*/false);
-  emit_body("dynamic_terms_body", true,
-            {{"d.Hs", &d.Hs}, {"d.Qs", &d.Qs}, {"d.Hr", &d.Hr}, {"d.Qr", &d.Qr}, {"d.Qsr", &d.Qsr}, {"d.Qrs", &d.Qrs}},
-            /*zero_first=*/false);
-  // B and hess are written at their patterns only, as A_s is (the template states the contract).
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "B", c.B, /*zero_first=*/false);
-    assign_matrix(b, "tau0", c.tau0);
-    h.set("actuation_body", b.render());
-  }
+  emit_pattern_body("constraint_body", false, {{"A_s", "As"}});
+  emit_pattern_body("kinematics_body", false, {{"k.Ds", "Ds"}, {"k.beta", "beta"}, {"k.S", "S"}});
+  emit_pattern_body(
+      "dynamic_terms_body", true,
+      {{"d.Hs", "Hs"}, {"d.Qs", "Qs"}, {"d.Hr", "Hr"}, {"d.Qr", "Qr"}, {"d.Qsr", "Qsr"}, {"d.Qrs", "Qrs"}});
+  emit_pattern_body("actuation_body", false, {{"B", "B"}}, {{"tau0", &c.tau0}});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {
     AllocationBlocks blocks = allocation_blocks(c.StB);
@@ -337,12 +377,7 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
     h.set("phi_s_body", b.render());
   }
   emit_body("phi_s_gradient_body", false, {{"grad", &c.grad_phi}});
-  {
-    FunctionBody b = body_with(names, false);
-    assign_matrix(b, "grad", c.grad_phi);
-    assign_matrix(b, "hess", c.hess_phi, /*zero_first=*/false);
-    h.set("phi_s_derivatives_body", b.render());
-  }
+  emit_pattern_body("phi_s_derivatives_body", false, {{"hess", "hess_phi"}}, {{"grad", &c.grad_phi}});
   emit_body("profile_body", false, {{"ro", &c.ro}, {"dro", &c.dro}, {"ddro", &c.ddro}});
   emit_body("targets_body", false, {{"pbvc", &c.target_pbvc}, {"pbsc", &c.target_pbsc}});
   const unsigned n = model.n();
@@ -370,11 +405,12 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
                          const EmitOptions& options) {
   HeaderData h;
   add_dimensions(h, model, d, c, options);
-  add_structure(h, model, d, c);
+  const StoredPatterns patterns(model, d, c);
+  add_structure(h, d, patterns);
   add_names(h, model, c);
   add_parameters_and_gains(h, model, c);
   add_settings(h, model, c);
-  add_function_bodies(h, Names(model), model, d, c, options);
+  add_function_bodies(h, Names(model), model, d, c, patterns, options);
   EmittedFiles files;
   files[model.system + "/" + model.system + ".hpp"] = render_template("system.hpp.mustache", h.data, h.keys);
   return files;

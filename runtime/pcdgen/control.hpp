@@ -23,10 +23,10 @@ void control_us(const typename Model::Gains& G, const Vec<Model::nv>& v, const W
                 const Vec<Model::ns>& grad_phi, Vec<Model::nu>& us) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  pattern_times<Model::Qsr_pattern>(w.terms.Qsr, rdot, us);
+  pattern_times(w.terms.Qsr, rdot, us);
   for (int i = 0; i < Model::nu; ++i) us(i) -= G.bs[i] * nus(i);
   Vec<Model::nu> Dst_grad;
-  pattern_transpose_times<Model::Ds_pattern>(w.kin.Ds, grad_phi, Dst_grad);
+  pattern_transpose_times(w.kin.Ds, grad_phi, Dst_grad);
   us -= Dst_grad;
 }
 
@@ -38,9 +38,9 @@ void control_ur_pbvc(const typename Model::Gains& G, const Vec<Model::n>& q, con
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
   Vec<Model::nr> Hr_ddro, Qr_dro;
-  pattern_times<Model::Qrs_pattern>(w.terms.Qrs, nus, ur);
-  pattern_times<Model::Hr_pattern>(w.terms.Hr, ddro, Hr_ddro);
-  pattern_times<Model::Qr_pattern>(w.terms.Qr, dro, Qr_dro);
+  pattern_times(w.terms.Qrs, nus, ur);
+  pattern_times(w.terms.Hr, ddro, Hr_ddro);
+  pattern_times(w.terms.Qr, dro, Qr_dro);
   ur += Hr_ddro + Qr_dro;
   for (int i = 0; i < Model::nr; ++i) {
     const double r = q(Model::ns + i);
@@ -56,7 +56,7 @@ void control_ur_pbsc(const typename Model::Gains& G, const Vec<Model::n>& q, con
                      const Workspace<Model>& w, const Vec<Model::nr>& r_sigma, Vec<Model::nr>& ur) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
-  pattern_times<Model::Qrs_pattern>(w.terms.Qrs, nus, ur);
+  pattern_times(w.terms.Qrs, nus, ur);
   for (int i = 0; i < Model::nr; ++i) ur(i) -= G.kd[i] * rdot(i) + G.kp[i] * (q(Model::ns + i) - r_sigma(i));
 }
 
@@ -71,7 +71,7 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, Works
   rhs.template head<Model::nu>() = out.us;
   rhs.template tail<Model::nr>() = out.ur;
   Vec<Model::nv> known;
-  pattern_transpose_times<Model::S_pattern>(w.kin.S, Vec<Model::n>(w.tau0 - w.dV), known);
+  pattern_transpose_times(w.kin.S, Vec<Model::n>(w.tau0 - w.dV), known);
   rhs -= known;
   if constexpr (Model::allocation_by_blocks) {
     // Generated block inverses: the singularity test is |det| against the Hadamard bound.
@@ -84,7 +84,7 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, Works
       }
     return out.u.allFinite() ? status_ok : status_non_finite;
   }
-  const Mat<Model::nv, Model::ni> StB = w.kin.S.transpose().lazyProduct(w.B);
+  const Mat<Model::nv, Model::ni> StB = w.kin.S.dense().transpose().lazyProduct(w.B.dense());
   if constexpr (Model::nv == Model::ni) {
     // Square (the usual case: as many inputs as admissible velocities): LU with partial
     // pivoting; a pivot tiny against the largest one means SᵀB is (nearly) singular.

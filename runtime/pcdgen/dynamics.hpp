@@ -8,25 +8,26 @@
 
 namespace pcdgen {
 
-// The terms one evaluation of the dynamics writes. B is zero from construction, like Kinematics
-// and DynamicTerms: actuation() writes only B's pattern.
+// The terms one evaluation of the dynamics writes (the matrices by their nonzeros alone).
 template <class Model>
 struct Workspace {
   typename Model::Kinematics kin;
   typename Model::DynamicTerms terms;
-  Mat<Model::n, Model::ni> B = Mat<Model::n, Model::ni>::Zero();
+  typename Model::ActuationMatrix B;
   Vec<Model::n> tau0, dV, dq, tau;
 };
 
 // Relative pivot threshold below which Hs or Hr count as singular.
 inline constexpr double singular_tolerance = 1e-10;
 
-template <int N, bool Diagonal = false>
-unsigned solve_spd(const Mat<N, N>& H, const Vec<N>& f, Vec<N>& x) noexcept {
+// H x = f for the symmetric positive definite Hs or Hr, stored by its pattern.
+template <int N, bool Diagonal, const auto& Pattern>
+unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, Vec<N>& x) noexcept {
   if constexpr (N == 0) {
     return status_ok;
   } else if constexpr (Diagonal) {  // known diagonal at generation: no factorisation needed
-    const auto D = H.diagonal();
+    Vec<N> D = Vec<N>::Zero();      // a structurally zero diagonal entry stays 0: singular
+    for (std::size_t k = 0; k < Pattern.size(); ++k) D(Pattern[k].row) = H.values[k];
     if (!(D.minCoeff() > singular_tolerance * std::max(1.0, D.cwiseAbs().maxCoeff()))) {
       x.setZero();
       return status_singular_inertia;
@@ -34,9 +35,10 @@ unsigned solve_spd(const Mat<N, N>& H, const Vec<N>& f, Vec<N>& x) noexcept {
     x = f.cwiseQuotient(D);
     return x.allFinite() ? status_ok : status_non_finite;
   } else {
-    const Eigen::LDLT<Mat<N, N>> ldlt(H);
+    const Mat<N, N> dense = H.dense();
+    const Eigen::LDLT<Mat<N, N>> ldlt(dense);
     const auto D = ldlt.vectorD();
-    const double scale = std::max(1.0, H.cwiseAbs().maxCoeff());
+    const double scale = std::max(1.0, dense.cwiseAbs().maxCoeff());
     if (ldlt.info() != Eigen::Success || !(D.minCoeff() > singular_tolerance * scale)) {
       x.setZero();
       return status_singular_inertia;
@@ -51,7 +53,7 @@ template <class Model>
 void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                     Workspace<Model>& w) noexcept {
   Model::kinematics(P, q, w.kin);
-  pattern_times<Model::S_pattern>(w.kin.S, v, w.dq);
+  pattern_times(w.kin.S, v, w.dq);
   Model::dynamic_terms(P, q, w.dq, w.terms);
 }
 
@@ -64,10 +66,10 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
   const auto rdot = v.template tail<nr>();
   Vec<nu> Qs_nu, Qsr_rdot;
   Vec<nr> Qrs_nu, Qr_rdot;
-  pattern_times<Model::Qs_pattern>(w.terms.Qs, nus, Qs_nu);
-  pattern_times<Model::Qsr_pattern>(w.terms.Qsr, rdot, Qsr_rdot);
-  pattern_times<Model::Qrs_pattern>(w.terms.Qrs, nus, Qrs_nu);
-  pattern_times<Model::Qr_pattern>(w.terms.Qr, rdot, Qr_rdot);
+  pattern_times(w.terms.Qs, nus, Qs_nu);
+  pattern_times(w.terms.Qsr, rdot, Qsr_rdot);
+  pattern_times(w.terms.Qrs, nus, Qrs_nu);
+  pattern_times(w.terms.Qr, rdot, Qr_rdot);
   const Vec<nu> fs = us - Qs_nu - Qsr_rdot;
   const Vec<nr> fr = ur - Qrs_nu - Qr_rdot;
   Vec<nu> as;
@@ -87,10 +89,10 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
 template <class Model>
 unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
-  pattern_times<Model::B_pattern>(w.B, u, w.tau);
+  pattern_times(w.B, u, w.tau);
   w.tau += w.tau0 - w.dV;
   Vec<Model::nv> f;
-  pattern_transpose_times<Model::S_pattern>(w.kin.S, w.tau, f);
+  pattern_transpose_times(w.kin.S, w.tau, f);
   return accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w, dq, dv);
 }
 

@@ -21,8 +21,8 @@ struct LeastSquaresResult {
 
 // apply(x, y): y = A x (x in R^C, y in R^R); apply_transpose(y, x): x = Aᵀ y.
 template <int R, int C, class Apply, class ApplyTranspose>
-LeastSquaresResult min_norm_least_squares(const Apply& apply, const ApplyTranspose& apply_transpose,
-                                          const Vec<R>& b, Vec<C>& x, double tolerance = 1e-12,
+LeastSquaresResult min_norm_least_squares(const Apply& apply, const ApplyTranspose& apply_transpose, const Vec<R>& b,
+                                          Vec<C>& x, double tolerance = 1e-12,
                                           int max_iterations = 2 * (R < C ? R : C) + 10) noexcept {
   LeastSquaresResult result;
   x.setZero();

@@ -24,10 +24,10 @@ unsigned plant_dynamics(const typename Model::Params& plant, const RealismSettin
   if (r.coulomb <= 0) return reduced_dynamics<Model>(plant, q, v, u, dq, dv, w);
   Model::kinematics(plant, q, w.kin);
   Vec<Model::n> qdot;
-  pattern_times<Model::S_pattern>(w.kin.S, v, qdot);
+  pattern_times(w.kin.S, v, qdot);
   Model::actuation(plant, q, w.B, w.tau0);
   Vec<Model::ni> omega;
-  pattern_transpose_times<Model::B_pattern>(w.B, qdot, omega);
+  pattern_transpose_times(w.B, qdot, omega);
   Vec<Model::ni> u_eff = u;
   for (int i = 0; i < Model::ni; ++i) u_eff(i) -= r.coulomb * std::tanh(omega(i) / 1e-3);
   return reduced_dynamics<Model>(plant, q, v, u_eff, dq, dv, w);

@@ -51,53 +51,76 @@ inline double nearest_equivalent(double target, double current) {
 
 inline double wrapped_difference(double a, double b) { return a - nearest_equivalent(b, a); }
 
-// The nonzero entries (row, column) of a generated matrix, known exactly at generation. Products
-// through a pattern skip the structural zeros (a formation's S is 12×8 with 16 nonzeros); the
-// sums keep the dense order, so results are those of the dense product.
+// The nonzero entries (row, column) of a generated matrix, known exactly at generation (row-major).
 struct Entry {
   int row, col;
 };
 
-// The pattern is a template argument, so the products unroll into straight-line code with
-// constant indices. Matrices more than half full keep Eigen's vectorised dense product.
-template <class A, std::size_t K>
-constexpr bool use_pattern = 2 * K <= static_cast<std::size_t>(A::SizeAtCompileTime);
+// An R × C matrix stored by its pattern's entries alone: values[k] is entry (Pattern[k].row,
+// Pattern[k].col), every other entry is zero for every state. The generated functions write
+// values[k] directly, so an evaluation touches as many doubles as there are nonzeros, stored
+// contiguously; a dense fixed-size S of 256 robots (768 × 512, 3 MB, 768 nonzeros) cost a cache
+// miss per entry (issue 13). Zero from construction.
+template <int R, int C, const auto& Pattern>
+struct PatternMatrix {
+  static constexpr int rows = R, cols = C;
+  static constexpr const auto& pattern = Pattern;
+  static constexpr std::size_t nonzeros = Pattern.size();
+  std::array<double, Pattern.size()> values{};
 
-template <const auto& Pattern, class A, class X, class Y>
-void pattern_times(const A& a, const X& x, Y&& y) noexcept {
-  if constexpr (use_pattern<A, Pattern.size()>) {
-    y.setZero();
-    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
-      ((y(Pattern[k].row) += a(Pattern[k].row, Pattern[k].col) * x(Pattern[k].col)), ...);
-    };
-    accumulate(std::make_index_sequence<Pattern.size()>{});
-  } else {
-    y.noalias() = a.lazyProduct(x);
+  // The position of (i, j) in the pattern, or -1 for a structural zero.
+  static constexpr int index(int i, int j) noexcept {
+    for (std::size_t k = 0; k < Pattern.size(); ++k)
+      if (Pattern[k].row == i && Pattern[k].col == j) return static_cast<int>(k);
+    return -1;
   }
-}
-
-template <const auto& Pattern, class A, class X, class Y>
-void pattern_transpose_times(const A& a, const X& x, Y&& y) noexcept {
-  if constexpr (use_pattern<A, Pattern.size()>) {
-    y.setZero();
-    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
-      ((y(Pattern[k].col) += a(Pattern[k].row, Pattern[k].col) * x(Pattern[k].row)), ...);
-    };
-    accumulate(std::make_index_sequence<Pattern.size()>{});
-  } else {
-    y.noalias() = a.transpose().lazyProduct(x);
+  // Entry (i, j), by a search of the pattern: for checks and tests, not for step functions.
+  double operator()(int i, int j) const noexcept {
+    const int k = index(i, j);
+    return k < 0 ? 0.0 : values[static_cast<std::size_t>(k)];
   }
-}
-
-// The Frobenius norm of a matrix that is zero outside its pattern.
-template <const auto& Pattern, class A>
-double pattern_norm(const A& a) noexcept {
-  if constexpr (use_pattern<A, Pattern.size()>) {
+  Mat<R, C> dense() const noexcept {
+    Mat<R, C> m = Mat<R, C>::Zero();
+    for (std::size_t k = 0; k < Pattern.size(); ++k) m(Pattern[k].row, Pattern[k].col) = values[k];
+    return m;
+  }
+  double norm() const noexcept {  // Frobenius
     double sum = 0;
-    for (const Entry& e : Pattern) sum += a(e.row, e.col) * a(e.row, e.col);
+    for (double v : values) sum += v * v;
     return std::sqrt(sum);
+  }
+};
+
+// Small patterns unroll into straight-line code with constant indices; large ones (a formation of
+// many robots) are a loop over the pattern, which compiles in time linear in it. The sums run in
+// the dense product's order.
+inline constexpr std::size_t unrolled_pattern_limit = 64;
+
+// y = A x.
+template <int R, int C, const auto& Pattern, class X, class Y>
+void pattern_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
+  y.setZero();
+  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
+      ((y(Pattern[k].row) += a.values[k] * x(Pattern[k].col)), ...);
+    };
+    accumulate(std::make_index_sequence<Pattern.size()>{});
   } else {
-    return a.norm();
+    for (std::size_t k = 0; k < Pattern.size(); ++k) y(Pattern[k].row) += a.values[k] * x(Pattern[k].col);
+  }
+}
+
+// y = Aᵀ x.
+template <int R, int C, const auto& Pattern, class X, class Y>
+void pattern_transpose_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
+  y.setZero();
+  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
+      ((y(Pattern[k].col) += a.values[k] * x(Pattern[k].row)), ...);
+    };
+    accumulate(std::make_index_sequence<Pattern.size()>{});
+  } else {
+    for (std::size_t k = 0; k < Pattern.size(); ++k) y(Pattern[k].col) += a.values[k] * x(Pattern[k].row);
   }
 }
 

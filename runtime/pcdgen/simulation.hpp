@@ -116,9 +116,9 @@ template <class Model>
 void joint_velocities(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                       Workspace<Model>& w, Vec<Model::ni>& omega) noexcept {
   Model::kinematics(P, q, w.kin);
-  pattern_times<Model::S_pattern>(w.kin.S, v, w.dq);
+  pattern_times(w.kin.S, v, w.dq);
   Model::actuation(P, q, w.B, w.tau0);
-  pattern_transpose_times<Model::B_pattern>(w.B, w.dq, omega);
+  pattern_transpose_times(w.B, w.dq, omega);
 }
 
 // One control sample: supervisor, control laws (19) and (24)/(25), allocation. Allocation-free.
@@ -153,48 +153,44 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
     row.sigma = cs.pbsc.sigma + 1;
   }
   const unsigned status = allocate<Model>(P, x.q, w, row.c);
-  pattern_times<Model::B_pattern>(w.B, row.c.u, row.tau);
+  pattern_times(w.B, row.c.u, row.tau);
   row.tau += w.tau0;
   return status;
 }
 
 // v = [νs; ṙ] from a velocity estimate q̇: the least-squares solution of S(q) v = q̇, through S's
-// pattern (least_squares.hpp); k is scratch, zero outside the patterns (kinematics() writes only
-// there). Allocation-free.
+// pattern (least_squares.hpp); k is scratch. Allocation-free.
 template <class Model>
 Vec<Model::nv> shape_velocity(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::n>& qdot,
                               typename Model::Kinematics& k) noexcept {
   Model::kinematics(P, q, k);
-  const auto S = [&](const Vec<Model::nv>& v, Vec<Model::n>& out) { pattern_times<Model::S_pattern>(k.S, v, out); };
-  const auto S_transpose = [&](const Vec<Model::n>& y, Vec<Model::nv>& out) {
-    pattern_transpose_times<Model::S_pattern>(k.S, y, out);
-  };
+  const auto S = [&](const Vec<Model::nv>& v, Vec<Model::n>& out) { pattern_times(k.S, v, out); };
+  const auto S_transpose = [&](const Vec<Model::n>& y, Vec<Model::nv>& out) { pattern_transpose_times(k.S, y, out); };
   Vec<Model::nv> v;
   min_norm_least_squares<Model::n, Model::nv>(S, S_transpose, qdot, v);
   return v;
 }
 
-// ‖As ṡ‖ and the scale it is judged against, max(1, ‖As‖‖ṡ‖) (Frobenius norm of As), through the
-// constraint's pattern: As is zero outside it (constraint() writes only there).
+// ‖As ṡ‖ and the scale it is judged against, max(1, ‖As‖‖ṡ‖) (Frobenius norm of As).
 template <class Model>
-double constraint_residual(const Mat<Model::p, Model::ns>& A_s, const Vec<Model::n>& dq, double& scale) noexcept {
+double constraint_residual(const typename Model::ConstraintMatrix& A_s, const Vec<Model::n>& dq,
+                           double& scale) noexcept {
   const auto s_dot = dq.template head<Model::ns>();
   Vec<Model::p> As_sdot;
-  pattern_times<Model::As_pattern>(A_s, s_dot, As_sdot);
-  scale = std::max(1.0, pattern_norm<Model::As_pattern>(A_s) * s_dot.norm());
+  pattern_times(A_s, s_dot, As_sdot);
+  scale = std::max(1.0, A_s.norm() * s_dot.norm());
   return As_sdot.norm();
 }
 
 // What one run works in, allocated once before the loop: for a large system (256 robots) the
-// fixed-size matrices take tens of megabytes, too much for the stack. Zero from construction,
-// which the generated functions that write only their patterns rely on.
+// fixed-size vectors and the supervisor's scratch take megabytes, too much to keep on the stack.
 template <class Model>
 struct SimulationBuffers {
   Workspace<Model> w, plant_w;
   ControllerState<Model> cs;
   DistanceScratch<Model> distance;
   typename Model::Kinematics sensed;
-  Mat<Model::p, Model::ns> A_s = Mat<Model::p, Model::ns>::Zero();
+  typename Model::ConstraintMatrix A_s;
 };
 
 template <class Model>
@@ -246,10 +242,10 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     // Commanded → delay → lag → torque range at the plant's joint velocities → applied.
     Workspace<Model>& pw = real.enabled ? plant_w : w;  // holds B and τ0 of the plant at x
     row.u_cmd = row.c.u;
-    pattern_transpose_times<Model::B_pattern>(pw.B, row.dq, row.omega);
+    pattern_transpose_times(pw.B, row.dq, row.omega);
     actuators.command(row.u_cmd);
     actuators.apply(row.omega, row.c.u, limited);
-    pattern_times<Model::B_pattern>(pw.B, row.c.u, row.tau);
+    pattern_times(pw.B, row.c.u, row.tau);
     row.tau += pw.tau0;
     // Faults at the sample: the state itself, the logged values, the constraint.
     Model::constraint(plant, x.q, buffers->A_s);

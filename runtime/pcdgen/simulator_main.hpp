@@ -45,7 +45,7 @@ bool initial_state(const typename Model::Params& P, const typename Model::Gains&
   const auto k = std::make_unique<typename Model::Kinematics>();  // large systems: not on the stack
   x.v = shape_velocity<Model>(P, x.q, dq0, *k);
   Vec<Model::n> dq;
-  pattern_times<Model::S_pattern>(k->S, x.v, dq);
+  pattern_times(k->S, x.v, dq);
   return (dq - dq0).norm() <= 1e-9 * (1.0 + dq0.norm());
 }
 

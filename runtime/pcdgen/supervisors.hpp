@@ -22,7 +22,7 @@ Measures measure(const typename Model::Params& P, const typename Model::Gains& G
   Measures m;
   const auto nus = v.template head<Model::nu>();
   Vec<Model::nu> Hs_nus;
-  pattern_times<Model::Hs_pattern>(w.terms.Hs, nus, Hs_nus);
+  pattern_times(w.terms.Hs, nus, Hs_nus);
   m.phi_s = Model::phi_s(P, G, q);
   m.kappa_s = 0.5 * nus.dot(Hs_nus);
   m.V_s = m.kappa_s + m.phi_s;
@@ -31,13 +31,12 @@ Measures measure(const typename Model::Params& P, const typename Model::Gains& G
   return m;
 }
 
-// What the distances below evaluate into. Zero from construction: kinematics() and
-// phi_s_derivatives() write only the entries that can be nonzero (their patterns).
+// What the distances below evaluate into.
 template <class Model>
 struct DistanceScratch {
   typename Model::Kinematics k;
   Vec<Model::ns> grad = Vec<Model::ns>::Zero();
-  Mat<Model::ns, Model::ns> hess = Mat<Model::ns, Model::ns>::Zero();
+  typename Model::PotentialHessian hess;
 };
 
 // dist(s, G_σ) for G_σ = {s : Ds(r_σ)ᵀ ∇ϕs(s) = 0} (eq. 26): the minimum-norm correction J⁺g,
@@ -53,16 +52,16 @@ double manifold_distance(const typename Model::Params& P, const typename Model::
   Model::kinematics(P, q_sigma, z.k);
   Model::phi_s_derivatives(P, G, q, z.grad, z.hess);
   Vec<nu> g;
-  pattern_transpose_times<Model::Ds_pattern>(z.k.Ds, z.grad, g);
+  pattern_transpose_times(z.k.Ds, z.grad, g);
   const auto J = [&](const Vec<ns>& x, Vec<nu>& y) {
     Vec<ns> Hx;
-    pattern_times<Model::hess_phi_pattern>(z.hess, x, Hx);
-    pattern_transpose_times<Model::Ds_pattern>(z.k.Ds, Hx, y);
+    pattern_times(z.hess, x, Hx);
+    pattern_transpose_times(z.k.Ds, Hx, y);
   };
   const auto J_transpose = [&](const Vec<nu>& y, Vec<ns>& x) {
     Vec<ns> Dy;
-    pattern_times<Model::Ds_pattern>(z.k.Ds, y, Dy);
-    pattern_transpose_times<Model::hess_phi_pattern>(z.hess, Dy, x);
+    pattern_times(z.k.Ds, y, Dy);
+    pattern_transpose_times(z.hess, Dy, x);
   };
   Vec<ns> x;
   min_norm_least_squares<nu, ns>(J, J_transpose, g, x);
@@ -76,10 +75,8 @@ double potential_error(const typename Model::Params& P, const typename Model::Ga
                        DistanceScratch<Model>& z) noexcept {
   constexpr int ns = Model::ns;
   Model::phi_s_derivatives(P, G, q, z.grad, z.hess);
-  const auto H = [&](const Vec<ns>& x, Vec<ns>& y) { pattern_times<Model::hess_phi_pattern>(z.hess, x, y); };
-  const auto H_transpose = [&](const Vec<ns>& y, Vec<ns>& x) {
-    pattern_transpose_times<Model::hess_phi_pattern>(z.hess, y, x);
-  };
+  const auto H = [&](const Vec<ns>& x, Vec<ns>& y) { pattern_times(z.hess, x, y); };
+  const auto H_transpose = [&](const Vec<ns>& y, Vec<ns>& x) { pattern_transpose_times(z.hess, y, x); };
   Vec<ns> x;
   min_norm_least_squares<ns, ns>(H, H_transpose, z.grad, x);
   return x.norm();

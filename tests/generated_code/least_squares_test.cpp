@@ -66,9 +66,8 @@ TEST(MinNormLeastSquares, RightHandSideOrthogonalToTheRangeGivesZero) {
   A << 1, 0, 0, 1, 0, 0;
   const Vec<3> b(0, 0, 2);
   Vec<2> x = Vec<2>::Constant(7);
-  const auto result = pcdgen::min_norm_least_squares<3, 2>([&](const Vec<2>& v, Vec<3>& y) { y = A * v; },
-                                                           [&](const Vec<3>& y, Vec<2>& v) { v = A.transpose() * y; },
-                                                           b, x);
+  const auto result = pcdgen::min_norm_least_squares<3, 2>(
+      [&](const Vec<2>& v, Vec<3>& y) { y = A * v; }, [&](const Vec<3>& y, Vec<2>& v) { v = A.transpose() * y; }, b, x);
   EXPECT_TRUE(result.converged);
   EXPECT_EQ(result.iterations, 0);
   EXPECT_EQ(x.norm(), 0.0);
@@ -91,7 +90,7 @@ TEST(SupervisorDistances, MatchTheClosedFormsOnTheCoin) {
     q_sigma.tail<Coin::nr>() = r_sigma;
     Coin::Kinematics k;
     Coin::kinematics(P, q_sigma, k);
-    const Eigen::MatrixXd Ds = k.Ds;
+    const Eigen::MatrixXd Ds = k.Ds.dense();
     const Eigen::VectorXd s = q.head<Coin::ns>();
     const Eigen::VectorXd projected = Ds * (Ds.transpose() * Ds).ldlt().solve(Ds.transpose() * s);
     EXPECT_NEAR(pcdgen::manifold_distance<Coin>(P, G, q, r_sigma, scratch), projected.norm(), 1e-12) << trial;

@@ -35,15 +35,16 @@ struct PoisonedInput : Coin {
 struct PoisonedState : Coin {
   static void kinematics(const Params& P, const pcdgen::Vec<n>& q, Kinematics& k) noexcept {
     Coin::kinematics(P, q, k);
-    if (q(0) < 0.5) k.S(0, 0) = nan;
+    if (q(0) < 0.5) k.S.values[decltype(k.S)::index(0, 0)] = nan;
   }
 };
 
 // The coin whose constraint, as the simulation measures it, is not the one its kinematics keep.
 struct DriftingConstraint : Coin {
-  static void constraint(const Params& P, const pcdgen::Vec<n>& q, pcdgen::Mat<p, ns>& A_s) noexcept {
+  static void constraint(const Params& P, const pcdgen::Vec<n>& q, ConstraintMatrix& A_s) noexcept {
     Coin::constraint(P, q, A_s);
-    A_s(1, 1) += 1e-3;
+    static_assert(ConstraintMatrix::index(1, 1) >= 0, "As(1, 1) is a nonzero of the coin");
+    A_s.values[ConstraintMatrix::index(1, 1)] += 1e-3;
   }
 };
 
@@ -214,10 +215,10 @@ TEST(SimulationFaults, ConstraintDriftBeyondTheToleranceStopsTheRun) {
   for (int i = 0; i < Coin::nv; ++i) v(i) = r.summary.fault_v[i];
   Coin::Kinematics k;
   Coin::kinematics(P, q, k);
-  const pcdgen::Vec<Coin::n> dq = k.S * v;
-  pcdgen::Mat<Coin::p, Coin::ns> A = pcdgen::Mat<Coin::p, Coin::ns>::Zero();
+  const pcdgen::Vec<Coin::n> dq = k.S.dense() * v;
+  Coin::ConstraintMatrix A;
   DriftingConstraint::constraint(P, q, A);
-  const double residual = (A * dq.head<Coin::ns>()).norm();
+  const double residual = (A.dense() * dq.head<Coin::ns>()).norm();
   EXPECT_NEAR(r.summary.fault_value, residual, 1e-12 + 1e-9 * residual);
   EXPECT_GT(r.summary.fault_value, r.summary.fault_limit);
   EXPECT_NEAR(r.summary.fault_limit, 1e-6 * std::max(1.0, A.norm() * dq.head<Coin::ns>().norm()), 1e-15);

@@ -64,10 +64,10 @@ Vec<n> kkt_acceleration(const Model::Params& P, const Vec<n>& q, const Vec<n>& d
   }
   const Vec<n> Cdq = Mdot * dq - 0.5 * grad;
   auto constraint = [&](const Vec<n>& x, Mat<p, n>& A) {
-    Mat<p, ns> As = Mat<p, ns>::Zero();  // constraint() writes only As_pattern
+    Model::ConstraintMatrix As;
     Model::constraint(P, x, As);
     A.setZero();
-    A.template leftCols<ns>() = As;
+    A.template leftCols<ns>() = As.dense();
   };
   Mat<p, n> A;
   constraint(q, A);
@@ -96,7 +96,7 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
     auto kinematics = [&](const Vec<n>& x, Mat<n, nv>& S) {
       Model::Kinematics k;
       Model::kinematics(rs.P, x, k);
-      S = k.S;
+      S = k.S.dense();
     };
     Mat<n, nv> S;
     kinematics(q, S);
@@ -112,9 +112,9 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
               pcdgen::status_ok);
     EXPECT_LT((dv2 - dv).norm(), 1e-12 * (1.0 + dv.norm()));
     // The velocity satisfies the constraint exactly: As ṡ = 0 (eq. 3).
-    Mat<p, ns> As = Mat<p, ns>::Zero();
+    Model::ConstraintMatrix As;
     Model::constraint(rs.P, q, As);
-    EXPECT_LT((As * dq.head<ns>()).norm(), 1e-12 * (1.0 + dq.norm()));
+    EXPECT_LT((As.dense() * dq.head<ns>()).norm(), 1e-12 * (1.0 + dq.norm()));
   }
 }
 
@@ -124,7 +124,7 @@ pcdgen::State<Model> initial_state(const Model::Params& P, const Model::Gains& G
   Model::initial_state(P, G, x.q, dq0);
   Model::Kinematics k;
   Model::kinematics(P, x.q, k);
-  x.v = k.S.colPivHouseholderQr().solve(dq0);
+  x.v = k.S.dense().colPivHouseholderQr().solve(dq0);
   return x;
 }
 
@@ -142,11 +142,11 @@ TEST(GeneratedDynamics, AllocationReproducesTheProjectedControls) {
     out.us = wanted.template head<Model::nu>();
     out.ur = wanted.template tail<nr>();
     ASSERT_EQ(pcdgen::allocate<Model>(rs.P, q, w, out), pcdgen::status_ok) << "state " << k;
-    Mat<n, ni> B = Mat<n, ni>::Zero();  // actuation() writes only B_pattern
+    Model::ActuationMatrix B;
     Vec<n> tau0, dV;
     Model::actuation(rs.P, q, B, tau0);
     Model::potential_gradient(rs.P, q, dV);
-    const Vec<nv> got = w.kin.S.transpose() * (B * out.u + tau0 - dV);
+    const Vec<nv> got = w.kin.S.dense().transpose() * (B.dense() * out.u + tau0 - dV);
     EXPECT_LT((got - wanted).norm(), 1e-9 * (1 + wanted.norm())) << "state " << k;
   }
 }
