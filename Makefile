@@ -42,7 +42,9 @@ bench: build
 	@$(BUILD)/bench/pcdgen_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_design_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_step_bench --benchmark_counters_tabular=true
-	@$(BUILD)/bench/pcdgen_formation_bench --benchmark_counters_tabular=true
+	@$(BUILD)/bench/pcdgen_formation_bench --benchmark_counters_tabular=true \
+	  --benchmark_out=$(BUILD)/formation_bench.json --benchmark_out_format=json
+	@python3 bench/plot_formation_bench.py $(BUILD)/formation_bench.json $(BUILD)/formation-cost-per-robot.png
 	@bash bench/generate_compile_bench.sh $(BUILD)/pcdgen
 
 # Installs the generator, runtime headers, templates and the CMake package (find_package(pcdgen)).

@@ -229,6 +229,38 @@ struct Model {
     d.Qrs.values[0] = t0;
   }
 
+  // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
+  // potential_gradient() at (q, v) in one body, so each sin and cos is evaluated once: what one
+  // evaluation of the reduced dynamics (9)-(10) needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
+                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV) noexcept {
+    const double q_l = q(2);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double t0 = (q_l*q_l)*P.p_ml;
+    const double t1 = (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0;
+    dq.setZero();
+    tau0.setZero();
+    dV.setZero();
+    k.Ds.values[0] = t0;
+    k.Ds.values[1] = -P.p_Ib;
+    k.S.values[0] = t0;
+    k.S.values[1] = -P.p_Ib;
+    k.S.values[2] = 1.0;
+    dq(0) = (q_l*q_l)*P.p_ml*v0;
+    dq(1) = -P.p_Ib*v0;
+    dq(2) = v1;
+    d.Hs.values[0] = P.p_Ib*(P.p_Ib + t0)*(q_l*q_l)*P.p_ml;
+    d.Qs.values[0] = P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v1;
+    d.Hr.values[0] = P.p_ml;
+    d.Qsr.values[0] = t1;
+    d.Qrs.values[0] = -t1;
+    B.values[0] = 1.0;
+    B.values[1] = -1.0;
+    B.values[2] = 1.0;
+  }
+
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {

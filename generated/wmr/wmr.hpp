@@ -241,6 +241,44 @@ struct Model {
     d.Qrs.values[0] = t0;
   }
 
+  // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
+  // potential_gradient() at (q, v) in one body, so each sin and cos is evaluated once: what one
+  // evaluation of the reduced dynamics (9)-(10) needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
+                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV) noexcept {
+    const double q_theta = q(2);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double t0 = std::cos(q_theta);
+    const double t1 = std::sin(q_theta);
+    const double t2 = P.p_d*P.p_m*v1;
+    const double t3 = t0/P.p_rw;
+    const double t4 = t1/P.p_rw;
+    const double t5 = P.p_c/P.p_rw;
+    dq.setZero();
+    tau0.setZero();
+    dV.setZero();
+    k.Ds.values[0] = t0;
+    k.Ds.values[1] = t1;
+    k.S.values[0] = t0;
+    k.S.values[1] = t1;
+    k.S.values[2] = 1.0;
+    dq(0) = t0*v0;
+    dq(1) = t1*v0;
+    dq(2) = v1;
+    d.Hs.values[0] = P.p_m;
+    d.Hr.values[0] = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
+    d.Qsr.values[0] = -t2;
+    d.Qrs.values[0] = t2;
+    B.values[0] = t3;
+    B.values[1] = t3;
+    B.values[2] = t4;
+    B.values[3] = t4;
+    B.values[4] = t5;
+    B.values[5] = -t5;
+  }
+
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {

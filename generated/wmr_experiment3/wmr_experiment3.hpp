@@ -335,6 +335,98 @@ struct Model {
     d.Qrs.values[2] = t2;
   }
 
+  // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
+  // potential_gradient() at (q, v) in one body, so each sin and cos is evaluated once: what one
+  // evaluation of the reduced dynamics (9)-(10) needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
+                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV) noexcept {
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double v2 = v(2);
+    const double v3 = v(3);
+    const double v4 = v(4);
+    const double v5 = v(5);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = std::sin(q_theta1);
+    const double t2 = std::cos(q_theta2);
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta3);
+    const double t5 = std::sin(q_theta3);
+    const double t6 = P.p_d1*P.p_m1*v3;
+    const double t7 = P.p_d2*P.p_m2*v4;
+    const double t8 = P.p_d3*P.p_m3*v5;
+    const double t9 = t0/P.p_rw;
+    const double t10 = t1/P.p_rw;
+    const double t11 = t2/P.p_rw;
+    const double t12 = t3/P.p_rw;
+    const double t13 = t4/P.p_rw;
+    const double t14 = t5/P.p_rw;
+    const double t15 = P.p_c1/P.p_rw;
+    const double t16 = P.p_c2/P.p_rw;
+    const double t17 = P.p_c3/P.p_rw;
+    dq.setZero();
+    tau0.setZero();
+    dV.setZero();
+    k.Ds.values[0] = t0;
+    k.Ds.values[1] = t1;
+    k.Ds.values[2] = t2;
+    k.Ds.values[3] = t3;
+    k.Ds.values[4] = t4;
+    k.Ds.values[5] = t5;
+    k.S.values[0] = t0;
+    k.S.values[1] = t1;
+    k.S.values[2] = t2;
+    k.S.values[3] = t3;
+    k.S.values[4] = t4;
+    k.S.values[5] = t5;
+    k.S.values[6] = 1.0;
+    k.S.values[7] = 1.0;
+    k.S.values[8] = 1.0;
+    dq(0) = t0*v0;
+    dq(1) = t1*v0;
+    dq(2) = t2*v1;
+    dq(3) = t3*v1;
+    dq(4) = t4*v2;
+    dq(5) = t5*v2;
+    dq(6) = v3;
+    dq(7) = v4;
+    dq(8) = v5;
+    d.Hs.values[0] = P.p_m1;
+    d.Hs.values[1] = P.p_m2;
+    d.Hs.values[2] = P.p_m3;
+    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    d.Qsr.values[0] = -t6;
+    d.Qsr.values[1] = -t7;
+    d.Qsr.values[2] = -t8;
+    d.Qrs.values[0] = t6;
+    d.Qrs.values[1] = t7;
+    d.Qrs.values[2] = t8;
+    B.values[0] = t9;
+    B.values[1] = t9;
+    B.values[2] = t10;
+    B.values[3] = t10;
+    B.values[4] = t11;
+    B.values[5] = t11;
+    B.values[6] = t12;
+    B.values[7] = t12;
+    B.values[8] = t13;
+    B.values[9] = t13;
+    B.values[10] = t14;
+    B.values[11] = t14;
+    B.values[12] = t15;
+    B.values[13] = -t15;
+    B.values[14] = t16;
+    B.values[15] = -t16;
+    B.values[16] = t17;
+    B.values[17] = -t17;
+  }
+
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {

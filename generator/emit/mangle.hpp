@@ -18,5 +18,7 @@ inline std::string parameter_field(const std::string& name) { return "p_" + name
 inline std::string gain_field(const std::string& name) { return "g_" + name; }        // Gains::g_ks
 inline std::string coordinate_local(const std::string& name) { return "q_" + name; }  // q_theta = q(3)
 inline std::string velocity_local(const std::string& name) { return "dq_" + name; }   // dq_dtheta = dq(3)
+// The entries of v = [νs; ṙ] are not spec names: generated locals, v0 = v(0), like t0.
+inline std::string admissible_velocity_local(unsigned i) { return "v" + std::to_string(i); }
 
 }  // namespace pcdgen

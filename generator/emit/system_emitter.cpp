@@ -326,6 +326,49 @@ void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
   h.set("realism", realism_value(model.simulation.realism));
 }
 
+// Everything the reduced dynamics needs at one state (q, v) as one body, so that the common
+// subexpressions of all of it, above all each angle's sin and cos, are evaluated once:
+// Kinematics, q̇ = S v (eq. 6), the DynamicTerms at that q̇ (q̇ substituted symbolically), B, τ0
+// and ∂V/∂q.
+std::string state_terms_body(const Names& names, const Model& model, const Decomposition& d, const ControlTerms& c,
+                             const StoredPatterns& patterns) {
+  FunctionBody b = body_with(names, false);
+  const unsigned n = model.n(), nv = d.S.cols();
+  std::vector<GiNaC::symbol> v;
+  for (unsigned j = 0; j < nv; ++j) {
+    v.emplace_back(admissible_velocity_local(j));
+    b.inputs.push_back({v.back(), admissible_velocity_local(j), fmt::format("v({})", j)});
+  }
+  matrix dq(n, 1);
+  for (const auto& [i, j] : patterns["S"]) dq(i, 0) += d.S(i, j) * v[j];
+  GiNaC::exmap at_dq;
+  for (unsigned i = 0; i < n; ++i) {
+    const NamedSymbol& velocity = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
+    at_dq[velocity.symbol] = dq(i, 0);
+  }
+  const auto stored = [&](const std::string& target, const std::string& name, const matrix& m, bool substitute) {
+    const Pattern& pattern = patterns[name];
+    for (std::size_t k = 0; k < pattern.size(); ++k) {
+      const ex e = m(pattern[k].first, pattern[k].second);
+      b.outputs.push_back({fmt::format("{}.values[{}]", target, k), substitute ? e.subs(at_dq) : e});
+    }
+  };
+  stored("k.Ds", "Ds", d.Ds, false);
+  stored("k.beta", "beta", d.beta, false);
+  stored("k.S", "S", d.S, false);
+  assign_matrix(b, "dq", dq);
+  stored("d.Hs", "Hs", d.Hs, true);
+  stored("d.Qs", "Qs", d.Qs, true);
+  stored("d.Hr", "Hr", d.Hr, true);
+  stored("d.Qr", "Qr", d.Qr, true);
+  stored("d.Qsr", "Qsr", d.Qsr, true);
+  stored("d.Qrs", "Qrs", d.Qrs, true);
+  stored("B", "B", c.B, false);
+  assign_matrix(b, "tau0", c.tau0);
+  assign_matrix(b, "dV", c.grad_V);
+  return b.render();
+}
+
 // One function body per emitted function: its outputs (target, matrix), CSE'd together.
 void add_function_bodies(HeaderData& h, const Names& names, const Model& model, const Decomposition& d,
                          const ControlTerms& c, const StoredPatterns& patterns, const EmitOptions& options) {
@@ -356,6 +399,7 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
       "dynamic_terms_body", true,
       {{"d.Hs", "Hs"}, {"d.Qs", "Qs"}, {"d.Hr", "Hr"}, {"d.Qr", "Qr"}, {"d.Qsr", "Qsr"}, {"d.Qrs", "Qrs"}});
   emit_pattern_body("actuation_body", false, {{"B", "B"}}, {{"tau0", &c.tau0}});
+  h.set("state_terms_body", state_terms_body(names, model, d, c, patterns));
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {
     AllocationBlocks blocks = allocation_blocks(c.StB);

@@ -62,11 +62,10 @@ void control_ur_pbsc(const typename Model::Gains& G, const Vec<Model::n>& q, con
 
 // u solving Sᵀ(B u + τ0 − ∂V/∂q) = [us; ur] (eq. 12): exact when SᵀB is square, least squares
 // otherwise. Known forces (τ0, the potential) are compensated, the δ terms of eqs. (19), (24).
+// w holds the terms at q (evaluate_terms).
 template <class Model>
-unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, Workspace<Model>& w,
+unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, const Workspace<Model>& w,
                   ControlOutput<Model>& out) noexcept {
-  Model::actuation(P, q, w.B, w.tau0);
-  Model::potential_gradient(P, q, w.dV);
   Vec<Model::nv> rhs;
   rhs.template head<Model::nu>() = out.us;
   rhs.template tail<Model::nr>() = out.ur;

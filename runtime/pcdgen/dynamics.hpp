@@ -48,13 +48,13 @@ unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, Vec<N
   }
 }
 
-// Evaluates the kinematics and dynamic terms at (q, v) into w (q̇ in w.dq).
+// Evaluates every term of the dynamics at (q, v) into w: kinematics, q̇ = S v (in w.dq), the
+// dynamic terms, B, τ0 and ∂V/∂q, with the generated state_terms(), which shares each sin and
+// cos among all of them.
 template <class Model>
 void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                     Workspace<Model>& w) noexcept {
-  Model::kinematics(P, q, w.kin);
-  pattern_times(w.kin.S, v, w.dq);
-  Model::dynamic_terms(P, q, w.dq, w.terms);
+  Model::state_terms(P, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV);
 }
 
 // v̇ from diag(Hs, Hr) v̇ = [us; ur] − Q v, eqs. (9)-(10), with the terms already in w; q̇ = S v.
@@ -102,8 +102,6 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
                           const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
                           Workspace<Model>& w) noexcept {
   evaluate_terms<Model>(P, q, v, w);
-  Model::actuation(P, q, w.B, w.tau0);
-  Model::potential_gradient(P, q, w.dV);
   return reduced_dynamics_evaluated<Model>(v, u, dq, dv, w);
 }
 

@@ -231,7 +231,6 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
       seen.v = shape_velocity<Model>(P, seen.q, sensor.differentiate(seen.q, period), buffers->sensed);
       status |= control_step<Model>(P, G, settings.controller, t, seen, w, cs, row);
       evaluate_terms<Model>(plant, x.q, x.v, plant_w);
-      Model::actuation(plant, x.q, plant_w.B, plant_w.tau0);
       row.q = x.q;
       row.v = x.v;
       row.dq = plant_w.dq;

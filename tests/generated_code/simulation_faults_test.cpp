@@ -31,11 +31,21 @@ struct PoisonedInput : Coin {
 };
 
 // The coin whose kinematics turn NaN once x < 0.5: q̇ = S v, so the state of a step becomes
-// non-finite (the step's stages reach x < 0.5 before a sample does).
+// non-finite (the step's stages reach x < 0.5 before a sample does). Both the kinematics and the
+// fused evaluation the simulation uses (state_terms, which also returns q̇ = S v) are poisoned.
 struct PoisonedState : Coin {
   static void kinematics(const Params& P, const pcdgen::Vec<n>& q, Kinematics& k) noexcept {
     Coin::kinematics(P, q, k);
     if (q(0) < 0.5) k.S.values[decltype(k.S)::index(0, 0)] = nan;
+  }
+  static void state_terms(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v, Kinematics& k,
+                          pcdgen::Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, pcdgen::Vec<n>& tau0,
+                          pcdgen::Vec<n>& dV) noexcept {
+    Coin::state_terms(P, q, v, k, dq, d, B, tau0, dV);
+    if (q(0) < 0.5) {
+      k.S.values[decltype(k.S)::index(0, 0)] = nan;
+      dq(0) = nan;
+    }
   }
 };
 

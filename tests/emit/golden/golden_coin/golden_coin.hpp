@@ -226,6 +226,39 @@ struct Model {
     d.Hr.values[0] = P.p_Ih;
   }
 
+  // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
+  // potential_gradient() at (q, v) in one body, so each sin and cos is evaluated once: what one
+  // evaluation of the reduced dynamics (9)-(10) needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
+                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV) noexcept {
+    const double q_theta = q(3);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double t0 = std::cos(q_theta);
+    const double t1 = P.p_rho*t0;
+    const double t2 = std::sin(q_theta);
+    const double t3 = P.p_rho*t2;
+    dq.setZero();
+    tau0.setZero();
+    dV.setZero();
+    k.Ds.values[0] = t1;
+    k.Ds.values[1] = t3;
+    k.Ds.values[2] = 1.0;
+    k.S.values[0] = t1;
+    k.S.values[1] = t3;
+    k.S.values[2] = 1.0;
+    k.S.values[3] = 1.0;
+    dq(0) = P.p_rho*t0*v0;
+    dq(1) = P.p_rho*t2*v0;
+    dq(2) = v0;
+    dq(3) = v1;
+    d.Hs.values[0] = P.p_J + P.p_m*(P.p_rho*P.p_rho);
+    d.Hr.values[0] = P.p_Ih;
+    B.values[0] = 1.0;
+    B.values[1] = 1.0;
+  }
+
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {
