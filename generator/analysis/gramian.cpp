@@ -93,6 +93,14 @@ Eigen::MatrixXd DsField::derivative(const Eigen::VectorXd& r, unsigned j) const 
   return out;
 }
 
+Eigen::SparseMatrix<double> DsField::sparse_derivative(const Eigen::VectorXd& r, unsigned j) const {
+  std::vector<Eigen::Triplet<double>> entries;
+  dDs_[j].evaluate_nonzeros(r.data(), entries);
+  Eigen::SparseMatrix<double> out(Ds_.rows(), Ds_.cols());
+  out.setFromTriplets(entries.begin(), entries.end());
+  return out;
+}
+
 std::vector<Eigen::VectorXd> spec_switching_points(const Model& model) {
   const GiNaC::exmap at = model.parameter_values();
   std::vector<Eigen::VectorXd> out;

@@ -29,9 +29,10 @@ class DsField {
  public:
   DsField(const Model& model, const Decomposition& d);
   unsigned nr() const { return static_cast<unsigned>(r_.size()); }
-  Eigen::MatrixXd value(const Eigen::VectorXd& r) const;                     // Ds(r)
-  Eigen::SparseMatrix<double> sparse_value(const Eigen::VectorXd& r) const;  // Ds(r), its nonzeros
-  Eigen::MatrixXd derivative(const Eigen::VectorXd& r, unsigned j) const;    // ∂Ds/∂rⱼ (r)
+  Eigen::MatrixXd value(const Eigen::VectorXd& r) const;                                      // Ds(r)
+  Eigen::SparseMatrix<double> sparse_value(const Eigen::VectorXd& r) const;                   // Ds(r), its nonzeros
+  Eigen::MatrixXd derivative(const Eigen::VectorXd& r, unsigned j) const;                     // ∂Ds/∂rⱼ (r)
+  Eigen::SparseMatrix<double> sparse_derivative(const Eigen::VectorXd& r, unsigned j) const;  // its nonzeros
 
  private:
   std::vector<GiNaC::symbol> r_;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace pcdgen {
 
@@ -16,6 +17,14 @@ LogDet log_det(const Eigen::MatrixXd& A) {
   out.value = 2 * diag.array().log().sum();
   out.A_inverse = llt.solve(Eigen::MatrixXd::Identity(A.rows(), A.cols()));
   return out;
+}
+
+double trace_of_product(const Eigen::MatrixXd& M, const Eigen::SparseMatrix<double>& B) {
+  if (M.rows() != B.cols() || M.cols() != B.rows()) throw std::logic_error("trace_of_product: shapes do not match");
+  double t = 0;
+  for (int b = 0; b < B.outerSize(); ++b)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(B, b); it; ++it) t += M(b, it.row()) * it.value();
+  return t;
 }
 
 std::vector<std::vector<double>> starting_points(const std::vector<double>& lower, const std::vector<double>& upper,

@@ -2,6 +2,7 @@
 // The D-optimal criterion shared by the switching-set and profile designs: f = −log det A with
 // A = Uᵀ G U, and its exact derivative df = −tr(A⁻¹ dA).
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,6 +19,11 @@ struct LogDet {
 };
 
 LogDet log_det(const Eigen::MatrixXd& A);
+
+// tr(M B) for a sparse B: Σ M(b, a) B(a, b) over B's nonzeros (a, b). With M = Wᵀ A⁻¹ UK, formed
+// once per shape, and B = ∂Ds/∂rⱼ, this is the log-det derivative tr(Wᵀ A⁻¹ UK ∂Ds/∂rⱼ) at the
+// cost of ∂Ds/∂rⱼ's few nonzeros (one robot's, in a formation), not of a dense UK ∂Ds/∂rⱼ.
+double trace_of_product(const Eigen::MatrixXd& M, const Eigen::SparseMatrix<double>& B);
 
 // Deterministic starting points inside a box: the given ones first (clamped), then uniform
 // draws from a fixed seed, `count` in all.

@@ -19,6 +19,7 @@ struct ProfileObjective {
   std::vector<double> times;
   std::vector<CompiledExpression> ro;                // r_o,i(t, g)
   std::vector<std::vector<CompiledExpression>> dro;  // ∂r_o,i/∂g_j (t, g)
+  Eigen::MatrixXd UK;                                // UᵀK, formed once
 
   // r_o(tₖ) and ∂r_o/∂g (nr x nv) at node k.
   void shape(const double* g, std::size_t k, Eigen::VectorXd& r, Eigen::MatrixXd* J) const {
@@ -38,7 +39,7 @@ struct ProfileObjective {
     Eigen::VectorXd r;
     for (std::size_t k = 0; k < times.size(); ++k) {
       shape(g, k, r, nullptr);
-      const Eigen::MatrixXd W = weight.U.transpose() * weight.K * Ds.value(r);
+      const Eigen::MatrixXd W = UK * Ds.sparse_value(r);
       A += W * W.transpose();
     }
     return A / static_cast<double>(times.size());
@@ -48,19 +49,19 @@ struct ProfileObjective {
     f = -l.value;
     return l.defined;
   }
+  // d/dg_j log det A = (1/N) Σₖ Σᵢ 2 tr(Wₖᵀ A⁻¹ UK ∂Ds/∂rᵢ) ∂r_o,i/∂g_j, the trace taken over the
+  // nonzeros of ∂Ds/∂rᵢ with Mₖ = Wₖᵀ A⁻¹ UK formed once per node (d_optimal.hpp).
   bool gradient(const double* g, double* grad) const {
     const LogDet l = log_det(gramian(g));
     if (!l.defined) return false;
-    const Eigen::MatrixXd UK = weight.U.transpose() * weight.K;
     std::fill(grad, grad + nv, 0.0);
     Eigen::VectorXd r;
     Eigen::MatrixXd J;
     for (std::size_t k = 0; k < times.size(); ++k) {
       shape(g, k, r, &J);
-      const Eigen::MatrixXd WtAinv = (UK * Ds.value(r)).transpose() * l.A_inverse;
+      const Eigen::MatrixXd M = (l.A_inverse * (UK * Ds.sparse_value(r))).transpose() * UK;
       for (unsigned i = 0; i < nr; ++i) {
-        const Eigen::MatrixXd V = UK * Ds.derivative(r, i);
-        const double t = (WtAinv * V).trace();
+        const double t = trace_of_product(M, Ds.sparse_derivative(r, i));
         for (unsigned j = 0; j < nv; ++j) grad[j] -= 2 * t * J(i, j) / static_cast<double>(times.size());
       }
     }
@@ -89,7 +90,7 @@ ProfileDesign design_profile(const Model& model, const Decomposition& d, const C
   const unsigned nv = static_cast<unsigned>(vary.size());
   const ExcitationWeight weight = excitation_weight(model, pbvc_values(model));
   const DsField Ds(model, d);
-  ProfileObjective objective{weight, Ds, nr, nv, {}, {}, {}};
+  ProfileObjective objective{weight, Ds, nr, nv, {}, {}, {}, weight.U.transpose() * weight.K};
   for (int k = 0; k < kProfileSamples; ++k) objective.times.push_back(k * out.window / kProfileSamples);
 
   // r_o with every other parameter and gain at its PBVC value, as a function of (t, g).

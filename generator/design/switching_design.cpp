@@ -1,6 +1,7 @@
 // D-optimal PBSC switching set: maximise log det Uᵀ(Σ_σ K Ds(r_σ) Ds(r_σ)ᵀ K)U over r_σ in the
 // shape bounds. The gradient is exact: ∂/∂r_σⱼ log det A = 2 tr(W_σᵀ A⁻¹ V_σⱼ) with
-// W_σ = UᵀK Ds(r_σ) and V_σⱼ = UᵀK ∂Ds/∂rⱼ(r_σ), ∂Ds/∂rⱼ differentiated by GiNaC.
+// W_σ = UᵀK Ds(r_σ) and V_σⱼ = UᵀK ∂Ds/∂rⱼ(r_σ), ∂Ds/∂rⱼ differentiated by GiNaC. Ds and ∂Ds/∂rⱼ
+// are used by their nonzeros, so a formation's gradient costs O(robots) per coordinate (issue 13).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -19,12 +20,12 @@ struct SwitchingObjective {
   const ExcitationWeight& weight;
   const DsField& Ds;
   unsigned nr, points;
+  Eigen::MatrixXd UK;  // UᵀK, formed once
 
   Eigen::MatrixXd gramian(const double* x) const {
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(weight.U.cols(), weight.U.cols());
     for (unsigned s = 0; s < points; ++s) {
-      const Eigen::MatrixXd W =
-          weight.U.transpose() * weight.K * Ds.value(Eigen::Map<const Eigen::VectorXd>(x + s * nr, nr));
+      const Eigen::MatrixXd W = UK * Ds.sparse_value(Eigen::Map<const Eigen::VectorXd>(x + s * nr, nr));
       A += W * W.transpose();
     }
     return A;
@@ -34,17 +35,16 @@ struct SwitchingObjective {
     f = -l.value;
     return l.defined;
   }
+  // tr(W_σᵀ A⁻¹ V_σⱼ) = tr(M_σ ∂Ds/∂rⱼ) with M_σ = W_σᵀ A⁻¹ UK: one dense product per σ, then
+  // only the nonzeros of each ∂Ds/∂rⱼ.
   bool gradient(const double* x, double* g) const {
     const LogDet l = log_det(gramian(x));
     if (!l.defined) return false;
-    const Eigen::MatrixXd UK = weight.U.transpose() * weight.K;
     for (unsigned s = 0; s < points; ++s) {
       const Eigen::Map<const Eigen::VectorXd> r(x + s * nr, nr);
-      const Eigen::MatrixXd W = UK * Ds.value(r);
-      for (unsigned j = 0; j < nr; ++j) {
-        const Eigen::MatrixXd V = UK * Ds.derivative(r, j);
-        g[s * nr + j] = -2 * (W.transpose() * l.A_inverse * V).trace();
-      }
+      const Eigen::MatrixXd W = UK * Ds.sparse_value(r);
+      const Eigen::MatrixXd M = (l.A_inverse * W).transpose() * UK;  // A⁻¹ is symmetric
+      for (unsigned j = 0; j < nr; ++j) g[s * nr + j] = -2 * trace_of_product(M, Ds.sparse_derivative(r, j));
     }
     return true;
   }
@@ -93,7 +93,7 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
     upper.push_back(model.r_bounds[i].second);
   }
   const DsField Ds(model, d);
-  const SwitchingObjective objective{weight, Ds, nr, static_cast<unsigned>(points)};
+  const SwitchingObjective objective{weight, Ds, nr, static_cast<unsigned>(points), weight.U.transpose() * weight.K};
 
   NonlinearProgram program;
   for (int s = 0; s < points; ++s) program.x_lower.insert(program.x_lower.end(), lower.begin(), lower.end());
