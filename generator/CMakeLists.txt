@@ -113,6 +113,7 @@ pcdgen_stage(design
   design/nlp.cpp
   design/profile_design.cpp
   design/separation.cpp
+  design/sparse_assembly.cpp
   design/switching_design.cpp
 )
 target_link_libraries(pcdgen_design PUBLIC pcdgen_analysis PRIVATE PkgConfig::IPOPT)

@@ -165,4 +165,11 @@ void CompiledMatrix::evaluate_nonzeros(const double* values, std::vector<Eigen::
     out.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value(values));
 }
 
+std::vector<std::pair<unsigned, unsigned>> CompiledMatrix::structure() const {
+  std::vector<std::pair<unsigned, unsigned>> out;
+  out.reserve(entries_.size());
+  for (const Compiled& e : entries_) out.emplace_back(e.row, e.col);
+  return out;
+}
+
 }  // namespace pcdgen

@@ -7,6 +7,7 @@
 
 #include <Eigen/SparseCore>
 
+#include <utility>
 #include <vector>
 
 namespace pcdgen {
@@ -53,6 +54,9 @@ class CompiledMatrix {
   void evaluate(const double* values, double* out_column_major) const;
   // The nonzero entries only, as (row, col, value), in a fixed order.
   void evaluate_nonzeros(const double* values, std::vector<Eigen::Triplet<double>>& out) const;
+  // The (row, col) of each stored entry, in the order evaluate_nonzeros gives them: the symbolic
+  // sparsity, the same at every point.
+  std::vector<std::pair<unsigned, unsigned>> structure() const;
   unsigned rows() const { return rows_; }
   unsigned cols() const { return cols_; }
   std::size_t nonzeros() const { return entries_.size(); }

@@ -2,8 +2,10 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 namespace pcdgen {
@@ -25,8 +27,10 @@ class Adapter : public Ipopt::TNLP {
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
     n = static_cast<Index>(p_.x_lower.size());
     m = static_cast<Index>(p_.g_lower.size());
-    nnz_jac_g = n * m;
-    nnz_h_lag = p_.lagrangian_hessian ? n * (n + 1) / 2 : 0;  // else limited-memory approximation
+    nnz_jac_g = p_.jacobian_pattern ? static_cast<Index>(p_.jacobian_pattern->size()) : n * m;
+    nnz_h_lag = !p_.lagrangian_hessian ? 0  // limited-memory approximation
+                : p_.hessian_pattern   ? static_cast<Index>(p_.hessian_pattern->size())
+                                       : n * (n + 1) / 2;
     style = C_STYLE;
     return true;
   }
@@ -49,6 +53,11 @@ class Adapter : public Ipopt::TNLP {
     return m == 0 || guarded([&] { return p_.constraints(x, g); });
   }
   bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* row, Index* col, Number* values) override {
+    if (values == nullptr && p_.jacobian_pattern) {
+      std::copy(p_.jacobian_pattern->rows.begin(), p_.jacobian_pattern->rows.end(), row);
+      std::copy(p_.jacobian_pattern->cols.begin(), p_.jacobian_pattern->cols.end(), col);
+      return true;
+    }
     if (values == nullptr) {
       for (Index i = 0; i < m; ++i)
         for (Index j = 0; j < n; ++j) row[i * n + j] = i, col[i * n + j] = j;
@@ -59,6 +68,12 @@ class Adapter : public Ipopt::TNLP {
   bool eval_h(Index n, const Number* x, bool, Number sigma, Index, const Number* lambda, bool, Index, Index* row,
               Index* col, Number* values) override {
     if (!p_.lagrangian_hessian) return false;
+    if (p_.hessian_pattern) {
+      if (values != nullptr) return guarded([&] { return p_.lagrangian_hessian(x, sigma, lambda, values); });
+      std::copy(p_.hessian_pattern->rows.begin(), p_.hessian_pattern->rows.end(), row);
+      std::copy(p_.hessian_pattern->cols.begin(), p_.hessian_pattern->cols.end(), col);
+      return true;
+    }
     Index k = 0;
     if (values == nullptr) {
       for (Index i = 0; i < n; ++i)
@@ -126,12 +141,27 @@ std::string describe(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+// Entries inside the matrix, each once; a Hessian's in its lower triangle.
+void check_pattern(const std::optional<SparsePattern>& p, std::size_t rows, std::size_t cols, bool lower) {
+  if (!p) return;
+  if (p->rows.size() != p->cols.size()) throw std::logic_error("solve_nlp: sparse pattern rows and cols differ");
+  std::set<std::pair<int, int>> seen;
+  for (std::size_t k = 0; k < p->size(); ++k) {
+    const int i = p->rows[k], j = p->cols[k];
+    if (i < 0 || j < 0 || static_cast<std::size_t>(i) >= rows || static_cast<std::size_t>(j) >= cols ||
+        (lower && j > i) || !seen.emplace(i, j).second)
+      throw std::logic_error("solve_nlp: sparse pattern entry out of range, above the diagonal or repeated");
+  }
+}
+
 }  // namespace
 
 NlpResult solve_nlp(const NonlinearProgram& program, const std::vector<double>& start, const NlpOptions& options) {
   if (start.size() != program.x_lower.size() || program.x_upper.size() != program.x_lower.size() ||
       program.g_upper.size() != program.g_lower.size())
     throw std::logic_error("solve_nlp: inconsistent problem dimensions");
+  check_pattern(program.jacobian_pattern, program.g_lower.size(), program.x_lower.size(), false);
+  check_pattern(program.hessian_pattern, program.x_lower.size(), program.x_lower.size(), true);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", options.verbose ? 5 : 0);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -145,6 +175,10 @@ NlpResult solve_nlp(const NonlinearProgram& program, const std::vector<double>& 
   app->Options()->SetNumericValue("acceptable_tol", 10 * options.tolerance);
   // Ipopt relaxes every bound by 1e-8 absolute by default: too much for distances of 1e-2.
   app->Options()->SetNumericValue("bound_relax_factor", 1e-12);
+  // A sparse program here has a few dense rows (a formation's level, distance and pin rows touch
+  // every robot). MUMPS's automatic ordering lets them fill the factor nearly dense; QAMD detects
+  // quasi-dense rows and orders them last (64 robots: 19 s → 6 s for pcdgen design).
+  if (program.jacobian_pattern || program.hessian_pattern) app->Options()->SetIntegerValue("mumps_pivot_order", 6);
   NlpResult result;
   if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     result.status = "Ipopt could not be initialised";

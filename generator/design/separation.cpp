@@ -19,6 +19,7 @@
 #include "analysis/numeric.hpp"
 #include "analysis/switching_thresholds.hpp"
 #include "design/design.hpp"
+#include "design/sparse_assembly.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
@@ -28,9 +29,12 @@ using Vector = Eigen::VectorXd;
 using Matrix = Eigen::MatrixXd;
 using ConstMap = Eigen::Map<const Vector>;
 
-// ϕs, ∇ϕs, ∇²ϕs and the third derivatives ∂ⱼ∇²ϕs as compiled functions of s.
+// ϕs, ∇ϕs, ∇²ϕs and the third derivatives ∂ⱼ∇²ϕs as compiled functions of s, each kept by its
+// nonzeros. ∂ⱼ is taken only of the Hessian entries that contain sⱼ: a formation's ϕs couples
+// neighbours only, so the tensor has the few nonzeros of those couplings, not ns³ (issue 13).
 class Potential {
  public:
+  using Structure = std::vector<std::pair<unsigned, unsigned>>;
   Potential(const Model& model, const ControlTerms& terms, const GiNaC::exmap& at) : ns_(model.ns()) {
     std::vector<GiNaC::symbol> s;
     for (const auto& c : model.s) s.push_back(c.symbol);
@@ -38,10 +42,18 @@ class Potential {
     phi_ = CompiledExpression(model.control.phi_s.subs(at), s);
     grad_ = CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.grad_phi.subs(at).evalm()), s);
     hess_ = CompiledMatrix(hess, s);
-    for (const auto& sj : s) {
-      const GiNaC::matrix third = GiNaC::ex_to<GiNaC::matrix>(hess.diff(sj));
-      for (unsigned i = 0; i < third.nops(); ++i) quadratic_ &= is_zero_exactly(third.op(i));
-      third_.emplace_back(third, s);
+    hess_at_ = hess_.structure();
+    std::vector<std::vector<CompiledMatrix::Entry>> third(ns_);
+    for (const auto& [a, b] : hess_at_)
+      for (unsigned j = 0; j < ns_; ++j) {
+        if (!hess(a, b).has(s[j])) continue;  // ∂ⱼ of an entry without sⱼ is exactly zero
+        const GiNaC::ex t = hess(a, b).diff(s[j]);
+        quadratic_ &= is_zero_exactly(t);
+        third[j].push_back({a, b, t});
+      }
+    for (const auto& entries : third) {
+      third_.emplace_back(ns_, ns_, entries, s);
+      third_at_.push_back(third_.back().structure());
     }
   }
   // ϕs is quadratic: its Hessian K is constant (all third derivatives vanish).
@@ -57,23 +69,20 @@ class Potential {
     hess_.evaluate(s, H.data());
     return H;
   }
-  // Σⱼ wⱼ ∂ⱼ∇²ϕs(s): the curvature of the manifold constraint wᵀ∇ϕs.
-  Matrix contracted_third(const double* s, const Vector& w) const {
-    Matrix out = Matrix::Zero(ns_, ns_), T(ns_, ns_);
-    for (unsigned j = 0; j < ns_; ++j) {
-      if (w(j) == 0) continue;
-      third_[j].evaluate(s, T.data());
-      out += w(j) * T;
-    }
-    return out;
-  }
+  const CompiledMatrix& gradient_field() const { return grad_; }  // ∇ϕs, ns x 1
+  const CompiledMatrix& hessian_field() const { return hess_; }
+  const Structure& hessian_structure() const { return hess_at_; }
+  const CompiledMatrix& third_field(unsigned j) const { return third_[j]; }  // ∂ⱼ∇²ϕs
+  const Structure& third_structure(unsigned j) const { return third_at_[j]; }
 
  private:
   unsigned ns_;
   bool quadratic_ = true;
   CompiledExpression phi_;
   CompiledMatrix grad_, hess_;
+  Structure hess_at_;
   std::vector<CompiledMatrix> third_;
+  std::vector<Structure> third_at_;
 };
 
 Matrix pseudo_inverse(const Matrix& A) { return A.completeOrthogonalDecomposition().pseudoInverse(); }
@@ -111,14 +120,19 @@ Matrix invariant_directions(const Potential& phi, const Matrix& K) {
 }
 
 // The epigraph NLP for one σ. Variables x = [s; t; y_σ'...]; rows: G_σ (c), the level band (1),
-// per σ': G_σ' (c) and the distance (1); then the pins (z, and z per σ').
+// per σ': G_σ' (c) and the distance (1); then the pins (z, and z per σ'). Jacobian and Hessian go
+// to Ipopt by their symbolic nonzeros (design/sparse_assembly.hpp): a manifold row touches the
+// robots that one column of Ds and the couplings of ∇²ϕs reach, so for a formation the KKT
+// matrix is sparse but for the few dense rows (level, distances, pins).
 class SeparationProblem {
  public:
   SeparationProblem(const Potential& phi, const std::vector<Matrix>& D, std::size_t sigma, double delta_o,
                     double phi_max, const Matrix& N0, const Vector& pinned, bool exact_hessian)
       : phi_(phi), D_(D), sigma_(sigma), N0_(N0), ns_(N0.rows()), c_(D[0].cols()), z_(N0.cols()) {
-    for (std::size_t o = 0; o < D.size(); ++o)
+    for (std::size_t o = 0; o < D.size(); ++o) {
       if (o != sigma) others_.push_back(o);
+      D_rows_.push_back(D[o].sparseView());  // Ds(r_o) is fixed: its exact zeros never contribute
+    }
     n_ = ns_ + 1 + ns_ * static_cast<Eigen::Index>(others_.size());
     p_.x_lower.assign(n_, -INFINITY);
     p_.x_upper.assign(n_, INFINITY);
@@ -138,8 +152,15 @@ class SeparationProblem {
     };
     p_.constraints = [this](const double* x, double* g) { return constraints(x, g); };
     p_.constraint_jacobian = [this](const double* x, double* J) { return jacobian(x, J); };
-    if (exact_hessian)
+    // One recording pass of each fixes the structures (values at x = 0, λ = 0 are not used).
+    const std::vector<double> x0(n_, 0.0), l0(m_, 0.0);
+    jacobian(x0.data(), nullptr);
+    p_.jacobian_pattern = jacobian_.pattern();
+    if (exact_hessian) {
+      hessian(x0.data(), l0.data(), nullptr);
+      p_.hessian_pattern = hessian_.pattern();
       p_.lagrangian_hessian = [this](const double* x, double, const double* l, double* H) { return hessian(x, l, H); };
+    }
   }
   SeparationProblem(const SeparationProblem&) = delete;  // the callbacks hold `this`
   SeparationProblem& operator=(const SeparationProblem&) = delete;
@@ -172,6 +193,8 @@ class SeparationProblem {
   }
 
  private:
+  using SparseRows = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
   Eigen::Index y_at(std::size_t a) const { return ns_ + 1 + ns_ * static_cast<Eigen::Index>(a); }
   Eigen::Index pin_y_at(std::size_t a) const { return pin_row_ + z_ * static_cast<Eigen::Index>(a + 1); }
   void rows(Eigen::Index count, double lo, double hi) {
@@ -180,12 +203,12 @@ class SeparationProblem {
 
   bool constraints(const double* x, double* g) const {
     const ConstMap s(x, ns_);
-    Eigen::Map<Vector>(g, c_) = D_[sigma_].transpose() * phi_.gradient(x);
+    Eigen::Map<Vector>(g, c_) = D_rows_[sigma_].transpose() * phi_.gradient(x);
     g[c_] = phi_.value(x);
     Eigen::Index row = c_ + 1;
     for (std::size_t a = 0; a < others_.size(); ++a, row += c_ + 1) {
       const double* y = x + y_at(a);
-      Eigen::Map<Vector>(g + row, c_) = D_[others_[a]].transpose() * phi_.gradient(y);
+      Eigen::Map<Vector>(g + row, c_) = D_rows_[others_[a]].transpose() * phi_.gradient(y);
       g[row + c_] = (s - ConstMap(y, ns_)).squaredNorm() - x[ns_] * x[ns_];
     }
     if (z_ > 0) {
@@ -196,58 +219,97 @@ class SeparationProblem {
     return std::all_of(g, g + m_, [](double v) { return std::isfinite(v); });
   }
 
+  // The rows Ds(r_o)ᵀ∇²ϕs(v) of o's manifold constraint at v (s, or a y_σ'), from (row, col):
+  // entry (i, k) is Σⱼ D(j, i) ∇²ϕs(v)(j, k), one term per nonzero of ∇²ϕs and of D's row j.
+  void manifold_rows(Eigen::Index row, Eigen::Index col, const SparseRows& D, const double* v,
+                     SparseAssembly& J) const {
+    phi_.hessian_field().evaluate_nonzeros(v, entries_);
+    for (const auto& h : entries_)
+      for (SparseRows::InnerIterator d(D, h.row()); d; ++d) J.add(row + d.col(), col + h.col(), d.value() * h.value());
+  }
+
+  // `values` nullptr: the recording pass.
   bool jacobian(const double* x, double* values) const {
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(values, m_, n_);
-    J.setZero();
-    const ConstMap s(x, ns_);
-    J.block(0, 0, c_, ns_) = D_[sigma_].transpose() * phi_.hessian(x);
-    J.block(c_, 0, 1, ns_) = phi_.gradient(x).transpose();
+    jacobian_.begin(values);
+    manifold_rows(0, 0, D_rows_[sigma_], x, jacobian_);
+    phi_.gradient_field().evaluate_nonzeros(x, entries_);
+    for (const auto& e : entries_) jacobian_.add(c_, e.row(), e.value());
     Eigen::Index row = c_ + 1;
     for (std::size_t a = 0; a < others_.size(); ++a, row += c_ + 1) {
-      const double* y = x + y_at(a);
-      J.block(row, y_at(a), c_, ns_) = D_[others_[a]].transpose() * phi_.hessian(y);
-      const Vector diff = s - ConstMap(y, ns_);
-      J.block(row + c_, 0, 1, ns_) = 2 * diff.transpose();
-      J.block(row + c_, y_at(a), 1, ns_) = -2 * diff.transpose();
-      J(row + c_, ns_) = -2 * x[ns_];
-    }
-    if (z_ > 0) {
-      J.block(pin_row_, 0, z_, ns_) = N0_.transpose();
-      for (std::size_t a = 0; a < others_.size(); ++a) {
-        J.block(pin_y_at(a), 0, z_, ns_) = -N0_.transpose();
-        J.block(pin_y_at(a), y_at(a), z_, ns_) = N0_.transpose();
+      const Eigen::Index y = y_at(a);
+      manifold_rows(row, y, D_rows_[others_[a]], x + y, jacobian_);
+      for (Eigen::Index i = 0; i < ns_; ++i) {  // ∂/∂(s, y) of |s − y|²
+        jacobian_.add(row + c_, i, 2 * (x[i] - x[y + i]));
+        jacobian_.add(row + c_, y + i, -2 * (x[i] - x[y + i]));
       }
+      jacobian_.add(row + c_, ns_, -2 * x[ns_]);
     }
+    for (Eigen::Index i = 0; i < z_; ++i)
+      for (Eigen::Index j = 0; j < ns_; ++j) {
+        jacobian_.add(pin_row_ + i, j, N0_(j, i));
+        for (std::size_t a = 0; a < others_.size(); ++a) {
+          jacobian_.add(pin_y_at(a) + i, j, -N0_(j, i));
+          jacobian_.add(pin_y_at(a) + i, y_at(a) + j, N0_(j, i));
+        }
+      }
+    jacobian_.end();
     return true;
   }
 
-  // Σ λᵢ ∇²gᵢ (the objective t is linear); the pins are linear too.
+  // factor × the lower triangle of a symmetric compiled matrix at v, placed at (at, at). Not
+  // evaluated when factor is 0 (it may be undefined where it does not count), but its entries
+  // are still added, as zeros, so every pass makes the same calls.
+  void add_lower(const CompiledMatrix& m, const Potential::Structure& structure, const double* v, double factor,
+                 Eigen::Index at, SparseAssembly& H) const {
+    if (factor == 0) {
+      for (const auto& [i, j] : structure)
+        if (i >= j) H.add(at + i, at + j, 0.0);
+      return;
+    }
+    m.evaluate_nonzeros(v, entries_);
+    for (const auto& e : entries_)
+      if (e.row() >= e.col()) H.add(at + e.row(), at + e.col(), factor * e.value());
+  }
+  // Σⱼ wⱼ ∂ⱼ∇²ϕs(v) at (at, at): the curvature of the manifold constraint wᵀ∇ϕs.
+  void contracted_third(const double* v, const Vector& w, Eigen::Index at, SparseAssembly& H) const {
+    for (Eigen::Index j = 0; j < ns_; ++j) {
+      const auto u = static_cast<unsigned>(j);
+      add_lower(phi_.third_field(u), phi_.third_structure(u), v, w(j), at, H);
+    }
+  }
+
+  // Σ λᵢ ∇²gᵢ, lower triangle (the objective t is linear); the pins are linear too.
   bool hessian(const double* x, const double* lambda, double* values) const {
-    Eigen::Map<Matrix> H(values, n_, n_);
-    H.setZero();
+    hessian_.begin(values);
     const ConstMap l(lambda, m_);
-    H.topLeftCorner(ns_, ns_) = phi_.contracted_third(x, D_[sigma_] * l.head(c_)) + l(c_) * phi_.hessian(x);
+    contracted_third(x, D_rows_[sigma_] * l.head(c_), 0, hessian_);
+    add_lower(phi_.hessian_field(), phi_.hessian_structure(), x, l(c_), 0, hessian_);
     Eigen::Index row = c_ + 1;
     for (std::size_t a = 0; a < others_.size(); ++a, row += c_ + 1) {
       const Eigen::Index col = y_at(a);
       const double mu = l(row + c_);  // multiplier of |s − y|² − t²
-      H.block(col, col, ns_, ns_) = phi_.contracted_third(x + col, D_[others_[a]] * l.segment(row, c_));
-      H.block(col, col, ns_, ns_).diagonal().array() += 2 * mu;
-      H.topLeftCorner(ns_, ns_).diagonal().array() += 2 * mu;
-      H.block(col, 0, ns_, ns_).diagonal().array() -= 2 * mu;
-      H.block(0, col, ns_, ns_).diagonal().array() -= 2 * mu;
-      H(ns_, ns_) -= 2 * mu;
+      contracted_third(x + col, D_rows_[others_[a]] * l.segment(row, c_), col, hessian_);
+      for (Eigen::Index i = 0; i < ns_; ++i) {
+        hessian_.add(col + i, col + i, 2 * mu);
+        hessian_.add(i, i, 2 * mu);
+        hessian_.add(col + i, i, -2 * mu);
+      }
+      hessian_.add(ns_, ns_, -2 * mu);
     }
+    hessian_.end();
     return true;
   }
 
   const Potential& phi_;
-  const std::vector<Matrix>& D_;
+  const std::vector<Matrix>& D_;    // dense, for the starting points
+  std::vector<SparseRows> D_rows_;  // the same, by rows, for the derivatives
   std::size_t sigma_;
   std::vector<std::size_t> others_;
   const Matrix& N0_;
   Eigen::Index ns_, c_, z_, n_ = 0, m_ = 0, pin_row_ = 0;
   NonlinearProgram p_;
+  mutable SparseAssembly jacobian_, hessian_;
+  mutable std::vector<Eigen::Triplet<double>> entries_;  // scratch for evaluate_nonzeros
 };
 
 // Lemma 2's sufficient εv(D), as the generated PBSC uses it (analysis/switching_thresholds.hpp):
