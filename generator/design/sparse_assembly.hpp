@@ -26,9 +26,9 @@ class SparseAssembly {
  private:
   bool recorded_ = false;
   SparsePattern pattern_;
-  std::map<std::pair<int, int>, int> slot_of_;     // while recording
-  std::vector<int> sequence_;                      // the slot of each call, in order
-  std::vector<std::pair<int, int>> sequence_at_;   // and its (row, col), to check later passes
+  std::map<std::pair<int, int>, int> slot_of_;    // while recording
+  std::vector<int> sequence_;                     // the slot of each call, in order
+  std::vector<std::pair<int, int>> sequence_at_;  // and its (row, col), to check later passes
   double* values_ = nullptr;
   std::size_t next_ = 0;
 };
