@@ -86,7 +86,9 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   GiNaC::exmap zero_inputs;
   for (const auto& u : model.inputs) zero_inputs[u.symbol] = 0;
   for (unsigned i = 0; i < n; ++i) {
-    for (unsigned j = 0; j < ni; ++j) t.B(i, j) = simplify(model.tau(i, 0).diff(as_symbol(model.inputs[j].symbol)));
+    for (unsigned j = 0; j < ni; ++j)
+      if (model.tau(i, 0).has(model.inputs[j].symbol))  // each robot's τ has its own inputs only
+        t.B(i, j) = simplify(model.tau(i, 0).diff(as_symbol(model.inputs[j].symbol)));
     t.tau0(i, 0) = simplify(model.tau(i, 0).subs(zero_inputs));
   }
   t.StB = simplify_matrix(d.S.transpose().mul(t.B));
@@ -132,21 +134,26 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   t.bs = diagonal_gain(model, "bs", d.Ds.cols(), errors);
   t.kp = diagonal_gain(model, "kp", nr, errors);
   t.kd = diagonal_gain(model, "kd", nr, errors);
+  // Which shape coordinates are angles: M, τ and As depend on them through sin and cos only. Only
+  // the nonzero entries can depend on anything, so they are listed once (a formation's M and As
+  // have a few per robot; the dense loops were cubic in the robots).
+  std::vector<ex> inertia_entries, force_entries, constraint_entries;
+  for (unsigned a = 0; a < n; ++a) {
+    for (unsigned b = 0; b < n; ++b)
+      if (!model.M(a, b).is_zero()) inertia_entries.push_back(model.M(a, b));
+    if (!model.tau(a, 0).is_zero()) force_entries.push_back(model.tau(a, 0));
+  }
+  for (unsigned a = 0; a < model.p(); ++a)
+    for (unsigned b = 0; b < ns; ++b)
+      if (!model.constraint_s(a, b).is_zero()) constraint_entries.push_back(model.constraint_s(a, b));
   for (unsigned i = 0; i < nr; ++i) {
     const ex x = model.r[i].symbol;
-    bool angle = true;
-    for (unsigned a = 0; a < n && angle; ++a) {
-      for (unsigned b = 0; b < n; ++b) angle &= enters_only_through_trig(model.M(a, b), x);
-      angle &= enters_only_through_trig(model.tau(a, 0), x);
-    }
-    for (unsigned a = 0; a < model.p() && angle; ++a)
-      for (unsigned b = 0; b < ns; ++b) angle &= enters_only_through_trig(model.constraint_s(a, b), x);
-    // A shape coordinate that nothing depends on (e.g. a free rotor) is not called an angle.
-    bool appears = false;
-    for (unsigned a = 0; a < n; ++a)
-      for (unsigned b = 0; b < n; ++b) appears |= model.M(a, b).has(x);
-    for (unsigned a = 0; a < model.p(); ++a)
-      for (unsigned b = 0; b < ns; ++b) appears |= model.constraint_s(a, b).has(x);
+    bool angle = true, appears = false;
+    for (const auto* entries : {&inertia_entries, &force_entries, &constraint_entries})
+      for (const ex& e : *entries) angle &= enters_only_through_trig(e, x);
+    // A shape coordinate that neither M nor As depends on (e.g. a free rotor) is not an angle.
+    for (const auto* entries : {&inertia_entries, &constraint_entries})
+      for (const ex& e : *entries) appears |= e.has(x);
     t.r_is_angle.push_back(angle && appears);
   }
   // The initial velocity must be admissible: q̇0 ∈ D(q0) = span S(q0) (eq. 6), at default parameters.
