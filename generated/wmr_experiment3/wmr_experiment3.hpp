@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 4
-#error "this file was generated for pcdgen runtime version 4; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 5
+#error "this file was generated for pcdgen runtime version 5; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
