@@ -29,13 +29,19 @@ struct MonteCarloRun {
   double t_stop = -1, error_s = 0, error_r = 0, peak_u_cmd = 0, limited_fraction = 0;
 };
 
-// Median, 90th percentile (nearest rank) and worst of a sample; all -1 for an empty one.
+// Median, 90th percentile (nearest rank) and worst of a sample; all -1 for an empty one. Values
+// that are not finite (a quantity the run could not establish, e.g. an error whose solve did not
+// converge) are left out, and counted.
 struct Distribution {
   double median = -1, p90 = -1, worst = -1;
+  int not_finite = 0;
 };
 
 inline Distribution distribution(std::vector<double> v) {
   Distribution d;
+  const auto finite_end = std::partition(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  d.not_finite = static_cast<int>(v.end() - finite_end);
+  v.erase(finite_end, v.end());
   if (v.empty()) return d;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();

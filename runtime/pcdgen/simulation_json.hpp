@@ -128,7 +128,9 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
 
 inline Json distribution_json(const std::vector<double>& values) {
   const Distribution d = distribution(values);
-  return {{"median", d.median}, {"p90", d.p90}, {"worst", d.worst}};
+  Json out = {{"median", d.median}, {"p90", d.p90}, {"worst", d.worst}};
+  if (d.not_finite > 0) out["not_finite"] = d.not_finite;  // runs left out: value not established
+  return out;
 }
 
 inline Json monte_carlo_run_json(const MonteCarloRun& r) {

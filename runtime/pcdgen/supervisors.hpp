@@ -5,6 +5,9 @@
 // switch to r_d once ϕs ≤ δo and κs ≤ ε1). Fixed capacity, allocation-free.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
+#include <cmath>
+#include <limits>
+
 #include "pcdgen/dynamics.hpp"
 #include "pcdgen/least_squares.hpp"
 #include "pcdgen/settings.hpp"
@@ -42,7 +45,8 @@ struct DistanceScratch {
 // dist(s, G_σ) for G_σ = {s : Ds(r_σ)ᵀ ∇ϕs(s) = 0} (eq. 26): the minimum-norm correction J⁺g,
 // g = Ds(r_σ)ᵀ∇ϕs(s), J = Ds(r_σ)ᵀ∇²ϕs(s), the distance to {x : g + J(x − s) = 0} (exact for a
 // quadratic ϕs, a first-order estimate otherwise). J is applied through the patterns of Ds and
-// ∇²ϕs, never formed (least_squares.hpp).
+// ∇²ϕs, never formed (least_squares.hpp). NaN when the solve did not converge: a distance that
+// was not established cannot justify a switch (Theorem 3's conditions 2 and (28)).
 template <class Model>
 double manifold_distance(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
                          const Vec<Model::nr>& r_sigma, DistanceScratch<Model>& z) noexcept {
@@ -64,12 +68,13 @@ double manifold_distance(const typename Model::Params& P, const typename Model::
     pattern_transpose_times(z.hess, Dy, x);
   };
   Vec<ns> x;
-  min_norm_least_squares<nu, ns>(J, J_transpose, g, x);
-  return x.norm();
+  const LeastSquaresResult solve = min_norm_least_squares<nu, ns>(J, J_transpose, g, x);
+  return solve.converged ? x.norm() : std::numeric_limits<double>::quiet_NaN();
 }
 
 // Distance of s from the minimisers of ϕs, ‖(∇²ϕs)⁺ ∇ϕs‖: for a quadratic ϕs this is exactly
-// ‖s − s_d‖, and for the formation potential (36) the formation error.
+// ‖s − s_d‖, and for the formation potential (36) the formation error. NaN when the solve did not
+// converge (the run summary then reports it as null, and no Monte Carlo run counts as a success).
 template <class Model>
 double potential_error(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
                        DistanceScratch<Model>& z) noexcept {
@@ -78,8 +83,8 @@ double potential_error(const typename Model::Params& P, const typename Model::Ga
   const auto H = [&](const Vec<ns>& x, Vec<ns>& y) { pattern_times(z.hess, x, y); };
   const auto H_transpose = [&](const Vec<ns>& y, Vec<ns>& x) { pattern_transpose_times(z.hess, y, x); };
   Vec<ns> x;
-  min_norm_least_squares<ns, ns>(H, H_transpose, z.grad, x);
-  return x.norm();
+  const LeastSquaresResult solve = min_norm_least_squares<ns, ns>(H, H_transpose, z.grad, x);
+  return solve.converged ? x.norm() : std::numeric_limits<double>::quiet_NaN();
 }
 
 template <class Model>
@@ -189,7 +194,7 @@ struct PbscSupervisor {
     e.slow = m.s_speed <= settings.eps_v;
     if (!e.slow || (settings.settle && !e.settled)) return;
     e.distance = manifold_distance<Model>(P, G, q, r_ref, scratch);
-    e.in_strip = e.distance <= settings.delta_m;
+    e.in_strip = e.distance <= settings.delta_m;  // false for NaN: not established
     if (!e.in_strip) return;
     // W(s, σ): the manifolds whose strips are at least D − 2δm away; the farthest is taken.
     int best = -1;
@@ -198,8 +203,9 @@ struct PbscSupervisor {
       if (k == sigma) continue;
       Vec<Model::nr> r;
       Model::switching_configuration(P, G, k, r);
-      const double strip =
-          std::max(0.0, manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q), scratch) - settings.delta_m);
+      const double distance = manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q), scratch);
+      if (!std::isfinite(distance)) continue;  // (28) not established for this σ'
+      const double strip = std::max(0.0, distance - settings.delta_m);
       if (strip >= settings.separation && strip > best_distance) best = k, best_distance = strip;
     }
     if (best < 0) {

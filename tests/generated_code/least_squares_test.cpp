@@ -73,6 +73,23 @@ TEST(MinNormLeastSquares, RightHandSideOrthogonalToTheRangeGivesZero) {
   EXPECT_EQ(x.norm(), 0.0);
 }
 
+// An iteration limit too small for the system is reported, not hidden: the supervisor then
+// treats the distance as not established.
+TEST(MinNormLeastSquares, ReportsWhenItDidNotConverge) {
+  std::mt19937 rng(5);
+  const Mat<5, 5> A = with_singular_values<5, 5>({3, 2, 1, 0.5, 0.25}, rng);
+  const Vec<5> b(1, -2, 0.5, 3, 1);
+  Vec<5> x;
+  const auto apply = [&](const Vec<5>& v, Vec<5>& y) { y = A * v; };
+  const auto apply_transpose = [&](const Vec<5>& y, Vec<5>& v) { v = A.transpose() * y; };
+  const auto limited = pcdgen::min_norm_least_squares<5, 5>(apply, apply_transpose, b, x, 1e-12, 2);
+  EXPECT_FALSE(limited.converged);
+  EXPECT_EQ(limited.iterations, 2);
+  const auto full = pcdgen::min_norm_least_squares<5, 5>(apply, apply_transpose, b, x);
+  EXPECT_TRUE(full.converged);
+  EXPECT_LE(full.iterations, 2 * 5 + 10);
+}
+
 using Coin = pcdgen_sys_vertical_coin::Model;
 
 TEST(SupervisorDistances, MatchTheClosedFormsOnTheCoin) {

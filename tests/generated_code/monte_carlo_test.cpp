@@ -4,6 +4,8 @@
 // angle fails; metres and radians are never added).
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <pcdgen/monte_carlo.hpp>
 
 #include "wmr_formation4/wmr_formation4.hpp"
@@ -20,6 +22,18 @@ TEST(MonteCarlo, DistributionIsMedianNinetiethPercentileAndWorst) {
   EXPECT_DOUBLE_EQ(d.p90, 9.0);  // nearest rank: the 9th of 10
   EXPECT_DOUBLE_EQ(d.worst, 10.0);
   EXPECT_EQ(pcdgen::distribution({}).median, -1.0);
+}
+
+// A value a run could not establish (NaN) is left out of the statistics and counted.
+TEST(MonteCarlo, DistributionLeavesOutValuesThatAreNotFinite) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const pcdgen::Distribution d = pcdgen::distribution({3, nan, 1, 2, nan});
+  EXPECT_EQ(d.not_finite, 2);
+  EXPECT_DOUBLE_EQ(d.median, 2.0);
+  EXPECT_DOUBLE_EQ(d.worst, 3.0);
+  const pcdgen::Distribution none = pcdgen::distribution({nan});
+  EXPECT_EQ(none.not_finite, 1);
+  EXPECT_EQ(none.median, -1.0);
 }
 
 TEST(MonteCarlo, InitialStatesStayInTheirBoxAndDifferPerRun) {
