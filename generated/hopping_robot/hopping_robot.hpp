@@ -56,7 +56,7 @@ struct Gains {
   };
 };
 
-// The nonzero entries of As, Ds, β, S, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state
+// The nonzero entries of As, Ds, β, S, Hs, Qs, Qsr, Qrs, Qr, Hr, B, ∂²ϕs/∂s² and SᵀB for every state
 // (exact zero tests at generation), row-major. The matrices below store these entries alone
 // (pcdgen::PatternMatrix), and the runtime's products run over them.
 struct Patterns {
@@ -72,6 +72,7 @@ struct Patterns {
   static constexpr std::array<pcdgen::Entry, 1> Hr = { { {0, 0} } };
   static constexpr std::array<pcdgen::Entry, 3> B = { { {0, 0}, {1, 0}, {2, 1} } };
   static constexpr std::array<pcdgen::Entry, 2> hess_phi = { { {0, 0}, {1, 1} } };
+  static constexpr std::array<pcdgen::Entry, 2> StB = { { {0, 0}, {1, 1} } };
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no
@@ -112,10 +113,12 @@ struct Model {
   static constexpr const auto& Hr_pattern = Patterns::Hr;
   static constexpr const auto& B_pattern = Patterns::B;
   static constexpr const auto& hess_phi_pattern = Patterns::hess_phi;
-  // As, B and ∂²ϕs/∂s², stored by their nonzeros as Kinematics and DynamicTerms are.
+  static constexpr const auto& StB_pattern = Patterns::StB;
+  // As, B, ∂²ϕs/∂s² and SᵀB, stored by their nonzeros as Kinematics and DynamicTerms are.
   using ConstraintMatrix = pcdgen::PatternMatrix<p, ns, Patterns::As>;
   using ActuationMatrix = pcdgen::PatternMatrix<n, ni, Patterns::B>;
   using PotentialHessian = pcdgen::PatternMatrix<ns, ns, Patterns::hess_phi>;
+  using AllocationMatrix = pcdgen::PatternMatrix<nv, ni, Patterns::StB>;  // SᵀB of eq. (12)
   using Params = pcdgen_sys_hopping_robot::Params;
   using Gains = pcdgen_sys_hopping_robot::Gains;
   using Kinematics = pcdgen_sys_hopping_robot::Kinematics;
@@ -230,19 +233,23 @@ struct Model {
   }
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
-  // potential_gradient() at (q, v) in one body, so each sin and cos is evaluated once: what one
+  // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what one
   // evaluation of the reduced dynamics (9)-(10) needs.
   static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                           [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
-                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV) noexcept {
+                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
+                          Vec<nv>& f0) noexcept {
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
     const double t0 = (q_l*q_l)*P.p_ml;
-    const double t1 = (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0;
+    const double t1 = P.p_Ib + t0;
+    const double t2 = (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0;
     dq.setZero();
     tau0.setZero();
     dV.setZero();
+    f0.setZero();
     k.Ds.values[0] = t0;
     k.Ds.values[1] = -P.p_Ib;
     k.S.values[0] = t0;
@@ -251,14 +258,16 @@ struct Model {
     dq(0) = (q_l*q_l)*P.p_ml*v0;
     dq(1) = -P.p_Ib*v0;
     dq(2) = v1;
-    d.Hs.values[0] = P.p_Ib*(P.p_Ib + t0)*(q_l*q_l)*P.p_ml;
+    d.Hs.values[0] = P.p_Ib*(q_l*q_l)*P.p_ml*t1;
     d.Qs.values[0] = P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v1;
     d.Hr.values[0] = P.p_ml;
-    d.Qsr.values[0] = t1;
-    d.Qrs.values[0] = -t1;
+    d.Qsr.values[0] = t2;
+    d.Qrs.values[0] = -t2;
     B.values[0] = 1.0;
     B.values[1] = -1.0;
     B.values[2] = 1.0;
+    StB.values[0] = t1;
+    StB.values[1] = 1.0;
   }
 
   // τ(q, u) = B(q) u + τ0(q).

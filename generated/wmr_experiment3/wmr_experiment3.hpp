@@ -66,7 +66,7 @@ struct Gains {
   };
 };
 
-// The nonzero entries of As, Ds, β, S, Hs, Qs, Qsr, Qrs, Qr, Hr, B and ∂²ϕs/∂s² for every state
+// The nonzero entries of As, Ds, β, S, Hs, Qs, Qsr, Qrs, Qr, Hr, B, ∂²ϕs/∂s² and SᵀB for every state
 // (exact zero tests at generation), row-major. The matrices below store these entries alone
 // (pcdgen::PatternMatrix), and the runtime's products run over them.
 struct Patterns {
@@ -82,6 +82,7 @@ struct Patterns {
   static constexpr std::array<pcdgen::Entry, 3> Hr = { { {0, 0}, {1, 1}, {2, 2} } };
   static constexpr std::array<pcdgen::Entry, 18> B = { { {0, 0}, {0, 1}, {1, 0}, {1, 1}, {2, 2}, {2, 3}, {3, 2}, {3, 3}, {4, 4}, {4, 5}, {5, 4}, {5, 5}, {6, 0}, {6, 1}, {7, 2}, {7, 3}, {8, 4}, {8, 5} } };
   static constexpr std::array<pcdgen::Entry, 18> hess_phi = { { {0, 0}, {0, 2}, {0, 4}, {1, 1}, {1, 3}, {1, 5}, {2, 0}, {2, 2}, {2, 4}, {3, 1}, {3, 3}, {3, 5}, {4, 0}, {4, 2}, {4, 4}, {5, 1}, {5, 3}, {5, 5} } };
+  static constexpr std::array<pcdgen::Entry, 12> StB = { { {0, 0}, {0, 1}, {1, 2}, {1, 3}, {2, 4}, {2, 5}, {3, 0}, {3, 1}, {4, 2}, {4, 3}, {5, 4}, {5, 5} } };
 };
 
 // Ds, β and S of eqs. (6)-(7), and the terms of eqs. (9)-(11), at one state: fixed size, no
@@ -122,10 +123,12 @@ struct Model {
   static constexpr const auto& Hr_pattern = Patterns::Hr;
   static constexpr const auto& B_pattern = Patterns::B;
   static constexpr const auto& hess_phi_pattern = Patterns::hess_phi;
-  // As, B and ∂²ϕs/∂s², stored by their nonzeros as Kinematics and DynamicTerms are.
+  static constexpr const auto& StB_pattern = Patterns::StB;
+  // As, B, ∂²ϕs/∂s² and SᵀB, stored by their nonzeros as Kinematics and DynamicTerms are.
   using ConstraintMatrix = pcdgen::PatternMatrix<p, ns, Patterns::As>;
   using ActuationMatrix = pcdgen::PatternMatrix<n, ni, Patterns::B>;
   using PotentialHessian = pcdgen::PatternMatrix<ns, ns, Patterns::hess_phi>;
+  using AllocationMatrix = pcdgen::PatternMatrix<nv, ni, Patterns::StB>;  // SᵀB of eq. (12)
   using Params = pcdgen_sys_wmr_experiment3::Params;
   using Gains = pcdgen_sys_wmr_experiment3::Gains;
   using Kinematics = pcdgen_sys_wmr_experiment3::Kinematics;
@@ -336,11 +339,13 @@ struct Model {
   }
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
-  // potential_gradient() at (q, v) in one body, so each sin and cos is evaluated once: what one
+  // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what one
   // evaluation of the reduced dynamics (9)-(10) needs.
   static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                           [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
-                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV) noexcept {
+                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
+                          Vec<nv>& f0) noexcept {
     const double q_theta1 = q(6);
     const double q_theta2 = q(7);
     const double q_theta3 = q(8);
@@ -371,6 +376,7 @@ struct Model {
     dq.setZero();
     tau0.setZero();
     dV.setZero();
+    f0.setZero();
     k.Ds.values[0] = t0;
     k.Ds.values[1] = t1;
     k.Ds.values[2] = t2;
@@ -425,6 +431,18 @@ struct Model {
     B.values[15] = -t16;
     B.values[16] = t17;
     B.values[17] = -t17;
+    StB.values[0] = 1.0/P.p_rw;
+    StB.values[1] = 1.0/P.p_rw;
+    StB.values[2] = 1.0/P.p_rw;
+    StB.values[3] = 1.0/P.p_rw;
+    StB.values[4] = 1.0/P.p_rw;
+    StB.values[5] = 1.0/P.p_rw;
+    StB.values[6] = t15;
+    StB.values[7] = -t15;
+    StB.values[8] = t16;
+    StB.values[9] = -t16;
+    StB.values[10] = t17;
+    StB.values[11] = -t17;
   }
 
   // τ(q, u) = B(q) u + τ0(q).

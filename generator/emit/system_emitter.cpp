@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 #include "emit/allocation.hpp"
 #include "emit/function_body.hpp"
@@ -89,10 +90,16 @@ struct StoredPatterns {
                  {"Qr", &d.Qr},
                  {"Hr", &d.Hr},
                  {"B", &c.B},
-                 {"hess_phi", &c.hess_phi}} {
+                 {"hess_phi", &c.hess_phi},
+                 {"StB", &c.StB}} {
     for (const auto& [name, m] : matrices) of[name] = pattern_of(*m);
   }
   const Pattern& operator[](const std::string& name) const { return of.at(name); }
+  const matrix& matrix_named(const std::string& name) const {
+    for (const auto& entry : matrices)
+      if (entry.first == name) return *entry.second;
+    throw std::logic_error("no stored matrix named " + name);
+  }
 };
 
 FunctionBody body_with(const Names& names, bool velocities) {
@@ -328,8 +335,8 @@ void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
 
 // Everything the reduced dynamics needs at one state (q, v) as one body, so that the common
 // subexpressions of all of it, above all each angle's sin and cos, are evaluated once:
-// Kinematics, q̇ = S v (eq. 6), the DynamicTerms at that q̇ (q̇ substituted symbolically), B, τ0
-// and ∂V/∂q.
+// Kinematics, q̇ = S v (eq. 6), the DynamicTerms at that q̇ (q̇ substituted symbolically), B, τ0,
+// ∂V/∂q, SᵀB and Sᵀ(τ0 − ∂V/∂q).
 std::string state_terms_body(const Names& names, const Model& model, const Decomposition& d, const ControlTerms& c,
                              const StoredPatterns& patterns) {
   FunctionBody b = body_with(names, false);
@@ -366,6 +373,12 @@ std::string state_terms_body(const Names& names, const Model& model, const Decom
   stored("B", "B", c.B, false);
   assign_matrix(b, "tau0", c.tau0);
   assign_matrix(b, "dV", c.grad_V);
+  // The projected forces of eq. (12), Sᵀτ = (SᵀB) u + Sᵀ(τ0 − ∂V/∂q): what eqs. (9)-(10) and the
+  // allocation use, without forming τ in R^n.
+  stored("StB", "StB", c.StB, false);
+  matrix f0(nv, 1);
+  for (const auto& [i, j] : patterns["S"]) f0(j, 0) += d.S(i, j) * (c.tau0(i, 0) - c.grad_V(i, 0));
+  assign_matrix(b, "f0", f0);
   return b.render();
 }
 
@@ -383,11 +396,7 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
   auto emit_pattern_body = [&](const std::string& key, bool velocities, const PatternOutputs& stored,
                                const Outputs& dense = {}) {
     FunctionBody b = body_with(names, velocities);
-    for (const auto& [target, name] : stored) {
-      const auto it = std::find_if(patterns.matrices.begin(), patterns.matrices.end(),
-                                   [&](const auto& entry) { return entry.first == name; });
-      assign_pattern(b, target, *it->second, patterns[name]);
-    }
+    for (const auto& [target, name] : stored) assign_pattern(b, target, patterns.matrix_named(name), patterns[name]);
     for (const auto& [target, m] : dense) assign_matrix(b, target, *m);
     h.set(key, b.render());
   };

@@ -69,9 +69,7 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, const
   Vec<Model::nv> rhs;
   rhs.template head<Model::nu>() = out.us;
   rhs.template tail<Model::nr>() = out.ur;
-  Vec<Model::nv> known;
-  pattern_transpose_times(w.kin.S, Vec<Model::n>(w.tau0 - w.dV), known);
-  rhs -= known;
+  rhs -= w.f0;  // Sᵀ(τ0 − ∂V/∂q)
   if constexpr (Model::allocation_by_blocks) {
     // Generated block inverses: the singularity test is |det| against the Hadamard bound.
     Vec<Model::allocation_blocks> det, bound;
@@ -83,7 +81,7 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, const
       }
     return out.u.allFinite() ? status_ok : status_non_finite;
   }
-  const Mat<Model::nv, Model::ni> StB = w.kin.S.dense().transpose().lazyProduct(w.B.dense());
+  const Mat<Model::nv, Model::ni> StB = w.StB.dense();
   if constexpr (Model::nv == Model::ni) {
     // Square (the usual case: as many inputs as admissible velocities): LU with partial
     // pivoting; a pivot tiny against the largest one means SᵀB is (nearly) singular.

@@ -14,7 +14,9 @@ struct Workspace {
   typename Model::Kinematics kin;
   typename Model::DynamicTerms terms;
   typename Model::ActuationMatrix B;
-  Vec<Model::n> tau0, dV, dq, tau;
+  Vec<Model::n> tau0, dV, dq;
+  typename Model::AllocationMatrix StB;  // SᵀB
+  Vec<Model::nv> f0;                     // Sᵀ(τ0 − ∂V/∂q)
 };
 
 // Relative pivot threshold below which Hs or Hr count as singular.
@@ -49,12 +51,12 @@ unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, Vec<N
 }
 
 // Evaluates every term of the dynamics at (q, v) into w: kinematics, q̇ = S v (in w.dq), the
-// dynamic terms, B, τ0 and ∂V/∂q, with the generated state_terms(), which shares each sin and
-// cos among all of them.
+// dynamic terms, B, τ0, ∂V/∂q, SᵀB and Sᵀ(τ0 − ∂V/∂q), with the generated state_terms(), which
+// shares each sin and cos among all of them.
 template <class Model>
 void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                     Workspace<Model>& w) noexcept {
-  Model::state_terms(P, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV);
+  Model::state_terms(P, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV, w.StB, w.f0);
 }
 
 // v̇ from diag(Hs, Hr) v̇ = [us; ur] − Q v, eqs. (9)-(10), with the terms already in w; q̇ = S v.
@@ -89,10 +91,9 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
 template <class Model>
 unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
-  pattern_times(w.B, u, w.tau);
-  w.tau += w.tau0 - w.dV;
-  Vec<Model::nv> f;
-  pattern_transpose_times(w.kin.S, w.tau, f);
+  Vec<Model::nv> f;  // Sᵀτ = SᵀB u + Sᵀ(τ0 − ∂V/∂q), eq. (12)
+  pattern_times(w.StB, u, f);
+  f += w.f0;
   return accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w, dq, dv);
 }
 

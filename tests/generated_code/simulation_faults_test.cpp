@@ -40,8 +40,8 @@ struct PoisonedState : Coin {
   }
   static void state_terms(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v, Kinematics& k,
                           pcdgen::Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, pcdgen::Vec<n>& tau0,
-                          pcdgen::Vec<n>& dV) noexcept {
-    Coin::state_terms(P, q, v, k, dq, d, B, tau0, dV);
+                          pcdgen::Vec<n>& dV, AllocationMatrix& StB, pcdgen::Vec<nv>& f0) noexcept {
+    Coin::state_terms(P, q, v, k, dq, d, B, tau0, dV, StB, f0);
     if (q(0) < 0.5) {
       k.S.values[decltype(k.S)::index(0, 0)] = nan;
       dq(0) = nan;

@@ -92,7 +92,7 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
     Vec<n> dq;
     Vec<nv> dv;
     ASSERT_EQ(pcdgen::reduced_dynamics<Model>(rs.P, q, v, u, dq, dv, w), pcdgen::status_ok);
-    const Vec<n> tau = w.tau;  // B u + τ0 − ∂V/∂q, as applied
+    const Vec<n> tau = w.B.dense() * u + w.tau0 - w.dV;  // B u + τ0 − ∂V/∂q, as applied
     auto kinematics = [&](const Vec<n>& x, Mat<n, nv>& S) {
       Model::Kinematics k;
       Model::kinematics(rs.P, x, k);
