@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -353,29 +352,26 @@ std::string state_terms_body(const Names& names, const Model& model, const Decom
     const NamedSymbol& velocity = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
     at_dq[velocity.symbol] = dq(i, 0);
   }
-  const auto stored = [&](const std::string& target, const std::string& name, const matrix& m, bool substitute) {
+  // A stored matrix by its pattern; the dynamic terms with q̇ = S v substituted.
+  const auto stored = [&](const std::string& target, const std::string& name, bool at_S_v = false) {
     const Pattern& pattern = patterns[name];
+    const matrix& m = patterns.matrix_named(name);
     for (std::size_t k = 0; k < pattern.size(); ++k) {
       const ex e = m(pattern[k].first, pattern[k].second);
-      b.outputs.push_back({fmt::format("{}.values[{}]", target, k), substitute ? e.subs(at_dq) : e});
+      b.outputs.push_back({fmt::format("{}.values[{}]", target, k), at_S_v ? e.subs(at_dq) : e});
     }
   };
-  stored("k.Ds", "Ds", d.Ds, false);
-  stored("k.beta", "beta", d.beta, false);
-  stored("k.S", "S", d.S, false);
+  stored("k.Ds", "Ds");
+  stored("k.beta", "beta");
+  stored("k.S", "S");
   assign_matrix(b, "dq", dq);
-  stored("d.Hs", "Hs", d.Hs, true);
-  stored("d.Qs", "Qs", d.Qs, true);
-  stored("d.Hr", "Hr", d.Hr, true);
-  stored("d.Qr", "Qr", d.Qr, true);
-  stored("d.Qsr", "Qsr", d.Qsr, true);
-  stored("d.Qrs", "Qrs", d.Qrs, true);
-  stored("B", "B", c.B, false);
+  for (const char* term : {"Hs", "Qs", "Hr", "Qr", "Qsr", "Qrs"}) stored(std::string("d.") + term, term, true);
+  stored("B", "B");
   assign_matrix(b, "tau0", c.tau0);
   assign_matrix(b, "dV", c.grad_V);
   // The projected forces of eq. (12), Sᵀτ = (SᵀB) u + Sᵀ(τ0 − ∂V/∂q): what eqs. (9)-(10) and the
   // allocation use, without forming τ in R^n.
-  stored("StB", "StB", c.StB, false);
+  stored("StB", "StB");
   matrix f0(nv, 1);
   for (const auto& [i, j] : patterns["S"]) f0(j, 0) += d.S(i, j) * (c.tau0(i, 0) - c.grad_V(i, 0));
   assign_matrix(b, "f0", f0);
