@@ -102,20 +102,6 @@ struct Model {
   static constexpr bool geometric_phase_free = true;  // Lemma 1 held at generation
   // Hs, Hr diagonal for every state (exact zero test at generation): solved entry by entry.
   static constexpr bool Hs_diagonal = true, Hr_diagonal = true;
-  // The patterns by name, for the runtime's products (Patterns above).
-  static constexpr const auto& As_pattern = Patterns::As;
-  static constexpr const auto& Ds_pattern = Patterns::Ds;
-  static constexpr const auto& beta_pattern = Patterns::beta;
-  static constexpr const auto& S_pattern = Patterns::S;
-  static constexpr const auto& Hs_pattern = Patterns::Hs;
-  static constexpr const auto& Qs_pattern = Patterns::Qs;
-  static constexpr const auto& Qsr_pattern = Patterns::Qsr;
-  static constexpr const auto& Qrs_pattern = Patterns::Qrs;
-  static constexpr const auto& Qr_pattern = Patterns::Qr;
-  static constexpr const auto& Hr_pattern = Patterns::Hr;
-  static constexpr const auto& B_pattern = Patterns::B;
-  static constexpr const auto& hess_phi_pattern = Patterns::hess_phi;
-  static constexpr const auto& StB_pattern = Patterns::StB;
   // As, B, ∂²ϕs/∂s² and SᵀB, stored by their nonzeros as Kinematics and DynamicTerms are.
   using ConstraintMatrix = pcdgen::PatternMatrix<p, ns, Patterns::As>;
   using ActuationMatrix = pcdgen::PatternMatrix<n, ni, Patterns::B>;

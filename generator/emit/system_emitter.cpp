@@ -66,11 +66,14 @@ Pattern pattern_of(const matrix& m) {
   return out;
 }
 
-// A PatternMatrix output: target.values[k] = m(pattern[k]). Every value is written, so the
-// target needs no zeroing.
-void assign_pattern(FunctionBody& body, const std::string& target, const matrix& m, const Pattern& pattern) {
-  for (std::size_t k = 0; k < pattern.size(); ++k)
-    body.outputs.push_back({fmt::format("{}.values[{}]", target, k), m(pattern[k].first, pattern[k].second)});
+// A PatternMatrix output: target.values[k] = m(pattern[k]), with `at` substituted when given.
+// Every value is written, so the target needs no zeroing.
+void assign_pattern(FunctionBody& body, const std::string& target, const matrix& m, const Pattern& pattern,
+                    const GiNaC::exmap* at = nullptr) {
+  for (std::size_t k = 0; k < pattern.size(); ++k) {
+    const ex e = m(pattern[k].first, pattern[k].second);
+    body.outputs.push_back({fmt::format("{}.values[{}]", target, k), at ? e.subs(*at) : e});
+  }
 }
 
 // The matrices the generated header stores by their patterns, by the name the header gives them.
@@ -354,12 +357,7 @@ std::string state_terms_body(const Names& names, const Model& model, const Decom
   }
   // A stored matrix by its pattern; the dynamic terms with q̇ = S v substituted.
   const auto stored = [&](const std::string& target, const std::string& name, bool at_S_v = false) {
-    const Pattern& pattern = patterns[name];
-    const matrix& m = patterns.matrix_named(name);
-    for (std::size_t k = 0; k < pattern.size(); ++k) {
-      const ex e = m(pattern[k].first, pattern[k].second);
-      b.outputs.push_back({fmt::format("{}.values[{}]", target, k), at_S_v ? e.subs(at_dq) : e});
-    }
+    assign_pattern(b, target, patterns.matrix_named(name), patterns[name], at_S_v ? &at_dq : nullptr);
   };
   stored("k.Ds", "Ds");
   stored("k.beta", "beta");

@@ -64,8 +64,6 @@ struct Entry {
 template <int R, int C, const auto& Pattern>
 struct PatternMatrix {
   static constexpr int rows = R, cols = C;
-  static constexpr const auto& pattern = Pattern;
-  static constexpr std::size_t nonzeros = Pattern.size();
   std::array<double, Pattern.size()> values{};
 
   // The position of (i, j) in the pattern, or -1 for a structural zero.
