@@ -220,8 +220,8 @@ struct Model {
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
   // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
-  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what one
-  // evaluation of the reduced dynamics (9)-(10) needs.
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what the
+  // control step needs.
   static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                           [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
                           ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
@@ -254,6 +254,63 @@ struct Model {
     B.values[2] = 1.0;
     StB.values[0] = t1;
     StB.values[1] = 1.0;
+  }
+
+  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u: q̇ = S v, the
+  // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), in one
+  // body (an RK4 stage reads neither the kinematics nor SᵀB).
+  static void stage_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                          DynamicTerms& d, Vec<nv>& f) noexcept {
+    const double q_l = q(2);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double u0 = u(0);
+    const double u1 = u(1);
+    const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
+    const double t1 = (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0;
+    dq.setZero();
+    f.setZero();
+    dq(0) = (q_l*q_l)*P.p_ml*v0;
+    dq(1) = -P.p_Ib*v0;
+    dq(2) = v1;
+    d.Hs.values[0] = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
+    d.Qs.values[0] = P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v1;
+    d.Hr.values[0] = P.p_ml;
+    d.Qsr.values[0] = t1;
+    d.Qrs.values[0] = -t1;
+    f(0) = t0*u0;
+    f(1) = u1;
+  }
+
+  // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
+  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (SᵀB u + known · Sᵀ(τ0 − ∂V/∂q) + g − Q v), eqs. (9)-(10), in
+  // one body, for inputs u and an added projected force g (known = 1, g = 0 for the plant; u = 0,
+  // known = 0 and g = [us; ur] for given projected controls, eq. 12), with the pivots for the
+  // runtime's singularity test.
+  static constexpr bool diagonal_inertia = true;
+  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
+                                [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,
+                                Vec<nv>& dv, Vec<nv>& pivots) noexcept {
+    const double q_l = q(2);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double u0 = u(0);
+    const double u1 = u(1);
+    const double g0 = g(0);
+    const double g1 = g(1);
+    const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
+    dq.setZero();
+    pivots.setZero();
+    dv.setZero();
+    dq(0) = (q_l*q_l)*P.p_ml*v0;
+    dq(1) = -P.p_Ib*v0;
+    dq(2) = v1;
+    pivots(0) = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
+    pivots(1) = P.p_ml;
+    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0 - t0*u0)/(P.p_Ib*(q_l*q_l)*P.p_ml*t0));
+    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1 + u1)/P.p_ml;
   }
 
   // τ(q, u) = B(q) u + τ0(q).

@@ -326,8 +326,8 @@ struct Model {
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
   // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
-  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what one
-  // evaluation of the reduced dynamics (9)-(10) needs.
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what the
+  // control step needs.
   static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                           [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
                           ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
@@ -429,6 +429,133 @@ struct Model {
     StB.values[9] = -t16;
     StB.values[10] = t17;
     StB.values[11] = -t17;
+  }
+
+  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u: q̇ = S v, the
+  // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), in one
+  // body (an RK4 stage reads neither the kinematics nor SᵀB).
+  static void stage_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                          DynamicTerms& d, Vec<nv>& f) noexcept {
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double v2 = v(2);
+    const double v3 = v(3);
+    const double v4 = v(4);
+    const double v5 = v(5);
+    const double u0 = u(0);
+    const double u1 = u(1);
+    const double u2 = u(2);
+    const double u3 = u(3);
+    const double u4 = u(4);
+    const double u5 = u(5);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = std::sin(q_theta1);
+    const double t2 = std::cos(q_theta2);
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta3);
+    const double t5 = std::sin(q_theta3);
+    const double t6 = P.p_d1*P.p_m1*v3;
+    const double t7 = P.p_d2*P.p_m2*v4;
+    const double t8 = P.p_d3*P.p_m3*v5;
+    dq.setZero();
+    f.setZero();
+    dq(0) = t0*v0;
+    dq(1) = t1*v0;
+    dq(2) = t2*v1;
+    dq(3) = t3*v1;
+    dq(4) = t4*v2;
+    dq(5) = t5*v2;
+    dq(6) = v3;
+    dq(7) = v4;
+    dq(8) = v5;
+    d.Hs.values[0] = P.p_m1;
+    d.Hs.values[1] = P.p_m2;
+    d.Hs.values[2] = P.p_m3;
+    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    d.Qsr.values[0] = -t6;
+    d.Qsr.values[1] = -t7;
+    d.Qsr.values[2] = -t8;
+    d.Qrs.values[0] = t6;
+    d.Qrs.values[1] = t7;
+    d.Qrs.values[2] = t8;
+    f(0) = (u0 + u1)/P.p_rw;
+    f(1) = (u2 + u3)/P.p_rw;
+    f(2) = (u4 + u5)/P.p_rw;
+    f(3) = P.p_c1*(u0 - u1)/P.p_rw;
+    f(4) = P.p_c2*(u2 - u3)/P.p_rw;
+    f(5) = P.p_c3*(u4 - u5)/P.p_rw;
+  }
+
+  // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
+  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (SᵀB u + known · Sᵀ(τ0 − ∂V/∂q) + g − Q v), eqs. (9)-(10), in
+  // one body, for inputs u and an added projected force g (known = 1, g = 0 for the plant; u = 0,
+  // known = 0 and g = [us; ur] for given projected controls, eq. 12), with the pivots for the
+  // runtime's singularity test.
+  static constexpr bool diagonal_inertia = true;
+  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
+                                [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,
+                                Vec<nv>& dv, Vec<nv>& pivots) noexcept {
+    const double q_theta1 = q(6);
+    const double q_theta2 = q(7);
+    const double q_theta3 = q(8);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double v2 = v(2);
+    const double v3 = v(3);
+    const double v4 = v(4);
+    const double v5 = v(5);
+    const double u0 = u(0);
+    const double u1 = u(1);
+    const double u2 = u(2);
+    const double u3 = u(3);
+    const double u4 = u(4);
+    const double u5 = u(5);
+    const double g0 = g(0);
+    const double g1 = g(1);
+    const double g2 = g(2);
+    const double g3 = g(3);
+    const double g4 = g(4);
+    const double g5 = g(5);
+    const double t0 = std::cos(q_theta1);
+    const double t1 = std::sin(q_theta1);
+    const double t2 = std::cos(q_theta2);
+    const double t3 = std::sin(q_theta2);
+    const double t4 = std::cos(q_theta3);
+    const double t5 = std::sin(q_theta3);
+    const double t6 = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    const double t7 = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    const double t8 = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    dq.setZero();
+    pivots.setZero();
+    dv.setZero();
+    dq(0) = t0*v0;
+    dq(1) = t1*v0;
+    dq(2) = t2*v1;
+    dq(3) = t3*v1;
+    dq(4) = t4*v2;
+    dq(5) = t5*v2;
+    dq(6) = v3;
+    dq(7) = v4;
+    dq(8) = v5;
+    pivots(0) = P.p_m1;
+    pivots(1) = P.p_m2;
+    pivots(2) = P.p_m3;
+    pivots(3) = t6;
+    pivots(4) = t7;
+    pivots(5) = t8;
+    dv(0) = (P.p_d1*P.p_m1*(v3*v3) + g0 + (u0 + u1)/P.p_rw)/P.p_m1;
+    dv(1) = (P.p_d2*P.p_m2*(v4*v4) + g1 + (u2 + u3)/P.p_rw)/P.p_m2;
+    dv(2) = (P.p_d3*P.p_m3*(v5*v5) + g2 + (u4 + u5)/P.p_rw)/P.p_m3;
+    dv(3) = (P.p_c1*(u0 - u1)/P.p_rw - P.p_d1*P.p_m1*v0*v3 + g3)/t6;
+    dv(4) = (P.p_c2*(u2 - u3)/P.p_rw - P.p_d2*P.p_m2*v1*v4 + g4)/t7;
+    dv(5) = (P.p_c3*(u4 - u5)/P.p_rw - P.p_d3*P.p_m3*v2*v5 + g5)/t8;
   }
 
   // τ(q, u) = B(q) u + τ0(q).

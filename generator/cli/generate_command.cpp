@@ -11,7 +11,8 @@ namespace pcdgen::cli {
 namespace {
 struct GenerateOptions {
   std::string spec, out, expect_system;
-  bool allow_geometric_phase = false, quiet = false, factorised_allocation = false, allow_degenerate_basis = false;
+  bool allow_geometric_phase = false, quiet = false, allow_degenerate_basis = false;
+  EmitChoices choices;
 };
 }  // namespace
 
@@ -27,14 +28,17 @@ std::function<int()> add_generate(CLI::App& app) {
                 "generate even when Ds is not proved a basis wherever As has full row rank on the bounds");
   cmd->add_option("--expect-system", o->expect_system,
                   "fail unless the spec's system name is this (build integration)");
-  cmd->add_flag("--factorised-allocation", o->factorised_allocation,
+  cmd->add_flag("--factorised-allocation", o->choices.factorised_allocation,
                 "solve the allocation SᵀB u = rhs by LU/SVD at run time even where SᵀB splits into small "
                 "blocks that are inverted at generation");
+  cmd->add_flag("--solved-dynamics", o->choices.solved_dynamics,
+                "solve diag(Hs, Hr) v̇ = Sᵀτ − Q v at run time even where Hs and Hr are diagonal and the "
+                "accelerations are generated in one body");
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const Generated g =
-        generate_system(o->spec, o->allow_geometric_phase, o->factorised_allocation, o->allow_degenerate_basis);
+        generate_system(o->spec, o->allow_geometric_phase, o->choices, o->allow_degenerate_basis);
     if (!o->expect_system.empty() && g.model.system != o->expect_system)
       throw SpecError({o->spec, 0, 0}, "the spec's system is '" + g.model.system + "', but the build expects '" +
                                            o->expect_system + "' (pcdgen_add_system(... SYSTEM name))");

@@ -40,7 +40,7 @@ std::optional<ThresholdDerivation> pbsc_thresholds(const Model& model, const Dec
 
 }  // namespace
 
-Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, bool factorised_allocation,
+Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, const EmitChoices& choices,
                           bool allow_degenerate_basis) {
   FrontHalfOptions front_options;
   front_options.allow_geometric_phase = allow_geometric_phase;
@@ -59,7 +59,7 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
   g.spec_hash = front.spec.content_hash;  // of the bytes that were parsed (the spec is read once)
   const budget::Phase phase("emission");
   // The stamp names the spec by file name only, so output does not depend on the working directory.
-  const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, factorised_allocation};
+  const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, choices};
   g.files = emit_system(g.model, g.decomposition, g.control, options);
   return g;
 }

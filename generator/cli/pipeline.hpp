@@ -6,6 +6,7 @@
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
 #include "emit/output.hpp"
+#include "emit/system_emitter.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen::cli {
@@ -19,6 +20,6 @@ struct Generated {
 };
 
 Generated generate_system(const std::string& spec_path, bool allow_geometric_phase = false,
-                          bool factorised_allocation = false, bool allow_degenerate_basis = false);
+                          const EmitChoices& choices = {}, bool allow_degenerate_basis = false);
 
 }  // namespace pcdgen::cli

@@ -20,5 +20,9 @@ inline std::string coordinate_local(const std::string& name) { return "q_" + nam
 inline std::string velocity_local(const std::string& name) { return "dq_" + name; }   // dq_dtheta = dq(3)
 // The entries of v = [νs; ṙ] are not spec names: generated locals, v0 = v(0), like t0.
 inline std::string admissible_velocity_local(unsigned i) { return "v" + std::to_string(i); }
+// The entries of the input vector u, likewise: u0 = u(0).
+inline std::string input_local(unsigned i) { return "u" + std::to_string(i); }
+// And of a given projected force g (eq. 12) added to Sᵀτ: g0 = g(0).
+inline std::string projected_force_local(unsigned i) { return "g" + std::to_string(i); }
 
 }  // namespace pcdgen

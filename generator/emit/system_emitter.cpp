@@ -335,45 +335,125 @@ void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
   h.set("realism", realism_value(model.simulation.realism));
 }
 
-// Everything the reduced dynamics needs at one state (q, v) as one body, so that the common
+// A body evaluated at a state (q, v): v bound to the locals v0, v1, ..., q̇ = S v (eq. 6), and the
+// substitution of that q̇ for the velocity symbols, so the dynamic terms are written at it.
+struct StateBody {
+  FunctionBody b;
+  std::vector<GiNaC::symbol> v;
+  matrix dq;
+  GiNaC::exmap at_dq;
+};
+
+StateBody state_body(const Names& names, const Model& model, const Decomposition& d, const StoredPatterns& patterns) {
+  StateBody s{body_with(names, false), {}, matrix(model.n(), 1), {}};
+  for (unsigned j = 0; j < d.S.cols(); ++j) {
+    s.v.emplace_back(admissible_velocity_local(j));
+    s.b.inputs.push_back({s.v.back(), admissible_velocity_local(j), fmt::format("v({})", j)});
+  }
+  for (const auto& [i, j] : patterns["S"]) s.dq(i, 0) += d.S(i, j) * s.v[j];
+  for (unsigned i = 0; i < model.n(); ++i) {
+    const NamedSymbol& velocity = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
+    s.at_dq[velocity.symbol] = s.dq(i, 0);
+  }
+  return s;
+}
+
+// Sᵀ(τ0 − ∂V/∂q): the known part of the projected forces of eq. (12).
+matrix projected_known_forces(const Decomposition& d, const ControlTerms& c, const StoredPatterns& patterns) {
+  matrix f0(d.S.cols(), 1);
+  for (const auto& [i, j] : patterns["S"]) f0(j, 0) += d.S(i, j) * (c.tau0(i, 0) - c.grad_V(i, 0));
+  return f0;
+}
+
+// The projected forces Sᵀτ = (SᵀB) u + w Sᵀ(τ0 − ∂V/∂q) of eq. (12) for the inputs u, bound in b as
+// u0, u1, ..., with the known forces weighted by w: one expression per admissible velocity.
+matrix projected_forces(FunctionBody& b, const Decomposition& d, const ControlTerms& c, const StoredPatterns& patterns,
+                        const GiNaC::ex& known_weight = 1) {
+  std::vector<GiNaC::symbol> u;
+  for (unsigned k = 0; k < c.StB.cols(); ++k) {
+    u.emplace_back(input_local(k));
+    b.inputs.push_back({u.back(), input_local(k), fmt::format("u({})", k)});
+  }
+  matrix f = projected_known_forces(d, c, patterns).mul_scalar(known_weight);
+  for (const auto& [j, k] : patterns["StB"]) f(j, 0) += c.StB(j, k) * u[k];
+  // u0/rw + u1/rw → (u0 + u1)/rw: one division per force, not one per input.
+  for (unsigned j = 0; j < f.rows(); ++j) f(j, 0) = GiNaC::collect_common_factors(f(j, 0));
+  return f;
+}
+
+constexpr std::array<const char*, 6> dynamic_term_names{"Hs", "Qs", "Hr", "Qr", "Qsr", "Qrs"};
+
+// Everything the control step needs at one state (q, v) as one body, so that the common
 // subexpressions of all of it, above all each angle's sin and cos, are evaluated once:
 // Kinematics, q̇ = S v (eq. 6), the DynamicTerms at that q̇ (q̇ substituted symbolically), B, τ0,
 // ∂V/∂q, SᵀB and Sᵀ(τ0 − ∂V/∂q).
 std::string state_terms_body(const Names& names, const Model& model, const Decomposition& d, const ControlTerms& c,
                              const StoredPatterns& patterns) {
-  FunctionBody b = body_with(names, false);
-  const unsigned n = model.n(), nv = d.S.cols();
-  std::vector<GiNaC::symbol> v;
-  for (unsigned j = 0; j < nv; ++j) {
-    v.emplace_back(admissible_velocity_local(j));
-    b.inputs.push_back({v.back(), admissible_velocity_local(j), fmt::format("v({})", j)});
-  }
-  matrix dq(n, 1);
-  for (const auto& [i, j] : patterns["S"]) dq(i, 0) += d.S(i, j) * v[j];
-  GiNaC::exmap at_dq;
-  for (unsigned i = 0; i < n; ++i) {
-    const NamedSymbol& velocity = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
-    at_dq[velocity.symbol] = dq(i, 0);
-  }
+  StateBody s = state_body(names, model, d, patterns);
   // A stored matrix by its pattern; the dynamic terms with q̇ = S v substituted.
   const auto stored = [&](const std::string& target, const std::string& name, bool at_S_v = false) {
-    assign_pattern(b, target, patterns.matrix_named(name), patterns[name], at_S_v ? &at_dq : nullptr);
+    assign_pattern(s.b, target, patterns.matrix_named(name), patterns[name], at_S_v ? &s.at_dq : nullptr);
   };
   stored("k.Ds", "Ds");
   stored("k.beta", "beta");
   stored("k.S", "S");
-  assign_matrix(b, "dq", dq);
-  for (const char* term : {"Hs", "Qs", "Hr", "Qr", "Qsr", "Qrs"}) stored(std::string("d.") + term, term, true);
+  assign_matrix(s.b, "dq", s.dq);
+  for (const char* term : dynamic_term_names) stored(std::string("d.") + term, term, true);
   stored("B", "B");
-  assign_matrix(b, "tau0", c.tau0);
-  assign_matrix(b, "dV", c.grad_V);
+  assign_matrix(s.b, "tau0", c.tau0);
+  assign_matrix(s.b, "dV", c.grad_V);
   // The projected forces of eq. (12), Sᵀτ = (SᵀB) u + Sᵀ(τ0 − ∂V/∂q): what eqs. (9)-(10) and the
   // allocation use, without forming τ in R^n.
   stored("StB", "StB");
-  matrix f0(nv, 1);
-  for (const auto& [i, j] : patterns["S"]) f0(j, 0) += d.S(i, j) * (c.tau0(i, 0) - c.grad_V(i, 0));
-  assign_matrix(b, "f0", f0);
-  return b.render();
+  assign_matrix(s.b, "f0", projected_known_forces(d, c, patterns));
+  return s.b.render();
+}
+
+// What one RK4 stage needs at (q, v) under inputs u held over the step: q̇ = S v, the DynamicTerms
+// at it and the projected forces Sᵀτ = (SᵀB) u + Sᵀ(τ0 − ∂V/∂q) of eq. (12) as one expression per
+// admissible velocity. Neither the kinematics nor SᵀB are stored: no stage reads them.
+std::string stage_terms_body(const Names& names, const Model& model, const Decomposition& d, const ControlTerms& c,
+                             const StoredPatterns& patterns) {
+  StateBody s = state_body(names, model, d, patterns);
+  assign_matrix(s.b, "dq", s.dq);
+  for (const char* term : dynamic_term_names)
+    assign_pattern(s.b, std::string("d.") + term, patterns.matrix_named(term), patterns[term], &s.at_dq);
+  assign_matrix(s.b, "f", projected_forces(s.b, d, c, patterns));
+  return s.b.render();
+}
+
+// Hs, Hr diagonal (known at generation) and the body has v̇ itself: with q̇ = S v substituted,
+// v̇_i = (f_i + g_i − (Q v)_i) / H_ii, eqs. (9)-(10), for the forces f of inputs u and a given
+// projected force g; the pivots H_ii go out for the runtime's singularity test. One pass, nothing
+// stored between the dynamic terms and the accelerations: what the hand-written form does.
+std::string diagonal_dynamics_body(const Names& names, const Model& model, const Decomposition& d,
+                                   const ControlTerms& c, const StoredPatterns& patterns) {
+  StateBody s = state_body(names, model, d, patterns);
+  assign_matrix(s.b, "dq", s.dq);
+  const unsigned nu = d.Hs.rows(), nv = d.S.cols();
+  matrix Qv(nv, 1);  // [Qs Qsr; Qrs Qr] v by the blocks' patterns
+  const auto add_block = [&](const char* name, unsigned row0, unsigned col0) {
+    const matrix& Q = patterns.matrix_named(name);
+    for (const auto& [i, j] : patterns[name]) Qv(row0 + i, 0) += Q(i, j) * s.v[col0 + j];
+  };
+  add_block("Qs", 0, 0);
+  add_block("Qsr", 0, nu);
+  add_block("Qrs", nu, 0);
+  add_block("Qr", nu, nu);
+  // known: 1 adds the known forces Sᵀ(τ0 − ∂V/∂q), 0 leaves them out (g is then all of Sᵀτ).
+  const GiNaC::symbol known("known");
+  s.b.fixed_names[known] = "known";
+  const matrix f = projected_forces(s.b, d, c, patterns, known);
+  matrix pivots(nv, 1), dv(nv, 1);
+  for (unsigned i = 0; i < nv; ++i) {
+    pivots(i, 0) = i < nu ? d.Hs(i, i) : d.Hr(i - nu, i - nu);
+    const GiNaC::symbol g(projected_force_local(i));
+    s.b.inputs.push_back({g, projected_force_local(i), fmt::format("g({})", i)});
+    dv(i, 0) = (f(i, 0) + g - Qv(i, 0).subs(s.at_dq)) / pivots(i, 0);
+  }
+  assign_matrix(s.b, "pivots", pivots);
+  assign_matrix(s.b, "dv", dv);
+  return s.b.render();
 }
 
 // One function body per emitted function: its outputs (target, matrix), CSE'd together.
@@ -403,10 +483,25 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
       {{"d.Hs", "Hs"}, {"d.Qs", "Qs"}, {"d.Hr", "Hr"}, {"d.Qr", "Qr"}, {"d.Qsr", "Qsr"}, {"d.Qrs", "Qrs"}});
   emit_pattern_body("actuation_body", false, {{"B", "B"}}, {{"tau0", &c.tau0}});
   h.set("state_terms_body", state_terms_body(names, model, d, c, patterns));
+  h.set("stage_terms_body", stage_terms_body(names, model, d, c, patterns));
+  // Emitted when Hs and Hr are diagonal with no structurally zero pivot (the runtime's solve_spd
+  // reports that one singular).
+  bool zero_pivot = false;
+  for (unsigned i = 0; i < d.Hs.rows(); ++i) zero_pivot = zero_pivot || is_zero_exactly(d.Hs(i, i));
+  for (unsigned i = 0; i < d.Hr.rows(); ++i) zero_pivot = zero_pivot || is_zero_exactly(d.Hr(i, i));
+  const bool fused = diagonal(d.Hs) && diagonal(d.Hr) && !zero_pivot && !options.choices.solved_dynamics;
+  h.set("diagonal_inertia", fused ? "true" : "false");
+  mstch::data diagonal_dynamics{mstch::data::type::list};
+  if (fused) {
+    mstch::data item;
+    item.set("body", diagonal_dynamics_body(names, model, d, c, patterns));
+    diagonal_dynamics.push_back(item);
+  }
+  h.set_list("diagonal_dynamics", diagonal_dynamics, {"body"});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {
     AllocationBlocks blocks = allocation_blocks(c.StB);
-    if (options.factorised_allocation) blocks.solvable = false;
+    if (options.choices.factorised_allocation) blocks.solvable = false;
     FunctionBody b = body_with(names, false);
     if (blocks.solvable) {
       add_allocation_outputs(b, c.StB, blocks);

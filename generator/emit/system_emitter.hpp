@@ -13,12 +13,21 @@ namespace pcdgen {
 
 inline constexpr int kRuntimeVersion = PCDGEN_RUNTIME_VERSION;
 
-struct EmitOptions {
-  std::string spec_file;  // as it should appear in the stamp (relative, for reproducibility)
-  std::string spec_hash;
+// The runtime's general paths instead of what the generator can specialise (for tests of those
+// paths, and for a user who wants them).
+struct EmitChoices {
   // Solve the allocation (eq. 12) with the runtime's LU/SVD even where SᵀB splits into small
   // square blocks that could be inverted at generation.
   bool factorised_allocation = false;
+  // Solve diag(Hs, Hr) v̇ = Sᵀτ − Q v with the runtime's solves even where Hs and Hr are diagonal
+  // and diagonal_dynamics() could give v̇ in one body.
+  bool solved_dynamics = false;
+};
+
+struct EmitOptions {
+  std::string spec_file;  // as it should appear in the stamp (relative, for reproducibility)
+  std::string spec_hash;
+  EmitChoices choices;
 };
 
 // Files: "<system>/<system>.hpp".

@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 
+#include <limits>
+
 namespace pcdgen {
 
 // The terms one evaluation of the dynamics writes (the matrices by their nonzeros alone).
@@ -22,20 +24,36 @@ struct Workspace {
 // Relative pivot threshold below which Hs or Hr count as singular.
 inline constexpr double singular_tolerance = 1e-10;
 
+// The singularity test of a diagonal Hs or Hr: every pivot above singular_tolerance times
+// max(1, the largest |pivot|). A NaN pivot is not compared: it reaches v̇, which is then
+// status_non_finite.
+template <class Pivots>
+bool pivots_regular(const Pivots& pivots) noexcept {
+  double smallest = std::numeric_limits<double>::infinity(), largest = 1.0;
+  for (const double d : pivots) {
+    smallest = std::min(smallest, d);
+    largest = std::max(largest, std::abs(d));
+  }
+  return smallest > singular_tolerance * largest;
+}
+
 // H x = f for the symmetric positive definite Hs or Hr, stored by its pattern.
-template <int N, bool Diagonal, const auto& Pattern>
-unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, Vec<N>& x) noexcept {
+template <int N, bool Diagonal, const auto& Pattern, class X>
+unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, X&& x) noexcept {
   if constexpr (N == 0) {
     return status_ok;
-  } else if constexpr (Diagonal) {  // known diagonal at generation: no factorisation needed
-    Vec<N> D = Vec<N>::Zero();      // a structurally zero diagonal entry stays 0: singular
-    for (std::size_t k = 0; k < Pattern.size(); ++k) D(Pattern[k].row) = H.values[k];
-    if (!(D.minCoeff() > singular_tolerance * std::max(1.0, D.cwiseAbs().maxCoeff()))) {
+  } else if constexpr (Diagonal) {  // known diagonal at generation: no factorisation
+    if constexpr (Pattern.size() < static_cast<std::size_t>(N)) {  // a structurally zero pivot
       x.setZero();
       return status_singular_inertia;
+    } else {
+      if (!pivots_regular(H.values)) {
+        x.setZero();
+        return status_singular_inertia;
+      }
+      for (std::size_t k = 0; k < Pattern.size(); ++k) x(Pattern[k].row) = f(Pattern[k].row) / H.values[k];
+      return x.allFinite() ? status_ok : status_non_finite;
     }
-    x = f.cwiseQuotient(D);
-    return x.allFinite() ? status_ok : status_non_finite;
   } else {
     const Mat<N, N> dense = H.dense();
     const Eigen::LDLT<Mat<N, N>> ldlt(dense);
@@ -59,30 +77,28 @@ void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, con
   Model::state_terms(P, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV, w.StB, w.f0);
 }
 
-// v̇ from diag(Hs, Hr) v̇ = [us; ur] − Q v, eqs. (9)-(10), with the terms already in w; q̇ = S v.
+// v̇ from diag(Hs, Hr) v̇ = [us; ur] − Q v, eqs. (9)-(10), with the dynamic terms d at (q, v).
 template <class Model>
 unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const Vec<Model::nr>& ur,
-                       const Workspace<Model>& w, Vec<Model::n>& dq, Vec<Model::nv>& dv) noexcept {
+                       const typename Model::DynamicTerms& d, Vec<Model::nv>& dv) noexcept {
   constexpr int nu = Model::nu, nr = Model::nr;
   const auto nus = v.template head<nu>();
   const auto rdot = v.template tail<nr>();
-  Vec<nu> Qs_nu, Qsr_rdot;
-  Vec<nr> Qrs_nu, Qr_rdot;
-  pattern_times(w.terms.Qs, nus, Qs_nu);
-  pattern_times(w.terms.Qsr, rdot, Qsr_rdot);
-  pattern_times(w.terms.Qrs, nus, Qrs_nu);
-  pattern_times(w.terms.Qr, rdot, Qr_rdot);
-  const Vec<nu> fs = us - Qs_nu - Qsr_rdot;
-  const Vec<nr> fr = ur - Qrs_nu - Qr_rdot;
-  Vec<nu> as;
-  Vec<nr> ar;
-  unsigned status = solve_spd<nu, Model::Hs_diagonal>(w.terms.Hs, fs, as);
-  status |= solve_spd<nr, Model::Hr_diagonal>(w.terms.Hr, fr, ar);
-  dq = w.dq;
-  dv.template head<nu>() = as;
-  dv.template tail<nr>() = ar;
-  if (!dq.allFinite() || !dv.allFinite()) status |= status_non_finite;
+  Vec<nu> fs = us;
+  Vec<nr> fr = ur;
+  pattern_times_add<-1>(d.Qs, nus, fs);
+  pattern_times_add<-1>(d.Qsr, rdot, fs);
+  pattern_times_add<-1>(d.Qrs, nus, fr);
+  pattern_times_add<-1>(d.Qr, rdot, fr);
+  unsigned status = solve_spd<nu, Model::Hs_diagonal>(d.Hs, fs, dv.template head<nu>());
+  status |= solve_spd<nr, Model::Hr_diagonal>(d.Hr, fr, dv.template tail<nr>());
   return status;
+}
+
+// The status of a finished evaluation: q̇ = S v must be finite too (v̇ is checked by the solves).
+template <int N>
+unsigned with_finite_velocity(unsigned status, const Vec<N>& dq) noexcept {
+  return dq.allFinite() ? status : status | status_non_finite;
 }
 
 // q̇ and v̇ for inputs u with every term (kinematics, dynamic terms, B, τ0, ∂V/∂q) already in w at
@@ -92,27 +108,70 @@ template <class Model>
 unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
   Vec<Model::nv> f;  // Sᵀτ = SᵀB u + Sᵀ(τ0 − ∂V/∂q), eq. (12)
-  pattern_times(w.StB, u, f);
-  f += w.f0;
-  return accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w, dq, dv);
+  f = w.f0;
+  pattern_times_add<1>(w.StB, u, f);
+  dq = w.dq;
+  return with_finite_velocity(
+      accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w.terms, dv), dq);
 }
 
-// q̇ and v̇ for inputs u at (q, v).
+// The status of the generated diagonal_dynamics(): Hs's and Hr's pivots are tested as solve_spd
+// tests them (a singular block's v̇ is set to zero), then q̇ and v̇ must be finite.
+template <class Model>
+unsigned diagonal_dynamics_status(const Vec<Model::nv>& pivots, const Vec<Model::n>& dq, Vec<Model::nv>& dv) noexcept {
+  constexpr int nu = Model::nu, nr = Model::nr;
+  unsigned status = status_ok;
+  if (!pivots_regular(pivots.template head<nu>())) {
+    dv.template head<nu>().setZero();
+    status |= status_singular_inertia;
+  }
+  if (!pivots_regular(pivots.template tail<nr>())) {
+    dv.template tail<nr>().setZero();
+    status |= status_singular_inertia;
+  }
+  if (!dv.allFinite()) status |= status_non_finite;
+  return with_finite_velocity(status, dq);
+}
+
+// q̇ and v̇ for inputs u at (q, v): what an RK4 stage evaluates. It writes at most w.terms; w's
+// kinematics, q̇, B, τ0, ∂V/∂q, SᵀB and f0 keep the values of the last evaluate_terms() (the
+// sample's state), and nothing reads them within a step. With Hs and Hr diagonal, the generated
+// diagonal_dynamics() computes v̇ in one body; otherwise stage_terms() gives the terms and v̇ is
+// solved here.
 template <class Model>
 unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                           const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
-                          Workspace<Model>& w) noexcept {
-  evaluate_terms<Model>(P, q, v, w);
-  return reduced_dynamics_evaluated<Model>(v, u, dq, dv, w);
+                          [[maybe_unused]] Workspace<Model>& w) noexcept {
+  if constexpr (Model::diagonal_inertia) {
+    Vec<Model::nv> pivots;
+    Model::diagonal_dynamics(P, q, v, u, Vec<Model::nv>::Zero(), /*known=*/1.0, dq, dv, pivots);
+    return diagonal_dynamics_status<Model>(pivots, dq, dv);
+  } else {
+    Vec<Model::nv> f;  // Sᵀτ, eq. (12)
+    Model::stage_terms(P, q, v, u, dq, w.terms, f);
+    return with_finite_velocity(
+        accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w.terms, dv), dq);
+  }
 }
 
-// q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly.
+// q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly:
+// with Hs and Hr diagonal, the generated dynamics at u = 0 without the known forces and with
+// [us; ur] as the added projected force, so Sᵀτ = [us; ur] exactly as given.
 template <class Model>
 unsigned reduced_dynamics_projected(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                                     const Vec<Model::nu>& us, const Vec<Model::nr>& ur, Vec<Model::n>& dq,
-                                    Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
-  evaluate_terms<Model>(P, q, v, w);
-  return accelerations<Model>(v, us, ur, w, dq, dv);
+                                    Vec<Model::nv>& dv, [[maybe_unused]] Workspace<Model>& w) noexcept {
+  if constexpr (Model::diagonal_inertia) {
+    Vec<Model::nv> g, pivots;
+    g.template head<Model::nu>() = us;
+    g.template tail<Model::nr>() = ur;
+    Model::diagonal_dynamics(P, q, v, Vec<Model::ni>::Zero(), g, /*known=*/0.0, dq, dv, pivots);
+    return diagonal_dynamics_status<Model>(pivots, dq, dv);
+  } else {
+    Vec<Model::nv> unused_forces;
+    Model::stage_terms(P, q, v, Vec<Model::ni>::Zero(), dq, w.terms, unused_forces);
+    return with_finite_velocity(accelerations<Model>(v, us, ur, w.terms, dv), dq);
+  }
 }
 
 }  // namespace pcdgen

@@ -94,18 +94,25 @@ struct PatternMatrix {
 // the dense product's order.
 inline constexpr std::size_t unrolled_pattern_limit = 64;
 
+// y += Sign · A x (Sign = ±1): a term of a sum, without a temporary per product.
+template <int Sign, int R, int C, const auto& Pattern, class X, class Y>
+void pattern_times_add(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
+  static_assert(Sign == 1 || Sign == -1);
+  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
+      ((y(Pattern[k].row) += Sign * a.values[k] * x(Pattern[k].col)), ...);
+    };
+    accumulate(std::make_index_sequence<Pattern.size()>{});
+  } else {
+    for (std::size_t k = 0; k < Pattern.size(); ++k) y(Pattern[k].row) += Sign * a.values[k] * x(Pattern[k].col);
+  }
+}
+
 // y = A x.
 template <int R, int C, const auto& Pattern, class X, class Y>
 void pattern_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
   y.setZero();
-  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
-    const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
-      ((y(Pattern[k].row) += a.values[k] * x(Pattern[k].col)), ...);
-    };
-    accumulate(std::make_index_sequence<Pattern.size()>{});
-  } else {
-    for (std::size_t k = 0; k < Pattern.size(); ++k) y(Pattern[k].row) += a.values[k] * x(Pattern[k].col);
-  }
+  pattern_times_add<1>(a, x, y);
 }
 
 // y = Aᵀ x.

@@ -31,7 +31,7 @@ fail() {
 # System names beyond those of specs/names/*.yaml (pcdgen, std, Model): the generated types, the
 # runtime's aliases, macros of the C library and of gnu++20, and the old namespace.
 systems=(Params Gains Kinematics DynamicTerms Patterns PatternMatrix ConstraintMatrix ActuationMatrix PotentialHessian
-  state_terms Mat Vec Entry Actuator PCDGEN_RUNTIME_VERSION EOF errno M_PI NDEBUG
+  state_terms stage_terms diagonal_dynamics Mat Vec Entry Actuator PCDGEN_RUNTIME_VERSION EOF errno M_PI NDEBUG
   linux unix Eigen main stdout pcdgen_systems pcdgen_sys_std)
 
 mkdir -p "$tmp/specs" "$tmp/gen"

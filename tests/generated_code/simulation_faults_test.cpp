@@ -32,7 +32,8 @@ struct PoisonedInput : Coin {
 
 // The coin whose kinematics turn NaN once x < 0.5: q̇ = S v, so the state of a step becomes
 // non-finite (the step's stages reach x < 0.5 before a sample does). Both the kinematics and the
-// fused evaluation the simulation uses (state_terms, which also returns q̇ = S v) are poisoned.
+// fused evaluations the simulation uses (state_terms, stage_terms and diagonal_dynamics, which
+// also return q̇ = S v) are poisoned.
 struct PoisonedState : Coin {
   static void kinematics(const Params& P, const pcdgen::Vec<n>& q, Kinematics& k) noexcept {
     Coin::kinematics(P, q, k);
@@ -46,6 +47,17 @@ struct PoisonedState : Coin {
       k.S.values[decltype(k.S)::index(0, 0)] = nan;
       dq(0) = nan;
     }
+  }
+  static void stage_terms(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v,
+                          const pcdgen::Vec<ni>& u, pcdgen::Vec<n>& dq, DynamicTerms& d, pcdgen::Vec<nv>& f) noexcept {
+    Coin::stage_terms(P, q, v, u, dq, d, f);
+    if (q(0) < 0.5) dq(0) = nan;
+  }
+  static void diagonal_dynamics(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v,
+                                const pcdgen::Vec<ni>& u, const pcdgen::Vec<nv>& g, double known, pcdgen::Vec<n>& dq,
+                                pcdgen::Vec<nv>& dv, pcdgen::Vec<nv>& pivots) noexcept {
+    Coin::diagonal_dynamics(P, q, v, u, g, known, dq, dv, pivots);
+    if (q(0) < 0.5) dq(0) = nan;
   }
 };
 

@@ -92,7 +92,11 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
     Vec<n> dq;
     Vec<nv> dv;
     ASSERT_EQ(pcdgen::reduced_dynamics<Model>(rs.P, q, v, u, dq, dv, w), pcdgen::status_ok);
-    const Vec<n> tau = w.B.dense() * u + w.tau0 - w.dV;  // B u + τ0 − ∂V/∂q, as applied
+    Model::ActuationMatrix B;
+    Vec<n> tau0, dV;
+    Model::actuation(rs.P, q, B, tau0);
+    Model::potential_gradient(rs.P, q, dV);
+    const Vec<n> tau = B.dense() * u + tau0 - dV;  // B u + τ0 − ∂V/∂q, as applied
     auto kinematics = [&](const Vec<n>& x, Mat<n, nv>& S) {
       Model::Kinematics k;
       Model::kinematics(rs.P, x, k);

@@ -1,7 +1,7 @@
 # Hostile names (issue 11): the vertical coin with the system named Model, coordinates that are
 # C++20 keywords missing from the spec reader's reserved words (char8_t, char16_t) or macros under
 # gnu++20 (linux, unix), parameters and gains named like the generated functions' arguments and
-# locals (v and v0 as state_terms has them), inputs named like macros. hostile_names_test.sh also
+# locals (v and v0 as state_terms has them, u0 and f as stage_terms has them), inputs named like macros. hostile_names_test.sh also
 # generates it under other system names.
 system: Model
 parameters:
@@ -13,10 +13,12 @@ parameters:
   bound: 1.0
   v: 1.0
   v0: 1.0
+  u0: 1.0
+  f: 1.0
 coordinates:
   s: [char8_t, char16_t, linux]
   r: [unix]
-kinetic_energy: B/2*(dchar8_t^2 + dchar16_t^2) + C/2*dlinux^2 + k/2*dunix^2
+kinetic_energy: B/2*(dchar8_t^2 + dchar16_t^2) + C/2*dlinux^2 + k*u0*f/2*dunix^2
 constraints:
   - dchar8_t - d*det*v*cos(unix)*dlinux
   - dchar16_t - d*bound*v0*sin(unix)*dlinux
