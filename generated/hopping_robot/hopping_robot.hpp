@@ -232,7 +232,6 @@ struct Model {
     const double t0 = (q_l*q_l)*P.p_ml;
     const double t1 = P.p_Ib + t0;
     const double t2 = (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0;
-    dq.setZero();
     tau0.setZero();
     dV.setZero();
     f0.setZero();
@@ -269,8 +268,6 @@ struct Model {
     const double u1 = u(1);
     const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
     const double t1 = (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0;
-    dq.setZero();
-    f.setZero();
     dq(0) = (q_l*q_l)*P.p_ml*v0;
     dq(1) = -P.p_Ib*v0;
     dq(2) = v1;
@@ -301,16 +298,14 @@ struct Model {
     const double g0 = g(0);
     const double g1 = g(1);
     const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
-    dq.setZero();
-    pivots.setZero();
-    dv.setZero();
+    const double t1 = 1.0/P.p_ml;
     dq(0) = (q_l*q_l)*P.p_ml*v0;
     dq(1) = -P.p_Ib*v0;
     dq(2) = v1;
     pivots(0) = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
     pivots(1) = P.p_ml;
-    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0 - t0*u0)/(P.p_Ib*(q_l*q_l)*P.p_ml*t0));
-    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1 + u1)/P.p_ml;
+    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0 - t0*u0)*t1/(P.p_Ib*(q_l*q_l)*t0));
+    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1 + u1)*t1;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -363,7 +358,6 @@ struct Model {
                              [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
     const double q_theta_b = q(0);
     const double q_theta_l = q(1);
-    grad.setZero();
     grad(0) = -(141.0/80.0)*3.14159265358979323846 + (141.0/20.0)*q_theta_b;
     grad(1) = -(141.0/4.0)*3.14159265358979323846 + 47.0*q_theta_l;
   }
@@ -373,7 +367,6 @@ struct Model {
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, PotentialHessian& hess) noexcept {
     const double q_theta_b = q(0);
     const double q_theta_l = q(1);
-    grad.setZero();
     hess.values[0] = (141.0/20.0);
     hess.values[1] = 47.0;
     grad(0) = -(141.0/80.0)*3.14159265358979323846 + (141.0/20.0)*q_theta_b;
@@ -386,9 +379,6 @@ struct Model {
     const double t0 = t*G.g_w;
     const double t1 = std::sin(t0);
     const double t2 = std::cos(t0);
-    ro.setZero();
-    dro.setZero();
-    ddro.setZero();
     ro(0) = (1.0/2.0)*P.p_alpha*P.p_d*t1 + (1.0/2.0)*(P.p_alpha + 2.0)*P.p_d;
     dro(0) = (1.0/2.0)*P.p_alpha*P.p_d*t2*G.g_w;
     ddro(0) = -(1.0/2.0)*P.p_alpha*P.p_d*t1*(G.g_w*G.g_w);
@@ -399,8 +389,6 @@ struct Model {
                       Vec<n>& pbsc) noexcept {
     const double t0 = (1.0/4.0)*3.14159265358979323846;
     const double t1 = (3.0/4.0)*3.14159265358979323846;
-    pbvc.setZero();
-    pbsc.setZero();
     pbvc(0) = t0;
     pbvc(1) = t1;
     pbvc(2) = 1.0;

@@ -230,7 +230,6 @@ struct Model {
     const double t1 = P.p_rho*t0;
     const double t2 = std::sin(q_theta);
     const double t3 = P.p_rho*t2;
-    dq.setZero();
     tau0.setZero();
     dV.setZero();
     f0.setZero();
@@ -266,8 +265,6 @@ struct Model {
     const double u1 = u(1);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    dq.setZero();
-    f.setZero();
     dq(0) = P.p_rho*t0*v0;
     dq(1) = P.p_rho*t1*v0;
     dq(2) = v0;
@@ -298,9 +295,6 @@ struct Model {
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
     const double t2 = P.p_J + P.p_m*(P.p_rho*P.p_rho);
-    dq.setZero();
-    pivots.setZero();
-    dv.setZero();
     dq(0) = P.p_rho*t0*v0;
     dq(1) = P.p_rho*t1*v0;
     dq(2) = v0;
@@ -360,7 +354,6 @@ struct Model {
     const double q_x = q(0);
     const double q_y = q(1);
     const double q_phi = q(2);
-    grad.setZero();
     grad(0) = G.g_ks*q_x;
     grad(1) = G.g_ks*q_y;
     grad(2) = G.g_ks*q_phi;
@@ -372,7 +365,6 @@ struct Model {
     const double q_x = q(0);
     const double q_y = q(1);
     const double q_phi = q(2);
-    grad.setZero();
     hess.values[0] = G.g_ks;
     hess.values[1] = G.g_ks;
     hess.values[2] = G.g_ks;
@@ -384,8 +376,6 @@ struct Model {
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    ro.setZero();
-    dro.setZero();
     ddro.setZero();
     ro(0) = t*G.g_w;
     dro(0) = G.g_w;

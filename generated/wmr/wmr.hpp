@@ -244,10 +244,10 @@ struct Model {
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
     const double t2 = P.p_d*P.p_m*v1;
-    const double t3 = t0/P.p_rw;
-    const double t4 = t1/P.p_rw;
-    const double t5 = P.p_c/P.p_rw;
-    dq.setZero();
+    const double t3 = 1.0/P.p_rw;
+    const double t4 = t0*t3;
+    const double t5 = t1*t3;
+    const double t6 = P.p_c*t3;
     tau0.setZero();
     dV.setZero();
     f0.setZero();
@@ -263,16 +263,16 @@ struct Model {
     d.Hr.values[0] = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
     d.Qsr.values[0] = -t2;
     d.Qrs.values[0] = t2;
-    B.values[0] = t3;
-    B.values[1] = t3;
-    B.values[2] = t4;
-    B.values[3] = t4;
-    B.values[4] = t5;
-    B.values[5] = -t5;
-    StB.values[0] = 1.0/P.p_rw;
-    StB.values[1] = 1.0/P.p_rw;
-    StB.values[2] = t5;
-    StB.values[3] = -t5;
+    B.values[0] = t4;
+    B.values[1] = t4;
+    B.values[2] = t5;
+    B.values[3] = t5;
+    B.values[4] = t6;
+    B.values[5] = -t6;
+    StB.values[0] = t3;
+    StB.values[1] = t3;
+    StB.values[2] = t6;
+    StB.values[3] = -t6;
   }
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u: q̇ = S v, the
@@ -289,8 +289,7 @@ struct Model {
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
     const double t2 = P.p_d*P.p_m*v1;
-    dq.setZero();
-    f.setZero();
+    const double t3 = 1.0/P.p_rw;
     dq(0) = t0*v0;
     dq(1) = t1*v0;
     dq(2) = v1;
@@ -298,8 +297,8 @@ struct Model {
     d.Hr.values[0] = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
     d.Qsr.values[0] = -t2;
     d.Qrs.values[0] = t2;
-    f(0) = (u0 + u1)/P.p_rw;
-    f(1) = P.p_c*(u0 - u1)/P.p_rw;
+    f(0) = t3*(u0 + u1);
+    f(1) = P.p_c*t3*(u0 - u1);
   }
 
   // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
@@ -322,16 +321,14 @@ struct Model {
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
     const double t2 = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
-    dq.setZero();
-    pivots.setZero();
-    dv.setZero();
+    const double t3 = 1.0/P.p_rw;
     dq(0) = t0*v0;
     dq(1) = t1*v0;
     dq(2) = v1;
     pivots(0) = P.p_m;
     pivots(1) = t2;
-    dv(0) = (P.p_d*P.p_m*(v1*v1) + g0 + (u0 + u1)/P.p_rw)/P.p_m;
-    dv(1) = (P.p_c*(u0 - u1)/P.p_rw - P.p_d*P.p_m*v0*v1 + g1)/t2;
+    dv(0) = (P.p_d*P.p_m*(v1*v1) + g0 + t3*(u0 + u1))/P.p_m;
+    dv(1) = (P.p_c*t3*(u0 - u1) - P.p_d*P.p_m*v0*v1 + g1)/t2;
   }
 
   // τ(q, u) = B(q) u + τ0(q).
@@ -339,17 +336,18 @@ struct Model {
                         Vec<n>& tau0) noexcept {
     const double q_theta = q(2);
     const double t0 = std::cos(q_theta);
-    const double t1 = t0/P.p_rw;
-    const double t2 = std::sin(q_theta);
-    const double t3 = t2/P.p_rw;
-    const double t4 = P.p_c/P.p_rw;
+    const double t1 = 1.0/P.p_rw;
+    const double t2 = t0*t1;
+    const double t3 = std::sin(q_theta);
+    const double t4 = t1*t3;
+    const double t5 = P.p_c*t1;
     tau0.setZero();
-    B.values[0] = t1;
-    B.values[1] = t1;
-    B.values[2] = t3;
-    B.values[3] = t3;
-    B.values[4] = t4;
-    B.values[5] = -t4;
+    B.values[0] = t2;
+    B.values[1] = t2;
+    B.values[2] = t4;
+    B.values[3] = t4;
+    B.values[4] = t5;
+    B.values[5] = -t5;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -363,12 +361,14 @@ struct Model {
                                Vec<allocation_blocks>& bound) noexcept {
     const double rhs0 = rhs(0);
     const double rhs1 = rhs(1);
-    const double t0 = P.p_c*rhs0;
+    const double t0 = 1.0/(P.p_rw*P.p_rw);
+    const double t1 = P.p_c*rhs0;
+    const double t2 = 1.0/P.p_c;
     u.setZero();
-    det(0) = -2.0*P.p_c/(P.p_rw*P.p_rw);
-    bound(0) = 2.0*std::sqrt((P.p_c*P.p_c)/(P.p_rw*P.p_rw))*std::sqrt(1.0/(P.p_rw*P.p_rw));
-    u(0) = (1.0/2.0)*(rhs1 + t0)*P.p_rw/P.p_c;
-    u(1) = -((1.0/2.0)*(rhs1 - t0)*P.p_rw/P.p_c);
+    det(0) = -2.0*P.p_c*t0;
+    bound(0) = 2.0*std::sqrt((P.p_c*P.p_c)*t0)*std::sqrt(t0);
+    u(0) = (1.0/2.0)*(rhs1 + t1)*P.p_rw*t2;
+    u(1) = -((1.0/2.0)*(rhs1 - t1)*P.p_rw*t2);
   }
 
   // ∂V/∂q of the potential energy.
@@ -390,7 +390,6 @@ struct Model {
                              [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
     const double q_x = q(0);
     const double q_y = q(1);
-    grad.setZero();
     grad(0) = G.g_ks*q_x;
     grad(1) = G.g_ks*q_y;
   }
@@ -400,7 +399,6 @@ struct Model {
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, PotentialHessian& hess) noexcept {
     const double q_x = q(0);
     const double q_y = q(1);
-    grad.setZero();
     hess.values[0] = G.g_ks;
     hess.values[1] = G.g_ks;
     grad(0) = G.g_ks*q_x;
@@ -410,8 +408,6 @@ struct Model {
   // The PBVC profile r_o(t) and its derivatives (eq. 24).
   static void profile([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G, [[maybe_unused]] double t,
                       Vec<nr>& ro, Vec<nr>& dro, Vec<nr>& ddro) noexcept {
-    ro.setZero();
-    dro.setZero();
     ddro.setZero();
     ro(0) = t*G.g_w;
     dro(0) = G.g_w;

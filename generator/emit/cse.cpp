@@ -20,11 +20,14 @@ bool is_signed_atom(const ex& e) {
   return GiNaC::is_a<GiNaC::mul>(e) && e.nops() == 2 && e.op(1).is_equal(-1) && is_atom(e.op(0));
 }
 
-// x^2 and x^-1 are cheap to print inline; they are not worth a temporary on their own.
+// x^2 is cheap to print inline (x*x); it is not worth a temporary on its own. A repeated x^-1 or
+// x^-2 is: a division costs as much as ten products, and 1/r_w shared by all the wheels of a
+// formation is one division per evaluation instead of one per wheel.
 bool is_trivial(const ex& e) {
   if (!GiNaC::is_a<GiNaC::power>(e)) return false;
-  return is_atom(e.op(0)) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
-         GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer() && GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(e.op(1))) <= 2;
+  if (!is_atom(e.op(0)) || !GiNaC::is_a<GiNaC::numeric>(e.op(1))) return false;
+  const GiNaC::numeric& exponent = GiNaC::ex_to<GiNaC::numeric>(e.op(1));
+  return exponent.is_integer() && exponent.is_positive() && exponent <= 2;
 }
 
 class Eliminator {

@@ -45,14 +45,19 @@ struct Names {
 
 // `zero_first`: set the target to zero before writing its nonzero entries (a dense matrix or
 // vector output).
+// The target is zeroed first only when some entry is zero (every other one is assigned).
 void assign_matrix(FunctionBody& body, const std::string& target, const matrix& m, bool zero_first = true) {
-  if (zero_first) body.zero_first.push_back(target);
+  bool some_zero = false;
   for (unsigned i = 0; i < m.rows(); ++i)
-    for (unsigned j = 0; j < m.cols(); ++j)
-      if (!m(i, j).is_zero()) {
-        const std::string index = m.cols() == 1 ? fmt::format("({})", i) : fmt::format("({}, {})", i, j);
-        body.outputs.push_back({target + index, m(i, j)});
+    for (unsigned j = 0; j < m.cols(); ++j) {
+      if (m(i, j).is_zero()) {
+        some_zero = true;
+        continue;
       }
+      const std::string index = m.cols() == 1 ? fmt::format("({})", i) : fmt::format("({}, {})", i, j);
+      body.outputs.push_back({target + index, m(i, j)});
+    }
+  if (zero_first && some_zero) body.zero_first.push_back(target);
 }
 
 // The entries of m that are not identically zero (exact zero test), row-major: what a
