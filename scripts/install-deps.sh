@@ -20,6 +20,8 @@ packages=(
   python3                          # mutation corpus (tests/fuzz)
   clang libclang-rt-14-dev         # sanitized build and libFuzzer (.ci/run, docs/testing.md)
   clang-format                     # the format check (scripts/check_format.sh, .ci/run)
+  pybind11-dev python3-pybind11    # the Python module (generator/python, runtime/pcdgen/python_binding.hpp)
+  python3-dev python3-numpy        # Python.h for the compiled extension; simulate() returns NumPy arrays
 )
 
 missing=()
