@@ -1,7 +1,7 @@
 #pragma once
 // Closed-loop simulation: sampled control with zero-order hold, RK4 between samples, PBVC or
-// PBSC supervision, actuators between controller and plant, a CSV row per sample, and a summary
-// of how the run ended.
+// PBSC supervision, actuators between controller and plant, a logged row per sample (CSV by
+// default), and a summary of how the run ended.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <algorithm>
@@ -193,9 +193,11 @@ struct SimulationBuffers {
   typename Model::ConstraintMatrix A_s;
 };
 
-template <class Model>
+// `log` is any logger with header() and row(const SampleRow<Model>&), both const: the CSV writer by
+// default, or the Python binding's recorder into NumPy arrays (python_binding.hpp).
+template <class Model, class Logger = CsvLogger<Model>>
 SimulationSummary simulate(const typename Model::Params& P, const typename Model::Gains& G, State<Model> x,
-                           const SimulationSettings& settings, const CsvLogger<Model>& log) {
+                           const SimulationSettings& settings, const Logger& log) {
   SimulationSummary summary;
   const auto buffers = std::make_unique<SimulationBuffers<Model>>();
   Workspace<Model>&w = buffers->w, &plant_w = buffers->plant_w;

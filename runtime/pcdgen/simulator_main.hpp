@@ -37,16 +37,22 @@ inline bool write_json(const Json& j, const std::string& path) {
   return static_cast<bool>(out);
 }
 
-// v = [νs; ṙ] with S(q0) v = q̇0; false for a q̇0 outside D(q0), which violates the constraint.
+// x.v = [νs; ṙ] with S(x.q) v = q̇0; false for a q̇0 outside D(x.q), which violates the constraint.
 template <class Model>
-bool initial_state(const typename Model::Params& P, const typename Model::Gains& G, State<Model>& x) {
-  Vec<Model::n> dq0;
-  Model::initial_state(P, G, x.q, dq0);
+bool admissible_velocity(const typename Model::Params& P, const Vec<Model::n>& dq0, State<Model>& x) {
   const auto k = std::make_unique<typename Model::Kinematics>();  // large systems: not on the stack
   x.v = shape_velocity<Model>(P, x.q, dq0, *k);
   Vec<Model::n> dq;
   pattern_times(k->S, x.v, dq);
   return (dq - dq0).norm() <= 1e-9 * (1.0 + dq0.norm());
+}
+
+// The spec's initial state (q0, q̇0) as x = (q0, v); false when q̇0 violates the constraint.
+template <class Model>
+bool initial_state(const typename Model::Params& P, const typename Model::Gains& G, State<Model>& x) {
+  Vec<Model::n> dq0;
+  Model::initial_state(P, G, x.q, dq0);
+  return admissible_velocity<Model>(P, dq0, x);
 }
 
 template <class Model>
