@@ -1,0 +1,411 @@
+#pragma once
+// The Python extension of one generated system (pybind11): `pcdgen.compile(spec)` compiles
+//   PYBIND11_MODULE(<name>, m) { pcdgen::bind_system<Model>(m); }
+// (templates/python_module.cpp.mustache). simulate() runs pcdgen::simulate with the CLI
+// simulator's defaults and options (simulator_options.hpp: keyword t_final is --t-final), records
+// every sample into preallocated NumPy arrays (the CSV's columns, no CSV written) and returns
+// them with the summary of simulation_json.hpp. Bad input raises ValueError (docs/python.md).
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pcdgen/simulation.hpp"
+#include "pcdgen/simulation_json.hpp"
+#include "pcdgen/simulator_main.hpp"
+#include "pcdgen/simulator_options.hpp"
+
+namespace pcdgen {
+
+namespace py = pybind11;
+
+// One row per logged sample into NumPy arrays allocated before the run (samples = the loop's
+// count, floor(t_final/period) + 1), so the run itself neither allocates nor needs the GIL. Like
+// CsvLogger's FILE*, the arrays are written through a const logger: the row counter is mutable.
+template <class Model>
+class RecordingLogger {
+ public:
+  explicit RecordingLogger(long capacity) : capacity_(capacity) {
+    add("t", 0);
+    add("q", Model::n);
+    add("dq", Model::n);
+    add("v", Model::nv);
+    add("nu_s", Model::nu);
+    add("phi_s", 0);
+    add("kappa_s", 0);
+    add("V_s", 0);
+    add("us", Model::nu);
+    add("ur", Model::nr);
+    add("tau", Model::n);
+    add("u", Model::ni);
+    add("u_cmd", Model::ni);
+    add("omega", Model::ni);
+    sigma_ = py::array_t<int>(std::vector<py::ssize_t>{capacity_});
+    sigma_data_ = sigma_.mutable_data();
+  }
+
+  void header() const {}
+
+  template <class Row>
+  void row(const Row& r) const {
+    if (rows_ >= capacity_) {  // cannot happen (the capacity is simulate's loop count); never overrun
+      overflow_ = true;
+      return;
+    }
+    std::size_t c = 0;
+    put(c++, &r.t);
+    put(c++, r.q.data());
+    put(c++, r.dq.data());
+    put(c++, r.v.data());
+    put(c++, r.v.data());  // νs: the first nu entries of v
+    put(c++, &r.m.phi_s);
+    put(c++, &r.m.kappa_s);
+    put(c++, &r.m.V_s);
+    put(c++, r.c.us.data());
+    put(c++, r.c.ur.data());
+    put(c++, r.tau.data());
+    put(c++, r.c.u.data());
+    put(c++, r.u_cmd.data());
+    put(c++, r.omega.data());
+    sigma_data_[rows_] = r.sigma;
+    ++rows_;
+  }
+
+  long rows() const noexcept { return rows_; }
+  bool overflowed() const noexcept { return overflow_; }
+
+  // The columns cut to the rows logged (a run stopped by a fault logs fewer). Needs the GIL.
+  py::dict columns() const {
+    py::dict out;
+    const auto cut = [&](const py::array& a) -> py::object {
+      if (rows_ == capacity_) return a;
+      return a[py::slice(0, rows_, 1)].attr("copy")();
+    };
+    for (const Column& c : columns_) out[c.name] = cut(c.array);
+    out["sigma"] = cut(sigma_);
+    return out;
+  }
+
+ private:
+  struct Column {
+    const char* name;
+    int width;  // 0: one value per row (a 1-D array)
+    py::array_t<double> array;
+    double* data;
+  };
+
+  void add(const char* name, int width) {
+    std::vector<py::ssize_t> shape{capacity_};
+    if (width > 0) shape.push_back(width);
+    py::array_t<double> a(shape);
+    double* data = a.mutable_data();
+    columns_.push_back({name, width, std::move(a), data});
+  }
+
+  void put(std::size_t column, const double* values) const {
+    const Column& c = columns_[column];
+    const int w = c.width > 0 ? c.width : 1;
+    double* out = c.data + rows_ * w;
+    for (int i = 0; i < w; ++i) out[i] = values[i];
+  }
+
+  long capacity_;
+  std::vector<Column> columns_;
+  py::array_t<int> sigma_;
+  int* sigma_data_ = nullptr;
+  mutable long rows_ = 0;
+  mutable bool overflow_ = false;
+};
+
+namespace python_detail {
+
+inline py::list name_list(const auto& names) {
+  py::list out;
+  for (const char* s : names) out.append(py::str(s));
+  return out;
+}
+
+template <int N>
+py::array_t<double> to_array(const Vec<N>& v) {
+  py::array_t<double> a(N);
+  for (int i = 0; i < N; ++i) a.mutable_data()[i] = v(i);
+  return a;
+}
+
+// A 1-D sequence of `size` finite numbers, or ValueError naming `what`.
+inline std::vector<double> finite_values(const py::handle& values, std::size_t size, const std::string& what) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1)
+    throw py::value_error(what + " must be a 1-D sequence of " + std::to_string(size) + " numbers");
+  if (static_cast<std::size_t>(a.size()) != size)
+    throw py::value_error(what + " must have " + std::to_string(size) + " entries, got " + std::to_string(a.size()));
+  std::vector<double> out(a.data(), a.data() + size);
+  for (std::size_t i = 0; i < size; ++i)
+    if (!std::isfinite(out[i])) throw py::value_error(what + "[" + std::to_string(i) + "] is not finite");
+  return out;
+}
+
+// A Python number (not a str, not a bool) as a double; false for anything else.
+inline bool number_value(const py::handle& h, double& out) {
+  if (!PyNumber_Check(h.ptr()) || PyBool_Check(h.ptr())) return false;
+  try {
+    out = py::float_(py::reinterpret_borrow<py::object>(h)).cast<double>();
+  } catch (const py::error_already_set&) {
+    return false;
+  }
+  return true;
+}
+
+// A number as the simulator's parser reads it back exactly (17 significant digits).
+inline std::string exact_text(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+// The parser's message with each option as its keyword: "--t-final" becomes "t_final".
+inline std::string keyword_names(const std::string& message) {
+  const auto lower = [&](std::size_t i) {
+    return i < message.size() && std::islower(static_cast<unsigned char>(message[i]));
+  };
+  std::string out;
+  for (std::size_t i = 0; i < message.size(); ++i) {
+    if (message.compare(i, 2, "--") == 0 && lower(i + 2)) {
+      for (i += 2; lower(i) || (i < message.size() && message[i] == '-'); ++i)
+        out += message[i] == '-' ? '_' : message[i];
+      --i;
+    } else {
+      out += message[i];
+    }
+  }
+  return out;
+}
+
+// simulate()'s keyword arguments as the simulator's command line (simulator_options.hpp), so the
+// defaults, option names and checks are the CLI's: t_final=5 is --t-final 5, realism=False is
+// --no-realism, settle=False is --no-settle. Returns the parser's error, or empty.
+inline std::string parse_keywords(const py::dict& options, SimulatorCommand& c) {
+  std::vector<std::string> words = {"simulate"};
+  for (const auto& [key, value] : options) {
+    const std::string name = py::str(key);
+    std::string flag = name;
+    for (char& ch : flag)
+      if (ch == '_') ch = '-';
+    if (name == "csv" || name == "json" || name == "quiet" || name == "monte_carlo" || name.rfind("mc_", 0) == 0)
+      return "simulate() does not take '" + name + "' (the command line's outputs and Monte Carlo study)";
+    if (name == "controller") {
+      words.insert(words.end(), {"--controller", py::str(value)});
+    } else if (py::isinstance<py::bool_>(value)) {
+      const bool on = value.ptr() == Py_True;
+      if (name == "realism")
+        words.push_back(on ? "--realism" : "--no-realism");
+      else if (name == "settle") {
+        if (!on) words.push_back("--no-settle");
+      } else
+        return "'" + name + "' takes a number, not True or False";
+    } else {
+      double v = 0;
+      if (!number_value(value, v)) return "'" + name + "' takes a number, got " + std::string(py::repr(value));
+      words.insert(words.end(), {"--" + flag, exact_text(v)});
+    }
+  }
+  std::vector<const char*> argv;
+  for (const std::string& w : words) argv.push_back(w.c_str());
+  const std::string error = parse_simulator_command(static_cast<int>(argv.size()), argv.data(), c);
+  if (error.rfind("unknown option '--", 0) == 0) return "unknown keyword argument " + keyword_names(error.substr(15));
+  return keyword_names(error);
+}
+
+}  // namespace python_detail
+
+// A generated system from Python: its parameters and initial state, which can be overridden, and
+// the closed-loop simulation.
+template <class Model>
+class PythonSystem {
+ public:
+  PythonSystem() { reset(); }
+
+  // The spec's parameters and initial state again.
+  void reset() {
+    P_ = typename Model::Params{};
+    q0_.clear();
+    dq0_.clear();
+  }
+
+  py::array_t<double> parameters() const {
+    py::array_t<double> a(Model::parameter_count);
+    typename Model::Params P = P_;
+    for (int i = 0; i < Model::parameter_count; ++i) a.mutable_data()[i] = Model::parameter(P, i);
+    return a;
+  }
+
+  // A sequence of parameter_count values in spec order, or a dict {name: value} for some of them.
+  void set_parameters(const py::object& values) { P_ = with_parameters(P_, values); }
+
+  py::array_t<double> q0() const { return python_detail::to_array<Model::n>(initial(P_).q); }
+  py::array_t<double> dq0() const { return python_detail::to_array<Model::n>(initial_dq(P_)); }
+  void set_q0(const py::object& q) {
+    q0_ = q.is_none() ? std::vector<double>{} : python_detail::finite_values(q, Model::n, "q0");
+  }
+  void set_dq0(const py::object& dq) {
+    dq0_ = dq.is_none() ? std::vector<double>{} : python_detail::finite_values(dq, Model::n, "dq0");
+  }
+
+  // simulate(controller="pbvc", t_final=..., dt=..., control_period=..., parameters=..., q0=...,
+  // dq0=..., any other simulator option by its keyword): the recorded columns and "summary".
+  py::dict simulate(const py::kwargs& kwargs) const {
+    py::dict options;
+    typename Model::Params P = P_;
+    std::vector<double> q0 = q0_, dq0 = dq0_;
+    double control_period = -1;
+    for (const auto& [key, value] : kwargs) {
+      const std::string name = py::str(key);
+      if (name == "parameters")
+        P = with_parameters(P, py::reinterpret_borrow<py::object>(value));
+      else if (name == "q0")
+        q0 = python_detail::finite_values(value, Model::n, "q0");
+      else if (name == "dq0")
+        dq0 = python_detail::finite_values(value, Model::n, "dq0");
+      else if (name == "control_period") {
+        if (!python_detail::number_value(value, control_period) || !(control_period > 0) ||
+            !std::isfinite(control_period))
+          throw py::value_error("control_period must be a positive number of seconds");
+      } else
+        options[key] = value;
+    }
+    if (control_period > 0 && options.contains("rate")) throw py::value_error("give control_period or rate, not both");
+    SimulatorCommand c = default_simulator_command<Model>();
+    const std::string error = python_detail::parse_keywords(options, c);
+    if (!error.empty()) throw py::value_error(error);
+    SimulationSettings& settings = c.settings;
+    if (control_period > 0) settings.control_period = control_period;
+    settings.progress = false;
+
+    typename Model::Gains G;
+    Model::controller_gains(G, settings.controller == Controller::pbvc ? 0 : 1);
+    State<Model> x;
+    Vec<Model::n> dq;
+    Model::initial_state(P, G, x.q, dq);
+    if (!q0.empty()) x.q = Eigen::Map<const Vec<Model::n>>(q0.data());
+    if (!dq0.empty()) dq = Eigen::Map<const Vec<Model::n>>(dq0.data());
+    if (!admissible_velocity<Model>(P, dq, x))
+      throw py::value_error("the initial velocity dq0 violates the constraint (it is not in D(q0))");
+
+    // The rows simulate() logs at most: its loop runs k = 0 .. floor(t_final/period + 1e-9).
+    const double period = settings.control_period > 0 ? settings.control_period : settings.dt;
+    const double count = std::floor(settings.t_final / period + 1e-9) + 1;
+    if (!(count <= 1e9)) throw py::value_error("t_final / control period gives more than 1e9 samples");
+    const RecordingLogger<Model> log(static_cast<long>(count));
+    SimulationSummary summary;
+    {
+      py::gil_scoped_release release;  // the run touches no Python object
+      summary = pcdgen::simulate<Model>(P, G, x, settings, log);
+    }
+    if (log.overflowed()) throw std::logic_error("pcdgen: more samples than simulate's loop count");
+    py::dict out = log.columns();
+    const py::object loads = py::module_::import("json").attr("loads");
+    py::dict s = loads(summary_json<Model>(summary, settings, c.controller).dump());
+    s["error_r_max"] = summary.error_r_max;
+    out["summary"] = s;
+    return out;
+  }
+
+ private:
+  static typename Model::Params with_parameters(typename Model::Params P, const py::object& values) {
+    if (py::isinstance<py::dict>(values)) {
+      for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(values)) {
+        const std::string name = py::str(key);
+        const int i = Model::parameter_index(name);
+        if (i < 0) throw py::value_error("unknown parameter '" + name + "'");
+        double v = 0;
+        if (!python_detail::number_value(value, v) || !std::isfinite(v))
+          throw py::value_error("parameter '" + name + "' must be a finite number");
+        Model::parameter(P, i) = v;
+      }
+      return P;
+    }
+    const std::vector<double> v = python_detail::finite_values(values, Model::parameter_count, "parameters");
+    for (int i = 0; i < Model::parameter_count; ++i) Model::parameter(P, i) = v[i];
+    return P;
+  }
+
+  State<Model> initial(const typename Model::Params& P) const {
+    typename Model::Gains G;
+    State<Model> x;
+    Vec<Model::n> dq;
+    Model::initial_state(P, G, x.q, dq);
+    if (!q0_.empty()) x.q = Eigen::Map<const Vec<Model::n>>(q0_.data());
+    return x;
+  }
+
+  Vec<Model::n> initial_dq(const typename Model::Params& P) const {
+    typename Model::Gains G;
+    Vec<Model::n> q, dq;
+    Model::initial_state(P, G, q, dq);
+    if (!dq0_.empty()) dq = Eigen::Map<const Vec<Model::n>>(dq0_.data());
+    return dq;
+  }
+
+  typename Model::Params P_;
+  std::vector<double> q0_, dq0_;  // empty: the spec's
+};
+
+// The module of one generated system: its names and sizes, the spec's defaults, the System class,
+// and simulate() on a fresh System (the spec's parameters and initial state).
+template <class Model>
+void bind_system(py::module_& m) {
+  using System = PythonSystem<Model>;
+  namespace d = python_detail;
+  m.doc() = std::string("pcdgen: the generated system ") + Model::name + " (docs/python.md)";
+  m.attr("name") = Model::name;
+  m.attr("spec_hash") = Model::spec_hash;
+  m.attr("runtime_version") = PCDGEN_RUNTIME_VERSION;
+  m.attr("n") = Model::n;
+  m.attr("ns") = Model::ns;
+  m.attr("nr") = Model::nr;
+  m.attr("p") = Model::p;
+  m.attr("nu") = Model::nu;
+  m.attr("nv") = Model::nv;
+  m.attr("ni") = Model::ni;
+  m.attr("coordinate_names") = d::name_list(Model::coordinate_names);
+  m.attr("velocity_names") = d::name_list(Model::velocity_names);
+  m.attr("input_names") = d::name_list(Model::input_names);
+  m.attr("parameter_names") = d::name_list(Model::parameter_names);
+  m.attr("gain_names") = d::name_list(Model::gain_names);
+  const System defaults;
+  m.attr("default_parameters") = defaults.parameters();
+  m.attr("default_q0") = defaults.q0();
+  m.attr("default_dq0") = defaults.dq0();
+  const SimulatorCommand c = default_simulator_command<Model>();
+  py::dict settings;
+  settings["t_final"] = c.settings.t_final;
+  settings["dt"] = c.settings.dt;
+  settings["control_period"] = c.settings.control_period > 0 ? c.settings.control_period : c.settings.dt;
+  settings["realism"] = c.settings.realism.enabled;
+  m.attr("default_settings") = settings;
+
+  py::class_<System>(m, "System", py::module_local())
+      .def(py::init<>())
+      .def("reset", &System::reset, "The spec's parameters and initial state again.")
+      .def_property("parameters", &System::parameters, &System::set_parameters,
+                    "The physical parameters in spec order (parameter_names); set a sequence or a dict.")
+      .def_property("q0", &System::q0, &System::set_q0, "The initial configuration (None: the spec's).")
+      .def_property("dq0", &System::dq0, &System::set_dq0, "The initial velocity q̇0, in D(q0) (None: the spec's).")
+      .def("simulate", &System::simulate, "The closed loop; returns the recorded columns and 'summary'.");
+  m.def(
+      "simulate", [](const py::kwargs& kwargs) { return System().simulate(kwargs); },
+      "simulate() on the spec's parameters and initial state (System().simulate).");
+}
+
+}  // namespace pcdgen
