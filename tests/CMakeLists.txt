@@ -80,6 +80,9 @@ add_test(NAME simulate_hostile_paths
           ${PROJECT_SOURCE_DIR} ${PCDGEN_TEST_PREBUILT})
 set_tests_properties(simulate_hostile_paths PROPERTIES FIXTURES_REQUIRED coin_simulator TIMEOUT 300)
 
+# The Python module: analyse, generate, compile, simulate against the CLI (tests/python).
+add_subdirectory(python)
+
 # Output targets: devices, FIFOs, symbolic and hard links, directories, the same file twice, empty
 # names, unwritable places, all-or-nothing pairs, no temporaries left (docs/cli.md, "Output files").
 add_test(NAME output_targets

@@ -1,0 +1,17 @@
+"""pcdgen from Python (issue 14, section 4; docs/python.md).
+
+    import pcdgen
+    report = pcdgen.analyse("systems/vertical_coin.yaml")        # the JSON report as a dict
+    files = pcdgen.generate("systems/vertical_coin.yaml", "gen")  # the files written
+    coin = pcdgen.compile("systems/vertical_coin.yaml")           # a loaded extension module
+    run = coin.simulate(controller="pbsc", t_final=20)            # NumPy arrays and "summary"
+
+analyse and generate run the pcdgen command line ($PCDGEN, else build/pcdgen); compile also needs
+a C++20 compiler, pybind11, NumPy and Eigen (scripts/install-deps.sh installs them).
+"""
+
+from ._build import CompileError, compile, default_cache_root
+from ._cli import CliError, Diagnostic, PcdgenError, analyse, analyze, generate
+
+__all__ = ["analyse", "analyze", "generate", "compile", "default_cache_root", "PcdgenError", "CliError",
+           "CompileError", "Diagnostic"]

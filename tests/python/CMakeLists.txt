@@ -1,0 +1,22 @@
+# The Python module (generator/python/pcdgen, issue 14 section 4), end to end: compile the vertical
+# coin and a hostile-name spec, simulate, compare with the CLI simulator's CSV and summary.
+#
+# The interpreter is the first of python3 (PATH) and /usr/bin/python3 that has NumPy and pybind11:
+# scripts/install-deps.sh puts them in Debian's python3, which a python3 earlier on PATH (pyenv's,
+# a virtualenv's) may not see. With neither, the test runs on python3 and skips (exit 77).
+set(PCDGEN_TEST_PYTHON python3)
+foreach(candidate python3 /usr/bin/python3)
+  execute_process(COMMAND ${candidate} -c "import numpy, pybind11" RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
+  if(found EQUAL 0)
+    set(PCDGEN_TEST_PYTHON ${candidate})
+    break()
+  endif()
+endforeach()
+
+add_test(NAME python_module
+  COMMAND ${PCDGEN_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/pcdgen_module_test.py)
+set_tests_properties(python_module PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCDGEN_TEST_PREBUILT=${PCDGEN_TEST_PREBUILT}"
+  SKIP_RETURN_CODE 77
+  FIXTURES_REQUIRED coin_simulator
+  TIMEOUT 300)

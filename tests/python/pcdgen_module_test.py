@@ -1,0 +1,230 @@
+#!/usr/bin/env python3
+"""The Python module (issue 14, section 4): analyse, generate, compile and simulate, checked against
+facts it does not compute itself: the CLI simulator's CSV and summary for the same settings, the
+committed generated header, the analysis report, the spec's constraint along q.
+
+Environment (tests/python/CMakeLists.txt): PCDGEN (the built CLI), PCDGEN_SOURCE_DIR, and
+PCDGEN_TEST_PREBUILT (the coin simulator fixture, so the CLI's runs copy instead of compiling).
+Exit 77 (ctest's SKIP_RETURN_CODE) only when NumPy or pybind11 is missing.
+"""
+
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+try:
+    import numpy as np
+    import pybind11  # noqa: F401 - needed by pcdgen.compile
+except ImportError as e:
+    print("SKIP: %s (scripts/install-deps.sh installs python3-numpy and python3-pybind11)" % e)
+    sys.exit(77)
+
+import pcdgen
+
+SOURCE = os.environ["PCDGEN_SOURCE_DIR"]
+CLI = os.environ["PCDGEN"]
+COIN = os.path.join(SOURCE, "systems", "vertical_coin.yaml")
+HOSTILE = os.path.join(SOURCE, "tests", "generated_code", "specs", "names", "std.yaml")
+work = tempfile.mkdtemp(prefix="pcdgen-python-test-")
+build_dir = os.path.join(work, "build")
+failures = []
+started = time.monotonic()
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def raises(kind, needle, action, what):
+    try:
+        action()
+    except kind as e:
+        check(needle in str(e), "%s: the message %r does not say %r" % (what, str(e), needle))
+        return e
+    except Exception as e:  # noqa: BLE001 - reported as a failure
+        check(False, "%s: raised %s (%s), not %s" % (what, type(e).__name__, e, kind.__name__))
+        return None
+    check(False, "%s: no exception" % what)
+    return None
+
+
+def cli_simulate(controller, t_final, rate):
+    """`pcdgen simulate` with the same settings: its CSV as columns by name, and its summary."""
+    out = os.path.join(work, "cli-" + controller)
+    env = dict(os.environ, PCDGEN_CACHE_DIR=os.path.join(work, "cli-cache"))
+    if os.environ.get("PCDGEN_TEST_PREBUILT"):
+        env["CXX"] = os.path.join(SOURCE, "tests", "cli", "copying_cxx.sh")
+    argv = [CLI, "simulate", COIN, "--controller", controller, "--t-final", repr(t_final), "--rate", repr(rate),
+            "--no-plot", "-q", "--out", out]
+    subprocess.run(argv, check=True, env=env, stdout=subprocess.DEVNULL)
+    with open(os.path.join(out, "vertical_coin-%s.csv" % controller), newline="") as f:
+        rows = list(csv.reader(f))
+    columns = {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
+    import json
+
+    with open(os.path.join(out, "vertical_coin-%s.json" % controller)) as f:
+        return columns, json.load(f)
+
+
+# The hostile-name system compiles beside the coin (two cores, two compilers).
+hostile = {}
+
+
+def compile_hostile():
+    try:
+        spec = os.path.join(work, "std.yaml")
+        shutil.copy(HOSTILE, spec)
+        t = time.monotonic()
+        hostile["module"] = pcdgen.compile(spec, build_dir)
+        hostile["seconds"] = time.monotonic() - t
+    except Exception as e:  # noqa: BLE001 - reported below
+        hostile["error"] = e
+
+
+hostile_thread = threading.Thread(target=compile_hostile)
+hostile_thread.start()
+
+# compile, and the cache: a second process finds the entry and only imports it.
+t = time.monotonic()
+coin = pcdgen.compile(COIN, build_dir)
+cold = time.monotonic() - t
+check(pcdgen.compile(COIN, build_dir) is coin, "a second compile in the process returns the loaded module")
+library = coin.__file__
+mtime = os.stat(library).st_mtime_ns
+t = time.monotonic()
+subprocess.run([sys.executable, "-c", "import pcdgen, sys; m = pcdgen.compile(sys.argv[1], sys.argv[2]); "
+                "assert m.name == 'vertical_coin'", COIN, build_dir], check=True)
+warm = time.monotonic() - t
+check(os.stat(library).st_mtime_ns == mtime, "the second compile rebuilt the extension")
+check(warm < 10, "the second compile (another process) took %.1f s" % warm)
+print("compile: cold %.1f s, cached (new process) %.1f s" % (cold, warm))
+
+# Names and defaults, against the analysis report (computed by the CLI, not the generated Model).
+report = pcdgen.analyse(COIN, design=False)
+check(report["system"] == coin.name == "vertical_coin", "system name")
+check(coin.coordinate_names == report["coordinates"]["s"] + report["coordinates"]["r"], "coordinate names")
+check(coin.input_names == report["actuation"]["inputs"], "input names")
+check(dict(zip(coin.parameter_names, coin.default_parameters)) == report["parameters"], "parameters and defaults")
+check(coin.n == report["dimensions"]["n"] and coin.nu == report["dimensions"]["nu_s"], "dimensions")
+
+# generate: the files listed, and the header equals the committed generated/ one.
+files = pcdgen.generate(COIN, os.path.join(work, "-gen"))
+check(files == [os.path.join(work, "-gen", "vertical_coin", "vertical_coin.hpp")], "generate's files: %r" % files)
+with open(files[0]) as a, open(os.path.join(SOURCE, "generated", "vertical_coin", "vertical_coin.hpp")) as b:
+    check(a.read() == b.read(), "the generated header differs from generated/vertical_coin")
+
+# simulate: shapes, the CLI's CSV and summary, the constraint along q.
+rate = 100.0
+expected_columns = {"t": (), "q": (coin.n,), "dq": (coin.n,), "v": (coin.nv,), "nu_s": (coin.nu,),
+                    "phi_s": (), "kappa_s": (), "V_s": (), "sigma": (), "us": (coin.nu,), "ur": (coin.nr,),
+                    "tau": (coin.n,), "u": (coin.ni,), "u_cmd": (coin.ni,), "omega": (coin.ni,)}
+for controller, t_final in [("pbvc", 8.0), ("pbsc", 30.0)]:
+    t = time.monotonic()
+    run = coin.simulate(controller=controller, t_final=t_final, dt=1e-3, control_period=1 / rate)
+    seconds = time.monotonic() - t
+    samples = math.floor(t_final * rate) + 1
+    summary = run["summary"]
+    check(set(run) == set(expected_columns) | {"summary"}, "%s: keys %s" % (controller, sorted(run)))
+    for key, shape in expected_columns.items():
+        check(run[key].shape == (samples,) + shape, "%s: %s has shape %s" % (controller, key, run[key].shape))
+    csv_columns, cli = cli_simulate(controller, t_final, rate)
+    check(len(csv_columns["t"]) == samples, "%s: the CLI's CSV has %d rows" % (controller, len(csv_columns["t"])))
+    names = coin.coordinate_names
+    pairs = [("t", run["t"], 1e-6)] + [(c, run["q"][:, i], 0) for i, c in enumerate(names)]
+    pairs += [("d" + c, run["dq"][:, i], 0) for i, c in enumerate(names)]
+    pairs += [("tau_" + c, run["tau"][:, i], 0) for i, c in enumerate(names)]
+    pairs += [("nu_s%d" % (i + 1), run["nu_s"][:, i], 0) for i in range(coin.nu)]
+    pairs += [("us%d" % (i + 1), run["us"][:, i], 0) for i in range(coin.nu)]
+    pairs += [("ur%d" % (i + 1), run["ur"][:, i], 0) for i in range(coin.nr)]
+    pairs += [(k, run[k], 0) for k in ["phi_s", "kappa_s", "V_s", "sigma"]]
+    for i, u in enumerate(coin.input_names):
+        pairs += [(u, run["u"][:, i], 0), ("u_cmd_" + u, run["u_cmd"][:, i], 0), ("omega_" + u, run["omega"][:, i], 0)]
+    check(len(pairs) == len(csv_columns), "%s: %d CSV columns, %d compared" % (controller, len(csv_columns), len(pairs)))
+    for name, ours, absolute in pairs:
+        theirs = csv_columns[name]
+        # The CSV has 10 significant digits (t: 6 decimals).
+        close = np.abs(ours - theirs) <= 1e-9 * np.abs(theirs) + max(absolute, 1e-300)
+        check(close.all(), "%s: column %s differs from the CLI's CSV (max %g)" % (controller, name,
+                                                                                   np.max(np.abs(ours - theirs))))
+    for key in ["converged", "t_stop", "samples", "status"]:
+        check(summary[key] == cli[key], "%s: summary %s = %r, the CLI's %r" % (controller, key, summary[key], cli[key]))
+    check(summary["converged"], "%s: the coin converges in %g s" % (controller, t_final))
+    # The spec's constraints ẋ = ρ cos θ φ̇, ẏ = ρ sin θ φ̇, along q itself (finite differences,
+    # not the recorded q̇), and the recorded residual.
+    rho = coin.default_parameters[coin.parameter_names.index("rho")]
+    x, y, phi, theta = run["q"].T
+    dx, dy, dphi = (np.gradient(c, run["t"]) for c in (x, y, phi))
+    residual = np.hypot(dx - rho * np.cos(theta) * dphi, dy - rho * np.sin(theta) * dphi)
+    scale = 1 + np.max(np.abs(run["dq"]))
+    check(np.max(residual[1:-1]) < 2e-2 * scale, "%s: q violates the constraint (%g)" % (controller, np.max(residual)))
+    check(summary["max_constraint_residual"] < 1e-9, "%s: max_constraint_residual" % controller)
+    check(np.allclose(np.gradient(phi, run["t"])[1:-1], run["dq"][1:-1, 2], atol=2e-2 * scale),
+          "%s: dq is not the derivative of q" % controller)
+    print("%s: %d samples in %.3f s, t_stop = %s, equal to the CLI's CSV" % (controller, samples, seconds,
+                                                                            summary["t_stop"]))
+
+# Overrides: parameters and initial state on a System, per call, and reset.
+s = coin.System()
+base = s.simulate(t_final=1.0)
+s.parameters = {"m": 3.0}
+check(s.parameters[0] == 3.0 and np.array_equal(s.parameters[1:], coin.default_parameters[1:]), "a parameter by name")
+heavier = s.simulate(t_final=1.0)
+check(not np.array_equal(heavier["q"], base["q"]), "a heavier coin moves the same")
+check(np.array_equal(coin.simulate(t_final=1.0, parameters=s.parameters)["q"], heavier["q"]), "per-call parameters")
+s.reset()
+check(np.array_equal(s.simulate(t_final=1.0)["q"], base["q"]), "reset() restores the spec's parameters")
+s.q0 = [0.5, 0.25, 0.0, 0.1]
+check(np.array_equal(s.simulate(t_final=0.1)["q"][0], [0.5, 0.25, 0.0, 0.1]), "q0 override is the first sample")
+check(np.array_equal(s.q0, [0.5, 0.25, 0.0, 0.1]) and np.array_equal(coin.default_q0, base["q"][0]), "q0 property")
+
+# Bad input: ValueError with the problem, CliError with the spec's file, line and message.
+raises(ValueError, "must have 4 entries, got 2", lambda: setattr(s, "parameters", [1.0, 2.0]), "short parameters")
+raises(ValueError, "must have 4 entries, got 5", lambda: coin.simulate(parameters=[1] * 5), "long parameters")
+raises(ValueError, "unknown parameter 'mass'", lambda: setattr(s, "parameters", {"mass": 1}), "unknown parameter")
+raises(ValueError, "q0 must have 4 entries", lambda: setattr(s, "q0", [0, 0]), "short q0")
+raises(ValueError, "controller is pbvc or pbsc, not 'lqr'", lambda: coin.simulate(controller="lqr"), "controller")
+raises(ValueError, "unknown keyword argument 'bogus'", lambda: coin.simulate(bogus=1), "unknown keyword")
+raises(ValueError, "t_final and dt must be positive", lambda: coin.simulate(t_final=-1), "negative t_final")
+raises(ValueError, "not in D(q0)", lambda: coin.simulate(dq0=[1, 0, 0, 0]), "inadmissible dq0")
+with open(COIN) as f:
+    text = f.read()
+bad_spec = os.path.join(work, "bad coin.yaml")
+lines = text.replace("phi: u_roll", "psi: u_roll").splitlines()
+check(lines != text.splitlines(), "the bad spec differs from the coin's")
+with open(bad_spec, "w") as f:
+    f.write("\n".join(lines) + "\n")
+line = next(i + 1 for i, l in enumerate(lines) if "psi: u_roll" in l)
+for action, what in [(lambda: pcdgen.compile(bad_spec, build_dir), "compile"), (lambda: pcdgen.analyse(bad_spec), "analyse")]:
+    e = raises(pcdgen.CliError, "'psi' is not a coordinate", action, "a spec with an error (%s)" % what)
+    if e is not None:
+        d = e.diagnostics[0] if e.diagnostics else None
+        check(e.returncode == 1 and d is not None and d.file == bad_spec and d.line == line,
+              "%s: diagnostics %r, exit %s (expected %s line %d)" % (what, e.diagnostics, e.returncode, bad_spec, line))
+raises(pcdgen.CliError, "cannot open the spec file", lambda: pcdgen.analyse(os.path.join(work, "none.yaml")),
+       "a missing spec")
+
+# The hostile names: system std, parameters Model, Params, ..., inputs stdin, stderr.
+hostile_thread.join()
+if "error" in hostile:
+    check(False, "the hostile spec does not compile: %s" % hostile["error"])
+else:
+    m = hostile["module"]
+    check(m.name == "std" and m.coordinate_names == ["P", "G", "M", "sigma"], "hostile names: %r" % m.coordinate_names)
+    check(m.input_names == ["stdin", "stderr"] and "PCDGEN_RUNTIME_VERSION" in m.parameter_names, "hostile inputs")
+    run = m.simulate(controller="pbvc", t_final=0.2)
+    # From rest at ϕs(q0) = 11.25 the passive loop can only lower ϕs (as hostile_names_test.sh).
+    check(abs(run["phi_s"][0] - 11.25) < 1e-12 and 0 < run["phi_s"][-1] < 11.25, "hostile: phi_s %r" % run["phi_s"][-1])
+    check(run["summary"]["max_constraint_residual"] < 1e-6, "hostile: constraint")
+    print("hostile spec std.yaml: compiled in %.1f s, imported, simulated" % hostile["seconds"])
+
+shutil.rmtree(work, ignore_errors=True)
+print("%s in %.1f s" % ("FAIL: %d checks" % len(failures) if failures else "PASS", time.monotonic() - started))
+sys.exit(1 if failures else 0)
