@@ -9,6 +9,7 @@ Exit 77 (ctest's SKIP_RETURN_CODE) only when NumPy or pybind11 is missing.
 """
 
 import csv
+import json
 import math
 import os
 import shutil
@@ -20,7 +21,7 @@ import time
 
 try:
     import numpy as np
-    import pybind11  # noqa: F401 - needed by pcdgen.compile
+    import pybind11  # noqa: F401 - pcdgen.compile needs it
 except ImportError as e:
     print("SKIP: %s (scripts/install-deps.sh installs python3-numpy and python3-pybind11)" % e)
     sys.exit(77)
@@ -32,7 +33,9 @@ CLI = os.environ["PCDGEN"]
 COIN = os.path.join(SOURCE, "systems", "vertical_coin.yaml")
 HOSTILE = os.path.join(SOURCE, "tests", "generated_code", "specs", "names", "std.yaml")
 work = tempfile.mkdtemp(prefix="pcdgen-python-test-")
-build_dir = os.path.join(work, "build")
+# A build directory whose name holds a quote, a newline and shell commands: it reaches the command
+# line, the compiler and the generated file list, and must stay a name (no PWNED file appears).
+build_dir = os.path.join(work, "build o'brien\n$(touch PWNED) `touch PWNED`")
 failures = []
 started = time.monotonic()
 
@@ -68,8 +71,6 @@ def cli_simulate(controller, t_final, rate):
     with open(os.path.join(out, "vertical_coin-%s.csv" % controller), newline="") as f:
         rows = list(csv.reader(f))
     columns = {name: np.array([float(r[i]) for r in rows[1:]]) for i, name in enumerate(rows[0])}
-    import json
-
     with open(os.path.join(out, "vertical_coin-%s.json" % controller)) as f:
         return columns, json.load(f)
 
@@ -147,7 +148,8 @@ for controller, t_final in [("pbvc", 8.0), ("pbsc", 30.0)]:
     pairs += [(k, run[k], 0) for k in ["phi_s", "kappa_s", "V_s", "sigma"]]
     for i, u in enumerate(coin.input_names):
         pairs += [(u, run["u"][:, i], 0), ("u_cmd_" + u, run["u_cmd"][:, i], 0), ("omega_" + u, run["omega"][:, i], 0)]
-    check(len(pairs) == len(csv_columns), "%s: %d CSV columns, %d compared" % (controller, len(csv_columns), len(pairs)))
+    check(len(pairs) == len(csv_columns),
+          "%s: %d CSV columns, %d compared" % (controller, len(csv_columns), len(pairs)))
     for name, ours, absolute in pairs:
         theirs = csv_columns[name]
         # The CSV has 10 significant digits (t: 6 decimals).
@@ -202,7 +204,8 @@ check(lines != text.splitlines(), "the bad spec differs from the coin's")
 with open(bad_spec, "w") as f:
     f.write("\n".join(lines) + "\n")
 line = next(i + 1 for i, l in enumerate(lines) if "psi: u_roll" in l)
-for action, what in [(lambda: pcdgen.compile(bad_spec, build_dir), "compile"), (lambda: pcdgen.analyse(bad_spec), "analyse")]:
+for action, what in [(lambda: pcdgen.compile(bad_spec, build_dir), "compile"),
+                     (lambda: pcdgen.analyse(bad_spec), "analyse")]:
     e = raises(pcdgen.CliError, "'psi' is not a coordinate", action, "a spec with an error (%s)" % what)
     if e is not None:
         d = e.diagnostics[0] if e.diagnostics else None
@@ -225,6 +228,8 @@ else:
     check(run["summary"]["max_constraint_residual"] < 1e-6, "hostile: constraint")
     print("hostile spec std.yaml: compiled in %.1f s, imported, simulated" % hostile["seconds"])
 
+pwned = [os.path.join(d, f) for d, _, fs in os.walk(work) for f in fs if f == "PWNED"]
+check(not pwned and not os.path.exists("PWNED"), "a command in the build directory's name ran: %r" % pwned)
 shutil.rmtree(work, ignore_errors=True)
 print("%s in %.1f s" % ("FAIL: %d checks" % len(failures) if failures else "PASS", time.monotonic() - started))
 sys.exit(1 if failures else 0)

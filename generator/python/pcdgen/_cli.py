@@ -73,7 +73,9 @@ def _budget_arguments(time_budget, memory_limit):
     if time_budget is not None:
         out += ["--time-budget", _number("time_budget", time_budget)]
     if memory_limit is not None:
-        out += ["--memory-limit", str(memory_limit) if isinstance(memory_limit, str) else _number("memory_limit", memory_limit, True)]
+        # A size such as "2G", or a number of bytes.
+        size = memory_limit if isinstance(memory_limit, str) else _number("memory_limit", memory_limit, whole=True)
+        out += ["--memory-limit", size]
     return out
 
 
