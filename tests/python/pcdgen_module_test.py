@@ -173,6 +173,16 @@ for controller, t_final in [("pbvc", 8.0), ("pbsc", 30.0)]:
     print("%s: %d samples in %.3f s, t_stop = %s, equal to the CLI's CSV" % (controller, samples, seconds,
                                                                             summary["t_stop"]))
 
+# A run stopped by a fault: the arrays end at the fault's sample, the summary says what happened.
+# (The coin starts at max |q_i| = 1 and speeds up past 1.2 within a second.)
+run = coin.simulate(t_final=10.0, control_period=0.01, divergence_bound=1.2)
+fault = run["summary"]["fault"]
+check(fault is not None and fault["kind"] == "divergence" and fault["limit"] == 1.2, "fault: %r" % fault)
+rows = run["summary"]["samples"]
+check(0 < rows < 1001 and all(run[k].shape[0] == rows for k in expected_columns), "fault: %d rows" % rows)
+check(fault is not None and run["t"][-1] == fault["t"] and np.array_equal(run["q"][-1], fault["q"]),
+      "fault: the last row is the fault's sample")
+
 # Overrides: parameters and initial state on a System, per call, and reset.
 s = coin.System()
 base = s.simulate(t_final=1.0)
@@ -216,6 +226,8 @@ raises(pcdgen.CliError, "cannot open the spec file", lambda: pcdgen.analyse(os.p
 
 # The hostile names: system std, parameters Model, Params, ..., inputs stdin, stderr.
 hostile_thread.join()
+entries = sorted(os.listdir(build_dir))
+check(len(entries) == 2, "two cache entries (coin, std), not %r: a rejected spec left one?" % entries)
 if "error" in hostile:
     check(False, "the hostile spec does not compile: %s" % hostile["error"])
 else:

@@ -154,7 +154,11 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
     with open(os.path.join(entry, "lock"), "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not os.path.isfile(library):
-            _build(spec_path, entry, module_name, template, runtime, cxx, includes, library)
+            try:
+                _build(spec_path, entry, module_name, template, runtime, cxx, includes, library)
+            except _cli.CliError:
+                shutil.rmtree(entry, ignore_errors=True)  # a spec the command line rejects: nothing to keep
+                raise
     spec = importlib.util.spec_from_file_location(module_name, library)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
