@@ -59,14 +59,16 @@ def raises(kind, needle, action, what):
     return None
 
 
-def cli_simulate(controller, t_final, rate):
+def cli_simulate(label, controller, t_final, rate, options):
     """`pcdgen simulate` with the same settings: its CSV as columns by name, and its summary."""
-    out = os.path.join(work, "cli-" + controller)
+    out = os.path.join(work, "cli-" + label)
     env = dict(os.environ, PCDGEN_CACHE_DIR=os.path.join(work, "cli-cache"))
     if os.environ.get("PCDGEN_TEST_PREBUILT"):
         env["CXX"] = os.path.join(SOURCE, "tests", "cli", "copying_cxx.sh")
     argv = [CLI, "simulate", COIN, "--controller", controller, "--t-final", repr(t_final), "--rate", repr(rate),
             "--no-plot", "-q", "--out", out]
+    for key, value in options.items():
+        argv += ["--" + key.replace("_", "-")] if value is True else ["--" + key.replace("_", "-"), repr(value)]
     subprocess.run(argv, check=True, env=env, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "vertical_coin-%s.csv" % controller), newline="") as f:
         rows = list(csv.reader(f))
@@ -127,17 +129,20 @@ rate = 100.0
 expected_columns = {"t": (), "q": (coin.n,), "dq": (coin.n,), "v": (coin.nv,), "nu_s": (coin.nu,),
                     "phi_s": (), "kappa_s": (), "V_s": (), "sigma": (), "us": (coin.nu,), "ur": (coin.nr,),
                     "tau": (coin.n,), "u": (coin.ni,), "u_cmd": (coin.ni,), "omega": (coin.ni,)}
-for controller, t_final in [("pbvc", 8.0), ("pbsc", 30.0)]:
+# The third run has the Sec. V-D effects: options passed through by keyword, as the CLI's.
+realism = {"realism": True, "param_spread": 0.2, "noise_s": 1e-3, "velocity_filter": 30.0, "seed": 7}
+for label, controller, t_final, options in [("pbvc", "pbvc", 8.0, {}), ("pbsc", "pbsc", 30.0, {}),
+                                            ("pbvc with realism", "pbvc", 12.0, realism)]:
     t = time.monotonic()
-    run = coin.simulate(controller=controller, t_final=t_final, dt=1e-3, control_period=1 / rate)
+    run = coin.simulate(controller=controller, t_final=t_final, dt=1e-3, control_period=1 / rate, **options)
     seconds = time.monotonic() - t
     samples = math.floor(t_final * rate) + 1
     summary = run["summary"]
-    check(set(run) == set(expected_columns) | {"summary"}, "%s: keys %s" % (controller, sorted(run)))
+    check(set(run) == set(expected_columns) | {"summary"}, "%s: keys %s" % (label, sorted(run)))
     for key, shape in expected_columns.items():
-        check(run[key].shape == (samples,) + shape, "%s: %s has shape %s" % (controller, key, run[key].shape))
-    csv_columns, cli = cli_simulate(controller, t_final, rate)
-    check(len(csv_columns["t"]) == samples, "%s: the CLI's CSV has %d rows" % (controller, len(csv_columns["t"])))
+        check(run[key].shape == (samples,) + shape, "%s: %s has shape %s" % (label, key, run[key].shape))
+    csv_columns, cli = cli_simulate(label.replace(" ", "-"), controller, t_final, rate, options)
+    check(len(csv_columns["t"]) == samples, "%s: the CLI's CSV has %d rows" % (label, len(csv_columns["t"])))
     names = coin.coordinate_names
     pairs = [("t", run["t"], 1e-6)] + [(c, run["q"][:, i], 0) for i, c in enumerate(names)]
     pairs += [("d" + c, run["dq"][:, i], 0) for i, c in enumerate(names)]
@@ -149,29 +154,31 @@ for controller, t_final in [("pbvc", 8.0), ("pbsc", 30.0)]:
     for i, u in enumerate(coin.input_names):
         pairs += [(u, run["u"][:, i], 0), ("u_cmd_" + u, run["u_cmd"][:, i], 0), ("omega_" + u, run["omega"][:, i], 0)]
     check(len(pairs) == len(csv_columns),
-          "%s: %d CSV columns, %d compared" % (controller, len(csv_columns), len(pairs)))
+          "%s: %d CSV columns, %d compared" % (label, len(csv_columns), len(pairs)))
     for name, ours, absolute in pairs:
         theirs = csv_columns[name]
         # The CSV has 10 significant digits (t: 6 decimals).
         close = np.abs(ours - theirs) <= 1e-9 * np.abs(theirs) + max(absolute, 1e-300)
-        check(close.all(), "%s: column %s differs from the CLI's CSV (max %g)" % (controller, name,
+        check(close.all(), "%s: column %s differs from the CLI's CSV (max %g)" % (label, name,
                                                                                    np.max(np.abs(ours - theirs))))
     for key in ["converged", "t_stop", "samples", "status"]:
-        check(summary[key] == cli[key], "%s: summary %s = %r, the CLI's %r" % (controller, key, summary[key], cli[key]))
-    check(summary["converged"], "%s: the coin converges in %g s" % (controller, t_final))
+        check(summary[key] == cli[key], "%s: summary %s = %r, the CLI's %r" % (label, key, summary[key], cli[key]))
+    print("%s: %d samples in %.3f s, t_stop = %s, equal to the CLI's CSV" % (label, samples, seconds,
+                                                                            summary["t_stop"]))
+    check(summary["max_constraint_residual"] < 1e-9, "%s: max_constraint_residual" % label)
+    if options:  # the plant's parameters are drawn: the constraint below is the nominal coin's
+        continue
+    check(summary["converged"], "%s: the coin converges in %g s" % (label, t_final))
     # The spec's constraints ẋ = ρ cos θ φ̇, ẏ = ρ sin θ φ̇, along q itself (finite differences,
-    # not the recorded q̇), and the recorded residual.
+    # not the recorded q̇).
     rho = coin.default_parameters[coin.parameter_names.index("rho")]
     x, y, phi, theta = run["q"].T
     dx, dy, dphi = (np.gradient(c, run["t"]) for c in (x, y, phi))
     residual = np.hypot(dx - rho * np.cos(theta) * dphi, dy - rho * np.sin(theta) * dphi)
     scale = 1 + np.max(np.abs(run["dq"]))
-    check(np.max(residual[1:-1]) < 2e-2 * scale, "%s: q violates the constraint (%g)" % (controller, np.max(residual)))
-    check(summary["max_constraint_residual"] < 1e-9, "%s: max_constraint_residual" % controller)
+    check(np.max(residual[1:-1]) < 2e-2 * scale, "%s: q violates the constraint (%g)" % (label, np.max(residual)))
     check(np.allclose(np.gradient(phi, run["t"])[1:-1], run["dq"][1:-1, 2], atol=2e-2 * scale),
-          "%s: dq is not the derivative of q" % controller)
-    print("%s: %d samples in %.3f s, t_stop = %s, equal to the CLI's CSV" % (controller, samples, seconds,
-                                                                            summary["t_stop"]))
+          "%s: dq is not the derivative of q" % label)
 
 # A run stopped by a fault: the arrays end at the fault's sample, the summary says what happened.
 # (The coin starts at max |q_i| = 1 and speeds up past 1.2 within a second.)
