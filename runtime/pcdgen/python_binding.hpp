@@ -327,7 +327,12 @@ class PythonSystem {
       for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(values)) {
         const std::string name = py::str(key);
         const int i = Model::parameter_index(name);
-        if (i < 0) throw py::value_error("unknown parameter '" + name + "'");
+        if (i < 0) {
+          std::string known;
+          for (const char* spelling : Model::parameter_names)
+            known += (known.empty() ? "" : ", ") + std::string(spelling);
+          throw py::value_error("unknown parameter '" + name + "' (the parameters are " + known + ")");
+        }
         double v = 0;
         if (!python_detail::number_value(value, v) || !std::isfinite(v))
           throw py::value_error("parameter '" + name + "' must be a finite number");
