@@ -37,8 +37,7 @@ std::function<int()> add_generate(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
-    const Generated g =
-        generate_system(o->spec, o->allow_geometric_phase, o->choices, o->allow_degenerate_basis);
+    const Generated g = generate_system(o->spec, o->allow_geometric_phase, o->choices, o->allow_degenerate_basis);
     if (!o->expect_system.empty() && g.model.system != o->expect_system)
       throw SpecError({o->spec, 0, 0}, "the spec's system is '" + g.model.system + "', but the build expects '" +
                                            o->expect_system + "' (pcdgen_add_system(... SYSTEM name))");

@@ -6,8 +6,6 @@
 
 #include <Eigen/Cholesky>
 
-#include <limits>
-
 namespace pcdgen {
 
 // The terms one evaluation of the dynamics writes (the matrices by their nonzeros alone).
@@ -25,16 +23,13 @@ struct Workspace {
 inline constexpr double singular_tolerance = 1e-10;
 
 // The singularity test of a diagonal Hs or Hr: every pivot above singular_tolerance times
-// max(1, the largest |pivot|). A NaN pivot is not compared: it reaches v̇, which is then
-// status_non_finite.
+// max(1, the largest |pivot|). A NaN pivot fails it. Vectorised reductions: it runs at every
+// evaluation of the dynamics.
 template <class Pivots>
-bool pivots_regular(const Pivots& pivots) noexcept {
-  double smallest = std::numeric_limits<double>::infinity(), largest = 1.0;
-  for (const double d : pivots) {
-    smallest = std::min(smallest, d);
-    largest = std::max(largest, std::abs(d));
-  }
-  return smallest > singular_tolerance * largest;
+bool pivots_regular(const Eigen::MatrixBase<Pivots>& pivots) noexcept {
+  if (pivots.size() == 0) return true;
+  const double largest = std::max(1.0, pivots.cwiseAbs().maxCoeff());
+  return (pivots.array() > singular_tolerance * largest).all();
 }
 
 // H x = f for the symmetric positive definite Hs or Hr, stored by its pattern.
@@ -42,12 +37,12 @@ template <int N, bool Diagonal, const auto& Pattern, class X>
 unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, X&& x) noexcept {
   if constexpr (N == 0) {
     return status_ok;
-  } else if constexpr (Diagonal) {  // known diagonal at generation: no factorisation
+  } else if constexpr (Diagonal) {                                 // known diagonal at generation: no factorisation
     if constexpr (Pattern.size() < static_cast<std::size_t>(N)) {  // a structurally zero pivot
       x.setZero();
       return status_singular_inertia;
     } else {
-      if (!pivots_regular(H.values)) {
+      if (!pivots_regular(Eigen::Map<const Vec<N>>(H.values.data()))) {
         x.setZero();
         return status_singular_inertia;
       }

@@ -48,8 +48,8 @@ struct PoisonedState : Coin {
       dq(0) = nan;
     }
   }
-  static void stage_terms(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v,
-                          const pcdgen::Vec<ni>& u, pcdgen::Vec<n>& dq, DynamicTerms& d, pcdgen::Vec<nv>& f) noexcept {
+  static void stage_terms(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v, const pcdgen::Vec<ni>& u,
+                          pcdgen::Vec<n>& dq, DynamicTerms& d, pcdgen::Vec<nv>& f) noexcept {
     Coin::stage_terms(P, q, v, u, dq, d, f);
     if (q(0) < 0.5) dq(0) = nan;
   }
