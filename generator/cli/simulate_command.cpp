@@ -61,6 +61,13 @@ void make_output_directory(const std::string& out) {
                       (ec ? ec.message() : std::string("it exists and is not a directory")));
 }
 
+// The plot's name of a controller (`--controller` has checked it is one of the three).
+std::string controller_title(const std::string& controller) {
+  if (controller == "pbvc") return "PBVC";
+  if (controller == "pbsc") return "PBSC";
+  return "cancellation baseline (eq. 32)";
+}
+
 // The simulator's options, in its own syntax (templates/simulate_main.cpp.mustache).
 std::vector<std::string> simulator_arguments(const SimulateOptions& o) {
   std::vector<std::string> a = {"--controller", o.controller};
@@ -154,7 +161,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   if (!o.no_plot) {
     PlotRequest plot{produced_csv,
                      work.file("plot.png"),
-                     fmt::format("{} — {}", g.model.system, o.controller == "pbvc" ? "PBVC" : "PBSC"),
+                     fmt::format("{} — {}", g.model.system, controller_title(o.controller)),
                      names(g.model.s),
                      names(g.model.r),
                      summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>(),
@@ -186,11 +193,14 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
 
 std::function<int()> add_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand("simulate", "Generate, compile and run a closed-loop PBVC or PBSC simulation");
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Generate, compile and run a closed-loop PBVC, PBSC or cancellation-baseline simulation");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
   add_budget_options(cmd, &o->spec, "simulation");
-  cmd->add_option("--controller", o->controller, "pbvc (time-varying, Th. 2) or pbsc (switching, Th. 3)")
-      ->check(CLI::IsMember({"pbvc", "pbsc"}));
+  cmd->add_option("--controller", o->controller,
+                  "pbvc (time-varying, Th. 2), pbsc (switching, Th. 3) or cancellation (the "
+                  "feedback-linearising baseline of eq. 32, under PBVC's reference)")
+      ->check(CLI::IsMember({"pbvc", "pbsc", "cancellation"}));
   cmd->add_option("--t-final", o->t_final, "simulated time [s] (default: the spec's simulation.t_final)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--dt", o->dt, "integration step [s] (default: the spec's simulation.dt)")

@@ -1,6 +1,6 @@
 #pragma once
-// The passivity-based control laws of Sec. IV and the actuator allocation, generic over a
-// generated Model. All allocation-free.
+// The passivity-based control laws of Sec. IV, the cancellation baseline of Sec. IV-D (eq. 32) and
+// the actuator allocation, generic over a generated Model. All allocation-free.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <Eigen/LU>
@@ -58,6 +58,49 @@ void control_ur_pbsc(const typename Model::Gains& G, const Vec<Model::n>& q, con
   const auto rdot = v.template tail<Model::nr>();
   pattern_times(w.terms.Qrs, nus, ur);
   for (int i = 0; i < Model::nr; ++i) ur(i) -= G.kd[i] * rdot(i) + G.kp[i] * (q(Model::ns + i) - r_sigma(i));
+}
+
+// The commanded accelerations w of the cancellation baseline (eq. 32), ours, not the paper's (it
+// gives eq. 32 only up to w; docs/design.md): like for like with PBVC,
+//   w_s = −bs νs − Dsᵀ(∂ϕs/∂s)ᵀ                  eq. (19)'s damping and potential as an acceleration,
+//   w_r = r̈o − kd(ṙ − ṙo) − kp(r − ro)          the PBVC reference of eq. (24), r − ro wrapped,
+// so that with exact parameters the closed loop is ν̇s = −bs νs − Dsᵀ∇ϕs and r tracks ro.
+template <class Model>
+void cancellation_accelerations(const typename Model::Gains& G, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                                const Workspace<Model>& w, const Vec<Model::ns>& grad_phi, const Vec<Model::nr>& ro,
+                                const Vec<Model::nr>& dro, const Vec<Model::nr>& ddro, Vec<Model::nv>& acc) noexcept {
+  const auto nus = v.template head<Model::nu>();
+  const auto rdot = v.template tail<Model::nr>();
+  auto ws = acc.template head<Model::nu>();
+  auto wr = acc.template tail<Model::nr>();
+  pattern_transpose_times(w.kin.Ds, grad_phi, ws);
+  for (int i = 0; i < Model::nu; ++i) ws(i) = -G.bs[i] * nus(i) - ws(i);
+  for (int i = 0; i < Model::nr; ++i) {
+    const double r = q(Model::ns + i);
+    const double e = Model::r_is_angle[i] ? wrapped_difference(r, ro(i)) : r - ro(i);
+    wr(i) = ddro(i) - G.kd[i] * (rdot(i) - dro(i)) - G.kp[i] * e;
+  }
+}
+
+// eq. (32), the feedback-linearising baseline of Sec. IV-D: [us; ur] = Q̂ v − δ + Ĥ w, Ĥ = diag(Hs, Hr),
+// Q̂ = [Qs Qsr; Qrs Qr], both of the controller's (nominal) parameters at the measured state (in w).
+// δ is compensated by allocate(), as for PBVC; here [us; ur] = Q̂ v + Ĥ w. With exact parameters and
+// an exact allocation, eqs. (9)-(10) give v̇ = w; with wrong ones every term is off (the paper's point).
+template <class Model>
+void control_cancellation(const typename Model::Gains& G, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                          const Workspace<Model>& w, const Vec<Model::ns>& grad_phi, const Vec<Model::nr>& ro,
+                          const Vec<Model::nr>& dro, const Vec<Model::nr>& ddro, Vec<Model::nu>& us,
+                          Vec<Model::nr>& ur) noexcept {
+  Vec<Model::nv> acc;
+  cancellation_accelerations<Model>(G, q, v, w, grad_phi, ro, dro, ddro, acc);
+  const auto nus = v.template head<Model::nu>();
+  const auto rdot = v.template tail<Model::nr>();
+  pattern_times(w.terms.Hs, acc.template head<Model::nu>(), us);
+  pattern_times_add<1>(w.terms.Qs, nus, us);
+  pattern_times_add<1>(w.terms.Qsr, rdot, us);
+  pattern_times(w.terms.Hr, acc.template tail<Model::nr>(), ur);
+  pattern_times_add<1>(w.terms.Qrs, nus, ur);
+  pattern_times_add<1>(w.terms.Qr, rdot, ur);
 }
 
 // u solving Sᵀ(B u + τ0 − ∂V/∂q) = [us; ur] (eq. 12): exact when SᵀB is square, least squares

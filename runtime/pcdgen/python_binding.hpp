@@ -293,7 +293,7 @@ class PythonSystem {
     settings.progress = false;
 
     typename Model::Gains G;
-    Model::controller_gains(G, settings.controller == Controller::pbvc ? 0 : 1);
+    Model::controller_gains(G, gain_set(settings.controller));
     State<Model> x;
     Vec<Model::n> dq;
     Model::initial_state(P, G, x.q, dq);

@@ -1,7 +1,8 @@
 #pragma once
 // Closed-loop simulation: sampled control with zero-order hold, RK4 between samples, PBVC or
-// PBSC supervision, actuators between controller and plant, a logged row per sample (CSV by
-// default), and a summary of how the run ended.
+// PBSC supervision (the cancellation baseline of eq. 32 runs under PBVC's), actuators between
+// controller and plant, a logged row per sample (CSV by default), and a summary of how the run
+// ended.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <algorithm>
@@ -19,7 +20,15 @@
 
 namespace pcdgen {
 
-enum class Controller { pbvc, pbsc };
+// cancellation: the feedback-linearising baseline of eq. (32) (Sec. IV-D), with PBVC's supervisor,
+// reference, gains and stopping criterion, so that a comparison with PBVC is like for like.
+enum class Controller { pbvc, pbsc, cancellation };
+
+// Whether the controller runs under the PBVC supervisor (reference ro, stopping rule, t_stop, target).
+constexpr bool pbvc_supervised(Controller c) noexcept { return c != Controller::pbsc; }
+
+// The generated Model::controller_gains() set: 0 = PBVC's (also the baseline's), 1 = PBSC's.
+constexpr int gain_set(Controller c) noexcept { return pbvc_supervised(c) ? 0 : 1; }
 
 struct SimulationSettings {
   Controller controller = Controller::pbvc;
@@ -121,7 +130,8 @@ void joint_velocities(const typename Model::Params& P, const Vec<Model::n>& q, c
   pattern_transpose_times(w.B, w.dq, omega);
 }
 
-// One control sample: supervisor, control laws (19) and (24)/(25), allocation. Allocation-free.
+// One control sample: supervisor, control laws (19) and (24)/(25) or the baseline (32), allocation.
+// Allocation-free.
 template <class Model>
 struct ControllerState {
   PbvcSupervisor<Model> pbvc;
@@ -141,13 +151,18 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
   row.m = measure<Model>(P, G, x.q, x.v, w);
   Vec<Model::ns> grad;
   Model::phi_s_gradient(P, G, x.q, grad);
-  control_us<Model>(G, x.v, w, grad, row.c.us);
-  if (which == Controller::pbvc) {
+  if (pbvc_supervised(which)) {
     Vec<Model::nr> ro, dro, ddro;
     cs.pbvc.reference(P, G, t, x.q, row.m, cs.target_pbvc.template tail<Model::nr>(), ro, dro, ddro);
-    control_ur_pbvc<Model>(G, x.q, x.v, w, ro, dro, ddro, row.c.ur);
+    if (which == Controller::cancellation) {
+      control_cancellation<Model>(G, x.q, x.v, w, grad, ro, dro, ddro, row.c.us, row.c.ur);
+    } else {
+      control_us<Model>(G, x.v, w, grad, row.c.us);
+      control_ur_pbvc<Model>(G, x.q, x.v, w, ro, dro, ddro, row.c.ur);
+    }
     row.sigma = cs.pbvc.sigma();
   } else {
+    control_us<Model>(G, x.v, w, grad, row.c.us);
     cs.pbsc.update(P, G, t, x.q, x.v, row.m, cs.target_pbsc.template tail<Model::nr>());
     control_ur_pbsc<Model>(G, x.q, x.v, w, cs.pbsc.r_ref, row.c.ur);
     row.sigma = cs.pbsc.sigma + 1;
@@ -334,7 +349,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   summary.phi_s_final = row.m.phi_s;
   summary.kappa_s_final = row.m.kappa_s;
   summary.error_s_final = potential_error<Model>(P, G, x.q, buffers->distance);
-  const Vec<Model::n>& target = settings.controller == Controller::pbvc ? cs.target_pbvc : cs.target_pbsc;
+  const Vec<Model::n>& target = pbvc_supervised(settings.controller) ? cs.target_pbvc : cs.target_pbsc;
   double er2 = 0;
   for (int i = 0; i < Model::nr; ++i) {
     const double r = x.q(Model::ns + i), rd = target(Model::ns + i);
@@ -344,7 +359,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   }
   summary.error_r_final = std::sqrt(er2);
   summary.error_final = std::sqrt(summary.error_s_final * summary.error_s_final + er2);
-  summary.t_stop = settings.controller == Controller::pbvc ? cs.pbvc.t_stop : cs.pbsc.t_stop;
+  summary.t_stop = pbvc_supervised(settings.controller) ? cs.pbvc.t_stop : cs.pbsc.t_stop;
   summary.switches = cs.pbsc.switches;
   summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;

@@ -69,7 +69,7 @@ int simulator_main(int argc, char** argv) {
 
   const typename Model::Params P;
   typename Model::Gains G;
-  Model::controller_gains(G, settings.controller == Controller::pbvc ? 0 : 1);
+  Model::controller_gains(G, gain_set(settings.controller));
   State<Model> x;
   if (!initial_state<Model>(P, G, x)) {
     std::fprintf(stderr, "simulate: error: the initial velocity violates the constraint (it is not in D(q0))\n");

@@ -1,6 +1,6 @@
 #pragma once
 // The generated simulator's command line (what `pcdgen simulate` passes it, docs/cli.md):
-//   --controller pbvc|pbsc [--t-final T] [--dt H] [--rate HZ] [switching and realism options]
+//   --controller pbvc|pbsc|cancellation [--t-final T] [--dt H] [--rate HZ] [switching and realism options]
 //   [--divergence-bound X] [--constraint-tol X] [--monte-carlo N ...] [--csv FILE] [--json FILE]
 // Defaults are the generated model's (its simulation block, Gains::pbsc_thresholds, realism).
 // Parsing reports an error instead of exiting, so it can be tested.
@@ -112,8 +112,10 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
     s.controller = Controller::pbvc;
   else if (c.controller == "pbsc")
     s.controller = Controller::pbsc;
+  else if (c.controller == "cancellation")
+    s.controller = Controller::cancellation;
   else
-    return "--controller is pbvc or pbsc, not '" + c.controller + "'";
+    return "--controller is pbvc, pbsc or cancellation, not '" + c.controller + "'";
   if (!(s.t_final > 0) || !(s.dt > 0)) return "--t-final and --dt must be positive";
   if (!(s.divergence_bound > 0) || !(s.constraint_tolerance >= 0))
     return "--divergence-bound must be positive and --constraint-tol not negative";
