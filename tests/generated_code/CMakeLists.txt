@@ -96,6 +96,14 @@ target_link_libraries(actuated_closed_loop_test PRIVATE pcdgen::runtime GTest::g
 target_compile_options(actuated_closed_loop_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(actuated_closed_loop_test DISCOVERY_TIMEOUT 60)
 
+# The cancellation baseline of eq. (32): v̇ = w with exact parameters, not with wrong ones, and a
+# closed loop of the coin (issue 14, section 3).
+add_executable(cancellation_test cancellation_test.cpp)
+target_include_directories(cancellation_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(cancellation_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(cancellation_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(cancellation_test DISCOVERY_TIMEOUT 60)
+
 # The Monte Carlo study's statistics, initial-state draws and success rule.
 add_executable(monte_carlo_test monte_carlo_test.cpp)
 target_include_directories(monte_carlo_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)

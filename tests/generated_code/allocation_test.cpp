@@ -71,6 +71,12 @@ TEST(Allocation, NoneInCoinPbvcSteps) {
 TEST(Allocation, NoneInCoinPbscSteps) {
   EXPECT_EQ(allocations_over_steps<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::pbsc, 100000), 0);
 }
+TEST(Allocation, NoneInCoinCancellationSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::cancellation, 100000), 0);
+}
+TEST(Allocation, NoneInFormationCancellationSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_wmr_formation4::Model>(pcdgen::Controller::cancellation, 100000), 0);
+}
 TEST(Allocation, NoneInFormationPbscSteps) {
   EXPECT_EQ(allocations_over_steps<pcdgen_sys_wmr_formation4::Model>(pcdgen::Controller::pbsc, 100000), 0);
 }

@@ -93,12 +93,21 @@ TEST(SimulatorOptions, EveryKindOfOptionIsRead) {
   EXPECT_TRUE(c.quiet);
 }
 
+// The cancellation baseline of eq. (32) is the third controller; it runs with PBVC's gains.
+TEST(SimulatorOptions, CancellationIsAController) {
+  pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+  ASSERT_EQ(parse({"--controller", "cancellation"}, c), "");
+  EXPECT_EQ(c.settings.controller, pcdgen::Controller::cancellation);
+  EXPECT_EQ(c.controller, "cancellation");
+  EXPECT_EQ(pcdgen::gain_set(pcdgen::Controller::cancellation), pcdgen::gain_set(pcdgen::Controller::pbvc));
+}
+
 TEST(SimulatorOptions, UsageErrorsSayWhat) {
   const std::vector<std::pair<std::vector<const char*>, std::string>> cases = {
       {{"--frobnicate"}, "unknown option '--frobnicate'"},
       {{"--t-final"}, "--t-final needs a value"},
       {{"--t-final", "soon"}, "--t-final needs a number, got 'soon'"},
-      {{"--controller", "pid"}, "--controller is pbvc or pbsc, not 'pid'"},
+      {{"--controller", "pid"}, "--controller is pbvc, pbsc or cancellation, not 'pid'"},
       {{"--t-final", "-1"}, "--t-final and --dt must be positive"},
       {{"--divergence-bound", "0"}, "--divergence-bound must be positive"},
       {{"--json"}, "--json needs a value"},
@@ -112,6 +121,16 @@ TEST(SimulatorOptions, UsageErrorsSayWhat) {
     EXPECT_NE(parse(args, c).find(message), std::string::npos) << args[0] << ": " << parse(args, c);
   }
   EXPECT_EQ(run({"--frobnicate"}), 2);
+}
+
+TEST(SimulatorMain, CancellationRunNamesItsController) {
+  Scratch tmp;
+  ASSERT_FALSE(tmp.dir.empty());
+  const std::string json = tmp.path("coin.json");
+  ASSERT_EQ(run({"--controller", "cancellation", "--t-final", "0.5", "--json", json.c_str(), "--quiet"}), 0);
+  const pcdgen::Json s = pcdgen::Json::parse(read(json));
+  EXPECT_EQ(s["controller"], "cancellation");
+  EXPECT_EQ(s["status"], "ok");
 }
 
 TEST(SimulatorMain, OneRunWritesACsvAndASummaryThatAgree) {

@@ -132,6 +132,7 @@ expected_columns = {"t": (), "q": (coin.n,), "dq": (coin.n,), "v": (coin.nv,), "
 # The third run has the Sec. V-D effects: options passed through by keyword, as the CLI's.
 realism = {"realism": True, "param_spread": 0.2, "noise_s": 1e-3, "velocity_filter": 30.0, "seed": 7}
 for label, controller, t_final, options in [("pbvc", "pbvc", 8.0, {}), ("pbsc", "pbsc", 30.0, {}),
+                                            ("cancellation", "cancellation", 10.0, {}),
                                             ("pbvc with realism", "pbvc", 12.0, realism)]:
     t = time.monotonic()
     run = coin.simulate(controller=controller, t_final=t_final, dt=1e-3, control_period=1 / rate, **options)
@@ -209,7 +210,7 @@ raises(ValueError, "must have 4 entries, got 2", lambda: setattr(s, "parameters"
 raises(ValueError, "must have 4 entries, got 5", lambda: coin.simulate(parameters=[1] * 5), "long parameters")
 raises(ValueError, "unknown parameter 'mass'", lambda: setattr(s, "parameters", {"mass": 1}), "unknown parameter")
 raises(ValueError, "q0 must have 4 entries", lambda: setattr(s, "q0", [0, 0]), "short q0")
-raises(ValueError, "controller is pbvc or pbsc, not 'lqr'", lambda: coin.simulate(controller="lqr"), "controller")
+raises(ValueError, "controller is pbvc, pbsc or cancellation, not 'lqr'", lambda: coin.simulate(controller="lqr"), "controller")
 raises(ValueError, "unknown keyword argument 'bogus'", lambda: coin.simulate(bogus=1), "unknown keyword")
 raises(ValueError, "t_final and dt must be positive", lambda: coin.simulate(t_final=-1), "negative t_final")
 raises(ValueError, "not in D(q0)", lambda: coin.simulate(dq0=[1, 0, 0, 0]), "inadmissible dq0")
