@@ -34,6 +34,32 @@ grep -q "simulator from cache" "$work/second.err" || fail "second run recompiled
 python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["controller"] != "pbsc")' \
   "$work/out/vertical_coin-pbsc.json" || fail "PBSC summary missing"
 
+# The cancellation baseline of eq. (32) (issue 14, section 3): the same outputs, under PBVC's
+# stopping rule, from the same cached simulator.
+"$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller cancellation --t-final 10 --out "$work/out" -q \
+  > "$work/cancellation.txt" 2> "$work/cancellation.err" || fail "cancellation run: $(cat "$work/cancellation.err")"
+grep -q "vertical_coin cancellation: converged = yes" "$work/cancellation.txt" \
+  || fail "coin cancellation did not converge in 10 s: $(cat "$work/cancellation.txt")"
+[ "$(head -1 "$work/out/vertical_coin-cancellation.csv")" = "$expected" ] || fail "cancellation CSV header"
+[ $(($(wc -l < "$work/out/vertical_coin-cancellation.csv") - 1)) -eq 10001 ] || fail "cancellation CSV rows"
+python3 - "$work/out/vertical_coin-cancellation.json" <<'PY' || fail "cancellation summary: $(cat "$work/out/vertical_coin-cancellation.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["controller"] == "cancellation", s["controller"]
+assert s["converged"] is True and s["t_stop"] is not None and s["status"] == "ok"
+PY
+if command -v gnuplot > /dev/null; then
+  [ -s "$work/out/vertical_coin-cancellation.png" ] || fail "no cancellation plot"
+fi
+# A controller that does not exist: a usage error naming the three, nothing written.
+set +e
+"$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller lqr --out "$work/lqr" > /dev/null 2> "$work/lqr.err"
+code=$?
+set -e
+[ "$code" -eq 2 ] || fail "--controller lqr exit code $code"
+grep -q "lqr not in {pbvc,pbsc,cancellation}" "$work/lqr.err" || fail "--controller lqr message: $(cat "$work/lqr.err")"
+[ ! -e "$work/lqr" ] || fail "output directory created for a bad controller"
+
 # Sampled control at 240 Hz: one row per control sample.
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --rate 240 --dt 1e-3 --t-final 1 --out "$work/rate" --no-plot -q > /dev/null
 # 1/240 s is not a multiple of 1 ms: the step is shortened so a whole number of steps fits a sample.
