@@ -12,6 +12,7 @@
 #include <random>
 #include <string_view>
 
+#include <pcdgen/monte_carlo.hpp>
 #include <pcdgen/simulation.hpp>
 
 #include "hopping_robot/hopping_robot.hpp"
@@ -174,6 +175,29 @@ TEST(Cancellation, CoinClosedLoopConverges) {
   EXPECT_NEAR(summary.t_end, s.t_final, 1e-9);
   std::printf("coin cancellation: t_stop = %.3f s, phi_s = %.3g, kappa_s = %.3g, error = %.3g, %d samples\n",
               summary.t_stop, summary.phi_s_final, summary.kappa_s_final, summary.error_final, summary.samples);
+}
+
+// The Monte Carlo runs the baseline too: runs from the default box around q0, with a 30 % plant
+// parameter spread (the comparison of Sec. IV-D), stop under PBVC's rule.
+TEST(Cancellation, CoinMonteCarloRunsStop) {
+  using Model = pcdgen_sys_vertical_coin::Model;
+  const typename Model::Params P;
+  typename Model::Gains G;
+  Model::controller_gains(G, pcdgen::gain_set(Controller::cancellation));
+  pcdgen::SimulationSettings s;
+  s.controller = Controller::cancellation;
+  s.t_final = 15;
+  s.dt = Model::default_dt;
+  s.realism.enabled = true;
+  s.realism.parameter_spread = 0.3;
+  Vec<Model::n> q0, dq0;
+  Model::initial_state(P, G, q0, dq0);
+  const pcdgen::MonteCarloSettings mc;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const pcdgen::MonteCarloRun r = pcdgen::monte_carlo_run<Model>(P, G, q0, s, mc, seed);
+    EXPECT_TRUE(r.stopped) << "seed " << seed;
+    EXPECT_GT(r.t_stop, 0) << "seed " << seed;
+  }
 }
 
 }  // namespace
