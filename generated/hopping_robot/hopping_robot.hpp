@@ -255,37 +255,16 @@ struct Model {
     StB.values[1] = 1.0;
   }
 
-  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u: q̇ = S v, the
-  // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), in one
-  // body (an RK4 stage reads neither the kinematics nor SᵀB).
-  static void stage_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
-                          DynamicTerms& d, Vec<nv>& f) noexcept {
-    const double q_l = q(2);
-    const double v0 = v(0);
-    const double v1 = v(1);
-    const double u0 = u(0);
-    const double u1 = u(1);
-    const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
-    const double t1 = (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0;
-    dq(0) = (q_l*q_l)*P.p_ml*v0;
-    dq(1) = -P.p_Ib*v0;
-    dq(2) = v1;
-    d.Hs.values[0] = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
-    d.Qs.values[0] = P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v1;
-    d.Hr.values[0] = P.p_ml;
-    d.Qsr.values[0] = t1;
-    d.Qrs.values[0] = -t1;
-    f(0) = t0*u0;
-    f(1) = u1;
-  }
-
+  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
   // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
   // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (SᵀB u + known · Sᵀ(τ0 − ∂V/∂q) + g − Q v), eqs. (9)-(10), in
   // one body, for inputs u and an added projected force g (known = 1, g = 0 for the plant; u = 0,
   // known = 0 and g = [us; ur] for given projected controls, eq. 12), with the pivots for the
-  // runtime's singularity test.
+  // runtime's singularity test. Otherwise stage_terms() gives q̇ = S v, the dynamic terms at that
+  // q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the runtime solves for v̇
+  // (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
+
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
                                 [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,

@@ -497,89 +497,16 @@ struct Model {
     StB.values[15] = -t21;
   }
 
-  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u: q̇ = S v, the
-  // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), in one
-  // body (an RK4 stage reads neither the kinematics nor SᵀB).
-  static void stage_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
-                          DynamicTerms& d, Vec<nv>& f) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double v0 = v(0);
-    const double v1 = v(1);
-    const double v2 = v(2);
-    const double v3 = v(3);
-    const double v4 = v(4);
-    const double v5 = v(5);
-    const double v6 = v(6);
-    const double v7 = v(7);
-    const double u0 = u(0);
-    const double u1 = u(1);
-    const double u2 = u(2);
-    const double u3 = u(3);
-    const double u4 = u(4);
-    const double u5 = u(5);
-    const double u6 = u(6);
-    const double u7 = u(7);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    const double t6 = std::cos(q_theta4);
-    const double t7 = std::sin(q_theta4);
-    const double t8 = P.p_d1*P.p_m1*v4;
-    const double t9 = P.p_d2*P.p_m2*v5;
-    const double t10 = P.p_d3*P.p_m3*v6;
-    const double t11 = P.p_d4*P.p_m4*v7;
-    const double t12 = 1.0/P.p_rw;
-    dq(0) = t0*v0;
-    dq(1) = t1*v0;
-    dq(2) = t2*v1;
-    dq(3) = t3*v1;
-    dq(4) = t4*v2;
-    dq(5) = t5*v2;
-    dq(6) = t6*v3;
-    dq(7) = t7*v3;
-    dq(8) = v4;
-    dq(9) = v5;
-    dq(10) = v6;
-    dq(11) = v7;
-    d.Hs.values[0] = P.p_m1;
-    d.Hs.values[1] = P.p_m2;
-    d.Hs.values[2] = P.p_m3;
-    d.Hs.values[3] = P.p_m4;
-    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    d.Hr.values[3] = P.p_Ic4 + (P.p_d4*P.p_d4)*P.p_m4;
-    d.Qsr.values[0] = -t8;
-    d.Qsr.values[1] = -t9;
-    d.Qsr.values[2] = -t10;
-    d.Qsr.values[3] = -t11;
-    d.Qrs.values[0] = t8;
-    d.Qrs.values[1] = t9;
-    d.Qrs.values[2] = t10;
-    d.Qrs.values[3] = t11;
-    f(0) = t12*(u0 + u1);
-    f(1) = t12*(u2 + u3);
-    f(2) = t12*(u4 + u5);
-    f(3) = t12*(u6 + u7);
-    f(4) = P.p_c*t12*(u0 - u1);
-    f(5) = P.p_c*t12*(u2 - u3);
-    f(6) = P.p_c*t12*(u4 - u5);
-    f(7) = P.p_c*t12*(u6 - u7);
-  }
-
+  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
   // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
   // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (SᵀB u + known · Sᵀ(τ0 − ∂V/∂q) + g − Q v), eqs. (9)-(10), in
   // one body, for inputs u and an added projected force g (known = 1, g = 0 for the plant; u = 0,
   // known = 0 and g = [us; ur] for given projected controls, eq. 12), with the pivots for the
-  // runtime's singularity test.
+  // runtime's singularity test. Otherwise stage_terms() gives q̇ = S v, the dynamic terms at that
+  // q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the runtime solves for v̇
+  // (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
+
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
                                 [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,

@@ -488,7 +488,6 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
       {{"d.Hs", "Hs"}, {"d.Qs", "Qs"}, {"d.Hr", "Hr"}, {"d.Qr", "Qr"}, {"d.Qsr", "Qsr"}, {"d.Qrs", "Qrs"}});
   emit_pattern_body("actuation_body", false, {{"B", "B"}}, {{"tau0", &c.tau0}});
   h.set("state_terms_body", state_terms_body(names, model, d, c, patterns));
-  h.set("stage_terms_body", stage_terms_body(names, model, d, c, patterns));
   // Emitted when Hs and Hr are diagonal with no structurally zero pivot (the runtime's solve_spd
   // reports that one singular).
   bool zero_pivot = false;
@@ -496,13 +495,15 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
   for (unsigned i = 0; i < d.Hr.rows(); ++i) zero_pivot = zero_pivot || is_zero_exactly(d.Hr(i, i));
   const bool fused = diagonal(d.Hs) && diagonal(d.Hr) && !zero_pivot && !options.choices.solved_dynamics;
   h.set("diagonal_inertia", fused ? "true" : "false");
-  mstch::data diagonal_dynamics{mstch::data::type::list};
-  if (fused) {
-    mstch::data item;
-    item.set("body", diagonal_dynamics_body(names, model, d, c, patterns));
-    diagonal_dynamics.push_back(item);
-  }
+  // One of the two stage bodies (a list of zero or one item each): the header carries no body the
+  // runtime does not call.
+  mstch::data diagonal_dynamics{mstch::data::type::list}, stage_terms{mstch::data::type::list};
+  mstch::data item;
+  item.set("body", fused ? diagonal_dynamics_body(names, model, d, c, patterns)
+                         : stage_terms_body(names, model, d, c, patterns));
+  (fused ? diagonal_dynamics : stage_terms).push_back(item);
   h.set_list("diagonal_dynamics", diagonal_dynamics, {"body"});
+  h.set_list("stage_terms", stage_terms, {"body"});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {
     AllocationBlocks blocks = allocation_blocks(c.StB);

@@ -32,9 +32,10 @@ struct PoisonedInput : Coin {
 
 // The coin whose kinematics turn NaN once x < 0.5: q̇ = S v, so the state of a step becomes
 // non-finite (the step's stages reach x < 0.5 before a sample does). Both the kinematics and the
-// fused evaluations the simulation uses (state_terms, stage_terms and diagonal_dynamics, which
-// also return q̇ = S v) are poisoned.
+// fused evaluations the simulation uses (state_terms and diagonal_dynamics, which also return
+// q̇ = S v) are poisoned.
 struct PoisonedState : Coin {
+  static_assert(Coin::diagonal_inertia, "the coin's RK4 stages run diagonal_dynamics, poisoned below");
   static void kinematics(const Params& P, const pcdgen::Vec<n>& q, Kinematics& k) noexcept {
     Coin::kinematics(P, q, k);
     if (q(0) < 0.5) k.S.values[decltype(k.S)::index(0, 0)] = nan;
@@ -47,11 +48,6 @@ struct PoisonedState : Coin {
       k.S.values[decltype(k.S)::index(0, 0)] = nan;
       dq(0) = nan;
     }
-  }
-  static void stage_terms(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v, const pcdgen::Vec<ni>& u,
-                          pcdgen::Vec<n>& dq, DynamicTerms& d, pcdgen::Vec<nv>& f) noexcept {
-    Coin::stage_terms(P, q, v, u, dq, d, f);
-    if (q(0) < 0.5) dq(0) = nan;
   }
   static void diagonal_dynamics(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v,
                                 const pcdgen::Vec<ni>& u, const pcdgen::Vec<nv>& g, double known, pcdgen::Vec<n>& dq,

@@ -252,35 +252,16 @@ struct Model {
     StB.values[1] = 1.0;
   }
 
-  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u: q̇ = S v, the
-  // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), in one
-  // body (an RK4 stage reads neither the kinematics nor SᵀB).
-  static void stage_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
-                          DynamicTerms& d, Vec<nv>& f) noexcept {
-    const double q_theta = q(3);
-    const double v0 = v(0);
-    const double v1 = v(1);
-    const double u0 = u(0);
-    const double u1 = u(1);
-    const double t0 = std::cos(q_theta);
-    const double t1 = std::sin(q_theta);
-    dq(0) = P.p_rho*t0*v0;
-    dq(1) = P.p_rho*t1*v0;
-    dq(2) = v0;
-    dq(3) = v1;
-    d.Hs.values[0] = P.p_J + P.p_m*(P.p_rho*P.p_rho);
-    d.Hr.values[0] = P.p_Ih;
-    f(0) = u0;
-    f(1) = u1;
-  }
-
+  // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
   // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
   // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (SᵀB u + known · Sᵀ(τ0 − ∂V/∂q) + g − Q v), eqs. (9)-(10), in
   // one body, for inputs u and an added projected force g (known = 1, g = 0 for the plant; u = 0,
   // known = 0 and g = [us; ur] for given projected controls, eq. 12), with the pivots for the
-  // runtime's singularity test.
+  // runtime's singularity test. Otherwise stage_terms() gives q̇ = S v, the dynamic terms at that
+  // q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the runtime solves for v̇
+  // (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
+
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
                                 [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,
