@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 5
-#error "this file was generated for pcdgen runtime version 5; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 6
+#error "this file was generated for pcdgen runtime version 6; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or

@@ -37,8 +37,9 @@ template <int N, bool Diagonal, const auto& Pattern, class X>
 unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, X&& x) noexcept {
   if constexpr (N == 0) {
     return status_ok;
-  } else if constexpr (Diagonal) {                                 // known diagonal at generation: no factorisation
-    if constexpr (Pattern.size() < static_cast<std::size_t>(N)) {  // a structurally zero pivot
+  } else if constexpr (Diagonal) {
+    // Known diagonal at generation: no factorisation. A structurally zero pivot is singular.
+    if constexpr (Pattern.size() < static_cast<std::size_t>(N)) {
       x.setZero();
       return status_singular_inertia;
     } else {
