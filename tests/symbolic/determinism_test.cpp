@@ -42,7 +42,7 @@ std::map<std::string, std::string> run_pipeline(const std::string& spec_path, bo
     const Design design = design_system(model, d, terms, options);
     out["design.md"] = design_markdown(model, design);
     json["design"] = design_json(model, design);
-    for (const auto& [path, text] : emit_system(model, d, terms, EmitOptions{"spec.yaml", "hash", false}))
+    for (const auto& [path, text] : emit_system(model, d, terms, EmitOptions{"spec.yaml", "hash", EmitChoices{}}))
       out["generated/" + path] = text;
   }
   out["analysis.json"] = json.dump(2);
