@@ -30,6 +30,14 @@ void control_us(const typename Model::Gains& G, const Vec<Model::nv>& v, const W
   us -= Dst_grad;
 }
 
+// r_i − reference for the shape coordinate i of q; where r_i is an angle, the difference to the
+// reference's nearest 2π-equivalent (wrapped_difference).
+template <class Model>
+double shape_error(const Vec<Model::n>& q, int i, double reference) noexcept {
+  const double r = q(Model::ns + i);
+  return Model::r_is_angle[i] ? wrapped_difference(r, reference) : r - reference;
+}
+
 // eq. (24): ur = Qrs νs + Hr r̈o + Qr ṙo − kd(ṙ − ṙo) − kp(r − ro). Angles: r − ro wrapped.
 template <class Model>
 void control_ur_pbvc(const typename Model::Gains& G, const Vec<Model::n>& q, const Vec<Model::nv>& v,
@@ -42,11 +50,7 @@ void control_ur_pbvc(const typename Model::Gains& G, const Vec<Model::n>& q, con
   pattern_times(w.terms.Hr, ddro, Hr_ddro);
   pattern_times(w.terms.Qr, dro, Qr_dro);
   ur += Hr_ddro + Qr_dro;
-  for (int i = 0; i < Model::nr; ++i) {
-    const double r = q(Model::ns + i);
-    const double e = Model::r_is_angle[i] ? wrapped_difference(r, ro(i)) : r - ro(i);
-    ur(i) -= G.kd[i] * (rdot(i) - dro(i)) + G.kp[i] * e;
-  }
+  for (int i = 0; i < Model::nr; ++i) ur(i) -= G.kd[i] * (rdot(i) - dro(i)) + G.kp[i] * shape_error<Model>(q, i, ro(i));
 }
 
 // eq. (25): ur = Qrs νs − kd ṙ − kp(r − rσ). rσ is used as given (the supervisor picks the
@@ -75,11 +79,8 @@ void cancellation_accelerations(const typename Model::Gains& G, const Vec<Model:
   auto wr = acc.template tail<Model::nr>();
   pattern_transpose_times(w.kin.Ds, grad_phi, ws);
   for (int i = 0; i < Model::nu; ++i) ws(i) = -G.bs[i] * nus(i) - ws(i);
-  for (int i = 0; i < Model::nr; ++i) {
-    const double r = q(Model::ns + i);
-    const double e = Model::r_is_angle[i] ? wrapped_difference(r, ro(i)) : r - ro(i);
-    wr(i) = ddro(i) - G.kd[i] * (rdot(i) - dro(i)) - G.kp[i] * e;
-  }
+  for (int i = 0; i < Model::nr; ++i)
+    wr(i) = ddro(i) - G.kd[i] * (rdot(i) - dro(i)) - G.kp[i] * shape_error<Model>(q, i, ro(i));
 }
 
 // eq. (32), the feedback-linearising baseline of Sec. IV-D: [us; ur] = Q̂ v − δ + Ĥ w, Ĥ = diag(Hs, Hr),

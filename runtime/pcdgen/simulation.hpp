@@ -352,8 +352,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   const Vec<Model::n>& target = pbvc_supervised(settings.controller) ? cs.target_pbvc : cs.target_pbsc;
   double er2 = 0;
   for (int i = 0; i < Model::nr; ++i) {
-    const double r = x.q(Model::ns + i), rd = target(Model::ns + i);
-    const double e = Model::r_is_angle[i] ? wrapped_difference(r, rd) : r - rd;
+    const double e = shape_error<Model>(x.q, i, target(Model::ns + i));
     er2 += e * e;
     summary.error_r_max = std::max(summary.error_r_max, std::abs(e));
   }
