@@ -1,0 +1,221 @@
+"""The files of a robustness study: runs.csv, cells.csv, cells.md, summary.json and the plot of
+success rate against parameter error (docs/robustness.md).
+
+Everything is rendered in memory (the plot by gnuplot in a private temporary directory), then
+installed into the output directory all together: each file goes to a temporary beside its target
+and is synced, and only when all are complete are they renamed into place, so an error or an
+interrupt leaves the directory as it was. The output directory's name never reaches gnuplot or any
+command: gnuplot draws into the temporary directory, by argument vector (no shell), and its script
+is fixed text that reads the data file, the PNG and the titles as ARG strings, which gnuplot does
+not parse again.
+"""
+
+import csv
+import io
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+
+RUN_COLUMNS = ["system", "controller", "inertia_error", "run", "seed", "success", "converged", "status", "fault",
+               "t_stop", "t_end", "phi_s_final", "stop_phi", "stop_phi_source", "error_s_final", "error_r_final",
+               "error_r_max", "limited_fraction", "inputs", "peak_u", "peak_u_cmd", "q0"]
+CELL_COLUMNS = ["system", "controller", "inertia_error", "runs", "successes", "success_rate", "converged", "faults",
+                "t_stop_median", "t_stop_p90", "error_s_final_median", "error_s_final_p90", "error_r_max_median",
+                "error_r_max_p90", "phi_s_final_median", "limited_fraction_max", "inputs", "peak_u_median",
+                "peak_u_max"]
+
+
+def field(value):
+    """A CSV field: numbers as the shortest text that reads back exactly, lists space-separated,
+    booleans 1/0, a missing value empty."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "1" if value else "0"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, (list, tuple)):
+        return " ".join(field(v) if v is not None else "nan" for v in value)
+    return str(value)
+
+
+def _csv(columns, rows):
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(columns)
+    for row in rows:
+        w.writerow([field(row[c]) for c in columns])
+    return out.getvalue()
+
+
+def runs_csv(rows):
+    return _csv(RUN_COLUMNS, rows)
+
+
+def cell_row(cell):
+    s = cell["statistics"]
+    return {
+        "system": cell["system"], "controller": cell["controller"], "inertia_error": cell["inertia_error"],
+        "runs": s["runs"], "successes": s["successes"], "success_rate": s["success_rate"],
+        "converged": s["converged"], "faults": s["faults"],
+        "t_stop_median": s["t_stop"]["median"], "t_stop_p90": s["t_stop"]["p90"],
+        "error_s_final_median": s["error_s_final"]["median"], "error_s_final_p90": s["error_s_final"]["p90"],
+        "error_r_max_median": s["error_r_max"]["median"], "error_r_max_p90": s["error_r_max"]["p90"],
+        "phi_s_final_median": s["phi_s_final"]["median"], "limited_fraction_max": s["limited_fraction_max"],
+        "inputs": list(s["peak_u"]),
+        "peak_u_median": [p["median"] for p in s["peak_u"].values()],
+        "peak_u_max": [p["max"] for p in s["peak_u"].values()],
+    }
+
+
+def cells_csv(cells):
+    return _csv(CELL_COLUMNS, [cell_row(c) for c in cells])
+
+
+def _g(x, digits=3):
+    return "–" if x is None else "%.*g" % (digits, x)
+
+
+def cells_markdown(cells, settings):
+    """A table per system, as docs/robustness.md shows them: times beside the inputs' peaks."""
+    lines = ["# Robustness study: %s" % ", ".join(settings["systems"]), "",
+             "Produced by `%s`; the settings are in summary.json. Success: converged, ϕs ≤ stop_phi at the end "
+             "and the final shape error ≤ %.4g (docs/robustness.md)." % (settings["command"],
+                                                                       settings["shape_tolerance"]), ""]
+    for system in settings["systems"]:
+        mine = [c for c in cells if c["system"] == system]
+        inputs = list(mine[0]["statistics"]["peak_u"]) if mine else []
+        lines += ["## %s" % system, "",
+                  "| controller | error | success | t_stop median / p90 [s] | error_s median / p90 | "
+                  "shape error median / p90 | peak \\|u\\| median / max (%s) | limited |" % ", ".join(inputs),
+                  "|---|---|---|---|---|---|---|---|"]
+        for c in mine:
+            s = c["statistics"]
+            peaks = "; ".join("%s / %s" % (_g(p["median"]), _g(p["max"])) for p in s["peak_u"].values())
+            lines.append("| %s | %g %% | %d/%d (%.0f %%) | %s / %s | %s / %s | %s / %s | %s | %.0f %% |" % (
+                c["controller"], 100 * c["inertia_error"], s["successes"], s["runs"], 100 * s["success_rate"],
+                _g(s["t_stop"]["median"]), _g(s["t_stop"]["p90"]), _g(s["error_s_final"]["median"]),
+                _g(s["error_s_final"]["p90"]), _g(s["error_r_max"]["median"]), _g(s["error_r_max"]["p90"]), peaks,
+                100 * s["limited_fraction_max"]))
+        lines.append("")
+    return "\n".join(lines)
+
+
+def summary_json(summary):
+    return json.dumps(summary, indent=2, sort_keys=True, allow_nan=False) + "\n"
+
+
+# Fixed text: the titles are ARG strings (system names, controller names), never pasted in.
+PLOT_SCRIPT = r"""# pcdgen robustness: success rate against parameter error, one panel per system.
+# ARG1 data file, ARG2 PNG, ARG3 the systems (words), ARG4 the controllers (words), ARG5 the x label.
+n = words(ARG3)
+m = words(ARG4)
+set terminal pngcairo size 440*n+60,460 font ',10'
+set output ARG2
+set termoption noenhanced
+set datafile separator ','
+set multiplot layout 1,n title 'success rate against parameter error (docs/robustness.md)'
+set xlabel ARG5
+set ylabel 'success rate [%]'
+set yrange [-3:103]
+set offsets graph 0.03, graph 0.03, 0, 0
+set grid
+set key bottom left
+do for [p=1:n] {
+  set title word(ARG3, p)
+  plot for [c=1:m] ARG1 index (p-1) using 1:(column(c+1)) with linespoints pointsize 1.2 title word(ARG4, c)
+}
+unset multiplot
+"""
+
+
+def plot_data(cells, systems, controllers, errors):
+    """One block per system (separated by two blank lines, gnuplot's index): the error in % and the
+    success rate in % of each controller."""
+    rate = {(c["system"], c["controller"], c["inertia_error"]): c["statistics"]["success_rate"] for c in cells}
+    blocks = []
+    for system in systems:
+        lines = ["# %s: error %%, then %s" % (system, " ".join(controllers))]
+        for e in errors:
+            lines.append(",".join(["%.10g" % (100 * e)] + ["%.10g" % (100 * rate[(system, c, e)]) for c in controllers]))
+        blocks.append("\n".join(lines) + "\n")
+    return "\n\n".join(blocks)
+
+
+def draw_plot(cells, systems, controllers, errors, x_label):
+    """The PNG's bytes, or (None, why) when gnuplot is missing or fails; never raises for that."""
+    gnuplot = shutil.which("gnuplot")
+    if gnuplot is None:
+        return None, "gnuplot is not installed"
+    work = tempfile.mkdtemp(prefix="pcdgen-robustness-plot-")
+    try:
+        script, data, png = (os.path.join(work, n) for n in ("plot.gp", "success.csv", "success.png"))
+        with open(script, "w", encoding="utf-8") as f:
+            f.write(PLOT_SCRIPT)
+        with open(data, "w", encoding="utf-8") as f:
+            f.write(plot_data(cells, systems, controllers, errors))
+        argv = [gnuplot, "-c", script, data, png, " ".join(systems), " ".join(controllers), x_label]
+        r = subprocess.run(argv, stdin=subprocess.DEVNULL, capture_output=True, timeout=120)
+        message = r.stderr.decode("utf-8", "replace").strip().replace("\n", " ")
+        if r.returncode != 0:
+            return None, "gnuplot failed: " + (message or "exit %d" % r.returncode)
+        if not os.path.isfile(png) or os.path.getsize(png) == 0:
+            return None, "gnuplot drew nothing" + (": " + message if message else "")
+        with open(png, "rb") as f:
+            return f.read(), None
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return None, "gnuplot failed: %s" % e
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def check_output_directory(out):
+    """Refuses, before anything runs, an output path that exists and is not a directory."""
+    if os.path.lexists(out) and not os.path.isdir(out):
+        raise OutputError("%s: error: the output directory exists and is not a directory" % out)
+
+
+class OutputError(Exception):
+    """The output directory or one of its files cannot be written."""
+
+
+def install(out, files):
+    """Writes {name: bytes} into the directory `out` all together: every file to a temporary beside
+    its target, synced, then all renamed into place. Nothing named is left on an error."""
+    check_output_directory(out)
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        raise OutputError("%s: error: cannot make the output directory: %s" % (out, e.strerror or e))
+    temporaries = []
+    try:
+        for name, content in files.items():
+            target = os.path.join(out, name)
+            if os.path.isdir(target):
+                raise OutputError("%s: error: is a directory" % target)
+            fd, temporary = tempfile.mkstemp(prefix=".pcdgen-robustness-", suffix=".tmp", dir=out)
+            temporaries.append((temporary, target))
+            with os.fdopen(fd, "wb") as f:
+                f.write(content)
+                f.flush()
+                os.fsync(f.fileno())
+            os.chmod(temporary, 0o644 & ~_umask())
+        for temporary, target in temporaries:
+            os.replace(temporary, target)
+        temporaries = []
+    except OSError as e:
+        raise OutputError("%s: error: cannot write the results: %s" % (out, e.strerror or e))
+    finally:
+        for temporary, _ in temporaries:
+            try:
+                os.remove(temporary)
+            except OSError:
+                pass
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

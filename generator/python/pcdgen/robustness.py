@@ -1,0 +1,456 @@
+"""The robustness study of issue 14 (section 4) on Dask: specs × controllers × parameter errors ×
+runs, each run from its own initial state and measurement noise (docs/robustness.md).
+
+    import pcdgen.robustness
+    result = pcdgen.robustness.run_study(["systems/vertical_coin.yaml"], runs=50, out="out/robustness")
+    result["summary"]["cells"][0]["statistics"]["success_rate"]
+
+    python3 -m pcdgen.robustness systems/vertical_coin.yaml --runs 50 --out out/robustness
+    pcdgen robustness systems/vertical_coin.yaml --runs 50 --out out/robustness   # the same
+
+The runs are Dask tasks (a batch of one cell's runs each) on a LocalCluster of worker processes,
+one per core unless `workers` says otherwise, or on an existing cluster (`scheduler`). Every run's
+randomness comes from a seed derived from the study seed and the run's key (_study_grid), and the
+results are sorted by that key before anything is aggregated or written, so the files are the
+same whatever the number of workers and whatever order the results come back in.
+"""
+
+import argparse
+import contextlib
+import hashlib
+import logging
+import math
+import os
+import shlex
+import sys
+import tempfile
+import uuid
+
+from . import _build, _cli, _locations, _progress, _study_grid, _study_output, _study_runs, _study_stats
+
+DEFAULTS = {
+    "controllers": _study_grid.CONTROLLERS,
+    "errors": _study_grid.ERRORS,
+    "runs": 100,
+    "seed": 1,
+    "error_option": "inertia_error",
+    "box_s": 0.1,
+    "box_r": 0.2,
+    "noise_s": 1e-4,           # 0.1 mm of position noise (1 σ), as systems/wmr_experiment3.yaml's motion capture
+    "noise_r": 1.745e-3,       # 0.1° of heading noise
+    "velocity_filter": 20.0,   # velocities: differentiated poses through a 20 Hz low-pass
+    "shape_tolerance": 0.0873,  # 5°: the final max_i |r_i − r_d,i|
+    "batch_size": 20,
+}
+FILES = ("runs.csv", "cells.csv", "cells.md", "summary.json", "success.png")
+_X_LABELS = {"inertia_error": "inertia parameter error [%]", "param_spread": "parameter spread [%]"}
+
+
+class StudyError(_cli.PcdgenError):
+    """A study that cannot run as asked: a bad setting, a spec a controller rejects, an output
+    directory that cannot be written. Nothing has been written."""
+
+
+# ----------------------------------------------------------------------------------------------
+# Settings
+
+
+def _positive_int(name, value, largest):
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= largest:
+        raise StudyError("%s must be a whole number from 1 to %d, got %r" % (name, largest, value))
+    return value
+
+
+def _number(name, value, positive=False, optional=False):
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise StudyError("%s must be a finite number, got %r" % (name, value))
+    if value < 0 or (positive and value == 0):
+        raise StudyError("%s must be %s, got %r" % (name, "positive" if positive else "at least 0", value))
+    return float(value)
+
+
+def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r, velocity_filter,
+              t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler):
+    if isinstance(specs, (str, bytes, os.PathLike)):
+        specs = [specs]
+    specs = [os.fspath(s) for s in specs]
+    if not specs:
+        raise StudyError("no spec given")
+    controllers = list(controllers)
+    if not controllers:
+        raise StudyError("no controller given")
+    for c in controllers:
+        if not isinstance(c, str) or not _study_grid.valid_controller_name(c):
+            raise StudyError("%r is not a controller name (lower-case letters, digits and '-')" % (c,))
+    if len(set(controllers)) != len(controllers):
+        raise StudyError("a controller is named twice in %s" % ",".join(controllers))
+    errors = [_number("an inertia error", e) for e in errors]
+    if not errors:
+        raise StudyError("no parameter error given")
+    if any(e >= 1 for e in errors):
+        raise StudyError("a parameter error must be below 1 (100 %%), got %s" % max(errors))
+    if len(set(errors)) != len(errors):
+        raise StudyError("a parameter error is named twice")
+    if error_option not in _study_grid.ERROR_OPTIONS:
+        raise StudyError("error_option is %s, not %r" % (" or ".join(_study_grid.ERROR_OPTIONS), error_option))
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
+        raise StudyError("seed must be a whole number from 0 to 2^63 - 1, got %r" % (seed,))
+    if workers is not None:
+        _positive_int("workers", workers, 4096)
+        if scheduler is not None:
+            raise StudyError("give workers (a local cluster) or scheduler (an existing one), not both")
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise StudyError("scheduler must be an address such as tcp://host:8786, got %r" % (scheduler,))
+    if rate is not None and t_final is not None and rate * t_final > 1e9:
+        raise StudyError("t_final × rate gives more than 1e9 samples")
+    return {
+        "specs": specs, "controllers": controllers, "errors": sorted(errors),
+        "runs": _positive_int("runs", runs, 10 ** 7), "seed": seed, "error_option": error_option,
+        "box_s": _number("box_s", box_s), "box_r": _number("box_r", box_r),
+        "noise_s": _number("noise_s", noise_s), "noise_r": _number("noise_r", noise_r),
+        "velocity_filter": _number("velocity_filter", velocity_filter),
+        "t_final": _number("t_final", t_final, positive=True, optional=True),
+        "dt": _number("dt", dt, positive=True, optional=True),
+        "rate": _number("rate", rate, positive=True, optional=True),
+        "shape_tolerance": _number("shape_tolerance", shape_tolerance, positive=True),
+        "batch_size": _positive_int("batch_size", batch_size, 10 ** 6),
+        "workers": workers, "scheduler": scheduler,
+    }
+
+
+def _simulator_options(s):
+    """simulate()'s options common to every run (the per-run ones are in _study_runs)."""
+    options = {}
+    for key in ("t_final", "dt", "rate"):
+        if s[key] is not None:
+            options[key] = s[key]
+    # Each realism value given turns realism on (Sec. V-D: measured poses, differentiated velocities).
+    for key in ("noise_s", "noise_r", "velocity_filter"):
+        if s[key] > 0:
+            options[key] = s[key]
+    return options
+
+
+def rerun_command(s):
+    """The command line that reruns the study (docs/robustness.md)."""
+    words = ["pcdgen", "robustness"] + s["specs"] + [
+        "--controllers", ",".join(s["controllers"]), "--errors", ",".join("%g" % e for e in s["errors"]),
+        "--error-option", s["error_option"].replace("_", "-"), "--runs", str(s["runs"]), "--seed", str(s["seed"]),
+        "--box-s", "%g" % s["box_s"], "--box-r", "%g" % s["box_r"], "--noise-s", "%g" % s["noise_s"],
+        "--noise-r", "%g" % s["noise_r"], "--velocity-filter", "%g" % s["velocity_filter"],
+        "--shape-tol", "%g" % s["shape_tolerance"]]
+    for key, flag in (("t_final", "--t-final"), ("dt", "--dt"), ("rate", "--rate")):
+        if s[key] is not None:
+            words += [flag, "%g" % s[key]]
+    return " ".join(shlex.quote(w) for w in words)
+
+
+# ----------------------------------------------------------------------------------------------
+# Before any run: each spec compiled here, each controller and the largest error tried on it
+
+
+def _spec_stop_phi(spec_path, controller):
+    """ε2 (PBVC) or δo (PBSC) from the spec, for a summary without stop_phi: control.<pbvc|pbsc>.
+    stop.phi, default 1e-2 as the generated code's (docs/spec-format.md)."""
+    import yaml  # only needed for this fallback
+
+    with open(spec_path, encoding="utf-8") as f:
+        spec = yaml.safe_load(f) or {}
+    block = "pbvc" if controller in _study_grid.PBVC_SUPERVISED else "pbsc"
+    value = (((spec.get("control") or {}).get(block) or {}).get("stop") or {}).get("phi", 1e-2)
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise StudyError("%s: error: control.%s.stop.phi is %r, not a number" % (spec_path, block, value))
+
+
+def _prepare(s, build_dir, quiet):
+    """Compiles every spec in this process (errors surface here, with the spec's own messages) and
+    runs one short simulation per spec and controller with the largest error, so that a controller
+    or an error option the system does not take is reported before the study starts."""
+    systems = []
+    for path in s["specs"]:
+        with open(path, "rb") as f:
+            spec_bytes = f.read()
+        if not quiet:
+            print("pcdgen robustness: compiling %s" % path, file=sys.stderr)
+        module = _build.compile(path, build_dir)
+        if any(module.name == other["system"] for other in systems):
+            raise StudyError("%s: error: the system %s is named by two specs of the study" % (path, module.name))
+        stop_phi = {}
+        for controller in s["controllers"]:
+            task = _task(s, path, spec_bytes, module.name, controller, max(s["errors"]), None, build_dir)
+            options = _study_runs.simulate_options(task, 1, list(module.default_q0), module.n)
+            period = 1.0 / s["rate"] if s["rate"] else (s["dt"] or module.default_settings["control_period"])
+            options["t_final"] = 2 * period
+            try:
+                probe = module.simulate(**options)["summary"]
+            except ValueError as e:
+                raise StudyError("%s: error: %s with %s = %g: %s" % (path, controller,
+                                                                     s["error_option"], max(s["errors"]), e))
+            reported = probe.get("stop_phi")
+            stop_phi[controller] = float(reported) if reported is not None else _spec_stop_phi(path, controller)
+        systems.append({"path": path, "bytes": spec_bytes, "system": module.name, "stop_phi": stop_phi,
+                        "sha256": hashlib.sha256(spec_bytes).hexdigest(), "inputs": list(module.input_names)})
+    return systems
+
+
+def _task(s, path, spec_bytes, system, controller, error, runs, build_dir, stop_phi=None):
+    return {"spec_name": os.path.basename(path), "spec_bytes": spec_bytes, "build_dir": build_dir,
+            "system": system, "controller": controller, "error": error, "error_option": s["error_option"],
+            "runs": runs, "study_seed": s["seed"], "box_s": s["box_s"], "box_r": s["box_r"],
+            "options": _simulator_options(s), "stop_phi_fallback": stop_phi}
+
+
+# ----------------------------------------------------------------------------------------------
+# Dask
+
+
+@contextlib.contextmanager
+def _environment(**values):
+    saved = {k: os.environ.get(k) for k in values}
+    os.environ.update(values)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+@contextlib.contextmanager
+def _client(workers, scheduler):
+    """A Dask client: on the cluster at `scheduler`, or on a LocalCluster of `workers` processes
+    (all cores by default), one thread each (a run holds its core; the extension releases the GIL
+    but one run per process keeps a worker's memory and timing simple)."""
+    try:
+        from dask import distributed
+    except ImportError as e:
+        raise StudyError("Dask is missing (%s): install Debian's python3-distributed (scripts/install-deps.sh)" % e)
+    if scheduler is not None:
+        with distributed.Client(scheduler, timeout="30s") as client:
+            yield client
+        return
+    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    path = os.environ.get("PYTHONPATH")
+    # The worker processes import pcdgen and run the same command line as this process.
+    with tempfile.TemporaryDirectory(prefix="pcdgen-dask-") as space, \
+            _environment(PYTHONPATH=package + (os.pathsep + path if path else ""), PCDGEN=_locations.cli_binary()), \
+            distributed.LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                                     dashboard_address=None, silence_logs=logging.ERROR, local_directory=space,
+                                     scheduler_port=0) as cluster, \
+            distributed.Client(cluster) as client:
+        yield client
+
+
+def _run_tasks(tasks, s, quiet):
+    from dask import distributed
+
+    token = uuid.uuid4().hex[:12]  # keys unique on a shared scheduler
+    rows = []
+    with _client(s["workers"], s["scheduler"]) as client:
+        futures = [client.submit(_study_runs.run_batch, t, key="pcdgen-robustness-%s-%d" % (token, i), pure=False)
+                   for i, t in enumerate(tasks)]
+        bar = _progress.ProgressBar(sum(len(t["runs"]) for t in tasks), "pcdgen robustness", enabled=not quiet)
+        try:
+            for future in distributed.as_completed(futures):
+                batch = future.result()  # a task's exception is raised here and ends the study
+                rows.extend(batch)
+                bar.advance(len(batch))
+        finally:
+            bar.close()
+            client.cancel(futures)
+    return rows
+
+
+# ----------------------------------------------------------------------------------------------
+# The study
+
+
+def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["errors"], runs=DEFAULTS["runs"],
+              seed=DEFAULTS["seed"], error_option=DEFAULTS["error_option"], box_s=DEFAULTS["box_s"],
+              box_r=DEFAULTS["box_r"], noise_s=DEFAULTS["noise_s"], noise_r=DEFAULTS["noise_r"],
+              velocity_filter=DEFAULTS["velocity_filter"], t_final=None, dt=None, rate=None,
+              shape_tolerance=DEFAULTS["shape_tolerance"], batch_size=DEFAULTS["batch_size"], workers=None,
+              scheduler=None, out=None, build_dir=None, plot=True, quiet=False):
+    """Runs the study and, when `out` is given, writes runs.csv, cells.csv, cells.md, summary.json and
+    success.png there (all or nothing). Returns {"summary": the summary.json content, "runs": the
+    runs' rows in key order, "files": the paths written}. Raises StudyError for bad settings, CliError
+    or CompileError for a spec that cannot be compiled; nothing is written then."""
+    s = _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r,
+                  velocity_filter, t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler)
+    if out is not None:
+        out = os.fspath(out)
+        if out == "":
+            raise StudyError("the output directory name is empty")
+        _study_output.check_output_directory(out)
+    build_dir = os.path.abspath(os.fspath(build_dir)) if build_dir is not None else None
+    systems = _prepare(s, build_dir, quiet)
+    names = [x["system"] for x in systems]
+
+    tasks = []
+    for x in systems:
+        for controller in s["controllers"]:
+            for error in s["errors"]:
+                for batch in _study_grid.batches(s["runs"], s["batch_size"]):
+                    tasks.append(_task(s, x["path"], x["bytes"], x["system"], controller, error, batch, build_dir,
+                                       x["stop_phi"][controller]))
+    rows = _run_tasks(tasks, s, quiet)
+    for row in rows:
+        row["success"] = _study_stats.success(row, s["shape_tolerance"])
+    rows.sort(key=lambda r: _study_grid.sort_key(r, names, s["controllers"], s["errors"]))
+
+    cells = []
+    for system, controller, error in _study_grid.cells(names, s["controllers"], s["errors"]):
+        mine = [r for r in rows if r["system"] == system and r["controller"] == controller
+                and r["inertia_error"] == error]
+        cells.append({"system": system, "controller": controller, "inertia_error": error,
+                      "statistics": _study_stats.cell_statistics(mine)})
+    settings = {key: s[key] for key in ("controllers", "errors", "runs", "seed", "error_option", "box_s", "box_r",
+                                        "noise_s", "noise_r", "velocity_filter", "t_final", "dt", "rate",
+                                        "shape_tolerance", "batch_size")}
+    settings.update(systems=names, command=rerun_command(s),
+                    specs=[{"path": x["path"], "system": x["system"], "sha256": x["sha256"],
+                            "stop_phi": x["stop_phi"], "inputs": x["inputs"]} for x in systems],
+                    seeds="run seed = 1 + (first 8 bytes of SHA-256('pcdgen-robustness-1|<seed>|<system>|"
+                          "<controller>|<error>|<run>') mod (2^32 - 1)); initial state from SHA-256 of the run seed",
+                    success_rule="converged (stop fired, status ok, no fault) and phi_s_final <= stop_phi and "
+                                 "error_r_max <= shape_tolerance",
+                    statistics="t_stop over successful runs; errors and peak inputs over all runs; nearest-rank p90")
+    summary = {"settings": settings, "cells": cells}
+
+    files = []
+    if out is not None:
+        contents = {"runs.csv": _study_output.runs_csv(rows).encode(),
+                    "cells.csv": _study_output.cells_csv(cells).encode(),
+                    "cells.md": _study_output.cells_markdown(cells, settings).encode(),
+                    "summary.json": _study_output.summary_json(summary).encode()}
+        if plot:
+            png, why = _study_output.draw_plot(cells, names, s["controllers"], s["errors"],
+                                               _X_LABELS[s["error_option"]])
+            if png is None:
+                print("pcdgen robustness: warning: no plot: %s" % why, file=sys.stderr)
+            else:
+                contents["success.png"] = png
+        try:
+            _study_output.install(out, contents)
+        except _study_output.OutputError as e:
+            raise StudyError(str(e))
+        files = [os.path.join(out, name) for name in contents]
+    return {"summary": summary, "runs": rows, "files": files}
+
+
+# ----------------------------------------------------------------------------------------------
+# Command line
+
+
+def _list(convert, what):
+    def parse(text):
+        try:
+            values = [convert(w.strip()) for w in text.split(",") if w.strip()]
+        except ValueError:
+            raise argparse.ArgumentTypeError("expected a comma-separated list of %s, got %r" % (what, text))
+        if not values:
+            raise argparse.ArgumentTypeError("expected a comma-separated list of %s, got %r" % (what, text))
+        return values
+    return parse
+
+
+def _float(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected a number, got %r" % text)
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError("expected a finite number, got %r" % text)
+    return value
+
+
+def parser():
+    p = argparse.ArgumentParser(
+        prog="pcdgen robustness",
+        description="Monte Carlo robustness study on Dask: specs x controllers x parameter errors x runs "
+                    "(docs/robustness.md).")
+    d = DEFAULTS
+    p.add_argument("specs", nargs="+", metavar="SPEC", help="spec files (YAML)")
+    p.add_argument("--controllers", type=_list(str, "controller names"), default=list(d["controllers"]),
+                   help="comma-separated (default: %s)" % ",".join(d["controllers"]))
+    p.add_argument("--errors", type=_list(_float, "numbers"), default=list(d["errors"]),
+                   help="parameter errors as fractions, comma-separated (default: %s)"
+                        % ",".join("%g" % e for e in d["errors"]))
+    p.add_argument("--error-option", choices=["inertia-error", "param-spread"], default="inertia-error",
+                   help="how the error is applied: --inertia-error X (the uncertain inertial parameters x (1 +- X)) "
+                        "or --param-spread X (every parameter x (1 + U(-X, X))) (default: inertia-error)")
+    p.add_argument("--runs", type=int, default=d["runs"], help="runs per cell (default %(default)s)")
+    p.add_argument("--seed", type=int, default=d["seed"], help="the study seed (default %(default)s)")
+    p.add_argument("--box-s", type=_float, default=d["box_s"],
+                   help="initial s uniform in q0 +- this, per coordinate (default %(default)s)")
+    p.add_argument("--box-r", type=_float, default=d["box_r"],
+                   help="initial r uniform in q0 +- this, per coordinate (default %(default)s)")
+    p.add_argument("--noise-s", type=_float, default=d["noise_s"],
+                   help="Gaussian sigma of the measured s (default %(default)s)")
+    p.add_argument("--noise-r", type=_float, default=d["noise_r"],
+                   help="Gaussian sigma of the measured r (default %(default)s)")
+    p.add_argument("--velocity-filter", type=_float, default=d["velocity_filter"],
+                   help="low-pass cut-off [Hz] on the differentiated poses (default %(default)s)")
+    p.add_argument("--t-final", type=_float, help="simulated time [s] (default: the spec's)")
+    p.add_argument("--dt", type=_float, help="integration step [s] (default: the spec's)")
+    p.add_argument("--rate", type=_float, help="control rate [Hz] (default: the spec's)")
+    p.add_argument("--shape-tol", type=_float, default=d["shape_tolerance"],
+                   help="success: final max |r_i - r_d,i| at most this (default %(default)s rad = 5 deg)")
+    p.add_argument("--batch-size", type=int, default=d["batch_size"],
+                   help="runs per Dask task (default %(default)s)")
+    p.add_argument("--workers", type=int, help="worker processes of the local cluster (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="use the Dask cluster at ADDRESS (tcp://host:8786)")
+    p.add_argument("--out", default=os.path.join("out", "robustness"),
+                   help="output directory (default %(default)s)")
+    p.add_argument("--build-dir", help="cache of compiled systems (default: pcdgen.default_cache_root())")
+    p.add_argument("--no-plot", action="store_true", help="skip success.png")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
+    return p
+
+
+def main(argv=None):
+    p = parser()
+    a = p.parse_args(argv)
+    if a.out == "":
+        p.error("--out: the output directory name must not be empty")
+    try:
+        result = run_study(a.specs, controllers=a.controllers, errors=a.errors, runs=a.runs, seed=a.seed,
+                           error_option=a.error_option.replace("-", "_"), box_s=a.box_s, box_r=a.box_r,
+                           noise_s=a.noise_s, noise_r=a.noise_r, velocity_filter=a.velocity_filter,
+                           t_final=a.t_final, dt=a.dt, rate=a.rate, shape_tolerance=a.shape_tol,
+                           batch_size=a.batch_size, workers=a.workers, scheduler=a.scheduler, out=a.out,
+                           build_dir=a.build_dir, plot=not a.no_plot, quiet=a.quiet)
+    except StudyError as e:
+        print("pcdgen robustness: error: %s" % e if ": error: " not in str(e) else str(e), file=sys.stderr)
+        return 1
+    except _cli.CliError as e:
+        print(str(e), file=sys.stderr)
+        return 1
+    except OSError as e:  # a spec that cannot be read
+        print("%s: error: %s" % (e.filename or "pcdgen robustness", e.strerror or e), file=sys.stderr)
+        return 1
+    except _cli.PcdgenError as e:  # the compiler failed, an unsafe build directory
+        print("pcdgen robustness: error: %s" % e, file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        print("pcdgen robustness: interrupted; nothing written", file=sys.stderr)
+        return 130
+    for cell in result["summary"]["cells"]:
+        st = cell["statistics"]
+        t = st["t_stop"]
+        print("%s %s error %g%%: success %d/%d, t_stop median %s s, p90 %s s" % (
+            cell["system"], cell["controller"], 100 * cell["inertia_error"], st["successes"], st["runs"],
+            "%.3g" % t["median"] if t["median"] is not None else "-", "%.3g" % t["p90"] if t["p90"] is not None else "-"))
+    for path in result["files"]:
+        print("wrote %s" % path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
