@@ -83,6 +83,9 @@ set(PCDGEN_INSTALL_TEMPLATEDIR ${CMAKE_INSTALL_DATADIR}/pcdgen/templates)
 install(TARGETS pcdgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY runtime/pcdgen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY templates/ DESTINATION ${PCDGEN_INSTALL_TEMPLATEDIR})
+# The Python package (docs/python.md), where `pcdgen robustness` looks for it (io/install_paths.cpp).
+install(DIRECTORY generator/python/pcdgen DESTINATION ${CMAKE_INSTALL_DATADIR}/pcdgen/python
+  PATTERN __pycache__ EXCLUDE)
 configure_package_config_file(cmake/pcdgenConfig.cmake.in ${PROJECT_BINARY_DIR}/pcdgenConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcdgen
   PATH_VARS CMAKE_INSTALL_BINDIR CMAKE_INSTALL_INCLUDEDIR PCDGEN_INSTALL_TEMPLATEDIR)

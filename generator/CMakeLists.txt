@@ -53,6 +53,7 @@ target_link_libraries(pcdgen_io PUBLIC fmt::fmt PRIVATE PkgConfig::CLN)
 target_compile_definitions(pcdgen_io PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
   PCDGEN_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
   PCDGEN_SOURCE_RUNTIME="${PROJECT_SOURCE_DIR}/runtime"
+  PCDGEN_SOURCE_PYTHON="${PROJECT_SOURCE_DIR}/generator/python"
   PCDGEN_EIGEN_INCLUDE="${EIGEN3_INCLUDE_DIR}")
 
 # spec: YAML → Spec with locations and limits. No GiNaC.
@@ -153,7 +154,7 @@ target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symboli
   pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim)
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
-  cli/design_command.cpp cli/pipeline.cpp cli/budget_options.cpp)
+  cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp cli/budget_options.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.

@@ -33,6 +33,10 @@ std::string runtime_directory() {
   return locate("PCDGEN_RUNTIME_DIR", "../include", "pcdgen/runtime.hpp", PCDGEN_SOURCE_RUNTIME);
 }
 
+std::string python_package_directory() {
+  return locate("PCDGEN_PYTHON_DIR", "../share/pcdgen/python", "pcdgen/robustness.py", PCDGEN_SOURCE_PYTHON);
+}
+
 std::string eigen_include_directory() { return PCDGEN_EIGEN_INCLUDE; }
 
 }  // namespace pcdgen
