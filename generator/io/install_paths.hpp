@@ -8,7 +8,8 @@ namespace pcdgen {
 
 std::string template_directory();  // $PCDGEN_TEMPLATE_DIR
 std::string runtime_directory();   // $PCDGEN_RUNTIME_DIR: the folder that holds pcdgen/runtime.hpp
-std::string python_package_directory();  // $PCDGEN_PYTHON_DIR: the folder that holds pcdgen/ (Python)
 std::string eigen_include_directory();
+// $PCDGEN_PYTHON_DIR: the folder that holds the Python package pcdgen/ (`pcdgen robustness`).
+std::string python_package_directory();
 
 }  // namespace pcdgen
