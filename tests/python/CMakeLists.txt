@@ -20,3 +20,23 @@ set_tests_properties(python_module PROPERTIES
   SKIP_RETURN_CODE 77
   FIXTURES_REQUIRED coin_simulator
   TIMEOUT 300)
+
+# The robustness study on Dask (generator/python/pcdgen/robustness.py, docs/robustness.md): one
+# worker against a two-worker cluster, the aggregates against runs.csv, a hostile --out, bad options.
+# Its interpreter must also have Dask (python3-distributed); without, the test skips (exit 77).
+set(PCDGEN_STUDY_PYTHON python3)
+foreach(candidate python3 /usr/bin/python3)
+  execute_process(COMMAND ${candidate} -c "import numpy, pybind11; from dask import distributed"
+    RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
+  if(found EQUAL 0)
+    set(PCDGEN_STUDY_PYTHON ${candidate})
+    break()
+  endif()
+endforeach()
+
+add_test(NAME robustness_study
+  COMMAND ${PCDGEN_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robustness_test.py)
+set_tests_properties(robustness_study PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCDGEN_PYTHON=${PCDGEN_STUDY_PYTHON}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300)

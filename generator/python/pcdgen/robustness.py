@@ -312,7 +312,8 @@ def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["er
                       "statistics": _study_stats.cell_statistics(mine)})
     settings = {key: s[key] for key in ("controllers", "errors", "runs", "seed", "error_option", "box_s", "box_r",
                                         "noise_s", "noise_r", "velocity_filter", "t_final", "dt", "rate",
-                                        "shape_tolerance", "batch_size")}
+                                        "shape_tolerance")}
+    # Not the batch size, the workers or the scheduler: how the runs were spread changes no result.
     settings.update(systems=names, command=rerun_command(s),
                     specs=[{"path": x["path"], "system": x["system"], "sha256": x["sha256"],
                             "stop_phi": x["stop_phi"], "inputs": x["inputs"]} for x in systems],
