@@ -7,7 +7,7 @@ WERROR  ?= OFF
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
-.PHONY: all deps configure build test demo bench clean regenerate update-golden results install format
+.PHONY: all deps configure build test demo bench clean regenerate update-golden results robustness install format
 
 all: build
 
@@ -46,6 +46,16 @@ bench: build
 	  --benchmark_out=$(BUILD)/formation_bench.json --benchmark_out_format=json
 	@python3 bench/plot_formation_bench.py $(BUILD)/formation_bench.json $(BUILD)/formation-cost-per-robot.png
 	@bash bench/generate_compile_bench.sh $(BUILD)/pcdgen
+
+# The Monte Carlo robustness study of docs/robustness.md: the default grid (PBVC, PBSC, adaptive
+# PBVC, robust PBSC and the baseline × inertia errors 0-50 %) on the coin, the hopping robot and the
+# formation, on Dask over all cores, into docs/results/robustness/. 200 runs per cell: 15 000 runs,
+# about 8 min on 2 idle cores (docs/robustness.md, "Results").
+ROBUSTNESS_RUNS ?= 200
+ROBUSTNESS_OUT  ?= docs/results/robustness
+robustness: build
+	@$(BUILD)/pcdgen robustness systems/vertical_coin.yaml systems/hopping_robot.yaml systems/wmr_formation4.yaml \
+	  --runs $(ROBUSTNESS_RUNS) --out $(ROBUSTNESS_OUT)
 
 # Installs the generator, runtime headers, templates and the CMake package (find_package(pcdgen)).
 PREFIX ?= /usr/local

@@ -128,12 +128,21 @@ def main():
         return None if text == "" else float(text)
 
 
-    # The success rule, independently: converged, status ok, no fault, ϕs ≤ stop_phi, shape ≤ 5°.
+    # The success rule, independently: converged, status ok, no fault, ϕs ≤ stop_phi, shape ≤ 5°;
+    # and the first condition failed.
     for r in runs:
-        expected = (r["converged"] == "1" and r["status"] == "ok" and r["fault"] == "" and r["phi_s_final"] != ""
-                    and float(r["phi_s_final"]) <= float(r["stop_phi"]) and r["error_r_max"] != ""
-                    and float(r["error_r_max"]) <= 0.0873)
-        check((r["success"] == "1") == expected, "run %s: success %s against the rule" % (r["seed"], r["success"]))
+        if r["fault"] != "" or r["status"] != "ok":
+            reason = "fault"
+        elif r["converged"] != "1":
+            reason = "not stopped"
+        elif r["phi_s_final"] == "" or not float(r["phi_s_final"]) <= float(r["stop_phi"]):
+            reason = "phi_s above stop_phi"
+        elif r["error_r_max"] == "" or not float(r["error_r_max"]) <= 0.0873:
+            reason = "shape error"
+        else:
+            reason = ""
+        check(r["failure"] == reason and (r["success"] == "1") == (reason == ""),
+              "run %s: success %s, failure %r against the rule (%r)" % (r["seed"], r["success"], r["failure"], reason))
         if r["success"] == "1":
             check(r["t_stop"] != "", "run %s succeeded without a t_stop" % r["seed"])
     check(any(r["success"] == "1" for r in runs), "no run succeeded: the study checks nothing")
@@ -179,6 +188,11 @@ def main():
         check(int(cell["successes"]) == len(ok) == st["successes"], "%s: successes" % label)
         check(close(float(cell["success_rate"]), len(ok) / len(mine)), "%s: success rate" % label)
         check(int(cell["converged"]) == sum(r["converged"] == "1" for r in mine), "%s: converged" % label)
+        for column, reason in (("faults", "fault"), ("not_stopped", "not stopped"),
+                               ("phi_s_above_stop_phi", "phi_s above stop_phi"), ("shape_error", "shape error")):
+            count = sum(r["failure"] == reason for r in mine)
+            check(int(cell[column]) == count == st["failures"][reason], "%s: %s" % (label, column))
+        check(len(ok) + sum(st["failures"].values()) == len(mine), "%s: successes and failures do not add up" % label)
         times = [float(r["t_stop"]) for r in ok]
         check(close(number(cell["t_stop_median"]), median(times)) and close(st["t_stop"]["median"], median(times)),
               "%s: t_stop median" % label)

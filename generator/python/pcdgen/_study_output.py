@@ -18,10 +18,11 @@ import shutil
 import subprocess
 import tempfile
 
-RUN_COLUMNS = ["system", "controller", "inertia_error", "run", "seed", "success", "converged", "status", "fault",
+RUN_COLUMNS = ["system", "controller", "inertia_error", "run", "seed", "success", "failure", "converged", "status", "fault",
                "t_stop", "t_end", "phi_s_final", "stop_phi", "stop_phi_source", "error_s_final", "error_r_final",
                "error_r_max", "limited_fraction", "inputs", "peak_u", "peak_u_cmd", "q0"]
 CELL_COLUMNS = ["system", "controller", "inertia_error", "runs", "successes", "success_rate", "converged", "faults",
+                "not_stopped", "phi_s_above_stop_phi", "shape_error",
                 "t_stop_median", "t_stop_p90", "error_s_final_median", "error_s_final_p90", "error_r_max_median",
                 "error_r_max_p90", "phi_s_final_median", "limited_fraction_max", "inputs", "peak_u_median",
                 "peak_u_max"]
@@ -59,7 +60,8 @@ def cell_row(cell):
     return {
         "system": cell["system"], "controller": cell["controller"], "inertia_error": cell["inertia_error"],
         "runs": s["runs"], "successes": s["successes"], "success_rate": s["success_rate"],
-        "converged": s["converged"], "faults": s["faults"],
+        "converged": s["converged"], "faults": s["faults"], "not_stopped": s["failures"]["not stopped"],
+        "phi_s_above_stop_phi": s["failures"]["phi_s above stop_phi"], "shape_error": s["failures"]["shape error"],
         "t_stop_median": s["t_stop"]["median"], "t_stop_p90": s["t_stop"]["p90"],
         "error_s_final_median": s["error_s_final"]["median"], "error_s_final_p90": s["error_s_final"]["p90"],
         "error_r_max_median": s["error_r_max"]["median"], "error_r_max_p90": s["error_r_max"]["p90"],
@@ -89,16 +91,17 @@ def cells_markdown(cells, settings):
         inputs = list(mine[0]["statistics"]["peak_u"]) if mine else []
         lines += ["## %s" % system, "",
                   "| controller | error | success | t_stop median / p90 [s] | error_s median / p90 | "
-                  "shape error median / p90 | peak \\|u\\| median / max (%s) | limited |" % ", ".join(inputs),
-                  "|---|---|---|---|---|---|---|---|"]
+                  "shape error median / p90 | peak \\|u\\| median / max (%s) | limited | failures |" % ", ".join(inputs),
+                  "|---|---|---|---|---|---|---|---|---|"]
         for c in mine:
             s = c["statistics"]
             peaks = "; ".join("%s / %s" % (_g(p["median"]), _g(p["max"])) for p in s["peak_u"].values())
-            lines.append("| %s | %g %% | %d/%d (%.0f %%) | %s / %s | %s / %s | %s / %s | %s | %.0f %% |" % (
+            why = ", ".join("%s %d" % (k, v) for k, v in s["failures"].items() if v) or "–"
+            lines.append("| %s | %g %% | %d/%d (%.0f %%) | %s / %s | %s / %s | %s / %s | %s | %.0f %% | %s |" % (
                 c["controller"], 100 * c["inertia_error"], s["successes"], s["runs"], 100 * s["success_rate"],
                 _g(s["t_stop"]["median"]), _g(s["t_stop"]["p90"]), _g(s["error_s_final"]["median"]),
                 _g(s["error_s_final"]["p90"]), _g(s["error_r_max"]["median"]), _g(s["error_r_max"]["p90"]), peaks,
-                100 * s["limited_fraction_max"]))
+                100 * s["limited_fraction_max"], why))
         lines.append("")
     return "\n".join(lines)
 

@@ -20,11 +20,28 @@ missing (a quantity the run could not establish) are left out and counted.
 import math
 
 
+FAILURES = ("fault", "not stopped", "phi_s above stop_phi", "shape error")
+
+
+def failure(row, shape_tolerance):
+    """The first condition of the success rule that the run fails, as one of FAILURES; "" if none:
+    a fault or a status that is not ok, the stopping rule never fired, ϕs(final) above stop_phi,
+    the final shape error above the tolerance (or a value the run could not establish)."""
+    if row["fault"] or row["status"] != "ok":
+        return "fault"
+    if not row["converged"]:
+        return "not stopped"
+    phi, stop_phi, shape = row["phi_s_final"], row["stop_phi"], row["error_r_max"]
+    if phi is None or stop_phi is None or not phi <= stop_phi:
+        return "phi_s above stop_phi"
+    if shape is None or not shape <= shape_tolerance:
+        return "shape error"
+    return ""
+
+
 def success(row, shape_tolerance):
     """The success rule above, for one run's row."""
-    phi, stop_phi, shape = row["phi_s_final"], row["stop_phi"], row["error_r_max"]
-    return (bool(row["converged"]) and row["status"] == "ok" and not row["fault"] and phi is not None
-            and stop_phi is not None and phi <= stop_phi and shape is not None and shape <= shape_tolerance)
+    return failure(row, shape_tolerance) == ""
 
 
 def distribution(values):
@@ -56,7 +73,8 @@ def cell_statistics(rows):
         "successes": len(successes),
         "success_rate": len(successes) / n if n else None,
         "converged": sum(1 for r in rows if r["converged"]),
-        "faults": sum(1 for r in rows if r["fault"]),
+        "faults": sum(1 for r in rows if r["failure"] == "fault"),  # a fault or a status that is not ok
+        "failures": {why: sum(1 for r in rows if r["failure"] == why) for why in FAILURES},
         "t_stop": distribution([r["t_stop"] for r in successes]),
         "error_s_final": distribution([r["error_s_final"] for r in rows]),
         "error_r_max": distribution([r["error_r_max"] for r in rows]),

@@ -301,7 +301,8 @@ def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["er
                                        x["stop_phi"][controller]))
     rows = _run_tasks(tasks, s, quiet)
     for row in rows:
-        row["success"] = _study_stats.success(row, s["shape_tolerance"])
+        row["failure"] = _study_stats.failure(row, s["shape_tolerance"])
+        row["success"] = row["failure"] == ""
     rows.sort(key=lambda r: _study_grid.sort_key(r, names, s["controllers"], s["errors"]))
 
     cells = []
