@@ -88,6 +88,7 @@ pcdgen_stage(analysis
   analysis/blocks.cpp
   analysis/compiled_expression.cpp
   analysis/control_terms.cpp
+  analysis/parameter_uncertainty.cpp
   analysis/controllability.cpp
   analysis/decomposition.cpp
   analysis/excitation.cpp

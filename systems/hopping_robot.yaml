@@ -2,9 +2,9 @@
 # The "constraint" is zero angular momentum about the hip, Ib dθb + ml l² dθl = 0.
 system: hopping_robot
 description: Hopping robot in its flight phase, rotational motion only (Lee & Lui 2017, Sec. V-A).
-parameters:
-  Ib:    {value: 0.5, unit: kg m^2, description: body moment of inertia}
-  ml:    {value: 1.0, unit: kg, description: "leg mass, concentrated at distance l"}
+parameters:   # uncertain: the true value lies within ±60 % (Sec. IV-D controllers, docs/robustness.md)
+  Ib:    {value: 0.5, unit: kg m^2, description: body moment of inertia, uncertain: 0.6}
+  ml:    {value: 1.0, unit: kg, description: "leg mass, concentrated at distance l", uncertain: 0.6}
   d:     {value: 0.5, unit: m, description: shortest leg length used by the controllers}
   alpha: {value: 2.0, unit: "1", description: "leg extension ratio: l lies in [d, (1+alpha) d]"}
 coordinates:

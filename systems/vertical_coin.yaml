@@ -1,10 +1,10 @@
 # Vertical coin (rolling disk), paper Sec. V-B, Fig. 6-7.
 system: vertical_coin
 description: Vertical coin rolling without slipping on a plane (Lee & Lui 2017, Sec. V-B).
-parameters:
-  m:   {value: 2.0, unit: kg, description: mass}
-  J:   {value: 1.5, unit: kg m^2, description: rolling moment of inertia}
-  Ih:  {value: 0.2, unit: kg m^2, description: heading moment of inertia (the paper's I)}
+parameters:   # uncertain: the true value lies within ±60 % (Sec. IV-D controllers, docs/robustness.md)
+  m:   {value: 2.0, unit: kg, description: mass, uncertain: 0.6}
+  J:   {value: 1.5, unit: kg m^2, description: rolling moment of inertia, uncertain: 0.6}
+  Ih:  {value: 0.2, unit: kg m^2, description: heading moment of inertia (the paper's I), uncertain: 0.6}
   rho: {value: 1.0, unit: m, description: rolling radius (the paper's r)}
 coordinates:
   s: [x, y, phi]

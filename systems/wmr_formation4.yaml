@@ -2,9 +2,9 @@
 # Each agent is the robot of wmr.yaml; stacked as s = [x1; y1; ...; x4; y4], r = [theta1 ... theta4].
 system: wmr_formation4
 description: Four non-uniform WMRs stabilised to a square formation over a ring graph (Lee & Lui 2017, Sec. V-C).
-parameters:
-  m:  {value: 1.0, unit: kg, description: mass}
-  Ic: {value: 0.1, unit: kg m^2, description: moment of inertia about the centre of mass}
+parameters:   # uncertain: the true value lies within ±60 % (Sec. IV-D controllers, docs/robustness.md)
+  m:  {value: 1.0, unit: kg, description: mass, uncertain: 0.6}
+  Ic: {value: 0.1, unit: kg m^2, description: moment of inertia about the centre of mass, uncertain: 0.6}
   d:  {value: 0.1, unit: m, description: distance from the wheel-axle centre to the centre of mass}
   c:  {value: 0.1, unit: m, description: half the distance between the wheels}
   rw: {value: 0.0325, unit: m, description: wheel radius}

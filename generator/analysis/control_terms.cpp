@@ -177,6 +177,7 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   t.pbvc_stop = c.pbvc_stop, t.pbsc_stop = c.pbsc_stop;
   t.pbsc_thresholds = c.pbsc_thresholds;
   if (!errors.empty()) throw SpecErrors(errors);
+  t.uncertainty = derive_uncertainty(model, d, t.StB, t.tau0, t.grad_V);
   return t;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/decomposition.hpp"
+#include "analysis/parameter_uncertainty.hpp"
 #include "analysis/switching_thresholds.hpp"
 #include "model/model.hpp"
 
@@ -32,6 +33,8 @@ struct ControlTerms {
   // Theorem 3's thresholds derived from the spec's (analysis/switching_thresholds.hpp), set by
   // the pipeline; what the generated PBSC uses is generated_thresholds(*this).
   std::optional<ThresholdDerivation> thresholds;
+  // Sec. IV-D: the uncertain parameters and the structure the adaptive and robust controllers need.
+  UncertaintyStructure uncertainty;
 };
 
 // Throws SpecErrors for what makes controllers impossible: missing gains, inputs that do not

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "cli/budget_options.hpp"
@@ -31,6 +32,7 @@ struct SimulateOptions {
   std::map<std::string, double> realism_values;
   int seed = 0, monte_carlo = 0;
   std::map<std::string, double> monte_carlo_values;  // --mc-box-s, --mc-box-r, --mc-position-tol, --mc-heading-tol
+  std::map<std::string, double> robustness_values;   // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
 };
 
 std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
@@ -61,10 +63,12 @@ void make_output_directory(const std::string& out) {
                       (ec ? ec.message() : std::string("it exists and is not a directory")));
 }
 
-// The plot's name of a controller (`--controller` has checked it is one of the three).
+// The plot's name of a controller (`--controller` has checked it is one of the five).
 std::string controller_title(const std::string& controller) {
   if (controller == "pbvc") return "PBVC";
   if (controller == "pbsc") return "PBSC";
+  if (controller == "adaptive-pbvc") return "adaptive PBVC (Sec. IV-D)";
+  if (controller == "robust-pbsc") return "robust PBSC (Sec. IV-D)";
   return "cancellation baseline (eq. 32)";
 }
 
@@ -78,6 +82,7 @@ std::vector<std::string> simulator_arguments(const SimulateOptions& o) {
   if (o.seed > 0) a.insert(a.end(), {"--seed", std::to_string(o.seed)});
   if (o.t_final > 0) number("--t-final", o.t_final);
   if (o.quiet) a.push_back("--quiet");
+  for (const auto& [flag, value] : o.robustness_values) number("--" + flag, value);
   if (o.monte_carlo > 0) {
     a.insert(a.end(), {"--monte-carlo", std::to_string(o.monte_carlo)});
     for (const auto& [flag, value] : o.monte_carlo_values) number("--" + flag, value);
@@ -194,13 +199,16 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
 std::function<int()> add_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "simulate", "Generate, compile and run a closed-loop PBVC, PBSC or cancellation-baseline simulation");
+      "simulate",
+      "Generate, compile and run a closed-loop PBVC, PBSC, adaptive PBVC, robust PBSC or cancellation-baseline "
+      "simulation");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
   add_budget_options(cmd, &o->spec, "simulation");
   cmd->add_option("--controller", o->controller,
-                  "pbvc (time-varying, Th. 2), pbsc (switching, Th. 3) or cancellation (the "
-                  "feedback-linearising baseline of eq. 32, under PBVC's reference)")
-      ->check(CLI::IsMember({"pbvc", "pbsc", "cancellation"}));
+                  "pbvc (time-varying, Th. 2), pbsc (switching, Th. 3), adaptive-pbvc and robust-pbsc (Sec. IV-D, "
+                  "for parameters marked uncertain) or cancellation (the feedback-linearising baseline of eq. 32, "
+                  "under PBVC's reference)")
+      ->check(CLI::IsMember({"pbvc", "pbsc", "cancellation", "adaptive-pbvc", "robust-pbsc"}));
   cmd->add_option("--t-final", o->t_final, "simulated time [s] (default: the spec's simulation.t_final)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--dt", o->dt, "integration step [s] (default: the spec's simulation.dt)")
@@ -234,6 +242,15 @@ std::function<int()> add_simulate(CLI::App& app) {
     cmd->add_option_function<double>(
            "--" + flag, [o, flag = flag](double v) { o->monte_carlo_values[flag] = v; }, help)
         ->check(CLI::NonNegativeNumber);
+  for (const auto& [flag, help, signed_value] : std::vector<std::tuple<std::string, std::string, bool>>{
+           {"inertia-error", "the plant's uncertain parameters nominal·(1 ± x), signs from --seed (default 0)", false},
+           {"adaptation-gain", "adaptive PBVC: γ, with Γ = γ diag((upper − lower)²) (default 1)", false},
+           {"sliding-gain", "robust PBSC: a constant η (default: the bound on σ̄(Q̃sr) at each state)", false},
+           {"sliding-layer", "robust PBSC: φ of sat(νs/φ) once r has settled (default 0.05)", false}}) {
+    auto* option = cmd->add_option_function<double>(
+        "--" + flag, [o, flag = flag](double v) { o->robustness_values[flag] = v; }, help);
+    if (!signed_value) option->check(CLI::NonNegativeNumber);
+  }
   cmd->add_option("--out", o->out, "output directory (default: out)")
       ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the directory name is empty") : ""; },
                              "DIR"));

@@ -461,6 +461,47 @@ std::string diagonal_dynamics_body(const Names& names, const Model& model, const
   return s.b.render();
 }
 
+// A note for a C++ string literal: printable ASCII without backslash or double quote.
+std::string literal_safe(const std::string& text) {
+  std::string out = comment_safe(text);
+  for (char& ch : out)
+    if (ch == '"') ch = '\'';
+  return out;
+}
+
+// Sec. IV-D: the uncertain parameters, their bounds and, where the structure is proved, ∂Qsr/∂θk
+// at q̇ = S v (a list of zero or one body).
+void add_uncertainty(HeaderData& h, const Names& names, const Model& model, const Decomposition& d,
+                     const ControlTerms& c, const StoredPatterns& patterns) {
+  const UncertaintyStructure& u = c.uncertainty;
+  std::vector<std::string> indices, lower, upper;
+  for (unsigned k : u.parameters) {
+    indices.push_back(std::to_string(k));
+    lower.push_back(cpp_double(model.parameters[k].lower));
+    upper.push_back(cpp_double(model.parameters[k].upper));
+  }
+  h.set("uncertain_count", std::to_string(u.parameters.size()));
+  h.set("uncertain_parameters", joined(indices));
+  h.set("uncertain_lower", joined(lower));
+  h.set("uncertain_upper", joined(upper));
+  h.set("uncertainty_available", u.available() ? "true" : "false");
+  h.set("uncertainty_note", literal_safe(std::string(truth_text(u.verdict)) + ": " + u.reason));
+  mstch::data bodies{mstch::data::type::list};
+  if (u.available()) {
+    StateBody s = state_body(names, model, d, patterns);
+    for (std::size_t k = 0; k < u.dQsr.size(); ++k) {
+      matrix at(u.dQsr[k].rows(), u.dQsr[k].cols());
+      for (unsigned i = 0; i < at.rows(); ++i)
+        for (unsigned j = 0; j < at.cols(); ++j) at(i, j) = u.dQsr[k](i, j).subs(s.at_dq);
+      assign_matrix(s.b, fmt::format("dQ[{}]", k), at);
+    }
+    mstch::data item;
+    item.set("body", s.b.render());
+    bodies.push_back(item);
+  }
+  h.set_list("qsr_parameter_derivatives", bodies, {"body"});
+}
+
 // One function body per emitted function: its outputs (target, matrix), CSE'd together.
 void add_function_bodies(HeaderData& h, const Names& names, const Model& model, const Decomposition& d,
                          const ControlTerms& c, const StoredPatterns& patterns, const EmitOptions& options) {
@@ -558,7 +599,9 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   add_names(h, model, c);
   add_parameters_and_gains(h, model, c);
   add_settings(h, model, c);
-  add_function_bodies(h, Names(model), model, d, c, patterns, options);
+  const Names names(model);
+  add_function_bodies(h, names, model, d, c, patterns, options);
+  add_uncertainty(h, names, model, d, c, patterns);
   EmittedFiles files;
   files[model.system + "/" + model.system + ".hpp"] = render_template("system.hpp.mustache", h.data, h.keys);
   return files;

@@ -47,6 +47,7 @@ void Builder::stack_agents() {
       ParameterSymbol copy_of = par;
       copy_of.name = indexed(par.name, k + 1);
       copy_of.value = per_agent->second[k];
+      if (copy_of.uncertain) set_uncertain_bounds(copy_of);
       copy_of.agent = k + 1;
       maps[k][par.name.symbol] = copy_of.name.symbol;
       model_.parameters.push_back(copy_of);

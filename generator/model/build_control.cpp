@@ -8,9 +8,12 @@ namespace pcdgen {
 namespace model_building {
 
 void Builder::read_gains() {
-  for (const auto& g : spec_.control.gains)
-    model_.control.gains.push_back(
-        {NamedSymbol{g.name.text, GiNaC::symbol(g.name.text), g.name.where}, g.value, "", "", 0});
+  for (const auto& g : spec_.control.gains) {
+    ParameterSymbol gain;
+    gain.name = NamedSymbol{g.name.text, GiNaC::symbol(g.name.text), g.name.where};
+    gain.value = g.value;
+    model_.control.gains.push_back(std::move(gain));
+  }
 }
 
 void Builder::read_control() {

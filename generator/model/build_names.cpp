@@ -66,7 +66,17 @@ void Builder::make_template_symbols() {
     t_.dr.push_back(make({"d" + c.text, c.where}));
   }
   for (const auto& u : spec_.actuation.inputs) t_.inputs.push_back(make(u));
-  for (const auto& p : spec_.parameters) t_.parameters.push_back({make(p.name), p.value, p.unit, p.description, 0});
+  for (const auto& p : spec_.parameters) {
+    ParameterSymbol par;
+    par.name = make(p.name), par.value = p.value, par.unit = p.unit, par.description = p.description;
+    if (p.uncertain) {
+      par.uncertain = true;
+      par.lower = p.uncertain->lower, par.upper = p.uncertain->upper, par.fraction = p.uncertain->fraction;
+      par.uncertain_where = p.uncertain->where;
+      set_uncertain_bounds(par);
+    }
+    t_.parameters.push_back(std::move(par));
+  }
 }
 
 // After stacking, every symbol name (x3, dx3, m3, u_left3, gains) is distinct.
@@ -202,6 +212,15 @@ std::vector<ex> Builder::coordinate_values(const std::map<std::string, AgentValu
     }
   }
   return out;
+}
+
+// Each uncertain parameter's value (each agent's) lies within its bounds: the controller's nominal
+// value is a possible truth.
+void Builder::check_uncertain_parameters() {
+  for (const auto& p : model_.parameters)
+    if (p.uncertain && !(p.lower <= p.value && p.value <= p.upper))
+      error(p.uncertain_where, fmt::format("parameter '{}' = {} lies outside its uncertain bounds [{}, {}]", p.name.name,
+                                           p.value, p.lower, p.upper));
 }
 
 }  // namespace model_building

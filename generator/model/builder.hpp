@@ -53,6 +53,7 @@ class Builder {
   void check_names();
   void make_template_symbols();
   void check_global_names();
+  void check_uncertain_parameters();
   std::function<std::string(const std::string&)> explainer(bool inputs_allowed) const;
   SymbolTable template_table(bool with_inputs) const;
   GiNaC::exmap template_parameter_values() const;

@@ -1,5 +1,7 @@
 #include "model/model.hpp"
 
+#include <algorithm>
+
 namespace pcdgen {
 
 std::vector<GiNaC::ex> Model::q() const {
@@ -36,6 +38,12 @@ GiNaC::exmap Model::parameter_values() const {
   for (const auto& p : parameters) values[p.name.symbol] = rational(p.value);
   for (const auto& g : control.gains) values[g.name.symbol] = rational(g.value);
   return values;
+}
+
+void set_uncertain_bounds(ParameterSymbol& p) {
+  if (!(p.fraction > 0)) return;
+  const double a = p.value * (1 - p.fraction), b = p.value * (1 + p.fraction);
+  p.lower = std::min(a, b), p.upper = std::max(a, b);
 }
 
 }  // namespace pcdgen

@@ -28,7 +28,15 @@ struct ParameterSymbol {
   double value = 0;  // default (SI units)
   std::string unit, description;
   int agent = 0;  // 1-based agent index for per-agent parameters, 0 if shared
+  // Sec. IV-D: an inertial parameter the controller knows only within [lower, upper] (the spec's
+  // `uncertain`); fraction > 0: the bounds are value·(1 ∓ fraction), for each agent's own value.
+  bool uncertain = false;
+  double lower = 0, upper = 0, fraction = 0;
+  SourceLocation uncertain_where;
 };
+
+// The bounds of an uncertain parameter at its value (fraction > 0: relative ones).
+void set_uncertain_bounds(ParameterSymbol& p);
 
 struct ControlGoal {
   bool present = false;

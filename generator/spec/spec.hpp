@@ -27,11 +27,20 @@ struct ExprText {
 // The source location of character `offset` of an expression text.
 SourceLocation location_of(const ExprText& text, std::size_t offset);
 
+// An inertial parameter the controller does not know exactly (Sec. IV-D): its true value lies in
+// [lower, upper], or (relative) within value·(1 ∓ fraction), for each agent's own value.
+struct ParameterUncertainty {
+  bool relative = false;
+  double fraction = 0, lower = 0, upper = 0;
+  SourceLocation where;
+};
+
 struct Parameter {
   Name name;
   double value = 0.0;
   std::string unit;
   std::string description;
+  std::optional<ParameterUncertainty> uncertain;  // the spec's `uncertain:` (system parameters only)
 };
 
 // A value given once for the whole system, or (in a multi-agent spec) once per agent.

@@ -223,8 +223,29 @@ class Reader {
   const std::string& source_;
 };
 
+// `uncertain: [lower, upper]` (absolute bounds) or `uncertain: f` (relative, 0 < f < 1).
+ParameterUncertainty read_uncertainty(const Reader& rd, const YAML::Node& n, const std::string& what) {
+  ParameterUncertainty u;
+  u.where = rd.at(n);
+  if (n.IsSequence()) {
+    if (n.size() != 2) rd.fail(n, "'" + what + "' is [lower, upper] or a fraction, not a list of " +
+                                      std::to_string(n.size()));
+    u.lower = rd.number(n[0], what + "[0]");
+    u.upper = rd.number(n[1], what + "[1]");
+    if (!(u.lower < u.upper)) rd.fail(n, "'" + what + "' needs lower < upper");
+    return u;
+  }
+  u.relative = true;
+  u.fraction = rd.number(n, what);
+  if (!(u.fraction > 0 && u.fraction < 1))
+    rd.fail(n, "'" + what + "' as a fraction must lie in (0, 1): the value ± that share of itself");
+  return u;
+}
+
+// `uncertain` is allowed for the system's parameters only (gains are the controller's own).
 void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Parameter>& out, const std::string& what) {
   rd.expect_map(n, what);
+  const bool may_be_uncertain = what == "parameters";
   std::set<std::string> seen;
   for (const auto& item : n) {
     Parameter p;
@@ -232,11 +253,15 @@ void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Paramete
     if (!seen.insert(p.name.text).second) rd.fail(item.first, "parameter '" + p.name.text + "' is declared twice");
     const std::string key = what + "." + p.name.text;
     if (item.second.IsMap()) {
-      rd.check_keys(item.second, {"value", "unit", "description"}, "'" + key + "'");
+      if (may_be_uncertain)
+        rd.check_keys(item.second, {"value", "unit", "description", "uncertain"}, "'" + key + "'");
+      else
+        rd.check_keys(item.second, {"value", "unit", "description"}, "'" + key + "'");
       if (!item.second["value"]) rd.fail(item.second, "'" + key + "' needs a 'value'");
       p.value = rd.number(item.second["value"], key + ".value");
       if (item.second["unit"]) p.unit = rd.scalar_text(item.second["unit"], key + ".unit");
       if (item.second["description"]) p.description = rd.scalar_text(item.second["description"], key + ".description");
+      if (item.second["uncertain"]) p.uncertain = read_uncertainty(rd, item.second["uncertain"], key + ".uncertain");
     } else {
       p.value = rd.number(item.second, key);
     }
@@ -335,7 +360,7 @@ Control read_control(const Reader& rd, const YAML::Node& n) {
         for (const auto& v : item.second) values.push_back(rd.number(v, "control.gains." + key.text));
         c.gain_lists[key.text] = values;
       } else {
-        c.gains.push_back({key, rd.number(item.second, "control.gains." + key.text), "", ""});
+        c.gains.push_back({key, rd.number(item.second, "control.gains." + key.text), "", "", std::nullopt});
       }
     }
   }

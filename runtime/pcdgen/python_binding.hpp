@@ -222,7 +222,7 @@ inline std::string parse_keywords(const py::dict& options, SimulatorCommand& c) 
   }
   std::vector<const char*> argv;
   for (const std::string& w : words) argv.push_back(w.c_str());
-  const std::string error = parse_simulator_command(static_cast<int>(argv.size()), argv.data(), c);
+  const std::string error = parse_simulator_command_for<Model>(static_cast<int>(argv.size()), argv.data(), c);
   if (error.rfind("unknown option '--", 0) == 0) return "unknown keyword argument " + keyword_names(error.substr(15));
   return keyword_names(error);
 }

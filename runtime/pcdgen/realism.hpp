@@ -102,4 +102,15 @@ typename Model::Params perturbed_parameters(const typename Model::Params& nomina
   return plant;
 }
 
+// The plant's inertial-parameter error of a robustness study (Sec. IV-D): each uncertain parameter
+// (Model::uncertain_parameters) becomes nominal·(1 + σk·error), σk = ±1 drawn from the seed, so every
+// one is off by exactly that fraction. The controller keeps the nominal values.
+template <class Model>
+void apply_inertia_error(typename Model::Params& plant, double error, unsigned seed) {
+  std::mt19937 rng(seed * 15485863u + 5u);
+  std::bernoulli_distribution up(0.5);
+  for (int k = 0; k < Model::uncertain_count; ++k)
+    Model::parameter(plant, Model::uncertain_parameters[k]) *= 1.0 + (up(rng) ? error : -error);
+}
+
 }  // namespace pcdgen

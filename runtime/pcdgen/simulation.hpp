@@ -16,16 +16,24 @@
 #include "pcdgen/integrator.hpp"
 #include "pcdgen/least_squares.hpp"
 #include "pcdgen/realism.hpp"
+#include "pcdgen/robust_control.hpp"
 #include "pcdgen/supervisors.hpp"
 
 namespace pcdgen {
 
 // cancellation: the feedback-linearising baseline of eq. (32) (Sec. IV-D), with PBVC's supervisor,
 // reference, gains and stopping criterion, so that a comparison with PBVC is like for like.
-enum class Controller { pbvc, pbsc, cancellation };
+// adaptive_pbvc: PBVC with Q̂sr ṙ at an adapted θ̂ (Sec. IV-D, eq. 33); robust_pbsc: PBSC with the
+// sliding-mode term −η‖ṙ‖ sgn(νs), then sat(νs/φ) once r has settled (Sec. IV-D).
+enum class Controller { pbvc, pbsc, cancellation, adaptive_pbvc, robust_pbsc };
 
 // Whether the controller runs under the PBVC supervisor (reference ro, stopping rule, t_stop, target).
-constexpr bool pbvc_supervised(Controller c) noexcept { return c != Controller::pbsc; }
+constexpr bool pbvc_supervised(Controller c) noexcept { return c != Controller::pbsc && c != Controller::robust_pbsc; }
+
+// Whether the controller needs the uncertain parameters' structure (Model::uncertainty_available).
+constexpr bool uses_uncertainty(Controller c) noexcept {
+  return c == Controller::adaptive_pbvc || c == Controller::robust_pbsc;
+}
 
 // The generated Model::controller_gains() set: 0 = PBVC's (also the baseline's), 1 = PBSC's.
 constexpr int gain_set(Controller c) noexcept { return pbvc_supervised(c) ? 0 : 1; }
@@ -37,6 +45,7 @@ struct SimulationSettings {
   double control_period = 0;  // 0: control at every integration step
   SwitchingThresholds pbsc;   // Theorem 3: set it from the generated Gains::pbsc_thresholds
   RealismSettings realism;    // Sec. V-D effects; off by default
+  RobustnessSettings robustness;  // Sec. IV-D controllers and the plant's inertial-parameter error
   bool progress = false;      // print progress to stderr
   bool actuators = true;      // apply the model's actuation.actuators (false: ideal actuators)
   // Faults that stop the run, reported with their time and state instead of a log of garbage:
@@ -62,6 +71,8 @@ struct SampleRow {
   ControlOutput<Model> c;  // c.u: the applied input (after the actuators)
   Vec<Model::ni> u_cmd;    // the controller's input
   Vec<Model::ni> omega;    // each input's joint velocity Bᵀq̇
+  ThetaVec<Model> theta_hat;  // the controller's θ̂ (the adaptive PBVC's estimate; else the nominal θ)
+  double sliding = 0;         // the robust PBSC's η‖ṙ‖ (0 for the other controllers)
 };
 
 struct SimulationSummary {
@@ -73,6 +84,9 @@ struct SimulationSummary {
   double max_constraint_residual = 0;  // max ‖As ṡ‖ over the samples
   unsigned status = status_ok;
   double status_time = -1;  // first time a status flag was raised
+  double stop_phi = 0;      // the level ε2 of the stopping rule of the controller run (ϕs ≤ stop_phi)
+  std::vector<double> theta_hat_final;  // the controller's θ̂ at the end (adaptive PBVC: its estimate)
+  double peak_sliding = 0;  // the robust PBSC's largest η‖ṙ‖
   EventLog switches;        // PBSC switching instants with ϕs there and the conditions of Th. 3
   long switch_blocked = 0;  // samples where 1)-3) held but no manifold satisfied (28)
   int samples = 0;
@@ -137,6 +151,13 @@ struct ControllerState {
   PbvcSupervisor<Model> pbvc;
   PbscSupervisor<Model> pbsc;
   Vec<Model::n> target_pbvc, target_pbsc;
+  // Sec. IV-D: the estimate θ̂ (started at P on the first sample), the regressor at the sample,
+  // the settings, and the period over which θ̂' is integrated (the control period).
+  Adaptation<Model> adaptation;
+  bool adaptation_started = false;
+  Regressor<Model> regressor;
+  RobustnessSettings robustness;
+  double period = 1e-3;
 };
 
 template <class Model>
@@ -151,6 +172,13 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
   row.m = measure<Model>(P, G, x.q, x.v, w);
   Vec<Model::ns> grad;
   Model::phi_s_gradient(P, G, x.q, grad);
+  if (!cs.adaptation_started) {
+    cs.adaptation.start(P, cs.robustness.adaptation_gain);
+    cs.adaptation_started = true;
+  }
+  row.theta_hat = cs.adaptation.theta_hat;  // the θ̂ this sample's us uses
+  row.sliding = 0;
+  if (uses_uncertainty(which)) evaluate_regressor<Model>(P, x.q, x.v, cs.regressor);
   if (pbvc_supervised(which)) {
     Vec<Model::nr> ro, dro, ddro;
     cs.pbvc.reference(P, G, t, x.q, row.m, cs.target_pbvc.template tail<Model::nr>(), ro, dro, ddro);
@@ -158,11 +186,21 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
       control_cancellation<Model>(G, x.q, x.v, w, grad, ro, dro, ddro, row.c.us, row.c.ur);
     } else {
       control_us<Model>(G, x.v, w, grad, row.c.us);
+      if (which == Controller::adaptive_pbvc) {
+        row.c.us += cs.adaptation.correction(cs.regressor);  // Q̂sr ṙ at θ̂, eq. (33)
+        cs.adaptation.adapt(cs.regressor, x.v, cs.period);    // θ̂ for the next sample
+      }
       control_ur_pbvc<Model>(G, x.q, x.v, w, ro, dro, ddro, row.c.ur);
     }
     row.sigma = cs.pbvc.sigma();
   } else {
     control_us<Model>(G, x.v, w, grad, row.c.us);
+    if (which == Controller::robust_pbsc) {
+      const double eta = cs.robustness.sliding_gain >= 0 ? cs.robustness.sliding_gain
+                                                        : sliding_gain_bound<Model>(cs.regressor, cs.adaptation.theta_hat);
+      row.sliding =
+          add_sliding_term<Model>(eta, x.v, cs.pbsc.settings.eps_dr, cs.robustness.sliding_layer, row.c.us);
+    }
     cs.pbsc.update(P, G, t, x.q, x.v, row.m, cs.target_pbsc.template tail<Model::nr>());
     control_ur_pbsc<Model>(G, x.q, x.v, w, cs.pbsc.r_ref, row.c.ur);
     row.sigma = cs.pbsc.sigma + 1;
@@ -218,16 +256,22 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   Workspace<Model>&w = buffers->w, &plant_w = buffers->plant_w;
   ControllerState<Model>& cs = buffers->cs;
   const RealismSettings& real = settings.realism;
-  // The plant may differ from the nominal model the controller uses.
-  const typename Model::Params plant =
-      real.enabled ? perturbed_parameters<Model>(P, real.parameter_spread, real.seed) : P;
+  // The plant may differ from the nominal model the controller uses: realism's spread of every
+  // parameter, and a robustness study's error of the uncertain ones.
+  typename Model::Params plant = real.enabled ? perturbed_parameters<Model>(P, real.parameter_spread, real.seed) : P;
+  const double inertia_error = settings.robustness.inertia_error;
+  if (inertia_error > 0) apply_inertia_error<Model>(plant, inertia_error, real.seed);
+  const bool plant_differs = real.enabled || inertia_error > 0;
+  const RealismSettings plant_effects = real.enabled ? real : RealismSettings{};  // friction with realism only
   Sensor<Model> sensor(real);
   cs.pbsc.settings = settings.pbsc;
+  cs.robustness = settings.robustness;
   Model::targets(P, G, cs.target_pbvc, cs.target_pbsc);
   cs.pbsc.start(P, G, x.q);
   const double period = settings.control_period > 0 ? settings.control_period : settings.dt;
   const int substeps = std::max(1, static_cast<int>(std::lround(period / settings.dt)));
   const double h = period / substeps;
+  cs.period = period;
   const long samples = static_cast<long>(std::floor(settings.t_final / period + 1e-9));
   log.header();
   SampleRow<Model> row;
@@ -254,9 +298,14 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
       row.m = measure<Model>(plant, G, x.q, x.v, plant_w);
     } else {
       status |= control_step<Model>(P, G, settings.controller, t, x, w, cs, row);
+      if (plant_differs) {  // exact state feedback; the log's measures are the plant's
+        evaluate_terms<Model>(plant, x.q, x.v, plant_w);
+        row.dq = plant_w.dq;
+        row.m = measure<Model>(plant, G, x.q, x.v, plant_w);
+      }
     }
     // Commanded → delay → lag → torque range at the plant's joint velocities → applied.
-    Workspace<Model>& pw = real.enabled ? plant_w : w;  // holds B and τ0 of the plant at x
+    Workspace<Model>& pw = plant_differs ? plant_w : w;  // holds B and τ0 of the plant at x
     row.u_cmd = row.c.u;
     pattern_transpose_times(pw.B, row.dq, row.omega);
     actuators.command(row.u_cmd);
@@ -293,6 +342,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
         in.limited_samples += limited[i] ? 1 : 0;
       }
       summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
+      summary.peak_sliding = std::max(summary.peak_sliding, row.sliding);
     }
     // Faults in the step from t (non-finite, singular inertia, divergence) are reported at t with
     // the state the step started from: the last one finite and within the bound, the CSV's last row.
@@ -308,8 +358,8 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
           if (need_omega) joint_velocities<Model>(plant, x.q, x.v, pw, omega);
           actuators.apply(omega, u, limited);
         }
-        step_status |= real.enabled ? plant_rk4_step<Model>(plant, real, x.q, x.v, u, h, plant_w)
-                                    : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
+        step_status |= plant_differs ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, plant_w)
+                                     : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
         actuators.advance(h);
         step_size = state_size<Model>(x);
         if (!(step_status & (status_non_finite | status_singular_inertia)) && step_size > settings.divergence_bound)
@@ -341,8 +391,8 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   if (settings.progress) std::fputc('\n', stderr);
   summary.t_end = row.t;
   if (!row_is_finite(row) || summary.fault != status_ok) {  // the final measures are those of x
-    Workspace<Model>& fw = real.enabled ? plant_w : w;
-    const typename Model::Params& fp = real.enabled ? plant : P;
+    Workspace<Model>& fw = plant_differs ? plant_w : w;
+    const typename Model::Params& fp = plant_differs ? plant : P;
     evaluate_terms<Model>(fp, x.q, x.v, fw);
     row.m = measure<Model>(fp, G, x.q, x.v, fw);
   }
@@ -359,6 +409,9 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   summary.error_r_final = std::sqrt(er2);
   summary.error_final = std::sqrt(summary.error_s_final * summary.error_s_final + er2);
   summary.t_stop = pbvc_supervised(settings.controller) ? cs.pbvc.t_stop : cs.pbsc.t_stop;
+  summary.stop_phi = pbvc_supervised(settings.controller) ? G.pbvc_stop.phi : G.pbsc_stop.phi;
+  summary.theta_hat_final.assign(cs.adaptation.theta_hat.data(),
+                                 cs.adaptation.theta_hat.data() + Model::uncertain_count);
   summary.switches = cs.pbsc.switches;
   summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;

@@ -80,6 +80,15 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   out["error_s_final"] = s.error_s_final;
   out["error_r_final"] = s.error_r_final;
   out["max_constraint_residual"] = s.max_constraint_residual;
+  out["stop_phi"] = s.stop_phi;  // the stopping rule's level: ϕs ≤ stop_phi is the set it certifies
+  // Sec. IV-D: the plant's inertial-parameter error, the controller's final θ̂ by parameter name
+  // (the adaptive PBVC's estimate; the nominal values otherwise) and the robust PBSC's peak η‖ṙ‖.
+  out["inertia_error"] = settings.robustness.inertia_error;
+  Json theta = Json::object();
+  for (std::size_t k = 0; k < s.theta_hat_final.size(); ++k)
+    theta[Model::parameter_names[Model::uncertain_parameters[k]]] = s.theta_hat_final[k];
+  out["theta_hat_final"] = theta;
+  out["peak_sliding"] = s.peak_sliding;
   out["status"] = status_text(s.status);
   out["status_time"] = time_or_null(s.status_time);
   if (s.fault == status_ok) {

@@ -58,7 +58,7 @@ bool initial_state(const typename Model::Params& P, const typename Model::Gains&
 template <class Model>
 int simulator_main(int argc, char** argv) {
   SimulatorCommand c = default_simulator_command<Model>();
-  const std::string error = parse_simulator_command(argc, argv, c);
+  const std::string error = parse_simulator_command_for<Model>(argc, argv, c);
   if (!error.empty()) {
     std::fprintf(stderr, "simulate: error: %s\n", error.c_str());
     return 2;

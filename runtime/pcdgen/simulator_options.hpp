@@ -1,6 +1,7 @@
 #pragma once
 // The generated simulator's command line (what `pcdgen simulate` passes it, docs/cli.md):
-//   --controller pbvc|pbsc|cancellation [--t-final T] [--dt H] [--rate HZ] [switching and realism options]
+//   --controller pbvc|pbsc|cancellation|adaptive-pbvc|robust-pbsc [--t-final T] [--dt H] [--rate HZ]
+//   [switching, realism and robustness options (--inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer)]
 //   [--divergence-bound X] [--constraint-tol X] [--monte-carlo N ...] [--csv FILE] [--json FILE]
 // Defaults are the generated model's (its simulation block, Gains::pbsc_thresholds, realism).
 // Parsing reports an error instead of exiting, so it can be tested.
@@ -68,6 +69,10 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
       {"mc-heading-tol", [&](double v) { mc.heading_tolerance = v; }},
       {"divergence-bound", [&](double v) { s.divergence_bound = v; }},
       {"constraint-tol", [&](double v) { s.constraint_tolerance = v; }},
+      {"inertia-error", [&](double v) { s.robustness.inertia_error = v; }},
+      {"adaptation-gain", [&](double v) { s.robustness.adaptation_gain = v; }},
+      {"sliding-gain", [&](double v) { s.robustness.sliding_gain = v; }},
+      {"sliding-layer", [&](double v) { s.robustness.sliding_layer = v; }},
   };
   for (const auto& f : switching_fields)
     if (!f.flag.empty()) numbers.push_back({std::string(f.flag), [&s, m = f.member](double v) { s.pbsc.*m = v; }});
@@ -114,12 +119,43 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
     s.controller = Controller::pbsc;
   else if (c.controller == "cancellation")
     s.controller = Controller::cancellation;
+  else if (c.controller == "adaptive-pbvc")
+    s.controller = Controller::adaptive_pbvc;
+  else if (c.controller == "robust-pbsc")
+    s.controller = Controller::robust_pbsc;
   else
-    return "--controller is pbvc, pbsc or cancellation, not '" + c.controller + "'";
+    return "--controller is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not '" + c.controller + "'";
   if (!(s.t_final > 0) || !(s.dt > 0)) return "--t-final and --dt must be positive";
   if (!(s.divergence_bound > 0) || !(s.constraint_tolerance >= 0))
     return "--divergence-bound must be positive and --constraint-tol not negative";
+  const RobustnessSettings& rb = s.robustness;
+  if (!(rb.inertia_error >= 0 && rb.inertia_error < 1)) return "--inertia-error must lie in [0, 1)";
+  if (!(rb.adaptation_gain >= 0) || !(rb.sliding_layer > 0))
+    return "--adaptation-gain must not be negative and --sliding-layer must be positive";
+  if (!std::isfinite(rb.sliding_gain)) return "--sliding-gain must be finite (negative: the generated bound)";
   return {};
+}
+
+// What a generated system must provide for the options in `c`: the robustness study's inertia error
+// and the Sec. IV-D controllers need parameters marked uncertain, and those controllers also the
+// structure the generator proved (Model::uncertainty_note says why it is missing). Empty when fine.
+template <class Model>
+std::string check_simulator_command(const SimulatorCommand& c) {
+  const SimulationSettings& s = c.settings;
+  if (s.robustness.inertia_error > 0 && Model::uncertain_count == 0)
+    return std::string("--inertia-error needs parameters marked 'uncertain' in the spec; ") + Model::name +
+           " marks none";
+  if (uses_uncertainty(s.controller) && !Model::uncertainty_available)
+    return "--controller " + c.controller + " needs the structure of Sec. IV-D, which " + Model::name +
+           " lacks: " + Model::uncertainty_note;
+  return {};
+}
+
+// parse_simulator_command, then check_simulator_command.
+template <class Model>
+std::string parse_simulator_command_for(int argc, const char* const* argv, SimulatorCommand& c) {
+  std::string error = parse_simulator_command(argc, argv, c);
+  return error.empty() ? check_simulator_command<Model>(c) : error;
 }
 
 }  // namespace pcdgen

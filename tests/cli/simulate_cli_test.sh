@@ -57,7 +57,7 @@ set +e
 code=$?
 set -e
 [ "$code" -eq 2 ] || fail "--controller lqr exit code $code"
-grep -q "lqr not in {pbvc,pbsc,cancellation}" "$work/lqr.err" || fail "--controller lqr message: $(cat "$work/lqr.err")"
+grep -q "lqr not in {pbvc,pbsc,cancellation,adaptive-pbvc,robust-pbsc}" "$work/lqr.err" || fail "--controller lqr message: $(cat "$work/lqr.err")"
 [ ! -e "$work/lqr" ] || fail "output directory created for a bad controller"
 
 # Sampled control at 240 Hz: one row per control sample.

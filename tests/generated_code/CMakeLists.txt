@@ -104,6 +104,14 @@ target_link_libraries(cancellation_test PRIVATE pcdgen::runtime GTest::gtest_mai
 target_compile_options(cancellation_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(cancellation_test DISCOVERY_TIMEOUT 60)
 
+# The controllers of Sec. IV-D: the regressor of eq. (33), the adaptive law's Lyapunov function, the
+# sliding-mode bound, convergence and refusal (issue 14, sections 1-2).
+add_executable(robust_control_test robust_control_test.cpp)
+target_include_directories(robust_control_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(robust_control_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(robust_control_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(robust_control_test DISCOVERY_TIMEOUT 60)
+
 # The Monte Carlo study's statistics, initial-state draws and success rule.
 add_executable(monte_carlo_test monte_carlo_test.cpp)
 target_include_directories(monte_carlo_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)

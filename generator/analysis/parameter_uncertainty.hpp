@@ -1,0 +1,34 @@
+#pragma once
+// Sec. IV-D: how the uncertain inertial parameters θ (the spec's `uncertain`) enter the controllers.
+// With ur a PD law, the passivity-based us of eq. (19) uses θ only through Q̂sr ṙ, and eq. (33)
+// writes Qsr ṙ = Dsᵀ Yc2(r, q̇) θ. pcdgen proves the structure that argument needs, exactly:
+//   - θ is absent from S (so Ds, β: the decomposition is kinematic), from SᵀB and from
+//     Sᵀ(τ0 − ∂V/∂q) (the allocation and its δ terms are exact), and
+//   - Qsr is affine in θ: every ∂²Qsr/∂θa∂θb is identically zero,
+// and then gives ∂Qsr/∂θk (θ-free), from which the runtime forms the regressor
+// Y = Dsᵀ Yc2 = [∂Qsr/∂θ1 ṙ, …] of the adaptive PBVC and the bound on ‖Q̃sr‖ of the robust PBSC.
+#include <ginac/ginac.h>
+
+#include <string>
+#include <vector>
+
+#include "analysis/decomposition.hpp"
+#include "model/model.hpp"
+
+namespace pcdgen {
+
+struct UncertaintyStructure {
+  std::vector<unsigned> parameters;  // the θ of eq. (33): indices into model.parameters
+  // yes: every condition above proved; no: one refuted (a term proved to depend on θ, or a
+  // second derivative proved nonzero), named in reason; not decided: a zero test could not decide.
+  Truth verdict = Truth::not_decided;
+  std::string reason;               // what failed (names and entries only, no expression text)
+  std::vector<GiNaC::matrix> dQsr;  // ∂Qsr/∂θk, nu × nr each, when verdict is yes
+  bool available() const { return !parameters.empty() && verdict == Truth::yes; }
+};
+
+// StB, tau0 and grad_V as in ControlTerms (analysis/control_terms.hpp fills its `uncertainty` with this).
+UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const GiNaC::matrix& StB,
+                                        const GiNaC::matrix& tau0, const GiNaC::matrix& grad_V);
+
+}  // namespace pcdgen
