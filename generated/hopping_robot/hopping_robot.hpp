@@ -171,7 +171,6 @@ struct Model {
   static constexpr bool uncertainty_available = false;
   static constexpr const char* uncertainty_note = "no: S depends on the uncertain parameter 'Ib' (S(1, 0)): the controllers' decomposition or allocation would be uncertain too (Sec. IV-D assumes the reduction is purely kinematic)";
 
-
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     const double q_l = q(2);

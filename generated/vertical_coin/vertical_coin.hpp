@@ -181,7 +181,6 @@ struct Model {
     dQ[1].setZero();
     dQ[2].setZero();
   }
-
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     M.setZero();

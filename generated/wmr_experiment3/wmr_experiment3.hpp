@@ -185,14 +185,13 @@ struct Model {
   // what differs from the defaults; enabled = false when the block is absent.
   static constexpr pcdgen::RealismSettings realism = {.parameter_spread = 0.1, .noise_s = 0.0001, .noise_r = 0.001745, .quantum_s = 0.0001, .quantum_r = 0.0001745, .velocity_filter_hz = 20.0, .u_max = 1.5, .coulomb = 0.02, .enabled = true};
   // Sec. IV-D: the inertial parameters the spec marks uncertain (θ), as indices into Params, with
-  // the bounds their true values lie in. uncertainty_available: not decided: no parameter is marked uncertain.
+  // the bounds their true values lie in. uncertainty_available: no parameter is marked uncertain.
   static constexpr int uncertain_count = 0;
   static constexpr std::array<int, uncertain_count> uncertain_parameters = {  };
   static constexpr std::array<double, uncertain_count> uncertain_lower = {  };
   static constexpr std::array<double, uncertain_count> uncertain_upper = {  };
   static constexpr bool uncertainty_available = false;
-  static constexpr const char* uncertainty_note = "not decided: no parameter is marked uncertain";
-
+  static constexpr const char* uncertainty_note = "no parameter is marked uncertain";
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {

@@ -214,7 +214,6 @@ struct Model {
     dQ[4](2, 2) = -P.p_d3*v6;
     dQ[6](3, 3) = -P.p_d4*v7;
   }
-
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
     const double q_theta1 = q(8);

@@ -144,12 +144,17 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
     check_interrupt();
     make_output_directory(o.out);
     write_files_atomically({{mc, text}});
+    const nlohmann::json& rule = r["success_rule"];
+    const std::string position =
+        rule["position_tolerance"].is_number()
+            ? fmt::format(", position ≤ {:.4g}", rule["position_tolerance"].get<double>())
+            : std::string();
     std::cout << fmt::format(
-        "{} {} Monte Carlo over {} runs: stopped {:.0f}%, success {:.0f}% (position ≤ {:.4g}, shape ≤ {:.4g} rad); "
+        "{} {} Monte Carlo over {} runs: stopped {:.0f}%, success {:.0f}% (ϕs ≤ {:.4g}, shape ≤ {:.4g} rad{}); "
         "position error median {:.4g}, p90 {:.4g}, worst {:.4g}\nwrote {}\n",
         g.model.system, o.controller, r["count"].get<int>(), 100 * r["stop_rate"].get<double>(),
-        100 * r["success_rate"].get<double>(), r["success_rule"]["position_tolerance"].get<double>(),
-        r["success_rule"]["heading_tolerance_rad"].get<double>(), r["error_s_final"]["median"].get<double>(),
+        100 * r["success_rate"].get<double>(), rule["phi_s_final_at_most"].get<double>(),
+        rule["heading_tolerance_rad"].get<double>(), position, r["error_s_final"]["median"].get<double>(),
         r["error_s_final"]["p90"].get<double>(), r["error_s_final"]["worst"].get<double>(), mc);
     return 0;
   }
@@ -237,7 +242,7 @@ std::function<int()> add_simulate(CLI::App& app) {
   for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
            {"mc-box-s", "Monte Carlo: s(0) uniform in s0 ± x per coordinate (default 0.1)"},
            {"mc-box-r", "Monte Carlo: r(0) uniform in r0 ± x per coordinate (default 0.2)"},
-           {"mc-position-tol", "Monte Carlo success: final position error ≤ x (default 0.02, units of s)"},
+           {"mc-position-tol", "Monte Carlo success: also final position error ≤ x (units of s; default: not required)"},
            {"mc-heading-tol", "Monte Carlo success: every final shape error ≤ x rad (default 0.0873, 5°)"}})
     cmd->add_option_function<double>(
            "--" + flag, [o, flag = flag](double v) { o->monte_carlo_values[flag] = v; }, help)

@@ -485,7 +485,8 @@ void add_uncertainty(HeaderData& h, const Names& names, const Model& model, cons
   h.set("uncertain_lower", joined(lower));
   h.set("uncertain_upper", joined(upper));
   h.set("uncertainty_available", u.available() ? "true" : "false");
-  h.set("uncertainty_note", literal_safe(std::string(truth_text(u.verdict)) + ": " + u.reason));
+  h.set("uncertainty_note",
+        literal_safe(u.parameters.empty() ? u.reason : std::string(truth_text(u.verdict)) + ": " + u.reason));
   mstch::data bodies{mstch::data::type::list};
   if (u.available()) {
     StateBody s = state_body(names, model, d, patterns);

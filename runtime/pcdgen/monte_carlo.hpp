@@ -1,9 +1,11 @@
 #pragma once
 // Monte Carlo studies of a closed loop (`simulate --monte-carlo N`): each run draws its initial
 // configuration in a box around q0, and (with realism on) its plant parameters and noise from the
-// run's seed. Success is judged in the quantities' own units: the stopping rule fired, AND the
-// position error is below a distance, AND every shape error (headings) below an angle. Metres and
-// radians are never added.
+// run's seed. Success is judged in the quantities' own units: the stopping rule fired, AND s ended
+// in the level set ϕs ≤ ε2 that rule certifies, AND every shape error (headings) is below an angle,
+// AND (if one is given) the position error is below a distance. Metres and radians are never added.
+// The level set, not a fixed distance, is the default because it is what the method promises: a
+// fixed 2 cm rule failed every run of specs whose stopping levels are wider (docs/robustness.md).
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <algorithm>
@@ -19,14 +21,14 @@ struct MonteCarloSettings {
   int runs = 0;
   double box_s = 0.1;                 // s(0) uniform in s0 ± box_s, per coordinate
   double box_r = 0.2;                 // r(0) uniform in r0 ± box_r, per coordinate
-  double position_tolerance = 0.02;   // success: error_s_final ≤ this (units of s: m for positions)
+  double position_tolerance = unlimited;  // success: error_s_final ≤ this (units of s); none by default
   double heading_tolerance = 0.0873;  // and error_r_max ≤ this [rad] (5°)
 };
 
 struct MonteCarloRun {
   unsigned seed = 0;
   bool stopped = false, success = false;
-  double t_stop = -1, error_s = 0, error_r = 0, peak_u_cmd = 0, limited_fraction = 0;
+  double t_stop = -1, error_s = 0, error_r = 0, phi_s = 0, stop_phi = 0, peak_u_cmd = 0, limited_fraction = 0;
 };
 
 // Median, 90th percentile (nearest rank) and worst of a sample; all -1 for an empty one. Values
@@ -78,10 +80,13 @@ MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Mo
   r.t_stop = s.t_stop;
   r.error_s = s.error_s_final;
   r.error_r = s.error_r_max;
+  r.phi_s = s.phi_s_final;
+  r.stop_phi = s.stop_phi;
   for (const auto& in : s.inputs)
     r.peak_u_cmd = std::max(r.peak_u_cmd, in.peak_u_cmd),
     r.limited_fraction = std::max(r.limited_fraction, in.limited_fraction);
-  r.success = r.stopped && r.error_s <= mc.position_tolerance && r.error_r <= mc.heading_tolerance;
+  r.success = r.stopped && r.phi_s <= r.stop_phi && r.error_r <= mc.heading_tolerance &&
+              (std::isinf(mc.position_tolerance) || r.error_s <= mc.position_tolerance);
   return r;
 }
 

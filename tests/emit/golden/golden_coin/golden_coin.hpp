@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 6
-#error "this file was generated for pcdgen runtime version 6; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 7
+#error "this file was generated for pcdgen runtime version 7; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -164,6 +164,14 @@ struct Model {
   // The spec's simulation.realism block (Sec. V-D effects; runtime/pcdgen/settings.hpp), only
   // what differs from the defaults; enabled = false when the block is absent.
   static constexpr pcdgen::RealismSettings realism = {};
+  // Sec. IV-D: the inertial parameters the spec marks uncertain (θ), as indices into Params, with
+  // the bounds their true values lie in. uncertainty_available: no parameter is marked uncertain.
+  static constexpr int uncertain_count = 0;
+  static constexpr std::array<int, uncertain_count> uncertain_parameters = {  };
+  static constexpr std::array<double, uncertain_count> uncertain_lower = {  };
+  static constexpr std::array<double, uncertain_count> uncertain_upper = {  };
+  static constexpr bool uncertainty_available = false;
+  static constexpr const char* uncertainty_note = "no parameter is marked uncertain";
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
