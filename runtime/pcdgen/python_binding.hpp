@@ -195,7 +195,8 @@ inline std::string keyword_names(const std::string& message) {
 // simulate()'s keyword arguments as the simulator's command line (simulator_options.hpp), so the
 // defaults, option names and checks are the CLI's: t_final=5 is --t-final 5, realism=False is
 // --no-realism, settle=False is --no-settle. Returns the parser's error, or empty.
-inline std::string parse_keywords(const py::dict& options, SimulatorCommand& c) {
+template <class Model>
+std::string parse_keywords(const py::dict& options, SimulatorCommand& c) {
   std::vector<std::string> words = {"simulate"};
   for (const auto& [key, value] : options) {
     const std::string name = py::str(key);
@@ -286,7 +287,7 @@ class PythonSystem {
     }
     if (control_period > 0 && options.contains("rate")) throw py::value_error("give control_period or rate, not both");
     SimulatorCommand c = default_simulator_command<Model>();
-    const std::string error = python_detail::parse_keywords(options, c);
+    const std::string error = python_detail::parse_keywords<Model>(options, c);
     if (!error.empty()) throw py::value_error(error);
     SimulationSettings& settings = c.settings;
     if (control_period > 0) settings.control_period = control_period;

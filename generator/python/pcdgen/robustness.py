@@ -241,7 +241,7 @@ def _client(workers, scheduler):
     with tempfile.TemporaryDirectory(prefix="pcdgen-dask-") as space, \
             _environment(PYTHONPATH=package + (os.pathsep + path if path else ""), PCDGEN=_locations.cli_binary()), \
             distributed.LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                                     dashboard_address=None, silence_logs=logging.ERROR, local_directory=space,
+                                     dashboard_address=None, silence_logs=logging.CRITICAL, local_directory=space,
                                      scheduler_port=0) as cluster, \
             distributed.Client(cluster) as client:
         yield client
