@@ -25,7 +25,7 @@ CELL_COLUMNS = ["system", "controller", "inertia_error", "runs", "successes", "s
                 "not_stopped", "phi_s_above_stop_phi", "shape_error",
                 "t_stop_median", "t_stop_p90", "error_s_final_median", "error_s_final_p90", "error_r_max_median",
                 "error_r_max_p90", "phi_s_final_median", "limited_fraction_max", "inputs", "peak_u_median",
-                "peak_u_max"]
+                "peak_u_max", "not_applicable"]
 
 
 def field(value):
@@ -69,6 +69,7 @@ def cell_row(cell):
         "inputs": list(s["peak_u"]),
         "peak_u_median": [p["median"] for p in s["peak_u"].values()],
         "peak_u_max": [p["max"] for p in s["peak_u"].values()],
+        "not_applicable": cell.get("not_applicable"),
     }
 
 
@@ -88,13 +89,17 @@ def cells_markdown(cells, settings):
                                                                        settings["shape_tolerance"]), ""]
     for system in settings["systems"]:
         mine = [c for c in cells if c["system"] == system]
-        inputs = list(mine[0]["statistics"]["peak_u"]) if mine else []
+        inputs = next((list(c["statistics"]["peak_u"]) for c in mine if c["statistics"]["peak_u"]), [])
         lines += ["## %s" % system, "",
                   "| controller | error | success | t_stop median / p90 [s] | error_s median / p90 | "
                   "shape error median / p90 | peak \\|u\\| median / max (%s) | limited | failures |" % ", ".join(inputs),
                   "|---|---|---|---|---|---|---|---|---|"]
         for c in mine:
             s = c["statistics"]
+            if "not_applicable" in c:
+                lines.append("| %s | %g %% | not applicable | – | – | – | – | – | %s |" % (
+                    c["controller"], 100 * c["inertia_error"], c["not_applicable"].replace("|", "\\|")))
+                continue
             peaks = "; ".join("%s / %s" % (_g(p["median"]), _g(p["max"])) for p in s["peak_u"].values())
             why = ", ".join("%s %d" % (k, v) for k, v in s["failures"].items() if v) or "–"
             lines.append("| %s | %g %% | %d/%d (%.0f %%) | %s / %s | %s / %s | %s / %s | %s | %.0f %% | %s |" % (
@@ -119,6 +124,7 @@ set terminal pngcairo size 440*n+60,460 font ',10'
 set output ARG2
 set termoption noenhanced
 set datafile separator ','
+set datafile missing 'NaN'
 set multiplot layout 1,n title 'success rate against parameter error (docs/robustness.md)'
 set xlabel ARG5
 set ylabel 'success rate [%]'
@@ -142,7 +148,8 @@ def plot_data(cells, systems, controllers, errors):
     for system in systems:
         lines = ["# %s: error %%, then %s" % (system, " ".join(controllers))]
         for e in errors:
-            lines.append(",".join(["%.10g" % (100 * e)] + ["%.10g" % (100 * rate[(system, c, e)]) for c in controllers]))
+            lines.append(",".join(["%.10g" % (100 * e)] + [
+                "NaN" if rate[(system, c, e)] is None else "%.10g" % (100 * rate[(system, c, e)]) for c in controllers]))
         blocks.append("\n".join(lines) + "\n")
     return "\n\n".join(blocks)
 

@@ -166,11 +166,27 @@ def _spec_stop_phi(spec_path, controller):
         raise StudyError("%s: error: control.%s.stop.phi is %r, not a number" % (spec_path, block, value))
 
 
+def _probe(module, s, path, spec_bytes, controller, error, build_dir):
+    """Two control periods of `controller` at `error` on the compiled system: its summary, or the
+    simulator's ValueError (an unknown controller, one the system lacks, an option it refuses)."""
+    task = _task(s, path, spec_bytes, module.name, controller, error, None, build_dir)
+    options = _study_runs.simulate_options(task, 1, list(module.default_q0), module.n)
+    period = 1.0 / s["rate"] if s["rate"] else (s["dt"] or module.default_settings["control_period"])
+    options["t_final"] = 2 * period
+    return module.simulate(**options)["summary"]
+
+
 def _prepare(s, build_dir, quiet):
     """Compiles every spec in this process (errors surface here, with the spec's own messages) and
-    runs one short simulation per spec and controller with the largest error, so that a controller
-    or an error option the system does not take is reported before the study starts."""
+    runs each controller briefly on each system, nominal and with the largest error, so that what
+    a system does not take is known before the study starts:
+      - a controller that a system refuses at the nominal parameters (the Sec. IV-D controllers
+        need structure that, e.g., the hopping robot lacks) is left out of that system's cells,
+        which are reported as not applicable with the simulator's reason; a controller that every
+        system of the study refuses (a misspelt name) is an error;
+      - a system that refuses the error option (no parameter marked uncertain) is an error."""
     systems = []
+    refused = {c: [] for c in s["controllers"]}
     for path in s["specs"]:
         with open(path, "rb") as f:
             spec_bytes = f.read()
@@ -179,21 +195,33 @@ def _prepare(s, build_dir, quiet):
         module = _build.compile(path, build_dir)
         if any(module.name == other["system"] for other in systems):
             raise StudyError("%s: error: the system %s is named by two specs of the study" % (path, module.name))
-        stop_phi = {}
+        stop_phi, not_applicable = {}, {}
         for controller in s["controllers"]:
-            task = _task(s, path, spec_bytes, module.name, controller, max(s["errors"]), None, build_dir)
-            options = _study_runs.simulate_options(task, 1, list(module.default_q0), module.n)
-            period = 1.0 / s["rate"] if s["rate"] else (s["dt"] or module.default_settings["control_period"])
-            options["t_final"] = 2 * period
             try:
-                probe = module.simulate(**options)["summary"]
+                probe = _probe(module, s, path, spec_bytes, controller, 0.0, build_dir)
             except ValueError as e:
-                raise StudyError("%s: error: %s with %s = %g: %s" % (path, controller,
-                                                                     s["error_option"], max(s["errors"]), e))
+                not_applicable[controller] = str(e)
+                refused[controller].append("%s: %s" % (path, e))
+                continue
+            if max(s["errors"]) > 0:
+                try:
+                    probe = _probe(module, s, path, spec_bytes, controller, max(s["errors"]), build_dir)
+                except ValueError as e:
+                    raise StudyError("%s: error: %s with %s = %g: %s" % (path, controller, s["error_option"],
+                                                                         max(s["errors"]), e))
             reported = probe.get("stop_phi")
             stop_phi[controller] = float(reported) if reported is not None else _spec_stop_phi(path, controller)
         systems.append({"path": path, "bytes": spec_bytes, "system": module.name, "stop_phi": stop_phi,
-                        "sha256": hashlib.sha256(spec_bytes).hexdigest(), "inputs": list(module.input_names)})
+                        "not_applicable": not_applicable, "sha256": hashlib.sha256(spec_bytes).hexdigest(),
+                        "inputs": list(module.input_names)})
+    for controller, reasons in refused.items():
+        if len(reasons) == len(systems):
+            raise StudyError("controller %s: every system refuses it: %s" % (controller, "; ".join(reasons)))
+    if not quiet:
+        for x in systems:
+            for controller, reason in x["not_applicable"].items():
+                print("pcdgen robustness: note: %s is left out for %s: %s" % (controller, x["system"], reason),
+                      file=sys.stderr)
     return systems
 
 
@@ -295,6 +323,8 @@ def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["er
     tasks = []
     for x in systems:
         for controller in s["controllers"]:
+            if controller in x["not_applicable"]:
+                continue
             for error in s["errors"]:
                 for batch in _study_grid.batches(s["runs"], s["batch_size"]):
                     tasks.append(_task(s, x["path"], x["bytes"], x["system"], controller, error, batch, build_dir,
@@ -309,15 +339,20 @@ def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["er
     for system, controller, error in _study_grid.cells(names, s["controllers"], s["errors"]):
         mine = [r for r in rows if r["system"] == system and r["controller"] == controller
                 and r["inertia_error"] == error]
-        cells.append({"system": system, "controller": controller, "inertia_error": error,
-                      "statistics": _study_stats.cell_statistics(mine)})
+        cell = {"system": system, "controller": controller, "inertia_error": error,
+                "statistics": _study_stats.cell_statistics(mine)}
+        reason = systems[names.index(system)]["not_applicable"].get(controller)
+        if reason is not None:
+            cell["not_applicable"] = reason  # no runs: the system refuses the controller
+        cells.append(cell)
     settings = {key: s[key] for key in ("controllers", "errors", "runs", "seed", "error_option", "box_s", "box_r",
                                         "noise_s", "noise_r", "velocity_filter", "t_final", "dt", "rate",
                                         "shape_tolerance")}
     # Not the batch size, the workers or the scheduler: how the runs were spread changes no result.
     settings.update(systems=names, command=rerun_command(s),
                     specs=[{"path": x["path"], "system": x["system"], "sha256": x["sha256"],
-                            "stop_phi": x["stop_phi"], "inputs": x["inputs"]} for x in systems],
+                            "stop_phi": x["stop_phi"], "not_applicable": x["not_applicable"],
+                            "inputs": x["inputs"]} for x in systems],
                     seeds="run seed = 1 + (first 8 bytes of SHA-256('pcdgen-robustness-1|<seed>|<system>|"
                           "<controller>|<error>|<run>') mod (2^32 - 1)); initial state from SHA-256 of the run seed",
                     success_rule="converged (stop fired, status ok, no fault) and phi_s_final <= stop_phi and "
@@ -445,6 +480,10 @@ def main(argv=None):
         return 130
     for cell in result["summary"]["cells"]:
         st = cell["statistics"]
+        if "not_applicable" in cell:
+            print("%s %s error %g%%: not applicable" % (cell["system"], cell["controller"],
+                                                         100 * cell["inertia_error"]))
+            continue
         t = st["t_stop"]
         print("%s %s error %g%%: success %d/%d, t_stop median %s s, p90 %s s" % (
             cell["system"], cell["controller"], 100 * cell["inertia_error"], st["successes"], st["runs"],
