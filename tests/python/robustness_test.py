@@ -112,11 +112,17 @@ def main():
     keys = [(r["controller"], float(r["inertia_error"]), int(r["run"])) for r in runs]
     check(keys == [(c, e, i) for c in ("pbvc", "pbsc") for e in (0.0, 0.3) for i in range(3)],
           "runs.csv is not in key order: %r" % keys)
-    check(len({r["seed"] for r in runs}) == 12, "two runs share a seed")
+    # Paired runs: run k at one error has the same seed (state, noise, plant) for both controllers.
+    check(len({r["seed"] for r in runs}) == 6, "not 6 seeds for 2 errors x 3 runs: %r" % [r["seed"] for r in runs])
+    for r in runs:
+        twin = [t for t in runs if t["inertia_error"] == r["inertia_error"] and t["run"] == r["run"]]
+        check(len({(t["seed"], t["q0"]) for t in twin}) == 1, "run %s: controllers not paired" % r["run"])
     q0 = list(coin.default_q0)
     for r in runs:
         seed = _study_grid.run_seed(7, "vertical_coin", r["controller"], float(r["inertia_error"]), int(r["run"]))
         check(int(r["seed"]) == seed, "run %r: seed %s, not %d" % (keys, r["seed"], seed))
+        check(seed != _study_grid.run_seed(7, "vertical_coin", r["controller"], float(r["inertia_error"]),
+                                           int(r["run"]), paired=False), "paired and unpaired seeds agree")
         drawn = [float(x) for x in r["q0"].split()]
         check(drawn == _study_grid.initial_configuration(q0, coin.ns, 0.1, 0.2, seed), "run %s: q0 not its draw" % r["seed"])
         check(all(abs(d - q) <= (0.1 if i < coin.ns else 0.2) for i, (d, q) in enumerate(zip(drawn, q0))),
@@ -147,14 +153,18 @@ def main():
             check(r["t_stop"] != "", "run %s succeeded without a t_stop" % r["seed"])
     check(any(r["success"] == "1" for r in runs), "no run succeeded: the study checks nothing")
 
-    # The same runs recomputed one by one in this process give the same rows (no worker state).
-    again = robustness._study_runs.run_one(coin, robustness._task(
-        robustness._settings([COIN], ["pbsc"], [0.3], 3, 7, error_option, 0.1, 0.2, 1e-4, 1.745e-3, 20, 12, None, None,
-                             0.0873, 1, None, None), COIN, b"", "vertical_coin", "pbsc", 0.3, [2], None, 0.1), 2)
-    last = runs[-1]
-    check(repr(again["phi_s_final"]) == last["phi_s_final"] and str(again["seed"]) == last["seed"],
-          "a run repeated in this process differs: %r vs %r" % (again["phi_s_final"], last["phi_s_final"]))
-
+    # A run recomputed in this process gives the same row (no worker state); on the coin, where
+    # Qsr ≡ 0, the adaptive PBVC of the same paired run is the PBVC run for run (docs/design.md).
+    settings = robustness._settings([COIN], ["pbvc"], [0.3], 3, 7, error_option, 0.1, 0.2, 1e-4, 1.745e-3, 20, 12,
+                                    None, None, 0.0873, 1, None, None)
+    last = [r for r in runs if r["controller"] == "pbvc" and r["inertia_error"] == "0.3" and r["run"] == "2"][0]
+    for controller in ("pbvc", "adaptive-pbvc"):
+        task = robustness._task(settings, COIN, b"", "vertical_coin", controller, 0.3, [2], None, 0.1)
+        again = robustness._study_runs.run_one(coin, task, 2)
+        check(repr(again["phi_s_final"]) == last["phi_s_final"] and str(again["seed"]) == last["seed"]
+              and repr(again["t_stop"]) == last["t_stop"],
+              "%s: the paired run repeated here differs: %r vs %r" % (controller, again["phi_s_final"],
+                                                                     last["phi_s_final"]))
 
     # --- the aggregates, recomputed from runs.csv ---------------------------------------------------
     def percentile(values, q):

@@ -5,6 +5,12 @@ it (the initial state in the box around q0, the measurement noise, the sign of e
 error) comes from one seed derived from the study seed and that key by SHA-256, so a run is the
 same whichever worker runs it and in whatever order, on any machine and any NumPy version: the
 initial-state draw is made from the hash too, not from a library generator whose stream may change.
+
+By default the controller is left out of the seed (paired runs, common random numbers): run k of
+every controller at one error starts from the same state, sees the same noise and drives the same
+perturbed plant, so the controllers are compared like for like and a difference between two of
+them is theirs, not the draw's (on the coin, where Qsr ≡ 0, the adaptive PBVC then reproduces the
+PBVC run for run). `paired=False` puts the controller into the key.
 """
 
 import hashlib
@@ -31,13 +37,15 @@ def number_text(x):
     return repr(float(x))
 
 
-def run_key_text(study_seed, system, controller, error, run):
-    return "pcdgen-robustness-1|%d|%s|%s|%s|%d" % (study_seed, system, controller, number_text(error), run)
+def run_key_text(study_seed, system, controller, error, run, paired=True):
+    # "*" for the controller of paired runs: no controller name can be "*".
+    return "pcdgen-robustness-1|%d|%s|%s|%s|%d" % (study_seed, system, "*" if paired else controller,
+                                                   number_text(error), run)
 
 
-def run_seed(study_seed, system, controller, error, run):
+def run_seed(study_seed, system, controller, error, run, paired=True):
     """The run's seed, 1 … 2³² − 1 (the simulator's --seed is an unsigned 32-bit number)."""
-    digest = hashlib.sha256(run_key_text(study_seed, system, controller, error, run).encode()).digest()
+    digest = hashlib.sha256(run_key_text(study_seed, system, controller, error, run, paired).encode()).digest()
     return struct.unpack(">Q", digest[:8])[0] % 0xFFFFFFFF + 1
 
 

@@ -41,6 +41,7 @@ DEFAULTS = {
     "velocity_filter": 20.0,   # velocities: differentiated poses through a 20 Hz low-pass
     "shape_tolerance": 0.0873,  # 5°: the final max_i |r_i − r_d,i|
     "batch_size": 20,
+    "paired": True,
 }
 FILES = ("runs.csv", "cells.csv", "cells.md", "summary.json", "success.png")
 _X_LABELS = {"inertia_error": "inertia parameter error [%]", "param_spread": "parameter spread [%]"}
@@ -72,7 +73,7 @@ def _number(name, value, positive=False, optional=False):
 
 
 def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r, velocity_filter,
-              t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler):
+              t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler, paired=True):
     if isinstance(specs, (str, bytes, os.PathLike)):
         specs = [specs]
     specs = [os.fspath(s) for s in specs]
@@ -116,7 +117,7 @@ def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r
         "rate": _number("rate", rate, positive=True, optional=True),
         "shape_tolerance": _number("shape_tolerance", shape_tolerance, positive=True),
         "batch_size": _positive_int("batch_size", batch_size, 10 ** 6),
-        "workers": workers, "scheduler": scheduler,
+        "workers": workers, "scheduler": scheduler, "paired": bool(paired),
     }
 
 
@@ -140,7 +141,7 @@ def rerun_command(s):
         "--error-option", s["error_option"].replace("_", "-"), "--runs", str(s["runs"]), "--seed", str(s["seed"]),
         "--box-s", "%g" % s["box_s"], "--box-r", "%g" % s["box_r"], "--noise-s", "%g" % s["noise_s"],
         "--noise-r", "%g" % s["noise_r"], "--velocity-filter", "%g" % s["velocity_filter"],
-        "--shape-tol", "%g" % s["shape_tolerance"]]
+        "--shape-tol", "%g" % s["shape_tolerance"]] + ([] if s["paired"] else ["--unpaired"])
     for key, flag in (("t_final", "--t-final"), ("dt", "--dt"), ("rate", "--rate")):
         if s[key] is not None:
             words += [flag, "%g" % s[key]]
@@ -229,7 +230,7 @@ def _task(s, path, spec_bytes, system, controller, error, runs, build_dir, stop_
     return {"spec_name": os.path.basename(path), "spec_bytes": spec_bytes, "build_dir": build_dir,
             "system": system, "controller": controller, "error": error, "error_option": s["error_option"],
             "runs": runs, "study_seed": s["seed"], "box_s": s["box_s"], "box_r": s["box_r"],
-            "options": _simulator_options(s), "stop_phi_fallback": stop_phi}
+            "options": _simulator_options(s), "stop_phi_fallback": stop_phi, "paired": s["paired"]}
 
 
 # ----------------------------------------------------------------------------------------------
@@ -304,13 +305,13 @@ def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["er
               box_r=DEFAULTS["box_r"], noise_s=DEFAULTS["noise_s"], noise_r=DEFAULTS["noise_r"],
               velocity_filter=DEFAULTS["velocity_filter"], t_final=None, dt=None, rate=None,
               shape_tolerance=DEFAULTS["shape_tolerance"], batch_size=DEFAULTS["batch_size"], workers=None,
-              scheduler=None, out=None, build_dir=None, plot=True, quiet=False):
+              scheduler=None, out=None, build_dir=None, plot=True, quiet=False, paired=DEFAULTS["paired"]):
     """Runs the study and, when `out` is given, writes runs.csv, cells.csv, cells.md, summary.json and
     success.png there (all or nothing). Returns {"summary": the summary.json content, "runs": the
     runs' rows in key order, "files": the paths written}. Raises StudyError for bad settings, CliError
     or CompileError for a spec that cannot be compiled; nothing is written then."""
     s = _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r,
-                  velocity_filter, t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler)
+                  velocity_filter, t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler, paired)
     if out is not None:
         out = os.fspath(out)
         if out == "":
@@ -347,14 +348,15 @@ def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["er
         cells.append(cell)
     settings = {key: s[key] for key in ("controllers", "errors", "runs", "seed", "error_option", "box_s", "box_r",
                                         "noise_s", "noise_r", "velocity_filter", "t_final", "dt", "rate",
-                                        "shape_tolerance")}
+                                        "shape_tolerance", "paired")}
     # Not the batch size, the workers or the scheduler: how the runs were spread changes no result.
     settings.update(systems=names, command=rerun_command(s),
                     specs=[{"path": x["path"], "system": x["system"], "sha256": x["sha256"],
                             "stop_phi": x["stop_phi"], "not_applicable": x["not_applicable"],
                             "inputs": x["inputs"]} for x in systems],
                     seeds="run seed = 1 + (first 8 bytes of SHA-256('pcdgen-robustness-1|<seed>|<system>|"
-                          "<controller>|<error>|<run>') mod (2^32 - 1)); initial state from SHA-256 of the run seed",
+                          "<controller>|<error>|<run>') mod (2^32 - 1)), <controller> '*' for paired runs; "
+                          "initial state from SHA-256 of the run seed",
                     success_rule="converged (stop fired, status ok, no fault) and phi_s_final <= stop_phi and "
                                  "error_r_max <= shape_tolerance",
                     statistics="t_stop over successful runs; errors and peak inputs over all runs; nearest-rank p90")
@@ -439,6 +441,9 @@ def parser():
     p.add_argument("--rate", type=_float, help="control rate [Hz] (default: the spec's)")
     p.add_argument("--shape-tol", type=_float, default=d["shape_tolerance"],
                    help="success: final max |r_i - r_d,i| at most this (default %(default)s rad = 5 deg)")
+    p.add_argument("--unpaired", action="store_true",
+                   help="the controller in each run's seed: controllers get different draws (default: paired, "
+                        "run k of every controller has the same initial state, noise and plant)")
     p.add_argument("--batch-size", type=int, default=d["batch_size"],
                    help="runs per Dask task (default %(default)s)")
     p.add_argument("--workers", type=int, help="worker processes of the local cluster (default: all cores)")
@@ -462,7 +467,7 @@ def main(argv=None):
                            noise_s=a.noise_s, noise_r=a.noise_r, velocity_filter=a.velocity_filter,
                            t_final=a.t_final, dt=a.dt, rate=a.rate, shape_tolerance=a.shape_tol,
                            batch_size=a.batch_size, workers=a.workers, scheduler=a.scheduler, out=a.out,
-                           build_dir=a.build_dir, plot=not a.no_plot, quiet=a.quiet)
+                           build_dir=a.build_dir, plot=not a.no_plot, quiet=a.quiet, paired=not a.unpaired)
     except StudyError as e:
         print("pcdgen robustness: error: %s" % e if ": error: " not in str(e) else str(e), file=sys.stderr)
         return 1
