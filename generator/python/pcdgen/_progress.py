@@ -37,6 +37,7 @@ class ProgressBar:
 
     def close(self):
         if self.enabled:
-            self._draw(force=True)
+            if self.done < self.total:  # stopped early: show where (a finished bar is drawn already)
+                self._draw(force=True)
             self.stream.write("\n")
             self.stream.flush()

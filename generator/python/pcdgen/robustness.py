@@ -270,8 +270,11 @@ def _client(workers, scheduler):
     with tempfile.TemporaryDirectory(prefix="pcdgen-dask-") as space, \
             _environment(PYTHONPATH=package + (os.pathsep + path if path else ""), PCDGEN=_locations.cli_binary()), \
             distributed.LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                                     dashboard_address=None, silence_logs=logging.CRITICAL, local_directory=space,
-                                     scheduler_port=0) as cluster, \
+                                     host="127.0.0.1", scheduler_port=0, dashboard_address=None,
+                                     # no dashboard; the scheduler's HTTP endpoints on a free port of
+                                     # the loopback, not 8787 (which another study may hold)
+                                     scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+                                     silence_logs=logging.CRITICAL, local_directory=space) as cluster, \
             distributed.Client(cluster) as client:
         yield client
 
