@@ -50,7 +50,7 @@ bench: build
 # The Monte Carlo robustness study of docs/robustness.md: the default grid (PBVC, PBSC, adaptive
 # PBVC, robust PBSC and the baseline × inertia errors 0-50 %) on the coin, the hopping robot and the
 # formation, on Dask over all cores, into docs/results/robustness/. 200 runs per cell: 13 000 runs
-# (the hopping robot has no Sec. IV-D controllers), 12.3 min measured on 2 cores that other jobs
+# (the hopping robot has no Sec. IV-D controllers), 10-12 min measured on 2 cores that other jobs
 # shared (docs/robustness.md, "Results").
 ROBUSTNESS_RUNS ?= 200
 ROBUSTNESS_OUT  ?= docs/results/robustness

@@ -269,6 +269,12 @@ def main():
           "a bad spec: exit %d, %r" % (r.returncode, r.stderr))
     r = cli([os.path.join(work, "missing.yaml"), "--runs", "1", "--out", os.path.join(work, "missing"), "-q"], cwd=work)
     check(r.returncode == 1 and "missing.yaml" in r.stderr, "a missing spec: exit %d, %r" % (r.returncode, r.stderr))
+    # No interpreter with Dask: pcdgen says so (exit 3) and runs nothing.
+    r = subprocess.run([PCDGEN, "robustness", COIN, "--out", os.path.join(work, "nopython")], cwd=work,
+                       env=dict(os.environ, PCDGEN_PYTHON=os.path.join(work, "no-such-python")),
+                       stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
+    check(r.returncode == 3 and "no Python with Dask" in r.stderr and "python3-distributed" in r.stderr
+          and not os.path.exists(os.path.join(work, "nopython")), "no python: exit %d, %r" % (r.returncode, r.stderr))
     try:
         robustness.run_study([COIN], controllers=["pbvc"], errors=[0.0], runs=1, out=os.path.join(work, "py"),
                              workers=-1)
