@@ -3,7 +3,8 @@
 //     with the generated dynamic terms at two parameter sets, not with the regressor's own code);
 //   - along adaptive-PBVC runs with parameter error, V's = Vs + ½ θ̃ᵀΓ⁻¹θ̃ never increases beyond
 //     integration error, while the plain PBVC's Vs does (the test can fail);
-//   - the robust PBSC's η bounds σ̄(Q̃sr) for every θ in the bounds (SVD in the test);
+//   - the robust PBSC's η bounds σ̄(Q̃sr) for every θ in the bounds (SVD in the test), and its
+//     sliding term removes the energy leak while r moves, up to a sampling error that vanishes with h;
 //   - with exact parameters and the specs' actuator limits both converge; the hopping robot, whose
 //     constraint holds its inertias, is refused with the generator's reason.
 #include <gtest/gtest.h>
@@ -115,15 +116,17 @@ TEST(Uncertainty, SlidingGainBoundsTheLargestSingularValueOfTheQsrError) {
   EXPECT_GT(tightest, 0.1);  // a bound, not an arbitrary large number
 }
 
-// Records Vs (the plant's, with its true Hs) and the θ̂ each sample's us used.
+// Records Vs (the plant's, with its true Hs), the θ̂ each sample's us used, and max |ṙ|.
 template <class Model>
 struct LyapunovLog {
   std::vector<double>* V_s;
   std::vector<pcdgen::ThetaVec<Model>>* theta_hat;
+  std::vector<double>* r_rate = nullptr;
   void header() const {}
   void row(const pcdgen::SampleRow<Model>& r) const {
     V_s->push_back(r.m.V_s);
     theta_hat->push_back(r.theta_hat);
+    if (r_rate) r_rate->push_back(r.v.template tail<Model::nr>().template lpNorm<Eigen::Infinity>());
   }
 };
 
@@ -192,6 +195,54 @@ TEST(AdaptivePbvc, WithoutAdaptationTheEnergyLeaksThroughQsr) {
     largest = std::max(largest, r.largest_increase / r.initial);
   }
   EXPECT_GT(largest, 5e-6);  // measured 1.8e-5 of V's(0)
+}
+
+// PBSC's Vs along a run with ideal actuators: its largest sample-to-sample increase while r moves
+// (max |ṙ| > εṙ, where the robust PBSC slides), relative to Vs(0).
+double pbsc_leak_while_r_moves(Controller controller, double inertia_error, unsigned seed, double dt = 1e-3) {
+  using Model = Formation;
+  const typename Model::Params P{};
+  typename Model::Gains G{};
+  Model::controller_gains(G, pcdgen::gain_set(controller));
+  pcdgen::SimulationSettings s;
+  s.controller = controller;
+  s.t_final = 15;
+  s.dt = dt;
+  s.actuators = false;
+  s.pbsc = G.pbsc_thresholds;
+  s.realism.seed = seed;
+  s.robustness.inertia_error = inertia_error;
+  pcdgen::State<Model> x;
+  Vec<Model::n> dq0;
+  Model::initial_state(P, G, x.q, dq0);
+  x.v.setZero();
+  std::vector<double> V_s, rate;
+  std::vector<pcdgen::ThetaVec<Model>> theta_hat;
+  pcdgen::simulate<Model>(P, G, x, s, LyapunovLog<Model>{&V_s, &theta_hat, &rate});
+  double largest = 0;
+  for (std::size_t k = 1; k < V_s.size(); ++k)
+    if (rate[k - 1] > s.pbsc.eps_dr) largest = std::max(largest, V_s[k] - V_s[k - 1]);
+  return largest / V_s.front();
+}
+
+// Sampled with a zero-order hold, a sliding mode cannot make Vs decrease at every sample (νs
+// crosses zero within a held sample), so "beyond integration error" is tested as a limit: the
+// largest rate of increase, max ΔVs / h, vanishes as h → 0 for the robust PBSC, while the plain
+// PBSC's leak through Q̃sr ṙ is a rate that stays. Measured (50 % error, three seeds): robust
+// 2.9e-3 → 6.6e-4 of Vs(0) per second from h = 1 ms to 0.25 ms; plain 9.0e-3 at both.
+TEST(RobustPbsc, SlidingTermAbsorbsTheEnergyLeakWhileRMoves) {
+  auto leak_rate = [](Controller c, double dt) {
+    double largest = 0;
+    for (const unsigned seed : {1u, 2u, 3u}) largest = std::max(largest, pbsc_leak_while_r_moves(c, 0.5, seed, dt));
+    return largest / dt;
+  };
+  const double robust_coarse = leak_rate(Controller::robust_pbsc, 1e-3);
+  const double robust_fine = leak_rate(Controller::robust_pbsc, 2.5e-4);
+  const double plain_coarse = leak_rate(Controller::pbsc, 1e-3);
+  const double plain_fine = leak_rate(Controller::pbsc, 2.5e-4);
+  EXPECT_LT(robust_fine, 0.4 * robust_coarse);  // vanishes with the step
+  EXPECT_GT(plain_fine, 0.8 * plain_coarse);    // a physical leak: the same rate at any step
+  EXPECT_LT(robust_fine, 0.15 * plain_fine);
 }
 
 template <class Model>
