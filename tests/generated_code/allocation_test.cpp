@@ -80,5 +80,12 @@ TEST(Allocation, NoneInFormationCancellationSteps) {
 TEST(Allocation, NoneInFormationPbscSteps) {
   EXPECT_EQ(allocations_over_steps<pcdgen_sys_wmr_formation4::Model>(pcdgen::Controller::pbsc, 100000), 0);
 }
+// Sec. IV-D: the regressor, the adaptation and the sliding term (the formation's Qsr is not zero).
+TEST(Allocation, NoneInFormationAdaptivePbvcSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_wmr_formation4::Model>(pcdgen::Controller::adaptive_pbvc, 100000), 0);
+}
+TEST(Allocation, NoneInFormationRobustPbscSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_wmr_formation4::Model>(pcdgen::Controller::robust_pbsc, 100000), 0);
+}
 
 }  // namespace
