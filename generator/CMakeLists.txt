@@ -136,6 +136,7 @@ pcdgen_stage(report
   report/design_report.cpp
   report/expression_format.cpp
   report/json_report.cpp
+  report/uncertainty_report.cpp
   report/markdown_report.cpp
   report/zero_set_format.cpp
 )

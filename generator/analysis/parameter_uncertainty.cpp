@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/control_terms.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
@@ -97,6 +98,22 @@ UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition&
   u.verdict = Truth::yes;
   u.reason = "Qsr is affine in the uncertain parameters, which S, StB and St(tau0 - dV/dq) do not depend on";
   return u;
+}
+
+UncertaintyStructure analyse_uncertainty(const Model& model, const Decomposition& d) {
+  UncertaintyStructure none;
+  for (unsigned k = 0; k < model.parameters.size(); ++k)
+    if (model.parameters[k].uncertain) none.parameters.push_back(k);
+  if (none.parameters.empty()) {
+    none.reason = "no parameter is marked uncertain";
+    return none;
+  }
+  try {
+    return derive_control_terms(model, d).uncertainty;
+  } catch (const SpecErrors& e) {
+    none.reason = std::string("no controllers to make robust: ") + e.errors().front().what();
+    return none;
+  }
 }
 
 }  // namespace pcdgen

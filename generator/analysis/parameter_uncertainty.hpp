@@ -31,4 +31,9 @@ struct UncertaintyStructure {
 UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const GiNaC::matrix& StB,
                                         const GiNaC::matrix& tau0, const GiNaC::matrix& grad_V);
 
+// For `analyze`, which derives no control terms otherwise: the structure with the control terms
+// derived for it when some parameter is marked uncertain (not decided, with the reason, where the
+// system can have no controllers), and nothing derived when none is.
+UncertaintyStructure analyse_uncertainty(const Model& model, const Decomposition& d);
+
 }  // namespace pcdgen

@@ -7,6 +7,7 @@
 #include "analysis/controllability.hpp"
 #include "analysis/excitation.hpp"
 #include "analysis/front_half.hpp"
+#include "analysis/parameter_uncertainty.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/output_options.hpp"
@@ -16,6 +17,7 @@
 #include "report/design_report.hpp"
 #include "report/json_report.hpp"
 #include "report/markdown_report.hpp"
+#include "report/uncertainty_report.hpp"
 #include "spec/diagnostic.hpp"
 
 namespace pcdgen::cli {
@@ -89,15 +91,19 @@ std::function<int()> add_analyze(CLI::App& app) {
         design_skipped = std::string("internal error in the design: ") + e.what();
       }
     }
+    phase.emplace("uncertainty (Sec. IV-D)");
+    const UncertaintyStructure uncertainty = analyse_uncertainty(model, d);
     phase.emplace("reports");
-    std::string markdown =
-        analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability, excitation);
+    std::string markdown = analysis_markdown(model, d, hash) +
+                           controllability_markdown(model, d, controllability, excitation) +
+                           uncertainty_markdown(model, uncertainty);
     if (design) markdown += design_markdown(model, *design);
     if (!design_skipped.empty()) markdown += "## Suggested design\n\nNot designed: " + design_skipped + "\n";
     std::string json;
     if (!options->json.empty()) {
       nlohmann::json report = analysis_json(model, d, hash);
       report["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
+      report["uncertainty"] = uncertainty_json(model, uncertainty);
       if (design) report["controllability"]["design"] = design_json(model, *design);
       if (!design_skipped.empty())
         report["controllability"]["design"] = {{"evaluated", false}, {"reason", design_skipped}};

@@ -16,6 +16,7 @@
 #include "report/design_report.hpp"
 #include "report/json_report.hpp"
 #include "report/markdown_report.hpp"
+#include "report/uncertainty_report.hpp"
 #include "spec/spec_reader.hpp"
 #include "support/golden.hpp"
 
@@ -46,12 +47,15 @@ inline Reports analyze_in_process(const std::string& spec) {
     }
   }
   Reports r;
-  r.markdown =
-      analysis_markdown(model, d, s.content_hash) + controllability_markdown(model, d, controllability, excitation);
+  const UncertaintyStructure uncertainty = analyse_uncertainty(model, d);
+  r.markdown = analysis_markdown(model, d, s.content_hash) +
+               controllability_markdown(model, d, controllability, excitation) +
+               uncertainty_markdown(model, uncertainty);
   if (design) r.markdown += design_markdown(model, *design);
   if (!design_skipped.empty()) r.markdown += "## Suggested design\n\nNot designed: " + design_skipped + "\n";
   r.json = analysis_json(model, d, s.content_hash);
   r.json["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
+  r.json["uncertainty"] = uncertainty_json(model, uncertainty);
   if (design) r.json["controllability"]["design"] = design_json(model, *design);
   if (!design_skipped.empty()) r.json["controllability"]["design"] = {{"evaluated", false}, {"reason", design_skipped}};
   r.json_text = r.json.dump(2) + "\n";
