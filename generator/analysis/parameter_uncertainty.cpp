@@ -29,8 +29,8 @@ std::string dependence(const matrix& m, const char* what, const GiNaC::symbol& t
 
 }  // namespace
 
-UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const matrix& StB, const matrix& tau0,
-                                        const matrix& grad_V) {
+UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const matrix& StB,
+                                        const matrix& tau0, const matrix& grad_V) {
   UncertaintyStructure u;
   std::vector<GiNaC::symbol> theta;
   for (unsigned k = 0; k < model.parameters.size(); ++k)
@@ -56,8 +56,9 @@ UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition&
       if (problem.empty()) continue;
       if (refuted) {
         u.verdict = Truth::no;
-        u.reason = problem + ": the controllers' decomposition or allocation would be uncertain too (Sec. IV-D "
-                             "assumes the reduction is purely kinematic)";
+        u.reason = problem +
+                   ": the controllers' decomposition or allocation would be uncertain too (Sec. IV-D "
+                   "assumes the reduction is purely kinematic)";
         return u;
       }
       if (!undecided) u.reason = problem;

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-#include <tuple>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
@@ -32,7 +32,8 @@ struct SimulateOptions {
   std::map<std::string, double> realism_values;
   int seed = 0, monte_carlo = 0;
   std::map<std::string, double> monte_carlo_values;  // --mc-box-s, --mc-box-r, --mc-position-tol, --mc-heading-tol
-  std::map<std::string, double> robustness_values;   // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
+  std::map<std::string, double>
+      robustness_values;  // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
 };
 
 std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
@@ -145,10 +146,9 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
     make_output_directory(o.out);
     write_files_atomically({{mc, text}});
     const nlohmann::json& rule = r["success_rule"];
-    const std::string position =
-        rule["position_tolerance"].is_number()
-            ? fmt::format(", position ≤ {:.4g}", rule["position_tolerance"].get<double>())
-            : std::string();
+    const std::string position = rule["position_tolerance"].is_number()
+                                     ? fmt::format(", position ≤ {:.4g}", rule["position_tolerance"].get<double>())
+                                     : std::string();
     std::cout << fmt::format(
         "{} {} Monte Carlo over {} runs: stopped {:.0f}%, success {:.0f}% (ϕs ≤ {:.4g}, shape ≤ {:.4g} rad{}); "
         "position error median {:.4g}, p90 {:.4g}, worst {:.4g}\nwrote {}\n",
@@ -242,7 +242,8 @@ std::function<int()> add_simulate(CLI::App& app) {
   for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
            {"mc-box-s", "Monte Carlo: s(0) uniform in s0 ± x per coordinate (default 0.1)"},
            {"mc-box-r", "Monte Carlo: r(0) uniform in r0 ± x per coordinate (default 0.2)"},
-           {"mc-position-tol", "Monte Carlo success: also final position error ≤ x (units of s; default: not required)"},
+           {"mc-position-tol",
+            "Monte Carlo success: also final position error ≤ x (units of s; default: not required)"},
            {"mc-heading-tol", "Monte Carlo success: every final shape error ≤ x rad (default 0.0873, 5°)"}})
     cmd->add_option_function<double>(
            "--" + flag, [o, flag = flag](double v) { o->monte_carlo_values[flag] = v; }, help)

@@ -43,7 +43,7 @@ Model Builder::build_checked() {
   read_gains();          // build_control.cpp
   check_global_names();  // build_names.cpp
   check_uncertain_parameters();
-  read_actuators();      // build_setup.cpp
+  read_actuators();  // build_setup.cpp
   read_bounds();
   read_control();     // build_control.cpp
   read_simulation();  // build_setup.cpp

@@ -219,8 +219,8 @@ std::vector<ex> Builder::coordinate_values(const std::map<std::string, AgentValu
 void Builder::check_uncertain_parameters() {
   for (const auto& p : model_.parameters)
     if (p.uncertain && !(p.lower <= p.value && p.value <= p.upper))
-      error(p.uncertain_where, fmt::format("parameter '{}' = {} lies outside its uncertain bounds [{}, {}]", p.name.name,
-                                           p.value, p.lower, p.upper));
+      error(p.uncertain_where, fmt::format("parameter '{}' = {} lies outside its uncertain bounds [{}, {}]",
+                                           p.name.name, p.value, p.lower, p.upper));
 }
 
 }  // namespace model_building

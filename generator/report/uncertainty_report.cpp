@@ -12,10 +12,11 @@ nlohmann::json uncertainty_json(const Model& model, const UncertaintyStructure& 
     const ParameterSymbol& p = model.parameters[k];
     parameters.push_back({{"name", p.name.name}, {"value", p.value}, {"lower", p.lower}, {"upper", p.upper}});
   }
-  nlohmann::json out = {{"parameters", parameters},
-                        {"available", u.available()},
-                        {"verdict", u.parameters.empty() ? nlohmann::json(nullptr) : nlohmann::json(truth_text(u.verdict))},
-                        {"reason", u.reason}};
+  nlohmann::json out = {
+      {"parameters", parameters},
+      {"available", u.available()},
+      {"verdict", u.parameters.empty() ? nlohmann::json(nullptr) : nlohmann::json(truth_text(u.verdict))},
+      {"reason", u.reason}};
   if (u.available()) {
     nlohmann::json derivatives = nlohmann::json::object();
     for (std::size_t k = 0; k < u.dQsr.size(); ++k)

@@ -228,8 +228,8 @@ ParameterUncertainty read_uncertainty(const Reader& rd, const YAML::Node& n, con
   ParameterUncertainty u;
   u.where = rd.at(n);
   if (n.IsSequence()) {
-    if (n.size() != 2) rd.fail(n, "'" + what + "' is [lower, upper] or a fraction, not a list of " +
-                                      std::to_string(n.size()));
+    if (n.size() != 2)
+      rd.fail(n, "'" + what + "' is [lower, upper] or a fraction, not a list of " + std::to_string(n.size()));
     u.lower = rd.number(n[0], what + "[0]");
     u.upper = rd.number(n[1], what + "[1]");
     if (!(u.lower < u.upper)) rd.fail(n, "'" + what + "' needs lower < upper");

@@ -19,10 +19,10 @@ namespace pcdgen {
 
 struct MonteCarloSettings {
   int runs = 0;
-  double box_s = 0.1;                 // s(0) uniform in s0 ± box_s, per coordinate
-  double box_r = 0.2;                 // r(0) uniform in r0 ± box_r, per coordinate
+  double box_s = 0.1;                     // s(0) uniform in s0 ± box_s, per coordinate
+  double box_r = 0.2;                     // r(0) uniform in r0 ± box_r, per coordinate
   double position_tolerance = unlimited;  // success: error_s_final ≤ this (units of s); none by default
-  double heading_tolerance = 0.0873;  // and error_r_max ≤ this [rad] (5°)
+  double heading_tolerance = 0.0873;      // and error_r_max ≤ this [rad] (5°)
 };
 
 struct MonteCarloRun {

@@ -94,8 +94,7 @@ double sliding_gain_bound(const Regressor<Model>& reg, const ThetaVec<Model>& th
 // by the smooth sat(νs/φ) = νs/max(‖νs‖, φ), so that νs → 0 reaches the manifold of eq. (26).
 // Returns the sliding term's magnitude η‖ṙ‖.
 template <class Model>
-double add_sliding_term(double eta, const Vec<Model::nv>& v, double eps_dr, double layer,
-                        Vec<Model::nu>& us) noexcept {
+double add_sliding_term(double eta, const Vec<Model::nv>& v, double eps_dr, double layer, Vec<Model::nu>& us) noexcept {
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
   const double magnitude = eta * rdot.norm();

@@ -55,9 +55,9 @@ struct RealismSettings {
 
 // Sec. IV-D's controllers and the plant's inertial-parameter error (runtime/pcdgen/robust_control.hpp).
 struct RobustnessSettings {
-  double inertia_error = 0;    // the plant's uncertain parameters are nominal·(1 ± x), the sign drawn from the seed
-  double adaptation_gain = 1;  // γ of the adaptive PBVC: Γ = γ diag((upper − lower)²)
-  double sliding_gain = -1;    // η of the robust PBSC; negative: the bound on σ̄(Q̃sr) at each state
+  double inertia_error = 0;     // the plant's uncertain parameters are nominal·(1 ± x), the sign drawn from the seed
+  double adaptation_gain = 1;   // γ of the adaptive PBVC: Γ = γ diag((upper − lower)²)
+  double sliding_gain = -1;     // η of the robust PBSC; negative: the bound on σ̄(Q̃sr) at each state
   double sliding_layer = 0.05;  // φ of sat(νs/φ), in the units of νs, once r has settled
 };
 

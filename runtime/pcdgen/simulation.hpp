@@ -41,13 +41,13 @@ constexpr int gain_set(Controller c) noexcept { return pbvc_supervised(c) ? 0 : 
 struct SimulationSettings {
   Controller controller = Controller::pbvc;
   double t_final = 20;
-  double dt = 1e-3;           // integration step
-  double control_period = 0;  // 0: control at every integration step
-  SwitchingThresholds pbsc;   // Theorem 3: set it from the generated Gains::pbsc_thresholds
-  RealismSettings realism;    // Sec. V-D effects; off by default
+  double dt = 1e-3;               // integration step
+  double control_period = 0;      // 0: control at every integration step
+  SwitchingThresholds pbsc;       // Theorem 3: set it from the generated Gains::pbsc_thresholds
+  RealismSettings realism;        // Sec. V-D effects; off by default
   RobustnessSettings robustness;  // Sec. IV-D controllers and the plant's inertial-parameter error
-  bool progress = false;      // print progress to stderr
-  bool actuators = true;      // apply the model's actuation.actuators (false: ideal actuators)
+  bool progress = false;          // print progress to stderr
+  bool actuators = true;          // apply the model's actuation.actuators (false: ideal actuators)
   // Faults that stop the run, reported with their time and state instead of a log of garbage:
   double divergence_bound = 1e6;  // the largest |q_i| or |v_i| that is not divergence
   double constraint_tolerance = 1e-6;  // ‖As ṡ‖ ≤ tol · max(1, ‖As‖‖ṡ‖); the reduced dynamics keep it ~1e-16
@@ -68,9 +68,9 @@ struct SampleRow {
   Vec<Model::nv> v;
   Measures m;
   int sigma;
-  ControlOutput<Model> c;  // c.u: the applied input (after the actuators)
-  Vec<Model::ni> u_cmd;    // the controller's input
-  Vec<Model::ni> omega;    // each input's joint velocity Bᵀq̇
+  ControlOutput<Model> c;     // c.u: the applied input (after the actuators)
+  Vec<Model::ni> u_cmd;       // the controller's input
+  Vec<Model::ni> omega;       // each input's joint velocity Bᵀq̇
   ThetaVec<Model> theta_hat;  // the controller's θ̂ (the adaptive PBVC's estimate; else the nominal θ)
   double sliding = 0;         // the robust PBSC's η‖ṙ‖ (0 for the other controllers)
 };
@@ -83,12 +83,12 @@ struct SimulationSummary {
   double error_r_max = 0;              // the largest |r_i − r_d,i| (wrapped for angles): a heading error, in radians
   double max_constraint_residual = 0;  // max ‖As ṡ‖ over the samples
   unsigned status = status_ok;
-  double status_time = -1;  // first time a status flag was raised
-  double stop_phi = 0;      // the level ε2 of the stopping rule of the controller run (ϕs ≤ stop_phi)
+  double status_time = -1;              // first time a status flag was raised
+  double stop_phi = 0;                  // the level ε2 of the stopping rule of the controller run (ϕs ≤ stop_phi)
   std::vector<double> theta_hat_final;  // the controller's θ̂ at the end (adaptive PBVC: its estimate)
-  double peak_sliding = 0;  // the robust PBSC's largest η‖ṙ‖
-  EventLog switches;        // PBSC switching instants with ϕs there and the conditions of Th. 3
-  long switch_blocked = 0;  // samples where 1)-3) held but no manifold satisfied (28)
+  double peak_sliding = 0;              // the robust PBSC's largest η‖ṙ‖
+  EventLog switches;                    // PBSC switching instants with ϕs there and the conditions of Th. 3
+  long switch_blocked = 0;              // samples where 1)-3) held but no manifold satisfied (28)
   int samples = 0;
   std::vector<InputSummary> inputs;  // per input (sized once, before the loop)
   // The fault that stopped the run (status_non_finite, status_singular_inertia, status_diverged or
@@ -188,7 +188,7 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
       control_us<Model>(G, x.v, w, grad, row.c.us);
       if (which == Controller::adaptive_pbvc) {
         row.c.us += cs.adaptation.correction(cs.regressor);  // Q̂sr ṙ at θ̂, eq. (33)
-        cs.adaptation.adapt(cs.regressor, x.v, cs.period);    // θ̂ for the next sample
+        cs.adaptation.adapt(cs.regressor, x.v, cs.period);   // θ̂ for the next sample
       }
       control_ur_pbvc<Model>(G, x.q, x.v, w, ro, dro, ddro, row.c.ur);
     }
@@ -196,10 +196,10 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
   } else {
     control_us<Model>(G, x.v, w, grad, row.c.us);
     if (which == Controller::robust_pbsc) {
-      const double eta = cs.robustness.sliding_gain >= 0 ? cs.robustness.sliding_gain
-                                                        : sliding_gain_bound<Model>(cs.regressor, cs.adaptation.theta_hat);
-      row.sliding =
-          add_sliding_term<Model>(eta, x.v, cs.pbsc.settings.eps_dr, cs.robustness.sliding_layer, row.c.us);
+      const double eta = cs.robustness.sliding_gain >= 0
+                             ? cs.robustness.sliding_gain
+                             : sliding_gain_bound<Model>(cs.regressor, cs.adaptation.theta_hat);
+      row.sliding = add_sliding_term<Model>(eta, x.v, cs.pbsc.settings.eps_dr, cs.robustness.sliding_layer, row.c.us);
     }
     cs.pbsc.update(P, G, t, x.q, x.v, row.m, cs.target_pbsc.template tail<Model::nr>());
     control_ur_pbsc<Model>(G, x.q, x.v, w, cs.pbsc.r_ref, row.c.ur);

@@ -143,15 +143,9 @@ inline Json distribution_json(const std::vector<double>& values) {
 }
 
 inline Json monte_carlo_run_json(const MonteCarloRun& r) {
-  return {{"seed", r.seed},
-          {"stopped", r.stopped},
-          {"success", r.success},
-          {"t_stop", r.t_stop},
-          {"error_s_final", r.error_s},
-          {"error_r_max", r.error_r},
-          {"phi_s_final", r.phi_s},
-          {"peak_u_cmd", r.peak_u_cmd},
-          {"limited_fraction", r.limited_fraction}};
+  return {{"seed", r.seed},         {"stopped", r.stopped},       {"success", r.success},
+          {"t_stop", r.t_stop},     {"error_s_final", r.error_s}, {"error_r_max", r.error_r},
+          {"phi_s_final", r.phi_s}, {"peak_u_cmd", r.peak_u_cmd}, {"limited_fraction", r.limited_fraction}};
 }
 
 // The study's result from its runs (in seed order).
@@ -178,11 +172,11 @@ Json monte_carlo_json(const std::vector<MonteCarloRun>& runs, const SimulationSe
   out["count"] = runs.size();
   out["stop_rate"] = stopped / count;
   out["success_rate"] = successes / count;
-  out["success_rule"] = {{"stopped", true},
-                         {"phi_s_final_at_most", runs.empty() ? 0.0 : runs.front().stop_phi},
-                         {"position_tolerance", std::isinf(mc.position_tolerance) ? Json(nullptr)
-                                                                                  : Json(mc.position_tolerance)},
-                         {"heading_tolerance_rad", mc.heading_tolerance}};
+  out["success_rule"] = {
+      {"stopped", true},
+      {"phi_s_final_at_most", runs.empty() ? 0.0 : runs.front().stop_phi},
+      {"position_tolerance", std::isinf(mc.position_tolerance) ? Json(nullptr) : Json(mc.position_tolerance)},
+      {"heading_tolerance_rad", mc.heading_tolerance}};
   out["initial_box"] = {{"s", mc.box_s}, {"r", mc.box_r}};
   out["parameter_spread"] = settings.realism.enabled ? settings.realism.parameter_spread : 0.0;
   out["realism"] = settings.realism.enabled;

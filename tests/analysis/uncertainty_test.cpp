@@ -73,8 +73,7 @@ TEST(ParameterUncertainty, AnUncertainMassInThePotentialMakesTheKnownForcesUncer
   text.insert(text.find(anchor), "potential_energy: m*9.81*x\n");
   const UncertaintyStructure u = uncertainty_of(text);
   EXPECT_EQ(u.verdict, Truth::no);
-  EXPECT_NE(u.reason.find("St(tau0 - dV/dq) depends on the uncertain parameter 'm'"), std::string::npos)
-      << u.reason;
+  EXPECT_NE(u.reason.find("St(tau0 - dV/dq) depends on the uncertain parameter 'm'"), std::string::npos) << u.reason;
 }
 
 TEST(ParameterUncertainty, NothingMarkedIsNotAvailable) {

@@ -102,7 +102,8 @@ TEST(Uncertainty, SlidingGainBoundsTheLargestSingularValueOfTheQsrError) {
   for (int trial = 0; trial < 50; ++trial) {
     const pcdgen::State<Model> x = random_state<Model>(rng);
     const pcdgen::ThetaVec<Model> theta = random_theta<Model>(rng);
-    auto w_true = std::make_unique<pcdgen::Workspace<Model>>(), w_nominal = std::make_unique<pcdgen::Workspace<Model>>();
+    auto w_true = std::make_unique<pcdgen::Workspace<Model>>(),
+         w_nominal = std::make_unique<pcdgen::Workspace<Model>>();
     pcdgen::evaluate_terms<Model>(parameters_at<Model>(P, theta), x.q, x.v, *w_true);
     pcdgen::evaluate_terms<Model>(P, x.q, x.v, *w_nominal);
     const pcdgen::Mat<Model::nu, Model::nr> error = w_true->terms.Qsr.dense() - w_nominal->terms.Qsr.dense();
@@ -160,8 +161,7 @@ LyapunovRun lyapunov_run(Controller controller, double inertia_error, unsigned s
   x.v.setZero();
   std::vector<double> V_s;
   std::vector<pcdgen::ThetaVec<Model>> theta_hat;
-  const pcdgen::SimulationSummary summary =
-      pcdgen::simulate<Model>(P, G, x, s, LyapunovLog<Model>{&V_s, &theta_hat});
+  const pcdgen::SimulationSummary summary = pcdgen::simulate<Model>(P, G, x, s, LyapunovLog<Model>{&V_s, &theta_hat});
   LyapunovRun r;
   r.converged = summary.converged;
   std::vector<double> V(V_s.size());
