@@ -18,7 +18,8 @@ runs=${MONTE_CARLO_RUNS:-100}
 for spread in 0 10 20 30; do
   for controller in pbvc pbsc; do
     "$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --controller "$controller" --monte-carlo "$runs" \
-      --param-spread "$(awk -v p="$spread" 'BEGIN { printf "%.2f", p / 100 }')" --out "$out/mc-$spread" --quiet
+      --param-spread "$(awk -v p="$spread" 'BEGIN { printf "%.2f", p / 100 }')" --mc-position-tol 0.02 \
+      --out "$out/mc-$spread" --quiet
   done
 done
 # Theorem 4 by design: the Ipopt design of every system, and the coin's PBSC with its designed set.
