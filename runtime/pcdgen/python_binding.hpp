@@ -47,6 +47,9 @@ class RecordingLogger {
     add("u", Model::ni);
     add("u_cmd", Model::ni);
     add("omega", Model::ni);
+    add("sliding", 0);  // the robust PBSC's η‖ṙ‖
+    // The controller's θ̂ (the adaptive PBVC's estimate), when the spec marks uncertain parameters.
+    if constexpr (Model::uncertain_count > 0) add("theta_hat", Model::uncertain_count);
     sigma_ = py::array_t<int>(std::vector<py::ssize_t>{capacity_});
     sigma_data_ = sigma_.mutable_data();
   }
@@ -74,6 +77,8 @@ class RecordingLogger {
     put(c++, r.c.u.data());
     put(c++, r.u_cmd.data());
     put(c++, r.omega.data());
+    put(c++, &r.sliding);
+    if constexpr (Model::uncertain_count > 0) put(c++, r.theta_hat.data());
     sigma_data_[rows_] = r.sigma;
     ++rows_;
   }
@@ -195,7 +200,8 @@ inline std::string keyword_names(const std::string& message) {
 // simulate()'s keyword arguments as the simulator's command line (simulator_options.hpp), so the
 // defaults, option names and checks are the CLI's: t_final=5 is --t-final 5, realism=False is
 // --no-realism, settle=False is --no-settle. Returns the parser's error, or empty.
-inline std::string parse_keywords(const py::dict& options, SimulatorCommand& c) {
+template <class Model>
+std::string parse_keywords(const py::dict& options, SimulatorCommand& c) {
   std::vector<std::string> words = {"simulate"};
   for (const auto& [key, value] : options) {
     const std::string name = py::str(key);
@@ -286,7 +292,7 @@ class PythonSystem {
     }
     if (control_period > 0 && options.contains("rate")) throw py::value_error("give control_period or rate, not both");
     SimulatorCommand c = default_simulator_command<Model>();
-    const std::string error = python_detail::parse_keywords(options, c);
+    const std::string error = python_detail::parse_keywords<Model>(options, c);
     if (!error.empty()) throw py::value_error(error);
     SimulationSettings& settings = c.settings;
     if (control_period > 0) settings.control_period = control_period;
@@ -388,6 +394,11 @@ void bind_system(py::module_& m) {
   m.attr("input_names") = d::name_list(Model::input_names);
   m.attr("parameter_names") = d::name_list(Model::parameter_names);
   m.attr("gain_names") = d::name_list(Model::gain_names);
+  py::list uncertain;  // Sec. IV-D: the parameters the spec marks uncertain, in theta_hat's order
+  for (int k = 0; k < Model::uncertain_count; ++k) uncertain.append(Model::parameter_names[Model::uncertain_parameters[k]]);
+  m.attr("uncertain_parameter_names") = uncertain;
+  m.attr("uncertainty_available") = Model::uncertainty_available;
+  m.attr("uncertainty_note") = Model::uncertainty_note;
   const System defaults;
   m.attr("default_parameters") = defaults.parameters();
   m.attr("default_q0") = defaults.q0();

@@ -410,8 +410,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   summary.error_final = std::sqrt(summary.error_s_final * summary.error_s_final + er2);
   summary.t_stop = pbvc_supervised(settings.controller) ? cs.pbvc.t_stop : cs.pbsc.t_stop;
   summary.stop_phi = pbvc_supervised(settings.controller) ? G.pbvc_stop.phi : G.pbsc_stop.phi;
-  summary.theta_hat_final.assign(cs.adaptation.theta_hat.data(),
-                                 cs.adaptation.theta_hat.data() + Model::uncertain_count);
+  for (int k = 0; k < Model::uncertain_count; ++k) summary.theta_hat_final.push_back(cs.adaptation.theta_hat(k));
   summary.switches = cs.pbsc.switches;
   summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;

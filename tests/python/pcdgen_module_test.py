@@ -128,7 +128,10 @@ with open(files[0]) as a, open(os.path.join(SOURCE, "generated", "vertical_coin"
 rate = 100.0
 expected_columns = {"t": (), "q": (coin.n,), "dq": (coin.n,), "v": (coin.nv,), "nu_s": (coin.nu,),
                     "phi_s": (), "kappa_s": (), "V_s": (), "sigma": (), "us": (coin.nu,), "ur": (coin.nr,),
-                    "tau": (coin.n,), "u": (coin.ni,), "u_cmd": (coin.ni,), "omega": (coin.ni,)}
+                    "tau": (coin.n,), "u": (coin.ni,), "u_cmd": (coin.ni,), "omega": (coin.ni,),
+                    "sliding": (), "theta_hat": (len(coin.uncertain_parameter_names),)}
+check(coin.uncertain_parameter_names == ["m", "J", "Ih"], "uncertain: %s" % coin.uncertain_parameter_names)
+check(coin.uncertainty_available, "the coin's Sec. IV-D structure: %s" % coin.uncertainty_note)
 # The third run has the Sec. V-D effects: options passed through by keyword, as the CLI's.
 realism = {"realism": True, "param_spread": 0.2, "noise_s": 1e-3, "velocity_filter": 30.0, "seed": 7}
 for label, controller, t_final, options in [("pbvc", "pbvc", 8.0, {}), ("pbsc", "pbsc", 30.0, {}),
@@ -154,6 +157,9 @@ for label, controller, t_final, options in [("pbvc", "pbvc", 8.0, {}), ("pbsc", 
     pairs += [(k, run[k], 0) for k in ["phi_s", "kappa_s", "V_s", "sigma"]]
     for i, u in enumerate(coin.input_names):
         pairs += [(u, run["u"][:, i], 0), ("u_cmd_" + u, run["u_cmd"][:, i], 0), ("omega_" + u, run["omega"][:, i], 0)]
+    # Not in the CSV: the robust PBSC's term (0 here) and θ̂ (the nominal values for these controllers).
+    check((run["sliding"] == 0).all(), "%s: a sliding term without the robust PBSC" % label)
+    check(np.allclose(run["theta_hat"], coin.default_parameters[:3], rtol=0, atol=0), "%s: theta_hat moved" % label)
     check(len(pairs) == len(csv_columns),
           "%s: %d CSV columns, %d compared" % (label, len(csv_columns), len(pairs)))
     for name, ours, absolute in pairs:
@@ -191,6 +197,16 @@ check(0 < rows < 1001 and all(run[k].shape[0] == rows for k in expected_columns)
 check(fault is not None and run["t"][-1] == fault["t"] and np.array_equal(run["q"][-1], fault["q"]),
       "fault: the last row is the fault's sample")
 
+# Sec. IV-D from Python: the plant's uncertain parameters off by 30 %; the coin's Qsr is zero, so the
+# adaptive PBVC is PBVC run for run (θ̂ stays nominal) and both differ from the exact plant's run.
+adaptive = coin.simulate(controller="adaptive-pbvc", inertia_error=0.3, seed=2, t_final=8.0)
+plain = coin.simulate(controller="pbvc", inertia_error=0.3, seed=2, t_final=8.0)
+check(np.array_equal(adaptive["q"], plain["q"]), "the coin's adaptive PBVC is its PBVC")
+check(adaptive["summary"]["inertia_error"] == 0.3 and set(adaptive["summary"]["theta_hat_final"]) == {"m", "J", "Ih"},
+      "the summary's Sec. IV-D keys: %r" % adaptive["summary"]["theta_hat_final"])
+check(not np.array_equal(plain["q"], coin.simulate(controller="pbvc", seed=2, t_final=8.0)["q"]),
+      "the inertia error changes the plant")
+
 # Overrides: parameters and initial state on a System, per call, and reset.
 s = coin.System()
 base = s.simulate(t_final=1.0)
@@ -210,7 +226,7 @@ raises(ValueError, "must have 4 entries, got 2", lambda: setattr(s, "parameters"
 raises(ValueError, "must have 4 entries, got 5", lambda: coin.simulate(parameters=[1] * 5), "long parameters")
 raises(ValueError, "unknown parameter 'mass'", lambda: setattr(s, "parameters", {"mass": 1}), "unknown parameter")
 raises(ValueError, "q0 must have 4 entries", lambda: setattr(s, "q0", [0, 0]), "short q0")
-raises(ValueError, "controller is pbvc, pbsc or cancellation, not 'lqr'", lambda: coin.simulate(controller="lqr"), "controller")
+raises(ValueError, "controller is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not 'lqr'", lambda: coin.simulate(controller="lqr"), "controller")
 raises(ValueError, "unknown keyword argument 'bogus'", lambda: coin.simulate(bogus=1), "unknown keyword")
 raises(ValueError, "t_final and dt must be positive", lambda: coin.simulate(t_final=-1), "negative t_final")
 raises(ValueError, "not in D(q0)", lambda: coin.simulate(dq0=[1, 0, 0, 0]), "inadmissible dq0")
