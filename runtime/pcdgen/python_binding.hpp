@@ -395,7 +395,8 @@ void bind_system(py::module_& m) {
   m.attr("parameter_names") = d::name_list(Model::parameter_names);
   m.attr("gain_names") = d::name_list(Model::gain_names);
   py::list uncertain;  // Sec. IV-D: the parameters the spec marks uncertain, in theta_hat's order
-  for (int k = 0; k < Model::uncertain_count; ++k) uncertain.append(Model::parameter_names[Model::uncertain_parameters[k]]);
+  for (int k = 0; k < Model::uncertain_count; ++k)
+    uncertain.append(Model::parameter_names[Model::uncertain_parameters[k]]);
   m.attr("uncertain_parameter_names") = uncertain;
   m.attr("uncertainty_available") = Model::uncertainty_available;
   m.attr("uncertainty_note") = Model::uncertainty_note;
