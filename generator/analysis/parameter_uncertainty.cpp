@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/control_terms.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
@@ -28,8 +29,8 @@ std::string dependence(const matrix& m, const char* what, const GiNaC::symbol& t
 
 }  // namespace
 
-UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const matrix& StB, const matrix& tau0,
-                                        const matrix& grad_V) {
+UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const matrix& StB,
+                                        const matrix& tau0, const matrix& grad_V) {
   UncertaintyStructure u;
   std::vector<GiNaC::symbol> theta;
   for (unsigned k = 0; k < model.parameters.size(); ++k)
@@ -55,8 +56,9 @@ UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition&
       if (problem.empty()) continue;
       if (refuted) {
         u.verdict = Truth::no;
-        u.reason = problem + ": the controllers' decomposition or allocation would be uncertain too (Sec. IV-D "
-                             "assumes the reduction is purely kinematic)";
+        u.reason = problem +
+                   ": the controllers' decomposition or allocation would be uncertain too (Sec. IV-D "
+                   "assumes the reduction is purely kinematic)";
         return u;
       }
       if (!undecided) u.reason = problem;
@@ -97,6 +99,22 @@ UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition&
   u.verdict = Truth::yes;
   u.reason = "Qsr is affine in the uncertain parameters, which S, StB and St(tau0 - dV/dq) do not depend on";
   return u;
+}
+
+UncertaintyStructure analyse_uncertainty(const Model& model, const Decomposition& d) {
+  UncertaintyStructure none;
+  for (unsigned k = 0; k < model.parameters.size(); ++k)
+    if (model.parameters[k].uncertain) none.parameters.push_back(k);
+  if (none.parameters.empty()) {
+    none.reason = "no parameter is marked uncertain";
+    return none;
+  }
+  try {
+    return derive_control_terms(model, d).uncertainty;
+  } catch (const SpecErrors& e) {
+    none.reason = std::string("no controllers to make robust: ") + e.errors().front().what();
+    return none;
+  }
 }
 
 }  // namespace pcdgen
