@@ -133,12 +133,12 @@ struct LyapunovLog {
 
 struct LyapunovRun {
   double initial = 0, largest_increase = 0, final_value = 0;
-  bool converged = false;
+  bool converged = false, at_bound = false, in_bounds = true;
 };
 
 // V's = Vs + ½ Σk θ̃k²/Γk along a run with ideal actuators (limits would break the argument's
 // premise that the commanded us is applied), θ̃ = θ_plant − θ̂.
-LyapunovRun lyapunov_run(Controller controller, double inertia_error, unsigned seed) {
+LyapunovRun lyapunov_run(Controller controller, double inertia_error, unsigned seed, double adaptation_gain = 1) {
   using Model = Formation;
   const typename Model::Params P{};
   typename Model::Gains G{};
@@ -150,6 +150,7 @@ LyapunovRun lyapunov_run(Controller controller, double inertia_error, unsigned s
   s.actuators = false;
   s.realism.seed = seed;
   s.robustness.inertia_error = inertia_error;
+  s.robustness.adaptation_gain = adaptation_gain;
   typename Model::Params plant = P;
   pcdgen::apply_inertia_error<Model>(plant, inertia_error, seed);
   const pcdgen::ThetaVec<Model> theta = pcdgen::uncertain_values<Model>(plant);
@@ -164,6 +165,10 @@ LyapunovRun lyapunov_run(Controller controller, double inertia_error, unsigned s
   const pcdgen::SimulationSummary summary = pcdgen::simulate<Model>(P, G, x, s, LyapunovLog<Model>{&V_s, &theta_hat});
   LyapunovRun r;
   r.converged = summary.converged;
+  for (const auto& th : theta_hat)
+    for (int k = 0; k < Model::uncertain_count; ++k)
+      r.at_bound = r.at_bound || th(k) == Model::uncertain_lower[k] || th(k) == Model::uncertain_upper[k],
+      r.in_bounds = r.in_bounds && th(k) >= Model::uncertain_lower[k] && th(k) <= Model::uncertain_upper[k];
   std::vector<double> V(V_s.size());
   for (std::size_t k = 0; k < V.size(); ++k) {
     const pcdgen::ThetaVec<Model> e = theta - theta_hat[k];
@@ -184,6 +189,15 @@ TEST(AdaptivePbvc, LyapunovFunctionNeverIncreasesBeyondIntegrationError) {
       EXPECT_LT(r.largest_increase, 1e-7 * r.initial);
       EXPECT_LT(r.final_value, 0.5 * r.initial);  // and it does decrease
     }
+}
+
+TEST(AdaptivePbvc, ProjectionKeepsTheEstimateInItsBoundsAndTheLyapunovFunctionDecreasing) {
+  // A thousand times the default gain drives θ̂ into its bounds; the projection holds it there.
+  const LyapunovRun r = lyapunov_run(Controller::adaptive_pbvc, 0.5, 1, 1000);
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.at_bound);
+  EXPECT_TRUE(r.in_bounds);
+  EXPECT_LT(r.largest_increase, 1e-7 * r.initial);
 }
 
 TEST(AdaptivePbvc, WithoutAdaptationTheEnergyLeaksThroughQsr) {
