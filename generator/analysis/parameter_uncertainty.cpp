@@ -42,6 +42,13 @@ UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition&
     u.reason = "no parameter is marked uncertain";
     return u;
   }
+  // The argument works on the decoupled dynamics (9)-(10): β = 0 must be proved (Lemma 1).
+  if (d.beta_verdict != Truth::yes) {
+    u.verdict = d.beta_verdict == Truth::no ? Truth::no : Truth::not_decided;
+    u.reason = std::string("the geometric phase is ") + (d.beta_verdict == Truth::no ? "not zero" : "not proved zero") +
+               " (Lemma 1), so the dynamics (9)-(10) Sec. IV-D works on do not hold";
+    return u;
+  }
   // Sᵀ(τ0 − ∂V/∂q): the known forces the allocation compensates with the nominal values.
   matrix f0(d.S.cols(), 1);
   for (unsigned i = 0; i < d.S.rows(); ++i)

@@ -2,6 +2,7 @@
 // Sec. IV-D: how the uncertain inertial parameters θ (the spec's `uncertain`) enter the controllers.
 // With ur a PD law, the passivity-based us of eq. (19) uses θ only through Q̂sr ṙ, and eq. (33)
 // writes Qsr ṙ = Dsᵀ Yc2(r, q̇) θ. pcdgen proves the structure that argument needs, exactly:
+//   - β = 0 (Lemma 1), so that the decomposed dynamics (9)-(10) hold;
 //   - θ is absent from S (so Ds, β: the decomposition is kinematic), from SᵀB and from
 //     Sᵀ(τ0 − ∂V/∂q) (the allocation and its δ terms are exact), and
 //   - Qsr is affine in θ: every ∂²Qsr/∂θa∂θb is identically zero,

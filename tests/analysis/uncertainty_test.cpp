@@ -76,6 +76,20 @@ TEST(ParameterUncertainty, AnUncertainMassInThePotentialMakesTheKnownForcesUncer
   EXPECT_NE(u.reason.find("St(tau0 - dV/dq) depends on the uncertain parameter 'm'"), std::string::npos) << u.reason;
 }
 
+TEST(ParameterUncertainty, AGeometricPhaseIsRefused) {
+  // The free body with an offset centre of mass has β ≠ 0 (tests/analysis/specs/new_systems):
+  // without eqs. (9)-(10) there is no Sec. IV-D argument, whatever Qsr looks like.
+  std::string text = test::read_whole_file(std::string(PCDGEN_SOURCE_DIR) +
+                                           "/tests/analysis/specs/new_systems/free_body_offset_com.yaml");
+  const std::string from = "description: mass}";
+  text.replace(text.find(from), from.size(), "description: mass, uncertain: 0.5}");
+  const FrontHalf f = front_half_of_text(text, "free-body.yaml", FrontHalfOptions::analysis());
+  ASSERT_EQ(f.decomposition.beta_verdict, Truth::no);
+  const UncertaintyStructure u = derive_uncertainty(f.model, f.decomposition, {}, {}, {});
+  EXPECT_EQ(u.verdict, Truth::no);
+  EXPECT_NE(u.reason.find("geometric phase is not zero"), std::string::npos) << u.reason;
+}
+
 TEST(ParameterUncertainty, NothingMarkedIsNotAvailable) {
   const UncertaintyStructure u = uncertainty_of(kWmr);
   EXPECT_TRUE(u.parameters.empty());
