@@ -75,6 +75,10 @@ add_test(NAME simulator_cache
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulator_cache_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
           ${PCDGEN_TEST_PREBUILT})
 set_tests_properties(simulator_cache PROPERTIES FIXTURES_REQUIRED coin_simulator TIMEOUT 300)
+# `pcdgen robustness` from a directory with planted Python modules: none runs.
+add_test(NAME robustness_shadowing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_shadowing_test.sh $<TARGET_FILE:pcdgen>)
+set_tests_properties(robustness_shadowing PROPERTIES TIMEOUT 120)
 add_test(NAME simulate_hostile_paths
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_hostile_paths_test.sh $<TARGET_FILE:pcdgen>
           ${PROJECT_SOURCE_DIR} ${PCDGEN_TEST_PREBUILT})

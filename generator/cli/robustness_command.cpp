@@ -65,6 +65,10 @@ std::function<int()> add_robustness(CLI::App& app) {
   cmd->prefix_command();
   return [cmd]() -> int {
     if (!cmd->parsed()) return -1;
+    // `python -m` and `python -c` put the working directory first on sys.path, where a stray (or
+    // planted) pcdgen/, numpy.py or dask.py would shadow the real ones, already in the probe below:
+    // PYTHONSAFEPATH (Python ≥ 3.11, Debian 12's) leaves it out, for Dask's worker processes too.
+    ::setenv("PYTHONSAFEPATH", "1", 1);
     std::string why;
     const std::string python = find_python(why);
     if (python.empty()) {
