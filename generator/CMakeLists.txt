@@ -125,6 +125,7 @@ pcdgen_stage(emit
   emit/cpp_printer.cpp
   emit/cse.cpp
   emit/function_body.cpp
+  emit/agent_loop.cpp
   emit/output.cpp
   emit/system_emitter.cpp
   emit/template_renderer.cpp

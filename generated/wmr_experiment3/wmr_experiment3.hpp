@@ -26,18 +26,10 @@ using pcdgen::Vec;
 // Physical parameters; defaults from the spec (SI units).
 struct Params {
   double p_rw = 0.0325;  // rw [m] wheel radius
-  double p_m1 = 4.74;  // m1 [kg] mass
-  double p_Ic1 = 0.114;  // Ic1 [kg m^2] moment of inertia about the centre of mass
-  double p_d1 = 0.1;  // d1 [m] distance from the wheel-axle centre to the centre of mass
-  double p_c1 = 0.135;  // c1 [m] half the distance between the wheels
-  double p_m2 = 3.48;  // m2 [kg] mass
-  double p_Ic2 = 0.0332;  // Ic2 [kg m^2] moment of inertia about the centre of mass
-  double p_d2 = 0.055;  // d2 [m] distance from the wheel-axle centre to the centre of mass
-  double p_c2 = 0.1;  // c2 [m] half the distance between the wheels
-  double p_m3 = 3.48;  // m3 [kg] mass
-  double p_Ic3 = 0.0332;  // Ic3 [kg m^2] moment of inertia about the centre of mass
-  double p_d3 = 0.055;  // d3 [m] distance from the wheel-axle centre to the centre of mass
-  double p_c3 = 0.1;  // c3 [m] half the distance between the wheels
+  std::array<double, 3> p_m = {4.74, 3.48, 3.48};  // m [kg] mass, agent k's mk at [k - 1]
+  std::array<double, 3> p_Ic = {0.114, 0.0332, 0.0332};  // Ic [kg m^2] moment of inertia about the centre of mass, agent k's Ick at [k - 1]
+  std::array<double, 3> p_d = {0.1, 0.055, 0.055};  // d [m] distance from the wheel-axle centre to the centre of mass, agent k's dk at [k - 1]
+  std::array<double, 3> p_c = {0.135, 0.1, 0.1};  // c [m] half the distance between the wheels, agent k's ck at [k - 1]
 };
 
 // Controller gains and thresholds; defaults from the spec's control block.
@@ -142,18 +134,18 @@ struct Model {
   static double& parameter([[maybe_unused]] Params& P, int i) noexcept {
     switch (i) {
       case 0: return P.p_rw;
-      case 1: return P.p_m1;
-      case 2: return P.p_Ic1;
-      case 3: return P.p_d1;
-      case 4: return P.p_c1;
-      case 5: return P.p_m2;
-      case 6: return P.p_Ic2;
-      case 7: return P.p_d2;
-      case 8: return P.p_c2;
-      case 9: return P.p_m3;
-      case 10: return P.p_Ic3;
-      case 11: return P.p_d3;
-      case 12: return P.p_c3;
+      case 1: return P.p_m[0];
+      case 2: return P.p_Ic[0];
+      case 3: return P.p_d[0];
+      case 4: return P.p_c[0];
+      case 5: return P.p_m[1];
+      case 6: return P.p_Ic[1];
+      case 7: return P.p_d[1];
+      case 8: return P.p_c[1];
+      case 9: return P.p_m[2];
+      case 10: return P.p_Ic[2];
+      case 11: return P.p_d[2];
+      case 12: return P.p_c[2];
       default: {
         static double none = 0;
         return none;
@@ -199,39 +191,39 @@ struct Model {
     const double q_theta2 = q(7);
     const double q_theta3 = q(8);
     const double t0 = std::sin(q_theta1);
-    const double t1 = P.p_d1*P.p_m1*t0;
+    const double t1 = P.p_d[0]*P.p_m[0]*t0;
     const double t2 = std::cos(q_theta1);
-    const double t3 = P.p_d1*P.p_m1*t2;
+    const double t3 = P.p_d[0]*P.p_m[0]*t2;
     const double t4 = std::sin(q_theta2);
-    const double t5 = P.p_d2*P.p_m2*t4;
+    const double t5 = P.p_d[1]*P.p_m[1]*t4;
     const double t6 = std::cos(q_theta2);
-    const double t7 = P.p_d2*P.p_m2*t6;
+    const double t7 = P.p_d[1]*P.p_m[1]*t6;
     const double t8 = std::sin(q_theta3);
-    const double t9 = P.p_d3*P.p_m3*t8;
+    const double t9 = P.p_d[2]*P.p_m[2]*t8;
     const double t10 = std::cos(q_theta3);
-    const double t11 = P.p_d3*P.p_m3*t10;
+    const double t11 = P.p_d[2]*P.p_m[2]*t10;
     M.setZero();
-    M(0, 0) = P.p_m1;
+    M(0, 0) = P.p_m[0];
     M(0, 6) = -t1;
-    M(1, 1) = P.p_m1;
+    M(1, 1) = P.p_m[0];
     M(1, 6) = t3;
-    M(2, 2) = P.p_m2;
+    M(2, 2) = P.p_m[1];
     M(2, 7) = -t5;
-    M(3, 3) = P.p_m2;
+    M(3, 3) = P.p_m[1];
     M(3, 7) = t7;
-    M(4, 4) = P.p_m3;
+    M(4, 4) = P.p_m[2];
     M(4, 8) = -t9;
-    M(5, 5) = P.p_m3;
+    M(5, 5) = P.p_m[2];
     M(5, 8) = t11;
     M(6, 0) = -t1;
     M(6, 1) = t3;
-    M(6, 6) = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    M(6, 6) = P.p_Ic[0] + (P.p_d[0]*P.p_d[0])*P.p_m[0];
     M(7, 2) = -t5;
     M(7, 3) = t7;
-    M(7, 7) = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    M(7, 7) = P.p_Ic[1] + (P.p_d[1]*P.p_d[1])*P.p_m[1];
     M(8, 4) = -t9;
     M(8, 5) = t11;
-    M(8, 8) = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    M(8, 8) = P.p_Ic[2] + (P.p_d[2]*P.p_d[2])*P.p_m[2];
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -250,60 +242,42 @@ struct Model {
     const double t4 = std::cos(q_theta3);
     const double t5 = std::sin(q_theta3);
     C.setZero();
-    C(0, 6) = -P.p_d1*dq_dtheta1*P.p_m1*t0;
-    C(1, 6) = -P.p_d1*dq_dtheta1*P.p_m1*t1;
-    C(2, 7) = -P.p_d2*dq_dtheta2*P.p_m2*t2;
-    C(3, 7) = -P.p_d2*dq_dtheta2*P.p_m2*t3;
-    C(4, 8) = -P.p_d3*dq_dtheta3*P.p_m3*t4;
-    C(5, 8) = -P.p_d3*dq_dtheta3*P.p_m3*t5;
+    C(0, 6) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t0;
+    C(1, 6) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t1;
+    C(2, 7) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t2;
+    C(3, 7) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t3;
+    C(4, 8) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t4;
+    C(5, 8) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t5;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          ConstraintMatrix& A_s) noexcept {
-    const double q_theta1 = q(6);
-    const double q_theta2 = q(7);
-    const double q_theta3 = q(8);
-    const double t0 = std::sin(q_theta1);
-    const double t1 = std::cos(q_theta1);
-    const double t2 = t1;
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta2);
-    const double t5 = t4;
-    const double t6 = std::sin(q_theta3);
-    const double t7 = std::cos(q_theta3);
-    const double t8 = t7;
-    A_s.values[0] = t0;
-    A_s.values[1] = -t2;
-    A_s.values[2] = t3;
-    A_s.values[3] = -t5;
-    A_s.values[4] = t6;
-    A_s.values[5] = -t8;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double t0 = std::sin(q_theta1);
+      const double t1 = std::cos(q_theta1);
+      const double t2 = t1;
+      A_s.values[2 * agent] = t0;
+      A_s.values[2 * agent + 1] = -t2;
+    }
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
-    const double q_theta1 = q(6);
-    const double q_theta2 = q(7);
-    const double q_theta3 = q(8);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    k.Ds.values[0] = t0;
-    k.Ds.values[1] = t1;
-    k.Ds.values[2] = t2;
-    k.Ds.values[3] = t3;
-    k.Ds.values[4] = t4;
-    k.Ds.values[5] = t5;
-    k.S.values[0] = t0;
-    k.S.values[1] = t1;
-    k.S.values[2] = t2;
-    k.S.values[3] = t3;
-    k.S.values[4] = t4;
-    k.S.values[5] = t5;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double t0 = std::cos(q_theta1);
+      const double t1 = std::sin(q_theta1);
+      k.Ds.values[2 * agent] = t0;
+      k.Ds.values[2 * agent + 1] = t1;
+      k.S.values[2 * agent] = t0;
+      k.S.values[2 * agent + 1] = t1;
+    }
     k.S.values[6] = 1.0;
     k.S.values[7] = 1.0;
     k.S.values[8] = 1.0;
@@ -312,24 +286,16 @@ struct Model {
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
-    const double dq_dtheta1 = dq(6);
-    const double dq_dtheta2 = dq(7);
-    const double dq_dtheta3 = dq(8);
-    const double t0 = P.p_d1*dq_dtheta1*P.p_m1;
-    const double t1 = P.p_d2*dq_dtheta2*P.p_m2;
-    const double t2 = P.p_d3*dq_dtheta3*P.p_m3;
-    d.Hs.values[0] = P.p_m1;
-    d.Hs.values[1] = P.p_m2;
-    d.Hs.values[2] = P.p_m3;
-    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    d.Qsr.values[0] = -t0;
-    d.Qsr.values[1] = -t1;
-    d.Qsr.values[2] = -t2;
-    d.Qrs.values[0] = t0;
-    d.Qrs.values[1] = t1;
-    d.Qrs.values[2] = t2;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 3; ++agent) {
+      const double dq_dtheta1 = dq(agent + 6);
+      const double t0 = P.p_d[agent]*dq_dtheta1*P.p_m[agent];
+      d.Hr.values[agent] = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      d.Hs.values[agent] = P.p_m[agent];
+      d.Qrs.values[agent] = t0;
+      d.Qsr.values[agent] = -t0;
+    }
   }
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
@@ -340,103 +306,52 @@ struct Model {
                           [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
                           ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
                           Vec<nv>& f0) noexcept {
-    const double q_theta1 = q(6);
-    const double q_theta2 = q(7);
-    const double q_theta3 = q(8);
-    const double v0 = v(0);
-    const double v1 = v(1);
-    const double v2 = v(2);
-    const double v3 = v(3);
-    const double v4 = v(4);
-    const double v5 = v(5);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    const double t6 = P.p_d1*P.p_m1*v3;
-    const double t7 = P.p_d2*P.p_m2*v4;
-    const double t8 = P.p_d3*P.p_m3*v5;
-    const double t9 = 1.0/P.p_rw;
-    const double t10 = t0*t9;
-    const double t11 = t1*t9;
-    const double t12 = t2*t9;
-    const double t13 = t3*t9;
-    const double t14 = t4*t9;
-    const double t15 = t5*t9;
-    const double t16 = P.p_c1*t9;
-    const double t17 = P.p_c2*t9;
-    const double t18 = P.p_c3*t9;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    const double t1 = 1.0/P.p_rw;
     tau0.setZero();
     dV.setZero();
     f0.setZero();
-    k.Ds.values[0] = t0;
-    k.Ds.values[1] = t1;
-    k.Ds.values[2] = t2;
-    k.Ds.values[3] = t3;
-    k.Ds.values[4] = t4;
-    k.Ds.values[5] = t5;
-    k.S.values[0] = t0;
-    k.S.values[1] = t1;
-    k.S.values[2] = t2;
-    k.S.values[3] = t3;
-    k.S.values[4] = t4;
-    k.S.values[5] = t5;
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double v0 = v(agent);
+      const double v3 = v(agent + 3);
+      const double t0 = std::cos(q_theta1);
+      const double t2 = t0*t1;
+      const double t3 = std::sin(q_theta1);
+      const double t4 = t1*t3;
+      const double t5 = P.p_c[agent]*t1;
+      const double t6 = P.p_d[agent]*P.p_m[agent]*v3;
+      B.values[4 * agent] = t2;
+      B.values[4 * agent + 1] = t2;
+      B.values[4 * agent + 2] = t4;
+      B.values[4 * agent + 3] = t4;
+      B.values[2 * agent + 12] = t5;
+      B.values[2 * agent + 13] = -t5;
+      StB.values[2 * agent + 6] = t5;
+      StB.values[2 * agent + 7] = -t5;
+      d.Hr.values[agent] = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      d.Hs.values[agent] = P.p_m[agent];
+      d.Qrs.values[agent] = t6;
+      d.Qsr.values[agent] = -t6;
+      dq(2 * agent) = t0*v0;
+      dq(2 * agent + 1) = t3*v0;
+      dq(agent + 6) = v3;
+      k.Ds.values[2 * agent] = t0;
+      k.Ds.values[2 * agent + 1] = t3;
+      k.S.values[2 * agent] = t0;
+      k.S.values[2 * agent + 1] = t3;
+    }
+    const double e0 = 1.0/P.p_rw;
     k.S.values[6] = 1.0;
     k.S.values[7] = 1.0;
     k.S.values[8] = 1.0;
-    dq(0) = t0*v0;
-    dq(1) = t1*v0;
-    dq(2) = t2*v1;
-    dq(3) = t3*v1;
-    dq(4) = t4*v2;
-    dq(5) = t5*v2;
-    dq(6) = v3;
-    dq(7) = v4;
-    dq(8) = v5;
-    d.Hs.values[0] = P.p_m1;
-    d.Hs.values[1] = P.p_m2;
-    d.Hs.values[2] = P.p_m3;
-    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    d.Qsr.values[0] = -t6;
-    d.Qsr.values[1] = -t7;
-    d.Qsr.values[2] = -t8;
-    d.Qrs.values[0] = t6;
-    d.Qrs.values[1] = t7;
-    d.Qrs.values[2] = t8;
-    B.values[0] = t10;
-    B.values[1] = t10;
-    B.values[2] = t11;
-    B.values[3] = t11;
-    B.values[4] = t12;
-    B.values[5] = t12;
-    B.values[6] = t13;
-    B.values[7] = t13;
-    B.values[8] = t14;
-    B.values[9] = t14;
-    B.values[10] = t15;
-    B.values[11] = t15;
-    B.values[12] = t16;
-    B.values[13] = -t16;
-    B.values[14] = t17;
-    B.values[15] = -t17;
-    B.values[16] = t18;
-    B.values[17] = -t18;
-    StB.values[0] = t9;
-    StB.values[1] = t9;
-    StB.values[2] = t9;
-    StB.values[3] = t9;
-    StB.values[4] = t9;
-    StB.values[5] = t9;
-    StB.values[6] = t16;
-    StB.values[7] = -t16;
-    StB.values[8] = t17;
-    StB.values[9] = -t17;
-    StB.values[10] = t18;
-    StB.values[11] = -t18;
+    StB.values[0] = e0;
+    StB.values[1] = e0;
+    StB.values[2] = e0;
+    StB.values[3] = e0;
+    StB.values[4] = e0;
+    StB.values[5] = e0;
   }
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
@@ -453,101 +368,51 @@ struct Model {
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
                                 [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,
                                 Vec<nv>& dv, Vec<nv>& pivots) noexcept {
-    const double q_theta1 = q(6);
-    const double q_theta2 = q(7);
-    const double q_theta3 = q(8);
-    const double v0 = v(0);
-    const double v1 = v(1);
-    const double v2 = v(2);
-    const double v3 = v(3);
-    const double v4 = v(4);
-    const double v5 = v(5);
-    const double u0 = u(0);
-    const double u1 = u(1);
-    const double u2 = u(2);
-    const double u3 = u(3);
-    const double u4 = u(4);
-    const double u5 = u(5);
-    const double g0 = g(0);
-    const double g1 = g(1);
-    const double g2 = g(2);
-    const double g3 = g(3);
-    const double g4 = g(4);
-    const double g5 = g(5);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    const double t6 = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    const double t7 = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    const double t8 = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    const double t9 = 1.0/P.p_rw;
-    dq(0) = t0*v0;
-    dq(1) = t1*v0;
-    dq(2) = t2*v1;
-    dq(3) = t3*v1;
-    dq(4) = t4*v2;
-    dq(5) = t5*v2;
-    dq(6) = v3;
-    dq(7) = v4;
-    dq(8) = v5;
-    pivots(0) = P.p_m1;
-    pivots(1) = P.p_m2;
-    pivots(2) = P.p_m3;
-    pivots(3) = t6;
-    pivots(4) = t7;
-    pivots(5) = t8;
-    dv(0) = (P.p_d1*P.p_m1*(v3*v3) + g0 + t9*(u0 + u1))/P.p_m1;
-    dv(1) = (P.p_d2*P.p_m2*(v4*v4) + g1 + t9*(u2 + u3))/P.p_m2;
-    dv(2) = (P.p_d3*P.p_m3*(v5*v5) + g2 + t9*(u4 + u5))/P.p_m3;
-    dv(3) = (P.p_c1*t9*(u0 - u1) - P.p_d1*P.p_m1*v0*v3 + g3)/t6;
-    dv(4) = (P.p_c2*t9*(u2 - u3) - P.p_d2*P.p_m2*v1*v4 + g4)/t7;
-    dv(5) = (P.p_c3*t9*(u4 - u5) - P.p_d3*P.p_m3*v2*v5 + g5)/t8;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    const double t2 = 1.0/P.p_rw;
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double v0 = v(agent);
+      const double v3 = v(agent + 3);
+      const double u0 = u(2 * agent);
+      const double u1 = u(2 * agent + 1);
+      const double g0 = g(agent);
+      const double g3 = g(agent + 3);
+      const double t0 = std::cos(q_theta1);
+      const double t1 = std::sin(q_theta1);
+      const double t3 = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      dq(2 * agent) = t0*v0;
+      dq(2 * agent + 1) = t1*v0;
+      dq(agent + 6) = v3;
+      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + g0 + t2*(u0 + u1))/P.p_m[agent];
+      dv(agent + 3) = (P.p_c[agent]*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v3 + g3)/t3;
+      pivots(agent) = P.p_m[agent];
+      pivots(agent + 3) = t3;
+    }
   }
 
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {
-    const double q_theta1 = q(6);
-    const double q_theta2 = q(7);
-    const double q_theta3 = q(8);
-    const double t0 = std::cos(q_theta1);
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
     const double t1 = 1.0/P.p_rw;
-    const double t2 = t0*t1;
-    const double t3 = std::sin(q_theta1);
-    const double t4 = t1*t3;
-    const double t5 = std::cos(q_theta2);
-    const double t6 = t1*t5;
-    const double t7 = std::sin(q_theta2);
-    const double t8 = t1*t7;
-    const double t9 = std::cos(q_theta3);
-    const double t10 = t1*t9;
-    const double t11 = std::sin(q_theta3);
-    const double t12 = t1*t11;
-    const double t13 = P.p_c1*t1;
-    const double t14 = P.p_c2*t1;
-    const double t15 = P.p_c3*t1;
     tau0.setZero();
-    B.values[0] = t2;
-    B.values[1] = t2;
-    B.values[2] = t4;
-    B.values[3] = t4;
-    B.values[4] = t6;
-    B.values[5] = t6;
-    B.values[6] = t8;
-    B.values[7] = t8;
-    B.values[8] = t10;
-    B.values[9] = t10;
-    B.values[10] = t12;
-    B.values[11] = t12;
-    B.values[12] = t13;
-    B.values[13] = -t13;
-    B.values[14] = t14;
-    B.values[15] = -t14;
-    B.values[16] = t15;
-    B.values[17] = -t15;
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double t0 = std::cos(q_theta1);
+      const double t2 = t0*t1;
+      const double t3 = std::sin(q_theta1);
+      const double t4 = t1*t3;
+      const double t5 = P.p_c[agent]*t1;
+      B.values[4 * agent] = t2;
+      B.values[4 * agent + 1] = t2;
+      B.values[4 * agent + 2] = t4;
+      B.values[4 * agent + 3] = t4;
+      B.values[2 * agent + 12] = t5;
+      B.values[2 * agent + 13] = -t5;
+    }
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -559,33 +424,20 @@ struct Model {
   static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
                                Vec<allocation_blocks>& bound) noexcept {
-    const double rhs0 = rhs(0);
-    const double rhs1 = rhs(1);
-    const double rhs2 = rhs(2);
-    const double rhs3 = rhs(3);
-    const double rhs4 = rhs(4);
-    const double rhs5 = rhs(5);
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
     const double t0 = 1.0/(P.p_rw*P.p_rw);
-    const double t1 = std::sqrt(t0);
-    const double t2 = P.p_c1*rhs0;
-    const double t3 = 1.0/P.p_c1;
-    const double t4 = P.p_c2*rhs1;
-    const double t5 = 1.0/P.p_c2;
-    const double t6 = P.p_c3*rhs2;
-    const double t7 = 1.0/P.p_c3;
     u.setZero();
-    det(0) = -2.0*P.p_c1*t0;
-    bound(0) = 2.0*std::sqrt((P.p_c1*P.p_c1)*t0)*t1;
-    u(0) = (1.0/2.0)*(rhs3 + t2)*P.p_rw*t3;
-    u(1) = -((1.0/2.0)*(rhs3 - t2)*P.p_rw*t3);
-    det(1) = -2.0*P.p_c2*t0;
-    bound(1) = 2.0*std::sqrt((P.p_c2*P.p_c2)*t0)*t1;
-    u(2) = (1.0/2.0)*(rhs4 + t4)*P.p_rw*t5;
-    u(3) = -((1.0/2.0)*(rhs4 - t4)*P.p_rw*t5);
-    det(2) = -2.0*P.p_c3*t0;
-    bound(2) = 2.0*std::sqrt((P.p_c3*P.p_c3)*t0)*t1;
-    u(4) = (1.0/2.0)*(rhs5 + t6)*P.p_rw*t7;
-    u(5) = -((1.0/2.0)*(rhs5 - t6)*P.p_rw*t7);
+    for (int agent = 0; agent < 3; ++agent) {
+      const double rhs0 = rhs(agent);
+      const double rhs3 = rhs(agent + 3);
+      const double t1 = P.p_c[agent]*rhs0;
+      const double t2 = 1.0/P.p_c[agent];
+      bound(agent) = 2.0*std::sqrt((P.p_c[agent]*P.p_c[agent])*t0)*std::sqrt(t0);
+      det(agent) = -2.0*P.p_c[agent]*t0;
+      u(2 * agent) = (1.0/2.0)*(rhs3 + t1)*P.p_rw*t2;
+      u(2 * agent + 1) = -((1.0/2.0)*(rhs3 - t1)*P.p_rw*t2);
+    }
   }
 
   // ∂V/∂q of the potential energy.

@@ -27,18 +27,9 @@ using pcdgen::Vec;
 struct Params {
   double p_c = 0.1;  // c [m] half the distance between the wheels
   double p_rw = 0.0325;  // rw [m] wheel radius
-  double p_m1 = 1.0;  // m1 [kg] mass
-  double p_Ic1 = 0.1;  // Ic1 [kg m^2] moment of inertia about the centre of mass
-  double p_d1 = 0.1;  // d1 [m] distance from the wheel-axle centre to the centre of mass
-  double p_m2 = 2.0;  // m2 [kg] mass
-  double p_Ic2 = 0.4;  // Ic2 [kg m^2] moment of inertia about the centre of mass
-  double p_d2 = 0.25;  // d2 [m] distance from the wheel-axle centre to the centre of mass
-  double p_m3 = 0.5;  // m3 [kg] mass
-  double p_Ic3 = 0.075;  // Ic3 [kg m^2] moment of inertia about the centre of mass
-  double p_d3 = 0.12;  // d3 [m] distance from the wheel-axle centre to the centre of mass
-  double p_m4 = 1.1;  // m4 [kg] mass
-  double p_Ic4 = 0.2;  // Ic4 [kg m^2] moment of inertia about the centre of mass
-  double p_d4 = 0.075;  // d4 [m] distance from the wheel-axle centre to the centre of mass
+  std::array<double, 4> p_m = {1.0, 2.0, 0.5, 1.1};  // m [kg] mass, agent k's mk at [k - 1]
+  std::array<double, 4> p_Ic = {0.1, 0.4, 0.075, 0.2};  // Ic [kg m^2] moment of inertia about the centre of mass, agent k's Ick at [k - 1]
+  std::array<double, 4> p_d = {0.1, 0.25, 0.12, 0.075};  // d [m] distance from the wheel-axle centre to the centre of mass, agent k's dk at [k - 1]
 };
 
 // Controller gains and thresholds; defaults from the spec's control block.
@@ -144,18 +135,18 @@ struct Model {
     switch (i) {
       case 0: return P.p_c;
       case 1: return P.p_rw;
-      case 2: return P.p_m1;
-      case 3: return P.p_Ic1;
-      case 4: return P.p_d1;
-      case 5: return P.p_m2;
-      case 6: return P.p_Ic2;
-      case 7: return P.p_d2;
-      case 8: return P.p_m3;
-      case 9: return P.p_Ic3;
-      case 10: return P.p_d3;
-      case 11: return P.p_m4;
-      case 12: return P.p_Ic4;
-      case 13: return P.p_d4;
+      case 2: return P.p_m[0];
+      case 3: return P.p_Ic[0];
+      case 4: return P.p_d[0];
+      case 5: return P.p_m[1];
+      case 6: return P.p_Ic[1];
+      case 7: return P.p_d[1];
+      case 8: return P.p_m[2];
+      case 9: return P.p_Ic[2];
+      case 10: return P.p_d[2];
+      case 11: return P.p_m[3];
+      case 12: return P.p_Ic[3];
+      case 13: return P.p_d[3];
       default: {
         static double none = 0;
         return none;
@@ -209,10 +200,10 @@ struct Model {
     dQ[5].setZero();
     dQ[6].setZero();
     dQ[7].setZero();
-    dQ[0](0, 0) = -P.p_d1*v4;
-    dQ[2](1, 1) = -P.p_d2*v5;
-    dQ[4](2, 2) = -P.p_d3*v6;
-    dQ[6](3, 3) = -P.p_d4*v7;
+    dQ[0](0, 0) = -P.p_d[0]*v4;
+    dQ[2](1, 1) = -P.p_d[1]*v5;
+    dQ[4](2, 2) = -P.p_d[2]*v6;
+    dQ[6](3, 3) = -P.p_d[3]*v7;
   }
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
@@ -221,50 +212,50 @@ struct Model {
     const double q_theta3 = q(10);
     const double q_theta4 = q(11);
     const double t0 = std::sin(q_theta1);
-    const double t1 = P.p_d1*P.p_m1*t0;
+    const double t1 = P.p_d[0]*P.p_m[0]*t0;
     const double t2 = std::cos(q_theta1);
-    const double t3 = P.p_d1*P.p_m1*t2;
+    const double t3 = P.p_d[0]*P.p_m[0]*t2;
     const double t4 = std::sin(q_theta2);
-    const double t5 = P.p_d2*P.p_m2*t4;
+    const double t5 = P.p_d[1]*P.p_m[1]*t4;
     const double t6 = std::cos(q_theta2);
-    const double t7 = P.p_d2*P.p_m2*t6;
+    const double t7 = P.p_d[1]*P.p_m[1]*t6;
     const double t8 = std::sin(q_theta3);
-    const double t9 = P.p_d3*P.p_m3*t8;
+    const double t9 = P.p_d[2]*P.p_m[2]*t8;
     const double t10 = std::cos(q_theta3);
-    const double t11 = P.p_d3*P.p_m3*t10;
+    const double t11 = P.p_d[2]*P.p_m[2]*t10;
     const double t12 = std::sin(q_theta4);
-    const double t13 = P.p_d4*P.p_m4*t12;
+    const double t13 = P.p_d[3]*P.p_m[3]*t12;
     const double t14 = std::cos(q_theta4);
-    const double t15 = P.p_d4*P.p_m4*t14;
+    const double t15 = P.p_d[3]*P.p_m[3]*t14;
     M.setZero();
-    M(0, 0) = P.p_m1;
+    M(0, 0) = P.p_m[0];
     M(0, 8) = -t1;
-    M(1, 1) = P.p_m1;
+    M(1, 1) = P.p_m[0];
     M(1, 8) = t3;
-    M(2, 2) = P.p_m2;
+    M(2, 2) = P.p_m[1];
     M(2, 9) = -t5;
-    M(3, 3) = P.p_m2;
+    M(3, 3) = P.p_m[1];
     M(3, 9) = t7;
-    M(4, 4) = P.p_m3;
+    M(4, 4) = P.p_m[2];
     M(4, 10) = -t9;
-    M(5, 5) = P.p_m3;
+    M(5, 5) = P.p_m[2];
     M(5, 10) = t11;
-    M(6, 6) = P.p_m4;
+    M(6, 6) = P.p_m[3];
     M(6, 11) = -t13;
-    M(7, 7) = P.p_m4;
+    M(7, 7) = P.p_m[3];
     M(7, 11) = t15;
     M(8, 0) = -t1;
     M(8, 1) = t3;
-    M(8, 8) = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
+    M(8, 8) = P.p_Ic[0] + (P.p_d[0]*P.p_d[0])*P.p_m[0];
     M(9, 2) = -t5;
     M(9, 3) = t7;
-    M(9, 9) = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
+    M(9, 9) = P.p_Ic[1] + (P.p_d[1]*P.p_d[1])*P.p_m[1];
     M(10, 4) = -t9;
     M(10, 5) = t11;
-    M(10, 10) = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
+    M(10, 10) = P.p_Ic[2] + (P.p_d[2]*P.p_d[2])*P.p_m[2];
     M(11, 6) = -t13;
     M(11, 7) = t15;
-    M(11, 11) = P.p_Ic4 + (P.p_d4*P.p_d4)*P.p_m4;
+    M(11, 11) = P.p_Ic[3] + (P.p_d[3]*P.p_d[3])*P.p_m[3];
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
@@ -287,75 +278,44 @@ struct Model {
     const double t6 = std::cos(q_theta4);
     const double t7 = std::sin(q_theta4);
     C.setZero();
-    C(0, 8) = -P.p_d1*dq_dtheta1*P.p_m1*t0;
-    C(1, 8) = -P.p_d1*dq_dtheta1*P.p_m1*t1;
-    C(2, 9) = -P.p_d2*dq_dtheta2*P.p_m2*t2;
-    C(3, 9) = -P.p_d2*dq_dtheta2*P.p_m2*t3;
-    C(4, 10) = -P.p_d3*dq_dtheta3*P.p_m3*t4;
-    C(5, 10) = -P.p_d3*dq_dtheta3*P.p_m3*t5;
-    C(6, 11) = -P.p_d4*dq_dtheta4*P.p_m4*t6;
-    C(7, 11) = -P.p_d4*dq_dtheta4*P.p_m4*t7;
+    C(0, 8) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t0;
+    C(1, 8) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t1;
+    C(2, 9) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t2;
+    C(3, 9) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t3;
+    C(4, 10) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t4;
+    C(5, 10) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t5;
+    C(6, 11) = -P.p_d[3]*dq_dtheta4*P.p_m[3]*t6;
+    C(7, 11) = -P.p_d[3]*dq_dtheta4*P.p_m[3]*t7;
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
   static void constraint([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                          ConstraintMatrix& A_s) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double t0 = std::sin(q_theta1);
-    const double t1 = std::cos(q_theta1);
-    const double t2 = t1;
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta2);
-    const double t5 = t4;
-    const double t6 = std::sin(q_theta3);
-    const double t7 = std::cos(q_theta3);
-    const double t8 = t7;
-    const double t9 = std::sin(q_theta4);
-    const double t10 = std::cos(q_theta4);
-    const double t11 = t10;
-    A_s.values[0] = t0;
-    A_s.values[1] = -t2;
-    A_s.values[2] = t3;
-    A_s.values[3] = -t5;
-    A_s.values[4] = t6;
-    A_s.values[5] = -t8;
-    A_s.values[6] = t9;
-    A_s.values[7] = -t11;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 4; ++agent) {
+      const double q_theta1 = q(agent + 8);
+      const double t0 = std::sin(q_theta1);
+      const double t1 = std::cos(q_theta1);
+      const double t2 = t1;
+      A_s.values[2 * agent] = t0;
+      A_s.values[2 * agent + 1] = -t2;
+    }
   }
 
   // Ds(r) (null space of As), β(r) (eq. 7) and S(r) (eq. 6).
   static void kinematics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Kinematics& k) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    const double t6 = std::cos(q_theta4);
-    const double t7 = std::sin(q_theta4);
-    k.Ds.values[0] = t0;
-    k.Ds.values[1] = t1;
-    k.Ds.values[2] = t2;
-    k.Ds.values[3] = t3;
-    k.Ds.values[4] = t4;
-    k.Ds.values[5] = t5;
-    k.Ds.values[6] = t6;
-    k.Ds.values[7] = t7;
-    k.S.values[0] = t0;
-    k.S.values[1] = t1;
-    k.S.values[2] = t2;
-    k.S.values[3] = t3;
-    k.S.values[4] = t4;
-    k.S.values[5] = t5;
-    k.S.values[6] = t6;
-    k.S.values[7] = t7;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 4; ++agent) {
+      const double q_theta1 = q(agent + 8);
+      const double t0 = std::cos(q_theta1);
+      const double t1 = std::sin(q_theta1);
+      k.Ds.values[2 * agent] = t0;
+      k.Ds.values[2 * agent + 1] = t1;
+      k.S.values[2 * agent] = t0;
+      k.S.values[2 * agent + 1] = t1;
+    }
     k.S.values[8] = 1.0;
     k.S.values[9] = 1.0;
     k.S.values[10] = 1.0;
@@ -365,30 +325,16 @@ struct Model {
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
   static void dynamic_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                             [[maybe_unused]] const Vec<n>& dq, DynamicTerms& d) noexcept {
-    const double dq_dtheta1 = dq(8);
-    const double dq_dtheta2 = dq(9);
-    const double dq_dtheta3 = dq(10);
-    const double dq_dtheta4 = dq(11);
-    const double t0 = P.p_d1*dq_dtheta1*P.p_m1;
-    const double t1 = P.p_d2*dq_dtheta2*P.p_m2;
-    const double t2 = P.p_d3*dq_dtheta3*P.p_m3;
-    const double t3 = P.p_d4*dq_dtheta4*P.p_m4;
-    d.Hs.values[0] = P.p_m1;
-    d.Hs.values[1] = P.p_m2;
-    d.Hs.values[2] = P.p_m3;
-    d.Hs.values[3] = P.p_m4;
-    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    d.Hr.values[3] = P.p_Ic4 + (P.p_d4*P.p_d4)*P.p_m4;
-    d.Qsr.values[0] = -t0;
-    d.Qsr.values[1] = -t1;
-    d.Qsr.values[2] = -t2;
-    d.Qsr.values[3] = -t3;
-    d.Qrs.values[0] = t0;
-    d.Qrs.values[1] = t1;
-    d.Qrs.values[2] = t2;
-    d.Qrs.values[3] = t3;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 4; ++agent) {
+      const double dq_dtheta1 = dq(agent + 8);
+      const double t0 = P.p_d[agent]*dq_dtheta1*P.p_m[agent];
+      d.Hr.values[agent] = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      d.Hs.values[agent] = P.p_m[agent];
+      d.Qrs.values[agent] = t0;
+      d.Qsr.values[agent] = -t0;
+    }
   }
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
@@ -399,131 +345,67 @@ struct Model {
                           [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
                           ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
                           Vec<nv>& f0) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double v0 = v(0);
-    const double v1 = v(1);
-    const double v2 = v(2);
-    const double v3 = v(3);
-    const double v4 = v(4);
-    const double v5 = v(5);
-    const double v6 = v(6);
-    const double v7 = v(7);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    const double t6 = std::cos(q_theta4);
-    const double t7 = std::sin(q_theta4);
-    const double t8 = P.p_d1*P.p_m1*v4;
-    const double t9 = P.p_d2*P.p_m2*v5;
-    const double t10 = P.p_d3*P.p_m3*v6;
-    const double t11 = P.p_d4*P.p_m4*v7;
-    const double t12 = 1.0/P.p_rw;
-    const double t13 = t0*t12;
-    const double t14 = t1*t12;
-    const double t15 = t12*t2;
-    const double t16 = t12*t3;
-    const double t17 = t12*t4;
-    const double t18 = t12*t5;
-    const double t19 = t12*t6;
-    const double t20 = t12*t7;
-    const double t21 = P.p_c*t12;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    const double t1 = 1.0/P.p_rw;
     tau0.setZero();
     dV.setZero();
     f0.setZero();
-    k.Ds.values[0] = t0;
-    k.Ds.values[1] = t1;
-    k.Ds.values[2] = t2;
-    k.Ds.values[3] = t3;
-    k.Ds.values[4] = t4;
-    k.Ds.values[5] = t5;
-    k.Ds.values[6] = t6;
-    k.Ds.values[7] = t7;
-    k.S.values[0] = t0;
-    k.S.values[1] = t1;
-    k.S.values[2] = t2;
-    k.S.values[3] = t3;
-    k.S.values[4] = t4;
-    k.S.values[5] = t5;
-    k.S.values[6] = t6;
-    k.S.values[7] = t7;
+    for (int agent = 0; agent < 4; ++agent) {
+      const double q_theta1 = q(agent + 8);
+      const double v0 = v(agent);
+      const double v4 = v(agent + 4);
+      const double t0 = std::cos(q_theta1);
+      const double t2 = t0*t1;
+      const double t3 = std::sin(q_theta1);
+      const double t4 = t1*t3;
+      const double t5 = P.p_d[agent]*P.p_m[agent]*v4;
+      B.values[4 * agent] = t2;
+      B.values[4 * agent + 1] = t2;
+      B.values[4 * agent + 2] = t4;
+      B.values[4 * agent + 3] = t4;
+      d.Hr.values[agent] = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      d.Hs.values[agent] = P.p_m[agent];
+      d.Qrs.values[agent] = t5;
+      d.Qsr.values[agent] = -t5;
+      dq(2 * agent) = t0*v0;
+      dq(2 * agent + 1) = t3*v0;
+      dq(agent + 8) = v4;
+      k.Ds.values[2 * agent] = t0;
+      k.Ds.values[2 * agent + 1] = t3;
+      k.S.values[2 * agent] = t0;
+      k.S.values[2 * agent + 1] = t3;
+    }
+    const double e0 = 1.0/P.p_rw;
+    const double e1 = P.p_c*e0;
     k.S.values[8] = 1.0;
     k.S.values[9] = 1.0;
     k.S.values[10] = 1.0;
     k.S.values[11] = 1.0;
-    dq(0) = t0*v0;
-    dq(1) = t1*v0;
-    dq(2) = t2*v1;
-    dq(3) = t3*v1;
-    dq(4) = t4*v2;
-    dq(5) = t5*v2;
-    dq(6) = t6*v3;
-    dq(7) = t7*v3;
-    dq(8) = v4;
-    dq(9) = v5;
-    dq(10) = v6;
-    dq(11) = v7;
-    d.Hs.values[0] = P.p_m1;
-    d.Hs.values[1] = P.p_m2;
-    d.Hs.values[2] = P.p_m3;
-    d.Hs.values[3] = P.p_m4;
-    d.Hr.values[0] = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    d.Hr.values[1] = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    d.Hr.values[2] = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    d.Hr.values[3] = P.p_Ic4 + (P.p_d4*P.p_d4)*P.p_m4;
-    d.Qsr.values[0] = -t8;
-    d.Qsr.values[1] = -t9;
-    d.Qsr.values[2] = -t10;
-    d.Qsr.values[3] = -t11;
-    d.Qrs.values[0] = t8;
-    d.Qrs.values[1] = t9;
-    d.Qrs.values[2] = t10;
-    d.Qrs.values[3] = t11;
-    B.values[0] = t13;
-    B.values[1] = t13;
-    B.values[2] = t14;
-    B.values[3] = t14;
-    B.values[4] = t15;
-    B.values[5] = t15;
-    B.values[6] = t16;
-    B.values[7] = t16;
-    B.values[8] = t17;
-    B.values[9] = t17;
-    B.values[10] = t18;
-    B.values[11] = t18;
-    B.values[12] = t19;
-    B.values[13] = t19;
-    B.values[14] = t20;
-    B.values[15] = t20;
-    B.values[16] = t21;
-    B.values[17] = -t21;
-    B.values[18] = t21;
-    B.values[19] = -t21;
-    B.values[20] = t21;
-    B.values[21] = -t21;
-    B.values[22] = t21;
-    B.values[23] = -t21;
-    StB.values[0] = t12;
-    StB.values[1] = t12;
-    StB.values[2] = t12;
-    StB.values[3] = t12;
-    StB.values[4] = t12;
-    StB.values[5] = t12;
-    StB.values[6] = t12;
-    StB.values[7] = t12;
-    StB.values[8] = t21;
-    StB.values[9] = -t21;
-    StB.values[10] = t21;
-    StB.values[11] = -t21;
-    StB.values[12] = t21;
-    StB.values[13] = -t21;
-    StB.values[14] = t21;
-    StB.values[15] = -t21;
+    B.values[16] = e1;
+    B.values[17] = -e1;
+    B.values[18] = e1;
+    B.values[19] = -e1;
+    B.values[20] = e1;
+    B.values[21] = -e1;
+    B.values[22] = e1;
+    B.values[23] = -e1;
+    StB.values[0] = e0;
+    StB.values[1] = e0;
+    StB.values[2] = e0;
+    StB.values[3] = e0;
+    StB.values[4] = e0;
+    StB.values[5] = e0;
+    StB.values[6] = e0;
+    StB.values[7] = e0;
+    StB.values[8] = e1;
+    StB.values[9] = -e1;
+    StB.values[10] = e1;
+    StB.values[11] = -e1;
+    StB.values[12] = e1;
+    StB.values[13] = -e1;
+    StB.values[14] = e1;
+    StB.values[15] = -e1;
   }
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
@@ -540,127 +422,57 @@ struct Model {
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
                                 [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,
                                 Vec<nv>& dv, Vec<nv>& pivots) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double v0 = v(0);
-    const double v1 = v(1);
-    const double v2 = v(2);
-    const double v3 = v(3);
-    const double v4 = v(4);
-    const double v5 = v(5);
-    const double v6 = v(6);
-    const double v7 = v(7);
-    const double u0 = u(0);
-    const double u1 = u(1);
-    const double u2 = u(2);
-    const double u3 = u(3);
-    const double u4 = u(4);
-    const double u5 = u(5);
-    const double u6 = u(6);
-    const double u7 = u(7);
-    const double g0 = g(0);
-    const double g1 = g(1);
-    const double g2 = g(2);
-    const double g3 = g(3);
-    const double g4 = g(4);
-    const double g5 = g(5);
-    const double g6 = g(6);
-    const double g7 = g(7);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    const double t6 = std::cos(q_theta4);
-    const double t7 = std::sin(q_theta4);
-    const double t8 = P.p_Ic1 + (P.p_d1*P.p_d1)*P.p_m1;
-    const double t9 = P.p_Ic2 + (P.p_d2*P.p_d2)*P.p_m2;
-    const double t10 = P.p_Ic3 + (P.p_d3*P.p_d3)*P.p_m3;
-    const double t11 = P.p_Ic4 + (P.p_d4*P.p_d4)*P.p_m4;
-    const double t12 = 1.0/P.p_rw;
-    dq(0) = t0*v0;
-    dq(1) = t1*v0;
-    dq(2) = t2*v1;
-    dq(3) = t3*v1;
-    dq(4) = t4*v2;
-    dq(5) = t5*v2;
-    dq(6) = t6*v3;
-    dq(7) = t7*v3;
-    dq(8) = v4;
-    dq(9) = v5;
-    dq(10) = v6;
-    dq(11) = v7;
-    pivots(0) = P.p_m1;
-    pivots(1) = P.p_m2;
-    pivots(2) = P.p_m3;
-    pivots(3) = P.p_m4;
-    pivots(4) = t8;
-    pivots(5) = t9;
-    pivots(6) = t10;
-    pivots(7) = t11;
-    dv(0) = (P.p_d1*P.p_m1*(v4*v4) + g0 + t12*(u0 + u1))/P.p_m1;
-    dv(1) = (P.p_d2*P.p_m2*(v5*v5) + g1 + t12*(u2 + u3))/P.p_m2;
-    dv(2) = (P.p_d3*P.p_m3*(v6*v6) + g2 + t12*(u4 + u5))/P.p_m3;
-    dv(3) = (P.p_d4*P.p_m4*(v7*v7) + g3 + t12*(u6 + u7))/P.p_m4;
-    dv(4) = (P.p_c*t12*(u0 - u1) - P.p_d1*P.p_m1*v0*v4 + g4)/t8;
-    dv(5) = (P.p_c*t12*(u2 - u3) - P.p_d2*P.p_m2*v1*v5 + g5)/t9;
-    dv(6) = (P.p_c*t12*(u4 - u5) - P.p_d3*P.p_m3*v2*v6 + g6)/t10;
-    dv(7) = (P.p_c*t12*(u6 - u7) - P.p_d4*P.p_m4*v3*v7 + g7)/t11;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    const double t2 = 1.0/P.p_rw;
+    for (int agent = 0; agent < 4; ++agent) {
+      const double q_theta1 = q(agent + 8);
+      const double v0 = v(agent);
+      const double v4 = v(agent + 4);
+      const double u0 = u(2 * agent);
+      const double u1 = u(2 * agent + 1);
+      const double g0 = g(agent);
+      const double g4 = g(agent + 4);
+      const double t0 = std::cos(q_theta1);
+      const double t1 = std::sin(q_theta1);
+      const double t3 = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      dq(2 * agent) = t0*v0;
+      dq(2 * agent + 1) = t1*v0;
+      dq(agent + 8) = v4;
+      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v4*v4) + g0 + t2*(u0 + u1))/P.p_m[agent];
+      dv(agent + 4) = (P.p_c*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v4 + g4)/t3;
+      pivots(agent) = P.p_m[agent];
+      pivots(agent + 4) = t3;
+    }
   }
 
   // τ(q, u) = B(q) u + τ0(q).
   static void actuation([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, ActuationMatrix& B,
                         Vec<n>& tau0) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double t0 = std::cos(q_theta1);
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
     const double t1 = 1.0/P.p_rw;
-    const double t2 = t0*t1;
-    const double t3 = std::sin(q_theta1);
-    const double t4 = t1*t3;
-    const double t5 = std::cos(q_theta2);
-    const double t6 = t1*t5;
-    const double t7 = std::sin(q_theta2);
-    const double t8 = t1*t7;
-    const double t9 = std::cos(q_theta3);
-    const double t10 = t1*t9;
-    const double t11 = std::sin(q_theta3);
-    const double t12 = t1*t11;
-    const double t13 = std::cos(q_theta4);
-    const double t14 = t1*t13;
-    const double t15 = std::sin(q_theta4);
-    const double t16 = t1*t15;
-    const double t17 = P.p_c*t1;
     tau0.setZero();
-    B.values[0] = t2;
-    B.values[1] = t2;
-    B.values[2] = t4;
-    B.values[3] = t4;
-    B.values[4] = t6;
-    B.values[5] = t6;
-    B.values[6] = t8;
-    B.values[7] = t8;
-    B.values[8] = t10;
-    B.values[9] = t10;
-    B.values[10] = t12;
-    B.values[11] = t12;
-    B.values[12] = t14;
-    B.values[13] = t14;
-    B.values[14] = t16;
-    B.values[15] = t16;
-    B.values[16] = t17;
-    B.values[17] = -t17;
-    B.values[18] = t17;
-    B.values[19] = -t17;
-    B.values[20] = t17;
-    B.values[21] = -t17;
-    B.values[22] = t17;
-    B.values[23] = -t17;
+    for (int agent = 0; agent < 4; ++agent) {
+      const double q_theta1 = q(agent + 8);
+      const double t0 = std::cos(q_theta1);
+      const double t2 = t0*t1;
+      const double t3 = std::sin(q_theta1);
+      const double t4 = t1*t3;
+      B.values[4 * agent] = t2;
+      B.values[4 * agent + 1] = t2;
+      B.values[4 * agent + 2] = t4;
+      B.values[4 * agent + 3] = t4;
+    }
+    const double e0 = P.p_c/P.p_rw;
+    B.values[16] = e0;
+    B.values[17] = -e0;
+    B.values[18] = e0;
+    B.values[19] = -e0;
+    B.values[20] = e0;
+    B.values[21] = -e0;
+    B.values[22] = e0;
+    B.values[23] = -e0;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -672,39 +484,28 @@ struct Model {
   static void allocation_solve([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                [[maybe_unused]] const Vec<nv>& rhs, Vec<ni>& u, Vec<allocation_blocks>& det,
                                Vec<allocation_blocks>& bound) noexcept {
-    const double rhs0 = rhs(0);
-    const double rhs1 = rhs(1);
-    const double rhs2 = rhs(2);
-    const double rhs3 = rhs(3);
-    const double rhs4 = rhs(4);
-    const double rhs5 = rhs(5);
-    const double rhs6 = rhs(6);
-    const double rhs7 = rhs(7);
-    const double t0 = 1.0/(P.p_rw*P.p_rw);
-    const double t1 = 2.0*P.p_c*t0;
-    const double t2 = 2.0*std::sqrt((P.p_c*P.p_c)*t0)*std::sqrt(t0);
-    const double t3 = P.p_c*rhs0;
-    const double t4 = 1.0/P.p_c;
-    const double t5 = P.p_c*rhs1;
-    const double t6 = P.p_c*rhs2;
-    const double t7 = P.p_c*rhs3;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    const double t1 = 1.0/P.p_c;
     u.setZero();
-    det(0) = -t1;
-    bound(0) = t2;
-    u(0) = (1.0/2.0)*(rhs4 + t3)*P.p_rw*t4;
-    u(1) = -((1.0/2.0)*(rhs4 - t3)*P.p_rw*t4);
-    det(1) = -t1;
-    bound(1) = t2;
-    u(2) = (1.0/2.0)*(rhs5 + t5)*P.p_rw*t4;
-    u(3) = -((1.0/2.0)*(rhs5 - t5)*P.p_rw*t4);
-    det(2) = -t1;
-    bound(2) = t2;
-    u(4) = (1.0/2.0)*(rhs6 + t6)*P.p_rw*t4;
-    u(5) = -((1.0/2.0)*(rhs6 - t6)*P.p_rw*t4);
-    det(3) = -t1;
-    bound(3) = t2;
-    u(6) = (1.0/2.0)*(rhs7 + t7)*P.p_rw*t4;
-    u(7) = -((1.0/2.0)*(rhs7 - t7)*P.p_rw*t4);
+    for (int agent = 0; agent < 4; ++agent) {
+      const double rhs0 = rhs(agent);
+      const double rhs4 = rhs(agent + 4);
+      const double t0 = P.p_c*rhs0;
+      u(2 * agent) = (1.0/2.0)*(rhs4 + t0)*P.p_rw*t1;
+      u(2 * agent + 1) = -((1.0/2.0)*(rhs4 - t0)*P.p_rw*t1);
+    }
+    const double e0 = 1.0/(P.p_rw*P.p_rw);
+    const double e1 = 2.0*P.p_c*e0;
+    const double e2 = 2.0*std::sqrt((P.p_c*P.p_c)*e0)*std::sqrt(e0);
+    det(0) = -e1;
+    bound(0) = e2;
+    det(1) = -e1;
+    bound(1) = e2;
+    det(2) = -e1;
+    bound(2) = e2;
+    det(3) = -e1;
+    bound(3) = e2;
   }
 
   // ∂V/∂q of the potential energy.

@@ -34,6 +34,9 @@ std::function<int()> add_generate(CLI::App& app) {
   cmd->add_flag("--solved-dynamics", o->choices.solved_dynamics,
                 "solve diag(Hs, Hr) v̇ = Sᵀτ − Q v at run time even where Hs and Hr are diagonal and the "
                 "accelerations are generated in one body");
+  cmd->add_flag("--unrolled-agents", o->choices.unrolled_agents,
+                "emit a stacked system's bodies agent by agent even where they are proved to be one agent's "
+                "terms run in a loop over the agents");
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;

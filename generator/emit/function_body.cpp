@@ -7,9 +7,8 @@ namespace pcdgen {
 std::string FunctionBody::render() const {
   std::vector<GiNaC::ex> values;
   for (const auto& o : outputs) values.push_back(o.value);
-  const CseResult cse = eliminate_common_subexpressions(values, "t");
+  const CseResult cse = eliminate_common_subexpressions(values, temporary_prefix);
   CppNames names = fixed_names;
-  std::string code;
   auto used = [&](const GiNaC::ex& s) {
     for (const auto& t : cse.temporaries)
       if (t.value.has(s)) return true;
@@ -17,26 +16,50 @@ std::string FunctionBody::render() const {
       if (v.has(s)) return true;
     return false;
   };
+  // Spec names reach C++ only with a prefix ending in '_' (emit/mangle.hpp): t0, t1, ... cannot clash.
+  for (std::size_t i = 0; i < cse.temporaries.size(); ++i)
+    names[cse.temporaries[i].name] = temporary_prefix + std::to_string(i);
+  // Which temporaries vary with the loop: those over an input, a loop-variant name or a varying
+  // temporary (the temporaries come in dependency order). Without a loop, all of them.
+  std::vector<GiNaC::ex> varying;
+  for (const auto& in : inputs) varying.push_back(in.symbol);
+  varying.insert(varying.end(), loop_variant.begin(), loop_variant.end());
+  std::vector<bool> inside(cse.temporaries.size(), true);
+  if (!loop.empty())
+    for (std::size_t i = 0; i < cse.temporaries.size(); ++i) {
+      bool v = false;
+      for (const auto& s : varying) v = v || cse.temporaries[i].value.has(s);
+      inside[i] = v;
+      if (v) varying.push_back(cse.temporaries[i].name);
+    }
+  auto temporary = [&](std::size_t i, const std::string& at) {
+    return at + "const double " + names[cse.temporaries[i].name] + " = " +
+           cpp_expression(cse.temporaries[i].value, names) + ";\n";
+  };
+  std::string code;
+  if (!loop.empty()) {
+    for (std::size_t i = 0; i < cse.temporaries.size(); ++i)
+      if (!inside[i]) code += temporary(i, indent);
+    for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
+    code += indent + loop + " {\n";
+  }
+  const std::string at = loop.empty() ? indent : indent + "  ";
   for (const auto& in : inputs) {
     names[in.symbol] = in.local;
-    if (used(in.symbol)) code += indent + "const double " + in.local + " = " + in.source + ";\n";
-  }
-  for (std::size_t i = 0; i < cse.temporaries.size(); ++i) {
-    // Spec names reach C++ only with a prefix ending in '_' (emit/mangle.hpp): t0, t1, ... cannot clash.
-    const std::string name = "t" + std::to_string(i);
-    names[cse.temporaries[i].name] = name;
+    if (used(in.symbol)) code += at + "const double " + in.local + " = " + in.source + ";\n";
   }
   for (std::size_t i = 0; i < cse.temporaries.size(); ++i)
-    code += indent + "const double " + names[cse.temporaries[i].name] + " = " +
-            cpp_expression(cse.temporaries[i].value, names) + ";\n";
-  for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
+    if (inside[i]) code += temporary(i, at);
+  if (loop.empty())
+    for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const std::string value = cpp_expression(cse.outputs[i], names);
     if (outputs[i].target == "return")
-      code += indent + "return " + value + ";\n";
+      code += at + "return " + value + ";\n";
     else
-      code += indent + outputs[i].target + " = " + value + ";\n";
+      code += at + outputs[i].target + " = " + value + ";\n";
   }
+  if (!loop.empty()) code += indent + "}\n";
   return code;
 }
 

@@ -25,6 +25,12 @@ struct FunctionBody {
   std::vector<std::string> zero_first;  // targets set to zero before the assignments
   std::vector<OutputAssignment> outputs;
   std::string indent = "    ";
+  std::string temporary_prefix = "t";  // t0, t1, ...
+  // A loop header such as "for (int agent = 0; agent < 4; ++agent)": the inputs, the outputs and
+  // every temporary that depends on an input or on a `loop_variant` name go inside the loop; the
+  // temporaries that depend on neither are computed once, before it (emit/agent_loop.hpp).
+  std::string loop;
+  std::vector<GiNaC::ex> loop_variant;
 
   std::string render() const;  // throws std::runtime_error on an unknown symbol
 };

@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <map>
+#include <regex>
 #include <stdexcept>
 
+#include "emit/agent_loop.hpp"
 #include "emit/allocation.hpp"
 #include "emit/function_body.hpp"
 #include "emit/mangle.hpp"
@@ -22,24 +24,83 @@ namespace mstch = kainjow::mustache;
 
 bool is_list_gain(const std::string& name) { return name == "bs" || name == "kp" || name == "kd"; }
 
+// An agent's copy of a template parameter (m → m3 for agent 3) is entry 2 of the array Params::p_m:
+// the agents' values of one parameter side by side, so generated loops over agents index them.
+std::string template_parameter_name(const ParameterSymbol& p) {
+  return p.name.name.substr(0, p.name.name.size() - std::to_string(p.agent).size());
+}
+std::string parameter_access(const ParameterSymbol& p) {
+  if (p.agent == 0) return parameter_field(p.name.name);
+  return fmt::format("{}[{}]", parameter_field(template_parameter_name(p)), p.agent - 1);
+}
+
 // The C++ names of every spec symbol, mangled per kind (emit/mangle.hpp), so no spec name can
 // collide with a macro, a keyword or generated code.
 struct Names {
   std::vector<InputBinding> q_inputs, dq_inputs;
   CppNames fixed;
+  // Stacked agents (Sec. V-C), 0 without: the agent of each coordinate, admissible velocity and
+  // input, so that bodies can be emitted as one agent's terms in a loop (emit/agent_loop.hpp).
+  int agents = 0;
+  std::vector<int> coordinate_agent, velocity_agent, input_agent;
+  AgentOf parameter_agent;
 
-  explicit Names(const Model& model) {
+  Names(const Model& model, const Decomposition& d, const EmitChoices& choices) {
+    if (model.agent_count >= 2 && !choices.unrolled_agents) set_agents(model, d);
     for (unsigned i = 0; i < model.n(); ++i) {
       const NamedSymbol& c = i < model.ns() ? model.s[i] : model.r[i - model.ns()];
       const NamedSymbol& v = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
       q_inputs.push_back({c.symbol, coordinate_local(c.name), fmt::format("q({})", i)});
       dq_inputs.push_back({v.symbol, velocity_local(v.name), fmt::format("dq({})", i)});
     }
-    for (const auto& p : model.parameters) fixed[p.name.symbol] = "P." + parameter_field(p.name.name);
+    for (const auto& p : model.parameters) fixed[p.name.symbol] = "P." + parameter_access(p);
     // bs, kp and kd are the runtime's diagonal gains (Gains::bs, ...), given as one scalar.
     for (const auto& g : model.control.gains)
       fixed[g.name.symbol] = is_list_gain(g.name.name) ? "G." + g.name.name + "[0]" : "G." + gain_field(g.name.name);
     fixed[model.time] = "t";
+  }
+
+  void set_agents(const Model& model, const Decomposition& d) {
+    agents = model.agent_count;
+    const unsigned N = static_cast<unsigned>(agents), ns = model.ns() / N, nr = model.nr() / N;
+    for (unsigned i = 0; i < model.n(); ++i)
+      coordinate_agent.push_back(static_cast<int>(i < model.ns() ? i / ns : (i - model.ns()) / nr));
+    // An admissible velocity belongs to an agent when its column of S moves that agent alone.
+    velocity_agent.assign(d.S.cols(), -2);
+    for (unsigned i = 0; i < d.S.rows(); ++i)
+      for (unsigned j = 0; j < d.S.cols(); ++j) {
+        if (is_zero_exactly(d.S(i, j))) continue;
+        int& a = velocity_agent[j];
+        a = a == -2 || a == coordinate_agent[i] ? coordinate_agent[i] : -1;
+      }
+    const unsigned ni = static_cast<unsigned>(model.inputs.size()) / N;
+    for (unsigned k = 0; k < model.inputs.size(); ++k) input_agent.push_back(static_cast<int>(k / ni));
+    for (const auto& p : model.parameters)
+      if (p.agent > 0) parameter_agent[p.name.symbol] = p.agent - 1;
+  }
+
+  // The agent of each agent-specific symbol of b, from where its inputs read (q(i), v(j), u(k), ...).
+  AgentOf agent_of(const FunctionBody& b) const {
+    AgentOf out = parameter_agent;
+    static const std::regex source(R"(^(q|dq|v|g|u|rhs)\(([0-9]+)\)$)");
+    for (const auto& in : b.inputs) {
+      std::smatch m;
+      if (!std::regex_match(in.source, m, source)) continue;
+      const std::size_t i = std::stoul(m[2]);
+      const std::string kind = m[1];
+      const std::vector<int>& of = kind == "q" || kind == "dq" ? coordinate_agent
+                                   : kind == "u"               ? input_agent
+                                                               : velocity_agent;
+      if (i < of.size() && of[i] >= 0) out[in.symbol] = of[i];
+    }
+    return out;
+  }
+
+  // The body over the agents where that is proved, unrolled otherwise.
+  std::string render(const FunctionBody& b) const {
+    if (agents >= 2)
+      if (auto looped = render_over_agents(b, agent_of(b), agents)) return *looped;
+    return b.render();
   }
 };
 
@@ -269,21 +330,34 @@ void add_names(HeaderData& h, const Model& model, const ControlTerms& c) {
 // Params and Gains: their fields, names and the by-index accessors' cases (mustache lists), the
 // diagonal gains, and the gains one controller sets for itself (controller 0: PBVC, 1: PBSC).
 void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTerms& c) {
-  mstch::data parameters{mstch::data::type::list};
+  // Params' fields: a shared parameter is a double, a per-agent one an array over the agents (its
+  // field declared where its first agent's copy comes).
+  mstch::data parameters{mstch::data::type::list}, fields{mstch::data::type::list};
   std::vector<std::string> parameter_names;
+  std::map<std::string, std::vector<std::string>> agent_values;
+  for (const auto& p : model.parameters)
+    if (p.agent > 0) agent_values[template_parameter_name(p)].push_back(cpp_double(p.value));
   for (const auto& p : model.parameters) {
     mstch::data item;
-    item.set("field", parameter_field(p.name.name));
-    item.set("value", cpp_double(p.value));
+    item.set("access", parameter_access(p));
     item.set("index", std::to_string(parameter_names.size()));
-    std::string comment = p.name.name;
-    if (!p.unit.empty()) comment += " [" + p.unit + "]";
-    if (!p.description.empty()) comment += " " + p.description;
-    item.set("comment", comment_safe(comment));
     parameters.push_back(item);
     parameter_names.push_back("\"" + p.name.name + "\"");
+    if (p.agent > 1) continue;
+    const std::string name = p.agent ? template_parameter_name(p) : p.name.name;
+    std::string comment = name;
+    if (!p.unit.empty()) comment += " [" + p.unit + "]";
+    if (!p.description.empty()) comment += " " + p.description;
+    if (p.agent) comment += fmt::format(", agent k's {}k at [k - 1]", name);
+    mstch::data field;
+    field.set("type", p.agent ? fmt::format("std::array<double, {}>", model.agent_count) : "double");
+    field.set("field", parameter_field(name));
+    field.set("value", p.agent ? "{" + joined(agent_values.at(name)) + "}" : cpp_double(p.value));
+    field.set("comment", comment_safe(comment));
+    fields.push_back(field);
   }
-  h.set_list("parameters", parameters, {"field", "value", "index", "comment"});
+  h.set_list("parameters", parameters, {"access", "index"});
+  h.set_list("parameter_fields", fields, {"type", "field", "value", "comment"});
   mstch::data gains{mstch::data::type::list};
   std::vector<std::string> gain_names;
   for (const auto& g : model.control.gains) {
@@ -411,7 +485,7 @@ std::string state_terms_body(const Names& names, const Model& model, const Decom
   // allocation use, without forming τ in R^n.
   stored("StB", "StB");
   assign_matrix(s.b, "f0", projected_known_forces(d, c, patterns));
-  return s.b.render();
+  return names.render(s.b);
 }
 
 // What one RK4 stage needs at (q, v) under inputs u held over the step: q̇ = S v, the DynamicTerms
@@ -424,7 +498,7 @@ std::string stage_terms_body(const Names& names, const Model& model, const Decom
   for (const char* term : dynamic_term_names)
     assign_pattern(s.b, std::string("d.") + term, patterns.matrix_named(term), patterns[term], &s.at_dq);
   assign_matrix(s.b, "f", projected_forces(s.b, d, c, patterns));
-  return s.b.render();
+  return names.render(s.b);
 }
 
 // Hs, Hr diagonal (known at generation) and the body has v̇ itself: with q̇ = S v substituted,
@@ -458,7 +532,7 @@ std::string diagonal_dynamics_body(const Names& names, const Model& model, const
   }
   assign_matrix(s.b, "pivots", pivots);
   assign_matrix(s.b, "dv", dv);
-  return s.b.render();
+  return names.render(s.b);
 }
 
 // A note for a C++ string literal: printable ASCII without backslash or double quote.
@@ -497,7 +571,7 @@ void add_uncertainty(HeaderData& h, const Names& names, const Model& model, cons
       assign_matrix(s.b, fmt::format("dQ[{}]", k), at);
     }
     mstch::data item;
-    item.set("body", s.b.render());
+    item.set("body", names.render(s.b));
     bodies.push_back(item);
   }
   h.set_list("qsr_parameter_derivatives", bodies, {"body"});
@@ -510,7 +584,7 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
   auto emit_body = [&](const std::string& key, bool velocities, const Outputs& outputs) {
     FunctionBody b = body_with(names, velocities);
     for (const auto& [target, m] : outputs) assign_matrix(b, target, *m);
-    h.set(key, b.render());
+    h.set(key, names.render(b));
   };
   // Outputs (target, stored matrix name) written by their patterns, then dense outputs.
   using PatternOutputs = std::vector<std::pair<std::string, std::string>>;
@@ -519,7 +593,7 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
     FunctionBody b = body_with(names, velocities);
     for (const auto& [target, name] : stored) assign_pattern(b, target, patterns.matrix_named(name), patterns[name]);
     for (const auto& [target, m] : dense) assign_matrix(b, target, *m);
-    h.set(key, b.render());
+    h.set(key, names.render(b));
   };
   emit_body("inertia_body", false, {{"M", &model.M}});
   emit_body("coriolis_body", true, {{"C", &d.C}});
@@ -559,7 +633,7 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
     }
     h.set("allocation_by_blocks", blocks.solvable ? "true" : "false");
     h.set("allocation_block_count", std::to_string(blocks.solvable ? blocks.rows.size() : 1));
-    h.set("allocation_body", b.render());
+    h.set("allocation_body", names.render(b));
   }
   {
     FunctionBody b = body_with(names, false);
@@ -600,7 +674,7 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   add_names(h, model, c);
   add_parameters_and_gains(h, model, c);
   add_settings(h, model, c);
-  const Names names(model);
+  const Names names(model, d, options.choices);
   add_function_bodies(h, names, model, d, c, patterns, options);
   add_uncertainty(h, names, model, d, c, patterns);
   EmittedFiles files;

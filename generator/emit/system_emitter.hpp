@@ -22,6 +22,9 @@ struct EmitChoices {
   // Solve diag(Hs, Hr) v̇ = Sᵀτ − Q v with the runtime's solves even where Hs and Hr are diagonal
   // and diagonal_dynamics() could give v̇ in one body.
   bool solved_dynamics = false;
+  // Emit every body of a stacked system unrolled, agent by agent, even where it is proved to be one
+  // agent's terms that a loop over the agents can run.
+  bool unrolled_agents = false;
 };
 
 struct EmitOptions {

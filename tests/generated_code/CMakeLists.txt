@@ -36,12 +36,13 @@ endforeach()
 if(PCDGEN_ALL_GENERATED_CODE_TESTS)
 # The same tests on the runtime's general paths: the allocation factorised at run time (LU for a
 # square SᵀB), the path systems take whose SᵀB does not split into small blocks, and v̇ solved by
-# the runtime from the stored terms, the path of systems whose Hs or Hr is not diagonal.
+# the runtime from the stored terms, the path of systems whose Hs or Hr is not diagonal; and the
+# formation's bodies unrolled agent by agent instead of one agent's terms in a loop.
 foreach(system vertical_coin wmr_formation4)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/factorised)
   add_custom_command(OUTPUT ${dir}/${system}/${system}.hpp
     COMMAND $<TARGET_FILE:pcdgen> generate ${PROJECT_SOURCE_DIR}/systems/${system}.yaml -o ${dir}
-            --factorised-allocation --solved-dynamics --quiet
+            --factorised-allocation --solved-dynamics --unrolled-agents --quiet
     DEPENDS pcdgen ${PROJECT_SOURCE_DIR}/systems/${system}.yaml ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
   generated_system_test(generated_${system}_factorised_test ${system} ${dir} ${system}_factorised
                         ${dir}/${system}/${system}.hpp)
