@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 7
-#error "this file was generated for pcdgen runtime version 7; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 8
+#error "this file was generated for pcdgen runtime version 8; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -265,34 +265,67 @@ struct Model {
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
   // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
-  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (SᵀB u + known · Sᵀ(τ0 − ∂V/∂q) + g − Q v), eqs. (9)-(10), in
-  // one body, for inputs u and an added projected force g (known = 1, g = 0 for the plant; u = 0,
-  // known = 0 and g = [us; ur] for given projected controls, eq. 12), with the pivots for the
-  // runtime's singularity test. Otherwise stage_terms() gives q̇ = S v, the dynamic terms at that
-  // q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the runtime solves for v̇
-  // (an RK4 stage reads neither the kinematics nor SᵀB).
+  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body, with
+  // the checks for the runtime's status (pivots, finite values), and diagonal_dynamics_projected() the same for
+  // given projected controls Sᵀτ = [us; ur] (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
+  // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the
+  // runtime solves for v̇ (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
 
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
-                                [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,
-                                Vec<nv>& dv, Vec<nv>& pivots) noexcept {
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    [[maybe_unused]] Vec<nu> spivot;  // Hs's and Hr's diagonals, for the checks
+    [[maybe_unused]] Vec<nr> rpivot;
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
     const double u0 = u(0);
     const double u1 = u(1);
-    const double g0 = g(0);
-    const double g1 = g(1);
     const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
     const double t1 = 1.0/P.p_ml;
     dq(0) = (q_l*q_l)*P.p_ml*v0;
+    check.dq(dq(0));
     dq(1) = -P.p_Ib*v0;
+    check.dq(dq(1));
     dq(2) = v1;
-    pivots(0) = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
-    pivots(1) = P.p_ml;
-    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0 - t0*u0)*t1/(P.p_Ib*(q_l*q_l)*t0));
-    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1 + u1)*t1;
+    check.dq(dq(2));
+    spivot(0) = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
+    check.pivot_s(spivot(0));
+    rpivot(0) = P.p_ml;
+    check.pivot_r(rpivot(0));
+    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - t0*u0)*t1/(P.p_Ib*(q_l*q_l)*t0));
+    check.dv(dv(0));
+    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + u1)*t1;
+    check.dv(dv(1));
+  }
+  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
+                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
+                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    [[maybe_unused]] Vec<nu> spivot;
+    [[maybe_unused]] Vec<nr> rpivot;
+    const double q_l = q(2);
+    const double v0 = v(0);
+    const double v1 = v(1);
+    const double g0 = us(0);
+    const double g1 = ur(0);
+    const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
+    const double t1 = 1.0/P.p_ml;
+    dq(0) = (q_l*q_l)*P.p_ml*v0;
+    check.dq(dq(0));
+    dq(1) = -P.p_Ib*v0;
+    check.dq(dq(1));
+    dq(2) = v1;
+    check.dq(dq(2));
+    spivot(0) = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
+    check.pivot_s(spivot(0));
+    rpivot(0) = P.p_ml;
+    check.pivot_r(rpivot(0));
+    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0)*t1/(P.p_Ib*(q_l*q_l)*t0));
+    check.dv(dv(0));
+    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1)*t1;
+    check.dv(dv(1));
   }
 
   // τ(q, u) = B(q) u + τ0(q).

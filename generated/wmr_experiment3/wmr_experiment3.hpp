@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 7
-#error "this file was generated for pcdgen runtime version 7; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 8
+#error "this file was generated for pcdgen runtime version 8; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -356,18 +356,18 @@ struct Model {
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
   // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
-  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (SᵀB u + known · Sᵀ(τ0 − ∂V/∂q) + g − Q v), eqs. (9)-(10), in
-  // one body, for inputs u and an added projected force g (known = 1, g = 0 for the plant; u = 0,
-  // known = 0 and g = [us; ur] for given projected controls, eq. 12), with the pivots for the
-  // runtime's singularity test. Otherwise stage_terms() gives q̇ = S v, the dynamic terms at that
-  // q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the runtime solves for v̇
-  // (an RK4 stage reads neither the kinematics nor SᵀB).
+  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body, with
+  // the checks for the runtime's status (pivots, finite values), and diagonal_dynamics_projected() the same for
+  // given projected controls Sᵀτ = [us; ur] (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
+  // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the
+  // runtime solves for v̇ (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
 
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u,
-                                [[maybe_unused]] const Vec<nv>& g, [[maybe_unused]] double known, Vec<n>& dq,
-                                Vec<nv>& dv, Vec<nv>& pivots) noexcept {
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    [[maybe_unused]] Vec<nu> spivot;  // Hs's and Hr's diagonals, for the checks
+    [[maybe_unused]] Vec<nr> rpivot;
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t2 = 1.0/P.p_rw;
@@ -377,18 +377,56 @@ struct Model {
       const double v3 = v(agent + 3);
       const double u0 = u(2 * agent);
       const double u1 = u(2 * agent + 1);
-      const double g0 = g(agent);
-      const double g3 = g(agent + 3);
       const double t0 = std::cos(q_theta1);
       const double t1 = std::sin(q_theta1);
       const double t3 = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
       dq(2 * agent) = t0*v0;
+      check.dq(dq(2 * agent));
       dq(2 * agent + 1) = t1*v0;
+      check.dq(dq(2 * agent + 1));
       dq(agent + 6) = v3;
-      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + g0 + t2*(u0 + u1))/P.p_m[agent];
-      dv(agent + 3) = (P.p_c[agent]*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v3 + g3)/t3;
-      pivots(agent) = P.p_m[agent];
-      pivots(agent + 3) = t3;
+      check.dq(dq(agent + 6));
+      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + t2*(u0 + u1))/P.p_m[agent];
+      check.dv(dv(agent));
+      dv(agent + 3) = (P.p_c[agent]*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v3)/t3;
+      check.dv(dv(agent + 3));
+      rpivot(agent) = t3;
+      check.pivot_r(rpivot(agent));
+      spivot(agent) = P.p_m[agent];
+      check.pivot_s(spivot(agent));
+    }
+  }
+  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
+                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
+                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    [[maybe_unused]] Vec<nu> spivot;
+    [[maybe_unused]] Vec<nr> rpivot;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double v0 = v(agent);
+      const double v3 = v(agent + 3);
+      const double g0 = us(agent);
+      const double g3 = ur(agent);
+      const double t0 = std::cos(q_theta1);
+      const double t1 = std::sin(q_theta1);
+      const double t2 = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      dq(2 * agent) = t0*v0;
+      check.dq(dq(2 * agent));
+      dq(2 * agent + 1) = t1*v0;
+      check.dq(dq(2 * agent + 1));
+      dq(agent + 6) = v3;
+      check.dq(dq(agent + 6));
+      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + g0)/P.p_m[agent];
+      check.dv(dv(agent));
+      dv(agent + 3) = -((P.p_d[agent]*P.p_m[agent]*v0*v3 - g3)/t2);
+      check.dv(dv(agent + 3));
+      rpivot(agent) = t2;
+      check.pivot_r(rpivot(agent));
+      spivot(agent) = P.p_m[agent];
+      check.pivot_s(spivot(agent));
     }
   }
 

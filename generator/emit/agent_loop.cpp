@@ -53,7 +53,8 @@ bool same_shape(const Groups<Item>& a, const Groups<Item>& b) {
 // The stride of entry j of every group across agents: index(k) = index(0) + stride·k for every k,
 // stride > 0; false if some entry is not affine in k.
 template <class Item>
-bool affine_strides(const std::vector<Groups<Item>>& per_agent, std::map<std::pair<std::string, char>, std::vector<long>>& strides) {
+bool affine_strides(const std::vector<Groups<Item>>& per_agent,
+                    std::map<std::pair<std::string, char>, std::vector<long>>& strides) {
   const int agents = static_cast<int>(per_agent.size());
   for (const auto& [key, first] : per_agent[0]) {
     std::vector<long>& s = strides[key];
@@ -141,13 +142,14 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   std::map<ex, std::string, GiNaC::ex_is_less> source_at;
   for (const auto& [key, first] : symbols[0])
     for (std::size_t j = 0; j < first.size(); ++j)
-      source_at[first[j].second] =
-          at_agent({key.first, key.second, first[j].first}, symbol_strides.at(key)[j]);
+      source_at[first[j].second] = at_agent({key.first, key.second, first[j].first}, symbol_strides.at(key)[j]);
   std::vector<InputBinding> inputs;
   for (const auto& in : body.inputs) {
     const auto it = agent_of.find(in.symbol);
-    if (it == agent_of.end()) inputs.push_back(in);  // shared: bound in the loop all the same
-    else if (it->second == 0) inputs.push_back({in.symbol, in.local, source_at.at(in.symbol)});
+    if (it == agent_of.end())
+      inputs.push_back(in);  // shared: bound in the loop all the same
+    else if (it->second == 0)
+      inputs.push_back({in.symbol, in.local, source_at.at(in.symbol)});
   }
   loop.inputs = inputs;
   for (auto& [symbol, name] : loop.fixed_names) {
@@ -158,9 +160,12 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   }
   for (const auto& [key, first] : outputs[0])
     for (std::size_t j = 0; j < first.size(); ++j)
-      loop.outputs.push_back({at_agent({key.first, key.second, first[j].first}, output_strides.at(key)[j]), first[j].second});
-  std::string code = body.indent + "// Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand\n" +
-                     body.indent + "// for agent k's.\n";
+      loop.outputs.push_back(
+          {at_agent({key.first, key.second, first[j].first}, output_strides.at(key)[j]), first[j].second});
+  std::string code =
+      body.indent +
+      "// Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand\n" +
+      body.indent + "// for agent k's.\n";
   code += loop.render();
   if (!rest.outputs.empty()) code += rest.render();
   return code;

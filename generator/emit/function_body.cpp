@@ -58,6 +58,8 @@ std::string FunctionBody::render() const {
       code += at + "return " + value + ";\n";
     else
       code += at + outputs[i].target + " = " + value + ";\n";
+    const auto observer = observers.find(outputs[i].target.substr(0, outputs[i].target.find_first_of("([")));
+    if (observer != observers.end()) code += at + observer->second + "(" + outputs[i].target + ");\n";
   }
   if (!loop.empty()) code += indent + "}\n";
   return code;

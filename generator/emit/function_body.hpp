@@ -1,6 +1,7 @@
 #pragma once
 // The body of one emitted function: bind the inputs it uses to locals, compute CSE temporaries,
 // then assign the outputs. Only inputs that occur are bound, so the code is warning-free.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct FunctionBody {
   // temporaries that depend on neither are computed once, before it (emit/agent_loop.hpp).
   std::string loop;
   std::vector<GiNaC::ex> loop_variant;
+  // After an output to base(i), the call observer(base(i)): checks made as the outputs are written
+  // (e.g. {"dv", "check.dv"}, runtime/pcdgen/runtime.hpp's DiagonalDynamicsCheck).
+  std::map<std::string, std::string> observers;
 
   std::string render() const;  // throws std::runtime_error on an unknown symbol
 };

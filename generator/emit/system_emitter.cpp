@@ -42,6 +42,7 @@ struct Names {
   // Stacked agents (Sec. V-C), 0 without: the agent of each coordinate, admissible velocity and
   // input, so that bodies can be emitted as one agent's terms in a loop (emit/agent_loop.hpp).
   int agents = 0;
+  std::size_t shape_count = 0;  // nr
   std::vector<int> coordinate_agent, velocity_agent, input_agent;
   AgentOf parameter_agent;
 
@@ -62,6 +63,7 @@ struct Names {
 
   void set_agents(const Model& model, const Decomposition& d) {
     agents = model.agent_count;
+    shape_count = model.nr();
     const unsigned N = static_cast<unsigned>(agents), ns = model.ns() / N, nr = model.nr() / N;
     for (unsigned i = 0; i < model.n(); ++i)
       coordinate_agent.push_back(static_cast<int>(i < model.ns() ? i / ns : (i - model.ns()) / nr));
@@ -82,12 +84,13 @@ struct Names {
   // The agent of each agent-specific symbol of b, from where its inputs read (q(i), v(j), u(k), ...).
   AgentOf agent_of(const FunctionBody& b) const {
     AgentOf out = parameter_agent;
-    static const std::regex source(R"(^(q|dq|v|g|u|rhs)\(([0-9]+)\)$)");
+    static const std::regex source(R"(^(q|dq|v|u|rhs|us|ur)\(([0-9]+)\)$)");
     for (const auto& in : b.inputs) {
       std::smatch m;
       if (!std::regex_match(in.source, m, source)) continue;
-      const std::size_t i = std::stoul(m[2]);
+      std::size_t i = std::stoul(m[2]);
       const std::string kind = m[1];
+      if (kind == "ur") i += velocity_agent.size() - shape_count;  // ur(i) is v(nu + i)
       const std::vector<int>& of = kind == "q" || kind == "dq" ? coordinate_agent
                                    : kind == "u"               ? input_agent
                                                                : velocity_agent;
@@ -444,16 +447,16 @@ matrix projected_known_forces(const Decomposition& d, const ControlTerms& c, con
   return f0;
 }
 
-// The projected forces Sᵀτ = (SᵀB) u + w Sᵀ(τ0 − ∂V/∂q) of eq. (12) for the inputs u, bound in b as
-// u0, u1, ..., with the known forces weighted by w: one expression per admissible velocity.
-matrix projected_forces(FunctionBody& b, const Decomposition& d, const ControlTerms& c, const StoredPatterns& patterns,
-                        const GiNaC::ex& known_weight = 1) {
+// The projected forces Sᵀτ = (SᵀB) u + Sᵀ(τ0 − ∂V/∂q) of eq. (12) for the inputs u, bound in b as
+// u0, u1, ...: one expression per admissible velocity.
+matrix projected_forces(FunctionBody& b, const Decomposition& d, const ControlTerms& c,
+                        const StoredPatterns& patterns) {
   std::vector<GiNaC::symbol> u;
   for (unsigned k = 0; k < c.StB.cols(); ++k) {
     u.emplace_back(input_local(k));
     b.inputs.push_back({u.back(), input_local(k), fmt::format("u({})", k)});
   }
-  matrix f = projected_known_forces(d, c, patterns).mul_scalar(known_weight);
+  matrix f = projected_known_forces(d, c, patterns);
   for (const auto& [j, k] : patterns["StB"]) f(j, 0) += c.StB(j, k) * u[k];
   // u0/rw + u1/rw → (u0 + u1)/rw: one division per force, not one per input.
   for (unsigned j = 0; j < f.rows(); ++j) f(j, 0) = GiNaC::collect_common_factors(f(j, 0));
@@ -502,11 +505,12 @@ std::string stage_terms_body(const Names& names, const Model& model, const Decom
 }
 
 // Hs, Hr diagonal (known at generation) and the body has v̇ itself: with q̇ = S v substituted,
-// v̇_i = (f_i + g_i − (Q v)_i) / H_ii, eqs. (9)-(10), for the forces f of inputs u and a given
-// projected force g; the pivots H_ii go out for the runtime's singularity test. One pass, nothing
-// stored between the dynamic terms and the accelerations: what the hand-written form does.
+// v̇_i = (Sᵀτ − Q v)_i / H_ii, eqs. (9)-(10), the pivots H_ii out for the runtime's singularity
+// test. `projected`: Sᵀτ = [us; ur] as given (eq. 12 driven directly), otherwise the forces of the
+// inputs u and the known ones, Sᵀ(B u + τ0 − ∂V/∂q). One pass, nothing stored between the dynamic
+// terms and the accelerations: what the hand-written form does.
 std::string diagonal_dynamics_body(const Names& names, const Model& model, const Decomposition& d,
-                                   const ControlTerms& c, const StoredPatterns& patterns) {
+                                   const ControlTerms& c, const StoredPatterns& patterns, bool projected) {
   StateBody s = state_body(names, model, d, patterns);
   assign_matrix(s.b, "dq", s.dq);
   const unsigned nu = d.Hs.rows(), nv = d.S.cols();
@@ -519,19 +523,28 @@ std::string diagonal_dynamics_body(const Names& names, const Model& model, const
   add_block("Qsr", 0, nu);
   add_block("Qrs", nu, 0);
   add_block("Qr", nu, nu);
-  // known: 1 adds the known forces Sᵀ(τ0 − ∂V/∂q), 0 leaves them out (g is then all of Sᵀτ).
-  const GiNaC::symbol known("known");
-  s.b.fixed_names[known] = "known";
-  const matrix f = projected_forces(s.b, d, c, patterns, known);
-  matrix pivots(nv, 1), dv(nv, 1);
-  for (unsigned i = 0; i < nv; ++i) {
-    pivots(i, 0) = i < nu ? d.Hs(i, i) : d.Hr(i - nu, i - nu);
-    const GiNaC::symbol g(projected_force_local(i));
-    s.b.inputs.push_back({g, projected_force_local(i), fmt::format("g({})", i)});
-    dv(i, 0) = (f(i, 0) + g - Qv(i, 0).subs(s.at_dq)) / pivots(i, 0);
+  matrix f(nv, 1);
+  if (projected) {
+    for (unsigned i = 0; i < nv; ++i) {
+      const GiNaC::symbol g(projected_force_local(i));
+      s.b.inputs.push_back(
+          {g, projected_force_local(i), i < nu ? fmt::format("us({})", i) : fmt::format("ur({})", i - nu)});
+      f(i, 0) = g;
+    }
+  } else {
+    f = projected_forces(s.b, d, c, patterns);
   }
-  assign_matrix(s.b, "pivots", pivots);
+  matrix spivot(nu, 1), rpivot(nv - nu, 1), dv(nv, 1);
+  for (unsigned i = 0; i < nv; ++i) {
+    const ex pivot = i < nu ? d.Hs(i, i) : d.Hr(i - nu, i - nu);
+    (i < nu ? spivot(i, 0) : rpivot(i - nu, 0)) = pivot;
+    dv(i, 0) = (f(i, 0) - Qv(i, 0).subs(s.at_dq)) / pivot;
+  }
+  assign_matrix(s.b, "spivot", spivot, false);
+  assign_matrix(s.b, "rpivot", rpivot, false);
   assign_matrix(s.b, "dv", dv);
+  // The status checks as each value is written: no pass over the outputs afterwards.
+  s.b.observers = {{"dq", "check.dq"}, {"dv", "check.dv"}, {"spivot", "check.pivot_s"}, {"rpivot", "check.pivot_r"}};
   return names.render(s.b);
 }
 
@@ -615,10 +628,15 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
   // runtime does not call.
   mstch::data diagonal_dynamics{mstch::data::type::list}, stage_terms{mstch::data::type::list};
   mstch::data item;
-  item.set("body", fused ? diagonal_dynamics_body(names, model, d, c, patterns)
-                         : stage_terms_body(names, model, d, c, patterns));
-  (fused ? diagonal_dynamics : stage_terms).push_back(item);
-  h.set_list("diagonal_dynamics", diagonal_dynamics, {"body"});
+  if (fused) {
+    item.set("body", diagonal_dynamics_body(names, model, d, c, patterns, false));
+    item.set("projected_body", diagonal_dynamics_body(names, model, d, c, patterns, true));
+    diagonal_dynamics.push_back(item);
+  } else {
+    item.set("body", stage_terms_body(names, model, d, c, patterns));
+    stage_terms.push_back(item);
+  }
+  h.set_list("diagonal_dynamics", diagonal_dynamics, {"body", "projected_body"});
   h.set_list("stage_terms", stage_terms, {"body"});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {

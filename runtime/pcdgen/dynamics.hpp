@@ -111,22 +111,26 @@ unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni
       accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w.terms, dv), dq);
 }
 
-// The status of the generated diagonal_dynamics(): Hs's and Hr's pivots are tested as solve_spd
-// tests them (a singular block's v̇ is set to zero), then q̇ and v̇ must be finite.
+// The status of the generated diagonal_dynamics() from the checks its body made: Hs's and Hr's
+// pivots are tested as solve_spd tests them (a singular block's v̇ is set to zero), then q̇ and v̇
+// must be finite.
 template <class Model>
-unsigned diagonal_dynamics_status(const Vec<Model::nv>& pivots, const Vec<Model::n>& dq, Vec<Model::nv>& dv) noexcept {
+unsigned diagonal_dynamics_status(const DiagonalDynamicsCheck& check, Vec<Model::nv>& dv) noexcept {
   constexpr int nu = Model::nu, nr = Model::nr;
   unsigned status = status_ok;
-  if (!pivots_regular(pivots.template head<nu>())) {
+  bool dv_finite = check.dv_finite;
+  if (!(check.hs_smallest > singular_tolerance * check.hs_largest)) {
     dv.template head<nu>().setZero();
     status |= status_singular_inertia;
   }
-  if (!pivots_regular(pivots.template tail<nr>())) {
+  if (!(check.hr_smallest > singular_tolerance * check.hr_largest)) {
     dv.template tail<nr>().setZero();
     status |= status_singular_inertia;
   }
-  if (!dv.allFinite()) status |= status_non_finite;
-  return with_finite_velocity(status, dq);
+  if (status != status_ok) dv_finite = dv.allFinite();  // a block was zeroed
+  if (!dv_finite) status |= status_non_finite;
+  if (!check.dq_finite) status |= status_non_finite;
+  return status;
 }
 
 // q̇ and v̇ for inputs u at (q, v): what an RK4 stage evaluates. It writes at most w.terms; w's
@@ -139,9 +143,9 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
                           const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
                           [[maybe_unused]] Workspace<Model>& w) noexcept {
   if constexpr (Model::diagonal_inertia) {
-    Vec<Model::nv> pivots;
-    Model::diagonal_dynamics(P, q, v, u, Vec<Model::nv>::Zero(), /*known=*/1.0, dq, dv, pivots);
-    return diagonal_dynamics_status<Model>(pivots, dq, dv);
+    DiagonalDynamicsCheck check;
+    Model::diagonal_dynamics(P, q, v, u, dq, dv, check);
+    return diagonal_dynamics_status<Model>(check, dv);
   } else {
     Vec<Model::nv> f;  // Sᵀτ, eq. (12)
     Model::stage_terms(P, q, v, u, dq, w.terms, f);
@@ -151,18 +155,15 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
 }
 
 // q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly:
-// with Hs and Hr diagonal, the generated dynamics at u = 0 without the known forces and with
-// [us; ur] as the added projected force, so Sᵀτ = [us; ur] exactly as given.
+// with Hs and Hr diagonal, the generated body for given projected controls, Sᵀτ = [us; ur].
 template <class Model>
 unsigned reduced_dynamics_projected(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                                     const Vec<Model::nu>& us, const Vec<Model::nr>& ur, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, [[maybe_unused]] Workspace<Model>& w) noexcept {
   if constexpr (Model::diagonal_inertia) {
-    Vec<Model::nv> g, pivots;
-    g.template head<Model::nu>() = us;
-    g.template tail<Model::nr>() = ur;
-    Model::diagonal_dynamics(P, q, v, Vec<Model::ni>::Zero(), g, /*known=*/0.0, dq, dv, pivots);
-    return diagonal_dynamics_status<Model>(pivots, dq, dv);
+    DiagonalDynamicsCheck check;
+    Model::diagonal_dynamics_projected(P, q, v, us, ur, dq, dv, check);
+    return diagonal_dynamics_status<Model>(check, dv);
   } else {
     Vec<Model::nv> unused_forces;
     Model::stage_terms(P, q, v, Vec<Model::ni>::Zero(), dq, w.terms, unused_forces);

@@ -129,4 +129,23 @@ void pattern_transpose_times(const PatternMatrix<R, C, Pattern>& a, const X& x, 
   }
 }
 
+// The checks of a generated diagonal_dynamics(), made as its body writes each output, so that no
+// pass over the outputs follows: the smallest pivot and the largest |pivot| (at least 1) of Hs
+// and of Hr, for the singularity test of pcdgen/dynamics.hpp, and whether every entry of q̇ and
+// v̇ is finite. A NaN pivot becomes the smallest and stays so, and fails that test.
+struct DiagonalDynamicsCheck {
+  double hs_smallest = std::numeric_limits<double>::infinity(), hs_largest = 1;
+  double hr_smallest = std::numeric_limits<double>::infinity(), hr_largest = 1;
+  bool dq_finite = true, dv_finite = true;
+
+  static void scan(double p, double& smallest, double& largest) noexcept {
+    smallest = p < smallest || p != p ? p : smallest;
+    largest = std::abs(p) > largest ? std::abs(p) : largest;
+  }
+  void pivot_s(double p) noexcept { scan(p, hs_smallest, hs_largest); }
+  void pivot_r(double p) noexcept { scan(p, hr_smallest, hr_largest); }
+  void dq(double x) noexcept { dq_finite = dq_finite & std::isfinite(x); }
+  void dv(double x) noexcept { dv_finite = dv_finite & std::isfinite(x); }
+};
+
 }  // namespace pcdgen

@@ -50,10 +50,13 @@ struct PoisonedState : Coin {
     }
   }
   static void diagonal_dynamics(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v,
-                                const pcdgen::Vec<ni>& u, const pcdgen::Vec<nv>& g, double known, pcdgen::Vec<n>& dq,
-                                pcdgen::Vec<nv>& dv, pcdgen::Vec<nv>& pivots) noexcept {
-    Coin::diagonal_dynamics(P, q, v, u, g, known, dq, dv, pivots);
-    if (q(0) < 0.5) dq(0) = nan;
+                                const pcdgen::Vec<ni>& u, pcdgen::Vec<n>& dq, pcdgen::Vec<nv>& dv,
+                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    Coin::diagonal_dynamics(P, q, v, u, dq, dv, check);
+    if (q(0) < 0.5) {
+      dq(0) = nan;
+      check.dq(dq(0));
+    }
   }
 };
 
