@@ -187,67 +187,39 @@ struct Model {
 
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
-    const double q_theta1 = q(6);
-    const double q_theta2 = q(7);
-    const double q_theta3 = q(8);
-    const double t0 = std::sin(q_theta1);
-    const double t1 = P.p_d[0]*P.p_m[0]*t0;
-    const double t2 = std::cos(q_theta1);
-    const double t3 = P.p_d[0]*P.p_m[0]*t2;
-    const double t4 = std::sin(q_theta2);
-    const double t5 = P.p_d[1]*P.p_m[1]*t4;
-    const double t6 = std::cos(q_theta2);
-    const double t7 = P.p_d[1]*P.p_m[1]*t6;
-    const double t8 = std::sin(q_theta3);
-    const double t9 = P.p_d[2]*P.p_m[2]*t8;
-    const double t10 = std::cos(q_theta3);
-    const double t11 = P.p_d[2]*P.p_m[2]*t10;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
     M.setZero();
-    M(0, 0) = P.p_m[0];
-    M(0, 6) = -t1;
-    M(1, 1) = P.p_m[0];
-    M(1, 6) = t3;
-    M(2, 2) = P.p_m[1];
-    M(2, 7) = -t5;
-    M(3, 3) = P.p_m[1];
-    M(3, 7) = t7;
-    M(4, 4) = P.p_m[2];
-    M(4, 8) = -t9;
-    M(5, 5) = P.p_m[2];
-    M(5, 8) = t11;
-    M(6, 0) = -t1;
-    M(6, 1) = t3;
-    M(6, 6) = P.p_Ic[0] + (P.p_d[0]*P.p_d[0])*P.p_m[0];
-    M(7, 2) = -t5;
-    M(7, 3) = t7;
-    M(7, 7) = P.p_Ic[1] + (P.p_d[1]*P.p_d[1])*P.p_m[1];
-    M(8, 4) = -t9;
-    M(8, 5) = t11;
-    M(8, 8) = P.p_Ic[2] + (P.p_d[2]*P.p_d[2])*P.p_m[2];
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double t0 = std::sin(q_theta1);
+      const double t1 = P.p_d[agent]*P.p_m[agent]*t0;
+      const double t2 = std::cos(q_theta1);
+      const double t3 = P.p_d[agent]*P.p_m[agent]*t2;
+      M(2 * agent, 2 * agent) = P.p_m[agent];
+      M(2 * agent, agent + 6) = -t1;
+      M(2 * agent + 1, 2 * agent + 1) = P.p_m[agent];
+      M(2 * agent + 1, agent + 6) = t3;
+      M(agent + 6, 2 * agent) = -t1;
+      M(agent + 6, 2 * agent + 1) = t3;
+      M(agent + 6, agent + 6) = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+    }
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
   static void coriolis([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                        [[maybe_unused]] const Vec<n>& dq, Mat<n, n>& C) noexcept {
-    const double q_theta1 = q(6);
-    const double q_theta2 = q(7);
-    const double q_theta3 = q(8);
-    const double dq_dtheta1 = dq(6);
-    const double dq_dtheta2 = dq(7);
-    const double dq_dtheta3 = dq(8);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
     C.setZero();
-    C(0, 6) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t0;
-    C(1, 6) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t1;
-    C(2, 7) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t2;
-    C(3, 7) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t3;
-    C(4, 8) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t4;
-    C(5, 8) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t5;
+    for (int agent = 0; agent < 3; ++agent) {
+      const double q_theta1 = q(agent + 6);
+      const double dq_dtheta1 = dq(agent + 6);
+      const double t0 = std::cos(q_theta1);
+      const double t1 = std::sin(q_theta1);
+      C(2 * agent, agent + 6) = -P.p_d[agent]*dq_dtheta1*P.p_m[agent]*t0;
+      C(2 * agent + 1, agent + 6) = -P.p_d[agent]*dq_dtheta1*P.p_m[agent]*t1;
+    }
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -277,10 +249,8 @@ struct Model {
       k.Ds.values[2 * agent + 1] = t1;
       k.S.values[2 * agent] = t0;
       k.S.values[2 * agent + 1] = t1;
+      k.S.values[agent + 6] = 1.0;
     }
-    k.S.values[6] = 1.0;
-    k.S.values[7] = 1.0;
-    k.S.values[8] = 1.0;
   }
 
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
@@ -341,17 +311,10 @@ struct Model {
       k.Ds.values[2 * agent + 1] = t3;
       k.S.values[2 * agent] = t0;
       k.S.values[2 * agent + 1] = t3;
+      k.S.values[agent + 6] = 1.0;
+      StB.values[2 * agent] = t1;
+      StB.values[2 * agent + 1] = t1;
     }
-    const double e0 = 1.0/P.p_rw;
-    k.S.values[6] = 1.0;
-    k.S.values[7] = 1.0;
-    k.S.values[8] = 1.0;
-    StB.values[0] = e0;
-    StB.values[1] = e0;
-    StB.values[2] = e0;
-    StB.values[3] = e0;
-    StB.values[4] = e0;
-    StB.values[5] = e0;
   }
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.

@@ -207,85 +207,39 @@ struct Model {
   }
   // M(r), eq. (8).
   static void inertia([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q, Mat<n, n>& M) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double t0 = std::sin(q_theta1);
-    const double t1 = P.p_d[0]*P.p_m[0]*t0;
-    const double t2 = std::cos(q_theta1);
-    const double t3 = P.p_d[0]*P.p_m[0]*t2;
-    const double t4 = std::sin(q_theta2);
-    const double t5 = P.p_d[1]*P.p_m[1]*t4;
-    const double t6 = std::cos(q_theta2);
-    const double t7 = P.p_d[1]*P.p_m[1]*t6;
-    const double t8 = std::sin(q_theta3);
-    const double t9 = P.p_d[2]*P.p_m[2]*t8;
-    const double t10 = std::cos(q_theta3);
-    const double t11 = P.p_d[2]*P.p_m[2]*t10;
-    const double t12 = std::sin(q_theta4);
-    const double t13 = P.p_d[3]*P.p_m[3]*t12;
-    const double t14 = std::cos(q_theta4);
-    const double t15 = P.p_d[3]*P.p_m[3]*t14;
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
     M.setZero();
-    M(0, 0) = P.p_m[0];
-    M(0, 8) = -t1;
-    M(1, 1) = P.p_m[0];
-    M(1, 8) = t3;
-    M(2, 2) = P.p_m[1];
-    M(2, 9) = -t5;
-    M(3, 3) = P.p_m[1];
-    M(3, 9) = t7;
-    M(4, 4) = P.p_m[2];
-    M(4, 10) = -t9;
-    M(5, 5) = P.p_m[2];
-    M(5, 10) = t11;
-    M(6, 6) = P.p_m[3];
-    M(6, 11) = -t13;
-    M(7, 7) = P.p_m[3];
-    M(7, 11) = t15;
-    M(8, 0) = -t1;
-    M(8, 1) = t3;
-    M(8, 8) = P.p_Ic[0] + (P.p_d[0]*P.p_d[0])*P.p_m[0];
-    M(9, 2) = -t5;
-    M(9, 3) = t7;
-    M(9, 9) = P.p_Ic[1] + (P.p_d[1]*P.p_d[1])*P.p_m[1];
-    M(10, 4) = -t9;
-    M(10, 5) = t11;
-    M(10, 10) = P.p_Ic[2] + (P.p_d[2]*P.p_d[2])*P.p_m[2];
-    M(11, 6) = -t13;
-    M(11, 7) = t15;
-    M(11, 11) = P.p_Ic[3] + (P.p_d[3]*P.p_d[3])*P.p_m[3];
+    for (int agent = 0; agent < 4; ++agent) {
+      const double q_theta1 = q(agent + 8);
+      const double t0 = std::sin(q_theta1);
+      const double t1 = P.p_d[agent]*P.p_m[agent]*t0;
+      const double t2 = std::cos(q_theta1);
+      const double t3 = P.p_d[agent]*P.p_m[agent]*t2;
+      M(2 * agent, 2 * agent) = P.p_m[agent];
+      M(2 * agent, agent + 8) = -t1;
+      M(2 * agent + 1, 2 * agent + 1) = P.p_m[agent];
+      M(2 * agent + 1, agent + 8) = t3;
+      M(agent + 8, 2 * agent) = -t1;
+      M(agent + 8, 2 * agent + 1) = t3;
+      M(agent + 8, agent + 8) = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+    }
   }
 
   // C(r, q̇) from the Christoffel symbols (Ṁ − 2C skew).
   static void coriolis([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                        [[maybe_unused]] const Vec<n>& dq, Mat<n, n>& C) noexcept {
-    const double q_theta1 = q(8);
-    const double q_theta2 = q(9);
-    const double q_theta3 = q(10);
-    const double q_theta4 = q(11);
-    const double dq_dtheta1 = dq(8);
-    const double dq_dtheta2 = dq(9);
-    const double dq_dtheta3 = dq(10);
-    const double dq_dtheta4 = dq(11);
-    const double t0 = std::cos(q_theta1);
-    const double t1 = std::sin(q_theta1);
-    const double t2 = std::cos(q_theta2);
-    const double t3 = std::sin(q_theta2);
-    const double t4 = std::cos(q_theta3);
-    const double t5 = std::sin(q_theta3);
-    const double t6 = std::cos(q_theta4);
-    const double t7 = std::sin(q_theta4);
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
     C.setZero();
-    C(0, 8) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t0;
-    C(1, 8) = -P.p_d[0]*dq_dtheta1*P.p_m[0]*t1;
-    C(2, 9) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t2;
-    C(3, 9) = -P.p_d[1]*dq_dtheta2*P.p_m[1]*t3;
-    C(4, 10) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t4;
-    C(5, 10) = -P.p_d[2]*dq_dtheta3*P.p_m[2]*t5;
-    C(6, 11) = -P.p_d[3]*dq_dtheta4*P.p_m[3]*t6;
-    C(7, 11) = -P.p_d[3]*dq_dtheta4*P.p_m[3]*t7;
+    for (int agent = 0; agent < 4; ++agent) {
+      const double q_theta1 = q(agent + 8);
+      const double dq_dtheta1 = dq(agent + 8);
+      const double t0 = std::cos(q_theta1);
+      const double t1 = std::sin(q_theta1);
+      C(2 * agent, agent + 8) = -P.p_d[agent]*dq_dtheta1*P.p_m[agent]*t0;
+      C(2 * agent + 1, agent + 8) = -P.p_d[agent]*dq_dtheta1*P.p_m[agent]*t1;
+    }
   }
 
   // As(r) of eq. (3): the constraint is As(r) ṡ = 0.
@@ -315,11 +269,8 @@ struct Model {
       k.Ds.values[2 * agent + 1] = t1;
       k.S.values[2 * agent] = t0;
       k.S.values[2 * agent + 1] = t1;
+      k.S.values[agent + 8] = 1.0;
     }
-    k.S.values[8] = 1.0;
-    k.S.values[9] = 1.0;
-    k.S.values[10] = 1.0;
-    k.S.values[11] = 1.0;
   }
 
   // Hs, Hr, Qs, Qsr, Qrs, Qr of eq. (11) at (r, q̇).
@@ -348,6 +299,7 @@ struct Model {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t1 = 1.0/P.p_rw;
+    const double t6 = P.p_c*t1;
     tau0.setZero();
     dV.setZero();
     f0.setZero();
@@ -375,37 +327,14 @@ struct Model {
       k.Ds.values[2 * agent + 1] = t3;
       k.S.values[2 * agent] = t0;
       k.S.values[2 * agent + 1] = t3;
+      k.S.values[agent + 8] = 1.0;
+      B.values[2 * agent + 16] = t6;
+      B.values[2 * agent + 17] = -t6;
+      StB.values[2 * agent] = t1;
+      StB.values[2 * agent + 1] = t1;
+      StB.values[2 * agent + 8] = t6;
+      StB.values[2 * agent + 9] = -t6;
     }
-    const double e0 = 1.0/P.p_rw;
-    const double e1 = P.p_c*e0;
-    k.S.values[8] = 1.0;
-    k.S.values[9] = 1.0;
-    k.S.values[10] = 1.0;
-    k.S.values[11] = 1.0;
-    B.values[16] = e1;
-    B.values[17] = -e1;
-    B.values[18] = e1;
-    B.values[19] = -e1;
-    B.values[20] = e1;
-    B.values[21] = -e1;
-    B.values[22] = e1;
-    B.values[23] = -e1;
-    StB.values[0] = e0;
-    StB.values[1] = e0;
-    StB.values[2] = e0;
-    StB.values[3] = e0;
-    StB.values[4] = e0;
-    StB.values[5] = e0;
-    StB.values[6] = e0;
-    StB.values[7] = e0;
-    StB.values[8] = e1;
-    StB.values[9] = -e1;
-    StB.values[10] = e1;
-    StB.values[11] = -e1;
-    StB.values[12] = e1;
-    StB.values[13] = -e1;
-    StB.values[14] = e1;
-    StB.values[15] = -e1;
   }
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
@@ -490,6 +419,7 @@ struct Model {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t1 = 1.0/P.p_rw;
+    const double t5 = P.p_c*t1;
     tau0.setZero();
     for (int agent = 0; agent < 4; ++agent) {
       const double q_theta1 = q(agent + 8);
@@ -501,16 +431,9 @@ struct Model {
       B.values[4 * agent + 1] = t2;
       B.values[4 * agent + 2] = t4;
       B.values[4 * agent + 3] = t4;
+      B.values[2 * agent + 16] = t5;
+      B.values[2 * agent + 17] = -t5;
     }
-    const double e0 = P.p_c/P.p_rw;
-    B.values[16] = e0;
-    B.values[17] = -e0;
-    B.values[18] = e0;
-    B.values[19] = -e0;
-    B.values[20] = e0;
-    B.values[21] = -e0;
-    B.values[22] = e0;
-    B.values[23] = -e0;
   }
 
   // The allocation of eq. (12) solved symbolically, block by block of SᵀB (emit/allocation.hpp):
@@ -525,6 +448,7 @@ struct Model {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t1 = 1.0/P.p_c;
+    const double t2 = 1.0/(P.p_rw*P.p_rw);
     u.setZero();
     for (int agent = 0; agent < 4; ++agent) {
       const double rhs0 = rhs(agent);
@@ -532,18 +456,9 @@ struct Model {
       const double t0 = P.p_c*rhs0;
       u(2 * agent) = (1.0/2.0)*(rhs4 + t0)*P.p_rw*t1;
       u(2 * agent + 1) = -((1.0/2.0)*(rhs4 - t0)*P.p_rw*t1);
+      det(agent) = -2.0*P.p_c*t2;
+      bound(agent) = 2.0*std::sqrt((P.p_c*P.p_c)*t2)*std::sqrt(t2);
     }
-    const double e0 = 1.0/(P.p_rw*P.p_rw);
-    const double e1 = 2.0*P.p_c*e0;
-    const double e2 = 2.0*std::sqrt((P.p_c*P.p_c)*e0)*std::sqrt(e0);
-    det(0) = -e1;
-    bound(0) = e2;
-    det(1) = -e1;
-    bound(1) = e2;
-    det(2) = -e1;
-    bound(2) = e2;
-    det(3) = -e1;
-    bound(3) = e2;
   }
 
   // ∂V/∂q of the potential energy.

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <regex>
 #include <set>
-#include <tuple>
 #include <vector>
 
 #include "symbolic/simplify.hpp"
@@ -14,33 +13,60 @@ namespace pcdgen {
 namespace {
 
 using GiNaC::ex;
+using Index = std::vector<long>;
 
-// `base(index)` or `base[index]`, such as q(3), k.S.values[5], P.p_m[2].
+// `base(i)`, `base(i, j)` or `base[i]`, such as q(3), M(2, 5), k.S.values[5], P.p_m[2].
 struct Indexed {
   std::string base;
   char open = '(';
-  long index = 0;
+  Index index;
 };
 
 std::optional<Indexed> parse_indexed(const std::string& text) {
-  static const std::regex form(R"(^([A-Za-z_][A-Za-z0-9_.]*)([\(\[])([0-9]+)[\)\]]$)");
+  static const std::regex form(R"(^([A-Za-z_][A-Za-z0-9_.]*)(\(([0-9]+)(, ([0-9]+))?\)|\[([0-9]+)\])$)");
   std::smatch m;
   if (!std::regex_match(text, m, form)) return std::nullopt;
-  if ((m[2] == "(") != (text.back() == ')')) return std::nullopt;
-  return Indexed{m[1], m[2].str()[0], std::stol(m[3])};
+  if (m[6].matched) return Indexed{m[1], '[', {std::stol(m[6])}};
+  Index index{std::stol(m[3])};
+  if (m[5].matched) index.push_back(std::stol(m[5]));
+  return Indexed{m[1], '(', index};
 }
 
-// base(first + stride·agent), written as a C++ index expression over the loop variable.
-std::string at_agent(const Indexed& first, long stride) {
-  const std::string term = stride == 1 ? "agent" : fmt::format("{} * agent", stride);
-  const std::string index = first.index == 0 ? term : fmt::format("{} + {}", term, first.index);
-  return fmt::format("{}{}{}{}", first.base, first.open, index, first.open == '(' ? ')' : ']');
+// base(first + stride·agent, ...), each index a C++ expression over the loop variable.
+std::string at_agent(const std::string& base, char open, const Index& first, const Index& stride) {
+  std::vector<std::string> parts;
+  for (std::size_t c = 0; c < first.size(); ++c) {
+    const std::string term = stride[c] == 0 ? "" : stride[c] == 1 ? "agent" : fmt::format("{} * agent", stride[c]);
+    parts.push_back(term.empty()    ? std::to_string(first[c])
+                    : first[c] == 0 ? term
+                                    : fmt::format("{} + {}", term, first[c]));
+  }
+  return fmt::format("{}{}{}{}", base, open, fmt::join(parts, ", "), open == '(' ? ')' : ']');
 }
 
-// Items of one agent grouped by base and sorted by index: item j of group `base` is the agent's
-// j-th entry of that array. Two agents correspond when their groups have the same bases and sizes.
+// The stride when index(k) = index(0) + stride·k for k = 0 … N − 1, with stride ≥ 0 and not zero
+// (so the N indices are distinct); nothing otherwise.
+std::optional<Index> affine_stride(const std::vector<Index>& at) {
+  if (at.size() < 2) return std::nullopt;
+  Index stride(at[0].size());
+  bool moves = false;
+  for (std::size_t c = 0; c < stride.size(); ++c) {
+    stride[c] = at[1][c] - at[0][c];
+    if (stride[c] < 0) return std::nullopt;
+    moves = moves || stride[c] > 0;
+  }
+  if (!moves) return std::nullopt;
+  for (std::size_t k = 2; k < at.size(); ++k)
+    for (std::size_t c = 0; c < stride.size(); ++c)
+      if (at[k][c] != at[0][c] + stride[c] * static_cast<long>(k)) return std::nullopt;
+  return stride;
+}
+
+// Items of one agent by array, sorted by index: item j of an array is the agent's j-th entry of
+// it. Two agents correspond when they have the same arrays with as many entries each.
+using Key = std::pair<std::string, char>;
 template <class Item>
-using Groups = std::map<std::pair<std::string, char>, std::vector<std::pair<long, Item>>>;
+using Groups = std::map<Key, std::vector<std::pair<Index, Item>>>;
 
 template <class Item>
 bool same_shape(const Groups<Item>& a, const Groups<Item>& b) {
@@ -50,22 +76,17 @@ bool same_shape(const Groups<Item>& a, const Groups<Item>& b) {
   return true;
 }
 
-// The stride of entry j of every group across agents: index(k) = index(0) + stride·k for every k,
-// stride > 0; false if some entry is not affine in k.
+// The stride of entry j of every array across the agents; false if some entry is not affine.
 template <class Item>
-bool affine_strides(const std::vector<Groups<Item>>& per_agent,
-                    std::map<std::pair<std::string, char>, std::vector<long>>& strides) {
-  const int agents = static_cast<int>(per_agent.size());
-  for (const auto& [key, first] : per_agent[0]) {
-    std::vector<long>& s = strides[key];
+bool affine_strides(const std::vector<Groups<Item>>& per_agent, std::map<Key, std::vector<Index>>& strides) {
+  for (const auto& [key, first] : per_agent[0])
     for (std::size_t j = 0; j < first.size(); ++j) {
-      const long stride = per_agent[1].at(key)[j].first - first[j].first;
-      if (stride <= 0) return false;
-      for (int k = 2; k < agents; ++k)
-        if (per_agent[k].at(key)[j].first != first[j].first + stride * k) return false;
-      s.push_back(stride);
+      std::vector<Index> at;
+      for (const auto& groups : per_agent) at.push_back(groups.at(key)[j].first);
+      const auto stride = affine_stride(at);
+      if (!stride) return false;
+      strides[key].push_back(*stride);
     }
-  }
   return true;
 }
 
@@ -82,6 +103,13 @@ bool equal_exactly(const ex& a, const ex& b) {
   const ex difference = a - b;
   return difference.is_zero() || is_zero_exactly(difference);
 }
+
+struct KeyValueLess {
+  bool operator()(const std::pair<Key, ex>& a, const std::pair<Key, ex>& b) const {
+    if (a.first != b.first) return a.first < b.first;
+    return GiNaC::ex_is_less()(a.second, b.second);
+  }
+};
 
 }  // namespace
 
@@ -101,8 +129,12 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
     if (!add_symbol(in.symbol, in.source)) return std::nullopt;
   for (const auto& [symbol, name] : body.fixed_names)
     if (!add_symbol(symbol, name)) return std::nullopt;
-  // The outputs of exactly one agent, by agent; the rest (no agent, or a coupling of several).
+  // The outputs of exactly one agent, by agent; those of no agent, by array and value; the rest
+  // (couplings of several agents).
   std::vector<Groups<ex>> outputs(agents);
+  // In the order of first appearance: GiNaC's order of expressions changes from run to run.
+  std::vector<std::pair<std::pair<Key, ex>, std::vector<Index>>> repeated;
+  std::map<std::pair<Key, ex>, std::size_t, KeyValueLess> repeated_at;
   FunctionBody rest = body;
   rest.outputs.clear();
   rest.zero_first.clear();
@@ -114,7 +146,12 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
     if (!where) return std::nullopt;  // e.g. `return`: one value, nothing to run per agent
     if (involved.size() == 1)
       outputs[*involved.begin()][{where->base, where->open}].emplace_back(where->index, o.value);
-    else
+    else if (involved.empty()) {
+      const std::pair<Key, ex> key_value{{where->base, where->open}, o.value};
+      const auto [at, inserted] = repeated_at.emplace(key_value, repeated.size());
+      if (inserted) repeated.push_back({key_value, {}});
+      repeated[at->second].second.push_back(where->index);
+    } else
       rest.outputs.push_back(o);
   }
   for (auto* per_agent : {&symbols, &outputs})
@@ -124,7 +161,7 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   if (outputs[0].empty()) return std::nullopt;
   for (int k = 1; k < agents; ++k)
     if (!same_shape(symbols[0], symbols[k]) || !same_shape(outputs[0], outputs[k])) return std::nullopt;
-  std::map<std::pair<std::string, char>, std::vector<long>> symbol_strides, output_strides;
+  std::map<Key, std::vector<Index>> symbol_strides, output_strides;
   if (!affine_strides(symbols, symbol_strides) || !affine_strides(outputs, output_strides)) return std::nullopt;
   // The proof: agent k's outputs are agent 1's with agent 1's symbols replaced by agent k's.
   for (int k = 1; k < agents; ++k) {
@@ -142,7 +179,7 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   std::map<ex, std::string, GiNaC::ex_is_less> source_at;
   for (const auto& [key, first] : symbols[0])
     for (std::size_t j = 0; j < first.size(); ++j)
-      source_at[first[j].second] = at_agent({key.first, key.second, first[j].first}, symbol_strides.at(key)[j]);
+      source_at[first[j].second] = at_agent(key.first, key.second, first[j].first, symbol_strides.at(key)[j]);
   std::vector<InputBinding> inputs;
   for (const auto& in : body.inputs) {
     const auto it = agent_of.find(in.symbol);
@@ -161,7 +198,29 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   for (const auto& [key, first] : outputs[0])
     for (std::size_t j = 0; j < first.size(); ++j)
       loop.outputs.push_back(
-          {at_agent({key.first, key.second, first[j].first}, output_strides.at(key)[j]), first[j].second});
+          {at_agent(key.first, key.second, first[j].first, output_strides.at(key)[j]), first[j].second});
+  // A value of no agent written c·N times (SᵀB's 1/rw, S's ones) goes into the loop when its
+  // sorted indices form c runs affine in the agent (entries j, j + c, j + 2c, ...).
+  const auto N = static_cast<std::size_t>(agents);
+  for (const auto& [key_value, indices] : repeated) {
+    const auto& [key, value] = key_value;
+    std::vector<Index> sorted = indices;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t runs = sorted.size() % N == 0 ? sorted.size() / N : 0;
+    std::vector<std::pair<Index, Index>> found;  // (first, stride) of each run
+    for (std::size_t j = 0; j < runs; ++j) {
+      std::vector<Index> at;
+      for (std::size_t k = 0; k < N; ++k) at.push_back(sorted[j + runs * k]);
+      if (const auto stride = affine_stride(at)) found.emplace_back(at[0], *stride);
+    }
+    if (runs > 0 && found.size() == runs) {
+      for (const auto& [first, stride] : found)
+        loop.outputs.push_back({at_agent(key.first, key.second, first, stride), value});
+    } else {
+      for (const auto& index : indices)
+        rest.outputs.push_back({at_agent(key.first, key.second, index, Index(index.size(), 0)), value});
+    }
+  }
   std::string code =
       body.indent +
       "// Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand\n" +
