@@ -94,6 +94,25 @@ struct PatternMatrix {
 // the dense product's order.
 inline constexpr std::size_t unrolled_pattern_limit = 64;
 
+// Where each row's entries start in a row-major pattern (entry k of row i: starts[i] <= k <
+// starts[i + 1]), for the loops below: a row's sum stays in a register, not in y.
+template <int R, const auto& Pattern>
+inline constexpr std::array<std::size_t, R + 1> pattern_row_starts = [] {
+  std::array<std::size_t, R + 1> starts{};
+  for (std::size_t k = 0; k < Pattern.size(); ++k) ++starts[static_cast<std::size_t>(Pattern[k].row) + 1];
+  for (std::size_t i = 0; i < static_cast<std::size_t>(R); ++i) starts[i + 1] += starts[i];
+  return starts;
+}();
+
+template <const auto& Pattern>
+constexpr bool row_major() noexcept {
+  for (std::size_t k = 1; k < Pattern.size(); ++k)
+    if (Pattern[k].row < Pattern[k - 1].row ||
+        (Pattern[k].row == Pattern[k - 1].row && Pattern[k].col <= Pattern[k - 1].col))
+      return false;
+  return true;
+}
+
 // y += Sign · A x (Sign = ±1): a term of a sum, without a temporary per product.
 template <int Sign, int R, int C, const auto& Pattern, class X, class Y>
 void pattern_times_add(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
@@ -104,15 +123,34 @@ void pattern_times_add(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y)
     };
     accumulate(std::make_index_sequence<Pattern.size()>{});
   } else {
-    for (std::size_t k = 0; k < Pattern.size(); ++k) y(Pattern[k].row) += Sign * a.values[k] * x(Pattern[k].col);
+    static_assert(row_major<Pattern>(), "the generator writes patterns row-major");
+    constexpr auto& starts = pattern_row_starts<R, Pattern>;
+    for (int i = 0; i < R; ++i) {
+      const auto row = static_cast<std::size_t>(i);
+      if (starts[row] == starts[row + 1]) continue;
+      double sum = y(i);  // the same order of additions as y(i) += ... entry by entry
+      for (std::size_t k = starts[row]; k < starts[row + 1]; ++k) sum += Sign * a.values[k] * x(Pattern[k].col);
+      y(i) = sum;
+    }
   }
 }
 
 // y = A x.
 template <int R, int C, const auto& Pattern, class X, class Y>
 void pattern_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
-  y.setZero();
-  pattern_times_add<1>(a, x, y);
+  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+    y.setZero();
+    pattern_times_add<1>(a, x, y);
+  } else {
+    static_assert(row_major<Pattern>(), "the generator writes patterns row-major");
+    constexpr auto& starts = pattern_row_starts<R, Pattern>;
+    for (int i = 0; i < R; ++i) {
+      const auto row = static_cast<std::size_t>(i);
+      double sum = 0;
+      for (std::size_t k = starts[row]; k < starts[row + 1]; ++k) sum += a.values[k] * x(Pattern[k].col);
+      y(i) = sum;
+    }
+  }
 }
 
 // y = Aᵀ x.
