@@ -104,27 +104,11 @@ void control_cancellation(const typename Model::Gains& G, const Vec<Model::n>& q
   pattern_times_add<1>(w.terms.Qr, rdot, ur);
 }
 
-// u solving Sᵀ(B u + τ0 − ∂V/∂q) = [us; ur] (eq. 12): exact when SᵀB is square, least squares
-// otherwise. Known forces (τ0, the potential) are compensated, the δ terms of eqs. (19), (24).
-// w holds the terms at q (evaluate_terms).
+// u solving SᵀB u = rhs by the runtime's factorisations, for systems whose SᵀB the generator did
+// not split into small blocks: LU when square, the SVD's least squares otherwise.
 template <class Model>
-unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, const Workspace<Model>& w,
-                  ControlOutput<Model>& out) noexcept {
-  Vec<Model::nv> rhs;
-  rhs.template head<Model::nu>() = out.us;
-  rhs.template tail<Model::nr>() = out.ur;
-  rhs -= w.f0;  // Sᵀ(τ0 − ∂V/∂q)
-  if constexpr (Model::allocation_by_blocks) {
-    // Generated block inverses: the singularity test is |det| against the Hadamard bound.
-    Vec<Model::allocation_blocks> det, bound;
-    Model::allocation_solve(P, q, rhs, out.u, det, bound);
-    for (int k = 0; k < Model::allocation_blocks; ++k)
-      if (!(std::abs(det(k)) > 1e-12 * bound(k))) {
-        out.u.setZero();
-        return status_singular_allocation;
-      }
-    return out.u.allFinite() ? status_ok : status_non_finite;
-  }
+unsigned factorised_allocation(const Workspace<Model>& w, const Vec<Model::nv>& rhs,
+                               ControlOutput<Model>& out) noexcept {
   const Mat<Model::nv, Model::ni> StB = w.StB.dense();
   if constexpr (Model::nv == Model::ni) {
     // Square (the usual case: as many inputs as admissible velocities): LU with partial
@@ -147,6 +131,31 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, const
     out.u = svd.solve(rhs);
   }
   return out.u.allFinite() ? status_ok : status_non_finite;
+}
+
+// u solving Sᵀ(B u + τ0 − ∂V/∂q) = [us; ur] (eq. 12): exact when SᵀB is square, least squares
+// otherwise. Known forces (τ0, the potential) are compensated, the δ terms of eqs. (19), (24).
+// w holds the terms at q (evaluate_terms).
+template <class Model>
+unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, const Workspace<Model>& w,
+                  ControlOutput<Model>& out) noexcept {
+  Vec<Model::nv> rhs;
+  rhs.template head<Model::nu>() = out.us;
+  rhs.template tail<Model::nr>() = out.ur;
+  rhs -= w.f0;  // Sᵀ(τ0 − ∂V/∂q)
+  if constexpr (Model::allocation_by_blocks) {
+    // Generated block inverses: the singularity test is |det| against the Hadamard bound.
+    Vec<Model::allocation_blocks> det, bound;
+    Model::allocation_solve(P, q, rhs, out.u, det, bound);
+    for (int k = 0; k < Model::allocation_blocks; ++k)
+      if (!(std::abs(det(k)) > 1e-12 * bound(k))) {
+        out.u.setZero();
+        return status_singular_allocation;
+      }
+    return out.u.allFinite() ? status_ok : status_non_finite;
+  } else {
+    return factorised_allocation<Model>(w, rhs, out);  // not instantiated for block inverses
+  }
 }
 
 }  // namespace pcdgen
