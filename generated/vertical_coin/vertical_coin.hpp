@@ -270,9 +270,10 @@ struct Model {
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
   // Hs and Hr diagonal with nonzero pivots (proved at generation): diagonal_dynamics() gives
-  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body, with
-  // the checks for the runtime's status (pivots, finite values), and diagonal_dynamics_projected() the same for
-  // given projected controls Sᵀτ = [us; ur] (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
+  // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body,
+  // making the runtime's status checks (pivots, finite values) as it writes each value, and
+  // diagonal_dynamics_projected() the same for given projected controls Sᵀτ = [us; ur]
+  // (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
   // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the
   // runtime solves for v̇ (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
