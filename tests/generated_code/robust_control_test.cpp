@@ -64,6 +64,19 @@ Vec<Model::nu> qsr_times_rdot(const typename Model::Params& P, const pcdgen::Sta
   return out;
 }
 
+// fn(x, θ, regressor at P and x) at `trials` random states and parameter sets in the bounds.
+template <class Model, class Fn>
+void at_random_samples(unsigned seed, int trials, const typename Model::Params& P, Fn fn) {
+  std::mt19937 rng(seed);
+  for (int trial = 0; trial < trials; ++trial) {
+    const pcdgen::State<Model> x = random_state<Model>(rng);
+    const pcdgen::ThetaVec<Model> theta = random_theta<Model>(rng);
+    pcdgen::Regressor<Model> reg;
+    pcdgen::evaluate_regressor<Model>(P, x.q, x.v, reg);
+    fn(x, theta, reg);
+  }
+}
+
 TEST(Uncertainty, GeneratedStructureOfTheSpecs) {
   EXPECT_TRUE(Formation::uncertainty_available);
   EXPECT_EQ(Formation::uncertain_count, 8);  // m and Ic of each of the four robots
@@ -78,18 +91,13 @@ TEST(Uncertainty, RegressorIsTheExactChangeOfQsrRdot) {
   using Model = Formation;
   const typename Model::Params P{};
   const pcdgen::ThetaVec<Model> theta0 = pcdgen::uncertain_values<Model>(P);
-  std::mt19937 rng(11);
   double worst = 0;
-  for (int trial = 0; trial < 50; ++trial) {
-    const pcdgen::State<Model> x = random_state<Model>(rng);
-    const pcdgen::ThetaVec<Model> theta = random_theta<Model>(rng);
+  at_random_samples<Model>(11, 50, P, [&](const auto& x, const auto& theta, const auto& reg) {
     const Vec<Model::nu> exact = qsr_times_rdot<Model>(parameters_at<Model>(P, theta), x) - qsr_times_rdot<Model>(P, x);
-    pcdgen::Regressor<Model> reg;
-    pcdgen::evaluate_regressor<Model>(P, x.q, x.v, reg);
     const Vec<Model::nu> affine = reg.Y * (theta - theta0);
     worst = std::max(worst, (exact - affine).norm() / std::max(1.0, exact.norm()));
     EXPECT_GT(exact.norm(), 1e-6);  // the check is not vacuous: Qsr ṙ does change with θ
-  }
+  });
   EXPECT_LT(worst, 1e-12);
 }
 
@@ -97,23 +105,18 @@ TEST(Uncertainty, SlidingGainBoundsTheLargestSingularValueOfTheQsrError) {
   using Model = Formation;
   const typename Model::Params P{};
   const pcdgen::ThetaVec<Model> theta0 = pcdgen::uncertain_values<Model>(P);
-  std::mt19937 rng(12);
   double tightest = 0;
-  for (int trial = 0; trial < 50; ++trial) {
-    const pcdgen::State<Model> x = random_state<Model>(rng);
-    const pcdgen::ThetaVec<Model> theta = random_theta<Model>(rng);
+  at_random_samples<Model>(12, 50, P, [&](const auto& x, const auto& theta, const auto& reg) {
     auto w_true = std::make_unique<pcdgen::Workspace<Model>>(),
          w_nominal = std::make_unique<pcdgen::Workspace<Model>>();
     pcdgen::evaluate_terms<Model>(parameters_at<Model>(P, theta), x.q, x.v, *w_true);
     pcdgen::evaluate_terms<Model>(P, x.q, x.v, *w_nominal);
     const pcdgen::Mat<Model::nu, Model::nr> error = w_true->terms.Qsr.dense() - w_nominal->terms.Qsr.dense();
     const double sigma_max = Eigen::JacobiSVD<pcdgen::Mat<Model::nu, Model::nr>>(error).singularValues()(0);
-    pcdgen::Regressor<Model> reg;
-    pcdgen::evaluate_regressor<Model>(P, x.q, x.v, reg);
     const double eta = pcdgen::sliding_gain_bound<Model>(reg, theta0);
     EXPECT_LE(sigma_max, eta * (1 + 1e-12));
     tightest = std::max(tightest, sigma_max / eta);
-  }
+  });
   EXPECT_GT(tightest, 0.1);  // a bound, not an arbitrary large number
 }
 
