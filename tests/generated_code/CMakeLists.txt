@@ -129,3 +129,27 @@ target_include_directories(simulation_faults_test PRIVATE ${PROJECT_SOURCE_DIR}/
 target_link_libraries(simulation_faults_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(simulation_faults_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(simulation_faults_test DISCOVERY_TIMEOUT 60)
+
+if(PCDGEN_ALL_GENERATED_CODE_TESTS)
+# A multi-agent system not in the paper, emitted with agent loops and unrolled (the same spec under
+# another system name): every generated function agrees, and so do closed loops.
+set(agent_loop_dir ${CMAKE_CURRENT_BINARY_DIR}/agent_loop)
+set(agent_loop_spec ${CMAKE_CURRENT_SOURCE_DIR}/specs/agent_loop/coins3.yaml)
+file(READ ${agent_loop_spec} agent_loop_text)
+string(REPLACE "system: coins3" "system: coins3_unrolled" agent_loop_text "${agent_loop_text}")
+file(WRITE ${agent_loop_dir}/coins3_unrolled.yaml "${agent_loop_text}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${agent_loop_spec})
+add_custom_command(OUTPUT ${agent_loop_dir}/coins3/coins3.hpp ${agent_loop_dir}/coins3_unrolled/coins3_unrolled.hpp
+  COMMAND $<TARGET_FILE:pcdgen> generate ${agent_loop_spec} -o ${agent_loop_dir} --quiet
+  COMMAND $<TARGET_FILE:pcdgen> generate ${agent_loop_dir}/coins3_unrolled.yaml -o ${agent_loop_dir} --unrolled-agents --quiet
+  DEPENDS pcdgen ${agent_loop_spec} ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
+add_executable(agent_loop_equivalence_test agent_loop_equivalence_test.cpp
+               ${agent_loop_dir}/coins3/coins3.hpp ${agent_loop_dir}/coins3_unrolled/coins3_unrolled.hpp)
+target_include_directories(agent_loop_equivalence_test PRIVATE ${agent_loop_dir})
+target_link_libraries(agent_loop_equivalence_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(agent_loop_equivalence_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+target_compile_definitions(agent_loop_equivalence_test PRIVATE
+  PCDGEN_LOOP_HEADER="${agent_loop_dir}/coins3/coins3.hpp"
+  PCDGEN_UNROLLED_HEADER="${agent_loop_dir}/coins3_unrolled/coins3_unrolled.hpp")
+gtest_discover_tests(agent_loop_equivalence_test DISCOVERY_TIMEOUT 60)
+endif()
