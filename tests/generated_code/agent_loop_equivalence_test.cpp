@@ -58,8 +58,10 @@ TEST(AgentLoopEquivalence, EveryFunctionAgreesAtRandomStates) {
   const Unrolled::Params Pu;
   const Loop::Gains G;
   const Unrolled::Gains Gu;
+  Loop::Params by_index = P;
+  Unrolled::Params by_index_u = Pu;
   for (int i = 0; i < Loop::parameter_count; ++i)
-    ASSERT_EQ(Loop::parameter(const_cast<Loop::Params&>(P), i), Unrolled::parameter(const_cast<Unrolled::Params&>(Pu), i));
+    ASSERT_EQ(Loop::parameter(by_index, i), Unrolled::parameter(by_index_u, i));
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-2.0, 2.0);
   for (int trial = 0; trial < 50; ++trial) {
