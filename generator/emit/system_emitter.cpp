@@ -42,7 +42,7 @@ struct Names {
   // Stacked agents (Sec. V-C), 0 without: the agent of each coordinate, admissible velocity and
   // input, so that bodies can be emitted as one agent's terms in a loop (emit/agent_loop.hpp).
   int agents = 0;
-  std::size_t shape_count = 0;  // nr
+  std::size_t ur_offset = 0;  // ur(i) is v(nu + i)
   std::vector<int> coordinate_agent, velocity_agent, input_agent;
   AgentOf parameter_agent;
 
@@ -63,7 +63,7 @@ struct Names {
 
   void set_agents(const Model& model, const Decomposition& d) {
     agents = model.agent_count;
-    shape_count = model.nr();
+    ur_offset = d.S.cols() - model.nr();
     const unsigned N = static_cast<unsigned>(agents), ns = model.ns() / N, nr = model.nr() / N;
     for (unsigned i = 0; i < model.n(); ++i)
       coordinate_agent.push_back(static_cast<int>(i < model.ns() ? i / ns : (i - model.ns()) / nr));
@@ -90,7 +90,7 @@ struct Names {
       if (!std::regex_match(in.source, m, source)) continue;
       std::size_t i = std::stoul(m[2]);
       const std::string kind = m[1];
-      if (kind == "ur") i += velocity_agent.size() - shape_count;  // ur(i) is v(nu + i)
+      if (kind == "ur") i += ur_offset;
       const std::vector<int>& of = kind == "q" || kind == "dq" ? coordinate_agent
                                    : kind == "u"               ? input_agent
                                                                : velocity_agent;

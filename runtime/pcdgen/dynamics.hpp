@@ -23,8 +23,11 @@ struct Workspace {
 inline constexpr double singular_tolerance = 1e-10;
 
 // The singularity test of a diagonal Hs or Hr: every pivot above singular_tolerance times
-// max(1, the largest |pivot|). A NaN pivot fails it. Vectorised reductions: it runs at every
-// evaluation of the dynamics.
+// `largest`, max(1, the largest |pivot|), i.e. the smallest pivot above it. A NaN fails it.
+inline bool pivots_regular(double smallest, double largest) noexcept { return smallest > singular_tolerance * largest; }
+
+// The same test over stored pivots. Vectorised reductions: it runs at every evaluation of the
+// dynamics.
 template <class Pivots>
 bool pivots_regular(const Eigen::MatrixBase<Pivots>& pivots) noexcept {
   if (pivots.size() == 0) return true;
@@ -119,11 +122,11 @@ unsigned diagonal_dynamics_status(const DiagonalDynamicsCheck& check, Vec<Model:
   constexpr int nu = Model::nu, nr = Model::nr;
   unsigned status = status_ok;
   bool dv_finite = check.dv_finite;
-  if (!(check.hs_smallest > singular_tolerance * check.hs_largest)) {
+  if (!pivots_regular(check.hs_smallest, check.hs_largest)) {
     dv.template head<nu>().setZero();
     status |= status_singular_inertia;
   }
-  if (!(check.hr_smallest > singular_tolerance * check.hr_largest)) {
+  if (!pivots_regular(check.hr_smallest, check.hr_largest)) {
     dv.template tail<nr>().setZero();
     status |= status_singular_inertia;
   }
