@@ -450,6 +450,8 @@ struct Model {
     // for agent k's.
     const double t1 = 1.0/P.p_c;
     const double t2 = 1.0/(P.p_rw*P.p_rw);
+    const double t3 = -2.0*P.p_c*t2;
+    const double t4 = 2.0*std::sqrt((P.p_c*P.p_c)*t2)*std::sqrt(t2);
     u.setZero();
     for (int agent = 0; agent < 4; ++agent) {
       const double rhs0 = rhs(agent);
@@ -457,8 +459,8 @@ struct Model {
       const double t0 = P.p_c*rhs0;
       u(2 * agent) = (1.0/2.0)*(rhs4 + t0)*P.p_rw*t1;
       u(2 * agent + 1) = -((1.0/2.0)*(rhs4 - t0)*P.p_rw*t1);
-      det(agent) = -2.0*P.p_c*t2;
-      bound(agent) = 2.0*std::sqrt((P.p_c*P.p_c)*t2)*std::sqrt(t2);
+      det(agent) = t3;
+      bound(agent) = t4;
     }
   }
 

@@ -36,10 +36,33 @@ std::string FunctionBody::render() const {
     return at + "const double " + names[cse.temporaries[i].name] + " = " +
            cpp_expression(cse.temporaries[i].value, names) + ";\n";
   };
+  // An output of the loop whose value varies with nothing in it (a determinant's bound of the
+  // parameters alone, written once per agent) is computed once, before the loop, into a
+  // temporary numbered after the CSE's. A number, a name or a multiple of one is written as it is.
+  const auto trivial = [](const GiNaC::ex& value) {
+    const auto atom = [](const GiNaC::ex& e) {
+      return GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::symbol>(e);
+    };
+    return atom(value) ||
+           (GiNaC::is_a<GiNaC::mul>(value) && value.nops() == 2 && atom(value.op(0)) && atom(value.op(1)));
+  };
+  std::vector<std::string> hoisted(outputs.size());
   std::string code;
   if (!loop.empty()) {
     for (std::size_t i = 0; i < cse.temporaries.size(); ++i)
       if (!inside[i]) code += temporary(i, indent);
+    std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> hoisted_as;
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+      const GiNaC::ex& value = cse.outputs[i];
+      if (trivial(value)) continue;
+      bool v = false;
+      for (const auto& s : varying) v = v || value.has(s);
+      if (v) continue;
+      const auto [at, inserted] =
+          hoisted_as.emplace(value, temporary_prefix + std::to_string(cse.temporaries.size() + hoisted_as.size()));
+      if (inserted) code += indent + "const double " + at->second + " = " + cpp_expression(value, names) + ";\n";
+      hoisted[i] = at->second;
+    }
     for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
     code += indent + loop + " {\n";
   }
@@ -53,7 +76,7 @@ std::string FunctionBody::render() const {
   if (loop.empty())
     for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
   for (std::size_t i = 0; i < outputs.size(); ++i) {
-    const std::string value = cpp_expression(cse.outputs[i], names);
+    const std::string value = hoisted[i].empty() ? cpp_expression(cse.outputs[i], names) : hoisted[i];
     if (outputs[i].target == "return")
       code += at + "return " + value + ";\n";
     else

@@ -26,18 +26,18 @@ inline constexpr double singular_tolerance = 1e-10;
 // `largest`, max(1, the largest |pivot|), i.e. the smallest pivot above it. A NaN fails it.
 inline bool pivots_regular(double smallest, double largest) noexcept { return smallest > singular_tolerance * largest; }
 
-// The same test over stored pivots. Vectorised reductions: it runs at every evaluation of the
-// dynamics.
+// The same test over stored pivots, as Eigen's vectorised reductions: it runs at every evaluation
+// of the dynamics from stored terms.
 template <class Pivots>
 bool pivots_regular(const Eigen::MatrixBase<Pivots>& pivots) noexcept {
   if (pivots.size() == 0) return true;
   const double largest = std::max(1.0, pivots.cwiseAbs().maxCoeff());
-  return (pivots.array() > singular_tolerance * largest).all();
+  return (pivots.array() > singular_tolerance * largest).all();  // false for a NaN
 }
 
 // H x = f for the symmetric positive definite Hs or Hr, stored by its pattern.
-template <int N, bool Diagonal, const auto& Pattern, class X>
-unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, X&& x) noexcept {
+template <int N, bool Diagonal, const auto& Pattern, class F, class X>
+unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const F& f, X&& x) noexcept {
   if constexpr (N == 0) {
     return status_ok;
   } else if constexpr (Diagonal) {
@@ -46,11 +46,14 @@ unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const Vec<N>& f, X&& x
       x.setZero();
       return status_singular_inertia;
     } else {
-      if (!pivots_regular(Eigen::Map<const Vec<N>>(H.values.data()))) {
+      // Row-major with N entries: entry k is (k, k). Eigen's vectorised reductions and quotient.
+      static_assert(row_major<Pattern>());
+      const Eigen::Map<const Vec<N>> pivots(H.values.data());
+      if (!pivots_regular(pivots)) {
         x.setZero();
         return status_singular_inertia;
       }
-      for (std::size_t k = 0; k < Pattern.size(); ++k) x(Pattern[k].row) = f(Pattern[k].row) / H.values[k];
+      x = f.cwiseQuotient(pivots);
       return x.allFinite() ? status_ok : status_non_finite;
     }
   } else {
@@ -76,15 +79,16 @@ void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, con
   Model::state_terms(P, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV, w.StB, w.f0);
 }
 
-// v̇ from diag(Hs, Hr) v̇ = [us; ur] − Q v, eqs. (9)-(10), with the dynamic terms d at (q, v).
+// v̇ from diag(Hs, Hr) v̇ = f − Q v, eqs. (9)-(10), with the dynamic terms d at (q, v) and the
+// projected forces f = [us; ur] (eq. 12), which it overwrites with f − Q v.
 template <class Model>
-unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const Vec<Model::nr>& ur,
-                       const typename Model::DynamicTerms& d, Vec<Model::nv>& dv) noexcept {
+unsigned accelerations_from(const Vec<Model::nv>& v, Vec<Model::nv>& f, const typename Model::DynamicTerms& d,
+                            Vec<Model::nv>& dv) noexcept {
   constexpr int nu = Model::nu, nr = Model::nr;
   const auto nus = v.template head<nu>();
   const auto rdot = v.template tail<nr>();
-  Vec<nu> fs = us;
-  Vec<nr> fr = ur;
+  auto fs = f.template head<nu>();
+  auto fr = f.template tail<nr>();
   pattern_times_add<-1>(d.Qs, nus, fs);
   pattern_times_add<-1>(d.Qsr, rdot, fs);
   pattern_times_add<-1>(d.Qrs, nus, fr);
@@ -92,6 +96,15 @@ unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const 
   unsigned status = solve_spd<nu, Model::Hs_diagonal>(d.Hs, fs, dv.template head<nu>());
   status |= solve_spd<nr, Model::Hr_diagonal>(d.Hr, fr, dv.template tail<nr>());
   return status;
+}
+
+// v̇ from diag(Hs, Hr) v̇ = [us; ur] − Q v, eqs. (9)-(10), with the dynamic terms d at (q, v).
+template <class Model>
+unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const Vec<Model::nr>& ur,
+                       const typename Model::DynamicTerms& d, Vec<Model::nv>& dv) noexcept {
+  Vec<Model::nv> f;
+  f << us, ur;
+  return accelerations_from<Model>(v, f, d, dv);
 }
 
 // The status of a finished evaluation: q̇ = S v must be finite too (v̇ is checked by the solves).
@@ -110,8 +123,7 @@ unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni
   f = w.f0;
   pattern_times_add<1>(w.StB, u, f);
   dq = w.dq;
-  return with_finite_velocity(
-      accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w.terms, dv), dq);
+  return with_finite_velocity(accelerations_from<Model>(v, f, w.terms, dv), dq);
 }
 
 // The status of the generated diagonal_dynamics() from the checks its body made: Hs's and Hr's
@@ -152,8 +164,7 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
   } else {
     Vec<Model::nv> f;  // Sᵀτ, eq. (12)
     Model::stage_terms(P, q, v, u, dq, w.terms, f);
-    return with_finite_velocity(
-        accelerations<Model>(v, f.template head<Model::nu>(), f.template tail<Model::nr>(), w.terms, dv), dq);
+    return with_finite_velocity(accelerations_from<Model>(v, f, w.terms, dv), dq);
   }
 }
 

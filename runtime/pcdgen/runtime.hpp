@@ -104,6 +104,51 @@ inline constexpr std::array<std::size_t, R + 1> pattern_row_starts = [] {
   return starts;
 }();
 
+// The number of entries of every row when all R rows have the same (a stacked system's S, B, SᵀB,
+// Qsr: one or two per row), else 0: the loops below then run a row's entries as straight-line code.
+template <int R, const auto& Pattern>
+inline constexpr std::size_t uniform_row_length = [] {
+  constexpr auto& starts = pattern_row_starts<R, Pattern>;
+  for (std::size_t i = 1; i <= static_cast<std::size_t>(R); ++i)
+    if (starts[i] - starts[i - 1] != starts[1]) return std::size_t{0};
+  return starts[1];
+}();
+
+// sum + Σ Sign·a_k x_col(k) over row i's entries, in their order.
+template <int Sign, int R, const auto& Pattern, std::size_t Length, class Values, class X>
+double row_sum(const Values& values, const X& x, int i, double sum) noexcept {
+  if constexpr (Length > 0) {
+    const std::size_t first = static_cast<std::size_t>(i) * Length;
+    [&]<std::size_t... j>(std::index_sequence<j...>) {
+      ((sum += Sign * values[first + j] * x(Pattern[first + j].col)), ...);
+    }
+    (std::make_index_sequence<Length>{});
+  } else {
+    constexpr auto& starts = pattern_row_starts<R, Pattern>;
+    const auto row = static_cast<std::size_t>(i);
+    for (std::size_t k = starts[row]; k < starts[row + 1]; ++k) sum += Sign * values[k] * x(Pattern[k].col);
+  }
+  return sum;
+}
+
+// A pattern's entries column by column (entries[starts[j]] … entries[starts[j + 1] − 1] are
+// column j's, in the pattern's order), for the loop of Aᵀx.
+template <std::size_t Columns, std::size_t Entries>
+struct ColumnOrder {
+  std::array<std::size_t, Columns + 1> starts{};
+  std::array<std::size_t, Entries> entries{};
+};
+
+template <int C, const auto& Pattern>
+inline constexpr ColumnOrder<C, Pattern.size()> pattern_column_order = [] {
+  ColumnOrder<C, Pattern.size()> order;
+  for (std::size_t k = 0; k < Pattern.size(); ++k) ++order.starts[static_cast<std::size_t>(Pattern[k].col) + 1];
+  for (std::size_t j = 0; j < static_cast<std::size_t>(C); ++j) order.starts[j + 1] += order.starts[j];
+  std::array<std::size_t, C + 1> next = order.starts;
+  for (std::size_t k = 0; k < Pattern.size(); ++k) order.entries[next[static_cast<std::size_t>(Pattern[k].col)]++] = k;
+  return order;
+}();
+
 template <const auto& Pattern>
 constexpr bool row_major() noexcept {
   for (std::size_t k = 1; k < Pattern.size(); ++k)
@@ -125,12 +170,12 @@ void pattern_times_add(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y)
   } else {
     static_assert(row_major<Pattern>(), "the generator writes patterns row-major");
     constexpr auto& starts = pattern_row_starts<R, Pattern>;
+    constexpr std::size_t length = uniform_row_length<R, Pattern>;
     for (int i = 0; i < R; ++i) {
       const auto row = static_cast<std::size_t>(i);
-      if (starts[row] == starts[row + 1]) continue;
-      double sum = y(i);  // the same order of additions as y(i) += ... entry by entry
-      for (std::size_t k = starts[row]; k < starts[row + 1]; ++k) sum += Sign * a.values[k] * x(Pattern[k].col);
-      y(i) = sum;
+      if (length == 0 && starts[row] == starts[row + 1]) continue;
+      // The same order of additions as y(i) += ... entry by entry.
+      y(i) = row_sum<Sign, R, Pattern, length>(a.values, x, i, y(i));
     }
   }
 }
@@ -143,27 +188,31 @@ void pattern_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noe
     pattern_times_add<1>(a, x, y);
   } else {
     static_assert(row_major<Pattern>(), "the generator writes patterns row-major");
-    constexpr auto& starts = pattern_row_starts<R, Pattern>;
-    for (int i = 0; i < R; ++i) {
-      const auto row = static_cast<std::size_t>(i);
-      double sum = 0;
-      for (std::size_t k = starts[row]; k < starts[row + 1]; ++k) sum += a.values[k] * x(Pattern[k].col);
-      y(i) = sum;
-    }
+    for (int i = 0; i < R; ++i) y(i) = row_sum<1, R, Pattern, uniform_row_length<R, Pattern>>(a.values, x, i, 0.0);
   }
 }
 
 // y = Aᵀ x.
 template <int R, int C, const auto& Pattern, class X, class Y>
 void pattern_transpose_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
-  y.setZero();
   if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+    y.setZero();
     const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
       ((y(Pattern[k].col) += a.values[k] * x(Pattern[k].row)), ...);
     };
     accumulate(std::make_index_sequence<Pattern.size()>{});
   } else {
-    for (std::size_t k = 0; k < Pattern.size(); ++k) y(Pattern[k].col) += a.values[k] * x(Pattern[k].row);
+    // Column by column, each column's sum in a register, in the order of the entries (the same
+    // additions as a pass over the pattern adding into y).
+    constexpr auto& by_column = pattern_column_order<C, Pattern>;
+    for (std::size_t j = 0; j < static_cast<std::size_t>(C); ++j) {
+      double sum = 0;
+      for (std::size_t e = by_column.starts[j]; e < by_column.starts[j + 1]; ++e) {
+        const std::size_t k = by_column.entries[e];
+        sum += a.values[k] * x(Pattern[k].row);
+      }
+      y(static_cast<int>(j)) = sum;
+    }
   }
 }
 
@@ -177,7 +226,7 @@ struct DiagonalDynamicsCheck {
   bool dq_finite = true, dv_finite = true;
 
   static void scan(double p, double& smallest, double& largest) noexcept {
-    smallest = p < smallest || p != p ? p : smallest;
+    smallest = (p < smallest) | (p != p) ? p : smallest;  // `|`, not `||`: no branch
     largest = std::abs(p) > largest ? std::abs(p) : largest;
   }
   void pivot_s(double p) noexcept { scan(p, hs_smallest, hs_largest); }

@@ -96,6 +96,27 @@ TEST(AgentLoop, CouplingsAndSharedValuesFollowTheLoop) {
   EXPECT_LT(code->find("for (int agent"), code->find("w(0)")) << "couplings come after the loop";
 }
 
+// A value of the parameters alone written for every agent (a block determinant's bound) is
+// computed once, before the loop; a multiple of a name stays in place.
+TEST(AgentLoop, ValuesOfNoAgentAreComputedBeforeTheLoop) {
+  Robots r;
+  r.outputs([&](int k) { return r.v[k] / r.m[k]; });
+  const symbol c("c");
+  r.body.fixed_names[c] = "P.p_c";
+  for (int k = 0; k < Robots::N; ++k) {
+    r.body.outputs.push_back({"bound(" + std::to_string(k) + ")", 2 * sqrt(c)});
+    r.body.outputs.push_back({"det(" + std::to_string(k) + ")", -c});
+  }
+  const auto code = render_over_agents(r.body, r.agent_of, Robots::N);
+  ASSERT_TRUE(code.has_value());
+  const auto loop = code->find("for (int agent");
+  const auto sqrt_at = code->find("std::sqrt(P.p_c)");
+  ASSERT_NE(sqrt_at, std::string::npos) << *code;
+  EXPECT_LT(sqrt_at, loop) << *code;
+  EXPECT_EQ(code->find("std::sqrt", sqrt_at + 1), std::string::npos) << "computed once: " << *code;
+  EXPECT_TRUE(contains(*code, "det(agent) = -P.p_c;")) << *code;
+}
+
 TEST(AgentLoop, ScalarResultsAndSingleSystemsStayUnrolled) {
   Robots r;
   r.outputs([&](int k) { return r.v[k]; });

@@ -68,6 +68,12 @@ target_link_libraries(actuators_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(actuators_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(actuators_test DISCOVERY_TIMEOUT 60)
 
+# The runtime's products by pattern-stored matrices, against entry-by-entry and dense products.
+add_executable(pattern_products_test pattern_products_test.cpp)
+target_link_libraries(pattern_products_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(pattern_products_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+gtest_discover_tests(pattern_products_test DISCOVERY_TIMEOUT 60)
+
 # The runtime's minimum-norm least squares and the supervisor's distances built on it.
 add_executable(least_squares_test least_squares_test.cpp)
 target_include_directories(least_squares_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
