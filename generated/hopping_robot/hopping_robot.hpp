@@ -276,8 +276,6 @@ struct Model {
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
                                 Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;  // Hs's and Hr's diagonals, for the checks
-    [[maybe_unused]] Vec<nr> rpivot;
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -291,10 +289,8 @@ struct Model {
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));
-    spivot(0) = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
-    check.pivot_s(spivot(0));
-    rpivot(0) = P.p_ml;
-    check.pivot_r(rpivot(0));
+    check.pivot_s(P.p_Ib*(q_l*q_l)*P.p_ml*t0);
+    check.pivot_r(P.p_ml);
     dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - t0*u0)*t1/(P.p_Ib*(q_l*q_l)*t0));
     check.dv(dv(0));
     dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + u1)*t1;
@@ -304,8 +300,6 @@ struct Model {
                                           [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
                                           [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
                                           pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;
-    [[maybe_unused]] Vec<nr> rpivot;
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -319,10 +313,8 @@ struct Model {
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));
-    spivot(0) = P.p_Ib*(q_l*q_l)*P.p_ml*t0;
-    check.pivot_s(spivot(0));
-    rpivot(0) = P.p_ml;
-    check.pivot_r(rpivot(0));
+    check.pivot_s(P.p_Ib*(q_l*q_l)*P.p_ml*t0);
+    check.pivot_r(P.p_ml);
     dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0)*t1/(P.p_Ib*(q_l*q_l)*t0));
     check.dv(dv(0));
     dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1)*t1;
@@ -351,7 +343,6 @@ struct Model {
     const double rhs0 = rhs(0);
     const double rhs1 = rhs(1);
     const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
-    u.setZero();
     det(0) = t0;
     bound(0) = std::sqrt(t0*t0);
     u(0) = rhs0/t0;

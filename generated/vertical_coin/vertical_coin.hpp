@@ -281,8 +281,6 @@ struct Model {
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
                                 Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;  // Hs's and Hr's diagonals, for the checks
-    [[maybe_unused]] Vec<nr> rpivot;
     const double q_theta = q(3);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -299,10 +297,8 @@ struct Model {
     check.dq(dq(2));
     dq(3) = v1;
     check.dq(dq(3));
-    spivot(0) = t2;
-    check.pivot_s(spivot(0));
-    rpivot(0) = P.p_Ih;
-    check.pivot_r(rpivot(0));
+    check.pivot_s(t2);
+    check.pivot_r(P.p_Ih);
     dv(0) = u0/t2;
     check.dv(dv(0));
     dv(1) = u1/P.p_Ih;
@@ -312,8 +308,6 @@ struct Model {
                                           [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
                                           [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
                                           pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;
-    [[maybe_unused]] Vec<nr> rpivot;
     const double q_theta = q(3);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -330,10 +324,8 @@ struct Model {
     check.dq(dq(2));
     dq(3) = v1;
     check.dq(dq(3));
-    spivot(0) = t2;
-    check.pivot_s(spivot(0));
-    rpivot(0) = P.p_Ih;
-    check.pivot_r(rpivot(0));
+    check.pivot_s(t2);
+    check.pivot_r(P.p_Ih);
     dv(0) = g0/t2;
     check.dv(dv(0));
     dv(1) = g1/P.p_Ih;
@@ -359,7 +351,6 @@ struct Model {
                                Vec<allocation_blocks>& bound) noexcept {
     const double rhs0 = rhs(0);
     const double rhs1 = rhs(1);
-    u.setZero();
     det(0) = 1.0;
     bound(0) = 1.0;
     u(0) = rhs0;

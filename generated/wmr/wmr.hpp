@@ -296,8 +296,6 @@ struct Model {
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
                                 Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;  // Hs's and Hr's diagonals, for the checks
-    [[maybe_unused]] Vec<nr> rpivot;
     const double q_theta = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -313,10 +311,8 @@ struct Model {
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));
-    spivot(0) = P.p_m;
-    check.pivot_s(spivot(0));
-    rpivot(0) = t2;
-    check.pivot_r(rpivot(0));
+    check.pivot_s(P.p_m);
+    check.pivot_r(t2);
     dv(0) = (P.p_d*P.p_m*(v1*v1) + t3*(u0 + u1))/P.p_m;
     check.dv(dv(0));
     dv(1) = (P.p_c*t3*(u0 - u1) - P.p_d*P.p_m*v0*v1)/t2;
@@ -326,8 +322,6 @@ struct Model {
                                           [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
                                           [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
                                           pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;
-    [[maybe_unused]] Vec<nr> rpivot;
     const double q_theta = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -342,10 +336,8 @@ struct Model {
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));
-    spivot(0) = P.p_m;
-    check.pivot_s(spivot(0));
-    rpivot(0) = t2;
-    check.pivot_r(rpivot(0));
+    check.pivot_s(P.p_m);
+    check.pivot_r(t2);
     dv(0) = (P.p_d*P.p_m*(v1*v1) + g0)/P.p_m;
     check.dv(dv(0));
     dv(1) = -((P.p_d*P.p_m*v0*v1 - g1)/t2);
@@ -385,7 +377,6 @@ struct Model {
     const double t0 = 1.0/(P.p_rw*P.p_rw);
     const double t1 = P.p_c*rhs0;
     const double t2 = 1.0/P.p_c;
-    u.setZero();
     det(0) = -2.0*P.p_c*t0;
     bound(0) = 2.0*std::sqrt((P.p_c*P.p_c)*t0)*std::sqrt(t0);
     u(0) = (1.0/2.0)*(rhs1 + t1)*P.p_rw*t2;

@@ -330,8 +330,6 @@ struct Model {
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
                                 Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;  // Hs's and Hr's diagonals, for the checks
-    [[maybe_unused]] Vec<nr> rpivot;
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t2 = 1.0/P.p_rw;
@@ -354,18 +352,14 @@ struct Model {
       check.dv(dv(agent));
       dv(agent + 3) = (P.p_c[agent]*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v3)/t3;
       check.dv(dv(agent + 3));
-      rpivot(agent) = t3;
-      check.pivot_r(rpivot(agent));
-      spivot(agent) = P.p_m[agent];
-      check.pivot_s(spivot(agent));
+      check.pivot_r(t3);
+      check.pivot_s(P.p_m[agent]);
     }
   }
   static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                           [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
                                           [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
                                           pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;
-    [[maybe_unused]] Vec<nr> rpivot;
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     for (int agent = 0; agent < 3; ++agent) {
@@ -387,10 +381,8 @@ struct Model {
       check.dv(dv(agent));
       dv(agent + 3) = -((P.p_d[agent]*P.p_m[agent]*v0*v3 - g3)/t2);
       check.dv(dv(agent + 3));
-      rpivot(agent) = t2;
-      check.pivot_r(rpivot(agent));
-      spivot(agent) = P.p_m[agent];
-      check.pivot_s(spivot(agent));
+      check.pivot_r(t2);
+      check.pivot_s(P.p_m[agent]);
     }
   }
 
@@ -429,7 +421,6 @@ struct Model {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t0 = 1.0/(P.p_rw*P.p_rw);
-    u.setZero();
     for (int agent = 0; agent < 3; ++agent) {
       const double rhs0 = rhs(agent);
       const double rhs3 = rhs(agent + 3);

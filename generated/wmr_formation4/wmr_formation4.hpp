@@ -350,8 +350,6 @@ struct Model {
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                 [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
                                 Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;  // Hs's and Hr's diagonals, for the checks
-    [[maybe_unused]] Vec<nr> rpivot;
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t2 = 1.0/P.p_rw;
@@ -374,18 +372,14 @@ struct Model {
       check.dv(dv(agent));
       dv(agent + 4) = (P.p_c*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v4)/t3;
       check.dv(dv(agent + 4));
-      rpivot(agent) = t3;
-      check.pivot_r(rpivot(agent));
-      spivot(agent) = P.p_m[agent];
-      check.pivot_s(spivot(agent));
+      check.pivot_r(t3);
+      check.pivot_s(P.p_m[agent]);
     }
   }
   static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                                           [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
                                           [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
                                           pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    [[maybe_unused]] Vec<nu> spivot;
-    [[maybe_unused]] Vec<nr> rpivot;
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     for (int agent = 0; agent < 4; ++agent) {
@@ -407,10 +401,8 @@ struct Model {
       check.dv(dv(agent));
       dv(agent + 4) = -((P.p_d[agent]*P.p_m[agent]*v0*v4 - g4)/t2);
       check.dv(dv(agent + 4));
-      rpivot(agent) = t2;
-      check.pivot_r(rpivot(agent));
-      spivot(agent) = P.p_m[agent];
-      check.pivot_s(spivot(agent));
+      check.pivot_r(t2);
+      check.pivot_s(P.p_m[agent]);
     }
   }
 
@@ -452,7 +444,6 @@ struct Model {
     const double t2 = 1.0/(P.p_rw*P.p_rw);
     const double t3 = -2.0*P.p_c*t2;
     const double t4 = 2.0*std::sqrt((P.p_c*P.p_c)*t2)*std::sqrt(t2);
-    u.setZero();
     for (int agent = 0; agent < 4; ++agent) {
       const double rhs0 = rhs(agent);
       const double rhs4 = rhs(agent + 4);

@@ -59,6 +59,30 @@ Printed print_power(const ex& base, const ex& exponent, const CppNames& names) {
   return {"std::pow(" + print(base, names).text + ", " + print(exponent, names).text + ")", 3};
 }
 
+// Sums of more terms than this are printed as a tree of parenthesised halves: C++ adds left to
+// right, and a chain of 128 dependent additions (a formation's ϕs over its edges) costs 128
+// additions' latency where the tree costs seven.
+constexpr std::size_t sum_chain_limit = 16;
+
+// terms[first, last) as a sum.
+std::string print_sum(const std::vector<ex>& terms, std::size_t first, std::size_t last, const CppNames& names) {
+  if (last - first > sum_chain_limit) {
+    const std::size_t middle = first + (last - first) / 2;
+    return "(" + print_sum(terms, first, middle, names) + ") + (" + print_sum(terms, middle, last, names) + ")";
+  }
+  std::string out;
+  for (std::size_t i = first; i < last; ++i) {
+    const Printed term = print(terms[i], names);
+    if (i == first)
+      out = term.text;
+    else if (!term.text.empty() && term.text[0] == '-')
+      out += " - " + term.text.substr(1);
+    else
+      out += " + " + term.text;
+  }
+  return out;
+}
+
 Printed print(const ex& e, const CppNames& names) {
   if (GiNaC::is_a<GiNaC::numeric>(e)) return print_numeric(GiNaC::ex_to<GiNaC::numeric>(e));
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
@@ -78,19 +102,7 @@ Printed print(const ex& e, const CppNames& names) {
     // Terms (and below, factors) in canonical order, not GiNaC's hash order: the same model always
     // prints the same code.
     const std::vector<ex> terms = canonical_operands(e);
-    std::string out;
-    for (std::size_t i = 0; i < terms.size(); ++i) {
-      Printed term = print(terms[i], names);
-      if (i > 0) {
-        if (!term.text.empty() && term.text[0] == '-')
-          out += " - " + term.text.substr(1);
-        else
-          out += " + " + term.text;
-      } else {
-        out = term.text;
-      }
-    }
-    return {out, 0};
+    return {print_sum(terms, 0, terms.size(), names), 0};
   }
   if (GiNaC::is_a<GiNaC::mul>(e) || is_integer_power_of_sum(e)) {
     // Numerator factors, then denominator factors (negative integer powers) after one '/'. The

@@ -77,11 +77,16 @@ std::string FunctionBody::render() const {
     for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const std::string value = hoisted[i].empty() ? cpp_expression(cse.outputs[i], names) : hoisted[i];
+    const std::string base = outputs[i].target.substr(0, outputs[i].target.find_first_of("(["));
+    const auto observer = observers.find(base);
+    if (observer != observers.end() && observed_only.count(base)) {
+      code += at + observer->second + "(" + value + ");\n";
+      continue;
+    }
     if (outputs[i].target == "return")
       code += at + "return " + value + ";\n";
     else
       code += at + outputs[i].target + " = " + value + ";\n";
-    const auto observer = observers.find(outputs[i].target.substr(0, outputs[i].target.find_first_of("([")));
     if (observer != observers.end()) code += at + observer->second + "(" + outputs[i].target + ");\n";
   }
   if (!loop.empty()) code += indent + "}\n";

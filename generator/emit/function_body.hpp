@@ -2,6 +2,7 @@
 // The body of one emitted function: bind the inputs it uses to locals, compute CSE temporaries,
 // then assign the outputs. Only inputs that occur are bound, so the code is warning-free.
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,8 @@ struct FunctionBody {
   // After an output to base(i), the call observer(base(i)): checks made as the outputs are written
   // (e.g. {"dv", "check.dv"}, runtime/pcdgen/runtime.hpp's DiagonalDynamicsCheck).
   std::map<std::string, std::string> observers;
+  // Bases whose outputs only go to their observer, with no store (Hs's pivots: observer(value)).
+  std::set<std::string> observed_only;
 
   std::string render() const;  // throws std::runtime_error on an unknown symbol
 };

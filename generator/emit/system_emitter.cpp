@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <map>
 #include <regex>
@@ -545,6 +547,7 @@ std::string diagonal_dynamics_body(const Names& names, const Model& model, const
   assign_matrix(s.b, "dv", dv);
   // The status checks as each value is written: no pass over the outputs afterwards.
   s.b.observers = {{"dq", "check.dq"}, {"dv", "check.dv"}, {"spivot", "check.pivot_s"}, {"rpivot", "check.pivot_r"}};
+  s.b.observed_only = {"spivot", "rpivot"};  // the pivots go to the checks, not to a local
   return names.render(s.b);
 }
 
@@ -645,7 +648,10 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
     FunctionBody b = body_with(names, false);
     if (blocks.solvable) {
       add_allocation_outputs(b, c.StB, blocks);
-      b.zero_first.push_back("u");
+      // An input no block solves for (a column of SᵀB that is zero) stays zero.
+      const auto solved = std::count_if(b.outputs.begin(), b.outputs.end(),
+                                        [](const OutputAssignment& o) { return o.target.rfind("u(", 0) == 0; });
+      if (solved < static_cast<long>(c.StB.cols())) b.zero_first.push_back("u");
     } else {
       b.zero_first = {"u", "det", "bound"};  // the runtime factorises SᵀB instead
     }

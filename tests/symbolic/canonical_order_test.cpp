@@ -160,5 +160,36 @@ TEST(CanonicalOrder, EvaluationOfEvenPowersOfNegativeValuesIsReal) {
   EXPECT_NEAR(GiNaC::ex_to<GiNaC::numeric>(v).to_double(), 2 * (0.67 * 0.67 + 0.09), 1e-15);
 }
 
+// A long sum is printed as a tree of parenthesised halves (a chain of dependent additions would
+// cost its length in latency): every term once, no run of more than 16 terms without a bracket.
+TEST(CanonicalOrder, LongSumsArePrintedAsATree) {
+  CppNames names;
+  GiNaC::ex sum = 0;
+  for (int i = 0; i < 40; ++i) {
+    const GiNaC::symbol x("x" + std::to_string(i));
+    names[x] = "x" + std::to_string(i);
+    sum += x;
+  }
+  const std::string text = cpp_expression(sum, names);
+  std::string flat;
+  int longest = 0, run = 0;
+  for (char ch : text) {
+    if (ch == '(' || ch == ')') {
+      run = 0;
+      continue;
+    }
+    flat += ch;
+    if (ch == '+') longest = std::max(longest, ++run);
+  }
+  EXPECT_LE(longest, 15) << text;
+  EXPECT_NE(text.find('('), std::string::npos) << text;
+  for (int i = 0; i < 40; ++i) {
+    const std::string term = "x" + std::to_string(i);
+    int count = 0;
+    for (std::size_t at = 0; (at = (" " + flat + " ").find(" " + term + " ", at)) != std::string::npos; ++at) ++count;
+    EXPECT_EQ(count, 1) << term << " in " << text;
+  }
+}
+
 }  // namespace
 }  // namespace pcdgen
