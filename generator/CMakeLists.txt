@@ -126,6 +126,8 @@ pcdgen_stage(emit
   emit/cse.cpp
   emit/function_body.cpp
   emit/agent_loop.cpp
+  emit/indexed.cpp
+  emit/edge_loop.cpp
   emit/output.cpp
   emit/system_emitter.cpp
   emit/template_renderer.cpp

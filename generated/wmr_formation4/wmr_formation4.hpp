@@ -464,82 +464,122 @@ struct Model {
   // ϕs(s), the navigation potential of Sec. IV.
   static double phi_s([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                       [[maybe_unused]] const Vec<n>& q) noexcept {
-    const double q_x1 = q(0);
-    const double q_y1 = q(1);
-    const double q_x2 = q(2);
-    const double q_y2 = q(3);
-    const double q_x3 = q(4);
-    const double q_y3 = q(5);
-    const double q_x4 = q(6);
-    const double q_y4 = q(7);
-    return (1.0/2.0)*(((-q_x3 + q_x4 + 1.0)*(-q_x3 + q_x4 + 1.0)) + ((q_x1 - q_x2 + 1.0)*(q_x1 - q_x2 + 1.0)) + ((q_x1 - q_x4)*(q_x1 - q_x4)) + ((q_x2 - q_x3)*(q_x2 - q_x3)) + ((q_y1 - q_y2)*(q_y1 - q_y2)) + ((q_y1 - q_y4 + 1.0)*(q_y1 - q_y4 + 1.0)) + ((q_y2 - q_y3 + 1.0)*(q_y2 - q_y3 + 1.0)) + ((q_y3 - q_y4)*(q_y3 - q_y4)))*G.g_ks;
+    // ϕs over the formation's edges: each class of edges (one edge's terms with its robots' names
+    // replaced, proved at generation) is a loop over its table of robots (a, b), in which the first
+    // edge's names stand for edge (a, b)'s; the other terms are written out.
+    double phi = 0;
+    static constexpr std::array<std::array<int, 2>, 2> edges0 = {{{0, 1}, {3, 2}}};
+    for (std::size_t e = 0; e < 2; ++e) {
+      const int a = edges0[e][0], b = edges0[e][1];
+      const double q_x1 = q(2 * a);
+      const double q_y1 = q(2 * a + 1);
+      const double q_x2 = q(2 * b);
+      const double q_y2 = q(2 * b + 1);
+      phi += (1.0/2.0)*G.g_ks*((q_x1 - q_x2 + 1.0)*(q_x1 - q_x2 + 1.0)) + (1.0/2.0)*G.g_ks*((q_y1 - q_y2)*(q_y1 - q_y2));
+    }
+    static constexpr std::array<std::array<int, 2>, 2> edges1 = {{{0, 3}, {1, 2}}};
+    for (std::size_t e = 0; e < 2; ++e) {
+      const int a = edges1[e][0], b = edges1[e][1];
+      const double q_x1 = q(2 * a);
+      const double q_y1 = q(2 * a + 1);
+      const double q_x4 = q(2 * b);
+      const double q_y4 = q(2 * b + 1);
+      phi += (1.0/2.0)*G.g_ks*((q_x1 - q_x4)*(q_x1 - q_x4)) + (1.0/2.0)*G.g_ks*((q_y1 - q_y4 + 1.0)*(q_y1 - q_y4 + 1.0));
+    }
+    return phi;
   }
 
   // (∂ϕs/∂s)ᵀ, the term of eq. (19).
   static void phi_s_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                              [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad) noexcept {
-    const double q_x1 = q(0);
-    const double q_y1 = q(1);
-    const double q_x2 = q(2);
-    const double q_y2 = q(3);
-    const double q_x3 = q(4);
-    const double q_y3 = q(5);
-    const double q_x4 = q(6);
-    const double q_y4 = q(7);
-    grad(0) = (2.0*q_x1 - q_x2 - q_x4 + 1.0)*G.g_ks;
-    grad(1) = (2.0*q_y1 - q_y2 - q_y4 + 1.0)*G.g_ks;
-    grad(2) = -(G.g_ks*(q_x1 - 2.0*q_x2 + q_x3 + 1.0));
-    grad(3) = -(G.g_ks*(q_y1 - 2.0*q_y2 + q_y3 - 1.0));
-    grad(4) = -(G.g_ks*(q_x2 - 2.0*q_x3 + q_x4 + 1.0));
-    grad(5) = -(G.g_ks*(q_y2 - 2.0*q_y3 + q_y4 + 1.0));
-    grad(6) = -(G.g_ks*(q_x1 + q_x3 - 2.0*q_x4 - 1.0));
-    grad(7) = -(G.g_ks*(q_y1 + q_y3 - 2.0*q_y4 + 1.0));
+    // ϕs over the formation's edges: each class of edges (one edge's terms with its robots' names
+    // replaced, proved at generation) is a loop over its table of robots (a, b), in which the first
+    // edge's names stand for edge (a, b)'s; the other terms are written out.
+    grad.setZero();
+    static constexpr std::array<std::array<int, 2>, 2> edges0 = {{{0, 1}, {3, 2}}};
+    for (std::size_t e = 0; e < 2; ++e) {
+      const int a = edges0[e][0], b = edges0[e][1];
+      const double q_x1 = q(2 * a);
+      const double q_y1 = q(2 * a + 1);
+      const double q_x2 = q(2 * b);
+      const double q_y2 = q(2 * b + 1);
+      const double k0t0 = G.g_ks*(q_x1 - q_x2 + 1.0);
+      const double k0t1 = G.g_ks*(q_y1 - q_y2);
+      grad(2 * a) += k0t0;
+      grad(2 * a + 1) += k0t1;
+      grad(2 * b) += -k0t0;
+      grad(2 * b + 1) += -k0t1;
+    }
+    static constexpr std::array<std::array<int, 2>, 2> edges1 = {{{0, 3}, {1, 2}}};
+    for (std::size_t e = 0; e < 2; ++e) {
+      const int a = edges1[e][0], b = edges1[e][1];
+      const double q_x1 = q(2 * a);
+      const double q_y1 = q(2 * a + 1);
+      const double q_x4 = q(2 * b);
+      const double q_y4 = q(2 * b + 1);
+      const double k1t0 = G.g_ks*(q_x1 - q_x4);
+      const double k1t1 = G.g_ks*(q_y1 - q_y4 + 1.0);
+      grad(2 * a) += k1t0;
+      grad(2 * a + 1) += k1t1;
+      grad(2 * b) += -k1t0;
+      grad(2 * b + 1) += -k1t1;
+    }
   }
 
   // (∂ϕs/∂s)ᵀ and ∂²ϕs/∂s².
   static void phi_s_derivatives([[maybe_unused]] const Params& P, [[maybe_unused]] const Gains& G,
                                 [[maybe_unused]] const Vec<n>& q, Vec<ns>& grad, PotentialHessian& hess) noexcept {
-    const double q_x1 = q(0);
-    const double q_y1 = q(1);
-    const double q_x2 = q(2);
-    const double q_y2 = q(3);
-    const double q_x3 = q(4);
-    const double q_y3 = q(5);
-    const double q_x4 = q(6);
-    const double q_y4 = q(7);
-    const double t0 = 2.0*G.g_ks;
-    hess.values[0] = t0;
-    hess.values[1] = -G.g_ks;
-    hess.values[2] = -G.g_ks;
-    hess.values[3] = t0;
-    hess.values[4] = -G.g_ks;
-    hess.values[5] = -G.g_ks;
-    hess.values[6] = -G.g_ks;
-    hess.values[7] = t0;
-    hess.values[8] = -G.g_ks;
-    hess.values[9] = -G.g_ks;
-    hess.values[10] = t0;
-    hess.values[11] = -G.g_ks;
-    hess.values[12] = -G.g_ks;
-    hess.values[13] = t0;
-    hess.values[14] = -G.g_ks;
-    hess.values[15] = -G.g_ks;
-    hess.values[16] = t0;
-    hess.values[17] = -G.g_ks;
-    hess.values[18] = -G.g_ks;
-    hess.values[19] = -G.g_ks;
-    hess.values[20] = t0;
-    hess.values[21] = -G.g_ks;
-    hess.values[22] = -G.g_ks;
-    hess.values[23] = t0;
-    grad(0) = (2.0*q_x1 - q_x2 - q_x4 + 1.0)*G.g_ks;
-    grad(1) = (2.0*q_y1 - q_y2 - q_y4 + 1.0)*G.g_ks;
-    grad(2) = -(G.g_ks*(q_x1 - 2.0*q_x2 + q_x3 + 1.0));
-    grad(3) = -(G.g_ks*(q_y1 - 2.0*q_y2 + q_y3 - 1.0));
-    grad(4) = -(G.g_ks*(q_x2 - 2.0*q_x3 + q_x4 + 1.0));
-    grad(5) = -(G.g_ks*(q_y2 - 2.0*q_y3 + q_y4 + 1.0));
-    grad(6) = -(G.g_ks*(q_x1 + q_x3 - 2.0*q_x4 - 1.0));
-    grad(7) = -(G.g_ks*(q_y1 + q_y3 - 2.0*q_y4 + 1.0));
+    // ϕs over the formation's edges: each class of edges (one edge's terms with its robots' names
+    // replaced, proved at generation) is a loop over its table of robots (a, b), in which the first
+    // edge's names stand for edge (a, b)'s; the other terms are written out.
+    grad.setZero();
+    hess.values.fill(0.0);
+    static constexpr std::array<std::array<int, 2>, 2> edges0 = {{{0, 1}, {3, 2}}};
+    static constexpr std::array<std::array<int, 8>, 2> hess_at0 = {{{0, 1, 3, 4, 6, 7, 9, 10}, {20, 19, 23, 22, 14, 13, 17, 16}}};
+    for (std::size_t e = 0; e < 2; ++e) {
+      const int a = edges0[e][0], b = edges0[e][1];
+      const double q_x1 = q(2 * a);
+      const double q_y1 = q(2 * a + 1);
+      const double q_x2 = q(2 * b);
+      const double q_y2 = q(2 * b + 1);
+      const double k0t0 = G.g_ks*(q_x1 - q_x2 + 1.0);
+      const double k0t1 = G.g_ks*(q_y1 - q_y2);
+      grad(2 * a) += k0t0;
+      grad(2 * a + 1) += k0t1;
+      grad(2 * b) += -k0t0;
+      grad(2 * b + 1) += -k0t1;
+      hess.values[hess_at0[e][0]] += G.g_ks;
+      hess.values[hess_at0[e][1]] += -G.g_ks;
+      hess.values[hess_at0[e][2]] += G.g_ks;
+      hess.values[hess_at0[e][3]] += -G.g_ks;
+      hess.values[hess_at0[e][4]] += -G.g_ks;
+      hess.values[hess_at0[e][5]] += G.g_ks;
+      hess.values[hess_at0[e][6]] += -G.g_ks;
+      hess.values[hess_at0[e][7]] += G.g_ks;
+    }
+    static constexpr std::array<std::array<int, 2>, 2> edges1 = {{{0, 3}, {1, 2}}};
+    static constexpr std::array<std::array<int, 8>, 2> hess_at1 = {{{0, 2, 3, 5, 18, 20, 21, 23}, {7, 8, 10, 11, 12, 13, 15, 16}}};
+    for (std::size_t e = 0; e < 2; ++e) {
+      const int a = edges1[e][0], b = edges1[e][1];
+      const double q_x1 = q(2 * a);
+      const double q_y1 = q(2 * a + 1);
+      const double q_x4 = q(2 * b);
+      const double q_y4 = q(2 * b + 1);
+      const double k1t0 = G.g_ks*(q_x1 - q_x4);
+      const double k1t1 = G.g_ks*(q_y1 - q_y4 + 1.0);
+      grad(2 * a) += k1t0;
+      grad(2 * a + 1) += k1t1;
+      grad(2 * b) += -k1t0;
+      grad(2 * b + 1) += -k1t1;
+      hess.values[hess_at1[e][0]] += G.g_ks;
+      hess.values[hess_at1[e][1]] += -G.g_ks;
+      hess.values[hess_at1[e][2]] += G.g_ks;
+      hess.values[hess_at1[e][3]] += -G.g_ks;
+      hess.values[hess_at1[e][4]] += -G.g_ks;
+      hess.values[hess_at1[e][5]] += G.g_ks;
+      hess.values[hess_at1[e][6]] += -G.g_ks;
+      hess.values[hess_at1[e][7]] += G.g_ks;
+    }
   }
 
   // The PBVC profile r_o(t) and its derivatives (eq. 24).

@@ -3,63 +3,19 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <regex>
 #include <set>
 #include <vector>
 
+#include "emit/indexed.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
 namespace {
 
 using GiNaC::ex;
-using Index = std::vector<long>;
-
-// `base(i)`, `base(i, j)` or `base[i]`, such as q(3), M(2, 5), k.S.values[5], P.p_m[2].
-struct Indexed {
-  std::string base;
-  char open = '(';
-  Index index;
-};
-
-std::optional<Indexed> parse_indexed(const std::string& text) {
-  static const std::regex form(R"(^([A-Za-z_][A-Za-z0-9_.]*)(\(([0-9]+)(, ([0-9]+))?\)|\[([0-9]+)\])$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, form)) return std::nullopt;
-  if (m[6].matched) return Indexed{m[1], '[', {std::stol(m[6])}};
-  Index index{std::stol(m[3])};
-  if (m[5].matched) index.push_back(std::stol(m[5]));
-  return Indexed{m[1], '(', index};
-}
-
-// base(first + stride·agent, ...), each index a C++ expression over the loop variable.
+// An entry at index first + stride·agent in the loop over the agents.
 std::string at_agent(const std::string& base, char open, const Index& first, const Index& stride) {
-  std::vector<std::string> parts;
-  for (std::size_t c = 0; c < first.size(); ++c) {
-    const std::string term = stride[c] == 0 ? "" : stride[c] == 1 ? "agent" : fmt::format("{} * agent", stride[c]);
-    parts.push_back(term.empty()    ? std::to_string(first[c])
-                    : first[c] == 0 ? term
-                                    : fmt::format("{} + {}", term, first[c]));
-  }
-  return fmt::format("{}{}{}{}", base, open, fmt::join(parts, ", "), open == '(' ? ')' : ']');
-}
-
-// The stride when index(k) = index(0) + stride·k for k = 0 … N − 1, with stride ≥ 0 and not zero
-// (so the N indices are distinct); nothing otherwise.
-std::optional<Index> affine_stride(const std::vector<Index>& at) {
-  if (at.size() < 2) return std::nullopt;
-  Index stride(at[0].size());
-  bool moves = false;
-  for (std::size_t c = 0; c < stride.size(); ++c) {
-    stride[c] = at[1][c] - at[0][c];
-    if (stride[c] < 0) return std::nullopt;
-    moves = moves || stride[c] > 0;
-  }
-  if (!moves) return std::nullopt;
-  for (std::size_t k = 2; k < at.size(); ++k)
-    for (std::size_t c = 0; c < stride.size(); ++c)
-      if (at[k][c] != at[0][c] + stride[c] * static_cast<long>(k)) return std::nullopt;
-  return stride;
+  return at_variable(base, open, first, stride, "agent");
 }
 
 // Items of one agent by array, sorted by index: item j of an array is the agent's j-th entry of
@@ -90,6 +46,15 @@ bool affine_strides(const std::vector<Groups<Item>>& per_agent, std::map<Key, st
   return true;
 }
 
+struct KeyValueLess {
+  bool operator()(const std::pair<Key, ex>& a, const std::pair<Key, ex>& b) const {
+    if (a.first != b.first) return a.first < b.first;
+    return GiNaC::ex_is_less()(a.second, b.second);
+  }
+};
+
+}  // namespace
+
 void agents_in(const ex& e, const AgentOf& agent_of, std::set<int>& found) {
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
     const auto it = agent_of.find(e);
@@ -103,15 +68,6 @@ bool equal_exactly(const ex& a, const ex& b) {
   const ex difference = a - b;
   return difference.is_zero() || is_zero_exactly(difference);
 }
-
-struct KeyValueLess {
-  bool operator()(const std::pair<Key, ex>& a, const std::pair<Key, ex>& b) const {
-    if (a.first != b.first) return a.first < b.first;
-    return GiNaC::ex_is_less()(a.second, b.second);
-  }
-};
-
-}  // namespace
 
 std::optional<std::string> render_over_agents(const FunctionBody& body, const AgentOf& agent_of, int agents) {
   if (agents < 2 || !body.loop.empty()) return std::nullopt;

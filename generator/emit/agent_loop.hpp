@@ -9,6 +9,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "emit/function_body.hpp"
@@ -24,5 +25,11 @@ using AgentOf = std::map<GiNaC::ex, int, GiNaC::ex_is_less>;
 // not affine in the agent, or no output that belongs to one agent). The proof is exact: agent k's
 // expression minus agent 1's with the names replaced is identically zero.
 std::optional<std::string> render_over_agents(const FunctionBody& body, const AgentOf& agent_of, int agents);
+
+// The agents whose symbols occur in e.
+void agents_in(const GiNaC::ex& e, const AgentOf& agent_of, std::set<int>& found);
+
+// a − b is identically zero (a structural test, then the exact one of symbolic/simplify.hpp).
+bool equal_exactly(const GiNaC::ex& a, const GiNaC::ex& b);
 
 }  // namespace pcdgen

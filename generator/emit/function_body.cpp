@@ -64,7 +64,7 @@ std::string FunctionBody::render() const {
       hoisted[i] = at->second;
     }
     for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
-    code += indent + loop + " {\n";
+    code += indent + loop + " {\n" + loop_prologue;
   }
   const std::string at = loop.empty() ? indent : indent + "  ";
   for (const auto& in : inputs) {
@@ -86,7 +86,7 @@ std::string FunctionBody::render() const {
     if (outputs[i].target == "return")
       code += at + "return " + value + ";\n";
     else
-      code += at + outputs[i].target + " = " + value + ";\n";
+      code += at + outputs[i].target + (accumulate ? " += " : " = ") + value + ";\n";
     if (observer != observers.end()) code += at + observer->second + "(" + outputs[i].target + ");\n";
   }
   if (!loop.empty()) code += indent + "}\n";

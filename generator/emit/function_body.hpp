@@ -33,6 +33,8 @@ struct FunctionBody {
   // temporaries that depend on neither are computed once, before it (emit/agent_loop.hpp).
   std::string loop;
   std::vector<GiNaC::ex> loop_variant;
+  std::string loop_prologue;  // lines at the top of the loop body (an edge's agents, emit/edge_loop.hpp)
+  bool accumulate = false;    // outputs added to their targets (+=), not assigned
   // After an output to base(i), the call observer(base(i)): checks made as the outputs are written
   // (e.g. {"dv", "check.dv"}, runtime/pcdgen/runtime.hpp's DiagonalDynamicsCheck).
   std::map<std::string, std::string> observers;

@@ -11,6 +11,7 @@
 
 #include "emit/agent_loop.hpp"
 #include "emit/allocation.hpp"
+#include "emit/edge_loop.hpp"
 #include "emit/function_body.hpp"
 #include "emit/mangle.hpp"
 #include "emit/template_renderer.hpp"
@@ -106,6 +107,13 @@ struct Names {
     if (agents >= 2)
       if (auto looped = render_over_agents(b, agent_of(b), agents)) return *looped;
     return b.render();
+  }
+  // A body of ϕs, its gradient or its Hessian: over the graph's edges when that is proved,
+  // else as render(b) (a potential of each robot alone runs over the agents).
+  std::string render_potential(const FunctionBody& b, const ex& phi, const EdgeOutputs& out) const {
+    if (agents >= 2)
+      if (auto looped = render_over_edges(b, phi, out, agent_of(b), agents)) return *looped;
+    return render(b);
   }
 };
 
@@ -660,12 +668,25 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
     h.set("allocation_body", names.render(b));
   }
   {
+    // ϕs, ∂ϕs/∂s and ∂²ϕs/∂s²: a formation's over its graph's edges (emit/edge_loop.hpp).
+    EdgeOutputs value, gradient, derivatives;
+    value.value = true;
+    for (const auto& s_i : model.s) gradient.s.push_back(s_i.symbol);
+    gradient.gradient = &c.grad_phi;
+    derivatives = gradient;
+    derivatives.hessian = &c.hess_phi;
+    derivatives.hessian_pattern = &patterns["hess_phi"];
     FunctionBody b = body_with(names, false);
     b.outputs.push_back({"return", c.phi_s});
-    h.set("phi_s_body", b.render());
+    h.set("phi_s_body", names.render_potential(b, c.phi_s, value));
+    b = body_with(names, false);
+    assign_matrix(b, "grad", c.grad_phi);
+    h.set("phi_s_gradient_body", names.render_potential(b, c.phi_s, gradient));
+    b = body_with(names, false);
+    assign_pattern(b, "hess", c.hess_phi, patterns["hess_phi"]);
+    assign_matrix(b, "grad", c.grad_phi);
+    h.set("phi_s_derivatives_body", names.render_potential(b, c.phi_s, derivatives));
   }
-  emit_body("phi_s_gradient_body", false, {{"grad", &c.grad_phi}});
-  emit_pattern_body("phi_s_derivatives_body", false, {{"hess", "hess_phi"}}, {{"grad", &c.grad_phi}});
   emit_body("profile_body", false, {{"ro", &c.ro}, {"dro", &c.dro}, {"ddro", &c.ddro}});
   emit_body("targets_body", false, {{"pbvc", &c.target_pbvc}, {"pbsc", &c.target_pbsc}});
   const unsigned n = model.n();
