@@ -17,6 +17,12 @@ struct ControlOutput {
   Vec<Model::ni> u;  // actuator inputs
 };
 
+// A diagonal gain (Gains::bs, kp, kd) as a vector, for Eigen's vectorised expressions.
+template <std::size_t N>
+Eigen::Map<const Vec<static_cast<int>(N)>> diagonal_gain(const std::array<double, N>& gain) noexcept {
+  return Eigen::Map<const Vec<static_cast<int>(N)>>(gain.data());
+}
+
 // eq. (19): us = Qsr ṙ − bs νs − Dsᵀ (∂ϕs/∂s)ᵀ.
 template <class Model>
 void control_us(const typename Model::Gains& G, const Vec<Model::nv>& v, const Workspace<Model>& w,
@@ -24,10 +30,9 @@ void control_us(const typename Model::Gains& G, const Vec<Model::nv>& v, const W
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
   pattern_times(w.terms.Qsr, rdot, us);
-  for (int i = 0; i < Model::nu; ++i) us(i) -= G.bs[i] * nus(i);
   Vec<Model::nu> Dst_grad;
   pattern_transpose_times(w.kin.Ds, grad_phi, Dst_grad);
-  us -= Dst_grad;
+  us -= diagonal_gain(G.bs).cwiseProduct(nus) + Dst_grad;
 }
 
 // r_i − reference for the shape coordinate i of q; where r_i is an angle, the difference to the
@@ -61,7 +66,8 @@ void control_ur_pbsc(const typename Model::Gains& G, const Vec<Model::n>& q, con
   const auto nus = v.template head<Model::nu>();
   const auto rdot = v.template tail<Model::nr>();
   pattern_times(w.terms.Qrs, nus, ur);
-  for (int i = 0; i < Model::nr; ++i) ur(i) -= G.kd[i] * rdot(i) + G.kp[i] * (q(Model::ns + i) - r_sigma(i));
+  const auto r = q.template tail<Model::nr>();
+  ur -= diagonal_gain(G.kd).cwiseProduct(rdot) + diagonal_gain(G.kp).cwiseProduct(r - r_sigma);
 }
 
 // The commanded accelerations w of the cancellation baseline (eq. 32), ours, not the paper's (it
