@@ -199,7 +199,13 @@ std::optional<std::string> render_over_edges(const FunctionBody& base, const ex&
           const ex& symbol = items[j].second;
           const auto it = s_index.find(symbol);
           if (it == s_index.end()) continue;
-          if (key != Key{"q", '('} || items[j].first[0] != static_cast<long>(it->second)) return std::nullopt;
+          if (key != Key{"q", '('}) return std::nullopt;
+          for (int other = 0; other < agents; ++other) {  // every agent's entry of the slot is its s_i = q(i)
+            const auto at = s_index.find(slots->symbol(other, {key, j}));
+            if (at == s_index.end() ||
+                slots->of[static_cast<std::size_t>(other)].at(key)[j].first[0] != static_cast<long>(at->second))
+              return std::nullopt;
+          }
           variables[c].push_back({{key, j}, agent == k.b0, symbol});
         }
     for (const auto& v : variables[c])

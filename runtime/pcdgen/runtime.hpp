@@ -149,6 +149,37 @@ inline constexpr ColumnOrder<C, Pattern.size()> pattern_column_order = [] {
   return order;
 }();
 
+// The sums of one row (or one column) of a small pattern as straight-line code with constant
+// indices, in a register: stores into y between the additions of one row cost a store-to-load
+// forward each (a 12 × 8 B times u took 13 ns at N = 4).
+template <int Sign, int R, const auto& Pattern, std::size_t Row, class Values, class X>
+double unrolled_row_sum(const Values& values, const X& x, double sum) noexcept {
+  constexpr auto& starts = pattern_row_starts<R, Pattern>;
+  constexpr std::size_t first = starts[Row];
+  [&]<std::size_t... j>(std::index_sequence<j...>) {
+    ((sum += Sign * values[first + j] * x(Pattern[first + j].col)), ...);
+  }
+  (std::make_index_sequence<starts[Row + 1] - first>{});
+  return sum;
+}
+
+template <int C, const auto& Pattern, std::size_t Column, class Values, class X>
+double unrolled_column_sum(const Values& values, const X& x) noexcept {
+  constexpr auto& order = pattern_column_order<C, Pattern>;
+  constexpr std::size_t first = order.starts[Column];
+  double sum = 0;
+  [&]<std::size_t... j>(std::index_sequence<j...>) {
+    ((sum += values[order.entries[first + j]] * x(Pattern[order.entries[first + j]].row)), ...);
+  }
+  (std::make_index_sequence<order.starts[Column + 1] - first>{});
+  return sum;
+}
+
+// Up to this many rows (columns), a small pattern's product is written row by row (column by
+// column); beyond, entry by entry, so that a tall matrix with few entries does not unroll all
+// its rows.
+inline constexpr int unrolled_rows_limit = 128;
+
 template <const auto& Pattern>
 constexpr bool row_major() noexcept {
   for (std::size_t k = 1; k < Pattern.size(); ++k)
@@ -162,7 +193,16 @@ constexpr bool row_major() noexcept {
 template <int Sign, int R, int C, const auto& Pattern, class X, class Y>
 void pattern_times_add(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
   static_assert(Sign == 1 || Sign == -1);
-  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+  if constexpr (Pattern.size() <= unrolled_pattern_limit && R <= unrolled_rows_limit) {
+    static_assert(row_major<Pattern>(), "the generator writes patterns row-major");
+    constexpr auto& starts = pattern_row_starts<R, Pattern>;
+    [&]<std::size_t... i>(std::index_sequence<i...>) {
+      // Rows without entries keep y(i). The same order of additions as y(i) += ... entry by entry.
+      ((starts[i] == starts[i + 1] ? void() : void(y(i) = unrolled_row_sum<Sign, R, Pattern, i>(a.values, x, y(i)))),
+       ...);
+    }
+    (std::make_index_sequence<R>{});
+  } else if constexpr (Pattern.size() <= unrolled_pattern_limit) {
     const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
       ((y(Pattern[k].row) += Sign * a.values[k] * x(Pattern[k].col)), ...);
     };
@@ -183,7 +223,13 @@ void pattern_times_add(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y)
 // y = A x.
 template <int R, int C, const auto& Pattern, class X, class Y>
 void pattern_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
-  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+  if constexpr (Pattern.size() <= unrolled_pattern_limit && R <= unrolled_rows_limit) {
+    static_assert(row_major<Pattern>(), "the generator writes patterns row-major");
+    [&]<std::size_t... i>(std::index_sequence<i...>) {
+      ((y(i) = unrolled_row_sum<1, R, Pattern, i>(a.values, x, 0.0)), ...);
+    }
+    (std::make_index_sequence<R>{});
+  } else if constexpr (Pattern.size() <= unrolled_pattern_limit) {
     y.setZero();
     pattern_times_add<1>(a, x, y);
   } else {
@@ -195,7 +241,12 @@ void pattern_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noe
 // y = Aᵀ x.
 template <int R, int C, const auto& Pattern, class X, class Y>
 void pattern_transpose_times(const PatternMatrix<R, C, Pattern>& a, const X& x, Y&& y) noexcept {
-  if constexpr (Pattern.size() <= unrolled_pattern_limit) {
+  if constexpr (Pattern.size() <= unrolled_pattern_limit && C <= unrolled_rows_limit) {
+    [&]<std::size_t... j>(std::index_sequence<j...>) {
+      ((y(j) = unrolled_column_sum<C, Pattern, j>(a.values, x)), ...);
+    }
+    (std::make_index_sequence<C>{});
+  } else if constexpr (Pattern.size() <= unrolled_pattern_limit) {
     y.setZero();
     const auto accumulate = [&]<std::size_t... k>(std::index_sequence<k...>) {
       ((y(Pattern[k].col) += a.values[k] * x(Pattern[k].row)), ...);
@@ -226,7 +277,7 @@ struct DiagonalDynamicsCheck {
   bool dq_finite = true, dv_finite = true;
 
   static void scan(double p, double& smallest, double& largest) noexcept {
-    smallest = (p < smallest) | (p != p) ? p : smallest;  // `|`, not `||`: no branch
+    smallest = ((p < smallest) | (p != p)) ? p : smallest;  // `|`, not `||`: no branch
     largest = std::abs(p) > largest ? std::abs(p) : largest;
   }
   void pivot_s(double p) noexcept { scan(p, hs_smallest, hs_largest); }
