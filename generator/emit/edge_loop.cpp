@@ -215,7 +215,8 @@ std::optional<std::string> render_over_edges(const FunctionBody& base, const ex&
         const ex second = first_derivative[c][p].diff(GiNaC::ex_to<GiNaC::symbol>(variables[c][q].symbol));
         if (!second.is_zero()) second_derivative[c].emplace_back(p, q, second);
       }
-    for (const auto& [a, b] : k.edges) {
+    for (const auto& edge : k.edges) {
+      const int a = edge.first, b = edge.second;  // not a structured binding: the lambda captures them
       const GiNaC::exmap to = slots->rename(k.a0, k.b0, a, b);
       auto index_of = [&](const EdgeVariable& v) { return s_index.at(slots->symbol(v.of_b ? b : a, v.slot)); };
       for (std::size_t p = 0; p < variables[c].size(); ++p)
