@@ -16,16 +16,18 @@ compiles() { [ -f "$work/compiles" ] && wc -l < "$work/compiles" || echo 0; }
 run() { "$pcdgen" simulate "$spec" --t-final 0.5 --no-plot "$@"; }
 tmp_is_empty() { [ -z "$(ls -A "$work/tmp")" ] || fail "temporary files left in TMPDIR: $(ls -A "$work/tmp")"; }
 
-# 1. Two concurrent cold runs: one compiles (held open for 8 s), the other waits for the lock and
-#    then uses that build. Both succeed.
-PCDGEN_TEST_COMPILE_DELAY=8 run --out "$work/a" > "$work/a.out" 2> "$work/a.err" &
+# 1. Two concurrent cold runs: one compiles (held open until the other is seen waiting, at most
+#    120 s), the other waits for the lock and then uses that build. Both succeed.
+export PCDGEN_TEST_COMPILE_HOLD="$work/a.err $work/b.err"
+run --out "$work/a" > "$work/a.out" 2> "$work/a.err" &
 first=$!
-PCDGEN_TEST_COMPILE_DELAY=8 run --out "$work/b" > "$work/b.out" 2> "$work/b.err" &
+run --out "$work/b" > "$work/b.out" 2> "$work/b.err" &
 second=$!
 wait $first || fail "first concurrent run failed: $(cat "$work/a.err")"
 wait $second || fail "second concurrent run failed: $(cat "$work/b.err")"
 [ "$(compiles)" -eq 1 ] || fail "two concurrent cold runs compiled $(compiles) times"
 cat "$work/a.err" "$work/b.err" | grep -q "waiting for another pcdgen" || fail "no run waited for the lock"
+unset PCDGEN_TEST_COMPILE_HOLD
 cat "$work/a.err" "$work/b.err" | grep -q "simulator from cache" || fail "the waiting run did not use the build"
 [ -s "$work/a/vertical_coin-pbvc.csv" ] && [ -s "$work/b/vertical_coin-pbvc.csv" ] || fail "missing CSV"
 entry=$(echo "$work"/cache/vertical_coin-*)
