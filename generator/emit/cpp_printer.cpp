@@ -61,7 +61,7 @@ Printed print_power(const ex& base, const ex& exponent, const CppNames& names) {
 
 // Sums of more terms than this are printed as a tree of parenthesised halves: C++ adds left to
 // right, and a chain of 128 dependent additions (a formation's ϕs over its edges) costs 128
-// additions' latency where the tree costs seven.
+// additions' latency where the tree, with leaves of up to 16 terms, costs 18 (15 in a leaf, 3 levels).
 constexpr std::size_t sum_chain_limit = 16;
 
 // terms[first, last) as a sum.
