@@ -388,11 +388,12 @@ TEST(bad_input_positive_control, LimitCanBeRaised) {
   EXPECT_EQ(raised.exit_code, 0) << raised.err;
 }
 
-// The time budget: a 64-robot formation takes well over a second; with --time-budget 0.5 the
-// watchdog stops pcdgen with exit 1, a located message naming the phase, and no output file.
+// The time budget: a 256-robot formation takes several seconds (6.3 s measured on 2026-12-23; a
+// 64-robot one now finishes in 0.6 s, within the budget); with --time-budget 0.5 the watchdog
+// stops pcdgen with exit 1, a located message naming the phase, and no output file.
 TEST(bad_input_budget, TimeBudgetStopsTheRun) {
   TempDir dir;
-  const std::string spec = write_spec(dir, "formation64.yaml", pcdgen::bench::formation_spec(64));
+  const std::string spec = write_spec(dir, "formation256.yaml", pcdgen::bench::formation_spec(256));
   const RunResult r = analyze(spec, dir, "--time-budget 0.5");
   expect_rejected(r, spec, spec + ": error: time budget of 0.5 s exceeded during ", {"(override with --time-budget)"});
 }
