@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 8
-#error "this file was generated for pcdgen runtime version 8; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 9
+#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -92,6 +92,14 @@ struct DynamicTerms {
   pcdgen::PatternMatrix<1, 1, Patterns::Qrs> Qrs;
 };
 
+// What diagonal_dynamics() uses of the parameters alone: 1/H_ii for each pivot of diag(Hs, Hr)
+// that depends on P only (exact test at generation; zero for the others, which the body divides
+// by itself). Model::parameter_terms() computes it, and tests those pivots, once for each P: the
+// runtime keeps it in its Workspace, so no evaluation of the dynamics divides by them.
+struct ParameterTerms {
+  Vec<2> inverse_pivot = Vec<2>::Zero();
+};
+
 struct Model {
   static constexpr const char* name = "hopping_robot";
   static constexpr const char* spec_hash = "b6cd460a2eb47f16";
@@ -109,6 +117,7 @@ struct Model {
   using Gains = pcdgen_sys_hopping_robot::Gains;
   using Kinematics = pcdgen_sys_hopping_robot::Kinematics;
   using DynamicTerms = pcdgen_sys_hopping_robot::DynamicTerms;
+  using ParameterTerms = pcdgen_sys_hopping_robot::ParameterTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "theta_b", "theta_l", "l" };
   static constexpr std::array<const char*, n> velocity_names = { "dtheta_b", "dtheta_l", "dl" };
   static constexpr std::array<const char*, ni> input_names = { "tau_w", "f_l" };
@@ -268,21 +277,32 @@ struct Model {
   // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body,
   // making the runtime's status checks (pivots, finite values) as it writes each value, and
   // diagonal_dynamics_projected() the same for given projected controls Sᵀτ = [us; ur]
-  // (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
+  // (eq. 12). Pivots of the parameters alone come inverted, as c = parameter_terms(P), and are
+  // checked there, once for each P. Otherwise stage_terms() gives q̇ = S v, the
   // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the
   // runtime solves for v̇ (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
+  // ParameterTerms at P, with the singularity checks of the pivots it inverts; nothing to do
+  // when uses_parameter_terms is false.
+  static constexpr bool uses_parameter_terms = true;
+  static void parameter_terms([[maybe_unused]] const Params& P, ParameterTerms& c,
+                              [[maybe_unused]] pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    c.inverse_pivot.setZero();
+    c.inverse_pivot(1) = 1.0/P.p_ml;
+    check.pivot_r(P.p_ml);
+  }
 
-  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
-                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
+                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
     const double u0 = u(0);
     const double u1 = u(1);
+    const double h1 = c.inverse_pivot(1);
     const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
-    const double t1 = 1.0/P.p_ml;
     dq(0) = (q_l*q_l)*P.p_ml*v0;
     check.dq(dq(0));
     dq(1) = -P.p_Ib*v0;
@@ -290,23 +310,22 @@ struct Model {
     dq(2) = v1;
     check.dq(dq(2));
     check.pivot_s(P.p_Ib*(q_l*q_l)*P.p_ml*t0);
-    check.pivot_r(P.p_ml);
-    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - t0*u0)*t1/(P.p_Ib*(q_l*q_l)*t0));
+    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - t0*u0)/(P.p_Ib*(q_l*q_l)*P.p_ml*t0));
     check.dv(dv(0));
-    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + u1)*t1;
+    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + u1)*h1;
     check.dv(dv(1));
   }
-  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
-                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
-                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
+                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
     const double g0 = us(0);
     const double g1 = ur(0);
+    const double h1 = c.inverse_pivot(1);
     const double t0 = P.p_Ib + (q_l*q_l)*P.p_ml;
-    const double t1 = 1.0/P.p_ml;
     dq(0) = (q_l*q_l)*P.p_ml*v0;
     check.dq(dq(0));
     dq(1) = -P.p_Ib*v0;
@@ -314,10 +333,9 @@ struct Model {
     dq(2) = v1;
     check.dq(dq(2));
     check.pivot_s(P.p_Ib*(q_l*q_l)*P.p_ml*t0);
-    check.pivot_r(P.p_ml);
-    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0)*t1/(P.p_Ib*(q_l*q_l)*t0));
+    dv(0) = -((P.p_Ib*(P.p_Ib + 2.0*(q_l*q_l)*P.p_ml)*q_l*P.p_ml*v0*v1 + (P.p_Ib*P.p_Ib)*q_l*P.p_ml*v0*v1 - g0)/(P.p_Ib*(q_l*q_l)*P.p_ml*t0));
     check.dv(dv(0));
-    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1)*t1;
+    dv(1) = ((P.p_Ib*P.p_Ib)*q_l*P.p_ml*(v0*v0) + g1)*h1;
     check.dv(dv(1));
   }
 

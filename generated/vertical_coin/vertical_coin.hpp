@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 8
-#error "this file was generated for pcdgen runtime version 8; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 9
+#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -93,6 +93,14 @@ struct DynamicTerms {
   pcdgen::PatternMatrix<1, 1, Patterns::Qrs> Qrs;
 };
 
+// What diagonal_dynamics() uses of the parameters alone: 1/H_ii for each pivot of diag(Hs, Hr)
+// that depends on P only (exact test at generation; zero for the others, which the body divides
+// by itself). Model::parameter_terms() computes it, and tests those pivots, once for each P: the
+// runtime keeps it in its Workspace, so no evaluation of the dynamics divides by them.
+struct ParameterTerms {
+  Vec<2> inverse_pivot = Vec<2>::Zero();
+};
+
 struct Model {
   static constexpr const char* name = "vertical_coin";
   static constexpr const char* spec_hash = "e53899005958a264";
@@ -110,6 +118,7 @@ struct Model {
   using Gains = pcdgen_sys_vertical_coin::Gains;
   using Kinematics = pcdgen_sys_vertical_coin::Kinematics;
   using DynamicTerms = pcdgen_sys_vertical_coin::DynamicTerms;
+  using ParameterTerms = pcdgen_sys_vertical_coin::ParameterTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "x", "y", "phi", "theta" };
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dphi", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_roll", "u_steer" };
@@ -273,22 +282,36 @@ struct Model {
   // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body,
   // making the runtime's status checks (pivots, finite values) as it writes each value, and
   // diagonal_dynamics_projected() the same for given projected controls Sᵀτ = [us; ur]
-  // (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
+  // (eq. 12). Pivots of the parameters alone come inverted, as c = parameter_terms(P), and are
+  // checked there, once for each P. Otherwise stage_terms() gives q̇ = S v, the
   // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the
   // runtime solves for v̇ (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
+  // ParameterTerms at P, with the singularity checks of the pivots it inverts; nothing to do
+  // when uses_parameter_terms is false.
+  static constexpr bool uses_parameter_terms = true;
+  static void parameter_terms([[maybe_unused]] const Params& P, ParameterTerms& c,
+                              [[maybe_unused]] pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    const double t0 = P.p_J + P.p_m*(P.p_rho*P.p_rho);
+    c.inverse_pivot(0) = 1.0/t0;
+    c.inverse_pivot(1) = 1.0/P.p_Ih;
+    check.pivot_s(t0);
+    check.pivot_r(P.p_Ih);
+  }
 
-  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
-                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
+                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_theta = q(3);
     const double v0 = v(0);
     const double v1 = v(1);
     const double u0 = u(0);
     const double u1 = u(1);
+    const double h0 = c.inverse_pivot(0);
+    const double h1 = c.inverse_pivot(1);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    const double t2 = P.p_J + P.p_m*(P.p_rho*P.p_rho);
     dq(0) = P.p_rho*t0*v0;
     check.dq(dq(0));
     dq(1) = P.p_rho*t1*v0;
@@ -297,25 +320,24 @@ struct Model {
     check.dq(dq(2));
     dq(3) = v1;
     check.dq(dq(3));
-    check.pivot_s(t2);
-    check.pivot_r(P.p_Ih);
-    dv(0) = u0/t2;
+    dv(0) = h0*u0;
     check.dv(dv(0));
-    dv(1) = u1/P.p_Ih;
+    dv(1) = h1*u1;
     check.dv(dv(1));
   }
-  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
-                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
-                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
+                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_theta = q(3);
     const double v0 = v(0);
     const double v1 = v(1);
     const double g0 = us(0);
     const double g1 = ur(0);
+    const double h0 = c.inverse_pivot(0);
+    const double h1 = c.inverse_pivot(1);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    const double t2 = P.p_J + P.p_m*(P.p_rho*P.p_rho);
     dq(0) = P.p_rho*t0*v0;
     check.dq(dq(0));
     dq(1) = P.p_rho*t1*v0;
@@ -324,11 +346,9 @@ struct Model {
     check.dq(dq(2));
     dq(3) = v1;
     check.dq(dq(3));
-    check.pivot_s(t2);
-    check.pivot_r(P.p_Ih);
-    dv(0) = g0/t2;
+    dv(0) = g0*h0;
     check.dv(dv(0));
-    dv(1) = g1/P.p_Ih;
+    dv(1) = g1*h1;
     check.dv(dv(1));
   }
 

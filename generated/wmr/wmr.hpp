@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 8
-#error "this file was generated for pcdgen runtime version 8; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 9
+#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -94,6 +94,14 @@ struct DynamicTerms {
   pcdgen::PatternMatrix<1, 1, Patterns::Qrs> Qrs;
 };
 
+// What diagonal_dynamics() uses of the parameters alone: 1/H_ii for each pivot of diag(Hs, Hr)
+// that depends on P only (exact test at generation; zero for the others, which the body divides
+// by itself). Model::parameter_terms() computes it, and tests those pivots, once for each P: the
+// runtime keeps it in its Workspace, so no evaluation of the dynamics divides by them.
+struct ParameterTerms {
+  Vec<2> inverse_pivot = Vec<2>::Zero();
+};
+
 struct Model {
   static constexpr const char* name = "wmr";
   static constexpr const char* spec_hash = "6eb33237255289da";
@@ -111,6 +119,7 @@ struct Model {
   using Gains = pcdgen_sys_wmr::Gains;
   using Kinematics = pcdgen_sys_wmr::Kinematics;
   using DynamicTerms = pcdgen_sys_wmr::DynamicTerms;
+  using ParameterTerms = pcdgen_sys_wmr::ParameterTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "x", "y", "theta" };
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_right", "u_left" };
@@ -288,59 +297,70 @@ struct Model {
   // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body,
   // making the runtime's status checks (pivots, finite values) as it writes each value, and
   // diagonal_dynamics_projected() the same for given projected controls Sᵀτ = [us; ur]
-  // (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
+  // (eq. 12). Pivots of the parameters alone come inverted, as c = parameter_terms(P), and are
+  // checked there, once for each P. Otherwise stage_terms() gives q̇ = S v, the
   // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the
   // runtime solves for v̇ (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
+  // ParameterTerms at P, with the singularity checks of the pivots it inverts; nothing to do
+  // when uses_parameter_terms is false.
+  static constexpr bool uses_parameter_terms = true;
+  static void parameter_terms([[maybe_unused]] const Params& P, ParameterTerms& c,
+                              [[maybe_unused]] pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    const double t0 = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
+    c.inverse_pivot(0) = 1.0/P.p_m;
+    c.inverse_pivot(1) = 1.0/t0;
+    check.pivot_s(P.p_m);
+    check.pivot_r(t0);
+  }
 
-  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
-                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
+                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_theta = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
     const double u0 = u(0);
     const double u1 = u(1);
+    const double h0 = c.inverse_pivot(0);
+    const double h1 = c.inverse_pivot(1);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    const double t2 = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
-    const double t3 = 1.0/P.p_rw;
+    const double t2 = 1.0/P.p_rw;
     dq(0) = t0*v0;
     check.dq(dq(0));
     dq(1) = t1*v0;
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));
-    check.pivot_s(P.p_m);
-    check.pivot_r(t2);
-    dv(0) = (P.p_d*P.p_m*(v1*v1) + t3*(u0 + u1))/P.p_m;
+    dv(0) = (P.p_d*P.p_m*(v1*v1) + t2*(u0 + u1))*h0;
     check.dv(dv(0));
-    dv(1) = (P.p_c*t3*(u0 - u1) - P.p_d*P.p_m*v0*v1)/t2;
+    dv(1) = (P.p_c*t2*(u0 - u1) - P.p_d*P.p_m*v0*v1)*h1;
     check.dv(dv(1));
   }
-  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
-                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
-                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
+                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_theta = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
     const double g0 = us(0);
     const double g1 = ur(0);
+    const double h0 = c.inverse_pivot(0);
+    const double h1 = c.inverse_pivot(1);
     const double t0 = std::cos(q_theta);
     const double t1 = std::sin(q_theta);
-    const double t2 = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
     dq(0) = t0*v0;
     check.dq(dq(0));
     dq(1) = t1*v0;
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));
-    check.pivot_s(P.p_m);
-    check.pivot_r(t2);
-    dv(0) = (P.p_d*P.p_m*(v1*v1) + g0)/P.p_m;
+    dv(0) = (P.p_d*P.p_m*(v1*v1) + g0)*h0;
     check.dv(dv(0));
-    dv(1) = -((P.p_d*P.p_m*v0*v1 - g1)/t2);
+    dv(1) = -((P.p_d*P.p_m*v0*v1 - g1)*h1);
     check.dv(dv(1));
   }
 

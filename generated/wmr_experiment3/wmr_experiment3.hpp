@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 8
-#error "this file was generated for pcdgen runtime version 8; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 9
+#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -94,6 +94,14 @@ struct DynamicTerms {
   pcdgen::PatternMatrix<3, 3, Patterns::Qrs> Qrs;
 };
 
+// What diagonal_dynamics() uses of the parameters alone: 1/H_ii for each pivot of diag(Hs, Hr)
+// that depends on P only (exact test at generation; zero for the others, which the body divides
+// by itself). Model::parameter_terms() computes it, and tests those pivots, once for each P: the
+// runtime keeps it in its Workspace, so no evaluation of the dynamics divides by them.
+struct ParameterTerms {
+  Vec<6> inverse_pivot = Vec<6>::Zero();
+};
+
 struct Model {
   static constexpr const char* name = "wmr_experiment3";
   static constexpr const char* spec_hash = "6891b4aa458144b0";
@@ -111,6 +119,7 @@ struct Model {
   using Gains = pcdgen_sys_wmr_experiment3::Gains;
   using Kinematics = pcdgen_sys_wmr_experiment3::Kinematics;
   using DynamicTerms = pcdgen_sys_wmr_experiment3::DynamicTerms;
+  using ParameterTerms = pcdgen_sys_wmr_experiment3::ParameterTerms;
   static constexpr std::array<const char*, n> coordinate_names = { "x1", "y1", "x2", "y2", "x3", "y3", "theta1", "theta2", "theta3" };
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dtheta1", "dtheta2", "dtheta3" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3" };
@@ -322,14 +331,31 @@ struct Model {
   // q̇ = S v and v̇ = diag(Hs, Hr)⁻¹ (Sᵀ(B u + τ0 − ∂V/∂q) − Q v), eqs. (9)-(10), in one body,
   // making the runtime's status checks (pivots, finite values) as it writes each value, and
   // diagonal_dynamics_projected() the same for given projected controls Sᵀτ = [us; ur]
-  // (eq. 12). Otherwise stage_terms() gives q̇ = S v, the
+  // (eq. 12). Pivots of the parameters alone come inverted, as c = parameter_terms(P), and are
+  // checked there, once for each P. Otherwise stage_terms() gives q̇ = S v, the
   // dynamic terms at that q̇ and the projected forces f = Sᵀ(B u + τ0 − ∂V/∂q) of eq. (12), and the
   // runtime solves for v̇ (an RK4 stage reads neither the kinematics nor SᵀB).
   static constexpr bool diagonal_inertia = true;
+  // ParameterTerms at P, with the singularity checks of the pivots it inverts; nothing to do
+  // when uses_parameter_terms is false.
+  static constexpr bool uses_parameter_terms = true;
+  static void parameter_terms([[maybe_unused]] const Params& P, ParameterTerms& c,
+                              [[maybe_unused]] pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 3; ++agent) {
+      const double t0 = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
+      c.inverse_pivot(agent) = 1.0/P.p_m[agent];
+      c.inverse_pivot(agent + 3) = 1.0/t0;
+      check.pivot_r(t0);
+      check.pivot_s(P.p_m[agent]);
+    }
+  }
 
-  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
-                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
+                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t2 = 1.0/P.p_rw;
@@ -339,27 +365,26 @@ struct Model {
       const double v3 = v(agent + 3);
       const double u0 = u(2 * agent);
       const double u1 = u(2 * agent + 1);
+      const double h0 = c.inverse_pivot(agent);
+      const double h3 = c.inverse_pivot(agent + 3);
       const double t0 = std::cos(q_theta1);
       const double t1 = std::sin(q_theta1);
-      const double t3 = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
       dq(2 * agent) = t0*v0;
       check.dq(dq(2 * agent));
       dq(2 * agent + 1) = t1*v0;
       check.dq(dq(2 * agent + 1));
       dq(agent + 6) = v3;
       check.dq(dq(agent + 6));
-      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + t2*(u0 + u1))/P.p_m[agent];
+      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + t2*(u0 + u1))*h0;
       check.dv(dv(agent));
-      dv(agent + 3) = (P.p_c[agent]*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v3)/t3;
+      dv(agent + 3) = (P.p_c[agent]*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v3)*h3;
       check.dv(dv(agent + 3));
-      check.pivot_r(t3);
-      check.pivot_s(P.p_m[agent]);
     }
   }
-  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
-                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
-                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
+  static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
+                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
+                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
+                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     for (int agent = 0; agent < 3; ++agent) {
@@ -368,21 +393,20 @@ struct Model {
       const double v3 = v(agent + 3);
       const double g0 = us(agent);
       const double g3 = ur(agent);
+      const double h0 = c.inverse_pivot(agent);
+      const double h3 = c.inverse_pivot(agent + 3);
       const double t0 = std::cos(q_theta1);
       const double t1 = std::sin(q_theta1);
-      const double t2 = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
       dq(2 * agent) = t0*v0;
       check.dq(dq(2 * agent));
       dq(2 * agent + 1) = t1*v0;
       check.dq(dq(2 * agent + 1));
       dq(agent + 6) = v3;
       check.dq(dq(agent + 6));
-      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + g0)/P.p_m[agent];
+      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v3*v3) + g0)*h0;
       check.dv(dv(agent));
-      dv(agent + 3) = -((P.p_d[agent]*P.p_m[agent]*v0*v3 - g3)/t2);
+      dv(agent + 3) = -((P.p_d[agent]*P.p_m[agent]*v0*v3 - g3)*h3);
       check.dv(dv(agent + 3));
-      check.pivot_r(t2);
-      check.pivot_s(P.p_m[agent]);
     }
   }
 

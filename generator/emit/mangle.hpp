@@ -24,5 +24,7 @@ inline std::string admissible_velocity_local(unsigned i) { return "v" + std::to_
 inline std::string input_local(unsigned i) { return "u" + std::to_string(i); }
 // And of a given projected force g (eq. 12) added to Sᵀτ: g0 = g(0).
 inline std::string projected_force_local(unsigned i) { return "g" + std::to_string(i); }
+// And of the stored inverse pivots 1/H_ii (ParameterTerms::inverse_pivot): h0 = c.inverse_pivot(0).
+inline std::string inverse_pivot_local(unsigned i) { return "h" + std::to_string(i); }
 
 }  // namespace pcdgen

@@ -86,7 +86,7 @@ struct Names {
   // The agent of each agent-specific symbol of b, from where its inputs read (q(i), v(j), u(k), ...).
   AgentOf agent_of(const FunctionBody& b) const {
     AgentOf out = parameter_agent;
-    static const std::regex source(R"(^(q|dq|v|u|rhs|us|ur)\(([0-9]+)\)$)");
+    static const std::regex source(R"(^(q|dq|v|u|rhs|us|ur|c\.inverse_pivot)\(([0-9]+)\)$)");
     for (const auto& in : b.inputs) {
       std::smatch m;
       if (!std::regex_match(in.source, m, source)) continue;
@@ -513,11 +513,28 @@ std::string stage_terms_body(const Names& names, const Model& model, const Decom
   return names.render(s.b);
 }
 
+// The pivot H_ii of diag(Hs, Hr), i < nu for Hs.
+ex diagonal_pivot(const Decomposition& d, unsigned i) {
+  const unsigned nu = d.Hs.rows();
+  return i < nu ? d.Hs(i, i) : d.Hr(i - nu, i - nu);
+}
+
+// Whether e depends on the parameters alone: no coordinate, velocity or time in it. A formation's
+// m and Ic + m d² are; the pivots of a robot whose inertia varies with r are not.
+bool of_parameters_alone(const ex& e, const Model& model) {
+  for (const auto* symbols : {&model.s, &model.r, &model.ds, &model.dr})
+    for (const NamedSymbol& x : *symbols)
+      if (e.has(x.symbol)) return false;
+  return !e.has(model.time);
+}
+
 // Hs, Hr diagonal (known at generation) and the body has v̇ itself: with q̇ = S v substituted,
 // v̇_i = (Sᵀτ − Q v)_i / H_ii, eqs. (9)-(10), the pivots H_ii out for the runtime's singularity
 // test. `projected`: Sᵀτ = [us; ur] as given (eq. 12 driven directly), otherwise the forces of the
 // inputs u and the known ones, Sᵀ(B u + τ0 − ∂V/∂q). One pass, nothing stored between the dynamic
-// terms and the accelerations: what the hand-written form does.
+// terms and the accelerations: what the hand-written form does. A pivot of the parameters alone
+// is neither computed nor divided by here: v̇_i = (Sᵀτ − Q v)_i · c.inverse_pivot(i), which
+// parameter_terms() computes, and tests, once for each P (parameter_terms_body).
 std::string diagonal_dynamics_body(const Names& names, const Model& model, const Decomposition& d,
                                    const ControlTerms& c, const StoredPatterns& patterns, bool projected) {
   StateBody s = state_body(names, model, d, patterns);
@@ -545,9 +562,16 @@ std::string diagonal_dynamics_body(const Names& names, const Model& model, const
   }
   matrix spivot(nu, 1), rpivot(nv - nu, 1), dv(nv, 1);
   for (unsigned i = 0; i < nv; ++i) {
-    const ex pivot = i < nu ? d.Hs(i, i) : d.Hr(i - nu, i - nu);
+    const ex pivot = diagonal_pivot(d, i);
+    const ex force = f(i, 0) - Qv(i, 0).subs(s.at_dq);
+    if (of_parameters_alone(pivot, model)) {
+      const GiNaC::symbol h(inverse_pivot_local(i));
+      s.b.inputs.push_back({h, inverse_pivot_local(i), fmt::format("c.inverse_pivot({})", i)});
+      dv(i, 0) = force * h;
+      continue;
+    }
     (i < nu ? spivot(i, 0) : rpivot(i - nu, 0)) = pivot;
-    dv(i, 0) = (f(i, 0) - Qv(i, 0).subs(s.at_dq)) / pivot;
+    dv(i, 0) = force / pivot;
   }
   assign_matrix(s.b, "spivot", spivot, false);
   assign_matrix(s.b, "rpivot", rpivot, false);
@@ -556,6 +580,35 @@ std::string diagonal_dynamics_body(const Names& names, const Model& model, const
   s.b.observers = {{"dq", "check.dq"}, {"dv", "check.dv"}, {"spivot", "check.pivot_s"}, {"rpivot", "check.pivot_r"}};
   s.b.observed_only = {"spivot", "rpivot"};  // the pivots go to the checks, not to a local
   return names.render(s.b);
+}
+
+// ParameterTerms of the diagonal body above: 1/H_ii for each pivot of the parameters alone (zero
+// for the others, which diagonal_dynamics() divides by itself), with those pivots' singularity
+// checks, made once for each P instead of at every evaluation. Empty when no body uses them.
+std::string parameter_terms_body(const Names& names, const Model& model, const Decomposition& d, bool fused) {
+  FunctionBody b = body_with(names, false);
+  const unsigned nu = d.Hs.rows(), nv = d.S.cols();
+  matrix inverse(nv, 1), spivot(nu, 1), rpivot(nv - nu, 1);
+  for (unsigned i = 0; fused && i < nv; ++i) {
+    const ex pivot = diagonal_pivot(d, i);
+    if (!of_parameters_alone(pivot, model)) continue;
+    (i < nu ? spivot(i, 0) : rpivot(i - nu, 0)) = pivot;
+    inverse(i, 0) = 1 / pivot;
+  }
+  assign_matrix(b, "c.inverse_pivot", inverse);
+  assign_matrix(b, "spivot", spivot, false);
+  assign_matrix(b, "rpivot", rpivot, false);
+  b.observers = {{"spivot", "check.pivot_s"}, {"rpivot", "check.pivot_r"}};
+  b.observed_only = {"spivot", "rpivot"};
+  return names.render(b);
+}
+
+// Whether parameter_terms() computes anything: some pivot of the diagonal body is of the
+// parameters alone.
+bool uses_parameter_terms(const Model& model, const Decomposition& d, bool fused) {
+  for (unsigned i = 0; fused && i < d.S.cols(); ++i)
+    if (of_parameters_alone(diagonal_pivot(d, i), model)) return true;
+  return false;
 }
 
 // A note for a C++ string literal: printable ASCII without backslash or double quote.
@@ -647,6 +700,8 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
     stage_terms.push_back(item);
   }
   h.set_list("diagonal_dynamics", diagonal_dynamics, {"body", "projected_body"});
+  h.set("parameter_terms_body", parameter_terms_body(names, model, d, fused));
+  h.set("uses_parameter_terms", uses_parameter_terms(model, d, fused) ? "true" : "false");
   h.set_list("stage_terms", stage_terms, {"body"});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {

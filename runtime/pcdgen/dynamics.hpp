@@ -6,7 +6,36 @@
 
 #include <Eigen/Cholesky>
 
+#include <cstring>
+#include <type_traits>
+
 namespace pcdgen {
+
+// The generated ParameterTerms (1/H_ii of the pivots of the parameters alone) at the last P asked
+// for, with the checks of those pivots: computed again only when P's bytes differ from that P's,
+// so a run, or the evaluations of one RK4 step, compute them once. Equal bytes are the same
+// parameters; unequal bytes of equal values (−0 and +0) only compute them again.
+template <class Model>
+struct ParameterTermsCache {
+  using Params = typename Model::Params;
+  static_assert(std::is_trivially_copyable_v<Params>, "Params is compared by its bytes");
+  typename Model::ParameterTerms terms;
+  Params of;
+  DiagonalDynamicsCheck checks;  // of the pivots terms inverts; an evaluation starts from them
+  bool valid = false;
+
+  const typename Model::ParameterTerms& at(const Params& P) noexcept {
+    if constexpr (Model::uses_parameter_terms) {
+      if (!valid || std::memcmp(&of, &P, sizeof(Params)) != 0) {
+        checks = DiagonalDynamicsCheck{};
+        Model::parameter_terms(P, terms, checks);
+        std::memcpy(&of, &P, sizeof(Params));
+        valid = true;
+      }
+    }
+    return terms;
+  }
+};
 
 // The terms one evaluation of the dynamics writes (the matrices by their nonzeros alone).
 template <class Model>
@@ -17,6 +46,7 @@ struct Workspace {
   Vec<Model::n> tau0, dV, dq;
   typename Model::AllocationMatrix StB;  // SᵀB
   Vec<Model::nv> f0;                     // Sᵀ(τ0 − ∂V/∂q)
+  ParameterTermsCache<Model> constants;  // what diagonal_dynamics() takes of P alone
 };
 
 // Relative pivot threshold below which Hs or Hr count as singular.
@@ -148,24 +178,34 @@ unsigned diagonal_dynamics_status(const DiagonalDynamicsCheck& check, Vec<Model:
   return status;
 }
 
-// q̇ and v̇ for inputs u at (q, v): what an RK4 stage evaluates. It writes at most w.terms; w's
-// kinematics, q̇, B, τ0, ∂V/∂q, SᵀB and f0 keep the values of the last evaluate_terms() (the
-// sample's state), and nothing reads them within a step. With Hs and Hr diagonal, the generated
-// diagonal_dynamics() computes v̇ in one body; otherwise stage_terms() gives the terms and v̇ is
-// solved here.
+// reduced_dynamics() below with w.constants already at P: what an RK4 step runs for its stages
+// after one lookup of the parameter terms.
 template <class Model>
-unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
-                          const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
-                          [[maybe_unused]] Workspace<Model>& w) noexcept {
+unsigned stage_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                        const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
+                        [[maybe_unused]] Workspace<Model>& w) noexcept {
   if constexpr (Model::diagonal_inertia) {
-    DiagonalDynamicsCheck check;
-    Model::diagonal_dynamics(P, q, v, u, dq, dv, check);
+    DiagonalDynamicsCheck check = w.constants.checks;
+    Model::diagonal_dynamics(P, w.constants.terms, q, v, u, dq, dv, check);
     return diagonal_dynamics_status<Model>(check, dv);
   } else {
     Vec<Model::nv> f;  // Sᵀτ, eq. (12)
     Model::stage_terms(P, q, v, u, dq, w.terms, f);
     return with_finite_velocity(accelerations_from<Model>(v, f, w.terms, dv), dq);
   }
+}
+
+// q̇ and v̇ for inputs u at (q, v): what an RK4 stage evaluates. It writes at most w.terms and, for
+// a P other than the last one, w.constants; w's kinematics, q̇, B, τ0, ∂V/∂q, SᵀB and f0 keep the
+// values of the last evaluate_terms() (the sample's state), and nothing reads them within a step.
+// With Hs and Hr diagonal, the generated diagonal_dynamics() computes v̇ in one body; otherwise
+// stage_terms() gives the terms and v̇ is solved here.
+template <class Model>
+unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                          const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
+                          Workspace<Model>& w) noexcept {
+  w.constants.at(P);
+  return stage_dynamics<Model>(P, q, v, u, dq, dv, w);
 }
 
 // q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly:
@@ -175,8 +215,9 @@ unsigned reduced_dynamics_projected(const typename Model::Params& P, const Vec<M
                                     const Vec<Model::nu>& us, const Vec<Model::nr>& ur, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, [[maybe_unused]] Workspace<Model>& w) noexcept {
   if constexpr (Model::diagonal_inertia) {
-    DiagonalDynamicsCheck check;
-    Model::diagonal_dynamics_projected(P, q, v, us, ur, dq, dv, check);
+    const typename Model::ParameterTerms& c = w.constants.at(P);
+    DiagonalDynamicsCheck check = w.constants.checks;
+    Model::diagonal_dynamics_projected(P, c, q, v, us, ur, dq, dv, check);
     return diagonal_dynamics_status<Model>(check, dv);
   } else {
     Vec<Model::nv> unused_forces;

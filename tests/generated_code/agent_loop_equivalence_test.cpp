@@ -120,15 +120,21 @@ TEST(AgentLoopEquivalence, EveryFunctionAgreesAtRandomStates) {
     pcdgen::Vec<Loop::n> dq1, dq2;
     pcdgen::Vec<Loop::nv> dv1, dv2;
     pcdgen::DiagonalDynamicsCheck c1, c2;
-    Loop::diagonal_dynamics(P, q, v, u, dq1, dv1, c1), Unrolled::diagonal_dynamics(Pu, q, v, u, dq2, dv2, c2);
+    Loop::ParameterTerms pt1;
+    Unrolled::ParameterTerms pt2;
+    Loop::parameter_terms(P, pt1, c1), Unrolled::parameter_terms(Pu, pt2, c2);
+    expect_same(pt1.inverse_pivot, pt2.inverse_pivot, "parameter_terms 1/H_ii");
+    EXPECT_EQ(c1.hs_smallest, c2.hs_smallest);
+    EXPECT_EQ(c1.hr_largest, c2.hr_largest);
+    Loop::diagonal_dynamics(P, pt1, q, v, u, dq1, dv1, c1), Unrolled::diagonal_dynamics(Pu, pt2, q, v, u, dq2, dv2, c2);
     expect_same(dq1, dq2, "diagonal_dynamics q̇");
     expect_same(dv1, dv2, "diagonal_dynamics v̇");
     EXPECT_EQ(c1.hs_smallest, c2.hs_smallest);
     EXPECT_EQ(c1.hr_largest, c2.hr_largest);
     const pcdgen::Vec<Loop::nu> us = rhs.head<Loop::nu>();
     const pcdgen::Vec<Loop::nr> ur = rhs.tail<Loop::nr>();
-    Loop::diagonal_dynamics_projected(P, q, v, us, ur, dq1, dv1, c1);
-    Unrolled::diagonal_dynamics_projected(Pu, q, v, us, ur, dq2, dv2, c2);
+    Loop::diagonal_dynamics_projected(P, pt1, q, v, us, ur, dq1, dv1, c1);
+    Unrolled::diagonal_dynamics_projected(Pu, pt2, q, v, us, ur, dq2, dv2, c2);
     expect_same(dv1, dv2, "diagonal_dynamics_projected v̇");
 
     if constexpr (Loop::allocation_by_blocks) {

@@ -49,10 +49,10 @@ struct PoisonedState : Coin {
       dq(0) = nan;
     }
   }
-  static void diagonal_dynamics(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v,
-                                const pcdgen::Vec<ni>& u, pcdgen::Vec<n>& dq, pcdgen::Vec<nv>& dv,
-                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    Coin::diagonal_dynamics(P, q, v, u, dq, dv, check);
+  static void diagonal_dynamics(const Params& P, const ParameterTerms& c, const pcdgen::Vec<n>& q,
+                                const pcdgen::Vec<nv>& v, const pcdgen::Vec<ni>& u, pcdgen::Vec<n>& dq,
+                                pcdgen::Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    Coin::diagonal_dynamics(P, c, q, v, u, dq, dv, check);
     if (q(0) < 0.5) {
       dq(0) = nan;
       check.dq(dq(0));
@@ -148,6 +148,32 @@ void expect_state_of_last_row(const Outcome& r) {
                 1e-8 * (1 + std::abs(r.summary.fault_q[i])));
   EXPECT_NEAR(r.summary.fault_v[0], r.csv.at(last, "nu_s1"), 1e-8 * (1 + std::abs(r.summary.fault_v[0])));
   EXPECT_NEAR(r.summary.fault_v[1], r.csv.at(last, "dtheta"), 1e-8 * (1 + std::abs(r.summary.fault_v[1])));
+}
+
+// The coin's pivots J + m ρ² and Ih are of the parameters alone: they are inverted and tested once
+// for each P (the generated parameter_terms()), not at each evaluation. A zero Ih must still be
+// reported singular, with ṙ's acceleration zeroed, by the workspace that had the regular P before,
+// and the regular P must be regular again after it.
+TEST(SimulationFaults, AVanishingPivotOfTheParametersIsSingularThroughTheCachedTerms) {
+  static_assert(Coin::uses_parameter_terms);
+  Coin::Params P;
+  pcdgen::Workspace<Coin> w;
+  const pcdgen::Vec<Coin::n> q = pcdgen::Vec<Coin::n>::Constant(0.3);
+  const pcdgen::Vec<Coin::nv> v = pcdgen::Vec<Coin::nv>::Constant(0.7);
+  const pcdgen::Vec<Coin::ni> u = pcdgen::Vec<Coin::ni>::Constant(1.1);
+  pcdgen::Vec<Coin::n> dq;
+  pcdgen::Vec<Coin::nv> dv;
+  ASSERT_EQ(pcdgen::reduced_dynamics<Coin>(P, q, v, u, dq, dv, w), pcdgen::status_ok);
+  const pcdgen::Vec<Coin::nv> dv_regular = dv;
+  Coin::Params singular = P;
+  singular.p_Ih = 0;
+  EXPECT_EQ(pcdgen::reduced_dynamics<Coin>(singular, q, v, u, dq, dv, w), pcdgen::status_singular_inertia);
+  EXPECT_EQ(dv.tail<Coin::nr>(), pcdgen::Vec<Coin::nr>::Zero());
+  pcdgen::State<Coin> x{q, v};
+  EXPECT_EQ(pcdgen::rk4_step<Coin>(singular, x, u, 1e-3, w) & pcdgen::status_singular_inertia,
+            pcdgen::status_singular_inertia);
+  EXPECT_EQ(pcdgen::reduced_dynamics<Coin>(P, q, v, u, dq, dv, w), pcdgen::status_ok);
+  EXPECT_EQ(dv, dv_regular);
 }
 
 TEST(SimulationFaults, OrdinaryRunsRaiseNone) {

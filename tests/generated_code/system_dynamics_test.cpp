@@ -122,6 +122,34 @@ TEST(GeneratedDynamics, AgreeWithTheConstrainedLagrangeDAlembertEquations) {
   }
 }
 
+// The workspace keeps the parameter terms (1/H_ii of the pivots of P alone) of the last P: a run
+// whose parameters change between evaluations (a perturbation study, the true plant beside the
+// nominal controller) must get each P's dynamics, never the cached ones of another.
+TEST(GeneratedDynamics, EachParameterChangeReachesTheDynamicsThroughOneWorkspace) {
+  RandomState rs;
+  pcdgen::Workspace<Model> shared;
+  const Vec<n> q = rs.q();
+  const Vec<nv> v = rs.v();
+  const Vec<ni> u = rs.u();
+  Vec<n> dq_nominal, dq;
+  Vec<nv> dv_nominal, dv;
+  ASSERT_EQ(pcdgen::reduced_dynamics<Model>(rs.P, q, v, u, dq_nominal, dv_nominal, shared), pcdgen::status_ok);
+  for (int i = 0; i < Model::parameter_count; ++i) {
+    Model::Params changed = rs.P;
+    Model::parameter(changed, i) *= 1.25;
+    ASSERT_EQ(pcdgen::reduced_dynamics<Model>(changed, q, v, u, dq, dv, shared), pcdgen::status_ok);
+    pcdgen::Workspace<Model> fresh;
+    Vec<n> dq_fresh;
+    Vec<nv> dv_fresh;
+    ASSERT_EQ(pcdgen::reduced_dynamics<Model>(changed, q, v, u, dq_fresh, dv_fresh, fresh), pcdgen::status_ok);
+    EXPECT_EQ(dv, dv_fresh) << Model::parameter_names[i];
+    EXPECT_EQ(dq, dq_fresh) << Model::parameter_names[i];
+    // And back: the nominal parameters give the nominal dynamics again.
+    ASSERT_EQ(pcdgen::reduced_dynamics<Model>(rs.P, q, v, u, dq, dv, shared), pcdgen::status_ok);
+    EXPECT_EQ(dv, dv_nominal) << Model::parameter_names[i];
+  }
+}
+
 pcdgen::State<Model> initial_state(const Model::Params& P, const Model::Gains& G) {
   pcdgen::State<Model> x;
   Vec<n> dq0;
