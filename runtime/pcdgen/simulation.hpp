@@ -64,7 +64,8 @@ struct InputSummary {
 template <class Model>
 struct SampleRow {
   double t = 0;
-  Vec<Model::n> q, dq, tau;
+  Vec<Model::n> q, dq;
+  Vec<Model::n> tau;  // B u + τ0 of the applied u: simulate() writes it, control_step() does not
   Vec<Model::nv> v;
   Measures m;
   int sigma;
@@ -205,10 +206,9 @@ unsigned control_step(const typename Model::Params& P, const typename Model::Gai
     control_ur_pbsc<Model>(G, x.q, x.v, w, cs.pbsc.r_ref, row.c.ur);
     row.sigma = cs.pbsc.sigma + 1;
   }
-  const unsigned status = allocate<Model>(P, x.q, w, row.c);
-  pattern_times(w.B, row.c.u, row.tau);
-  row.tau += w.tau0;
-  return status;
+  // row.tau is left to the caller: simulate() forms τ = B u + τ0 of the input the actuators
+  // apply, after them, and a τ of the commanded input here would only be overwritten.
+  return allocate<Model>(P, x.q, w, row.c);
 }
 
 // v = [νs; ṙ] from a velocity estimate q̇: the least-squares solution of S(q) v = q̇, through S's
