@@ -73,7 +73,7 @@ void BM_GeneratedStep(benchmark::State& st) {
     benchmark::DoNotOptimize(c.x);
     status |= pcdgen::control_step<Model>(c.P, c.G, pcdgen::Controller::pbsc, 0.0, c.x, c.w, c.cs, c.row);
     // The first RK4 stage at the state the control step has evaluated, as the simulator runs it.
-    status |= pcdgen::reduced_dynamics_evaluated<Model>(c.x.v, c.row.c.u, dq, dv, c.w);
+    status |= pcdgen::reduced_dynamics_evaluated<Model>(c.P, c.x.v, c.row.c.u, dq, dv, c.w);
     benchmark::DoNotOptimize(dq);
     benchmark::DoNotOptimize(dv);
     benchmark::DoNotOptimize(c.row);

@@ -603,12 +603,11 @@ std::string parameter_terms_body(const Names& names, const Model& model, const D
   return names.render(b);
 }
 
-// Whether parameter_terms() computes anything: some pivot of the diagonal body is of the
-// parameters alone.
-bool uses_parameter_terms(const Model& model, const Decomposition& d, bool fused) {
-  for (unsigned i = 0; fused && i < d.S.cols(); ++i)
-    if (of_parameters_alone(diagonal_pivot(d, i), model)) return true;
-  return false;
+// How many pivots of the diagonal body are of the parameters alone (inverted by parameter_terms()).
+unsigned constant_pivot_count(const Model& model, const Decomposition& d, bool fused) {
+  unsigned count = 0;
+  for (unsigned i = 0; fused && i < d.S.cols(); ++i) count += of_parameters_alone(diagonal_pivot(d, i), model);
+  return count;
 }
 
 // A note for a C++ string literal: printable ASCII without backslash or double quote.
@@ -701,7 +700,9 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
   }
   h.set_list("diagonal_dynamics", diagonal_dynamics, {"body", "projected_body"});
   h.set("parameter_terms_body", parameter_terms_body(names, model, d, fused));
-  h.set("uses_parameter_terms", uses_parameter_terms(model, d, fused) ? "true" : "false");
+  const unsigned constant_pivots = constant_pivot_count(model, d, fused);
+  h.set("uses_parameter_terms", constant_pivots > 0 ? "true" : "false");
+  h.set("constant_pivots", fused && constant_pivots == d.S.cols() ? "true" : "false");
   h.set_list("stage_terms", stage_terms, {"body"});
   emit_body("potential_gradient_body", false, {{"dV", &c.grad_V}});
   {

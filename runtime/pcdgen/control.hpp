@@ -136,7 +136,7 @@ unsigned factorised_allocation(const Workspace<Model>& w, const Vec<Model::nv>& 
     }
     out.u = svd.solve(rhs);
   }
-  return out.u.allFinite() ? status_ok : status_non_finite;
+  return all_finite(out.u) ? status_ok : status_non_finite;
 }
 
 // u solving Sᵀ(B u + τ0 − ∂V/∂q) = [us; ur] (eq. 12): exact when SᵀB is square, least squares
@@ -158,7 +158,7 @@ unsigned allocate(const typename Model::Params& P, const Vec<Model::n>& q, const
         out.u.setZero();
         return status_singular_allocation;
       }
-    return out.u.allFinite() ? status_ok : status_non_finite;
+    return all_finite(out.u) ? status_ok : status_non_finite;
   } else {
     return factorised_allocation<Model>(w, rhs, out);  // not instantiated for block inverses
   }

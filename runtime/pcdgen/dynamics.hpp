@@ -84,7 +84,7 @@ unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const F& f, X&& x) noe
         return status_singular_inertia;
       }
       x = f.cwiseQuotient(pivots);
-      return x.allFinite() ? status_ok : status_non_finite;
+      return all_finite(x) ? status_ok : status_non_finite;
     }
   } else {
     const Mat<N, N> dense = H.dense();
@@ -96,7 +96,7 @@ unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const F& f, X&& x) noe
       return status_singular_inertia;
     }
     x = ldlt.solve(f);
-    return x.allFinite() ? status_ok : status_non_finite;
+    return all_finite(x) ? status_ok : status_non_finite;
   }
 }
 
@@ -111,9 +111,9 @@ void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, con
 
 // v̇ from diag(Hs, Hr) v̇ = f − Q v, eqs. (9)-(10), with the dynamic terms d at (q, v) and the
 // projected forces f = [us; ur] (eq. 12), which it overwrites with f − Q v.
+// f − Q v, Q = [Qs Qsr; Qrs Qr] of the dynamic terms d, in place.
 template <class Model>
-unsigned accelerations_from(const Vec<Model::nv>& v, Vec<Model::nv>& f, const typename Model::DynamicTerms& d,
-                            Vec<Model::nv>& dv) noexcept {
+void subtract_coupling(const Vec<Model::nv>& v, Vec<Model::nv>& f, const typename Model::DynamicTerms& d) noexcept {
   constexpr int nu = Model::nu, nr = Model::nr;
   const auto nus = v.template head<nu>();
   const auto rdot = v.template tail<nr>();
@@ -123,6 +123,15 @@ unsigned accelerations_from(const Vec<Model::nv>& v, Vec<Model::nv>& f, const ty
   pattern_times_add<-1>(d.Qsr, rdot, fs);
   pattern_times_add<-1>(d.Qrs, nus, fr);
   pattern_times_add<-1>(d.Qr, rdot, fr);
+}
+
+template <class Model>
+unsigned accelerations_from(const Vec<Model::nv>& v, Vec<Model::nv>& f, const typename Model::DynamicTerms& d,
+                            Vec<Model::nv>& dv) noexcept {
+  constexpr int nu = Model::nu, nr = Model::nr;
+  subtract_coupling<Model>(v, f, d);
+  auto fs = f.template head<nu>();
+  auto fr = f.template tail<nr>();
   unsigned status = solve_spd<nu, Model::Hs_diagonal>(d.Hs, fs, dv.template head<nu>());
   status |= solve_spd<nr, Model::Hr_diagonal>(d.Hr, fr, dv.template tail<nr>());
   return status;
@@ -132,28 +141,18 @@ unsigned accelerations_from(const Vec<Model::nv>& v, Vec<Model::nv>& f, const ty
 template <class Model>
 unsigned accelerations(const Vec<Model::nv>& v, const Vec<Model::nu>& us, const Vec<Model::nr>& ur,
                        const typename Model::DynamicTerms& d, Vec<Model::nv>& dv) noexcept {
+  // [us; ur] by blocks: Eigen's comma initializer, once inlined, trips GCC 12's -Warray-bounds on
+  // blocks of one entry (the coin's).
   Vec<Model::nv> f;
-  f << us, ur;
+  f.template head<Model::nu>() = us;
+  f.template tail<Model::nr>() = ur;
   return accelerations_from<Model>(v, f, d, dv);
 }
 
 // The status of a finished evaluation: q̇ = S v must be finite too (v̇ is checked by the solves).
 template <int N>
 unsigned with_finite_velocity(unsigned status, const Vec<N>& dq) noexcept {
-  return dq.allFinite() ? status : status | status_non_finite;
-}
-
-// q̇ and v̇ for inputs u with every term (kinematics, dynamic terms, B, τ0, ∂V/∂q) already in w at
-// (q, v): generalized forces τ = B u + τ0 − ∂V/∂q, projected controls Sᵀτ (eq. 12). The
-// simulator's first RK4 stage is at the state the control step has just evaluated.
-template <class Model>
-unsigned reduced_dynamics_evaluated(const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq,
-                                    Vec<Model::nv>& dv, Workspace<Model>& w) noexcept {
-  Vec<Model::nv> f;  // Sᵀτ = SᵀB u + Sᵀ(τ0 − ∂V/∂q), eq. (12)
-  f = w.f0;
-  pattern_times_add<1>(w.StB, u, f);
-  dq = w.dq;
-  return with_finite_velocity(accelerations_from<Model>(v, f, w.terms, dv), dq);
+  return all_finite(dq) ? status : status | status_non_finite;
 }
 
 // The status of the generated diagonal_dynamics() from the checks its body made: Hs's and Hr's
@@ -172,10 +171,36 @@ unsigned diagonal_dynamics_status(const DiagonalDynamicsCheck& check, Vec<Model:
     dv.template tail<nr>().setZero();
     status |= status_singular_inertia;
   }
-  if (status != status_ok) dv_finite = dv.allFinite();  // a block was zeroed
+  if (status != status_ok) dv_finite = all_finite(dv);  // a block was zeroed
   if (!dv_finite) status |= status_non_finite;
   if (!check.dq_finite) status |= status_non_finite;
   return status;
+}
+
+// q̇ and v̇ for inputs u with every term (kinematics, dynamic terms, B, τ0, ∂V/∂q) already in w at
+// (q, v): generalized forces τ = B u + τ0 − ∂V/∂q, projected controls Sᵀτ (eq. 12). The
+// simulator's first RK4 stage is at the state the control step has just evaluated (with the
+// same P).
+template <class Model>
+unsigned reduced_dynamics_evaluated([[maybe_unused]] const typename Model::Params& P, const Vec<Model::nv>& v,
+                                    const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
+                                    Workspace<Model>& w) noexcept {
+  Vec<Model::nv> f;  // Sᵀτ = SᵀB u + Sᵀ(τ0 − ∂V/∂q), eq. (12)
+  f = w.f0;
+  pattern_times_add<1>(w.StB, u, f);
+  dq = w.dq;
+  if constexpr (Model::diagonal_inertia && Model::constant_pivots) {
+    // Every pivot of P alone: v̇ = (f − Q v) · 1/H_ii from the parameter terms, whose pivots were
+    // tested once for P, as diagonal_dynamics() does.
+    subtract_coupling<Model>(v, f, w.terms);
+    dv = f.cwiseProduct(w.constants.at(P).inverse_pivot);
+    DiagonalDynamicsCheck check = w.constants.checks;
+    check.dv_finite = all_finite(dv);
+    check.dq_finite = all_finite(dq);
+    return diagonal_dynamics_status<Model>(check, dv);
+  } else {
+    return with_finite_velocity(accelerations_from<Model>(v, f, w.terms, dv), dq);
+  }
 }
 
 // reduced_dynamics() below with w.constants already at P: what an RK4 step runs for its stages

@@ -21,7 +21,7 @@ unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Mo
   Vec<Model::n> k1q, k2q, k3q, k4q;
   Vec<Model::nv> k1v, k2v, k3v, k4v;
   w.constants.at(P);  // the parameter terms of the stages, looked up once a step
-  unsigned status = evaluated ? reduced_dynamics_evaluated<Model>(x.v, u, k1q, k1v, w)
+  unsigned status = evaluated ? reduced_dynamics_evaluated<Model>(P, x.v, u, k1q, k1v, w)
                               : stage_dynamics<Model>(P, x.q, x.v, u, k1q, k1v, w);
   const Vec<Model::n> q2 = x.q + 0.5 * h * k1q;
   const Vec<Model::nv> v2 = x.v + 0.5 * h * k1v;

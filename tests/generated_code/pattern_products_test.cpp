@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "pcdgen/runtime.hpp"
@@ -107,5 +108,33 @@ TEST(PatternProducts, LargePatternWithRaggedAndEmptyRows) {
 }
 
 TEST(PatternProducts, SmallPatternUnrolled) { check_products<3, 3, small>(); }
+
+// pcdgen::all_finite, the step functions' test of their outputs, against std::isfinite entry by
+// entry: one infinity or NaN at any position of any size, the largest finite values (whose sum
+// would overflow, 0·x does not), and signed zeros.
+template <int N>
+void check_all_finite() {
+  Vec<N> x;
+  for (int i = 0; i < N; ++i) x(i) = (i % 2 ? -1 : 1) * std::numeric_limits<double>::max();
+  EXPECT_TRUE(pcdgen::all_finite(x));
+  x.setConstant(-0.0);
+  EXPECT_TRUE(pcdgen::all_finite(x));
+  for (double bad : {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::quiet_NaN()})
+    for (int at = 0; at < N; ++at) {
+      for (int i = 0; i < N; ++i) x(i) = std::sin(1.0 + i) * 1e300;
+      x(at) = bad;
+      EXPECT_FALSE(pcdgen::all_finite(x)) << "size " << N << ", entry " << at << " = " << bad;
+      EXPECT_FALSE(pcdgen::all_finite(x.template head<N>()));
+    }
+}
+
+TEST(AllFinite, AgreesWithIsfiniteAtEverySize) {
+  check_all_finite<1>();
+  check_all_finite<3>();
+  check_all_finite<8>();
+  check_all_finite<12>();
+  check_all_finite<192>();
+}
 
 }  // namespace

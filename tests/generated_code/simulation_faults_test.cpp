@@ -172,6 +172,12 @@ TEST(SimulationFaults, AVanishingPivotOfTheParametersIsSingularThroughTheCachedT
   pcdgen::State<Coin> x{q, v};
   EXPECT_EQ(pcdgen::rk4_step<Coin>(singular, x, u, 1e-3, w) & pcdgen::status_singular_inertia,
             pcdgen::status_singular_inertia);
+  // The first stage from the stored terms (as after a control step) multiplies by the same
+  // parameter terms, and reports the same.
+  x = {q, v};
+  pcdgen::evaluate_terms<Coin>(singular, q, v, w);
+  EXPECT_EQ(pcdgen::reduced_dynamics_evaluated<Coin>(singular, v, u, dq, dv, w), pcdgen::status_singular_inertia);
+  EXPECT_EQ(dv.tail<Coin::nr>(), pcdgen::Vec<Coin::nr>::Zero());
   EXPECT_EQ(pcdgen::reduced_dynamics<Coin>(P, q, v, u, dq, dv, w), pcdgen::status_ok);
   EXPECT_EQ(dv, dv_regular);
 }

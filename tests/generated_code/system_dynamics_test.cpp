@@ -150,6 +150,25 @@ TEST(GeneratedDynamics, EachParameterChangeReachesTheDynamicsThroughOneWorkspace
   }
 }
 
+// The simulator's first RK4 stage reads the terms the control step stored (evaluate_terms) instead
+// of evaluating them again: it must give the dynamics of a full evaluation at that state.
+TEST(GeneratedDynamics, TheFirstStageFromTheStoredTermsIsAFullEvaluation) {
+  RandomState rs;
+  pcdgen::Workspace<Model> stored, full;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Vec<n> q = rs.q();
+    const Vec<nv> v = rs.v();
+    const Vec<ni> u = rs.u();
+    pcdgen::evaluate_terms<Model>(rs.P, q, v, stored);
+    Vec<n> dq1, dq2;
+    Vec<nv> dv1, dv2;
+    ASSERT_EQ(pcdgen::reduced_dynamics_evaluated<Model>(rs.P, v, u, dq1, dv1, stored), pcdgen::status_ok);
+    ASSERT_EQ(pcdgen::reduced_dynamics<Model>(rs.P, q, v, u, dq2, dv2, full), pcdgen::status_ok);
+    EXPECT_LT((dq1 - dq2).norm(), 1e-13 * (1.0 + dq2.norm())) << "trial " << trial;
+    EXPECT_LT((dv1 - dv2).norm(), 1e-12 * (1.0 + dv2.norm())) << "trial " << trial;
+  }
+}
+
 pcdgen::State<Model> initial_state(const Model::Params& P, const Model::Gains& G) {
   pcdgen::State<Model> x;
   Vec<n> dq0;

@@ -282,6 +282,9 @@ struct Model {
   // ParameterTerms at P, with the singularity checks of the pivots it inverts; nothing to do
   // when uses_parameter_terms is false.
   static constexpr bool uses_parameter_terms = true;
+  // Every pivot is of the parameters alone: the runtime's first RK4 stage, from the stored terms,
+  // multiplies by ParameterTerms::inverse_pivot too.
+  static constexpr bool constant_pivots = true;
   static void parameter_terms([[maybe_unused]] const Params& P, ParameterTerms& c,
                               [[maybe_unused]] pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double t0 = P.p_J + P.p_m*(P.p_rho*P.p_rho);
