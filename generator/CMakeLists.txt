@@ -126,6 +126,7 @@ pcdgen_stage(emit
   emit/cse.cpp
   emit/function_body.cpp
   emit/agent_loop.cpp
+  emit/agent_slots.cpp
   emit/indexed.cpp
   emit/edge_loop.cpp
   emit/output.cpp

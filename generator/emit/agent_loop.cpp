@@ -6,6 +6,7 @@
 #include <set>
 #include <vector>
 
+#include "emit/agent_slots.hpp"
 #include "emit/indexed.hpp"
 #include "symbolic/simplify.hpp"
 
@@ -18,9 +19,10 @@ std::string at_agent(const std::string& base, char open, const Index& first, con
   return at_variable(base, open, first, stride, "agent");
 }
 
-// Items of one agent by array, sorted by index: item j of an array is the agent's j-th entry of
-// it. Two agents correspond when they have the same arrays with as many entries each.
-using Key = std::pair<std::string, char>;
+// Outputs of one agent by array, sorted by index: item j of an array is the agent's j-th entry of
+// it. Two agents correspond when they have the same arrays with as many entries each (their
+// symbols are matched alike, by emit/agent_slots.hpp).
+using Key = ArrayKey;
 template <class Item>
 using Groups = std::map<Key, std::vector<std::pair<Index, Item>>>;
 
@@ -71,20 +73,9 @@ bool equal_exactly(const ex& a, const ex& b) {
 
 std::optional<std::string> render_over_agents(const FunctionBody& body, const AgentOf& agent_of, int agents) {
   if (agents < 2 || !body.loop.empty()) return std::nullopt;
-  // The agent-specific symbols by agent: the inputs (source q(3)) and the fixed names (P.p_m[2]).
-  std::vector<Groups<ex>> symbols(agents);
-  auto add_symbol = [&](const ex& symbol, const std::string& source) {
-    const auto it = agent_of.find(symbol);
-    if (it == agent_of.end()) return true;
-    const auto where = parse_indexed(source);
-    if (!where || it->second < 0 || it->second >= agents) return false;
-    symbols[it->second][{where->base, where->open}].emplace_back(where->index, symbol);
-    return true;
-  };
-  for (const auto& in : body.inputs)
-    if (!add_symbol(in.symbol, in.source)) return std::nullopt;
-  for (const auto& [symbol, name] : body.fixed_names)
-    if (!add_symbol(symbol, name)) return std::nullopt;
+  // The agent-specific symbols, slot by slot: the inputs (source q(3)) and the fixed names (P.p_m[2]).
+  const auto slots = agent_slots(body, agent_of, agents);
+  if (!slots) return std::nullopt;
   // The outputs of exactly one agent, by agent; those of no agent, by array and value; the rest
   // (couplings of several agents).
   std::vector<Groups<ex>> outputs(agents);
@@ -110,20 +101,17 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
     } else
       rest.outputs.push_back(o);
   }
-  for (auto* per_agent : {&symbols, &outputs})
-    for (auto& groups : *per_agent)
-      for (auto& [key, items] : groups)
-        std::sort(items.begin(), items.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& groups : outputs)
+    for (auto& [key, items] : groups)
+      std::sort(items.begin(), items.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   if (outputs[0].empty()) return std::nullopt;
   for (int k = 1; k < agents; ++k)
-    if (!same_shape(symbols[0], symbols[k]) || !same_shape(outputs[0], outputs[k])) return std::nullopt;
-  std::map<Key, std::vector<Index>> symbol_strides, output_strides;
-  if (!affine_strides(symbols, symbol_strides) || !affine_strides(outputs, output_strides)) return std::nullopt;
+    if (!same_shape(outputs[0], outputs[k])) return std::nullopt;
+  std::map<Key, std::vector<Index>> output_strides;
+  if (!affine_strides(outputs, output_strides)) return std::nullopt;
   // The proof: agent k's outputs are agent 1's with agent 1's symbols replaced by agent k's.
   for (int k = 1; k < agents; ++k) {
-    GiNaC::exmap to_k;
-    for (const auto& [key, first] : symbols[0])
-      for (std::size_t j = 0; j < first.size(); ++j) to_k[first[j].second] = symbols[k].at(key)[j].second;
+    const GiNaC::exmap to_k = slots->rename(0, k);
     for (const auto& [key, first] : outputs[0])
       for (std::size_t j = 0; j < first.size(); ++j)
         if (!equal_exactly(outputs[k].at(key)[j].second, first[j].second.subs(to_k))) return std::nullopt;
@@ -133,9 +121,8 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   loop.outputs.clear();
   loop.loop = fmt::format("for (int agent = 0; agent < {}; ++agent)", agents);
   std::map<ex, std::string, GiNaC::ex_is_less> source_at;
-  for (const auto& [key, first] : symbols[0])
-    for (std::size_t j = 0; j < first.size(); ++j)
-      source_at[first[j].second] = at_agent(key.first, key.second, first[j].first, symbol_strides.at(key)[j]);
+  for (const auto& [key, first] : slots->of[0])
+    for (std::size_t j = 0; j < first.size(); ++j) source_at[first[j].second] = slots->at({key, j}, "agent");
   std::vector<InputBinding> inputs;
   for (const auto& in : body.inputs) {
     const auto it = agent_of.find(in.symbol);

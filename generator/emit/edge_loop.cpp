@@ -7,81 +7,13 @@
 #include <set>
 #include <tuple>
 
+#include "emit/agent_slots.hpp"
 #include "emit/indexed.hpp"
 
 namespace pcdgen {
 namespace {
 
 using GiNaC::ex;
-
-// The symbols of one agent by array (`q`, `P.p_m`), sorted by index: slot (array, j) is the
-// agent's j-th entry of that array, the same slot for every agent.
-using Key = std::pair<std::string, char>;
-using Slot = std::pair<Key, std::size_t>;
-
-struct AgentSlots {
-  std::vector<std::map<Key, std::vector<std::pair<Index, ex>>>> of;  // by agent
-  std::map<Key, std::vector<Index>> first, stride;                   // by slot: agent 0's index, stride
-  std::map<ex, std::pair<int, Slot>, GiNaC::ex_is_less> where;       // symbol → (agent, slot)
-
-  const ex& symbol(int agent, const Slot& slot) const {
-    return of[static_cast<std::size_t>(agent)].at(slot.first)[slot.second].second;
-  }
-  std::string at(const Slot& slot, const std::string& variable) const {
-    return at_variable(slot.first.first, slot.first.second, first.at(slot.first)[slot.second],
-                       stride.at(slot.first)[slot.second], variable);
-  }
-  // Agent a0's symbols → a's and b0's → b's (simultaneous).
-  GiNaC::exmap rename(int a0, int b0, int a, int b) const {
-    GiNaC::exmap to;
-    for (const auto& [key, items] : of[static_cast<std::size_t>(a0)])
-      for (std::size_t j = 0; j < items.size(); ++j) {
-        to[symbol(a0, {key, j})] = symbol(a, {key, j});
-        to[symbol(b0, {key, j})] = symbol(b, {key, j});
-      }
-    return to;
-  }
-};
-
-// Every agent-specific symbol of the body at an index affine in its agent, the agents alike.
-std::optional<AgentSlots> agent_slots(const FunctionBody& base, const AgentOf& agent_of, int agents) {
-  AgentSlots s;
-  s.of.resize(static_cast<std::size_t>(agents));
-  auto add = [&](const ex& symbol, const std::string& source) {
-    const auto it = agent_of.find(symbol);
-    if (it == agent_of.end()) return true;
-    const auto where = parse_indexed(source);
-    if (!where || where->index.size() != 1 || it->second < 0 || it->second >= agents) return false;
-    s.of[static_cast<std::size_t>(it->second)][{where->base, where->open}].emplace_back(where->index, symbol);
-    return true;
-  };
-  for (const auto& in : base.inputs)
-    if (!add(in.symbol, in.source)) return std::nullopt;
-  for (const auto& [symbol, name] : base.fixed_names)
-    if (!add(symbol, name)) return std::nullopt;
-  for (auto& groups : s.of)
-    for (auto& [key, items] : groups)
-      std::sort(items.begin(), items.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  for (int k = 1; k < agents; ++k) {
-    const auto &g0 = s.of[0], &gk = s.of[static_cast<std::size_t>(k)];
-    if (g0.size() != gk.size()) return std::nullopt;
-    for (auto i0 = g0.begin(), ik = gk.begin(); i0 != g0.end(); ++i0, ++ik)
-      if (i0->first != ik->first || i0->second.size() != ik->second.size()) return std::nullopt;
-  }
-  for (const auto& [key, items] : s.of[0])
-    for (std::size_t j = 0; j < items.size(); ++j) {
-      std::vector<Index> at;
-      for (const auto& groups : s.of) at.push_back(groups.at(key)[j].first);
-      const auto stride = affine_stride(at);
-      if (!stride) return std::nullopt;
-      s.first[key].push_back(at[0]);
-      s.stride[key].push_back(*stride);
-    }
-  for (int k = 0; k < agents; ++k)
-    for (const auto& [key, items] : s.of[static_cast<std::size_t>(k)])
-      for (std::size_t j = 0; j < items.size(); ++j) s.where[items[j].second] = {k, {key, j}};
-  return s;
-}
 
 // ϕ = factor · Σ terms with the factor of no agent; nothing if ϕ has no such form.
 std::optional<std::pair<ex, std::vector<ex>>> as_sum(const ex& phi, const AgentOf& agent_of) {
@@ -199,7 +131,7 @@ std::optional<std::string> render_over_edges(const FunctionBody& base, const ex&
           const ex& symbol = items[j].second;
           const auto it = s_index.find(symbol);
           if (it == s_index.end()) continue;
-          if (key != Key{"q", '('}) return std::nullopt;
+          if (key != ArrayKey{"q", '('}) return std::nullopt;
           for (int other = 0; other < agents; ++other) {  // every agent's entry of the slot is its s_i = q(i)
             const auto at = s_index.find(slots->symbol(other, {key, j}));
             if (at == s_index.end() ||
