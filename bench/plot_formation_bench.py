@@ -69,7 +69,7 @@ def main():
             "set xlabel 'robots N'",
             "set ylabel 'CPU time per robot [ns]'",
             "set title 'Ring formation of N robots: cost per robot (bench/formation_bench.cpp)'",
-            "set key top left",
+            "set key center right",  # between the sample (above) and the dynamics (below)
             "set grid",
             "set xtics (4, 16, 64, 256)",
             "set xrange [3:340]",
