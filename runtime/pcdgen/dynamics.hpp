@@ -109,8 +109,6 @@ void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, con
   Model::state_terms(P, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV, w.StB, w.f0);
 }
 
-// v̇ from diag(Hs, Hr) v̇ = f − Q v, eqs. (9)-(10), with the dynamic terms d at (q, v) and the
-// projected forces f = [us; ur] (eq. 12), which it overwrites with f − Q v.
 // f − Q v, Q = [Qs Qsr; Qrs Qr] of the dynamic terms d, in place.
 template <class Model>
 void subtract_coupling(const Vec<Model::nv>& v, Vec<Model::nv>& f, const typename Model::DynamicTerms& d) noexcept {
@@ -125,6 +123,8 @@ void subtract_coupling(const Vec<Model::nv>& v, Vec<Model::nv>& f, const typenam
   pattern_times_add<-1>(d.Qr, rdot, fr);
 }
 
+// v̇ from diag(Hs, Hr) v̇ = f − Q v, eqs. (9)-(10), with the dynamic terms d at (q, v) and the
+// projected forces f = [us; ur] (eq. 12), which it overwrites with f − Q v.
 template <class Model>
 unsigned accelerations_from(const Vec<Model::nv>& v, Vec<Model::nv>& f, const typename Model::DynamicTerms& d,
                             Vec<Model::nv>& dv) noexcept {

@@ -43,15 +43,16 @@ inline const char* status_text(unsigned s) {
 }
 
 // Whether every entry of x is finite: Σ 0·x_i is 0 for finite entries and NaN once one is infinite
-// or NaN. One vectorised pass without a branch; Eigen's allFinite() compares x − x with itself,
-// and at the sizes of a step (a few entries) it was 3 % of a closed-loop sample of 4 robots.
+// or NaN. One vectorised pass without a branch per entry, where Eigen's allFinite() tests x − x
+// entry by entry (3 % of a closed-loop sample of 4 robots, perf). Vectors of one or two entries,
+// which leave the sum nothing to vectorise, and dynamic ones are tested entry by entry.
 template <class Derived>
 [[gnu::always_inline]] inline bool all_finite(const Eigen::MatrixBase<Derived>& x) noexcept {
   constexpr int size = Derived::SizeAtCompileTime;
   if constexpr (size == 0) {
     return true;
-  } else if constexpr (size <= 2) {  // dynamic or tiny: entry by entry (Eigen's sum of one entry
-    bool finite = true;              // reads a packet past it, which GCC's -Warray-bounds flags)
+  } else if constexpr (size <= 2) {
+    bool finite = true;
     for (Eigen::Index i = 0; i < x.size(); ++i) finite = finite & std::isfinite(x(i));
     return finite;
   } else {
