@@ -174,7 +174,6 @@ TEST(SimulationFaults, AVanishingPivotOfTheParametersIsSingularThroughTheCachedT
             pcdgen::status_singular_inertia);
   // The first stage from the stored terms (as after a control step) multiplies by the same
   // parameter terms, and reports the same.
-  x = {q, v};
   pcdgen::evaluate_terms<Coin>(singular, q, v, w);
   EXPECT_EQ(pcdgen::reduced_dynamics_evaluated<Coin>(singular, v, u, dq, dv, w), pcdgen::status_singular_inertia);
   EXPECT_EQ(dv.tail<Coin::nr>(), pcdgen::Vec<Coin::nr>::Zero());
