@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 9
-#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 10
+#error "this file was generated for pcdgen runtime version 10; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -122,6 +122,13 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dtheta_b", "dtheta_l", "dl" };
   static constexpr std::array<const char*, ni> input_names = { "tau_w", "f_l" };
   static constexpr std::array<bool, nr> r_is_angle = { false };
+  // The angles: the coordinates q_i whose sin and cos state_terms(), stage_terms() and
+  // diagonal_dynamics() read as given, trig.sin(k) = sin q_angles[k] and trig.cos(k) = cos q_angles[k]
+  // (runtime/pcdgen/angles.hpp): the runtime computes them once at a sample's state, and an RK4
+  // stage rotates them by its increment of q_i.
+  static constexpr int angle_count = 0;
+  static constexpr std::array<int, angle_count> angles = {  };
+  using AngleTrig = pcdgen::AngleTrig<angle_count>;
   // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
   // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
   static constexpr int parameter_count = 4, gain_count = 1;
@@ -237,12 +244,12 @@ struct Model {
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
   // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
-  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what the
-  // control step needs.
-  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
-                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
-                          Vec<nv>& f0) noexcept {
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, with the angles' sin and cos given in trig: what
+  // the control step needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const AngleTrig& trig,
+                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v, Kinematics& k,
+                          Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV,
+                          AllocationMatrix& StB, Vec<nv>& f0) noexcept {
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -296,9 +303,9 @@ struct Model {
   }
 
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
-                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
+                                [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -319,9 +326,10 @@ struct Model {
     check.dv(dv(1));
   }
   static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
-                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+                                          [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
+                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
+                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double q_l = q(2);
     const double v0 = v(0);
     const double v1 = v(1);

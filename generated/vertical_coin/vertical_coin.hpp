@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 9
-#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 10
+#error "this file was generated for pcdgen runtime version 10; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -123,6 +123,13 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dphi", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_roll", "u_steer" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
+  // The angles: the coordinates q_i whose sin and cos state_terms(), stage_terms() and
+  // diagonal_dynamics() read as given, trig.sin(k) = sin q_angles[k] and trig.cos(k) = cos q_angles[k]
+  // (runtime/pcdgen/angles.hpp): the runtime computes them once at a sample's state, and an RK4
+  // stage rotates them by its increment of q_i.
+  static constexpr int angle_count = 1;
+  static constexpr std::array<int, angle_count> angles = { 3 };
+  using AngleTrig = pcdgen::AngleTrig<angle_count>;
   // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
   // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
   static constexpr int parameter_count = 4, gain_count = 2;
@@ -242,31 +249,30 @@ struct Model {
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
   // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
-  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what the
-  // control step needs.
-  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
-                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
-                          Vec<nv>& f0) noexcept {
-    const double q_theta = q(3);
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, with the angles' sin and cos given in trig: what
+  // the control step needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const AngleTrig& trig,
+                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v, Kinematics& k,
+                          Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV,
+                          AllocationMatrix& StB, Vec<nv>& f0) noexcept {
     const double v0 = v(0);
     const double v1 = v(1);
-    const double t0 = std::cos(q_theta);
-    const double t1 = P.p_rho*t0;
-    const double t2 = std::sin(q_theta);
-    const double t3 = P.p_rho*t2;
+    const double sin0 = trig.sin(0);
+    const double cos0 = trig.cos(0);
+    const double t0 = cos0*P.p_rho;
+    const double t1 = P.p_rho*sin0;
     tau0.setZero();
     dV.setZero();
     f0.setZero();
-    k.Ds.values[0] = t1;
-    k.Ds.values[1] = t3;
+    k.Ds.values[0] = t0;
+    k.Ds.values[1] = t1;
     k.Ds.values[2] = 1.0;
-    k.S.values[0] = t1;
-    k.S.values[1] = t3;
+    k.S.values[0] = t0;
+    k.S.values[1] = t1;
     k.S.values[2] = 1.0;
     k.S.values[3] = 1.0;
-    dq(0) = P.p_rho*t0*v0;
-    dq(1) = P.p_rho*t2*v0;
+    dq(0) = cos0*P.p_rho*v0;
+    dq(1) = P.p_rho*sin0*v0;
     dq(2) = v0;
     dq(3) = v1;
     d.Hs.values[0] = P.p_J + P.p_m*(P.p_rho*P.p_rho);
@@ -303,21 +309,20 @@ struct Model {
   }
 
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
-                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    const double q_theta = q(3);
+                                [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double v0 = v(0);
     const double v1 = v(1);
     const double u0 = u(0);
     const double u1 = u(1);
     const double h0 = c.inverse_pivot(0);
     const double h1 = c.inverse_pivot(1);
-    const double t0 = std::cos(q_theta);
-    const double t1 = std::sin(q_theta);
-    dq(0) = P.p_rho*t0*v0;
+    const double sin0 = trig.sin(0);
+    const double cos0 = trig.cos(0);
+    dq(0) = cos0*P.p_rho*v0;
     check.dq(dq(0));
-    dq(1) = P.p_rho*t1*v0;
+    dq(1) = P.p_rho*sin0*v0;
     check.dq(dq(1));
     dq(2) = v0;
     check.dq(dq(2));
@@ -329,21 +334,21 @@ struct Model {
     check.dv(dv(1));
   }
   static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
-                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    const double q_theta = q(3);
+                                          [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
+                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
+                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double v0 = v(0);
     const double v1 = v(1);
     const double g0 = us(0);
     const double g1 = ur(0);
     const double h0 = c.inverse_pivot(0);
     const double h1 = c.inverse_pivot(1);
-    const double t0 = std::cos(q_theta);
-    const double t1 = std::sin(q_theta);
-    dq(0) = P.p_rho*t0*v0;
+    const double sin0 = trig.sin(0);
+    const double cos0 = trig.cos(0);
+    dq(0) = cos0*P.p_rho*v0;
     check.dq(dq(0));
-    dq(1) = P.p_rho*t1*v0;
+    dq(1) = P.p_rho*sin0*v0;
     check.dq(dq(1));
     dq(2) = v0;
     check.dq(dq(2));

@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 9
-#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 10
+#error "this file was generated for pcdgen runtime version 10; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -124,6 +124,13 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_right", "u_left" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
+  // The angles: the coordinates q_i whose sin and cos state_terms(), stage_terms() and
+  // diagonal_dynamics() read as given, trig.sin(k) = sin q_angles[k] and trig.cos(k) = cos q_angles[k]
+  // (runtime/pcdgen/angles.hpp): the runtime computes them once at a sample's state, and an RK4
+  // stage rotates them by its increment of q_i.
+  static constexpr int angle_count = 1;
+  static constexpr std::array<int, angle_count> angles = { 2 };
+  using AngleTrig = pcdgen::AngleTrig<angle_count>;
   // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
   // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
   static constexpr int parameter_count = 5, gain_count = 2;
@@ -249,47 +256,46 @@ struct Model {
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
   // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
-  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what the
-  // control step needs.
-  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
-                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
-                          Vec<nv>& f0) noexcept {
-    const double q_theta = q(2);
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, with the angles' sin and cos given in trig: what
+  // the control step needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const AngleTrig& trig,
+                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v, Kinematics& k,
+                          Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV,
+                          AllocationMatrix& StB, Vec<nv>& f0) noexcept {
     const double v0 = v(0);
     const double v1 = v(1);
-    const double t0 = std::cos(q_theta);
-    const double t1 = std::sin(q_theta);
-    const double t2 = P.p_d*P.p_m*v1;
-    const double t3 = 1.0/P.p_rw;
-    const double t4 = t0*t3;
-    const double t5 = t1*t3;
-    const double t6 = P.p_c*t3;
+    const double sin0 = trig.sin(0);
+    const double cos0 = trig.cos(0);
+    const double t0 = P.p_d*P.p_m*v1;
+    const double t1 = 1.0/P.p_rw;
+    const double t2 = cos0*t1;
+    const double t3 = sin0*t1;
+    const double t4 = P.p_c*t1;
     tau0.setZero();
     dV.setZero();
     f0.setZero();
-    k.Ds.values[0] = t0;
-    k.Ds.values[1] = t1;
-    k.S.values[0] = t0;
-    k.S.values[1] = t1;
+    k.Ds.values[0] = cos0;
+    k.Ds.values[1] = sin0;
+    k.S.values[0] = cos0;
+    k.S.values[1] = sin0;
     k.S.values[2] = 1.0;
-    dq(0) = t0*v0;
-    dq(1) = t1*v0;
+    dq(0) = cos0*v0;
+    dq(1) = sin0*v0;
     dq(2) = v1;
     d.Hs.values[0] = P.p_m;
     d.Hr.values[0] = P.p_Ic + (P.p_d*P.p_d)*P.p_m;
-    d.Qsr.values[0] = -t2;
-    d.Qrs.values[0] = t2;
-    B.values[0] = t4;
-    B.values[1] = t4;
-    B.values[2] = t5;
-    B.values[3] = t5;
-    B.values[4] = t6;
-    B.values[5] = -t6;
-    StB.values[0] = t3;
-    StB.values[1] = t3;
-    StB.values[2] = t6;
-    StB.values[3] = -t6;
+    d.Qsr.values[0] = -t0;
+    d.Qrs.values[0] = t0;
+    B.values[0] = t2;
+    B.values[1] = t2;
+    B.values[2] = t3;
+    B.values[3] = t3;
+    B.values[4] = t4;
+    B.values[5] = -t4;
+    StB.values[0] = t1;
+    StB.values[1] = t1;
+    StB.values[2] = t4;
+    StB.values[3] = -t4;
   }
 
   // What one evaluation of the reduced dynamics (9)-(10) needs under inputs u, one of two bodies.
@@ -318,46 +324,45 @@ struct Model {
   }
 
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
-                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    const double q_theta = q(2);
+                                [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double v0 = v(0);
     const double v1 = v(1);
     const double u0 = u(0);
     const double u1 = u(1);
     const double h0 = c.inverse_pivot(0);
     const double h1 = c.inverse_pivot(1);
-    const double t0 = std::cos(q_theta);
-    const double t1 = std::sin(q_theta);
-    const double t2 = 1.0/P.p_rw;
-    dq(0) = t0*v0;
+    const double sin0 = trig.sin(0);
+    const double cos0 = trig.cos(0);
+    const double t0 = 1.0/P.p_rw;
+    dq(0) = cos0*v0;
     check.dq(dq(0));
-    dq(1) = t1*v0;
+    dq(1) = sin0*v0;
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));
-    dv(0) = (P.p_d*P.p_m*(v1*v1) + t2*(u0 + u1))*h0;
+    dv(0) = (P.p_d*P.p_m*(v1*v1) + t0*(u0 + u1))*h0;
     check.dv(dv(0));
-    dv(1) = (P.p_c*t2*(u0 - u1) - P.p_d*P.p_m*v0*v1)*h1;
+    dv(1) = (P.p_c*t0*(u0 - u1) - P.p_d*P.p_m*v0*v1)*h1;
     check.dv(dv(1));
   }
   static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
-                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    const double q_theta = q(2);
+                                          [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
+                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
+                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
     const double v0 = v(0);
     const double v1 = v(1);
     const double g0 = us(0);
     const double g1 = ur(0);
     const double h0 = c.inverse_pivot(0);
     const double h1 = c.inverse_pivot(1);
-    const double t0 = std::cos(q_theta);
-    const double t1 = std::sin(q_theta);
-    dq(0) = t0*v0;
+    const double sin0 = trig.sin(0);
+    const double cos0 = trig.cos(0);
+    dq(0) = cos0*v0;
     check.dq(dq(0));
-    dq(1) = t1*v0;
+    dq(1) = sin0*v0;
     check.dq(dq(1));
     dq(2) = v1;
     check.dq(dq(2));

@@ -11,8 +11,8 @@
 
 #include <string_view>
 
-#if PCDGEN_RUNTIME_VERSION != 9
-#error "this file was generated for pcdgen runtime version 9; regenerate it with the installed pcdgen"
+#if PCDGEN_RUNTIME_VERSION != 10
+#error "this file was generated for pcdgen runtime version 10; regenerate it with the installed pcdgen"
 #endif
 
 // Every name from the spec carries a prefix here, so none can collide with a macro, a keyword or
@@ -124,6 +124,13 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dx4", "dy4", "dtheta1", "dtheta2", "dtheta3", "dtheta4" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3", "u_right4", "u_left4" };
   static constexpr std::array<bool, nr> r_is_angle = { true, true, true, true };
+  // The angles: the coordinates q_i whose sin and cos state_terms(), stage_terms() and
+  // diagonal_dynamics() read as given, trig.sin(k) = sin q_angles[k] and trig.cos(k) = cos q_angles[k]
+  // (runtime/pcdgen/angles.hpp): the runtime computes them once at a sample's state, and an RK4
+  // stage rotates them by its increment of q_i.
+  static constexpr int angle_count = 4;
+  static constexpr std::array<int, angle_count> angles = { 8, 9, 10, 11 };
+  using AngleTrig = pcdgen::AngleTrig<angle_count>;
   // The physical parameters and the scalar gains of Gains (not bs, kp, kd) by index, in spec
   // order, and their spec names: parameter(P, parameter_index("m")) is the spec's m.
   static constexpr int parameter_count = 14, gain_count = 2;
@@ -299,50 +306,49 @@ struct Model {
 
   // All of kinematics(), q̇ = S v, dynamic_terms() at that q̇, actuation() and
   // potential_gradient() at (q, v), with the projected forces of eq. (12), Sᵀτ = StB u + f0
-  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, so each sin and cos is evaluated once: what the
-  // control step needs.
-  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                          [[maybe_unused]] const Vec<nv>& v, Kinematics& k, Vec<n>& dq, DynamicTerms& d,
-                          ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV, AllocationMatrix& StB,
-                          Vec<nv>& f0) noexcept {
+  // (StB = SᵀB, f0 = Sᵀ(τ0 − ∂V/∂q)), in one body, with the angles' sin and cos given in trig: what
+  // the control step needs.
+  static void state_terms([[maybe_unused]] const Params& P, [[maybe_unused]] const AngleTrig& trig,
+                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v, Kinematics& k,
+                          Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, Vec<n>& tau0, Vec<n>& dV,
+                          AllocationMatrix& StB, Vec<nv>& f0) noexcept {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
-    const double t1 = 1.0/P.p_rw;
-    const double t6 = P.p_c*t1;
+    const double t0 = 1.0/P.p_rw;
+    const double t4 = P.p_c*t0;
     tau0.setZero();
     dV.setZero();
     f0.setZero();
     for (int agent = 0; agent < 4; ++agent) {
-      const double q_theta1 = q(agent + 8);
       const double v0 = v(agent);
       const double v4 = v(agent + 4);
-      const double t0 = std::cos(q_theta1);
-      const double t2 = t0*t1;
-      const double t3 = std::sin(q_theta1);
-      const double t4 = t1*t3;
-      const double t5 = P.p_d[agent]*P.p_m[agent]*v4;
-      B.values[4 * agent] = t2;
-      B.values[4 * agent + 1] = t2;
-      B.values[4 * agent + 2] = t4;
-      B.values[4 * agent + 3] = t4;
+      const double sin0 = trig.sin(agent);
+      const double cos0 = trig.cos(agent);
+      const double t1 = cos0*t0;
+      const double t2 = sin0*t0;
+      const double t3 = P.p_d[agent]*P.p_m[agent]*v4;
+      B.values[4 * agent] = t1;
+      B.values[4 * agent + 1] = t1;
+      B.values[4 * agent + 2] = t2;
+      B.values[4 * agent + 3] = t2;
       d.Hr.values[agent] = P.p_Ic[agent] + (P.p_d[agent]*P.p_d[agent])*P.p_m[agent];
       d.Hs.values[agent] = P.p_m[agent];
-      d.Qrs.values[agent] = t5;
-      d.Qsr.values[agent] = -t5;
-      dq(2 * agent) = t0*v0;
-      dq(2 * agent + 1) = t3*v0;
+      d.Qrs.values[agent] = t3;
+      d.Qsr.values[agent] = -t3;
+      dq(2 * agent) = cos0*v0;
+      dq(2 * agent + 1) = sin0*v0;
       dq(agent + 8) = v4;
-      k.Ds.values[2 * agent] = t0;
-      k.Ds.values[2 * agent + 1] = t3;
-      k.S.values[2 * agent] = t0;
-      k.S.values[2 * agent + 1] = t3;
+      k.Ds.values[2 * agent] = cos0;
+      k.Ds.values[2 * agent + 1] = sin0;
+      k.S.values[2 * agent] = cos0;
+      k.S.values[2 * agent + 1] = sin0;
       k.S.values[agent + 8] = 1.0;
-      B.values[2 * agent + 16] = t6;
-      B.values[2 * agent + 17] = -t6;
-      StB.values[2 * agent] = t1;
-      StB.values[2 * agent + 1] = t1;
-      StB.values[2 * agent + 8] = t6;
-      StB.values[2 * agent + 9] = -t6;
+      B.values[2 * agent + 16] = t4;
+      B.values[2 * agent + 17] = -t4;
+      StB.values[2 * agent] = t0;
+      StB.values[2 * agent + 1] = t0;
+      StB.values[2 * agent + 8] = t4;
+      StB.values[2 * agent + 9] = -t4;
     }
   }
 
@@ -376,53 +382,52 @@ struct Model {
   }
 
   static void diagonal_dynamics([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv,
-                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
+                                [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<ni>& u, Vec<n>& dq,
+                                Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
-    const double t2 = 1.0/P.p_rw;
+    const double t0 = 1.0/P.p_rw;
     for (int agent = 0; agent < 4; ++agent) {
-      const double q_theta1 = q(agent + 8);
       const double v0 = v(agent);
       const double v4 = v(agent + 4);
       const double u0 = u(2 * agent);
       const double u1 = u(2 * agent + 1);
       const double h0 = c.inverse_pivot(agent);
       const double h4 = c.inverse_pivot(agent + 4);
-      const double t0 = std::cos(q_theta1);
-      const double t1 = std::sin(q_theta1);
-      dq(2 * agent) = t0*v0;
+      const double sin0 = trig.sin(agent);
+      const double cos0 = trig.cos(agent);
+      dq(2 * agent) = cos0*v0;
       check.dq(dq(2 * agent));
-      dq(2 * agent + 1) = t1*v0;
+      dq(2 * agent + 1) = sin0*v0;
       check.dq(dq(2 * agent + 1));
       dq(agent + 8) = v4;
       check.dq(dq(agent + 8));
-      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v4*v4) + t2*(u0 + u1))*h0;
+      dv(agent) = (P.p_d[agent]*P.p_m[agent]*(v4*v4) + t0*(u0 + u1))*h0;
       check.dv(dv(agent));
-      dv(agent + 4) = (P.p_c*t2*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v4)*h4;
+      dv(agent + 4) = (P.p_c*t0*(u0 - u1) - P.p_d[agent]*P.p_m[agent]*v0*v4)*h4;
       check.dv(dv(agent + 4));
     }
   }
   static void diagonal_dynamics_projected([[maybe_unused]] const Params& P, [[maybe_unused]] const ParameterTerms& c,
-                                          [[maybe_unused]] const Vec<n>& q, [[maybe_unused]] const Vec<nv>& v,
-                                          [[maybe_unused]] const Vec<nu>& us, [[maybe_unused]] const Vec<nr>& ur,
-                                          Vec<n>& dq, Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
+                                          [[maybe_unused]] const AngleTrig& trig, [[maybe_unused]] const Vec<n>& q,
+                                          [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nu>& us,
+                                          [[maybe_unused]] const Vec<nr>& ur, Vec<n>& dq, Vec<nv>& dv,
+                                          pcdgen::DiagonalDynamicsCheck& check) noexcept {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     for (int agent = 0; agent < 4; ++agent) {
-      const double q_theta1 = q(agent + 8);
       const double v0 = v(agent);
       const double v4 = v(agent + 4);
       const double g0 = us(agent);
       const double g4 = ur(agent);
       const double h0 = c.inverse_pivot(agent);
       const double h4 = c.inverse_pivot(agent + 4);
-      const double t0 = std::cos(q_theta1);
-      const double t1 = std::sin(q_theta1);
-      dq(2 * agent) = t0*v0;
+      const double sin0 = trig.sin(agent);
+      const double cos0 = trig.cos(agent);
+      dq(2 * agent) = cos0*v0;
       check.dq(dq(2 * agent));
-      dq(2 * agent + 1) = t1*v0;
+      dq(2 * agent + 1) = sin0*v0;
       check.dq(dq(2 * agent + 1));
       dq(agent + 8) = v4;
       check.dq(dq(agent + 8));

@@ -26,5 +26,8 @@ inline std::string input_local(unsigned i) { return "u" + std::to_string(i); }
 inline std::string projected_force_local(unsigned i) { return "g" + std::to_string(i); }
 // And of the stored inverse pivots 1/H_ii (ParameterTerms::inverse_pivot): h0 = c.inverse_pivot(0).
 inline std::string inverse_pivot_local(unsigned i) { return "h" + std::to_string(i); }
+// And of the given sin and cos of angle k (Model::angles[k]): sin0 = trig.sin(0), cos0 = trig.cos(0).
+inline std::string angle_sin_local(unsigned k) { return "sin" + std::to_string(k); }
+inline std::string angle_cos_local(unsigned k) { return "cos" + std::to_string(k); }
 
 }  // namespace pcdgen

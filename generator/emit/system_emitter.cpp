@@ -47,9 +47,17 @@ struct Names {
   std::size_t ur_offset = 0;  // ur(i) is v(nu + i)
   std::vector<int> coordinate_agent, velocity_agent, input_agent;
   AgentOf parameter_agent;
+  // The angles: the coordinates whose sin or cos the stage bodies use (Model::angles). Those
+  // bodies read sin q_i and cos q_i as given (trig.sin(k), trig.cos(k)), so that an RK4 stage can
+  // rotate the sample's values by the stage's small increment instead of calling sin and cos
+  // (runtime/pcdgen/angles.hpp).
+  std::vector<unsigned> angles;
+  GiNaC::exmap to_given_trig;  // sin q_i → sin{k}, cos q_i → cos{k}
+  std::vector<InputBinding> trig_inputs;
 
-  Names(const Model& model, const Decomposition& d, const EmitChoices& choices) {
+  Names(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitChoices& choices) {
     if (model.agent_count >= 2 && !choices.unrolled_agents) set_agents(model, d);
+    set_angles(model, d, c);
     for (unsigned i = 0; i < model.n(); ++i) {
       const NamedSymbol& c = i < model.ns() ? model.s[i] : model.r[i - model.ns()];
       const NamedSymbol& v = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
@@ -83,19 +91,53 @@ struct Names {
       if (p.agent > 0) parameter_agent[p.name.symbol] = p.agent - 1;
   }
 
+  // The coordinates whose sin or cos occurs in what the stage bodies compute: S (and Ds, β), the
+  // dynamic terms, B, τ0, ∂V/∂q and SᵀB.
+  void set_angles(const Model& model, const Decomposition& d, const ControlTerms& c) {
+    const std::vector<const matrix*> used{&d.S,   &d.Ds,  &d.beta, &d.Hs,   &d.Hr,     &d.Qs, &d.Qr,
+                                          &d.Qsr, &d.Qrs, &c.B,    &c.tau0, &c.grad_V, &c.StB};
+    const auto occurs = [&](const ex& f) {
+      for (const matrix* m : used)
+        for (unsigned i = 0; i < m->rows(); ++i)
+          for (unsigned j = 0; j < m->cols(); ++j)
+            if ((*m)(i, j).has(f)) return true;
+      return false;
+    };
+    for (unsigned i = 0; i < model.n(); ++i) {
+      const ex x = i < model.ns() ? model.s[i].symbol : model.r[i - model.ns()].symbol;
+      if (!occurs(GiNaC::sin(x)) && !occurs(GiNaC::cos(x))) continue;
+      const auto k = static_cast<unsigned>(angles.size());
+      angles.push_back(i);
+      const GiNaC::symbol sin_k(angle_sin_local(k)), cos_k(angle_cos_local(k));
+      to_given_trig[GiNaC::sin(x)] = sin_k;
+      to_given_trig[GiNaC::cos(x)] = cos_k;
+      trig_inputs.push_back({sin_k, angle_sin_local(k), fmt::format("trig.sin({})", k)});
+      trig_inputs.push_back({cos_k, angle_cos_local(k), fmt::format("trig.cos({})", k)});
+    }
+  }
+
+  // b with sin q_i and cos q_i of every angle read from the given trig instead of computed.
+  void use_given_trig(FunctionBody& b) const {
+    if (angles.empty()) return;
+    for (auto& o : b.outputs) o.value = o.value.subs(to_given_trig);
+    b.inputs.insert(b.inputs.end(), trig_inputs.begin(), trig_inputs.end());
+  }
+
   // The agent of each agent-specific symbol of b, from where its inputs read (q(i), v(j), u(k), ...).
   AgentOf agent_of(const FunctionBody& b) const {
     AgentOf out = parameter_agent;
-    static const std::regex source(R"(^(q|dq|v|u|rhs|us|ur|c\.inverse_pivot)\(([0-9]+)\)$)");
+    static const std::regex source(R"(^(q|dq|v|u|rhs|us|ur|c\.inverse_pivot|trig\.sin|trig\.cos)\(([0-9]+)\)$)");
     for (const auto& in : b.inputs) {
       std::smatch m;
       if (!std::regex_match(in.source, m, source)) continue;
       std::size_t i = std::stoul(m[2]);
       const std::string kind = m[1];
       if (kind == "ur") i += ur_offset;
-      const std::vector<int>& of = kind == "q" || kind == "dq" ? coordinate_agent
-                                   : kind == "u"               ? input_agent
-                                                               : velocity_agent;
+      if (kind == "trig.sin" || kind == "trig.cos") i = angles.at(i);
+      const std::vector<int>& of = kind == "q" || kind == "dq" || kind == "trig.sin" || kind == "trig.cos"
+                                       ? coordinate_agent
+                                   : kind == "u" ? input_agent
+                                                 : velocity_agent;
       if (i < of.size() && of[i] >= 0) out[in.symbol] = of[i];
     }
     return out;
@@ -497,6 +539,7 @@ std::string state_terms_body(const Names& names, const Model& model, const Decom
   // allocation use, without forming τ in R^n.
   stored("StB", "StB");
   assign_matrix(s.b, "f0", projected_known_forces(d, c, patterns));
+  names.use_given_trig(s.b);
   return names.render(s.b);
 }
 
@@ -510,6 +553,7 @@ std::string stage_terms_body(const Names& names, const Model& model, const Decom
   for (const char* term : dynamic_term_names)
     assign_pattern(s.b, std::string("d.") + term, patterns.matrix_named(term), patterns[term], &s.at_dq);
   assign_matrix(s.b, "f", projected_forces(s.b, d, c, patterns));
+  names.use_given_trig(s.b);
   return names.render(s.b);
 }
 
@@ -579,6 +623,7 @@ std::string diagonal_dynamics_body(const Names& names, const Model& model, const
   // The status checks as each value is written: no pass over the outputs afterwards.
   s.b.observers = {{"dq", "check.dq"}, {"dv", "check.dv"}, {"spivot", "check.pivot_s"}, {"rpivot", "check.pivot_r"}};
   s.b.observed_only = {"spivot", "rpivot"};  // the pivots go to the checks, not to a local
+  names.use_given_trig(s.b);
   return names.render(s.b);
 }
 
@@ -678,6 +723,10 @@ void add_function_bodies(HeaderData& h, const Names& names, const Model& model, 
       "dynamic_terms_body", true,
       {{"d.Hs", "Hs"}, {"d.Qs", "Qs"}, {"d.Hr", "Hr"}, {"d.Qr", "Qr"}, {"d.Qsr", "Qsr"}, {"d.Qrs", "Qrs"}});
   emit_pattern_body("actuation_body", false, {{"B", "B"}}, {{"tau0", &c.tau0}});
+  std::vector<std::string> angles;
+  for (unsigned i : names.angles) angles.push_back(std::to_string(i));
+  h.set("angle_count", std::to_string(angles.size()));
+  h.set("angles", joined(angles));
   h.set("state_terms_body", state_terms_body(names, model, d, c, patterns));
   // Emitted when Hs and Hr are diagonal with no structurally zero pivot (the runtime's solve_spd
   // reports that one singular).
@@ -774,7 +823,7 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   add_names(h, model, c);
   add_parameters_and_gains(h, model, c);
   add_settings(h, model, c);
-  const Names names(model, d, options.choices);
+  const Names names(model, d, c, options.choices);
   add_function_bodies(h, names, model, d, c, patterns, options);
   add_uncertainty(h, names, model, d, c, patterns);
   EmittedFiles files;

@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "pcdgen/angles.hpp"
+
 #include <cstring>
 #include <type_traits>
 
@@ -46,6 +48,7 @@ struct Workspace {
   Vec<Model::n> tau0, dV, dq;
   typename Model::AllocationMatrix StB;  // SᵀB
   Vec<Model::nv> f0;                     // Sᵀ(τ0 − ∂V/∂q)
+  typename Model::AngleTrig trig;        // the angles' sin and cos at that state
   ParameterTermsCache<Model> constants;  // what diagonal_dynamics() takes of P alone
 };
 
@@ -100,13 +103,14 @@ unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const F& f, X&& x) noe
   }
 }
 
-// Evaluates every term of the dynamics at (q, v) into w: kinematics, q̇ = S v (in w.dq), the
-// dynamic terms, B, τ0, ∂V/∂q, SᵀB and Sᵀ(τ0 − ∂V/∂q), with the generated state_terms(), which
-// shares each sin and cos among all of them.
+// Evaluates every term of the dynamics at (q, v) into w: the angles' sin and cos, kinematics,
+// q̇ = S v (in w.dq), the dynamic terms, B, τ0, ∂V/∂q, SᵀB and Sᵀ(τ0 − ∂V/∂q), with the generated
+// state_terms(), which shares each sin and cos among all of them.
 template <class Model>
 void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                     Workspace<Model>& w) noexcept {
-  Model::state_terms(P, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV, w.StB, w.f0);
+  angle_trig<Model>(q, w.trig);
+  Model::state_terms(P, w.trig, q, v, w.kin, w.dq, w.terms, w.B, w.tau0, w.dV, w.StB, w.f0);
 }
 
 // f − Q v, Q = [Qs Qsr; Qrs Qr] of the dynamic terms d, in place.
@@ -203,19 +207,19 @@ unsigned reduced_dynamics_evaluated([[maybe_unused]] const typename Model::Param
   }
 }
 
-// reduced_dynamics() below with w.constants already at P: what an RK4 step runs for its stages
-// after one lookup of the parameter terms.
+// reduced_dynamics() below with w.constants already at P and the angles' sin and cos at q given
+// (trig): what an RK4 step runs for its stages after one lookup of the parameter terms.
 template <class Model>
-unsigned stage_dynamics(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
-                        const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
+unsigned stage_dynamics(const typename Model::Params& P, const typename Model::AngleTrig& trig, const Vec<Model::n>& q,
+                        const Vec<Model::nv>& v, const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
                         [[maybe_unused]] Workspace<Model>& w) noexcept {
   if constexpr (Model::diagonal_inertia) {
     DiagonalDynamicsCheck check = w.constants.checks;
-    Model::diagonal_dynamics(P, w.constants.terms, q, v, u, dq, dv, check);
+    Model::diagonal_dynamics(P, w.constants.terms, trig, q, v, u, dq, dv, check);
     return diagonal_dynamics_status<Model>(check, dv);
   } else {
     Vec<Model::nv> f;  // Sᵀτ, eq. (12)
-    Model::stage_terms(P, q, v, u, dq, w.terms, f);
+    Model::stage_terms(P, trig, q, v, u, dq, w.terms, f);
     return with_finite_velocity(accelerations_from<Model>(v, f, w.terms, dv), dq);
   }
 }
@@ -230,7 +234,9 @@ unsigned reduced_dynamics(const typename Model::Params& P, const Vec<Model::n>& 
                           const Vec<Model::ni>& u, Vec<Model::n>& dq, Vec<Model::nv>& dv,
                           Workspace<Model>& w) noexcept {
   w.constants.at(P);
-  return stage_dynamics<Model>(P, q, v, u, dq, dv, w);
+  typename Model::AngleTrig trig;
+  angle_trig<Model>(q, trig);
+  return stage_dynamics<Model>(P, trig, q, v, u, dq, dv, w);
 }
 
 // q̇ and v̇ for given projected controls (us, ur) of eq. (12), i.e. eqs. (9)-(10) driven directly:
@@ -239,14 +245,16 @@ template <class Model>
 unsigned reduced_dynamics_projected(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                                     const Vec<Model::nu>& us, const Vec<Model::nr>& ur, Vec<Model::n>& dq,
                                     Vec<Model::nv>& dv, [[maybe_unused]] Workspace<Model>& w) noexcept {
+  typename Model::AngleTrig trig;
+  angle_trig<Model>(q, trig);
   if constexpr (Model::diagonal_inertia) {
     const typename Model::ParameterTerms& c = w.constants.at(P);
     DiagonalDynamicsCheck check = w.constants.checks;
-    Model::diagonal_dynamics_projected(P, c, q, v, us, ur, dq, dv, check);
+    Model::diagonal_dynamics_projected(P, c, trig, q, v, us, ur, dq, dv, check);
     return diagonal_dynamics_status<Model>(check, dv);
   } else {
     Vec<Model::nv> unused_forces;
-    Model::stage_terms(P, q, v, Vec<Model::ni>::Zero(), dq, w.terms, unused_forces);
+    Model::stage_terms(P, trig, q, v, Vec<Model::ni>::Zero(), dq, w.terms, unused_forces);
     return with_finite_velocity(accelerations<Model>(v, us, ur, w.terms, dv), dq);
   }
 }

@@ -285,6 +285,13 @@ void pattern_transpose_times(const PatternMatrix<R, C, Pattern>& a, const X& x, 
   }
 }
 
+// sin q_i and cos q_i of a model's angles i = Model::angles[k], by k: what the generated stage
+// bodies read instead of calling sin and cos (pcdgen/angles.hpp computes them).
+template <int K>
+struct AngleTrig {
+  Vec<K> sin, cos;
+};
+
 // The checks of a generated diagonal_dynamics(), made as its body writes each output, so that no
 // pass over the outputs follows: the smallest pivot and the largest |pivot| (at least 1) of Hs
 // and of Hr, for the singularity test of pcdgen/dynamics.hpp, and whether every entry of q̇ and

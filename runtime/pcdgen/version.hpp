@@ -2,4 +2,4 @@
 // The runtime's interface version. Generated headers check it (#error on a mismatch), and the
 // generator writes the version it was built with, so the two never disagree silently. Raise it
 // whenever what a generated header provides or needs changes.
-#define PCDGEN_RUNTIME_VERSION 9
+#define PCDGEN_RUNTIME_VERSION 10

@@ -74,6 +74,12 @@ target_link_libraries(pattern_products_test PRIVATE pcdgen::runtime GTest::gtest
 target_compile_options(pattern_products_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(pattern_products_test DISCOVERY_TIMEOUT 60)
 
+# The rotation of the angles' sin and cos to an RK4 stage (runtime/pcdgen/angles.hpp).
+add_executable(angles_test angles_test.cpp)
+target_link_libraries(angles_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(angles_test PRIVATE ${PCDGEN_STRICT_FLAGS})
+gtest_discover_tests(angles_test DISCOVERY_TIMEOUT 60)
+
 # The runtime's minimum-norm least squares and the supervisor's distances built on it.
 add_executable(least_squares_test least_squares_test.cpp)
 target_include_directories(least_squares_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)

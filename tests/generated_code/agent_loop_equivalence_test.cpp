@@ -20,6 +20,7 @@ namespace {
 using Loop = pcdgen_sys_coins3::Model;
 using Unrolled = pcdgen_sys_coins3_unrolled::Model;
 static_assert(Loop::n == Unrolled::n && Loop::nv == Unrolled::nv && Loop::ni == Unrolled::ni);
+static_assert(Loop::angles == Unrolled::angles, "the same angles give the stage bodies their sin and cos");
 
 double worst = 0;  // the largest relative difference seen, for the report
 
@@ -88,8 +89,10 @@ TEST(AgentLoopEquivalence, EveryFunctionAgreesAtRandomStates) {
     Unrolled::AllocationMatrix StBu;
     pcdgen::Vec<Loop::n> q_dot, q_dot_u, tau0, tau0u, dV, dVu;
     pcdgen::Vec<Loop::nv> f0, f0u;
-    Loop::state_terms(P, q, v, k, q_dot, d, B, tau0, dV, StB, f0);
-    Unrolled::state_terms(Pu, q, v, ku, q_dot_u, du, Bu, tau0u, dVu, StBu, f0u);
+    Loop::AngleTrig trig;
+    pcdgen::angle_trig<Loop>(q, trig);
+    Loop::state_terms(P, trig, q, v, k, q_dot, d, B, tau0, dV, StB, f0);
+    Unrolled::state_terms(Pu, trig, q, v, ku, q_dot_u, du, Bu, tau0u, dVu, StBu, f0u);
     expect_same_pattern(k.Ds, ku.Ds, "Ds");
     expect_same_pattern(k.beta, ku.beta, "beta");
     expect_same_pattern(k.S, ku.S, "S");
@@ -126,15 +129,16 @@ TEST(AgentLoopEquivalence, EveryFunctionAgreesAtRandomStates) {
     expect_same(pt1.inverse_pivot, pt2.inverse_pivot, "parameter_terms 1/H_ii");
     EXPECT_EQ(c1.hs_smallest, c2.hs_smallest);
     EXPECT_EQ(c1.hr_largest, c2.hr_largest);
-    Loop::diagonal_dynamics(P, pt1, q, v, u, dq1, dv1, c1), Unrolled::diagonal_dynamics(Pu, pt2, q, v, u, dq2, dv2, c2);
+    Loop::diagonal_dynamics(P, pt1, trig, q, v, u, dq1, dv1, c1);
+    Unrolled::diagonal_dynamics(Pu, pt2, trig, q, v, u, dq2, dv2, c2);
     expect_same(dq1, dq2, "diagonal_dynamics q̇");
     expect_same(dv1, dv2, "diagonal_dynamics v̇");
     EXPECT_EQ(c1.hs_smallest, c2.hs_smallest);
     EXPECT_EQ(c1.hr_largest, c2.hr_largest);
     const pcdgen::Vec<Loop::nu> us = rhs.head<Loop::nu>();
     const pcdgen::Vec<Loop::nr> ur = rhs.tail<Loop::nr>();
-    Loop::diagonal_dynamics_projected(P, pt1, q, v, us, ur, dq1, dv1, c1);
-    Unrolled::diagonal_dynamics_projected(Pu, pt2, q, v, us, ur, dq2, dv2, c2);
+    Loop::diagonal_dynamics_projected(P, pt1, trig, q, v, us, ur, dq1, dv1, c1);
+    Unrolled::diagonal_dynamics_projected(Pu, pt2, trig, q, v, us, ur, dq2, dv2, c2);
     expect_same(dv1, dv2, "diagonal_dynamics_projected v̇");
 
     if constexpr (Loop::allocation_by_blocks) {

@@ -40,19 +40,20 @@ struct PoisonedState : Coin {
     Coin::kinematics(P, q, k);
     if (q(0) < 0.5) k.S.values[decltype(k.S)::index(0, 0)] = nan;
   }
-  static void state_terms(const Params& P, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v, Kinematics& k,
-                          pcdgen::Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, pcdgen::Vec<n>& tau0,
+  static void state_terms(const Params& P, const AngleTrig& trig, const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v,
+                          Kinematics& k, pcdgen::Vec<n>& dq, DynamicTerms& d, ActuationMatrix& B, pcdgen::Vec<n>& tau0,
                           pcdgen::Vec<n>& dV, AllocationMatrix& StB, pcdgen::Vec<nv>& f0) noexcept {
-    Coin::state_terms(P, q, v, k, dq, d, B, tau0, dV, StB, f0);
+    Coin::state_terms(P, trig, q, v, k, dq, d, B, tau0, dV, StB, f0);
     if (q(0) < 0.5) {
       k.S.values[decltype(k.S)::index(0, 0)] = nan;
       dq(0) = nan;
     }
   }
-  static void diagonal_dynamics(const Params& P, const ParameterTerms& c, const pcdgen::Vec<n>& q,
-                                const pcdgen::Vec<nv>& v, const pcdgen::Vec<ni>& u, pcdgen::Vec<n>& dq,
-                                pcdgen::Vec<nv>& dv, pcdgen::DiagonalDynamicsCheck& check) noexcept {
-    Coin::diagonal_dynamics(P, c, q, v, u, dq, dv, check);
+  static void diagonal_dynamics(const Params& P, const ParameterTerms& c, const AngleTrig& trig,
+                                const pcdgen::Vec<n>& q, const pcdgen::Vec<nv>& v, const pcdgen::Vec<ni>& u,
+                                pcdgen::Vec<n>& dq, pcdgen::Vec<nv>& dv,
+                                pcdgen::DiagonalDynamicsCheck& check) noexcept {
+    Coin::diagonal_dynamics(P, c, trig, q, v, u, dq, dv, check);
     if (q(0) < 0.5) {
       dq(0) = nan;
       check.dq(dq(0));

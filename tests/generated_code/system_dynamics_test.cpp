@@ -169,6 +169,43 @@ TEST(GeneratedDynamics, TheFirstStageFromTheStoredTermsIsAFullEvaluation) {
   }
 }
 
+// An RK4 step rotates the angles' sin and cos from the step's state to each later stage
+// (pcdgen/angles.hpp). It must be the step whose stages each compute their own: RK4 written out
+// here over reduced_dynamics(), which evaluates sin and cos at the stage's angles. Steps long
+// enough that some increments exceed pcdgen::rotation_limit take the other branch.
+TEST(GeneratedDynamics, AnRk4StepWithRotatedAnglesIsOneWhoseStagesComputeTheirOwn) {
+  RandomState rs;
+  pcdgen::Workspace<Model> w, reference_w;
+  const auto derivative = [&](const pcdgen::State<Model>& at, const Vec<ni>& u, Vec<n>& dq, Vec<nv>& dv) {
+    return pcdgen::reduced_dynamics<Model>(rs.P, at.q, at.v, u, dq, dv, reference_w);
+  };
+  for (double h : {1e-3, 1e-2, 0.1, 0.5}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      pcdgen::State<Model> x{rs.q(), rs.v()};
+      const Vec<ni> u = rs.u();
+      pcdgen::State<Model> y = x, k1, k2, k3, k4, at;
+      ASSERT_EQ(derivative(x, u, k1.q, k1.v), pcdgen::status_ok);
+      at = {x.q + 0.5 * h * k1.q, x.v + 0.5 * h * k1.v};
+      ASSERT_EQ(derivative(at, u, k2.q, k2.v), pcdgen::status_ok);
+      at = {x.q + 0.5 * h * k2.q, x.v + 0.5 * h * k2.v};
+      ASSERT_EQ(derivative(at, u, k3.q, k3.v), pcdgen::status_ok);
+      at = {x.q + h * k3.q, x.v + h * k3.v};
+      ASSERT_EQ(derivative(at, u, k4.q, k4.v), pcdgen::status_ok);
+      const Vec<n> q = x.q + (h / 6.0) * (k1.q + 2.0 * k2.q + 2.0 * k3.q + k4.q);
+      const Vec<nv> v = x.v + (h / 6.0) * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v);
+      ASSERT_EQ(pcdgen::rk4_step<Model>(rs.P, y, u, h, w), pcdgen::status_ok);
+      EXPECT_LT((y.q - q).norm(), 1e-14 * (1.0 + q.norm())) << "h = " << h << ", trial " << trial;
+      EXPECT_LT((y.v - v).norm(), 1e-13 * (1.0 + v.norm())) << "h = " << h << ", trial " << trial;
+      // From the terms the control step stores (evaluate_terms), the angles' values among them.
+      pcdgen::State<Model> z = x;
+      pcdgen::evaluate_terms<Model>(rs.P, x.q, x.v, w);
+      ASSERT_EQ(pcdgen::rk4_step<Model>(rs.P, z, u, h, w, /*evaluated=*/true), pcdgen::status_ok);
+      EXPECT_LT((z.q - q).norm(), 1e-14 * (1.0 + q.norm())) << "h = " << h << ", trial " << trial;
+      EXPECT_LT((z.v - v).norm(), 1e-12 * (1.0 + v.norm())) << "h = " << h << ", trial " << trial;
+    }
+  }
+}
+
 pcdgen::State<Model> initial_state(const Model::Params& P, const Model::Gains& G) {
   pcdgen::State<Model> x;
   Vec<n> dq0;
