@@ -2,9 +2,10 @@
 // The sin and cos of a model's angles (Model::angles), which the generated stage bodies read as
 // given: computed at a sample's state, and rotated from there to each RK4 stage. A stage's angle
 // differs from the sample's by δ = (a h) q̇_i, a thousandth of a radian at 1 kHz, so
-//   sin(q + δ) = sin q + (sin q (cos δ − 1) + cos q sin δ),  cos(q + δ) = cos q + (cos q (cos δ − 1) − sin q sin δ)
-// with short series for sin δ and cos δ − 1 costs a few multiplications where sin and cos of the
-// stage's angle cost two library calls; at 4 robots those calls were half of a closed-loop sample.
+//   sin(q + δ) = sin q + (sin q (cos δ − 1) + cos q sin δ),
+//   cos(q + δ) = cos q + (cos q (cos δ − 1) − sin q sin δ),
+// with short series for sin δ and cos δ − 1, costs a few multiplications where sin and cos of the
+// stage's angle cost two library calls: at 4 robots those calls were 40 % of a closed-loop sample.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <cmath>
