@@ -95,6 +95,18 @@ target_compile_options(simulator_main_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(simulator_main_test DISCOVERY_TIMEOUT 60)
 
 if(PCDGEN_ALL_GENERATED_CODE_TESTS)
+# The same tests on systems not in the paper (specs/invented/), generated at build time: the coin
+# with an axle spring and a steering linkage mixes the given sin and cos of its angles with sines
+# of other arguments (Model::angles).
+foreach(system coin_linkage)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/invented)
+  set(spec ${CMAKE_CURRENT_SOURCE_DIR}/specs/invented/${system}.yaml)
+  add_custom_command(OUTPUT ${dir}/${system}/${system}.hpp
+    COMMAND $<TARGET_FILE:pcdgen> generate ${spec} -o ${dir} --quiet
+    DEPENDS pcdgen ${spec} ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
+  generated_system_test(generated_${system}_test ${system} ${dir} ${system} ${dir}/${system}/${system}.hpp)
+endforeach()
+
 # A closed loop through tight actuators: the spec is generated at build time, like the factorised
 # headers above.
 set(actuated_dir ${CMAKE_CURRENT_BINARY_DIR}/actuated)
