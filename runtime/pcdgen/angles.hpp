@@ -5,7 +5,7 @@
 //   sin(q + δ) = sin q + (sin q (cos δ − 1) + cos q sin δ),
 //   cos(q + δ) = cos q + (cos q (cos δ − 1) − sin q sin δ),
 // with short series for sin δ and cos δ − 1, costs a few multiplications where sin and cos of the
-// stage's angle cost two library calls: at 4 robots those calls were 40 % of a closed-loop sample.
+// stage's angle cost two library calls: at 4 robots those calls were 35 % of a closed-loop sample.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <cmath>
