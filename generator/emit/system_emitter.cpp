@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <regex>
+#include <set>
 #include <stdexcept>
 
 #include "emit/agent_loop.hpp"
@@ -55,9 +56,8 @@ struct Names {
   GiNaC::exmap to_given_trig;  // sin q_i → sin{k}, cos q_i → cos{k}
   std::vector<InputBinding> trig_inputs;
 
-  Names(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitChoices& choices) {
+  Names(const Model& model, const Decomposition& d, const ControlTerms& control, const EmitChoices& choices) {
     if (model.agent_count >= 2 && !choices.unrolled_agents) set_agents(model, d);
-    set_angles(model, d, c);
     for (unsigned i = 0; i < model.n(); ++i) {
       const NamedSymbol& c = i < model.ns() ? model.s[i] : model.r[i - model.ns()];
       const NamedSymbol& v = i < model.ns() ? model.ds[i] : model.dr[i - model.ns()];
@@ -69,6 +69,7 @@ struct Names {
     for (const auto& g : model.control.gains)
       fixed[g.name.symbol] = is_list_gain(g.name.name) ? "G." + g.name.name + "[0]" : "G." + gain_field(g.name.name);
     fixed[model.time] = "t";
+    set_angles(model, d, control);
   }
 
   void set_agents(const Model& model, const Decomposition& d) {
@@ -92,20 +93,26 @@ struct Names {
   }
 
   // The coordinates whose sin or cos occurs in what the stage bodies compute: S (and Ds, β), the
-  // dynamic terms, B, τ0, ∂V/∂q and SᵀB.
+  // dynamic terms, B, τ0, ∂V/∂q and SᵀB. One pass over their nonzero entries: at 256 robots they
+  // hold millions of entries, almost all zero.
   void set_angles(const Model& model, const Decomposition& d, const ControlTerms& c) {
-    const std::vector<const matrix*> used{&d.S,   &d.Ds,  &d.beta, &d.Hs,   &d.Hr,     &d.Qs, &d.Qr,
-                                          &d.Qsr, &d.Qrs, &c.B,    &c.tau0, &c.grad_V, &c.StB};
-    const auto occurs = [&](const ex& f) {
-      for (const matrix* m : used)
-        for (unsigned i = 0; i < m->rows(); ++i)
-          for (unsigned j = 0; j < m->cols(); ++j)
-            if ((*m)(i, j).has(f)) return true;
-      return false;
+    std::map<ex, unsigned, GiNaC::ex_is_less> coordinate_index;
+    for (unsigned i = 0; i < model.n(); ++i) coordinate_index[q_inputs[i].symbol] = i;
+    std::set<unsigned> found;
+    const auto collect = [&](const ex& e) {
+      if (GiNaC::is_a<GiNaC::numeric>(e)) return;
+      GiNaC::exset calls;
+      e.find(GiNaC::sin(GiNaC::wild()), calls);
+      e.find(GiNaC::cos(GiNaC::wild()), calls);
+      for (const ex& call : calls)
+        if (const auto it = coordinate_index.find(call.op(0)); it != coordinate_index.end()) found.insert(it->second);
     };
-    for (unsigned i = 0; i < model.n(); ++i) {
-      const ex x = i < model.ns() ? model.s[i].symbol : model.r[i - model.ns()].symbol;
-      if (!occurs(GiNaC::sin(x)) && !occurs(GiNaC::cos(x))) continue;
+    for (const matrix* m :
+         {&d.S, &d.Ds, &d.beta, &d.Hs, &d.Hr, &d.Qs, &d.Qr, &d.Qsr, &d.Qrs, &c.B, &c.tau0, &c.grad_V, &c.StB})
+      for (unsigned i = 0; i < m->rows(); ++i)
+        for (unsigned j = 0; j < m->cols(); ++j) collect((*m)(i, j));
+    for (const unsigned i : found) {  // in coordinate order
+      const ex& x = q_inputs[i].symbol;
       const auto k = static_cast<unsigned>(angles.size());
       angles.push_back(i);
       const GiNaC::symbol sin_k(angle_sin_local(k)), cos_k(angle_cos_local(k));
