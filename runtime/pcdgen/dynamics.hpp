@@ -105,7 +105,8 @@ unsigned solve_spd(const PatternMatrix<N, N, Pattern>& H, const F& f, X&& x) noe
 
 // Evaluates every term of the dynamics at (q, v) into w: the angles' sin and cos, kinematics,
 // q̇ = S v (in w.dq), the dynamic terms, B, τ0, ∂V/∂q, SᵀB and Sᵀ(τ0 − ∂V/∂q), with the generated
-// state_terms(), which shares each sin and cos among all of them.
+// state_terms(), which shares every common subexpression among all of them and reads the angles'
+// sin and cos from w.trig.
 template <class Model>
 void evaluate_terms(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
                     Workspace<Model>& w) noexcept {
