@@ -26,9 +26,11 @@ second=$!
 wait $first || fail "first concurrent run failed: $(cat "$work/a.err")"
 wait $second || fail "second concurrent run failed: $(cat "$work/b.err")"
 [ "$(compiles)" -eq 1 ] || fail "two concurrent cold runs compiled $(compiles) times"
-cat "$work/a.err" "$work/b.err" | grep -q "waiting for another pcdgen" || fail "no run waited for the lock"
+# grep reads both files itself: `cat a b | grep -q` under pipefail fails when grep matches in a and
+# exits before cat writes b (cat dies of SIGPIPE), which a CI run hit.
+grep -q "waiting for another pcdgen" "$work/a.err" "$work/b.err" || fail "no run waited for the lock"
 unset PCDGEN_TEST_COMPILE_HOLD
-cat "$work/a.err" "$work/b.err" | grep -q "simulator from cache" || fail "the waiting run did not use the build"
+grep -q "simulator from cache" "$work/a.err" "$work/b.err" || fail "the waiting run did not use the build"
 [ -s "$work/a/vertical_coin-pbvc.csv" ] && [ -s "$work/b/vertical_coin-pbvc.csv" ] || fail "missing CSV"
 entry=$(echo "$work"/cache/vertical_coin-*)
 [ -d "$entry" ] || fail "no cache entry"
