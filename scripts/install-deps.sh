@@ -23,6 +23,7 @@ packages=(
   pybind11-dev python3-pybind11    # the Python module (generator/python, runtime/pcdgen/python_binding.hpp)
   python3-dev python3-numpy        # Python.h for the compiled extension; simulate() returns NumPy arrays
   python3-distributed              # Dask's scheduler and workers: `pcdgen robustness` (docs/robustness.md)
+  python3-cryptography             # the TLS certificate of the study's local Dask cluster (Security.temporary)
   python3-yaml                     # the robustness study reads a spec's stop level when a summary lacks it
 )
 

@@ -40,3 +40,13 @@ set_tests_properties(robustness_study PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCDGEN_PYTHON=${PCDGEN_STUDY_PYTHON}"
   SKIP_RETURN_CODE 77
   TIMEOUT 300)
+
+# The study's local Dask cluster admits only the study: every port it listens on refuses a plain
+# tcp:// client and a tls:// one with another certificate (as root, also as the user nobody), and
+# answers no HTTP (tests/python/study_security_test.py).
+add_test(NAME robustness_cluster_security
+  COMMAND ${PCDGEN_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_security_test.py)
+set_tests_properties(robustness_cluster_security PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 120)

@@ -16,17 +16,14 @@ same whatever the number of workers and whatever order the results come back in.
 """
 
 import argparse
-import contextlib
 import hashlib
-import logging
 import math
 import os
 import shlex
 import sys
-import tempfile
 import uuid
 
-from . import _build, _cli, _locations, _progress, _study_grid, _study_output, _study_runs, _study_stats
+from . import _build, _cli, _progress, _study_cluster, _study_grid, _study_output, _study_runs, _study_stats
 
 DEFAULTS = {
     "controllers": _study_grid.CONTROLLERS,
@@ -237,66 +234,32 @@ def _task(s, path, spec_bytes, system, controller, error, runs, build_dir, stop_
 # Dask
 
 
-@contextlib.contextmanager
-def _environment(**values):
-    saved = {k: os.environ.get(k) for k in values}
-    os.environ.update(values)
-    try:
-        yield
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-
-
-@contextlib.contextmanager
-def _client(workers, scheduler):
-    """A Dask client: on the cluster at `scheduler`, or on a LocalCluster of `workers` processes
-    (all cores by default), one thread each (a run holds its core; the extension releases the GIL
-    but one run per process keeps a worker's memory and timing simple)."""
-    try:
-        from dask import distributed
-    except ImportError as e:
-        raise StudyError("Dask is missing (%s): install Debian's python3-distributed (scripts/install-deps.sh)" % e)
-    if scheduler is not None:
-        with distributed.Client(scheduler, timeout="30s") as client:
-            yield client
-        return
-    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    path = os.environ.get("PYTHONPATH")
-    # The worker processes import pcdgen and run the same command line as this process.
-    with tempfile.TemporaryDirectory(prefix="pcdgen-dask-") as space, \
-            _environment(PYTHONPATH=package + (os.pathsep + path if path else ""), PCDGEN=_locations.cli_binary()), \
-            distributed.LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                                     host="127.0.0.1", scheduler_port=0, dashboard_address=None,
-                                     # no dashboard; the scheduler's HTTP endpoints on a free port of
-                                     # the loopback, not 8787 (which another study may hold)
-                                     scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-                                     silence_logs=logging.CRITICAL, local_directory=space) as cluster, \
-            distributed.Client(cluster) as client:
-        yield client
-
-
 def _run_tasks(tasks, s, quiet):
-    from dask import distributed
-
     token = uuid.uuid4().hex[:12]  # keys unique on a shared scheduler
     rows = []
-    with _client(s["workers"], s["scheduler"]) as client:
-        futures = [client.submit(_study_runs.run_batch, t, key="pcdgen-robustness-%s-%d" % (token, i), pure=False)
-                   for i, t in enumerate(tasks)]
-        bar = _progress.ProgressBar(sum(len(t["runs"]) for t in tasks), "pcdgen robustness", enabled=not quiet)
-        try:
-            for future in distributed.as_completed(futures):
-                batch = future.result()  # a task's exception is raised here and ends the study
-                rows.extend(batch)
-                bar.advance(len(batch))
-        finally:
-            bar.close()
-            client.cancel(futures)
+    try:
+        with _study_cluster.client(s["workers"], s["scheduler"]) as client:
+            _gather(client, tasks, token, rows, quiet)
+    except _study_cluster.ClusterError as e:  # raised before any task ran
+        raise StudyError(str(e))
     return rows
+
+
+def _gather(client, tasks, token, rows, quiet):
+    """Submits the tasks and appends their rows as they complete; a task's exception ends it."""
+    from dask import distributed
+
+    futures = [client.submit(_study_runs.run_batch, t, key="pcdgen-robustness-%s-%d" % (token, i), pure=False)
+               for i, t in enumerate(tasks)]
+    bar = _progress.ProgressBar(sum(len(t["runs"]) for t in tasks), "pcdgen robustness", enabled=not quiet)
+    try:
+        for future in distributed.as_completed(futures):
+            batch = future.result()
+            rows.extend(batch)
+            bar.advance(len(batch))
+    finally:
+        bar.close()
+        client.cancel(futures)
 
 
 # ----------------------------------------------------------------------------------------------
