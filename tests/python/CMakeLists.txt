@@ -21,6 +21,16 @@ set_tests_properties(python_module PROPERTIES
   FIXTURES_REQUIRED coin_simulator
   TIMEOUT 300)
 
+# compile()'s build cache (generator/python/pcdgen/_cache.py): private directories, damaged or
+# swapped modules rebuilt and never imported, the spec's hashed bytes compiled, bad input, the key,
+# SIGINT/SIGTERM during a compile. One real compile; the rest copy it through a stand-in compiler.
+add_test(NAME python_build_cache
+  COMMAND ${PCDGEN_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/build_cache_test.py)
+set_tests_properties(python_build_cache PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300)
+
 # The robustness study on Dask (generator/python/pcdgen/robustness.py, docs/robustness.md): one
 # worker against a two-worker cluster, the aggregates against runs.csv, a hostile --out, bad options.
 # Its interpreter must also have Dask (python3-distributed); without, the test skips (exit 77).

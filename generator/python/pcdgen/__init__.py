@@ -10,8 +10,8 @@ analyse and generate run the pcdgen command line ($PCDGEN, else build/pcdgen); c
 a C++20 compiler, pybind11, NumPy and Eigen (scripts/install-deps.sh installs them).
 """
 
-from ._build import CompileError, compile, default_cache_root
+from ._build import CacheError, CompileError, SpecFileError, compile, default_cache_root
 from ._cli import CliError, Diagnostic, PcdgenError, analyse, analyze, generate
 
 __all__ = ["analyse", "analyze", "generate", "compile", "default_cache_root", "PcdgenError", "CliError",
-           "CompileError", "Diagnostic"]
+           "CompileError", "CacheError", "SpecFileError", "Diagnostic"]

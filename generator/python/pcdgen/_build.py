@@ -1,43 +1,47 @@
 """compile(): a generated system as a loaded Python extension module.
 
-The spec is generated into a cache entry, a small translation unit (templates/
-python_module.cpp.mustache) includes the generated header and runtime/pcdgen/python_binding.hpp,
-and c++ compiles it (argument vector, no shell). The entry is named by a content hash of the
-spec, the runtime headers, the template, the pcdgen binary, the compiler and the Python ABI, so a
-second compile of the same spec is an import. Spec names never reach the C++ text or a command
-unchecked: the system name is validated as the spec reader does (generator/spec), and the module
-name is fixed, `pcdgen_ext_<hash>`.
+The spec is read once (at most 16 MiB, the command line's limit), and those bytes are what is
+hashed and what is generated from: a private copy under the spec's own file name (the generated
+header's stamp names it) goes to `pcdgen generate`, so a spec edited during compile(), or a pipe,
+cannot put another system in this spec's entry. A small translation unit
+(templates/python_module.cpp.mustache) includes the generated header and
+runtime/pcdgen/python_binding.hpp, and c++ compiles it (argument vector, no shell). The entry is
+named by a content hash of everything the build reads (spec, runtime headers, templates, Eigen,
+pybind11, the pcdgen binary, the compiler, the flags, the Python ABI), so a second compile of the
+same spec is an import, of the bytes recorded when it was built (_cache). Spec names never reach
+the C++ text or a command unchecked: the system name is validated as the spec reader does
+(generator/spec), and the module name is fixed, `pcdgen_ext_<hash>`.
 """
 
-import fcntl
 import hashlib
+import importlib.machinery
 import importlib.util
 import os
 import re
 import shutil
-import stat
-import subprocess
 import sys
 import sysconfig
+import warnings
 
-from . import _cli, _locations
+from . import _cache, _cli, _compiler, _locations
+from ._cache import CacheError
+from ._compiler import CompileError
+
+__all__ = ["CacheError", "CompileError", "SpecFileError", "compile", "default_cache_root"]
 
 FLAGS = ["-O2", "-std=c++20", "-shared", "-fPIC", "-fvisibility=hidden", "-DNDEBUG"]
+SPEC_LIMIT = 16 << 20  # bytes; the command line's spec-size limit (generator/spec/limits.hpp)
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,63}$")
+_binary_hashes = {}  # (path, device, inode, size, mtime, ctime) -> SHA-256: the binary is hashed once
+_imported_fds = []   # see _import
 
 
-class CompileError(_cli.PcdgenError):
-    """The compiler failed on the extension; `log` holds its output, `argv` the command."""
+class SpecFileError(_cli.PcdgenError):
+    """compile() could not read the spec: missing, unreadable, a directory, or too large. `path` is the spec."""
 
-    def __init__(self, argv, log):
-        self.argv = list(argv)
-        self.log = log
-        super().__init__("compiling the Python extension failed: %s\n%s" % (" ".join(argv), log))
-
-
-def _compiler():
-    # $CXX split at white space, no shell (as `pcdgen simulate` does, docs/cli.md).
-    return (os.environ.get("CXX") or "").split() or ["c++"]
+    def __init__(self, path, problem):
+        self.path = path
+        super().__init__("%s: error: %s" % (path, problem))
 
 
 def _python_includes():
@@ -63,104 +67,201 @@ def default_cache_root():
     return os.path.join(os.path.expanduser("~"), ".cache", "pcdgen", "python")
 
 
-def _private_directory(path):
-    # The module is imported (its code runs) from here: it must be the user's and not writable by
-    # others, as the command line requires of its simulator cache.
-    os.makedirs(path, mode=0o700, exist_ok=True)
-    st = os.stat(path)
-    if not stat.S_ISDIR(st.st_mode):
-        raise _cli.PcdgenError("%s: error: not a directory" % path)
-    if st.st_uid != os.getuid():
-        raise _cli.PcdgenError("%s: error: unsafe build directory: it belongs to another user (uid %d, not %d)"
-                               % (path, st.st_uid, os.getuid()))
-    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
-        raise _cli.PcdgenError("%s: error: unsafe build directory: it is group- or world-writable (mode %04o); "
-                               "make it private (chmod 700)" % (path, stat.S_IMODE(st.st_mode)))
+def _read_spec(path):
+    """The spec's bytes, read once and bounded as the command line reads them (read_spec_file):
+    /dev/zero or an endless pipe is refused, not read until memory runs out."""
+    if os.path.isdir(path):
+        raise SpecFileError(path, "this is a directory, not a spec file")
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
+    except OSError as e:
+        raise SpecFileError(path, "cannot open the spec file: %s" % e.strerror) from None
+    chunks, size = [], 0
+    try:
+        while size <= SPEC_LIMIT:
+            block = os.read(fd, min(1 << 20, SPEC_LIMIT + 1 - size))
+            if not block:
+                break
+            chunks.append(block)
+            size += len(block)
+    except OSError as e:
+        raise SpecFileError(path, "cannot read the spec file: %s" % e.strerror) from None
+    finally:
+        os.close(fd)
+    if size > SPEC_LIMIT:
+        raise SpecFileError(path, "the spec file is larger than %d MiB (the command line's spec-size limit)"
+                            % (SPEC_LIMIT >> 20))
+    return b"".join(chunks)
 
 
-def _runtime_fingerprint(runtime):
+def _tree_fingerprint(directory):
+    # Every regular file below `directory`, by relative name and content.
     h = hashlib.sha256()
-    directory = os.path.join(runtime, "pcdgen")
-    for name in sorted(os.listdir(directory)):
-        h.update(name.encode() + b"\n")
-        with open(os.path.join(directory, name), "rb") as f:
-            h.update(f.read())
-    return h.hexdigest()
+    for top, dirs, files in os.walk(directory):
+        dirs.sort()
+        for name in sorted(files):
+            path = os.path.join(top, name)
+            h.update(os.path.relpath(path, directory).encode() + b"\n")
+            with open(path, "rb") as f:
+                h.update(hashlib.sha256(f.read()).digest())
+    return h.hexdigest().encode()
 
 
-def _cache_key(spec_bytes, runtime, template, cxx, includes):
-    binary = _locations.cli_binary()
-    st = os.stat(binary)
-    identity = subprocess.run(cxx + ["--version"], stdin=subprocess.DEVNULL, capture_output=True).stdout
+def _binary_fingerprint(path):
+    # The generated header is the binary's work: its content, not its name or date, is the key.
+    # Hashed once per process while the file is unchanged.
+    fd = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
+    try:
+        st = os.fstat(fd)
+        memo = (path, st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
+        if memo not in _binary_hashes:
+            h = hashlib.sha256()
+            while True:
+                block = os.read(fd, 1 << 20)
+                if not block:
+                    break
+                h.update(block)
+            _binary_hashes[memo] = h.hexdigest()
+        return _binary_hashes[memo].encode()
+    finally:
+        os.close(fd)
+
+
+def _eigen_fingerprint(eigen):
+    try:
+        with open(os.path.join(eigen, "Eigen", "src", "Core", "util", "Macros.h"), "rb") as f:
+            version = f.read()  # EIGEN_WORLD/MAJOR/MINOR_VERSION
+    except OSError:
+        version = b"(no Eigen/src/Core/util/Macros.h)"
+    return eigen.encode() + b"\n" + version
+
+
+def _cache_key(spec_name, spec_bytes, runtime, templates, cxx, includes, eigen):
+    import pybind11
+
+    parts = [b"pcdgen-python-2", spec_name.encode(), spec_bytes, _tree_fingerprint(os.path.join(runtime, "pcdgen")),
+             _tree_fingerprint(templates), _binary_fingerprint(_locations.cli_binary()), " ".join(cxx).encode(),
+             _compiler.identity(cxx), " ".join(FLAGS + includes).encode(), _eigen_fingerprint(eigen),
+             pybind11.__version__.encode(), sys.version.encode(),
+             (sysconfig.get_config_var("EXT_SUFFIX") or ".so").encode()]
     h = hashlib.sha256()
-    for part in [b"pcdgen-python-1", spec_bytes, _runtime_fingerprint(runtime).encode(), template.encode(),
-                 ("%s %d %d" % (binary, st.st_size, st.st_mtime_ns)).encode(), " ".join(cxx).encode(), identity,
-                 " ".join(FLAGS + includes).encode(), sys.version.encode(),
-                 (sysconfig.get_config_var("EXT_SUFFIX") or ".so").encode()]:
+    for part in parts:
         h.update(hashlib.sha256(part).digest())
     return h.hexdigest()
 
 
-def _build(spec_path, entry, module_name, template, runtime, cxx, includes, library):
+def _write_new(path, data):
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC | os.O_NOFOLLOW, 0o600)
+    try:
+        os.write(fd, data)
+    finally:
+        os.close(fd)
+
+
+def _generate(spec_path, spec_bytes, entry, include):
+    # The hashed bytes, not the path: `pcdgen generate` reads this copy, under the spec's name.
+    copy_dir = os.path.join(entry, "spec")
+    os.mkdir(copy_dir, 0o700)
+    copy = os.path.join(copy_dir, os.path.basename(spec_path))
+    try:
+        _write_new(copy, spec_bytes)
+        return _cli.generate(copy, include)
+    except _cli.CliError as e:
+        # The command line names the file it read; the caller's is the spec they gave.
+        raise _cli.CliError(e.argv, e.returncode, e.stderr.replace(copy, spec_path)) from None
+    finally:
+        shutil.rmtree(copy_dir, ignore_errors=True)
+
+
+def _build(spec_path, spec_bytes, entry, module_name, template, runtime, cxx, includes, eigen, library):
+    _cache.remove_build_files(entry)
     include = os.path.join(entry, "include")
     shutil.rmtree(include, ignore_errors=True)
-    headers = _cli.generate(spec_path, include)
+    headers = _generate(spec_path, spec_bytes, entry, include)
     systems = [d for d in os.listdir(include) if os.path.isdir(os.path.join(include, d))]
     if len(systems) != 1 or not _valid_system_name(systems[0]):
         raise _cli.PcdgenError("pcdgen generate wrote %r, not one system directory with a valid name" % headers)
     system = systems[0]
     source = template.replace("{{module}}", module_name).replace("{{system}}", system)
     source_path = os.path.join(entry, "module.cpp")
-    with open(source_path, "w", encoding="utf-8") as f:
-        f.write(source)
+    if os.path.lexists(source_path):
+        os.remove(source_path)
+    _write_new(source_path, source.encode("utf-8"))
     built = "%s.tmp.%d" % (library, os.getpid())
-    argv = cxx + FLAGS + ["-I" + runtime, "-I" + include, "-isystem", _locations.EIGEN_INCLUDE]
+    argv = cxx + FLAGS + ["-I" + runtime, "-I" + include, "-isystem", eigen]
     for d in includes:
         argv += ["-isystem", d]
     argv += [source_path, "-o", built]
-    r = subprocess.run(argv, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    log = r.stdout.decode("utf-8", "replace")
-    with open(os.path.join(entry, "compile.log"), "w", encoding="utf-8") as f:
-        f.write(log)
-    if r.returncode != 0:
-        if os.path.exists(built):
+    log_path = os.path.join(entry, "compile.log")
+    try:
+        status = _compiler.run(cxx, argv, log_path)
+        if status != 0:
+            with open(log_path, "rb") as f:
+                log = f.read(1 << 20).decode("utf-8", "replace")
+            raise CompileError(argv, log)
+        _cache.install(entry, built, library)
+    finally:
+        if os.path.lexists(built):
             os.remove(built)
-        raise CompileError(argv, log)
-    os.replace(built, library)
+
+
+def _import(module_name, fd, library):
+    # The checked descriptor is what is imported, by its /proc name: the file whose hash was
+    # checked, whatever happens to the entry's name meanwhile. The descriptor stays open for good:
+    # the dynamic loader knows a loaded library by its name, and a reused descriptor number would
+    # make a later import return this library.
+    _imported_fds.append(fd)
+    path = "/proc/self/fd/%d" % fd
+    if not os.path.exists(path):
+        raise CacheError("%s: error: cannot import the checked module: %s is missing (is /proc mounted?)"
+                         % (library, path))
+    loader = importlib.machinery.ExtensionFileLoader(module_name, path)
+    spec = importlib.util.spec_from_file_location(module_name, path, loader=loader)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    module.__file__ = library  # where its bytes are, for the user
+    return module
 
 
 def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14)
     """The system of `spec_path` as a loaded extension module (docs/python.md).
 
-    build_dir: where the cache entries go (default: default_cache_root()). Raises CliError for a
-    spec the command line rejects, CompileError when the compiler fails."""
+    build_dir: where the cache entries go (default: default_cache_root()). Raises SpecFileError
+    for a spec it cannot read, CliError for a spec the command line rejects, CompileError when
+    the compiler fails or cannot run, CacheError for an unsafe build directory."""
     spec_path = os.path.abspath(os.fspath(spec_path))
-    with open(spec_path, "rb") as f:
-        spec_bytes = f.read()
+    spec_bytes = _read_spec(spec_path)
     runtime = os.path.abspath(_locations.runtime_directory())
-    with open(os.path.join(_locations.template_directory(), "python_module.cpp.mustache"), encoding="utf-8") as f:
+    templates = os.path.abspath(_locations.template_directory())
+    with open(os.path.join(templates, "python_module.cpp.mustache"), encoding="utf-8") as f:
         template = f.read()
-    cxx = _compiler()
+    cxx = _compiler.words()
     includes = _python_includes()
-    module_name = "pcdgen_ext_" + _cache_key(spec_bytes, runtime, template, cxx, includes)[:24]
+    eigen = _locations.eigen_include_directory()
+    key = _cache_key(os.path.basename(spec_path), spec_bytes, runtime, templates, cxx, includes, eigen)
+    module_name = "pcdgen_ext_" + key[:24]
     if module_name in sys.modules:
         return sys.modules[module_name]
-    root = os.path.abspath(os.fspath(build_dir)) if build_dir is not None else default_cache_root()
-    _private_directory(root)
-    entry = os.path.join(root, module_name)
-    _private_directory(entry)
-    library = os.path.join(entry, module_name + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
-    # One process builds an entry; others wait for it and then import what it built.
-    with open(os.path.join(entry, "lock"), "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not os.path.isfile(library):
+    root = _cache.private_root(os.fspath(build_dir) if build_dir is not None else default_cache_root())
+    library = module_name + (sysconfig.get_config_var("EXT_SUFFIX") or ".so")
+    with _compiler.terminating_as_exception(), _cache.LockedEntry(root, module_name) as entry:
+        library = os.path.join(entry, library)
+        fd, problem = _cache.checked_library(entry, library)
+        if fd is None:
+            if problem:
+                warnings.warn("%s: the cached module is not used: %s; rebuilding it" % (library, problem),
+                              RuntimeWarning, stacklevel=2)
             try:
-                _build(spec_path, entry, module_name, template, runtime, cxx, includes, library)
-            except _cli.CliError:
-                shutil.rmtree(entry, ignore_errors=True)  # a spec the command line rejects: nothing to keep
+                _build(spec_path, spec_bytes, entry, module_name, template, runtime, cxx, includes, eigen, library)
+            except BaseException:
+                # A rejected spec, a failed compile, an interrupt: no half-built entry stays.
+                shutil.rmtree(entry, ignore_errors=True)
                 raise
-    spec = importlib.util.spec_from_file_location(module_name, library)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+            fd, problem = _cache.checked_library(entry, library)
+            if fd is None:
+                raise CacheError("%s: error: the module just compiled fails its check: %s"
+                                 % (library, problem or "it is missing"))
+        module = _import(module_name, fd, library)
     sys.modules[module_name] = module
     return module
+

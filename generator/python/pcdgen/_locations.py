@@ -50,4 +50,7 @@ def template_directory():
                    "python_module.cpp.mustache", os.path.join(_SOURCE_TREE, "templates"))
 
 
-EIGEN_INCLUDE = os.environ.get("PCDGEN_EIGEN_DIR") or "/usr/include/eigen3"
+def eigen_include_directory():
+    """Eigen's include directory: $PCDGEN_EIGEN_DIR, else /usr/include/eigen3 (read at each call,
+    as the other locations, so that the cache key and the compiler always see the same one)."""
+    return os.path.abspath(os.environ.get("PCDGEN_EIGEN_DIR") or "/usr/include/eigen3")
