@@ -95,7 +95,8 @@ mv "$keep.$$" "$keep"
 os.chmod(CXX, 0o755)
 os.mkdir(os.path.join(work, "prebuilt"))
 COMPILES = os.path.join(work, "compiles")
-BASE_ENV = dict(os.environ, CXX=CXX, TMPDIR=tmp, PCDGEN=CLI, PCDGEN_RUNTIME_DIR=RUNTIME, PCDGEN_TEMPLATE_DIR=TEMPLATES, TEST_COMPILES=COMPILES, TEST_PREBUILT=os.path.join(work, "prebuilt"),
+BASE_ENV = dict(os.environ, CXX=CXX, TMPDIR=tmp, PCDGEN=CLI, PCDGEN_RUNTIME_DIR=RUNTIME, PCDGEN_TEMPLATE_DIR=TEMPLATES,
+                TEST_COMPILES=COMPILES, TEST_PREBUILT=os.path.join(work, "prebuilt"),
                 PYTHONDONTWRITEBYTECODE="1")
 for name in ["PCDGEN_CACHE_DIR", "TEST_EDIT_SPEC", "TEST_HOLD", "TEST_FAIL", "PCDGEN_EIGEN_DIR"]:
     BASE_ENV.pop(name, None)
@@ -177,8 +178,10 @@ if code != 0 or "name" not in base:
     sys.exit(1)
 entry = os.path.dirname(base["file"])
 library = base["file"]
-check(os.path.dirname(entry) == os.path.join(cache, "python"), "the entry %s is not in $PCDGEN_CACHE_DIR/python" % entry)
-for path in [os.path.join(work, "umask"), os.path.join(work, "umask", "a"), cache, os.path.join(cache, "python"), entry]:
+check(os.path.dirname(entry) == os.path.join(cache, "python"), "the entry %s is not in $PCDGEN_CACHE_DIR/python"
+      % entry)
+for path in [os.path.join(work, "umask"), os.path.join(work, "umask", "a"), cache, os.path.join(cache, "python"),
+             entry]:
     check(mode(path) == 0o700, "umask 002: %s was made with mode %04o, not 0700" % (path, mode(path)))
 check(compiles() == 1, "the cold compile built %d times" % compiles())
 with open(library, "rb") as f:
@@ -201,7 +204,8 @@ def damaged(what, damage, needle):
     before = compiles()
     damage()
     code, outcome, err = child(COIN, PCDGEN_CACHE_DIR=cache)
-    check(code == 0 and outcome.get("name") == base["name"], "%s: compile ended %s: %r %s" % (what, code, outcome, err[-2000:]))
+    check(code == 0 and outcome.get("name") == base["name"], "%s: compile ended %s: %r %s"
+          % (what, code, outcome, err[-2000:]))
     check(needle in err and "rebuilding it" in err, "%s: no warning saying %r: %s" % (what, needle, err[-2000:]))
     check(compiles() == before + 1, "%s: %d builds, not 1" % (what, compiles() - before))
     check(not os.path.islink(library), "%s: the symbolic link is still the entry's module" % what)
@@ -260,7 +264,8 @@ sticky = os.path.join(work, "sticky")
 os.mkdir(sticky)
 os.chmod(sticky, 0o1777)
 code, outcome, err = child(COIN, os.path.join(sticky, "cache"))
-check(code == 0 and outcome.get("name") == base["name"], "a sticky parent (as /tmp) was refused: %r %s" % (outcome, err))
+check(code == 0 and outcome.get("name") == base["name"], "a sticky parent (as /tmp) was refused: %r %s"
+      % (outcome, err))
 if os.geteuid() == 0:
     foreign = os.path.join(work, "foreign")
     os.makedirs(os.path.join(foreign, "cache"), mode=0o700)
@@ -287,7 +292,8 @@ shutil.copy(COIN, edited)
 code, outcome, err = child(edited, os.path.join(work, "edit-cache"), TEST_EDIT_SPEC=edited)
 check(os.path.exists(edited + ".edited"), "the spec was not edited during compile()")
 check(outcome.get("spec_hash") == base["spec_hash"],
-      "a spec edited during compile(): the module is of spec %r, not %r" % (outcome.get("spec_hash"), base["spec_hash"]))
+      "a spec edited during compile(): the module is of spec %r, not %r"
+      % (outcome.get("spec_hash"), base["spec_hash"]))
 pristine = os.path.join(work, "pristine", "vertical_coin.yaml")
 os.mkdir(os.path.dirname(pristine))
 shutil.copy(COIN, pristine)
@@ -332,6 +338,18 @@ code, outcome, err = child(big, limit_memory=True)
 expect_error(outcome, "SpecFileError", [big + ": error: the spec file is larger than 16 MiB"], "a 16 MiB + 1 spec")
 code, outcome, err = child(COIN, os.path.join(work, "no-compiler"), CXX="/nonexistent")
 expect_error(outcome, "CompileError", ["cannot run the compiler '/nonexistent'", "No such file"], "CXX=/nonexistent")
+# A spec with an error: the command line read compile()'s private copy, but the message names the
+# caller's file (also when the build directory's name needs escapes), and no entry stays.
+bad = os.path.join(work, "bad coin.yaml")
+with open(COIN) as f:
+    text = f.read()
+with open(bad, "w") as f:
+    f.write(text.replace("phi: u_roll", "psi: u_roll"))
+rejected = os.path.join(work, "rejected\ncache")
+code, outcome, err = child(bad, rejected)
+expect_error(outcome, "CliError", [bad + ":", "'psi' is not a coordinate"], "a spec with an error")
+check("/spec/" not in outcome.get("message", ""), "the error names compile()'s copy: %r" % outcome.get("message"))
+check(os.listdir(rejected) == [], "a rejected spec left %r" % os.listdir(rejected))
 failing = os.path.join(work, "failing")
 code, outcome, err = child(COIN, failing, TEST_FAIL="1")
 expect_error(outcome, "CompileError", ["told to fail"], "a failing compiler")
@@ -409,7 +427,8 @@ for signum in [signal.SIGINT, signal.SIGTERM]:
         check(process.returncode == -signal.SIGTERM, "SIGTERM: the child ended with %s, not by SIGTERM: %s"
               % (process.returncode, err[-2000:]))
     else:
-        check(process.returncode != 0 and "KeyboardInterrupt" in err, "SIGINT: %s %s" % (process.returncode, err[-2000:]))
+        check(process.returncode != 0 and "KeyboardInterrupt" in err, "SIGINT: %s %s"
+              % (process.returncode, err[-2000:]))
     deadline = time.monotonic() + 5
     while any(alive(p) for p in pids) and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -421,7 +440,8 @@ for signum in [signal.SIGINT, signal.SIGTERM]:
     check(not left, "%s: the interrupted build left %r" % (name, left))
     check(os.listdir(tmp) == [], "%s: TMPDIR holds %r" % (name, os.listdir(tmp)))
 code, outcome, err = child(COIN, os.path.join(work, "interrupted-SIGTERM"))
-check(code == 0 and outcome.get("name") == base["name"], "a compile after SIGTERM: %s %r %s" % (code, outcome, err[-2000:]))
+check(code == 0 and outcome.get("name") == base["name"], "a compile after SIGTERM: %s %r %s"
+      % (code, outcome, err[-2000:]))
 
 check(os.listdir(tmp) == [], "temporary files left in TMPDIR: %r" % os.listdir(tmp))
 shutil.rmtree(work, ignore_errors=True)

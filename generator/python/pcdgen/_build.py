@@ -110,7 +110,10 @@ def _tree_fingerprint(directory):
 def _binary_fingerprint(path):
     # The generated header is the binary's work: its content, not its name or date, is the key.
     # Hashed once per process while the file is unchanged.
-    fd = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
+    except OSError as e:
+        raise _cli.PcdgenError("%s: error: cannot read the pcdgen binary: %s" % (path, e.strerror)) from None
     try:
         st = os.fstat(fd)
         memo = (path, st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns)
@@ -158,6 +161,12 @@ def _write_new(path, data):
         os.close(fd)
 
 
+def _escape_control(text):
+    # As escape_control in generator/spec/diagnostic.cpp.
+    named = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
+    return "".join(c if ord(c) >= 0x20 and ord(c) != 0x7F else named.get(c, "\\x%02x" % ord(c)) for c in text)
+
+
 def _generate(spec_path, spec_bytes, entry, include):
     # The hashed bytes, not the path: `pcdgen generate` reads this copy, under the spec's name.
     copy_dir = os.path.join(entry, "spec")
@@ -167,8 +176,10 @@ def _generate(spec_path, spec_bytes, entry, include):
         _write_new(copy, spec_bytes)
         return _cli.generate(copy, include)
     except _cli.CliError as e:
-        # The command line names the file it read; the caller's is the spec they gave.
-        raise _cli.CliError(e.argv, e.returncode, e.stderr.replace(copy, spec_path)) from None
+        # The command line names the file it read; the caller's is the spec they gave. Its
+        # diagnostics spell control characters as escapes (escape_control, generator/spec).
+        stderr = e.stderr.replace(_escape_control(copy), _escape_control(spec_path)).replace(copy, spec_path)
+        raise _cli.CliError(e.argv, e.returncode, stderr) from None
     finally:
         shutil.rmtree(copy_dir, ignore_errors=True)
 
@@ -176,6 +187,8 @@ def _generate(spec_path, spec_bytes, entry, include):
 def _build(spec_path, spec_bytes, entry, module_name, template, runtime, cxx, includes, eigen, library):
     _cache.remove_build_files(entry)
     include = os.path.join(entry, "include")
+    if os.path.islink(include):  # rmtree refuses a link, and generate would write through it
+        os.remove(include)
     shutil.rmtree(include, ignore_errors=True)
     headers = _generate(spec_path, spec_bytes, entry, include)
     systems = [d for d in os.listdir(include) if os.path.isdir(os.path.join(include, d))]
@@ -233,8 +246,13 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
     spec_bytes = _read_spec(spec_path)
     runtime = os.path.abspath(_locations.runtime_directory())
     templates = os.path.abspath(_locations.template_directory())
-    with open(os.path.join(templates, "python_module.cpp.mustache"), encoding="utf-8") as f:
-        template = f.read()
+    template_path = os.path.join(templates, "python_module.cpp.mustache")
+    try:
+        with open(template_path, encoding="utf-8") as f:
+            template = f.read()
+    except (OSError, UnicodeDecodeError) as e:
+        raise _cli.PcdgenError("%s: error: cannot read the module's template: %s"
+                               % (template_path, getattr(e, "strerror", None) or e)) from None
     cxx = _compiler.words()
     includes = _python_includes()
     eigen = _locations.eigen_include_directory()

@@ -52,7 +52,8 @@ def _parent_problem(st):
         return "it belongs to another user (uid %d), who could replace what is below it" % st.st_uid
     if _writable_by_others(st) and not st.st_mode & stat.S_ISVTX:
         return ("it is group- or world-writable (mode %04o) and not sticky, so other users could replace what is "
-                "below it; make it private (chmod go-w) or choose a build directory elsewhere" % stat.S_IMODE(st.st_mode))
+                "below it; make it private (chmod go-w) or choose a build directory elsewhere"
+                % stat.S_IMODE(st.st_mode))
     return ""
 
 
