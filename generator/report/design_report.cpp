@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "report/expression_format.hpp"
+#include "spec/diagnostic.hpp"
 
 namespace pcdgen {
 namespace {
@@ -188,7 +189,9 @@ json design_json(const Model& model, const Design& design) {
 }
 
 std::string design_fragment(const Model& model, const Design& design) {
-  std::string out = fmt::format("# pcdgen design for {} ({}): merge into the spec.\n", model.system, model.file);
+  // The path is escaped: a line break in it would end the comment and add YAML to the fragment.
+  std::string out =
+      fmt::format("# pcdgen design for {} ({}): merge into the spec.\n", model.system, escape_control(model.file));
   const SwitchingDesign& w = design.switching;
   const ProfileDesign& p = design.profile;
   if (w.evaluated)
@@ -241,7 +244,7 @@ std::string designed_spec(const std::string& spec_text, const Model& model, cons
   return fmt::format(
       "# {} with the design of `pcdgen design` put in:{}\n# Re-emitted by pcdgen: the original's comments "
       "are not kept.\n{}\n",
-      model.file, what, out.c_str());
+      escape_control(model.file), what, out.c_str());
 }
 
 }  // namespace pcdgen

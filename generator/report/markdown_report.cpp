@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "report/expression_format.hpp"
+#include "report/markdown_text.hpp"
 #include "report/zero_set_format.hpp"
 
 namespace pcdgen {
@@ -111,8 +112,8 @@ std::string basis_validity_markdown(const Decomposition& d) {
 
 std::string analysis_markdown(const Model& model, const Decomposition& d, const std::string& spec_hash) {
   std::string md = fmt::format("# pcdgen analysis: {}\n\n", model.system);
-  if (!model.description.empty()) md += model.description + "\n\n";
-  md += fmt::format("Spec `{}` (hash `{}`), pcdgen {}.\n\n", model.file, spec_hash, PCDGEN_VERSION);
+  if (!model.description.empty()) md += markdown_text(model.description) + "\n\n";
+  md += fmt::format("Spec {} (hash `{}`), pcdgen {}.\n\n", markdown_code(model.file), spec_hash, PCDGEN_VERSION);
 
   std::string why;
   const Truth applies = d.theorems_2_3_apply(&why);
@@ -153,7 +154,8 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
                           : std::string("(none; samples in [-π, π])"));
   md += "\n| parameter | value | unit | description |\n|---|---|---|---|\n";
   for (const auto& p : model.parameters)
-    md += fmt::format("| {} | {} | {} | {} |\n", p.name.name, p.value, p.unit, p.description);
+    md += fmt::format("| {} | {} | {} | {} |\n", p.name.name, p.value, markdown_text(p.unit),
+                      markdown_text(p.description));
   md += "\n";
   if (!model.inputs.empty()) {
     md += "Inputs: ";
