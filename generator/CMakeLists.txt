@@ -143,6 +143,7 @@ pcdgen_stage(report
   report/json_report.cpp
   report/uncertainty_report.cpp
   report/markdown_report.cpp
+  report/markdown_text.cpp
   report/zero_set_format.cpp
 )
 target_link_libraries(pcdgen_report PUBLIC pcdgen_analysis nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
@@ -160,7 +161,7 @@ target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symboli
   pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim)
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
-  cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp cli/budget_options.cpp)
+  cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.

@@ -31,7 +31,7 @@ pcdgen_test(design_test design/design_test.cpp design/sparse_structures_test.cpp
 # change of the output (docs/testing.md). The emit test runs generate's front half, cli/pipeline.cpp.
 pcdgen_test(emit_test emit/emitted_files_golden_test.cpp emit/agent_loop_test.cpp emit/edge_loop_test.cpp
                     ${PROJECT_SOURCE_DIR}/generator/cli/pipeline.cpp)
-pcdgen_test(report_test report/report_golden_test.cpp report/report_format_keys_test.cpp)
+pcdgen_test(report_test report/report_golden_test.cpp report/report_format_keys_test.cpp report/markdown_text_test.cpp)
 add_custom_target(update_golden
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:emit_test> --gtest_filter=*Golden*
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:report_test> --gtest_filter=*Golden*
@@ -76,6 +76,12 @@ add_test(NAME simulator_cache
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulator_cache_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
           ${PCDGEN_TEST_PREBUILT})
 set_tests_properties(simulator_cache PROPERTIES FIXTURES_REQUIRED coin_simulator TIMEOUT 300)
+# Hostile numbers (NaN, ±inf, out of range, overflowing run lengths) to every number option, Monte
+# Carlo runs with their options, and report text that would forge structure.
+add_test(NAME hostile_numbers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_numbers_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
+          ${PCDGEN_TEST_PREBUILT})
+set_tests_properties(hostile_numbers PROPERTIES FIXTURES_REQUIRED coin_simulator TIMEOUT 300)
 # `pcdgen robustness` from a directory with planted Python modules: none runs.
 add_test(NAME robustness_shadowing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/robustness_shadowing_test.sh $<TARGET_FILE:pcdgen>)

@@ -10,6 +10,7 @@
 #include "analysis/parameter_uncertainty.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
@@ -45,7 +46,7 @@ std::function<int()> add_analyze(CLI::App& app) {
   cmd->add_option("--singular-timeout", options->singular_timeout,
                   "seconds Singular may take for the singular sets (each of its at most two runs); sets not "
                   "finished are reported 'not computed'")
-      ->check(CLI::Range(1.0, 86400.0));
+      ->check(number_check({1, false, 86400}));
   cmd->add_flag("-q,--quiet", options->quiet, "do not print the report");
   cmd->add_flag("--no-design", options->no_design,
                 "leave out the suggested design (run by default when the spec has a PBSC switching set or a "

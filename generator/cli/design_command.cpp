@@ -7,6 +7,7 @@
 #include "analysis/front_half.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
@@ -35,9 +36,9 @@ std::function<int()> add_design(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   cmd->add_option("--starts", o->design.starts, "Ipopt starting points per problem")->check(CLI::Range(1, 200));
   cmd->add_option("--window", o->design.window, "profile Gramian window [s] (default: design.window or t_final)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_check(positive_number));
   cmd->add_option("--delta-o", o->design.delta_o, "Theorem 3's level δo (default: control.pbsc.stop.phi)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_check(positive_number));
   cmd->add_flag("--no-profile", o->no_profile, "do not design the profile gains");
   cmd->add_flag("--no-separation", o->no_separation, "do not compute the separation distance D");
   cmd->add_option("--fragment", o->fragment, "write the design as a YAML spec fragment to FILE")->check(output_file());

@@ -86,6 +86,7 @@ std::function<int()> add_robustness(CLI::App& app) {
     options.limits = {0, 0};  // a study runs as long as it asks (Ctrl-C stops it); Dask needs address space
     options.out = {ChildStream::inherit};
     options.err = {ChildStream::inherit};
+    options.grace_seconds = 30;  // the study closes its Dask cluster and removes its files
     try {
       const InterruptGuard guard;
       const SubprocessResult r = run_process(argv, "", options);

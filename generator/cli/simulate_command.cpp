@@ -1,13 +1,14 @@
 #include <fmt/format.h>
+#include <sys/statvfs.h>
 
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <tuple>
 
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/number_checks.hpp"
 #include "cli/pipeline.hpp"
 #include "emit/template_renderer.hpp"
 #include "io/atomic_file.hpp"
@@ -27,7 +28,8 @@ namespace {
 struct SimulateOptions {
   std::string spec, controller = "pbvc", out = "out";
   double t_final = 0, dt = 0, rate = 0;
-  double delta_m = -1, eps_v = -1, eps_r = -1, eps_dr = -1, separation = -1;
+  double separation = -1;
+  std::map<std::string, double> switching_values;  // --delta-m, --eps-v, --eps-r, --eps-dr
   bool no_settle = false, no_plot = false, quiet = false, realism = false, no_realism = false;
   std::map<std::string, double> realism_values;
   int seed = 0, monte_carlo = 0;
@@ -84,20 +86,30 @@ std::vector<std::string> simulator_arguments(const SimulateOptions& o) {
   if (o.t_final > 0) number("--t-final", o.t_final);
   if (o.quiet) a.push_back("--quiet");
   for (const auto& [flag, value] : o.robustness_values) number("--" + flag, value);
+  if (o.dt > 0) number("--dt", o.dt);
+  if (o.rate > 0) number("--rate", o.rate);
+  for (const auto& [flag, value] : o.switching_values) number("--" + flag, value);
+  if (o.no_settle) a.push_back("--no-settle");
+  if (o.separation >= 0) number("--separation", o.separation);
+  // A Monte Carlo study runs every run with the options above.
   if (o.monte_carlo > 0) {
     a.insert(a.end(), {"--monte-carlo", std::to_string(o.monte_carlo)});
     for (const auto& [flag, value] : o.monte_carlo_values) number("--" + flag, value);
-    return a;
   }
-  if (o.dt > 0) number("--dt", o.dt);
-  if (o.rate > 0) number("--rate", o.rate);
-  if (o.delta_m >= 0) number("--delta-m", o.delta_m);
-  if (o.eps_v >= 0) number("--eps-v", o.eps_v);
-  if (o.eps_r >= 0) number("--eps-r", o.eps_r);
-  if (o.eps_dr >= 0) number("--eps-dr", o.eps_dr);
-  if (o.no_settle) a.push_back("--no-settle");
-  if (o.separation >= 0) number("--separation", o.separation);
   return a;
+}
+
+// The options' run length with the spec's defaults, refused here (exit 1, at the spec's simulation
+// block) rather than by the simulator after it is compiled.
+void check_run_length(const SimulateOptions& o, const SimulationSetup& spec) {
+  const double t_final = o.t_final > 0 ? o.t_final : spec.t_final, dt = o.dt > 0 ? o.dt : spec.dt;
+  const double rate = o.rate > 0 ? o.rate : spec.control_rate;
+  if (const std::string problem = run_length_problem(t_final, dt, rate > 0 ? 1 / rate : 0); !problem.empty()) {
+    const SourceLocation where = spec.where.file.empty() ? SourceLocation{o.spec, 0, 0} : spec.where;
+    throw SpecError(where, fmt::format("simulation with t_final = {:g} s, dt = {:g} s, control rate = {}: {}",
+                                       t_final, dt, rate > 0 ? fmt::format("{:g} Hz", rate) : std::string("every step"),
+                                       problem));
+  }
 }
 
 // Runs the checked simulator binary (by its open descriptor) without a shell; its progress and
@@ -114,6 +126,17 @@ int run_simulator(const SimulatorBuild& build, const std::vector<std::string>& a
   if (!r.started) throw std::runtime_error("cannot run the simulator " + build.binary + ": " + r.error);
   if (r.exit_code < 0) throw std::runtime_error("the simulator " + build.binary + " " + r.error);
   return r.exit_code;
+}
+
+// The simulator's exit 1 with the temporary directory's file system full is the machine's state
+// (TMPDIR on a small tmpfs), an output error (exit 1) rather than an internal one. The simulator's
+// own message, with the system's reason, is above.
+void refuse_unwritten_results(int code, const TemporaryDirectory& work) {
+  struct statvfs fs_state {};
+  if (code == 1 && ::statvfs(work.path().c_str(), &fs_state) == 0 &&
+      static_cast<double>(fs_state.f_bavail) * static_cast<double>(fs_state.f_frsize) < 1 << 20)
+    throw OutputError(work.path() + ": error: no space left on device for the simulator's results (set TMPDIR to a "
+                      "directory with room)");
 }
 
 // Compiles (or takes from the cache) and runs the simulator. It writes into a private temporary
@@ -138,8 +161,10 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   if (o.monte_carlo > 0) {
     const std::string mc = stem + "-montecarlo.json", produced = work.file("montecarlo.json");
     arguments.insert(arguments.end(), {"--json", produced});
-    if (const int code = run_simulator(build, arguments); code != 0)
+    if (const int code = run_simulator(build, arguments); code != 0) {
+      refuse_unwritten_results(code, work);
       throw std::runtime_error(fmt::format("the Monte Carlo run failed (exit {})", code));
+    }
     const std::string text = read_output(produced);
     const nlohmann::json r = parse_summary(text, "Monte Carlo summary");
     check_interrupt();
@@ -163,7 +188,10 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   const std::string produced_csv = work.file("run.csv"), produced_json = work.file("run.json");
   arguments.insert(arguments.end(), {"--csv", produced_csv, "--json", produced_json});
   const int status = run_simulator(build, arguments);
-  if (status != 0 && status != 4) throw std::runtime_error(fmt::format("the simulator failed (exit {})", status));
+  if (status != 0 && status != 4) {
+    refuse_unwritten_results(status, work);
+    throw std::runtime_error(fmt::format("the simulator failed (exit {})", status));
+  }
   std::vector<std::pair<std::string, std::string>> outputs = {{csv, read_output(produced_csv)},
                                                               {json, read_output(produced_json)}};
   const nlohmann::json summary = parse_summary(outputs[1].second, "summary");
@@ -215,25 +243,28 @@ std::function<int()> add_simulate(CLI::App& app) {
                   "under PBVC's reference)")
       ->check(CLI::IsMember({"pbvc", "pbsc", "cancellation", "adaptive-pbvc", "robust-pbsc"}));
   cmd->add_option("--t-final", o->t_final, "simulated time [s] (default: the spec's simulation.t_final)")
-      ->check(CLI::PositiveNumber);
+      ->check(simulator_option_check("t-final"));
   cmd->add_option("--dt", o->dt, "integration step [s] (default: the spec's simulation.dt)")
-      ->check(CLI::PositiveNumber);
+      ->check(simulator_option_check("dt"));
   cmd->add_option("--rate", o->rate, "control rate [Hz], zero-order hold (default: the spec's, else every step)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--delta-m", o->delta_m, "PBSC: strip half-width δm around the switching manifold")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--eps-v", o->eps_v, "PBSC: switch only when ‖νs‖ ≤ εv")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--eps-r", o->eps_r, "PBSC: switch only when |r − rσ| ≤ εr")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--eps-dr", o->eps_dr, "PBSC, practice: also wait for max|dr| ≤ x")->check(CLI::NonNegativeNumber);
+      ->check(simulator_option_check("rate"));
+  for (const auto& field : switching_fields) {
+    if (field.flag.empty()) continue;
+    const std::string flag(field.flag);
+    cmd->add_option_function<double>(
+           "--" + flag, [o, flag](double v) { o->switching_values[flag] = v; }, std::string(field.help))
+        ->check(simulator_option_check(flag));
+  }
   cmd->add_flag("--no-settle", o->no_settle, "PBSC: no practice check (Theorem 3's conditions only)");
-  cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--separation", o->separation, "PBSC: separation D of condition (28)")
+      ->check(simulator_option_check("separation"));
   cmd->add_flag("--realism", o->realism, "emulate a real robot (Sec. V-D) with the spec's simulation.realism values");
   cmd->add_flag("--no-realism", o->no_realism, "ideal plant and sensing even if the spec has simulation.realism");
   for (const auto& field : realism_fields) {
     const std::string flag(field.flag);
     cmd->add_option_function<double>(
            "--" + flag, [o, flag](double v) { o->realism_values[flag] = v; }, std::string(field.help))
-        ->check(CLI::NonNegativeNumber);
+        ->check(simulator_option_check(flag));
   }
   cmd->add_option("--seed", o->seed, "seed of the noise and parameter draws (realism)")->check(CLI::PositiveNumber);
   cmd->add_option("--monte-carlo", o->monte_carlo,
@@ -244,18 +275,19 @@ std::function<int()> add_simulate(CLI::App& app) {
            {"mc-box-r", "Monte Carlo: r(0) uniform in r0 ± x per coordinate (default 0.2)"},
            {"mc-position-tol",
             "Monte Carlo success: also final position error ≤ x (units of s; default: not required)"},
-           {"mc-heading-tol", "Monte Carlo success: every final shape error ≤ x rad (default 0.0873, 5°)"}})
+           {"mc-heading-tol", "Monte Carlo success: every final shape error ≤ x rad (default 0.0873, 5°)"},
+           {"inertia-error", "the plant's uncertain parameters nominal·(1 ± x), x in [0, 1), signs from --seed"},
+           {"adaptation-gain", "adaptive PBVC: γ, with Γ = γ diag((upper − lower)²) (default 1)"},
+           {"sliding-gain", "robust PBSC: a constant η (default: the bound on σ̄(Q̃sr) at each state)"},
+           {"sliding-layer", "robust PBSC: φ of sat(νs/φ) once r has settled (default 0.05)"}}) {
+    const bool monte_carlo = flag.rfind("mc-", 0) == 0;
     cmd->add_option_function<double>(
-           "--" + flag, [o, flag = flag](double v) { o->monte_carlo_values[flag] = v; }, help)
-        ->check(CLI::NonNegativeNumber);
-  for (const auto& [flag, help, signed_value] : std::vector<std::tuple<std::string, std::string, bool>>{
-           {"inertia-error", "the plant's uncertain parameters nominal·(1 ± x), signs from --seed (default 0)", false},
-           {"adaptation-gain", "adaptive PBVC: γ, with Γ = γ diag((upper − lower)²) (default 1)", false},
-           {"sliding-gain", "robust PBSC: a constant η (default: the bound on σ̄(Q̃sr) at each state)", false},
-           {"sliding-layer", "robust PBSC: φ of sat(νs/φ) once r has settled (default 0.05)", false}}) {
-    auto* option = cmd->add_option_function<double>(
-        "--" + flag, [o, flag = flag](double v) { o->robustness_values[flag] = v; }, help);
-    if (!signed_value) option->check(CLI::NonNegativeNumber);
+           "--" + flag,
+           [o, flag = flag, monte_carlo](double v) {
+             (monte_carlo ? o->monte_carlo_values : o->robustness_values)[flag] = v;
+           },
+           help)
+        ->check(simulator_option_check(flag));
   }
   cmd->add_option("--out", o->out, "output directory (default: out)")
       ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the directory name is empty") : ""; },
@@ -265,6 +297,7 @@ std::function<int()> add_simulate(CLI::App& app) {
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const Generated g = generate_system(o->spec);
+    check_run_length(*o, g.model.simulation);
     kainjow::mustache::data data;
     data.set("version", PCDGEN_VERSION);
     data.set("system", g.model.system);

@@ -105,9 +105,9 @@ void reap(pid_t pid, int& status) {
 }
 
 // Asks the child's process group to stop, then makes it.
-void stop_group(pid_t pid, int& status, int signal) {
+void stop_group(pid_t pid, int& status, int signal, double grace_seconds = 2) {
   ::kill(-pid, signal);
-  if (signal == SIGKILL || !wait_for(pid, status, 2.0)) {
+  if (signal == SIGKILL || !wait_for(pid, status, grace_seconds)) {
     ::kill(-pid, SIGKILL);
     reap(pid, status);
   }
@@ -173,7 +173,7 @@ SubprocessResult run_process(const std::vector<std::string>& argv, const std::st
   bool reaped = false;
   for (;;) {
     if ((interrupt = pending_interrupt())) {
-      stop_group(pid, status, interrupt);
+      stop_group(pid, status, interrupt, options.grace_seconds);
       reaped = true;
       break;
     }

@@ -48,6 +48,10 @@ struct SubprocessOptions {
   // that was checked is the file that runs even if its name is replaced in between. argv[0] is
   // then only the child's name for itself.
   int executable_fd = -1;
+  // How long a child asked to stop by pcdgen's own SIGINT/SIGTERM/SIGHUP may take to clean up
+  // before it is killed (a study shutting down its cluster and removing its files needs longer
+  // than a simulator).
+  double grace_seconds = 2;
 };
 
 // Throws Interrupted if pcdgen received SIGINT/SIGTERM/SIGHUP while the child ran (the child has

@@ -84,8 +84,15 @@ void compile(const std::string& entry, const std::vector<std::string>& cxx, cons
     std::error_code ec;
     fs::remove(built, ec);
     const std::string how = !r.started ? r.error : r.exit_code >= 0 ? "exit " + std::to_string(r.exit_code) : r.error;
-    throw std::runtime_error("compiling the simulator failed (" + how + "): " + command_line(argv) + "\n" +
-                             read_file(log).value_or(""));
+    const std::string text = read_file(log).value_or("");
+    // A full disk is the machine's state, not a fault of pcdgen's: an output error (exit 1).
+    if (text.find("No space left on device") != std::string::npos) {
+      std::error_code tmp_ec;
+      throw OutputError(entry + ": error: no space left on device while compiling the simulator (the compiler writes "
+                        "here and to its temporary directory, " +
+                        fs::temp_directory_path(tmp_ec).string() + ")");
+    }
+    throw std::runtime_error("compiling the simulator failed (" + how + "): " + command_line(argv) + "\n" + text);
   }
   install_binary(entry, built);
 }

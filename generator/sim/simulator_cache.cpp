@@ -176,6 +176,10 @@ CheckedBinary open_checked_binary(const std::string& entry) {
 void install_binary(const std::string& entry, const std::string& built) {
   UniqueFd fd(::open(built.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW));
   if (!fd) throw OutputError(built + ": error: cannot read the compiled simulator: " + std::strerror(errno));
+  // Under a umask such as 002 the compiler writes the binary group-writable, which the owner check
+  // would then refuse on every later run: the cache's binaries are private.
+  if (::fchmod(fd.get(), 0700) != 0)
+    throw OutputError(built + ": error: cannot make the compiled simulator private: " + std::strerror(errno));
   // The record first: a crash before the rename leaves an old binary that no longer matches it,
   // which is rebuilt; never an unchecked binary that is run.
   write_file_atomically(record_path(entry), record_for(read_all(fd.get())));

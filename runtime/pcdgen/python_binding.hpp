@@ -26,30 +26,35 @@ namespace pcdgen {
 
 namespace py = pybind11;
 
+// The most a simulate() call may preallocate for its recording, checked before allocating.
+inline constexpr double max_recording_bytes = 4.0 * (1 << 30);
+
 // One row per logged sample into NumPy arrays allocated before the run (samples = the loop's
 // count, floor(t_final/period) + 1), so the run itself neither allocates nor needs the GIL. Like
 // CsvLogger's FILE*, the arrays are written through a const logger: the row counter is mutable.
 template <class Model>
 class RecordingLogger {
  public:
+  // The recorded columns and their widths (0: one value per row); the θ̂ of the adaptive PBVC
+  // when the spec marks uncertain parameters.
+  static std::vector<std::pair<const char*, int>> layout() {
+    std::vector<std::pair<const char*, int>> out = {
+        {"t", 0},       {"q", Model::n},   {"dq", Model::n},      {"v", Model::nv},      {"nu_s", Model::nu},
+        {"phi_s", 0},   {"kappa_s", 0},    {"V_s", 0},            {"us", Model::nu},     {"ur", Model::nr},
+        {"tau", Model::n}, {"u", Model::ni}, {"u_cmd", Model::ni}, {"omega", Model::ni}, {"sliding", 0}};
+    if constexpr (Model::uncertain_count > 0) out.push_back({"theta_hat", Model::uncertain_count});
+    return out;
+  }
+
+  // The bytes one row takes in the arrays (σ is an int column).
+  static double row_bytes() {
+    double doubles = 0;
+    for (const auto& [name, width] : layout()) doubles += width > 0 ? width : 1;
+    return doubles * sizeof(double) + sizeof(int);
+  }
+
   explicit RecordingLogger(long capacity) : capacity_(capacity) {
-    add("t", 0);
-    add("q", Model::n);
-    add("dq", Model::n);
-    add("v", Model::nv);
-    add("nu_s", Model::nu);
-    add("phi_s", 0);
-    add("kappa_s", 0);
-    add("V_s", 0);
-    add("us", Model::nu);
-    add("ur", Model::nr);
-    add("tau", Model::n);
-    add("u", Model::ni);
-    add("u_cmd", Model::ni);
-    add("omega", Model::ni);
-    add("sliding", 0);  // the robust PBSC's η‖ṙ‖
-    // The controller's θ̂ (the adaptive PBVC's estimate), when the spec marks uncertain parameters.
-    if constexpr (Model::uncertain_count > 0) add("theta_hat", Model::uncertain_count);
+    for (const auto& [name, width] : layout()) add(name, width);
     sigma_ = py::array_t<int>(std::vector<py::ssize_t>{capacity_});
     sigma_data_ = sigma_.mutable_data();
   }
@@ -311,7 +316,13 @@ class PythonSystem {
     // The rows simulate() logs at most: its loop runs k = 0 .. floor(t_final/period + 1e-9).
     const double period = settings.control_period > 0 ? settings.control_period : settings.dt;
     const double count = std::floor(settings.t_final / period + 1e-9) + 1;
-    if (!(count <= 1e9)) throw py::value_error("t_final / control period gives more than 1e9 samples");
+    const double bytes = count * RecordingLogger<Model>::row_bytes();
+    if (!(bytes <= max_recording_bytes))
+      throw py::value_error("t_final / control period gives " + short_number(count) + " samples of " +
+                            short_number(RecordingLogger<Model>::row_bytes()) + " bytes: " +
+                            short_number(bytes / (1 << 30)) + " GiB of arrays, more than the limit of " +
+                            short_number(max_recording_bytes / (1 << 30)) +
+                            " GiB; shorten t_final or lengthen control_period");
     const RecordingLogger<Model> log(static_cast<long>(count));
     SimulationSummary summary;
     {

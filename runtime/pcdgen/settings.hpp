@@ -10,7 +10,11 @@
 // The key tables below name each field once for the spec reader, the command line, the
 // generated code and the summary JSON.
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include "pcdgen/version.hpp"
@@ -134,6 +138,97 @@ inline constexpr std::array<NumberField<Actuator>, 5> actuator_fields = {{
     {"no_load_speed", "no_load_speed", "", &Actuator::no_load_speed, Sign::positive, "ω0 [rad/s] at the motor"},
     {"lag", "lag", "", &Actuator::lag, Sign::non_negative, "time constant [s] of the applied torque"},
 }};
+
+// What a number given to the simulator must be, on its command line, pcdgen's, or as a keyword of
+// Python's simulate(): one rule per option, so the three front ends accept the same values. NaN
+// fails every rule (each test is written so that NaN makes it false).
+struct NumberRule {
+  double lower = 0;
+  bool lower_open = false;   // v > lower (else v ≥ lower)
+  double upper = unlimited;
+  bool upper_open = false;   // v < upper (else v ≤ upper)
+  bool infinity = false;     // +∞ is allowed (a bound that is off)
+  bool negative = false;     // no lower end at all (lower is ignored)
+};
+
+inline constexpr NumberRule positive_number{0, true};
+inline constexpr NumberRule non_negative_number{};
+inline constexpr NumberRule rule_for(Sign s) { return s == Sign::positive ? positive_number : non_negative_number; }
+
+inline std::string short_number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
+// What a value of rule r must be, e.g. "a finite number > 0".
+inline std::string rule_text(const NumberRule& r) {
+  std::string want = r.infinity ? "a number" : "a finite number";
+  if (!r.negative) want += (r.lower_open ? " > " : " ≥ ") + short_number(r.lower);
+  if (r.upper != unlimited) want += (r.upper_open ? " and < " : " and ≤ ") + short_number(r.upper);
+  if (r.infinity) want += ", or inf";
+  return want;
+}
+
+inline bool satisfies(const NumberRule& r, double v) {
+  const bool finite = std::isfinite(v) || (r.infinity && v == unlimited);
+  const bool low = r.negative ? !std::isnan(v) : (r.lower_open ? v > r.lower : v >= r.lower);
+  const bool high = r.upper_open ? v < r.upper : v <= r.upper;
+  return finite && low && high;
+}
+
+// The simulator's own number options (the switching and realism fields above add theirs).
+struct NumberOption {
+  std::string_view flag;
+  NumberRule rule;
+  std::string_view help;
+};
+
+inline constexpr std::array<NumberOption, 14> simulator_number_options = {{
+    {"t-final", positive_number, "simulated time [s]"},
+    {"dt", positive_number, "integration step [s]"},
+    {"rate", positive_number, "control rate [Hz]"},
+    {"separation", non_negative_number, "PBSC: D − 2δm of condition (28)"},
+    {"mc-box-s", non_negative_number, "Monte Carlo: s(0) uniform in s0 ± x per coordinate"},
+    {"mc-box-r", non_negative_number, "Monte Carlo: r(0) uniform in r0 ± x per coordinate"},
+    {"mc-position-tol", {0, false, unlimited, false, true}, "Monte Carlo success: final position error ≤ x"},
+    {"mc-heading-tol", non_negative_number, "Monte Carlo success: every final shape error ≤ x rad"},
+    {"divergence-bound", {0, true, unlimited, false, true}, "the largest |q_i| or |v_i| that is not divergence"},
+    {"constraint-tol", {0, false, unlimited, false, true}, "‖As ṡ‖ beyond which the run stops"},
+    {"inertia-error", {0, false, 1, true}, "the plant's uncertain parameters nominal·(1 ± x), x in [0, 1)"},
+    {"adaptation-gain", non_negative_number, "adaptive PBVC: γ"},
+    {"sliding-gain", {0, false, unlimited, false, false, true}, "robust PBSC: η (negative: the generated bound)"},
+    {"sliding-layer", positive_number, "robust PBSC: φ of sat(νs/φ)"},
+}};
+
+// The rule of any number option of the simulator, by flag (without "--"); none for an unknown flag.
+inline std::optional<NumberRule> number_option_rule(std::string_view flag) {
+  for (const auto& o : simulator_number_options)
+    if (o.flag == flag) return o.rule;
+  for (const auto& f : switching_fields)
+    if (!f.flag.empty() && f.flag == flag) return rule_for(f.sign);
+  for (const auto& f : realism_fields)
+    if (f.flag == flag)  // u_max: 0 and +∞ both mean no saturation
+      return f.member == &RealismSettings::u_max ? NumberRule{0, false, unlimited, false, true} : rule_for(f.sign);
+  return std::nullopt;
+}
+
+// A run's length: at most max_samples control samples and max_substeps integration steps per
+// sample, so every count fits its integer and a recording sized by it can be bounded before it is
+// allocated. Empty when fine, else what is wrong.
+inline constexpr double max_samples = 1e9;
+inline constexpr double max_substeps = 1e6;
+inline std::string run_length_problem(double t_final, double dt, double control_period) {
+  const double period = control_period > 0 ? control_period : dt;
+  const double samples = t_final / period, substeps = period / dt;
+  if (!(samples <= max_samples))
+    return "t_final / control period gives " + short_number(samples) + " samples, more than the limit of " +
+           short_number(max_samples);
+  if (!(substeps <= max_substeps))
+    return "control period / dt gives " + short_number(substeps) + " integration steps per sample, more than " +
+           short_number(max_substeps);
+  return {};
+}
 
 // u_max = 0 in a spec or on the command line means no saturation.
 inline void set_realism_field(RealismSettings& r, double RealismSettings::*member, double value) noexcept {

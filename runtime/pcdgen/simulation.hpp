@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "pcdgen/actuators.hpp"
@@ -251,6 +253,11 @@ struct SimulationBuffers {
 template <class Model, class Logger = CsvLogger<Model>>
 SimulationSummary simulate(const typename Model::Params& P, const typename Model::Gains& G, State<Model> x,
                            const SimulationSettings& settings, const Logger& log) {
+  // The front ends refuse such settings first; a direct caller gets the same words, never a
+  // sample count that overflowed.
+  if (const std::string problem = run_length_problem(settings.t_final, settings.dt, settings.control_period);
+      !problem.empty())
+    throw std::invalid_argument("simulate: " + problem);
   SimulationSummary summary;
   const auto buffers = std::make_unique<SimulationBuffers<Model>>();
   Workspace<Model>&w = buffers->w, &plant_w = buffers->plant_w;

@@ -180,6 +180,12 @@ Json monte_carlo_json(const std::vector<MonteCarloRun>& runs, const SimulationSe
   out["initial_box"] = {{"s", mc.box_s}, {"r", mc.box_r}};
   out["parameter_spread"] = settings.realism.enabled ? settings.realism.parameter_spread : 0.0;
   out["realism"] = settings.realism.enabled;
+  // What every run used, as a single run's summary states it.
+  out["t_final"] = settings.t_final;
+  out["dt"] = settings.dt;
+  out["control_period"] = settings.control_period > 0 ? settings.control_period : settings.dt;
+  out["pbsc_thresholds"] = thresholds_json(settings.pbsc);
+  out["inertia_error"] = settings.robustness.inertia_error;
   out["error_s_final"] = distribution_json(errors_s);
   out["error_r_max"] = distribution_json(errors_r);
   out["t_stop"] = distribution_json(stops);

@@ -6,7 +6,9 @@
 // 2 usage, 4 the run stopped on a fault (docs/cli.md).
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -33,7 +35,7 @@ inline bool write_json(const Json& j, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   out << text;
   out.close();
-  if (!out) std::fprintf(stderr, "simulate: error: cannot write %s\n", path.c_str());
+  if (!out) std::fprintf(stderr, "simulate: error: cannot write %s: %s\n", path.c_str(), std::strerror(errno));
   return static_cast<bool>(out);
 }
 
@@ -88,13 +90,13 @@ int simulator_main(int argc, char** argv) {
   }
   std::FILE* csv = c.csv_path.empty() ? nullptr : std::fopen(c.csv_path.c_str(), "w");
   if (!c.csv_path.empty() && !csv) {
-    std::fprintf(stderr, "simulate: error: cannot write %s\n", c.csv_path.c_str());
+    std::fprintf(stderr, "simulate: error: cannot write %s: %s\n", c.csv_path.c_str(), std::strerror(errno));
     return 1;
   }
   const CsvLogger<Model> log(csv);
   const SimulationSummary summary = simulate<Model>(P, G, x, settings, log);
   if (csv && std::fclose(csv) != 0) {
-    std::fprintf(stderr, "simulate: error: cannot write %s\n", c.csv_path.c_str());
+    std::fprintf(stderr, "simulate: error: cannot write %s: %s\n", c.csv_path.c_str(), std::strerror(errno));
     return 1;
   }
   if (!write_json(summary_json<Model>(summary, settings, c.controller), c.json_path)) return 1;

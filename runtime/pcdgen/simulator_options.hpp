@@ -109,6 +109,8 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
       if (option->whole_up_to > 0 && !(v >= 0 && v <= option->whole_up_to && v == std::floor(v)))
         return std::string(a) + " needs a whole number from 0 to " +
                std::to_string(static_cast<long>(option->whole_up_to)) + ", got '" + next + "'";
+      if (const auto rule = number_option_rule(option->flag); rule && !satisfies(*rule, v))
+        return std::string(a) + " needs " + rule_text(*rule) + ", got '" + next + "'";
       option->set(v);
       ++i;
     }
@@ -125,14 +127,9 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
     s.controller = Controller::robust_pbsc;
   else
     return "--controller is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not '" + c.controller + "'";
-  if (!(s.t_final > 0) || !(s.dt > 0)) return "--t-final and --dt must be positive";
-  if (!(s.divergence_bound > 0) || !(s.constraint_tolerance >= 0))
-    return "--divergence-bound must be positive and --constraint-tol not negative";
-  const RobustnessSettings& rb = s.robustness;
-  if (!(rb.inertia_error >= 0 && rb.inertia_error < 1)) return "--inertia-error must lie in [0, 1)";
-  if (!(rb.adaptation_gain >= 0) || !(rb.sliding_layer > 0))
-    return "--adaptation-gain must not be negative and --sliding-layer must be positive";
-  if (!std::isfinite(rb.sliding_gain)) return "--sliding-gain must be finite (negative: the generated bound)";
+  // Each option's own range is checked above; this is their combination with the spec's defaults.
+  if (const std::string problem = run_length_problem(s.t_final, s.dt, s.control_period); !problem.empty())
+    return problem;
   return {};
 }
 

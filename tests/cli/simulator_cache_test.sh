@@ -170,4 +170,17 @@ set -e
 [ "$code" -eq 3 ] && grep -q "the simulator failed (exit 1)" "$work/f.err" || fail "failing simulator: $code $(cat "$work/f.err")"
 [ ! -e "$work/f" ] || fail "output directory made for a failed run"
 tmp_is_empty
+
+# 11. A compiler that writes its output group-writable (c++ under umask 002): the installed binary
+#     is private, so the next run uses it instead of refusing the entry as unsafe.
+printf '#!/bin/sh\nfor a; do [ "$p" = -o ] && out=$a; p=$a; done\n"%s" "$@"\n[ -z "${out:-}" ] || chmod 775 "$out"\n' \
+  "$top/tests/cli/copying_cxx.sh" > "$work/loose_cxx"
+chmod +x "$work/loose_cxx"
+CXX="$work/loose_cxx" PCDGEN_CACHE_DIR="$work/loose-cache" run --out "$work/l" -q > /dev/null 2> "$work/l.err" \
+  || fail "group-writable compiler output: $(cat "$work/l.err")"
+CXX="$work/loose_cxx" PCDGEN_CACHE_DIR="$work/loose-cache" run --out "$work/l" > /dev/null 2> "$work/l2.err" \
+  || fail "second run after a group-writable build: $(cat "$work/l2.err")"
+grep -q "simulator from cache" "$work/l2.err" || fail "group-writable build not reused: $(cat "$work/l2.err")"
+[ "$(stat -c %a "$work"/loose-cache/*/simulate)" = 700 ] || fail "cached binary mode $(stat -c %a "$work"/loose-cache/*/simulate)"
+tmp_is_empty
 echo "simulator cache: all checks passed"

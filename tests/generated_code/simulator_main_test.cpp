@@ -108,10 +108,12 @@ TEST(SimulatorOptions, UsageErrorsSayWhat) {
       {{"--t-final"}, "--t-final needs a value"},
       {{"--t-final", "soon"}, "--t-final needs a number, got 'soon'"},
       {{"--controller", "pid"}, "--controller is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not 'pid'"},
-      {{"--inertia-error", "1"}, "--inertia-error must lie in [0, 1)"},
-      {{"--sliding-layer", "0"}, "--sliding-layer must be positive"},
-      {{"--t-final", "-1"}, "--t-final and --dt must be positive"},
-      {{"--divergence-bound", "0"}, "--divergence-bound must be positive"},
+      {{"--inertia-error", "1"}, "--inertia-error needs a finite number ≥ 0 and < 1, got '1'"},
+      {{"--sliding-layer", "0"}, "--sliding-layer needs a finite number > 0, got '0'"},
+      {{"--t-final", "-1"}, "--t-final needs a finite number > 0, got '-1'"},
+      {{"--divergence-bound", "0"}, "--divergence-bound needs a number > 0, or inf, got '0'"},
+      {{"--delta-m", "nan"}, "--delta-m needs a finite number ≥ 0, got 'nan'"},
+      {{"--t-final", "1e20"}, "t_final / control period gives 1e+23 samples, more than the limit of 1e+09"},
       {{"--json"}, "--json needs a value"},
       {{"t-final", "3"}, "unknown option 't-final'"},
       {{"--monte-carlo", "1e20"}, "--monte-carlo needs a whole number from 0 to 1000000, got '1e20'"},
@@ -123,6 +125,89 @@ TEST(SimulatorOptions, UsageErrorsSayWhat) {
     EXPECT_NE(parse(args, c).find(message), std::string::npos) << args[0] << ": " << parse(args, c);
   }
   EXPECT_EQ(run({"--frobnicate"}), 2);
+}
+
+// Every number option against what its documentation (docs/cli.md) says it takes, written out
+// here: NaN, ±∞, negative, zero, small, one and huge values, each accepted or refused as stated.
+TEST(SimulatorOptions, EveryNumberOptionTakesWhatItsDocumentationSays) {
+  enum Kind { positive, non_negative, positive_or_inf, non_negative_or_inf, unit_interval, any_finite };
+  const std::vector<std::pair<std::string, Kind>> options = {
+      {"t-final", positive},           {"dt", positive},
+      {"rate", positive},              {"separation", non_negative},
+      {"mc-box-s", non_negative},      {"mc-box-r", non_negative},
+      {"mc-position-tol", non_negative_or_inf}, {"mc-heading-tol", non_negative},
+      {"divergence-bound", positive_or_inf},    {"constraint-tol", non_negative_or_inf},
+      {"inertia-error", unit_interval}, {"adaptation-gain", non_negative},
+      {"sliding-gain", any_finite},     {"sliding-layer", positive},
+      {"delta-m", non_negative},        {"eps-v", non_negative},
+      {"eps-r", non_negative},          {"eps-dr", non_negative},
+      {"param-spread", non_negative},   {"noise-s", non_negative},
+      {"noise-r", non_negative},        {"quantum-s", non_negative},
+      {"quantum-r", non_negative},      {"velocity-filter", non_negative},
+      {"u-max", non_negative_or_inf},   {"coulomb", non_negative},
+  };
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const auto expected = [&](Kind k, double v) {
+    if (std::isnan(v)) return false;
+    switch (k) {
+      case positive: return v > 0 && v < inf;
+      case non_negative: return v >= 0 && v < inf;
+      case positive_or_inf: return v > 0;
+      case non_negative_or_inf: return v >= 0;
+      case unit_interval: return v >= 0 && v < 1;
+      case any_finite: return std::isfinite(v);
+    }
+    return false;
+  };
+  const std::vector<std::pair<const char*, double>> values = {
+      {"nan", nan}, {"-nan", nan}, {"inf", inf},   {"-inf", -inf}, {"-1", -1},  {"-0.5", -0.5},
+      {"0", 0},     {"1e-3", 1e-3}, {"0.5", 0.5}, {"1", 1},       {"1e300", 1e300}};
+  for (const auto& [flag, kind] : options) {
+    // The run-length checks combine t-final, dt and rate; they are kept out of the way here by a
+    // short run with samples at every step.
+    const bool timing = flag == "t-final" || flag == "dt" || flag == "rate";
+    for (const auto& [text, v] : values) {
+      pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+      const std::string option = "--" + flag;
+      std::vector<const char*> args = {option.c_str(), text};
+      if (!timing) args.insert(args.end(), {"--t-final", "1"});
+      const std::string error = parse(args, c);
+      const bool refused_by_rule = error.rfind(option + " needs", 0) == 0;
+      const bool refused_by_length = error.find("samples, more than") != std::string::npos ||
+                                     error.find("steps per sample, more than") != std::string::npos;
+      EXPECT_NE(error.rfind("unknown option", 0), 0u) << option;
+      if (expected(kind, v))
+        EXPECT_TRUE(error.empty() || (timing && refused_by_length)) << option << " " << text << ": " << error;
+      else
+        EXPECT_TRUE(refused_by_rule) << option << " " << text << ": " << (error.empty() ? "accepted" : error);
+    }
+  }
+}
+
+TEST(SimulatorOptions, TheRunLengthIsBoundedBeforeAnythingIsAllocated) {
+  const std::vector<std::pair<std::vector<const char*>, std::string>> cases = {
+      {{"--t-final", "1e300"}, "samples, more than the limit of 1e+09"},
+      {{"--rate", "1e300"}, "samples, more than the limit of 1e+09"},
+      {{"--dt", "1e-300"}, "samples, more than the limit of 1e+09"},
+      {{"--t-final", "1e7", "--rate", "1e-6", "--dt", "1e-3"}, "steps per sample, more than 1e+06"},
+  };
+  for (const auto& [args, message] : cases) {
+    pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+    EXPECT_NE(parse(args, c).find(message), std::string::npos) << args[1] << ": " << parse(args, c);
+  }
+  // 1e6 samples: within the bound.
+  pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+  EXPECT_EQ(parse({"--t-final", "1000", "--rate", "1000"}, c), "");
+  // A direct caller of simulate() with such settings gets the same words, not an overflowed count.
+  pcdgen::SimulationSettings bad = c.settings;
+  bad.t_final = 1e300;
+  const Coin::Params P;
+  Coin::Gains G;
+  pcdgen::State<Coin> x;
+  ASSERT_TRUE(pcdgen::initial_state<Coin>(P, G, x));
+  const pcdgen::CsvLogger<Coin> no_log(nullptr);
+  EXPECT_THROW(pcdgen::simulate<Coin>(P, G, x, bad, no_log), std::invalid_argument);
+  EXPECT_EQ(run({"--t-final", "1e20", "--quiet"}), 2);
 }
 
 TEST(SimulatorMain, CancellationRunNamesItsController) {

@@ -228,7 +228,26 @@ raises(ValueError, "unknown parameter 'mass'", lambda: setattr(s, "parameters", 
 raises(ValueError, "q0 must have 4 entries", lambda: setattr(s, "q0", [0, 0]), "short q0")
 raises(ValueError, "controller is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not 'lqr'", lambda: coin.simulate(controller="lqr"), "controller")
 raises(ValueError, "unknown keyword argument 'bogus'", lambda: coin.simulate(bogus=1), "unknown keyword")
-raises(ValueError, "t_final and dt must be positive", lambda: coin.simulate(t_final=-1), "negative t_final")
+raises(ValueError, "t_final needs a finite number > 0, got '-1'", lambda: coin.simulate(t_final=-1), "negative t_final")
+# Every number keyword by the command line's rule (runtime/pcdgen/settings.hpp): NaN and ±inf are
+# refused where a finite number is meant, and where the option takes no negative value, negative
+# ones; NaN delta_m used to switch switching off without a word.
+for keyword in ("t_final", "dt", "rate", "delta_m", "eps_v", "eps_r", "eps_dr", "separation", "noise_s", "noise_r",
+                "param_spread", "velocity_filter", "coulomb", "inertia_error", "adaptation_gain", "sliding_gain",
+                "sliding_layer"):
+    for bad in (float("nan"), float("inf"), -float("inf")) + ((-1.0,) if keyword != "sliding_gain" else ()):
+        raises(ValueError, "%s needs a" % keyword, lambda: coin.simulate(**{keyword: bad}), "%s=%r" % (keyword, bad))
+raises(ValueError, "inertia_error needs a finite number ≥ 0 and < 1", lambda: coin.simulate(inertia_error=1),
+       "inertia_error=1")
+raises(ValueError, "samples, more than the limit of 1e+09", lambda: coin.simulate(t_final=1e300), "t_final=1e300")
+raises(ValueError, "samples, more than the limit of 1e+09", lambda: coin.simulate(rate=1e300), "rate=1e300")
+# A run within the sample bound whose arrays would not fit the memory bound is refused before any
+# array is allocated: 1e8 samples of the coin's rows are 23 GiB.
+row_bytes = 8 * (1 + 2 * coin.n + coin.nv + 2 * coin.nu + 3 + coin.nr + coin.n + 3 * coin.ni + 1
+                 + len(coin.uncertain_parameter_names)) + 4
+e = raises(ValueError, "GiB of arrays, more than the limit of 4 GiB", lambda: coin.simulate(t_final=1e5, dt=1e-3),
+           "t_final=1e5")
+check(e is None or ("samples of %d bytes" % row_bytes) in str(e), "the recording's row size: %s" % e)
 raises(ValueError, "not in D(q0)", lambda: coin.simulate(dq0=[1, 0, 0, 0]), "inadmissible dq0")
 with open(COIN) as f:
     text = f.read()
