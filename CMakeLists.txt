@@ -56,12 +56,17 @@ endif()
 
 add_subdirectory(generator)
 
-# The runtime that generated code compiles against (header only).
+# The runtime that generated code compiles against (header only). pcdgen::controller is what a
+# robot's own loop needs (pcdgen/controller.hpp: Eigen and the generated header, no JSON, no I/O);
+# pcdgen::runtime adds the simulator's program and its JSON.
+add_library(pcdgen_controller INTERFACE)
+add_library(pcdgen::controller ALIAS pcdgen_controller)
+target_include_directories(pcdgen_controller INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime> $<INSTALL_INTERFACE:include>)
+target_link_libraries(pcdgen_controller INTERFACE Eigen3::Eigen)
 add_library(pcdgen_runtime INTERFACE)
 add_library(pcdgen::runtime ALIAS pcdgen_runtime)
-target_include_directories(pcdgen_runtime INTERFACE
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime> $<INSTALL_INTERFACE:include>)
-target_link_libraries(pcdgen_runtime INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)  # JSON: simulator_main.hpp
+target_link_libraries(pcdgen_runtime INTERFACE pcdgen_controller nlohmann_json::nlohmann_json)  # JSON: simulator_main.hpp
 
 # In-tree use of pcdgen_add_system() (the installed package sets these from its own tree).
 set(PCDGEN_EXECUTABLE $<TARGET_FILE:pcdgen>)

@@ -1,11 +1,12 @@
-# pcdgen_add_system(<target> <spec.yaml> [SYSTEM <name>] [OUTPUT_DIR <dir>])
+# pcdgen_add_system(<target> <spec.yaml> [SYSTEM <name>] [OUTPUT_DIR <dir>] [CONTROLLER_ONLY])
 #
 # Runs `pcdgen generate` at build time (again whenever the spec, the generator or the templates
 # change) and creates an INTERFACE library <target> whose include path holds <name>/<name>.hpp
 # and the pcdgen runtime. <name> defaults to the spec's file name without extension and must
-# match the spec's `system:` key (the generator checks).
+# match the spec's `system:` key (the generator checks). CONTROLLER_ONLY links pcdgen::controller
+# (Eigen alone: for firmware) instead of pcdgen::runtime (which adds the simulator's JSON).
 function(pcdgen_add_system target spec)
-  cmake_parse_arguments(ARG "" "SYSTEM;OUTPUT_DIR" "" ${ARGN})
+  cmake_parse_arguments(ARG "CONTROLLER_ONLY" "SYSTEM;OUTPUT_DIR" "" ${ARGN})
   get_filename_component(spec_abs "${spec}" ABSOLUTE)
   if(NOT ARG_SYSTEM)
     get_filename_component(ARG_SYSTEM "${spec}" NAME_WE)
@@ -28,6 +29,10 @@ function(pcdgen_add_system target spec)
   add_library(${target} INTERFACE)
   add_dependencies(${target} ${target}_generate)
   target_include_directories(${target} INTERFACE "${ARG_OUTPUT_DIR}")
-  target_link_libraries(${target} INTERFACE pcdgen::runtime)
+  if(ARG_CONTROLLER_ONLY)
+    target_link_libraries(${target} INTERFACE pcdgen::controller)
+  else()
+    target_link_libraries(${target} INTERFACE pcdgen::runtime)
+  endif()
   target_compile_features(${target} INTERFACE cxx_std_20)
 endfunction()

@@ -10,6 +10,7 @@
 
 #include "pcdgen/dynamics.hpp"
 #include "pcdgen/settings.hpp"  // RealismSettings
+#include "pcdgen/velocity_estimator.hpp"
 
 namespace pcdgen {
 
@@ -55,8 +56,7 @@ struct Sensor {
   RealismSettings settings;
   std::mt19937 rng;
   std::normal_distribution<double> gauss{0.0, 1.0};
-  Vec<Model::n> previous, velocity;
-  bool primed = false;
+  VelocityEstimator<Model> estimator;
 
   explicit Sensor(const RealismSettings& s) : settings(s), rng(s.seed * 7919u + 17u) {}
 
@@ -72,23 +72,7 @@ struct Sensor {
 
   // Backward difference of measured poses (angles unwrapped), then a first-order low-pass.
   const Vec<Model::n>& differentiate(const Vec<Model::n>& measured, double period) noexcept {
-    if (!primed) {
-      previous = measured;
-      velocity.setZero();
-      primed = true;
-      return velocity;
-    }
-    Vec<Model::n> raw;
-    for (int i = 0; i < Model::n; ++i) {
-      const bool angle = i >= Model::ns && Model::r_is_angle[i - Model::ns];
-      const double delta = angle ? wrapped_difference(measured(i), previous(i)) : measured(i) - previous(i);
-      raw(i) = delta / period;
-    }
-    previous = measured;
-    const double a =
-        settings.velocity_filter_hz > 0 ? 1.0 - std::exp(-two_pi * settings.velocity_filter_hz * period) : 1.0;
-    velocity += a * (raw - velocity);
-    return velocity;
+    return estimator.update(measured, period, settings.velocity_filter_hz);
   }
 };
 

@@ -87,6 +87,20 @@ target_link_libraries(least_squares_test PRIVATE pcdgen::runtime GTest::gtest_ma
 target_compile_options(least_squares_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(least_squares_test DISCOVERY_TIMEOUT 60)
 
+# The deployable controller (runtime/pcdgen/controller.hpp): a user's loop against the simulator,
+# the statuses of bad measurements.
+add_executable(controller_test controller_test.cpp)
+target_include_directories(controller_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(controller_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(controller_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(controller_test DISCOVERY_TIMEOUT 60)
+
+# The controller alone: only Eigen and the generated header, -fno-exceptions -fno-rtti, no
+# simulator, CSV or JSON header among what it includes (checked from the compiler's -H list).
+add_test(NAME controller_freestanding
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/controller_freestanding_test.sh ${CMAKE_CXX_COMPILER}
+          ${PROJECT_SOURCE_DIR} ${EIGEN3_INCLUDE_DIR})
+
 # The simulator program (runtime/pcdgen/simulator_main.hpp): options, JSON, exit status.
 add_executable(simulator_main_test simulator_main_test.cpp)
 target_include_directories(simulator_main_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)

@@ -5,6 +5,8 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <memory>
+#include <pcdgen/controller.hpp>
 #include <pcdgen/simulation.hpp>
 
 #include "vertical_coin/vertical_coin.hpp"
@@ -86,6 +88,50 @@ TEST(Allocation, NoneInFormationAdaptivePbvcSteps) {
 }
 TEST(Allocation, NoneInFormationRobustPbscSteps) {
   EXPECT_EQ(allocations_over_steps<pcdgen_sys_wmr_formation4::Model>(pcdgen::Controller::robust_pbsc, 100000), 0);
+}
+
+// The deployable controller (pcdgen/controller.hpp): activate and 10^5 updates, from measured q
+// and q̇, with the plant an RK4 the test runs (outside the count), and the pose-only update.
+template <class Model>
+long allocations_in_control_loop(pcdgen::Controller controller, int steps, bool pose_only) {
+  const typename Model::Params P;
+  const auto loop = std::make_unique<pcdgen::ControlLoop<Model>>();
+  typename pcdgen::ControlLoop<Model>::Config config;
+  config.controller = controller;
+  loop->configure(config);
+  pcdgen::State<Model> x;
+  pcdgen::Vec<Model::n> qdot;
+  Model::initial_state(P, loop->gains(), x.q, qdot);
+  x.v.setZero();
+  qdot.setZero();
+  pcdgen::Workspace<Model> w;
+  typename Model::Kinematics k;
+  pcdgen::Vec<Model::ni> u;
+  long counted = 0;
+  for (int i = 0; i <= steps; ++i) {
+    Model::kinematics(P, x.q, k);
+    pcdgen::pattern_times(k.S, x.v, qdot);
+    const long before = allocations.load();
+    if (i == 0)
+      loop->activate(0.0, x.q, qdot);
+    else if (pose_only)
+      loop->update(i * 1e-3, x.q, u);
+    else
+      loop->update(i * 1e-3, x.q, qdot, u);
+    counted += allocations.load() - before;
+    if (i > 0) pcdgen::rk4_step<Model>(P, x, u, 1e-3, w);
+  }
+  return counted;
+}
+
+TEST(Allocation, NoneInTheControlLoopOnTheCoin) {
+  EXPECT_EQ(allocations_in_control_loop<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::pbsc, 100000, false), 0);
+  EXPECT_EQ(allocations_in_control_loop<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::pbvc, 100000, true), 0);
+}
+TEST(Allocation, NoneInTheControlLoopOnTheFormation) {
+  using Formation = pcdgen_sys_wmr_formation4::Model;
+  EXPECT_EQ(allocations_in_control_loop<Formation>(pcdgen::Controller::pbsc, 100000, false), 0);
+  EXPECT_EQ(allocations_in_control_loop<Formation>(pcdgen::Controller::adaptive_pbvc, 100000, false), 0);
 }
 
 }  // namespace

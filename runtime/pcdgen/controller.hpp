@@ -1,0 +1,238 @@
+#pragma once
+// The generated controller in a robot's own control loop (docs/deploy.md): measured q and q̇ in,
+// the inputs u out, at the loop's period. Its lifecycle is that of a ros2_control controller:
+//
+//   pcdgen::ControlLoop<Model> loop;       // the spec's parameters and gains, PBVC
+//   loop.configure(config);                // on_configure: controller, gains, period, limits
+//   loop.activate(t, q, qdot);             // on_activate: PBSC takes its first σ, the clock starts
+//   loop.update(t, q, qdot, u);            // update: every period, from the measurements
+//   loop.deactivate();                     // on_deactivate: the command is zero from then on
+//
+// Everything here is noexcept, allocation-free and without I/O or exceptions; it needs only
+// Eigen and the generated header, and compiles with -fno-exceptions -fno-rtti. The object holds
+// every scratch matrix by value: for a large formation give it static storage or the heap, not a
+// small thread's stack.
+//
+// Units: t in seconds (any origin: the controller's own clock starts at activate), q in the
+// spec's coordinates and units, q̇ their time derivatives, u in each input's own units (N m or N at
+// the joint), in the order of Model::input_names.
+#include "pcdgen/runtime.hpp"  // first: it configures Eigen
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "pcdgen/actuators.hpp"
+#include "pcdgen/control_step.hpp"
+#include "pcdgen/velocity_estimator.hpp"
+
+namespace pcdgen {
+
+// What activate() and update() report, as bits (0: the command is the controller's, as computed).
+// After any of control_refused the command is the safe one: zero at every input.
+enum ControlStatus : unsigned {
+  control_ok = 0u,
+  control_limited = 1u << 0,           // a command was limited to its actuator's range (limited(i))
+  control_residual = 1u << 1,          // the measurement's ‖As ṡ‖ exceeds Config::residual_limit (slip, encoder)
+  control_not_active = 1u << 2,        // update() before activate() or after deactivate()
+  control_non_finite_input = 1u << 3,  // t, q or q̇ is NaN or infinite
+  control_out_of_bounds = 1u << 4,     // a shape coordinate outside [r_lower, r_upper]
+  control_time_backwards = 1u << 5,    // t is not after the previous update's
+  control_time_jump = 1u << 6,         // t is more than max_gap periods after the previous update's
+  control_singular = 1u << 7,          // singular inertia or allocation at q: no command realises (us, ur)
+  control_non_finite_command = 1u << 8,  // the command came out NaN or infinite
+};
+inline constexpr unsigned control_refused = control_not_active | control_non_finite_input | control_out_of_bounds |
+                                            control_time_backwards | control_time_jump | control_singular |
+                                            control_non_finite_command;
+
+// The first reason a status gives, for logs.
+inline const char* control_status_text(unsigned s) noexcept {
+  if (s == control_ok) return "ok";
+  if (s & control_not_active) return "not active";
+  if (s & control_non_finite_input) return "non-finite measurement";
+  if (s & control_out_of_bounds) return "shape coordinate out of bounds";
+  if (s & control_time_backwards) return "time went backwards";
+  if (s & control_time_jump) return "time jumped past max_gap periods";
+  if (s & control_singular) return "singular inertia or allocation";
+  if (s & control_non_finite_command) return "non-finite command";
+  if (s & control_residual) return "constraint residual above its limit";
+  return "command limited";
+}
+
+template <class Model>
+class ControlLoop {
+ public:
+  static constexpr int n = Model::n, nr = Model::nr, ni = Model::ni;
+  using Params = typename Model::Params;
+  using Gains = typename Model::Gains;
+
+  struct Config {
+    Controller controller = Controller::pbvc;
+    Params parameters{};  // the spec's values
+    // The controller's gains: the spec's, with its per-controller overrides (control.pbvc.gains,
+    // control.pbsc.gains) for `controller`, unless custom_gains.
+    bool custom_gains = false;
+    Gains gains{};
+    SwitchingThresholds thresholds = Gains{}.pbsc_thresholds;  // Theorem 3's, as generated
+    RobustnessSettings robustness{};                           // Sec. IV-D's controllers
+    double period = 1e-3;  // [s] the loop's period; the adaptive PBVC integrates θ̂ over it
+    double max_gap = 5;    // an update later than max_gap periods after the previous one is refused
+    std::array<Actuator, Model::ni> actuators = model_actuators<Model>();
+    bool limit_commands = true;  // clip u to each actuator's torque range at the measured speed
+    Vec<Model::nr> r_lower = Vec<Model::nr>::Constant(-std::numeric_limits<double>::infinity());
+    Vec<Model::nr> r_upper = Vec<Model::nr>::Constant(std::numeric_limits<double>::infinity());
+    double residual_limit = std::numeric_limits<double>::infinity();  // ‖As ṡ‖ / max(1, ‖As‖‖ṡ‖)
+    double velocity_filter_hz = 0;  // the pose-only update's low-pass on differentiated poses (0: none)
+  };
+
+  ControlLoop() noexcept { configure(Config{}); }
+
+  // Takes the configuration; the loop is then inactive until activate().
+  void configure(const Config& c) noexcept {
+    config_ = c;
+    G_ = c.gains;
+    if (!c.custom_gains) Model::controller_gains(G_, gain_set(c.controller));
+    active_ = false;
+  }
+
+  // Starts the controller at the measured state: its clock at t, PBSC's first σ (the nearest
+  // switching configuration's 2π-equivalent of the first), the adaptive PBVC's θ̂ at the
+  // parameters. Refuses (and stays inactive) on a non-finite or out-of-bounds measurement.
+  unsigned activate(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot) noexcept {
+    active_ = false;
+    if (const unsigned bad = measurement_problem(t, q, qdot)) return bad;
+    // A fresh state in place (a copy of a temporary would copy its unset vectors).
+    std::destroy_at(&cs_);
+    std::construct_at(&cs_);
+    cs_.pbsc.settings = config_.thresholds;
+    cs_.robustness = config_.robustness;
+    cs_.period = config_.period;
+    Model::targets(config_.parameters, G_, cs_.target_pbvc, cs_.target_pbsc);
+    cs_.pbsc.start(config_.parameters, G_, q);
+    estimator_.reset();
+    estimator_.update(q, config_.period, config_.velocity_filter_hz);
+    t0_ = t;
+    last_t_ = t;
+    updated_ = false;
+    limited_ = {};
+    residual_ = 0;
+    active_ = true;
+    return control_ok;
+  }
+
+  // The command u for the measured (q, q̇) at time t. On a refused status u is zero.
+  unsigned update(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot, Vec<Model::ni>& u) noexcept {
+    limited_ = {};
+    unsigned status = admit(t, q, qdot);
+    if (status & control_refused) return u.setZero(), status;
+    last_t_ = t;
+    updated_ = true;
+    const Params& P = config_.parameters;
+    // v = [νs; ṙ] in the least-squares sense of q̇ = S(q) v, and how far q̇ is from D(q).
+    x_.q = q;
+    x_.v = shape_velocity<Model>(P, q, qdot, kinematics_);
+    Model::constraint(P, q, A_s_);
+    double scale = 1;
+    residual_ = pcdgen::constraint_residual<Model>(A_s_, qdot, scale) / scale;
+    if (residual_ > config_.residual_limit) status |= control_residual;
+    const unsigned step = control_step<Model>(P, G_, config_.controller, t - t0_, x_, w_, cs_, row_);
+    // The laws need no inverse of Hs or Hr, but at a singular inertia the robot's motion is not
+    // the one they were derived for (near a degenerate configuration of M): no command.
+    if ((step & (status_singular_inertia | status_singular_allocation)) || !inertia_regular())
+      return u.setZero(), status | control_singular;
+    if ((step & status_non_finite) || !row_.c.u.allFinite()) return u.setZero(), status | control_non_finite_command;
+    u = row_.c.u;
+    if (config_.limit_commands) {
+      Vec<Model::ni> omega;
+      pattern_transpose_times(w_.B, qdot, omega);  // each input's measured joint velocity Bᵀq̇
+      for (int i = 0; i < Model::ni; ++i) {
+        const TorqueRange range = torque_range(config_.actuators[i], omega(i));
+        const double clipped = std::clamp(u(i), range.lo, range.hi);
+        limited_[i] = clipped != u(i);
+        if (limited_[i]) status |= control_limited;
+        u(i) = clipped;
+      }
+    }
+    return status;
+  }
+
+  // For robots that measure only poses: q̇ from successive poses through VelocityEstimator (the
+  // emulated experiment's filter, Config::velocity_filter_hz), then update(t, q, q̇, u). The
+  // first update after activate() differentiates against the pose given there.
+  unsigned update(double t, const Vec<Model::n>& q, Vec<Model::ni>& u) noexcept {
+    const double dt = t - last_t_;
+    if (!active_ || !std::isfinite(t) || !q.allFinite() || !(dt > 0)) {
+      const Vec<Model::n> zero = Vec<Model::n>::Zero();
+      return update(t, q, zero, u);  // refused there, with its reason
+    }
+    const Vec<Model::n> qdot = estimator_.update(q, dt, config_.velocity_filter_hz);
+    return update(t, q, qdot, u);
+  }
+
+  void deactivate() noexcept { active_ = false; }
+
+  bool active() const noexcept { return active_; }
+  const Config& config() const noexcept { return config_; }
+  const Gains& gains() const noexcept { return G_; }
+  // The last update's supervisor and measures: PBVC's phase (1 following the profile, 0 holding
+  // r once the stop rule fired), PBSC's σ (1 … switching_count; 0 after the final switch to r_d).
+  int sigma() const noexcept { return row_.sigma; }
+  double phi_s() const noexcept { return row_.m.phi_s; }
+  double kappa_s() const noexcept { return row_.m.kappa_s; }
+  const Measures& measures() const noexcept { return row_.m; }
+  bool stopped() const noexcept { return pbvc_supervised(config_.controller) ? cs_.pbvc.stopped : cs_.pbsc.stopped; }
+  // When the stop rule fired, in the controller's clock (seconds since activate); −1 before.
+  double t_stop() const noexcept { return pbvc_supervised(config_.controller) ? cs_.pbvc.t_stop : cs_.pbsc.t_stop; }
+  // The last measurement's ‖As ṡ‖ / max(1, ‖As‖‖ṡ‖): ~1e-16 for a velocity in D(q).
+  double constraint_residual() const noexcept { return residual_; }
+  bool limited(int input) const noexcept { return limited_[input]; }
+  // The last update's v = [νs; ṙ], us and ur of eqs. (19) and (24)/(25), and the unclipped u.
+  const Vec<Model::nv>& velocity() const noexcept { return x_.v; }
+  const ControlOutput<Model>& output() const noexcept { return row_.c; }
+  // The PBSC's switches so far (times, ϕs, σ and Theorem 3's conditions at each).
+  const EventLog& switches() const noexcept { return cs_.pbsc.switches; }
+
+ private:
+  unsigned measurement_problem(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot) const noexcept {
+    if (!std::isfinite(t) || !q.allFinite() || !qdot.allFinite()) return control_non_finite_input;
+    const auto r = q.template tail<Model::nr>();
+    if ((r.array() < config_.r_lower.array()).any() || (r.array() > config_.r_upper.array()).any())
+      return control_out_of_bounds;
+    return control_ok;
+  }
+
+  unsigned admit(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot) const noexcept {
+    if (!active_) return control_not_active;
+    if (const unsigned bad = measurement_problem(t, q, qdot)) return bad;
+    // The first update may come at the activation's time; later ones must move on.
+    if (updated_ ? !(t > last_t_) : !(t >= last_t_)) return control_time_backwards;
+    if (t - last_t_ > config_.max_gap * config_.period) return control_time_jump;
+    return control_ok;
+  }
+
+  // Hs and Hr of the last evaluation pass the dynamics' own singularity test (dynamics.hpp).
+  bool inertia_regular() const noexcept {
+    Vec<Model::nu> xs;
+    Vec<Model::nr> xr;
+    return solve_spd<Model::nu, Model::Hs_diagonal>(w_.terms.Hs, Vec<Model::nu>::Zero(), xs) == status_ok &&
+           solve_spd<Model::nr, Model::Hr_diagonal>(w_.terms.Hr, Vec<Model::nr>::Zero(), xr) == status_ok;
+  }
+
+  Config config_;
+  Gains G_;
+  ControllerState<Model> cs_;
+  Workspace<Model> w_;
+  SampleRow<Model> row_{};
+  State<Model> x_;
+  typename Model::Kinematics kinematics_;
+  typename Model::ConstraintMatrix A_s_;
+  VelocityEstimator<Model> estimator_;
+  std::array<bool, Model::ni> limited_{};
+  double t0_ = 0, last_t_ = 0, residual_ = 0;
+  bool active_ = false, updated_ = false;
+};
+
+}  // namespace pcdgen
