@@ -60,3 +60,13 @@ set_tests_properties(robustness_cluster_security PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   SKIP_RETURN_CODE 77
   TIMEOUT 120)
+
+# The study on hostile input: bad values refused in one line before anything is compiled or run,
+# SIGTERM/SIGHUP leave nothing in TMPDIR and no process, and the files under --out follow the
+# command line's output contract (a symbolic link followed, a FIFO in place, a hard link refused).
+add_test(NAME robustness_hostile
+  COMMAND ${PCDGEN_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_hostile_test.py)
+set_tests_properties(robustness_hostile PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCDGEN_PYTHON=${PCDGEN_STUDY_PYTHON}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300)

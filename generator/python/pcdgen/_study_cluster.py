@@ -16,9 +16,10 @@ import contextlib
 import logging
 import os
 import re
+import socket
 import tempfile
 
-from . import _locations
+from . import _locations, _study_signals
 
 
 class ClusterError(Exception):
@@ -32,13 +33,50 @@ _ADDRESS = re.compile(r"^(tcp|tls)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9](?:[A-Za-z0-
 CONNECT_TIMEOUT = "10s"  # long enough for a scheduler across a network, short enough to fail at once
 
 
+WORKER_START_TIMEOUT = "60s"  # a worker process starts in 1 to 3 s, more on a loaded machine
+
+
+def _one_line(e):
+    return " ".join(str(e).split()) or type(e).__name__
+
+
+def _seconds(text):
+    return float(text.rstrip("s"))
+
+
 def check_scheduler_address(address):
-    """Refuses an address that is not tcp://HOST:PORT or tls://HOST:PORT (PORT 1 to 65535)."""
+    """Refuses an address that is not tcp://HOST:PORT or tls://HOST:PORT (PORT 1 to 65535), and a
+    tls:// one without the TLS configuration it needs; returns the Security to connect with."""
     m = _ADDRESS.match(address) if isinstance(address, str) else None
     if not m or not 1 <= int(m.group(3)) <= 65535:
         raise ClusterError("--scheduler %r: not a Dask scheduler address tcp://HOST:PORT or tls://HOST:PORT"
                            % (address,))
-    return m.group(1)
+    if m.group(1) == "tcp":
+        return None
+    # A tls:// scheduler needs the user's certificates, from Dask's configuration
+    # (distributed.comm.tls.*); without them Dask fails deep inside the connection.
+    try:
+        from distributed.security import Security
+    except ImportError:
+        return None  # reported where the client is made
+    security = Security()
+    if not (security.tls_ca_file and security.tls_client_cert):
+        raise ClusterError("--scheduler %s: a tls:// scheduler needs Dask's TLS configuration "
+                           "(distributed.comm.tls.ca-file, .client.cert and .client.key; docs/robustness.md)"
+                           % address)
+    return security
+
+
+def check_scheduler(address):
+    """check_scheduler_address, and a scheduler that accepts a TCP connection: a refused one fails
+    here at once (before the specs are compiled), where Dask would retry until its timeout."""
+    security = check_scheduler_address(address)
+    host, port = address.split("://", 1)[1].rsplit(":", 1)
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=_seconds(CONNECT_TIMEOUT)).close()
+    except OSError as e:
+        raise ClusterError("--scheduler %s: cannot connect: %s" % (address, e.strerror or e))
+    return security
 
 
 def usable_cores():
@@ -68,8 +106,7 @@ def _connect(distributed, address, **kwargs):
     try:
         return distributed.Client(address, timeout=CONNECT_TIMEOUT, **kwargs)
     except Exception as e:  # OSError, asyncio's TimeoutError, a CommClosedError, a TLS ValueError...
-        text = " ".join(str(e).split()) or type(e).__name__
-        raise ClusterError("--scheduler %s: cannot connect: %s" % (address, text))
+        raise ClusterError("--scheduler %s: cannot connect: %s" % (address, _one_line(e)))
 
 
 def _stop_http(dask_worker=None, dask_scheduler=None):
@@ -78,6 +115,19 @@ def _stop_http(dask_worker=None, dask_scheduler=None):
     server = dask_worker if dask_worker is not None else dask_scheduler
     if getattr(server, "http_server", None) is not None:
         server.http_server.stop()
+
+
+def _leave_signals_to_the_study():
+    # Run in each worker process (client.run, in its main thread). Ctrl-C, and the command line
+    # passing SIGTERM or SIGHUP on, reach the whole process group; a worker that died of it would
+    # leave the study's cleanup (robustness.main) to wait on a nanny that restarts it. The study
+    # stops its workers itself; if it is killed outright, Dask ends them when their parent is gone.
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+            signal.signal(signum, signal.SIG_IGN)
 
 
 @contextlib.contextmanager
@@ -91,18 +141,8 @@ def client(workers, scheduler):
         raise ClusterError("Dask is missing (%s): install Debian's python3-distributed (scripts/install-deps.sh)" % e)
 
     if scheduler is not None:
-        protocol = check_scheduler_address(scheduler)
-        kwargs = {}
-        if protocol == "tls":
-            # A tls:// scheduler needs the user's certificates, from Dask's configuration
-            # (distributed.comm.tls.*); without them Dask fails deep inside the connection.
-            security = distributed.security.Security()
-            if not (security.tls_ca_file and security.tls_client_cert):
-                raise ClusterError("--scheduler %s: a tls:// scheduler needs Dask's TLS configuration "
-                                   "(distributed.comm.tls.ca-file, .client.cert and .client.key; "
-                                   "docs/robustness.md)" % scheduler)
-            kwargs["security"] = security
-        with _connect(distributed, scheduler, **kwargs) as c:
+        security = check_scheduler(scheduler)
+        with _connect(distributed, scheduler, **({"security": security} if security else {})) as c:
             yield c
         return
     try:
@@ -113,26 +153,43 @@ def client(workers, scheduler):
     path = os.environ.get("PYTHONPATH")
     import dask
 
-    # `space` is private (mkdtemp: 0700) and holds everything the cluster writes: the workers'
-    # directories and, through TMPDIR, their temporaries, among them the short-lived files into
-    # which Dask puts the key to load it into an SSL context. The worker processes import pcdgen
-    # and run the same command line as this process.
-    with tempfile.TemporaryDirectory(prefix="pcdgen-dask-") as space, \
-            _environment(PYTHONPATH=package + (os.pathsep + path if path else ""), PCDGEN=_locations.cli_binary(),
-                         TMPDIR=space), \
-            dask.config.set({"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}):
+    stack = contextlib.ExitStack()
+    try:
+        # Built to the end, or not at all, before a signal may stop the study (_study_signals).
+        with _study_signals.deferred():
+            # `space` is private (mkdtemp: 0700) and holds everything the cluster writes: the
+            # workers' directories and, through TMPDIR, their temporaries, among them the
+            # short-lived files into which Dask puts the key to load it into an SSL context. The
+            # worker processes import pcdgen and run the same command line as this process.
+            space = stack.enter_context(tempfile.TemporaryDirectory(prefix="pcdgen-dask-"))
+            stack.enter_context(_environment(PYTHONPATH=package + (os.pathsep + path if path else ""),
+                                             PCDGEN=_locations.cli_binary(), TMPDIR=space))
+            stack.enter_context(dask.config.set({"distributed.scheduler.http.routes": [],
+                                                 "distributed.worker.http.routes": []}))
+            try:
+                # No worker yet: building the cluster is quick, and from the moment the stack
+                # holds it, a signal may stop the study at any point, the stack stopping it.
+                cluster = stack.enter_context(distributed.LocalCluster(
+                    n_workers=0, threads_per_worker=1, processes=True, host="127.0.0.1",
+                    protocol="tls://", security=security, scheduler_port=0, dashboard_address=None,
+                    # the HTTP servers on free ports of the loopback (not 8787, nor every
+                    # interface, where a worker's would go by default) until they are stopped below
+                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, worker_dashboard_address="127.0.0.1:0",
+                    silence_logs=logging.CRITICAL, local_directory=space))
+            except Exception as e:
+                raise ClusterError("the local Dask cluster did not start: %s" % _one_line(e))
+            c = stack.enter_context(distributed.Client(cluster, security=security))
+        count = workers or usable_cores()
+        cluster.scale(count)
         try:
-            cluster = distributed.LocalCluster(
-                n_workers=workers or usable_cores(), threads_per_worker=1, processes=True, host="127.0.0.1",
-                protocol="tls://", security=security, scheduler_port=0, dashboard_address=None,
-                # the HTTP servers on free ports of the loopback (not 8787, nor every interface,
-                # where a worker's would go by default) until they are stopped below
-                scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, worker_dashboard_address="127.0.0.1:0",
-                silence_logs=logging.CRITICAL, local_directory=space)
-        except Exception as e:  # a worker that cannot start (no space, no memory) fails deep in Dask
-            raise ClusterError("the local Dask cluster did not start: %s" % (" ".join(str(e).split())
-                                                                             or type(e).__name__))
-        with cluster, distributed.Client(cluster, security=security) as c:
-            c.run(_stop_http)
-            c.run_on_scheduler(_stop_http)
-            yield c
+            c.wait_for_workers(count, timeout=WORKER_START_TIMEOUT)
+        except Exception as e:  # a worker that cannot start (no space, no memory) is retried until then
+            raise ClusterError("the local Dask cluster's %d worker(s) did not start within %s: %s"
+                               % (count, WORKER_START_TIMEOUT, _one_line(e)))
+        c.run(_leave_signals_to_the_study)
+        c.run(_stop_http)
+        c.run_on_scheduler(_stop_http)
+        yield c
+    finally:
+        with _study_signals.deferred():
+            stack.close()

@@ -18,6 +18,8 @@ import shutil
 import subprocess
 import tempfile
 
+from . import _study_targets
+
 RUN_COLUMNS = ["system", "controller", "inertia_error", "run", "seed", "success", "failure", "converged", "status", "fault",
                "t_stop", "t_end", "phi_s_final", "stop_phi", "stop_phi_source", "error_s_final", "error_r_final",
                "error_r_max", "limited_fraction", "inputs", "peak_u", "peak_u_cmd", "q0"]
@@ -181,42 +183,94 @@ def draw_plot(cells, systems, controllers, errors, x_label):
         shutil.rmtree(work, ignore_errors=True)
 
 
-def check_output_directory(out):
-    """Refuses, before anything runs, an output path that exists and is not a directory."""
-    if os.path.lexists(out) and not os.path.isdir(out):
-        raise OutputError("%s: error: the output directory exists and is not a directory" % out)
+def check_output_directory(out, names=()):
+    """Refuses, before anything runs, an output directory that cannot be made or written, and an
+    output name in it that pcdgen does not write to (_study_targets: the command line's rules)."""
+    if os.path.lexists(out):
+        if not os.path.isdir(out):
+            raise OutputError("%s: error: the output directory exists and is not a directory" % out)
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise OutputError("%s: error: the output directory is not writable" % out)
+        try:
+            targets = _study_targets.resolve_all([os.path.join(out, n) for n in names])
+        except _study_targets.TargetError as e:
+            raise OutputError(str(e))
+        for t in targets:
+            if t.kind == "replace" and not os.access(t.directory, os.W_OK | os.X_OK):
+                raise OutputError("%s: error: directory %s is not writable" % (t.path, t.directory))
+        return
+    p = os.path.abspath(out)
+    while not os.path.lexists(p) and os.path.dirname(p) != p:
+        p = os.path.dirname(p)
+    # The nearest existing ancestor is where the directory will be made: a file there (out =
+    # file/sub) is no directory.
+    if not os.path.isdir(p):
+        raise OutputError("%s: error: cannot make the output directory: %s is not a directory" % (out, p))
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise OutputError("%s: error: cannot make the output directory: %s is not writable" % (out, p))
 
 
 class OutputError(Exception):
     """The output directory or one of its files cannot be written."""
 
 
+def _write_all(fd, content):
+    view = memoryview(content)
+    while view:
+        view = view[os.write(fd, view):]
+
+
 def install(out, files):
-    """Writes {name: bytes} into the directory `out` all together: every file to a temporary beside
-    its target, synced, then all renamed into place. Nothing named is left on an error."""
+    """Writes {name: bytes} into the directory `out` all together, each name as the command line
+    would write it (_study_targets): every replaced file to a temporary beside its final target,
+    synced; then the devices and FIFOs written in place; then all temporaries renamed into place.
+    Nothing named is left, and no file replaced, on an error before the renames."""
     check_output_directory(out)
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as e:
         raise OutputError("%s: error: cannot make the output directory: %s" % (out, e.strerror or e))
-    temporaries = []
     try:
-        for name, content in files.items():
-            target = os.path.join(out, name)
-            if os.path.isdir(target):
-                raise OutputError("%s: error: is a directory" % target)
-            fd, temporary = tempfile.mkstemp(prefix=".pcdgen-robustness-", suffix=".tmp", dir=out)
-            temporaries.append((temporary, target))
-            with os.fdopen(fd, "wb") as f:
-                f.write(content)
-                f.flush()
-                os.fsync(f.fileno())
-            os.chmod(temporary, 0o644 & ~_umask())
+        targets = _study_targets.resolve_all([os.path.join(out, name) for name in files])
+    except _study_targets.TargetError as e:
+        raise OutputError(str(e))
+    contents = list(files.values())
+    temporaries = []
+    current = out
+    try:
+        for t, content in zip(targets, contents):
+            if t.kind != "replace":
+                continue
+            current = t.path
+            fd, temporary = tempfile.mkstemp(prefix=".pcdgen-robustness-", suffix=".tmp", dir=t.directory)
+            temporaries.append((temporary, os.path.join(t.directory, t.name)))
+            try:
+                _write_all(fd, content)
+                os.fsync(fd)
+                # A replaced file keeps its permission bits (as root, its owner too); a new one gets
+                # 0666 less the umask, as a file the command line makes.
+                os.fchmod(fd, t.mode if t.mode is not None else 0o666 & ~_umask())
+                if t.uid is not None and os.geteuid() == 0:
+                    os.fchown(fd, t.uid, t.gid)
+            finally:
+                os.close(fd)
+        # In place, after every temporary is complete and before any rename (cannot be undone).
+        for t, content in zip(targets, contents):
+            current = t.path
+            if t.kind == "in_place":
+                fd = os.open(t.open_path, os.O_WRONLY | os.O_NOCTTY | os.O_CLOEXEC)
+                try:
+                    _write_all(fd, content)
+                finally:
+                    os.close(fd)
+            elif t.kind == "descriptor":
+                _write_all(t.fd, content)
+        current = out
         for temporary, target in temporaries:
             os.replace(temporary, target)
         temporaries = []
     except OSError as e:
-        raise OutputError("%s: error: cannot write the results: %s" % (out, e.strerror or e))
+        raise OutputError("%s: error: cannot write the results: %s" % (current, e.strerror or e))
     finally:
         for temporary, _ in temporaries:
             try:

@@ -20,10 +20,12 @@ import hashlib
 import math
 import os
 import shlex
+import signal
 import sys
 import uuid
 
-from . import _build, _cli, _progress, _study_cluster, _study_grid, _study_output, _study_runs, _study_stats
+from . import (_build, _cli, _progress, _study_cluster, _study_grid, _study_output, _study_runs, _study_signals,
+               _study_stats)
 
 DEFAULTS = {
     "controllers": _study_grid.CONTROLLERS,
@@ -42,6 +44,10 @@ DEFAULTS = {
 }
 FILES = ("runs.csv", "cells.csv", "cells.md", "summary.json", "success.png")
 _X_LABELS = {"inertia_error": "inertia parameter error [%]", "param_spread": "parameter spread [%]"}
+# Samples of one run, each way of counting them: the integration steps (t_final / dt) and the
+# control periods (t_final × rate), whose rows simulate() allocates. 1e8 steps is about an hour of
+# one core for the coin; beyond, a typo (1e20 for 20) would run for ever or overflow the count.
+MAX_SAMPLES = 1e8
 
 
 class StudyError(_cli.PcdgenError):
@@ -96,14 +102,20 @@ def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
         raise StudyError("seed must be a whole number from 0 to 2^63 - 1, got %r" % (seed,))
     if workers is not None:
-        _positive_int("workers", workers, 4096)
+        # More worker processes than cores only cost memory (each holds an interpreter and the
+        # compiled systems: 1000 took 7.3 GB) and gain nothing, the runs being CPU-bound.
+        cores = _study_cluster.usable_cores()
+        if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= cores:
+            raise StudyError("workers must be a whole number from 1 to %d (the cores this process may use), got %r"
+                             % (cores, workers))
         if scheduler is not None:
             raise StudyError("give workers (a local cluster) or scheduler (an existing one), not both")
-    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
-        raise StudyError("scheduler must be an address such as tcp://host:8786, got %r" % (scheduler,))
-    if rate is not None and t_final is not None and rate * t_final > 1e9:
-        raise StudyError("t_final × rate gives more than 1e9 samples")
-    return {
+    if scheduler is not None:
+        try:
+            _study_cluster.check_scheduler_address(scheduler)
+        except _study_cluster.ClusterError as e:
+            raise StudyError(str(e))
+    s = {
         "specs": specs, "controllers": controllers, "errors": sorted(errors),
         "runs": _positive_int("runs", runs, 10 ** 7), "seed": seed, "error_option": error_option,
         "box_s": _number("box_s", box_s), "box_r": _number("box_r", box_r),
@@ -116,6 +128,37 @@ def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r
         "batch_size": _positive_int("batch_size", batch_size, 10 ** 6),
         "workers": workers, "scheduler": scheduler, "paired": bool(paired),
     }
+    # What can be counted before compiling; the spec's own values are checked in _prepare.
+    _check_samples("pcdgen robustness", s["t_final"], s["dt"], s["rate"], None)
+    return s
+
+
+def _check_samples(where, t_final, dt, rate, defaults):
+    """Refuses a run of more than MAX_SAMPLES integration steps or control periods. `defaults` is a
+    compiled module's default_settings, for the values the study leaves to the spec (None: check
+    only what is given)."""
+    d = defaults or {}
+    t = t_final if t_final is not None else d.get("t_final")
+    h = dt if dt is not None else d.get("dt")
+    period = 1.0 / rate if rate is not None else d.get("control_period")
+    def name(option, value, given):
+        return "%s %g" % (option, value) if given else "the spec's %s %g" % (option.lstrip("-").replace("-", "_"), value)
+    counts = []
+    if t is not None and h is not None:
+        counts.append((t / h, "%s / %s gives" % (name("--t-final", t, t_final is not None), name("--dt", h, dt is not None)),
+                       "integration steps"))
+    if t is not None and period is not None:
+        counts.append((t / period, "%s at %s gives" % (name("--t-final", t, t_final is not None),
+                                                       name("--rate", 1.0 / period, rate is not None)
+                                                       if rate is not None else "the spec's control period %g" % period),
+                       "control periods"))
+    if h is not None and period is not None:  # _probe runs two control periods
+        counts.append((2 * period / h, "two control periods of %g s at %s give" % (period, name("--dt", h, dt is not None)),
+                       "integration steps"))
+    for count, what, unit in counts:
+        if not count <= MAX_SAMPLES:
+            raise StudyError("%s: error: %s %.3g %s per run, more than the limit of %.0e"
+                             % (where, what, count, unit, MAX_SAMPLES))
 
 
 def _simulator_options(s):
@@ -169,7 +212,7 @@ def _probe(module, s, path, spec_bytes, controller, error, build_dir):
     simulator's ValueError (an unknown controller, one the system lacks, an option it refuses)."""
     task = _task(s, path, spec_bytes, module.name, controller, error, None, build_dir)
     options = _study_runs.simulate_options(task, 1, list(module.default_q0), module.n)
-    period = 1.0 / s["rate"] if s["rate"] else (s["dt"] or module.default_settings["control_period"])
+    period = 1.0 / s["rate"] if s["rate"] else module.default_settings["control_period"]
     options["t_final"] = 2 * period
     return module.simulate(**options)["summary"]
 
@@ -191,6 +234,7 @@ def _prepare(s, build_dir, quiet):
         if not quiet:
             print("pcdgen robustness: compiling %s" % path, file=sys.stderr)
         module = _build.compile(path, build_dir)
+        _check_samples(path, s["t_final"], s["dt"], s["rate"], module.default_settings)
         if any(module.name == other["system"] for other in systems):
             raise StudyError("%s: error: the system %s is named by two specs of the study" % (path, module.name))
         stop_phi, not_applicable = {}, {}
@@ -282,7 +326,17 @@ def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["er
         out = os.fspath(out)
         if out == "":
             raise StudyError("the output directory name is empty")
-        _study_output.check_output_directory(out)
+        # Before the first run, not after the last: a directory that cannot be made or written, or
+        # an output name there that the command line would refuse (a hard link, a socket...).
+        try:
+            _study_output.check_output_directory(out, FILES if plot else FILES[:-1])
+        except _study_output.OutputError as e:
+            raise StudyError(str(e))
+    if s["scheduler"] is not None:
+        try:
+            _study_cluster.check_scheduler(s["scheduler"])
+        except _study_cluster.ClusterError as e:
+            raise StudyError(str(e))
     build_dir = os.path.abspath(os.fspath(build_dir)) if build_dir is not None else None
     systems = _prepare(s, build_dir, quiet)
     names = [x["system"] for x in systems]
@@ -423,6 +477,7 @@ def parser():
 
 
 def main(argv=None):
+    _study_signals.install()
     p = parser()
     a = p.parse_args(argv)
     if a.out == "":
@@ -446,9 +501,10 @@ def main(argv=None):
     except _cli.PcdgenError as e:  # the compiler failed, an unsafe build directory
         print("pcdgen robustness: error: %s" % e, file=sys.stderr)
         return 3
-    except KeyboardInterrupt:
-        print("pcdgen robustness: interrupted; nothing written", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:
+        signum = e.signum if isinstance(e, _study_signals.Terminated) else signal.SIGINT
+        print("pcdgen robustness: interrupted by %s; nothing written" % signal.Signals(signum).name, file=sys.stderr)
+        return 128 + signum
     for cell in result["summary"]["cells"]:
         st = cell["statistics"]
         if "not_applicable" in cell:
