@@ -2,9 +2,10 @@
 success rate against parameter error (docs/robustness.md).
 
 Everything is rendered in memory (the plot by gnuplot in a private temporary directory), then
-installed into the output directory all together: each file goes to a temporary beside its target
-and is synced, and only when all are complete are they renamed into place, so an error or an
-interrupt leaves the directory as it was. The output directory's name never reaches gnuplot or any
+installed into the output directory all together: each file goes to a temporary beside its final
+target and is synced, and only when all are complete are they renamed into place, so an error or
+an interrupt leaves the directory as it was. What each name in the directory is (a symbolic link,
+a FIFO, a hard-linked file) is treated as the command line treats it (_study_targets). The output directory's name never reaches gnuplot or any
 command: gnuplot draws into the temporary directory, by argument vector (no shell), and its script
 is fixed text that reads the data file, the PNG and the titles as ARG strings, which gnuplot does
 not parse again.
