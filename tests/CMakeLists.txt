@@ -55,6 +55,13 @@ add_test(NAME install_and_build_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_build_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_build_example PROPERTIES TIMEOUT 600)
 
+# examples/robot_loop from the installed package: plant and controller processes over UNIX
+# datagram sockets on the emulated 3-robot experiment (converges; hostile datagrams dropped;
+# reproduces pcdgen simulate).
+add_test(NAME robot_loop_example
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/robot_loop_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(robot_loop_example PROPERTIES TIMEOUT 600)
+
 # pcdgen simulate / generate end to end (compiles one simulator into a private cache).
 add_test(NAME simulate_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})

@@ -27,7 +27,7 @@ volatile sig_atomic_t interrupted = 0;
 void on_signal(int) { interrupted = 1; }
 
 const char* const usage =
-    "usage: robot_loop_controller --dir DIR [--controller pbvc|pbsc] [--rate HZ] [--filter-hz HZ]\n"
+    "usage: robot_loop_controller --dir DIR [--controller pbvc|pbsc] [--rate HZ] [--filter-hz HZ] [--no-limit]\n"
     "                             [--start-timeout S] [--idle-timeout S]\n"
     "  DIR: a private directory (mode 700) shared with robot_loop_plant; see README.md\n";
 
@@ -36,6 +36,7 @@ struct Settings {
   pcdgen::Controller controller = pcdgen::Controller::pbvc;
   double rate = Model::default_control_rate > 0 ? Model::default_control_rate : 1.0 / Model::default_dt;
   double filter_hz = Model::realism.velocity_filter_hz;  // the spec's, for the pose-only update
+  bool limit = true;  // clip u to the actuators' range at the measured speed (Config::limit_commands)
   double start_timeout = 30, idle_timeout = 5;           // [s] of wall-clock silence
 };
 
@@ -52,6 +53,8 @@ Settings parse(int argc, char** argv) {
       s.rate = o.number(1e-3, 1e6);
     else if (o.is("--filter-hz"))
       s.filter_hz = o.number(0, 1e6);
+    else if (o.is("--no-limit"))
+      s.limit = false;
     else if (o.is("--start-timeout"))
       s.start_timeout = o.number(1e-3, 86400);
     else if (o.is("--idle-timeout"))
@@ -116,6 +119,7 @@ int main(int argc, char** argv) {
   config.controller = s.controller;
   config.period = 1.0 / s.rate;
   config.velocity_filter_hz = s.filter_hz;
+  config.limit_commands = s.limit;
   loop->configure(config);
 
   Statistics st;

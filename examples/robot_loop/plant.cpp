@@ -37,7 +37,7 @@ using Clock = std::chrono::steady_clock;
 
 const char* const usage =
     "usage: robot_loop_plant --dir DIR [--controller pbvc|pbsc] [--t-final S] [--rate HZ] [--dt S]\n"
-    "                        [--seed N] [--ideal] [--velocities] [--pace lockstep|realtime]\n"
+    "                        [--seed N] [--ideal] [--no-friction] [--velocities] [--pace lockstep|realtime]\n"
     "                        [--hostile] [--timeout S]\n"
     "  DIR: a private directory (mode 700) shared with robot_loop_controller; see README.md\n"
     "  --controller only chooses the gain set (ks) and goal of the report's phi_s and errors\n";
@@ -48,7 +48,7 @@ struct Settings {
   double t_final = Model::default_t_final, dt = Model::default_dt;
   double rate = Model::default_control_rate > 0 ? Model::default_control_rate : 1.0 / Model::default_dt;
   unsigned seed = 1;
-  bool ideal = false, velocities = false, realtime = false, hostile = false;
+  bool ideal = false, no_friction = false, velocities = false, realtime = false, hostile = false;
   double timeout = 10;  // [s] lock-step: how long the controller may stay silent
 };
 
@@ -71,6 +71,8 @@ Settings parse(int argc, char** argv) {
       s.seed = static_cast<unsigned>(o.number(0, 4294967295.0));
     else if (o.is("--ideal"))
       s.ideal = true;
+    else if (o.is("--no-friction"))
+      s.no_friction = true;
     else if (o.is("--velocities"))
       s.velocities = true;
     else if (o.is("--hostile"))
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
   Model::controller_gains(G, pcdgen::gain_set(s.controller));
   pcdgen::RealismSettings real = s.ideal ? pcdgen::RealismSettings{} : Model::realism;
   real.seed = s.seed;
+  if (s.no_friction) real.coulomb = 0;
   const Model::Params plant = real.enabled ? pcdgen::perturbed_parameters<Model>(P, real.parameter_spread, s.seed) : P;
   pcdgen::Sensor<Model> sensor(real);
   pcdgen::ActuatorBank<Model::ni> actuators(pcdgen::model_actuators<Model>(),
