@@ -67,8 +67,11 @@ Settings parse(int argc, char** argv) {
       s.rate = o.number(1e-3, 1e6);
     else if (o.is("--dt"))
       s.dt = o.number(1e-7, 1);
-    else if (o.is("--seed"))
-      s.seed = static_cast<unsigned>(o.number(0, 4294967295.0));
+    else if (o.is("--seed")) {
+      const double seed = o.number(0, 4294967295.0);
+      if (seed != std::floor(seed)) o.fail("--seed is a whole number");
+      s.seed = static_cast<unsigned>(seed);
+    }
     else if (o.is("--ideal"))
       s.ideal = true;
     else if (o.is("--no-friction"))
