@@ -111,6 +111,11 @@ if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=64k tmpfs "$work/small" 2> /de
   trap 'umount "$work/small" 2> /dev/null; chmod -R u+rwx "$work" 2> /dev/null; rm -rf "$work"' EXIT
   TMPDIR="$work/small" expect 1 "error: no space left on device" "$pcdgen" simulate "$coin" --t-final 5 --no-plot -q
   [ -z "$(ls -A "$work/small")" ] || fail "a full TMPDIR kept $(ls -A "$work/small")"
+  # The robustness study's compile of its Python extension, likewise (where Dask is installed).
+  if /usr/bin/python3 -c "from dask import distributed" 2> /dev/null; then
+    TMPDIR="$work/small" PCDGEN_CACHE_DIR="$work/study-cache" expect 1 "error: no space left on device" \
+      "$pcdgen" robustness "$coin" --runs 1 --t-final 0.05 --controllers pbvc --errors 0 --workers 1 -q
+  fi
   umount "$work/small"
   trap 'chmod -R u+rwx "$work" 2> /dev/null; rm -rf "$work"' EXIT
 else

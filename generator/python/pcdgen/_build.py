@@ -213,7 +213,7 @@ def _build(spec_path, spec_bytes, entry, module_name, template, runtime, cxx, in
         if status != 0:
             with open(log_path, "rb") as f:
                 log = f.read(1 << 20).decode("utf-8", "replace")
-            raise CompileError(argv, log)
+            raise _compiler.failed(argv, log)
         _cache.install(entry, built, library)
     finally:
         if os.path.lexists(built):

@@ -19,6 +19,22 @@ class CompileError(_cli.PcdgenError):
         super().__init__(problem or "compiling the Python extension failed: %s\n%s" % (" ".join(argv), log))
 
 
+class NoSpaceError(CompileError):
+    """The compiler ran out of disk space (in TMPDIR or the cache entry): the machine's state, not a
+    fault of the spec or of pcdgen, so the command line reports it as an output error (exit 1)."""
+
+
+def failed(argv, log):
+    """The CompileError of a compiler that exited non-zero with `log`."""
+    if "No space left on device" in log:
+        import tempfile
+
+        return NoSpaceError(argv, log, "no space left on device while compiling the Python extension (the compiler "
+                                       "writes to its temporary directory, %s, and to the cache entry)"
+                            % tempfile.gettempdir())
+    return CompileError(argv, log)
+
+
 def words():
     # $CXX split at white space, no shell (as `pcdgen simulate` does, docs/cli.md).
     return (os.environ.get("CXX") or "").split() or ["c++"]

@@ -23,8 +23,8 @@ import signal
 import sys
 import uuid
 
-from . import (_build, _cli, _progress, _study_cluster, _study_grid, _study_output, _study_parser, _study_runs,
-               _study_signals, _study_stats)
+from . import (_build, _cli, _compiler, _progress, _study_cluster, _study_grid, _study_output, _study_parser,
+               _study_runs, _study_signals, _study_stats)
 
 DEFAULTS = {
     "controllers": _study_grid.CONTROLLERS,
@@ -431,6 +431,9 @@ def main(argv=None):
         return 1
     except OSError as e:  # a spec that cannot be read
         print("%s: error: %s" % (e.filename or "pcdgen robustness", e.strerror or e), file=sys.stderr)
+        return 1
+    except _compiler.NoSpaceError as e:  # a full disk: the machine's state, exit 1 as the CLI's output errors
+        print("pcdgen robustness: error: %s" % e, file=sys.stderr)
         return 1
     except _cli.PcdgenError as e:  # the compiler failed, an unsafe build directory
         print("pcdgen robustness: error: %s" % e, file=sys.stderr)
