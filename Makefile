@@ -38,13 +38,15 @@ demo: build
 # Timings (Google Benchmark): analysis scaling, and one control+dynamics step against a generic
 # dynamic-size baseline in the same run; then generate+compile times. See docs/performance.md.
 bench: build
-	@cmake --build $(BUILD) -j $(JOBS) --target pcdgen_bench pcdgen_step_bench pcdgen_design_bench pcdgen_formation_bench
+	@cmake --build $(BUILD) -j $(JOBS) --target pcdgen_bench pcdgen_step_bench pcdgen_design_bench pcdgen_formation_bench \
+	  pcdgen_controller_latency_bench
 	@$(BUILD)/bench/pcdgen_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_design_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_step_bench --benchmark_counters_tabular=true
 	@$(BUILD)/bench/pcdgen_formation_bench --benchmark_counters_tabular=true \
 	  --benchmark_out=$(BUILD)/formation_bench.json --benchmark_out_format=json
 	@python3 bench/plot_formation_bench.py $(BUILD)/formation_bench.json $(BUILD)/formation-cost-per-robot.png
+	@$(BUILD)/bench/pcdgen_controller_latency_bench
 	@bash bench/generate_compile_bench.sh $(BUILD)/pcdgen
 
 # The Monte Carlo robustness study of docs/robustness.md: the default grid (PBVC, PBSC, adaptive

@@ -35,3 +35,11 @@ target_include_directories(pcdgen_formation_bench PRIVATE ${formation_dir})
 target_link_libraries(pcdgen_formation_bench PRIVATE pcdgen::runtime benchmark::benchmark)
 target_compile_options(pcdgen_formation_bench PRIVATE -O2)
 target_compile_definitions(pcdgen_formation_bench PRIVATE NDEBUG)
+
+# The deployable controller's update() latency distribution (controller_latency_bench.cpp), on the
+# committed systems and the ring formations above.
+add_executable(pcdgen_controller_latency_bench EXCLUDE_FROM_ALL controller_latency_bench.cpp ${formation_headers})
+target_include_directories(pcdgen_controller_latency_bench PRIVATE ${formation_dir} ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(pcdgen_controller_latency_bench PRIVATE pcdgen::runtime)
+target_compile_options(pcdgen_controller_latency_bench PRIVATE -O2)
+target_compile_definitions(pcdgen_controller_latency_bench PRIVATE NDEBUG)
