@@ -7,7 +7,7 @@ WERROR  ?= OFF
 DEMO    ?= systems/vertical_coin.yaml
 OUT     ?= out
 
-.PHONY: all deps configure build test demo bench clean regenerate update-golden results robustness install format
+.PHONY: all deps configure build test demo bench clean regenerate update-golden results robustness install format embedded
 
 all: build
 
@@ -59,6 +59,14 @@ ROBUSTNESS_OUT  ?= docs/results/robustness
 robustness: build
 	@$(BUILD)/pcdgen robustness systems/vertical_coin.yaml systems/hopping_robot.yaml systems/wmr_formation4.yaml \
 	  --runs $(ROBUSTNESS_RUNS) --out $(ROBUSTNESS_OUT)
+
+# The generated controllers of two committed systems cross-compiled for a Cortex-M7 (bare metal,
+# newlib, no heap, on QEMU's mps2-an500) and aarch64 Linux (static, qemu-aarch64), replaying a host
+# closed loop: one JSON line per target, system and controller (docs/embedded.md). It needs no
+# build of pcdgen: the inputs are generated/'s committed headers and the header-only runtime.
+embedded:
+	@bash scripts/install-embedded-deps.sh
+	@python3 tests/embedded/run_embedded.py --out $(BUILD)/embedded
 
 # Installs the generator, runtime headers, templates and the CMake package (find_package(pcdgen)).
 PREFIX ?= /usr/local

@@ -12,6 +12,7 @@ packages=(
   g++-aarch64-linux-gnu            # the single-board-computer build (static)
   qemu-user                        # qemu-aarch64, and its TCG plugin API
   libeigen3-dev                    # Eigen, header-only, used by both cross builds
+  g++ python3                      # the host's trace (record_trace.cpp) and the driver (run_embedded.py)
 )
 
 missing=()

@@ -15,7 +15,7 @@ namespace pcdgen_embedded {
 namespace {
 
 constexpr std::uint32_t pattern = 0xC0DE5A17u;
-constexpr std::size_t painted_words = 256 * 1024;  // 1 MiB below main: far more than an update needs
+constexpr std::size_t painted_words = 64 * 1024;  // 256 KiB below main: far more than an update needs
 std::uintptr_t painted_bottom = 0, painted_top = 0;
 int trace_fd = -1;
 

@@ -8,7 +8,7 @@
 // is of one code path on two machines: the targets see nothing the host did not.
 //
 // Built once per system: -DPCDGEN_EMBEDDED_HEADER="<dir>/<name>.hpp" -DPCDGEN_EMBEDDED_NS=<ns>.
-//   record_trace pbvc|pbsc T_FINAL OUT.trace
+//   record_trace pbvc|pbsc OUT.trace [T_FINAL]   (T_FINAL: the spec's simulation.t_final)
 #include <pcdgen/controller.hpp>
 #include <pcdgen/simulation.hpp>
 
@@ -48,13 +48,16 @@ int fail(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) return fail("usage: record_trace pbvc|pbsc T_FINAL OUT.trace");
+  if (argc != 3 && argc != 4) return fail("usage: record_trace pbvc|pbsc OUT.trace [T_FINAL]");
   const std::string which = argv[1];
   if (which != "pbvc" && which != "pbsc") return fail("controller must be pbvc or pbsc, not " + which);
   const pcdgen::Controller controller = which == "pbvc" ? pcdgen::Controller::pbvc : pcdgen::Controller::pbsc;
-  char* end = nullptr;
-  const double t_final = std::strtod(argv[2], &end);
-  if (end == argv[2] || *end != '\0' || !(t_final > 0)) return fail(std::string("bad T_FINAL ") + argv[2]);
+  double t_final = Model::default_t_final;
+  if (argc == 4) {
+    char* end = nullptr;
+    t_final = std::strtod(argv[3], &end);
+    if (end == argv[3] || *end != '\0' || !(t_final > 0)) return fail(std::string("bad T_FINAL ") + argv[3]);
+  }
 
   const Model::Params P;
   Model::Gains G;
@@ -90,8 +93,8 @@ int main(int argc, char** argv) {
   h.samples = static_cast<std::uint32_t>(samples.size());
   h.controller = static_cast<std::uint32_t>(which == "pbvc" ? TraceController::pbvc : TraceController::pbsc);
   h.period = config.period;
-  std::FILE* out = std::fopen(argv[3], "wb");
-  if (!out) return fail(std::string("cannot write ") + argv[3]);
+  std::FILE* out = std::fopen(argv[2], "wb");
+  if (!out) return fail(std::string("cannot write ") + argv[2]);
   bool ok = std::fwrite(&h, sizeof h, 1, out) == 1;
   std::vector<double> record(pcdgen_embedded::record_doubles(Model::n, Model::ni));
   long refused = 0;
@@ -108,7 +111,7 @@ int main(int argc, char** argv) {
     ok = ok && std::fwrite(record.data(), sizeof(double), record.size(), out) == record.size();
   }
   ok = std::fclose(out) == 0 && ok;
-  if (!ok) return fail(std::string("cannot write ") + argv[3]);
+  if (!ok) return fail(std::string("cannot write ") + argv[2]);
   // A trace whose every command was refused would compare zeros with zeros.
   if (refused > 0) return fail(std::to_string(refused) + " of the host's updates were refused");
   std::printf("record_trace: %s %s: %zu samples, t = %g .. %g s, stop at %g s\n", Model::name, which.c_str(),
