@@ -4,6 +4,7 @@
 // platform_semihosting.cpp implements it on the bare Cortex-M7 (ARM semihosting under QEMU, no C
 // library I/O, no heap), platform_linux.cpp on aarch64 Linux (POSIX read/write).
 #include <cstddef>
+#include <cstdint>
 
 namespace pcdgen_embedded {
 
@@ -28,6 +29,13 @@ std::size_t stack_depth_below(const void* top) noexcept;
 // The deepest the whole program's stack has been, from the top of its stack, in bytes.
 std::size_t stack_high_water() noexcept;
 [[noreturn]] void finish(bool ok) noexcept;
+
+// A down-counting 24-bit clock for instruction counts over a whole run: on the Cortex-M7 the
+// SysTick timer at the core clock, which under QEMU's -icount advances by a fixed amount per
+// executed instruction (run_embedded.py converts and checks it against the exact count). False
+// and 0 where there is none (aarch64 Linux under qemu-user, which has no -icount).
+bool tick_clock_start() noexcept;
+std::uint32_t tick_clock() noexcept;
 
 // Called around the counted updates; never inlined, so QEMU's execution log names them and the
 // driver counts the instructions between (run_embedded.py, docs/embedded.md).

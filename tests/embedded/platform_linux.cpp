@@ -77,6 +77,9 @@ std::size_t stack_high_water() noexcept { return stack_depth_below(reinterpret_c
 
 void finish(bool ok) noexcept { std::_Exit(ok ? 0 : 1); }
 
+bool tick_clock_start() noexcept { return false; }
+std::uint32_t tick_clock() noexcept { return 0; }
+
 extern "C" [[gnu::noipa]] void pcdgen_count_begin() noexcept { asm volatile("nop"); }
 extern "C" [[gnu::noipa]] void pcdgen_count_end() noexcept { asm volatile("nop\n nop"); }
 

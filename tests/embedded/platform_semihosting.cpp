@@ -120,6 +120,23 @@ void finish(bool ok) noexcept {
   }
 }
 
+// SysTick (Armv7-M ARM, B3.3): CSR enable | processor clock, no interrupt; the reload at its
+// largest, so that it wraps every 2^24 ticks, more than any update takes.
+namespace {
+volatile std::uint32_t& systick(std::uintptr_t address) { return *reinterpret_cast<volatile std::uint32_t*>(address); }
+constexpr std::uintptr_t syst_csr = 0xE000E010, syst_rvr = 0xE000E014, syst_cvr = 0xE000E018;
+}  // namespace
+
+bool tick_clock_start() noexcept {
+  systick(syst_csr) = 0;
+  systick(syst_rvr) = 0xFFFFFFu;
+  systick(syst_cvr) = 0;  // any write clears it; it reloads on the next tick
+  systick(syst_csr) = 0x5u;
+  return true;
+}
+
+std::uint32_t tick_clock() noexcept { return systick(syst_cvr); }
+
 extern "C" [[gnu::noipa]] void pcdgen_count_begin() noexcept { asm volatile("nop"); }
 extern "C" [[gnu::noipa]] void pcdgen_count_end() noexcept { asm volatile("nop\n nop"); }
 

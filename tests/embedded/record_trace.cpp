@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
   settings.pbsc = G.pbsc_thresholds;
   std::vector<Sample> samples;
   const pcdgen::SimulationSummary summary = pcdgen::simulate<Model>(P, G, x, settings, Recorder{&samples});
-  if (summary.status != pcdgen::status_ok) return fail("the host's closed loop raised " + std::string(pcdgen::status_text(summary.status)));
+  if (summary.status != pcdgen::status_ok)
+    return fail("the host's closed loop raised " + std::string(pcdgen::status_text(summary.status)));
   if (samples.size() < 2) return fail("the closed loop logged fewer than two samples");
 
   // The controller as the targets run it: the default configuration with the chosen controller.

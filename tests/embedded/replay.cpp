@@ -2,6 +2,7 @@
 // through pcdgen::ControlLoop, cross-compiled, and compares every command u with the host's.
 // Prints one line the driver (run_embedded.py) parses:
 //   result samples=N rel=0x… pointwise=0x… abs=0x… peak=0x… worst=K status_mismatch=M stack=B update_stack=B
+//          ticks=T ticks_max=X
 // with the doubles as their IEEE bits in hex: the target formats no floating point, so the
 // Cortex-M7 build needs no printf (which would need a heap) and nothing is rounded on the way.
 //
@@ -10,6 +11,8 @@
 // pointwise is the largest max_i |u_i − u_host,i| / max_i |u_host,i| of a single sample: after
 // the stop rule u is ~1e-13 N m, a difference of O(1) terms, so a last-bit difference in them is a
 // large fraction of it; docs/embedded.md shows both.
+// ticks and ticks_max are the tick clock's (platform.hpp) sum and largest value over the updates,
+// 0 where there is none.
 //
 // Arguments: TRACE [LIMIT]; with LIMIT, only the first LIMIT samples, with pcdgen_count_begin()
 // and pcdgen_count_end() around each update (the instruction-counting run).
@@ -97,13 +100,14 @@ int main(int argc, char** argv) {
 
   pcdgen::ControlLoop<Model>::Config config;
   config.controller = h.controller == static_cast<std::uint32_t>(pe::TraceController::pbvc) ? pcdgen::Controller::pbvc
-                                                                                           : pcdgen::Controller::pbsc;
+                                                                                            : pcdgen::Controller::pbsc;
   config.period = h.period;
   loop.configure(config);
 
   const std::uint32_t samples = limit > 0 && limit < h.samples ? limit : h.samples;
   double max_pointwise = 0, max_abs = 0, peak = 0;
-  std::uint64_t worst = 0, status_mismatch = 0;
+  std::uint64_t worst = 0, status_mismatch = 0, ticks = 0, ticks_max = 0;
+  const bool clock = pe::tick_clock_start();
   // main's frame: the stack used below it is that of the deepest call main makes, update() (the
   // trace reads and the comparison are a few words deep).
   volatile char frame = 0;
@@ -118,9 +122,16 @@ int main(int argc, char** argv) {
     for (int i = 0; i < Model::ni; ++i) u_host(i) = record[j++];
     const double status_host = record[j++];
     if (k == 0 && loop.activate(t, q, qdot) != pcdgen::control_ok) fail("activate refused the first state");
+    // The exact count (between the markers) leaves out the clock's reads; the ticks include the
+    // markers' calls, a handful of instructions.
+    const std::uint32_t before = clock ? pe::tick_clock() : 0;
     if (limit > 0) pe::pcdgen_count_begin();
     const unsigned status = loop.update(t, q, qdot, u);
     if (limit > 0) pe::pcdgen_count_end();
+    const std::uint32_t after = clock ? pe::tick_clock() : 0;
+    const std::uint64_t elapsed = (before - after) & 0xFFFFFFu;  // it counts down, modulo 2^24
+    ticks += elapsed;
+    if (elapsed > ticks_max) ticks_max = elapsed;
     status_mismatch += static_cast<double>(status) != status_host;
     double diff = 0, scale = 0;
     for (int i = 0; i < Model::ni; ++i) {
@@ -144,8 +155,9 @@ int main(int argc, char** argv) {
   line.hex(max_pointwise) << " abs=";
   line.hex(max_abs) << " peak=";
   line.hex(peak) << " worst=" << worst << " status_mismatch=" << status_mismatch
-                    << " stack=" << static_cast<std::uint64_t>(pe::stack_high_water())
-                    << " update_stack=" << static_cast<std::uint64_t>(update_stack) << "\n";
+                 << " stack=" << static_cast<std::uint64_t>(pe::stack_high_water())
+                 << " update_stack=" << static_cast<std::uint64_t>(update_stack) << " ticks=" << ticks
+                 << " ticks_max=" << ticks_max << "\n";
   pe::print(line.text);
   pe::finish(true);
 }

@@ -27,6 +27,13 @@ CONTROLLERS = ["pbvc", "pbsc"]
 REL_LIMIT = 1e-12
 COUNTED_UPDATES = 200  # the first updates of each trace, counted instruction by instruction
 M7_STACK_SIZE = 64 * 1024  # mps2_an500.ld's STACK_SIZE
+# -icount shift=6: every instruction advances QEMU's virtual clock by 2^6 ns; SysTick runs at the
+# board's 25 MHz core clock, so 1.6 ticks per instruction (tick_clock() in platform.hpp).
+ICOUNT_SHIFT = 6
+TICKS_PER_INSTRUCTION = 25e6 * (2 ** ICOUNT_SHIFT) * 1e-9
+# The ticks also hold the marker calls and the clock's read (~17 instructions an update here), so
+# the two counts of the first updates agree to this fraction, not exactly.
+TICK_AGREEMENT = 0.02
 
 INCLUDES = ["-I" + os.path.join(ROOT, "runtime"), "-I" + os.path.join(ROOT, "generated"), "-I" + HERE,
             "-I/usr/include/eigen3"]
@@ -97,20 +104,22 @@ def sizes(size_tool, elf):
 
 def parse_result(output, what):
     m = re.search(r"result samples=(\d+) rel=0x([0-9a-f]{16}) pointwise=0x([0-9a-f]{16}) abs=0x([0-9a-f]{16}) "
-                  r"peak=0x([0-9a-f]{16}) worst=(\d+) status_mismatch=(\d+) stack=(\d+) update_stack=(\d+)", output)
+                  r"peak=0x([0-9a-f]{16}) worst=(\d+) status_mismatch=(\d+) stack=(\d+) update_stack=(\d+) "
+                  r"ticks=(\d+) ticks_max=(\d+)", output)
     if not m:
         raise Failure("{}: no result line in:\n{}".format(what, output))
     as_double = lambda h: struct.unpack("<d", bytes.fromhex(h)[::-1])[0]
     return {"samples": int(m.group(1)), "rel": as_double(m.group(2)), "pointwise": as_double(m.group(3)),
             "abs": as_double(m.group(4)), "peak": as_double(m.group(5)), "worst": int(m.group(6)),
-            "status_mismatch": int(m.group(7)), "stack": int(m.group(8)), "update_stack": int(m.group(9))}
+            "status_mismatch": int(m.group(7)), "stack": int(m.group(8)), "update_stack": int(m.group(9)),
+            "ticks": int(m.group(10)), "ticks_max": int(m.group(11))}
 
 
 def count_instructions(qemu, program, what):
     """Instructions executed between pcdgen_count_begin's return and pcdgen_count_end's call, per
     update, from QEMU's log of every executed translation block with one instruction per block
     (-singlestep -d nochain,exec): each line names the function of its guest pc. The log goes
-    through a pipe, never to disk."""
+    through a pipe, never to disk. Returns the counts and the run's result line."""
     read_end, write_end = os.pipe()
     argv = qemu + ["-singlestep", "-d", "nochain,exec", "-D", "/dev/fd/{}".format(write_end)] + program
     proc = subprocess.Popen(argv, pass_fds=(write_end,),
@@ -134,7 +143,7 @@ def count_instructions(qemu, program, what):
     if proc.returncode != 0 or not counts:
         raise Failure("{}: the counting run failed ({}):\n{}{}".format(what, proc.returncode, out.decode(),
                                                                         err.decode()))
-    return counts
+    return counts, parse_result(out.decode() + err.decode(), what + " (counting run)")
 
 
 TRACE_HEADER = struct.Struct("<6I2d")  # trace_format.hpp's TraceHeader
@@ -155,16 +164,19 @@ def corrupt_trace(trace, copy, sample):
         f.write(data)
 
 
-def json_line(target, system, controller, flash, ram, result, counts):
+def json_line(target, system, controller, flash, ram, result, counts, run_counts):
     fields = [("target", target), ("system", system), ("controller", controller), ("flash_bytes", flash),
               ("ram_bytes", ram), ("stack_bytes", result["stack"]), ("update_stack_bytes", result["update_stack"]),
               ("instructions_per_update", round(sum(counts) / len(counts))),
               ("instructions_per_update_max", max(counts)), ("counted_updates", len(counts)),
+              ("instructions_per_update_run", run_counts[0]), ("instructions_per_update_run_max", run_counts[1]),
               ("samples", result["samples"]), ("max_rel_diff", result["rel"]),
               ("max_pointwise_rel_diff", result["pointwise"]), ("max_abs_diff", result["abs"]),
               ("status_mismatches", result["status_mismatch"])]
 
     def value(v):
+        if v is None:
+            return "null"
         if isinstance(v, str):
             return '"{}"'.format(v)
         if isinstance(v, float):
@@ -172,6 +184,18 @@ def json_line(target, system, controller, flash, ram, result, counts):
         return str(v)
 
     return "{" + ", ".join('"{}": {}'.format(k, value(v)) for k, v in fields) + "}"
+
+
+def run_counts_m7(result, counts, counting, what):
+    """The whole run's mean and largest instructions per update from the SysTick ticks under
+    -icount, after checking the conversion against the exact count of the first updates."""
+    exact = sum(counts)
+    from_ticks = counting["ticks"] / TICKS_PER_INSTRUCTION
+    if abs(from_ticks - exact) > TICK_AGREEMENT * exact:
+        raise Failure("{}: SysTick under -icount gives {:.0f} instructions for the first {} updates, the "
+                      "execution log {}".format(what, from_ticks, len(counts), exact))
+    return (round(result["ticks"] / TICKS_PER_INSTRUCTION / result["samples"]),
+            round(result["ticks_max"] / TICKS_PER_INSTRUCTION))
 
 
 def check(result, what):
@@ -218,14 +242,15 @@ def main():
             def m7(limit=None):
                 semihosting = "enable=on,target=native,arg=replay,arg=" + trace + (",arg={}".format(limit) if limit else "")
                 return ["qemu-system-arm", "-M", "mps2-an500", "-nographic", "-semihosting-config", semihosting,
-                        "-kernel", m7_elf]
+                        "-kernel", m7_elf, "-icount", "shift={}".format(ICOUNT_SHIFT)]
 
             what = "cortex-m7 {} {}".format(name, controller)
             result = parse_result(run(m7(), timeout=600), what)
             check(result, what)
             if result["stack"] >= M7_STACK_SIZE:
                 raise Failure("{}: the stack reached the bottom of its {} bytes".format(what, M7_STACK_SIZE))
-            counts = count_instructions(m7(limit=COUNTED_UPDATES), [], what)
+            counts, counting = count_instructions(m7(limit=COUNTED_UPDATES), [], what)
+            run_counts = run_counts_m7(result, counts, counting, what)
             if name == SYSTEMS[0][0] and controller == CONTROLLERS[-1]:
                 corrupted, sample = os.path.join(out, "corrupted.trace"), 1234
                 corrupt_trace(trace, corrupted, sample)
@@ -237,7 +262,7 @@ def main():
                                   .format(what, sample, bad["rel"], bad["worst"]))
                 print("embedded: cortex-m7: a host command moved by 1e-9 of the peak is caught ({:.2e} at sample {})"
                       .format(bad["rel"], bad["worst"]), flush=True)
-            lines.append(json_line("cortex-m7", name, controller, m7_flash, m7_ram, result, counts))
+            lines.append(json_line("cortex-m7", name, controller, m7_flash, m7_ram, result, counts, run_counts))
             print(lines[-1], flush=True)
 
             what = "aarch64-linux {} {}".format(name, controller)
@@ -245,8 +270,9 @@ def main():
             check(result, what)
             # Linux's start-up frames above main are the C library's: its stack is counted from main.
             result["stack"] = result["update_stack"]
-            counts = count_instructions(["qemu-aarch64"], [a64, trace, str(COUNTED_UPDATES)], what)
-            lines.append(json_line("aarch64-linux", name, controller, a64_flash, a64_ram, result, counts))
+            counts, _ = count_instructions(["qemu-aarch64"], [a64, trace, str(COUNTED_UPDATES)], what)
+            # qemu-user has no -icount: the whole run is not counted there.
+            lines.append(json_line("aarch64-linux", name, controller, a64_flash, a64_ram, result, counts, (None, None)))
             print(lines[-1], flush=True)
     with open(os.path.join(out, "results.jsonl"), "w") as f:
         f.write("\n".join(lines) + "\n")
