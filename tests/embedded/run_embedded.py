@@ -102,6 +102,15 @@ def sizes(size_tool, elf):
     return text + data, data + bss
 
 
+def object_bytes(nm_tool, elf, name):
+    """The size of the static object `name` (the harness's ControlLoop) from the symbol table."""
+    for line in run([nm_tool, "-S", "-C", elf]).splitlines():
+        parts = line.split(None, 3)
+        if len(parts) == 4 and parts[3] == name:
+            return int(parts[1], 16)
+    raise Failure("{}: no symbol {}".format(elf, name))
+
+
 def parse_result(output, what):
     m = re.search(r"result samples=(\d+) rel=0x([0-9a-f]{16}) pointwise=0x([0-9a-f]{16}) abs=0x([0-9a-f]{16}) "
                   r"peak=0x([0-9a-f]{16}) worst=(\d+) status_mismatch=(\d+) stack=(\d+) update_stack=(\d+) "
@@ -164,9 +173,10 @@ def corrupt_trace(trace, copy, sample):
         f.write(data)
 
 
-def json_line(target, system, controller, flash, ram, result, counts, run_counts):
+def json_line(target, system, controller, flash, ram, loop_bytes, result, counts, run_counts):
     fields = [("target", target), ("system", system), ("controller", controller), ("flash_bytes", flash),
-              ("ram_bytes", ram), ("stack_bytes", result["stack"]), ("update_stack_bytes", result["update_stack"]),
+              ("ram_bytes", ram), ("control_loop_bytes", loop_bytes), ("stack_bytes", result["stack"]),
+              ("update_stack_bytes", result["update_stack"]),
               ("instructions_per_update", round(sum(counts) / len(counts))),
               ("instructions_per_update_max", max(counts)), ("counted_updates", len(counts)),
               ("instructions_per_update_run", run_counts[0]), ("instructions_per_update_run_max", run_counts[1]),
@@ -230,17 +240,20 @@ def main():
         run(M7_CXX + INCLUDES + defines + ["-c", os.path.join(HERE, "replay.cpp"), "-o", m7_obj])
         run(M7_LINK + support + [m7_obj] + M7_LIBS + ["-o", m7_elf])
         m7_flash, m7_ram = sizes("arm-none-eabi-size", m7_elf)
+        m7_loop = object_bytes("arm-none-eabi-nm", m7_elf, "(anonymous namespace)::loop")
 
         a64 = os.path.join(out, "replay_{}_aarch64".format(name))
         run(A64_CXX + INCLUDES + defines + [os.path.join(HERE, "replay.cpp"), os.path.join(HERE, "platform_linux.cpp"),
                                             "-o", a64])
         a64_flash, a64_ram = sizes("aarch64-linux-gnu-size", a64)
+        a64_loop = object_bytes("aarch64-linux-gnu-nm", a64, "(anonymous namespace)::loop")
 
         for controller in CONTROLLERS:
             trace = traces[controller]
 
             def m7(limit=None):
-                semihosting = "enable=on,target=native,arg=replay,arg=" + trace + (",arg={}".format(limit) if limit else "")
+                semihosting = "enable=on,target=native,arg=replay,arg=" + trace
+                semihosting += ",arg={}".format(limit) if limit else ""
                 return ["qemu-system-arm", "-M", "mps2-an500", "-nographic", "-semihosting-config", semihosting,
                         "-kernel", m7_elf, "-icount", "shift={}".format(ICOUNT_SHIFT)]
 
@@ -262,7 +275,8 @@ def main():
                                   .format(what, sample, bad["rel"], bad["worst"]))
                 print("embedded: cortex-m7: a host command moved by 1e-9 of the peak is caught ({:.2e} at sample {})"
                       .format(bad["rel"], bad["worst"]), flush=True)
-            lines.append(json_line("cortex-m7", name, controller, m7_flash, m7_ram, result, counts, run_counts))
+            lines.append(json_line("cortex-m7", name, controller, m7_flash, m7_ram, m7_loop, result, counts,
+                                   run_counts))
             print(lines[-1], flush=True)
 
             what = "aarch64-linux {} {}".format(name, controller)
@@ -272,7 +286,8 @@ def main():
             result["stack"] = result["update_stack"]
             counts, _ = count_instructions(["qemu-aarch64"], [a64, trace, str(COUNTED_UPDATES)], what)
             # qemu-user has no -icount: the whole run is not counted there.
-            lines.append(json_line("aarch64-linux", name, controller, a64_flash, a64_ram, result, counts, (None, None)))
+            lines.append(json_line("aarch64-linux", name, controller, a64_flash, a64_ram, a64_loop, result, counts,
+                                   (None, None)))
             print(lines[-1], flush=True)
     with open(os.path.join(out, "results.jsonl"), "w") as f:
         f.write("\n".join(lines) + "\n")
