@@ -118,7 +118,6 @@ class ControlLoop {
     last_t_ = t;
     updated_ = false;
     limited_ = {};
-    residual_ = 0;
     active_ = true;
     return control_ok;
   }
@@ -127,6 +126,7 @@ class ControlLoop {
   unsigned update(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot, Vec<Model::ni>& u) noexcept {
     limited_ = {};
     unsigned status = admit(t, q, qdot);
+    step_status_ = status & control_non_finite_input ? status_non_finite : status_ok;
     if (status & control_refused) return u.setZero(), status;
     last_t_ = t;
     updated_ = true;
@@ -134,11 +134,10 @@ class ControlLoop {
     // v = [νs; ṙ] in the least-squares sense of q̇ = S(q) v, and how far q̇ is from D(q).
     x_.q = q;
     x_.v = shape_velocity<Model>(P, q, qdot, kinematics_);
-    Model::constraint(P, q, A_s_);
-    double scale = 1;
-    residual_ = pcdgen::constraint_residual<Model>(A_s_, qdot, scale) / scale;
-    if (residual_ > config_.residual_limit) status |= control_residual;
-    const unsigned step = control_step<Model>(P, G_, config_.controller, t - t0_, x_, w_, cs_, row_);
+    qdot_ = qdot;
+    // The residual is evaluated here only to be judged against a limit, else when asked for.
+    if (config_.residual_limit < unlimited && constraint_residual() > config_.residual_limit) status |= control_residual;
+    const unsigned step = step_status_ = control_step<Model>(P, G_, config_.controller, t - t0_, x_, w_, cs_, row_);
     // The laws need no inverse of Hs or Hr, but at a singular inertia the robot's motion is not
     // the one they were derived for (near a degenerate configuration of M): no command.
     if ((step & (status_singular_inertia | status_singular_allocation)) || !inertia_regular())
@@ -186,14 +185,30 @@ class ControlLoop {
   bool stopped() const noexcept { return pbvc_supervised(config_.controller) ? cs_.pbvc.stopped : cs_.pbsc.stopped; }
   // When the stop rule fired, in the controller's clock (seconds since activate); −1 before.
   double t_stop() const noexcept { return pbvc_supervised(config_.controller) ? cs_.pbvc.t_stop : cs_.pbsc.t_stop; }
-  // The last measurement's ‖As ṡ‖ / max(1, ‖As‖‖ṡ‖): ~1e-16 for a velocity in D(q).
-  double constraint_residual() const noexcept { return residual_; }
+  // The last measurement's ‖As ṡ‖ / max(1, ‖As‖‖ṡ‖): ~1e-16 for a velocity in D(q); 0 before the
+  // first update.
+  double constraint_residual() const noexcept {
+    if (!updated_) return 0;
+    typename Model::ConstraintMatrix A_s;
+    Model::constraint(config_.parameters, x_.q, A_s);
+    double scale = 1;
+    const double residual = pcdgen::constraint_residual<Model>(A_s, qdot_, scale);
+    return residual / scale;
+  }
   bool limited(int input) const noexcept { return limited_[input]; }
   // The last update's v = [νs; ṙ], us and ur of eqs. (19) and (24)/(25), and the unclipped u.
   const Vec<Model::nv>& velocity() const noexcept { return x_.v; }
   const ControlOutput<Model>& output() const noexcept { return row_.c; }
   // The PBSC's switches so far (times, ϕs, σ and Theorem 3's conditions at each).
   const EventLog& switches() const noexcept { return cs_.pbsc.switches; }
+  // What the simulator logs and summarises of the last update: the sample (measures, σ, us, ur,
+  // u, θ̂, the sliding term), the supervisors' and the adaptation's state, the terms evaluated at
+  // the measured state (B, τ0 among them), and control_step's own status bits (status_ok,
+  // status_singular_allocation, …; status_non_finite for a refused non-finite measurement).
+  const SampleRow<Model>& sample() const noexcept { return row_; }
+  const ControllerState<Model>& state() const noexcept { return cs_; }
+  const Workspace<Model>& workspace() const noexcept { return w_; }
+  unsigned step_status() const noexcept { return step_status_; }
 
  private:
   unsigned measurement_problem(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot) const noexcept {
@@ -228,10 +243,11 @@ class ControlLoop {
   SampleRow<Model> row_{};
   State<Model> x_;
   typename Model::Kinematics kinematics_;
-  typename Model::ConstraintMatrix A_s_;
+  Vec<Model::n> qdot_;
   VelocityEstimator<Model> estimator_;
   std::array<bool, Model::ni> limited_{};
-  double t0_ = 0, last_t_ = 0, residual_ = 0;
+  double t0_ = 0, last_t_ = 0;
+  unsigned step_status_ = status_ok;
   bool active_ = false, updated_ = false;
 };
 

@@ -14,6 +14,7 @@
 
 #include "pcdgen/actuators.hpp"
 #include "pcdgen/control_step.hpp"
+#include "pcdgen/controller.hpp"
 #include "pcdgen/csv_logger.hpp"
 #include "pcdgen/integrator.hpp"
 #include "pcdgen/realism.hpp"
@@ -97,10 +98,9 @@ void record_fault(SimulationSummary& summary, unsigned fault, double t, const St
 // fixed-size vectors and the supervisor's scratch take megabytes, too much to keep on the stack.
 template <class Model>
 struct SimulationBuffers {
-  Workspace<Model> w, plant_w;
-  ControllerState<Model> cs;
+  ControlLoop<Model> loop;      // the controller, as a robot runs it (controller.hpp)
+  Workspace<Model> w, scratch;  // the plant's terms at the sample's state; the actuators' speeds
   DistanceScratch<Model> distance;
-  typename Model::Kinematics sensed;
   typename Model::ConstraintMatrix A_s;
 };
 
@@ -116,8 +116,8 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     throw std::invalid_argument("simulate: " + problem);
   SimulationSummary summary;
   const auto buffers = std::make_unique<SimulationBuffers<Model>>();
-  Workspace<Model>&w = buffers->w, &plant_w = buffers->plant_w;
-  ControllerState<Model>& cs = buffers->cs;
+  Workspace<Model>& w = buffers->w;
+  ControlLoop<Model>& loop = buffers->loop;
   const RealismSettings& real = settings.realism;
   // The plant may differ from the nominal model the controller uses: realism's spread of every
   // parameter, and a robustness study's error of the uncertain ones.
@@ -127,14 +127,26 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   const bool plant_differs = real.enabled || inertia_error > 0;
   const RealismSettings plant_effects = real.enabled ? real : RealismSettings{};  // friction with realism only
   Sensor<Model> sensor(real);
-  cs.pbsc.settings = settings.pbsc;
-  cs.robustness = settings.robustness;
-  Model::targets(P, G, cs.target_pbvc, cs.target_pbsc);
-  cs.pbsc.start(P, G, x.q);
   const double period = settings.control_period > 0 ? settings.control_period : settings.dt;
   const int substeps = std::max(1, static_cast<int>(std::lround(period / settings.dt)));
   const double h = period / substeps;
-  cs.period = period;
+  // The controller sees the plant's q and q̇ (measured, with realism) and nothing else. The
+  // actuator bank below models the actuators, so the controller's own limit is off.
+  typename ControlLoop<Model>::Config controller;
+  controller.controller = settings.controller;
+  controller.parameters = P;
+  controller.custom_gains = true;
+  controller.gains = G;
+  controller.thresholds = settings.pbsc;
+  controller.robustness = settings.robustness;
+  controller.period = period;
+  controller.max_gap = unlimited;
+  controller.limit_commands = false;
+  loop.configure(controller);
+  // The plant's terms at x (q̇ = S v in w.dq, B, τ0): what its sensors read, what its actuators
+  // act through, and the first stage of its RK4 step.
+  evaluate_terms<Model>(plant, x.q, x.v, w);
+  loop.activate(0.0, x.q, w.dq);
   const long samples = static_cast<long>(std::floor(settings.t_final / period + 1e-9));
   log.header();
   SampleRow<Model> row;
@@ -148,33 +160,28 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   for (long k = 0; k <= samples; ++k) {
     const double t = k * period;
     unsigned status = status_ok;
+    Vec<Model::ni> u_cmd;
+    if (k > 0) evaluate_terms<Model>(plant, x.q, x.v, w);
     if (real.enabled) {
       // The controller sees measured poses and differentiated velocities; the log shows the truth.
-      State<Model> seen;
-      seen.q = sensor.measure(x.q);
-      seen.v = shape_velocity<Model>(P, seen.q, sensor.differentiate(seen.q, period), buffers->sensed);
-      status |= control_step<Model>(P, G, settings.controller, t, seen, w, cs, row);
-      evaluate_terms<Model>(plant, x.q, x.v, plant_w);
-      row.q = x.q;
-      row.v = x.v;
-      row.dq = plant_w.dq;
-      row.m = measure<Model>(plant, G, x.q, x.v, plant_w);
+      const Vec<Model::n> seen = sensor.measure(x.q);
+      loop.update(t, seen, sensor.differentiate(seen, period), u_cmd);
     } else {
-      status |= control_step<Model>(P, G, settings.controller, t, x, w, cs, row);
-      if (plant_differs) {  // exact state feedback; the log's measures are the plant's
-        evaluate_terms<Model>(plant, x.q, x.v, plant_w);
-        row.dq = plant_w.dq;
-        row.m = measure<Model>(plant, G, x.q, x.v, plant_w);
-      }
+      loop.update(t, x.q, w.dq, u_cmd);
     }
+    status |= loop.step_status();
+    row = loop.sample();
+    row.q = x.q;  // the log shows the plant's state
+    row.v = x.v;
+    row.dq = w.dq;
+    if (plant_differs) row.m = measure<Model>(plant, G, x.q, x.v, w);  // the log's measures are the plant's
     // Commanded → delay → lag → torque range at the plant's joint velocities → applied.
-    Workspace<Model>& pw = plant_differs ? plant_w : w;  // holds B and τ0 of the plant at x
-    row.u_cmd = row.c.u;
-    pattern_transpose_times(pw.B, row.dq, row.omega);
+    row.u_cmd = u_cmd;
+    pattern_transpose_times(w.B, row.dq, row.omega);  // w: B and τ0 of the plant at x
     actuators.command(row.u_cmd);
     actuators.apply(row.omega, row.c.u, limited);
-    pattern_times(pw.B, row.c.u, row.tau);
-    row.tau += pw.tau0;
+    pattern_times(w.B, row.c.u, row.tau);
+    row.tau += w.tau0;
     // Faults at the sample: the state itself, the logged values, the constraint.
     Model::constraint(plant, x.q, buffers->A_s);
     double drift_scale = 1;
@@ -218,10 +225,10 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
         // A lag or a speed-dependent limit changes the applied input within the sample: it is
         // re-applied at each integration step and held over it.
         if (j > 0 && reapply) {
-          if (need_omega) joint_velocities<Model>(plant, x.q, x.v, pw, omega);
+          if (need_omega) joint_velocities<Model>(plant, x.q, x.v, buffers->scratch, omega);
           actuators.apply(omega, u, limited);
         }
-        step_status |= plant_differs ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, plant_w)
+        step_status |= plant_differs ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, buffers->scratch)
                                      : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
         actuators.advance(h);
         step_size = state_size<Model>(x);
@@ -254,14 +261,13 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   if (settings.progress) std::fputc('\n', stderr);
   summary.t_end = row.t;
   if (!row_is_finite(row) || summary.fault != status_ok) {  // the final measures are those of x
-    Workspace<Model>& fw = plant_differs ? plant_w : w;
-    const typename Model::Params& fp = plant_differs ? plant : P;
-    evaluate_terms<Model>(fp, x.q, x.v, fw);
-    row.m = measure<Model>(fp, G, x.q, x.v, fw);
+    evaluate_terms<Model>(plant, x.q, x.v, w);
+    row.m = measure<Model>(plant, G, x.q, x.v, w);
   }
   summary.phi_s_final = row.m.phi_s;
   summary.kappa_s_final = row.m.kappa_s;
   summary.error_s_final = potential_error<Model>(P, G, x.q, buffers->distance);
+  const ControllerState<Model>& cs = loop.state();
   const Vec<Model::n>& target = pbvc_supervised(settings.controller) ? cs.target_pbvc : cs.target_pbsc;
   double er2 = 0;
   for (int i = 0; i < Model::nr; ++i) {

@@ -1,7 +1,7 @@
 // The deployable controller (runtime/pcdgen/controller.hpp) as a robot integrator uses it: a loop
 // written here from the API and an RK4 over the generated dynamics, fed the measured q and q̇ only,
-// reproduces the simulator's run sample for sample to the CSV's printed digits; and every status
-// of a bad measurement comes with the documented safe command.
+// reproduces the simulator's run sample for sample, bit for bit (the simulator is one user of the
+// API); and every status of a bad measurement comes with the documented safe command.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,15 +37,9 @@ Sample sample(const pcdgen::Vec<Model::n>& q, const pcdgen::Vec<Model::ni>& u, i
   return s;
 }
 
-// Equal to the CSV's printed digits (%.10g): within one unit of the tenth significant digit. The
-// loop recovers v from q̇ by least squares, the simulator has it exactly, so the last bits differ.
-bool same_printed(const Sample& a, const Sample& b) {
-  if (a.sigma != b.sigma) return false;
-  for (std::size_t i = 0; i < a.values.size(); ++i)
-    if (!(std::abs(a.values[i] - b.values[i]) <= 1e-9 * std::max(std::abs(a.values[i]), std::abs(b.values[i])) + 1e-13))
-      return false;
-  return true;
-}
+// Bit for bit: the simulator runs the plant and this API as the loop below does (q̇ = S(q) v of the
+// plant, v recovered by the controller), so nothing may differ, not even in the last bits.
+bool same(const Sample& a, const Sample& b) { return a.sigma == b.sigma && a.values == b.values; }
 
 std::string text(const Sample& s) {
   std::string out;
@@ -104,13 +98,14 @@ std::vector<Sample> user_loop(Controller controller, double t_final, std::size_t
   const long samples = std::lround(t_final / h);
   refused = 0;
   for (long k = 0; k <= samples; ++k) {
-    Model::kinematics(P, plant.q, *kinematics);
-    pcdgen::pattern_times(kinematics->S, plant.v, qdot);
+    // The plant's terms at its state: its velocity q̇ = S v (what the sensors read), reused by the
+    // first stage of its RK4 step.
+    pcdgen::evaluate_terms<Model>(P, plant.q, plant.v, *w);
     pcdgen::Vec<Model::ni> u;
-    const unsigned status = loop->update(k * h, plant.q, qdot, u);
+    const unsigned status = loop->update(k * h, plant.q, w->dq, u);
     refused += (status & pcdgen::control_refused) != 0;
     rows.push_back(sample<Model>(plant.q, u, loop->sigma()));
-    if (k < samples) pcdgen::rk4_step<Model>(P, plant, u, h, *w);
+    if (k < samples) pcdgen::rk4_step<Model>(P, plant, u, h, *w, /*evaluated=*/true);
   }
   return rows;
 }
@@ -124,7 +119,7 @@ void expect_same_run(Controller controller, double t_final) {
   ASSERT_EQ(mine.size(), reference.size());
   std::size_t first = mine.size();
   for (std::size_t k = 0; k < mine.size() && first == mine.size(); ++k)
-    if (!same_printed(mine[k], reference[k])) first = k;
+    if (!same(mine[k], reference[k])) first = k;
   const std::size_t shown = std::min(first, mine.size() - 1);
   EXPECT_EQ(first, mine.size()) << "sample " << first << ":\n  loop      " << text(mine[shown]) << "\n  simulator "
                                 << text(reference[shown]);
