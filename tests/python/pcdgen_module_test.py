@@ -266,6 +266,11 @@ for action, what in [(lambda: pcdgen.compile(bad_spec, build_dir), "compile"),
               "%s: diagnostics %r, exit %s (expected %s line %d)" % (what, e.diagnostics, e.returncode, bad_spec, line))
 raises(pcdgen.CliError, "cannot open the spec file", lambda: pcdgen.analyse(os.path.join(work, "none.yaml")),
        "a missing spec")
+# No command line to run (PCDGEN naming nothing): the module's own error, not a bare OSError.
+saved = os.environ["PCDGEN"]
+os.environ["PCDGEN"] = os.path.join(work, "no-such-pcdgen")
+raises(pcdgen.PcdgenError, "cannot run the pcdgen command line", lambda: pcdgen.analyse(COIN), "no binary")
+os.environ["PCDGEN"] = saved
 
 # The hostile names: system std, parameters Model, Params, ..., inputs stdin, stderr.
 hostile_thread.join()

@@ -60,8 +60,12 @@ def _number(name, value, whole=False):
 
 def run(arguments, env=None):
     """Runs pcdgen with `arguments` (a list of strings); returns its standard output, raises CliError."""
-    argv = [_locations.cli_binary()] + list(arguments)
-    r = subprocess.run(argv, stdin=subprocess.DEVNULL, capture_output=True, env=env)
+    try:
+        argv = [_locations.cli_binary()] + list(arguments)
+        r = subprocess.run(argv, stdin=subprocess.DEVNULL, capture_output=True, env=env)
+    except OSError as e:  # no binary, or one that cannot be run: the module's own error, not OSError
+        raise PcdgenError("cannot run the pcdgen command line: %s (set PCDGEN to build/pcdgen)"
+                          % (e.strerror or e)) from None
     stdout = r.stdout.decode("utf-8", "replace")
     if r.returncode != 0:
         raise CliError(argv, r.returncode, r.stderr.decode("utf-8", "replace"))
