@@ -96,6 +96,7 @@ pcdgen_stage(analysis
   analysis/front_half.cpp
   analysis/gramian.cpp
   analysis/null_space_basis.cpp
+  analysis/null_space_estimate.cpp
   analysis/numeric.cpp
   analysis/rank_certificate.cpp
   analysis/singular_script.cpp

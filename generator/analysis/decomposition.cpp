@@ -4,14 +4,17 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <new>
 #include <optional>
 
+#include "analysis/null_space_estimate.hpp"
 #include "analysis/numeric.hpp"
 #include "analysis/witness.hpp"
 #include "spec/diagnostic.hpp"
+#include "spec/limits.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
 #include "symbolic/text.hpp"
@@ -105,6 +108,7 @@ class BlockDecomposer {
     matrix A(static_cast<unsigned>(block_.rows.size()), ns);
     for (unsigned i = 0; i < block_.rows.size(); ++i)
       for (unsigned j = 0; j < ns; ++j) A(i, j) = model_.constraint_s(block_.rows[i], block_.s[j]);
+    if (refuse_too_large(errors)) return b;
     const RowReduction rr = row_reduce(A);
     for (unsigned dependent : rr.dependent_rows) {
       const unsigned row = block_.rows[dependent];
@@ -166,6 +170,30 @@ class BlockDecomposer {
     std::string out;
     for (unsigned i = 0; i < q_.size(); ++i) out += (out.empty() ? "" : ", ") + to_text(q_[i]);
     return out;
+  }
+
+  // Before the row reduction: a basis whose expansions would run for minutes (or exhaust memory)
+  // is refused at the block's first constraint row, with the estimate and the limit.
+  bool refuse_too_large(std::vector<SpecError>& errors) const {
+    const NullSpaceEstimate e = estimate_null_space(model_, block_);
+    const double limit = static_cast<double>(spec_limits().expanded_terms);
+    if (!(e.largest() > limit)) return false;
+    std::string rows;
+    for (unsigned row : block_.rows) rows += (rows.empty() ? "" : ", ") + std::to_string(row + 1);
+    errors.emplace_back(
+        model_.constraint_where[block_.rows.front()],
+        fmt::format("too large: the null space of constraint row{} {} ({} row{} on {} constrained coordinates, "
+                    "entries of degree up to {} in {} variables) would need polynomials of about {} terms once "
+                    "multiplied out ({}; estimated from the rows' degrees and terms, before computing them); "
+                    "simplify the constraint {}",
+                    block_.rows.size() > 1 ? "s" : "", rows, block_.rows.size(), block_.rows.size() > 1 ? "s" : "",
+                    block_.s.size(), e.degree, e.variables, terms_text(e.largest()), e.what(),
+                    limit_hint("expanded-terms")));
+    return true;
+  }
+
+  static std::string terms_text(double terms) {
+    return terms < 1e15 ? std::to_string(std::llround(terms)) : std::string("10^15 or more");
   }
 
   static matrix identity(unsigned n) {

@@ -233,12 +233,64 @@ const BadSpec kCases[] = {
 INSTANTIATE_TEST_SUITE_P(specs, bad_input, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<BadSpec>& info) { return std::string(info.param.name); });
 
+// Symbolic blow-ups inside every spec limit (issue 26, item 7): small constraint rows whose
+// null-space basis, and the sums of squared minors that choosing it expands, would be polynomials
+// of hundreds of thousands of terms. Each must be refused from an estimate at its first constraint
+// row (line 9, column 5), before anything is expanded. The time budget is there so that a pcdgen
+// that computes instead (the code before the estimate ran 600 s and took gigabytes on the first)
+// fails on the budget's message within 30 s rather than hanging the suite; a refusal takes
+// milliseconds, so the budget never decides a pass.
+class bad_input_too_large : public ::testing::TestWithParam<BadSpec> {};
+
+TEST_P(bad_input_too_large, RefusedFromTheEstimateAtTheConstraint) {
+  const BadSpec& c = GetParam();
+  const std::string spec = kSpecDir + c.name + ".yaml";
+  ASSERT_TRUE(fs::exists(spec)) << spec;
+  TempDir dir;
+  const RunResult r = analyze(spec, dir, "--time-budget 30");
+  expect_rejected(r, spec,
+                  spec + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ": error:", c.phrases);
+  EXPECT_EQ(r.err.find("time budget"), std::string::npos) << r.err;
+}
+
+// clang-format off
+const BadSpec kTooLarge[] = {
+    {"null_space_too_large", 9, 5, {"too large: the null space of constraint rows 1, 2, 3 (3 rows on 5 constrained coordinates, entries of degree up to 4 in 4 variables)",
+                                    "about 270725 terms once multiplied out", "the sum of squares of its maximal minors",
+                                    "simplify the constraint (limit expanded-terms = 2000; raise it with --limit expanded-terms=N)"}},
+    {"null_space_too_large_two_rows", 9, 5, {"the null space of constraint rows 1, 2 (2 rows on 5", "about 270725 terms"}},
+    {"null_space_too_large_degree2", 9, 5, {"entries of degree up to 2 in 4 variables", "about 20475 terms"}},
+    {"null_space_too_large_one_row", 9, 5, {"the null space of constraint row 1 (1 row on 5", "about 58905 terms"}},
+    {"null_space_too_large_rational", 9, 5, {"entries of degree up to 6 in 4 variables", "about 814385 terms"}},
+};
+// clang-format on
+
+INSTANTIATE_TEST_SUITE_P(specs, bad_input_too_large, ::testing::ValuesIn(kTooLarge),
+                         [](const ::testing::TestParamInfo<BadSpec>& info) { return std::string(info.param.name); });
+
+// The refusal is the limit's: raised past the estimate, the same spec is computed, which ends in
+// its 2 s budget (the decomposition alone took over 30 s before the estimate existed), or, on a
+// machine fast enough, in a report. Either way it is not refused.
+TEST(bad_input_too_large_limit, RaisingTheLimitLetsTheComputationStart) {
+  const std::string spec = kSpecDir + "null_space_too_large_degree2.yaml";
+  TempDir dir;
+  const RunResult r = analyze(spec, dir, "--limit expanded-terms=30000 --time-budget 2");
+  EXPECT_TRUE(r.exited) << r.err;
+  EXPECT_EQ(r.err.find("too large"), std::string::npos) << r.err;
+  if (r.exit_code != 0) {
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("time budget of 2 s exceeded"), std::string::npos) << r.err;
+    EXPECT_FALSE(r.json_exists || r.markdown_exists);
+  }
+}
+
 TEST(bad_input_corpus, EverySpecFileHasACase) {
   std::vector<std::string> missing;
   for (const auto& entry : fs::directory_iterator(kSpecDir)) {
     if (entry.path().extension() != ".yaml") continue;
     bool found = false;
     for (const auto& c : kCases) found |= entry.path().stem() == c.name;
+    for (const auto& c : kTooLarge) found |= entry.path().stem() == c.name;
     if (!found) missing.push_back(entry.path().filename().string());
   }
   EXPECT_TRUE(missing.empty()) << "spec files without a test case: " << ::testing::PrintToString(missing);
