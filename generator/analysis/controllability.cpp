@@ -22,8 +22,14 @@ matrix columns_to_matrix(const std::vector<std::vector<ex>>& cols, unsigned rows
   return m;
 }
 
-unsigned generic_rank(const std::vector<std::vector<ex>>& cols, unsigned rows) {
+// The rank at a point never exceeds the generic rank, so full rank at one rational point (exact
+// arithmetic, analysis/rank_certificate) is the generic rank, without the symbolic elimination:
+// that took minutes on the spans of dense degree-6 entries (issue 26). Otherwise, row reduction.
+unsigned generic_rank(const Model& model, const std::vector<std::vector<ex>>& cols, unsigned rows) {
   if (cols.empty()) return 0;
+  const unsigned full = std::min(rows, static_cast<unsigned>(cols.size()));
+  const RankCertificate at_point = certify_rank(model, cols, rows, full);
+  if (at_point.found && at_point.rank == full) return full;
   return static_cast<unsigned>(row_reduce(columns_to_matrix(cols, rows).transpose()).pivot_columns.size());
 }
 
@@ -66,7 +72,7 @@ PendingRank lemma3_block(const Model& model, const Decomposition& d, const Block
     order_vectors.push_back(v);
   }
   std::vector<std::vector<ex>> all = order_vectors;
-  rc.growth.push_back(generic_rank(all, ns));
+  rc.growth.push_back(generic_rank(model, all, ns));
   bool settled = queue_span(model, all, ns, rc.growth.back(), b, label, pending, batch);
   // Go on past saturation while the span may still drop rank somewhere: a higher order may restore
   // it (the hopping robot's order-1 span degenerates at l = 0, its order-2 span does not). Which
@@ -87,7 +93,7 @@ PendingRank lemma3_block(const Model& model, const Decomposition& d, const Block
     all.insert(all.end(), next.begin(), next.end());
     order_vectors = next;
     rc.vectors += static_cast<unsigned>(next.size());
-    rc.growth.push_back(generic_rank(all, ns));
+    rc.growth.push_back(generic_rank(model, all, ns));
     settled = queue_span(model, all, ns, rc.growth.back(), b, label, pending, batch);
     if (rc.growth.back() < ns && rc.growth.back() == rc.growth[rc.growth.size() - 2]) break;  // saturated below full
   }
@@ -145,7 +151,7 @@ PendingRank chow_block(const Model& model, const Decomposition& d, const Block& 
     return out;
   };
   std::vector<std::vector<ex>> all = fields, level = fields;
-  rc.growth.push_back(generic_rank(all, n));
+  rc.growth.push_back(generic_rank(model, all, n));
   bool settled = queue_span(model, all, n, rc.growth.back(), b, label, pending, batch);
   for (unsigned depth = 1; depth <= n + 1 && !settled; ++depth) {
     std::vector<std::vector<ex>> next;
@@ -158,7 +164,7 @@ PendingRank chow_block(const Model& model, const Decomposition& d, const Block& 
     rc.vectors += static_cast<unsigned>(next.size());
     all.insert(all.end(), next.begin(), next.end());
     level = next;
-    rc.growth.push_back(generic_rank(all, n));
+    rc.growth.push_back(generic_rank(model, all, n));
     settled = queue_span(model, all, n, rc.growth.back(), b, label, pending, batch);
     if (rc.growth.back() < n && rc.growth.back() == rc.growth[rc.growth.size() - 2]) break;
   }

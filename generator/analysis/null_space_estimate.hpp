@@ -6,15 +6,16 @@
 // vector of p×p minors of As (Cramer's rule), and choosing a basis valid everywhere expands the
 // k×k minors of Ds and the sum of their squares (analysis/null_space_basis.cpp). A 1.2 kB spec of
 // 3 rows on 5 coordinates with degree-4 entries in 4 shape coordinates gives a sum of squares of
-// degree 48: GiNaC expanded it for the whole 600 s budget and gigabytes of memory. Everything the
-// analysis computes later (Hs, Q, Lemma 3's and Chow's minors, Singular's ideals) is built from
-// the same entries and is larger still, so a block refused here would not have finished anyway.
+// degree 48: GiNaC expanded it for the whole 600 s budget (5 GB after 35 s). What the analysis
+// computes later (Hs, Q, Lemma 3's and Chow's minors, Singular's ideals) is built from the same
+// entries, so the basis's size is the first thing to check.
 //
-// Each size is the smaller of two upper bounds: the monomials of the degree reached in the
-// variables the rows use, C(v + D, v), and the terms of the Leibniz expansion, p!·t^p from entries
-// of t terms. Both are bounds on the expanded result (cancellation only makes it smaller), so a
-// block under the limit is never refused; one over it is refused with the estimate and the limit
-// (the `expanded-terms` limit, as for one expression of the spec).
+// Each size is the smaller of two bounds on the expanded polynomial: the monomials of the degree
+// reached in the variables the rows use, C(v + D, v), and the terms of its Leibniz expansion (for
+// a p×p minor, the permanent of the entries' term counts). Cancellation only makes the result
+// smaller; sparse rows (the paper's systems) stay far below either bound's worst case. A block
+// whose largest size is beyond the `expanded-terms` limit (the limit of one expression of the
+// spec) is refused with the estimate and the limit.
 #include <string>
 
 #include "analysis/blocks.hpp"

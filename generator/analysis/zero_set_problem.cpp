@@ -11,19 +11,56 @@ namespace {
 
 using GiNaC::ex;
 
+// Two rational points of the ring: plain variables at distinct rationals, each angle's (S, C) on
+// a rational point of the unit circle, so that S² + C² = 1 holds exactly.
+std::vector<GiNaC::exmap> circle_points(const Prepared& p) {
+  std::vector<GiNaC::exmap> points(2);
+  for (unsigned k = 0; k < 2; ++k)
+    for (std::size_t i = 0; i < p.variables.size(); ++i) {
+      const RingVariable& v = p.variables[i];
+      const GiNaC::numeric u = GiNaC::numeric(static_cast<int>(3 + 2 * i + 5 * k), static_cast<int>(7 + 3 * k + i));
+      if (v.kind == RingVariable::Kind::plain)
+        points[k][v.symbol] = u;
+      else if (v.kind == RingVariable::Kind::sine)
+        points[k][v.symbol] = 2 * GiNaC::numeric(static_cast<int>(1 + v.angle + k), 5) /
+                              (1 + GiNaC::pow(GiNaC::numeric(static_cast<int>(1 + v.angle + k), 5), 2));
+      else
+        points[k][v.symbol] = (1 - GiNaC::pow(GiNaC::numeric(static_cast<int>(1 + v.angle + k), 5), 2)) /
+                              (1 + GiNaC::pow(GiNaC::numeric(static_cast<int>(1 + v.angle + k), 5), 2));
+    }
+  return points;
+}
+
+// The minor's exact value at a rational point (an exact rational: the columns are polynomials
+// over ℚ in the ring's variables).
+GiNaC::ex value_at(const GiNaC::matrix& m, const GiNaC::exmap& point) {
+  GiNaC::matrix v(m.rows(), m.cols());
+  for (unsigned i = 0; i < m.rows(); ++i)
+    for (unsigned j = 0; j < m.cols(); ++j) v(i, j) = m(i, j).subs(point, GiNaC::subs_options::no_pattern);
+  return v.determinant();
+}
+
 // A few maximal minors, each reduced with the trigonometric identities: one that is a nonzero
-// number (the coin's ρ² = ρ²(sin²θ + cos²θ)) settles the question without a Gröbner basis.
+// number (the coin's ρ² = ρ²(sin²θ + cos²θ)) settles the question without a Gröbner basis. A
+// minor is expanded only when its values at two points of the ring (on the circles) are equal and
+// nonzero: a constant modulo S² + C² − 1 takes one value at every such point, so a minor whose
+// values differ is not one, and the 24 symbolic determinants of large spans (a 4×4 of degree-6
+// entries: minutes, issue 26) are not computed to find that out.
 bool some_minor_is_constant(const Prepared& p) {
   const unsigned n = static_cast<unsigned>(p.columns.size()), d = p.dimension;
   if (n < d || d == 0) return false;
+  const std::vector<GiNaC::exmap> points = circle_points(p);
   std::vector<unsigned> pick(d);
   for (unsigned i = 0; i < d; ++i) pick[i] = i;
   for (int tried = 0; tried < 24; ++tried) {
     GiNaC::matrix m(d, d);
     for (unsigned j = 0; j < d; ++j)
       for (unsigned i = 0; i < d; ++i) m(i, j) = p.columns[pick[j]][i];
-    const ex minor = simplify(p.ring->to_spec(m.determinant()));
-    if (GiNaC::is_a<GiNaC::numeric>(minor) && !minor.is_zero()) return true;
+    const ex first = value_at(m, points[0]);
+    if (!first.is_zero() && (first - value_at(m, points[1])).is_zero()) {
+      const ex minor = simplify(p.ring->to_spec(m.determinant()));
+      if (GiNaC::is_a<GiNaC::numeric>(minor) && !minor.is_zero()) return true;
+    }
     int k = static_cast<int>(d) - 1;
     while (k >= 0 && pick[k] == n - d + static_cast<unsigned>(k)) --k;
     if (k < 0) break;
