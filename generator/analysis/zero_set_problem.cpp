@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "spec/limits.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen::zero_set_detail {
@@ -68,6 +70,44 @@ bool some_minor_is_constant(const Prepared& p) {
     for (unsigned i = static_cast<unsigned>(k) + 1; i < d; ++i) pick[i] = pick[i - 1] + 1;
   }
   return false;
+}
+
+// Total degree of an expanded polynomial in the ring's variables.
+double total_degree(const ex& polynomial, const std::vector<RingVariable>& variables) {
+  double out = 0;
+  const ex e = polynomial.expand();
+  const std::size_t terms = GiNaC::is_a<GiNaC::add>(e) ? e.nops() : 1;
+  for (std::size_t t = 0; t < terms; ++t) {
+    const ex term = GiNaC::is_a<GiNaC::add>(e) ? e.op(t) : e;
+    double d = 0;
+    for (const auto& v : variables) d += term.degree(v.symbol);
+    out = std::max(out, d);
+  }
+  return out;
+}
+
+// The terms of the largest maximal minor once multiplied out, bounded as the null-space estimate
+// bounds its minors (analysis/null_space_estimate.hpp): the smaller of the monomials of the
+// largest degree a minor can reach, C(v + D, v), and the Leibniz bound d!·Π t over the d columns
+// of most terms. Singular would be given every maximal minor of that size: its Gröbner basis of
+// such an ideal runs into its wall-clock limit (120 s) without an answer (issue 26).
+double largest_minor_terms(const Prepared& p) {
+  std::vector<double> degrees, terms;
+  for (const auto& column : p.columns) {
+    double d = 0, t = 1;
+    for (const auto& e : column) {
+      d = std::max(d, total_degree(e, p.variables));
+      t = std::max(t, static_cast<double>(GiNaC::is_a<GiNaC::add>(e) ? e.nops() : 1));
+    }
+    degrees.push_back(d), terms.push_back(t);
+  }
+  std::sort(degrees.rbegin(), degrees.rend());
+  std::sort(terms.rbegin(), terms.rend());
+  double degree = 0, leibniz = std::lgamma(p.dimension + 1.0);
+  for (unsigned i = 0; i < p.dimension && i < degrees.size(); ++i) degree += degrees[i], leibniz += std::log(terms[i]);
+  const double v = static_cast<double>(p.variables.size());
+  const double monomials = std::lgamma(v + degree + 1) - std::lgamma(degree + 1) - std::lgamma(v + 1);
+  return std::exp(std::min({monomials, leibniz, 690.0}));
 }
 
 }  // namespace
@@ -142,6 +182,14 @@ void prepare(const Model& model, const RankDropProblem& problem, Prepared& p) {
   if (p.columns.size() < p.dimension) {
     p.result.status = ZeroSetStatus::not_applicable;
     p.result.reason = "fewer independent vectors than the dimension: no full rank to lose";
+    return;
+  }
+  if (const double terms = largest_minor_terms(p); terms > static_cast<double>(spec_limits().expanded_terms)) {
+    p.result.status = ZeroSetStatus::not_computed;
+    p.result.reason = fmt::format(
+        "too large: its maximal minors would have up to about {:.0f} terms once multiplied out (estimated from the "
+        "vectors' degrees and terms; limit expanded-terms = {}), so Singular is not run on them",
+        terms, spec_limits().expanded_terms);
     return;
   }
   const double minors = binomial(static_cast<unsigned>(p.columns.size()), p.dimension);
