@@ -73,6 +73,25 @@ TEST(ZeroSet, WithoutSingularTheSetsAreNotComputedAndSaySo) {
   EXPECT_NE(sets[0].reason.find("Singular could not be run"), std::string::npos) << sets[0].reason;
 }
 
+// Minors beyond the expanded-terms limit are not given to Singular (issue 26): (1 + a + b)^40 and
+// (1 + a - b)^40 on the diagonal make a 2×2 minor of degree 80 in a, b, at most C(82, 2) = 3321
+// monomials (and 2·861² by Leibniz), over the default limit of 2000. The set is not empty (the
+// minor (1 + a + b)^40 (1 + a - b)^40 - ab vanishes at a = -1, b = 0), so "computed" with no
+// components would be false: the answer must be "not computed", with the estimate.
+TEST(ZeroSet, MinorsEstimatedBeyondTheLimitAreNotComputedWithTheEstimate) {
+  const Model m = plane();
+  const GiNaC::ex a = m.r[0].symbol, b = m.r[1].symbol;
+  RankDropProblem p = origin_problem(m);
+  p.columns = {{GiNaC::pow(1 + a + b, 40), a}, {b, GiNaC::pow(1 + a - b, 40)}};
+  const auto sets = rank_drop_sets(m, {p});
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(sets[0].status, ZeroSetStatus::not_computed);
+  EXPECT_NE(sets[0].reason.find("too large: its maximal minors would have up to about 3321 terms"), std::string::npos)
+      << sets[0].reason;
+  EXPECT_NE(sets[0].reason.find("limit expanded-terms = 2000"), std::string::npos) << sets[0].reason;
+  EXPECT_TRUE(sets[0].components.empty());
+}
+
 TEST(ZeroSet, EntriesOutsideTheRingAreNotComputedWithTheReason) {
   const Model m = plane();
   RankDropProblem p = origin_problem(m);
