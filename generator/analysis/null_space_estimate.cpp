@@ -156,8 +156,7 @@ NullSpaceEstimate estimate_null_space(const Model& model, const Block& block) {
     const double d = p * largest_degree;
     out.basis_terms = std::min(monomials(rows.variables, d), leibniz(p, largest_terms));
     out.minor_terms = std::min(monomials(rows.variables, k * d), capped(std::pow(out.basis_terms, k)));
-    out.squares_terms =
-        std::min(monomials(rows.variables, 2 * k * d), capped(200 * out.minor_terms * out.minor_terms));
+    out.squares_terms = std::min(monomials(rows.variables, 2 * k * d), capped(200 * out.minor_terms * out.minor_terms));
     return out;
   }
   // Each entry of Ds (any pivot choice) is a p×p minor of the rows. A k×k minor of Ds on the rows

@@ -237,7 +237,7 @@ INSTANTIATE_TEST_SUITE_P(specs, bad_input, ::testing::ValuesIn(kCases),
 // null-space basis, and the sums of squared minors that choosing it expands, would be polynomials
 // of hundreds of thousands of terms. Each must be refused from an estimate at its first constraint
 // row (line 9, column 5), before anything is expanded. The time budget is there so that a pcdgen
-// that computes instead (the code before the estimate ran 600 s and took gigabytes on the first)
+// that computes instead (the code before the estimate was still computing after 45 s on each, at up to 2.9 GB)
 // fails on the budget's message within 30 s rather than hanging the suite; a refusal takes
 // milliseconds, so the budget never decides a pass.
 class bad_input_too_large : public ::testing::TestWithParam<BadSpec> {};
