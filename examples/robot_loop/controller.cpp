@@ -37,7 +37,7 @@ struct Settings {
   double rate = Model::default_control_rate > 0 ? Model::default_control_rate : 1.0 / Model::default_dt;
   double filter_hz = Model::realism.velocity_filter_hz;  // the spec's, for the pose-only update
   bool limit = true;  // clip u to the actuators' range at the measured speed (Config::limit_commands)
-  double start_timeout = 30, idle_timeout = 5;           // [s] of wall-clock silence
+  double start_timeout = 30, idle_timeout = 5;  // [s] of wall-clock silence
 };
 
 Settings parse(int argc, char** argv) {
@@ -80,8 +80,8 @@ void print_summary(const Settings& s, const Loop& loop, const Statistics& st) {
   const bool ran = st.updates > st.refused;  // phi_s and sigma are those of a computed update
   std::string dropped;
   for (int k = 1; k < drop_kinds; ++k)
-    dropped += std::string(k > 1 ? ", " : "") + "\"" + drop_name(static_cast<Drop>(k)) + "\": " +
-               std::to_string(st.dropped[k] + (static_cast<Drop>(k) == Drop::sender ? st.foreign : 0));
+    dropped += std::string(k > 1 ? ", " : "") + "\"" + drop_name(static_cast<Drop>(k)) +
+               "\": " + std::to_string(st.dropped[k] + (static_cast<Drop>(k) == Drop::sender ? st.foreign : 0));
   std::printf(
       "{\"system\": \"%s\", \"controller\": \"%s\", \"converged\": %s, \"t_stop\": %s, \"phi_s\": %s, "
       "\"stop_phi\": %s, \"sigma\": %d, \"updates\": %ld, \"refused_updates\": %ld, \"first_refusal\": \"%s\", "
@@ -89,12 +89,11 @@ void print_summary(const Settings& s, const Loop& loop, const Statistics& st) {
       "\"missed_deadlines\": %ld, \"max_update_latency_s\": %s, \"mean_update_latency_s\": %s, "
       "\"duplicates\": %ld, \"dropped\": {%s}, \"ended\": \"%s\"}\n",
       Model::name, controller_name(s.controller), loop.stopped() ? "true" : "false",
-      loop.stopped() ? json_number(loop.t_stop()).c_str() : "null",
-      ran ? json_number(loop.phi_s()).c_str() : "null", json_number(stop_phi).c_str(), ran ? loop.sigma() : 0,
-      st.updates, st.refused, pcdgen::control_status_text(st.first_refusal), st.limited, st.residual,
-      json_number(st.peak_u).c_str(), json_number(1.0 / s.rate).c_str(), st.missed_deadlines,
-      json_number(st.max_latency).c_str(), json_number(st.updates ? st.total_latency / st.updates : 0).c_str(),
-      st.duplicates, dropped.c_str(), st.ended);
+      loop.stopped() ? json_number(loop.t_stop()).c_str() : "null", ran ? json_number(loop.phi_s()).c_str() : "null",
+      json_number(stop_phi).c_str(), ran ? loop.sigma() : 0, st.updates, st.refused,
+      pcdgen::control_status_text(st.first_refusal), st.limited, st.residual, json_number(st.peak_u).c_str(),
+      json_number(1.0 / s.rate).c_str(), st.missed_deadlines, json_number(st.max_latency).c_str(),
+      json_number(st.updates ? st.total_latency / st.updates : 0).c_str(), st.duplicates, dropped.c_str(), st.ended);
   std::fflush(stdout);
 }
 

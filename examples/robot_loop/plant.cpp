@@ -71,8 +71,7 @@ Settings parse(int argc, char** argv) {
       const double seed = o.number(0, 4294967295.0);
       if (seed != std::floor(seed)) o.fail("--seed is a whole number");
       s.seed = static_cast<unsigned>(seed);
-    }
-    else if (o.is("--ideal"))
+    } else if (o.is("--ideal"))
       s.ideal = true;
     else if (o.is("--no-friction"))
       s.no_friction = true;
@@ -190,7 +189,7 @@ int main(int argc, char** argv) {
     }
     if (s.hostile && k % 100 == 7) {
       inject(socket, m, c);
-      if (k > 0) {  // a replay of the sample before: to be answered again, not updated again
+      if (k > 0) {                          // a replay of the sample before: to be answered again, not updated again
         StateMessage<Model::n> replay = m;  // well formed, with the previous number and time
         replay.seq = m.seq - 1;
         replay.t = (k - 1) * period;
@@ -201,11 +200,12 @@ int main(int argc, char** argv) {
     const std::size_t out_size = encode_state<Model::n>(m, out);
     // Wait for this sample's command: lock-step until it comes (sending the sample again now and
     // then, for the controller that started late), real time until the next tick.
-    const Clock::time_point tick = start + std::chrono::duration_cast<Clock::duration>(
-                                               std::chrono::duration<double>(k * period));
+    const Clock::time_point tick =
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(k * period));
     const Clock::time_point deadline =
-        s.realtime ? tick + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period))
-                   : Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.timeout));
+        s.realtime
+            ? tick + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period))
+            : Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.timeout));
     if (s.realtime) std::this_thread::sleep_until(tick);
     bool sent = socket.send(out, out_size), answered = false;
     Clock::time_point resend = Clock::now() + std::chrono::milliseconds(100);
@@ -303,9 +303,9 @@ int main(int argc, char** argv) {
       "\"phi_s\": %s, \"kappa_s\": %s, \"error_s\": %s, \"error_r\": %s, \"error\": %s, \"q\": [%s], "
       "\"commands\": %ld, \"resends\": %ld, \"late_commands\": %ld, \"limited_samples\": %ld, "
       "\"peak_u_applied\": %s, \"dropped\": {%s}, \"injected\": {%s}, \"injected_duplicates\": %ld}\n",
-      Model::name, ended, json_number(t_end).c_str(),
-      real.enabled ? "true" : "false", s.seed, s.realtime ? "realtime" : "lockstep", json_number(truth.phi_s).c_str(),
-      json_number(truth.kappa_s).c_str(), json_number(error_s).c_str(), json_number(std::sqrt(er2)).c_str(),
+      Model::name, ended, json_number(t_end).c_str(), real.enabled ? "true" : "false", s.seed,
+      s.realtime ? "realtime" : "lockstep", json_number(truth.phi_s).c_str(), json_number(truth.kappa_s).c_str(),
+      json_number(error_s).c_str(), json_number(std::sqrt(er2)).c_str(),
       json_number(std::sqrt(error_s * error_s + er2)).c_str(), q_final.c_str(), c.commands, c.resends, c.late,
       c.limited_samples, json_number(c.peak_u_applied).c_str(), dropped.c_str(), injected.c_str(),
       c.injected_duplicates);

@@ -52,8 +52,9 @@ void add_budget_options(CLI::App* cmd, const std::string* spec, const char* phas
   cmd->add_option("--memory-limit", options->memory,
                   "address-space limit, e.g. 8G (default), 512M, 0 for none; beyond it pcdgen stops with exit 1")
       ->check([](const std::string& v) {
-        return parse_memory_size(v) < 0 ? std::string("expected a size from 1M to 1073741824G such as 8G or 512M, or 0 for none")
-                                        : std::string();
+        return parse_memory_size(v) < 0
+                   ? std::string("expected a size from 1M to 1073741824G such as 8G or 512M, or 0 for none")
+                   : std::string();
       });
   cmd->add_option("--limit", options->limits,
                   "raise (or lower) a spec limit, NAME=VALUE: exponent, number-exponent, number-digits, "

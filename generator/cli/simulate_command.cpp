@@ -106,9 +106,9 @@ void check_run_length(const SimulateOptions& o, const SimulationSetup& spec) {
   const double rate = o.rate > 0 ? o.rate : spec.control_rate;
   if (const std::string problem = run_length_problem(t_final, dt, rate > 0 ? 1 / rate : 0); !problem.empty()) {
     const SourceLocation where = spec.where.file.empty() ? SourceLocation{o.spec, 0, 0} : spec.where;
-    throw SpecError(where, fmt::format("simulation with t_final = {:g} s, dt = {:g} s, control rate = {}: {}",
-                                       t_final, dt, rate > 0 ? fmt::format("{:g} Hz", rate) : std::string("every step"),
-                                       problem));
+    throw SpecError(where,
+                    fmt::format("simulation with t_final = {:g} s, dt = {:g} s, control rate = {}: {}", t_final, dt,
+                                rate > 0 ? fmt::format("{:g} Hz", rate) : std::string("every step"), problem));
   }
 }
 
@@ -135,7 +135,8 @@ void refuse_unwritten_results(int code, const TemporaryDirectory& work) {
   struct statvfs fs_state {};
   if (code == 1 && ::statvfs(work.path().c_str(), &fs_state) == 0 &&
       static_cast<double>(fs_state.f_bavail) * static_cast<double>(fs_state.f_frsize) < 1 << 20)
-    throw OutputError(work.path() + ": error: no space left on device for the simulator's results (set TMPDIR to a "
+    throw OutputError(work.path() +
+                      ": error: no space left on device for the simulator's results (set TMPDIR to a "
                       "directory with room)");
 }
 

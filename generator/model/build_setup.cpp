@@ -27,7 +27,8 @@ void Builder::read_simulation() {
   out.realism = sim.realism.value;
   if (out.control_rate > 0 && out.dt > 1.0 / out.control_rate + 1e-15)
     error(sim.where, "simulation.dt must not exceed the control period 1/control_rate");
-  if (const std::string problem = run_length_problem(out.t_final, out.dt, out.control_rate > 0 ? 1 / out.control_rate : 0);
+  if (const std::string problem =
+          run_length_problem(out.t_final, out.dt, out.control_rate > 0 ? 1 / out.control_rate : 0);
       !problem.empty())
     error(sim.where, "simulation: " + problem);
 }

@@ -88,7 +88,8 @@ void compile(const std::string& entry, const std::vector<std::string>& cxx, cons
     // A full disk is the machine's state, not a fault of pcdgen's: an output error (exit 1).
     if (text.find("No space left on device") != std::string::npos) {
       std::error_code tmp_ec;
-      throw OutputError(entry + ": error: no space left on device while compiling the simulator (the compiler writes "
+      throw OutputError(entry +
+                        ": error: no space left on device while compiling the simulator (the compiler writes "
                         "here and to its temporary directory, " +
                         fs::temp_directory_path(tmp_ec).string() + ")");
     }

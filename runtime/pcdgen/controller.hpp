@@ -136,7 +136,8 @@ class ControlLoop {
     x_.v = shape_velocity<Model>(P, q, qdot, kinematics_);
     qdot_ = qdot;
     // The residual is evaluated here only to be judged against a limit, else when asked for.
-    if (config_.residual_limit < unlimited && constraint_residual() > config_.residual_limit) status |= control_residual;
+    if (config_.residual_limit < unlimited && constraint_residual() > config_.residual_limit)
+      status |= control_residual;
     const unsigned step = step_status_ = control_step<Model>(P, G_, config_.controller, t - t0_, x_, w_, cs_, row_);
     // The laws need no inverse of Hs or Hr, but at a singular inertia the robot's motion is not
     // the one they were derived for (near a degenerate configuration of M): no command.

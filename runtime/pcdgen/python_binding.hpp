@@ -39,8 +39,8 @@ class RecordingLogger {
   // when the spec marks uncertain parameters.
   static std::vector<std::pair<const char*, int>> layout() {
     std::vector<std::pair<const char*, int>> out = {
-        {"t", 0},       {"q", Model::n},   {"dq", Model::n},      {"v", Model::nv},      {"nu_s", Model::nu},
-        {"phi_s", 0},   {"kappa_s", 0},    {"V_s", 0},            {"us", Model::nu},     {"ur", Model::nr},
+        {"t", 0},          {"q", Model::n},  {"dq", Model::n},     {"v", Model::nv},     {"nu_s", Model::nu},
+        {"phi_s", 0},      {"kappa_s", 0},   {"V_s", 0},           {"us", Model::nu},    {"ur", Model::nr},
         {"tau", Model::n}, {"u", Model::ni}, {"u_cmd", Model::ni}, {"omega", Model::ni}, {"sliding", 0}};
     if constexpr (Model::uncertain_count > 0) out.push_back({"theta_hat", Model::uncertain_count});
     return out;
@@ -319,8 +319,8 @@ class PythonSystem {
     const double bytes = count * RecordingLogger<Model>::row_bytes();
     if (!(bytes <= max_recording_bytes))
       throw py::value_error("t_final / control period gives " + short_number(count) + " samples of " +
-                            short_number(RecordingLogger<Model>::row_bytes()) + " bytes: " +
-                            short_number(bytes / (1 << 30)) + " GiB of arrays, more than the limit of " +
+                            short_number(RecordingLogger<Model>::row_bytes()) +
+                            " bytes: " + short_number(bytes / (1 << 30)) + " GiB of arrays, more than the limit of " +
                             short_number(max_recording_bytes / (1 << 30)) +
                             " GiB; shorten t_final or lengthen control_period");
     const RecordingLogger<Model> log(static_cast<long>(count));

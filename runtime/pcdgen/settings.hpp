@@ -144,11 +144,11 @@ inline constexpr std::array<NumberField<Actuator>, 5> actuator_fields = {{
 // fails every rule (each test is written so that NaN makes it false).
 struct NumberRule {
   double lower = 0;
-  bool lower_open = false;   // v > lower (else v ≥ lower)
+  bool lower_open = false;  // v > lower (else v ≥ lower)
   double upper = unlimited;
-  bool upper_open = false;   // v < upper (else v ≤ upper)
-  bool infinity = false;     // +∞ is allowed (a bound that is off)
-  bool negative = false;     // no lower end at all (lower is ignored)
+  bool upper_open = false;  // v < upper (else v ≤ upper)
+  bool infinity = false;    // +∞ is allowed (a bound that is off)
+  bool negative = false;    // no lower end at all (lower is ignored)
 };
 
 inline constexpr NumberRule positive_number{0, true};

@@ -4,8 +4,8 @@
 
 #include <atomic>
 #include <cstdlib>
-#include <new>
 #include <memory>
+#include <new>
 #include <pcdgen/controller.hpp>
 #include <pcdgen/simulation.hpp>
 

@@ -169,7 +169,7 @@ TEST(ControlLoop, BadMeasurementsGiveTheirStatusAndZeroCommands) {
   qdot(3) = -inf;
   EXPECT_EQ(c.refused(1e-3, c.q, qdot), pcdgen::control_non_finite_input);
   EXPECT_EQ(c.refused(nan, c.q, c.qdot), pcdgen::control_non_finite_input);
-  EXPECT_EQ(c.refused(0.0, c.q, c.qdot), pcdgen::control_time_backwards);    // not after the last update
+  EXPECT_EQ(c.refused(0.0, c.q, c.qdot), pcdgen::control_time_backwards);  // not after the last update
   EXPECT_EQ(c.refused(-1.0, c.q, c.qdot), pcdgen::control_time_backwards);
   EXPECT_EQ(c.refused(5.001e-3 + 1e-9, c.q, c.qdot), pcdgen::control_time_jump);  // more than 5 periods
   // A refused update leaves the clock where it was: the next good one is accepted.

@@ -132,35 +132,54 @@ TEST(SimulatorOptions, UsageErrorsSayWhat) {
 TEST(SimulatorOptions, EveryNumberOptionTakesWhatItsDocumentationSays) {
   enum Kind { positive, non_negative, positive_or_inf, non_negative_or_inf, unit_interval, any_finite };
   const std::vector<std::pair<std::string, Kind>> options = {
-      {"t-final", positive},           {"dt", positive},
-      {"rate", positive},              {"separation", non_negative},
-      {"mc-box-s", non_negative},      {"mc-box-r", non_negative},
-      {"mc-position-tol", non_negative_or_inf}, {"mc-heading-tol", non_negative},
-      {"divergence-bound", positive_or_inf},    {"constraint-tol", non_negative_or_inf},
-      {"inertia-error", unit_interval}, {"adaptation-gain", non_negative},
-      {"sliding-gain", any_finite},     {"sliding-layer", positive},
-      {"delta-m", non_negative},        {"eps-v", non_negative},
-      {"eps-r", non_negative},          {"eps-dr", non_negative},
-      {"param-spread", non_negative},   {"noise-s", non_negative},
-      {"noise-r", non_negative},        {"quantum-s", non_negative},
-      {"quantum-r", non_negative},      {"velocity-filter", non_negative},
-      {"u-max", non_negative_or_inf},   {"coulomb", non_negative},
+      {"t-final", positive},
+      {"dt", positive},
+      {"rate", positive},
+      {"separation", non_negative},
+      {"mc-box-s", non_negative},
+      {"mc-box-r", non_negative},
+      {"mc-position-tol", non_negative_or_inf},
+      {"mc-heading-tol", non_negative},
+      {"divergence-bound", positive_or_inf},
+      {"constraint-tol", non_negative_or_inf},
+      {"inertia-error", unit_interval},
+      {"adaptation-gain", non_negative},
+      {"sliding-gain", any_finite},
+      {"sliding-layer", positive},
+      {"delta-m", non_negative},
+      {"eps-v", non_negative},
+      {"eps-r", non_negative},
+      {"eps-dr", non_negative},
+      {"param-spread", non_negative},
+      {"noise-s", non_negative},
+      {"noise-r", non_negative},
+      {"quantum-s", non_negative},
+      {"quantum-r", non_negative},
+      {"velocity-filter", non_negative},
+      {"u-max", non_negative_or_inf},
+      {"coulomb", non_negative},
   };
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   const auto expected = [&](Kind k, double v) {
     if (std::isnan(v)) return false;
     switch (k) {
-      case positive: return v > 0 && v < inf;
-      case non_negative: return v >= 0 && v < inf;
-      case positive_or_inf: return v > 0;
-      case non_negative_or_inf: return v >= 0;
-      case unit_interval: return v >= 0 && v < 1;
-      case any_finite: return std::isfinite(v);
+      case positive:
+        return v > 0 && v < inf;
+      case non_negative:
+        return v >= 0 && v < inf;
+      case positive_or_inf:
+        return v > 0;
+      case non_negative_or_inf:
+        return v >= 0;
+      case unit_interval:
+        return v >= 0 && v < 1;
+      case any_finite:
+        return std::isfinite(v);
     }
     return false;
   };
   const std::vector<std::pair<const char*, double>> values = {
-      {"nan", nan}, {"-nan", nan}, {"inf", inf},   {"-inf", -inf}, {"-1", -1},  {"-0.5", -0.5},
+      {"nan", nan}, {"-nan", nan},  {"inf", inf}, {"-inf", -inf}, {"-1", -1},      {"-0.5", -0.5},
       {"0", 0},     {"1e-3", 1e-3}, {"0.5", 0.5}, {"1", 1},       {"1e300", 1e300}};
   for (const auto& [flag, kind] : options) {
     // The run-length checks combine t-final, dt and rate; they are kept out of the way here by a

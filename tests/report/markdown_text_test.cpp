@@ -19,15 +19,20 @@ TEST(MarkdownText, PlainTextIsUnchanged) {
 }
 
 TEST(MarkdownText, ControlCharactersAreDropped) {
-  EXPECT_EQ(markdown_text("a\x1b[2Jb\x07" "c\x7f" "d"), "a\\[2Jbcd");
+  EXPECT_EQ(markdown_text("a\x1b[2Jb\x07"
+                          "c\x7f"
+                          "d"),
+            "a\\[2Jbcd");
   EXPECT_EQ(markdown_text("line\none\r\n\ttwo"), "line one two");
-  EXPECT_EQ(markdown_text("c1\xc2\x9b" "31m"), "c131m");  // U+009B, the C1 control sequence introducer
+  EXPECT_EQ(markdown_text("c1\xc2\x9b"
+                          "31m"),
+            "c131m");  // U+009B, the C1 control sequence introducer
 }
 
 TEST(MarkdownText, FormatCharactersThatReorderOrHideTextAreDropped) {
-  EXPECT_EQ(markdown_text("a\u202egnp.exe"), "agnp.exe");       // right-to-left override
+  EXPECT_EQ(markdown_text("a\u202egnp.exe"), "agnp.exe");            // right-to-left override
   EXPECT_EQ(markdown_text("x\u2066y\u2069z\u200bw\ufeff"), "xyzw");  // isolate, zero width, BOM
-  EXPECT_EQ(markdown_text("a\u2028b"), "a b");                   // the line separator breaks a line
+  EXPECT_EQ(markdown_text("a\u2028b"), "a b");                       // the line separator breaks a line
 }
 
 TEST(MarkdownText, MarkupIsEscaped) {
@@ -44,10 +49,13 @@ TEST(MarkdownText, MarkupIsEscaped) {
 }
 
 TEST(MarkdownText, MalformedUtf8BecomesTheReplacementCharacter) {
-  EXPECT_EQ(markdown_text("a\xff" "b"), "a\ufffd" "b");
-  EXPECT_EQ(markdown_text("\xc0\xaf"), "\ufffd\ufffd");        // overlong '/'
+  EXPECT_EQ(markdown_text("a\xff"
+                          "b"),
+            "a\ufffd"
+            "b");
+  EXPECT_EQ(markdown_text("\xc0\xaf"), "\ufffd\ufffd");            // overlong '/'
   EXPECT_EQ(markdown_text("\xed\xa0\x80"), "\ufffd\ufffd\ufffd");  // a surrogate
-  EXPECT_EQ(markdown_text("\xe2\x82"), "\ufffd\ufffd");        // cut short
+  EXPECT_EQ(markdown_text("\xe2\x82"), "\ufffd\ufffd");            // cut short
 }
 
 TEST(MarkdownCode, TheFenceIsLongerThanAnyBacktickRun) {
