@@ -122,6 +122,9 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dtheta_b", "dtheta_l", "dl" };
   static constexpr std::array<const char*, ni> input_names = { "tau_w", "f_l" };
   static constexpr std::array<bool, nr> r_is_angle = { false };
+  // The spec's bounds of r (`bounds:`, at the default parameters; ±infinity where it gives none):
+  // a deployed controller refuses a measured shape outside them, an angle modulo 2π.
+  static constexpr std::array<double, nr> r_lower = { 0.5 }, r_upper = { 1.5 };
   // The angles: the coordinates q_i whose sin and cos state_terms(), stage_terms() and
   // diagonal_dynamics() read as given, trig.sin(k) = sin q_angles[k] and trig.cos(k) = cos q_angles[k]
   // (runtime/pcdgen/angles.hpp): the runtime computes them once at a sample's state, and an RK4

@@ -124,6 +124,9 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dx4", "dy4", "dtheta1", "dtheta2", "dtheta3", "dtheta4" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3", "u_right4", "u_left4" };
   static constexpr std::array<bool, nr> r_is_angle = { true, true, true, true };
+  // The spec's bounds of r (`bounds:`, at the default parameters; ±infinity where it gives none):
+  // a deployed controller refuses a measured shape outside them, an angle modulo 2π.
+  static constexpr std::array<double, nr> r_lower = { -pcdgen::unlimited, -pcdgen::unlimited, -pcdgen::unlimited, -pcdgen::unlimited }, r_upper = { pcdgen::unlimited, pcdgen::unlimited, pcdgen::unlimited, pcdgen::unlimited };
   // The angles: the coordinates q_i whose sin and cos state_terms(), stage_terms() and
   // diagonal_dynamics() read as given, trig.sin(k) = sin q_angles[k] and trig.cos(k) = cos q_angles[k]
   // (runtime/pcdgen/angles.hpp): the runtime computes them once at a sample's state, and an RK4

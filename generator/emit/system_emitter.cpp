@@ -386,6 +386,14 @@ void add_names(HeaderData& h, const Model& model, const ControlTerms& c) {
   std::vector<std::string> angles;
   for (bool a : c.r_is_angle) angles.push_back(a ? "true" : "false");
   h.set("r_is_angle", joined(angles));
+  std::vector<std::string> lower, upper;
+  for (unsigned i = 0; i < model.nr(); ++i) {
+    const bool given = model.r_bounded[i];
+    lower.push_back(given ? cpp_double(model.r_bounds[i].first) : "-pcdgen::unlimited");
+    upper.push_back(given ? cpp_double(model.r_bounds[i].second) : "pcdgen::unlimited");
+  }
+  h.set("r_lower", joined(lower));
+  h.set("r_upper", joined(upper));
 }
 
 // Params and Gains: their fields, names and the by-index accessors' cases (mustache lists), the

@@ -82,8 +82,9 @@ class ControlLoop {
     double max_gap = 5;    // an update later than max_gap periods after the previous one is refused
     std::array<Actuator, Model::ni> actuators = model_actuators<Model>();
     bool limit_commands = true;  // clip u to each actuator's torque range at the measured speed
-    Vec<Model::nr> r_lower = Vec<Model::nr>::Constant(-std::numeric_limits<double>::infinity());
-    Vec<Model::nr> r_upper = Vec<Model::nr>::Constant(std::numeric_limits<double>::infinity());
+    // The shapes it accepts: the spec's bounds by default (±infinity where it gives none; an
+    // angle's modulo 2π, so [−π, π] accepts every heading).
+    Vec<Model::nr> r_lower = model_bound(true), r_upper = model_bound(false);
     double residual_limit = std::numeric_limits<double>::infinity();  // ‖As ṡ‖ / max(1, ‖As‖‖ṡ‖)
     double velocity_filter_hz = 0;  // the pose-only update's low-pass on differentiated poses (0: none)
   };
@@ -214,10 +215,22 @@ class ControlLoop {
  private:
   unsigned measurement_problem(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot) const noexcept {
     if (!std::isfinite(t) || !q.allFinite() || !qdot.allFinite()) return control_non_finite_input;
-    const auto r = q.template tail<Model::nr>();
-    if ((r.array() < config_.r_lower.array()).any() || (r.array() > config_.r_upper.array()).any())
-      return control_out_of_bounds;
+    for (int i = 0; i < Model::nr; ++i) {
+      const double lower = config_.r_lower(i), upper = config_.r_upper(i);
+      double r = q(Model::ns + i);
+      // An angle is the same shape at every 2π: its representative in [lower, lower + 2π).
+      if (Model::r_is_angle[i] && std::isfinite(lower)) r = lower + std::fmod(std::fmod(r - lower, two_pi) + two_pi, two_pi);
+      if (!(r >= lower && r <= upper)) return control_out_of_bounds;
+    }
     return control_ok;
+  }
+
+  // The generated header's bounds of r (headers before they were emitted: none).
+  static Vec<Model::nr> model_bound(bool lower) noexcept {
+    Vec<Model::nr> out = Vec<Model::nr>::Constant(lower ? -unlimited : unlimited);
+    if constexpr (requires { Model::r_lower; })
+      for (int i = 0; i < Model::nr; ++i) out(i) = lower ? Model::r_lower[i] : Model::r_upper[i];
+    return out;
   }
 
   unsigned admit(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot) const noexcept {

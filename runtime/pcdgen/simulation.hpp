@@ -142,6 +142,9 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   controller.period = period;
   controller.max_gap = unlimited;
   controller.limit_commands = false;
+  // The plant goes where it goes; a shape outside the spec's bounds is logged, not refused.
+  controller.r_lower.setConstant(-unlimited);
+  controller.r_upper.setConstant(unlimited);
   loop.configure(controller);
   // The plant's terms at x (q̇ = S v in w.dq, B, τ0): what its sensors read, what its actuators
   // act through, and the first stage of its RK4 step.

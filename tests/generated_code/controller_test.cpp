@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "hopping_robot/hopping_robot.hpp"
 #include "vertical_coin/vertical_coin.hpp"
 #include "wmr_formation4/wmr_formation4.hpp"
 
@@ -194,6 +195,41 @@ TEST(ControlLoop, AShapeOutsideItsBoundsIsRefused) {
   other.configure(config);
   EXPECT_EQ(other.activate(0.0, q, c.qdot), pcdgen::control_out_of_bounds);
   EXPECT_FALSE(other.active());
+}
+
+// By default the loop takes the spec's bounds: the hopping robot's leg l ∈ [d, (1 + α) d] =
+// [0.5, 1.5] m; the coin's heading θ ∈ [−π, π], an angle, so every heading passes (mod 2π).
+TEST(ControlLoop, TheSpecsBoundsAreTheDefault) {
+  using Hopper = pcdgen_sys_hopping_robot::Model;
+  pcdgen::ControlLoop<Hopper> hopper;
+  pcdgen::Vec<Hopper::n> q, qdot;
+  Hopper::initial_state(Hopper::Params{}, hopper.gains(), q, qdot);
+  EXPECT_EQ(hopper.config().r_lower(0), 0.5);
+  EXPECT_EQ(hopper.config().r_upper(0), 1.5);
+  ASSERT_EQ(hopper.activate(0.0, q, qdot), pcdgen::control_ok);
+  pcdgen::Vec<Hopper::ni> u;
+  for (const double l : {0.49, 1.51}) {
+    q(2) = l;
+    u.setConstant(7.0);
+    EXPECT_EQ(hopper.update(1e-3, q, qdot, u), pcdgen::control_out_of_bounds) << l;
+    EXPECT_TRUE(u.isZero(0.0));
+  }
+  q(2) = 1.0;
+  EXPECT_EQ(hopper.update(1e-3, q, qdot, u) & pcdgen::control_refused, 0u);
+
+  CoinLoop c;
+  pcdgen::Vec<Coin::n> q_coin = c.q;
+  q_coin(3) = 5.9;  // PBVC's profile turns θ past π
+  EXPECT_EQ(c.loop.update(1e-3, q_coin, c.qdot, c.u) & pcdgen::control_refused, 0u);
+  // A narrower range of an angle holds modulo 2π: 2π + 0.5 is 0.5.
+  pcdgen::ControlLoop<Coin>::Config narrow;
+  narrow.r_lower(0) = -1.0;
+  narrow.r_upper(0) = 1.0;
+  CoinLoop n(narrow);
+  q_coin(3) = 2 * M_PI + 0.5;
+  EXPECT_EQ(n.loop.update(1e-3, q_coin, n.qdot, n.u) & pcdgen::control_refused, 0u);
+  q_coin(3) = -2 * M_PI - 1.5;
+  EXPECT_EQ(n.refused(2e-3, q_coin, n.qdot), pcdgen::control_out_of_bounds);
 }
 
 TEST(ControlLoop, ASingularInertiaGivesNoCommand) {
