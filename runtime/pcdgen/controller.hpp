@@ -218,8 +218,12 @@ class ControlLoop {
     for (int i = 0; i < Model::nr; ++i) {
       const double lower = config_.r_lower(i), upper = config_.r_upper(i);
       double r = q(Model::ns + i);
-      // An angle is the same shape at every 2π: its representative in [lower, lower + 2π).
-      if (Model::r_is_angle[i] && std::isfinite(lower)) r = lower + std::fmod(std::fmod(r - lower, two_pi) + two_pi, two_pi);
+      if (Model::r_is_angle[i] && std::isfinite(lower)) {
+        // An angle is the same shape at every 2π: a range of 2π or more holds every heading;
+        // otherwise its representative in [lower, lower + 2π) is judged.
+        if (upper - lower >= two_pi && std::isfinite(r)) continue;
+        r = lower + std::fmod(std::fmod(r - lower, two_pi) + two_pi, two_pi);
+      }
       if (!(r >= lower && r <= upper)) return control_out_of_bounds;
     }
     return control_ok;
