@@ -34,6 +34,8 @@ constexpr bool uses_uncertainty(Controller c) noexcept {
 // The generated Model::controller_gains() set: 0 = PBVC's (also the baseline's), 1 = PBSC's.
 constexpr int gain_set(Controller c) noexcept { return pbvc_supervised(c) ? 0 : 1; }
 
+// One control sample as the simulator logs it (a CSV row, a Python recording's row): the state,
+// the measures, σ, the laws' output and what the actuators made of it.
 template <class Model>
 struct SampleRow {
   double t = 0;

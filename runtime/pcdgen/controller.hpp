@@ -164,12 +164,10 @@ class ControlLoop {
   // emulated experiment's filter, Config::velocity_filter_hz), then update(t, q, q̇, u). The
   // first update after activate() differentiates against the pose given there.
   unsigned update(double t, const Vec<Model::n>& q, Vec<Model::ni>& u) noexcept {
-    const double dt = t - last_t_;
-    if (!active_ || !std::isfinite(t) || !q.allFinite() || !(dt > 0)) {
-      const Vec<Model::n> zero = Vec<Model::n>::Zero();
-      return update(t, q, zero, u);  // refused there, with its reason
-    }
-    const Vec<Model::n> qdot = estimator_.update(q, dt, config_.velocity_filter_hz);
+    // A refused measurement must not reach the filter either.
+    if (const unsigned refused = admit(t, q, Vec<Model::n>::Zero()) & control_refused) return u.setZero(), refused;
+    const double dt = t - last_t_;  // 0 only for a first update at the activation's time
+    const Vec<Model::n> qdot = dt > 0 ? estimator_.update(q, dt, config_.velocity_filter_hz) : estimator_.velocity;
     return update(t, q, qdot, u);
   }
 

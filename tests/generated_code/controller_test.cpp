@@ -318,6 +318,16 @@ TEST(ControlLoop, ThePoseOnlyUpdateDifferentiatesThePoses) {
   EXPECT_NEAR(loop.velocity()(1), 0.5, 1e-9);  // ṙ = θ̇
   // A pose-only update at the same time as the last one is refused as going backwards.
   EXPECT_EQ(loop.update(h, q1, u), pcdgen::control_time_backwards);
+  // A refused pose (a NaN, a jump past max_gap) leaves the filter alone: the next good pose is
+  // differentiated against q1.
+  pcdgen::Vec<Coin::n> bad = q1;
+  bad(0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(loop.update(2 * h, bad, u), pcdgen::control_non_finite_input);
+  EXPECT_EQ(loop.update(100 * h, q1 + pcdgen::Vec<Coin::n>::Constant(1.0), u), pcdgen::control_time_jump);
+  const pcdgen::Vec<Coin::n> q2 = q1 + h * difference;
+  ASSERT_EQ(loop.update(2 * h, q2, u) & pcdgen::control_refused, 0u);
+  const pcdgen::Vec<Coin::nv> v2 = pcdgen::shape_velocity<Coin>(c.P, q2, difference, k);
+  EXPECT_LT((loop.velocity() - v2).norm(), 1e-9 * (1 + v2.norm())) << loop.velocity().transpose();
 }
 
 }  // namespace
