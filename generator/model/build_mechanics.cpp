@@ -52,6 +52,9 @@ GiNaC::matrix Builder::inertia_matrix(const SymbolTable& table) {
                                                 i + 1, j + 1, to_text(M(i, j)), j + 1, i + 1, to_text(M(j, i))));
         });
     inertia_where_ = spec_.inertia_where;
+    inertia_entry_where_.assign(n, std::vector<SourceLocation>(n, spec_.inertia_where));
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n && j < rows[i].size(); ++j) inertia_entry_where_[i][j] = rows[i][j].where;
     return M;
   }
   const ExprText& text = *spec_.kinetic_energy;
@@ -109,16 +112,21 @@ void Builder::kinetic_energy_terms(const ex& T, GiNaC::matrix& M, const ExprText
     for (unsigned j = 0; j < n; ++j) M(i, j) = simplify(M(i, j));
 }
 
-// Sec. II: M = M(r). Each entry that involves a constrained coordinate is named.
+// Sec. II: M = M(r). Each entry that involves a constrained coordinate is named, at its own place
+// in an inertia_matrix (at the kinetic energy otherwise).
 void Builder::check_inertia_depends_only_on_r() {
   const unsigned n = template_M_.rows();
+  const auto where = [&](unsigned i, unsigned j) {
+    return i < inertia_entry_where_.size() && j < inertia_entry_where_[i].size() ? inertia_entry_where_[i][j]
+                                                                                 : inertia_where_;
+  };
   for (unsigned i = 0; i < n; ++i)
     for (unsigned j = i; j < n; ++j)
       for (const auto& c : t_.s)
         if (template_M_(i, j).has(c.symbol)) {
           const std::string qi = i < t_.s.size() ? t_.s[i].name : t_.r[i - t_.s.size()].name;
           const std::string qj = j < t_.s.size() ? t_.s[j].name : t_.r[j - t_.s.size()].name;
-          error(inertia_where_, fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = '{}'; the "
+          error(where(i, j), fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = '{}'; the "
                                             "inertia must depend only on r (Sec. II)",
                                             c.name, qi, qj, to_text(template_M_(i, j))));
         }

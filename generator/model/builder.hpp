@@ -96,6 +96,7 @@ class Builder {
   ex template_V_ = 0;
   std::vector<SourceLocation> constraint_where_;
   SourceLocation inertia_where_;
+  std::vector<std::vector<SourceLocation>> inertia_entry_where_;  // inertia_matrix's entries (empty for T)
   Model model_;
 };
 

@@ -178,6 +178,7 @@ const BadSpec kCases[] = {
     {"singular_inertia", 7, 17, {"M is singular"}},
     {"indefinite_inertia", 7, 17, {"M is not positive definite"}},
     {"inertia_depends_on_s", 7, 17, {"depends on"}},
+    {"inertia_matrix_entry_depends_on_s", 10, 9, {"M depends on the constrained coordinate x", "entry M[y,y]"}},
     {"constraint_depends_on_s", 10, 5, {"constraint 2 depends on the constrained coordinate x"}},
     {"constraint_involves_dr", 10, 5, {"involves the velocity dtheta of shape coordinate theta"}},
     {"dependent_rows_repeated", 10, 5, {"constraint rows are dependent", "row 2"}},
