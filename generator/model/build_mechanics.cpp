@@ -127,8 +127,8 @@ void Builder::check_inertia_depends_only_on_r() {
           const std::string qi = i < t_.s.size() ? t_.s[i].name : t_.r[i - t_.s.size()].name;
           const std::string qj = j < t_.s.size() ? t_.s[j].name : t_.r[j - t_.s.size()].name;
           error(where(i, j), fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = '{}'; the "
-                                            "inertia must depend only on r (Sec. II)",
-                                            c.name, qi, qj, to_text(template_M_(i, j))));
+                                         "inertia must depend only on r (Sec. II)",
+                                         c.name, qi, qj, to_text(template_M_(i, j))));
         }
 }
 
