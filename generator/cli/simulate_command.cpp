@@ -75,6 +75,32 @@ std::string controller_title(const std::string& controller) {
   return "cancellation baseline (eq. 32)";
 }
 
+// Why a PBSC run ended without its final switch: each of Theorem 3's conditions (and the practice
+// check) that its last state failed, against its threshold.
+std::string pbsc_unfinished_text(const nlohmann::json& s) {
+  const nlohmann::json& f = s["pbsc_final"];
+  const nlohmann::json& b = s["pbsc_thresholds"];
+  const auto num = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "-"; };
+  std::vector<std::string> why;
+  if (!f["outside_level_set"].get<bool>()) {
+    why.push_back(fmt::format("ϕs = {} is within the stop level {}, but κs = {} has not fallen to the stop's κ",
+                              num(f["phi_s"]), num(s["stop_phi"]), num(f["kappa_s"])));
+  } else {
+    if (!f["slow"].get<bool>()) why.push_back(fmt::format("‖ṡ‖ = {} > εv = {}", num(f["speed"]), num(b["eps_v"])));
+    if (b["settle"].get<bool>() && !f["settled"].get<bool>())
+      why.push_back(fmt::format("r not settled: |r − rσ| = {} (εr = {}), |ṙ| = {} (εṙ = {})", num(f["r_error"]),
+                                num(b["eps_r"]), num(f["r_rate"]), num(b["eps_dr"])));
+    if (!f["in_strip"].get<bool>())
+      why.push_back(fmt::format("dist(s, G_σ) = {} > δm = {}", num(f["distance"]), num(b["delta_m"])));
+    if (!f["separated"].get<bool>())
+      why.push_back(fmt::format("no other manifold's strip is D − 2δm = {} away (the farthest: {})",
+                                num(b["separation"]), num(f["target_strip_distance"])));
+  }
+  return fmt::format("PBSC had not stopped at t = {} s (σ = {}, ϕs = {}): {}", num(f["t"]), f["from"].get<int>(),
+                     num(f["phi_s"]),
+                     why.empty() ? std::string("every condition held at the last sample") : joined(why, "; "));
+}
+
 // The simulator's options, in its own syntax (templates/simulate_main.cpp.mustache).
 std::vector<std::string> simulator_arguments(const SimulateOptions& o) {
   std::vector<std::string> a = {"--controller", o.controller};
@@ -221,6 +247,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
       summary["converged"].get<bool>() ? "yes" : "no",
       summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
       summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
+  if (summary["pbsc_final"].is_object()) std::cout << pbsc_unfinished_text(summary) << "\n";
   std::cout << "wrote " << csv << ", " << json << (plotted ? ", " + png : "") << "\n";
   if (summary["status"] != "ok") {
     std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";

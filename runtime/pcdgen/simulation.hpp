@@ -57,7 +57,10 @@ struct SimulationSummary {
   std::vector<double> theta_hat_final;  // the controller's θ̂ at the end (adaptive PBVC: its estimate)
   double peak_sliding = 0;              // the robust PBSC's largest η‖ṙ‖
   EventLog switches;                    // PBSC switching instants with ϕs there and the conditions of Th. 3
-  long switch_blocked = 0;              // samples where 1)-3) held but no manifold satisfied (28)
+  // A PBSC run that ended without stopping: Theorem 3's conditions at its last state.
+  bool pbsc_unfinished = false;
+  SwitchEvent pbsc_final;
+  long switch_blocked = 0;  // samples where 1)-3) held but no manifold satisfied (28)
   int samples = 0;
   std::vector<InputSummary> inputs;  // per input (sized once, before the loop)
   // The fault that stopped the run (status_non_finite, status_singular_inertia, status_diverged or
@@ -284,6 +287,10 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   summary.stop_phi = pbvc_supervised(settings.controller) ? G.pbvc_stop.phi : G.pbsc_stop.phi;
   for (int k = 0; k < Model::uncertain_count; ++k) summary.theta_hat_final.push_back(cs.adaptation.theta_hat(k));
   summary.switches = cs.pbsc.switches;
+  if (!pbvc_supervised(settings.controller) && !cs.pbsc.stopped) {
+    summary.pbsc_unfinished = true;
+    summary.pbsc_final = pbsc_conditions<Model>(cs.pbsc, P, G, summary.t_end, x.q, x.v, row.m, buffers->distance);
+  }
   summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
   for (auto& in : summary.inputs)

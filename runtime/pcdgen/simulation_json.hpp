@@ -110,6 +110,7 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   out["switching_sigma"] = sigmas;
   out["switches"] = switches;
   out["switch_blocked_samples"] = s.switch_blocked;
+  out["pbsc_final"] = s.pbsc_unfinished ? switch_json(s.pbsc_final) : Json(nullptr);
   out["pbsc_thresholds"] = thresholds_json(settings.pbsc);
   out["realism"] = settings.realism.enabled;
   out["seed"] = settings.realism.seed;

@@ -223,4 +223,35 @@ struct PbscSupervisor {
   }
 };
 
+// Theorem 3's conditions at a state as PbscSupervisor::update() judges them, every one evaluated
+// and nothing switched: why a run that ended without stopping had not switched on (the
+// summary's `pbsc_final`). `sigma` is the manifold a switch would take (−1 with none).
+template <class Model>
+SwitchEvent pbsc_conditions(const PbscSupervisor<Model>& s, const typename Model::Params& P,
+                            const typename Model::Gains& G, double t, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                            const Measures& m, DistanceScratch<Model>& scratch) noexcept {
+  const SwitchingThresholds& b = s.settings;
+  SwitchEvent e;
+  e.t = t, e.phi_s = m.phi_s, e.kappa_s = m.kappa_s, e.speed = m.s_speed, e.from = s.sigma, e.sigma = -1;
+  e.r_error = (q.template tail<Model::nr>() - s.r_ref).cwiseAbs().maxCoeff();
+  e.r_rate = v.template tail<Model::nr>().cwiseAbs().maxCoeff();
+  e.settled = e.r_error <= b.eps_r && e.r_rate <= b.eps_dr;
+  e.outside_level_set = m.phi_s > G.pbsc_stop.phi;
+  e.slow = m.s_speed <= b.eps_v;
+  e.distance = manifold_distance<Model>(P, G, q, s.r_ref, scratch);
+  e.in_strip = e.distance <= b.delta_m;
+  e.target_distance = -1;
+  for (int k = 0; k < Model::switching_count; ++k) {
+    if (k == s.sigma) continue;
+    Vec<Model::nr> r;
+    Model::switching_configuration(P, G, k, r);
+    const double distance = manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q), scratch);
+    if (!std::isfinite(distance)) continue;
+    const double strip = std::max(0.0, distance - b.delta_m);
+    if (strip > e.target_distance) e.target_distance = strip, e.sigma = k;
+  }
+  e.separated = e.sigma >= 0 && e.target_distance >= b.separation;
+  return e;
+}
+
 }  // namespace pcdgen

@@ -29,8 +29,11 @@ fi
 ls "$work/out" | grep -q tmp && fail "temporary files left behind"
 
 # A second run reuses the compiled simulator.
-"$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller pbsc --t-final 2 --out "$work/out" --no-plot > /dev/null 2> "$work/second.err"
+"$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller pbsc --t-final 2 --out "$work/out" --no-plot > "$work/second.txt" 2> "$work/second.err"
 grep -q "simulator from cache" "$work/second.err" || fail "second run recompiled: $(cat "$work/second.err")"
+# Cut short, PBSC says which of Theorem 3's conditions its last state failed.
+grep -Eq "^PBSC had not stopped at t = 2 s \(σ = [0-9]+, ϕs = [0-9.e+-]+\): .* > (εv|δm) = " "$work/second.txt" \
+  || fail "no reason for the unfinished PBSC run: $(cat "$work/second.txt")"
 python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["controller"] != "pbsc")' \
   "$work/out/vertical_coin-pbsc.json" || fail "PBSC summary missing"
 

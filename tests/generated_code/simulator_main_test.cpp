@@ -229,6 +229,58 @@ TEST(SimulatorOptions, TheRunLengthIsBoundedBeforeAnythingIsAllocated) {
   EXPECT_EQ(run({"--t-final", "1e20", "--quiet"}), 2);
 }
 
+// The last logged row of a run.
+struct LastRow {
+  pcdgen::SampleRow<Coin>* last;
+  void header() const {}
+  void row(const pcdgen::SampleRow<Coin>& r) const { *last = r; }
+};
+
+// A PBSC run cut short says why it had not stopped: its summary's conditions at the last state,
+// checked here against that state (ṡ = Ds νs from S v, the shape's distance to its switching
+// configuration, ṙ) and the thresholds; a run that stopped, and a PBVC run, have none.
+TEST(SimulatorMain, AnUnfinishedPbscRunSaysWhichConditionFailed) {
+  const Coin::Params P;
+  Coin::Gains G;
+  Coin::controller_gains(G, 1);
+  pcdgen::SimulationSettings s;
+  s.controller = pcdgen::Controller::pbsc;
+  s.t_final = 3;
+  s.pbsc = G.pbsc_thresholds;
+  pcdgen::State<Coin> x;
+  ASSERT_TRUE(pcdgen::initial_state<Coin>(P, G, x));
+  pcdgen::SampleRow<Coin> last;
+  const pcdgen::SimulationSummary summary = pcdgen::simulate<Coin>(P, G, x, s, LastRow{&last});
+  ASSERT_FALSE(summary.converged);
+  ASSERT_TRUE(summary.pbsc_unfinished);
+  const pcdgen::SwitchEvent& f = summary.pbsc_final;
+  Coin::Kinematics k;
+  Coin::kinematics(P, last.q, k);
+  pcdgen::Vec<Coin::n> dq;
+  pcdgen::pattern_times(k.S, last.v, dq);
+  EXPECT_NEAR(f.speed, dq.head<Coin::ns>().norm(), 1e-12);
+  pcdgen::Vec<Coin::nr> r_sigma;
+  Coin::switching_configuration(P, G, f.from, r_sigma);
+  const double theta = last.q(3), to_sigma = std::remainder(theta - r_sigma(0), 2 * M_PI);
+  EXPECT_NEAR(f.r_error, std::abs(to_sigma), 1e-12);
+  EXPECT_NEAR(f.r_rate, std::abs(last.v(1)), 1e-15);
+  EXPECT_EQ(f.slow, f.speed <= s.pbsc.eps_v);
+  EXPECT_EQ(f.in_strip, f.distance <= s.pbsc.delta_m);
+  EXPECT_FALSE(f.slow && f.in_strip && f.settled && f.separated && f.outside_level_set)
+      << "every condition held, yet the run had not switched";
+  EXPECT_EQ(pcdgen::summary_json<Coin>(summary, s, "pbsc")["pbsc_final"]["from"], f.from + 1);
+
+  s.t_final = 25;  // the coin's PBSC stops at 17.9 s
+  ASSERT_TRUE(pcdgen::initial_state<Coin>(P, G, x));
+  const pcdgen::SimulationSummary stopped = pcdgen::simulate<Coin>(P, G, x, s, LastRow{&last});
+  EXPECT_TRUE(stopped.converged);
+  EXPECT_TRUE(pcdgen::summary_json<Coin>(stopped, s, "pbsc")["pbsc_final"].is_null());
+  s.controller = pcdgen::Controller::pbvc;
+  s.t_final = 1;
+  ASSERT_TRUE(pcdgen::initial_state<Coin>(P, G, x));
+  EXPECT_FALSE(pcdgen::simulate<Coin>(P, G, x, s, LastRow{&last}).pbsc_unfinished);
+}
+
 TEST(SimulatorMain, CancellationRunNamesItsController) {
   Scratch tmp;
   ASSERT_FALSE(tmp.dir.empty());
