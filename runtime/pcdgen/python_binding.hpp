@@ -333,7 +333,6 @@ class PythonSystem {
     py::dict out = log.columns();
     const py::object loads = py::module_::import("json").attr("loads");
     py::dict s = loads(summary_json<Model>(summary, settings, c.controller).dump());
-    s["error_r_max"] = summary.error_r_max;
     out["summary"] = s;
     return out;
   }

@@ -79,6 +79,7 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   out["error_final"] = s.error_final;
   out["error_s_final"] = s.error_s_final;
   out["error_r_final"] = s.error_r_final;
+  out["error_r_max"] = s.error_r_max;
   out["max_constraint_residual"] = s.max_constraint_residual;
   out["stop_phi"] = s.stop_phi;  // the stopping rule's level: ϕs ≤ stop_phi is the set it certifies
   // Sec. IV-D: the plant's inertial-parameter error, the controller's final θ̂ by parameter name

@@ -17,7 +17,7 @@ python3 - "$work/out/vertical_coin-pbvc.json" <<'PY' || fail "summary: $(cat "$w
 import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["converged"] is True and s["t_stop"] is not None, "not converged"
-for key in ("phi_s_final", "error_final", "switching_times", "pbsc_thresholds", "samples"):
+for key in ("phi_s_final", "error_final", "error_r_max", "switching_times", "pbsc_thresholds", "samples"):
     assert key in s, key
 assert s["zero_order_hold"] is True
 assert [i["name"] for i in s["inputs"]] == ["u_roll", "u_steer"]
