@@ -232,17 +232,24 @@ TEST(ControlLoop, TheSpecsBoundsAreTheDefault) {
   EXPECT_EQ(n.refused(2e-3, q_coin, n.qdot), pcdgen::control_out_of_bounds);
 }
 
-TEST(ControlLoop, ASingularInertiaGivesNoCommand) {
-  pcdgen::ControlLoop<Coin>::Config config;
-  config.parameters.p_m = 0;  // Hs = m ρ² + J: zero with J
-  config.parameters.p_J = 0;
+// The status of the first update of a loop configured so, activated at the coin's initial state;
+// `u` is preset to a nonzero value, so a zero command is the loop's.
+unsigned first_update(const pcdgen::ControlLoop<Coin>::Config& config, pcdgen::Vec<Coin::ni>& u) {
   pcdgen::ControlLoop<Coin> loop;
   loop.configure(config);
   pcdgen::Vec<Coin::n> q, qdot;
   Coin::initial_state(config.parameters, loop.gains(), q, qdot);
-  ASSERT_EQ(loop.activate(0.0, q, qdot), pcdgen::control_ok);
-  pcdgen::Vec<Coin::ni> u = pcdgen::Vec<Coin::ni>::Constant(7.0);
-  EXPECT_EQ(loop.update(0.0, q, qdot, u), pcdgen::control_singular);
+  EXPECT_EQ(loop.activate(0.0, q, qdot), pcdgen::control_ok);
+  u.setConstant(7.0);
+  return loop.update(0.0, q, qdot, u);
+}
+
+TEST(ControlLoop, ASingularInertiaGivesNoCommand) {
+  pcdgen::ControlLoop<Coin>::Config config;
+  config.parameters.p_m = 0;  // Hs = m ρ² + J: zero with J
+  config.parameters.p_J = 0;
+  pcdgen::Vec<Coin::ni> u;
+  EXPECT_EQ(first_update(config, u), pcdgen::control_singular);
   EXPECT_TRUE(u.isZero(0.0));
 }
 
@@ -250,13 +257,8 @@ TEST(ControlLoop, ANonFiniteCommandIsNotSent) {
   pcdgen::ControlLoop<Coin>::Config config;
   config.custom_gains = true;
   config.gains.g_ks = std::numeric_limits<double>::infinity();  // ∇ϕs = ks (x, y, φ) away from 0
-  pcdgen::ControlLoop<Coin> loop;
-  loop.configure(config);
-  pcdgen::Vec<Coin::n> q, qdot;
-  Coin::initial_state(config.parameters, loop.gains(), q, qdot);
-  ASSERT_EQ(loop.activate(0.0, q, qdot), pcdgen::control_ok);
-  pcdgen::Vec<Coin::ni> u = pcdgen::Vec<Coin::ni>::Constant(7.0);
-  EXPECT_EQ(loop.update(0.0, q, qdot, u), pcdgen::control_non_finite_command);
+  pcdgen::Vec<Coin::ni> u;
+  EXPECT_EQ(first_update(config, u), pcdgen::control_non_finite_command);
   EXPECT_TRUE(u.isZero(0.0));
 }
 
