@@ -9,7 +9,11 @@
 //   everywhere  when a maximal minor of Ds, or the sum of squares of all of them, reduces to a
 //               nonzero constant (Ds = [cos θ; sin θ] has sin² + cos² = 1), or
 //   on the bounds  when interval arithmetic over the shape bounds keeps one such minor off zero;
-// the first candidate proved everywhere is taken, else the first proved on the bounds, else the
+// (the minors or their sum of squares kept off zero by interval arithmetic with every shape
+// coordinate unbounded also prove "everywhere"); the first candidate proved everywhere is taken.
+// When none is, k-column candidates built from the distinct pivot-basis columns and their sums
+// and differences are judged the same way (at most 400), since every single elimination can
+// degenerate where a combination does not. Else the first proved on the bounds, else the
 // default, whose degeneracy set is then computed exactly (analysis/zero_set.hpp) and reported.
 #include <ginac/ginac.h>
 
@@ -25,7 +29,7 @@ enum class BasisValidity { everywhere, on_bounds, not_proved };
 
 struct BasisChoice {
   GiNaC::matrix Ds;
-  std::vector<unsigned> pivots;  // block-local columns of As eliminated
+  std::vector<unsigned> pivots;  // block-local columns of As eliminated (empty for a combined basis)
   BasisValidity validity = BasisValidity::not_proved;
   std::string reason;  // the proof ("the minor on rows (x, y) is 1"), or what was tried
 };

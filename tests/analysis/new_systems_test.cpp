@@ -178,5 +178,31 @@ TEST(NullSpaceBasis, NaivePivotIsAvoidedAndDsHasFullRankWhereTheNaiveBasisDegene
   EXPECT_TRUE(d.basis_degeneracy.empty());
 }
 
+// Every single elimination of u·dx + (u−1)·dy + (u+1)·dz divides by a coefficient that vanishes
+// in the bounds (u = 0, 1, −1). A basis valid for every u exists; the chosen one must be one: it
+// annihilates the row exactly, and its Gram determinant (the sum of its squared maximal minors,
+// Cauchy–Binet) is positive at exact rational points across and far beyond the bounds, including
+// the three points where the pivot bases degenerate.
+TEST(NullSpaceBasis, CombinedBasisIsValidWhereEverySinglePivotBasisDegenerates) {
+  const FrontHalf f = front_half(corpus + "no_single_pivot.yaml", FrontHalfOptions::analysis());
+  const Model& model = f.model;
+  const Decomposition& d = f.decomposition;
+  ASSERT_EQ(d.Ds.rows(), 3u);
+  ASSERT_EQ(d.Ds.cols(), 2u);
+  EXPECT_EQ(d.basis_validity[0], BasisValidity::everywhere) << d.basis_reason[0];
+  EXPECT_EQ(d.basis_valid(), Truth::yes);
+  const GiNaC::ex u = model.r[0].symbol;
+  for (unsigned j = 0; j < 2; ++j)
+    EXPECT_TRUE(GiNaC::normal(u * d.Ds(0, j) + (u - 1) * d.Ds(1, j) + (u + 1) * d.Ds(2, j)).is_zero()) << j;
+  const GiNaC::matrix gram = d.Ds.transpose().mul(d.Ds);
+  std::vector<GiNaC::numeric> points{-100, -10, 10, 100};
+  for (int k = -16; k <= 16; ++k) points.push_back(GiNaC::numeric(k, 8));
+  for (const GiNaC::numeric& at : points) {
+    const GiNaC::ex value = GiNaC::normal(gram.determinant().subs(u == at));
+    ASSERT_TRUE(GiNaC::is_a<GiNaC::numeric>(value)) << value;
+    EXPECT_TRUE(GiNaC::ex_to<GiNaC::numeric>(value).is_positive()) << "u = " << at << ": " << value;
+  }
+}
+
 }  // namespace
 }  // namespace pcdgen
