@@ -54,7 +54,7 @@ target_link_libraries(generated_allocation_test PRIVATE pcdgen::runtime GTest::g
 target_compile_options(generated_allocation_test PRIVATE ${PCDGEN_STRICT_FLAGS})
 gtest_discover_tests(generated_allocation_test DISCOVERY_TIMEOUT 60)
 
-add_executable(paper_scenarios_test paper_scenarios_test.cpp)
+add_executable(paper_scenarios_test paper_scenarios_test.cpp theorem3_checks.hpp)
 target_include_directories(paper_scenarios_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(paper_scenarios_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(paper_scenarios_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
