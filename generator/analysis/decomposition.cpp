@@ -319,6 +319,13 @@ Truth Decomposition::basis_valid() const {
   return verdict;
 }
 
+// Zero at the spec's exact parameter values although not for every value (m_a·l_a = m_c·l_c).
+bool zero_at_parameter_values(const Model& model, const ex& e) {
+  const GiNaC::exmap values = fixed_parameter_values(model);
+  if (std::none_of(values.begin(), values.end(), [&](const auto& v) { return e.has(v.first); })) return false;
+  return zero_test(e.subs(values, GiNaC::subs_options::no_pattern)).verdict == ZeroVerdict::zero;
+}
+
 // Collects, over all blocks, the symbolic verdict for "every entry of f(block) is zero": proved if
 // every entry is proved zero; refuted as soon as one entry has a witness (a point where it is
 // provably nonzero); otherwise not decided, keeping the undecided entries for the 50-digit evidence.
@@ -330,6 +337,10 @@ void check_zero_entries(const Model& model, const matrix& m, const std::string& 
         const ZeroTest test = zero_test(m(i, j));
         if (test.verdict == ZeroVerdict::zero) continue;
         const std::string entry = fmt::format("{}[{},{}]", matrix_name, i + 1, j + 1);
+        if (zero_at_parameter_values(model, m(i, j))) {
+          claim.at_parameter_values.push_back(entry);
+          continue;
+        }
         const bool listed = claim.failures.size() < 12;
         // One witness refutes the claim; after that, further entries are only listed.
         std::optional<Witness> witness;
@@ -731,6 +742,7 @@ void decide_lemma1(const Model& model, Decomposition& d, const BlockWork* exact,
     std::optional<Witness> witness;
     std::string undecided;
     std::vector<ex> residuals;
+    std::vector<std::string> at_values;  // entries zero only at the spec's parameter values
   };
   auto decide = [&](const matrix& m, const std::string& name, std::vector<std::string>* nonzero,
                     std::vector<std::string>* not_decided) {
@@ -739,6 +751,10 @@ void decide_lemma1(const Model& model, Decomposition& d, const BlockWork* exact,
       for (unsigned j = 0; j < m.cols(); ++j) {
         const ZeroTest test = zero_test(m(i, j));
         if (test.verdict == ZeroVerdict::zero) continue;
+        if (zero_at_parameter_values(model, m(i, j))) {
+          side.at_values.push_back(fmt::format("{}[{},{}]", name, i + 1, j + 1));
+          continue;
+        }
         const bool listed = nonzero && nonzero->size() + not_decided->size() < 12;
         if (!listed && side.zero == Truth::no) continue;  // refuted already; nothing more to show
         const std::string entry = fmt::format("{}[{},{}]", name, i + 1, j + 1);
@@ -786,7 +802,10 @@ void decide_lemma1(const Model& model, Decomposition& d, const BlockWork* exact,
                         : decide(d.beta, "β", nullptr, nullptr);
   d.beta_verdict = beta.zero;
   d.beta_zero = beta.zero == Truth::yes;
+  d.beta_at_parameter_values = m2.at_values;
+  d.beta_at_parameter_values.insert(d.beta_at_parameter_values.end(), beta.at_values.begin(), beta.at_values.end());
   d.lemma1 = lemma1_numeric;
+  d.lemma1.at_parameter_values = d.beta_at_parameter_values;
   if (m2.zero == Truth::not_decided || beta.zero == Truth::not_decided) {
     d.lemma1.symbolic = Verdict::not_decided;
     d.lemma1.undecided = m2.zero == Truth::not_decided ? m2.undecided : beta.undecided;

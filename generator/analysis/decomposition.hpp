@@ -39,6 +39,9 @@ struct Claim {
   std::optional<Witness> witness;     // when refuted: the entry, the point and the nonzero value
   std::string undecided;              // when not decided: the step that could not decide
   std::string evidence;               // when not decided: largest |residual| at the sample points, 50 digits
+  // Entries proved zero only at the spec's exact parameter values (fixed_parameter_values), not for
+  // every value: the claim holds for this robot; empty when it holds for all parameter values.
+  std::vector<std::string> at_parameter_values;
   // no: refuted (with a witness). not decided: the exact test could not decide, or a numeric check
   // failed in double precision (no exact witness). yes: proved, or (not attempted) the numeric
   // check its method names passed at every sample point.
@@ -65,7 +68,9 @@ struct Decomposition {
   Truth beta_verdict = Truth::not_decided;  // β = 0: yes (proved), no (an entry of M2ᵀDs with a witness), not decided
   std::vector<std::string> beta_nonzero;    // entries of M2ᵀDs proved nonzero, each with its witness
   std::vector<std::string> beta_undecided;  // entries of M2ᵀDs neither proved zero nor refuted, with the reason
-  Claim lemma1;                             // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
+  // Entries of M2ᵀDs (and β) zero only at the spec's exact parameter values: β = 0 for this robot.
+  std::vector<std::string> beta_at_parameter_values;
+  Claim lemma1;  // β = 0 ⇔ M2ᵀDs = 0, both sides evaluated
   std::vector<Claim> prop1;
   // Per block: where its Ds is proved a basis (analysis/null_space_basis.hpp), and for blocks where
   // that is not proved, the basis-degeneracy set: where Ds loses column rank although As keeps full
@@ -83,9 +88,10 @@ struct Decomposition {
 };
 
 // The exact part of the claim "every entry of m is zero", added to `claim` (which starts as proved):
-// refuted at the first entry with a witness (find_witness), otherwise not decided where an entry is
-// neither proved zero nor refuted; such entries are appended to `undecided`. Every zero claim of
-// decompose() is decided this way.
+// an entry not zero for all parameter values may be zero at the spec's exact values (listed in
+// claim.at_parameter_values); refuted at the first entry with a witness (find_witness, at those
+// values), otherwise not decided where an entry is neither proved zero nor refuted; such entries
+// are appended to `undecided`. Every zero claim of decompose() is decided this way.
 void check_zero_entries(const Model& model, const GiNaC::matrix& m, const std::string& matrix_name, Claim& claim,
                         std::vector<GiNaC::ex>& undecided);
 // For a claim not decided: the largest |residual| of `residuals` at `points`, 50 digits, as its evidence.

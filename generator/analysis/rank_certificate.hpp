@@ -4,7 +4,7 @@
 // minor named. A minor that is nonzero at one point is not identically zero, so the generic rank
 // is at least its size, whatever the symbolic zero test said. Angles are placed on rational points
 // of the unit circle, cos θ = (1 − u²)/(1 + u²), sin θ = 2u/(1 + u²), so trigonometric fields
-// stay rational; parameters take rational values next to their defaults.
+// stay rational; parameters take their exact values (the decimals the spec wrote).
 #include <ginac/ginac.h>
 
 #include <string>

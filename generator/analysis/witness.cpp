@@ -5,8 +5,10 @@
 #include <cln/real.h>
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "symbolic/simplify.hpp"
 #include "symbolic/text.hpp"
@@ -62,11 +64,40 @@ std::optional<numeric> evaluate_at(const ex& v, int digits) {
 
 void PointSymbols::collect(const ex& expanded) { collect_into(expanded, *this); }
 
+numeric exact_decimal(double v) {
+  char text[64];
+  const auto written = std::to_chars(text, text + sizeof text, v);  // shortest round trip
+  const std::string_view t(text, static_cast<std::size_t>(written.ptr - text));
+  numeric digits = 0;
+  int scale = 0;  // v = ± digits · 10^scale
+  bool fraction = false, negative = false;
+  std::size_t i = 0;
+  if (i < t.size() && t[i] == '-') negative = true, ++i;
+  for (; i < t.size() && t[i] != 'e'; ++i) {
+    if (t[i] == '.') {
+      fraction = true;
+      continue;
+    }
+    digits = digits * 10 + (t[i] - '0');
+    if (fraction) --scale;
+  }
+  if (i < t.size()) scale += std::stoi(std::string(t.substr(i + 1)));
+  const numeric value = digits * numeric(10).power(scale);
+  return negative ? -value : value;
+}
+
 GiNaC::exmap rational_parameters(const Model& model) {
   GiNaC::exmap parameters;
   for (const auto& [symbol, value] : model.parameter_values())
-    if (GiNaC::is_a<numeric>(value)) parameters[symbol] = rational_near(GiNaC::ex_to<numeric>(value).to_double());
+    if (GiNaC::is_a<numeric>(value)) parameters[symbol] = exact_decimal(GiNaC::ex_to<numeric>(value).to_double());
   return parameters;
+}
+
+GiNaC::exmap fixed_parameter_values(const Model& model) {
+  GiNaC::exmap values;
+  for (const auto& p : model.parameters)
+    if (!p.uncertain) values[p.name.symbol] = exact_decimal(p.value);
+  return values;
 }
 
 RationalPoint rational_point(const Model& model, const PointSymbols& symbols, const GiNaC::exmap& parameters,

@@ -2,7 +2,7 @@
 // Exact evaluation at rational points, shared by the rank certificate (analysis/rank_certificate)
 // and the witnesses that refute a claim. Angles are placed on rational points of the unit circle,
 // cos θ = (1 − u²)/(1 + u²), sin θ = 2u/(1 + u²), so trigonometric fields stay rational; parameters
-// take rational values next to their defaults; other symbols rational values (shape coordinates
+// take their exact values (the decimals the spec wrote); other symbols rational values (shape coordinates
 // inside their bounds).
 #include <ginac/ginac.h>
 
@@ -26,8 +26,17 @@ struct PointSymbols {
   void collect(const GiNaC::ex& expanded);
 };
 
-// Parameters with numeric defaults, at the rational k/1024 nearest to the default.
+// The rational a double stands for in the spec: its shortest round-trip decimal, exactly (0.3 is
+// 3/10, not 5404319552844595/18014398509481984), so 2·0.3 = 3·0.2 holds as the spec means it.
+GiNaC::numeric exact_decimal(double v);
+
+// Parameters with numeric defaults, at their exact values (exact_decimal): a witness refutes a
+// claim about the spec's robot, not about a neighbour.
 GiNaC::exmap rational_parameters(const Model& model);
+
+// The parameters a claim may be decided at: every system parameter but the `uncertain` ones,
+// whose controllers (Sec. IV-D) need the claim for every value in their bounds. Exact values.
+GiNaC::exmap fixed_parameter_values(const Model& model);
 
 struct RationalPoint {
   GiNaC::exmap trig;   // sin(a), cos(a) -> rationals on the unit circle

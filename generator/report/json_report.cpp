@@ -150,6 +150,7 @@ json claim_json(const Claim& c) {
           {"samples", c.samples},
           {"numeric_residual", c.residual},
           {"failures", c.failures},
+          {"at_parameter_values", c.at_parameter_values},
           {"witness", witness},
           {"undecided", undecided}};
 }

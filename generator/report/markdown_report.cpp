@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "io/text.hpp"
 #include "report/expression_format.hpp"
 #include "report/markdown_text.hpp"
 #include "report/zero_set_format.hpp"
@@ -78,6 +79,9 @@ std::string claims_table(const std::vector<Claim>& claims) {
                       c.witness->point, c.witness->exact ? "exact rational arithmetic" : "CLN at 50 and 100 digits");
     if (c.symbolic == Verdict::not_decided)
       out += fmt::format("\n- {}: not decided: {}; {}", c.id, c.undecided, c.evidence);
+    if (!c.at_parameter_values.empty())
+      out += fmt::format("\n- {}: holds at the spec's parameter values, not for every value: {} vanish only there",
+                         c.id, joined(c.at_parameter_values));
   }
   for (const auto& c : claims)
     for (const auto& f : c.failures) out += fmt::format("\n- {}: {}", c.id, f);
@@ -134,6 +138,9 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
     for (const auto& e : d.beta_nonzero) md += "- `" + e + "`\n";
     md += "\n";
   }
+  if (d.beta_verdict == Truth::yes && !d.beta_at_parameter_values.empty())
+    md += "β = 0 at the spec's parameter values, not for every value: " + joined(d.beta_at_parameter_values) +
+          " vanish only there. Changing a parameter can give the system a geometric phase.\n\n";
   if (!d.beta_undecided.empty()) {
     md += "Entries of M2ᵀDs neither proved zero nor refuted at a rational point:\n\n";
     for (const auto& e : d.beta_undecided) md += "- `" + e + "`\n";

@@ -5,6 +5,7 @@
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
 #include "analysis/numeric.hpp"
+#include "io/text.hpp"
 #include "model/build_model.hpp"
 #include "spec/spec_reader.hpp"
 #include "support/model_lookup.hpp"
@@ -171,6 +172,43 @@ TEST(Claims, TwoColumnBasisIsProvedUnderNormalize) {
         for (unsigned j = 0; j < 2; ++j) EXPECT_EQ(zero_test(G(i, j) - (i == j ? 1 : 0)).verdict, ZeroVerdict::zero);
     }
   }
+}
+
+// M2ᵀDs = (mc·lc − ma·la)·sin ψ: a nonzero polynomial in the parameters, zero at the spec's exact
+// values (3·(1/5) = 2·(3/10)). β = 0 holds for this robot and the report says it holds only there.
+// With lc = 0.25 the same entry is (3/4 − 3/5)·sin ψ = (3/20)·sin ψ: refuted, and the witness value
+// is recomputed here from the closed form at the witness's sin ψ.
+TEST(ClaimsAtParameterValues, BalancedArmHasNoGeometricPhaseAtTheSpecsValuesOnly) {
+  const Model model = load("tests/analysis/specs/claims/balanced_arm.yaml");
+  const Decomposition d = decompose(model);
+  EXPECT_EQ(d.beta_verdict, Truth::yes);
+  EXPECT_EQ(d.lemma1.symbolic, Verdict::proved);
+  ASSERT_EQ(d.beta_at_parameter_values.size(), 2u);  // M2ᵀDs[1,1] and β[1,1]
+  EXPECT_EQ(d.beta_at_parameter_values[0], "M2ᵀDs[1,1]");
+  EXPECT_EQ(d.theorems_2_3_apply(), Truth::yes);
+  // The entry itself still depends on the parameters: not zero for all values.
+  const ex entry = d.M2tDs(0, 0);
+  const ex ma = parameter_symbol(model, "ma"), la = parameter_symbol(model, "la");
+  const ex mc = parameter_symbol(model, "mc"), lc = parameter_symbol(model, "lc");
+  const ex psi = model.r[0].symbol;
+  EXPECT_TRUE(GiNaC::normal(entry - (mc * lc - ma * la) * sin(psi)).is_zero() ||
+              GiNaC::normal(entry + (mc * lc - ma * la) * sin(psi)).is_zero())
+      << entry;
+}
+
+TEST(ClaimsAtParameterValues, UnbalancedArmIsRefutedAtTheSpecsValues) {
+  std::string text =
+      read_file(std::string(PCDGEN_SOURCE_DIR) + "/tests/analysis/specs/claims/balanced_arm.yaml").value();
+  const std::string from = "lc: {value: 0.2,", to = "lc: {value: 0.25,";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), to);
+  const Model model = build_model(read_spec_text(text, "unbalanced_arm.yaml"));
+  const Decomposition d = decompose(model);
+  ASSERT_EQ(d.beta_verdict, Truth::no);
+  EXPECT_TRUE(d.beta_at_parameter_values.empty());
+  ASSERT_FALSE(d.beta_nonzero.empty());
+  // The witness names the spec's own values (lc = 1/4), not a rational near them.
+  EXPECT_NE(d.beta_nonzero[0].find("lc = 1/4"), std::string::npos) << d.beta_nonzero[0];
 }
 
 }  // namespace
