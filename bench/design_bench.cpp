@@ -72,7 +72,7 @@ BENCHMARK(BM_SeparationQuasiNewtonBaseline)->Unit(benchmark::kMillisecond);
 void switching(benchmark::State& state, const char* name) {
   const Loaded& s = system(name);
   for (auto _ : state) {
-    const SwitchingDesign w = design_switching_set(s.model, s.d, s.terms, DesignOptions{});
+    const SwitchingDesign w = design_switching_set(s.model, s.d, DesignOptions{});
     state.counters["margin_ratio"] = w.margin / w.hand_margin;
   }
 }

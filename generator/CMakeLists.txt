@@ -76,6 +76,7 @@ target_link_libraries(pcdgen_symbolic PUBLIC pcdgen_spec PkgConfig::GINAC)
 
 pcdgen_stage(model
   model/build_agents.cpp
+  model/build_angles.cpp
   model/build_control.cpp
   model/build_mechanics.cpp
   model/build_model.cpp

@@ -13,23 +13,6 @@ namespace {
 using GiNaC::ex;
 using GiNaC::matrix;
 
-// A shape coordinate is an angle when it enters M, As and τ only through sin and cos: the
-// dynamics are then 2π-periodic in it, and targets are compared modulo 2π.
-bool enters_only_through_trig(const ex& e, const ex& x) {
-  if (e.is_equal(x)) return false;
-  if (!e.has(x)) return true;
-  if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) {
-    // sin(k x + c) with integer k is 2π-periodic in x.
-    const ex arg = e.op(0).expand();
-    if (!arg.is_polynomial(x) || arg.degree(x) != 1) return false;
-    const ex k = arg.coeff(x, 1);
-    return GiNaC::is_a<GiNaC::numeric>(k) && GiNaC::ex_to<GiNaC::numeric>(k).is_integer() && !arg.coeff(x, 0).has(x);
-  }
-  for (std::size_t i = 0; i < e.nops(); ++i)
-    if (!enters_only_through_trig(e.op(i), x)) return false;
-  return true;
-}
-
 std::vector<double> diagonal_gain(const Model& model, const std::string& name, unsigned size,
                                   std::vector<SpecError>& errors) {
   const ControlGoal& c = model.control;
@@ -137,25 +120,6 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   // Which shape coordinates are angles: M, τ and As depend on them through sin and cos only. Only
   // the nonzero entries can depend on anything, so they are listed once (a formation's M and As
   // have a few per robot; the dense loops were cubic in the robots).
-  std::vector<ex> inertia_entries, force_entries, constraint_entries;
-  for (unsigned a = 0; a < n; ++a) {
-    for (unsigned b = 0; b < n; ++b)
-      if (!model.M(a, b).is_zero()) inertia_entries.push_back(model.M(a, b));
-    if (!model.tau(a, 0).is_zero()) force_entries.push_back(model.tau(a, 0));
-  }
-  for (unsigned a = 0; a < model.p(); ++a)
-    for (unsigned b = 0; b < ns; ++b)
-      if (!model.constraint_s(a, b).is_zero()) constraint_entries.push_back(model.constraint_s(a, b));
-  for (unsigned i = 0; i < nr; ++i) {
-    const ex x = model.r[i].symbol;
-    bool angle = true, appears = false;
-    for (const auto* entries : {&inertia_entries, &force_entries, &constraint_entries})
-      for (const ex& e : *entries) angle &= enters_only_through_trig(e, x);
-    // A shape coordinate that neither M nor As depends on (e.g. a free rotor) is not an angle.
-    for (const auto* entries : {&inertia_entries, &constraint_entries})
-      for (const ex& e : *entries) appears |= e.has(x);
-    t.r_is_angle.push_back(angle && appears);
-  }
   // The initial velocity must be admissible: q̇0 ∈ D(q0) = span S(q0) (eq. 6), at default parameters.
   {
     GiNaC::exmap at = model.parameter_values();

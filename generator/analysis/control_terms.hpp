@@ -27,7 +27,6 @@ struct ControlTerms {
   std::vector<GiNaC::matrix> switching;        // nr x 1 each
   GiNaC::matrix target_pbvc, target_pbsc;      // n x 1
   std::vector<double> bs, kp, kd;              // diagonal gains (νs, r, r)
-  std::vector<bool> r_is_angle;                // compared modulo 2π with its targets
   Given<StopCriterion> pbvc_stop, pbsc_stop;   // as the spec gives them
   Given<SwitchingThresholds> pbsc_thresholds;  // as the spec gives them (manifold_separation: D)
   // Theorem 3's thresholds derived from the spec's (analysis/switching_thresholds.hpp), set by

@@ -5,7 +5,7 @@ namespace pcdgen {
 Design design_system(const Model& model, const Decomposition& d, const ControlTerms& terms,
                      const DesignOptions& options) {
   Design out;
-  out.switching = design_switching_set(model, d, terms, options);
+  out.switching = design_switching_set(model, d, options);
   if (options.profile)
     out.profile = design_profile(model, d, terms, options);
   else

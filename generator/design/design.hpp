@@ -80,8 +80,7 @@ struct Design {
   SeparationDistance separation_design, separation_spec;
 };
 
-SwitchingDesign design_switching_set(const Model& model, const Decomposition& d, const ControlTerms& terms,
-                                     const DesignOptions& options);
+SwitchingDesign design_switching_set(const Model& model, const Decomposition& d, const DesignOptions& options);
 ProfileDesign design_profile(const Model& model, const Decomposition& d, const ControlTerms& terms,
                              const DesignOptions& options);
 SeparationDistance separation_distance(const Model& model, const Decomposition& d, const ControlTerms& terms,

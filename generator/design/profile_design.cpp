@@ -119,7 +119,7 @@ ProfileDesign design_profile(const Model& model, const Decomposition& d, const C
   // r_o(tₖ) within the bounds of bounded, non-angle shape coordinates (angles wrap).
   std::vector<unsigned> kept;
   for (unsigned i = 0; i < nr; ++i)
-    if (model.r_bounded[i] && !terms.r_is_angle[i]) kept.push_back(i);
+    if (model.r_bounded[i] && !model.r_is_angle[i]) kept.push_back(i);
   const std::size_t N = objective.times.size();
   for (std::size_t k = 0; k < N; ++k)
     for (unsigned i : kept) {

@@ -52,8 +52,7 @@ struct SwitchingObjective {
 
 }  // namespace
 
-SwitchingDesign design_switching_set(const Model& model, const Decomposition& d, const ControlTerms& terms,
-                                     const DesignOptions& options) {
+SwitchingDesign design_switching_set(const Model& model, const Decomposition& d, const DesignOptions& options) {
   SwitchingDesign out;
   const unsigned nr = model.nr();
   const std::vector<Eigen::VectorXd> hand = spec_switching_points(model);
@@ -83,7 +82,7 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
   }
   std::vector<double> lower, upper;
   for (unsigned i = 0; i < nr; ++i) {
-    if (!model.r_bounded[i] && !terms.r_is_angle[i]) {
+    if (!model.r_bounded[i] && !model.r_is_angle[i]) {
       out.reason =
           fmt::format("shape coordinate '{}' has no bounds to design within: add bounds: {{{}: [lower, upper]}}",
                       model.r[i].name, model.r[i].name);

@@ -384,7 +384,7 @@ void add_names(HeaderData& h, const Model& model, const ControlTerms& c) {
   h.set("velocity_names", quoted(model.ds, model.dr));
   h.set("input_names", quoted(model.inputs));
   std::vector<std::string> angles;
-  for (bool a : c.r_is_angle) angles.push_back(a ? "true" : "false");
+  for (bool a : model.r_is_angle) angles.push_back(a ? "true" : "false");
   h.set("r_is_angle", joined(angles));
   std::vector<std::string> lower, upper;
   for (unsigned i = 0; i < model.nr(); ++i) {

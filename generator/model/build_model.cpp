@@ -40,6 +40,7 @@ Model Builder::build_checked() {
   template_tau_ = generalized_forces(template_table(true));
   if (!errors_.empty()) throw SpecErrors(errors_);
   stack_agents();        // build_agents.cpp
+  find_angles();         // build_angles.cpp
   read_gains();          // build_control.cpp
   check_global_names();  // build_names.cpp
   check_uncertain_parameters();

@@ -76,6 +76,7 @@ class Builder {
 
   // build_agents.cpp
   void stack_agents();
+  void find_angles();  // build_angles.cpp
 
   // build_control.cpp
   void read_gains();

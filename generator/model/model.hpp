@@ -108,6 +108,9 @@ struct Model {
   GiNaC::matrix tau;                                // n x 1 generalized forces τ(q, u)
   std::vector<std::pair<double, double>> r_bounds;  // per shape coordinate (defaults if absent)
   std::vector<bool> r_bounded;
+  // Per shape coordinate: an angle, compared modulo 2π with its targets (model/build_angles.cpp:
+  // declared in coordinates.angles, or inferred from 2π-periodic dynamics).
+  std::vector<bool> r_is_angle;
   ControlGoal control;
   SimulationSetup simulation;
   DesignSetup design;

@@ -149,6 +149,8 @@ struct Spec {
   std::string description;
   std::vector<Parameter> parameters;
   std::vector<Name> s, r;  // the model's coordinates (per agent, when agents.count > 0)
+  // coordinates.angles: the shape coordinates that are angles, the full list (absent: inferred).
+  std::optional<std::vector<Name>> angles;
   std::optional<ExprText> kinetic_energy;
   std::optional<std::vector<std::vector<ExprText>>> inertia_matrix;
   SourceLocation inertia_where;

@@ -476,16 +476,29 @@ DesignSpec read_design(const Reader& rd, const YAML::Node& n) {
   return d;
 }
 
-// coordinates: {s: [...], r: [...]}; s may not be empty (the constraint acts on s).
+// coordinates: {s: [...], r: [...], angles: [...]}; s may not be empty (the constraint acts on s);
+// angles, if given, names shape coordinates, each once.
 void read_coordinates(const Reader& rd, const YAML::Node& root, Spec& spec) {
   if (!root["coordinates"]) rd.fail(root, "missing required key 'coordinates' ({s: [...], r: [...]})");
   const YAML::Node coords = root["coordinates"];
   rd.expect_map(coords, "coordinates");
-  rd.check_keys(coords, {"s", "r"}, "'coordinates'");
+  rd.check_keys(coords, {"s", "r", "angles"}, "'coordinates'");
   if (!coords["s"] || !coords["r"]) rd.fail(coords, "'coordinates' needs both 's' (constrained) and 'r' (shape) lists");
   spec.s = rd.names(coords["s"], "coordinates.s");
   spec.r = rd.names(coords["r"], "coordinates.r");
   if (spec.s.empty()) rd.fail(coords["s"], "'coordinates.s' is empty: the constraint acts on s");
+  if (!coords["angles"]) return;
+  spec.angles = rd.names(coords["angles"], "coordinates.angles");
+  for (std::size_t i = 0; i < spec.angles->size(); ++i) {
+    const Name& a = (*spec.angles)[i];
+    if (std::none_of(spec.r.begin(), spec.r.end(), [&](const Name& r) { return r.text == a.text; }))
+      throw SpecError(a.where, "'coordinates.angles' names '" + a.text +
+                                   "', which is not a shape coordinate (r): only shape coordinates are compared "
+                                   "modulo 2π; ϕs decides how s is compared");
+    for (std::size_t j = 0; j < i; ++j)
+      if ((*spec.angles)[j].text == a.text)
+        throw SpecError(a.where, "'" + a.text + "' is listed twice in 'coordinates.angles'");
+  }
 }
 
 // The inertia: exactly one of kinetic_energy (M is derived from it) and inertia_matrix (rows).

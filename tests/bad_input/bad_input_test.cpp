@@ -167,6 +167,9 @@ const BadSpec kCases[] = {
     // Names declared twice, at the second declaration.
     {"parameter_declared_twice", 7, 3, {"parameter 'm' is declared twice"}},
     {"coordinate_in_s_and_r", 6, 14, {"'phi' is listed in both coordinates.s and coordinates.r"}},
+    // A declared angle: a shape coordinate, in whose dynamics M, As, τ, V are 2π-periodic.
+    {"angle_not_a_shape_coordinate", 7, 19, {"'coordinates.angles' names 'phi', which is not a shape coordinate"}},
+    {"angle_not_periodic", 8, 12, {"'theta' is declared an angle", "V = ", "not 2π-periodic"}},
     {"parameter_named_like_coordinate", 5, 7, {"'x' is declared twice"}},
     // A velocity d<name> with no coordinate <name>, at the velocity.
     {"velocity_of_no_coordinate", 10, 25, {"undefined symbol 'dz'", "a velocity that matches no coordinate"}},

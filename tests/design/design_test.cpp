@@ -54,7 +54,7 @@ double coin_ks(const Model& model) {
 TEST(SwitchingDesign, CoinDesignIsTheEquilateralTriangleAndBeatsTheHandChosenSet) {
   const System s = load("systems/vertical_coin.yaml");
   const double ks = coin_ks(s.model);
-  const SwitchingDesign w = design_switching_set(s.model, s.d, s.terms, options());
+  const SwitchingDesign w = design_switching_set(s.model, s.d, options());
   ASSERT_TRUE(w.evaluated) << w.reason;
   ASSERT_EQ(w.points.size(), 3u);
   EXPECT_GE(w.margin, w.hand_margin * (1 - 1e-9));
@@ -78,7 +78,7 @@ TEST(SwitchingDesign, CoinDesignIsTheEquilateralTriangleAndBeatsTheHandChosenSet
 
 TEST(SwitchingDesign, HoppingRobotDesignSitsAtTheLegLengthBounds) {
   const System s = load("systems/hopping_robot.yaml");
-  const SwitchingDesign w = design_switching_set(s.model, s.d, s.terms, options());
+  const SwitchingDesign w = design_switching_set(s.model, s.d, options());
   ASSERT_TRUE(w.evaluated) << w.reason;
   ASSERT_EQ(w.points.size(), 2u);
   EXPECT_GE(w.margin, w.hand_margin * (1 - 1e-9));
@@ -95,7 +95,7 @@ TEST(SwitchingDesign, TooFewPointsForTheDirectionsIsReported) {
   const System s = load("systems/vertical_coin.yaml");
   DesignOptions o = options();
   o.points = 2;  // two planes in R³ meet along a line
-  const SwitchingDesign w = design_switching_set(s.model, s.d, s.terms, o);
+  const SwitchingDesign w = design_switching_set(s.model, s.d, o);
   EXPECT_FALSE(w.evaluated);
   EXPECT_NE(w.reason.find("at least 3 are needed"), std::string::npos) << w.reason;
 }
