@@ -66,8 +66,8 @@ void Builder::find_angles() {
       angle[j] = !aperiodic && appears;
       continue;
     }
-    const auto declared = std::find_if(spec_.angles->begin(), spec_.angles->end(),
-                                       [&](const Name& n) { return n.text == t_.r[j].name; });
+    const auto declared =
+        std::find_if(spec_.angles->begin(), spec_.angles->end(), [&](const Name& n) { return n.text == t_.r[j].name; });
     angle[j] = declared != spec_.angles->end();
     if (angle[j] && aperiodic)
       error(declared->where, fmt::format("'{}' is declared an angle (coordinates.angles), but the dynamics are not "

@@ -113,6 +113,21 @@ std::function<std::string(const std::string&)> Builder::explainer(bool inputs_al
   };
 }
 
+std::function<std::string(const std::string&)> Builder::stacked_explainer(bool coordinates) const {
+  return [this, coordinates](const std::string& name) -> std::string {
+    const int N = model_.agent_count;
+    if (N == 0) return "";
+    bool per_agent = spec_.agents.parameters.count(name) > 0;
+    if (coordinates)
+      for (const auto* group : {&t_.s, &t_.r, &t_.ds, &t_.dr})
+        for (const auto& c : *group) per_agent |= c.name == name;
+    if (!per_agent) return "";
+    return N == 1 ? fmt::format("'{}' is per agent: with 1 agent its stacked name is {}1", name, name)
+                  : fmt::format("'{}' is per agent: with {} agents the stacked names are {}1 … {}{}", name, N, name,
+                                name, N);
+  };
+}
+
 SymbolTable Builder::template_table(bool with_inputs) const {
   SymbolTable table;
   for (const auto* group : {&t_.s, &t_.r, &t_.ds, &t_.dr})
@@ -149,6 +164,7 @@ SymbolTable Builder::constants_table() const {
   SymbolTable table;
   for (const auto& p : model_.parameters) table.symbols[p.name.name] = p.name.symbol;
   for (const auto& g : model_.control.gains) table.symbols[g.name.name] = g.name.symbol;
+  table.explain_unknown = stacked_explainer(false);
   return table;
 }
 
@@ -159,6 +175,7 @@ SymbolTable Builder::global_table(bool coordinates, bool with_time) const {
       for (const auto& c : *group) table.symbols[c.name] = c.symbol;
   }
   if (with_time) table.symbols["t"] = model_.time;
+  table.explain_unknown = stacked_explainer(coordinates);
   return table;
 }
 

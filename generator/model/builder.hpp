@@ -55,6 +55,8 @@ class Builder {
   void check_global_names();
   void check_uncertain_parameters();
   std::function<std::string(const std::string&)> explainer(bool inputs_allowed) const;
+  // For expressions over the stacked system: a per-agent name used without its agent's index.
+  std::function<std::string(const std::string&)> stacked_explainer(bool coordinates) const;
   SymbolTable template_table(bool with_inputs) const;
   GiNaC::exmap template_parameter_values() const;
   std::vector<ex> template_velocities() const;

@@ -170,6 +170,8 @@ const BadSpec kCases[] = {
     // A declared angle: a shape coordinate, in whose dynamics M, As, τ, V are 2π-periodic.
     {"angle_not_a_shape_coordinate", 7, 19, {"'coordinates.angles' names 'phi', which is not a shape coordinate"}},
     {"angle_not_periodic", 8, 12, {"'theta' is declared an angle", "V = ", "not 2π-periodic"}},
+    // A per-agent name without its agent's index, where the stacked system is meant.
+    {"agent_name_unstacked", 14, 17, {"undefined symbol 'm'", "the stacked names are m1 … m2"}},
     {"parameter_named_like_coordinate", 5, 7, {"'x' is declared twice"}},
     // A velocity d<name> with no coordinate <name>, at the velocity.
     {"velocity_of_no_coordinate", 10, 25, {"undefined symbol 'dz'", "a velocity that matches no coordinate"}},

@@ -14,12 +14,16 @@ namespace {
 // M, As or τ but its own inertia, which is constant. `extra` adds keys to `coordinates`, `V` a
 // potential.
 std::vector<bool> angles_of(const std::string& extra, const std::string& V = "") {
-  std::string text = "system: knife_rotor\nparameters: {m: 1.0, Ih: 0.1, J: 0.05, k: 0.3}\n"
-                     "coordinates: {s: [x, y], r: [theta, rho]" + extra + "}\n"
-                     "kinetic_energy: m/2*(dx^2 + dy^2) + Ih/2*dtheta^2 + J/2*drho^2\n";
+  std::string text =
+      "system: knife_rotor\nparameters: {m: 1.0, Ih: 0.1, J: 0.05, k: 0.3}\n"
+      "coordinates: {s: [x, y], r: [theta, rho]" +
+      extra +
+      "}\n"
+      "kinetic_energy: m/2*(dx^2 + dy^2) + Ih/2*dtheta^2 + J/2*drho^2\n";
   if (!V.empty()) text += "potential_energy: " + V + "\n";
-  text += "constraints: [sin(theta)*dx - cos(theta)*dy]\n"
-          "actuation: {inputs: [u1, u2, u3], tau: {x: cos(theta)*u1, y: sin(theta)*u1, theta: u2, rho: u3}}\n";
+  text +=
+      "constraints: [sin(theta)*dx - cos(theta)*dy]\n"
+      "actuation: {inputs: [u1, u2, u3], tau: {x: cos(theta)*u1, y: sin(theta)*u1, theta: u2, rho: u3}}\n";
   return pcdgen::build_model(pcdgen::read_spec_text(text, "knife_rotor.yaml")).r_is_angle;
 }
 
