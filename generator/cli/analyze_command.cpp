@@ -114,7 +114,8 @@ std::function<int()> add_analyze(CLI::App& app) {
     if (!options->json.empty()) files.emplace_back(options->json, json);
     if (!options->markdown.empty()) files.emplace_back(options->markdown, markdown);
     write_files_atomically(files);
-    if (options->markdown.empty() && !options->quiet) print_to_stdout(markdown);
+    // Standard output carries one document: the Markdown only when no report was sent there.
+    if (options->markdown.empty() && !options->quiet && !writes_to_stdout({options->json})) print_to_stdout(markdown);
     return 0;
   };
 }

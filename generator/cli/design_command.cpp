@@ -85,7 +85,8 @@ std::function<int()> add_design(CLI::App& app) {
       files.emplace_back(o->write_spec, designed_spec(front.spec.source, model, design));  // the bytes that were read
     }
     write_files_atomically(files);
-    if (o->markdown.empty() && !o->quiet) print_to_stdout(markdown);
+    if (o->markdown.empty() && !o->quiet && !writes_to_stdout({o->json, o->fragment, o->write_spec}))
+      print_to_stdout(markdown);
     return 0;
   };
 }

@@ -2,6 +2,7 @@
 // What every command does with its output options: an empty file name is a usage error (it used
 // to be taken as "not given"), and the report printed to standard output must really arrive.
 #include <CLI/CLI.hpp>
+#include <initializer_list>
 #include <iostream>
 #include <string>
 
@@ -15,6 +16,14 @@ inline CLI::Validator output_file() {
         return path.empty() ? std::string("an output file name must not be empty") : std::string();
       },
       "FILE", "output file");
+}
+
+// Whether one of the output options names standard output (`-` or /dev/stdout), which then
+// carries that document alone.
+inline bool writes_to_stdout(std::initializer_list<std::string> paths) {
+  for (const std::string& p : paths)
+    if (p == "-" || p == "/dev/stdout") return true;
+  return false;
 }
 
 // Standard output that cannot be written (a full disk, /dev/full) is an output error (exit 1).

@@ -26,10 +26,11 @@ std::string parent_of(const std::string& path) {
   return parent.empty() ? "." : parent.string();
 }
 
-// /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N: the descriptor itself, so that
-// `--json /dev/stdout >> log` appends at the shell's offset instead of replacing log.
+// -, /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N: the descriptor itself, so that
+// `--json /dev/stdout >> log` appends at the shell's offset instead of replacing log. `-` is
+// standard output, as for every Unix tool (a file named - is ./-).
 std::optional<int> descriptor_named(const std::string& path) {
-  if (path == "/dev/stdout") return 1;
+  if (path == "-" || path == "/dev/stdout") return 1;
   if (path == "/dev/stderr") return 2;
   for (const std::string prefix : {"/dev/fd/", "/proc/self/fd/"}) {
     if (path.rfind(prefix, 0) != 0) continue;

@@ -1,7 +1,7 @@
 #pragma once
 // What an output path names, decided before anything is written (docs/cli.md, "Output files"):
 // a regular file or nothing is replaced atomically beside its final location (symlinks are
-// followed, so the link is kept); a character device or FIFO is written in place; /dev/stdout,
+// followed, so the link is kept); a character device or FIFO is written in place; -, /dev/stdout,
 // /dev/fd/N and /proc/self/fd/N are the process's own descriptors; everything else (a directory,
 // a block device, a socket, a file with several hard links, a missing directory) is refused with
 // "path: error: reason".

@@ -66,6 +66,12 @@ analyze --json "$stdout" -q >> "$work/log" || fail "--json $stdout >> log failed
 [ "$(head -1 "$work/log")" = first ] || fail ">> log: the earlier content was replaced"
 tail -n +2 "$work/log" | cmp -s - "$work/ref.json" || fail ">> log: the report was not appended"
 
+# - is standard output too, and then the Markdown report is not printed there as well; a file
+# named - is ./-.
+analyze --json - | cmp -s - "$work/ref.json" || fail "--json - is not the JSON report alone on stdout"
+(cd "$work" && "$pcdgen" analyze "$spec" --no-design --json ./- -q) || fail "--json ./- failed"
+cmp -s "$work/-" "$work/ref.json" || fail "--json ./- did not write the file named -"
+
 # A symbolic link is followed: the target gets the report, the link stays (relative and dangling too).
 mkdir "$work/real"
 echo old > "$work/real/target.json"
