@@ -5,8 +5,11 @@
 // omega_<input> (the entry of Bᵀq̇). Commands are held (zero-order hold) over the sample that starts
 // at the row; the applied input is the one at the row's time (with a lag or a speed-dependent
 // limit it changes within the sample). New columns go at the end, so existing readers keep working.
+// Numbers are the shortest decimals that read back to the same double (std::to_chars), so a
+// reader recovers every logged value bit for bit; no allocation, no locale.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
+#include <charconv>
 #include <cstdio>
 
 namespace pcdgen {
@@ -35,21 +38,30 @@ class CsvLogger {
   template <class Row>
   void row(const Row& r) const {
     if (!out_) return;
-    std::fprintf(out_, "%.6f", r.t);
-    for (int i = 0; i < Model::n; ++i) std::fprintf(out_, ",%.10g", r.q(i));
-    for (int i = 0; i < Model::n; ++i) std::fprintf(out_, ",%.10g", r.dq(i));
-    for (int i = 0; i < Model::nu; ++i) std::fprintf(out_, ",%.10g", r.v(i));
-    std::fprintf(out_, ",%.10g,%.10g,%.10g,%d", r.m.phi_s, r.m.kappa_s, r.m.V_s, r.sigma);
-    for (int i = 0; i < Model::nu; ++i) std::fprintf(out_, ",%.10g", r.c.us(i));
-    for (int i = 0; i < Model::nr; ++i) std::fprintf(out_, ",%.10g", r.c.ur(i));
-    for (int i = 0; i < Model::n; ++i) std::fprintf(out_, ",%.10g", r.tau(i));
-    for (int i = 0; i < Model::ni; ++i) std::fprintf(out_, ",%.10g", r.c.u(i));
-    for (int i = 0; i < Model::ni; ++i) std::fprintf(out_, ",%.10g", r.u_cmd(i));
-    for (int i = 0; i < Model::ni; ++i) std::fprintf(out_, ",%.10g", r.omega(i));
+    number(r.t, "");
+    for (int i = 0; i < Model::n; ++i) number(r.q(i));
+    for (int i = 0; i < Model::n; ++i) number(r.dq(i));
+    for (int i = 0; i < Model::nu; ++i) number(r.v(i));
+    number(r.m.phi_s), number(r.m.kappa_s), number(r.m.V_s);
+    std::fprintf(out_, ",%d", r.sigma);
+    for (int i = 0; i < Model::nu; ++i) number(r.c.us(i));
+    for (int i = 0; i < Model::nr; ++i) number(r.c.ur(i));
+    for (int i = 0; i < Model::n; ++i) number(r.tau(i));
+    for (int i = 0; i < Model::ni; ++i) number(r.c.u(i));
+    for (int i = 0; i < Model::ni; ++i) number(r.u_cmd(i));
+    for (int i = 0; i < Model::ni; ++i) number(r.omega(i));
     std::fputc('\n', out_);
   }
 
  private:
+  // `separator` then x, shortest round trip ("0.1", "-2.5e-07", "inf", "nan").
+  void number(double x, const char* separator = ",") const {
+    char text[32];  // the longest shortest form of a double is 24 characters
+    const auto written = std::to_chars(text, text + sizeof text, x);
+    std::fputs(separator, out_);
+    std::fwrite(text, 1, static_cast<std::size_t>(written.ptr - text), out_);
+  }
+
   std::FILE* out_;
 };
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -355,3 +356,54 @@ TEST(SimulationJson, MonteCarloRatesCountTheRuns) {
 }
 
 }  // namespace
+
+// Every number of a CSV row reads back (strtod) to the double that was logged, bit for bit:
+// values whose 10-digit forms lose bits (0.1 + 0.2, 1/3, π·1e-7, the least subnormal, the largest
+// double), signed zero, and the non-finite values, in every kind of column.
+TEST(CsvLogger, EveryNumberReadsBackBitForBit) {
+  const double awkward[] = {0.1 + 0.2,
+                            1.0 / 3.0,
+                            3.141592653589793e-7,
+                            -2.5e-7,
+                            std::numeric_limits<double>::denorm_min(),
+                            std::numeric_limits<double>::max(),
+                            -0.0,
+                            123456789.12345678,
+                            std::numeric_limits<double>::infinity()};
+  constexpr int count = sizeof awkward / sizeof awkward[0];
+  pcdgen::SampleRow<Coin> r{};
+  std::vector<double> logged;
+  int k = 0;
+  auto next = [&] { return awkward[k++ % count]; };
+  r.t = next(), logged.push_back(r.t);
+  auto fill = [&](auto& v) {
+    for (int i = 0; i < v.size(); ++i) v(i) = next(), logged.push_back(v(i));
+  };
+  fill(r.q), fill(r.dq);
+  for (int i = 0; i < Coin::nu; ++i) r.v(i) = next(), logged.push_back(r.v(i));  // the CSV has νs of v
+  r.m.phi_s = next(), r.m.kappa_s = next(), r.m.V_s = next();
+  logged.insert(logged.end(), {r.m.phi_s, r.m.kappa_s, r.m.V_s});
+  r.sigma = 2;
+  logged.push_back(2);
+  fill(r.c.us), fill(r.c.ur), fill(r.tau), fill(r.c.u), fill(r.u_cmd), fill(r.omega);
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  const pcdgen::CsvLogger<Coin> log(f);
+  log.row(r);
+  std::rewind(f);
+  char line[8192];
+  ASSERT_NE(std::fgets(line, sizeof line, f), nullptr);
+  std::fclose(f);
+  std::vector<double> read;
+  for (char* p = line; *p && *p != '\n';) {
+    char* end = nullptr;
+    read.push_back(std::strtod(p, &end));
+    ASSERT_NE(end, p) << "not a number at: " << p;
+    p = *end == ',' ? end + 1 : end;
+  }
+  ASSERT_EQ(read.size(), logged.size()) << line;
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&read[i], &logged[i], sizeof(double)), 0)
+        << "column " << i << ": logged " << logged[i] << ", read back " << read[i] << " from " << line;
+  }
+}

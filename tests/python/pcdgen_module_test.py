@@ -148,26 +148,25 @@ for label, controller, t_final, options in [("pbvc", "pbvc", 8.0, {}), ("pbsc", 
     csv_columns, cli = cli_simulate(label.replace(" ", "-"), controller, t_final, rate, options)
     check(len(csv_columns["t"]) == samples, "%s: the CLI's CSV has %d rows" % (label, len(csv_columns["t"])))
     names = coin.coordinate_names
-    pairs = [("t", run["t"], 1e-6)] + [(c, run["q"][:, i], 0) for i, c in enumerate(names)]
-    pairs += [("d" + c, run["dq"][:, i], 0) for i, c in enumerate(names)]
-    pairs += [("tau_" + c, run["tau"][:, i], 0) for i, c in enumerate(names)]
-    pairs += [("nu_s%d" % (i + 1), run["nu_s"][:, i], 0) for i in range(coin.nu)]
-    pairs += [("us%d" % (i + 1), run["us"][:, i], 0) for i in range(coin.nu)]
-    pairs += [("ur%d" % (i + 1), run["ur"][:, i], 0) for i in range(coin.nr)]
-    pairs += [(k, run[k], 0) for k in ["phi_s", "kappa_s", "V_s", "sigma"]]
+    pairs = [("t", run["t"])] + [(c, run["q"][:, i]) for i, c in enumerate(names)]
+    pairs += [("d" + c, run["dq"][:, i]) for i, c in enumerate(names)]
+    pairs += [("tau_" + c, run["tau"][:, i]) for i, c in enumerate(names)]
+    pairs += [("nu_s%d" % (i + 1), run["nu_s"][:, i]) for i in range(coin.nu)]
+    pairs += [("us%d" % (i + 1), run["us"][:, i]) for i in range(coin.nu)]
+    pairs += [("ur%d" % (i + 1), run["ur"][:, i]) for i in range(coin.nr)]
+    pairs += [(k, run[k]) for k in ["phi_s", "kappa_s", "V_s", "sigma"]]
     for i, u in enumerate(coin.input_names):
-        pairs += [(u, run["u"][:, i], 0), ("u_cmd_" + u, run["u_cmd"][:, i], 0), ("omega_" + u, run["omega"][:, i], 0)]
+        pairs += [(u, run["u"][:, i]), ("u_cmd_" + u, run["u_cmd"][:, i]), ("omega_" + u, run["omega"][:, i])]
     # Not in the CSV: the robust PBSC's term (0 here) and θ̂ (the nominal values for these controllers).
     check((run["sliding"] == 0).all(), "%s: a sliding term without the robust PBSC" % label)
     check(np.allclose(run["theta_hat"], coin.default_parameters[:3], rtol=0, atol=0), "%s: theta_hat moved" % label)
     check(len(pairs) == len(csv_columns),
           "%s: %d CSV columns, %d compared" % (label, len(csv_columns), len(pairs)))
-    for name, ours, absolute in pairs:
+    for name, ours in pairs:
         theirs = csv_columns[name]
-        # The CSV has 10 significant digits (t: 6 decimals).
-        close = np.abs(ours - theirs) <= 1e-9 * np.abs(theirs) + max(absolute, 1e-300)
-        check(close.all(), "%s: column %s differs from the CLI's CSV (max %g)" % (label, name,
-                                                                                   np.max(np.abs(ours - theirs))))
+        # The CSV's numbers are shortest round-trip decimals: equal bit for bit, not only close.
+        check(np.array_equal(ours, theirs), "%s: column %s differs from the CLI's CSV (max %g)" % (
+            label, name, np.max(np.abs(ours - theirs))))
     for key in ["converged", "t_stop", "samples", "status"]:
         check(summary[key] == cli[key], "%s: summary %s = %r, the CLI's %r" % (label, key, summary[key], cli[key]))
     print("%s: %d samples in %.3f s, t_stop = %s, equal to the CLI's CSV" % (label, samples, seconds,
