@@ -101,6 +101,7 @@ pcdgen_stage(analysis
   analysis/numeric.cpp
   analysis/rank_certificate.cpp
   analysis/singular_script.cpp
+  analysis/sample_period.cpp
   analysis/switching_thresholds.cpp
   analysis/trig_polynomial.cpp
   analysis/witness.cpp

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "analysis/sample_period.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/number_checks.hpp"
@@ -136,6 +137,17 @@ void check_run_length(const SimulateOptions& o, const SimulationSetup& spec) {
                     fmt::format("simulation with t_final = {:g} s, dt = {:g} s, control rate = {}: {}", t_final, dt,
                                 rate > 0 ? fmt::format("{:g} Hz", rate) : std::string("every step"), problem));
   }
+}
+
+// The control period against the damping gains (analysis/sample_period.hpp): a warning, the run
+// goes ahead as asked.
+void warn_about_the_period(const SimulateOptions& o, const Generated& g) {
+  const SimulationSetup& spec = g.model.simulation;
+  const double rate = o.rate > 0 ? o.rate : spec.control_rate, dt = o.dt > 0 ? o.dt : spec.dt;
+  const double period = rate > 0 ? 1 / rate : dt;
+  if (!(period > 0)) return;
+  for (const SamplePeriodWarning& w : sample_period_warnings(g.model, g.decomposition, g.control, period))
+    std::cerr << fmt::format("pcdgen: warning: at T = {:g} s, {}\n", period, w.text());
 }
 
 // Runs the checked simulator binary (by its open descriptor) without a shell; its progress and
@@ -326,6 +338,7 @@ std::function<int()> add_simulate(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);
+    if (!o->quiet) warn_about_the_period(*o, g);
     kainjow::mustache::data data;
     data.set("version", PCDGEN_VERSION);
     data.set("system", g.model.system);
