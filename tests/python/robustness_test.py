@@ -282,6 +282,38 @@ def main():
     except robustness.StudyError as e:
         check("workers" in str(e) and not os.path.exists(os.path.join(work, "py")), "workers=-1: %s" % e)
 
+    # A spec with no parameter marked uncertain: left to their defaults, the error option becomes
+    # param-spread and the Sec. IV-D controllers (which need uncertain parameters) are left out,
+    # each said on stderr; asked for explicitly, inertia-error is an error that names the fix.
+    with open(COIN) as f:
+        coin_text = f.read()
+    plain = coin_text.replace(", uncertain: 0.6}", "}")
+    check(coin_text.count(", uncertain: 0.6}") == 3 and ", uncertain:" not in plain, "the coin still marks uncertain")
+    plain_spec = os.path.join(work, "plain_coin.yaml")
+    with open(plain_spec, "w") as f:
+        f.write(plain.replace("system: vertical_coin", "system: plain_coin"))
+    out = os.path.join(work, "plain")
+    r = cli([plain_spec, "--runs", "1", "--errors", "0,0.1", "--t-final", "2", "--workers", "1", "--no-plot",
+             "--out", out], cwd=work)
+    check(r.returncode == 0, "defaults on a spec without uncertain parameters: exit %d, %r" % (r.returncode, r.stderr))
+    if r.returncode == 0:
+        with open(os.path.join(out, "summary.json")) as f:
+            settings = json.load(f)["settings"]
+        check(settings["error_option"] == "param_spread", "default error option %r" % settings["error_option"])
+        check(settings["controllers"] == ["pbvc", "pbsc", "cancellation"],
+              "default controllers %r" % settings["controllers"])
+        check("--error-option param-spread" in r.stderr and "adaptive-pbvc is left out" in r.stderr,
+              "the defaults are not said: %r" % r.stderr)
+    r = cli([plain_spec, "--runs", "1", "--errors", "0,0.1", "--t-final", "2", "--error-option", "inertia-error",
+             "--controllers", "pbvc", "--out", os.path.join(work, "plain2"), "-q"], cwd=work)
+    check(r.returncode == 1 and "uncertain: FRACTION" in r.stderr and "param-spread" in r.stderr
+          and not os.path.exists(os.path.join(work, "plain2")), "explicit inertia-error: exit %d, %r" % (
+              r.returncode, r.stderr))
+    r = cli([plain_spec, "--runs", "1", "--errors", "0", "--t-final", "2", "--controllers", "adaptive-pbvc",
+             "--out", os.path.join(work, "plain3"), "-q"], cwd=work)
+    check(r.returncode == 1 and "every system refuses it" in r.stderr and "uncertain" in r.stderr,
+          "explicit adaptive-pbvc: exit %d, %r" % (r.returncode, r.stderr))
+
     print("robustness study test: %.1f s" % (time.monotonic() - start))
     if failures:
         print("%d check(s) failed" % len(failures))

@@ -36,14 +36,15 @@ def parser(defaults):
                     "(docs/robustness.md).")
     d = defaults
     p.add_argument("specs", nargs="+", metavar="SPEC", help="spec files (YAML)")
-    p.add_argument("--controllers", metavar="LIST", type=_list(str, "controller names"), default=list(d["controllers"]),
-                   help="comma-separated (default: %s)" % ",".join(d["controllers"]))
+    p.add_argument("--controllers", metavar="LIST", type=_list(str, "controller names"),
+                   help="comma-separated (default: those of %s that some spec admits)" % ",".join(d["controllers"]))
     p.add_argument("--errors", metavar="LIST", type=_list(_float, "numbers"), default=list(d["errors"]),
                    help="parameter errors as fractions, comma-separated (default: %s)"
                         % ",".join("%g" % e for e in d["errors"]))
-    p.add_argument("--error-option", choices=["inertia-error", "param-spread"], default="inertia-error",
+    p.add_argument("--error-option", choices=["inertia-error", "param-spread"],
                    help="how the error is applied: --inertia-error X (the uncertain inertial parameters x (1 +- X)) "
-                        "or --param-spread X (every parameter x (1 + U(-X, X))) (default: inertia-error)")
+                        "or --param-spread X (every parameter x (1 + U(-X, X))) (default: inertia-error when every "
+                        "spec marks parameters uncertain, else param-spread)")
     p.add_argument("--runs", metavar="N", type=int, default=d["runs"], help="runs per cell (default %(default)s)")
     p.add_argument("--seed", metavar="N", type=int, default=d["seed"], help="the study seed (default %(default)s)")
     p.add_argument("--box-s", metavar="X", type=_float, default=d["box_s"],

@@ -31,7 +31,6 @@ DEFAULTS = {
     "errors": _study_grid.ERRORS,
     "runs": 100,
     "seed": 1,
-    "error_option": "inertia_error",
     "box_s": 0.1,
     "box_r": 0.2,
     "noise_s": 1e-4,           # 0.1 mm of position noise (1 σ), as systems/wmr_experiment3.yaml's motion capture
@@ -81,7 +80,9 @@ def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r
     specs = [os.fspath(s) for s in specs]
     if not specs:
         raise StudyError("no spec given")
-    controllers = list(controllers)
+    # None: the controllers and the error option the specs admit, chosen once they are compiled.
+    controllers_given, error_option_given = controllers is not None, error_option is not None
+    controllers = list(controllers) if controllers_given else list(_study_grid.CONTROLLERS)
     if not controllers:
         raise StudyError("no controller given")
     for c in controllers:
@@ -96,7 +97,7 @@ def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r
         raise StudyError("a parameter error must be below 1 (100 %%), got %s" % max(errors))
     if len(set(errors)) != len(errors):
         raise StudyError("a parameter error is named twice")
-    if error_option not in _study_grid.ERROR_OPTIONS:
+    if error_option_given and error_option not in _study_grid.ERROR_OPTIONS:
         raise StudyError("error_option is %s, not %r" % (" or ".join(_study_grid.ERROR_OPTIONS), error_option))
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
         raise StudyError("seed must be a whole number from 0 to 2^63 - 1, got %r" % (seed,))
@@ -117,6 +118,7 @@ def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r
     s = {
         "specs": specs, "controllers": controllers, "errors": sorted(errors),
         "runs": _positive_int("runs", runs, 10 ** 7), "seed": seed, "error_option": error_option,
+        "controllers_given": controllers_given, "error_option_given": error_option_given,
         "box_s": _number("box_s", box_s), "box_r": _number("box_r", box_r),
         "noise_s": _number("noise_s", noise_s), "noise_r": _number("noise_r", noise_r),
         "velocity_filter": _number("velocity_filter", velocity_filter),
@@ -220,13 +222,17 @@ def _prepare(s, build_dir, quiet):
     """Compiles every spec in this process (errors surface here, with the spec's own messages) and
     runs each controller briefly on each system, nominal and with the largest error, so that what
     a system does not take is known before the study starts:
+      - without an error option given, inertia_error when every spec marks parameters uncertain,
+        else param_spread (said on standard error);
       - a controller that a system refuses at the nominal parameters (the Sec. IV-D controllers
         need structure that, e.g., the hopping robot lacks) is left out of that system's cells,
         which are reported as not applicable with the simulator's reason; a controller that every
-        system of the study refuses (a misspelt name) is an error;
-      - a system that refuses the error option (no parameter marked uncertain) is an error."""
-    systems = []
-    refused = {c: [] for c in s["controllers"]}
+        system refuses is left out of the study when the controllers were not given (said on
+        standard error), and is an error when they were (a misspelt name, a Sec. IV-D controller
+        on specs without uncertain parameters);
+      - a system that refuses the error option is an error naming the fix."""
+    note = (lambda text: None) if quiet else (lambda text: print("pcdgen robustness: note: " + text, file=sys.stderr))
+    compiled = []
     for path in s["specs"]:
         with open(path, "rb") as f:
             spec_bytes = f.read()
@@ -234,8 +240,19 @@ def _prepare(s, build_dir, quiet):
             print("pcdgen robustness: compiling %s" % path, file=sys.stderr)
         module = _build.compile(path, build_dir)
         _check_samples(path, s["t_final"], s["dt"], s["rate"], module.default_settings)
-        if any(module.name == other["system"] for other in systems):
+        if any(module.name == other.name for _, _, other in compiled):
             raise StudyError("%s: error: the system %s is named by two specs of the study" % (path, module.name))
+        compiled.append((path, spec_bytes, module))
+    if not s["error_option_given"]:
+        without = [path for path, _, module in compiled if not list(module.uncertain_parameter_names)]
+        s["error_option"] = "param_spread" if without else "inertia_error"
+        note("parameter errors applied as --error-option %s (%s)" % (
+            s["error_option"].replace("_", "-"),
+            "no parameter is marked uncertain in " + ", ".join(without) if without
+            else "every spec marks its inertial parameters uncertain"))
+    systems = []
+    refused = {c: [] for c in s["controllers"]}
+    for path, spec_bytes, module in compiled:
         stop_phi, not_applicable = {}, {}
         for controller in s["controllers"]:
             try:
@@ -248,21 +265,31 @@ def _prepare(s, build_dir, quiet):
                 try:
                     probe = _probe(module, s, path, spec_bytes, controller, max(s["errors"]), build_dir)
                 except ValueError as e:
-                    raise StudyError("%s: error: %s with %s = %g: %s" % (path, controller, s["error_option"],
-                                                                         max(s["errors"]), e))
+                    fix = (" (mark the spec's inertial parameters `uncertain: FRACTION`, docs/spec-format.md, or "
+                           "use --error-option param-spread)" if s["error_option"] == "inertia_error" else "")
+                    raise StudyError("%s: error: %s with %s = %g: %s%s" % (path, controller, s["error_option"],
+                                                                           max(s["errors"]), e, fix))
             reported = probe.get("stop_phi")
             stop_phi[controller] = float(reported) if reported is not None else _spec_stop_phi(path, controller)
         systems.append({"path": path, "bytes": spec_bytes, "system": module.name, "stop_phi": stop_phi,
                         "not_applicable": not_applicable, "sha256": hashlib.sha256(spec_bytes).hexdigest(),
                         "inputs": list(module.input_names)})
     for controller, reasons in refused.items():
-        if len(reasons) == len(systems):
-            raise StudyError("controller %s: every system refuses it: %s" % (controller, "; ".join(reasons)))
-    if not quiet:
+        if len(reasons) < len(systems):
+            continue
+        if s["controllers_given"]:
+            hint = (" (the Sec. IV-D controllers need parameters marked `uncertain` in the spec)"
+                    if controller in ("adaptive-pbvc", "robust-pbsc") else "")
+            raise StudyError("controller %s: every system refuses it: %s%s" % (controller, "; ".join(reasons), hint))
+        s["controllers"].remove(controller)
         for x in systems:
-            for controller, reason in x["not_applicable"].items():
-                print("pcdgen robustness: note: %s is left out for %s: %s" % (controller, x["system"], reason),
-                      file=sys.stderr)
+            del x["not_applicable"][controller]
+        note("%s is left out: every system refuses it (%s)" % (controller, "; ".join(reasons)))
+    if not s["controllers"]:
+        raise StudyError("every system refuses every controller")
+    for x in systems:
+        for controller, reason in x["not_applicable"].items():
+            note("%s is left out for %s: %s" % (controller, x["system"], reason))
     return systems
 
 
@@ -309,15 +336,16 @@ def _gather(client, tasks, token, rows, quiet):
 # The study
 
 
-def run_study(specs, *, controllers=DEFAULTS["controllers"], errors=DEFAULTS["errors"], runs=DEFAULTS["runs"],
-              seed=DEFAULTS["seed"], error_option=DEFAULTS["error_option"], box_s=DEFAULTS["box_s"],
+def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAULTS["runs"],
+              seed=DEFAULTS["seed"], error_option=None, box_s=DEFAULTS["box_s"],
               box_r=DEFAULTS["box_r"], noise_s=DEFAULTS["noise_s"], noise_r=DEFAULTS["noise_r"],
               velocity_filter=DEFAULTS["velocity_filter"], t_final=None, dt=None, rate=None,
               shape_tolerance=DEFAULTS["shape_tolerance"], batch_size=DEFAULTS["batch_size"], workers=None,
               scheduler=None, out=None, build_dir=None, plot=True, quiet=False, paired=DEFAULTS["paired"]):
     """Runs the study and, when `out` is given, writes runs.csv, cells.csv, cells.md, summary.json and
     success.png there (all or nothing). Returns {"summary": the summary.json content, "runs": the
-    runs' rows in key order, "files": the paths written}. Raises StudyError for bad settings, CliError
+    runs' rows in key order, "files": the paths written}. `controllers` and `error_option` left None
+    are what the specs admit (see _prepare). Raises StudyError for bad settings, CliError
     or CompileError for a spec that cannot be compiled; nothing is written then."""
     s = _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r,
                   velocity_filter, t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler, paired)
@@ -418,7 +446,8 @@ def main(argv=None):
         p.error("--out: the output directory name must not be empty")
     try:
         result = run_study(a.specs, controllers=a.controllers, errors=a.errors, runs=a.runs, seed=a.seed,
-                           error_option=a.error_option.replace("-", "_"), box_s=a.box_s, box_r=a.box_r,
+                           error_option=a.error_option.replace("-", "_") if a.error_option else None,
+                           box_s=a.box_s, box_r=a.box_r,
                            noise_s=a.noise_s, noise_r=a.noise_r, velocity_filter=a.velocity_filter,
                            t_final=a.t_final, dt=a.dt, rate=a.rate, shape_tolerance=a.shape_tol,
                            batch_size=a.batch_size, workers=a.workers, scheduler=a.scheduler, out=a.out,
