@@ -7,7 +7,7 @@ Design design_system(const Model& model, const Decomposition& d, const ControlTe
   Design out;
   out.switching = design_switching_set(model, d, options);
   if (options.profile)
-    out.profile = design_profile(model, d, terms, options);
+    out.profile = design_profile(model, d, options);
   else
     out.profile.reason = "not requested";
   if (options.separation) {

@@ -81,8 +81,7 @@ struct Design {
 };
 
 SwitchingDesign design_switching_set(const Model& model, const Decomposition& d, const DesignOptions& options);
-ProfileDesign design_profile(const Model& model, const Decomposition& d, const ControlTerms& terms,
-                             const DesignOptions& options);
+ProfileDesign design_profile(const Model& model, const Decomposition& d, const DesignOptions& options);
 SeparationDistance separation_distance(const Model& model, const Decomposition& d, const ControlTerms& terms,
                                        const std::vector<Eigen::VectorXd>& points, const DesignOptions& options);
 

@@ -71,8 +71,7 @@ struct ProfileObjective {
 
 }  // namespace
 
-ProfileDesign design_profile(const Model& model, const Decomposition& d, const ControlTerms& terms,
-                             const DesignOptions& options) {
+ProfileDesign design_profile(const Model& model, const Decomposition& d, const DesignOptions& options) {
   ProfileDesign out;
   const unsigned nr = model.nr();
   const auto& vary = model.design.vary;

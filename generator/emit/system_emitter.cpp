@@ -379,7 +379,7 @@ void add_structure(HeaderData& h, const Decomposition& d, const StoredPatterns& 
 }
 
 // The spec's names as strings (for logs and lookups by name) and the angle flags of r.
-void add_names(HeaderData& h, const Model& model, const ControlTerms& c) {
+void add_names(HeaderData& h, const Model& model) {
   h.set("coordinate_names", quoted(model.s, model.r));
   h.set("velocity_names", quoted(model.ds, model.dr));
   h.set("input_names", quoted(model.inputs));
@@ -835,7 +835,7 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   add_dimensions(h, model, d, c, options);
   const StoredPatterns patterns(model, d, c);
   add_structure(h, d, patterns);
-  add_names(h, model, c);
+  add_names(h, model);
   add_parameters_and_gains(h, model, c);
   add_settings(h, model, c);
   const Names names(model, d, c, options.choices);

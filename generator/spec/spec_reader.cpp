@@ -413,6 +413,13 @@ std::vector<ActuatorSpec> read_actuators(const Reader& rd, const YAML::Node& n) 
     // ω0 only scales the torque–speed line G·τs·(1 − G|ω|/ω0); without τs it means nothing.
     if (a.actuator.has("no_load_speed") && !a.actuator.has("stall_torque"))
       rd.fail(v["no_load_speed"], "'" + what + ".no_load_speed' needs a stall_torque (the motor's torque-speed line)");
+    // The DC-motor model needs the whole line and the current scale; either key alone does nothing.
+    for (const char* key : {"stall_current", "current_limit"})
+      if (a.actuator.has(key))
+        for (const char* needed : {"stall_torque", "no_load_speed", "stall_current", "current_limit"})
+          if (!a.actuator.has(needed))
+            rd.fail(v[key], "'" + what + "." + key + "' needs " + needed +
+                                " (the DC-motor model: stall_torque, no_load_speed, stall_current, current_limit)");
     if (const auto d = v["delay"]) {
       const double x = rd.number(d, what + ".delay");
       if (x != std::floor(x) || x < 0 || x > max_actuator_delay)

@@ -21,23 +21,45 @@ struct TorqueRange {
   double lo = -unlimited, hi = unlimited;
 };
 
+// Whether the actuator is the DC-motor model: a current limit with the motor's line (τs, ω0, Is).
+inline bool dc_motor(const Actuator& a) noexcept {
+  return std::isfinite(a.current_limit) && std::isfinite(a.stall_current) && std::isfinite(a.stall_torque) &&
+         std::isfinite(a.no_load_speed);
+}
+
 // The joint torques the actuator can apply at joint velocity ω, also clipped by `extra_limit`
-// (the emulated experiment's u_max). In the direction of motion the motor's linear torque–speed
-// curve gives G·τs·(1 − G|ω|/ω0), never below 0 (beyond the no-load speed the back-EMF exceeds
-// the supply). Against the motion (braking) a DC motor's curve would exceed the stall torque, but
-// drivers limit the current to the stall current, so braking is capped at G·τs. At ω = 0 both
-// directions give G·τs, so the range is continuous in ω.
+// (the emulated experiment's u_max) and torque_limit.
+//
+// The envelope (no current_limit): in the direction of motion the motor's linear torque–speed
+// curve gives G·τs·(1 − G|ω|/ω0), never below 0 (beyond the no-load speed the wheel coasts).
+// Against the motion (braking) it is capped at G·τs. At ω = 0 both directions give G·τs, so the
+// range is continuous in ω.
+//
+// The DC-motor model (current_limit given): the voltage V ∈ [−Vs, Vs] across the winding and the
+// back-EMF ke·G·ω give i = (V − ke·G·ω)/R, so the motor torque kt·i lies in the strip
+// τs·[−1 − G·ω/ω0, 1 − G·ω/ω0]: above the no-load speed even full voltage forward brakes (the
+// back-EMF exceeds the supply and the current reverses), and back-driven the motor generates
+// more than the stall torque, as far as the driver's current limit, |kt·i| ≤ τs·I_limit/Is. Far
+// above the no-load speed both ends reach the limit: the motor brakes at it whatever is commanded.
+// The torque limits then clip both ends the same way, so lo ≤ hi always.
 inline TorqueRange torque_range(const Actuator& a, double omega, double extra_limit = unlimited) noexcept {
   const double peak = a.gear_ratio * a.stall_torque;
-  double forward = peak;  // in the direction of motion
-  if (std::isfinite(a.no_load_speed))
-    forward = std::max(0.0, peak * (1.0 - a.gear_ratio * std::abs(omega) / a.no_load_speed));
   TorqueRange r;
-  r.hi = omega > 0 ? forward : peak;
-  r.lo = omega < 0 ? -forward : -peak;
+  if (dc_motor(a)) {
+    const double speed = a.gear_ratio * omega / a.no_load_speed;  // signed motor speed over ω0
+    const double current = peak * a.current_limit / a.stall_current;
+    r.hi = std::clamp(peak * (1.0 - speed), -current, current);
+    r.lo = std::clamp(-peak * (1.0 + speed), -current, current);
+  } else {
+    double forward = peak;  // in the direction of motion
+    if (std::isfinite(a.no_load_speed))
+      forward = std::max(0.0, peak * (1.0 - a.gear_ratio * std::abs(omega) / a.no_load_speed));
+    r.hi = omega > 0 ? forward : peak;
+    r.lo = omega < 0 ? -forward : -peak;
+  }
   const double limit = std::min(a.torque_limit, extra_limit);
-  r.hi = std::min(r.hi, limit);
-  r.lo = std::max(r.lo, -limit);
+  r.hi = std::clamp(r.hi, -limit, limit);
+  r.lo = std::clamp(r.lo, -limit, limit);
   return r;
 }
 

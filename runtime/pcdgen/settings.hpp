@@ -76,8 +76,12 @@ struct Actuator {
   double gear_ratio = 1;             // G: motor speed = G·ω, joint torque = G·motor torque
   double stall_torque = unlimited;   // τs [N m] at the motor
   double no_load_speed = unlimited;  // ω0 [rad/s] at the motor
-  double lag = 0;                    // time constant [s] of the applied torque (0: none)
-  int delay = 0;                     // transport delay [control samples], 0 … max_actuator_delay
+  // The DC-motor model (with current_limit): the motor's stall current Is [A] at the supply
+  // voltage and the driver's current limit [A]; its torque is then kt·i = τs·i/Is.
+  double stall_current = unlimited;
+  double current_limit = unlimited;
+  double lag = 0;  // time constant [s] of the applied torque (0: none)
+  int delay = 0;   // transport delay [control samples], 0 … max_actuator_delay
 };
 
 // A number field of a settings struct that a spec may set: its C++ name, its spec key, its
@@ -131,11 +135,14 @@ inline constexpr std::array<NumberField<RealismSettings>, 8> realism_fields = {{
 }};
 
 // delay is a whole number of samples and read on its own.
-inline constexpr std::array<NumberField<Actuator>, 5> actuator_fields = {{
+inline constexpr std::array<NumberField<Actuator>, 7> actuator_fields = {{
     {"torque_limit", "torque_limit", "", &Actuator::torque_limit, Sign::positive, "|u| ≤ torque_limit at the joint"},
     {"gear_ratio", "gear_ratio", "", &Actuator::gear_ratio, Sign::positive, "motor speed = G·ω"},
     {"stall_torque", "stall_torque", "", &Actuator::stall_torque, Sign::positive, "τs [N m] at the motor"},
     {"no_load_speed", "no_load_speed", "", &Actuator::no_load_speed, Sign::positive, "ω0 [rad/s] at the motor"},
+    {"stall_current", "stall_current", "", &Actuator::stall_current, Sign::positive, "Is [A] of the motor"},
+    {"current_limit", "current_limit", "", &Actuator::current_limit, Sign::positive,
+     "the driver's current limit [A]: the DC-motor model"},
     {"lag", "lag", "", &Actuator::lag, Sign::non_negative, "time constant [s] of the applied torque"},
 }};
 

@@ -171,6 +171,7 @@ const BadSpec kCases[] = {
     {"angle_not_a_shape_coordinate", 7, 19, {"'coordinates.angles' names 'phi', which is not a shape coordinate"}},
     {"angle_not_periodic", 8, 12, {"'theta' is declared an angle", "V = ", "not 2π-periodic"}},
     // A per-agent name without its agent's index, where the stacked system is meant.
+    {"actuator_current_limit_alone", 15, 69, {"'actuation.actuators.u_roll.current_limit' needs stall_current"}},
     {"agent_name_unstacked", 14, 17, {"undefined symbol 'm'", "the stacked names are m1 … m2"}},
     {"parameter_named_like_coordinate", 5, 7, {"'x' is declared twice"}},
     // A velocity d<name> with no coordinate <name>, at the velocity.

@@ -189,7 +189,7 @@ TEST(Separation, NonQuadraticPotentialMatchesBruteForceOverTheCurves) {
 // K-weighted Ib² Var(l²); search the box on a grid, within the shape bounds, and compare.
 TEST(ProfileDesign, BeatsTheHandChosenGainsAndAGridSearch) {
   const System s = load("tests/design/specs/hopping_quartic.yaml");
-  const ProfileDesign p = design_profile(s.model, s.d, s.terms, options());
+  const ProfileDesign p = design_profile(s.model, s.d, options());
   ASSERT_TRUE(p.evaluated) << p.reason;
   ASSERT_EQ(p.names, (std::vector<std::string>{"lc", "a", "w"}));
   EXPECT_GE(p.log_det, p.hand_log_det);

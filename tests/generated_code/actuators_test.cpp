@@ -61,6 +61,63 @@ TEST(actuators, TheDrivingTorqueFallsLinearlyWithMotorSpeed) {
   EXPECT_NEAR(pcdgen::motor_speed(a, -omega), 175.0, 1e-12);
 }
 
+// The DC-motor model with a Pololu 37D-like motor: G = 18.75, τs = 0.049 N m, ω0 = 1047 rad/s,
+// Is = 5.5 A. With the driver's limit I, the motor torque is capped at τs·I/Is. Each bound below
+// is G·τs·(±1 − G·ω/ω0), clipped to that cap, written out by hand.
+Actuator dc_motor(double current_limit) {
+  Actuator a;
+  a.gear_ratio = 18.75;
+  a.stall_torque = 0.049;
+  a.no_load_speed = 1047;
+  a.stall_current = 5.5;
+  a.current_limit = current_limit;
+  return a;
+}
+constexpr double dc_peak = 18.75 * 0.049;          // G·τs = 0.91875 N m at the joint
+constexpr double dc_joint_no_load = 1047 / 18.75;  // 55.84 rad/s at the joint
+
+TEST(actuators, DcMotorAtRestIsTheStallTorqueWithinTheCurrentLimit) {
+  pcdgen::TorqueRange r = torque_range(dc_motor(5.5), 0.0);
+  EXPECT_DOUBLE_EQ(r.hi, dc_peak);
+  EXPECT_DOUBLE_EQ(r.lo, -dc_peak);
+  r = torque_range(dc_motor(2.75), 0.0);  // half the stall current: half the stall torque
+  EXPECT_DOUBLE_EQ(r.hi, dc_peak / 2);
+  EXPECT_DOUBLE_EQ(r.lo, -dc_peak / 2);
+}
+
+TEST(actuators, DcMotorBrakesAboveTheNoLoadSpeedWhereTheEnvelopeCoasts) {
+  const double omega = 1.2 * dc_joint_no_load;
+  const pcdgen::TorqueRange r = torque_range(dc_motor(5.5), omega);
+  EXPECT_NEAR(r.hi, -0.2 * dc_peak, 1e-12);  // even full voltage forward brakes
+  EXPECT_DOUBLE_EQ(r.lo, -dc_peak);          // −G·τs·2.2, clipped at the current limit
+  Actuator envelope = dc_motor(5.5);
+  envelope.current_limit = pcdgen::unlimited;  // the present envelope
+  EXPECT_EQ(torque_range(envelope, omega).hi, 0.0);
+  // Far above, both ends are at the limit: the motor brakes at it whatever is commanded.
+  const pcdgen::TorqueRange far = torque_range(dc_motor(5.5), 5 * dc_joint_no_load);
+  EXPECT_DOUBLE_EQ(far.hi, -dc_peak);
+  EXPECT_DOUBLE_EQ(far.lo, -dc_peak);
+}
+
+TEST(actuators, DcMotorGeneratesBeyondTheStallTorqueWhenBackDriven) {
+  // Twice the stall current allowed; driven backwards at half the no-load speed.
+  const double omega = -0.5 * dc_joint_no_load;
+  const pcdgen::TorqueRange r = torque_range(dc_motor(11), omega);
+  EXPECT_NEAR(r.hi, 1.5 * dc_peak, 1e-12);   // against the motion: G·τs·(1 + 0.5)
+  EXPECT_NEAR(r.lo, -0.5 * dc_peak, 1e-12);  // with it: G·τs·(−1 + 0.5)
+  // The envelope caps braking at G·τs.
+  Actuator envelope = dc_motor(11);
+  envelope.current_limit = pcdgen::unlimited;
+  EXPECT_DOUBLE_EQ(torque_range(envelope, omega).hi, dc_peak);
+  // A torque limit clips both ends of the DC model the same way.
+  Actuator limited = dc_motor(11);
+  limited.torque_limit = 1.0;
+  EXPECT_DOUBLE_EQ(torque_range(limited, omega).hi, 1.0);
+  const pcdgen::TorqueRange braking = torque_range(limited, 3 * dc_joint_no_load);
+  EXPECT_DOUBLE_EQ(braking.hi, -1.0);
+  EXPECT_LE(braking.lo, braking.hi);
+}
+
 TEST(actuators, ExtraLimitIsOneMoreTorqueLimit) {
   const pcdgen::TorqueRange r = torque_range(geared(), 0.0, 0.4);
   EXPECT_DOUBLE_EQ(r.hi, 0.4);
