@@ -71,6 +71,7 @@ pcdgen_stage(symbolic
   symbolic/linear_algebra.cpp
   symbolic/real_algebra.cpp
   symbolic/simplify.cpp
+  symbolic/trig_canonical.cpp
 )
 target_link_libraries(pcdgen_symbolic PUBLIC pcdgen_spec PkgConfig::GINAC)
 
@@ -101,11 +102,13 @@ pcdgen_stage(analysis
   analysis/rank_certificate.cpp
   analysis/singular_script.cpp
   analysis/switching_thresholds.cpp
+  analysis/transcendental_roots.cpp
   analysis/trig_polynomial.cpp
   analysis/witness.cpp
   analysis/zero_set.cpp
   analysis/zero_set_points.cpp
   analysis/zero_set_problem.cpp
+  analysis/zero_set_transcendental.cpp
 )
 target_link_libraries(pcdgen_analysis PUBLIC pcdgen_model Eigen3::Eigen)
 

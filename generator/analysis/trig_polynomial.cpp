@@ -89,12 +89,6 @@ std::optional<TrigRing::Fraction> TrigRing::to_ring(const GiNaC::ex& e, std::str
   const GiNaC::ex expanded = expand_trig(e.subs(parameters_));
   const GiNaC::ex p = to_polynomial(expanded, why);
   if (!why.empty()) return std::nullopt;
-  // An angle that also appears outside sin/cos would need θ itself as a variable: not algebraic.
-  for (unsigned k = 0; k < shape_.size(); ++k)
-    if (used_plain_[k] && used_angle_[k]) {
-      why = fmt::format("{} appears both as an angle (inside sin/cos) and outside it", model_.r[shape_[k]].name);
-      return std::nullopt;
-    }
   const GiNaC::ex nd = GiNaC::normal(p).numer_denom();
   return Fraction{nd.op(0).expand(), nd.op(1).expand()};
 }
@@ -120,6 +114,8 @@ std::vector<RingVariable> TrigRing::variables() const {
       v.name = model_.r[shape_[k]].name;
       std::tie(v.lower, v.upper) = model_.r_bounds[shape_[k]];
       v.bounded = model_.r_bounded[shape_[k]];
+      v.angle = k;
+      v.mixed = used_angle_[k];
       out.push_back(v);
     }
   for (unsigned k = 0; k < shape_.size(); ++k)
@@ -131,6 +127,7 @@ std::vector<RingVariable> TrigRing::variables() const {
         v.name = model_.r[shape_[k]].name;
         v.kind = kind;
         v.angle = k;
+        v.mixed = used_plain_[k];
         std::tie(v.lower, v.upper) = model_.r_bounds[shape_[k]];
         v.bounded = model_.r_bounded[shape_[k]];
         out.push_back(v);
@@ -143,6 +140,12 @@ std::vector<GiNaC::ex> TrigRing::circle_relations() const {
   for (unsigned k = 0; k < shape_.size(); ++k)
     if (used_angle_[k]) out.push_back(GiNaC::pow(sine_[k], 2) + GiNaC::pow(cosine_[k], 2) - 1);
   return out;
+}
+
+bool TrigRing::has_mixed() const {
+  for (unsigned k = 0; k < shape_.size(); ++k)
+    if (used_plain_[k] && used_angle_[k]) return true;
+  return false;
 }
 
 GiNaC::symtab TrigRing::symbol_table() const {

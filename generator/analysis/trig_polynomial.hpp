@@ -21,7 +21,10 @@ struct RingVariable {
   GiNaC::ex coordinate;  // the spec's coordinate it stands for
   std::string name;      // the spec's name, for reports
   enum class Kind { plain, sine, cosine } kind = Kind::plain;
-  unsigned angle = 0;           // for sine/cosine: index into TrigRing::angles
+  unsigned angle = 0;  // index of the coordinate among the ring's shape coordinates
+  // The coordinate appears both inside and outside sin/cos (θ and sin θ): the ring treats θ, S, C
+  // as independent (with S² + C² = 1), a relaxation whose zero sets contain the true ones.
+  bool mixed = false;
   double lower = 0, upper = 0;  // bounds of the coordinate (angles: of θ itself)
   bool bounded = false;
 };
@@ -32,7 +35,8 @@ class TrigRing {
   TrigRing(const Model& model, const std::vector<unsigned>& shape);
 
   // The entry as a polynomial in the ring, or nullopt with `why` when it is not one (a function
-  // other than sin/cos of a coordinate, an angle also used outside sin/cos, an inexact number).
+  // other than sin/cos of a coordinate, an inexact number). A coordinate used both inside and
+  // outside sin/cos gets x, S and C (see RingVariable::mixed).
   // Denominators are returned separately: e == numerator / denominator.
   struct Fraction {
     GiNaC::ex numerator, denominator;
@@ -45,6 +49,7 @@ class TrigRing {
   // The variables actually used so far, in a fixed order: plain, then (S, C) per angle.
   std::vector<RingVariable> variables() const;
   std::vector<GiNaC::ex> circle_relations() const;  // S² + C² − 1 per angle in use
+  bool has_mixed() const;                           // some coordinate is both x and (S, C)
   GiNaC::symtab symbol_table() const;               // name -> ring symbol, for reading Singular's output
 
  private:

@@ -11,6 +11,7 @@
 #include "analysis/singular_script.hpp"
 #include "analysis/zero_set_points.hpp"
 #include "analysis/zero_set_problem.hpp"
+#include "analysis/zero_set_transcendental.hpp"
 #include "io/budget.hpp"
 #include "io/subprocess.hpp"
 #include "symbolic/real_algebra.hpp"
@@ -100,6 +101,7 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
   if (raw.dimension > 0) {
     for (const auto& z0 : starts(p, 24))
       if (auto z = newton_onto(p, system, z0)) {
+        align_mixed(p, *z);  // θ is free in the component where it is mixed (the other cases come not here)
         points.push_back(*z);
         if (inside_bounds(p, *z)) break;
       }
@@ -147,6 +149,28 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
     c.check = confirm(p, generators, z, c.confirmed);
   }
   return c;
+}
+
+// A component of a ring with a coordinate both inside and outside sin/cos (the relaxation of
+// analysis/zero_set_transcendental.hpp), in the spec's terms.
+std::optional<ZeroSetComponent> finish_relaxed(const Prepared& p, const RawComponent& raw, std::string& note) {
+  const GiNaC::symtab table = p.ring->symbol_table();
+  std::vector<ex> generators;
+  for (const auto& g : raw.generators) generators.push_back(parse(g, table));
+  std::size_t plain = 0;
+  switch (mixed_case(p, generators, plain)) {
+    case MixedCase::algebraic: {
+      // θ is free in the relaxed component: the true one is given by S, C alone, one dimension less.
+      auto c = finish_component(p, raw, note);
+      if (c) c->dimension = std::max(0, c->dimension - mixed_coordinates(p));
+      return c;
+    }
+    case MixedCase::univariate:
+      return univariate_component(p, generators, raw.dimension, plain);
+    case MixedCase::other:
+      break;
+  }
+  return undecided_component(p, generators, raw.dimension);
 }
 
 }  // namespace
@@ -233,7 +257,13 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
     std::string note;
     for (const auto& component : it->second.components) {
       bool real_radical = false;
-      auto c = finish_component(p, component, note, &real_radical);
+      std::optional<ZeroSetComponent> c;
+      if (p.ring->has_mixed()) {
+        c = finish_relaxed(p, component, note);
+        if (c) p.result.components.push_back(*c);
+        continue;
+      }
+      c = finish_component(p, component, note, &real_radical);
       if (!c) continue;
       if (real_radical) {
         const std::string body = real_radical_script(p, 0, component.generators);

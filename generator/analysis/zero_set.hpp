@@ -6,6 +6,11 @@
 // translated back to the spec's names. A gcd of the minors would only see hypersurfaces, and
 // would miss common zeros of trigonometric minors (sin θ·f and (1 − cos θ)·g meet at θ = 0).
 //
+// A coordinate that appears both inside and outside sin/cos (θ and sin θ) is relaxed to three
+// independent variables θ, S, C with S² + C² = 1 (analysis/zero_set_transcendental.hpp): an empty
+// relaxed set proves the true one empty, and the components that involve θ itself have their real
+// roots isolated and certified, or reported as undecided boxes.
+//
 // Components with no real point are dropped only when that is proved (Sturm, interval bounds).
 // Every reported component is checked numerically: a rank drop at a real point on it and full
 // rank at a nearby point off it. Parameters take the spec's values, exactly.
@@ -26,6 +31,9 @@ struct ZeroSetComponent {
   std::string in_bounds = "not decided";  // "yes" | "no" | "not decided": a real point inside the bounds
   bool confirmed = false;                 // rank drop on it and full rank beside it, numerically
   std::string check;                      // that evidence, or why there is none
+  // Where a coordinate is both inside and outside sin/cos: boxes that may hold real points but were
+  // neither resolved into one certified root nor excluded ("theta in [a, b] (why)").
+  std::vector<std::string> undecided;
 };
 
 enum class ZeroSetStatus { computed, not_computed, not_applicable };

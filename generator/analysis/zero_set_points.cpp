@@ -76,6 +76,18 @@ static double angle_of(const Prepared& p, const Point& z, std::size_t sine_index
   return 0;
 }
 
+void align_mixed(const Prepared& p, Point& z) {
+  for (std::size_t j = 0; j < p.variables.size(); ++j) {
+    const auto& v = p.variables[j];
+    if (v.kind != RingVariable::Kind::plain || !v.mixed) continue;
+    for (std::size_t i = 0; i < p.variables.size(); ++i)
+      if (p.variables[i].kind == RingVariable::Kind::sine && p.variables[i].angle == v.angle) {
+        const double theta = angle_of(p, z, i);
+        z[j] = theta + 2 * pi * std::round((z[j] - theta) / (2 * pi));
+      }
+  }
+}
+
 bool inside_bounds(const Prepared& p, const Point& z) {
   for (std::size_t j = 0; j < p.variables.size(); ++j) {
     const auto& v = p.variables[j];
@@ -106,7 +118,7 @@ std::string point_text(const Prepared& p, const Point& z) {
   std::string out;
   for (std::size_t j = 0; j < p.variables.size(); ++j) {
     const auto& v = p.variables[j];
-    if (v.kind == RingVariable::Kind::cosine) continue;
+    if (v.kind == RingVariable::Kind::cosine || (v.kind == RingVariable::Kind::sine && v.mixed)) continue;
     const double x = v.kind == RingVariable::Kind::sine ? angle_of(p, z, j) : z[j];
     out += fmt::format("{}{} = {}", out.empty() ? "" : ", ", v.name, number_text(x));
   }
@@ -137,6 +149,7 @@ std::vector<Point> starts(const Prepared& p, int count) {
           if (p.variables[i].kind == RingVariable::Kind::cosine && p.variables[i].angle == v.angle) z[i] = std::cos(x);
       }
     }
+    align_mixed(p, z);
     out.push_back(z);
   }
   return out;
@@ -159,6 +172,7 @@ static Point nearby(const Prepared& p, const Point& z, int variant, double scale
           w[i] = std::cos(theta);
     }
   }
+  align_mixed(p, w);
   return w;
 }
 

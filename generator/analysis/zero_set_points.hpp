@@ -17,6 +17,9 @@ using Point = std::vector<double>;  // values of the ring variables, in Prepared
 double evaluate_at(const GiNaC::ex& e, const Prepared& p, const Point& z);
 std::optional<Point> newton_onto(const Prepared& p, const std::vector<GiNaC::ex>& equations, Point z);
 bool inside_bounds(const Prepared& p, const Point& z);
+// A coordinate that is both x and (S, C) in the ring (RingVariable::mixed): x set to the 2π-shift
+// of the angle of (S, C) nearest to it, so that z is a configuration, not a point of the relaxation.
+void align_mixed(const Prepared& p, Point& z);
 std::string number_text(double v);  // 0, pi/2, -3*pi/4, or 6 significant digits
 std::string point_text(const Prepared& p, const Point& z);
 std::vector<Point> starts(const Prepared& p, int count);  // deterministic, inside the bounds

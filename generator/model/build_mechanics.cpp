@@ -8,6 +8,7 @@
 
 #include "symbolic/simplify.hpp"
 #include "symbolic/text.hpp"
+#include "symbolic/trig_canonical.hpp"
 
 namespace pcdgen {
 namespace model_building {
@@ -51,6 +52,11 @@ GiNaC::matrix Builder::inertia_matrix(const SymbolTable& table) {
                                                 "({}, {}) = '{}'",
                                                 i + 1, j + 1, to_text(M(i, j)), j + 1, i + 1, to_text(M(j, i))));
         });
+    // Printed and used as simplified, as M from a kinetic energy is: an entry written through
+    // ψ + θ that is −l·ma·sin ψ is −l·ma·sin ψ (symbolic/trig_canonical.hpp).
+    for (unsigned i = 0; i < n && errors_.empty(); ++i)
+      for (unsigned j = 0; j < n && errors_.empty(); ++j)
+        guarded(rows[i][j].where, [&] { M(i, j) = simplify(M(i, j)); });
     inertia_where_ = spec_.inertia_where;
     inertia_entry_where_.assign(n, std::vector<SourceLocation>(n, spec_.inertia_where));
     for (unsigned i = 0; i < n; ++i)
@@ -122,14 +128,20 @@ void Builder::check_inertia_depends_only_on_r() {
   };
   for (unsigned i = 0; i < n; ++i)
     for (unsigned j = i; j < n; ++j)
-      for (const auto& c : t_.s)
-        if (template_M_(i, j).has(c.symbol)) {
+      for (const auto& c : t_.s) {
+        if (!template_M_(i, j).has(c.symbol)) continue;
+        // Modulo the trigonometric identities (m*(cos(x)^2 + sin(x)^2) is m): the entry, and its
+        // symmetric one, keep the form without c.
+        if (const auto free = free_of(template_M_(i, j), c.symbol)) {
+          template_M_(i, j) = template_M_(j, i) = simplify(*free);
+        } else {
           const std::string qi = i < t_.s.size() ? t_.s[i].name : t_.r[i - t_.s.size()].name;
           const std::string qj = j < t_.s.size() ? t_.s[j].name : t_.r[j - t_.s.size()].name;
           error(where(i, j), fmt::format("M depends on the constrained coordinate {}: entry M[{},{}] = '{}'; the "
                                          "inertia must depend only on r (Sec. II)",
                                          c.name, qi, qj, to_text(template_M_(i, j))));
         }
+      }
 }
 
 ex Builder::potential_energy(const SymbolTable& table) {
@@ -197,13 +209,20 @@ void Builder::constraint_row(unsigned i, const ExprText& text, const SymbolTable
       error(text.where, fmt::format("constraint {} involves the velocity {} of shape coordinate {}; "
                                     "the constraint must act only on s (eq. 3)",
                                     i + 1, t_.dr[k - ns].name, t_.r[k - ns].name));
+  // Dependence modulo sin² + cos² = 1 and the angle-addition identities: a*(cos(x)^2 + sin(x)^2)
+  // does not depend on x, and the row keeps the form that shows it.
   for (unsigned k = 0; k < ns; ++k) {
-    for (const auto& c : t_.s)
-      if (coeff[k].has(c.symbol))
+    ex entry = simplify(coeff[k]);
+    for (const auto& c : t_.s) {
+      if (!entry.has(c.symbol)) continue;
+      if (const auto free = free_of(entry, c.symbol))
+        entry = simplify(*free);
+      else
         error(text.where, fmt::format("constraint {} depends on the constrained coordinate {} (its "
                                       "coefficient of {} is '{}'); it must depend only on r (eq. 3)",
                                       i + 1, c.name, t_.ds[k].name, to_text(coeff[k])));
-    A(i, k) = simplify(coeff[k]);
+    }
+    A(i, k) = entry;
   }
 }
 

@@ -42,7 +42,9 @@ std::string zero_sets_details(const std::string& what, const std::vector<ZeroSet
       md += fmt::format("- {}: `{}`, dimension {}", head, joined(c.equations, ", "), c.dimension);
       if (c.dimension == 0)
         md += c.real_points.empty() ? "; real points not located" : "; real points " + joined(c.real_points, "; ");
-      md += fmt::format("; inside the bounds: {}; {}{}.\n", c.in_bounds, c.confirmed ? "confirmed: " : "", c.check);
+      md += fmt::format("; inside the bounds: {}; {}{}", c.in_bounds, c.confirmed ? "confirmed: " : "", c.check);
+      if (!c.undecided.empty()) md += "; not decided: " + joined(c.undecided, "; ");
+      md += ".\n";
     }
     if (!z.reason.empty() && !z.components.empty()) md += fmt::format("- {}: {}.\n", head, z.reason);
   }
@@ -62,7 +64,8 @@ nlohmann::json zero_sets_json(const std::vector<ZeroSet>& sets) {
                             {"real_points", c.real_points},
                             {"inside_bounds", c.in_bounds},
                             {"confirmed", c.confirmed},
-                            {"check", c.check}});
+                            {"check", c.check},
+                            {"undecided", c.undecided}});
     }
     out.push_back(
         {{"block", z.label}, {"status", status_text(z.status)}, {"reason", z.reason}, {"components", components}});

@@ -1,10 +1,12 @@
 #include "symbolic/simplify.hpp"
 
+#include <algorithm>
 #include <map>
 #include <sstream>
 #include <vector>
 
 #include "symbolic/canonical_order.hpp"
+#include "symbolic/trig_canonical.hpp"
 
 namespace pcdgen {
 namespace {
@@ -26,7 +28,18 @@ bool integer_multiple(const ex& a, GiNaC::numeric& n, ex& atom) {
   return true;
 }
 
+// True when a is −b for a product b with a positive coefficient (−θ, −2θ, −θ/2): sin(−b) = −sin b
+// and cos(−b) = cos b, so that sin(θ1 − θ2) expands into sin/cos of θ1 and θ2 themselves.
+bool negated(const ex& a, ex& positive) {
+  if (!GiNaC::is_a<GiNaC::mul>(a)) return false;
+  const ex coeff = a.op(a.nops() - 1);
+  if (!GiNaC::is_a<GiNaC::numeric>(coeff) || !GiNaC::ex_to<GiNaC::numeric>(coeff).is_negative()) return false;
+  positive = -a;
+  return true;
+}
+
 ex sin_of(const ex& a) {
+  if (ex positive; negated(a, positive)) return -sin_of(positive);
   if (GiNaC::is_a<GiNaC::add>(a)) {
     const ex first = canonical_operands(a).front(), rest = a - first;
     return sin_of(first) * cos_of(rest) + cos_of(first) * sin_of(rest);
@@ -41,6 +54,7 @@ ex sin_of(const ex& a) {
 }
 
 ex cos_of(const ex& a) {
+  if (ex positive; negated(a, positive)) return cos_of(positive);
   if (GiNaC::is_a<GiNaC::add>(a)) {
     const ex first = canonical_operands(a).front(), rest = a - first;
     return cos_of(first) * cos_of(rest) - sin_of(first) * sin_of(rest);
@@ -256,7 +270,27 @@ ZeroTest zero_test(const ex& e) { return zero_test_impl(e, true); }
 
 bool is_zero_exactly(const ex& e) { return zero_test_impl(e, false).verdict == ZeroVerdict::zero; }
 
-ex simplify(const ex& e) {
+namespace {
+
+void collect_symbols(const ex& e, GiNaC::exset& out) {
+  if (GiNaC::is_a<GiNaC::symbol>(e)) out.insert(e);
+  for (std::size_t i = 0; i < e.nops(); ++i) collect_symbols(e.op(i), out);
+}
+
+// The form to print of two equal expressions: the one that depends on fewer symbols (an entry of
+// the arm-cart's M2ᵀDs, (cos(ψ+θ) sin θ − cos θ sin(ψ+θ)) l ma, is −l ma sin ψ: no θ), else the
+// shorter one.
+bool better(const ex& candidate, const ex& current) {
+  GiNaC::exset a, b;
+  collect_symbols(candidate, a);
+  collect_symbols(current, b);
+  if (a.size() != b.size())
+    return a.size() < b.size() && std::includes(b.begin(), b.end(), a.begin(), a.end(), GiNaC::ex_is_less());
+  return expression_size(candidate) < expression_size(current);
+}
+
+// simplify() without the angle-addition identities: sin/cos of any argument are atoms here.
+ex simplify_rational(const ex& e) {
   if (e.is_zero() || GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::symbol>(e)) return e;
   TrigToSymbols trig;
   const ex rational = trig(e);
@@ -291,6 +325,20 @@ ex simplify(const ex& e) {
     if (expression_size(factored) < expression_size(out)) out = factored;
   }
   return out;
+}
+
+}  // namespace
+
+ex simplify(const ex& e) {
+  const ex out = simplify_rational(e);
+  // Only sin/cos of sums, differences and multiples can hide an identity that the rational form,
+  // with sin θ and cos θ reduced modulo sin² + cos² = 1 already, does not see (the formation's
+  // entries have none, so its analysis pays nothing here).
+  if (!has_compound_trig(e)) return out;
+  const auto form = trig_canonical(e);
+  if (!form) return out;
+  const ex candidate = simplify_rational(*form);
+  return better(candidate, out) ? candidate : out;
 }
 
 }  // namespace pcdgen

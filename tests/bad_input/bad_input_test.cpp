@@ -180,6 +180,8 @@ const BadSpec kCases[] = {
     {"inertia_depends_on_s", 7, 17, {"depends on"}},
     {"inertia_matrix_entry_depends_on_s", 10, 9, {"M depends on the constrained coordinate x", "entry M[y,y]"}},
     {"constraint_depends_on_s", 10, 5, {"constraint 2 depends on the constrained coordinate x"}},
+    // Modulo the trigonometric identities the coefficient is −ρ sin φ sin θ: still φ-dependent.
+    {"constraint_depends_on_s_modulo_identities", 11, 5, {"constraint 2 depends on the constrained coordinate phi"}},
     {"constraint_involves_dr", 10, 5, {"involves the velocity dtheta of shape coordinate theta"}},
     {"dependent_rows_repeated", 10, 5, {"constraint rows are dependent", "row 2"}},
     {"dependent_rows_multiple", 11, 5, {"constraint rows are dependent", "row 3"}},
