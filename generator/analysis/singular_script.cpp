@@ -73,6 +73,12 @@ std::string real_radical_script(const Prepared& p, int k, const std::vector<std:
          components_of(p, k);
 }
 
+std::string primes_script(const Prepared& p, int k, const std::vector<GiNaC::ex>& generators) {
+  std::vector<std::string> texts;
+  for (const auto& g : generators) texts.push_back(poly_text(g));
+  return ring_for(p, k) + fmt::format("ideal I{0} = ideal({1});\n", k, joined(texts)) + components_of(p, k);
+}
+
 std::map<int, RawResult> parse_output(const std::string& out) {
   std::map<int, RawResult> results;
   RawResult* current = nullptr;

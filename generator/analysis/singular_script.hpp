@@ -13,6 +13,8 @@ namespace pcdgen::zero_set_detail {
 
 std::string script_for(const Prepared& p, int k);
 std::string real_radical_script(const Prepared& p, int k, const std::vector<std::string>& generators);
+// The minimal associated primes of the ideal of `generators` (polynomials in p's ring variables).
+std::string primes_script(const Prepared& p, int k, const std::vector<GiNaC::ex>& generators);
 
 struct RawComponent {
   int dimension = 0;

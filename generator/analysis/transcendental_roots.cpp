@@ -83,8 +83,7 @@ struct TrigPolynomial {
       if (term.is_zero()) continue;
       const int i = term.degree(x), j = term.degree(S), k = term.degree(C);
       const ex c = term.coeff(x, i).coeff(S, j).coeff(C, k);
-      if (!GiNaC::is_a<GiNaC::numeric>(c) || !GiNaC::ex_to<GiNaC::numeric>(c).is_rational() || i < 0 || j < 0 ||
-          k < 0)
+      if (!GiNaC::is_a<GiNaC::numeric>(c) || !GiNaC::ex_to<GiNaC::numeric>(c).is_rational() || i < 0 || j < 0 || k < 0)
         throw std::invalid_argument("not a polynomial in x, sin x, cos x over the rationals");
       terms.push_back({number(GiNaC::ex_to<GiNaC::numeric>(c)), i, j, k});
     }
@@ -93,7 +92,8 @@ struct TrigPolynomial {
   Iv operator()(Iv x) const {
     const Iv s = sine(x), c = cosine(x);
     Iv out{0, 0};
-    for (const auto& m : terms) out = add(out, mul(m.coefficient, mul(power(x, m.x), mul(power(s, m.s), power(c, m.c)))));
+    for (const auto& m : terms)
+      out = add(out, mul(m.coefficient, mul(power(x, m.x), mul(power(s, m.s), power(c, m.c)))));
     return out;
   }
 };
@@ -112,7 +112,11 @@ Iv divide(Iv a, Iv b) {
 struct Search {
   const TrigPolynomial& f;
   const TrigPolynomial& df;
-  double min_width;
+  // Bisection stops at stop_width: a cluster or multiple root (θ − sin θ at 0) keeps f(X) ∋ 0 and
+  // f'(X) ∋ 0 on every box near it, out to where the enclosures' overestimation falls below |f|,
+  // and boxes of 1e-9 there would exhaust the budget (then everything after it is undecided).
+  // Certified roots are shrunk further, to refine_width.
+  double stop_width, refine_width;
   int budget = 20000;  // boxes examined, a bound on the time spent
   TranscendentalRoots out;
 
@@ -121,16 +125,19 @@ struct Search {
       out.undecided.push_back({x.lo, x.hi});
       return;
     }
-    if (!f(x).contains_zero()) return;  // no root in x
+    // f over x: the natural enclosure met with the mean-value form f(m) + f'(x)(x − m), which is
+    // far tighter on small boxes near a multiple root (θ − sin θ), where the natural one keeps 0.
     const Iv d = df(x);
+    const double m = 0.5 * (x.lo + x.hi);
+    const Iv natural = f(x), mean = add(f(Iv{m, m}), mul(d, add(x, Iv{-m, -m})));
+    if (!natural.contains_zero() || !mean.contains_zero()) return;  // no root in x
     if (!d.contains_zero()) {
       // Interval Newton: every root in x lies in n.
-      const double m = 0.5 * (x.lo + x.hi);
       const Iv n = add(Iv{m, m}, mul(Iv{-1, -1}, divide(f(Iv{m, m}), d)));
       if (n.hi < x.lo || n.lo > x.hi) return;  // no root
       if (n.lo > x.lo && n.hi < x.hi) {
         Iv box = n;  // exactly one root, in n; shrink the box while it keeps shrinking
-        for (int i = 0; i < 60 && box.hi - box.lo > min_width; ++i) {
+        for (int i = 0; i < 60 && box.hi - box.lo > refine_width; ++i) {
           const double c = 0.5 * (box.lo + box.hi);
           const Iv next = add(Iv{c, c}, mul(Iv{-1, -1}, divide(f(Iv{c, c}), df(box))));
           const Iv meet{std::max(box.lo, next.lo), std::min(box.hi, next.hi)};
@@ -143,23 +150,25 @@ struct Search {
       const Iv meet{std::max(x.lo, n.lo), std::min(x.hi, n.hi)};
       if (meet.hi - meet.lo < 0.5 * (x.hi - x.lo)) return run(meet, depth + 1);
     }
-    if (x.hi - x.lo <= min_width || depth > 200) {
+    if (x.hi - x.lo <= stop_width || depth > 200) {
       out.undecided.push_back({x.lo, x.hi});
       return;
     }
     // Split off centre: a root on the split point could be proved in neither half, and the
     // midpoint of symmetric bounds is θ = 0, where roots are common.
-    const double m = x.lo + 0.4815 * (x.hi - x.lo);
-    run({x.lo, m}, depth + 1);
-    run({m, x.hi}, depth + 1);
+    const double split = x.lo + 0.4815 * (x.hi - x.lo);
+    run({x.lo, split}, depth + 1);
+    run({split, x.hi}, depth + 1);
   }
 };
 
-std::vector<RootBox> merged(std::vector<RootBox> boxes) {
+// Undecided boxes closer than `gap` become one (a larger box that may hold roots is still true):
+// a multiple root leaves dozens of tiny boxes with excluded gaps between them.
+std::vector<RootBox> merged(std::vector<RootBox> boxes, double gap) {
   std::sort(boxes.begin(), boxes.end(), [](const RootBox& a, const RootBox& b) { return a.lo < b.lo; });
   std::vector<RootBox> out;
   for (const auto& b : boxes)
-    if (!out.empty() && b.lo <= out.back().hi)
+    if (!out.empty() && b.lo <= out.back().hi + gap)
       out.back().hi = std::max(out.back().hi, b.hi);
     else
       out.push_back(b);
@@ -168,16 +177,17 @@ std::vector<RootBox> merged(std::vector<RootBox> boxes) {
 
 }  // namespace
 
-TranscendentalRoots isolate_roots(const ex& p, const GiNaC::symbol& x, const GiNaC::symbol& S,
-                                  const GiNaC::symbol& C, double lo, double hi) {
+TranscendentalRoots isolate_roots(const ex& p, const GiNaC::symbol& x, const GiNaC::symbol& S, const GiNaC::symbol& C,
+                                  double lo, double hi) {
   if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) throw std::invalid_argument("bounds");
   const TrigPolynomial f(p, x, S, C), df(derivative(p, x, S, C), x, S, C);
-  Search search{f, df, 1e-9 * std::max(1.0, std::max(std::abs(lo), std::abs(hi))), 20000, {}};
+  const double scale = std::max(1.0, std::max(std::abs(lo), std::abs(hi)));
+  Search search{f, df, 1e-6 * scale, 1e-12 * scale, 20000, {}};
   search.run({lo, hi}, 0);
   TranscendentalRoots out = std::move(search.out);
   std::sort(out.roots.begin(), out.roots.end(), [](const RootBox& a, const RootBox& b) { return a.lo < b.lo; });
   // The certified boxes lie in the interiors of disjoint search boxes: distinct roots.
-  out.undecided = merged(out.undecided);
+  out.undecided = merged(out.undecided, 1e-3 * scale);
   const ex at_zero = p.subs(GiNaC::lst{x, S, C}, GiNaC::lst{0, 0, 1});
   out.zero_is_root = at_zero.is_zero();
   return out;

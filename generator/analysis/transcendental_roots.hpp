@@ -37,7 +37,7 @@ TranscendentalRoots isolate_roots(const GiNaC::ex& p, const GiNaC::symbol& x, co
 
 // True when p(x, sin x, cos x) provably has no zero in [lo, hi] (outward-rounded enclosure,
 // bisected up to `depth` times).
-bool no_zero_in(const GiNaC::ex& p, const GiNaC::symbol& x, const GiNaC::symbol& S, const GiNaC::symbol& C,
-                double lo, double hi, int depth = 12);
+bool no_zero_in(const GiNaC::ex& p, const GiNaC::symbol& x, const GiNaC::symbol& S, const GiNaC::symbol& C, double lo,
+                double hi, int depth = 12);
 
 }  // namespace pcdgen

@@ -14,6 +14,7 @@
 #include "analysis/zero_set_transcendental.hpp"
 #include "io/budget.hpp"
 #include "io/subprocess.hpp"
+#include "io/text.hpp"
 #include "symbolic/real_algebra.hpp"
 #include "symbolic/text.hpp"
 
@@ -151,9 +152,31 @@ std::optional<ZeroSetComponent> finish_component(const Prepared& p, const RawCom
   return c;
 }
 
+// A relaxed curve whose roots need the other components of V(its solved equation, S² + C² − 1).
+struct Curve {
+  std::size_t problem, position;  // component at `position` of that problem's result
+  RawComponent raw;
+  ex solved, circle;  // the equation solved in θ, and θ's S² + C² − 1
+};
+
+// Generators equal one for one up to rational factors: the same ideal (the converse is not needed:
+// a prime not recognised as the component itself only leaves its roots undecided).
+bool same_generators(const std::vector<ex>& a, const std::vector<ex>& b) {
+  if (a.size() != b.size()) return false;
+  return std::all_of(a.begin(), a.end(), [&](const ex& g) {
+    return std::any_of(b.begin(), b.end(), [&](const ex& h) {
+      if (h.is_zero()) return g.is_zero();
+      return GiNaC::is_a<GiNaC::numeric>(GiNaC::normal(g / h));
+    });
+  });
+}
+
 // A component of a ring with a coordinate both inside and outside sin/cos (the relaxation of
 // analysis/zero_set_transcendental.hpp), in the spec's terms.
-std::optional<ZeroSetComponent> finish_relaxed(const Prepared& p, const RawComponent& raw, std::string& note) {
+// `branches`: see univariate_component; without them, `needs` is set when they would decide more.
+std::optional<ZeroSetComponent> finish_relaxed(const Prepared& p, const RawComponent& raw, std::string& note,
+                                               const std::vector<std::vector<ex>>* branches = nullptr,
+                                               bool* needs = nullptr) {
   const GiNaC::symtab table = p.ring->symbol_table();
   std::vector<ex> generators;
   for (const auto& g : raw.generators) generators.push_back(parse(g, table));
@@ -162,11 +185,22 @@ std::optional<ZeroSetComponent> finish_relaxed(const Prepared& p, const RawCompo
     case MixedCase::algebraic: {
       // θ is free in the relaxed component: the true one is given by S, C alone, one dimension less.
       auto c = finish_component(p, raw, note);
-      if (c) c->dimension = std::max(0, c->dimension - mixed_coordinates(p));
+      if (!c) return c;
+      c->dimension = std::max(0, c->dimension - mixed_coordinates(p));
+      // A point in the spec's terms (every equation "name = value"): its one real point.
+      const bool point = c->dimension == 0 && c->real_points.empty() && !c->equations.empty() &&
+                         std::all_of(c->equations.begin(), c->equations.end(), [&](const std::string& e) {
+                           const std::string name = e.substr(0, e.find(" = "));
+                           return std::any_of(p.variables.begin(), p.variables.end(),
+                                              [&](const RingVariable& v) { return v.name == name; });
+                         });
+      if (point)
+        c->real_points.push_back(joined(c->equations, ", ") + (c->in_bounds == "no" ? " (outside the bounds)" : ""));
       return c;
     }
     case MixedCase::univariate:
-      return univariate_component(p, generators, raw.dimension, plain);
+      if (needs) *needs = !branches && needs_branches(p, generators, raw.dimension, plain);
+      return univariate_component(p, generators, raw.dimension, plain, branches, note);
     case MixedCase::other:
       break;
   }
@@ -180,6 +214,47 @@ std::optional<ZeroSetComponent> finish_relaxed(const Prepared& p, const RawCompo
 // so that two runs of the same spec could print different reports. A fixed seed makes every run
 // take the same path (determinism_test caught this at a second boundary).
 const std::vector<std::string> singular_command{"Singular", "-q", "--no-rc", "--no-warn", "-t", "--random=20170101"};
+
+// The relaxed curves' roots of their solved equation are points of the curve where every other
+// minimal prime of (solved equation, S² + C² − 1) is excluded (one more Singular run for all).
+static void certify_on_curves(std::vector<Prepared>& prepared, const std::vector<Curve>& curves,
+                              const ZeroSetOptions& options) {
+  std::string script = "option(redSB);\nLIB \"primdec.lib\";\nLIB \"elim.lib\";\n";
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const Prepared& p = prepared[curves[k].problem];
+    script += primes_script(p, 200000 + static_cast<int>(k), {curves[k].solved, curves[k].circle});
+  }
+  const SubprocessResult run = run_subprocess(singular_command, script + "quit;\n", {options.seconds, 4096});
+  const std::map<int, RawResult> primes = parse_output(run.output);
+  // From the back, so that earlier positions stay valid when a component is dropped.
+  for (std::size_t k = curves.size(); k-- > 0;) {
+    Prepared& p = prepared[curves[k].problem];
+    const auto it = primes.find(200000 + static_cast<int>(k));
+    if (it == primes.end() || !it->second.done) continue;  // the component keeps its undecided roots
+    const GiNaC::symtab table = p.ring->symbol_table();
+    std::vector<ex> own;
+    for (const auto& g : curves[k].raw.generators) own.push_back(parse(g, table));
+    std::vector<std::vector<ex>> branches;
+    bool found_itself = false;
+    for (const auto& component : it->second.components) {
+      std::vector<ex> generators;
+      for (const auto& g : component.generators) generators.push_back(parse(g, table));
+      if (!found_itself && same_generators(generators, own))
+        found_itself = true;
+      else
+        branches.push_back(generators);
+    }
+    if (!found_itself) continue;
+    std::string note;
+    auto c = finish_relaxed(p, curves[k].raw, note, &branches);
+    auto& components = p.result.components;
+    if (c)
+      components[curves[k].position] = *c;
+    else
+      components.erase(components.begin() + static_cast<long>(curves[k].position));
+    if (!note.empty()) p.result.reason += (p.result.reason.empty() ? "" : "; ") + note;
+  }
+}
 
 bool rank_never_drops(const Model& model, const RankDropProblem& problem) {
   Prepared p;
@@ -243,6 +318,7 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
     int batch;                      // index of its real-radical computation
   };
   std::vector<Doubtful> doubtful;
+  std::vector<Curve> curves;
   std::map<std::string, int> radical_seen;
   std::string radical_script = "option(redSB);\nLIB \"primdec.lib\";\nLIB \"realrad.lib\";\n";
   for (std::size_t i = 0; i < prepared.size(); ++i) {
@@ -259,8 +335,23 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
       bool real_radical = false;
       std::optional<ZeroSetComponent> c;
       if (p.ring->has_mixed()) {
-        c = finish_relaxed(p, component, note);
-        if (c) p.result.components.push_back(*c);
+        bool needs = false;
+        c = finish_relaxed(p, component, note, nullptr, &needs);
+        if (!c) continue;
+        if (needs) {
+          const auto& table = p.ring->symbol_table();
+          std::vector<ex> generators;
+          for (const auto& g : component.generators) generators.push_back(parse(g, table));
+          std::size_t plain = 0;
+          mixed_case(p, generators, plain);
+          ex circle = 0;  // θ's S² + C² − 1
+          for (const auto& r : p.ring->circle_relations())
+            for (const auto& v : p.variables)
+              if (v.kind == RingVariable::Kind::sine && v.angle == p.variables[plain].angle && r.has(v.symbol))
+                circle = r;
+          curves.push_back({i, p.result.components.size(), component, solved_equation(p, generators), circle});
+        }
+        p.result.components.push_back(*c);
         continue;
       }
       c = finish_component(p, component, note, &real_radical);
@@ -297,6 +388,7 @@ std::vector<ZeroSet> rank_drop_sets(const Model& model, const std::vector<RankDr
       components.insert(components.begin() + static_cast<long>(d->position), real.begin(), real.end());
     }
   }
+  if (!curves.empty()) certify_on_curves(prepared, curves, options);
   std::vector<ZeroSet> out;
   for (auto& p : prepared) out.push_back(std::move(p.result));
   return out;

@@ -82,8 +82,16 @@ void align_mixed(const Prepared& p, Point& z) {
     if (v.kind != RingVariable::Kind::plain || !v.mixed) continue;
     for (std::size_t i = 0; i < p.variables.size(); ++i)
       if (p.variables[i].kind == RingVariable::Kind::sine && p.variables[i].angle == v.angle) {
-        const double theta = angle_of(p, z, i);
-        z[j] = theta + 2 * pi * std::round((z[j] - theta) / (2 * pi));
+        // The shift nearest to x among those inside the bounds, if any is.
+        const double theta = angle_of(p, z, i), k0 = std::round((z[j] - theta) / (2 * pi));
+        double best = theta + 2 * pi * k0;
+        if (v.bounded && (best < v.lower || best > v.upper)) {
+          double distance = INFINITY;
+          for (double k = k0 - 3; k <= k0 + 3; ++k)
+            if (const double x = theta + 2 * pi * k; x >= v.lower && x <= v.upper && std::abs(x - z[j]) < distance)
+              best = x, distance = std::abs(x - z[j]);
+        }
+        z[j] = best;
       }
   }
 }

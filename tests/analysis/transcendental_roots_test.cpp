@@ -87,6 +87,22 @@ TEST(TranscendentalRoots, AMultipleRootIsUndecidedNotCertified) {
   EXPECT_TRUE(covers_zero);
 }
 
+// 2 cos θ + θ sin θ − 2 = −θ⁴/12 + …: a fourfold root at 0 and no other in [−π, π] (negative
+// elsewhere). The box left undecided around it must stay small: the rest of the interval is
+// excluded, not given up.
+TEST(TranscendentalRoots, AFourfoldRootLeavesOnlyASmallUndecidedBox) {
+  const auto f = [](double t) { return 2 * std::cos(t) + t * std::sin(t) - 2; };
+  for (double t = -3.1; t < 3.1; t += 0.05)
+    if (std::abs(t) > 0.01) ASSERT_LT(f(t), 0.0) << t;
+  const TranscendentalRoots r = isolate_roots(2 * C + x * S - 2, x, S, C, -pi, pi);
+  EXPECT_TRUE(r.roots.empty());
+  EXPECT_TRUE(r.zero_is_root);
+  ASSERT_EQ(r.undecided.size(), 1u);
+  EXPECT_LE(r.undecided[0].lo, 0.0);
+  EXPECT_GE(r.undecided[0].hi, 0.0);
+  EXPECT_LT(r.undecided[0].hi - r.undecided[0].lo, 1e-2);
+}
+
 TEST(TranscendentalRoots, ManyRootsOfAFastSine) {
   // sin θ · θ − 1/2 on [0, 20]: the roots of sin θ = 1/(2θ), two per period after the first.
   const auto f = [](double t) { return std::sin(t) * t - 0.5; };

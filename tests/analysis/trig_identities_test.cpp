@@ -48,7 +48,8 @@ void expect_equal_matrices(const GiNaC::matrix& x, const Model& mx, const GiNaC:
 std::vector<std::string> equations(const std::vector<ZeroSet>& sets) {
   std::vector<std::string> out;
   for (const auto& z : sets) {
-    out.push_back(std::string(status_text(z.status)) + (z.status == ZeroSetStatus::not_computed ? ": " + z.reason : ""));
+    out.push_back(std::string(status_text(z.status)) +
+                  (z.status == ZeroSetStatus::not_computed ? ": " + z.reason : ""));
     for (const auto& c : z.components)
       for (const auto& e : c.equations) out.push_back(e);
   }
@@ -72,7 +73,8 @@ TEST(TrigIdentities, AnIdentityInAsIsAcceptedAndDecomposesAsTheSimplifiedSpec) {
   expect_equal_matrices(with.model.M, with.model, plain.model.M, plain.model, "M");
   for (unsigned i = 0; i < with.model.constraint_s.rows(); ++i)
     for (unsigned j = 0; j < with.model.constraint_s.cols(); ++j)
-      EXPECT_FALSE(has_symbol_named(with.model.constraint_s(i, j), "theta")) << canonical_text(with.model.constraint_s(i, j));
+      EXPECT_FALSE(has_symbol_named(with.model.constraint_s(i, j), "theta"))
+          << canonical_text(with.model.constraint_s(i, j));
   expect_equal_matrices(with.decomposition.Ds, with.model, plain.decomposition.Ds, plain.model, "Ds");
   expect_equal_matrices(with.decomposition.Hs, with.model, plain.decomposition.Hs, plain.model, "Hs");
   expect_equal_matrices(with.decomposition.M2tDs, with.model, plain.decomposition.M2tDs, plain.model, "M2tDs");
@@ -194,6 +196,53 @@ TEST(TrigIdentities, ACoordinateInsideAndOutsideSinWithoutRootsInTheBoundsHasNoP
     EXPECT_TRUE(k.real_points.empty());
     EXPECT_TRUE(k.undecided.empty());
   }
+}
+
+// (θ − sin θ) dx + (θ² − 1 + cos θ) dy: the only common zero is θ = 0 (θ = sin θ only there),
+// decided exactly; the relaxation's points (±1, ±1, 0) are left out by Lindemann–Weierstrass.
+TEST(TrigIdentities, RelaxedPointsThatNoAngleReachesAreLeftOutExactly) {
+  const FrontHalf f = analysed("transcendental_common_zero.yaml");
+  const Controllability c = analyse_controllability(f.model, f.decomposition);
+  ASSERT_EQ(c.constraint_singular_set.size(), 1u);
+  const ZeroSet& z = c.constraint_singular_set[0];
+  ASSERT_EQ(z.status, ZeroSetStatus::computed) << z.reason;
+  ASSERT_EQ(z.components.size(), 1u) << z.reason;
+  EXPECT_EQ(z.components[0].real_points, std::vector<std::string>{"theta = 0"});
+  EXPECT_EQ(z.components[0].in_bounds, "yes");
+  EXPECT_TRUE(z.components[0].undecided.empty());
+  EXPECT_TRUE(z.components[0].confirmed) << z.components[0].check;
+  EXPECT_NE(z.reason.find("Lindemann"), std::string::npos) << z.reason;
+  // Independently: θ − sin θ vanishes at 0 only (its derivative 1 − cos θ ≥ 0, zero only at 0 in
+  // the bounds), and θ² − 1 + cos θ vanishes there too.
+  EXPECT_EQ(0.0 * 0.0 - 1 + std::cos(0.0), 0.0);
+  for (double t = -3.14; t < 3.14; t += 0.01)
+    if (std::abs(t) > 1e-9) EXPECT_GT(std::abs(t - std::sin(t)), 0.0) << t;
+}
+
+// The same row's Lemma 3 span (order 1) loses rank on a curve of the relaxation, given by
+// cos θ + θ sin θ − 1 = 0 and θ cos θ − sin θ + θ = 0: its points θ = ±2.3311… (common roots of
+// both, found here by bisection of the first) are certified, θ = 0 exactly.
+TEST(TrigIdentities, RootsOnACurveOfTheRelaxationAreCertifiedAgainstItsOtherBranches) {
+  const FrontHalf f = analysed("transcendental_common_zero.yaml");
+  const Controllability c = analyse_controllability(f.model, f.decomposition);
+  const auto f1 = [](double t) { return std::cos(t) + t * std::sin(t) - 1; };
+  const auto f2 = [](double t) { return t * std::cos(t) - std::sin(t) + t; };
+  const double root = bisect_root(f1, 2, 3);
+  ASSERT_LT(std::abs(f2(root)), 1e-12);  // a common root indeed
+  bool found = false;
+  for (const auto& z : c.lemma3.singular_set.at(1))
+    for (const auto& k : z.components) {
+      if (k.real_points.size() != 3) continue;
+      std::vector<double> got;
+      for (const auto& p : k.real_points) got.push_back(point_value(p));
+      std::sort(got.begin(), got.end());
+      EXPECT_NEAR(got[0], -root, 1e-5);
+      EXPECT_EQ(got[1], 0.0);
+      EXPECT_NEAR(got[2], root, 1e-5);
+      EXPECT_EQ(k.in_bounds, "yes");
+      found = true;
+    }
+  EXPECT_TRUE(found) << "no component with the three points";
 }
 
 }  // namespace trig_identities_test
