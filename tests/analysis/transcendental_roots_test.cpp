@@ -93,7 +93,9 @@ TEST(TranscendentalRoots, AMultipleRootIsUndecidedNotCertified) {
 TEST(TranscendentalRoots, AFourfoldRootLeavesOnlyASmallUndecidedBox) {
   const auto f = [](double t) { return 2 * std::cos(t) + t * std::sin(t) - 2; };
   for (double t = -3.1; t < 3.1; t += 0.05)
-    if (std::abs(t) > 0.01) ASSERT_LT(f(t), 0.0) << t;
+    if (std::abs(t) > 0.01) {
+      ASSERT_LT(f(t), 0.0) << t;
+    }
   const TranscendentalRoots r = isolate_roots(2 * C + x * S - 2, x, S, C, -pi, pi);
   EXPECT_TRUE(r.roots.empty());
   EXPECT_TRUE(r.zero_is_root);

@@ -216,7 +216,9 @@ TEST(TrigIdentities, RelaxedPointsThatNoAngleReachesAreLeftOutExactly) {
   // the bounds), and θ² − 1 + cos θ vanishes there too.
   EXPECT_EQ(0.0 * 0.0 - 1 + std::cos(0.0), 0.0);
   for (double t = -3.14; t < 3.14; t += 0.01)
-    if (std::abs(t) > 1e-9) EXPECT_GT(std::abs(t - std::sin(t)), 0.0) << t;
+    if (std::abs(t) > 1e-9) {
+      EXPECT_GT(std::abs(t - std::sin(t)), 0.0) << t;
+    }
 }
 
 // The same row's Lemma 3 span (order 1) loses rank on a curve of the relaxation, given by
