@@ -13,8 +13,9 @@ std::string SamplePeriodWarning::text() const {
       "the control period is long for the gains: {}·T/{} = {:.3g} at {} ({}: {}); a control rate above {:.3g} Hz "
       "keeps it below 1",
       gain, entry, ratio, at, ratio >= 2 ? "at least 2" : "above 1",
-      ratio >= 2 ? "the sampled damping diverges" : "the damping reverses the velocity within one sample, the "
-                                                    "command chatters",
+      ratio >= 2 ? "the sampled damping diverges"
+                 : "the damping reverses the velocity within one sample, the "
+                   "command chatters",
       rate_for_one);
 }
 
