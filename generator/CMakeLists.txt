@@ -68,6 +68,7 @@ pcdgen_stage(symbolic
   symbolic/canonical_order.cpp
   symbolic/expansion_estimate.cpp
   symbolic/expression_parser.cpp
+  symbolic/interval.cpp
   symbolic/linear_algebra.cpp
   symbolic/real_algebra.cpp
   symbolic/simplify.cpp
@@ -92,6 +93,7 @@ pcdgen_stage(analysis
   analysis/parameter_uncertainty.cpp
   analysis/controllability.cpp
   analysis/decomposition.cpp
+  analysis/definiteness.cpp
   analysis/excitation.cpp
   analysis/front_half.cpp
   analysis/gramian.cpp

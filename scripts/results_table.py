@@ -123,7 +123,7 @@ DESIGN_SYSTEMS = {"hopping_robot": "hopping robot", "vertical_coin": "vertical c
 
 def design_block(out: pathlib.Path) -> str:
     rows = ["| system | spec's set: margin | designed set | designed: margin | D, spec's set | D, designed | "
-            "Lemma 2 εv bound (spec's set) | spec εv |",
+            "heuristic εv* (spec's set) | spec εv |",
             "|---|---|---|---|---|---|---|---|"]
     for system, name in DESIGN_SYSTEMS.items():
         d = json.loads((out / f"{system}-design.json").read_text())

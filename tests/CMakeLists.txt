@@ -17,7 +17,8 @@ endfunction()
 # sim, io); cli/ runs the real command line, generated_code/ compiles and runs what pcdgen emits.
 pcdgen_test(spec_test spec/spec_reader_test.cpp)
 pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_test.cpp
-                          symbolic/linear_algebra_test.cpp symbolic/canonical_order_test.cpp)
+                          symbolic/linear_algebra_test.cpp symbolic/canonical_order_test.cpp
+                          symbolic/interval_test.cpp)
 # The whole pipeline twice in one process: the canonical order (symbolic/) makes every output
 # independent of GiNaC's symbol serial numbers.
 pcdgen_test(determinism_test symbolic/determinism_test.cpp)
@@ -25,7 +26,8 @@ pcdgen_test(model_test model/actuators_model_test.cpp)
 pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controllability_test.cpp analysis/claims_test.cpp
                                 analysis/switching_thresholds_test.cpp analysis/compiled_expression_test.cpp
                                 analysis/gramian_test.cpp)
-pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp analysis/uncertainty_test.cpp)
+pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp analysis/uncertainty_test.cpp
+                              analysis/definiteness_test.cpp)
 pcdgen_test(design_test design/design_test.cpp design/sparse_structures_test.cpp)
 # Golden files (tests/support/golden.hpp): `make update-golden` rewrites them after an intended
 # change of the output (docs/testing.md). The emit test runs generate's front half, cli/pipeline.cpp.

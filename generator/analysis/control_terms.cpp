@@ -75,6 +75,23 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
                         "β = 0 (Lemma 1) is not decided: the exact zero test could not decide an entry of β and no "
                         "witness of β ≠ 0 was found; the controllers of Theorems 2 and 3 need β = 0 (see the analysis "
                         "report; --allow-geometric-phase generates anyway)");
+  // M, Hs or Hr not positive definite at a point inside the shape bounds (a witness, exact): the
+  // laws (19), (24), (25) divide by Hs and Hr there and κ is no Lyapunov function; no flag
+  // overrides this, the bounds or the kinetic energy must change.
+  std::vector<Claim> definite = d.prop1;
+  definite.insert(definite.begin(), d.structure.begin(), d.structure.end());
+  for (const Claim& c : definite)
+    if ((c.id == "M_positive_definite" || c.id == "Hs_spd" || c.id == "Hr_spd") && c.holds() == Truth::no)
+      errors.emplace_back(
+          model.inertia_where,
+          fmt::format("{} is not {}positive definite inside the shape bounds{} ({}): the controllers of Theorems 2 "
+                      "and 3 need M, Hs and Hr positive definite wherever r may go; narrow the bounds of the shape "
+                      "coordinates or correct the kinetic energy (see the analysis report)",
+                      c.id.substr(0, 2) == "M_" ? "M" : c.id.substr(0, 2),
+                      c.id.substr(0, 2) == "M_" ? "" : "symmetric ",
+                      c.witness ? fmt::format(": {} = {} at {}", c.witness->entry, c.witness->value, c.witness->point)
+                                : std::string(),
+                      c.id.substr(0, 2) == "M_" ? "Sec. II fails there" : "Prop. 1 fails there"));
   if (!model.control.present)
     errors.emplace_back(spec_start, "the spec has no 'control' block: the controllers need gains, a target and ϕs");
   if (ni == 0) errors.emplace_back(spec_start, "actuation.inputs is empty: there is nothing to control with");

@@ -38,7 +38,8 @@ struct ControlTerms {
 };
 
 // Throws SpecErrors for what makes controllers impossible: missing gains, inputs that do not
-// actuate D fully, a geometric phase (β ≠ 0) unless allowed.
+// actuate D fully, Hs or Hr refuted positive definite inside the bounds, a geometric phase (β ≠ 0)
+// unless allowed.
 ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bool allow_geometric_phase = false);
 
 }  // namespace pcdgen

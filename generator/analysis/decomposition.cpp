@@ -10,6 +10,7 @@
 #include <new>
 #include <optional>
 
+#include "analysis/definiteness.hpp"
 #include "analysis/null_space_estimate.hpp"
 #include "analysis/numeric.hpp"
 #include "analysis/witness.hpp"
@@ -422,8 +423,13 @@ Truth Decomposition::theorems_2_3_apply(std::string* why) const {
   if (beta_verdict == Truth::no)
     add(refuted, "β ≠ 0 (Lemma 1)" + (beta_nonzero.empty() ? std::string() : ": " + beta_nonzero.front()));
   if (beta_verdict == Truth::not_decided) add(undecided, "β = 0 (Lemma 1)");
-  for (const auto& c : prop1) {
-    if (c.holds() == Truth::no) add(refuted, c.id + " (" + c.statement + ")");
+  std::vector<Claim> needed = prop1;
+  for (const auto& c : structure)
+    if (c.id == "M_positive_definite") needed.insert(needed.begin(), c);
+  for (const auto& c : needed) {
+    const std::string witness =
+        c.witness ? ": " + c.witness->entry + " = " + c.witness->value + " at " + c.witness->point : "";
+    if (c.holds() == Truth::no) add(refuted, c.id + " (" + c.statement + ")" + witness);
     if (c.holds() == Truth::not_decided) add(undecided, c.id + " (" + c.statement + ")");
   }
   const Truth out = !refuted.empty() ? Truth::no : !undecided.empty() ? Truth::not_decided : Truth::yes;
@@ -460,6 +466,7 @@ void assemble(const Model& model, const std::vector<BlockResult>& results, Decom
     nu_cols.push_back(range(K, b.Ds.cols()));
     K += b.Ds.cols();
   }
+  d.nu_columns = nu_cols;
   if (K == 0)
     throw SpecErrors(
         {SpecError(model.constraint_where.empty() ? SourceLocation{model.file, 0, 0} : model.constraint_where[0],
@@ -501,7 +508,8 @@ ZeroClaim zero_claim(std::string id, std::string statement, std::string method) 
   return z;
 }
 
-// The claims of Sec. II and Prop. 1, each an exact zero test per block (M_pd is numeric only).
+// The claims of Sec. II and Prop. 1, each an exact zero test per block; definiteness of M, Hs and Hr
+// over the bounds is joined in record_claims (M_pd has no zero test).
 struct StructureClaims {
   ZeroClaim M_sym = zero_claim("M_symmetric", "M is symmetric", "exact zero test of M - Mᵀ");
   ZeroClaim M_skew = zero_claim("Mdot_minus_2C_skew", "Ṁ - 2C is skew-symmetric (C from Christoffel symbols)",
@@ -510,17 +518,16 @@ struct StructureClaims {
                              "exact zero test of As·Ds; rank by exact row reduction");
   ZeroClaim H_diag = zero_claim("kinetic_energy_decomposes", "SᵀMS = diag(Hs, Hr): κ = ½νsᵀHsνs + ½ṙᵀHrṙ (Prop. 1, 4)",
                                 "exact zero test of the off-diagonal block of SᵀMS");
-  ZeroClaim Hs_sym = zero_claim("Hs_spd", "Hs is symmetric positive definite (Prop. 1, 1)",
-                                "exact zero test of Hs - Hsᵀ; definiteness at sample points");
-  ZeroClaim Hr_sym = zero_claim("Hr_spd", "Hr is symmetric positive definite (Prop. 1, 1)",
-                                "exact zero test of Hr - Hrᵀ; definiteness at sample points");
+  ZeroClaim Hs_sym = zero_claim("Hs_spd", "Hs is symmetric positive definite on the bounds (Prop. 1, 1)",
+                                "exact zero test of Hs - Hsᵀ");
+  ZeroClaim Hr_sym = zero_claim("Hr_spd", "Hr is symmetric positive definite on the bounds (Prop. 1, 1)",
+                                "exact zero test of Hr - Hrᵀ");
   ZeroClaim Hs_skew = zero_claim("Hsdot_minus_2Qs_skew", "Ḣs - 2Qs is skew-symmetric (Prop. 1, 2)",
                                  "exact zero test of (Ḣs - 2Qs) + (Ḣs - 2Qs)ᵀ");
   ZeroClaim Hr_skew = zero_claim("Hrdot_minus_2Qr_skew", "Ḣr - 2Qr is skew-symmetric (Prop. 1, 2)",
                                  "exact zero test of (Ḣr - 2Qr) + (Ḣr - 2Qr)ᵀ");
   ZeroClaim Q_anti = zero_claim("Qsr_eq_minus_Qrs_T", "Qsr = -Qrsᵀ (Prop. 1, 3)", "exact zero test of Qsr + Qrsᵀ");
-  ZeroClaim M_pd =
-      numeric_only("M_positive_definite", "M is positive definite", "smallest eigenvalue at sample points");
+  ZeroClaim M_pd = numeric_only("M_positive_definite", "M is positive definite on the bounds", "");
 
   std::vector<ZeroClaim*> zero_tests() {
     return {&M_sym, &M_skew, &ADs, &H_diag, &Hs_sym, &Hr_sym, &Hs_skew, &Hr_skew, &Q_anti};
@@ -694,18 +701,95 @@ std::vector<GiNaC::exmap> check_numerically(const Model& model, const Decomposit
   return points;
 }
 
-// An indefinite M is fatal (the paper's setting needs a Riemannian inertia metric); the rest are
-// recorded with their evidence.
+// Definiteness of M, Hs and Hr over the shape bounds, each block on its own (analysis/definiteness):
+// refuted at the first block with a witness, not decided at the first that is neither, else proved.
+struct DefinitenessVerdicts {
+  Definiteness M, Hs, Hr;
+};
+
+Definiteness combine_blocks(const std::vector<Definiteness>& per_block) {
+  Definiteness out;
+  out.verdict = Definite::proved;
+  unsigned boxes = 0;
+  for (std::size_t i = 0; i < per_block.size(); ++i) {
+    const Definiteness& b = per_block[i];
+    boxes += b.boxes;
+    const std::string label = per_block.size() > 1 ? fmt::format("block {}: ", i + 1) : "";
+    if (b.verdict == Definite::refuted) {
+      out = b;
+      if (out.witness) out.witness->entry = label + out.witness->entry;
+      return out;
+    }
+    if (b.verdict == Definite::not_decided && out.verdict == Definite::proved) {
+      out.verdict = Definite::not_decided;
+      out.undecided = label + b.undecided, out.evidence = b.evidence;
+    }
+  }
+  if (per_block.size() == 1) {
+    out.method = per_block[0].method;
+  } else if (!per_block.empty()) {
+    out.method = fmt::format("block by block, {} boxes in all (block 1: {})", boxes, per_block[0].method);
+  }
+  out.boxes = boxes;
+  return out;
+}
+
+// Under --normalize, Hs is decided on the exact basis: Hs_n = R⁻ᵀ Hs R⁻¹ is congruent to it, and a
+// positive definite exact Hs = DsᵀM1Ds also shows Ds of full rank, hence R invertible, on the bounds.
+DefinitenessVerdicts decide_definiteness(const Model& model, const Decomposition& d, const BlockWork& work,
+                                         const BlockWork* exact) {
+  std::vector<Definiteness> M, Hs, Hr;
+  const BlockWork& basis = exact ? *exact : work;
+  for (std::size_t i = 0; i < work.results.size(); ++i) {
+    const std::vector<unsigned>& shape = d.blocks[i].r;
+    M.push_back(positive_definite_on_bounds(model, shape, work.results[i].M, "M"));
+    Hs.push_back(positive_definite_on_bounds(model, shape, basis.results[i].Hs, "Hs"));
+    Hr.push_back(positive_definite_on_bounds(model, shape, basis.results[i].Hr, "Hr"));
+  }
+  DefinitenessVerdicts v{combine_blocks(M), combine_blocks(Hs), combine_blocks(Hr)};
+  if (exact && v.Hs.verdict == Definite::proved) v.Hs.method += " (on the exact basis Ds; congruent to Ds·R⁻¹'s)";
+  return v;
+}
+
+// The definiteness verdict joined to a claim's symbolic part (symmetry, or nothing for M): refuted
+// if either is, proved if both are, else not decided.
+void join_definiteness(Claim& c, const Definiteness& def, bool has_symmetry) {
+  const std::string method = "definiteness over the bounds: " + def.method;
+  c.method = c.method.empty() ? method : c.method + "; " + method;
+  c.method += "; smallest eigenvalue at sample points";
+  const Verdict part = has_symmetry ? c.symbolic : Verdict::proved;
+  if (part == Verdict::refuted) return;
+  if (def.verdict == Definite::refuted) {
+    c.symbolic = Verdict::refuted;
+    c.witness = def.witness;
+    return;
+  }
+  if (def.verdict == Definite::not_decided) {
+    c.symbolic = Verdict::not_decided;
+    const std::string step = "definiteness: " + def.undecided;
+    c.undecided = part == Verdict::not_decided && !c.undecided.empty() ? c.undecided + "; " + step : step;
+    c.evidence = c.evidence.empty() ? def.evidence : c.evidence + "; " + def.evidence;
+    return;
+  }
+  c.symbolic = part;
+}
+
+// An indefinite M at a sample point is fatal (the paper's setting needs a Riemannian inertia
+// metric); the rest are recorded with their evidence.
 void record_claims(const Model& model, Decomposition& d, StructureClaims& claims,
-                   const std::vector<GiNaC::exmap>& points) {
+                   const std::vector<GiNaC::exmap>& points, const DefinitenessVerdicts& definite) {
   auto& [M_sym, M_skew, ADs, H_diag, Hs_sym, Hr_sym, Hs_skew, Hr_skew, Q_anti, M_pd] = claims;
   if (!M_pd.claim.numeric)
     throw SpecErrors(
         {SpecError(model.inertia_where, "M is not positive definite: " + (M_pd.claim.failures.empty()
                                                                               ? std::string("singular at sample points")
                                                                               : M_pd.claim.failures[0]))});
-
+  // Refuted inside the bounds (a witness, often on their edge, where no sample point lies): a refused
+  // claim, as β ≠ 0 is; the analysis reports it and `generate` stops (derive_control_terms).
+  join_definiteness(M_pd.claim, definite.M, false);
   for (ZeroClaim* z : claims.zero_tests()) add_evidence(z->claim, z->undecided, points);
+  join_definiteness(Hs_sym.claim, definite.Hs, true);
+  join_definiteness(Hr_sym.claim, definite.Hr, true);
   d.structure = {M_sym.claim, M_pd.claim, M_skew.claim, ADs.claim};
   {
     Claim c;
@@ -829,7 +913,7 @@ Decomposition decompose(const Model& model, const DecompositionOptions& options)
   lemma1_numeric.numeric = true;
   lemma1_numeric.samples = options.samples;
   const std::vector<GiNaC::exmap> points = check_numerically(model, d, work, options.samples, claims, lemma1_numeric);
-  record_claims(model, d, claims, points);
+  record_claims(model, d, claims, points, decide_definiteness(model, d, work, exact ? &*exact : nullptr));
   decide_lemma1(model, d, exact ? &*exact : nullptr, lemma1_numeric, points);
   return d;
 }

@@ -56,6 +56,7 @@ struct DecompositionOptions {
 
 struct Decomposition {
   std::vector<Block> blocks;
+  std::vector<std::vector<unsigned>> nu_columns;  // per block: its columns of Ds, Hs (its νs)
   bool normalized = false;
   GiNaC::matrix C, Ds, beta, S, Hs, Hr, Qs, Qsr, Qrs, Qr;
   GiNaC::matrix M2tDs;                      // Lemma 1's test matrix M2ᵀDs (r x νs)
@@ -78,7 +79,8 @@ struct Decomposition {
   Truth basis_valid() const;
   Truth structure_ok() const;
   Truth prop1_holds() const;
-  // Theorems 2 and 3 apply: β = 0 and Prop. 1. `why` names the refuted or undecided part.
+  // Theorems 2 and 3 apply: β = 0, M positive definite on the bounds, and Prop. 1 (Hs, Hr positive
+  // definite on the bounds among them). `why` names the refuted or undecided part.
   Truth theorems_2_3_apply(std::string* why = nullptr) const;
 };
 
@@ -92,7 +94,9 @@ void check_zero_entries(const Model& model, const GiNaC::matrix& m, const std::s
 void add_evidence(Claim& claim, const std::vector<GiNaC::ex>& residuals, const std::vector<GiNaC::exmap>& points);
 
 // Throws SpecErrors (file:line:col) for the fatal cases of the paper's setting: dependent
-// constraint rows, an empty null space, a singular or indefinite M.
+// constraint rows, an empty null space, a singular or indefinite M at a sample point. M not
+// positive definite at a rational point inside the bounds (often on their edge, where no sample
+// lies) is the claim M_positive_definite refuted, which `generate` refuses (derive_control_terms).
 Decomposition decompose(const Model& model, const DecompositionOptions& options = {});
 
 }  // namespace pcdgen

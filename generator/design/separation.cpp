@@ -312,9 +312,10 @@ class SeparationProblem {
   mutable std::vector<Eigen::Triplet<double>> entries_;  // scratch for evaluate_nonzeros
 };
 
-// Lemma 2's sufficient εv(D), as the generated PBSC uses it (analysis/switching_thresholds.hpp):
-// εv < 2 σ(bs) (D − 2δm) / (c̄ λ̄), with the spec's δm if the strips are then apart, else D/4.
-// hs_max is c̄ λ̄, which is σ̄(Hs) for an orthonormal Ds.
+// The heuristic threshold εv*(D) of Lemma 2's argument, as the generated PBSC uses it
+// (analysis/switching_thresholds.hpp, which says why it is not a proved bound): εv < 2 σ(bs)
+// (D − 2δm) / (c̄ λ̄), with the spec's δm if the strips are then apart, else D/4; c̄ and λ̄ are
+// certified over the bounds. hs_max is c̄ λ̄, which is σ̄(Hs) for an orthonormal Ds.
 void lemma2_bound(const Model& model, const Decomposition& d, const ControlTerms& terms, SeparationDistance& out) {
   const Given<SwitchingThresholds>& spec = terms.pbsc_thresholds;
   out.delta_m = spec.has("delta_m") ? spec.value.delta_m : -1;

@@ -45,8 +45,8 @@ std::string separation_row(const Model& model, const SeparationDistance& s) {
   if (s.eps_v >= 0)
     eps += fmt::format("; spec εv = {:.4g}{}", s.eps_v,
                        s.eps_v < s.eps_v_bound ? ""
-                                               : " (**above Lemma 2's bound**: allowed, but the strict decrease of ϕs "
-                                                 "at switches is then not guaranteed)");
+                                               : " (**above the heuristic threshold**: allowed, but even Lemma 2's "
+                                                 "argument for the decrease of ϕs at switches then fails)");
   std::string witness;
   for (Eigen::Index i = 0; i < s.witness.size() && i < 6; ++i)
     witness += fmt::format("{}{} = {:.4g}", i ? ", " : "", model.s[i].name, s.witness(i));
@@ -122,7 +122,9 @@ std::string design_markdown(const Model& model, const Design& design) {
         "dist(s, G_σ'): the distance the robot must travel after a switch. Ipopt's smallest local "
         "minimum over its starts (an estimate from above, not a certificate).\n\n",
         a.delta_o, a.phi_max);
-  md += "| set | D | attained | strips: D − 2δm | Lemma 2: εv < 2σ(bs)(D − 2δm)/σ̄(Hs) |\n|---|---|---|---|---|\n";
+  md +=
+      "| set | D | attained | strips: D − 2δm | heuristic threshold of Lemma 2's argument: εv < 2σ(bs)(D − 2δm)/(c̄ λ̄), "
+      "c̄ and λ̄ certified over the bounds |\n|---|---|---|---|---|\n";
   md += separation_row(model, design.separation_spec);
   md += separation_row(model, design.separation_design) + "\n";
   const ProfileDesign& p = design.profile;

@@ -31,8 +31,10 @@ struct StopCriterion {
 };
 
 // Theorem 3's switching rule, and one addition from practice. delta_m and eps_v are the spec's
-// or computed at generation from the manifolds' separation D and Lemma 2 (the generated header's
-// comment says which); separation = D − 2δm of condition (28).
+// or computed at generation from the manifolds' separation D and the heuristic threshold εv* of
+// Lemma 2's argument (the generated header's comment says which); separation = D − 2δm of
+// condition (28). εv* is not a bound Lemma 2 proves: the proof's step ∫‖ṡ‖² ≥ ‖ṡ(tᵢ)‖ D fails
+// when the time to travel D is free (generator/analysis/switching_thresholds.hpp).
 struct SwitchingThresholds {
   double delta_m = 0.05;  // 2) dist(s, G_σ(i)) ≤ δm
   double eps_v = 0.05;    // 3) ‖ṡ‖ ≤ εv
@@ -40,7 +42,7 @@ struct SwitchingThresholds {
   // r-loop's transient has died out. Off with settle = false.
   double eps_r = 0.05, eps_dr = 0.1;
   double manifold_separation = 0;  // D, the separation of the switching manifolds (0: unknown)
-  double eps_v_bound = 0;          // Lemma 2's εv* (0: unknown); εv ≥ εv* is allowed but flagged
+  double eps_v_bound = 0;          // the heuristic threshold εv* (0: unknown); εv ≥ εv* is allowed but flagged
   double separation = 0;           // (28): only σ' with dist(s, Ḡσ') ≥ D − 2δm
   bool settle = true;
 };

@@ -132,7 +132,19 @@ TEST(Claims, LemmaOneIsNotDecidedForAHiddenZeroCoupling) {
   std::string why;
   EXPECT_EQ(d.theorems_2_3_apply(&why), Truth::not_decided);
   EXPECT_NE(why.find("β = 0"), std::string::npos) << why;
-  EXPECT_EQ(d.prop1_holds(), Truth::yes);  // Prop. 1 does not need β = 0
+  // Prop. 1 does not need β = 0: its zero tests are proved. Hr's definiteness is not decided, for
+  // the same hidden zero: Hr₁₁ = Ic − 2cos²θ (l + l² − √l √(l+1) √(l+l²))/m is Ic for l ≥ 0, which
+  // neither the zero test (independent roots) nor interval arithmetic (the roots' widths do not
+  // cancel) sees; sample points cannot prove it, so it is not "yes".
+  for (const Claim& c : d.prop1) {
+    if (c.id == "Hr_spd") {
+      EXPECT_EQ(c.symbolic, Verdict::not_decided) << c.method;
+      EXPECT_NE(c.undecided.find("definiteness"), std::string::npos) << c.undecided;
+    } else {
+      EXPECT_EQ(c.symbolic, Verdict::proved) << c.id << ": " << c.undecided;
+    }
+  }
+  EXPECT_EQ(d.prop1_holds(), Truth::not_decided);
   // generate refuses, but says "not decided" rather than "β ≠ 0".
   try {
     derive_control_terms(model, d);
