@@ -299,7 +299,8 @@ ShapeDomain shape_domain(const Model& model, const std::vector<unsigned>& shape,
     d.names.push_back(model.r[i].name);
     d.angle.push_back(angle);
     if (model.r_bounded[i]) {
-      Interval r{model.r_bounds[i].first, model.r_bounds[i].second};
+      // One ulp outward: a bound written as pi is the double below π, and the claim is about π.
+      Interval r{std::nextafter(model.r_bounds[i].first, -kInf), std::nextafter(model.r_bounds[i].second, kInf)};
       for (const auto& c : include)
         if (k < c.size() && std::isfinite(c[k])) r.lo = std::min(r.lo, c[k]), r.hi = std::max(r.hi, c[k]);
       d.range.push_back(r), d.finite.push_back(true);
