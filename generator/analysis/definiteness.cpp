@@ -329,6 +329,7 @@ Definiteness positive_definite_on_bounds(const Model& model, const std::vector<u
   try {
     enclose.emplace(A, domain, parameter_intervals(model));
   } catch (const std::invalid_argument& e) {
+    out.method = "interval LDLᵀ over the bounds: not attempted";
     out.undecided = fmt::format("{} has an entry interval arithmetic cannot enclose ({})", name, e.what());
     return out;
   }
@@ -376,9 +377,12 @@ Definiteness positive_definite_on_bounds(const Model& model, const std::vector<u
         fmt::format("a leading principal minor ≤ 0 at a rational point inside the bounds ({}), exactly", where);
   } else if (s.unresolved.empty()) {
     out.verdict = Definite::proved;
-    out.method = fmt::format("LDLᵀ pivots > 0 by outward-rounded interval arithmetic on {} box{} over {}", s.boxes,
-                             s.boxes == 1 ? "" : "es", where);
+    out.method = domain.symbols.empty()
+                     ? std::string("LDLᵀ pivots > 0 by outward-rounded interval arithmetic (a constant matrix)")
+                     : fmt::format("LDLᵀ pivots > 0 by outward-rounded interval arithmetic on {} box{} over {}",
+                                   s.boxes, s.boxes == 1 ? "" : "es", where);
   } else {
+    out.method = fmt::format("interval LDLᵀ on {} boxes over {}: not decided", s.boxes, where);
     std::string unbounded;
     for (std::size_t j = 0; j < domain.symbols.size(); ++j)
       if (!domain.finite[j]) unbounded += (unbounded.empty() ? "" : ", ") + domain.names[j];

@@ -41,17 +41,18 @@ struct Gains {
   // Sec. IV-A, IV-B: stop once κs ≤ kappa (ε1) and ϕs ≤ phi (PBVC: ε2; PBSC: δo).
   pcdgen::StopCriterion pbvc_stop = {.kappa = 0.001, .phi = 0.1};
   pcdgen::StopCriterion pbsc_stop = {.kappa = 0.001, .phi = 0.1};
-  // Th. 3 switching: dist(s, G_σ) ≤ δm, ‖ṡ‖ ≤ εv (Lemma 2's bound εv* beside it; 0: unknown),
+  // Th. 3 switching: dist(s, G_σ) ≤ δm, ‖ṡ‖ ≤ εv (beside it εv*, a heuristic threshold from Lemma 2's
+  // argument, not a proved bound, with c̄, λ̄ certified over the bounds; 0: unknown),
   // to σ' with dist(s, strip σ') ≥ D − 2δm (28), D the manifolds' separation. Practice, not
   // Theorem 3 (control.pbsc.settle): also wait for |r − rσ| ≤ εr and |ṙ| ≤ εṙ.
-  // D: spec (control.pbsc.separation); δm: D/4 (not given in the spec); εv: 0.9 × Lemma 2's bound
+  // D: spec (control.pbsc.separation); δm: D/4 (not given in the spec); εv: 0.9 × the heuristic threshold εv* of Lemma 2's argument (c̄, λ̄ certified over the bounds and the switching set)
   pcdgen::SwitchingThresholds pbsc_thresholds = {
       .delta_m = 0.125,
-      .eps_v = 1.285714285714286,
+      .eps_v = 1.2857142857119475,
       .eps_r = 0.1,
       .eps_dr = 0.1,
       .manifold_separation = 0.5,
-      .eps_v_bound = 1.4285714285714288,
+      .eps_v_bound = 1.4285714285688305,
       .separation = 0.25,
       .settle = true,
   };
