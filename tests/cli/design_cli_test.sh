@@ -51,8 +51,11 @@ set -e
 grep -q "no_control.yaml:1:1: error: the spec has no 'control' block" "$work/err2.txt" || fail "message: $(cat "$work/err2.txt")"
 [ -e "$work/x.json" ] || [ -e "$work/x.yaml" ] && fail "partial output left behind"
 
-# A shape coordinate without bounds that is not an angle: nothing to design within.
-sed -e '/^bounds:/,/^  l:/d' "$top/systems/hopping_robot.yaml" | sed 's/switching: .*/switching: [{l: 0.5}, {l: 1.5}]/' > "$work/unbounded.yaml"
+# A shape coordinate without bounds that is not an angle: nothing to design within. The leg's
+# inertia gets an offset, ml (l² + 1), so that Hs stays positive definite for every l: the
+# hopping robot's own Hs vanishes at l = 0, which an unbounded l reaches, and generate refuses that.
+sed -e '/^bounds:/,/^  l:/d' -e 's/ml\*l^2/ml*(l^2 + 1)/g' "$top/systems/hopping_robot.yaml" |
+  sed 's/switching: .*/switching: [{l: 0.5}, {l: 1.5}]/' > "$work/unbounded.yaml"
 set +e
 "$pcdgen" design "$work/unbounded.yaml" --no-separation 2> "$work/err3.txt" > /dev/null
 code=$?
