@@ -46,7 +46,7 @@ struct Gains {
   // argument, not a proved bound, with c̄, λ̄ certified over the bounds; 0: unknown),
   // to σ' with dist(s, strip σ') ≥ D − 2δm (28), D the manifolds' separation. Practice, not
   // Theorem 3 (control.pbsc.settle): also wait for |r − rσ| ≤ εr and |ṙ| ≤ εṙ.
-  // D: computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), 16 of 16 starts converged); δm: D/4 (not given in the spec); εv: 0.9 × the heuristic threshold εv* of Lemma 2's argument (c̄, λ̄ certified over the bounds and the switching set)
+  // D: computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), 16 of 16 starts converged); δm: D/4 (not given in the spec); εv: 0.9 × the heuristic threshold εv* of Lemma 2's argument (c̄ = 1, λ̄ = 1, certified over the bounds and the switching set)
   pcdgen::SwitchingThresholds pbsc_thresholds = {
       .delta_m = 0.01118035,
       .eps_v = 0.16099703999970716,

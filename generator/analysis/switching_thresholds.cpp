@@ -133,8 +133,10 @@ ThresholdDerivation switching_thresholds(const Model& model, const Decomposition
     t.eps_v_above_bound = v.eps_v >= v.eps_v_bound;
   } else {
     v.eps_v = 0.9 * v.eps_v_bound;  // the threshold is strict: εv < εv*
-    t.eps_v_source = std::string("0.9 × the heuristic threshold εv* of Lemma 2's argument (c̄, λ̄ ") +
-                     (t.certified ? "certified over the bounds and the switching set)" : "sampled, NOT certified)");
+    t.eps_v_source = fmt::format("0.9 × the heuristic threshold εv* of Lemma 2's argument (c̄ = {:.6g}, λ̄ = {:.6g}, {})",
+                                 t.basis_stretch, t.hs_gain,
+                                 t.certified ? "certified over the bounds and the switching set"
+                                             : "sampled on a grid of the bounds, NOT certified");
   }
   t.available = true;
   return t;

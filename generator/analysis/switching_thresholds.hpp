@@ -48,7 +48,7 @@ ThresholdDerivation switching_thresholds(const Model& model, const Decomposition
                                          double D, const std::string& D_source);
 
 // What the generated PBSC uses: the derived thresholds where they are available, else the spec's
-// values (or the defaults) with no separation, no D and no Lemma 2 bound (0: unknown), which the
+// values (or the defaults) with no separation, no D and no threshold εv* (0: unknown), which the
 // simulation summary flags.
 SwitchingThresholds generated_thresholds(const ControlTerms& terms);
 

@@ -75,7 +75,7 @@ void expect_theorem3(const pcdgen::SimulationSummary& s) {
   typename Model::Gains G;
   Model::controller_gains(G, 1);
   const pcdgen::SwitchingThresholds b = G.pbsc_thresholds;
-  ASSERT_GT(b.eps_v_bound, 0.0) << "Lemma 2's bound was not computed at generation";
+  ASSERT_GT(b.eps_v_bound, 0.0) << "the threshold εv* was not computed at generation";
   EXPECT_LT(b.eps_v, b.eps_v_bound);
   EXPECT_GT(b.separation, 0.0);
   for (int i = 0; i < s.switches.count; ++i) {

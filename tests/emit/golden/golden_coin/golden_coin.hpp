@@ -45,7 +45,7 @@ struct Gains {
   // argument, not a proved bound, with c̄, λ̄ certified over the bounds; 0: unknown),
   // to σ' with dist(s, strip σ') ≥ D − 2δm (28), D the manifolds' separation. Practice, not
   // Theorem 3 (control.pbsc.settle): also wait for |r − rσ| ≤ εr and |ṙ| ≤ εṙ.
-  // D: spec (control.pbsc.separation); δm: D/4 (not given in the spec); εv: 0.9 × the heuristic threshold εv* of Lemma 2's argument (c̄, λ̄ certified over the bounds and the switching set)
+  // D: spec (control.pbsc.separation); δm: D/4 (not given in the spec); εv: 0.9 × the heuristic threshold εv* of Lemma 2's argument (c̄ = 2, λ̄ = 1.75, certified over the bounds and the switching set)
   pcdgen::SwitchingThresholds pbsc_thresholds = {
       .delta_m = 0.125,
       .eps_v = 1.2857142857119475,
