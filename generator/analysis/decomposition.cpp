@@ -740,11 +740,12 @@ DefinitenessVerdicts decide_definiteness(const Model& model, const Decomposition
                                          const BlockWork* exact) {
   std::vector<Definiteness> M, Hs, Hr;
   const BlockWork& basis = exact ? *exact : work;
+  const ParameterValues values(model);  // once: a formation has hundreds of blocks
   for (std::size_t i = 0; i < work.results.size(); ++i) {
     const std::vector<unsigned>& shape = d.blocks[i].r;
-    M.push_back(positive_definite_on_bounds(model, shape, work.results[i].M, "M"));
-    Hs.push_back(positive_definite_on_bounds(model, shape, basis.results[i].Hs, "Hs"));
-    Hr.push_back(positive_definite_on_bounds(model, shape, basis.results[i].Hr, "Hr"));
+    M.push_back(positive_definite_on_bounds(model, shape, work.results[i].M, "M", {}, &values));
+    Hs.push_back(positive_definite_on_bounds(model, shape, basis.results[i].Hs, "Hs", {}, &values));
+    Hr.push_back(positive_definite_on_bounds(model, shape, basis.results[i].Hr, "Hr", {}, &values));
   }
   DefinitenessVerdicts v{combine_blocks(M), combine_blocks(Hs), combine_blocks(Hr)};
   if (exact && v.Hs.verdict == Definite::proved) v.Hs.method += " (on the exact basis Ds; congruent to Ds·R⁻¹'s)";

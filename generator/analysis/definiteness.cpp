@@ -256,13 +256,6 @@ std::vector<std::vector<ex>> lower_triangle(const matrix& A) {
   return out;
 }
 
-GiNaC::exmap exact_parameters(const Model& model) {
-  GiNaC::exmap out;
-  for (const auto& p : model.parameters) out[p.name.symbol] = decimal_rational(p.value);
-  for (const auto& g : model.control.gains) out[g.name.symbol] = decimal_rational(g.value);
-  return out;
-}
-
 }  // namespace
 
 std::string ShapeDomain::text() const {
@@ -277,12 +270,12 @@ std::string ShapeDomain::text() const {
   return out;
 }
 
-IntervalBox parameter_intervals(const Model& model) {
-  IntervalBox out;
+ParameterValues::ParameterValues(const Model& model) {
   auto around = [](double v) { return Interval{std::nextafter(v, -kInf), std::nextafter(v, kInf)}; };
-  for (const auto& p : model.parameters) out[p.name.symbol] = around(p.value);
-  for (const auto& g : model.control.gains) out[g.name.symbol] = around(g.value);
-  return out;
+  for (const auto& p : model.parameters)
+    intervals[p.name.symbol] = around(p.value), exact[p.name.symbol] = decimal_rational(p.value);
+  for (const auto& g : model.control.gains)
+    intervals[g.name.symbol] = around(g.value), exact[g.name.symbol] = decimal_rational(g.value);
 }
 
 ShapeDomain shape_domain(const Model& model, const std::vector<unsigned>& shape, const std::vector<ex>& entries,
@@ -314,8 +307,11 @@ ShapeDomain shape_domain(const Model& model, const std::vector<unsigned>& shape,
 }
 
 Definiteness positive_definite_on_bounds(const Model& model, const std::vector<unsigned>& shape, const matrix& A,
-                                         const std::string& name, const DefinitenessOptions& options) {
+                                         const std::string& name, const DefinitenessOptions& options,
+                                         const ParameterValues* values) {
   Definiteness out;
+  std::optional<ParameterValues> own;
+  if (!values) values = &own.emplace(model);
   std::vector<ex> entries;
   for (unsigned i = 0; i < A.rows(); ++i)
     for (unsigned j = 0; j <= i; ++j) entries.push_back(A(i, j));
@@ -327,14 +323,14 @@ Definiteness positive_definite_on_bounds(const Model& model, const std::vector<u
   const ShapeDomain domain = shape_domain(model, shape, entries);
   std::optional<MatrixEnclosure> enclose;
   try {
-    enclose.emplace(A, domain, parameter_intervals(model));
+    enclose.emplace(A, domain, values->intervals);
   } catch (const std::invalid_argument& e) {
     out.method = "interval LDLᵀ over the bounds: not attempted";
     out.undecided = fmt::format("{} has an entry interval arithmetic cannot enclose ({})", name, e.what());
     return out;
   }
   const auto lower = lower_triangle(A);
-  const GiNaC::exmap parameters = exact_parameters(model);
+  const GiNaC::exmap& parameters = values->exact;
   unsigned points = 0;
   std::optional<double> least_pivot;
   std::string least_at;
@@ -399,9 +395,11 @@ Definiteness positive_definite_on_bounds(const Model& model, const std::vector<u
 }
 
 EigenvalueBound largest_eigenvalue_bound(const Model& model, const std::vector<unsigned>& shape, const matrix& A,
-                                         const matrix& B, double start,
-                                         const std::vector<std::vector<double>>& include) {
+                                         const matrix& B, double start, const std::vector<std::vector<double>>& include,
+                                         const ParameterValues* values) {
   EigenvalueBound out;
+  std::optional<ParameterValues> own;
+  if (!values) values = &own.emplace(model);
   if (A.rows() == 0) return out;
   std::vector<ex> entries;
   for (unsigned i = 0; i < A.rows(); ++i)
@@ -419,7 +417,7 @@ EigenvalueBound largest_eigenvalue_bound(const Model& model, const std::vector<u
   with_t.angle.push_back(false), with_t.finite.push_back(true);
   std::optional<MatrixEnclosure> enclose;
   try {
-    enclose.emplace(C, with_t, parameter_intervals(model));
+    enclose.emplace(C, with_t, values->intervals);
   } catch (const std::invalid_argument& e) {
     out.method = fmt::format("not certified: an entry interval arithmetic cannot enclose ({})", e.what());
     return out;

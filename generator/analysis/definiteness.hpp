@@ -62,10 +62,22 @@ struct DefinitenessOptions {
   unsigned max_points = 12;  // exact evaluations at rational points, looking for a witness
 };
 
+// The parameters (and gains) at their spec values: as enclosures, each value v in the doubles
+// either side of it (which contain the decimal it was written as), and exactly, as that decimal.
+// Built once per analysis: a formation's blocks share them, and building them per block would
+// cost O(N) each.
+struct ParameterValues {
+  explicit ParameterValues(const Model& model);
+  IntervalBox intervals;
+  GiNaC::exmap exact;
+};
+
 // `A` symmetric (its lower triangle is read), entries in the shape coordinates `shape` of a block
-// and the parameters (at their spec values). `name` labels the witness ("Hs").
+// and the parameters (at their spec values; `values` of the model, or built here when null).
+// `name` labels the witness ("Hs").
 Definiteness positive_definite_on_bounds(const Model& model, const std::vector<unsigned>& shape, const GiNaC::matrix& A,
-                                         const std::string& name, const DefinitenessOptions& options = {});
+                                         const std::string& name, const DefinitenessOptions& options = {},
+                                         const ParameterValues* values = nullptr);
 
 // A certified upper bound of the largest generalized eigenvalue of (A, B), B positive definite,
 // over the bounds widened to `include`: the first t of a ladder above `start` (a sampled value)
@@ -78,10 +90,7 @@ struct EigenvalueBound {
 };
 EigenvalueBound largest_eigenvalue_bound(const Model& model, const std::vector<unsigned>& shape, const GiNaC::matrix& A,
                                          const GiNaC::matrix& B, double start,
-                                         const std::vector<std::vector<double>>& include = {});
-
-// The parameters' enclosures: each spec value v in the doubles either side of it (which contain
-// the decimal it was written as).
-IntervalBox parameter_intervals(const Model& model);
+                                         const std::vector<std::vector<double>>& include = {},
+                                         const ParameterValues* values = nullptr);
 
 }  // namespace pcdgen

@@ -19,14 +19,14 @@ using GiNaC::matrix;
 
 // Points of the domain on a grid with its corners and edges (at most about 256 per block): the
 // starting values of the certified bounds, and a cross-check that they are not below a value.
-std::vector<GiNaC::exmap> grid(const Model& model, const ShapeDomain& domain) {
+std::vector<GiNaC::exmap> grid(const GiNaC::exmap& parameters, const ShapeDomain& domain) {
   const std::size_t dims = domain.symbols.size();
   const unsigned per_axis = dims == 0 ? 1 : std::max(2u, static_cast<unsigned>(std::pow(256.0, 1.0 / dims)) + 1);
   std::size_t count = 1;
   for (std::size_t j = 0; j < dims; ++j) count *= per_axis;
   std::vector<GiNaC::exmap> points;
   for (std::size_t n = 0; n < count; ++n) {
-    GiNaC::exmap p = model.parameter_values();
+    GiNaC::exmap p = parameters;
     std::size_t rest = n;
     for (std::size_t j = 0; j < dims; ++j) {
       const unsigned k = static_cast<unsigned>(rest % per_axis);
@@ -44,6 +44,7 @@ std::vector<GiNaC::exmap> grid(const Model& model, const ShapeDomain& domain) {
 // coordinates are independent), certified where each block's are.
 void bound_c_and_lambda(const Model& model, const Decomposition& d, const ControlTerms& terms, ThresholdDerivation& t) {
   const GiNaC::exmap parameters = model.parameter_values();
+  const ParameterValues values(model);         // once: a formation has hundreds of blocks
   std::vector<std::vector<double>> switching;  // the switching set's r, as numbers
   for (const matrix& r : terms.switching) {
     std::vector<double> values;
@@ -74,7 +75,7 @@ void bound_c_and_lambda(const Model& model, const Decomposition& d, const Contro
     for (unsigned i = 0; i < k; ++i)
       for (unsigned j = 0; j <= i; ++j) entries.push_back(Hs(i, j)), entries.push_back(G(i, j));
     double c_sample = 0, lambda_sample = 0;
-    for (const GiNaC::exmap& at : grid(model, shape_domain(model, block.r, entries, include))) {
+    for (const GiNaC::exmap& at : grid(parameters, shape_domain(model, block.r, entries, include))) {
       const Eigen::MatrixXd h = evaluate(Hs, at), g = evaluate(G, at);
       const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> pencil(h, g);
       if (pencil.info() == Eigen::Success) lambda_sample = std::max(lambda_sample, pencil.eigenvalues().maxCoeff());
@@ -82,8 +83,8 @@ void bound_c_and_lambda(const Model& model, const Decomposition& d, const Contro
     }
     t.sampled_hs_gain = std::max(t.sampled_hs_gain, lambda_sample);
     t.sampled_basis_stretch = std::max(t.sampled_basis_stretch, c_sample);
-    const EigenvalueBound c = largest_eigenvalue_bound(model, block.r, G, I, c_sample, include);
-    const EigenvalueBound lambda = largest_eigenvalue_bound(model, block.r, Hs, G, lambda_sample, include);
+    const EigenvalueBound c = largest_eigenvalue_bound(model, block.r, G, I, c_sample, include, &values);
+    const EigenvalueBound lambda = largest_eigenvalue_bound(model, block.r, Hs, G, lambda_sample, include, &values);
     t.certified &= c.certified && lambda.certified;
     t.basis_stretch = std::max(t.basis_stretch, c.certified ? c.value : c_sample);
     t.hs_gain = std::max(t.hs_gain, lambda.certified ? lambda.value : lambda_sample);
