@@ -103,7 +103,7 @@ void expect_theorem3(const pcdgen::SimulationSummary& s) {
   typename Model::Gains G;
   Model::controller_gains(G, 1);
   const pcdgen::SwitchingThresholds b = G.pbsc_thresholds;
-  ASSERT_GT(b.eps_v_bound, 0.0) << "Lemma 2's bound was not computed at generation";
+  ASSERT_GT(b.eps_v_bound, 0.0) << "the threshold εv* was not computed at generation";
   EXPECT_LT(b.eps_v, b.eps_v_bound);
   EXPECT_GT(b.separation, 0.0);
   for (int i = 0; i < s.switches.count; ++i) {
@@ -281,12 +281,10 @@ TEST(PaperScenarios, FormationPbscWithinTwiceFifteenSeconds) {
 TEST(LemmaTwo, VerticalCoinEpsVBelowTheBound) { expect_lemma2<Coin>(theorem3::CoinSpec{}); }
 TEST(LemmaTwo, FormationEpsVBelowTheBound) { expect_lemma2<Formation>(theorem3::formation4_spec()); }
 TEST(LemmaTwo, ExperimentEpsVBelowTheBound) { expect_lemma2<Experiment>(theorem3::experiment3_spec()); }
-// Fails (issue 28): the generator samples 64 random leg lengths for c̄ = max DsᵀDs = max (ml² l⁴ + Ib²),
-// which is attained at the end of the range, l = (1 + α)d = 1.5 (c̄ = 5.3125); it finds a smaller
-// one, so its εv* = 0.0397 is above the closed form's 0.0343 and the generated εv = 0.9 εv* =
-// 0.0357 is outside Lemma 2 (the run's switches reach ‖ṡ‖ = 0.0357). Enable once the generator
-// includes the bounds' ends: --gtest_also_run_disabled_tests.
-TEST(LemmaTwo, DISABLED_HoppingRobotEpsVBelowTheBound) { expect_lemma2<Hopping>(theorem3::HoppingSpec{}); }
+// c̄ = max DsᵀDs = max (ml² l⁴ + Ib²) is attained at the end of the range, l = (1 + α)d = 1.5
+// (c̄ = 5.3125): a generator that only sampled inside the bounds found a smaller one, an εv* of
+// 0.0397 above the closed form's 0.0343 and a generated εv = 0.0357 outside it.
+TEST(LemmaTwo, HoppingRobotEpsVBelowTheBound) { expect_lemma2<Hopping>(theorem3::HoppingSpec{}); }
 
 TEST(EmulatedExperiment, PbvcFormationErrorBelowTwoCentimetres) {
   const ScenarioRun r = run<Experiment>(Controller::pbvc);
