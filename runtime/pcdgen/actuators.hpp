@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // Actuators between the controller and the plant (spec key actuation.actuators): per input a
 // transport delay in control samples, a first-order lag, and a torque limit that for a geared DC

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The sin and cos of a model's angles (Model::angles), which the generated stage bodies read as
 // given: computed at a sample's state, and rotated from there to each RK4 stage. A stage's angle

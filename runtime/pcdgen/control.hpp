@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The passivity-based control laws of Sec. IV, the cancellation baseline of Sec. IV-D (eq. 32) and
 // the actuator allocation, generic over a generated Model. All allocation-free.

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // One control sample, without I/O, allocation or exceptions: the supervisor (PBVC's reference and
 // stopping rule, or PBSC's switching rule of Theorem 3), the control laws (19) and (24)/(25), the

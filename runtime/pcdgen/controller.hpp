@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The generated controller in a robot's own control loop (docs/deploy.md): measured q and q̇ in,
 // the inputs u out, at the loop's period. Its lifecycle is that of a ros2_control controller:

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // One CSV row per control sample. Columns: t; coordinates and velocities under the report's
 // names; nu_s<i>; phi_s, kappa_s, V_s; sigma; us<i>, ur<i>; tau_<coordinate>; the applied inputs

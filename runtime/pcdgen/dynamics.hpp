@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The decomposed dynamics (9)-(10) as an ODE in x = (q, v), v = [νs; ṙ]:
 //   q̇ = S(r) v (eq. 6),   diag(Hs, Hr) v̇ = Sᵀτ − Q v (eqs. 9-11, Q evaluated at q̇ = S v).

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // Fixed-step classical Runge-Kutta (RK4) for the decomposed dynamics, inputs held constant
 // over the step (zero-order hold when the control is sampled).

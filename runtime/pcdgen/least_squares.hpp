@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The minimum-norm least-squares solution x = A⁺b without factorising A: CGLS, conjugate gradients
 // on AᵀA x = Aᵀb started at x = 0. Every iterate stays in range(Aᵀ), so the limit is the

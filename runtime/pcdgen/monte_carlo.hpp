@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // Monte Carlo studies of a closed loop (`simulate --monte-carlo N`): each run draws its initial
 // configuration in a box around q0, and (with realism on) its plant parameters and noise from the

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The Python extension of one generated system (pybind11): `pcdgen.compile(spec)` compiles
 //   PYBIND11_MODULE(<name>, m) { pcdgen::bind_system<Model>(m); }

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The effects of a real robot (Sec. V-D) for emulated experiments: the plant's parameters differ
 // from the controller's nominal ones, poses are measured with noise and quantisation at the

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // Sec. IV-D made concrete: the adaptive PBVC and the robust (sliding-mode) PBSC, for the inertial
 // parameters θ the spec marks uncertain. The generator proved that S, SᵀB and Sᵀ(τ0 − ∂V/∂q) do not

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The pcdgen runtime: a small header library that generated systems compile against. It never
 // includes GiNaC; everything here works on fixed-size Eigen types and allocates nothing in the

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The settings of a controller and of an emulated robot, one struct per concept, with its
 // defaults written once. The generator reads them from a spec into these very structs (it

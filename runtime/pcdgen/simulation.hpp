@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // Closed-loop simulation: sampled control with zero-order hold, RK4 between samples, PBVC or
 // PBSC supervision (the cancellation baseline of eq. 32 runs under PBVC's), actuators between

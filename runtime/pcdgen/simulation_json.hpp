@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The simulator's JSON: the summary of one run and the result of a Monte Carlo study (keys in
 // docs/cli.md). Written with nlohmann::ordered_json, so strings are escaped, keys keep their

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The closed-loop simulator of a generated system as a program: the generated simulate_main.cpp
 // is `return pcdgen::simulator_main<Model>(argc, argv);`. One run writes the CSV (one row per

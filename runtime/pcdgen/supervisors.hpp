@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // Supervisors that choose the shape reference: PBVC (Sec. IV-A: the excitation profile r_o(t)
 // until the stopping criterion κs ≤ ε1, ϕs ≤ ε2, then r_d) and PBSC (Th. 3: switch between

@@ -1,3 +1,5 @@
+// SPDX-License-Identifier: MIT
+// pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // Velocities of a robot that measures only poses: the backward difference of successive poses
 // (angles unwrapped, so a heading that crosses ±π does not read as a spin) through a first-order
