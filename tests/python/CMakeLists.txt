@@ -70,3 +70,22 @@ set_tests_properties(robustness_hostile PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCDGEN_PYTHON=${PCDGEN_STUDY_PYTHON}"
   SKIP_RETURN_CODE 77
   TIMEOUT 300)
+
+# docs/spec.schema.json (the spec format for editors): every spec of systems/, examples/ and tests/
+# that it refuses is refused by pcdgen too, it refuses the structural faults of tests/bad_input,
+# and it lists the same keys as docs/spec-format.md. Needs python3-jsonschema and PyYAML.
+set(PCDGEN_SCHEMA_PYTHON python3)
+foreach(candidate python3 /usr/bin/python3)
+  execute_process(COMMAND ${candidate} -c "import jsonschema, yaml" RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
+  if(found EQUAL 0)
+    set(PCDGEN_SCHEMA_PYTHON ${candidate})
+    break()
+  endif()
+endforeach()
+
+add_test(NAME spec_schema
+  COMMAND ${PCDGEN_SCHEMA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/spec_schema_test.py)
+set_tests_properties(spec_schema PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 120)
