@@ -87,7 +87,10 @@ include(CMakePackageConfigHelpers)
 set(PCDGEN_INSTALL_TEMPLATEDIR ${CMAKE_INSTALL_DATADIR}/pcdgen/templates)
 install(TARGETS pcdgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY runtime/pcdgen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES runtime/LICENSE DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcdgen)
 install(DIRECTORY templates/ DESTINATION ${PCDGEN_INSTALL_TEMPLATEDIR})
+# The licence split (LICENSE): the generator GPL-3.0-or-later (COPYING), runtime and templates MIT.
+install(FILES LICENSE COPYING CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The Python package (docs/python.md), where `pcdgen robustness` looks for it (io/install_paths.cpp).
 install(DIRECTORY generator/python/pcdgen DESTINATION ${CMAKE_INSTALL_DATADIR}/pcdgen/python
   PATTERN __pycache__ EXCLUDE)

@@ -89,3 +89,23 @@ set_tests_properties(spec_schema PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   SKIP_RETURN_CODE 77
   TIMEOUT 120)
+
+# The package installed like one (pyproject.toml): pip installs the tree into a fresh venv offline,
+# and there, from another directory and without PYTHONPATH, pcdgen finds its binary ($PCDGEN, the
+# install prefix, PATH), its runtime headers and templates (package data), refuses unsafe ones, and
+# analyses the vertical coin. Needs Debian's venv and pip (python3-venv): the interpreter that has them.
+set(PCDGEN_PACKAGE_PYTHON python3)
+foreach(candidate /usr/bin/python3 python3)
+  execute_process(COMMAND ${candidate} -c "import venv, setuptools, wheel" RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
+  if(found EQUAL 0)
+    set(PCDGEN_PACKAGE_PYTHON ${candidate})
+    break()
+  endif()
+endforeach()
+
+add_test(NAME python_package_install
+  COMMAND ${PCDGEN_PACKAGE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/package_install_test.py)
+set_tests_properties(python_package_install PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300)

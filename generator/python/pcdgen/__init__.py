@@ -6,12 +6,14 @@
     coin = pcdgen.compile("systems/vertical_coin.yaml")           # a loaded extension module
     run = coin.simulate(controller="pbsc", t_final=20)            # NumPy arrays and "summary"
 
-analyse and generate run the pcdgen command line ($PCDGEN, else build/pcdgen); compile also needs
-a C++20 compiler, pybind11, NumPy and Eigen (scripts/install-deps.sh installs them).
+analyse and generate run the pcdgen command line ($PCDGEN, else build/pcdgen of the source tree,
+else <install prefix>/bin/pcdgen, else PATH; docs/python.md, "Where the package finds its parts");
+compile also needs a C++20 compiler, pybind11, NumPy and Eigen (scripts/install-deps.sh installs them).
 """
 
 from ._build import CacheError, CompileError, SpecFileError, compile, default_cache_root
 from ._cli import CliError, Diagnostic, PcdgenError, analyse, analyze, generate
+from ._locations import LocationError
 
 __all__ = ["analyse", "analyze", "generate", "compile", "default_cache_root", "PcdgenError", "CliError",
-           "CompileError", "CacheError", "SpecFileError", "Diagnostic"]
+           "CompileError", "CacheError", "SpecFileError", "LocationError", "Diagnostic"]

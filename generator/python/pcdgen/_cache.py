@@ -19,7 +19,7 @@ import os
 import shutil
 import stat
 
-from . import _cli
+from . import _cli, _trust
 
 _RECORD = "module.sha256"
 _OPEN_FLAGS = os.O_RDONLY | os.O_CLOEXEC | os.O_NOFOLLOW | os.O_NONBLOCK  # O_NONBLOCK: a FIFO never blocks
@@ -29,32 +29,9 @@ class CacheError(_cli.PcdgenError):
     """An unsafe or unusable build directory (the message names it and says why)."""
 
 
-def _writable_by_others(st):
-    return bool(st.st_mode & (stat.S_IWGRP | stat.S_IWOTH))
-
-
-def _own_problem(st):
-    # The command line's rule for the cache directory and its entries (ownership_problem in
-    # generator/sim/simulator_cache.cpp).
-    if st.st_uid != os.geteuid():
-        return "it belongs to another user (uid %d, not %d)" % (st.st_uid, os.geteuid())
-    if _writable_by_others(st):
-        return ("it is group- or world-writable (mode %04o), so other users could replace the modules compile() "
-                "imports from it; make it private (chmod 700) or choose another build directory"
-                % stat.S_IMODE(st.st_mode))
-    return ""
-
-
-def _parent_problem(st):
-    # A parent may be root's (/, /home) and may be writable by all if it is sticky and root's or the
-    # user's (/tmp): there others cannot rename or remove what is not theirs.
-    if st.st_uid not in (os.geteuid(), 0):
-        return "it belongs to another user (uid %d), who could replace what is below it" % st.st_uid
-    if _writable_by_others(st) and not st.st_mode & stat.S_ISVTX:
-        return ("it is group- or world-writable (mode %04o) and not sticky, so other users could replace what is "
-                "below it; make it private (chmod go-w) or choose a build directory elsewhere"
-                % stat.S_IMODE(st.st_mode))
-    return ""
+# The rules, shared with the locations of the binary, headers and templates (_trust).
+_own_problem = _trust.own_problem
+_parent_problem = _trust.parent_problem
 
 
 def _refuse(path, problem, below=None):

@@ -9,16 +9,13 @@ import subprocess
 import tempfile
 
 from . import _locations
+from ._errors import PcdgenError
 
 Diagnostic = collections.namedtuple("Diagnostic", "file line column message")
 Diagnostic.__doc__ = "One error of the command line: `file:line:column: error: message` (line, column may be None)."
 
 _LOCATED = re.compile(r"^(.*):(\d+):(\d+): error: (.*)$")
 _UNLOCATED = re.compile(r"^(.*?): error: (.*)$")
-
-
-class PcdgenError(Exception):
-    """Base class of pcdgen's Python errors."""
 
 
 class CliError(PcdgenError):
