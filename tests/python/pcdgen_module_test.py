@@ -197,6 +197,34 @@ check(0 < rows < 1001 and all(run[k].shape[0] == rows for k in expected_columns)
 check(fault is not None and run["t"][-1] == fault["t"] and np.array_equal(run["q"][-1], fault["q"]),
       "fault: the last row is the fault's sample")
 
+# run.plot(): a matplotlib Figure of ϕs and κs, q by coordinate name, the applied and commanded
+# inputs; without matplotlib, an ImportError that names it.
+run = coin.simulate(controller="pbsc", t_final=3.0, control_period=0.01)
+check(isinstance(run, dict) and type(run).__name__ == "Run", "simulate() returns %s, not a Run (a dict)" % type(run))
+check(type(coin.System().simulate(t_final=0.1)).__name__ == "Run", "System().simulate() returns no Run")
+try:
+    import matplotlib.figure
+except ImportError:
+    raises(ImportError, "python3-matplotlib", run.plot, "plot() without matplotlib")
+else:
+    import io
+
+    figure = run.plot()
+    check(isinstance(figure, matplotlib.figure.Figure) and len(figure.axes) == 3, "plot(): %r" % figure)
+    if isinstance(figure, matplotlib.figure.Figure) and len(figure.axes) == 3:
+        energy, configuration, inputs = figure.axes
+        check([line.get_label() for line in configuration.lines] == coin.coordinate_names,
+              "plot(): the q lines are %r" % [line.get_label() for line in configuration.lines])
+        check(all(np.array_equal(line.get_ydata(), run["q"][:, i]) for i, line in enumerate(configuration.lines)),
+              "plot(): the q lines are not run['q']")
+        check(np.array_equal(energy.lines[0].get_ydata(), run["phi_s"]) and energy.get_yscale() == "log",
+              "plot(): phi_s on a log scale")
+        check(len(inputs.lines) == 2 * len(coin.input_names)
+              and np.array_equal(inputs.lines[1].get_ydata(), run["u_cmd"][:, 0]), "plot(): u and u_cmd")
+        png = io.BytesIO()
+        figure.savefig(png, format="png")
+        check(png.getvalue().startswith(b"\x89PNG") and len(png.getvalue()) > 10000, "plot(): no PNG")
+
 # Sec. IV-D from Python: the plant's uncertain parameters off by 30 %; the coin's Qsr is zero, so the
 # adaptive PBVC is PBVC run for run (θ̂ stays nominal) and both differ from the exact plant's run.
 adaptive = coin.simulate(controller="adaptive-pbvc", inertia_error=0.3, seed=2, t_final=8.0)

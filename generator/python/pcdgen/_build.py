@@ -23,7 +23,7 @@ import sys
 import sysconfig
 import warnings
 
-from . import _cache, _cli, _compiler, _locations
+from . import _cache, _cli, _compiler, _locations, _run
 from ._cache import CacheError
 from ._compiler import CompileError
 
@@ -282,6 +282,7 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
                 raise CacheError("%s: error: the module just compiled fails its check: %s"
                                  % (library, problem or "it is missing"))
         module = _import(module_name, fd, library)
+    _run.attach(module)  # simulate() returns a Run (a dict with plot())
     sys.modules[module_name] = module
     return module
 
