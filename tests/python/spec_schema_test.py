@@ -37,6 +37,7 @@ BAD_INPUT = os.path.join(SOURCE, "tests", "bad_input", "specs")
 # The bad-input specs whose fault the schema sees, each with it; every other one is caught only
 # by pcdgen (expressions, limits, names across blocks, Sec. II), or is not YAML (NOT_YAML).
 STRUCTURAL = {
+    "actuator_current_limit_alone": "current_limit without stall_current (the DC-motor model)",
     "actuator_delay_not_integer": "delay 1.5 is not a whole number",
     "actuator_delay_too_long": "delay 65 is beyond 64",
     "actuator_negative_lag": "lag < 0",
