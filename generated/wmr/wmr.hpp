@@ -128,6 +128,8 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_right", "u_left" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
+  // control.free: shape coordinates with no target (kp = 0), left out of the shape error.
+  static constexpr std::array<bool, nr> r_free = { false };
   // The spec's bounds of r (`bounds:`, at the default parameters; ±infinity where it gives none):
   // a deployed controller refuses a measured shape outside them, an angle modulo 2π.
   static constexpr std::array<double, nr> r_lower = { -pcdgen::unlimited }, r_upper = { pcdgen::unlimited };

@@ -128,6 +128,8 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx1", "dy1", "dx2", "dy2", "dx3", "dy3", "dx4", "dy4", "dtheta1", "dtheta2", "dtheta3", "dtheta4" };
   static constexpr std::array<const char*, ni> input_names = { "u_right1", "u_left1", "u_right2", "u_left2", "u_right3", "u_left3", "u_right4", "u_left4" };
   static constexpr std::array<bool, nr> r_is_angle = { true, true, true, true };
+  // control.free: shape coordinates with no target (kp = 0), left out of the shape error.
+  static constexpr std::array<bool, nr> r_free = { false, false, false, false };
   // The spec's bounds of r (`bounds:`, at the default parameters; ±infinity where it gives none):
   // a deployed controller refuses a measured shape outside them, an angle modulo 2π.
   static constexpr std::array<double, nr> r_lower = { -pcdgen::unlimited, -pcdgen::unlimited, -pcdgen::unlimited, -pcdgen::unlimited }, r_upper = { pcdgen::unlimited, pcdgen::unlimited, pcdgen::unlimited, pcdgen::unlimited };

@@ -133,6 +133,9 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   }
   t.bs = diagonal_gain(model, "bs", d.Ds.cols(), errors);
   t.kp = diagonal_gain(model, "kp", nr, errors);
+  // A free shape coordinate has no target: only its damping kd acts on it.
+  for (unsigned i = 0; i < nr && i < model.control.r_free.size(); ++i)
+    if (model.control.r_free[i]) t.kp[i] = 0;
   t.kd = diagonal_gain(model, "kd", nr, errors);
   // Which shape coordinates are angles: M, τ and As depend on them through sin and cos only. Only
   // the nonzero entries can depend on anything, so they are listed once (a formation's M and As

@@ -386,6 +386,10 @@ void add_names(HeaderData& h, const Model& model) {
   std::vector<std::string> angles;
   for (bool a : model.r_is_angle) angles.push_back(a ? "true" : "false");
   h.set("r_is_angle", joined(angles));
+  std::vector<std::string> free;
+  for (unsigned i = 0; i < model.nr(); ++i)
+    free.push_back(i < model.control.r_free.size() && model.control.r_free[i] ? "true" : "false");
+  h.set("r_free", joined(free));
   std::vector<std::string> lower, upper;
   for (unsigned i = 0; i < model.nr(); ++i) {
     const bool given = model.r_bounded[i];

@@ -70,6 +70,7 @@ void Builder::read_control() {
     goal.phi_s_origin = "quadratic default: ks/2 |s - s_d|^2";
   }
 
+  free_shape_coordinates();
   std::vector<ex> r_target(goal.target.begin() + ns, goal.target.end());
   if (c.pbvc.present) {
     std::map<std::string, AgentValues> profile;
@@ -99,6 +100,56 @@ void Builder::read_control() {
       goal.pbsc_switching.push_back(coordinate_values(values, "control.pbsc.switching", r_target, nullptr, true));
     }
     goal.pbsc_stop = c.pbsc.stop;
+  }
+}
+
+// control.free: shape coordinates the goal leaves free. Sound only for a coordinate the s-dynamics
+// do not see: with M and As free of it, Ds, Hs and Theorem 3's manifolds G_σ do not depend on
+// it, so an unregulated value changes nothing the theorems use. It may not be given a target, a
+// profile or a switching value, which would mean the opposite.
+void Builder::free_shape_coordinates() {
+  const Control& c = spec_.control;
+  ControlGoal& goal = model_.control;
+  const unsigned ns = model_.ns();
+  goal.r_free.assign(model_.nr(), false);
+  auto names_it = [&](const std::map<std::string, AgentValues>& values, const std::string& key) {
+    return values.count(key) > 0;
+  };
+  for (const Name& f : c.free) {
+    const auto idx = coordinates_named(f.text, true);
+    if (idx.empty()) {
+      error(f.where, fmt::format("control.free: '{}' is not a shape coordinate (r)", f.text));
+      continue;
+    }
+    std::string given;
+    if (names_it(c.target, f.text)) given = "control.target";
+    if (names_it(c.pbvc.target, f.text)) given = "control.pbvc.target";
+    if (names_it(c.pbsc.target, f.text)) given = "control.pbsc.target";
+    if (c.pbvc.profile.count(f.text)) given = "control.pbvc.profile";
+    for (const auto& element : c.pbsc.switching)
+      if (element.count(f.text)) given = "control.pbsc.switching";
+    if (!given.empty()) {
+      error(f.where,
+            fmt::format("control.free: '{}' is also given a value in {}; a free coordinate has none", f.text, given));
+      continue;
+    }
+    for (unsigned i : idx) {
+      const ex x = model_.r[i - ns].symbol;
+      std::string entry;
+      for (unsigned a = 0; a < model_.n() && entry.empty(); ++a)
+        for (unsigned b = 0; b < model_.n() && entry.empty(); ++b)
+          if (model_.M(a, b).has(x)) entry = fmt::format("M[{},{}]", a + 1, b + 1);
+      for (unsigned a = 0; a < model_.p() && entry.empty(); ++a)
+        for (unsigned b = 0; b < ns && entry.empty(); ++b)
+          if (model_.constraint_s(a, b).has(x)) entry = fmt::format("As[{},{}]", a + 1, b + 1);
+      if (!entry.empty()) {
+        error(f.where, fmt::format("control.free: '{}' enters {}: Ds, Hs and Theorem 3's switching manifolds depend "
+                                   "on it, so it must be regulated (give it a target instead)",
+                                   model_.r[i - ns].name, entry));
+        break;
+      }
+      goal.r_free[i - ns] = true;
+    }
   }
 }
 

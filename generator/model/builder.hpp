@@ -83,6 +83,7 @@ class Builder {
   // build_control.cpp
   void read_gains();
   void read_control();
+  void free_shape_coordinates();  // build_control.cpp
   void formation_potential(const Formation& f);
 
   // build_setup.cpp

@@ -40,8 +40,11 @@ void set_uncertain_bounds(ParameterSymbol& p);
 
 struct ControlGoal {
   bool present = false;
-  std::vector<GiNaC::ex> target;                          // q_d, one per coordinate (s then r); empty if not given
-  std::vector<bool> target_given;                         // which coordinates the spec fixed (formations float s)
+  std::vector<GiNaC::ex> target;   // q_d, one per coordinate (s then r); empty if not given
+  std::vector<bool> target_given;  // which coordinates the spec fixed (formations float s)
+  // Per shape coordinate: left free (control.free): no target, kp = 0 (only damped), left out of
+  // the shape error and the PBSC's settling; M and As do not depend on it.
+  std::vector<bool> r_free;
   GiNaC::ex phi_s = 0;                                    // navigation potential ϕs(s)
   std::string phi_s_origin;                               // "expression" | "formation (eq. 36)" | "quadratic default"
   std::vector<ParameterSymbol> gains;                     // scalar gains and profile parameters (ks, w, ...)

@@ -107,6 +107,7 @@ struct PbscSpec {
 struct Control {
   bool present = false;
   std::map<std::string, AgentValues> target;              // coordinate -> desired value
+  std::vector<Name> free;                                 // shape coordinates with no target (control.free)
   std::optional<ExprText> potential;                      // ϕs(s) as an expression
   std::optional<Formation> formation;                     // ϕs of eq. (36)
   std::vector<Parameter> gains;                           // named scalars usable in expressions

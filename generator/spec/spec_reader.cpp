@@ -336,11 +336,12 @@ Formation read_formation(const Reader& rd, const YAML::Node& n) {
 
 Control read_control(const Reader& rd, const YAML::Node& n) {
   rd.expect_map(n, "control");
-  rd.check_keys(n, {"target", "potential", "gains", "pbvc", "pbsc"}, "'control'");
+  rd.check_keys(n, {"target", "free", "potential", "gains", "pbvc", "pbsc"}, "'control'");
   Control c;
   c.present = true;
   c.where = rd.at(n);
   if (n["target"]) c.target = rd.values_by_name(n["target"], "control.target");
+  if (n["free"]) c.free = rd.names(n["free"], "control.free");
   if (const auto pot = n["potential"]) {
     if (pot.IsMap()) {
       rd.check_keys(pot, {"formation"}, "'control.potential'");

@@ -279,6 +279,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   const Vec<Model::n>& target = pbvc_supervised(settings.controller) ? cs.target_pbvc : cs.target_pbsc;
   double er2 = 0;
   for (int i = 0; i < Model::nr; ++i) {
+    if (!shape_regulated<Model>(i)) continue;  // a free coordinate has no target to miss
     const double e = shape_error<Model>(x.q, i, target(Model::ns + i));
     er2 += e * e;
     summary.error_r_max = std::max(summary.error_r_max, std::abs(e));

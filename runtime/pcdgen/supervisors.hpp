@@ -7,6 +7,7 @@
 // switch to r_d once ϕs ≤ δo and κs ≤ ε1). Fixed capacity, allocation-free.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -15,6 +16,25 @@
 #include "pcdgen/settings.hpp"
 
 namespace pcdgen {
+
+// Whether shape coordinate i is part of the goal: not left free by the spec's control.free (a
+// header generated before that key has none free).
+template <class Model>
+constexpr bool shape_regulated(int i) noexcept {
+  if constexpr (requires { Model::r_free; })
+    return !Model::r_free[i];
+  else
+    return true;
+}
+
+// max_i |x_i| over the regulated shape coordinates (0 when none is).
+template <class Model>
+double regulated_max_abs(const Vec<Model::nr>& x) noexcept {
+  double largest = 0;
+  for (int i = 0; i < Model::nr; ++i)
+    if (shape_regulated<Model>(i)) largest = std::max(largest, std::abs(x(i)));
+  return largest;
+}
 
 struct Measures {
   double phi_s = 0, kappa_s = 0, V_s = 0, nu_norm = 0;
@@ -177,8 +197,8 @@ struct PbscSupervisor {
     if (stopped) return;
     SwitchEvent e;
     e.t = t, e.phi_s = m.phi_s, e.kappa_s = m.kappa_s, e.speed = m.s_speed, e.from = sigma;
-    e.r_error = (q.template tail<Model::nr>() - r_ref).cwiseAbs().maxCoeff();
-    e.r_rate = v.template tail<Model::nr>().cwiseAbs().maxCoeff();
+    e.r_error = regulated_max_abs<Model>(q.template tail<Model::nr>() - r_ref);
+    e.r_rate = regulated_max_abs<Model>(v.template tail<Model::nr>());
     e.settled = e.r_error <= settings.eps_r && e.r_rate <= settings.eps_dr;
     e.outside_level_set = m.phi_s > G.pbsc_stop.phi;
     if (!e.outside_level_set) {
@@ -235,8 +255,8 @@ SwitchEvent pbsc_conditions(const PbscSupervisor<Model>& s, const typename Model
   const SwitchingThresholds& b = s.settings;
   SwitchEvent e;
   e.t = t, e.phi_s = m.phi_s, e.kappa_s = m.kappa_s, e.speed = m.s_speed, e.from = s.sigma, e.sigma = -1;
-  e.r_error = (q.template tail<Model::nr>() - s.r_ref).cwiseAbs().maxCoeff();
-  e.r_rate = v.template tail<Model::nr>().cwiseAbs().maxCoeff();
+  e.r_error = regulated_max_abs<Model>(q.template tail<Model::nr>() - s.r_ref);
+  e.r_rate = regulated_max_abs<Model>(v.template tail<Model::nr>());
   e.settled = e.r_error <= b.eps_r && e.r_rate <= b.eps_dr;
   e.outside_level_set = m.phi_s > G.pbsc_stop.phi;
   e.slow = m.s_speed <= b.eps_v;

@@ -172,6 +172,9 @@ const BadSpec kCases[] = {
     {"angle_not_periodic", 8, 12, {"'theta' is declared an angle", "V = ", "not 2π-periodic"}},
     // A per-agent name without its agent's index, where the stacked system is meant.
     {"actuator_current_limit_alone", 15, 69, {"'actuation.actuators.u_roll.current_limit' needs stall_current"}},
+    // control.free: only a shape coordinate the s-dynamics do not see, and with no value given.
+    {"free_enters_constraint", 16, 10, {"control.free: 'theta' enters As[1,3]", "give it a target instead"}},
+    {"free_with_target", 16, 10, {"control.free: 'psi' is also given a value in control.target"}},
     {"agent_name_unstacked", 14, 17, {"undefined symbol 'm'", "the stacked names are m1 … m2"}},
     {"parameter_named_like_coordinate", 5, 7, {"'x' is declared twice"}},
     // A velocity d<name> with no coordinate <name>, at the velocity.

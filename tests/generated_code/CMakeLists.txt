@@ -135,6 +135,18 @@ target_link_libraries(actuated_closed_loop_test PRIVATE pcdgen::runtime GTest::g
 target_compile_options(actuated_closed_loop_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(actuated_closed_loop_test DISCOVERY_TIMEOUT 60)
 
+# A shape coordinate left free by the goal (control.free), generated at build time.
+set(free_dir ${CMAKE_CURRENT_BINARY_DIR}/free)
+set(free_spec ${CMAKE_CURRENT_SOURCE_DIR}/specs/free/coin_rotor.yaml)
+add_custom_command(OUTPUT ${free_dir}/coin_rotor/coin_rotor.hpp
+  COMMAND $<TARGET_FILE:pcdgen> generate ${free_spec} -o ${free_dir} --quiet
+  DEPENDS pcdgen ${free_spec} ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
+add_executable(free_shape_test free_shape_test.cpp ${free_dir}/coin_rotor/coin_rotor.hpp)
+target_include_directories(free_shape_test PRIVATE ${free_dir})
+target_link_libraries(free_shape_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(free_shape_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(free_shape_test DISCOVERY_TIMEOUT 60)
+
 # The cancellation baseline of eq. (32): v̇ = w with exact parameters, not with wrong ones, and a
 # closed loop of the coin (issue 14, section 3).
 add_executable(cancellation_test cancellation_test.cpp)

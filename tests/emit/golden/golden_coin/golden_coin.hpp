@@ -127,6 +127,8 @@ struct Model {
   static constexpr std::array<const char*, n> velocity_names = { "dx", "dy", "dphi", "dtheta" };
   static constexpr std::array<const char*, ni> input_names = { "u_roll", "u_steer" };
   static constexpr std::array<bool, nr> r_is_angle = { true };
+  // control.free: shape coordinates with no target (kp = 0), left out of the shape error.
+  static constexpr std::array<bool, nr> r_free = { false };
   // The spec's bounds of r (`bounds:`, at the default parameters; ±infinity where it gives none):
   // a deployed controller refuses a measured shape outside them, an angle modulo 2π.
   static constexpr std::array<double, nr> r_lower = { -3.141592653589793 }, r_upper = { 3.141592653589793 };

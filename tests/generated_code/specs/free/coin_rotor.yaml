@@ -1,0 +1,42 @@
+# The vertical coin of systems/vertical_coin.yaml carrying a free rotor psi (a flywheel on the
+# axle, with its own motor): psi enters neither M nor As but its own constant inertia, so the goal
+# can leave it free (control.free): kp = 0 on psi, only its damping, and no shape error for it.
+system: coin_rotor
+description: The vertical coin with a free rotor on its axle.
+parameters:   # uncertain: the true value lies within ±60 % (Sec. IV-D controllers, docs/robustness.md)
+  m:   {value: 2.0, unit: kg, description: mass, uncertain: 0.6}
+  J:   {value: 1.5, unit: kg m^2, description: rolling moment of inertia, uncertain: 0.6}
+  Ih:  {value: 0.2, unit: kg m^2, description: heading moment of inertia (the paper's I), uncertain: 0.6}
+  rho: {value: 1.0, unit: m, description: rolling radius (the paper's r)}
+  Jr:  {value: 0.05, unit: kg m^2, description: rotor inertia}
+coordinates:
+  s: [x, y, phi]
+  r: [theta, psi]
+kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2 + Jr/2*dpsi^2
+constraints:
+  - dx - rho*cos(theta)*dphi
+  - dy - rho*sin(theta)*dphi
+actuation:
+  inputs: [u_roll, u_steer, u_rotor]
+  tau: {phi: u_roll, theta: u_steer, psi: u_rotor}
+  # Limits assumed for a 2 kg coin of 1 m radius (docs/results.md): 20 N m rolling and steering.
+  actuators:
+    u_roll: {torque_limit: 20}
+    u_steer: {torque_limit: 20}
+bounds:
+  theta: [-pi, pi]
+control:
+  target: {x: 0, y: 0, phi: 0, theta: pi/3}
+  free: [psi]
+  potential: ks/2*(x^2 + y^2 + phi^2)
+  gains: {ks: 10, bs: 10, kp: 5, kd: 2.4, w: 2}   # tuned within the 20 N m limits (docs/results.md); the paper has ks = 50
+  pbvc:
+    target: {theta: pi/4}
+    profile: {theta: w*t}
+    stop: {kappa: 1e-3, phi: 0.1}
+  pbsc:
+    switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]
+    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
+    eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
+    stop: {kappa: 1e-3, phi: 0.1}
+simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0, psi: 2}, dq0: {psi: 3}, t_final: 40, dt: 1e-3}   # PBSC under Th. 3 needs ~22 s
