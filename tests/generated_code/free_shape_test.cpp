@@ -71,7 +71,11 @@ void expect_free_rotor(const Run& r, double theta_target) {
   EXPECT_LT(r.summary.error_r_max, 0.2);
 }
 
-TEST(FreeShape, PbvcStopsWithThePsiTheDampingLeaves) { expect_free_rotor(run(pcdgen::Controller::pbvc), std::numbers::pi / 4); }
-TEST(FreeShape, PbscStopsWithThePsiTheDampingLeaves) { expect_free_rotor(run(pcdgen::Controller::pbsc), std::numbers::pi / 3); }
+TEST(FreeShape, PbvcStopsWithThePsiTheDampingLeaves) {
+  expect_free_rotor(run(pcdgen::Controller::pbvc), std::numbers::pi / 4);
+}
+TEST(FreeShape, PbscStopsWithThePsiTheDampingLeaves) {
+  expect_free_rotor(run(pcdgen::Controller::pbsc), std::numbers::pi / 3);
+}
 
 }  // namespace
