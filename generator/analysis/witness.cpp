@@ -5,10 +5,13 @@
 #include <cln/real.h>
 #include <fmt/format.h>
 
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <string_view>
+#include <unordered_map>
 
 #include "symbolic/simplify.hpp"
 #include "symbolic/text.hpp"
@@ -65,6 +68,12 @@ std::optional<numeric> evaluate_at(const ex& v, int digits) {
 void PointSymbols::collect(const ex& expanded) { collect_into(expanded, *this); }
 
 numeric exact_decimal(double v) {
+  // Witnesses and rank certificates ask for every parameter of the model at each call, and a
+  // formation has thousands: parsed once per value (a map lookup), not once per call.
+  thread_local std::unordered_map<std::uint64_t, numeric> known;
+  const auto bits = std::bit_cast<std::uint64_t>(v);
+  if (const auto it = known.find(bits); it != known.end()) return it->second;
+  if (known.size() > 100000) known.clear();
   char text[64];
   const auto written = std::to_chars(text, text + sizeof text, v);  // shortest round trip
   const std::string_view t(text, static_cast<std::size_t>(written.ptr - text));
@@ -83,7 +92,7 @@ numeric exact_decimal(double v) {
   }
   if (i < t.size()) scale += std::stoi(std::string(t.substr(i + 1)));
   const numeric value = digits * numeric(10).power(scale);
-  return negative ? -value : value;
+  return known.emplace(bits, negative ? -value : value).first->second;
 }
 
 GiNaC::exmap rational_parameters(const Model& model) {
