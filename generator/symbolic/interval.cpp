@@ -71,6 +71,11 @@ std::optional<Interval> iv_reciprocal(Interval a) {
   return Interval{iv_down(1 / a.hi), iv_up(1 / a.lo)};
 }
 
+// x^|k| for k ≥ 0, its reciprocal for k < 0 (none where x^|k| may contain 0).
+std::optional<Interval> iv_signed_power(Interval magnitude, long k) {
+  return k >= 0 ? std::optional<Interval>(magnitude) : iv_reciprocal(magnitude);
+}
+
 }  // namespace
 
 Interval interval_point(double v) { return {v, v}; }
@@ -232,14 +237,9 @@ std::optional<Interval> IntervalExpression::operator()(const std::vector<Interva
         for (unsigned j = 0; j < n.count; ++j) out = interval_mul(out, value[args_[n.first + j]]);
         break;
       case Op::power: {
-        const Interval p = interval_pow(*x, std::labs(n.k));
-        if (n.k >= 0) {
-          out = p;
-        } else {
-          const auto r = iv_reciprocal(p);
-          if (!r) return std::nullopt;
-          out = *r;
-        }
+        const auto p = iv_signed_power(interval_pow(*x, std::labs(n.k)), n.k);
+        if (!p) return std::nullopt;
+        out = *p;
         break;
       }
       case Op::rational_power: {
@@ -252,14 +252,9 @@ std::optional<Interval> IntervalExpression::operator()(const std::vector<Interva
           const double e = 1.0 / static_cast<double>(n.q);
           root = {std::max(0.0, iv_down(std::pow(x->lo, e), kIvLibmUlps)), iv_up(std::pow(x->hi, e), kIvLibmUlps)};
         }
-        const Interval p = interval_pow(root, std::labs(n.p));
-        if (n.p >= 0) {
-          out = p;
-        } else {
-          const auto r = iv_reciprocal(p);
-          if (!r) return std::nullopt;
-          out = *r;
-        }
+        const auto p = iv_signed_power(interval_pow(root, std::labs(n.p)), n.p);
+        if (!p) return std::nullopt;
+        out = *p;
         break;
       }
       case Op::sin:
