@@ -4,14 +4,21 @@
 # The interpreter is the first of python3 (PATH) and /usr/bin/python3 that has NumPy and pybind11:
 # scripts/install-deps.sh puts them in Debian's python3, which a python3 earlier on PATH (pyenv's,
 # a virtualenv's) may not see. With neither, the test runs on python3 and skips (exit 77).
-set(PCDGEN_TEST_PYTHON python3)
-foreach(candidate python3 /usr/bin/python3)
-  execute_process(COMMAND ${candidate} -c "import numpy, pybind11" RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
-  if(found EQUAL 0)
-    set(PCDGEN_TEST_PYTHON ${candidate})
-    break()
-  endif()
-endforeach()
+# pcdgen_test_python(VAR IMPORTS CANDIDATES...): VAR is the first candidate interpreter that can
+# run IMPORTS (a line of Python), else python3, on which the test then skips (exit 77).
+function(pcdgen_test_python var imports)
+  set(chosen python3)
+  foreach(candidate ${ARGN})
+    execute_process(COMMAND ${candidate} -c "${imports}" RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
+    if(found EQUAL 0)
+      set(chosen ${candidate})
+      break()
+    endif()
+  endforeach()
+  set(${var} ${chosen} PARENT_SCOPE)
+endfunction()
+
+pcdgen_test_python(PCDGEN_TEST_PYTHON "import numpy, pybind11" python3 /usr/bin/python3)
 
 add_test(NAME python_module
   COMMAND ${PCDGEN_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/pcdgen_module_test.py)
@@ -34,15 +41,7 @@ set_tests_properties(python_build_cache PROPERTIES
 # The robustness study on Dask (generator/python/pcdgen/robustness.py, docs/robustness.md): one
 # worker against a two-worker cluster, the aggregates against runs.csv, a hostile --out, bad options.
 # Its interpreter must also have Dask (python3-distributed); without, the test skips (exit 77).
-set(PCDGEN_STUDY_PYTHON python3)
-foreach(candidate python3 /usr/bin/python3)
-  execute_process(COMMAND ${candidate} -c "import numpy, pybind11; from dask import distributed"
-    RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
-  if(found EQUAL 0)
-    set(PCDGEN_STUDY_PYTHON ${candidate})
-    break()
-  endif()
-endforeach()
+pcdgen_test_python(PCDGEN_STUDY_PYTHON "import numpy, pybind11; from dask import distributed" python3 /usr/bin/python3)
 
 add_test(NAME robustness_study
   COMMAND ${PCDGEN_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/robustness_test.py)
@@ -74,14 +73,7 @@ set_tests_properties(robustness_hostile PROPERTIES
 # docs/spec.schema.json (the spec format for editors): every spec of systems/, examples/ and tests/
 # that it refuses is refused by pcdgen too, it refuses the structural faults of tests/bad_input,
 # and it lists the same keys as docs/spec-format.md. Needs python3-jsonschema and PyYAML.
-set(PCDGEN_SCHEMA_PYTHON python3)
-foreach(candidate python3 /usr/bin/python3)
-  execute_process(COMMAND ${candidate} -c "import jsonschema, yaml" RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
-  if(found EQUAL 0)
-    set(PCDGEN_SCHEMA_PYTHON ${candidate})
-    break()
-  endif()
-endforeach()
+pcdgen_test_python(PCDGEN_SCHEMA_PYTHON "import jsonschema, yaml" python3 /usr/bin/python3)
 
 add_test(NAME spec_schema
   COMMAND ${PCDGEN_SCHEMA_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/spec_schema_test.py)
@@ -94,14 +86,7 @@ set_tests_properties(spec_schema PROPERTIES
 # and there, from another directory and without PYTHONPATH, pcdgen finds its binary ($PCDGEN, the
 # install prefix, PATH), its runtime headers and templates (package data), refuses unsafe ones, and
 # analyses the vertical coin. Needs Debian's venv and pip (python3-venv): the interpreter that has them.
-set(PCDGEN_PACKAGE_PYTHON python3)
-foreach(candidate /usr/bin/python3 python3)
-  execute_process(COMMAND ${candidate} -c "import venv, setuptools, wheel" RESULT_VARIABLE found OUTPUT_QUIET ERROR_QUIET)
-  if(found EQUAL 0)
-    set(PCDGEN_PACKAGE_PYTHON ${candidate})
-    break()
-  endif()
-endforeach()
+pcdgen_test_python(PCDGEN_PACKAGE_PYTHON "import venv, setuptools, wheel" /usr/bin/python3 python3)
 
 add_test(NAME python_package_install
   COMMAND ${PCDGEN_PACKAGE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/package_install_test.py)
