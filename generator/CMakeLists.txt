@@ -89,7 +89,9 @@ pcdgen_stage(model
 target_link_libraries(pcdgen_model PUBLIC pcdgen_symbolic)
 
 pcdgen_stage(analysis
+  analysis/block_decomposition.cpp
   analysis/blocks.cpp
+  analysis/claim.cpp
   analysis/compiled_expression.cpp
   analysis/control_terms.cpp
   analysis/parameter_uncertainty.cpp
@@ -98,6 +100,7 @@ pcdgen_stage(analysis
   analysis/definiteness.cpp
   analysis/excitation.cpp
   analysis/front_half.cpp
+  analysis/lemma1.cpp
   analysis/gramian.cpp
   analysis/null_space_basis.cpp
   analysis/null_space_estimate.cpp
@@ -168,7 +171,7 @@ add_library(pcdgen_core INTERFACE)
 target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symbolic pcdgen_model pcdgen_analysis
   pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim)
 
-add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
+add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/analysis_reports.cpp cli/generate_command.cpp cli/simulate_command.cpp
   cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)

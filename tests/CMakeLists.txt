@@ -34,7 +34,9 @@ pcdgen_test(design_test design/design_test.cpp design/sparse_structures_test.cpp
 # change of the output (docs/testing.md). The emit test runs generate's front half, cli/pipeline.cpp.
 pcdgen_test(emit_test emit/emitted_files_golden_test.cpp emit/agent_loop_test.cpp emit/edge_loop_test.cpp
                     ${PROJECT_SOURCE_DIR}/generator/cli/pipeline.cpp)
-pcdgen_test(report_test report/report_golden_test.cpp report/report_format_keys_test.cpp report/markdown_text_test.cpp)
+# The report test renders analyze's reports through the command's own cli/analysis_reports.cpp.
+pcdgen_test(report_test report/report_golden_test.cpp report/report_format_keys_test.cpp report/markdown_text_test.cpp
+                      ${PROJECT_SOURCE_DIR}/generator/cli/analysis_reports.cpp)
 add_custom_target(update_golden
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:emit_test> --gtest_filter=*Golden*
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:report_test> --gtest_filter=*Golden*

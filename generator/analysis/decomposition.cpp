@@ -10,12 +10,12 @@
 #include <new>
 #include <optional>
 
+#include "analysis/block_decomposition.hpp"
 #include "analysis/definiteness.hpp"
-#include "analysis/null_space_estimate.hpp"
+#include "analysis/lemma1.hpp"
 #include "analysis/numeric.hpp"
 #include "analysis/witness.hpp"
 #include "spec/diagnostic.hpp"
-#include "spec/limits.hpp"
 #include "symbolic/linear_algebra.hpp"
 #include "symbolic/simplify.hpp"
 #include "symbolic/text.hpp"
@@ -23,232 +23,8 @@
 namespace pcdgen {
 namespace {
 
-// Symmetric A (entries in the model's symbols) positive definite at the point, by LDLᵀ with CLN
-// at 60 digits: every pivot above 1e-40 times the largest diagonal entry. For the matrices whose
-// double eigenvalues are too close to zero, relative to the largest, to tell the sign.
-bool positive_definite_precisely(const GiNaC::matrix& A, const GiNaC::exmap& at) {
-  const long saved = GiNaC::Digits;
-  GiNaC::Digits = 60;
-  bool definite = true;
-  try {
-    const unsigned n = A.rows();
-    std::vector<std::vector<GiNaC::numeric>> a(n, std::vector<GiNaC::numeric>(n));
-    GiNaC::numeric scale = 0;
-    for (unsigned i = 0; i < n && definite; ++i)
-      for (unsigned j = 0; j < n && definite; ++j) {
-        const GiNaC::ex v = A(i, j).subs(at).evalf();
-        if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
-          definite = false;
-        else
-          a[i][j] = GiNaC::ex_to<GiNaC::numeric>(v);
-        if (definite && i == j && abs(a[i][i]) > scale) scale = abs(a[i][i]);
-      }
-    const GiNaC::numeric floor = scale * GiNaC::numeric(1, 10).power(40);
-    std::vector<GiNaC::numeric> d(n);
-    std::vector<std::vector<GiNaC::numeric>> L(n, std::vector<GiNaC::numeric>(n));
-    for (unsigned k = 0; k < n && definite; ++k) {
-      GiNaC::numeric pivot = a[k][k];
-      for (unsigned j = 0; j < k; ++j) pivot -= L[k][j] * L[k][j] * d[j];
-      if (!(pivot > floor) || scale.is_zero()) {
-        definite = false;
-        break;
-      }
-      d[k] = pivot;
-      for (unsigned i = k + 1; i < n; ++i) {
-        GiNaC::numeric v = a[i][k];
-        for (unsigned j = 0; j < k; ++j) v -= L[i][j] * L[k][j] * d[j];
-        L[i][k] = v / pivot;
-      }
-    }
-  } catch (const std::bad_alloc&) {
-    GiNaC::Digits = saved;
-    throw;
-  } catch (const std::exception&) {
-    definite = false;  // no value at this point: not shown definite
-  }
-  GiNaC::Digits = saved;
-  return definite;
-}
-
 using GiNaC::ex;
 using GiNaC::matrix;
-
-matrix mul(const matrix& a, const matrix& b) { return a.mul(b); }
-
-// Everything about one block, in the block's local coordinates q_b = [s_b; r_b].
-struct BlockResult {
-  matrix M, C, Ds, beta, S, Hs, Hr, Qs, Qsr, Qrs, Qr, M2tDs;
-  ex det_M;
-  BasisChoice basis;
-};
-
-class BlockDecomposer {
- public:
-  BlockDecomposer(const Model& model, const Block& block, bool normalize)
-      : model_(model), block_(block), normalize_(normalize) {
-    for (unsigned i : block.s) q_.push_back(model.s[i].symbol), dq_.push_back(model.ds[i].symbol);
-    for (unsigned i : block.r) {
-      q_.push_back(model.r[i].symbol), dq_.push_back(model.dr[i].symbol);
-      r_.push_back(model.r[i].symbol), dr_.push_back(model.dr[i].symbol);
-    }
-  }
-
-  BlockResult run(std::vector<SpecError>& errors) {
-    BlockResult b;
-    const unsigned ns = static_cast<unsigned>(block_.s.size()), nr = static_cast<unsigned>(block_.r.size());
-    const unsigned n = ns + nr;
-    b.M = matrix(n, n);
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = 0; j < n; ++j) b.M(i, j) = model_.M(global(i), global(j));
-    b.det_M = n <= 10 ? simplify(b.M.determinant()) : ex(GiNaC::symbol("det_not_computed"));
-    if (n <= 10 && is_zero_exactly(b.det_M))
-      errors.emplace_back(model_.inertia_where,
-                          fmt::format("M is singular: det M = 0 identically for coordinates {}", names()));
-    b.C = christoffel(b.M);
-
-    matrix A(static_cast<unsigned>(block_.rows.size()), ns);
-    for (unsigned i = 0; i < block_.rows.size(); ++i)
-      for (unsigned j = 0; j < ns; ++j) A(i, j) = model_.constraint_s(block_.rows[i], block_.s[j]);
-    if (refuse_too_large(errors)) return b;
-    const RowReduction rr = row_reduce(A);
-    for (unsigned dependent : rr.dependent_rows) {
-      const unsigned row = block_.rows[dependent];
-      errors.emplace_back(model_.constraint_where[row],
-                          fmt::format("constraint rows are dependent: row {} is a combination of the others "
-                                      "(the constraint must have full row rank, eq. 3)",
-                                      row + 1));
-    }
-    if (!rr.dependent_rows.empty()) return b;
-    if (A.rows() == 0) {
-      b.Ds = identity(ns);
-      b.basis.validity = BasisValidity::everywhere;
-      b.basis.reason = "no constraint rows: Ds = I";
-    } else {
-      b.basis = choose_null_space(A, model_, block_);
-      b.Ds = b.basis.Ds;
-    }
-    if (normalize_) b.Ds = orthonormalize(b.Ds);
-    const unsigned k = b.Ds.cols();
-
-    const matrix M1 = block(b.M, 0, 0, ns, ns), M2 = block(b.M, 0, ns, ns, nr);
-    b.M2tDs = simplify_matrix(mul(M2.transpose(), b.Ds));
-    const matrix Hs0 = simplify_matrix(mul(mul(b.Ds.transpose(), M1), b.Ds));
-    // β from eq. (7) in every case, so that Lemma 1 is checked rather than assumed.
-    b.beta = k == 0 ? matrix(ns, nr)
-                    : simplify_matrix(mul(mul(b.Ds, Hs0.inverse()), mul(b.Ds.transpose(), M2)).mul_scalar(-1));
-    b.S = matrix(n, k + nr);  // eq. (6)
-    for (unsigned i = 0; i < ns; ++i) {
-      for (unsigned j = 0; j < k; ++j) b.S(i, j) = b.Ds(i, j);
-      for (unsigned j = 0; j < nr; ++j) b.S(i, k + j) = b.beta(i, j);
-    }
-    for (unsigned j = 0; j < nr; ++j) b.S(ns + j, k + j) = 1;
-
-    const matrix H = simplify_matrix(mul(mul(b.S.transpose(), b.M), b.S));  // diag(Hs, Hr)
-    b.Hs = block(H, 0, 0, k, k);
-    b.Hr = block(H, k, k, nr, nr);
-    H_offdiag_ = block(H, 0, k, k, nr);
-    const matrix Sdot = time_derivative(b.S, r_, dr_);
-    const matrix Q = simplify_matrix(mul(b.S.transpose(), mul(b.M, Sdot).add(mul(b.C, b.S))));  // eq. (11)
-    b.Qs = block(Q, 0, 0, k, k);
-    b.Qsr = block(Q, 0, k, k, nr);
-    b.Qrs = block(Q, k, 0, nr, k);
-    b.Qr = block(Q, k, k, nr, nr);
-    return b;
-  }
-
-  const matrix& H_offdiag() const { return H_offdiag_; }
-  const std::vector<ex>& r() const { return r_; }
-  const std::vector<ex>& dr() const { return dr_; }
-  const std::vector<ex>& q() const { return q_; }
-  const std::vector<ex>& dq() const { return dq_; }
-
-  unsigned global(unsigned local) const {
-    return local < block_.s.size() ? block_.s[local] : model_.ns() + block_.r[local - block_.s.size()];
-  }
-
- private:
-  std::string names() const {
-    std::string out;
-    for (unsigned i = 0; i < q_.size(); ++i) out += (out.empty() ? "" : ", ") + to_text(q_[i]);
-    return out;
-  }
-
-  // Before the row reduction: a basis whose expansions would run for minutes (or exhaust memory)
-  // is refused at the block's first constraint row, with the estimate and the limit.
-  bool refuse_too_large(std::vector<SpecError>& errors) const {
-    const NullSpaceEstimate e = estimate_null_space(model_, block_);
-    const double limit = static_cast<double>(spec_limits().expanded_terms);
-    if (!(e.largest() > limit)) return false;
-    std::string rows;
-    for (unsigned row : block_.rows) rows += (rows.empty() ? "" : ", ") + std::to_string(row + 1);
-    errors.emplace_back(
-        model_.constraint_where[block_.rows.front()],
-        fmt::format("too large: the null space of constraint row{} {} ({} row{} on {} constrained coordinates, "
-                    "entries of degree up to {} in {} variables) would need polynomials of about {} terms once "
-                    "multiplied out ({}; estimated from the rows' degrees and terms, before computing them); "
-                    "simplify the constraint {}",
-                    block_.rows.size() > 1 ? "s" : "", rows, block_.rows.size(), block_.rows.size() > 1 ? "s" : "",
-                    block_.s.size(), e.degree, e.variables, terms_text(e.largest()), e.what(),
-                    limit_hint("expanded-terms")));
-    return true;
-  }
-
-  static std::string terms_text(double terms) {
-    return terms < 1e15 ? std::to_string(std::llround(terms)) : std::string("10^15 or more");
-  }
-
-  static matrix identity(unsigned n) {
-    matrix I(n, n);
-    for (unsigned i = 0; i < n; ++i) I(i, i) = 1;
-    return I;
-  }
-
-  // C_ij = Σ_k Γ_ijk q̇_k with Γ_ijk = ½(∂_k M_ij + ∂_j M_ik − ∂_i M_jk), visiting only nonzero
-  // entries of M and only the coordinates each entry depends on.
-  matrix christoffel(const matrix& M) const {
-    const unsigned n = M.rows();
-    matrix C(n, n);
-    for (unsigned a = 0; a < n; ++a)
-      for (unsigned b = 0; b < n; ++b) {
-        const ex& m = M(a, b);
-        if (m.is_zero()) continue;
-        for (unsigned c = 0; c < n; ++c) {
-          if (!m.has(q_[c])) continue;
-          const ex d = m.diff(GiNaC::ex_to<GiNaC::symbol>(q_[c])) / 2;
-          C(a, b) += d * dq_[c];
-          C(a, c) += d * dq_[b];
-          C(c, a) -= d * dq_[b];
-        }
-      }
-    return simplify_matrix(C);
-  }
-
-  // Gram–Schmidt on the columns: DsᵀDs = I, as the paper assumes after eq. (7).
-  static matrix orthonormalize(const matrix& D) {
-    matrix U(D.rows(), D.cols());
-    for (unsigned j = 0; j < D.cols(); ++j) {
-      std::vector<ex> v(D.rows());
-      for (unsigned i = 0; i < D.rows(); ++i) v[i] = D(i, j);
-      for (unsigned l = 0; l < j; ++l) {
-        ex dot = 0;
-        for (unsigned i = 0; i < D.rows(); ++i) dot += U(i, l) * D(i, j);
-        dot = simplify(dot);
-        for (unsigned i = 0; i < D.rows(); ++i) v[i] -= dot * U(i, l);
-      }
-      ex norm2 = 0;
-      for (const auto& e : v) norm2 += e * e;
-      const ex norm = GiNaC::sqrt(simplify(norm2));
-      for (unsigned i = 0; i < D.rows(); ++i) U(i, j) = simplify(v[i] / norm);
-    }
-    return U;
-  }
-
-  const Model& model_;
-  const Block& block_;
-  bool normalize_;
-  std::vector<ex> q_, dq_, r_, dr_;
-  matrix H_offdiag_;
-};
 
 // Copies a block's local matrix into the global one at the given row/column index lists.
 void place(matrix& global, const matrix& local, const std::vector<unsigned>& rows, const std::vector<unsigned>& cols) {
@@ -272,33 +48,6 @@ struct ZeroClaim {
 
 matrix skew_residual(const matrix& X) { return X.add(X.transpose()); }
 
-// For the blocks whose Ds is not proved a basis: where it loses column rank while As does not.
-std::vector<ZeroSet> basis_degeneracy_sets(const Model& model, const std::vector<Block>& blocks,
-                                           const std::vector<BlockResult>& results, const ZeroSetOptions& options) {
-  std::vector<RankDropProblem> problems;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    if (results[i].basis.validity != BasisValidity::not_proved) continue;
-    RankDropProblem p;
-    p.label = blocks.size() > 1 ? fmt::format("block {}", i + 1) : "";
-    p.shape = blocks[i].r;
-    const matrix& Ds = results[i].Ds;
-    for (unsigned j = 0; j < Ds.rows(); ++j) {  // rows of Ds as vectors: rank k ⇔ some k×k minor ≠ 0
-      std::vector<ex> v;
-      for (unsigned c = 0; c < Ds.cols(); ++c) v.push_back(Ds(j, c));
-      p.columns.push_back(v);
-    }
-    p.dimension = Ds.cols();
-    for (unsigned c : blocks[i].s) {
-      std::vector<ex> v;
-      for (unsigned row : blocks[i].rows) v.push_back(model.constraint_s(row, c));
-      p.exclude_columns.push_back(v);
-    }
-    p.exclude_dimension = static_cast<unsigned>(blocks[i].rows.size());
-    problems.push_back(std::move(p));
-  }
-  return problems.empty() ? std::vector<ZeroSet>{} : rank_drop_sets(model, problems, options);
-}
-
 }  // namespace
 
 Truth Decomposition::basis_valid() const {
@@ -320,110 +69,6 @@ Truth Decomposition::basis_valid() const {
   return verdict;
 }
 
-// Zero at the spec's exact parameter values although not for every value (m_a·l_a = m_c·l_c).
-bool zero_at_parameter_values(const Model& model, const ex& e) {
-  const GiNaC::exmap values = fixed_parameter_values(model);
-  if (std::none_of(values.begin(), values.end(), [&](const auto& v) { return e.has(v.first); })) return false;
-  return zero_test(e.subs(values, GiNaC::subs_options::no_pattern)).verdict == ZeroVerdict::zero;
-}
-
-// Collects, over all blocks, the symbolic verdict for "every entry of f(block) is zero": proved if
-// every entry is proved zero; refuted as soon as one entry has a witness (a point where it is
-// provably nonzero); otherwise not decided, keeping the undecided entries for the 50-digit evidence.
-void check_zero_entries(const Model& model, const matrix& m, const std::string& matrix_name, Claim& claim,
-                        std::vector<ex>& undecided) {
-  {
-    for (unsigned i = 0; i < m.rows(); ++i)
-      for (unsigned j = 0; j < m.cols(); ++j) {
-        const ZeroTest test = zero_test(m(i, j));
-        if (test.verdict == ZeroVerdict::zero) continue;
-        const std::string entry = fmt::format("{}[{},{}]", matrix_name, i + 1, j + 1);
-        if (zero_at_parameter_values(model, m(i, j))) {
-          claim.at_parameter_values.push_back(entry);
-          continue;
-        }
-        const bool listed = claim.failures.size() < 12;
-        // One witness refutes the claim; after that, further entries are only listed.
-        std::optional<Witness> witness;
-        if (claim.symbolic != Verdict::refuted || listed) witness = find_witness(model, m(i, j), entry);
-        if (witness && claim.symbolic != Verdict::refuted) {
-          claim.symbolic = Verdict::refuted;
-          claim.witness = witness;
-        }
-        std::string why = witness ? fmt::format("nonzero at {}: {}", witness->point, witness->value)
-                                  : "not decided: " + (test.verdict == ZeroVerdict::nonzero
-                                                           ? std::string("the numerator is a nonzero polynomial, but "
-                                                                         "no rational point tried gives a value")
-                                                           : test.reason);
-        if (!witness) {
-          if (claim.symbolic != Verdict::refuted) claim.symbolic = Verdict::not_decided;
-          if (claim.undecided.empty()) claim.undecided = entry + ": " + why.substr(std::string("not decided: ").size());
-          undecided.push_back(m(i, j));
-        }
-        if (listed) claim.failures.push_back(fmt::format("{} = {}  ({})", entry, to_text(simplify(m(i, j))), why));
-      }
-  }
-}
-
-// The 50-digit evidence of a claim that is not decided: the largest |residual| of its undecided
-// entries at the sample points (the double-precision check's points, evaluated exactly).
-void add_evidence(Claim& c, const std::vector<ex>& residuals, const std::vector<GiNaC::exmap>& points) {
-  if (c.symbolic != Verdict::not_decided || residuals.empty()) return;
-  std::optional<GiNaC::numeric> largest = GiNaC::numeric(0);
-  for (std::size_t k = 0; k < residuals.size() && k < 12 && largest; ++k) {
-    const auto v = largest_residual(residuals[k], points);
-    largest = v ? std::optional<GiNaC::numeric>(
-                      std::max(*largest, *v, [](const GiNaC::numeric& a, const GiNaC::numeric& b) { return a < b; }))
-                : std::nullopt;
-  }
-  c.evidence = largest ? fmt::format("largest |residual| at {} sample points: {} (CLN, 60 digits)", points.size(),
-                                     decimal_text(*largest))
-                       : "the residual does not evaluate to a real number at a sample point";
-}
-
-const char* verdict_text(Verdict v) {
-  switch (v) {
-    case Verdict::proved:
-      return "proved";
-    case Verdict::refuted:
-      return "refuted";
-    case Verdict::not_decided:
-      return "not decided";
-    case Verdict::not_attempted:
-      return "not attempted";
-  }
-  return "not attempted";
-}
-
-const char* truth_text(Truth t) {
-  switch (t) {
-    case Truth::yes:
-      return "yes";
-    case Truth::no:
-      return "no";
-    case Truth::not_decided:
-      return "not decided";
-  }
-  return "not decided";
-}
-
-Truth Claim::holds() const {
-  if (symbolic == Verdict::refuted) return Truth::no;
-  // A numeric failure is in double precision: evidence, not a witness, so it cannot refute.
-  if (symbolic == Verdict::not_decided || !numeric || !failures.empty()) return Truth::not_decided;
-  return Truth::yes;
-}
-
-Truth all_hold(const std::vector<Claim>& claims) {
-  Truth out = Truth::yes;
-  for (const auto& c : claims) {
-    const Truth t = c.holds();
-    if (t == Truth::no) return Truth::no;
-    if (t == Truth::not_decided) out = Truth::not_decided;
-  }
-  return out;
-}
-
 Truth Decomposition::structure_ok() const { return all_hold(structure); }
 
 Truth Decomposition::prop1_holds() const { return all_hold(prop1); }
@@ -432,7 +77,8 @@ Truth Decomposition::theorems_2_3_apply(std::string* why) const {
   std::string refuted, undecided;
   auto add = [](std::string& list, const std::string& item) { list += (list.empty() ? "" : "; ") + item; };
   if (beta_verdict == Truth::no)
-    add(refuted, "β ≠ 0 (Lemma 1)" + (beta_nonzero.empty() ? std::string() : ": " + beta_nonzero.front()));
+    add(refuted,
+        "β ≠ 0 (Lemma 1)" + (beta_nonzero.empty() ? std::string() : ": " + finding_text(beta_nonzero.front())));
   if (beta_verdict == Truth::not_decided) add(undecided, "β = 0 (Lemma 1)");
   std::vector<Claim> needed = prop1;
   for (const auto& c : structure)
@@ -450,23 +96,6 @@ Truth Decomposition::theorems_2_3_apply(std::string* why) const {
 }
 
 namespace {
-
-// Each block decomposed on its own; the global matrices are block-diagonal assemblies of these.
-struct BlockWork {
-  std::vector<BlockResult> results;
-  std::vector<BlockDecomposer> decomposers;  // they refer to the blocks, which must outlive them
-};
-
-BlockWork decompose_blocks(const Model& model, const std::vector<Block>& blocks, bool normalize,
-                           std::vector<SpecError>& errors) {
-  BlockWork w;
-  w.decomposers.reserve(blocks.size());
-  for (const auto& block : blocks) {
-    w.decomposers.emplace_back(model, block, normalize);
-    w.results.push_back(w.decomposers.back().run(errors));
-  }
-  return w;
-}
 
 // The blocks' matrices placed into the global Ds, β, S (eqs. 6-7), H and Q (eq. 11).
 void assemble(const Model& model, const std::vector<BlockResult>& results, Decomposition& d) {
@@ -813,98 +442,6 @@ void record_claims(const Model& model, Decomposition& d, StructureClaims& claims
     d.structure.insert(d.structure.begin(), c);
   }
   d.prop1 = {H_diag.claim, Hs_sym.claim, Hr_sym.claim, Hs_skew.claim, Hr_skew.claim, Q_anti.claim};
-}
-
-// Lemma 1: β = 0 iff M2ᵀDs = 0, both sides decided on their own.
-void decide_lemma1(const Model& model, Decomposition& d, const BlockWork* exact, const Claim& lemma1_numeric,
-                   const std::vector<GiNaC::exmap>& points) {
-  // ---- Lemma 1: β = 0 iff M2ᵀDs = 0. Both sides are decided independently by exact zero tests;
-  // numerically, β of eq. (7) is recomputed from M and Ds at the sample points (lemma1_numeric).
-  // Each side is three-valued: proved zero, refuted by a witness (an entry provably nonzero at a
-  // rational point), or not decided.
-  struct Side {
-    Truth zero = Truth::yes;
-    std::optional<Witness> witness;
-    std::string undecided;
-    std::vector<ex> residuals;
-    std::vector<std::string> at_values;  // entries zero only at the spec's parameter values
-  };
-  auto decide = [&](const matrix& m, const std::string& name, std::vector<std::string>* nonzero,
-                    std::vector<std::string>* not_decided) {
-    Side side;
-    for (unsigned i = 0; i < m.rows(); ++i)
-      for (unsigned j = 0; j < m.cols(); ++j) {
-        const ZeroTest test = zero_test(m(i, j));
-        if (test.verdict == ZeroVerdict::zero) continue;
-        if (zero_at_parameter_values(model, m(i, j))) {
-          side.at_values.push_back(fmt::format("{}[{},{}]", name, i + 1, j + 1));
-          continue;
-        }
-        const bool listed = nonzero && nonzero->size() + not_decided->size() < 12;
-        if (!listed && side.zero == Truth::no) continue;  // refuted already; nothing more to show
-        const std::string entry = fmt::format("{}[{},{}]", name, i + 1, j + 1);
-        const auto w = find_witness(model, m(i, j), entry);
-        const std::string where =
-            name == "M2ᵀDs" ? fmt::format("  (row {}, column νs{})", model.r[i].name, j + 1) : std::string();
-        if (w) {
-          if (side.zero != Truth::no) side.witness = w;
-          side.zero = Truth::no;
-          if (listed)
-            nonzero->push_back(fmt::format("({})[{},{}] = {}{}; nonzero at {}: {}", name, i + 1, j + 1,
-                                           to_text(m(i, j)), where, w->point, w->value));
-        } else {
-          const std::string why =
-              test.verdict == ZeroVerdict::nonzero
-                  ? "the numerator is a nonzero polynomial, but no rational point tried gives a value"
-                  : test.reason;
-          if (side.zero == Truth::yes) side.zero = Truth::not_decided;
-          if (side.undecided.empty()) side.undecided = entry + ": " + why;
-          side.residuals.push_back(m(i, j));
-          if (listed)
-            not_decided->push_back(
-                fmt::format("({})[{},{}] = {}{}; not decided: {}", name, i + 1, j + 1, to_text(m(i, j)), where, why));
-        }
-      }
-    return side;
-  };
-  // Under --normalize, M2ᵀDs_n = (M2ᵀDs)R⁻¹ and β does not depend on the basis (eq. 7), so a side
-  // proved zero on the exact basis is zero for the normalised one (see the symbolic claims above).
-  auto exact_zero = [&](auto entry) {
-    if (!exact) return false;
-    for (const BlockResult& b : exact->results) {
-      const matrix& m = entry(b);
-      for (unsigned r = 0; r < m.rows(); ++r)
-        for (unsigned c = 0; c < m.cols(); ++c)
-          if (!is_zero_exactly(m(r, c))) return false;
-    }
-    return true;
-  };
-  const Side m2 = exact_zero([](const BlockResult& b) -> const matrix& { return b.M2tDs; })
-                      ? Side{}
-                      : decide(d.M2tDs, "M2ᵀDs", &d.beta_nonzero, &d.beta_undecided);
-  const Side beta = exact_zero([](const BlockResult& b) -> const matrix& { return b.beta; })
-                        ? Side{}
-                        : decide(d.beta, "β", nullptr, nullptr);
-  d.beta_verdict = beta.zero;
-  d.beta_zero = beta.zero == Truth::yes;
-  d.beta_at_parameter_values = m2.at_values;
-  d.beta_at_parameter_values.insert(d.beta_at_parameter_values.end(), beta.at_values.begin(), beta.at_values.end());
-  d.lemma1 = lemma1_numeric;
-  d.lemma1.at_parameter_values = d.beta_at_parameter_values;
-  if (m2.zero == Truth::not_decided || beta.zero == Truth::not_decided) {
-    d.lemma1.symbolic = Verdict::not_decided;
-    d.lemma1.undecided = m2.zero == Truth::not_decided ? m2.undecided : beta.undecided;
-    std::vector<ex> residuals = m2.residuals;
-    residuals.insert(residuals.end(), beta.residuals.begin(), beta.residuals.end());
-    add_evidence(d.lemma1, residuals, points);
-  } else if (m2.zero == beta.zero) {
-    d.lemma1.symbolic = Verdict::proved;
-  } else {  // one side proved zero, the other provably nonzero at a point: the equivalence fails
-    d.lemma1.symbolic = Verdict::refuted;
-    d.lemma1.witness = m2.zero == Truth::no ? m2.witness : beta.witness;
-    d.lemma1.failures.push_back(fmt::format("M2ᵀDs {} zero but β {} zero", m2.zero == Truth::yes ? "is" : "is not",
-                                            beta.zero == Truth::yes ? "is" : "is not"));
-  }
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <new>
 #include <stdexcept>
+#include <vector>
 
 #include "symbolic/canonical_order.hpp"
 
@@ -53,6 +55,50 @@ Eigen::MatrixXd evaluate(const GiNaC::matrix& m, const GiNaC::exmap& at) {
   for (unsigned i = 0; i < m.rows(); ++i)
     for (unsigned j = 0; j < m.cols(); ++j) out(i, j) = m(i, j).is_zero() ? 0.0 : evaluate(m(i, j), at);
   return out;
+}
+
+bool positive_definite_precisely(const GiNaC::matrix& A, const GiNaC::exmap& at) {
+  const long saved = GiNaC::Digits;
+  GiNaC::Digits = 60;
+  bool definite = true;
+  try {
+    const unsigned n = A.rows();
+    std::vector<std::vector<GiNaC::numeric>> a(n, std::vector<GiNaC::numeric>(n));
+    GiNaC::numeric scale = 0;
+    for (unsigned i = 0; i < n && definite; ++i)
+      for (unsigned j = 0; j < n && definite; ++j) {
+        const GiNaC::ex v = A(i, j).subs(at).evalf();
+        if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
+          definite = false;
+        else
+          a[i][j] = GiNaC::ex_to<GiNaC::numeric>(v);
+        if (definite && i == j && abs(a[i][i]) > scale) scale = abs(a[i][i]);
+      }
+    const GiNaC::numeric floor = scale * GiNaC::numeric(1, 10).power(40);
+    std::vector<GiNaC::numeric> d(n);
+    std::vector<std::vector<GiNaC::numeric>> L(n, std::vector<GiNaC::numeric>(n));
+    for (unsigned k = 0; k < n && definite; ++k) {
+      GiNaC::numeric pivot = a[k][k];
+      for (unsigned j = 0; j < k; ++j) pivot -= L[k][j] * L[k][j] * d[j];
+      if (!(pivot > floor) || scale.is_zero()) {
+        definite = false;
+        break;
+      }
+      d[k] = pivot;
+      for (unsigned i = k + 1; i < n; ++i) {
+        GiNaC::numeric v = a[i][k];
+        for (unsigned j = 0; j < k; ++j) v -= L[i][j] * L[k][j] * d[j];
+        L[i][k] = v / pivot;
+      }
+    }
+  } catch (const std::bad_alloc&) {
+    GiNaC::Digits = saved;
+    throw;
+  } catch (const std::exception&) {
+    definite = false;  // no value at this point: not shown definite
+  }
+  GiNaC::Digits = saved;
+  return definite;
 }
 
 }  // namespace pcdgen

@@ -34,4 +34,9 @@ class Sampler {
 Eigen::MatrixXd evaluate(const GiNaC::matrix& m, const GiNaC::exmap& at);
 double evaluate(const GiNaC::ex& e, const GiNaC::exmap& at);
 
+// Symmetric A (entries in the model's symbols) positive definite at the point, by LDLᵀ with CLN
+// at 60 digits: every pivot above 1e-40 times the largest diagonal entry. For the matrices whose
+// double eigenvalues are too close to zero, relative to the largest, to tell the sign.
+bool positive_definite_precisely(const GiNaC::matrix& A, const GiNaC::exmap& at);
+
 }  // namespace pcdgen

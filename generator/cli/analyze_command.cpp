@@ -3,23 +3,13 @@
 #include <iostream>
 #include <optional>
 
-#include "analysis/control_terms.hpp"
-#include "analysis/controllability.hpp"
-#include "analysis/excitation.hpp"
 #include "analysis/front_half.hpp"
-#include "analysis/parameter_uncertainty.hpp"
+#include "cli/analysis_reports.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
-#include "design/design.hpp"
 #include "io/atomic_file.hpp"
-#include "io/budget.hpp"
-#include "report/design_report.hpp"
-#include "report/json_report.hpp"
-#include "report/markdown_report.hpp"
-#include "report/uncertainty_report.hpp"
-#include "spec/diagnostic.hpp"
 
 namespace pcdgen::cli {
 
@@ -63,53 +53,20 @@ std::function<int()> add_analyze(CLI::App& app) {
     decomposition.normalize = options->normalize;
     decomposition.samples = options->samples;
     decomposition.zero_sets = zero_sets;
-    // The control terms only for the design (below): the analysis reports systems without controllers.
+    // The control terms only for the design (analysis_reports): the analysis reports systems without controllers.
     const FrontHalf front = front_half(options->spec, FrontHalfOptions::analysis(decomposition));
     const Spec& spec = front.spec;
     const Model& model = front.model;
     const Decomposition& d = front.decomposition;
-    const std::string hash = spec.content_hash;  // of the bytes that were parsed (the spec is read once)
     // Render everything before writing anything, so a failure leaves no partial output.
-    std::optional<budget::Phase> phase(std::in_place, "controllability");
-    const Controllability controllability = analyse_controllability(model, d, zero_sets);
-    const Excitation excitation = analyse_excitation(model, d);
-    phase.emplace("design");
-    std::optional<Design> design;
-    std::string design_skipped;
-    // Ipopt's dense problems grow with the square of the coordinates: a 64-robot formation takes
-    // over a minute, so large systems get their design from `pcdgen design` (or --design).
-    const bool wanted = !model.control.pbsc_switching.empty() || spec.design.present;
-    if (!options->no_design && (options->force_design || (wanted && model.n() <= 24))) {
-      try {
-        // Controllers need full actuation and β = 0; where they cannot exist there is nothing to design.
-        const ControlTerms terms = derive_control_terms(model, d);
-        design = design_system(model, d, terms, DesignOptions{});
-      } catch (const SpecErrors& e) {
-        design_skipped = e.errors().front().what();
-      } catch (const std::bad_alloc&) {  // the memory limit ends the run (exit 1), see main.cpp
-        throw;
-      } catch (const std::exception& e) {  // the design must not take the analysis down with it
-        design_skipped = std::string("internal error in the design: ") + e.what();
-      }
-    }
-    phase.emplace("uncertainty (Sec. IV-D)");
-    const UncertaintyStructure uncertainty = analyse_uncertainty(model, d);
-    phase.emplace("reports");
-    std::string markdown = analysis_markdown(model, d, hash) +
-                           controllability_markdown(model, d, controllability, excitation) +
-                           uncertainty_markdown(model, uncertainty);
-    if (design) markdown += design_markdown(model, *design);
-    if (!design_skipped.empty()) markdown += "## Suggested design\n\nNot designed: " + design_skipped + "\n";
-    std::string json;
-    if (!options->json.empty()) {
-      nlohmann::json report = analysis_json(model, d, hash);
-      report["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
-      report["uncertainty"] = uncertainty_json(model, uncertainty);
-      if (design) report["controllability"]["design"] = design_json(model, *design);
-      if (!design_skipped.empty())
-        report["controllability"]["design"] = {{"evaluated", false}, {"reason", design_skipped}};
-      json = report.dump(2) + "\n";
-    }
+    AnalysisReportOptions report_options;
+    report_options.zero_sets = zero_sets;
+    report_options.no_design = options->no_design;
+    report_options.force_design = options->force_design;
+    report_options.json = !options->json.empty();
+    const AnalysisReports reports = analysis_reports(spec, model, d, report_options);
+    const std::string& markdown = reports.markdown;
+    const std::string json = options->json.empty() ? std::string() : reports.json.dump(2) + "\n";
     std::vector<std::pair<std::string, std::string>> files;
     if (!options->json.empty()) files.emplace_back(options->json, json);
     if (!options->markdown.empty()) files.emplace_back(options->markdown, markdown);

@@ -350,7 +350,7 @@ void add_dimensions(HeaderData& h, const Model& model, const Decomposition& d, c
   h.set("nv", std::to_string(nu + model.nr()));
   h.set("ni", std::to_string(model.inputs.size()));
   h.set("switching_count", std::to_string(c.switching.size()));
-  h.set("beta_zero", d.beta_zero ? "true" : "false");
+  h.set("beta_zero", d.beta_zero() ? "true" : "false");
 }
 
 bool diagonal(const matrix& m) {

@@ -133,6 +133,21 @@ json controllability_json(const Controllability& c, const Excitation& e, bool be
           {"excitation", excitation}};
 }
 
+// A finding as data: which entry, its value, and the witness or the reason; 1-based like the texts.
+json finding_json(const Finding& f) {
+  json witness = nullptr;
+  if (f.witness) witness = {{"point", f.witness->point}, {"value", f.witness->value}, {"exact", f.witness->exact}};
+  return {{"matrix", f.matrix},
+          {"row", f.row + 1},
+          {"column", f.column + 1},
+          {"row_name", f.row_name},
+          {"column_name", f.column_name},
+          {"value", sympy_text(f.value)},
+          {"verdict", f.witness ? "nonzero" : "not decided"},
+          {"witness", witness},
+          {"reason", f.witness ? json(nullptr) : json(f.reason)}};
+}
+
 json claim_json(const Claim& c) {
   json witness = nullptr, undecided = nullptr;
   if (c.witness)
@@ -219,8 +234,12 @@ json analysis_json(const Model& model, const Decomposition& d, const std::string
   lemma1["holds"] = truth_text(d.beta_verdict);  // Lemma 1's condition M2ᵀDs = 0, hence β = 0
   lemma1["beta_zero"] = truth_text(d.beta_verdict);
   lemma1["equivalence_verified"] = truth_text(d.lemma1.holds());
-  lemma1["nonzero_entries"] = d.beta_nonzero;
-  lemma1["undecided_entries"] = d.beta_undecided;
+  lemma1["nonzero_entries"] = finding_texts(d.beta_nonzero);
+  lemma1["undecided_entries"] = finding_texts(d.beta_undecided);
+  json findings = json::array();
+  for (const auto* list : {&d.beta_nonzero, &d.beta_undecided})
+    for (const Finding& f : *list) findings.push_back(finding_json(f));
+  lemma1["findings"] = findings;
   lemma1["verdict"] = d.beta_verdict == Truth::yes
                           ? "β = 0: passive configuration decomposition (Th. 1); Theorems 2 and 3 apply"
                       : d.beta_verdict == Truth::no

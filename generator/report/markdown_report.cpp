@@ -135,7 +135,7 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
         "β ≠ 0: the system has a geometric phase from r to s (eq. 13). It still decomposes as in (9)-(10) "
         "with Prop. 1, but not into S and R, so the PBVC and PBSC results (Theorems 2 and 3) do not apply. "
         "Entries of M2ᵀDs proved nonzero (each with its witness point):\n\n";
-    for (const auto& e : d.beta_nonzero) md += "- `" + e + "`\n";
+    for (const auto& f : d.beta_nonzero) md += "- `" + finding_text(f) + "`\n";
     md += "\n";
   }
   if (d.beta_verdict == Truth::yes && !d.beta_at_parameter_values.empty())
@@ -143,7 +143,7 @@ std::string analysis_markdown(const Model& model, const Decomposition& d, const 
           " vanish only there. Changing a parameter can give the system a geometric phase.\n\n";
   if (!d.beta_undecided.empty()) {
     md += "Entries of M2ᵀDs neither proved zero nor refuted at a rational point:\n\n";
-    for (const auto& e : d.beta_undecided) md += "- `" + e + "`\n";
+    for (const auto& f : d.beta_undecided) md += "- `" + finding_text(f) + "`\n";
     md += "\n";
   }
 
@@ -259,7 +259,7 @@ std::string controllability_markdown(const Model& model, const Decomposition& d,
     md += fmt::format("| {} | {} / {} | {} | {} | {} | {} |\n", name, r.rank, r.dimension, verdict_mark(r.controllable),
                       r.depth, growth, singular);
   };
-  row(d.beta_zero                   ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)"
+  row(d.beta_zero()                 ? "Lemma 3: rank D̄s(r) = dim S (eq. 31)"
       : d.beta_verdict == Truth::no ? "Lemma 3 (does not apply: β ≠ 0)"
                                     : "Lemma 3 (not established: β = 0 not decided)",
       "Lemma 3", c.lemma3);

@@ -123,10 +123,12 @@ TEST(Claims, AnUndecidableZeroIsNotDecidedWithEvidence) {
 TEST(Claims, LemmaOneIsNotDecidedForAHiddenZeroCoupling) {
   const Model model = load("tests/analysis/specs/claims/undecided_coupling.yaml");
   const Decomposition d = decompose(model);
-  EXPECT_FALSE(d.beta_zero);
+  EXPECT_FALSE(d.beta_zero());
   EXPECT_EQ(d.beta_verdict, Truth::not_decided);  // not "β ≠ 0": there is no witness
   EXPECT_TRUE(d.beta_nonzero.empty());
   ASSERT_EQ(d.beta_undecided.size(), 1u);
+  EXPECT_FALSE(d.beta_undecided[0].witness.has_value());
+  EXPECT_FALSE(d.beta_undecided[0].reason.empty());
   EXPECT_EQ(d.lemma1.symbolic, Verdict::not_decided);
   EXPECT_NE(d.lemma1.undecided.find("sqrt"), std::string::npos) << d.lemma1.undecided;
   EXPECT_NE(d.lemma1.evidence.find("sample points"), std::string::npos) << d.lemma1.evidence;
@@ -220,7 +222,8 @@ TEST(ClaimsAtParameterValues, UnbalancedArmIsRefutedAtTheSpecsValues) {
   EXPECT_TRUE(d.beta_at_parameter_values.empty());
   ASSERT_FALSE(d.beta_nonzero.empty());
   // The witness names the spec's own values (lc = 1/4), not a rational near them.
-  EXPECT_NE(d.beta_nonzero[0].find("lc = 1/4"), std::string::npos) << d.beta_nonzero[0];
+  ASSERT_TRUE(d.beta_nonzero[0].witness.has_value());
+  EXPECT_NE(d.beta_nonzero[0].witness->point.find("lc = 1/4"), std::string::npos) << d.beta_nonzero[0].witness->point;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // exam_: the paper's closed forms (Sec. V) for the spec files in systems/, and the verdicts
 // for every system. Expected values are typed in from the paper, not taken from pcdgen.
 #include <gtest/gtest.h>
+#include <algorithm>
 
 #include "analysis/front_half.hpp"
 #include "support/model_lookup.hpp"
@@ -62,7 +63,7 @@ void expect_all_proved(const Decomposition& d) {
     if (c.id != "M_positive_definite") {
       EXPECT_EQ(c.symbolic, Verdict::proved) << c.id << ": " << c.undecided;
     }
-  EXPECT_TRUE(d.beta_zero);
+  EXPECT_TRUE(d.beta_zero());
   EXPECT_EQ(d.beta_verdict, Truth::yes);
   for (unsigned i = 0; i < d.beta.rows(); ++i)
     for (unsigned j = 0; j < d.beta.cols(); ++j) EXPECT_TRUE(is_zero_exactly(d.beta(i, j)));
@@ -144,10 +145,10 @@ TEST(PaperSystems, FormationIsBlockDiagonalWithOneBlockPerRobot) {
     EXPECT_EQ(a.model.r[k].name, "theta" + std::to_string(k + 1));
   }
   // Per-agent parameters: agent 2 is (m, I, d) = (2, 0.4, 0.25).
-  for (const auto& p : a.model.parameters)
-    if (p.name.name == "m2") {
-      EXPECT_DOUBLE_EQ(p.value, 2.0);
-    }
+  const auto m2 = std::find_if(a.model.parameters.begin(), a.model.parameters.end(),
+                               [](const auto& p) { return p.name.name == "m2"; });
+  ASSERT_NE(m2, a.model.parameters.end()) << "the formation has no stacked parameter m2";
+  EXPECT_DOUBLE_EQ(m2->value, 2.0);
 }
 
 // A WMR variant with a constant coupling M13 = a: M2ᵀDs = a cos θ ≠ 0, so β ≠ 0 and, from eq. (7),
@@ -161,9 +162,20 @@ kinetic_energy: m/2*(dx^2 + dy^2) + a*dx*dtheta + Ic/2*dtheta^2
 constraints: [sin(theta)*dx - cos(theta)*dy]
 )");
   const ex m = parameter_symbol(a.model, "m"), c = parameter_symbol(a.model, "a"), th = a.model.r[0].symbol;
-  EXPECT_FALSE(a.d.beta_zero);
+  EXPECT_FALSE(a.d.beta_zero());
   EXPECT_EQ(a.d.beta_verdict, Truth::no);  // refuted with a witness, not merely undecided
   ASSERT_EQ(a.d.beta_nonzero.size(), 1u);
+  // The finding as data: the entry (row θ, column νs1) of M2ᵀDs = [a, 0]·[cos θ; sin θ] = a cos θ.
+  const Finding& f = a.d.beta_nonzero[0];
+  EXPECT_EQ(f.matrix, "M2ᵀDs");
+  EXPECT_EQ(f.row, 0u);
+  EXPECT_EQ(f.column, 0u);
+  EXPECT_EQ(f.row_name, "theta");
+  EXPECT_EQ(f.column_name, "νs1");
+  EXPECT_TRUE(is_zero_exactly(f.value - c * cos(th)));
+  ASSERT_TRUE(f.witness.has_value());
+  EXPECT_TRUE(f.reason.empty());
+  EXPECT_EQ(finding_text(f).rfind("(M2ᵀDs)[1,1] = ", 0), 0u) << finding_text(f);
   EXPECT_TRUE(is_zero_exactly(a.d.beta(0, 0) + c * pow(cos(th), 2) / m));
   EXPECT_TRUE(is_zero_exactly(a.d.beta(1, 0) + c * cos(th) * sin(th) / m));
   EXPECT_EQ(a.d.lemma1.holds(), Truth::yes);  // the equivalence itself is confirmed
@@ -177,7 +189,7 @@ TEST(PaperSystems, NormalisedBasisIsOrthonormal) {
   const GiNaC::matrix DtD = d.Ds.transpose().mul(d.Ds);
   EXPECT_TRUE(is_zero_exactly(DtD(0, 0) - 1));
   EXPECT_EQ(d.prop1_holds(), Truth::yes);
-  EXPECT_TRUE(d.beta_zero);
+  EXPECT_TRUE(d.beta_zero());
 }
 
 }  // namespace

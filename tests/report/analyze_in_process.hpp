@@ -1,22 +1,14 @@
 #pragma once
-// The two reports of `pcdgen analyze SPEC --json J --markdown M`, rendered in-process the way
-// cli/analyze_command.cpp renders them (default options): the report stage's tests compare them
+// The two reports of `pcdgen analyze SPEC --json J --markdown M`, rendered in-process by the
+// command's own cli/analysis_reports.cpp (default options): the report stage's tests compare them
 // with golden files and with docs/report-format.md.
 #include <nlohmann/json.hpp>
 
-#include <optional>
 #include <string>
 
-#include "analysis/control_terms.hpp"
-#include "analysis/controllability.hpp"
 #include "analysis/decomposition.hpp"
-#include "analysis/excitation.hpp"
-#include "design/design.hpp"
+#include "cli/analysis_reports.hpp"
 #include "model/build_model.hpp"
-#include "report/design_report.hpp"
-#include "report/json_report.hpp"
-#include "report/markdown_report.hpp"
-#include "report/uncertainty_report.hpp"
 #include "spec/spec_reader.hpp"
 #include "support/golden.hpp"
 
@@ -33,31 +25,11 @@ struct Reports {
 inline Reports analyze_in_process(const std::string& spec) {
   const Spec s = read_spec_text(read_whole_file(std::string(PCDGEN_SOURCE_DIR) + "/" + spec), spec);
   const Model model = build_model(s);
-  const ZeroSetOptions zero_sets{};
   const Decomposition d = decompose(model, DecompositionOptions{});
-  const Controllability controllability = analyse_controllability(model, d, zero_sets);
-  const Excitation excitation = analyse_excitation(model, d);
-  std::optional<Design> design;
-  std::string design_skipped;
-  if ((!model.control.pbsc_switching.empty() || s.design.present) && model.n() <= 24) {
-    try {
-      design = design_system(model, d, derive_control_terms(model, d), DesignOptions{});
-    } catch (const SpecErrors& e) {
-      design_skipped = e.errors().front().what();
-    }
-  }
+  cli::AnalysisReports reports = cli::analysis_reports(s, model, d, cli::AnalysisReportOptions{});
   Reports r;
-  const UncertaintyStructure uncertainty = analyse_uncertainty(model, d);
-  r.markdown = analysis_markdown(model, d, s.content_hash) +
-               controllability_markdown(model, d, controllability, excitation) +
-               uncertainty_markdown(model, uncertainty);
-  if (design) r.markdown += design_markdown(model, *design);
-  if (!design_skipped.empty()) r.markdown += "## Suggested design\n\nNot designed: " + design_skipped + "\n";
-  r.json = analysis_json(model, d, s.content_hash);
-  r.json["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
-  r.json["uncertainty"] = uncertainty_json(model, uncertainty);
-  if (design) r.json["controllability"]["design"] = design_json(model, *design);
-  if (!design_skipped.empty()) r.json["controllability"]["design"] = {{"evaluated", false}, {"reason", design_skipped}};
+  r.markdown = std::move(reports.markdown);
+  r.json = std::move(reports.json);
   r.json_text = r.json.dump(2) + "\n";
   return r;
 }

@@ -149,6 +149,7 @@ const char* kSpecs[] = {
     "systems/wmr.yaml",
     "systems/wmr_formation4.yaml",
     "tests/analysis/specs/new_systems/normal_plane_sphere.yaml",
+    "tests/analysis/specs/new_systems/free_body_offset_com.yaml",  // β ≠ 0: lemma1.findings with witnesses
     "tests/analysis/specs/claims/undecided_coupling.yaml",
     "tests/design/specs/hopping_quartic.yaml",
     "tests/report/specs/coin_without_certificate_or_design.yaml",

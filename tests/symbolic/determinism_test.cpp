@@ -34,7 +34,7 @@ std::map<std::string, std::string> run_pipeline(const std::string& spec_path, bo
   out["analysis.md"] =
       analysis_markdown(model, d, "hash") + controllability_markdown(model, d, controllability, excitation);
   nlohmann::json json = analysis_json(model, d, "hash");
-  json["controllability"] = controllability_json(controllability, excitation, d.beta_zero);
+  json["controllability"] = controllability_json(controllability, excitation, d.beta_zero());
   if (with_control) {
     const ControlTerms terms = derive_control_terms(model, d);
     DesignOptions options;
