@@ -11,7 +11,8 @@
 #include <random>
 
 #include "pcdgen/dynamics.hpp"
-#include "pcdgen/settings.hpp"  // RealismSettings
+#include "pcdgen/integrator.hpp"  // rk4
+#include "pcdgen/settings.hpp"    // RealismSettings
 #include "pcdgen/velocity_estimator.hpp"
 
 namespace pcdgen {
@@ -39,17 +40,9 @@ unsigned plant_dynamics(const typename Model::Params& plant, const RealismSettin
 template <class Model>
 unsigned plant_rk4_step(const typename Model::Params& plant, const RealismSettings& r, Vec<Model::n>& q,
                         Vec<Model::nv>& v, const Vec<Model::ni>& u, double h, Workspace<Model>& w) noexcept {
-  Vec<Model::n> k1q, k2q, k3q, k4q;
-  Vec<Model::nv> k1v, k2v, k3v, k4v;
-  unsigned status = plant_dynamics<Model>(plant, r, q, v, u, k1q, k1v, w);
-  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k1q), Vec<Model::nv>(v + 0.5 * h * k1v), u, k2q,
-                                  k2v, w);
-  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + 0.5 * h * k2q), Vec<Model::nv>(v + 0.5 * h * k2v), u, k3q,
-                                  k3v, w);
-  status |= plant_dynamics<Model>(plant, r, Vec<Model::n>(q + h * k3q), Vec<Model::nv>(v + h * k3v), u, k4q, k4v, w);
-  q += (h / 6.0) * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
-  v += (h / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-  return status;
+  return rk4<Model>(q, v, h,
+                    [&](int, const Vec<Model::n>& qk, const Vec<Model::nv>& vk, Vec<Model::n>& dq,
+                        Vec<Model::nv>& dv) noexcept { return plant_dynamics<Model>(plant, r, qk, vk, u, dq, dv, w); });
 }
 
 // Pose measurement and velocity estimation at the control rate.
