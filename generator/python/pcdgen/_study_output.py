@@ -123,7 +123,7 @@ PLOT_SCRIPT = r"""# pcdgen robustness: success rate against parameter error, one
 # ARG1 data file, ARG2 PNG, ARG3 the systems (words), ARG4 the controllers (words), ARG5 the x label.
 n = words(ARG3)
 m = words(ARG4)
-set terminal pngcairo size 440*n+60,460 font ',10'
+set terminal pngcairo size 580*n+60,460 font ',10'
 set output ARG2
 set termoption noenhanced
 set datafile separator ','
@@ -134,10 +134,15 @@ set ylabel 'success rate [%]'
 set yrange [-3:103]
 set offsets graph 0.03, graph 0.03, 0, 0
 set grid
-set key bottom left
+set key outside right top vertical
+# Controllers with the same rates would hide one another: each is drawn thinner, with its own dash
+# and smaller points of its own shape over the ones before it, so every line stays visible.
+points = '6 5 8 9 4 13'
 do for [p=1:n] {
   set title word(ARG3, p)
-  plot for [c=1:m] ARG1 index (p-1) using 1:(column(c+1)) with linespoints pointsize 1.2 title word(ARG4, c)
+  plot for [c=1:m] ARG1 index (p-1) using 1:(column(c+1)) with linespoints \
+    lw (m + 2 - c) dt c pt (0 + word(points, 1 + (c - 1) % 6)) pointsize (2.4 - 1.4 * (c - 1) / (m > 1 ? m - 1 : 1)) \
+    title word(ARG4, c)
 }
 unset multiplot
 """
