@@ -158,6 +158,8 @@ target_link_libraries(pcdgen_report PUBLIC pcdgen_analysis nlohmann_json::nlohma
 
 pcdgen_stage(sim
   sim/plot.cpp
+  sim/progress.cpp
+  sim/decimation.cpp
   sim/simulator_build.cpp
   sim/simulator_cache.cpp
 )

@@ -40,7 +40,7 @@ add_custom_target(update_golden
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:report_test> --gtest_filter=*Golden*
   DEPENDS emit_test report_test
   COMMENT "pcdgen: rewriting tests/emit/golden and tests/report/golden (review the diff)")
-pcdgen_test(plot_test sim/plot_test.cpp)
+pcdgen_test(plot_test sim/plot_test.cpp sim/decimation_test.cpp)
 pcdgen_test(subprocess_test io/subprocess_test.cpp)
 pcdgen_test(temporary_files_test io/temporary_files_test.cpp)
 

@@ -7,6 +7,9 @@
 
 #include "io/atomic_file.hpp"
 #include "io/subprocess.hpp"
+#include "io/text.hpp"
+#include "sim/decimation.hpp"
+#include "sim/progress.hpp"
 
 namespace pcdgen {
 namespace {
@@ -48,6 +51,12 @@ std::vector<std::pair<unsigned, unsigned>> planar_pairs(const std::vector<std::s
   return out;
 }
 
+// The key of a panel with `entries` curves: outside it, to its right, where it cannot cover a
+// curve (inside, a formation's eight inputs, or four headings that settle at the top, did).
+std::string key_for(std::size_t entries) {
+  return fmt::format("set key outside right top vertical font ',{}' spacing 0.9\n", entries <= 4 ? 10 : 9);
+}
+
 // A file name gnuplot cannot mistake for a command, a pipe, standard input or a datablock.
 std::string plain_file_name(const std::string& path) { return !path.empty() && path[0] == '/' ? path : "./" + path; }
 
@@ -71,40 +80,52 @@ std::string gnuplot_script(const PlotRequest& r) {
   script += fmt::format("set terminal pngcairo size 1400,{} font ',11'\n", inputs ? 1450 : 1000);
   script += "set output ARG2\n";
   script += "set termoption noenhanced\nset datafile separator ','\nset key autotitle columnhead\nset grid\n";
+  if (r.stride > 1)  // the figure says what it shows
+    script += fmt::format(
+        "set label 100 'plotted: the min and max of every {} samples, so no extreme is dropped' "
+        "at screen 0.005,0.99 font ',9'\n",
+        r.stride);
   script += fmt::format("set multiplot layout {},2 title ARG3\n", inputs ? 3 : 2);
   const std::string stop =
       r.t_stop >= 0 ? fmt::format("set arrow 1 from {0},graph 0 to {0},graph 1 nohead dt 2 lc 'gray'\n", r.t_stop)
                     : std::string("unset arrow 1\n");
   script += stop + "set xlabel 't [s]'\nset ylabel 's'\nset title 'constrained coordinates s'\n";
-  script += "plot " + series(r.s_names, s0) + "\n";
+  script += key_for(r.s_names.size()) + "plot " + series(r.s_names, s0) + "\n";
   script += "set ylabel 'r'\nset title 'shape coordinates r'\n";
-  script += "plot " + series(r.r_names, r0) + "\n";
+  script += key_for(r.r_names.size()) + "plot " + series(r.r_names, r0) + "\n";
+  script += key_for(1);
   script += "set ylabel 'log10 phi_s'\nset title 'navigation potential (log scale)'\n";
   script += fmt::format("plot {} using 1:(log10(column('phi_s'))) with lines lw 2 title 'log10 phi_s'\n", kData);
   script += "unset arrow 1\n";
   if (!pairs.empty()) {
-    script += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset title 'planar path'\nset size ratio -1\nplot ";
+    // Equal axes make the x axis short for a tall path: at most about six x ticks, upright labels
+    // turned so that neighbours cannot overlap.
+    script += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset title 'planar path'\nset size ratio -1\n";
+    script += "set xtics rotate by 60 right autofreq\nset format x '%.3g'\nset mxtics\n";
+    script += key_for(pairs.size()) + "plot ";
     for (std::size_t k = 0; k < pairs.size(); ++k)
       script += fmt::format("{}{} using {}:{} with lines lw 2 title {}", k ? ", " : "", kData, s0 + pairs[k].first,
                             s0 + pairs[k].second, quoted(r.s_names[pairs[k].first] + "," + r.s_names[pairs[k].second]));
-    script += "\nset size noratio\n";
+    script += "\nset size noratio\nset xtics norotate\nset format x '% h'\n";
   } else {
     script += "set xlabel 't [s]'\nset ylabel 'V_s'\nset title 'V_s = kappa_s + phi_s (eq. 21)'\n";
     script += fmt::format("plot {} using 1:(column('V_s')) with lines lw 2 title 'V_s'\n", kData);
   }
   if (inputs) {
     // Commanded (dashed) and applied (solid) inputs in one colour per input, then the joint
-    // velocities the torque–speed limits act on. Columns are found by their CSV header names.
-    script += "set xlabel 't [s]'\nset ylabel 'u'\nset title 'inputs: commanded (dashed), applied (solid)'\nplot ";
+    // velocities the torque–speed limits act on. Columns are found by their CSV header names; one
+    // key entry per input (its colour), so a formation's key stays half as long.
+    script += "set xlabel 't [s]'\nset ylabel 'u'\nset title 'inputs: commanded (dashed), applied (solid)'\n";
+    script += key_for(r.input_names.size()) + "plot ";
     for (std::size_t i = 0; i < r.input_names.size(); ++i) {
       const std::string& u = r.input_names[i];
       script += fmt::format(
-          "{0}{1} using 1:(column({2})) with lines lw 1 dt 2 lc {4} title {3}, "
-          "{1} using 1:(column({5})) with lines lw 2 lc {4} title {6}",
-          i ? ", " : "", kData, quoted("u_cmd_" + u), quoted(u + " commanded"), i + 1, quoted(u),
-          quoted(u + " applied"));
+          "{0}{1} using 1:(column({2})) with lines lw 1 dt 2 lc {4} notitle, "
+          "{1} using 1:(column({3})) with lines lw 2 lc {4} title {3}",
+          i ? ", " : "", kData, quoted("u_cmd_" + u), quoted(u), i + 1);
     }
-    script += "\nset ylabel 'omega'\nset title 'joint velocity of each input (B^T dq)'\nplot ";
+    script += "\nset ylabel 'omega'\nset title 'joint velocity of each input (B^T dq)'\n";
+    script += key_for(r.input_names.size()) + "plot ";
     for (std::size_t i = 0; i < r.input_names.size(); ++i)
       script += fmt::format("{}{} using 1:(column({})) with lines lw 2 lc {} title {}", i ? ", " : "", kData,
                             quoted("omega_" + r.input_names[i]), i + 1, quoted(r.input_names[i]));
@@ -118,7 +139,21 @@ std::vector<std::string> gnuplot_arguments(const PlotRequest& r, const std::stri
   return {"-c", plain_file_name(script_path), plain_file_name(r.csv), plain_file_name(r.png), r.title};
 }
 
-bool run_gnuplot(const PlotRequest& request, const std::string& work_directory, std::string& error) {
+bool run_gnuplot(const PlotRequest& asked, const std::string& work_directory, std::string& error) {
+  const Progress progress("plotting", !asked.progress);
+  PlotRequest request = asked;
+  if (const std::optional<std::string> csv = read_file(asked.csv)) {
+    try {
+      std::string decimated = min_max_decimated_csv(*csv, kPlotBuckets, request.stride);
+      if (request.stride > 1) {
+        request.csv = work_directory + "/plot.csv";
+        write_file_atomically(request.csv, decimated);
+      }
+    } catch (const std::runtime_error& e) {  // a CSV that is not the simulator's: not plotted
+      error = e.what();
+      return false;
+    }
+  }
   const std::string script = work_directory + "/plot.gp";
   write_file_atomically(script, gnuplot_script(request));
   std::vector<std::string> argv = {"gnuplot"};

@@ -9,6 +9,7 @@
 // "<cmd" as the output of a command, "-" as standard input, and an output named "|cmd" as a pipe
 // into one. The names of series (spec identifiers) are quoted by gnuplot's single-quote rules,
 // and the terminal is noenhanced, so no text is read as markup.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct PlotRequest {
   std::vector<std::string> s_names, r_names;
   double t_stop = -1;                    // a vertical marker where the stopping criterion fired
   std::vector<std::string> input_names;  // commanded and applied inputs panel (empty: none)
+  bool progress = true;                  // a progress line on standard error while gnuplot draws
+  std::size_t stride = 1;                // set by run_gnuplot: the CSV's rows per min/max bucket plotted
 };
 
 std::string gnuplot_script(const PlotRequest& request);
@@ -29,6 +32,11 @@ std::vector<std::string> gnuplot_arguments(const PlotRequest& request, const std
 // Writes the script into `work_directory` (a private directory) and runs gnuplot on it without a
 // shell. Returns true only if gnuplot succeeded and the PNG exists and is not empty; otherwise
 // false, with the reason in `error` (not installed, its own error message, timed out, no PNG).
+//
+// A CSV of more than 2·kPlotBuckets rows is plotted through its min/max decimation
+// (sim/decimation.hpp): every extreme stays on the curves, and the figure says so.
 bool run_gnuplot(const PlotRequest& request, const std::string& work_directory, std::string& error);
+
+inline constexpr std::size_t kPlotBuckets = 2000;
 
 }  // namespace pcdgen

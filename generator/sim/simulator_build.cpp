@@ -17,6 +17,7 @@
 #include "io/install_paths.hpp"
 #include "io/subprocess.hpp"
 #include "io/text.hpp"
+#include "sim/progress.hpp"
 #include "sim/simulator_cache.hpp"
 
 namespace pcdgen {
@@ -56,7 +57,7 @@ std::string compiler_identity(const std::vector<std::string>& cxx) {
 // Writes the sources into the (locked) entry and compiles them there; the compiler's standard
 // output and error go to <entry>/compile.log through a descriptor.
 void compile(const std::string& entry, const std::vector<std::string>& cxx, const EmittedFiles& files,
-             const std::string& main_source) {
+             const std::string& main_source, bool quiet) {
   write_emitted_files(files, entry + "/include");
   write_file_atomically(entry + "/main.cpp", main_source);
   const std::string built = entry + "/simulate.tmp." + std::to_string(::getpid());
@@ -74,6 +75,7 @@ void compile(const std::string& entry, const std::vector<std::string>& cxx, cons
   options.err = {ChildStream::file, log_fd.get()};
   SubprocessResult r;
   try {
+    const Progress progress("compiling the simulator (10–40 s; cached for the next run)", quiet);
     r = run_process(argv, "", options);
   } catch (...) {
     fs::remove(built);
@@ -149,7 +151,7 @@ SimulatorBuild build_simulator(const std::string& system, const EmittedFiles& fi
   if (!checked.problem.empty())
     std::cerr << "pcdgen: warning: the cached simulator " << result.binary << " is not used: " << checked.problem
               << "; rebuilding it\n";
-  compile(entry, cxx, files, main_source);
+  compile(entry, cxx, files, main_source, quiet);
   checked = open_checked_binary(entry);
   if (!checked.fd)
     throw std::runtime_error("the simulator just compiled into " + result.binary + " fails its check: " +
