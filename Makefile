@@ -32,8 +32,8 @@ demo: build
 	  echo "demo: wrote $(OUT)/$$name.md and $(OUT)/$$name.json" && \
 	  $(BUILD)/pcdgen design $(DEMO) --fragment $(OUT)/$$name-design.yaml -q && \
 	  echo "demo: wrote $(OUT)/$$name-design.yaml (Ipopt design of the switching set)" && \
-	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbvc --out $(OUT) && \
-	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbsc --out $(OUT)
+	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbvc --out $(OUT) --html $(OUT)/$$name-pbvc.html && \
+	  $(BUILD)/pcdgen simulate $(DEMO) --controller pbsc --out $(OUT) --html $(OUT)/$$name-pbsc.html
 
 # Timings (Google Benchmark): analysis scaling, and one control+dynamics step against a generic
 # dynamic-size baseline in the same run; then generate+compile times. See docs/performance.md.

@@ -160,10 +160,11 @@ pcdgen_stage(sim
   sim/plot.cpp
   sim/progress.cpp
   sim/decimation.cpp
+  sim/run_viewer.cpp
   sim/simulator_build.cpp
   sim/simulator_cache.cpp
 )
-target_link_libraries(pcdgen_sim PUBLIC pcdgen_emit pcdgen_io)
+target_link_libraries(pcdgen_sim PUBLIC pcdgen_emit pcdgen_io PRIVATE nlohmann_json::nlohmann_json)
 
 # Everything but the command line, for tests/, tests/fuzz/ and bench/.
 add_library(pcdgen_core INTERFACE)

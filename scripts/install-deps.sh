@@ -28,6 +28,7 @@ packages=(
   python3-jsonschema               # docs/spec.schema.json checked against every spec (tests/python/spec_schema_test.py)
   python3-matplotlib               # run.plot() of a simulate() result (generator/python/pcdgen/_run.py)
   python3-venv python3-pip python3-setuptools python3-wheel   # pip install . of the Python package, offline (pyproject.toml)
+  chromium python3-websocket       # the run viewer's test in a headless browser over DevTools (tests/python/viewer_test.py)
 )
 
 source "$(dirname "$0")/install-packages.sh"

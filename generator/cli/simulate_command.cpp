@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 #include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/number_checks.hpp"
+#include "cli/output_options.hpp"
 #include "cli/pipeline.hpp"
 #include "emit/template_renderer.hpp"
 #include "io/atomic_file.hpp"
@@ -19,6 +21,7 @@
 #include "io/text.hpp"
 #include "pcdgen/settings.hpp"
 #include "sim/plot.hpp"
+#include "sim/run_viewer.hpp"
 #include "sim/simulator_build.hpp"
 
 namespace pcdgen::cli {
@@ -27,7 +30,7 @@ namespace fs = std::filesystem;
 
 namespace {
 struct SimulateOptions {
-  std::string spec, controller = "pbvc", out = "out";
+  std::string spec, controller = "pbvc", out = "out", html;  // html: the run viewer's page ("-": stdout)
   double t_final = 0, dt = 0, rate = 0;
   double separation = -1;
   std::map<std::string, double> switching_values;  // --delta-m, --eps-v, --eps-r, --eps-dr
@@ -157,7 +160,9 @@ int run_simulator(const SimulatorBuild& build, const std::vector<std::string>& a
   argv.insert(argv.end(), arguments.begin(), arguments.end());
   SubprocessOptions options;
   options.limits = {0, 0};  // as long as the run asks for; Ctrl-C stops it
-  options.out = {ChildStream::inherit};
+  // Standard output carries pcdgen's results alone (with `--html -`, the page): anything the
+  // simulator prints goes to standard error.
+  options.out = {ChildStream::file, STDERR_FILENO};
   options.err = {ChildStream::inherit};
   options.executable_fd = build.executable.get();
   const SubprocessResult r = run_process(argv, "", options);
@@ -251,16 +256,32 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
       std::cerr << "pcdgen: warning: no plot: " << error
                 << (fs::exists(png) ? "; the existing " + png + " is from an earlier run" : std::string()) << "\n";
   }
+  std::string page;
+  if (!o.html.empty()) {
+    const RunViewerRequest viewer{g.model.system,
+                                  g.model.description,
+                                  controller_title(o.controller),
+                                  names(g.model.s),
+                                  names(g.model.r),
+                                  names(g.model.inputs),
+                                  summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>()};
+    page = run_viewer_html(viewer, outputs[0].second);
+    if (!writes_to_stdout({o.html})) outputs.emplace_back(o.html, page);
+  }
   check_interrupt();
   make_output_directory(o.out);
   write_files_atomically(outputs);
-  std::cout << fmt::format(
+  // With the page on standard output, it alone goes there; the run's lines go to standard error.
+  std::ostream& said = writes_to_stdout({o.html}) ? std::cerr : std::cout;
+  if (!page.empty() && writes_to_stdout({o.html})) print_to_stdout(page);
+  said << fmt::format(
       "{} {}: converged = {}, t_stop = {}, phi_s = {:.4g}, error = {:.4g}\n", g.model.system, o.controller,
       summary["converged"].get<bool>() ? "yes" : "no",
       summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
       summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
-  if (summary["pbsc_final"].is_object()) std::cout << pbsc_unfinished_text(summary) << "\n";
-  std::cout << "wrote " << csv << ", " << json << (plotted ? ", " + png : "") << "\n";
+  if (summary["pbsc_final"].is_object()) said << pbsc_unfinished_text(summary) << "\n";
+  said << "wrote " << csv << ", " << json << (plotted ? ", " + png : "")
+       << (!o.html.empty() && !writes_to_stdout({o.html}) ? ", " + o.html : "") << "\n";
   if (summary["status"] != "ok") {
     std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";
     return 4;
@@ -307,9 +328,9 @@ std::function<int()> add_simulate(CLI::App& app) {
         ->check(simulator_option_check(flag));
   }
   cmd->add_option("--seed", o->seed, "seed of the noise and parameter draws (realism)")->check(CLI::PositiveNumber);
-  cmd->add_option("--monte-carlo", o->monte_carlo,
-                  "run N seeds with realism; writes <system>-<controller>-montecarlo.json")
-      ->check(CLI::Range(1, 10000));
+  CLI::Option* monte_carlo = cmd->add_option("--monte-carlo", o->monte_carlo,
+                                             "run N seeds with realism; writes <system>-<controller>-montecarlo.json")
+                                 ->check(CLI::Range(1, 10000));
   for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
            {"mc-box-s", "Monte Carlo: s(0) uniform in s0 ± x per coordinate (default 0.1)"},
            {"mc-box-r", "Monte Carlo: r(0) uniform in r0 ± x per coordinate (default 0.2)"},
@@ -333,11 +354,17 @@ std::function<int()> add_simulate(CLI::App& app) {
       ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the directory name is empty") : ""; },
                              "DIR"));
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
+  cmd->add_option("--html", o->html,
+                  "also write the run viewer: one self-contained HTML page (animation, ϕs, inputs, time slider); "
+                  "'-' for standard output")
+      ->check(output_file())
+      ->excludes(monte_carlo);  // a study has no single run to show
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);
+    if (!o->html.empty() && !writes_to_stdout({o->html})) check_output_files({o->html}, {o->spec});
     if (!o->quiet) warn_about_the_period(*o, g);
     kainjow::mustache::data data;
     data.set("version", PCDGEN_VERSION);

@@ -94,3 +94,17 @@ set_tests_properties(python_package_install PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   SKIP_RETURN_CODE 77
   TIMEOUT 300)
+
+# The run viewer (`pcdgen simulate --html`, docs/cli.md) in a headless Chromium over DevTools
+# (tests/python/viewer_test.py): no console message, the decimation's frame count, the robot at its
+# logged poses in screenshots, a hostile description shown as text. Skips (77) without chromium or
+# python3-websocket, which scripts/install-deps.sh installs.
+pcdgen_test_python(PCDGEN_VIEWER_PYTHON "import websocket" python3 /usr/bin/python3)
+
+add_test(NAME run_viewer_browser
+  COMMAND ${PCDGEN_VIEWER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.py)
+set_tests_properties(run_viewer_browser PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_VIEWER_PAGE=$<TARGET_FILE:run_viewer_page>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCDGEN_TEST_PREBUILT=${PCDGEN_TEST_PREBUILT}"
+  SKIP_RETURN_CODE 77
+  FIXTURES_REQUIRED coin_simulator
+  TIMEOUT 120)
