@@ -248,6 +248,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
                      names(g.model.r),
                      summary["t_stop"].is_null() ? -1.0 : summary["t_stop"].get<double>(),
                      names(g.model.inputs)};
+    plot.progress = !o.quiet;
     std::string error;
     plotted = run_gnuplot(plot, work.path(), error);
     if (plotted)
