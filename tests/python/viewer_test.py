@@ -42,13 +42,14 @@ def check(condition, what):
         print("FAIL:", what)
 
 
-def simulate(spec, out, html, stdout=None):
+def simulate(spec, out, html, stdout=None, quiet=True):
     env = dict(os.environ)
     if os.environ.get("PCDGEN_TEST_PREBUILT"):  # the coin fixture's binary, copied instead of compiled
         env["CXX"] = os.path.join(SOURCE, "tests", "cli", "copying_cxx.sh")
         env["PCDGEN_CACHE_DIR"] = os.path.join(out, "cache")
-    r = subprocess.run([PCDGEN, "simulate", spec, "--controller", "pbvc", "--t-final", "10", "--no-plot", "-q",
-                        "--out", out, "--html", html], env=env, capture_output=True, text=True, timeout=300)
+    r = subprocess.run([PCDGEN, "simulate", spec, "--controller", "pbvc", "--t-final", "10", "--no-plot",
+                        "--out", out, "--html", html] + (["-q"] if quiet else []),
+                       env=env, capture_output=True, text=True, timeout=300)
     if r.returncode != 0:
         print(r.stdout, r.stderr)
         raise SystemExit("pcdgen simulate failed (exit %d)" % r.returncode)
@@ -97,9 +98,9 @@ def coin_run(chrome, work):
     out = os.path.join(work, "coin")
     html = os.path.join(work, "coin.html")
     rows = simulate(os.path.join(SOURCE, "systems", "vertical_coin.yaml"), out, html)
-    # `--html -`: the same page, alone on standard output.
+    # `--html -`, with progress and the run's lines on: the same page, alone on standard output.
     printed = []
-    simulate(os.path.join(SOURCE, "systems", "vertical_coin.yaml"), out, "-", printed)
+    simulate(os.path.join(SOURCE, "systems", "vertical_coin.yaml"), out, "-", printed, quiet=False)
     with open(html, encoding="utf-8") as f:
         check(printed[0] == f.read(), "--html - prints the page, and only the page")
     stride, frames = expected_frames(len(rows))
