@@ -98,8 +98,8 @@ std::string gnuplot_script(const PlotRequest& r) {
   script += fmt::format("plot {} using 1:(log10(column('phi_s'))) with lines lw 2 title 'log10 phi_s'\n", kData);
   script += "unset arrow 1\n";
   if (!pairs.empty()) {
-    // Equal axes make the x axis short for a tall path: at most about six x ticks, upright labels
-    // turned so that neighbours cannot overlap.
+    // Equal axes make the x axis short for a tall path, and level labels of its ticks ran into
+    // one another: turned by 60°, each takes a fraction of its width along the axis.
     script += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset title 'planar path'\nset size ratio -1\n";
     script += "set xtics rotate by 60 right autofreq\nset format x '%.3g'\nset mxtics\n";
     script += key_for(pairs.size()) + "plot ";

@@ -31,6 +31,25 @@ TEST(plot_script, InputPanelShowsCommandedAndApplied) {
     EXPECT_NE(script.find(column), std::string::npos) << column;
 }
 
+// Every panel's key is outside it (a key inside covered the formation's curves), and a decimated
+// CSV is named on the figure with its bucket size.
+TEST(plot_script, KeysOutsideAndDecimationStated) {
+  pcdgen::PlotRequest r = request();
+  r.stride = 21;
+  const std::string script = pcdgen::gnuplot_script(r);
+  std::size_t plots = 0;
+  for (std::size_t at = script.find("\nplot "); at != std::string::npos; at = script.find("\nplot ", at + 1)) {
+    ++plots;
+    const std::size_t key = script.rfind("set key ", at);
+    ASSERT_NE(key, std::string::npos);
+    EXPECT_EQ(script.compare(key, 20, "set key outside righ"), 0) << script.substr(key, 40);
+  }
+  EXPECT_EQ(plots, 6U);
+  EXPECT_NE(script.find("min and max of every 21 samples"), std::string::npos);
+  r.stride = 1;
+  EXPECT_EQ(pcdgen::gnuplot_script(r).find("min and max"), std::string::npos);
+}
+
 TEST(plot_script, WithoutInputsTheLayoutIsTwoByTwo) {
   pcdgen::PlotRequest r = request();
   r.input_names.clear();
