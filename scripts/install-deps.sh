@@ -27,6 +27,8 @@ packages=(
   python3-yaml                     # the robustness study reads a spec's stop level when a summary lacks it
   python3-jsonschema               # docs/spec.schema.json checked against every spec (tests/python/spec_schema_test.py)
   python3-matplotlib               # run.plot() of a simulate() result (generator/python/pcdgen/_run.py)
+  python3-tqdm                     # progress bars that also show in Jupyter (generator/python/pcdgen/_progress.py)
+  python3-nbconvert python3-ipykernel   # the example notebook, executed by its test (examples/notebook)
   python3-venv python3-pip python3-setuptools python3-wheel   # pip install . of the Python package, offline (pyproject.toml)
   chromium python3-websocket       # the run viewer's test in a headless browser over DevTools (tests/python/viewer_test.py)
 )

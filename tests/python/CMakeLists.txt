@@ -108,3 +108,14 @@ set_tests_properties(run_viewer_browser PROPERTIES
   SKIP_RETURN_CODE 77
   FIXTURES_REQUIRED coin_simulator
   TIMEOUT 120)
+
+# The example notebook executed by nbconvert on Debian's kernel (examples/notebook): every cell,
+# both figures, and its PBVC time against the command line's. Skips (77) without nbconvert.
+pcdgen_test_python(PCDGEN_NOTEBOOK_PYTHON "import numpy, pybind11, nbconvert, ipykernel; from dask import distributed"
+                   python3 /usr/bin/python3)
+add_test(NAME example_notebook
+  COMMAND ${PCDGEN_NOTEBOOK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/notebook_test.py)
+set_tests_properties(example_notebook PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 600)

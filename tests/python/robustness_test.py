@@ -88,7 +88,22 @@ def main():
                                       out=two, quiet=True)
         with distributed.Client(cluster) as client:
             workers_used = len(client.scheduler_info()["workers"])
+            # The caller's own client (client=), reused, not closed: the same results as above.
+            mine = os.path.join(work, "client")
+            reused = robustness.run_study([COIN], controllers=["pbvc", "pbsc"], errors=[0.3, 0.0], runs=3,
+                                          batch_size=3, t_final=12, seed=7, error_option=error_option,
+                                          client=client, out=mine, quiet=True, plot=False)
+            check(client.status == "running", "run_study closed the caller's client (%s)" % client.status)
+            for bad, why in ((dict(client="tcp://127.0.0.1:1"), "not a dask.distributed.Client"),
+                             (dict(client=client, workers=1), "not both")):
+                try:
+                    robustness.run_study([COIN], controllers=["pbvc"], errors=[0.0], runs=1, quiet=True, **bad)
+                    check(False, "client=%r accepted" % (bad,))
+                except robustness.StudyError as e:
+                    check(why in str(e), "client=%r: %s" % (bad, e))
     check(workers_used == 2, "the cluster had %d workers, not 2" % workers_used)
+    check(reused["files"] == [os.path.join(mine, n) for n in ("runs.csv", "cells.csv", "cells.md", "summary.json")],
+          "files written on the caller's client: %r" % reused["files"])
     print("two workers: %.1f s" % (time.monotonic() - start))
 
 
@@ -100,6 +115,30 @@ def main():
     for name in ("runs.csv", "cells.csv", "cells.md", "summary.json"):
         check(read(os.path.join(one, name)) == read(os.path.join(two, name)),
               "%s differs between one worker and two (batch sizes 2 and 1, errors given in another order)" % name)
+    for name in ("runs.csv", "cells.csv", "cells.md"):
+        check(read(os.path.join(one, name)) == read(os.path.join(mine, name)),
+              "%s differs between one worker and the caller's client" % name)
+
+    # Study.plot(): one panel for the coin, one line per controller, each at the cells' success rates.
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        Figure = None
+    if Figure is not None:
+        figure = result.plot()
+        check(isinstance(figure, Figure), "Study.plot() did not return a matplotlib Figure")
+        ax = figure.axes[0]
+        lines = {line.get_label(): line for line in ax.get_lines()}
+        check(sorted(lines) == ["pbsc", "pbvc"], "Study.plot() lines: %r" % sorted(lines))
+        for c in result["summary"]["cells"]:
+            line = lines.get(c["controller"])
+            if line is None:
+                continue
+            points = dict(zip(line.get_xdata(), line.get_ydata()))
+            check(points.get(c["inertia_error"]) == c["statistics"]["success_rate"],
+                  "Study.plot(): %s at %s is %r, the cell says %r" % (c["controller"], c["inertia_error"],
+                                                                     points.get(c["inertia_error"]),
+                                                                     c["statistics"]["success_rate"]))
     check(os.path.isfile(os.path.join(one, "success.png")) or not shutil.which("gnuplot"), "no success.png")
     check(sorted(n for n in os.listdir(one)) == sorted(robustness.FILES if shutil.which("gnuplot") else
                                                        [f for f in robustness.FILES if f != "success.png"]),

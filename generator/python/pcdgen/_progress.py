@@ -1,7 +1,37 @@
-"""A one-line progress bar on standard error, drawn only on a terminal (never into a log file)."""
+"""Progress of a study: a one-line bar on standard error when that is a terminal (never into a log
+file), or tqdm's notebook widget when the study runs in a Jupyter kernel (tqdm.auto picks it;
+Debian: python3-tqdm), where standard error is not a terminal but a person is watching."""
 
 import sys
 import time
+
+
+def _in_notebook():
+    # An IPython kernel is loaded only inside Jupyter (or a console attached to one).
+    return "ipykernel" in sys.modules
+
+
+def progress(total, label, enabled=True, stream=None):
+    """The bar for `total` runs: tqdm's in a notebook (if tqdm is installed), else ProgressBar."""
+    if enabled and stream is None and _in_notebook():
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            pass
+        else:
+            return _Tqdm(tqdm(total=max(1, total), desc=label, unit="run"))
+    return ProgressBar(total, label, enabled, stream)
+
+
+class _Tqdm:
+    def __init__(self, bar):
+        self.bar = bar
+
+    def advance(self, count=1):
+        self.bar.update(count)
+
+    def close(self):
+        self.bar.close()
 
 
 class ProgressBar:

@@ -24,7 +24,7 @@ import sys
 import uuid
 
 from . import (_build, _cli, _compiler, _progress, _study_cluster, _study_grid, _study_output, _study_parser,
-               _study_runs, _study_signals, _study_stats)
+               _study_result, _study_runs, _study_signals, _study_stats)
 
 DEFAULTS = {
     "controllers": _study_grid.CONTROLLERS,
@@ -304,15 +304,33 @@ def _task(s, path, spec_bytes, system, controller, error, runs, build_dir, stop_
 # Dask
 
 
-def _run_tasks(tasks, s, quiet):
+def _run_tasks(tasks, s, quiet, client=None):
     token = uuid.uuid4().hex[:12]  # keys unique on a shared scheduler
     rows = []
+    if client is not None:  # the caller's: its cluster, its security, left running
+        _gather(client, tasks, token, rows, quiet)
+        return rows
     try:
-        with _study_cluster.client(s["workers"], s["scheduler"]) as client:
-            _gather(client, tasks, token, rows, quiet)
+        with _study_cluster.client(s["workers"], s["scheduler"]) as own:
+            _gather(own, tasks, token, rows, quiet)
     except _study_cluster.ClusterError as e:  # raised before any task ran
         raise StudyError(str(e))
     return rows
+
+
+def _check_client(client, workers, scheduler):
+    """A caller's Dask client, instead of a LocalCluster per call: a distributed.Client, and not
+    together with `workers` or `scheduler` (which say how to make one)."""
+    if client is None:
+        return
+    from dask import distributed
+
+    if not isinstance(client, distributed.Client):
+        raise StudyError("client: not a dask.distributed.Client (got %s)" % type(client).__name__)
+    if workers is not None or scheduler is not None:
+        raise StudyError("client: give either a client or workers/scheduler, not both")
+    if client.status != "running":
+        raise StudyError("client: the Dask client is not running (status %r)" % client.status)
 
 
 def _gather(client, tasks, token, rows, quiet):
@@ -321,7 +339,7 @@ def _gather(client, tasks, token, rows, quiet):
 
     futures = [client.submit(_study_runs.run_batch, t, key="pcdgen-robustness-%s-%d" % (token, i), pure=False)
                for i, t in enumerate(tasks)]
-    bar = _progress.ProgressBar(sum(len(t["runs"]) for t in tasks), "pcdgen robustness", enabled=not quiet)
+    bar = _progress.progress(sum(len(t["runs"]) for t in tasks), "pcdgen robustness", enabled=not quiet)
     try:
         for future in distributed.as_completed(futures):
             batch = future.result()
@@ -341,12 +359,16 @@ def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAUL
               box_r=DEFAULTS["box_r"], noise_s=DEFAULTS["noise_s"], noise_r=DEFAULTS["noise_r"],
               velocity_filter=DEFAULTS["velocity_filter"], t_final=None, dt=None, rate=None,
               shape_tolerance=DEFAULTS["shape_tolerance"], batch_size=DEFAULTS["batch_size"], workers=None,
-              scheduler=None, out=None, build_dir=None, plot=True, quiet=False, paired=DEFAULTS["paired"]):
+              scheduler=None, out=None, build_dir=None, plot=True, quiet=False, paired=DEFAULTS["paired"],
+              client=None):
     """Runs the study and, when `out` is given, writes runs.csv, cells.csv, cells.md, summary.json and
     success.png there (all or nothing). Returns {"summary": the summary.json content, "runs": the
-    runs' rows in key order, "files": the paths written}. `controllers` and `error_option` left None
-    are what the specs admit (see _prepare). Raises StudyError for bad settings, CliError
+    runs' rows in key order, "files": the paths written}, a Study whose plot() draws the success
+    rates. `controllers` and `error_option` left None are what the specs admit (see _prepare).
+    `client`: an existing dask.distributed.Client to run on (not closed), instead of a LocalCluster
+    per call; the runs' results do not depend on it. Raises StudyError for bad settings, CliError
     or CompileError for a spec that cannot be compiled; nothing is written then."""
+    _check_client(client, workers, scheduler)
     s = _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r,
                   velocity_filter, t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler, paired)
     if out is not None:
@@ -377,7 +399,7 @@ def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAUL
                 for batch in _study_grid.batches(s["runs"], s["batch_size"]):
                     tasks.append(_task(s, x["path"], x["bytes"], x["system"], controller, error, batch, build_dir,
                                        x["stop_phi"][controller]))
-    rows = _run_tasks(tasks, s, quiet)
+    rows = _run_tasks(tasks, s, quiet, client)
     for row in rows:
         row["failure"] = _study_stats.failure(row, s["shape_tolerance"])
         row["success"] = row["failure"] == ""
@@ -427,7 +449,7 @@ def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAUL
         except _study_output.OutputError as e:
             raise StudyError(str(e))
         files = [os.path.join(out, name) for name in contents]
-    return {"summary": summary, "runs": rows, "files": files}
+    return _study_result.Study(summary=summary, runs=rows, files=files)
 
 
 # ----------------------------------------------------------------------------------------------
