@@ -119,3 +119,12 @@ set_tests_properties(example_notebook PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   SKIP_RETURN_CODE 77
   TIMEOUT 600)
+
+# The study's settings stated once (_study_settings.py): rerun lines parse back to the same
+# settings, every setting in the parser and in docs/robustness.md, bad values refused alike.
+add_test(NAME robustness_settings
+  COMMAND ${PCDGEN_STUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_settings_test.py)
+set_tests_properties(robustness_settings PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 120)

@@ -194,8 +194,8 @@ def main():
 
     # A run recomputed in this process gives the same row (no worker state); on the coin, where
     # Qsr ≡ 0, the adaptive PBVC of the same paired run is the PBVC run for run (docs/design.md).
-    settings = robustness._settings([COIN], ["pbvc"], [0.3], 3, 7, error_option, 0.1, 0.2, 1e-4, 1.745e-3, 20, 12,
-                                    None, None, 0.0873, 1, None, None)
+    settings = robustness._settings([COIN], robustness._study_settings.from_keywords(dict(
+        controllers=["pbvc"], errors=[0.3], runs=3, seed=7, error_option=error_option, t_final=12, batch_size=1)))
     last = [r for r in runs if r["controller"] == "pbvc" and r["inertia_error"] == "0.3" and r["run"] == "2"][0]
     for controller in ("pbvc", "adaptive-pbvc"):
         task = robustness._task(settings, COIN, b"", "vertical_coin", controller, 0.3, [2], None, 0.1)

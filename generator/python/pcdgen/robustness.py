@@ -15,31 +15,19 @@ results are sorted by that key before anything is aggregated or written, so the 
 same whatever the number of workers and whatever order the results come back in.
 """
 
+import dataclasses
 import hashlib
-import math
+import inspect
 import os
-import shlex
 import signal
 import sys
 import uuid
 
 from . import (_build, _cli, _compiler, _progress, _study_cluster, _study_grid, _study_output, _study_parser,
-               _study_result, _study_runs, _study_signals, _study_stats)
+               _study_result, _study_runs, _study_settings, _study_signals, _study_stats)
+from ._study_settings import StudyError  # noqa: F401  (pcdgen.robustness.StudyError, documented)
 
-DEFAULTS = {
-    "controllers": _study_grid.CONTROLLERS,
-    "errors": _study_grid.ERRORS,
-    "runs": 100,
-    "seed": 1,
-    "box_s": 0.1,
-    "box_r": 0.2,
-    "noise_s": 1e-4,           # 0.1 mm of position noise (1 σ), as systems/wmr_experiment3.yaml's motion capture
-    "noise_r": 1.745e-3,       # 0.1° of heading noise
-    "velocity_filter": 20.0,   # velocities: differentiated poses through a 20 Hz low-pass
-    "shape_tolerance": 0.0873,  # 5°: the final max_i |r_i − r_d,i|
-    "batch_size": 20,
-    "paired": True,
-}
+DEFAULTS = _study_settings.DEFAULTS  # every setting's default, by its run_study keyword
 FILES = ("runs.csv", "cells.csv", "cells.md", "summary.json", "success.png")
 _X_LABELS = {"inertia_error": "inertia parameter error [%]", "param_spread": "parameter spread [%]"}
 # Samples of one run, each way of counting them: the integration steps (t_final / dt) and the
@@ -48,87 +36,24 @@ _X_LABELS = {"inertia_error": "inertia parameter error [%]", "param_spread": "pa
 MAX_SAMPLES = 1e8
 
 
-class StudyError(_cli.PcdgenError):
-    """A study that cannot run as asked: a bad setting, a spec a controller rejects, an output
-    directory that cannot be written. Nothing has been written."""
-
-
 # ----------------------------------------------------------------------------------------------
-# Settings
+# Settings (_study_settings: each one's option, check and rerun text)
 
 
-def _positive_int(name, value, largest):
-    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= largest:
-        raise StudyError("%s must be a whole number from 1 to %d, got %r" % (name, largest, value))
-    return value
-
-
-def _number(name, value, positive=False, optional=False):
-    if value is None and optional:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise StudyError("%s must be a finite number, got %r" % (name, value))
-    if value < 0 or (positive and value == 0):
-        raise StudyError("%s must be %s, got %r" % (name, "positive" if positive else "at least 0", value))
-    return float(value)
-
-
-def _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r, velocity_filter,
-              t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler, paired=True):
+def _settings(specs, settings):
+    """The study's settings as the dict the rest of the study reads, from `settings` (a checked
+    _study_settings.Settings) and the specs."""
     if isinstance(specs, (str, bytes, os.PathLike)):
         specs = [specs]
-    specs = [os.fspath(s) for s in specs]
+    specs = [os.fspath(x) for x in specs]
     if not specs:
         raise StudyError("no spec given")
+    s = {f.name: getattr(settings, f.name) for f in dataclasses.fields(settings)}
     # None: the controllers and the error option the specs admit, chosen once they are compiled.
-    controllers_given, error_option_given = controllers is not None, error_option is not None
-    controllers = list(controllers) if controllers_given else list(_study_grid.CONTROLLERS)
-    if not controllers:
-        raise StudyError("no controller given")
-    for c in controllers:
-        if not isinstance(c, str) or not _study_grid.valid_controller_name(c):
-            raise StudyError("%r is not a controller name (lower-case letters, digits and '-')" % (c,))
-    if len(set(controllers)) != len(controllers):
-        raise StudyError("a controller is named twice in %s" % ",".join(controllers))
-    errors = [_number("an inertia error", e) for e in errors]
-    if not errors:
-        raise StudyError("no parameter error given")
-    if any(e >= 1 for e in errors):
-        raise StudyError("a parameter error must be below 1 (100 %%), got %s" % max(errors))
-    if len(set(errors)) != len(errors):
-        raise StudyError("a parameter error is named twice")
-    if error_option_given and error_option not in _study_grid.ERROR_OPTIONS:
-        raise StudyError("error_option is %s, not %r" % (" or ".join(_study_grid.ERROR_OPTIONS), error_option))
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
-        raise StudyError("seed must be a whole number from 0 to 2^63 - 1, got %r" % (seed,))
-    if workers is not None:
-        # More worker processes than cores only cost memory (each holds an interpreter and the
-        # compiled systems: 1000 took 7.3 GB) and gain nothing, the runs being CPU-bound.
-        cores = _study_cluster.usable_cores()
-        if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= cores:
-            raise StudyError("workers must be a whole number from 1 to %d (the cores this process may use), got %r"
-                             % (cores, workers))
-        if scheduler is not None:
-            raise StudyError("give workers (a local cluster) or scheduler (an existing one), not both")
-    if scheduler is not None:
-        try:
-            _study_cluster.check_scheduler_address(scheduler)
-        except _study_cluster.ClusterError as e:
-            raise StudyError(str(e))
-    s = {
-        "specs": specs, "controllers": controllers, "errors": sorted(errors),
-        "runs": _positive_int("runs", runs, 10 ** 7), "seed": seed, "error_option": error_option,
-        "controllers_given": controllers_given, "error_option_given": error_option_given,
-        "box_s": _number("box_s", box_s), "box_r": _number("box_r", box_r),
-        "noise_s": _number("noise_s", noise_s), "noise_r": _number("noise_r", noise_r),
-        "velocity_filter": _number("velocity_filter", velocity_filter),
-        "t_final": _number("t_final", t_final, positive=True, optional=True),
-        "dt": _number("dt", dt, positive=True, optional=True),
-        "rate": _number("rate", rate, positive=True, optional=True),
-        "shape_tolerance": _number("shape_tolerance", shape_tolerance, positive=True),
-        "batch_size": _positive_int("batch_size", batch_size, 10 ** 6),
-        "workers": workers, "scheduler": scheduler, "paired": bool(paired),
-    }
+    s.update(specs=specs, settings=settings, controllers_given=settings.controllers is not None,
+             error_option_given=settings.error_option is not None)
+    if s["controllers"] is None:
+        s["controllers"] = list(_study_grid.CONTROLLERS)
     # What can be counted before compiling; the spec's own values are checked in _prepare.
     _check_samples("pcdgen robustness", s["t_final"], s["dt"], s["rate"], None)
     return s
@@ -176,17 +101,9 @@ def _simulator_options(s):
 
 
 def rerun_command(s):
-    """The command line that reruns the study (docs/robustness.md)."""
-    words = ["pcdgen", "robustness"] + s["specs"] + [
-        "--controllers", ",".join(s["controllers"]), "--errors", ",".join("%g" % e for e in s["errors"]),
-        "--error-option", s["error_option"].replace("_", "-"), "--runs", str(s["runs"]), "--seed", str(s["seed"]),
-        "--box-s", "%g" % s["box_s"], "--box-r", "%g" % s["box_r"], "--noise-s", "%g" % s["noise_s"],
-        "--noise-r", "%g" % s["noise_r"], "--velocity-filter", "%g" % s["velocity_filter"],
-        "--shape-tol", "%g" % s["shape_tolerance"]] + ([] if s["paired"] else ["--unpaired"])
-    for key, flag in (("t_final", "--t-final"), ("dt", "--dt"), ("rate", "--rate")):
-        if s[key] is not None:
-            words += [flag, "%g" % s[key]]
-    return " ".join(shlex.quote(w) for w in words)
+    """The command line that reruns the study (docs/robustness.md): every setting that changes a
+    result, with the controllers and the error option the study used."""
+    return _study_settings.rerun_command(s["settings"], s["specs"], s["error_option"], s["controllers"])
 
 
 # ----------------------------------------------------------------------------------------------
@@ -354,13 +271,7 @@ def _gather(client, tasks, token, rows, quiet):
 # The study
 
 
-def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAULTS["runs"],
-              seed=DEFAULTS["seed"], error_option=None, box_s=DEFAULTS["box_s"],
-              box_r=DEFAULTS["box_r"], noise_s=DEFAULTS["noise_s"], noise_r=DEFAULTS["noise_r"],
-              velocity_filter=DEFAULTS["velocity_filter"], t_final=None, dt=None, rate=None,
-              shape_tolerance=DEFAULTS["shape_tolerance"], batch_size=DEFAULTS["batch_size"], workers=None,
-              scheduler=None, out=None, build_dir=None, plot=True, quiet=False, paired=DEFAULTS["paired"],
-              client=None):
+def run_study(specs, *, out=None, build_dir=None, plot=True, quiet=False, client=None, **settings):
     """Runs the study and, when `out` is given, writes runs.csv, cells.csv, cells.md, summary.json and
     success.png there (all or nothing). Returns {"summary": the summary.json content, "runs": the
     runs' rows in key order, "files": the paths written}, a Study whose plot() draws the success
@@ -368,9 +279,8 @@ def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAUL
     `client`: an existing dask.distributed.Client to run on (not closed), instead of a LocalCluster
     per call; the runs' results do not depend on it. Raises StudyError for bad settings, CliError
     or CompileError for a spec that cannot be compiled; nothing is written then."""
-    _check_client(client, workers, scheduler)
-    s = _settings(specs, controllers, errors, runs, seed, error_option, box_s, box_r, noise_s, noise_r,
-                  velocity_filter, t_final, dt, rate, shape_tolerance, batch_size, workers, scheduler, paired)
+    s = _settings(specs, _study_settings.from_keywords(settings))
+    _check_client(client, s["workers"], s["scheduler"])
     if out is not None:
         out = os.fspath(out)
         if out == "":
@@ -452,12 +362,20 @@ def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAUL
     return _study_result.Study(summary=summary, runs=rows, files=files)
 
 
+run_study.__signature__ = inspect.Signature(
+    [inspect.Parameter("specs", inspect.Parameter.POSITIONAL_OR_KEYWORD)]
+    + [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=DEFAULTS[name])
+       for name in _study_settings.NAMES]
+    + [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default)
+       for name, default in (("out", None), ("build_dir", None), ("plot", True), ("quiet", False), ("client", None))])
+
+
 # ----------------------------------------------------------------------------------------------
 # Command line
 
 
 def parser():
-    return _study_parser.parser(DEFAULTS)
+    return _study_parser.parser()
 
 
 def main(argv=None):
@@ -467,13 +385,10 @@ def main(argv=None):
     if a.out == "":
         p.error("--out: the output directory name must not be empty")
     try:
-        result = run_study(a.specs, controllers=a.controllers, errors=a.errors, runs=a.runs, seed=a.seed,
-                           error_option=a.error_option.replace("-", "_") if a.error_option else None,
-                           box_s=a.box_s, box_r=a.box_r,
-                           noise_s=a.noise_s, noise_r=a.noise_r, velocity_filter=a.velocity_filter,
-                           t_final=a.t_final, dt=a.dt, rate=a.rate, shape_tolerance=a.shape_tol,
-                           batch_size=a.batch_size, workers=a.workers, scheduler=a.scheduler, out=a.out,
-                           build_dir=a.build_dir, plot=not a.no_plot, quiet=a.quiet, paired=not a.unpaired)
+        settings = {name: getattr(a, name) for name in _study_settings.NAMES}
+        if settings["error_option"] is not None:
+            settings["error_option"] = settings["error_option"].replace("-", "_")
+        result = run_study(a.specs, out=a.out, build_dir=a.build_dir, plot=not a.no_plot, quiet=a.quiet, **settings)
     except StudyError as e:
         print("pcdgen robustness: error: %s" % e if ": error: " not in str(e) else str(e), file=sys.stderr)
         return 1
