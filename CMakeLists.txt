@@ -12,6 +12,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 pkg_check_modules(CLN REQUIRED IMPORTED_TARGET cln)  # io/budget.cpp: CLN's allocator hook
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)  # tune/optimiser.cpp only
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -2,11 +2,12 @@
 # before it that it uses:
 #
 #   io ◀── spec ◀── symbolic ◀── model ◀── analysis ◀──┬── design (Ipopt, privately)
-#                                                       ├── emit ◀── sim (and io)
+#                                                       ├── emit ◀── sim (and io) ◀── tune (NLopt, privately)
 #                                                       └── report (reads design's result types)
 #
 # io is the base every stage may use. spec has no GiNaC; design is the only stage that links
-# Ipopt, and its headers do not include Ipopt's, so emit and report compile and link without it.
+# Ipopt, and its headers do not include Ipopt's, so emit and report compile and link without it;
+# likewise tune is the only stage with NLopt (tune/optimiser.cpp).
 # A call against the flow fails at link time; an include against the flow fails the build through
 # scripts/check_stage_includes.sh, which runs before any stage library is compiled.
 
@@ -163,13 +164,27 @@ pcdgen_stage(sim
 )
 target_link_libraries(pcdgen_sim PUBLIC pcdgen_emit pcdgen_io)
 
+# tune: `pcdgen tune`, gains optimised over the compiled simulator's rollouts; NLopt privately.
+pcdgen_stage(tune
+  tune/certification.cpp
+  tune/objective.cpp
+  tune/optimiser.cpp
+  tune/rollouts.cpp
+  tune/search_space.cpp
+  tune/tune.cpp
+  tune/tune_report.cpp
+)
+find_package(Threads REQUIRED)
+target_link_libraries(pcdgen_tune PUBLIC pcdgen_sim pcdgen_analysis nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::NLOPT Threads::Threads)
+
 # Everything but the command line, for tests/, tests/fuzz/ and bench/.
 add_library(pcdgen_core INTERFACE)
 target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symbolic pcdgen_model pcdgen_analysis
-  pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim)
+  pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim pcdgen_tune)
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
-  cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp cli/budget_options.cpp cli/number_checks.cpp)
+  cli/design_command.cpp cli/robustness_command.cpp cli/tune_command.cpp cli/pipeline.cpp cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.

@@ -13,6 +13,7 @@
 #   - spec/ and io/ use no GiNaC (io/budget.cpp may hook CLN's allocator: <cln/malloc.h>);
 #   - Ipopt's headers appear only in design/*.cpp, so design's headers (used by report/) and
 #     every other stage compile without Ipopt;
+#   - NLopt's header appears only in tune/optimiser.cpp (pcdgen_tune links it privately);
 #   - quoted includes name "stage/file" (no relative paths that would hide the stage);
 #   - of the runtime, only its dependency-free "pcdgen/settings.hpp" and "pcdgen/version.hpp".
 set -euo pipefail
@@ -24,7 +25,7 @@ fi
 root=${1%/}
 
 # The pipeline's order; io is the base every stage may use and uses none of them.
-stages=(io spec symbolic model analysis design emit report sim cli)
+stages=(io spec symbolic model analysis design emit report sim tune cli)
 declare -A rank
 for i in "${!stages[@]}"; do rank[${stages[$i]}]=$i; done
 
@@ -80,6 +81,11 @@ while IFS= read -r -d '' file; do
         cln/*)
           if [[ $stage == spec || ($stage == io && $header != cln/malloc.h) ]]; then
             fail "$file" "$line_number" "#include <$header>: $stage/ does not use CLN"
+          fi
+          ;;
+        nlopt.h | nlopt.hpp)
+          if [[ $relative != tune/optimiser.cpp ]]; then
+            fail "$file" "$line_number" "#include <$header>: only tune/optimiser.cpp may use NLopt (pcdgen_tune links it privately)"
           fi
           ;;
         Ip*.hpp | coin/* | coin-or/*)

@@ -8,6 +8,7 @@ packages=(
   libginac-dev libcln-dev          # symbolics
   libeigen3-dev                    # fixed-size numerics
   coinor-libipopt-dev              # optimisation (controllability design)
+  libnlopt-cxx-dev                 # derivative-free optimisation of gains (generator/tune, `pcdgen tune`)
   singular libsingular4-dev        # Gröbner bases: exact singular sets (analysis/zero_set.cpp)
   libfmt-dev                       # formatting
   libyaml-cpp-dev                  # spec files

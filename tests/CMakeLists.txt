@@ -75,6 +75,12 @@ add_test(NAME design_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(design_cli PROPERTIES TIMEOUT 300)
 
+# pcdgen tune end to end on the coin (docs/tuning.md): improvement on fresh runs, every feasible
+# candidate's constraints recomputed from the log, 1 and 2 workers byte-identical, refusals.
+add_test(NAME tune_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune/tune_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tune_cli PROPERTIES TIMEOUT 600)
+
 # Simulator cache and process handling (issue 11, items 1 and 7). The fixture compiles the coin's
 # simulator once; the tests then build cache entries by copying it (tests/cli/copying_cxx.sh).
 set(PCDGEN_TEST_PREBUILT ${PROJECT_BINARY_DIR}/test-simulators)

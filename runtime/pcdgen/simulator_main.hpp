@@ -74,6 +74,10 @@ int simulator_main(int argc, char** argv) {
   const typename Model::Params P;
   typename Model::Gains G;
   Model::controller_gains(G, gain_set(settings.controller));
+  if (const std::string gain_error = apply_gains<Model>(c, G); !gain_error.empty()) {
+    std::fprintf(stderr, "simulate: error: %s\n", gain_error.c_str());
+    return 2;
+  }
   State<Model> x;
   if (!initial_state<Model>(P, G, x)) {
     std::fprintf(stderr, "simulate: error: the initial velocity violates the constraint (it is not in D(q0))\n");
@@ -83,9 +87,10 @@ int simulator_main(int argc, char** argv) {
     // Runs 1..N: each draws its initial configuration around q0 and, with realism on, the plant's
     // parameters and the measurement noise (runtime/pcdgen/monte_carlo.hpp).
     std::vector<MonteCarloRun> runs;
-    for (int seed = 1; seed <= c.monte_carlo.runs; ++seed) {
-      runs.push_back(monte_carlo_run<Model>(P, G, x.q, settings, c.monte_carlo, static_cast<unsigned>(seed)));
-      if (tty) std::fprintf(stderr, "\r  monte carlo: %d / %d", seed, c.monte_carlo.runs);
+    for (int k = 0; k < c.monte_carlo.runs; ++k) {
+      const unsigned seed = static_cast<unsigned>(c.first_seed) + static_cast<unsigned>(k);
+      runs.push_back(monte_carlo_run<Model>(P, G, x.q, settings, c.monte_carlo, seed));
+      if (tty) std::fprintf(stderr, "\r  monte carlo: %d / %d", k + 1, c.monte_carlo.runs);
     }
     if (tty) std::fputc('\n', stderr);
     return write_json(monte_carlo_json<Model>(runs, settings, c.monte_carlo, c.controller), c.json_path) ? 0 : 1;

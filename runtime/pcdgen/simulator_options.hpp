@@ -4,7 +4,9 @@
 // The generated simulator's command line (what `pcdgen simulate` passes it, docs/cli.md):
 //   --controller pbvc|pbsc|cancellation|adaptive-pbvc|robust-pbsc [--t-final T] [--dt H] [--rate HZ]
 //   [switching, realism and robustness options (--inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer)]
-//   [--divergence-bound X] [--constraint-tol X] [--monte-carlo N ...] [--csv FILE] [--json FILE]
+//   [--divergence-bound X] [--constraint-tol X] [--gain NAME=VALUE]... [--stop-phi X]
+//   [--monte-carlo N [--mc-first-seed K] ...] [--csv FILE] [--json FILE]
+// --gain and --stop-phi replace the spec's gains and stop level (what `pcdgen tune` searches over).
 // Defaults are the generated model's (its simulation block, Gains::pbsc_thresholds, realism).
 // Parsing reports an error instead of exiting, so it can be tested.
 #include <cmath>
@@ -26,6 +28,11 @@ struct SimulatorCommand {
   std::string controller = "pbvc";
   std::string csv_path, json_path;  // empty: no CSV; the summary on standard output
   bool quiet = false;
+  // --gain NAME=VALUE in order: a scalar gain by its spec name, or bs, kp, kd (every diagonal
+  // entry) or bs.I, kp.I, kd.I (entry I, from 0). Applied after the per-controller gains.
+  std::vector<std::pair<std::string, double>> gains;
+  double stop_phi = 0;  // > 0: the stopping rule's level on ϕs of the controller run
+  int first_seed = 1;   // Monte Carlo: runs first_seed, first_seed + 1, ...
 };
 
 template <class Model>
@@ -65,6 +72,8 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
       {"separation", [&](double v) { s.pbsc.separation = v; }},  // D − 2δm of (28), as the runtime uses it
       {"seed", [&](double v) { real.seed = static_cast<unsigned>(v); }, 4294967295.0},
       {"monte-carlo", [&](double v) { mc.runs = static_cast<int>(v); }, 1e6},
+      {"mc-first-seed", [&](double v) { c.first_seed = static_cast<int>(v); }, 1e9},
+      {"stop-phi", [&](double v) { c.stop_phi = v; }},
       {"mc-box-s", [&](double v) { mc.box_s = v; }},
       {"mc-box-r", [&](double v) { mc.box_r = v; }},
       {"mc-position-tol", [&](double v) { mc.position_tolerance = v; }},
@@ -96,7 +105,16 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
       real.enabled = false;
     else if (a == "--quiet")
       c.quiet = true;
-    else if (a == "--controller" || a == "--csv" || a == "--json") {
+    else if (a == "--gain") {
+      if (!next) return "--gain needs NAME=VALUE";
+      const std::string_view text = next;
+      const std::size_t equals = text.find('=');
+      double v = 0;
+      if (equals == std::string_view::npos || equals == 0 || !parse_number(next + equals + 1, v) || !std::isfinite(v))
+        return "--gain needs NAME=VALUE with a finite number, got '" + std::string(text) + "'";
+      c.gains.emplace_back(std::string(text.substr(0, equals)), v);
+      ++i;
+    } else if (a == "--controller" || a == "--csv" || a == "--json") {
       if (!next) return std::string(a) + " needs a value";
       (a == "--controller" ? c.controller : a == "--csv" ? c.csv_path : c.json_path) = next;
       ++i;
@@ -132,6 +150,47 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
   // Each option's own range is checked above; this is their combination with the spec's defaults.
   if (const std::string problem = run_length_problem(s.t_final, s.dt, s.control_period); !problem.empty())
     return problem;
+  if (mc.runs > 0 && c.first_seed < 1) return "--mc-first-seed needs a whole number from 1";
+  if (static_cast<double>(c.first_seed) + mc.runs - 1 > 4294967295.0) return "--mc-first-seed + runs exceeds the seeds";
+  return {};
+}
+
+// The diagonal gain `name` (bs, kp, kd) of G, or nullptr.
+template <class Model>
+double* diagonal_gain_entries(typename Model::Gains& G, std::string_view name, std::size_t& size) {
+  if (name == "bs") return size = G.bs.size(), G.bs.data();
+  if (name == "kp") return size = G.kp.size(), G.kp.data();
+  if (name == "kd") return size = G.kd.size(), G.kd.data();
+  return nullptr;
+}
+
+// Sets the --gain values and --stop-phi in G; an error message for an unknown gain or entry, or a
+// negative damping or stiffness, empty when fine.
+template <class Model>
+std::string apply_gains(const SimulatorCommand& c, typename Model::Gains& G) {
+  for (const auto& [name, value] : c.gains) {
+    const std::size_t dot = name.find('.');
+    const std::string base = name.substr(0, dot);
+    std::size_t size = 0;
+    if (double* entries = diagonal_gain_entries<Model>(G, base, size)) {
+      if (!(value >= 0)) return "--gain " + name + " needs a number ≥ 0";
+      if (dot == std::string::npos) {
+        for (std::size_t i = 0; i < size; ++i) entries[i] = value;
+        continue;
+      }
+      const std::string index = name.substr(dot + 1);
+      double i = -1;
+      if (index.empty() || !parse_number(index.c_str(), i) || i != std::floor(i) || i < 0 ||
+          i >= static_cast<double>(size))
+        return "--gain " + name + ": " + base + " has entries 0 to " + std::to_string(size - 1);
+      entries[static_cast<std::size_t>(i)] = value;
+      continue;
+    }
+    const int k = Model::gain_index(name);
+    if (k < 0) return "--gain: '" + name + "' is not a gain of " + Model::name + " (nor bs, kp, kd)";
+    Model::gain(G, k) = value;
+  }
+  if (c.stop_phi > 0) (pbvc_supervised(c.settings.controller) ? G.pbvc_stop : G.pbsc_stop).phi = c.stop_phi;
   return {};
 }
 

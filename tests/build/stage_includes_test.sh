@@ -54,12 +54,15 @@ rejects report_uses_emit_not_sim report/r.cpp '#include "emit/output.hpp"\n#incl
 rejects ginac_in_spec spec/s.cpp '#include <ginac/ginac.h>\n' 'spec/s.cpp:1: error: #include <ginac/ginac.h>: spec/ does not use GiNaC'
 rejects ipopt_in_report report/r.cpp '#include <IpTNLP.hpp>\n' 'report/r.cpp:1: error: #include <IpTNLP.hpp>: only design/*.cpp'
 rejects ipopt_in_design_header design/nlp.hpp '#include <IpIpoptApplication.hpp>\n' 'design/nlp.hpp:1: error'
+rejects nlopt_outside_optimiser tune/tune.cpp '#include <nlopt.hpp>\n' 'tune/tune.cpp:1: error: #include <nlopt.hpp>: only tune/optimiser.cpp'
+rejects sim_uses_tune sim/x.cpp '#include "tune/tune.hpp"\n' 'sim/x.cpp:1: error: #include "tune/tune.hpp" goes against the pipeline: sim/ comes before tune/'
 rejects unknown_folder extra/x.cpp '#include "io/text.hpp"\n' "extra/x.cpp:1: error: folder 'extra' is not a stage"
 rejects relative_include sim/x.cpp '#include "../cli/pipeline.hpp"\n' 'sim/x.cpp:1: error: #include "../cli/pipeline.hpp": name a header'
 rejects not_a_stage model/m.cpp '  #  include "support/model_lookup.hpp"\n' "model/m.cpp:1: error: #include \"support/model_lookup.hpp\": 'support' is not a stage"
 
 accepts with_the_flow cli/main.cpp '#include "cli/commands.hpp"\n#include "sim/plot.hpp"\n#include "io/text.hpp"\n#include <ginac/ginac.h>\n'
 accepts ipopt_in_design design/nlp.cpp '#include <IpTNLP.hpp>\n#include "analysis/gramian.hpp"\n'
+accepts nlopt_in_optimiser tune/optimiser.cpp '#include <nlopt.hpp>\n#include "sim/simulator_build.hpp"\n'
 accepts cln_allocator_in_io io/budget.cpp '#include <cln/malloc.h>\n'
 
 if ((failures > 0)); then

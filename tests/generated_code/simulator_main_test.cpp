@@ -147,6 +147,7 @@ TEST(SimulatorOptions, EveryNumberOptionTakesWhatItsDocumentationSays) {
       {"adaptation-gain", non_negative},
       {"sliding-gain", any_finite},
       {"sliding-layer", positive},
+      {"stop-phi", positive},
       {"delta-m", non_negative},
       {"eps-v", non_negative},
       {"eps-r", non_negative},

@@ -1,0 +1,65 @@
+#pragma once
+// What `pcdgen tune` may change, and within which box (docs/tuning.md): the scalar gains the
+// controller uses (ks, the PBVC profile's frequency and amplitude, ...), the diagonal gains bs, kp,
+// kd as one multiplier each of the spec's entries, and for PBSC the strip half-width δm as a
+// fraction of the manifolds' separation D. The default box is the spec's value ×/÷ a factor; a
+// stated range replaces it. The optimiser sees the unit cube, each coordinate mapped onto its box
+// logarithmically (positive boxes: gains act by ratios) or linearly.
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/control_terms.hpp"
+#include "model/model.hpp"
+
+namespace pcdgen {
+
+// Settings of `tune` no candidate could satisfy, or that are not numbers: exit 1, nothing written.
+class TuneSettingsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class CoordinateKind { scalar_gain, diagonal_gain, delta_m };
+
+struct TuneCoordinate {
+  std::string name;  // the spec's gain name, bs, kp, kd, or delta_m
+  CoordinateKind kind = CoordinateKind::scalar_gain;
+  // scalar_gain: the value; diagonal_gain: the multiplier of `entries`; delta_m: δm / D.
+  double lower = 0, upper = 0, spec = 0;
+  bool logarithmic = false;
+  std::vector<double> entries;  // diagonal_gain: the spec's bs, kp or kd
+  // scalar_gain: ϕs is homogeneous of degree 1 in it (ϕs(c·k) = c·ϕs(k), checked symbolically):
+  // the stop level scales by value / spec. false: ϕs does not depend on it.
+  bool scales_potential = false;
+  double potential_reference = 0;  // the value in control.gains, at which the analysis bounded Hs
+};
+
+struct SearchOptions {
+  std::string controller = "pbvc";                          // pbvc | pbsc
+  std::vector<std::string> free;                            // empty: every gain the controller uses
+  std::map<std::string, std::pair<double, double>> ranges;  // NAME → [lower, upper]
+  double factor = 3;                                        // default box: spec ×/÷ factor
+};
+
+struct SearchSpace {
+  std::vector<TuneCoordinate> coordinates;
+  std::size_t size() const { return coordinates.size(); }
+  // Unit cube → coordinate values, and back (clamped into the box).
+  std::vector<double> values(const std::vector<double>& unit) const;
+  std::vector<double> unit(const std::vector<double>& values) const;
+  std::vector<double> spec_values() const;
+};
+
+// The gains of the spec's controller `controller` the model can tune, by the rules above. Throws
+// TuneSettingsError for a name that is not a free gain, an empty or non-finite box, a factor ≤ 1,
+// and SpecError (at the gain) for a gain of ϕs in which ϕs is not homogeneous of degree 1.
+SearchSpace search_space(const Model& model, const ControlTerms& terms, const SearchOptions& options);
+
+// The spec's value of scalar gain `name` for `controller` (its per-controller override, else
+// control.gains).
+double spec_gain(const Model& model, const std::string& controller, const std::string& name);
+
+}  // namespace pcdgen

@@ -1,0 +1,109 @@
+#include "tune/tune.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace pcdgen {
+
+SampleSummary summarise(const Rollouts& r, double quantile) {
+  SampleSummary s;
+  s.count = static_cast<int>(r.runs.size());
+  s.quantile = t_stop_quantile(r, quantile);
+  s.median = t_stop_quantile(r, 0.5);
+  s.worst = t_stop_quantile(r, 1.0);
+  for (const RunOutcome& o : r.runs) {
+    s.stopped += o.stopped ? 1 : 0;
+    s.peak_u_cmd = std::max(s.peak_u_cmd, o.peak_u_cmd);
+    s.limited_fraction = std::max(s.limited_fraction, o.limited_fraction);
+  }
+  return s;
+}
+
+namespace {
+
+// A candidate's objective; an infeasible one is penalised above any feasible value (≤ t_final)
+// by how far it misses, so the optimiser is led back inside.
+CandidateRecord evaluate(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
+                         const SearchSpace& space, const std::vector<double>& values) {
+  CandidateRecord c;
+  c.values = values;
+  c.settings = candidate_settings(model, terms, space, settings.search.controller, values);
+  if (!c.settings.certification.available) {
+    c.objective = 3 * model.simulation.t_final;
+    c.quantile_t_stop = model.simulation.t_final;
+    return c;
+  }
+  c.rollouts = roll_out(settings.rollout, c.settings.arguments, 1, settings.runs);
+  c.quantile_t_stop = t_stop_quantile(c.rollouts, settings.quantile);
+  c.checks = check_constraints(settings.search.controller, c.settings.certification, c.rollouts, settings.limits);
+  c.feasible = std::all_of(c.checks.begin(), c.checks.end(), [](const ConstraintCheck& k) { return k.holds; });
+  double miss = 0;
+  for (const ConstraintCheck& k : c.checks)
+    if (!k.holds) miss += std::isfinite(k.value) && k.limit > 0 ? std::abs(k.value - k.limit) / k.limit : 1;
+  c.objective = c.feasible ? c.quantile_t_stop : c.rollouts.t_final * (2 + std::min(miss, 1e3));
+  return c;
+}
+
+}  // namespace
+
+TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
+                const TuneProgress& progress) {
+  TuneResult result;
+  result.space = search_space(model, terms, settings.search);
+  const SearchSpace& space = result.space;
+  auto record = [&](CandidateRecord c, const std::string& stage) {
+    c.index = static_cast<int>(result.candidates.size());
+    c.stage = stage;
+    for (std::size_t i = 0; i < space.size(); ++i)
+      c.in_box = c.in_box && c.values[i] >= space.coordinates[i].lower && c.values[i] <= space.coordinates[i].upper;
+    const bool better =
+        c.feasible && c.in_box && (result.best < 0 || c.objective < result.candidates[result.best].objective);
+    result.candidates.push_back(std::move(c));
+    if (better) result.best = result.candidates.back().index;
+    if (progress) progress(result);
+    return result.candidates.back().objective;
+  };
+  const std::vector<double> spec = space.spec_values();
+  record(evaluate(model, terms, settings, space, spec), "spec");
+  result.run =
+      optimise(space.unit(spec), settings.optimiser, [&](const std::vector<double>& unit, const std::string& stage) {
+        return record(evaluate(model, terms, settings, space, space.values(unit)), stage);
+      });
+  if (result.best < 0) {
+    std::map<std::string, int> failed;
+    int uncertified = 0, tried = 0;
+    for (const CandidateRecord& c : result.candidates) {
+      if (!c.in_box) continue;
+      ++tried;
+      if (!c.settings.certification.available) ++uncertified;
+      for (const ConstraintCheck& k : c.checks)
+        if (!k.holds) ++failed[k.name];
+    }
+    std::string why;
+    for (const auto& [name, count] : failed)
+      why += fmt::format("{}{} failed {} times", why.empty() ? "" : ", ", name, count);
+    if (uncertified > 0)
+      why += fmt::format("{}{} could not be certified ({})", why.empty() ? "" : ", ", uncertified,
+                         result.candidates.front().settings.certification.reason);
+    throw TuneSettingsError(
+        fmt::format("no candidate of the {} in the search box meets every constraint: {}", tried, why));
+  }
+  const unsigned fresh = static_cast<unsigned>(settings.runs) + 1;
+  const CandidateRecord& best = result.candidates[static_cast<std::size_t>(result.best)];
+  const CandidateRecord& baseline = result.candidates.front();
+  result.best_optimisation = summarise(best.rollouts, settings.quantile);
+  result.spec_optimisation = summarise(baseline.rollouts, settings.quantile);
+  const Rollouts best_fresh = roll_out(settings.rollout, best.settings.arguments, fresh, settings.validation_runs);
+  result.best_validation = summarise(best_fresh, settings.quantile);
+  result.best_validation_checks =
+      check_constraints(settings.search.controller, best.settings.certification, best_fresh, settings.limits);
+  if (baseline.settings.certification.available)
+    result.spec_validation = summarise(
+        roll_out(settings.rollout, baseline.settings.arguments, fresh, settings.validation_runs), settings.quantile);
+  return result;
+}
+
+}  // namespace pcdgen

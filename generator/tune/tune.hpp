@@ -1,0 +1,67 @@
+#pragma once
+// `pcdgen tune`: the search for gains that stop the closed loop sooner, robustly, within the
+// actuator limits and with the spec's certified final error (docs/tuning.md). The spec's own
+// setting is candidate 0; the optimiser (tune/optimiser.hpp) proposes the rest; each candidate is
+// certified (tune/certification.hpp), rolled out over the optimisation sample (seeds 1 … runs)
+// and checked (tune/objective.hpp). The best candidate that meets every constraint is then run,
+// beside the spec's setting, on a fresh sample (seeds runs + 1 … runs + validation_runs).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/control_terms.hpp"
+#include "model/model.hpp"
+#include "tune/certification.hpp"
+#include "tune/objective.hpp"
+#include "tune/optimiser.hpp"
+#include "tune/rollouts.hpp"
+#include "tune/search_space.hpp"
+
+namespace pcdgen {
+
+struct TuneSettings {
+  SearchOptions search;
+  ConstraintLimits limits;
+  OptimiserSettings optimiser;
+  RolloutSettings rollout;
+  int runs = 16;             // the optimisation sample
+  int validation_runs = 32;  // the fresh sample
+  double quantile = 0.9;
+};
+
+struct CandidateRecord {
+  int index = 0;
+  std::string stage;  // spec, global, local
+  std::vector<double> values;
+  CandidateSettings settings;
+  Rollouts rollouts;
+  double objective = 0;  // the quantile of t_stop (feasible), else a penalty above t_final
+  double quantile_t_stop = 0;
+  std::vector<ConstraintCheck> checks;
+  bool feasible = false;
+  bool in_box = true;  // the spec's setting may lie outside a stated box: then it is only the baseline
+};
+
+struct SampleSummary {
+  double quantile = 0, median = 0, worst = 0, peak_u_cmd = 0, limited_fraction = 0;
+  int stopped = 0, count = 0;
+};
+
+struct TuneResult {
+  SearchSpace space;
+  std::vector<CandidateRecord> candidates;  // [0]: the spec's setting
+  int best = -1;
+  OptimiserRun run;
+  SampleSummary spec_validation, best_validation, spec_optimisation, best_optimisation;
+  std::vector<ConstraintCheck> best_validation_checks;
+};
+
+SampleSummary summarise(const Rollouts& r, double quantile);
+
+using TuneProgress = std::function<void(const TuneResult&)>;
+
+// Throws TuneSettingsError when no candidate meets every constraint.
+TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
+                const TuneProgress& progress);
+
+}  // namespace pcdgen

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# `pcdgen tune` end to end on the vertical coin with a small budget (docs/tuning.md): the tuned
+# setting beats the spec's on fresh runs, every candidate the log calls feasible meets every
+# constraint (recomputed here from its runs and certification), the outputs are byte-identical
+# with 1 and 2 workers, and bad settings are refused with no output.
+set -euo pipefail
+source "$(dirname "$0")/../cli/common.sh"
+spec=$top/systems/vertical_coin.yaml
+common=(--controller pbvc --evaluations 30 --runs 6 --validation-runs 12 --t-final 15 --seed 3 -q)
+
+for w in 1 2; do
+  mkdir "$work/w$w"
+  "$pcdgen" tune "$spec" "${common[@]}" --workers "$w" --fragment "$work/w$w/f.yaml" --report "$work/w$w/r.md" \
+    --log "$work/w$w/l.json" > "$work/out$w.txt" 2> "$work/err$w.txt" || fail "tune --workers $w: $(cat "$work/err$w.txt")"
+done
+for f in f.yaml r.md l.json r-history.png; do
+  cmp -s "$work/w1/$f" "$work/w2/$f" || fail "$f differs between 1 and 2 workers"
+done
+[ -s "$work/w1/r-history.png" ] || fail "no history plot"
+
+python3 - "$work/w1/l.json" "$work/w1/f.yaml" <<'PY' || fail "the log does not hold what tune promises"
+import json, math, sys
+log = json.load(open(sys.argv[1]))
+q, cands = log["quantile"], log["candidates"]
+def quantile(runs, t_final, p):
+    t = sorted(r["t_stop"] if r["stopped"] else t_final for r in runs)
+    return t[max(1, math.ceil(p * len(t))) - 1]
+coords = log["coordinates"]
+assert cands[0]["stage"] == "spec" and len(cands) == 31, (cands[0]["stage"], len(cands))
+feasible = [c for c in cands if c["feasible"]]
+assert feasible, "no feasible candidate"
+for c in cands:
+    cert = c["certification"]
+    # The stop level: the spec's times the product of k'/k over the gains of the potential.
+    scale = 1.0
+    for k, v in zip(coords, c["values"]):
+        if k["scales_potential"]:
+            scale *= v / k["spec"]
+    assert abs(cert["stop_phi"] - 0.1 * scale) <= 1e-12 * cert["stop_phi"], (cert["stop_phi"], scale)
+    assert cert["simulator_stop_phi"] == cert["stop_phi"], "the simulator did not use the scaled level"
+    assert len(c["runs"]) == 6 and [r["seed"] for r in c["runs"]] == list(range(1, 7))
+    if not c["feasible"]:
+        continue
+    assert max(r["limited_fraction"] for r in c["runs"]) <= 0.02, c["index"]
+    assert c["objective"] == quantile(c["runs"], c["t_final"], q), c["index"]
+    for v, k in zip(c["values"], coords):
+        assert k["lower"] <= v <= k["upper"], (k["name"], v)
+best = cands[log["best"]]
+assert best["feasible"] and best["objective"] == min(c["objective"] for c in feasible)
+# Held out: the tuned setting is faster than the spec's on runs not used in the search.
+v = log["validation"]
+assert v["best"]["runs"] == 12 and v["spec"]["runs"] == 12
+assert v["best"]["quantile_t_stop"] < v["spec"]["quantile_t_stop"], v
+frag = open(sys.argv[2]).read()
+assert "stop: {phi: %.10g}" % best["certification"]["stop_phi"] in frag, frag
+PY
+
+# Refusals: exit 1 (2 for a malformed number), a message, and no fragment.
+refuses() {  # expected-code message args...
+  local code=$1 message=$2
+  shift 2
+  rm -f "$work/bad.yaml"
+  set +e
+  "$pcdgen" tune "$spec" --evaluations 4 --runs 2 -q --fragment "$work/bad.yaml" "$@" > /dev/null 2> "$work/bad.txt"
+  local got=$?
+  set -e
+  [ "$got" -eq "$code" ] || fail "tune $*: exit $got, expected $code ($(cat "$work/bad.txt"))"
+  grep -qF -- "$message" "$work/bad.txt" || fail "tune $*: message lacks '$message': $(cat "$work/bad.txt")"
+  [ ! -e "$work/bad.yaml" ] || fail "tune $*: a fragment was written"
+}
+refuses 1 "the search box of ks is empty" --free ks --range ks=5:5
+refuses 1 "--range needs NAME=LO:HI with finite numbers" --free kp --range kp=nan:3
+refuses 1 "not a gain the PBVC of vertical_coin uses" --free frobnicate
+refuses 1 "usable cores" --workers 1000
+refuses 2 "quantile" --quantile nan
+refuses 2 "factor" --factor 1
+# A limit no candidate meets: ks of 300 to 600 asks far beyond the 20 N m rolling torque.
+refuses 1 "no candidate of the 4 in the search box meets every constraint: samples_at_limit failed 4 times" --free ks --range ks=300:600 \
+  --t-final 2
+echo "tune_cli: ok"
