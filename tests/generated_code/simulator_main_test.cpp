@@ -408,3 +408,48 @@ TEST(CsvLogger, EveryNumberReadsBackBitForBit) {
         << "column " << i << ": logged " << logged[i] << ", read back " << read[i] << " from " << line;
   }
 }
+
+namespace {
+
+// --gain, --stop-phi and --mc-first-seed (what `pcdgen tune` passes): each value lands in the
+// field it names, on top of the spec's, and a wrong name, entry or number is refused.
+TEST(SimulatorOptions, GainsStopLevelAndFirstSeedReplaceTheSpecs) {
+  pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Coin>();
+  ASSERT_EQ(parse({"--gain", "ks=12.5", "--gain", "bs=3", "--gain", "kp.0=7", "--gain", "w=-1.5", "--stop-phi", "0.25",
+                   "--monte-carlo", "2", "--mc-first-seed", "9"},
+                  c),
+            "");
+  Coin::Gains G;
+  const Coin::Gains spec;
+  ASSERT_EQ(pcdgen::apply_gains<Coin>(c, G), "");
+  EXPECT_EQ(G.g_ks, 12.5);
+  EXPECT_EQ(G.g_w, -1.5);
+  EXPECT_EQ(G.bs[0], 3.0);
+  EXPECT_EQ(G.kp[0], 7.0);
+  EXPECT_EQ(G.kd[0], spec.kd[0]);
+  EXPECT_EQ(G.pbvc_stop.phi, 0.25);
+  EXPECT_EQ(G.pbsc_stop.phi, spec.pbsc_stop.phi);  // the PBVC run's level only
+  EXPECT_EQ(c.first_seed, 9);
+  const std::vector<std::pair<std::vector<const char*>, std::string>> refused = {
+      {{"--gain", "frob=1"}, "'frob' is not a gain of vertical_coin"},
+      {{"--gain", "kp.1=1"}, "kp has entries 0 to 0"},
+      {{"--gain", "bs=-1"}, "--gain bs needs a number ≥ 0"},
+  };
+  for (const auto& [args, message] : refused) {
+    pcdgen::SimulatorCommand k = pcdgen::default_simulator_command<Coin>();
+    ASSERT_EQ(parse(args, k), "");
+    Coin::Gains H;
+    EXPECT_NE(pcdgen::apply_gains<Coin>(k, H).find(message), std::string::npos) << args[1];
+  }
+  for (const auto& args : std::vector<std::vector<const char*>>{{"--gain", "ks=nan"},
+                                                                {"--gain", "=3"},
+                                                                {"--gain", "ks"},
+                                                                {"--stop-phi", "0"},
+                                                                {"--monte-carlo", "2", "--mc-first-seed", "0"},
+                                                                {"--mc-first-seed", "1.5"}}) {
+    pcdgen::SimulatorCommand k = pcdgen::default_simulator_command<Coin>();
+    EXPECT_NE(parse(args, k), "") << args[0] << " " << args[1];
+  }
+}
+
+}  // namespace
