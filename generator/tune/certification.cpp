@@ -17,14 +17,14 @@ CandidateSettings candidate_settings(const Model& model, const ControlTerms& ter
   Certification& c = out.certification;
   const bool pbsc = controller == "pbsc";
   c.spec_stop_phi = (pbsc ? model.control.pbsc_stop : model.control.pbvc_stop).value.phi;
-  double stop_scale = 1, hs_scale = 1, bs_scale = 1, delta_m_fraction = -1;
+  double stop_scale = 1, bs_scale = 1, delta_m_fraction = -1;
   for (std::size_t i = 0; i < space.size(); ++i) {
     const TuneCoordinate& k = space.coordinates[i];
     const double v = values[i];
     switch (k.kind) {
       case CoordinateKind::scalar_gain:
         out.gains.emplace_back(k.name, v);
-        if (k.scales_potential) stop_scale *= v / k.spec, hs_scale *= v / k.potential_reference;
+        if (k.scales_potential) stop_scale *= v / k.spec;
         break;
       case CoordinateKind::diagonal_gain:
         for (std::size_t e = 0; e < k.entries.size(); ++e)
@@ -35,15 +35,6 @@ CandidateSettings candidate_settings(const Model& model, const ControlTerms& ter
         delta_m_fraction = v;
         break;
     }
-  }
-  // Gains of ϕs the search leaves at the spec's controller value, but which differ from the
-  // control.gains value the analysis bounded Hs at (a per-controller override).
-  for (const ParameterSymbol& g : model.control.gains) {
-    if (!model.control.phi_s.has(g.name.symbol)) continue;
-    if (std::any_of(space.coordinates.begin(), space.coordinates.end(),
-                    [&](const TuneCoordinate& k) { return k.name == g.name.name; }))
-      continue;
-    hs_scale *= spec_gain(model, controller, g.name.name) / g.value;
   }
   c.potential_scale = stop_scale;
   c.stop_phi = stop_scale * c.spec_stop_phi;
@@ -68,7 +59,7 @@ CandidateSettings candidate_settings(const Model& model, const ControlTerms& ter
   c.delta_m = delta_m_fraction >= 0 ? delta_m_fraction * c.D : t.value.delta_m;
   c.separation = c.D - 2 * c.delta_m;
   c.basis_stretch = t.basis_stretch;
-  c.hs_gain = hs_scale * t.hs_gain;
+  c.hs_gain = t.hs_gain;
   c.bs_min = bs_scale * t.bs_min;
   // The generator's own formula at its own gains, as a guard that this restatement matches it.
   const double generated = 2 * t.bs_min * t.value.separation / (t.basis_stretch * t.hs_gain);

@@ -9,12 +9,12 @@
 // fixed would certify a √(ks/ks') larger error; tune never does that.
 //
 // Theorem 3 (PBSC). D is a property of the manifolds and of the region δo ≤ ϕs ≤ ϕs(s0); both
-// ends scale with c, so the region, and D, are unchanged. Hs' = c·Hs, so λ̄' = c·λ̄ (λ̄ the
-// largest generalized eigenvalue of (Hs, DsᵀDs) the analysis certified over the bounds), c̄ is
-// the basis's alone, σ(bs') = m·σ(bs) for a multiplier m of the diagonal, and the heuristic
-// threshold of Lemma 2's argument (analysis/switching_thresholds.hpp) becomes
-//   εv*' = 2 σ(bs') (D − 2δm') / (c̄ λ̄').
-// εv' = the same fraction of εv*' the generator chose (0.9), or the spec's εv, which must stay
+// ends scale with c, so the region, and D, are unchanged (the generator's D for a tuned spec is
+// the same: tests/tune/tune_cli_test.sh). λ̄ (of Hs, the inertia of κs = ½ νsᵀHsνs, against
+// DsᵀDs) and c̄ (of DsᵀDs) do not depend on the gains, σ(bs') = m·σ(bs) for a multiplier m of
+// the diagonal, so the heuristic threshold of Lemma 2's argument (analysis/switching_thresholds.hpp)
+// becomes εv*' = 2 σ(bs') (D − 2δm') / (c̄ λ̄). εv' = the same fraction of εv*' the generator
+// chose (0.9), or the spec's εv, which must stay
 // below εv*'. A candidate whose derivation is unavailable is refused.
 #include <string>
 #include <utility>
@@ -33,7 +33,7 @@ struct Certification {
   double stop_phi = 0, spec_stop_phi = 0;
   // PBSC, Theorem 3 (0 for PBVC).
   double D = 0, delta_m = 0, separation = 0, eps_v = 0, eps_v_bound = 0;
-  double bs_min = 0, hs_gain = 0, basis_stretch = 0;  // σ(bs'), λ̄', c̄
+  double bs_min = 0, hs_gain = 0, basis_stretch = 0;  // σ(bs'), λ̄, c̄
 };
 
 // The simulator arguments of a candidate: --gain NAME=VALUE per gain, --stop-phi, and for PBSC

@@ -63,7 +63,6 @@ SearchSpace search_space(const Model& model, const ControlTerms& terms, const Se
     c.name = g.name.name;
     c.kind = CoordinateKind::scalar_gain;
     c.spec = spec_gain(model, options.controller, c.name);
-    c.potential_reference = g.value;
     c.scales_potential = model.control.phi_s.has(g.name.symbol);
     homogeneous[c.name] = c.scales_potential && homogeneous_of_degree_one(model.control.phi_s, g.name.symbol);
     where[c.name] = g.name.where;
@@ -120,7 +119,7 @@ SearchSpace search_space(const Model& model, const ControlTerms& terms, const Se
             fmt::format("the search box of {} is empty: its spec value is 0 (give --range {}=LO:HI)", name, name));
       c.lower = c.spec > 0 ? c.spec / options.factor : c.spec * options.factor;
       c.upper = c.spec > 0 ? c.spec * options.factor : c.spec / options.factor;
-      if (c.scales_potential && !(c.potential_reference > 0 && c.spec > 0))
+      if (c.scales_potential && !(c.spec > 0))
         throw TuneSettingsError(fmt::format("gain {} of ϕs must be positive to be tuned", name));
     } else if (c.kind == CoordinateKind::diagonal_gain) {
       c.lower = 1 / options.factor, c.upper = options.factor;

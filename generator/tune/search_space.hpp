@@ -34,7 +34,6 @@ struct TuneCoordinate {
   // scalar_gain: ϕs is homogeneous of degree 1 in it (ϕs(c·k) = c·ϕs(k), checked symbolically):
   // the stop level scales by value / spec. false: ϕs does not depend on it.
   bool scales_potential = false;
-  double potential_reference = 0;  // the value in control.gains, at which the analysis bounded Hs
 };
 
 struct SearchOptions {

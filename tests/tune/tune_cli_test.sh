@@ -55,6 +55,46 @@ frag = open(sys.argv[2]).read()
 assert "stop: {phi: %.10g}" % best["certification"]["stop_phi"] in frag, frag
 PY
 
+# PBSC: Theorem 3's thresholds of every candidate from the log's own numbers (εv*' = 2σ(bs')(D −
+# 2δm')/(c̄λ̄), εv' < εv*', the strips apart), and the best one against the generator itself: the
+# spec with the fragment merged in, generated, has the same D (the scaling argument of
+# tune/certification.hpp) and the same εv*.
+"$pcdgen" tune "$spec" --controller pbsc --evaluations 6 --runs 3 --validation-runs 3 --free ks,bs,delta_m -q \
+  --fragment "$work/pf.yaml" --log "$work/pl.json" > /dev/null 2> "$work/perr.txt" || fail "tune pbsc: $(cat "$work/perr.txt")"
+python3 - "$work/pl.json" "$spec" "$work/pf.yaml" "$work/merged.yaml" <<'PY' || fail "PBSC thresholds"
+import json, sys, yaml
+log = json.load(open(sys.argv[1]))
+spec = yaml.safe_load(open(sys.argv[2]))
+bs0 = spec["control"]["gains"]["bs"]
+names = [k["name"] for k in log["coordinates"]]
+for c in log["candidates"]:
+    k = c["certification"]
+    v = dict(zip(names, c["values"]))
+    assert abs(k["bs_min"] - bs0 * v["bs"]) <= 1e-12 * k["bs_min"]
+    assert abs(k["delta_m"] - v["delta_m"] * k["D"]) <= 1e-12 * k["D"] and 0 < k["delta_m"] < k["D"] / 2
+    bound = 2 * k["bs_min"] * (k["D"] - 2 * k["delta_m"]) / (k["basis_stretch"] * k["hs_gain"])
+    assert abs(k["eps_v_bound"] - bound) <= 1e-12 * bound and k["eps_v"] < k["eps_v_bound"], c["index"]
+frag = yaml.safe_load(open(sys.argv[3]))["control"]
+spec["control"]["gains"].update(frag["gains"])
+spec["control"]["gains"]["bs"] = frag["gains"]["bs"][0]
+spec["control"]["gains"].update(frag["pbsc"]["gains"])
+spec["control"]["pbsc"]["stop"]["phi"] = frag["pbsc"]["stop"]["phi"]
+spec["control"]["pbsc"]["delta_m"] = frag["pbsc"]["delta_m"]
+yaml.safe_dump(spec, open(sys.argv[4], "w"))
+best = log["candidates"][log["best"]]["certification"]
+open(sys.argv[4] + ".expected", "w").write("%r %r\n" % (best["D"], best["eps_v_bound"]))
+PY
+"$pcdgen" generate "$work/merged.yaml" -o "$work/gen" > /dev/null 2> "$work/gerr.txt" || fail "merged spec: $(cat "$work/gerr.txt")"
+python3 - "$work/gen/vertical_coin/vertical_coin.hpp" "$work/merged.yaml.expected" <<'PY' || fail "the generator's D or εv* differ from tune's"
+import re, sys
+text = open(sys.argv[1]).read()
+D = float(re.search(r"\.manifold_separation = ([0-9.e+-]+)", text).group(1))
+bound = float(re.search(r"\.eps_v_bound = ([0-9.e+-]+)", text).group(1))
+D0, bound0 = map(float, open(sys.argv[2]).read().split())
+assert abs(D - D0) <= 1e-6 * D0, (D, D0)
+assert abs(bound - bound0) <= 1e-6 * bound0, (bound, bound0)
+PY
+
 # Refusals: exit 1 (2 for a malformed number), a message, and no fragment.
 refuses() {  # expected-code message args...
   local code=$1 message=$2
