@@ -93,15 +93,16 @@ SearchSpace search_space(const Model& model, const ControlTerms& terms, const Se
     for (const TuneCoordinate& c : all) chosen.push_back(c.name);
   for (const auto& [name, range] : options.ranges)
     if (std::find(chosen.begin(), chosen.end(), name) == chosen.end())
-      throw TuneSettingsError(fmt::format("--range {}: {} is not among the tuned gains", name, name));
+      throw TuneSettingsError(fmt::format("--range {0}: {0} is not among the tuned gains", escape_control(name)));
   SearchSpace space;
   for (const std::string& name : chosen) {
     const auto it = std::find_if(all.begin(), all.end(), [&](const TuneCoordinate& c) { return c.name == name; });
     if (it == all.end()) {
       std::string names;
       for (const TuneCoordinate& c : all) names += (names.empty() ? "" : ", ") + c.name;
-      throw TuneSettingsError(fmt::format("--free {}: not a gain the {} of {} uses (those are: {})", name,
-                                          options.controller == "pbvc" ? "PBVC" : "PBSC", model.system, names));
+      throw TuneSettingsError(fmt::format("--free {}: not a gain the {} of {} uses (those are: {})",
+                                          escape_control(name), options.controller == "pbvc" ? "PBVC" : "PBSC",
+                                          model.system, names));
     }
     if (std::any_of(space.coordinates.begin(), space.coordinates.end(),
                     [&](const TuneCoordinate& c) { return c.name == name; }))
