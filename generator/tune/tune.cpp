@@ -52,6 +52,10 @@ CandidateRecord evaluate(const Model& model, const ControlTerms& terms, const Tu
 TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
                 const TuneProgress& progress) {
   TuneResult result;
+  if (settings.search.controller == "pbsc" && !(terms.thresholds && terms.thresholds->available))
+    throw TuneSettingsError("PBSC candidates cannot be certified: Theorem 3's thresholds are not available for " +
+                            model.system + " (" +
+                            (terms.thresholds ? terms.thresholds->reason : std::string("no separation D")) + ")");
   result.space = search_space(model, terms, settings.search);
   const SearchSpace& space = result.space;
   auto record = [&](CandidateRecord c, const std::string& stage) {
