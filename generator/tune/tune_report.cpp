@@ -112,6 +112,14 @@ std::string tune_markdown(const Model& model, const TuneResult& r, const TuneRep
   out += row("spec", "optimisation", r.spec_optimisation) + row("tuned", "optimisation", r.best_optimisation);
   out += row("spec", fmt::format("fresh (seeds {} …)", x.runs + 1), r.spec_validation);
   out += row("tuned", fmt::format("fresh (seeds {} …)", x.runs + 1), r.best_validation);
+  std::string spec_breaks;
+  for (const ConstraintCheck& k : spec.checks)
+    if (!k.holds)
+      spec_breaks +=
+          fmt::format("{}{} {:.4g} (limit {:.4g})", spec_breaks.empty() ? "" : ", ", k.name, k.value, k.limit);
+  out += spec_breaks.empty() ? "\nThe spec's setting meets every constraint on the optimisation sample.\n"
+                             : "\nThe spec's setting BREAKS on the optimisation sample: " + spec_breaks +
+                                   "; it is only the baseline, and the tuned setting may be slower than it.\n";
   out += "\nConstraints of the tuned setting on the fresh sample: ";
   for (const ConstraintCheck& k : r.best_validation_checks)
     out += fmt::format("{} {:.4g} (limit {:.4g}) {}; ", k.name, k.value, k.limit, k.holds ? "holds" : "FAILS");
