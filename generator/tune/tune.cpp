@@ -76,6 +76,10 @@ TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSetting
       optimise(space.unit(spec), settings.optimiser, [&](const std::vector<double>& unit, const std::string& stage) {
         return record(evaluate(model, terms, settings, space, space.values(unit)), stage);
       });
+  // A feasible setting whose quantile run never stops is no setting: count it as none.
+  if (result.best >= 0 && !(result.candidates[static_cast<std::size_t>(result.best)].quantile_t_stop <
+                            result.candidates[static_cast<std::size_t>(result.best)].rollouts.t_final))
+    result.best = -1;
   if (result.best < 0) {
     std::map<std::string, int> failed;
     int uncertified = 0, tried = 0;
@@ -92,8 +96,14 @@ TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSetting
     if (uncertified > 0)
       why += fmt::format("{}{} could not be certified ({})", why.empty() ? "" : ", ", uncertified,
                          result.candidates.front().settings.certification.reason);
+    int slow = 0;
+    for (const CandidateRecord& c : result.candidates)
+      if (c.in_box && c.feasible) ++slow;
+    if (slow > 0)
+      why +=
+          fmt::format("{}{} met them but did not stop within t_final at the quantile", why.empty() ? "" : ", ", slow);
     throw TuneSettingsError(
-        fmt::format("no candidate of the {} in the search box meets every constraint: {}", tried, why));
+        fmt::format("no candidate of the {} in the search box meets every constraint and stops: {}", tried, why));
   }
   const unsigned fresh = static_cast<unsigned>(settings.runs) + 1;
   const CandidateRecord& best = result.candidates[static_cast<std::size_t>(result.best)];

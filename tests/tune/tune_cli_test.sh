@@ -115,6 +115,8 @@ refuses 1 "usable cores" --workers 1000
 refuses 2 "quantile" --quantile nan
 refuses 2 "factor" --factor 1
 # A limit no candidate meets: ks of 300 to 600 asks far beyond the 20 N m rolling torque.
-refuses 1 "no candidate of the 4 in the search box meets every constraint: samples_at_limit failed 4 times" --free ks --range ks=300:600 \
+refuses 1 "no candidate of the 4 in the search box meets every constraint and stops: samples_at_limit failed 4 times" --free ks --range ks=300:600 \
   --t-final 2
+# A setting that meets the constraints but does not stop (none can in 1 s) is not a result.
+refuses 1 "met them but did not stop within t_final at the quantile" --free w --t-final 1
 echo "tune_cli: ok"
