@@ -27,6 +27,13 @@ const std::vector<Constraint>& constraint_table() {
          const double ratio = r.stop_phi / (c.potential_scale * c.spec_stop_phi);
          return ConstraintCheck{"stop_level", ratio, 1, std::abs(ratio - 1) <= 1e-12};
        }},
+      {"ends_in_stop_set", "the fraction of runs that stopped but ended with ϕs above the stop level", false,
+       [](const Certification&, const Rollouts& r, const ConstraintLimits&) {
+         int outside = 0;
+         for (const RunOutcome& o : r.runs) outside += o.stopped && !(o.phi_s_final <= r.stop_phi) ? 1 : 0;
+         const double fraction = r.runs.empty() ? 0.0 : outside / static_cast<double>(r.runs.size());
+         return ConstraintCheck{"ends_in_stop_set", fraction, 0, outside == 0};
+       }},
       {"strips_apart", "Theorem 3, (28): D − 2δm, which must be > 0", true,
        [](const Certification& c, const Rollouts&, const ConstraintLimits&) {
          return ConstraintCheck{"strips_apart", c.separation, 0, c.separation > 0 && c.delta_m > 0};

@@ -159,7 +159,8 @@ nlohmann::json tune_log(const Model& model, const TuneResult& r, const TuneRepor
                       {"stopped", o.stopped},
                       {"t_stop", o.t_stop},
                       {"peak_u_cmd", o.peak_u_cmd},
-                      {"limited_fraction", o.limited_fraction}});
+                      {"limited_fraction", o.limited_fraction},
+                      {"phi_s_final", o.phi_s_final}});
     candidates.push_back({{"index", c.index},
                           {"stage", c.stage},
                           {"values", c.values},

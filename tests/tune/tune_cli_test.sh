@@ -42,6 +42,7 @@ for c in cands:
     if not c["feasible"]:
         continue
     assert max(r["limited_fraction"] for r in c["runs"]) <= 0.02, c["index"]
+    assert all(r["phi_s_final"] <= cert["stop_phi"] for r in c["runs"] if r["stopped"]), c["index"]
     assert c["objective"] == quantile(c["runs"], c["t_final"], q), c["index"]
     for v, k in zip(c["values"], coords):
         assert k["lower"] <= v <= k["upper"], (k["name"], v)
