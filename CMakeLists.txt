@@ -1,12 +1,19 @@
 cmake_minimum_required(VERSION 3.25)
 project(pcdgen VERSION 0.1.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
+# A project that add_subdirectory()s pcdgen keeps its own language standard, build type, warnings,
+# tests and install rules: pcdgen's targets carry what they need (cxx_std_20, the runtime's
+# EIGEN_STACK_ALLOCATION_LIMIT) as target properties, and the rest is set only when pcdgen is the
+# top-level project (tests/install/subproject checks this).
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_CXX_STANDARD 20)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release)
+  endif()
 endif()
+option(PCDGEN_INSTALL "install rules for pcdgen (generator, runtime, templates, CMake package)" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
@@ -17,8 +24,14 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # io/content_hash.cpp: SHA-256 (libcrypto EVP)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+# pcdgen's own warnings (directory options of this tree only, never a parent project's).
+if(PROJECT_IS_TOP_LEVEL)
+  add_compile_options(-Wall -Wextra -Wpedantic)
+endif()
 # Warnings as errors for the generator, its tests and the benchmarks, as the generated code's tests
 # always have (tests/generated_code); on in CI (.ci/run: make test WERROR=ON).
 option(PCDGEN_WERROR "treat compiler warnings as errors" OFF)
@@ -26,7 +39,7 @@ if(PCDGEN_WERROR)
   add_compile_options(-Werror)
 endif()
 # GCC 12 reports -Wrestrict false positives inside libstdc++ string concatenation (GCC PR 105329).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+if(PROJECT_IS_TOP_LEVEL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
 endif()
 
@@ -59,33 +72,47 @@ add_subdirectory(generator)
 # The runtime that generated code compiles against (header only). pcdgen::controller is what a
 # robot's own loop needs (pcdgen/controller.hpp: Eigen and the generated header, no JSON, no I/O);
 # pcdgen::runtime adds the simulator's program and its JSON.
+# Both are exported (pcdgen::controller, pcdgen::runtime; the generator as pcdgen::pcdgen, an
+# imported executable like protobuf::protoc). EIGEN_STACK_ALLOCATION_LIMIT=0 is an interface
+# definition: stacked systems have fixed-size matrices above Eigen's 128 KiB stack-object check,
+# and a define in a header works only if that header comes before every Eigen include.
 add_library(pcdgen_controller INTERFACE)
 add_library(pcdgen::controller ALIAS pcdgen_controller)
+set_target_properties(pcdgen_controller PROPERTIES EXPORT_NAME controller)
 target_include_directories(pcdgen_controller INTERFACE
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime> $<INSTALL_INTERFACE:include>)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pcdgen_controller INTERFACE Eigen3::Eigen)
+target_compile_features(pcdgen_controller INTERFACE cxx_std_20)
+target_compile_definitions(pcdgen_controller INTERFACE EIGEN_STACK_ALLOCATION_LIMIT=0)
 add_library(pcdgen_runtime INTERFACE)
 add_library(pcdgen::runtime ALIAS pcdgen_runtime)
+set_target_properties(pcdgen_runtime PROPERTIES EXPORT_NAME runtime)
 target_link_libraries(pcdgen_runtime INTERFACE pcdgen_controller nlohmann_json::nlohmann_json)  # JSON: simulator_main.hpp
+add_executable(pcdgen::pcdgen ALIAS pcdgen)
 
 # In-tree use of pcdgen_add_system() (the installed package sets these from its own tree).
 set(PCDGEN_EXECUTABLE $<TARGET_FILE:pcdgen>)
 set(PCDGEN_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/templates)
+set_property(GLOBAL PROPERTY PCDGEN_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/templates)  # for a parent project
 include(cmake/pcdgen_add_system.cmake)
 
-# generated/: the committed sources for systems/. `make regenerate` rewrites them.
-file(GLOB PCDGEN_SYSTEM_SPECS ${PROJECT_SOURCE_DIR}/systems/*.yaml)
-add_custom_target(regenerate
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_SOURCE_DIR}/generated
-  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/regenerate.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
-  DEPENDS pcdgen
-  COMMENT "pcdgen: regenerating generated/ from systems/")
+# generated/: the committed sources for systems/. `make regenerate` rewrites them (pcdgen's own
+# tree only: a parent project's `regenerate` target is its own).
+if(PROJECT_IS_TOP_LEVEL)
+  add_custom_target(regenerate
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_SOURCE_DIR}/generated
+    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/regenerate.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
+    DEPENDS pcdgen
+    COMMENT "pcdgen: regenerating generated/ from systems/")
+endif()
 
-# make install: generator, runtime headers, templates, CMake package.
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
+# make install: generator, runtime headers, templates, CMake package with exported targets.
+if(PCDGEN_INSTALL)
 set(PCDGEN_INSTALL_TEMPLATEDIR ${CMAKE_INSTALL_DATADIR}/pcdgen/templates)
-install(TARGETS pcdgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set_target_properties(pcdgen PROPERTIES EXPORT_NAME pcdgen)
+install(TARGETS pcdgen pcdgen_controller pcdgen_runtime EXPORT pcdgenTargets
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT pcdgenTargets NAMESPACE pcdgen:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcdgen)
 install(DIRECTORY runtime/pcdgen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES runtime/LICENSE DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcdgen)
 install(DIRECTORY templates/ DESTINATION ${PCDGEN_INSTALL_TEMPLATEDIR})
@@ -100,14 +127,17 @@ configure_package_config_file(cmake/pcdgenConfig.cmake.in ${PROJECT_BINARY_DIR}/
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/pcdgenConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/pcdgenConfig.cmake ${PROJECT_BINARY_DIR}/pcdgenConfigVersion.cmake
   cmake/pcdgen_add_system.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pcdgen)
-
-include(CTest)
-if(BUILD_TESTING)
-  find_package(GTest REQUIRED)
-  add_subdirectory(tests)
 endif()
 
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_subdirectory(bench)
+# Tests and benchmarks of pcdgen itself: only when it is the top-level project.
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+  if(BUILD_TESTING)
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+  endif()
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
 endif()

@@ -14,15 +14,25 @@ function(pcdgen_add_system target spec)
   if(NOT ARG_OUTPUT_DIR)
     set(ARG_OUTPUT_DIR "${CMAKE_CURRENT_BINARY_DIR}/pcdgen_${target}")
   endif()
-  if(NOT PCDGEN_EXECUTABLE)
-    message(FATAL_ERROR "pcdgen_add_system: PCDGEN_EXECUTABLE is not set (find_package(pcdgen) sets it)")
+  # find_package(pcdgen) sets both; a project that add_subdirectory()s pcdgen gets them from the
+  # generator target and the property pcdgen's own tree sets.
+  set(executable "${PCDGEN_EXECUTABLE}")
+  if(NOT executable AND TARGET pcdgen::pcdgen)
+    set(executable "$<TARGET_FILE:pcdgen::pcdgen>")
+  endif()
+  set(template_dir "${PCDGEN_TEMPLATE_DIR}")
+  if(NOT template_dir)
+    get_property(template_dir GLOBAL PROPERTY PCDGEN_TEMPLATE_DIR)
+  endif()
+  if(NOT executable OR NOT template_dir)
+    message(FATAL_ERROR "pcdgen_add_system: no pcdgen generator (find_package(pcdgen) or add_subdirectory(pcdgen) first)")
   endif()
   set(header "${ARG_OUTPUT_DIR}/${ARG_SYSTEM}/${ARG_SYSTEM}.hpp")
-  file(GLOB templates "${PCDGEN_TEMPLATE_DIR}/*.mustache")
+  file(GLOB templates "${template_dir}/*.mustache")
   add_custom_command(
     OUTPUT "${header}"
-    COMMAND "${PCDGEN_EXECUTABLE}" generate "${spec_abs}" -o "${ARG_OUTPUT_DIR}" --expect-system "${ARG_SYSTEM}" --quiet
-    DEPENDS "${spec_abs}" "${PCDGEN_EXECUTABLE}" ${templates}
+    COMMAND "${executable}" generate "${spec_abs}" -o "${ARG_OUTPUT_DIR}" --expect-system "${ARG_SYSTEM}" --quiet
+    DEPENDS "${spec_abs}" "${executable}" ${templates}
     COMMENT "pcdgen: generating ${ARG_SYSTEM} from ${spec}"
     VERBATIM)
   add_custom_target(${target}_generate DEPENDS "${header}")

@@ -38,6 +38,7 @@ pcdgen_stage(io
   io/content_hash.cpp
   io/install_paths.cpp
   io/interrupt_guard.cpp
+  io/output_directories.cpp
   io/output_target.cpp
   io/subprocess.cpp
   io/temporary_directory.cpp
@@ -49,7 +50,8 @@ pcdgen_stage(io
 # allows no other runtime header.
 target_include_directories(pcdgen_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime)
 # budget.cpp hooks CLN's allocator (the memory limit); nothing of io's interface is CLN's.
-target_link_libraries(pcdgen_io PUBLIC fmt::fmt PRIVATE PkgConfig::CLN)
+# content_hash.cpp: SHA-256 from OpenSSL's libcrypto (EVP), not a hash of our own.
+target_link_libraries(pcdgen_io PUBLIC fmt::fmt PRIVATE PkgConfig::CLN OpenSSL::Crypto)
 target_compile_definitions(pcdgen_io PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
   PCDGEN_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
   PCDGEN_SOURCE_RUNTIME="${PROJECT_SOURCE_DIR}/runtime"
@@ -169,7 +171,8 @@ target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symboli
   pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim)
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
-  cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp cli/budget_options.cpp cli/number_checks.cpp)
+  cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp
+  cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
 target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.

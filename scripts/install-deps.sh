@@ -10,6 +10,7 @@ packages=(
   coinor-libipopt-dev              # optimisation (controllability design)
   singular libsingular4-dev        # Gröbner bases: exact singular sets (analysis/zero_set.cpp)
   libfmt-dev                       # formatting
+  libssl-dev                       # SHA-256 content hash: OpenSSL libcrypto EVP (generator/io/content_hash.cpp)
   libyaml-cpp-dev                  # spec files
   libcli11-dev                     # command line
   nlohmann-json3-dev               # JSON reports

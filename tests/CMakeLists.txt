@@ -41,6 +41,7 @@ add_custom_target(update_golden
   DEPENDS emit_test report_test
   COMMENT "pcdgen: rewriting tests/emit/golden and tests/report/golden (review the diff)")
 pcdgen_test(plot_test sim/plot_test.cpp)
+pcdgen_test(content_hash_test io/content_hash_test.cpp)
 pcdgen_test(subprocess_test io/subprocess_test.cpp)
 pcdgen_test(temporary_files_test io/temporary_files_test.cpp)
 
@@ -57,6 +58,11 @@ add_subdirectory(fuzz)
 add_test(NAME install_and_build_example
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_build_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_build_example PROPERTIES TIMEOUT 600)
+# pcdgen add_subdirectory()ed by a parent project: the parent's flags, standard and tests stay its
+# own; pcdgen::pcdgen, pcdgen::controller (with its interface definition) are usable (configure only).
+add_test(NAME cmake_subproject
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/subproject_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(cmake_subproject PROPERTIES TIMEOUT 300)
 
 # examples/robot_loop from the installed package: plant and controller processes over UNIX
 # datagram sockets on the emulated 3-robot experiment (converges; hostile datagrams dropped;
@@ -109,6 +115,15 @@ add_subdirectory(python)
 add_test(NAME output_targets
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_targets_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(output_targets PROPERTIES TIMEOUT 300)
+# The conventions shared by every command: missing output folders made when the files are written,
+# `-` as standard output for every file option, `-` refused for a directory option.
+add_test(NAME output_conventions
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_conventions_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(output_conventions PROPERTIES TIMEOUT 300)
+# realism's parameter spread and the spec's `spread: false` (compiles two coin simulators).
+add_test(NAME param_spread
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/param_spread_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(param_spread PROPERTIES TIMEOUT 600)
 
 # Simulation faults end to end (compiles one simulator into a private cache).
 add_test(NAME simulation_faults_cli

@@ -15,6 +15,7 @@
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
 #include "io/budget.hpp"
+#include "io/output_directories.hpp"
 #include "report/design_report.hpp"
 #include "report/json_report.hpp"
 #include "report/markdown_report.hpp"
@@ -57,7 +58,7 @@ std::function<int()> add_analyze(CLI::App& app) {
     std::vector<std::string> outputs;
     if (!options->json.empty()) outputs.push_back(options->json);
     if (!options->markdown.empty()) outputs.push_back(options->markdown);
-    check_output_files(outputs, {options->spec});  // refuse them before the analysis, not after it
+    check_output_files(outputs, {options->spec}, true);  // refuse them before the analysis, not after it
     const ZeroSetOptions zero_sets{options->singular_timeout};
     DecompositionOptions decomposition;
     decomposition.normalize = options->normalize;
@@ -113,7 +114,7 @@ std::function<int()> add_analyze(CLI::App& app) {
     std::vector<std::pair<std::string, std::string>> files;
     if (!options->json.empty()) files.emplace_back(options->json, json);
     if (!options->markdown.empty()) files.emplace_back(options->markdown, markdown);
-    write_files_atomically(files);
+    write_files_making_directories(files);
     // Standard output carries one document: the Markdown only when no report was sent there.
     if (options->markdown.empty() && !options->quiet && !writes_to_stdout({options->json})) print_to_stdout(markdown);
     return 0;

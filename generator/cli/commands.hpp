@@ -10,6 +10,6 @@ std::function<int()> add_analyze(CLI::App& app);
 std::function<int()> add_generate(CLI::App& app);
 std::function<int()> add_simulate(CLI::App& app);
 std::function<int()> add_design(CLI::App& app);
-std::function<int()> add_robustness(CLI::App& app);  // runs python3 -m pcdgen.robustness
+std::function<int()> add_robustness(CLI::App& app);   // runs python3 -m pcdgen.robustness
 
 }  // namespace pcdgen::cli

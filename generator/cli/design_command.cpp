@@ -11,6 +11,7 @@
 #include "cli/output_options.hpp"
 #include "design/design.hpp"
 #include "io/atomic_file.hpp"
+#include "io/output_directories.hpp"
 #include "report/design_report.hpp"
 #include "spec/diagnostic.hpp"
 
@@ -59,7 +60,7 @@ std::function<int()> add_design(CLI::App& app) {
     std::vector<std::string> outputs;
     for (const std::string* path : {&o->json, &o->markdown, &o->fragment, &o->write_spec})
       if (!path->empty()) outputs.push_back(*path);
-    check_output_files(outputs, {o->spec});  // refuse them before the design, not after it
+    check_output_files(outputs, {o->spec}, true);  // refuse them before the design, not after it
     const FrontHalf front = front_half(o->spec);
     const Model& model = front.model;
     const Decomposition& d = front.decomposition;
@@ -84,7 +85,7 @@ std::function<int()> add_design(CLI::App& app) {
     if (!o->write_spec.empty()) {
       files.emplace_back(o->write_spec, designed_spec(front.spec.source, model, design));  // the bytes that were read
     }
-    write_files_atomically(files);
+    write_files_making_directories(files);
     if (o->markdown.empty() && !o->quiet && !writes_to_stdout({o->json, o->fragment, o->write_spec}))
       print_to_stdout(markdown);
     return 0;

@@ -21,7 +21,9 @@ std::function<int()> add_generate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("generate", "Emit the allocation-free C++ dynamics and controllers of a system");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
   add_budget_options(cmd, &o->spec, "generation");
-  cmd->add_option("-o,--out", o->out, "output directory (files go to DIR/<system>/)")->required()->check(output_file());
+  cmd->add_option("-o,--out", o->out, "output directory (files go to DIR/<system>/)")
+      ->required()
+      ->check(output_directory());
   cmd->add_flag("--allow-geometric-phase", o->allow_geometric_phase,
                 "generate even when β ≠ 0 (Theorems 2 and 3 then do not apply)");
   cmd->add_flag("--allow-degenerate-basis", o->allow_degenerate_basis,

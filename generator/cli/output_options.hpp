@@ -18,6 +18,19 @@ inline CLI::Validator output_file() {
       "FILE", "output file");
 }
 
+// A directory option (generate -o, simulate --out): `-`, standard output for every file option,
+// names no directory, so it is refused rather than made into a folder called `-`.
+inline CLI::Validator output_directory() {
+  return CLI::Validator(
+      [](std::string& path) {
+        if (path.empty()) return std::string("an output directory name must not be empty");
+        if (path == "-")
+          return std::string("'-' (standard output) cannot be a directory: write ./- for a directory named -");
+        return std::string();
+      },
+      "DIR", "output directory");
+}
+
 // Whether one of the output options names standard output (`-` or /dev/stdout), which then
 // carries that document alone.
 inline bool writes_to_stdout(std::initializer_list<std::string> paths) {

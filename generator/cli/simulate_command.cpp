@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <sys/statvfs.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -10,6 +11,7 @@
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/number_checks.hpp"
+#include "cli/output_options.hpp"
 #include "cli/pipeline.hpp"
 #include "emit/template_renderer.hpp"
 #include "io/atomic_file.hpp"
@@ -45,6 +47,12 @@ std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
   return out;
 }
 
+std::vector<std::string> parameter_names(const Model& model) {
+  std::vector<std::string> out;
+  for (const auto& p : model.parameters) out.push_back(p.name.name);
+  return out;
+}
+
 std::string read_output(const std::string& path) {
   std::optional<std::string> text = read_file(path);
   if (!text) throw std::runtime_error("the simulator did not write " + path);
@@ -57,6 +65,19 @@ nlohmann::json parse_summary(const std::string& text, const std::string& what) {
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error("the simulator wrote an unreadable " + what + ": " + e.what());
   }
+}
+
+// Which parameters realism's spread perturbed in the plant, and which the spec kept (`spread:
+// false`), so that a spread of g or of a known length never passes unsaid.
+std::string spread_text(const nlohmann::json& summary, const std::vector<std::string>& all) {
+  const double spread = summary.value("parameter_spread", 0.0);
+  if (!(spread > 0)) return "";
+  std::vector<std::string> perturbed, kept;
+  for (const auto& name : summary["spread_parameters"]) perturbed.push_back(name.get<std::string>());
+  for (const std::string& name : all)
+    if (std::find(perturbed.begin(), perturbed.end(), name) == perturbed.end()) kept.push_back(name);
+  return fmt::format("parameter spread ±{:.4g}: perturbed {}; kept nominal (spread: false) {}\n", spread,
+                     perturbed.empty() ? "none" : joined(perturbed), kept.empty() ? "none" : joined(kept));
 }
 
 void make_output_directory(const std::string& out) {
@@ -220,6 +241,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
         100 * r["success_rate"].get<double>(), rule["phi_s_final_at_most"].get<double>(),
         rule["heading_tolerance_rad"].get<double>(), position, r["error_s_final"]["median"].get<double>(),
         r["error_s_final"]["p90"].get<double>(), r["error_s_final"]["worst"].get<double>(), mc);
+    std::cout << spread_text(r, parameter_names(g.model));
     return 0;
   }
 
@@ -260,6 +282,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
       summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
       summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
   if (summary["pbsc_final"].is_object()) std::cout << pbsc_unfinished_text(summary) << "\n";
+  std::cout << spread_text(summary, parameter_names(g.model));
   std::cout << "wrote " << csv << ", " << json << (plotted ? ", " + png : "") << "\n";
   if (summary["status"] != "ok") {
     std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";
@@ -329,9 +352,7 @@ std::function<int()> add_simulate(CLI::App& app) {
            help)
         ->check(simulator_option_check(flag));
   }
-  cmd->add_option("--out", o->out, "output directory (default: out)")
-      ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the directory name is empty") : ""; },
-                             "DIR"));
+  cmd->add_option("--out", o->out, "output directory (default: out)")->check(output_directory());
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   return [cmd, o]() -> int {

@@ -406,7 +406,7 @@ void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTe
   // Params' fields: a shared parameter is a double, a per-agent one an array over the agents (its
   // field declared where its first agent's copy comes).
   mstch::data parameters{mstch::data::type::list}, fields{mstch::data::type::list};
-  std::vector<std::string> parameter_names;
+  std::vector<std::string> parameter_names, parameter_spread;
   std::map<std::string, std::vector<std::string>> agent_values;
   for (const auto& p : model.parameters)
     if (p.agent > 0) agent_values[template_parameter_name(p)].push_back(cpp_double(p.value));
@@ -416,6 +416,7 @@ void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTe
     item.set("index", std::to_string(parameter_names.size()));
     parameters.push_back(item);
     parameter_names.push_back("\"" + p.name.name + "\"");
+    parameter_spread.push_back(p.spread ? "true" : "false");
     if (p.agent > 1) continue;
     const std::string name = p.agent ? template_parameter_name(p) : p.name.name;
     std::string comment = name;
@@ -446,6 +447,7 @@ void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTe
   h.set_list("gains", gains, {"field", "name", "value", "index"});
   h.set("parameter_count", std::to_string(parameter_names.size()));
   h.set("parameter_names", joined(parameter_names));
+  h.set("parameter_spread", joined(parameter_spread));
   h.set("gain_count", std::to_string(gain_names.size()));
   h.set("gain_names", joined(gain_names));
   h.set("bs", doubles(c.bs));

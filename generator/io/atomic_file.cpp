@@ -162,8 +162,10 @@ void write_in_place(const OutputTarget& target, const std::string& content) {
 
 }  // namespace
 
-void check_output_files(const std::vector<std::string>& paths, const std::vector<std::string>& inputs) {
-  const std::vector<OutputTarget> targets = resolve_output_targets(paths);
+void check_output_files(const std::vector<std::string>& paths, const std::vector<std::string>& inputs,
+                        bool create_directories) {
+  const std::vector<OutputTarget> targets =
+      resolve_output_targets(paths, create_directories ? MissingDirectories::create : MissingDirectories::refuse);
   for (const std::string& input : inputs) {
     struct stat in {};
     if (::stat(input.c_str(), &in) != 0 || !S_ISREG(in.st_mode)) continue;  // a pipe or /dev/stdin: nothing to protect

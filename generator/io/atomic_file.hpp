@@ -27,6 +27,9 @@ void write_files_atomically(const std::vector<std::pair<std::string, std::string
 // The checks alone, for a command to refuse its outputs before long work (throws OutputError).
 // An output that is one of the `inputs` (the spec, under any spelling or link) is refused too:
 // a report written over its own spec would destroy it.
-void check_output_files(const std::vector<std::string>& paths, const std::vector<std::string>& inputs = {});
+// With `create_directories`, a missing directory on the way is fine (made when the files are
+// written, io/output_directories.hpp) as long as no ancestor is something else than a directory.
+void check_output_files(const std::vector<std::string>& paths, const std::vector<std::string>& inputs = {},
+                        bool create_directories = false);
 
 }  // namespace pcdgen

@@ -1,8 +1,7 @@
 #include "io/content_hash.hpp"
 
-#include <fmt/format.h>
+#include <openssl/evp.h>
 
-#include <cstdint>
 #include <stdexcept>
 
 #include "io/text.hpp"
@@ -10,12 +9,17 @@
 namespace pcdgen {
 
 std::string content_hash(const std::string& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1 || length != 32)
+    throw std::runtime_error("SHA-256 failed (OpenSSL's EVP_Digest)");
+  static constexpr char hex[] = "0123456789abcdef";
+  std::string out(2 * length, '0');
+  for (unsigned int i = 0; i < length; ++i) {
+    out[2 * i] = hex[digest[i] >> 4];
+    out[2 * i + 1] = hex[digest[i] & 0xf];
   }
-  return fmt::format("{:016x}", h);
+  return out;
 }
 
 std::string file_hash(const std::string& path) {

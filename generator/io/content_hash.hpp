@@ -1,6 +1,7 @@
 #pragma once
-// A stable content hash (FNV-1a, 64 bit, hex) of a spec file: it identifies the input that a
-// report or generated file came from. Not cryptographic; it only detects change.
+// The content hash of pcdgen: SHA-256 (OpenSSL's libcrypto), as lowercase hex. One hash for one
+// identity everywhere: the spec stamp of reports and generated headers (equal to `sha256sum` of
+// the spec file), the simulator cache's keys and records, and the Python build cache.
 #include <string>
 
 namespace pcdgen {

@@ -82,6 +82,13 @@ std::string non_directory_ancestor(const std::string& path) {
   return "a parent";
 }
 
+// Whether anything (followed through links) is at `path`; an ancestor that is no directory counts
+// as existing, so that check_directory names it.
+bool is_existing_path(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 || errno != ENOENT;
+}
+
 void check_directory(const std::string& path, const std::string& directory) {
   struct stat st {};
   if (::stat(directory.c_str(), &st) != 0) {
@@ -94,7 +101,7 @@ void check_directory(const std::string& path, const std::string& directory) {
 
 }  // namespace
 
-OutputTarget resolve_output_target(const std::string& path) {
+OutputTarget resolve_output_target(const std::string& path, MissingDirectories missing) {
   if (path.empty()) throw OutputError("pcdgen: error: an output file name is empty");
   std::string current = path;
   struct stat st {};
@@ -143,6 +150,23 @@ OutputTarget resolve_output_target(const std::string& path) {
   t.name = std::filesystem::path(current).filename().string();
   t.exists = exists;
   const std::string where = current == path ? "" : " (the symbolic link's target " + current + ")";
+  if (!exists && missing == MissingDirectories::create && !is_existing_path(t.directory)) {
+    // The directory is made later: the file's identity is its path below the nearest ancestor
+    // that exists, which must be a directory.
+    std::filesystem::path ancestor = std::filesystem::path(t.directory);
+    while (!is_existing_path(ancestor.string()) && ancestor.has_parent_path() && ancestor != ancestor.parent_path())
+      ancestor = ancestor.parent_path();
+    const std::string base = ancestor.empty() || !is_existing_path(ancestor.string()) ? "." : ancestor.string();
+    check_directory(path, base);
+    if (t.name.empty() || t.name == "." || t.name == "..") fail(path, "is not a file name" + where);
+    struct stat dir {};
+    ::stat(base.c_str(), &dir);
+    t.dev = dir.st_dev;
+    t.ino = dir.st_ino;
+    t.identity_is_directory = true;
+    t.name = std::filesystem::path(current).lexically_relative(base).lexically_normal().string();
+    return t;
+  }
   if (!exists) {
     check_directory(path, t.directory);
     if (t.name.empty() || t.name == "." || t.name == "..") fail(path, "is not a file name" + where);
@@ -174,10 +198,10 @@ OutputTarget resolve_output_target(const std::string& path) {
   return t;
 }
 
-std::vector<OutputTarget> resolve_output_targets(const std::vector<std::string>& paths) {
+std::vector<OutputTarget> resolve_output_targets(const std::vector<std::string>& paths, MissingDirectories missing) {
   std::vector<OutputTarget> targets;
   for (const std::string& path : paths) {
-    OutputTarget t = resolve_output_target(path);
+    OutputTarget t = resolve_output_target(path, missing);
     for (const OutputTarget& earlier : targets) {
       const bool same = earlier.dev == t.dev && earlier.ino == t.ino &&
                         earlier.identity_is_directory == t.identity_is_directory &&

@@ -37,12 +37,18 @@ struct OutputTarget {
   bool identity_is_directory = false;
 };
 
+// What a missing directory on the way to an output is: an error, or made when the files are
+// written (`analyze`, `design` and `simulate` make their output folders; the path to the nearest
+// existing ancestor must then be free of anything that is not a directory).
+enum class MissingDirectories { refuse, create };
+
 // Throws OutputError when `path` cannot be an output.
-OutputTarget resolve_output_target(const std::string& path);
+OutputTarget resolve_output_target(const std::string& path, MissingDirectories missing = MissingDirectories::refuse);
 
 // Resolves every path and refuses two naming the same file (by device and inode, so different
 // spellings, symbolic and hard links are caught). Devices and FIFOs may be named twice: they get
 // the contents one after the other.
-std::vector<OutputTarget> resolve_output_targets(const std::vector<std::string>& paths);
+std::vector<OutputTarget> resolve_output_targets(const std::vector<std::string>& paths,
+                                                 MissingDirectories missing = MissingDirectories::refuse);
 
 }  // namespace pcdgen

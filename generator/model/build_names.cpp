@@ -69,6 +69,7 @@ void Builder::make_template_symbols() {
   for (const auto& p : spec_.parameters) {
     ParameterSymbol par;
     par.name = make(p.name), par.value = p.value, par.unit = p.unit, par.description = p.description;
+    par.spread = p.spread;
     if (p.uncertain) {
       par.uncertain = true;
       par.lower = p.uncertain->lower, par.upper = p.uncertain->upper, par.fraction = p.uncertain->fraction;

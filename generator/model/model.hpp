@@ -33,6 +33,7 @@ struct ParameterSymbol {
   bool uncertain = false;
   double lower = 0, upper = 0, fraction = 0;
   SourceLocation uncertain_where;
+  bool spread = true;  // false: realism's parameter_spread leaves it nominal (the spec's `spread: false`)
 };
 
 // The bounds of an uncertain parameter at its value (fraction > 0: relative ones).

@@ -75,7 +75,7 @@ std::string read_all(int fd) {
 }
 
 std::string record_for(const std::string& bytes) {
-  return fmt::format("fnv1a64 {} {}\n", content_hash(bytes), bytes.size());
+  return fmt::format("sha256 {} {}\n", content_hash(bytes), bytes.size());
 }
 
 std::string record_path(const std::string& entry) { return entry + "/simulate.hash"; }

@@ -41,6 +41,9 @@ struct Parameter {
   std::string unit;
   std::string description;
   std::optional<ParameterUncertainty> uncertain;  // the spec's `uncertain:` (system parameters only)
+  // `spread: false`: a constant of nature or a known dimension (g, a measured length) that the
+  // simulator's parameter spread (realism's parameter_spread) leaves at its value.
+  bool spread = true;
 };
 
 // A value given once for the whole system, or (in a multi-agent spec) once per agent.

@@ -254,7 +254,7 @@ void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Paramete
     const std::string key = what + "." + p.name.text;
     if (item.second.IsMap()) {
       if (may_be_uncertain)
-        rd.check_keys(item.second, {"value", "unit", "description", "uncertain"}, "'" + key + "'");
+        rd.check_keys(item.second, {"value", "unit", "description", "uncertain", "spread"}, "'" + key + "'");
       else
         rd.check_keys(item.second, {"value", "unit", "description"}, "'" + key + "'");
       if (!item.second["value"]) rd.fail(item.second, "'" + key + "' needs a 'value'");
@@ -262,6 +262,12 @@ void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Paramete
       if (item.second["unit"]) p.unit = rd.scalar_text(item.second["unit"], key + ".unit");
       if (item.second["description"]) p.description = rd.scalar_text(item.second["description"], key + ".description");
       if (item.second["uncertain"]) p.uncertain = read_uncertainty(rd, item.second["uncertain"], key + ".uncertain");
+      if (const auto spread = item.second["spread"]) {
+        const std::string text = rd.scalar_text(spread, key + ".spread");
+        if (text != "true" && text != "false")
+          rd.fail(spread, "'" + key + ".spread' must be true or false, not '" + text + "'");
+        p.spread = text == "true";
+      }
     } else {
       p.value = rd.number(item.second, key);
     }

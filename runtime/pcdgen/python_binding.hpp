@@ -410,6 +410,10 @@ void bind_system(py::module_& m) {
   for (int k = 0; k < Model::uncertain_count; ++k)
     uncertain.append(Model::parameter_names[Model::uncertain_parameters[k]]);
   m.attr("uncertain_parameter_names") = uncertain;
+  py::list spread;  // what realism's parameter_spread perturbs (the spec's `spread: false` ones are not)
+  for (int i = 0; i < Model::parameter_count; ++i)
+    if (Model::parameter_spread[static_cast<std::size_t>(i)]) spread.append(Model::parameter_names[i]);
+  m.attr("spread_parameter_names") = spread;
   m.attr("uncertainty_available") = Model::uncertainty_available;
   m.attr("uncertainty_note") = Model::uncertainty_note;
   const System defaults;

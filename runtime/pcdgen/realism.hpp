@@ -9,6 +9,8 @@
 
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "pcdgen/dynamics.hpp"
 #include "pcdgen/settings.hpp"  // RealismSettings
@@ -78,14 +80,29 @@ struct Sensor {
   }
 };
 
-// The plant's parameters: each nominal value scaled by 1 + U(−spread, spread).
+// The plant's parameters: each nominal value scaled by 1 + U(−spread, spread), except those the
+// spec marks `spread: false` (Model::parameter_spread). A draw is made for every parameter, kept
+// or not, so excluding one leaves the others' draws as they were.
 template <class Model>
 typename Model::Params perturbed_parameters(const typename Model::Params& nominal, double spread, unsigned seed) {
   typename Model::Params plant = nominal;
   std::mt19937 rng(seed * 104729u + 3u);
   std::uniform_real_distribution<double> u(-spread, spread);
-  for (int i = 0; i < Model::parameter_count; ++i) Model::parameter(plant, i) *= 1.0 + u(rng);
+  for (int i = 0; i < Model::parameter_count; ++i) {
+    const double factor = 1.0 + u(rng);
+    if (Model::parameter_spread[static_cast<std::size_t>(i)]) Model::parameter(plant, i) *= factor;
+  }
   return plant;
+}
+
+// The names of the parameters a spread perturbs (none when it is 0), for the summaries.
+template <class Model>
+std::vector<std::string> spread_parameter_names(double spread) {
+  std::vector<std::string> names;
+  if (spread > 0)
+    for (int i = 0; i < Model::parameter_count; ++i)
+      if (Model::parameter_spread[static_cast<std::size_t>(i)]) names.emplace_back(Model::parameter_names[i]);
+  return names;
 }
 
 // The plant's inertial-parameter error of a robustness study (Sec. IV-D): each uncertain parameter

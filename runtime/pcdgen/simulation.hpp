@@ -54,11 +54,12 @@ struct SimulationSummary {
   double error_r_max = 0;              // the largest |r_i − r_d,i| (wrapped for angles): a heading error, in radians
   double max_constraint_residual = 0;  // max ‖As ṡ‖ over the samples
   unsigned status = status_ok;
-  double status_time = -1;              // first time a status flag was raised
-  double stop_phi = 0;                  // the level ε2 of the stopping rule of the controller run (ϕs ≤ stop_phi)
-  std::vector<double> theta_hat_final;  // the controller's θ̂ at the end (adaptive PBVC: its estimate)
-  double peak_sliding = 0;              // the robust PBSC's largest η‖ṙ‖
-  EventLog switches;                    // PBSC switching instants with ϕs there and the conditions of Th. 3
+  double status_time = -1;               // first time a status flag was raised
+  double stop_phi = 0;                   // the level ε2 of the stopping rule of the controller run (ϕs ≤ stop_phi)
+  std::vector<double> theta_hat_final;   // the controller's θ̂ at the end (adaptive PBVC: its estimate)
+  std::vector<double> plant_parameters;  // the plant's parameters (in Params order), when they differ from P
+  double peak_sliding = 0;               // the robust PBSC's largest η‖ṙ‖
+  EventLog switches;                     // PBSC switching instants with ϕs there and the conditions of Th. 3
   // A PBSC run that ended without stopping: Theorem 3's conditions at its last state.
   bool pbsc_unfinished = false;
   SwitchEvent pbsc_final;
@@ -130,6 +131,8 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   const double inertia_error = settings.robustness.inertia_error;
   if (inertia_error > 0) apply_inertia_error<Model>(plant, inertia_error, real.seed);
   const bool plant_differs = real.enabled || inertia_error > 0;
+  if (plant_differs)
+    for (int i = 0; i < Model::parameter_count; ++i) summary.plant_parameters.push_back(Model::parameter(plant, i));
   const RealismSettings plant_effects = real.enabled ? real : RealismSettings{};  // friction with realism only
   Sensor<Model> sensor(real);
   const double period = settings.control_period > 0 ? settings.control_period : settings.dt;

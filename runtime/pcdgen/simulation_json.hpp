@@ -91,6 +91,14 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   for (std::size_t k = 0; k < s.theta_hat_final.size(); ++k)
     theta[Model::parameter_names[Model::uncertain_parameters[k]]] = s.theta_hat_final[k];
   out["theta_hat_final"] = theta;
+  // Which parameters realism's spread perturbed (the spec's `spread: false` ones are left out),
+  // and the values the plant had: a physical constant such as g is never silently changed.
+  const double spread = settings.realism.enabled ? settings.realism.parameter_spread : 0.0;
+  out["parameter_spread"] = spread;
+  out["spread_parameters"] = spread_parameter_names<Model>(spread);
+  Json plant = Json::object();
+  for (std::size_t i = 0; i < s.plant_parameters.size(); ++i) plant[Model::parameter_names[i]] = s.plant_parameters[i];
+  out["plant_parameters"] = s.plant_parameters.empty() ? Json(nullptr) : plant;
   out["peak_sliding"] = s.peak_sliding;
   out["status"] = status_text(s.status);
   out["status_time"] = time_or_null(s.status_time);
@@ -183,6 +191,7 @@ Json monte_carlo_json(const std::vector<MonteCarloRun>& runs, const SimulationSe
       {"heading_tolerance_rad", mc.heading_tolerance}};
   out["initial_box"] = {{"s", mc.box_s}, {"r", mc.box_r}};
   out["parameter_spread"] = settings.realism.enabled ? settings.realism.parameter_spread : 0.0;
+  out["spread_parameters"] = spread_parameter_names<Model>(out["parameter_spread"].get<double>());
   out["realism"] = settings.realism.enabled;
   // What every run used, as a single run's summary states it.
   out["t_final"] = settings.t_final;

@@ -407,11 +407,12 @@ TEST(bad_input_file, SpecFromAPipeHasTheFilesHash) {
   const std::string pipe_json = read_text(dir.path() / "out.json");
   auto hash_of = [](const std::string& json) {
     const std::size_t at = json.find("\"hash\": \"");
-    return at == std::string::npos ? std::string() : json.substr(at + 9, 16);
+    return at == std::string::npos ? std::string() : json.substr(at + 9, 64);
   };
-  EXPECT_EQ(hash_of(pipe_json).size(), 16u) << pipe_json.substr(0, 400);
+  EXPECT_EQ(hash_of(pipe_json).size(), 64u) << pipe_json.substr(0, 400);
   EXPECT_EQ(hash_of(pipe_json), hash_of(file_json));
-  EXPECT_NE(hash_of(pipe_json), "cbf29ce484222325") << "the empty string's FNV-1a hash";
+  EXPECT_NE(hash_of(pipe_json), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855")
+      << "the empty string's SHA-256";
 }
 
 // A device that never ends is not read forever.

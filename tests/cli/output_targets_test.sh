@@ -131,7 +131,8 @@ done
 # Unwritable places: exit 1, a located message, the other output untouched, nothing left behind.
 before=$(fingerprint "$work/pair.json")
 expect_output_error /dev/null/x.md "not a directory" analyze --json "$work/pair.json" --markdown /dev/null/x.md
-expect_output_error /nonexistent-dir/x.md "does not exist" analyze --json "$work/pair.json" --markdown /nonexistent-dir/x.md
+echo file > "$work/plainfile"
+expect_output_error "$work/plainfile/new/x.md" "plainfile is not a directory" analyze --json "$work/pair.json" --markdown "$work/plainfile/new/x.md"
 expect_output_error "$full" "writing failed" analyze --json "$work/pair.json" --markdown "$full"
 [ "$(fingerprint "$work/pair.json")" = "$before" ] || fail "the JSON was replaced although the other output failed"
 [ -c "$full" ] || fail "$full is no longer a character device"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# `make install` into a scratch prefix, then build examples/my_robot against the installed
-# package (find_package(pcdgen), pcdgen_add_system) and run it.
+# `make install` into a scratch prefix, check the exported targets (tests/install/find_package),
+# then build examples/my_robot against the installed package (find_package(pcdgen),
+# pcdgen_add_system) and run it.
 set -euo pipefail
 build=$1
 source=$2
@@ -10,6 +11,11 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 test -x "$work/prefix/bin/pcdgen"
 test -f "$work/prefix/include/pcdgen/runtime.hpp"
 test -f "$work/prefix/share/pcdgen/templates/system.hpp.mustache"
+test -f "$work/prefix/lib/cmake/pcdgen/pcdgenTargets.cmake"
+# The exported targets (pcdgen::pcdgen an imported executable, the runtime's interface).
+cmake -S "$source/tests/install/find_package" -B "$work/find_package" -DCMAKE_PREFIX_PATH="$work/prefix" \
+  > "$work/find_package.log" 2>&1 || { cat "$work/find_package.log"; exit 1; }
+grep -q "exported targets ok" "$work/find_package.log"
 cmake -S "$source/examples/my_robot" -B "$work/example" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log"
 cmake --build "$work/example" -j 2 > "$work/build.log" 2>&1 || { cat "$work/build.log"; exit 1; }
 # The generated header comes from the installed generator and templates.

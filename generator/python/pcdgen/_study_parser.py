@@ -29,6 +29,15 @@ def _float(text):
     return value
 
 
+def _directory(text):
+    # `-` is standard output for every file option; a directory option cannot be it (cli.md).
+    if not text:
+        raise argparse.ArgumentTypeError("an output directory name must not be empty")
+    if text == "-":
+        raise argparse.ArgumentTypeError("'-' (standard output) cannot be a directory: write ./- for a directory named -")
+    return text
+
+
 def parser(defaults):
     p = argparse.ArgumentParser(
         prog="pcdgen robustness",
@@ -69,9 +78,9 @@ def parser(defaults):
                    help="runs per Dask task (default %(default)s)")
     p.add_argument("--workers", metavar="N", type=int, help="worker processes of the local cluster (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="use the Dask cluster at ADDRESS (tcp://host:8786)")
-    p.add_argument("--out", metavar="DIR", default=os.path.join("out", "robustness"),
+    p.add_argument("--out", metavar="DIR", type=_directory, default=os.path.join("out", "robustness"),
                    help="output directory (default %(default)s)")
-    p.add_argument("--build-dir", metavar="DIR", help="cache of compiled systems (default: pcdgen.default_cache_root())")
+    p.add_argument("--build-dir", metavar="DIR", type=_directory, help="cache of compiled systems (default: pcdgen.default_cache_root())")
     p.add_argument("--no-plot", action="store_true", help="skip success.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     return p

@@ -250,6 +250,13 @@ def _prepare(s, build_dir, quiet):
             s["error_option"].replace("_", "-"),
             "no parameter is marked uncertain in " + ", ".join(without) if without
             else "every spec marks its inertial parameters uncertain"))
+    if s["error_option"] == "param_spread":
+        # Say what the spread changes: g or a measured length perturbed unsaid would be a study
+        # of another robot (the spec marks such parameters `spread: false`).
+        for path, _, module in compiled:
+            kept = [p for p in module.parameter_names if p not in list(module.spread_parameter_names)]
+            note("%s: --param-spread perturbs %s; kept nominal (spread: false): %s" % (
+                path, ", ".join(module.spread_parameter_names) or "no parameter", ", ".join(kept) or "none"))
     systems = []
     refused = {c: [] for c in s["controllers"]}
     for path, spec_bytes, module in compiled:
@@ -273,7 +280,9 @@ def _prepare(s, build_dir, quiet):
             stop_phi[controller] = float(reported) if reported is not None else _spec_stop_phi(path, controller)
         systems.append({"path": path, "bytes": spec_bytes, "system": module.name, "stop_phi": stop_phi,
                         "not_applicable": not_applicable, "sha256": hashlib.sha256(spec_bytes).hexdigest(),
-                        "inputs": list(module.input_names)})
+                        "inputs": list(module.input_names),
+                        "spread_parameters": (list(module.spread_parameter_names)
+                                              if s["error_option"] == "param_spread" else [])})
     for controller, reasons in refused.items():
         if len(reasons) < len(systems):
             continue
@@ -400,7 +409,7 @@ def run_study(specs, *, controllers=None, errors=DEFAULTS["errors"], runs=DEFAUL
     settings.update(systems=names, command=rerun_command(s),
                     specs=[{"path": x["path"], "system": x["system"], "sha256": x["sha256"],
                             "stop_phi": x["stop_phi"], "not_applicable": x["not_applicable"],
-                            "inputs": x["inputs"]} for x in systems],
+                            "inputs": x["inputs"], "spread_parameters": x["spread_parameters"]} for x in systems],
                     seeds="run seed = 1 + (first 8 bytes of SHA-256('pcdgen-robustness-1|<seed>|<system>|"
                           "<controller>|<error>|<run>') mod (2^32 - 1)), <controller> '*' for paired runs; "
                           "initial state from SHA-256 of the run seed",
