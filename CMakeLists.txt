@@ -19,6 +19,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 pkg_check_modules(CLN REQUIRED IMPORTED_TARGET cln)  # io/budget.cpp: CLN's allocator hook
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)  # urdf/: `pcdgen import-urdf`
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # urdf/: where a URDF element or XML error is
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)

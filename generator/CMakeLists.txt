@@ -66,6 +66,13 @@ pcdgen_stage(spec
 )
 target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)
 
+# urdf: a differential-drive robot's URDF → spec text (urdfdom, TinyXML for locations). No GiNaC.
+pcdgen_stage(urdf
+  urdf/differential_drive_spec.cpp
+  urdf/urdf_reader.cpp
+)
+target_link_libraries(pcdgen_urdf PUBLIC pcdgen_spec PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML)
+
 pcdgen_stage(symbolic
   symbolic/canonical_order.cpp
   symbolic/expansion_estimate.cpp
@@ -171,9 +178,9 @@ target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symboli
   pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim)
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/generate_command.cpp cli/simulate_command.cpp
-  cli/design_command.cpp cli/robustness_command.cpp cli/pipeline.cpp
+  cli/design_command.cpp cli/robustness_command.cpp cli/import_urdf_command.cpp cli/pipeline.cpp
   cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
-target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
+target_link_libraries(pcdgen PRIVATE pcdgen_core pcdgen_urdf CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.
 set_target_properties(pcdgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

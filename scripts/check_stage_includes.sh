@@ -10,7 +10,7 @@
 # Exit 0 when every include of GENERATOR_DIR/<stage>/* keeps to the order; otherwise one line
 # per offence, "file:line: error: ...", and exit 1. Also enforced, because system headers are on
 # every include path so the libraries' link lists cannot stop them:
-#   - spec/ and io/ use no GiNaC (io/budget.cpp may hook CLN's allocator: <cln/malloc.h>);
+#   - spec/, urdf/ and io/ use no GiNaC (io/budget.cpp may hook CLN's allocator: <cln/malloc.h>);
 #   - Ipopt's headers appear only in design/*.cpp, so design's headers (used by report/) and
 #     every other stage compile without Ipopt;
 #   - quoted includes name "stage/file" (no relative paths that would hide the stage);
@@ -24,7 +24,7 @@ fi
 root=${1%/}
 
 # The pipeline's order; io is the base every stage may use and uses none of them.
-stages=(io spec symbolic model analysis design emit report sim cli)
+stages=(io spec urdf symbolic model analysis design emit report sim cli)
 declare -A rank
 for i in "${!stages[@]}"; do rank[${stages[$i]}]=$i; done
 
@@ -73,12 +73,12 @@ while IFS= read -r -d '' file; do
     else
       case $header in
         ginac/*)
-          if [[ $stage == spec || $stage == io ]]; then
+          if [[ $stage == spec || $stage == urdf || $stage == io ]]; then
             fail "$file" "$line_number" "#include <$header>: $stage/ does not use GiNaC"
           fi
           ;;
         cln/*)
-          if [[ $stage == spec || ($stage == io && $header != cln/malloc.h) ]]; then
+          if [[ $stage == spec || $stage == urdf || ($stage == io && $header != cln/malloc.h) ]]; then
             fail "$file" "$line_number" "#include <$header>: $stage/ does not use CLN"
           fi
           ;;

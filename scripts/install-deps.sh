@@ -11,6 +11,7 @@ packages=(
   singular libsingular4-dev        # Gröbner bases: exact singular sets (analysis/zero_set.cpp)
   libfmt-dev                       # formatting
   libssl-dev                       # SHA-256 content hash: OpenSSL libcrypto EVP (generator/io/content_hash.cpp)
+  liburdfdom-dev liburdfdom-tools libtinyxml-dev  # `pcdgen import-urdf` (generator/urdf); check_urdf for the shipped URDF (tests/urdf)
   libyaml-cpp-dev                  # spec files
   libcli11-dev                     # command line
   nlohmann-json3-dev               # JSON reports

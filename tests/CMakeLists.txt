@@ -124,6 +124,10 @@ set_tests_properties(output_conventions PROPERTIES TIMEOUT 300)
 add_test(NAME param_spread
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/param_spread_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(param_spread PROPERTIES TIMEOUT 600)
+# pcdgen import-urdf: systems/urdf/wmr.urdf imports to wmr.yaml's M, Ds, β; hostile URDFs refused.
+add_test(NAME urdf_import
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/urdf/urdf_import_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(urdf_import PROPERTIES TIMEOUT 300)
 
 # Simulation faults end to end (compiles one simulator into a private cache).
 add_test(NAME simulation_faults_cli

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::function<int()>> commands = {pcdgen::cli::add_analyze(app),    pcdgen::cli::add_generate(app),
                                                 pcdgen::cli::add_simulate(app),   pcdgen::cli::add_design(app),
-                                                pcdgen::cli::add_robustness(app)};
+                                                pcdgen::cli::add_robustness(app), pcdgen::cli::add_import_urdf(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
