@@ -20,6 +20,14 @@ grep -q "PLACEHOLDER GOAL" "$work/new/wmr_imported.yaml" || fail "no placeholder
 "$pcdgen" analyze "$top/systems/wmr.yaml" --no-design --json "$work/reference.json" -q || fail "analyze wmr.yaml"
 "$pcdgen" analyze "$work/new/wmr_imported.yaml" --no-design --json "$work/imported.json" -q || fail "analyze the imported spec"
 python3 "$top/tests/urdf/same_matrices.py" "$work/reference.json" "$work/imported.json" || fail "M, Ds, beta differ"
+# The spec an editor sees: valid against docs/spec.schema.json (when python3-jsonschema is there).
+if python3 -c 'import jsonschema, yaml' 2> /dev/null; then
+  python3 - "$top/docs/spec.schema.json" "$work/new/wmr_imported.yaml" << 'PY' || fail "the imported spec does not match the schema"
+import json, sys
+import jsonschema, yaml
+jsonschema.validate(yaml.safe_load(open(sys.argv[2])), json.load(open(sys.argv[1])))
+PY
+fi
 # `-` is standard output, with the same bytes.
 "$pcdgen" import-urdf "$urdf" --wheels "$wheels" --caster caster_joint -o - > "$work/stdout.yaml" || fail "-o -"
 cmp -s "$work/stdout.yaml" "$work/new/wmr_imported.yaml" || fail "-o - differs from the file"
