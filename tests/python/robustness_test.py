@@ -289,6 +289,10 @@ def main():
         coin_text = f.read()
     plain = coin_text.replace(", uncertain: 0.6}", "}")
     check(coin_text.count(", uncertain: 0.6}") == 3 and ", uncertain:" not in plain, "the coin still marks uncertain")
+    # The rolling radius is a measured length: the parameter spread leaves it alone, and says so.
+    rho_line = "description: rolling radius (the paper's r)}"
+    check(plain.count(rho_line) == 1, "the coin's rho line changed")
+    plain = plain.replace(rho_line, "description: rolling radius, spread: false}")
     plain_spec = os.path.join(work, "plain_coin.yaml")
     with open(plain_spec, "w") as f:
         f.write(plain.replace("system: vertical_coin", "system: plain_coin"))
@@ -304,6 +308,10 @@ def main():
               "default controllers %r" % settings["controllers"])
         check("--error-option param-spread" in r.stderr and "adaptive-pbvc is left out" in r.stderr,
               "the defaults are not said: %r" % r.stderr)
+        check(settings["specs"][0]["spread_parameters"] == ["m", "J", "Ih"],
+              "spread parameters %r" % settings["specs"][0]["spread_parameters"])
+        check("--param-spread perturbs m, J, Ih; kept nominal (spread: false): rho" in r.stderr,
+              "the study does not say what the spread perturbs: %r" % r.stderr)
     r = cli([plain_spec, "--runs", "1", "--errors", "0,0.1", "--t-final", "2", "--error-option", "inertia-error",
              "--controllers", "pbvc", "--out", os.path.join(work, "plain2"), "-q"], cwd=work)
     check(r.returncode == 1 and "uncertain: FRACTION" in r.stderr and "param-spread" in r.stderr
