@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The output conventions every command shares (docs/cli.md, "Output files"): `analyze` and
+# The output conventions every command shares (docs/cli.md, "Output files"): the spec stamp is
+# sha256sum's digest of the spec (reports and generated header); `analyze` and
 # `design` make the folders their files need, as `simulate` makes --out, only when the files are
 # written (never on an error, never through a file); `-` is standard output for every file
 # option and carries that document alone; a directory option refuses `-` as a usage error.
@@ -9,6 +10,16 @@ spec="$top/systems/vertical_coin.yaml"
 analyze() { "$pcdgen" analyze "$spec" --no-design "$@"; }
 
 analyze --json "$work/ref.json" --markdown "$work/ref.md" || fail "reference run failed"
+
+# One identity: the stamp of the reports and of the generated header is the SHA-256 of the spec
+# file as sha256sum computes it.
+digest=$(sha256sum < "$spec" | cut -d' ' -f1)
+python3 -c 'import json,sys; sys.exit(json.load(open(sys.argv[1]))["spec"]["hash"] != sys.argv[2])' "$work/ref.json" "$digest" ||
+  fail "the JSON report's spec.hash is not sha256sum's $digest"
+grep -q "(hash \`$digest\`)" "$work/ref.md" || fail "the Markdown report's stamp is not sha256sum's $digest"
+"$pcdgen" generate "$spec" -o "$work/gen" -q || fail "generate"
+grep -q "(spec hash $digest)" "$work/gen/vertical_coin/vertical_coin.hpp" || fail "the header's stamp is not sha256sum's"
+grep -q "spec_hash = \"$digest\";" "$work/gen/vertical_coin/vertical_coin.hpp" || fail "Model::spec_hash is not sha256sum's"
 
 # Missing folders are made, for each output, and the reports are the reference's.
 analyze --json "$work/new/a/b/r.json" --markdown "$work/new/c/r.md" || fail "analyze into new folders failed"

@@ -17,9 +17,12 @@ run() {  # run SPEC OUT: a short realism run with a 30 % spread
 }
 run "$work/coin_kept.yaml" "$work/kept"
 run "$coin" "$work/all"
-python3 - "$work/kept/vertical_coin-pbvc.json" "$work/all/vertical_coin-pbvc.json" << 'PY' || fail "summaries"
-import json, sys
+python3 - "$work/kept/vertical_coin-pbvc.json" "$work/all/vertical_coin-pbvc.json" "$work/coin_kept.yaml" << 'PY' || fail "summaries"
+import hashlib, json, sys
 kept, everything = (json.load(open(p)) for p in sys.argv[1:3])
+# The simulator's stamp is the spec file's SHA-256, as everywhere.
+if kept["spec_hash"] != hashlib.sha256(open(sys.argv[3], "rb").read()).hexdigest():
+    sys.exit("param spread: spec_hash %r is not the spec's SHA-256" % kept["spec_hash"])
 nominal = {"m": 2.0, "J": 1.5, "Ih": 0.2, "rho": 1.0}   # vertical_coin.yaml's values
 def check(ok, what):
     if not ok:
