@@ -39,6 +39,7 @@ pcdgen_stage(io
   io/content_hash.cpp
   io/install_paths.cpp
   io/interrupt_guard.cpp
+  io/output_directories.cpp
   io/output_target.cpp
   io/subprocess.cpp
   io/temporary_directory.cpp
@@ -50,7 +51,8 @@ pcdgen_stage(io
 # allows no other runtime header.
 target_include_directories(pcdgen_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime)
 # budget.cpp hooks CLN's allocator (the memory limit); nothing of io's interface is CLN's.
-target_link_libraries(pcdgen_io PUBLIC fmt::fmt PRIVATE PkgConfig::CLN)
+# content_hash.cpp: SHA-256 from OpenSSL's libcrypto (EVP), not a hash of our own.
+target_link_libraries(pcdgen_io PUBLIC fmt::fmt PRIVATE PkgConfig::CLN OpenSSL::Crypto)
 target_compile_definitions(pcdgen_io PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
   PCDGEN_SOURCE_TEMPLATES="${PROJECT_SOURCE_DIR}/templates"
   PCDGEN_SOURCE_RUNTIME="${PROJECT_SOURCE_DIR}/runtime"
@@ -64,6 +66,13 @@ pcdgen_stage(spec
   spec/spec_reader.cpp
 )
 target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)
+
+# urdf: a differential-drive robot's URDF → spec text (urdfdom, TinyXML for locations). No GiNaC.
+pcdgen_stage(urdf
+  urdf/differential_drive_spec.cpp
+  urdf/urdf_reader.cpp
+)
+target_link_libraries(pcdgen_urdf PUBLIC pcdgen_spec PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML)
 
 pcdgen_stage(symbolic
   symbolic/canonical_order.cpp
@@ -190,9 +199,10 @@ target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symboli
   pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim pcdgen_tune)
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/analysis_reports.cpp cli/generate_command.cpp
-  cli/simulate_command.cpp cli/design_command.cpp cli/robustness_command.cpp cli/tune_command.cpp cli/pipeline.cpp
+  cli/simulate_command.cpp cli/design_command.cpp cli/robustness_command.cpp cli/tune_command.cpp
+  cli/import_urdf_command.cpp cli/pipeline.cpp
   cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
-target_link_libraries(pcdgen PRIVATE pcdgen_core CLI11::CLI11)
+target_link_libraries(pcdgen PRIVATE pcdgen_core pcdgen_urdf CLI11::CLI11)
 # The binary sits at the top of the build tree, where the Makefile and tests expect it.
 set_target_properties(pcdgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

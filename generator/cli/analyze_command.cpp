@@ -10,6 +10,7 @@
 #include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
 #include "io/atomic_file.hpp"
+#include "io/output_directories.hpp"
 
 namespace pcdgen::cli {
 
@@ -47,7 +48,7 @@ std::function<int()> add_analyze(CLI::App& app) {
     std::vector<std::string> outputs;
     if (!options->json.empty()) outputs.push_back(options->json);
     if (!options->markdown.empty()) outputs.push_back(options->markdown);
-    check_output_files(outputs, {options->spec});  // refuse them before the analysis, not after it
+    check_output_files(outputs, {options->spec}, true);  // refuse them before the analysis, not after it
     const ZeroSetOptions zero_sets{options->singular_timeout};
     DecompositionOptions decomposition;
     decomposition.normalize = options->normalize;
@@ -70,7 +71,7 @@ std::function<int()> add_analyze(CLI::App& app) {
     std::vector<std::pair<std::string, std::string>> files;
     if (!options->json.empty()) files.emplace_back(options->json, json);
     if (!options->markdown.empty()) files.emplace_back(options->markdown, markdown);
-    write_files_atomically(files);
+    write_files_making_directories(files);
     // Standard output carries one document: the Markdown only when no report was sent there.
     if (options->markdown.empty() && !options->quiet && !writes_to_stdout({options->json})) print_to_stdout(markdown);
     return 0;

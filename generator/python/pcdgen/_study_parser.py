@@ -8,6 +8,15 @@ import os
 from . import _study_settings
 
 
+def _directory(text):
+    # `-` is standard output for every file option; a directory option cannot be it (cli.md).
+    if not text:
+        raise argparse.ArgumentTypeError("an output directory name must not be empty")
+    if text == "-":
+        raise argparse.ArgumentTypeError("'-' (standard output) cannot be a directory: write ./- for a directory named -")
+    return text
+
+
 def parser():
     p = argparse.ArgumentParser(
         prog="pcdgen robustness",
@@ -15,9 +24,9 @@ def parser():
                     "(docs/robustness.md).")
     p.add_argument("specs", nargs="+", metavar="SPEC", help="spec files (YAML)")
     _study_settings.add_arguments(p)  # every setting of the study, from its field
-    p.add_argument("--out", metavar="DIR", default=os.path.join("out", "robustness"),
+    p.add_argument("--out", metavar="DIR", type=_directory, default=os.path.join("out", "robustness"),
                    help="output directory (default %(default)s)")
-    p.add_argument("--build-dir", metavar="DIR", help="cache of compiled systems (default: pcdgen.default_cache_root())")
+    p.add_argument("--build-dir", metavar="DIR", type=_directory, help="cache of compiled systems (default: pcdgen.default_cache_root())")
     p.add_argument("--no-plot", action="store_true", help="skip success.png")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
     return p
