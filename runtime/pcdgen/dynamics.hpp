@@ -24,16 +24,19 @@ struct ParameterTermsCache {
   using Params = typename Model::Params;
   static_assert(std::is_trivially_copyable_v<Params>, "Params is compared by its bytes");
   typename Model::ParameterTerms terms;
-  Params of;
+  // The bytes of the P the terms are of. A byte array rather than a Params: GCC 12 then sees the
+  // copy's true destination (with a Params, inlined into a caller it took one member for it and
+  // warned of an overflow).
+  unsigned char of[sizeof(Params)];
   DiagonalDynamicsCheck checks;  // of the pivots terms inverts; an evaluation starts from them
   bool valid = false;
 
   const typename Model::ParameterTerms& at(const Params& P) noexcept {
     if constexpr (Model::uses_parameter_terms) {
-      if (!valid || std::memcmp(&of, &P, sizeof(Params)) != 0) {
+      if (!valid || std::memcmp(of, &P, sizeof(Params)) != 0) {
         checks = DiagonalDynamicsCheck{};
         Model::parameter_terms(P, terms, checks);
-        std::memcpy(&of, &P, sizeof(Params));
+        std::memcpy(of, &P, sizeof(Params));
         valid = true;
       }
     }
