@@ -60,6 +60,7 @@ target_compile_definitions(pcdgen_io PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
 pcdgen_stage(spec
   spec/diagnostic.cpp
   spec/limits.cpp
+  spec/plant_block.cpp
   spec/spec_reader.cpp
 )
 target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)

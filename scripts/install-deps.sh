@@ -27,6 +27,7 @@ packages=(
   python3-yaml                     # the robustness study reads a spec's stop level when a summary lacks it
   python3-jsonschema               # docs/spec.schema.json checked against every spec (tests/python/spec_schema_test.py)
   python3-matplotlib               # run.plot() of a simulate() result (generator/python/pcdgen/_run.py)
+  libmujoco-dev                    # the MuJoCo plant: pcdgen simulate --plant mujoco (docs/physics.md)
   python3-venv python3-pip python3-setuptools python3-wheel   # pip install . of the Python package, offline (pyproject.toml)
 )
 

@@ -36,3 +36,10 @@ control:
     eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
     stop: {kappa: 1e-3, phi: 0.1}
 simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 40, dt: 1e-3}   # PBSC under Th. 3 needs ~22 s
+# `pcdgen simulate --plant mujoco`: MuJoCo's contacts instead of the exact constraint (docs/physics.md).
+plant:
+  mjcf: mjcf/vertical_coin.xml
+  joints: {x: coin_x, y: coin_y, phi: coin_roll, theta: coin_yaw}
+  actuators: {u_roll: roll_motor, u_steer: steer_motor}
+  friction: 0.8
+  slip_geoms: [rim]

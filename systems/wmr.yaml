@@ -32,3 +32,10 @@ control:
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
     stop: {kappa: 1e-3, phi: 0.01}
 simulation: {q0: {x: 1, y: 1, theta: 0}, dq0: zero, t_final: 20, dt: 1e-3}
+# `pcdgen simulate --plant mujoco`: MuJoCo's contacts instead of the exact constraint (docs/physics.md).
+plant:
+  mjcf: mjcf/wmr.xml
+  joints: {x: base_x, y: base_y, theta: base_yaw}
+  actuators: {u_right: right_motor, u_left: left_motor}
+  friction: 0.8
+  slip_geoms: [wheel_right_tyre, wheel_left_tyre]

@@ -51,6 +51,8 @@ add_test(NAME stage_includes
 
 add_subdirectory(bad_input)
 add_subdirectory(generated_code)
+add_subdirectory(mujoco)
+pcdgen_test(plant_block_test mujoco/plant_block_test.cpp)
 add_subdirectory(fuzz)
 
 # make install + a user project built from the installed package (examples/my_robot).

@@ -20,6 +20,7 @@
 #include "pcdgen/settings.hpp"
 #include "sim/plot.hpp"
 #include "sim/simulator_build.hpp"
+#include "spec/spec_reader.hpp"
 
 namespace pcdgen::cli {
 
@@ -36,7 +37,10 @@ struct SimulateOptions {
   int seed = 0, monte_carlo = 0;
   std::map<std::string, double> monte_carlo_values;  // --mc-box-s, --mc-box-r, --mc-position-tol, --mc-heading-tol
   std::map<std::string, double>
-      robustness_values;  // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
+      robustness_values;        // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
+  std::string plant = "ideal";  // or mujoco: the spec's plant block (docs/physics.md)
+  double friction = 0;          // > 0: the MuJoCo plant's sliding friction instead of the spec's
+  std::vector<std::string> plant_arguments, libraries;  // the MuJoCo simulator's --mjcf ...; -lmujoco
 };
 
 std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
@@ -187,15 +191,17 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   if (std::error_code ec; fs::exists(o.out, ec) && !fs::is_directory(o.out, ec))
     throw OutputError(o.out + ": error: the output directory exists and is not a directory");
   const InterruptGuard guard;  // declared first: it re-raises a signal after the cleanup below
-  const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet);
+  const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet, o.libraries);
   if (!o.quiet)
     std::cerr << (build.cached ? "pcdgen: simulator from cache: "
                   : build.kept ? "pcdgen: compiled simulator: "
                                : "pcdgen: compiled simulator (not kept): ")
               << build.binary << "\n";
   const TemporaryDirectory work("simulate");
-  const std::string stem = (fs::path(o.out) / (g.model.system + "-" + o.controller)).string();
+  const std::string stem =
+      (fs::path(o.out) / (g.model.system + "-" + o.controller + (o.plant == "ideal" ? "" : "-" + o.plant))).string();
   std::vector<std::string> arguments = simulator_arguments(o);
+  arguments.insert(arguments.end(), o.plant_arguments.begin(), o.plant_arguments.end());
 
   if (o.monte_carlo > 0) {
     const std::string mc = stem + "-montecarlo.json", produced = work.file("montecarlo.json");
@@ -260,6 +266,13 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
       summary["t_stop"].is_null() ? std::string("-") : fmt::format("{:.3f} s", summary["t_stop"].get<double>()),
       summary["phi_s_final"].get<double>(), summary["error_final"].get<double>());
   if (summary["pbsc_final"].is_object()) std::cout << pbsc_unfinished_text(summary) << "\n";
+  if (summary.contains("slip"))
+    std::cout << fmt::format(
+        "MuJoCo plant: slip peak {:.4g} m/s, above {:g} m/s at {:.2f} % of samples; friction "
+        "at the cone at {:.2f} %; max ‖As ṡ‖ = {:.4g}\n",
+        summary["slip"]["peak"].get<double>(), summary["slip"]["threshold"].get<double>(),
+        100 * summary["slip"]["fraction"].get<double>(), 100 * summary["traction"]["fraction_at_cone"].get<double>(),
+        summary["max_constraint_residual"].get<double>());
   std::cout << "wrote " << csv << ", " << json << (plotted ? ", " + png : "") << "\n";
   if (summary["status"] != "ok") {
     std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";
@@ -268,6 +281,46 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   return 0;
 }
 }  // namespace
+
+// The MuJoCo simulator's main (templates/simulate_mujoco_main.cpp.mustache) from the spec's plant
+// block, whose names are MJCF identifiers (spec/plant_block.cpp), safe in a C++ string literal.
+// The MJCF's resolved path goes to the simulator as an argument, never into the source.
+std::string mujoco_main_source(SimulateOptions& o, kainjow::mustache::data& data) {
+  if (o.monte_carlo > 0)
+    throw SpecError({o.spec, 0, 0}, "--monte-carlo runs on the built-in plant only (--plant ideal)");
+  if (o.realism || !o.realism_values.empty())
+    throw SpecError({o.spec, 0, 0}, "realism is the built-in plant's; the MuJoCo plant has its own physics");
+  const Spec spec = read_spec_file(o.spec);
+  if (!spec.plant)
+    throw SpecError({o.spec, 0, 0}, "--plant mujoco needs the spec's 'plant' block (mjcf:, joints:, actuators:)");
+  const PlantBlock& p = *spec.plant;
+  const auto number = [](double v) { return fmt::format("{:.17g}", v); };
+  kainjow::mustache::list joints, actuators, geoms;
+  for (const PlantJoint& j : p.joints) {
+    kainjow::mustache::data d;
+    d.set("coordinate", j.coordinate), d.set("joint", j.joint), d.set("scale", number(j.scale));
+    d.set("offset", number(j.offset)), d.set("line", std::to_string(j.where.line));
+    d.set("column", std::to_string(j.where.column));
+    joints.push_back(d);
+  }
+  for (const PlantActuator& a : p.actuators) {
+    kainjow::mustache::data d;
+    d.set("input", a.input), d.set("actuator", a.actuator), d.set("line", std::to_string(a.where.line));
+    d.set("column", std::to_string(a.where.column));
+    actuators.push_back(d);
+  }
+  for (const std::string& g : p.slip_geoms) geoms.push_back(kainjow::mustache::data("geom", g));
+  data.set("joints", joints), data.set("actuators", actuators), data.set("slip_geoms", geoms);
+  data.set("friction", number(p.friction.value_or(0))), data.set("slip_threshold", number(p.slip_threshold));
+  data.set("plant_line", std::to_string(p.where.line)), data.set("plant_column", std::to_string(p.where.column));
+  o.plant_arguments = {"--mjcf", p.mjcf_path, "--spec-file", o.spec};
+  if (o.friction > 0) o.plant_arguments.insert(o.plant_arguments.end(), {"--friction", number(o.friction)});
+  o.libraries = {"-lmujoco"};
+  return render_template("simulate_mujoco_main.cpp.mustache", data,
+                         {"version", "system", "spec_hash", "joints", "coordinate", "joint", "scale", "offset", "line",
+                          "column", "actuators", "input", "actuator", "slip_geoms", "geom", "friction",
+                          "slip_threshold", "plant_line", "plant_column"});
+}
 
 std::function<int()> add_simulate(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
@@ -332,10 +385,17 @@ std::function<int()> add_simulate(CLI::App& app) {
   cmd->add_option("--out", o->out, "output directory (default: out)")
       ->check(CLI::Validator([](std::string& s) { return s.empty() ? std::string("the directory name is empty") : ""; },
                              "DIR"));
+  cmd->add_option("--plant", o->plant,
+                  "ideal (pcdgen's own plant, the constraint exact) or mujoco (the spec's plant block: MuJoCo's "
+                  "contacts and friction, docs/physics.md)")
+      ->check(CLI::IsMember({"ideal", "mujoco"}));
+  cmd->add_option("--friction", o->friction, "MuJoCo plant: the sliding friction of every geom that has friction")
+      ->check(CLI::Range(1e-6, 10.0));
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
+    if (o->friction > 0 && o->plant != "mujoco") throw SpecError({o->spec, 0, 0}, "--friction needs --plant mujoco");
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);
     if (!o->quiet) warn_about_the_period(*o, g);
@@ -344,7 +404,8 @@ std::function<int()> add_simulate(CLI::App& app) {
     data.set("system", g.model.system);
     data.set("spec_hash", g.spec_hash);
     const std::string main_source =
-        render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
+        o->plant == "mujoco" ? mujoco_main_source(*o, data)
+                             : render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
     try {
       return run_simulation(*o, g, main_source);
     } catch (const Interrupted& e) {

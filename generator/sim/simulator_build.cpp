@@ -56,7 +56,7 @@ std::string compiler_identity(const std::vector<std::string>& cxx) {
 // Writes the sources into the (locked) entry and compiles them there; the compiler's standard
 // output and error go to <entry>/compile.log through a descriptor.
 void compile(const std::string& entry, const std::vector<std::string>& cxx, const EmittedFiles& files,
-             const std::string& main_source) {
+             const std::string& main_source, const std::vector<std::string>& libraries) {
   write_emitted_files(files, entry + "/include");
   write_file_atomically(entry + "/main.cpp", main_source);
   const std::string built = entry + "/simulate.tmp." + std::to_string(::getpid());
@@ -68,6 +68,7 @@ void compile(const std::string& entry, const std::vector<std::string>& cxx, cons
   argv.insert(argv.end(), kFlags.begin(), kFlags.end());
   argv.insert(argv.end(), {"-I" + fs::absolute(runtime_directory()).string(), "-I" + entry + "/include", "-isystem",
                            fs::absolute(eigen_include_directory()).string(), entry + "/main.cpp", "-o", built});
+  argv.insert(argv.end(), libraries.begin(), libraries.end());
   SubprocessOptions options;
   options.limits = {0, 0};  // a large system may compile for minutes; Ctrl-C still stops it
   options.out = {ChildStream::file, log_fd.get()};
@@ -110,10 +111,10 @@ std::vector<std::string> compiler_command() {
 }
 
 SimulatorBuild build_simulator(const std::string& system, const EmittedFiles& files, const std::string& main_source,
-                               bool quiet) {
+                               bool quiet, const std::vector<std::string>& libraries) {
   const std::vector<std::string> cxx = compiler_command();
   std::string key_material = command_line(cxx) + "\n" + compiler_identity(cxx) + "\n" + command_line(kFlags) + "\n" +
-                             runtime_fingerprint() + "\n" + main_source;
+                             command_line(libraries) + "\n" + runtime_fingerprint() + "\n" + main_source;
   for (const auto& [path, content] : files) key_material += path + "\n" + content;
 
   SimulatorBuild result;
@@ -149,7 +150,7 @@ SimulatorBuild build_simulator(const std::string& system, const EmittedFiles& fi
   if (!checked.problem.empty())
     std::cerr << "pcdgen: warning: the cached simulator " << result.binary << " is not used: " << checked.problem
               << "; rebuilding it\n";
-  compile(entry, cxx, files, main_source);
+  compile(entry, cxx, files, main_source, libraries);
   checked = open_checked_binary(entry);
   if (!checked.fd)
     throw std::runtime_error("the simulator just compiled into " + result.binary + " fails its check: " +

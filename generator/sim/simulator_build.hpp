@@ -34,7 +34,9 @@ std::vector<std::string> compiler_command();
 // the cache directory is unsafe or cannot be written, Interrupted on SIGINT/SIGTERM/SIGHUP.
 // Notes (waiting for a lock, a rebuilt entry, no cache) go to standard error; with `quiet` only
 // warnings do.
+// `libraries` are linked after the sources (e.g. -lmujoco for the MuJoCo plant); they are part of
+// the cache key.
 SimulatorBuild build_simulator(const std::string& system, const EmittedFiles& files, const std::string& main_source,
-                               bool quiet = false);
+                               bool quiet = false, const std::vector<std::string>& libraries = {});
 
 }  // namespace pcdgen

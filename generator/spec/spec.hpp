@@ -8,6 +8,7 @@
 
 #include "spec/diagnostic.hpp"
 #include "spec/given.hpp"
+#include "spec/plant_block.hpp"
 
 namespace pcdgen {
 
@@ -163,6 +164,7 @@ struct Spec {
   Control control;
   Simulation simulation;
   DesignSpec design;
+  std::optional<PlantBlock> plant;  // a MuJoCo plant for `simulate --plant mujoco`
 };
 
 }  // namespace pcdgen

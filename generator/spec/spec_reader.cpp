@@ -591,15 +591,23 @@ Agents read_agents(const Reader& rd, const YAML::Node& a) {
   return out;
 }
 
+std::vector<std::string> plant_names(const std::vector<Name>& a, const std::vector<Name>& b) {
+  std::vector<std::string> out;
+  for (const auto* list : {&a, &b})
+    for (const Name& n : *list) out.push_back(n.text);
+  return out;
+}
+
 // The top-level sections in the order their errors are reported.
 Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (!root.IsMap())
     throw SpecError({rd.file(), 1, 1},
                     "a spec file is a YAML mapping (system:, coordinates:, ...), not " + std::string(kind_name(root)));
-  rd.check_keys(root,
-                {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix",
-                 "potential_energy", "constraints", "actuation", "bounds", "agents", "control", "simulation", "design"},
-                "the spec");
+  rd.check_keys(
+      root,
+      {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix", "potential_energy",
+       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant"},
+      "the spec");
   Spec spec;
   spec.file = rd.file();
   if (!root["system"]) rd.fail(root, "missing required key 'system' (the system's name)");
@@ -617,6 +625,9 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (root["control"]) spec.control = read_control(rd, root["control"]);
   if (root["simulation"]) spec.simulation = read_simulation(rd, root["simulation"]);
   if (root["design"]) spec.design = read_design(rd, root["design"]);
+  if (root["plant"])
+    spec.plant = read_plant_block(root["plant"], rd.file(), plant_names(spec.s, spec.r),
+                                  plant_names(spec.actuation.inputs, {}), spec.agents.count);
   return spec;
 }
 

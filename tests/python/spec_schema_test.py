@@ -82,6 +82,8 @@ SECTIONS = {
     "`design`": "design",
     "`simulation`": "simulation",
     "`simulation.realism`": "simulation.realism",
+    "`plant`": "plant",
+    "`plant.joints`": "plant.joints.*",
 }
 
 failures = []

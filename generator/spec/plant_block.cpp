@@ -1,0 +1,208 @@
+#include "spec/plant_block.hpp"
+
+#include <sys/stat.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace pcdgen {
+namespace fs = std::filesystem;
+
+namespace {
+
+SourceLocation at(const std::string& file, const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return {file, 0, 0};
+  return {file, m.line + 1, m.column + 1};
+}
+
+class PlantReader {
+ public:
+  explicit PlantReader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const {
+    throw SpecError(at(file_, n), message);
+  }
+
+  std::string scalar(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsScalar()) fail(n, "'" + what + "' must be a scalar");
+    return n.Scalar();
+  }
+
+  double number(const YAML::Node& n, const std::string& what) const {
+    const std::string text = scalar(n, what);
+    std::istringstream in(text);
+    double v = 0;
+    in >> v;
+    if (in.fail() || !in.eof() || !std::isfinite(v))
+      fail(n, "'" + what + "' must be a finite number, not '" + text + "'");
+    return v;
+  }
+
+  std::string mjcf_name(const YAML::Node& n, const std::string& what) const {
+    const std::string name = scalar(n, what);
+    if (const std::string problem = mjcf_name_problem(name); !problem.empty())
+      fail(n, "'" + what + "' = '" + escape_control(elide_middle(name, 80)) + "' is not accepted: " + problem);
+    return name;
+  }
+
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& what) const {
+    std::set<std::string> seen;
+    for (const auto& item : map) {
+      const std::string key = scalar(item.first, what + " key");
+      if (!seen.insert(key).second) fail(item.first, "key '" + escape_control(key) + "' appears twice in " + what);
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(item.first,
+             "unknown key '" + escape_control(elide_middle(key, 80)) + "' in " + what + "; allowed: " + list);
+      }
+    }
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+// Whether `name` is one of `names`, or (with agents > 0) one of them followed by an agent index.
+bool declared(const std::string& name, const std::vector<std::string>& names, int agents) {
+  for (const auto& base : names) {
+    if (agents == 0) {
+      if (name == base) return true;
+      continue;
+    }
+    if (name.size() <= base.size() || name.compare(0, base.size(), base) != 0) continue;
+    const std::string index = name.substr(base.size());
+    if (index[0] == '0' || index.size() > 5 || !std::all_of(index.begin(), index.end(), ::isdigit)) continue;
+    if (std::stoi(index) <= agents) return true;
+  }
+  return false;
+}
+
+// The MJCF's path: relative to the spec's folder, inside it once symbolic links are resolved, a
+// regular file of at most plant_mjcf_size_limit bytes.
+std::string resolve_mjcf(const PlantReader& rd, const YAML::Node& n, const std::string& text) {
+  if (text.empty()) rd.fail(n, "'plant.mjcf' is empty");
+  if (text.size() > 1024) rd.fail(n, "'plant.mjcf' is longer than 1024 characters");
+  for (const char c : text)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.' && c != '/')
+      rd.fail(n, "'plant.mjcf' = '" + escape_control(elide_middle(text, 80)) +
+                     "' has a character other than letters, digits, '_', '-', '.' and '/'");
+  const fs::path relative(text);
+  if (relative.is_absolute()) rd.fail(n, "'plant.mjcf' must be relative to the spec's folder, not absolute");
+  for (const auto& part : relative)
+    if (part == "..") rd.fail(n, "'plant.mjcf' must not leave the spec's folder ('..')");
+  if (rd.file().empty() || rd.file() == "-" || rd.file().front() == '<')
+    rd.fail(n, "a spec with 'plant.mjcf' must be read from a file (the MJCF is found relative to its folder)");
+  std::error_code ec;
+  const fs::path folder = fs::canonical(fs::absolute(fs::path(rd.file()), ec).parent_path(), ec);
+  if (ec) rd.fail(n, "cannot resolve the spec's folder: " + ec.message());
+  const fs::path resolved = fs::canonical(folder / relative, ec);
+  if (ec) rd.fail(n, "'plant.mjcf': cannot open '" + text + "' in the spec's folder: " + ec.message());
+  // A symbolic link inside the folder may point out of it: judged after resolving.
+  const std::string inside = resolved.string(), root = folder.string();
+  if (inside.compare(0, root.size(), root) != 0 ||
+      (inside.size() > root.size() && root != "/" && inside[root.size()] != '/'))
+    rd.fail(n, "'plant.mjcf' resolves to " + escape_control(inside) + ", outside the spec's folder");
+  struct stat st {};
+  if (::stat(inside.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) rd.fail(n, "'plant.mjcf' is not a regular file");
+  if (st.st_size > plant_mjcf_size_limit)
+    rd.fail(n, "'plant.mjcf' is larger than " + std::to_string(plant_mjcf_size_limit >> 20) + " MiB");
+  return inside;
+}
+
+}  // namespace
+
+std::string mjcf_name_problem(const std::string& name) {
+  if (name.empty()) return "it is empty";
+  if (name.size() > 64) return "it is longer than 64 characters";
+  if (!std::isalpha(static_cast<unsigned char>(name[0])) && name[0] != '_') return "a name starts with a letter or '_'";
+  for (const char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return "a name has only letters, digits and '_'";
+  return {};
+}
+
+PlantBlock read_plant_block(const YAML::Node& n, const std::string& spec_file,
+                            const std::vector<std::string>& coordinates, const std::vector<std::string>& inputs,
+                            int agents) {
+  const PlantReader rd(spec_file);
+  if (!n.IsMap()) rd.fail(n, "'plant' must be a mapping (mjcf:, joints:, actuators:, ...)");
+  rd.check_keys(n, {"mjcf", "joints", "actuators", "friction", "slip_geoms", "slip_threshold"}, "'plant'");
+  PlantBlock b;
+  b.where = at(spec_file, n);
+  if (!n["mjcf"]) rd.fail(n, "missing required key 'plant.mjcf' (the MuJoCo model, relative to the spec's folder)");
+  b.mjcf = rd.scalar(n["mjcf"], "plant.mjcf");
+  b.mjcf_path = resolve_mjcf(rd, n["mjcf"], b.mjcf);
+
+  if (!n["joints"] || !n["joints"].IsMap()) rd.fail(n, "'plant.joints' must map each coordinate to a MuJoCo joint");
+  std::set<std::string> used;
+  for (const auto& item : n["joints"]) {
+    PlantJoint j;
+    j.coordinate = rd.scalar(item.first, "plant.joints key");
+    j.where = at(spec_file, item.first);
+    const std::string what = "plant.joints." + escape_control(elide_middle(j.coordinate, 80));
+    if (!declared(j.coordinate, coordinates, agents))
+      rd.fail(item.first, "'" + what + "': no coordinate of that name in the spec");
+    if (item.second.IsMap()) {
+      rd.check_keys(item.second, {"joint", "scale", "offset"}, "'" + what + "'");
+      if (!item.second["joint"]) rd.fail(item.second, "missing required key '" + what + ".joint'");
+      j.joint = rd.mjcf_name(item.second["joint"], what + ".joint");
+      if (item.second["scale"]) {
+        j.scale = rd.number(item.second["scale"], what + ".scale");
+        if (j.scale == 0) rd.fail(item.second["scale"], "'" + what + ".scale' must not be zero");
+      }
+      if (item.second["offset"]) j.offset = rd.number(item.second["offset"], what + ".offset");
+    } else {
+      j.joint = rd.mjcf_name(item.second, what);
+    }
+    if (!used.insert(j.joint).second) rd.fail(item.second, "MuJoCo joint '" + j.joint + "' is mapped twice");
+    b.joints.push_back(j);
+  }
+  if (agents == 0 && b.joints.size() != coordinates.size())
+    rd.fail(n["joints"], "'plant.joints' maps " + std::to_string(b.joints.size()) + " of the spec's " +
+                             std::to_string(coordinates.size()) + " coordinates; each needs its joint");
+
+  if (!n["actuators"] || !n["actuators"].IsMap())
+    rd.fail(n, "'plant.actuators' must map each input to a MuJoCo actuator");
+  used.clear();
+  for (const auto& item : n["actuators"]) {
+    PlantActuator a;
+    a.input = rd.scalar(item.first, "plant.actuators key");
+    a.where = at(spec_file, item.first);
+    const std::string what = "plant.actuators." + escape_control(elide_middle(a.input, 80));
+    if (!declared(a.input, inputs, agents)) rd.fail(item.first, "'" + what + "': no input of that name in the spec");
+    a.actuator = rd.mjcf_name(item.second, what);
+    if (!used.insert(a.actuator).second) rd.fail(item.second, "MuJoCo actuator '" + a.actuator + "' is mapped twice");
+    b.actuators.push_back(a);
+  }
+  if (agents == 0 && b.actuators.size() != inputs.size())
+    rd.fail(n["actuators"], "'plant.actuators' maps " + std::to_string(b.actuators.size()) + " of the spec's " +
+                                std::to_string(inputs.size()) + " inputs; each needs its actuator");
+
+  if (n["friction"]) {
+    b.friction = rd.number(n["friction"], "plant.friction");
+    if (!(*b.friction > 0 && *b.friction <= 10))
+      rd.fail(n["friction"], "'plant.friction' is a sliding friction coefficient in (0, 10]");
+  }
+  if (n["slip_geoms"]) {
+    if (!n["slip_geoms"].IsSequence())
+      rd.fail(n["slip_geoms"], "'plant.slip_geoms' must be a list of MuJoCo geom names");
+    for (const auto& g : n["slip_geoms"]) {
+      b.slip_geoms.push_back(rd.mjcf_name(g, "plant.slip_geoms"));
+      b.slip_where.push_back(at(spec_file, g));
+    }
+  }
+  if (n["slip_threshold"]) {
+    b.slip_threshold = rd.number(n["slip_threshold"], "plant.slip_threshold");
+    if (!(b.slip_threshold > 0)) rd.fail(n["slip_threshold"], "'plant.slip_threshold' must be positive [m/s]");
+  }
+  return b;
+}
+
+}  // namespace pcdgen
