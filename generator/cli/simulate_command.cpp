@@ -233,6 +233,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   const std::string produced_csv = work.file("run.csv"), produced_json = work.file("run.json");
   arguments.insert(arguments.end(), {"--csv", produced_csv, "--json", produced_json});
   const int status = run_simulator(build, arguments);
+  if (status == 5) return 1;  // the MuJoCo plant refused the spec's plant block; its message is above
   if (status != 0 && status != 4) {
     refuse_unwritten_results(status, work);
     throw std::runtime_error(fmt::format("the simulator failed (exit {})", status));
@@ -396,6 +397,9 @@ std::function<int()> add_simulate(CLI::App& app) {
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     if (o->friction > 0 && o->plant != "mujoco") throw SpecError({o->spec, 0, 0}, "--friction needs --plant mujoco");
+    // The plant block is checked before the (possibly long) analysis.
+    if (o->plant == "mujoco" && !read_spec_file(o->spec).plant)
+      throw SpecError({o->spec, 0, 0}, "--plant mujoco needs the spec's 'plant' block (mjcf:, joints:, actuators:)");
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);
     if (!o->quiet) warn_about_the_period(*o, g);

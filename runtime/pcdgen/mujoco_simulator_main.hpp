@@ -5,7 +5,9 @@
 // main holds the spec's plant block and calls mujoco_simulator_main<Model>(argc, argv, plant).
 // Besides the built-in simulator's options it takes --mjcf FILE (the resolved MJCF), --spec-file
 // FILE (for located messages) and --friction MU (every geom with friction; overrides the spec's).
-// Monte Carlo studies and realism are the built-in plant's only. Exit status as simulator_main's.
+// Monte Carlo studies and realism are the built-in plant's only. Exit status as simulator_main's,
+// and 5 when the MJCF cannot be loaded or lacks what the plant block maps (the message, located in
+// the spec, is on standard error): bad input, which `pcdgen simulate` reports as its exit 1.
 #include "pcdgen/mujoco_simulation.hpp"  // first: MuJoCo, then the runtime
 
 #include <cstdio>
@@ -98,7 +100,7 @@ int mujoco_simulator_main(int argc, char** argv, MujocoPlantSpec plant_spec) {
   const auto plant = std::make_unique<MujocoPlant<Model>>();
   if (const std::string problem = plant->load(plant_spec); !problem.empty()) {
     std::fprintf(stderr, "%s\n", problem.c_str());
-    return 1;
+    return 5;
   }
   const typename Model::Params P;
   typename Model::Gains G;

@@ -14,3 +14,8 @@ function(mujoco_plant_test name)
 endfunction()
 mujoco_plant_test(mujoco_coin_test coin_plant_test.cpp)
 mujoco_plant_test(mujoco_wmr_test wmr_plant_test.cpp)
+
+# pcdgen simulate --plant mujoco end to end (compiles one simulator into a private cache).
+add_test(NAME simulate_mujoco_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulate_mujoco_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(simulate_mujoco_cli PROPERTIES TIMEOUT 600)
