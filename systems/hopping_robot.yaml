@@ -35,3 +35,8 @@ control:
     eps_r: 0.05
     stop: {kappa: 1e-3, phi: 0.03}
 simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 70, dt: 1e-3}   # PBSC under Th. 3 needs ~50 s
+# `pcdgen simulate --plant mujoco`: the constraint is MuJoCo's conservation of angular momentum (docs/physics.md).
+plant:
+  mjcf: mjcf/hopping_robot.xml
+  joints: {theta_b: body_angle, theta_l: leg_angle, l: leg_length}
+  actuators: {tau_w: hip_motor, f_l: leg_motor}
