@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <sys/statvfs.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -391,7 +392,16 @@ std::function<int()> add_simulate(CLI::App& app) {
                   "contacts and friction, docs/physics.md)")
       ->check(CLI::IsMember({"ideal", "mujoco"}));
   cmd->add_option("--friction", o->friction, "MuJoCo plant: the sliding friction of every geom that has friction")
-      ->check(CLI::Range(1e-6, 10.0));
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            // NaN fails both comparisons: refused like every value outside (0, 10].
+            return end != text.c_str() && *end == '\0' && v > 0 && v <= 10
+                       ? std::string()
+                       : "a sliding friction coefficient in (0, 10], not '" + text + "'";
+          },
+          "MU"));
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   return [cmd, o]() -> int {

@@ -55,4 +55,12 @@ status=0
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --friction 0.5 --out "$work/bad" -q 2> "$work/friction.err" || status=$?
 [ "$status" -eq 1 ] && grep -q "needs --plant mujoco" "$work/friction.err" || fail "--friction alone: $(cat "$work/friction.err")"
 [ ! -e "$work/bad" ] || fail "output written for a refused run"
+# --friction as an attacker gives it: a usage error (exit 2) before anything is read or built.
+for value in nan inf -inf 0 -1 11 1e400 abc ""; do
+  status=0
+  "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --plant mujoco --friction "$value" --out "$work/bad" -q \
+    2> "$work/value.err" || status=$?
+  [ "$status" -eq 2 ] || fail "--friction '$value': exit $status, $(cat "$work/value.err")"
+done
+[ ! -e "$work/bad" ] || fail "output written for a refused --friction"
 echo "passed"
