@@ -38,7 +38,9 @@ Json mujoco_summary_json(const MujocoSummary& r, const MujocoPlant<Model>& plant
                   {"mjcf", s.mjcf},
                   {"timestep", m->opt.timestep},
                   {"substeps", r.substeps},
-                  {"integrator", m->opt.integrator == mjINT_RK4 ? "RK4" : "Euler"},
+                  {"integrator", m->opt.integrator == mjINT_RK4     ? "RK4"
+                                 : m->opt.integrator == mjINT_EULER ? "Euler"
+                                                                    : "implicit"},
                   {"solver", mujoco_solver_name(m->opt.solver)},
                   {"cone", mujoco_cone_name(m->opt.cone)},
                   {"impratio", m->opt.impratio},
