@@ -315,7 +315,7 @@ std::string mujoco_main_source(SimulateOptions& o, kainjow::mustache::data& data
   data.set("joints", joints), data.set("actuators", actuators), data.set("slip_geoms", geoms);
   data.set("friction", number(p.friction.value_or(0))), data.set("slip_threshold", number(p.slip_threshold));
   data.set("plant_line", std::to_string(p.where.line)), data.set("plant_column", std::to_string(p.where.column));
-  o.plant_arguments = {"--mjcf", p.mjcf_path, "--spec-file", o.spec};
+  o.plant_arguments = {"--mjcf", resolve_plant_mjcf(p, o.spec), "--spec-file", o.spec};
   if (o.friction > 0) o.plant_arguments.insert(o.plant_arguments.end(), {"--friction", number(o.friction)});
   o.libraries = {"-lmujoco"};
   return render_template("simulate_mujoco_main.cpp.mustache", data,
@@ -408,8 +408,12 @@ std::function<int()> add_simulate(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     if (o->friction > 0 && o->plant != "mujoco") throw SpecError({o->spec, 0, 0}, "--friction needs --plant mujoco");
     // The plant block is checked before the (possibly long) analysis.
-    if (o->plant == "mujoco" && !read_spec_file(o->spec).plant)
-      throw SpecError({o->spec, 0, 0}, "--plant mujoco needs the spec's 'plant' block (mjcf:, joints:, actuators:)");
+    if (o->plant == "mujoco") {
+      const Spec spec = read_spec_file(o->spec);
+      if (!spec.plant)
+        throw SpecError({o->spec, 0, 0}, "--plant mujoco needs the spec's 'plant' block (mjcf:, joints:, actuators:)");
+      resolve_plant_mjcf(*spec.plant, o->spec);
+    }
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);
     if (!o->quiet) warn_about_the_period(*o, g);

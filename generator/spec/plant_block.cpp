@@ -85,9 +85,8 @@ bool declared(const std::string& name, const std::vector<std::string>& names, in
   return false;
 }
 
-// The MJCF's path: relative to the spec's folder, inside it once symbolic links are resolved, a
-// regular file of at most plant_mjcf_size_limit bytes.
-std::string resolve_mjcf(const PlantReader& rd, const YAML::Node& n, const std::string& text) {
+// The MJCF's path as written: relative, no '..', only letters, digits, '_', '-', '.' and '/'.
+void check_mjcf_text(const PlantReader& rd, const YAML::Node& n, const std::string& text) {
   if (text.empty()) rd.fail(n, "'plant.mjcf' is empty");
   if (text.size() > 1024) rd.fail(n, "'plant.mjcf' is longer than 1024 characters");
   for (const char c : text)
@@ -98,26 +97,30 @@ std::string resolve_mjcf(const PlantReader& rd, const YAML::Node& n, const std::
   if (relative.is_absolute()) rd.fail(n, "'plant.mjcf' must be relative to the spec's folder, not absolute");
   for (const auto& part : relative)
     if (part == "..") rd.fail(n, "'plant.mjcf' must not leave the spec's folder ('..')");
-  if (rd.file().empty() || rd.file() == "-" || rd.file().front() == '<')
-    rd.fail(n, "a spec with 'plant.mjcf' must be read from a file (the MJCF is found relative to its folder)");
+}
+
+}  // namespace
+
+std::string resolve_plant_mjcf(const PlantBlock& b, const std::string& spec_file) {
+  const auto fail = [&](const std::string& message) { throw SpecError(b.mjcf_where, message); };
+  if (spec_file.empty() || spec_file == "-" || spec_file.front() == '<')
+    fail("a spec with 'plant.mjcf' must be read from a file (the MJCF is found relative to its folder)");
   std::error_code ec;
-  const fs::path folder = fs::canonical(fs::absolute(fs::path(rd.file()), ec).parent_path(), ec);
-  if (ec) rd.fail(n, "cannot resolve the spec's folder: " + ec.message());
-  const fs::path resolved = fs::canonical(folder / relative, ec);
-  if (ec) rd.fail(n, "'plant.mjcf': cannot open '" + text + "' in the spec's folder: " + ec.message());
+  const fs::path folder = fs::canonical(fs::absolute(fs::path(spec_file), ec).parent_path(), ec);
+  if (ec) fail("cannot resolve the spec's folder: " + ec.message());
+  const fs::path resolved = fs::canonical(folder / fs::path(b.mjcf), ec);
+  if (ec) fail("'plant.mjcf': cannot open '" + b.mjcf + "' in the spec's folder: " + ec.message());
   // A symbolic link inside the folder may point out of it: judged after resolving.
   const std::string inside = resolved.string(), root = folder.string();
   if (inside.compare(0, root.size(), root) != 0 ||
       (inside.size() > root.size() && root != "/" && inside[root.size()] != '/'))
-    rd.fail(n, "'plant.mjcf' resolves to " + escape_control(inside) + ", outside the spec's folder");
+    fail("'plant.mjcf' resolves to " + escape_control(inside) + ", outside the spec's folder");
   struct stat st {};
-  if (::stat(inside.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) rd.fail(n, "'plant.mjcf' is not a regular file");
+  if (::stat(inside.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) fail("'plant.mjcf' is not a regular file");
   if (st.st_size > plant_mjcf_size_limit)
-    rd.fail(n, "'plant.mjcf' is larger than " + std::to_string(plant_mjcf_size_limit >> 20) + " MiB");
+    fail("'plant.mjcf' is larger than " + std::to_string(plant_mjcf_size_limit >> 20) + " MiB");
   return inside;
 }
-
-}  // namespace
 
 std::string mjcf_name_problem(const std::string& name) {
   if (name.empty()) return "it is empty";
@@ -138,7 +141,8 @@ PlantBlock read_plant_block(const YAML::Node& n, const std::string& spec_file,
   b.where = at(spec_file, n);
   if (!n["mjcf"]) rd.fail(n, "missing required key 'plant.mjcf' (the MuJoCo model, relative to the spec's folder)");
   b.mjcf = rd.scalar(n["mjcf"], "plant.mjcf");
-  b.mjcf_path = resolve_mjcf(rd, n["mjcf"], b.mjcf);
+  b.mjcf_where = at(spec_file, n["mjcf"]);
+  check_mjcf_text(rd, n["mjcf"], b.mjcf);
 
   if (!n["joints"] || !n["joints"].IsMap()) rd.fail(n, "'plant.joints' must map each coordinate to a MuJoCo joint");
   std::set<std::string> used;

@@ -2,8 +2,8 @@
 // The spec's optional `plant:` block: a MuJoCo model (MJCF) that `pcdgen simulate --plant mujoco`
 // drives instead of pcdgen's own plant, and how the spec's coordinates and inputs map to its
 // joints and actuators (docs/physics.md, docs/spec-format.md). Only its shape and its strings are
-// checked here; whether the MJCF has the named joints and actuators is checked when MuJoCo loads
-// it, and reported at these locations.
+// checked here; the file itself when the plant is used (resolve_plant_mjcf), and whether it has
+// the named joints and actuators when MuJoCo loads it, reported at these locations.
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,8 +30,8 @@ struct PlantActuator {
 };
 
 struct PlantBlock {
-  std::string mjcf;       // as written, relative to the spec's folder
-  std::string mjcf_path;  // resolved: absolute, without symbolic links, inside the spec's folder
+  std::string mjcf;  // as written, relative to the spec's folder
+  SourceLocation mjcf_where;
   std::vector<PlantJoint> joints;
   std::vector<PlantActuator> actuators;
   std::optional<double> friction;       // the sliding friction of every geom that has friction
@@ -50,6 +50,12 @@ inline constexpr long plant_mjcf_size_limit = 4L << 20;
 PlantBlock read_plant_block(const YAML::Node& n, const std::string& spec_file,
                             const std::vector<std::string>& coordinates, const std::vector<std::string>& inputs,
                             int agents);
+
+// The MJCF's path, absolute and without symbolic links, checked to be a regular file of at most
+// plant_mjcf_size_limit bytes inside the spec's folder. Done when the plant is used, not when the
+// spec is read, so that a copy of a spec without its MJCF still analyses and simulates on the
+// built-in plant. Throws SpecError at plant.mjcf.
+std::string resolve_plant_mjcf(const PlantBlock& b, const std::string& spec_file);
 
 // "" or why `name` is not accepted as an MJCF name: [A-Za-z_][A-Za-z0-9_]*, at most 64 characters.
 std::string mjcf_name_problem(const std::string& name);

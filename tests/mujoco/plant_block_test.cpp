@@ -33,10 +33,11 @@ class PlantBlockTest : public ::testing::Test {
   pcdgen::Spec read(const std::string& plant) const {
     return pcdgen::read_spec_text(base_ + plant, (dir_ / "robot" / "spec.yaml").string());
   }
-  // The error reading `plant`, which must be on line base + `line` of the spec.
+  // The error reading `plant`, or resolving its MJCF, which must be on line base + `line`.
   std::string error_at(const std::string& plant, int line) const {
     try {
-      read(plant);
+      const pcdgen::Spec spec = read(plant);
+      if (spec.plant) pcdgen::resolve_plant_mjcf(*spec.plant, spec.file);
     } catch (const pcdgen::SpecError& e) {
       EXPECT_EQ(e.where().line, base_lines_ + line) << e.what();
       return e.message();
@@ -57,7 +58,8 @@ TEST_F(PlantBlockTest, AGoodBlockIsReadWithItsResolvedPath) {
   const pcdgen::Spec spec = read("plant:\n  mjcf: mjcf/coin.xml\n" + joints + actuators +
                                  "  friction: 0.3\n  slip_geoms: [rim]\n  slip_threshold: 0.02\n");
   ASSERT_TRUE(spec.plant);
-  EXPECT_EQ(spec.plant->mjcf_path, fs::canonical(dir_ / "robot" / "mjcf" / "coin.xml").string());
+  EXPECT_EQ(pcdgen::resolve_plant_mjcf(*spec.plant, (dir_ / "robot" / "spec.yaml").string()),
+            fs::canonical(dir_ / "robot" / "mjcf" / "coin.xml").string());
   ASSERT_EQ(spec.plant->joints.size(), 4u);
   EXPECT_EQ(spec.plant->joints[2].coordinate, "phi");
   EXPECT_EQ(spec.plant->joints[2].joint, "coin_roll");
@@ -65,6 +67,14 @@ TEST_F(PlantBlockTest, AGoodBlockIsReadWithItsResolvedPath) {
   EXPECT_EQ(spec.plant->actuators[1].actuator, "steer_motor");
   EXPECT_DOUBLE_EQ(*spec.plant->friction, 0.3);
   EXPECT_DOUBLE_EQ(spec.plant->slip_threshold, 0.02);
+}
+
+// A copy of the spec without its MJCF reads (for analysis and the built-in plant); using the plant
+// refuses it.
+TEST_F(PlantBlockTest, TheMjcfIsResolvedWhenThePlantIsUsed) {
+  const pcdgen::Spec spec = read("plant:\n  mjcf: mjcf/missing.xml\n" + joints + actuators);
+  ASSERT_TRUE(spec.plant);
+  EXPECT_THROW(pcdgen::resolve_plant_mjcf(*spec.plant, spec.file), pcdgen::SpecError);
 }
 
 TEST_F(PlantBlockTest, PathsThatLeaveTheSpecsFolderAreRefused) {

@@ -48,8 +48,16 @@ grep -q "vertical_coin.yaml:$line:[0-9]*: error: no joint 'coin_roll' in" "$work
   || fail "missing joint not located: $(cat "$work/bad.err")"
 [ ! -e "$work/bad" ] || fail "output written for a refused plant"
 
+# A copy of the spec without its MJCF: refused at plant.mjcf's line before anything is built.
+mkdir -p "$work/alone"
+cp "$top/systems/vertical_coin.yaml" "$work/alone/"
+line=$(grep -n "mjcf:" "$work/alone/vertical_coin.yaml" | cut -d: -f1)
 status=0
-"$pcdgen" simulate "$top/systems/hopping_robot.yaml" --plant mujoco --out "$work/bad" -q 2> "$work/none.err" || status=$?
+"$pcdgen" simulate "$work/alone/vertical_coin.yaml" --plant mujoco --out "$work/bad" -q 2> "$work/alone.err" || status=$?
+[ "$status" -eq 1 ] && grep -q "vertical_coin.yaml:$line:[0-9]*: error: 'plant.mjcf': cannot open" "$work/alone.err" \
+  || fail "a missing MJCF: exit $status, $(cat "$work/alone.err")"
+status=0
+"$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --plant mujoco --out "$work/bad" -q 2> "$work/none.err" || status=$?
 [ "$status" -eq 1 ] && grep -q "needs the spec's 'plant' block" "$work/none.err" || fail "no plant block: $(cat "$work/none.err")"
 status=0
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --friction 0.5 --out "$work/bad" -q 2> "$work/friction.err" || status=$?
