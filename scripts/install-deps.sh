@@ -32,6 +32,7 @@ packages=(
   python3-matplotlib               # run.plot() of a simulate() result (generator/python/pcdgen/_run.py)
   python3-tqdm                     # progress bars that also show in Jupyter (generator/python/pcdgen/_progress.py)
   python3-nbconvert python3-ipykernel   # the example notebook, executed by its test (examples/notebook)
+  libmujoco-dev                    # the MuJoCo plant: pcdgen simulate --plant mujoco (docs/physics.md)
   python3-venv python3-pip python3-setuptools python3-wheel   # pip install . of the Python package, offline (pyproject.toml)
   chromium python3-websocket       # the run viewer's test in a headless browser over DevTools (tests/python/viewer_test.py)
 )
