@@ -61,6 +61,7 @@ pcdgen_stage(spec
   spec/diagnostic.cpp
   spec/limits.cpp
   spec/spec_reader.cpp
+  spec/traction_block.cpp
 )
 target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)
 
@@ -84,6 +85,7 @@ pcdgen_stage(model
   model/build_model.cpp
   model/build_names.cpp
   model/build_setup.cpp
+  model/build_traction.cpp
   model/model.cpp
 )
 target_link_libraries(pcdgen_model PUBLIC pcdgen_symbolic)
@@ -139,6 +141,7 @@ pcdgen_stage(emit
   emit/edge_loop.cpp
   emit/output.cpp
   emit/system_emitter.cpp
+  emit/traction_terms.cpp
   emit/template_renderer.cpp
 )
 target_link_libraries(pcdgen_emit PUBLIC pcdgen_analysis)

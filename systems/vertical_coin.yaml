@@ -36,3 +36,12 @@ control:
     eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
     stop: {kappa: 1e-3, phi: 0.1}
 simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 40, dt: 1e-3}   # PBSC under Th. 3 needs ~22 s
+# Traction (runtime/pcdgen/traction.hpp): the coin's whole weight rests on its one contact point,
+# N = m g (g = 9.81 m/s²), μ = 0.8 (rubber rim on a hard floor). The rows of the rolling
+# constraint act on x and y with unit coefficients, so (λ1, λ2) is the horizontal force the ground
+# has to supply at the contact; the steering torque u_steer is assumed to come from the axle of a
+# vertical-coin mechanism, not from friction.
+traction:
+  mu: 0.8
+  contacts:
+    rim: {normal: m*9.81, force: [lambda1, lambda2]}

@@ -32,3 +32,14 @@ control:
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
     stop: {kappa: 1e-3, phi: 0.01}
 simulation: {q0: {x: 1, y: 1, theta: 0}, dq0: zero, t_final: 20, dt: 1e-3}
+# Traction (runtime/pcdgen/traction.hpp): rubber wheels on a hard floor, μ = 0.8. Each driven wheel
+# carries half the weight, N = m g/2 (g = 9.81 m/s²): the caster's share is neglected, so N is an
+# upper bound and a sample reported beyond μN slips for any caster load. Each wheel transmits its
+# torque as a longitudinal force u/rw and half of the no-side-slip force λ1 (the constraint row is
+# a unit vector across the heading, so λ1 is the axle's lateral force; equal shares are assumed,
+# the split between two wheels on one axle being statically indeterminate).
+traction:
+  mu: 0.8
+  contacts:
+    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
+    left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}

@@ -54,3 +54,15 @@ simulation:
   dq0: zero
   t_final: 30
   dt: 1e-3
+# Traction (runtime/pcdgen/traction.hpp), written for one robot and stacked like the rest of the
+# spec (reported as right1, left1, right2, …): rubber wheels on a hard floor, μ = 0.8. Each driven
+# wheel carries half the robot's weight, N = m g/2 (g = 9.81 m/s²): the caster's share is
+# neglected, so N is an upper bound and a sample reported beyond μN slips for any caster load.
+# Each wheel transmits its torque as a longitudinal force u/rw and half of the robot's
+# no-side-slip force λ1 (a unit row across the heading: the axle's lateral force; equal shares
+# are assumed, the split between two wheels on one axle being statically indeterminate).
+traction:
+  mu: 0.8
+  contacts:
+    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
+    left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}

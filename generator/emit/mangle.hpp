@@ -22,6 +22,8 @@ inline std::string velocity_local(const std::string& name) { return "dq_" + name
 inline std::string admissible_velocity_local(unsigned i) { return "v" + std::to_string(i); }
 // The entries of the input vector u, likewise: u0 = u(0).
 inline std::string input_local(unsigned i) { return "u" + std::to_string(i); }
+// And of the accelerations v̇ (the traction terms): a0 = dv(0).
+inline std::string acceleration_local(unsigned i) { return "a" + std::to_string(i); }
 // And of a given projected force g (eq. 12) added to Sᵀτ: g0 = g(0).
 inline std::string projected_force_local(unsigned i) { return "g" + std::to_string(i); }
 // And of the stored inverse pivots 1/H_ii (ParameterTerms::inverse_pivot): h0 = c.inverse_pivot(0).

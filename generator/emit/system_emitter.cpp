@@ -15,6 +15,7 @@
 #include "emit/function_body.hpp"
 #include "emit/mangle.hpp"
 #include "emit/template_renderer.hpp"
+#include "emit/traction_terms.hpp"
 #include "io/text.hpp"
 #include "symbolic/simplify.hpp"
 
@@ -133,7 +134,7 @@ struct Names {
   // The agent of each agent-specific symbol of b, from where its inputs read (q(i), v(j), u(k), ...).
   AgentOf agent_of(const FunctionBody& b) const {
     AgentOf out = parameter_agent;
-    static const std::regex source(R"(^(q|dq|v|u|rhs|us|ur|c\.inverse_pivot|trig\.sin|trig\.cos)\(([0-9]+)\)$)");
+    static const std::regex source(R"(^(q|dq|v|dv|u|rhs|us|ur|c\.inverse_pivot|trig\.sin|trig\.cos)\(([0-9]+)\)$)");
     for (const auto& in : b.inputs) {
       std::smatch m;
       if (!std::regex_match(in.source, m, source)) continue;
@@ -716,6 +717,39 @@ void add_uncertainty(HeaderData& h, const Names& names, const Model& model, cons
   h.set_list("qsr_parameter_derivatives", bodies, {"body"});
 }
 
+// The traction block's contacts (a list of zero or one item): the header carries the function
+// only for a spec that has the block.
+void add_traction(HeaderData& h, const Names& names, const Model& model, const Decomposition& d, const ControlTerms& c,
+                  const StoredPatterns& patterns) {
+  mstch::data list{mstch::data::type::list};
+  const auto& contacts = model.traction.contacts;
+  if (!contacts.empty()) {
+    StateBody s = state_body(names, model, d, patterns);
+    std::vector<GiNaC::symbol> dv;
+    for (unsigned j = 0; j < d.S.cols(); ++j) {
+      dv.emplace_back(acceleration_local(j));
+      s.b.inputs.push_back({dv.back(), acceleration_local(j), fmt::format("dv({})", j)});
+    }
+    for (unsigned k = 0; k < model.inputs.size(); ++k)
+      s.b.inputs.push_back({model.inputs[k].symbol, input_local(k), fmt::format("u({})", k)});
+    const TractionTerms t = traction_terms(model, d, c, s.v, dv, s.at_dq, s.dq);
+    assign_matrix(s.b, "force2", t.force2);
+    assign_matrix(s.b, "normal", t.normal);
+    std::vector<std::string> labels, mu;
+    for (const Contact& k : contacts) {
+      labels.push_back("\"" + k.name + "\"");
+      mu.push_back(cpp_double(k.mu));
+    }
+    mstch::data item;
+    item.set("contact_count", std::to_string(contacts.size()));
+    item.set("contact_names", joined(labels));
+    item.set("contact_mu", joined(mu));
+    item.set("body", names.render(s.b));
+    list.push_back(item);
+  }
+  h.set_list("traction", list, {"contact_count", "contact_names", "contact_mu", "body"});
+}
+
 // One function body per emitted function: its outputs (target, matrix), CSE'd together.
 void add_function_bodies(HeaderData& h, const Names& names, const Model& model, const Decomposition& d,
                          const ControlTerms& c, const StoredPatterns& patterns, const EmitOptions& options) {
@@ -845,6 +879,7 @@ EmittedFiles emit_system(const Model& model, const Decomposition& d, const Contr
   const Names names(model, d, c, options.choices);
   add_function_bodies(h, names, model, d, c, patterns, options);
   add_uncertainty(h, names, model, d, c, patterns);
+  add_traction(h, names, model, d, c, patterns);
   EmittedFiles files;
   files[model.system + "/" + model.system + ".hpp"] = render_template("system.hpp.mustache", h.data, h.keys);
   return files;

@@ -38,8 +38,10 @@ Model Builder::build_checked() {
   template_V_ = potential_energy(table);
   template_A_ = constraint_rows(table);
   template_tau_ = generalized_forces(template_table(true));
+  parse_traction();  // build_traction.cpp
   if (!errors_.empty()) throw SpecErrors(errors_);
-  stack_agents();        // build_agents.cpp
+  stack_agents();  // build_agents.cpp
+  stack_traction();
   find_angles();         // build_angles.cpp
   read_gains();          // build_control.cpp
   check_global_names();  // build_names.cpp

@@ -86,6 +86,10 @@ class Builder {
   void free_shape_coordinates();  // build_control.cpp
   void formation_potential(const Formation& f);
 
+  // build_traction.cpp: the traction block parsed over the agent template, then stacked
+  void parse_traction();
+  void stack_traction();
+
   // build_setup.cpp
   void read_simulation();
   void read_design();
@@ -101,6 +105,8 @@ class Builder {
   std::vector<SourceLocation> constraint_where_;
   SourceLocation inertia_where_;
   std::vector<std::vector<SourceLocation>> inertia_entry_where_;  // inertia_matrix's entries (empty for T)
+  std::vector<Contact> template_contacts_;
+  std::vector<NamedSymbol> template_multipliers_;
   Model model_;
 };
 

@@ -92,6 +92,22 @@ struct DesignSetup {
   SourceLocation where;
 };
 
+// The spec's traction block over the stacked system (model/build_traction.cpp): per contact its
+// normal force N(P, q) and the components of the force it must transmit, in P, q, q̇, the inputs
+// and the constraint rows' multipliers λ (one symbol per row of As, stacked agent by agent).
+struct Contact {
+  std::string name;  // a formation's: the robot's contact name and the agent's index (right2)
+  GiNaC::ex normal;
+  std::vector<GiNaC::ex> force;
+  double mu = 0;
+  SourceLocation where;
+};
+
+struct TractionSetup {
+  std::vector<NamedSymbol> multipliers;  // λ of row i of As; empty without a traction block
+  std::vector<Contact> contacts;
+};
+
 struct Model {
   std::string system, file, description;
   int agent_count = 0;  // 0: a single system; N: N stacked agents (paper Sec. V-C ordering)
@@ -117,6 +133,7 @@ struct Model {
   ControlGoal control;
   SimulationSetup simulation;
   DesignSetup design;
+  TractionSetup traction;
 
   unsigned n() const { return static_cast<unsigned>(s.size() + r.size()); }
   unsigned ns() const { return static_cast<unsigned>(s.size()); }

@@ -140,6 +140,27 @@ struct DesignSpec {
   SourceLocation where;
 };
 
+// The `traction` block (spec/traction_block.hpp): the friction coefficient μ and, per wheel or
+// contact, the normal force N and the force the plant needs there. The ideal plant cannot slip,
+// so the simulator reports the samples where |F| > μN (runtime/pcdgen/traction.hpp).
+struct TractionContact {
+  Name name;  // a formation's reports add the agent's index (right2)
+  // N: an expression in the parameters and q, the spec's mass distribution.
+  ExprText normal;
+  // The force the contact must transmit, by components along orthogonal directions of the ground:
+  // |F|² = Σ force_i². Expressions in the parameters, q, q̇, the inputs and the Pfaffian
+  // constraints' multipliers lambda1 … lambdap (the force each constraint row has to supply).
+  std::vector<ExprText> force;
+  std::optional<double> mu;  // this contact's μ, else the block's
+};
+
+struct TractionSpec {
+  bool present = false;
+  double mu = 0;  // Coulomb coefficient of static friction, > 0
+  std::vector<TractionContact> contacts;
+  SourceLocation where;
+};
+
 struct Spec {
   std::string file;
   // The bytes that were parsed and their content hash (io/content_hash.hpp): a spec is read once,
@@ -163,6 +184,7 @@ struct Spec {
   Control control;
   Simulation simulation;
   DesignSpec design;
+  TractionSpec traction;
 };
 
 }  // namespace pcdgen

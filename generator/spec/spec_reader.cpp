@@ -15,6 +15,7 @@
 #include "io/content_hash.hpp"
 #include "io/text.hpp"
 #include "spec/limits.hpp"
+#include "spec/traction_block.hpp"
 
 namespace pcdgen {
 namespace {
@@ -596,10 +597,11 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (!root.IsMap())
     throw SpecError({rd.file(), 1, 1},
                     "a spec file is a YAML mapping (system:, coordinates:, ...), not " + std::string(kind_name(root)));
-  rd.check_keys(root,
-                {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix",
-                 "potential_energy", "constraints", "actuation", "bounds", "agents", "control", "simulation", "design"},
-                "the spec");
+  rd.check_keys(
+      root,
+      {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix", "potential_energy",
+       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "traction"},
+      "the spec");
   Spec spec;
   spec.file = rd.file();
   if (!root["system"]) rd.fail(root, "missing required key 'system' (the system's name)");
@@ -617,6 +619,7 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (root["control"]) spec.control = read_control(rd, root["control"]);
   if (root["simulation"]) spec.simulation = read_simulation(rd, root["simulation"]);
   if (root["design"]) spec.design = read_design(rd, root["design"]);
+  if (root["traction"]) spec.traction = read_traction_block(root["traction"], rd.file());
   return spec;
 }
 

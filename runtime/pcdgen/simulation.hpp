@@ -20,6 +20,7 @@
 #include "pcdgen/csv_logger.hpp"
 #include "pcdgen/integrator.hpp"
 #include "pcdgen/realism.hpp"
+#include "pcdgen/traction.hpp"
 
 namespace pcdgen {
 
@@ -72,6 +73,8 @@ struct SimulationSummary {
   unsigned fault = status_ok;
   double fault_time = -1, fault_value = 0, fault_limit = 0;
   std::vector<double> fault_q, fault_v;
+  // The spec's traction block: the samples where a contact needs more than μN (traction.hpp).
+  TractionSummary traction;
 };
 
 // max(‖q‖∞, ‖v‖∞): what the divergence bound limits.
@@ -107,6 +110,9 @@ struct SimulationBuffers {
   Workspace<Model> w, scratch;  // the plant's terms at the sample's state; the actuators' speeds
   DistanceScratch<Model> distance;
   typename Model::ConstraintMatrix A_s;
+  TractionMonitor<Model> traction;
+  Vec<Model::n> traction_dq;
+  Vec<Model::nv> traction_dv;  // v̇ of the plant at the sample under the applied inputs
 };
 
 // `log` is any logger with header() and row(const SampleRow<Model>&), both const: the CSV writer by
@@ -221,6 +227,12 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
       }
       summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
       summary.peak_sliding = std::max(summary.peak_sliding, row.sliding);
+      if constexpr (HasTraction<Model>) {
+        // The plant's v̇ under the applied inputs, from its terms at x (w): the first RK4 stage's,
+        // without the realism's friction, which the contact force then does not include.
+        reduced_dynamics_evaluated<Model>(plant, x.v, row.c.u, buffers->traction_dq, buffers->traction_dv, w);
+        buffers->traction.sample(plant, x.q, x.v, buffers->traction_dv, row.c.u, t, summary.traction);
+      }
     }
     // Faults in the step from t (non-finite, singular inertia, divergence) are reported at t with
     // the state the step started from: the last one finite and within the bound, the CSV's last row.
@@ -296,6 +308,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   }
   summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
+  buffers->traction.finish(summary.traction);
   for (auto& in : summary.inputs)
     in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
   return summary;

@@ -132,11 +132,32 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
                       {"limited_fraction", in.limited_fraction}});
   }
   out["inputs"] = inputs;
+  out["traction"] = traction_json<Model>(s.traction);
   out["zero_order_hold"] = true;
   out["csv_rows"] =
       "one per control sample; commanded inputs held constant over the sample that starts at the row, applied "
       "inputs as at the row's time";
   return out;
+}
+
+// The traction block's figures (runtime/pcdgen/traction.hpp), null for a model without one.
+template <class Model>
+Json traction_json(const TractionSummary& t) {
+  if (!t.present) return nullptr;
+  Json contacts = Json::array();
+  if constexpr (HasTraction<Model>)
+    for (std::size_t k = 0; k < t.contact_peak.size(); ++k)
+      contacts.push_back({{"name", Model::contact_names[k]},
+                          {"mu", Model::contact_mu[k]},
+                          {"peak_ratio", t.contact_peak[k]},
+                          {"exceeded_samples", t.contact_exceeded[k]}});
+  return {{"samples", t.samples},
+          {"exceeded_samples", t.exceeded},
+          {"exceeded_fraction", t.fraction},
+          {"peak_ratio", t.peak_ratio},
+          {"peak_time", time_or_null(t.peak_time)},
+          {"peak_contact", contacts.empty() || t.peak_contact < 0 ? Json(nullptr) : contacts[t.peak_contact]["name"]},
+          {"contacts", contacts}};
 }
 
 inline Json distribution_json(const std::vector<double>& values) {

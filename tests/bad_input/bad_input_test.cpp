@@ -213,6 +213,11 @@ const BadSpec kCases[] = {
     {"design_points_zero", 21, 11, {"'design.points' must be between 1 and 64"}},
     {"design_unknown_key", 21, 3, {"unknown key 'pionts' in 'design'", "did you mean 'points'?"}},
     // actuation.actuators, at the offending key or value (the input name for one that is not an input).
+    // traction, at the offending key, value or symbol.
+    {"traction_unknown_key", 17, 27, {"unknown key 'forse' in 'traction.contacts.rim'", "allowed: force, mu, normal"}},
+    {"traction_mu_zero", 15, 7, {"'traction.mu' = 0 is not a friction coefficient"}},
+    {"traction_unknown_multiplier", 17, 44, {"undefined symbol 'lambda3'", "multipliers are lambda1 … lambda2"}},
+    {"traction_normal_uses_input", 17, 19, {"traction.contacts.rim.normal may use the parameters and coordinates only"}},
     {"actuator_unknown_key", 15, 14, {"unknown key 'torque_limt' in 'actuation.actuators.u_roll'",
                                       "did you mean 'torque_limit'?"}},
     {"actuator_negative_torque_limit", 15, 28, {"'actuation.actuators.u_roll.torque_limit' must be positive"}},

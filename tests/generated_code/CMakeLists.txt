@@ -174,6 +174,13 @@ endif()
 
 # Simulation faults (divergence, NaN in state or input, constraint drift) reported with time and
 # state, and a CSV of finite rows only.
+# Traction: Model::traction() against closed forms and a momentum rate, the simulator's report.
+add_executable(traction_test traction_test.cpp)
+target_include_directories(traction_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(traction_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(traction_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(traction_test DISCOVERY_TIMEOUT 60)
+
 add_executable(simulation_faults_test simulation_faults_test.cpp)
 target_include_directories(simulation_faults_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(simulation_faults_test PRIVATE pcdgen::runtime GTest::gtest_main)

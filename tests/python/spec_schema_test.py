@@ -46,6 +46,8 @@ STRUCTURAL = {
     "actuator_not_a_mapping": "an actuator is a mapping",
     "actuator_not_a_number": "lag: fast",
     "actuator_unknown_key": "unknown key torque_limt",
+    "traction_mu_zero": "mu <= 0",
+    "traction_unknown_key": "unknown key forse in a traction contact",
     "design_points_zero": "points: 0",
     "design_unknown_key": "unknown key pionts",
     "missing_coordinate_list": "coordinates without r",
@@ -82,6 +84,8 @@ SECTIONS = {
     "`design`": "design",
     "`simulation`": "simulation",
     "`simulation.realism`": "simulation.realism",
+    "`traction`": "traction",
+    "`traction.contacts`": "traction.contacts.*",
 }
 
 failures = []
