@@ -157,12 +157,44 @@ void BM_ClosedLoopSample(benchmark::State& st) {
   per_robot(st, N);
 }
 
+// The same sample with the traction check simulate() adds (runtime/pcdgen/traction.hpp): issue 29
+// asks that it cost at most 10 % more than BM_ClosedLoopSample, measured in the same run.
+template <class Model, int N>
+void BM_ClosedLoopSampleTraction(benchmark::State& st) {
+  Bench<Model> b;
+  const auto w_buffer = std::make_unique<pcdgen::Workspace<Model>>();
+  const auto cs_buffer = std::make_unique<pcdgen::ControllerState<Model>>();
+  const auto monitor_buffer = std::make_unique<pcdgen::TractionMonitor<Model>>();
+  pcdgen::Workspace<Model>& w = *w_buffer;
+  pcdgen::ControllerState<Model>& cs = *cs_buffer;
+  pcdgen::SampleRow<Model> row;
+  pcdgen::TractionSummary traction;
+  Model::targets(b.P, b.G, cs.target_pbvc, cs.target_pbsc);
+  cs.pbsc.start(b.P, b.G, b.x.q);
+  const pcdgen::State<Model> x0 = b.x;
+  unsigned status = pcdgen::status_ok;
+  for (auto _ : st) {
+    pcdgen::State<Model> x = x0;
+    benchmark::DoNotOptimize(x);
+    status |= pcdgen::control_step<Model>(b.P, b.G, pcdgen::Controller::pbsc, 0.0, x, w, cs, row);
+    status |= pcdgen::rk4_step<Model>(b.P, x, row.c.u, 1e-3, w, /*evaluated=*/true, &monitor_buffer->dv);
+    monitor_buffer->sample(b.P, x0.q, x0.v, monitor_buffer->dv, row.c.u, 0.0, traction);
+    benchmark::DoNotOptimize(x);
+    benchmark::DoNotOptimize(row);
+    benchmark::DoNotOptimize(traction);
+  }
+  if (status != pcdgen::status_ok) st.SkipWithError(pcdgen::status_text(status));
+  if (traction.samples == 0) st.SkipWithError("no traction sample");
+  per_robot(st, N);
+}
+
 template <class Model, int N>
 void register_formation() {
   const std::string s = "<" + std::to_string(N) + ">";
   benchmark::RegisterBenchmark(("BM_HandWritten" + s).c_str(), BM_HandWritten<Model, N>);
   benchmark::RegisterBenchmark(("BM_GeneratedReduced" + s).c_str(), BM_GeneratedReduced<Model, N>);
   benchmark::RegisterBenchmark(("BM_ClosedLoopSample" + s).c_str(), BM_ClosedLoopSample<Model, N>);
+  benchmark::RegisterBenchmark(("BM_ClosedLoopSampleTraction" + s).c_str(), BM_ClosedLoopSampleTraction<Model, N>);
 }
 
 }  // namespace

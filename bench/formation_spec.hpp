@@ -32,7 +32,11 @@ inline std::string formation_spec(int agents, bool controllers = false) {
          "actuation:\n  inputs: [u_right, u_left]\n  tau: {x: cos(theta)*(u_right + u_left)/rw, "
          "y: sin(theta)*(u_right + u_left)/rw, theta: c*(u_right - u_left)/rw}\n"
          "control:\n  target: {theta: 0}\n" +
-         control + "  potential: {formation: {graph: ring, gain: ks, position: [x, y], offsets: [" + offsets + "]}}\n";
+         control + "  potential: {formation: {graph: ring, gain: ks, position: [x, y], offsets: [" + offsets + "]}}\n" +
+         (controllers
+              ? "traction:\n  mu: 0.8\n  contacts:\n    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}\n"
+                "    left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}\n"
+              : "");
 }
 
 }  // namespace pcdgen::bench

@@ -18,9 +18,10 @@ struct State {
 // `evaluated`: w already holds every term at x (the control step has just computed them), so
 // the first stage reuses them instead of evaluating again. The later stages take the angles' sin
 // and cos rotated from those at x.q by their increments (pcdgen/angles.hpp), not computed anew.
+// `first_stage`: where to keep the v̇ at x the first stage computed (the traction check's).
 template <class Model>
 unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Model::ni>& u, double h,
-                  Workspace<Model>& w, bool evaluated = false) noexcept {
+                  Workspace<Model>& w, bool evaluated = false, Vec<Model::nv>* first_stage = nullptr) noexcept {
   Vec<Model::n> k1q, k2q, k3q, k4q;
   Vec<Model::nv> k1v, k2v, k3v, k4v;
   w.constants.at(P);  // the parameter terms of the stages, looked up once a step
@@ -34,6 +35,7 @@ unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Mo
     at_x = &computed;
     status = stage_dynamics<Model>(P, computed, x.q, x.v, u, k1q, k1v, w);
   }
+  if (first_stage) *first_stage = k1v;
   const Vec<Model::n> q2 = x.q + 0.5 * h * k1q;
   const Vec<Model::nv> v2 = x.v + 0.5 * h * k1v;
   rotated_angle_trig<Model>(*at_x, x.q, q2, trig);

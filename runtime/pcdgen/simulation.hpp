@@ -111,8 +111,6 @@ struct SimulationBuffers {
   DistanceScratch<Model> distance;
   typename Model::ConstraintMatrix A_s;
   TractionMonitor<Model> traction;
-  Vec<Model::n> traction_dq;
-  Vec<Model::nv> traction_dv;  // v̇ of the plant at the sample under the applied inputs
 };
 
 // `log` is any logger with header() and row(const SampleRow<Model>&), both const: the CSV writer by
@@ -227,19 +225,17 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
       }
       summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
       summary.peak_sliding = std::max(summary.peak_sliding, row.sliding);
-      if constexpr (HasTraction<Model>) {
-        // The plant's v̇ under the applied inputs, from its terms at x (w): the first RK4 stage's,
-        // without the realism's friction, which the contact force then does not include.
-        reduced_dynamics_evaluated<Model>(plant, x.v, row.c.u, buffers->traction_dq, buffers->traction_dv, w);
-        buffers->traction.sample(plant, x.q, x.v, buffers->traction_dv, row.c.u, t, summary.traction);
-      }
     }
     // Faults in the step from t (non-finite, singular inertia, divergence) are reported at t with
     // the state the step started from: the last one finite and within the bound, the CSV's last row.
     const State<Model> before = x;
     unsigned step_status = status_ok;
     double step_size = 0;
-    if (k < samples && fault == status_ok) {
+    const bool step = k < samples && fault == status_ok;
+    // The ideal plant's first RK4 stage is v̇ at the sample under the applied inputs: what the
+    // traction check needs, kept instead of computed again.
+    Vec<Model::nv>* first_stage = HasTraction<Model> && step && !plant_differs ? &buffers->traction.dv : nullptr;
+    if (step) {
       Vec<Model::ni> u = row.c.u, omega = row.omega;
       for (int j = 0; j < substeps; ++j) {
         // A lag or a speed-dependent limit changes the applied input within the sample: it is
@@ -248,14 +244,24 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
           if (need_omega) joint_velocities<Model>(plant, x.q, x.v, buffers->scratch, omega);
           actuators.apply(omega, u, limited);
         }
-        step_status |= plant_differs ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, buffers->scratch)
-                                     : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
+        step_status |= plant_differs
+                           ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, buffers->scratch)
+                           : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0, j == 0 ? first_stage : nullptr);
         actuators.advance(h);
         step_size = state_size<Model>(x);
         if (!(step_status & (status_non_finite | status_singular_inertia)) && step_size > settings.divergence_bound)
           step_status |= status_diverged;
         if (step_status & (status_non_finite | status_singular_inertia | status_diverged)) break;
       }
+    }
+    // The contact forces at the sample, once per sample (traction.hpp), at the state the row
+    // logged. Otherwise (realism's plant, the last sample, a fault) v̇ from the terms at that state,
+    // which w still holds; realism's friction is then not in the contact force.
+    if (row_finite) {
+      if (first_stage)
+        buffers->traction.sample(plant, before.q, before.v, *first_stage, row.c.u, t, summary.traction);
+      else
+        buffers->traction.at_sample(plant, before.q, before.v, row.c.u, t, w, summary.traction);
     }
     status |= step_status;
     if (status != status_ok && summary.status == status_ok) summary.status_time = t;

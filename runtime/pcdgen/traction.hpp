@@ -50,6 +50,8 @@ struct TractionMonitor {
   static constexpr int nc = contact_count<Model>();
   Vec<nc> force2, normal, ratio2, peak2;
   Vec<nc> inverse_mu2;  // 1/μ² per contact
+  Vec<Model::n> dq;
+  Vec<Model::nv> dv;
   std::vector<long> exceeded_by_contact;
 
   TractionMonitor() {
@@ -82,6 +84,19 @@ struct TractionMonitor {
       peak2 = peak2.cwiseMax(ratio2);
     } else {
       (void)P, (void)q, (void)v, (void)dv, (void)u, (void)t, (void)s;
+    }
+  }
+
+  // What simulate() does at a sample: v̇ of the plant under the applied inputs u from its terms
+  // at x, which w holds (the first RK4 stage's v̇, computed without calling the generated body),
+  // then sample().
+  void at_sample(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                 const Vec<Model::ni>& u, double t, Workspace<Model>& w, TractionSummary& s) noexcept {
+    if constexpr (nc > 0) {
+      reduced_dynamics_evaluated<Model>(P, v, u, dq, dv, w);
+      sample(P, q, v, dv, u, t, s);
+    } else {
+      (void)P, (void)q, (void)v, (void)u, (void)t, (void)w, (void)s;
     }
   }
 
