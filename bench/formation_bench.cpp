@@ -157,8 +157,9 @@ void BM_ClosedLoopSample(benchmark::State& st) {
   per_robot(st, N);
 }
 
-// The same sample with the traction check simulate() adds (runtime/pcdgen/traction.hpp): issue 29
-// asks that it cost at most 10 % more than BM_ClosedLoopSample, measured in the same run.
+// The same sample with the traction check simulate() adds (runtime/pcdgen/traction.hpp), beside
+// BM_ClosedLoopSample in the same run: the check is to cost at most 10 % of the sample
+// (docs/performance.md).
 template <class Model, int N>
 void BM_ClosedLoopSampleTraction(benchmark::State& st) {
   Bench<Model> b;

@@ -36,6 +36,16 @@ def inputs_text(s: dict) -> tuple:
     return u, f"{speed:.0f}", f"{100 * limited:.1f}%"
 
 
+def traction_text(s: dict) -> str:
+    """The traction figures (issue 29): the fraction of samples where a contact needs more than μN,
+    and the peak |F|/(μN) with its time; "-" for a system without a traction block."""
+    t = s.get("traction")
+    if not t:
+        return "-"
+    peak = "∞ (N ≤ 0)" if t["peak_ratio"] is None else f"{t['peak_ratio']:.2g}"
+    return f"{100 * t['exceeded_fraction']:.1f}%, peak {peak} at {t['peak_time']:.2f} s"
+
+
 def switches_text(s: dict) -> str:
     ev = [e for e in s.get("switches", []) if e["to"] > 0]
     if not ev:
@@ -49,8 +59,8 @@ def main(out_dir: str, doc: str) -> None:
     out = pathlib.Path(out_dir)
     rows = ["| system | controller | paper t_stop [s] | ours t_stop [s] | position error | shape error [rad] | "
             "peak \\|u\\| commanded / applied | peak motor speed [rad/s] | samples at a limit | "
-            "switches: conditions held (Th. 3) | plot |",
-            "|---|---|---|---|---|---|---|---|---|---|---|"]
+            "samples beyond traction, peak \\|F\\|/μN | switches: conditions held (Th. 3) | plot |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for (system, controller), paper in PAPER.items():
         s = json.loads((out / f"{system}-{controller}.json").read_text())
         t = f"{s['t_stop']:.2f}" if s["t_stop"] is not None else "did not stop"
@@ -60,7 +70,8 @@ def main(out_dir: str, doc: str) -> None:
             err_text += f" (paper {PAPER_ERROR_CM[(system, controller)]} cm)"
         u, speed, limited = inputs_text(s)
         rows.append(f"| {NAMES[system]} | {controller.upper()} | {paper} | {t} | {err_text} | {s['error_r_final']:.3g} | "
-                    f"{u} | {speed} | {limited} | {switches_text(s) if controller == 'pbsc' else '-'} | "
+                    f"{u} | {speed} | {limited} | {traction_text(s)} | "
+                    f"{switches_text(s) if controller == 'pbsc' else '-'} | "
                     f"[png](results/{system}-{controller}.png) |")
     dist = lambda d, scale, fmt: " / ".join(format(scale * d[k], fmt) for k in ("median", "p90", "worst"))
     mc_rows = ["| controller | parameter error | runs | stopped | success | position error median / p90 / worst [cm] | "

@@ -220,6 +220,15 @@ def main():
             check(close(float(cell["peak_u_max"].split()[i]), max(column)), "%s: peak %s max" % (label, name))
             check(close(st["peak_u"][name]["max"], max(column)), "%s: summary peak %s max" % (label, name))
             check(max(column) <= 20 + 1e-9, "%s: %s beyond its 20 N m limit" % (label, name))
+        # The coin's traction block: the cell's figures recomputed from the runs' own.
+        ratios = [float(r["traction_peak_ratio"]) for r in mine if r["traction_peak_ratio"] != ""]
+        fractions = [float(r["traction_exceeded_fraction"]) for r in mine]
+        check(len(ratios) == len(mine) and all(x > 0 for x in ratios), "%s: traction peaks %r" % (label, ratios))
+        check(all(0 <= f <= 1 for f in fractions), "%s: traction fractions %r" % (label, fractions))
+        check(close(number(cell["traction_peak_ratio_max"]), max(ratios))
+              and close(number(cell["traction_peak_ratio_median"]), median(ratios))
+              and close(st["traction_peak_ratio"]["max"], max(ratios)), "%s: traction peak ratio" % label)
+        check(close(number(cell["traction_exceeded_fraction_max"]), max(fractions)), "%s: traction fraction" % label)
     check(summary["settings"]["error_option"] == error_option and summary["settings"]["runs"] == 3
           and summary["settings"]["seed"] == 7 and "pcdgen robustness" in summary["settings"]["command"],
           "summary.json's settings: %r" % summary["settings"])

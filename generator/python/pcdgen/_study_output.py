@@ -23,12 +23,14 @@ from . import _study_targets
 
 RUN_COLUMNS = ["system", "controller", "inertia_error", "run", "seed", "success", "failure", "converged", "status", "fault",
                "t_stop", "t_end", "phi_s_final", "stop_phi", "stop_phi_source", "error_s_final", "error_r_final",
-               "error_r_max", "limited_fraction", "inputs", "peak_u", "peak_u_cmd", "q0"]
+               "error_r_max", "limited_fraction", "traction_exceeded_fraction", "traction_peak_ratio", "inputs", "peak_u",
+               "peak_u_cmd", "q0"]
 CELL_COLUMNS = ["system", "controller", "inertia_error", "runs", "successes", "success_rate", "converged", "faults",
                 "not_stopped", "phi_s_above_stop_phi", "shape_error",
                 "t_stop_median", "t_stop_p90", "error_s_final_median", "error_s_final_p90", "error_r_max_median",
-                "error_r_max_p90", "phi_s_final_median", "limited_fraction_max", "inputs", "peak_u_median",
-                "peak_u_max", "not_applicable"]
+                "error_r_max_p90", "phi_s_final_median", "limited_fraction_max", "traction_peak_ratio_median",
+                "traction_peak_ratio_max", "traction_exceeded_fraction_max", "inputs", "peak_u_median", "peak_u_max",
+                "not_applicable"]
 
 
 def field(value):
@@ -69,6 +71,9 @@ def cell_row(cell):
         "error_s_final_median": s["error_s_final"]["median"], "error_s_final_p90": s["error_s_final"]["p90"],
         "error_r_max_median": s["error_r_max"]["median"], "error_r_max_p90": s["error_r_max"]["p90"],
         "phi_s_final_median": s["phi_s_final"]["median"], "limited_fraction_max": s["limited_fraction_max"],
+        "traction_peak_ratio_median": (s.get("traction_peak_ratio") or {}).get("median"),
+        "traction_peak_ratio_max": (s.get("traction_peak_ratio") or {}).get("max"),
+        "traction_exceeded_fraction_max": s.get("traction_exceeded_fraction_max"),
         "inputs": list(s["peak_u"]),
         "peak_u_median": [p["median"] for p in s["peak_u"].values()],
         "peak_u_max": [p["max"] for p in s["peak_u"].values()],
@@ -95,21 +100,25 @@ def cells_markdown(cells, settings):
         inputs = next((list(c["statistics"]["peak_u"]) for c in mine if c["statistics"]["peak_u"]), [])
         lines += ["## %s" % system, "",
                   "| controller | error | success | t_stop median / p90 [s] | error_s median / p90 | "
-                  "shape error median / p90 | peak \\|u\\| median / max (%s) | limited | failures |" % ", ".join(inputs),
-                  "|---|---|---|---|---|---|---|---|---|"]
+                  "shape error median / p90 | peak \\|u\\| median / max (%s) | limited | "
+                  "traction: peak \\|F\\|/μN median / max, beyond μN | failures |" % ", ".join(inputs),
+                  "|---|---|---|---|---|---|---|---|---|---|"]
         for c in mine:
             s = c["statistics"]
             if "not_applicable" in c:
-                lines.append("| %s | %g %% | not applicable | – | – | – | – | – | %s |" % (
+                lines.append("| %s | %g %% | not applicable | – | – | – | – | – | – | %s |" % (
                     c["controller"], 100 * c["inertia_error"], c["not_applicable"].replace("|", "\\|")))
                 continue
             peaks = "; ".join("%s / %s" % (_g(p["median"]), _g(p["max"])) for p in s["peak_u"].values())
             why = ", ".join("%s %d" % (k, v) for k, v in s["failures"].items() if v) or "–"
-            lines.append("| %s | %g %% | %d/%d (%.0f %%) | %s / %s | %s / %s | %s / %s | %s | %.0f %% | %s |" % (
+            ratio = s.get("traction_peak_ratio")
+            traction = "–" if ratio is None else "%s / %s, %.1f %%" % (
+                _g(ratio["median"]), _g(ratio["max"]), 100 * (s.get("traction_exceeded_fraction_max") or 0.0))
+            lines.append("| %s | %g %% | %d/%d (%.0f %%) | %s / %s | %s / %s | %s / %s | %s | %.0f %% | %s | %s |" % (
                 c["controller"], 100 * c["inertia_error"], s["successes"], s["runs"], 100 * s["success_rate"],
                 _g(s["t_stop"]["median"]), _g(s["t_stop"]["p90"]), _g(s["error_s_final"]["median"]),
                 _g(s["error_s_final"]["p90"]), _g(s["error_r_max"]["median"]), _g(s["error_r_max"]["p90"]), peaks,
-                100 * s["limited_fraction_max"], why))
+                100 * s["limited_fraction_max"], traction, why))
         lines.append("")
     return "\n".join(lines)
 

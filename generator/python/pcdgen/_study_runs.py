@@ -56,6 +56,7 @@ def run_one(system, task, run):
     inputs = s.get("inputs") or []
     fault = s.get("fault")
     reported = s.get("stop_phi")
+    traction = s.get("traction") if isinstance(s.get("traction"), dict) else None
     return {
         "system": system.name,
         "controller": task["controller"],
@@ -78,6 +79,10 @@ def run_one(system, task, run):
         "peak_u": [_finite_or_none(i.get("peak_u")) for i in inputs],
         "peak_u_cmd": [_finite_or_none(i.get("peak_u_cmd")) for i in inputs],
         "limited_fraction": max([i.get("limited_fraction", 0.0) for i in inputs] or [0.0]),
+        # The spec's traction block (None without one): the fraction of samples where a contact
+        # needed more than μN, and the largest |F|/(μN) (None when infinite: N ≤ 0).
+        "traction_exceeded_fraction": _finite_or_none(traction.get("exceeded_fraction")) if traction else None,
+        "traction_peak_ratio": _finite_or_none(traction.get("peak_ratio")) if traction else None,
     }
 
 

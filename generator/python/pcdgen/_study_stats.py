@@ -81,4 +81,10 @@ def cell_statistics(rows):
         "phi_s_final": distribution([r["phi_s_final"] for r in rows]),
         "peak_u": peaks,
         "limited_fraction_max": max([r["limited_fraction"] for r in rows] or [0.0]),
+        # Traction (None for a spec without a traction block): the runs' peak |F|/(μN) and the
+        # largest fraction of samples beyond μN.
+        "traction_peak_ratio": distribution([r.get("traction_peak_ratio") for r in rows])
+        if any(r.get("traction_exceeded_fraction") is not None for r in rows) else None,
+        "traction_exceeded_fraction_max": max([r["traction_exceeded_fraction"] for r in rows
+                                               if r.get("traction_exceeded_fraction") is not None], default=None),
     }
