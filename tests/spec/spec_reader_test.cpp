@@ -42,6 +42,40 @@ TEST(SpecReader, KeepsNamesNumbersAndExpressionTextsOfTheCoin) {
   }
 }
 
+// The traction block: μ, each contact's N and force texts with their locations, a contact's own μ,
+// and a force given as one expression or as components.
+TEST(SpecReader, KeepsTheTractionBlock) {
+  const std::string text =
+      "system: rover\n"
+      "coordinates: {s: [x], r: [theta]}\n"
+      "kinetic_energy: dx^2 + dtheta^2\n"
+      "constraints: []\n"
+      "traction:\n"
+      "  mu: 0.8\n"
+      "  contacts:\n"
+      "    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}\n"
+      "    left: {normal: m*9.81/2, force: u_left/rw, mu: 0.5}\n";
+  const Spec spec = read_spec_text(text, "t.yaml");
+  ASSERT_TRUE(spec.traction.present);
+  EXPECT_EQ(spec.traction.mu, 0.8);
+  ASSERT_EQ(spec.traction.contacts.size(), 2u);
+  const TractionContact& right = spec.traction.contacts[0];
+  EXPECT_EQ(right.name.text, "right");
+  EXPECT_EQ(right.normal.text, "m*9.81/2");
+  EXPECT_EQ(right.normal.where.line, 8);
+  EXPECT_EQ(right.normal.where.column, 21);
+  ASSERT_EQ(right.force.size(), 2u);
+  EXPECT_EQ(right.force[1].text, "lambda1/2");
+  EXPECT_EQ(right.force[1].where.column, 51);
+  EXPECT_FALSE(right.mu.has_value());
+  const TractionContact& left = spec.traction.contacts[1];
+  ASSERT_EQ(left.force.size(), 1u);
+  EXPECT_EQ(left.force[0].text, "u_left/rw");
+  ASSERT_TRUE(left.mu.has_value());
+  EXPECT_EQ(*left.mu, 0.5);
+  EXPECT_FALSE(read_spec_text(text.substr(0, text.find("traction:")), "t.yaml").traction.present);
+}
+
 TEST(SpecReader, AFileAndItsBytesReadAlike) {
   const std::string bytes = test::read_whole_file(kCoin);
   const Spec from_file = read_spec_file(kCoin);
