@@ -43,3 +43,13 @@ plant:
   actuators: {u_roll: roll_motor, u_steer: steer_motor}
   friction: 0.8
   slip_geoms: [rim]
+
+# Traction (runtime/pcdgen/traction.hpp): the coin's whole weight rests on its one contact point,
+# N = m g (g = 9.81 m/s²), μ = 0.8 (rubber rim on a hard floor). The rows of the rolling
+# constraint act on x and y with unit coefficients, so (λ1, λ2) is the horizontal force the ground
+# has to supply at the contact; the steering torque u_steer is assumed to come from the axle of a
+# vertical-coin mechanism, not from friction.
+traction:
+  mu: 0.8
+  contacts:
+    rim: {normal: m*9.81, force: [lambda1, lambda2]}

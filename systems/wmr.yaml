@@ -39,3 +39,15 @@ plant:
   actuators: {u_right: right_motor, u_left: left_motor}
   friction: 0.8
   slip_geoms: [wheel_right_tyre, wheel_left_tyre]
+
+# Traction (runtime/pcdgen/traction.hpp): rubber wheels on a hard floor, μ = 0.8. Each driven wheel
+# carries half the weight, N = m g/2 (g = 9.81 m/s²): the caster's share is neglected, so N is an
+# upper bound and a sample reported beyond μN slips for any caster load. Each wheel transmits its
+# torque as a longitudinal force u/rw and half of the no-side-slip force λ1 (the constraint row is
+# a unit vector across the heading, so λ1 is the axle's lateral force; equal shares are assumed,
+# the split between two wheels on one axle being statically indeterminate).
+traction:
+  mu: 0.8
+  contacts:
+    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
+    left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}

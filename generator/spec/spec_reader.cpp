@@ -15,6 +15,7 @@
 #include "io/content_hash.hpp"
 #include "io/text.hpp"
 #include "spec/limits.hpp"
+#include "spec/traction_block.hpp"
 
 namespace pcdgen {
 namespace {
@@ -612,7 +613,8 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   rd.check_keys(
       root,
       {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix", "potential_energy",
-       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant"},
+       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant",
+       "traction"},
       "the spec");
   Spec spec;
   spec.file = rd.file();
@@ -634,6 +636,7 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (root["plant"])
     spec.plant = read_plant_block(root["plant"], rd.file(), plant_names(spec.s, spec.r),
                                   plant_names(spec.actuation.inputs, {}), spec.agents.count);
+  if (root["traction"]) spec.traction = read_traction_block(root["traction"], rd.file());
   return spec;
 }
 

@@ -40,9 +40,11 @@ unsigned rk4(Vec<Model::n>& q, Vec<Model::nv>& v, double h, Stage&& stage) noexc
 // `evaluated`: w already holds every term at x (the control step has just computed them), so
 // the first stage reuses them instead of evaluating again. The later stages take the angles' sin
 // and cos rotated from those at x.q by their increments (pcdgen/angles.hpp), not computed anew.
+// `first_stage`: where to keep the v̇ at x the first stage computed (the traction check's).
 template <class Model>
 unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Model::ni>& u, double h,
-                  Workspace<Model>& w, bool evaluated = false) noexcept {
+                  Workspace<Model>& w, bool evaluated = false,
+                  Vec<Model::nv>* first_stage = nullptr) noexcept {
   w.constants.at(P);  // the parameter terms of the stages, looked up once a step
   typename Model::AngleTrig computed, trig;
   const typename Model::AngleTrig* at_x = &w.trig;  // the angles' sin and cos at x.q
@@ -50,10 +52,16 @@ unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Mo
                     [&](int k, const Vec<Model::n>& qk, const Vec<Model::nv>& vk, Vec<Model::n>& dq,
                         Vec<Model::nv>& dv) noexcept -> unsigned {
                       if (k == 0) {
-                        if (evaluated) return reduced_dynamics_evaluated<Model>(P, vk, u, dq, dv, w);
-                        angle_trig<Model>(qk, computed);
-                        at_x = &computed;
-                        return stage_dynamics<Model>(P, computed, qk, vk, u, dq, dv, w);
+                        unsigned status;
+                        if (evaluated) {
+                          status = reduced_dynamics_evaluated<Model>(P, vk, u, dq, dv, w);
+                        } else {
+                          angle_trig<Model>(qk, computed);
+                          at_x = &computed;
+                          status = stage_dynamics<Model>(P, computed, qk, vk, u, dq, dv, w);
+                        }
+                        if (first_stage) *first_stage = dv;  // v̇ at the sample, for the traction check
+                        return status;
                       }
                       rotated_angle_trig<Model>(*at_x, x.q, qk, trig);  // x.q changes only after stage 3
                       return stage_dynamics<Model>(P, trig, qk, vk, u, dq, dv, w);

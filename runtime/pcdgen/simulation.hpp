@@ -20,6 +20,7 @@
 #include "pcdgen/csv_logger.hpp"
 #include "pcdgen/integrator.hpp"
 #include "pcdgen/realism.hpp"
+#include "pcdgen/traction.hpp"
 
 namespace pcdgen {
 
@@ -73,6 +74,8 @@ struct SimulationSummary {
   unsigned fault = status_ok;
   double fault_time = -1, fault_value = 0, fault_limit = 0;
   std::vector<double> fault_q, fault_v;
+  // The spec's traction block: the samples where a contact needs more than μN (traction.hpp).
+  TractionSummary traction;
 };
 
 // max(‖q‖∞, ‖v‖∞): what the divergence bound limits.
@@ -108,6 +111,7 @@ struct SimulationBuffers {
   Workspace<Model> w, scratch;  // the plant's terms at the sample's state; the actuators' speeds
   DistanceScratch<Model> distance;
   typename Model::ConstraintMatrix A_s;
+  TractionMonitor<Model> traction;
 };
 
 // `log` is any logger with header() and row(const SampleRow<Model>&), both const: the CSV writer by
@@ -230,7 +234,11 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
     const State<Model> before = x;
     unsigned step_status = status_ok;
     double step_size = 0;
-    if (k < samples && fault == status_ok) {
+    const bool step = k < samples && fault == status_ok;
+    // The ideal plant's first RK4 stage is v̇ at the sample under the applied inputs: what the
+    // traction check needs, kept instead of computed again.
+    Vec<Model::nv>* first_stage = HasTraction<Model> && step && !plant_differs ? &buffers->traction.dv : nullptr;
+    if (step) {
       Vec<Model::ni> u = row.c.u, omega = row.omega;
       for (int j = 0; j < substeps; ++j) {
         // A lag or a speed-dependent limit changes the applied input within the sample: it is
@@ -239,14 +247,24 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
           if (need_omega) joint_velocities<Model>(plant, x.q, x.v, buffers->scratch, omega);
           actuators.apply(omega, u, limited);
         }
-        step_status |= plant_differs ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, buffers->scratch)
-                                     : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0);
+        step_status |= plant_differs
+                           ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, buffers->scratch)
+                           : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0, j == 0 ? first_stage : nullptr);
         actuators.advance(h);
         step_size = state_size<Model>(x);
         if (!(step_status & (status_non_finite | status_singular_inertia)) && step_size > settings.divergence_bound)
           step_status |= status_diverged;
         if (step_status & (status_non_finite | status_singular_inertia | status_diverged)) break;
       }
+    }
+    // The contact forces at the sample, once per sample (traction.hpp), at the state the row
+    // logged. Otherwise (realism's plant, the last sample, a fault) v̇ from the terms at that state,
+    // which w still holds; realism's friction is then not in the contact force.
+    if (row_finite) {
+      if (first_stage)
+        buffers->traction.sample(plant, before.q, before.v, *first_stage, row.c.u, t, summary.traction);
+      else
+        buffers->traction.at_sample(plant, before.q, before.v, row.c.u, t, w, summary.traction);
     }
     status |= step_status;
     if (status != status_ok && summary.status == status_ok) summary.status_time = t;
@@ -299,6 +317,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   }
   summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
+  buffers->traction.finish(summary.traction);
   for (auto& in : summary.inputs)
     in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
   return summary;

@@ -46,6 +46,8 @@ STRUCTURAL = {
     "actuator_not_a_mapping": "an actuator is a mapping",
     "actuator_not_a_number": "lag: fast",
     "actuator_unknown_key": "unknown key torque_limt",
+    "traction_mu_zero": "mu <= 0",
+    "traction_unknown_key": "unknown key forse in a traction contact",
     "design_points_zero": "points: 0",
     "design_unknown_key": "unknown key pionts",
     "missing_coordinate_list": "coordinates without r",
@@ -84,6 +86,8 @@ SECTIONS = {
     "`simulation.realism`": "simulation.realism",
     "`plant`": "plant",
     "`plant.joints`": "plant.joints.*",
+    "`traction`": "traction",
+    "`traction.contacts`": "traction.contacts.*",
 }
 
 failures = []
