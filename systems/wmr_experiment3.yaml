@@ -30,6 +30,8 @@ actuation:
   # Wheels: Pololu 37D 12 V brushed motors (item 4750: 10 000 rpm no-load, 0.5 kg cm stall) behind
   # the paper's gearboxes, 51:1 on the large robot (2.5 N m stall, 20.5 rad/s no-load at the
   # wheel) and 18:1 on the small ones (0.88 N m, 58 rad/s).
+  # The DC-motor model instead of this envelope: add `stall_current: 5.5, current_limit: 5.5` to
+  # each entry (docs/physics.md, "DC-motor electrics").
   actuators:
     u_right: {gear_ratio: 18, stall_torque: 0.049, no_load_speed: 1047}
     u_left: {gear_ratio: 18, stall_torque: 0.049, no_load_speed: 1047}
@@ -81,3 +83,17 @@ traction:
   contacts:
     right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
     left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}
+
+# `pcdgen simulate --plant mujoco`: MuJoCo's contacts instead of the exact constraint
+# (docs/physics.md); the MJCF is written by scripts/mjcf_wmr_team.py experiment3 from this spec's parameters.
+plant:
+  mjcf: mjcf/wmr_experiment3.xml
+  joints: {x1: r1_x, y1: r1_y, x2: r2_x, y2: r2_y, x3: r3_x, y3: r3_y,
+           theta1: r1_yaw, theta2: r2_yaw, theta3: r3_yaw}
+  actuators: {u_right1: r1_right_motor, u_left1: r1_left_motor,
+             u_right2: r2_right_motor, u_left2: r2_left_motor,
+             u_right3: r3_right_motor, u_left3: r3_left_motor}
+  friction: 0.8
+  slip_geoms: [r1_wheel_right_tyre, r1_wheel_left_tyre,
+               r2_wheel_right_tyre, r2_wheel_left_tyre,
+               r3_wheel_right_tyre, r3_wheel_left_tyre]

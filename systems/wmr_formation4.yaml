@@ -29,6 +29,9 @@ actuation:
   # Each wheel: a Pololu 37D 12 V brushed motor (item 4750: 10 000 rpm no-load, 0.5 kg cm stall)
   # behind an 18.75:1 gearbox, as the paper's small robots: at most 0.92 N m at the wheel, 0 N m at
   # 56 rad/s (1.8 m/s on the 3.25 cm wheels).
+  # The DC-motor model instead of this envelope (braking by back-EMF above the no-load speed): add
+  # `stall_current: 5.5, current_limit: 5.5` to each entry (the datasheet's 5.5 A stall at 12 V, a
+  # driver limited to it); docs/physics.md, "DC-motor electrics", has what it changes.
   actuators:
     u_right: {gear_ratio: 18.75, stall_torque: 0.049, no_load_speed: 1047}
     u_left: {gear_ratio: 18.75, stall_torque: 0.049, no_load_speed: 1047}
@@ -66,3 +69,19 @@ traction:
   contacts:
     right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
     left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}
+
+# `pcdgen simulate --plant mujoco`: MuJoCo's contacts instead of the exact constraint
+# (docs/physics.md); the MJCF is written by scripts/mjcf_wmr_team.py formation4 from this spec's parameters.
+plant:
+  mjcf: mjcf/wmr_formation4.xml
+  joints: {x1: r1_x, y1: r1_y, x2: r2_x, y2: r2_y, x3: r3_x, y3: r3_y, x4: r4_x, y4: r4_y,
+           theta1: r1_yaw, theta2: r2_yaw, theta3: r3_yaw, theta4: r4_yaw}
+  actuators: {u_right1: r1_right_motor, u_left1: r1_left_motor,
+             u_right2: r2_right_motor, u_left2: r2_left_motor,
+             u_right3: r3_right_motor, u_left3: r3_left_motor,
+             u_right4: r4_right_motor, u_left4: r4_left_motor}
+  friction: 0.8
+  slip_geoms: [r1_wheel_right_tyre, r1_wheel_left_tyre,
+               r2_wheel_right_tyre, r2_wheel_left_tyre,
+               r3_wheel_right_tyre, r3_wheel_left_tyre,
+               r4_wheel_right_tyre, r4_wheel_left_tyre]

@@ -44,6 +44,17 @@ inline bool dc_motor(const Actuator& a) noexcept {
 // more than the stall torque, as far as the driver's current limit, |kt·i| ≤ τs·I_limit/Is. Far
 // above the no-load speed both ends reach the limit: the motor brakes at it whatever is commanded.
 // The torque limits then clip both ends the same way, so lo ≤ hi always.
+//
+// In the datasheet's terms (supply Vs, winding resistance R, torque constant kt, back-EMF constant
+// ke) the line is τ = kt·(V − ke·G·ω)/R with V ∈ [−Vs, Vs]: τs = kt·Vs/R, Is = Vs/R, ω0 = Vs/ke, so
+// (τs, ω0, Is) say the same as (Vs, kt, R) with ke = Vs/ω0. The command is a torque (a
+// current-controlled driver); the range is what the supply rails and the current limit allow.
+// The Pololu 37D 12 V motor of the WMR specs (Pololu, "37D Metal Gearmotors", datasheet rev. 1.2,
+// motor without gearbox, item 4750): 10 000 rpm (ω0 = 1047 rad/s) and 0.2 A at no load, stall
+// 5 kg mm (τs = 0.049 N m) and Is = 5.5 A at 12 V, hence R = 2.18 Ω, kt = 8.9e-3 N m/A,
+// ke = 11.5e-3 V s/rad (kt < ke: the extrapolated stall torque includes the motor's friction).
+// With the 18.75:1 gearbox the datasheet gives 530 rpm and 85 kg mm = 0.83 N m stall, 91 % of
+// G·τs = 0.92 N m: the gearbox's loss, which this model (efficiency 1) does not count.
 inline TorqueRange torque_range(const Actuator& a, double omega, double extra_limit = unlimited) noexcept {
   const double peak = a.gear_ratio * a.stall_torque;
   TorqueRange r;

@@ -100,9 +100,25 @@ class MujocoPlant {
       if (id < 0) return where(a.line, a.column) + "no actuator '" + a.actuator + "' in " + s.mjcf;
       if (!(m_->actuator_gear[6 * id] != 0))
         return where(a.line, a.column) + "actuator '" + a.actuator + "' has gear 0";
+      // command() solves MuJoCo's force = gain·ctrl + b0 + b1·length + b2·velocity for ctrl: a
+      // fixed gain, no activation dynamics, and for a length or velocity bias (a DC motor's
+      // back-EMF) a joint transmission, whose length and velocity are gear·qpos and gear·qvel.
+      const mjtNum* bias = m_->actuator_biasprm + mjNBIAS * id;
+      const bool affine = m_->actuator_biastype[id] == mjBIAS_AFFINE;
+      if (m_->actuator_dyntype[id] != mjDYN_NONE || m_->actuator_gaintype[id] != mjGAIN_FIXED ||
+          !(m_->actuator_gainprm[mjNGAIN * id] != 0) || (m_->actuator_biastype[id] != mjBIAS_NONE && !affine) ||
+          (affine && (bias[1] != 0 || bias[2] != 0) &&
+           (m_->actuator_trntype[id] != mjTRN_JOINT || m_->jnt_type[m_->actuator_trnid[2 * id]] != mjJNT_HINGE)))
+        return where(a.line, a.column) + "actuator '" + a.actuator +
+               "' is neither a motor nor a fixed-gain affine actuator on a hinge (a DC motor's line)";
       driven[i] = true;
       actuator_[i] = id;
       gear_[i] = m_->actuator_gear[6 * id];
+      gain_[i] = m_->actuator_gainprm[mjNGAIN * id];
+      bias_[i] = affine ? std::array<double, 3>{bias[0], bias[1], bias[2]} : std::array<double, 3>{};
+      const int joint = m_->actuator_trnid[2 * id];
+      trn_qpos_[i] = joint >= 0 ? m_->jnt_qposadr[joint] : -1;
+      trn_dof_[i] = joint >= 0 ? m_->jnt_dofadr[joint] : -1;
     }
     for (int i = 0; i < ni; ++i)
       if (!driven[i])
@@ -143,9 +159,19 @@ class MujocoPlant {
     }
   }
 
-  // The inputs at the joints to the actuators' controls (MuJoCo applies gear · ctrl).
+  // The inputs at the joints to the actuators' controls: the ctrl at which MuJoCo's force
+  // gain·ctrl + b0 + b1·length + b2·velocity, times the gear, is u at the present state (for a
+  // motor ctrl = u / gear). For a DC motor (ctrl the winding voltage, b2 = −kt·ke/R its back-EMF)
+  // this is a driver that sets the voltage for the commanded current; MuJoCo then clips the
+  // voltage to ctrlrange (the supply) and the force to forcerange (the current limit), and holds
+  // the voltage until the next sample while the wheel's speed, and so the torque, changes.
   void command(const Vec<ni>& u) noexcept {
-    for (int i = 0; i < ni; ++i) d_->ctrl[actuator_[i]] = u(i) / gear_[i];
+    for (int i = 0; i < ni; ++i) {
+      double force = u(i) / gear_[i] - bias_[i][0];
+      if (bias_[i][1] != 0 || bias_[i][2] != 0)
+        force -= gear_[i] * (bias_[i][1] * d_->qpos[trn_qpos_[i]] + bias_[i][2] * d_->qvel[trn_dof_[i]]);
+      d_->ctrl[actuator_[i]] = force / gain_[i];
+    }
   }
   // What MuJoCo applies at the joint, after its own ctrlrange.
   double applied(int i) const noexcept { return d_->actuator_force[actuator_[i]] * gear_[i]; }
@@ -238,7 +264,9 @@ class MujocoPlant {
   std::array<int, n> qadr_{}, vadr_{};
   std::array<double, n> scale_{}, offset_{};
   std::array<int, ni> actuator_{};
-  std::array<double, ni> gear_{};
+  std::array<double, ni> gear_{}, gain_{};
+  std::array<std::array<double, 3>, ni> bias_{};
+  std::array<int, ni> trn_qpos_{}, trn_dof_{};
   std::vector<bool> slip_geom_;
 };
 

@@ -2,6 +2,7 @@
 // envelope, the first-order lag, the transport delay, and the realism u_max as an extra limit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <pcdgen/actuators.hpp>
 
@@ -116,6 +117,43 @@ TEST(actuators, DcMotorGeneratesBeyondTheStallTorqueWhenBackDriven) {
   const pcdgen::TorqueRange braking = torque_range(limited, 3 * dc_joint_no_load);
   EXPECT_DOUBLE_EQ(braking.hi, -1.0);
   EXPECT_LE(braking.lo, braking.hi);
+}
+
+// The DC motor written the way its datasheet reads: supply Vs, winding resistance R, torque
+// constant kt and back-EMF constant ke, with R = Vs/Is, kt = τs/Is and ke = Vs/ω0 (the line
+// through the stall point and the no-load point). At winding voltage V the motor torque is
+// kt·(V − ke·G·ω)/R, G times that at the joint; the driver's voltage is within ±Vs and its current
+// within ±I. The range's ends are the two supply rails, each clipped by the current limit.
+TEST(actuators, DcMotorRangeIsTheWindingLawAtBothSupplyRails) {
+  const double Vs = 12, Is = 5.5, tau_s = 0.049, omega0 = 1047, G = 18.75, I = 4.0;
+  const double R = Vs / Is, kt = tau_s / Is, ke = Vs / omega0;
+  const auto joint_torque = [&](double V, double omega) {
+    const double current = std::clamp((V - ke * G * omega) / R, -I, I);
+    return G * kt * current;
+  };
+  for (const double omega : {-120.0, -55.84, -20.0, -1.0, 0.0, 3.0, 27.9, 55.84, 60.0, 200.0}) {
+    const pcdgen::TorqueRange r = torque_range(dc_motor(I), omega);
+    EXPECT_NEAR(r.hi, joint_torque(Vs, omega), 1e-12) << "omega " << omega;
+    EXPECT_NEAR(r.lo, joint_torque(-Vs, omega), 1e-12) << "omega " << omega;
+    EXPECT_LE(r.lo, r.hi);
+  }
+}
+
+TEST(actuators, DcMotorGivesZeroTorqueAtTheNoLoadSpeedAndBrakesAtTheCurrentLimitAbove) {
+  // At the no-load speed full forward voltage balances the back-EMF: no current, no torque.
+  pcdgen::TorqueRange r = torque_range(dc_motor(5.5), dc_joint_no_load);
+  EXPECT_NEAR(r.hi, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(r.lo, -dc_peak);  // −2 G·τs, clipped at the stall current
+  // Just above it the forward end is a small braking torque, proportional to the excess speed.
+  r = torque_range(dc_motor(5.5), 1.01 * dc_joint_no_load);
+  EXPECT_LT(r.hi, 0.0);
+  EXPECT_NEAR(r.hi, -0.01 * dc_peak, 1e-12);
+  // A driver limited to 2 A caps every torque at G·τs·2/5.5, driving and braking alike.
+  r = torque_range(dc_motor(2.0), 0.5 * dc_joint_no_load);
+  EXPECT_NEAR(r.hi, dc_peak * 2 / 5.5, 1e-12);  // the line gives 0.5 G·τs, above the cap
+  EXPECT_NEAR(r.lo, -dc_peak * 2 / 5.5, 1e-12);
+  r = torque_range(dc_motor(2.0), 0.9 * dc_joint_no_load);
+  EXPECT_NEAR(r.hi, 0.1 * dc_peak, 1e-12);  // the line, now below the cap
 }
 
 TEST(actuators, ExtraLimitIsOneMoreTorqueLimit) {

@@ -1,0 +1,152 @@
+// The MJCF of the 4-robot formation and of the 3-robot experiment (systems/mjcf/wmr_formation4.xml,
+// wmr_experiment3.xml, written by scripts/mjcf_wmr_team.py) against their specs: each robot's
+// kinetic energy on the constraint, and the formation's closed loops on MuJoCo (docs/physics.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "pcdgen/mujoco_simulation.hpp"
+#include "pcdgen/simulator_options.hpp"
+#include "wmr_experiment3/wmr_experiment3.hpp"
+#include "wmr_formation4/wmr_formation4.hpp"
+
+namespace {
+using Formation = pcdgen_sys_wmr_formation4::Model;
+using Experiment = pcdgen_sys_wmr_experiment3::Model;
+using pcdgen::Vec;
+
+// The plant blocks of the specs, written out: robot i's joints r<i>_x, r<i>_y, r<i>_yaw, its
+// motors r<i>_right_motor, r<i>_left_motor and its tyres.
+pcdgen::MujocoPlantSpec team_plant(const std::string& mjcf, int agents) {
+  pcdgen::MujocoPlantSpec s;
+  s.mjcf = PCDGEN_SOURCE_DIR "/systems/mjcf/" + mjcf;
+  for (int i = 1; i <= agents; ++i) {
+    const std::string k = std::to_string(i), r = "r" + k;
+    s.joints.push_back({"x" + k, r + "_x"});
+    s.joints.push_back({"y" + k, r + "_y"});
+    s.joints.push_back({"theta" + k, r + "_yaw"});
+    s.actuators.push_back({"u_right" + k, r + "_right_motor"});
+    s.actuators.push_back({"u_left" + k, r + "_left_motor"});
+    s.slip_geoms.push_back(r + "_wheel_right_tyre");
+    s.slip_geoms.push_back(r + "_wheel_left_tyre");
+  }
+  return s;
+}
+
+double half_axle(const Formation::Params& P, int) { return P.p_c; }
+double half_axle(const Experiment::Params& P, int i) { return P.p_c[i]; }
+
+// eq. (34) for each robot, T_i = m/2 (ẋ² + ẏ²) + m d θ̇ (cos θ ẏ − sin θ ẋ) + (Ic + m d²)/2 θ̇², plus
+// the MJCF's wheel spin ½ Iw (ωr² + ωl²), Iw read from the MJCF, on random states that roll
+// without slipping (the right wheel at −c moves at v + c θ̇, the left at v − c θ̇).
+template <class Model>
+void expect_kinetic_energy(const pcdgen::MujocoPlantSpec& spec, unsigned seed) {
+  constexpr int N = Model::nr;  // one heading per robot
+  pcdgen::MujocoPlant<Model> plant;
+  ASSERT_EQ(plant.load(spec), "");
+  const typename Model::Params P;
+  const mjModel* m = plant.model();
+  mjData* d = plant.data();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-2, 2), position(-3, 3);
+  for (int sample = 0; sample < 50; ++sample) {
+    Vec<Model::n> q, dq;
+    double expected = 0, spin = 0;
+    std::array<double, N> wr{}, wl{};
+    for (int i = 0; i < N; ++i) {
+      const double theta = angle(rng), v = rate(rng), w = rate(rng);
+      q(2 * i) = position(rng), q(2 * i + 1) = position(rng), q(2 * N + i) = theta;
+      dq(2 * i) = v * std::cos(theta), dq(2 * i + 1) = v * std::sin(theta), dq(2 * N + i) = w;
+      const double mi = P.p_m[i], di = P.p_d[i], Ici = P.p_Ic[i], ci = half_axle(P, i);
+      expected += mi / 2 * v * v + mi * di * w * (std::cos(theta) * dq(2 * i + 1) - std::sin(theta) * dq(2 * i)) +
+                  (Ici + mi * di * di) / 2 * w * w;
+      wr[i] = (v + ci * w) / P.p_rw, wl[i] = (v - ci * w) / P.p_rw;
+    }
+    plant.set_state(q, dq);
+    for (int i = 0; i < N; ++i) {
+      const std::string r = "r" + std::to_string(i + 1);
+      const int right = mj_name2id(m, mjOBJ_JOINT, (r + "_wheel_right_joint").c_str());
+      const int left = mj_name2id(m, mjOBJ_JOINT, (r + "_wheel_left_joint").c_str());
+      ASSERT_GE(right, 0);
+      ASSERT_GE(left, 0);
+      d->qvel[m->jnt_dofadr[right]] = wr[i];
+      d->qvel[m->jnt_dofadr[left]] = wl[i];
+      const double Iw = m->body_inertia[3 * mj_name2id(m, mjOBJ_BODY, (r + "_wheel_right").c_str()) + 1];
+      spin += Iw / 2 * (wr[i] * wr[i] + wl[i] * wl[i]);
+    }
+    EXPECT_NEAR(plant.kinetic_energy(), expected + spin, 1e-10 * (1 + expected)) << "sample " << sample;
+    // The spin is the only difference, and small: Iw/rw² = 5e-4 kg against m ≥ 0.5 kg.
+    EXPECT_LT(spin, 1e-2 * expected + 1e-12);
+  }
+}
+
+TEST(MujocoTeam, FormationKineticEnergyEqualsTheSpecsPlusTheWheelsSpin) {
+  expect_kinetic_energy<Formation>(team_plant("wmr_formation4.xml", 4), 21);
+}
+
+TEST(MujocoTeam, ExperimentKineticEnergyEqualsTheSpecsPlusTheWheelsSpin) {
+  expect_kinetic_energy<Experiment>(team_plant("wmr_experiment3.xml", 3), 22);
+}
+
+struct NullLog {
+  void header() const {}
+  template <class Row>
+  void row(const Row&) const {}
+};
+
+template <class Model>
+pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen::Controller controller,
+                                    double friction) {
+  auto plant = std::make_unique<pcdgen::MujocoPlant<Model>>();
+  pcdgen::MujocoPlantSpec s = spec;
+  s.friction = friction;
+  EXPECT_EQ(plant->load(s), "");
+  pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Model>();
+  c.settings.controller = controller;
+  const typename Model::Params P;
+  typename Model::Gains G;
+  Model::controller_gains(G, pcdgen::gain_set(controller));
+  Vec<Model::n> q0, dq0;
+  Model::initial_state(P, G, q0, dq0);
+  return pcdgen::mujoco_simulate<Model>(P, G, q0, dq0, c.settings, *plant, NullLog{});
+}
+
+// At μ = 0.8 (docs/physics.md) the formation's PBSC converges on MuJoCo although its wheels slip:
+// the commanded torques (up to 2 N m, clipped to the motors' 0.92 N m) exceed what friction
+// transmits (μ N rw = 0.13 N m for the 1 kg robot with N = m g/2), the wheels spin up to the
+// motors' no-load speed, and each manifold is still reached by sliding (measured: t_stop 9.995 s
+// against the ideal plant's, final error 0.074, ϕs 0.033 against the stop level 0.02; slip above
+// 0.01 m/s on 44 % of the samples). The stated tolerance: stopped, final error below 0.1, ϕs
+// within 2× the stop level, and the slip reported (peak above 0.5 m/s, samples on the cone).
+TEST(MujocoTeam, FormationPbscConvergesOnMujocoThroughSlip) {
+  const pcdgen::MujocoSummary r =
+      run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbsc, 0.8);
+  ASSERT_EQ(r.error, "");
+  EXPECT_FALSE(r.unstable);
+  EXPECT_TRUE(r.run.converged);
+  EXPECT_LT(r.run.error_final, 0.1);
+  EXPECT_LT(r.run.phi_s_final, 2 * r.run.stop_phi);
+  EXPECT_GT(r.slip_peak, 0.5);
+  EXPECT_GT(r.slip_fraction, 0.1);
+  EXPECT_GT(r.traction_samples, 0);
+  for (const auto& in : r.run.inputs) EXPECT_LE(in.peak_u, 18.75 * 0.049 * (1 + 1e-9));  // MuJoCo's current limit
+}
+
+// The formation's PBVC does not converge on MuJoCo at μ = 0.8: its profile θ = ω t keeps every
+// robot turning at 3 rad/s, with wheel torques beyond traction for the whole run, so the wheels
+// slide on most samples and the formation drifts (measured: final error 3.6 after 30 s, slip on
+// 99.7 % of the samples). The test asserts what is true: no stop, and the slip reported.
+TEST(MujocoTeam, FormationPbvcFailsOnMujocoWithTheSlipReported) {
+  const pcdgen::MujocoSummary r =
+      run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbvc, 0.8);
+  ASSERT_EQ(r.error, "");
+  EXPECT_FALSE(r.unstable);
+  EXPECT_FALSE(r.run.converged);
+  EXPECT_GT(r.run.error_final, 1.0);
+  EXPECT_GT(r.slip_fraction, 0.5);
+  EXPECT_GT(r.slip_peak, 1.0);
+  EXPECT_GT(r.traction_samples, 0);
+}
+}  // namespace
