@@ -3,6 +3,7 @@
 // kinetic energy on the constraint, and the formation's closed loops on MuJoCo (docs/physics.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -88,6 +89,46 @@ TEST(MujocoTeam, FormationKineticEnergyEqualsTheSpecsPlusTheWheelsSpin) {
 
 TEST(MujocoTeam, ExperimentKineticEnergyEqualsTheSpecsPlusTheWheelsSpin) {
   expect_kinetic_energy<Experiment>(team_plant("wmr_experiment3.xml", 3), 22);
+}
+
+// The MJCF's DC motors against the runtime's DC-motor model (two independent codes of one law):
+// MujocoPlant::command sets the voltage for the commanded torque at the wheel hinge's speed, and
+// MuJoCo clips the voltage to the supply and the force to the current limit; so the torque MuJoCo
+// applies must be the command clipped to torque_range() of the datasheet's motor (τs = 0.049 N m,
+// ω0 = 1047 rad/s, Is = current limit = 5.5 A, G = 18.75): u inside the strip, its nearer edge
+// outside, braking at the no-load speed and above it.
+TEST(MujocoTeam, MotorsApplyTheDcMotorModelsTorqueRangeAtTheWheelsSpeed) {
+  pcdgen::MujocoPlant<Formation> plant;
+  ASSERT_EQ(plant.load(team_plant("wmr_formation4.xml", 4)), "");
+  const mjModel* m = plant.model();
+  mjData* d = plant.data();
+  pcdgen::Actuator motor;
+  motor.gear_ratio = 18.75, motor.stall_torque = 0.049, motor.no_load_speed = 1047;
+  motor.stall_current = 5.5, motor.current_limit = 5.5;
+  const int wheel = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "r1_wheel_right_joint")];
+  int checked = 0;
+  for (const double omega : {-80.0, -30.0, 0.0, 20.0, 1047 / 18.75, 70.0})
+    for (const double command : {-2.0, -0.5, 0.0, 0.3, 0.9, 2.0}) {
+      mj_resetData(m, d);
+      d->qvel[wheel] = omega;
+      Vec<Formation::ni> u = Vec<Formation::ni>::Zero();
+      u(0) = command;  // u_right1
+      plant.command(u);
+      mj_forward(m, d);
+      const pcdgen::TorqueRange r = pcdgen::torque_range(motor, omega);
+      EXPECT_NEAR(plant.applied(0), std::clamp(command, r.lo, r.hi), 1e-12)
+          << "omega " << omega << ", command " << command;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 36);
+  // At the no-load speed full forward voltage gives no torque; above it the motor brakes.
+  mj_resetData(m, d);
+  d->qvel[wheel] = 70.0;
+  Vec<Formation::ni> u = Vec<Formation::ni>::Zero();
+  u(0) = 2.0;
+  plant.command(u);
+  mj_forward(m, d);
+  EXPECT_LT(plant.applied(0), 0.0);
 }
 
 struct NullLog {
