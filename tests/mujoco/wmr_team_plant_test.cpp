@@ -5,8 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 #include "pcdgen/mujoco_simulation.hpp"
 #include "pcdgen/simulator_options.hpp"
@@ -129,6 +134,41 @@ TEST(MujocoTeam, MotorsApplyTheDcMotorModelsTorqueRangeAtTheWheelsSpeed) {
   plant.command(u);
   mj_forward(m, d);
   EXPECT_LT(plant.applied(0), 0.0);
+}
+
+// command() can solve only a force affine in ctrl with no activation state: an actuator with
+// dynamics (a filter, an integrator) or a gain that depends on the state is refused at load, at
+// the plant block's line, rather than commanded wrongly.
+TEST(MujocoTeam, AnActuatorCommandCannotSolveIsRefusedAtLoad) {
+  std::ifstream in(PCDGEN_SOURCE_DIR "/systems/mjcf/wmr_formation4.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string original = text.str();
+  // The last actuator (MuJoCo wants the stateful ones last): r4_left_motor, input u_left4.
+  const std::size_t gain = original.rfind("gaintype=\"fixed\"");
+  ASSERT_NE(gain, std::string::npos);
+  ASSERT_NE(original.find("r4_left_motor"), std::string::npos);
+  ASSERT_LT(original.find("r4_left_motor"), gain);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("pcdgen-team-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const std::string& change :
+       {std::string("gaintype=\"fixed\" dyntype=\"integrator\""), std::string("gaintype=\"affine\"")}) {
+    std::string edited = original;
+    edited.replace(gain, std::string("gaintype=\"fixed\"").size(), change);
+    const std::string file = (dir / "team.xml").string();
+    std::ofstream(file) << edited;
+    pcdgen::MujocoPlantSpec spec = team_plant("wmr_formation4.xml", 4);
+    spec.mjcf = file;
+    spec.spec_file = "team.yaml";
+    spec.actuators[7].line = 7, spec.actuators[7].column = 9;  // u_left4
+    pcdgen::MujocoPlant<Formation> plant;
+    const std::string error = plant.load(spec);
+    EXPECT_NE(error.find("team.yaml:7:9: error: actuator 'r4_left_motor' is neither a motor nor a fixed-gain affine"),
+              std::string::npos)
+        << change << ": " << error;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 struct NullLog {
