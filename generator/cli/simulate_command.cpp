@@ -460,6 +460,12 @@ std::function<int()> add_simulate(CLI::App& app) {
       if (!spec.plant)
         throw SpecError({o->spec, 0, 0}, "--plant mujoco needs the spec's 'plant' block (mjcf:, joints:, actuators:)");
       resolve_plant_mjcf(*spec.plant, o->spec);
+      // The spec's realism would turn the MuJoCo simulator down after the compile, as an
+      // internal failure: say so here, at the block, with the way out.
+      if (spec.simulation.realism.value.enabled && !o->no_realism)
+        throw SpecError(spec.simulation.realism.where,
+                        "'simulation.realism' is the built-in plant's (sensor noise, parameter spread); the MuJoCo "
+                        "plant has its own physics: add --no-realism to run it");
     }
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);

@@ -57,8 +57,20 @@ status=0
 [ "$status" -eq 1 ] && grep -q "vertical_coin.yaml:$line:[0-9]*: error: 'plant.mjcf': cannot open" "$work/alone.err" \
   || fail "a missing MJCF: exit $status, $(cat "$work/alone.err")"
 status=0
-"$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --plant mujoco --out "$work/bad" -q 2> "$work/none.err" || status=$?
+# Every spec of systems/ has a plant block now: the coin's copy without it.
+mkdir -p "$work/none"
+awk '/^plant:/ { skip = 1; next } skip && /^[^ ]/ { skip = 0 } !skip' "$top/systems/vertical_coin.yaml" \
+  > "$work/none/vertical_coin.yaml"
+! grep -q "mjcf:" "$work/none/vertical_coin.yaml" || fail "the copy still has its plant block"
+"$pcdgen" simulate "$work/none/vertical_coin.yaml" --plant mujoco --out "$work/bad" -q 2> "$work/none.err" || status=$?
 [ "$status" -eq 1 ] && grep -q "needs the spec's 'plant' block" "$work/none.err" || fail "no plant block: $(cat "$work/none.err")"
+# The experiment's simulation.realism: refused at its line before any compile, unless --no-realism.
+status=0
+line=$(grep -n "^  realism:" "$top/systems/wmr_experiment3.yaml" | cut -d: -f1)
+"$pcdgen" simulate "$top/systems/wmr_experiment3.yaml" --plant mujoco --out "$work/bad" -q 2> "$work/realism.err" || status=$?
+# (located at the block: its key's line or its first entry's)
+[ "$status" -eq 1 ] && grep -Eq "wmr_experiment3.yaml:($line|$((line + 1))):[0-9]+: error: 'simulation.realism' is the built-in plant's.*--no-realism" \
+  "$work/realism.err" || fail "realism with --plant mujoco: exit $status, $(cat "$work/realism.err")"
 status=0
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --friction 0.5 --out "$work/bad" -q 2> "$work/friction.err" || status=$?
 [ "$status" -eq 1 ] && grep -q "needs --plant mujoco" "$work/friction.err" || fail "--friction alone: $(cat "$work/friction.err")"
