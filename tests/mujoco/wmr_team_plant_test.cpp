@@ -230,4 +230,20 @@ TEST(MujocoTeam, FormationPbvcFailsOnMujocoWithTheSlipReported) {
   EXPECT_GT(r.slip_peak, 1.0);
   EXPECT_GT(r.traction_samples, 0);
 }
+// The experiment's heavier robots (3.5–4.7 kg, μ m g/2 = 14–19 N per wheel) are nearer to their
+// traction: both controllers stop on MuJoCo at μ = 0.8 (measured: PBVC at 3.92 s, final error
+// 0.0020; PBSC at 10.03 s, 0.0097), though a third to a half of the samples slip. Tolerance:
+// stopped, final error below 2 cm (the paper's experiment ended within 1 cm), slip reported.
+TEST(MujocoTeam, ExperimentStopsOnMujocoForBothControllers) {
+  for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
+    const pcdgen::MujocoSummary r = run_on_mujoco<Experiment>(team_plant("wmr_experiment3.xml", 3), controller, 0.8);
+    ASSERT_EQ(r.error, "");
+    EXPECT_EQ(r.substeps, 4);  // 1/960 s steps in a 240 Hz control sample
+    EXPECT_FALSE(r.unstable);
+    EXPECT_TRUE(r.run.converged);
+    EXPECT_LT(r.run.error_final, 0.02);
+    EXPECT_GT(r.slip_fraction, 0.05);
+    EXPECT_GT(r.slip_peak, 0.1);
+  }
+}
 }  // namespace
