@@ -116,7 +116,8 @@ class MujocoPlant {
       gear_[i] = m_->actuator_gear[6 * id];
       gain_[i] = m_->actuator_gainprm[mjNGAIN * id];
       bias_[i] = affine ? std::array<double, 3>{bias[0], bias[1], bias[2]} : std::array<double, 3>{};
-      const int joint = m_->actuator_trnid[2 * id];
+      // The transmission's joint, read only for a length or velocity bias (a tendon's id is no joint's).
+      const int joint = m_->actuator_trntype[id] == mjTRN_JOINT ? m_->actuator_trnid[2 * id] : -1;
       trn_qpos_[i] = joint >= 0 ? m_->jnt_qposadr[joint] : -1;
       trn_dof_[i] = joint >= 0 ? m_->jnt_dofadr[joint] : -1;
     }
