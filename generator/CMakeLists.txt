@@ -65,6 +65,8 @@ pcdgen_stage(spec
   spec/limits.cpp
   spec/plant_block.cpp
   spec/spec_reader.cpp
+  spec/control_block.cpp
+  spec/yaml_reader.cpp
   spec/traction_block.cpp
 )
 target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)

@@ -9,66 +9,20 @@
 #include <set>
 #include <sstream>
 
+#include "spec/yaml_reader.hpp"
+
 namespace pcdgen {
 namespace fs = std::filesystem;
 
 namespace {
 
-SourceLocation at(const std::string& file, const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  if (m.line < 0) return {file, 0, 0};
-  return {file, m.line + 1, m.column + 1};
+// An MJCF identifier (a joint, actuator or geom name), checked before it reaches MuJoCo's lookup.
+std::string mjcf_name(const YamlReader& rd, const YAML::Node& n, const std::string& what) {
+  const std::string name = rd.scalar_text(n, what);
+  if (const std::string problem = mjcf_name_problem(name); !problem.empty())
+    rd.fail(n, "'" + what + "' = '" + elide_middle(name, 80) + "' is not accepted: " + problem);
+  return name;
 }
-
-class PlantReader {
- public:
-  explicit PlantReader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const {
-    throw SpecError(at(file_, n), message);
-  }
-
-  std::string scalar(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, "'" + what + "' must be a scalar");
-    return n.Scalar();
-  }
-
-  double number(const YAML::Node& n, const std::string& what) const {
-    const std::string text = scalar(n, what);
-    std::istringstream in(text);
-    double v = 0;
-    in >> v;
-    if (in.fail() || !in.eof() || !std::isfinite(v))
-      fail(n, "'" + what + "' must be a finite number, not '" + text + "'");
-    return v;
-  }
-
-  std::string mjcf_name(const YAML::Node& n, const std::string& what) const {
-    const std::string name = scalar(n, what);
-    if (const std::string problem = mjcf_name_problem(name); !problem.empty())
-      fail(n, "'" + what + "' = '" + escape_control(elide_middle(name, 80)) + "' is not accepted: " + problem);
-    return name;
-  }
-
-  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& what) const {
-    std::set<std::string> seen;
-    for (const auto& item : map) {
-      const std::string key = scalar(item.first, what + " key");
-      if (!seen.insert(key).second) fail(item.first, "key '" + escape_control(key) + "' appears twice in " + what);
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(item.first,
-             "unknown key '" + escape_control(elide_middle(key, 80)) + "' in " + what + "; allowed: " + list);
-      }
-    }
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
 
 // Whether `name` is one of `names`, or (with agents > 0) one of them followed by an agent index.
 bool declared(const std::string& name, const std::vector<std::string>& names, int agents) {
@@ -86,7 +40,7 @@ bool declared(const std::string& name, const std::vector<std::string>& names, in
 }
 
 // The MJCF's path as written: relative, no '..', only letters, digits, '_', '-', '.' and '/'.
-void check_mjcf_text(const PlantReader& rd, const YAML::Node& n, const std::string& text) {
+void check_mjcf_text(const YamlReader& rd, const YAML::Node& n, const std::string& text) {
   if (text.empty()) rd.fail(n, "'plant.mjcf' is empty");
   if (text.size() > 1024) rd.fail(n, "'plant.mjcf' is longer than 1024 characters");
   for (const char c : text)
@@ -131,39 +85,37 @@ std::string mjcf_name_problem(const std::string& name) {
   return {};
 }
 
-PlantBlock read_plant_block(const YAML::Node& n, const std::string& spec_file,
-                            const std::vector<std::string>& coordinates, const std::vector<std::string>& inputs,
-                            int agents) {
-  const PlantReader rd(spec_file);
+PlantBlock read_plant_block(const YamlReader& rd, const YAML::Node& n, const std::vector<std::string>& coordinates,
+                            const std::vector<std::string>& inputs, int agents) {
   if (!n.IsMap()) rd.fail(n, "'plant' must be a mapping (mjcf:, joints:, actuators:, ...)");
   rd.check_keys(n, {"mjcf", "joints", "actuators", "friction", "slip_geoms", "slip_threshold"}, "'plant'");
   PlantBlock b;
-  b.where = at(spec_file, n);
+  b.where = rd.at(n);
   if (!n["mjcf"]) rd.fail(n, "missing required key 'plant.mjcf' (the MuJoCo model, relative to the spec's folder)");
-  b.mjcf = rd.scalar(n["mjcf"], "plant.mjcf");
-  b.mjcf_where = at(spec_file, n["mjcf"]);
+  b.mjcf = rd.scalar_text(n["mjcf"], "plant.mjcf");
+  b.mjcf_where = rd.at(n["mjcf"]);
   check_mjcf_text(rd, n["mjcf"], b.mjcf);
 
   if (!n["joints"] || !n["joints"].IsMap()) rd.fail(n, "'plant.joints' must map each coordinate to a MuJoCo joint");
   std::set<std::string> used;
   for (const auto& item : n["joints"]) {
     PlantJoint j;
-    j.coordinate = rd.scalar(item.first, "plant.joints key");
-    j.where = at(spec_file, item.first);
+    j.coordinate = rd.scalar_text(item.first, "plant.joints key");
+    j.where = rd.at(item.first);
     const std::string what = "plant.joints." + escape_control(elide_middle(j.coordinate, 80));
     if (!declared(j.coordinate, coordinates, agents))
       rd.fail(item.first, "'" + what + "': no coordinate of that name in the spec");
     if (item.second.IsMap()) {
       rd.check_keys(item.second, {"joint", "scale", "offset"}, "'" + what + "'");
       if (!item.second["joint"]) rd.fail(item.second, "missing required key '" + what + ".joint'");
-      j.joint = rd.mjcf_name(item.second["joint"], what + ".joint");
+      j.joint = mjcf_name(rd, item.second["joint"], what + ".joint");
       if (item.second["scale"]) {
         j.scale = rd.number(item.second["scale"], what + ".scale");
         if (j.scale == 0) rd.fail(item.second["scale"], "'" + what + ".scale' must not be zero");
       }
       if (item.second["offset"]) j.offset = rd.number(item.second["offset"], what + ".offset");
     } else {
-      j.joint = rd.mjcf_name(item.second, what);
+      j.joint = mjcf_name(rd, item.second, what);
     }
     if (!used.insert(j.joint).second) rd.fail(item.second, "MuJoCo joint '" + j.joint + "' is mapped twice");
     b.joints.push_back(j);
@@ -177,11 +129,11 @@ PlantBlock read_plant_block(const YAML::Node& n, const std::string& spec_file,
   used.clear();
   for (const auto& item : n["actuators"]) {
     PlantActuator a;
-    a.input = rd.scalar(item.first, "plant.actuators key");
-    a.where = at(spec_file, item.first);
+    a.input = rd.scalar_text(item.first, "plant.actuators key");
+    a.where = rd.at(item.first);
     const std::string what = "plant.actuators." + escape_control(elide_middle(a.input, 80));
     if (!declared(a.input, inputs, agents)) rd.fail(item.first, "'" + what + "': no input of that name in the spec");
-    a.actuator = rd.mjcf_name(item.second, what);
+    a.actuator = mjcf_name(rd, item.second, what);
     if (!used.insert(a.actuator).second) rd.fail(item.second, "MuJoCo actuator '" + a.actuator + "' is mapped twice");
     b.actuators.push_back(a);
   }
@@ -198,8 +150,8 @@ PlantBlock read_plant_block(const YAML::Node& n, const std::string& spec_file,
     if (!n["slip_geoms"].IsSequence())
       rd.fail(n["slip_geoms"], "'plant.slip_geoms' must be a list of MuJoCo geom names");
     for (const auto& g : n["slip_geoms"]) {
-      b.slip_geoms.push_back(rd.mjcf_name(g, "plant.slip_geoms"));
-      b.slip_where.push_back(at(spec_file, g));
+      b.slip_geoms.push_back(mjcf_name(rd, g, "plant.slip_geoms"));
+      b.slip_where.push_back(rd.at(g));
     }
   }
   if (n["slip_threshold"]) {

@@ -16,6 +16,8 @@ class Node;
 
 namespace pcdgen {
 
+class YamlReader;
+
 // One spec coordinate read from one MuJoCo joint: q = scale · qpos + offset, q̇ = scale · qvel.
 struct PlantJoint {
   std::string coordinate, joint;
@@ -44,12 +46,11 @@ struct PlantBlock {
 // The largest MJCF file accepted, in bytes.
 inline constexpr long plant_mjcf_size_limit = 4L << 20;
 
-// Reads `plant:` of the spec file `spec_file`, whose coordinates and inputs are given (for a
-// multi-agent spec: the per-agent names, with `agents` the count, so x2 names agent 2's x).
-// Throws SpecError at the offending node.
-PlantBlock read_plant_block(const YAML::Node& n, const std::string& spec_file,
-                            const std::vector<std::string>& coordinates, const std::vector<std::string>& inputs,
-                            int agents);
+// Reads `plant:` of a spec whose coordinates and inputs are given (for a multi-agent spec: the
+// per-agent names, with `agents` the count, so x2 names agent 2's x). Throws SpecError at the
+// offending node.
+PlantBlock read_plant_block(const YamlReader& rd, const YAML::Node& n, const std::vector<std::string>& coordinates,
+                            const std::vector<std::string>& inputs, int agents);
 
 // The MJCF's path, absolute and without symbolic links, checked to be a regular file of at most
 // plant_mjcf_size_limit bytes inside the spec's folder. Done when the plant is used, not when the

@@ -14,401 +14,17 @@
 
 #include "io/content_hash.hpp"
 #include "io/text.hpp"
+#include "spec/control_block.hpp"
 #include "spec/limits.hpp"
 #include "spec/traction_block.hpp"
+#include "spec/yaml_reader.hpp"
 
 namespace pcdgen {
 namespace {
 
-// Levenshtein distance, for "did you mean" hints on unknown keys.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-const char* kind_name(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Map:
-      return "a mapping";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Scalar:
-      return "a scalar";
-    case YAML::NodeType::Null:
-      return "empty";
-    default:
-      return "undefined";
-  }
-}
-
-// Walks one YAML document with locations; every accessor names the key path it reads.
-class Reader {
- public:
-  Reader(std::string file, const std::string& source) : file_(std::move(file)), source_(source) {}
-
-  SourceLocation at(const YAML::Node& n) const {
-    const YAML::Mark m = n.Mark();
-    if (m.line < 0) return {file_, 0, 0};
-    return {file_, m.line + 1, m.column + 1};
-  }
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const { throw SpecError(at(n), message); }
-
-  void expect_map(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsMap()) fail(n, "'" + what + "' must be a mapping, not " + kind_name(n));
-  }
-  void expect_list(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsSequence()) fail(n, "'" + what + "' must be a list, not " + kind_name(n));
-  }
-
-  // Rejects keys outside `allowed`, with the closest allowed key as a hint.
-  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& what) const {
-    std::set<std::string> seen;
-    for (const auto& item : map) {
-      const std::string key = scalar_text(item.first, what + " key");
-      if (!seen.insert(key).second) fail(item.first, "key '" + key + "' appears twice in " + what);
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string hint, best;
-      std::size_t best_d = 3;
-      for (const auto& a : allowed) {
-        std::size_t d = edit_distance(key, a);
-        if (d < best_d) best_d = d, best = a;
-      }
-      if (!best.empty()) hint = " (did you mean '" + best + "'?)";
-      fail(item.first, "unknown key '" + key + "' in " + what + hint + "; allowed: " + joined(allowed));
-    }
-  }
-
-  std::string scalar_text(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, "'" + what + "' must be a scalar, not " + kind_name(n));
-    return n.Scalar();
-  }
-
-  double number(const YAML::Node& n, const std::string& what) const {
-    const std::string text = scalar_text(n, what);
-    std::istringstream in(text);
-    double v = 0;
-    in >> v;
-    if (in.fail() || !in.eof() || !std::isfinite(v))
-      fail(n, "'" + what + "' must be a finite number, not '" + text + "'");
-    // Subnormal numbers underflow in CLN's floating point (and are no physical value anyway).
-    if (v != 0 && !std::isnormal(v))
-      fail(n, "'" + what + "' = " + text + " is too close to zero to compute with (|x| < 2.2e-308)");
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& what) const {
-    const double v = number(n, what);
-    if (!(v > 0)) fail(n, "'" + what + "' must be positive");
-    return v;
-  }
-  double non_negative(const YAML::Node& n, const std::string& what) const {
-    const double v = number(n, what);
-    if (v < 0) fail(n, "'" + what + "' must not be negative");
-    return v;
-  }
-
-  int integer(const YAML::Node& n, const std::string& what) const {
-    const double v = number(n, what);
-    if (v != std::floor(v)) fail(n, "'" + what + "' must be an integer");
-    if (std::abs(v) > 1e9) fail(n, "'" + what + "' = " + scalar_text(n, what) + " is too large");
-    return static_cast<int>(v);
-  }
-
-  Name name(const YAML::Node& n, const std::string& what) const {
-    Name out{scalar_text(n, what), at(n)};
-    const std::string problem = name_problem(out.text);
-    if (!problem.empty()) fail(n, "bad name '" + out.text + "' for " + what + ": " + problem);
-    return out;
-  }
-
-  // An expression text; the location points at its first character (inside quotes).
-  ExprText expr(const YAML::Node& n, const std::string& what) const {
-    ExprText out{scalar_text(n, what), at(n), {}};
-    while (!out.text.empty() && std::isspace(static_cast<unsigned char>(out.text.back()))) out.text.pop_back();
-    if (out.text.empty()) fail(n, "'" + what + "' is an empty expression");
-    align(n, out);
-    if (!out.positions.empty() && out.positions[0].first > 0)
-      out.where = {file_, out.positions[0].first, out.positions[0].second};
-    return out;
-  }
-
-  // Maps each character of a (possibly folded) scalar back to its source line and column by
-  // walking the source from the node's start: a character matches itself, and folding only
-  // removes line breaks and indentation. Stops at the first character it cannot align.
-  void align(const YAML::Node& n, ExprText& e) const {
-    const YAML::Mark m = n.Mark();
-    if (m.pos < 0 || static_cast<std::size_t>(m.pos) >= source_.size()) return;
-    std::size_t p = static_cast<std::size_t>(m.pos);
-    int line = m.line + 1, column = m.column + 1;
-    auto advance = [&] {
-      if (source_[p] == '\n')
-        ++line, column = 1;
-      else
-        ++column;
-      ++p;
-    };
-    const char first = source_[p];
-    if (first == '|' || first == '>') {  // block scalar: its text starts on the next line
-      while (p < source_.size() && source_[p] != '\n') advance();
-    } else if (first == '"' || first == '\'') {
-      advance();
-    }
-    e.positions.assign(e.text.size(), {0, 0});
-    for (std::size_t i = 0; i < e.text.size(); ++i) {
-      const char c = e.text[i];
-      while (p < source_.size() && source_[p] != c && std::isspace(static_cast<unsigned char>(source_[p]))) advance();
-      if (p >= source_.size() || source_[p] != c) {
-        if (!std::isspace(static_cast<unsigned char>(c))) break;  // escapes etc.: keep what aligned
-        continue;                                                 // a folded line break became a space
-      }
-      e.positions[i] = {line, column};
-      advance();
-    }
-  }
-
-  std::vector<Name> names(const YAML::Node& n, const std::string& what) const {
-    expect_list(n, what);
-    std::vector<Name> out;
-    for (const auto& item : n) out.push_back(name(item, what));
-    return out;
-  }
-
-  std::vector<ExprText> exprs(const YAML::Node& n, const std::string& what) const {
-    expect_list(n, what);
-    std::vector<ExprText> out;
-    for (const auto& item : n) out.push_back(expr(item, what));
-    return out;
-  }
-
-  // name -> scalar expression, or (multi-agent) name -> list of per-agent expressions.
-  // A mapping's key as a name, rejecting a key given twice (YAML would keep one silently).
-  Name unique_key(const YAML::Node& key, std::set<std::string>& seen, const std::string& what) const {
-    Name out = name(key, what + " key");
-    if (!seen.insert(out.text).second) fail(key, "'" + out.text + "' is given twice in " + what);
-    return out;
-  }
-
-  std::map<std::string, AgentValues> values_by_name(const YAML::Node& n, const std::string& what) const {
-    expect_map(n, what);
-    std::map<std::string, AgentValues> out;
-    std::set<std::string> seen;
-    for (const auto& item : n) {
-      const Name key = unique_key(item.first, seen, what);
-      AgentValues v{{}, at(item.first)};
-      if (item.second.IsSequence()) {
-        v.values = exprs(item.second, what + "." + key.text);
-        if (v.values.empty()) fail(item.second, "'" + what + "." + key.text + "' is empty");
-      } else {
-        v.values.push_back(expr(item.second, what + "." + key.text));
-      }
-      out.emplace(key.text, std::move(v));
-    }
-    return out;
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  const std::string& source_;
-};
-
-// `uncertain: [lower, upper]` (absolute bounds) or `uncertain: f` (relative, 0 < f < 1).
-ParameterUncertainty read_uncertainty(const Reader& rd, const YAML::Node& n, const std::string& what) {
-  ParameterUncertainty u;
-  u.where = rd.at(n);
-  if (n.IsSequence()) {
-    if (n.size() != 2)
-      rd.fail(n, "'" + what + "' is [lower, upper] or a fraction, not a list of " + std::to_string(n.size()));
-    u.lower = rd.number(n[0], what + "[0]");
-    u.upper = rd.number(n[1], what + "[1]");
-    if (!(u.lower < u.upper)) rd.fail(n, "'" + what + "' needs lower < upper");
-    return u;
-  }
-  u.relative = true;
-  u.fraction = rd.number(n, what);
-  if (!(u.fraction > 0 && u.fraction < 1))
-    rd.fail(n, "'" + what + "' as a fraction must lie in (0, 1): the value ± that share of itself");
-  return u;
-}
-
-// `uncertain` is allowed for the system's parameters only (gains are the controller's own).
-void read_parameters(const Reader& rd, const YAML::Node& n, std::vector<Parameter>& out, const std::string& what) {
-  rd.expect_map(n, what);
-  const bool may_be_uncertain = what == "parameters";
-  std::set<std::string> seen;
-  for (const auto& item : n) {
-    Parameter p;
-    p.name = rd.name(item.first, what + " name");
-    if (!seen.insert(p.name.text).second) rd.fail(item.first, "parameter '" + p.name.text + "' is declared twice");
-    const std::string key = what + "." + p.name.text;
-    if (item.second.IsMap()) {
-      if (may_be_uncertain)
-        rd.check_keys(item.second, {"value", "unit", "description", "uncertain", "spread"}, "'" + key + "'");
-      else
-        rd.check_keys(item.second, {"value", "unit", "description"}, "'" + key + "'");
-      if (!item.second["value"]) rd.fail(item.second, "'" + key + "' needs a 'value'");
-      p.value = rd.number(item.second["value"], key + ".value");
-      if (item.second["unit"]) p.unit = rd.scalar_text(item.second["unit"], key + ".unit");
-      if (item.second["description"]) p.description = rd.scalar_text(item.second["description"], key + ".description");
-      if (item.second["uncertain"]) p.uncertain = read_uncertainty(rd, item.second["uncertain"], key + ".uncertain");
-      if (const auto spread = item.second["spread"]) {
-        const std::string text = rd.scalar_text(spread, key + ".spread");
-        if (text != "true" && text != "false")
-          rd.fail(spread, "'" + key + ".spread' must be true or false, not '" + text + "'");
-        p.spread = text == "true";
-      }
-    } else {
-      p.value = rd.number(item.second, key);
-    }
-    out.push_back(std::move(p));
-  }
-}
-
-// The number fields of one settings struct (runtime/pcdgen/settings.hpp has the keys, the signs
-// and the defaults), allowed beside `other` keys the caller reads itself.
-template <class Settings, std::size_t N>
-void read_number_fields(const Reader& rd, const YAML::Node& n, const std::string& what,
-                        const std::array<NumberField<Settings>, N>& fields, Given<Settings>& out,
-                        const std::vector<std::string>& before = {}, const std::vector<std::string>& after = {}) {
-  rd.expect_map(n, what);
-  std::vector<std::string> allowed = before;
-  for (const auto& f : fields) allowed.emplace_back(f.key);
-  allowed.insert(allowed.end(), after.begin(), after.end());
-  rd.check_keys(n, allowed, "'" + what + "'");
-  out.where = rd.at(n);
-  for (const auto& f : fields) {
-    const std::string key(f.key);
-    const YAML::Node v = n[key];
-    if (!v) continue;
-    const std::string path = what + "." + key;
-    out.value.*f.member = f.sign == Sign::positive ? rd.positive(v, path) : rd.non_negative(v, path);
-    out.given.insert(key);
-  }
-}
-
-std::map<std::string, ExprText> read_r_values(const Reader& rd, const YAML::Node& n, const std::string& what) {
-  rd.expect_map(n, what);
-  std::map<std::string, ExprText> out;
-  std::set<std::string> seen;
-  for (const auto& item : n) {
-    const Name key = rd.unique_key(item.first, seen, what);
-    out.emplace(key.text, rd.expr(item.second, what + "." + key.text));
-  }
-  return out;
-}
-
-Formation read_formation(const Reader& rd, const YAML::Node& n) {
-  const std::string what = "control.potential.formation";
-  rd.expect_map(n, what);
-  rd.check_keys(n, {"graph", "gain", "position", "offsets"}, "'" + what + "'");
-  Formation f;
-  f.where = rd.at(n);
-  for (const char* key : {"graph", "gain", "position", "offsets"})
-    if (!n[key]) rd.fail(n, "'" + what + "' needs '" + key + "'");
-  const YAML::Node graph = n["graph"];
-  if (graph.IsSequence()) {
-    f.graph = "edges";
-    for (const auto& e : graph) {
-      rd.expect_list(e, what + ".graph edge");
-      if (e.size() != 2) rd.fail(e, "a graph edge is a pair [i, j] of agent numbers");
-      f.edges.emplace_back(rd.integer(e[0], what + ".graph"), rd.integer(e[1], what + ".graph"));
-    }
-  } else {
-    f.graph = rd.scalar_text(graph, what + ".graph");
-    if (f.graph != "ring" && f.graph != "complete" && f.graph != "path")
-      rd.fail(graph, "unknown graph '" + f.graph + "': use ring, complete, path, or a list of edges [[i, j], ...]");
-  }
-  f.gain = rd.expr(n["gain"], what + ".gain");
-  f.position = rd.names(n["position"], what + ".position");
-  rd.expect_list(n["offsets"], what + ".offsets");
-  for (const auto& row : n["offsets"]) {
-    f.offsets.push_back(rd.exprs(row, what + ".offsets"));
-    if (f.offsets.back().size() != f.position.size())
-      rd.fail(row, "each offset has one entry per position coordinate (" + std::to_string(f.position.size()) + ")");
-  }
-  return f;
-}
-
-Control read_control(const Reader& rd, const YAML::Node& n) {
-  rd.expect_map(n, "control");
-  rd.check_keys(n, {"target", "free", "potential", "gains", "pbvc", "pbsc"}, "'control'");
-  Control c;
-  c.present = true;
-  c.where = rd.at(n);
-  if (n["target"]) c.target = rd.values_by_name(n["target"], "control.target");
-  if (n["free"]) c.free = rd.names(n["free"], "control.free");
-  if (const auto pot = n["potential"]) {
-    if (pot.IsMap()) {
-      rd.check_keys(pot, {"formation"}, "'control.potential'");
-      if (!pot["formation"]) rd.fail(pot, "'control.potential' mapping needs 'formation'");
-      c.formation = read_formation(rd, pot["formation"]);
-    } else {
-      c.potential = rd.expr(pot, "control.potential");
-    }
-  }
-  if (const auto gains = n["gains"]) {
-    rd.expect_map(gains, "control.gains");
-    std::set<std::string> seen;
-    for (const auto& item : gains) {
-      const Name key = rd.unique_key(item.first, seen, "control.gains");
-      if (item.second.IsSequence()) {
-        std::vector<double> values;
-        for (const auto& v : item.second) values.push_back(rd.number(v, "control.gains." + key.text));
-        c.gain_lists[key.text] = values;
-      } else {
-        c.gains.push_back({key, rd.number(item.second, "control.gains." + key.text), "", "", std::nullopt});
-      }
-    }
-  }
-  if (const auto v = n["pbvc"]) {
-    rd.expect_map(v, "control.pbvc");
-    rd.check_keys(v, {"profile", "target", "stop", "gains"}, "'control.pbvc'");
-    if (v["gains"]) read_parameters(rd, v["gains"], c.pbvc.gains, "control.pbvc.gains");
-    c.pbvc.present = true;
-    c.pbvc.where = rd.at(v);
-    if (v["profile"]) c.pbvc.profile = read_r_values(rd, v["profile"], "control.pbvc.profile");
-    if (v["target"]) c.pbvc.target = rd.values_by_name(v["target"], "control.pbvc.target");
-    if (v["stop"]) read_number_fields(rd, v["stop"], "control.pbvc.stop", stop_fields, c.pbvc.stop);
-  }
-  if (const auto w = n["pbsc"]) {
-    read_number_fields(rd, w, "control.pbsc", switching_fields, c.pbsc.thresholds, {"switching", "target", "stop"},
-                       {"settle", "gains"});
-    if (w["gains"]) read_parameters(rd, w["gains"], c.pbsc.gains, "control.pbsc.gains");
-    c.pbsc.present = true;
-    c.pbsc.where = rd.at(w);
-    if (w["switching"]) {
-      rd.expect_list(w["switching"], "control.pbsc.switching");
-      for (const auto& item : w["switching"])
-        c.pbsc.switching.push_back(read_r_values(rd, item, "control.pbsc.switching"));
-    }
-    if (w["target"]) c.pbsc.target = rd.values_by_name(w["target"], "control.pbsc.target");
-    if (w["stop"]) read_number_fields(rd, w["stop"], "control.pbsc.stop", stop_fields, c.pbsc.stop);
-    if (const auto settle = w["settle"]) {
-      const std::string text = rd.scalar_text(settle, "control.pbsc.settle");
-      if (text != "true" && text != "false")
-        rd.fail(settle, "'control.pbsc.settle' must be true or false, not '" + text + "'");
-      c.pbsc.thresholds.value.settle = text == "true";
-      c.pbsc.thresholds.given.insert("settle");
-    }
-  }
-  return c;
-}
-
 // actuation.actuators: input -> {torque_limit, gear_ratio, stall_torque, no_load_speed, lag, delay}.
 // Whether each key names an input is checked by build_model, once agents are indexed.
-std::vector<ActuatorSpec> read_actuators(const Reader& rd, const YAML::Node& n) {
+std::vector<ActuatorSpec> read_actuators(const YamlReader& rd, const YAML::Node& n) {
   rd.expect_map(n, "actuation.actuators");
   std::vector<ActuatorSpec> out;
   std::set<std::string> seen;
@@ -441,7 +57,7 @@ std::vector<ActuatorSpec> read_actuators(const Reader& rd, const YAML::Node& n) 
   return out;
 }
 
-Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
+Simulation read_simulation(const YamlReader& rd, const YAML::Node& n) {
   rd.expect_map(n, "simulation");
   rd.check_keys(n, {"q0", "dq0", "t_final", "dt", "control_rate", "realism"}, "'simulation'");
   Simulation s;
@@ -463,7 +79,7 @@ Simulation read_simulation(const Reader& rd, const YAML::Node& n) {
   return s;
 }
 
-DesignSpec read_design(const Reader& rd, const YAML::Node& n) {
+DesignSpec read_design(const YamlReader& rd, const YAML::Node& n) {
   rd.expect_map(n, "design");
   rd.check_keys(n, {"points", "window", "vary"}, "'design'");
   DesignSpec d;
@@ -493,7 +109,7 @@ DesignSpec read_design(const Reader& rd, const YAML::Node& n) {
 
 // coordinates: {s: [...], r: [...], angles: [...]}; s may not be empty (the constraint acts on s);
 // angles, if given, names shape coordinates, each once.
-void read_coordinates(const Reader& rd, const YAML::Node& root, Spec& spec) {
+void read_coordinates(const YamlReader& rd, const YAML::Node& root, Spec& spec) {
   if (!root["coordinates"]) rd.fail(root, "missing required key 'coordinates' ({s: [...], r: [...]})");
   const YAML::Node coords = root["coordinates"];
   rd.expect_map(coords, "coordinates");
@@ -517,7 +133,7 @@ void read_coordinates(const Reader& rd, const YAML::Node& root, Spec& spec) {
 }
 
 // The inertia: exactly one of kinetic_energy (M is derived from it) and inertia_matrix (rows).
-void read_inertia(const Reader& rd, const YAML::Node& root, Spec& spec) {
+void read_inertia(const YamlReader& rd, const YAML::Node& root, Spec& spec) {
   const bool has_ke = static_cast<bool>(root["kinetic_energy"]);
   const bool has_m = static_cast<bool>(root["inertia_matrix"]);
   if (has_ke == has_m) rd.fail(root, "give exactly one of 'kinetic_energy' and 'inertia_matrix'");
@@ -533,7 +149,7 @@ void read_inertia(const Reader& rd, const YAML::Node& root, Spec& spec) {
 }
 
 // actuation: inputs, tau (a list, s then r, or coordinate -> expression) and actuators.
-Actuation read_actuation(const Reader& rd, const YAML::Node& act) {
+Actuation read_actuation(const YamlReader& rd, const YAML::Node& act) {
   rd.expect_map(act, "actuation");
   rd.check_keys(act, {"inputs", "tau", "actuators"}, "'actuation'");
   Actuation out;
@@ -555,7 +171,7 @@ Actuation read_actuation(const Reader& rd, const YAML::Node& act) {
 }
 
 // bounds: coordinate -> [lower, upper].
-std::map<std::string, Bound> read_bounds(const Reader& rd, const YAML::Node& b) {
+std::map<std::string, Bound> read_bounds(const YamlReader& rd, const YAML::Node& b) {
   rd.expect_map(b, "bounds");
   std::map<std::string, Bound> out;
   std::set<std::string> seen;
@@ -569,7 +185,7 @@ std::map<std::string, Bound> read_bounds(const Reader& rd, const YAML::Node& b) 
 }
 
 // agents: count (within the limit) and parameters that differ per agent, one value per agent.
-Agents read_agents(const Reader& rd, const YAML::Node& a) {
+Agents read_agents(const YamlReader& rd, const YAML::Node& a) {
   rd.expect_map(a, "agents");
   rd.check_keys(a, {"count", "parameters"}, "'agents'");
   Agents out;
@@ -606,15 +222,14 @@ std::vector<std::string> plant_names(const std::vector<Name>& a, const std::vect
 }
 
 // The top-level sections in the order their errors are reported.
-Spec read_document(const Reader& rd, const YAML::Node& root) {
+Spec read_document(const YamlReader& rd, const YAML::Node& root) {
   if (!root.IsMap())
     throw SpecError({rd.file(), 1, 1},
                     "a spec file is a YAML mapping (system:, coordinates:, ...), not " + std::string(kind_name(root)));
   rd.check_keys(
       root,
       {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix", "potential_energy",
-       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant",
-       "traction"},
+       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant", "traction"},
       "the spec");
   Spec spec;
   spec.file = rd.file();
@@ -634,9 +249,9 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   if (root["simulation"]) spec.simulation = read_simulation(rd, root["simulation"]);
   if (root["design"]) spec.design = read_design(rd, root["design"]);
   if (root["plant"])
-    spec.plant = read_plant_block(root["plant"], rd.file(), plant_names(spec.s, spec.r),
+    spec.plant = read_plant_block(rd, root["plant"], plant_names(spec.s, spec.r),
                                   plant_names(spec.actuation.inputs, {}), spec.agents.count);
-  if (root["traction"]) spec.traction = read_traction_block(root["traction"], rd.file());
+  if (root["traction"]) spec.traction = read_traction_block(rd, root["traction"]);
   return spec;
 }
 
@@ -713,7 +328,7 @@ void check_utf8(const std::string& text, const std::string& file) {
 
 Spec read_spec_text(const std::string& text, const std::string& file) {
   check_utf8(text, file);
-  const Reader rd(file, text);
+  const YamlReader rd(file, text);
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -1,0 +1,118 @@
+#include "spec/control_block.hpp"
+
+#include "spec/limits.hpp"
+
+namespace pcdgen {
+namespace {
+
+std::map<std::string, ExprText> read_r_values(const YamlReader& rd, const YAML::Node& n, const std::string& what) {
+  rd.expect_map(n, what);
+  std::map<std::string, ExprText> out;
+  std::set<std::string> seen;
+  for (const auto& item : n) {
+    const Name key = rd.unique_key(item.first, seen, what);
+    out.emplace(key.text, rd.expr(item.second, what + "." + key.text));
+  }
+  return out;
+}
+
+Formation read_formation(const YamlReader& rd, const YAML::Node& n) {
+  const std::string what = "control.potential.formation";
+  rd.expect_map(n, what);
+  rd.check_keys(n, {"graph", "gain", "position", "offsets"}, "'" + what + "'");
+  Formation f;
+  f.where = rd.at(n);
+  for (const char* key : {"graph", "gain", "position", "offsets"})
+    if (!n[key]) rd.fail(n, "'" + what + "' needs '" + key + "'");
+  const YAML::Node graph = n["graph"];
+  if (graph.IsSequence()) {
+    f.graph = "edges";
+    for (const auto& e : graph) {
+      rd.expect_list(e, what + ".graph edge");
+      if (e.size() != 2) rd.fail(e, "a graph edge is a pair [i, j] of agent numbers");
+      f.edges.emplace_back(rd.integer(e[0], what + ".graph"), rd.integer(e[1], what + ".graph"));
+    }
+  } else {
+    f.graph = rd.scalar_text(graph, what + ".graph");
+    if (f.graph != "ring" && f.graph != "complete" && f.graph != "path")
+      rd.fail(graph, "unknown graph '" + f.graph + "': use ring, complete, path, or a list of edges [[i, j], ...]");
+  }
+  f.gain = rd.expr(n["gain"], what + ".gain");
+  f.position = rd.names(n["position"], what + ".position");
+  rd.expect_list(n["offsets"], what + ".offsets");
+  for (const auto& row : n["offsets"]) {
+    f.offsets.push_back(rd.exprs(row, what + ".offsets"));
+    if (f.offsets.back().size() != f.position.size())
+      rd.fail(row, "each offset has one entry per position coordinate (" + std::to_string(f.position.size()) + ")");
+  }
+  return f;
+}
+
+}  // namespace
+
+Control read_control(const YamlReader& rd, const YAML::Node& n) {
+  rd.expect_map(n, "control");
+  rd.check_keys(n, {"target", "free", "potential", "gains", "pbvc", "pbsc"}, "'control'");
+  Control c;
+  c.present = true;
+  c.where = rd.at(n);
+  if (n["target"]) c.target = rd.values_by_name(n["target"], "control.target");
+  if (n["free"]) c.free = rd.names(n["free"], "control.free");
+  if (const auto pot = n["potential"]) {
+    if (pot.IsMap()) {
+      rd.check_keys(pot, {"formation"}, "'control.potential'");
+      if (!pot["formation"]) rd.fail(pot, "'control.potential' mapping needs 'formation'");
+      c.formation = read_formation(rd, pot["formation"]);
+    } else {
+      c.potential = rd.expr(pot, "control.potential");
+    }
+  }
+  if (const auto gains = n["gains"]) {
+    rd.expect_map(gains, "control.gains");
+    std::set<std::string> seen;
+    for (const auto& item : gains) {
+      const Name key = rd.unique_key(item.first, seen, "control.gains");
+      if (item.second.IsSequence()) {
+        std::vector<double> values;
+        for (const auto& v : item.second) values.push_back(rd.number(v, "control.gains." + key.text));
+        c.gain_lists[key.text] = values;
+      } else {
+        c.gains.push_back({key, rd.number(item.second, "control.gains." + key.text), "", "", std::nullopt});
+      }
+    }
+  }
+  if (const auto v = n["pbvc"]) {
+    rd.expect_map(v, "control.pbvc");
+    rd.check_keys(v, {"profile", "target", "stop", "gains"}, "'control.pbvc'");
+    if (v["gains"]) read_parameters(rd, v["gains"], c.pbvc.gains, "control.pbvc.gains");
+    c.pbvc.present = true;
+    c.pbvc.where = rd.at(v);
+    if (v["profile"]) c.pbvc.profile = read_r_values(rd, v["profile"], "control.pbvc.profile");
+    if (v["target"]) c.pbvc.target = rd.values_by_name(v["target"], "control.pbvc.target");
+    if (v["stop"]) read_number_fields(rd, v["stop"], "control.pbvc.stop", stop_fields, c.pbvc.stop);
+  }
+  if (const auto w = n["pbsc"]) {
+    read_number_fields(rd, w, "control.pbsc", switching_fields, c.pbsc.thresholds, {"switching", "target", "stop"},
+                       {"settle", "gains"});
+    if (w["gains"]) read_parameters(rd, w["gains"], c.pbsc.gains, "control.pbsc.gains");
+    c.pbsc.present = true;
+    c.pbsc.where = rd.at(w);
+    if (w["switching"]) {
+      rd.expect_list(w["switching"], "control.pbsc.switching");
+      for (const auto& item : w["switching"])
+        c.pbsc.switching.push_back(read_r_values(rd, item, "control.pbsc.switching"));
+    }
+    if (w["target"]) c.pbsc.target = rd.values_by_name(w["target"], "control.pbsc.target");
+    if (w["stop"]) read_number_fields(rd, w["stop"], "control.pbsc.stop", stop_fields, c.pbsc.stop);
+    if (const auto settle = w["settle"]) {
+      const std::string text = rd.scalar_text(settle, "control.pbsc.settle");
+      if (text != "true" && text != "false")
+        rd.fail(settle, "'control.pbsc.settle' must be true or false, not '" + text + "'");
+      c.pbsc.thresholds.value.settle = text == "true";
+      c.pbsc.thresholds.given.insert("settle");
+    }
+  }
+  return c;
+}
+
+}  // namespace pcdgen
