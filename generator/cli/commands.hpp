@@ -10,7 +10,7 @@ std::function<int()> add_analyze(CLI::App& app);
 std::function<int()> add_generate(CLI::App& app);
 std::function<int()> add_simulate(CLI::App& app);
 std::function<int()> add_design(CLI::App& app);
-std::function<int()> add_robustness(CLI::App& app);   // runs python3 -m pcdgen.robustness
+std::function<int()> add_robustness(CLI::App& app);  // runs python3 -m pcdgen.robustness
 std::function<int()> add_tune(CLI::App& app);
 std::function<int()> add_import_urdf(CLI::App& app);  // URDF → spec (generator/urdf)
 

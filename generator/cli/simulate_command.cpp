@@ -315,7 +315,8 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
         "MuJoCo plant: slip peak {:.4g} m/s, above {:g} m/s at {:.2f} % of samples; friction "
         "at the cone at {:.2f} %; max ‖As ṡ‖ = {:.4g}\n",
         summary["slip"]["peak"].get<double>(), summary["slip"]["threshold"].get<double>(),
-        100 * summary["slip"]["fraction"].get<double>(), 100 * summary["traction"]["fraction_at_cone"].get<double>(),
+        100 * summary["slip"]["fraction"].get<double>(),
+        100 * summary["friction_cone"]["fraction_at_cone"].get<double>(),
         summary["max_constraint_residual"].get<double>());
   said << spread_text(summary, parameter_names(g.model));
   said << "wrote " << csv << ", " << json << (plotted ? ", " + png : "")

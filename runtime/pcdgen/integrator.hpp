@@ -43,8 +43,7 @@ unsigned rk4(Vec<Model::n>& q, Vec<Model::nv>& v, double h, Stage&& stage) noexc
 // `first_stage`: where to keep the v̇ at x the first stage computed (the traction check's).
 template <class Model>
 unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Model::ni>& u, double h,
-                  Workspace<Model>& w, bool evaluated = false,
-                  Vec<Model::nv>* first_stage = nullptr) noexcept {
+                  Workspace<Model>& w, bool evaluated = false, Vec<Model::nv>* first_stage = nullptr) noexcept {
   w.constants.at(P);  // the parameter terms of the stages, looked up once a step
   typename Model::AngleTrig computed, trig;
   const typename Model::AngleTrig* at_x = &w.trig;  // the angles' sin and cos at x.q

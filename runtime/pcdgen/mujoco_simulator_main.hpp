@@ -57,9 +57,9 @@ Json mujoco_summary_json(const MujocoSummary& r, const MujocoPlant<Model>& plant
                  {"fraction", r.slip_fraction},
                  {"no_contact_samples", r.no_contact_samples}};
   out["mujoco_unstable"] = r.unstable;
-  out["traction"] = {{"peak_ratio", r.traction_peak},
-                     {"samples_at_cone", r.traction_samples},
-                     {"fraction_at_cone", static_cast<double>(r.traction_samples) / std::max(1, r.run.samples)}};
+  out["friction_cone"] = {{"peak_ratio", r.traction_peak},
+                          {"samples_at_cone", r.traction_samples},
+                          {"fraction_at_cone", static_cast<double>(r.traction_samples) / std::max(1, r.run.samples)}};
   return out;
 }
 

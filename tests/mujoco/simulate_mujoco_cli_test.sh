@@ -19,7 +19,7 @@ assert s["converged"] is True and s["mujoco_unstable"] is False
 # The residual is MuJoCo's own: not zero (no constraint is imposed), small at mu = 0.8.
 assert 0 < s["max_constraint_residual"] < 0.05, s["max_constraint_residual"]
 assert 0 < s["slip"]["peak"] < 0.05 and s["slip"]["geoms"] == ["rim"]
-assert s["traction"]["fraction_at_cone"] == 0
+assert s["friction_cone"]["fraction_at_cone"] == 0
 assert [i["name"] for i in s["inputs"]] == ["u_roll", "u_steer"]
 PY
 [ "$(head -1 "$work/out/vertical_coin-pbvc-mujoco.csv" | cut -d, -f1-5)" = "t,x,y,phi,theta" ] || fail "CSV header"
@@ -31,7 +31,7 @@ python3 - "$work/low/vertical_coin-pbvc-mujoco.json" <<'PY' || fail "low frictio
 import json, sys
 s = json.load(open(sys.argv[1]))
 assert s["plant"]["friction"] == 0.1
-assert s["slip"]["fraction"] > 0 and s["slip"]["peak"] > 0.1 and s["traction"]["fraction_at_cone"] > 0
+assert s["slip"]["fraction"] > 0 and s["slip"]["peak"] > 0.1 and s["friction_cone"]["fraction_at_cone"] > 0
 PY
 
 # The same spec beside an MJCF whose roll joint has another name: the simulator is the cached one,
