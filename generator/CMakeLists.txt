@@ -68,6 +68,7 @@ pcdgen_stage(spec
   spec/control_block.cpp
   spec/yaml_reader.cpp
   spec/traction_block.cpp
+  spec/units_block.cpp
 )
 target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)
 
@@ -99,6 +100,7 @@ pcdgen_stage(model
   model/build_names.cpp
   model/build_setup.cpp
   model/build_traction.cpp
+  model/build_units.cpp
   model/model.cpp
 )
 target_link_libraries(pcdgen_model PUBLIC pcdgen_symbolic)
@@ -179,6 +181,7 @@ pcdgen_stage(sim
   sim/plot.cpp
   sim/progress.cpp
   sim/decimation.cpp
+  sim/csv_schema.cpp
   sim/run_viewer.cpp
   sim/simulator_build.cpp
   sim/simulator_cache.cpp

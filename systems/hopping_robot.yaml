@@ -10,6 +10,7 @@ parameters:   # uncertain: the true value lies within ±60 % (Sec. IV-D controll
 coordinates:
   s: [theta_b, theta_l]
   r: [l]
+units: {theta_b: rad, theta_l: rad, l: m, tau_w: N m, f_l: N}   # for the CSV's column schema
 kinetic_energy: Ib/2*dtheta_b^2 + ml*l^2/2*dtheta_l^2 + ml/2*dl^2
 constraints:
   - Ib*dtheta_b + ml*l^2*dtheta_l

@@ -9,6 +9,7 @@ parameters:   # uncertain: the true value lies within ±60 % (Sec. IV-D controll
 coordinates:
   s: [x, y, phi]
   r: [theta]
+units: {x: m, y: m, phi: rad, u_roll: N m, u_steer: N m}     # theta is an angle: rad
 kinetic_energy: m/2*(dx^2 + dy^2) + J/2*dphi^2 + Ih/2*dtheta^2
 constraints:
   - dx - rho*cos(theta)*dphi

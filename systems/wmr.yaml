@@ -11,6 +11,7 @@ parameters:
 coordinates:
   s: [x, y]
   r: [theta]
+units: {x: m, y: m, u_right: N m, u_left: N m}   # theta is an angle: rad
 # eq. (34): M = [[m, 0, -m d sinθ], [0, m, m d cosθ], [-m d sinθ, m d cosθ, Ic + m d²]]
 kinetic_energy: m/2*(dx^2 + dy^2) + m*d*dtheta*(cos(theta)*dy - sin(theta)*dx) + (Ic + m*d^2)/2*dtheta^2
 constraints:

@@ -17,6 +17,7 @@ agents:
 coordinates:
   s: [x, y]
   r: [theta]
+units: {x: m, y: m, u_right: N m, u_left: N m}   # per robot; theta is an angle: rad
 kinetic_energy: m/2*(dx^2 + dy^2) + m*d*dtheta*(cos(theta)*dy - sin(theta)*dx) + (Ic + m*d^2)/2*dtheta^2
 constraints:
   - sin(theta)*dx - cos(theta)*dy

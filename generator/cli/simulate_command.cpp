@@ -22,6 +22,7 @@
 #include "io/temporary_directory.hpp"
 #include "io/text.hpp"
 #include "pcdgen/settings.hpp"
+#include "sim/csv_schema.hpp"
 #include "sim/plot.hpp"
 #include "sim/run_viewer.hpp"
 #include "sim/simulator_build.hpp"
@@ -52,6 +53,13 @@ std::vector<std::string> names(const std::vector<NamedSymbol>& v) {
   std::vector<std::string> out;
   for (const auto& s : v) out.push_back(s.name);
   return out;
+}
+
+// The CSV's coordinates and inputs with the units the model knows (the spec's `units` block).
+CsvColumnUnits csv_units(const Model& model) {
+  CsvColumnUnits u{names(model.s), model.q_units, names(model.inputs), model.input_units, model.s.size()};
+  for (const auto& r : model.r) u.coordinates.push_back(r.name);
+  return u;
 }
 
 std::vector<std::string> parameter_names(const Model& model) {
@@ -256,7 +264,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
     return 0;
   }
 
-  const std::string csv = stem + ".csv", json = stem + ".json", png = stem + ".png";
+  const std::string csv = stem + ".csv", json = stem + ".json", png = stem + ".png", schema = stem + ".schema.json";
   const std::string produced_csv = work.file("run.csv"), produced_json = work.file("run.json");
   arguments.insert(arguments.end(), {"--csv", produced_csv, "--json", produced_json});
   const int status = run_simulator(build, arguments);
@@ -267,6 +275,8 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   }
   std::vector<std::pair<std::string, std::string>> outputs = {{csv, read_output(produced_csv)},
                                                               {json, read_output(produced_json)}};
+  const std::string& csv_text = outputs[0].second;
+  outputs.emplace_back(schema, csv_table_schema(csv_units(g.model), csv_text.substr(0, csv_text.find('\n'))));
   const nlohmann::json summary = parse_summary(outputs[1].second, "summary");
   bool plotted = false;
   if (!o.no_plot) {
@@ -319,7 +329,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
         100 * summary["friction_cone"]["fraction_at_cone"].get<double>(),
         summary["max_constraint_residual"].get<double>());
   said << spread_text(summary, parameter_names(g.model));
-  said << "wrote " << csv << ", " << json << (plotted ? ", " + png : "")
+  said << "wrote " << csv << ", " << schema << ", " << json << (plotted ? ", " + png : "")
        << (!o.html.empty() && !writes_to_stdout({o.html}) ? ", " + o.html : "") << "\n";
   if (summary["status"] != "ok") {
     std::cerr << "pcdgen: simulation stopped: " << summary["status"].get<std::string>() << "\n";

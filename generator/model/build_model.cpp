@@ -43,6 +43,7 @@ Model Builder::build_checked() {
   stack_agents();  // build_agents.cpp
   stack_traction();
   find_angles();         // build_angles.cpp
+  read_units();          // build_units.cpp
   read_gains();          // build_control.cpp
   check_global_names();  // build_names.cpp
   check_uncertain_parameters();

@@ -90,6 +90,9 @@ class Builder {
   void parse_traction();
   void stack_traction();
 
+  // build_units.cpp: the units block over the stacked coordinates and inputs
+  void read_units();
+
   // build_setup.cpp
   void read_simulation();
   void read_design();

@@ -131,6 +131,9 @@ struct Model {
   // Per shape coordinate: an angle, compared modulo 2π with its targets (model/build_angles.cpp:
   // declared in coordinates.angles, or inferred from 2π-periodic dynamics).
   std::vector<bool> r_is_angle;
+  // The unit of each coordinate (q order) and input (model/build_units.cpp: the spec's `units`
+  // block, "rad" for the angles above); "" where the spec does not say.
+  std::vector<std::string> q_units, input_units;
   ControlGoal control;
   SimulationSetup simulation;
   DesignSetup design;

@@ -158,6 +158,14 @@ struct TractionContact {
   std::optional<double> mu;  // this contact's μ, else the block's
 };
 
+// One entry of the `units` block: a coordinate or an input and the unit its values have ("m",
+// "rad", "N m"); text checked by read_units_block, only ever written into JSON.
+struct UnitSpec {
+  Name name;
+  std::string unit;
+  SourceLocation where;  // of the unit's text
+};
+
 struct TractionSpec {
   bool present = false;
   double mu = 0;  // Coulomb coefficient of static friction, > 0
@@ -190,6 +198,7 @@ struct Spec {
   DesignSpec design;
   std::optional<PlantBlock> plant;  // a MuJoCo plant for `simulate --plant mujoco`
   TractionSpec traction;
+  std::vector<UnitSpec> units;  // the `units` block, in file order
 };
 
 }  // namespace pcdgen

@@ -17,6 +17,7 @@
 #include "spec/control_block.hpp"
 #include "spec/limits.hpp"
 #include "spec/traction_block.hpp"
+#include "spec/units_block.hpp"
 #include "spec/yaml_reader.hpp"
 
 namespace pcdgen {
@@ -229,7 +230,7 @@ Spec read_document(const YamlReader& rd, const YAML::Node& root) {
   rd.check_keys(
       root,
       {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix", "potential_energy",
-       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant", "traction"},
+       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant", "traction", "units"},
       "the spec");
   Spec spec;
   spec.file = rd.file();
@@ -252,6 +253,7 @@ Spec read_document(const YamlReader& rd, const YAML::Node& root) {
     spec.plant = read_plant_block(rd, root["plant"], plant_names(spec.s, spec.r),
                                   plant_names(spec.actuation.inputs, {}), spec.agents.count);
   if (root["traction"]) spec.traction = read_traction_block(rd, root["traction"]);
+  if (root["units"]) spec.units = read_units_block(rd, root["units"]);
   return spec;
 }
 

@@ -213,6 +213,10 @@ const BadSpec kCases[] = {
     {"design_points_zero", 21, 11, {"'design.points' must be between 1 and 64"}},
     {"design_unknown_key", 21, 3, {"unknown key 'pionts' in 'design'", "did you mean 'points'?"}},
     // actuation.actuators, at the offending key or value (the input name for one that is not an input).
+    // units, at the offending unit or name.
+    {"units_bad_text", 14, 12, {"'units.x' = 'm; rm -rf /' is not accepted", "only letters, digits, spaces"}},
+    {"units_unknown_name", 14, 15, {"units: 'z' is not a coordinate or input of the spec"}},
+    {"units_angle_not_rad", 14, 22, {"'theta' is an angle (compared modulo 2π), so its unit is rad, not 'deg'"}},
     // traction, at the offending key, value or symbol.
     {"traction_unknown_key", 17, 27, {"unknown key 'forse' in 'traction.contacts.rim'", "allowed: force, mu, normal"}},
     {"traction_mu_zero", 15, 7, {"'traction.mu' = 0 is not a friction coefficient"}},

@@ -10,6 +10,20 @@ grep -q "converged = yes" "$work/first.txt" || fail "coin PBVC did not converge 
 header=$(head -1 "$work/out/vertical_coin-pbvc.csv")
 expected="t,x,y,phi,theta,dx,dy,dphi,dtheta,nu_s1,phi_s,kappa_s,V_s,sigma,us1,ur1,tau_x,tau_y,tau_phi,tau_theta,u_roll,u_steer,u_cmd_u_roll,u_cmd_u_steer,omega_u_roll,omega_u_steer"
 [ "$header" = "$expected" ] || fail "CSV header is '$header'"
+# The column schema beside it: one field per CSV column, in order, with the units the spec's
+# `units` block gives (x, y in m; phi in rad; the inputs in N m) and the ones that follow by power.
+python3 - "$work/out/vertical_coin-pbvc.schema.json" "$header" <<'PY' || fail "column schema: $(cat "$work/out/vertical_coin-pbvc.schema.json")"
+import json, sys
+fields = json.load(open(sys.argv[1]))["fields"]
+assert [f["name"] for f in fields] == sys.argv[2].split(","), [f["name"] for f in fields]
+unit = {f["name"]: f["unit"] for f in fields}
+expected = {"t": "s", "x": "m", "y": "m", "phi": "rad", "theta": "rad", "dx": "m/s", "dtheta": "rad/s",
+            "tau_x": "N", "tau_theta": "N m", "ur1": "N m", "u_roll": "N m", "u_cmd_u_steer": "N m",
+            "omega_u_roll": "rad/s", "phi_s": None, "nu_s1": None}
+for name, u in expected.items():
+    assert unit[name] == u, (name, unit[name], u)
+assert {f["name"]: f["type"] for f in fields}["sigma"] == "integer"
+PY
 rows=$(($(wc -l < "$work/out/vertical_coin-pbvc.csv") - 1))
 [ "$rows" -eq 10001 ] || fail "expected 10001 rows (one per 1 ms sample over 10 s), got $rows"
 # The summary as JSON (runtime/pcdgen/simulation_json.hpp), not as text: its keys and values.

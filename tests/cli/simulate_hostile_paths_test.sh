@@ -39,7 +39,7 @@ grep -q "warning: no plot: gnuplot failed (exit 1): gnuplot: broken" "$work/f.er
   fail "gnuplot failure not reported: $(cat "$work/f.err")"
 grep -q "the existing o'brien/vertical_coin-pbvc.png is from an earlier run" "$work/f.err" ||
   fail "stale PNG not pointed out: $(cat "$work/f.err")"
-grep -q "^wrote o'brien/vertical_coin-pbvc.csv, o'brien/vertical_coin-pbvc.json$" "$work/f.out" ||
+grep -q "^wrote o'brien/vertical_coin-pbvc.csv, o'brien/vertical_coin-pbvc.schema.json, o'brien/vertical_coin-pbvc.json$" "$work/f.out" ||
   fail "stdout after a gnuplot failure: $(cat "$work/f.out")"
 printf '#!/bin/sh\nexit 0\n' > "$work/bin/gnuplot"
 PATH="$work/bin:$PATH" "$pcdgen" simulate "$spec" --t-final 0.5 --out "$work/n" -q > "$work/n.out" 2> "$work/n.err"

@@ -47,6 +47,7 @@ STRUCTURAL = {
     "actuator_not_a_number": "lag: fast",
     "actuator_unknown_key": "unknown key torque_limt",
     "traction_mu_zero": "mu <= 0",
+    "units_bad_text": "a unit with ';'",
     "traction_unknown_key": "unknown key forse in a traction contact",
     "design_points_zero": "points: 0",
     "design_unknown_key": "unknown key pionts",
