@@ -186,58 +186,46 @@ inline std::string exact_text(double v) {
   return buffer;
 }
 
-// The parser's message with each option as its keyword: "--t-final" becomes "t_final".
-inline std::string keyword_names(const std::string& message) {
-  const auto lower = [&](std::size_t i) {
-    return i < message.size() && std::islower(static_cast<unsigned char>(message[i]));
-  };
-  std::string out;
-  for (std::size_t i = 0; i < message.size(); ++i) {
-    if (message.compare(i, 2, "--") == 0 && lower(i + 2)) {
-      for (i += 2; lower(i) || (i < message.size() && message[i] == '-'); ++i)
-        out += message[i] == '-' ? '_' : message[i];
-      --i;
-    } else {
-      out += message[i];
-    }
-  }
-  return out;
-}
-
-// simulate()'s keyword arguments as the simulator's command line (simulator_options.hpp), so the
-// defaults, option names and checks are the CLI's: t_final=5 is --t-final 5, realism=False is
-// --no-realism, settle=False is --no-settle. Returns the parser's error, or empty.
+// simulate()'s keyword arguments through the simulator's option table (simulator_options.hpp),
+// so the defaults, names, ranges and messages are the command line's: t_final=5 is --t-final 5,
+// realism=False is --no-realism, gain={"ks": 5} is --gain ks=5. Returns the error, or empty.
 template <class Model>
-std::string parse_keywords(const py::dict& options, SimulatorCommand& c) {
-  std::vector<std::string> words = {"simulate"};
-  for (const auto& [key, value] : options) {
+std::string parse_keywords(const py::dict& kwargs, SimulatorCommand& c) {
+  using Takes = SimulatorOption::Takes;
+  const std::vector<SimulatorOption> options = simulator_options(c);
+  for (const auto& [key, value] : kwargs) {
     const std::string name = py::str(key);
-    std::string flag = name;
-    for (char& ch : flag)
-      if (ch == '_') ch = '-';
-    if (name == "csv" || name == "json" || name == "quiet" || name == "monte_carlo" || name.rfind("mc_", 0) == 0)
-      return "simulate() does not take '" + name + "' (the command line's outputs and Monte Carlo study)";
-    if (name == "controller") {
-      words.insert(words.end(), {"--controller", py::str(value)});
-    } else if (py::isinstance<py::bool_>(value)) {
-      const bool on = value.ptr() == Py_True;
-      if (name == "realism")
-        words.push_back(on ? "--realism" : "--no-realism");
-      else if (name == "settle") {
-        if (!on) words.push_back("--no-settle");
-      } else
-        return "'" + name + "' takes a number, not True or False";
+    const SimulatorOption* option = nullptr;
+    for (const auto& o : options)
+      if (option_spelling(o.flag, true) == name) option = &o;
+    if (!option) return "unknown keyword argument '" + name + "'";
+    if (option->not_a_keyword) return "simulate() does not take '" + name + "' (" + option->not_a_keyword + ")";
+    const bool is_bool = py::isinstance<py::bool_>(value);
+    if (option->takes == Takes::toggle) {
+      if (!is_bool) return "'" + name + "' takes True or False, got " + std::string(py::repr(value));
+      option->toggle(value.ptr() == Py_True);
+    } else if (option->takes == Takes::text) {
+      if (!py::isinstance<py::str>(value)) return "'" + name + "' takes a str, got " + std::string(py::repr(value));
+      option->text(py::str(value));
+    } else if (option->takes == Takes::gain) {
+      if (!py::isinstance<py::dict>(value))
+        return "'" + name + "' takes a dict {gain name: number}, got " + std::string(py::repr(value));
+      for (const auto& [gain, v] : py::reinterpret_borrow<py::dict>(value)) {
+        double x = 0;
+        if (!py::isinstance<py::str>(gain) || !number_value(v, x))
+          return "'" + name + "' takes a dict {gain name: number}, got the entry " + std::string(py::repr(gain)) +
+                 ": " + std::string(py::repr(v));
+        if (std::string error = add_gain(c, py::str(gain), x, name); !error.empty()) return error;
+      }
     } else {
       double v = 0;
+      if (is_bool) return "'" + name + "' takes a number, not True or False";
       if (!number_value(value, v)) return "'" + name + "' takes a number, got " + std::string(py::repr(value));
-      words.insert(words.end(), {"--" + flag, exact_text(v)});
+      if (std::string error = set_number_option(*option, v, exact_text(v), name); !error.empty()) return error;
     }
   }
-  std::vector<const char*> argv;
-  for (const std::string& w : words) argv.push_back(w.c_str());
-  const std::string error = parse_simulator_command_for<Model>(static_cast<int>(argv.size()), argv.data(), c);
-  if (error.rfind("unknown option '--", 0) == 0) return "unknown keyword argument " + keyword_names(error.substr(15));
-  return keyword_names(error);
+  if (std::string error = finish_simulator_command(c, true); !error.empty()) return error;
+  return check_simulator_command<Model>(c, true);
 }
 
 }  // namespace python_detail
@@ -307,6 +295,8 @@ class PythonSystem {
 
     typename Model::Gains G;
     Model::controller_gains(G, gain_set(settings.controller));
+    if (const std::string gain_error = apply_gains<Model>(c, G, true); !gain_error.empty())
+      throw py::value_error(gain_error);
     State<Model> x;
     Vec<Model::n> dq;
     Model::initial_state(P, G, x.q, dq);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,87 +55,113 @@ inline bool parse_number(const char* text, double& out) noexcept {
   return end != text && *end == '\0';
 }
 
-// Parses argv into `c` (which holds the defaults); returns an error message, empty when fine.
-inline std::string parse_simulator_command(int argc, const char* const* argv, SimulatorCommand& c) {
+// One option of the simulator, under both of its spellings: `--t-final 5` on the command line and
+// `t_final=5` in Python's simulate() (python_binding.hpp). Both walk this one table, so an option,
+// its range and its messages exist once.
+struct SimulatorOption {
+  enum class Takes {
+    number,  // a number within number_option_rule(flag), if it has one
+    whole,   // a whole number in [0, whole_up_to]
+    text,    // a word (--controller pbsc)
+    toggle,  // --X / --no-X; a bool in Python
+    gain,    // NAME=VALUE; a dict {NAME: VALUE} in Python
+  };
+  std::string flag;  // the command line's name without "--"; the keyword is it with '_' for '-'
+  Takes takes = Takes::number;
+  std::function<void(double)> number = {};
+  std::function<void(const std::string&)> text = {};
+  std::function<void(bool)> toggle = {};
+  double whole_up_to = 0;
+  // Why Python's simulate() does not take it (its outputs and the Monte Carlo study are the
+  // command line's); nullptr: it does.
+  const char* not_a_keyword = nullptr;
+};
+
+// How an option is named in a message: "--t-final" for the command line, "t_final" for Python.
+inline std::string option_spelling(const std::string& flag, bool keyword) {
+  if (!keyword) return "--" + flag;
+  std::string out = flag;
+  for (char& ch : out)
+    if (ch == '-') ch = '_';
+  return out;
+}
+
+// The options of `c`, each writing into it.
+inline std::vector<SimulatorOption> simulator_options(SimulatorCommand& c) {
+  using Takes = SimulatorOption::Takes;
   SimulationSettings& s = c.settings;
   RealismSettings& real = s.realism;
   MonteCarloSettings& mc = c.monte_carlo;
-  using Setter = std::function<void(double)>;
-  struct NumberOption {
-    std::string flag;
-    Setter set;
-    double whole_up_to = 0;  // > 0: a whole number in [0, whole_up_to] (cast to an integer type)
+  const char* outputs = "the command line's outputs and Monte Carlo study";
+  const auto number = [](const char* flag, std::function<void(double)> set) {
+    return SimulatorOption{flag, Takes::number, std::move(set)};
   };
-  std::vector<NumberOption> numbers = {
-      {"t-final", [&](double v) { s.t_final = v; }},
-      {"dt", [&](double v) { s.dt = v; }},
-      {"rate", [&](double v) { s.control_period = 1.0 / v; }},
-      {"separation", [&](double v) { s.pbsc.separation = v; }},  // D − 2δm of (28), as the runtime uses it
-      {"seed", [&](double v) { real.seed = static_cast<unsigned>(v); }, 4294967295.0},
-      {"monte-carlo", [&](double v) { mc.runs = static_cast<int>(v); }, 1e6},
-      {"mc-first-seed", [&](double v) { c.first_seed = static_cast<int>(v); }, 1e9},
-      {"stop-phi", [&](double v) { c.stop_phi = v; }},
-      {"mc-box-s", [&](double v) { mc.box_s = v; }},
-      {"mc-box-r", [&](double v) { mc.box_r = v; }},
-      {"mc-position-tol", [&](double v) { mc.position_tolerance = v; }},
-      {"mc-heading-tol", [&](double v) { mc.heading_tolerance = v; }},
-      {"divergence-bound", [&](double v) { s.divergence_bound = v; }},
-      {"constraint-tol", [&](double v) { s.constraint_tolerance = v; }},
-      {"inertia-error", [&](double v) { s.robustness.inertia_error = v; }},
-      {"adaptation-gain", [&](double v) { s.robustness.adaptation_gain = v; }},
-      {"sliding-gain", [&](double v) { s.robustness.sliding_gain = v; }},
-      {"sliding-layer", [&](double v) { s.robustness.sliding_layer = v; }},
+  std::vector<SimulatorOption> o = {
+      number("t-final", [&](double v) { s.t_final = v; }),
+      number("dt", [&](double v) { s.dt = v; }),
+      number("rate", [&](double v) { s.control_period = 1.0 / v; }),
+      number("separation", [&](double v) { s.pbsc.separation = v; }),  // D − 2δm of (28), as the runtime uses it
+      number("stop-phi", [&](double v) { c.stop_phi = v; }),
+      number("divergence-bound", [&](double v) { s.divergence_bound = v; }),
+      number("constraint-tol", [&](double v) { s.constraint_tolerance = v; }),
+      number("inertia-error", [&](double v) { s.robustness.inertia_error = v; }),
+      number("adaptation-gain", [&](double v) { s.robustness.adaptation_gain = v; }),
+      number("sliding-gain", [&](double v) { s.robustness.sliding_gain = v; }),
+      number("sliding-layer", [&](double v) { s.robustness.sliding_layer = v; }),
+      {"seed", Takes::whole, [&](double v) { real.seed = static_cast<unsigned>(v); }, {}, {}, 4294967295.0},
+      {"controller", Takes::text, {}, [&](const std::string& v) { c.controller = v; }},
+      {"gain", Takes::gain},
+      {"realism", Takes::toggle, {}, {}, [&](bool on) { real.enabled = on; }},
+      {"settle", Takes::toggle, {}, {}, [&](bool on) { s.pbsc.settle = on; }},
+      {"quiet", Takes::toggle, {}, {}, [&](bool on) { c.quiet = on; }, 0, outputs},
+      {"csv", Takes::text, {}, [&](const std::string& v) { c.csv_path = v; }, {}, 0, outputs},
+      {"json", Takes::text, {}, [&](const std::string& v) { c.json_path = v; }, {}, 0, outputs},
+      {"monte-carlo", Takes::whole, [&](double v) { mc.runs = static_cast<int>(v); }, {}, {}, 1e6, outputs},
+      {"mc-first-seed", Takes::whole, [&](double v) { c.first_seed = static_cast<int>(v); }, {}, {}, 1e9, outputs},
   };
+  for (const auto& [flag, member] : std::initializer_list<std::pair<const char*, double MonteCarloSettings::*>>{
+           {"mc-box-s", &MonteCarloSettings::box_s},
+           {"mc-box-r", &MonteCarloSettings::box_r},
+           {"mc-position-tol", &MonteCarloSettings::position_tolerance},
+           {"mc-heading-tol", &MonteCarloSettings::heading_tolerance}})
+    o.push_back({flag, Takes::number, [&mc, m = member](double v) { mc.*m = v; }, {}, {}, 0, outputs});
   for (const auto& f : switching_fields)
-    if (!f.flag.empty()) numbers.push_back({std::string(f.flag), [&s, m = f.member](double v) { s.pbsc.*m = v; }});
+    if (!f.flag.empty())
+      o.push_back({std::string(f.flag), Takes::number, [&s, m = f.member](double v) { s.pbsc.*m = v; }});
   // Any realism value turns realism on.
   for (const auto& f : realism_fields)
-    numbers.push_back({std::string(f.flag), [&real, m = f.member](double v) {
-                         set_realism_field(real, m, v);
-                         real.enabled = true;
-                       }});
+    o.push_back({std::string(f.flag), Takes::number, [&real, m = f.member](double v) {
+                   set_realism_field(real, m, v);
+                   real.enabled = true;
+                 }});
+  return o;
+}
 
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    const char* next = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (a == "--no-settle")
-      s.pbsc.settle = false;
-    else if (a == "--realism")
-      real.enabled = true;
-    else if (a == "--no-realism")
-      real.enabled = false;
-    else if (a == "--quiet")
-      c.quiet = true;
-    else if (a == "--gain") {
-      if (!next) return "--gain needs NAME=VALUE";
-      const std::string_view text = next;
-      const std::size_t equals = text.find('=');
-      double v = 0;
-      if (equals == std::string_view::npos || equals == 0 || !parse_number(next + equals + 1, v) || !std::isfinite(v))
-        return "--gain needs NAME=VALUE with a finite number, got '" + std::string(text) + "'";
-      c.gains.emplace_back(std::string(text.substr(0, equals)), v);
-      ++i;
-    } else if (a == "--controller" || a == "--csv" || a == "--json") {
-      if (!next) return std::string(a) + " needs a value";
-      (a == "--controller" ? c.controller : a == "--csv" ? c.csv_path : c.json_path) = next;
-      ++i;
-    } else {
-      const NumberOption* option = nullptr;
-      for (const auto& o : numbers)
-        if (a.substr(0, 2) == "--" && a.substr(2) == o.flag) option = &o;
-      if (!option) return "unknown option '" + std::string(a) + "'";
-      if (!next) return std::string(a) + " needs a value";
-      double v = 0;
-      if (!parse_number(next, v)) return std::string(a) + " needs a number, got '" + next + "'";
-      if (option->whole_up_to > 0 && !(v >= 0 && v <= option->whole_up_to && v == std::floor(v)))
-        return std::string(a) + " needs a whole number from 0 to " +
-               std::to_string(static_cast<long>(option->whole_up_to)) + ", got '" + next + "'";
-      if (const auto rule = number_option_rule(option->flag); rule && !satisfies(*rule, v))
-        return std::string(a) + " needs " + rule_text(*rule) + ", got '" + next + "'";
-      option->set(v);
-      ++i;
-    }
-  }
+// Gives a number or whole-number option the value v (`text` as the user wrote it); the error
+// names the option as `spelled`. Empty when fine.
+inline std::string set_number_option(const SimulatorOption& o, double v, const std::string& text,
+                                     const std::string& spelled) {
+  if (o.takes == SimulatorOption::Takes::whole && !(v >= 0 && v <= o.whole_up_to && v == std::floor(v)))
+    return spelled + " needs a whole number from 0 to " + std::to_string(static_cast<long>(o.whole_up_to)) + ", got '" +
+           text + "'";
+  if (const auto rule = number_option_rule(o.flag); rule && !satisfies(*rule, v))
+    return spelled + " needs " + rule_text(*rule) + ", got '" + text + "'";
+  o.number(v);
+  return {};
+}
+
+// One --gain NAME=VALUE (or Python's gain={NAME: VALUE} entry), its value finite.
+inline std::string add_gain(SimulatorCommand& c, const std::string& name, double value, const std::string& spelled) {
+  if (name.empty() || !std::isfinite(value))
+    return spelled + " needs NAME=VALUE with a finite number, got '" + name + "=" + std::to_string(value) + "'";
+  c.gains.emplace_back(name, value);
+  return {};
+}
+
+// The options' combination, once all are read: the controller's name, the run's length with the
+// spec's defaults, the Monte Carlo seeds. Messages name options as the caller spells them.
+inline std::string finish_simulator_command(SimulatorCommand& c, bool keywords) {
+  SimulationSettings& s = c.settings;
   if (c.controller == "pbvc")
     s.controller = Controller::pbvc;
   else if (c.controller == "pbsc")
@@ -146,13 +173,58 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
   else if (c.controller == "robust-pbsc")
     s.controller = Controller::robust_pbsc;
   else
-    return "--controller is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not '" + c.controller + "'";
-  // Each option's own range is checked above; this is their combination with the spec's defaults.
+    return option_spelling("controller", keywords) +
+           " is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not '" + c.controller + "'";
+  // Each option's own range is checked as it is read; this is their combination with the spec's defaults.
   if (const std::string problem = run_length_problem(s.t_final, s.dt, s.control_period); !problem.empty())
     return problem;
-  if (mc.runs > 0 && c.first_seed < 1) return "--mc-first-seed needs a whole number from 1";
-  if (static_cast<double>(c.first_seed) + mc.runs - 1 > 4294967295.0) return "--mc-first-seed + runs exceeds the seeds";
+  const std::string first_seed = option_spelling("mc-first-seed", keywords);
+  if (c.monte_carlo.runs > 0 && c.first_seed < 1) return first_seed + " needs a whole number from 1";
+  if (static_cast<double>(c.first_seed) + c.monte_carlo.runs - 1 > 4294967295.0)
+    return first_seed + " + runs exceeds the seeds";
   return {};
+}
+
+// Parses argv into `c` (which holds the defaults); returns an error message, empty when fine.
+inline std::string parse_simulator_command(int argc, const char* const* argv, SimulatorCommand& c) {
+  using Takes = SimulatorOption::Takes;
+  const std::vector<SimulatorOption> options = simulator_options(c);
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    const char* next = i + 1 < argc ? argv[i + 1] : nullptr;
+    const SimulatorOption* option = nullptr;
+    bool negated = false;
+    if (a.substr(0, 2) == "--")
+      for (const auto& o : options) {
+        if (a.substr(2) == o.flag) option = &o;
+        if (o.takes == Takes::toggle && a.substr(2, 3) == "no-" && a.substr(5) == o.flag) option = &o, negated = true;
+      }
+    if (!option) return "unknown option '" + std::string(a) + "'";
+    if (option->takes == Takes::toggle) {
+      option->toggle(!negated);
+      continue;
+    }
+    if (!next) return std::string(a) + (option->takes == Takes::gain ? " needs NAME=VALUE" : " needs a value");
+    ++i;
+    if (option->takes == Takes::text) {
+      option->text(next);
+      continue;
+    }
+    if (option->takes == Takes::gain) {
+      const std::string_view text = next;
+      const std::size_t equals = text.find('=');
+      double v = 0;
+      if (equals == std::string_view::npos || equals == 0 || !parse_number(next + equals + 1, v) || !std::isfinite(v))
+        return "--gain needs NAME=VALUE with a finite number, got '" + std::string(text) + "'";
+      if (std::string error = add_gain(c, std::string(text.substr(0, equals)), v, "--gain"); !error.empty())
+        return error;
+      continue;
+    }
+    double v = 0;
+    if (!parse_number(next, v)) return std::string(a) + " needs a number, got '" + next + "'";
+    if (std::string error = set_number_option(*option, v, next, std::string(a)); !error.empty()) return error;
+  }
+  return finish_simulator_command(c, false);
 }
 
 // The diagonal gain `name` (bs, kp, kd) of G, or nullptr.
@@ -167,13 +239,14 @@ double* diagonal_gain_entries(typename Model::Gains& G, std::string_view name, s
 // Sets the --gain values and --stop-phi in G; an error message for an unknown gain or entry, or a
 // negative damping or stiffness, empty when fine.
 template <class Model>
-std::string apply_gains(const SimulatorCommand& c, typename Model::Gains& G) {
+std::string apply_gains(const SimulatorCommand& c, typename Model::Gains& G, bool keywords = false) {
+  const std::string option = option_spelling("gain", keywords);
   for (const auto& [name, value] : c.gains) {
     const std::size_t dot = name.find('.');
     const std::string base = name.substr(0, dot);
     std::size_t size = 0;
     if (double* entries = diagonal_gain_entries<Model>(G, base, size)) {
-      if (!(value >= 0)) return "--gain " + name + " needs a number ≥ 0";
+      if (!(value >= 0)) return option + " " + name + " needs a number ≥ 0";
       if (dot == std::string::npos) {
         for (std::size_t i = 0; i < size; ++i) entries[i] = value;
         continue;
@@ -182,12 +255,12 @@ std::string apply_gains(const SimulatorCommand& c, typename Model::Gains& G) {
       double i = -1;
       if (index.empty() || !parse_number(index.c_str(), i) || i != std::floor(i) || i < 0 ||
           i >= static_cast<double>(size))
-        return "--gain " + name + ": " + base + " has entries 0 to " + std::to_string(size - 1);
+        return option + " " + name + ": " + base + " has entries 0 to " + std::to_string(size - 1);
       entries[static_cast<std::size_t>(i)] = value;
       continue;
     }
     const int k = Model::gain_index(name);
-    if (k < 0) return "--gain: '" + name + "' is not a gain of " + Model::name + " (nor bs, kp, kd)";
+    if (k < 0) return option + ": '" + name + "' is not a gain of " + Model::name + " (nor bs, kp, kd)";
     Model::gain(G, k) = value;
   }
   if (c.stop_phi > 0) (pbvc_supervised(c.settings.controller) ? G.pbvc_stop : G.pbsc_stop).phi = c.stop_phi;
@@ -198,14 +271,14 @@ std::string apply_gains(const SimulatorCommand& c, typename Model::Gains& G) {
 // and the Sec. IV-D controllers need parameters marked uncertain, and those controllers also the
 // structure the generator proved (Model::uncertainty_note says why it is missing). Empty when fine.
 template <class Model>
-std::string check_simulator_command(const SimulatorCommand& c) {
+std::string check_simulator_command(const SimulatorCommand& c, bool keywords = false) {
   const SimulationSettings& s = c.settings;
   if (s.robustness.inertia_error > 0 && Model::uncertain_count == 0)
-    return std::string("--inertia-error needs parameters marked 'uncertain' in the spec; ") + Model::name +
-           " marks none";
+    return option_spelling("inertia-error", keywords) + " needs parameters marked 'uncertain' in the spec; " +
+           Model::name + " marks none";
   if (uses_uncertainty(s.controller) && !Model::uncertainty_available)
-    return "--controller " + c.controller + " needs the structure of Sec. IV-D, which " + Model::name +
-           " lacks: " + Model::uncertainty_note;
+    return option_spelling("controller", keywords) + " " + c.controller + " needs the structure of Sec. IV-D, which " +
+           Model::name + " lacks: " + Model::uncertainty_note;
   return {};
 }
 

@@ -255,6 +255,16 @@ raises(ValueError, "unknown parameter 'mass'", lambda: setattr(s, "parameters", 
 raises(ValueError, "q0 must have 4 entries", lambda: setattr(s, "q0", [0, 0]), "short q0")
 raises(ValueError, "controller is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not 'lqr'", lambda: coin.simulate(controller="lqr"), "controller")
 raises(ValueError, "unknown keyword argument 'bogus'", lambda: coin.simulate(bogus=1), "unknown keyword")
+raises(ValueError, "simulate() does not take 'csv'", lambda: coin.simulate(csv="x.csv"), "csv keyword")
+raises(ValueError, "'realism' takes True or False", lambda: coin.simulate(realism=1), "realism=1")
+# gain= is the command line's --gain (the same table): the spec's own values reproduce the run bit
+# for bit (systems/vertical_coin.yaml: ks = 10, kd = 2.4), another ks changes it, and a name that
+# is not a gain is refused with the command line's message under the keyword's name.
+check(np.array_equal(coin.simulate(t_final=1.0, gain={"ks": 10, "kd": 2.4})["q"], base["q"]), "gain= at the spec's values")
+check(not np.array_equal(coin.simulate(t_final=1.0, gain={"ks": 20})["q"], base["q"]), "gain={'ks': 20} changes the run")
+raises(ValueError, "gain: 'nope' is not a gain of vertical_coin", lambda: coin.simulate(gain={"nope": 1}), "unknown gain")
+raises(ValueError, "gain kp.9: kp has entries 0 to 0", lambda: coin.simulate(gain={"kp.9": 1}), "gain entry")
+raises(ValueError, "'gain' takes a dict", lambda: coin.simulate(gain=5), "gain=5")
 raises(ValueError, "t_final needs a finite number > 0, got '-1'", lambda: coin.simulate(t_final=-1), "negative t_final")
 # Every number keyword by the command line's rule (runtime/pcdgen/settings.hpp): NaN and ±inf are
 # refused where a finite number is meant, and where the option takes no negative value, negative
