@@ -35,8 +35,11 @@ for case in "--t-final inf" "--dt -inf" "--noise-s -1" "--delta-m inf" "--inerti
   read -r option value <<< "$case"
   expect 2 "$option: expected" "$pcdgen" simulate "$coin" "$option" "$value" -q
 done
-# A run length whose sample count does not fit: refused at the spec's simulation block (exit 1).
-expect 1 "vertical_coin.yaml:38:13: error: simulation with t_final = 1e+20 s" \
+# A run length whose sample count does not fit: refused at the spec's simulation block (exit 1),
+# whose line is read from the spec here.
+simulation_line=$(grep -n '^simulation: {' "$coin" | cut -d: -f1)
+[ -n "$simulation_line" ] || fail "no 'simulation: {' line in $coin"
+expect 1 "vertical_coin.yaml:$simulation_line:13: error: simulation with t_final = 1e+20 s" \
   "$pcdgen" simulate "$coin" --t-final 1e20 -q
 expect 1 "samples, more than the limit of 1e+09" "$pcdgen" simulate "$coin" --rate 1e300 -q
 expect 1 "integration steps per sample" "$pcdgen" simulate "$coin" --rate 1e-7 -q
@@ -57,7 +60,7 @@ set +e
 code=$?
 set -e
 [ "$code" -eq 1 ] || fail "t_final: 1e300 in the spec: exit $code"
-grep -qF "long.yaml:38:13: error: simulation: t_final / control period gives 1e+303 samples" "$work/long.err" \
+grep -qF "long.yaml:$simulation_line:13: error: simulation: t_final / control period gives 1e+303 samples" "$work/long.err" \
   || fail "t_final: 1e300: $(cat "$work/long.err")"
 
 # Monte Carlo runs use every option given (before, --dt, --rate, the switching thresholds and

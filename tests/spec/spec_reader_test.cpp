@@ -3,6 +3,7 @@
 // and the same bytes from memory read alike. Malformed specs: tests/bad_input.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "io/content_hash.hpp"
@@ -13,6 +14,16 @@ namespace pcdgen {
 namespace {
 
 const std::string kCoin = std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml";
+
+// The 1-based line of the file that is exactly `text`, read here rather than written into the test,
+// so that a comment added to the spec does not move the expectation.
+int line_of(const std::string& path, const std::string& text) {
+  std::ifstream in(path);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number)
+    if (line == text) return number;
+  return -1;
+}
 
 TEST(SpecReader, KeepsNamesNumbersAndExpressionTextsOfTheCoin) {
   const Spec spec = read_spec_file(kCoin);
@@ -30,7 +41,14 @@ TEST(SpecReader, KeepsNamesNumbersAndExpressionTextsOfTheCoin) {
   EXPECT_EQ(spec.r[0].text, "theta");
   ASSERT_EQ(spec.constraints.size(), 2u);
   EXPECT_EQ(spec.constraints[1].text, "dy - rho*sin(theta)*dphi");
-  EXPECT_EQ(spec.constraints[1].where.line, 15);
+  EXPECT_EQ(spec.constraints[1].where.line, line_of(kCoin, "  - dy - rho*sin(theta)*dphi"));
+  EXPECT_EQ(spec.constraints[1].where.column, 5);
+  // The units block in file order; theta (an angle) is left to the model.
+  ASSERT_EQ(spec.units.size(), 5u);
+  EXPECT_EQ(spec.units[0].name.text, "x");
+  EXPECT_EQ(spec.units[0].unit, "m");
+  EXPECT_EQ(spec.units[3].name.text, "u_roll");
+  EXPECT_EQ(spec.units[3].unit, "N m");
   ASSERT_EQ(spec.actuation.inputs.size(), 2u);
   EXPECT_EQ(spec.actuation.inputs[1].text, "u_steer");
   ASSERT_EQ(spec.actuation.actuators.size(), 2u);
@@ -84,7 +102,8 @@ TEST(SpecReader, AFileAndItsBytesReadAlike) {
   EXPECT_EQ(from_file.content_hash, content_hash(bytes));
   EXPECT_EQ(from_text.content_hash, from_file.content_hash);
   EXPECT_EQ(from_text.file, "coin.yaml");
-  EXPECT_EQ(from_text.constraints[0].where.str(), "coin.yaml:14:5");
+  EXPECT_EQ(from_text.constraints[0].where.str(),
+            "coin.yaml:" + std::to_string(line_of(kCoin, "  - dx - rho*cos(theta)*dphi")) + ":5");
 }
 
 }  // namespace
