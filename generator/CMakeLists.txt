@@ -154,7 +154,11 @@ pcdgen_stage(emit
   emit/indexed.cpp
   emit/edge_loop.cpp
   emit/output.cpp
+  emit/header_view.cpp
+  emit/stored_patterns.cpp
+  emit/system_bodies.cpp
   emit/system_emitter.cpp
+  emit/system_names.cpp
   emit/traction_terms.cpp
   emit/template_renderer.cpp
 )

@@ -33,6 +33,7 @@ pcdgen_test(design_test design/design_test.cpp design/sparse_structures_test.cpp
 # Golden files (tests/support/golden.hpp): `make update-golden` rewrites them after an intended
 # change of the output (docs/testing.md). The emit test runs generate's front half, cli/pipeline.cpp.
 pcdgen_test(emit_test emit/emitted_files_golden_test.cpp emit/agent_loop_test.cpp emit/edge_loop_test.cpp
+                    emit/system_bodies_test.cpp
                     ${PROJECT_SOURCE_DIR}/generator/cli/pipeline.cpp)
 # The report test renders analyze's reports through the command's own cli/analysis_reports.cpp.
 pcdgen_test(report_test report/report_golden_test.cpp report/report_format_keys_test.cpp report/markdown_text_test.cpp

@@ -15,7 +15,7 @@ namespace {
 
 using GiNaC::ex;
 // An entry at index first + stride·agent in the loop over the agents.
-std::string at_agent(const std::string& base, char open, const Index& first, const Index& stride) {
+Indexed at_agent(const std::string& base, char open, const Index& first, const Index& stride) {
   return at_variable(base, open, first, stride, "agent");
 }
 
@@ -89,15 +89,19 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   for (const auto& o : body.outputs) {
     std::set<int> involved;
     agents_in(o.value, agent_of, involved);
-    const auto where = parse_indexed(o.target);
-    if (!where) return std::nullopt;  // e.g. `return`: one value, nothing to run per agent
+    // One entry of one array, at constant indices: not the return value (one value, nothing to
+    // run per agent), a whole name, or an entry of one of several matrices (dQ[k]).
+    const auto index = o.target ? o.target->constant() : std::nullopt;
+    if (!index || index->empty() || index->size() > (o.target->open == '(' ? 2u : 1u) || o.target->element)
+      return std::nullopt;
+    const Key key{o.target->base, o.target->open};
     if (involved.size() == 1)
-      outputs[*involved.begin()][{where->base, where->open}].emplace_back(where->index, o.value);
+      outputs[*involved.begin()][key].emplace_back(*index, o.value);
     else if (involved.empty()) {
-      const std::pair<Key, ex> key_value{{where->base, where->open}, o.value};
+      const std::pair<Key, ex> key_value{key, o.value};
       const auto [at, inserted] = repeated_at.emplace(key_value, repeated.size());
       if (inserted) repeated.push_back({key_value, {}});
-      repeated[at->second].second.push_back(where->index);
+      repeated[at->second].second.push_back(*index);
     } else
       rest.outputs.push_back(o);
   }
@@ -120,7 +124,7 @@ std::optional<std::string> render_over_agents(const FunctionBody& body, const Ag
   FunctionBody loop = body;
   loop.outputs.clear();
   loop.loop = fmt::format("for (int agent = 0; agent < {}; ++agent)", agents);
-  std::map<ex, std::string, GiNaC::ex_is_less> source_at;
+  std::map<ex, Indexed, GiNaC::ex_is_less> source_at;
   for (const auto& [key, first] : slots->of[0])
     for (std::size_t j = 0; j < first.size(); ++j) source_at[first[j].second] = slots->at({key, j}, "agent");
   std::vector<InputBinding> inputs;

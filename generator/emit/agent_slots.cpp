@@ -6,7 +6,7 @@ namespace pcdgen {
 
 using GiNaC::ex;
 
-std::string AgentSlots::at(const Slot& slot, const std::string& variable) const {
+Indexed AgentSlots::at(const Slot& slot, const std::string& variable) const {
   return at_variable(slot.first.first, slot.first.second, first.at(slot.first)[slot.second],
                      stride.at(slot.first)[slot.second], variable);
 }
@@ -27,12 +27,12 @@ GiNaC::exmap AgentSlots::rename(int a0, int b0, int a, int b) const {
 std::optional<AgentSlots> agent_slots(const FunctionBody& body, const AgentOf& agent_of, int agents) {
   AgentSlots s;
   s.of.resize(static_cast<std::size_t>(agents));
-  auto add = [&](const ex& symbol, const std::string& source) {
+  auto add = [&](const ex& symbol, const Indexed& source) {
     const auto it = agent_of.find(symbol);
     if (it == agent_of.end()) return true;
-    const auto where = parse_indexed(source);
-    if (!where || where->index.size() != 1 || it->second < 0 || it->second >= agents) return false;
-    s.of[static_cast<std::size_t>(it->second)][{where->base, where->open}].emplace_back(where->index, symbol);
+    const auto index = source.constant();
+    if (!index || index->size() != 1 || source.element || it->second < 0 || it->second >= agents) return false;
+    s.of[static_cast<std::size_t>(it->second)][{source.base, source.open}].emplace_back(*index, symbol);
     return true;
   };
   for (const auto& in : body.inputs)

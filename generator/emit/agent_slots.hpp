@@ -28,7 +28,7 @@ struct AgentSlots {
     return of[static_cast<std::size_t>(agent)].at(slot.first)[slot.second].second;
   }
   // The slot's entry written over a loop variable: `q(2 * agent + 1)`.
-  std::string at(const Slot& slot, const std::string& variable) const;
+  Indexed at(const Slot& slot, const std::string& variable) const;
   // Agent a0's symbols → a's (simultaneous).
   GiNaC::exmap rename(int a0, int a) const;
   // Agent a0's symbols → a's and b0's → b's (simultaneous).
@@ -36,7 +36,7 @@ struct AgentSlots {
 };
 
 // The slots of every agent-specific symbol of the body (its inputs and fixed names), or nothing
-// when a symbol's source is not `name(i)` / `name[i]`, the agents differ in arrays or in the
+// when a symbol's source is not one entry `name(i)` / `name[i]`, the agents differ in arrays or in the
 // number of entries of one, or some slot's index is not affine in the agent.
 std::optional<AgentSlots> agent_slots(const FunctionBody& body, const AgentOf& agent_of, int agents);
 

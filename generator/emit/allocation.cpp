@@ -60,7 +60,7 @@ void add_allocation_outputs(FunctionBody& body, const GiNaC::matrix& StB, const 
   std::vector<GiNaC::symbol> rhs;
   for (unsigned i = 0; i < StB.rows(); ++i) {
     rhs.emplace_back(fmt::format("rhs{}", i));  // a generated local: no spec name lacks a prefix
-    body.inputs.push_back({rhs.back(), fmt::format("rhs{}", i), fmt::format("rhs({})", i)});
+    body.inputs.push_back({rhs.back(), fmt::format("rhs{}", i), entry("rhs", {i})});
   }
   for (std::size_t k = 0; k < blocks.rows.size(); ++k) {
     const auto& R = blocks.rows[k];
@@ -76,8 +76,8 @@ void add_allocation_outputs(FunctionBody& body, const GiNaC::matrix& StB, const 
       for (unsigned b = 0; b < size; ++b) norm2 += GiNaC::pow(m(a, b), 2);
       bound *= GiNaC::sqrt(simplify(norm2));
     }
-    body.outputs.push_back({fmt::format("det({})", k), det});
-    body.outputs.push_back({fmt::format("bound({})", k), bound});
+    body.outputs.push_back({entry("det", {static_cast<long>(k)}), det});
+    body.outputs.push_back({entry("bound", {static_cast<long>(k)}), bound});
     // u_C = adj(m) rhs_R / det, adj(m)(b, a) = (−1)^{a+b} det(minor(a, b)).
     for (unsigned b = 0; b < size; ++b) {
       ex sum = 0;
@@ -85,7 +85,7 @@ void add_allocation_outputs(FunctionBody& body, const GiNaC::matrix& StB, const 
         const ex cofactor = size == 1 ? ex(1) : ((a + b) % 2 ? -1 : 1) * minor_matrix(m, a, b).determinant();
         sum += cofactor * rhs[R[a]];
       }
-      body.outputs.push_back({fmt::format("u({})", C[b]), simplify(sum) / det});
+      body.outputs.push_back({entry("u", {static_cast<long>(C[b])}), simplify(sum) / det});
     }
   }
 }

@@ -23,10 +23,10 @@ namespace pcdgen {
 // index in s), and its Hessian into the stored values of `hess` by the given pattern.
 struct EdgeOutputs {
   bool value = false;
-  std::vector<GiNaC::ex> s;                 // s_i: the gradient's and the Hessian's variables
-  const GiNaC::matrix* gradient = nullptr;  // ∂ϕs/∂s (ns × 1) to write into grad(i), or none
-  const GiNaC::matrix* hessian = nullptr;   // ∂²ϕs/∂s² to write into hess.values[k], or none
-  const std::vector<std::pair<unsigned, unsigned>>* hessian_pattern = nullptr;
+  std::vector<GiNaC::ex> s;                                    // s_i: the gradient's and the Hessian's variables
+  std::optional<GiNaC::matrix> gradient;                       // ∂ϕs/∂s (ns × 1) to write into grad(i), or none
+  std::optional<GiNaC::matrix> hessian;                        // ∂²ϕs/∂s² to write into hess.values[k], or none
+  std::vector<std::pair<unsigned, unsigned>> hessian_pattern;  // the stored entries of the Hessian
 };
 
 // The body, or nothing when the structure is not proved (no class of two edges or more, a term

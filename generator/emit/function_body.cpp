@@ -8,7 +8,8 @@ std::string FunctionBody::render() const {
   std::vector<GiNaC::ex> values;
   for (const auto& o : outputs) values.push_back(o.value);
   const CseResult cse = eliminate_common_subexpressions(values, temporary_prefix);
-  CppNames names = fixed_names;
+  CppNames names;
+  for (const auto& [symbol, name] : fixed_names) names[symbol] = name.text();
   auto used = [&](const GiNaC::ex& s) {
     for (const auto& t : cse.temporaries)
       if (t.value.has(s)) return true;
@@ -63,31 +64,33 @@ std::string FunctionBody::render() const {
       if (inserted) code += indent + "const double " + at->second + " = " + cpp_expression(value, names) + ";\n";
       hoisted[i] = at->second;
     }
-    for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
+    for (const auto& z : zero_first) code += indent + z.text() + ".setZero();\n";
     code += indent + loop + " {\n" + loop_prologue;
   }
   const std::string at = loop.empty() ? indent : indent + "  ";
   for (const auto& in : inputs) {
     names[in.symbol] = in.local;
-    if (used(in.symbol)) code += at + "const double " + in.local + " = " + in.source + ";\n";
+    if (used(in.symbol)) code += at + "const double " + in.local + " = " + in.source.text() + ";\n";
   }
   for (std::size_t i = 0; i < cse.temporaries.size(); ++i)
     if (inside[i]) code += temporary(i, at);
   if (loop.empty())
-    for (const auto& z : zero_first) code += indent + z + ".setZero();\n";
+    for (const auto& z : zero_first) code += indent + z.text() + ".setZero();\n";
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const std::string value = hoisted[i].empty() ? cpp_expression(cse.outputs[i], names) : hoisted[i];
-    const std::string base = outputs[i].target.substr(0, outputs[i].target.find_first_of("(["));
-    const auto observer = observers.find(base);
-    if (observer != observers.end() && observed_only.count(base)) {
+    const std::optional<Indexed>& target = outputs[i].target;
+    if (!target) {
+      code += at + "return " + value + ";\n";
+      continue;
+    }
+    const auto observer = observers.find(target->base);
+    if (observer != observers.end() && observed_only.count(target->base)) {
       code += at + observer->second + "(" + value + ");\n";
       continue;
     }
-    if (outputs[i].target == "return")
-      code += at + "return " + value + ";\n";
-    else
-      code += at + outputs[i].target + (accumulate ? " += " : " = ") + value + ";\n";
-    if (observer != observers.end()) code += at + observer->second + "(" + outputs[i].target + ");\n";
+    const std::string written = target->text();
+    code += at + written + (accumulate ? " += " : " = ") + value + ";\n";
+    if (observer != observers.end()) code += at + observer->second + "(" + written + ");\n";
   }
   if (!loop.empty()) code += indent + "}\n";
   return code;

@@ -2,32 +2,53 @@
 
 #include <fmt/format.h>
 
-#include <regex>
-
 namespace pcdgen {
 
-std::optional<Indexed> parse_indexed(const std::string& text) {
-  static const std::regex form(R"(^([A-Za-z_][A-Za-z0-9_.]*)(\(([0-9]+)(, ([0-9]+))?\)|\[([0-9]+)\])$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, form)) return std::nullopt;
-  if (m[6].matched) return Indexed{m[1], '[', {std::stol(m[6])}};
-  Index index{std::stol(m[3])};
-  if (m[5].matched) index.push_back(std::stol(m[5]));
-  return Indexed{m[1], '(', index};
+std::optional<Index> Indexed::constant() const {
+  Index out;
+  for (const IndexTerm& t : index) {
+    if (!t.variable.empty()) return std::nullopt;
+    out.push_back(t.first);
+  }
+  return out;
 }
 
-std::string at_variable(const std::string& base, char open, const Index& first, const Index& stride,
-                        const std::string& variable) {
+namespace {
+
+std::string index_text(const IndexTerm& t) {
+  if (t.variable.empty()) return std::to_string(t.first);
+  if (!t.table.empty()) return fmt::format("{}[{}][{}]", t.table, t.variable, t.column);
+  const std::string term = t.stride == 0   ? ""
+                           : t.stride == 1 ? t.variable
+                                           : fmt::format("{} * {}", t.stride, t.variable);
+  if (term.empty()) return std::to_string(t.first);
+  return t.first == 0 ? term : fmt::format("{} + {}", term, t.first);
+}
+
+}  // namespace
+
+std::string Indexed::text() const {
+  std::string out = base;
+  if (element) out += fmt::format("[{}]", *element);
+  if (index.empty()) return out;
   std::vector<std::string> parts;
-  for (std::size_t c = 0; c < first.size(); ++c) {
-    const std::string term = stride[c] == 0   ? ""
-                             : stride[c] == 1 ? variable
-                                              : fmt::format("{} * {}", stride[c], variable);
-    parts.push_back(term.empty()    ? std::to_string(first[c])
-                    : first[c] == 0 ? term
-                                    : fmt::format("{} + {}", term, first[c]));
-  }
-  return fmt::format("{}{}{}{}", base, open, fmt::join(parts, ", "), open == '(' ? ')' : ']');
+  for (const IndexTerm& t : index) parts.push_back(index_text(t));
+  return fmt::format("{}{}{}{}", out, open, fmt::join(parts, ", "), open == '(' ? ')' : ']');
+}
+
+Indexed entry(std::string base, const Index& index, char open) {
+  Indexed out{std::move(base), std::nullopt, open, {}};
+  for (const long i : index) out.index.push_back({i, 0, "", "", 0});
+  return out;
+}
+
+Indexed whole(std::string base) { return Indexed{std::move(base), std::nullopt, '(', {}}; }
+
+Indexed at_variable(std::string base, char open, const Index& first, const Index& stride, const std::string& variable) {
+  Indexed out{std::move(base), std::nullopt, open, {}};
+  for (std::size_t c = 0; c < first.size(); ++c)
+    out.index.push_back({first[c], stride[c], stride[c] == 0 ? "" : variable, "", 0});
+  return out;
 }
 
 std::optional<Index> affine_stride(const std::vector<Index>& at) {

@@ -5,6 +5,7 @@
 
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
+#include "emit/emit_choices.hpp"
 #include "emit/output.hpp"
 #include "model/model.hpp"
 #include "pcdgen/version.hpp"
@@ -12,20 +13,6 @@
 namespace pcdgen {
 
 inline constexpr int kRuntimeVersion = PCDGEN_RUNTIME_VERSION;
-
-// The runtime's general paths instead of what the generator can specialise (for tests of those
-// paths, and for a user who wants them).
-struct EmitChoices {
-  // Solve the allocation (eq. 12) with the runtime's LU/SVD even where SᵀB splits into small
-  // square blocks that could be inverted at generation.
-  bool factorised_allocation = false;
-  // Solve diag(Hs, Hr) v̇ = Sᵀτ − Q v with the runtime's solves even where Hs and Hr are diagonal
-  // and diagonal_dynamics() could give v̇ in one body.
-  bool solved_dynamics = false;
-  // Emit every body of a stacked system unrolled, agent by agent, even where it is proved to be one
-  // agent's terms that a loop over the agents can run.
-  bool unrolled_agents = false;
-};
 
 struct EmitOptions {
   std::string spec_file;  // as it should appear in the stamp (relative, for reproducibility)

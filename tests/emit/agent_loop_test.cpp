@@ -24,9 +24,9 @@ struct Robots {
       th.emplace_back("th" + std::to_string(k + 1));
       v.emplace_back("v" + std::to_string(k));
       m.emplace_back("m" + std::to_string(k + 1));
-      body.inputs.push_back({th[k], "q_th" + std::to_string(k + 1), "q(" + std::to_string(6 + k) + ")"});
-      body.inputs.push_back({v[k], "v" + std::to_string(k), "v(" + std::to_string(k) + ")"});
-      body.fixed_names[m[k]] = "P.p_m[" + std::to_string(k) + "]";
+      body.inputs.push_back({th[k], "q_th" + std::to_string(k + 1), entry("q", {6 + k})});
+      body.inputs.push_back({v[k], "v" + std::to_string(k), entry("v", {k})});
+      body.fixed_names[m[k]] = entry("P.p_m", {k}, '[');
       agent_of[th[k]] = agent_of[v[k]] = agent_of[m[k]] = k;
     }
   }
@@ -34,9 +34,9 @@ struct Robots {
   template <class Value>
   void outputs(Value value) {
     for (int k = 0; k < N; ++k) {
-      body.outputs.push_back({"dq(" + std::to_string(2 * k) + ")", v[k] * GiNaC::cos(th[k])});
-      body.outputs.push_back({"dq(" + std::to_string(2 * k + 1) + ")", v[k] * GiNaC::sin(th[k])});
-      body.outputs.push_back({"dv(" + std::to_string(k) + ")", value(k)});
+      body.outputs.push_back({entry("dq", {2 * k}), v[k] * GiNaC::cos(th[k])});
+      body.outputs.push_back({entry("dq", {2 * k + 1}), v[k] * GiNaC::sin(th[k])});
+      body.outputs.push_back({entry("dv", {k}), value(k)});
     }
   }
 };
@@ -72,11 +72,11 @@ TEST(AgentLoop, AgentThatDiffersKeepsTheBodyUnrolled) {
 TEST(AgentLoop, IndicesNotAffineInTheAgentKeepTheBodyUnrolled) {
   Robots r;
   r.outputs([&](int k) { return r.v[k] / r.m[k]; });
-  r.body.outputs.back().target = "dv(5)";  // agent 3's dv at 5, not at 2
+  r.body.outputs.back().target = entry("dv", {5});  // agent 3's dv at 5, not at 2
   EXPECT_FALSE(render_over_agents(r.body, r.agent_of, Robots::N).has_value());
   Robots s;
   s.outputs([&](int k) { return s.v[k] / s.m[k]; });
-  s.body.inputs.back().source = "v(7)";  // agent 3 reads its speed from v(7)
+  s.body.inputs.back().source = entry("v", {7});  // agent 3 reads its speed from v(7)
   EXPECT_FALSE(render_over_agents(s.body, s.agent_of, Robots::N).has_value());
 }
 
@@ -84,10 +84,10 @@ TEST(AgentLoop, CouplingsAndSharedValuesFollowTheLoop) {
   Robots r;
   r.outputs([&](int k) { return r.v[k] / r.m[k]; });
   const symbol c("c");
-  r.body.fixed_names[c] = "P.p_c";
-  r.body.outputs.push_back({"w(0)", r.v[0] - r.v[1]});  // couples agents 1 and 2
-  for (int k = 0; k < Robots::N; ++k) r.body.outputs.push_back({"one(" + std::to_string(3 * k + 1) + ")", 2 * c});
-  r.body.outputs.push_back({"lone(4)", c});  // written once: not a run over the agents
+  r.body.fixed_names[c] = whole("P.p_c");
+  r.body.outputs.push_back({entry("w", {0}), r.v[0] - r.v[1]});  // couples agents 1 and 2
+  for (int k = 0; k < Robots::N; ++k) r.body.outputs.push_back({entry("one", {3 * k + 1}), 2 * c});
+  r.body.outputs.push_back({entry("lone", {4}), c});  // written once: not a run over the agents
   const auto code = render_over_agents(r.body, r.agent_of, Robots::N);
   ASSERT_TRUE(code.has_value());
   EXPECT_TRUE(contains(*code, "one(3 * agent + 1) =")) << *code;
@@ -102,10 +102,10 @@ TEST(AgentLoop, ValuesOfNoAgentAreComputedBeforeTheLoop) {
   Robots r;
   r.outputs([&](int k) { return r.v[k] / r.m[k]; });
   const symbol c("c");
-  r.body.fixed_names[c] = "P.p_c";
+  r.body.fixed_names[c] = whole("P.p_c");
   for (int k = 0; k < Robots::N; ++k) {
-    r.body.outputs.push_back({"bound(" + std::to_string(k) + ")", 2 * sqrt(c)});
-    r.body.outputs.push_back({"det(" + std::to_string(k) + ")", -c});
+    r.body.outputs.push_back({entry("bound", {k}), 2 * sqrt(c)});
+    r.body.outputs.push_back({entry("det", {k}), -c});
   }
   const auto code = render_over_agents(r.body, r.agent_of, Robots::N);
   ASSERT_TRUE(code.has_value());
@@ -120,7 +120,7 @@ TEST(AgentLoop, ValuesOfNoAgentAreComputedBeforeTheLoop) {
 TEST(AgentLoop, ScalarResultsAndSingleSystemsStayUnrolled) {
   Robots r;
   r.outputs([&](int k) { return r.v[k]; });
-  r.body.outputs.push_back({"return", r.v[0] + r.v[1] + r.v[2]});
+  r.body.outputs.push_back({std::nullopt, r.v[0] + r.v[1] + r.v[2]});
   EXPECT_FALSE(render_over_agents(r.body, r.agent_of, Robots::N).has_value());
   Robots s;
   s.outputs([&](int k) { return s.v[k]; });

@@ -27,13 +27,13 @@ struct Ring {
     for (int k = 0; k < N; ++k) {
       x.emplace_back("x" + std::to_string(k + 1));
       y.emplace_back("y" + std::to_string(k + 1));
-      body.inputs.push_back({x[k], "q_x" + std::to_string(k + 1), "q(" + std::to_string(2 * k) + ")"});
-      body.inputs.push_back({y[k], "q_y" + std::to_string(k + 1), "q(" + std::to_string(2 * k + 1) + ")"});
+      body.inputs.push_back({x[k], "q_x" + std::to_string(k + 1), entry("q", {2 * k})});
+      body.inputs.push_back({y[k], "q_y" + std::to_string(k + 1), entry("q", {2 * k + 1})});
       agent_of[x[k]] = agent_of[y[k]] = k;
       s.push_back(x[k]);
       s.push_back(y[k]);
     }
-    body.fixed_names[ks] = "G.g_ks";
+    body.fixed_names[ks] = whole("G.g_ks");
   }
   // ks/2 Σ ‖p_k − p_{k+1} − o_k‖² around the ring, offset (offset(k), 0) on edge (k, k + 1).
   template <class Offset>
@@ -86,9 +86,9 @@ TEST(EdgeLoop, GradientAndHessianAreScatteredFromTheEdgeAndChecked) {
   const matrix grad = r.gradient(phi), hess = r.hessian(phi, pattern);
   EdgeOutputs out;
   out.s = r.s;
-  out.gradient = &grad;
-  out.hessian = &hess;
-  out.hessian_pattern = &pattern;
+  out.gradient = grad;
+  out.hessian = hess;
+  out.hessian_pattern = pattern;
   const auto code = render_over_edges(r.body, phi, out, r.agent_of, r.N);
   ASSERT_TRUE(code.has_value());
   EXPECT_TRUE(emitted(*code, "grad(2 * a) +=")) << *code;
@@ -99,12 +99,11 @@ TEST(EdgeLoop, GradientAndHessianAreScatteredFromTheEdgeAndChecked) {
   // A gradient that is not ϕs's (one entry off by a term) is refused, not emitted.
   matrix wrong = grad;
   wrong(3, 0) = wrong(3, 0) + r.ks * r.x[0];
-  out.gradient = &wrong;
+  out.gradient = wrong;
   EXPECT_FALSE(render_over_edges(r.body, phi, out, r.agent_of, r.N).has_value());
   // So is a Hessian pattern that lacks an entry an edge writes.
-  out.gradient = &grad;
-  std::vector<std::pair<unsigned, unsigned>> short_pattern(pattern.begin() + 1, pattern.end());
-  out.hessian_pattern = &short_pattern;
+  out.gradient = grad;
+  out.hessian_pattern.erase(out.hessian_pattern.begin());
   EXPECT_FALSE(render_over_edges(r.body, phi, out, r.agent_of, r.N).has_value());
 }
 
