@@ -19,7 +19,8 @@ namespace pcdgen {
 template <class Model>
 class CsvLogger {
  public:
-  explicit CsvLogger(std::FILE* out) : out_(out) {}
+  // `progress`: where the run's progress goes (a terminal's standard error), or nowhere.
+  explicit CsvLogger(std::FILE* out, std::FILE* progress = nullptr) : out_(out), progress_(progress) {}
 
   void header() const {
     if (!out_) return;
@@ -55,6 +56,14 @@ class CsvLogger {
     std::fputc('\n', out_);
   }
 
+  // One line rewritten in place (simulation.hpp's LogsProgress), ended by progress_end().
+  void progress(const char* system, double t, double t_final, int percent) const {
+    if (progress_) std::fprintf(progress_, "\r  %s: t = %.2f / %.2f s (%d%%)", system, t, t_final, percent);
+  }
+  void progress_end() const {
+    if (progress_) std::fputc('\n', progress_);
+  }
+
  private:
   // `separator` then x, shortest round trip ("0.1", "-2.5e-07", "inf", "nan").
   void number(double x, const char* separator = ",") const {
@@ -65,6 +74,7 @@ class CsvLogger {
   }
 
   std::FILE* out_;
+  std::FILE* progress_;
 };
 
 }  // namespace pcdgen

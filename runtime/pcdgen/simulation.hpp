@@ -32,7 +32,7 @@ struct SimulationSettings {
   SwitchingThresholds pbsc;       // Theorem 3: set it from the generated Gains::pbsc_thresholds
   RealismSettings realism;        // Sec. V-D effects; off by default
   RobustnessSettings robustness;  // Sec. IV-D controllers and the plant's inertial-parameter error
-  bool progress = false;          // print progress to stderr
+  bool progress = false;          // tell the logger the run's progress (LogsProgress)
   bool actuators = true;          // apply the model's actuation.actuators (false: ideal actuators)
   // Faults that stop the run, reported with their time and state instead of a log of garbage:
   double divergence_bound = 1e6;  // the largest |q_i| or |v_i| that is not divergence
@@ -114,8 +114,306 @@ struct SimulationBuffers {
   TractionMonitor<Model> traction;
 };
 
+// A logger may take the run's progress: progress(system, t, t_final, percent) after each sample
+// and progress_end() after the last (CsvLogger writes them to its progress stream, if any).
+template <class Logger>
+concept LogsProgress = requires(const Logger& log) {
+  log.progress("", 0.0, 0.0, 0);
+  log.progress_end();
+};
+
+// One closed-loop run, in passes per sample: sample (the plant's terms at x, the controller's
+// command, the actuators: the logged row), the faults at the sample, the row into the log and the
+// summary, integrate (RK4 over the sample under the held inputs), the traction check, the faults
+// of the step; finish (the summary's final measures).
+template <class Model, class Logger>
+class SimulationRun {
+ public:
+  SimulationRun(const typename Model::Params& P, const typename Model::Gains& G, const State<Model>& x,
+                const SimulationSettings& settings, const Logger& log)
+      : P_(P),
+        G_(G),
+        x_(x),
+        settings_(settings),
+        log_(log),
+        buffers_(std::make_unique<SimulationBuffers<Model>>()),
+        plant_(plant_parameters(P, settings)),
+        plant_differs_(settings.realism.enabled || settings.robustness.inertia_error > 0),
+        plant_effects_(settings.realism.enabled ? settings.realism : RealismSettings{}),  // friction with realism only
+        sensor_(settings.realism),
+        period_(settings.control_period > 0 ? settings.control_period : settings.dt),
+        substeps_(std::max(1, static_cast<int>(std::lround(period_ / settings.dt)))),
+        h_(period_ / substeps_),
+        samples_(static_cast<long>(std::floor(settings.t_final / period_ + 1e-9))),
+        // The actuators between controller and plant; the realism u_max is one more torque limit.
+        actuators_(settings.actuators ? model_actuators<Model>() : std::array<Actuator, Model::ni>{},
+                   settings.realism.enabled ? settings.realism.u_max : unlimited) {
+    if (plant_differs_)
+      for (int i = 0; i < Model::parameter_count; ++i) summary_.plant_parameters.push_back(Model::parameter(plant_, i));
+    summary_.inputs.assign(Model::ni, InputSummary{});
+  }
+
+  SimulationSummary run() {
+    start();
+    for (long k = 0; k <= samples_; ++k) {
+      const double t = k * period_;
+      unsigned status = sample(k, t);
+      const SampleFaults at_sample = sample_faults(t);
+      status |= at_sample.fault;
+      if (at_sample.row_finite) record(at_sample.residual);  // the CSV holds finite rows only
+      // Faults in the step from t are reported at t with the state the step started from: the last
+      // one finite and within the bound, the CSV's last row.
+      const State<Model> before = x_;
+      const bool step = k < samples_ && at_sample.fault == status_ok;
+      // The ideal plant's first RK4 stage is v̇ at the sample under the applied inputs: what the
+      // traction check needs, kept instead of computed again.
+      Vec<Model::nv>* first_stage = HasTraction<Model> && step && !plant_differs_ ? &buffers_->traction.dv : nullptr;
+      double step_size = 0;
+      const unsigned step_status = step ? integrate(first_stage, step_size) : status_ok;
+      if (at_sample.row_finite) check_traction(before, first_stage, t);
+      status |= step_status;
+      if (status != status_ok && summary_.status == status_ok) summary_.status_time = t;
+      summary_.status |= status;
+      if (at_sample.fault != status_ok) break;
+      if (step_fault(step_status, t, before, step_size)) break;
+      progress(k, t);
+    }
+    if constexpr (LogsProgress<Logger>)
+      if (settings_.progress) log_.progress_end();
+    return finish();
+  }
+
+ private:
+  // The plant may differ from the nominal model the controller uses: realism's spread of every
+  // parameter, and a robustness study's error of the uncertain ones.
+  static typename Model::Params plant_parameters(const typename Model::Params& P, const SimulationSettings& settings) {
+    const RealismSettings& real = settings.realism;
+    typename Model::Params plant = real.enabled ? perturbed_parameters<Model>(P, real.parameter_spread, real.seed) : P;
+    if (settings.robustness.inertia_error > 0)
+      apply_inertia_error<Model>(plant, settings.robustness.inertia_error, real.seed);
+    return plant;
+  }
+
+  // The controller sees the plant's q and q̇ (measured, with realism) and nothing else. The
+  // actuator bank models the actuators, so the controller's own limit is off.
+  void start() {
+    typename ControlLoop<Model>::Config controller;
+    controller.controller = settings_.controller;
+    controller.parameters = P_;
+    controller.custom_gains = true;
+    controller.gains = G_;
+    controller.thresholds = settings_.pbsc;
+    controller.robustness = settings_.robustness;
+    controller.period = period_;
+    controller.max_gap = unlimited;
+    controller.limit_commands = false;
+    // The plant goes where it goes; a shape outside the spec's bounds is logged, not refused.
+    controller.r_lower.setConstant(-unlimited);
+    controller.r_upper.setConstant(unlimited);
+    buffers_->loop.configure(controller);
+    // The plant's terms at x (q̇ = S v in w.dq, B, τ0): what its sensors read, what its actuators
+    // act through, and the first stage of its RK4 step.
+    evaluate_terms<Model>(plant_, x_.q, x_.v, buffers_->w);
+    buffers_->loop.activate(0.0, x_.q, buffers_->w.dq);
+    log_.header();
+  }
+
+  // Sample: the controller's command at t from the plant's (measured) state, and the row: the
+  // plant's state, commanded → delay → lag → torque range at the plant's joint velocities →
+  // applied, τ. Returns the controller's status.
+  unsigned sample(long k, double t) {
+    Workspace<Model>& w = buffers_->w;
+    ControlLoop<Model>& loop = buffers_->loop;
+    Vec<Model::ni> u_cmd;
+    if (k > 0) evaluate_terms<Model>(plant_, x_.q, x_.v, w);
+    if (settings_.realism.enabled) {
+      // The controller sees measured poses and differentiated velocities; the log shows the truth.
+      const Vec<Model::n> seen = sensor_.measure(x_.q);
+      loop.update(t, seen, sensor_.differentiate(seen, period_), u_cmd);
+    } else {
+      loop.update(t, x_.q, w.dq, u_cmd);
+    }
+    const unsigned status = loop.step_status();
+    row_ = loop.sample();
+    row_.q = x_.q;  // the log shows the plant's state
+    row_.v = x_.v;
+    row_.dq = w.dq;
+    if (plant_differs_) row_.m = measure<Model>(plant_, G_, x_.q, x_.v, w);  // the log's measures are the plant's
+    row_.u_cmd = u_cmd;
+    pattern_transpose_times(w.B, row_.dq, row_.omega);  // w: B and τ0 of the plant at x
+    actuators_.command(row_.u_cmd);
+    actuators_.apply(row_.omega, row_.c.u, limited_);
+    pattern_times(w.B, row_.c.u, row_.tau);
+    row_.tau += w.tau0;
+    return status;
+  }
+
+  struct SampleFaults {
+    unsigned fault = status_ok;
+    bool row_finite = false;
+    double residual = 0;  // ‖As ṡ‖
+  };
+
+  // Faults at the sample: the state itself, the logged values, the constraint.
+  SampleFaults sample_faults(double t) {
+    SampleFaults f;
+    Model::constraint(plant_, x_.q, buffers_->A_s);
+    double drift_scale = 1;
+    f.residual = constraint_residual<Model>(buffers_->A_s, row_.dq, drift_scale);
+    const double drift_limit = settings_.constraint_tolerance * drift_scale;
+    const double size = state_size<Model>(x_);
+    f.row_finite = row_is_finite(row_);
+    if (!x_.q.allFinite() || !x_.v.allFinite() || !f.row_finite) {
+      f.fault = status_non_finite;  // e.g. an input that overflowed
+      record_fault<Model>(summary_, f.fault, t, x_);
+    } else if (size > settings_.divergence_bound) {
+      f.fault = status_diverged;
+      record_fault<Model>(summary_, f.fault, t, x_, size, settings_.divergence_bound);
+    } else if (f.residual > drift_limit) {
+      f.fault = status_constraint_drift;
+      record_fault<Model>(summary_, f.fault, t, x_, f.residual, drift_limit);
+    }
+    return f;
+  }
+
+  // The row into the log, and its peaks into the summary.
+  void record(double residual) {
+    log_.row(row_);
+    ++summary_.samples;
+    for (int i = 0; i < Model::ni; ++i) {
+      InputSummary& in = summary_.inputs[i];
+      in.peak_u_cmd = std::max(in.peak_u_cmd, std::abs(row_.u_cmd(i)));
+      in.peak_u = std::max(in.peak_u, std::abs(row_.c.u(i)));
+      in.peak_speed = std::max(in.peak_speed, motor_speed(actuators_.actuator(i), row_.omega(i)));
+      in.limited_samples += limited_[i] ? 1 : 0;
+    }
+    summary_.max_constraint_residual = std::max(summary_.max_constraint_residual, residual);
+    summary_.peak_sliding = std::max(summary_.peak_sliding, row_.sliding);
+  }
+
+  // Integrate: RK4 over the sample under the applied inputs, held over each integration step; stops
+  // at the first step that is not finite, meets a singular inertia or diverges.
+  unsigned integrate(Vec<Model::nv>* first_stage, double& step_size) {
+    unsigned status = status_ok;
+    Vec<Model::ni> u = row_.c.u, omega = row_.omega;
+    const bool reapply = actuators_.varies_within_sample(), need_omega = actuators_.needs_velocity();
+    for (int j = 0; j < substeps_; ++j) {
+      // A lag or a speed-dependent limit changes the applied input within the sample: it is
+      // re-applied at each integration step and held over it.
+      if (j > 0 && reapply) {
+        if (need_omega) joint_velocities<Model>(plant_, x_.q, x_.v, buffers_->scratch, omega);
+        actuators_.apply(omega, u, limited_);
+      }
+      status |= plant_differs_
+                    ? plant_rk4_step<Model>(plant_, plant_effects_, x_.q, x_.v, u, h_, buffers_->scratch)
+                    : rk4_step<Model>(P_, x_, u, h_, buffers_->w, /*evaluated=*/j == 0, j == 0 ? first_stage : nullptr);
+      actuators_.advance(h_);
+      step_size = state_size<Model>(x_);
+      if (!(status & (status_non_finite | status_singular_inertia)) && step_size > settings_.divergence_bound)
+        status |= status_diverged;
+      if (status & (status_non_finite | status_singular_inertia | status_diverged)) break;
+    }
+    return status;
+  }
+
+  // The contact forces at the sample, once per sample (traction.hpp), at the state the row logged.
+  // Otherwise (realism's plant, the last sample, a fault) v̇ from the terms at that state, which w
+  // still holds; realism's friction is then not in the contact force.
+  void check_traction(const State<Model>& before, const Vec<Model::nv>* first_stage, double t) {
+    if (first_stage)
+      buffers_->traction.sample(plant_, before.q, before.v, *first_stage, row_.c.u, t, summary_.traction);
+    else
+      buffers_->traction.at_sample(plant_, before.q, before.v, row_.c.u, t, buffers_->w, summary_.traction);
+  }
+
+  // A fault of the step: recorded at t with the state before it, which the run ends in.
+  bool step_fault(unsigned step_status, double t, const State<Model>& before, double step_size) {
+    if (!(step_status & (status_non_finite | status_singular_inertia | status_diverged))) return false;
+    if (step_status & status_non_finite)
+      record_fault<Model>(summary_, status_non_finite, t, before);
+    else if (step_status & status_singular_inertia)
+      record_fault<Model>(summary_, status_singular_inertia, t, before);
+    else
+      record_fault<Model>(summary_, status_diverged, t, before, step_size, settings_.divergence_bound);
+    x_ = before;  // the final measures are those of the last good state
+    return true;
+  }
+
+  void progress(long k, double t) {
+    if constexpr (LogsProgress<Logger>) {
+      if (!settings_.progress) return;
+      const int percent = static_cast<int>(100.0 * k / std::max(1L, samples_));
+      if (percent != last_percent_) log_.progress(Model::name, t, settings_.t_final, percent);
+      last_percent_ = percent;
+    }
+  }
+
+  // Finish: the final measures (of x, when the last row is not finite or a fault stopped the run),
+  // the errors, the controller's stop, adaptation and switching, the traction and input summaries.
+  SimulationSummary finish() {
+    SimulationSummary& summary = summary_;
+    Workspace<Model>& w = buffers_->w;
+    summary.t_end = row_.t;
+    if (!row_is_finite(row_) || summary.fault != status_ok) {
+      evaluate_terms<Model>(plant_, x_.q, x_.v, w);
+      row_.m = measure<Model>(plant_, G_, x_.q, x_.v, w);
+    }
+    summary.phi_s_final = row_.m.phi_s;
+    summary.kappa_s_final = row_.m.kappa_s;
+    summary.error_s_final = potential_error<Model>(P_, G_, x_.q, buffers_->distance);
+    const ControllerState<Model>& cs = buffers_->loop.state();
+    const bool pbvc = pbvc_supervised(settings_.controller);
+    const Vec<Model::n>& target = pbvc ? cs.target_pbvc : cs.target_pbsc;
+    double er2 = 0;
+    for (int i = 0; i < Model::nr; ++i) {
+      if (!shape_regulated<Model>(i)) continue;  // a free coordinate has no target to miss
+      const double e = shape_error<Model>(x_.q, i, target(Model::ns + i));
+      er2 += e * e;
+      summary.error_r_max = std::max(summary.error_r_max, std::abs(e));
+    }
+    summary.error_r_final = std::sqrt(er2);
+    summary.error_final = std::sqrt(summary.error_s_final * summary.error_s_final + er2);
+    summary.t_stop = pbvc ? cs.pbvc.t_stop : cs.pbsc.t_stop;
+    summary.stop_phi = pbvc ? G_.pbvc_stop.phi : G_.pbsc_stop.phi;
+    for (int k = 0; k < Model::uncertain_count; ++k) summary.theta_hat_final.push_back(cs.adaptation.theta_hat(k));
+    summary.switches = cs.pbsc.switches;
+    if (!pbvc && !cs.pbsc.stopped) {
+      summary.pbsc_unfinished = true;
+      summary.pbsc_final =
+          pbsc_conditions<Model>(cs.pbsc, P_, G_, summary.t_end, x_.q, x_.v, row_.m, buffers_->distance);
+    }
+    summary.switch_blocked = cs.pbsc.blocked;
+    summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
+    buffers_->traction.finish(summary.traction);
+    for (auto& in : summary.inputs)
+      in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
+    return summary;
+  }
+
+  const typename Model::Params& P_;
+  const typename Model::Gains& G_;
+  State<Model> x_;
+  const SimulationSettings& settings_;
+  const Logger& log_;
+  SimulationSummary summary_;
+  const std::unique_ptr<SimulationBuffers<Model>> buffers_;
+  typename Model::Params plant_;  // not const: Model::parameter() reads it by a mutable reference
+  const bool plant_differs_;
+  const RealismSettings plant_effects_;
+  Sensor<Model> sensor_;
+  const double period_;
+  const int substeps_;
+  const double h_;
+  const long samples_;
+  ActuatorBank<Model::ni> actuators_;
+  std::array<bool, Model::ni> limited_{};
+  SampleRow<Model> row_;
+  int last_percent_ = -1;
+};
+
 // `log` is any logger with header() and row(const SampleRow<Model>&), both const: the CSV writer by
-// default, or the Python binding's recorder into NumPy arrays (python_binding.hpp).
+// default, or the Python binding's recorder into NumPy arrays (python_binding.hpp); with
+// settings.progress, a logger that has progress() (LogsProgress) is told the run's progress.
 template <class Model, class Logger = CsvLogger<Model>>
 SimulationSummary simulate(const typename Model::Params& P, const typename Model::Gains& G, State<Model> x,
                            const SimulationSettings& settings, const Logger& log) {
@@ -124,203 +422,7 @@ SimulationSummary simulate(const typename Model::Params& P, const typename Model
   if (const std::string problem = run_length_problem(settings.t_final, settings.dt, settings.control_period);
       !problem.empty())
     throw std::invalid_argument("simulate: " + problem);
-  SimulationSummary summary;
-  const auto buffers = std::make_unique<SimulationBuffers<Model>>();
-  Workspace<Model>& w = buffers->w;
-  ControlLoop<Model>& loop = buffers->loop;
-  const RealismSettings& real = settings.realism;
-  // The plant may differ from the nominal model the controller uses: realism's spread of every
-  // parameter, and a robustness study's error of the uncertain ones.
-  typename Model::Params plant = real.enabled ? perturbed_parameters<Model>(P, real.parameter_spread, real.seed) : P;
-  const double inertia_error = settings.robustness.inertia_error;
-  if (inertia_error > 0) apply_inertia_error<Model>(plant, inertia_error, real.seed);
-  const bool plant_differs = real.enabled || inertia_error > 0;
-  if (plant_differs)
-    for (int i = 0; i < Model::parameter_count; ++i) summary.plant_parameters.push_back(Model::parameter(plant, i));
-  const RealismSettings plant_effects = real.enabled ? real : RealismSettings{};  // friction with realism only
-  Sensor<Model> sensor(real);
-  const double period = settings.control_period > 0 ? settings.control_period : settings.dt;
-  const int substeps = std::max(1, static_cast<int>(std::lround(period / settings.dt)));
-  const double h = period / substeps;
-  // The controller sees the plant's q and q̇ (measured, with realism) and nothing else. The
-  // actuator bank below models the actuators, so the controller's own limit is off.
-  typename ControlLoop<Model>::Config controller;
-  controller.controller = settings.controller;
-  controller.parameters = P;
-  controller.custom_gains = true;
-  controller.gains = G;
-  controller.thresholds = settings.pbsc;
-  controller.robustness = settings.robustness;
-  controller.period = period;
-  controller.max_gap = unlimited;
-  controller.limit_commands = false;
-  // The plant goes where it goes; a shape outside the spec's bounds is logged, not refused.
-  controller.r_lower.setConstant(-unlimited);
-  controller.r_upper.setConstant(unlimited);
-  loop.configure(controller);
-  // The plant's terms at x (q̇ = S v in w.dq, B, τ0): what its sensors read, what its actuators
-  // act through, and the first stage of its RK4 step.
-  evaluate_terms<Model>(plant, x.q, x.v, w);
-  loop.activate(0.0, x.q, w.dq);
-  const long samples = static_cast<long>(std::floor(settings.t_final / period + 1e-9));
-  log.header();
-  SampleRow<Model> row;
-  // The actuators between controller and plant; the realism u_max is one more torque limit.
-  ActuatorBank<Model::ni> actuators(settings.actuators ? model_actuators<Model>() : std::array<Actuator, Model::ni>{},
-                                    real.enabled ? real.u_max : unlimited);
-  const bool reapply = actuators.varies_within_sample(), need_omega = actuators.needs_velocity();
-  std::array<bool, Model::ni> limited{};
-  summary.inputs.assign(Model::ni, InputSummary{});
-  int last_percent = -1;
-  for (long k = 0; k <= samples; ++k) {
-    const double t = k * period;
-    unsigned status = status_ok;
-    Vec<Model::ni> u_cmd;
-    if (k > 0) evaluate_terms<Model>(plant, x.q, x.v, w);
-    if (real.enabled) {
-      // The controller sees measured poses and differentiated velocities; the log shows the truth.
-      const Vec<Model::n> seen = sensor.measure(x.q);
-      loop.update(t, seen, sensor.differentiate(seen, period), u_cmd);
-    } else {
-      loop.update(t, x.q, w.dq, u_cmd);
-    }
-    status |= loop.step_status();
-    row = loop.sample();
-    row.q = x.q;  // the log shows the plant's state
-    row.v = x.v;
-    row.dq = w.dq;
-    if (plant_differs) row.m = measure<Model>(plant, G, x.q, x.v, w);  // the log's measures are the plant's
-    // Commanded → delay → lag → torque range at the plant's joint velocities → applied.
-    row.u_cmd = u_cmd;
-    pattern_transpose_times(w.B, row.dq, row.omega);  // w: B and τ0 of the plant at x
-    actuators.command(row.u_cmd);
-    actuators.apply(row.omega, row.c.u, limited);
-    pattern_times(w.B, row.c.u, row.tau);
-    row.tau += w.tau0;
-    // Faults at the sample: the state itself, the logged values, the constraint.
-    Model::constraint(plant, x.q, buffers->A_s);
-    double drift_scale = 1;
-    const double residual = constraint_residual<Model>(buffers->A_s, row.dq, drift_scale);
-    const double drift_limit = settings.constraint_tolerance * drift_scale;
-    const double size = state_size<Model>(x);
-    const bool row_finite = row_is_finite(row);
-    unsigned fault = status_ok;
-    if (!x.q.allFinite() || !x.v.allFinite() || !row_finite) {
-      fault = status_non_finite;  // e.g. an input that overflowed
-      record_fault<Model>(summary, fault, t, x);
-    } else if (size > settings.divergence_bound) {
-      fault = status_diverged;
-      record_fault<Model>(summary, fault, t, x, size, settings.divergence_bound);
-    } else if (residual > drift_limit) {
-      fault = status_constraint_drift;
-      record_fault<Model>(summary, fault, t, x, residual, drift_limit);
-    }
-    status |= fault;
-    if (row_finite) {  // the CSV holds finite rows only
-      log.row(row);
-      ++summary.samples;
-      for (int i = 0; i < Model::ni; ++i) {
-        InputSummary& in = summary.inputs[i];
-        in.peak_u_cmd = std::max(in.peak_u_cmd, std::abs(row.u_cmd(i)));
-        in.peak_u = std::max(in.peak_u, std::abs(row.c.u(i)));
-        in.peak_speed = std::max(in.peak_speed, motor_speed(actuators.actuator(i), row.omega(i)));
-        in.limited_samples += limited[i] ? 1 : 0;
-      }
-      summary.max_constraint_residual = std::max(summary.max_constraint_residual, residual);
-      summary.peak_sliding = std::max(summary.peak_sliding, row.sliding);
-    }
-    // Faults in the step from t (non-finite, singular inertia, divergence) are reported at t with
-    // the state the step started from: the last one finite and within the bound, the CSV's last row.
-    const State<Model> before = x;
-    unsigned step_status = status_ok;
-    double step_size = 0;
-    const bool step = k < samples && fault == status_ok;
-    // The ideal plant's first RK4 stage is v̇ at the sample under the applied inputs: what the
-    // traction check needs, kept instead of computed again.
-    Vec<Model::nv>* first_stage = HasTraction<Model> && step && !plant_differs ? &buffers->traction.dv : nullptr;
-    if (step) {
-      Vec<Model::ni> u = row.c.u, omega = row.omega;
-      for (int j = 0; j < substeps; ++j) {
-        // A lag or a speed-dependent limit changes the applied input within the sample: it is
-        // re-applied at each integration step and held over it.
-        if (j > 0 && reapply) {
-          if (need_omega) joint_velocities<Model>(plant, x.q, x.v, buffers->scratch, omega);
-          actuators.apply(omega, u, limited);
-        }
-        step_status |= plant_differs
-                           ? plant_rk4_step<Model>(plant, plant_effects, x.q, x.v, u, h, buffers->scratch)
-                           : rk4_step<Model>(P, x, u, h, w, /*evaluated=*/j == 0, j == 0 ? first_stage : nullptr);
-        actuators.advance(h);
-        step_size = state_size<Model>(x);
-        if (!(step_status & (status_non_finite | status_singular_inertia)) && step_size > settings.divergence_bound)
-          step_status |= status_diverged;
-        if (step_status & (status_non_finite | status_singular_inertia | status_diverged)) break;
-      }
-    }
-    // The contact forces at the sample, once per sample (traction.hpp), at the state the row
-    // logged. Otherwise (realism's plant, the last sample, a fault) v̇ from the terms at that state,
-    // which w still holds; realism's friction is then not in the contact force.
-    if (row_finite) {
-      if (first_stage)
-        buffers->traction.sample(plant, before.q, before.v, *first_stage, row.c.u, t, summary.traction);
-      else
-        buffers->traction.at_sample(plant, before.q, before.v, row.c.u, t, w, summary.traction);
-    }
-    status |= step_status;
-    if (status != status_ok && summary.status == status_ok) summary.status_time = t;
-    summary.status |= status;
-    if (fault != status_ok) break;
-    if (step_status & (status_non_finite | status_singular_inertia | status_diverged)) {
-      if (step_status & status_non_finite)
-        record_fault<Model>(summary, status_non_finite, t, before);
-      else if (step_status & status_singular_inertia)
-        record_fault<Model>(summary, status_singular_inertia, t, before);
-      else
-        record_fault<Model>(summary, status_diverged, t, before, step_size, settings.divergence_bound);
-      x = before;  // the final measures are those of the last good state
-      break;
-    }
-    if (settings.progress) {
-      const int percent = static_cast<int>(100.0 * k / std::max(1L, samples));
-      if (percent != last_percent)
-        std::fprintf(stderr, "\r  %s: t = %.2f / %.2f s (%d%%)", Model::name, t, settings.t_final, percent);
-      last_percent = percent;
-    }
-  }
-  if (settings.progress) std::fputc('\n', stderr);
-  summary.t_end = row.t;
-  if (!row_is_finite(row) || summary.fault != status_ok) {  // the final measures are those of x
-    evaluate_terms<Model>(plant, x.q, x.v, w);
-    row.m = measure<Model>(plant, G, x.q, x.v, w);
-  }
-  summary.phi_s_final = row.m.phi_s;
-  summary.kappa_s_final = row.m.kappa_s;
-  summary.error_s_final = potential_error<Model>(P, G, x.q, buffers->distance);
-  const ControllerState<Model>& cs = loop.state();
-  const Vec<Model::n>& target = pbvc_supervised(settings.controller) ? cs.target_pbvc : cs.target_pbsc;
-  double er2 = 0;
-  for (int i = 0; i < Model::nr; ++i) {
-    if (!shape_regulated<Model>(i)) continue;  // a free coordinate has no target to miss
-    const double e = shape_error<Model>(x.q, i, target(Model::ns + i));
-    er2 += e * e;
-    summary.error_r_max = std::max(summary.error_r_max, std::abs(e));
-  }
-  summary.error_r_final = std::sqrt(er2);
-  summary.error_final = std::sqrt(summary.error_s_final * summary.error_s_final + er2);
-  summary.t_stop = pbvc_supervised(settings.controller) ? cs.pbvc.t_stop : cs.pbsc.t_stop;
-  summary.stop_phi = pbvc_supervised(settings.controller) ? G.pbvc_stop.phi : G.pbsc_stop.phi;
-  for (int k = 0; k < Model::uncertain_count; ++k) summary.theta_hat_final.push_back(cs.adaptation.theta_hat(k));
-  summary.switches = cs.pbsc.switches;
-  if (!pbvc_supervised(settings.controller) && !cs.pbsc.stopped) {
-    summary.pbsc_unfinished = true;
-    summary.pbsc_final = pbsc_conditions<Model>(cs.pbsc, P, G, summary.t_end, x.q, x.v, row.m, buffers->distance);
-  }
-  summary.switch_blocked = cs.pbsc.blocked;
-  summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
-  buffers->traction.finish(summary.traction);
-  for (auto& in : summary.inputs)
-    in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
-  return summary;
+  return SimulationRun<Model, Logger>(P, G, x, settings, log).run();
 }
 
 }  // namespace pcdgen

@@ -100,7 +100,7 @@ int simulator_main(int argc, char** argv) {
     std::fprintf(stderr, "simulate: error: cannot write %s: %s\n", c.csv_path.c_str(), std::strerror(errno));
     return 1;
   }
-  const CsvLogger<Model> log(csv);
+  const CsvLogger<Model> log(csv, tty ? stderr : nullptr);
   const SimulationSummary summary = simulate<Model>(P, G, x, settings, log);
   if (csv && std::fclose(csv) != 0) {
     std::fprintf(stderr, "simulate: error: cannot write %s: %s\n", c.csv_path.c_str(), std::strerror(errno));

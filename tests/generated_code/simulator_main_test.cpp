@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -281,6 +282,65 @@ TEST(SimulatorMain, AnUnfinishedPbscRunSaysWhichConditionFailed) {
   s.t_final = 1;
   ASSERT_TRUE(pcdgen::initial_state<Coin>(P, G, x));
   EXPECT_FALSE(pcdgen::simulate<Coin>(P, G, x, s, LastRow{&last}).pbsc_unfinished);
+}
+
+// A logger that takes the run's progress (simulation.hpp's LogsProgress) and counts its rows.
+struct ProgressLog {
+  struct Seen {
+    std::vector<std::pair<double, int>> progress;  // (t, percent)
+    int ends = 0, rows = 0;
+  };
+  Seen* seen;
+  void header() const {}
+  void row(const pcdgen::SampleRow<Coin>&) const { ++seen->rows; }
+  void progress(const char* system, double t, double t_final, int percent) const {
+    EXPECT_STREQ(system, Coin::name);
+    EXPECT_EQ(t_final, 1.0);
+    seen->progress.emplace_back(t, percent);
+  }
+  void progress_end() const { ++seen->ends; }
+};
+
+// Progress goes to the logger, once per whole percent of the samples, then one end; none when the
+// settings ask for none; the run itself is the same either way. CsvLogger writes it to its stream.
+TEST(SimulatorMain, ProgressGoesThroughTheLogger) {
+  const Coin::Params P;
+  Coin::Gains G;
+  Coin::controller_gains(G, 0);
+  pcdgen::SimulationSettings s;
+  s.t_final = 1;
+  s.dt = 1e-3;
+  pcdgen::State<Coin> x;
+  ASSERT_TRUE(pcdgen::initial_state<Coin>(P, G, x));
+  ProgressLog::Seen quiet, told;
+  const pcdgen::SimulationSummary a = pcdgen::simulate<Coin>(P, G, x, s, ProgressLog{&quiet});
+  EXPECT_TRUE(quiet.progress.empty());
+  EXPECT_EQ(quiet.ends, 0);
+  s.progress = true;
+  const pcdgen::SimulationSummary b = pcdgen::simulate<Coin>(P, G, x, s, ProgressLog{&told});
+  EXPECT_EQ(told.ends, 1);
+  EXPECT_EQ(told.rows, quiet.rows);
+  EXPECT_EQ(a.phi_s_final, b.phi_s_final);
+  const long samples = 1000;
+  ASSERT_EQ(told.progress.size(), 101u);  // 0 % … 100 %, each once
+  for (std::size_t i = 0; i < told.progress.size(); ++i) {
+    const auto [t, percent] = told.progress[i];
+    EXPECT_EQ(percent, static_cast<int>(i));
+    const long k = std::lround(t / s.dt);
+    EXPECT_EQ(percent, static_cast<int>(100.0 * k / samples)) << "at t = " << t;
+    if (k > 0) {
+      EXPECT_LT(static_cast<int>(100.0 * (k - 1) / samples), percent) << "the first sample of " << percent;
+    }
+  }
+  std::FILE* stream = std::tmpfile();
+  ASSERT_NE(stream, nullptr);
+  pcdgen::simulate<Coin>(P, G, x, s, pcdgen::CsvLogger<Coin>(nullptr, stream));
+  std::rewind(stream);
+  std::string text;
+  for (int ch; (ch = std::fgetc(stream)) != EOF;) text += static_cast<char>(ch);
+  std::fclose(stream);
+  EXPECT_NE(text.find(std::string("\r  ") + Coin::name + ": t = 1.00 / 1.00 s (100%)\n"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\r'), 101);
 }
 
 TEST(SimulatorMain, CancellationRunNamesItsController) {
