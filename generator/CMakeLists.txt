@@ -41,6 +41,7 @@ pcdgen_stage(io
   io/interrupt_guard.cpp
   io/output_directories.cpp
   io/output_target.cpp
+  io/python_helper.cpp
   io/subprocess.cpp
   io/temporary_directory.cpp
   io/temporary_files.cpp
@@ -191,6 +192,7 @@ target_link_libraries(pcdgen_sim PUBLIC pcdgen_emit pcdgen_io PRIVATE nlohmann_j
 # tune: `pcdgen tune`, gains optimised over the compiled simulator's rollouts; NLopt privately.
 pcdgen_stage(tune
   tune/certification.cpp
+  tune/dask_rollouts.cpp
   tune/objective.cpp
   tune/optimiser.cpp
   tune/rollouts.cpp

@@ -12,8 +12,8 @@
 #include <optional>
 
 #include "cli/commands.hpp"
-#include "io/install_paths.hpp"
 #include "io/interrupt_guard.hpp"
+#include "io/python_helper.hpp"
 #include "io/subprocess.hpp"
 
 namespace pcdgen::cli {
@@ -22,36 +22,6 @@ namespace {
 
 // What the study imports; pybind11 and NumPy are pcdgen.compile's.
 constexpr const char* kProbe = "import numpy, pybind11\nfrom dask import distributed\n";
-
-// $PCDGEN_PYTHON, else the first of python3 (PATH) and Debian's /usr/bin/python3 that has Dask:
-// scripts/install-deps.sh installs into Debian's python3, which a python3 earlier on PATH (pyenv's,
-// a virtualenv's) may not see. Empty when none has; `why` says what was tried.
-std::string find_python(std::string& why) {
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("PCDGEN_PYTHON"); env && *env)
-    candidates.emplace_back(env);
-  else
-    candidates = {"python3", "/usr/bin/python3"};
-  for (const std::string& python : candidates) {
-    const SubprocessResult r = run_subprocess({python, "-c", kProbe}, "", {120, 0});
-    if (r.started && r.exit_code == 0) return python;
-    why += (why.empty() ? "" : "; ") + python + ": " +
-           (!r.started ? "not found" : "no Dask, NumPy or pybind11 (import failed)");
-  }
-  return {};
-}
-
-std::string self_path() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string() : exe.string();
-}
-
-void prepend_path(const char* variable, const std::string& directory) {
-  const char* old = std::getenv(variable);
-  const std::string value = old && *old ? directory + ":" + old : directory;
-  ::setenv(variable, value.c_str(), 1);
-}
 
 }  // namespace
 
@@ -65,21 +35,16 @@ std::function<int()> add_robustness(CLI::App& app) {
   cmd->prefix_command();
   return [cmd]() -> int {
     if (!cmd->parsed()) return -1;
-    // `python -m` and `python -c` put the working directory first on sys.path, where a stray (or
-    // planted) pcdgen/, numpy.py or dask.py would shadow the real ones, already in the probe below:
-    // PYTHONSAFEPATH (Python ≥ 3.11, Debian 12's) leaves it out, for Dask's worker processes too.
-    ::setenv("PYTHONSAFEPATH", "1", 1);
     std::string why;
-    const std::string python = find_python(why);
+    // PYTHONSAFEPATH already for the probe below (io/python_helper.hpp).
+    prepare_python_environment();
+    const std::string python = find_python(kProbe, why);
     if (python.empty()) {
       std::cerr << "pcdgen robustness: error: no Python with Dask (" << why
                 << "): install Debian's python3-distributed, python3-numpy and python3-pybind11 "
                    "(scripts/install-deps.sh), or set PCDGEN_PYTHON to an interpreter that has them\n";
       return 3;
     }
-    // The children inherit pcdgen's environment (io/subprocess.cpp); nothing else runs by now.
-    prepend_path("PYTHONPATH", python_package_directory());
-    if (const std::string self = self_path(); !self.empty()) ::setenv("PCDGEN", self.c_str(), 1);
     std::vector<std::string> argv = {python, "-m", "pcdgen.robustness"};
     for (const std::string& a : cmd->remaining()) argv.push_back(a);
     SubprocessOptions options;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "cli/budget_options.hpp"
@@ -20,6 +21,7 @@
 #include "io/text.hpp"
 #include "pcdgen/settings.hpp"
 #include "sim/simulator_build.hpp"
+#include "tune/dask_rollouts.hpp"
 #include "tune/tune.hpp"
 #include "tune/tune_report.hpp"
 
@@ -36,6 +38,8 @@ struct TuneCommandOptions {
   std::vector<std::string> ranges;
   std::map<std::string, double> simulator_values;  // --t-final, --mc-box-s, --mc-box-r, --param-spread
   bool quiet = false;
+  bool dask = false, workers_given = false;
+  std::string scheduler;
 };
 
 int usable_cores() {
@@ -75,6 +79,8 @@ std::string reproducing_options(const TuneCommandOptions& o) {
   if (!t.search.free.empty()) out += " --free " + joined(t.search.free, ",");
   for (const std::string& r : o.ranges) out += " --range " + r;
   out += fmt::format(" --factor {:g} --max-limited-fraction {:g}", t.search.factor, t.limits.max_limited_fraction);
+  if (t.limits.max_traction_fraction >= 0)
+    out += fmt::format(" --max-traction-fraction {:g}", t.limits.max_traction_fraction);
   for (const auto& [flag, value] : o.simulator_values) out += fmt::format(" --{} {:g}", flag, value);
   return out;
 }
@@ -82,7 +88,9 @@ std::string reproducing_options(const TuneCommandOptions& o) {
 int run_tune(TuneCommandOptions& o) {
   const int cores = usable_cores();
   TuneSettings& t = o.tune;
-  if (t.rollout.workers > cores)
+  if (!o.scheduler.empty() && o.workers_given)
+    throw TuneSettingsError("--workers and --scheduler: the cluster at --scheduler has its own workers");
+  if (t.rollout.workers > cores && o.scheduler.empty())
     throw TuneSettingsError(fmt::format("--workers {} is more than the {} usable cores", t.rollout.workers, cores));
   t.search.controller = o.controller;
   for (const std::string& r : o.ranges) {
@@ -112,6 +120,18 @@ int run_tune(TuneCommandOptions& o) {
   t.rollout.arguments = {"--controller", o.controller};
   for (const auto& [flag, value] : o.simulator_values)
     t.rollout.arguments.insert(t.rollout.arguments.end(), {"--" + flag, fmt::format("{:.17g}", value)});
+  std::unique_ptr<DaskRollouts> dask;
+  if (o.dask || !o.scheduler.empty()) {
+    try {
+      dask = std::make_unique<DaskRollouts>(DaskSettings{o.scheduler, t.rollout.workers}, build.executable.get(),
+                                            work.path());
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw TuneSettingsError(e.what());  // before any candidate ran: nothing is written
+    }
+    t.rollout.dask = dask.get();
+  }
 
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
   const int total = t.optimiser.evaluations + 1;
@@ -185,8 +205,14 @@ std::function<int()> add_tune(CLI::App& app) {
       ->check(number_check({0, true, 1, false}));
   cmd->add_option("--seed", o->tune.optimiser.seed, "seed of the optimiser's global stage (default 1)")
       ->check(CLI::Range(1u, 4294967295u));
-  cmd->add_option("--workers", o->tune.rollout.workers, "simulator processes at once (default 1, ≤ usable cores)")
+  cmd->add_option("--workers", o->tune.rollout.workers,
+                  "simulator processes at once (default 1, ≤ usable cores); with --dask, the local cluster's workers")
       ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--dask", o->dask,
+                "run the rollouts on a private Dask LocalCluster (TLS, this user only) of --workers processes");
+  cmd->add_option("--scheduler", o->scheduler,
+                  "run the rollouts on the Dask cluster at tcp://HOST:PORT or tls://HOST:PORT (as pcdgen robustness)")
+      ->check([](const std::string& v) { return v.empty() ? std::string("empty scheduler address") : std::string(); });
   cmd->add_option("--free", o->tune.search.free, "the gains to tune (default: every gain the controller uses)")
       ->delimiter(',');
   cmd->add_option("--range", o->ranges, "NAME=LO:HI: the box of one gain (default: spec ×/÷ --factor)");
@@ -194,6 +220,10 @@ std::function<int()> add_tune(CLI::App& app) {
       ->check(number_check({1, true}));
   cmd->add_option("--max-limited-fraction", o->tune.limits.max_limited_fraction,
                   "largest fraction of a run's samples at an actuator limit (default 0.02)")
+      ->check(number_check({0, false, 1, false}));
+  cmd->add_option("--max-traction-fraction", o->tune.limits.max_traction_fraction,
+                  "largest fraction of a run's samples beyond traction (a contact needing more than μN), where the "
+                  "spec has a traction block (default: the spec's setting's own worst run)")
       ->check(number_check({0, false, 1, false}));
   for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
            {"t-final", "simulated time of each run [s] (default: the spec's)"},
@@ -214,6 +244,7 @@ std::function<int()> add_tune(CLI::App& app) {
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     if (o->tune.optimiser.seconds <= 0) o->tune.optimiser.seconds = 600;
+    o->workers_given = cmd->count("--workers") > 0;
     try {
       return run_tune(*o);
     } catch (const TuneSettingsError& e) {

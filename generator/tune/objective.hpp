@@ -21,6 +21,10 @@ double t_stop_quantile(const Rollouts& r, double quantile);
 
 struct ConstraintLimits {
   double max_limited_fraction = 0.02;  // of any run's samples with a command at its actuator limit
+  // Of any run's samples beyond traction (some contact needing more than μN), where the spec has a
+  // traction block. Negative: the spec's own level, i.e. the worst run of the spec's setting on
+  // the optimisation sample (tune() fixes it once that setting has run).
+  double max_traction_fraction = -1;
 };
 
 struct ConstraintCheck {
@@ -32,6 +36,7 @@ struct ConstraintCheck {
 struct Constraint {
   std::string name, meaning;
   bool pbsc_only = false;
+  bool traction_only = false;  // checked only where the runs report traction
   std::function<ConstraintCheck(const Certification&, const Rollouts&, const ConstraintLimits&)> check;
 };
 

@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "io/subprocess.hpp"
 #include "io/text.hpp"
+#include "tune/dask_rollouts.hpp"
 
 namespace pcdgen {
 
@@ -24,10 +26,61 @@ struct RolloutBlock {
 
 double json_number(const nlohmann::json& v, double otherwise) { return v.is_number() ? v.get<double>() : otherwise; }
 
+// One block's Monte Carlo JSON (the simulator's --json) appended to `out`.
+void append_block(const std::string& text, Rollouts& out) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("the simulator wrote an unreadable Monte Carlo summary: " + std::string(e.what()));
+  }
+  try {
+    out.t_final = j.at("t_final").get<double>();
+    out.stop_phi = j.at("success_rule").at("phi_s_final_at_most").get<double>();
+    for (const nlohmann::json& r : j.at("runs")) {
+      RunOutcome o;
+      o.seed = r.at("seed").get<unsigned>();
+      o.stopped = r.at("stopped").get<bool>();
+      o.t_stop = json_number(r.at("t_stop"), -1);
+      o.peak_u_cmd = json_number(r.at("peak_u_cmd"), 0);
+      o.limited_fraction = json_number(r.at("limited_fraction"), 1);
+      o.error_s_final = json_number(r.at("error_s_final"), -1);
+      o.phi_s_final = json_number(r.at("phi_s_final"), -1);
+      if (const auto t = r.find("traction"); t != r.end() && t->is_object()) {
+        o.traction = true;
+        // A fraction the simulator could not state counts as every sample beyond traction.
+        o.traction_fraction = json_number(t->at("exceeded_fraction"), 1);
+        const nlohmann::json& peak = t->at("peak_ratio");
+        o.traction_peak_ratio = peak.is_number() ? peak.get<double>() : HUGE_VAL;
+      }
+      out.runs.push_back(o);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("the simulator's Monte Carlo summary lacks a field: " + std::string(e.what()));
+  }
+}
+
 }  // namespace
+
+bool Rollouts::has_traction() const {
+  return std::any_of(runs.begin(), runs.end(), [](const RunOutcome& o) { return o.traction; });
+}
 
 Rollouts roll_out(const RolloutSettings& settings, const std::vector<std::string>& candidate_arguments,
                   unsigned first_seed, int runs) {
+  if (settings.dask) {
+    std::vector<std::string> arguments = settings.arguments;
+    arguments.insert(arguments.end(), candidate_arguments.begin(), candidate_arguments.end());
+    Rollouts out;
+    for (const std::string& text : settings.dask->run(arguments, first_seed, runs)) append_block(text, out);
+    bool in_order = out.runs.size() == static_cast<std::size_t>(runs);
+    for (std::size_t i = 0; in_order && i < out.runs.size(); ++i)
+      in_order = out.runs[i].seed == first_seed + static_cast<unsigned>(i);
+    if (!in_order)
+      throw std::runtime_error(fmt::format("the Dask workers did not return seeds {} to {} in order", first_seed,
+                                           first_seed + static_cast<unsigned>(runs) - 1));
+    return out;
+  }
   const int workers = std::max(1, std::min(settings.workers, runs));
   std::vector<RolloutBlock> blocks(static_cast<std::size_t>(workers));
   for (int w = 0, next = 0; w < workers; ++w) {
@@ -71,25 +124,7 @@ Rollouts roll_out(const RolloutSettings& settings, const std::vector<std::string
                                            b.result.output));
     const std::optional<std::string> text = read_file(b.json);
     if (!text) throw std::runtime_error("the simulator did not write " + b.json);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(*text);
-    } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error("the simulator wrote an unreadable Monte Carlo summary: " + std::string(e.what()));
-    }
-    out.t_final = j.at("t_final").get<double>();
-    out.stop_phi = j.at("success_rule").at("phi_s_final_at_most").get<double>();
-    for (const nlohmann::json& r : j.at("runs")) {
-      RunOutcome o;
-      o.seed = r.at("seed").get<unsigned>();
-      o.stopped = r.at("stopped").get<bool>();
-      o.t_stop = json_number(r.at("t_stop"), -1);
-      o.peak_u_cmd = json_number(r.at("peak_u_cmd"), 0);
-      o.limited_fraction = json_number(r.at("limited_fraction"), 1);
-      o.error_s_final = json_number(r.at("error_s_final"), -1);
-      o.phi_s_final = json_number(r.at("phi_s_final"), -1);
-      out.runs.push_back(o);
-    }
+    append_block(*text, out);
   }
   return out;
 }

@@ -15,13 +15,20 @@ struct RunOutcome {
   unsigned seed = 0;
   bool stopped = false;
   double t_stop = -1, peak_u_cmd = 0, limited_fraction = 0, error_s_final = 0, phi_s_final = 0;
+  // Where the spec has a traction block: the fraction of the run's samples at which some contact
+  // needed more than μN, and the largest |F|/(μN) (infinite where a contact's N ≤ 0).
+  bool traction = false;
+  double traction_fraction = 0, traction_peak_ratio = 0;
 };
 
 struct Rollouts {
   std::vector<RunOutcome> runs;  // in seed order
   double t_final = 0;            // what a failure to stop counts as
   double stop_phi = 0;           // the stop level the simulator used (its success rule)
+  bool has_traction() const;     // the runs report traction (the spec has a traction block)
 };
+
+class DaskRollouts;
 
 struct RolloutSettings {
   int executable_fd = -1;              // the checked simulator (SimulatorBuild::executable)
@@ -29,6 +36,7 @@ struct RolloutSettings {
   std::string work_directory;          // private: the simulator's JSON files
   std::vector<std::string> arguments;  // common to every run (controller, t-final, box, realism)
   int workers = 1;
+  DaskRollouts* dask = nullptr;  // set: the blocks run on Dask (tune/dask_rollouts.hpp), not here
 };
 
 // Throws std::runtime_error when the simulator fails or writes something unreadable.

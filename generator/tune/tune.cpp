@@ -18,27 +18,41 @@ SampleSummary summarise(const Rollouts& r, double quantile) {
     s.stopped += o.stopped ? 1 : 0;
     s.peak_u_cmd = std::max(s.peak_u_cmd, o.peak_u_cmd);
     s.limited_fraction = std::max(s.limited_fraction, o.limited_fraction);
+    s.traction = s.traction || o.traction;
+    s.traction_fraction = std::max(s.traction_fraction, o.traction_fraction);
+    s.traction_peak_ratio = std::max(s.traction_peak_ratio, o.traction_peak_ratio);
   }
   return s;
 }
 
 namespace {
 
+// The traction limit "the spec's level": the worst run of the spec's setting (candidate 0), or 0
+// when that setting could not run. Fixed once, so every later candidate meets the same number.
+void resolve_traction_limit(ConstraintLimits& limits, const Rollouts& spec_runs) {
+  if (limits.max_traction_fraction >= 0) return;
+  limits.max_traction_fraction = 0;
+  for (const RunOutcome& o : spec_runs.runs)
+    limits.max_traction_fraction = std::max(limits.max_traction_fraction, o.traction_fraction);
+}
+
 // A candidate's objective; an infeasible one is penalised above any feasible value (≤ t_final)
 // by how far it misses, so the optimiser is led back inside.
 CandidateRecord evaluate(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
-                         const SearchSpace& space, const std::vector<double>& values) {
+                         ConstraintLimits& limits, const SearchSpace& space, const std::vector<double>& values) {
   CandidateRecord c;
   c.values = values;
   c.settings = candidate_settings(model, terms, space, settings.search.controller, values);
   if (!c.settings.certification.available) {
+    resolve_traction_limit(limits, c.rollouts);
     c.objective = 3 * model.simulation.t_final;
     c.quantile_t_stop = model.simulation.t_final;
     return c;
   }
   c.rollouts = roll_out(settings.rollout, c.settings.arguments, 1, settings.runs);
   c.quantile_t_stop = t_stop_quantile(c.rollouts, settings.quantile);
-  c.checks = check_constraints(settings.search.controller, c.settings.certification, c.rollouts, settings.limits);
+  resolve_traction_limit(limits, c.rollouts);
+  c.checks = check_constraints(settings.search.controller, c.settings.certification, c.rollouts, limits);
   c.feasible = std::all_of(c.checks.begin(), c.checks.end(), [](const ConstraintCheck& k) { return k.holds; });
   double miss = 0;
   for (const ConstraintCheck& k : c.checks)
@@ -52,6 +66,7 @@ CandidateRecord evaluate(const Model& model, const ControlTerms& terms, const Tu
 TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
                 const TuneProgress& progress) {
   TuneResult result;
+  result.limits = settings.limits;
   if (settings.search.controller == "pbsc" && !(terms.thresholds && terms.thresholds->available))
     throw TuneSettingsError("PBSC candidates cannot be certified: Theorem 3's thresholds are not available for " +
                             model.system + " (" +
@@ -71,10 +86,10 @@ TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSetting
     return result.candidates.back().objective;
   };
   const std::vector<double> spec = space.spec_values();
-  record(evaluate(model, terms, settings, space, spec), "spec");
+  record(evaluate(model, terms, settings, result.limits, space, spec), "spec");
   result.run =
       optimise(space.unit(spec), settings.optimiser, [&](const std::vector<double>& unit, const std::string& stage) {
-        return record(evaluate(model, terms, settings, space, space.values(unit)), stage);
+        return record(evaluate(model, terms, settings, result.limits, space, space.values(unit)), stage);
       });
   // A feasible setting whose quantile run never stops is no setting: count it as none.
   if (result.best >= 0 && !(result.candidates[static_cast<std::size_t>(result.best)].quantile_t_stop <
@@ -113,7 +128,7 @@ TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSetting
   const Rollouts best_fresh = roll_out(settings.rollout, best.settings.arguments, fresh, settings.validation_runs);
   result.best_validation = summarise(best_fresh, settings.quantile);
   result.best_validation_checks =
-      check_constraints(settings.search.controller, best.settings.certification, best_fresh, settings.limits);
+      check_constraints(settings.search.controller, best.settings.certification, best_fresh, result.limits);
   if (baseline.settings.certification.available)
     result.spec_validation = summarise(
         roll_out(settings.rollout, baseline.settings.arguments, fresh, settings.validation_runs), settings.quantile);

@@ -45,6 +45,8 @@ struct CandidateRecord {
 struct SampleSummary {
   double quantile = 0, median = 0, worst = 0, peak_u_cmd = 0, limited_fraction = 0;
   int stopped = 0, count = 0;
+  bool traction = false;  // the runs report traction; then the worst run's fraction beyond it, and the peak |F|/μN
+  double traction_fraction = 0, traction_peak_ratio = 0;
 };
 
 struct TuneResult {
@@ -54,6 +56,7 @@ struct TuneResult {
   OptimiserRun run;
   SampleSummary spec_validation, best_validation, spec_optimisation, best_optimisation;
   std::vector<ConstraintCheck> best_validation_checks;
+  ConstraintLimits limits;  // as applied: a traction limit of "the spec's level" resolved to a number
 };
 
 SampleSummary summarise(const Rollouts& r, double quantile);

@@ -31,6 +31,9 @@ std::vector<std::pair<std::string, std::string>> named_values(const TuneResult& 
   return out;
 }
 
+// |F|/μN: infinite where a contact's N ≤ 0, which JSON cannot hold as a number.
+nlohmann::json ratio_json(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("inf"); }
+
 nlohmann::json summary_json(const SampleSummary& s) {
   return {{"quantile_t_stop", s.quantile},
           {"median_t_stop", s.median},
@@ -38,7 +41,9 @@ nlohmann::json summary_json(const SampleSummary& s) {
           {"stopped", s.stopped},
           {"runs", s.count},
           {"peak_u_cmd", s.peak_u_cmd},
-          {"samples_at_limit", s.limited_fraction}};
+          {"samples_at_limit", s.limited_fraction},
+          {"samples_beyond_traction", s.traction ? nlohmann::json(s.traction_fraction) : nlohmann::json(nullptr)},
+          {"traction_peak_ratio", s.traction ? ratio_json(s.traction_peak_ratio) : nlohmann::json(nullptr)}};
 }
 
 }  // namespace
@@ -101,13 +106,18 @@ std::string tune_markdown(const Model& model, const TuneResult& r, const TuneRep
         fmt::format("| δm / εv / εv*' (Th. 3) | D = {:.6g} | {:.4g} / {:.4g} / {:.4g} | {:.4g} / {:.4g} / {:.4g} |\n",
                     bc.D, sc.delta_m, sc.eps_v, sc.eps_v_bound, bc.delta_m, bc.eps_v, bc.eps_v_bound);
   out += "\n## Before and after\n\n";
+  const bool traction = r.spec_optimisation.traction || r.best_optimisation.traction;
   out += fmt::format(
       "| setting | sample | runs | stopped | p{:g} t_stop [s] | median [s] | worst [s] | peak \\|u\\| commanded | "
-      "samples at a limit (worst run) |\n|---|---|---|---|---|---|---|---|---|\n",
-      100 * x.quantile);
+      "samples at a limit (worst run) |{}\n|---|---|---|---|---|---|---|---|---|{}\n",
+      100 * x.quantile, traction ? " samples beyond traction (worst run) | peak \\|F\\|/μN |" : "",
+      traction ? "---|---|" : "");
   auto row = [&](const std::string& who, const std::string& sample, const SampleSummary& s) {
-    return fmt::format("| {} | {} | {} | {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.2f}% |\n", who, sample, s.count,
-                       s.stopped, s.quantile, s.median, s.worst, s.peak_u_cmd, 100 * s.limited_fraction);
+    std::string line =
+        fmt::format("| {} | {} | {} | {} | {:.4g} | {:.4g} | {:.4g} | {:.4g} | {:.2f}% |", who, sample, s.count,
+                    s.stopped, s.quantile, s.median, s.worst, s.peak_u_cmd, 100 * s.limited_fraction);
+    if (traction) line += fmt::format(" {:.2f}% | {:.3g} |", 100 * s.traction_fraction, s.traction_peak_ratio);
+    return line + "\n";
   };
   out += row("spec", "optimisation", r.spec_optimisation) + row("tuned", "optimisation", r.best_optimisation);
   out += row("spec", fmt::format("fresh (seeds {} …)", x.runs + 1), r.spec_validation);
@@ -120,19 +130,34 @@ std::string tune_markdown(const Model& model, const TuneResult& r, const TuneRep
   out += spec_breaks.empty() ? "\nThe spec's setting meets every constraint on the optimisation sample.\n"
                              : "\nThe spec's setting BREAKS on the optimisation sample: " + spec_breaks +
                                    "; it is only the baseline, and the tuned setting may be slower than it.\n";
+  out += fmt::format("\nLimits: at most {:.4g}% of a run's samples at an actuator limit",
+                     100 * r.limits.max_limited_fraction);
+  if (traction)
+    out += fmt::format("; at most {:.4g}% beyond traction ({})", 100 * r.limits.max_traction_fraction,
+                       x.command.find("--max-traction-fraction") == std::string::npos ? "the spec's own level"
+                                                                                      : "--max-traction-fraction");
+  out += ".\n";
   out += "\nConstraints of the tuned setting on the fresh sample: ";
   for (const ConstraintCheck& k : r.best_validation_checks)
     out += fmt::format("{} {:.4g} (limit {:.4g}) {}; ", k.name, k.value, k.limit, k.holds ? "holds" : "FAILS");
   out += "\n\n## History\n\n";
   if (!x.plot_name.empty()) out += fmt::format("![objective history]({})\n\n", x.plot_name);
-  out += "| candidate | stage | objective [s] | feasible | binding |\n|---|---|---|---|---|\n";
+  out += fmt::format("| candidate | stage | objective [s] | feasible | binding |{}\n|---|---|---|---|---|{}\n",
+                     traction ? " beyond traction (worst run) | peak \\|F\\|/μN |" : "", traction ? "---|---|" : "");
   for (const CandidateRecord& c : r.candidates) {
     std::string binding;
     for (const ConstraintCheck& k : c.checks)
       if (!k.holds) binding += (binding.empty() ? "" : ", ") + k.name;
     if (!c.settings.certification.available) binding = "not certified: " + c.settings.certification.reason;
-    out += fmt::format("| {} | {} | {:.4g} | {} | {} |\n", c.index, c.stage, c.objective, c.feasible ? "yes" : "no",
+    out += fmt::format("| {} | {} | {:.4g} | {} | {} |", c.index, c.stage, c.objective, c.feasible ? "yes" : "no",
                        binding.empty() ? "-" : binding);
+    if (traction) {
+      const SampleSummary t = summarise(c.rollouts, x.quantile);
+      out += c.rollouts.runs.empty()
+                 ? " - | - |"
+                 : fmt::format(" {:.2f}% | {:.3g} |", 100 * t.traction_fraction, t.traction_peak_ratio);
+    }
+    out += "\n";
   }
   return out;
 }
@@ -160,7 +185,10 @@ nlohmann::json tune_log(const Model& model, const TuneResult& r, const TuneRepor
                       {"t_stop", o.t_stop},
                       {"peak_u_cmd", o.peak_u_cmd},
                       {"limited_fraction", o.limited_fraction},
-                      {"phi_s_final", o.phi_s_final}});
+                      {"phi_s_final", o.phi_s_final},
+                      {"traction", o.traction ? nlohmann::json{{"exceeded_fraction", o.traction_fraction},
+                                                               {"peak_ratio", ratio_json(o.traction_peak_ratio)}}
+                                              : nlohmann::json(nullptr)}});
     candidates.push_back({{"index", c.index},
                           {"stage", c.stage},
                           {"values", c.values},
@@ -193,6 +221,9 @@ nlohmann::json tune_log(const Model& model, const TuneResult& r, const TuneRepor
           {"runs", x.runs},
           {"validation_runs", x.validation_runs},
           {"seed", x.seed},
+          {"limits",
+           {{"max_limited_fraction", r.limits.max_limited_fraction},
+            {"max_traction_fraction", r.limits.max_traction_fraction}}},
           {"coordinates", coordinates},
           {"candidates", candidates},
           {"best", r.best},

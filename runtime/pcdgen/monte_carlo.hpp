@@ -31,6 +31,10 @@ struct MonteCarloRun {
   unsigned seed = 0;
   bool stopped = false, success = false;
   double t_stop = -1, error_s = 0, error_r = 0, phi_s = 0, stop_phi = 0, peak_u_cmd = 0, limited_fraction = 0;
+  // The traction check (runtime/pcdgen/traction.hpp), where the model has a traction block: the
+  // fraction of samples some contact needed more than μN, and the largest |F|/(μN).
+  bool traction = false;
+  double traction_fraction = 0, traction_peak_ratio = 0;
 };
 
 // Median, 90th percentile (nearest rank) and worst of a sample; all -1 for an empty one. Values
@@ -87,6 +91,9 @@ MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Mo
   for (const auto& in : s.inputs)
     r.peak_u_cmd = std::max(r.peak_u_cmd, in.peak_u_cmd),
     r.limited_fraction = std::max(r.limited_fraction, in.limited_fraction);
+  r.traction = s.traction.present;
+  r.traction_fraction = s.traction.fraction;
+  r.traction_peak_ratio = s.traction.peak_ratio;
   r.success = r.stopped && r.phi_s <= r.stop_phi && r.error_r <= mc.heading_tolerance &&
               (std::isinf(mc.position_tolerance) || r.error_s <= mc.position_tolerance);
   return r;

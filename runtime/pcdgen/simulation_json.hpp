@@ -6,6 +6,7 @@
 // order, and a non-finite number (JSON has none) is written as null.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -176,9 +177,17 @@ inline Json distribution_json(const std::vector<double>& values) {
 }
 
 inline Json monte_carlo_run_json(const MonteCarloRun& r) {
-  return {{"seed", r.seed},         {"stopped", r.stopped},       {"success", r.success},
-          {"t_stop", r.t_stop},     {"error_s_final", r.error_s}, {"error_r_max", r.error_r},
-          {"phi_s_final", r.phi_s}, {"peak_u_cmd", r.peak_u_cmd}, {"limited_fraction", r.limited_fraction}};
+  Json out = {{"seed", r.seed},         {"stopped", r.stopped},       {"success", r.success},
+              {"t_stop", r.t_stop},     {"error_s_final", r.error_s}, {"error_r_max", r.error_r},
+              {"phi_s_final", r.phi_s}, {"peak_u_cmd", r.peak_u_cmd}, {"limited_fraction", r.limited_fraction}};
+  // null without a traction block; a peak ratio that is not finite (a contact with N ≤ 0) is the
+  // string "inf", so that it cannot be read as a missing value.
+  out["traction"] =
+      r.traction
+          ? Json{{"exceeded_fraction", r.traction_fraction},
+                 {"peak_ratio", std::isfinite(r.traction_peak_ratio) ? Json(r.traction_peak_ratio) : Json("inf")}}
+          : Json(nullptr);
+  return out;
 }
 
 // The study's result from its runs (in seed order).

@@ -96,6 +96,41 @@ assert abs(D - D0) <= 1e-6 * D0, (D, D0)
 assert abs(bound - bound0) <= 1e-6 * bound0, (bound, bound0)
 PY
 
+# Traction (the coin's traction block: its rim carries N = m g, μ = 0.8): every candidate's runs
+# report their fraction of samples beyond μN, the constraint reads the worst run, and a feasible
+# candidate meets it. On a floor of μ = 0.3 the spec's own setting slips at the start (its 15 N m
+# roll torque needs 8.6 N of the 4.7 N friction gives), so the default limit, the spec's own level,
+# is that fraction; and no candidate meets a limit of none.
+check_traction() {  # log [expected limit: "spec" or a number]
+  python3 - "$1" "$2" <<'PY' || fail "traction constraint in $1"
+import json, sys
+log = json.load(open(sys.argv[1]))
+cands, limit = log["candidates"], log["limits"]["max_traction_fraction"]
+worst = lambda c: max(r["traction"]["exceeded_fraction"] for r in c["runs"])
+assert all(r["traction"] is not None for c in cands for r in c["runs"]), "a run without traction figures"
+expected = worst(cands[0]) if sys.argv[2] == "spec" else float(sys.argv[2])
+assert limit == expected, (limit, expected)
+for c in cands:
+    [k] = [k for k in c["constraints"] if k["name"] == "samples_beyond_traction"]
+    assert k["value"] == worst(c) and k["limit"] == limit, (c["index"], k)
+    assert k["holds"] == (worst(c) <= limit), (c["index"], k)
+    assert not c["feasible"] or k["holds"], c["index"]
+    assert all(r["traction"]["peak_ratio"] == "inf" or r["traction"]["peak_ratio"] >= 0 for r in c["runs"])
+print(limit, sum(c["feasible"] for c in cands))
+PY
+}
+sed 's/^  mu: 0.8$/  mu: 0.3/' "$spec" > "$work/slippery_coin.yaml"
+grep -q '^  mu: 0.3$' "$work/slippery_coin.yaml" || fail "the coin's traction block has moved"
+tiny=(--controller pbvc --evaluations 4 --runs 3 --validation-runs 3 --t-final 12 --free ks,kp -q)
+"$pcdgen" tune "$spec" "${tiny[@]}" --max-traction-fraction 0 --fragment "$work/tf.yaml" --log "$work/tl.json" \
+  --report "$work/tr.md" > /dev/null 2> "$work/terr.txt" || fail "tune with traction: $(cat "$work/terr.txt")"
+[ "$(check_traction "$work/tl.json" 0 | cut -d' ' -f2)" -gt 0 ] || fail "no feasible candidate within traction"
+grep -qF "samples beyond traction (worst run)" "$work/tr.md" || fail "the report has no traction column"
+"$pcdgen" tune "$work/slippery_coin.yaml" "${tiny[@]}" --fragment "$work/sf.yaml" --log "$work/sl.json" \
+  > /dev/null 2> "$work/serr.txt" || fail "tune on μ = 0.3: $(cat "$work/serr.txt")"
+spec_level=$(check_traction "$work/sl.json" spec | cut -d' ' -f1)
+python3 -c "import sys; assert float(sys.argv[1]) > 0" "$spec_level" || fail "the spec's setting does not slip at μ = 0.3"
+
 # Refusals: exit 1 (2 for a malformed number), a message, and no fragment.
 refuses() {  # expected-code message args...
   local code=$1 message=$2
@@ -120,4 +155,8 @@ refuses 1 "no candidate of the 4 in the search box meets every constraint and st
   --t-final 2
 # A setting that meets the constraints but does not stop (none can in 1 s) is not a result.
 refuses 1 "met them but did not stop within t_final at the quantile" --free w --t-final 1
+# No sample beyond traction on the slippery floor: the start needs more than μN at any ks, kp.
+spec=$work/slippery_coin.yaml refuses 1 "samples_beyond_traction failed 5 times" --free ks,kp --t-final 6 \
+  --max-limited-fraction 0.5 --max-traction-fraction 0
+refuses 2 "max-traction-fraction" --max-traction-fraction 1.5
 echo "tune_cli: ok"
