@@ -30,12 +30,12 @@ control:
   pbvc:
     target: {theta: pi/4}
     profile: {theta: w*t}
-    stop: {kappa: 1e-3, phi: 0.1}
+    stop: {kappa: 1e-3, phi: 0.02}   # the paper's certified set: its ks = 50, ϕs ≤ 0.1 is ks = 10, ϕs ≤ 0.02 (|s − s_d| ≤ 0.063)
   pbsc:
     switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
-    stop: {kappa: 1e-3, phi: 0.1}
+    stop: {kappa: 1e-3, phi: 0.02}   # the paper's certified set: its ks = 50, ϕs ≤ 0.1 is ks = 10, ϕs ≤ 0.02 (|s − s_d| ≤ 0.063)
 simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 40, dt: 1e-3}   # PBSC under Th. 3 needs ~22 s
 # `pcdgen simulate --plant mujoco`: MuJoCo's contacts instead of the exact constraint (docs/physics.md).
 plant:

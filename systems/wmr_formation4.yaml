@@ -44,12 +44,12 @@ control:
   gains: {ks: 5, bs: 5, kp: 5, kd: 2.45, w: 3}   # tuned within the wheel motors' limits (docs/results.md); the paper has ks = 200
   pbvc:
     profile: {theta: w*t}        # θ_o(t) = ω t, the same for every agent
-    stop: {kappa: 1e-3, phi: 0.02}
+    stop: {kappa: 1e-3, phi: 5e-4}   # the paper's certified set: its ks = 200, ϕs ≤ 0.02 is ks = 5, ϕs ≤ 5e-4
   pbsc:
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1
-    stop: {kappa: 1e-3, phi: 0.02}
+    stop: {kappa: 1e-3, phi: 5e-4}   # the paper's certified set: its ks = 200, ϕs ≤ 0.02 is ks = 5, ϕs ≤ 5e-4
 simulation:
   q0: {x: [0.3, 1.8, 1.5, -0.6], y: [-0.5, 0.2, 1.9, 1.2], theta: [0, 0.5, -0.4, 1.0]}
   dq0: zero
