@@ -13,6 +13,14 @@ PAPER = {  # Lee & Lui 2017, Sec. V: convergence (stopping) times [s]
     ("wmr_formation4", "pbvc"): 10, ("wmr_formation4", "pbsc"): 15,
     ("wmr_experiment3", "pbvc"): 12, ("wmr_experiment3", "pbsc"): 18,
 }
+# The paper's certified set {ϕs ≤ ε} as (its ks, its ε); the hopping robot's ϕs has no gain (K fixed).
+PAPER_SET = {
+    ("hopping_robot", "pbvc"): (None, 0.03), ("hopping_robot", "pbsc"): (None, 0.03),
+    ("vertical_coin", "pbvc"): (50, 0.1), ("vertical_coin", "pbsc"): (50, 0.1),
+    ("wmr_formation4", "pbvc"): (200, 0.02), ("wmr_formation4", "pbsc"): (200, 0.02),
+    ("wmr_experiment3", "pbvc"): (65, 0.01), ("wmr_experiment3", "pbsc"): (75, 0.01),
+}
+TUNING = pathlib.Path(__file__).resolve().parent.parent / "docs" / "results" / "tuning"
 PAPER_ERROR_CM = {("wmr_experiment3", "pbvc"): 0.87, ("wmr_experiment3", "pbsc"): 0.99}
 NAMES = {"hopping_robot": "hopping robot (Fig. 5)", "vertical_coin": "vertical coin (Fig. 7)",
          "wmr_formation4": "4-robot formation (Figs. 9, 10)", "wmr_experiment3": "3-robot experiment, emulated (Figs. 12, 13)"}
@@ -46,6 +54,36 @@ def traction_text(s: dict) -> str:
     return f"{100 * t['exceeded_fraction']:.1f}%, peak {peak} at {t['peak_time']:.2f} s"
 
 
+def certified_text(system: str, controller: str, s: dict, tuned: dict) -> str:
+    """The set the stop rule certifies, ϕs ≤ ε, against the paper's: for ϕs = ks·ψ(s) the same set
+    when ε/ks is the paper's."""
+    paper_ks, paper_eps = PAPER_SET[(system, controller)]
+    eps = s.get("stop_phi")
+    if eps is None:
+        return "-"
+    if paper_ks is None:
+        return f"ϕs ≤ {eps:.3g} (paper {paper_eps:g})"
+    ks = (tuned or {}).get("tuned", {}).get("values", {}).get("ks")
+    if ks is None:
+        return f"ϕs ≤ {eps:.3g} (paper: ks = {paper_ks}, ϕs ≤ {paper_eps:g})"
+    return f"ϕs ≤ {eps:.4g} at ks = {ks:.4g}: ε/ks = {eps / ks:.3g} (paper {paper_eps / paper_ks:.3g})"
+
+
+def tuned_text(tuned: dict) -> tuple:
+    """From the committed tune summary (docs/results/tuning/): the p90 of t_stop on the fresh sample,
+    tuned and the spec's before, and what stopped the search: gains at an end of their box,
+    constraints within 10 % of their limits."""
+    if not tuned:
+        return "-", "-"
+    v = tuned["validation"]
+    p = f"{v['best']['quantile_t_stop']:.2f} ({v['spec']['quantile_t_stop']:.2f})"
+    binds = [f"{name} at its box's end" for name in tuned["tuned"]["at_bound"]]
+    for k in tuned["tuned"]["constraints"]:
+        if k["name"] in ("samples_at_limit", "samples_beyond_traction") and k["limit"] > 0 and k["value"] >= 0.9 * k["limit"]:
+            binds.append(f"{k['name']} {100 * k['value']:.2f}% (limit {100 * k['limit']:.2g}%)")
+    return p, "; ".join(binds) or "none: the optimiser's budget"
+
+
 def switches_text(s: dict) -> str:
     ev = [e for e in s.get("switches", []) if e["to"] > 0]
     if not ev:
@@ -59,8 +97,9 @@ def main(out_dir: str, doc: str) -> None:
     out = pathlib.Path(out_dir)
     rows = ["| system | controller | paper t_stop [s] | ours t_stop [s] | position error | shape error [rad] | "
             "peak \\|u\\| commanded / applied | peak motor speed [rad/s] | samples at a limit | "
-            "samples beyond traction, peak \\|F\\|/μN | switches: conditions held (Th. 3) | plot |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "samples beyond traction, peak \\|F\\|/μN | certified set | tuned: p90 fresh [s] (spec before) | "
+            "what stopped the tuning | switches: conditions held (Th. 3) | plot |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for (system, controller), paper in PAPER.items():
         s = json.loads((out / f"{system}-{controller}.json").read_text())
         t = f"{s['t_stop']:.2f}" if s["t_stop"] is not None else "did not stop"
@@ -69,8 +108,12 @@ def main(out_dir: str, doc: str) -> None:
         if (system, controller) in PAPER_ERROR_CM:
             err_text += f" (paper {PAPER_ERROR_CM[(system, controller)]} cm)"
         u, speed, limited = inputs_text(s)
+        summary = TUNING / f"{system}-{controller}.json"
+        tuned = json.loads(summary.read_text()) if summary.exists() else None
+        fresh, binds = tuned_text(tuned)
         rows.append(f"| {NAMES[system]} | {controller.upper()} | {paper} | {t} | {err_text} | {s['error_r_final']:.3g} | "
-                    f"{u} | {speed} | {limited} | {traction_text(s)} | "
+                    f"{u} | {speed} | {limited} | {traction_text(s)} | {certified_text(system, controller, s, tuned)} | "
+                    f"{fresh} | {binds} | "
                     f"{switches_text(s) if controller == 'pbsc' else '-'} | "
                     f"[png](results/{system}-{controller}.png) |")
     dist = lambda d, scale, fmt: " / ".join(format(scale * d[k], fmt) for k in ("median", "p90", "worst"))

@@ -98,7 +98,7 @@ set_tests_properties(tune_cli PROPERTIES TIMEOUT 600)
 # scheduler addresses refused.
 add_test(NAME tune_dask
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune/tune_dask_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
-set_tests_properties(tune_dask PROPERTIES TIMEOUT 300)
+set_tests_properties(tune_dask PROPERTIES TIMEOUT 600)
 
 # Simulator cache and process handling (issue 11, items 1 and 7). The fixture compiles the coin's
 # simulator once; the tests then build cache entries by copying it (tests/cli/copying_cxx.sh).

@@ -5,7 +5,7 @@
 # with 1 and 2 workers, and bad settings are refused with no output.
 set -euo pipefail
 source "$(dirname "$0")/../cli/common.sh"
-spec=$top/systems/vertical_coin.yaml
+spec=$top/tests/tune/specs/vertical_coin_hand_chosen.yaml
 common=(--controller pbvc --evaluations 30 --runs 6 --validation-runs 12 --t-final 15 --seed 3 -q)
 
 for w in 1 2; do

@@ -4,7 +4,7 @@
 # scheduler address that is not one is refused before anything runs, with no fragment.
 set -euo pipefail
 source "$(dirname "$0")/../cli/common.sh"
-spec=$top/systems/vertical_coin.yaml
+spec=$top/tests/tune/specs/vertical_coin_hand_chosen.yaml
 common=(--controller pbvc --evaluations 5 --runs 4 --validation-runs 4 --t-final 12 --free ks,kp --seed 2 -q)
 
 run() {  # name options...
