@@ -26,14 +26,16 @@ bounds:
 control:
   target: {theta_b: pi/4, theta_l: 3*pi/4, l: 1}
   potential: 47/2*(0.15*(theta_b - pi/4)^2 + (theta_l - 3*pi/4)^2)   # K = 47 diag(0.15, 1)
-  gains: {bs: 4, kp: 40, kd: 12.65, w: 4}   # chosen within the 20 N m / 50 N limits (docs/results.md); the paper gives only K
+  gains: {bs: 4.786209095, kp: 84.92255757, kd: 8.598665115, w: 4}   # bs, kp, kd tuned: pcdgen tune systems/hopping_robot.yaml --controller pbsc --evaluations 30 --runs 8 --workers 2 --budget 1500 --fragment out/tune/hopping_robot-pbsc.yaml --report out/tune/hopping_robot-pbsc.md --log out/tune/hopping_robot-pbsc.json
   pbvc:
+    gains: {w: 4.421098498}   # tuned: pcdgen tune systems/hopping_robot.yaml --controller pbvc --evaluations 12 --runs 8 --free w --workers 2 --budget 1500 --fragment out/tune/hopping_robot-pbvc.yaml --report out/tune/hopping_robot-pbvc.md --log out/tune/hopping_robot-pbvc.json
     profile: {l: d*(1 + alpha/2) + d*alpha/2*sin(w*t)}
     stop: {kappa: 1e-3, phi: 0.03}
   pbsc:
     switching: [{l: d}, {l: (1 + alpha)*d}]
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.05
+    delta_m: 0.00709306133   # tuned: pcdgen tune systems/hopping_robot.yaml --controller pbsc --evaluations 30 --runs 8 --workers 2 --budget 1500 --fragment out/tune/hopping_robot-pbsc.yaml --report out/tune/hopping_robot-pbsc.md --log out/tune/hopping_robot-pbsc.json
     stop: {kappa: 1e-3, phi: 0.03}
 simulation: {q0: {theta_b: 0, theta_l: 0, l: 1}, dq0: zero, t_final: 70, dt: 1e-3}   # PBSC under Th. 3 needs ~50 s
 # `pcdgen simulate --plant mujoco`: the constraint is MuJoCo's conservation of angular momentum (docs/physics.md).

@@ -26,16 +26,19 @@ bounds:
 control:
   target: {x: 0, y: 0, phi: 0, theta: pi/3}
   potential: ks/2*(x^2 + y^2 + phi^2)
-  gains: {ks: 10, bs: 10, kp: 5, kd: 2.4, w: 2}   # tuned within the 20 N m limits (docs/results.md); the paper has ks = 50
+  gains: {ks: 10, bs: 20.1773224, kp: 5.443052637, kd: 0.7573775169, w: 2}   # bs, kp, kd tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
   pbvc:
+    gains: {ks: 23.30133377, w: 2.965232228}   # tuned: pcdgen tune systems/vertical_coin.yaml --controller pbvc --evaluations 30 --runs 10 --free ks,w --range ks=5:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbvc.yaml --report out/tune/vertical_coin-pbvc.md --log out/tune/vertical_coin-pbvc.json
     target: {theta: pi/4}
     profile: {theta: w*t}
-    stop: {kappa: 1e-3, phi: 0.02}   # the paper's certified set: its ks = 50, ϕs ≤ 0.1 is ks = 10, ϕs ≤ 0.02 (|s − s_d| ≤ 0.063)
+    stop: {kappa: 1e-3, phi: 0.046602667539999997}   # ε/ks = 0.002: the paper's certified set (ks = 50, ϕs ≤ 0.1), |s − s_d| ≤ 0.063; tuned: pcdgen tune systems/vertical_coin.yaml --controller pbvc --evaluations 30 --runs 10 --free ks,w --range ks=5:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbvc.yaml --report out/tune/vertical_coin-pbvc.md --log out/tune/vertical_coin-pbvc.json
   pbsc:
+    gains: {ks: 41.1464069}   # tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
     switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
-    stop: {kappa: 1e-3, phi: 0.02}   # the paper's certified set: its ks = 50, ϕs ≤ 0.1 is ks = 10, ϕs ≤ 0.02 (|s − s_d| ≤ 0.063)
+    delta_m: 0.009189701116   # tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 50 --runs 10 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
+    stop: {kappa: 1e-3, phi: 0.0822928138}   # ε/ks = 0.002: the paper's certified set (ks = 50, ϕs ≤ 0.1), |s − s_d| ≤ 0.063; tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
 simulation: {q0: {x: 1, y: -1, phi: 0.5, theta: 0}, dq0: zero, t_final: 40, dt: 1e-3}   # PBSC under Th. 3 needs ~22 s
 # `pcdgen simulate --plant mujoco`: MuJoCo's contacts instead of the exact constraint (docs/physics.md).
 plant:

@@ -44,7 +44,7 @@ control:
       gain: ks
       position: [x, y]
       offsets: [[0, -0.4], [-0.3, 0.2], [0.3, 0.2]]   # apex (agent 1) below the other two
-  gains: {ks: 65, bs: 60, kp: 8, kd: 2.2, w: 3}     # ks per controller below, from the paper; the rest chosen
+  gains: {ks: 65, bs: 60, kp: 8, kd: 2.2, w: 3}     # ks per controller below, from the paper; the rest chosen; pcdgen tune found none better within the limits (docs/results.md, "Tuned settings")
   pbvc:
     gains: {ks: 65}
     profile: {theta: w*t}

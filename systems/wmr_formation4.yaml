@@ -41,10 +41,11 @@ control:
       gain: ks
       position: [x, y]
       offsets: [[0, 0], [1, 0], [1, 1], [0, 1]]   # a unit square
-  gains: {ks: 5, bs: 5, kp: 5, kd: 2.45, w: 3}   # tuned within the wheel motors' limits (docs/results.md); the paper has ks = 200
+  gains: {ks: 5, bs: 5, kp: 5, kd: 2.45, w: 3}   # chosen within the wheel motors' limits (docs/results.md); the paper has ks = 200; pcdgen tune found none better for PBSC within the limits
   pbvc:
+    gains: {ks: 2.300856107, w: 1.224936039}   # tuned: pcdgen tune systems/wmr_formation4.yaml --controller pbvc --evaluations 20 --runs 6 --free ks,w --workers 2 --budget 1500 --fragment out/tune/wmr_formation4-pbvc.yaml --report out/tune/wmr_formation4-pbvc.md --log out/tune/wmr_formation4-pbvc.json
     profile: {theta: w*t}        # θ_o(t) = ω t, the same for every agent
-    stop: {kappa: 1e-3, phi: 5e-4}   # the paper's certified set: its ks = 200, ϕs ≤ 0.02 is ks = 5, ϕs ≤ 5e-4
+    stop: {kappa: 1e-3, phi: 0.0002300856107}   # the paper's certified set scaled with ks (ε/ks = 1e-4); tuned: pcdgen tune systems/wmr_formation4.yaml --controller pbvc --evaluations 20 --runs 6 --free ks,w --workers 2 --budget 1500 --fragment out/tune/wmr_formation4-pbvc.yaml --report out/tune/wmr_formation4-pbvc.md --log out/tune/wmr_formation4-pbvc.json
   pbsc:
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)

@@ -73,7 +73,8 @@ std::string tune_fragment(const Model& model, const TuneResult& r, const TuneRep
   if (!scalars.empty()) out += "    gains:\n" + scalars;
   out += fmt::format("    # The stop level scaled with ϕs (×{:.6g}): the same certified set as the spec's.\n",
                      c.potential_scale);
-  out += fmt::format("    stop: {{phi: {}}}\n", g(c.stop_phi));
+  // All 17 digits: rounded to fewer, the level could certify a set larger than the spec's.
+  out += fmt::format("    stop: {{phi: {:.17g}}}\n", c.stop_phi);
   if (!delta_m.empty()) out += fmt::format("    delta_m: {}\n", delta_m);
   return out;
 }

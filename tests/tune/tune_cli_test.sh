@@ -53,7 +53,7 @@ v = log["validation"]
 assert v["best"]["runs"] == 12 and v["spec"]["runs"] == 12
 assert v["best"]["quantile_t_stop"] < v["spec"]["quantile_t_stop"], v
 frag = open(sys.argv[2]).read()
-assert "stop: {phi: %.10g}" % best["certification"]["stop_phi"] in frag, frag
+assert "stop: {phi: %.17g}" % best["certification"]["stop_phi"] in frag, frag
 PY
 
 # PBSC: Theorem 3's thresholds of every candidate from the log's own numbers (εv*' = 2σ(bs')(D −
