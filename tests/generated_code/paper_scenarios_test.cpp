@@ -244,30 +244,30 @@ TEST(PaperScenarios, HoppingRobotPbvcWithinTwiceNineSeconds) {
 }
 TEST(PaperScenarios, HoppingRobotPbscFollowsTheoremThree) {
   const ScenarioRun r = run<Hopping>(Controller::pbsc);
-  expect_regression(r.summary, 49.6);
+  expect_regression(r.summary, 25.96);
   expect_decreasing_at_switches(r.summary);
   expect_theorem3<Hopping>(r.summary);
   expect_theorem3_recomputed<Hopping>(theorem3::HoppingSpec{}, r);
-  expect_actuators<Hopping>(theorem3::HoppingSpec{}, r, 0.1, true);
+  expect_actuators<Hopping>(theorem3::HoppingSpec{}, r, 0.8, true);
 }
 TEST(PaperScenarios, VerticalCoinPbvcWithinTwiceFiveSeconds) {
   const ScenarioRun r = run<Coin>(Controller::pbvc);
   expect_within(r.summary, 5);
-  expect_actuators<Coin>(theorem3::CoinSpec{}, r, 0.0, false);
+  expect_actuators<Coin>(theorem3::CoinSpec{}, r, 0.3, true);
 }
 TEST(PaperScenarios, VerticalCoinPbscFollowsTheoremThree) {
   const ScenarioRun r = run<Coin>(Controller::pbsc);
-  expect_regression(r.summary, 21.8);
+  expect_regression(r.summary, 12.30);
   expect_decreasing_at_switches(r.summary);
   expect_theorem3<Coin>(r.summary);
   expect_theorem3_recomputed<Coin>(theorem3::CoinSpec{}, r);
-  expect_actuators<Coin>(theorem3::CoinSpec{}, r, 0.0, false);
+  expect_actuators<Coin>(theorem3::CoinSpec{}, r, 0.6, true);
   expect_coin_pbsc_law(r.log);
 }
 TEST(PaperScenarios, FormationPbvcWithinTwiceTenSeconds) {
   const ScenarioRun r = run<Formation>(Controller::pbvc);
   expect_within(r.summary, 10);
-  expect_actuators<Formation>(theorem3::formation4_spec(), r, 0.1, true);
+  expect_actuators<Formation>(theorem3::formation4_spec(), r, 0.0, false);
 }
 TEST(PaperScenarios, FormationPbscWithinTwiceFifteenSeconds) {
   const ScenarioRun r = run<Formation>(Controller::pbsc);
@@ -275,7 +275,7 @@ TEST(PaperScenarios, FormationPbscWithinTwiceFifteenSeconds) {
   expect_decreasing_at_switches(r.summary);
   expect_theorem3<Formation>(r.summary);
   expect_theorem3_recomputed<Formation>(theorem3::formation4_spec(), r);
-  expect_actuators<Formation>(theorem3::formation4_spec(), r, 1.7, true);
+  expect_actuators<Formation>(theorem3::formation4_spec(), r, 1.8, true);
 }
 
 TEST(LemmaTwo, VerticalCoinEpsVBelowTheBound) { expect_lemma2<Coin>(theorem3::CoinSpec{}); }

@@ -115,9 +115,11 @@ struct ActuatorSpec {
 
 // systems/vertical_coin.yaml: s = (x, y, φ), r = θ; ẋ = ρ cos θ φ̇, ẏ = ρ sin θ φ̇, so
 // ṡ = (ρ cos θ, ρ sin θ, 1) φ̇; ϕs = ks/2 (x² + y² + φ²); θσ ∈ {0, π/2, π}; PBSC r_d = π/3.
+// The PBSC's tuned settings (control.pbsc.gains.ks, its stop level, the shared bs, kp, kd).
 struct CoinSpec {
   static constexpr int ns = 3, nr = 1;
-  static constexpr double ks = 10, rho = 1, delta_o = 0.1, bs = 10, kp = 5, kd = 2.4, m = 2, J = 1.5;
+  static constexpr double ks = 41.1464069, rho = 1, delta_o = 0.0822928138, bs = 20.1773224, kp = 5.443052637,
+                          kd = 0.7573775169, m = 2, J = 1.5;
   static constexpr std::array<double, 3> theta_sigma = {0, pi / 2, pi};
   static constexpr double r_d = pi / 3;
   static double phi(const VectorXd& q) { return ks / 2 * (q(0) * q(0) + q(1) * q(1) + q(2) * q(2)); }
@@ -140,7 +142,7 @@ struct CoinSpec {
 // ϕs = 47/2 (0.15 (θb − π/4)² + (θl − 3π/4)²); lσ ∈ {d, (1 + α)d} with d = 0.5, α = 2.
 struct HoppingSpec {
   static constexpr int ns = 2, nr = 1;
-  static constexpr double Ib = 0.5, ml = 1.0, d = 0.5, alpha = 2.0, delta_o = 0.03, bs = 4;
+  static constexpr double Ib = 0.5, ml = 1.0, d = 0.5, alpha = 2.0, delta_o = 0.03, bs = 4.786209095;  // bs tuned
   static double phi(const VectorXd& q) {
     return 47.0 / 2 * (0.15 * std::pow(q(0) - pi / 4, 2) + std::pow(q(1) - 3 * pi / 4, 2));
   }
@@ -216,12 +218,13 @@ struct FormationSpec {
   }
 };
 
-// systems/wmr_formation4.yaml: ks = 5, bs = 5, ϕs ≤ 0.02, a unit square, masses 1, 2, 0.5, 1.1;
+// systems/wmr_formation4.yaml: ks = 5, bs = 5, ϕs ≤ 5e-4 (the paper's ks = 200, ϕs ≤ 0.02 scaled to
+// ks = 5), a unit square, masses 1, 2, 0.5, 1.1;
 // every wheel a Pololu 37D motor (τs = 0.049 N m, ω0 = 1047 rad/s) through 18.75:1; c = 0.1 m for
 // every robot.
 inline FormationSpec<4> formation4_spec() {
   FormationSpec<4> f;
-  f.ks = 5, f.delta_o = 0.02, f.bs = 5;
+  f.ks = 5, f.delta_o = 5e-4, f.bs = 5;
   f.offsets = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
   f.c = {0.1, 0.1, 0.1, 0.1};
   f.mass = {1, 2, 0.5, 1.1};
