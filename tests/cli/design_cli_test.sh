@@ -20,12 +20,27 @@ grep -q "^    switching:" "$work/frag.yaml" || fail "fragment lacks control.pbsc
 [ "$(grep -c '^      - {theta: ' "$work/frag.yaml")" -eq 3 ] || fail "fragment should hold three switching headings"
 
 # --write-spec: the spec with the design put in is accepted and has the design's margin (the
-# equilateral design's λ_min is ks² · 3/2 = 150 with the spec's ks = 10; the written values keep 10 digits).
+# equilateral design's λ_min is ks² · 3/2 with the ks the coin's PBSC uses, its per-controller one
+# where the spec has it; the written values keep 10 digits).
 "$pcdgen" design "$top/systems/vertical_coin.yaml" --no-separation --write-spec "$work/designed.yaml" -q
 grep -q "control.pbsc.switching: D-optimal" "$work/designed.yaml" || fail "no header in the written spec"
 "$pcdgen" analyze "$work/designed.yaml" --no-design -q --json "$work/a.json" || fail "written spec rejected"
-grep -A5 '"switching_set"' "$work/a.json" | grep -Eq '"margin": (150|149\.99)' ||
-  fail "written spec's margin is not the design's 150: $(grep -A5 '"switching_set"' "$work/a.json")"
+python3 - "$top/systems/vertical_coin.yaml" "$work/a.json" <<'EOF' || fail "written spec's margin is not the design's ks² · 3/2"
+import json, sys, yaml
+control = yaml.safe_load(open(sys.argv[1]))["control"]
+ks = (control.get("pbsc", {}).get("gains") or {}).get("ks", control["gains"]["ks"])
+def find(j):
+    if isinstance(j, dict):
+        if "switching_set" in j and "margin" in j["switching_set"]:
+            return j["switching_set"]["margin"]
+        for v in j.values():
+            m = find(v)
+            if m is not None:
+                return m
+    return None
+margin = find(json.load(open(sys.argv[2])))
+assert abs(margin - 1.5 * ks * ks) <= 1e-6 * 1.5 * ks * ks, (margin, 1.5 * ks * ks)
+EOF
 
 # --verbose-ipopt shows the solver's log.
 "$pcdgen" design "$top/systems/hopping_robot.yaml" --no-separation --starts 1 --verbose-ipopt > "$work/v.txt" 2>&1
