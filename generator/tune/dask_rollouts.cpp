@@ -129,7 +129,7 @@ std::string DaskRollouts::Helper::failure() const {
   std::string message = result.output;
   while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
   if (message.empty()) message = result.started ? result.error : "cannot run it: " + result.error;
-  return "the Dask helper ended: " + message;
+  return "on Dask: " + message;
 }
 
 std::string DaskRollouts::request(const std::string& line) {

@@ -147,14 +147,15 @@ def main(argv=None):
     with open(a.simulator, "rb") as f:
         data = f.read()
     if hashlib.sha256(data).hexdigest() != a.sha256:
-        print("pcdgen tune: error: the simulator copy does not have its hash", file=sys.stderr)
+        # pcdgen puts its own "pcdgen tune: error:" before what this process says.
+        print("the simulator copy does not have its hash", file=sys.stderr)
         return 1
     try:
         with _study_cluster.client(a.workers, a.scheduler) as client:
             [shared] = client.scatter([data], broadcast=True, hash=False)
             _serve(a.socket, client, shared, a.sha256)
     except _study_cluster.ClusterError as e:
-        print("pcdgen tune: error: %s" % e, file=sys.stderr)
+        print(e, file=sys.stderr)
         return 1
     return 0
 
