@@ -9,6 +9,9 @@ source "$(dirname "$0")/common.sh"
 export PCDGEN_TEST_PREBUILT=$3
 export PCDGEN_CACHE_DIR="$work/cache" CXX="$top/tests/cli/copying_cxx.sh"
 coin="$top/systems/vertical_coin.yaml"
+# The line of the coin's simulation block, where its run length is located (the spec's other
+# blocks move it).
+sim_line=$(grep -n '^simulation:' "$coin" | cut -d: -f1)
 
 # expect CODE NEEDLE COMMAND...: the command exits CODE, its standard error holds NEEDLE, and it
 # wrote no output directory.
@@ -36,7 +39,7 @@ for case in "--t-final inf" "--dt -inf" "--noise-s -1" "--delta-m inf" "--inerti
   expect 2 "$option: expected" "$pcdgen" simulate "$coin" "$option" "$value" -q
 done
 # A run length whose sample count does not fit: refused at the spec's simulation block (exit 1).
-expect 1 "vertical_coin.yaml:38:13: error: simulation with t_final = 1e+20 s" \
+expect 1 "vertical_coin.yaml:$sim_line:13: error: simulation with t_final = 1e+20 s" \
   "$pcdgen" simulate "$coin" --t-final 1e20 -q
 expect 1 "samples, more than the limit of 1e+09" "$pcdgen" simulate "$coin" --rate 1e300 -q
 expect 1 "integration steps per sample" "$pcdgen" simulate "$coin" --rate 1e-7 -q
@@ -57,7 +60,7 @@ set +e
 code=$?
 set -e
 [ "$code" -eq 1 ] || fail "t_final: 1e300 in the spec: exit $code"
-grep -qF "long.yaml:38:13: error: simulation: t_final / control period gives 1e+303 samples" "$work/long.err" \
+grep -qF "long.yaml:$sim_line:13: error: simulation: t_final / control period gives 1e+303 samples" "$work/long.err" \
   || fail "t_final: 1e300: $(cat "$work/long.err")"
 
 # Monte Carlo runs use every option given (before, --dt, --rate, the switching thresholds and
