@@ -146,6 +146,11 @@ LyapunovRun lyapunov_run(Controller controller, double inertia_error, unsigned s
   const typename Model::Params P{};
   typename Model::Gains G{};
   Model::controller_gains(G, pcdgen::gain_set(controller));
+  // The formation's hand-chosen PBVC setting (ks = 5, ω = 3 rad/s, ϕs ≤ 0.02), at which the figures
+  // below were measured, not the spec's tuned one (ω = 1.22 rad/s turns the headings so slowly that
+  // Q̃sr ṙ leaks 25 times less energy, and its stop set is 40 times tighter): these tests are about
+  // the adaptation, and need a run whose leak is large and which stops within 12 s.
+  G.g_ks = 5, G.g_w = 3, G.pbvc_stop.phi = 0.02;
   pcdgen::SimulationSettings s;
   s.controller = controller;
   s.t_final = 12;
