@@ -63,6 +63,7 @@ target_compile_definitions(pcdgen_io PUBLIC PCDGEN_VERSION="${PROJECT_VERSION}"
 pcdgen_stage(spec
   spec/diagnostic.cpp
   spec/limits.cpp
+  spec/obstacles_block.cpp
   spec/plant_block.cpp
   spec/spec_reader.cpp
   spec/traction_block.cpp
@@ -95,9 +96,11 @@ pcdgen_stage(model
   model/build_mechanics.cpp
   model/build_model.cpp
   model/build_names.cpp
+  model/build_obstacles.cpp
   model/build_setup.cpp
   model/build_traction.cpp
   model/model.cpp
+  model/obstacles.cpp
 )
 target_link_libraries(pcdgen_model PUBLIC pcdgen_symbolic)
 
@@ -115,6 +118,7 @@ pcdgen_stage(analysis
   analysis/front_half.cpp
   analysis/lemma1.cpp
   analysis/gramian.cpp
+  analysis/navigation.cpp
   analysis/null_space_basis.cpp
   analysis/null_space_estimate.cpp
   analysis/numeric.cpp
@@ -169,6 +173,7 @@ pcdgen_stage(report
   report/uncertainty_report.cpp
   report/markdown_report.cpp
   report/markdown_text.cpp
+  report/obstacles_report.cpp
   report/zero_set_format.cpp
 )
 target_link_libraries(pcdgen_report PUBLIC pcdgen_analysis nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
@@ -176,6 +181,7 @@ target_link_libraries(pcdgen_report PUBLIC pcdgen_analysis nlohmann_json::nlohma
 pcdgen_stage(sim
   sim/plot.cpp
   sim/progress.cpp
+  sim/clearance.cpp
   sim/decimation.cpp
   sim/run_viewer.cpp
   sim/simulator_build.cpp

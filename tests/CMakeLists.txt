@@ -42,6 +42,8 @@ add_custom_target(update_golden
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:report_test> --gtest_filter=*Golden*
   DEPENDS emit_test report_test
   COMMENT "pcdgen: rewriting tests/emit/golden and tests/report/golden (review the diff)")
+# Obstacles: critical points against closed forms, the barrier of polygons, the clearance columns.
+pcdgen_test(obstacles_test obstacles/navigation_test.cpp)
 pcdgen_test(plot_test sim/plot_test.cpp sim/decimation_test.cpp sim/progress_test.cpp sim/run_viewer_test.cpp)
 # The viewer's page from a CSV and given texts, for tests/python/viewer_test.py's hostile description.
 add_executable(run_viewer_page sim/run_viewer_page.cpp)

@@ -6,12 +6,14 @@
 #include "analysis/control_terms.hpp"
 #include "analysis/controllability.hpp"
 #include "analysis/excitation.hpp"
+#include "analysis/navigation.hpp"
 #include "analysis/parameter_uncertainty.hpp"
 #include "design/design.hpp"
 #include "io/budget.hpp"
 #include "report/design_report.hpp"
 #include "report/json_report.hpp"
 #include "report/markdown_report.hpp"
+#include "report/obstacles_report.hpp"
 #include "report/uncertainty_report.hpp"
 #include "spec/diagnostic.hpp"
 
@@ -44,16 +46,20 @@ AnalysisReports analysis_reports(const Spec& spec, const Model& model, const Dec
   }
   phase.emplace("uncertainty (Sec. IV-D)");
   const UncertaintyStructure uncertainty = analyse_uncertainty(model, d);
+  phase.emplace("obstacles (critical points of ϕs)");
+  const NavigationAnalysis navigation = analyse_navigation(model);
   phase.emplace("reports");
   AnalysisReports r;
   r.markdown = analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability, excitation) +
                uncertainty_markdown(model, uncertainty);
+  r.markdown += obstacles_markdown(model, navigation);
   if (design) r.markdown += design_markdown(model, *design);
   if (!design_skipped.empty()) r.markdown += "## Suggested design\n\nNot designed: " + design_skipped + "\n";
   if (!options.json) return r;
   r.json = analysis_json(model, d, hash);
   r.json["controllability"] = controllability_json(controllability, excitation, d.beta_zero());
   r.json["uncertainty"] = uncertainty_json(model, uncertainty);
+  if (navigation.present) r.json["obstacles"] = obstacles_json(model, navigation);
   if (design) r.json["controllability"]["design"] = design_json(model, *design);
   if (!design_skipped.empty()) r.json["controllability"]["design"] = {{"evaluated", false}, {"reason", design_skipped}};
   return r;

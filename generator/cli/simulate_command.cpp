@@ -22,6 +22,7 @@
 #include "io/temporary_directory.hpp"
 #include "io/text.hpp"
 #include "pcdgen/settings.hpp"
+#include "sim/clearance.hpp"
 #include "sim/plot.hpp"
 #include "sim/run_viewer.hpp"
 #include "sim/simulator_build.hpp"
@@ -267,7 +268,11 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
   }
   std::vector<std::pair<std::string, std::string>> outputs = {{csv, read_output(produced_csv)},
                                                               {json, read_output(produced_json)}};
-  const nlohmann::json summary = parse_summary(outputs[1].second, "summary");
+  nlohmann::json summary = parse_summary(outputs[1].second, "summary");
+  if (g.model.control.obstacles) {  // sim/clearance.hpp: the clearance columns and their least values
+    outputs[0].second = add_clearance_columns(*g.model.control.obstacles, g.model.ns(), outputs[0].second, summary);
+    outputs[1].second = summary.dump(2) + "\n";
+  }
   bool plotted = false;
   if (!o.no_plot) {
     PlotRequest plot{produced_csv,
@@ -318,6 +323,12 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
         100 * summary["slip"]["fraction"].get<double>(), 100 * summary["traction"]["fraction_at_cone"].get<double>(),
         summary["max_constraint_residual"].get<double>());
   said << spread_text(summary, parameter_names(g.model));
+  if (summary.contains("clearance") && summary["clearance"]["least"].is_number())
+    said << fmt::format("clearance: least {:.4g} m ({}, t = {:.3f} s) over {} samples\n",
+                        summary["clearance"]["least"].get<double>(),
+                        summary["clearance"]["least_to"].get<std::string>(),
+                        summary["clearance"][summary["clearance"]["least_to"].get<std::string>()]["t"].get<double>(),
+                        summary["clearance"]["samples"].get<std::size_t>());
   said << "wrote " << csv << ", " << json << (plotted ? ", " + png : "")
        << (!o.html.empty() && !writes_to_stdout({o.html}) ? ", " + o.html : "") << "\n";
   if (summary["status"] != "ok") {

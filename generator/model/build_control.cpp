@@ -70,6 +70,7 @@ void Builder::read_control() {
     goal.phi_s_origin = "quadratic default: ks/2 |s - s_d|^2";
   }
 
+  if (c.obstacles) obstacle_potential(*c.obstacles);  // build_obstacles.cpp
   free_shape_coordinates();
   std::vector<ex> r_target(goal.target.begin() + ns, goal.target.end());
   if (c.pbvc.present) {

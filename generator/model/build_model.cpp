@@ -48,8 +48,9 @@ Model Builder::build_checked() {
   check_uncertain_parameters();
   read_actuators();  // build_setup.cpp
   read_bounds();
-  read_control();     // build_control.cpp
-  read_simulation();  // build_setup.cpp
+  read_control();              // build_control.cpp
+  read_simulation();           // build_setup.cpp
+  check_obstacles_at_start();  // build_obstacles.cpp
   read_design();
   if (!errors_.empty()) throw SpecErrors(errors_);
   return std::move(model_);

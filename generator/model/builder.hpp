@@ -85,6 +85,9 @@ class Builder {
   void read_control();
   void free_shape_coordinates();  // build_control.cpp
   void formation_potential(const Formation& f);
+  // build_obstacles.cpp: the barrier factor of ϕs, and the initial state checked against it
+  void obstacle_potential(const ObstaclesSpec& o);
+  void check_obstacles_at_start();
 
   // build_traction.cpp: the traction block parsed over the agent template, then stacked
   void parse_traction();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "model/obstacles.hpp"
 #include "spec/diagnostic.hpp"
 #include "spec/given.hpp"
 
@@ -57,6 +58,7 @@ struct ControlGoal {
   std::vector<std::vector<GiNaC::ex>> pbsc_switching;                  // switching set {r_σ}
   Given<StopCriterion> pbvc_stop, pbsc_stop;                           // Sec. IV-A, IV-B
   Given<SwitchingThresholds> pbsc_thresholds;                          // Th. 3, as the spec gives them (separation: D)
+  std::optional<ObstacleSetup> obstacles;                              // control.obstacles: ϕs has their barriers
   SourceLocation where;
 };
 

@@ -8,6 +8,7 @@
 
 #include "spec/diagnostic.hpp"
 #include "spec/given.hpp"
+#include "spec/obstacles_block.hpp"
 #include "spec/plant_block.hpp"
 
 namespace pcdgen {
@@ -114,6 +115,7 @@ struct Control {
   std::vector<Name> free;                                 // shape coordinates with no target (control.free)
   std::optional<ExprText> potential;                      // ϕs(s) as an expression
   std::optional<Formation> formation;                     // ϕs of eq. (36)
+  std::optional<ObstaclesSpec> obstacles;                 // control.obstacles (docs/obstacles.md)
   std::vector<Parameter> gains;                           // named scalars usable in expressions
   std::map<std::string, std::vector<double>> gain_lists;  // bs/kp/kd given per coordinate
   PbvcSpec pbvc;

@@ -15,6 +15,7 @@
 #include "io/content_hash.hpp"
 #include "io/text.hpp"
 #include "spec/limits.hpp"
+#include "spec/obstacles_block.hpp"
 #include "spec/traction_block.hpp"
 
 namespace pcdgen {
@@ -343,12 +344,13 @@ Formation read_formation(const Reader& rd, const YAML::Node& n) {
 
 Control read_control(const Reader& rd, const YAML::Node& n) {
   rd.expect_map(n, "control");
-  rd.check_keys(n, {"target", "free", "potential", "gains", "pbvc", "pbsc"}, "'control'");
+  rd.check_keys(n, {"target", "free", "potential", "gains", "pbvc", "pbsc", "obstacles"}, "'control'");
   Control c;
   c.present = true;
   c.where = rd.at(n);
   if (n["target"]) c.target = rd.values_by_name(n["target"], "control.target");
   if (n["free"]) c.free = rd.names(n["free"], "control.free");
+  if (n["obstacles"]) c.obstacles = read_obstacles_block(n["obstacles"], rd.file());
   if (const auto pot = n["potential"]) {
     if (pot.IsMap()) {
       rd.check_keys(pot, {"formation"}, "'control.potential'");

@@ -1,0 +1,40 @@
+#pragma once
+// What the theory needs of a ϕs with obstacle barriers (docs/obstacles.md): ϕs ≥ 0 with its only
+// zero at s_d, decided exactly where ϕ₀ is a quadratic form, else "not decided"; and the critical
+// points of ϕs in the workspace found by multi-start Newton on ∇ϕs = 0, each with its Hessian's
+// index. Saddles are unavoidable around obstacles (their stable manifolds have measure zero), so
+// the gradient-like closed loop converges from almost every initial state, not from every one.
+#include <string>
+#include <vector>
+
+#include "model/model.hpp"
+
+namespace pcdgen {
+
+struct NavigationCriticalPoint {
+  std::vector<double> s;
+  double phi = 0, gradient_norm = 0;
+  std::vector<double> eigenvalues;  // of the Hessian of ϕs, ascending
+  int index = 0;                    // negative eigenvalues
+  int degenerate = 0;               // eigenvalues within the tolerance of zero
+  std::string kind;                 // minimum | saddle | maximum | degenerate
+  std::vector<double> clearances;   // as clearance_names (model/obstacles.hpp)
+};
+
+struct NavigationAnalysis {
+  bool present = false;
+  // ϕs ≥ 0 with its only zero at s_d: proved | not decided (never refuted: we look for no witness).
+  std::string nonnegative = "not decided";
+  std::string nonnegative_evidence;
+  int zero_set_dimension = -1;  // of s_d + null(H) where ϕ₀ is a semidefinite quadratic form
+  int starts = 0, converged = 0;
+  bool searched = false;
+  std::string not_searched_reason;
+  std::vector<NavigationCriticalPoint> points;  // distinct, by ϕs ascending
+  std::size_t points_left_out = 0;
+  std::vector<double> clearance_at_goal;
+};
+
+NavigationAnalysis analyse_navigation(const Model& model);
+
+}  // namespace pcdgen

@@ -1,0 +1,114 @@
+#include "report/obstacles_report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "report/markdown_text.hpp"
+
+namespace pcdgen {
+namespace {
+
+constexpr const char* almost_every =
+    "Every critical point other than the minima is a saddle or a maximum, whose stable manifold has "
+    "measure zero: the closed loop, gradient-like in ϕs, converges from almost every initial state in "
+    "the free space, not from every one (a start on a saddle's stable manifold stalls there).";
+
+int saddles(const NavigationAnalysis& n) {
+  return static_cast<int>(std::count_if(n.points.begin(), n.points.end(), [](const auto& p) { return p.index > 0; }));
+}
+
+}  // namespace
+
+nlohmann::json obstacles_json(const Model& model, const NavigationAnalysis& n) {
+  const ObstacleSetup& o = *model.control.obstacles;
+  nlohmann::json j;
+  j["construction"] = "phi_s = phi_0 * (1 + k_o * sum(1/beta))";
+  j["gain_k_o"] = o.spec.gain;
+  j["sharpness_p"] = o.spec.sharpness;
+  j["robot_radius"] = o.spec.robot_radius;
+  j["separation"] = o.separation;
+  j["position"] = {o.spec.position[0], o.spec.position[1]};
+  j["workspace"] = o.spec.workspace;
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const auto& d : o.spec.discs)
+    obstacles.push_back({{"kind", "disc"}, {"center", d.center}, {"radius", d.radius}});
+  for (const auto& p : o.spec.polygons) obstacles.push_back({{"kind", "polygon"}, {"vertices", p.vertices}});
+  j["obstacles"] = obstacles;
+  nlohmann::json barriers = nlohmann::json::array();
+  for (const auto& b : o.barriers) barriers.push_back(b.name);
+  j["barriers"] = barriers;
+  j["nonnegative"] = {{"status", n.nonnegative}, {"evidence", n.nonnegative_evidence}};
+  if (n.zero_set_dimension >= 0) j["nonnegative"]["zero_set_dimension"] = n.zero_set_dimension;
+  const std::vector<std::string> names = clearance_names(o);
+  nlohmann::json goal;
+  for (std::size_t k = 0; k < names.size(); ++k) goal[names[k]] = n.clearance_at_goal[k];
+  j["clearance_at_goal"] = goal;
+  nlohmann::json cp;
+  cp["searched"] = n.searched;
+  if (!n.searched) cp["reason"] = n.not_searched_reason;
+  cp["method"] =
+      "multi-start Newton on grad phi_s = 0 within the workspace (minimal-norm steps, backtracking on |grad phi_s|)";
+  cp["starts"] = n.starts;
+  cp["converged"] = n.converged;
+  cp["saddles"] = saddles(n);
+  cp["left_out"] = n.points_left_out;
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& p : n.points) {
+    nlohmann::json s, c;
+    for (unsigned i = 0; i < model.ns(); ++i) s[model.s[i].name] = p.s[i];
+    for (std::size_t k = 0; k < names.size(); ++k) c[names[k]] = p.clearances[k];
+    points.push_back({{"s", s},
+                      {"phi_s", p.phi},
+                      {"gradient_norm", p.gradient_norm},
+                      {"hessian_eigenvalues", p.eigenvalues},
+                      {"index", p.index},
+                      {"degenerate", p.degenerate},
+                      {"kind", p.kind},
+                      {"clearance", c}});
+  }
+  cp["points"] = points;
+  cp["convergence"] = almost_every;
+  j["critical_points"] = cp;
+  return j;
+}
+
+std::string obstacles_markdown(const Model& model, const NavigationAnalysis& n) {
+  if (!model.control.obstacles) return "";
+  const ObstacleSetup& o = *model.control.obstacles;
+  std::ostringstream md;
+  md << "## Obstacles\n\n";
+  md << fmt::format(
+      "ϕs = ϕ₀ · (1 + k_o Σ 1/β) with k_o = {} m over {} barriers ({} discs, {} polygons{}), robot "
+      "radius {} m{} (docs/obstacles.md).\n\n",
+      o.spec.gain, o.barriers.size(), o.spec.discs.size(), o.spec.polygons.size(),
+      o.spec.polygons.empty() ? "" : fmt::format(", smooth maximum p = {} /m", o.spec.sharpness), o.spec.robot_radius,
+      o.separation > 0 ? fmt::format(", separation {} m", o.separation) : "");
+  md << "- ϕs ≥ 0 with its only zero at s_d: **" << n.nonnegative << "**. " << n.nonnegative_evidence << "\n";
+  const std::vector<std::string> names = clearance_names(o);
+  md << "- Clearance at the goal:";
+  for (std::size_t k = 0; k < names.size(); ++k)
+    md << fmt::format(" {} {:.4g} m{}", names[k], n.clearance_at_goal[k], k + 1 < names.size() ? "," : "");
+  md << "\n";
+  if (!n.searched) {
+    md << "- Critical points: not searched (" << n.not_searched_reason << ").\n\n";
+    return md.str();
+  }
+  md << fmt::format(
+      "- Critical points of ϕs in the workspace (multi-start Newton, {} starts in the free space, {} "
+      "converged): {} found, {} saddles{}.\n\n",
+      n.starts, n.converged, n.points.size() + n.points_left_out, saddles(n),
+      n.points_left_out ? fmt::format(" ({} more not listed)", n.points_left_out) : "");
+  md << "| kind | index | s | ϕs | least clearance [m] |\n|---|---|---|---|---|\n";
+  for (const auto& p : n.points) {
+    std::string s;
+    for (unsigned i = 0; i < model.ns(); ++i) s += fmt::format("{}{} = {:.6g}", i ? ", " : "", model.s[i].name, p.s[i]);
+    const double least = p.clearances.empty() ? 0 : *std::min_element(p.clearances.begin(), p.clearances.end());
+    md << fmt::format("| {} | {} | {} | {:.6g} | {:.4g} |\n", p.kind, p.index, s, p.phi, least);
+  }
+  md << "\n" << almost_every << "\n\n";
+  return md.str();
+}
+
+}  // namespace pcdgen
