@@ -18,8 +18,8 @@ using GiNaC::ex;
 // form's test below is a proof and not a floating-point estimate.
 GiNaC::exmap exact_values(const Model& model) {
   GiNaC::exmap values;
-  for (const auto& p : model.parameters) values[p.name.symbol] = decimal_rational(p.value);
-  for (const auto& g : model.control.gains) values[g.name.symbol] = decimal_rational(g.value);
+  for (const auto& p : model.parameters) values[p.name.symbol] = obstacle_rational(p.value);
+  for (const auto& g : model.control.gains) values[g.name.symbol] = obstacle_rational(g.value);
   return values;
 }
 

@@ -134,20 +134,20 @@ void Builder::obstacle_potential(const ObstaclesSpec& spec) {
   if (!errors_.empty()) return;
 
   // The barriers, each ≈ the distance to its boundary near it [m], so k_o is a length.
-  const ex gain = decimal_rational(spec.gain);
+  const ex gain = obstacle_rational(spec.gain);
   ex sum = 0;
-  const ex r_body = decimal_rational(rho);
+  const ex r_body = obstacle_rational(rho);
   for (std::size_t d = 0; d < spec.discs.size(); ++d) {
     const auto& disc = spec.discs[d];
-    const ex radius = decimal_rational(disc.radius) + r_body;
+    const ex radius = obstacle_rational(disc.radius) + r_body;
     for (int k = 0; k < robots; ++k) {
-      const ex x = model_.s[o.position[k][0]].symbol - decimal_rational(disc.center[0]);
-      const ex y = model_.s[o.position[k][1]].symbol - decimal_rational(disc.center[1]);
+      const ex x = model_.s[o.position[k][0]].symbol - obstacle_rational(disc.center[0]);
+      const ex y = model_.s[o.position[k][1]].symbol - obstacle_rational(disc.center[1]);
       const ex beta = (x * x + y * y - radius * radius) / (2 * radius);
       o.barriers.push_back({fmt::format("disc{}{}", d + 1, robots > 1 ? fmt::format("-{}", k + 1) : ""), beta});
     }
   }
-  const ex p = decimal_rational(spec.sharpness);
+  const ex p = obstacle_rational(spec.sharpness);
   for (std::size_t q = 0; q < spec.polygons.size(); ++q) {
     const auto& v = spec.polygons[q].vertices;
     const std::size_t m = v.size();
@@ -163,8 +163,8 @@ void Builder::obstacle_potential(const ObstaclesSpec& spec) {
         const double length = std::hypot(b[0] - a[0], b[1] - a[1]);
         const double nx = orientation * (b[1] - a[1]) / length, ny = -orientation * (b[0] - a[0]) / length;
         // h_i: the signed distance to edge i's line, outward, less the robot's radius.
-        const ex h = decimal_rational(nx) * (x - decimal_rational(a[0])) +
-                     decimal_rational(ny) * (y - decimal_rational(a[1])) - r_body;
+        const ex h = obstacle_rational(nx) * (x - obstacle_rational(a[0])) +
+                     obstacle_rational(ny) * (y - obstacle_rational(a[1])) - r_body;
         exps += GiNaC::exp(p * h);
       }
       // Smooth max less its overshoot: log(Σ e^{p h_i})/p − log(m)/p ≤ max_i h_i ≤ the distance − ρ.
@@ -173,7 +173,7 @@ void Builder::obstacle_potential(const ObstaclesSpec& spec) {
     }
   }
   if (o.separation > 0) {
-    const ex sep = decimal_rational(o.separation);
+    const ex sep = obstacle_rational(o.separation);
     for (int a = 0; a < robots; ++a)
       for (int b = a + 1; b < robots; ++b) {
         const ex dx = model_.s[o.position[a][0]].symbol - model_.s[o.position[b][0]].symbol;
@@ -183,7 +183,7 @@ void Builder::obstacle_potential(const ObstaclesSpec& spec) {
   }
   if (has_obstacles) {
     GiNaC::exmap at = values;
-    for (unsigned i = 0; i < model_.ns(); ++i) at[model_.s[i].symbol] = decimal_rational(at_goal[i]);
+    for (unsigned i = 0; i < model_.ns(); ++i) at[model_.s[i].symbol] = obstacle_rational(at_goal[i]);
     for (const auto& b : o.barriers)
       if (!(obstacle_value(b.beta, at) > 0)) {
         error(spec.where, fmt::format("the goal is within the smoothing margin of barrier {} (log(m)/p of a polygon; "
@@ -214,7 +214,7 @@ void Builder::check_obstacles_at_start() {
   // A polygon's smooth distance is below the true one by up to log(m)/p: its barrier must be
   // positive at the start too, or ϕs there is on the wrong side of its pole.
   GiNaC::exmap at_start = values;
-  for (unsigned i = 0; i < model_.ns(); ++i) at_start[model_.s[i].symbol] = decimal_rational(q0[i]);
+  for (unsigned i = 0; i < model_.ns(); ++i) at_start[model_.s[i].symbol] = obstacle_rational(q0[i]);
   bool clear = true;
   for (const double v : c) clear &= v > 0;
   for (const auto& b : o.barriers)

@@ -6,7 +6,7 @@
 
 namespace pcdgen {
 
-GiNaC::ex decimal_rational(double v) {
+GiNaC::ex obstacle_rational(double v) {
   for (int k = 0; k <= 15; ++k) {
     const double scale = std::pow(10.0, k), r = std::round(v * scale);
     if (r / scale == v || k == 15) return GiNaC::numeric(static_cast<long>(r)) / GiNaC::pow(GiNaC::numeric(10), k);

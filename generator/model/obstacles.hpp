@@ -36,7 +36,7 @@ std::vector<std::string> clearance_names(const ObstacleSetup& o);
 std::vector<double> clearances(const ObstacleSetup& o, const double* s);
 // The exact rational of a decimal the spec wrote (0.3 → 3/10), so ϕs stays rational like the
 // rest of the model; other doubles (a polygon's unit normals) to 15 decimals.
-GiNaC::ex decimal_rational(double v);  // (analysis/witness.hpp has the general exact_decimal)
+GiNaC::ex obstacle_rational(double v);  // (analysis/witness.hpp has the general exact_decimal)
 // Signed Euclidean distance from p to a convex polygon (negative inside).
 double polygon_distance(const ObstaclePolygon& polygon, const std::array<double, 2>& p);
 
