@@ -47,4 +47,4 @@ control:
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
     stop: {kappa: 1e-3, phi: 0.1}
-simulation: {q0: {x: 2.5, y: -1.5, phi: 0.5, theta: 0}, dq0: zero, t_final: 60, dt: 1e-3}
+simulation: {q0: {x: 2.5, y: -1.5, phi: 0.5, theta: 0}, dq0: zero, t_final: 80, dt: 1e-3}   # PBSC stops at ~58 s (docs/obstacles.md)

@@ -85,6 +85,11 @@ add_test(NAME simulate_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)
 
+# The obstacle scenarios end to end: the report's claim and saddles, clearance on every sample.
+add_test(NAME obstacles_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/obstacles_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(obstacles_cli PROPERTIES TIMEOUT 600)
+
 # pcdgen design end to end: report, JSON, fragment round trip, quiet Ipopt, refusals.
 add_test(NAME design_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/design_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 
 #include "analysis/compiled_expression.hpp"
 
@@ -21,6 +22,12 @@ GiNaC::exmap exact_values(const Model& model) {
   for (const auto& p : model.parameters) values[p.name.symbol] = obstacle_rational(p.value);
   for (const auto& g : model.control.gains) values[g.name.symbol] = obstacle_rational(g.value);
   return values;
+}
+
+std::string text_of(const ex& e) {
+  std::ostringstream out;
+  out << e;
+  return out.str();
 }
 
 // All principal minors ≥ 0 (semidefinite) and the leading ones > 0 (definite), exactly.
@@ -39,7 +46,7 @@ void decide_quadratic(const Model& model, NavigationAnalysis& out) {
         out.nonnegative_evidence = fmt::format(
             "ϕ₀ is not a quadratic form with constant rational Hessian "
             "(∂²ϕ₀/∂{}∂{} = {}); positivity is not decided",
-            model.s[i].name, model.s[j].name, H(i, j));
+            model.s[i].name, model.s[j].name, text_of(H(i, j)));
         return;
       }
     }
