@@ -92,6 +92,24 @@ def gnuplot(script):
     subprocess.run(["gnuplot"], input=script, text=True, check=True)
 
 
+def without_obstacles(spec, out):
+    """The spec's text with its control.obstacles block removed: the same robot, goal and start."""
+    lines, kept, skipping = open(spec).read().splitlines(), [], False
+    for line in lines:
+        indent = len(line) - len(line.lstrip())
+        if line.strip() == "obstacles:":
+            skipping, depth = True, indent
+            continue
+        if skipping and (not line.strip() or indent > depth or line.lstrip().startswith("#")):
+            continue
+        skipping = False
+        kept.append(line)
+    path = os.path.join(out, "baseline-" + os.path.basename(spec))
+    with open(path, "w") as f:
+        f.write("\n".join(kept) + "\n")
+    return path
+
+
 def study(spec, runs, seed, out, figures):
     report = pcdgen.analyse(spec, design=False)
     system = pcdgen.compile(spec)
@@ -99,7 +117,8 @@ def study(spec, runs, seed, out, figures):
     scene = Scene(report, names)
     name = os.path.splitext(os.path.basename(spec))[0]
     saddles = [p for p in report["obstacles"]["critical_points"]["points"] if p["index"] > 0]
-    result = {"system": name, "critical_points": report["obstacles"]["critical_points"], "runs": {}}
+    result = {"system": name, "critical_points": report["obstacles"]["critical_points"], "runs": {}, "baseline": {}}
+    baseline = pcdgen.compile(without_obstacles(spec, out))
     rng = random.Random(seed)
     starts = []
     for _ in range(runs):
@@ -125,6 +144,15 @@ def study(spec, runs, seed, out, figures):
             "limited_fraction": {i["name"]: i["limited_fraction"] for i in run["summary"]["inputs"]},
             "samples": len(t),
         }
+        # The same start without the barrier factor: how close the spec's ϕ₀ alone comes.
+        b = baseline.simulate(controller=controller)
+        bo, br = scene.clearance(b["q"])
+        result["baseline"][controller] = {"converged": bool(b["summary"]["converged"]), "t_stop": b["summary"]["t_stop"],
+                                          "least_clearance_obstacles": float(bo.min()),
+                                          "samples_inside": int((bo <= 0).sum()), "samples": len(bo)}
+        with open(os.path.join(out, f"{name}-{controller}-baseline.dat"), "w") as f:
+            for k in range(len(b["t"])):
+                f.write(" ".join(f"{b['q'][k, c]:.6g}" for pair in scene.robots for c in pair) + "\n")
         mc = []
         for q0 in starts:
             m = system.simulate(controller=controller, q0=list(q0))
@@ -169,11 +197,16 @@ def study(spec, runs, seed, out, figures):
         for k in range(len(scene.robots)):
             title = f"'{controller.upper()}'" if k == 0 else "notitle"
             plots.append(f"'{dat}' using {2 + 2 * k}:{3 + 2 * k} with lines lc rgb '{colour}' lw 1.5 " + (f"title {title}" if k == 0 else "notitle"))
+    for controller, colour in (("pbvc", "#1f77b4"), ("pbsc", "#d62728")):
+        dat = os.path.join(out, f"{name}-{controller}-baseline.dat")
+        for k in range(len(scene.robots)):
+            plots.append(f"'{dat}' using {1 + 2 * k}:{2 + 2 * k} with lines dt 3 lc rgb '{colour}' lw 1 " +
+                         (f"title '{controller.upper()} without obstacles in ϕs'" if k == 0 else "notitle"))
     for p in saddles:
         i, j = scene.robots[0]
         plots.append(f"'+' using ({p['s'][names[i]]}):({p['s'][names[j]]}) every ::0::0 with points pt 2 ps 2 lc rgb 'black' notitle")
     gnuplot("\n".join([
-        "set terminal pngcairo size 800,700 font ',11'",
+        "set terminal pngcairo size 800,700 font ',11' noenhanced",
         f"set output '{os.path.join(figures, name + '-paths.png')}'",
         "set size ratio -1", "set key top right", f"set xrange [{scene.box[0][0]}:{scene.box[0][1]}]",
         f"set yrange [{scene.box[1][0]}:{scene.box[1][1]}]", "set xlabel 'x [m]'", "set ylabel 'y [m]'",
@@ -185,7 +218,7 @@ def study(spec, runs, seed, out, figures):
         clear += [f"'{os.path.join(out, name + '-' + c + '.dat')}' using 1:{3 + columns} with lines dt 2 lc rgb '{col}' title '{c.upper()}: robots'"
                   for c, col in (("pbvc", "#1f77b4"), ("pbsc", "#d62728"))]
     gnuplot("\n".join([
-        "set terminal pngcairo size 800,400 font ',11'",
+        "set terminal pngcairo size 800,400 font ',11' noenhanced",
         f"set output '{os.path.join(figures, name + '-clearance.png')}'",
         "set xlabel 't [s]'", "set ylabel 'least clearance [m]'", "set yrange [0:*]", "set key top right",
         f"set title '{name}: least clearance over time'", "plot " + ", ".join(clear)]) + "\n")
@@ -210,7 +243,10 @@ def main():
             print(f"| {r['system']} | {c.upper()} | {'yes' if e['converged'] else 'no'} | {e['t_stop']} | "
                   f"{e['least_clearance_obstacles']} | {e['least_clearance_robots']} | "
                   f"{', '.join(f'{k} {v:.3g}' for k, v in e['peak_inputs'].items())} | "
-                  f"{mc['runs']} | {100 * mc['converged_fraction']:.0f} % | {mc['least_clearance']:.4g} | {mc['stalled_at_saddle']} |")
+                  f"{mc['runs']} | {100 * mc['converged_fraction']:.0f} % | {mc['least_clearance']:.4g} | {mc['stalled_at_saddle']} | {mc['t_stop_median']} |")
+            b = r["baseline"][c]
+            print(f"  baseline without obstacles in phi_s: least clearance {b['least_clearance_obstacles']:.4g} m, "
+                  f"{b['samples_inside']} of {b['samples']} samples inside, converged {b['converged']}, t_stop {b['t_stop']}")
     with open(os.path.join(args.figures, "study.json"), "w") as f:
         json.dump(results, f, indent=1)
     sys.exit(0 if all(e["least_clearance_obstacles"] is None or e["least_clearance_obstacles"] > 0 for r in results for e in r["runs"].values()) else 1)

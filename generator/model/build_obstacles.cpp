@@ -227,8 +227,8 @@ void Builder::check_obstacles_at_start() {
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (c[k] > 0) continue;
     if (names[k] == "robots")
-      error(where, fmt::format("simulation.q0: two robots start {:.4g} m closer than the separation {:.4g} m", -c[k],
-                               o.separation));
+      error(where, fmt::format("simulation.q0: two robots start {:.4g} m apart, within the separation {:.4g} m",
+                               o.separation + c[k], o.separation));
     else
       error(where, fmt::format("simulation.q0: a robot starts in {} of control.obstacles (clearance {:.4g} m)",
                                k < o.spec.discs.size() ? fmt::format("disc {}", k + 1)

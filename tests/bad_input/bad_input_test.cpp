@@ -242,6 +242,13 @@ const BadSpec kCases[] = {
     // GiNaC's exceptions, located at the expression (they were exit 3 without a position).
     {"undefined_after_simplification", 7, 17, {"the expression is undefined (division by zero after simplification)"}},
     {"undefined_at_parameter_values", 7, 17, {"undefined at the parameters' values (division by zero)"}},
+    // control.obstacles (docs/obstacles.md): at the obstacle, the start's coordinate, the separation.
+    {"obstacle_contains_goal", 20, 9, {"the goal lies in disc 1 of control.obstacles", "clearance there is -0.1 m"}},
+    {"obstacle_contains_start", 21, 19, {"simulation.q0: a robot starts in disc 1", "clearance -0.2 m"}},
+    {"obstacle_polygon_not_convex", 20, 36, {"the polygon is not convex at vertex 3"}},
+    {"obstacles_unknown_key", 19, 5, {"unknown key 'disks' in 'control.obstacles'"}},
+    {"obstacles_formation_within_separation", 24, 17, {"robots 1 and 2 0.25 m apart, within the separation 0.3 m"}},
+    {"obstacles_robots_overlap_at_start", 26, 8, {"two robots start 0.2 m apart, within the separation 0.3 m"}},
     // A control character in a name is escaped: the diagnostic stays one line.
     {"name_with_newline", 3, 30, {"bad name 'I\\nh'"}},
 };

@@ -104,8 +104,8 @@ TEST(Navigation, PositivityIsNotClaimedWhenTheFormIsIndefinite) {
 }
 
 // The unit square [1, 2]² inflated by ρ = 0.1: the smooth distance's barrier is positive only
-// outside the inflated square (exact distance written here), and within log(4)/p of its edges
-// it may already be ≤ 0 (conservative, never the other way).
+// outside the inflated square (exact distance written here), and positive wherever the largest
+// half-plane distance exceeds log(4)/p (conservative by at most that margin, never the other way).
 TEST(Navigation, PolygonBarrierIsConservative) {
   const Model m =
       model_of(coin("    position: [x, y]\n    robot_radius: 0.1\n    sharpness: 20\n"
@@ -114,7 +114,7 @@ TEST(Navigation, PolygonBarrierIsConservative) {
   const ObstacleSetup& o = *m.control.obstacles;
   ASSERT_EQ(o.barriers.size(), 1u);
   const GiNaC::exmap values = m.parameter_values();
-  int outside = 0;
+  int outside = 0, margin_clear = 0;
   for (int i = 0; i <= 40; ++i)
     for (int j = 0; j <= 40; ++j) {
       const double x = 0.5 + i * 2.0 / 40, y = 0.5 + j * 2.0 / 40;
@@ -127,11 +127,18 @@ TEST(Navigation, PolygonBarrierIsConservative) {
         EXPECT_GT(exact, 0) << x << ", " << y;
         ++outside;
       }
-      if (exact > std::log(4.0) / 20 + 1e-9) EXPECT_GT(beta, 0) << x << ", " << y;
+      // LSE − log(m)/p ≥ max_i h_i − log(m)/p: positive once the largest half-plane distance
+      // (less ρ) exceeds the margin; near a vertex that is less than the Euclidean distance.
+      const double half_plane = std::max({1 - x, x - 2, 1 - y, y - 2}) - 0.1;
+      if (half_plane > std::log(4.0) / 20 + 1e-9) {
+        EXPECT_GT(beta, 0) << x << ", " << y;
+        ++margin_clear;
+      }
       const double c = clearances(o, std::vector<double>{x, y, 0}.data())[0];
       if (dx > 0 || dy > 0) EXPECT_NEAR(c, exact, 1e-12);
     }
-  EXPECT_GT(outside, 1000);
+  EXPECT_GE(outside, margin_clear);
+  EXPECT_GT(margin_clear, 800);  // of the 41² points, all but the square and a band about it
 }
 
 TEST(Navigation, ClearanceColumnsAreTheDistancesOfEachSample) {
