@@ -615,7 +615,8 @@ Spec read_document(const Reader& rd, const YAML::Node& root) {
   rd.check_keys(
       root,
       {"system", "description", "parameters", "coordinates", "kinetic_energy", "inertia_matrix", "potential_energy",
-       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant", "traction"},
+       "constraints", "actuation", "bounds", "agents", "control", "simulation", "design", "plant",
+       "traction"},
       "the spec");
   Spec spec;
   spec.file = rd.file();
