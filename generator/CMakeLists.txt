@@ -66,7 +66,10 @@ pcdgen_stage(spec
   spec/obstacles_block.cpp
   spec/plant_block.cpp
   spec/spec_reader.cpp
+  spec/control_block.cpp
+  spec/yaml_reader.cpp
   spec/traction_block.cpp
+  spec/units_block.cpp
 )
 target_link_libraries(pcdgen_spec PUBLIC pcdgen_io PRIVATE yaml-cpp)
 
@@ -99,6 +102,7 @@ pcdgen_stage(model
   model/build_obstacles.cpp
   model/build_setup.cpp
   model/build_traction.cpp
+  model/build_units.cpp
   model/model.cpp
   model/obstacles.cpp
 )
@@ -183,6 +187,7 @@ pcdgen_stage(sim
   sim/progress.cpp
   sim/clearance.cpp
   sim/decimation.cpp
+  sim/csv_schema.cpp
   sim/run_viewer.cpp
   sim/simulator_build.cpp
   sim/simulator_cache.cpp

@@ -48,6 +48,7 @@ STRUCTURAL = {
     "actuator_unknown_key": "unknown key torque_limt",
     "traction_mu_zero": "mu <= 0",
     "obstacles_unknown_key": "unknown key disks in control.obstacles",
+    "units_bad_text": "a unit with ';'",
     "traction_unknown_key": "unknown key forse in a traction contact",
     "design_points_zero": "points: 0",
     "design_unknown_key": "unknown key pionts",
