@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -50,12 +51,38 @@ void decide_quadratic(const Model& model, NavigationAnalysis& out) {
         return;
       }
     }
-  ex quadratic = 0;
-  for (unsigned i = 0; i < n; ++i)
-    for (unsigned j = 0; j < n; ++j)
-      quadratic += H(i, j) / 2 * (model.s[i].symbol - at_goal[model.s[i].symbol]) *
-                   (model.s[j].symbol - at_goal[model.s[j].symbol]);
-  if (!(phi0 - quadratic).expand().is_zero()) {
+  auto quadratic_about = [&](const GiNaC::exmap& centre) {
+    ex q = 0;
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j)
+        q += H(i, j) / 2 * (model.s[i].symbol - centre.at(model.s[i].symbol)) *
+             (model.s[j].symbol - centre.at(model.s[j].symbol));
+    return q;
+  };
+  bool about_goal = (phi0 - quadratic_about(at_goal)).expand().is_zero();
+  // A formation's ϕ₀ vanishes at its offsets, not at the (floating) target: a stationary point
+  // s* from H s* = −∇ϕ₀(0), exactly (free directions of a singular H set to 0).
+  const bool floating = std::find(model.control.target_given.begin(), model.control.target_given.begin() + n,
+                                  false) != model.control.target_given.begin() + n;
+  if (!about_goal && floating) {
+    GiNaC::exmap origin;
+    for (unsigned i = 0; i < n; ++i) origin[model.s[i].symbol] = 0;
+    GiNaC::matrix unknowns(n, 1), rhs(n, 1);
+    std::vector<GiNaC::symbol> fresh(n);
+    for (unsigned i = 0; i < n; ++i) {
+      unknowns(i, 0) = fresh[i];
+      rhs(i, 0) = -phi0.diff(model.s[i].symbol).subs(origin);
+    }
+    try {
+      const GiNaC::matrix solution = H.solve(unknowns, rhs);
+      GiNaC::exmap free_to_zero;
+      for (const auto& f : fresh) free_to_zero[f] = 0;
+      for (unsigned i = 0; i < n; ++i) at_goal[model.s[i].symbol] = solution(i, 0).subs(free_to_zero).expand();
+      about_goal = (phi0 - quadratic_about(at_goal)).expand().is_zero();
+    } catch (const std::runtime_error&) {  // inconsistent: ϕ₀ has no stationary point
+    }
+  }
+  if (!about_goal) {
     out.nonnegative_evidence =
         "ϕ₀ is quadratic but not ½(s − s_d)ᵀH(s − s_d): its value or gradient at s_d is not zero; not decided";
     return;

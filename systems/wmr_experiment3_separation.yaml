@@ -1,0 +1,92 @@
+# The 3-robot experiment of Sec. V-D (Fig. 11-13) with robot-robot separation 0.3 m through ϕs
+# (docs/obstacles.md). With the identified parameters: agent 1 is the
+# large robot, agents 2 and 3 the small ones; an upside-down isosceles triangle over a ring graph.
+system: wmr_experiment3_separation
+description: One large and two small WMRs forming an upside-down isosceles triangle, keeping 0.3 m between centres (Lee & Lui 2017, Sec. V-D).
+parameters:
+  m:  {value: 3.48, unit: kg, description: mass}
+  Ic: {value: 0.0332, unit: kg m^2, description: moment of inertia about the centre of mass}
+  d:  {value: 0.055, unit: m, description: distance from the wheel-axle centre to the centre of mass}
+  c:  {value: 0.100, unit: m, description: half the distance between the wheels}
+  rw: {value: 0.0325, unit: m, description: wheel radius}
+agents:
+  count: 3
+  parameters:
+    m:  [4.74, 3.48, 3.48]
+    Ic: [0.114, 0.0332, 0.0332]
+    c:  [0.135, 0.100, 0.100]
+    d:  [0.100, 0.055, 0.055]
+coordinates:
+  s: [x, y]
+  r: [theta]
+units: {x: m, y: m, u_right: N m, u_left: N m}   # per robot; theta is an angle: rad
+kinetic_energy: m/2*(dx^2 + dy^2) + m*d*dtheta*(cos(theta)*dy - sin(theta)*dx) + (Ic + m*d^2)/2*dtheta^2
+constraints:
+  - sin(theta)*dx - cos(theta)*dy
+actuation:
+  inputs: [u_right, u_left]
+  tau:
+    x: cos(theta)*(u_right + u_left)/rw
+    y: sin(theta)*(u_right + u_left)/rw
+    theta: c*(u_right - u_left)/rw
+  # Wheels: Pololu 37D 12 V brushed motors (item 4750: 10 000 rpm no-load, 0.5 kg cm stall) behind
+  # the paper's gearboxes, 51:1 on the large robot (2.5 N m stall, 20.5 rad/s no-load at the
+  # wheel) and 18:1 on the small ones (0.88 N m, 58 rad/s).
+  actuators:
+    u_right: {gear_ratio: 18, stall_torque: 0.049, no_load_speed: 1047}
+    u_left: {gear_ratio: 18, stall_torque: 0.049, no_load_speed: 1047}
+    u_right1: {gear_ratio: 51, stall_torque: 0.049, no_load_speed: 1047}
+    u_left1: {gear_ratio: 51, stall_torque: 0.049, no_load_speed: 1047}
+control:
+  target: {theta: 0}
+  potential:
+    formation:
+      graph: ring
+      gain: ks
+      position: [x, y]
+      offsets: [[0, -0.4], [-0.3, 0.2], [0.3, 0.2]]   # apex (agent 1) below the other two
+  # No two centres closer than 0.3 m: the formation potential times 1 + k_o Σ 1/β over the three
+  # pairs (docs/obstacles.md). The goal triangle's sides are 0.67, 0.6 and 0.67 m.
+  obstacles:
+    position: [x, y]
+    separation: 0.3
+    gain: 0.1
+    workspace: [[-1.5, 1.5], [-1.5, 1.5]]
+  gains: {ks: 65, bs: 60, kp: 8, kd: 2.2, w: 3}     # ks per controller below, from the paper; the rest chosen
+  pbvc:
+    gains: {ks: 65}
+    profile: {theta: w*t}
+    stop: {kappa: 1e-3, phi: 0.01}
+  pbsc:
+    gains: {ks: 75}
+    switching: [{theta: pi/4}, {theta: 3*pi/4}]
+    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
+    eps_r: 0.1
+    stop: {kappa: 1e-3, phi: 0.01}
+simulation:
+  q0: {x: [0.0, 0.6, -0.6], y: [0.6, -0.3, -0.3], theta: [0, 0, 0]}   # robots 2 and 3 must pass each other
+  dq0: zero
+  t_final: 40
+  dt: 2.5e-4               # 15 integration steps per 240 Hz control sample
+  control_rate: 240        # the experiment's control loop, zero-order hold
+  realism:                 # the effects of Sec. V-D (docs/results.md explains the choices)
+    parameter_spread: 0.1  # plant parameters within ±10% of the nominal ones the controller uses
+    noise_s: 1.0e-4        # motion capture: 0.1 mm position noise (1 σ) ...
+    noise_r: 1.745e-3      # ... and 0.1° heading noise
+    quantum_s: 1.0e-4      # poses reported in 0.1 mm ...
+    quantum_r: 1.745e-4    # ... and 0.01° steps
+    velocity_filter_hz: 20 # velocities: differentiated poses through a 20 Hz first-order low-pass
+    u_max: 1.5             # wheel-torque saturation [N m]
+    coulomb: 0.02          # Coulomb friction at each wheel [N m]
+# Traction (runtime/pcdgen/traction.hpp), written for one robot and stacked like the rest of the
+# spec (reported as right1, left1, right2, …): rubber wheels on a hard floor, μ = 0.8. Each driven
+# wheel carries half the robot's weight, N = m g/2 (g = 9.81 m/s²): the caster's share is
+# neglected, so N is an upper bound and a sample reported beyond μN slips for any caster load.
+# Each wheel transmits its torque as a longitudinal force u/rw and half of the robot's
+# no-side-slip force λ1 (a unit row across the heading: the axle's lateral force; equal shares
+# are assumed, the split between two wheels on one axle being statically indeterminate).
+traction:
+  mu: 0.8
+  contacts:
+    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
+    left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}
