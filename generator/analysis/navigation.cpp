@@ -87,6 +87,11 @@ void decide_quadratic(const Model& model, NavigationAnalysis& out) {
         "ϕ₀ is quadratic but not ½(s − s_d)ᵀH(s − s_d): its value or gradient at s_d is not zero; not decided";
     return;
   }
+  for (unsigned i = 0; i < n; ++i) {
+    const ex v = at_goal[model.s[i].symbol].evalf();
+    if (GiNaC::is_a<GiNaC::numeric>(v)) out.zero.push_back(GiNaC::ex_to<GiNaC::numeric>(v).to_double());
+  }
+  if (out.zero.size() != n) out.zero.clear();
   if (n > 12) {
     out.nonnegative_evidence = "ϕ₀ is a quadratic form in more than 12 coordinates; its minors are not enumerated";
     return;
@@ -158,7 +163,7 @@ NavigationAnalysis analyse_navigation(const Model& model) {
     const ex v = model.control.target[i].subs(values).evalf();
     goal[i] = GiNaC::is_a<GiNaC::numeric>(v) ? GiNaC::ex_to<GiNaC::numeric>(v).to_double() : 0;
   }
-  out.clearance_at_goal = clearances(o, goal.data());
+  out.clearance_at_goal = clearances(o, (out.zero.empty() ? goal : out.zero).data());
   if (n > 16) {
     out.not_searched_reason =
         fmt::format("{} shape-free coordinates s: the Hessian's {} entries are not derived", n, n * n);
@@ -270,6 +275,16 @@ NavigationAnalysis analyse_navigation(const Model& model) {
     bool zero_listed = false;
     for (const auto& q : out.points) zero_listed |= q.phi < 1e-9 && q.index == 0;
     if (p.kind == "degenerate minimum" && p.phi < 1e-9 && zero_listed) continue;
+    // Other degenerate points of a formation come in families of translates: one of each (same
+    // index, same ϕs to 1e-6) stands for it.
+    bool translate = false;
+    for (const auto& q : out.points)
+      translate |= p.degenerate > 0 && q.degenerate > 0 && q.index == p.index &&
+                   std::fabs(q.phi - p.phi) <= 1e-6 * std::max(1.0, std::fabs(p.phi));
+    if (translate) {
+      ++out.translates;
+      continue;
+    }
     p.clearances = clearances(o, p.s.data());
     out.points.push_back(std::move(p));
   }

@@ -32,7 +32,9 @@ struct NavigationAnalysis {
   std::string not_searched_reason;
   std::vector<NavigationCriticalPoint> points;  // distinct, by ϕs ascending
   std::size_t points_left_out = 0;
-  std::vector<double> clearance_at_goal;
+  std::vector<double> zero;               // the zero of ϕ₀ the claim is about (s_d, or a formation's s*)
+  std::vector<double> clearance_at_goal;  // there
+  std::size_t translates = 0;             // degenerate points listed once (a formation's translations)
 };
 
 NavigationAnalysis analyse_navigation(const Model& model);

@@ -11,9 +11,25 @@ namespace pcdgen {
 namespace {
 
 constexpr const char* almost_every =
-    "Every critical point other than the minima is a saddle or a maximum, whose stable manifold has "
+    "Every critical point found other than the zeros of ϕs is a saddle or a maximum, whose stable manifold has "
     "measure zero: the closed loop, gradient-like in ϕs, converges from almost every initial state in "
     "the free space, not from every one (a start on a saddle's stable manifold stalls there).";
+
+// Minima with ϕs > 0 are spurious: the barriers made a trap, and runs that fall into it stop
+// away from the goal, on a set of positive measure.
+int spurious_minima(const NavigationAnalysis& n) {
+  return static_cast<int>(std::count_if(n.points.begin(), n.points.end(),
+                                        [](const auto& p) { return p.index == 0 && p.phi > 1e-9; }));
+}
+
+std::string convergence_text(const NavigationAnalysis& n) {
+  if (spurious_minima(n) > 0)
+    return fmt::format("The search found {} minima of ϕs other than its zero: runs that start in their basins stop "
+                       "there, so convergence to s_d does NOT hold from almost every initial state (raise the "
+                       "robots' freedom, lower k_o, or move the goal).",
+                       spurious_minima(n));
+  return almost_every;
+}
 
 int saddles(const NavigationAnalysis& n) {
   return static_cast<int>(std::count_if(n.points.begin(), n.points.end(), [](const auto& p) { return p.index > 0; }));
@@ -54,6 +70,7 @@ nlohmann::json obstacles_json(const Model& model, const NavigationAnalysis& n) {
   cp["converged"] = n.converged;
   cp["saddles"] = saddles(n);
   cp["left_out"] = n.points_left_out;
+  cp["translates_not_listed"] = n.translates;
   nlohmann::json points = nlohmann::json::array();
   for (const auto& p : n.points) {
     nlohmann::json s, c;
@@ -69,7 +86,8 @@ nlohmann::json obstacles_json(const Model& model, const NavigationAnalysis& n) {
                       {"clearance", c}});
   }
   cp["points"] = points;
-  cp["convergence"] = almost_every;
+  cp["spurious_minima"] = spurious_minima(n);
+  cp["convergence"] = convergence_text(n);
   j["critical_points"] = cp;
   return j;
 }
@@ -97,9 +115,10 @@ std::string obstacles_markdown(const Model& model, const NavigationAnalysis& n) 
   }
   md << fmt::format(
       "- Critical points of ϕs in the workspace (multi-start Newton, {} starts in the free space, {} "
-      "converged): {} found, {} saddles{}.\n\n",
+      "converged): {} found, {} saddles{}{}.\n\n",
       n.starts, n.converged, n.points.size() + n.points_left_out, saddles(n),
-      n.points_left_out ? fmt::format(" ({} more not listed)", n.points_left_out) : "");
+      n.points_left_out ? fmt::format(" ({} more not listed)", n.points_left_out) : "",
+      n.translates ? fmt::format("; {} translates of a listed degenerate point not listed", n.translates) : "");
   md << "| kind | index | s | ϕs | least clearance [m] |\n|---|---|---|---|---|\n";
   for (const auto& p : n.points) {
     std::string s;
@@ -107,7 +126,7 @@ std::string obstacles_markdown(const Model& model, const NavigationAnalysis& n) 
     const double least = p.clearances.empty() ? 0 : *std::min_element(p.clearances.begin(), p.clearances.end());
     md << fmt::format("| {} | {} | {} | {:.6g} | {:.4g} |\n", p.kind, p.index, s, p.phi, least);
   }
-  md << "\n" << almost_every << "\n\n";
+  md << "\n" << convergence_text(n) << "\n\n";
   return md.str();
 }
 
