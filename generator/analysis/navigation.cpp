@@ -4,10 +4,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <stdexcept>
 
 #include "analysis/compiled_expression.hpp"
 
@@ -62,8 +62,8 @@ void decide_quadratic(const Model& model, NavigationAnalysis& out) {
   bool about_goal = (phi0 - quadratic_about(at_goal)).expand().is_zero();
   // A formation's ϕ₀ vanishes at its offsets, not at the (floating) target: a stationary point
   // s* from H s* = −∇ϕ₀(0), exactly (free directions of a singular H set to 0).
-  const bool floating = std::find(model.control.target_given.begin(), model.control.target_given.begin() + n,
-                                  false) != model.control.target_given.begin() + n;
+  const bool floating = std::find(model.control.target_given.begin(), model.control.target_given.begin() + n, false) !=
+                        model.control.target_given.begin() + n;
   if (!about_goal && floating) {
     GiNaC::exmap origin;
     for (unsigned i = 0; i < n; ++i) origin[model.s[i].symbol] = 0;

@@ -18,16 +18,17 @@ constexpr const char* almost_every =
 // Minima with ϕs > 0 are spurious: the barriers made a trap, and runs that fall into it stop
 // away from the goal, on a set of positive measure.
 int spurious_minima(const NavigationAnalysis& n) {
-  return static_cast<int>(std::count_if(n.points.begin(), n.points.end(),
-                                        [](const auto& p) { return p.index == 0 && p.phi > 1e-9; }));
+  return static_cast<int>(
+      std::count_if(n.points.begin(), n.points.end(), [](const auto& p) { return p.index == 0 && p.phi > 1e-9; }));
 }
 
 std::string convergence_text(const NavigationAnalysis& n) {
   if (spurious_minima(n) > 0)
-    return fmt::format("The search found {} minima of ϕs other than its zero: runs that start in their basins stop "
-                       "there, so convergence to s_d does NOT hold from almost every initial state (raise the "
-                       "robots' freedom, lower k_o, or move the goal).",
-                       spurious_minima(n));
+    return fmt::format(
+        "The search found {} minima of ϕs other than its zero: runs that start in their basins stop "
+        "there, so convergence to s_d does NOT hold from almost every initial state (raise the "
+        "robots' freedom, lower k_o, or move the goal).",
+        spurious_minima(n));
   return almost_every;
 }
 
