@@ -26,8 +26,8 @@ std::string convergence_text(const NavigationAnalysis& n) {
   if (spurious_minima(n) > 0)
     return fmt::format(
         "The search found {} minima of ϕs other than its zero: runs that start in their basins stop "
-        "there, so convergence to s_d does NOT hold from almost every initial state (raise the "
-        "robots' freedom, lower k_o, or move the goal).",
+        "there, so convergence to s_d does NOT hold from almost every initial state (a flat face casts such a "
+        "trap in its shadow: lower k_o, or write the obstacle as a disc).",
         spurious_minima(n));
   return almost_every;
 }

@@ -162,3 +162,43 @@ TEST(Navigation, ClearanceColumnsAreTheDistancesOfEachSample) {
 
 }  // namespace
 }  // namespace pcdgen
+
+namespace pcdgen {
+namespace {
+
+// A square [1, 1.4] × [−0.3, 0.3] between the start side and the goal: in the shadow of its flat
+// far face ϕs has a minimum with ϕs > 0 (a trap). On the axis y = 0, φ = 0 the barrier is
+// β(x) = (log(e^{p h₁} + e^{p h₂} + 2e^{p h₃}) − log 4)/p with h₁ = x − 1.4 − ρ, h₂ = 1 − x − ρ,
+// h₃ = −0.3 − ρ, and ϕ = ks/2 x² (1 + k/β); its minimum beyond the square, found here by golden
+// section, is where the search must report the trap.
+TEST(Navigation, TrapBehindAFlatFaceIsFoundAndReported) {
+  const double p = 20, rho = 0.1, k = 0.1, ks = 2;
+  const Model m = model_of(coin("    position: [x, y]\n    robot_radius: 0.1\n    gain: 0.1\n"
+                                "    workspace: [[-1, 3], [-2, 2]]\n"
+                                "    polygons: [{vertices: [[1, -0.3], [1.4, -0.3], [1.4, 0.3], [1, 0.3]]}]\n"));
+  auto phi = [&](double x) {
+    const double h1 = x - 1.4 - rho, h2 = 1 - x - rho, h3 = -0.3 - rho;
+    const double beta = (std::log(std::exp(p * h1) + std::exp(p * h2) + 2 * std::exp(p * h3)) - std::log(4.0)) / p;
+    return ks / 2 * x * x * (1 + k / beta);
+  };
+  double lo = 1.6, hi = 3;
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int i = 0; i < 200; ++i) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    (phi(a) < phi(b) ? hi : lo) = (phi(a) < phi(b) ? b : a);
+  }
+  const double x_trap = (lo + hi) / 2;
+  const NavigationAnalysis n = analyse_navigation(m);
+  int traps = 0;
+  for (const auto& q : n.points)
+    if (q.kind == "minimum" && q.phi > 1e-9) {
+      ++traps;
+      EXPECT_NEAR(q.s[0], x_trap, 1e-6);
+      EXPECT_NEAR(q.s[1], 0, 1e-8);
+      EXPECT_NEAR(q.phi, phi(x_trap), 1e-9 * phi(x_trap));
+    }
+  EXPECT_EQ(traps, 1);
+}
+
+}  // namespace
+}  // namespace pcdgen

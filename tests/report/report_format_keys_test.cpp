@@ -154,6 +154,8 @@ const char* kSpecs[] = {
     "tests/design/specs/hopping_quartic.yaml",
     "tests/report/specs/coin_without_certificate_or_design.yaml",
     "tests/report/specs/coin_without_controller.yaml",
+    "systems/vertical_coin_obstacles.yaml",           // the obstacles section with discs
+    "tests/report/specs/coin_obstacle_polygon.yaml",  // and a polygon
 };
 
 // No valid spec refutes a claim of a correct pcdgen (a refuted structure claim is an input
