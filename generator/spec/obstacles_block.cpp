@@ -64,6 +64,8 @@ class ObstaclesReader {
   double positive(const YAML::Node& n, const std::string& what) const {
     const double v = number(n, what);
     if (!(v > 0)) fail(n, "'" + what + "' must be positive");
+    // The model writes these as exact decimals to 15 places: a micrometre is the least it keeps.
+    if (v < 1e-6) fail(n, "'" + what + "' = " + scalar(n, what) + " is below 1e-6");
     return v;
   }
   std::array<double, 2> point(const YAML::Node& n, const std::string& what) const {

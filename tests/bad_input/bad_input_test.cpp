@@ -251,6 +251,7 @@ const BadSpec kCases[] = {
     {"obstacle_contains_start", 21, 19, {"simulation.q0: a robot starts in disc 1", "clearance -0.2 m"}},
     {"obstacle_polygon_not_convex", 20, 36, {"the polygon is not convex at vertex 3"}},
     {"obstacles_unknown_key", 19, 5, {"unknown key 'disks' in 'control.obstacles'"}},
+    {"obstacle_radius_too_small", 20, 36, {"'control.obstacles.discs.radius' = 1e-310 is below 1e-6"}},
     {"obstacles_formation_within_separation", 24, 17, {"robots 1 and 2 0.25 m apart, within the separation 0.3 m"}},
     {"obstacles_robots_overlap_at_start", 26, 8, {"two robots start 0.2 m apart, within the separation 0.3 m"}},
     // A control character in a name is escaped: the diagnostic stays one line.

@@ -173,9 +173,10 @@ namespace {
 // section, is where the search must report the trap.
 TEST(Navigation, TrapBehindAFlatFaceIsFoundAndReported) {
   const double p = 20, rho = 0.1, k = 0.1, ks = 2;
-  const Model m = model_of(coin("    position: [x, y]\n    robot_radius: 0.1\n    gain: 0.1\n"
-                                "    workspace: [[-1, 3], [-2, 2]]\n"
-                                "    polygons: [{vertices: [[1, -0.3], [1.4, -0.3], [1.4, 0.3], [1, 0.3]]}]\n"));
+  const Model m =
+      model_of(coin("    position: [x, y]\n    robot_radius: 0.1\n    gain: 0.1\n"
+                    "    workspace: [[-1, 3], [-2, 2]]\n"
+                    "    polygons: [{vertices: [[1, -0.3], [1.4, -0.3], [1.4, 0.3], [1, 0.3]]}]\n"));
   auto phi = [&](double x) {
     const double h1 = x - 1.4 - rho, h2 = 1 - x - rho, h3 = -0.3 - rho;
     const double beta = (std::log(std::exp(p * h1) + std::exp(p * h2) + 2 * std::exp(p * h3)) - std::log(4.0)) / p;
