@@ -135,7 +135,9 @@ TEST(Navigation, PolygonBarrierIsConservative) {
         ++margin_clear;
       }
       const double c = clearances(o, std::vector<double>{x, y, 0}.data())[0];
-      if (dx > 0 || dy > 0) EXPECT_NEAR(c, exact, 1e-12);
+      if (dx > 0 || dy > 0) {
+        EXPECT_NEAR(c, exact, 1e-12);
+      }
     }
   EXPECT_GE(outside, margin_clear);
   EXPECT_GT(margin_clear, 800);  // of the 41² points, all but the square and a band about it
