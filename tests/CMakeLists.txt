@@ -43,6 +43,8 @@ add_custom_target(update_golden
   COMMAND ${CMAKE_COMMAND} -E env PCDGEN_UPDATE_GOLDEN=1 $<TARGET_FILE:report_test> --gtest_filter=*Golden*
   DEPENDS emit_test report_test
   COMMENT "pcdgen: rewriting tests/emit/golden and tests/report/golden (review the diff)")
+# Obstacles: critical points against closed forms, the barrier of polygons, the clearance columns.
+pcdgen_test(obstacles_test obstacles/navigation_test.cpp)
 pcdgen_test(plot_test sim/plot_test.cpp sim/decimation_test.cpp sim/progress_test.cpp sim/run_viewer_test.cpp
             sim/csv_schema_test.cpp)
 # The viewer's page from a CSV and given texts, for tests/python/viewer_test.py's hostile description.
@@ -84,6 +86,11 @@ set_tests_properties(robot_loop_example PROPERTIES TIMEOUT 600)
 add_test(NAME simulate_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)
+
+# The obstacle scenarios end to end: the report's claim and saddles, clearance on every sample.
+add_test(NAME obstacles_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/obstacles_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(obstacles_cli PROPERTIES TIMEOUT 600)
 
 # pcdgen design end to end: report, JSON, fragment round trip, quiet Ipopt, refusals.
 add_test(NAME design_cli
