@@ -2,25 +2,10 @@
 
 #include <algorithm>
 #include <map>
-#include <numeric>
+
+#include "analysis/union_find.hpp"
 
 namespace pcdgen {
-namespace {
-
-struct UnionFind {
-  std::vector<unsigned> parent;
-  explicit UnionFind(unsigned n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  unsigned find(unsigned i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void unite(unsigned a, unsigned b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
-
-}  // namespace
 
 std::vector<Block> find_blocks(const Model& model) {
   const unsigned n = model.n(), ns = model.ns();

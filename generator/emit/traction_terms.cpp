@@ -1,30 +1,15 @@
 #include "emit/traction_terms.hpp"
 
 #include <map>
-#include <numeric>
 #include <set>
 
+#include "analysis/union_find.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
 
 using GiNaC::ex;
 using GiNaC::matrix;
-
-namespace {
-
-// Disjoint sets over the constraint rows: rows coupled through As Asᵀ share a block.
-struct RowBlocks {
-  std::vector<unsigned> parent;
-  explicit RowBlocks(unsigned n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  unsigned root(unsigned a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void join(unsigned a, unsigned b) { parent[root(a)] = root(b); }
-};
-
-}  // namespace
 
 matrix constraint_multipliers(const Model& model, const Decomposition& d, const ControlTerms& c,
                               const std::vector<GiNaC::symbol>& v, const std::vector<GiNaC::symbol>& dv,
@@ -64,13 +49,13 @@ matrix constraint_multipliers(const Model& model, const Decomposition& d, const 
   for (const auto& [j, rows] : rows_of_column)
     for (unsigned a : rows)
       for (unsigned b : rows) gram[{a, b}] += A_s(a, j) * A_s(b, j);
-  RowBlocks blocks(p);
+  UnionFind blocks(p);  // rows coupled through As Asᵀ share a block
   for (auto& [ab, value] : gram) {
     value = simplify(value);
-    if (ab.first != ab.second && !is_zero_exactly(value)) blocks.join(ab.first, ab.second);
+    if (ab.first != ab.second && !is_zero_exactly(value)) blocks.unite(ab.first, ab.second);
   }
   std::map<unsigned, std::vector<unsigned>> members;
-  for (unsigned a = 0; a < p; ++a) members[blocks.root(a)].push_back(a);
+  for (unsigned a = 0; a < p; ++a) members[blocks.find(a)].push_back(a);
   matrix lambda(p, 1);
   for (const auto& [root, rows] : members) {
     const auto size = static_cast<unsigned>(rows.size());
