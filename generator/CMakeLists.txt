@@ -220,7 +220,7 @@ target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symboli
   pcdgen_design pcdgen_emit pcdgen_report pcdgen_sim pcdgen_tune)
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/analysis_reports.cpp cli/generate_command.cpp
-  cli/simulate_command.cpp cli/design_command.cpp cli/robustness_command.cpp cli/tune_command.cpp
+  cli/simulate_command.cpp cli/simulation_text.cpp cli/design_command.cpp cli/robustness_command.cpp cli/tune_command.cpp
   cli/import_urdf_command.cpp cli/pipeline.cpp
   cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)

@@ -1,0 +1,54 @@
+#include "cli/simulation_text.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "io/text.hpp"
+
+namespace pcdgen::cli {
+
+std::string spread_text(const nlohmann::json& summary, const std::vector<std::string>& all) {
+  const double spread = summary.value("parameter_spread", 0.0);
+  if (!(spread > 0)) return "";
+  std::vector<std::string> perturbed, kept;
+  for (const auto& name : summary["spread_parameters"]) perturbed.push_back(name.get<std::string>());
+  for (const std::string& name : all)
+    if (std::find(perturbed.begin(), perturbed.end(), name) == perturbed.end()) kept.push_back(name);
+  return fmt::format("parameter spread ±{:.4g}: perturbed {}; kept nominal (spread: false) {}\n", spread,
+                     perturbed.empty() ? "none" : joined(perturbed), kept.empty() ? "none" : joined(kept));
+}
+
+std::string controller_title(const std::string& controller) {
+  if (controller == "pbvc") return "PBVC";
+  if (controller == "pbsc") return "PBSC";
+  if (controller == "adaptive-pbvc") return "adaptive PBVC (Sec. IV-D)";
+  if (controller == "robust-pbsc") return "robust PBSC (Sec. IV-D)";
+  return "cancellation baseline (eq. 32)";
+}
+
+std::string pbsc_unfinished_text(const nlohmann::json& s) {
+  const nlohmann::json& f = s["pbsc_final"];
+  const nlohmann::json& b = s["pbsc_thresholds"];
+  const auto num = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : "-"; };
+  std::vector<std::string> why;
+  if (!f["outside_level_set"].get<bool>()) {
+    why.push_back(fmt::format("ϕs = {} is within the stop level {}, but κs = {} has not fallen to the stop's κ",
+                              num(f["phi_s"]), num(s["stop_phi"]), num(f["kappa_s"])));
+  } else {
+    if (!f["slow"].get<bool>()) why.push_back(fmt::format("‖ṡ‖ = {} > εv = {}", num(f["speed"]), num(b["eps_v"])));
+    if (b["settle"].get<bool>() && !f["settled"].get<bool>())
+      why.push_back(fmt::format("r not settled: |r − rσ| = {} (εr = {}), |ṙ| = {} (εṙ = {})", num(f["r_error"]),
+                                num(b["eps_r"]), num(f["r_rate"]), num(b["eps_dr"])));
+    if (!f["in_strip"].get<bool>())
+      why.push_back(fmt::format("dist(s, G_σ) = {} > δm = {}", num(f["distance"]), num(b["delta_m"])));
+    if (!f["separated"].get<bool>())
+      why.push_back(fmt::format("no other manifold's strip is D − 2δm = {} away (the farthest: {})",
+                                num(b["separation"]), num(f["target_strip_distance"])));
+  }
+  return fmt::format("PBSC had not stopped at t = {} s (σ = {}, ϕs = {}): {}", num(f["t"]), f["from"].get<int>(),
+                     num(f["phi_s"]),
+                     why.empty() ? std::string("every condition held at the last sample") : joined(why, "; "));
+}
+
+}  // namespace pcdgen::cli
