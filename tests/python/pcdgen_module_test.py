@@ -257,11 +257,17 @@ raises(ValueError, "controller is pbvc, pbsc, cancellation, adaptive-pbvc or rob
 raises(ValueError, "unknown keyword argument 'bogus'", lambda: coin.simulate(bogus=1), "unknown keyword")
 raises(ValueError, "simulate() does not take 'csv'", lambda: coin.simulate(csv="x.csv"), "csv keyword")
 raises(ValueError, "'realism' takes True or False", lambda: coin.simulate(realism=1), "realism=1")
-# gain= is the command line's --gain (the same table): the spec's own values reproduce the run bit
-# for bit (systems/vertical_coin.yaml: ks = 10, kd = 2.4), another ks changes it, and a name that
-# is not a gain is refused with the command line's message under the keyword's name.
-check(np.array_equal(coin.simulate(t_final=1.0, gain={"ks": 10, "kd": 2.4})["q"], base["q"]), "gain= at the spec's values")
-check(not np.array_equal(coin.simulate(t_final=1.0, gain={"ks": 20})["q"], base["q"]), "gain={'ks': 20} changes the run")
+# gain= is the command line's --gain (the same table): the PBVC's own values, read from the spec
+# here, reproduce the run bit for bit, another ks changes it, and a name that is not a gain is
+# refused with the command line's message under the keyword's name.
+import yaml  # noqa: E402 - python3-yaml, installed by scripts/install-deps.sh
+with open(COIN) as f:
+    control = yaml.safe_load(f)["control"]
+pbvc_ks = control.get("pbvc", {}).get("gains", {}).get("ks", control["gains"]["ks"])
+spec_gains = {"ks": float(pbvc_ks), "kd": float(control["gains"]["kd"])}
+check(np.array_equal(coin.simulate(t_final=1.0, gain=spec_gains)["q"], base["q"]), "gain= at the spec's values")
+check(not np.array_equal(coin.simulate(t_final=1.0, gain={"ks": 2 * spec_gains["ks"]})["q"], base["q"]),
+      "gain= with twice the spec's ks changes the run")
 raises(ValueError, "gain: 'nope' is not a gain of vertical_coin", lambda: coin.simulate(gain={"nope": 1}), "unknown gain")
 raises(ValueError, "gain kp.9: kp has entries 0 to 0", lambda: coin.simulate(gain={"kp.9": 1}), "gain entry")
 raises(ValueError, "'gain' takes a dict", lambda: coin.simulate(gain=5), "gain=5")
