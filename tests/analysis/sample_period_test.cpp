@@ -20,7 +20,9 @@ double parameter(const Model& model, const std::string& name) {
 }
 
 TEST(SamplePeriod, RatiosAboveOneAreTheClosedFormsOfTheCoin) {
-  const FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml");
+  // The coin with its hand-chosen gains (kd/Ih above bs/Hs, which the cases below need; the
+  // committed spec's tuned gains have bs/Hs above kd/Ih).
+  const FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/tests/tune/specs/vertical_coin_hand_chosen.yaml");
   const Model& model = f.model;
   const double Ih = parameter(model, "Ih"), m = parameter(model, "m"), rho = parameter(model, "rho");
   const double J = parameter(model, "J");
