@@ -59,7 +59,7 @@ Control read_control(const YamlReader& rd, const YAML::Node& n) {
   c.where = rd.at(n);
   if (n["target"]) c.target = rd.values_by_name(n["target"], "control.target");
   if (n["free"]) c.free = rd.names(n["free"], "control.free");
-  if (n["obstacles"]) c.obstacles = read_obstacles_block(n["obstacles"], rd.file());
+  if (n["obstacles"]) c.obstacles = read_obstacles_block(rd, n["obstacles"]);
   if (const auto pot = n["potential"]) {
     if (pot.IsMap()) {
       rd.check_keys(pot, {"formation"}, "'control.potential'");

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "spec/spec_reader.hpp"
+#include "spec/yaml_reader.hpp"
 
 namespace pcdgen {
 namespace {
@@ -15,39 +16,23 @@ namespace {
 constexpr double largest_obstacle_length = 1e3;
 constexpr std::size_t most_polygon_vertices = 64, most_obstacles = 64;
 
+// The spec reader's accessors (yaml_reader.hpp), with the block's own bounds: lists of at most
+// `most` entries, plain numbers within ±1 km, points of the plane.
 class ObstaclesReader {
  public:
-  explicit ObstaclesReader(const std::string& file) : file_(file) {}
+  explicit ObstaclesReader(const YamlReader& yaml) : yaml_(yaml) {}
 
-  SourceLocation at(const YAML::Node& n) const {
-    const YAML::Mark m = n.Mark();
-    if (m.line < 0) return {file_, 0, 0};
-    return {file_, m.line + 1, m.column + 1};
-  }
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const { throw SpecError(at(n), message); }
-
-  void expect_map(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsMap()) fail(n, "'" + what + "' must be a mapping");
-  }
+  SourceLocation at(const YAML::Node& n) const { return yaml_.at(n); }
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& message) const { yaml_.fail(n, message); }
+  void expect_map(const YAML::Node& n, const std::string& what) const { yaml_.expect_map(n, what); }
   void expect_list(const YAML::Node& n, const std::string& what, std::size_t most) const {
-    if (!n.IsSequence()) fail(n, "'" + what + "' must be a list");
+    yaml_.expect_list(n, what);
     if (n.size() > most)
       fail(n, "'" + what + "' has " + std::to_string(n.size()) + " entries, beyond " + std::to_string(most));
   }
-  std::string scalar(const YAML::Node& n, const std::string& what) const {
-    if (!n.IsScalar()) fail(n, "'" + what + "' must be a scalar");
-    return n.Scalar();
-  }
-  void check_keys(const YAML::Node& n, const std::set<std::string>& allowed, const std::string& what) const {
-    std::set<std::string> seen;
-    for (const auto& item : n) {
-      const std::string key = scalar(item.first, what + " key");
-      if (!seen.insert(key).second) fail(item.first, "key '" + key + "' appears twice in '" + what + "'");
-      if (allowed.count(key)) continue;
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(item.first, "unknown key '" + key + "' in '" + what + "'; allowed: " + list);
-    }
+  std::string scalar(const YAML::Node& n, const std::string& what) const { return yaml_.scalar_text(n, what); }
+  void check_keys(const YAML::Node& n, const std::vector<std::string>& allowed, const std::string& what) const {
+    yaml_.check_keys(n, allowed, "'" + what + "'");
   }
   // A plain decimal number within ±1 km (no expressions: the block is data).
   double number(const YAML::Node& n, const std::string& what) const {
@@ -75,7 +60,7 @@ class ObstaclesReader {
   }
 
  private:
-  const std::string& file_;
+  const YamlReader& yaml_;
 };
 
 ObstacleDisc read_obstacle_disc(const ObstaclesReader& rd, const YAML::Node& n) {
@@ -136,8 +121,8 @@ ObstaclePolygon read_obstacle_polygon(const ObstaclesReader& rd, const YAML::Nod
 
 }  // namespace
 
-ObstaclesSpec read_obstacles_block(const YAML::Node& node, const std::string& file) {
-  const ObstaclesReader rd(file);
+ObstaclesSpec read_obstacles_block(const YamlReader& yaml, const YAML::Node& node) {
+  const ObstaclesReader rd(yaml);
   const std::string what = "control.obstacles";
   ObstaclesSpec out;
   out.where = rd.at(node);

@@ -16,6 +16,8 @@ class Node;
 
 namespace pcdgen {
 
+class YamlReader;
+
 struct ObstacleDisc {
   std::array<double, 2> center{};
   double radius = 0;
@@ -43,7 +45,7 @@ struct ObstaclesSpec {
   SourceLocation where;
 };
 
-// `control.obstacles:` of `file`; throws SpecError at the offending token.
-ObstaclesSpec read_obstacles_block(const YAML::Node& node, const std::string& file);
+// `control.obstacles:`; throws SpecError at the offending token.
+ObstaclesSpec read_obstacles_block(const YamlReader& yaml, const YAML::Node& node);
 
 }  // namespace pcdgen
