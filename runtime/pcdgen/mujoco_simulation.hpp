@@ -59,18 +59,8 @@ MujocoSummary mujoco_simulate(const typename Model::Params& P, const typename Mo
   };
   const auto buffers = std::make_unique<Buffers>();
   ControlLoop<Model>& loop = buffers->loop;
-  typename ControlLoop<Model>::Config c;
-  c.controller = settings.controller;
-  c.parameters = P;
-  c.custom_gains = true;
-  c.gains = G;
-  c.thresholds = settings.pbsc;
-  c.robustness = settings.robustness;
-  c.period = period;
-  c.max_gap = unlimited;
+  typename ControlLoop<Model>::Config c = simulated_controller<Model>(P, G, settings, period);
   c.limit_commands = settings.actuators;  // the spec's torque ranges, as a driver would enforce them
-  c.r_lower.setConstant(-unlimited);      // the plant goes where it goes: logged, not refused
-  c.r_upper.setConstant(unlimited);
   loop.configure(c);
 
   Vec<Model::n> q, dq;

@@ -103,6 +103,29 @@ void record_fault(SimulationSummary& summary, unsigned fault, double t, const St
   summary.fault_v.assign(x.v.data(), x.v.data() + Model::nv);
 }
 
+// The controller as a simulated plant runs it: the run's gains, thresholds and period, no gap
+// limit, and no bounds on the shape (the plant goes where it goes: a shape outside the spec's
+// bounds is logged, not refused). Its own command limit is off; a plant with its own actuator
+// model sets it as it needs.
+template <class Model>
+typename ControlLoop<Model>::Config simulated_controller(const typename Model::Params& P,
+                                                         const typename Model::Gains& G,
+                                                         const SimulationSettings& settings, double period) {
+  typename ControlLoop<Model>::Config c;
+  c.controller = settings.controller;
+  c.parameters = P;
+  c.custom_gains = true;
+  c.gains = G;
+  c.thresholds = settings.pbsc;
+  c.robustness = settings.robustness;
+  c.period = period;
+  c.max_gap = unlimited;
+  c.limit_commands = false;
+  c.r_lower.setConstant(-unlimited);
+  c.r_upper.setConstant(unlimited);
+  return c;
+}
+
 // What one run works in, allocated once before the loop: for a large system (256 robots) the
 // fixed-size vectors and the supervisor's scratch take megabytes, too much to keep on the stack.
 template <class Model>
@@ -197,20 +220,7 @@ class SimulationRun {
   // The controller sees the plant's q and q̇ (measured, with realism) and nothing else. The
   // actuator bank models the actuators, so the controller's own limit is off.
   void start() {
-    typename ControlLoop<Model>::Config controller;
-    controller.controller = settings_.controller;
-    controller.parameters = P_;
-    controller.custom_gains = true;
-    controller.gains = G_;
-    controller.thresholds = settings_.pbsc;
-    controller.robustness = settings_.robustness;
-    controller.period = period_;
-    controller.max_gap = unlimited;
-    controller.limit_commands = false;
-    // The plant goes where it goes; a shape outside the spec's bounds is logged, not refused.
-    controller.r_lower.setConstant(-unlimited);
-    controller.r_upper.setConstant(unlimited);
-    buffers_->loop.configure(controller);
+    buffers_->loop.configure(simulated_controller<Model>(P_, G_, settings_, period_));
     // The plant's terms at x (q̇ = S v in w.dq, B, τ0): what its sensors read, what its actuators
     // act through, and the first stage of its RK4 step.
     evaluate_terms<Model>(plant_, x_.q, x_.v, buffers_->w);
