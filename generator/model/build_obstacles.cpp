@@ -206,9 +206,14 @@ void Builder::check_obstacles_at_start() {
   const GiNaC::exmap values = model_.parameter_values();
   std::vector<double> q0(model_.ns(), 0);
   for (unsigned i = 0; i < model_.ns(); ++i) q0[i] = obstacle_value(model_.simulation.q0[i], values);
-  SourceLocation where = spec_.simulation.where;
+  // Without a simulation block q0 is the default zero start, which has no line of its own: the
+  // error then points at the obstacle (or the separation) that the start violates.
+  SourceLocation start = spec_.simulation.where;
   if (const auto it = spec_.simulation.q0.find(o.spec.position[0]); it != spec_.simulation.q0.end())
-    where = it->second.where;
+    start = it->second.where;
+  const bool start_located = start.line > 0;
+  const auto where = [&](const SourceLocation& fallback) { return start_located ? start : fallback; };
+  const std::string q0_name = start_located ? "simulation.q0" : "simulation.q0 (absent: the zero start)";
   const std::vector<double> c = clearances(o, q0.data());
   const std::vector<std::string> names = clearance_names(o);
   // A polygon's smooth distance is below the true one by up to log(m)/p: its barrier must be
@@ -219,21 +224,23 @@ void Builder::check_obstacles_at_start() {
   for (const double v : c) clear &= v > 0;
   for (const auto& b : o.barriers)
     if (clear && !(obstacle_value(b.beta, at_start) > 0)) {
-      error(where, fmt::format("simulation.q0: the start is within the smoothing margin of barrier {} (log(m)/p of "
-                               "a polygon; raise control.obstacles.sharpness or move the start)",
-                               b.name));
+      error(where(o.spec.where), fmt::format("{}: the start is within the smoothing margin of barrier {} (log(m)/p of "
+                                             "a polygon; raise control.obstacles.sharpness or move the start)",
+                                             q0_name, b.name));
       break;
     }
   for (std::size_t k = 0; k < c.size(); ++k) {
     if (c[k] > 0) continue;
     if (names[k] == "robots")
-      error(where, fmt::format("simulation.q0: two robots start {:.4g} m apart, within the separation {:.4g} m",
-                               o.separation + c[k], o.separation));
+      error(where(o.spec.separation_where.line > 0 ? o.spec.separation_where : o.spec.where),
+            fmt::format("{}: two robots start {:.4g} m apart, within the separation {:.4g} m", q0_name,
+                        o.separation + c[k], o.separation));
     else
-      error(where, fmt::format("simulation.q0: a robot starts in {} of control.obstacles (clearance {:.4g} m)",
-                               k < o.spec.discs.size() ? fmt::format("disc {}", k + 1)
-                                                       : fmt::format("polygon {}", k - o.spec.discs.size() + 1),
-                               c[k]));
+      error(where(obstacle_where(o, k)),
+            fmt::format("{}: a robot starts in {} of control.obstacles (clearance {:.4g} m)", q0_name,
+                        k < o.spec.discs.size() ? fmt::format("disc {}", k + 1)
+                                                : fmt::format("polygon {}", k - o.spec.discs.size() + 1),
+                        c[k]));
   }
 }
 

@@ -249,6 +249,9 @@ const BadSpec kCases[] = {
     // control.obstacles (docs/obstacles.md): at the obstacle, the start's coordinate, the separation.
     {"obstacle_contains_goal", 20, 9, {"the goal lies in disc 1 of control.obstacles", "clearance there is -0.1 m"}},
     {"obstacle_contains_start", 21, 19, {"simulation.q0: a robot starts in disc 1", "clearance -0.2 m"}},
+    // Without a simulation block the zero start has no line: the error is at the disc it violates.
+    {"obstacle_contains_default_start", 20, 9, {"simulation.q0 (absent: the zero start): a robot starts in disc 1",
+                                                "clearance -0.2 m"}},
     {"obstacle_polygon_not_convex", 20, 36, {"the polygon is not convex at vertex 3"}},
     {"obstacles_unknown_key", 19, 5, {"unknown key 'disks' in 'control.obstacles'"}},
     {"obstacle_radius_too_small", 20, 36, {"'control.obstacles.discs.radius' = 1e-310 is below 1e-6"}},
