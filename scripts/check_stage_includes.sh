@@ -52,11 +52,12 @@ while IFS= read -r -d '' file; do
     kind=${BASH_REMATCH[1]}
     header=${BASH_REMATCH[2]}
     if [[ $kind == '"' && $header == pcdgen/* ]]; then
-      # The runtime's settings structs and version are the generator's too; the rest of the
-      # runtime (Eigen, fixed sizes) is the generated code's, never the generator's.
+      # The runtime's settings structs, version and the plant's MJCF path rule (std only) are the
+      # generator's too; the rest of the runtime (Eigen, fixed sizes) is the generated code's,
+      # never the generator's.
       case $header in
-        pcdgen/settings.hpp | pcdgen/version.hpp) ;;
-        *) fail "$file" "$line_number" "#include \"$header\": of the runtime, the generator uses only pcdgen/settings.hpp and pcdgen/version.hpp" ;;
+        pcdgen/settings.hpp | pcdgen/version.hpp | pcdgen/mjcf_path.hpp) ;;
+        *) fail "$file" "$line_number" "#include \"$header\": of the runtime, the generator uses only pcdgen/settings.hpp, pcdgen/version.hpp and pcdgen/mjcf_path.hpp" ;;
       esac
       continue
     fi

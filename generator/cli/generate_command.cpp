@@ -2,16 +2,18 @@
 
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/mujoco_plant_source.hpp"
 #include "cli/output_options.hpp"
 #include "cli/pipeline.hpp"
 #include "spec/diagnostic.hpp"
+#include "spec/spec_reader.hpp"
 
 namespace pcdgen::cli {
 
 namespace {
 struct GenerateOptions {
   std::string spec, out, expect_system;
-  bool allow_geometric_phase = false, quiet = false, allow_degenerate_basis = false;
+  bool allow_geometric_phase = false, quiet = false, allow_degenerate_basis = false, mujoco_plant = false;
   EmitChoices choices;
 };
 }  // namespace
@@ -39,6 +41,9 @@ std::function<int()> add_generate(CLI::App& app) {
   cmd->add_flag("--unrolled-agents", o->choices.unrolled_agents,
                 "emit a stacked system's bodies agent by agent even where they are proved to be one agent's "
                 "terms run in a loop over the agents");
+  cmd->add_flag("--mujoco-plant", o->mujoco_plant,
+                "also write <system>/<system>_mujoco_plant.hpp, the spec's plant block for the Python module's "
+                "simulate(plant=\"mujoco\") (nothing when the spec has no plant block)");
   cmd->add_flag("-q,--quiet", o->quiet, "print nothing on success");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
@@ -46,9 +51,14 @@ std::function<int()> add_generate(CLI::App& app) {
     if (!o->expect_system.empty() && g.model.system != o->expect_system)
       throw SpecError({o->spec, 0, 0}, "the spec's system is '" + g.model.system + "', but the build expects '" +
                                            o->expect_system + "' (pcdgen_add_system(... SYSTEM name))");
-    write_emitted_files(g.files, o->out);
+    EmittedFiles files = g.files;
+    if (o->mujoco_plant)
+      if (const Spec spec = read_spec_file(o->spec); spec.plant)
+        files[g.model.system + "/" + g.model.system + "_mujoco_plant.hpp"] =
+            mujoco_plant_header(*spec.plant, g.model.system, g.spec_hash);
+    write_emitted_files(files, o->out);
     if (!o->quiet)
-      for (const auto& [path, content] : g.files) std::cout << o->out << "/" << path << "\n";
+      for (const auto& [path, content] : files) std::cout << o->out << "/" << path << "\n";
     return 0;
   };
 }

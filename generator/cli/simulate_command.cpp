@@ -12,6 +12,7 @@
 #include "analysis/sample_period.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
+#include "cli/mujoco_plant_source.hpp"
 #include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
 #include "cli/pipeline.hpp"
@@ -316,31 +317,13 @@ std::string mujoco_main_source(SimulateOptions& o, kainjow::mustache::data& data
     throw SpecError({o.spec, 0, 0}, "--plant mujoco needs the spec's 'plant' block (mjcf:, joints:, actuators:)");
   const PlantBlock& p = *spec.plant;
   const auto number = [](double v) { return fmt::format("{:.17g}", v); };
-  kainjow::mustache::list joints, actuators, geoms;
-  for (const PlantJoint& j : p.joints) {
-    kainjow::mustache::data d;
-    d.set("coordinate", j.coordinate), d.set("joint", j.joint), d.set("scale", number(j.scale));
-    d.set("offset", number(j.offset)), d.set("line", std::to_string(j.where.line));
-    d.set("column", std::to_string(j.where.column));
-    joints.push_back(d);
-  }
-  for (const PlantActuator& a : p.actuators) {
-    kainjow::mustache::data d;
-    d.set("input", a.input), d.set("actuator", a.actuator), d.set("line", std::to_string(a.where.line));
-    d.set("column", std::to_string(a.where.column));
-    actuators.push_back(d);
-  }
-  for (const std::string& g : p.slip_geoms) geoms.push_back(kainjow::mustache::data("geom", g));
-  data.set("joints", joints), data.set("actuators", actuators), data.set("slip_geoms", geoms);
-  data.set("friction", number(p.friction.value_or(0))), data.set("slip_threshold", number(p.slip_threshold));
-  data.set("plant_line", std::to_string(p.where.line)), data.set("plant_column", std::to_string(p.where.column));
+  set_mujoco_plant_data(p, data);
   o.plant_arguments = {"--mjcf", resolve_plant_mjcf(p, o.spec), "--spec-file", o.spec};
   if (o.friction > 0) o.plant_arguments.insert(o.plant_arguments.end(), {"--friction", number(o.friction)});
   o.libraries = {"-lmujoco"};
-  return render_template("simulate_mujoco_main.cpp.mustache", data,
-                         {"version", "system", "spec_hash", "joints", "coordinate", "joint", "scale", "offset", "line",
-                          "column", "actuators", "input", "actuator", "slip_geoms", "geom", "friction",
-                          "slip_threshold", "plant_line", "plant_column"});
+  std::set<std::string> keys = mujoco_plant_keys();
+  keys.insert({"version", "system", "spec_hash"});
+  return render_template("simulate_mujoco_main.cpp.mustache", data, keys);
 }
 
 std::function<int()> add_simulate(CLI::App& app) {

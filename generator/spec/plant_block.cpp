@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "pcdgen/mjcf_path.hpp"
 #include "spec/yaml_reader.hpp"
 
 namespace pcdgen {
@@ -56,24 +57,10 @@ void check_mjcf_text(const YamlReader& rd, const YAML::Node& n, const std::strin
 }  // namespace
 
 std::string resolve_plant_mjcf(const PlantBlock& b, const std::string& spec_file) {
-  const auto fail = [&](const std::string& message) { throw SpecError(b.mjcf_where, message); };
-  if (spec_file.empty() || spec_file == "-" || spec_file.front() == '<')
-    fail("a spec with 'plant.mjcf' must be read from a file (the MJCF is found relative to its folder)");
-  std::error_code ec;
-  const fs::path folder = fs::canonical(fs::absolute(fs::path(spec_file), ec).parent_path(), ec);
-  if (ec) fail("cannot resolve the spec's folder: " + ec.message());
-  const fs::path resolved = fs::canonical(folder / fs::path(b.mjcf), ec);
-  if (ec) fail("'plant.mjcf': cannot open '" + b.mjcf + "' in the spec's folder: " + ec.message());
-  // A symbolic link inside the folder may point out of it: judged after resolving.
-  const std::string inside = resolved.string(), root = folder.string();
-  if (inside.compare(0, root.size(), root) != 0 ||
-      (inside.size() > root.size() && root != "/" && inside[root.size()] != '/'))
-    fail("'plant.mjcf' resolves to " + escape_control(inside) + ", outside the spec's folder");
-  struct stat st {};
-  if (::stat(inside.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) fail("'plant.mjcf' is not a regular file");
-  if (st.st_size > plant_mjcf_size_limit)
-    fail("'plant.mjcf' is larger than " + std::to_string(plant_mjcf_size_limit >> 20) + " MiB");
-  return inside;
+  std::string problem;
+  std::string resolved = resolve_mjcf_path(spec_file, b.mjcf, problem);
+  if (!problem.empty()) throw SpecError(b.mjcf_where, problem);  // SpecError escapes control characters
+  return resolved;
 }
 
 std::string mjcf_name_problem(const std::string& name) {

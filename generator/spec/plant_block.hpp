@@ -43,7 +43,7 @@ struct PlantBlock {
   SourceLocation where;
 };
 
-// The largest MJCF file accepted, in bytes.
+// The largest MJCF file accepted, in bytes (runtime/pcdgen/mjcf_path.hpp's rule).
 inline constexpr long plant_mjcf_size_limit = 4L << 20;
 
 // Reads `plant:` of a spec whose coordinates and inputs are given (for a multi-agent spec: the

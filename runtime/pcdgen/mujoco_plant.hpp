@@ -32,8 +32,9 @@ struct MujocoActuator {
 
 // The spec's plant block as the generated program holds it.
 struct MujocoPlantSpec {
-  std::string mjcf;       // the MJCF file
-  std::string spec_file;  // the spec, for located messages
+  std::string mjcf;                    // the MJCF file
+  std::string spec_file;               // the spec, for located messages
+  int mjcf_line = 0, mjcf_column = 0;  // where the spec writes plant.mjcf, for a run that resolves it
   std::vector<MujocoJoint> joints;
   std::vector<MujocoActuator> actuators;
   std::vector<std::string> slip_geoms;  // empty: every geom in a contact with friction

@@ -65,40 +65,30 @@ Json mujoco_summary_json(const MujocoSummary& r, const MujocoPlant<Model>& plant
 
 template <class Model>
 int mujoco_simulator_main(int argc, char** argv, MujocoPlantSpec plant_spec) {
-  // The plant's own options first; the rest are the built-in simulator's.
+  // The plant's own options first; the rest (--friction among them) are the simulator's table's.
   std::vector<const char*> rest = {argc > 0 ? argv[0] : "simulate"};
-  double friction = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--mjcf" || a == "--spec-file" || a == "--friction") {
+    if (a == "--mjcf" || a == "--spec-file") {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "simulate: error: %s needs a value\n", argv[i]);
         return 2;
       }
-      const char* value = argv[++i];
-      if (a == "--mjcf") {
-        plant_spec.mjcf = value;
-      } else if (a == "--spec-file") {
-        plant_spec.spec_file = value;
-      } else if (!parse_number(value, friction) || !(friction > 0 && friction <= 10)) {
-        std::fprintf(stderr, "simulate: error: --friction needs a number in (0, 10], got '%s'\n", value);
-        return 2;
-      }
+      (a == "--mjcf" ? plant_spec.mjcf : plant_spec.spec_file) = argv[++i];
     } else {
       rest.push_back(argv[i]);
     }
   }
-  if (friction > 0) plant_spec.friction = friction;
   SimulatorCommand c = default_simulator_command<Model>();
+  c.plant = "mujoco";
   std::string error = parse_simulator_command_for<Model>(static_cast<int>(rest.size()), rest.data(), c);
-  if (error.empty() && c.monte_carlo.runs > 0) error = "--monte-carlo runs on the built-in plant only";
-  if (error.empty() && c.settings.realism.enabled)
-    error = "realism (sensor noise, parameter spread) is the built-in plant's; the MuJoCo plant is its own physics";
+  if (error.empty() && c.plant != "mujoco") error = "this simulator runs the MuJoCo plant only";
   if (error.empty() && plant_spec.mjcf.empty()) error = "--mjcf FILE is required";
   if (!error.empty()) {
     std::fprintf(stderr, "simulate: error: %s\n", error.c_str());
     return 2;
   }
+  if (c.friction > 0) plant_spec.friction = c.friction;
   const auto plant = std::make_unique<MujocoPlant<Model>>();
   if (const std::string problem = plant->load(plant_spec); !problem.empty()) {
     std::fprintf(stderr, "%s\n", problem.c_str());
@@ -107,6 +97,10 @@ int mujoco_simulator_main(int argc, char** argv, MujocoPlantSpec plant_spec) {
   const typename Model::Params P;
   typename Model::Gains G;
   Model::controller_gains(G, gain_set(c.settings.controller));
+  if (const std::string gain_error = apply_gains<Model>(c, G); !gain_error.empty()) {
+    std::fprintf(stderr, "simulate: error: %s\n", gain_error.c_str());
+    return 2;
+  }
   Vec<Model::n> q0, dq0;
   Model::initial_state(P, G, q0, dq0);
   std::FILE* csv = c.csv_path.empty() ? nullptr : std::fopen(c.csv_path.c_str(), "w");

@@ -15,6 +15,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -230,6 +231,22 @@ std::string parse_keywords(const py::dict& kwargs, SimulatorCommand& c) {
 
 }  // namespace python_detail
 
+// The rows a run logs at most (its loop runs k = 0 .. floor(t_final/period + 1e-9), on either
+// plant), refused with ValueError when the arrays would exceed max_recording_bytes.
+template <class Model>
+long recording_rows(const SimulationSettings& settings) {
+  const double period = settings.control_period > 0 ? settings.control_period : settings.dt;
+  const double count = std::floor(settings.t_final / period + 1e-9) + 1;
+  const double bytes = count * RecordingLogger<Model>::row_bytes();
+  if (!(bytes <= max_recording_bytes))
+    throw py::value_error("t_final / control period gives " + short_number(count) + " samples of " +
+                          short_number(RecordingLogger<Model>::row_bytes()) +
+                          " bytes: " + short_number(bytes / (1 << 30)) + " GiB of arrays, more than the limit of " +
+                          short_number(max_recording_bytes / (1 << 30)) +
+                          " GiB; shorten t_final or lengthen control_period");
+  return static_cast<long>(count);
+}
+
 // A generated system from Python: its parameters and initial state, which can be overridden, and
 // the closed-loop simulation.
 template <class Model>
@@ -289,6 +306,15 @@ class PythonSystem {
     SimulatorCommand c = default_simulator_command<Model>();
     const std::string error = python_detail::parse_keywords<Model>(options, c);
     if (!error.empty()) throw py::value_error(error);
+    const bool mujoco = c.plant == "mujoco";
+    if (mujoco && !mujoco_run)  // the command line's message, in Python's spelling
+      throw py::value_error(!mujoco_missing.empty()
+                                ? mujoco_missing
+                                : "plant='mujoco' needs the spec's 'plant' block (mjcf:, joints:, actuators:)");
+    if (mujoco && !same_parameters(P, typename Model::Params{}))
+      throw py::value_error(
+          "plant='mujoco' runs the spec's parameters: the plant's physics is its MJCF, and other parameters would "
+          "change only the controller's model");
     SimulationSettings& settings = c.settings;
     if (control_period > 0) settings.control_period = control_period;
     settings.progress = false;
@@ -304,18 +330,10 @@ class PythonSystem {
     if (!dq0.empty()) dq = Eigen::Map<const Vec<Model::n>>(dq0.data());
     if (!admissible_velocity<Model>(P, dq, x))
       throw py::value_error("the initial velocity dq0 violates the constraint (it is not in D(q0))");
+    const long rows = recording_rows<Model>(settings);
+    if (mujoco) return mujoco_run(P, G, x.q, dq, c, spec_file, rows);
 
-    // The rows simulate() logs at most: its loop runs k = 0 .. floor(t_final/period + 1e-9).
-    const double period = settings.control_period > 0 ? settings.control_period : settings.dt;
-    const double count = std::floor(settings.t_final / period + 1e-9) + 1;
-    const double bytes = count * RecordingLogger<Model>::row_bytes();
-    if (!(bytes <= max_recording_bytes))
-      throw py::value_error("t_final / control period gives " + short_number(count) + " samples of " +
-                            short_number(RecordingLogger<Model>::row_bytes()) +
-                            " bytes: " + short_number(bytes / (1 << 30)) + " GiB of arrays, more than the limit of " +
-                            short_number(max_recording_bytes / (1 << 30)) +
-                            " GiB; shorten t_final or lengthen control_period");
-    const RecordingLogger<Model> log(static_cast<long>(count));
+    const RecordingLogger<Model> log(rows);
     SimulationSummary summary;
     {
       py::gil_scoped_release release;  // the run touches no Python object
@@ -370,8 +388,26 @@ class PythonSystem {
     return dq;
   }
 
+  static bool same_parameters(const typename Model::Params& a, const typename Model::Params& b) {
+    typename Model::Params x = a, y = b;
+    for (int i = 0; i < Model::parameter_count; ++i)
+      if (!(Model::parameter(x, i) == Model::parameter(y, i))) return false;
+    return true;
+  }
+
   typename Model::Params P_;
   std::vector<double> q0_, dq0_;  // empty: the spec's
+
+ public:
+  // simulate(plant="mujoco"): set by bind_mujoco_system (python_mujoco.hpp) for a spec with a
+  // plant block, empty otherwise. Its arguments: the controller's parameters and gains, (q0, q̇0),
+  // the parsed options, the spec compile() was given (where the MJCF is found) and the rows to record.
+  using MujocoRun =
+      std::function<py::dict(const typename Model::Params&, const typename Model::Gains&, const Vec<Model::n>&,
+                             const Vec<Model::n>&, const SimulatorCommand&, const std::string&, long)>;
+  static inline MujocoRun mujoco_run;
+  static inline std::string spec_file;       // module._set_spec_file(path, missing), by compile()
+  static inline std::string mujoco_missing;  // why the module was built without MuJoCo, if it was
 };
 
 // The module of one generated system: its names and sizes, the spec's defaults, the System class,
@@ -426,6 +462,15 @@ void bind_system(py::module_& m) {
       .def_property("q0", &System::q0, &System::set_q0, "The initial configuration (None: the spec's).")
       .def_property("dq0", &System::dq0, &System::set_dq0, "The initial velocity q̇0, in D(q0) (None: the spec's).")
       .def("simulate", &System::simulate, "The closed loop; returns the recorded columns and 'summary'.");
+  m.def(
+      "_set_spec_file",
+      [](const std::string& path, const std::string& missing) {
+        System::spec_file = path;
+        System::mujoco_missing = System::mujoco_run ? std::string() : missing;
+      },
+      "compile() names the spec here: simulate(plant='mujoco') finds the MJCF relative to its folder; `missing`: "
+      "why MuJoCo was not compiled in, when it was not.");
+  m.attr("has_mujoco_plant") = static_cast<bool>(System::mujoco_run);
   m.def(
       "simulate", [](const py::kwargs& kwargs) { return System().simulate(kwargs); },
       "simulate() on the spec's parameters and initial state (System().simulate).");

@@ -195,7 +195,7 @@ struct NumberOption {
   std::string_view help;
 };
 
-inline constexpr std::array<NumberOption, 15> simulator_number_options = {{
+inline constexpr std::array<NumberOption, 16> simulator_number_options = {{
     {"t-final", positive_number, "simulated time [s]"},
     {"dt", positive_number, "integration step [s]"},
     {"rate", positive_number, "control rate [Hz]"},
@@ -211,6 +211,7 @@ inline constexpr std::array<NumberOption, 15> simulator_number_options = {{
     {"sliding-gain", {0, false, unlimited, false, false, true}, "robust PBSC: η (negative: the generated bound)"},
     {"sliding-layer", positive_number, "robust PBSC: φ of sat(νs/φ)"},
     {"stop-phi", positive_number, "the stopping rule's level on ϕs (PBVC: ε2, PBSC: δo) of the controller run"},
+    {"friction", {0, true, 10, false}, "MuJoCo plant: the sliding friction of every geom that has friction"},
 }};
 
 // The rule of any number option of the simulator, by flag (without "--"); none for an unknown flag.

@@ -62,7 +62,9 @@ bool initial_state(const typename Model::Params& P, const typename Model::Gains&
 template <class Model>
 int simulator_main(int argc, char** argv) {
   SimulatorCommand c = default_simulator_command<Model>();
-  const std::string error = parse_simulator_command_for<Model>(argc, argv, c);
+  std::string error = parse_simulator_command_for<Model>(argc, argv, c);
+  if (error.empty() && c.plant != "ideal")
+    error = "this simulator runs the built-in plant only (pcdgen simulate --plant mujoco builds the MuJoCo one)";
   if (!error.empty()) {
     std::fprintf(stderr, "simulate: error: %s\n", error.c_str());
     return 2;

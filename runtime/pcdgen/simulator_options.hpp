@@ -33,7 +33,11 @@ struct SimulatorCommand {
   // entry) or bs.I, kp.I, kd.I (entry I, from 0). Applied after the per-controller gains.
   std::vector<std::pair<std::string, double>> gains;
   double stop_phi = 0;  // > 0: the stopping rule's level on ϕs of the controller run
-  int first_seed = 1;   // Monte Carlo: runs first_seed, first_seed + 1, ...
+  // The plant: "ideal" (simulation.hpp, the constraint exact) or "mujoco" (the spec's plant block,
+  // mujoco_simulation.hpp), whose geoms then get the sliding friction `friction` if it is > 0.
+  std::string plant = "ideal";
+  double friction = 0;
+  int first_seed = 1;  // Monte Carlo: runs first_seed, first_seed + 1, ...
 };
 
 template <class Model>
@@ -110,6 +114,8 @@ inline std::vector<SimulatorOption> simulator_options(SimulatorCommand& c) {
       number("sliding-layer", [&](double v) { s.robustness.sliding_layer = v; }),
       {"seed", Takes::whole, [&](double v) { real.seed = static_cast<unsigned>(v); }, {}, {}, 4294967295.0},
       {"controller", Takes::text, {}, [&](const std::string& v) { c.controller = v; }},
+      {"plant", Takes::text, {}, [&](const std::string& v) { c.plant = v; }},
+      number("friction", [&](double v) { c.friction = v; }),
       {"gain", Takes::gain},
       {"realism", Takes::toggle, {}, {}, [&](bool on) { real.enabled = on; }},
       {"settle", Takes::toggle, {}, {}, [&](bool on) { s.pbsc.settle = on; }},
@@ -158,6 +164,24 @@ inline std::string add_gain(SimulatorCommand& c, const std::string& name, double
   return {};
 }
 
+// What the MuJoCo plant does not run: realism and the Monte Carlo study are the built-in plant's
+// (its noise and parameter spread stand for what MuJoCo models itself), and the friction is a
+// property of MuJoCo's geoms only. Empty when fine.
+inline std::string plant_problem(const SimulatorCommand& c, bool keywords) {
+  const auto spelled = [keywords](const char* flag, const char* value) {
+    return keywords ? option_spelling(flag, true) + "='" + value + "'" : "--" + std::string(flag) + " " + value;
+  };
+  if (c.plant != "mujoco")
+    return c.friction > 0 ? option_spelling("friction", keywords) + " needs " + spelled("plant", "mujoco") : "";
+  if (c.monte_carlo.runs > 0) return option_spelling("monte-carlo", keywords) + " runs on the built-in plant only";
+  if (c.settings.realism.enabled)
+    return std::string(
+               "realism (sensor noise, parameter spread) is the built-in plant's; the MuJoCo plant is its own "
+               "physics") +
+           (keywords ? " (realism=False turns the spec's off)" : "");
+  return {};
+}
+
 // The options' combination, once all are read: the controller's name, the run's length with the
 // spec's defaults, the Monte Carlo seeds. Messages name options as the caller spells them.
 inline std::string finish_simulator_command(SimulatorCommand& c, bool keywords) {
@@ -175,6 +199,9 @@ inline std::string finish_simulator_command(SimulatorCommand& c, bool keywords) 
   else
     return option_spelling("controller", keywords) +
            " is pbvc, pbsc, cancellation, adaptive-pbvc or robust-pbsc, not '" + c.controller + "'";
+  if (c.plant != "ideal" && c.plant != "mujoco")
+    return option_spelling("plant", keywords) + " is ideal or mujoco, not '" + c.plant + "'";
+  if (std::string problem = plant_problem(c, keywords); !problem.empty()) return problem;
   // Each option's own range is checked as it is read; this is their combination with the spec's defaults.
   if (const std::string problem = run_length_problem(s.t_final, s.dt, s.control_period); !problem.empty())
     return problem;

@@ -28,6 +28,16 @@ set_tests_properties(python_module PROPERTIES
   FIXTURES_REQUIRED coin_simulator
   TIMEOUT 300)
 
+# simulate(plant="mujoco") (runtime/pcdgen/python_mujoco.hpp) against `pcdgen simulate --plant mujoco`
+# on the same spec: the coin's samples, t_stop and MuJoCo summary, and the CLI's errors. Compiles the
+# coin's module, a module without a plant block and one CLI simulator (about a minute on 2 cores).
+add_test(NAME python_mujoco
+  COMMAND ${PCDGEN_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_module_test.py)
+set_tests_properties(python_mujoco PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 600)
+
 # compile()'s build cache (generator/python/pcdgen/_cache.py): private directories, damaged or
 # swapped modules rebuilt and never imported, the spec's hashed bytes compiled, bad input, the key,
 # SIGINT/SIGTERM during a compile. One real compile; the rest copy it through a stand-in compiler.

@@ -8,7 +8,9 @@ cannot put another system in this spec's entry. A small translation unit
 runtime/pcdgen/python_binding.hpp, and c++ compiles it (argument vector, no shell). The entry is
 named by a content hash of everything the build reads (spec, runtime headers, templates, Eigen,
 pybind11, the pcdgen binary, the compiler, the flags, the Python ABI), so a second compile of the
-same spec is an import, of the bytes recorded when it was built (_cache). Spec names never reach
+same spec is an import, of the bytes recorded when it was built (_cache). A spec with a plant block
+is compiled, when MuJoCo's header is installed, from templates/python_mujoco_module.cpp.mustache
+with the block's header and -lmujoco, so that its simulate(plant="mujoco") runs MuJoCo. Spec names never reach
 the C++ text or a command unchecked: the system name is validated as the spec reader does
 (generator/spec), and the module name is fixed, `pcdgen_ext_<hash>`.
 """
@@ -31,6 +33,7 @@ __all__ = ["CacheError", "CompileError", "SpecFileError", "compile", "default_ca
 
 FLAGS = ["-O2", "-std=c++20", "-shared", "-fPIC", "-fvisibility=hidden", "-DNDEBUG"]
 SPEC_LIMIT = 16 << 20  # bytes; the command line's spec-size limit (generator/spec/limits.hpp)
+MUJOCO_HEADERS = ["/usr/include/mujoco/mujoco.h", "/usr/local/include/mujoco/mujoco.h"]  # Debian's libmujoco-dev
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,63}$")
 _binary_hashes = {}  # (path, device, inode, size, mtime, ctime) -> SHA-256: the binary is hashed once
 _imported_fds = []   # see _import
@@ -48,6 +51,17 @@ def _python_includes():
     import pybind11  # a missing pybind11 is an ImportError naming it
 
     return [pybind11.get_include(), sysconfig.get_paths()["include"]]
+
+
+def _mujoco_header():
+    """MuJoCo's header and its bytes (its version is in them), or (None, b"")."""
+    for path in MUJOCO_HEADERS:
+        try:
+            with open(path, "rb") as f:
+                return path, f.read()
+        except OSError:
+            continue
+    return None, b""
 
 
 def _valid_system_name(name):
@@ -139,10 +153,12 @@ def _eigen_fingerprint(eigen):
     return eigen.encode() + b"\n" + version
 
 
-def _cache_key(spec_name, spec_bytes, runtime, templates, cxx, includes, eigen):
+def _cache_key(spec_path, spec_bytes, runtime, templates, cxx, includes, eigen, mujoco):
     import pybind11
 
-    parts = [b"pcdgen-python-2", spec_name.encode(), spec_bytes, _tree_fingerprint(os.path.join(runtime, "pcdgen")),
+    # The spec's whole path, not only its name: a module with a plant block finds the MJCF in the
+    # spec's folder (module._set_spec_file), so one in another folder is another module.
+    parts = [b"pcdgen-python-3", spec_path.encode(), spec_bytes, mujoco, _tree_fingerprint(os.path.join(runtime, "pcdgen")),
              _tree_fingerprint(templates), _binary_fingerprint(_locations.cli_binary()), " ".join(cxx).encode(),
              _compiler.identity(cxx), " ".join(FLAGS + includes).encode(), _eigen_fingerprint(eigen),
              pybind11.__version__.encode(), sys.version.encode(),
@@ -169,14 +185,14 @@ def _escape_control(text):
     return "".join(c if ord(c) >= 0x20 and ord(c) != 0x7F else named.get(c, "\\x%02x" % ord(c)) for c in text)
 
 
-def _generate(spec_path, spec_bytes, entry, include):
+def _generate(spec_path, spec_bytes, entry, include, mujoco_plant):
     # The hashed bytes, not the path: `pcdgen generate` reads this copy, under the spec's name.
     copy_dir = os.path.join(entry, "spec")
     os.mkdir(copy_dir, 0o700)
     copy = os.path.join(copy_dir, os.path.basename(spec_path))
     try:
         _write_new(copy, spec_bytes)
-        return _cli.generate(copy, include)
+        return _cli.generate(copy, include, mujoco_plant=mujoco_plant)
     except _cli.CliError as e:
         # The command line names the file it read; the caller's is the spec they gave. Its
         # diagnostics spell control characters as escapes (escape_control, generator/spec).
@@ -186,17 +202,21 @@ def _generate(spec_path, spec_bytes, entry, include):
         shutil.rmtree(copy_dir, ignore_errors=True)
 
 
-def _build(spec_path, spec_bytes, entry, module_name, template, runtime, cxx, includes, eigen, library):
+def _build(spec_path, spec_bytes, entry, module_name, templates, runtime, cxx, includes, eigen, library):
     _cache.remove_build_files(entry)
     include = os.path.join(entry, "include")
     if os.path.islink(include):  # rmtree refuses a link, and generate would write through it
         os.remove(include)
     shutil.rmtree(include, ignore_errors=True)
-    headers = _generate(spec_path, spec_bytes, entry, include)
+    mujoco = templates.get("mujoco") is not None
+    headers = _generate(spec_path, spec_bytes, entry, include, mujoco)
     systems = [d for d in os.listdir(include) if os.path.isdir(os.path.join(include, d))]
     if len(systems) != 1 or not _valid_system_name(systems[0]):
         raise _cli.PcdgenError("pcdgen generate wrote %r, not one system directory with a valid name" % headers)
     system = systems[0]
+    # The plant block's header is written only for a spec that has one (and MuJoCo is installed).
+    plant = mujoco and os.path.isfile(os.path.join(include, system, system + "_mujoco_plant.hpp"))
+    template = templates["mujoco" if plant else "plain"]
     source = template.replace("{{module}}", module_name).replace("{{system}}", system)
     source_path = os.path.join(entry, "module.cpp")
     if os.path.lexists(source_path):
@@ -206,7 +226,7 @@ def _build(spec_path, spec_bytes, entry, module_name, template, runtime, cxx, in
     argv = cxx + FLAGS + ["-I" + runtime, "-I" + include, "-isystem", eigen]
     for d in includes:
         argv += ["-isystem", d]
-    argv += [source_path, "-o", built]
+    argv += [source_path, "-o", built] + (["-lmujoco"] if plant else [])
     log_path = os.path.join(entry, "compile.log")
     try:
         status = _compiler.run(cxx, argv, log_path)
@@ -248,17 +268,23 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
     spec_bytes = _read_spec(spec_path)
     runtime = os.path.abspath(_locations.runtime_directory())
     templates = os.path.abspath(_locations.template_directory())
-    template_path = os.path.join(templates, "python_module.cpp.mustache")
-    try:
-        with open(template_path, encoding="utf-8") as f:
-            template = f.read()
-    except (OSError, UnicodeDecodeError) as e:
-        raise _cli.PcdgenError("%s: error: cannot read the module's template: %s"
-                               % (template_path, getattr(e, "strerror", None) or e)) from None
+    mujoco_header, mujoco_bytes = _mujoco_header()
+    sources = {"plain": "python_module.cpp.mustache"}
+    if mujoco_header:
+        sources["mujoco"] = "python_mujoco_module.cpp.mustache"
+    module_templates = {}
+    for kind, name in sources.items():
+        template_path = os.path.join(templates, name)
+        try:
+            with open(template_path, encoding="utf-8") as f:
+                module_templates[kind] = f.read()
+        except (OSError, UnicodeDecodeError) as e:
+            raise _cli.PcdgenError("%s: error: cannot read the module's template: %s"
+                                   % (template_path, getattr(e, "strerror", None) or e)) from None
     cxx = _compiler.words()
     includes = _python_includes()
     eigen = _locations.eigen_include_directory()
-    key = _cache_key(os.path.basename(spec_path), spec_bytes, runtime, templates, cxx, includes, eigen)
+    key = _cache_key(spec_path, spec_bytes, runtime, templates, cxx, includes, eigen, mujoco_bytes)
     module_name = "pcdgen_ext_" + key[:24]
     if module_name in sys.modules:
         return sys.modules[module_name]
@@ -272,7 +298,8 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
                 warnings.warn("%s: the cached module is not used: %s; rebuilding it" % (library, problem),
                               RuntimeWarning, stacklevel=2)
             try:
-                _build(spec_path, spec_bytes, entry, module_name, template, runtime, cxx, includes, eigen, library)
+                _build(spec_path, spec_bytes, entry, module_name, module_templates, runtime, cxx, includes, eigen,
+                       library)
             except BaseException:
                 # A rejected spec, a failed compile, an interrupt: no half-built entry stays.
                 shutil.rmtree(entry, ignore_errors=True)
@@ -282,6 +309,10 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
                 raise CacheError("%s: error: the module just compiled fails its check: %s"
                                  % (library, problem or "it is missing"))
         module = _import(module_name, fd, library)
+    # Where simulate(plant="mujoco") finds the MJCF; without MuJoCo's header, why it cannot run.
+    module._set_spec_file(spec_path, "" if mujoco_header else
+                          "plant='mujoco' needs MuJoCo, whose header (%s) is not installed (Debian: libmujoco-dev)"
+                          % " or ".join(MUJOCO_HEADERS))
     _run.attach(module)  # simulate() returns a Run (a dict with plot())
     sys.modules[module_name] = module
     return module

@@ -106,8 +106,9 @@ analyze = analyse
 
 
 def generate(spec_path, out_dir, *, allow_geometric_phase=False, allow_degenerate_basis=False, expect_system=None,
-             time_budget=None, memory_limit=None):
-    """`pcdgen generate SPEC -o DIR`: returns the files written (absolute paths)."""
+             time_budget=None, memory_limit=None, mujoco_plant=False):
+    """`pcdgen generate SPEC -o DIR`: returns the files written (absolute paths). mujoco_plant:
+    also the spec's plant block as <system>/<system>_mujoco_plant.hpp (--mujoco-plant)."""
     out = _path_argument(out_dir)
     arguments = ["generate", _path_argument(spec_path), "-o", out]
     if allow_geometric_phase:
@@ -116,6 +117,8 @@ def generate(spec_path, out_dir, *, allow_geometric_phase=False, allow_degenerat
         arguments.append("--allow-degenerate-basis")
     if expect_system is not None:
         arguments += ["--expect-system", str(expect_system)]
+    if mujoco_plant:
+        arguments.append("--mujoco-plant")
     arguments += _budget_arguments(time_budget, memory_limit)
     stdout = run(arguments)
     # One line `DIR/<relative path>` per file; DIR is the argument given, which may itself hold a
