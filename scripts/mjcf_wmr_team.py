@@ -18,7 +18,13 @@ spec's stall_torque: a driver limited to the stall current); pcdgen's loop turns
 torque into the voltage (MujocoPlant::command). MuJoCo's implicit integrator: the back-EMF is a damping G² kt ke/R = 0.016 N m s/rad
 (G = 18.75) on a wheel of 5e-7 kg m², a rate of 3e4 /s that semi-implicit Euler at 1 ms turns into
 a ±1000 rad/s chatter (measured); the implicit one integrates the actuator's velocity term stably.
-The motors' rotor inertia (G² J, not in the datasheet) is not modelled. Robots do not collide with one another
+A team's optional "rotor_inertia" J_r [kg m²] (the spec's actuator key of that name) becomes the
+wheel hinge's armature J_r·G², the reflected inertia pcdgen's model adds along the wheel's speed;
+its optional "efficiency" η (the spec's gear_efficiency) scales the motor's gain, back-EMF and
+force range by η, i.e. a gear of η·G for the torque while the hinge still turns the motor at G
+(MuJoCo's one gear would scale the back-EMF's speed too). Neither is set for the committed teams:
+the Pololu 37D datasheet gives no rotor inertia, and its geared stall torque gives η ≈ 0.91 for
+the 18.75:1 gearbox only, not the experiment's 18:1 and 51:1 ones. Robots do not collide with one another
 (contype 2, conaffinity 1 against the floor's 1, 2): the controllers do not avoid collisions and the
 paper's robots are points."""
 import sys
@@ -44,7 +50,7 @@ TEAMS = {
 }
 
 
-def robot(i, m, Ic, d, c, rw, G, stall, x0):
+def robot(i, m, Ic, d, c, rw, G, stall, x0, rotor_inertia=0.0, efficiency=1.0):
     mc = m - 2 * MW
     xc = d * m / mc
     wheel_axle = MW * rw * rw / 2    # a thin disk about its axle
@@ -63,9 +69,13 @@ def robot(i, m, Ic, d, c, rw, G, stall, x0):
       <geom name="{r}_caster" type="sphere" size="0.01" pos="{caster:.17g} 0 {-(rw - 0.01):.17g}" friction="0 0 0"
             condim="1" priority="1" mass="0" contype="2" conaffinity="1"/>
 """
+    if rotor_inertia < 0 or not 0 < efficiency <= 1:
+        raise SystemExit(f"robot {i}: rotor_inertia {rotor_inertia} < 0 or efficiency {efficiency} not in (0, 1]")
+    # The rotor's reflected inertia on the wheel hinge (absent when there is none: the MJCF as before).
+    armature = f' armature="{rotor_inertia * G * G:.17g}"' if rotor_inertia > 0 else ""
     for side, y in (("right", -c), ("left", c)):
         body += f"""      <body name="{r}_wheel_{side}" pos="0 {y:g} 0">
-        <joint name="{r}_wheel_{side}_joint" type="hinge" axis="0 1 0"/>
+        <joint name="{r}_wheel_{side}_joint" type="hinge" axis="0 1 0"{armature}/>
         <inertial pos="0 0 0" mass="{MW:g}" diaginertia="{wheel_diam:.17g} {wheel_axle:.17g} {wheel_diam:.17g}"/>
         <geom name="{r}_wheel_{side}_tyre" type="sphere" size="{rw:g}" friction="0.8 0 0" condim="3" mass="0"
               contype="2" conaffinity="1"/>
@@ -75,10 +85,12 @@ def robot(i, m, Ic, d, c, rw, G, stall, x0):
     # The DC motor: ctrl the winding voltage V within the supply, motor torque
     # kt (V − ke ω_m)/R = (τs/Vs) V − (τs/ω0) ω_m at the motor speed ω_m = G ω of the wheel's own
     # hinge (so a wheel that slips still meets its back-EMF), within the current limit (Is: ±τs).
+    # The gearbox's efficiency η scales every motor torque at the wheel (η = 1: the line as it is).
+    gain, back_emf, limit = efficiency * stall / SUPPLY, -efficiency * stall / NO_LOAD, efficiency * stall
     motors = "".join(
         f'    <general name="{r}_{side}_motor" joint="{r}_wheel_{side}_joint" gear="{G:g}" gaintype="fixed"\n'
-        f'             gainprm="{stall / SUPPLY:.17g}" biastype="affine" biasprm="0 0 {-stall / NO_LOAD:.17g}"\n'
-        f'             ctrlrange="{-SUPPLY:g} {SUPPLY:g}" forcerange="{-stall:g} {stall:g}"/>\n'
+        f'             gainprm="{gain:.17g}" biastype="affine" biasprm="0 0 {back_emf:.17g}"\n'
+        f'             ctrlrange="{-SUPPLY:g} {SUPPLY:g}" forcerange="{-limit:g} {limit:g}"/>\n'
         for side in ("right", "left"))
     return body, motors
 
@@ -90,7 +102,8 @@ def main():
     t = TEAMS[name]
     bodies, motors = "", ""
     for i in range(len(t["m"])):
-        b, a = robot(i + 1, t["m"][i], t["Ic"][i], t["d"][i], t["c"][i], t["rw"], t["G"][i], t["stall"], 0.0)
+        b, a = robot(i + 1, t["m"][i], t["Ic"][i], t["d"][i], t["c"][i], t["rw"], t["G"][i], t["stall"], 0.0,
+                     t.get("rotor_inertia", 0.0), t.get("efficiency", 1.0))
         bodies += b
         motors += a
     print(f"""<!-- SPDX-License-Identifier: MIT

@@ -3,7 +3,11 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "pcdgen/settings.hpp"
+#include "symbolic/simplify.hpp"
+#include "symbolic/trig_canonical.hpp"
 
 namespace pcdgen {
 namespace model_building {
@@ -91,6 +95,67 @@ void Builder::read_actuators() {
     for (const auto& u : t_.inputs) list += (list.empty() ? "" : ", ") + u.name;
     error(given[g].input.where, fmt::format("actuation.actuators: '{}' is not an input (inputs: {})",
                                             given[g].input.text, list.empty() ? "none" : list));
+  }
+  add_rotor_inertia();
+}
+
+// The motors' rotors (rotor_inertia J_r at the motor side, gear G): rotor i turns at G·ωi, where
+// ωi = biᵀq̇ is input i's joint velocity (bi = ∂τ/∂ui, the power conjugate of ui), so its kinetic
+// energy ½·J_r·G²·(biᵀq̇)² adds J_r·G²·bi·biᵀ to M. In the model, not the runtime's plant alone:
+// the controller's model then has the inertia the plant has, and the term is exact (a torque loss
+// J_r·G²·ω̇i in the plant would need the acceleration it changes). The rotors' gyroscopic
+// coupling with the body's rotation is neglected.
+namespace {
+
+// The spec's number as the exact decimal it was written as (its shortest form, at most 15 digits
+// after the point): a float in M would leave the exact checks of M (positive definite on the
+// bounds, Prop. 1) undecided.
+ex exact_decimal(double v) {
+  for (int k = 0; k <= 15; ++k) {
+    const double scale = std::pow(10.0, k), rounded = std::round(v * scale);
+    if (rounded / scale == v || k == 15)
+      return GiNaC::numeric(static_cast<long>(rounded)) / GiNaC::pow(GiNaC::numeric(10), k);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void Builder::add_rotor_inertia() {
+  const unsigned n = model_.n();
+  for (std::size_t i = 0; i < model_.inputs.size(); ++i) {
+    const ActuatorSetup& a = model_.actuators[i];
+    if (!(a.actuator.rotor_inertia > 0)) continue;
+    const ex reflected = exact_decimal(a.actuator.rotor_inertia) * GiNaC::pow(exact_decimal(a.actuator.gear_ratio), 2);
+    std::vector<ex> b(n);
+    bool ok = true;
+    for (unsigned j = 0; j < n && ok; ++j) {
+      ok = guarded(a.where, [&] { b[j] = simplify(model_.tau(j, 0).diff(model_.inputs[i].symbol)); });
+      for (const auto& u : model_.inputs)
+        if (ok && b[j].has(u.symbol)) {
+          error(a.where, fmt::format("actuation.actuators.{}: rotor_inertia needs τ linear in the inputs (∂τ/∂{} "
+                                     "depends on {})",
+                                     model_.inputs[i].name, model_.inputs[i].name, u.name));
+          ok = false;
+        }
+      for (const auto& c : model_.s)
+        if (ok && b[j].has(c.symbol)) {
+          const auto free = free_of(b[j], c.symbol);
+          if (free) {
+            b[j] = *free;
+            continue;
+          }
+          error(a.where, fmt::format("actuation.actuators.{}: rotor_inertia: the input's joint velocity ∂τ/∂{}·q̇ "
+                                     "depends on the constrained coordinate {}, so its reflected inertia would make "
+                                     "M depend on it (the inertia must depend only on r, Sec. II)",
+                                     model_.inputs[i].name, model_.inputs[i].name, c.name));
+          ok = false;
+        }
+    }
+    if (!ok) continue;
+    for (unsigned j = 0; j < n; ++j)
+      for (unsigned k = 0; k < n; ++k)
+        if (!b[j].is_zero() && !b[k].is_zero()) model_.M(j, k) = simplify(model_.M(j, k) + reflected * b[j] * b[k]);
   }
 }
 

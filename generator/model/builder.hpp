@@ -100,6 +100,7 @@ class Builder {
   void read_simulation();
   void read_design();
   void read_actuators();
+  void add_rotor_inertia();
   void read_bounds();
 
   const Spec& spec_;

@@ -23,7 +23,8 @@
 namespace pcdgen {
 namespace {
 
-// actuation.actuators: input -> {torque_limit, gear_ratio, stall_torque, no_load_speed, lag, delay}.
+// actuation.actuators: input -> {torque_limit, gear_ratio, stall_torque, no_load_speed, stall_current,
+// current_limit, lag, rotor_inertia, gear_efficiency, delay}.
 // Whether each key names an input is checked by build_model, once agents are indexed.
 std::vector<ActuatorSpec> read_actuators(const YamlReader& rd, const YAML::Node& n) {
   rd.expect_map(n, "actuation.actuators");
@@ -38,6 +39,15 @@ std::vector<ActuatorSpec> read_actuators(const YamlReader& rd, const YAML::Node&
     // ω0 only scales the torque–speed line G·τs·(1 − G|ω|/ω0); without τs it means nothing.
     if (a.actuator.has("no_load_speed") && !a.actuator.has("stall_torque"))
       rd.fail(v["no_load_speed"], "'" + what + ".no_load_speed' needs a stall_torque (the motor's torque-speed line)");
+    // η scales the motor's torques at the joint; torque_limit is the joint's own and is not scaled.
+    if (const auto e = v["gear_efficiency"]) {
+      if (!(a.actuator.value.gear_efficiency <= 1))
+        rd.fail(e, "'" + what +
+                       ".gear_efficiency' must be in (0, 1] (the fraction of G times the motor torque "
+                       "that reaches the joint)");
+      if (!a.actuator.has("stall_torque"))
+        rd.fail(e, "'" + what + ".gear_efficiency' needs a stall_torque (it scales the motor's torques)");
+    }
     // The DC-motor model needs the whole line and the current scale; either key alone does nothing.
     for (const char* key : {"stall_current", "current_limit"})
       if (a.actuator.has(key))

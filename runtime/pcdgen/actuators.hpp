@@ -54,9 +54,14 @@ inline bool dc_motor(const Actuator& a) noexcept {
 // 5 kg mm (τs = 0.049 N m) and Is = 5.5 A at 12 V, hence R = 2.18 Ω, kt = 8.9e-3 N m/A,
 // ke = 11.5e-3 V s/rad (kt < ke: the extrapolated stall torque includes the motor's friction).
 // With the 18.75:1 gearbox the datasheet gives 530 rpm and 85 kg mm = 0.83 N m stall, 91 % of
-// G·τs = 0.92 N m: the gearbox's loss, which this model (efficiency 1) does not count.
+// G·τs = 0.92 N m: the gearbox's loss, which gear_efficiency η states (default 1: none).
+//
+// The gearbox's efficiency η: the joint gets η·G times the motor torque while the motor turns at
+// G·ω, so every torque of both models (the line and the current limit) is scaled by η at the joint
+// and the speeds are not. One η in both directions of power flow: a back-driven gearbox is less
+// efficient than that, which this model does not count.
 inline TorqueRange torque_range(const Actuator& a, double omega, double extra_limit = unlimited) noexcept {
-  const double peak = a.gear_ratio * a.stall_torque;
+  const double peak = a.gear_efficiency * a.gear_ratio * a.stall_torque;
   TorqueRange r;
   if (dc_motor(a)) {
     const double speed = a.gear_ratio * omega / a.no_load_speed;  // signed motor speed over ω0

@@ -85,7 +85,14 @@ struct Actuator {
   double stall_current = unlimited;
   double current_limit = unlimited;
   double lag = 0;  // time constant [s] of the applied torque (0: none)
-  int delay = 0;   // transport delay [control samples], 0 … max_actuator_delay
+  // The motor's rotor inertia J_r [kg m²] at the motor side: the generator adds its reflected
+  // inertia J_r·G² along the input's joint velocity to the model's inertia (model/build_setup.cpp),
+  // so the plant and the controller both carry it; the runtime does not use it.
+  double rotor_inertia = 0;
+  // η in (0, 1]: the gearbox passes η·G times the motor torque to the joint (the speed ratio stays G),
+  // so every torque the motor line allows at the joint is scaled by η (actuators.hpp).
+  double gear_efficiency = 1;
+  int delay = 0;  // transport delay [control samples], 0 … max_actuator_delay
 };
 
 // A number field of a settings struct that a spec may set: its C++ name, its spec key, its
@@ -139,7 +146,7 @@ inline constexpr std::array<NumberField<RealismSettings>, 8> realism_fields = {{
 }};
 
 // delay is a whole number of samples and read on its own.
-inline constexpr std::array<NumberField<Actuator>, 7> actuator_fields = {{
+inline constexpr std::array<NumberField<Actuator>, 9> actuator_fields = {{
     {"torque_limit", "torque_limit", "", &Actuator::torque_limit, Sign::positive, "|u| ≤ torque_limit at the joint"},
     {"gear_ratio", "gear_ratio", "", &Actuator::gear_ratio, Sign::positive, "motor speed = G·ω"},
     {"stall_torque", "stall_torque", "", &Actuator::stall_torque, Sign::positive, "τs [N m] at the motor"},
@@ -148,6 +155,10 @@ inline constexpr std::array<NumberField<Actuator>, 7> actuator_fields = {{
     {"current_limit", "current_limit", "", &Actuator::current_limit, Sign::positive,
      "the driver's current limit [A]: the DC-motor model"},
     {"lag", "lag", "", &Actuator::lag, Sign::non_negative, "time constant [s] of the applied torque"},
+    {"rotor_inertia", "rotor_inertia", "", &Actuator::rotor_inertia, Sign::non_negative,
+     "J_r [kg m^2] of the motor's rotor: J_r·G² is added to the inertia along the input's joint"},
+    {"gear_efficiency", "gear_efficiency", "", &Actuator::gear_efficiency, Sign::positive,
+     "η in (0, 1]: the joint gets η·G times the motor torque"},
 }};
 
 // What a number given to the simulator must be, on its command line, pcdgen's, or as a keyword of

@@ -156,6 +156,28 @@ TEST(actuators, DcMotorGivesZeroTorqueAtTheNoLoadSpeedAndBrakesAtTheCurrentLimit
   EXPECT_NEAR(r.hi, 0.1 * dc_peak, 1e-12);  // the line, now below the cap
 }
 
+// The gearbox's efficiency η scales the torque at the joint, not the speed: the stall torque
+// η·G·τs, the line η·G·τs·(1 − G|ω|/ω0) (the same no-load speed), and the DC model's current cap.
+TEST(actuators, GearEfficiencyScalesTheStallTorqueAtTheWheel) {
+  Actuator a = geared();
+  a.torque_limit = pcdgen::unlimited;
+  a.gear_efficiency = 0.9;
+  const double omega = 0.25 * 700 / 51;  // a quarter of the joint's no-load speed
+  EXPECT_DOUBLE_EQ(torque_range(a, 0.0).hi, 0.9 * 51 * 0.05);
+  EXPECT_DOUBLE_EQ(torque_range(a, 0.0).lo, -0.9 * 51 * 0.05);
+  EXPECT_DOUBLE_EQ(torque_range(a, omega).hi, 0.9 * 51 * 0.05 * (1 - 0.25));
+  EXPECT_DOUBLE_EQ(torque_range(a, 700.0 / 51).hi, 0.0);  // the no-load speed is the motor's
+  a.stall_current = 2;
+  a.current_limit = 1;  // half the stall current: the cap is η·G·τs/2
+  EXPECT_DOUBLE_EQ(torque_range(a, 0.0).hi, 0.9 * 51 * 0.05 / 2);
+  EXPECT_DOUBLE_EQ(torque_range(a, 3 * 700.0 / 51).lo, -0.9 * 51 * 0.05 / 2);  // braking at the cap
+  a.current_limit = 2;
+  EXPECT_DOUBLE_EQ(torque_range(a, omega).hi, 0.9 * 51 * 0.05 * (1 - 0.25));
+  // torque_limit is the joint's own and is not scaled.
+  a.torque_limit = 1.0;
+  EXPECT_DOUBLE_EQ(torque_range(a, 0.0).hi, 1.0);
+}
+
 TEST(actuators, ExtraLimitIsOneMoreTorqueLimit) {
   const pcdgen::TorqueRange r = torque_range(geared(), 0.0, 0.4);
   EXPECT_DOUBLE_EQ(r.hi, 0.4);
