@@ -221,7 +221,7 @@ target_link_libraries(pcdgen_core INTERFACE pcdgen_io pcdgen_spec pcdgen_symboli
 
 add_executable(pcdgen cli/main.cpp cli/analyze_command.cpp cli/analysis_reports.cpp cli/generate_command.cpp
   cli/simulate_command.cpp cli/simulation_text.cpp cli/design_command.cpp cli/robustness_command.cpp cli/tune_command.cpp
-  cli/import_urdf_command.cpp cli/pipeline.cpp cli/mujoco_plant_source.cpp
+  cli/import_urdf_command.cpp cli/pipeline.cpp cli/mujoco_plant_source.cpp cli/clearance_command.cpp
   cli/budget_options.cpp cli/number_checks.cpp)
 add_dependencies(pcdgen pcdgen_stage_includes)
 target_link_libraries(pcdgen PRIVATE pcdgen_core pcdgen_urdf CLI11::CLI11)

@@ -13,5 +13,6 @@ std::function<int()> add_design(CLI::App& app);
 std::function<int()> add_robustness(CLI::App& app);  // runs python3 -m pcdgen.robustness
 std::function<int()> add_tune(CLI::App& app);
 std::function<int()> add_import_urdf(CLI::App& app);  // URDF → spec (generator/urdf)
+std::function<int()> add_clearance(CLI::App& app);    // a run's clearance, for the Python module
 
 }  // namespace pcdgen::cli

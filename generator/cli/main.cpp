@@ -13,10 +13,10 @@ int main(int argc, char** argv) {
       "(Lee & Lui, IEEE T-RO 2017)"};
   app.set_version_flag("--version", std::string("pcdgen ") + PCDGEN_VERSION);
   app.require_subcommand(1);
-  std::vector<std::function<int()>> commands = {pcdgen::cli::add_analyze(app),    pcdgen::cli::add_generate(app),
-                                                pcdgen::cli::add_simulate(app),   pcdgen::cli::add_design(app),
-                                                pcdgen::cli::add_robustness(app), pcdgen::cli::add_tune(app),
-                                                pcdgen::cli::add_import_urdf(app)};
+  std::vector<std::function<int()>> commands = {pcdgen::cli::add_analyze(app),     pcdgen::cli::add_generate(app),
+                                                pcdgen::cli::add_simulate(app),    pcdgen::cli::add_design(app),
+                                                pcdgen::cli::add_robustness(app),  pcdgen::cli::add_tune(app),
+                                                pcdgen::cli::add_import_urdf(app), pcdgen::cli::add_clearance(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -38,6 +38,16 @@ set_tests_properties(python_mujoco PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 600)
 
+# simulate() on a spec with control.obstacles returns the command line's clearance (pcdgen clearance):
+# the arrays against the distances from the spec's discs, and the summary's least values.
+pcdgen_test_python(PCDGEN_YAML_PYTHON "import numpy, pybind11, yaml" python3 /usr/bin/python3)
+add_test(NAME python_clearance
+  COMMAND ${PCDGEN_YAML_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/clearance_module_test.py)
+set_tests_properties(python_clearance PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300)
+
 # compile()'s build cache (generator/python/pcdgen/_cache.py): private directories, damaged or
 # swapped modules rebuilt and never imported, the spec's hashed bytes compiled, bad input, the key,
 # SIGINT/SIGTERM during a compile. One real compile; the rest copy it through a stand-in compiler.

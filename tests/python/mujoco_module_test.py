@@ -113,6 +113,7 @@ status, stderr, columns, summary = results["base"]
 check(status == 0, "the CLI's MuJoCo run failed (%d): %s" % (status, stderr))
 run = coin.simulate(plant="mujoco", controller="pbvc", t_final=8)
 s = run["summary"]
+check(not any(k.startswith("clearance") for k in list(run) + list(s)), "the coin (no obstacles) has a clearance")
 if summary:
     check(s["converged"] and summary["converged"], "the coin's PBVC did not converge on MuJoCo")
     for key in ["t_stop", "converged", "samples", "status", "error_final", "phi_s_final", "max_constraint_residual",

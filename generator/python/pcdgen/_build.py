@@ -313,6 +313,8 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
     module._set_spec_file(spec_path, "" if mujoco_header else
                           "plant='mujoco' needs MuJoCo, whose header (%s) is not installed (Debian: libmujoco-dev)"
                           % " or ".join(MUJOCO_HEADERS))
+    module._spec_bytes, module._spec_name, module._spec_file = spec_bytes, os.path.basename(spec_path), spec_path
+    module._clearance_names = None  # not yet asked (_clearance)
     _run.attach(module)  # simulate() returns a Run (a dict with plot())
     sys.modules[module_name] = module
     return module

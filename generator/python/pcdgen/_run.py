@@ -8,6 +8,8 @@ it works in a script, a notebook or a headless test alike.
 
 import functools
 
+from . import _clearance
+
 
 class Run(dict):
     """The recorded columns of one closed-loop run and its "summary", as a dict; plot() draws them."""
@@ -60,8 +62,12 @@ def attach(module):
     method = module.System.simulate
 
     @functools.wraps(method)
-    def system_simulate(self, **options):
-        return Run(method(self, **options), **names)
+    def system_simulate(self, clearance=True, **options):
+        # clearance=False skips the clearance to control.obstacles (one pcdgen process per run).
+        if not isinstance(clearance, bool):
+            raise ValueError("'clearance' takes True or False, got %r" % (clearance,))
+        run = method(self, **options)
+        return Run(_clearance.add(module, run) if clearance else run, **names)
 
     module.System.simulate = system_simulate
 

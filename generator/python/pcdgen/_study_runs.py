@@ -51,7 +51,8 @@ def run_one(system, task, run):
     seed = _study_grid.run_seed(task["study_seed"], system.name, task["controller"], task["error"], run,
                                 task["paired"])
     q0 = _study_grid.initial_configuration(system.default_q0, system.ns, task["box_s"], task["box_r"], seed)
-    result = system.simulate(**simulate_options(task, seed, q0, system.n))
+    # The study judges runs by their summary; the clearance (a pcdgen process per run) is not asked.
+    result = system.simulate(clearance=False, **simulate_options(task, seed, q0, system.n))
     s = result["summary"]
     inputs = s.get("inputs") or []
     fault = s.get("fault")
