@@ -69,7 +69,7 @@ def robot(i, m, Ic, d, c, rw, G, stall, x0, rotor_inertia=0.0, efficiency=1.0):
       <geom name="{r}_caster" type="sphere" size="0.01" pos="{caster:.17g} 0 {-(rw - 0.01):.17g}" friction="0 0 0"
             condim="1" priority="1" mass="0" contype="2" conaffinity="1"/>
 """
-    if rotor_inertia < 0 or not 0 < efficiency <= 1:
+    if not rotor_inertia >= 0 or not 0 < efficiency <= 1:  # NaN fails both
         raise SystemExit(f"robot {i}: rotor_inertia {rotor_inertia} < 0 or efficiency {efficiency} not in (0, 1]")
     # The rotor's reflected inertia on the wheel hinge (absent when there is none: the MJCF as before).
     armature = f' armature="{rotor_inertia * G * G:.17g}"' if rotor_inertia > 0 else ""

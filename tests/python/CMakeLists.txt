@@ -48,6 +48,13 @@ set_tests_properties(python_clearance PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 300)
 
+# scripts/mjcf_wmr_team.py's rotor inertia (armature J_r·G²) and efficiency (η on the motor line).
+add_test(NAME mjcf_team_script
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/mjcf_team_script_test.py)
+set_tests_properties(mjcf_team_script PROPERTIES
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  TIMEOUT 60)
+
 # compile()'s build cache (generator/python/pcdgen/_cache.py): private directories, damaged or
 # swapped modules rebuilt and never imported, the spec's hashed bytes compiled, bad input, the key,
 # SIGINT/SIGTERM during a compile. One real compile; the rest copy it through a stand-in compiler.
