@@ -47,8 +47,9 @@ pcdgen_stage(io
   io/temporary_files.cpp
   io/text.cpp
 )
-# The runtime's dependency-free headers (pcdgen/settings.hpp, pcdgen/version.hpp: the settings
-# structs and the runtime version) are the generator's too; scripts/check_stage_includes.sh
+# The runtime's dependency-free headers (pcdgen/settings.hpp, pcdgen/version.hpp,
+# pcdgen/clearance.hpp: the settings structs, the runtime version, the obstacles' clearances) are
+# the generator's too; scripts/check_stage_includes.sh
 # allows no other runtime header.
 target_include_directories(pcdgen_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime)
 # budget.cpp hooks CLN's allocator (the memory limit); nothing of io's interface is CLN's.

@@ -15,7 +15,8 @@
 #     every other stage compile without Ipopt;
 #   - NLopt's header appears only in tune/optimiser.cpp (pcdgen_tune links it privately);
 #   - quoted includes name "stage/file" (no relative paths that would hide the stage);
-#   - of the runtime, only its dependency-free "pcdgen/settings.hpp" and "pcdgen/version.hpp".
+#   - of the runtime, only its dependency-free "pcdgen/settings.hpp", "pcdgen/version.hpp" and
+#     "pcdgen/clearance.hpp".
 set -euo pipefail
 
 if [[ $# -ne 1 || ! -d $1 ]]; then
@@ -52,11 +53,11 @@ while IFS= read -r -d '' file; do
     kind=${BASH_REMATCH[1]}
     header=${BASH_REMATCH[2]}
     if [[ $kind == '"' && $header == pcdgen/* ]]; then
-      # The runtime's settings structs and version are the generator's too; the rest of the
-      # runtime (Eigen, fixed sizes) is the generated code's, never the generator's.
+      # The runtime's settings structs, version and clearance geometry are the generator's too;
+      # the rest of the runtime (Eigen, fixed sizes) is the generated code's, never the generator's.
       case $header in
-        pcdgen/settings.hpp | pcdgen/version.hpp) ;;
-        *) fail "$file" "$line_number" "#include \"$header\": of the runtime, the generator uses only pcdgen/settings.hpp and pcdgen/version.hpp" ;;
+        pcdgen/settings.hpp | pcdgen/version.hpp | pcdgen/clearance.hpp) ;;
+        *) fail "$file" "$line_number" "#include \"$header\": of the runtime, the generator uses only pcdgen/settings.hpp, pcdgen/version.hpp and pcdgen/clearance.hpp" ;;
       esac
       continue
     fi

@@ -214,7 +214,7 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
         100 * r["success_rate"].get<double>(), rule["phi_s_final_at_most"].get<double>(),
         rule["heading_tolerance_rad"].get<double>(), position, r["error_s_final"]["median"].get<double>(),
         r["error_s_final"]["p90"].get<double>(), r["error_s_final"]["worst"].get<double>(), mc);
-    std::cout << spread_text(r, parameter_names(g.model));
+    std::cout << monte_carlo_clearance_text(r) << spread_text(r, parameter_names(g.model));
     return 0;
   }
 
@@ -450,9 +450,16 @@ std::function<int()> add_simulate(CLI::App& app) {
     data.set("version", PCDGEN_VERSION);
     data.set("system", g.model.system);
     data.set("spec_hash", g.spec_hash);
+    std::set<std::string> tags = {"version", "system", "spec_hash"};
+    if (g.model.control.obstacles) {  // the Monte Carlo's clearance (sim/clearance.hpp)
+      data.set("obstacles", kainjow::mustache::list{obstacle_tables(*g.model.control.obstacles)});
+      tags.insert(obstacle_table_tags().begin(), obstacle_table_tags().end());
+    } else {
+      data.set("obstacles", false);
+      tags.insert("obstacles");
+    }
     const std::string main_source =
-        o->plant == "mujoco" ? mujoco_main_source(*o, data)
-                             : render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
+        o->plant == "mujoco" ? mujoco_main_source(*o, data) : render_template("simulate_main.cpp.mustache", data, tags);
     try {
       return run_simulation(*o, g, main_source);
     } catch (const Interrupted& e) {

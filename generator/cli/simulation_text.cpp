@@ -51,4 +51,19 @@ std::string pbsc_unfinished_text(const nlohmann::json& s) {
                      why.empty() ? std::string("every condition held at the last sample") : joined(why, "; "));
 }
 
+std::string monte_carlo_clearance_text(const nlohmann::json& study) {
+  if (!study.contains("clearance") || !study["clearance"].is_object()) return "";
+  const nlohmann::json& c = study["clearance"];
+  const std::string least = c["least"].is_number()   ? fmt::format("{:.4g} m", c["least"].get<double>())
+                            : c["least"].is_string() ? "not finite"
+                                                     : "none";
+  std::string text = fmt::format("clearance: least {} over all runs; {} run(s) touched an obstacle or a robot", least,
+                                 c["runs_not_clear"].get<int>());
+  if (const int redrawn = c["starts_redrawn"].get<int>(); redrawn > 0)
+    text += fmt::format("; {} start(s) drawn again to be clear", redrawn);
+  if (const int none = c["runs_without_a_clear_start"].get<int>(); none > 0)
+    text += fmt::format("; {} run(s) found no clear start in the box and count as failures", none);
+  return text + "\n";
+}
+
 }  // namespace pcdgen::cli

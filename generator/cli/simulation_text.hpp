@@ -17,4 +17,8 @@ std::string controller_title(const std::string& controller);
 // check) that its last state failed, against its threshold.
 std::string pbsc_unfinished_text(const nlohmann::json& s);
 
+// A Monte Carlo's clearance (runtime/pcdgen/simulation_json.hpp): the least over all its runs, the
+// runs that touched an obstacle or a robot, and the starts drawn again; "" without obstacles.
+std::string monte_carlo_clearance_text(const nlohmann::json& study);
+
 }  // namespace pcdgen::cli

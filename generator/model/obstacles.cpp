@@ -22,52 +22,25 @@ std::vector<std::string> clearance_names(const ObstacleSetup& o) {
   return out;
 }
 
-double polygon_distance(const ObstaclePolygon& polygon, const std::array<double, 2>& p) {
-  const auto& v = polygon.vertices;
-  const std::size_t m = v.size();
-  double signed_area = 0;
-  for (std::size_t i = 0; i < m; ++i) signed_area += v[i][0] * v[(i + 1) % m][1] - v[(i + 1) % m][0] * v[i][1];
-  const double orientation = signed_area > 0 ? 1 : -1;
-  bool inside = true;
-  double nearest = std::numeric_limits<double>::infinity(), deepest = -nearest;
-  for (std::size_t i = 0; i < m; ++i) {
-    const auto& a = v[i];
-    const auto& b = v[(i + 1) % m];
-    const double ex = b[0] - a[0], ey = b[1] - a[1], length = std::hypot(ex, ey);
-    // Outward normal of a counter-clockwise edge is (ey, −ex)/|e|.
-    const double h = orientation * (ey * (p[0] - a[0]) - ex * (p[1] - a[1])) / length;
-    if (h > 0) inside = false;
-    deepest = std::max(deepest, h);
-    const double t = std::clamp(((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / (length * length), 0.0, 1.0);
-    nearest = std::min(nearest, std::hypot(p[0] - a[0] - t * ex, p[1] - a[1] - t * ey));
-  }
-  return inside ? deepest : nearest;
+ClearanceTables::ClearanceTables(const ObstacleSetup& o) {
+  for (const auto& [i, j] : o.position) position_.push_back({static_cast<int>(i), static_cast<int>(j)});
+  for (const auto& d : o.spec.discs) discs_.push_back({d.center[0], d.center[1], d.radius});
+  // The polygons' vertices stay in o.spec, which outlives the tables in every caller.
+  for (const auto& p : o.spec.polygons) polygons_.push_back({p.vertices.data(), static_cast<int>(p.vertices.size())});
+  geometry_.position = position_.data();
+  geometry_.robots = static_cast<int>(position_.size());
+  geometry_.discs = discs_.data();
+  geometry_.disc_count = static_cast<int>(discs_.size());
+  geometry_.polygons = polygons_.data();
+  geometry_.polygon_count = static_cast<int>(polygons_.size());
+  geometry_.robot_radius = o.spec.robot_radius;
+  geometry_.separation = o.separation;
 }
 
 std::vector<double> clearances(const ObstacleSetup& o, const double* s) {
-  std::vector<double> out;
-  const double inf = std::numeric_limits<double>::infinity();
-  const double radius = o.spec.robot_radius;
-  for (const auto& d : o.spec.discs) {
-    double least = inf;
-    for (const auto& [i, j] : o.position)
-      least = std::min(least, std::hypot(s[i] - d.center[0], s[j] - d.center[1]) - d.radius - radius);
-    out.push_back(least);
-  }
-  for (const auto& poly : o.spec.polygons) {
-    double least = inf;
-    for (const auto& [i, j] : o.position) least = std::min(least, polygon_distance(poly, {s[i], s[j]}) - radius);
-    out.push_back(least);
-  }
-  if (o.position.size() >= 2 && o.separation > 0) {
-    double least = inf;
-    for (std::size_t a = 0; a < o.position.size(); ++a)
-      for (std::size_t b = a + 1; b < o.position.size(); ++b)
-        least = std::min(
-            least, std::hypot(s[o.position[a][0]] - s[o.position[b][0]], s[o.position[a][1]] - s[o.position[b][1]]) -
-                       o.separation);
-    out.push_back(least);
-  }
+  const ClearanceTables tables(o);
+  std::vector<double> out(static_cast<std::size_t>(tables.geometry().count()));
+  clearances(tables.geometry(), s, out.data());
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "pcdgen/clearance.hpp"
 #include "spec/obstacles_block.hpp"
 
 namespace pcdgen {
@@ -31,13 +32,28 @@ struct ObstacleSetup {
 
 // The names of the clearance columns: disc1 …, polygon1 …, then robots when there are two or more.
 std::vector<std::string> clearance_names(const ObstacleSetup& o);
+// The obstacles as the runtime's clearance tables (runtime/pcdgen/clearance.hpp), so the analysis,
+// the CSV's columns and the simulator's Monte Carlo measure with one function. It owns the tables
+// its geometry() points into: not copyable.
+class ClearanceTables {
+ public:
+  explicit ClearanceTables(const ObstacleSetup& o);
+  ClearanceTables(const ClearanceTables&) = delete;
+  ClearanceTables& operator=(const ClearanceTables&) = delete;
+  const ClearanceGeometry& geometry() const { return geometry_; }
+
+ private:
+  std::vector<std::array<int, 2>> position_;
+  std::vector<ClearanceDisc> discs_;
+  std::vector<ClearancePolygon> polygons_;
+  ClearanceGeometry geometry_;
+};
+
 // The least clearance [m] of every robot to each obstacle (distance of its centre minus its
 // radius; negative inside) and, last, the least centre distance minus the separation over pairs.
 std::vector<double> clearances(const ObstacleSetup& o, const double* s);
 // The exact rational of a decimal the spec wrote (0.3 → 3/10), so ϕs stays rational like the
 // rest of the model; other doubles (a polygon's unit normals) to 15 decimals.
 GiNaC::ex obstacle_rational(double v);  // (analysis/witness.hpp has the general exact_decimal)
-// Signed Euclidean distance from p to a convex polygon (negative inside).
-double polygon_distance(const ObstaclePolygon& polygon, const std::array<double, 2>& p);
 
 }  // namespace pcdgen

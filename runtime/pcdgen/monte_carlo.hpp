@@ -8,23 +8,30 @@
 // AND (if one is given) the position error is below a distance. Metres and radians are never added.
 // The level set, not a fixed distance, is the default because it is what the method promises: a
 // fixed 2 cm rule failed every run of specs whose stopping levels are wider (docs/robustness.md).
+// With obstacles (docs/obstacles.md) a run must also keep a positive clearance on every sample, and
+// its start is drawn again (from the same seed's stream) until it is clear: a start inside an
+// obstacle is not a state the controller can be asked to leave.
 #include "pcdgen/runtime.hpp"  // first: it configures Eigen
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
+#include "pcdgen/clearance.hpp"
 #include "pcdgen/simulation.hpp"
 
 namespace pcdgen {
 
 struct MonteCarloSettings {
   int runs = 0;
-  double box_s = 0.1;                     // s(0) uniform in s0 ± box_s, per coordinate
-  double box_r = 0.2;                     // r(0) uniform in r0 ± box_r, per coordinate
-  double position_tolerance = unlimited;  // success: error_s_final ≤ this (units of s); none by default
-  double heading_tolerance = 0.0873;      // and error_r_max ≤ this [rad] (5°)
+  double box_s = 0.1;                            // s(0) uniform in s0 ± box_s, per coordinate
+  double box_r = 0.2;                            // r(0) uniform in r0 ± box_r, per coordinate
+  double position_tolerance = unlimited;         // success: error_s_final ≤ this (units of s); none by default
+  double heading_tolerance = 0.0873;             // and error_r_max ≤ this [rad] (5°)
+  const ClearanceGeometry* obstacles = nullptr;  // the spec's obstacles (its simulator's main), or none
+  int start_draws = 100;                         // draws of a clear start before the run is given up
 };
 
 struct MonteCarloRun {
@@ -35,6 +42,13 @@ struct MonteCarloRun {
   // fraction of samples some contact needed more than μN, and the largest |F|/(μN).
   bool traction = false;
   double traction_fraction = 0, traction_peak_ratio = 0;
+  // With obstacles: the least clearance over the run's samples [m] (NaN if a sample's was not
+  // finite), and how many starts were drawn (1: the first was clear; 0: none of start_draws was,
+  // and the run was not simulated).
+  bool obstacles = false;
+  double clearance_least = 0;
+  int start_draws = 1;
+  std::vector<double> start;  // the drawn initial configuration q(0), so a run can be repeated alone
 };
 
 // Median, 90th percentile (nearest rank) and worst of a sample; all -1 for an empty one. Values
@@ -60,28 +74,67 @@ inline Distribution distribution(std::vector<double> v) {
 }
 
 // The initial configuration of run `seed`: q0 plus a uniform draw in the box (velocities zero,
-// which every constraint admits).
+// which every constraint admits). With obstacles, the draws go on in the same stream until one is
+// clear (at most mc.start_draws); `draws` is how many were made, 0 if none was clear.
 template <class Model>
-Vec<Model::n> draw_initial_configuration(const Vec<Model::n>& q0, const MonteCarloSettings& mc, unsigned seed) {
+Vec<Model::n> draw_initial_configuration(const Vec<Model::n>& q0, const MonteCarloSettings& mc, unsigned seed,
+                                         int* draws = nullptr) {
   std::mt19937 rng(seed * 2654435761u + 11u);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   Vec<Model::n> q = q0;
-  for (int i = 0; i < Model::n; ++i) q(i) += (i < Model::ns ? mc.box_s : mc.box_r) * unit(rng);
+  for (int k = 1; k <= std::max(1, mc.start_draws); ++k) {
+    q = q0;
+    for (int i = 0; i < Model::n; ++i) q(i) += (i < Model::ns ? mc.box_s : mc.box_r) * unit(rng);
+    if (!mc.obstacles || least_clearance(*mc.obstacles, q.data()) > 0) {
+      if (draws) *draws = k;
+      return q;
+    }
+  }
+  if (draws) *draws = 0;
   return q;
 }
+
+// A logger that keeps the least clearance over the run's rows and writes nothing.
+class ClearanceWatch {
+ public:
+  explicit ClearanceWatch(const ClearanceGeometry& g) : g_(g) {}
+  void header() const {}
+  template <class Row>
+  void row(const Row& r) const {
+    least_ = least_of(least_, least_clearance(g_, r.q.data()));
+  }
+  double least() const { return least_; }
+
+ private:
+  const ClearanceGeometry& g_;
+  mutable double least_ = std::numeric_limits<double>::infinity();  // row() is const, as simulate() asks
+};
 
 template <class Model>
 MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q0,
                               SimulationSettings settings, const MonteCarloSettings& mc, unsigned seed) {
   settings.realism.seed = seed;
   settings.progress = false;
-  State<Model> x;
-  x.q = draw_initial_configuration<Model>(q0, mc, seed);
-  x.v.setZero();
-  const CsvLogger<Model> no_log(nullptr);
-  const SimulationSummary s = simulate<Model>(P, G, x, settings, no_log);
   MonteCarloRun r;
   r.seed = seed;
+  r.obstacles = mc.obstacles != nullptr;
+  State<Model> x;
+  x.q = draw_initial_configuration<Model>(q0, mc, seed, &r.start_draws);
+  x.v.setZero();
+  r.start.assign(x.q.data(), x.q.data() + Model::n);
+  if (r.start_draws == 0) {  // no clear start in the box: nothing to simulate, and not a success
+    r.clearance_least = least_clearance(*mc.obstacles, x.q.data());
+    return r;
+  }
+  SimulationSummary s;
+  if (mc.obstacles) {
+    const ClearanceWatch watch(*mc.obstacles);
+    s = simulate<Model>(P, G, x, settings, watch);
+    r.clearance_least = watch.least();
+  } else {
+    const CsvLogger<Model> no_log(nullptr);
+    s = simulate<Model>(P, G, x, settings, no_log);
+  }
   r.stopped = s.converged;
   r.t_stop = s.t_stop;
   r.error_s = s.error_s_final;
@@ -95,7 +148,8 @@ MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Mo
   r.traction_fraction = s.traction.fraction;
   r.traction_peak_ratio = s.traction.peak_ratio;
   r.success = r.stopped && r.phi_s <= r.stop_phi && r.error_r <= mc.heading_tolerance &&
-              (std::isinf(mc.position_tolerance) || r.error_s <= mc.position_tolerance);
+              (std::isinf(mc.position_tolerance) || r.error_s <= mc.position_tolerance) &&
+              (!r.obstacles || r.clearance_least > 0);
   return r;
 }
 

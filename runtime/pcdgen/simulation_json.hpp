@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -180,6 +181,7 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
   Json out = {{"seed", r.seed},         {"stopped", r.stopped},       {"success", r.success},
               {"t_stop", r.t_stop},     {"error_s_final", r.error_s}, {"error_r_max", r.error_r},
               {"phi_s_final", r.phi_s}, {"peak_u_cmd", r.peak_u_cmd}, {"limited_fraction", r.limited_fraction}};
+  out["q0"] = r.start;
   // null without a traction block; a peak ratio that is not finite (a contact with N ≤ 0) is the
   // string "inf", so that it cannot be read as a missing value.
   out["traction"] =
@@ -187,7 +189,39 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
           ? Json{{"exceeded_fraction", r.traction_fraction},
                  {"peak_ratio", std::isfinite(r.traction_peak_ratio) ? Json(r.traction_peak_ratio) : Json("inf")}}
           : Json(nullptr);
+  // null without obstacles; a clearance that is not finite is the string "nan".
+  out["clearance"] = r.obstacles
+                         ? Json{{"least", std::isfinite(r.clearance_least) ? Json(r.clearance_least) : Json("nan")},
+                                {"start_draws", r.start_draws}}
+                         : Json(nullptr);
   return out;
+}
+
+// The study's clearance (docs/obstacles.md): the least over every sample of every run, the runs
+// that touched an obstacle or a robot (least ≤ 0, or not finite), the runs with no clear start.
+inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
+  if (runs.empty() || !runs.front().obstacles) return nullptr;
+  double least = std::numeric_limits<double>::infinity();
+  int not_clear = 0, no_clear_start = 0, redrawn = 0;
+  std::vector<double> per_run;
+  for (const MonteCarloRun& r : runs) {
+    if (r.start_draws == 0) {
+      ++no_clear_start;
+      continue;
+    }
+    redrawn += r.start_draws > 1 ? 1 : 0;
+    least = least_of(least, r.clearance_least);
+    not_clear += r.clearance_least > 0 ? 0 : 1;
+    per_run.push_back(r.clearance_least);
+  }
+  return {{"least", std::isfinite(least) ? Json(least)
+                    : std::isnan(least)  ? Json("nan")
+                                         : Json(nullptr)},
+          {"runs_not_clear", not_clear},
+          {"runs_without_a_clear_start", no_clear_start},
+          {"starts_redrawn", redrawn},
+          // distribution()'s "worst" is its largest value, the best clearance: only its median here.
+          {"median_of_run_least", distribution(per_run).median}};
 }
 
 // The study's result from its runs (in seed order).
@@ -218,7 +252,8 @@ Json monte_carlo_json(const std::vector<MonteCarloRun>& runs, const SimulationSe
       {"stopped", true},
       {"phi_s_final_at_most", runs.empty() ? 0.0 : runs.front().stop_phi},
       {"position_tolerance", std::isinf(mc.position_tolerance) ? Json(nullptr) : Json(mc.position_tolerance)},
-      {"heading_tolerance_rad", mc.heading_tolerance}};
+      {"heading_tolerance_rad", mc.heading_tolerance},
+      {"clearance_positive", mc.obstacles != nullptr}};  // on every sample, with obstacles
   out["initial_box"] = {{"s", mc.box_s}, {"r", mc.box_r}};
   out["parameter_spread"] = settings.realism.enabled ? settings.realism.parameter_spread : 0.0;
   out["spread_parameters"] = spread_parameter_names<Model>(out["parameter_spread"].get<double>());
@@ -233,6 +268,7 @@ Json monte_carlo_json(const std::vector<MonteCarloRun>& runs, const SimulationSe
   out["error_r_max"] = distribution_json(errors_r);
   out["t_stop"] = distribution_json(stops);
   out["peak_u_cmd"] = distribution_json(peaks);
+  out["clearance"] = monte_carlo_clearance_json(runs);
   return out;
 }
 

@@ -2,7 +2,8 @@
 // pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The closed-loop simulator of a generated system as a program: the generated simulate_main.cpp
-// is `return pcdgen::simulator_main<Model>(argc, argv);`. One run writes the CSV (one row per
+// is `return pcdgen::simulator_main<Model>(argc, argv);` (with the spec's obstacle tables as a
+// third argument where it has control.obstacles). One run writes the CSV (one row per
 // control sample) and the summary JSON; --monte-carlo N writes the study's JSON instead.
 // Exit status: 0 done, 1 an output cannot be written or the initial state is inadmissible,
 // 2 usage, 4 the run stopped on a fault (docs/cli.md).
@@ -59,8 +60,10 @@ bool initial_state(const typename Model::Params& P, const typename Model::Gains&
   return admissible_velocity<Model>(P, dq0, x);
 }
 
+// `obstacles`: the spec's obstacles, whose clearance a Monte Carlo run must keep positive (the
+// generated main passes its tables; none without control.obstacles).
 template <class Model>
-int simulator_main(int argc, char** argv) {
+int simulator_main(int argc, char** argv, const ClearanceGeometry* obstacles = nullptr) {
   SimulatorCommand c = default_simulator_command<Model>();
   const std::string error = parse_simulator_command_for<Model>(argc, argv, c);
   if (!error.empty()) {
@@ -86,6 +89,7 @@ int simulator_main(int argc, char** argv) {
   if (c.monte_carlo.runs > 0) {
     // Runs 1..N: each draws its initial configuration around q0 and, with realism on, the plant's
     // parameters and the measurement noise (runtime/pcdgen/monte_carlo.hpp).
+    c.monte_carlo.obstacles = obstacles;
     std::vector<MonteCarloRun> runs;
     for (int k = 0; k < c.monte_carlo.runs; ++k) {
       const unsigned seed = static_cast<unsigned>(c.first_seed) + static_cast<unsigned>(k);

@@ -48,3 +48,49 @@ assert c["positive"] is True and c["samples"] == len(rows), c
 assert abs(c["least"] - least) < 1e-12, (c["least"], least)
 PY
 done
+
+# --monte-carlo: a box wide enough that some draws land in the larger post (inflated radius 0.5 m),
+# which must be drawn again (run 8 of this seed stream is); every run's start recomputed clear here, every run clear throughout,
+# and one run repeated alone from its q0 gives the same least clearance from its CSV.
+"$pcdgen" simulate "$spec" --controller pbvc --monte-carlo 8 --mc-box-s 1.2 --t-final 15 --out "$work/mc" -q \
+  > "$work/mc.txt"
+grep -q "^clearance: least .* over all runs; 0 run(s) touched" "$work/mc.txt" || fail "Monte Carlo: $(cat "$work/mc.txt")"
+python3 - "$work/mc/vertical_coin_obstacles-pbvc-montecarlo.json" "$spec" "$work/repeat.yaml" <<'PY' || fail "Monte Carlo clearance"
+import json, math, re, sys
+study = json.load(open(sys.argv[1]))
+discs = [((1.35, -0.85), 0.2), ((0.55, -0.25), 0.1)]   # systems/vertical_coin_obstacles.yaml
+radius = 0.3
+def clearance(x, y):
+    return min(math.hypot(x - cx, y - cy) - r - radius for (cx, cy), r in discs)
+assert study["success_rule"]["clearance_positive"] is True
+redrawn = 0
+for run in study["runs"]:
+    x, y = run["q0"][0], run["q0"][1]
+    assert abs(x - 2.5) <= 1.2 and abs(y + 1.5) <= 1.2, run["q0"]
+    assert clearance(x, y) > 0, run                       # the start drawn is clear
+    c = run["clearance"]
+    assert c["least"] > 0 and c["least"] <= clearance(x, y) + 1e-12, run
+    redrawn += c["start_draws"] > 1
+assert redrawn >= 1 and study["clearance"]["starts_redrawn"] == redrawn, study["clearance"]
+assert study["clearance"]["runs_not_clear"] == 0
+assert study["clearance"]["least"] == min(r["clearance"]["least"] for r in study["runs"])
+# Repeat the first redrawn run alone: the spec with its q0.
+run = next(r for r in study["runs"] if r["clearance"]["start_draws"] > 1)
+text = open(sys.argv[2]).read()
+q0 = "{x: %r, y: %r, phi: %r, theta: %r}" % tuple(run["q0"])
+text, n = re.subn(r"q0: \{[^}]*\}", "q0: " + q0, text)
+assert n == 1
+open(sys.argv[3], "w").write(text)
+print(run["clearance"]["least"])
+PY
+"$pcdgen" simulate "$work/repeat.yaml" --controller pbvc --t-final 15 --out "$work/repeat" --no-plot -q > /dev/null
+least=$(python3 - "$work/mc/vertical_coin_obstacles-pbvc-montecarlo.json" <<'PY'
+import json, sys
+print(next(r for r in json.load(open(sys.argv[1]))["runs"] if r["clearance"]["start_draws"] > 1)["clearance"]["least"])
+PY
+)
+python3 - "$work/repeat/vertical_coin_obstacles-pbvc.json" "$least" <<'PY' || fail "Monte Carlo run repeated alone"
+import json, sys
+alone = json.load(open(sys.argv[1]))["clearance"]["least"]
+assert abs(alone - float(sys.argv[2])) < 1e-9, (alone, sys.argv[2])
+PY

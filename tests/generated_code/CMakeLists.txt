@@ -170,6 +170,13 @@ target_link_libraries(monte_carlo_test PRIVATE pcdgen::runtime GTest::gtest_main
 target_compile_options(monte_carlo_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(monte_carlo_test DISCOVERY_TIMEOUT 60)
 
+# The obstacles' clearance geometry against closed forms, and the Monte Carlo's clear starts.
+add_executable(clearance_test clearance_test.cpp)
+target_include_directories(clearance_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(clearance_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(clearance_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(clearance_test DISCOVERY_TIMEOUT 60)
+
 endif()
 
 # Simulation faults (divergence, NaN in state or input, constraint drift) reported with time and
