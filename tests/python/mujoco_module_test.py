@@ -189,6 +189,15 @@ needs = "needs the spec's 'plant' block (mjcf:, joints:, actuators:)"
 check(status == 1 and "--plant mujoco " + needs in stderr, "CLI without a plant block: %d %s" % (status, stderr))
 check(message == "plant='mujoco' " + needs, "no plant block: %r" % message)
 
+# Without MuJoCo's header the coin's module is built without the plant, and says so.
+_build.MUJOCO_HEADERS = [os.path.join(work, "no", "mujoco.h")]
+bare = pcdgen.compile(COIN, os.path.join(work, "build"))
+check(bare is not coin and not bare.has_mujoco_plant, "the module without MuJoCo's header has the plant")
+message = python_error(lambda: bare.simulate(plant="mujoco"))
+check(message is not None and "needs MuJoCo, whose header" in message and "libmujoco-dev" in message,
+      "without MuJoCo: %r" % message)
+check(bare.simulate(t_final=1)["summary"]["status"] == "ok", "the module without MuJoCo does not run")
+
 shutil.rmtree(work, ignore_errors=True)
 if failures:
     print("%d failure(s)" % len(failures))

@@ -209,12 +209,13 @@ def _build(spec_path, spec_bytes, entry, module_name, templates, runtime, cxx, i
         os.remove(include)
     shutil.rmtree(include, ignore_errors=True)
     mujoco = templates.get("mujoco") is not None
-    headers = _generate(spec_path, spec_bytes, entry, include, mujoco)
+    # The block's header is written whenever the spec has one: without MuJoCo it is not compiled,
+    # but says (to compile()) that simulate(plant="mujoco") lacks MuJoCo, not the block.
+    headers = _generate(spec_path, spec_bytes, entry, include, True)
     systems = [d for d in os.listdir(include) if os.path.isdir(os.path.join(include, d))]
     if len(systems) != 1 or not _valid_system_name(systems[0]):
         raise _cli.PcdgenError("pcdgen generate wrote %r, not one system directory with a valid name" % headers)
     system = systems[0]
-    # The plant block's header is written only for a spec that has one (and MuJoCo is installed).
     plant = mujoco and os.path.isfile(os.path.join(include, system, system + "_mujoco_plant.hpp"))
     template = templates["mujoco" if plant else "plain"]
     source = template.replace("{{module}}", module_name).replace("{{system}}", system)
@@ -310,7 +311,8 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
                                  % (library, problem or "it is missing"))
         module = _import(module_name, fd, library)
     # Where simulate(plant="mujoco") finds the MJCF; without MuJoCo's header, why it cannot run.
-    module._set_spec_file(spec_path, "" if mujoco_header else
+    block = os.path.join(os.path.dirname(library), "include", module.name, module.name + "_mujoco_plant.hpp")
+    module._set_spec_file(spec_path, "" if mujoco_header or not os.path.isfile(block) else
                           "plant='mujoco' needs MuJoCo, whose header (%s) is not installed (Debian: libmujoco-dev)"
                           % " or ".join(MUJOCO_HEADERS))
     module._spec_bytes, module._spec_name, module._spec_file = spec_bytes, os.path.basename(spec_path), spec_path
