@@ -433,14 +433,13 @@ std::function<int()> add_simulate(CLI::App& app) {
     data.set("version", PCDGEN_VERSION);
     data.set("system", g.model.system);
     data.set("spec_hash", g.spec_hash);
+    // The section's tags are the template's with or without obstacles (a false section still has them).
     std::set<std::string> tags = {"version", "system", "spec_hash"};
-    if (g.model.control.obstacles) {  // the Monte Carlo's clearance (sim/clearance.hpp)
+    tags.insert(obstacle_table_tags().begin(), obstacle_table_tags().end());
+    if (g.model.control.obstacles)  // the Monte Carlo's clearance (sim/clearance.hpp)
       data.set("obstacles", kainjow::mustache::list{obstacle_tables(*g.model.control.obstacles)});
-      tags.insert(obstacle_table_tags().begin(), obstacle_table_tags().end());
-    } else {
+    else
       data.set("obstacles", false);
-      tags.insert("obstacles");
-    }
     const std::string main_source =
         o->plant == "mujoco" ? mujoco_main_source(*o, data) : render_template("simulate_main.cpp.mustache", data, tags);
     try {
