@@ -1,6 +1,10 @@
 #include "spec/limits.hpp"
 
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
+
+#include "spec/diagnostic.hpp"
 
 namespace pcdgen {
 
@@ -57,6 +61,24 @@ std::string limit_hint(const std::string& name) {
       return "(limit " + name + " = " + std::to_string(spec_limits().*l.field) + "; raise it with --limit " + name +
              "=N)";
   return "";
+}
+
+std::string read_bounded_file(const std::string& path, const std::string& kind) {
+  if (std::filesystem::is_directory(path))
+    throw SpecError({path, 0, 0}, "this is a directory, not a " + kind + " file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SpecError({path, 0, 0}, "cannot open the " + kind + " file");
+  const std::size_t limit = static_cast<std::size_t>(spec_limits().spec_size) << 20;
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > limit)
+      throw SpecError({path, 0, 0}, "the " + kind + " file is larger than " + std::to_string(spec_limits().spec_size) +
+                                        " MiB " + limit_hint("spec-size"));
+  }
+  if (in.bad()) throw SpecError({path, 0, 0}, "cannot read the " + kind + " file");
+  return text;
 }
 
 }  // namespace pcdgen

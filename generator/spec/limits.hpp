@@ -36,4 +36,10 @@ void set_limit(const std::string& assignment);
 // The text every limit error ends with: "(limit NAME = VALUE; raise it with --limit NAME=N)".
 std::string limit_hint(const std::string& name);
 
+// The whole of an input file (`kind`: "spec", "URDF"), read once in bounded pieces: it is also the
+// text that is hashed, a pipe can be read only once, and /dev/zero would never end. Throws a
+// SpecError at the file for a directory, a file that cannot be opened or read, or one larger than
+// the spec-size limit.
+std::string read_bounded_file(const std::string& path, const std::string& kind);
+
 }  // namespace pcdgen

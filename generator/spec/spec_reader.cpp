@@ -6,8 +6,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -347,23 +345,6 @@ Spec read_spec_text(const std::string& text, const std::string& file) {
   }
 }
 
-Spec read_spec_file(const std::string& path) {
-  if (std::filesystem::is_directory(path)) throw SpecError({path, 0, 0}, "this is a directory, not a spec file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SpecError({path, 0, 0}, "cannot open the spec file");
-  // Read once, in bounded pieces: this is also the text that is hashed, and a pipe can be read
-  // only once; /dev/zero would never end.
-  const std::size_t limit = static_cast<std::size_t>(spec_limits().spec_size) << 20;
-  std::string text;
-  char buffer[65536];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > limit)
-      throw SpecError({path, 0, 0}, "the spec file is larger than " + std::to_string(spec_limits().spec_size) +
-                                        " MiB " + limit_hint("spec-size"));
-  }
-  if (in.bad()) throw SpecError({path, 0, 0}, "cannot read the spec file");
-  return read_spec_text(text, path);
-}
+Spec read_spec_file(const std::string& path) { return read_spec_text(read_bounded_file(path, "spec"), path); }
 
 }  // namespace pcdgen

@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 
@@ -150,22 +148,7 @@ bool finite(const Vector& v) { return std::isfinite(v[0]) && std::isfinite(v[1])
 
 }  // namespace
 
-std::string read_urdf_file(const std::string& path) {
-  if (std::filesystem::is_directory(path)) throw SpecError({path, 0, 0}, "this is a directory, not a URDF file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SpecError({path, 0, 0}, "cannot open the URDF file");
-  const std::size_t limit = static_cast<std::size_t>(spec_limits().spec_size) << 20;
-  std::string text;
-  char buffer[65536];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > limit)
-      throw SpecError({path, 0, 0}, "the URDF file is larger than " + std::to_string(spec_limits().spec_size) +
-                                        " MiB (the spec-size limit: raise it with --limit spec-size=N)");
-  }
-  if (in.bad()) throw SpecError({path, 0, 0}, "cannot read the URDF file");
-  return text;
-}
+std::string read_urdf_file(const std::string& path) { return read_bounded_file(path, "URDF"); }
 
 DifferentialDrive read_differential_drive(const std::string& path, const std::string& text,
                                           const UrdfImportOptions& options) {
