@@ -20,6 +20,7 @@
 #include "io/temporary_directory.hpp"
 #include "io/text.hpp"
 #include "pcdgen/settings.hpp"
+#include "sim/clearance.hpp"
 #include "sim/simulator_build.hpp"
 #include "tune/dask_rollouts.hpp"
 #include "tune/tune.hpp"
@@ -109,8 +110,14 @@ int run_tune(TuneCommandOptions& o) {
   data.set("version", PCDGEN_VERSION);
   data.set("system", g.model.system);
   data.set("spec_hash", g.spec_hash);
-  const std::string main_source =
-      render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
+  // The simulator main's obstacle section (sim/clearance.hpp), as simulate fills it.
+  std::set<std::string> tags = {"version", "system", "spec_hash"};
+  tags.insert(obstacle_table_tags().begin(), obstacle_table_tags().end());
+  if (g.model.control.obstacles)
+    data.set("obstacles", kainjow::mustache::list{obstacle_tables(*g.model.control.obstacles)});
+  else
+    data.set("obstacles", false);
+  const std::string main_source = render_template("simulate_main.cpp.mustache", data, tags);
   const InterruptGuard guard;
   const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet);
   const TemporaryDirectory work("tune");
