@@ -153,12 +153,12 @@ def _eigen_fingerprint(eigen):
     return eigen.encode() + b"\n" + version
 
 
-def _cache_key(spec_path, spec_bytes, runtime, templates, cxx, includes, eigen, mujoco):
+def _cache_key(spec_name, spec_bytes, runtime, templates, cxx, includes, eigen, mujoco):
     import pybind11
 
-    # The spec's whole path, not only its name: a module with a plant block finds the MJCF in the
-    # spec's folder (module._set_spec_file), so one in another folder is another module.
-    parts = [b"pcdgen-python-3", spec_path.encode(), spec_bytes, mujoco, _tree_fingerprint(os.path.join(runtime, "pcdgen")),
+    # The spec's name, not its folder: the same bytes elsewhere (a study's workers write them to a
+    # file of their own) are the same module; where its MJCF is found is set at each compile().
+    parts = [b"pcdgen-python-3", spec_name.encode(), spec_bytes, mujoco, _tree_fingerprint(os.path.join(runtime, "pcdgen")),
              _tree_fingerprint(templates), _binary_fingerprint(_locations.cli_binary()), " ".join(cxx).encode(),
              _compiler.identity(cxx), " ".join(FLAGS + includes).encode(), _eigen_fingerprint(eigen),
              pybind11.__version__.encode(), sys.version.encode(),
@@ -285,10 +285,13 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
     cxx = _compiler.words()
     includes = _python_includes()
     eigen = _locations.eigen_include_directory()
-    key = _cache_key(spec_path, spec_bytes, runtime, templates, cxx, includes, eigen, mujoco_bytes)
+    key = _cache_key(os.path.basename(spec_path), spec_bytes, runtime, templates, cxx, includes, eigen, mujoco_bytes)
     module_name = "pcdgen_ext_" + key[:24]
     if module_name in sys.modules:
-        return sys.modules[module_name]
+        module = sys.modules[module_name]
+        module._set_spec_file(spec_path, module._mujoco_missing)
+        module._spec_file = spec_path
+        return module
     root = _cache.private_root(os.fspath(build_dir) if build_dir is not None else default_cache_root())
     library = module_name + (sysconfig.get_config_var("EXT_SUFFIX") or ".so")
     with _compiler.terminating_as_exception(), _cache.LockedEntry(root, module_name) as entry:
@@ -311,10 +314,12 @@ def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14
                                  % (library, problem or "it is missing"))
         module = _import(module_name, fd, library)
     # Where simulate(plant="mujoco") finds the MJCF; without MuJoCo's header, why it cannot run.
+    # The folder is the one of the latest compile() of these bytes (one module per process).
     block = os.path.join(os.path.dirname(library), "include", module.name, module.name + "_mujoco_plant.hpp")
-    module._set_spec_file(spec_path, "" if mujoco_header or not os.path.isfile(block) else
-                          "plant='mujoco' needs MuJoCo, whose header (%s) is not installed (Debian: libmujoco-dev)"
-                          % " or ".join(MUJOCO_HEADERS))
+    module._mujoco_missing = "" if mujoco_header or not os.path.isfile(block) else (
+        "plant='mujoco' needs MuJoCo, whose header (%s) is not installed (Debian: libmujoco-dev)"
+        % " or ".join(MUJOCO_HEADERS))
+    module._set_spec_file(spec_path, module._mujoco_missing)
     module._spec_bytes, module._spec_name, module._spec_file = spec_bytes, os.path.basename(spec_path), spec_path
     module._clearance_names = None  # not yet asked (_clearance)
     _run.attach(module)  # simulate() returns a Run (a dict with plot())
