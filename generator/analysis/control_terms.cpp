@@ -116,7 +116,7 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   }
   t.ro = matrix(nr, 1), t.dro = matrix(nr, 1), t.ddro = matrix(nr, 1);
   for (unsigned i = 0; i < nr; ++i) {
-    const ex ro = c.pbvc_profile.empty() ? c.pbvc_target.at(ns + i) : c.pbvc_profile[i];
+    const ex ro = c.pbvc_profile.empty() ? c.pbvc.target.at(ns + i) : c.pbvc_profile[i];
     t.ro(i, 0) = ro;
     t.dro(i, 0) = simplify(ro.diff(model.time));
     t.ddro(i, 0) = simplify(ro.diff(model.time, 2));
@@ -128,8 +128,8 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   }
   t.target_pbvc = matrix(n, 1), t.target_pbsc = matrix(n, 1);
   for (unsigned i = 0; i < n; ++i) {
-    t.target_pbvc(i, 0) = c.pbvc_target.at(i);
-    t.target_pbsc(i, 0) = c.pbsc_target.at(i);
+    t.target_pbvc(i, 0) = c.pbvc.target.at(i);
+    t.target_pbsc(i, 0) = c.pbsc.target.at(i);
   }
   t.bs = diagonal_gain(model, "bs", d.Ds.cols(), errors);
   t.kp = diagonal_gain(model, "kp", nr, errors);
@@ -158,7 +158,7 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
                           std::string("simulation: the initial state does not evaluate: ") + e.what());
     }
   }
-  t.pbvc_stop = c.pbvc_stop, t.pbsc_stop = c.pbsc_stop;
+  t.pbvc_stop = c.pbvc.stop, t.pbsc_stop = c.pbsc.stop;
   t.pbsc_thresholds = c.pbsc_thresholds;
   if (!errors.empty()) throw SpecErrors(errors);
   t.uncertainty = derive_uncertainty(model, d, t.StB, t.tau0, t.grad_V);

@@ -51,8 +51,8 @@ GiNaC::exmap with_overrides(const Model& model, const std::vector<std::pair<std:
 }
 }  // namespace
 
-GiNaC::exmap pbvc_values(const Model& model) { return with_overrides(model, model.control.pbvc_gains); }
-GiNaC::exmap pbsc_values(const Model& model) { return with_overrides(model, model.control.pbsc_gains); }
+GiNaC::exmap pbvc_values(const Model& model) { return with_overrides(model, model.control.pbvc.gains); }
+GiNaC::exmap pbsc_values(const Model& model) { return with_overrides(model, model.control.pbsc.gains); }
 
 DsField::DsField(const Model& model, const Decomposition& d) {
   const GiNaC::exmap at = model.parameter_values();

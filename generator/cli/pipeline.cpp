@@ -10,7 +10,10 @@
 #include "analysis/gramian.hpp"
 #include "design/design.hpp"
 #include "emit/system_emitter.hpp"
+#include "emit/template_renderer.hpp"
 #include "io/budget.hpp"
+#include "pcdgen/version.hpp"
+#include "sim/clearance.hpp"
 
 namespace pcdgen::cli {
 namespace {
@@ -62,6 +65,26 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
   const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, choices};
   g.files = emit_system(g.model, g.decomposition, g.control, options);
   return g;
+}
+
+kainjow::mustache::data simulator_main_stamp(const Generated& g) {
+  kainjow::mustache::data data;
+  data.set("version", PCDGEN_VERSION);
+  data.set("system", g.model.system);
+  data.set("spec_hash", g.spec_hash);
+  return data;
+}
+
+std::string simulator_main_source(const Generated& g) {
+  kainjow::mustache::data data = simulator_main_stamp(g);
+  // The section's tags are the template's whether or not the spec has obstacles.
+  std::set<std::string> tags = obstacle_table_tags();
+  tags.insert({"version", "system", "spec_hash"});
+  if (g.model.control.obstacles)
+    data.set("obstacles", kainjow::mustache::list{obstacle_tables(*g.model.control.obstacles)});
+  else
+    data.set("obstacles", false);
+  return render_template("simulate_main.cpp.mustache", data, tags);
 }
 
 }  // namespace pcdgen::cli

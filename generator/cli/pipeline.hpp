@@ -1,6 +1,8 @@
 #pragma once
 // spec file -> model -> decomposition -> control terms (analysis/front_half.hpp) -> Theorem 3's
 // thresholds -> emitted sources: what `generate` and `simulate` share.
+#include <kainjow/mustache.hpp>
+
 #include <string>
 
 #include "analysis/control_terms.hpp"
@@ -21,5 +23,12 @@ struct Generated {
 
 Generated generate_system(const std::string& spec_path, bool allow_geometric_phase = false,
                           const EmitChoices& choices = {}, bool allow_degenerate_basis = false);
+
+// The stamp of every simulator main (templates/simulate_*main.cpp.mustache): version, system,
+// spec hash.
+kainjow::mustache::data simulator_main_stamp(const Generated& g);
+// The built-in plant's simulator main (templates/simulate_main.cpp.mustache): the stamp, and the
+// spec's obstacles as tables for the Monte Carlo's clearance (sim/clearance.hpp).
+std::string simulator_main_source(const Generated& g);
 
 }  // namespace pcdgen::cli

@@ -446,20 +446,8 @@ std::function<int()> add_simulate(CLI::App& app) {
     check_run_length(*o, g.model.simulation);
     if (!o->html.empty() && !writes_to_stdout({o->html})) check_output_files({o->html}, {o->spec});
     if (!o->quiet) warn_about_the_period(*o, g);
-    kainjow::mustache::data data;
-    data.set("version", PCDGEN_VERSION);
-    data.set("system", g.model.system);
-    data.set("spec_hash", g.spec_hash);
-    std::set<std::string> tags = {"version", "system", "spec_hash"};
-    if (g.model.control.obstacles) {  // the Monte Carlo's clearance (sim/clearance.hpp)
-      data.set("obstacles", kainjow::mustache::list{obstacle_tables(*g.model.control.obstacles)});
-      tags.insert(obstacle_table_tags().begin(), obstacle_table_tags().end());
-    } else {
-      data.set("obstacles", false);
-      tags.insert("obstacles");
-    }
-    const std::string main_source =
-        o->plant == "mujoco" ? mujoco_main_source(*o, data) : render_template("simulate_main.cpp.mustache", data, tags);
+    kainjow::mustache::data stamp = simulator_main_stamp(g);
+    const std::string main_source = o->plant == "mujoco" ? mujoco_main_source(*o, stamp) : simulator_main_source(g);
     try {
       return run_simulation(*o, g, main_source);
     } catch (const Interrupted& e) {

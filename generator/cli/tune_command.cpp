@@ -13,7 +13,6 @@
 #include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
 #include "cli/pipeline.hpp"
-#include "emit/template_renderer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/interrupt_guard.hpp"
 #include "io/subprocess.hpp"
@@ -105,12 +104,7 @@ int run_tune(TuneCommandOptions& o) {
 
   const Generated g = generate_system(o.spec);
   if (!(g.model.simulation.t_final > 0)) throw TuneSettingsError("the spec's simulation.t_final is not positive");
-  kainjow::mustache::data data;
-  data.set("version", PCDGEN_VERSION);
-  data.set("system", g.model.system);
-  data.set("spec_hash", g.spec_hash);
-  const std::string main_source =
-      render_template("simulate_main.cpp.mustache", data, {"version", "system", "spec_hash"});
+  const std::string main_source = simulator_main_source(g);
   const InterruptGuard guard;
   const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet);
   const TemporaryDirectory work("tune");

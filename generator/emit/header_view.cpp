@@ -228,8 +228,8 @@ void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTe
       overrides.push_back(item);
     }
   };
-  add_overrides(model.control.pbvc_gains, "0");
-  add_overrides(model.control.pbsc_gains, "1");
+  add_overrides(model.control.pbvc.gains, "0");
+  add_overrides(model.control.pbsc.gains, "1");
   h.set_list("controller_gain_overrides", overrides, {"controller", "field", "value"});
 }
 

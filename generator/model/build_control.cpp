@@ -39,11 +39,11 @@ void Builder::read_control() {
     }
     return out;
   };
-  goal.pbvc_gains = overrides(c.pbvc.gains, "control.pbvc.gains");
-  goal.pbsc_gains = overrides(c.pbsc.gains, "control.pbsc.gains");
-  goal.pbvc_given = goal.pbsc_given = goal.target_given;
-  goal.pbvc_target = coordinate_values(c.pbvc.target, "control.pbvc.target", goal.target, &goal.pbvc_given, false);
-  goal.pbsc_target = coordinate_values(c.pbsc.target, "control.pbsc.target", goal.target, &goal.pbsc_given, false);
+  goal.pbvc.gains = overrides(c.pbvc.gains, "control.pbvc.gains");
+  goal.pbsc.gains = overrides(c.pbsc.gains, "control.pbsc.gains");
+  goal.pbvc.given = goal.pbsc.given = goal.target_given;
+  goal.pbvc.target = coordinate_values(c.pbvc.target, "control.pbvc.target", goal.target, &goal.pbvc.given, false);
+  goal.pbsc.target = coordinate_values(c.pbsc.target, "control.pbsc.target", goal.target, &goal.pbsc.given, false);
 
   const SymbolTable table = global_table(true, false);
   if (c.potential) {
@@ -92,7 +92,7 @@ void Builder::read_control() {
         errors_.push_back(e);
       }
     }
-    goal.pbvc_stop = c.pbvc.stop;
+    goal.pbvc.stop = c.pbvc.stop;
   }
   if (c.pbsc.present) {
     for (const auto& element : c.pbsc.switching) {
@@ -100,7 +100,7 @@ void Builder::read_control() {
       for (const auto& [key, text] : element) values[key] = AgentValues{{text}, text.where};
       goal.pbsc_switching.push_back(coordinate_values(values, "control.pbsc.switching", r_target, nullptr, true));
     }
-    goal.pbsc_stop = c.pbsc.stop;
+    goal.pbsc.stop = c.pbsc.stop;
   }
 }
 

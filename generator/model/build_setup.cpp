@@ -61,7 +61,7 @@ void Builder::read_design() {
       continue;
     }
     double value = gain->value;
-    for (const auto& [name, v] : goal.pbvc_gains)
+    for (const auto& [name, v] : goal.pbvc.gains)
       if (name == range.name.text) value = v;
     out.vary.push_back({range.name.text, gain->name.symbol, range.lower, range.upper, value, range.name.where});
   }

@@ -40,6 +40,15 @@ struct ParameterSymbol {
 // The bounds of an uncertain parameter at its value (fraction > 0: relative ones).
 void set_uncertain_bounds(ParameterSymbol& p);
 
+// What one controller aims at: q_d (its own target block over control.target), which coordinates
+// the spec fixed (formations float s), its gain overrides, and its stopping rule (Sec. IV-A, IV-B).
+struct ControllerGoal {
+  std::vector<GiNaC::ex> target;
+  std::vector<bool> given;
+  std::vector<std::pair<std::string, double>> gains;
+  Given<StopCriterion> stop;
+};
+
 struct ControlGoal {
   bool present = false;
   std::vector<GiNaC::ex> target;   // q_d, one per coordinate (s then r); empty if not given
@@ -51,14 +60,11 @@ struct ControlGoal {
   std::string phi_s_origin;                               // "expression" | "formation (eq. 36)" | "quadratic default"
   std::vector<ParameterSymbol> gains;                     // scalar gains and profile parameters (ks, w, ...)
   std::map<std::string, std::vector<double>> gain_lists;  // per-coordinate gains (bs, kp, kd)
-  std::vector<GiNaC::ex> pbvc_target, pbsc_target;        // q_d per controller (default: target)
-  std::vector<bool> pbvc_given, pbsc_given;
-  std::vector<std::pair<std::string, double>> pbvc_gains, pbsc_gains;  // per-controller overrides
-  std::vector<GiNaC::ex> pbvc_profile;                                 // r_o(t), one per shape coordinate
-  std::vector<std::vector<GiNaC::ex>> pbsc_switching;                  // switching set {r_σ}
-  Given<StopCriterion> pbvc_stop, pbsc_stop;                           // Sec. IV-A, IV-B
-  Given<SwitchingThresholds> pbsc_thresholds;                          // Th. 3, as the spec gives them (separation: D)
-  std::optional<ObstacleSetup> obstacles;                              // control.obstacles: ϕs has their barriers
+  ControllerGoal pbvc, pbsc;                              // what each controller aims at
+  std::vector<GiNaC::ex> pbvc_profile;                    // r_o(t), one per shape coordinate
+  std::vector<std::vector<GiNaC::ex>> pbsc_switching;     // switching set {r_σ}
+  Given<SwitchingThresholds> pbsc_thresholds;             // Th. 3, as the spec gives them (separation: D)
+  std::optional<ObstacleSetup> obstacles;                 // control.obstacles: ϕs has their barriers
   SourceLocation where;
 };
 

@@ -59,15 +59,15 @@ json control_json(const Model& model) {
     json profile = json::object();
     for (unsigned i = 0; i < model.nr(); ++i) profile[model.r[i].name] = sympy_text(c.pbvc_profile[i]);
     out["pbvc"] = {
-        {"profile", profile}, {"target", target_json(model, c.pbvc_target, c.pbvc_given)}, {"stop", stop(c.pbvc_stop)}};
+        {"profile", profile}, {"target", target_json(model, c.pbvc.target, c.pbvc.given)}, {"stop", stop(c.pbvc.stop)}};
   }
   if (!c.pbsc_switching.empty()) {
     json set = json::array();
     for (const auto& element : c.pbsc_switching) set.push_back(expressions(element));
     out["pbsc"] = {
         {"switching", set},
-        {"target", target_json(model, c.pbsc_target, c.pbsc_given)},
-        {"stop", stop(c.pbsc_stop)},
+        {"target", target_json(model, c.pbsc.target, c.pbsc.given)},
+        {"stop", stop(c.pbsc.stop)},
         {"delta_m", given_number(c.pbsc_thresholds, "delta_m", &SwitchingThresholds::delta_m)},
         {"eps_v", given_number(c.pbsc_thresholds, "eps_v", &SwitchingThresholds::eps_v)},
         {"eps_r", given_number(c.pbsc_thresholds, "eps_r", &SwitchingThresholds::eps_r)},

@@ -16,7 +16,7 @@ CandidateSettings candidate_settings(const Model& model, const ControlTerms& ter
   CandidateSettings out;
   Certification& c = out.certification;
   const bool pbsc = controller == "pbsc";
-  c.spec_stop_phi = (pbsc ? model.control.pbsc_stop : model.control.pbvc_stop).value.phi;
+  c.spec_stop_phi = (pbsc ? model.control.pbsc.stop : model.control.pbvc.stop).value.phi;
   double stop_scale = 1, bs_scale = 1, delta_m_fraction = -1;
   for (std::size_t i = 0; i < space.size(); ++i) {
     const TuneCoordinate& k = space.coordinates[i];

@@ -20,10 +20,10 @@ bool uses(const std::vector<GiNaC::ex>& expressions, const GiNaC::symbol& k) {
 bool controller_uses(const Model& model, const std::string& controller, const GiNaC::symbol& k) {
   const ControlGoal& c = model.control;
   if (c.phi_s.has(k)) return true;
-  if (controller == "pbvc") return uses(c.pbvc_profile, k) || uses(c.pbvc_target, k);
+  if (controller == "pbvc") return uses(c.pbvc_profile, k) || uses(c.pbvc.target, k);
   for (const auto& point : c.pbsc_switching)
     if (uses(point, k)) return true;
-  return uses(c.pbsc_target, k);
+  return uses(c.pbsc.target, k);
 }
 
 // ϕs(c·k) − c·ϕs(k) ≡ 0: then {ϕs(c·k) ≤ c·ε} = {ϕs(k) ≤ ε}, the stop rule's certified set.
@@ -42,7 +42,7 @@ void check_box(const std::string& name, double lower, double upper) {
 }  // namespace
 
 double spec_gain(const Model& model, const std::string& controller, const std::string& name) {
-  const auto& overrides = controller == "pbvc" ? model.control.pbvc_gains : model.control.pbsc_gains;
+  const auto& overrides = controller == "pbvc" ? model.control.pbvc.gains : model.control.pbsc.gains;
   for (const auto& [n, v] : overrides)
     if (n == name) return v;
   for (const ParameterSymbol& g : model.control.gains)

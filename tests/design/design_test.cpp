@@ -46,7 +46,7 @@ bool meet_only_at_target(const std::vector<Eigen::VectorXd>& normals) {
 // The coin's ks as its PBSC uses it, from the spec (K = ks I in the closed forms below): the
 // per-controller value where the spec has one (the tuned settings do), else the shared one.
 double coin_ks(const Model& model) {
-  for (const auto& [name, value] : model.control.pbsc_gains)
+  for (const auto& [name, value] : model.control.pbsc.gains)
     if (name == "ks") return value;
   for (const auto& g : model.control.gains)
     if (g.name.name == "ks") return g.value;
@@ -132,7 +132,7 @@ TEST(Separation, CoinMatchesBruteForceOverTheLevelCircle) {
   const auto points = spec_switching_points(s.model);
   const SeparationDistance D = separation_distance(s.model, s.d, s.terms, points, options());
   ASSERT_TRUE(D.evaluated) << D.reason;
-  const double radius = std::sqrt(2 * s.model.control.pbsc_stop.value.phi / coin_ks(s.model));  // δo, the spec's
+  const double radius = std::sqrt(2 * s.model.control.pbsc.stop.value.phi / coin_ks(s.model));  // δo, the spec's
   double expected = INFINITY;
   for (std::size_t sigma = 0; sigma < points.size(); ++sigma) {
     const Eigen::Vector3d n = coin_Ds(points[sigma](0)).normalized();
