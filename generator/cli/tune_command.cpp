@@ -13,14 +13,12 @@
 #include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
 #include "cli/pipeline.hpp"
-#include "emit/template_renderer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/interrupt_guard.hpp"
 #include "io/subprocess.hpp"
 #include "io/temporary_directory.hpp"
 #include "io/text.hpp"
 #include "pcdgen/settings.hpp"
-#include "sim/clearance.hpp"
 #include "sim/simulator_build.hpp"
 #include "tune/dask_rollouts.hpp"
 #include "tune/tune.hpp"
@@ -106,18 +104,7 @@ int run_tune(TuneCommandOptions& o) {
 
   const Generated g = generate_system(o.spec);
   if (!(g.model.simulation.t_final > 0)) throw TuneSettingsError("the spec's simulation.t_final is not positive");
-  kainjow::mustache::data data;
-  data.set("version", PCDGEN_VERSION);
-  data.set("system", g.model.system);
-  data.set("spec_hash", g.spec_hash);
-  // The simulator main's obstacle section (sim/clearance.hpp), as simulate fills it.
-  std::set<std::string> tags = {"version", "system", "spec_hash"};
-  tags.insert(obstacle_table_tags().begin(), obstacle_table_tags().end());
-  if (g.model.control.obstacles)
-    data.set("obstacles", kainjow::mustache::list{obstacle_tables(*g.model.control.obstacles)});
-  else
-    data.set("obstacles", false);
-  const std::string main_source = render_template("simulate_main.cpp.mustache", data, tags);
+  const std::string main_source = simulator_main_source(g);
   const InterruptGuard guard;
   const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet);
   const TemporaryDirectory work("tune");
