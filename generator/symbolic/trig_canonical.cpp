@@ -65,6 +65,9 @@ ex reduce_all(const ex& p, const std::vector<Angle>& angles) {
   return out;
 }
 
+// The terms of an expanded polynomial.
+std::size_t terms(const ex& p) { return GiNaC::is_a<GiNaC::add>(p) ? p.nops() : 1; }
+
 bool polynomial_in_trig(const ex& e, const std::vector<Angle>& angles) {
   return std::all_of(angles.begin(), angles.end(),
                      [&](const Angle& a) { return e.is_polynomial(a.S) && e.is_polynomial(a.C); });
@@ -82,13 +85,17 @@ bool has_compound_trig(const ex& e) {
 std::optional<ex> trig_canonical(const ex& e, std::size_t max_size) {
   if (GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::symbol>(e)) return e;
   if (expression_size(e) > max_size) return std::nullopt;
+  // The angle-sum expansion can multiply the size (sin of a sum of k terms has 2^(k−1) products):
+  // the bound applies to what is expanded too, not only to the input.
   const ex expanded = expand_trig(e);
+  if (expression_size(expanded) > max_size) return std::nullopt;
   std::vector<Angle> angles;
   collect_angles(expanded, angles);
   std::sort(angles.begin(), angles.end(), [](const Angle& a, const Angle& b) { return a.text < b.text; });
   ToSymbols to_symbols(angles);
   const ex nd = GiNaC::normal(to_symbols(expanded)).numer_denom();
   ex numerator = nd.op(0).expand(), denominator = nd.op(1).expand();
+  if (expression_size(numerator) + expression_size(denominator) > 4 * max_size) return std::nullopt;
   if (!polynomial_in_trig(numerator, angles) || !polynomial_in_trig(denominator, angles)) return std::nullopt;
   numerator = reduce_all(numerator, angles);
   denominator = reduce_all(denominator, angles);
@@ -96,6 +103,10 @@ std::optional<ex> trig_canonical(const ex& e, std::size_t max_size) {
   for (const auto& a : angles) {
     if (!denominator.has(a.S)) continue;
     const ex lead = denominator.coeff(a.S, 0), slope = denominator.coeff(a.S, 1);
+    // Refused before the product is expanded: its terms are at most the factors' terms multiplied.
+    if (terms(numerator) * (terms(lead) + terms(slope)) > max_size ||
+        terms(lead) * terms(lead) + terms(slope) * terms(slope) > max_size)
+      return std::nullopt;
     numerator = reduce_all(numerator * (lead - slope * a.S), angles);
     denominator = reduce_all(lead * lead - slope * slope * (1 - GiNaC::pow(a.C, 2)), angles);
     if (expression_size(numerator) > 4 * max_size) return std::nullopt;
