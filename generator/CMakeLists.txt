@@ -110,6 +110,7 @@ pcdgen_stage(model
 target_link_libraries(pcdgen_model PUBLIC pcdgen_symbolic)
 
 pcdgen_stage(analysis
+  analysis/barrier_factor.cpp
   analysis/block_decomposition.cpp
   analysis/blocks.cpp
   analysis/claim.cpp

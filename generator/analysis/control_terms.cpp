@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/barrier_factor.hpp"
 #include "analysis/numeric.hpp"
 #include "spec/diagnostic.hpp"
 #include "symbolic/linear_algebra.hpp"
@@ -107,9 +108,15 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   t.phi_s = c.phi_s;
   t.grad_phi = matrix(ns, 1);
   t.hess_phi = matrix(ns, ns);
-  // Only the coordinates an entry contains can give a nonzero derivative: a formation's ϕs
-  // couples each robot to its graph neighbours, so this is linear in the robots, not quadratic.
-  for (unsigned i = 0; i < ns; ++i) {
+  // A barrier-augmented ϕs by the product rule, unexpanded (analysis/barrier_factor.hpp).
+  if (auto product = barrier_factor_derivatives(model)) {
+    t.grad_phi = product->gradient;
+    t.hess_phi = product->hessian;
+    t.hess_phi_pattern = std::move(product->hessian_pattern);
+  }
+  // Otherwise entry by entry. Only the coordinates an entry contains can give a nonzero derivative: a
+  // formation's ϕs couples each robot to its graph neighbours, so this is linear in the robots, not quadratic.
+  for (unsigned i = 0; i < ns && !t.hess_phi_pattern; ++i) {
     if (c.phi_s.has(q[i])) t.grad_phi(i, 0) = simplify(c.phi_s.diff(as_symbol(q[i])));
     for (unsigned j = 0; j < ns; ++j)
       if (t.grad_phi(i, 0).has(q[j])) t.hess_phi(i, j) = simplify(t.grad_phi(i, 0).diff(as_symbol(q[j])));

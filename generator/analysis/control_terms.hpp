@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/decomposition.hpp"
@@ -22,7 +23,11 @@ struct ControlTerms {
   bool fully_actuated = false;  // rank SᵀB = n - p (generically, by exact row reduction)
   GiNaC::matrix grad_V;         // n x 1
   GiNaC::ex phi_s;
-  GiNaC::matrix grad_phi, hess_phi;            // ns x 1, ns x ns
+  GiNaC::matrix grad_phi, hess_phi;  // ns x 1, ns x ns
+  // The Hessian's entries not structurally zero when ϕs's derivatives come from its barrier
+  // factor's product rule (analysis/barrier_factor.hpp), which the exact zero test would have to
+  // bring over a common denominator; nothing otherwise (the zero test decides the pattern).
+  std::optional<std::vector<std::pair<unsigned, unsigned>>> hess_phi_pattern;
   GiNaC::matrix ro, dro, ddro;                 // nr x 1 each, functions of t
   std::vector<GiNaC::matrix> switching;        // nr x 1 each
   GiNaC::matrix target_pbvc, target_pbsc;      // n x 1

@@ -43,12 +43,15 @@ class Potential {
     grad_ = CompiledMatrix(GiNaC::ex_to<GiNaC::matrix>(terms.grad_phi.subs(at).evalm()), s);
     hess_ = CompiledMatrix(hess, s);
     hess_at_ = hess_.structure();
+    // A barrier factor's poles make ϕs no polynomial, so not quadratic; the zero test of its third
+    // derivatives would bring them over the common denominator Π β_b⁴ to say so.
+    quadratic_ = !terms.hess_phi_pattern;
     std::vector<std::vector<CompiledMatrix::Entry>> third(ns_);
     for (const auto& [a, b] : hess_at_)
       for (unsigned j = 0; j < ns_; ++j) {
         if (!hess(a, b).has(s[j])) continue;  // ∂ⱼ of an entry without sⱼ is exactly zero
         const GiNaC::ex t = hess(a, b).diff(s[j]);
-        quadratic_ &= is_zero_exactly(t);
+        if (quadratic_) quadratic_ = is_zero_exactly(t);
         third[j].push_back({a, b, t});
       }
     for (const auto& entries : third) {

@@ -35,7 +35,8 @@ StoredPatterns::StoredPatterns(const Model& model, const Decomposition& d, const
                {"B", &c.B},
                {"hess_phi", &c.hess_phi},
                {"StB", &c.StB}} {
-  for (const auto& [name, m] : matrices) of[name] = pattern_of(*m);
+  for (const auto& [name, m] : matrices)
+    of[name] = name == "hess_phi" && c.hess_phi_pattern ? *c.hess_phi_pattern : pattern_of(*m);
 }
 
 const GiNaC::matrix& StoredPatterns::matrix_named(const std::string& name) const {

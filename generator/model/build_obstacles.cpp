@@ -194,6 +194,7 @@ void Builder::obstacle_potential(const ObstaclesSpec& spec) {
   }
   for (const auto& b : o.barriers) sum += 1 / b.beta;
   o.phi0 = goal.phi_s;
+  o.gain = gain;
   goal.phi_s = o.phi0 * (1 + gain * sum);
   goal.phi_s_origin += goal.phi_s_origin.empty() ? "" : ", ";
   goal.phi_s_origin += fmt::format("times the obstacle barrier factor 1 + k_o Σ 1/β ({} barriers)", o.barriers.size());

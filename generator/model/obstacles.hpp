@@ -26,6 +26,7 @@ struct ObstacleSetup {
   std::vector<std::array<unsigned, 2>> position;  // per robot: the indices of (x, y) among s
   double separation = 0;                          // least centre distance of two robots (0: none)
   GiNaC::ex phi0 = 0;                             // the potential before the barrier factor
+  GiNaC::ex gain = 0;                             // k_o [m], exact
   std::vector<ObstacleBarrier> barriers;
 };
 
