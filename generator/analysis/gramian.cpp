@@ -15,7 +15,9 @@ ExcitationWeight excitation_weight(const Model& model, const GiNaC::exmap& at) {
   const auto q = model.q();
   ExcitationWeight w;
   w.K = Eigen::MatrixXd::Zero(ns, ns);
-  w.quadratic = c.present && !c.phi_s.is_zero();
+  // A barrier factor's poles make ϕs no polynomial (docs/obstacles.md): not quadratic, decided
+  // without simplifying its second derivatives over the common denominator Π β_b³.
+  w.quadratic = c.present && !c.phi_s.is_zero() && !(c.obstacles && !c.obstacles->barriers.empty());
   for (unsigned i = 0; i < ns && w.quadratic; ++i) {
     if (!c.phi_s.has(q[i])) continue;
     const ex g = c.phi_s.diff(GiNaC::ex_to<GiNaC::symbol>(q[i])).expand();
