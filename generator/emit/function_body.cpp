@@ -1,5 +1,7 @@
 #include "emit/function_body.hpp"
 
+#include <map>
+
 #include "emit/cse.hpp"
 
 namespace pcdgen {
@@ -8,11 +10,26 @@ std::string FunctionBody::render() const {
   std::vector<GiNaC::ex> values;
   for (const auto& o : outputs) values.push_back(o.value);
   const CseResult cse = eliminate_common_subexpressions(values, temporary_prefix);
+  // A temporary nothing reads is left out (it would be an unused variable): two nodes that differ
+  // only until their children are rewritten can leave one alias of the other behind.
+  std::vector<bool> read(cse.temporaries.size(), false);
+  {
+    std::map<GiNaC::ex, std::size_t, GiNaC::ex_is_less> index;
+    for (std::size_t i = 0; i < cse.temporaries.size(); ++i) index[cse.temporaries[i].name] = i;
+    const auto mark = [&](const GiNaC::ex& e) {
+      for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
+        if (GiNaC::is_a<GiNaC::symbol>(*it))
+          if (const auto found = index.find(*it); found != index.end()) read[found->second] = true;
+    };
+    for (const auto& v : cse.outputs) mark(v);
+    for (std::size_t i = cse.temporaries.size(); i-- > 0;)
+      if (read[i]) mark(cse.temporaries[i].value);
+  }
   CppNames names;
   for (const auto& [symbol, name] : fixed_names) names[symbol] = name.text();
   auto used = [&](const GiNaC::ex& s) {
-    for (const auto& t : cse.temporaries)
-      if (t.value.has(s)) return true;
+    for (std::size_t i = 0; i < cse.temporaries.size(); ++i)
+      if (read[i] && cse.temporaries[i].value.has(s)) return true;
     for (const auto& v : cse.outputs)
       if (v.has(s)) return true;
     return false;
@@ -34,6 +51,7 @@ std::string FunctionBody::render() const {
       if (v) varying.push_back(cse.temporaries[i].name);
     }
   auto temporary = [&](std::size_t i, const std::string& at) {
+    if (!read[i]) return std::string();
     return at + "const double " + names[cse.temporaries[i].name] + " = " +
            cpp_expression(cse.temporaries[i].value, names) + ";\n";
   };

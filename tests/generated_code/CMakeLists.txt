@@ -135,6 +135,20 @@ target_link_libraries(actuated_closed_loop_test PRIVATE pcdgen::runtime GTest::g
 target_compile_options(actuated_closed_loop_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(actuated_closed_loop_test DISCOVERY_TIMEOUT 60)
 
+# The barrier factor's emitted derivatives against differences of the emitted ϕs: the coin with
+# two posts from generated/, the 3-robot separation generated at build time (systems/obstacles/).
+set(barrier_dir ${CMAKE_CURRENT_BINARY_DIR}/barrier)
+set(barrier_spec ${PROJECT_SOURCE_DIR}/systems/obstacles/wmr_experiment3_separation.yaml)
+add_custom_command(OUTPUT ${barrier_dir}/wmr_experiment3_separation/wmr_experiment3_separation.hpp
+  COMMAND $<TARGET_FILE:pcdgen> generate ${barrier_spec} -o ${barrier_dir} --quiet
+  DEPENDS pcdgen ${barrier_spec} ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
+add_executable(barrier_factor_emitted_test barrier_factor_emitted_test.cpp
+               ${barrier_dir}/wmr_experiment3_separation/wmr_experiment3_separation.hpp)
+target_include_directories(barrier_factor_emitted_test PRIVATE ${barrier_dir} ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(barrier_factor_emitted_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(barrier_factor_emitted_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(barrier_factor_emitted_test DISCOVERY_TIMEOUT 60)
+
 # A shape coordinate left free by the goal (control.free), generated at build time.
 set(free_dir ${CMAKE_CURRENT_BINARY_DIR}/free)
 set(free_spec ${CMAKE_CURRENT_SOURCE_DIR}/specs/free/coin_rotor.yaml)
