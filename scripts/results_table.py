@@ -45,7 +45,7 @@ def inputs_text(s: dict) -> tuple:
 
 
 def traction_text(s: dict) -> str:
-    """The traction figures (issue 29): the fraction of samples where a contact needs more than μN,
+    """The traction figures (docs/physics.md): the fraction of samples where a contact needs more than μN,
     and the peak |F|/(μN) with its time; "-" for a system without a traction block."""
     t = s.get("traction")
     if not t:

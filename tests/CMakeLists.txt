@@ -108,7 +108,7 @@ add_test(NAME tune_dask
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune/tune_dask_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tune_dask PROPERTIES TIMEOUT 600)
 
-# Simulator cache and process handling (issue 11, items 1 and 7). The fixture compiles the coin's
+# Simulator cache and process handling. The fixture compiles the coin's
 # simulator once; the tests then build cache entries by copying it (tests/cli/copying_cxx.sh).
 set(PCDGEN_TEST_PREBUILT ${PROJECT_BINARY_DIR}/test-simulators)
 add_test(NAME simulator_prebuilt

@@ -39,7 +39,7 @@ class CompiledExpression {
 
 // A matrix of compiled entries, stored by its nonzero entries only (exact zero test at
 // construction): a formation's Ds or ∂Ds/∂rⱼ has a handful of nonzeros per robot, so both the
-// memory and the cost of an evaluation grow with those, not with rows × cols (issue 13).
+// memory and the cost of an evaluation grow with those, not with rows × cols.
 class CompiledMatrix {
  public:
   struct Entry {

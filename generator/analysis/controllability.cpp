@@ -24,7 +24,7 @@ matrix columns_to_matrix(const std::vector<std::vector<ex>>& cols, unsigned rows
 
 // The rank at a point never exceeds the generic rank, so full rank at one rational point (exact
 // arithmetic, analysis/rank_certificate) is the generic rank, without the symbolic elimination:
-// that took minutes on the spans of dense degree-6 entries (issue 26). Otherwise, row reduction.
+// that took minutes on the spans of dense degree-6 entries. Otherwise, row reduction.
 unsigned generic_rank(const Model& model, const std::vector<std::vector<ex>>& cols, unsigned rows) {
   if (cols.empty()) return 0;
   const unsigned full = std::min(rows, static_cast<unsigned>(cols.size()));

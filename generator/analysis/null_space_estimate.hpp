@@ -1,6 +1,6 @@
 #pragma once
 // How large the null-space basis of a block's constraint rows, and what is computed from it, will
-// be once multiplied out, estimated from the rows alone before any of it is computed (issue 26).
+// be once multiplied out, estimated from the rows alone before any of it is computed.
 //
 // The basis is found by exact row reduction; each column of Ds is, up to a common factor, the
 // vector of p×p minors of As (Cramer's rule), and choosing a basis valid everywhere expands the

@@ -47,7 +47,7 @@ GiNaC::ex value_at(const GiNaC::matrix& m, const GiNaC::exmap& point) {
 // minor is expanded only when its values at two points of the ring (on the circles) are equal and
 // nonzero: a constant modulo S² + C² − 1 takes one value at every such point, so a minor whose
 // values differ is not one, and the 24 symbolic determinants of large spans (a 4×4 of degree-6
-// entries: minutes, issue 26) are not computed to find that out.
+// entries: minutes) are not computed to find that out.
 bool some_minor_is_constant(const Prepared& p) {
   const unsigned n = static_cast<unsigned>(p.columns.size()), d = p.dimension;
   if (n < d || d == 0) return false;
@@ -90,7 +90,7 @@ double total_degree(const ex& polynomial, const std::vector<RingVariable>& varia
 // bounds its minors (analysis/null_space_estimate.hpp): the smaller of the monomials of the
 // largest degree a minor can reach, C(v + D, v), and the Leibniz bound d!·Π t over the d columns
 // of most terms. Singular would be given every maximal minor of that size: its Gröbner basis of
-// such an ideal runs into its wall-clock limit (120 s) without an answer (issue 26).
+// such an ideal runs into its wall-clock limit (120 s) without an answer.
 double largest_minor_terms(const Prepared& p) {
   std::vector<double> degrees, terms;
   for (const auto& column : p.columns) {

@@ -2,7 +2,7 @@
 // A nonlinear program and its solution by Ipopt (interior point, exact or limited-memory
 // Hessian). Jacobian and Hessian are dense unless the program gives their sparsity: the
 // separation problems of a formation have hundreds of variables whose constraints each touch a
-// few robots, and a dense structure would make Ipopt factor a dense KKT matrix (issue 13).
+// few robots, and a dense structure would make Ipopt factor a dense KKT matrix.
 // Ipopt stays silent unless `verbose`; it never reads an ipopt.opt from the working directory,
 // so a stray file cannot change a design.
 #include <functional>

@@ -31,7 +31,7 @@ using ConstMap = Eigen::Map<const Vector>;
 
 // ϕs, ∇ϕs, ∇²ϕs and the third derivatives ∂ⱼ∇²ϕs as compiled functions of s, each kept by its
 // nonzeros. ∂ⱼ is taken only of the Hessian entries that contain sⱼ: a formation's ϕs couples
-// neighbours only, so the tensor has the few nonzeros of those couplings, not ns³ (issue 13).
+// neighbours only, so the tensor has the few nonzeros of those couplings, not ns³.
 class Potential {
  public:
   using Structure = std::vector<std::pair<unsigned, unsigned>>;

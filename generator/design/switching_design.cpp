@@ -1,7 +1,7 @@
 // D-optimal PBSC switching set: maximise log det Uᵀ(Σ_σ K Ds(r_σ) Ds(r_σ)ᵀ K)U over r_σ in the
 // shape bounds. The gradient is exact: ∂/∂r_σⱼ log det A = 2 tr(W_σᵀ A⁻¹ V_σⱼ) with
 // W_σ = UᵀK Ds(r_σ) and V_σⱼ = UᵀK ∂Ds/∂rⱼ(r_σ), ∂Ds/∂rⱼ differentiated by GiNaC. Ds and ∂Ds/∂rⱼ
-// are used by their nonzeros, so a formation's gradient costs O(robots) per coordinate (issue 13).
+// are used by their nonzeros, so a formation's gradient costs O(robots) per coordinate.
 #include <fmt/format.h>
 
 #include <algorithm>

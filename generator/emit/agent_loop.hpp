@@ -1,5 +1,5 @@
 #pragma once
-// One agent's terms, run over all agents (issue 13). A stacked system (Sec. V-C) repeats the agent
+// One agent's terms, run over all agents. A stacked system (Sec. V-C) repeats the agent
 // template N times; its generated bodies, unrolled, grow with N and so do their compile time and
 // their cost per robot. When it is proved that every agent's outputs are agent 1's with agent 1's
 // names replaced by agent k's, and that the entries each agent reads and writes are at indices

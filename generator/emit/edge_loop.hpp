@@ -1,5 +1,5 @@
 #pragma once
-// A formation's navigation potential ϕs over the graph's edges (issue 13). The potential of a
+// A formation's navigation potential ϕs over the graph's edges. The potential of a
 // stacked system (Sec. V-C, eq. 36) is a sum of terms of two robots each; unrolled, its value,
 // gradient and Hessian grow with the number of edges and so do their compile time and header.
 // When ϕs is c · Σ terms with c of no agent, the terms of each pair of agents form an edge term,

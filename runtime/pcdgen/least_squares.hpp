@@ -7,7 +7,7 @@
 // deficient, inconsistent b). A enters only through its products, so a caller passes pattern
 // products (runtime.hpp) and one solve costs a few products per iteration, linear in A's
 // nonzeros, where a fixed-size SVD of a formation's 2N × N matrices costs O(N³) per call and
-// dominates the compile time of large systems (issue 13).
+// dominates the compile time of large systems.
 //
 // In exact arithmetic CGLS ends in at most rank(A) iterations; it stops once ‖Aᵀr‖ ≤ tolerance ×
 // ‖Aᵀb‖. Directions with singular values below about tolerance × σ_max hardly move ‖Aᵀr‖, so they

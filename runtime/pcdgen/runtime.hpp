@@ -80,7 +80,7 @@ struct Entry {
 // Pattern[k].col), every other entry is zero for every state. The generated functions write
 // values[k] directly, so an evaluation touches as many doubles as there are nonzeros, stored
 // contiguously; a dense fixed-size S of 256 robots (768 × 512, 3 MB, 768 nonzeros) cost a cache
-// miss per entry (issue 13). Zero from construction.
+// miss per entry. Zero from construction.
 template <int R, int C, const auto& Pattern>
 struct PatternMatrix {
   static constexpr int rows = R, cols = C;

@@ -1,6 +1,6 @@
-// Issue 28, items 2 and 3, on invented systems (tests/analysis/specs/trig): structure checks and
-// printed entries modulo sin² + cos² = 1 and the angle-addition identities, relative angles in the
-// singular sets, and singular sets of entries with a coordinate inside and outside sin/cos.
+// Trigonometric identities and transcendental singular sets on invented systems (tests/analysis/specs/trig): structure
+// checks and printed entries modulo sin² + cos² = 1 and the angle-addition identities, relative angles in the singular
+// sets, and singular sets of entries with a coordinate inside and outside sin/cos.
 #include <gtest/gtest.h>
 
 #include <algorithm>

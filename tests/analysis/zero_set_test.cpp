@@ -73,7 +73,7 @@ TEST(ZeroSet, WithoutSingularTheSetsAreNotComputedAndSaySo) {
   EXPECT_NE(sets[0].reason.find("Singular could not be run"), std::string::npos) << sets[0].reason;
 }
 
-// Minors beyond the expanded-terms limit are not given to Singular (issue 26): (1 + a + b)^40 and
+// Minors beyond the expanded-terms limit are not given to Singular: (1 + a + b)^40 and
 // (1 + a - b)^40 on the diagonal make a 2×2 minor of degree 80 in a, b, at most C(82, 2) = 3321
 // monomials (and 2·861² by Leibniz), over the default limit of 2000. The set is not empty (the
 // minor (1 + a + b)^40 (1 + a - b)^40 - ab vanishes at a = -1, b = 0), so "computed" with no

@@ -272,7 +272,7 @@ const BadSpec kCases[] = {
 INSTANTIATE_TEST_SUITE_P(specs, bad_input, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<BadSpec>& info) { return std::string(info.param.name); });
 
-// Symbolic blow-ups inside every spec limit (issue 26, item 7): small constraint rows whose
+// Symbolic blow-ups inside every spec limit: small constraint rows whose
 // null-space basis, and the sums of squared minors that choosing it expands, would be polynomials
 // of hundreds of thousands of terms. Each must be refused from an estimate at its first constraint
 // row (line 9, column 5), before anything is expanded. The time budget is there so that a pcdgen

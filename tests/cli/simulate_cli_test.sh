@@ -54,7 +54,7 @@ grep -Eq "^PBSC had not stopped at t = 2 s \(σ = [0-9]+, ϕs = [0-9.e+-]+\): .*
 python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["controller"] != "pbsc")' \
   "$work/out/vertical_coin-pbsc.json" || fail "PBSC summary missing"
 
-# The cancellation baseline of eq. (32) (issue 14, section 3): the same outputs, under PBVC's
+# The cancellation baseline of eq. (32) (Sec. IV-D): the same outputs, under PBVC's
 # stopping rule, from the same cached simulator.
 "$pcdgen" simulate "$top/systems/vertical_coin.yaml" --controller cancellation --t-final 10 --out "$work/out" -q \
   > "$work/cancellation.txt" 2> "$work/cancellation.err" || fail "cancellation run: $(cat "$work/cancellation.err")"

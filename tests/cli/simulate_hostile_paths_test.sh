@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `pcdgen simulate --out DIR` with hostile directory names (issue 11, item 1): quotes, newlines,
+# `pcdgen simulate --out DIR` with hostile directory names: quotes, newlines,
 # gnuplot's `system "…"`, backquotes, `$(…)`, spaces, a leading '-', gnuplot's "<command" and
 # "|command" file names, non-ASCII. Each run must write the CSV, the JSON and a non-empty PNG, and
 # no embedded command may run (no PWNED file anywhere). When gnuplot fails, standard output must

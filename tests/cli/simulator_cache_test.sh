@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The simulator cache (issue 11, item 7) through the real command line: concurrent cold runs
+# The simulator cache through the real command line: concurrent cold runs
 # compile once; a truncated, replaced (script), symlinked or unrecorded binary is rebuilt and never
 # run; unsafe cache directories are refused; an empty PCDGEN_CACHE_DIR never means the working
 # directory; without a usable location the build is private and removed; SIGTERM/SIGINT stop the

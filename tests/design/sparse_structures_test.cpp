@@ -1,4 +1,4 @@
-// The sparse pieces of pcdgen design (issue 13) against their dense definitions: the recorded
+// The sparse pieces of pcdgen design against their dense definitions: the recorded
 // structure of a SparseAssembly, the trace over a sparse factor, and Ipopt given a sparse
 // Jacobian and Hessian reaching the same optimum as with dense ones.
 #include <gtest/gtest.h>

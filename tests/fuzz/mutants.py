@@ -50,7 +50,7 @@ EXPRESSION_INSERTS = [
     " sqrt(-1) ", " log(0) ", " exp(1000) ", " sinh(", " abs(", " undefined_name ", " θ ", " 1e308 ",
     " nan ", " pi ", " t ", ",", ";", "'", "\"", "\\", "%", "!", "&", "|", " 0^0 ", "^^", "..", "1..2",
     "sin(sin(sin(sin(x))))", " dtheta ", " ddx ", "\t",
-    # Resource bounds and hidden zeros (issue 11): huge powers, a zero denominator in disguise.
+    # Resource bounds and hidden zeros: huge powers, a zero denominator in disguise.
     "^30", "^1000000", "^(10^9)", "^9^9^9", "/(sin(theta)^2 + cos(theta)^2 - 1)",
 ]
 

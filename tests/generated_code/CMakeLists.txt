@@ -3,7 +3,7 @@ add_test(NAME generated_up_to_date
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_up_to_date.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 
 # Spec names that are macros, keywords or generated names compile (-Werror, c++20 and gnu++20),
-# keep their spelling in the name arrays and simulate (issue 11, item 6).
+# keep their spelling in the name arrays and simulate.
 add_test(NAME hostile_names
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_names_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CXX_COMPILER} ${EIGEN3_INCLUDE_DIR})
@@ -162,7 +162,7 @@ target_compile_options(free_shape_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(free_shape_test DISCOVERY_TIMEOUT 60)
 
 # The cancellation baseline of eq. (32): v̇ = w with exact parameters, not with wrong ones, and a
-# closed loop of the coin (issue 14, section 3).
+# closed loop of the coin (Sec. IV-D).
 add_executable(cancellation_test cancellation_test.cpp)
 target_include_directories(cancellation_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(cancellation_test PRIVATE pcdgen::runtime GTest::gtest_main)
@@ -170,7 +170,7 @@ target_compile_options(cancellation_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(cancellation_test DISCOVERY_TIMEOUT 60)
 
 # The controllers of Sec. IV-D: the regressor of eq. (33), the adaptive law's Lyapunov function, the
-# sliding-mode bound, convergence and refusal (issue 14, sections 1-2).
+# sliding-mode bound, convergence and refusal.
 add_executable(robust_control_test robust_control_test.cpp)
 target_include_directories(robust_control_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(robust_control_test PRIVATE pcdgen::runtime GTest::gtest_main)

@@ -1,4 +1,4 @@
-// The cancellation baseline of eq. (32) (Sec. IV-D, issue 14 section 3) on the committed generated
+// The cancellation baseline of eq. (32) (Sec. IV-D) on the committed generated
 // systems. With exact parameters, the allocated input applied to the plant's reduced dynamics gives
 // v̇ = w, the commanded accelerations, which this test computes from their formula (docs/design.md)
 // and not with the runtime's function; with the masses 30 % off it does not, which is what

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Spec names that are macros, keywords, standard-library or generated names must give a header
-# that compiles warning-free in both dialects and behaves as the spec says (issue 11, item 6).
+# that compiles warning-free in both dialects and behaves as the spec says.
 #
 # Usage: hostile_names_test.sh PCDGEN SOURCE_DIR CXX EIGEN_INCLUDE_DIR
 #

@@ -1,4 +1,4 @@
-// The controllers of Sec. IV-D (issue 14, sections 1-2) on the committed generated systems:
+// The controllers of Sec. IV-D on the committed generated systems:
 //   - the generated ∂Qsr/∂θ is the exact change of Qsr ṙ with the uncertain parameters (compared
 //     with the generated dynamic terms at two parameter sets, not with the regressor's own code);
 //   - along adaptive-PBVC runs with parameter error, V's = Vs + ½ θ̃ᵀΓ⁻¹θ̃ never increases beyond

@@ -1,5 +1,5 @@
 #pragma once
-// Independent checks of the paper scenarios (issue 28, item 7): Theorem 3's switching conditions
+// Independent checks of the paper scenarios: Theorem 3's switching conditions
 // and the actuators' clamp recomputed from a run's logged samples, with the geometry written here
 // in closed form from the spec files (systems/*.yaml) and the paper, never taken from the
 // supervisor, its switch events or the generated Model.

@@ -1,4 +1,4 @@
-# The Python module (generator/python/pcdgen, issue 14 section 4), end to end: compile the vertical
+# The Python module (generator/python/pcdgen), end to end: compile the vertical
 # coin and a hostile-name spec, simulate, compare with the CLI simulator's CSV and summary.
 #
 # The interpreter is the first of python3 (PATH) and /usr/bin/python3 that has NumPy and pybind11:

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Python module (issue 14, section 4): analyse, generate, compile and simulate, checked against
+"""The Python module (docs/python.md): analyse, generate, compile and simulate, checked against
 facts it does not compute itself: the CLI simulator's CSV and summary for the same settings, the
 committed generated header, the analysis report, the spec's constraint along q.
 

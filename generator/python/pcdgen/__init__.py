@@ -1,4 +1,4 @@
-"""pcdgen from Python (issue 14, section 4; docs/python.md).
+"""pcdgen from Python (docs/python.md).
 
     import pcdgen
     report = pcdgen.analyse("systems/vertical_coin.yaml")        # the JSON report as a dict

@@ -259,7 +259,7 @@ def _import(module_name, fd, library):
     return module
 
 
-def compile(spec_path, build_dir=None):  # noqa: A001 - the API's name (issue 14)
+def compile(spec_path, build_dir=None):  # noqa: A001 - the API's documented name
     """The system of `spec_path` as a loaded extension module (docs/python.md).
 
     build_dir: where the cache entries go (default: default_cache_root()). Raises SpecFileError

@@ -1,4 +1,4 @@
-"""The robustness study of issue 14 (section 4) on Dask: specs × controllers × parameter errors ×
+"""The robustness study (docs/robustness.md) on Dask: specs × controllers × parameter errors ×
 runs, each run from its own initial state and measurement noise (docs/robustness.md).
 
     import pcdgen.robustness
