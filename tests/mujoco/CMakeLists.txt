@@ -21,3 +21,8 @@ mujoco_plant_test(mujoco_wmr_team_test wmr_team_plant_test.cpp)
 add_test(NAME simulate_mujoco_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulate_mujoco_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(simulate_mujoco_cli PROPERTIES TIMEOUT 600)
+
+# The clearance columns and summary of a --plant mujoco run (the coin around its posts).
+add_test(NAME obstacles_mujoco_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/obstacles_mujoco_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(obstacles_mujoco_cli PROPERTIES TIMEOUT 600)
