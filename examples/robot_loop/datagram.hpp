@@ -29,8 +29,8 @@ inline constexpr double max_abs_value = 1e6;  // q, q̇ and u in the spec's unit
 // finishes). Any other bit set is refused: a later version's datagram is not guessed at.
 inline constexpr std::uint32_t flag_velocity = 1u << 0, flag_last = 1u << 1;
 inline constexpr std::uint32_t known_state_flags = flag_velocity | flag_last;
-// The command's status field carries pcdgen's ControlStatus bits (nine of them).
-inline constexpr std::uint32_t known_status_bits = (1u << 9) - 1;
+// The command's status field carries pcdgen's ControlStatus bits (eleven of them).
+inline constexpr std::uint32_t known_status_bits = (1u << 11) - 1;
 
 enum class Drop { none, size, header, values, sender, stale };
 inline constexpr int drop_kinds = 6;

@@ -116,7 +116,7 @@ int main() {
   b[3] = 'S';
   command_refused(size, Drop::header, "a command with the state's magic");
   CommandMessage<NI> odd = c;
-  odd.status = 1u << 9;  // no ControlStatus has bit 9
+  odd.status = 1u << 11;  // no ControlStatus has bit 11
   command_refused(encode_command<NI>(odd, b), Drop::header, "an unknown status bit");
   CommandMessage<NI> damaged = c;
   damaged.u[NI - 1] = std::numeric_limits<double>::quiet_NaN();

@@ -49,6 +49,7 @@ struct SimulateOptions {
       robustness_values;        // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
   std::string plant = "ideal";  // or mujoco: the spec's plant block (docs/physics.md)
   double friction = 0;          // > 0: the MuJoCo plant's sliding friction instead of the spec's
+  double traction_limit = 0;    // > 0: the controller's traction-limited command, with this margin
   std::vector<std::string> plant_arguments, libraries;  // the MuJoCo simulator's --mjcf ...; -lmujoco
 };
 
@@ -109,6 +110,7 @@ std::vector<std::string> simulator_arguments(const SimulateOptions& o) {
   for (const auto& [flag, value] : o.switching_values) number("--" + flag, value);
   if (o.no_settle) a.push_back("--no-settle");
   if (o.separation >= 0) number("--separation", o.separation);
+  if (o.traction_limit > 0) a.push_back(fmt::format("--traction-limit={:.17g}", o.traction_limit));
   // A Monte Carlo study runs every run with the options above.
   if (o.monte_carlo > 0) {
     a.insert(a.end(), {"--monte-carlo", std::to_string(o.monte_carlo)});
@@ -287,6 +289,14 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
         100 * summary["slip"]["fraction"].get<double>(),
         100 * summary["friction_cone"]["fraction_at_cone"].get<double>(),
         summary["max_constraint_residual"].get<double>());
+  if (summary.contains("traction_limit") && summary["traction_limit"].is_object()) {
+    const nlohmann::json& t = summary["traction_limit"];
+    said << fmt::format(
+        "traction limit (margin {:g}): command scaled at {:.2f} % of samples, least scale {:.4g}, mean {:.4g}; "
+        "{} samples beyond traction at every scale\n",
+        t["margin"].get<double>(), 100 * t["scaled_fraction"].get<double>(), t["least_scale"].get<double>(),
+        t["mean_scale"].get<double>(), t["infeasible_samples"].get<long>());
+  }
   said << spread_text(summary, parameter_names(g.model));
   if (summary.contains("clearance") && summary["clearance"]["least"].is_number())
     said << fmt::format("clearance: least {:.4g} m ({}, t = {:.3f} s) over {} samples\n",
@@ -402,6 +412,10 @@ std::function<int()> add_simulate(CLI::App& app) {
                        : "a sliding friction coefficient in (0, 10], not '" + text + "'";
           },
           "MU"));
+  cmd->add_flag("--traction-limit{0.95}", o->traction_limit,
+                "scale each command so that every contact of the spec's traction block needs at most MARGIN·μN "
+                "(--traction-limit=MARGIN, MARGIN in (0, 1]; alone: 0.95), on either plant")
+      ->check(simulator_option_check("traction-limit"));
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_option("--html", o->html,
                   "also write the run viewer: one self-contained HTML page (animation, ϕs, inputs, time slider); "
@@ -427,6 +441,9 @@ std::function<int()> add_simulate(CLI::App& app) {
     }
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);
+    if (o->traction_limit > 0 && g.model.traction.contacts.empty())
+      throw SpecError({o->spec, 0, 0}, "--traction-limit needs the spec's traction block (traction:); " +
+                                           g.model.system + " has none");
     if (!o->html.empty() && !writes_to_stdout({o->html})) check_output_files({o->html}, {o->spec});
     if (!o->quiet) warn_about_the_period(*o, g);
     kainjow::mustache::data stamp = simulator_main_stamp(g);

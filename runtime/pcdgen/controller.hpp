@@ -28,6 +28,7 @@
 
 #include "pcdgen/actuators.hpp"
 #include "pcdgen/control_step.hpp"
+#include "pcdgen/traction_limit.hpp"
 #include "pcdgen/velocity_estimator.hpp"
 
 namespace pcdgen {
@@ -45,6 +46,11 @@ enum ControlStatus : unsigned {
   control_time_jump = 1u << 6,         // t is more than max_gap periods after the previous update's
   control_singular = 1u << 7,          // singular inertia or allocation at q: no command realises (us, ur)
   control_non_finite_command = 1u << 8,  // the command came out NaN or infinite
+  // Config::traction_margin > 0 (traction_limit.hpp): the command was scaled by traction_scale() < 1
+  // so that every contact needs at most margin·μN; and where no scale in [0, 1] achieves that (the
+  // state itself needs more, e.g. a turn's centripetal force), the scale of the least excess.
+  control_traction_scaled = 1u << 9,
+  control_traction_infeasible = 1u << 10,
 };
 inline constexpr unsigned control_refused = control_not_active | control_non_finite_input | control_out_of_bounds |
                                             control_time_backwards | control_time_jump | control_singular |
@@ -61,7 +67,9 @@ inline const char* control_status_text(unsigned s) noexcept {
   if (s & control_singular) return "singular inertia or allocation";
   if (s & control_non_finite_command) return "non-finite command";
   if (s & control_residual) return "constraint residual above its limit";
-  return "command limited";
+  if (s & control_traction_infeasible) return "beyond traction at any scale of the command";
+  if (s & control_limited) return "command limited";
+  return "command scaled to traction";
 }
 
 template <class Model>
@@ -84,6 +92,10 @@ class ControlLoop {
     double max_gap = 5;    // an update later than max_gap periods after the previous one is refused
     std::array<Actuator, Model::ni> actuators = model_actuators<Model>();
     bool limit_commands = true;  // clip u to each actuator's torque range at the measured speed
+    // > 0 (models with a traction block only): after the clip, scale u by the largest c ∈ [0, 1]
+    // with |F| ≤ traction_margin·μN at every contact at the measured state (traction_limit.hpp).
+    // 0: off, the command as computed.
+    double traction_margin = 0;
     // The shapes it accepts: the spec's bounds by default (±infinity where it gives none; an
     // angle's modulo 2π, so [−π, π] accepts every heading).
     Vec<Model::nr> r_lower = model_bound(true), r_upper = model_bound(false);
@@ -121,6 +133,7 @@ class ControlLoop {
     last_t_ = t;
     updated_ = false;
     limited_ = {};
+    traction_ = {};
     active_ = true;
     return control_ok;
   }
@@ -128,6 +141,7 @@ class ControlLoop {
   // The command u for the measured (q, q̇) at time t. On a refused status u is zero.
   unsigned update(double t, const Vec<Model::n>& q, const Vec<Model::n>& qdot, Vec<Model::ni>& u) noexcept {
     limited_ = {};
+    traction_ = {};
     unsigned status = admit(t, q, qdot);
     step_status_ = status & control_non_finite_input ? status_non_finite : status_ok;
     if (status & control_refused) return u.setZero(), status;
@@ -148,15 +162,23 @@ class ControlLoop {
       return u.setZero(), status | control_singular;
     if ((step & status_non_finite) || !row_.c.u.allFinite()) return u.setZero(), status | control_non_finite_command;
     u = row_.c.u;
+    Vec<Model::ni> omega;
     if (config_.limit_commands) {
-      Vec<Model::ni> omega;
       pattern_transpose_times(w_.B, qdot, omega);  // each input's measured joint velocity Bᵀq̇
-      for (int i = 0; i < Model::ni; ++i) {
-        const TorqueRange range = torque_range(config_.actuators[i], omega(i));
-        const double clipped = std::clamp(u(i), range.lo, range.hi);
-        limited_[i] = clipped != u(i);
-        if (limited_[i]) status |= control_limited;
-        u(i) = clipped;
+      status |= clip(omega, u);
+    }
+    if constexpr (HasTraction<Model>) {
+      if (config_.traction_margin > 0) {
+        // w_ still holds the terms at the measured state, where control_step() evaluated them.
+        traction_ = pcdgen::traction_scale<Model>(P, x_.q, x_.v, u, config_.traction_margin, w_);
+        if (traction_.scale < 1) {
+          u *= traction_.scale;
+          status |= control_traction_scaled;
+          // c·u stays within a torque range that holds 0; above a motor's no-load speed the range
+          // may exclude 0, and the actuator's limit comes first.
+          if (config_.limit_commands) status |= clip(omega, u);
+        }
+        if (traction_.infeasible) status |= control_traction_infeasible;
       }
     }
     return status;
@@ -198,6 +220,11 @@ class ControlLoop {
     return residual / scale;
   }
   bool limited(int input) const noexcept { return limited_[input]; }
+  // The last update's traction scale c (the command is c times the clipped one; 1 when the
+  // option is off, the model has no traction block, or the command was within traction), and the
+  // largest |F|/(μN) of the command it gave (0 when not evaluated).
+  double traction_scale() const noexcept { return traction_.scale; }
+  double traction_ratio() const noexcept { return traction_.ratio; }
   // The last update's v = [νs; ṙ], us and ur of eqs. (19) and (24)/(25), and the unclipped u.
   const Vec<Model::nv>& velocity() const noexcept { return x_.v; }
   const ControlOutput<Model>& output() const noexcept { return row_.c; }
@@ -246,6 +273,18 @@ class ControlLoop {
     return control_ok;
   }
 
+  // Clips u to each actuator's torque range at the joint velocities omega; control_limited if any.
+  unsigned clip(const Vec<Model::ni>& omega, Vec<Model::ni>& u) noexcept {
+    unsigned status = control_ok;
+    for (int i = 0; i < Model::ni; ++i) {
+      const TorqueRange range = torque_range(config_.actuators[i], omega(i));
+      const double clipped = std::clamp(u(i), range.lo, range.hi);
+      if (clipped != u(i)) limited_[i] = true, status = control_limited;
+      u(i) = clipped;
+    }
+    return status;
+  }
+
   // Hs and Hr of the last evaluation pass the dynamics' own singularity test (dynamics.hpp).
   bool inertia_regular() const noexcept {
     Vec<Model::nu> xs;
@@ -264,6 +303,7 @@ class ControlLoop {
   Vec<Model::n> qdot_;
   VelocityEstimator<Model> estimator_;
   std::array<bool, Model::ni> limited_{};
+  TractionScale traction_;
   double t0_ = 0, last_t_ = 0;
   unsigned step_status_ = status_ok;
   bool active_ = false, updated_ = false;

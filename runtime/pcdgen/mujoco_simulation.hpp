@@ -91,6 +91,8 @@ MujocoSummary mujoco_simulate(const typename Model::Params& P, const typename Mo
       break;
     }
     const unsigned control = loop.update(t, q, dq, u);
+    if (c.traction_margin > 0 && !(control & control_refused))
+      summary.traction_limit.add(loop.traction_scale(), control & control_traction_infeasible, t);
     summary.status |= loop.step_status() & ~status_constraint_drift;
     row = loop.sample();
     row.t = t;
@@ -162,6 +164,8 @@ MujocoSummary mujoco_simulate(const typename Model::Params& P, const typename Mo
   }
   summary.switch_blocked = cs.pbsc.blocked;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
+  summary.traction_limit.margin = c.traction_margin;
+  summary.traction_limit.finish();
   for (auto& in : summary.inputs)
     in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
   out.slip_fraction = static_cast<double>(out.slip_samples) / std::max(1, summary.samples);

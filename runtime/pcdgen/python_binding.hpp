@@ -202,7 +202,9 @@ std::string parse_keywords(const py::dict& kwargs, SimulatorCommand& c) {
     if (!option) return "unknown keyword argument '" + name + "'";
     if (option->not_a_keyword) return "simulate() does not take '" + name + "' (" + option->not_a_keyword + ")";
     const bool is_bool = py::isinstance<py::bool_>(value);
-    if (option->takes == Takes::toggle) {
+    if (option->takes == Takes::optional_number && is_bool) {
+      option->number(value.ptr() == Py_True ? option->preset : 0.0);  // False: off
+    } else if (option->takes == Takes::toggle) {
       if (!is_bool) return "'" + name + "' takes True or False, got " + std::string(py::repr(value));
       option->toggle(value.ptr() == Py_True);
     } else if (option->takes == Takes::text) {

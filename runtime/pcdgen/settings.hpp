@@ -206,7 +206,7 @@ struct NumberOption {
   std::string_view help;
 };
 
-inline constexpr std::array<NumberOption, 16> simulator_number_options = {{
+inline constexpr std::array<NumberOption, 17> simulator_number_options = {{
     {"t-final", positive_number, "simulated time [s]"},
     {"dt", positive_number, "integration step [s]"},
     {"rate", positive_number, "control rate [Hz]"},
@@ -223,6 +223,8 @@ inline constexpr std::array<NumberOption, 16> simulator_number_options = {{
     {"sliding-layer", positive_number, "robust PBSC: φ of sat(νs/φ)"},
     {"stop-phi", positive_number, "the stopping rule's level on ϕs (PBVC: ε2, PBSC: δo) of the controller run"},
     {"friction", {0, true, 10, false}, "MuJoCo plant: the sliding friction of every geom that has friction"},
+    {"traction-limit", {0, true, 1, false},
+     "scale each command so that every contact needs at most MARGIN·μN (the spec's traction block)"},
 }};
 
 // The rule of any number option of the simulator, by flag (without "--"); none for an unknown flag.

@@ -34,6 +34,9 @@ struct SimulationSettings {
   RobustnessSettings robustness;  // Sec. IV-D controllers and the plant's inertial-parameter error
   bool progress = false;          // tell the logger the run's progress (LogsProgress)
   bool actuators = true;          // apply the model's actuation.actuators (false: ideal actuators)
+  // > 0: the controller's traction-limited command (ControlLoop::Config::traction_margin), for
+  // models with a traction block; 0: off.
+  double traction_margin = 0;
   // Faults that stop the run, reported with their time and state instead of a log of garbage:
   double divergence_bound = 1e6;  // the largest |q_i| or |v_i| that is not divergence
   double constraint_tolerance = 1e-6;  // ‖As ṡ‖ ≤ tol · max(1, ‖As‖‖ṡ‖); the reduced dynamics keep it ~1e-16
@@ -76,6 +79,8 @@ struct SimulationSummary {
   std::vector<double> fault_q, fault_v;
   // The spec's traction block: the samples where a contact needs more than μN (traction.hpp).
   TractionSummary traction;
+  // The traction-limited command's scaling (margin 0: off).
+  TractionLimitSummary traction_limit;
 };
 
 // max(‖q‖∞, ‖v‖∞): what the divergence bound limits.
@@ -121,6 +126,13 @@ typename ControlLoop<Model>::Config simulated_controller(const typename Model::P
   c.period = period;
   c.max_gap = unlimited;
   c.limit_commands = false;
+  // The scale is of the command the actuators pass: with it on, the loop clips first (to the
+  // actuators' ranges at the measured speed) and the actuators then have nothing left to clip but
+  // what their lag, delay or the realism's u_max change.
+  if constexpr (HasTraction<Model>) {
+    c.traction_margin = settings.traction_margin;
+    if (settings.traction_margin > 0) c.limit_commands = settings.actuators;
+  }
   c.r_lower.setConstant(-unlimited);
   c.r_upper.setConstant(unlimited);
   return c;
@@ -236,13 +248,16 @@ class SimulationRun {
     ControlLoop<Model>& loop = buffers_->loop;
     Vec<Model::ni> u_cmd;
     if (k > 0) evaluate_terms<Model>(plant_, x_.q, x_.v, w);
+    unsigned control = control_ok;
     if (settings_.realism.enabled) {
       // The controller sees measured poses and differentiated velocities; the log shows the truth.
       const Vec<Model::n> seen = sensor_.measure(x_.q);
-      loop.update(t, seen, sensor_.differentiate(seen, period_), u_cmd);
+      control = loop.update(t, seen, sensor_.differentiate(seen, period_), u_cmd);
     } else {
-      loop.update(t, x_.q, w.dq, u_cmd);
+      control = loop.update(t, x_.q, w.dq, u_cmd);
     }
+    if (loop.config().traction_margin > 0 && !(control & control_refused))
+      summary_.traction_limit.add(loop.traction_scale(), control & control_traction_infeasible, t);
     const unsigned status = loop.step_status();
     row_ = loop.sample();
     row_.q = x_.q;  // the log shows the plant's state
@@ -253,6 +268,7 @@ class SimulationRun {
     pattern_transpose_times(w.B, row_.dq, row_.omega);  // w: B and τ0 of the plant at x
     actuators_.command(row_.u_cmd);
     actuators_.apply(row_.omega, row_.c.u, limited_);
+    for (int i = 0; i < Model::ni; ++i) limited_[i] = limited_[i] || loop.limited(i);  // the loop's own clip
     pattern_times(w.B, row_.c.u, row_.tau);
     row_.tau += w.tau0;
     return status;
@@ -395,6 +411,8 @@ class SimulationRun {
     summary.switch_blocked = cs.pbsc.blocked;
     summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
     buffers_->traction.finish(summary.traction);
+    summary.traction_limit.margin = buffers_->loop.config().traction_margin;
+    summary.traction_limit.finish();
     for (auto& in : summary.inputs)
       in.limited_fraction = static_cast<double>(in.limited_samples) / std::max(1, summary.samples);
     return summary;

@@ -4,7 +4,7 @@
 // The generated simulator's command line (what `pcdgen simulate` passes it, docs/cli.md):
 //   --controller pbvc|pbsc|cancellation|adaptive-pbvc|robust-pbsc [--t-final T] [--dt H] [--rate HZ]
 //   [switching, realism and robustness options (--inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer)]
-//   [--divergence-bound X] [--constraint-tol X] [--gain NAME=VALUE]... [--stop-phi X]
+//   [--divergence-bound X] [--constraint-tol X] [--gain NAME=VALUE]... [--stop-phi X] [--traction-limit[=MARGIN]]
 //   [--monte-carlo N [--mc-first-seed K] ...] [--csv FILE] [--json FILE]
 // --gain and --stop-phi replace the spec's gains and stop level (what `pcdgen tune` searches over).
 // Defaults are the generated model's (its simulation block, Gains::pbsc_thresholds, realism).
@@ -69,6 +69,9 @@ struct SimulatorOption {
     text,    // a word (--controller pbsc)
     toggle,  // --X / --no-X; a bool in Python
     gain,    // NAME=VALUE; a dict {NAME: VALUE} in Python
+    // --X alone (the value `preset`) or --X=V, V within number_option_rule(flag); in Python True
+    // (preset), False (off: 0) or a number.
+    optional_number,
   };
   std::string flag;  // the command line's name without "--"; the keyword is it with '_' for '-'
   Takes takes = Takes::number;
@@ -79,6 +82,7 @@ struct SimulatorOption {
   // Why Python's simulate() does not take it (its outputs and the Monte Carlo study are the
   // command line's); nullptr: it does.
   const char* not_a_keyword = nullptr;
+  double preset = 0;  // optional_number: the value of --X alone
 };
 
 // How an option is named in a message: "--t-final" for the command line, "t_final" for Python.
@@ -116,6 +120,9 @@ inline std::vector<SimulatorOption> simulator_options(SimulatorCommand& c) {
       {"controller", Takes::text, {}, [&](const std::string& v) { c.controller = v; }},
       {"plant", Takes::text, {}, [&](const std::string& v) { c.plant = v; }},
       number("friction", [&](double v) { c.friction = v; }),
+      // Alone: 0.95 of the cone, below the 0.99 at which the MuJoCo summary counts a contact at the
+      // cone, and a margin for the model's error in N and μ.
+      {"traction-limit", Takes::optional_number, [&](double v) { s.traction_margin = v; }, {}, {}, 0, nullptr, 0.95},
       {"gain", Takes::gain},
       {"realism", Takes::toggle, {}, {}, [&](bool on) { real.enabled = on; }},
       {"settle", Takes::toggle, {}, {}, [&](bool on) { s.pbsc.settle = on; }},
@@ -221,12 +228,27 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
     const char* next = i + 1 < argc ? argv[i + 1] : nullptr;
     const SimulatorOption* option = nullptr;
     bool negated = false;
+    // --X=V is an optional number's value.
+    const std::size_t equals = a.find('=');
+    const std::string_view name = a.substr(0, equals);
     if (a.substr(0, 2) == "--")
       for (const auto& o : options) {
-        if (a.substr(2) == o.flag) option = &o;
+        if (name.substr(2) == o.flag && (equals == std::string_view::npos || o.takes == Takes::optional_number))
+          option = &o;
         if (o.takes == Takes::toggle && a.substr(2, 3) == "no-" && a.substr(5) == o.flag) option = &o, negated = true;
       }
     if (!option) return "unknown option '" + std::string(a) + "'";
+    if (option->takes == Takes::optional_number) {
+      if (equals == std::string_view::npos) {
+        option->number(option->preset);
+        continue;
+      }
+      const std::string text(a.substr(equals + 1));
+      double v = 0;
+      if (!parse_number(text.c_str(), v)) return std::string(name) + " needs a number after '=', got '" + text + "'";
+      if (std::string error = set_number_option(*option, v, text, std::string(name)); !error.empty()) return error;
+      continue;
+    }
     if (option->takes == Takes::toggle) {
       option->toggle(!negated);
       continue;
@@ -303,6 +325,9 @@ std::string check_simulator_command(const SimulatorCommand& c, bool keywords = f
   if (s.robustness.inertia_error > 0 && Model::uncertain_count == 0)
     return option_spelling("inertia-error", keywords) + " needs parameters marked 'uncertain' in the spec; " +
            Model::name + " marks none";
+  if (s.traction_margin > 0 && !HasTraction<Model>)
+    return option_spelling("traction-limit", keywords) + " needs the spec's traction block; " + Model::name +
+           " has none";
   if (uses_uncertainty(s.controller) && !Model::uncertainty_available)
     return option_spelling("controller", keywords) + " " + c.controller + " needs the structure of Sec. IV-D, which " +
            Model::name + " lacks: " + Model::uncertainty_note;

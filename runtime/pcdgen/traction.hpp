@@ -15,22 +15,9 @@
 #include <vector>
 
 #include "pcdgen/dynamics.hpp"
+#include "pcdgen/traction_limit.hpp"  // HasTraction, contact_count()
 
 namespace pcdgen {
-
-// A generated Model with a traction block (the spec's `traction`).
-template <class Model>
-concept HasTraction = requires {
-  Model::contact_count;
-};
-
-template <class Model>
-constexpr int contact_count() {
-  if constexpr (HasTraction<Model>)
-    return Model::contact_count;
-  else
-    return 0;
-}
 
 // Over the samples of one run: how often and how far the needed force exceeded μN.
 struct TractionSummary {
@@ -43,6 +30,31 @@ struct TractionSummary {
   int peak_contact = -1;               // its contact (Model::contact_names)
   std::vector<double> contact_peak;    // per contact: its largest |F|/(μN)
   std::vector<long> contact_exceeded;  // per contact: samples it exceeded μN at
+};
+
+// Over the updates of one run with the traction-limited command (ControlLoop::Config::
+// traction_margin > 0): how often and how far the controller scaled its command.
+struct TractionLimitSummary {
+  double margin = 0;             // 0: the option was off (or the model has no traction block)
+  long samples = 0;              // updates that judged their command
+  long scaled = 0;               // of them, those whose command was scaled (c < 1)
+  long infeasible = 0;           // of them, those where no c ∈ [0, 1] kept every contact within margin·μN
+  double fraction = 0;           // scaled / samples
+  double least_scale = 1;        // the smallest c
+  double least_scale_time = -1;  // its sample time
+  double mean_scale = 1;         // the mean c over the scaled samples
+  double sum_scaled = 0;         // Σ c over the scaled samples
+
+  void add(double c, bool beyond, double t) noexcept {
+    ++samples;
+    infeasible += beyond ? 1 : 0;
+    if (c < 1) ++scaled, sum_scaled += c;
+    if (c < least_scale) least_scale = c, least_scale_time = t;
+  }
+  void finish() noexcept {
+    fraction = samples > 0 ? static_cast<double>(scaled) / static_cast<double>(samples) : 0;
+    mean_scale = scaled > 0 ? sum_scaled / static_cast<double>(scaled) : 1;
+  }
 };
 
 template <class Model>

@@ -202,6 +202,13 @@ target_link_libraries(traction_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(traction_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(traction_test DISCOVERY_TIMEOUT 60)
 
+# The traction-limited command (runtime/pcdgen/traction_limit.hpp) against bisection on the scale.
+add_executable(traction_limit_test traction_limit_test.cpp)
+target_include_directories(traction_limit_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(traction_limit_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(traction_limit_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(traction_limit_test DISCOVERY_TIMEOUT 60)
+
 add_executable(simulation_faults_test simulation_faults_test.cpp)
 target_include_directories(simulation_faults_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 target_link_libraries(simulation_faults_test PRIVATE pcdgen::runtime GTest::gtest_main)

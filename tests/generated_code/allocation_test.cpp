@@ -93,11 +93,12 @@ TEST(Allocation, NoneInFormationRobustPbscSteps) {
 // The deployable controller (pcdgen/controller.hpp): activate and 10^5 updates, from measured q
 // and q̇, with the plant an RK4 the test runs (outside the count), and the pose-only update.
 template <class Model>
-long allocations_in_control_loop(pcdgen::Controller controller, int steps, bool pose_only) {
+long allocations_in_control_loop(pcdgen::Controller controller, int steps, bool pose_only, double traction_margin = 0) {
   const typename Model::Params P;
   const auto loop = std::make_unique<pcdgen::ControlLoop<Model>>();
   typename pcdgen::ControlLoop<Model>::Config config;
   config.controller = controller;
+  config.traction_margin = traction_margin;
   loop->configure(config);
   pcdgen::State<Model> x;
   pcdgen::Vec<Model::n> qdot;
@@ -132,6 +133,10 @@ TEST(Allocation, NoneInTheControlLoopOnTheFormation) {
   using Formation = pcdgen_sys_wmr_formation4::Model;
   EXPECT_EQ(allocations_in_control_loop<Formation>(pcdgen::Controller::pbsc, 100000, false), 0);
   EXPECT_EQ(allocations_in_control_loop<Formation>(pcdgen::Controller::adaptive_pbvc, 100000, false), 0);
+  // The traction-limited command (which scales the formation's start) allocates nothing either.
+  EXPECT_EQ(allocations_in_control_loop<Formation>(pcdgen::Controller::pbvc, 100000, false, 0.95), 0);
+  EXPECT_EQ(allocations_in_control_loop<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::pbsc, 100000, true, 0.3),
+            0);
 }
 
 }  // namespace

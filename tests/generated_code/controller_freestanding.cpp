@@ -1,6 +1,7 @@
 // A robot's firmware in miniature: the controller with nothing but Eigen and the generated header,
 // built with -fno-exceptions -fno-rtti (controller_freestanding_test.sh). Exit 0 when a few updates
-// give finite commands within the spec's 20 N m limits and a bad measurement gives zero.
+// give finite commands within the spec's 20 N m limits, a bad measurement gives zero, and the
+// traction-limited command scales.
 #include <pcdgen/controller.hpp>
 
 #include "vertical_coin/vertical_coin.hpp"
@@ -23,5 +24,12 @@ int main() {
   }
   q(0) = __builtin_nan("");
   if (loop.update(10e-3, q, qdot, u) != pcdgen::control_non_finite_input || !u.isZero(0.0)) return 4;
+  // The traction-limited command, at a margin below the start's need: scaled, finite, smaller.
+  config.traction_margin = 0.1;
+  loop.configure(config);
+  Model::initial_state(config.parameters, loop.gains(), q, qdot);
+  if (loop.activate(0.0, q, qdot) != pcdgen::control_ok) return 5;
+  const unsigned scaled = loop.update(0.0, q, qdot, u);
+  if (!(scaled & pcdgen::control_traction_scaled) || !(loop.traction_scale() < 1) || !u.allFinite()) return 6;
   return 0;
 }

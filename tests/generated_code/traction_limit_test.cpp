@@ -1,0 +1,247 @@
+// The traction-limited command (ControlLoop::Config::traction_margin, runtime/pcdgen/
+// traction_limit.hpp) against computations written here, from the generated Model::traction()
+// and the full reduced dynamics (not the controller's quadratic):
+//   - at a state where the raw command needs more than μN, the scaled command is c·u with c the
+//     largest scale within margin·μN found by bisection on c, the binding contact at margin·μN to
+//     round-off and every other within it;
+//   - a command within traction is returned bit for bit, and with the option off the command is
+//     the controller's law as control_step() gives it, bit for bit;
+//   - a state whose own need exceeds μN at any scale is flagged, and the scale is the least
+//     excess over a dense grid of c;
+//   - the closed loop on the ideal plant with the option has no sample beyond μN;
+//   - the simulator's option: --traction-limit alone, =MARGIN, its range, a model without contacts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "hopping_robot/hopping_robot.hpp"
+#include "pcdgen/simulator_options.hpp"
+#include "vertical_coin/vertical_coin.hpp"
+#include "wmr_formation4/wmr_formation4.hpp"
+
+namespace {
+
+using pcdgen::Vec;
+using Coin = pcdgen_sys_vertical_coin::Model;
+using Formation = pcdgen_sys_wmr_formation4::Model;
+
+// Per contact |F|/(μN) of input u at (q, v), from the full reduced dynamics and Model::traction().
+template <class Model>
+Vec<Model::contact_count> ratios(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                                 const Vec<Model::ni>& u) {
+  pcdgen::Workspace<Model> w;
+  Vec<Model::n> dq;
+  Vec<Model::nv> dv;
+  EXPECT_EQ(pcdgen::reduced_dynamics<Model>(P, q, v, u, dq, dv, w), pcdgen::status_ok);
+  Vec<Model::contact_count> force2, normal, out;
+  Model::traction(P, q, v, dv, u, force2, normal);
+  for (int k = 0; k < Model::contact_count; ++k) out(k) = std::sqrt(force2(k)) / (Model::contact_mu[k] * normal(k));
+  return out;
+}
+
+// The largest c in [0, 1] with every ratio of c·u ≤ margin, by bisection (the ratios at c = 0 within).
+template <class Model>
+double bisected_scale(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                      const Vec<Model::ni>& u, double margin) {
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ratios<Model>(P, q, v, Vec<Model::ni>(mid * u)).maxCoeff() <= margin ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+template <class Model>
+struct Loops {
+  std::unique_ptr<pcdgen::ControlLoop<Model>> off = std::make_unique<pcdgen::ControlLoop<Model>>(),
+                                              on = std::make_unique<pcdgen::ControlLoop<Model>>();
+  Loops(pcdgen::Controller controller, double margin, bool limit = true) {
+    typename pcdgen::ControlLoop<Model>::Config c;
+    c.controller = controller;
+    c.limit_commands = limit;
+    off->configure(c);
+    c.traction_margin = margin;
+    on->configure(c);
+  }
+  // Both loops' first update at (q, q̇).
+  void update(const Vec<Model::n>& q, const Vec<Model::n>& qdot, Vec<Model::ni>& u_off, Vec<Model::ni>& u_on,
+              unsigned& status_on) {
+    ASSERT_EQ(off->activate(0, q, qdot), pcdgen::control_ok);
+    ASSERT_EQ(on->activate(0, q, qdot), pcdgen::control_ok);
+    EXPECT_EQ(off->update(0, q, qdot, u_off) & pcdgen::control_refused, 0u);
+    status_on = on->update(0, q, qdot, u_on);
+    EXPECT_EQ(status_on & pcdgen::control_refused, 0u);
+  }
+};
+
+TEST(TractionLimit, FormationStartIsScaledToTheBindingContact) {
+  const Formation::Params P;
+  for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
+    for (const double margin : {1.0, 0.9, 0.5}) {
+      Loops<Formation> loops(controller, margin);
+      Vec<Formation::n> q, qdot;
+      Formation::initial_state(P, loops.off->gains(), q, qdot);
+      Vec<Formation::ni> u_off, u_on;
+      unsigned status = 0;
+      loops.update(q, qdot, u_off, u_on, status);
+      const Vec<Formation::nv> v = loops.on->velocity();
+      // The raw (clipped) command needs more than μN: robot 3's wheels get their motor's 0.92 N m.
+      ASSERT_GT(ratios<Formation>(P, q, v, u_off).maxCoeff(), 1.0);
+      const double c = loops.on->traction_scale();
+      EXPECT_NE(status & pcdgen::control_traction_scaled, 0u);
+      EXPECT_EQ(status & pcdgen::control_traction_infeasible, 0u);
+      ASSERT_LT(c, 1.0);
+      // The direction is kept: u_on = c·u_off.
+      for (int i = 0; i < Formation::ni; ++i) EXPECT_NEAR(u_on(i), c * u_off(i), 1e-15 * std::abs(u_off(i)) + 1e-300);
+      EXPECT_NEAR(c, bisected_scale<Formation>(P, q, v, u_off, margin), 1e-9);
+      const Vec<Formation::contact_count> r = ratios<Formation>(P, q, v, u_on);
+      EXPECT_NEAR(r.maxCoeff(), margin, 1e-9 * margin);
+      for (int k = 0; k < Formation::contact_count; ++k) EXPECT_LE(r(k), margin * (1 + 1e-9)) << k;
+      EXPECT_NEAR(loops.on->traction_ratio(), r.maxCoeff(), 1e-9);
+    }
+  }
+}
+
+// The coin from its q0: its command needs friction, within μN.
+TEST(TractionLimit, CommandWithinTractionIsUnchangedBitForBit) {
+  const Coin::Params P;
+  Loops<Coin> loops(pcdgen::Controller::pbvc, 1.0);
+  Vec<Coin::n> q, qdot;
+  Coin::initial_state(P, loops.off->gains(), q, qdot);
+  Vec<Coin::ni> u_off, u_on;
+  unsigned status = 0;
+  loops.update(q, qdot, u_off, u_on, status);
+  const double need = ratios<Coin>(P, q, loops.on->velocity(), u_off).maxCoeff();
+  ASSERT_GT(need, 0.1);  // a command that does need force
+  ASSERT_LT(need, 1.0);
+  EXPECT_EQ(loops.on->traction_scale(), 1.0);
+  EXPECT_EQ(status & (pcdgen::control_traction_scaled | pcdgen::control_traction_infeasible), 0u);
+  for (int i = 0; i < Coin::ni; ++i) EXPECT_EQ(u_on(i), u_off(i)) << i;
+  EXPECT_NEAR(loops.on->traction_ratio(), need, 1e-12);
+  // Below that need the same state is scaled, to the margin.
+  Loops<Coin> tight(pcdgen::Controller::pbvc, 0.5 * need);
+  tight.update(q, qdot, u_off, u_on, status);
+  EXPECT_NEAR(tight.on->traction_scale(), bisected_scale<Coin>(P, q, tight.on->velocity(), u_off, 0.5 * need), 1e-9);
+  EXPECT_NEAR(ratios<Coin>(P, q, tight.on->velocity(), u_on).maxCoeff(), 0.5 * need, 1e-9);
+}
+
+TEST(TractionLimit, OffIsTheControllersLawBitForBit) {
+  const Formation::Params P;
+  for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
+    Loops<Formation> loops(controller, 0.0, /*limit=*/false);
+    Vec<Formation::n> q, qdot;
+    Formation::initial_state(P, loops.off->gains(), q, qdot);
+    Vec<Formation::ni> u_off, u_on;
+    unsigned status = 0;
+    loops.update(q, qdot, u_off, u_on, status);
+    // control_step() by itself, from the same state and a controller state started as activate() does.
+    const auto cs = std::make_unique<pcdgen::ControllerState<Formation>>();
+    const auto w = std::make_unique<pcdgen::Workspace<Formation>>();
+    cs->pbsc.settings = loops.off->config().thresholds;
+    cs->period = loops.off->config().period;
+    Formation::targets(P, loops.off->gains(), cs->target_pbvc, cs->target_pbsc);
+    cs->pbsc.start(P, loops.off->gains(), q);
+    pcdgen::State<Formation> x;
+    x.q = q;
+    x.v = loops.off->velocity();
+    pcdgen::SampleRow<Formation> row{};
+    pcdgen::control_step<Formation>(P, loops.off->gains(), controller, 0, x, *w, *cs, row);
+    for (int i = 0; i < Formation::ni; ++i) {
+      EXPECT_EQ(u_off(i), row.c.u(i)) << i;
+      EXPECT_EQ(u_on(i), row.c.u(i)) << i;
+    }
+    EXPECT_EQ(loops.on->traction_scale(), 1.0);
+    EXPECT_EQ(status & (pcdgen::control_traction_scaled | pcdgen::control_traction_infeasible), 0u);
+  }
+}
+
+// A fast spin of the rolling coin: its centre turns at ν ω, which needs m ρ |v0 v1| of friction
+// before any input acts; at margin below that need no scale suffices.
+TEST(TractionLimit, StateBeyondTractionAtEveryScaleIsFlagged) {
+  const Coin::Params P;
+  Loops<Coin> loops(pcdgen::Controller::pbvc, 0.3);
+  Vec<Coin::n> q, qdot;
+  Coin::initial_state(P, loops.off->gains(), q, qdot);
+  Coin::Kinematics k;
+  Vec<Coin::nv> v0 = Vec<Coin::nv>::Zero();
+  v0(0) = 12, v0(1) = 3;  // ν (roll rate) and the heading's rate
+  Coin::kinematics(P, q, k);
+  pcdgen::pattern_times(k.S, v0, qdot);
+  Vec<Coin::ni> u_off, u_on;
+  unsigned status = 0;
+  loops.update(q, qdot, u_off, u_on, status);
+  const Vec<Coin::nv> v = loops.on->velocity();
+  ASSERT_GT(ratios<Coin>(P, q, v, Vec<Coin::ni>::Zero()).maxCoeff(), 0.3);  // c = 0 already exceeds
+  EXPECT_NE(status & pcdgen::control_traction_infeasible, 0u);
+  const double c = loops.on->traction_scale();
+  ASSERT_GE(c, 0.0);
+  ASSERT_LE(c, 1.0);
+  double least = INFINITY;
+  for (int i = 0; i <= 10000; ++i)
+    least = std::min(least, ratios<Coin>(P, q, v, Vec<Coin::ni>(i * 1e-4 * u_off)).maxCoeff());
+  EXPECT_LE(ratios<Coin>(P, q, v, u_on).maxCoeff(), least * (1 + 1e-6));
+}
+
+TEST(TractionLimit, IdealFormationWithTheOptionStaysWithinTraction) {
+  for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
+    pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Formation>();
+    c.settings.controller = controller;
+    c.settings.t_final = 8;
+    c.settings.traction_margin = 0.95;
+    const Formation::Params P;
+    Formation::Gains G;
+    Formation::controller_gains(G, pcdgen::gain_set(controller));
+    pcdgen::State<Formation> x;
+    Vec<Formation::n> dq;
+    Formation::initial_state(P, G, x.q, dq);
+    x.v.setZero();
+    const pcdgen::SimulationSummary s =
+        pcdgen::simulate<Formation>(P, G, x, c.settings, pcdgen::CsvLogger<Formation>(nullptr));
+    EXPECT_EQ(s.status, pcdgen::status_ok);
+    ASSERT_TRUE(s.traction.present);
+    EXPECT_EQ(s.traction.exceeded, 0) << "peak " << s.traction.peak_ratio << " at " << s.traction.peak_time;
+    EXPECT_LE(s.traction.peak_ratio, 0.95 * (1 + 1e-9));
+    EXPECT_EQ(s.traction_limit.margin, 0.95);
+    EXPECT_EQ(s.traction_limit.samples, s.samples);
+    EXPECT_GT(s.traction_limit.scaled, 0);  // it did scale: the raw run exceeds μN
+    EXPECT_LT(s.traction_limit.least_scale, 1.0);
+    // Off: no scaling reported, and the run beyond traction as before.
+    c.settings.traction_margin = 0;
+    const pcdgen::SimulationSummary raw =
+        pcdgen::simulate<Formation>(P, G, x, c.settings, pcdgen::CsvLogger<Formation>(nullptr));
+    EXPECT_EQ(raw.traction_limit.margin, 0.0);
+    EXPECT_EQ(raw.traction_limit.samples, 0);
+    EXPECT_GT(raw.traction.exceeded, 0);
+  }
+}
+
+template <class Model>
+std::string parse(std::vector<const char*> args, pcdgen::SimulatorCommand& c) {
+  args.insert(args.begin(), "simulate");
+  c = pcdgen::default_simulator_command<Model>();
+  return pcdgen::parse_simulator_command_for<Model>(static_cast<int>(args.size()), args.data(), c);
+}
+
+TEST(TractionLimit, SimulatorOption) {
+  pcdgen::SimulatorCommand c;
+  EXPECT_EQ(parse<Formation>({}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 0.0);
+  EXPECT_EQ(parse<Formation>({"--traction-limit"}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 0.95);
+  EXPECT_EQ(parse<Formation>({"--traction-limit=0.5"}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 0.5);
+  EXPECT_EQ(parse<Formation>({"--traction-limit=1"}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 1.0);
+  EXPECT_NE(parse<Formation>({"--traction-limit=0"}, c).find("--traction-limit needs a finite number > 0 and ≤ 1"),
+            std::string::npos);
+  EXPECT_NE(parse<Formation>({"--traction-limit=1.5"}, c).find("got '1.5'"), std::string::npos);
+  EXPECT_NE(parse<Formation>({"--traction-limit=nan"}, c).find("needs a finite number"), std::string::npos);
+  EXPECT_NE(parse<Formation>({"--traction-limit=x"}, c).find("needs a number after '='"), std::string::npos);
+  EXPECT_NE(parse<Formation>({"--t-final=3"}, c).find("unknown option"), std::string::npos);
+  EXPECT_NE(parse<pcdgen_sys_hopping_robot::Model>({"--traction-limit"}, c).find("needs the spec's traction block"),
+            std::string::npos);
+}
+
+}  // namespace
