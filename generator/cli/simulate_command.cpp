@@ -442,8 +442,8 @@ std::function<int()> add_simulate(CLI::App& app) {
     const Generated g = generate_system(o->spec);
     check_run_length(*o, g.model.simulation);
     if (o->traction_limit > 0 && g.model.traction.contacts.empty())
-      throw SpecError({o->spec, 0, 0}, "--traction-limit needs the spec's traction block (traction:); " +
-                                           g.model.system + " has none");
+      throw SpecError({o->spec, 0, 0},
+                      "--traction-limit needs the spec's traction block (traction:); " + g.model.system + " has none");
     if (!o->html.empty() && !writes_to_stdout({o->html})) check_output_files({o->html}, {o->spec});
     if (!o->quiet) warn_about_the_period(*o, g);
     kainjow::mustache::data stamp = simulator_main_stamp(g);

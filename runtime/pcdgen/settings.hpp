@@ -223,7 +223,8 @@ inline constexpr std::array<NumberOption, 17> simulator_number_options = {{
     {"sliding-layer", positive_number, "robust PBSC: φ of sat(νs/φ)"},
     {"stop-phi", positive_number, "the stopping rule's level on ϕs (PBVC: ε2, PBSC: δo) of the controller run"},
     {"friction", {0, true, 10, false}, "MuJoCo plant: the sliding friction of every geom that has friction"},
-    {"traction-limit", {0, true, 1, false},
+    {"traction-limit",
+     {0, true, 1, false},
      "scale each command so that every contact needs at most MARGIN·μN (the spec's traction block)"},
 }};
 

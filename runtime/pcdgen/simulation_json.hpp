@@ -145,15 +145,13 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   out["traction"] = traction_json<Model>(s.traction);
   // The traction-limited command (ControlLoop::Config::traction_margin): null when off.
   const TractionLimitSummary& limit = s.traction_limit;
-  out["traction_limit"] = limit.margin > 0 ? Json{{"margin", limit.margin},
-                                                  {"samples", limit.samples},
-                                                  {"scaled_samples", limit.scaled},
-                                                  {"scaled_fraction", limit.fraction},
-                                                  {"least_scale", limit.least_scale},
-                                                  {"least_scale_time", time_or_null(limit.least_scale_time)},
-                                                  {"mean_scale", limit.mean_scale},
-                                                  {"infeasible_samples", limit.infeasible}}
-                                           : Json(nullptr);
+  out["traction_limit"] =
+      limit.margin > 0
+          ? Json{{"margin", limit.margin},           {"samples", limit.samples},
+                 {"scaled_samples", limit.scaled},   {"scaled_fraction", limit.fraction},
+                 {"least_scale", limit.least_scale}, {"least_scale_time", time_or_null(limit.least_scale_time)},
+                 {"mean_scale", limit.mean_scale},   {"infeasible_samples", limit.infeasible}}
+          : Json(nullptr);
   out["zero_order_hold"] = true;
   out["csv_rows"] =
       "one per control sample; commanded inputs held constant over the sample that starts at the row, applied "

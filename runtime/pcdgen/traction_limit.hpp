@@ -114,7 +114,8 @@ TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n
       return worst;
     };
     if (within) {  // the command as computed, bit for bit
-      for (int k = 0; k < nc; ++k) out.ratio = std::max(out.ratio, std::sqrt(fp(k)) / (Model::contact_mu[k] * normal(k)));
+      for (int k = 0; k < nc; ++k)
+        out.ratio = std::max(out.ratio, std::sqrt(fp(k)) / (Model::contact_mu[k] * normal(k)));
       return out;
     }
     force2(0, f0);
