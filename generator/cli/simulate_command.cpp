@@ -50,6 +50,7 @@ struct SimulateOptions {
   std::string plant = "ideal";  // or mujoco: the spec's plant block (docs/physics.md)
   double friction = 0;          // > 0: the MuJoCo plant's sliding friction instead of the spec's
   double traction_limit = 0;    // > 0: the controller's traction-limited command, with this margin
+  std::string traction_text;    // --traction-limit[=MARGIN] as given (CLI11's flag value is text)
   std::vector<std::string> plant_arguments, libraries;  // the MuJoCo simulator's --mjcf ...; -lmujoco
 };
 
@@ -412,7 +413,7 @@ std::function<int()> add_simulate(CLI::App& app) {
                        : "a sliding friction coefficient in (0, 10], not '" + text + "'";
           },
           "MU"));
-  cmd->add_flag("--traction-limit{0.95}", o->traction_limit,
+  cmd->add_flag("--traction-limit{0.95}", o->traction_text,
                 "scale each command so that every contact of the spec's traction block needs at most MARGIN·μN "
                 "(--traction-limit=MARGIN, MARGIN in (0, 1]; alone: 0.95), on either plant")
       ->check(simulator_option_check("traction-limit"));
@@ -425,6 +426,7 @@ std::function<int()> add_simulate(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
+    if (!o->traction_text.empty()) o->traction_limit = std::strtod(o->traction_text.c_str(), nullptr);  // checked
     if (o->friction > 0 && o->plant != "mujoco") throw SpecError({o->spec, 0, 0}, "--friction needs --plant mujoco");
     // The plant block is checked before the (possibly long) analysis.
     if (o->plant == "mujoco") {

@@ -178,14 +178,15 @@ struct NullLog {
 };
 
 template <class Model>
-pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen::Controller controller,
-                                    double friction) {
+pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen::Controller controller, double friction,
+                                    double traction_margin = 0) {
   auto plant = std::make_unique<pcdgen::MujocoPlant<Model>>();
   pcdgen::MujocoPlantSpec s = spec;
   s.friction = friction;
   EXPECT_EQ(plant->load(s), "");
   pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Model>();
   c.settings.controller = controller;
+  c.settings.traction_margin = traction_margin;
   const typename Model::Params P;
   typename Model::Gains G;
   Model::controller_gains(G, pcdgen::gain_set(controller));
@@ -246,6 +247,39 @@ TEST(MujocoTeam, ExperimentStopsOnMujocoForBothControllers) {
     EXPECT_LT(r.run.error_final, 0.02);
     EXPECT_GT(r.slip_fraction, 0.05);
     EXPECT_GT(r.slip_peak, 0.1);
+  }
+}
+
+// The traction-limited command (ControlLoop::Config::traction_margin = 0.95, what
+// --traction-limit alone gives) on MuJoCo at μ = 0.8. Without it the PBSC does not stop (above);
+// with it, it converges (measured: t_stop 16.93 s, final error 0.0058, ϕs 2.4e-4 against the stop
+// level 5e-4, peak applied 0.24 N m, slip peak 0.42 m/s against 1.82), and the PBVC stops (10.89 s)
+// but drifts after the stop (final error 0.070, ϕs 0.016). Its wheels still reach MuJoCo's cone:
+// the MJCF's caster, 0.1 m ahead of the centre of mass, carries part of each robot's weight, so a
+// wheel's MuJoCo normal force is 29-57 % of the spec's N = m g/2 (docs/physics.md). Tolerance:
+// PBSC stopped with final error below 2 cm and ϕs within the stop level; PBVC stopped with final
+// error below 0.1; both with the command scaled on some samples, never infeasible, and a slip
+// peak below the one without the option.
+TEST(MujocoTeam, FormationConvergesOnMujocoWithTheTractionLimit) {
+  for (const auto controller : {pcdgen::Controller::pbsc, pcdgen::Controller::pbvc}) {
+    const pcdgen::MujocoSummary r =
+        run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), controller, 0.8, 0.95);
+    ASSERT_EQ(r.error, "");
+    EXPECT_FALSE(r.unstable);
+    const pcdgen::SimulationSummary& s = r.run;
+    EXPECT_TRUE(s.converged);
+    if (controller == pcdgen::Controller::pbsc) {
+      EXPECT_LT(s.error_final, 0.02);
+      EXPECT_LE(s.phi_s_final, s.stop_phi);
+    } else {
+      EXPECT_LT(s.error_final, 0.1);
+    }
+    EXPECT_EQ(s.traction_limit.margin, 0.95);
+    EXPECT_GT(s.traction_limit.scaled, 0);
+    EXPECT_LT(s.traction_limit.least_scale, 0.5);
+    EXPECT_EQ(s.traction_limit.infeasible, 0);
+    EXPECT_LT(r.slip_peak, 1.0);  // without the option: 1.95 (PBVC), 1.82 (PBSC) m/s
+    for (const auto& in : s.inputs) EXPECT_LE(in.peak_u, 18.75 * 0.049 * (1 + 1e-9));
   }
 }
 }  // namespace
