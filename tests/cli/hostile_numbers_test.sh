@@ -38,6 +38,14 @@ for case in "--t-final inf" "--dt -inf" "--noise-s -1" "--delta-m inf" "--inerti
   read -r option value <<< "$case"
   expect 2 "$option: expected" "$pcdgen" simulate "$coin" "$option" "$value" -q
 done
+# The traction limit's margin, in (0, 1], only after '='; and only for a spec with a traction block.
+for value in nan 0 1.5 -inf inf; do
+  expect 2 "--traction-limit: expected a finite number > 0 and ≤ 1, got '$value'" \
+    "$pcdgen" simulate "$coin" "--traction-limit=$value" -q
+done
+expect 2 "--traction-limit: expected a number, got 'x'" "$pcdgen" simulate "$coin" --traction-limit=x -q
+expect 1 "hopping_robot.yaml: error: --traction-limit needs the spec's traction block" \
+  "$pcdgen" simulate "$top/systems/hopping_robot.yaml" --traction-limit -q
 # A run length whose sample count does not fit: refused at the spec's simulation block (exit 1).
 expect 1 "vertical_coin.yaml:$sim_line:13: error: simulation with t_final = 1e+20 s" \
   "$pcdgen" simulate "$coin" --t-final 1e20 -q
