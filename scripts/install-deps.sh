@@ -21,6 +21,7 @@ packages=(
   libbenchmark-dev                 # benchmarks
   gnuplot-nox                      # plots
   python3                          # mutation corpus (tests/fuzz)
+  python3-pytest                   # the Python tests (tests/python, run by ctest; docs/testing.md)
   clang libclang-rt-14-dev         # sanitized build and libFuzzer (.ci/run, docs/testing.md)
   clang-format                     # the format check (scripts/check_format.sh, .ci/run)
   pybind11-dev python3-pybind11    # the Python module (generator/python, runtime/pcdgen/python_binding.hpp)

@@ -8,64 +8,68 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 
-SOURCE = os.environ["PCDGEN_SOURCE_DIR"]
-PCDGEN = os.environ["PCDGEN"]
-NOTEBOOK = os.path.join(SOURCE, "examples", "notebook", "vertical_coin.ipynb")
+import pytest
+
+pytest.importorskip("nbconvert", reason="Debian: python3-nbconvert")
+pytest.importorskip("ipykernel", reason="Debian: python3-ipykernel")
 
 
-def main():
-    try:
-        import nbconvert  # noqa: F401  (Debian: python3-nbconvert, python3-ipykernel)
-        import ipykernel  # noqa: F401
-    except ImportError as e:
-        print("skip: %s" % e)
-        return 77
-    work = tempfile.mkdtemp(prefix="pcdgen-notebook-test-")
-    env = dict(os.environ, PCDGEN_CACHE_DIR=os.path.join(work, "cache"), PYDEVD_DISABLE_FILE_VALIDATION="1")
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    return str(tmp_path_factory.mktemp("notebook"))
+
+
+@pytest.fixture(scope="module")
+def env(work):
+    return dict(os.environ, PCDGEN_CACHE_DIR=os.path.join(work, "cache"), PYDEVD_DISABLE_FILE_VALIDATION="1")
+
+
+@pytest.fixture(scope="module")
+def executed(source_dir, work, env):
+    """The notebook's code cells' outputs after nbconvert ran it, and their printed text."""
+    notebook = os.path.join(source_dir, "examples", "notebook", "vertical_coin.ipynb")
     r = subprocess.run([sys.executable, "-m", "nbconvert", "--to", "notebook", "--execute", "--output-dir", work,
-                        "--ExecutePreprocessor.timeout=600", NOTEBOOK],
-                       cwd=os.path.dirname(NOTEBOOK), env=env, stdin=subprocess.DEVNULL, capture_output=True,
+                        "--ExecutePreprocessor.timeout=600", notebook],
+                       cwd=os.path.dirname(notebook), env=env, stdin=subprocess.DEVNULL, capture_output=True,
                        text=True, timeout=900)
-    failures = []
-
-    def check(condition, message):
-        if not condition:
-            failures.append(message)
-            print("FAIL: " + message)
-
-    check(r.returncode == 0, "nbconvert exit %d:\n%s" % (r.returncode, r.stderr[-3000:]))
-    if r.returncode != 0:
-        return 1
+    assert r.returncode == 0, "nbconvert exit %d:\n%s" % (r.returncode, r.stderr[-3000:])
     with open(os.path.join(work, "vertical_coin.ipynb"), encoding="utf-8") as f:
-        executed = json.load(f)
-    outputs = [o for c in executed["cells"] if c["cell_type"] == "code" for o in c["outputs"]]
-    check(not [o for o in outputs if o["output_type"] == "error"], "a cell raised an error")
+        cells = json.load(f)["cells"]
+    outputs = [o for c in cells if c["cell_type"] == "code" for o in c["outputs"]]
     text = "".join("".join(o.get("text", "")) for o in outputs if o["output_type"] == "stream")
+    return outputs, text
+
+
+def test_no_cell_raised(executed):
+    outputs, _ = executed
+    assert not [o for o in outputs if o["output_type"] == "error"], "a cell raised an error"
+
+
+def test_both_figures(executed):
+    outputs, _ = executed
     pngs = [o for o in outputs if "image/png" in o.get("data", {})]
-    check(len(pngs) == 2, "%d PNG figures, not 2 (run.plot(), study.plot())" % len(pngs))
+    assert len(pngs) == 2, "%d PNG figures, not 2 (run.plot(), study.plot())" % len(pngs)
 
+
+def test_study_prints_four_cells(executed):
+    _, text = executed
     cells = re.findall(r"^(pbvc|pbsc) (0\.0|0\.2) success rate (\S+)$", text, re.M)
-    check(len(cells) == 4, "the study printed %d cells, not 4:\n%s" % (len(cells), text))
+    assert len(cells) == 4, "the study printed %d cells, not 4:\n%s" % (len(cells), text)
     for controller, error, rate in cells:
-        check(rate != "None" and 0.0 <= float(rate) <= 1.0, "%s at %s: success rate %s" % (controller, error, rate))
+        assert rate != "None" and 0.0 <= float(rate) <= 1.0, "%s at %s: success rate %s" % (controller, error, rate)
 
-    # The notebook's PBVC against the command line's, same spec, controller and t_final.
+
+def test_pbvc_time_is_the_command_lines(executed, source_dir, pcdgen_binary, work, env):
+    """The notebook's PBVC against the command line's, same spec, controller and t_final."""
+    _, text = executed
     m = re.search(r"^pbvc: t_stop = (\S+) s", text, re.M)
-    check(m is not None, "no PBVC stopping time in:\n%s" % text)
-    cli = subprocess.run([PCDGEN, "simulate", os.path.join(SOURCE, "systems", "vertical_coin.yaml"), "--controller",
-                          "pbvc", "--t-final", "20", "--out", os.path.join(work, "cli"), "-q"],
+    assert m is not None, "no PBVC stopping time in:\n%s" % text
+    cli = subprocess.run([pcdgen_binary, "simulate", os.path.join(source_dir, "systems", "vertical_coin.yaml"),
+                          "--controller", "pbvc", "--t-final", "20", "--out", os.path.join(work, "cli"), "-q"],
                          env=env, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=600)
-    check(cli.returncode == 0, "pcdgen simulate: exit %d\n%s" % (cli.returncode, cli.stderr))
-    if m and cli.returncode == 0:
-        with open(os.path.join(work, "cli", "vertical_coin-pbvc.json"), encoding="utf-8") as f:
-            t_stop = json.load(f)["t_stop"]
-        check(float(m.group(1)) == float("%.3g" % t_stop),
-              "the notebook's PBVC t_stop %s, the command line's %r" % (m.group(1), t_stop))
-    print("notebook: %d failures" % len(failures))
-    return 1 if failures else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+    assert cli.returncode == 0, "pcdgen simulate: exit %d\n%s" % (cli.returncode, cli.stderr)
+    with open(os.path.join(work, "cli", "vertical_coin-pbvc.json"), encoding="utf-8") as f:
+        t_stop = json.load(f)["t_stop"]
+    assert float(m.group(1)) == float("%.3g" % t_stop), \
+        "the notebook's PBVC t_stop %s, the command line's %r" % (m.group(1), t_stop)

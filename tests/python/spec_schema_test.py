@@ -11,25 +11,22 @@
 3. the schema and the key tables of docs/spec-format.md list the same keys, both ways.
 
 The specs are read as YAML 1.2 (the version editors' language servers use): `1e-3` is a number,
-`yes` a string. Run as `python3 spec_schema_test.py` with PCDGEN (the command line) and
-PCDGEN_SOURCE_DIR set, as ctest does; without python3-jsonschema or PyYAML it skips (exit 77).
+`yes` a string. Run as `python3 -m pytest tests/python/spec_schema_test.py` with PCDGEN (the command line) set
+(ctest sets it and PCDGEN_SOURCE_DIR); without python3-jsonschema or PyYAML it skips.
 """
 
 import json
 import os
 import re
 import subprocess
-import sys
 import tempfile
 
-try:
-    import jsonschema
-    import yaml
-except ImportError as e:
-    print("skipped: %s (scripts/install-deps.sh installs python3-jsonschema and python3-yaml)" % e)
-    sys.exit(77)
+import pytest
 
-SOURCE = os.path.abspath(os.environ.get("PCDGEN_SOURCE_DIR") or os.path.join(os.path.dirname(__file__), "..", ".."))
+jsonschema = pytest.importorskip("jsonschema", reason="scripts/install-deps.sh installs python3-jsonschema")
+yaml = pytest.importorskip("yaml", reason="scripts/install-deps.sh installs python3-yaml")
+
+SOURCE = os.environ["PCDGEN_SOURCE_DIR"]  # conftest.py sets it when the caller did not
 SCHEMA = os.path.join(SOURCE, "docs", "spec.schema.json")
 DOCUMENT = os.path.join(SOURCE, "docs", "spec-format.md")
 BAD_INPUT = os.path.join(SOURCE, "tests", "bad_input", "specs")
@@ -98,14 +95,6 @@ SECTIONS = {
     "`traction.contacts`": "traction.contacts.*",
 }
 
-failures = []
-
-
-def fail(message):
-    failures.append(message)
-    print("FAIL: " + message)
-
-
 class Yaml12Loader(yaml.SafeLoader):
     """PyYAML with the YAML 1.2 core schema's scalars instead of YAML 1.1's (no yes/no/on/off
     booleans, no sexagesimals or dates; 1e-3 is a float), as editors read a spec."""
@@ -146,27 +135,47 @@ def specs_outside_bad_input():
     return out
 
 
-def check_valid_specs(validator):
-    """Every spec the schema refuses must be one that pcdgen refuses too (exit 1)."""
+@pytest.fixture(scope="module")
+def schema():
+    with open(SCHEMA, encoding="utf-8") as f:
+        return json.load(f)
+
+
+@pytest.fixture(scope="module")
+def validator(schema):
+    return jsonschema.Draft202012Validator(schema)
+
+
+def test_the_schema_is_a_valid_2020_12_schema(schema):
+    jsonschema.Draft202012Validator.check_schema(schema)
+
+
+# --- 1. every spec the schema refuses is one that pcdgen refuses too (exit 1) ---------------------------
+
+
+def test_specs_the_schema_refuses_pcdgen_refuses(validator, pcdgen_binary):
     specs = specs_outside_bad_input()
-    if len(specs) < 30:
-        fail("only %d specs found outside tests/bad_input (is PCDGEN_SOURCE_DIR right?)" % len(specs))
+    assert len(specs) >= 30, "only %d specs found outside tests/bad_input (is PCDGEN_SOURCE_DIR right?)" % len(specs)
     refused = {p: e for p in specs if (e := schema_errors(validator, p))}
-    binary = os.environ.get("PCDGEN")
+    wrong = []
     for path, errors in refused.items():
-        if not binary:
-            fail("%s: refused by the schema (%s), and PCDGEN is not set to ask pcdgen" % (path, errors[0]))
-            continue
         with tempfile.TemporaryDirectory() as tmp:
-            r = subprocess.run([binary, "analyze", path, "--no-design", "-q", "--json", os.path.join(tmp, "r.json")],
-                               stdin=subprocess.DEVNULL, capture_output=True, timeout=120)
+            r = subprocess.run([pcdgen_binary, "analyze", path, "--no-design", "-q", "--json",
+                                os.path.join(tmp, "r.json")], stdin=subprocess.DEVNULL, capture_output=True,
+                               timeout=120)
         if r.returncode != 1:
-            fail("%s: the schema refuses it (%s) but pcdgen exits %d" % (path, errors[0], r.returncode))
+            wrong.append("%s: the schema refuses it (%s) but pcdgen exits %d" % (path, errors[0], r.returncode))
     print("%d specs outside tests/bad_input: %d valid by the schema, %d refused by the schema and by pcdgen" %
           (len(specs), len(specs) - len(refused), len(refused)))
+    assert not wrong, "\n".join(wrong)
 
 
-def check_bad_input(validator):
+# --- 2. of tests/bad_input/specs, the schema refuses exactly the structural faults ------------------------
+
+
+@pytest.fixture(scope="module")
+def bad_input_refused(validator):
+    """The bad-input specs' names, and those the schema refuses."""
     names = sorted(f[:-5] for f in os.listdir(BAD_INPUT) if f.endswith(".yaml"))
     refused = set()
     for name in names:
@@ -174,57 +183,71 @@ def check_bad_input(validator):
         if errors:
             refused.add(name)
             print("  bad_input/%s: %s" % (name, errors[0]))
-    for name in sorted(set(STRUCTURAL) | set(NOT_YAML)):
-        if name not in names:
-            fail("tests/bad_input/specs/%s.yaml is listed here but does not exist" % name)
-        elif name not in refused:
-            fail("the schema accepts tests/bad_input/specs/%s.yaml (%s)" % (name, STRUCTURAL.get(name) or NOT_YAML[name]))
-    for name in sorted(refused - set(STRUCTURAL) - set(NOT_YAML)):
-        fail("the schema refuses tests/bad_input/specs/%s.yaml, which STRUCTURAL does not list: add it with its "
-             "fault if that is right" % name)
     print("tests/bad_input: %d specs, %d refused by the schema (%d structural, %d not YAML), %d left to pcdgen" %
           (len(names), len(refused), len(refused & set(STRUCTURAL)), len(refused & set(NOT_YAML)),
            len(names) - len(refused)))
+    return names, refused
 
 
-def check_cases(validator):
-    """Edits of the vertical coin: what the schema must accept and refuse beyond the files."""
-    coin = load_spec(os.path.join(SOURCE, "systems", "vertical_coin.yaml"))
+@pytest.mark.parametrize("name", sorted(set(STRUCTURAL) | set(NOT_YAML)))
+def test_the_schema_refuses_the_structural_fault(bad_input_refused, name):
+    names, refused = bad_input_refused
+    assert name in names, "tests/bad_input/specs/%s.yaml is listed here but does not exist" % name
+    assert name in refused, "the schema accepts tests/bad_input/specs/%s.yaml (%s)" % (
+        name, STRUCTURAL.get(name) or NOT_YAML[name])
 
-    def edited(change):
-        spec = json.loads(json.dumps(coin))
-        change(spec)
-        return spec
 
-    accept = {
-        "coordinates.angles": lambda s: s["coordinates"].update(angles=["theta"]),
-        "a number written as a string": lambda s: s["parameters"].update(m="2.5"),
-        "inertia_matrix instead of kinetic_energy": lambda s: (
-            s.pop("kinetic_energy"), s.update(inertia_matrix=[["m", 0, 0, 0], [0, "m", 0, 0], [0, 0, "J", 0],
-                                                              [0, 0, 0, "Ih"]])),
-        "settle: false and dq0 by coordinate": lambda s: (s["control"]["pbsc"].update(settle=False),
-                                                          s["simulation"].update(dq0={"phi": 1, "x": "rho"})),
-    }
-    refuse = {
-        "an angle listed twice": lambda s: s["coordinates"].update(angles=["theta", "theta"]),
-        "both kinetic_energy and inertia_matrix": lambda s: s.update(inertia_matrix=[["m"]]),
-        "neither kinetic_energy nor inertia_matrix": lambda s: s.pop("kinetic_energy"),
-        "control.pbsc.delta_o (removed)": lambda s: s["control"]["pbsc"].update(delta_o=0.1),
-        "settle: yes": lambda s: s["control"]["pbsc"].update(settle="yes"),
-        "dq0: zeros": lambda s: s["simulation"].update(dq0="zeros"),
-        "a bound of three values": lambda s: s["bounds"].update(theta=[0, 1, 2]),
-        "realism.noise_s < 0": lambda s: s["simulation"].update(realism={"noise_s": -1}),
-        "a gain override in the parameter form": lambda s: s["control"]["pbsc"].update(gains={"ks": {"value": 1}}),
-        "a name ending in _": lambda s: s["actuation"].update(inputs=["u_roll_", "u_steer"]),
-    }
-    for what, change in accept.items():
-        errors = list(validator.iter_errors(edited(change)))
-        if errors:
-            fail("the schema refuses the coin with %s: %s" % (what, errors[0].message[:200]))
-    for what, change in refuse.items():
-        if validator.is_valid(edited(change)):
-            fail("the schema accepts the coin with %s" % what)
-    print("%d edits of the coin accepted, %d refused, as they should be" % (len(accept), len(refuse)))
+def test_the_schema_refuses_no_other_bad_input(bad_input_refused):
+    _, refused = bad_input_refused
+    others = sorted(refused - set(STRUCTURAL) - set(NOT_YAML))
+    assert not others, ("the schema refuses tests/bad_input/specs/%s.yaml, which STRUCTURAL does not list: add them "
+                        "with their fault if that is right" % ", ".join(others))
+
+
+# --- edits of the vertical coin: what the schema must accept and refuse beyond the files ------------------
+
+
+ACCEPT = {
+    "coordinates.angles": lambda s: s["coordinates"].update(angles=["theta"]),
+    "a number written as a string": lambda s: s["parameters"].update(m="2.5"),
+    "inertia_matrix instead of kinetic_energy": lambda s: (
+        s.pop("kinetic_energy"), s.update(inertia_matrix=[["m", 0, 0, 0], [0, "m", 0, 0], [0, 0, "J", 0],
+                                                          [0, 0, 0, "Ih"]])),
+    "settle: false and dq0 by coordinate": lambda s: (s["control"]["pbsc"].update(settle=False),
+                                                      s["simulation"].update(dq0={"phi": 1, "x": "rho"})),
+}
+REFUSE = {
+    "an angle listed twice": lambda s: s["coordinates"].update(angles=["theta", "theta"]),
+    "both kinetic_energy and inertia_matrix": lambda s: s.update(inertia_matrix=[["m"]]),
+    "neither kinetic_energy nor inertia_matrix": lambda s: s.pop("kinetic_energy"),
+    "control.pbsc.delta_o (removed)": lambda s: s["control"]["pbsc"].update(delta_o=0.1),
+    "settle: yes": lambda s: s["control"]["pbsc"].update(settle="yes"),
+    "dq0: zeros": lambda s: s["simulation"].update(dq0="zeros"),
+    "a bound of three values": lambda s: s["bounds"].update(theta=[0, 1, 2]),
+    "realism.noise_s < 0": lambda s: s["simulation"].update(realism={"noise_s": -1}),
+    "a gain override in the parameter form": lambda s: s["control"]["pbsc"].update(gains={"ks": {"value": 1}}),
+    "a name ending in _": lambda s: s["actuation"].update(inputs=["u_roll_", "u_steer"]),
+}
+
+
+def edited_coin(change):
+    spec = load_spec(os.path.join(SOURCE, "systems", "vertical_coin.yaml"))
+    change(spec)
+    return spec
+
+
+@pytest.mark.parametrize("what", sorted(ACCEPT))
+def test_the_schema_accepts_the_coin_edited(validator, what):
+    errors = list(validator.iter_errors(edited_coin(ACCEPT[what])))
+    assert not errors, "the schema refuses the coin with %s: %s" % (what, errors[0].message[:200])
+
+
+@pytest.mark.parametrize("what", sorted(REFUSE))
+def test_the_schema_refuses_the_coin_edited(validator, what):
+    assert not validator.is_valid(edited_coin(REFUSE[what])), "the schema accepts the coin with %s" % what
+
+
+# --- 3. the schema and the key tables of docs/spec-format.md list the same keys, both ways ----------------
 
 
 def schema_keys(schema):
@@ -263,8 +286,9 @@ def cells(row):
 def document_keys(text):
     """Every key of the key tables of spec-format.md (a table whose header starts with `key`) as a
     dotted path: its row's backticked names under the table's section (SECTIONS), and the keys of
-    a mapping its type spells out (`{kappa: number, phi: number}`, `{formation: …}`)."""
-    keys, heading, in_table = set(), None, False
+    a mapping its type spells out (`{kappa: number, phi: number}`, `{formation: …}`); and the
+    headings of key tables that SECTIONS does not place."""
+    keys, unplaced, heading, in_table = set(), [], None, False
     for line in text.splitlines():
         m = re.match(r"^#{2,4} (.*)$", line)
         if m:
@@ -277,7 +301,7 @@ def document_keys(text):
             in_table = True
             is_key_table = row[0] == "key"
             if is_key_table and heading not in SECTIONS:
-                fail("docs/spec-format.md: the key table under '%s' has no place in SECTIONS" % heading)
+                unplaced.append(heading)
                 is_key_table = False
             continue
         if not is_key_table or set(row[0]) <= set("-: "):
@@ -289,37 +313,32 @@ def document_keys(text):
             for mapping in re.findall(r"`\{([^}`]*)\}`", row[1]):
                 for sub in mapping.split(","):
                     keys.add(prefix + key + "." + sub.split(":")[0].strip())
-    return keys
+    return keys, unplaced
 
 
-def check_keys_match(schema):
+@pytest.fixture(scope="module")
+def documented():
     with open(DOCUMENT, encoding="utf-8") as f:
-        documented = document_keys(f.read())
+        return document_keys(f.read())
+
+
+def test_every_key_table_has_its_place(documented):
+    _, unplaced = documented
+    assert not unplaced, "docs/spec-format.md: the key tables under %r have no place in SECTIONS" % unplaced
+
+
+def test_the_schema_walk_finds_the_keys(schema):
     in_schema = schema_keys(schema)
-    for key in sorted(in_schema - documented):
-        fail("docs/spec.schema.json has the key '%s', which the key tables of docs/spec-format.md do not list" % key)
-    for key in sorted(documented - in_schema):
-        fail("docs/spec-format.md lists the key '%s', which docs/spec.schema.json does not have" % key)
-    print("%d keys in the schema, %d in docs/spec-format.md" % (len(in_schema), len(documented)))
-    if len(in_schema) < 60:
-        fail("only %d keys found in the schema: the walk is broken" % len(in_schema))
+    assert len(in_schema) >= 60, "only %d keys found in the schema: the walk is broken" % len(in_schema)
 
 
-def main():
-    with open(SCHEMA, encoding="utf-8") as f:
-        schema = json.load(f)
-    jsonschema.Draft202012Validator.check_schema(schema)
-    validator = jsonschema.Draft202012Validator(schema)
-    check_valid_specs(validator)
-    check_bad_input(validator)
-    check_cases(validator)
-    check_keys_match(schema)
-    if failures:
-        print("%d failures" % len(failures))
-        return 1
-    print("passed")
-    return 0
+def test_every_schema_key_is_documented(schema, documented):
+    missing = sorted(schema_keys(schema) - documented[0])
+    print("%d keys in the schema, %d in docs/spec-format.md" % (len(schema_keys(schema)), len(documented[0])))
+    assert not missing, "docs/spec.schema.json has the keys %s, which the key tables of docs/spec-format.md do " \
+        "not list" % missing
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+def test_every_documented_key_is_in_the_schema(schema, documented):
+    missing = sorted(documented[0] - schema_keys(schema))
+    assert not missing, "docs/spec-format.md lists the keys %s, which docs/spec.schema.json does not have" % missing

@@ -16,8 +16,8 @@ as root, the plain and foreign-TLS clients are tried a second time as the user n
 the study's own client still runs a function on both workers. The worker processes must not hold
 the key in their environment or command line, and the cluster's directory is private (0700).
 
-Environment: PYTHONPATH (the package), PCDGEN (build/pcdgen). Exit 77 (skip) only when NumPy,
-pybind11 or Dask is missing.
+Environment: PYTHONPATH (the package), PCDGEN (build/pcdgen). Skips only when NumPy, pybind11
+or Dask is missing.
 """
 
 import os
@@ -27,16 +27,15 @@ import subprocess
 import sys
 import tempfile
 import threading
+import types
 
-try:
-    import numpy  # noqa: F401
-    import pybind11  # noqa: F401
-    from dask import distributed
-except ImportError as e:
-    print("skipped: %s" % e)
-    sys.exit(77)
+import pytest
 
-from pcdgen import _study_cluster
+pytest.importorskip("numpy", reason="python3-numpy")
+pytest.importorskip("pybind11", reason="python3-pybind11")
+pytest.importorskip("dask.distributed", reason="python3-distributed")
+
+from pcdgen import _study_cluster  # noqa: E402
 
 TIMEOUT = 3  # seconds for each attempt: a TLS server waits for a handshake that never comes
 
@@ -142,104 +141,151 @@ def http_answers(port):
         return data if data.startswith(b"HTTP/") else None
 
 
-def main():
-    failures = []
 
-    def check(condition, message):
-        if not condition:
-            failures.append(message)
-            print("FAIL: " + message)
-
-    as_nobody = os.geteuid() == 0 and subprocess.run(["runuser", "-u", "nobody", "--", "true"],
-                                                      capture_output=True).returncode == 0
-    python = sys.executable
-    # A fresh TMPDIR: the cluster's directory must be made there, private, and be gone afterwards.
-    tmp = tempfile.mkdtemp(prefix="pcdgen-study-security-")
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    """The study's cluster of two workers, started with a fresh TMPDIR: the cluster's directory must
+    be made there, private, and be gone afterwards (the last test stops the cluster)."""
+    tmp = str(tmp_path_factory.mktemp("study-security"))
     os.chmod(tmp, 0o755)  # the user nobody runs the attacks from its own cwd, but needs nothing here
     saved_tmpdir = os.environ.get("TMPDIR")
     os.environ["TMPDIR"] = tmp
     tempfile.tempdir = None
+    context = _study_cluster.client(2, None)
+    c = types.SimpleNamespace(tmp=tmp, client=context.__enter__(), open=True)
+
+    def close():
+        if c.open:
+            c.open = False
+            context.__exit__(None, None, None)
+
+    c.close = close
     try:
-        with _study_cluster.client(2, None) as client:
-            info = client.scheduler_info()
-            check(len(info["workers"]) == 2, "the cluster has %d workers, not 2" % len(info["workers"]))
-            check(info["address"].startswith("tls://"), "the scheduler is at %s, not tls://" % info["address"])
-            check(all(w.startswith("tls://") for w in info["workers"]), "a worker without TLS: %r" % list(info["workers"]))
-            pids = tree(os.getpid())
-            ports = listening_ports(pids)
-            print("listening: %s" % sorted(ports))
-            check(all(a in ("0100007F", "00000000000000000000000001000000") for a, _ in ports),
-                  "a listener beyond the loopback: %r" % sorted(ports))
-            known = {int(a.rsplit(":", 1)[1]) for a in [info["address"]] + list(info["workers"])}
-            check(known <= {p for _, p in ports}, "the scheduler's addresses %r are not among %r" % (known, ports))
-            scheduler_port = int(info["address"].rsplit(":", 1)[1])
-
-            spaces = [n for n in os.listdir(tmp) if n.startswith("pcdgen-dask-")]
-            check(len(spaces) == 1, "not one pcdgen-dask-* directory in TMPDIR: %r" % os.listdir(tmp))
-            for n in spaces:
-                mode = stat.S_IMODE(os.stat(os.path.join(tmp, n)).st_mode)
-                check(mode == 0o700, "%s is mode %o, not 0700" % (n, mode))
-            for pid in pids[1:]:
-                for part in ("environ", "cmdline"):
-                    try:
-                        with open("/proc/%d/%s" % (pid, part), "rb") as f:
-                            text = f.read()
-                    except OSError:
-                        continue
-                    check(b"PRIVATE KEY" not in text and b"BEGIN CERTIFICATE" not in text,
-                          "process %d carries the key or certificate in its %s" % (pid, part))
-
-            users = [[]] + ([["runuser", "-u", "nobody", "--"]] if as_nobody else [])
-            lock = threading.Lock()
-
-            def attack(prefix, port):
-                r = subprocess.run(prefix + [python, "-c", ATTACK, str(port), str(TIMEOUT)], capture_output=True,
-                                   text=True, timeout=60, cwd="/", env=dict(os.environ, HOME="/nonexistent"))
-                who = "nobody" if prefix else "this user"
-                with lock:
-                    print("%s, port %d: %s" % (who, port, r.stdout.strip() or r.stderr.strip()[-200:]))
-                    check(r.returncode == 0 and "ANSWERED" not in r.stdout and r.stdout.count("refused") +
-                          r.stdout.count("connected, then closed") == 2,
-                          "%s, port %d: a client without the study's certificate got through: %s %s"
-                          % (who, port, r.stdout.strip(), r.stderr.strip()[-300:]))
-                    http = http_answers(port)
-                    check(http is None, "port %d answers HTTP: %r" % (port, http))
-
-            def submit(prefix, protocol):
-                r = subprocess.run(prefix + [python, "-c", SUBMIT, "%s://127.0.0.1:%d" % (protocol, scheduler_port),
-                                             str(TIMEOUT)], capture_output=True, text=True, timeout=60, cwd="/",
-                                   env=dict(os.environ, HOME="/nonexistent"))
-                who = "nobody" if prefix else "this user"
-                with lock:
-                    print("%s, a %s:// client submitting to the scheduler: %s" % (who, protocol, r.stdout.strip()))
-                    check("RAN" not in r.stdout and "refused" in r.stdout,
-                          "%s: a %s:// client without the certificate ran a function on the study's cluster: %s %s"
-                          % (who, protocol, r.stdout.strip(), r.stderr.strip()[-300:]))
-
-            threads = [threading.Thread(target=attack, args=(u, p)) for u in users for _, p in sorted(ports)]
-            threads += [threading.Thread(target=submit, args=(u, proto)) for u in users for proto in ("tcp", "tls")]
-            for t in threads:
-                t.start()
-            for t in threads:
-                t.join()
-            # The study's own client is not locked out.
-            ran = client.run(os.getpid)
-            check(len(ran) == 2, "the study's client reached %d workers, not 2" % len(ran))
-        check(os.listdir(tmp) == [], "left in TMPDIR after the cluster stopped: %r" % os.listdir(tmp))
+        c.info = c.client.scheduler_info()
+        c.pids = tree(os.getpid())
+        c.ports = listening_ports(c.pids)
+        print("listening: %s" % sorted(c.ports))
+        c.scheduler_port = int(c.info["address"].rsplit(":", 1)[1])
+        c.as_nobody = os.geteuid() == 0 and subprocess.run(["runuser", "-u", "nobody", "--", "true"],
+                                                            capture_output=True).returncode == 0
+        if not c.as_nobody:
+            print("note: not root (or no runuser): the attacks run as this user only")
+        yield c
     finally:
+        close()
         if saved_tmpdir is None:
             os.environ.pop("TMPDIR", None)
         else:
             os.environ["TMPDIR"] = saved_tmpdir
         tempfile.tempdir = None
-    if not as_nobody:
-        print("note: not root (or no runuser): the attacks ran as this user only")
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        sys.exit(1)
-    os.rmdir(tmp)
-    print("all checks passed")
 
 
-if __name__ == "__main__":
-    main()
+def users(cluster):
+    return [[]] + ([["runuser", "-u", "nobody", "--"]] if cluster.as_nobody else [])
+
+
+def test_two_workers_all_over_tls(cluster):
+    info = cluster.info
+    assert len(info["workers"]) == 2, "the cluster has %d workers, not 2" % len(info["workers"])
+    assert info["address"].startswith("tls://"), "the scheduler is at %s, not tls://" % info["address"]
+    assert all(w.startswith("tls://") for w in info["workers"]), "a worker without TLS: %r" % list(info["workers"])
+
+
+def test_listeners_on_the_loopback_only(cluster):
+    assert all(a in ("0100007F", "00000000000000000000000001000000") for a, _ in cluster.ports), \
+        "a listener beyond the loopback: %r" % sorted(cluster.ports)
+
+
+def test_the_schedulers_addresses_are_among_the_ports(cluster):
+    known = {int(a.rsplit(":", 1)[1]) for a in [cluster.info["address"]] + list(cluster.info["workers"])}
+    assert known <= {p for _, p in cluster.ports}, "the scheduler's addresses %r are not among %r" % (known,
+                                                                                                   cluster.ports)
+
+
+def test_the_clusters_directory_is_private(cluster):
+    spaces = [n for n in os.listdir(cluster.tmp) if n.startswith("pcdgen-dask-")]
+    assert len(spaces) == 1, "not one pcdgen-dask-* directory in TMPDIR: %r" % os.listdir(cluster.tmp)
+    for n in spaces:
+        mode = stat.S_IMODE(os.stat(os.path.join(cluster.tmp, n)).st_mode)
+        assert mode == 0o700, "%s is mode %o, not 0700" % (n, mode)
+
+
+def test_no_key_in_the_workers_environment_or_command_line(cluster):
+    for pid in cluster.pids[1:]:
+        for part in ("environ", "cmdline"):
+            try:
+                with open("/proc/%d/%s" % (pid, part), "rb") as f:
+                    text = f.read()
+            except OSError:
+                continue
+            assert b"PRIVATE KEY" not in text and b"BEGIN CERTIFICATE" not in text, \
+                "process %d carries the key or certificate in its %s" % (pid, part)
+
+
+def run_all(targets):
+    """Runs the attacks at once (each waits seconds for a handshake that never comes): their failures."""
+    failures, lock = [], threading.Lock()
+
+    def run(target, args):
+        message = target(*args)
+        with lock:
+            failures.extend(message)
+
+    threads = [threading.Thread(target=run, args=t) for t in targets]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return failures
+
+
+def test_every_port_refuses_a_client_without_the_certificate(cluster):
+    """Plain tcp:// and tls:// with another certificate fail their handshake on every port, as this
+    user and (as root) as nobody; no port answers HTTP."""
+
+    def attack(prefix, port):
+        r = subprocess.run(prefix + [sys.executable, "-c", ATTACK, str(port), str(TIMEOUT)], capture_output=True,
+                           text=True, timeout=60, cwd="/", env=dict(os.environ, HOME="/nonexistent"))
+        who = "nobody" if prefix else "this user"
+        print("%s, port %d: %s" % (who, port, r.stdout.strip() or r.stderr.strip()[-200:]))
+        failures = []
+        if not (r.returncode == 0 and "ANSWERED" not in r.stdout
+                and r.stdout.count("refused") + r.stdout.count("connected, then closed") == 2):
+            failures.append("%s, port %d: a client without the study's certificate got through: %s %s"
+                            % (who, port, r.stdout.strip(), r.stderr.strip()[-300:]))
+        http = http_answers(port)
+        if http is not None:
+            failures.append("port %d answers HTTP: %r" % (port, http))
+        return failures
+
+    assert cluster.ports, "no listening port found"
+    failures = run_all([(attack, (u, p)) for u in users(cluster) for _, p in sorted(cluster.ports)])
+    assert not failures, "\n".join(failures)
+
+
+def test_no_client_without_the_certificate_runs_a_function(cluster):
+    def submit(prefix, protocol):
+        r = subprocess.run(prefix + [sys.executable, "-c", SUBMIT, "%s://127.0.0.1:%d" % (protocol,
+                                                                                       cluster.scheduler_port),
+                                     str(TIMEOUT)], capture_output=True, text=True, timeout=60, cwd="/",
+                           env=dict(os.environ, HOME="/nonexistent"))
+        who = "nobody" if prefix else "this user"
+        print("%s, a %s:// client submitting to the scheduler: %s" % (who, protocol, r.stdout.strip()))
+        if "RAN" not in r.stdout and "refused" in r.stdout:
+            return []
+        return ["%s: a %s:// client without the certificate ran a function on the study's cluster: %s %s"
+                % (who, protocol, r.stdout.strip(), r.stderr.strip()[-300:])]
+
+    failures = run_all([(submit, (u, proto)) for u in users(cluster) for proto in ("tcp", "tls")])
+    assert not failures, "\n".join(failures)
+
+
+def test_the_studys_own_client_is_not_locked_out(cluster):
+    ran = cluster.client.run(os.getpid)
+    assert len(ran) == 2, "the study's client reached %d workers, not 2" % len(ran)
+
+
+def test_nothing_left_in_tmpdir_after_the_cluster_stops(cluster):
+    """Last: stops the cluster."""
+    cluster.close()
+    assert os.listdir(cluster.tmp) == [], "left in TMPDIR after the cluster stopped: %r" % os.listdir(cluster.tmp)
