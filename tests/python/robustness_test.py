@@ -327,7 +327,7 @@ def test_hostile_out_is_a_name(work, coin_spec, pcdgen_binary, source_dir):
 # --- bad options: a clear message, no output ---------------------------------------------------------
 
 
-@pytest.mark.parametrize("extra, code, message", [
+BAD_OPTIONS = [
     (["--runs", "0"], 1, "runs must be a whole number from 1"),
     (["--controllers", "lqr"], 1, "lqr"),
     (["--controllers", "pbvc,pbvc"], 1, "named twice"),
@@ -339,7 +339,10 @@ def test_hostile_out_is_a_name(work, coin_spec, pcdgen_binary, source_dir):
     (["--t-final", "0"], 1, "t_final must be positive"),
     (["--bogus"], 2, "unrecognized arguments: --bogus"),
     (["--out", ""], 2, "must not be empty"),
-], ids=lambda v: " ".join(v) if isinstance(v, list) else None)
+]
+
+
+@pytest.mark.parametrize("extra, code, message", BAD_OPTIONS, ids=[" ".join(e) for e, _, _ in BAD_OPTIONS])
 def test_bad_option_refused_with_no_output(work, coin_spec, pcdgen_binary, tmp_path, extra, code, message):
     out = str(tmp_path / "out")
     r = cli(pcdgen_binary, [coin_spec, "--runs", "1", "--t-final", "1", "-q", "--out", out] + extra, cwd=work)

@@ -127,7 +127,8 @@ def options_dir(tmp_path_factory):
     return work
 
 
-@pytest.mark.parametrize("n, extra, out, message, early", [  # the --out, what stderr says, known before compiling
+# Extra arguments, the --out, what stderr must say, whether it is known before compiling.
+BAD_OPTIONS = [
     (0, ["--workers", "100000"], None, "workers must be a whole number from 1 to", True),
     (1, [], os.path.join("a-file", "sub"), "is not a directory", True),
     (2, [], "a-file", "exists and is not a directory", True),
@@ -140,7 +141,11 @@ def options_dir(tmp_path_factory):
     (9, ["--dt", "1e-12"], None, "more than the limit of 1e+08", True),
     (10, ["--t-final", "1e300"], None, "more than the limit of 1e+08", False),  # the spec's dt and rate
     (11, ["--t-final", "1e20"], None, "more than the limit of 1e+08", False),
-], ids=lambda v: " ".join(v) if isinstance(v, list) else None)
+]
+
+
+@pytest.mark.parametrize("n, extra, out, message, early", BAD_OPTIONS,
+                         ids=[" ".join(e) or "--out " + o for _, e, o, _, _ in BAD_OPTIONS])
 def test_bad_option_is_one_error_line(compiled, pcdgen_binary, options_dir, n, extra, out, message, early):
     work = options_dir
     out = os.path.join(work, out or "bad%d" % n)
