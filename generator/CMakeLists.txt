@@ -166,6 +166,7 @@ pcdgen_stage(emit
   emit/edge_loop.cpp
   emit/output.cpp
   emit/header_view.cpp
+  emit/obstacle_tables.cpp
   emit/stored_patterns.cpp
   emit/system_bodies.cpp
   emit/system_emitter.cpp

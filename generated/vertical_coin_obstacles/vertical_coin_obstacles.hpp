@@ -11,7 +11,7 @@
 #include <pcdgen/runtime.hpp>
 #include <pcdgen/actuators.hpp>
 #include <pcdgen/settings.hpp>
-
+#include <pcdgen/clearance.hpp>
 #include <string_view>
 
 #if PCDGEN_RUNTIME_VERSION != 10
@@ -398,6 +398,16 @@ struct Model {
     bound(1) = 1.0;
     u(1) = rhs1;
   }
+
+  // The spec's control.obstacles as the runtime's clearance tables (pcdgen/clearance.hpp): each
+  // robot's (x, y) among s, the discs and convex polygons, the robot radius and the robots'
+  // separation. The PBSC refuses a switch whose straight path to its manifold is not clear
+  // (pcdgen/supervisors.hpp, docs/obstacles.md).
+  static constexpr std::array<int, 2> obstacle_position[] = { { 0, 1 }, };
+  static constexpr pcdgen::ClearanceDisc obstacle_discs[] = { { 1.35, -0.85, 0.2 }, { 0.55, -0.25, 0.1 }, };
+  static constexpr pcdgen::ClearanceGeometry obstacles{
+      obstacle_position, 1, obstacle_discs, 2,
+      nullptr, 0, 0.3, 0};
 
   // ∂V/∂q of the potential energy.
   static void potential_gradient([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,

@@ -294,6 +294,11 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
                         summary["clearance"]["least_to"].get<std::string>(),
                         summary["clearance"][summary["clearance"]["least_to"].get<std::string>()]["t"].get<double>(),
                         summary["clearance"]["samples"].get<std::size_t>());
+  if (g.model.control.obstacles && summary["switches"].is_array() && !summary["switches"].empty())
+    said << fmt::format(
+        "PBSC obstacle rule: {} switch(es) logged, {} manifold(s) refused, {} sample(s) without a clear one\n",
+        summary["switches"].size(), summary["switch_refused_candidates"].get<long>(),
+        summary["switch_refused_samples"].get<long>());
   said << "wrote " << csv << ", " << schema << ", " << json << (plotted ? ", " + png : "")
        << (!o.html.empty() && !writes_to_stdout({o.html}) ? ", " + o.html : "") << "\n";
   if (summary["status"] != "ok") {

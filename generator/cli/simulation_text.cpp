@@ -45,6 +45,10 @@ std::string pbsc_unfinished_text(const nlohmann::json& s) {
     if (!f["separated"].get<bool>())
       why.push_back(fmt::format("no other manifold's strip is D − 2δm = {} away (the farthest: {})",
                                 num(b["separation"]), num(f["target_strip_distance"])));
+    if (f.contains("clear") && !f["clear"].get<bool>())
+      why.push_back(
+          fmt::format("the obstacle rule refused all {} manifold(s) of W(s, σ): their paths to G_σ' are not clear",
+                      f["refused"].get<int>()));
   }
   return fmt::format("PBSC had not stopped at t = {} s (σ = {}, ϕs = {}): {}", num(f["t"]), f["from"].get<int>(),
                      num(f["phi_s"]),

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "emit/mangle.hpp"
+#include "emit/obstacle_tables.hpp"
 #include "io/text.hpp"
 
 namespace pcdgen {
@@ -309,6 +310,16 @@ void add_traction(HeaderData& h, const SystemNames& names, const Model& model, c
   h.set_list("traction", list, {"contact_count", "contact_names", "contact_mu", "body"});
 }
 
+// The spec's obstacles as the Model's clearance tables (a list of zero or one item): a system
+// without obstacles gets none, and its header is unchanged.
+void add_obstacles(HeaderData& h, const Model& model) {
+  mstch::data list{mstch::data::type::list};
+  if (model.control.obstacles) list.push_back(obstacle_tables(*model.control.obstacles));
+  h.data.set("obstacles", list);
+  h.keys.insert("obstacles");
+  h.keys.insert(obstacle_table_tags().begin(), obstacle_table_tags().end());
+}
+
 // Every function body as text: over the agents or the edges where that is proved.
 void add_function_bodies(HeaderData& h, const SystemNames& names, const Decomposition& d, const SystemBodies& b) {
   h.set("inertia_body", names.render(b.inertia));
@@ -375,6 +386,7 @@ HeaderData header_view(const Model& model, const Decomposition& d, const Control
   add_function_bodies(h, names, d, bodies);
   add_uncertainty(h, names, model, c, bodies);
   add_traction(h, names, model, bodies);
+  add_obstacles(h, model);
   return h;
 }
 

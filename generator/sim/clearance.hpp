@@ -5,10 +5,9 @@
 // the end of the CSV, and the least of each over the run in the summary's "clearance".
 #include <nlohmann/json.hpp>
 
-#include <set>
 #include <string>
 
-#include "emit/template_renderer.hpp"
+#include "emit/obstacle_tables.hpp"  // obstacle_tables(), which the pipeline renders the simulator main with
 
 #include "model/obstacles.hpp"
 
@@ -18,12 +17,5 @@ namespace pcdgen {
 // clearance columns appended and sets summary["clearance"]. Throws std::runtime_error on a
 // malformed CSV.
 std::string add_clearance_columns(const ObstacleSetup& o, unsigned ns, const std::string& csv, nlohmann::json& summary);
-
-// The obstacles as the simulator main's tables (the `obstacles` section of
-// templates/simulate_main.cpp.mustache), for the Monte Carlo's clearance: indices and numbers
-// printed here from the validated model (shortest round trip), never text of the spec.
-kainjow::mustache::data obstacle_tables(const ObstacleSetup& o);
-// The tags of that section.
-const std::set<std::string>& obstacle_table_tags();
 
 }  // namespace pcdgen

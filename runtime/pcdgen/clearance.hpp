@@ -2,10 +2,12 @@
 // pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
 // The clearance of a configuration to the spec's obstacles and between its robots
-// (docs/obstacles.md): exact Euclidean distances, no smoothing, so they judge a run and never
-// steer it. The generator's analysis, its CSV columns and the simulator's Monte Carlo all call
-// these functions, so the three agree to the last bit. Allocation-free: the geometry is tables the
-// caller owns.
+// (docs/obstacles.md): exact Euclidean distances, no smoothing; the controller's ϕs has its own
+// smooth barriers, and these judge a run and the PBSC's switches (a switch whose path to its
+// manifold is not clear is refused, supervisors.hpp). The generator's analysis, its CSV columns,
+// the simulator's Monte Carlo and the supervisor all call these functions, so they agree to the
+// last bit. Allocation-free: the geometry is tables the caller owns (the generated Model's
+// `obstacles` for the supervisor).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,9 +35,9 @@ struct ClearanceGeometry {
   double robot_radius = 0;  // each robot's body: a disc about its position
   double separation = 0;    // least centre distance of two robots; 0: none
 
-  bool has_pairs() const { return robots >= 2 && separation > 0; }
+  constexpr bool has_pairs() const { return robots >= 2 && separation > 0; }
   // One clearance per disc, per polygon, and (last) one for the robot pairs.
-  int count() const { return disc_count + polygon_count + (has_pairs() ? 1 : 0); }
+  constexpr int count() const { return disc_count + polygon_count + (has_pairs() ? 1 : 0); }
 };
 
 // The lesser of two clearances, NaN if either is: a configuration that is not finite (a run that
@@ -109,6 +111,88 @@ inline void clearances(const ClearanceGeometry& g, const double* s, double* out)
   for (int d = 0; d < g.disc_count; ++d) out[k++] = disc_clearance(g, d, s);
   for (int p = 0; p < g.polygon_count; ++p) out[k++] = polygon_clearance(g, p, s);
   if (g.has_pairs()) out[k] = pair_clearance(g, s);
+}
+
+// The least distance from the origin to the segment a + τ·d, τ ∈ [0, 1] (NaN unless finite).
+inline double segment_origin_distance(double ax, double ay, double dx, double dy) {
+  if (!std::isfinite(ax) || !std::isfinite(ay) || !std::isfinite(dx) || !std::isfinite(dy))
+    return std::numeric_limits<double>::quiet_NaN();
+  const double dd = dx * dx + dy * dy;
+  const double t = dd > 0 ? std::clamp(-(ax * dx + ay * dy) / dd, 0.0, 1.0) : 0.0;
+  return std::hypot(ax + t * dx, ay + t * dy);
+}
+
+// The least of polygon_distance over the segment from a to b, exactly. Inside the polygon the
+// signed distance is max_i h_i, h_i the signed distance to edge i's line, each affine along the
+// segment: its least over [0, 1] lies at an end or where two h_i cross. If that least is ≤ 0 the
+// segment enters the polygon and it is the answer; otherwise the segment stays outside, crosses
+// no edge, and its distance to the polygon is the least distance between it and an edge: from
+// one segment's ends to the other.
+inline double polygon_segment_distance(const ClearancePolygon& polygon, double ax, double ay, double bx, double by) {
+  if (!std::isfinite(ax) || !std::isfinite(ay) || !std::isfinite(bx) || !std::isfinite(by))
+    return std::numeric_limits<double>::quiet_NaN();
+  const auto* v = polygon.vertices;
+  const int m = polygon.count;
+  double signed_area = 0;
+  for (int i = 0; i < m; ++i) signed_area += v[i][0] * v[(i + 1) % m][1] - v[(i + 1) % m][0] * v[i][1];
+  const double orientation = signed_area > 0 ? 1 : -1;
+  const auto height = [&](int i, double px, double py) {
+    const std::array<double, 2>& p = v[i];
+    const std::array<double, 2>& q = v[(i + 1) % m];
+    const double ex = q[0] - p[0], ey = q[1] - p[1];
+    return orientation * (ey * (px - p[0]) - ex * (py - p[1])) / std::hypot(ex, ey);
+  };
+  const auto deepest_at = [&](double t) {
+    double deepest = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < m; ++i) deepest = std::max(deepest, height(i, ax + t * (bx - ax), ay + t * (by - ay)));
+    return deepest;
+  };
+  double depth = std::min(deepest_at(0), deepest_at(1));
+  for (int i = 0; i < m; ++i)
+    for (int j = i + 1; j < m; ++j) {
+      const double hi0 = height(i, ax, ay), hj0 = height(j, ax, ay);
+      const double slope = (height(i, bx, by) - hi0) - (height(j, bx, by) - hj0);
+      if (slope == 0) continue;
+      const double t = (hj0 - hi0) / slope;
+      if (t > 0 && t < 1) depth = std::min(depth, deepest_at(t));
+    }
+  if (depth <= 0) return depth;
+  const auto to_segment = [](double px, double py, double sx, double sy, double ex, double ey) {
+    return segment_origin_distance(sx - px, sy - py, ex - sx, ey - sy);
+  };
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < m; ++i) {
+    const std::array<double, 2>& p = v[i];
+    const std::array<double, 2>& q = v[(i + 1) % m];
+    nearest = std::min({nearest, to_segment(ax, ay, p[0], p[1], q[0], q[1]), to_segment(bx, by, p[0], p[1], q[0], q[1]),
+                        to_segment(p[0], p[1], ax, ay, bx, by), to_segment(q[0], q[1], ax, ay, bx, by)});
+  }
+  return nearest;
+}
+
+// The least clearance over the straight path s0 → s1 (every coordinate of s linear in τ ∈ [0, 1],
+// so each robot's position moves along a segment and each pair's difference too): exactly the
+// least over τ of least_clearance at s0 + τ(s1 − s0), NaN if an end is not finite.
+inline double segment_clearance(const ClearanceGeometry& g, const double* s0, const double* s1) {
+  double least = std::numeric_limits<double>::infinity();
+  const auto x0 = [&](int r) { return s0[g.position[r][0]]; };
+  const auto y0 = [&](int r) { return s0[g.position[r][1]]; };
+  const auto dx = [&](int r) { return s1[g.position[r][0]] - s0[g.position[r][0]]; };
+  const auto dy = [&](int r) { return s1[g.position[r][1]] - s0[g.position[r][1]]; };
+  for (int r = 0; r < g.robots; ++r) {
+    for (int d = 0; d < g.disc_count; ++d)
+      least = least_of(least, segment_origin_distance(x0(r) - g.discs[d].x, y0(r) - g.discs[d].y, dx(r), dy(r)) -
+                                  g.discs[d].radius - g.robot_radius);
+    for (int p = 0; p < g.polygon_count; ++p)
+      least = least_of(
+          least, polygon_segment_distance(g.polygons[p], x0(r), y0(r), x0(r) + dx(r), y0(r) + dy(r)) - g.robot_radius);
+  }
+  if (g.has_pairs())
+    for (int a = 0; a < g.robots; ++a)
+      for (int b = a + 1; b < g.robots; ++b)
+        least = least_of(
+            least, segment_origin_distance(x0(a) - x0(b), y0(a) - y0(b), dx(a) - dx(b), dy(a) - dy(b)) - g.separation);
+  return least;
 }
 
 // The least of all clearances at s (+∞ without obstacles); a NaN among them gives NaN, so a run

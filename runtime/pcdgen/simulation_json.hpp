@@ -55,7 +55,10 @@ inline Json switch_json(const SwitchEvent& e) {
           {"separated", e.separated},
           {"r_error", e.r_error},
           {"r_rate", e.r_rate},
-          {"settled", e.settled}};
+          {"settled", e.settled},
+          {"path_clearance", std::isfinite(e.path_clearance) ? Json(e.path_clearance) : Json(nullptr)},
+          {"refused", e.refused},
+          {"clear", e.clear}};
 }
 
 inline Json thresholds_json(const SwitchingThresholds& b) {
@@ -123,6 +126,8 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   out["switching_sigma"] = sigmas;
   out["switches"] = switches;
   out["switch_blocked_samples"] = s.switch_blocked;
+  out["switch_refused_samples"] = s.switch_refused_samples;
+  out["switch_refused_candidates"] = s.switch_refused_candidates;
   out["pbsc_final"] = s.pbsc_unfinished ? switch_json(s.pbsc_final) : Json(nullptr);
   out["pbsc_thresholds"] = thresholds_json(settings.pbsc);
   out["realism"] = settings.realism.enabled;

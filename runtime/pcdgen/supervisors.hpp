@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pcdgen/clearance.hpp"
 #include "pcdgen/dynamics.hpp"
 #include "pcdgen/least_squares.hpp"
 #include "pcdgen/settings.hpp"
@@ -64,14 +65,14 @@ struct DistanceScratch {
   typename Model::PotentialHessian hess;
 };
 
-// dist(s, G_σ) for G_σ = {s : Ds(r_σ)ᵀ ∇ϕs(s) = 0} (eq. 26): the minimum-norm correction J⁺g,
-// g = Ds(r_σ)ᵀ∇ϕs(s), J = Ds(r_σ)ᵀ∇²ϕs(s), the distance to {x : g + J(x − s) = 0} (exact for a
-// quadratic ϕs, a first-order estimate otherwise). J is applied through the patterns of Ds and
-// ∇²ϕs, never formed (least_squares.hpp). NaN when the solve did not converge: a distance that
-// was not established cannot justify a switch (Theorem 3's conditions 2 and (28)).
+// The correction toward G_σ = {s : Ds(r_σ)ᵀ ∇ϕs(s) = 0} (eq. 26): the minimum-norm x = J⁺g,
+// g = Ds(r_σ)ᵀ∇ϕs(s), J = Ds(r_σ)ᵀ∇²ϕs(s), so that s − x is the nearest point of
+// {y : g + J(y − s) = 0} (exact for a quadratic ϕs, a first-order estimate otherwise). J is
+// applied through the patterns of Ds and ∇²ϕs, never formed (least_squares.hpp). False when the
+// solve did not converge.
 template <class Model>
-double manifold_distance(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
-                         const Vec<Model::nr>& r_sigma, DistanceScratch<Model>& z) noexcept {
+bool manifold_correction(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
+                         const Vec<Model::nr>& r_sigma, DistanceScratch<Model>& z, Vec<Model::ns>& x) noexcept {
   constexpr int ns = Model::ns, nu = Model::nu;
   Vec<Model::n> q_sigma = q;
   q_sigma.template tail<Model::nr>() = r_sigma;
@@ -89,9 +90,78 @@ double manifold_distance(const typename Model::Params& P, const typename Model::
     pattern_times(z.k.Ds, y, Dy);
     pattern_transpose_times(z.hess, Dy, x);
   };
-  Vec<ns> x;
-  const LeastSquaresResult solve = min_norm_least_squares<nu, ns>(J, J_transpose, g, x);
-  return solve.converged ? x.norm() : std::numeric_limits<double>::quiet_NaN();
+  return min_norm_least_squares<nu, ns>(J, J_transpose, g, x).converged;
+}
+
+// dist(s, G_σ) = ‖x‖ of that correction. NaN when the solve did not converge: a distance that was
+// not established cannot justify a switch (Theorem 3's conditions 2 and (28)).
+template <class Model>
+double manifold_distance(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
+                         const Vec<Model::nr>& r_sigma, DistanceScratch<Model>& z) noexcept {
+  Vec<Model::ns> x;
+  return manifold_correction<Model>(P, G, q, r_sigma, z, x) ? x.norm() : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Whether the generated Model carries the spec's obstacles (control.obstacles).
+template <class Model>
+constexpr bool has_obstacles() noexcept {
+  return requires { Model::obstacles; };
+}
+
+// The obstacle rule of the PBSC (docs/obstacles.md): the least clearance along the straight path
+// from s to the foot point s − x on G_σ' (x from manifold_correction), each robot's position
+// moving along a segment; every disc and polygon inflated by the robot radius, and the robots'
+// separation (pcdgen/clearance.hpp, exact). +∞ for a Model without obstacles; NaN never clear.
+template <class Model>
+double switch_path_clearance(const Vec<Model::n>& q, const Vec<Model::ns>& x) noexcept {
+  if constexpr (has_obstacles<Model>()) {
+    const Vec<Model::ns> s0 = q.template head<Model::ns>();
+    const Vec<Model::ns> s1 = s0 - x;
+    return segment_clearance(Model::obstacles, s0.data(), s1.data());
+  } else {
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+template <class Model>
+Vec<Model::nr> nearest_shape(const Vec<Model::nr>& target, const Vec<Model::n>& q) noexcept {
+  Vec<Model::nr> r = target;
+  for (int i = 0; i < Model::nr; ++i)
+    if (Model::r_is_angle[i]) r(i) = nearest_equivalent(target(i), q(Model::ns + i));
+  return r;
+}
+
+// The manifold a switch from σ takes at q: among W(s, σ) (the σ' ≠ σ whose strips are at least
+// D − 2δm away, eq. 28) the ones whose path is clear (switch_path_clearance > 0), the farthest.
+// sigma = −1 when none is; `in_w` counts W, `refused` the members of W whose path is not clear.
+struct ManifoldChoice {
+  int sigma = -1;
+  double strip = -1;  // dist(s, Ḡσ') of the one taken
+  double path_clearance = std::numeric_limits<double>::infinity();
+  int in_w = 0, refused = 0;
+};
+
+template <class Model>
+ManifoldChoice choose_manifold(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
+                               int sigma, const SwitchingThresholds& b, DistanceScratch<Model>& z) noexcept {
+  ManifoldChoice c;
+  for (int k = 0; k < Model::switching_count; ++k) {
+    if (k == sigma) continue;
+    Vec<Model::nr> r;
+    Model::switching_configuration(P, G, k, r);
+    Vec<Model::ns> x;
+    if (!manifold_correction<Model>(P, G, q, nearest_shape<Model>(r, q), z, x)) continue;  // (28) not established
+    const double strip = std::max(0.0, x.norm() - b.delta_m);
+    if (!(strip >= b.separation)) continue;
+    ++c.in_w;
+    const double clearance = switch_path_clearance<Model>(q, x);
+    if (!(clearance > 0)) {
+      ++c.refused;
+      continue;
+    }
+    if (strip > c.strip) c.sigma = k, c.strip = strip, c.path_clearance = clearance;
+  }
+  return c;
 }
 
 // Distance of s from the minimisers of ϕs, ‖(∇²ϕs)⁺ ∇ϕs‖: for a quadratic ϕs this is exactly
@@ -109,14 +179,6 @@ double potential_error(const typename Model::Params& P, const typename Model::Ga
   return solve.converged ? x.norm() : std::numeric_limits<double>::quiet_NaN();
 }
 
-template <class Model>
-Vec<Model::nr> nearest_shape(const Vec<Model::nr>& target, const Vec<Model::n>& q) noexcept {
-  Vec<Model::nr> r = target;
-  for (int i = 0; i < Model::nr; ++i)
-    if (Model::r_is_angle[i]) r(i) = nearest_equivalent(target(i), q(Model::ns + i));
-  return r;
-}
-
 inline constexpr int max_events = 512;
 
 // One switch of the PBSC, with what Theorem 3 asks checked at that instant: the values of ϕs
@@ -128,8 +190,13 @@ struct SwitchEvent {
   double speed = 0;            // ‖ṡ‖
   double target_distance = 0;  // dist(s, Ḡσ(i+1)): at least D − 2δm for a Theorem 3 switch
   double r_error = 0, r_rate = 0;
+  // The obstacle rule: the clearance of the taken manifold's path (+∞ without obstacles) and how
+  // many members of W(s, σ) it refused at this instant.
+  double path_clearance = std::numeric_limits<double>::infinity();
+  int refused = 0;
   int from = 0, sigma = 0;
   bool outside_level_set = false, in_strip = false, slow = false, separated = false, settled = false;
+  bool clear = true;  // false: W(s, σ) was not empty and the obstacle rule refused all of it
 };
 
 struct EventLog {
@@ -182,7 +249,9 @@ struct PbscSupervisor {
   double t_stop = -1;
   Vec<Model::nr> r_ref;
   EventLog switches;
-  long blocked = 0;  // samples where 1)-3) held but W(s, σ) was empty
+  long blocked = 0;             // samples where 1)-3) held but W(s, σ) was empty
+  long refused_samples = 0;     // samples where 1)-3) held, W(s, σ) was not empty, and every path in it was not clear
+  long refused_candidates = 0;  // members of W(s, σ) refused by the obstacle rule, over those samples and the switches
   DistanceScratch<Model> scratch;
 
   void start(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q) noexcept {
@@ -218,24 +287,20 @@ struct PbscSupervisor {
     e.distance = manifold_distance<Model>(P, G, q, r_ref, scratch);
     e.in_strip = e.distance <= settings.delta_m;  // false for NaN: not established
     if (!e.in_strip) return;
-    // W(s, σ): the manifolds whose strips are at least D − 2δm away; the farthest is taken.
-    int best = -1;
-    double best_distance = -1;
-    for (int k = 0; k < Model::switching_count; ++k) {
-      if (k == sigma) continue;
-      Vec<Model::nr> r;
-      Model::switching_configuration(P, G, k, r);
-      const double distance = manifold_distance<Model>(P, G, q, nearest_shape<Model>(r, q), scratch);
-      if (!std::isfinite(distance)) continue;  // (28) not established for this σ'
-      const double strip = std::max(0.0, distance - settings.delta_m);
-      if (strip >= settings.separation && strip > best_distance) best = k, best_distance = strip;
-    }
-    if (best < 0) {
-      ++blocked;
+    // W(s, σ): the manifolds whose strips are at least D − 2δm away; of those whose path is clear
+    // of the obstacles, the farthest is taken. None clear: no switch at this sample (σ kept, so
+    // (27) still bounds ϕs; the next samples ask again).
+    const ManifoldChoice choice = choose_manifold<Model>(P, G, q, sigma, settings, scratch);
+    refused_candidates += choice.refused;
+    if (choice.sigma < 0) {
+      ++(choice.in_w == 0 ? blocked : refused_samples);
       return;
     }
+    const int best = choice.sigma;
     e.separated = true;
-    e.target_distance = best_distance;
+    e.target_distance = choice.strip;
+    e.path_clearance = choice.path_clearance;
+    e.refused = choice.refused;
     e.sigma = best;
     sigma = best;
     Vec<Model::nr> r;
@@ -262,6 +327,16 @@ SwitchEvent pbsc_conditions(const PbscSupervisor<Model>& s, const typename Model
   e.slow = m.s_speed <= b.eps_v;
   e.distance = manifold_distance<Model>(P, G, q, s.r_ref, scratch);
   e.in_strip = e.distance <= b.delta_m;
+  const ManifoldChoice choice = choose_manifold<Model>(P, G, q, s.sigma, b, scratch);
+  e.refused = choice.refused;
+  if (choice.sigma >= 0) {
+    e.sigma = choice.sigma, e.target_distance = choice.strip, e.path_clearance = choice.path_clearance;
+    e.separated = true;
+    return e;
+  }
+  e.clear = choice.refused == 0;
+  // None in W with a clear path: the farthest manifold of all, so the summary says how far (28)
+  // is from holding, or, with refused > 0, that the obstacle rule refused W's members.
   e.target_distance = -1;
   for (int k = 0; k < Model::switching_count; ++k) {
     if (k == s.sigma) continue;

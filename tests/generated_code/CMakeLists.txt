@@ -191,6 +191,14 @@ target_link_libraries(clearance_test PRIVATE pcdgen::runtime GTest::gtest_main)
 target_compile_options(clearance_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(clearance_test DISCOVERY_TIMEOUT 60)
 
+# The PBSC's obstacle rule: the exact segment clearance against sampling, and a constructed state
+# of the coin with two posts where the farthest manifold's path runs through a post.
+add_executable(switch_rule_test switch_rule_test.cpp)
+target_include_directories(switch_rule_test PRIVATE ${PROJECT_SOURCE_DIR}/generated)
+target_link_libraries(switch_rule_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(switch_rule_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(switch_rule_test DISCOVERY_TIMEOUT 60)
+
 endif()
 
 # Simulation faults (divergence, NaN in state or input, constraint drift) reported with time and

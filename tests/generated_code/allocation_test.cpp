@@ -10,6 +10,7 @@
 #include <pcdgen/simulation.hpp>
 
 #include "vertical_coin/vertical_coin.hpp"
+#include "vertical_coin_obstacles/vertical_coin_obstacles.hpp"
 #include "wmr_formation4/wmr_formation4.hpp"
 
 namespace {
@@ -72,6 +73,10 @@ TEST(Allocation, NoneInCoinPbvcSteps) {
 }
 TEST(Allocation, NoneInCoinPbscSteps) {
   EXPECT_EQ(allocations_over_steps<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::pbsc, 100000), 0);
+}
+// The coin with two posts: its PBSC switches under the obstacle rule (segment clearances).
+TEST(Allocation, NoneInCoinWithPostsPbscSteps) {
+  EXPECT_EQ(allocations_over_steps<pcdgen_sys_vertical_coin_obstacles::Model>(pcdgen::Controller::pbsc, 100000), 0);
 }
 TEST(Allocation, NoneInCoinCancellationSteps) {
   EXPECT_EQ(allocations_over_steps<pcdgen_sys_vertical_coin::Model>(pcdgen::Controller::cancellation, 100000), 0);

@@ -1,16 +1,18 @@
 // A robot's firmware in miniature: the controller with nothing but Eigen and the generated header,
 // built with -fno-exceptions -fno-rtti (controller_freestanding_test.sh). Exit 0 when a few updates
-// give finite commands within the spec's 20 N m limits and a bad measurement gives zero.
+// give finite commands within the spec's 20 N m limits and a bad measurement gives zero, for the
+// coin and for the coin with two posts (whose PBSC carries the obstacle rule and its tables).
 #include <pcdgen/controller.hpp>
 
 #include "vertical_coin/vertical_coin.hpp"
+#include "vertical_coin_obstacles/vertical_coin_obstacles.hpp"
 
-using Model = pcdgen_sys_vertical_coin::Model;
+static pcdgen::ControlLoop<pcdgen_sys_vertical_coin::Model> coin;  // static storage, as on a microcontroller
+static pcdgen::ControlLoop<pcdgen_sys_vertical_coin_obstacles::Model> posts;
 
-static pcdgen::ControlLoop<Model> loop;  // static storage, as on a microcontroller
-
-int main() {
-  pcdgen::ControlLoop<Model>::Config config;
+template <class Model>
+int run(pcdgen::ControlLoop<Model>& loop) {
+  typename pcdgen::ControlLoop<Model>::Config config;
   config.controller = pcdgen::Controller::pbsc;
   loop.configure(config);
   pcdgen::Vec<Model::n> q, qdot;
@@ -23,5 +25,11 @@ int main() {
   }
   q(0) = __builtin_nan("");
   if (loop.update(10e-3, q, qdot, u) != pcdgen::control_non_finite_input || !u.isZero(0.0)) return 4;
+  return 0;
+}
+
+int main() {
+  if (const int status = run(coin)) return status;
+  if (const int status = run(posts)) return 10 + status;
   return 0;
 }
