@@ -67,6 +67,9 @@ std::string monte_carlo_clearance_text(const nlohmann::json& study) {
     text += fmt::format("; {} start(s) drawn again to be clear", redrawn);
   if (const int none = c["runs_without_a_clear_start"].get<int>(); none > 0)
     text += fmt::format("; {} run(s) found no clear start in the box and count as failures", none);
+  if (const long refused = c.value("switch_refused_candidates", 0L); refused > 0)
+    text += fmt::format("; the PBSC's obstacle rule refused {} manifold(s) in {} run(s)", refused,
+                        c["runs_with_refused_switches"].get<int>());
   return text + "\n";
 }
 

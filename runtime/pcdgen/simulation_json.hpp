@@ -197,7 +197,9 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
   // null without obstacles; a clearance that is not finite is the string "nan".
   out["clearance"] = r.obstacles
                          ? Json{{"least", std::isfinite(r.clearance_least) ? Json(r.clearance_least) : Json("nan")},
-                                {"start_draws", r.start_draws}}
+                                {"start_draws", r.start_draws},
+                                {"switch_refused_candidates", r.switch_refused_candidates},
+                                {"switch_refused_samples", r.switch_refused_samples}}
                          : Json(nullptr);
   return out;
 }
@@ -207,7 +209,8 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
 inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
   if (runs.empty() || !runs.front().obstacles) return nullptr;
   double least = std::numeric_limits<double>::infinity();
-  int not_clear = 0, no_clear_start = 0, redrawn = 0;
+  int not_clear = 0, no_clear_start = 0, redrawn = 0, refusing = 0;
+  long refused = 0;
   std::vector<double> per_run;
   for (const MonteCarloRun& r : runs) {
     if (r.start_draws == 0) {
@@ -218,6 +221,8 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
     least = least_of(least, r.clearance_least);
     not_clear += r.clearance_least > 0 ? 0 : 1;
     per_run.push_back(r.clearance_least);
+    refused += r.switch_refused_candidates;
+    refusing += r.switch_refused_candidates > 0 ? 1 : 0;
   }
   return {{"least", std::isfinite(least) ? Json(least)
                     : std::isnan(least)  ? Json("nan")
@@ -225,6 +230,9 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
           {"runs_not_clear", not_clear},
           {"runs_without_a_clear_start", no_clear_start},
           {"starts_redrawn", redrawn},
+          // The PBSC's obstacle rule: the manifolds it refused over all runs, and the runs it refused any in.
+          {"switch_refused_candidates", refused},
+          {"runs_with_refused_switches", refusing},
           // distribution()'s "worst" is its largest value, the best clearance: only its median here.
           {"median_of_run_least", distribution(per_run).median}};
 }

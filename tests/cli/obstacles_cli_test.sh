@@ -49,6 +49,24 @@ assert abs(c["least"] - least) < 1e-12, (c["least"], least)
 PY
 done
 
+# PBSC's obstacle rule (docs/obstacles.md): every switch it took had a clear path to its manifold,
+# its counts are consistent, and a run in which it refused nothing is the run before the rule:
+# t_stop 58.23 s (docs/obstacles.md's table, measured before the rule existed).
+grep -q "^PBSC obstacle rule: " "$work/pbsc.txt" || fail "no obstacle rule line: $(cat "$work/pbsc.txt")"
+python3 - "$work/out/vertical_coin_obstacles-pbsc.json" <<'PY' || fail "pbsc obstacle rule"
+import json, sys
+s = json.load(open(sys.argv[1]))
+taken = [e for e in s["switches"] if e["to"] != 0]
+assert taken, s["switches"]
+assert all(e["clear"] and e["path_clearance"] > 0 for e in taken), taken
+refused, samples = s["switch_refused_candidates"], s["switch_refused_samples"]
+assert refused >= sum(e["refused"] for e in taken) and refused >= samples >= 0, (refused, samples)
+if refused == 0:
+    assert abs(s["t_stop"] - 58.23) < 0.005, s["t_stop"]
+print("pbsc: %d switches, least path clearance %.4f m, %d refused, %d samples without a clear one, t_stop %.3f s"
+      % (len(taken), min(e["path_clearance"] for e in taken), refused, samples, s["t_stop"]))
+PY
+
 # --monte-carlo: a box wide enough that some draws land in the larger post (inflated radius 0.5 m),
 # which must be drawn again (run 8 of this seed stream is); every run's start recomputed clear here, every run clear throughout,
 # and one run repeated alone from its q0 gives the same least clearance from its CSV.
