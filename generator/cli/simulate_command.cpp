@@ -296,9 +296,9 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
                         summary["clearance"]["samples"].get<std::size_t>());
   if (g.model.control.obstacles && summary["switches"].is_array() && !summary["switches"].empty())
     said << fmt::format(
-        "PBSC obstacle rule: {} switch(es) logged, {} manifold(s) refused, {} sample(s) without a clear one\n",
+        "PBSC obstacle rule: {} switch(es) logged, {} manifold(s) refused, {} fallback switch(es) with none clear\n",
         summary["switches"].size(), summary["switch_refused_candidates"].get<long>(),
-        summary["switch_refused_samples"].get<long>());
+        summary["switch_fallbacks"].get<long>());
   said << "wrote " << csv << ", " << schema << ", " << json << (plotted ? ", " + png : "")
        << (!o.html.empty() && !writes_to_stdout({o.html}) ? ", " + o.html : "") << "\n";
   if (summary["status"] != "ok") {

@@ -45,10 +45,6 @@ std::string pbsc_unfinished_text(const nlohmann::json& s) {
     if (!f["separated"].get<bool>())
       why.push_back(fmt::format("no other manifold's strip is D − 2δm = {} away (the farthest: {})",
                                 num(b["separation"]), num(f["target_strip_distance"])));
-    if (f.contains("clear") && !f["clear"].get<bool>())
-      why.push_back(
-          fmt::format("the obstacle rule refused all {} manifold(s) of W(s, σ): their paths to G_σ' are not clear",
-                      f["refused"].get<int>()));
   }
   return fmt::format("PBSC had not stopped at t = {} s (σ = {}, ϕs = {}): {}", num(f["t"]), f["from"].get<int>(),
                      num(f["phi_s"]),
@@ -68,8 +64,8 @@ std::string monte_carlo_clearance_text(const nlohmann::json& study) {
   if (const int none = c["runs_without_a_clear_start"].get<int>(); none > 0)
     text += fmt::format("; {} run(s) found no clear start in the box and count as failures", none);
   if (const long refused = c.value("switch_refused_candidates", 0L); refused > 0)
-    text += fmt::format("; the PBSC's obstacle rule refused {} manifold(s) in {} run(s)", refused,
-                        c["runs_with_refused_switches"].get<int>());
+    text += fmt::format("; the PBSC's obstacle rule passed over {} manifold(s) in {} run(s), {} fallback switch(es)",
+                        refused, c["runs_with_refused_switches"].get<int>(), c["switch_fallbacks"].get<long>());
   return text + "\n";
 }
 

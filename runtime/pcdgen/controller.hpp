@@ -203,10 +203,11 @@ class ControlLoop {
   const ControlOutput<Model>& output() const noexcept { return row_.c; }
   // The PBSC's switches so far (times, ϕs, σ and Theorem 3's conditions at each).
   const EventLog& switches() const noexcept { return cs_.pbsc.switches; }
-  // The PBSC's obstacle rule (a Model with control.obstacles): the manifolds of W(s, σ) it refused
-  // because their path was not clear, and the samples at which it refused all of W (no switch).
+  // The PBSC's obstacle rule (a Model with control.obstacles): the manifolds of W(s, σ) it passed
+  // over because their path was not clear, and the switches at which it found none clear and took
+  // the farthest of W all the same.
   long refused_candidates() const noexcept { return cs_.pbsc.refused_candidates; }
-  long refused_samples() const noexcept { return cs_.pbsc.refused_samples; }
+  long fallback_switches() const noexcept { return cs_.pbsc.fallbacks; }
   // What the simulator logs and summarises of the last update: the sample (measures, σ, us, ur,
   // u, θ̂, the sliding term), the supervisors' and the adaptation's state, the terms evaluated at
   // the measured state (B, τ0 among them), and control_step's own status bits (status_ok,

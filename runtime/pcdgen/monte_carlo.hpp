@@ -48,8 +48,8 @@ struct MonteCarloRun {
   bool obstacles = false;
   double clearance_least = 0;
   int start_draws = 1;
-  // The PBSC's obstacle rule (supervisors.hpp): manifolds refused, samples without a clear one.
-  long switch_refused_candidates = 0, switch_refused_samples = 0;
+  // The PBSC's obstacle rule (supervisors.hpp): manifolds passed over, switches with none clear.
+  long switch_refused_candidates = 0, switch_fallbacks = 0;
   std::vector<double> start;  // the drawn initial configuration q(0), so a run can be repeated alone
 };
 
@@ -140,7 +140,7 @@ MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Mo
   r.stopped = s.converged;
   r.t_stop = s.t_stop;
   r.switch_refused_candidates = s.switch_refused_candidates;
-  r.switch_refused_samples = s.switch_refused_samples;
+  r.switch_fallbacks = s.switch_fallbacks;
   r.error_s = s.error_s_final;
   r.error_r = s.error_r_max;
   r.phi_s = s.phi_s_final;

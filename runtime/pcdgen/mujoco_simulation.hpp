@@ -161,7 +161,7 @@ MujocoSummary mujoco_simulate(const typename Model::Params& P, const typename Mo
     summary.pbsc_final = pbsc_conditions<Model>(cs.pbsc, P, G, summary.t_end, row.q, row.v, row.m, buffers->distance);
   }
   summary.switch_blocked = cs.pbsc.blocked;
-  summary.switch_refused_samples = cs.pbsc.refused_samples;
+  summary.switch_fallbacks = cs.pbsc.fallbacks;
   summary.switch_refused_candidates = cs.pbsc.refused_candidates;
   summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
   for (auto& in : summary.inputs)

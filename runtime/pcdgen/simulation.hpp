@@ -65,9 +65,9 @@ struct SimulationSummary {
   bool pbsc_unfinished = false;
   SwitchEvent pbsc_final;
   long switch_blocked = 0;  // samples where 1)-3) held but no manifold satisfied (28)
-  // The obstacle rule (supervisors.hpp): samples where (28) held for some manifold but none had a
-  // clear path, and the manifolds it refused over the run.
-  long switch_refused_samples = 0, switch_refused_candidates = 0;
+  // The obstacle rule (supervisors.hpp): switches taken with no clear path in W (the fallback), and
+  // the manifolds it passed over at the switches.
+  long switch_fallbacks = 0, switch_refused_candidates = 0;
   int samples = 0;
   std::vector<InputSummary> inputs;  // per input (sized once, before the loop)
   // The fault that stopped the run (status_non_finite, status_singular_inertia, status_diverged or
@@ -396,7 +396,7 @@ class SimulationRun {
           pbsc_conditions<Model>(cs.pbsc, P_, G_, summary.t_end, x_.q, x_.v, row_.m, buffers_->distance);
     }
     summary.switch_blocked = cs.pbsc.blocked;
-    summary.switch_refused_samples = cs.pbsc.refused_samples;
+    summary.switch_fallbacks = cs.pbsc.fallbacks;
     summary.switch_refused_candidates = cs.pbsc.refused_candidates;
     summary.converged = summary.t_stop >= 0 && summary.status == status_ok;
     buffers_->traction.finish(summary.traction);

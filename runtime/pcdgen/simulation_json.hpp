@@ -126,7 +126,7 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   out["switching_sigma"] = sigmas;
   out["switches"] = switches;
   out["switch_blocked_samples"] = s.switch_blocked;
-  out["switch_refused_samples"] = s.switch_refused_samples;
+  out["switch_fallbacks"] = s.switch_fallbacks;
   out["switch_refused_candidates"] = s.switch_refused_candidates;
   out["pbsc_final"] = s.pbsc_unfinished ? switch_json(s.pbsc_final) : Json(nullptr);
   out["pbsc_thresholds"] = thresholds_json(settings.pbsc);
@@ -199,7 +199,7 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
                          ? Json{{"least", std::isfinite(r.clearance_least) ? Json(r.clearance_least) : Json("nan")},
                                 {"start_draws", r.start_draws},
                                 {"switch_refused_candidates", r.switch_refused_candidates},
-                                {"switch_refused_samples", r.switch_refused_samples}}
+                                {"switch_fallbacks", r.switch_fallbacks}}
                          : Json(nullptr);
   return out;
 }
@@ -210,7 +210,7 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
   if (runs.empty() || !runs.front().obstacles) return nullptr;
   double least = std::numeric_limits<double>::infinity();
   int not_clear = 0, no_clear_start = 0, redrawn = 0, refusing = 0;
-  long refused = 0;
+  long refused = 0, fallbacks = 0;
   std::vector<double> per_run;
   for (const MonteCarloRun& r : runs) {
     if (r.start_draws == 0) {
@@ -222,6 +222,7 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
     not_clear += r.clearance_least > 0 ? 0 : 1;
     per_run.push_back(r.clearance_least);
     refused += r.switch_refused_candidates;
+    fallbacks += r.switch_fallbacks;
     refusing += r.switch_refused_candidates > 0 ? 1 : 0;
   }
   return {{"least", std::isfinite(least) ? Json(least)
@@ -233,6 +234,7 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
           // The PBSC's obstacle rule: the manifolds it refused over all runs, and the runs it refused any in.
           {"switch_refused_candidates", refused},
           {"runs_with_refused_switches", refusing},
+          {"switch_fallbacks", fallbacks},
           // distribution()'s "worst" is its largest value, the best clearance: only its median here.
           {"median_of_run_least", distribution(per_run).median}};
 }

@@ -102,6 +102,28 @@ double manifold_distance(const typename Model::Params& P, const typename Model::
   return manifold_correction<Model>(P, G, q, r_sigma, z, x) ? x.norm() : std::numeric_limits<double>::quiet_NaN();
 }
 
+// The Newton step of ϕs on the slice s + range(Ds(r_σ)), with Ds, ∇ϕs and ∇²ϕs as the last
+// manifold_correction left them in z: a = (DsᵀHDs)⁺Dsᵀ∇ϕs and step = Ds a, so that s − step
+// estimates where the locked shape r_σ takes s (it can only move along Ds(r_σ)νs, and
+// Dsᵀ∇ϕs = 0 at the minimiser of ϕs on that slice, a point of G_σ). False if the solve did not
+// converge.
+template <class Model>
+bool slice_step(const DistanceScratch<Model>& z, Vec<Model::ns>& step) noexcept {
+  constexpr int ns = Model::ns, nu = Model::nu;
+  Vec<nu> g;
+  pattern_transpose_times(z.k.Ds, z.grad, g);
+  const auto A = [&](const Vec<nu>& y, Vec<nu>& out) {  // DsᵀHDs, symmetric
+    Vec<ns> Dy, HDy;
+    pattern_times(z.k.Ds, y, Dy);
+    pattern_times(z.hess, Dy, HDy);
+    pattern_transpose_times(z.k.Ds, HDy, out);
+  };
+  Vec<nu> a;
+  if (!min_norm_least_squares<nu, nu>(A, A, g, a).converged) return false;
+  pattern_times(z.k.Ds, a, step);
+  return true;
+}
+
 // Whether the generated Model carries the spec's obstacles (control.obstacles).
 template <class Model>
 constexpr bool has_obstacles() noexcept {
@@ -109,9 +131,9 @@ constexpr bool has_obstacles() noexcept {
 }
 
 // The obstacle rule of the PBSC (docs/obstacles.md): the least clearance along the straight path
-// from s to the foot point s − x on G_σ' (x from manifold_correction), each robot's position
-// moving along a segment; every disc and polygon inflated by the robot radius, and the robots'
-// separation (pcdgen/clearance.hpp, exact). +∞ for a Model without obstacles; NaN never clear.
+// from s to s − x (x from slice_step), each robot's position moving along a segment; every disc and polygon inflated by
+// the robot radius, and the robots' separation (pcdgen/clearance.hpp, exact). +∞ for a Model without obstacles; NaN
+// never clear.
 template <class Model>
 double switch_path_clearance(const Vec<Model::n>& q, const Vec<Model::ns>& x) noexcept {
   if constexpr (has_obstacles<Model>()) {
@@ -132,19 +154,22 @@ Vec<Model::nr> nearest_shape(const Vec<Model::nr>& target, const Vec<Model::n>& 
 }
 
 // The manifold a switch from σ takes at q: among W(s, σ) (the σ' ≠ σ whose strips are at least
-// D − 2δm away, eq. 28) the ones whose path is clear (switch_path_clearance > 0), the farthest.
-// sigma = −1 when none is; `in_w` counts W, `refused` the members of W whose path is not clear.
+// D − 2δm away, eq. 28) the ones whose path is clear (switch_path_clearance > 0), the farthest;
+// when every member of W is refused, the farthest of W all the same (clear = false: the barrier
+// fallback, docs/obstacles.md). sigma = −1 only when W is empty; `in_w` counts W, `refused` the
+// members of W whose path is not clear.
 struct ManifoldChoice {
   int sigma = -1;
   double strip = -1;  // dist(s, Ḡσ') of the one taken
   double path_clearance = std::numeric_limits<double>::infinity();
   int in_w = 0, refused = 0;
+  bool clear = true;
 };
 
 template <class Model>
 ManifoldChoice choose_manifold(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q,
                                int sigma, const SwitchingThresholds& b, DistanceScratch<Model>& z) noexcept {
-  ManifoldChoice c;
+  ManifoldChoice c, farthest;
   for (int k = 0; k < Model::switching_count; ++k) {
     if (k == sigma) continue;
     Vec<Model::nr> r;
@@ -154,13 +179,18 @@ ManifoldChoice choose_manifold(const typename Model::Params& P, const typename M
     const double strip = std::max(0.0, x.norm() - b.delta_m);
     if (!(strip >= b.separation)) continue;
     ++c.in_w;
-    const double clearance = switch_path_clearance<Model>(q, x);
+    Vec<Model::ns> step;
+    const double clearance =
+        slice_step<Model>(z, step) ? switch_path_clearance<Model>(q, step) : std::numeric_limits<double>::quiet_NaN();
+    if (strip > farthest.strip) farthest.sigma = k, farthest.strip = strip, farthest.path_clearance = clearance;
     if (!(clearance > 0)) {
       ++c.refused;
       continue;
     }
     if (strip > c.strip) c.sigma = k, c.strip = strip, c.path_clearance = clearance;
   }
+  if (c.sigma < 0 && c.in_w > 0)
+    c.sigma = farthest.sigma, c.strip = farthest.strip, c.path_clearance = farthest.path_clearance, c.clear = false;
   return c;
 }
 
@@ -196,7 +226,7 @@ struct SwitchEvent {
   int refused = 0;
   int from = 0, sigma = 0;
   bool outside_level_set = false, in_strip = false, slow = false, separated = false, settled = false;
-  bool clear = true;  // false: W(s, σ) was not empty and the obstacle rule refused all of it
+  bool clear = true;  // false: the obstacle rule refused every member of W(s, σ) (the fallback switch)
 };
 
 struct EventLog {
@@ -249,9 +279,9 @@ struct PbscSupervisor {
   double t_stop = -1;
   Vec<Model::nr> r_ref;
   EventLog switches;
-  long blocked = 0;             // samples where 1)-3) held but W(s, σ) was empty
-  long refused_samples = 0;     // samples where 1)-3) held, W(s, σ) was not empty, and every path in it was not clear
-  long refused_candidates = 0;  // members of W(s, σ) refused by the obstacle rule, over those samples and the switches
+  long blocked = 0;    // samples where 1)-3) held but W(s, σ) was empty
+  long fallbacks = 0;  // switches taken with every path in W(s, σ) not clear: the farthest, as without the rule
+  long refused_candidates = 0;  // members of W(s, σ) passed over by the obstacle rule, over the switches
   DistanceScratch<Model> scratch;
 
   void start(const typename Model::Params& P, const typename Model::Gains& G, const Vec<Model::n>& q) noexcept {
@@ -288,14 +318,15 @@ struct PbscSupervisor {
     e.in_strip = e.distance <= settings.delta_m;  // false for NaN: not established
     if (!e.in_strip) return;
     // W(s, σ): the manifolds whose strips are at least D − 2δm away; of those whose path is clear
-    // of the obstacles, the farthest is taken. None clear: no switch at this sample (σ kept, so
-    // (27) still bounds ϕs; the next samples ask again).
+    // of the obstacles, the farthest is taken; with none clear, the farthest of W (counted).
     const ManifoldChoice choice = choose_manifold<Model>(P, G, q, sigma, settings, scratch);
-    refused_candidates += choice.refused;
     if (choice.sigma < 0) {
-      ++(choice.in_w == 0 ? blocked : refused_samples);
+      ++blocked;
       return;
     }
+    refused_candidates += choice.refused;
+    fallbacks += choice.clear ? 0 : 1;
+    e.clear = choice.clear;
     const int best = choice.sigma;
     e.separated = true;
     e.target_distance = choice.strip;
@@ -329,14 +360,13 @@ SwitchEvent pbsc_conditions(const PbscSupervisor<Model>& s, const typename Model
   e.in_strip = e.distance <= b.delta_m;
   const ManifoldChoice choice = choose_manifold<Model>(P, G, q, s.sigma, b, scratch);
   e.refused = choice.refused;
+  e.clear = choice.clear;
   if (choice.sigma >= 0) {
     e.sigma = choice.sigma, e.target_distance = choice.strip, e.path_clearance = choice.path_clearance;
     e.separated = true;
     return e;
   }
-  e.clear = choice.refused == 0;
-  // None in W with a clear path: the farthest manifold of all, so the summary says how far (28)
-  // is from holding, or, with refused > 0, that the obstacle rule refused W's members.
+  // W empty: the farthest manifold of all, so the summary says how far (28) is from holding.
   e.target_distance = -1;
   for (int k = 0; k < Model::switching_count; ++k) {
     if (k == s.sigma) continue;

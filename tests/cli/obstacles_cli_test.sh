@@ -58,13 +58,14 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 taken = [e for e in s["switches"] if e["to"] != 0]
 assert taken, s["switches"]
-assert all(e["clear"] and e["path_clearance"] > 0 for e in taken), taken
-refused, samples = s["switch_refused_candidates"], s["switch_refused_samples"]
-assert refused >= sum(e["refused"] for e in taken) and refused >= samples >= 0, (refused, samples)
+# A switch is clear exactly when its path's clearance is positive; the others are the fallbacks.
+assert all(e["clear"] == (e["path_clearance"] is not None and e["path_clearance"] > 0) for e in taken), taken
+refused, fallbacks = s["switch_refused_candidates"], s["switch_fallbacks"]
+assert fallbacks == sum(1 for e in taken if not e["clear"]), (fallbacks, taken)
+assert refused == sum(e["refused"] for e in taken) and refused >= fallbacks, (refused, taken)
 if refused == 0:
     assert abs(s["t_stop"] - 58.23) < 0.005, s["t_stop"]
-print("pbsc: %d switches, least path clearance %.4f m, %d refused, %d samples without a clear one, t_stop %.3f s"
-      % (len(taken), min(e["path_clearance"] for e in taken), refused, samples, s["t_stop"]))
+print("pbsc: %d switches, %d manifolds passed over, %d fallbacks, t_stop %.3f s" % (len(taken), refused, fallbacks, s["t_stop"]))
 PY
 
 # --monte-carlo: a box wide enough that some draws land in the larger post (inflated radius 0.5 m),

@@ -1,11 +1,12 @@
-// The PBSC's obstacle rule (runtime/pcdgen/supervisors.hpp, docs/obstacles.md): a switch to σ'
-// whose straight path from s to its foot point s − J⁺g on G_σ' is not clear of the obstacles is
-// not taken. Here: the exact segment clearance (pcdgen/clearance.hpp) against dense sampling of
-// the point clearance, and a constructed state of the coin with two posts where the farthest
-// manifold of W(s, σ) leads through the larger post: the supervisor takes the other one, and
-// takes the farthest when the rule's table leaves that post out. The foot points, the segments'
-// distances to the posts and the order of W are computed here, from the emitted ϕs alone
-// (central differences) and the coin's Ds(θ) ∝ (cos θ, sin θ, 1/ρ) in closed form.
+// The PBSC's obstacle rule (runtime/pcdgen/supervisors.hpp, docs/obstacles.md): a member σ' of
+// W(s, σ) whose straight path from s along Ds(r_σ') to the Newton point of ϕs on that slice is
+// not clear of the obstacles is passed over; with none clear the farthest is taken all the same.
+// Here: the exact segment clearance (pcdgen/clearance.hpp) against dense sampling of the point
+// clearance, and a constructed state of the coin with two posts where the farthest manifold's
+// path runs through the larger post: the supervisor takes the other one, and takes the farthest
+// when the rule's table leaves that post out. The corrections, the paths, their distances to the
+// posts and the order of W are computed here, from the emitted ϕs alone (central differences)
+// and the coin's Ds(θ) ∝ (cos θ, sin θ, 1/ρ) in closed form.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -124,6 +125,12 @@ Eigen::Vector3d correction(const Differences& d, const Eigen::Vector3d& ds) {
   return J.transpose() * (ds.dot(d.grad) / J.squaredNorm());
 }
 
+// The Newton step of ϕs along the line s + τ d (d = Ds(θσ)): (dᵀ∇ϕs)/(dᵀ∇²ϕs d) d; s minus it is
+// where the locked heading θσ takes the coin, to second order.
+Eigen::Vector3d slice(const Differences& d, const Eigen::Vector3d& ds) {
+  return ds * (ds.dot(d.grad) / ds.dot(d.hess * ds));
+}
+
 // The distance from (cx, cy) to the segment p → p + e, by projection.
 double point_segment(double cx, double cy, const Eigen::Vector2d& p, const Eigen::Vector2d& e) {
   const double t = std::clamp((Eigen::Vector2d(cx, cy) - p).dot(e) / e.squaredNorm(), 0.0, 1.0);
@@ -163,10 +170,11 @@ TEST(SwitchRule, TheFarthestManifoldThroughAPostIsNotTaken) {
   // The other manifolds, θ = 0 and θ = π: their corrections, foot points and paths' clearance.
   const Differences d = differences(P, G, q);
   const Eigen::Vector3d x0 = correction(d, coin_ds(0, rho)), x2 = correction(d, coin_ds(pi, rho));
+  const Eigen::Vector3d a0 = slice(d, coin_ds(0, rho)), a2 = slice(d, coin_ds(pi, rho));
   const Eigen::Vector2d p(q(0), q(1));
-  const auto post_clearance = [&](const Eigen::Vector3d& x, int post) {
+  const auto post_clearance = [&](const Eigen::Vector3d& step, int post) {
     const pcdgen::ClearanceDisc& c = Posts::obstacles.discs[post];
-    return point_segment(c.x, c.y, p, -x.head<2>()) - c.radius - Posts::obstacles.robot_radius;
+    return point_segment(c.x, c.y, p, -step.head<2>()) - c.radius - Posts::obstacles.robot_radius;
   };
   const pcdgen::SwitchingThresholds& b = G.pbsc_thresholds;
   // Both are in W(s, 1), and θ = 0 is the farther: without the rule it is the one taken.
@@ -174,10 +182,10 @@ TEST(SwitchRule, TheFarthestManifoldThroughAPostIsNotTaken) {
   ASSERT_GE(x2.norm() - b.delta_m, b.separation);
   ASSERT_GT(x0.norm(), x2.norm() + 0.5);
   // θ = 0's path crosses the larger post; θ = π's stops short of it and misses the smaller one.
-  ASSERT_LT(post_clearance(x0, 0), -0.3);
-  ASSERT_GT(post_clearance(x2, 0), 0.05);
-  ASSERT_GT(post_clearance(x2, 1), 0.05);
-  ASSERT_GT(post_clearance(x0, 1), 0.05);  // the smaller post is off this row
+  ASSERT_LT(post_clearance(a0, 0), -0.3);
+  ASSERT_GT(post_clearance(a2, 0), 0.05);
+  ASSERT_GT(post_clearance(a2, 1), 0.05);
+  ASSERT_GT(post_clearance(a0, 1), 0.05);  // the smaller post is off this row
 
   pcdgen::Measures m;
   m.phi_s = Posts::phi_s(P, G, q);
@@ -197,8 +205,9 @@ TEST(SwitchRule, TheFarthestManifoldThroughAPostIsNotTaken) {
   EXPECT_EQ(with_posts.sigma, 2);
   EXPECT_EQ(e.refused, 1);
   EXPECT_EQ(with_posts.refused_candidates, 1);
-  EXPECT_EQ(with_posts.refused_samples, 0);
-  EXPECT_NEAR(e.path_clearance, std::min(post_clearance(x2, 0), post_clearance(x2, 1)), 1e-5);
+  EXPECT_EQ(with_posts.fallbacks, 0);
+  EXPECT_TRUE(e.clear);
+  EXPECT_NEAR(e.path_clearance, std::min(post_clearance(a2, 0), post_clearance(a2, 1)), 1e-5);
   EXPECT_NEAR(e.target_distance, x2.norm() - b.delta_m, 1e-5);
 
   // The same state with the larger post left out of the rule's table: the farthest, θ = 0.
@@ -212,7 +221,7 @@ TEST(SwitchRule, TheFarthestManifoldThroughAPostIsNotTaken) {
   EXPECT_EQ(without.switches.events[0].refused, 0);
   EXPECT_EQ(without.refused_candidates, 0);
   EXPECT_NEAR(without.switches.events[0].target_distance, x0.norm() - b.delta_m, 1e-5);
-  EXPECT_NEAR(without.switches.events[0].path_clearance, post_clearance(x0, 1), 1e-5);
+  EXPECT_NEAR(without.switches.events[0].path_clearance, post_clearance(a0, 1), 1e-5);
 
   // pbsc_conditions reports the same choice without switching.
   pcdgen::PbscSupervisor<Posts> before;
@@ -227,14 +236,14 @@ TEST(SwitchRule, TheFarthestManifoldThroughAPostIsNotTaken) {
 }
 
 // A rule table with one post on the coin's row at (2.6, −0.85), radius 0.1 (inflated 0.4),
-// between s and both foot points: both paths run through it.
+// between s and both paths' ends: both run through it.
 struct Blocked : Posts {
   static constexpr pcdgen::ClearanceDisc post[] = {{2.6, -0.85, 0.1}};
   static constexpr pcdgen::ClearanceGeometry obstacles{Posts::obstacle_position, 1, post, 1, nullptr, 0, 0.3, 0};
 };
 
-// Every member of W refused: no switch at that sample, counted, σ kept; pbsc_conditions says so.
-TEST(SwitchRule, NoClearManifoldMeansNoSwitch) {
+// Every member of W refused: the farthest of W all the same (the barrier fallback), counted.
+TEST(SwitchRule, NoClearManifoldFallsBackToTheFarthest) {
   const Posts::Params P;
   const Posts::Gains G;
   const double pi = std::numbers::pi;
@@ -251,25 +260,29 @@ TEST(SwitchRule, NoClearManifoldMeansNoSwitch) {
   const Differences d = differences(P, G, q);
   const Eigen::Vector2d p(q(0), q(1));
   for (const double theta : {0.0, pi})  // both paths reach x < 2.6 − 0.4 from x = 3.2 along the row
-    ASSERT_LT(point_segment(2.6, -0.85, p, -correction(d, coin_ds(theta, P.p_rho)).head<2>()), 0.4);
+    ASSERT_LT(point_segment(2.6, -0.85, p, -slice(d, coin_ds(theta, P.p_rho)).head<2>()), 0.4);
   pcdgen::Measures m;
   m.phi_s = Posts::phi_s(P, G, q);
   const pcdgen::Vec<Posts::nv> v = pcdgen::Vec<Posts::nv>::Zero();
-  pcdgen::PbscSupervisor<Blocked> s;
-  s.settings = G.pbsc_thresholds;
-  s.sigma = 1;
-  s.r_ref = pcdgen::Vec<Posts::nr>(pi / 2);
-  for (int k = 0; k < 3; ++k) s.update(P, G, 0.001 * k, q, v, m, pcdgen::Vec<Posts::nr>(pi / 3));
-  EXPECT_EQ(s.switches.count, 0);
-  EXPECT_EQ(s.sigma, 1);
-  EXPECT_EQ(s.refused_samples, 3);
-  EXPECT_EQ(s.refused_candidates, 6);
-  EXPECT_EQ(s.blocked, 0);
   pcdgen::DistanceScratch<Blocked> scratch;
-  const pcdgen::SwitchEvent c = pcdgen::pbsc_conditions<Blocked>(s, P, G, 0.0, q, v, m, scratch);
+  pcdgen::PbscSupervisor<Blocked> before;
+  before.settings = G.pbsc_thresholds;
+  before.sigma = 1;
+  before.r_ref = pcdgen::Vec<Posts::nr>(pi / 2);
+  const pcdgen::SwitchEvent c = pcdgen::pbsc_conditions<Blocked>(before, P, G, 0.0, q, v, m, scratch);
   EXPECT_FALSE(c.clear);
   EXPECT_EQ(c.refused, 2);
-  EXPECT_TRUE(c.separated);  // (28) held; the rule is what refused
+  EXPECT_EQ(c.sigma, 0);  // the farthest
+  EXPECT_TRUE(c.separated);
+  pcdgen::PbscSupervisor<Blocked> s = before;
+  s.update(P, G, 0.0, q, v, m, pcdgen::Vec<Posts::nr>(pi / 3));
+  ASSERT_EQ(s.switches.count, 1);
+  EXPECT_EQ(s.sigma, 0);
+  EXPECT_FALSE(s.switches.events[0].clear);
+  EXPECT_LT(s.switches.events[0].path_clearance, 0);
+  EXPECT_EQ(s.fallbacks, 1);
+  EXPECT_EQ(s.refused_candidates, 2);
+  EXPECT_EQ(s.blocked, 0);
 }
 
 }  // namespace
