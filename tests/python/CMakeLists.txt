@@ -81,6 +81,7 @@ set_tests_properties(python_build_cache PROPERTIES
 # The robustness study on Dask (generator/python/pcdgen/robustness.py, docs/robustness.md): one
 # worker against a two-worker cluster, the aggregates against runs.csv, a hostile --out, bad options.
 # Its interpreter must also have Dask (python3-distributed); without, the test skips (exit 77).
+# It takes 155-290 s on 2 cores (a coin compile and two clusters' start-up): the timeout leaves room.
 pcdgen_test_python(PCDGEN_STUDY_PYTHON "import numpy, pybind11; from dask import distributed" python3 /usr/bin/python3)
 
 add_test(NAME robustness_study
