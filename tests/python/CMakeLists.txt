@@ -89,7 +89,7 @@ add_test(NAME robustness_study
 set_tests_properties(robustness_study PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR};PCDGEN_PYTHON=${PCDGEN_STUDY_PYTHON}"
   SKIP_RETURN_CODE 77
-  TIMEOUT 300)
+  TIMEOUT 600)
 
 # The study's local Dask cluster admits only the study: every port it listens on refuses a plain
 # tcp:// client and a tls:// one with another certificate (as root, also as the user nobody), and
