@@ -172,7 +172,7 @@ set_tests_properties(robustness_settings PROPERTIES
 
 # simulate(traction_limit=...) (the traction-limited command) on the coin: compiles its module.
 add_test(NAME python_traction_limit
-  COMMAND ${PCDGEN_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/traction_limit_module_test.py)
+  COMMAND ${PCDGEN_TEST_PYTHON} ${PCDGEN_PYTEST} ${CMAKE_CURRENT_SOURCE_DIR}/traction_limit_module_test.py)
 set_tests_properties(python_traction_limit PROPERTIES
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/generator/python;PCDGEN=$<TARGET_FILE:pcdgen>;PCDGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   SKIP_RETURN_CODE 77

@@ -1,4 +1,3 @@
-#!/usr/bin/env python3
 """simulate(traction_limit=...) of the Python module: the keyword of `--traction-limit[=MARGIN]`
 through the simulator's one option table (runtime/pcdgen/simulator_options.hpp). On the vertical
 coin: True is margin 0.95, a number is the margin, False is off; the summary's traction_limit says
@@ -6,67 +5,53 @@ how often it scaled, and with the option the built-in traction check's peak |F|/
 margin (without it the same run exceeds that margin); out-of-range values and non-numbers are
 ValueError with the command line's words.
 
-Environment (tests/python/CMakeLists.txt): PCDGEN, PCDGEN_SOURCE_DIR. Exit 77 (skip) without NumPy
-or pybind11.
+Environment (tests/python/CMakeLists.txt): PCDGEN, PCDGEN_SOURCE_DIR. Skips (exit 77) without NumPy
+or pybind11 (conftest.py).
 """
 
-import os
-import shutil
-import sys
-import tempfile
-
-try:
-    import numpy  # noqa: F401 - the module's arrays
-    import pybind11  # noqa: F401 - pcdgen.compile needs it
-except ImportError as e:
-    print("SKIP: %s (python3-numpy, python3-pybind11)" % e)
-    sys.exit(77)
-
-import pcdgen
-
-SOURCE = os.environ["PCDGEN_SOURCE_DIR"]
-work = tempfile.mkdtemp(prefix="pcdgen-traction-limit-test-")
-failures = []
+import pytest
 
 
-def check(condition, what):
-    if not condition:
-        failures.append(what)
-        print("FAIL:", what)
+@pytest.fixture(scope="module")
+def unlimited(coin_module):
+    """The coin's PBSC for 3 s without the option: the peak |F|/(μN) it needs."""
+    return coin_module.simulate(controller="pbsc", t_final=3)["summary"]
 
 
-try:
-    module = pcdgen.compile(os.path.join(SOURCE, "systems", "vertical_coin.yaml"), os.path.join(work, "build"))
-    off = module.simulate(controller="pbsc", t_final=3)["summary"]
-    check(off["traction_limit"] is None, "off: traction_limit %r" % off["traction_limit"])
-    raw_peak = off["traction"]["peak_ratio"]
+def test_off_reports_no_limit(unlimited):
+    assert unlimited["traction_limit"] is None, unlimited["traction_limit"]
+
+
+def test_a_margin_below_the_need_scales_and_holds(coin_module, unlimited):
+    raw_peak = unlimited["traction"]["peak_ratio"]
     margin = 0.5 * raw_peak  # below what the run needs: the option must scale
-    on = module.simulate(controller="pbsc", t_final=3, traction_limit=margin)["summary"]
+    on = coin_module.simulate(controller="pbsc", t_final=3, traction_limit=margin)["summary"]
     limit = on["traction_limit"]
-    check(limit is not None and limit["margin"] == margin, "on: traction_limit %r" % limit)
-    if limit is not None:
-        check(limit["scaled_samples"] > 0 and limit["least_scale"] < 1, "not scaled: %r" % limit)
-        check(limit["samples"] == on["samples"], "judged %d of %d samples" % (limit["samples"], on["samples"]))
-        check(limit["infeasible_samples"] == 0, "infeasible: %r" % limit)
-    check(on["traction"]["peak_ratio"] <= margin * (1 + 1e-9),
-          "peak %r above the margin %r (raw %r)" % (on["traction"]["peak_ratio"], margin, raw_peak))
-    preset = module.simulate(controller="pbsc", t_final=0.5, traction_limit=True)["summary"]["traction_limit"]
-    check(preset is not None and preset["margin"] == 0.95, "True: %r" % preset)
-    unset = module.simulate(controller="pbsc", t_final=0.5, traction_limit=False)["summary"]["traction_limit"]
-    check(unset is None, "False: %r" % unset)
-    for bad, words in ((1.5, "traction_limit needs a finite number > 0 and ≤ 1, got '1.5'"),
-                       (0, "traction_limit needs a finite number > 0"),
-                       (float("nan"), "traction_limit needs a finite number"),
-                       ("x", "'traction_limit' takes a number")):
-        try:
-            module.simulate(controller="pbsc", t_final=0.5, traction_limit=bad)
-            check(False, "traction_limit=%r accepted" % (bad,))
-        except ValueError as e:
-            check(words in str(e), "traction_limit=%r: %s" % (bad, e))
-finally:
-    shutil.rmtree(work, ignore_errors=True)
+    assert limit is not None and limit["margin"] == margin, limit
+    assert limit["scaled_samples"] > 0 and limit["least_scale"] < 1, limit
+    assert limit["samples"] == on["samples"], "judged %d of %d samples" % (limit["samples"], on["samples"])
+    assert limit["infeasible_samples"] == 0, limit
+    assert on["traction"]["peak_ratio"] <= margin * (1 + 1e-9), \
+        "peak %r above the margin %r (raw %r)" % (on["traction"]["peak_ratio"], margin, raw_peak)
 
-if failures:
-    print("%d failure(s)" % len(failures))
-    sys.exit(1)
-print("traction_limit keyword: ok")
+
+def test_true_is_the_default_margin(coin_module):
+    preset = coin_module.simulate(controller="pbsc", t_final=0.5, traction_limit=True)["summary"]["traction_limit"]
+    assert preset is not None and preset["margin"] == 0.95, preset
+
+
+def test_false_is_off(coin_module):
+    unset = coin_module.simulate(controller="pbsc", t_final=0.5, traction_limit=False)["summary"]["traction_limit"]
+    assert unset is None, unset
+
+
+@pytest.mark.parametrize("bad, words", [
+    (1.5, "traction_limit needs a finite number > 0 and ≤ 1, got '1.5'"),
+    (0, "traction_limit needs a finite number > 0"),
+    (float("nan"), "traction_limit needs a finite number"),
+    ("x", "'traction_limit' takes a number"),
+], ids=["above-one", "zero", "nan", "text"])
+def test_bad_margins_are_refused(coin_module, bad, words):
+    with pytest.raises(ValueError) as e:
+        coin_module.simulate(controller="pbsc", t_final=0.5, traction_limit=bad)
+    assert words in str(e.value), str(e.value)
