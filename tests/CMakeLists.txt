@@ -44,7 +44,7 @@ add_custom_target(update_golden
   DEPENDS emit_test report_test
   COMMENT "pcdgen: rewriting tests/emit/golden and tests/report/golden (review the diff)")
 # Obstacles: critical points against closed forms, the barrier of polygons, the clearance columns.
-pcdgen_test(obstacles_test obstacles/navigation_test.cpp obstacles/barrier_factor_test.cpp)
+pcdgen_test(obstacles_test obstacles/navigation_test.cpp obstacles/barrier_factor_test.cpp obstacles/gap_flow_test.cpp)
 pcdgen_test(plot_test sim/plot_test.cpp sim/decimation_test.cpp sim/progress_test.cpp sim/run_viewer_test.cpp
             sim/csv_schema_test.cpp)
 # The viewer's page from a CSV and given texts, for tests/python/viewer_test.py's hostile description.
