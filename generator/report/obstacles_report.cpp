@@ -10,10 +10,18 @@
 namespace pcdgen {
 namespace {
 
-constexpr const char* almost_every =
-    "Every critical point found other than the zeros of ϕs is a saddle or a maximum, whose stable manifold has "
-    "measure zero: the closed loop, gradient-like in ϕs, converges from almost every initial state in "
-    "the free space, not from every one (a start on a saddle's stable manifold stalls there).";
+// Not a claim of convergence: the search is numerical, and a trap no start reached (a concave
+// corner where a disc meets a polygon, in the cases tried) is not listed, so the sentence says
+// what holds if the list is complete and that it is not proved to be.
+std::string almost_every(const NavigationAnalysis& n) {
+  return fmt::format(
+      "Every critical point found ({} of {} starts converged) other than the zeros of ϕs is a saddle or a "
+      "maximum, whose stable manifold has measure zero. If ϕs has no other minimum, the closed loop, "
+      "gradient-like in ϕs, converges from almost every initial state in the free space, not from every one "
+      "(a start on a saddle's stable manifold stalls there). The search can miss a minimum, so this is "
+      "evidence, not a proof: a trap no start reached is not listed.",
+      n.converged, n.starts);
+}
 
 // Minima with ϕs > 0 are spurious: the barriers made a trap, and runs that fall into it stop
 // away from the goal, on a set of positive measure.
@@ -29,7 +37,7 @@ std::string convergence_text(const NavigationAnalysis& n) {
         "there, so convergence to s_d does NOT hold from almost every initial state (a flat face casts such a "
         "trap in its shadow: lower k_o, or write the obstacle as a disc).",
         spurious_minima(n));
-  return almost_every;
+  return almost_every(n);
 }
 
 int saddles(const NavigationAnalysis& n) {
