@@ -117,6 +117,7 @@ pcdgen_stage(analysis
   analysis/claim.cpp
   analysis/compiled_expression.cpp
   analysis/control_terms.cpp
+  analysis/controller_plan.cpp
   analysis/parameter_uncertainty.cpp
   analysis/controllability.cpp
   analysis/decomposition.cpp

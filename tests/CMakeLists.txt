@@ -24,7 +24,8 @@ pcdgen_test(symbolic_test symbolic/simplify_test.cpp symbolic/expression_parser_
 pcdgen_test(determinism_test symbolic/determinism_test.cpp)
 pcdgen_test(model_test model/actuators_model_test.cpp model/angles_model_test.cpp model/rotor_inertia_model_test.cpp)
 pcdgen_test(paper_systems_test analysis/paper_systems_test.cpp analysis/controllability_test.cpp analysis/claims_test.cpp
-                                analysis/switching_thresholds_test.cpp analysis/compiled_expression_test.cpp
+                                analysis/switching_thresholds_test.cpp analysis/controller_plan_test.cpp
+                                analysis/compiled_expression_test.cpp
                                 analysis/gramian_test.cpp analysis/sample_period_test.cpp)
 pcdgen_test(new_systems_test analysis/new_systems_test.cpp analysis/zero_set_test.cpp analysis/uncertainty_test.cpp
                              analysis/trig_identities_test.cpp analysis/transcendental_roots_test.cpp

@@ -168,7 +168,6 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   t.pbvc_stop = c.pbvc.stop, t.pbsc_stop = c.pbsc.stop;
   t.pbsc_thresholds = c.pbsc_thresholds;
   if (!errors.empty()) throw SpecErrors(errors);
-  t.uncertainty = derive_uncertainty(model, d, t.StB, t.tau0, t.grad_V);
   return t;
 }
 

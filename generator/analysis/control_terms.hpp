@@ -3,6 +3,8 @@
 // the actuation map τ = B(q)u + τ0(q) and its projection SᵀB (full actuation in D, eq. 12),
 // ∇V, ∇ϕs and its Hessian (eq. 19, the switching manifolds of eq. 26), the PBVC profile with its
 // time derivatives (eq. 24), the PBSC switching set (eq. 25), gains, targets and angle flags.
+// Only what follows from the model symbolically: the thresholds and the uncertainty structure are
+// derived from these terms into a ControllerPlan (analysis/controller_plan.hpp).
 #include <ginac/ginac.h>
 
 #include <optional>
@@ -11,8 +13,6 @@
 #include <vector>
 
 #include "analysis/decomposition.hpp"
-#include "analysis/parameter_uncertainty.hpp"
-#include "analysis/switching_thresholds.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
@@ -28,17 +28,14 @@ struct ControlTerms {
   // factor's product rule (analysis/barrier_factor.hpp), which the exact zero test would have to
   // bring over a common denominator; nothing otherwise (the zero test decides the pattern).
   std::optional<std::vector<std::pair<unsigned, unsigned>>> hess_phi_pattern;
-  GiNaC::matrix ro, dro, ddro;                 // nr x 1 each, functions of t
-  std::vector<GiNaC::matrix> switching;        // nr x 1 each
-  GiNaC::matrix target_pbvc, target_pbsc;      // n x 1
-  std::vector<double> bs, kp, kd;              // diagonal gains (νs, r, r)
-  Given<StopCriterion> pbvc_stop, pbsc_stop;   // as the spec gives them
-  Given<SwitchingThresholds> pbsc_thresholds;  // as the spec gives them (manifold_separation: D)
-  // Theorem 3's thresholds derived from the spec's (analysis/switching_thresholds.hpp), set by
-  // the pipeline; what the generated PBSC uses is generated_thresholds(*this).
-  std::optional<ThresholdDerivation> thresholds;
-  // Sec. IV-D: the uncertain parameters and the structure the adaptive and robust controllers need.
-  UncertaintyStructure uncertainty;
+  GiNaC::matrix ro, dro, ddro;                // nr x 1 each, functions of t
+  std::vector<GiNaC::matrix> switching;       // nr x 1 each
+  GiNaC::matrix target_pbvc, target_pbsc;     // n x 1
+  std::vector<double> bs, kp, kd;             // diagonal gains (νs, r, r)
+  Given<StopCriterion> pbvc_stop, pbsc_stop;  // as the spec gives them
+  // As the spec gives them (manifold_separation: D); Theorem 3's thresholds derived from them are
+  // the controller plan's (analysis/controller_plan.hpp), not part of the symbolic terms.
+  Given<SwitchingThresholds> pbsc_thresholds;
 };
 
 // Throws SpecErrors for what makes controllers impossible: missing gains, inputs that do not

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "analysis/control_terms.hpp"
 #include "symbolic/simplify.hpp"
 
 namespace pcdgen {
@@ -29,8 +28,7 @@ std::string dependence(const matrix& m, const char* what, const GiNaC::symbol& t
 
 }  // namespace
 
-UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const matrix& StB,
-                                        const matrix& tau0, const matrix& grad_V) {
+UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const ControlTerms& terms) {
   UncertaintyStructure u;
   std::vector<GiNaC::symbol> theta;
   for (unsigned k = 0; k < model.parameters.size(); ++k)
@@ -53,11 +51,11 @@ UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition&
   matrix f0(d.S.cols(), 1);
   for (unsigned i = 0; i < d.S.rows(); ++i)
     for (unsigned j = 0; j < d.S.cols(); ++j)
-      if (!d.S(i, j).is_zero()) f0(j, 0) += d.S(i, j) * (tau0(i, 0) - grad_V(i, 0));
+      if (!d.S(i, j).is_zero()) f0(j, 0) += d.S(i, j) * (terms.tau0(i, 0) - terms.grad_V(i, 0));
   bool undecided = false;
   for (std::size_t k = 0; k < theta.size(); ++k) {
     const std::string& name = model.parameters[u.parameters[k]].name.name;
-    for (const auto& [m, what] : {std::pair{&d.S, "S"}, {&StB, "StB"}, {&f0, "St(tau0 - dV/dq)"}}) {
+    for (const auto& [m, what] : {std::pair{&d.S, "S"}, {&terms.StB, "StB"}, {&f0, "St(tau0 - dV/dq)"}}) {
       bool refuted = false;
       const std::string problem = dependence(*m, what, theta[k], name, refuted);
       if (problem.empty()) continue;
@@ -117,7 +115,7 @@ UncertaintyStructure analyse_uncertainty(const Model& model, const Decomposition
     return none;
   }
   try {
-    return derive_control_terms(model, d).uncertainty;
+    return derive_uncertainty(model, d, derive_control_terms(model, d));
   } catch (const SpecErrors& e) {
     none.reason = std::string("no controllers to make robust: ") + e.errors().front().what();
     return none;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
 #include "model/model.hpp"
 
@@ -28,9 +29,9 @@ struct UncertaintyStructure {
   bool available() const { return !parameters.empty() && verdict == Truth::yes; }
 };
 
-// StB, tau0 and grad_V as in ControlTerms (analysis/control_terms.hpp fills its `uncertainty` with this).
-UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const GiNaC::matrix& StB,
-                                        const GiNaC::matrix& tau0, const GiNaC::matrix& grad_V);
+// From the terms' StB, tau0 and grad_V (the controller plan, analysis/controller_plan.hpp, holds
+// the result beside them).
+UncertaintyStructure derive_uncertainty(const Model& model, const Decomposition& d, const ControlTerms& terms);
 
 // For `analyze`, which derives no control terms otherwise: the structure with the control terms
 // derived for it when some parameter is marked uncertain (not decided, with the reason, where the

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "analysis/control_terms.hpp"
 #include "analysis/definiteness.hpp"
 #include "analysis/numeric.hpp"
 #include "symbolic/linear_algebra.hpp"
@@ -141,13 +140,6 @@ ThresholdDerivation switching_thresholds(const Model& model, const Decomposition
   }
   t.available = true;
   return t;
-}
-
-SwitchingThresholds generated_thresholds(const ControlTerms& terms) {
-  if (terms.thresholds && terms.thresholds->available) return terms.thresholds->value;
-  SwitchingThresholds v = terms.pbsc_thresholds.value;
-  v.separation = v.manifold_separation = v.eps_v_bound = 0;
-  return v;
 }
 
 }  // namespace pcdgen

@@ -19,12 +19,11 @@
 // grid over the same domain, corners and edges included, gives the starting t and a cross-check.
 #include <string>
 
+#include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
-
-struct ControlTerms;
 
 // How the thresholds were found. `value` is the runtime's struct as the generated PBSC gets it:
 // manifold_separation = D, delta_m (δm), separation = D − 2δm (the distance (28) asks of every
@@ -46,10 +45,5 @@ struct ThresholdDerivation {
 // `D`: the separation of the spec's switching manifolds, from `D_source`.
 ThresholdDerivation switching_thresholds(const Model& model, const Decomposition& d, const ControlTerms& terms,
                                          double D, const std::string& D_source);
-
-// What the generated PBSC uses: the derived thresholds where they are available, else the spec's
-// values (or the defaults) with no separation, no D and no threshold εv* (0: unknown), which the
-// simulation summary flags.
-SwitchingThresholds generated_thresholds(const ControlTerms& terms);
 
 }  // namespace pcdgen

@@ -18,27 +18,24 @@
 namespace pcdgen::cli {
 namespace {
 
-// Theorem 3's thresholds need the separation D of the spec's switching manifolds: the spec's
-// pbsc.separation, or Ipopt's (as `pcdgen design` computes it), rounded to 6 significant digits
-// so that the generated text does not depend on the last bits of an optimiser's answer.
-std::optional<ThresholdDerivation> pbsc_thresholds(const Model& model, const Decomposition& d, const ControlTerms& c) {
-  if (c.switching.size() < 2 || model.control.phi_s.is_zero()) return std::nullopt;
-  const double spec_D = c.pbsc_thresholds.value.manifold_separation;
-  if (c.pbsc_thresholds.has("separation") && spec_D > 0)
-    return switching_thresholds(model, d, c, spec_D, "spec (control.pbsc.separation)");
+// The separation D of the spec's switching manifolds when the spec does not give it: Ipopt's (as
+// `pcdgen design` computes it), rounded to 6 significant digits so that the generated text does
+// not depend on the last bits of an optimiser's answer.
+SeparationEstimate ipopt_separation(const Model& model, const Decomposition& d, const ControlTerms& c) {
+  const budget::Phase phase("design (separation distance)");
   DesignOptions options;
   options.profile = false;
   const SeparationDistance sep = separation_distance(model, d, c, spec_switching_points(model), options);
+  SeparationEstimate e;
   if (!sep.evaluated) {
-    ThresholdDerivation t;
-    t.reason = "the separation D could not be computed: " + sep.reason;
-    return t;
+    e.reason = sep.reason;
+    return e;
   }
-  const double D = std::stod(fmt::format("{:.6g}", sep.D));
-  return switching_thresholds(model, d, c, D,
-                              fmt::format("computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), {} of {} "
-                                          "starts converged)",
-                                          sep.solver.converged, sep.solver.starts));
+  e.found = true;
+  e.D = std::stod(fmt::format("{:.6g}", sep.D));
+  e.source = fmt::format("computed by Ipopt (min over s on G_σ with δo ≤ ϕs ≤ ϕs(s0), {} of {} starts converged)",
+                         sep.solver.converged, sep.solver.starts);
+  return e;
 }
 
 }  // namespace
@@ -51,20 +48,15 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
   // would make them blow up there, although the robot itself is regular.
   front_options.require_basis = !allow_degenerate_basis;
   FrontHalf front = front_half(spec_path, front_options);
-  Generated g;
-  g.model = std::move(front.model);
-  g.decomposition = std::move(front.decomposition);
-  g.control = std::move(front.control);
-  {
-    const budget::Phase phase("design (separation distance)");
-    g.control.thresholds = pbsc_thresholds(g.model, g.decomposition, g.control);
-  }
-  g.spec_hash = front.spec.content_hash;  // of the bytes that were parsed (the spec is read once)
-  const budget::Phase phase("emission");
+  std::optional<budget::Phase> phase(std::in_place, "controller plan");
+  ControllerPlan plan = plan_controllers(front.model, front.decomposition, std::move(front.control), ipopt_separation);
+  phase.emplace("emission");
   // The stamp names the spec by file name only, so output does not depend on the working directory.
-  const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, choices};
-  g.files = emit_system(g.model, g.decomposition, g.control, options);
-  return g;
+  // The spec's hash is of the bytes that were parsed (the spec is read once).
+  const EmitOptions options{std::filesystem::path(spec_path).filename().string(), front.spec.content_hash, choices};
+  EmittedFiles files = emit_system(front.model, front.decomposition, plan, options);
+  return Generated{std::move(front.model), std::move(front.decomposition), std::move(plan), std::move(files),
+                   front.spec.content_hash};
 }
 
 kainjow::mustache::data simulator_main_stamp(const Generated& g) {

@@ -1,11 +1,12 @@
 #pragma once
-// spec file -> model -> decomposition -> control terms (analysis/front_half.hpp) -> Theorem 3's
-// thresholds -> emitted sources: what `generate` and `simulate` share.
+// spec file -> model -> decomposition -> control terms (analysis/front_half.hpp) -> the controller
+// plan (the uncertainty structure, Theorem 3's thresholds with D from the spec or Ipopt) -> emitted
+// sources: what `generate`, `simulate` and `tune` share.
 #include <kainjow/mustache.hpp>
 
 #include <string>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/controller_plan.hpp"
 #include "analysis/decomposition.hpp"
 #include "emit/output.hpp"
 #include "emit/system_emitter.hpp"
@@ -16,7 +17,7 @@ namespace pcdgen::cli {
 struct Generated {
   Model model;
   Decomposition decomposition;
-  ControlTerms control;
+  ControllerPlan plan;  // what the sources were emitted from
   EmittedFiles files;
   std::string spec_hash;
 };

@@ -137,7 +137,7 @@ void warn_about_the_period(const SimulateOptions& o, const Generated& g) {
   const double rate = o.rate > 0 ? o.rate : spec.control_rate, dt = o.dt > 0 ? o.dt : spec.dt;
   const double period = rate > 0 ? 1 / rate : dt;
   if (!(period > 0)) return;
-  for (const SamplePeriodWarning& w : sample_period_warnings(g.model, g.decomposition, g.control, period))
+  for (const SamplePeriodWarning& w : sample_period_warnings(g.model, g.decomposition, g.plan.terms(), period))
     std::cerr << fmt::format("pcdgen: warning: at T = {:g} s, {}\n", period, w.text());
 }
 

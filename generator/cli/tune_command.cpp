@@ -129,7 +129,7 @@ int run_tune(TuneCommandOptions& o) {
 
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
   const int total = t.optimiser.evaluations + 1;
-  const TuneResult result = tune(g.model, g.control, t, [&](const TuneResult& r) {
+  const TuneResult result = tune(g.model, g.plan, t, [&](const TuneResult& r) {
     if (o.quiet) return;
     const CandidateRecord& c = r.candidates.back();
     const std::string best =

@@ -236,15 +236,14 @@ void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTe
 // The runtime's settings structs as values (runtime/pcdgen/settings.hpp): the stop criteria,
 // Theorem 3's thresholds with where they came from, the actuators (only what differs from an
 // ideal one), the simulation block and realism.
-void add_settings(HeaderData& h, const Model& model, const ControlTerms& c) {
+void add_settings(HeaderData& h, const Model& model, const ControllerPlan& plan) {
+  const ControlTerms& c = plan.terms();
+  const ThresholdDerivation& t = plan.thresholds();
   h.set("pbvc_stop", braced(field_values(c.pbvc_stop.value, stop_fields, false)));
   h.set("pbsc_stop", braced(field_values(c.pbsc_stop.value, stop_fields, false)));
-  h.set_list("pbsc_thresholds", threshold_fields(generated_thresholds(c)), {"field", "value"});
-  h.set("pbsc_thresholds_note", !c.thresholds ? std::string("no switching set of two or more configurations")
-                                : c.thresholds->available
-                                    ? fmt::format("D: {}; δm: {}; εv: {}", c.thresholds->D_source,
-                                                  c.thresholds->delta_m_source, c.thresholds->eps_v_source)
-                                    : c.thresholds->reason);
+  h.set_list("pbsc_thresholds", threshold_fields(plan.generated_thresholds()), {"field", "value"});
+  h.set("pbsc_thresholds_note",
+        t.available ? fmt::format("D: {}; δm: {}; εv: {}", t.D_source, t.delta_m_source, t.eps_v_source) : t.reason);
   std::vector<std::string> actuators;
   for (const ActuatorSetup& a : model.actuators) actuators.push_back(actuator_value(a.actuator));
   h.set("actuators", joined(actuators));
@@ -264,9 +263,8 @@ std::string literal_safe(const std::string& text) {
 
 // Sec. IV-D: the uncertain parameters, their bounds and, where the structure is proved, ∂Qsr/∂θk
 // at q̇ = S v (a list of zero or one body).
-void add_uncertainty(HeaderData& h, const SystemNames& names, const Model& model, const ControlTerms& c,
+void add_uncertainty(HeaderData& h, const SystemNames& names, const Model& model, const UncertaintyStructure& u,
                      const SystemBodies& bodies) {
-  const UncertaintyStructure& u = c.uncertainty;
   std::vector<std::string> indices, lower, upper;
   for (unsigned k : u.parameters) {
     indices.push_back(std::to_string(k));
@@ -364,16 +362,18 @@ void add_function_bodies(HeaderData& h, const SystemNames& names, const Decompos
 
 }  // namespace
 
-HeaderData header_view(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitOptions& options,
-                       const StoredPatterns& patterns, const SystemNames& names, const SystemBodies& bodies) {
+HeaderData header_view(const Model& model, const Decomposition& d, const ControllerPlan& plan,
+                       const EmitOptions& options, const StoredPatterns& patterns, const SystemNames& names,
+                       const SystemBodies& bodies) {
+  const ControlTerms& c = plan.terms();
   HeaderData h;
   add_dimensions(h, model, d, c, options);
   add_structure(h, d, patterns);
   add_names(h, model);
   add_parameters_and_gains(h, model, c);
-  add_settings(h, model, c);
+  add_settings(h, model, plan);
   add_function_bodies(h, names, d, bodies);
-  add_uncertainty(h, names, model, c, bodies);
+  add_uncertainty(h, names, model, plan.uncertainty(), bodies);
   add_traction(h, names, model, bodies);
   return h;
 }

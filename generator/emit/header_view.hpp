@@ -8,7 +8,7 @@
 #include <set>
 #include <string>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/controller_plan.hpp"
 #include "analysis/decomposition.hpp"
 #include "emit/stored_patterns.hpp"
 #include "emit/system_bodies.hpp"
@@ -27,7 +27,8 @@ struct HeaderData {
                 std::initializer_list<std::string> item_keys);
 };
 
-HeaderData header_view(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitOptions& options,
-                       const StoredPatterns& patterns, const SystemNames& names, const SystemBodies& bodies);
+HeaderData header_view(const Model& model, const Decomposition& d, const ControllerPlan& plan,
+                       const EmitOptions& options, const StoredPatterns& patterns, const SystemNames& names,
+                       const SystemBodies& bodies);
 
 }  // namespace pcdgen

@@ -258,9 +258,8 @@ std::size_t add_allocation(FunctionBody& b, const ControlTerms& c, const EmitCho
 
 // Sec. IV-D: ∂Qsr/∂θk at q̇ = S v, where the structure is proved.
 std::optional<FunctionBody> qsr_parameter_derivatives_body(const SystemNames& names, const Model& model,
-                                                           const Decomposition& d, const ControlTerms& c,
+                                                           const Decomposition& d, const UncertaintyStructure& u,
                                                            const StoredPatterns& patterns) {
-  const UncertaintyStructure& u = c.uncertainty;
   if (!u.available()) return std::nullopt;
   StateBody s = state_body(names, model, d, patterns);
   for (std::size_t k = 0; k < u.dQsr.size(); ++k) {
@@ -292,8 +291,9 @@ std::optional<FunctionBody> traction_body(const SystemNames& names, const Model&
 
 }  // namespace
 
-SystemBodies system_bodies(const Model& model, const Decomposition& d, const ControlTerms& c, const SystemNames& names,
-                           const StoredPatterns& patterns, const EmitChoices& choices) {
+SystemBodies system_bodies(const Model& model, const Decomposition& d, const ControllerPlan& plan,
+                           const SystemNames& names, const StoredPatterns& patterns, const EmitChoices& choices) {
+  const ControlTerms& c = plan.terms();
   SystemBodies out;
   using Outputs = std::vector<std::pair<std::string, const matrix*>>;
   const auto dense = [&](bool velocities, const Outputs& outputs) {
@@ -361,7 +361,7 @@ SystemBodies system_bodies(const Model& model, const Decomposition& d, const Con
       if (!r(i, 0).is_zero()) b.outputs.push_back({entry("r", {i}), r(i, 0)});
     out.switching_cases.push_back(std::move(b));
   }
-  out.qsr_parameter_derivatives = qsr_parameter_derivatives_body(names, model, d, c, patterns);
+  out.qsr_parameter_derivatives = qsr_parameter_derivatives_body(names, model, d, plan.uncertainty(), patterns);
   out.traction = traction_body(names, model, d, c, patterns);
   return out;
 }

@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/controller_plan.hpp"
 #include "analysis/decomposition.hpp"
 #include "emit/edge_loop.hpp"
 #include "emit/emit_choices.hpp"
@@ -52,7 +52,7 @@ struct SystemBodies {
   std::optional<FunctionBody> traction;                   // the contact forces, with a traction block
 };
 
-SystemBodies system_bodies(const Model& model, const Decomposition& d, const ControlTerms& c, const SystemNames& names,
-                           const StoredPatterns& patterns, const EmitChoices& choices);
+SystemBodies system_bodies(const Model& model, const Decomposition& d, const ControllerPlan& plan,
+                           const SystemNames& names, const StoredPatterns& patterns, const EmitChoices& choices);
 
 }  // namespace pcdgen

@@ -10,12 +10,12 @@ namespace pcdgen {
 
 // Names, then every body as symbolic data, then the view model that renders them into the
 // template: no stage reads text another wrote.
-EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c,
+EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControllerPlan& plan,
                          const EmitOptions& options) {
-  const StoredPatterns patterns(model, d, c);
-  const SystemNames names(model, d, c, options.choices);
-  const SystemBodies bodies = system_bodies(model, d, c, names, patterns, options.choices);
-  const HeaderData h = header_view(model, d, c, options, patterns, names, bodies);
+  const StoredPatterns patterns(model, d, plan.terms());
+  const SystemNames names(model, d, plan.terms(), options.choices);
+  const SystemBodies bodies = system_bodies(model, d, plan, names, patterns, options.choices);
+  const HeaderData h = header_view(model, d, plan, options, patterns, names, bodies);
   EmittedFiles files;
   files[model.system + "/" + model.system + ".hpp"] = render_template("system.hpp.mustache", h.data, h.keys);
   return files;

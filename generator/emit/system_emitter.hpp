@@ -1,9 +1,9 @@
 #pragma once
-// Model + decomposition + control terms -> the generated sources of one system. All decisions
+// Model + decomposition + controller plan -> the generated sources of one system. All decisions
 // are made here in C++; the templates receive flat data (names, numbers, rendered bodies).
 #include <string>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/controller_plan.hpp"
 #include "analysis/decomposition.hpp"
 #include "emit/emit_choices.hpp"
 #include "emit/output.hpp"
@@ -21,7 +21,8 @@ struct EmitOptions {
 };
 
 // Files: "<system>/<system>.hpp".
-EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControlTerms& c, const EmitOptions& options);
+EmittedFiles emit_system(const Model& model, const Decomposition& d, const ControllerPlan& plan,
+                         const EmitOptions& options);
 
 // Comment text from a spec (units, descriptions) reduced to characters that are inert in a
 // C++ line comment: no backslash (line splice), no newline, printable ASCII only.

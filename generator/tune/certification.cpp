@@ -11,7 +11,7 @@ namespace {
 std::string argument_number(double v) { return fmt::format("{:.17g}", v); }
 }  // namespace
 
-CandidateSettings candidate_settings(const Model& model, const ControlTerms& terms, const SearchSpace& space,
+CandidateSettings candidate_settings(const Model& model, const ControllerPlan& plan, const SearchSpace& space,
                                      const std::string& controller, const std::vector<double>& values) {
   CandidateSettings out;
   Certification& c = out.certification;
@@ -49,12 +49,11 @@ CandidateSettings candidate_settings(const Model& model, const ControlTerms& ter
     c.available = true;
     return out;
   }
-  if (!terms.thresholds || !terms.thresholds->available) {
-    c.reason = "Theorem 3's thresholds are not available for this spec: " +
-               (terms.thresholds ? terms.thresholds->reason : std::string("no separation D"));
+  const ThresholdDerivation& t = plan.thresholds();
+  if (!t.available) {
+    c.reason = "Theorem 3's thresholds are not available for this spec: " + t.reason;
     return out;
   }
-  const ThresholdDerivation& t = *terms.thresholds;
   c.D = t.value.manifold_separation;
   c.delta_m = delta_m_fraction >= 0 ? delta_m_fraction * c.D : t.value.delta_m;
   c.separation = c.D - 2 * c.delta_m;
@@ -69,8 +68,8 @@ CandidateSettings candidate_settings(const Model& model, const ControlTerms& ter
     return out;
   }
   c.eps_v_bound = 2 * c.bs_min * c.separation / (c.basis_stretch * c.hs_gain);
-  c.eps_v = terms.pbsc_thresholds.has("eps_v") ? terms.pbsc_thresholds.value.eps_v
-                                               : t.value.eps_v / t.value.eps_v_bound * c.eps_v_bound;
+  c.eps_v = plan.terms().pbsc_thresholds.has("eps_v") ? plan.terms().pbsc_thresholds.value.eps_v
+                                                      : t.value.eps_v / t.value.eps_v_bound * c.eps_v_bound;
   if (!(c.separation > 0) || !(c.eps_v_bound > 0) || !std::isfinite(c.eps_v_bound)) {
     c.reason = fmt::format("D − 2δm = {:.4g} or εv* = {:.4g} is not positive", c.separation, c.eps_v_bound);
     return out;

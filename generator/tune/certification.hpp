@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/controller_plan.hpp"
 #include "model/model.hpp"
 #include "tune/search_space.hpp"
 
@@ -44,7 +44,7 @@ struct CandidateSettings {
   std::vector<std::string> arguments;
 };
 
-CandidateSettings candidate_settings(const Model& model, const ControlTerms& terms, const SearchSpace& space,
+CandidateSettings candidate_settings(const Model& model, const ControllerPlan& plan, const SearchSpace& space,
                                      const std::string& controller, const std::vector<double>& values);
 
 }  // namespace pcdgen

@@ -50,7 +50,7 @@ double spec_gain(const Model& model, const std::string& controller, const std::s
   return 0;
 }
 
-SearchSpace search_space(const Model& model, const ControlTerms& terms, const SearchOptions& options) {
+SearchSpace search_space(const Model& model, const ControllerPlan& plan, const SearchOptions& options) {
   if (!(options.factor > 1) || !std::isfinite(options.factor))
     throw TuneSettingsError(fmt::format("--factor must be a finite number > 1, got {}", options.factor));
   // The candidates, in a fixed order: scalar gains in spec order, then bs, kp, kd, then δm.
@@ -69,7 +69,7 @@ SearchSpace search_space(const Model& model, const ControlTerms& terms, const Se
     all.push_back(c);
   }
   for (const auto& [name, entries] : std::vector<std::pair<std::string, const std::vector<double>*>>{
-           {"bs", &terms.bs}, {"kp", &terms.kp}, {"kd", &terms.kd}}) {
+           {"bs", &plan.terms().bs}, {"kp", &plan.terms().kp}, {"kd", &plan.terms().kd}}) {
     if (entries->empty() || std::none_of(entries->begin(), entries->end(), [](double v) { return v > 0; })) continue;
     TuneCoordinate c;
     c.name = name;
@@ -78,12 +78,12 @@ SearchSpace search_space(const Model& model, const ControlTerms& terms, const Se
     c.entries = *entries;
     all.push_back(c);
   }
-  if (options.controller == "pbsc" && terms.thresholds && terms.thresholds->available &&
-      !terms.pbsc_thresholds.has("delta_m")) {
+  const ThresholdDerivation& thresholds = plan.thresholds();
+  if (options.controller == "pbsc" && thresholds.available && !plan.terms().pbsc_thresholds.has("delta_m")) {
     TuneCoordinate c;
     c.name = "delta_m";
     c.kind = CoordinateKind::delta_m;
-    c.spec = terms.thresholds->value.delta_m / terms.thresholds->value.manifold_separation;
+    c.spec = thresholds.value.delta_m / thresholds.value.manifold_separation;
     c.lower = 0.05, c.upper = 0.45;  // strips of half-width < D/2 stay apart (28)
     all.push_back(c);
   }

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/controller_plan.hpp"
 #include "model/model.hpp"
 
 namespace pcdgen {
@@ -55,7 +55,7 @@ struct SearchSpace {
 // The gains of the spec's controller `controller` the model can tune, by the rules above. Throws
 // TuneSettingsError for a name that is not a free gain, an empty or non-finite box, a factor ≤ 1,
 // and SpecError (at the gain) for a gain of ϕs in which ϕs is not homogeneous of degree 1.
-SearchSpace search_space(const Model& model, const ControlTerms& terms, const SearchOptions& options);
+SearchSpace search_space(const Model& model, const ControllerPlan& plan, const SearchOptions& options);
 
 // The spec's value of scalar gain `name` for `controller` (its per-controller override, else
 // control.gains).

@@ -38,11 +38,11 @@ void resolve_traction_limit(ConstraintLimits& limits, const Rollouts& spec_runs)
 
 // A candidate's objective; an infeasible one is penalised above any feasible value (≤ t_final)
 // by how far it misses, so the optimiser is led back inside.
-CandidateRecord evaluate(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
+CandidateRecord evaluate(const Model& model, const ControllerPlan& plan, const TuneSettings& settings,
                          ConstraintLimits& limits, const SearchSpace& space, const std::vector<double>& values) {
   CandidateRecord c;
   c.values = values;
-  c.settings = candidate_settings(model, terms, space, settings.search.controller, values);
+  c.settings = candidate_settings(model, plan, space, settings.search.controller, values);
   if (!c.settings.certification.available) {
     resolve_traction_limit(limits, c.rollouts);
     c.objective = 3 * model.simulation.t_final;
@@ -63,15 +63,14 @@ CandidateRecord evaluate(const Model& model, const ControlTerms& terms, const Tu
 
 }  // namespace
 
-TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
+TuneResult tune(const Model& model, const ControllerPlan& plan, const TuneSettings& settings,
                 const TuneProgress& progress) {
   TuneResult result;
   result.limits = settings.limits;
-  if (settings.search.controller == "pbsc" && !(terms.thresholds && terms.thresholds->available))
+  if (settings.search.controller == "pbsc" && !plan.thresholds().available)
     throw TuneSettingsError("PBSC candidates cannot be certified: Theorem 3's thresholds are not available for " +
-                            model.system + " (" +
-                            (terms.thresholds ? terms.thresholds->reason : std::string("no separation D")) + ")");
-  result.space = search_space(model, terms, settings.search);
+                            model.system + " (" + plan.thresholds().reason + ")");
+  result.space = search_space(model, plan, settings.search);
   const SearchSpace& space = result.space;
   auto record = [&](CandidateRecord c, const std::string& stage) {
     c.index = static_cast<int>(result.candidates.size());
@@ -86,10 +85,10 @@ TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSetting
     return result.candidates.back().objective;
   };
   const std::vector<double> spec = space.spec_values();
-  record(evaluate(model, terms, settings, result.limits, space, spec), "spec");
+  record(evaluate(model, plan, settings, result.limits, space, spec), "spec");
   result.run =
       optimise(space.unit(spec), settings.optimiser, [&](const std::vector<double>& unit, const std::string& stage) {
-        return record(evaluate(model, terms, settings, result.limits, space, space.values(unit)), stage);
+        return record(evaluate(model, plan, settings, result.limits, space, space.values(unit)), stage);
       });
   // A feasible setting whose quantile run never stops is no setting: count it as none.
   if (result.best >= 0 && !(result.candidates[static_cast<std::size_t>(result.best)].quantile_t_stop <

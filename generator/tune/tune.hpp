@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/control_terms.hpp"
+#include "analysis/controller_plan.hpp"
 #include "model/model.hpp"
 #include "tune/certification.hpp"
 #include "tune/objective.hpp"
@@ -64,7 +64,7 @@ SampleSummary summarise(const Rollouts& r, double quantile);
 using TuneProgress = std::function<void(const TuneResult&)>;
 
 // Throws TuneSettingsError when no candidate meets every constraint.
-TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
+TuneResult tune(const Model& model, const ControllerPlan& plan, const TuneSettings& settings,
                 const TuneProgress& progress);
 
 }  // namespace pcdgen

@@ -9,6 +9,7 @@
 
 #include "analysis/front_half.hpp"
 #include "analysis/numeric.hpp"
+#include "analysis/parameter_uncertainty.hpp"
 #include "spec/diagnostic.hpp"
 #include "support/golden.hpp"
 
@@ -32,12 +33,13 @@ std::string wmr_with_uncertain(const std::vector<std::string>& names) {
 }
 
 UncertaintyStructure uncertainty_of(const std::string& text) {
-  return front_half_of_text(text, "wmr-variant.yaml").control.uncertainty;
+  const FrontHalf f = front_half_of_text(text, "wmr-variant.yaml");
+  return derive_uncertainty(f.model, f.decomposition, f.control);
 }
 
 TEST(ParameterUncertainty, MassAndInertiaOfTheWmrAreAffineWithTheHandDerivedSlope) {
   const FrontHalf f = front_half_of_text(wmr_with_uncertain({"m", "Ic"}), "wmr-variant.yaml");
-  const UncertaintyStructure& u = f.control.uncertainty;
+  const UncertaintyStructure u = derive_uncertainty(f.model, f.decomposition, f.control);
   ASSERT_EQ(u.verdict, Truth::yes) << u.reason;
   ASSERT_EQ(u.parameters.size(), 2u);
   ASSERT_EQ(u.dQsr.size(), 2u);
@@ -85,7 +87,7 @@ TEST(ParameterUncertainty, AGeometricPhaseIsRefused) {
   text.replace(text.find(from), from.size(), "description: mass, uncertain: 0.5}");
   const FrontHalf f = front_half_of_text(text, "free-body.yaml", FrontHalfOptions::analysis());
   ASSERT_EQ(f.decomposition.beta_verdict, Truth::no);
-  const UncertaintyStructure u = derive_uncertainty(f.model, f.decomposition, {}, {}, {});
+  const UncertaintyStructure u = derive_uncertainty(f.model, f.decomposition, ControlTerms{});
   EXPECT_EQ(u.verdict, Truth::no);
   EXPECT_NE(u.reason.find("geometric phase is not zero"), std::string::npos) << u.reason;
 }

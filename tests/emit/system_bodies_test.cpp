@@ -20,9 +20,9 @@ using GiNaC::ex;
 
 struct Coin {
   cli::Generated g = cli::generate_system(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml");
-  StoredPatterns patterns{g.model, g.decomposition, g.control};
-  SystemNames names{g.model, g.decomposition, g.control, EmitChoices{}};
-  SystemBodies bodies = system_bodies(g.model, g.decomposition, g.control, names, patterns, EmitChoices{});
+  StoredPatterns patterns{g.model, g.decomposition, g.plan.terms()};
+  SystemNames names{g.model, g.decomposition, g.plan.terms(), EmitChoices{}};
+  SystemBodies bodies = system_bodies(g.model, g.decomposition, g.plan, names, patterns, EmitChoices{});
 
   ex parameter(const std::string& name) const {
     for (const auto& p : g.model.parameters)

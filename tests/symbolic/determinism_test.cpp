@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
-#include "analysis/control_terms.hpp"
 #include "analysis/controllability.hpp"
+#include "analysis/controller_plan.hpp"
 #include "analysis/decomposition.hpp"
 #include "analysis/excitation.hpp"
 #include "analysis/front_half.hpp"
@@ -42,7 +42,9 @@ std::map<std::string, std::string> run_pipeline(const std::string& spec_path, bo
     const Design design = design_system(model, d, terms, options);
     out["design.md"] = design_markdown(model, design);
     json["design"] = design_json(model, design);
-    for (const auto& [path, text] : emit_system(model, d, terms, EmitOptions{"spec.yaml", "hash", EmitChoices{}}))
+    // No thresholds (no Ipopt here): the emission still reads every other part of the plan.
+    const ControllerPlan plan = plan_controllers(model, d, terms, no_separation);
+    for (const auto& [path, text] : emit_system(model, d, plan, EmitOptions{"spec.yaml", "hash", EmitChoices{}}))
       out["generated/" + path] = text;
   }
   out["analysis.json"] = json.dump(2);
