@@ -55,7 +55,10 @@ inline Json switch_json(const SwitchEvent& e) {
           {"separated", e.separated},
           {"r_error", e.r_error},
           {"r_rate", e.r_rate},
-          {"settled", e.settled}};
+          {"settled", e.settled},
+          {"path_clearance", std::isfinite(e.path_clearance) ? Json(e.path_clearance) : Json(nullptr)},
+          {"refused", e.refused},
+          {"clear", e.clear}};
 }
 
 inline Json thresholds_json(const SwitchingThresholds& b) {
@@ -123,6 +126,8 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   out["switching_sigma"] = sigmas;
   out["switches"] = switches;
   out["switch_blocked_samples"] = s.switch_blocked;
+  out["switch_fallbacks"] = s.switch_fallbacks;
+  out["switch_refused_candidates"] = s.switch_refused_candidates;
   out["pbsc_final"] = s.pbsc_unfinished ? switch_json(s.pbsc_final) : Json(nullptr);
   out["pbsc_thresholds"] = thresholds_json(settings.pbsc);
   out["realism"] = settings.realism.enabled;
@@ -143,6 +148,15 @@ Json summary_json(const SimulationSummary& s, const SimulationSettings& settings
   }
   out["inputs"] = inputs;
   out["traction"] = traction_json<Model>(s.traction);
+  // The traction-limited command (ControlLoop::Config::traction_margin): null when off.
+  const TractionLimitSummary& limit = s.traction_limit;
+  out["traction_limit"] =
+      limit.margin > 0
+          ? Json{{"margin", limit.margin},           {"samples", limit.samples},
+                 {"scaled_samples", limit.scaled},   {"scaled_fraction", limit.fraction},
+                 {"least_scale", limit.least_scale}, {"least_scale_time", time_or_null(limit.least_scale_time)},
+                 {"mean_scale", limit.mean_scale},   {"infeasible_samples", limit.infeasible}}
+          : Json(nullptr);
   out["zero_order_hold"] = true;
   out["csv_rows"] =
       "one per control sample; commanded inputs held constant over the sample that starts at the row, applied "
@@ -192,7 +206,9 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
   // null without obstacles; a clearance that is not finite is the string "nan".
   out["clearance"] = r.obstacles
                          ? Json{{"least", std::isfinite(r.clearance_least) ? Json(r.clearance_least) : Json("nan")},
-                                {"start_draws", r.start_draws}}
+                                {"start_draws", r.start_draws},
+                                {"switch_refused_candidates", r.switch_refused_candidates},
+                                {"switch_fallbacks", r.switch_fallbacks}}
                          : Json(nullptr);
   return out;
 }
@@ -202,7 +218,8 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
 inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
   if (runs.empty() || !runs.front().obstacles) return nullptr;
   double least = std::numeric_limits<double>::infinity();
-  int not_clear = 0, no_clear_start = 0, redrawn = 0;
+  int not_clear = 0, no_clear_start = 0, redrawn = 0, refusing = 0;
+  long refused = 0, fallbacks = 0;
   std::vector<double> per_run;
   for (const MonteCarloRun& r : runs) {
     if (r.start_draws == 0) {
@@ -213,6 +230,9 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
     least = least_of(least, r.clearance_least);
     not_clear += r.clearance_least > 0 ? 0 : 1;
     per_run.push_back(r.clearance_least);
+    refused += r.switch_refused_candidates;
+    fallbacks += r.switch_fallbacks;
+    refusing += r.switch_refused_candidates > 0 ? 1 : 0;
   }
   return {{"least", std::isfinite(least) ? Json(least)
                     : std::isnan(least)  ? Json("nan")
@@ -220,6 +240,10 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
           {"runs_not_clear", not_clear},
           {"runs_without_a_clear_start", no_clear_start},
           {"starts_redrawn", redrawn},
+          // The PBSC's obstacle rule: the manifolds it refused over all runs, and the runs it refused any in.
+          {"switch_refused_candidates", refused},
+          {"runs_with_refused_switches", refusing},
+          {"switch_fallbacks", fallbacks},
           // distribution()'s "worst" is its largest value, the best clearance: only its median here.
           {"median_of_run_least", distribution(per_run).median}};
 }

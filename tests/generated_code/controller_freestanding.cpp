@@ -1,16 +1,19 @@
 // A robot's firmware in miniature: the controller with nothing but Eigen and the generated header,
 // built with -fno-exceptions -fno-rtti (controller_freestanding_test.sh). Exit 0 when a few updates
-// give finite commands within the spec's 20 N m limits and a bad measurement gives zero.
+// give finite commands within the spec's 20 N m limits and a bad measurement gives zero, for the
+// coin and for the coin with two posts (whose PBSC carries the obstacle rule and its tables), and
+// the traction-limited command scales where the model has a traction block.
 #include <pcdgen/controller.hpp>
 
 #include "vertical_coin/vertical_coin.hpp"
+#include "vertical_coin_obstacles/vertical_coin_obstacles.hpp"
 
-using Model = pcdgen_sys_vertical_coin::Model;
+static pcdgen::ControlLoop<pcdgen_sys_vertical_coin::Model> coin;  // static storage, as on a microcontroller
+static pcdgen::ControlLoop<pcdgen_sys_vertical_coin_obstacles::Model> posts;
 
-static pcdgen::ControlLoop<Model> loop;  // static storage, as on a microcontroller
-
-int main() {
-  pcdgen::ControlLoop<Model>::Config config;
+template <class Model>
+int run(pcdgen::ControlLoop<Model>& loop) {
+  typename pcdgen::ControlLoop<Model>::Config config;
   config.controller = pcdgen::Controller::pbsc;
   loop.configure(config);
   pcdgen::Vec<Model::n> q, qdot;
@@ -23,5 +26,19 @@ int main() {
   }
   q(0) = __builtin_nan("");
   if (loop.update(10e-3, q, qdot, u) != pcdgen::control_non_finite_input || !u.isZero(0.0)) return 4;
+  // The traction-limited command, at a margin below the start's need: scaled, finite, smaller.
+  if constexpr (!pcdgen::HasTraction<Model>) return 0;
+  config.traction_margin = 0.1;
+  loop.configure(config);
+  Model::initial_state(config.parameters, loop.gains(), q, qdot);
+  if (loop.activate(0.0, q, qdot) != pcdgen::control_ok) return 5;
+  const unsigned scaled = loop.update(0.0, q, qdot, u);
+  if (!(scaled & pcdgen::control_traction_scaled) || !(loop.traction_scale() < 1) || !u.allFinite()) return 6;
+  return 0;
+}
+
+int main() {
+  if (const int status = run(coin)) return status;
+  if (const int status = run(posts)) return 10 + status;
   return 0;
 }
