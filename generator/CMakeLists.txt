@@ -209,12 +209,13 @@ pcdgen_stage(tune
   tune/optimiser.cpp
   tune/rollouts.cpp
   tune/search_space.cpp
+  tune/switching_sets.cpp
   tune/tune.cpp
   tune/tune_report.cpp
 )
 find_package(Threads REQUIRED)
 target_link_libraries(pcdgen_tune PUBLIC pcdgen_sim pcdgen_analysis nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::NLOPT Threads::Threads)
+  PRIVATE PkgConfig::NLOPT Threads::Threads yaml-cpp)
 
 # Everything but the command line, for tests/, tests/fuzz/ and bench/.
 add_library(pcdgen_core INTERFACE)

@@ -102,6 +102,10 @@ set_tests_properties(design_cli PROPERTIES TIMEOUT 300)
 add_test(NAME tune_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune/tune_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tune_cli PROPERTIES TIMEOUT 600)
+# pcdgen tune --controller pbvc,pbsc (joint) and --switching-candidates on the coin (docs/tuning.md).
+add_test(NAME tune_joint
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune/tune_joint_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tune_joint PROPERTIES TIMEOUT 900)
 # pcdgen tune --dask: a LocalCluster of 1 and of 2 workers byte-identical with the local search;
 # scheduler addresses refused.
 add_test(NAME tune_dask

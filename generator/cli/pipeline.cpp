@@ -41,16 +41,16 @@ std::optional<ThresholdDerivation> pbsc_thresholds(const Model& model, const Dec
                                           sep.solver.converged, sep.solver.starts));
 }
 
-}  // namespace
-
-Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, const EmitChoices& choices,
-                          bool allow_degenerate_basis) {
+FrontHalfOptions generation_options(bool allow_geometric_phase, bool allow_degenerate_basis) {
   FrontHalfOptions front_options;
   front_options.allow_geometric_phase = allow_geometric_phase;
   // Generated controllers divide by Hs = DsᵀM1Ds: a basis that degenerates inside the bounds
   // would make them blow up there, although the robot itself is regular.
   front_options.require_basis = !allow_degenerate_basis;
-  FrontHalf front = front_half(spec_path, front_options);
+  return front_options;
+}
+
+Generated generated_from(FrontHalf front, const std::string& spec_path, const EmitChoices& choices) {
   Generated g;
   g.model = std::move(front.model);
   g.decomposition = std::move(front.decomposition);
@@ -65,6 +65,18 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
   const EmitOptions options{std::filesystem::path(spec_path).filename().string(), g.spec_hash, choices};
   g.files = emit_system(g.model, g.decomposition, g.control, options);
   return g;
+}
+
+}  // namespace
+
+Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, const EmitChoices& choices,
+                          bool allow_degenerate_basis) {
+  return generated_from(front_half(spec_path, generation_options(allow_geometric_phase, allow_degenerate_basis)),
+                        spec_path, choices);
+}
+
+Generated generate_system_of_text(const std::string& text, const std::string& spec_path) {
+  return generated_from(front_half_of_text(text, spec_path, generation_options(false, false)), spec_path, {});
 }
 
 kainjow::mustache::data simulator_main_stamp(const Generated& g) {

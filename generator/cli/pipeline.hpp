@@ -23,6 +23,9 @@ struct Generated {
 
 Generated generate_system(const std::string& spec_path, bool allow_geometric_phase = false,
                           const EmitChoices& choices = {}, bool allow_degenerate_basis = false);
+// The same for a spec given as text (`spec_path` names it in diagnostics and the stamp, and
+// relative paths in it are its directory's): `tune` generates a spec with another switching set.
+Generated generate_system_of_text(const std::string& text, const std::string& spec_path);
 
 // The stamp of every simulator main (templates/simulate_*main.cpp.mustache): version, system,
 // spec hash.

@@ -2,17 +2,21 @@
 #include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
+#include "analysis/front_half.hpp"
 #include "cli/budget_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/number_checks.hpp"
 #include "cli/output_options.hpp"
 #include "cli/pipeline.hpp"
+#include "design/design.hpp"
 #include "io/atomic_file.hpp"
 #include "io/interrupt_guard.hpp"
 #include "io/subprocess.hpp"
@@ -21,6 +25,7 @@
 #include "pcdgen/settings.hpp"
 #include "sim/simulator_build.hpp"
 #include "tune/dask_rollouts.hpp"
+#include "tune/switching_sets.hpp"
 #include "tune/tune.hpp"
 #include "tune/tune_report.hpp"
 
@@ -38,6 +43,7 @@ struct TuneCommandOptions {
   std::map<std::string, double> simulator_values;  // --t-final, --mc-box-s, --mc-box-r, --param-spread
   bool quiet = false;
   bool dask = false, workers_given = false;
+  int switching_candidates = 0;  // > 0: search over design's first N D-optimal switching sets
   std::string scheduler;
 };
 
@@ -63,6 +69,24 @@ std::pair<std::string, std::pair<double, double>> parse_range(const std::string&
   return {text.substr(0, equals), {lo, hi}};
 }
 
+// pbvc, pbsc, or both comma-separated (a joint search), each once.
+std::vector<std::string> controllers_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string name = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (name != "pbvc" && name != "pbsc")
+      throw TuneSettingsError("--controller: expected pbvc, pbsc or pbvc,pbsc, got '" + escape_control(text) + "'");
+    if (std::find(out.begin(), out.end(), name) != out.end())
+      throw TuneSettingsError("--controller names " + name + " twice");
+    out.push_back(name);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 // OUT.md → OUT-history.png beside it.
 std::string plot_path(const std::string& report) {
   fs::path p(report);
@@ -76,6 +100,7 @@ std::string reproducing_options(const TuneCommandOptions& o) {
       fmt::format("--controller {} --evaluations {} --runs {} --validation-runs {} --quantile {:g} --seed {}",
                   o.controller, t.optimiser.evaluations, t.runs, t.validation_runs, t.quantile, t.optimiser.seed);
   if (!t.search.free.empty()) out += " --free " + joined(t.search.free, ",");
+  if (o.switching_candidates > 0) out += fmt::format(" --switching-candidates {}", o.switching_candidates);
   for (const std::string& r : o.ranges) out += " --range " + r;
   out += fmt::format(" --factor {:g} --max-limited-fraction {:g}", t.search.factor, t.limits.max_limited_fraction);
   if (t.limits.max_traction_fraction >= 0)
@@ -91,7 +116,7 @@ int run_tune(TuneCommandOptions& o) {
     throw TuneSettingsError("--workers and --scheduler: the cluster at --scheduler has its own workers");
   if (t.rollout.workers > cores && o.scheduler.empty())
     throw TuneSettingsError(fmt::format("--workers {} is more than the {} usable cores", t.rollout.workers, cores));
-  t.search.controller = o.controller;
+  t.search.controllers = controllers_of(o.controller);
   for (const std::string& r : o.ranges) {
     auto [name, range] = parse_range(r);
     if (!t.search.ranges.emplace(name, range).second) throw TuneSettingsError("--range names " + name + " twice");
@@ -102,46 +127,119 @@ int run_tune(TuneCommandOptions& o) {
   if (!o.log.empty()) outputs.push_back(o.log);
   check_output_files(outputs, {o.spec});
 
-  const Generated g = generate_system(o.spec);
-  if (!(g.model.simulation.t_final > 0)) throw TuneSettingsError("the spec's simulation.t_final is not positive");
-  const std::string main_source = simulator_main_source(g);
   const InterruptGuard guard;
-  const SimulatorBuild build = build_simulator(g.model.system, g.files, main_source, o.quiet);
   const TemporaryDirectory work("tune");
-  t.rollout.binary = build.binary;
-  t.rollout.executable_fd = build.executable.get();
-  t.rollout.work_directory = work.path();
-  t.rollout.arguments = {"--controller", o.controller};
-  for (const auto& [flag, value] : o.simulator_values)
-    t.rollout.arguments.insert(t.rollout.arguments.end(), {"--" + flag, fmt::format("{:.17g}", value)});
-  std::unique_ptr<DaskRollouts> dask;
-  if (o.dask || !o.scheduler.empty()) {
-    try {
-      dask = std::make_unique<DaskRollouts>(DaskSettings{o.scheduler, t.rollout.workers}, build.executable.get(),
-                                            work.path());
-    } catch (const Interrupted&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      throw TuneSettingsError(e.what());  // before any candidate ran: nothing is written
-    }
-    t.rollout.dask = dask.get();
-  }
-
   const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
   const int total = t.optimiser.evaluations + 1;
-  const TuneResult result = tune(g.model, g.control, t, [&](const TuneResult& r) {
-    if (o.quiet) return;
-    const CandidateRecord& c = r.candidates.back();
-    const std::string best =
-        r.best >= 0 ? fmt::format("{:.4g} s", r.candidates[static_cast<std::size_t>(r.best)].objective) : "none yet";
-    std::cerr << fmt::format("{}tune: candidate {}/{} ({}): p{:g} t_stop {:.4g} s{}, best {}{}", tty ? "\r" : "",
-                             c.index + 1, total, c.stage, 100 * t.quantile, c.quantile_t_stop,
-                             c.feasible ? "" : " (infeasible)", best, tty ? "   " : "\n");
-  });
-  if (tty) std::cerr << "\n";
+  // One search over the gains of one generated spec: its simulator compiled (cached), its runs
+  // here or on Dask.
+  auto search = [&](const Generated& g, const std::string& label) {
+    if (!(g.model.simulation.t_final > 0)) throw TuneSettingsError("the spec's simulation.t_final is not positive");
+    const SimulatorBuild build = build_simulator(g.model.system, g.files, simulator_main_source(g), o.quiet);
+    TuneSettings s = t;
+    s.rollout.binary = build.binary;
+    s.rollout.executable_fd = build.executable.get();
+    s.rollout.work_directory = work.path();
+    s.rollout.arguments = {};
+    for (const auto& [flag, value] : o.simulator_values)
+      s.rollout.arguments.insert(s.rollout.arguments.end(), {"--" + flag, fmt::format("{:.17g}", value)});
+    std::unique_ptr<DaskRollouts> dask;
+    if (o.dask || !o.scheduler.empty()) {
+      try {
+        dask = std::make_unique<DaskRollouts>(DaskSettings{o.scheduler, s.rollout.workers}, build.executable.get(),
+                                              work.path());
+      } catch (const Interrupted&) {
+        throw;
+      } catch (const std::runtime_error& e) {
+        throw TuneSettingsError(e.what());  // before any candidate ran: nothing is written
+      }
+      s.rollout.dask = dask.get();
+    }
+    TuneResult r = tune(g.model, g.control, s, [&](const TuneResult& r) {
+      if (o.quiet) return;
+      const CandidateRecord& c = r.candidates.back();
+      const std::string best =
+          r.best >= 0
+              ? fmt::format("{:.4g}{}", r.candidates[static_cast<std::size_t>(r.best)].objective, r.joint() ? "" : " s")
+              : "none yet";
+      std::string quantiles;
+      for (const ControllerOutcome& k : c.controllers)
+        quantiles += fmt::format("{}{:.4g} s", quantiles.empty() ? "" : " / ", k.quantile_t_stop);
+      std::cerr << fmt::format("{}tune: {}candidate {}/{} ({}): p{:g} t_stop {}{}, best {}{}", tty ? "\r" : "", label,
+                               c.index + 1, total, c.stage, 100 * t.quantile, quantiles,
+                               c.feasible ? "" : " (infeasible)", best, tty ? "   " : "\n");
+    });
+    if (tty) std::cerr << "\n";
+    return r;
+  };
 
-  TuneReportContext context{o.controller,      t.quantile,       t.runs, t.validation_runs,
-                            t.rollout.workers, t.optimiser.seed, "",     reproducing_options(o)};
+  std::vector<SwitchingSetRun> sets;
+  int chosen = -1;
+  std::optional<Generated> chosen_spec;
+  TuneResult result;
+  if (o.switching_candidates == 0) {
+    chosen_spec = generate_system(o.spec);
+    result = search(*chosen_spec, "");
+  } else {
+    if (std::find(t.search.controllers.begin(), t.search.controllers.end(), "pbsc") == t.search.controllers.end())
+      throw TuneSettingsError(
+          "--switching-candidates: the switching set is PBSC's; give --controller pbsc (or pbvc,pbsc)");
+    const FrontHalf front = front_half(o.spec);
+    const SwitchingDesign design = design_switching_set(front.model, front.decomposition, DesignOptions{});
+    if (!design.evaluated) throw TuneSettingsError("--switching-candidates: no D-optimal design: " + design.reason);
+    if (static_cast<int>(design.candidates.size()) < o.switching_candidates)
+      throw TuneSettingsError(fmt::format(
+          "--switching-candidates {}: pcdgen design finds {} distinct D-optimal set(s) of {} from its starts",
+          o.switching_candidates, design.candidates.size(), front.model.system));
+    for (int i = 0; i < o.switching_candidates; ++i) {
+      SwitchingSetRun run;
+      run.index = i + 1;
+      run.points = design.candidates[static_cast<std::size_t>(i)];
+      run.log_det = design.candidate_log_dets[static_cast<std::size_t>(i)];
+      // The set's own generation: its own D, c̄, λ̄ and εv* (never another set's).
+      Generated g =
+          generate_system_of_text(spec_with_switching_set(front.spec.source, front.model, run.points), o.spec);
+      if (!(g.control.thresholds && g.control.thresholds->available)) {
+        run.refused = true;
+        run.reason = g.control.thresholds ? g.control.thresholds->reason : std::string("no separation D");
+        sets.push_back(std::move(run));
+        continue;
+      }
+      run.D = g.control.thresholds->value.manifold_separation;
+      run.eps_v_bound = g.control.thresholds->value.eps_v_bound;
+      try {
+        run.result = search(g, fmt::format("set {}/{}: ", run.index, o.switching_candidates));
+        run.tuned = true;
+      } catch (const TuneSettingsError& e) {
+        run.reason = e.what();
+      }
+      // Every set's joint objective in the units of the first tuned one, so the sets compare.
+      if (run.tuned && t.objective_units.empty() && run.result.joint())
+        for (const ControllerComparison& k : run.result.comparisons) t.objective_units.push_back(k.spec_quantile);
+      if (run.tuned && (chosen < 0 || set_objective(run) < set_objective(sets[static_cast<std::size_t>(chosen - 1)])))
+        chosen = run.index, chosen_spec = std::move(g);
+      sets.push_back(std::move(run));
+    }
+    if (chosen < 0) {
+      std::string why;
+      for (const SwitchingSetRun& s : sets)
+        why += fmt::format("{}set {}: {}", why.empty() ? "" : "; ", s.index,
+                           s.refused ? "refused: " + s.reason : s.reason);
+      throw TuneSettingsError("no switching set gives a setting: " + why);
+    }
+    result = sets[static_cast<std::size_t>(chosen - 1)].result;
+  }
+  const Generated& g = *chosen_spec;
+
+  TuneReportContext context;
+  context.controller = o.controller, context.quantile = t.quantile, context.runs = t.runs;
+  context.validation_runs = t.validation_runs, context.workers = t.rollout.workers, context.seed = t.optimiser.seed;
+  context.command = reproducing_options(o);
+  if (chosen > 0) {
+    context.preamble = switching_sets_markdown(g.model, sets, chosen);
+    context.extra = switching_sets_json(g.model, sets, chosen);
+    context.pbsc_fragment = switching_set_fragment(g.model, sets[static_cast<std::size_t>(chosen - 1)].points);
+  }
   std::vector<std::pair<std::string, std::string>> files = {{o.fragment, tune_fragment(g.model, result, context)}};
   if (!o.report.empty()) {
     const std::string png = plot_path(o.report);
@@ -170,10 +268,15 @@ int run_tune(TuneCommandOptions& o) {
   check_interrupt();
   write_files_atomically(files);
   const CandidateRecord& best = result.candidates[static_cast<std::size_t>(result.best)];
-  std::cout << fmt::format(
-      "{} {}: p{:g} t_stop {:.4g} s → {:.4g} s over {} runs; on {} fresh runs {:.4g} s → {:.4g} s\nwrote {}\n",
-      g.model.system, o.controller, 100 * t.quantile, result.candidates.front().quantile_t_stop, best.quantile_t_stop,
-      t.runs, t.validation_runs, result.spec_validation.quantile, result.best_validation.quantile, o.fragment);
+  for (std::size_t i = 0; i < result.comparisons.size(); ++i) {
+    const ControllerComparison& k = result.comparisons[i];
+    std::cout << fmt::format(
+        "{} {}: p{:g} t_stop {:.4g} s → {:.4g} s over {} runs; on {} fresh runs {:.4g} s → {:.4g} s\n", g.model.system,
+        k.controller, 100 * t.quantile, result.candidates.front().controllers[i].quantile_t_stop,
+        best.controllers[i].quantile_t_stop, t.runs, t.validation_runs, k.spec_validation.quantile,
+        k.best_validation.quantile);
+  }
+  std::cout << "wrote " << o.fragment << "\n";
   return 0;
 }
 
@@ -187,7 +290,8 @@ std::function<int()> add_tune(CLI::App& app) {
       "certified final error (NLopt)");
   cmd->add_option("spec", o->spec, "spec file (YAML)")->required();
   add_budget_options(cmd, &o->spec, "tuning");
-  cmd->add_option("--controller", o->controller, "pbvc or pbsc")->check(CLI::IsMember({"pbvc", "pbsc"}));
+  cmd->add_option("--controller", o->controller,
+                  "pbvc, pbsc, or pbvc,pbsc: both at once over their shared gains (a joint search)");
   cmd->add_option("--budget", o->tune.optimiser.seconds, "wall-clock budget of the search [s] (default 600)")
       ->check(number_check(positive_number));
   cmd->add_option("--evaluations", o->tune.optimiser.evaluations, "candidates the optimiser may try (default 60)")
@@ -209,6 +313,10 @@ std::function<int()> add_tune(CLI::App& app) {
       ->check([](const std::string& v) { return v.empty() ? std::string("empty scheduler address") : std::string(); });
   cmd->add_option("--free", o->tune.search.free, "the gains to tune (default: every gain the controller uses)")
       ->delimiter(',');
+  cmd->add_option(
+         "--switching-candidates", o->switching_candidates,
+         "PBSC: search over the first N of pcdgen design's D-optimal switching sets, each certified on its own")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--range", o->ranges, "NAME=LO:HI: the box of one gain (default: spec ×/÷ --factor)");
   cmd->add_option("--factor", o->tune.search.factor, "default box: the spec's value ×/÷ this (default 3)")
       ->check(number_check({1, true}));

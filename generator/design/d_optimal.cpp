@@ -56,7 +56,8 @@ void snap_to_bounds(std::vector<double>& x, const std::vector<double>& lower, co
 }  // namespace
 
 std::vector<double> best_local_optimum(const NonlinearProgram& program, const std::vector<std::vector<double>>& starts,
-                                       const NlpOptions& options, SolverSummary& summary) {
+                                       const NlpOptions& options, SolverSummary& summary,
+                                       std::vector<std::pair<std::vector<double>, double>>* optima) {
   std::vector<double> best;
   double best_f = 0;
   for (const auto& start : starts) {
@@ -77,7 +78,9 @@ std::vector<double> best_local_optimum(const NonlinearProgram& program, const st
       if (program.objective(snapped.data(), fs) && program.objective(r.x.data(), fx) && fs <= fx + 1e-12 * std::abs(fx))
         r.x = snapped;
     }
-    if (program.objective(r.x.data(), f) && (best.empty() || f < best_f)) best = r.x, best_f = f;
+    if (!program.objective(r.x.data(), f)) continue;
+    if (optima) optima->emplace_back(r.x, f);
+    if (best.empty() || f < best_f) best = r.x, best_f = f;
   }
   if (!best.empty()) summary.status = "converged";
   return best;

@@ -5,6 +5,7 @@
 #include <Eigen/SparseCore>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "design/design.hpp"
@@ -33,9 +34,11 @@ std::vector<std::vector<double>> starting_points(const std::vector<double>& lowe
 // Ipopt from every start where the objective is defined; the best converged point (empty if
 // none), with the runs summarised. Without general constraints, variables Ipopt left a hair
 // inside an active bound are put on it when that is no worse, so a design at a vertex is
-// reported exactly there.
+// reported exactly there. `optima`, if given, receives every converged point with its objective,
+// in the order of the starts.
 std::vector<double> best_local_optimum(const NonlinearProgram& program, const std::vector<std::vector<double>>& starts,
-                                       const NlpOptions& options, SolverSummary& summary);
+                                       const NlpOptions& options, SolverSummary& summary,
+                                       std::vector<std::pair<std::vector<double>, double>>* optima = nullptr);
 
 // Why best_local_optimum found nothing, in words.
 std::string no_optimum_reason(const SolverSummary& summary, const std::string& undefined_at_every_start);

@@ -35,8 +35,12 @@ struct SolverSummary {
 
 struct SwitchingDesign {
   bool evaluated = false;
-  std::string reason;                        // why not, when not evaluated
-  std::vector<Eigen::VectorXd> points;       // designed r_σ, sorted
+  std::string reason;                   // why not, when not evaluated
+  std::vector<Eigen::VectorXd> points;  // designed r_σ, sorted
+  // The distinct local optima of the starts, best log det first (candidates[0] = points): the
+  // D-optimal candidate sets `pcdgen tune --switching-candidates` searches over.
+  std::vector<std::vector<Eigen::VectorXd>> candidates;
+  std::vector<double> candidate_log_dets;
   double log_det = 0, margin = 0;            // of the design, on range K
   bool separated = false;                    // stacked Ds(r_σ)ᵀK full column rank: G_σ meet only at s_d
   bool hand_given = false;                   // the spec has its own switching set

@@ -112,17 +112,39 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
       for (unsigned i = 0; i < nr; ++i) x.push_back(lower[i] + (upper[i] - lower[i]) * (s + 0.5) / points);
     given.push_back(x);
   }
-  const std::vector<double> best = best_local_optimum(
-      program, starting_points(program.x_lower, program.x_upper, given, options.starts), options.nlp, out.solver);
+  std::vector<std::pair<std::vector<double>, double>> optima;
+  const std::vector<double> best =
+      best_local_optimum(program, starting_points(program.x_lower, program.x_upper, given, options.starts), options.nlp,
+                         out.solver, &optima);
   if (best.empty()) {
     out.reason = no_optimum_reason(out.solver, "every starting point gives a singular Gramian");
     return out;
   }
   out.evaluated = true;
-  for (int s = 0; s < points; ++s) out.points.push_back(Eigen::Map<const Eigen::VectorXd>(best.data() + s * nr, nr));
-  std::sort(out.points.begin(), out.points.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-    return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
-  });
+  // A set is the same whatever the order of its points: sorted, then compared.
+  auto as_set = [&](const std::vector<double>& x) {
+    std::vector<Eigen::VectorXd> set;
+    for (int s = 0; s < points; ++s) set.push_back(Eigen::Map<const Eigen::VectorXd>(x.data() + s * nr, nr));
+    std::sort(set.begin(), set.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+      return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size());
+    });
+    return set;
+  };
+  out.points = as_set(best);
+  // The distinct local optima, best first (the design itself), ties in the order of the starts.
+  std::stable_sort(optima.begin(), optima.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  auto same = [&](const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
+    for (std::size_t s = 0; s < a.size(); ++s)
+      for (unsigned i = 0; i < nr; ++i)
+        if (std::abs(a[s](i) - b[s](i)) > 1e-4 * std::max(1.0, upper[i] - lower[i])) return false;
+    return true;
+  };
+  out.candidates.push_back(out.points);
+  for (const auto& [x, f] : optima) {
+    const std::vector<Eigen::VectorXd> set = as_set(x);
+    if (std::none_of(out.candidates.begin(), out.candidates.end(), [&](const auto& c) { return same(c, set); }))
+      out.candidates.push_back(set);
+  }
   auto assess = [&](const std::vector<Eigen::VectorXd>& set, double& log_det_out, double& margin_out) {
     const Eigen::MatrixXd G = excitation_gramian(weight, Ds, set);
     const LogDet l = log_det(weight.U.transpose() * G * weight.U);
@@ -132,6 +154,11 @@ SwitchingDesign design_switching_set(const Model& model, const Decomposition& d,
     return m.full_rank;
   };
   out.separated = assess(out.points, out.log_det, out.margin);
+  for (const auto& set : out.candidates) {
+    double l = 0, m = 0;
+    assess(set, l, m);
+    out.candidate_log_dets.push_back(l);
+  }
   if (out.hand_given) assess(hand, out.hand_log_det, out.hand_margin);
   return out;
 }

@@ -162,6 +162,12 @@ json design_json(const Model& model, const Design& design) {
                             {"separated", w.separated},
                             {"dimension", w.dimension},
                             {"solver", solver_json(w.solver)}};
+    // Every distinct local optimum, best first: the candidate sets of `tune --switching-candidates`.
+    json candidates = json::array();
+    for (std::size_t i = 0; i < w.candidates.size(); ++i)
+      candidates.push_back(
+          {{"points", points_json(model, w.candidates[i])}, {"log_det", log_det_json(w.candidate_log_dets[i])}});
+    out["switching_set"]["candidates"] = candidates;
     if (w.hand_given)
       out["switching_set"]["spec"] = {{"points", points_json(model, spec_switching_points(model))},
                                       {"log_det", log_det_json(w.hand_log_det)},

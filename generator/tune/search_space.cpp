@@ -53,40 +53,62 @@ double spec_gain(const Model& model, const std::string& controller, const std::s
 SearchSpace search_space(const Model& model, const ControlTerms& terms, const SearchOptions& options) {
   if (!(options.factor > 1) || !std::isfinite(options.factor))
     throw TuneSettingsError(fmt::format("--factor must be a finite number > 1, got {}", options.factor));
-  // The candidates, in a fixed order: scalar gains in spec order, then bs, kp, kd, then δm.
+  const std::vector<std::string>& controllers = options.controllers;
+  const bool joint = controllers.size() > 1;
+  auto overridden = [&](const std::string& controller, const std::string& name) {
+    const auto& overrides = controller == "pbvc" ? model.control.pbvc.gains : model.control.pbsc.gains;
+    return std::any_of(overrides.begin(), overrides.end(), [&](const auto& o) { return o.first == name; });
+  };
+  // The candidates, in a fixed order: scalar gains in spec order (shared, then each controller's
+  // own), then bs, kp, kd, then δm.
   std::vector<TuneCoordinate> all;
   std::map<std::string, SourceLocation> where;
   std::map<std::string, bool> homogeneous;
   for (const ParameterSymbol& g : model.control.gains) {
-    if (!controller_uses(model, options.controller, g.name.symbol)) continue;
-    TuneCoordinate c;
-    c.name = g.name.name;
-    c.kind = CoordinateKind::scalar_gain;
-    c.spec = spec_gain(model, options.controller, c.name);
-    c.scales_potential = model.control.phi_s.has(g.name.symbol);
-    homogeneous[c.name] = c.scales_potential && homogeneous_of_degree_one(model.control.phi_s, g.name.symbol);
-    where[c.name] = g.name.where;
-    all.push_back(c);
+    std::vector<std::string> users;
+    for (const std::string& controller : controllers)
+      if (controller_uses(model, controller, g.name.symbol)) users.push_back(controller);
+    if (users.empty()) continue;
+    const bool shared =
+        joint && users.size() == controllers.size() &&
+        std::none_of(users.begin(), users.end(), [&](const std::string& u) { return overridden(u, g.name.name); });
+    for (const std::string& user : shared ? std::vector<std::string>{users.front()} : users) {
+      TuneCoordinate c;
+      c.gain = g.name.name;
+      c.owner = shared ? "" : user;
+      c.name = joint && !shared ? user + "." + c.gain : c.gain;
+      c.kind = CoordinateKind::scalar_gain;
+      c.spec = spec_gain(model, user, c.gain);
+      c.scales_potential = model.control.phi_s.has(g.name.symbol);
+      homogeneous[c.name] = c.scales_potential && homogeneous_of_degree_one(model.control.phi_s, g.name.symbol);
+      where[c.name] = g.name.where;
+      all.push_back(c);
+    }
   }
   for (const auto& [name, entries] : std::vector<std::pair<std::string, const std::vector<double>*>>{
            {"bs", &terms.bs}, {"kp", &terms.kp}, {"kd", &terms.kd}}) {
     if (entries->empty() || std::none_of(entries->begin(), entries->end(), [](double v) { return v > 0; })) continue;
     TuneCoordinate c;
-    c.name = name;
+    c.name = c.gain = name;
     c.kind = CoordinateKind::diagonal_gain;
     c.spec = 1;
     c.entries = *entries;
     all.push_back(c);
   }
-  if (options.controller == "pbsc" && terms.thresholds && terms.thresholds->available &&
-      !terms.pbsc_thresholds.has("delta_m")) {
+  const bool pbsc = std::find(controllers.begin(), controllers.end(), "pbsc") != controllers.end();
+  if (pbsc && terms.thresholds && terms.thresholds->available && !terms.pbsc_thresholds.has("delta_m")) {
     TuneCoordinate c;
-    c.name = "delta_m";
+    c.gain = "delta_m";
+    c.owner = "pbsc";
+    c.name = joint ? "pbsc.delta_m" : "delta_m";
     c.kind = CoordinateKind::delta_m;
     c.spec = terms.thresholds->value.delta_m / terms.thresholds->value.manifold_separation;
     c.lower = 0.05, c.upper = 0.45;  // strips of half-width < D/2 stay apart (28)
     all.push_back(c);
   }
+  if (!joint)
+    for (TuneCoordinate& c : all)
+      if (c.kind != CoordinateKind::diagonal_gain) c.owner = controllers.front();
 
   std::vector<std::string> chosen = options.free;
   if (chosen.empty())
@@ -100,9 +122,11 @@ SearchSpace search_space(const Model& model, const ControlTerms& terms, const Se
     if (it == all.end()) {
       std::string names;
       for (const TuneCoordinate& c : all) names += (names.empty() ? "" : ", ") + c.name;
+      std::string who;
+      for (const std::string& controller : controllers)
+        who += (who.empty() ? "" : " or the ") + std::string(controller == "pbvc" ? "PBVC" : "PBSC");
       throw TuneSettingsError(fmt::format("--free {}: not a gain the {} of {} uses (those are: {})",
-                                          escape_control(name), options.controller == "pbvc" ? "PBVC" : "PBSC",
-                                          model.system, names));
+                                          escape_control(name), who, model.system, names));
     }
     if (std::any_of(space.coordinates.begin(), space.coordinates.end(),
                     [&](const TuneCoordinate& c) { return c.name == name; }))
@@ -160,6 +184,19 @@ std::vector<double> SearchSpace::unit(const std::vector<double>& values) const {
     const TuneCoordinate& c = coordinates[i];
     const double v = std::clamp(values[i], c.lower, c.upper);
     out[i] = c.logarithmic ? std::log(v / c.lower) / std::log(c.upper / c.lower) : (v - c.lower) / (c.upper - c.lower);
+  }
+  return out;
+}
+
+std::pair<SearchSpace, std::vector<double>> SearchSpace::for_controller(const std::string& controller,
+                                                                        const std::vector<double>& all) const {
+  std::pair<SearchSpace, std::vector<double>> out;
+  for (std::size_t i = 0; i < coordinates.size(); ++i) {
+    if (!coordinates[i].owner.empty() && coordinates[i].owner != controller) continue;
+    TuneCoordinate c = coordinates[i];
+    c.name = c.gain;
+    out.first.coordinates.push_back(c);
+    out.second.push_back(all[i]);
   }
   return out;
 }

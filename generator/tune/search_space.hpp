@@ -5,6 +5,11 @@
 // fraction of the manifolds' separation D. The default box is the spec's value ×/÷ a factor; a
 // stated range replaces it. The optimiser sees the unit cube, each coordinate mapped onto its box
 // logarithmically (positive boxes: gains act by ratios) or linearly.
+//
+// Joint tuning (two controllers, one search): bs, kp, kd are shared by construction (one
+// control.gains entry each), and so is a scalar gain both controllers use without a per-controller
+// override; each is one coordinate. A gain one controller alone uses, a gain with a per-controller
+// override, and PBSC's δm are that controller's own coordinates, named CONTROLLER.NAME.
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -25,7 +30,11 @@ class TuneSettingsError : public std::runtime_error {
 enum class CoordinateKind { scalar_gain, diagonal_gain, delta_m };
 
 struct TuneCoordinate {
-  std::string name;  // the spec's gain name, bs, kp, kd, or delta_m
+  std::string name;  // the spec's gain name, bs, kp, kd, or delta_m; in a joint search CONTROLLER.NAME for own ones
+  std::string gain;  // the spec's gain name, bs, kp, kd, or delta_m (without the controller)
+  // The controller whose gain it is ("": every tuned controller's: bs, kp, kd, and in a joint
+  // search a scalar gain both use from control.gains).
+  std::string owner;
   CoordinateKind kind = CoordinateKind::scalar_gain;
   // scalar_gain: the value; diagonal_gain: the multiplier of `entries`; delta_m: δm / D.
   double lower = 0, upper = 0, spec = 0;
@@ -37,8 +46,8 @@ struct TuneCoordinate {
 };
 
 struct SearchOptions {
-  std::string controller = "pbvc";                          // pbvc | pbsc
-  std::vector<std::string> free;                            // empty: every gain the controller uses
+  std::vector<std::string> controllers = {"pbvc"};          // pbvc and/or pbsc (two: a joint search)
+  std::vector<std::string> free;                            // empty: every gain the controllers use
   std::map<std::string, std::pair<double, double>> ranges;  // NAME → [lower, upper]
   double factor = 3;                                        // default box: spec ×/÷ factor
 };
@@ -50,9 +59,13 @@ struct SearchSpace {
   std::vector<double> values(const std::vector<double>& unit) const;
   std::vector<double> unit(const std::vector<double>& values) const;
   std::vector<double> spec_values() const;
+  // The coordinates one controller sees (shared and its own), named by their gain, with their
+  // values out of `all` (one value per coordinate of this space).
+  std::pair<SearchSpace, std::vector<double>> for_controller(const std::string& controller,
+                                                             const std::vector<double>& all) const;
 };
 
-// The gains of the spec's controller `controller` the model can tune, by the rules above. Throws
+// The gains of the spec's controllers `options.controllers` the model can tune, by the rules above. Throws
 // TuneSettingsError for a name that is not a free gain, an empty or non-finite box, a factor ≤ 1,
 // and SpecError (at the gain) for a gain of ϕs in which ϕs is not homogeneous of degree 1.
 SearchSpace search_space(const Model& model, const ControlTerms& terms, const SearchOptions& options);

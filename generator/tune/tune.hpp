@@ -20,26 +20,40 @@
 namespace pcdgen {
 
 struct TuneSettings {
-  SearchOptions search;
+  SearchOptions search;  // search.controllers: one, or two for a joint search
   ConstraintLimits limits;
   OptimiserSettings optimiser;
-  RolloutSettings rollout;
+  RolloutSettings rollout;   // its arguments: those of every run; tune adds --controller C
   int runs = 16;             // the optimisation sample
   int validation_runs = 32;  // the fresh sample
   double quantile = 0.9;
+  // Joint: each controller's unit of the objective; empty: the spec setting's quantiles (candidate
+  // 0's). Given when several searches must be compared (one per switching set).
+  std::vector<double> objective_units;
+};
+
+// One controller's part of a candidate: its certification, its runs on the optimisation sample
+// and its constraints.
+struct ControllerOutcome {
+  std::string controller;
+  CandidateSettings settings;
+  Rollouts rollouts;
+  double quantile_t_stop = 0;
+  std::vector<ConstraintCheck> checks;
+  bool feasible = false;
 };
 
 struct CandidateRecord {
   int index = 0;
   std::string stage;  // spec, global, local
   std::vector<double> values;
-  CandidateSettings settings;
-  Rollouts rollouts;
-  double objective = 0;  // the quantile of t_stop (feasible), else a penalty above t_final
-  double quantile_t_stop = 0;
-  std::vector<ConstraintCheck> checks;
-  bool feasible = false;
-  bool in_box = true;  // the spec's setting may lie outside a stated box: then it is only the baseline
+  std::vector<ControllerOutcome> controllers;  // in the order of search.controllers
+  // One controller: the quantile of t_stop. Joint: the larger of the controllers' quantiles each
+  // relative to the spec setting's own (candidate 0's), so neither is traded for the other.
+  // Infeasible: a penalty above any feasible value.
+  double objective = 0;
+  bool feasible = false;  // every constraint of every controller holds
+  bool in_box = true;     // the spec's setting may lie outside a stated box: then it is only the baseline
 };
 
 struct SampleSummary {
@@ -49,21 +63,29 @@ struct SampleSummary {
   double traction_fraction = 0, traction_peak_ratio = 0;
 };
 
+// A controller's before/after figures and the limits it was held to.
+struct ControllerComparison {
+  std::string controller;
+  SampleSummary spec_validation, best_validation, spec_optimisation, best_optimisation;
+  std::vector<ConstraintCheck> best_validation_checks;
+  ConstraintLimits limits;   // as applied: a traction limit of "the spec's level" resolved to a number
+  double spec_quantile = 0;  // candidate 0's quantile of t_stop: the joint objective's unit
+};
+
 struct TuneResult {
   SearchSpace space;
   std::vector<CandidateRecord> candidates;  // [0]: the spec's setting
   int best = -1;
   OptimiserRun run;
-  SampleSummary spec_validation, best_validation, spec_optimisation, best_optimisation;
-  std::vector<ConstraintCheck> best_validation_checks;
-  ConstraintLimits limits;  // as applied: a traction limit of "the spec's level" resolved to a number
+  std::vector<ControllerComparison> comparisons;  // in the order of search.controllers
+  bool joint() const { return comparisons.size() > 1; }
 };
 
 SampleSummary summarise(const Rollouts& r, double quantile);
 
 using TuneProgress = std::function<void(const TuneResult&)>;
 
-// Throws TuneSettingsError when no candidate meets every constraint.
+// Throws TuneSettingsError when no candidate meets every constraint (of every controller).
 TuneResult tune(const Model& model, const ControlTerms& terms, const TuneSettings& settings,
                 const TuneProgress& progress);
 

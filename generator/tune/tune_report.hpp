@@ -11,12 +11,15 @@
 namespace pcdgen {
 
 struct TuneReportContext {
-  std::string controller;
+  std::string controller;  // pbvc, pbsc, or pbvc,pbsc (joint)
   double quantile = 0.9;
   int runs = 0, validation_runs = 0, workers = 1;
   unsigned seed = 1;
-  std::string plot_name;  // the history plot beside the report (empty: none)
-  std::string command;    // the options that reproduce the result, for the fragment's comment
+  std::string plot_name;      // the history plot beside the report (empty: none)
+  std::string command;        // the options that reproduce the result, for the fragment's comment
+  std::string preamble;       // Markdown put before the settings (the switching sets compared), if any
+  nlohmann::json extra;       // the log's "switching_sets" (the sets compared), if any
+  std::string pbsc_fragment;  // YAML lines for the fragment's control.pbsc block (the chosen set), if any
 };
 
 std::string tune_fragment(const Model& model, const TuneResult& result, const TuneReportContext& context);
