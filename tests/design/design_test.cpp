@@ -79,6 +79,32 @@ TEST(SwitchingDesign, CoinDesignIsTheEquilateralTriangleAndBeatsTheHandChosenSet
   EXPECT_TRUE(w.separated);
 }
 
+// The candidate sets (`tune --switching-candidates`): the design first, then the other distinct
+// local optima. The coin's optima are the equilateral triangle in any rotation (log det is
+// invariant under a common rotation of θ, as det[vᵢ]² is), so every candidate has the closed
+// form's log det and gaps of 2π/3, and no two are the same set.
+TEST(SwitchingDesign, CoinCandidateSetsAreDistinctRotationsOfTheTriangle) {
+  const System s = load("systems/vertical_coin.yaml");
+  const double ks = coin_ks(s.model);
+  const SwitchingDesign w = design_switching_set(s.model, s.d, options());
+  ASSERT_TRUE(w.evaluated) << w.reason;
+  ASSERT_GE(w.candidates.size(), 2u);
+  ASSERT_EQ(w.candidate_log_dets.size(), w.candidates.size());
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(w.candidates[0][i](0), w.points[i](0));
+  for (std::size_t c = 0; c < w.candidates.size(); ++c) {
+    const auto& set = w.candidates[c];
+    ASSERT_EQ(set.size(), 3u);
+    EXPECT_NEAR(w.candidate_log_dets[c], 6 * std::log(ks) + std::log(27.0 / 4.0), 1e-6) << c;
+    for (std::size_t i = 0; i < 3; ++i)
+      EXPECT_NEAR(std::abs(std::remainder(set[(i + 1) % 3](0) - set[i](0), 2 * pi)), 2 * pi / 3, 1e-4) << c;
+    for (std::size_t d = 0; d < c; ++d) {
+      double apart = 0;
+      for (std::size_t i = 0; i < 3; ++i) apart = std::max(apart, std::abs(set[i](0) - w.candidates[d][i](0)));
+      EXPECT_GT(apart, 1e-3) << c << " repeats " << d;
+    }
+  }
+}
+
 TEST(SwitchingDesign, HoppingRobotDesignSitsAtTheLegLengthBounds) {
   const System s = load("systems/hopping_robot.yaml");
   const SwitchingDesign w = design_switching_set(s.model, s.d, options());
