@@ -238,7 +238,12 @@ int run_tune(TuneCommandOptions& o) {
   if (chosen > 0) {
     context.preamble = switching_sets_markdown(g.model, sets, chosen);
     context.extra = switching_sets_json(g.model, sets, chosen);
-    context.pbsc_fragment = switching_set_fragment(g.model, sets[static_cast<std::size_t>(chosen - 1)].points);
+    const SwitchingSetRun& set = sets[static_cast<std::size_t>(chosen - 1)];
+    context.pbsc_fragment = fmt::format(
+                                "    # The switching set: pcdgen design's D-optimal candidate {} of {}, certified on "
+                                "its own (D = {:.6g}).\n",
+                                set.index, sets.size(), set.D) +
+                            switching_set_fragment(g.model, set.points);
   }
   std::vector<std::pair<std::string, std::string>> files = {{o.fragment, tune_fragment(g.model, result, context)}};
   if (!o.report.empty()) {
