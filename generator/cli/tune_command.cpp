@@ -184,6 +184,9 @@ int run_tune(TuneCommandOptions& o) {
     if (std::find(t.search.controllers.begin(), t.search.controllers.end(), "pbsc") == t.search.controllers.end())
       throw TuneSettingsError(
           "--switching-candidates: the switching set is PBSC's; give --controller pbsc (or pbvc,pbsc)");
+    // "The spec's own level" of traction would be each set's own baseline, with a set the spec
+    // does not have: not a limit the spec's setting met. Without a stated limit, none may slip.
+    if (t.limits.max_traction_fraction < 0) t.limits.max_traction_fraction = 0;
     const FrontHalf front = front_half(o.spec);
     const SwitchingDesign design = design_switching_set(front.model, front.decomposition, DesignOptions{});
     if (!design.evaluated) throw TuneSettingsError("--switching-candidates: no D-optimal design: " + design.reason);
