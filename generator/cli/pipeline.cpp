@@ -38,16 +38,16 @@ SeparationEstimate ipopt_separation(const Model& model, const Decomposition& d, 
   return e;
 }
 
-}  // namespace
-
-Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, const EmitChoices& choices,
-                          bool allow_degenerate_basis) {
+FrontHalfOptions generation_options(bool allow_geometric_phase, bool allow_degenerate_basis) {
   FrontHalfOptions front_options;
   front_options.allow_geometric_phase = allow_geometric_phase;
   // Generated controllers divide by Hs = DsᵀM1Ds: a basis that degenerates inside the bounds
   // would make them blow up there, although the robot itself is regular.
   front_options.require_basis = !allow_degenerate_basis;
-  FrontHalf front = front_half(spec_path, front_options);
+  return front_options;
+}
+
+Generated generated_from(FrontHalf front, const std::string& spec_path, const EmitChoices& choices) {
   std::optional<budget::Phase> phase(std::in_place, "controller plan");
   ControllerPlan plan = plan_controllers(front.model, front.decomposition, std::move(front.control), ipopt_separation);
   phase.emplace("emission");
@@ -57,6 +57,18 @@ Generated generate_system(const std::string& spec_path, bool allow_geometric_pha
   EmittedFiles files = emit_system(front.model, front.decomposition, plan, options);
   return Generated{std::move(front.model), std::move(front.decomposition), std::move(plan), std::move(files),
                    front.spec.content_hash};
+}
+
+}  // namespace
+
+Generated generate_system(const std::string& spec_path, bool allow_geometric_phase, const EmitChoices& choices,
+                          bool allow_degenerate_basis) {
+  return generated_from(front_half(spec_path, generation_options(allow_geometric_phase, allow_degenerate_basis)),
+                        spec_path, choices);
+}
+
+Generated generate_system_of_text(const std::string& text, const std::string& spec_path) {
+  return generated_from(front_half_of_text(text, spec_path, generation_options(false, false)), spec_path, {});
 }
 
 kainjow::mustache::data simulator_main_stamp(const Generated& g) {
