@@ -226,16 +226,13 @@ NavigationAnalysis analyse_navigation(const Model& model) {
       starts.push_back(x);
     }
   }
-  for (auto x : starts) {
-    if (!free(x)) continue;
-    ++out.starts;
-    Eigen::VectorXd g = grad(x);
-    bool done = false;
-    for (int it = 0; it < 200 && !done; ++it) {
+  // Newton on ∇ϕs = 0 from x: minimal-norm steps (a formation's potential has a singular Hessian
+  // everywhere), backtracking on ‖∇ϕs‖ without leaving the free space.
+  auto newton = [&](Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    for (int it = 0; it < 200; ++it) {
       const Eigen::MatrixXd h = hess(x);
-      // Minimal-norm Newton step: the formation's potential has a singular Hessian everywhere.
       const Eigen::VectorXd step = h.completeOrthogonalDecomposition().solve(-g);
-      if (!step.allFinite()) break;
+      if (!step.allFinite()) return false;
       double alpha = 1;
       bool moved = false;
       for (int k = 0; k < 40; ++k, alpha /= 2) {
@@ -247,18 +244,75 @@ NavigationAnalysis analyse_navigation(const Model& model) {
           break;
         }
       }
-      if (g.norm() < 1e-10 * std::max(1.0, std::fabs(value(x.data())))) done = true;
-      if (!moved) break;
+      if (g.norm() < 1e-10 * std::max(1.0, std::fabs(value(x.data())))) return true;
+      if (!moved) return false;
     }
-    if (!done) continue;
-    ++out.converged;
+    return false;
+  };
+  // A descent on ϕs that stays in the free space: Newton's basins are not the gradient flow's, and
+  // a minimum whose basin of ∇ϕs = 0 holds no start is still reached by descending from one.
+  // Steps along −Σ vᵢ(vᵢ·∇ϕs)/|λᵢ| over the Hessian's eigenpairs (a Newton step where the
+  // Hessian is positive definite, so convergence into a minimum is fast; the sign of a negative
+  // curvature flipped, so a saddle repels), with eigenvalues within 1e-7 of the largest (a
+  // formation's translations) scaled by the largest instead: the gradient there is zero, and a
+  // step along it must stay bounded. Each step is at most a quarter of the workspace's narrower
+  // side, its positions clipped to the workspace, and halved until it is free and decreases ϕs
+  // by the Armijo fraction; if no multiple of it does, the steepest descent direction is tried.
+  const double reach = 0.25 * std::min(box[0][1] - box[0][0], box[1][1] - box[1][0]);
+  auto clip = [&](Eigen::VectorXd y) {
+    for (const auto& [i, j] : o.position) {
+      y[i] = std::clamp(y[i], box[0][0], box[0][1]);
+      y[j] = std::clamp(y[j], box[1][0], box[1][1]);
+    }
+    return y;
+  };
+  auto descend = [&](Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    double f = value(x.data());
+    for (int it = 0; it < 150; ++it) {
+      if (g.norm() < 1e-8 * std::max(1.0, f)) return;
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hess(x));
+      Eigen::VectorXd newton_like = -g;
+      if (eig.info() == Eigen::Success && eig.eigenvalues().allFinite()) {
+        const Eigen::VectorXd& lambda = eig.eigenvalues();
+        const double largest = lambda.cwiseAbs().maxCoeff();
+        const double tol = 1e-7 * std::max(1.0, largest);
+        newton_like.setZero();
+        for (unsigned i = 0; i < n; ++i) {
+          const Eigen::VectorXd v = eig.eigenvectors().col(i);
+          newton_like -= v * (v.dot(g) / (std::fabs(lambda[i]) > tol ? std::fabs(lambda[i]) : std::max(1.0, largest)));
+        }
+      }
+      bool moved = false;
+      for (Eigen::VectorXd d : {newton_like, Eigen::VectorXd(-g)}) {
+        if (!d.allFinite() || !(d.dot(g) < 0)) continue;
+        if (d.norm() > reach) d *= reach / d.norm();
+        double alpha = 1;
+        for (int k = 0; k < 40 && !moved; ++k, alpha /= 2) {
+          const Eigen::VectorXd y = clip(x + alpha * d);
+          if (!free(y)) continue;
+          const double fy = value(y.data());
+          if (fy <= f + 1e-4 * g.dot(y - x) && fy < f) {
+            const Eigen::VectorXd gy = grad(y);
+            if (!gy.allFinite()) continue;
+            x = y, f = fy, g = gy, moved = true;
+          }
+        }
+        if (moved) break;
+      }
+      if (!moved) return;
+    }
+  };
+  // Classify a converged point by its Hessian's eigenvalues and list it unless it is known;
+  // returns whether it was listed.
+  auto record = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& g, const char* found_by) {
     bool known = false;
     for (const auto& p : out.points) known |= (Eigen::Map<const Eigen::VectorXd>(p.s.data(), n) - x).norm() < 1e-6;
-    if (known) continue;
+    if (known) return false;
     NavigationCriticalPoint p;
     p.s.assign(x.data(), x.data() + n);
     p.phi = value(x.data());
     p.gradient_norm = g.norm();
+    p.found_by = found_by;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hess(x));
     const Eigen::VectorXd lambda = eig.eigenvalues();
     const double tol = 1e-7 * std::max(1.0, lambda.cwiseAbs().maxCoeff());
@@ -274,7 +328,7 @@ NavigationAnalysis analyse_navigation(const Model& model) {
     // The zero set of a formation's potential is a family (its translations): one entry stands for it.
     bool zero_listed = false;
     for (const auto& q : out.points) zero_listed |= q.phi < 1e-9 && q.index == 0;
-    if (p.kind == "degenerate minimum" && p.phi < 1e-9 && zero_listed) continue;
+    if (p.kind == "degenerate minimum" && p.phi < 1e-9 && zero_listed) return false;
     // Other degenerate points of a formation come in families of translates: one of each (same
     // index, same ϕs to 1e-6) stands for it.
     bool translate = false;
@@ -283,10 +337,29 @@ NavigationAnalysis analyse_navigation(const Model& model) {
                    std::fabs(q.phi - p.phi) <= 1e-6 * std::max(1.0, std::fabs(p.phi));
     if (translate) {
       ++out.translates;
-      continue;
+      return false;
     }
     p.clearances = clearances(o, p.s.data());
     out.points.push_back(std::move(p));
+    return true;
+  };
+  std::vector<Eigen::VectorXd> free_starts;
+  for (const auto& x : starts)
+    if (free(x)) free_starts.push_back(x);
+  out.starts = static_cast<int>(free_starts.size());
+  for (auto x : free_starts) {
+    Eigen::VectorXd g = grad(x);
+    if (!newton(x, g)) continue;
+    ++out.converged;
+    record(x, g, "newton");
+  }
+  for (auto x : free_starts) {
+    Eigen::VectorXd g = grad(x);
+    if (!g.allFinite()) continue;
+    descend(x, g);
+    if (!newton(x, g)) continue;
+    ++out.descent_converged;
+    out.descent_new += record(x, g, "descent");
   }
   std::sort(out.points.begin(), out.points.end(), [](const auto& a, const auto& b) { return a.phi < b.phi; });
   if (out.points.size() > 20) {

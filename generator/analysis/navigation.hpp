@@ -1,9 +1,11 @@
 #pragma once
 // What the theory needs of a ϕs with obstacle barriers (docs/obstacles.md): ϕs ≥ 0 with its only
 // zero at s_d, decided exactly where ϕ₀ is a quadratic form, else "not decided"; and the critical
-// points of ϕs in the workspace found by multi-start Newton on ∇ϕs = 0, each with its Hessian's
-// index. Saddles are unavoidable around obstacles (their stable manifolds have measure zero), so
-// the gradient-like closed loop converges from almost every initial state, not from every one.
+// points of ϕs in the workspace found by two searches from the same starts, each point with its
+// Hessian's index: Newton on ∇ϕs = 0, and a descent on ϕs within the free space polished by
+// Newton (Newton's basins can miss a minimum a gradient flow falls into). Saddles are unavoidable
+// around obstacles (their stable manifolds have measure zero), so the gradient-like closed loop
+// converges from almost every initial state, not from every one.
 #include <string>
 #include <vector>
 
@@ -19,6 +21,7 @@ struct NavigationCriticalPoint {
   int degenerate = 0;               // eigenvalues within the tolerance of zero
   std::string kind;                 // minimum | saddle | maximum | degenerate
   std::vector<double> clearances;   // as clearance_names (model/obstacles.hpp)
+  std::string found_by;             // newton | descent (the first search that reached it)
 };
 
 struct NavigationAnalysis {
@@ -26,8 +29,10 @@ struct NavigationAnalysis {
   // ϕs ≥ 0 with its only zero at s_d: proved | not decided (never refuted: we look for no witness).
   std::string nonnegative = "not decided";
   std::string nonnegative_evidence;
-  int zero_set_dimension = -1;  // of s_d + null(H) where ϕ₀ is a semidefinite quadratic form
-  int starts = 0, converged = 0;
+  int zero_set_dimension = -1;    // of s_d + null(H) where ϕ₀ is a semidefinite quadratic form
+  int starts = 0, converged = 0;  // Newton on ∇ϕs = 0
+  int descent_converged = 0;      // descents whose Newton polish reached ∇ϕs = 0
+  std::size_t descent_new = 0;    // distinct points the descent found that Newton had not
   bool searched = false;
   std::string not_searched_reason;
   std::vector<NavigationCriticalPoint> points;  // distinct, by ϕs ascending

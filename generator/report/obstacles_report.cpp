@@ -10,17 +10,16 @@
 namespace pcdgen {
 namespace {
 
-// Not a claim of convergence: the search is numerical, and a trap no start reached (a concave
-// corner where a disc meets a polygon, in the cases tried) is not listed, so the sentence says
-// what holds if the list is complete and that it is not proved to be.
+// Not a claim of convergence: the searches are numerical, and a trap no start's descent reached is
+// not listed, so the sentence says what holds if the list is complete and that it is not proved to be.
 std::string almost_every(const NavigationAnalysis& n) {
   return fmt::format(
-      "Every critical point found ({} of {} starts converged) other than the zeros of ϕs is a saddle or a "
-      "maximum, whose stable manifold has measure zero. If ϕs has no other minimum, the closed loop, "
-      "gradient-like in ϕs, converges from almost every initial state in the free space, not from every one "
-      "(a start on a saddle's stable manifold stalls there). The search can miss a minimum, so this is "
-      "evidence, not a proof: a trap no start reached is not listed.",
-      n.converged, n.starts);
+      "Every critical point found (Newton from {} of {} starts converged, a descent on ϕs from {}) other than "
+      "the zeros of ϕs is a saddle or a maximum, whose stable manifold has measure zero. If ϕs has no other "
+      "minimum, the closed loop, gradient-like in ϕs, converges from almost every initial state in the free "
+      "space, not from every one (a start on a saddle's stable manifold stalls there). The search can miss a "
+      "minimum, so this is evidence, not a proof: a trap no start's descent reached is not listed.",
+      n.converged, n.starts, n.descent_converged);
 }
 
 // Minima with ϕs > 0 are spurious: the barriers made a trap, and runs that fall into it stop
@@ -35,7 +34,8 @@ std::string convergence_text(const NavigationAnalysis& n) {
     return fmt::format(
         "The search found {} minima of ϕs other than its zero: runs that start in their basins stop "
         "there, so convergence to s_d does NOT hold from almost every initial state (a flat face casts such a "
-        "trap in its shadow: lower k_o, or write the obstacle as a disc).",
+        "trap in its shadow, and a concave corner where two obstacles meet holds one: lower k_o, write a flat "
+        "obstacle as a disc, or close the corner). The search is numerical: other minima may exist.",
         spurious_minima(n));
   return almost_every(n);
 }
@@ -74,9 +74,13 @@ nlohmann::json obstacles_json(const Model& model, const NavigationAnalysis& n) {
   cp["searched"] = n.searched;
   if (!n.searched) cp["reason"] = n.not_searched_reason;
   cp["method"] =
-      "multi-start Newton on grad phi_s = 0 within the workspace (minimal-norm steps, backtracking on |grad phi_s|)";
+      "multi-start Newton on grad phi_s = 0 within the workspace (minimal-norm steps, backtracking on |grad phi_s|); "
+      "and from the same starts a descent on phi_s within the free space (steps along the Hessian's eigenvectors "
+      "scaled by 1/|eigenvalue|, Armijo backtracking) polished by the same Newton";
   cp["starts"] = n.starts;
   cp["converged"] = n.converged;
+  cp["descent_converged"] = n.descent_converged;
+  cp["descent_new_points"] = n.descent_new;
   cp["saddles"] = saddles(n);
   cp["left_out"] = n.points_left_out;
   cp["translates_not_listed"] = n.translates;
@@ -92,6 +96,7 @@ nlohmann::json obstacles_json(const Model& model, const NavigationAnalysis& n) {
                       {"index", p.index},
                       {"degenerate", p.degenerate},
                       {"kind", p.kind},
+                      {"found_by", p.found_by},
                       {"clearance", c}});
   }
   cp["points"] = points;
@@ -123,17 +128,18 @@ std::string obstacles_markdown(const Model& model, const NavigationAnalysis& n) 
     return md.str();
   }
   md << fmt::format(
-      "- Critical points of ϕs in the workspace (multi-start Newton, {} starts in the free space, {} "
-      "converged): {} found, {} saddles{}{}.\n\n",
-      n.starts, n.converged, n.points.size() + n.points_left_out, saddles(n),
+      "- Critical points of ϕs in the workspace ({} starts in the free space; Newton on ∇ϕs = 0 from each, {} "
+      "converged; a descent on ϕs from each, polished by Newton, {} converged, {} points Newton missed): {} "
+      "found, {} saddles{}{}.\n\n",
+      n.starts, n.converged, n.descent_converged, n.descent_new, n.points.size() + n.points_left_out, saddles(n),
       n.points_left_out ? fmt::format(" ({} more not listed)", n.points_left_out) : "",
       n.translates ? fmt::format("; {} translates of a listed degenerate point not listed", n.translates) : "");
-  md << "| kind | index | s | ϕs | least clearance [m] |\n|---|---|---|---|---|\n";
+  md << "| kind | index | s | ϕs | least clearance [m] | found by |\n|---|---|---|---|---|---|\n";
   for (const auto& p : n.points) {
     std::string s;
     for (unsigned i = 0; i < model.ns(); ++i) s += fmt::format("{}{} = {:.6g}", i ? ", " : "", model.s[i].name, p.s[i]);
     const double least = p.clearances.empty() ? 0 : *std::min_element(p.clearances.begin(), p.clearances.end());
-    md << fmt::format("| {} | {} | {} | {:.6g} | {:.4g} |\n", p.kind, p.index, s, p.phi, least);
+    md << fmt::format("| {} | {} | {} | {:.6g} | {:.4g} | {} |\n", p.kind, p.index, s, p.phi, least, p.found_by);
   }
   md << "\n" << convergence_text(n) << "\n\n";
   return md.str();

@@ -4,8 +4,8 @@
 // ṡ = −∇ϕs of that function, from each spec's simulation.q0, tells which of the two walls has a
 // descent path through the opening: the polygon wall holds the robots in front of its flat face
 // (what `analyze` reports as spurious minima), the disc-sided opening lets all four through. A
-// start near the corner where the disc meets the outer bar flows into a minimum with ϕs > 0 that
-// the multi-start Newton search did not list, which the docs report.
+// start near the corner where the disc meets the outer bar flows into a minimum with ϕs > 0, which
+// `analyze`'s critical-point search must list and report as a trap.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -15,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/navigation.hpp"
 #include "model/build_model.hpp"
+#include "report/obstacles_report.hpp"
 #include "spec/spec_reader.hpp"
 
 namespace pcdgen {
@@ -188,6 +190,42 @@ TEST(GapFlow, CornerBetweenDiscAndBarIsATrap) {
   EXPECT_GT(hessian_eigenvalues(disc_wall, end).minCoeff(), 0) << "not a minimum";
   EXPECT_LT(end[6], -2.2) << "robot 4 left the corner";  // beyond the disc, under the bar
   EXPECT_LT(end[7], -0.1);
+}
+
+// The search of `analyze` (multi-start Newton and, from the same starts, a descent on ϕs) lists the
+// corner trap that this file's own gradient flow falls into, at the same point and ϕs, and the
+// report withdraws the almost-every-state sentence. The flow's end is within ‖∇ϕs‖/λ_min of the
+// minimum (gradient ≤ 1e-5 ϕs ≈ 1e-3, smallest eigenvalue ≈ 12), far inside the 1e-3 m asked.
+TEST(GapFlow, AnalyzeListsTheCornerTrap) {
+  const Vec start = {-0.4, 1.54, 0.04, -0.68, 0.68, 2.37, -2.62, -0.72};
+  const Vec end = flow(disc_wall, start);
+  const double f = phi(disc_wall, end);
+  ASSERT_GT(f, 50);
+  const Model m = load("wmr_formation4_gap_discs.yaml");
+  const NavigationAnalysis n = analyse_navigation(m);
+  ASSERT_TRUE(n.searched);
+  int traps = 0, near = 0;
+  for (const auto& p : n.points) {
+    if (p.index != 0 || !(p.phi > 1e-9)) continue;
+    ++traps;
+    // Every listed trap is one of this function's minima: ∇ϕs ≈ 0 and a positive definite
+    // Hessian, both by the closed form here.
+    Vec s{};
+    for (int i = 0; i < 8; ++i) s[i] = p.s[i];
+    EXPECT_NEAR(phi(disc_wall, s), p.phi, 1e-9 * p.phi);
+    EXPECT_LT(gradient_norm(disc_wall, s), 1e-6 * p.phi);
+    EXPECT_GT(hessian_eigenvalues(disc_wall, s).minCoeff(), 0);
+    double distance = 0;
+    for (int i = 0; i < 8; ++i) distance += (s[i] - end[i]) * (s[i] - end[i]);
+    if (std::sqrt(distance) < 1e-3) {
+      ++near;
+      EXPECT_NEAR(p.phi, f, 1e-6 * f);
+    }
+  }
+  EXPECT_EQ(near, 1) << traps << " traps listed, none at the flow's end";
+  const nlohmann::json report = obstacles_json(m, n);
+  EXPECT_EQ(report["critical_points"]["spurious_minima"].get<int>(), traps);
+  EXPECT_NE(report["critical_points"]["convergence"].get<std::string>().find("does NOT hold"), std::string::npos);
 }
 
 }  // namespace

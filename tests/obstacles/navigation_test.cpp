@@ -3,6 +3,8 @@
 // clearance columns against distances computed here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -201,6 +203,63 @@ TEST(Navigation, TrapBehindAFlatFaceIsFoundAndReported) {
       EXPECT_NEAR(q.phi, phi(x_trap), 1e-9 * phi(x_trap));
     }
   EXPECT_EQ(traps, 1);
+}
+
+// The coin around two posts (systems/vertical_coin_obstacles.yaml): ϕs = ks/2 (x² + y² + φ²)
+// (1 + k Σ 1/βᵢ), βᵢ = (|p − cᵢ|² − Rᵢ²)/(2Rᵢ) with Rᵢ the post's radius plus the robot's, written
+// here. A gradient flow of it (Armijo steps, never leaving the free space) from a 20 × 20 grid of
+// the workspace ends at the goal from every free start, so the report must list no spurious
+// minimum; the descent search of `analyze` must converge and agree.
+TEST(Navigation, CoinBetweenTwoPostsHasNoTrap) {
+  const double ks = 10, k = 0.2;
+  const double posts[2][3] = {{1.35, -0.85, 0.2 + 0.3}, {0.55, -0.25, 0.1 + 0.3}};
+  auto phi = [&](const std::array<double, 3>& s, std::array<double, 3>* g) -> double {
+    double factor = 1, dfx = 0, dfy = 0;
+    for (const auto& [cx, cy, r] : posts) {
+      const double beta = ((s[0] - cx) * (s[0] - cx) + (s[1] - cy) * (s[1] - cy) - r * r) / (2 * r);
+      if (!(beta > 0)) return INFINITY;
+      factor += k / beta;
+      dfx -= k * (s[0] - cx) / r / (beta * beta), dfy -= k * (s[1] - cy) / r / (beta * beta);
+    }
+    const double phi0 = ks / 2 * (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    if (g) *g = {ks * s[0] * factor + phi0 * dfx, ks * s[1] * factor + phi0 * dfy, ks * s[2] * factor};
+    return phi0 * factor;
+  };
+  int free_starts = 0, at_goal = 0;
+  for (int a = 0; a < 20; ++a)
+    for (int b = 0; b < 20; ++b) {
+      std::array<double, 3> s = {-1.5 + (a + 0.5) / 20 * 5, -3 + (b + 0.5) / 20 * 5, 0}, g{}, g2{}, next{};
+      double f = phi(s, &g), step = 0.01;
+      if (!std::isfinite(f)) continue;
+      ++free_starts;
+      for (int it = 0; it < 20000 && f > 1e-14; ++it) {
+        const double gg = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+        double f2 = INFINITY;
+        for (; step > 1e-16; step /= 2) {
+          for (int i = 0; i < 3; ++i) next[i] = s[i] - step * g[i];
+          f2 = phi(next, &g2);
+          if (f2 <= f - 1e-4 * step * gg) break;
+        }
+        if (step <= 1e-16) break;
+        s = next, f = f2, g = g2, step *= 2;
+      }
+      at_goal += std::hypot(s[0], s[1]) < 1e-4;
+    }
+  ASSERT_GT(free_starts, 300);
+  EXPECT_EQ(at_goal, free_starts);
+
+  const Model m = build_model(read_spec_file(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin_obstacles.yaml"));
+  const NavigationAnalysis n = analyse_navigation(m);
+  ASSERT_TRUE(n.searched);
+  EXPECT_GT(n.descent_converged, n.starts / 2);
+  int minima = 0;
+  for (const auto& p : n.points) {
+    minima += p.index == 0;
+    EXPECT_FALSE(p.index == 0 && p.phi > 1e-9) << "a trap at x = " << p.s[0] << ", y = " << p.s[1];
+    std::array<double, 3> g{};
+    EXPECT_NEAR(phi({p.s[0], p.s[1], p.s[2]}, &g), p.phi, 1e-9 * std::max(1.0, p.phi));
+  }
+  EXPECT_EQ(minima, 1);
 }
 
 }  // namespace
