@@ -148,6 +148,8 @@ struct Lcg {
 
 }  // namespace
 
+bool is_spurious_minimum(const NavigationCriticalPoint& p) { return p.index == 0 && p.phi > 1e-9; }
+
 NavigationAnalysis analyse_navigation(const Model& model) {
   NavigationAnalysis out;
   if (!model.control.obstacles) return out;
@@ -361,10 +363,18 @@ NavigationAnalysis analyse_navigation(const Model& model) {
     ++out.descent_converged;
     out.descent_new += record(x, g, "descent");
   }
-  std::sort(out.points.begin(), out.points.end(), [](const auto& a, const auto& b) { return a.phi < b.phi; });
+  auto by_phi = [](const auto& a, const auto& b) { return a.phi < b.phi; };
+  std::sort(out.points.begin(), out.points.end(), by_phi);
+  out.spurious_minima = static_cast<int>(std::count_if(out.points.begin(), out.points.end(), is_spurious_minimum));
+  out.saddles =
+      static_cast<int>(std::count_if(out.points.begin(), out.points.end(), [](const auto& p) { return p.index > 0; }));
+  // Twenty are listed: the minima first (a trap must not be left out for a lower saddle), then
+  // the lowest others, all by ϕs ascending.
   if (out.points.size() > 20) {
+    std::stable_partition(out.points.begin(), out.points.end(), [](const auto& p) { return p.index == 0; });
     out.points_left_out = out.points.size() - 20;
     out.points.resize(20);
+    std::sort(out.points.begin(), out.points.end(), by_phi);
   }
   return out;
 }

@@ -37,10 +37,16 @@ struct NavigationAnalysis {
   std::string not_searched_reason;
   std::vector<NavigationCriticalPoint> points;  // distinct, by ϕs ascending
   std::size_t points_left_out = 0;
+  // Among all points found, listed or not: minima with ϕs > 0 (traps), and points of index ≥ 1.
+  int spurious_minima = 0, saddles = 0;
   std::vector<double> zero;               // the zero of ϕ₀ the claim is about (s_d, or a formation's s*)
   std::vector<double> clearance_at_goal;  // there
   std::size_t translates = 0;             // degenerate points listed once (a formation's translations)
 };
+
+// A minimum with ϕs > 0: the barriers made a trap, and runs that fall into it stop away from the
+// goal, on a set of positive measure.
+bool is_spurious_minimum(const NavigationCriticalPoint& p);
 
 NavigationAnalysis analyse_navigation(const Model& model);
 

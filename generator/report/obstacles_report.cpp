@@ -22,12 +22,8 @@ std::string almost_every(const NavigationAnalysis& n) {
       n.converged, n.starts, n.descent_converged);
 }
 
-// Minima with ϕs > 0 are spurious: the barriers made a trap, and runs that fall into it stop
-// away from the goal, on a set of positive measure.
-int spurious_minima(const NavigationAnalysis& n) {
-  return static_cast<int>(
-      std::count_if(n.points.begin(), n.points.end(), [](const auto& p) { return p.index == 0 && p.phi > 1e-9; }));
-}
+// Over every point found, not only the twenty listed (docs/obstacles.md).
+int spurious_minima(const NavigationAnalysis& n) { return n.spurious_minima; }
 
 std::string convergence_text(const NavigationAnalysis& n) {
   if (spurious_minima(n) > 0)
@@ -40,9 +36,7 @@ std::string convergence_text(const NavigationAnalysis& n) {
   return almost_every(n);
 }
 
-int saddles(const NavigationAnalysis& n) {
-  return static_cast<int>(std::count_if(n.points.begin(), n.points.end(), [](const auto& p) { return p.index > 0; }));
-}
+int saddles(const NavigationAnalysis& n) { return n.saddles; }
 
 }  // namespace
 
