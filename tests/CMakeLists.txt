@@ -92,6 +92,9 @@ set_tests_properties(simulate_cli PROPERTIES TIMEOUT 600)
 add_test(NAME obstacles_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/obstacles_cli_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
 set_tests_properties(obstacles_cli PROPERTIES TIMEOUT 600)
+add_test(NAME obstacles_saturation_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/obstacles_saturation_test.sh $<TARGET_FILE:pcdgen> ${PROJECT_SOURCE_DIR})
+set_tests_properties(obstacles_saturation_cli PROPERTIES TIMEOUT 600)
 
 # pcdgen design end to end: report, JSON, fragment round trip, quiet Ipopt, refusals.
 add_test(NAME design_cli

@@ -305,6 +305,12 @@ int run_simulation(const SimulateOptions& o, const Generated& g, const std::stri
                         summary["clearance"]["least_to"].get<std::string>(),
                         summary["clearance"][summary["clearance"]["least_to"].get<std::string>()]["t"].get<double>(),
                         summary["clearance"]["samples"].get<std::size_t>());
+  if (summary.contains("clearance") && summary["clearance"]["contact"].is_object()) {
+    const nlohmann::json& c = summary["clearance"]["contact"];
+    said << fmt::format(
+        "first contact at t = {:.3f} s; an input was at its limit on {} of the {} samples of the approach\n",
+        c["t"].get<double>(), c["clipped_samples"].get<long>(), c["approach_samples"].get<long>());
+  }
   if (g.model.control.obstacles && summary["switches"].is_array() && !summary["switches"].empty())
     said << fmt::format(
         "PBSC obstacle rule: {} switch(es) logged, {} manifold(s) refused, {} fallback switch(es) with none clear\n",

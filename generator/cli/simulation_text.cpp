@@ -59,6 +59,8 @@ std::string monte_carlo_clearance_text(const nlohmann::json& study) {
                                                      : "none";
   std::string text = fmt::format("clearance: least {} over all runs; {} run(s) touched an obstacle or a robot", least,
                                  c["runs_not_clear"].get<int>());
+  if (const int clipped = c.value("runs_not_clear_clipped_approach", 0); c["runs_not_clear"].get<int>() > 0)
+    text += fmt::format(" ({} of them with an input at its limit on the approach to the contact)", clipped);
   if (const int redrawn = c["starts_redrawn"].get<int>(); redrawn > 0)
     text += fmt::format("; {} start(s) drawn again to be clear", redrawn);
   if (const int none = c["runs_without_a_clear_start"].get<int>(); none > 0)

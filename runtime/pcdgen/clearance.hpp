@@ -205,4 +205,35 @@ inline double least_clearance(const ClearanceGeometry& g, const double* s) {
   return least;
 }
 
+// The approach to a run's first contact. The barrier of ϕs keeps the clearance positive only for
+// the command it asks for, which grows without bound at contact; where an actuator clipped that
+// command on the way in, the braking the barrier needed was not available, and the contact says
+// nothing about the barrier (docs/obstacles.md, "Contacts under saturation"). The approach is the
+// samples since the clearance last rose, up to and with the first one that is not positive.
+struct ContactApproach {
+  bool touched = false;
+  double t = std::numeric_limits<double>::quiet_NaN();  // the first sample whose clearance is ≤ 0 or not finite
+  long approach_samples = 0;                            // samples of the approach
+  long clipped_samples = 0;  // of them, those where some applied input differed from its command
+
+  // One logged sample: its time, least clearance, and whether an input was clipped there.
+  void observe(double time, double clearance, bool clipped) noexcept {
+    if (touched) return;
+    if (clearance > previous_) approach_samples = clipped_samples = 0;
+    previous_ = clearance;
+    ++approach_samples;
+    clipped_samples += clipped ? 1 : 0;
+    if (!(clearance > 0)) touched = true, t = time;
+  }
+
+ private:
+  double previous_ = std::numeric_limits<double>::infinity();
+};
+
+// Whether an applied input differs from its command beyond round-off: an actuator's limit, its
+// torque-speed line, or the loop's own clip acted on it.
+inline bool input_clipped(double commanded, double applied) noexcept {
+  return !(std::abs(commanded - applied) <= 1e-9 * std::max(1.0, std::abs(commanded)));
+}
+
 }  // namespace pcdgen

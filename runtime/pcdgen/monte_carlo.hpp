@@ -48,6 +48,7 @@ struct MonteCarloRun {
   bool obstacles = false;
   double clearance_least = 0;
   int start_draws = 1;
+  ContactApproach contact;  // the approach to the first contact, if the run touched
   // The PBSC's obstacle rule (supervisors.hpp): manifolds passed over, switches with none clear.
   long switch_refused_candidates = 0, switch_fallbacks = 0;
   std::vector<double> start;  // the drawn initial configuration q(0), so a run can be repeated alone
@@ -96,20 +97,27 @@ Vec<Model::n> draw_initial_configuration(const Vec<Model::n>& q0, const MonteCar
   return q;
 }
 
-// A logger that keeps the least clearance over the run's rows and writes nothing.
+// A logger that keeps the least clearance over the run's rows and the approach to its first
+// contact, and writes nothing.
 class ClearanceWatch {
  public:
   explicit ClearanceWatch(const ClearanceGeometry& g) : g_(g) {}
   void header() const {}
   template <class Row>
   void row(const Row& r) const {
-    least_ = least_of(least_, least_clearance(g_, r.q.data()));
+    const double c = least_clearance(g_, r.q.data());
+    least_ = least_of(least_, c);
+    bool clipped = false;
+    for (int i = 0; i < r.u_cmd.size(); ++i) clipped = clipped || input_clipped(r.u_cmd(i), r.c.u(i));
+    contact_.observe(r.t, c, clipped);
   }
   double least() const { return least_; }
+  const ContactApproach& contact() const { return contact_; }
 
  private:
   const ClearanceGeometry& g_;
   mutable double least_ = std::numeric_limits<double>::infinity();  // row() is const, as simulate() asks
+  mutable ContactApproach contact_;
 };
 
 template <class Model>
@@ -133,6 +141,7 @@ MonteCarloRun monte_carlo_run(const typename Model::Params& P, const typename Mo
     const ClearanceWatch watch(*mc.obstacles);
     s = simulate<Model>(P, G, x, settings, watch);
     r.clearance_least = watch.least();
+    r.contact = watch.contact();
   } else {
     const CsvLogger<Model> no_log(nullptr);
     s = simulate<Model>(P, G, x, settings, no_log);

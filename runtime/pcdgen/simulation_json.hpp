@@ -191,6 +191,12 @@ inline Json distribution_json(const std::vector<double>& values) {
   return out;
 }
 
+// The approach to a run's first contact (clearance.hpp's ContactApproach); null if it never touched.
+inline Json contact_json(const ContactApproach& c) {
+  if (!c.touched) return nullptr;
+  return {{"t", c.t}, {"approach_samples", c.approach_samples}, {"clipped_samples", c.clipped_samples}};
+}
+
 inline Json monte_carlo_run_json(const MonteCarloRun& r) {
   Json out = {{"seed", r.seed},         {"stopped", r.stopped},       {"success", r.success},
               {"t_stop", r.t_stop},     {"error_s_final", r.error_s}, {"error_r_max", r.error_r},
@@ -208,7 +214,8 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
                          ? Json{{"least", std::isfinite(r.clearance_least) ? Json(r.clearance_least) : Json("nan")},
                                 {"start_draws", r.start_draws},
                                 {"switch_refused_candidates", r.switch_refused_candidates},
-                                {"switch_fallbacks", r.switch_fallbacks}}
+                                {"switch_fallbacks", r.switch_fallbacks},
+                                {"contact", contact_json(r.contact)}}
                          : Json(nullptr);
   return out;
 }
@@ -218,7 +225,7 @@ inline Json monte_carlo_run_json(const MonteCarloRun& r) {
 inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
   if (runs.empty() || !runs.front().obstacles) return nullptr;
   double least = std::numeric_limits<double>::infinity();
-  int not_clear = 0, no_clear_start = 0, redrawn = 0, refusing = 0;
+  int not_clear = 0, clipped_approach = 0, no_clear_start = 0, redrawn = 0, refusing = 0;
   long refused = 0, fallbacks = 0;
   std::vector<double> per_run;
   for (const MonteCarloRun& r : runs) {
@@ -229,6 +236,7 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
     redrawn += r.start_draws > 1 ? 1 : 0;
     least = least_of(least, r.clearance_least);
     not_clear += r.clearance_least > 0 ? 0 : 1;
+    clipped_approach += r.contact.touched && r.contact.clipped_samples > 0 ? 1 : 0;
     per_run.push_back(r.clearance_least);
     refused += r.switch_refused_candidates;
     fallbacks += r.switch_fallbacks;
@@ -238,6 +246,8 @@ inline Json monte_carlo_clearance_json(const std::vector<MonteCarloRun>& runs) {
                     : std::isnan(least)  ? Json("nan")
                                          : Json(nullptr)},
           {"runs_not_clear", not_clear},
+          // Of those, the runs where an input was clipped on the approach to the first contact.
+          {"runs_not_clear_clipped_approach", clipped_approach},
           {"runs_without_a_clear_start", no_clear_start},
           {"starts_redrawn", redrawn},
           // The PBSC's obstacle rule: the manifolds it refused over all runs, and the runs it refused any in.
