@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -226,6 +227,25 @@ TEST(GapFlow, AnalyzeListsTheCornerTrap) {
   const nlohmann::json report = obstacles_json(m, n);
   EXPECT_EQ(report["critical_points"]["spurious_minima"].get<int>(), traps);
   EXPECT_NE(report["critical_points"]["convergence"].get<std::string>().find("does NOT hold"), std::string::npos);
+}
+
+// The polygon gap has more critical points than the 20 listed: every minimum is listed before any
+// saddle (a trap is never cut for a lower saddle), and the count of traps is over all points found.
+TEST(GapFlow, ListBeyondTwentyKeepsTheMinima) {
+  const NavigationAnalysis n = analyse_navigation(load("wmr_formation4_gap.yaml"));
+  ASSERT_GT(n.points_left_out, 0u);
+  ASSERT_EQ(n.points.size(), 20u);
+  int listed_traps = 0, listed_zeros = 0;
+  for (std::size_t i = 0; i < n.points.size(); ++i) {
+    if (n.points[i].index == 0) ++(n.points[i].phi > 1e-9 ? listed_traps : listed_zeros);
+    if (i > 0) {
+      EXPECT_LE(n.points[i - 1].phi, n.points[i].phi);
+    }
+  }
+  EXPECT_GE(n.spurious_minima, listed_traps);
+  // As many minima listed as fit: all of them, or twenty.
+  EXPECT_EQ(listed_traps + listed_zeros, std::min(20, n.spurious_minima + listed_zeros));
+  EXPECT_GT(n.spurious_minima, 0);
 }
 
 }  // namespace
