@@ -25,6 +25,8 @@ AnalysisReports analysis_reports(const Spec& spec, const Model& model, const Dec
   std::optional<budget::Phase> phase(std::in_place, "controllability");
   const Controllability controllability = analyse_controllability(model, d, options.zero_sets);
   const Excitation excitation = analyse_excitation(model, d);
+  phase.emplace("obstacles (critical points of ϕs)");
+  const NavigationAnalysis navigation = analyse_navigation(model);
   phase.emplace("design");
   std::optional<Design> design;
   std::string design_skipped;
@@ -35,7 +37,7 @@ AnalysisReports analysis_reports(const Spec& spec, const Model& model, const Dec
     try {
       // Controllers need full actuation and β = 0; where they cannot exist there is nothing to design.
       const ControlTerms terms = derive_control_terms(model, d);
-      design = design_system(model, d, terms, DesignOptions{});
+      design = design_system(model, d, terms, DesignOptions{}, &navigation);
     } catch (const SpecErrors& e) {
       design_skipped = e.errors().front().what();
     } catch (const std::bad_alloc&) {  // the memory limit ends the run (exit 1), see main.cpp
@@ -46,8 +48,6 @@ AnalysisReports analysis_reports(const Spec& spec, const Model& model, const Dec
   }
   phase.emplace("uncertainty (Sec. IV-D)");
   const UncertaintyStructure uncertainty = analyse_uncertainty(model, d);
-  phase.emplace("obstacles (critical points of ϕs)");
-  const NavigationAnalysis navigation = analyse_navigation(model);
   phase.emplace("reports");
   AnalysisReports r;
   r.markdown = analysis_markdown(model, d, hash) + controllability_markdown(model, d, controllability, excitation) +

@@ -1,9 +1,26 @@
 #include "design/design.hpp"
 
 namespace pcdgen {
+namespace {
+
+// Every critical point of ϕs lies on every switching manifold; the lowest one inside the band of
+// the separation problem makes its true minimum 0.
+void mark_critical_meeting(const NavigationAnalysis& navigation, SeparationDistance& s) {
+  if (!s.evaluated) return;
+  for (const NavigationCriticalPoint& p : navigation.points)  // by ϕs ascending
+    if (p.phi >= s.delta_o && p.phi <= s.phi_max) {
+      s.meets_at_critical_point = true;
+      s.critical_point = Eigen::Map<const Eigen::VectorXd>(p.s.data(), static_cast<Eigen::Index>(p.s.size()));
+      s.critical_phi = p.phi;
+      s.critical_kind = p.kind;
+      return;
+    }
+}
+
+}  // namespace
 
 Design design_system(const Model& model, const Decomposition& d, const ControlTerms& terms,
-                     const DesignOptions& options) {
+                     const DesignOptions& options, const NavigationAnalysis* navigation) {
   Design out;
   out.switching = design_switching_set(model, d, options);
   if (options.profile)
@@ -23,6 +40,12 @@ Design design_system(const Model& model, const Decomposition& d, const ControlTe
       out.separation_design.reason = "no designed switching set";
     }
     out.separation_design.of = "design";
+    if (model.control.obstacles) {
+      const NavigationAnalysis searched = navigation ? NavigationAnalysis{} : analyse_navigation(model);
+      const NavigationAnalysis& critical = navigation ? *navigation : searched;
+      mark_critical_meeting(critical, out.separation_spec);
+      mark_critical_meeting(critical, out.separation_design);
+    }
   } else {
     out.separation_spec.reason = out.separation_design.reason = "not requested";
   }

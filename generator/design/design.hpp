@@ -11,6 +11,7 @@
 #include "analysis/control_terms.hpp"
 #include "analysis/decomposition.hpp"
 #include "analysis/gramian.hpp"  // spec_switching_points
+#include "analysis/navigation.hpp"
 #include "design/nlp.hpp"
 #include "model/model.hpp"
 
@@ -76,6 +77,13 @@ struct SeparationDistance {
   double eps_v_delta_m = 0;  // the δm used for that bound
   double eps_v = -1;         // the spec's εv, if any
   SolverSummary solver;
+  // A critical point of ϕs in the band δo ≤ ϕs ≤ ϕs(s0) (the saddles obstacles create): ∇ϕs = 0
+  // there puts it on every G_σ, so the minimum over the band is 0, whatever Ipopt's local search
+  // found near s_d, and (28) fails on the start's level set. The lowest such point, if any.
+  bool meets_at_critical_point = false;
+  Eigen::VectorXd critical_point;
+  double critical_phi = 0;
+  std::string critical_kind;
 };
 
 struct Design {
@@ -89,7 +97,9 @@ ProfileDesign design_profile(const Model& model, const Decomposition& d, const D
 SeparationDistance separation_distance(const Model& model, const Decomposition& d, const ControlTerms& terms,
                                        const std::vector<Eigen::VectorXd>& points, const DesignOptions& options);
 
+// `navigation`: the spec's critical points of ϕs if the caller has them (analyze does), else they
+// are searched here when the spec has obstacles.
 Design design_system(const Model& model, const Decomposition& d, const ControlTerms& terms,
-                     const DesignOptions& options);
+                     const DesignOptions& options, const NavigationAnalysis* navigation = nullptr);
 
 }  // namespace pcdgen

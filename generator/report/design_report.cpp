@@ -50,6 +50,15 @@ std::string separation_row(const Model& model, const SeparationDistance& s) {
   std::string witness;
   for (Eigen::Index i = 0; i < s.witness.size() && i < 6; ++i)
     witness += fmt::format("{}{} = {:.4g}", i ? ", " : "", model.s[i].name, s.witness(i));
+  if (s.meets_at_critical_point) {
+    std::string at;
+    for (Eigen::Index i = 0; i < s.critical_point.size() && i < 6; ++i)
+      at += fmt::format("{}{} = {:.4g}", i ? ", " : "", model.s[i].name, s.critical_point(i));
+    return fmt::format(
+        "| {} | **0**: every G_σ passes through the {} at {} (ϕs = {:.4g}, inside the band); Ipopt's local estimate "
+        "near s_d is {:.4g}, which the generated thresholds use | G{} at {} | {} | {} |\n",
+        s.of, s.critical_kind, at, s.critical_phi, s.D, s.sigma, witness, strips, eps);
+  }
   return fmt::format("| {} | {:.4g} | G{} at {} | {} | {} |\n", s.of, s.D, s.sigma, witness, strips, eps);
 }
 
@@ -69,6 +78,14 @@ json points_json(const Model& model, const std::vector<Eigen::VectorXd>& set) {
 
 json log_det_json(double v) { return v <= -1e299 ? json(nullptr) : json(v); }
 
+// The critical point of ϕs that puts the band's true minimum at 0 (design.hpp), or null.
+json critical_meeting_json(const Model& model, const SeparationDistance& s) {
+  if (!s.meets_at_critical_point) return nullptr;
+  json at = json::object();
+  for (unsigned i = 0; i < model.ns(); ++i) at[model.s[i].name] = s.critical_point(i);
+  return {{"s", at}, {"phi_s", s.critical_phi}, {"kind", s.critical_kind}};
+}
+
 json separation_json(const Model& model, const SeparationDistance& s) {
   if (!s.evaluated) return {{"evaluated", false}, {"reason", s.reason}};
   json witness = json::object();
@@ -86,7 +103,8 @@ json separation_json(const Model& model, const SeparationDistance& s) {
           {"eps_v", s.eps_v >= 0 ? json(s.eps_v) : json(nullptr)},
           {"bs_min", s.bs_min},
           {"Hs_max", s.hs_max},
-          {"solver", solver_json(s.solver)}};
+          {"solver", solver_json(s.solver)},
+          {"meets_at_critical_point", critical_meeting_json(model, s)}};
 }
 
 }  // namespace
@@ -127,6 +145,12 @@ std::string design_markdown(const Model& model, const Design& design) {
       "c̄ and λ̄ certified over the bounds |\n|---|---|---|---|---|\n";
   md += separation_row(model, design.separation_spec);
   md += separation_row(model, design.separation_design) + "\n";
+  if (design.separation_spec.meets_at_critical_point || design.separation_design.meets_at_critical_point)
+    md +=
+        "**(28) fails on the start's level set.** A critical point of ϕs (∇ϕs = 0) lies on every switching manifold, "
+        "so their separation over the band is 0 and Theorem 3's guarantee does not cover this spec from s0. The "
+        "generated PBSC keeps the thresholds of Ipopt's local estimate near s_d: a practice setting, not the "
+        "theorem's (docs/obstacles.md, \"Theorem 3 with obstacles\").\n\n";
   const ProfileDesign& p = design.profile;
   md += "### PBVC profile gains (D-optimal over the window, condition 23)\n\n";
   if (!p.evaluated) {

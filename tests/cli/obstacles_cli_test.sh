@@ -25,6 +25,43 @@ for p in cp["points"]:
         assert abs(p["s"]["x"]) < 1e-8 and abs(p["s"]["y"]) < 1e-8 and p["phi_s"] < 1e-12, p
 PY
 
+# With the design: the saddle behind the larger post lies in the separation problem's band, so the
+# band's separation is 0 (every G_σ passes through a point where ∇ϕs = 0). Checked here against the
+# closed form of ϕs: the reported point is critical, and its ϕs is the reported one, inside the band.
+"$pcdgen" analyze "$spec" --json "$work/design.json" > "$work/design.md"
+grep -q "^\*\*(28) fails on the start's level set.\*\*" "$work/design.md" || fail "no (28) verdict in the design report"
+python3 - "$work/design.json" <<'PY' || fail "separation through the saddle"
+import json, math, sys
+sep = json.load(open(sys.argv[1]))["controllability"]["design"]["separation"]
+discs = [((1.35, -0.85), 0.2), ((0.55, -0.25), 0.1)]   # systems/vertical_coin_obstacles.yaml, ks = 10, k_o = 0.2
+def phi(x, y, p):
+    factor = 1 + 0.2 * sum(2 * (r + 0.3) / ((x - cx) ** 2 + (y - cy) ** 2 - (r + 0.3) ** 2) for (cx, cy), r in discs)
+    return 5 * (x * x + y * y + p * p) * factor
+for which in ("spec", "design"):
+    s = sep[which]
+    m = s["meets_at_critical_point"]
+    assert m is not None, (which, s)
+    x, y, p = m["s"]["x"], m["s"]["y"], m["s"]["phi"]
+    h = 1e-6
+    grad = [(phi(x + h, y, p) - phi(x - h, y, p)) / (2 * h), (phi(x, y + h, p) - phi(x, y - h, p)) / (2 * h),
+            (phi(x, y, p + h) - phi(x, y, p - h)) / (2 * h)]
+    assert max(abs(g) for g in grad) < 1e-5 * max(1.0, phi(x, y, p)), (which, grad)
+    assert abs(phi(x, y, p) - m["phi_s"]) < 1e-9 * m["phi_s"], (phi(x, y, p), m)
+    assert s["delta_o"] <= m["phi_s"] <= s["phi_max"], s
+    assert abs(s["phi_max"] - phi(2.5, -1.5, 0.5)) < 1e-9 * s["phi_max"], s   # the band's top: ϕs(s0)
+PY
+# A start below the saddle's level (ϕs(s0) ≈ 1.3 < 43.7): no critical point in the band, no verdict.
+sed -E 's/q0: \{[^}]*\}/q0: {x: 0.4, y: 0.3, phi: 0.2, theta: 0}/' "$spec" > "$work/near.yaml"
+"$pcdgen" analyze "$work/near.yaml" --json "$work/near.json" > "$work/near.md"
+grep -q "(28) fails" "$work/near.md" && fail "a (28) verdict below the saddle's level"
+python3 - "$work/near.json" <<'PY' || fail "separation below the saddle"
+import json, sys
+sep = json.load(open(sys.argv[1]))["controllability"]["design"]["separation"]
+for which in ("spec", "design"):
+    assert sep[which]["evaluated"] and sep[which]["meets_at_critical_point"] is None, sep[which]
+    assert sep[which]["phi_max"] < 43, sep[which]
+PY
+
 for controller in pbvc pbsc; do
   "$pcdgen" simulate "$spec" --controller "$controller" --out "$work/out" --no-plot -q > "$work/$controller.txt"
   grep -q "converged = yes" "$work/$controller.txt" || fail "$controller did not converge: $(cat "$work/$controller.txt")"
