@@ -172,7 +172,7 @@ class ControlLoop {
         // w_ still holds the terms at the measured state, where control_step() evaluated them.
         traction_ = pcdgen::traction_scale<Model>(P, x_.q, x_.v, u, config_.traction_margin, w_);
         if (traction_.scale < 1) {
-          u *= traction_.scale;
+          if (!scale_r_loop_first(P, omega, u)) u *= traction_.scale;
           status |= control_traction_scaled;
           // c·u stays within a torque range that holds 0; above a motor's no-load speed the range
           // may exclude 0, and the actuator's limit comes first.
@@ -278,6 +278,33 @@ class ControlLoop {
     return control_ok;
   }
 
+  // The traction limit's preferred scaling: the s-loop's command (eq. 19 with ur = 0, allocated
+  // and clipped) kept whole and only the r-loop's share u − u_s scaled, u = u_s + c (u − u_s).
+  // Scaling the whole command also scales us's decoupling Qsr ṙ, and the uncompensated (1 − c)
+  // Qsr ṙ then does work on νs: after PBVC's stop, while r turns to r_d, that work lifted ϕs
+  // 70-fold out of the stop set (docs/physics.md). With us whole, d(κs + ϕs)/dt = −‖νs‖²_bs
+  // (eq. 21) whatever r does. False (u untouched) where u_s alone exceeds traction at some
+  // contact or its allocation fails: the caller then scales the whole command.
+  bool scale_r_loop_first(const Params& P, const Vec<Model::ni>& omega, Vec<Model::ni>& u) noexcept {
+    s_loop_ = row_.c;
+    s_loop_.ur.setZero();
+    if (allocate<Model>(P, x_.q, w_, s_loop_) != status_ok || !s_loop_.u.allFinite()) return false;
+    Vec<Model::ni>& us_part = s_loop_.u;
+    if (config_.limit_commands)  // within the actuators, so that every u_s + c (u − u_s) is
+      for (int i = 0; i < Model::ni; ++i) {
+        const TorqueRange range = torque_range(config_.actuators[i], omega(i));
+        us_part(i) = std::clamp(us_part(i), range.lo, range.hi);
+      }
+    const Vec<Model::ni> r_part = u - us_part;
+    const TractionScale r_scale =
+        pcdgen::traction_scale<Model>(P, x_.q, x_.v, us_part, r_part, config_.traction_margin, w_);
+    if (r_scale.infeasible) return false;
+    traction_ = r_scale;
+    traction_.r_loop_only = true;
+    u = us_part + r_scale.scale * r_part;
+    return true;
+  }
+
   // Clips u to each actuator's torque range at the joint velocities omega; control_limited if any.
   unsigned clip(const Vec<Model::ni>& omega, Vec<Model::ni>& u) noexcept {
     unsigned status = control_ok;
@@ -309,6 +336,7 @@ class ControlLoop {
   VelocityEstimator<Model> estimator_;
   std::array<bool, Model::ni> limited_{};
   TractionScale traction_;
+  ControlOutput<Model> s_loop_;  // scale_r_loop_first()'s allocation of us alone
   double t0_ = 0, last_t_ = 0;
   unsigned step_status_ = status_ok;
   bool active_ = false, updated_ = false;

@@ -48,6 +48,9 @@ struct TractionScale {
   double scale = 1;         // c: the command applied is c·u
   double ratio = 0;         // the largest |F(c u)| / (μN) over the contacts (infinite at N ≤ 0)
   bool infeasible = false;  // no c ∈ [0, 1] keeps every contact within margin·μN
+  // ControlLoop: c scaled only the r-loop's share of the command, the s-loop's kept whole
+  // (ControlLoop::scale_r_loop_first); false: c scaled the whole command.
+  bool r_loop_only = false;
 };
 
 namespace traction_detail {
@@ -78,11 +81,14 @@ inline void allowed_interval(double D, double B, double E, double& lo, double& h
 
 }  // namespace traction_detail
 
-// The scale for command u at (q, v), with w holding the terms at (q, v) (evaluate_terms(), as
-// control_step() leaves them). margin > 0. For a model without a traction block: scale 1.
+// The scale c for the command u0 + c·u at (q, v), with w holding the terms at (q, v)
+// (evaluate_terms(), as control_step() leaves them). margin > 0. For a model without a traction
+// block: scale 1. |F|² stays a quadratic in c with the offset u0 (F is affine in the input); c = 0
+// is u0 alone, so with u0 = 0 this is the scale of the whole command.
 template <class Model>
 TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
-                             const Vec<Model::ni>& u, double margin, Workspace<Model>& w) noexcept {
+                             const Vec<Model::ni>& u0, const Vec<Model::ni>& u, double margin,
+                             Workspace<Model>& w) noexcept {
   TractionScale out;
   if constexpr (HasTraction<Model>) {
     constexpr int nc = Model::contact_count;
@@ -92,7 +98,7 @@ TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n
     Vec<Model::ni> uc;
     w.constants.at(P);  // reduced_dynamics_evaluated() reads the parameter terms at P
     const auto force2 = [&](double c, Vec<nc>& f2) {
-      uc = c * u;
+      uc = u0 + c * u;
       reduced_dynamics_evaluated<Model>(P, v, uc, dq, dv, w);
       Model::traction(P, q, v, dv, uc, f2, normal);
     };
@@ -159,9 +165,16 @@ TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n
     }
     out.ratio = ratio_at(out.scale, A, B, D);
   } else {
-    (void)P, (void)q, (void)v, (void)u, (void)margin, (void)w;
+    (void)P, (void)q, (void)v, (void)u0, (void)u, (void)margin, (void)w;
   }
   return out;
+}
+
+// The scale c of the whole command c·u.
+template <class Model>
+TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                             const Vec<Model::ni>& u, double margin, Workspace<Model>& w) noexcept {
+  return traction_scale<Model>(P, q, v, Vec<Model::ni>::Zero().eval(), u, margin, w);
 }
 
 }  // namespace pcdgen
