@@ -220,11 +220,15 @@ class ControlLoop {
     return residual / scale;
   }
   bool limited(int input) const noexcept { return limited_[input]; }
-  // The last update's traction scale c (the command is c times the clipped one; 1 when the
-  // option is off, the model has no traction block, or the command was within traction), and the
-  // largest |F|/(μN) of the command it gave (0 when not evaluated).
+  // The last update's traction scale c, of the clipped command's r-loop share or of the whole
+  // command (traction_r_loop_only()); 1 when the option is off, the model has no traction block,
+  // or the command was within traction. And the largest |F|/(μN) of the command it gave (0 when
+  // not evaluated).
   double traction_scale() const noexcept { return traction_.scale; }
   double traction_ratio() const noexcept { return traction_.ratio; }
+  // Whether that c scaled only the r-loop's share, the s-loop's command kept whole
+  // (u = u_s + c (u − u_s)); false: the whole command (c·u), or not scaled.
+  bool traction_r_loop_only() const noexcept { return traction_.r_loop_only; }
   // The last update's v = [νs; ṙ], us and ur of eqs. (19) and (24)/(25), and the unclipped u.
   const Vec<Model::nv>& velocity() const noexcept { return x_.v; }
   const ControlOutput<Model>& output() const noexcept { return row_.c; }

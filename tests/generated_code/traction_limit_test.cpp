@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "hopping_robot/hopping_robot.hpp"
 #include "pcdgen/simulator_options.hpp"
@@ -53,6 +54,38 @@ double bisected_scale(const typename Model::Params& P, const Vec<Model::n>& q, c
   return lo;
 }
 
+// SᵀB and Sᵀ(τ0 − ∂V/∂q) at (q, v), dense, from the generated terms (eq. 12).
+template <class Model>
+struct Generalized {
+  Eigen::Matrix<double, Model::nv, Model::ni> StB;
+  Vec<Model::nv> f0;
+  Generalized(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v) {
+    const auto w = std::make_unique<pcdgen::Workspace<Model>>();
+    pcdgen::evaluate_terms<Model>(P, q, v, *w);
+    for (int j = 0; j < Model::ni; ++j) {
+      Vec<Model::nv> column;
+      pcdgen::pattern_times(w->StB, Vec<Model::ni>::Unit(j).eval(), column);
+      StB.col(j) = column;
+    }
+    f0 = w->f0;
+  }
+  Vec<Model::nv> force(const Vec<Model::ni>& u) const { return StB * u + f0; }  // [us; ur] that u realises
+  // The u realising [us; ur] (SᵀB square here), by Eigen's dense LU, not the generated allocation.
+  Vec<Model::ni> input(const Vec<Model::nv>& f) const { return StB.fullPivLu().solve(f - f0); }
+};
+
+// The largest c in [0, 1] with every ratio of u_s + c·(u − u_s) ≤ margin, by bisection.
+template <class Model>
+double bisected_share(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                      const Vec<Model::ni>& us_part, const Vec<Model::ni>& u, double margin) {
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ratios<Model>(P, q, v, Vec<Model::ni>(us_part + mid * (u - us_part))).maxCoeff() <= margin ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 template <class Model>
 struct Loops {
   std::unique_ptr<pcdgen::ControlLoop<Model>> off = std::make_unique<pcdgen::ControlLoop<Model>>(),
@@ -76,32 +109,57 @@ struct Loops {
   }
 };
 
-TEST(TractionLimit, FormationStartIsScaledToTheBindingContact) {
+// At the start the formation's command needs more than μN (robot 3's wheels ask for more than
+// their motors' 0.92 N m). Where its s-loop's share alone is within margin·μN, the command is the
+// one whose generalized force is [us; c·ur] (us whole, eq. 19; the r-loop's scaled), with c the
+// largest such scale, found here by bisection on the inputs that realise it (Eigen's LU of SᵀB,
+// not the generated allocation); at a margin that the s-loop alone exceeds, the whole command c·u.
+TEST(TractionLimit, FormationStartKeepsTheSLoopAndScalesTheRLoopToTheBindingContact) {
   const Formation::Params P;
+  int r_loop_scaled = 0, whole_scaled = 0;
   for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
-    for (const double margin : {1.0, 0.9, 0.5}) {
-      Loops<Formation> loops(controller, margin);
+    for (const double margin : {1.0, 0.9, 0.5, 0.3}) {
+      Loops<Formation> loops(controller, margin, /*limit=*/false);
       Vec<Formation::n> q, qdot;
       Formation::initial_state(P, loops.off->gains(), q, qdot);
       Vec<Formation::ni> u_off, u_on;
       unsigned status = 0;
       loops.update(q, qdot, u_off, u_on, status);
       const Vec<Formation::nv> v = loops.on->velocity();
-      // The raw (clipped) command needs more than μN: robot 3's wheels get their motor's 0.92 N m.
       ASSERT_GT(ratios<Formation>(P, q, v, u_off).maxCoeff(), 1.0);
-      const double c = loops.on->traction_scale();
+      const Generalized<Formation> g(P, q, v);
+      Vec<Formation::nv> f_s = g.force(u_off);
+      const Vec<Formation::nu> us = loops.on->output().us;
+      for (int i = 0; i < Formation::nu; ++i) ASSERT_NEAR(f_s(i), us(i), 1e-12 * (1 + std::abs(us(i))));
+      f_s.tail<Formation::nr>().setZero();  // the s-loop alone
+      const Vec<Formation::ni> us_part = g.input(f_s);
       EXPECT_NE(status & pcdgen::control_traction_scaled, 0u);
       EXPECT_EQ(status & pcdgen::control_traction_infeasible, 0u);
+      const double c = loops.on->traction_scale();
       ASSERT_LT(c, 1.0);
-      // The direction is kept: u_on = c·u_off.
-      for (int i = 0; i < Formation::ni; ++i) EXPECT_NEAR(u_on(i), c * u_off(i), 1e-15 * std::abs(u_off(i)) + 1e-300);
-      EXPECT_NEAR(c, bisected_scale<Formation>(P, q, v, u_off, margin), 1e-9);
+      if (ratios<Formation>(P, q, v, us_part).maxCoeff() <= margin) {  // the r-loop is what is scaled
+        ++r_loop_scaled;
+        EXPECT_TRUE(loops.on->traction_r_loop_only());
+        EXPECT_NEAR(c, bisected_share<Formation>(P, q, v, us_part, u_off, margin), 1e-9);
+        // The applied command's generalized force: us whole, c times the r-loop's.
+        const Vec<Formation::nv> f_on = g.force(u_on), f_off = g.force(u_off);
+        for (int i = 0; i < Formation::nu; ++i) EXPECT_NEAR(f_on(i), us(i), 1e-12 * (1 + std::abs(us(i)))) << i;
+        for (int i = Formation::nu; i < Formation::nv; ++i)
+          EXPECT_NEAR(f_on(i), c * f_off(i), 1e-12 * (1 + std::abs(f_off(i)))) << i;
+      } else {  // the s-loop alone exceeds margin·μN: the whole command is scaled, its direction kept
+        ++whole_scaled;
+        EXPECT_FALSE(loops.on->traction_r_loop_only());
+        for (int i = 0; i < Formation::ni; ++i) EXPECT_NEAR(u_on(i), c * u_off(i), 1e-15 * std::abs(u_off(i)) + 1e-300);
+        EXPECT_NEAR(c, bisected_scale<Formation>(P, q, v, u_off, margin), 1e-9);
+      }
       const Vec<Formation::contact_count> r = ratios<Formation>(P, q, v, u_on);
       EXPECT_NEAR(r.maxCoeff(), margin, 1e-9 * margin);
       for (int k = 0; k < Formation::contact_count; ++k) EXPECT_LE(r(k), margin * (1 + 1e-9)) << k;
       EXPECT_NEAR(loops.on->traction_ratio(), r.maxCoeff(), 1e-9);
     }
   }
+  EXPECT_GT(r_loop_scaled, 0);
+  EXPECT_GT(whole_scaled, 0);
 }
 
 // The coin from its q0: its command needs friction, within μN.
@@ -214,6 +272,58 @@ TEST(TractionLimit, IdealFormationWithTheOptionStaysWithinTraction) {
     EXPECT_EQ(raw.traction_limit.margin, 0.0);
     EXPECT_EQ(raw.traction_limit.samples, 0);
     EXPECT_GT(raw.traction.exceeded, 0);
+  }
+}
+
+// Per sample: ϕs, κs, V_s and σ, for the stop-set test below.
+struct StopSetLog {
+  struct Sample {
+    double t, phi, kappa, V;
+    int sigma;
+  };
+  std::unique_ptr<std::vector<Sample>> samples = std::make_unique<std::vector<Sample>>();
+  void header() const {}
+  void row(const pcdgen::SampleRow<Formation>& r) const {
+    samples->push_back({r.t, r.m.phi_s, r.m.kappa_s, r.m.V_s, r.sigma});
+  }
+};
+
+// PBVC's stop rule (Sec. IV-A) turns r to r_d once κs ≤ ε1 and ϕs ≤ ε2; with us applied, eq. (21)
+// bounds ϕs(t) ≤ V_s(t̄) = ϕs(t̄) + κs(t̄) for all t after the stop t̄, whatever r does. The
+// formation turns its robots by up to 0.76 rad after its stop, with commands the traction limit
+// scales; scaling the s-loop's decoupling Qsr ṙ with them had lifted ϕs 70-fold above its level.
+// Held here, with and without the option: V_s within 10 % of V_s(t̄) (the exact plant's zero-order
+// hold and the samples where the s-loop alone exceeds traction leave it not exactly monotone),
+// and ϕs within V_s(t̄), at every sample after the stop.
+TEST(TractionLimit, FormationPbvcStaysInItsStopSetAfterTheStop) {
+  for (const double margin : {0.95, 0.0}) {
+    pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Formation>();
+    c.settings.controller = pcdgen::Controller::pbvc;
+    c.settings.t_final = 14;  // stops near 10 s
+    c.settings.traction_margin = margin;
+    const Formation::Params P;
+    Formation::Gains G;
+    Formation::controller_gains(G, pcdgen::gain_set(c.settings.controller));
+    pcdgen::State<Formation> x;
+    Vec<Formation::n> dq;
+    Formation::initial_state(P, G, x.q, dq);
+    x.v.setZero();
+    const StopSetLog log;
+    const pcdgen::SimulationSummary s = pcdgen::simulate<Formation>(P, G, x, c.settings, log);
+    ASSERT_EQ(s.status, pcdgen::status_ok);
+    ASSERT_TRUE(s.converged) << "margin " << margin;
+    const auto& rows = *log.samples;
+    const auto stop = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.sigma == 0; });
+    ASSERT_NE(stop, rows.end());
+    ASSERT_LT(stop->t, 12.0) << "margin " << margin;  // at least 2 s after the stop are checked
+    EXPECT_LE(stop->phi, G.pbvc_stop.phi);
+    EXPECT_LE(stop->kappa, G.pbvc_stop.kappa);
+    const double V_stop = stop->phi + stop->kappa;
+    double V_max = 0, phi_max = 0;
+    for (auto r = stop; r != rows.end(); ++r) V_max = std::max(V_max, r->V), phi_max = std::max(phi_max, r->phi);
+    EXPECT_LE(V_max, 1.1 * V_stop) << "margin " << margin;
+    EXPECT_LE(phi_max, V_stop) << "margin " << margin << ", stop level " << G.pbvc_stop.phi;
+    EXPECT_LE(rows.back().phi, G.pbvc_stop.phi) << "margin " << margin;
   }
 }
 
