@@ -92,9 +92,9 @@ class ControlLoop {
     double max_gap = 5;    // an update later than max_gap periods after the previous one is refused
     std::array<Actuator, Model::ni> actuators = model_actuators<Model>();
     bool limit_commands = true;  // clip u to each actuator's torque range at the measured speed
-    // > 0 (models with a traction block only): after the clip, scale u by the largest c ∈ [0, 1]
-    // with |F| ≤ traction_margin·μN at every contact at the measured state (traction_limit.hpp).
-    // 0: off, the command as computed.
+    // > 0 (models with a traction block only): after the clip, a u beyond traction_margin·μN at a
+    // contact at the measured state is scaled to it (traction_limit.hpp), the r-loop's share
+    // first (scale_r_loop_first), else the whole u. 0: off, the command as computed.
     double traction_margin = 0;
     // The shapes it accepts: the spec's bounds by default (±infinity where it gives none; an
     // angle's modulo 2π, so [−π, π] accepts every heading).
@@ -174,8 +174,9 @@ class ControlLoop {
         if (traction_.scale < 1) {
           if (!scale_r_loop_first(P, omega, u)) u *= traction_.scale;
           status |= control_traction_scaled;
-          // c·u stays within a torque range that holds 0; above a motor's no-load speed the range
-          // may exclude 0, and the actuator's limit comes first.
+          // c·u and u_s + c (u − u_s) stay within the torque ranges (which hold u and u_s, and 0
+          // below a motor's no-load speed); above it a range may exclude 0, and the actuator's
+          // limit comes first.
           if (config_.limit_commands) status |= clip(omega, u);
         }
         if (traction_.infeasible) status |= control_traction_infeasible;

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
-// A traction-limited command (docs/deploy.md): the controller's command u scaled by the largest
-// c ∈ [0, 1] such that every contact of the spec's traction block needs |F(c u)| ≤ margin·μN at
-// the measured state. Scaling keeps the command's direction in input space; the laws' torques are
-// what they are, only their size shrinks to what friction can transmit.
+// A traction-limited command (docs/deploy.md): a command u0 + c·u with the largest c ∈ [0, 1]
+// such that every contact of the spec's traction block needs |F| ≤ margin·μN at the measured
+// state. ControlLoop passes the s-loop's command as u0 and the r-loop's share as u (the s-dynamics'
+// passivity, eq. 21, needs us whole), or u0 = 0 and the whole command; the laws' torques are what
+// they are, only the scaled part shrinks to what friction can transmit.
 //
 // At a state (q, v) the accelerations v̇ are affine in u (the reduced dynamics are linear in the
 // inputs) and so is the constraint force F = λ(v̇, u) that Model::traction() squares: |F(c u)|² is
@@ -45,7 +46,7 @@ constexpr int contact_count() {
 
 // What one scaling did.
 struct TractionScale {
-  double scale = 1;         // c: the command applied is c·u
+  double scale = 1;         // c: the command applied is u0 + c·u
   double ratio = 0;         // the largest |F(c u)| / (μN) over the contacts (infinite at N ≤ 0)
   bool infeasible = false;  // no c ∈ [0, 1] keeps every contact within margin·μN
   // ControlLoop: c scaled only the r-loop's share of the command, the s-loop's kept whole

@@ -252,14 +252,15 @@ TEST(MujocoTeam, ExperimentStopsOnMujocoForBothControllers) {
 
 // The traction-limited command (ControlLoop::Config::traction_margin = 0.95, what
 // --traction-limit alone gives) on MuJoCo at μ = 0.8. Without it the PBSC does not stop (above);
-// with it, it converges (measured: t_stop 16.93 s, final error 0.0058, ϕs 2.4e-4 against the stop
-// level 5e-4, peak applied 0.24 N m, slip peak 0.42 m/s against 1.82), and the PBVC stops (10.89 s)
-// but drifts after the stop (final error 0.070, ϕs 0.016). Its wheels still reach MuJoCo's cone:
-// the MJCF's caster, 0.1 m ahead of the centre of mass, carries part of each robot's weight, so a
-// wheel's MuJoCo normal force is 29-57 % of the spec's N = m g/2 (docs/physics.md). Tolerance:
-// PBSC stopped with final error below 2 cm and ϕs within the stop level; PBVC stopped with final
-// error below 0.1; both with the command scaled on some samples, never infeasible, and a slip
-// peak below the one without the option.
+// with it, it converges (measured: t_stop 21.59 s, final error 0.0031, ϕs 8.5e-5 against the stop
+// level 5e-4, slip peak 0.41 m/s against 1.82), and the PBVC stops (10.63 s) and stays in its stop
+// set (final error 0.0062, ϕs 9.2e-5 against 2.3e-4): the s-loop's command is kept whole and only
+// the r-loop's share scaled (scaling the whole command had let it drift to ϕs 0.016 after the
+// stop). Its wheels still reach MuJoCo's cone: the MJCF's caster, 0.1 m ahead of the centre of
+// mass, carries part of each robot's weight, so a wheel's MuJoCo normal force is 29-57 % of the
+// spec's N = m g/2 (docs/physics.md). Tolerance: both stopped with final error below 2 cm and ϕs
+// within the stop level, the command scaled on some samples, never infeasible, and a slip peak
+// below the one without the option.
 TEST(MujocoTeam, FormationConvergesOnMujocoWithTheTractionLimit) {
   for (const auto controller : {pcdgen::Controller::pbsc, pcdgen::Controller::pbvc}) {
     const pcdgen::MujocoSummary r =
@@ -268,12 +269,8 @@ TEST(MujocoTeam, FormationConvergesOnMujocoWithTheTractionLimit) {
     EXPECT_FALSE(r.unstable);
     const pcdgen::SimulationSummary& s = r.run;
     EXPECT_TRUE(s.converged);
-    if (controller == pcdgen::Controller::pbsc) {
-      EXPECT_LT(s.error_final, 0.02);
-      EXPECT_LE(s.phi_s_final, s.stop_phi);
-    } else {
-      EXPECT_LT(s.error_final, 0.1);
-    }
+    EXPECT_LT(s.error_final, 0.02);
+    EXPECT_LE(s.phi_s_final, s.stop_phi);
     EXPECT_EQ(s.traction_limit.margin, 0.95);
     EXPECT_GT(s.traction_limit.scaled, 0);
     EXPECT_LT(s.traction_limit.least_scale, 0.5);
