@@ -92,9 +92,9 @@ class ControlLoop {
     double max_gap = 5;    // an update later than max_gap periods after the previous one is refused
     std::array<Actuator, Model::ni> actuators = model_actuators<Model>();
     bool limit_commands = true;  // clip u to each actuator's torque range at the measured speed
-    // > 0 (models with a traction block only): after the clip, scale u by the largest c ∈ [0, 1]
-    // with |F| ≤ traction_margin·μN at every contact at the measured state (traction_limit.hpp).
-    // 0: off, the command as computed.
+    // > 0 (models with a traction block only): after the clip, a u beyond traction_margin·μN at a
+    // contact at the measured state is scaled to it (traction_limit.hpp), the r-loop's share
+    // first (scale_r_loop_first), else the whole u. 0: off, the command as computed.
     double traction_margin = 0;
     // The shapes it accepts: the spec's bounds by default (±infinity where it gives none; an
     // angle's modulo 2π, so [−π, π] accepts every heading).
@@ -172,10 +172,11 @@ class ControlLoop {
         // w_ still holds the terms at the measured state, where control_step() evaluated them.
         traction_ = pcdgen::traction_scale<Model>(P, x_.q, x_.v, u, config_.traction_margin, w_);
         if (traction_.scale < 1) {
-          u *= traction_.scale;
+          if (!scale_r_loop_first(P, omega, u)) u *= traction_.scale;
           status |= control_traction_scaled;
-          // c·u stays within a torque range that holds 0; above a motor's no-load speed the range
-          // may exclude 0, and the actuator's limit comes first.
+          // c·u and u_s + c (u − u_s) stay within the torque ranges (which hold u and u_s, and 0
+          // below a motor's no-load speed); above it a range may exclude 0, and the actuator's
+          // limit comes first.
           if (config_.limit_commands) status |= clip(omega, u);
         }
         if (traction_.infeasible) status |= control_traction_infeasible;
@@ -220,11 +221,15 @@ class ControlLoop {
     return residual / scale;
   }
   bool limited(int input) const noexcept { return limited_[input]; }
-  // The last update's traction scale c (the command is c times the clipped one; 1 when the
-  // option is off, the model has no traction block, or the command was within traction), and the
-  // largest |F|/(μN) of the command it gave (0 when not evaluated).
+  // The last update's traction scale c, of the clipped command's r-loop share or of the whole
+  // command (traction_r_loop_only()); 1 when the option is off, the model has no traction block,
+  // or the command was within traction. And the largest |F|/(μN) of the command it gave (0 when
+  // not evaluated).
   double traction_scale() const noexcept { return traction_.scale; }
   double traction_ratio() const noexcept { return traction_.ratio; }
+  // Whether that c scaled only the r-loop's share, the s-loop's command kept whole
+  // (u = u_s + c (u − u_s)); false: the whole command (c·u), or not scaled.
+  bool traction_r_loop_only() const noexcept { return traction_.r_loop_only; }
   // The last update's v = [νs; ṙ], us and ur of eqs. (19) and (24)/(25), and the unclipped u.
   const Vec<Model::nv>& velocity() const noexcept { return x_.v; }
   const ControlOutput<Model>& output() const noexcept { return row_.c; }
@@ -278,6 +283,33 @@ class ControlLoop {
     return control_ok;
   }
 
+  // The traction limit's preferred scaling: the s-loop's command (eq. 19 with ur = 0, allocated
+  // and clipped) kept whole and only the r-loop's share u − u_s scaled, u = u_s + c (u − u_s).
+  // Scaling the whole command also scales us's decoupling Qsr ṙ, and the uncompensated (1 − c)
+  // Qsr ṙ then does work on νs: after PBVC's stop, while r turns to r_d, that work lifted ϕs
+  // 70-fold out of the stop set (docs/physics.md). With us whole, d(κs + ϕs)/dt = −‖νs‖²_bs
+  // (eq. 21) whatever r does. False (u untouched) where u_s alone exceeds traction at some
+  // contact or its allocation fails: the caller then scales the whole command.
+  bool scale_r_loop_first(const Params& P, const Vec<Model::ni>& omega, Vec<Model::ni>& u) noexcept {
+    s_loop_ = row_.c;
+    s_loop_.ur.setZero();
+    if (allocate<Model>(P, x_.q, w_, s_loop_) != status_ok || !s_loop_.u.allFinite()) return false;
+    Vec<Model::ni>& us_part = s_loop_.u;
+    if (config_.limit_commands)  // within the actuators, so that every u_s + c (u − u_s) is
+      for (int i = 0; i < Model::ni; ++i) {
+        const TorqueRange range = torque_range(config_.actuators[i], omega(i));
+        us_part(i) = std::clamp(us_part(i), range.lo, range.hi);
+      }
+    const Vec<Model::ni> r_part = u - us_part;
+    const TractionScale r_scale =
+        pcdgen::traction_scale<Model>(P, x_.q, x_.v, us_part, r_part, config_.traction_margin, w_);
+    if (r_scale.infeasible) return false;
+    traction_ = r_scale;
+    traction_.r_loop_only = true;
+    u = us_part + r_scale.scale * r_part;
+    return true;
+  }
+
   // Clips u to each actuator's torque range at the joint velocities omega; control_limited if any.
   unsigned clip(const Vec<Model::ni>& omega, Vec<Model::ni>& u) noexcept {
     unsigned status = control_ok;
@@ -309,6 +341,7 @@ class ControlLoop {
   VelocityEstimator<Model> estimator_;
   std::array<bool, Model::ni> limited_{};
   TractionScale traction_;
+  ControlOutput<Model> s_loop_;  // scale_r_loop_first()'s allocation of us alone
   double t0_ = 0, last_t_ = 0;
   unsigned step_status_ = status_ok;
   bool active_ = false, updated_ = false;

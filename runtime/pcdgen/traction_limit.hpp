@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 // pcdgen runtime (runtime/LICENSE): MIT, so that it can ship in a robot's firmware.
 #pragma once
-// A traction-limited command (docs/deploy.md): the controller's command u scaled by the largest
-// c ∈ [0, 1] such that every contact of the spec's traction block needs |F(c u)| ≤ margin·μN at
-// the measured state. Scaling keeps the command's direction in input space; the laws' torques are
-// what they are, only their size shrinks to what friction can transmit.
+// A traction-limited command (docs/deploy.md): a command u0 + c·u with the largest c ∈ [0, 1]
+// such that every contact of the spec's traction block needs |F| ≤ margin·μN at the measured
+// state. ControlLoop passes the s-loop's command as u0 and the r-loop's share as u (the s-dynamics'
+// passivity, eq. 21, needs us whole), or u0 = 0 and the whole command; the laws' torques are what
+// they are, only the scaled part shrinks to what friction can transmit.
 //
 // At a state (q, v) the accelerations v̇ are affine in u (the reduced dynamics are linear in the
 // inputs) and so is the constraint force F = λ(v̇, u) that Model::traction() squares: |F(c u)|² is
@@ -45,9 +46,12 @@ constexpr int contact_count() {
 
 // What one scaling did.
 struct TractionScale {
-  double scale = 1;         // c: the command applied is c·u
+  double scale = 1;         // c: the command applied is u0 + c·u
   double ratio = 0;         // the largest |F(c u)| / (μN) over the contacts (infinite at N ≤ 0)
   bool infeasible = false;  // no c ∈ [0, 1] keeps every contact within margin·μN
+  // ControlLoop: c scaled only the r-loop's share of the command, the s-loop's kept whole
+  // (ControlLoop::scale_r_loop_first); false: c scaled the whole command.
+  bool r_loop_only = false;
 };
 
 namespace traction_detail {
@@ -78,11 +82,14 @@ inline void allowed_interval(double D, double B, double E, double& lo, double& h
 
 }  // namespace traction_detail
 
-// The scale for command u at (q, v), with w holding the terms at (q, v) (evaluate_terms(), as
-// control_step() leaves them). margin > 0. For a model without a traction block: scale 1.
+// The scale c for the command u0 + c·u at (q, v), with w holding the terms at (q, v)
+// (evaluate_terms(), as control_step() leaves them). margin > 0. For a model without a traction
+// block: scale 1. |F|² stays a quadratic in c with the offset u0 (F is affine in the input); c = 0
+// is u0 alone, so with u0 = 0 this is the scale of the whole command.
 template <class Model>
 TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
-                             const Vec<Model::ni>& u, double margin, Workspace<Model>& w) noexcept {
+                             const Vec<Model::ni>& u0, const Vec<Model::ni>& u, double margin,
+                             Workspace<Model>& w) noexcept {
   TractionScale out;
   if constexpr (HasTraction<Model>) {
     constexpr int nc = Model::contact_count;
@@ -92,7 +99,7 @@ TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n
     Vec<Model::ni> uc;
     w.constants.at(P);  // reduced_dynamics_evaluated() reads the parameter terms at P
     const auto force2 = [&](double c, Vec<nc>& f2) {
-      uc = c * u;
+      uc = u0 + c * u;
       reduced_dynamics_evaluated<Model>(P, v, uc, dq, dv, w);
       Model::traction(P, q, v, dv, uc, f2, normal);
     };
@@ -159,9 +166,16 @@ TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n
     }
     out.ratio = ratio_at(out.scale, A, B, D);
   } else {
-    (void)P, (void)q, (void)v, (void)u, (void)margin, (void)w;
+    (void)P, (void)q, (void)v, (void)u0, (void)u, (void)margin, (void)w;
   }
   return out;
+}
+
+// The scale c of the whole command c·u.
+template <class Model>
+TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n>& q, const Vec<Model::nv>& v,
+                             const Vec<Model::ni>& u, double margin, Workspace<Model>& w) noexcept {
+  return traction_scale<Model>(P, q, v, Vec<Model::ni>::Zero().eval(), u, margin, w);
 }
 
 }  // namespace pcdgen
