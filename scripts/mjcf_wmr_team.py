@@ -8,7 +8,11 @@ is built for one robot (docs/physics.md, "The models"):
   python3 scripts/mjcf_wmr_team.py experiment3 > systems/mjcf/wmr_experiment3.xml
 
 Each robot: a chassis on slide x, slide y (the axle's centre), a vertical slide z that lets gravity
-load the contacts, and hinge yaw (theta); two wheel bodies of mw = 1 g on hinges, spheres of radius
+load the contacts, hinge yaw (theta), and hinges pitch and roll about the axle's centre so that the
+chassis rests on its three contacts: without them the joints would hold it level and MuJoCo's
+solver, not the lever arms, would split the weight (measured: about m g/3 on each contact for any
+d); with them each wheel carries the static m g a/(2(d + a)) of a caster a = 0.1 m ahead of the
+centre of mass, which the specs' traction blocks state; two wheel bodies of mw = 1 g on hinges, spheres of radius
 rw; a frictionless caster ball (priority over the floor, condim 1) 0.1 m ahead of the centre of
 mass. The chassis carries m − 2 mw at d m / (m − 2 mw) ahead of the axle, with the heading inertia
 that makes the whole robot's mass, centre of mass and inertia about it the spec's (m, d, Ic).
@@ -65,6 +69,8 @@ def robot(i, m, Ic, d, c, rw, G, stall, x0, rotor_inertia=0.0, efficiency=1.0):
       <joint name="{r}_y" type="slide" axis="0 1 0"/>
       <joint name="{r}_z" type="slide" axis="0 0 1"/>
       <joint name="{r}_yaw" type="hinge" axis="0 0 1"/>
+      <joint name="{r}_pitch" type="hinge" axis="0 1 0"/>
+      <joint name="{r}_roll" type="hinge" axis="1 0 0"/>
       <inertial pos="{xc:.17g} 0 0" mass="{mc:.17g}" diaginertia="{izz:.17g} {izz:.17g} {izz:.17g}"/>
       <geom name="{r}_caster" type="sphere" size="0.01" pos="{caster:.17g} 0 {-(rw - 0.01):.17g}" friction="0 0 0"
             condim="1" priority="1" mass="0" contype="2" conaffinity="1"/>
@@ -109,7 +115,9 @@ def main():
     print(f"""<!-- SPDX-License-Identifier: MIT
      The robots of {t["source"]} for pcdgen's MuJoCo plant (docs/physics.md), written by
      scripts/mjcf_wmr_team.py {name} (do not edit: rerun it). Robot i is agent i: its chassis r<i>_chassis on
-     slides r<i>_x, r<i>_y (the axle's centre), r<i>_z (gravity loads the contacts) and hinge r<i>_yaw;
+     slides r<i>_x, r<i>_y (the axle's centre), r<i>_z (gravity loads the contacts), hinge r<i>_yaw, and
+     hinges r<i>_pitch, r<i>_roll (the chassis rests on its three contacts: each wheel carries the static
+     m g a/(2(d + a)) of the caster a = 0.1 m ahead of the centre of mass, as the spec's traction block says);
      wheels of 1 g (spheres of radius rw, mu = 0.8, condim 3) on hinges driven by DC motors of the spec's
      gear (ctrl the voltage within 12 V, back-EMF at the hinge's speed, torque within the stall
      torque: the Pololu 37D's line, docs/physics.md); a frictionless caster 0.1 m ahead of the centre of

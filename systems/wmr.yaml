@@ -41,14 +41,17 @@ plant:
   friction: 0.8
   slip_geoms: [wheel_right_tyre, wheel_left_tyre]
 
-# Traction (runtime/pcdgen/traction.hpp): rubber wheels on a hard floor, μ = 0.8. Each driven wheel
-# carries half the weight, N = m g/2 (g = 9.81 m/s²): the caster's share is neglected, so N is an
-# upper bound and a sample reported beyond μN slips for any caster load. Each wheel transmits its
+# Traction (runtime/pcdgen/traction.hpp): rubber wheels on a hard floor, μ = 0.8. The normal force
+# is the robot's static load: the centre of mass lies d ahead of the axle and the caster a = 0.1 m
+# ahead of it (systems/mjcf/wmr.xml), so moments about the axle give the caster m g d/(d + a) and
+# each wheel N = m g a/(2(d + a)) = 2.45 N (g = 9.81 m/s²; half of m g/2, which would need d = 0).
+# Accelerating moves load between wheels and caster, which the check does not count;
+# tests/mujoco/wmr_static_normals_test.cpp holds MuJoCo's settled contact forces to N. Each wheel transmits its
 # torque as a longitudinal force u/rw and half of the no-side-slip force λ1 (the constraint row is
 # a unit vector across the heading, so λ1 is the axle's lateral force; equal shares are assumed,
 # the split between two wheels on one axle being statically indeterminate).
 traction:
   mu: 0.8
   contacts:
-    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
-    left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}
+    right: {normal: m*9.81*0.1/(2*(d + 0.1)), force: [u_right/rw, lambda1/2]}
+    left: {normal: m*9.81*0.1/(2*(d + 0.1)), force: [u_left/rw, lambda1/2]}

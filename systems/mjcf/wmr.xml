@@ -9,7 +9,11 @@
      is the one term the spec's model lacks (its wheels are massless): the test adds it; it is
      below 0.5 % of T at any speed (Iw/rw² = 5e-4 kg against m = 1 kg).
      Joints: slide x, slide y (the axle centre), a vertical slide z that only lets gravity load the
-     contacts, hinge yaw (theta), and a hinge per wheel driven by a motor. No pitch or roll joint.
+     contacts, hinge yaw (theta), hinges pitch and roll about the axle centre, and a hinge per wheel
+     driven by a motor. Pitch and roll let the chassis rest on its three contacts, so the lever arms
+     split the weight: each wheel carries m g a/(2(d + a)) = 2.45 N of a caster a = 0.1 m ahead of the
+     centre of mass, the spec's traction block's N (without them the joints hold the chassis level and
+     MuJoCo's solver splits the weight, about m g/3 per contact).
      The wheels roll on the floor by friction (condim 3: sliding friction, so no side slip unless
      it saturates); the caster ball has priority over the floor and condim 1: frictionless. -->
 <mujoco model="wmr">
@@ -24,6 +28,8 @@
       <joint name="base_y" type="slide" axis="0 1 0"/>
       <joint name="base_z" type="slide" axis="0 0 1"/>
       <joint name="base_yaw" type="hinge" axis="0 0 1"/>
+      <joint name="base_pitch" type="hinge" axis="0 1 0"/>
+      <joint name="base_roll" type="hinge" axis="1 0 0"/>
       <inertial pos="0.10020040080160321 0 0" mass="0.998"
                 diaginertia="0.0999594317948397 0.0999594317948397 0.0999594317948397"/>
       <geom name="caster" type="sphere" size="0.01" pos="0.2 0 -0.0225" friction="0 0 0" condim="1" priority="1"

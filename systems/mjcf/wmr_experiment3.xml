@@ -1,7 +1,9 @@
 <!-- SPDX-License-Identifier: MIT
      The robots of systems/wmr_experiment3.yaml for pcdgen's MuJoCo plant (docs/physics.md), written by
      scripts/mjcf_wmr_team.py experiment3 (do not edit: rerun it). Robot i is agent i: its chassis r<i>_chassis on
-     slides r<i>_x, r<i>_y (the axle's centre), r<i>_z (gravity loads the contacts) and hinge r<i>_yaw;
+     slides r<i>_x, r<i>_y (the axle's centre), r<i>_z (gravity loads the contacts), hinge r<i>_yaw, and
+     hinges r<i>_pitch, r<i>_roll (the chassis rests on its three contacts: each wheel carries the static
+     m g a/(2(d + a)) of the caster a = 0.1 m ahead of the centre of mass, as the spec's traction block says);
      wheels of 1 g (spheres of radius rw, mu = 0.8, condim 3) on hinges driven by DC motors of the spec's
      gear (ctrl the voltage within 12 V, back-EMF at the hinge's speed, torque within the stall
      torque: the Pololu 37D's line, docs/physics.md); a frictionless caster 0.1 m ahead of the centre of
@@ -21,6 +23,8 @@
       <joint name="r1_y" type="slide" axis="0 1 0"/>
       <joint name="r1_z" type="slide" axis="0 0 1"/>
       <joint name="r1_yaw" type="hinge" axis="0 0 1"/>
+      <joint name="r1_pitch" type="hinge" axis="0 1 0"/>
+      <joint name="r1_roll" type="hinge" axis="1 0 0"/>
       <inertial pos="0.10004221190375685 0 0" mass="4.7380000000000004" diaginertia="0.11394301343261926 0.11394301343261926 0.11394301343261926"/>
       <geom name="r1_caster" type="sphere" size="0.01" pos="0.20000000000000001 0 -0.022499999999999999" friction="0 0 0"
             condim="1" priority="1" mass="0" contype="2" conaffinity="1"/>
@@ -42,6 +46,8 @@
       <joint name="r2_y" type="slide" axis="0 1 0"/>
       <joint name="r2_z" type="slide" axis="0 0 1"/>
       <joint name="r2_yaw" type="hinge" axis="0 0 1"/>
+      <joint name="r2_pitch" type="hinge" axis="0 1 0"/>
+      <joint name="r2_roll" type="hinge" axis="1 0 0"/>
       <inertial pos="0.055031627372052895 0 0" mass="3.4780000000000002" diaginertia="0.033173418395989071 0.033173418395989071 0.033173418395989071"/>
       <geom name="r2_caster" type="sphere" size="0.01" pos="0.155 0 -0.022499999999999999" friction="0 0 0"
             condim="1" priority="1" mass="0" contype="2" conaffinity="1"/>
@@ -63,6 +69,8 @@
       <joint name="r3_y" type="slide" axis="0 1 0"/>
       <joint name="r3_z" type="slide" axis="0 0 1"/>
       <joint name="r3_yaw" type="hinge" axis="0 0 1"/>
+      <joint name="r3_pitch" type="hinge" axis="0 1 0"/>
+      <joint name="r3_roll" type="hinge" axis="1 0 0"/>
       <inertial pos="0.055031627372052895 0 0" mass="3.4780000000000002" diaginertia="0.033173418395989071 0.033173418395989071 0.033173418395989071"/>
       <geom name="r3_caster" type="sphere" size="0.01" pos="0.155 0 -0.022499999999999999" friction="0 0 0"
             condim="1" priority="1" mass="0" contype="2" conaffinity="1"/>

@@ -79,14 +79,20 @@ simulation:
     u_max: 1.5             # wheel-torque saturation [N m]
     coulomb: 0.02          # Coulomb friction at each wheel [N m]
 # Traction (runtime/pcdgen/traction.hpp), written for one robot and stacked like the rest of the
-# spec (reported as right1, left1, right2, …): rubber wheels on a hard floor, μ = 0.8. Each driven
-# wheel carries half the robot's weight, N = m g/2 (g = 9.81 m/s²): the caster's share is
-# neglected, so N is an upper bound and a sample reported beyond μN slips for any caster load.
+# spec (reported as right1, left1, right2, …): rubber wheels on a hard floor, μ = 0.8. The normal
+# force is the robot's static load: the centre of mass lies d ahead of the axle and the caster
+# a = 0.1 m ahead of it (d + a ahead of the axle, the robots of wmr_experiment3.yaml and its MJCF), so
+# moments about the axle give the caster m g d/(d + a), and the wheels, equal by symmetry, share
+# the rest: N = m g a/(2(d + a)) per wheel (g = 9.81 m/s²):
+# robots 1-3 11.625 N; 11.013 N; 11.013 N (50, 65, 65 % of m g/2).
+# (N = m g/2 would need the centre of mass over the axle, d = 0: no robot of this spec.) It is the
+# static load; accelerating moves load between the wheels and the caster (the centre of mass lies
+# at the axle's height rw), which the check does not count.
 # Each wheel transmits its torque as a longitudinal force u/rw and half of the robot's
 # no-side-slip force λ1 (a unit row across the heading: the axle's lateral force; equal shares
 # are assumed, the split between two wheels on one axle being statically indeterminate).
 traction:
   mu: 0.8
   contacts:
-    right: {normal: m*9.81/2, force: [u_right/rw, lambda1/2]}
-    left: {normal: m*9.81/2, force: [u_left/rw, lambda1/2]}
+    right: {normal: m*9.81*0.1/(2*(d + 0.1)), force: [u_right/rw, lambda1/2]}
+    left: {normal: m*9.81*0.1/(2*(d + 0.1)), force: [u_left/rw, lambda1/2]}

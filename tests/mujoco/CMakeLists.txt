@@ -16,6 +16,7 @@ mujoco_plant_test(mujoco_coin_test coin_plant_test.cpp)
 mujoco_plant_test(mujoco_wmr_test wmr_plant_test.cpp)
 mujoco_plant_test(mujoco_hopping_test hopping_plant_test.cpp)
 mujoco_plant_test(mujoco_wmr_team_test wmr_team_plant_test.cpp)
+mujoco_plant_test(mujoco_wmr_static_normals_test wmr_static_normals_test.cpp)
 
 # pcdgen simulate --plant mujoco end to end (compiles one simulator into a private cache).
 add_test(NAME simulate_mujoco_cli
