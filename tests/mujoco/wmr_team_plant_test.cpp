@@ -195,33 +195,34 @@ pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen:
   return pcdgen::mujoco_simulate<Model>(P, G, q0, dq0, c.settings, *plant, NullLog{});
 }
 
-// With the tuned settings (systems/wmr_formation4.yaml: PBVC's ks = 2.30, ω = 1.22 rad/s, the stop
-// level at the paper's certified set) the formation's PBVC converges on MuJoCo at μ = 0.8 although
-// its wheels slip: the commanded torques exceed what friction transmits (μ N rw = 0.13 N m for the
-// 1 kg robot with N = m g/2), and the formation is still reached by sliding (measured: t_stop
-// 10.62 s against the ideal plant's 9.87 s, final error 0.015, ϕs 6.7e-4 against the stop level
-// 2.3e-4, drifting after the stop; slip above 0.01 m/s on 35 % of the samples). The stated
-// tolerance: stopped, final error below 0.1, ϕs within 4× the stop level, the slip reported. (The
-// hand-chosen setting, ω = 3 rad/s, kept every robot turning too fast and never stopped here.)
-TEST(MujocoTeam, FormationPbvcConvergesOnMujocoThroughSlip) {
+// The MJCFs' chassis rest on their three contacts (pitch and roll hinges), so a wheel carries the
+// static m g a/(2(d + a)) of its caster a = 0.1 m ahead of the centre of mass, 29-65 % of m g/2
+// (wmr_static_normals_test.cpp); μN rw is 0.029-0.073 N m for the formation's wheels against the
+// motors' 0.92 N m. With the tuned settings (systems/wmr_formation4.yaml: PBVC's ks = 2.30,
+// ω = 1.22 rad/s, the stop level at the paper's certified set) the formation's PBVC does not stop
+// on MuJoCo at μ = 0.8: its wheels slide on nearly every sample and the formation is not reached
+// (measured: final error 3.42 after 30 s, slip above 0.01 m/s on 99.9 % of the samples, peak
+// 2.8 m/s; on the ideal plant it stops at 9.87 s). When the MJCF held its chassis level, MuJoCo's
+// solver put about m g/3 on each wheel and this run stopped at 10.62 s (final error 0.015): more
+// load than the robot's statics give. The test asserts what is true: no stop, the slip reported.
+TEST(MujocoTeam, FormationPbvcFailsOnMujocoThroughSlip) {
   const pcdgen::MujocoSummary r =
       run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbvc, 0.8);
   ASSERT_EQ(r.error, "");
   EXPECT_FALSE(r.unstable);
-  EXPECT_TRUE(r.run.converged);
-  EXPECT_LT(r.run.error_final, 0.1);
-  EXPECT_LT(r.run.phi_s_final, 4 * r.run.stop_phi);
-  EXPECT_GT(r.slip_peak, 0.5);
-  EXPECT_GT(r.slip_fraction, 0.1);
+  EXPECT_FALSE(r.run.converged);
+  EXPECT_GT(r.run.error_final, 1.0);
+  EXPECT_GT(r.slip_peak, 1.0);
+  EXPECT_GT(r.slip_fraction, 0.5);
   EXPECT_GT(r.traction_samples, 0);
   for (const auto& in : r.run.inputs) EXPECT_LE(in.peak_u, 18.75 * 0.049 * (1 + 1e-9));  // MuJoCo's current limit
 }
 
 // The formation's PBSC does not converge on MuJoCo at μ = 0.8 within the 30 s since its stop level
-// is the paper's certified set (ϕs ≤ 5e-4 at ks = 5, 40× tighter than the hand-chosen 0.02, at
-// which it stopped at 9.995 s): its wheels slide on most samples and the formation never settles
-// that close (measured: final error 1.68 after 30 s, slip on 95 % of the samples). The test
-// asserts what is true: no stop, and the slip reported.
+// is the paper's certified set (ϕs ≤ 5e-4 at ks = 5, 40× tighter than the hand-chosen 0.02): its
+// wheels slide on most samples and the formation never settles that close (measured: final error
+// 1.57 after 30 s, slip on 95 % of the samples, peak 2.4 m/s). The test asserts what is true: no
+// stop, and the slip reported.
 TEST(MujocoTeam, FormationPbscFailsOnMujocoWithTheSlipReported) {
   const pcdgen::MujocoSummary r =
       run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbsc, 0.8);
@@ -233,53 +234,62 @@ TEST(MujocoTeam, FormationPbscFailsOnMujocoWithTheSlipReported) {
   EXPECT_GT(r.slip_peak, 1.0);
   EXPECT_GT(r.traction_samples, 0);
 }
-// The experiment's heavier robots (3.5–4.7 kg, μ m g/2 = 14–19 N per wheel) are nearer to their
-// traction: both controllers stop on MuJoCo at μ = 0.8 (measured: PBVC at 3.92 s, final error
-// 0.0020; PBSC at 10.03 s, 0.0097), though a third to a half of the samples slip. Tolerance:
-// stopped, final error below 2 cm (the paper's experiment ended within 1 cm), slip reported.
-TEST(MujocoTeam, ExperimentStopsOnMujocoForBothControllers) {
+
+// The experiment's heavier robots (3.5-4.7 kg, μN = 8.8-9.3 N per wheel) at μ = 0.8. Without the
+// traction limit both controllers stop on MuJoCo but the robots drift on after the stop,
+// presumably carried by wheels that slipped and spun up (measured: PBVC stops at 6.55 s, PBSC
+// at 8.88 s; final errors 0.064 and 0.111 at 40 s, ϕs 0.40 and 1.4 against the stop level 0.01;
+// slip on 42 % and 49 % of the samples). With it (margin 0.95) both stop and stay within 3 mm
+// (measured: 4.76 s, 0.0023; 9.42 s, 0.0015), the command scaled on 9 % of the samples; the wheels
+// still slip at times (peaks 2.1 and 1.9 m/s): the check's N is the static load, and accelerating
+// moves load between the wheels and the caster. Tolerances: without, stopped and the error beyond
+// the paper's 1 cm after the stop; with, stopped, final error below 1 cm, never infeasible.
+TEST(MujocoTeam, ExperimentStopsOnMujocoAndStaysOnlyWithTheTractionLimit) {
   for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
-    const pcdgen::MujocoSummary r = run_on_mujoco<Experiment>(team_plant("wmr_experiment3.xml", 3), controller, 0.8);
-    ASSERT_EQ(r.error, "");
-    EXPECT_EQ(r.substeps, 4);  // 1/960 s steps in a 240 Hz control sample
-    EXPECT_FALSE(r.unstable);
-    EXPECT_TRUE(r.run.converged);
-    EXPECT_LT(r.run.error_final, 0.02);
-    EXPECT_GT(r.slip_fraction, 0.05);
-    EXPECT_GT(r.slip_peak, 0.1);
+    const pcdgen::MujocoSummary off = run_on_mujoco<Experiment>(team_plant("wmr_experiment3.xml", 3), controller, 0.8);
+    ASSERT_EQ(off.error, "");
+    EXPECT_EQ(off.substeps, 4);  // 1/960 s steps in a 240 Hz control sample
+    EXPECT_FALSE(off.unstable);
+    EXPECT_TRUE(off.run.converged);
+    EXPECT_GT(off.run.error_final, 0.02);
+    EXPECT_GT(off.slip_fraction, 0.2);
+    EXPECT_GT(off.slip_peak, 1.0);
+    const pcdgen::MujocoSummary on =
+        run_on_mujoco<Experiment>(team_plant("wmr_experiment3.xml", 3), controller, 0.8, 0.95);
+    ASSERT_EQ(on.error, "");
+    EXPECT_FALSE(on.unstable);
+    EXPECT_TRUE(on.run.converged);
+    EXPECT_LT(on.run.error_final, 0.01);
+    EXPECT_LE(on.run.phi_s_final, on.run.stop_phi);
+    EXPECT_GT(on.run.traction_limit.scaled, 0);
+    EXPECT_EQ(on.run.traction_limit.infeasible, 0);
   }
 }
 
-// The traction-limited command (ControlLoop::Config::traction_margin = 0.95, what
-// --traction-limit alone gives) on MuJoCo at μ = 0.8. Without it the PBSC does not stop (above);
-// with it, it converges (measured: t_stop 16.93 s, final error 0.0058, ϕs 2.4e-4 against the stop
-// level 5e-4, peak applied 0.24 N m, slip peak 0.42 m/s against 1.82), and the PBVC stops (10.89 s)
-// but drifts after the stop (final error 0.070, ϕs 0.016). Its wheels still reach MuJoCo's cone:
-// the MJCF's caster, 0.1 m ahead of the centre of mass, carries part of each robot's weight, so a
-// wheel's MuJoCo normal force is 29-57 % of the spec's N = m g/2 (docs/physics.md). Tolerance:
-// PBSC stopped with final error below 2 cm and ϕs within the stop level; PBVC stopped with final
-// error below 0.1; both with the command scaled on some samples, never infeasible, and a slip
-// peak below the one without the option.
-TEST(MujocoTeam, FormationConvergesOnMujocoWithTheTractionLimit) {
-  for (const auto controller : {pcdgen::Controller::pbsc, pcdgen::Controller::pbvc}) {
-    const pcdgen::MujocoSummary r =
-        run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), controller, 0.8, 0.95);
-    ASSERT_EQ(r.error, "");
-    EXPECT_FALSE(r.unstable);
-    const pcdgen::SimulationSummary& s = r.run;
-    EXPECT_TRUE(s.converged);
-    if (controller == pcdgen::Controller::pbsc) {
-      EXPECT_LT(s.error_final, 0.02);
-      EXPECT_LE(s.phi_s_final, s.stop_phi);
-    } else {
-      EXPECT_LT(s.error_final, 0.1);
-    }
-    EXPECT_EQ(s.traction_limit.margin, 0.95);
-    EXPECT_GT(s.traction_limit.scaled, 0);
-    EXPECT_LT(s.traction_limit.least_scale, 0.5);
-    EXPECT_EQ(s.traction_limit.infeasible, 0);
-    EXPECT_LT(r.slip_peak, 1.0);  // without the option: 1.95 (PBVC), 1.82 (PBSC) m/s
-    for (const auto& in : s.inputs) EXPECT_LE(in.peak_u, 18.75 * 0.049 * (1 + 1e-9));
-  }
+// The traction-limited command (ControlLoop::Config::traction_margin = 0.95, what --traction-limit
+// alone gives) on the formation at μ = 0.8 starves it: one scale c multiplies the whole team's
+// command, and robot 3's wheels (0.5 kg, μN rw = 0.029 N m) bind it, so every robot gets a few
+// per cent of its command (measured over 30 s: PBVC scaled on 100 % of the samples, mean c 0.072;
+// PBSC on 58 %, mean 0.20; least 0.033 and 0.030; neither stops, final errors 2.7 and 2.4; the
+// PBSC still not in 120 s). The wheels slide less (slip peaks 0.12 and 0.27 m/s against 2.8 and
+// 2.4 without the option) but on most samples. Asserted for the PBSC over 30 s: no stop, scaled on
+// more than half of the samples with a least scale below 0.05, never infeasible, every applied
+// torque within 0.95 μN rw of the strongest wheel (robot 4's, 0.076 N m: |u|/rw is part of the
+// force the scale bounds), and a slip peak below 0.5 m/s.
+TEST(MujocoTeam, TheTractionLimitStarvesTheFormationOnMujoco) {
+  const pcdgen::MujocoSummary r =
+      run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbsc, 0.8, 0.95);
+  ASSERT_EQ(r.error, "");
+  EXPECT_FALSE(r.unstable);
+  const pcdgen::SimulationSummary& s = r.run;
+  EXPECT_FALSE(s.converged);
+  EXPECT_EQ(s.traction_limit.margin, 0.95);
+  EXPECT_GT(s.traction_limit.fraction, 0.5);
+  EXPECT_LT(s.traction_limit.least_scale, 0.05);
+  EXPECT_EQ(s.traction_limit.infeasible, 0);
+  EXPECT_LT(r.slip_peak, 0.5);
+  // The strongest wheel's μN rw (robot 4: 1.1 kg, d = 0.075 m), independent of the spec's text.
+  const double strongest = 0.8 * 1.1 * 9.81 * 0.1 / (2 * (0.075 + 0.1)) * 0.0325;
+  for (const auto& in : s.inputs) EXPECT_LE(in.peak_u, 0.95 * strongest * (1 + 1e-6));
 }
 }  // namespace
