@@ -2,7 +2,9 @@
 // (runtime/pcdgen/traction.hpp), against computations written here:
 //   - the WMR's lateral axle force in closed form: the centre of mass, d ahead of the axle, has the
 //     lateral acceleration ν ω + d ω̇, and the no-side-slip force λ is the only lateral force, so
-//     λ = m (ν ω + d ω̇); each wheel needs (u/rw)² + (λ/2)²;
+//     λ = m (ν ω + d ω̇); each wheel needs (u/rw)² + (λ/2)²; each carries the static load of a robot
+//     whose caster lies a = 0.1 m ahead of the centre of mass: moments about the axle leave the two
+//     wheels m g a/(d + a), N = m g a/(2(d + a)) each;
 //   - the same for every robot of the formation, with that robot's m and d;
 //   - the coin's contact force as the rate of its linear momentum m (ẋ, ẏ) (no other force acts on
 //     x, y), by a central difference of two RK4 steps forward and back in time;
@@ -25,6 +27,9 @@ using Coin = pcdgen_sys_vertical_coin::Model;
 using Formation = pcdgen_sys_wmr_formation4::Model;
 
 constexpr double g = 9.81;
+constexpr double caster = 0.1;  // [m] ahead of the centre of mass (scripts/mjcf_wmr_team.py, systems/mjcf/wmr.xml)
+
+double wheel_load(double m, double d) { return m * g * caster / (2 * (d + caster)); }
 
 // A generic state and input: q_i = sin(1 + i + s), v_i = cos(2 + 3i + s), u_k = 2 sin(3 + k + s).
 template <class Model>
@@ -60,7 +65,7 @@ TEST(Traction, WmrWheelForcesAreTheClosedForm) {
     for (int k = 0; k < 2; ++k) {
       const double expected = std::pow(u(k) / P.p_rw, 2) + std::pow(lateral / 2, 2);
       EXPECT_NEAR(force2(k), expected, 1e-12 * expected) << "seed " << seed << " wheel " << k;
-      EXPECT_NEAR(normal(k), P.p_m * g / 2, 1e-12);
+      EXPECT_NEAR(normal(k), wheel_load(P.p_m, P.p_d), 1e-12);
     }
   }
 }
@@ -83,7 +88,7 @@ TEST(Traction, FormationRobotsAreEachTheClosedForm) {
     for (int wheel = 0; wheel < 2; ++wheel) {
       const double expected = std::pow(u(2 * k + wheel) / P.p_rw, 2) + std::pow(lateral / 2, 2);
       EXPECT_NEAR(force2(2 * k + wheel), expected, 1e-12 * expected) << "robot " << k + 1;
-      EXPECT_NEAR(normal(2 * k + wheel), m * g / 2, 1e-12);
+      EXPECT_NEAR(normal(2 * k + wheel), wheel_load(m, d), 1e-12);
     }
   }
   EXPECT_STREQ(Formation::contact_names[2], "right2");
