@@ -3,18 +3,19 @@
 namespace pcdgen {
 namespace {
 
-// Every critical point of ϕs lies on every switching manifold; the lowest one inside the band of
-// the separation problem makes its true minimum 0.
+// Every critical point of ϕs lies on every switching manifold; one inside the band of the
+// separation problem makes its true minimum 0. The lowest listed one is named. (The report lists
+// at most 20 points, minima first, so a band whose only critical points were left out of the list
+// gets no verdict: the check can miss, never invent, a meeting.)
 void mark_critical_meeting(const NavigationAnalysis& navigation, SeparationDistance& s) {
   if (!s.evaluated) return;
-  for (const NavigationCriticalPoint& p : navigation.points)  // by ϕs ascending
-    if (p.phi >= s.delta_o && p.phi <= s.phi_max) {
-      s.meets_at_critical_point = true;
-      s.critical_point = Eigen::Map<const Eigen::VectorXd>(p.s.data(), static_cast<Eigen::Index>(p.s.size()));
-      s.critical_phi = p.phi;
-      s.critical_kind = p.kind;
-      return;
-    }
+  for (const NavigationCriticalPoint& p : navigation.points) {
+    if (p.phi < s.delta_o || p.phi > s.phi_max || (s.meets_at_critical_point && p.phi >= s.critical_phi)) continue;
+    s.meets_at_critical_point = true;
+    s.critical_point = Eigen::Map<const Eigen::VectorXd>(p.s.data(), static_cast<Eigen::Index>(p.s.size()));
+    s.critical_phi = p.phi;
+    s.critical_kind = p.kind;
+  }
 }
 
 }  // namespace
