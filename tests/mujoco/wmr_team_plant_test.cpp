@@ -179,7 +179,7 @@ struct NullLog {
 
 template <class Model>
 pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen::Controller controller, double friction,
-                                    double traction_margin = 0) {
+                                    double traction_margin = 0, double t_final = 0) {
   auto plant = std::make_unique<pcdgen::MujocoPlant<Model>>();
   pcdgen::MujocoPlantSpec s = spec;
   s.friction = friction;
@@ -187,6 +187,7 @@ pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen:
   pcdgen::SimulatorCommand c = pcdgen::default_simulator_command<Model>();
   c.settings.controller = controller;
   c.settings.traction_margin = traction_margin;
+  if (t_final > 0) c.settings.t_final = t_final;  // else the spec's
   const typename Model::Params P;
   typename Model::Gains G;
   Model::controller_gains(G, pcdgen::gain_set(controller));
@@ -267,29 +268,30 @@ TEST(MujocoTeam, ExperimentStopsOnMujocoAndStaysOnlyWithTheTractionLimit) {
 }
 
 // The traction-limited command (ControlLoop::Config::traction_margin = 0.95, what --traction-limit
-// alone gives) on the formation at μ = 0.8 starves it: one scale c multiplies the whole team's
-// command, and robot 3's wheels (0.5 kg, μN rw = 0.029 N m) bind it, so every robot gets a few
-// per cent of its command (measured over 30 s: PBVC scaled on 100 % of the samples, mean c 0.072;
-// PBSC on 58 %, mean 0.20; least 0.033 and 0.030; neither stops, final errors 2.7 and 2.4; the
-// PBSC still not in 120 s). The wheels slide less (slip peaks 0.12 and 0.27 m/s against 2.8 and
-// 2.4 without the option) but on most samples. Asserted for the PBSC over 30 s: no stop, scaled on
-// more than half of the samples with a least scale below 0.05, never infeasible, every applied
-// torque within 0.95 μN rw of the strongest wheel (robot 4's, 0.076 N m: |u|/rw is part of the
-// force the scale bounds), and a slip peak below 0.5 m/s.
-TEST(MujocoTeam, TheTractionLimitStarvesTheFormationOnMujoco) {
-  const pcdgen::MujocoSummary r =
-      run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbsc, 0.8, 0.95);
-  ASSERT_EQ(r.error, "");
-  EXPECT_FALSE(r.unstable);
-  const pcdgen::SimulationSummary& s = r.run;
-  EXPECT_FALSE(s.converged);
-  EXPECT_EQ(s.traction_limit.margin, 0.95);
-  EXPECT_GT(s.traction_limit.fraction, 0.5);
-  EXPECT_LT(s.traction_limit.least_scale, 0.05);
-  EXPECT_EQ(s.traction_limit.infeasible, 0);
-  EXPECT_LT(r.slip_peak, 0.5);
-  // The strongest wheel's μN rw (robot 4: 1.1 kg, d = 0.075 m), independent of the spec's text.
-  const double strongest = 0.8 * 1.1 * 9.81 * 0.1 / (2 * (0.075 + 0.1)) * 0.0325;
-  for (const auto& in : s.inputs) EXPECT_LE(in.peak_u, 0.95 * strongest * (1 + 1e-6));
+// alone gives) on the formation at μ = 0.8, with the wheels' static loads (robot 3's 0.5 kg leave
+// its wheels μN rw = 0.029 N m against the motors' 0.92 N m). The s-loop's share is kept whole and
+// the r-loop's scaled (the whole command only where the s-loop alone needs more), and both
+// controllers stop and stay, the PBSC after the spec's 30 s (measured: PBVC t_stop 11.26 s, final
+// error 1.2 mm, ϕs 3.2e-6 against the stop level 2.3e-4, scaled on 53 % of the samples, slip peak
+// 1.09 m/s; PBSC 30.67 s, 2.2 mm, ϕs 2.8e-5 against 5e-4, slip peak 0.31 m/s; without the option
+// neither stops, above). Asserted over 40 s: stopped within 2 cm and the stop level, scaled on some
+// samples, never infeasible, and every applied torque within 0.95 μN rw of the strongest wheel
+// (robot 4's, 0.076 N m: |u|/rw is part of the force the scale bounds).
+TEST(MujocoTeam, FormationConvergesOnMujocoWithTheTractionLimit) {
+  for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
+    const pcdgen::MujocoSummary r =
+        run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), controller, 0.8, 0.95, 40);
+    ASSERT_EQ(r.error, "");
+    EXPECT_FALSE(r.unstable);
+    const pcdgen::SimulationSummary& s = r.run;
+    EXPECT_TRUE(s.converged);
+    EXPECT_LT(s.error_final, 0.02);
+    EXPECT_LE(s.phi_s_final, s.stop_phi);
+    EXPECT_GT(s.traction_limit.scaled, 0);
+    EXPECT_EQ(s.traction_limit.infeasible, 0);
+    // The strongest wheel's μN rw (robot 4: 1.1 kg, d = 0.075 m), independent of the spec's text.
+    const double strongest = 0.8 * 1.1 * 9.81 * 0.1 / (2 * (0.075 + 0.1)) * 0.0325;
+    for (const auto& in : s.inputs) EXPECT_LE(in.peak_u, 0.95 * strongest * (1 + 1e-6));
+  }
 }
 }  // namespace
