@@ -170,6 +170,8 @@ void BM_ClosedLoopSampleTraction(benchmark::State& st) {
   pcdgen::ControllerState<Model>& cs = *cs_buffer;
   pcdgen::SampleRow<Model> row;
   pcdgen::TractionSummary traction;
+  pcdgen::TractionMonitor<Model>& monitor = *monitor_buffer;
+  monitor.prepare(b.P);
   Model::targets(b.P, b.G, cs.target_pbvc, cs.target_pbsc);
   cs.pbsc.start(b.P, b.G, b.x.q);
   const pcdgen::State<Model> x0 = b.x;
@@ -178,8 +180,10 @@ void BM_ClosedLoopSampleTraction(benchmark::State& st) {
     pcdgen::State<Model> x = x0;
     benchmark::DoNotOptimize(x);
     status |= pcdgen::control_step<Model>(b.P, b.G, pcdgen::Controller::pbsc, 0.0, x, w, cs, row);
-    status |= pcdgen::rk4_step<Model>(b.P, x, row.c.u, 1e-3, w, /*evaluated=*/true, &monitor_buffer->dv);
-    monitor_buffer->sample(b.P, x0.q, x0.v, monitor_buffer->dv, row.c.u, 0.0, traction);
+    status |= pcdgen::rk4_step<Model>(b.P, x, row.c.u, 1e-3, w, /*evaluated=*/true,
+                                      [&](const Vec<Model::n>& q, const Vec<Model::nv>& v, const Vec<Model::nv>& dv) {
+                                        monitor.sample(b.P, q, v, dv, row.c.u, 0.0, traction);
+                                      });
     benchmark::DoNotOptimize(x);
     benchmark::DoNotOptimize(row);
     benchmark::DoNotOptimize(traction);

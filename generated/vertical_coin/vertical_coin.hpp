@@ -409,10 +409,9 @@ struct Model {
   static constexpr int contact_count = 1;
   static constexpr std::array<const char*, contact_count> contact_names = { "rim" };
   static constexpr std::array<double, contact_count> contact_mu = { 0.8 };
-  static void traction([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                       [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nv>& dv,
-                       [[maybe_unused]] const Vec<ni>& u, Vec<contact_count>& force2,
-                       Vec<contact_count>& normal) noexcept {
+  static void traction_force2([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                              [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nv>& dv,
+                              [[maybe_unused]] const Vec<ni>& u, Vec<contact_count>& force2) noexcept {
     const double q_theta = q(3);
     const double v0 = v(0);
     const double v1 = v(1);
@@ -422,7 +421,18 @@ struct Model {
     const double t1 = std::cos(q_theta);
     const double t2 = 1.0/((P.p_rho*P.p_rho + 1.0)*(P.p_rho*P.p_rho + 1.0));
     force2(0) = ((-P.p_J*a0*t0 + a0*P.p_m*t0 + P.p_m*(P.p_rho*P.p_rho)*t1*v0*v1 + P.p_m*t1*v0*v1 + t0*u0)*(-P.p_J*a0*t0 + a0*P.p_m*t0 + P.p_m*(P.p_rho*P.p_rho)*t1*v0*v1 + P.p_m*t1*v0*v1 + t0*u0))*(P.p_rho*P.p_rho)*t2 + ((P.p_J*a0*t1 - a0*P.p_m*t1 + P.p_m*(P.p_rho*P.p_rho)*t0*v0*v1 + P.p_m*t0*v0*v1 - t1*u0)*(P.p_J*a0*t1 - a0*P.p_m*t1 + P.p_m*(P.p_rho*P.p_rho)*t0*v0*v1 + P.p_m*t0*v0*v1 - t1*u0))*(P.p_rho*P.p_rho)*t2;
+  }
+  // N depends on the parameters alone where traction_normal_fixed: the simulator's traction check
+  // then evaluates it once per run.
+  static constexpr bool traction_normal_fixed = true;
+  static void traction_normal([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                              [[maybe_unused]] const Vec<nv>& v, Vec<contact_count>& normal) noexcept {
     normal(0) = (981.0/100.0)*P.p_m;
+  }
+  static void traction(const Params& P, const Vec<n>& q, const Vec<nv>& v, const Vec<nv>& dv, const Vec<ni>& u,
+                       Vec<contact_count>& force2, Vec<contact_count>& normal) noexcept {
+    traction_force2(P, q, v, dv, u, force2);
+    traction_normal(P, q, v, normal);
   }
 
   // ∂V/∂q of the potential energy.

@@ -430,10 +430,9 @@ struct Model {
   static constexpr int contact_count = 2;
   static constexpr std::array<const char*, contact_count> contact_names = { "right", "left" };
   static constexpr std::array<double, contact_count> contact_mu = { 0.8, 0.8 };
-  static void traction([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                       [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nv>& dv,
-                       [[maybe_unused]] const Vec<ni>& u, Vec<contact_count>& force2,
-                       Vec<contact_count>& normal) noexcept {
+  static void traction_force2([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                              [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nv>& dv,
+                              [[maybe_unused]] const Vec<ni>& u, Vec<contact_count>& force2) noexcept {
     const double v0 = v(0);
     const double v1 = v(1);
     const double a1 = dv(1);
@@ -441,11 +440,22 @@ struct Model {
     const double u1 = u(1);
     const double t0 = (1.0/4.0)*((a1*P.p_d*P.p_m + P.p_m*v0*v1)*(a1*P.p_d*P.p_m + P.p_m*v0*v1));
     const double t1 = 1.0/(P.p_rw*P.p_rw);
-    const double t2 = (981.0/200.0)*P.p_m/(10.0*P.p_d + 1.0);
     force2(0) = t0 + t1*(u0*u0);
     force2(1) = t0 + t1*(u1*u1);
-    normal(0) = t2;
-    normal(1) = t2;
+  }
+  // N depends on the parameters alone where traction_normal_fixed: the simulator's traction check
+  // then evaluates it once per run.
+  static constexpr bool traction_normal_fixed = true;
+  static void traction_normal([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                              [[maybe_unused]] const Vec<nv>& v, Vec<contact_count>& normal) noexcept {
+    const double t0 = (981.0/200.0)*P.p_m/(10.0*P.p_d + 1.0);
+    normal(0) = t0;
+    normal(1) = t0;
+  }
+  static void traction(const Params& P, const Vec<n>& q, const Vec<nv>& v, const Vec<nv>& dv, const Vec<ni>& u,
+                       Vec<contact_count>& force2, Vec<contact_count>& normal) noexcept {
+    traction_force2(P, q, v, dv, u, force2);
+    traction_normal(P, q, v, normal);
   }
 
   // ∂V/∂q of the potential energy.

@@ -484,10 +484,9 @@ struct Model {
   static constexpr int contact_count = 6;
   static constexpr std::array<const char*, contact_count> contact_names = { "right1", "left1", "right2", "left2", "right3", "left3" };
   static constexpr std::array<double, contact_count> contact_mu = { 0.8, 0.8, 0.8, 0.8, 0.8, 0.8 };
-  static void traction([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
-                       [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nv>& dv,
-                       [[maybe_unused]] const Vec<ni>& u, Vec<contact_count>& force2,
-                       Vec<contact_count>& normal) noexcept {
+  static void traction_force2([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                              [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nv>& dv,
+                              [[maybe_unused]] const Vec<ni>& u, Vec<contact_count>& force2) noexcept {
     // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
     // for agent k's.
     const double t1 = 1.0/(P.p_rw*P.p_rw);
@@ -498,12 +497,27 @@ struct Model {
       const double u0 = u(2 * agent);
       const double u1 = u(2 * agent + 1);
       const double t0 = (1.0/4.0)*((a3*P.p_d[agent] + v0*v3)*(a3*P.p_d[agent] + v0*v3))*(P.p_m[agent]*P.p_m[agent]);
-      const double t2 = (981.0/200.0)*P.p_m[agent]/(10.0*P.p_d[agent] + 1.0);
       force2(2 * agent) = t0 + t1*(u0*u0);
       force2(2 * agent + 1) = t0 + t1*(u1*u1);
-      normal(2 * agent) = t2;
-      normal(2 * agent + 1) = t2;
     }
+  }
+  // N depends on the parameters alone where traction_normal_fixed: the simulator's traction check
+  // then evaluates it once per run.
+  static constexpr bool traction_normal_fixed = true;
+  static void traction_normal([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
+                              [[maybe_unused]] const Vec<nv>& v, Vec<contact_count>& normal) noexcept {
+    // Agent 1's terms, run for every agent k (proved the same at generation): agent 1's names stand
+    // for agent k's.
+    for (int agent = 0; agent < 3; ++agent) {
+      const double t0 = (981.0/200.0)*P.p_m[agent]/(10.0*P.p_d[agent] + 1.0);
+      normal(2 * agent) = t0;
+      normal(2 * agent + 1) = t0;
+    }
+  }
+  static void traction(const Params& P, const Vec<n>& q, const Vec<nv>& v, const Vec<nv>& dv, const Vec<ni>& u,
+                       Vec<contact_count>& force2, Vec<contact_count>& normal) noexcept {
+    traction_force2(P, q, v, dv, u, force2);
+    traction_normal(P, q, v, normal);
   }
 
   // ∂V/∂q of the potential energy.

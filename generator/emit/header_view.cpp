@@ -302,10 +302,13 @@ void add_traction(HeaderData& h, const SystemNames& names, const Model& model, c
     item.set("contact_count", std::to_string(model.traction.contacts.size()));
     item.set("contact_names", joined(labels));
     item.set("contact_mu", joined(mu));
-    item.set("body", names.render(*bodies.traction));
+    item.set("force2_body", names.render(bodies.traction->force2));
+    item.set("normal_body", names.render(bodies.traction->normal));
+    item.set("normal_fixed", bodies.traction->normal_fixed ? std::string("true") : std::string("false"));
     list.push_back(item);
   }
-  h.set_list("traction", list, {"contact_count", "contact_names", "contact_mu", "body"});
+  h.set_list("traction", list,
+             {"contact_count", "contact_names", "contact_mu", "force2_body", "normal_body", "normal_fixed"});
 }
 
 // The spec's obstacles as the Model's clearance tables (a list of zero or one item): a system

@@ -272,8 +272,8 @@ std::optional<FunctionBody> qsr_parameter_derivatives_body(const SystemNames& na
 }
 
 // The traction block's contact forces |F|² and N from λ (emit/traction_terms.hpp), at (q, v, v̇, u).
-std::optional<FunctionBody> traction_body(const SystemNames& names, const Model& model, const Decomposition& d,
-                                          const ControlTerms& c, const StoredPatterns& patterns) {
+std::optional<TractionBodies> traction_bodies(const SystemNames& names, const Model& model, const Decomposition& d,
+                                              const ControlTerms& c, const StoredPatterns& patterns) {
   if (model.traction.contacts.empty()) return std::nullopt;
   StateBody s = state_body(names, model, d, patterns);
   std::vector<GiNaC::symbol> dv;
@@ -284,9 +284,19 @@ std::optional<FunctionBody> traction_body(const SystemNames& names, const Model&
   for (unsigned k = 0; k < model.inputs.size(); ++k)
     s.b.inputs.push_back({model.inputs[k].symbol, input_local(k), entry("u", {k})});
   const TractionTerms t = traction_terms(model, d, c, s.v, dv, s.at_dq, s.dq);
+  TractionBodies out;
   assign_matrix(s.b, "force2", t.force2);
-  assign_matrix(s.b, "normal", t.normal);
-  return s.b;
+  out.force2 = std::move(s.b);
+  StateBody at_state = state_body(names, model, d, patterns);
+  assign_matrix(at_state.b, "normal", t.normal);
+  out.normal = std::move(at_state.b);
+  // N of the parameters alone: no coordinate and no velocity in any contact's expression.
+  out.normal_fixed = true;
+  for (unsigned k = 0; k < t.normal.rows(); ++k) {
+    for (const ex& coordinate : model.q()) out.normal_fixed = out.normal_fixed && !t.normal(k, 0).has(coordinate);
+    for (const GiNaC::symbol& velocity : s.v) out.normal_fixed = out.normal_fixed && !t.normal(k, 0).has(velocity);
+  }
+  return out;
 }
 
 }  // namespace
@@ -362,7 +372,7 @@ SystemBodies system_bodies(const Model& model, const Decomposition& d, const Con
     out.switching_cases.push_back(std::move(b));
   }
   out.qsr_parameter_derivatives = qsr_parameter_derivatives_body(names, model, d, plan.uncertainty(), patterns);
-  out.traction = traction_body(names, model, d, c, patterns);
+  out.traction = traction_bodies(names, model, d, c, patterns);
   return out;
 }
 

@@ -28,6 +28,13 @@ struct PotentialBody {
   EdgeOutputs outputs;
 };
 
+// The traction block's contacts: |F|² at (q, v, v̇, u) and N at (q, v) as two bodies, so that N,
+// where it depends on the parameters alone (normal_fixed), is evaluated once per run.
+struct TractionBodies {
+  FunctionBody force2, normal;
+  bool normal_fixed = false;
+};
+
 struct SystemBodies {
   FunctionBody inertia, coriolis, constraint, kinematics, dynamic_terms, actuation;
   // Everything the control step needs at one state (q, v), one CSE over all of it.
@@ -49,7 +56,7 @@ struct SystemBodies {
   FunctionBody profile, targets, initial_state;
   std::vector<FunctionBody> switching_cases;              // r_σ, one per switching configuration, never looped
   std::optional<FunctionBody> qsr_parameter_derivatives;  // Sec. IV-D, where the structure is proved
-  std::optional<FunctionBody> traction;                   // the contact forces, with a traction block
+  std::optional<TractionBodies> traction;                 // the contact forces, with a traction block
 };
 
 SystemBodies system_bodies(const Model& model, const Decomposition& d, const ControllerPlan& plan,

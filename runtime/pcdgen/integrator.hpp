@@ -40,10 +40,16 @@ unsigned rk4(Vec<Model::n>& q, Vec<Model::nv>& v, double h, Stage&& stage) noexc
 // `evaluated`: w already holds every term at x (the control step has just computed them), so
 // the first stage reuses them instead of evaluating again. The later stages take the angles' sin
 // and cos rotated from those at x.q by their increments (pcdgen/angles.hpp), not computed anew.
-// `first_stage`: where to keep the v̇ at x the first stage computed (the traction check's).
-template <class Model>
+// `at_first_stage(q, v, dv)`: called with the v̇ at x the first stage computed, while it is at
+// hand (the traction check's), so that nobody copies it or computes it again.
+struct NoFirstStageHook {
+  template <class Q, class V, class DV>
+  void operator()(const Q&, const V&, const DV&) const noexcept {}
+};
+
+template <class Model, class FirstStageHook = NoFirstStageHook>
 unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Model::ni>& u, double h,
-                  Workspace<Model>& w, bool evaluated = false, Vec<Model::nv>* first_stage = nullptr) noexcept {
+                  Workspace<Model>& w, bool evaluated = false, FirstStageHook&& at_first_stage = {}) noexcept {
   w.constants.at(P);  // the parameter terms of the stages, looked up once a step
   typename Model::AngleTrig computed, trig;
   const typename Model::AngleTrig* at_x = &w.trig;  // the angles' sin and cos at x.q
@@ -59,7 +65,7 @@ unsigned rk4_step(const typename Model::Params& P, State<Model>& x, const Vec<Mo
                           at_x = &computed;
                           status = stage_dynamics<Model>(P, computed, qk, vk, u, dq, dv, w);
                         }
-                        if (first_stage) *first_stage = dv;  // v̇ at the sample, for the traction check
+                        at_first_stage(qk, vk, dv);
                         return status;
                       }
                       rotated_angle_trig<Model>(*at_x, x.q, qk, trig);  // x.q changes only after stage 3

@@ -189,6 +189,7 @@ class SimulationRun {
     if (plant_differs_)
       for (int i = 0; i < Model::parameter_count; ++i) summary_.plant_parameters.push_back(Model::parameter(plant_, i));
     summary_.inputs.assign(Model::ni, InputSummary{});
+    buffers_->traction.prepare(plant_);  // plant_ is fixed for the run
   }
 
   SimulationSummary run() {
@@ -204,11 +205,14 @@ class SimulationRun {
       const State<Model> before = x_;
       const bool step = k < samples_ && at_sample.fault == status_ok;
       // The ideal plant's first RK4 stage is v̇ at the sample under the applied inputs: what the
-      // traction check needs, kept instead of computed again.
-      Vec<Model::nv>* first_stage = HasTraction<Model> && step && !plant_differs_ ? &buffers_->traction.dv : nullptr;
+      // traction check needs, which it takes there instead of computing it again.
+      const bool check_in_step = HasTraction<Model> && step && !plant_differs_ && at_sample.row_finite;
       double step_size = 0;
-      const unsigned step_status = step ? integrate(first_stage, step_size) : status_ok;
-      if (at_sample.row_finite) check_traction(before, first_stage, t);
+      const unsigned step_status = step ? integrate(check_in_step, t, step_size) : status_ok;
+      // Otherwise (realism's plant, the last sample, a fault) v̇ from the terms at that state, which
+      // w still holds; realism's friction is then not in the contact force.
+      if (at_sample.row_finite && !check_in_step)
+        buffers_->traction.at_sample(plant_, before.q, before.v, row_.c.u, t, buffers_->w, summary_.traction);
       status |= step_status;
       if (status != status_ok && summary_.status == status_ok) summary_.status_time = t;
       summary_.status |= status;
@@ -322,7 +326,8 @@ class SimulationRun {
 
   // Integrate: RK4 over the sample under the applied inputs, held over each integration step; stops
   // at the first step that is not finite, meets a singular inertia or diverges.
-  unsigned integrate(Vec<Model::nv>* first_stage, double& step_size) {
+  // check_traction: the traction check at the first stage (the sample's state, t).
+  unsigned integrate(bool check_traction, double t, double& step_size) {
     unsigned status = status_ok;
     Vec<Model::ni> u = row_.c.u, omega = row_.omega;
     const bool reapply = actuators_.varies_within_sample(), need_omega = actuators_.needs_velocity();
@@ -333,9 +338,12 @@ class SimulationRun {
         if (need_omega) joint_velocities<Model>(plant_, x_.q, x_.v, buffers_->scratch, omega);
         actuators_.apply(omega, u, limited_);
       }
-      status |= plant_differs_
-                    ? plant_rk4_step<Model>(plant_, plant_effects_, x_.q, x_.v, u, h_, buffers_->scratch)
-                    : rk4_step<Model>(P_, x_, u, h_, buffers_->w, /*evaluated=*/j == 0, j == 0 ? first_stage : nullptr);
+      const bool check = check_traction && j == 0;
+      const auto at_first_stage = [&](const Vec<Model::n>& q, const Vec<Model::nv>& v, const Vec<Model::nv>& dv) {
+        if (check) buffers_->traction.sample(plant_, q, v, dv, row_.c.u, t, summary_.traction);
+      };
+      status |= plant_differs_ ? plant_rk4_step<Model>(plant_, plant_effects_, x_.q, x_.v, u, h_, buffers_->scratch)
+                               : rk4_step<Model>(P_, x_, u, h_, buffers_->w, /*evaluated=*/j == 0, at_first_stage);
       actuators_.advance(h_);
       step_size = state_size<Model>(x_);
       if (!(status & (status_non_finite | status_singular_inertia)) && step_size > settings_.divergence_bound)
@@ -343,16 +351,6 @@ class SimulationRun {
       if (status & (status_non_finite | status_singular_inertia | status_diverged)) break;
     }
     return status;
-  }
-
-  // The contact forces at the sample, once per sample (traction.hpp), at the state the row logged.
-  // Otherwise (realism's plant, the last sample, a fault) v̇ from the terms at that state, which w
-  // still holds; realism's friction is then not in the contact force.
-  void check_traction(const State<Model>& before, const Vec<Model::nv>* first_stage, double t) {
-    if (first_stage)
-      buffers_->traction.sample(plant_, before.q, before.v, *first_stage, row_.c.u, t, summary_.traction);
-    else
-      buffers_->traction.at_sample(plant_, before.q, before.v, row_.c.u, t, buffers_->w, summary_.traction);
   }
 
   // A fault of the step: recorded at t with the state before it, which the run ends in.

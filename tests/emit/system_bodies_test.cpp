@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "cli/pipeline.hpp"
@@ -117,8 +119,10 @@ TEST(SystemBodies, CoinPotentialAndContactAreTheSpecs) {
   for (long k = 0; k < 3; ++k) expect_equal(derivatives.at(entry("hess.values", {k}, '[')), ks, "hess");
   // The traction block's one contact: N = m g.
   ASSERT_TRUE(coin.bodies.traction.has_value());
-  const auto traction = outputs_of(*coin.bodies.traction);
+  const auto traction = outputs_of(coin.bodies.traction->normal);
   expect_equal(traction.at(entry("normal", {0})), coin.parameter("m") * ex(981) / 100, "normal");
+  EXPECT_TRUE(coin.bodies.traction->normal_fixed);  // m g: the simulator evaluates it once per run
+  for (const auto& o : coin.bodies.traction->force2.outputs) ASSERT_EQ(o.target->text().rfind("force2(", 0), 0u);
   // Sec. IV-D's ∂Qsr/∂θk, one matrix per uncertain parameter when the structure is proved: an
   // entry of one of several matrices, dQ[k](i, j).
   if (coin.bodies.qsr_parameter_derivatives)
@@ -126,6 +130,29 @@ TEST(SystemBodies, CoinPotentialAndContactAreTheSpecs) {
       ASSERT_TRUE(o.target && o.target->element);
       EXPECT_EQ(o.target->text().rfind("dQ[", 0), 0u);
     }
+}
+
+// A normal force that varies with the configuration (here, made up, with the heading θ) is not
+// fixed: the simulator must evaluate it at every sample.
+TEST(SystemBodies, NormalForceOfTheConfigurationIsNotFixed) {
+  std::ifstream in(std::string(PCDGEN_SOURCE_DIR) + "/systems/wmr.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string spec = text.str();
+  const std::string fixed = "normal: m*9.81*0.1/(2*(d + 0.1))";
+  for (std::size_t at = spec.find(fixed); at != std::string::npos; at = spec.find(fixed, at + 1))
+    spec.replace(at, fixed.size(), "normal: m*9.81*0.1/(2*(d + 0.1))*(1 + cos(theta)/2)");
+  const std::string path = ::testing::TempDir() + "/wmr_heading_load.yaml";
+  std::ofstream(path) << spec;
+  const cli::Generated g = cli::generate_system(path);
+  const StoredPatterns patterns{g.model, g.decomposition, g.plan.terms()};
+  const SystemNames names{g.model, g.decomposition, g.plan.terms(), EmitChoices{}};
+  const SystemBodies bodies = system_bodies(g.model, g.decomposition, g.plan, names, patterns, EmitChoices{});
+  ASSERT_TRUE(bodies.traction.has_value());
+  EXPECT_FALSE(bodies.traction->normal_fixed);
+  ASSERT_EQ(bodies.traction->normal.outputs.size(), 2u);
+  const ex theta = g.model.r[0].symbol;
+  for (const auto& o : bodies.traction->normal.outputs) EXPECT_TRUE(o.value.has(theta)) << o.value;
 }
 
 TEST(SystemBodies, EntriesPrintAsCxxOnlyWhenRendered) {

@@ -11,6 +11,7 @@
 //   - a run whose commands exceed μN is reported (count > 0, peak > 1), a gentle one is not.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -118,6 +119,64 @@ TEST(Traction, CoinContactForceIsTheMomentumRate) {
     EXPECT_NEAR(std::sqrt(force2(0)), rate.norm(), 1e-6 * std::max(1.0, rate.norm())) << "seed " << seed;
     EXPECT_GT(rate.norm(), 1e-3);  // the case tests something
     EXPECT_NEAR(normal(0), P.p_m * g, 1e-12);
+  }
+}
+
+// The monitor's counts and peaks over a sequence of samples, against the ratios computed here from
+// Model::traction(): the same whether the monitor was prepared for P (the limits 1/(μN)² once, as
+// simulate() does for normal forces of the parameters alone) or not (N at every sample), and for
+// a P other than the prepared one.
+TEST(Traction, MonitorReportIsTheRatiosOfEverySample) {
+  ASSERT_TRUE(Formation::traction_normal_fixed);
+  const Formation::Params P;
+  Formation::Params other = P;  // equal values, another object: the monitor cannot know it is equal
+  constexpr int nc = Formation::contact_count;
+  pcdgen::TractionMonitor<Formation> prepared, unprepared, elsewhere;
+  prepared.prepare(P);
+  elsewhere.prepare(other);
+  pcdgen::TractionSummary a, b, c;
+  double peak = 0;
+  int peak_sample = -1, peak_contact = -1;
+  long exceeded = 0;
+  std::array<long, nc> by_contact{};
+  std::array<double, nc> contact_peak{};
+  constexpr int samples = 40;
+  for (int seed = 0; seed < samples; ++seed) {
+    Vec<Formation::n> q;
+    Vec<Formation::nv> v;
+    Vec<Formation::ni> u;
+    generic<Formation>(seed, q, v, u);
+    u *= 0.02 * (seed % 7);  // from gentle to beyond μN
+    const Vec<Formation::nv> dv = accelerations<Formation>(P, q, v, u);
+    Vec<nc> force2, normal;
+    Formation::traction(P, q, v, dv, u, force2, normal);
+    bool any = false;
+    for (int k = 0; k < nc; ++k) {
+      const double ratio = std::sqrt(force2(k)) / (Formation::contact_mu[k] * normal(k));
+      if (ratio > 1) ++by_contact[k], any = true;
+      contact_peak[k] = std::max(contact_peak[k], ratio);
+      if (ratio > peak) peak = ratio, peak_sample = seed, peak_contact = k;
+    }
+    exceeded += any ? 1 : 0;
+    const double t = 0.1 * seed;
+    prepared.sample(P, q, v, dv, u, t, a);
+    unprepared.sample(P, q, v, dv, u, t, b);
+    elsewhere.sample(P, q, v, dv, u, t, c);
+  }
+  ASSERT_GT(exceeded, 0);
+  ASSERT_LT(exceeded, samples);
+  for (auto* monitor : {&prepared, &unprepared, &elsewhere}) {
+    pcdgen::TractionSummary& s = monitor == &prepared ? a : monitor == &unprepared ? b : c;
+    monitor->finish(s);
+    EXPECT_EQ(s.samples, samples);
+    EXPECT_EQ(s.exceeded, exceeded);
+    EXPECT_NEAR(s.peak_ratio, peak, 1e-12 * peak);
+    EXPECT_DOUBLE_EQ(s.peak_time, 0.1 * peak_sample);
+    EXPECT_EQ(s.peak_contact, peak_contact);
+    for (int k = 0; k < nc; ++k) {
+      EXPECT_EQ(s.contact_exceeded[k], by_contact[k]) << "contact " << k;
+      EXPECT_NEAR(s.contact_peak[k], contact_peak[k], 1e-12 * contact_peak[k]) << "contact " << k;
+    }
   }
 }
 
