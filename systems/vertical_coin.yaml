@@ -34,7 +34,10 @@ control:
     stop: {kappa: 1e-3, phi: 0.046602667539999997}   # ε/ks = 0.002: the paper's certified set (ks = 50, ϕs ≤ 0.1), |s − s_d| ≤ 0.063; tuned: pcdgen tune systems/vertical_coin.yaml --controller pbvc --evaluations 30 --runs 10 --free ks,w --range ks=5:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbvc.yaml --report out/tune/vertical_coin-pbvc.md --log out/tune/vertical_coin-pbvc.json
   pbsc:
     gains: {ks: 41.1464069}   # tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
-    switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]
+    # The D-optimal set of `pcdgen design systems/vertical_coin.yaml --no-separation --write-spec F`
+    # (Theorem 4; margin 2540 against the paper's {0, π/2, π}'s 992, D 0.0387 against 0.0270):
+    # with the paper's set this PBSC stops at 12.3 s, with this one at 4.8 s (docs/results.md).
+    switching: [{theta: -1.121689944}, {theta: 0.9727051589}, {theta: 3.067100261}]
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.1        # practice: theta within 0.1 rad of theta_sigma before a switch
     delta_m: 0.009189701116   # tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 50 --runs 10 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
@@ -53,7 +56,11 @@ plant:
 # constraint act on x and y with unit coefficients, so (λ1, λ2) is the horizontal force the ground
 # has to supply at the contact; the steering torque u_steer is assumed to come from the axle of a
 # vertical-coin mechanism, not from friction.
+# command_margin: the controller keeps every command within 0.95 μN at the contact (the
+# traction-limited command, docs/deploy.md): with the designed switching set the PBSC's first
+# transient asks up to 1.08 μN on 0.18 % of the samples otherwise.
 traction:
   mu: 0.8
+  command_margin: 0.95
   contacts:
     rim: {normal: m*9.81, force: [lambda1, lambda2]}

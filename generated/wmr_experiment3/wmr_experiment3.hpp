@@ -484,6 +484,9 @@ struct Model {
   static constexpr int contact_count = 6;
   static constexpr std::array<const char*, contact_count> contact_names = { "right1", "left1", "right2", "left2", "right3", "left3" };
   static constexpr std::array<double, contact_count> contact_mu = { 0.8, 0.8, 0.8, 0.8, 0.8, 0.8 };
+  // The spec's traction.command_margin: > 0, the controller keeps its commands within this
+  // fraction of μN by default (ControlLoop::Config::traction_margin); 0: off.
+  static constexpr double traction_command_margin = 0.0;
   static void traction_force2([[maybe_unused]] const Params& P, [[maybe_unused]] const Vec<n>& q,
                               [[maybe_unused]] const Vec<nv>& v, [[maybe_unused]] const Vec<nv>& dv,
                               [[maybe_unused]] const Vec<ni>& u, Vec<contact_count>& force2) noexcept {

@@ -46,11 +46,12 @@ struct SimulateOptions {
   int seed = 0, monte_carlo = 0;
   std::map<std::string, double> monte_carlo_values;  // --mc-box-s, --mc-box-r, --mc-position-tol, --mc-heading-tol
   std::map<std::string, double>
-      robustness_values;        // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
-  std::string plant = "ideal";  // or mujoco: the spec's plant block (docs/physics.md)
-  double friction = 0;          // > 0: the MuJoCo plant's sliding friction instead of the spec's
-  double traction_limit = 0;    // > 0: the controller's traction-limited command, with this margin
-  std::string traction_text;    // --traction-limit[=MARGIN] as given (CLI11's flag value is text)
+      robustness_values;           // --inertia-error, --adaptation-gain, --sliding-gain, --sliding-layer
+  std::string plant = "ideal";     // or mujoco: the spec's plant block (docs/physics.md)
+  double friction = 0;             // > 0: the MuJoCo plant's sliding friction instead of the spec's
+  double traction_limit = 0;       // > 0: the controller's traction-limited command, with this margin
+  bool no_traction_limit = false;  // off, also where the spec's traction.command_margin sets it
+  std::string traction_text;       // --traction-limit[=MARGIN] as given (CLI11's flag value is text)
   std::vector<std::string> plant_arguments, libraries;  // the MuJoCo simulator's --mjcf ...; -lmujoco
 };
 
@@ -112,6 +113,7 @@ std::vector<std::string> simulator_arguments(const SimulateOptions& o) {
   if (o.no_settle) a.push_back("--no-settle");
   if (o.separation >= 0) number("--separation", o.separation);
   if (o.traction_limit > 0) a.push_back(fmt::format("--traction-limit={:.17g}", o.traction_limit));
+  if (o.no_traction_limit) a.push_back("--no-traction-limit");
   // A Monte Carlo study runs every run with the options above.
   if (o.monte_carlo > 0) {
     a.insert(a.end(), {"--monte-carlo", std::to_string(o.monte_carlo)});
@@ -428,6 +430,9 @@ std::function<int()> add_simulate(CLI::App& app) {
                 "scale each command so that every contact of the spec's traction block needs at most MARGIN·μN "
                 "(--traction-limit=MARGIN, MARGIN in (0, 1]; alone: 0.95), on either plant")
       ->check(simulator_option_check("traction-limit"));
+  cmd->add_flag("--no-traction-limit", o->no_traction_limit,
+                "the command as computed, also where the spec's traction.command_margin limits it by default")
+      ->excludes("--traction-limit");
   cmd->add_flag("--no-plot", o->no_plot, "skip the PNG plot");
   cmd->add_option("--html", o->html,
                   "also write the run viewer: one self-contained HTML page (animation, ϕs, inputs, time slider); "

@@ -305,10 +305,12 @@ void add_traction(HeaderData& h, const SystemNames& names, const Model& model, c
     item.set("force2_body", names.render(bodies.traction->force2));
     item.set("normal_body", names.render(bodies.traction->normal));
     item.set("normal_fixed", bodies.traction->normal_fixed ? std::string("true") : std::string("false"));
+    item.set("command_margin", cpp_double(model.traction.command_margin));
     list.push_back(item);
   }
-  h.set_list("traction", list,
-             {"contact_count", "contact_names", "contact_mu", "force2_body", "normal_body", "normal_fixed"});
+  h.set_list(
+      "traction", list,
+      {"contact_count", "contact_names", "contact_mu", "force2_body", "normal_body", "normal_fixed", "command_margin"});
 }
 
 // The spec's obstacles as the Model's clearance tables (a list of zero or one item): a system

@@ -83,8 +83,10 @@ void Builder::parse_traction() {
 void Builder::stack_traction() {
   if (template_contacts_.empty()) return;
   const int N = model_.agent_count;
+  model_.traction.command_margin = spec_.traction.command_margin;
   if (N == 0) {
-    model_.traction = {template_multipliers_, template_contacts_};
+    model_.traction.multipliers = template_multipliers_;
+    model_.traction.contacts = template_contacts_;
     return;
   }
   // Agent k's symbol for each template symbol, by its stacked name (x → x3; a shared parameter

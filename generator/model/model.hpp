@@ -115,6 +115,7 @@ struct Contact {
 struct TractionSetup {
   std::vector<NamedSymbol> multipliers;  // λ of row i of As; empty without a traction block
   std::vector<Contact> contacts;
+  double command_margin = 0;  // the controller's traction-limited command by default (> 0), or off
 };
 
 struct Model {

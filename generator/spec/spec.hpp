@@ -171,6 +171,9 @@ struct UnitSpec {
 struct TractionSpec {
   bool present = false;
   double mu = 0;  // Coulomb coefficient of static friction, > 0
+  // > 0: the controller's traction-limited command by default, commands kept within this
+  // fraction of μN at every contact (runtime/pcdgen/traction_limit.hpp); 0: off.
+  double command_margin = 0;
   std::vector<TractionContact> contacts;
   SourceLocation where;
 };

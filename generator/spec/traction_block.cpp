@@ -54,9 +54,15 @@ TractionSpec read_traction_block(const YamlReader& rd, const YAML::Node& node) {
   out.present = true;
   out.where = rd.at(node);
   rd.expect_map(node, "traction");
-  rd.check_keys(node, {"contacts", "mu"}, "'traction'");
+  rd.check_keys(node, {"command_margin", "contacts", "mu"}, "'traction'");
   if (!node["mu"]) rd.fail(node, "'traction' needs 'mu' (the coefficient of static friction)");
   out.mu = friction_coefficient(rd, node["mu"], "traction.mu");
+  if (const YAML::Node margin = node["command_margin"]) {
+    out.command_margin = rd.number(margin, "traction.command_margin");
+    if (!(out.command_margin > 0) || out.command_margin > 1)
+      rd.fail(margin, "'traction.command_margin' = " + rd.scalar_text(margin, "traction.command_margin") +
+                          " is not a fraction of μN in (0, 1]");
+  }
   const YAML::Node contacts = node["contacts"];
   if (!contacts) rd.fail(node, "'traction' needs 'contacts' (name: {normal: N, force: F} per wheel or contact)");
   rd.expect_map(contacts, "traction.contacts");

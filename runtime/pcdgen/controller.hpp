@@ -94,8 +94,9 @@ class ControlLoop {
     bool limit_commands = true;  // clip u to each actuator's torque range at the measured speed
     // > 0 (models with a traction block only): after the clip, a u beyond traction_margin·μN at a
     // contact at the measured state is scaled to it (traction_limit.hpp), the r-loop's share
-    // first (scale_r_loop_first), else the whole u. 0: off, the command as computed.
-    double traction_margin = 0;
+    // first (scale_r_loop_first), else the whole u. 0: off, the command as computed. By default
+    // the spec's traction.command_margin.
+    double traction_margin = model_traction_margin<Model>();
     // The shapes it accepts: the spec's bounds by default (±infinity where it gives none; an
     // angle's modulo 2π, so [−π, π] accepts every heading).
     Vec<Model::nr> r_lower = model_bound(true), r_upper = model_bound(false);

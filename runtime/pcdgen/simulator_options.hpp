@@ -49,6 +49,7 @@ SimulatorCommand default_simulator_command() {
   s.control_period = Model::default_control_rate > 0 ? 1.0 / Model::default_control_rate : 0.0;
   s.pbsc = typename Model::Gains{}.pbsc_thresholds;
   s.realism = Model::realism;
+  s.traction_margin = model_traction_margin<Model>();  // --traction-limit=M / --no-traction-limit override it
   return c;
 }
 
@@ -235,10 +236,16 @@ inline std::string parse_simulator_command(int argc, const char* const* argv, Si
       for (const auto& o : options) {
         if (name.substr(2) == o.flag && (equals == std::string_view::npos || o.takes == Takes::optional_number))
           option = &o;
-        if (o.takes == Takes::toggle && a.substr(2, 3) == "no-" && a.substr(5) == o.flag) option = &o, negated = true;
+        if ((o.takes == Takes::toggle || o.takes == Takes::optional_number) && a.substr(2, 3) == "no-" &&
+            a.substr(5) == o.flag)
+          option = &o, negated = true;
       }
     if (!option) return "unknown option '" + std::string(a) + "'";
     if (option->takes == Takes::optional_number) {
+      if (negated) {  // --no-X: off
+        option->number(0);
+        continue;
+      }
       if (equals == std::string_view::npos) {
         option->number(option->preset);
         continue;

@@ -44,6 +44,16 @@ constexpr int contact_count() {
     return 0;
 }
 
+// The spec's traction.command_margin (0 without it, or without a traction block): the default of
+// ControlLoop::Config::traction_margin and of the simulator's --traction-limit.
+template <class Model>
+constexpr double model_traction_margin() {
+  if constexpr (HasTraction<Model>)
+    return Model::traction_command_margin;
+  else
+    return 0;
+}
+
 // What one scaling did.
 struct TractionScale {
   double scale = 1;         // c: the command applied is u0 + c·u

@@ -220,6 +220,7 @@ const BadSpec kCases[] = {
     // traction, at the offending key, value or symbol.
     {"traction_unknown_key", 17, 27, {"unknown key 'forse' in 'traction.contacts.rim'", "allowed: force, mu, normal"}},
     {"traction_mu_zero", 15, 7, {"'traction.mu' = 0 is not a friction coefficient"}},
+    {"traction_command_margin_above_one", 16, 19, {"'traction.command_margin' = 1.5 is not a fraction of μN in (0, 1]"}},
     {"traction_unknown_multiplier", 17, 44, {"undefined symbol 'lambda3'", "multipliers are lambda1 … lambda2"}},
     {"traction_normal_uses_input", 17, 19, {"traction.contacts.rim.normal may use the parameters and coordinates only"}},
     {"actuator_unknown_key", 15, 14, {"unknown key 'torque_limt' in 'actuation.actuators.u_roll'",

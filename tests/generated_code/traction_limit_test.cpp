@@ -9,7 +9,8 @@
 //   - a state whose own need exceeds μN at any scale is flagged, and the scale is the least
 //     excess over a dense grid of c;
 //   - the closed loop on the ideal plant with the option has no sample beyond μN;
-//   - the simulator's option: --traction-limit alone, =MARGIN, its range, a model without contacts.
+//   - the simulator's option: --traction-limit alone, =MARGIN, its range, a model without contacts,
+//     and the spec's traction.command_margin as the default of the option and of ControlLoop::Config.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -352,6 +353,57 @@ TEST(TractionLimit, SimulatorOption) {
   EXPECT_NE(parse<Formation>({"--t-final=3"}, c).find("unknown option"), std::string::npos);
   EXPECT_NE(parse<pcdgen_sys_hopping_robot::Model>({"--traction-limit"}, c).find("needs the spec's traction block"),
             std::string::npos);
+  // The coin's spec sets traction.command_margin: 0.95 is its default, which the options override.
+  EXPECT_EQ(parse<Coin>({}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 0.95);
+  EXPECT_EQ(parse<Coin>({"--no-traction-limit"}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 0.0);
+  EXPECT_EQ(parse<Coin>({"--traction-limit=0.5"}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 0.5);
+  EXPECT_NE(parse<Coin>({"--no-traction-limit=0.5"}, c).find("unknown option"), std::string::npos);
+}
+
+// A ControlLoop configured with the defaults limits the coin's commands as its spec's
+// traction.command_margin (0.95) says, and one with the margin set to 0 does not: over generic
+// fast states, the default's command is the raw one wherever that is within 0.95 μN, and within
+// 0.95 μN (ratios from the full dynamics here) wherever the state's own need allows it.
+TEST(TractionLimit, SpecsCommandMarginIsTheLoopsDefault) {
+  const Coin::Params P;
+  const auto by_default = std::make_unique<pcdgen::ControlLoop<Coin>>();
+  const auto off = std::make_unique<pcdgen::ControlLoop<Coin>>();
+  typename pcdgen::ControlLoop<Coin>::Config c;
+  c.controller = pcdgen::Controller::pbsc;
+  by_default->configure(c);
+  c.traction_margin = 0;
+  off->configure(c);
+  int beyond = 0;
+  for (int seed = 0; seed < 24; ++seed) {
+    Vec<Coin::n> q;
+    for (int i = 0; i < Coin::n; ++i) q(i) = 3 * std::sin(1.0 + i + seed);
+    Vec<Coin::nv> v;
+    for (int i = 0; i < Coin::nv; ++i) v(i) = 2.6 * std::cos(2.0 + 3 * i + seed);
+    Vec<Coin::n> qdot;
+    {
+      const auto w = std::make_unique<pcdgen::Workspace<Coin>>();
+      pcdgen::evaluate_terms<Coin>(P, q, v, *w);
+      qdot = w->dq;  // on D(q): q̇ = S v
+    }
+    Vec<Coin::ni> u_default, u_off;
+    ASSERT_EQ(by_default->activate(0, q, qdot), pcdgen::control_ok);
+    ASSERT_EQ(off->activate(0, q, qdot), pcdgen::control_ok);
+    const unsigned status = by_default->update(0, q, qdot, u_default);
+    off->update(0, q, qdot, u_off);
+    const double raw = ratios<Coin>(P, q, v, u_off).maxCoeff();
+    const double own_need = ratios<Coin>(P, q, v, Vec<Coin::ni>::Zero()).maxCoeff();
+    if (raw <= 0.95) {
+      EXPECT_EQ(u_default, u_off) << "seed " << seed;
+    } else if (own_need <= 0.95) {
+      ++beyond;
+      EXPECT_NE(status & pcdgen::control_traction_scaled, 0u) << "seed " << seed;
+      EXPECT_LE(ratios<Coin>(P, q, v, u_default).maxCoeff(), 0.95 * (1 + 1e-9)) << "seed " << seed;
+    }
+  }
+  EXPECT_GT(beyond, 0);  // the states do test the limit
 }
 
 }  // namespace

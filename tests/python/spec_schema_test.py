@@ -49,6 +49,7 @@ STRUCTURAL = {
     "actuator_not_a_number": "lag: fast",
     "actuator_unknown_key": "unknown key torque_limt",
     "traction_mu_zero": "mu <= 0",
+    "traction_command_margin_above_one": "command_margin > 1",
     "obstacles_unknown_key": "unknown key disks in control.obstacles",
     "units_bad_text": "a unit with ';'",
     "traction_unknown_key": "unknown key forse in a traction contact",
