@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <tuple>
+
 #include "analysis/barrier_factor.hpp"
 #include "analysis/numeric.hpp"
 #include "spec/diagnostic.hpp"
@@ -40,6 +42,20 @@ std::vector<double> diagonal_gain(const Model& model, const std::string& name, u
                                                           : "derivative",
                                            name == "bs" ? "19" : "24-25"));
   return std::vector<double>(size, 0.0);
+}
+
+// A controller's own entries of gain `name`: its override (a scalar for every coordinate, or a list
+// whose length was checked for kp and kd when the model was built), else the shared ones.
+std::vector<double> own_gain(const ControllerGoal& goal, const std::string& name, const std::vector<double>& shared,
+                             const char* controller, std::vector<SpecError>& errors) {
+  const auto it = goal.diagonal.find(name);
+  if (it == goal.diagonal.end()) return shared;
+  const DiagonalOverride& o = it->second;
+  if (o.scalar) return std::vector<double>(shared.size(), o.values.front());
+  if (o.values.size() != shared.size())
+    errors.emplace_back(o.where, fmt::format("control.{}.gains.{} has {} values; it needs {} (or one scalar)",
+                                             controller, name, o.values.size(), shared.size()));
+  return o.values;
 }
 
 }  // namespace
@@ -144,6 +160,13 @@ ControlTerms derive_control_terms(const Model& model, const Decomposition& d, bo
   for (unsigned i = 0; i < nr && i < model.control.r_free.size(); ++i)
     if (model.control.r_free[i]) t.kp[i] = 0;
   t.kd = diagonal_gain(model, "kd", nr, errors);
+  for (auto [goal, out, controller] : {std::tuple{&c.pbvc, &t.pbvc_gains, "pbvc"}, {&c.pbsc, &t.pbsc_gains, "pbsc"}}) {
+    out->bs = own_gain(*goal, "bs", t.bs, controller, errors);
+    out->kp = own_gain(*goal, "kp", t.kp, controller, errors);
+    out->kd = own_gain(*goal, "kd", t.kd, controller, errors);
+    for (unsigned i = 0; i < nr && i < model.control.r_free.size() && i < out->kp.size(); ++i)
+      if (model.control.r_free[i]) out->kp[i] = 0;
+  }
   // Which shape coordinates are angles: M, τ and As depend on them through sin and cos only. Only
   // the nonzero entries can depend on anything, so they are listed once (a formation's M and As
   // have a few per robot; the dense loops were cubic in the robots).

@@ -17,6 +17,12 @@
 
 namespace pcdgen {
 
+// One controller's diagonal gains of eqs. (19), (24), (25): control.gains' with the controller's own
+// (control.pbvc.gains, control.pbsc.gains) in their place.
+struct DiagonalGains {
+  std::vector<double> bs, kp, kd;  // νs, r, r entries
+};
+
 struct ControlTerms {
   GiNaC::matrix B, tau0;        // n x inputs, n x 1
   GiNaC::matrix StB;            // (n - p) x inputs: projected actuation
@@ -31,7 +37,8 @@ struct ControlTerms {
   GiNaC::matrix ro, dro, ddro;                // nr x 1 each, functions of t
   std::vector<GiNaC::matrix> switching;       // nr x 1 each
   GiNaC::matrix target_pbvc, target_pbsc;     // n x 1
-  std::vector<double> bs, kp, kd;             // diagonal gains (νs, r, r)
+  std::vector<double> bs, kp, kd;             // control.gains' diagonal gains (νs, r, r): Gains' defaults
+  DiagonalGains pbvc_gains, pbsc_gains;       // each controller's own (the above unless it overrides them)
   Given<StopCriterion> pbvc_stop, pbsc_stop;  // as the spec gives them
   // As the spec gives them (manifold_separation: D); Theorem 3's thresholds derived from them are
   // the controller plan's (analysis/controller_plan.hpp), not part of the symbolic terms.

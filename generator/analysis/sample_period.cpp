@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <utility>
 
 #include "analysis/numeric.hpp"
 
@@ -34,10 +35,15 @@ std::vector<SamplePeriodWarning> sample_period_warnings(const Model& model, cons
   Sampler sampler(model, 20170317u);
   for (int k = 0; k < 16; ++k) {
     const SamplePoint at = sampler.next();
-    for (unsigned j = 0; j < nu && j < terms.bs.size(); ++j)
-      consider("bs", terms.bs[j], fmt::format("Hs[{},{}]", j + 1, j + 1), d.Hs(j, j), at, j);
-    for (unsigned i = 0; i < nr && i < terms.kd.size(); ++i)
-      consider("kd", terms.kd[i], fmt::format("Hr[{0},{0}]", model.r[i].name), d.Hr(i, i), at, nu + i);
+    // Both controllers' gains (each may set its own): the stricter one decides.
+    for (const auto& [own, controller] : {std::pair{&terms.pbvc_gains, "PBVC"}, {&terms.pbsc_gains, "PBSC"}}) {
+      const bool shared = own->bs == terms.bs && own->kd == terms.kd;
+      const std::string of = shared ? "" : fmt::format(" of {}", controller);
+      for (unsigned j = 0; j < nu && j < own->bs.size(); ++j)
+        consider("bs" + of, own->bs[j], fmt::format("Hs[{},{}]", j + 1, j + 1), d.Hs(j, j), at, j);
+      for (unsigned i = 0; i < nr && i < own->kd.size(); ++i)
+        consider("kd" + of, own->kd[i], fmt::format("Hr[{0},{0}]", model.r[i].name), d.Hr(i, i), at, nu + i);
+    }
   }
   std::vector<SamplePeriodWarning> out;
   for (const SamplePeriodWarning& w : worst)

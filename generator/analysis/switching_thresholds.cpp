@@ -121,7 +121,9 @@ ThresholdDerivation switching_thresholds(const Model& model, const Decomposition
                                    : "D/4 (not given in the spec)";
   }
   v.separation = D - 2 * v.delta_m;
-  t.bs_min = terms.bs.empty() ? 0 : *std::min_element(terms.bs.begin(), terms.bs.end());
+  // PBSC's own bs: Lemma 2's bound is of the controller that switches.
+  const std::vector<double>& bs = terms.pbsc_gains.bs;
+  t.bs_min = bs.empty() ? 0 : *std::min_element(bs.begin(), bs.end());
   bound_c_and_lambda(model, d, terms, t);
   if (!(t.hs_gain > 0) || !(t.basis_stretch > 0) || !(t.bs_min > 0)) {
     t.reason = "Hs, DsᵀDs or bs is not positive on the shape bounds";

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "emit/mangle.hpp"
 #include "emit/obstacle_tables.hpp"
@@ -220,17 +221,27 @@ void add_parameters_and_gains(HeaderData& h, const Model& model, const ControlTe
   h.set("kp", doubles(c.kp));
   h.set("kd", doubles(c.kd));
   mstch::data overrides{mstch::data::type::list};
-  auto add_overrides = [&](const std::vector<std::pair<std::string, double>>& given, const char* controller) {
-    for (const auto& [name, value] : given) {
-      mstch::data item;
-      item.set("controller", controller);
-      item.set("field", gain_field(name));
-      item.set("value", cpp_double(value));
-      overrides.push_back(item);
-    }
+  auto add = [&](const char* controller, const std::string& field, double value) {
+    mstch::data item;
+    item.set("controller", controller);
+    item.set("field", field);
+    item.set("value", cpp_double(value));
+    overrides.push_back(item);
   };
-  add_overrides(model.control.pbvc.gains, "0");
-  add_overrides(model.control.pbsc.gains, "1");
+  // Scalar gains by their field; bs, kp, kd (their scalar symbols are entry 0 of the arrays) entry
+  // by entry, every entry where the controller's own differ from control.gains'.
+  auto add_overrides = [&](const std::vector<std::pair<std::string, double>>& given, const DiagonalGains& own,
+                           const char* controller) {
+    for (const auto& [name, value] : given)
+      if (!is_list_gain(name)) add(controller, gain_field(name), value);
+    for (const auto& [name, entries, shared] :
+         {std::tuple{"bs", &own.bs, &c.bs}, {"kp", &own.kp, &c.kp}, {"kd", &own.kd, &c.kd}})
+      if (*entries != *shared)
+        for (std::size_t i = 0; i < entries->size(); ++i)
+          add(controller, fmt::format("{}[{}]", name, i), (*entries)[i]);
+  };
+  add_overrides(model.control.pbvc.gains, c.pbvc_gains, "0");
+  add_overrides(model.control.pbsc.gains, c.pbsc_gains, "1");
   h.set_list("controller_gain_overrides", overrides, {"controller", "field", "value"});
 }
 

@@ -27,20 +27,37 @@ void Builder::read_control() {
   const unsigned n = model_.n(), ns = model_.ns();
   goal.target_given.assign(n, false);
   goal.target = coordinate_values(c.target, "control.target", std::vector<ex>(n, 0), &goal.target_given, false);
-  auto overrides = [&](const std::vector<Parameter>& given, const char* what) {
-    std::vector<std::pair<std::string, double>> out;
+  const unsigned nr = model_.nr();
+  auto overrides = [&](const std::vector<Parameter>& given, const std::map<std::string, GainList>& lists,
+                       ControllerGoal& out, const char* what) {
     for (const auto& g : given) {
       bool known = false;
       for (const auto& existing : goal.gains) known |= existing.name.name == g.name.text;
-      if (!known || g.name.text == "bs" || g.name.text == "kp" || g.name.text == "kd")
+      if (g.name.text == "bs" || g.name.text == "kp" || g.name.text == "kd") {
+        if (!(g.value > 0))
+          error(g.name.where, fmt::format("{}.{} must be positive (got {})", what, g.name.text, g.value));
+        out.diagonal[g.name.text] = DiagonalOverride{{g.value}, true, g.name.where};
+        if (known) out.gains.emplace_back(g.name.text, g.value);  // the scalar symbol, for this controller
+        continue;
+      }
+      if (!known)
         error(g.name.where,
-              fmt::format("{}: '{}' must be a scalar gain of control.gains (not bs, kp or kd)", what, g.name.text));
-      out.emplace_back(g.name.text, g.value);
+              fmt::format("{}: '{}' must be a scalar gain of control.gains, or bs, kp or kd", what, g.name.text));
+      out.gains.emplace_back(g.name.text, g.value);
     }
-    return out;
+    for (const auto& [name, list] : lists) {
+      for (std::size_t i = 0; i < list.values.size(); ++i)
+        if (!(list.values[i] > 0))
+          error(list.entries[i], fmt::format("{}.{} must be positive (got {})", what, name, list.values[i]));
+      // bs has one entry per column of Ds, known after the decomposition (analysis/control_terms.cpp).
+      if (name != "bs" && list.values.size() != nr)
+        error(list.where, fmt::format("{}.{} has {} values; it needs {}, one per shape coordinate (or one scalar)",
+                                      what, name, list.values.size(), nr));
+      out.diagonal[name] = DiagonalOverride{list.values, false, list.where};
+    }
   };
-  goal.pbvc.gains = overrides(c.pbvc.gains, "control.pbvc.gains");
-  goal.pbsc.gains = overrides(c.pbsc.gains, "control.pbsc.gains");
+  overrides(c.pbvc.gains, c.pbvc.gain_lists, goal.pbvc, "control.pbvc.gains");
+  overrides(c.pbsc.gains, c.pbsc.gain_lists, goal.pbsc, "control.pbsc.gains");
   goal.pbvc.given = goal.pbsc.given = goal.target_given;
   goal.pbvc.target = coordinate_values(c.pbvc.target, "control.pbvc.target", goal.target, &goal.pbvc.given, false);
   goal.pbsc.target = coordinate_values(c.pbsc.target, "control.pbsc.target", goal.target, &goal.pbsc.given, false);

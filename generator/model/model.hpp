@@ -42,10 +42,21 @@ void set_uncertain_bounds(ParameterSymbol& p);
 
 // What one controller aims at: q_d (its own target block over control.target), which coordinates
 // the spec fixed (formations float s), its gain overrides, and its stopping rule (Sec. IV-A, IV-B).
+// bs, kp or kd as one controller sets it (control.pbvc.gains, control.pbsc.gains): one value for
+// every coordinate (scalar) or one per coordinate, each positive; where: the spec's entry.
+struct DiagonalOverride {
+  std::vector<double> values;
+  bool scalar = false;
+  SourceLocation where;
+};
+
 struct ControllerGoal {
   std::vector<GiNaC::ex> target;
   std::vector<bool> given;
+  // Scalar gains of control.gains this controller sets to its own value (a scalar bs, kp or kd
+  // among them when control.gains gives it as a scalar, the symbol expressions may use).
   std::vector<std::pair<std::string, double>> gains;
+  std::map<std::string, DiagonalOverride> diagonal;  // its own bs, kp, kd
   Given<StopCriterion> stop;
 };
 

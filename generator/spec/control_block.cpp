@@ -17,6 +17,44 @@ std::map<std::string, ExprText> read_r_values(const YamlReader& rd, const YAML::
   return out;
 }
 
+// A controller's own gains: scalar overrides in the parameter form, and bs, kp, kd also as a list
+// with one value per coordinate, as control.gains takes them.
+void read_controller_gains(const YamlReader& rd, const YAML::Node& n, std::vector<Parameter>& scalars,
+                           std::map<std::string, GainList>& lists, const std::string& what) {
+  rd.expect_map(n, what);
+  std::set<std::string> seen;
+  for (const auto& item : n) {
+    const Name key = rd.unique_key(item.first, seen, what);
+    if (!item.second.IsSequence()) {
+      Parameter p;
+      p.name = key;
+      const std::string entry = what + "." + key.text;
+      if (item.second.IsMap()) {
+        rd.check_keys(item.second, {"value", "unit", "description"}, "'" + entry + "'");
+        if (!item.second["value"]) rd.fail(item.second, "'" + entry + "' needs a 'value'");
+        p.value = rd.number(item.second["value"], entry + ".value");
+        if (item.second["unit"]) p.unit = rd.scalar_text(item.second["unit"], entry + ".unit");
+        if (item.second["description"])
+          p.description = rd.scalar_text(item.second["description"], entry + ".description");
+      } else {
+        p.value = rd.number(item.second, entry);
+      }
+      scalars.push_back(std::move(p));
+      continue;
+    }
+    if (key.text != "bs" && key.text != "kp" && key.text != "kd")
+      rd.fail(item.second,
+              "'" + what + "." + key.text + "' is a list: only bs, kp and kd take one value per coordinate");
+    GainList list;
+    list.where = rd.at(item.second);
+    for (const auto& v : item.second) {
+      list.values.push_back(rd.number(v, what + "." + key.text));
+      list.entries.push_back(rd.at(v));
+    }
+    lists[key.text] = std::move(list);
+  }
+}
+
 Formation read_formation(const YamlReader& rd, const YAML::Node& n) {
   const std::string what = "control.potential.formation";
   rd.expect_map(n, what);
@@ -86,7 +124,7 @@ Control read_control(const YamlReader& rd, const YAML::Node& n) {
   if (const auto v = n["pbvc"]) {
     rd.expect_map(v, "control.pbvc");
     rd.check_keys(v, {"profile", "target", "stop", "gains"}, "'control.pbvc'");
-    if (v["gains"]) read_parameters(rd, v["gains"], c.pbvc.gains, "control.pbvc.gains");
+    if (v["gains"]) read_controller_gains(rd, v["gains"], c.pbvc.gains, c.pbvc.gain_lists, "control.pbvc.gains");
     c.pbvc.present = true;
     c.pbvc.where = rd.at(v);
     if (v["profile"]) c.pbvc.profile = read_r_values(rd, v["profile"], "control.pbvc.profile");
@@ -96,7 +134,7 @@ Control read_control(const YamlReader& rd, const YAML::Node& n) {
   if (const auto w = n["pbsc"]) {
     read_number_fields(rd, w, "control.pbsc", switching_fields, c.pbsc.thresholds, {"switching", "target", "stop"},
                        {"settle", "gains"});
-    if (w["gains"]) read_parameters(rd, w["gains"], c.pbsc.gains, "control.pbsc.gains");
+    if (w["gains"]) read_controller_gains(rd, w["gains"], c.pbsc.gains, c.pbsc.gain_lists, "control.pbsc.gains");
     c.pbsc.present = true;
     c.pbsc.where = rd.at(w);
     if (w["switching"]) {

@@ -88,11 +88,19 @@ struct Formation {
   SourceLocation where;
 };
 
+// bs, kp or kd given per coordinate in a controller's own gains (control.pbvc.gains.kp: [..]).
+struct GainList {
+  std::vector<double> values;
+  SourceLocation where;                 // the list
+  std::vector<SourceLocation> entries;  // each value
+};
+
 struct PbvcSpec {
   bool present = false;
-  std::vector<Parameter> gains;               // overrides of control.gains for this controller
-  std::map<std::string, ExprText> profile;    // r coordinate -> r_o(t)
-  std::map<std::string, AgentValues> target;  // overrides of control.target for PBVC
+  std::vector<Parameter> gains;                // overrides of control.gains for this controller
+  std::map<std::string, GainList> gain_lists;  // bs/kp/kd overrides given per coordinate
+  std::map<std::string, ExprText> profile;     // r coordinate -> r_o(t)
+  std::map<std::string, AgentValues> target;   // overrides of control.target for PBVC
   Given<StopCriterion> stop;
   SourceLocation where;
 };
@@ -100,6 +108,7 @@ struct PbvcSpec {
 struct PbscSpec {
   bool present = false;
   std::vector<Parameter> gains;
+  std::map<std::string, GainList> gain_lists;
   std::vector<std::map<std::string, ExprText>> switching;  // the set {r_1 … r_ps}
   std::map<std::string, AgentValues> target;
   // Th. 3 thresholds (δm, εv, the manifolds' separation D) and the practice additions (εr, εṙ,

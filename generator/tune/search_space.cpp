@@ -85,15 +85,34 @@ SearchSpace search_space(const Model& model, const ControllerPlan& plan, const S
       all.push_back(c);
     }
   }
-  for (const auto& [name, entries] : std::vector<std::pair<std::string, const std::vector<double>*>>{
-           {"bs", &plan.terms().bs}, {"kp", &plan.terms().kp}, {"kd", &plan.terms().kd}}) {
-    if (entries->empty() || std::none_of(entries->begin(), entries->end(), [](double v) { return v > 0; })) continue;
-    TuneCoordinate c;
-    c.name = c.gain = name;
-    c.kind = CoordinateKind::diagonal_gain;
-    c.spec = 1;
-    c.entries = *entries;
-    all.push_back(c);
+  // bs, kp, kd: in a single controller's search its own (written to control.<controller>.gains,
+  // so the other controller's gains stay as they are); in a joint one shared, unless the spec
+  // already gives a controller its own, then one multiplier per controller.
+  auto own = [&](const std::string& controller, const std::string& name) -> const std::vector<double>& {
+    const DiagonalGains& g = controller == "pbvc" ? plan.terms().pbvc_gains : plan.terms().pbsc_gains;
+    return name == "bs" ? g.bs : name == "kp" ? g.kp : g.kd;
+  };
+  auto own_diagonal = [&](const std::string& controller, const std::string& name) {
+    return (controller == "pbvc" ? model.control.pbvc.diagonal : model.control.pbsc.diagonal).count(name) > 0;
+  };
+  for (const std::string name : {"bs", "kp", "kd"}) {
+    const bool shared = joint && std::none_of(controllers.begin(), controllers.end(),
+                                              [&](const std::string& u) { return own_diagonal(u, name); });
+    for (const std::string& user : shared ? std::vector<std::string>{""} : controllers) {
+      const std::vector<double>& entries = user.empty() ? (name == "bs"   ? plan.terms().bs
+                                                           : name == "kp" ? plan.terms().kp
+                                                                          : plan.terms().kd)
+                                                        : own(user, name);
+      if (entries.empty() || std::none_of(entries.begin(), entries.end(), [](double v) { return v > 0; })) continue;
+      TuneCoordinate c;
+      c.gain = name;
+      c.owner = user;
+      c.name = joint && !shared ? user + "." + name : name;
+      c.kind = CoordinateKind::diagonal_gain;
+      c.spec = 1;
+      c.entries = entries;
+      all.push_back(c);
+    }
   }
   const ThresholdDerivation& thresholds = plan.thresholds();
   const bool pbsc = std::find(controllers.begin(), controllers.end(), "pbsc") != controllers.end();
@@ -108,8 +127,7 @@ SearchSpace search_space(const Model& model, const ControllerPlan& plan, const S
     all.push_back(c);
   }
   if (!joint)
-    for (TuneCoordinate& c : all)
-      if (c.kind != CoordinateKind::diagonal_gain) c.owner = controllers.front();
+    for (TuneCoordinate& c : all) c.owner = controllers.front();
 
   std::vector<std::string> chosen = options.free;
   if (chosen.empty())

@@ -114,32 +114,30 @@ std::string tune_fragment(const Model& model, const TuneResult& r, const TuneRep
         k.best_validation.quantile, k.spec_validation.quantile);
   }
   out += fmt::format("# Tuned by: pcdgen tune {} {}\n", escape_control(model.file), escape_control(x.command));
-  // Shared gains go to control.gains (one value each, for both controllers); each controller's own
-  // to its block.
-  std::string shared_scalars, lists;
-  std::map<std::string, std::string> own_scalars, delta_m;
+  // Shared gains go to control.gains (one value each, for both controllers); each controller's own,
+  // bs, kp and kd among them, to its block, so the other controller keeps its gains.
+  std::string shared;
+  std::map<std::string, std::string> own, delta_m;
   for (std::size_t i = 0; i < r.space.size(); ++i) {
     const TuneCoordinate& k = r.space.coordinates[i];
     const std::string value = spec_form(k, best, best.values[i]);
     if (k.kind == CoordinateKind::delta_m)
       delta_m[k.owner] = value;
-    else if (k.kind == CoordinateKind::diagonal_gain)
-      lists += fmt::format("    {}: {}\n", k.gain, value);
     else if (k.owner.empty())
-      shared_scalars += fmt::format("    {}: {}\n", k.gain, value);
+      shared += fmt::format("    {}: {}\n", k.gain, value);
     else
-      own_scalars[k.owner] += fmt::format("      {}: {}\n", k.gain, value);
+      own[k.owner] += fmt::format("      {}: {}\n", k.gain, value);
   }
   out += "control:\n";
-  if (!lists.empty() || !shared_scalars.empty()) {
-    out += r.joint() ? "  # Shared by both controllers: one value each, tuned for both at once.\n"
-                     : "  # bs, kp and kd are shared by both controllers (no per-controller form).\n";
-    out += "  gains:\n" + shared_scalars + lists;
-  }
+  if (!shared.empty())
+    out += "  # Shared by both controllers: one value each, tuned for both at once.\n  gains:\n" + shared;
   for (const ControllerOutcome& o : best.controllers) {
     const Certification& c = o.settings.certification;
     out += fmt::format("  {}:\n", o.controller);
-    if (own_scalars.count(o.controller)) out += "    gains:\n" + own_scalars[o.controller];
+    if (own.count(o.controller))
+      out += fmt::format("    # This controller's own gains{}.\n    gains:\n",
+                         r.joint() ? "" : " (bs, kp and kd too: the other controller keeps the spec's)") +
+             own[o.controller];
     out += fmt::format("    # The stop level scaled with ϕs (×{:.6g}): the same certified set as the spec's.\n",
                        c.potential_scale);
     // All 17 digits: rounded to fewer, the level could certify a set larger than the spec's.

@@ -135,6 +135,23 @@ target_link_libraries(actuated_closed_loop_test PRIVATE pcdgen::runtime GTest::g
 target_compile_options(actuated_closed_loop_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
 gtest_discover_tests(actuated_closed_loop_test DISCOVERY_TIMEOUT 60)
 
+# Each controller's own bs, kp, kd: two specs giving the same controllers, one through
+# control.pbvc.gains, one through control.gains, generated at build time.
+set(own_gains_dir ${CMAKE_CURRENT_BINARY_DIR}/own_gains)
+set(own_gains_headers)
+foreach(system coin_own_gains coin_shared_gains)
+  set(spec ${CMAKE_CURRENT_SOURCE_DIR}/specs/own_gains/${system}.yaml)
+  add_custom_command(OUTPUT ${own_gains_dir}/${system}/${system}.hpp
+    COMMAND $<TARGET_FILE:pcdgen> generate ${spec} -o ${own_gains_dir} --quiet
+    DEPENDS pcdgen ${spec} ${PROJECT_SOURCE_DIR}/templates/system.hpp.mustache)
+  list(APPEND own_gains_headers ${own_gains_dir}/${system}/${system}.hpp)
+endforeach()
+add_executable(own_gains_test own_gains_test.cpp ${own_gains_headers})
+target_include_directories(own_gains_test PRIVATE ${own_gains_dir})
+target_link_libraries(own_gains_test PRIVATE pcdgen::runtime GTest::gtest_main)
+target_compile_options(own_gains_test PRIVATE ${PCDGEN_STRICT_FLAGS} -O2)
+gtest_discover_tests(own_gains_test DISCOVERY_TIMEOUT 60)
+
 # The barrier factor's emitted derivatives against differences of the emitted ϕs: the coin with
 # two posts from generated/, the 3-robot separation generated at build time (systems/obstacles/).
 set(barrier_dir ${CMAKE_CURRENT_BINARY_DIR}/barrier)
