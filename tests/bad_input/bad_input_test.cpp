@@ -175,6 +175,10 @@ const BadSpec kCases[] = {
     // control.free: only a shape coordinate the s-dynamics do not see, and with no value given.
     {"free_enters_constraint", 16, 10, {"control.free: 'theta' enters As[1,3]", "give it a target instead"}},
     {"free_with_target", 16, 10, {"control.free: 'psi' is also given a value in control.target"}},
+    // A controller's own bs, kp, kd: the list at its length, a value at itself, a scalar at its key.
+    {"controller_gain_list_length", 18, 17, {"control.pbvc.gains.kp has 3 values; it needs 2"}},
+    {"controller_gain_not_positive", 18, 21, {"control.pbvc.gains.kd must be positive (got 0)"}},
+    {"controller_gain_scalar_not_positive", 18, 13, {"control.pbsc.gains.bs must be positive (got -1)"}},
     {"agent_name_unstacked", 14, 17, {"undefined symbol 'm'", "the stacked names are m1 … m2"}},
     {"parameter_named_like_coordinate", 5, 7, {"'x' is declared twice"}},
     // A velocity d<name> with no coordinate <name>, at the velocity.

@@ -59,7 +59,7 @@ PY
 # PBSC: Theorem 3's thresholds of every candidate from the log's own numbers (εv*' = 2σ(bs')(D −
 # 2δm')/(c̄λ̄), εv' < εv*', the strips apart), and the best one against the generator itself: the
 # spec with the fragment merged in, generated, has the same D (the scaling argument of
-# tune/certification.hpp) and the same εv*.
+# tune/certification.hpp) and the same εv*, computed from PBSC's own bs (control.pbsc.gains).
 "$pcdgen" tune "$spec" --controller pbsc --evaluations 6 --runs 3 --validation-runs 3 --free ks,bs,delta_m -q \
   --fragment "$work/pf.yaml" --log "$work/pl.json" > /dev/null 2> "$work/perr.txt" || fail "tune pbsc: $(cat "$work/perr.txt")"
 python3 - "$work/pl.json" "$spec" "$work/pf.yaml" "$work/merged.yaml" <<'PY' || fail "PBSC thresholds"
@@ -76,9 +76,13 @@ for c in log["candidates"]:
     bound = 2 * k["bs_min"] * (k["D"] - 2 * k["delta_m"]) / (k["basis_stretch"] * k["hs_gain"])
     assert abs(k["eps_v_bound"] - bound) <= 1e-12 * bound and k["eps_v"] < k["eps_v_bound"], c["index"]
 frag = yaml.safe_load(open(sys.argv[3]))["control"]
-spec["control"]["gains"].update(frag["gains"])
-spec["control"]["gains"]["bs"] = frag["gains"]["bs"][0]
-spec["control"]["gains"].update(frag["pbsc"]["gains"])
+# A single controller's search writes its bs (one value per entry) to its own block, with its ks,
+# and leaves control.gains, so PBVC's gains stay the spec's.
+assert "gains" not in frag and sorted(frag["pbsc"]["gains"]) == ["bs", "ks"], frag
+best_values = dict(zip(names, log["candidates"][log["best"]]["values"]))
+assert frag["pbsc"]["gains"]["bs"] == [frag["pbsc"]["gains"]["bs"][0]], frag["pbsc"]["gains"]
+assert abs(frag["pbsc"]["gains"]["bs"][0] - bs0 * best_values["bs"]) <= 1e-9 * bs0 * best_values["bs"]
+spec["control"]["pbsc"].setdefault("gains", {}).update(frag["pbsc"]["gains"])  # bs as a list: its own form
 spec["control"]["pbsc"]["stop"]["phi"] = frag["pbsc"]["stop"]["phi"]
 spec["control"]["pbsc"]["delta_m"] = frag["pbsc"]["delta_m"]
 yaml.safe_dump(spec, open(sys.argv[4], "w"))
