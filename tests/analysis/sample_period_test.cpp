@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "analysis/front_half.hpp"
 #include "analysis/sample_period.hpp"
@@ -61,6 +63,26 @@ TEST(SamplePeriod, RatiosAboveOneAreTheClosedFormsOfTheCoin) {
   EXPECT_EQ(both[1].gain, "bs");
   EXPECT_NEAR(both[1].ratio, bs * T / Hs, 1e-9);
   EXPECT_NE(both[0].text().find("diverges"), std::string::npos) << both[0].text();
+}
+
+// Each controller may have its own kd (control.pbvc.gains, control.pbsc.gains): the warning holds
+// for both, the stricter deciding, and names the controller whose gain it is.
+TEST(SamplePeriod, TheStricterControllersGainDecides) {
+  const FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/tests/tune/specs/vertical_coin_hand_chosen.yaml");
+  const Model& model = f.model;
+  const double Ih = parameter(model, "Ih");
+  ASSERT_EQ(f.control.pbvc_gains.kd, f.control.kd);  // the spec sets no controller's own
+  ASSERT_EQ(f.control.pbsc_gains.kd, f.control.kd);
+  const double kd = f.control.kd[0], T = 0.5 * Ih / kd;  // the shared kd's ratio: 0.5
+  ASSERT_TRUE(sample_period_warnings(model, f.decomposition, f.control, T).empty());
+  for (const auto& [controller, factor] : {std::pair{"PBSC", 3.0}, {"PBVC", 4.0}}) {
+    ControlTerms terms = f.control;
+    (std::string(controller) == "PBSC" ? terms.pbsc_gains : terms.pbvc_gains).kd[0] = factor * kd;
+    const auto w = sample_period_warnings(model, f.decomposition, terms, T);
+    ASSERT_EQ(w.size(), 1u) << controller;
+    EXPECT_EQ(w[0].gain, std::string("kd of ") + controller);
+    EXPECT_NEAR(w[0].ratio, factor * kd * T / Ih, 1e-9);
+  }
 }
 
 }  // namespace
