@@ -152,6 +152,26 @@ refuses 1 "the search box of ks is empty" --free ks --range ks=5:5
 refuses 1 "--range needs NAME=LO:HI with finite numbers" --free kp --range kp=nan:3
 refuses 1 "not a gain the PBVC of vertical_coin uses" --free frobnicate
 refuses 1 "usable cores" --workers 1000
+# A spec that gives PBSC its own kp: a joint search tunes each controller's kp on its own, the
+# shared bs and kd once; a one-controller search has its own bs, kp, kd.
+sed 's/^  pbsc:$/  pbsc:\n    gains: {kp: 3}/' "$top/tests/tune/specs/vertical_coin_hand_chosen.yaml" > "$work/own_kp.yaml"
+grep -q '^    gains: {kp: 3}$' "$work/own_kp.yaml" || fail "the coin's pbsc block has moved"
+spec=$work/own_kp.yaml refuses 1 "(those are: ks, pbvc.w, bs, pbvc.kp, pbsc.kp, kd, pbsc.delta_m)" \
+  --controller pbvc,pbsc --free frobnicate
+spec=$work/own_kp.yaml refuses 1 "(those are: ks, bs, kp, kd, delta_m)" --controller pbsc --free frobnicate
+# PBSC's kp multiplier scales PBSC's own kp (3, not control.gains' 5) and lands in its own block.
+"$pcdgen" tune "$work/own_kp.yaml" --controller pbsc --free kp --evaluations 3 --runs 2 --validation-runs 2 -q \
+  --fragment "$work/kf.yaml" --log "$work/kl.json" > /dev/null 2> "$work/kerr.txt" || fail "tune own kp: $(cat "$work/kerr.txt")"
+python3 - "$work/kl.json" "$work/kf.yaml" <<'PY' || fail "PBSC's own kp"
+import json, sys, yaml
+log = json.load(open(sys.argv[1]))
+frag = yaml.safe_load(open(sys.argv[2]))["control"]
+[k] = log["coordinates"]
+assert (k["name"], k["owner"], k["entries"]) == ("kp", "pbsc", [3.0]), k
+best = log["candidates"][log["best"]]["values"][0]
+assert "gains" not in frag and list(frag["pbsc"]["gains"]) == ["kp"], frag
+assert abs(frag["pbsc"]["gains"]["kp"][0] - 3 * best) <= 1e-9 * 3 * best, (frag, best)
+PY
 refuses 2 "quantile" --quantile nan
 refuses 2 "factor" --factor 1
 # A limit no candidate meets: ks of 300 to 600 asks far beyond the 20 N m rolling torque.
