@@ -28,7 +28,8 @@ control:
   potential: 47/2*(0.15*(theta_b - pi/4)^2 + (theta_l - 3*pi/4)^2)   # K = 47 diag(0.15, 1)
   gains: {bs: 4.786209095, kp: 84.92255757, kd: 8.598665115, w: 4}   # bs, kp, kd tuned: pcdgen tune systems/hopping_robot.yaml --controller pbsc --evaluations 30 --runs 8 --workers 2 --budget 1500 --fragment out/tune/hopping_robot-pbsc.yaml --report out/tune/hopping_robot-pbsc.md --log out/tune/hopping_robot-pbsc.json
   pbvc:
-    gains: {w: 4.421098498}   # tuned: pcdgen tune systems/hopping_robot.yaml --controller pbvc --evaluations 12 --runs 8 --free w --workers 2 --budget 1500 --fragment out/tune/hopping_robot-pbvc.yaml --report out/tune/hopping_robot-pbvc.md --log out/tune/hopping_robot-pbvc.json
+    # PBVC's own bs, kp, kd and w (the PBSC keeps control.gains'): tuned: pcdgen tune systems/hopping_robot.yaml --controller pbvc --free bs kp kd w --evaluations 20 --runs 8 --workers 2 --budget 1500 --time-budget 1700 --fragment out/tune/hopping_robot-pbvc.yaml --report out/tune/hopping_robot-pbvc.md --log out/tune/hopping_robot-pbvc.json
+    gains: {bs: [1.672941518], kp: [64.38167639], kd: [3.570541058], w: 4.774963732}
     profile: {l: d*(1 + alpha/2) + d*alpha/2*sin(w*t)}
     stop: {kappa: 1e-3, phi: 0.03}
   pbsc:
