@@ -33,7 +33,10 @@ control:
     profile: {theta: w*t}
     stop: {kappa: 1e-3, phi: 0.046602667539999997}   # ε/ks = 0.002: the paper's certified set (ks = 50, ϕs ≤ 0.1), |s − s_d| ≤ 0.063; tuned: pcdgen tune systems/vertical_coin.yaml --controller pbvc --evaluations 30 --runs 10 --free ks,w --range ks=5:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbvc.yaml --report out/tune/vertical_coin-pbvc.md --log out/tune/vertical_coin-pbvc.json
   pbsc:
-    gains: {ks: 41.1464069}   # tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
+    # PBSC's own ks, bs, kp, kd (the PBVC keeps control.gains' bs, kp, kd): ks tuned with the paper's set
+    # (pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500);
+    # then, with the designed set below and traction.command_margin: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 40 --runs 10 --range ks=10:200 --workers 2 --budget 1500 --time-budget 1700 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
+    gains: {ks: 41.1464069, bs: [19.73881644], kp: [6.931212442], kd: [0.7573775169]}
     # The D-optimal set of `pcdgen design systems/vertical_coin.yaml --no-separation --write-spec F`
     # (Theorem 4; margin 2540 against the paper's {0, π/2, π}'s 992, D 0.0387 against 0.0270):
     # with the paper's set this PBSC stops at 12.3 s, with this one at 4.8 s (docs/results.md).
