@@ -33,6 +33,8 @@ control:
     profile: {l: d*(1 + alpha/2) + d*alpha/2*sin(w*t)}
     stop: {kappa: 1e-3, phi: 0.03}
   pbsc:
+    # PBSC's own bs, kp, kd: tuned: pcdgen tune systems/hopping_robot.yaml --controller pbsc --evaluations 60 --runs 8 --range kp=0.1:3.5 --workers 2 --budget 1500 --time-budget 1700 --fragment out/tune/hopping_robot-pbsc.yaml --report out/tune/hopping_robot-pbsc.md --log out/tune/hopping_robot-pbsc.json
+    gains: {bs: [8.479578031], kp: [100.8611951], kd: [7.211453901]}
     switching: [{l: d}, {l: (1 + alpha)*d}]
     # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
     eps_r: 0.05
