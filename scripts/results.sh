@@ -26,9 +26,14 @@ done
 for system in hopping_robot vertical_coin wmr wmr_formation4 wmr_experiment3; do
   "$pcdgen" design "$top/systems/$system.yaml" --json "$out/$system-design.json" --fragment "$out/$system-design.yaml" -q
 done
-"$pcdgen" design "$top/systems/vertical_coin.yaml" --no-separation --write-spec "$out/vertical_coin_designed.yaml" -q
-mkdir -p "$out/designed"
-"$pcdgen" simulate "$out/vertical_coin_designed.yaml" --controller pbsc --out "$out/designed" --quiet
-cp "$out/designed/vertical_coin-pbsc.png" "$top/docs/results/vertical_coin-pbsc-designed.png"
+# The committed coin already has design's set: its PBSC is the row above; beside it the same spec
+# with the paper's set θ ∈ {0, π/2, π} (same gains, thresholds, initial state and traction limit).
+paper_set="$out/vertical_coin_paper_set.yaml"
+sed 's/^    switching: \[.*\]$/    switching: [{theta: 0}, {theta: pi\/2}, {theta: pi}]/' "$top/systems/vertical_coin.yaml" > "$paper_set"
+grep -q '^    switching: \[{theta: 0}, {theta: pi/2}, {theta: pi}\]$' "$paper_set" ||
+  { echo "results: the coin spec's switching line was not found" >&2; exit 1; }
+mkdir -p "$out/paper_set"
+"$pcdgen" simulate "$paper_set" --controller pbsc --out "$out/paper_set" --quiet
+cp "$out/paper_set/vertical_coin-pbsc.png" "$top/docs/results/vertical_coin-pbsc-paper-set.png"
 python3 "$top/scripts/results_table.py" "$out" "$top/docs/results.md"
 echo "results: wrote docs/results.md and docs/results/*.png (CSV and JSON in out/results/)"

@@ -28,10 +28,11 @@ control:
   potential: ks/2*(x^2 + y^2 + phi^2)
   gains: {ks: 10, bs: 20.1773224, kp: 5.443052637, kd: 0.7573775169, w: 2}   # bs, kp, kd tuned: pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbsc.yaml --report out/tune/vertical_coin-pbsc.md --log out/tune/vertical_coin-pbsc.json
   pbvc:
-    gains: {ks: 23.30133377, w: 2.965232228}   # tuned: pcdgen tune systems/vertical_coin.yaml --controller pbvc --evaluations 30 --runs 10 --free ks,w --range ks=5:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbvc.yaml --report out/tune/vertical_coin-pbvc.md --log out/tune/vertical_coin-pbvc.json
+    # PBVC's own ks, w, bs, kp, kd: tuned: pcdgen tune systems/vertical_coin.yaml --controller pbvc --free ks w bs kp kd --range ks=5:200 --evaluations 40 --runs 10 --workers 2 --budget 1500 --time-budget 1700 --fragment out/tune/vertical_coin-pbvc.yaml --report out/tune/vertical_coin-pbvc.md --log out/tune/vertical_coin-pbvc.json
+    gains: {ks: 24.40757909, w: 2.988229826, bs: [16.29157856], kp: [5.515591596], kd: [0.7596947851]}
     target: {theta: pi/4}
     profile: {theta: w*t}
-    stop: {kappa: 1e-3, phi: 0.046602667539999997}   # ε/ks = 0.002: the paper's certified set (ks = 50, ϕs ≤ 0.1), |s − s_d| ≤ 0.063; tuned: pcdgen tune systems/vertical_coin.yaml --controller pbvc --evaluations 30 --runs 10 --free ks,w --range ks=5:200 --workers 2 --budget 1500 --fragment out/tune/vertical_coin-pbvc.yaml --report out/tune/vertical_coin-pbvc.md --log out/tune/vertical_coin-pbvc.json
+    stop: {kappa: 1e-3, phi: 0.048815158178437235}   # ε/ks = 0.002: the paper's certified set (ks = 50, ϕs ≤ 0.1), |s − s_d| ≤ 0.063; scaled with ks by the tune above
   pbsc:
     # PBSC's own ks, bs, kp, kd (the PBVC keeps control.gains' bs, kp, kd): ks tuned with the paper's set
     # (pcdgen tune systems/vertical_coin.yaml --controller pbsc --evaluations 60 --runs 10 --range ks=10:200 --workers 2 --budget 1500);
