@@ -35,7 +35,9 @@ struct SimulationSettings {
   bool progress = false;          // tell the logger the run's progress (LogsProgress)
   bool actuators = true;          // apply the model's actuation.actuators (false: ideal actuators)
   // > 0: the controller's traction-limited command (ControlLoop::Config::traction_margin), for
-  // models with a traction block; 0: off.
+  // models with a traction block; 0: off. Settings built here start off; the simulator's
+  // (default_simulator_command<Model>()) start from the spec's traction.command_margin, as
+  // ControlLoop::Config does.
   double traction_margin = 0;
   // Faults that stop the run, reported with their time and state instead of a log of garbage:
   double divergence_bound = 1e6;  // the largest |q_i| or |v_i| that is not divergence

@@ -29,7 +29,8 @@ std::string coin_with(const std::string& from, const std::string& to) {
   return text;
 }
 
-const std::string kSwitching = "switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]";
+// The coin's switching line as systems/vertical_coin.yaml writes it (design's D-optimal set).
+const std::string kSwitching = "switching: [{theta: -1.121689944}, {theta: 0.9727051589}, {theta: 3.067100261}]";
 
 // A source that counts how often it is asked and answers D (or nothing when D ≤ 0).
 struct CountingSource {

@@ -23,9 +23,9 @@ struct Coin {
 
 TEST(SwitchingThresholds, CoinMatchesLemmaTwoInClosedForm) {
   Coin c;
-  const double D = 0.026968, m = 2.0, J = 1.5, rho = 1.0;  // the spec's values
-  ASSERT_EQ(c.terms.bs.size(), 1u);
-  const double bs = c.terms.bs[0];  // the spec's damping gain (tuned: read, not written here)
+  const double D = 0.026968, m = 2.0, J = 1.5, rho = 1.0;  // the spec's values; D chosen
+  ASSERT_EQ(c.terms.pbsc_gains.bs.size(), 1u);
+  const double bs = c.terms.pbsc_gains.bs[0];  // the PBSC's damping gain (tuned: read, not written here)
   c.terms.pbsc_thresholds.given.clear();
   const ThresholdDerivation t = switching_thresholds(c.model, c.d, c.terms, D, "test");
   ASSERT_TRUE(t.available) << t.reason;
@@ -69,8 +69,8 @@ TEST(SwitchingThresholds, ASpecDeltaMTooWideForTheStripsFallsBackToAQuarterOfD) 
 TEST(SwitchingThresholds, HoppingRobotIsBoundedOverTheWholeBoundsWhereItSwitches) {
   FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/systems/hopping_robot.yaml");
   const double Ib = 0.5, ml = 1.0, D = 0.5, hi = 1.5;  // the spec's values; D chosen
-  ASSERT_EQ(f.control.bs.size(), 1u);
-  const double bs = f.control.bs[0];  // the spec's damping gain (tuned: read, not written here)
+  ASSERT_EQ(f.control.pbsc_gains.bs.size(), 1u);
+  const double bs = f.control.pbsc_gains.bs[0];  // the PBSC's damping gain (tuned: read, not written here)
   f.control.pbsc_thresholds.given.clear();
   const ThresholdDerivation t = switching_thresholds(f.model, f.decomposition, f.control, D, "test");
   ASSERT_TRUE(t.available) << t.reason;

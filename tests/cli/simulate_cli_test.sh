@@ -36,9 +36,10 @@ for key in ("phi_s_final", "error_final", "error_r_max", "switching_times", "pbs
 assert s["zero_order_hold"] is True
 assert [i["name"] for i in s["inputs"]] == ["u_roll", "u_steer"]
 # The tuned coin (systems/vertical_coin.yaml) saturates briefly at the start: within the 2 % of
-# samples `pcdgen tune` allows, and the applied inputs within the spec's 20 N m.
-assert all(0 <= i["limited_fraction"] <= 0.02 and i["peak_u_cmd"] > 0 and i["peak_u"] <= 20 * (1 + 1e-12)
-           for i in s["inputs"]), s["inputs"]
+# the spec's 40 s of samples (40 001) that `pcdgen tune` allows (this run is 10 s, so its own
+# fraction is 4× larger), and the applied inputs within the spec's 20 N m.
+assert all(0 <= i["limited_fraction"] * s["samples"] <= 0.02 * 40001 and i["peak_u_cmd"] > 0
+           and i["peak_u"] <= 20 * (1 + 1e-12) for i in s["inputs"]), s["inputs"]
 PY
 if command -v gnuplot > /dev/null; then
   [ -s "$work/out/vertical_coin-pbvc.png" ] || fail "no plot"

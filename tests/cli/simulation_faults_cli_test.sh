@@ -7,7 +7,8 @@
 set -uo pipefail
 source "$(dirname "$0")/common.sh"
 export PCDGEN_CACHE_DIR="$work/cache"
-sed -e '/^  actuators:$/,+2d' -e 's/bs: [0-9.e+-]*,/bs: 1e200,/' -e 's/^system: vertical_coin/system: coin_absurd/' \
+sed -e '/^  actuators:$/,+2d' -e 's/bs: [0-9.e+-]*,/bs: 1e200,/' -e 's/bs: \[[0-9.e+-]*\]/bs: [1e200]/g' \
+  -e 's/^system: vertical_coin/system: coin_absurd/' \
   "$top/systems/vertical_coin.yaml" > "$work/coin_absurd.yaml"
 grep -q "bs: 1e200" "$work/coin_absurd.yaml" && ! grep -q "torque_limit" "$work/coin_absurd.yaml" ||
   fail "could not make the absurd spec"

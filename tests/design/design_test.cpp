@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "analysis/excitation.hpp"
 #include "analysis/front_half.hpp"
@@ -22,6 +24,21 @@ struct System {
 
 System load(const std::string& path) {
   FrontHalf f = front_half(std::string(PCDGEN_SOURCE_DIR) + "/" + path);
+  return {std::move(f.model), std::move(f.decomposition), std::move(f.control)};
+}
+
+// The coin with the paper's hand-chosen switching set θ ∈ {0, π/2, π} in place of the spec's
+// (which is design's own set: comparing the design with it would compare it with itself).
+System coin_with_the_papers_set() {
+  std::ifstream in(std::string(PCDGEN_SOURCE_DIR) + "/systems/vertical_coin.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string spec = text.str();
+  const std::string from = "switching: [{theta: -1.121689944}, {theta: 0.9727051589}, {theta: 3.067100261}]";
+  const std::size_t at = spec.find(from);
+  EXPECT_NE(at, std::string::npos) << "the coin spec's switching line";
+  if (at != std::string::npos) spec.replace(at, from.size(), "switching: [{theta: 0}, {theta: pi/2}, {theta: pi}]");
+  FrontHalf f = front_half_of_text(spec, "vertical_coin_papers_set.yaml");
   return {std::move(f.model), std::move(f.decomposition), std::move(f.control)};
 }
 
@@ -55,7 +72,7 @@ double coin_ks(const Model& model) {
 }
 
 TEST(SwitchingDesign, CoinDesignIsTheEquilateralTriangleAndBeatsTheHandChosenSet) {
-  const System s = load("systems/vertical_coin.yaml");
+  const System s = coin_with_the_papers_set();
   const double ks = coin_ks(s.model);
   const SwitchingDesign w = design_switching_set(s.model, s.d, options());
   ASSERT_TRUE(w.evaluated) << w.reason;

@@ -67,6 +67,8 @@ std::vector<Sample> simulated(Controller controller, double t_final) {
   s.t_final = t_final;
   s.dt = Model::default_dt;
   s.pbsc = G.pbsc_thresholds;
+  // The spec's traction.command_margin, as the simulator's defaults and ControlLoop::Config take it.
+  s.traction_margin = pcdgen::model_traction_margin<Model>();
   pcdgen::State<Model> x;
   pcdgen::Vec<Model::n> dq0;
   Model::initial_state(P, G, x.q, dq0);

@@ -114,13 +114,13 @@ struct ActuatorSpec {
 // ---- The systems, from systems/*.yaml --------------------------------------------------------
 
 // systems/vertical_coin.yaml: s = (x, y, φ), r = θ; ẋ = ρ cos θ φ̇, ẏ = ρ sin θ φ̇, so
-// ṡ = (ρ cos θ, ρ sin θ, 1) φ̇; ϕs = ks/2 (x² + y² + φ²); θσ ∈ {0, π/2, π}; PBSC r_d = π/3.
-// The PBSC's tuned settings (control.pbsc.gains.ks, its stop level, the shared bs, kp, kd).
+// ṡ = (ρ cos θ, ρ sin θ, 1) φ̇; ϕs = ks/2 (x² + y² + φ²); θσ design's D-optimal set; PBSC r_d = π/3.
+// The PBSC's tuned settings (control.pbsc.gains: ks, bs, kp, kd; its stop level).
 struct CoinSpec {
   static constexpr int ns = 3, nr = 1;
-  static constexpr double ks = 41.1464069, rho = 1, delta_o = 0.0822928138, bs = 20.1773224, kp = 5.443052637,
+  static constexpr double ks = 41.1464069, rho = 1, delta_o = 0.0822928138, bs = 19.73881644, kp = 6.931212442,
                           kd = 0.7573775169, m = 2, J = 1.5;
-  static constexpr std::array<double, 3> theta_sigma = {0, pi / 2, pi};
+  static constexpr std::array<double, 3> theta_sigma = {-1.121689944, 0.9727051589, 3.067100261};
   static constexpr double r_d = pi / 3;
   static double phi(const VectorXd& q) { return ks / 2 * (q(0) * q(0) + q(1) * q(1) + q(2) * q(2)); }
   static MatrixXd K() { return ks * MatrixXd::Identity(3, 3); }
@@ -142,7 +142,7 @@ struct CoinSpec {
 // ϕs = 47/2 (0.15 (θb − π/4)² + (θl − 3π/4)²); lσ ∈ {d, (1 + α)d} with d = 0.5, α = 2.
 struct HoppingSpec {
   static constexpr int ns = 2, nr = 1;
-  static constexpr double Ib = 0.5, ml = 1.0, d = 0.5, alpha = 2.0, delta_o = 0.03, bs = 4.786209095;  // bs tuned
+  static constexpr double Ib = 0.5, ml = 1.0, d = 0.5, alpha = 2.0, delta_o = 0.03, bs = 8.479578031;  // PBSC's, tuned
   static double phi(const VectorXd& q) {
     return 47.0 / 2 * (0.15 * std::pow(q(0) - pi / 4, 2) + std::pow(q(1) - 3 * pi / 4, 2));
   }

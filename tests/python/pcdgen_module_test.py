@@ -316,8 +316,10 @@ def test_gain_is_the_command_lines_gain(coin, coin_spec):
     yaml = pytest.importorskip("yaml", reason="python3-yaml, installed by scripts/install-deps.sh")
     with open(coin_spec) as f:
         control = yaml.safe_load(f)["control"]
-    pbvc_ks = control.get("pbvc", {}).get("gains", {}).get("ks", control["gains"]["ks"])
-    spec_gains = {"ks": float(pbvc_ks), "kd": float(control["gains"]["kd"])}
+    own = control.get("pbvc", {}).get("gains", {})
+    pbvc_ks = own.get("ks", control["gains"]["ks"])
+    pbvc_kd = own.get("kd", control["gains"]["kd"])  # a per-coordinate list or one value
+    spec_gains = {"ks": float(pbvc_ks), "kd": float(pbvc_kd[0] if isinstance(pbvc_kd, list) else pbvc_kd)}
     base = coin.System().simulate(t_final=1.0)
     assert np.array_equal(coin.simulate(t_final=1.0, gain=spec_gains)["q"], base["q"]), "gain= at the spec's values"
     assert not np.array_equal(coin.simulate(t_final=1.0, gain={"ks": 2 * spec_gains["ks"]})["q"], base["q"]), \

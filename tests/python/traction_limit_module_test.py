@@ -1,6 +1,7 @@
 """simulate(traction_limit=...) of the Python module: the keyword of `--traction-limit[=MARGIN]`
 through the simulator's one option table (runtime/pcdgen/simulator_options.hpp). On the vertical
-coin: True is margin 0.95, a number is the margin, False is off; the summary's traction_limit says
+coin: its spec's traction.command_margin (0.95) is the default, True is margin 0.95, a number is
+the margin, False is off; the summary's traction_limit says
 how often it scaled, and with the option the built-in traction check's peak |F|/(μN) is at most the
 margin (without it the same run exceeds that margin); out-of-range values and non-numbers are
 ValueError with the command line's words.
@@ -14,8 +15,8 @@ import pytest
 
 @pytest.fixture(scope="module")
 def unlimited(coin_module):
-    """The coin's PBSC for 3 s without the option: the peak |F|/(μN) it needs."""
-    return coin_module.simulate(controller="pbsc", t_final=3)["summary"]
+    """The coin's PBSC for 3 s without the limit: the peak |F|/(μN) it needs."""
+    return coin_module.simulate(controller="pbsc", t_final=3, traction_limit=False)["summary"]
 
 
 def test_off_reports_no_limit(unlimited):
@@ -24,7 +25,7 @@ def test_off_reports_no_limit(unlimited):
 
 def test_a_margin_below_the_need_scales_and_holds(coin_module, unlimited):
     raw_peak = unlimited["traction"]["peak_ratio"]
-    margin = 0.5 * raw_peak  # below what the run needs: the option must scale
+    margin = 0.8 * raw_peak  # below what the run needs (the option must scale), above what any state needs at c = 0
     on = coin_module.simulate(controller="pbsc", t_final=3, traction_limit=margin)["summary"]
     limit = on["traction_limit"]
     assert limit is not None and limit["margin"] == margin, limit
@@ -33,6 +34,11 @@ def test_a_margin_below_the_need_scales_and_holds(coin_module, unlimited):
     assert limit["infeasible_samples"] == 0, limit
     assert on["traction"]["peak_ratio"] <= margin * (1 + 1e-9), \
         "peak %r above the margin %r (raw %r)" % (on["traction"]["peak_ratio"], margin, raw_peak)
+
+
+def test_the_specs_margin_is_the_default(coin_module):
+    default = coin_module.simulate(controller="pbsc", t_final=0.5)["summary"]["traction_limit"]
+    assert default is not None and default["margin"] == 0.95, default  # systems/vertical_coin.yaml
 
 
 def test_true_is_the_default_margin(coin_module):
