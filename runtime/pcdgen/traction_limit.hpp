@@ -107,11 +107,12 @@ TractionScale traction_scale(const typename Model::Params& P, const Vec<Model::n
     Vec<Model::n> dq;
     Vec<Model::nv> dv;
     Vec<Model::ni> uc;
-    w.constants.at(P);  // reduced_dynamics_evaluated() reads the parameter terms at P
+    w.constants.at(P);                        // reduced_dynamics_evaluated() reads the parameter terms at P
+    Model::traction_normal(P, q, v, normal);  // N depends on (q, v), not on the input: once per call
     const auto force2 = [&](double c, Vec<nc>& f2) {
       uc = u0 + c * u;
       reduced_dynamics_evaluated<Model>(P, v, uc, dq, dv, w);
-      Model::traction(P, q, v, dv, uc, f2, normal);
+      Model::traction_force2(P, q, v, dv, uc, f2);
     };
     force2(1, fp);
     Vec<nc> bound;  // (margin μ N)²
