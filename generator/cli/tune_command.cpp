@@ -336,7 +336,9 @@ std::function<int()> add_tune(CLI::App& app) {
                   "spec has a traction block (default: the spec's setting's own worst run)")
       ->check(number_check({0, false, 1, false}));
   for (const auto& [flag, help] : std::vector<std::pair<std::string, std::string>>{
-           {"t-final", "simulated time of each run [s] (default: the spec's)"},
+           {"t-final",
+            "simulated time of each run [s] (default: the spec's); the constraints' sample fractions are of "
+            "these samples, so a longer run dilutes them"},
            {"mc-box-s", "s(0) uniform in s0 ± x per coordinate (default 0.1)"},
            {"mc-box-r", "r(0) uniform in r0 ± x per coordinate (default 0.2)"},
            {"param-spread", "plant parameters scaled by 1 + U(−x, x) per run (turns realism on)"}})
