@@ -46,17 +46,22 @@ control:
       gain: ks
       position: [x, y]
       offsets: [[0, -0.4], [-0.3, 0.2], [0.3, 0.2]]   # apex (agent 1) below the other two
-  gains: {ks: 65, bs: 60, kp: 8, kd: 2.2, w: 3}     # ks per controller below, from the paper; the rest chosen; pcdgen tune found none better within the limits (docs/results.md, "Tuned settings")
+  gains: {ks: 65, bs: 60, kp: 8, kd: 2.2, w: 3}     # the untuned defaults (ks the paper's PBVC one); each controller's own below
   pbvc:
-    gains: {ks: 65}
+    # PBVC's own gains, tuned under the traction-limited command (traction.command_margin below):
+    # pcdgen tune systems/wmr_experiment3.yaml --controller pbvc --evaluations 60 --runs 6 --workers 2 --free ks w bs kp kd --max-limited-fraction 0.06 --max-traction-fraction 0 --budget 1500 --fragment out/tune/wmr_experiment3-pbvc.yaml --report out/tune/wmr_experiment3-pbvc.md --log out/tune/wmr_experiment3-pbvc.json
+    gains: {ks: 93.67170124, w: 2.115721067, bs: 68.33388247, kp: 2.666666667, kd: 1.206074555}
     profile: {theta: w*t}
-    stop: {kappa: 1e-3, phi: 0.01}
+    stop: {kappa: 1e-3, phi: 0.01441103096}   # the paper's certified set scaled with ks (ϕs ≤ 0.01 at ks = 65)
   pbsc:
-    gains: {ks: 75}
+    # PBSC's own gains and δm, tuned under the traction-limited command (traction.command_margin
+    # below), from the spec's ks = 75, bs = 60, kp = 8, kd = 2.2: pcdgen tune systems/wmr_experiment3.yaml --controller pbsc --evaluations 100 --runs 6 --workers 2 --range kp=0.2:1.2 kd=0.3:2 bs=0.3:2 --max-limited-fraction 0.06 --max-traction-fraction 0 --budget 1500 --fragment out/tune/wmr_experiment3-pbsc.yaml --report out/tune/wmr_experiment3-pbsc.md --log out/tune/wmr_experiment3-pbsc.json
+    gains: {ks: 96.69503721, bs: 114.9122982, kp: 9.6, kd: 1.556280744}
     switching: [{theta: pi/4}, {theta: 3*pi/4}]
-    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
+    # εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
+    delta_m: 0.004125673631
     eps_r: 0.1
-    stop: {kappa: 1e-3, phi: 0.01}
+    stop: {kappa: 1e-3, phi: 0.01289267163}   # the paper's certified set scaled with ks (ϕs ≤ 0.01 at ks = 75)
 simulation:
   q0: {x: [0.0, -0.8, 0.7], y: [0.6, -0.3, -0.5], theta: [0, 0, 0]}
   dq0: zero
@@ -87,6 +92,12 @@ simulation:
 # no-side-slip force λ1 (a unit row across the heading: the axle's lateral force; equal shares
 # are assumed, the split between two wheels on one axle being statically indeterminate).
 traction:
+  # The controller's traction-limited command (ControlLoop::Config::traction_margin) at 0.75 μN:
+  # the controller computes N and the wheel force with nominal parameters, the plant's are within
+  # ±10 % (realism.parameter_spread): at 0.95 one of 6 Monte Carlo runs of the PBSC needed 1.13 μN
+  # at the plant, at 0.9 every candidate of a PBSC search had a run beyond μN, at 0.75 the worst
+  # of 12 runs needed 0.94 μN. Both controllers were tuned with it on.
+  command_margin: 0.75
   mu: 0.8
   contacts:
     right: {normal: m*9.81*0.1/(2*(d + 0.1)), force: [u_right/rw, lambda1/2]}

@@ -44,16 +44,24 @@ control:
       gain: ks
       position: [x, y]
       offsets: [[0, 0], [1, 0], [1, 1], [0, 1]]   # a unit square
-  gains: {ks: 5, bs: 5, kp: 5, kd: 2.45, w: 3}   # chosen within the wheel motors' limits (docs/results.md); the paper has ks = 200; pcdgen tune found none better for PBSC within the limits
+  gains: {ks: 5, bs: 5, kp: 5, kd: 2.45, w: 3}   # the untuned defaults (the paper has ks = 200); each controller's own below
   pbvc:
-    gains: {ks: 2.300856107, w: 1.224936039}   # tuned: pcdgen tune systems/wmr_formation4.yaml --controller pbvc --evaluations 20 --runs 6 --free ks,w --workers 2 --budget 1500 --fragment out/tune/wmr_formation4-pbvc.yaml --report out/tune/wmr_formation4-pbvc.md --log out/tune/wmr_formation4-pbvc.json
+    # PBVC's own gains, tuned under the traction-limited command (traction.command_margin below):
+    # pcdgen tune systems/wmr_formation4.yaml --controller pbvc --evaluations 150 --runs 6 --workers 2 --free ks w bs kp kd --range ks=0.5:10 w=0.3:5 bs=0.5:15 kp=0.05:10 kd=0.05:5 --budget 900 --fragment out/tune/wmr_formation4-pbvc.yaml --report out/tune/wmr_formation4-pbvc.md --log out/tune/wmr_formation4-pbvc.json
+    gains: {ks: 9.521967241, w: 1.803867586, bs: 7.813251204, kp: 0.2795249101, kd: 0.9081040059}
     profile: {theta: w*t}        # θ_o(t) = ω t, the same for every agent
-    stop: {kappa: 1e-3, phi: 0.0002300856107}   # the paper's certified set scaled with ks (ε/ks = 1e-4); tuned: pcdgen tune systems/wmr_formation4.yaml --controller pbvc --evaluations 20 --runs 6 --free ks,w --workers 2 --budget 1500 --fragment out/tune/wmr_formation4-pbvc.yaml --report out/tune/wmr_formation4-pbvc.md --log out/tune/wmr_formation4-pbvc.json
+    stop: {kappa: 1e-3, phi: 0.0009521967241}   # the paper's certified set scaled with ks (ε/ks = 1e-4)
   pbsc:
-    switching: [{theta: pi/4}, {theta: 3*pi/4}]
-    # δm and εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
+    # PBSC's own gains, δm and switching set (pcdgen design's D-optimal candidate 1 of 4), tuned
+    # under the traction-limited command: pcdgen tune systems/wmr_formation4.yaml --controller pbsc --evaluations 150 --runs 6 --workers 2 --range ks=1:15 bs=0.2:4 kp=0.02:3 kd=0.05:3 --switching-candidates 4 --budget 1200 --fragment out/tune/wmr_formation4-pbsc.yaml --report out/tune/wmr_formation4-pbsc.md --log out/tune/wmr_formation4-pbsc.json
+    gains: {ks: 1.656028097, bs: 3.287205826, kp: 2.56064627, kd: 0.9167637059}
+    switching:
+      - {theta1: 0.6366003525, theta2: 0.6366003525, theta3: 0.6366003525, theta4: 0.6366003525}
+      - {theta1: 2.207396679, theta2: 2.207396679, theta3: 2.20739668, theta4: 2.207396679}
+    # εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
+    delta_m: 0.0007425035299
     eps_r: 0.1
-    stop: {kappa: 1e-3, phi: 5e-4}   # the paper's certified set: its ks = 200, ϕs ≤ 0.02 is ks = 5, ϕs ≤ 5e-4
+    stop: {kappa: 1e-3, phi: 0.0001656028097}   # the paper's certified set scaled with ks (ε/ks = 1e-4)
 simulation:
   q0: {x: [0.3, 1.8, 1.5, -0.6], y: [-0.5, 0.2, 1.9, 1.2], theta: [0, 0.5, -0.4, 1.0]}
   dq0: zero
@@ -74,6 +82,11 @@ simulation:
 # no-side-slip force λ1 (a unit row across the heading: the axle's lateral force; equal shares
 # are assumed, the split between two wheels on one axle being statically indeterminate).
 traction:
+  # The controller's traction-limited command (ControlLoop::Config::traction_margin): a command
+  # needing more than 0.95 μN at a wheel is scaled (the s-loop's share kept whole), so that no
+  # wheel slips at these light loads (μN rw ≈ 0.03–0.07 N m against the motors' 0.92 N m); both
+  # controllers were tuned with it on.
+  command_margin: 0.95
   mu: 0.8
   contacts:
     right: {normal: m*9.81*0.1/(2*(d + 0.1)), force: [u_right/rw, lambda1/2]}

@@ -45,7 +45,8 @@ struct ScenarioRun {
 
 // The settings `pcdgen simulate` uses: everything from the generated spec constants.
 template <class Model>
-ScenarioRun run(Controller controller, bool realism = true, unsigned seed = 1) {
+ScenarioRun run(Controller controller, bool realism = true, unsigned seed = 1,
+                double traction_margin = pcdgen::model_traction_margin<Model>()) {
   const typename Model::Params P;
   typename Model::Gains G;
   Model::controller_gains(G, controller == Controller::pbvc ? 0 : 1);
@@ -58,6 +59,8 @@ ScenarioRun run(Controller controller, bool realism = true, unsigned seed = 1) {
   s.realism = Model::realism;
   s.realism.enabled = realism && Model::realism.enabled;
   s.realism.seed = seed;
+  // The committed row: `pcdgen simulate` runs the spec's traction-limited command by default.
+  s.traction_margin = traction_margin;
   pcdgen::State<Model> x;
   pcdgen::Vec<Model::n> dq0;
   Model::initial_state(P, G, x.q, dq0);
@@ -164,11 +167,21 @@ template <class Model, class Spec>
 theorem3::Saturation expect_actuators(const Spec& spec, const ScenarioRun& r, double table_percent, bool clamped) {
   std::vector<std::string> names(Model::input_names.begin(), Model::input_names.end());
   const theorem3::Saturation sat = theorem3::expect_actuators(spec, r.log, r.extra_limit, !r.realism, names);
-  // The runtime's count of clipped samples is ours.
-  for (int i = 0; i < Model::ni; ++i)
-    EXPECT_EQ(sat.limited[static_cast<std::size_t>(i)], r.summary.inputs[static_cast<std::size_t>(i)].limited_samples)
-        << Model::input_names[i];
-  const double percent = 100 * sat.worst_fraction();
+  // The runtime's count of clipped samples is ours where only the plant clips. With the spec's
+  // traction-limited command the controller clips first, at the measured speed (the log holds its
+  // clipped command), so the plant's clips counted here are a subset of the runtime's, and the
+  // table's figure is the runtime's.
+  const bool controller_clips = pcdgen::model_traction_margin<Model>() > 0;
+  double runtime_worst = 0;
+  for (int i = 0; i < Model::ni; ++i) {
+    const int runtime = r.summary.inputs[static_cast<std::size_t>(i)].limited_samples;
+    runtime_worst = std::max(runtime_worst, static_cast<double>(runtime) / sat.samples);
+    if (controller_clips)
+      EXPECT_LE(sat.limited[static_cast<std::size_t>(i)], runtime) << Model::input_names[i];
+    else
+      EXPECT_EQ(sat.limited[static_cast<std::size_t>(i)], runtime) << Model::input_names[i];
+  }
+  const double percent = 100 * (controller_clips ? runtime_worst : sat.worst_fraction());
   std::printf("  %s: samples at a limit (worst input) %.3f %% of %d (docs/results.md: %.1f %%)\n", Model::name, percent,
               sat.samples, table_percent);
   if (clamped) {
@@ -262,7 +275,8 @@ TEST(PaperScenarios, VerticalCoinPbscFollowsTheoremThree) {
   expect_theorem3<Coin>(r.summary);
   expect_theorem3_recomputed<Coin>(theorem3::CoinSpec{}, r);
   expect_actuators<Coin>(theorem3::CoinSpec{}, r, 0.8, true);
-  expect_coin_pbsc_law(r.log);
+  // The law itself, without the traction limit's clip and scale (the row above has them).
+  expect_coin_pbsc_law(run<Coin>(Controller::pbsc, true, 1, 0.0).log);
 }
 TEST(PaperScenarios, FormationPbvcWithinTwiceTenSeconds) {
   const ScenarioRun r = run<Formation>(Controller::pbvc);
@@ -275,7 +289,7 @@ TEST(PaperScenarios, FormationPbscWithinTwiceFifteenSeconds) {
   expect_decreasing_at_switches(r.summary);
   expect_theorem3<Formation>(r.summary);
   expect_theorem3_recomputed<Formation>(theorem3::formation4_spec(), r);
-  expect_actuators<Formation>(theorem3::formation4_spec(), r, 1.8, true);
+  expect_actuators<Formation>(theorem3::formation4_spec(), r, 0.0, false);
 }
 
 TEST(LemmaTwo, VerticalCoinEpsVBelowTheBound) { expect_lemma2<Coin>(theorem3::CoinSpec{}); }
@@ -290,7 +304,7 @@ TEST(EmulatedExperiment, PbvcFormationErrorBelowTwoCentimetres) {
   const ScenarioRun r = run<Experiment>(Controller::pbvc);
   expect_within(r.summary, 12);
   EXPECT_LT(r.summary.error_s_final, 0.02);
-  expect_actuators<Experiment>(theorem3::experiment3_spec(), r, 3.2, true);
+  expect_actuators<Experiment>(theorem3::experiment3_spec(), r, 5.2, true);
 }
 TEST(EmulatedExperiment, PbscFormationErrorBelowTwoCentimetres) {
   const ScenarioRun r = run<Experiment>(Controller::pbsc);
@@ -299,7 +313,7 @@ TEST(EmulatedExperiment, PbscFormationErrorBelowTwoCentimetres) {
   expect_decreasing_at_switches(r.summary);
   expect_theorem3<Experiment>(r.summary);
   expect_theorem3_recomputed<Experiment>(theorem3::experiment3_spec(), r, experiment_allowance());
-  expect_actuators<Experiment>(theorem3::experiment3_spec(), r, 5.3, true);
+  expect_actuators<Experiment>(theorem3::experiment3_spec(), r, 5.0, true);
 }
 TEST(EmulatedExperiment, RealismActuallyPerturbsTheRun) {
   // The same scenario without the Sec. V-D effects ends differently: the effects are applied.

@@ -146,11 +146,13 @@ LyapunovRun lyapunov_run(Controller controller, double inertia_error, unsigned s
   const typename Model::Params P{};
   typename Model::Gains G{};
   Model::controller_gains(G, pcdgen::gain_set(controller));
-  // The formation's hand-chosen PBVC setting (ks = 5, ω = 3 rad/s, ϕs ≤ 0.02), at which the figures
-  // below were measured, not the spec's tuned one (ω = 1.22 rad/s turns the headings so slowly that
-  // Q̃sr ṙ leaks 25 times less energy, and its stop set is 40 times tighter): these tests are about
-  // the adaptation, and need a run whose leak is large and which stops within 12 s.
+  // The formation's hand-chosen PBVC setting (ks = 5, ω = 3 rad/s, bs = kp = 5, kd = 2.45,
+  // ϕs ≤ 0.02), at which the figures below were measured, not the spec's tuned one (its soft
+  // heading loop, kp = 0.28, and ω = 1.8 rad/s turn the headings slowly, so Q̃sr ṙ leaks little
+  // energy, and its stop set is tighter): these tests are about the adaptation, and need a run
+  // whose leak is large and which stops within 12 s.
   G.g_ks = 5, G.g_w = 3, G.pbvc_stop.phi = 0.02;
+  G.bs.fill(5), G.kp.fill(5), G.kd.fill(2.45);
   pcdgen::SimulationSettings s;
   s.controller = controller;
   s.t_final = 12;

@@ -218,13 +218,15 @@ struct FormationSpec {
   }
 };
 
-// systems/wmr_formation4.yaml: ks = 5, bs = 5, ϕs ≤ 5e-4 (the paper's ks = 200, ϕs ≤ 0.02 scaled to
-// ks = 5), a unit square, masses 1, 2, 0.5, 1.1;
+// systems/wmr_formation4.yaml with its PBSC gains: ks = 1.656028097, bs = 3.287205826,
+// ϕs ≤ 1.656028097e-4 (the paper's ks = 200, ϕs ≤ 0.02 scaled to its ks), design's switching set
+// θ ≈ {0.6366, 2.2074} for every robot, a unit square, masses 1, 2, 0.5, 1.1;
 // every wheel a Pololu 37D motor (τs = 0.049 N m, ω0 = 1047 rad/s) through 18.75:1; c = 0.1 m for
 // every robot.
 inline FormationSpec<4> formation4_spec() {
   FormationSpec<4> f;
-  f.ks = 5, f.delta_o = 5e-4, f.bs = 5;
+  f.ks = 1.656028097, f.delta_o = 1.656028097e-4, f.bs = 3.287205826;
+  f.theta_sigma = {0.6366003525, 2.207396679};
   f.offsets = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
   f.c = {0.1, 0.1, 0.1, 0.1};
   f.mass = {1, 2, 0.5, 1.1};
@@ -232,12 +234,13 @@ inline FormationSpec<4> formation4_spec() {
   return f;
 }
 
-// systems/wmr_experiment3.yaml with its PBSC gains: ks = 75, bs = 60, ϕs ≤ 0.01, the upside-down
+// systems/wmr_experiment3.yaml with its PBSC gains: ks = 96.69503721, bs = 114.9122982,
+// ϕs ≤ 0.01289267163 (the paper's ks = 75, ϕs ≤ 0.01 scaled to its ks), the upside-down
 // triangle, masses 4.74, 3.48, 3.48;
 // robot 1 (the large one, c = 0.135 m) through 51:1, robots 2 and 3 (c = 0.1 m) through 18:1.
 inline FormationSpec<3> experiment3_spec() {
   FormationSpec<3> f;
-  f.ks = 75, f.delta_o = 0.01, f.bs = 60;
+  f.ks = 96.69503721, f.delta_o = 0.01289267163, f.bs = 114.9122982;
   f.offsets = {{{0, -0.4}, {-0.3, 0.2}, {0.3, 0.2}}};
   f.c = {0.135, 0.1, 0.1};
   f.mass = {4.74, 3.48, 3.48};
@@ -316,7 +319,9 @@ Margins expect_switches(const Spec& spec, const std::vector<Sample>& log, const 
     m.max_distance_ratio = std::max(m.max_distance_ratio, d_from / b.delta_m);
     // 3) ‖ṡ‖ ≤ εv: the plant's ṡ as logged, and ṡ by central differences of the logged s, whose
     // error for a C¹ trajectory (s̈ jumps at samples under the zero-order hold) is at most h·a/2
-    // for ‖s̈‖ ≤ a over [t − h, t + h]; a is taken as twice the second difference there.
+    // for ‖s̈‖ ≤ a over [t − h, t + h]. a is taken as twice the largest second difference of the
+    // intervals before and after t, each on its own side: at a switch s̈ can reverse at t, where
+    // the centred second difference cancels.
     const double speed = x.dq.head(ns).norm();
     EXPECT_LE(speed, b.eps_v * (1 + rounding) + allow.speed) << "t = " << x.t << ": ‖ṡ‖ = " << speed;
     m.max_speed_ratio = std::max(m.max_speed_ratio, speed / b.eps_v);
@@ -324,7 +329,10 @@ Margins expect_switches(const Spec& spec, const std::vector<Sample>& log, const 
     if (k + 1 < log.size()) {
       const double h = log[k + 1].t - x.t;
       const VectorXd sp = log[k + 1].q.head(ns), s0 = x.q.head(ns), sm = log[k - 1].q.head(ns);
-      const double fd = (sp - sm).norm() / (2 * h), a = 2 * (sp - 2 * s0 + sm).norm() / (h * h);
+      double second = (sp - 2 * s0 + sm).norm();
+      if (k >= 2) second = std::max(second, (s0 - 2 * sm + log[k - 2].q.head(ns)).norm());
+      if (k + 2 < log.size()) second = std::max(second, (log[k + 2].q.head(ns) - 2 * sp + s0).norm());
+      const double fd = (sp - sm).norm() / (2 * h), a = 2 * second / (h * h);
       EXPECT_NEAR(fd, speed, h * a / 2 + 1e-9) << "logged q̇ against the logged s at t = " << x.t;
       EXPECT_LE(fd, b.eps_v + h * a / 2 + allow.speed) << "t = " << x.t << ": ‖ṡ‖ by differences = " << fd;
       m.max_fd_speed_ratio = std::max(m.max_fd_speed_ratio, fd / b.eps_v);

@@ -21,6 +21,7 @@
 #include "hopping_robot/hopping_robot.hpp"
 #include "pcdgen/simulator_options.hpp"
 #include "vertical_coin/vertical_coin.hpp"
+#include "wmr/wmr.hpp"
 #include "wmr_formation4/wmr_formation4.hpp"
 
 namespace {
@@ -28,6 +29,7 @@ namespace {
 using pcdgen::Vec;
 using Coin = pcdgen_sys_vertical_coin::Model;
 using Formation = pcdgen_sys_wmr_formation4::Model;
+using Wmr = pcdgen_sys_wmr::Model;
 
 // Per contact |F|/(μN) of input u at (q, v), from the full reduced dynamics and Model::traction().
 template <class Model>
@@ -95,6 +97,7 @@ struct Loops {
     typename pcdgen::ControlLoop<Model>::Config c;
     c.controller = controller;
     c.limit_commands = limit;
+    c.traction_margin = 0;  // the default is the spec's traction.command_margin
     off->configure(c);
     c.traction_margin = margin;
     on->configure(c);
@@ -337,23 +340,27 @@ std::string parse(std::vector<const char*> args, pcdgen::SimulatorCommand& c) {
 
 TEST(TractionLimit, SimulatorOption) {
   pcdgen::SimulatorCommand c;
-  EXPECT_EQ(parse<Formation>({}, c), "");
+  // The WMR's spec has a traction block without traction.command_margin: off unless asked for.
+  EXPECT_EQ(parse<Wmr>({}, c), "");
   EXPECT_EQ(c.settings.traction_margin, 0.0);
-  EXPECT_EQ(parse<Formation>({"--traction-limit"}, c), "");
+  EXPECT_EQ(parse<Wmr>({"--traction-limit"}, c), "");
   EXPECT_EQ(c.settings.traction_margin, 0.95);
-  EXPECT_EQ(parse<Formation>({"--traction-limit=0.5"}, c), "");
+  EXPECT_EQ(parse<Wmr>({"--traction-limit=0.5"}, c), "");
   EXPECT_EQ(c.settings.traction_margin, 0.5);
-  EXPECT_EQ(parse<Formation>({"--traction-limit=1"}, c), "");
+  EXPECT_EQ(parse<Wmr>({"--traction-limit=1"}, c), "");
   EXPECT_EQ(c.settings.traction_margin, 1.0);
-  EXPECT_NE(parse<Formation>({"--traction-limit=0"}, c).find("--traction-limit needs a finite number > 0 and ≤ 1"),
+  EXPECT_NE(parse<Wmr>({"--traction-limit=0"}, c).find("--traction-limit needs a finite number > 0 and ≤ 1"),
             std::string::npos);
-  EXPECT_NE(parse<Formation>({"--traction-limit=1.5"}, c).find("got '1.5'"), std::string::npos);
-  EXPECT_NE(parse<Formation>({"--traction-limit=nan"}, c).find("needs a finite number"), std::string::npos);
-  EXPECT_NE(parse<Formation>({"--traction-limit=x"}, c).find("needs a number after '='"), std::string::npos);
-  EXPECT_NE(parse<Formation>({"--t-final=3"}, c).find("unknown option"), std::string::npos);
+  EXPECT_NE(parse<Wmr>({"--traction-limit=1.5"}, c).find("got '1.5'"), std::string::npos);
+  EXPECT_NE(parse<Wmr>({"--traction-limit=nan"}, c).find("needs a finite number"), std::string::npos);
+  EXPECT_NE(parse<Wmr>({"--traction-limit=x"}, c).find("needs a number after '='"), std::string::npos);
+  EXPECT_NE(parse<Wmr>({"--t-final=3"}, c).find("unknown option"), std::string::npos);
   EXPECT_NE(parse<pcdgen_sys_hopping_robot::Model>({"--traction-limit"}, c).find("needs the spec's traction block"),
             std::string::npos);
-  // The coin's spec sets traction.command_margin: 0.95 is its default, which the options override.
+  // The coin's and the formation's specs set traction.command_margin (0.95): their default, which
+  // the options override.
+  EXPECT_EQ(parse<Formation>({}, c), "");
+  EXPECT_EQ(c.settings.traction_margin, 0.95);
   EXPECT_EQ(parse<Coin>({}, c), "");
   EXPECT_EQ(c.settings.traction_margin, 0.95);
   EXPECT_EQ(parse<Coin>({"--no-traction-limit"}, c), "");

@@ -69,10 +69,12 @@ wait "$simulate" || { cat "$work/simulate.log"; fail "pcdgen simulate failed"; }
 
 run pbvc --controller pbvc -- --controller pbvc
 run hostile --controller pbvc -- --controller pbvc --hostile
-# Without the controller's own clip at the measured speed (the simulator clips only at the
-# plant's), the loop is the simulator's emulated experiment: same parameter draw, noise, filter,
-# zero-order hold and actuators, so the same run.
-run reproduce --controller pbvc --no-limit -- --controller pbvc
+# The simulator's own controller clips each command at the measured speed only when the spec's
+# traction-limited command is on (traction.command_margin > 0: the traction scale needs the
+# clipped command), else only the plant clips. The loop run configured as the simulator's
+# (default, or --no-limit) is the simulator's emulated experiment: same parameter draw, noise,
+# filter, zero-order hold and actuators, so the same run; the other one differs.
+run unclipped --controller pbvc --no-limit -- --controller pbvc
 
 python3 - "$spec" "$work" <<'PY'
 import json, sys, yaml
@@ -115,7 +117,9 @@ expect(h["updates"] == samples, "a hostile datagram reached the controller's upd
 expect(hp["q"] == p["q"] and h["t_stop"] == c["t_stop"] and h["phi_s"] == c["phi_s"],
        "the hostile run differs from the clean one")
 # The two processes reproduce pcdgen simulate to the summaries' printed digits (%.10g).
-r, rp = load("reproduce-controller"), load("reproduce-plant")
+margin = float((yaml.safe_load(open(spec)).get("traction") or {}).get("command_margin", 0))
+same, other = ("pbvc", "unclipped") if margin > 0 else ("unclipped", "pbvc")
+r, rp = load(f"{same}-controller"), load(f"{same}-plant")
 with open(f"{work}/sim/wmr_experiment3-pbvc.json") as f:
     s = json.load(f)
 close = lambda a, b: a is not None and b is not None and abs(a - b) <= 1e-9 * max(abs(a), abs(b)) + 1e-15
@@ -124,7 +128,7 @@ expect(close(r["t_stop"], s["t_stop"]), f"t_stop {r['t_stop']}, simulator {s['t_
 expect(close(rp["phi_s"], s["phi_s_final"]), f"phi_s {rp['phi_s']}, simulator {s['phi_s_final']}")
 expect(close(rp["error"], s["error_final"]), f"error {rp['error']}, simulator {s['error_final']}")
 expect(close(rp["error_s"], s["error_s_final"]), f"error_s {rp['error_s']}, simulator {s['error_s_final']}")
-expect(rp["q"] != p["q"], "--no-limit changed nothing: the reproduction would not test the clip's absence")
+expect(rp["q"] != load(f"{other}-plant")["q"], "--no-limit changed nothing: the reproduction would not test the clip")
 for problem in problems:
     print("robot_loop_test:", problem, file=sys.stderr)
 sys.exit(1 if problems else 0)

@@ -199,52 +199,38 @@ pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen:
 // The MJCFs' chassis rest on their three contacts (pitch and roll hinges), so a wheel carries the
 // static m g a/(2(d + a)) of its caster a = 0.1 m ahead of the centre of mass, 29-65 % of m g/2
 // (wmr_static_normals_test.cpp); μN rw is 0.029-0.073 N m for the formation's wheels against the
-// motors' 0.92 N m. With the tuned settings (systems/wmr_formation4.yaml: PBVC's ks = 2.30,
-// ω = 1.22 rad/s, the stop level at the paper's certified set) the formation's PBVC does not stop
-// on MuJoCo at μ = 0.8: its wheels slide on nearly every sample and the formation is not reached
-// (measured: final error 3.42 after 30 s, slip above 0.01 m/s on 99.9 % of the samples, peak
-// 2.8 m/s; on the ideal plant it stops at 9.87 s). When the MJCF held its chassis level, MuJoCo's
-// solver put about m g/3 on each wheel and this run stopped at 10.62 s (final error 0.015): more
-// load than the robot's statics give. The test asserts what is true: no stop, the slip reported.
-TEST(MujocoTeam, FormationPbvcFailsOnMujocoThroughSlip) {
-  const pcdgen::MujocoSummary r =
-      run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbvc, 0.8);
-  ASSERT_EQ(r.error, "");
-  EXPECT_FALSE(r.unstable);
-  EXPECT_FALSE(r.run.converged);
-  EXPECT_GT(r.run.error_final, 1.0);
-  EXPECT_GT(r.slip_peak, 1.0);
-  EXPECT_GT(r.slip_fraction, 0.5);
-  EXPECT_GT(r.traction_samples, 0);
-  for (const auto& in : r.run.inputs) EXPECT_LE(in.peak_u, 18.75 * 0.049 * (1 + 1e-9));  // MuJoCo's current limit
-}
-
-// The formation's PBSC does not converge on MuJoCo at μ = 0.8 within the 30 s since its stop level
-// is the paper's certified set (ϕs ≤ 5e-4 at ks = 5, 40× tighter than the hand-chosen 0.02): its
-// wheels slide on most samples and the formation never settles that close (measured: final error
-// 1.57 after 30 s, slip on 95 % of the samples, peak 2.4 m/s). The test asserts what is true: no
-// stop, and the slip reported.
-TEST(MujocoTeam, FormationPbscFailsOnMujocoWithTheSlipReported) {
-  const pcdgen::MujocoSummary r =
-      run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), pcdgen::Controller::pbsc, 0.8);
-  ASSERT_EQ(r.error, "");
-  EXPECT_FALSE(r.unstable);
-  EXPECT_FALSE(r.run.converged);
-  EXPECT_GT(r.run.error_final, 1.0);
-  EXPECT_GT(r.slip_fraction, 0.5);
-  EXPECT_GT(r.slip_peak, 1.0);
-  EXPECT_GT(r.traction_samples, 0);
+// motors' 0.92 N m. The committed specs were tuned with their traction-limited command on
+// (traction.command_margin); these runs turn it off (margin 0), as a robot whose integrator left it
+// out would. The formation's PBVC then still stops on MuJoCo at μ = 0.8, but its wheels slide and
+// the formation drifts out of the stop set afterwards (measured: t_stop 9.05 s against 5.09 s with
+// the limit, final ϕs 0.014 against the level 9.5e-4, final error 3.5 cm, slip above 0.01 m/s on
+// 40 % of the samples, peak 2.5 m/s); its PBSC does not stop in the 30 s (final error 4.7, slip on
+// 73 %, peak 2.2 m/s). The test asserts what is true: no run that ends in its stop set, the slip
+// reported.
+TEST(MujocoTeam, FormationWithoutTheTractionLimitSlipsAndDoesNotStayInItsStopSet) {
+  for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
+    const pcdgen::MujocoSummary r = run_on_mujoco<Formation>(team_plant("wmr_formation4.xml", 4), controller, 0.8);
+    ASSERT_EQ(r.error, "");
+    EXPECT_FALSE(r.unstable);
+    EXPECT_FALSE(r.run.converged && r.run.phi_s_final <= r.run.stop_phi);
+    EXPECT_GT(r.slip_peak, 1.0);
+    EXPECT_GT(r.slip_fraction, 0.2);
+    EXPECT_GT(r.traction_samples, 0);
+    for (const auto& in : r.run.inputs) EXPECT_LE(in.peak_u, 18.75 * 0.049 * (1 + 1e-9));  // MuJoCo's current limit
+  }
 }
 
 // The experiment's heavier robots (3.5-4.7 kg, μN = 8.8-9.3 N per wheel) at μ = 0.8. Without the
-// traction limit both controllers stop on MuJoCo but the robots drift on after the stop,
-// presumably carried by wheels that slipped and spun up (measured: PBVC stops at 6.55 s, PBSC
-// at 8.88 s; final errors 0.064 and 0.111 at 40 s, ϕs 0.40 and 1.4 against the stop level 0.01;
-// slip on 42 % and 49 % of the samples). With it (margin 0.95) both stop and stay within 3 mm
-// (measured: 4.76 s, 0.0023; 9.42 s, 0.0015), the command scaled on 9 % of the samples; the wheels
-// still slip at times (peaks 2.1 and 1.9 m/s): the check's N is the static load, and accelerating
-// moves load between the wheels and the caster. Tolerances: without, stopped and the error beyond
-// the paper's 1 cm after the stop; with, stopped, final error below 1 cm, never infeasible.
+// traction limit both controllers stop on MuJoCo but the robots drift on after the stop, carried
+// by wheels that slipped (measured: PBVC stops at 3.95 s, PBSC at 7.78 s; final ϕs 0.25 and 0.059
+// against the stop levels 0.014 and 0.013, final errors 4.2 and 2.0 cm; slip on 36 % and 45 % of
+// the samples, peaks 3.1 and 2.5 m/s). With the spec's margin (0.75: its controller's N and
+// wheel radius are nominal, the plant's within ±10 %) both stop and stay within 5 mm (measured:
+// 3.39 s, 4.4 mm; 8.83 s, 1.0 mm), the command scaled on 5 % and 13 % of the samples; the wheels
+// still slip at times (peaks 0.97 and 0.81 m/s): the check's N is the static load, and
+// accelerating moves load between the wheels and the caster. Tolerances: without, stopped and
+// ending outside the stop set; with, stopped, final error below 1 cm and within the stop set,
+// never infeasible.
 TEST(MujocoTeam, ExperimentStopsOnMujocoAndStaysOnlyWithTheTractionLimit) {
   for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
     const pcdgen::MujocoSummary off = run_on_mujoco<Experiment>(team_plant("wmr_experiment3.xml", 3), controller, 0.8);
@@ -252,11 +238,11 @@ TEST(MujocoTeam, ExperimentStopsOnMujocoAndStaysOnlyWithTheTractionLimit) {
     EXPECT_EQ(off.substeps, 4);  // 1/960 s steps in a 240 Hz control sample
     EXPECT_FALSE(off.unstable);
     EXPECT_TRUE(off.run.converged);
-    EXPECT_GT(off.run.error_final, 0.02);
+    EXPECT_GT(off.run.phi_s_final, off.run.stop_phi);
     EXPECT_GT(off.slip_fraction, 0.2);
     EXPECT_GT(off.slip_peak, 1.0);
-    const pcdgen::MujocoSummary on =
-        run_on_mujoco<Experiment>(team_plant("wmr_experiment3.xml", 3), controller, 0.8, 0.95);
+    const pcdgen::MujocoSummary on = run_on_mujoco<Experiment>(team_plant("wmr_experiment3.xml", 3), controller, 0.8,
+                                                               pcdgen::model_traction_margin<Experiment>());
     ASSERT_EQ(on.error, "");
     EXPECT_FALSE(on.unstable);
     EXPECT_TRUE(on.run.converged);
@@ -271,12 +257,12 @@ TEST(MujocoTeam, ExperimentStopsOnMujocoAndStaysOnlyWithTheTractionLimit) {
 // alone gives) on the formation at μ = 0.8, with the wheels' static loads (robot 3's 0.5 kg leave
 // its wheels μN rw = 0.029 N m against the motors' 0.92 N m). The s-loop's share is kept whole and
 // the r-loop's scaled (the whole command only where the s-loop alone needs more), and both
-// controllers stop and stay, the PBSC after the spec's 30 s (measured: PBVC t_stop 11.26 s, final
-// error 1.2 mm, ϕs 3.2e-6 against the stop level 2.3e-4, scaled on 53 % of the samples, slip peak
-// 1.09 m/s; PBSC 30.67 s, 2.2 mm, ϕs 2.8e-5 against 5e-4, slip peak 0.31 m/s; without the option
-// neither stops, above). Asserted over 40 s: stopped within 2 cm and the stop level, scaled on some
-// samples, never infeasible, and every applied torque within 0.95 μN rw of the strongest wheel
-// (robot 4's, 0.076 N m: |u|/rw is part of the force the scale bounds).
+// controllers stop and stay (measured with the committed tuned settings: PBVC t_stop 5.09 s, final
+// error 1.8 mm, ϕs 7.4e-6 against the stop level 9.5e-4, scaled on 23 % of the samples, slip peak
+// 0.69 m/s; PBSC 16.82 s, 1.9 mm, ϕs 6.2e-6 against 1.7e-4, scaled on 41 %, slip peak 0.18 m/s;
+// without the option neither stays in its stop set, above). Asserted over 40 s: stopped within 2 cm and the stop level,
+// scaled on some samples, never infeasible, and every applied torque within 0.95 μN rw of the strongest wheel (robot
+// 4's, 0.076 N m: |u|/rw is part of the force the scale bounds).
 TEST(MujocoTeam, FormationConvergesOnMujocoWithTheTractionLimit) {
   for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
     const pcdgen::MujocoSummary r =
