@@ -51,7 +51,13 @@ def traction_text(s: dict) -> str:
     if not t:
         return "-"
     peak = "∞ (N ≤ 0)" if t["peak_ratio"] is None else f"{t['peak_ratio']:.2g}"
-    return f"{100 * t['exceeded_fraction']:.1f}%, peak {peak} at {t['peak_time']:.2f} s"
+    text = f"{100 * t['exceeded_fraction']:.1f}%, peak {peak} at {t['peak_time']:.2f} s"
+    # The traction-limited command is a saturation too: how often it scaled the command, how far.
+    limit = s.get("traction_limit")
+    if limit:
+        text += (f"; command scaled to {limit['margin']:g} μN on {100 * limit['scaled_fraction']:.1f}% "
+                 f"(least scale {limit['least_scale']:.2g})")
+    return text
 
 
 def certified_text(system: str, controller: str, s: dict, tuned: dict) -> str:
@@ -97,7 +103,7 @@ def main(out_dir: str, doc: str) -> None:
     out = pathlib.Path(out_dir)
     rows = ["| system | controller | paper t_stop [s] | ours t_stop [s] | position error | shape error [rad] | "
             "peak \\|u\\| commanded / applied | peak motor speed [rad/s] | samples at a limit | "
-            "samples beyond traction, peak \\|F\\|/μN | certified set | tuned: p90 fresh [s] (spec before) | "
+            "samples beyond traction, peak \\|F\\|/μN; the traction-limited command | certified set | tuned: p90 fresh [s] (spec before) | "
             "what stopped the tuning | switches: conditions held (Th. 3) | plot |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for (system, controller), paper in PAPER.items():
