@@ -2,8 +2,8 @@
 # examples/robot_loop built against the installed package (as install_and_build_example does for
 # my_robot), then its two processes run lock-step over their sockets on the emulated 3-robot
 # experiment (systems/wmr_experiment3.yaml with its realism: parameter spread, pose noise and
-# quantisation, friction, saturation). PBVC, because on this spec it converges with margin both in
-# `pcdgen simulate` and in this loop; the PBSC ends near its stop level (examples/robot_loop/README.md).
+# quantisation, friction, saturation, its traction-limited command). PBVC, the shorter run; the
+# PBSC's runs are in examples/robot_loop/README.md.
 #
 # Asserted: the datagram decoders refuse every malformed kind; the formation converges as
 # `pcdgen simulate` judges it (the stopping rule fired, and the plant's true final ϕs is within the
