@@ -52,16 +52,19 @@ control:
     profile: {theta: w*t}        # θ_o(t) = ω t, the same for every agent
     stop: {kappa: 1e-3, phi: 0.0009521967241}   # the paper's certified set scaled with ks (ε/ks = 1e-4)
   pbsc:
-    # PBSC's own gains, δm and switching set (pcdgen design's D-optimal candidate 1 of 4), tuned
-    # under the traction-limited command: pcdgen tune systems/wmr_formation4.yaml --controller pbsc --evaluations 150 --runs 6 --workers 2 --range ks=1:15 bs=0.2:4 kp=0.02:3 kd=0.05:3 --switching-candidates 4 --budget 1200 --fragment out/tune/wmr_formation4-pbsc.yaml --report out/tune/wmr_formation4-pbsc.md --log out/tune/wmr_formation4-pbsc.json
-    gains: {ks: 1.656028097, bs: 3.287205826, kp: 2.56064627, kd: 0.9167637059}
+    # PBSC's own gains, δm and switching set, tuned under the traction-limited command in two
+    # searches: first pcdgen tune systems/wmr_formation4.yaml --controller pbsc --evaluations 150 --runs 6 --workers 2 --range ks=1:15 bs=0.2:4 kp=0.02:3 kd=0.05:3 --switching-candidates 4 --budget 1200 (every gain free from the untuned defaults, over design's first four
+    # D-optimal sets: the first, below, was the only one with a setting that stops); its gains with
+    # δm back at the default D/4 were faster at the p90 (14.57 s fresh against the search's 17.03 s
+    # at δm = 0.105 D), and from there pcdgen tune systems/wmr_formation4.yaml --controller pbsc --evaluations 100 --runs 6 --workers 2 --factor 1.5 --range ks=1:3 --budget 900 --fragment out/tune/wmr_formation4-pbsc.yaml --report out/tune/wmr_formation4-pbsc.md --log out/tune/wmr_formation4-pbsc.json
+    gains: {ks: 1.952344508, bs: 3.520847219, kp: 2.369859268, kd: 0.8005061419}
     switching:
       - {theta1: 0.6366003525, theta2: 0.6366003525, theta3: 0.6366003525, theta4: 0.6366003525}
       - {theta1: 2.207396679, theta2: 2.207396679, theta3: 2.20739668, theta4: 2.207396679}
     # εv: from Theorem 3 and Lemma 2 at generation (D of the manifolds, σ(bs), Hs)
-    delta_m: 0.0007425035299
+    delta_m: 0.002317055916
     eps_r: 0.1
-    stop: {kappa: 1e-3, phi: 0.0001656028097}   # the paper's certified set scaled with ks (ε/ks = 1e-4)
+    stop: {kappa: 1e-3, phi: 0.0001952344508}   # the paper's certified set scaled with ks (ε/ks = 1e-4)
 simulation:
   q0: {x: [0.3, 1.8, 1.5, -0.6], y: [-0.5, 0.2, 1.9, 1.2], theta: [0, 0.5, -0.4, 1.0]}
   dq0: zero

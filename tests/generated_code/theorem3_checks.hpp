@@ -218,14 +218,14 @@ struct FormationSpec {
   }
 };
 
-// systems/wmr_formation4.yaml with its PBSC gains: ks = 1.656028097, bs = 3.287205826,
-// ϕs ≤ 1.656028097e-4 (the paper's ks = 200, ϕs ≤ 0.02 scaled to its ks), design's switching set
+// systems/wmr_formation4.yaml with its PBSC gains: ks = 1.952344508, bs = 3.520847219,
+// ϕs ≤ 1.952344508e-4 (the paper's ks = 200, ϕs ≤ 0.02 scaled to its ks), design's switching set
 // θ ≈ {0.6366, 2.2074} for every robot, a unit square, masses 1, 2, 0.5, 1.1;
 // every wheel a Pololu 37D motor (τs = 0.049 N m, ω0 = 1047 rad/s) through 18.75:1; c = 0.1 m for
 // every robot.
 inline FormationSpec<4> formation4_spec() {
   FormationSpec<4> f;
-  f.ks = 1.656028097, f.delta_o = 1.656028097e-4, f.bs = 3.287205826;
+  f.ks = 1.952344508, f.delta_o = 1.952344508e-4, f.bs = 3.520847219;
   f.theta_sigma = {0.6366003525, 2.207396679};
   f.offsets = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}};
   f.c = {0.1, 0.1, 0.1, 0.1};
