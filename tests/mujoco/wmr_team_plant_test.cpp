@@ -204,8 +204,8 @@ pcdgen::MujocoSummary run_on_mujoco(const pcdgen::MujocoPlantSpec& spec, pcdgen:
 // out would. The formation's PBVC then still stops on MuJoCo at μ = 0.8, but its wheels slide and
 // the formation drifts out of the stop set afterwards (measured: t_stop 9.05 s against 5.09 s with
 // the limit, final ϕs 0.014 against the level 9.5e-4, final error 3.5 cm, slip above 0.01 m/s on
-// 40 % of the samples, peak 2.5 m/s); its PBSC does not stop in the 30 s (final error 4.7, slip on
-// 73 %, peak 2.2 m/s). The test asserts what is true: no run that ends in its stop set, the slip
+// 40 % of the samples, peak 2.5 m/s); its PBSC does not stop in the 30 s (final error 4.4, slip on
+// 89 %, peak 2.3 m/s). The test asserts what is true: no run that ends in its stop set, the slip
 // reported.
 TEST(MujocoTeam, FormationWithoutTheTractionLimitSlipsAndDoesNotStayInItsStopSet) {
   for (const auto controller : {pcdgen::Controller::pbvc, pcdgen::Controller::pbsc}) {
@@ -259,7 +259,7 @@ TEST(MujocoTeam, ExperimentStopsOnMujocoAndStaysOnlyWithTheTractionLimit) {
 // the r-loop's scaled (the whole command only where the s-loop alone needs more), and both
 // controllers stop and stay (measured with the committed tuned settings: PBVC t_stop 5.09 s, final
 // error 1.8 mm, ϕs 7.4e-6 against the stop level 9.5e-4, scaled on 23 % of the samples, slip peak
-// 0.69 m/s; PBSC 16.82 s, 1.9 mm, ϕs 6.2e-6 against 1.7e-4, scaled on 41 %, slip peak 0.18 m/s;
+// 0.69 m/s; PBSC 13.75 s, 1.6 mm, ϕs 5.3e-6 against 2.0e-4, scaled on 45 %, slip peak 0.20 m/s;
 // without the option neither stays in its stop set, above). Asserted over 40 s: stopped within 2 cm and the stop level,
 // scaled on some samples, never infeasible, and every applied torque within 0.95 μN rw of the strongest wheel (robot
 // 4's, 0.076 N m: |u|/rw is part of the force the scale bounds).
