@@ -24,6 +24,7 @@
 #include <vector>
 
 #include <pcdgen/simulation.hpp>
+#include <pcdgen/simulator_options.hpp>
 
 #include "hopping_robot/hopping_robot.hpp"
 #include "theorem3_checks.hpp"
@@ -50,16 +51,12 @@ ScenarioRun run(Controller controller, bool realism = true, unsigned seed = 1,
   const typename Model::Params P;
   typename Model::Gains G;
   Model::controller_gains(G, controller == Controller::pbvc ? 0 : 1);
-  pcdgen::SimulationSettings s;
+  // pcdgen simulate's own defaults (the spec's t_final, dt, control rate, thresholds, realism and
+  // traction.command_margin), with this run's controller, realism, seed and traction margin.
+  pcdgen::SimulationSettings s = pcdgen::default_simulator_command<Model>().settings;
   s.controller = controller;
-  s.t_final = Model::default_t_final;
-  s.dt = Model::default_dt;
-  s.control_period = Model::default_control_rate > 0 ? 1.0 / Model::default_control_rate : 0.0;
-  s.pbsc = G.pbsc_thresholds;
-  s.realism = Model::realism;
   s.realism.enabled = realism && Model::realism.enabled;
   s.realism.seed = seed;
-  // The committed row: `pcdgen simulate` runs the spec's traction-limited command by default.
   s.traction_margin = traction_margin;
   pcdgen::State<Model> x;
   pcdgen::Vec<Model::n> dq0;
